@@ -1,0 +1,1 @@
+"""Pure maths on numpy arrays, batched over leading axes (see :mod:`engine` for conventions)."""

@@ -1,0 +1,1 @@
+"""The demo game: window, camera, controls and the ImGui panel."""
