@@ -25,11 +25,15 @@ class Material:
         name: material name from the file.
         diffuse_color: RGBA in [0, 1].
         texture_path: absolute path of the diffuse texture image, or None.
+        texture_bytes: the encoded image file (PNG, JPEG, ...) of an embedded
+            diffuse texture (GLB buffer view or data URI), or None; nothing is
+            written to disk for embedded images.
     """
 
     name: str
     diffuse_color: tuple[float, float, float, float] = (0.8, 0.8, 0.8, 1.0)
     texture_path: str | None = None
+    texture_bytes: bytes | None = field(default=None, repr=False)
 
 
 @dataclass(eq=False)
