@@ -1,0 +1,1 @@
+"""GLSL sources of the renderer (a package only so that packaging ships them)."""

@@ -1,0 +1,246 @@
+"""Draws a frame: lit terrain, blob shadows, instanced skinned models and skeletons.
+
+Per frame the renderer packs the skinning palettes of every batch into one
+float texture (one upload), then issues one instanced draw call per mesh
+primitive of each model, one for all shadows, and one per model for bones.
+It only reads the poses it is given.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from pyglet import gl
+
+from engine.assets.model import Model
+from engine.render.bone_shapes import bone_offsets, octahedron_bone
+from engine.render.camera import OrbitCamera
+from engine.render.gpu import Buffer, TexelTexture, VertexArray
+from engine.render.model_gpu import ModelGPU
+from engine.render.palette import TEXELS_PER_JOINT, check_skinning_mode, pack_palettes
+from engine.render.shaders import program, set_uniforms
+from engine.render.shadow_points import shadow_casters
+from engine.render.terrain_mesh import terrain_grid
+from engine.terrain.base import Terrain
+
+Array = np.ndarray
+
+DISPLAY_MODES = ("skin", "skeleton", "both")
+"""Draw the skinned mesh, the skeleton's bones, or the bones over the skin (GAIT_SPEC §4)."""
+
+LIGHT_DIRECTION = np.array([0.45, 1.0, 0.35]) / np.linalg.norm([0.45, 1.0, 0.35])
+"""Unit vector toward the directional light, world space."""
+
+SKY_COLOR = (0.70, 0.78, 0.86, 1.0)
+
+
+@dataclass
+class DrawBatch:
+    """Instances of one model to draw.
+
+    Attributes:
+        model: the model (its GPU copy is made at first sight and cached).
+        joint_ws: joint globals ``(W, J, 4, 4)``, world space, skeleton order.
+        highlight: instance drawn tinted (e.g. the selected walker), -1 for none.
+    """
+
+    model: Model
+    joint_ws: Array
+    highlight: int = -1
+
+
+def _mat(m: Array) -> tuple[float, ...]:
+    """A numpy ``(4, 4)`` matrix as 16 floats in GL's column-major order."""
+    return tuple(float(v) for v in np.asarray(m, dtype=float).T.ravel())
+
+
+class SceneRenderer:
+    """Owns the GL programs and buffers; :meth:`draw` renders one frame into the current framebuffer.
+
+    Attributes:
+        draw_calls: draw calls issued by the last :meth:`draw`.
+        palette_uploads: palette texture uploads in the last :meth:`draw` (1 when anything is skinned).
+    """
+
+    def __init__(self) -> None:
+        self._skinned = program("skinned")
+        self._bone = program("bone")
+        self._terrain = program("terrain")
+        self._shadow = program("shadow")
+        self._palette = TexelTexture()
+        self._models: dict[int, ModelGPU] = {}
+        self._bone_offsets: dict[int, Array] = {}
+        self._shadow_joints: dict[int, tuple[Array, Array]] = {}
+        bone_p, bone_n, bone_i = octahedron_bone()
+        self._bones = VertexArray()
+        self._bones.attribute(self._bone, "position", bone_p)
+        self._bones.attribute(self._bone, "normal", bone_n)
+        self._bones.indices(bone_i)
+        self._bone_matrices = self._bones.attribute(self._bone, "bone_ws", np.zeros((1, 4, 4), np.float32),
+                                                    divisor=1, usage=gl.GL_STREAM_DRAW)
+        corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=np.float32)
+        self._shadows = VertexArray()
+        self._shadows.attribute(self._shadow, "corner", corners)
+        self._shadows.indices(np.array([[0, 1, 2], [0, 2, 3]]))
+        self._shadow_buffers: dict[str, Buffer | None] = {
+            name: self._shadows.attribute(self._shadow, name, np.zeros((1, width), np.float32), divisor=1,
+                                          usage=gl.GL_STREAM_DRAW)
+            for name, width in (("center_ws", 3), ("ground_normal", 3), ("radius_strength", 2))}
+        self._terrain_vao: VertexArray | None = None
+        self.terrain: Terrain | None = None
+        self.draw_calls = 0
+        self.palette_uploads = 0
+
+    def set_terrain(self, terrain: Terrain, x_range: tuple[float, float], z_range: tuple[float, float],
+                    spacing: tuple[float, float] = (0.25, 0.25), x_extra: Array | None = None) -> None:
+        """Build the ground mesh from ``terrain`` (see :func:`engine.render.terrain_mesh.terrain_grid`)."""
+        positions, normals, indices = terrain_grid(terrain, x_range, z_range, spacing, x_extra)
+        if self._terrain_vao is not None:
+            self._terrain_vao.delete()
+        vao = VertexArray()
+        vao.attribute(self._terrain, "position", positions)
+        vao.attribute(self._terrain, "normal", normals)
+        vao.indices(indices)
+        self._terrain_vao = vao
+        self.terrain = terrain
+
+    def model_gpu(self, model: Model) -> ModelGPU:
+        """The cached GPU copy of ``model``, uploaded on first use."""
+        key = id(model)
+        if key not in self._models:
+            self._models[key] = ModelGPU(self._skinned, model)
+            self._bone_offsets[key] = bone_offsets(model.skeleton).astype(np.float32)
+            self._shadow_joints[key] = shadow_casters(model)
+        return self._models[key]
+
+    def forget_model(self, model: Model) -> None:
+        """Free the GPU copy of a model no longer drawn."""
+        gpu = self._models.pop(id(model), None)
+        if gpu is not None:
+            gpu.delete()
+        self._bone_offsets.pop(id(model), None)
+        self._shadow_joints.pop(id(model), None)
+
+    def draw(self, batches: Sequence[DrawBatch], camera: OrbitCamera, width: int, height: int,
+             display: str = "skin", skinning: str = "lbs") -> None:
+        """Render one frame.
+
+        Args:
+            batches: what to draw; each batch is one model with W instances.
+            camera: the view.
+            width: viewport width, pixels.
+            height: viewport height, pixels.
+            display: ``"skin"``, ``"skeleton"`` or ``"both"``.
+            skinning: ``"lbs"`` or ``"dqs"``.
+
+        Raises:
+            ValueError: unknown display or skinning mode, or a batch whose
+                ``joint_ws`` does not match its model's skeleton.
+        """
+        if display not in DISPLAY_MODES:
+            raise ValueError(f"display mode must be one of {DISPLAY_MODES}, got {display!r}")
+        check_skinning_mode(skinning)
+        batches = [b for b in batches if len(b.joint_ws)]
+        for b in batches:
+            shape = np.shape(b.joint_ws)
+            if shape[1:] != (b.model.skeleton.joint_count, 4, 4):
+                raise ValueError(f"draw: joint_ws of {b.model.path} must be (W, "
+                                 f"{b.model.skeleton.joint_count}, 4, 4), got {shape}")
+        self.draw_calls = 0
+        self.palette_uploads = 0
+        vp = _mat(camera.view_projection(width, height))
+        eye = tuple(float(v) for v in camera.eye())
+        light = tuple(float(v) for v in LIGHT_DIRECTION)
+        gl.glViewport(0, 0, width, height)
+        gl.glClearColor(*SKY_COLOR)
+        gl.glClear(gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT)
+        gl.glEnable(gl.GL_DEPTH_TEST)
+        gl.glDisable(gl.GL_CULL_FACE)
+        gl.glDisable(gl.GL_BLEND)
+        if self._terrain_vao is not None:
+            self._terrain.use()
+            set_uniforms(self._terrain, u_view_proj=vp, u_light_dir=light, u_eye_ws=eye)
+            self._terrain_vao.draw_instanced(1)
+            self.draw_calls += 1
+        self._draw_shadows(batches, vp)
+        if display in ("skin", "both"):
+            self._draw_skins(batches, vp, eye, light, skinning)
+        if display in ("skeleton", "both"):
+            if display == "both":
+                gl.glClear(gl.GL_DEPTH_BUFFER_BIT)
+            self._draw_bones(batches, vp, eye, light)
+        gl.glUseProgram(0)
+
+    def _draw_skins(self, batches: Sequence[DrawBatch], vp: tuple[float, ...], eye: tuple[float, ...],
+                    light: tuple[float, ...], skinning: str) -> None:
+        gpus = [self.model_gpu(b.model) for b in batches]
+        texels, offsets = pack_palettes([(b.joint_ws, b.model.skeleton.inverse_bind) for b in batches],
+                                        skinning)
+        self._palette.upload(texels)
+        self.palette_uploads += 1
+        self._palette.bind(0)
+        prog = self._skinned
+        prog.use()
+        set_uniforms(prog, u_view_proj=vp, u_light_dir=light, u_eye_ws=eye, u_palette=0, u_texture=1,
+                     u_palette_width=self._palette.width, u_texels_per_joint=TEXELS_PER_JOINT[skinning],
+                     u_skinning=int(skinning == "dqs"))
+        for batch, gpu, offset in zip(batches, gpus, offsets, strict=True):
+            set_uniforms(prog, u_palette_offset=offset, u_joint_count=batch.model.skeleton.joint_count,
+                         u_highlight=int(batch.highlight))
+            for prim in gpu.primitives:
+                has_texture = prim.texture is not None
+                if has_texture:
+                    gl.glActiveTexture(gl.GL_TEXTURE1)
+                    gl.glBindTexture(prim.texture.target, prim.texture.id)
+                set_uniforms(prog, u_color=tuple(prim.color), u_has_texture=int(has_texture))
+                prim.vertex_array.draw_instanced(len(batch.joint_ws))
+                self.draw_calls += 1
+        gl.glActiveTexture(gl.GL_TEXTURE0)
+
+    def _draw_bones(self, batches: Sequence[DrawBatch], vp: tuple[float, ...], eye: tuple[float, ...],
+                    light: tuple[float, ...]) -> None:
+        prog = self._bone
+        prog.use()
+        set_uniforms(prog, u_view_proj=vp, u_light_dir=light, u_eye_ws=eye, u_color=(0.95, 0.85, 0.35, 1.0),
+                     u_has_texture=0, u_highlight=-1)
+        for batch in batches:
+            self.model_gpu(batch.model)
+            offsets = self._bone_offsets[id(batch.model)]
+            bones_ws = np.asarray(batch.joint_ws, dtype=np.float32) @ offsets
+            self._bone_matrices.upload(np.swapaxes(bones_ws, -1, -2).reshape(-1, 4, 4))
+            self._bones.draw_instanced(bones_ws.shape[0] * bones_ws.shape[1])
+            self.draw_calls += 1
+
+    def _draw_shadows(self, batches: Sequence[DrawBatch], vp: tuple[float, ...]) -> None:
+        if self.terrain is None or not batches:
+            return
+        centres, radii = [], []
+        for batch in batches:
+            self.model_gpu(batch.model)
+            joints, radius = self._shadow_joints[id(batch.model)]
+            centres.append(np.asarray(batch.joint_ws)[:, joints, :3, 3].reshape(-1, 3))
+            radii.append(np.tile(radius, len(batch.joint_ws)))
+        p = np.concatenate(centres).astype(float)
+        radius = np.concatenate(radii)
+        ground = np.asarray(self.terrain.height(p[:, 0], p[:, 2]), dtype=float)
+        above = p[:, 1] - ground
+        # Darker as the caster nears the ground; the pelvis-sized blob stays faint.
+        strengths = 0.55 * np.clip(1.0 - above / (4.0 * radius), 0.15, 1.0)
+        centre_ws = np.stack([p[:, 0], ground, p[:, 2]], axis=-1)
+        normal = np.asarray(self.terrain.normal(p[:, 0], p[:, 2]), dtype=float).reshape(-1, 3)
+        data = {"center_ws": centre_ws, "ground_normal": normal,
+                "radius_strength": np.stack([radius, strengths], axis=-1)}
+        for name, buf in self._shadow_buffers.items():
+            if buf is not None:
+                buf.upload(data[name].astype(np.float32))
+        gl.glEnable(gl.GL_BLEND)
+        gl.glBlendFunc(gl.GL_SRC_ALPHA, gl.GL_ONE_MINUS_SRC_ALPHA)
+        gl.glDepthMask(gl.GL_FALSE)
+        self._shadow.use()
+        set_uniforms(self._shadow, u_view_proj=vp)
+        self._shadows.draw_instanced(p.shape[0])
+        self.draw_calls += 1
+        gl.glDepthMask(gl.GL_TRUE)
+        gl.glDisable(gl.GL_BLEND)
