@@ -19,6 +19,7 @@ from engine.render.bone_shapes import bone_offsets, octahedron_bone
 from engine.render.camera import OrbitCamera
 from engine.render.gpu import Buffer, TexelTexture, VertexArray
 from engine.render.model_gpu import ModelGPU
+from engine.render.modes import DISPLAY_MODES
 from engine.render.palette import TEXELS_PER_JOINT, check_skinning_mode, pack_palettes
 from engine.render.shaders import program, set_uniforms
 from engine.render.shadow_points import shadow_casters
@@ -26,9 +27,6 @@ from engine.render.terrain_mesh import terrain_grid
 from engine.terrain.base import Terrain
 
 Array = np.ndarray
-
-DISPLAY_MODES = ("skin", "skeleton", "both")
-"""Draw the skinned mesh, the skeleton's bones, or the bones over the skin (GAIT_SPEC §4)."""
 
 LIGHT_DIRECTION = np.array([0.45, 1.0, 0.35]) / np.linalg.norm([0.45, 1.0, 0.35])
 """Unit vector toward the directional light, world space."""
