@@ -1,0 +1,103 @@
+"""Skin weights by the envelope method (GAIT_SPEC §2, source 2.2.3).
+
+Each bone has an envelope: a tapered capsule around a segment (the bone's
+*inner* region, where it moves the skin fully) and a fall-off band of width
+``falloff`` around that (the *outer* region, where its influence fades
+smoothly to zero at the edge). A vertex gets from every bone it may use the
+influence ``S(max(d, 0) / falloff)``, ``d`` being its distance outside the
+bone's inner capsule and ``S`` the C2 "smootherstep" fall-off from 1 to 0.
+The 4 largest influences are kept and renormalised to sum to 1. Only bones
+listed for the vertex's body part count (its own bones and their neighbours
+in the joint tree), so no far joint ever pulls a vertex.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+Array = np.ndarray
+
+MAX_INFLUENCES = 4
+"""Influences per vertex (one ``vec4`` of weights in the vertex shader)."""
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """The region of influence of one bone.
+
+    Attributes:
+        head: ``(3,)`` start of the bone's segment, model space, metres.
+        tail: ``(3,)`` end of the segment, metres.
+        head_radius: inner capsule radius at ``head``, metres.
+        tail_radius: inner capsule radius at ``tail``, metres.
+        falloff: width of the outer band, metres (> 0).
+    """
+
+    head: Array
+    tail: Array
+    head_radius: float
+    tail_radius: float
+    falloff: float
+
+
+def envelope_distance(points: Array, env: Envelope) -> Array:
+    """Distance ``(N,)`` of ``(N, 3)`` points outside the envelope's inner capsule (<= 0 inside)."""
+    axis = env.tail - env.head
+    length2 = float(axis @ axis)
+    t = np.clip((points - env.head) @ axis / max(length2, 1e-18), 0.0, 1.0)
+    closest = env.head + t[:, None] * axis
+    radius = env.head_radius + t * (env.tail_radius - env.head_radius)
+    return np.linalg.norm(points - closest, axis=1) - radius
+
+
+def smootherstep_falloff(x: Array) -> Array:
+    """1 at ``x <= 0`` falling to 0 at ``x >= 1`` with zero first and second derivatives at both ends."""
+    x = np.clip(x, 0.0, 1.0)
+    return 1.0 - x * x * x * (x * (6.0 * x - 15.0) + 10.0)
+
+
+def envelope_weights(
+    points: Array,
+    envelopes: Sequence[Envelope],
+    allowed: Array,
+) -> tuple[Array, Array]:
+    """Joint indices and weights of ``(N, 3)`` vertices from bone envelopes.
+
+    Args:
+        points: ``(N, 3)`` bind-pose vertex positions, model space, metres.
+        envelopes: one envelope per joint ``(J,)``; joint index = list index.
+        allowed: ``(N, J)`` bool, which joints may weight each vertex; every
+            row needs at least one True.
+
+    Returns:
+        ``joints`` ``(N, 4)`` uint16 and ``weights`` ``(N, 4)`` float32, sorted
+        by decreasing weight, each row summing to 1 (unused slots have weight 0
+        and repeat the strongest joint). A vertex outside every allowed
+        envelope goes fully to the allowed joint whose inner capsule is nearest.
+
+    Raises:
+        ValueError: a vertex with no allowed joint, or shapes that disagree.
+    """
+    points = np.asarray(points, dtype=float)
+    allowed = np.asarray(allowed, dtype=bool)
+    if allowed.shape != (points.shape[0], len(envelopes)):
+        raise ValueError(f"envelope_weights: allowed must be ({points.shape[0]}, {len(envelopes)}), "
+                         f"got {allowed.shape}")
+    if not allowed.any(axis=1).all():
+        raise ValueError(f"envelope_weights: vertices {np.nonzero(~allowed.any(axis=1))[0][:5]} "
+                         "may use no joint")
+    dist = np.stack([envelope_distance(points, env) for env in envelopes], axis=1)
+    falloff = np.array([env.falloff for env in envelopes])
+    raw = np.where(allowed, smootherstep_falloff(dist / falloff), 0.0)
+    nearest = np.argmin(np.where(allowed, dist, np.inf), axis=1)
+    empty = raw.sum(axis=1) <= 0.0
+    raw[empty, nearest[empty]] = 1.0
+    # Stable sort on (-weight, joint index): equal weights keep joint order, so output is deterministic.
+    order = np.argsort(-raw, axis=1, kind="stable")[:, :MAX_INFLUENCES]
+    kept = np.take_along_axis(raw, order, axis=1)
+    kept /= kept.sum(axis=1, keepdims=True)
+    joints = np.where(kept > 0.0, order, order[:, :1])
+    return joints.astype(np.uint16), kept.astype(np.float32)

@@ -1,0 +1,308 @@
+"""Write a skinned :class:`~engine.assets.model.Model` as a COLLADA 1.4.1 file.
+
+The file follows the layout Blender's exporter produces (and its importer,
+assimp and pycollada read): ``asset`` (``Y_UP``, ``meter="1"``), images,
+effects, materials, one geometry per mesh primitive with ``<triangles>``
+(positions, normals and UVs at offsets 0, 1 and 2), one ``<controller><skin>``
+per geometry (identity bind shape matrix, joint ``Name_array``, inverse bind
+matrices, weights, ``vertex_weights``), and a visual scene holding the joint
+tree (``type="JOINT"`` nodes whose ``id``, ``name`` and ``sid`` are all the
+joint name) plus one node per mesh with ``<instance_controller>``,
+``<skeleton>`` and ``<bind_material>``.
+
+Output is deterministic: numbers are printed with ``%.7g`` (float32 keeps
+about 7 significant digits, so a read-back agrees to a relative 5e-7), the
+``created``/``modified`` dates are fixed, and the file is written atomically.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable
+from urllib.parse import quote
+from xml.sax.saxutils import escape, quoteattr
+
+import numpy as np
+
+from engine.assets.model import Material, MeshPrimitive, Model
+from engine.assets.png import write_bytes_atomically
+
+FLOAT_FORMAT = "%.7g"
+"""How every number is printed (relative precision 5e-7, enough for float32 data)."""
+
+_FIXED_DATE = "2000-01-01T00:00:00Z"
+_NS = "http://www.collada.org/2005/11/COLLADASchema"
+
+
+def write_collada(model: Model, path: str | os.PathLike[str]) -> None:
+    """Write ``model`` to ``path`` (``.dae``), replacing it atomically.
+
+    Texture paths of the materials are written relative to the file's folder.
+    Same model in, same bytes out.
+
+    Raises:
+        ValueError: a mesh whose arrays disagree in length, or joint indices
+            outside the skeleton.
+    """
+    path = os.fspath(path)
+    folder = os.path.dirname(os.path.abspath(path))
+    write_bytes_atomically(path, collada_document(model, folder).encode("utf-8"))
+
+
+def collada_document(model: Model, folder: str) -> str:
+    """The COLLADA XML text for ``model``; texture paths relative to ``folder``."""
+    for mesh in model.meshes:
+        _check_mesh(model, mesh)
+    ids = _MaterialIds(model.materials)
+    parts = [
+        '<?xml version="1.0" encoding="utf-8"?>',
+        f'<COLLADA xmlns="{_NS}" version="1.4.1">',
+        "  <asset>",
+        "    <contributor><authoring_tool>pyglet-gait engine.assets.collada_writer</authoring_tool>"
+        "</contributor>",
+        f"    <created>{_FIXED_DATE}</created>",
+        f"    <modified>{_FIXED_DATE}</modified>",
+        '    <unit name="meter" meter="1"/>',
+        "    <up_axis>Y_UP</up_axis>",
+        "  </asset>",
+    ]
+    parts += _library_images(model.materials, ids, folder)
+    parts += _library_effects(model.materials, ids)
+    parts += _library_materials(model.materials, ids)
+    parts += ["  <library_geometries>"]
+    for k, mesh in enumerate(model.meshes):
+        parts += _geometry(mesh, _mesh_id(k, mesh), ids)
+    parts += ["  </library_geometries>", "  <library_controllers>"]
+    for k, mesh in enumerate(model.meshes):
+        parts += _controller(model, mesh, _mesh_id(k, mesh))
+    parts += ["  </library_controllers>"]
+    parts += _visual_scene(model, ids)
+    parts += ['  <scene><instance_visual_scene url="#Scene"/></scene>', "</COLLADA>", ""]
+    return "\n".join(parts)
+
+
+def _check_mesh(model: Model, mesh: MeshPrimitive) -> None:
+    n = mesh.vertex_count
+    for name in ("normals", "uvs", "joints", "weights"):
+        arr = getattr(mesh, name)
+        if arr.shape[0] != n:
+            raise ValueError(f"write_collada: mesh {mesh.name!r}: {name} has {arr.shape[0]} rows, "
+                             f"positions has {n}")
+    if mesh.indices.size and (mesh.indices.min() < 0 or mesh.indices.max() >= n):
+        raise ValueError(f"write_collada: mesh {mesh.name!r}: triangle index outside 0..{n - 1}")
+    used = mesh.joints[mesh.weights > 0]
+    if used.size and used.max() >= model.skeleton.joint_count:
+        raise ValueError(f"write_collada: mesh {mesh.name!r}: joint index {int(used.max())} outside "
+                         f"the skeleton of {model.skeleton.joint_count} joints")
+    if not 0 <= mesh.material < max(len(model.materials), 1):
+        raise ValueError(f"write_collada: mesh {mesh.name!r}: material {mesh.material} does not exist")
+
+
+def _numbers(values: Iterable[float] | np.ndarray) -> str:
+    """Space-separated ``%.7g`` numbers; ``-0`` is printed as ``0``."""
+    flat = np.asarray(values, dtype=float).reshape(-1) + 0.0
+    return " ".join(FLOAT_FORMAT % v for v in flat.tolist())
+
+
+def _ints(values: np.ndarray) -> str:
+    return " ".join(str(v) for v in np.asarray(values, dtype=np.int64).reshape(-1).tolist())
+
+
+def _xml_id(text: str) -> str:
+    """A valid XML ID (NCName) derived from ``text``."""
+    out = "".join(c if c.isalnum() or c in "-_." else "_" for c in text)
+    return out if out and (out[0].isalpha() or out[0] == "_") else "_" + out
+
+
+def _mesh_id(k: int, mesh: MeshPrimitive) -> str:
+    return _xml_id(f"{mesh.name or 'mesh'}-{k}")
+
+
+class _MaterialIds:
+    """Unique element ids per material index (names may repeat or hold odd characters)."""
+
+    def __init__(self, materials: list[Material]) -> None:
+        self.base: list[str] = []
+        seen: set[str] = set()
+        for k, mat in enumerate(materials):
+            base = _xml_id(mat.name or f"material{k}")
+            while base in seen:
+                base += f"_{k}"
+            seen.add(base)
+            self.base.append(base)
+
+    def material(self, k: int) -> str:
+        return f"{self.base[k]}-material"
+
+    def effect(self, k: int) -> str:
+        return f"{self.base[k]}-effect"
+
+    def image(self, k: int) -> str:
+        return f"{self.base[k]}-image"
+
+
+def _library_images(materials: list[Material], ids: _MaterialIds, folder: str) -> list[str]:
+    lines = ["  <library_images>"]
+    for k, mat in enumerate(materials):
+        if mat.texture_path is None:
+            continue
+        rel = os.path.relpath(os.path.abspath(mat.texture_path), folder).replace(os.sep, "/")
+        lines.append(f'    <image id="{ids.image(k)}" name={quoteattr(mat.name)}>'
+                     f"<init_from>{escape(quote(rel))}</init_from></image>")
+    return [*lines, "  </library_images>"]
+
+
+def _library_effects(materials: list[Material], ids: _MaterialIds) -> list[str]:
+    lines = ["  <library_effects>"]
+    for k, mat in enumerate(materials):
+        lines.append(f'    <effect id="{ids.effect(k)}"><profile_COMMON>')
+        if mat.texture_path is None:
+            diffuse = f'<color sid="diffuse">{_numbers(mat.diffuse_color)}</color>'
+        else:
+            surface, sampler = f"{ids.base[k]}-surface", f"{ids.base[k]}-sampler"
+            lines += [
+                f'      <newparam sid="{surface}"><surface type="2D">'
+                f"<init_from>{ids.image(k)}</init_from></surface></newparam>",
+                f'      <newparam sid="{sampler}"><sampler2D><source>{surface}</source>'
+                "</sampler2D></newparam>",
+            ]
+            diffuse = f'<texture texture="{sampler}" texcoord="UVMap"/>'
+        lines += [
+            '      <technique sid="common"><phong>',
+            '        <emission><color sid="emission">0 0 0 1</color></emission>',
+            f"        <diffuse>{diffuse}</diffuse>",
+            '        <specular><color sid="specular">0.1 0.1 0.1 1</color></specular>',
+            '        <shininess><float sid="shininess">20</float></shininess>',
+            "      </phong></technique>",
+            "    </profile_COMMON></effect>",
+        ]
+    return [*lines, "  </library_effects>"]
+
+
+def _library_materials(materials: list[Material], ids: _MaterialIds) -> list[str]:
+    lines = ["  <library_materials>"]
+    for k, mat in enumerate(materials):
+        lines.append(f'    <material id="{ids.material(k)}" name={quoteattr(mat.name)}>'
+                     f'<instance_effect url="#{ids.effect(k)}"/></material>')
+    return [*lines, "  </library_materials>"]
+
+
+def _float_source(source_id: str, values: np.ndarray, params: tuple[str, ...]) -> list[str]:
+    count = values.shape[0]
+    stride = len(params)
+    param_xml = "".join(f'<param name="{p}" type="float"/>' for p in params)
+    return [
+        f'        <source id="{source_id}">',
+        f'          <float_array id="{source_id}-array" count="{count * stride}">'
+        f"{_numbers(values)}</float_array>",
+        f'          <technique_common><accessor source="#{source_id}-array" count="{count}" '
+        f'stride="{stride}">{param_xml}</accessor></technique_common>',
+        "        </source>",
+    ]
+
+
+def _geometry(mesh: MeshPrimitive, mesh_id: str, ids: _MaterialIds) -> list[str]:
+    geo = f"{mesh_id}-mesh"
+    lines = [f'    <geometry id="{geo}" name={quoteattr(mesh.name)}>', "      <mesh>"]
+    lines += _float_source(f"{geo}-positions", mesh.positions, ("X", "Y", "Z"))
+    lines += _float_source(f"{geo}-normals", mesh.normals, ("X", "Y", "Z"))
+    lines += _float_source(f"{geo}-map-0", mesh.uvs, ("S", "T"))
+    tri = np.asarray(mesh.indices, dtype=np.int64).reshape(-1, 1)
+    p = np.repeat(tri, 3, axis=1)  # one index per input: position, normal, UV share the vertex index
+    material = f' material="{ids.material(mesh.material)}"' if ids.base else ""
+    lines += [
+        f'        <vertices id="{geo}-vertices"><input semantic="POSITION" source="#{geo}-positions"/>'
+        "</vertices>",
+        f"        <triangles{material} count=\"{mesh.triangle_count}\">",
+        f'          <input semantic="VERTEX" source="#{geo}-vertices" offset="0"/>',
+        f'          <input semantic="NORMAL" source="#{geo}-normals" offset="1"/>',
+        f'          <input semantic="TEXCOORD" source="#{geo}-map-0" offset="2" set="0"/>',
+        f"          <p>{_ints(p)}</p>",
+        "        </triangles>",
+        "      </mesh>",
+        "    </geometry>",
+    ]
+    return lines
+
+
+def _controller(model: Model, mesh: MeshPrimitive, mesh_id: str) -> list[str]:
+    skin = f"{mesh_id}-skin"
+    names = model.skeleton.names
+    joints = np.asarray(mesh.joints, dtype=np.int64)
+    weights = np.asarray(mesh.weights, dtype=float)
+    used = weights > 0
+    vcount = used.sum(axis=1)
+    weight_values = weights[used]  # row-major: vertex by vertex, influences in slot order
+    pairs = np.stack([joints[used], np.arange(weight_values.shape[0])], axis=1)
+    return [
+        f'    <controller id="{skin}" name={quoteattr(mesh.name)}>',
+        f'      <skin source="#{mesh_id}-mesh">',
+        f"        <bind_shape_matrix>{_numbers(np.eye(4))}</bind_shape_matrix>",
+        f'        <source id="{skin}-joints">',
+        f'          <Name_array id="{skin}-joints-array" count="{len(names)}">'
+        f"{escape(' '.join(names))}</Name_array>",
+        f'          <technique_common><accessor source="#{skin}-joints-array" count="{len(names)}" '
+        'stride="1"><param name="JOINT" type="name"/></accessor></technique_common>',
+        "        </source>",
+        f'        <source id="{skin}-bind_poses">',
+        f'          <float_array id="{skin}-bind_poses-array" count="{16 * len(names)}">'
+        f"{_numbers(model.skeleton.inverse_bind)}</float_array>",
+        f'          <technique_common><accessor source="#{skin}-bind_poses-array" count="{len(names)}" '
+        'stride="16"><param name="TRANSFORM" type="float4x4"/></accessor></technique_common>',
+        "        </source>",
+        f'        <source id="{skin}-weights">',
+        f'          <float_array id="{skin}-weights-array" count="{weight_values.shape[0]}">'
+        f"{_numbers(weight_values)}</float_array>",
+        f'          <technique_common><accessor source="#{skin}-weights-array" '
+        f'count="{weight_values.shape[0]}" stride="1"><param name="WEIGHT" type="float"/></accessor>'
+        "</technique_common>",
+        "        </source>",
+        f'        <joints><input semantic="JOINT" source="#{skin}-joints"/>'
+        f'<input semantic="INV_BIND_MATRIX" source="#{skin}-bind_poses"/></joints>',
+        f'        <vertex_weights count="{mesh.vertex_count}">',
+        f'          <input semantic="JOINT" source="#{skin}-joints" offset="0"/>',
+        f'          <input semantic="WEIGHT" source="#{skin}-weights" offset="1"/>',
+        f"          <vcount>{_ints(vcount)}</vcount>",
+        f"          <v>{_ints(pairs)}</v>",
+        "        </vertex_weights>",
+        "      </skin>",
+        "    </controller>",
+    ]
+
+
+def _joint_nodes(model: Model, joint: int, depth: int) -> list[str]:
+    pad = "  " * depth
+    name = model.skeleton.names[joint]
+    node_id = _xml_id(name)
+    lines = [f'{pad}<node id="{node_id}" name={quoteattr(name)} sid="{node_id}" type="JOINT">',
+             f'{pad}  <matrix sid="transform">{_numbers(model.skeleton.rest_local[joint])}</matrix>']
+    for child in model.skeleton.children(joint):
+        lines += _joint_nodes(model, child, depth + 1)
+    return [*lines, f"{pad}</node>"]
+
+
+def _visual_scene(model: Model, ids: _MaterialIds) -> list[str]:
+    skel = model.skeleton
+    roots = [j for j in range(skel.joint_count) if skel.parents[j] < 0]
+    lines = ["  <library_visual_scenes>", '    <visual_scene id="Scene" name="Scene">']
+    for root in roots:
+        lines += _joint_nodes(model, root, 3)
+    for k, mesh in enumerate(model.meshes):
+        mesh_id = _mesh_id(k, mesh)
+        lines += [
+            f'      <node id="{mesh_id}-node" name={quoteattr(mesh.name)} type="NODE">',
+            f'        <matrix sid="transform">{_numbers(np.eye(4))}</matrix>',
+            f'        <instance_controller url="#{mesh_id}-skin">',
+        ]
+        lines += [f"          <skeleton>#{_xml_id(skel.names[r])}</skeleton>" for r in roots]
+        if ids.base:
+            lines += [
+                "          <bind_material><technique_common>",
+                f'            <instance_material symbol="{ids.material(mesh.material)}" '
+                f'target="#{ids.material(mesh.material)}">'
+                '<bind_vertex_input semantic="UVMap" input_semantic="TEXCOORD" input_set="0"/>'
+                "</instance_material>",
+                "          </technique_common></bind_material>",
+            ]
+        lines += ["        </instance_controller>", "      </node>"]
+    return [*lines, "    </visual_scene>", "  </library_visual_scenes>"]
