@@ -1,0 +1,153 @@
+"""COLLADA visual scene: node transforms and the instanced node tree (file space, file units).
+
+``<instance_node>`` is expanded, so joints kept in ``<library_nodes>`` appear
+in the tree like any other node; cycles and runaway instancing are refused.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine.assets.collada_document import ColladaDocument, Element, describe
+from engine.maths.transforms import identity, rotation_axis_angle, scaling, translation
+
+Array = np.ndarray
+
+MAX_SCENE_NODES = 100_000
+"""Refuse scenes whose instancing expands to more nodes than this."""
+
+
+@dataclass
+class SceneNode:
+    """One instanced node of the visual scene.
+
+    Attributes:
+        element: its ``<node>`` element (shared by all instances of a library node).
+        parent: index of the parent node in the scene list, -1 at the top.
+        local: ``(4, 4)`` transform relative to the parent, file space.
+        world: ``(4, 4)`` scene transform, file space.
+        instances: its ``<instance_geometry>`` / ``<instance_controller>`` elements.
+    """
+
+    element: Element
+    parent: int
+    local: Array
+    world: Array
+    instances: list[Element] = field(default_factory=list)
+
+    @property
+    def is_joint(self) -> bool:
+        """Declared ``type="JOINT"``."""
+        return self.element.get("type", "NODE").upper() == "JOINT"
+
+    @property
+    def label(self) -> str:
+        """The node's most specific name: sid, then id, then name."""
+        return self.element.get("sid") or self.element.get("id") or self.element.get("name") or "node"
+
+
+def lookat_matrix(eye: Array, interest: Array, up: Array) -> Array:
+    """The ``<lookat>`` transform: places a node at ``eye`` with its -Z axis toward ``interest``.
+
+    Args:
+        eye, interest, up: ``(3,)`` points / direction in the parent's space.
+    """
+    forward = np.asarray(interest, float) - np.asarray(eye, float)
+    side = np.cross(forward, up)
+    if np.linalg.norm(forward) < 1e-12 or np.linalg.norm(side) < 1e-12:
+        raise ValueError("eye equals interest or up is parallel to the view direction")
+    forward /= np.linalg.norm(forward)
+    side /= np.linalg.norm(side)
+    true_up = np.cross(side, forward)
+    m = identity()
+    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = side, true_up, -forward, eye
+    return m
+
+
+def node_transform(doc: ColladaDocument, node: Element) -> Array:
+    """The ``(4, 4)`` local transform of a ``<node>``: its transform children multiplied in order."""
+    m = identity()
+    for el in node:
+        kind = doc.local(el)
+        if kind == "matrix":
+            step = doc.floats(el, 16).reshape(4, 4)
+        elif kind == "translate":
+            step = translation(doc.floats(el, 3))
+        elif kind == "rotate":
+            v = doc.floats(el, 4)
+            if np.linalg.norm(v[:3]) < 1e-12:
+                raise doc.error(el, "rotation axis has zero length")
+            step = rotation_axis_angle(v[:3], np.radians(v[3]))
+        elif kind == "scale":
+            step = scaling(doc.floats(el, 3))
+        elif kind == "lookat":
+            v = doc.floats(el, 9)
+            try:
+                step = lookat_matrix(v[:3], v[3:6], v[6:])
+            except ValueError as exc:
+                raise doc.error(el, str(exc)) from None
+        elif kind == "skew":
+            raise doc.error(el, "<skew> transforms are not supported")
+        else:
+            continue
+        m = m @ step
+    return m
+
+
+def visual_scene(doc: ColladaDocument) -> Element | None:
+    """The instanced ``<visual_scene>`` (``<scene>``), else the first one, else None."""
+    inst = doc.find_path(doc.root, "scene/instance_visual_scene")
+    if inst is not None:
+        return doc.resolve(inst.get("url"), inst, "visual scene url")
+    return doc.find_path(doc.root, "library_visual_scenes/visual_scene")
+
+
+def scene_nodes(doc: ColladaDocument) -> list[SceneNode]:
+    """The instanced node tree, parent before child.
+
+    Raises:
+        ModelLoadError: ``<instance_node>`` cycles, references to missing nodes,
+            more than :data:`MAX_SCENE_NODES` nodes, malformed transforms.
+    """
+    scene = visual_scene(doc)
+    nodes: list[SceneNode] = []
+    if scene is None:
+        return nodes
+    stack: list[tuple[Element, int, tuple[Element, ...]]] = [
+        (el, -1, ()) for el in reversed(doc.children(scene, "node"))]
+    while stack:
+        el, parent, path = stack.pop()
+        if any(el is p for p in path):  # the path holds the proxies, so identity is stable
+            raise doc.error(el, "<instance_node> cycle: the node instances itself")
+        if len(nodes) >= MAX_SCENE_NODES:
+            raise doc.error(scene, f"node instancing expands to more than {MAX_SCENE_NODES} nodes")
+        local = node_transform(doc, el)
+        world = local if parent < 0 else nodes[parent].world @ local
+        kept = [c for c in el if doc.local(c) in ("instance_geometry", "instance_controller")]
+        nodes.append(SceneNode(el, parent, local, world, kept))
+        index = len(nodes) - 1
+        kids: list[Element] = []
+        for c in el:
+            kind = doc.local(c)
+            if kind == "node":
+                kids.append(c)
+            elif kind == "instance_node":
+                target = doc.resolve(c.get("url"), c, "instance_node url")
+                if doc.local(target) != "node":
+                    raise doc.error(c, f"url points at {describe(target)}, not a <node>")
+                kids.append(target)
+        inner = (*path, el)
+        stack.extend((k, index, inner) for k in reversed(kids))
+    return nodes
+
+
+def nearest_ancestor(nodes: list[SceneNode], index: int, members: dict[int, int]) -> int | None:
+    """The value in ``members`` (node index -> anything) of the nearest ancestor-or-self of ``index``."""
+    i = index
+    while i >= 0:
+        if i in members:
+            return members[i]
+        i = nodes[i].parent
+    return None
