@@ -26,7 +26,8 @@ pytestmark = pytest.mark.skipif(not COLLADA_FILES, reason="../shared/models is n
 def _analysis(path: Path) -> dict[str, str]:
     """The SOURCE.txt analysis section of one model file as ``field -> text``."""
     text = (path.parent / "SOURCE.txt").read_text(encoding="utf-8")
-    match = re.search(rf"--- analysis of {re.escape(path.name)} ---\n(.*?)(?=\n--- analysis of |\Z)", text, re.S)
+    section = rf"--- analysis of {re.escape(path.name)} ---\n(.*?)(?=\n--- analysis of |\Z)"
+    match = re.search(section, text, re.S)
     assert match, f"no analysis of {path.name} in {path.parent / 'SOURCE.txt'}"
     fields = {}
     for line in match.group(1).splitlines():
@@ -69,7 +70,8 @@ def test_every_shared_collada_model_loads_with_the_joints_its_source_lists(path:
         assert skin_names, "a rigged model's SOURCE.txt lists its skin joints"
         assert set(skin_names) <= set(names)
     assert model.meshes and model.triangle_count > 0
-    if "polygons" not in fields.get("primitive_elements", ""):  # the summary's <polygons> count is not a triangle count
+    # The summary counts a <polygons> primitive's polygons, not its triangles.
+    if "polygons" not in fields.get("primitive_elements", ""):
         assert model.triangle_count == int(fields["triangles_after_fan_triangulation"])
 
 
@@ -104,7 +106,10 @@ def test_skinning_the_rest_pose_reproduces_the_mesh(path: Path) -> None:
 
 @pytest.mark.parametrize("path", SKINNED, ids=lambda p: p.name)
 def test_skinning_follows_the_joints_that_carry_the_weights(path: Path) -> None:
-    """Shifting one joint moves each vertex by the weight its subtree carries (joint order, remap, weights)."""
+    """Shifting one joint moves each vertex by the weight its subtree carries.
+
+    This proves the joint order, the remapping into skeleton order and the weights.
+    """
     model = _load(path)
     skeleton = model.skeleton
     mesh = max(model.meshes, key=lambda m: m.vertex_count)
