@@ -57,8 +57,11 @@ def load_texture(material: Material) -> pyglet.image.Texture | None:
         warnings.warn(f"material {material.name!r}: cannot read texture {source or '(embedded)'}: {exc}; "
                       "using the material colour", stacklevel=2)
         return None
-    texture = image.get_mipmapped_texture()
+    texture = image.get_texture()
     gl.glBindTexture(texture.target, texture.id)
+    gl.glGenerateMipmap(texture.target)
+    gl.glTexParameteri(texture.target, gl.GL_TEXTURE_MIN_FILTER, gl.GL_LINEAR_MIPMAP_LINEAR)
+    gl.glTexParameteri(texture.target, gl.GL_TEXTURE_MAG_FILTER, gl.GL_LINEAR)
     gl.glTexParameteri(texture.target, gl.GL_TEXTURE_WRAP_S, gl.GL_REPEAT)
     gl.glTexParameteri(texture.target, gl.GL_TEXTURE_WRAP_T, gl.GL_REPEAT)
     gl.glBindTexture(texture.target, 0)

@@ -7,6 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from assets import character_path
+from engine.assets import load_model
 from engine.maths.quaternions import quat_from_axis_angle, quat_to_matrix
 from engine.render.palette import pack_palettes, palette_texels
 from engine.skinning import skin_vertices, skin_vertices_dual_quaternion, skinning_palette
@@ -32,8 +34,6 @@ def random_pose(skeleton, walkers: int, seed: int) -> np.ndarray:
 
 
 def shared_model(relative: str):
-    from engine.assets import load_model
-
     return load_model(SHARED_MODELS / relative)
 
 
@@ -64,6 +64,8 @@ def _models():
     cesium = "glb_cesiumman_collada2gltf/CesiumMan.glb"
     robot = "glb_robot_expressive/RobotExpressive.glb"
     return [pytest.param(lambda: box_chain_model(), id="box_chain"),
+            pytest.param(lambda: load_model(character_path("adult")), id="adult_character"),
+            pytest.param(lambda: shared_model("dae_cesiumman_blender/CesiumMan.dae"), id="cesiumman_dae"),
             pytest.param(lambda: shared_model(cesium), id="cesiumman_glb"),
             pytest.param(lambda: shared_model(robot), id="robot_glb")]
 
