@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 from pyglet import gl
@@ -34,19 +35,24 @@ LIGHT_DIRECTION = np.array([0.45, 1.0, 0.35]) / np.linalg.norm([0.45, 1.0, 0.35]
 SKY_COLOR = (0.70, 0.78, 0.86, 1.0)
 
 
-@dataclass
-class DrawBatch:
-    """Instances of one model to draw.
+class PosedInstances(Protocol):
+    """Instances of one model to draw, e.g. ``gait_systems.walker_poses()``'s batches.
 
     Attributes:
         model: the model (its GPU copy is made at first sight and cached).
         joint_ws: joint globals ``(W, J, 4, 4)``, world space, skeleton order.
-        highlight: instance drawn tinted (e.g. the selected walker), -1 for none.
     """
 
     model: Model
     joint_ws: Array
-    highlight: int = -1
+
+
+@dataclass
+class DrawBatch:
+    """A plain :class:`PosedInstances` for games that pose models themselves."""
+
+    model: Model
+    joint_ws: Array
 
 
 def _mat(m: Array) -> tuple[float, ...]:
@@ -121,8 +127,8 @@ class SceneRenderer:
         self._bone_offsets.pop(id(model), None)
         self._shadow_joints.pop(id(model), None)
 
-    def draw(self, batches: Sequence[DrawBatch], camera: OrbitCamera, width: int, height: int,
-             display: str = "skin", skinning: str = "lbs") -> None:
+    def draw(self, batches: Sequence[PosedInstances], camera: OrbitCamera, width: int, height: int,
+             display: str = "skin", skinning: str = "lbs", selected: tuple[int, int] | None = None) -> None:
         """Render one frame.
 
         Args:
@@ -132,6 +138,7 @@ class SceneRenderer:
             height: viewport height, pixels.
             display: ``"skin"``, ``"skeleton"`` or ``"both"``.
             skinning: ``"lbs"`` or ``"dqs"``.
+            selected: ``(batch index, instance index)`` drawn tinted, or None.
 
         Raises:
             ValueError: unknown display or skinning mode, or a batch whose
@@ -140,7 +147,9 @@ class SceneRenderer:
         if display not in DISPLAY_MODES:
             raise ValueError(f"display mode must be one of {DISPLAY_MODES}, got {display!r}")
         check_skinning_mode(skinning)
-        batches = [b for b in batches if len(b.joint_ws)]
+        highlight = [-1] * len(batches)
+        if selected is not None and 0 <= selected[0] < len(batches):
+            highlight[selected[0]] = int(selected[1])
         for b in batches:
             shape = np.shape(b.joint_ws)
             if shape[1:] != (b.model.skeleton.joint_count, 4, 4):
@@ -164,15 +173,15 @@ class SceneRenderer:
             self.draw_calls += 1
         self._draw_shadows(batches, vp)
         if display in ("skin", "both"):
-            self._draw_skins(batches, vp, eye, light, skinning)
+            self._draw_skins(batches, highlight, vp, eye, light, skinning)
         if display in ("skeleton", "both"):
             if display == "both":
                 gl.glClear(gl.GL_DEPTH_BUFFER_BIT)
             self._draw_bones(batches, vp, eye, light)
         gl.glUseProgram(0)
 
-    def _draw_skins(self, batches: Sequence[DrawBatch], vp: tuple[float, ...], eye: tuple[float, ...],
-                    light: tuple[float, ...], skinning: str) -> None:
+    def _draw_skins(self, batches: Sequence[PosedInstances], highlight: list[int], vp: tuple[float, ...],
+                    eye: tuple[float, ...], light: tuple[float, ...], skinning: str) -> None:
         gpus = [self.model_gpu(b.model) for b in batches]
         texels, offsets = pack_palettes([(b.joint_ws, b.model.skeleton.inverse_bind) for b in batches],
                                         skinning)
@@ -184,9 +193,11 @@ class SceneRenderer:
         set_uniforms(prog, u_view_proj=vp, u_light_dir=light, u_eye_ws=eye, u_palette=0, u_texture=1,
                      u_palette_width=self._palette.width, u_texels_per_joint=TEXELS_PER_JOINT[skinning],
                      u_skinning=int(skinning == "dqs"))
-        for batch, gpu, offset in zip(batches, gpus, offsets, strict=True):
+        for batch, gpu, offset, tint in zip(batches, gpus, offsets, highlight, strict=True):
+            if not len(batch.joint_ws):
+                continue
             set_uniforms(prog, u_palette_offset=offset, u_joint_count=batch.model.skeleton.joint_count,
-                         u_highlight=int(batch.highlight))
+                         u_highlight=tint)
             for prim in gpu.primitives:
                 has_texture = prim.texture is not None
                 if has_texture:
@@ -197,7 +208,7 @@ class SceneRenderer:
                 self.draw_calls += 1
         gl.glActiveTexture(gl.GL_TEXTURE0)
 
-    def _draw_bones(self, batches: Sequence[DrawBatch], vp: tuple[float, ...], eye: tuple[float, ...],
+    def _draw_bones(self, batches: Sequence[PosedInstances], vp: tuple[float, ...], eye: tuple[float, ...],
                     light: tuple[float, ...]) -> None:
         prog = self._bone
         prog.use()
@@ -211,7 +222,7 @@ class SceneRenderer:
             self._bones.draw_instanced(bones_ws.shape[0] * bones_ws.shape[1])
             self.draw_calls += 1
 
-    def _draw_shadows(self, batches: Sequence[DrawBatch], vp: tuple[float, ...]) -> None:
+    def _draw_shadows(self, batches: Sequence[PosedInstances], vp: tuple[float, ...]) -> None:
         if self.terrain is None or not batches:
             return
         centres, radii = [], []
