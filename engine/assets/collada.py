@@ -365,10 +365,13 @@ def _mesh_primitive(name: str, mesh: RawMesh, prim: RawPrimitive, to_model: Arra
         joints_per_position, weights_per_position: ``(V, 4)`` influences per mesh position.
     """
     keys = prim.keys.copy()
+    welded: list[Array | None] = []
     for column, values in ((1, prim.normals), (2, prim.uvs)):
         if values is not None:  # exporters write one normal / uv per corner: weld equal values
-            _, canonical = np.unique(values, axis=0, return_inverse=True)
+            values, canonical = np.unique(values, axis=0, return_inverse=True)
             keys[:, column] = canonical.reshape(-1)[keys[:, column]]
+        welded.append(values)
+    source_normals, source_uvs = welded
     keys, inverse = np.unique(keys, axis=0, return_inverse=True)
     triangles = inverse.reshape(-1)[prim.triangles]
     linear = to_model[:3, :3]
@@ -378,14 +381,14 @@ def _mesh_primitive(name: str, mesh: RawMesh, prim: RawPrimitive, to_model: Arra
     positions_all = mesh.positions @ linear.T + to_model[:3, 3]
     positions = positions_all[pos_index]
     normals = None
-    if prim.normals is not None:
-        normals = prim.normals[keys[:, 1]] @ np.linalg.inv(linear)
+    if source_normals is not None:
+        normals = source_normals[keys[:, 1]] @ np.linalg.inv(linear)
         length = np.linalg.norm(normals, axis=1, keepdims=True)
         normals = np.where(length > 1e-12, normals / np.maximum(length, 1e-12), np.nan)
     if normals is None or np.isnan(normals).any():
         smooth = _smooth_normals(positions_all, pos_index[triangles])[pos_index]
         normals = smooth if normals is None else np.where(np.isnan(normals), smooth, normals)
-    uvs = prim.uvs[keys[:, 2]] if prim.uvs is not None else np.zeros((keys.shape[0], 2))
+    uvs = source_uvs[keys[:, 2]] if source_uvs is not None else np.zeros((keys.shape[0], 2))
     return MeshPrimitive(
         name=name,
         positions=positions.astype(np.float32),

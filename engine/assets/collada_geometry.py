@@ -150,6 +150,10 @@ def _read_primitive(doc: ColladaDocument, el: Element, vertices: Element,
         if kind == "triangles":
             if count < 0:
                 raise doc.error(el, "missing attribute 'count'")
+            if p.size != count * 3 * stride:  # before allocating anything from the declared count
+                raise doc.error(p_el if p_el is not None else el,
+                                f"<p> has {p.size} indices but count={count} triangles of {stride} inputs "
+                                f"need {count * 3 * stride}")
             sizes = np.full(count, 3, dtype=np.int64)
         else:
             vc_el = doc.child(el, "vcount")
