@@ -153,6 +153,10 @@ def sweep_tube(
     u, v = np.meshgrid(np.linspace(0.0, 1.0, sides + 1), arc / total)
     uvs = np.stack([u.reshape(-1), v.reshape(-1)], axis=1)
     indices = _grid_triangles(rings, sides, True, True)
+    used = np.zeros(positions.shape[0], bool)
+    used[indices] = True  # the poles' seam copies (u = 1) belong to no triangle: drop them
+    positions, uvs = positions[used], uvs[used]
+    indices = (np.cumsum(used) - 1)[indices]
     if _signed_volume(positions, indices) < 0:
         indices = indices[:, ::-1].copy()
     start = arc[cap_rings]  # the first path centre comes after the start cap's rings

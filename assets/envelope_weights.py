@@ -3,9 +3,13 @@
 Each bone has an envelope: a tapered capsule around a segment (the bone's
 *inner* region, where it moves the skin fully) and a fall-off band of width
 ``falloff`` around that (the *outer* region, where its influence fades
-smoothly to zero at the edge). A vertex gets from every bone it may use the
-influence ``S(max(d, 0) / falloff)``, ``d`` being its distance outside the
-bone's inner capsule and ``S`` the C2 "smootherstep" fall-off from 1 to 0.
+smoothly to zero at the edge). The band is ``blend`` times the capsule's
+radius at the nearest point of the segment, so a thin part of a bone (a knee)
+blends over a short distance and a thick part (a thigh top) over a long one.
+A vertex gets from every bone it may use the influence
+``S(max(d, 0) / (blend * R))``, ``d`` being its distance outside the bone's
+inner capsule (radius ``R`` there) and ``S`` the C2 "smootherstep" fall-off
+from 1 to 0.
 The 4 largest influences are kept and renormalised to sum to 1. Only bones
 listed for the vertex's body part count (its own bones and their neighbours
 in the joint tree), so no far joint ever pulls a vertex.
@@ -33,24 +37,25 @@ class Envelope:
         tail: ``(3,)`` end of the segment, metres.
         head_radius: inner capsule radius at ``head``, metres.
         tail_radius: inner capsule radius at ``tail``, metres.
-        falloff: width of the outer band, metres (> 0).
+        blend: width of the outer band as a multiple of the local inner radius (> 0).
     """
 
     head: Array
     tail: Array
     head_radius: float
     tail_radius: float
-    falloff: float
+    blend: float
 
 
-def envelope_distance(points: Array, env: Envelope) -> Array:
-    """Distance ``(N,)`` of ``(N, 3)`` points outside the envelope's inner capsule (<= 0 inside)."""
+def envelope_distance(points: Array, env: Envelope) -> tuple[Array, Array]:
+    """Distance ``(N,)`` of ``(N, 3)`` points outside the inner capsule (<= 0 inside), and its
+    radius ``(N,)`` at the segment point nearest to each."""
     axis = env.tail - env.head
     length2 = float(axis @ axis)
     t = np.clip((points - env.head) @ axis / max(length2, 1e-18), 0.0, 1.0)
     closest = env.head + t[:, None] * axis
     radius = env.head_radius + t * (env.tail_radius - env.head_radius)
-    return np.linalg.norm(points - closest, axis=1) - radius
+    return np.linalg.norm(points - closest, axis=1) - radius, radius
 
 
 def smootherstep_falloff(x: Array) -> Array:
@@ -89,9 +94,10 @@ def envelope_weights(
     if not allowed.any(axis=1).all():
         raise ValueError(f"envelope_weights: vertices {np.nonzero(~allowed.any(axis=1))[0][:5]} "
                          "may use no joint")
-    dist = np.stack([envelope_distance(points, env) for env in envelopes], axis=1)
-    falloff = np.array([env.falloff for env in envelopes])
-    raw = np.where(allowed, smootherstep_falloff(dist / falloff), 0.0)
+    dist, radius = (np.stack(a, axis=1) for a in zip(*(envelope_distance(points, e) for e in envelopes),
+                                                      strict=True))
+    blend = np.array([env.blend for env in envelopes])
+    raw = np.where(allowed, smootherstep_falloff(dist / (blend * radius)), 0.0)
     nearest = np.argmin(np.where(allowed, dist, np.inf), axis=1)
     empty = raw.sum(axis=1) <= 0.0
     raw[empty, nearest[empty]] = 1.0

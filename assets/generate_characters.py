@@ -19,6 +19,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from assets import CHARACTER_DIR
 from assets.body_parts import Part, ellipsoid, path_through, sweep_tube
 from assets.character_spec import (
     BALL_FROM_HEEL,
@@ -40,14 +41,11 @@ from gait_systems.canonical import CANONICAL_JOINTS, CANONICAL_PARENTS
 
 Array = np.ndarray
 
-CHARACTER_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "characters")
-"""Where the shipped characters live."""
-
 RING_SPACING = 0.018
 """Distance between rings along limbs and trunk, fraction of H."""
 
 ENVELOPE_BLEND = 1.0
-"""Fall-off band of each bone envelope, in units of the bone's mean inner radius."""
+"""Fall-off band of each bone envelope, in units of its local inner radius."""
 
 
 def build_character(spec: CharacterSpec, folder: str = CHARACTER_DIR) -> Model:
@@ -260,7 +258,7 @@ def bone_envelopes(spec: CharacterSpec) -> dict[str, Envelope]:
     (``head``), the fingertips (``hand``) and the toe tip (``toe``); ``foot``
     runs from above the heel to the ball of the foot so the whole heel follows
     the foot. Inner radii are the body's thickness there; the fall-off band is
-    :data:`ENVELOPE_BLEND` times the mean inner radius.
+    :data:`ENVELOPE_BLEND` times the local inner radius.
     """
     h, g = spec.height, spec.girth
     pos = joint_positions(spec)
@@ -284,11 +282,11 @@ def bone_envelopes(spec: CharacterSpec) -> dict[str, Envelope]:
             f"forearm.{s}": (pos[f"forearm.{s}"], pos[f"hand.{s}"], r["forearm"], r["wrist"]),
             f"hand.{s}": (pos[f"hand.{s}"], fingertip(spec, s), r["palm"], 0.7 * r["palm"]),
             f"thigh.{s}": (pos[f"thigh.{s}"], pos[f"shin.{s}"], r["thigh_top"], r["knee"]),
-            f"shin.{s}": (pos[f"shin.{s}"], ankle, r["knee"], r["ankle"]),
+            f"shin.{s}": (pos[f"shin.{s}"], ankle, r["calf"], r["ankle"]),
             f"foot.{s}": (heel, ball, 0.03 * h, 0.02 * h),
             f"toe.{s}": (ball, toe_tip, 0.015 * h, 0.012 * h),
         }
-    return {name: Envelope(a, b, ra, rb, ENVELOPE_BLEND * 0.5 * (ra + rb))
+    return {name: Envelope(a, b, ra, rb, ENVELOPE_BLEND)
             for name, (a, b, ra, rb) in segs.items()}
 
 

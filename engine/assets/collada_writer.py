@@ -32,28 +32,44 @@ FLOAT_FORMAT = "%.7g"
 
 _FIXED_DATE = "2000-01-01T00:00:00Z"
 _NS = "http://www.collada.org/2005/11/COLLADASchema"
+_JPEG_MAGIC = b"\xff\xd8\xff"
 
 
 def write_collada(model: Model, path: str | os.PathLike[str]) -> None:
     """Write ``model`` to ``path`` (``.dae``), replacing it atomically.
 
     Texture paths of the materials are written relative to the file's folder.
-    Same model in, same bytes out.
+    A material with only embedded ``texture_bytes`` (e.g. from a GLB) gets them
+    written next to the file as ``<material>_D.png`` / ``.jpg`` (COLLADA 1.4.1
+    has no embedded images). Same model in, same bytes out.
 
     Raises:
-        ValueError: a mesh whose arrays disagree in length, or joint indices
-            outside the skeleton.
+        ValueError: a mesh whose arrays disagree in length, triangle or joint
+            indices out of range, or a material index that does not exist.
     """
     path = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(path))
-    write_bytes_atomically(path, collada_document(model, folder).encode("utf-8"))
-
-
-def collada_document(model: Model, folder: str) -> str:
-    """The COLLADA XML text for ``model``; texture paths relative to ``folder``."""
     for mesh in model.meshes:
         _check_mesh(model, mesh)
     ids = _MaterialIds(model.materials)
+    images = [_image_file(mat, base, folder) for mat, base in zip(model.materials, ids.base, strict=True)]
+    write_bytes_atomically(path, _document(model, ids, images).encode("utf-8"))
+
+
+def _image_file(mat: Material, base: str, folder: str) -> str | None:
+    """The texture's path relative to ``folder``, writing embedded bytes there first."""
+    if mat.texture_path is not None:
+        return os.path.relpath(os.path.abspath(mat.texture_path), folder).replace(os.sep, "/")
+    if mat.texture_bytes is None:
+        return None
+    ext = ".jpg" if mat.texture_bytes[:3] == _JPEG_MAGIC else ".png"
+    name = f"{base}_D{ext}"
+    write_bytes_atomically(os.path.join(folder, name), mat.texture_bytes)
+    return name
+
+
+def _document(model: Model, ids: _MaterialIds, images: list[str | None]) -> str:
+    """The COLLADA XML text; ``images`` holds each material's relative texture path or None."""
     parts = [
         '<?xml version="1.0" encoding="utf-8"?>',
         f'<COLLADA xmlns="{_NS}" version="1.4.1">',
@@ -66,8 +82,8 @@ def collada_document(model: Model, folder: str) -> str:
         "    <up_axis>Y_UP</up_axis>",
         "  </asset>",
     ]
-    parts += _library_images(model.materials, ids, folder)
-    parts += _library_effects(model.materials, ids)
+    parts += _library_images(model.materials, ids, images)
+    parts += _library_effects(model.materials, ids, images)
     parts += _library_materials(model.materials, ids)
     parts += ["  <library_geometries>"]
     for k, mesh in enumerate(model.meshes):
@@ -141,22 +157,21 @@ class _MaterialIds:
         return f"{self.base[k]}-image"
 
 
-def _library_images(materials: list[Material], ids: _MaterialIds, folder: str) -> list[str]:
+def _library_images(materials: list[Material], ids: _MaterialIds, images: list[str | None]) -> list[str]:
     lines = ["  <library_images>"]
-    for k, mat in enumerate(materials):
-        if mat.texture_path is None:
+    for k, (mat, rel) in enumerate(zip(materials, images, strict=True)):
+        if rel is None:
             continue
-        rel = os.path.relpath(os.path.abspath(mat.texture_path), folder).replace(os.sep, "/")
         lines.append(f'    <image id="{ids.image(k)}" name={quoteattr(mat.name)}>'
                      f"<init_from>{escape(quote(rel))}</init_from></image>")
     return [*lines, "  </library_images>"]
 
 
-def _library_effects(materials: list[Material], ids: _MaterialIds) -> list[str]:
+def _library_effects(materials: list[Material], ids: _MaterialIds, images: list[str | None]) -> list[str]:
     lines = ["  <library_effects>"]
     for k, mat in enumerate(materials):
         lines.append(f'    <effect id="{ids.effect(k)}"><profile_COMMON>')
-        if mat.texture_path is None:
+        if images[k] is None:
             diffuse = f'<color sid="diffuse">{_numbers(mat.diffuse_color)}</color>'
         else:
             surface, sampler = f"{ids.base[k]}-surface", f"{ids.base[k]}-sampler"
