@@ -51,6 +51,9 @@ class OrbitCamera:
         fov_y: vertical field of view, radians.
         near: near clip distance, metres.
         far: far clip distance, metres.
+        lens_shift: offset of the image centre in normalised device coordinates
+            ``(x, y)``, e.g. to centre the target in the part of the window a
+            side panel leaves free.
     """
 
     target: Array = field(default_factory=lambda: np.array([0.0, 1.0, 0.0]))
@@ -60,6 +63,7 @@ class OrbitCamera:
     fov_y: float = np.radians(45.0)
     near: float = 0.05
     far: float = 300.0
+    lens_shift: tuple[float, float] = (0.0, 0.0)
 
     def eye(self) -> Array:
         """Eye position ``(3,)``, world metres."""
@@ -72,8 +76,11 @@ class OrbitCamera:
         return look_at(self.eye(), self.target)
 
     def projection(self, aspect: float) -> Array:
-        """View -> clip ``(4, 4)`` for a viewport of width / height ``aspect``."""
-        return perspective(self.fov_y, aspect, self.near, self.far)
+        """View -> clip ``(4, 4)`` for a viewport of width / height ``aspect`` (lens shift applied)."""
+        m = perspective(self.fov_y, aspect, self.near, self.far)
+        m[0, :] += self.lens_shift[0] * m[3, :]
+        m[1, :] += self.lens_shift[1] * m[3, :]
+        return m
 
     def view_projection(self, width: int, height: int) -> Array:
         """World -> clip ``(4, 4)`` for a ``width`` x ``height`` pixel viewport."""

@@ -16,9 +16,10 @@ from tests.conftest import box_chain_model
 SIZE = (640, 480)
 
 
-@pytest.mark.parametrize("yaw, pitch", [(0.0, 0.2), (1.3, 0.6), (-2.5, -0.3)])
-def test_ray_through_projected_point_passes_through_it(yaw, pitch):
-    cam = OrbitCamera(target=np.array([1.0, 0.5, -2.0]), yaw=yaw, pitch=pitch, distance=7.0)
+@pytest.mark.parametrize("yaw, pitch, shift", [(0.0, 0.2, (0.0, 0.0)), (1.3, 0.6, (0.4, 0.0)),
+                                               (-2.5, -0.3, (-0.2, 0.1))])
+def test_ray_through_projected_point_passes_through_it(yaw, pitch, shift):
+    cam = OrbitCamera(target=np.array([1.0, 0.5, -2.0]), yaw=yaw, pitch=pitch, distance=7.0, lens_shift=shift)
     point = np.array([1.7, 0.9, -1.4])
     px = cam.project(point, *SIZE)
     origin, direction = cam.ray(px[0], px[1], *SIZE)
@@ -28,9 +29,11 @@ def test_ray_through_projected_point_passes_through_it(yaw, pitch):
     assert np.isclose(np.linalg.norm(direction), 1.0)
 
 
-def test_target_projects_to_the_viewport_centre():
+def test_target_projects_to_the_viewport_centre_plus_the_lens_shift():
     cam = OrbitCamera(target=np.array([3.0, 1.0, 2.0]), yaw=0.4, pitch=0.5, distance=4.0)
     np.testing.assert_allclose(cam.project(cam.target, *SIZE), np.array(SIZE) / 2, atol=1e-6)
+    cam.lens_shift = (0.5, -0.25)
+    np.testing.assert_allclose(cam.project(cam.target, *SIZE), np.array(SIZE) * [0.75, 0.375], atol=1e-6)
 
 
 def test_ray_hits_stairs_on_the_tread():

@@ -1,0 +1,85 @@
+"""Command-line options of ``python -m game_demo``; a bad option is one clear line, never a traceback."""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import dataclass
+
+from engine.render.modes import DISPLAY_MODES
+from engine.render.palette import SKINNING_MODES
+from game_demo.cameras import CAMERA_MODES
+from game_demo.terrains import TERRAIN_KINDS
+
+
+class OptionError(ValueError):
+    """A command-line option the demo cannot use (the message is shown as is)."""
+
+
+@dataclass(frozen=True)
+class DemoOptions:
+    """What the command line asked for (see :func:`parse_options`)."""
+
+    frames: int | None
+    screenshot: str | None
+    record: str | None
+    walkers: int
+    terrain: str
+    seed: int
+    roughness: float
+    model: str
+    display: str
+    skinning: str
+    camera: str
+    width: int
+    height: int
+    panel: bool
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # argparse would print usage and exit 2 itself
+        raise OptionError(message)
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="python -m game_demo", description="Procedural walkers on terrain (pyglet-gait demo).")
+    p.add_argument("--frames", type=int, help="run this many frames (1/60 s each), then exit")
+    p.add_argument("--screenshot", metavar="PNG", help="save the last frame to this PNG file")
+    p.add_argument("--record", metavar="DIR", help="save every frame as DIR/frame_00000.png ...")
+    p.add_argument("--walkers", type=int, default=5, help="walkers to spawn (default 5)")
+    p.add_argument("--terrain", choices=TERRAIN_KINDS, default="flat")
+    p.add_argument("--seed", type=int, default=1, help="seed of the random terrain")
+    p.add_argument("--roughness", type=float, default=0.5, help="H of the random terrain, 0 (rough) .. 1")
+    p.add_argument("--model", default="adult", help="a shipped character name or a model file path")
+    p.add_argument("--display", choices=DISPLAY_MODES, default="skin")
+    p.add_argument("--skinning", choices=SKINNING_MODES, default="lbs")
+    p.add_argument("--camera", choices=CAMERA_MODES, default="follow")
+    p.add_argument("--size", default="1280x720", help="window size WIDTHxHEIGHT")
+    p.add_argument("--no-panel", action="store_true", help="hide the ImGui panel")
+    return p
+
+
+def parse_options(argv: list[str] | None) -> DemoOptions:
+    """Parse and check ``argv`` (without the program name).
+
+    Raises:
+        OptionError: an unknown option or a value out of range.
+    """
+    a = _parser().parse_args(argv)
+    if a.frames is not None and a.frames < 1:
+        raise OptionError(f"--frames must be >= 1, got {a.frames}")
+    if (a.screenshot or a.record) and a.frames is None:
+        raise OptionError("--screenshot and --record need --frames N")
+    if not 0 <= a.walkers <= 5000:
+        raise OptionError(f"--walkers must be in 0..5000, got {a.walkers}")
+    if not 0.0 <= a.roughness <= 1.0:
+        raise OptionError(f"--roughness must be in [0, 1], got {a.roughness}")
+    try:
+        width, height = (int(v) for v in a.size.lower().split("x"))
+    except ValueError:
+        raise OptionError(f"--size must look like 1280x720, got {a.size!r}") from None
+    if not (64 <= width <= 8192 and 64 <= height <= 8192):
+        raise OptionError(f"--size must be between 64x64 and 8192x8192, got {a.size!r}")
+    if a.screenshot and not a.screenshot.lower().endswith(".png"):
+        raise OptionError(f"--screenshot must name a .png file, got {a.screenshot!r}")
+    return DemoOptions(a.frames, a.screenshot, a.record, a.walkers, a.terrain, a.seed, a.roughness, a.model,
+                       a.display, a.skinning, a.camera, width, height, not a.no_panel)
