@@ -1,0 +1,257 @@
+"""Bad COLLADA input: one test per case, each a clear ModelLoadError naming the file and the element."""
+
+from __future__ import annotations
+
+import time
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from engine.assets import ModelLoadError, load_model
+from engine.assets.xml_safety import parse_xml_bytes
+from tests.engine.test_collada_synthetic import DEFAULTS, collada_text, write_collada
+
+
+def _fails(path: Path, *fragments: str) -> ModelLoadError:
+    """Load ``path``, expect ModelLoadError whose message names the file and holds every fragment."""
+    with pytest.raises(ModelLoadError) as info:
+        load_model(path)
+    message = str(info.value)
+    assert str(path) in message
+    for fragment in fragments:
+        assert fragment in message, f"{fragment!r} not in {message!r}"
+    return info.value
+
+
+def _write(tmp_path: Path, text: str, name: str = "bad.dae") -> Path:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def _changed(tmp_path: Path, old: str, new: str) -> Path:
+    text = collada_text()
+    assert old in text
+    return _write(tmp_path, text.replace(old, new, 1))
+
+
+def test_missing_file(tmp_path: Path) -> None:
+    _fails(tmp_path / "absent.dae", "file", "does not exist")
+
+
+def test_not_xml(tmp_path: Path) -> None:
+    _fails(_write(tmp_path, "this is { not xml"), "XML")
+
+
+def test_empty_file(tmp_path: Path) -> None:
+    _fails(_write(tmp_path, ""), "XML")
+
+
+def test_xml_that_is_not_collada(tmp_path: Path) -> None:
+    _fails(_write(tmp_path, '<?xml version="1.0"?><svg><g/></svg>'), "<svg>", "not a COLLADA document")
+
+
+def test_reference_to_a_missing_source(tmp_path: Path) -> None:
+    path = _changed(tmp_path, 'source="#strip-positions"', 'source="#nowhere"')
+    _fails(path, '<input semantic="POSITION">', "'#nowhere'", "no element with id")
+
+
+def test_reference_to_a_missing_geometry(tmp_path: Path) -> None:
+    _fails(_changed(tmp_path, 'url="#tri"', 'url="#gone"'), "<instance_geometry>", "'#gone'")
+
+
+def test_position_index_out_of_range(tmp_path: Path) -> None:
+    path = _changed(tmp_path, "<p>0 0 1 1 3 3 2 2", "<p>0 0 1 1 9 3 2 2")
+    _fails(path, "<polylist>", "POSITION index 9", "out of range")
+
+
+def test_negative_index(tmp_path: Path) -> None:
+    _fails(_changed(tmp_path, "<p>0 0 1 1 3 3 2 2", "<p>0 0 1 1 3 -1 2 2"), "<polylist>", "TEXCOORD index -1")
+
+
+def test_array_count_that_does_not_match_its_array(tmp_path: Path) -> None:
+    path = write_collada(tmp_path, positions_count="21")
+    _fails(path, '<float_array id="strip-positions-array">', "count=21", "18 values")
+
+
+def test_accessor_that_overruns_its_array(tmp_path: Path) -> None:
+    _fails(write_collada(tmp_path, vertex_count="7"), "<accessor>", "count=7", "holds 18")
+
+
+def test_polylist_whose_p_does_not_match_vcount(tmp_path: Path) -> None:
+    _fails(_changed(tmp_path, "<vcount>4 4</vcount>", "<vcount>4 5</vcount>"), "<p>", "need 18")
+
+
+def test_vcount_entries_that_do_not_match_count(tmp_path: Path) -> None:
+    _fails(_changed(tmp_path, '<polylist material="mat" count="2">', '<polylist material="mat" count="3">'),
+           "<vcount>", "count=3")
+
+
+@pytest.mark.parametrize("token", ["nan", "inf", "-Infinity"])
+def test_nan_or_infinity_in_an_array(tmp_path: Path, token: str) -> None:
+    path = write_collada(tmp_path, positions=DEFAULTS["positions"].replace("0 0 2", f"0 0 {token}"))
+    _fails(path, '<float_array id="strip-positions-array">', "NaN or infinity")
+
+
+def test_text_that_is_not_a_number(tmp_path: Path) -> None:
+    path = write_collada(tmp_path, positions=DEFAULTS["positions"].replace("0 0 2", "0 0 two"))
+    _fails(path, '<float_array id="strip-positions-array">', "'two' is not a number")
+
+
+def test_huge_declared_counts_fail_before_allocating(tmp_path: Path) -> None:
+    huge = str(10**15)
+    cases = [
+        write_collada(tmp_path, name="a.dae", vertex_count=huge),
+        write_collada(tmp_path, name="b.dae", positions_count=huge),
+        _changed(tmp_path, '<triangles count="1">', f'<triangles count="{huge}">'),
+        _changed(tmp_path, '<vertex_weights count="6">', f'<vertex_weights count="{huge}">'),
+    ]
+    for path in cases:
+        start = time.perf_counter()
+        _fails(path)
+        assert time.perf_counter() - start < 2.0
+
+
+def test_skin_joint_index_out_of_range(tmp_path: Path) -> None:
+    path = write_collada(tmp_path, v=DEFAULTS["v"].replace("1 0 1 0", "7 0 1 0"))
+    _fails(path, "<v>", "joint index 7", "2 joints")
+
+
+def test_skin_weight_index_out_of_range(tmp_path: Path) -> None:
+    path = write_collada(tmp_path, v=DEFAULTS["v"].replace("1 0 1 0", "1 5 1 0"))
+    _fails(path, "<v>", "weight index 5")
+
+
+def test_negative_weight(tmp_path: Path) -> None:
+    _fails(write_collada(tmp_path, weights="1 -0.5"), "<v>", "negative weight")
+
+
+def test_vertex_weights_count_that_does_not_match_the_mesh(tmp_path: Path) -> None:
+    _fails(_changed(tmp_path, '<vertex_weights count="6">', '<vertex_weights count="5">'),
+           "<vertex_weights>", "6 vertices")
+
+
+def test_skin_joint_missing_from_the_scene(tmp_path: Path) -> None:
+    names = '<Name_array id="skin-joints-array" count="2">J0 Ghost</Name_array>'
+    path = write_collada(tmp_path, joint_array=names)
+    _fails(path, '<controller id="skin">', "'Ghost'")
+
+
+def test_joint_accessor_longer_than_its_name_array(tmp_path: Path) -> None:
+    path = write_collada(tmp_path, joint_array='<Name_array id="skin-joints-array" count="1">J0</Name_array>')
+    _fails(path, "<accessor>", "count=2")
+
+
+def test_joint_and_inverse_bind_counts_differ(tmp_path: Path) -> None:
+    text = collada_text().replace('<float_array id="skin-ibm-array" count="32">',
+                                  '<float_array id="skin-ibm-array" count="48">')
+    text = text.replace(DEFAULTS["ibm"], DEFAULTS["ibm"] + " " + DEFAULTS["bind_shape"])
+    accessor = '<accessor source="#skin-ibm-array" count="{}"'
+    text = text.replace(accessor.format(2), accessor.format(3))
+    _fails(_write(tmp_path, text), "<joints>", "2 joints but 3 inverse bind matrices")
+
+
+def test_bad_up_axis(tmp_path: Path) -> None:
+    _fails(write_collada(tmp_path, up="W_UP"), "<up_axis>", "'W_UP'")
+
+
+def test_bad_unit(tmp_path: Path) -> None:
+    _fails(write_collada(tmp_path, unit='<unit meter="-1"/>'), "<unit>", "positive")
+
+
+def test_matrix_with_the_wrong_number_of_values(tmp_path: Path) -> None:
+    _fails(write_collada(tmp_path, armature="<matrix>1 0 0</matrix>"), "<matrix>", "expected 16")
+
+
+def test_instance_node_cycle(tmp_path: Path) -> None:
+    library = '<library_nodes><node id="loop"><instance_node url="#loop"/></node></library_nodes>'
+    scene = '<node id="s"><instance_node url="#loop"/></node>'
+    path = write_collada(tmp_path, library_nodes=library, extra_scene=scene)
+    _fails(path, '<node id="loop">', "cycle")
+
+
+def test_instance_node_explosion_is_refused(tmp_path: Path) -> None:
+    nodes = "".join(f'<node id="n{i}"><instance_node url="#n{i + 1}"/><instance_node url="#n{i + 1}"/></node>'
+                    for i in range(40))
+    path = write_collada(tmp_path, library_nodes=f'<library_nodes>{nodes}<node id="n40"/></library_nodes>',
+                         extra_scene='<node id="s"><instance_node url="#n0"/></node>')
+    start = time.perf_counter()
+    _fails(path, "more than")
+    assert time.perf_counter() - start < 10.0
+
+
+def test_external_entity_never_reaches_the_model(tmp_path: Path) -> None:
+    secret = tmp_path / "secret.txt"
+    secret.write_text("TOP-SECRET-4711", encoding="utf-8")
+    text = collada_text().replace(
+        '<?xml version="1.0" encoding="utf-8"?>',
+        f'<?xml version="1.0" encoding="utf-8"?>\n<!DOCTYPE COLLADA [<!ENTITY x SYSTEM "file://{secret}">]>')
+    text = text.replace("<authoring_tool>hand</authoring_tool>", "<authoring_tool>&x;</authoring_tool>")
+    error = _fails(_write(tmp_path, text), "<!DOCTYPE>", "entities")
+    assert "TOP-SECRET" not in str(error)
+
+
+def test_external_entity_in_an_attribute(tmp_path: Path) -> None:
+    secret = tmp_path / "secret.txt"
+    secret.write_text("TOP-SECRET-4711", encoding="utf-8")
+    text = collada_text().replace(
+        '<?xml version="1.0" encoding="utf-8"?>',
+        f'<?xml version="1.0" encoding="utf-8"?>\n<!DOCTYPE COLLADA [<!ENTITY x SYSTEM "file://{secret}">]>')
+    text = text.replace('<material id="Mat" name="Mat">', '<material id="Mat" name="&x;">')
+    error = _fails(_write(tmp_path, text))
+    assert "TOP-SECRET" not in str(error)
+
+
+def test_billion_laughs_fails_fast(tmp_path: Path) -> None:
+    entities = '<!ENTITY l0 "lol">' + "".join(
+        f'<!ENTITY l{i} "{f"&l{i - 1};" * 10}">' for i in range(1, 12))
+    text = (f'<?xml version="1.0"?><!DOCTYPE COLLADA [{entities}]>'
+            '<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">'
+            "<asset><title>&l11;</title></asset></COLLADA>")
+    path = _write(tmp_path, text)
+    start = time.perf_counter()
+    _fails(path)
+    assert time.perf_counter() - start < 2.0
+
+
+def test_internal_entities_alone_are_refused() -> None:
+    with pytest.raises(ModelLoadError, match="<!DOCTYPE>"):
+        parse_xml_bytes(b'<!DOCTYPE a [<!ENTITY e "x">]><a>&e;</a>', "mem.xml")
+
+
+def test_zae_that_is_not_a_zip(tmp_path: Path) -> None:
+    _fails(_write(tmp_path, "PK? no", name="bad.zae"), "zip archive")
+
+
+def test_zae_without_a_document(tmp_path: Path) -> None:
+    path = tmp_path / "empty.zae"
+    with zipfile.ZipFile(path, "w") as zf:
+        zf.writestr("readme.txt", "nothing here")
+    _fails(path, "zip archive", "no .dae")
+
+
+@pytest.mark.parametrize("root", ["../outside.dae", "/etc/model.dae", "a/../../x.dae", "C:/x.dae"])
+def test_zae_manifest_that_leaves_the_archive(tmp_path: Path, root: str) -> None:
+    path = tmp_path / "escape.zae"
+    with zipfile.ZipFile(path, "w") as zf:
+        zf.writestr("manifest.xml", f"<dae_root>{root}</dae_root>")
+        zf.writestr("model.dae", collada_text())
+    _fails(path, "manifest.xml <dae_root>", "leaves the archive")
+
+
+def test_zae_image_that_leaves_the_archive(tmp_path: Path) -> None:
+    text = collada_text(effect='<lambert><diffuse><texture texture="tex"/></diffuse></lambert>').replace(
+        "<library_effects>", '<library_images><image id="tex"><init_from>../../etc/passwd</init_from></image>'
+        "</library_images><library_effects>")
+    path = tmp_path / "escape.zae"
+    with zipfile.ZipFile(path, "w") as zf:
+        zf.writestr("model.dae", text)
+    _fails(path, '<image id="tex">', "leaves the archive")
+
+
+def test_error_is_a_value_error_with_its_parts(tmp_path: Path) -> None:
+    error = _fails(write_collada(tmp_path, up="SIDEWAYS"))
+    assert isinstance(error, ValueError)
+    assert error.path == str(tmp_path / "model.dae") and "<up_axis>" in error.where
+    assert "SIDEWAYS" in error.problem
