@@ -27,12 +27,19 @@ vec3 quat_rotate(vec4 q, vec3 v) {
     return v + q.w * t + cross(q.xyz, t);
 }
 
+// The inverse transpose of a 3x3 matrix up to a positive factor: its cofactor matrix times sign(det).
+// Three cross products instead of a general inverse (the normal is normalised afterwards anyway).
+mat3 inverse_transpose_direction(mat3 a) {
+    mat3 cof = mat3(cross(a[1], a[2]), cross(a[2], a[0]), cross(a[0], a[1]));
+    return dot(a[0], cof[0]) < 0.0 ? -cof : cof;
+}
+
 // Linear blend: v' = (sum w_k T_k) v; normals by the inverse transpose of the blended matrix.
 void skin_linear(vec3 p, vec3 n, uvec4 joints, vec4 weights, out vec3 p_out, out vec3 n_out) {
     mat4 m = weights.x * joint_matrix(joints.x) + weights.y * joint_matrix(joints.y)
            + weights.z * joint_matrix(joints.z) + weights.w * joint_matrix(joints.w);
     p_out = (m * vec4(p, 1.0)).xyz;
-    n_out = normalize(transpose(inverse(mat3(m))) * n);
+    n_out = normalize(inverse_transpose_direction(mat3(m)) * n);
 }
 
 // Dual quaternion: blend (real, dual) with hemisphere alignment to the first influence, normalise,
