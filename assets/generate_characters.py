@@ -190,7 +190,9 @@ def _arm(spec: CharacterSpec, side: str) -> Part:
     tip = fingertip(spec, side)
     down = (elbow - shoulder) / np.linalg.norm(elbow - shoulder)
     top = shoulder - 0.01 * h * down
-    centres, arcs = path_through(np.stack([top, shoulder, elbow, wrist, tip]), 0.8 * RING_SPACING * h)
+    tip_cap = 0.2 * r["palm"]  # the rounded end reaches exactly to the fingertip
+    centres, arcs = path_through(np.stack([top, shoulder, elbow, wrist, tip - tip_cap * down]),
+                                 0.8 * RING_SPACING * h)
     a_sh, a_el, a_wr, a_tip = arcs[1:]
     upper, fore, hand = a_el - a_sh, a_wr - a_el, a_tip - a_wr
     keys = [(0.0, r["shoulder"], r["shoulder"]), (a_sh, r["shoulder"], r["shoulder"]),
@@ -202,7 +204,7 @@ def _arm(spec: CharacterSpec, side: str) -> Part:
     radii = _interp_radii(_arc_lengths(centres), keys)
     return sweep_tube(f"arm.{side}", centres, np.array([1.0, 0.0, 0.0]), radii,
                       (f"shoulder.{side}", f"upper_arm.{side}", f"forearm.{side}", f"hand.{side}"),
-                      sides=14, cap_length=(r["shoulder"], 0.2 * r["palm"]),
+                      sides=14, cap_length=(r["shoulder"], tip_cap),
                       landmarks={"wrist": a_wr})
 
 
@@ -270,7 +272,7 @@ def bone_envelopes(spec: CharacterSpec) -> dict[str, Envelope]:
         "spine": (pos["spine"], pos["chest"], 0.055 * g * h, 0.064 * g * h),
         "chest": (pos["chest"], pos["neck"], 0.064 * g * h, 0.052 * g * h),
         "neck": (pos["neck"], pos["head"], r["neck"], r["neck"]),
-        "head": (pos["head"], np.array([centre[0], h, 0.0]), semi[2], semi[2]),
+        "head": (pos["head"], np.array([centre[0], h, 0.0]), r["neck"], semi[2]),
     }
     for s in "LR":
         ankle, ball = pos[f"foot.{s}"], pos[f"toe.{s}"]

@@ -1,0 +1,237 @@
+"""The shipped characters: loading, skeleton, bind pose, proportions, skinning quality, regeneration."""
+
+from __future__ import annotations
+
+from collections import deque
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from assets import CHARACTER_NAMES, character_path
+from assets.character_spec import ADULT, CHARACTERS, CHILD, CharacterSpec
+from assets.generate_characters import main as generate_main
+from engine.assets import load_model
+from engine.assets.model import Model
+from engine.maths.transforms import rotation_z
+from engine.skinning import skin_vertices, skinning_palette
+from gait_systems.canonical import CANONICAL_JOINTS, CANONICAL_PARENTS
+
+DRILLIS_CONTINI = {  # fractions of standing height H
+    "hip_height": 0.530, "knee_height": 0.285, "ankle_height": 0.039, "shoulder_height": 0.818,
+    "upper_arm": 0.186, "forearm": 0.146, "hand": 0.108, "foot_length": 0.152,
+    "hip_width": 0.191, "shoulder_width": 0.259,
+}
+PROPORTION_TOLERANCE = 0.03
+"""Measured proportions agree with the stated ratios within 3 % (relative)."""
+
+BIND_TOLERANCE = 1e-4
+"""Bind-pose skinning reproduces the mesh within this fraction of the height."""
+
+PULL_BOUND = 0.01
+"""Bending a knee or elbow 90 degrees moves no vertex more than 1 % H further from its nearest bone."""
+
+AREA_RANGE = (0.25, 4.0)
+"""...and every triangle keeps between a quarter and four times its rest area (no collapse, no tearing)."""
+
+INFLUENCE_REACH = 0.125
+"""A vertex's influences (weight > 1 %) have bones within 12.5 % H of it..."""
+
+INFLUENCE_SPREAD = 2
+"""...and lie within 2 edges of each other in the joint tree (e.g. hips-spine-chest)."""
+
+
+@pytest.fixture(scope="module", params=CHARACTER_NAMES)
+def character(request) -> tuple[CharacterSpec, Model]:
+    return CHARACTERS[request.param], load_model(character_path(request.param))
+
+
+def _dominant(model: Model) -> np.ndarray:
+    mesh = model.meshes[0]
+    return mesh.joints[np.arange(mesh.vertex_count), np.argmax(mesh.weights, axis=1)]
+
+
+def _segment_distance(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    ab = b - a
+    t = np.clip((points - a) @ ab / (ab @ ab), 0.0, 1.0)
+    return np.linalg.norm(points - (a + t[:, None] * ab), axis=1)
+
+
+def _nearest_bone_distance(points: np.ndarray, joint_globals: np.ndarray, parents: np.ndarray) -> np.ndarray:
+    """Distance ``(N,)`` to the nearest parent-child joint segment."""
+    g = joint_globals[:, :3, 3]
+    return np.min([_segment_distance(points, g[p], g[j]) for j, p in enumerate(parents) if p >= 0], axis=0)
+
+
+def test_every_name_has_a_spec_and_a_file():
+    assert sorted(CHARACTERS) == sorted(CHARACTER_NAMES)
+    for name in CHARACTER_NAMES:
+        assert Path(character_path(name)).is_file()
+        assert Path(character_path(name)).with_name(f"{name}_D.png").is_file()
+    with pytest.raises(KeyError, match="adult"):
+        character_path("giant")
+
+
+def test_loads_with_the_canonical_skeleton(character):
+    spec, model = character
+    skel = model.skeleton
+    assert skel.names == CANONICAL_JOINTS
+    assert [skel.names[p] if p >= 0 else None for p in skel.parents] == list(CANONICAL_PARENTS.values())
+    np.testing.assert_allclose(skel.rest_local[:, :3, :3], np.broadcast_to(np.eye(3), (21, 3, 3)), atol=1e-6)
+    assert len(model.meshes) == 1 and len(model.materials) == 1
+    assert Path(model.materials[0].texture_path).name == f"{spec.name}_D.png"
+
+
+def test_bind_pose_skinning_reproduces_the_mesh(character):
+    spec, model = character
+    skel, mesh = model.skeleton, model.meshes[0]
+    palette = skinning_palette(skel.forward_kinematics(skel.rest_local), skel.inverse_bind)
+    skinned = skin_vertices(mesh.positions, mesh.joints, mesh.weights, palette)
+    assert np.abs(skinned - mesh.positions).max() <= BIND_TOLERANCE * spec.height
+
+
+def test_size_orientation_and_ground(character):
+    spec, model = character
+    lo, hi = model.bounds()
+    assert hi[1] == pytest.approx(spec.height, rel=1e-3)
+    assert lo[1] == pytest.approx(0.0, abs=1e-4)
+    skel = model.skeleton
+    g = skel.rest_global()[:, :3, 3]
+    for side, sign in (("L", -1.0), ("R", 1.0)):
+        assert sign * g[skel.index(f"hand.{side}"), 2] > 0.1 * spec.height  # left is -Z
+        assert g[skel.index(f"toe.{side}"), 0] > g[skel.index(f"foot.{side}"), 0] + 0.05 * spec.height  # +X
+    head = model.meshes[0].positions[model.meshes[0].positions[:, 1] > 0.9 * spec.height]
+    assert head[:, 0].max() > -head[:, 0].min() + 0.01 * spec.height  # the nose points toward +X
+
+
+def test_mesh_budget_and_weights(character):
+    _, model = character
+    mesh = model.meshes[0]
+    assert 3000 <= model.triangle_count <= 10000
+    assert mesh.weights.shape[1] == 4
+    assert np.all(mesh.weights >= 0)
+    np.testing.assert_allclose(mesh.weights.sum(axis=1), 1.0, atol=1e-5)
+    assert np.all(np.isfinite(mesh.normals))
+    np.testing.assert_allclose(np.linalg.norm(mesh.normals, axis=1), 1.0, atol=1e-5)
+    assert mesh.uvs.min() >= 0.0 and mesh.uvs.max() <= 1.0
+
+
+def _measure(spec: CharacterSpec, model: Model) -> dict[str, float]:
+    """The proportions, measured on the loaded model, as fractions of its height."""
+    skel, mesh = model.skeleton, model.meshes[0]
+    h = mesh.positions[:, 1].max()
+    g = skel.rest_global()[:, :3, 3]
+    pos = mesh.positions.astype(float)
+    at = {n: g[skel.index(n)] for n in skel.names}
+    dominant = np.array(skel.names)[_dominant(model)]
+    arm = np.array([d.startswith(("shoulder", "upper_arm", "forearm", "hand")) for d in dominant])
+    hand = pos[dominant == "hand.L"]
+    down = (at["hand.L"] - at["forearm.L"]) / np.linalg.norm(at["hand.L"] - at["forearm.L"])
+    foot = pos[np.isin(dominant, ["foot.L", "toe.L"])]
+    hip_slice = pos[(np.abs(pos[:, 1] - at["thigh.L"][1]) < 0.01 * h) & ~arm]
+    shoulder_slice = pos[np.abs(pos[:, 1] - at["upper_arm.L"][1]) < 0.01 * h]
+    return {
+        "hip_height": at["thigh.L"][1] / h, "knee_height": at["shin.L"][1] / h,
+        "ankle_height": at["foot.L"][1] / h, "shoulder_height": at["upper_arm.L"][1] / h,
+        "upper_arm": np.linalg.norm(at["forearm.L"] - at["upper_arm.L"]) / h,
+        "forearm": np.linalg.norm(at["hand.L"] - at["forearm.L"]) / h,
+        "hand": ((hand - at["hand.L"]) @ down).max() / h,
+        "foot_length": np.ptp(foot[:, 0]) / h,
+        "hip_width": np.ptp(hip_slice[:, 2]) / h,
+        "shoulder_width": np.ptp(shoulder_slice[:, 2]) / h,
+    }
+
+
+@pytest.mark.parametrize(("spec", "ratios"), [
+    (ADULT, DRILLIS_CONTINI),
+    (CHILD, {k: getattr(CHILD, k) for k in DRILLIS_CONTINI}),
+])
+def test_proportions_match_the_stated_ratios(spec, ratios):
+    measured = _measure(spec, load_model(character_path(spec.name)))
+    for key, want in ratios.items():
+        assert measured[key] == pytest.approx(want, rel=PROPORTION_TOLERANCE), key
+
+
+def test_the_child_is_clearly_proportioned_differently():
+    adult = _measure(ADULT, load_model(character_path("adult")))
+    child = _measure(CHILD, load_model(character_path("child")))
+    assert child["hip_height"] < adult["hip_height"] - 0.03  # shorter legs relative to height
+    assert CHILD.head_height > ADULT.head_height + 0.02
+    assert CHILD.height < 0.75 * ADULT.height
+
+
+def _tree_distances() -> np.ndarray:
+    names = list(CANONICAL_JOINTS)
+    adj = {n: set() for n in names}
+    for n, p in CANONICAL_PARENTS.items():
+        if p:
+            adj[n].add(p)
+            adj[p].add(n)
+    out = np.zeros((len(names), len(names)), int)
+    for s, start in enumerate(names):
+        seen, queue = {start: 0}, deque([start])
+        while queue:
+            u = queue.popleft()
+            for v in adj[u] - seen.keys():
+                seen[v] = seen[u] + 1
+                queue.append(v)
+        out[s] = [seen[n] for n in names]
+    return out
+
+
+def test_no_vertex_is_pulled_by_a_far_joint(character):
+    spec, model = character
+    skel, mesh = model.skeleton, model.meshes[0]
+    g = skel.rest_global()[:, :3, 3]
+    pos = mesh.positions.astype(float)
+    used = mesh.weights > 0.01
+    bone = np.full((mesh.vertex_count, skel.joint_count), np.inf)
+    for j in range(skel.joint_count):  # a joint's bone: to each child; a leaf continues its parent's line
+        ends = [g[k] for k in skel.children(j)] or [2.0 * g[j] - g[skel.parents[j]]]
+        bone[:, j] = np.min([_segment_distance(pos, g[j], e) for e in ends], axis=0)
+    reach = np.where(used, np.take_along_axis(bone, mesh.joints.astype(int), axis=1), 0.0)
+    assert reach.max() <= INFLUENCE_REACH * spec.height
+    tree = _tree_distances()
+    spread = max(np.where(used[:, a] & used[:, b], tree[mesh.joints[:, a], mesh.joints[:, b]], 0).max()
+                 for a in range(4) for b in range(4))
+    assert spread <= INFLUENCE_SPREAD
+
+
+@pytest.mark.parametrize(("joint", "angle"), [
+    ("shin.L", -np.pi / 2), ("shin.R", -np.pi / 2), ("forearm.L", np.pi / 2), ("forearm.R", np.pi / 2)])
+def test_bending_a_knee_or_elbow_90_degrees_deforms_cleanly(character, joint, angle):
+    """Flip criterion: a triangle flips when its bent normal points away (dot <= 0) from its rest normal
+    turned by the rotation of its dominant bone (the joint with the largest summed weight on its corners)."""
+    spec, model = character
+    skel, mesh = model.skeleton, model.meshes[0]
+    local = skel.rest_local.copy()
+    j = skel.index(joint)
+    local[j] = local[j] @ rotation_z(angle)  # knees bend back (-Z rotation), elbows forward
+    posed = skel.forward_kinematics(local)
+    palette = skinning_palette(posed, skel.inverse_bind)
+    rest = mesh.positions.astype(float)
+    bent = skin_vertices(rest, mesh.joints, mesh.weights, palette)
+    head = mesh.joints[:, 0] == skel.index("head")
+    assert np.abs(bent[head] - rest[head]).max() < 1e-6 * spec.height  # the bend is local
+    tri0, tri1 = rest[mesh.indices], bent[mesh.indices]
+    n0 = np.cross(tri0[:, 1] - tri0[:, 0], tri0[:, 2] - tri0[:, 0])
+    n1 = np.cross(tri1[:, 1] - tri1[:, 0], tri1[:, 2] - tri1[:, 0])
+    per_joint = np.zeros((mesh.vertex_count, skel.joint_count))
+    np.add.at(per_joint, (np.arange(mesh.vertex_count)[:, None], mesh.joints.astype(int)), mesh.weights)
+    dominant = np.argmax(per_joint[mesh.indices].sum(axis=1), axis=1)
+    expected = np.einsum("tij,tj->ti", palette[dominant, :3, :3], n0)
+    assert np.all(np.einsum("ti,ti->t", expected, n1) > 0.0), "triangle flipped"
+    area = np.linalg.norm(n1, axis=1) / np.linalg.norm(n0, axis=1)
+    assert AREA_RANGE[0] <= area.min() and area.max() <= AREA_RANGE[1]
+    moved_away = (_nearest_bone_distance(bent, posed, skel.parents)
+                  - _nearest_bone_distance(rest, skel.rest_global(), skel.parents))
+    assert moved_away.max() <= PULL_BOUND * spec.height
+    assert np.abs(bent - rest).max() > 0.1 * spec.height  # the limb really moved
+
+
+def test_regenerating_gives_the_committed_files_byte_for_byte(tmp_path):
+    assert generate_main(["--out", str(tmp_path)]) == 0
+    for name in CHARACTER_NAMES:
+        shipped = Path(character_path(name))
+        for file in (shipped, shipped.with_name(f"{name}_D.png")):
+            assert (tmp_path / file.name).read_bytes() == file.read_bytes(), file.name
