@@ -10,7 +10,7 @@ import pytest
 
 from engine.assets import ModelLoadError, load_model
 from engine.assets.xml_safety import parse_xml_bytes
-from tests.engine.test_collada_synthetic import DEFAULTS, collada_text, write_collada
+from tests.engine.test_collada_synthetic import DEFAULTS, collada_text, image_texture_text, write_collada
 
 
 def _fails(path: Path, *fragments: str) -> ModelLoadError:
@@ -181,25 +181,17 @@ def test_instance_node_explosion_is_refused(tmp_path: Path) -> None:
     assert time.perf_counter() - start < 10.0
 
 
-def test_external_entity_never_reaches_the_model(tmp_path: Path) -> None:
+@pytest.mark.parametrize(("old", "new"), [
+    ("<authoring_tool>hand</authoring_tool>", "<authoring_tool>&x;</authoring_tool>"),
+    ('<material id="Mat" name="Mat">', '<material id="Mat" name="&x;">'),
+], ids=["text", "attribute"])
+def test_external_entity_never_reaches_the_model(tmp_path: Path, old: str, new: str) -> None:
     secret = tmp_path / "secret.txt"
     secret.write_text("TOP-SECRET-4711", encoding="utf-8")
     text = collada_text().replace(
         '<?xml version="1.0" encoding="utf-8"?>',
         f'<?xml version="1.0" encoding="utf-8"?>\n<!DOCTYPE COLLADA [<!ENTITY x SYSTEM "file://{secret}">]>')
-    text = text.replace("<authoring_tool>hand</authoring_tool>", "<authoring_tool>&x;</authoring_tool>")
-    error = _fails(_write(tmp_path, text), "<!DOCTYPE>", "entities")
-    assert "TOP-SECRET" not in str(error)
-
-
-def test_external_entity_in_an_attribute(tmp_path: Path) -> None:
-    secret = tmp_path / "secret.txt"
-    secret.write_text("TOP-SECRET-4711", encoding="utf-8")
-    text = collada_text().replace(
-        '<?xml version="1.0" encoding="utf-8"?>',
-        f'<?xml version="1.0" encoding="utf-8"?>\n<!DOCTYPE COLLADA [<!ENTITY x SYSTEM "file://{secret}">]>')
-    text = text.replace('<material id="Mat" name="Mat">', '<material id="Mat" name="&x;">')
-    error = _fails(_write(tmp_path, text))
+    error = _fails(_write(tmp_path, text.replace(old, new)), "entit")
     assert "TOP-SECRET" not in str(error)
 
 
@@ -241,9 +233,7 @@ def test_zae_manifest_that_leaves_the_archive(tmp_path: Path, root: str) -> None
 
 
 def test_zae_image_that_leaves_the_archive(tmp_path: Path) -> None:
-    text = collada_text(effect='<lambert><diffuse><texture texture="tex"/></diffuse></lambert>').replace(
-        "<library_effects>", '<library_images><image id="tex"><init_from>../../etc/passwd</init_from></image>'
-        "</library_images><library_effects>")
+    text = image_texture_text("../../etc/passwd")
     path = tmp_path / "escape.zae"
     with zipfile.ZipFile(path, "w") as zf:
         zf.writestr("model.dae", text)

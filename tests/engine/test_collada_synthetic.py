@@ -130,6 +130,13 @@ def write_collada(directory: Path, name: str = "model.dae", **changes: str) -> P
     return path
 
 
+def image_texture_text(uri: str) -> str:
+    """The base document whose material's diffuse texture names an ``<image>`` at ``uri`` directly."""
+    return collada_text(effect='<lambert><diffuse><texture texture="tex"/></diffuse></lambert>').replace(
+        "<library_effects>", f'<library_images><image id="tex"><init_from>{uri}</init_from></image>'
+        "</library_images><library_effects>")
+
+
 def _load(tmp_path: Path, **changes: str) -> Model:
     return load_model(write_collada(tmp_path, **changes))
 
@@ -319,9 +326,7 @@ def test_texture_from_the_effect_image_reference(tmp_path: Path) -> None:
 
 
 def test_zae_with_manifest_reads_its_document_and_texture_bytes(tmp_path: Path) -> None:
-    text = collada_text(effect='<lambert><diffuse><texture texture="tex"/></diffuse></lambert>').replace(
-        "<library_effects>", '<library_images><image id="tex"><init_from>images/t.png</init_from></image>'
-        "</library_images><library_effects>")
+    text = image_texture_text("images/t.png")
     path = tmp_path / "packed.zae"
     with zipfile.ZipFile(path, "w") as zf:
         zf.writestr("manifest.xml", "<dae_root>./scene/model.dae</dae_root>")
