@@ -188,3 +188,17 @@ def test_robot_expressive_legs_are_rigid_parts_of_their_joints():
     assert parts["FootR_1"] == "FootR" and parts["Head_2"] == "Head"
     foot = next(m for m in robot.meshes if m.name.startswith("FootR_1/"))
     assert np.all(foot.joints[:, 0] == robot.skeleton.index("FootR")) and np.all(foot.weights[:, 0] == 1)
+
+
+def test_cesiumman_glb_and_dae_agree():
+    """The same character through both loaders: joint names and standing height."""
+    glb = _load("glb_cesiumman_collada2gltf/CesiumMan.glb")
+    dae = load_model(MODELS / "dae_cesiumman_blender" / "CesiumMan.dae")
+    assert glb.skeleton.joint_count == dae.skeleton.joint_count == 19
+    assert set(glb.skeleton.names) == set(dae.skeleton.names)
+    heights = [m.bounds()[1][1] - m.bounds()[0][1] for m in (glb, dae)]
+    assert heights[0] == pytest.approx(heights[1], rel=0.01)
+    legs = [np.linalg.norm(np.diff(m.skeleton.rest_global()[[m.skeleton.index(f"leg_joint_L_{k}")
+                                                                for k in (1, 2, 3)], :3, 3], axis=0), axis=1)
+            for m in (glb, dae)]
+    np.testing.assert_allclose(legs[0], legs[1], rtol=0.01)  # thigh and shin lengths

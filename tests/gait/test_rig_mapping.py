@@ -42,8 +42,25 @@ SHARED = {
         "hips": "hips", "spine": "spine", "chest": "chest", "head": "head", "upper_arm.L": "upperarm.l",
         "forearm.L": "lowerarm.l", "hand.L": "wrist.l", "thigh.R": "upperleg.r", "shin.R": "lowerleg.r",
         "foot.R": "foot.r", "toe.R": "toes.r"},
+    "dae_cesiumman_blender/CesiumMan.dae": {
+        "hips": "Skeleton_torso_joint_1", "spine": "Skeleton_torso_joint_2", "chest": "torso_joint_3",
+        "neck": "Skeleton_neck_joint_1", "head": "Skeleton_neck_joint_2", "thigh.R": "leg_joint_R_1",
+        "foot.R": "leg_joint_R_3", "upper_arm.L": "Skeleton_arm_joint_L__4_",
+        "hand.L": "Skeleton_arm_joint_L__2_"},
+    "dae_riggedfigure_blender/RiggedFigure.dae": {
+        "hips": "torso_joint_1", "spine": "torso_joint_2", "chest": "torso_joint_3", "neck": "neck_joint_1",
+        "head": "neck_joint_2", "thigh.L": "leg_joint_L_1", "shin.L": "leg_joint_L_2",
+        "foot.L": "leg_joint_L_3", "toe.L": "leg_joint_L_5", "upper_arm.R": "arm_joint_R_1",
+        "forearm.R": "arm_joint_R_2", "hand.R": "arm_joint_R_3"},
+    "dae_cts_boy_joints_in_library_nodes/JointsInLN.dae": {
+        "hips": "root", "spine": "pelvis", "chest": "spine", "neck": "neck", "head": "null_head",
+        "thigh.L": "l_hip", "shin.L": "l_knee", "foot.L": "l_ankle", "toe.L": "l_null_toe",
+        "upper_arm.R": "r_humerus", "forearm.R": "r_ulna", "hand.R": "r_wrist"},
 }
 MISSING = {
+    "dae_cesiumman_blender/CesiumMan.dae": ("shoulder.L", "shoulder.R"),
+    "dae_riggedfigure_blender/RiggedFigure.dae": ("shoulder.L", "shoulder.R"),
+    "dae_cts_boy_joints_in_library_nodes/JointsInLN.dae": ("shoulder.L", "shoulder.R"),
     "glb_cesiumman_collada2gltf/CesiumMan.glb": ("shoulder.L", "shoulder.R"),
     "glb_godot_platformer_robot/player.glb": ("shoulder.L", "hand.L", "shoulder.R", "hand.R",
                                               "toe.L", "toe.R"),
