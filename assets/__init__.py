@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import os
 
-CHARACTER_NAMES: tuple[str, ...] = ("adult", "child")
-"""The shipped characters: an adult of 1.75 m and a child of 1.25 m."""
+CHARACTER_NAMES: tuple[str, ...] = ("adult", "child", "tall")
+"""The shipped characters: an adult of 1.75 m, a child of 1.25 m and a tall slim adult of 1.92 m."""
 
 CHARACTER_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "characters")
 """Folder of the shipped character files."""

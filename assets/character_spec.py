@@ -130,7 +130,38 @@ CHILD = CharacterSpec(
 )
 """A child of about 8 years, 1.25 m: larger head, shorter legs relative to height."""
 
-CHARACTERS: dict[str, CharacterSpec] = {s.name: s for s in (ADULT, CHILD)}
+TALL = CharacterSpec(
+    name="tall",
+    height=1.92,
+    hip_height=0.545,
+    knee_height=0.292,
+    shoulder_height=0.822,
+    upper_arm=0.188,
+    forearm=0.148,
+    hip_width=0.172,
+    shoulder_width=0.240,
+    head_height=0.122,
+    girth=0.85,
+    arm_abduction=float(np.radians(10.0)),
+    colours=(
+        ("shirt_front", (240, 240, 235)),
+        ("shirt_back", (150, 150, 160)),
+        ("sleeve_left", (130, 40, 130)),
+        ("sleeve_right", (40, 160, 160)),
+        ("trousers_left", (25, 30, 45)),
+        ("trousers_right", (70, 75, 95)),
+        ("belt", (110, 70, 30)),
+        ("shoe", (90, 55, 30)),
+        ("sole", (30, 20, 10)),
+        ("skin", (150, 105, 75)),
+        ("hair", (25, 20, 20)),
+        ("eye", (10, 10, 10)),
+        ("mouth", (120, 50, 50)),
+    ),
+)
+"""A tall slim adult, 1.92 m: longer legs relative to height, narrower hips and shoulders."""
+
+CHARACTERS: dict[str, CharacterSpec] = {s.name: s for s in (ADULT, CHILD, TALL)}
 """The characters shipped in ``assets/characters``, by name."""
 
 HEEL_BEHIND_ANKLE = 0.23

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from assets import CHARACTER_NAMES, character_path
-from assets.character_spec import ADULT, CHARACTERS, CHILD, CharacterSpec
+from assets.character_spec import ADULT, CHARACTERS, CHILD, TALL, CharacterSpec
 from assets.generate_characters import main as generate_main
 from engine.assets import load_model
 from engine.assets.model import Model
@@ -145,6 +145,7 @@ def _measure(spec: CharacterSpec, model: Model) -> dict[str, float]:
 @pytest.mark.parametrize(("spec", "ratios"), [
     (ADULT, DRILLIS_CONTINI),
     (CHILD, {k: getattr(CHILD, k) for k in DRILLIS_CONTINI}),
+    (TALL, {k: getattr(TALL, k) for k in DRILLIS_CONTINI}),
 ])
 def test_proportions_match_the_stated_ratios(spec, ratios):
     measured = _measure(spec, load_model(character_path(spec.name)))
@@ -152,12 +153,14 @@ def test_proportions_match_the_stated_ratios(spec, ratios):
         assert measured[key] == pytest.approx(want, rel=PROPORTION_TOLERANCE), key
 
 
-def test_the_child_is_clearly_proportioned_differently():
+def test_the_bodies_are_clearly_proportioned_differently():
     adult = _measure(ADULT, load_model(character_path("adult")))
     child = _measure(CHILD, load_model(character_path("child")))
-    assert child["hip_height"] < adult["hip_height"] - 0.03  # shorter legs relative to height
+    tall = _measure(TALL, load_model(character_path("tall")))
+    assert child["hip_height"] < adult["hip_height"] - 0.03 < tall["hip_height"] - 0.04  # leg length / H
     assert CHILD.head_height > ADULT.head_height + 0.02
     assert CHILD.height < 0.75 * ADULT.height
+    assert tall["hip_width"] < adult["hip_width"] - 0.015 and tall["shoulder_width"] < adult["shoulder_width"]
 
 
 def _tree_distances() -> np.ndarray:
