@@ -10,6 +10,8 @@ import pytest
 
 from assets import CHARACTER_NAMES, character_path
 from assets.character_spec import ADULT, CHARACTERS, CHILD, TALL, CharacterSpec
+from assets.envelope_weights import Envelope, envelope_weights, smootherstep_falloff
+from assets.generate_characters import body_parts
 from assets.generate_characters import main as generate_main
 from engine.assets import load_model
 from engine.assets.model import Model
@@ -238,3 +240,66 @@ def test_regenerating_gives_the_committed_files_byte_for_byte(tmp_path):
         shipped = Path(character_path(name))
         for file in (shipped, shipped.with_name(f"{name}_D.png")):
             assert (tmp_path / file.name).read_bytes() == file.read_bytes(), file.name
+
+
+def _envelope(x: float, radius: float = 0.1) -> Envelope:
+    return Envelope(np.array([x, 0.0, 0.0]), np.array([x, 1.0, 0.0]), radius, radius, 1.0)
+
+
+def test_envelope_fall_off_is_smooth_and_compact():
+    x = np.linspace(-0.5, 1.5, 2001)
+    s = smootherstep_falloff(x)
+    assert s[x <= 0].min() == 1.0 and s[x >= 1].max() == 0.0
+    assert np.all(np.diff(s) <= 0)
+    slope = np.gradient(s, x)
+    assert abs(slope[np.searchsorted(x, 0.0)]) < 1e-3 and abs(slope[np.searchsorted(x, 1.0)]) < 1e-3
+
+
+def test_envelope_weights_keep_four_renormalised_and_respect_the_allowed_joints():
+    envelopes = [_envelope(0.02 * k) for k in range(6)]  # six overlapping bones side by side
+    points = np.array([[0.05, 0.5, 0.0], [0.05, 0.5, 0.0], [5.0, 0.5, 0.0], [0.0, 0.5, 0.195]])
+    allowed = np.ones((4, 6), bool)
+    allowed[1, :5] = False  # only the sixth bone may weight the second point
+    allowed[2, [3, 5]] = False
+    joints, weights = envelope_weights(points, envelopes, allowed)
+    np.testing.assert_allclose(weights.sum(axis=1), 1.0, atol=1e-6)
+    assert np.all(np.diff(weights, axis=1) <= 0)  # strongest first
+    assert np.count_nonzero(weights[0]) == 4
+    assert joints[1, 0] == 5 and weights[1, 0] == pytest.approx(1.0)
+    assert joints[2, 0] == 4 and weights[2, 0] == pytest.approx(1.0)  # outside all: nearest allowed
+    assert 0.0 < weights[3, 1] < weights[3, 0]  # only the three bones whose fall-off band reaches it
+    assert set(joints[3][weights[3] > 0].tolist()) == {0, 1, 2}
+
+
+def test_envelope_weights_reject_bad_input():
+    envelopes = [_envelope(0.0), _envelope(1.0)]
+    with pytest.raises(ValueError, match=r"allowed must be \(1, 2\)"):
+        envelope_weights(np.zeros((1, 3)), envelopes, np.ones((1, 3), bool))
+    with pytest.raises(ValueError, match="may use no joint"):
+        envelope_weights(np.zeros((1, 3)), envelopes, np.zeros((1, 2), bool))
+
+
+@pytest.mark.parametrize("name", CHARACTER_NAMES)
+def test_every_body_part_is_closed_and_faces_outward(name):
+    for part in body_parts(CHARACTERS[name]):
+        _, weld = np.unique(np.round(part.positions, 9), axis=0, return_inverse=True)
+        tri = weld.reshape(-1)[part.indices]
+        edges = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
+        _, uses = np.unique(edges, axis=0, return_counts=True)
+        assert np.all(uses == 2), f"{part.name}: open or non-manifold edges"
+        corners = part.positions[part.indices]
+        face = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+        volume = np.einsum("ij,ij->i", corners[:, 0], np.cross(corners[:, 1], corners[:, 2])).sum() / 6.0
+        assert volume > 0, f"{part.name}: inside out"
+        agree = np.einsum("tij,tj->ti", part.normals[part.indices], face)
+        assert np.all(agree > 0), f"{part.name}: vertex normals disagree with their faces"
+
+
+@pytest.mark.parametrize(("field", "value", "message"), [
+    ("height", 0.0, "height must be > 0"),
+    ("knee_height", 0.6, "ankle < knee < hip"),
+    ("head_height", 0.3, "shoulder < chin"),
+])
+def test_bad_character_specs_are_rejected_by_name(field, value, message):
+    with pytest.raises(ValueError, match=f"CharacterSpec 'bad': .*{message}"):
+        CharacterSpec(**{"name": "bad", "height": 1.7, field: value})
