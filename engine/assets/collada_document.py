@@ -68,7 +68,10 @@ class ColladaDocument:
         self.version = root.get("version", "")
         self._ids: dict[str, Element] = {}
         for el in root.iterfind(".//*[@id]"):
-            self._ids.setdefault(el.get("id"), el)
+            first = self._ids.setdefault(el.get("id"), el)
+            if first is not el:
+                raise self.error(el, f"duplicate id {el.get('id')!r} (first used by {describe(first)}): "
+                                     "references to it would be ambiguous")
 
     # -- lookup --------------------------------------------------------------------
     def tag(self, name: str) -> str:

@@ -86,6 +86,7 @@ class MaterialTable:
                         path, data = self._image_file(image)
         if path is None and data is None:
             for stem in dict.fromkeys(n for n in (material.get("name"), material.get("id")) if n):
+                stem = stem.replace("\\", "/").rsplit("/", 1)[-1]  # a name, never a path
                 path, data = self._source.find_image(f"{stem}_D.png", describe(material))
                 if path is not None or data is not None:
                     break

@@ -4,7 +4,9 @@ Model files come from anywhere. The parser never resolves entities, never
 loads a DTD and never touches the network; a document whose DOCTYPE declares
 entities is refused outright, so neither an external-entity payload (which
 would copy a local file into the data) nor an entity-expansion bomb gets
-anywhere. Every failure is a :class:`~engine.assets.errors.ModelLoadError`.
+anywhere; a reference to an entity an external DTD would define is refused
+too, rather than silently dropped. Every failure is a
+:class:`~engine.assets.errors.ModelLoadError`.
 """
 
 from __future__ import annotations
@@ -54,4 +56,9 @@ def parse_xml_bytes(data: bytes, path: str) -> etree._Element:
                 path, "<!DOCTYPE>",
                 f"declares entities {names[:5]}; documents with entity declarations are refused "
                 "(external entities and entity expansion are not allowed)")
+    for ref in root.iter(etree.Entity):  # references to entities of an external DTD, never resolved
+        parent = ref.getparent()
+        tag = etree.QName(parent).localname if parent is not None else "document"
+        raise ModelLoadError(path, f"<{tag}> (line {ref.sourceline})",
+                             f"entity reference {ref.text} is not allowed (entities are never resolved)")
     return root

@@ -10,7 +10,12 @@ import pytest
 
 from engine.assets import ModelLoadError, load_model
 from engine.assets.xml_safety import parse_xml_bytes
-from tests.engine.test_collada_synthetic import DEFAULTS, collada_text, image_texture_text, write_collada
+from tests.engine.test_collada_synthetic import (
+    DEFAULTS,
+    collada_text,
+    image_texture_text,
+    write_collada,
+)
 
 
 def _fails(path: Path, *fragments: str) -> ModelLoadError:
@@ -245,3 +250,55 @@ def test_error_is_a_value_error_with_its_parts(tmp_path: Path) -> None:
     assert isinstance(error, ValueError)
     assert error.path == str(tmp_path / "model.dae") and "<up_axis>" in error.where
     assert "SIDEWAYS" in error.problem
+
+
+def test_duplicate_ids_are_ambiguous(tmp_path: Path) -> None:
+    _fails(_changed(tmp_path, '<node id="Body"', '<node id="J1"'), '<node id="J1"', "duplicate id 'J1'")
+
+
+def test_reference_to_an_entity_of_an_external_dtd(tmp_path: Path) -> None:
+    text = collada_text().replace('<?xml version="1.0" encoding="utf-8"?>',
+                                  '<?xml version="1.0" encoding="utf-8"?>\n'
+                                  '<!DOCTYPE COLLADA SYSTEM "http://127.0.0.1:9/collada.dtd">')
+    harmless = load_model(_write(tmp_path, text, "harmless.dae"))  # the DTD is never fetched
+    assert harmless.skeleton.names == ("J0", "J1")
+    text = text.replace("0 0 2 1 0 2</float_array>", "0 0 2 1 0 2 &xxe;</float_array>")
+    _fails(_write(tmp_path, text), "<float_array>", "entity reference &xxe;")
+
+
+@pytest.mark.parametrize("uri", ["../secret.png", "%2E%2E/secret.png", "{root}/secret.png", "file://{root}/secret.png",
+                                 "link.png"])
+def test_image_outside_the_model_folder_is_refused(tmp_path: Path, uri: str) -> None:
+    folder = tmp_path / "model"
+    folder.mkdir()
+    (tmp_path / "secret.png").write_bytes(b"\x89PNG secret")
+    (folder / "link.png").symlink_to(tmp_path / "secret.png")
+    path = _write(folder, image_texture_text(uri.format(root=tmp_path)))
+    _fails(path, '<image id="tex">', "outside the model's folder")
+
+
+def test_image_reference_outside_falls_back_to_its_name_inside_the_folder(tmp_path: Path) -> None:
+    (tmp_path / "skin.png").write_bytes(b"\x89PNG")
+    for uri in ("file:///C:/maya/project/skin.png", "/nowhere/skin.png", "http://example.invalid/skin.png"):
+        model = load_model(_write(tmp_path, image_texture_text(uri)))
+        expected = None if uri.startswith("http") else str(tmp_path / "skin.png")
+        assert next(m for m in model.materials if m.name == "Mat").texture_path == expected, uri
+
+
+def test_zae_member_that_cannot_be_inflated(tmp_path: Path) -> None:
+    path = tmp_path / "corrupt.zae"
+    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+        zf.writestr("model.dae", collada_text())
+    data = bytearray(path.read_bytes())
+    data[60] ^= 0xFF  # inside the compressed document
+    path.write_bytes(bytes(data))
+    _fails(path, "zip member 'model.dae'", "cannot be read")
+
+
+def test_zae_zip_bomb_is_refused_before_inflating(tmp_path: Path) -> None:
+    path = tmp_path / "bomb.zae"
+    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+        zf.writestr("model.dae", collada_text().replace("<COLLADA", "<COLLADA" + " " * 20_000_000, 1))
+    start = time.perf_counter()
+    _fails(path, "zip member 'model.dae'", "zip bomb")
+    assert time.perf_counter() - start < 1.0
