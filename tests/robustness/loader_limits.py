@@ -1,0 +1,131 @@
+"""Run a model loader on an untrusted file and measure how it ends: error, time, peak memory.
+
+The bounds are the promise of issue 9: every malformed file ends in a
+:class:`~engine.assets.ModelLoadError` naming the file, within
+:data:`TIME_LIMIT_S`, with peak traced allocations under :data:`MEMORY_LIMIT_BYTES`,
+and its message never carries another file's content.
+"""
+
+from __future__ import annotations
+
+import gc
+import signal
+import time
+import tracemalloc
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+
+from engine.assets import Model, ModelLoadError, load_model
+
+TIME_LIMIT_S = 2.0
+"""Longest a loader may take to refuse a file (measured without tracing)."""
+
+MEMORY_LIMIT_BYTES = 64 * 2**20
+"""Peak memory a loader may allocate for one of these small files (Python objects and numpy
+arrays, as :mod:`tracemalloc` sees them; libxml2's own buffers are not traced)."""
+
+HANG_GUARD_S = 15
+"""A loader still running after this long is interrupted, so a hang fails the test instead of the run."""
+
+
+class LoaderHang(Exception):
+    """Raised inside a loader that ran past :data:`HANG_GUARD_S`."""
+
+
+@dataclass(frozen=True)
+class LoadOutcome:
+    """How one load ended.
+
+    Attributes:
+        model: the loaded model, or None.
+        error: the exception raised, or None.
+        seconds: wall time of the untraced run.
+        peak_bytes: peak traced allocation during a second, traced run.
+    """
+
+    model: Model | None
+    error: BaseException | None
+    seconds: float
+    peak_bytes: int
+
+    def describe(self) -> str:
+        """One line: the result, time and peak memory."""
+        if self.error is None:
+            result = "loaded"
+        elif isinstance(self.error, ModelLoadError):
+            result = f"ModelLoadError: {self.error.where}: {self.error.problem}"
+        else:
+            result = f"{error_type(self.error)}: {self.error}"
+        return f"{result} ({self.seconds * 1000:.1f} ms, peak {self.peak_bytes / 2**20:.2f} MiB)"
+
+
+def error_type(error: BaseException) -> str:
+    """The exception's qualified type name (``zlib.error``, ``ValueError``)."""
+    kind = type(error)
+    return kind.__name__ if kind.__module__ == "builtins" else f"{kind.__module__}.{kind.__name__}"
+
+
+@contextmanager
+def hang_guard(seconds: float = HANG_GUARD_S) -> Iterator[None]:
+    """Interrupt the block with :class:`LoaderHang` after ``seconds`` (main thread, POSIX)."""
+
+    def interrupt(signum: int, frame: object) -> None:
+        raise LoaderHang(f"still running after {seconds} s")
+
+    previous = signal.signal(signal.SIGALRM, interrupt)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def _load(path: Path) -> tuple[Model | None, BaseException | None]:
+    try:
+        with hang_guard():
+            return load_model(path), None
+    except Exception as exc:  # the point is to see every kind of failure
+        return None, exc
+
+
+def run_loader(path: Path) -> LoadOutcome:
+    """Load ``path`` twice: once timed, once under :mod:`tracemalloc` for the peak."""
+    gc.collect()
+    start = time.perf_counter()
+    model, error = _load(path)
+    seconds = time.perf_counter() - start
+    del model
+    gc.collect()
+    tracemalloc.start()
+    try:
+        model, _ = _load(path)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    return LoadOutcome(model, error, seconds, peak)
+
+
+def refusal_problems(outcome: LoadOutcome, path: Path, secrets: tuple[str, ...] = ()) -> list[str]:
+    """What is wrong with how a malformed file was handled (empty when it was refused cleanly)."""
+    problems = []
+    if outcome.error is None:
+        problems.append("loaded without error")
+    elif not isinstance(outcome.error, ModelLoadError):
+        problems.append(f"raised {error_type(outcome.error)} instead of ModelLoadError: {outcome.error}")
+    else:
+        message = str(outcome.error)
+        if path.name not in message:
+            problems.append(f"message does not name the file: {message}")
+        if not outcome.error.where or not outcome.error.problem:
+            problems.append(f"message does not say where and what: {message}")
+        problems += [f"message reveals secret content: {message}" for s in secrets if s in message]
+    if outcome.seconds > TIME_LIMIT_S:
+        problems.append(f"took {outcome.seconds:.2f} s (limit {TIME_LIMIT_S} s)")
+    if outcome.peak_bytes > MEMORY_LIMIT_BYTES:
+        problems.append(
+            f"peak memory {outcome.peak_bytes / 2**20:.1f} MiB (limit {MEMORY_LIMIT_BYTES / 2**20} MiB)"
+        )
+    return problems
