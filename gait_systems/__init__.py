@@ -1,4 +1,54 @@
 """Procedural walking as esper systems (GAIT_SPEC §5-§12).
 
+Public entry points (all act on esper's current world):
+
+* :func:`install_gait_systems` (terrain) adds the gait processors, in the
+  order declared once in :data:`gait_systems.processors.GAIT_PIPELINE`;
+* :func:`spawn_walker` / :func:`despawn_walker`;
+* :class:`GaitParams`, :func:`param_ranges`, :data:`presets`, :func:`set_params`;
+* :func:`probe` (one walker's joints, heels, toes, phases, contacts);
+* :func:`footstep_events` (heel strikes and toe offs of the last frame, as data);
+* :func:`walker_poses` (per model: entities and world matrices of all joints).
+
 Does not import pyglet's GL or window modules: it runs and is tested without a display.
 """
+
+from gait_systems.params import GaitParams, load_presets, param_ranges, preset_for_speed
+from gait_systems.pool import FootstepEvent
+from gait_systems.processors import GAIT_PIPELINE
+from gait_systems.world import (
+    GaitWorld,
+    PoseBatch,
+    WalkerProbe,
+    despawn_walker,
+    footstep_events,
+    gait_world,
+    install_gait_systems,
+    probe,
+    set_params,
+    spawn_walker,
+    walker_poses,
+)
+
+presets: dict[str, GaitParams] = load_presets()
+"""Named walks (normal, stroll, brisk, elderly, confident, weary), from ``presets/*.json``."""
+
+__all__ = [
+    "GAIT_PIPELINE",
+    "FootstepEvent",
+    "GaitParams",
+    "GaitWorld",
+    "PoseBatch",
+    "WalkerProbe",
+    "despawn_walker",
+    "footstep_events",
+    "gait_world",
+    "install_gait_systems",
+    "param_ranges",
+    "preset_for_speed",
+    "presets",
+    "probe",
+    "set_params",
+    "spawn_walker",
+    "walker_poses",
+]

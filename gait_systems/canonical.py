@@ -59,3 +59,6 @@ CANONICAL_JOINTS: tuple[str, ...] = tuple(CANONICAL_PARENTS)
 
 SIDES: tuple[str, str] = ("L", "R")
 """Limb sides in the order used by every per-leg or per-arm array (left, then right)."""
+
+CANONICAL_INDEX: dict[str, int] = {name: i for i, name in enumerate(CANONICAL_JOINTS)}
+"""Canonical joint name -> position in :data:`CANONICAL_JOINTS` (the order of per-joint gait arrays)."""

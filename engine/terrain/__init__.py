@@ -1,11 +1,26 @@
 """Terrain: height queries batched over any number of points.
 
 Every terrain implements :class:`engine.terrain.base.Terrain` (``height`` and
-``normal`` on arrays of world x and z). 1-D profiles (constant along z) and 2-D
-height fields share that interface, and a game can supply its own terrain by
-implementing the same two methods.
+``normal`` on arrays of world x and z). 1-D profiles (constant along z, see
+:mod:`engine.terrain.profile`) and 2-D height fields share that interface, and
+a game can supply its own terrain by implementing the same two methods.
 """
 
 from engine.terrain.base import Terrain, foot_terrain_angle
+from engine.terrain.profile import (
+    HeightProfile,
+    flat_profile,
+    midpoint_displacement_profile,
+    profile_from_samples,
+    stairs_profile,
+)
 
-__all__ = ["Terrain", "foot_terrain_angle"]
+__all__ = [
+    "HeightProfile",
+    "Terrain",
+    "flat_profile",
+    "foot_terrain_angle",
+    "midpoint_displacement_profile",
+    "profile_from_samples",
+    "stairs_profile",
+]

@@ -1,0 +1,208 @@
+"""The method's Bézier curve shapes (GAIT_SPEC §8, §10, §11) as batched control points.
+
+Every builder returns control points ``(..., 3n+1, 2)`` for
+:mod:`engine.maths.bezier` (x = normalised time, y = value). Segment x
+handles sit at thirds of each segment, so ``x(t)`` is linear and Regula Falsi
+converges at once; the y values carry the shapes. Amplitudes broadcast over
+the leading (walker / leg) axes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from engine.maths.bezier import segment_count
+
+Array = np.ndarray
+
+HEEL_OFF_MAX_ANGLE = 1.2
+"""Foot angle to the ground at the end of heel-off for the longest stride, radians (fig. 6.5)."""
+
+HEEL_OFF_STRIDE = 1.8
+"""Stride length the heel-off curve is made for, metres."""
+
+SWING_HEEL_REFERENCE = 0.20
+"""Heel height above the terrain at swing start the heel-height curve is made for, metres."""
+
+_SINE_HANDLE = np.pi / 6.0  # quarter sine on [0, 1]: y'(0) = pi/2, handle at x = 1/3
+
+
+def chain(knots_x: Array, knots_y: Array, slopes: Array) -> Array:
+    """Hermite-style chain of cubic segments through knots with given slopes.
+
+    Args:
+        knots_x: ``(n+1,)`` increasing knot abscissae (shared by the batch).
+        knots_y: ``(..., n+1)`` knot values.
+        slopes: ``(..., n+1)`` dy/dx at each knot (shared at joins: smooth, collinear handles).
+
+    Returns:
+        ``(..., 3n+1, 2)`` control points.
+    """
+    knots_x = np.asarray(knots_x, dtype=float)
+    knots_y = np.asarray(knots_y, dtype=float)
+    slopes = np.broadcast_to(np.asarray(slopes, dtype=float), knots_y.shape)
+    n = knots_x.size - 1
+    batch = knots_y.shape[:-1]
+    pts = np.empty((*batch, 3 * n + 1, 2))
+    dx = np.diff(knots_x) / 3.0
+    pts[..., 0::3, 0] = knots_x
+    pts[..., 0::3, 1] = knots_y
+    pts[..., 1::3, 0] = knots_x[:-1] + dx
+    pts[..., 1::3, 1] = knots_y[..., :-1] + slopes[..., :-1] * dx
+    pts[..., 2::3, 0] = knots_x[1:] - dx
+    pts[..., 2::3, 1] = knots_y[..., 1:] - slopes[..., 1:] * dx
+    return pts
+
+
+def periodic_cosine(amplitude: Array, offset: Array | float = 0.0) -> Array:
+    """``offset - amplitude * cos(2 pi x)`` on x in [0, 1] as 4 segments (13 points).
+
+    Extremes at x = 0, 0.5 (and 1), neutral crossings at 0.25 and 0.75.
+    """
+    amplitude = np.asarray(amplitude, dtype=float)[..., None]
+    offset = np.asarray(offset, dtype=float)[..., None]
+    ys = offset + amplitude * np.array([-1.0, 0.0, 1.0, 0.0, -1.0])
+    slopes = amplitude * np.array([0.0, 2 * np.pi, 0.0, -2 * np.pi, 0.0])
+    return chain(np.linspace(0.0, 1.0, 5), ys, slopes)
+
+
+def pelvic_rotation_curve(amplitude_rad: Array) -> Array:
+    """Pelvic rotation over the left leg's cycle: extreme at each heel strike, neutral at mid-stance.
+
+    Negative (left hip forward) at left heel strike (x = 0), positive at right
+    heel strike (x = 0.5).
+    """
+    return periodic_cosine(amplitude_rad)
+
+
+def pelvic_list_curve(amplitude_rad: Array) -> Array:
+    """Pelvic list over the left leg's cycle: zero at heel strike, extreme at the end of double support.
+
+    Positive (right hip lower) after left heel strike, peaking at x = 0.12;
+    negative peaking at 0.62.
+    """
+    amplitude = np.asarray(amplitude_rad, dtype=float)[..., None]
+    xs = np.array([0.0, 0.12, 0.5, 0.62, 1.0])
+    ys = amplitude * np.array([0.0, 1.0, 0.0, -1.0, 0.0])
+    slopes = amplitude * np.array([5.0, 0.0, -5.0, 0.0, 5.0])
+    return chain(xs, ys, slopes)
+
+
+def pelvic_tilt_curve(amplitude_rad: Array) -> Array:
+    """Pelvic tilt (anterior positive): minimal at heel strikes, maximal at mid-stances (two cycles)."""
+    amplitude = np.asarray(amplitude_rad, dtype=float)[..., None]
+    ys = amplitude * np.array([-1.0, 1.0, -1.0, 1.0, -1.0])
+    return chain(np.linspace(0.0, 1.0, 5), ys, np.zeros(5))
+
+
+def heel_off_curve(stride_len: Array) -> Array:
+    """Foot angle to the ground over heel-off (x in [0, 1]), radians, >= 0 means heel up.
+
+    Fig. 6.5: rises slowly while the knee stays straight (to the phase's
+    middle), then faster, to 1.2 rad for a 1.8 m stride, scaled by
+    ``(stride / 1.8)^2``. One segment.
+    """
+    c = (np.asarray(stride_len, dtype=float) / HEEL_OFF_STRIDE) ** 2
+    ys = c[..., None] * HEEL_OFF_MAX_ANGLE * np.array([0.0, 0.0, 0.32, 1.0])
+    xs = np.broadcast_to(np.array([0.0, 1 / 3, 2 / 3, 1.0]), ys.shape)
+    return np.stack([xs, ys], axis=-1)
+
+
+def swing_forward_curve(shape: tuple[int, ...]) -> Array:
+    """Forward travel of the swing heel, fraction of the distance to go (fig. 6.6, Chung & Hahn).
+
+    Slow at both ends, fastest in the middle; one segment from (0, 0) to (1, 1).
+    """
+    pts = np.array([[0.0, 0.0], [1 / 3, 0.10], [2 / 3, 0.97], [1.0, 1.0]])
+    return np.broadcast_to(pts, (*shape, 4, 2)).copy()
+
+
+def ease_curve(shape: tuple[int, ...]) -> Array:
+    """Easing from (0, 0) to (1, 1) with zero slope at both ends (width, fig. 6.7; pelvis height)."""
+    pts = np.array([[0.0, 0.0], [1 / 3, 0.0], [2 / 3, 1.0], [1.0, 1.0]])
+    return np.broadcast_to(pts, (*shape, 4, 2)).copy()
+
+
+def pelvis_progression_curves(shape: tuple[int, ...], variation: float = 0.12) -> tuple[Array, Array]:
+    """The level-walking forward progression split in two (fig. 6.15, Chung & Hahn).
+
+    Returns ``(ds_to_ms, ms_to_ds)``: each from (0, 0) to (1, 1); the pelvis
+    is fastest in double support (slope ``1 + variation``) and slowest at
+    mid-stance (``1 - variation``).
+    """
+    fast, slow = 1.0 + variation, 1.0 - variation
+    a = np.array([[0.0, 0.0], [1 / 3, fast / 3], [2 / 3, 1 - slow / 3], [1.0, 1.0]])
+    b = np.array([[0.0, 0.0], [1 / 3, slow / 3], [2 / 3, 1 - fast / 3], [1.0, 1.0]])
+    return np.broadcast_to(a, (*shape, 4, 2)).copy(), np.broadcast_to(b, (*shape, 4, 2)).copy()
+
+
+def heel_height_curve(start_height: Array) -> Array:
+    """Swing heel height above the starting foothold's ground (fig. 6.10, Dadashi et al.), metres.
+
+    Three segments (10 points): up from the start to a plateau early in swing,
+    down through mid-swing, landing flat at 0. Made for a 0.2 m start and
+    multiplied by ``start_height / 0.2``.
+    """
+    c = np.asarray(start_height, dtype=float) / SWING_HEEL_REFERENCE
+    base = np.array([1.0, 1.2, 1.35, 1.35, 1.35, 0.95, 0.55, 0.15, 0.0, 0.0])
+    xs = np.array([0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.63, 0.76, 0.9, 1.0])
+    ys = c[..., None] * SWING_HEEL_REFERENCE * base
+    return np.stack([np.broadcast_to(xs, ys.shape), ys], axis=-1)
+
+
+def swing_rotation_curve(start_angle: Array, landing_angle: Array) -> Array:
+    """Swing foot pitch (toes up positive), radians, from its push-off angle to the landing angle.
+
+    Fig. 6.8's swing part (plantar flexion back to about neutral), scaled by
+    the actual push-off angle. One segment; points 2 and 3 set the landing,
+    which the uphill correction shifts (fig. 6.9).
+    """
+    s = np.asarray(start_angle, dtype=float)
+    land = np.broadcast_to(np.asarray(landing_angle, dtype=float), s.shape)
+    ys = np.stack([s, 0.15 * s, land, land], axis=-1)
+    xs = np.broadcast_to(np.array([0.0, 0.25, 0.6, 1.0]), ys.shape)
+    return np.stack([xs, ys], axis=-1)
+
+
+def raise_curve_at(points: Array, x: Array, lift: Array) -> Array:
+    """Raise a 3-segment curve around abscissa ``x`` keeping it smooth (GAIT_SPEC §8, fig. 6.11).
+
+    The lift goes to the inner join(s) of the segment holding ``x`` with
+    their neighbouring handles (so joins stay collinear); the curve's own
+    first and last points never move. In the middle segment the lift is split
+    between its two joins by where ``x`` lies. The joins are scaled so the
+    curve rises by ``lift`` exactly at ``x``.
+
+    Args:
+        points: ``(..., 10, 2)`` control points (3 segments).
+        x: ``(...)`` abscissae in [0, 1].
+        lift: ``(...)`` wanted rise at ``x``, >= 0.
+
+    Returns:
+        New control points, same shape.
+    """
+    points = np.asarray(points, dtype=float)
+    if segment_count(points) != 3:
+        raise ValueError(f"raise_curve_at: needs a 3-segment curve, got {points.shape[-2]} points")
+    x = np.asarray(x, dtype=float)
+    lift = np.asarray(lift, dtype=float)
+    j1, j2 = points[..., 3, 0], points[..., 6, 0]
+    x0, x3 = points[..., 0, 0], points[..., 9, 0]
+    seg = np.where(x < j1, 0, np.where(x < j2, 1, 2))
+    # Local parameter within the segment (x is linear in t for thirds-spaced handles).
+    lo = np.choose(seg, [x0, j1, j2])
+    hi = np.choose(seg, [j1, j2, x3])
+    t = np.clip((x - lo) / np.maximum(hi - lo, 1e-12), 0.0, 1.0)
+    rise_right = 3 * (1 - t) * t * t + t**3  # effect of lifting the segment's end join + handle
+    rise_left = (1 - t) ** 3 + 3 * (1 - t) ** 2 * t  # effect of lifting its start join + handle
+    w_left = np.where(seg == 0, 0.0, np.where(seg == 1, 1.0 - t, 1.0))
+    w_right = np.where(seg == 2, 0.0, np.where(seg == 1, t, 1.0))
+    effect = w_left * rise_left + w_right * rise_right
+    delta = lift / np.maximum(effect, 0.05)
+    # Amount added to join 1 (index 3) and join 2 (index 6), each with both neighbouring handles.
+    add1 = np.where(seg == 0, w_right, np.where(seg == 1, w_left, 0.0)) * delta
+    add2 = np.where(seg == 1, w_right, np.where(seg == 2, w_left, 0.0)) * delta
+    out = points.copy()
+    out[..., 2:5, 1] += add1[..., None]
+    out[..., 5:8, 1] += add2[..., None]
+    return out

@@ -1,0 +1,71 @@
+"""Analytic two-bone IK (GAIT_SPEC §9) for legs and arms, batched.
+
+The knee (elbow) lies in the plane through the root->target axis and the
+reference ("pole") vector ``k``, on ``k``'s side: the thigh makes the smallest
+possible angle with ``k``, which is the swivel the source's closed form
+(eq. 6.3-6.5) picks. The joint always bends toward ``k`` (never backwards),
+targets beyond reach give a straight limb pointing at the target, targets at
+the root or along ``k`` fall back to a fixed perpendicular, and nothing
+returns NaN.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from engine.maths.transforms import normalize
+
+Array = np.ndarray
+
+_EPS = 1e-9
+
+
+def solve_two_bone_ik(root: Array, target: Array, upper_len: Array, lower_len: Array,
+                      pole: Array) -> tuple[Array, Array, Array]:
+    """Middle-joint and end positions reaching for ``target``.
+
+    Args:
+        root: ``(..., 3)`` hip (shoulder) positions, any one space.
+        target: ``(..., 3)`` wanted ankle (wrist) positions, same space.
+        upper_len: ``(...)`` thigh (upper-arm) lengths, metres, > 0.
+        lower_len: ``(...)`` shin (forearm) lengths, metres, > 0.
+        pole: ``(..., 3)`` reference vectors; the middle joint bends toward them.
+
+    Returns:
+        ``(middle, end, hinge)``: knee positions ``(..., 3)``, reached ankle
+        positions ``(..., 3)`` (the target when reachable, else the nearest
+        point the limb reaches along root->target), and unit hinge axes
+        ``(..., 3)`` = ``normalize(pole_perp x axis)``, about which flexion is a
+        positive rotation of the lower bone relative to the upper.
+    """
+    root = np.asarray(root, dtype=float)
+    target = np.asarray(target, dtype=float)
+    l1 = np.asarray(upper_len, dtype=float)
+    l2 = np.asarray(lower_len, dtype=float)
+    to_target = target - root
+    dist = np.linalg.norm(to_target, axis=-1)
+    pole = np.asarray(pole, dtype=float)
+    axis = np.where((dist > _EPS)[..., None], to_target / np.maximum(dist, _EPS)[..., None],
+                    [0.0, -1.0, 0.0])
+    # Bend direction: the pole's part perpendicular to the axis (fallback: any perpendicular).
+    perp = pole - np.sum(pole * axis, axis=-1, keepdims=True) * axis
+    perp_len = np.linalg.norm(perp, axis=-1, keepdims=True)
+    helper = np.where(np.abs(axis[..., 1:2]) < 0.9, [0.0, 1.0, 0.0], [1.0, 0.0, 0.0])
+    fallback = np.cross(axis, np.cross(helper, axis))
+    bend = np.where(perp_len > 1e-6, perp / np.maximum(perp_len, _EPS), normalize(fallback))
+    reach_max = l1 + l2
+    reach_min = np.abs(l1 - l2) + 1e-6
+    d = np.clip(dist, reach_min, reach_max)
+    cos_a = np.clip((l1 * l1 + d * d - l2 * l2) / (2.0 * l1 * d), -1.0, 1.0)
+    sin_a = np.sqrt(1.0 - cos_a * cos_a)
+    middle = root + l1[..., None] * (cos_a[..., None] * axis + sin_a[..., None] * bend)
+    end = root + d[..., None] * axis
+    hinge = normalize(np.cross(bend, axis))
+    return middle, end, hinge
+
+
+def chain_angles(root: Array, middle: Array, end: Array) -> Array:
+    """Interior flexion at the middle joint, radians ``(...)`` (0 = straight)."""
+    u = normalize(middle - root)
+    v = normalize(end - middle)
+    return np.arccos(np.clip(np.sum(u * v, axis=-1), -1.0, 1.0))

@@ -1,0 +1,181 @@
+"""Leg phases (GAIT_SPEC §8): where each foot goes, phase by phase, batched over all legs.
+
+Feet are rigid: a foot's pose is its ankle position, its yaw (toe-out, about
++Y) and pitch (toes up, about the walker's right axis), plus the toe joint's
+bend. Heel and toe points are the rig's points carried by that pose. The
+stance phases pin a point to the ground (heel, whole foot, toes); the swing
+follows the step's four planned curves. Every function takes walker-frame
+arrays with leading axes ``(W, 2)`` (walker, left/right).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from engine.maths.bezier import y_at_x
+from gait_systems.kernels import curves
+from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE, PHASE_ENDS, PHASE_STARTS, SWING
+from gait_systems.kernels.frames import apply, yaw_pitch_matrix
+from gait_systems.kernels.ik import solve_two_bone_ik
+
+Array = np.ndarray
+
+TOE_RETURN = 0.2
+"""Fraction of swing over which the bent toes return to rest (spec §8)."""
+
+
+def foot_points(ankle_wf: Array, yaw: Array, pitch: Array, heel_off_ms: Array,
+                toe_off_ms: Array) -> tuple[Array, Array]:
+    """Heel and toe positions ``(..., 3)`` of feet posed at ``ankle_wf`` with ``yaw``/``pitch`` (rad)."""
+    rot = yaw_pitch_matrix(yaw, pitch)
+    return ankle_wf + apply(rot, heel_off_ms), ankle_wf + apply(rot, toe_off_ms)
+
+
+def heel_off_angle(stride_len: Array, u: Array) -> Array:
+    """Heel-rise angle of the foot to the ground at heel-off progress ``u`` in [0, 1], radians."""
+    return y_at_x(curves.heel_off_curve(stride_len), u)
+
+
+def heel_off_foot(toe_anchor_wf: Array, yaw: Array, anchor_pitch: Array, stride_len: Array, u: Array,
+                  toe_off_ms: Array) -> tuple[Array, Array, Array]:
+    """Foot in heel-off: toes pinned, heel raised along the stride-scaled curve.
+
+    Returns ``(ankle_wf, pitch, toe_bend)``; the toe joint bends by the heel
+    angle so the toes stay flat on the ground.
+    """
+    angle = heel_off_angle(stride_len, u)
+    pitch = anchor_pitch - angle
+    ankle = toe_anchor_wf - apply(yaw_pitch_matrix(yaw, pitch), toe_off_ms)
+    return ankle, pitch, angle
+
+
+def swing_heel(s: dict[str, Array], u: Array, hip_z_wf: Array) -> tuple[Array, Array, Array, Array]:
+    """Swing foot from its four curves at swing progress ``u`` in [0, 1] (fig. 6.6-6.10).
+
+    Args:
+        s: leg state rows (``swing_*``, ``foothold_*``) for the legs evaluated, leading shape ``(N,)``.
+        u: ``(N,)`` swing progress.
+        hip_z_wf: ``(N,)`` lateral position of the leg's hip line the foot passes at mid-swing.
+
+    Returns:
+        ``(heel_wf (N, 3), pitch (N,), yaw (N,), toe_bend (N,))``.
+    """
+    start, target = s["swing_start_wf"], s["foothold_wf"]
+    shape = u.shape
+    forward = y_at_x(curves.swing_forward_curve(shape), u)
+    ease = curves.ease_curve(shape)
+    first = u < 0.5
+    e = y_at_x(ease, np.where(first, 2.0 * u, 2.0 * u - 1.0))
+    z = np.where(first, start[:, 2] + (hip_z_wf - start[:, 2]) * e,
+                 hip_z_wf + (target[:, 2] - hip_z_wf) * e)
+    x = start[:, 0] + (target[:, 0] - start[:, 0]) * forward
+    y = s["swing_ground_y"] + y_at_x(s["swing_height"], u)
+    pitch = y_at_x(s["swing_rotation"], u)
+    turn = y_at_x(curves.ease_curve(shape), u)
+    yaw = s["swing_start_yaw"] + (s["foothold_yaw"] - s["swing_start_yaw"]) * turn
+    toe = s["swing_toe_bend"] * np.clip(1.0 - u / TOE_RETURN, 0.0, 1.0)
+    return np.stack([x, y, z], axis=-1), pitch, yaw, toe
+
+
+def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, stride_len: Array) -> None:
+    """Entry actions of legs that just crossed a boundary, at the exact boundary (in place).
+
+    The old phase is finished as if time were at its end, then the new one
+    records its anchor: loading response the landed heel and the landing
+    angle, mid-stance the ankle, heel-off the toes (and the stride its heel
+    curve uses), swing its start heel. ``s`` holds ``(W, 2, ...)`` leg arrays.
+    """
+    heel_off, toe_off = s["heel_off_ms"], s["toe_off_ms"]
+    land = crossed & (phase_new == LOADING)
+    if np.any(land):
+        pitch_end = s["swing_rotation"][..., -1, 1]
+        s["heel_anchor_wf"][land] = s["foothold_wf"][land]
+        s["foot_yaw"][land] = s["foothold_yaw"][land]
+        s["land_rel"][land] = (pitch_end - s["ground_pitch"])[land]
+        s["plan_pending"][land] = True
+    mid = crossed & (phase_new == MIDSTANCE)
+    if np.any(mid):
+        rot = yaw_pitch_matrix(s["foot_yaw"], s["ground_pitch"])
+        s["ankle_anchor_wf"][mid] = (s["heel_anchor_wf"] - apply(rot, heel_off))[mid]
+        s["anchor_pitch"][mid] = s["ground_pitch"][mid]
+    roll = crossed & (phase_new == HEEL_OFF)
+    if np.any(roll):
+        rot = yaw_pitch_matrix(s["foot_yaw"], s["anchor_pitch"])
+        s["toe_anchor_wf"][roll] = (s["ankle_anchor_wf"] + apply(rot, toe_off))[roll]
+        s["ho_stride"][roll] = np.broadcast_to(stride_len[:, None], roll.shape)[roll]
+    lift = crossed & (phase_new == SWING)
+    if np.any(lift):
+        ankle, pitch, angle = heel_off_foot(s["toe_anchor_wf"][lift], s["foot_yaw"][lift],
+                                            s["anchor_pitch"][lift], s["ho_stride"][lift],
+                                            np.ones(int(lift.sum())), toe_off[lift])
+        rot = yaw_pitch_matrix(s["foot_yaw"][lift], pitch)
+        s["swing_start_wf"][lift] = ankle + apply(rot, heel_off[lift])
+        s["swing_start_yaw"][lift] = s["foot_yaw"][lift]
+        s["swing_toe_bend"][lift] = angle
+        s["swing_ground_y"][lift] = s["heel_anchor_wf"][lift][:, 1]
+
+
+def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_z_wf: Array) -> None:
+    """Foot pose of every leg at leg phase time ``t`` ``(W, 2)`` (in place).
+
+    Writes ``ankle_target_wf``, ``foot_pitch``, ``foot_yaw``, ``toe_bend``,
+    ``heel_wf`` and ``toe_wf`` (the latter two for the pose the IK aims at).
+    """
+    heel_off, toe_off = s["heel_off_ms"], s["toe_off_ms"]
+    ankle, pitch, yaw = s["ankle_target_wf"], s["foot_pitch"], s["foot_yaw"]
+    toe_bend = s["toe_bend"]
+    u = (t - PHASE_STARTS[phase]) / (PHASE_ENDS[phase] - PHASE_STARTS[phase])
+    sel = phase == LOADING
+    if np.any(sel):
+        p = s["ground_pitch"][sel] + s["land_rel"][sel] * (1.0 - u[sel])
+        pitch[sel] = p
+        ankle[sel] = s["heel_anchor_wf"][sel] - apply(yaw_pitch_matrix(yaw[sel], p), heel_off[sel])
+        toe_bend[sel] = 0.0
+    sel = phase == MIDSTANCE
+    if np.any(sel):
+        pitch[sel] = s["anchor_pitch"][sel]
+        ankle[sel] = s["ankle_anchor_wf"][sel]
+        toe_bend[sel] = 0.0
+    sel = phase == HEEL_OFF
+    if np.any(sel):
+        a, p, bend = heel_off_foot(s["toe_anchor_wf"][sel], yaw[sel], s["anchor_pitch"][sel],
+                                   s["ho_stride"][sel], u[sel], toe_off[sel])
+        ankle[sel], pitch[sel], toe_bend[sel] = a, p, bend
+    sel = phase == SWING
+    if np.any(sel):
+        rows = {k: s[k][sel] for k in ("swing_start_wf", "foothold_wf", "swing_ground_y", "swing_height",
+                                      "swing_rotation", "swing_start_yaw", "foothold_yaw",
+                                      "swing_toe_bend")}
+        heel, p, y, bend = swing_heel(rows, u[sel], hip_z_wf[sel])
+        pitch[sel], yaw[sel], toe_bend[sel] = p, y, bend
+        ankle[sel] = heel - apply(yaw_pitch_matrix(y, p), heel_off[sel])
+    s["heel_wf"][...], s["toe_wf"][...] = foot_points(ankle, yaw, pitch, heel_off, toe_off)
+
+
+def solve_leg_ik(hip_wf: Array, ankle_target_wf: Array, foot_yaw: Array, thigh_len: Array,
+                 shin_len: Array) -> tuple[Array, Array, Array]:
+    """Two-bone IK of the legs with the horizontal reference turned by the foot's yaw (spec §9).
+
+    Args:
+        hip_wf, ankle_target_wf: ``(..., 3)`` hip joints and ankle targets.
+        foot_yaw: ``(...)`` foot yaw (the progression angle turns the reference vector).
+        thigh_len, shin_len: ``(...)`` bone lengths.
+
+    Returns:
+        ``(knee_wf, ankle_wf, hinge)`` as :func:`gait_systems.kernels.ik.solve_two_bone_ik`.
+    """
+    pole = np.stack([np.cos(foot_yaw), np.zeros_like(foot_yaw), -np.sin(foot_yaw)], axis=-1)
+    return solve_two_bone_ik(hip_wf, ankle_target_wf, thigh_len, shin_len, pole)
+
+
+def sagittal_leg_angles(hip_wf: Array, knee_wf: Array, ankle_wf: Array, foot_pitch: Array) -> Array:
+    """Hip flexion, knee flexion and ankle dorsiflexion ``(..., 3)`` in the walker's sagittal plane.
+
+    Radians: hip > 0 thigh forward of vertical, knee > 0 flexed, ankle > 0
+    dorsiflexed (foot toes-up relative to the perpendicular of the shin).
+    """
+    thigh = knee_wf - hip_wf
+    shin = ankle_wf - knee_wf
+    thigh_incl = np.arctan2(thigh[..., 0], -thigh[..., 1])
+    shin_incl = np.arctan2(shin[..., 0], -shin[..., 1])
+    return np.stack([thigh_incl, thigh_incl - shin_incl, foot_pitch - shin_incl], axis=-1)

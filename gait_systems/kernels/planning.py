@@ -1,0 +1,221 @@
+"""Per-step planning (GAIT_SPEC §8, §10), batched over the legs that plan this frame.
+
+Before a leg pushes off, its step is planned once: the next foothold (one
+step length ahead of the other foot, at the step width, toes out by the
+progression angle), the pelvis keys around the landing (mid-stance above the
+new foothold, double support by the search of
+:mod:`gait_systems.kernels.pelvis_search`), then the swing's curves with the
+uphill landing try and the terrain adaptation of
+:mod:`gait_systems.kernels.swing`. Legs plan during heel-off, each walker at
+its own offset in that window, so a crowd spreads the cost over frames.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from engine.maths.bezier import y_at_x
+from gait_systems.canonical import CANONICAL_INDEX
+from gait_systems.kernels.clock import LEG_OFFSETS
+from gait_systems.kernels.frames import apply, yaw_pitch_matrix, yaw_roll_pitch_matrix
+from gait_systems.kernels.legs import heel_off_foot
+from gait_systems.kernels.pelvis import key_time, pelvis_position
+from gait_systems.kernels.pelvis_search import HALF_SAMPLES, choose_double_support
+from gait_systems.kernels.swing import (
+    LANDING_PITCH,
+    SAMPLES,
+    adapt_swing_to_terrain,
+    build_swing_curves,
+    correct_uphill_landing,
+)
+
+Array = np.ndarray
+Ground = Callable[[Array, Array], Array]
+
+PLAN_WINDOW = (0.35, 0.55)
+"""Leg phase times between which a walker plans its leg's next step (its own offset inside)."""
+
+REACH_MARGIN = 0.995
+"""Share of thigh + shin the planned stance and landing legs may stretch to."""
+
+EASE_AT_LANDING = 0.85
+"""How much of a change of the double-support height the pelvis shows at heel strike and toe off."""
+
+THIGHS = [CANONICAL_INDEX["thigh.L"], CANONICAL_INDEX["thigh.R"]]
+SWING_START = 0.62
+SIDE = np.array([-1.0, 1.0])
+"""Lateral sign of the left and right leg (left is -Z)."""
+
+
+def pelvis_angles(curves: Array, tau: Array) -> Array:
+    """Pelvic rotation, list, tilt ``(N, S, 3)`` from the periodic curves ``(N, >=3, 13, 2)``."""
+    x = np.mod(tau, 1.0)
+    return np.moveaxis(y_at_x(curves[:, :3, None], x[:, None, :]), 1, -1)
+
+
+def hip_offsets(angles: Array, hip_rel_ms: Array) -> Array:
+    """Hip joint minus pelvis ``(N, S, 3)`` for pelvis angles ``(N, S, 3)`` and rest offsets ``(N, 3)``."""
+    rot = yaw_roll_pitch_matrix(angles[..., 0], angles[..., 1], -angles[..., 2])
+    return apply(rot, hip_rel_ms[:, None, :])
+
+
+def flat_foot(heel_wf: Array, yaw: Array, heel_off_ms: Array, toe_off_ms: Array,
+              ground: Ground) -> tuple[Array, Array, Array]:
+    """Ankle, toe and ground pitch of a foot put flat on the terrain with its heel at ``heel_wf``."""
+    level_toe = heel_wf + apply(yaw_pitch_matrix(yaw, np.zeros_like(yaw)), toe_off_ms - heel_off_ms)
+    g = ground(np.stack([heel_wf[:, 0], level_toe[:, 0]], 1), np.stack([heel_wf[:, 2], level_toe[:, 2]], 1))
+    run = np.maximum(np.hypot(level_toe[:, 0] - heel_wf[:, 0], level_toe[:, 2] - heel_wf[:, 2]), 1e-6)
+    pitch = np.arctan2(g[:, 1] - g[:, 0], run)
+    rot = yaw_pitch_matrix(yaw, pitch)
+    ankle = heel_wf - apply(rot, heel_off_ms)
+    return ankle, ankle + apply(rot, toe_off_ms), pitch
+
+
+def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
+               ground: Ground) -> None:
+    """Plan the next step of leg ``legs[i]`` of walker ``walkers[i]`` (writes into ``s`` in place).
+
+    Args:
+        s: pool arrays (full rows, indexed by walker).
+        walkers: ``(N,)`` walker rows.
+        legs: ``(N,)`` 0 (left) or 1 (right).
+        eff: effective parameters ``(N,)`` each, scaled to the walker's leg:
+            ``step``, ``width``, ``fpa`` (rad), ``offset``, ``lateral``, ``vertical``,
+            ``height`` (hip height at mid-stance above the ground), ``knee_lift``,
+            ``weights`` ``(N, 3)``.
+        ground: terrain heights at walker-frame ``(x, z)`` of shape ``(N, ...)``.
+    """
+    n = walkers.size
+    w, leg, other = walkers, legs, 1 - legs
+    side = SIDE[leg]
+    tau = s["tau"][w]
+    t_leg = np.mod(tau + LEG_OFFSETS[leg], 1.0)
+    tau_land = tau + (1.0 - t_leg)
+    k_ds = np.rint(4.0 * tau_land).astype(np.int64)
+    heel_off, toe_off = s["heel_off_ms"][w, leg], s["toe_off_ms"][w, leg]
+    heel_off_o, toe_off_o = s["heel_off_ms"][w, other], s["toe_off_ms"][w, other]
+    thigh, shin = s["thigh_len"][w, leg], s["shin_len"][w, leg]
+
+    # 1. Next foothold and its pelvis keys.
+    hold_other = s["foothold_wf"][w, other]
+    new_x = hold_other[:, 0] + eff["step"]
+    new_z = side * 0.5 * eff["width"]
+    new_y = ground(new_x[:, None], new_z[:, None])[:, 0]
+    hold_new = np.stack([new_x, new_y, new_z], axis=1)
+    yaw_new = -side * eff["fpa"]
+    keys = s["keys"][w].copy()
+    rows = np.arange(n)
+    ms_other = keys[rows, np.mod(k_ds - 1, 8)]
+    ground_other = hold_other[:, 1]
+    ds_y = ms_other[:, 1] - eff["vertical"] + np.minimum(new_y - ground_other, 0.0)
+    ms_new = np.stack([new_x + eff["offset"], new_y + eff["height"], side * 0.5 * eff["lateral"]], 1)
+    keys[rows, np.mod(k_ds, 8)] = np.stack([0.5 * (ms_other[:, 0] + ms_new[:, 0]), ds_y,
+                                            np.zeros(n)], 1)
+    keys[rows, np.mod(k_ds + 1, 8)] = ms_new
+
+    # 2. Double-support search: stance foot of both halves at 25 + 25 samples.
+    half = np.linspace(0.0, 1.0, HALF_SAMPLES, endpoint=False)
+    tau_ms_other = key_time(k_ds - 1)
+    tau_s = tau_ms_other[:, None] + 0.25 * np.concatenate([half, 1.0 + np.linspace(0, 1, HALF_SAMPLES)])
+    yaw_o = s["foothold_yaw"][w, other]
+    ankle_o, toe_o, pitch_o = flat_foot(hold_other, yaw_o, heel_off_o, toe_off_o, ground)
+    u_ho = (0.25 * half / 0.31)[None, :]
+    stride = np.repeat((2.0 * eff["step"])[:, None], HALF_SAMPLES, 1)
+    ankle1, pitch1, _ = heel_off_foot(toe_o[:, None], yaw_o[:, None], pitch_o[:, None], stride,
+                                      np.broadcast_to(u_ho, stride.shape), toe_off_o[:, None])
+    ankle_n, _, pitch_n = flat_foot(hold_new, yaw_new, heel_off, toe_off, ground)
+    stance = {
+        "ankle_wf": np.concatenate([ankle1, np.repeat(ankle_n[:, None], HALF_SAMPLES, 1)], 1),
+        "foot_pitch": np.concatenate([pitch1, np.repeat(pitch_n[:, None], HALF_SAMPLES, 1)], 1),
+        "foot_yaw": np.concatenate([np.repeat(yaw_o[:, None], HALF_SAMPLES, 1),
+                                    np.repeat(yaw_new[:, None], HALF_SAMPLES, 1)], 1),
+        "thigh_len": np.concatenate([np.repeat(s["thigh_len"][w, other][:, None], HALF_SAMPLES, 1),
+                                     np.repeat(thigh[:, None], HALF_SAMPLES, 1)], 1),
+        "shin_len": np.concatenate([np.repeat(s["shin_len"][w, other][:, None], HALF_SAMPLES, 1),
+                                    np.repeat(shin[:, None], HALF_SAMPLES, 1)], 1),
+    }
+    curves_now = s["curves"][w]
+    angles = pelvis_angles(curves_now, tau_s)
+    hip_rel = s["rest_rel_ms"][w][:, THIGHS]
+    offs = np.concatenate([hip_offsets(angles[:, :HALF_SAMPLES], hip_rel[rows, other]),
+                           hip_offsets(angles[:, HALF_SAMPLES:], hip_rel[rows, leg])], 1)
+    keys[rows, np.mod(k_ds, 8), 0] = choose_double_support(keys, k_ds, stance, offs, eff["weights"])
+
+    # 3. Keep both legs in reach around the landing: lower the minimum (and the new maximum) if needed.
+    reach_l = (thigh + shin) * REACH_MARGIN
+    reach_o = (s["thigh_len"][w, other] + s["shin_len"][w, other]) * REACH_MARGIN
+    ms_hip = ms_new + hip_offsets(pelvis_angles(curves_now, key_time(k_ds + 1)[:, None]),
+                                  hip_rel[rows, leg])[:, 0]
+    keys[rows, np.mod(k_ds + 1, 8), 1] -= np.maximum(_excess(ms_hip, ankle_n, reach_l), 0.0)
+    land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
+    push_ankle, _, _ = heel_off_foot(toe_o, yaw_o, pitch_o, 2.0 * eff["step"], np.ones(n), toe_off_o)
+    lower_double_support_for_reach(keys, k_ds, curves_now, hip_rel[rows, leg], hip_rel[rows, other],
+                                   land_ankle, push_ankle, reach_l, reach_o)
+
+    # 4. The swing: curves, uphill landing try, adaptation to terrain at 50 samples.
+    ankle_end, pitch_start, bend = heel_off_foot(
+        s["toe_anchor_wf"][w, leg], s["foot_yaw"][w, leg], s["anchor_pitch"][w, leg],
+        s["ho_stride"][w, leg], np.ones(n), toe_off)
+    start_heel = ankle_end + apply(yaw_pitch_matrix(s["foot_yaw"][w, leg], pitch_start), heel_off)
+    ground_start = s["heel_anchor_wf"][w, leg, 1]
+    height, rotation = build_swing_curves(start_heel[:, 1], ground_start, new_y, pitch_start,
+                                          eff["knee_lift"])
+    raw = height.copy()
+    u = np.linspace(1.0 / SAMPLES, 1.0, SAMPLES)
+    tau_sw = tau_land[:, None] - (1.0 - SWING_START) * (1.0 - u)[None, :]
+    hip_sw = (pelvis_position(tau_sw, keys[:, None]) +
+              hip_offsets(pelvis_angles(curves_now, tau_sw), hip_rel[rows, leg]))
+    rotation = correct_uphill_landing(rotation, hip_sw[:, -1], hold_new, yaw_new, thigh, shin,
+                                      heel_off, toe_off, ground)
+    swing_rows = {
+        "swing_start_wf": start_heel, "foothold_wf": hold_new, "swing_ground_y": ground_start,
+        "swing_height": height, "swing_rotation": rotation,
+        "swing_start_yaw": s["foot_yaw"][w, leg], "foothold_yaw": yaw_new, "swing_toe_bend": bend,
+    }
+    height = adapt_swing_to_terrain(swing_rows, hip_sw, u, hip_rel[rows, leg, 2], thigh, shin,
+                                    heel_off, toe_off, ground)
+    s["keys"][w] = keys
+    s["foothold_wf"][w, leg] = hold_new
+    s["foothold_yaw"][w, leg] = yaw_new
+    s["swing_height"][w, leg] = height
+    s["swing_height_raw"][w, leg] = raw
+    s["swing_rotation"][w, leg] = rotation
+    s["plan_pending"][w, leg] = False
+
+
+def lower_double_support_for_reach(keys: Array, k_ds: Array, curves: Array, hip_rel_landing: Array,
+                                   hip_rel_trailing: Array, land_ankle_wf: Array, push_ankle_wf: Array,
+                                   reach_landing: Array, reach_trailing: Array) -> None:
+    """Lower double-support keys ``k_ds`` (in place on ``keys`` ``(N, 8, 3)``) so both legs reach.
+
+    The landing leg must reach its ankle at heel strike (0.06 cycles before the
+    key) and the trailing leg its ankle at toe off (0.06 after); the vertical
+    minimum comes down by what is missing (the spec lowers it for lower
+    footholds; this also covers long steps on level ground).
+
+    Args:
+        keys: pelvis key rings, modified in place.
+        k_ds: ``(N,)`` double-support key numbers.
+        curves: ``(N, >=3, 13, 2)`` pelvis rotation curves.
+        hip_rel_landing, hip_rel_trailing: ``(N, 3)`` rest hip offsets from the pelvis.
+        land_ankle_wf, push_ankle_wf: ``(N, 3)`` ankle at heel strike / at toe off.
+        reach_landing, reach_trailing: ``(N,)`` allowed hip-ankle distances.
+    """
+    rows = np.arange(keys.shape[0])
+    tau_land = key_time(k_ds) - 0.06
+    times = np.stack([tau_land, tau_land + 0.12], axis=1)
+    hips_at = pelvis_position(times, keys[:, None]) + np.stack([
+        hip_offsets(pelvis_angles(curves, times[:, :1]), hip_rel_landing)[:, 0],
+        hip_offsets(pelvis_angles(curves, times[:, 1:]), hip_rel_trailing)[:, 0]], axis=1)
+    excess = np.maximum(_excess(hips_at[:, 0], land_ankle_wf, reach_landing),
+                        _excess(hips_at[:, 1], push_ankle_wf, reach_trailing))
+    keys[rows, np.mod(k_ds, 8), 1] -= np.maximum(excess, 0.0) / EASE_AT_LANDING
+
+
+def _excess(hip_wf: Array, ankle_wf: Array, reach: Array) -> Array:
+    """Height ``(N,)`` by which the hips must come down so ``ankle_wf`` is within ``reach`` of them."""
+    d = ankle_wf - hip_wf
+    horiz2 = d[:, 0] ** 2 + d[:, 2] ** 2
+    return -d[:, 1] - np.sqrt(np.maximum(reach**2 - horiz2, 0.0))

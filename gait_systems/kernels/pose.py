@@ -1,0 +1,58 @@
+"""Pose output: posed canonical joints to world matrices (batched over walkers)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gait_systems.canonical import CANONICAL_INDEX as CJ
+from gait_systems.kernels.frames import apply, frame_delta, yaw_pitch_matrix
+
+Array = np.ndarray
+
+
+def pose_legs(pos: Array, rot: Array, knee: Array, ankle: Array, hinge: Array, foot_yaw: Array,
+              foot_pitch: Array, toe_bend: Array, rest_rel: Array, rest_dirs: Array,
+              knee_axis: Array) -> None:
+    """Write thigh, shin, foot and toe joints into ``pos``/``rot`` (in place; hips row set).
+
+    Args:
+        pos, rot: ``(W, 21, 3)`` / ``(W, 21, 3, 3)`` walker-frame joints and deltas.
+        knee, ankle, hinge: ``(W, 2, 3)`` IK results.
+        foot_yaw, foot_pitch, toe_bend: ``(W, 2)`` radians.
+        rest_rel: ``(W, 21, 3)`` rest positions relative to the hips.
+        rest_dirs: ``(W, 2, 4, 3)`` rest bone directions; knee_axis ``(W, 2, 3)`` rest knee hinges.
+    """
+    hips = CJ["hips"]
+    for side in (0, 1):
+        sfx = "LR"[side]
+        th, sh, ft, to = (CJ[f"{n}.{sfx}"] for n in ("thigh", "shin", "foot", "toe"))
+        pos[:, th] = pos[:, hips] + apply(rot[:, hips], rest_rel[:, th] - rest_rel[:, hips])
+        pos[:, sh] = knee[:, side]
+        pos[:, ft] = ankle[:, side]
+        rot[:, th] = frame_delta(rest_dirs[:, side, 0], knee_axis[:, side], knee[:, side] - pos[:, th],
+                                 hinge[:, side])
+        rot[:, sh] = frame_delta(rest_dirs[:, side, 1], knee_axis[:, side], ankle[:, side] - knee[:, side],
+                                 hinge[:, side])
+        rot[:, ft] = yaw_pitch_matrix(foot_yaw[:, side], foot_pitch[:, side])
+        pos[:, to] = ankle[:, side] + apply(rot[:, ft], rest_rel[:, to] - rest_rel[:, ft])
+        rot[:, to] = yaw_pitch_matrix(foot_yaw[:, side], foot_pitch[:, side] + toe_bend[:, side])
+
+
+def canonical_world_matrices(pos_wf: Array, rot_wf: Array, rest_rot_ms: Array, origin_ws: Array,
+                             heading: Array) -> Array:
+    """World matrices ``(W, 21, 4, 4)`` of the canonical joints.
+
+    ``G = [Ry(heading) @ delta @ rest_rot | Ry(heading) @ p_wf + origin]``.
+
+    Args:
+        pos_wf: ``(W, 21, 3)`` joint positions, walker frame.
+        rot_wf: ``(W, 21, 3, 3)`` delta rotations, walker frame.
+        rest_rot_ms: ``(W, 21, 3, 3)`` rest global linear parts.
+        origin_ws: ``(W, 3)`` walker frame origins; heading ``(W,)`` radians.
+    """
+    turn = yaw_pitch_matrix(heading, np.zeros_like(heading))[:, None]
+    out = np.zeros((*pos_wf.shape[:2], 4, 4))
+    out[..., :3, :3] = turn @ rot_wf @ rest_rot_ms
+    out[..., :3, 3] = apply(turn, pos_wf) + origin_ws[:, None]
+    out[..., 3, 3] = 1.0
+    return out

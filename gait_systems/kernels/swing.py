@@ -1,0 +1,128 @@
+"""Swing planning before each step (GAIT_SPEC §8): curves, uphill landing, terrain adaptation.
+
+All functions are batched over ``N`` planned steps (one leg of one walker
+each) and take a ``ground`` callable returning terrain heights for
+walker-frame ``(x, z)`` arrays of shape ``(N, S)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from gait_systems.kernels import curves
+from gait_systems.kernels.frames import apply, yaw_pitch_matrix
+from gait_systems.kernels.legs import foot_points, solve_leg_ik, swing_heel
+
+Array = np.ndarray
+Ground = Callable[[Array, Array], Array]
+
+SAMPLES = 50
+"""Samples of the simulated step (spec §8)."""
+
+ADAPT_PASSES = 4
+"""Raise passes: each raises the curve where the simulated step misses most."""
+
+LANDING_PITCH = 0.12
+"""Foot pitch above the ground at heel strike on level ground, radians (heel first)."""
+
+CLEARANCE = 0.008
+"""Least height of heel and toe above the terrain the adaptation leaves, metres."""
+
+
+def build_swing_curves(start_heel_y: Array, ground_start_y: Array, ground_end_y: Array,
+                       start_pitch: Array, knee_lift: Array) -> tuple[Array, Array]:
+    """Heel-height ``(N, 10, 2)`` and foot-rotation ``(N, 4, 2)`` curves of a step before adaptation.
+
+    The height curve starts at the actual heel height above the starting
+    foothold, gets the knee-lift bump at mid-swing, and has the terrain
+    difference to the next foothold added as a ramp ``x * h`` (keeps shape,
+    ends and collinearity). The rotation curve goes from the push-off pitch to
+    :data:`LANDING_PITCH`.
+    """
+    height = curves.heel_height_curve(np.maximum(start_heel_y - ground_start_y, 0.02))
+    height = curves.raise_curve_at(height, np.full(height.shape[0], 0.5), knee_lift)
+    height[..., 1] += height[..., 0] * (ground_end_y - ground_start_y)[:, None]
+    rotation = curves.swing_rotation_curve(start_pitch, np.full_like(start_pitch, LANDING_PITCH))
+    return height, rotation
+
+
+def correct_uphill_landing(rotation: Array, hip_land_wf: Array, target_heel_wf: Array, yaw: Array,
+                           thigh_len: Array, shin_len: Array, heel_off_ms: Array, toe_off_ms: Array,
+                           ground: Ground) -> Array:
+    """Try the landing (fig. 6.9): if the foot would cut into the slope, turn the landing up.
+
+    The leg is put at the target by IK from the hip at heel strike; when the
+    foot-terrain angle of the landed foot is negative, the rotation curve's
+    last two control points are shifted by that angle so the foot lands
+    parallel to the terrain.
+
+    Returns:
+        Corrected rotation curves ``(N, 4, 2)``.
+    """
+    pitch = rotation[:, -1, 1]
+    ankle_target = target_heel_wf - apply(yaw_pitch_matrix(yaw, pitch), heel_off_ms)
+    _, ankle, _ = solve_leg_ik(hip_land_wf, ankle_target, yaw, thigh_len, shin_len)
+    heel, toe = foot_points(ankle, yaw, pitch, heel_off_ms, toe_off_ms)
+    g = ground(np.stack([heel[:, 0], toe[:, 0]], 1), np.stack([heel[:, 2], toe[:, 2]], 1))
+    run = np.maximum(np.hypot(toe[:, 0] - heel[:, 0], toe[:, 2] - heel[:, 2]), 1e-6)
+    angle = np.arctan2(toe[:, 1] - heel[:, 1], run) - np.arctan2(g[:, 1] - g[:, 0], run)
+    out = rotation.copy()
+    out[:, 2:, 1] -= np.minimum(angle, 0.0)[:, None]
+    return out
+
+
+def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_z_wf: Array,
+                           thigh_len: Array, shin_len: Array, heel_off_ms: Array, toe_off_ms: Array,
+                           ground: Ground) -> Array:
+    """Raise the heel-height curve where the simulated step is out of reach or under ground.
+
+    Simulates the step at the sample progresses ``u`` ``(S,)`` with the hip
+    positions ``hip_wf`` ``(N, S, 3)`` the pelvis plan gives: wherever the
+    wanted ankle is beyond thigh + shin, the curve is raised by what brings it
+    into reach; then wherever heel or toe is below the terrain (plus
+    :data:`CLEARANCE`), by the depth. Each pass raises at the worst sample
+    (spec fig. 6.11 keeps it smooth); the last sample (the landing) is fixed.
+
+    Args:
+        rows: swing rows for :func:`gait_systems.kernels.legs.swing_heel`,
+            leading shape ``(N,)``; ``rows["swing_height"]`` is the curve adapted.
+        hip_wf: ``(N, S, 3)`` hip joint positions at the samples.
+        u: ``(S,)`` swing progress of the samples.
+        hip_z_wf: ``(N,)`` lateral hip line.
+        thigh_len, shin_len: ``(N,)``.
+        heel_off_ms, toe_off_ms: ``(N, 3)``.
+        ground: terrain heights for walker-frame ``(x, z)``.
+
+    Returns:
+        The adapted heel-height curves ``(N, 10, 2)``.
+    """
+    n, s = hip_wf.shape[:2]
+    rep = {k: np.repeat(v, s, axis=0) for k, v in rows.items()}
+    uu = np.tile(u, n)
+    reach = (thigh_len + shin_len)[:, None] * 0.999
+    height = rows["swing_height"].copy()
+    for _ in range(ADAPT_PASSES):
+        rep["swing_height"] = np.repeat(height, s, axis=0)
+        heel, pitch, yaw, _ = swing_heel(rep, uu, np.repeat(hip_z_wf, s))
+        rot = yaw_pitch_matrix(yaw, pitch)
+        ankle = heel - apply(rot, np.repeat(heel_off_ms, s, axis=0))
+        toe = ankle + apply(rot, np.repeat(toe_off_ms, s, axis=0))
+        ankle, heel, toe = (a.reshape(n, s, 3) for a in (ankle, heel, toe))
+        d = ankle - hip_wf
+        horiz2 = d[..., 0] ** 2 + d[..., 2] ** 2
+        # Lift that brings the ankle to the reach sphere (0 when inside, or when no lift can).
+        vertical_ok = np.sqrt(np.maximum(reach**2 - horiz2, 0.0))
+        reach_lift = np.where(horiz2 < reach**2, np.maximum(-d[..., 1] - vertical_ok, 0.0), 0.0)
+        g_heel = ground(heel[..., 0], heel[..., 2])
+        g_toe = ground(toe[..., 0], toe[..., 2])
+        ground_lift = np.maximum(np.maximum(g_heel - heel[..., 1], g_toe - toe[..., 1]) + CLEARANCE, 0.0)
+        lift = np.maximum(reach_lift, ground_lift)
+        lift[:, -3:] = 0.0  # the landing stays where it is planned
+        worst = np.argmax(lift, axis=1)
+        amount = lift[np.arange(n), worst]
+        if not np.any(amount > 1e-4):
+            break
+        height = curves.raise_curve_at(height, u[worst], amount)
+    return height

@@ -1,0 +1,215 @@
+"""Walking parameters (GAIT_SPEC §12), their ranges, and the speed that drives them.
+
+:class:`GaitParams` holds every parameter of spec §12. Lengths are given for
+the reference leg (:data:`REFERENCE_LEG_LENGTH`, hip joint height above the
+sole of a 1.75 m adult); a walker scales them by its own leg length ``L``
+(lengths by ``L / L_ref``, durations by ``sqrt(L / L_ref)``, so a child walks
+with the same Froude number as the adult: same look, shorter and quicker
+steps). Angles are degrees (what the sliders show); kernels convert.
+
+**Speed and the explicit fields.** ``speed`` is the top-level control:
+:meth:`GaitParams.for_speed` derives every speed-dependent field from it
+(step length and cadence from the walk ratio 0.0065 m per step/min, step
+width, pelvis vertical and lateral displacement from Orendurff et al. 2004,
+pelvis height, arm swing), then applies explicit overrides. The fields are
+what the walker actually uses: its forward speed is always
+``2 * step_length / cycle_duration`` (scaled), and ``speed`` records the
+value the fields were derived for. Presets (``presets/*.json``) are a speed
+plus overrides, so :func:`preset_for_speed` re-derives a preset at any speed.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass, fields, replace
+from pathlib import Path
+
+REFERENCE_LEG_LENGTH = 0.92
+"""Hip-joint height above the sole (m) the length parameters are written for."""
+
+WALK_RATIO = 0.0065
+"""Step length / cadence, m per (step/min) (Terrier & Schutz 2003)."""
+
+_RANGES: dict[str, tuple[float, float]] = {
+    "speed": (0.3, 2.2),
+    "pelvis_rotation": (0.0, 15.0),
+    "pelvis_list": (0.0, 12.0),
+    "pelvis_tilt": (0.0, 10.0),
+    "pelvis_lateral": (0.0, 0.15),
+    "pelvis_vertical": (0.0, 0.10),
+    "max_pelvis_height": (0.85, 1.0),
+    "trunk_lean": (-10.0, 30.0),
+    "pelvis_midstance_offset": (-0.15, 0.25),
+    "step_length": (0.15, 1.0),
+    "step_width": (0.0, 0.35),
+    "foot_progression_angle": (-10.0, 30.0),
+    "knee_lift": (0.0, 0.25),
+    "cycle_duration": (0.7, 2.5),
+    "shoulder_swing": (0.0, 70.0),
+    "elbow_swing": (0.0, 60.0),
+    "arm_spread": (0.0, 45.0),
+    "max_elbow_extension": (0.0, 90.0),
+    "weight_hip": (0.0, 10.0),
+    "weight_knee": (0.0, 10.0),
+    "weight_ankle": (0.0, 10.0),
+}
+
+
+@dataclass(frozen=True)
+class GaitParams:
+    """Every walking parameter of GAIT_SPEC §12 (ranges: :func:`param_ranges`).
+
+    Attributes:
+        speed: top-level walking speed the other fields were derived for, m/s
+            (reference leg).
+        pelvis_rotation: pelvic rotation amplitude (horizontal plane), +- degrees.
+        pelvis_list: pelvic list / obliquity amplitude (frontal plane), +- degrees.
+        pelvis_tilt: pelvic tilt amplitude (sagittal plane), +- degrees.
+        pelvis_lateral: lateral pelvis displacement, peak-to-peak metres.
+        pelvis_vertical: vertical pelvis displacement, peak-to-peak metres.
+        max_pelvis_height: hip height at mid-stance as a fraction of the
+            standing (rest) hip height above the sole.
+        trunk_lean: forward trunk lean, degrees (negative leans back).
+        pelvis_midstance_offset: pelvis forward position at mid-stance relative
+            to the stance heel, metres.
+        step_length: heel-to-heel distance of one step, metres (stride = 2 steps).
+        step_width: distance between the lines through the two heels, metres.
+        foot_progression_angle: toe-out angle of each foot, degrees (turns the
+            IK reference vector too).
+        knee_lift: extra swing-heel height at mid-swing, metres.
+        cycle_duration: duration of one gait cycle (stride), seconds.
+        shoulder_swing: shoulder flexion/extension swing, peak-to-peak degrees.
+        elbow_swing: elbow flexion swing, peak-to-peak degrees.
+        arm_spread: arm abduction away from the body, degrees.
+        max_elbow_extension: the elbow never straightens beyond this flexion, degrees.
+        weight_hip: weight of hip angular acceleration in the pelvis search.
+        weight_knee: weight of knee angular acceleration in the pelvis search.
+        weight_ankle: weight of ankle angular acceleration in the pelvis search.
+    """
+
+    speed: float = 1.3
+    pelvis_rotation: float = 4.0
+    pelvis_list: float = 4.0
+    pelvis_tilt: float = 2.0
+    pelvis_lateral: float = 0.050
+    pelvis_vertical: float = 0.040
+    max_pelvis_height: float = 0.98
+    trunk_lean: float = 3.0
+    pelvis_midstance_offset: float = 0.06
+    step_length: float = 0.71
+    step_width: float = 0.10
+    foot_progression_angle: float = 7.0
+    knee_lift: float = 0.03
+    cycle_duration: float = 1.10
+    shoulder_swing: float = 30.0
+    elbow_swing: float = 20.0
+    arm_spread: float = 6.0
+    max_elbow_extension: float = 12.0
+    weight_hip: float = 1.0
+    weight_knee: float = 1.0
+    weight_ankle: float = 0.5
+
+    @classmethod
+    def for_speed(cls, speed: float, **overrides: float) -> GaitParams:
+        """Parameters derived from a walking speed (m/s, reference leg), then ``overrides``.
+
+        Cadence from the walk ratio: ``v = WALK_RATIO * cadence^2 / 60``;
+        pelvis vertical / lateral peak-to-peak interpolate Orendurff et al.
+        2004 (2.7 / 7.0 cm at 0.7 m/s, 4.8 / 3.9 cm at 1.6 m/s); step width and
+        arm swing rise with speed; the pelvis maximum height is lowered as the
+        step lengthens so the legs still reach.
+
+        Raises:
+            ValueError: speed or an override out of range, or an unknown override name.
+        """
+        check_value("speed", speed)
+        v = float(speed)
+        cadence = math.sqrt(60.0 * v / WALK_RATIO)
+        step = WALK_RATIO * cadence
+        k = (v - 0.7) / 0.9
+        derived = {
+            "speed": v,
+            "step_length": step,
+            "cycle_duration": 120.0 / cadence,
+            "pelvis_vertical": _clip("pelvis_vertical", 0.027 + 0.021 * k),
+            "pelvis_lateral": _clip("pelvis_lateral", 0.070 - 0.031 * k),
+            "step_width": _clip("step_width", 0.09 + 0.02 * k),
+            "max_pelvis_height": _clip("max_pelvis_height", 0.990 - 0.015 * max(k, 0.0)),
+            "shoulder_swing": _clip("shoulder_swing", 18.0 + 16.0 * k),
+            "elbow_swing": _clip("elbow_swing", 12.0 + 12.0 * k),
+            "pelvis_rotation": _clip("pelvis_rotation", 3.0 + 2.0 * k),
+        }
+        unknown = sorted(set(overrides) - set(_RANGES))
+        if unknown:
+            raise ValueError(f"GaitParams.for_speed: unknown parameter(s) {unknown}")
+        params = replace(cls(), **derived)
+        params = replace(params, **{key: float(val) for key, val in overrides.items()})
+        params.validate()
+        return params
+
+    def validate(self) -> None:
+        """Raise ``ValueError`` naming the first field outside its range (or not finite)."""
+        for f in fields(self):
+            check_value(f.name, getattr(self, f.name))
+
+    def to_dict(self) -> dict[str, float]:
+        """Field name -> value."""
+        return asdict(self)
+
+
+def _clip(name: str, value: float) -> float:
+    low, high = _RANGES[name]
+    return min(max(value, low), high)
+
+
+def check_value(name: str, value: float) -> None:
+    """Raise ``ValueError`` if ``value`` is not finite or outside ``param_ranges()[name]``."""
+    low, high = _RANGES[name]
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"gait parameter {name!r} = {value!r} is not a number") from None
+    if not (math.isfinite(v) and low <= v <= high):
+        raise ValueError(f"gait parameter {name!r} = {value!r} is outside its range [{low}, {high}]")
+
+
+def param_ranges() -> dict[str, tuple[float, float]]:
+    """Field name -> (low, high) allowed values (units as in :class:`GaitParams`)."""
+    return dict(_RANGES)
+
+
+PRESET_DIR = Path(__file__).resolve().parent / "presets"
+
+
+def load_presets(folder: Path = PRESET_DIR) -> dict[str, GaitParams]:
+    """Read every ``*.json`` preset (``{"speed": v, "overrides": {...}}``) in ``folder``.
+
+    Raises:
+        ValueError: a file that is not valid JSON, lacks ``speed``, or holds a
+            bad value (the message names the file).
+    """
+    return {name: GaitParams.for_speed(spec["speed"], **spec["overrides"])
+            for name, spec in _read_preset_files(folder).items()}
+
+
+def _read_preset_files(folder: Path) -> dict[str, dict]:
+    out: dict[str, dict] = {}
+    for path in sorted(Path(folder).glob("*.json")):
+        try:
+            data = json.loads(path.read_text(encoding="utf-8"))
+            speed = data["speed"]
+            overrides = dict(data.get("overrides", {}))
+            GaitParams.for_speed(speed, **overrides)
+        except (json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
+            raise ValueError(f"gait preset {path}: {exc}") from None
+        out[path.stem] = {"speed": speed, "overrides": overrides}
+    return out
+
+
+def preset_for_speed(name: str, speed: float) -> GaitParams:
+    """The preset ``name`` re-derived at ``speed`` (its overrides kept)."""
+    specs = _read_preset_files(PRESET_DIR)
+    if name not in specs:
+        raise KeyError(f"no gait preset {name!r}; presets are {sorted(specs)}")
+    return GaitParams.for_speed(speed, **specs[name]["overrides"])

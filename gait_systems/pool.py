@@ -1,0 +1,156 @@
+"""Structure-of-arrays state of every walker of one esper world.
+
+One :class:`WalkerPool` per world holds the hot per-walker state as numpy
+arrays with the walker axis first (``pool.a["name"][:pool.count]``); an
+entity holds only its slot (:class:`gait_systems.components.Walker`).
+Despawning moves the last walker into the freed slot, so the live walkers
+are always the first ``count`` rows and every kernel runs on contiguous
+slices. Space suffixes: ``_wf`` walker frame (x forward along the heading, y
+up = world height, z to the walker's right, origin at the spawn point),
+``_ws`` world.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from gait_systems.canonical import CANONICAL_JOINTS
+from gait_systems.params import GaitParams
+
+Array = np.ndarray
+
+PARAM_NAMES: tuple[str, ...] = tuple(GaitParams.__dataclass_fields__)
+"""Order of the parameter columns in ``pool.a["params"]``."""
+
+P = {name: i for i, name in enumerate(PARAM_NAMES)}
+"""Parameter name -> column."""
+
+N_CANON = len(CANONICAL_JOINTS)
+KEY_RING = 8
+"""Pelvis keys kept per walker (ring buffer indexed by key number mod 8)."""
+
+PERIODIC_CURVES = ("rotation", "list", "tilt", "shoulder_l", "shoulder_r", "elbow_l", "elbow_r")
+"""Cycle curves with parameter-driven amplitudes, in ``pool.a["curves"]`` order."""
+
+PERIODIC_OFFSETS = np.array([0.0, 0.0, 0.0, 0.06, 0.56, 0.06, 0.56])
+"""Cycle time at which each periodic curve's x starts (arms: mid double support)."""
+
+F8, I8, I4, B1 = np.float64, np.int8, np.int64, np.bool_
+
+SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
+    # identity and placement
+    "entity": ((), I4), "model": ((), I4), "plan_offset": ((), F8),
+    "origin_ws": ((3,), F8), "heading": ((), F8),
+    # rig constants copied per walker (scaled metres, model rest space relative to hips)
+    "len_scale": ((), F8), "time_scale": ((), F8), "hips_height": ((), F8),
+    "thigh_len": ((2,), F8), "shin_len": ((2,), F8), "upper_arm_len": ((2,), F8),
+    "forearm_len": ((2,), F8), "heel_off_ms": ((2, 3), F8), "toe_off_ms": ((2, 3), F8),
+    "rest_rel_ms": ((N_CANON, 3), F8), "trunk_lengths": ((3,), F8),
+    "knee_axis_ms": ((2, 3), F8), "rest_bone_dirs_ms": ((2, 4, 3), F8),
+    "arm_hang_ms": ((2, 2, 3), F8), "arm_hinge_ms": ((2, 3), F8), "arm_flexion": ((2,), F8),
+    "elbow_axis_ms": ((2, 3), F8),
+    # parameters (raw GaitParams fields) and smoothed scalars
+    "params": ((len(PARAM_NAMES),), F8), "lean": ((), F8), "spread": ((), F8), "elbow_min": ((), F8),
+    # clock
+    "tau": ((), F8), "t": ((2,), F8), "phase": ((2,), I8),
+    # legs
+    "heel_anchor_wf": ((2, 3), F8), "ankle_anchor_wf": ((2, 3), F8), "toe_anchor_wf": ((2, 3), F8),
+    "land_rel": ((2,), F8), "anchor_pitch": ((2,), F8), "ho_stride": ((2,), F8),
+    "foot_yaw": ((2,), F8), "foot_pitch": ((2,), F8), "toe_bend": ((2,), F8),
+    "ankle_target_wf": ((2, 3), F8), "heel_wf": ((2, 3), F8), "toe_wf": ((2, 3), F8),
+    "foothold_wf": ((2, 3), F8), "foothold_yaw": ((2,), F8),
+    "plan_pending": ((2,), B1),
+    "swing_start_wf": ((2, 3), F8), "swing_start_yaw": ((2,), F8), "swing_toe_bend": ((2,), F8),
+    "swing_ground_y": ((2,), F8), "swing_height": ((2, 10, 2), F8), "swing_height_raw": ((2, 10, 2), F8),
+    "swing_rotation": ((2, 4, 2), F8),
+    # terrain samples (heel, toe per foot)
+    "ground_heel_y": ((2,), F8), "ground_toe_y": ((2,), F8), "ground_pitch": ((2,), F8),
+    "foot_terrain_angle": ((2,), F8),
+    # pelvis
+    "keys": ((KEY_RING, 3), F8), "curves": ((len(PERIODIC_CURVES), 13, 2), F8),
+    "curves_target": ((len(PERIODIC_CURVES), 13, 2), F8),
+    "pelvis_wf": ((3,), F8), "pelvis_angles": ((3,), F8),
+    # output pose (walker frame positions and delta rotations of the canonical joints)
+    "joint_pos_wf": ((N_CANON, 3), F8), "joint_rot_wf": ((N_CANON, 3, 3), F8),
+    "knee_flex": ((2,), F8),
+}
+"""Pool array name -> (trailing shape, dtype)."""
+
+
+@dataclass
+class FootstepEvent:
+    """A heel strike or toe off: the data a game reads for sounds and dust.
+
+    Attributes:
+        entity: the walker.
+        foot: ``"L"`` or ``"R"``.
+        kind: ``"heel_strike"`` or ``"toe_off"``.
+        time: world simulation time of the event, seconds.
+        position_ws: ``(3,)`` world position of the heel (strike) or toe (toe off).
+    """
+
+    entity: int
+    foot: str
+    kind: str
+    time: float
+    position_ws: Array
+
+
+@dataclass
+class WalkerPool:
+    """All walkers of one world (see the module docstring).
+
+    Attributes:
+        a: pool arrays by name (:data:`SCHEMA`), capacity rows, first ``count`` live.
+        count: number of live walkers.
+        rigs: gait rigs by model id; ``model_ids`` maps ``id(model)`` to it.
+        time: simulated seconds so far.
+        events: footstep events of the last ``esper.process`` call.
+        sub_dt: length of the sub-step being processed.
+        final_substep: True while the stages run the frame's last sub-step.
+    """
+
+    a: dict[str, Array] = field(default_factory=dict)
+    count: int = 0
+    rigs: list = field(default_factory=list)
+    model_ids: dict[int, int] = field(default_factory=dict)
+    time: float = 0.0
+    events: list[FootstepEvent] = field(default_factory=list)
+    sub_dt: float = 0.0
+    final_substep: bool = True
+    stages: list = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        if not self.a:
+            self.a = {name: np.zeros((4, *shape), dtype=dt) for name, (shape, dt) in SCHEMA.items()}
+
+    def allocate(self) -> int:
+        """Append one zeroed walker row, growing capacity by doubling; returns the slot."""
+        cap = self.a["entity"].shape[0]
+        if self.count == cap:
+            for name, arr in self.a.items():
+                grown = np.zeros((2 * cap, *arr.shape[1:]), dtype=arr.dtype)
+                grown[:cap] = arr
+                self.a[name] = grown
+        slot = self.count
+        for arr in self.a.values():
+            arr[slot] = 0
+        self.count += 1
+        return slot
+
+    def release(self, slot: int) -> int | None:
+        """Remove ``slot`` by moving the last walker into it; returns the moved entity or None."""
+        last = self.count - 1
+        moved = None
+        if slot != last:
+            for arr in self.a.values():
+                arr[slot] = arr[last]
+            moved = int(self.a["entity"][slot])
+        self.count -= 1
+        return moved
+
+    def view(self, name: str) -> Array:
+        """The live rows of array ``name`` (a view: writes go to the pool)."""
+        return self.a[name][: self.count]

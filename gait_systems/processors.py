@@ -1,0 +1,231 @@
+"""The gait stages as esper processors: thin glue between the pool and the kernels.
+
+Each processor receives the world's :class:`gait_systems.world.GaitWorld` in
+``__init__`` and runs its kernel on the pool's live rows in ``step()``; its
+docstring says what it reads and writes. Their order is declared once, in
+:data:`GAIT_PIPELINE`. The clock splits a frame's ``dt`` into sub-steps of at
+most 0.04 s and runs all stages for every sub-step but the last itself; the
+last runs as esper calls the processors.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import esper
+import numpy as np
+
+from engine.terrain.base import foot_terrain_angle
+from gait_systems.canonical import CANONICAL_INDEX as CJ
+from gait_systems.kernels import clock, legs, pelvis, planning, pose, upper_body
+from gait_systems.kernels.frames import yaw_roll_pitch_matrix
+from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent
+
+if TYPE_CHECKING:
+    from gait_systems.world import GaitWorld
+
+Array = np.ndarray
+
+PARAM_RATE = np.radians(40.0)
+"""Largest change per second of the directly used angles (lean, spread, elbow), rad/s."""
+
+
+class GaitStage(esper.Processor):
+    """Base of the gait processors: ``process(dt)`` runs ``step()`` unless the frame had no time."""
+
+    def __init__(self, gait: GaitWorld) -> None:
+        super().__init__()
+        self.gait = gait
+        self.pool = gait.pool
+
+    def process(self, dt: float) -> None:
+        """Run this stage for the frame's last sub-step (the clock prepared it)."""
+        if self.pool.sub_dt > 0 and self.pool.count:
+            self.step()
+
+    def step(self) -> None:  # pragma: no cover - every stage overrides it
+        """Run the stage on all live walkers for ``pool.sub_dt`` seconds."""
+        raise NotImplementedError
+
+
+class GaitClockProcessor(GaitStage):
+    """Advances time. Reads ``params``, ``time_scale``; writes ``tau``, ``t``, ``phase`` and the
+    crossing masks the legs use; validates ``dt`` and runs extra sub-steps."""
+
+    def process(self, dt: float) -> None:
+        """Split ``dt`` into sub-steps (ValueError for negative / NaN), run all but the last."""
+        subs = clock.split_time_step(float(dt))
+        self.pool.events = []
+        self.pool.sub_dt = 0.0
+        if not subs or not self.pool.count:
+            self.pool.time += float(dt) if subs else 0.0
+            return
+        self.pool.final_substep = False
+        for sub in subs[:-1]:
+            self.pool.sub_dt = sub
+            for stage in self.gait.stages:
+                stage.step()
+        self.pool.sub_dt = subs[-1]
+        self.pool.final_substep = True
+        self.step()
+
+    def step(self) -> None:
+        """Advance every walker's cycle time by ``sub_dt / cycle_duration``."""
+        p = self.pool
+        cycle = p.view("params")[:, self.gait.param_col["cycle_duration"]] * p.view("time_scale")
+        self.gait.tau_old = p.view("tau").copy()
+        tau_new, _, t_new, phase_new, crossed = clock.advance_phase(p.view("tau"), p.sub_dt / cycle)
+        p.view("tau")[:] = tau_new
+        p.view("t")[:] = t_new
+        p.view("phase")[:] = phase_new
+        self.gait.crossed = crossed
+        p.time += p.sub_dt
+
+
+class TerrainQueryProcessor(GaitStage):
+    """Samples the terrain under every heel and toe. Reads ``heel_wf``, ``toe_wf`` (last pose);
+    writes ``ground_heel_y``, ``ground_toe_y``, ``ground_pitch``, ``foot_terrain_angle``."""
+
+    def step(self) -> None:
+        """One batched terrain query for all feet of all walkers."""
+        p = self.pool
+        heel_ws = self.gait.to_world(p.view("heel_wf"))
+        toe_ws = self.gait.to_world(p.view("toe_wf"))
+        terrain = self.gait.terrain
+        gh = terrain.height(heel_ws[..., 0], heel_ws[..., 2])
+        gt = terrain.height(toe_ws[..., 0], toe_ws[..., 2])
+        run = np.maximum(np.hypot(*(toe_ws - heel_ws)[..., [0, 2]].transpose(2, 0, 1)), 1e-6)
+        p.view("ground_heel_y")[:] = gh
+        p.view("ground_toe_y")[:] = gt
+        p.view("ground_pitch")[:] = np.arctan2(gt - gh, run)
+        p.view("foot_terrain_angle")[:] = foot_terrain_angle(terrain, heel_ws, toe_ws)
+
+
+class StepPlanningProcessor(GaitStage):
+    """Plans the next step of legs whose planning moment came. Reads leg and pelvis state and the
+    terrain; writes ``foothold_*``, pelvis ``keys``, ``swing_height``, ``swing_rotation``."""
+
+    def step(self) -> None:
+        """Plan (batched) every leg due: in heel-off past its walker's offset, or entering swing."""
+        p = self.pool
+        start = planning.PLAN_WINDOW[0] + (planning.PLAN_WINDOW[1] - planning.PLAN_WINDOW[0]) * \
+            p.view("plan_offset")[:, None]
+        phase, t = p.view("phase"), p.view("t")
+        due = p.view("plan_pending") & (((phase == clock.HEEL_OFF) & (t >= start)) | (phase == clock.SWING))
+        if not np.any(due):
+            return
+        walkers, leg = np.nonzero(due)
+        eff = self.gait.effective_params(walkers)
+        planning.plan_steps(p.a, walkers, leg, eff, self.gait.ground_wf(walkers))
+
+
+class PelvisProcessor(GaitStage):
+    """Moves the pelvis. Reads ``tau``, ``keys``, ``curves``; writes ``pelvis_wf``, ``pelvis_angles``,
+    the hips row of the pose and swaps in changed curves when their cycle wraps."""
+
+    def step(self) -> None:
+        """Evaluate the keyed translation and the rotation curves."""
+        p = self.pool
+        tau = p.view("tau")
+        x_new = pelvis.periodic_x(tau, PERIODIC_OFFSETS)
+        x_old = pelvis.periodic_x(self.gait.tau_old, PERIODIC_OFFSETS)
+        pelvis.advance_periodic_curves(p.view("curves"), p.view("curves_target"), x_old, x_new)
+        values = pelvis.evaluate_periodic(p.view("curves"), x_new)
+        self.gait.curve_values = values
+        angles = values[:, :3]
+        p.view("pelvis_angles")[:] = angles
+        pos = pelvis.pelvis_position(tau, p.view("keys"))
+        p.view("pelvis_wf")[:] = pos
+        hips = CJ["hips"]
+        p.view("joint_pos_wf")[:, hips] = pos
+        p.view("joint_rot_wf")[:, hips] = yaw_roll_pitch_matrix(angles[:, 0], angles[:, 1], -angles[:, 2])
+
+
+class LegsProcessor(GaitStage):
+    """Leg phases and IK. Reads the clock's crossings, terrain samples, plans and the hips;
+    writes foot state, ``ankle_target_wf``, ``heel_wf``/``toe_wf``, leg joints, footstep events."""
+
+    def step(self) -> None:
+        """Phase entries at their boundaries, then every foot at its new time, then IK."""
+        p = self.pool
+        s = {k: p.view(k) for k in p.a}
+        crossed = self.gait.crossed
+        phase, t = s["phase"], s["t"]
+        stride = 2.0 * s["params"][:, self.gait.param_col["step_length"]] * s["len_scale"]
+        legs.enter_phases(s, phase, crossed, stride)
+        self._record_events(s, crossed, phase)
+        hip_z = s["rest_rel_ms"][:, [CJ["thigh.L"], CJ["thigh.R"]], 2]
+        legs.evaluate_feet(s, t, phase, hip_z)
+        pos, rot = s["joint_pos_wf"], s["joint_rot_wf"]
+        hips = CJ["hips"]
+        hip_rel = s["rest_rel_ms"][:, [CJ["thigh.L"], CJ["thigh.R"]]]
+        hip_wf = pos[:, hips, None] + np.einsum("wij,wkj->wki", rot[:, hips], hip_rel)
+        knee, ankle, hinge = legs.solve_leg_ik(hip_wf, s["ankle_target_wf"], s["foot_yaw"],
+                                               s["thigh_len"], s["shin_len"])
+        s["knee_flex"][:] = np.pi - np.arccos(np.clip(np.sum(
+            (hip_wf - knee) * (ankle - knee), -1) / (s["thigh_len"] * s["shin_len"]), -1.0, 1.0))
+        pose.pose_legs(pos, rot, knee, ankle, hinge, s["foot_yaw"], s["foot_pitch"], s["toe_bend"],
+                       s["rest_rel_ms"], s["rest_bone_dirs_ms"], s["knee_axis_ms"])
+        s["heel_wf"][:], s["toe_wf"][:] = legs.foot_points(ankle, s["foot_yaw"], s["foot_pitch"],
+                                                          s["heel_off_ms"], s["toe_off_ms"])
+
+    def _record_events(self, s: dict[str, Array], crossed: Array, phase: Array) -> None:
+        strike = crossed & (phase == clock.LOADING)
+        lift = crossed & (phase == clock.SWING)
+        if not (np.any(strike) or np.any(lift)):
+            return
+        for mask, kind, where in ((strike, "heel_strike", "heel_anchor_wf"),
+                                  (lift, "toe_off", "toe_anchor_wf")):
+            w, leg = np.nonzero(mask)
+            if w.size == 0:
+                continue
+            pts = self.gait.to_world(s[where][w, leg], rows=w)
+            for i in range(w.size):
+                self.pool.events.append(FootstepEvent(int(s["entity"][w[i]]), "LR"[leg[i]], kind,
+                                                      self.pool.time, pts[i]))
+
+
+class UpperBodyProcessor(GaitStage):
+    """Trunk, head and arms. Reads pelvis angles, arm curve values, smoothed lean/spread/elbow;
+    writes the trunk, head and arm rows of the pose."""
+
+    def step(self) -> None:
+        """Move the directly used angles toward their parameters, then pose the upper body."""
+        p = self.pool
+        col = self.gait.param_col
+        params = p.view("params")
+        limit = PARAM_RATE * p.sub_dt
+        for name, field in (("lean", "trunk_lean"), ("spread", "arm_spread"),
+                            ("elbow_min", "max_elbow_extension")):
+            cur = p.view(name)
+            cur += np.clip(np.radians(params[:, col[field]]) - cur, -limit, limit)
+        values = self.gait.curve_values
+        arm_len = np.stack([p.view("upper_arm_len"), p.view("forearm_len")], axis=-1)
+        upper_body.pose_upper_body(
+            p.view("joint_pos_wf"), p.view("joint_rot_wf"), p.view("pelvis_angles"), p.view("lean"),
+            p.view("spread"), p.view("elbow_min"), values[:, 3:5], values[:, 5:7], p.view("rest_rel_ms"),
+            p.view("trunk_lengths"), p.view("arm_hang_ms"), p.view("arm_hinge_ms"), p.view("arm_flexion"),
+            arm_len, p.view("rest_bone_dirs_ms"), p.view("elbow_axis_ms"))
+
+
+class PoseProcessor(GaitStage):
+    """World matrices of every model joint. Reads the posed canonical joints; writes the
+    per-model :class:`gait_systems.world.PoseBatch` list :func:`gait_systems.walker_poses` returns."""
+
+    def step(self) -> None:
+        """Retarget the canonical pose onto each model's skeleton (skipped on inner sub-steps)."""
+        if not self.pool.final_substep:
+            return
+        self.gait.write_poses()
+
+
+GAIT_PIPELINE: tuple[tuple[type[GaitStage], int], ...] = (
+    (GaitClockProcessor, 70),
+    (TerrainQueryProcessor, 60),
+    (StepPlanningProcessor, 50),
+    (PelvisProcessor, 40),
+    (LegsProcessor, 30),
+    (UpperBodyProcessor, 20),
+    (PoseProcessor, 10),
+)
+"""The gait stages in run order with their esper priorities (higher runs first), declared once."""

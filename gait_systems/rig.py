@@ -1,0 +1,230 @@
+"""The gait rig: what the walking needs to know about one model's skeleton, built once.
+
+:func:`build_gait_rig` finds the canonical joints (:mod:`gait_systems.canonical`)
+in a model's skeleton, by exact name or through a ``joint_map``
+(canonical name -> model joint name, e.g. from :mod:`gait_systems.rig_mapping`),
+and measures the rest pose: limb lengths, hip width, knee and elbow hinge axes,
+and the heel and toe points of each foot (GAIT_SPEC §8, fig. 6.4: the heel has
+the ankle's x and the toe the ball's x, both on the sole plane; the sole is the
+lowest vertex skinned to the foot when the model has a mesh, else y = 0).
+
+Rest joint orientations are never assumed to be identity: the gait poses each
+canonical bone as a *delta* rotation applied to its rest global rotation, and
+:func:`retarget_globals` writes every model joint from those (unmapped joints
+follow their parent with their rest local transform).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from engine.assets.model import Model
+from engine.maths.transforms import normalize, rotation_between
+from gait_systems.canonical import CANONICAL_INDEX as CJ
+from gait_systems.canonical import CANONICAL_JOINTS
+
+Array = np.ndarray
+
+LEG_JOINTS = np.array([[CJ[f"{n}.{s}"] for n in ("thigh", "shin", "foot", "toe")] for s in "LR"])
+"""``(2, 4)`` canonical indices of thigh, shin, foot, toe for the left and right leg."""
+
+ARM_JOINTS = np.array([[CJ[f"{n}.{s}"] for n in ("shoulder", "upper_arm", "forearm", "hand")]
+                       for s in "LR"])
+"""``(2, 4)`` canonical indices of shoulder, upper arm, forearm, hand per side."""
+
+DOWN = np.array([0.0, -1.0, 0.0])
+
+
+@dataclass(frozen=True, eq=False)
+class GaitRig:
+    """Per-model constants of the walking (model space, metres; left then right on axis 0 of pairs).
+
+    Attributes:
+        model: the model.
+        joint_index: ``(21,)`` model skeleton index of each canonical joint.
+        rest_pos_ms: ``(21, 3)`` rest positions of the canonical joints.
+        rest_rot_ms: ``(21, 3, 3)`` rest global linear parts (rotation, and any scale the
+            rig carries) of the canonical joints.
+        sole_y: height of the sole plane in model space.
+        leg_length: hip joint height above the sole (mean of both legs).
+        thigh_len, shin_len: ``(2,)`` hip->knee and knee->ankle lengths.
+        upper_arm_len, forearm_len: ``(2,)`` shoulder->elbow and elbow->wrist lengths.
+        knee_axis_ms: ``(2, 3)`` rest knee hinge axis (flexion is a positive turn about it).
+        elbow_axis_ms: ``(2, 3)`` rest elbow hinge axis.
+        heel_fs, toe_fs: ``(2, 3)`` heel and toe points in foot-joint space (spec §8).
+        heel_off_ms, toe_off_ms: ``(2, 3)`` heel and toe minus the ankle, rest model space.
+        arm_hang_dirs_ms: ``(2, 2, 3)`` unit upper-arm and forearm directions of
+            the arms hung by IK at initialisation (spec §11).
+        arm_hang_hinge_ms: ``(2, 3)`` elbow hinge axes of the hung arms.
+        arm_hang_flexion: ``(2,)`` elbow flexion of the hung arms, radians.
+        rest_bone_dirs_ms: ``(2, 4, 3)`` unit rest directions of thigh, shin,
+            upper arm, forearm per side.
+        trunk_lengths: ``(3,)`` hips->spine, spine->chest, chest->neck lengths.
+        retarget_source: ``(J,)`` canonical index each model joint copies, or -1
+            for joints that follow their parent.
+    """
+
+    model: Model
+    joint_index: Array
+    rest_pos_ms: Array
+    rest_rot_ms: Array
+    sole_y: float
+    leg_length: float
+    thigh_len: Array
+    shin_len: Array
+    upper_arm_len: Array
+    forearm_len: Array
+    knee_axis_ms: Array
+    elbow_axis_ms: Array
+    heel_fs: Array
+    toe_fs: Array
+    heel_off_ms: Array
+    toe_off_ms: Array
+    arm_hang_dirs_ms: Array
+    arm_hang_hinge_ms: Array
+    arm_hang_flexion: Array
+    rest_bone_dirs_ms: Array
+    trunk_lengths: Array
+    retarget_source: Array
+
+
+def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> GaitRig:
+    """Measure a model's skeleton for walking.
+
+    Args:
+        model: a model whose skeleton holds the canonical joints (or ``joint_map`` targets).
+        joint_map: canonical name -> model joint name; canonical names not in it
+            are looked up by their own name.
+
+    Raises:
+        ValueError: canonical joints missing from the skeleton (all named), a
+            joint_map naming unknown canonical joints, or a degenerate rest pose
+            (zero-length limbs, feet not below the hips).
+    """
+    skel = model.skeleton
+    joint_map = dict(joint_map or {})
+    unknown = sorted(set(joint_map) - set(CANONICAL_JOINTS))
+    if unknown:
+        raise ValueError(f"gait rig for {model.path}: joint_map names unknown canonical joints {unknown}")
+    names = [joint_map.get(c, c) for c in CANONICAL_JOINTS]
+    missing = [f"{c} (as {n!r})" if n != c else c for c, n in zip(CANONICAL_JOINTS, names, strict=True)
+               if skel.find(n) is None]
+    if missing:
+        raise ValueError(f"gait rig for {model.path}: skeleton lacks canonical joints {missing}; "
+                         f"its joints are {list(skel.names)}")
+    index = np.array([skel.index(n) for n in names])
+    rest_g = skel.rest_global()
+    pos = rest_g[index, :3, 3].copy()
+    rot = rest_g[index, :3, :3].copy()
+
+    def seg(a: str, b: str) -> Array:
+        return np.array([np.linalg.norm(pos[CJ[f"{b}.{s}"]] - pos[CJ[f"{a}.{s}"]]) for s in "LR"])
+
+    thigh, shin = seg("thigh", "shin"), seg("shin", "foot")
+    upper, fore = seg("upper_arm", "forearm"), seg("forearm", "hand")
+    for label, arr in (("thigh", thigh), ("shin", shin), ("upper_arm", upper), ("forearm", fore)):
+        if np.any(arr < 1e-4):
+            raise ValueError(f"gait rig for {model.path}: {label} bone has zero length in the rest pose")
+    sole_y = _sole_height(model, index)
+    hip_y = pos[LEG_JOINTS[:, 0], 1]
+    if np.any(hip_y - sole_y < 0.1):
+        raise ValueError(f"gait rig for {model.path}: hip joints are not above the feet "
+                         f"(hip y {hip_y}, sole y {sole_y:.3f}); is the model Y-up?")
+    ankle = pos[LEG_JOINTS[:, 2]]
+    ball = pos[LEG_JOINTS[:, 3]]
+    heel_ms = np.column_stack([ankle[:, 0], np.full(2, sole_y), ankle[:, 2]])
+    toe_ms = np.column_stack([ball[:, 0], np.full(2, sole_y), ball[:, 2]])
+    foot_g = rest_g[index[LEG_JOINTS[:, 2]]]
+    inv_foot = np.linalg.inv(foot_g)
+    heel_fs = np.einsum("kij,kj->ki", inv_foot[:, :3, :3], heel_ms) + inv_foot[:, :3, 3]
+    toe_fs = np.einsum("kij,kj->ki", inv_foot[:, :3, :3], toe_ms) + inv_foot[:, :3, 3]
+    knee_axis = _hinge_axis(pos[LEG_JOINTS[:, 1]] - pos[LEG_JOINTS[:, 0]], np.array([0.0, 0.0, -1.0]))
+    elbow_axis = _hinge_axis(pos[ARM_JOINTS[:, 2]] - pos[ARM_JOINTS[:, 1]], np.array([0.0, 0.0, 1.0]))
+    trunk = np.array([np.linalg.norm(pos[CJ[b]] - pos[CJ[a]])
+                      for a, b in (("hips", "spine"), ("spine", "chest"), ("chest", "neck"))])
+    hang_dirs, hang_hinge = _hang_arms(pos, upper, fore)
+    flexion = np.arccos(np.clip(np.sum(hang_dirs[:, 0] * hang_dirs[:, 1], axis=-1), -1.0, 1.0))
+    legs, arms = pos[LEG_JOINTS], pos[ARM_JOINTS]
+    bones = np.stack([legs[:, 1] - legs[:, 0], legs[:, 2] - legs[:, 1],
+                      arms[:, 2] - arms[:, 1], arms[:, 3] - arms[:, 2]], axis=1)
+    source = np.full(skel.joint_count, -1)
+    source[index] = np.arange(len(CANONICAL_JOINTS))
+    rig = GaitRig(
+        model=model, joint_index=index, rest_pos_ms=pos, rest_rot_ms=rot, sole_y=float(sole_y),
+        leg_length=float(np.mean(hip_y) - sole_y), thigh_len=thigh, shin_len=shin,
+        upper_arm_len=upper, forearm_len=fore, knee_axis_ms=knee_axis, elbow_axis_ms=elbow_axis,
+        heel_fs=heel_fs, toe_fs=toe_fs, heel_off_ms=heel_ms - ankle, toe_off_ms=toe_ms - ankle,
+        arm_hang_dirs_ms=hang_dirs, arm_hang_hinge_ms=hang_hinge, arm_hang_flexion=flexion,
+        rest_bone_dirs_ms=normalize(bones), trunk_lengths=trunk, retarget_source=source,
+    )
+    return rig
+
+
+def _sole_height(model: Model, index: Array) -> float:
+    """Lowest vertex mostly skinned to a foot or toe joint; 0 (the model's floor) without a mesh."""
+    feet = index[LEG_JOINTS[:, 2:].ravel()]
+    lows = []
+    for mesh in model.meshes:
+        on_foot = np.isin(mesh.joints, feet)
+        share = np.sum(np.where(on_foot, mesh.weights, 0.0), axis=1)
+        sel = share > 0.5
+        if np.any(sel):
+            lows.append(float(mesh.positions[sel, 1].min()))
+    return min(lows) if lows else 0.0
+
+
+def _hinge_axis(bone_ms: Array, axis_when_hanging: Array) -> Array:
+    """Hinge axes ``(2, 3)`` of limbs whose upper bone points along ``bone_ms`` ``(2, 3)`` at rest.
+
+    The axis a limb hanging straight down would flex about (legs: -Z so the
+    knee goes forward, arms: +Z), carried to the rest bone direction by the
+    smallest rotation and made perpendicular to the bone (T-pose and A-pose arms
+    get their own correct axes).
+    """
+    rot = rotation_between(np.broadcast_to(DOWN, bone_ms.shape), bone_ms)[:, :3, :3]
+    axis = rot @ axis_when_hanging
+    d = normalize(bone_ms)
+    return normalize(axis - np.sum(axis * d, axis=-1, keepdims=True) * d)
+
+
+def _hang_arms(pos: Array, upper: Array, fore: Array) -> tuple[Array, Array]:
+    """Upper-arm and forearm directions ``(2, 2, 3)`` and hinges ``(2, 3)`` of arms hung by IK.
+
+    The hand target lies straight below the shoulder joint at 97 % of the
+    arm's reach, slightly forward, so the elbow rests a little bent (spec §11).
+    """
+    from gait_systems.kernels.ik import solve_two_bone_ik
+
+    shoulder = pos[ARM_JOINTS[:, 1]]
+    reach = 0.97 * (upper + fore)
+    target = shoulder + np.column_stack([0.15 * reach, -np.sqrt(1 - 0.15**2) * reach, np.zeros(2)])
+    pole = np.tile([-1.0, 0.0, 0.0], (2, 1))
+    elbow, hand, hinge = solve_two_bone_ik(shoulder, target, upper, fore, pole)
+    return np.stack([normalize(elbow - shoulder), normalize(hand - elbow)], axis=1), hinge
+
+
+def retarget_globals(rig: GaitRig, canonical_ws: Array, root_ws: Array) -> Array:
+    """World matrices of every model joint from posed canonical joints.
+
+    Args:
+        rig: the model's gait rig.
+        canonical_ws: ``(W, 21, 4, 4)`` posed world matrices of the canonical joints.
+        root_ws: ``(W, 4, 4)`` walker frames, used for unmapped root joints.
+
+    Returns:
+        ``(W, J, 4, 4)`` float32 in ``rig.model.skeleton`` order: a canonical
+        joint copies its posed matrix; any other joint is ``parent @ rest_local``.
+    """
+    skel = rig.model.skeleton
+    count = canonical_ws.shape[0]
+    out = np.empty((count, skel.joint_count, 4, 4), dtype=np.float32)
+    for j, (src, parent) in enumerate(zip(rig.retarget_source, skel.parents, strict=True)):
+        if src >= 0:
+            out[:, j] = canonical_ws[:, src]
+        elif parent >= 0:
+            out[:, j] = out[:, parent] @ skel.rest_local[j].astype(np.float32)
+        else:
+            out[:, j] = root_ws @ skel.rest_local[j]
+    return out

@@ -1,0 +1,438 @@
+"""The public entry points: install the gait systems, spawn walkers, read poses and probes.
+
+One :class:`GaitWorld` (a walker pool, the terrain and the stage processors)
+belongs to each esper world, keyed by ``esper.current_world``, so
+``esper.switch_world`` switches walkers too. Positions are world space
+(:mod:`engine` convention: Y up, heading 0 walks toward +X).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import esper
+import numpy as np
+
+from engine.assets.model import Model
+from engine.terrain.base import Terrain
+from gait_systems.canonical import CANONICAL_INDEX as CJ
+from gait_systems.components import GaitParamsComponent, Walker, WalkerModel
+from gait_systems.kernels import clock, pelvis, pose
+from gait_systems.kernels.frames import apply, yaw_pitch_matrix
+from gait_systems.kernels.legs import heel_off_foot
+from gait_systems.kernels.planning import REACH_MARGIN, SIDE, flat_foot, lower_double_support_for_reach
+from gait_systems.kernels.swing import LANDING_PITCH
+from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams
+from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent, P, WalkerPool
+from gait_systems.rig import ARM_JOINTS, LEG_JOINTS, GaitRig, build_gait_rig, retarget_globals
+
+if TYPE_CHECKING:
+    from gait_systems.processors import GaitStage
+
+Array = np.ndarray
+
+
+@dataclass(eq=False)
+class PoseBatch:
+    """World matrices of every joint of the walkers that use one model (the rendering contract).
+
+    Attributes:
+        model: the model.
+        entities: ``(W,)`` walker entities, row order of ``joint_ws``.
+        joint_ws: ``(W, J, 4, 4)`` float32 world-space global matrices of all
+            ``model.skeleton`` joints, skeleton order (multiply by
+            ``model.skeleton.inverse_bind`` for skinning).
+    """
+
+    model: Model
+    entities: Array
+    joint_ws: Array
+
+
+@dataclass(frozen=True)
+class WalkerProbe:
+    """A walker's state after the last ``esper.process`` (world space, metres, radians).
+
+    Attributes:
+        entity: the walker.
+        joints_ws: canonical joint name -> ``(3,)`` world position.
+        heel_ws, toe_ws: ``(2, 3)`` heel and toe points, left then right.
+        phase: ``(name, t)`` per leg, left then right (t = leg phase time in [0, 1)).
+        contact: ``(2,)`` bool, True while the foot is in stance.
+        root_ws: ``(3,)`` hips (root joint) world position.
+        heading: walking direction about +Y.
+        knee_flexion: ``(2,)`` knee flexion, radians.
+    """
+
+    entity: int
+    joints_ws: dict[str, Array]
+    heel_ws: Array
+    toe_ws: Array
+    phase: tuple[tuple[str, float], tuple[str, float]]
+    contact: Array
+    root_ws: Array
+    heading: float
+    knee_flexion: Array
+
+    def joint_ws(self, name: str) -> Array:
+        """World position ``(3,)`` of canonical joint ``name`` (KeyError naming the joints if unknown)."""
+        try:
+            return self.joints_ws[name]
+        except KeyError:
+            raise KeyError(f"no canonical joint {name!r}; joints are {list(self.joints_ws)}") from None
+
+
+class GaitWorld:
+    """Walking state and stages of one esper world (see :func:`install_gait_systems`)."""
+
+    def __init__(self, terrain: Terrain) -> None:
+        self.terrain = terrain
+        self.pool = WalkerPool()
+        self.param_col = P
+        self.stages: list[GaitStage] = []
+        self.crossed = np.zeros((0, 2), dtype=bool)
+        self.tau_old = np.zeros(0)
+        self.curve_values = np.zeros((0, len(PERIODIC_OFFSETS)))
+        self.poses: list[PoseBatch] = []
+        self._rigs: dict[tuple[int, tuple], GaitRig] = {}
+
+    # -- geometry helpers used by the stages -------------------------------------------------
+    def to_world(self, pts_wf: Array, rows: Array | None = None) -> Array:
+        """Walker-frame points ``(W, ..., 3)`` (rows ``rows`` of the pool, default all) to world."""
+        origin = self.pool.view("origin_ws") if rows is None else self.pool.a["origin_ws"][rows]
+        heading = self.pool.view("heading") if rows is None else self.pool.a["heading"][rows]
+        extra = pts_wf.ndim - 2
+        c = np.cos(heading).reshape(-1, *([1] * extra))
+        s = np.sin(heading).reshape(-1, *([1] * extra))
+        o = origin.reshape(-1, *([1] * extra), 3)
+        x, y, z = pts_wf[..., 0], pts_wf[..., 1], pts_wf[..., 2]
+        return np.stack([o[..., 0] + c * x + s * z, y, o[..., 2] - s * x + c * z], axis=-1)
+
+    def ground_wf(self, rows: Array):
+        """Terrain height callable for walker-frame ``(x, z)`` arrays ``(N, ...)`` of walkers ``rows``."""
+        origin = self.pool.a["origin_ws"][rows]
+        heading = self.pool.a["heading"][rows]
+
+        def ground(x: Array, z: Array) -> Array:
+            extra = x.ndim - 1
+            c = np.cos(heading).reshape(-1, *([1] * extra))
+            s = np.sin(heading).reshape(-1, *([1] * extra))
+            ox = origin[:, 0].reshape(-1, *([1] * extra))
+            oz = origin[:, 2].reshape(-1, *([1] * extra))
+            return self.terrain.height(ox + c * x + s * z, oz - s * x + c * z)
+
+        return ground
+
+    def effective_params(self, rows: Array) -> dict[str, Array]:
+        """Parameters of walkers ``rows`` scaled to their legs, radians for angles (see planning)."""
+        a = self.pool.a
+        prm = a["params"][rows]
+        scale = a["len_scale"][rows]
+        return {
+            "step": prm[:, P["step_length"]] * scale,
+            "width": prm[:, P["step_width"]] * scale,
+            "fpa": np.radians(prm[:, P["foot_progression_angle"]]),
+            "offset": prm[:, P["pelvis_midstance_offset"]] * scale,
+            "lateral": prm[:, P["pelvis_lateral"]] * scale,
+            "vertical": prm[:, P["pelvis_vertical"]] * scale,
+            "height": prm[:, P["max_pelvis_height"]] * a["hips_height"][rows],
+            "knee_lift": prm[:, P["knee_lift"]] * scale,
+            "weights": prm[:, [P["weight_hip"], P["weight_knee"], P["weight_ankle"]]],
+        }
+
+    def rig_for(self, model: Model, joint_map: dict[str, str] | None) -> tuple[int, GaitRig]:
+        """The (cached) gait rig of ``model`` with ``joint_map`` and its model id in the pool."""
+        key = (id(model), tuple(sorted((joint_map or {}).items())))
+        if key not in self._rigs:
+            self._rigs[key] = build_gait_rig(model, joint_map)
+            self.pool.rigs.append(self._rigs[key])
+        rig = self._rigs[key]
+        return next(i for i, r in enumerate(self.pool.rigs) if r is rig), rig
+
+    def write_poses(self) -> None:
+        """Recompute :attr:`poses` from the pose rows (one batch per model in use)."""
+        p = self.pool
+        models = p.view("model")
+        batches = []
+        for mid in np.unique(models):
+            rows = np.nonzero(models == mid)[0]
+            rig = p.rigs[mid]
+            canon = pose.canonical_world_matrices(p.a["joint_pos_wf"][rows], p.a["joint_rot_wf"][rows],
+                                                  rig.rest_rot_ms, p.a["origin_ws"][rows],
+                                                  p.a["heading"][rows])
+            root = np.zeros((rows.size, 4, 4))
+            root[:, :3, :3] = yaw_pitch_matrix(p.a["heading"][rows], np.zeros(rows.size))
+            root[:, :3, 3] = p.a["origin_ws"][rows]
+            root[:, 3, 3] = 1.0
+            batches.append(PoseBatch(rig.model, p.a["entity"][rows].copy(),
+                                     retarget_globals(rig, canon, root)))
+        self.poses = batches
+
+    # -- walkers --------------------------------------------------------------------------------
+    def spawn(self, entity: int, model_id: int, rig: GaitRig, params: GaitParams,
+              position: tuple[float, float], heading: float) -> int:
+        """Fill a pool row for a walker standing in gait (left heel just down, right in heel-off)."""
+        p = self.pool
+        slot = p.allocate()
+        a = p.a
+        a["entity"][slot] = entity
+        a["model"][slot] = model_id
+        a["plan_offset"][slot] = (entity * 0.6180339887) % 1.0
+        a["heading"][slot] = heading
+        a["origin_ws"][slot] = (position[0], 0.0, position[1])
+        scale = rig.leg_length / REFERENCE_LEG_LENGTH
+        a["len_scale"][slot] = scale
+        a["time_scale"][slot] = math.sqrt(scale)
+        hips = rig.rest_pos_ms[CJ["hips"]]
+        a["hips_height"][slot] = hips[1] - rig.sole_y
+        for name, value in (("thigh_len", rig.thigh_len), ("shin_len", rig.shin_len),
+                            ("upper_arm_len", rig.upper_arm_len), ("forearm_len", rig.forearm_len),
+                            ("heel_off_ms", rig.heel_off_ms), ("toe_off_ms", rig.toe_off_ms),
+                            ("trunk_lengths", rig.trunk_lengths), ("knee_axis_ms", rig.knee_axis_ms),
+                            ("rest_bone_dirs_ms", rig.rest_bone_dirs_ms),
+                            ("arm_hang_ms", rig.arm_hang_dirs_ms),
+                            ("arm_hinge_ms", rig.arm_hang_hinge_ms), ("arm_flexion", rig.arm_hang_flexion),
+                            ("elbow_axis_ms", rig.elbow_axis_ms)):
+            a[name][slot] = value
+        a["rest_rel_ms"][slot] = rig.rest_pos_ms - hips
+        self._write_params(slot, params, initial=True)
+        self._start_walking(slot)
+        return slot
+
+    def _write_params(self, slot: int, params: GaitParams, initial: bool) -> None:
+        a = self.pool.a
+        a["params"][slot] = [getattr(params, name) for name in P]
+        changed = pelvis.build_periodic_curves(
+            *(np.radians([getattr(params, f)]) for f in ("pelvis_rotation", "pelvis_list", "pelvis_tilt",
+                                                          "shoulder_swing", "elbow_swing")))[0]
+        if initial:
+            a["curves"][slot] = changed
+            a["lean"][slot] = math.radians(params.trunk_lean)
+            a["spread"][slot] = math.radians(params.arm_spread)
+            a["elbow_min"][slot] = math.radians(params.max_elbow_extension)
+        else:
+            x_now = pelvis.periodic_x(a["tau"][slot:slot + 1], PERIODIC_OFFSETS)[0]
+            a["curves"][slot] = pelvis.blend_parameter_change(a["curves"][slot], changed, x_now)
+        a["curves_target"][slot] = changed
+
+    def _start_walking(self, slot: int) -> None:
+        """Initial feet, pelvis keys and leg phases at cycle time 0 on the terrain."""
+        a = self.pool.a
+        rows = np.array([slot])
+        eff = self.effective_params(rows)
+        ground = self.ground_wf(rows)
+        step, off = eff["step"][0], eff["offset"][0]
+        x_right = -off - 0.37 * step
+        holds = np.array([[x_right + step, 0.0, -0.5 * eff["width"][0]],
+                          [x_right, 0.0, 0.5 * eff["width"][0]]])
+        holds[:, 1] = ground(holds[None, :, 0], holds[None, :, 2])[0]
+        yaws = -SIDE * eff["fpa"][0]
+        a["foothold_wf"][slot] = holds
+        a["foothold_yaw"][slot] = yaws
+        a["foot_yaw"][slot] = yaws
+        a["heel_anchor_wf"][slot] = holds
+        def ground_rows(x: Array, z: Array) -> Array:
+            return ground(x.reshape(1, -1), z.reshape(1, -1)).reshape(x.shape)
+
+        ankle, toe, pitch = flat_foot(holds, yaws, a["heel_off_ms"][slot], a["toe_off_ms"][slot],
+                                      ground_rows)
+        a["ankle_anchor_wf"][slot] = ankle
+        a["toe_anchor_wf"][slot] = toe
+        a["anchor_pitch"][slot] = pitch
+        a["ground_pitch"][slot] = pitch
+        a["land_rel"][slot] = LANDING_PITCH - pitch
+        a["ho_stride"][slot] = 2.0 * step
+        a["swing_rotation"][slot, :, :, 1] = LANDING_PITCH
+        a["swing_rotation"][slot, :, :, 0] = np.linspace(0.0, 1.0, 4)
+        a["tau"][slot] = 0.0
+        a["t"][slot] = clock.LEG_OFFSETS
+        a["phase"][slot] = clock.phase_of(clock.LEG_OFFSETS)
+        a["plan_pending"][slot] = True
+        height, lateral, vertical = eff["height"][0], eff["lateral"][0], eff["vertical"][0]
+        ms_r = (x_right + off, holds[1, 1] + height, 0.5 * lateral)
+        ms_l = (x_right + step + off, holds[0, 1] + height, -0.5 * lateral)
+        ds = (0.5 * (ms_r[0] + ms_l[0]), min(ms_r[1], ms_l[1]) - vertical, 0.0)
+        a["keys"][slot] = 0.0
+        for k, key in ((-1, ms_r), (0, ds), (1, ms_l)):
+            a["keys"][slot, k % 8] = key
+        a["keys"][slot, 2] = (ms_l[0] + 0.5 * step, ds[1], 0.0)
+        a["keys"][slot, 3] = (ms_l[0] + step, ms_r[1], 0.5 * lateral)
+        land_ankle = holds[0] - apply(yaw_pitch_matrix(yaws[0], LANDING_PITCH), a["heel_off_ms"][slot, 0])
+        push_ankle, _, _ = heel_off_foot(toe[1:], yaws[1:], pitch[1:], np.array([2.0 * step]), np.ones(1),
+                                         a["toe_off_ms"][slot, 1:])
+        reach = (a["thigh_len"][slot] + a["shin_len"][slot]) * REACH_MARGIN
+        hip_rel = a["rest_rel_ms"][slot, [CJ["thigh.L"], CJ["thigh.R"]]]
+        lower_double_support_for_reach(a["keys"][slot:slot + 1], np.zeros(1, dtype=np.int64),
+                                       a["curves"][slot:slot + 1], hip_rel[:1], hip_rel[1:], land_ankle[None],
+                                       push_ankle, reach[:1], reach[1:])
+        # Until the first process: the rest pose at the pelvis's start, feet at their poses.
+        a["joint_pos_wf"][slot] = a["rest_rel_ms"][slot] + pelvis.pelvis_position(
+            np.zeros(1), a["keys"][slot:slot + 1])[0]
+        a["joint_rot_wf"][slot] = np.eye(3)
+        foot_rot = yaw_pitch_matrix(yaws, pitch)
+        a["heel_wf"][slot] = ankle + apply(foot_rot, a["heel_off_ms"][slot])
+        a["toe_wf"][slot] = toe
+
+    def despawn(self, entity: int) -> None:
+        """Remove a walker from the pool and delete its entity."""
+        walker = esper.try_component(entity, Walker)
+        if walker is None:
+            raise ValueError(f"despawn_walker: entity {entity} is not a walker of world "
+                             f"{esper.current_world!r}")
+        moved = self.pool.release(walker.slot)
+        if moved is not None:
+            esper.component_for_entity(moved, Walker).slot = walker.slot
+        esper.delete_entity(entity, immediate=True)
+        self.write_poses()
+
+    def probe(self, entity: int) -> WalkerProbe:
+        """Snapshot of one walker (see :class:`WalkerProbe`)."""
+        slot = self.slot_of(entity)
+        a = self.pool.a
+        rig = self.pool.rigs[a["model"][slot]]
+        rows = np.array([slot])
+        canon = pose.canonical_world_matrices(a["joint_pos_wf"][rows], a["joint_rot_wf"][rows],
+                                              rig.rest_rot_ms, a["origin_ws"][rows], a["heading"][rows])[0]
+        joints = {name: canon[i, :3, 3].copy() for name, i in CJ.items()}
+        heel = self.to_world(a["heel_wf"][rows], rows)[0]
+        toe = self.to_world(a["toe_wf"][rows], rows)[0]
+        phases = tuple((clock.PHASE_NAMES[int(ph)], float(t)) for ph, t in zip(a["phase"][slot], a["t"][slot],
+                                                                                  strict=True))
+        return WalkerProbe(entity, joints, heel, toe, phases, a["phase"][slot] != clock.SWING,
+                           joints["hips"], float(a["heading"][slot]), a["knee_flex"][slot].copy())
+
+    def slot_of(self, entity: int) -> int:
+        """Pool row of ``entity``; ValueError if it is not a walker of this world."""
+        walker = esper.try_component(entity, Walker)
+        if walker is None:
+            raise ValueError(f"entity {entity} is not a walker of world {esper.current_world!r}")
+        return walker.slot
+
+    def set_params(self, entity: int, params: GaitParams) -> None:
+        """New parameters for a walking walker, blended in without a jump."""
+        if not isinstance(params, GaitParams):
+            raise TypeError(f"set_params: params must be GaitParams, got {type(params).__name__}")
+        params.validate()
+        slot = self.slot_of(entity)
+        esper.component_for_entity(entity, GaitParamsComponent).params = params
+        self._write_params(slot, params, initial=False)
+
+
+_WORLDS: dict[str, GaitWorld] = {}
+
+__all__ = ["ARM_JOINTS", "LEG_JOINTS", "FootstepEvent", "GaitWorld", "PoseBatch", "WalkerProbe"]
+
+
+def install_gait_systems(terrain: Terrain) -> GaitWorld:
+    """Add the gait processors to esper's current world, in :data:`GAIT_PIPELINE` order.
+
+    Installing again in the same world swaps the terrain and keeps the walkers.
+
+    Raises:
+        TypeError: ``terrain`` lacks ``height``/``normal``.
+    """
+    from gait_systems.processors import GAIT_PIPELINE
+
+    if not isinstance(terrain, Terrain):
+        raise TypeError(f"install_gait_systems: terrain must implement height(x, z) and normal(x, z), "
+                        f"got {type(terrain).__name__}")
+    name = esper.current_world
+    gait = _WORLDS.get(name)
+    if gait is not None and all(esper.get_processor(cls) is not None for cls, _ in GAIT_PIPELINE):
+        gait.terrain = terrain
+        return gait
+    gait = GaitWorld(terrain)
+    for cls, priority in GAIT_PIPELINE:
+        old = esper.get_processor(cls)
+        if old is not None:
+            esper.remove_processor(cls)
+        stage = cls(gait)
+        gait.stages.append(stage)
+        esper.add_processor(stage, priority=priority)
+    _WORLDS[name] = gait
+    return gait
+
+
+def gait_world() -> GaitWorld:
+    """The :class:`GaitWorld` of esper's current world (RuntimeError if none is installed)."""
+    gait = _WORLDS.get(esper.current_world)
+    if gait is None:
+        raise RuntimeError(f"no gait systems in esper world {esper.current_world!r}; "
+                           "call gait_systems.install_gait_systems(terrain) first")
+    return gait
+
+
+def spawn_walker(model: Model, params: GaitParams | None = None, position: tuple[float, float] = (0.0, 0.0),
+                 heading: float = 0.0, joint_map: dict[str, str] | None = None) -> int:
+    """Create a walker entity standing on the terrain at ``position`` = world (x, z), already in gait.
+
+    Args:
+        model: a model with the canonical joints (or ``joint_map`` to them).
+        params: walking parameters (default ``GaitParams()``, the normal walk).
+        position: world ``(x, z)`` of the walker's start (the pelvis starts above it).
+        heading: walking direction about +Y, radians (0 walks toward +X).
+        joint_map: canonical joint name -> model joint name for other rigs.
+
+    Returns:
+        The entity.
+
+    Raises:
+        ValueError: bad position/heading/params or a model lacking joints.
+        TypeError: model or params of the wrong type.
+    """
+    gait = gait_world()
+    if not isinstance(model, Model):
+        raise TypeError(f"spawn_walker: model must be an engine.assets.Model, got {type(model).__name__}")
+    params = GaitParams() if params is None else params
+    if not isinstance(params, GaitParams):
+        raise TypeError(f"spawn_walker: params must be GaitParams, got {type(params).__name__}")
+    params.validate()
+    try:
+        x, z = (float(v) for v in position)
+    except (TypeError, ValueError):
+        raise ValueError(f"spawn_walker: position must be (x, z), got {position!r}") from None
+    if not all(math.isfinite(v) for v in (x, z, float(heading))):
+        raise ValueError(f"spawn_walker: position {position!r} and heading {heading!r} must be finite")
+    model_id, rig = gait.rig_for(model, joint_map)
+    entity = esper.create_entity(GaitParamsComponent(params), WalkerModel(model))
+    slot = gait.spawn(entity, model_id, rig, params, (x, z), float(heading))
+    esper.add_component(entity, Walker(slot))
+    gait.write_poses()
+    return entity
+
+
+def despawn_walker(entity: int) -> None:
+    """Remove a walker (its entity is deleted at once)."""
+    gait_world().despawn(entity)
+
+
+def set_params(entity: int, params: GaitParams) -> None:
+    """Change a walker's parameters while it walks, with no jump (spec §6).
+
+    Curves blend the change in from their next segment; steps already planned
+    finish as planned; lean, arm spread and elbow limit move toward their new
+    values at a bounded rate.
+
+    Raises:
+        ValueError: a field out of range (naming it and its range) or not a walker.
+    """
+    gait_world().set_params(entity, params)
+
+
+def probe(entity: int) -> WalkerProbe:
+    """World-space snapshot of a walker after the last ``esper.process``."""
+    return gait_world().probe(entity)
+
+
+def walker_poses() -> list[PoseBatch]:
+    """One :class:`PoseBatch` per model in use, as written by the last ``esper.process`` (no work)."""
+    return gait_world().poses
+
+
+def footstep_events() -> list[FootstepEvent]:
+    """Heel strikes and toe offs of the last ``esper.process`` call (returned and cleared)."""
+    gait = gait_world()
+    events, gait.pool.events = gait.pool.events, []
+    return events

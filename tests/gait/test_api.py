@@ -1,0 +1,181 @@
+"""The public entry points: install, spawn, poses, probe, events, parameters."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import esper
+import numpy as np
+import pytest
+
+import gait_systems as gs
+from engine.terrain import flat_profile, stairs_profile
+from gait_systems.canonical import CANONICAL_JOINTS
+from gait_systems.processors import (
+    GAIT_PIPELINE,
+    GaitClockProcessor,
+    LegsProcessor,
+    PelvisProcessor,
+    PoseProcessor,
+    StepPlanningProcessor,
+    TerrainQueryProcessor,
+    UpperBodyProcessor,
+)
+
+
+@pytest.fixture
+def world(request: pytest.FixtureRequest):
+    """A fresh esper world with the gait systems on flat ground."""
+    name = f"test-{request.node.name}"
+    esper.switch_world(name)
+    gait = gs.install_gait_systems(flat_profile())
+    yield gait
+    esper.switch_world("default")
+    esper.delete_world(name)
+
+
+def test_pipeline_order_is_declared_once_and_installed(world) -> None:
+    assert [cls for cls, _ in GAIT_PIPELINE] == [
+        GaitClockProcessor, TerrainQueryProcessor, StepPlanningProcessor, PelvisProcessor,
+        LegsProcessor, UpperBodyProcessor, PoseProcessor]
+    priorities = [prio for _, prio in GAIT_PIPELINE]
+    assert priorities == sorted(priorities, reverse=True)
+    assert [type(s) for s in world.stages] == [cls for cls, _ in GAIT_PIPELINE]
+    for cls, _ in GAIT_PIPELINE:
+        assert esper.get_processor(cls) is not None
+
+
+def test_spawned_walker_stands_on_terrain_and_poses_cover_the_skeleton(world, adult_model) -> None:
+    e = gs.spawn_walker(adult_model, position=(1.0, 2.0))
+    esper.process(1 / 60)
+    batches = gs.walker_poses()
+    assert len(batches) == 1
+    batch = batches[0]
+    assert batch.model is adult_model
+    assert batch.entities.tolist() == [e]
+    assert batch.joint_ws.shape == (1, adult_model.skeleton.joint_count, 4, 4)
+    assert batch.joint_ws.dtype == np.float32
+    pr = gs.probe(e)
+    assert np.all(np.abs(pr.heel_ws[:, 1]) < 0.05) and np.min(pr.heel_ws[:, 1]) < 0.005
+    assert abs(pr.root_ws[0] - 1.0) < 0.3 and abs(pr.root_ws[2] - 2.0) < 0.1
+    for name in CANONICAL_JOINTS:
+        j = adult_model.skeleton.index(name)
+        assert np.allclose(batch.joint_ws[0, j, :3, 3], pr.joint_ws(name), atol=1e-5)
+    with pytest.raises(KeyError, match="no canonical joint"):
+        pr.joint_ws("tail")
+
+
+def test_heading_walks_in_its_direction(world, adult_model) -> None:
+    heading = 0.7
+    e = gs.spawn_walker(adult_model, position=(0.0, 0.0), heading=heading)
+    start = gs.probe(e).root_ws
+    for _ in range(240):
+        esper.process(1 / 60)
+    moved = gs.probe(e).root_ws - start
+    direction = np.array([np.cos(heading), -np.sin(heading)])
+    assert np.dot(moved[[0, 2]], direction) > 3.0
+    sideways = moved[0] * direction[1] - moved[2] * direction[0]
+    assert abs(sideways) < 0.1
+
+
+def test_footstep_events_alternate_and_lie_on_the_ground(world, adult_model) -> None:
+    e = gs.spawn_walker(adult_model)
+    events = []
+    for _ in range(300):
+        esper.process(1 / 60)
+        events.extend(gs.footstep_events())
+    assert gs.footstep_events() == []
+    strikes = [ev for ev in events if ev.kind == "heel_strike"]
+    offs = [ev for ev in events if ev.kind == "toe_off"]
+    assert len(strikes) >= 7 and len(offs) >= 7
+    assert all(ev.entity == e for ev in events)
+    feet = [ev.foot for ev in strikes]
+    assert all(a != b for a, b in zip(feet, feet[1:], strict=False))
+    assert all(abs(ev.position_ws[1]) < 0.01 for ev in strikes)
+    times = [ev.time for ev in strikes]
+    assert np.all(np.diff(times) > 0.3)
+
+
+def test_zero_dt_changes_nothing_and_bad_dt_is_refused(world, adult_model) -> None:
+    e = gs.spawn_walker(adult_model)
+    esper.process(1 / 60)
+    before = gs.walker_poses()[0].joint_ws.copy()
+    esper.process(0.0)
+    assert np.array_equal(gs.walker_poses()[0].joint_ws, before)
+    for bad in (-0.01, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="dt"):
+            esper.process(bad)
+    assert gs.probe(e).phase[0][0] == "loading_response"
+
+
+def test_large_time_steps_are_split(world, adult_model) -> None:
+    e = gs.spawn_walker(adult_model)
+    esper.process(0.5)
+    pr = gs.probe(e)
+    assert np.all(np.isfinite(pr.heel_ws))
+    assert abs(pr.phase[0][1] - 0.5 / gs.GaitParams().cycle_duration) < 1e-3 * 5
+
+
+def test_despawn_keeps_the_other_walkers(world, adult_model, twisted_model) -> None:
+    a = gs.spawn_walker(adult_model, position=(0.0, 0.0))
+    b = gs.spawn_walker(twisted_model, position=(0.0, 3.0))
+    c = gs.spawn_walker(adult_model, position=(0.0, 6.0))
+    esper.process(1 / 60)
+    gs.despawn_walker(a)
+    esper.process(1 / 60)
+    assert abs(gs.probe(c).root_ws[2] - 6.0) < 0.1
+    assert abs(gs.probe(b).root_ws[2] - 3.0) < 0.1
+    assert sorted(int(e) for bt in gs.walker_poses() for e in bt.entities) == sorted([b, c])
+    with pytest.raises(ValueError, match="not a walker"):
+        gs.despawn_walker(a)
+
+
+def test_random_rest_orientations_walk_the_same(world, adult_model, twisted_model) -> None:
+    a = gs.spawn_walker(adult_model, position=(0.0, 0.0))
+    b = gs.spawn_walker(twisted_model, position=(0.0, 2.0))
+    for _ in range(90):
+        esper.process(1 / 60)
+    pa, pb = gs.probe(a), gs.probe(b)
+    for name in CANONICAL_JOINTS:
+        assert np.allclose(pa.joint_ws(name) + [0.0, 0.0, 2.0], pb.joint_ws(name), atol=1e-6), name
+    # The retargeted matrices reproduce the rest bone offsets: child = parent @ rest_local.
+    for batch in gs.walker_poses():
+        skel = batch.model.skeleton
+        for j, p in enumerate(skel.parents):
+            if p < 0:
+                continue
+            child = batch.joint_ws[0, j, :3, 3]
+            via_rest = (batch.joint_ws[0, p] @ skel.rest_local[j].astype(np.float32))[:3, 3]
+            name = skel.names[j]
+            if name.startswith(("spine", "chest", "neck", "head", "shoulder", "upper_arm", "thigh", "toe")):
+                assert np.allclose(child, via_rest, atol=1e-4), name
+
+
+def test_bad_arguments_are_refused_by_name(world, adult_model) -> None:
+    with pytest.raises(TypeError, match="Model"):
+        gs.spawn_walker("adult.dae")
+    with pytest.raises(ValueError, match="position"):
+        gs.spawn_walker(adult_model, position=(1.0,))
+    with pytest.raises(ValueError, match="finite"):
+        gs.spawn_walker(adult_model, heading=float("nan"))
+    e = gs.spawn_walker(adult_model)
+    with pytest.raises(ValueError, match=r"'step_length'.*\[0\.15, 1\.0\]"):
+        gs.set_params(e, dataclasses.replace(gs.GaitParams(), step_length=3.0))
+    with pytest.raises(TypeError, match="install_gait_systems|terrain"):
+        gs.install_gait_systems(object())
+
+
+def test_worlds_are_separate(adult_model) -> None:
+    esper.switch_world("gait-a")
+    gs.install_gait_systems(flat_profile())
+    a = gs.spawn_walker(adult_model)
+    esper.switch_world("gait-b")
+    gs.install_gait_systems(stairs_profile(0.15, 0.3))
+    assert gs.walker_poses() == []
+    esper.process(1 / 60)
+    esper.switch_world("gait-a")
+    esper.process(1 / 60)
+    assert gs.walker_poses()[0].entities.tolist() == [a]
+    for name in ("gait-a", "gait-b"):
+        esper.switch_world("default")
+        esper.delete_world(name)
