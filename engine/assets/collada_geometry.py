@@ -5,7 +5,8 @@ COLLADA. A primitive is read into per-corner index keys (position, normal, uv)
 and triangles over those corners; the loader later turns unique keys into
 vertices. ``<triangles>``, ``<polylist>``, ``<polygons>``, ``<trifans>`` and
 ``<tristrips>`` are read; n-gons are triangulated (concave ones by ear
-clipping); line primitives are skipped and reported.
+clipping); line primitives and the holes of ``<ph>`` polygons are skipped and
+reported.
 """
 
 from __future__ import annotations
@@ -52,7 +53,7 @@ class RawMesh:
         geometry: the ``<geometry>`` element.
         positions: ``(V, 3)`` float64 positions (the ``<vertices>`` POSITION source).
         primitives: its triangulated primitives.
-        skipped: descriptions of primitives that were not read (lines).
+        skipped: descriptions of what was not read (line primitives, polygon holes).
     """
 
     geometry: Element
@@ -103,6 +104,9 @@ def read_mesh(doc: ColladaDocument, geometry: Element) -> RawMesh:
         kind = doc.local(el)
         if kind in POLYGON_PRIMITIVES:
             prim = _read_primitive(doc, el, vertices, vertex_inputs, positions)
+            holes = [h for ph in doc.children(el, "ph") for h in doc.children(ph, "h")]
+            if holes:
+                skipped.append(f"{len(holes)} polygon holes <h> of {describe(el)} (outer outline kept)")
             if prim.triangles.shape[0]:
                 primitives.append(prim)
         elif kind in LINE_PRIMITIVES:

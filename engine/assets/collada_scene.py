@@ -115,32 +115,63 @@ def scene_nodes(doc: ColladaDocument) -> list[SceneNode]:
     nodes: list[SceneNode] = []
     if scene is None:
         return nodes
-    stack: list[tuple[Element, int, tuple[Element, ...]]] = [
-        (el, -1, ()) for el in reversed(doc.children(scene, "node"))]
+    tops = doc.children(scene, "node")
+    _check_expansion(doc, scene, tops)
+    stack: list[tuple[Element, int]] = [(el, -1) for el in reversed(tops)]
     while stack:
-        el, parent, path = stack.pop()
-        if any(el is p for p in path):  # the path holds the proxies, so identity is stable
-            raise doc.error(el, "<instance_node> cycle: the node instances itself")
-        if len(nodes) >= MAX_SCENE_NODES:
-            raise doc.error(scene, f"node instancing expands to more than {MAX_SCENE_NODES} nodes")
+        el, parent = stack.pop()
         local = node_transform(doc, el)
         world = local if parent < 0 else nodes[parent].world @ local
         kept = [c for c in el if doc.local(c) in ("instance_geometry", "instance_controller")]
         nodes.append(SceneNode(el, parent, local, world, kept))
         index = len(nodes) - 1
-        kids: list[Element] = []
-        for c in el:
-            kind = doc.local(c)
-            if kind == "node":
-                kids.append(c)
-            elif kind == "instance_node":
-                target = doc.resolve(c.get("url"), c, "instance_node url")
-                if doc.local(target) != "node":
-                    raise doc.error(c, f"url points at {describe(target)}, not a <node>")
-                kids.append(target)
-        inner = (*path, el)
-        stack.extend((k, index, inner) for k in reversed(kids))
+        stack.extend((k, index) for k in reversed(_child_nodes(doc, el)))
     return nodes
+
+
+def _child_nodes(doc: ColladaDocument, el: Element) -> list[Element]:
+    """Child ``<node>`` elements of a node, ``<instance_node>`` targets included, in document order."""
+    kids: list[Element] = []
+    for c in el:
+        kind = doc.local(c)
+        if kind == "node":
+            kids.append(c)
+        elif kind == "instance_node":
+            target = doc.resolve(c.get("url"), c, "instance_node url")
+            if doc.local(target) != "node":
+                raise doc.error(c, f"url points at {describe(target)}, not a <node>")
+            kids.append(target)
+    return kids
+
+
+def _check_expansion(doc: ColladaDocument, scene: Element, tops: list[Element]) -> None:
+    """Refuse instancing cycles and trees that expand beyond :data:`MAX_SCENE_NODES`, before building.
+
+    Counts the expanded tree per distinct node element (memoised, iterative), so a
+    doubling chain of 40 instances is refused in microseconds.
+    """
+    tree = doc.root.getroottree()
+    size: dict[str, int] = {}
+    active: set[str] = set()
+    for top in tops:
+        stack: list[tuple[Element, bool]] = [(top, False)]
+        while stack:
+            el, done = stack.pop()
+            key = tree.getpath(el)
+            if done:
+                active.discard(key)
+                size[key] = min(1 + sum(size[tree.getpath(k)] for k in _child_nodes(doc, el)),
+                                MAX_SCENE_NODES + 1)
+                continue
+            if key in size:
+                continue
+            if key in active:
+                raise doc.error(el, "<instance_node> cycle: the node instances itself")
+            active.add(key)
+            stack.append((el, True))
+            stack.extend((k, False) for k in _child_nodes(doc, el))
+    if sum(size[tree.getpath(t)] for t in tops) > MAX_SCENE_NODES:
+        raise doc.error(scene, f"node instancing expands to more than {MAX_SCENE_NODES} nodes")
 
 
 def nearest_ancestor(nodes: list[SceneNode], index: int, members: dict[int, int]) -> int | None:

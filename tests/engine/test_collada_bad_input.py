@@ -183,7 +183,7 @@ def test_instance_node_explosion_is_refused(tmp_path: Path) -> None:
                          extra_scene='<node id="s"><instance_node url="#n0"/></node>')
     start = time.perf_counter()
     _fails(path, "more than")
-    assert time.perf_counter() - start < 10.0
+    assert time.perf_counter() - start < 1.0  # counted before building, not built and then refused
 
 
 @pytest.mark.parametrize(("old", "new"), [

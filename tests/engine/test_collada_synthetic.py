@@ -357,3 +357,32 @@ def test_unskinned_document_gets_a_single_root_joint_with_baked_transforms(tmp_p
     lows = sorted(float(m.positions[:, 2].min()) for m in placed)
     assert lows == pytest.approx([-3.0, 0.0])  # file +Y is engine -Z
     assert all(np.all(m.joints == 0) for m in placed)
+
+
+def test_polygon_holes_are_reported_and_the_outline_kept(tmp_path: Path) -> None:
+    polygons = ('<polygons count="1"><input semantic="VERTEX" source="#strip-vertices" offset="0"/>'
+                "<ph><p>0 1 5 4</p><h>2 3 3</h></ph></polygons>")
+    model = _load(tmp_path, primitive=polygons)
+    assert _strip(model).triangle_count == 2
+    assert any("holes" in note for note in model.metadata["skipped_primitives"])
+
+
+def test_two_skins_on_one_skeleton_with_different_bind_spaces(tmp_path: Path) -> None:
+    text = collada_text()
+    start, end = text.index('<controller id="skin">'), text.index("</controller>") + len("</controller>")
+    second = text[start:end].replace('id="skin', 'id="other').replace('"#skin-', '"#other-')
+    # The second mesh was bound half a metre lower: its inverse binds carry that offset.
+    lower = "1 0 0 0 0 1 0 0 0 0 1 -0.5 0 0 0 1 1 0 0 0 0 1 0 0 0 0 1 -1.5 0 0 0 1"
+    second = second.replace(DEFAULTS["ibm"], lower)
+    text = text[:end] + second + text[end:]
+    text = text.replace(
+        "</visual_scene>", '<node id="Other"><instance_controller url="#other"><skeleton>#J0</skeleton>'
+        "</instance_controller></node></visual_scene>")
+    path = tmp_path / "two_skins.dae"
+    path.write_text(text, encoding="utf-8")
+    model = load_model(path)
+    assert model.skeleton.names == ("J0", "J1")
+    strips = [m for m in model.meshes if m.name.startswith("strip")]
+    assert len(strips) == 2
+    np.testing.assert_allclose(strips[1].positions, strips[0].positions - [0, 0.5, 0], atol=1e-6)
+    _assert_rest_skin_reproduces(model)
