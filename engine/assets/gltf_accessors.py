@@ -69,9 +69,10 @@ class GltfDocument:
             if default is None:
                 raise self.fail(_join(where, key), "is required")
             return default
-        return self._int(value, _join(where, key), minimum)
+        return self.whole_number(value, _join(where, key), minimum)
 
-    def _int(self, value: object, where: str, minimum: int) -> int:
+    def whole_number(self, value: object, where: str, minimum: int = 0) -> int:
+        """A raw JSON integer ``value`` >= ``minimum`` (at JSON path ``where``)."""
         if isinstance(value, bool) or not isinstance(value, int):
             raise self.fail(where, f"must be an integer, got {value!r}")
         if value < minimum:
@@ -80,7 +81,7 @@ class GltfDocument:
 
     def ref(self, value: object, where: str, collection: str) -> int:
         """A raw reference ``value`` (at JSON path ``where``) into top-level array ``collection``."""
-        i = self._int(value, where, 0)
+        i = self.whole_number(value, where, 0)
         count = len(self.array(collection))
         if i >= count:
             raise self.fail(where, f"is {i} but there are {count} {collection}")
