@@ -302,9 +302,9 @@ class _Rig:
     def primitives(self, inst: _Instance, materials: MaterialTable) -> list[MeshPrimitive]:
         """The engine-space mesh primitives of one instance."""
         mesh, count = inst.mesh, inst.mesh.positions.shape[0]
-        fallback = self._hanging_joint(inst.node)
         if inst.skin is not None:
             key = id(inst.skin)
+            fallback = self._hanging_joint(inst.node, self.joint_of_node[self.skin_joints[key][0]])
             to_model = self.conversion @ self.skin_fold[key] @ inst.skin.bind_shape
             lut = np.array([self.joint_of_node[n] for n in self.skin_joints[key]] + [fallback],
                            dtype=np.int64)
@@ -319,6 +319,7 @@ class _Rig:
             self.metadata["max_influences_in_file"] = max(int(self.metadata["max_influences_in_file"]),
                                                           inst.skin.max_influences)
         else:
+            fallback = self._hanging_joint(inst.node, 0)
             anchor = self.node_of_joint.get(fallback)
             k = self.k_ref.get(anchor, np.eye(4)) if anchor is not None else np.eye(4)
             to_model = self.conversion @ np.linalg.solve(k, self.nodes[inst.node].world)
@@ -331,10 +332,15 @@ class _Rig:
             out.append(_mesh_primitive(f"{mesh.name}/{p}", mesh, prim, to_model, joints, weights, material))
         return out
 
-    def _hanging_joint(self, node: int) -> int:
-        """Skeleton index a node's mesh hangs from: its nearest joint ancestor, else the first root."""
+    def _hanging_joint(self, node: int, joint: int) -> int:
+        """Skeleton index a node's mesh hangs from: nearest joint ancestor, else the root above ``joint``."""
         found = nearest_ancestor(self.nodes, node, self.joint_of_node)
-        return 0 if found is None else found
+        if found is not None:
+            return found
+        parents = self.skeleton.parents
+        while parents[joint] >= 0:
+            joint = int(parents[joint])
+        return joint
 
 
 def _is_ancestor(nodes: list[SceneNode], a: int, b: int) -> bool:
