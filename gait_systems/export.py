@@ -1,0 +1,109 @@
+"""Bake a walker's motion into a glTF 2.0 animation that other tools can play.
+
+:func:`export_motion` runs the esper world forward at a fixed step, records the
+walker's joint world matrices each frame (the same matrices the renderer
+skins with, :func:`gait_systems.walker_poses`), turns them into local joint
+transforms and writes the model with that clip through
+:func:`engine.assets.gltf_writer.write_gltf`. Root joints carry the walker's
+world placement, so the clip walks through the scene as the game showed it.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+
+import esper
+import numpy as np
+
+from engine.assets.gltf_writer import write_gltf
+from engine.skeleton import Skeleton
+from gait_systems.components import WalkerModel
+from gait_systems.world import gait_world, walker_poses
+
+Array = np.ndarray
+
+MAX_FRAMES = 100_000
+"""Most frames one export may bake (about 55 minutes at 30 fps)."""
+
+
+@dataclass(frozen=True, eq=False)
+class ExportedMotion:
+    """What :func:`export_motion` wrote.
+
+    Attributes:
+        path: the file.
+        times: ``(F,)`` key times, seconds from the start of the clip.
+        joint_ws: ``(F, J, 4, 4)`` world matrices of every model joint at each key.
+    """
+
+    path: str
+    times: Array
+    joint_ws: Array
+
+
+def export_motion(entity: int, path: str | os.PathLike[str], seconds: float,
+                  fps: float = 30) -> ExportedMotion:
+    """Simulate the world forward and write ``entity``'s model with the baked walk to ``path``.
+
+    The first key is the walker's pose now; then ``esper.process(1 / fps)`` runs
+    ``round(seconds * fps)`` times (every walker and processor of the current
+    esper world advances, as in the game).
+
+    Args:
+        entity: a walker of esper's current world.
+        path: ``.glb`` or ``.gltf`` (with a ``.bin`` beside it).
+        seconds: clip length, > 0.
+        fps: keys per second, > 0.
+
+    Returns:
+        The key times and joint world matrices written (for checks).
+
+    Raises:
+        ValueError: not a walker, seconds/fps not positive and finite, too many
+            frames, or a bad file extension.
+    """
+    seconds, fps = float(seconds), float(fps)
+    if not (math.isfinite(seconds) and seconds > 0):
+        raise ValueError(f"export_motion: seconds must be positive and finite, got {seconds}")
+    if not (math.isfinite(fps) and fps > 0):
+        raise ValueError(f"export_motion: fps must be positive and finite, got {fps}")
+    steps = max(1, round(seconds * fps))
+    if steps + 1 > MAX_FRAMES:
+        raise ValueError(f"export_motion: {steps + 1} frames exceed the limit of {MAX_FRAMES}")
+    if os.path.splitext(os.fspath(path))[1].lower() not in (".glb", ".gltf"):
+        raise ValueError(f"export_motion: {path}: extension must be .glb or .gltf")
+    gait_world().slot_of(entity)
+    model = esper.component_for_entity(entity, WalkerModel).model
+    frames = [_joint_ws(entity)]
+    for _ in range(steps):
+        esper.process(1.0 / fps)
+        frames.append(_joint_ws(entity))
+    joint_ws = np.stack(frames)
+    times = np.arange(steps + 1) / fps
+    write_gltf(model, path, times=times, local_ls=local_from_global(model.skeleton, joint_ws),
+               animation_name="walk", generator="pyglet-gait gait_systems.export_motion")
+    return ExportedMotion(os.fspath(path), times, joint_ws)
+
+
+def local_from_global(skeleton: Skeleton, joint_ws: Array) -> Array:
+    """Local joint transforms ``(..., J, 4, 4)`` from world ones ``joint_ws`` ``(..., J, 4, 4)``.
+
+    ``local = inverse(parent_ws) @ joint_ws``; roots keep their world matrix.
+    """
+    joint_ws = np.asarray(joint_ws, dtype=float)
+    local = joint_ws.copy()
+    child = np.nonzero(skeleton.parents >= 0)[0]
+    parent_ws = joint_ws[..., skeleton.parents[child], :, :]
+    local[..., child, :, :] = np.linalg.inv(parent_ws) @ joint_ws[..., child, :, :]
+    return local
+
+
+def _joint_ws(entity: int) -> Array:
+    """``(J, 4, 4)`` world matrices of ``entity``'s joints from the last processed frame."""
+    for batch in walker_poses():
+        rows = np.nonzero(batch.entities == entity)[0]
+        if rows.size:
+            return np.asarray(batch.joint_ws[rows[0]], dtype=float)
+    raise ValueError(f"export_motion: walker {entity} has no pose (was it despawned?)")

@@ -1,0 +1,84 @@
+"""Motion export: a walker's baked walk, written as glTF, reads back to the same poses within 1 mm."""
+
+from __future__ import annotations
+
+import math
+
+import esper
+import numpy as np
+import pytest
+
+import gait_systems as gs
+from assets import character_path
+from engine.assets import load_model
+from engine.assets.gltf_animation import read_gltf_clips, sample_clip
+from engine.terrain import flat_profile
+from gait_systems.components import WalkerModel
+from gait_systems.export import export_motion, local_from_global
+
+POSE_TOLERANCE_M = 1e-3
+
+
+@pytest.fixture
+def walker(request: pytest.FixtureRequest):
+    """A fresh esper world on flat ground with the shipped adult walking in it."""
+    name = f"test-{request.node.name}"
+    esper.switch_world(name)
+    gs.install_gait_systems(flat_profile())
+    entity = gs.spawn_walker(load_model(character_path("adult")), heading=0.3)
+    yield entity
+    esper.switch_world("default")
+    esper.delete_world(name)
+
+
+@pytest.mark.parametrize("ext", [".glb", ".gltf"])
+def test_exported_walk_reads_back_to_the_same_poses(tmp_path, walker, ext):
+    out = tmp_path / f"walk{ext}"
+    motion = export_motion(walker, out, seconds=1.0, fps=30)
+    assert motion.times.shape == (31,) and motion.joint_ws.shape[0] == 31
+    assert (tmp_path / "walk.bin").exists() == (ext == ".gltf")
+    model = load_model(out)
+    clip = read_gltf_clips(out)["walk"]
+    assert clip.duration == pytest.approx(1.0)
+    for k in (0, 7, 15, 30):
+        posed = model.skeleton.forward_kinematics(sample_clip(clip, model.skeleton, motion.times[k]))
+        np.testing.assert_allclose(posed[:, :3, 3], motion.joint_ws[k, :, :3, 3], atol=POSE_TOLERANCE_M)
+        np.testing.assert_allclose(posed[:, :3, :3], motion.joint_ws[k, :, :3, :3], atol=1e-4)
+    hips = model.skeleton.index("hips")
+    travelled = motion.joint_ws[-1, hips, :3, 3] - motion.joint_ws[0, hips, :3, 3]
+    assert np.linalg.norm(travelled[[0, 2]]) > 0.5  # it walked
+    assert math.atan2(-travelled[2], travelled[0]) == pytest.approx(0.3, abs=0.15)  # along its heading
+
+
+def test_export_continues_the_simulation(tmp_path, walker):
+    before = gs.probe(walker).root_ws.copy()
+    motion = export_motion(walker, tmp_path / "a.glb", seconds=0.5, fps=20)
+    assert motion.times.size == 11
+    np.testing.assert_allclose(gs.probe(walker).root_ws, motion.joint_ws[-1, 0, :3, 3], atol=1e-5)
+    assert not np.allclose(before, gs.probe(walker).root_ws)
+
+
+def test_local_from_global_inverts_forward_kinematics(walker):
+    model = esper.component_for_entity(walker, WalkerModel).model
+    world = np.asarray(gs.walker_poses()[0].joint_ws[0], dtype=float)
+    local = local_from_global(model.skeleton, world)
+    np.testing.assert_allclose(model.skeleton.forward_kinematics(local), world, atol=1e-6)
+
+
+@pytest.mark.parametrize("kwargs, problem", [
+    ({"seconds": 0.0}, "seconds"), ({"seconds": -1.0}, "seconds"), ({"seconds": math.nan}, "seconds"),
+    ({"seconds": 1.0, "fps": 0.0}, "fps"), ({"seconds": 1e9}, "frames"),
+])
+def test_bad_arguments(tmp_path, walker, kwargs, problem):
+    with pytest.raises(ValueError, match=problem):
+        export_motion(walker, tmp_path / "x.glb", **kwargs)
+    assert not list(tmp_path.iterdir())
+
+
+def test_not_a_walker_or_bad_extension(tmp_path, walker):
+    other = esper.create_entity()
+    with pytest.raises(ValueError, match="not a walker"):
+        export_motion(other, tmp_path / "x.glb", seconds=1.0)
+    with pytest.raises(ValueError, match="extension"):
+        export_motion(walker, tmp_path / "x.bvh", seconds=1.0)
+    assert not list(tmp_path.iterdir())
