@@ -187,6 +187,39 @@ def test_interleaved_stride_normalised_weights_sparse_and_strip_mode(tmp_path):
     assert [tuple(t) for t in strip.indices[:2]] == [(0, 1, 2), (1, 3, 2)]  # spec 3.7.2.1 order
 
 
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("image", ["file", "data-uri", "buffer-view"])
+def test_base_color_texture_sources(tmp_path, image):
+    doc, data = make_doc()
+    png = PNG_SIGNATURE + b"not really an image"
+    if image == "file":
+        (tmp_path / "skin.png").write_bytes(png)
+        doc["images"] = [{"uri": "skin.png"}]
+    elif image == "data-uri":
+        doc["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(png).decode()}]
+    else:
+        doc["bufferViews"].append({"buffer": 0, "byteOffset": len(data), "byteLength": len(png)})
+        data += png
+        doc["buffers"][0]["byteLength"] = len(data)
+        doc["images"] = [{"bufferView": len(doc["bufferViews"]) - 1, "mimeType": "image/png"}]
+    doc["textures"] = [{"source": 0}]
+    doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {"index": 0}
+    material = load_model(write_gltf(tmp_path, doc, data)).materials[0]
+    if image == "file":
+        assert material.texture_path == str((tmp_path / "skin.png").resolve())
+        assert material.texture_bytes is None
+    else:
+        assert material.texture_path is None and material.texture_bytes == png
+
+
+def test_buffer_without_uri_outside_a_glb(tmp_path):
+    doc, data = make_doc()
+    del doc["buffers"][0]["uri"]
+    expect_error(write_gltf(tmp_path, doc, data), "buffers[0].uri")
+
+
 def test_mirrored_rigid_node_keeps_front_faces_counter_clockwise(tmp_path):
     doc, data = make_doc()
     doc["nodes"][3]["scale"] = [-1, 1, 1]
