@@ -64,12 +64,16 @@ def load_collada(path: str | os.PathLike[str]) -> Model:
     nodes = scene_nodes(doc)
     materials = MaterialTable(doc, source)
     instances = _instances(doc, nodes)
-    rig = _Rig.build(doc, nodes, instances, conversion)
     meshes: list[MeshPrimitive] = []
     skipped: list[str] = []
-    for inst in instances:
-        skipped.extend(inst.mesh.skipped)
-        meshes.extend(rig.primitives(inst, materials))
+    try:
+        rig = _Rig.build(doc, nodes, instances, conversion)
+        for inst in instances:
+            skipped.extend(inst.mesh.skipped)
+            meshes.extend(rig.primitives(inst, materials))
+    except np.linalg.LinAlgError as exc:  # e.g. a joint scaled to zero
+        raise ModelLoadError(path, "node transforms",
+                             f"a singular transform where an inverse is needed: {exc}") from None
     metadata.update(rig.metadata)
     if skipped:
         metadata["skipped_primitives"] = skipped
@@ -387,8 +391,10 @@ def _mesh_primitive(name: str, mesh: RawMesh, prim: RawPrimitive, to_model: Arra
     positions_all = mesh.positions @ linear.T + to_model[:3, 3]
     positions = positions_all[pos_index]
     normals = None
-    if source_normals is not None:
-        normals = source_normals[keys[:, 1]] @ np.linalg.inv(linear)
+    if source_normals is not None:  # through the cofactor matrix: inverse transpose up to a positive factor
+        cofactor = np.stack([np.cross(linear[:, 1], linear[:, 2]), np.cross(linear[:, 2], linear[:, 0]),
+                             np.cross(linear[:, 0], linear[:, 1])], axis=1)
+        normals = source_normals[keys[:, 1]] @ (np.sign(np.linalg.det(linear)) * cofactor).T
         length = np.linalg.norm(normals, axis=1, keepdims=True)
         normals = np.where(length > 1e-12, normals / np.maximum(length, 1e-12), np.nan)
     if normals is None or np.isnan(normals).any():

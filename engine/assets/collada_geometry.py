@@ -69,12 +69,13 @@ class RawMesh:
 
 @dataclass
 class _Input:
+    """One input of a primitive: what it feeds, its column in the index tuples, its source values."""
+
     semantic: str
     offset: int
     set: int
     data: Array
     element: Element
-    via_vertices: bool = False
 
 
 def read_mesh(doc: ColladaDocument, geometry: Element) -> RawMesh:
@@ -132,7 +133,7 @@ def _inputs(doc: ColladaDocument, prim: Element, vertices: Element,
             target = doc.resolve(inp.get("source"), inp, "VERTEX source")
             if target is not vertices and target.get("id") != vertices.get("id"):
                 raise doc.error(inp, "VERTEX input must point at the mesh's <vertices>")
-            out.extend(_Input(s, offset, 0, d, e, True) for s, d, e in vertex_inputs)
+            out.extend(_Input(s, offset, 0, d, e) for s, d, e in vertex_inputs)
         elif sem in ("NORMAL", "TEXCOORD"):
             out.append(_Input(sem, offset, set_, doc.source(inp.get("source"), inp).values, inp))
         else:

@@ -6,6 +6,7 @@ import time
 import zipfile
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from engine.assets import ModelLoadError, load_model
@@ -302,3 +303,17 @@ def test_zae_zip_bomb_is_refused_before_inflating(tmp_path: Path) -> None:
     start = time.perf_counter()
     _fails(path, "zip member 'model.dae'", "zip bomb")
     assert time.perf_counter() - start < 1.0
+
+
+def test_singular_inverse_bind_matrix(tmp_path: Path) -> None:
+    zero = " ".join(["0"] * 16)
+    _fails(write_collada(tmp_path, ibm=f"{zero} {DEFAULTS['ibm'].split(' ', 16)[-1]}"), "<joints>", "'J0'",
+           "singular")
+
+
+def test_node_scaled_to_zero_still_gives_finite_data(tmp_path: Path) -> None:
+    model = load_model(write_collada(tmp_path, static_node='<node id="hidden"><scale>0 0 0</scale>'
+                                                           '<instance_geometry url="#tri"/></node>'))
+    for mesh in model.meshes:
+        assert np.all(np.isfinite(mesh.positions)) and np.all(np.isfinite(mesh.normals))
+        np.testing.assert_allclose(np.linalg.norm(mesh.normals, axis=1), 1.0, atol=1e-5)
