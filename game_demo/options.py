@@ -33,6 +33,7 @@ class DemoOptions:
     width: int
     height: int
     panel: bool
+    stats: bool = False
 
 
 class _Parser(argparse.ArgumentParser):
@@ -55,6 +56,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--camera", choices=CAMERA_MODES, default="follow")
     p.add_argument("--size", default="1280x720", help="window size WIDTHxHEIGHT")
     p.add_argument("--no-panel", action="store_true", help="hide the ImGui panel")
+    p.add_argument("--stats", action="store_true", help="print mean frame, draw and simulation times at exit")
     return p
 
 
@@ -82,4 +84,4 @@ def parse_options(argv: list[str] | None) -> DemoOptions:
     if a.screenshot and not a.screenshot.lower().endswith(".png"):
         raise OptionError(f"--screenshot must name a .png file, got {a.screenshot!r}")
     return DemoOptions(a.frames, a.screenshot, a.record, a.walkers, a.terrain, a.seed, a.roughness, a.model,
-                       a.display, a.skinning, a.camera, width, height, not a.no_panel)
+                       a.display, a.skinning, a.camera, width, height, not a.no_panel, a.stats)

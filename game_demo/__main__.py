@@ -1,0 +1,38 @@
+"""``python -m game_demo`` / ``pyglet-gait-demo``: the demo, interactive or headless.
+
+Headless (no ``DISPLAY``), pyglet and the ImGui backend use off-screen EGL.
+A bad option or model exits with status 2 and one line on stderr.
+"""
+
+from __future__ import annotations
+
+import sys
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the demo with command-line ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
+    from game_demo.gui_backend import configure_headless
+    from game_demo.options import OptionError, parse_options
+
+    try:
+        options = parse_options(sys.argv[1:] if argv is None else argv)
+    except OptionError as exc:
+        print(f"pyglet-gait-demo: error: {exc}", file=sys.stderr)
+        return 2
+    configure_headless()
+    from game_demo.state import DemoError, new_state
+
+    try:
+        state = new_state(options.model, options.terrain, options.seed, options.roughness, options.walkers)
+    except DemoError as exc:
+        print(f"pyglet-gait-demo: error: {exc}", file=sys.stderr)
+        return 2
+    state.display, state.skinning, state.camera_mode = options.display, options.skinning, options.camera
+    from game_demo.app import DemoApp
+
+    DemoApp(options, state).run()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,223 @@
+"""The demo window: simulation clock, scene drawing, mouse and keys, panel, screenshots.
+
+The simulation runs in fixed steps (:class:`engine.app.FixedStepClock`); the
+draw callback only reads the gait's poses and the state.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+import numpy as np
+import pyglet
+from pyglet.window import key, mouse
+
+from engine.app import FixedStepClock, ProcessorTimer, run
+from engine.render.camera import OrbitCamera
+from engine.render.picking import ray_capsules, ray_terrain, walker_capsules
+from engine.render.scene import SceneRenderer
+from game_demo import state as actions
+from game_demo.cameras import CAMERA_MODES, follow_camera, orbit_step, place_camera
+from game_demo.gui_backend import Gui
+from game_demo.options import DemoOptions
+from game_demo.panel import PANEL_WIDTH, FrameStats, PanelInputs, draw_panel
+
+FOLLOW_BLEND = 0.08
+"""Fraction of the way the camera target moves toward the followed walker per frame."""
+
+
+class DemoApp:
+    """Owns the window, renderer, GUI and state; :meth:`run` plays it."""
+
+    def __init__(self, options: DemoOptions, state: actions.DemoState):
+        self.options = options
+        self.state = state
+        self.window = pyglet.window.Window(options.width, options.height, caption="pyglet-gait demo",
+                                           resizable=options.frames is None,
+                                           visible=options.frames is None)
+        self.renderer = SceneRenderer()
+        self.renderer.set_terrain(state.terrain, **actions.terrain_mesh_args(state))
+        self._terrain_shown = state.terrain
+        self.camera = OrbitCamera()
+        self.gui = Gui(self.window) if options.panel else None
+        self.inputs = PanelInputs(seed=state.seed, roughness=state.roughness)
+        self.stats = FrameStats()
+        self.clock = FixedStepClock(process=self._step)
+        self.timer = ProcessorTimer(state.gait.stages if state.gait is not None else [])
+        self._last_frame = time.perf_counter()
+        self._mouse = (options.width // 2, options.height // 2)
+        self._press = None
+        self.set_camera_mode(state.camera_mode)
+        self.window.push_handlers(self)
+
+    # --- simulation ---------------------------------------------------------------------------------
+    def _step(self, dt: float) -> None:
+        import esper
+
+        start = time.perf_counter()
+        esper.process(dt)
+        spent = time.perf_counter() - start
+        self.stats.sim_ms += 0.1 * (1000.0 * spent - self.stats.sim_ms)
+        self.stats.total_sim_s += spent
+        self.stats.steps += 1
+        self.state.sim_time += dt
+        actions.wrap_walkers(self.state)
+        actions.record_plots(self.state)
+        orbit_step(self.camera, self.state.camera_mode, dt)
+
+    # --- drawing (reads state only) -----------------------------------------------------------------
+    def selection(self, batches: list) -> tuple[int, int] | None:
+        """``(batch index, instance index)`` of the selected walker in ``batches``, or None."""
+        for i, b in enumerate(batches):
+            entities = np.asarray(b.entities).tolist()
+            if self.state.selected in entities:
+                return i, entities.index(self.state.selected)
+        return None
+
+    def draw(self) -> None:
+        """Render the scene and the panel into the window's framebuffer."""
+        now = time.perf_counter()
+        frame_s = now - self._last_frame
+        self._last_frame = now
+        self.stats.frame_ms += 0.1 * (1000.0 * frame_s - self.stats.frame_ms)
+        self.stats.fps = 1000.0 / max(self.stats.frame_ms, 1e-6)
+        if self.state.terrain is not self._terrain_shown:
+            self.renderer.set_terrain(self.state.terrain, **actions.terrain_mesh_args(self.state))
+            self._terrain_shown = self.state.terrain
+        batches = actions.pose_batches(self.state)
+        selected = self.selection(batches)
+        if selected is not None:
+            root = np.asarray(batches[selected[0]].joint_ws[selected[1], 0, :3, 3], dtype=float)
+            follow_camera(self.camera, actions.ground_under(self.state, root), FOLLOW_BLEND)
+        width, height = self.window.get_framebuffer_size()
+        self.camera.lens_shift = (PANEL_WIDTH / max(self.window.width, 1) if self.gui else 0.0, 0.0)
+        start = time.perf_counter()
+        self.renderer.draw(batches, self.camera, width, height, self.state.display, self.state.skinning,
+                           selected)
+        drawn = time.perf_counter() - start
+        self.stats.draw_ms += 0.1 * (1000.0 * drawn - self.stats.draw_ms)
+        self.stats.total_draw_s += drawn
+        self.stats.total_frame_s += frame_s
+        self.stats.frames += 1
+        self.stats.draw_calls = self.renderer.draw_calls
+        if self.gui is not None:
+            self.gui.new_frame()
+            draw_panel(self.state, self.clock, self.timer, self.stats, self.inputs, self.set_camera_mode,
+                       self.window.height)
+            self.gui.render()
+        if self.inputs.spawn_request:
+            self.inputs.spawn_request = False
+            self.spawn_under(0.6 * width, 0.3 * height)  # ground in front of the camera, right of the panel
+
+    def set_camera_mode(self, mode: str) -> None:
+        """Switch camera placement (see :data:`game_demo.cameras.CAMERA_MODES`)."""
+        self.state.camera_mode = mode
+        batches = actions.pose_batches(self.state)
+        selected = self.selection(batches)
+        root = np.zeros(3) if selected is None else batches[selected[0]].joint_ws[selected[1], 0, :3, 3]
+        ground = actions.ground_under(self.state, root)
+        place_camera(self.camera, mode, ground, 0.0)
+
+    # --- picking and input --------------------------------------------------------------------------
+    def pick_walker(self, x: float, y: float) -> int | None:
+        """The walker under pixel ``(x, y)``, or None."""
+        width, height = self.window.get_size()
+        origin, direction = self.camera.ray(x, y, width, height)
+        entities, joints = [], []
+        for b in actions.pose_batches(self.state):
+            entities += np.asarray(b.entities).tolist()
+            joints.append(np.asarray(b.joint_ws, dtype=float))
+        if not entities:
+            return None
+        hit = ray_capsules(origin, direction, *walker_capsules(np.concatenate(joints)))
+        return None if hit is None else int(entities[hit])
+
+    def spawn_under(self, x: float, y: float) -> None:
+        """Spawn a walker on the ground under pixel ``(x, y)`` and select it."""
+        width, height = self.window.get_size()
+        origin, direction = self.camera.ray(x, y, width, height)
+        point = ray_terrain(self.state.terrain, origin, direction)
+        if point is None:
+            self.state.message = "no ground under the cursor to spawn on"
+            return
+        entity = actions.spawn_at(self.state, point[0], point[2])
+        if entity is not None:
+            actions.select_walker(self.state, entity)
+
+    def _gui_has_mouse(self) -> bool:
+        return self.gui is not None and self.gui.wants_mouse
+
+    def on_mouse_motion(self, x: int, y: int, dx: int, dy: int) -> None:
+        self._mouse = (x, y)
+
+    def on_mouse_press(self, x: int, y: int, button: int, modifiers: int) -> None:
+        self._press = None if self._gui_has_mouse() else (x, y)
+
+    def on_mouse_release(self, x: int, y: int, button: int, modifiers: int) -> None:
+        if self._press is None or button != mouse.LEFT:
+            return
+        if abs(x - self._press[0]) + abs(y - self._press[1]) < 4:
+            entity = self.pick_walker(x, y)
+            if entity is not None:
+                actions.select_walker(self.state, entity)
+        self._press = None
+
+    def on_mouse_drag(self, x: int, y: int, dx: int, dy: int, buttons: int, modifiers: int) -> None:
+        self._mouse = (x, y)
+        if self._press is not None:
+            self.camera.orbit(-0.008 * dx, -0.008 * dy)
+
+    def on_mouse_scroll(self, x: int, y: int, scroll_x: float, scroll_y: float) -> None:
+        if not self._gui_has_mouse():
+            self.camera.zoom(0.9 ** scroll_y)
+
+    def on_key_press(self, symbol: int, modifiers: int) -> None:
+        if self.gui is not None and self.gui.wants_keyboard:
+            return
+        if symbol == key.SPACE:
+            self.clock.paused = not self.clock.paused
+        elif symbol == key.PERIOD:
+            self.clock.single_step()
+        elif symbol == key.S:
+            self.spawn_under(*self._mouse)
+        elif symbol == key.C:
+            modes = CAMERA_MODES
+            self.set_camera_mode(modes[(modes.index(self.state.camera_mode) + 1) % len(modes)])
+        elif symbol == key.D:
+            self.state.skinning = "dqs" if self.state.skinning == "lbs" else "lbs"
+        elif symbol in (key._1, key._2, key._3):
+            self.state.display = ("skin", "skeleton", "both")[symbol - key._1]
+        elif symbol == key.ESCAPE:
+            self.window.close()
+
+    # --- running ------------------------------------------------------------------------------------
+    def save_frame(self, path: str) -> None:
+        """Save the current back buffer as a PNG."""
+        pyglet.image.get_buffer_manager().get_color_buffer().save(path)
+
+    def run(self) -> None:
+        """Play interactively, or for ``options.frames`` frames saving the screenshot / frames asked for."""
+        o = self.options
+        if o.record:
+            os.makedirs(o.record, exist_ok=True)
+
+        def after_frame(frame: int) -> None:
+            if o.record:
+                self.save_frame(os.path.join(o.record, f"frame_{frame:05d}.png"))
+            if o.screenshot and frame == o.frames - 1:
+                self.save_frame(o.screenshot)
+
+        try:
+            run(self.window, self.clock, self.draw, frames=o.frames, after_frame=after_frame)
+        finally:
+            self.close()
+        if o.stats:
+            print(self.stats.summary())
+
+    def close(self) -> None:
+        """Release the GUI and the window."""
+        if self.gui is not None:
+            self.gui.shutdown()
+            self.gui = None
+        self.window.close()

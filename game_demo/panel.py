@@ -1,0 +1,194 @@
+"""The ImGui panel (GAIT_SPEC §12): every widget calls an action of :mod:`game_demo.state`."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import assets
+import gait_systems
+from engine.app import FixedStepClock, ProcessorTimer
+from engine.render.modes import DISPLAY_MODES
+from engine.render.palette import SKINNING_MODES
+from game_demo import state as actions
+from game_demo.cameras import CAMERA_MODES
+from game_demo.gui_backend import imgui, implot
+from game_demo.terrains import TERRAIN_KINDS
+
+PANEL_WIDTH = 390
+"""Panel width in pixels (the camera centres the scene in the rest of the window)."""
+
+
+@dataclass
+class PanelInputs:
+    """Text fields and pending choices the panel keeps between frames."""
+
+    model_path: str = ""
+    seed: int = 1
+    roughness: float = 0.5
+    spawn_request: bool = False
+    frame_ms: list[float] = field(default_factory=list)
+
+
+@dataclass
+class FrameStats:
+    """What the stats section shows."""
+
+    fps: float = 0.0
+    frame_ms: float = 0.0
+    draw_ms: float = 0.0
+    sim_ms: float = 0.0
+    draw_calls: int = 0
+    frames: int = 0
+    total_frame_s: float = 0.0
+    total_draw_s: float = 0.0
+    total_sim_s: float = 0.0
+    steps: int = 0
+
+    def summary(self) -> str:
+        """Mean figures over the whole run, one line."""
+        n, s = max(self.frames, 1), max(self.steps, 1)
+        frame = 1000.0 * self.total_frame_s / n
+        return (f"{self.frames} frames: {frame:.1f} ms per frame ({1000.0 / max(frame, 1e-9):.1f} fps), "
+                f"scene draw {1000.0 * self.total_draw_s / n:.1f} ms, simulation "
+                f"{1000.0 * self.total_sim_s / s:.1f} ms per step, {self.draw_calls} draw calls per frame")
+
+
+def draw_panel(state: actions.DemoState, clock: FixedStepClock, timer: ProcessorTimer | None,
+               stats: FrameStats, inputs: PanelInputs, on_camera: Callable[[str], None],
+               window_height: int) -> None:
+    """Lay out the whole panel for this frame (between ``Gui.new_frame`` and ``Gui.render``)."""
+    imgui.set_next_window_pos((8, 8), imgui.Cond_.first_use_ever)
+    imgui.set_next_window_size((PANEL_WIDTH, window_height - 16), imgui.Cond_.first_use_ever)
+    imgui.begin("pyglet-gait")
+    _stats_section(state, stats, timer)
+    _simulation_section(state, clock, inputs)
+    _view_section(state, on_camera)
+    _model_section(state, inputs)
+    _terrain_section(state, inputs)
+    _preset_section(state)
+    _parameter_sections(state)
+    _plot_section(state)
+    if state.message:
+        imgui.separator()
+        imgui.text_colored((1.0, 0.45, 0.35, 1.0), state.message)
+    imgui.end()
+
+
+def _stats_section(state: actions.DemoState, stats: FrameStats, timer: ProcessorTimer | None) -> None:
+    imgui.text(f"{stats.fps:5.1f} fps   frame {stats.frame_ms:5.1f} ms   draw {stats.draw_ms:5.1f} ms")
+    imgui.text(f"simulation {stats.sim_ms:5.1f} ms per step")
+    imgui.text(f"{len(state.walkers)} walkers   {stats.draw_calls} draw calls")
+    if timer is not None and timer.mean_ms and imgui.tree_node("Time per system"):
+        for name, ms in timer.mean_ms.items():
+            imgui.text(f"{name:<28s} {ms:7.3f} ms")
+        imgui.tree_pop()
+
+
+def _simulation_section(state: actions.DemoState, clock: FixedStepClock, inputs: PanelInputs) -> None:
+    if not imgui.collapsing_header("Simulation"):
+        return
+    _, clock.paused = imgui.checkbox("Pause (space)", clock.paused)
+    imgui.same_line()
+    if imgui.button("Single step (.)"):
+        clock.single_step()
+    _, clock.time_scale = imgui.slider_float("Time scale", clock.time_scale, 0.05, 1.0)
+    if imgui.button("Spawn walker (S: under the cursor)"):
+        inputs.spawn_request = True
+    imgui.same_line()
+    if imgui.button("Remove selected") and state.selected is not None:
+        actions.despawn(state, state.selected)
+    _, state.edit_all = imgui.checkbox("Edit all walkers at once", state.edit_all)
+    imgui.text(f"selected: {state.selected if state.selected is not None else '-'} (click a walker)")
+
+
+def _view_section(state: actions.DemoState, on_camera: Callable[[str], None]) -> None:
+    if not imgui.collapsing_header("View", imgui.TreeNodeFlags_.default_open):
+        return
+    state.display = _radio_row("Display", DISPLAY_MODES, state.display)
+    state.skinning = _radio_row("Skinning", SKINNING_MODES, state.skinning)
+    camera = _radio_row("Camera", CAMERA_MODES, state.camera_mode)
+    if camera != state.camera_mode:
+        on_camera(camera)
+
+
+def _radio_row(label: str, choices: tuple[str, ...], current: str) -> str:
+    imgui.text(label)
+    for choice in choices:
+        imgui.same_line()
+        if imgui.radio_button(f"{choice}##{label}", current == choice):
+            current = choice
+    return current
+
+
+def _model_section(state: actions.DemoState, inputs: PanelInputs) -> None:
+    if not imgui.collapsing_header("Model"):
+        return
+    for name in assets.CHARACTER_NAMES:
+        if imgui.radio_button(name, state.model_name == name) and state.model_name != name:
+            actions.switch_model(state, name)
+        imgui.same_line()
+    imgui.new_line()
+    _, inputs.model_path = imgui.input_text("File", inputs.model_path)
+    if imgui.button("Open model file") and inputs.model_path:
+        actions.switch_model(state, inputs.model_path)
+
+
+def _terrain_section(state: actions.DemoState, inputs: PanelInputs) -> None:
+    if not imgui.collapsing_header("Terrain"):
+        return
+    kind = _radio_row("Kind", TERRAIN_KINDS, state.terrain_kind)
+    _, inputs.roughness = imgui.slider_float("Roughness H", inputs.roughness, 0.0, 1.0)
+    _, inputs.seed = imgui.input_int("Seed", inputs.seed)
+    if kind != state.terrain_kind or imgui.button("Regenerate"):
+        actions.switch_terrain(state, kind, inputs.seed, inputs.roughness)
+
+
+def _preset_section(state: actions.DemoState) -> None:
+    if not imgui.collapsing_header("Presets"):
+        return
+    for i, name in enumerate(sorted(actions.presets())):
+        if i % 3:
+            imgui.same_line()
+        if imgui.button(name, (110, 0)):
+            actions.apply_preset(state, name)
+
+
+def _parameter_sections(state: actions.DemoState) -> None:
+    ranges = gait_systems.param_ranges()
+    shown = actions.shown_params(state)
+    for group, names in actions.PARAM_GROUPS.items():
+        if not imgui.collapsing_header(f"Parameters: {group}", imgui.TreeNodeFlags_.default_open
+                                       if group == "Top level" else 0):
+            continue
+        for name in names:
+            low, high = ranges[name]
+            changed, value = imgui.slider_float(name, float(getattr(shown, name)), low, high)
+            if changed:
+                actions.apply_slider(state, name, value)
+
+
+def _plot_section(state: actions.DemoState) -> None:
+    if not imgui.collapsing_header("Curves of the selected walker", imgui.TreeNodeFlags_.default_open):
+        return
+    plots = state.plots
+    if len(plots.time) < 2:
+        imgui.text("(no samples yet)")
+        return
+    t = np.asarray(plots.time, dtype=np.float64)
+    series = [
+        ("Heel height (m)", {"left": np.asarray(plots.heel_height)[:, 0],
+                             "right": np.asarray(plots.heel_height)[:, 1]}),
+        ("Pelvis height (m)", {"hips": np.asarray(plots.pelvis_height)}),
+        ("Foot angle (deg)", {"left": np.asarray(plots.foot_angle)[:, 0],
+                              "right": np.asarray(plots.foot_angle)[:, 1]}),
+    ]
+    flags = implot.AxisFlags_.auto_fit
+    for title, lines in series:
+        if implot.begin_plot(title, (-1, 140)):
+            implot.setup_axes("t (s)", "", flags, flags)
+            for label, y in lines.items():
+                implot.plot_line(label, t, np.ascontiguousarray(y, dtype=np.float64))
+            implot.end_plot()

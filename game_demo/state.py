@@ -1,0 +1,384 @@
+"""The demo's game state and every action the panel and the keys perform (no GL, no ImGui).
+
+The panel only calls the functions here (:func:`apply_slider`,
+:func:`apply_preset`, :func:`switch_model`, :func:`switch_terrain`,
+:func:`spawn_at`, :func:`select_walker`), so the same code path is what
+tests drive.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import esper
+import numpy as np
+
+import assets
+import gait_systems
+from engine.assets import Model, load_model
+from engine.terrain.base import Terrain, foot_terrain_angle
+from engine.terrain.profile import HeightProfile
+from gait_systems import GaitParams
+from game_demo.terrains import COURSE_X, COURSE_Z, make_terrain
+
+Array = np.ndarray
+
+PARAM_GROUPS: dict[str, tuple[str, ...]] = {
+    "Top level": ("speed",),
+    "Pelvis": ("pelvis_rotation", "pelvis_list", "pelvis_tilt", "pelvis_lateral", "pelvis_vertical",
+               "max_pelvis_height", "trunk_lean", "pelvis_midstance_offset"),
+    "Legs": ("step_length", "step_width", "foot_progression_angle", "knee_lift", "cycle_duration"),
+    "Arms": ("shoulder_swing", "elbow_swing", "arm_spread", "max_elbow_extension"),
+    "Optimiser": ("weight_hip", "weight_knee", "weight_ankle"),
+}
+"""Sliders grouped as in GAIT_SPEC §12."""
+
+PLOT_SAMPLES = 360
+"""Samples kept in each live plot (6 s at 60 Hz)."""
+
+WRAP_MARGIN = 4.0
+"""Walkers this close to the course end (m) start again at its beginning."""
+
+START_X = -3.0
+"""World x where walkers are spawned and restarted, metres."""
+
+
+class DemoError(ValueError):
+    """Something the user asked for that cannot be done (shown in the panel or as one CLI line)."""
+
+
+@dataclass
+class PlotHistory:
+    """The selected walker's curves as they adapt, newest last.
+
+    Attributes:
+        time: simulated seconds ``(S,)``.
+        heel_height: heel above the ground ``(S, 2)`` (left, right), metres.
+        pelvis_height: hips above the ground ``(S,)``, metres.
+        foot_angle: foot vs ground ``(S, 2)``, degrees (positive: toes up).
+    """
+
+    time: list[float] = field(default_factory=list)
+    heel_height: list[tuple[float, float]] = field(default_factory=list)
+    pelvis_height: list[float] = field(default_factory=list)
+    foot_angle: list[tuple[float, float]] = field(default_factory=list)
+
+    def append(self, t: float, heel: Sequence[float], pelvis: float, angle: Sequence[float]) -> None:
+        """Add one sample, dropping the oldest beyond :data:`PLOT_SAMPLES`."""
+        self.time.append(t)
+        self.heel_height.append((float(heel[0]), float(heel[1])))
+        self.pelvis_height.append(float(pelvis))
+        self.foot_angle.append((float(angle[0]), float(angle[1])))
+        if len(self.time) > PLOT_SAMPLES:
+            for series in (self.time, self.heel_height, self.pelvis_height, self.foot_angle):
+                del series[0]
+
+    def clear(self) -> None:
+        """Forget every sample (new selection or terrain)."""
+        for series in (self.time, self.heel_height, self.pelvis_height, self.foot_angle):
+            series.clear()
+
+
+@dataclass
+class DemoState:
+    """Everything the demo simulates and shows.
+
+    Attributes:
+        terrain: the ground the gait systems walk on.
+        terrain_kind: ``flat``, ``stairs`` or ``random``.
+        seed: random terrain seed.
+        roughness: random terrain H.
+        model: the model new walkers use.
+        model_name: character name or file path of ``model``.
+        walkers: live walker entities, oldest first.
+        params: entity -> its current parameters.
+        preset: entity -> name of the preset it started from (speed changes keep it).
+        selected: the selected walker, or None.
+        edit_all: when True, sliders and presets change every walker.
+        display: ``skin``, ``skeleton`` or ``both``.
+        skinning: ``lbs`` or ``dqs``.
+        camera_mode: see :data:`game_demo.cameras.CAMERA_MODES`.
+        message: the latest error or notice for the panel ("" when none).
+        plots: the selected walker's curve history.
+        sim_time: simulated seconds.
+        gait: the gait systems of the demo's esper world (their ``stages`` are timed).
+    """
+
+    terrain: Terrain
+    terrain_kind: str
+    seed: int
+    roughness: float
+    model: Model
+    model_name: str
+    walkers: list[int] = field(default_factory=list)
+    params: dict[int, GaitParams] = field(default_factory=dict)
+    preset: dict[int, str] = field(default_factory=dict)
+    selected: int | None = None
+    edit_all: bool = False
+    display: str = "skin"
+    skinning: str = "lbs"
+    camera_mode: str = "follow"
+    message: str = ""
+    plots: PlotHistory = field(default_factory=PlotHistory)
+    sim_time: float = 0.0
+    gait: gait_systems.GaitWorld | None = None
+
+
+def presets() -> dict[str, GaitParams]:
+    """Preset name -> parameters (the gait package's presets)."""
+    return dict(gait_systems.presets)
+
+
+def resolve_model(name_or_path: str) -> Model:
+    """Load a shipped character by name, or any model file by path.
+
+    Raises:
+        DemoError: an unknown name, a missing file or a file that does not load (one line).
+    """
+    if name_or_path in assets.CHARACTER_NAMES:
+        path = assets.character_path(name_or_path)
+    else:
+        path = os.path.expanduser(name_or_path)
+        if not os.path.splitext(path)[1]:
+            raise DemoError(f"model {name_or_path!r} is neither a shipped character "
+                            f"{list(assets.CHARACTER_NAMES)} nor a model file path")
+    try:
+        return load_model(path)
+    except (OSError, ValueError) as exc:
+        raise DemoError(" ".join(str(exc).split())) from None
+
+
+_WORLD_COUNT = [0]
+
+
+def new_state(model_name: str, terrain_kind: str = "flat", seed: int = 1, roughness: float = 0.5,
+              walkers: int = 5) -> DemoState:
+    """A fresh esper world with the gait systems and ``walkers`` walkers of ``model_name``.
+
+    The previous demo world, if any, is deleted.
+
+    Raises:
+        DemoError: the model cannot be loaded or walked.
+    """
+    model = resolve_model(model_name)
+    terrain = make_terrain(terrain_kind, seed, roughness)
+    state = DemoState(terrain, terrain_kind, seed, roughness, model, model_name)
+    old = esper.current_world
+    _WORLD_COUNT[0] += 1
+    esper.switch_world(f"game_demo_{_WORLD_COUNT[0]}")
+    if old.startswith("game_demo_"):
+        esper.delete_world(old)
+    state.gait = gait_systems.install_gait_systems(terrain)
+    spawn_crowd(state, walkers)
+    if walkers and not state.walkers:
+        raise DemoError(state.message)
+    return state
+
+
+def spawn_crowd(state: DemoState, count: int) -> None:
+    """Spawn ``count`` walkers in rows across the course, cycling through the presets."""
+    names = sorted(presets())
+    across = max(1, min(count, 7))
+    for i in range(count):
+        row, col = divmod(i, across)
+        z = (0.5 * (across - 1) - col) * 1.3  # the first (selected) walker nearest the side camera
+        x = START_X - 1.8 * row + 0.45 * (col % 2)
+        if spawn_at(state, x, z, preset_name=names[(i + 1) % len(names)] if i else "normal") is None:
+            return
+    if state.walkers and state.selected is None:
+        select_walker(state, state.walkers[0])
+
+
+def spawn_at(state: DemoState, x: float, z: float, heading: float = 0.0,
+             preset_name: str = "normal", params: GaitParams | None = None) -> int | None:
+    """Spawn a walker of ``state.model`` at world ``(x, z)``; None (and a message) if the gait refuses it."""
+    params = params if params is not None else presets().get(preset_name, GaitParams())
+    try:
+        entity = gait_systems.spawn_walker(state.model, params=params, position=(float(x), float(z)),
+                                           heading=float(heading))
+    except (KeyError, ValueError, TypeError) as exc:
+        state.message = f"cannot walk {state.model_name}: {' '.join(str(exc).split())}"
+        return None
+    state.walkers.append(entity)
+    state.params[entity] = params
+    state.preset[entity] = preset_name
+    return entity
+
+
+def despawn(state: DemoState, entity: int) -> None:
+    """Remove a walker (and the selection if it was selected)."""
+    if entity not in state.params:
+        return
+    gait_systems.despawn_walker(entity)
+    state.walkers.remove(entity)
+    state.params.pop(entity)
+    state.preset.pop(entity, None)
+    if state.selected == entity:
+        state.selected = state.walkers[0] if state.walkers else None
+        state.plots.clear()
+
+
+def select_walker(state: DemoState, entity: int | None) -> None:
+    """Select a walker (None clears the selection) and restart the plots."""
+    if entity is not None and entity not in state.params:
+        raise DemoError(f"no walker {entity}")
+    if entity != state.selected:
+        state.plots.clear()
+    state.selected = entity
+
+
+def edited_walkers(state: DemoState) -> list[int]:
+    """The walkers a slider or preset changes: all of them, or the selected one."""
+    if state.edit_all:
+        return list(state.walkers)
+    return [state.selected] if state.selected is not None else []
+
+
+def shown_params(state: DemoState) -> GaitParams:
+    """The parameters the sliders show (the selected walker's, else the first walker's, else defaults)."""
+    for entity in (state.selected, *state.walkers):
+        if entity is not None and entity in state.params:
+            return state.params[entity]
+    return GaitParams()
+
+
+def apply_slider(state: DemoState, name: str, value: float) -> float:
+    """What a parameter slider does: clamp ``value`` to its range and give it to the edited walkers.
+
+    Moving ``speed`` re-derives every speed-dependent field from the walker's
+    preset (GAIT_SPEC §12); any other field is set alone.
+
+    Returns:
+        The clamped value applied.
+
+    Raises:
+        DemoError: an unknown parameter name.
+    """
+    ranges = gait_systems.param_ranges()
+    if name not in ranges:
+        raise DemoError(f"unknown gait parameter {name!r}")
+    low, high = ranges[name]
+    value = float(min(max(float(value), low), high))
+    for entity in edited_walkers(state):
+        if name == "speed":
+            new = gait_systems.preset_for_speed(state.preset.get(entity, "normal"), value)
+        else:
+            new = dataclasses.replace(state.params[entity], **{name: value})
+        gait_systems.set_params(entity, new)
+        state.params[entity] = new
+    return value
+
+
+def apply_preset(state: DemoState, name: str) -> None:
+    """Give the edited walkers the preset ``name``."""
+    table = presets()
+    if name not in table:
+        raise DemoError(f"no preset {name!r}; presets are {sorted(table)}")
+    for entity in edited_walkers(state):
+        gait_systems.set_params(entity, table[name])
+        state.params[entity] = table[name]
+        state.preset[entity] = name
+
+
+def _respawn_all(state: DemoState) -> None:
+    """Despawn every walker and spawn it again with ``state.model`` (same place across, start of course)."""
+    old = [(state.params[e], state.preset[e]) for e in state.walkers]
+    for entity in list(state.walkers):
+        despawn(state, entity)
+    state.plots.clear()
+    across = max(1, min(len(old), 7))
+    for i, (params, preset_name) in enumerate(old):
+        row, col = divmod(i, across)
+        spawn_at(state, START_X - 1.8 * row, (0.5 * (across - 1) - col) * 1.3, preset_name=preset_name,
+                 params=params)
+    if state.walkers:
+        select_walker(state, state.walkers[0])
+
+
+def switch_model(state: DemoState, name_or_path: str) -> bool:
+    """Use another model for every walker; on failure keep the old one and put the error in ``message``."""
+    try:
+        model = resolve_model(name_or_path)
+    except DemoError as exc:
+        state.message = str(exc)
+        return False
+    state.model, state.model_name = model, name_or_path
+    state.message = ""
+    _respawn_all(state)
+    return True
+
+
+def switch_terrain(state: DemoState, kind: str, seed: int | None = None,
+                   roughness: float | None = None) -> None:
+    """Use another terrain; walkers are placed again at the course start."""
+    seed = state.seed if seed is None else int(seed)
+    roughness = state.roughness if roughness is None else float(roughness)
+    state.terrain = make_terrain(kind, seed, roughness)
+    state.terrain_kind, state.seed, state.roughness = kind, seed, roughness
+    gait_systems.install_gait_systems(state.terrain)  # same world: swaps the terrain
+    _respawn_all(state)
+
+
+def pose_batches(state: DemoState) -> list:
+    """The gait's poses of the demo's world (``gait_systems.walker_poses()``)."""
+    return gait_systems.walker_poses()
+
+
+def walker_ground_points(state: DemoState) -> Array | None:
+    """Root (hips) positions ``(W, 3)`` of ``state.walkers`` in order, or None with no walkers."""
+    if not state.walkers:
+        return None
+    out = np.zeros((len(state.walkers), 3))
+    order = {e: i for i, e in enumerate(state.walkers)}
+    for batch in pose_batches(state):
+        for k, entity in enumerate(np.asarray(batch.entities).tolist()):
+            if entity in order:
+                out[order[entity]] = np.asarray(batch.joint_ws[k, 0, :3, 3], dtype=float)
+    return out
+
+
+def wrap_walkers(state: DemoState) -> None:
+    """Walkers near the end of the course start again at its beginning (same z, parameters and preset)."""
+    points = walker_ground_points(state)
+    if points is None:
+        return
+    for entity, p in zip(list(state.walkers), points, strict=True):
+        if p[0] > COURSE_X[1] - WRAP_MARGIN or abs(p[2]) > COURSE_Z[1] - 1.0:
+            params, preset_name = state.params[entity], state.preset[entity]
+            was_selected = state.selected == entity
+            despawn(state, entity)
+            new = spawn_at(state, START_X, float(np.clip(p[2], COURSE_Z[0] + 2, COURSE_Z[1] - 2)),
+                           preset_name=preset_name, params=params)
+            if was_selected and new is not None:
+                select_walker(state, new)
+
+
+def record_plots(state: DemoState) -> None:
+    """Append the selected walker's heel heights, pelvis height and foot angles to the plots."""
+    if state.selected is None:
+        return
+    probe = gait_systems.probe(state.selected)
+    heel, toe = np.asarray(probe.heel_ws, dtype=float), np.asarray(probe.toe_ws, dtype=float)
+    ground = state.terrain.height(heel[:, 0], heel[:, 2])
+    hips = np.asarray(probe.root_ws, dtype=float)
+    pelvis = hips[1] - float(state.terrain.height(np.array(hips[0]), np.array(hips[2])))
+    angle = np.degrees(foot_terrain_angle(state.terrain, heel, toe))
+    state.plots.append(state.sim_time, heel[:, 1] - ground, pelvis, angle)
+
+
+def terrain_mesh_args(state: DemoState) -> dict:
+    """Keyword arguments for ``SceneRenderer.set_terrain`` drawing the course (stair edges kept sharp)."""
+    terrain = state.terrain
+    dense = isinstance(terrain, HeightProfile)
+    return {"x_range": COURSE_X, "z_range": COURSE_Z,
+            "spacing": (0.1, 1.0) if dense else (0.2, 0.2),
+            "x_extra": terrain.x if dense else None}
+
+
+def ground_under(state: DemoState, point_ws: Array) -> Array:
+    """The terrain point below ``point_ws`` ``(3,)``."""
+    p = np.asarray(point_ws, dtype=float)
+    return np.array([p[0], float(state.terrain.height(np.array(p[0]), np.array(p[2]))), p[2]])

@@ -1,0 +1,143 @@
+"""The demo off-screen: frames with the panel open, walkers on screen, clean CLI errors, panel actions."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import esper
+import numpy as np
+import pytest
+
+import gait_systems
+from gait_systems.components import GaitParamsComponent
+from game_demo import state as actions
+from game_demo.options import parse_options
+
+REPO = Path(__file__).resolve().parents[2]
+PIXEL_DIFFERENCE = 30  # summed RGB difference that counts as "something is drawn here"
+
+
+def walker_params(entity: int) -> gait_systems.GaitParams:
+    """The parameters the gait systems hold for ``entity``."""
+    return esper.component_for_entity(entity, GaitParamsComponent).params
+
+
+def run_demo_cli(*args: str) -> subprocess.CompletedProcess:
+    env = dict(os.environ, PYGLET_HEADLESS="true", PYOPENGL_PLATFORM="egl")
+    return subprocess.run([sys.executable, "-m", "game_demo", *args], cwd=REPO, env=env, capture_output=True,
+                          text=True, timeout=60)
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--model", "/no/such/dir/walker.dae", "--frames", "1"], "walker.dae"),
+    (["--model", "robot_from_mars", "--frames", "1"], "robot_from_mars"),
+    (["--display", "wireframe"], "wireframe"),
+    (["--frames", "0"], "--frames"),
+    (["--screenshot", "out.png"], "--frames"),
+])
+def test_bad_input_exits_non_zero_with_one_line(args, fragment):
+    result = run_demo_cli(*args)
+    assert result.returncode != 0
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert fragment in lines[0]
+    assert "Traceback" not in result.stderr
+
+
+@pytest.fixture
+def world():
+    state = actions.new_state("adult", "flat", walkers=3)
+    return state
+
+
+def test_param_groups_hold_every_parameter_once():
+    grouped = [name for names in actions.PARAM_GROUPS.values() for name in names]
+    assert sorted(grouped) == sorted(f.name for f in dataclasses.fields(gait_systems.GaitParams))
+
+
+def test_slider_changes_the_selected_walker_only(world):
+    first, second = world.walkers[0], world.walkers[1]
+    actions.select_walker(world, second)
+    before_first = world.params[first]
+    applied = actions.apply_slider(world, "step_width", 0.2)
+    assert applied == pytest.approx(0.2)
+    assert walker_params(second).step_width == pytest.approx(0.2)
+    assert walker_params(first) == before_first
+
+
+def test_slider_clamps_to_the_range_and_edits_all_at_once(world):
+    world.edit_all = True
+    low, high = gait_systems.param_ranges()["knee_lift"]
+    assert actions.apply_slider(world, "knee_lift", high + 5.0) == pytest.approx(high)
+    assert all(walker_params(e).knee_lift == pytest.approx(high) for e in world.walkers)
+
+
+def test_speed_slider_rederives_the_speed_dependent_fields(world):
+    slow = actions.apply_slider(world, "speed", 0.8)
+    params = walker_params(world.selected)
+    assert params.speed == pytest.approx(slow)
+    assert params.step_length < gait_systems.GaitParams().step_length
+
+
+def test_preset_and_bad_model_switch(world):
+    actions.apply_preset(world, "elderly")
+    assert walker_params(world.selected) == actions.presets()["elderly"]
+    assert not actions.switch_model(world, "/no/such/model.glb")
+    assert "model.glb" in world.message and len(world.walkers) == 3
+
+
+def test_options_parse_the_headless_flags():
+    o = parse_options(["--frames", "5", "--walkers", "7", "--terrain", "stairs", "--display", "both",
+                       "--skinning", "dqs", "--camera", "top", "--size", "400x300"])
+    assert (o.frames, o.walkers, o.terrain, o.display, o.skinning, o.camera, o.width, o.height) == (
+        5, 7, "stairs", "both", "dqs", "top", 400, 300)
+
+
+@pytest.mark.gl
+def test_demo_runs_120_frames_with_the_panel_and_draws_the_walkers(gl_window, tmp_path):
+    from game_demo.app import DemoApp
+
+    options = parse_options(["--frames", "120", "--walkers", "10", "--camera", "front", "--size", "800x450"])
+    state = actions.new_state(options.model, options.terrain, options.seed, options.roughness,
+                              options.walkers)
+    state.camera_mode = options.camera
+    app = DemoApp(options, state)
+    frames = []
+
+    def keep_last(frame: int) -> None:
+        if frame == options.frames - 1:
+            from engine.render.gpu import read_pixels_rgba
+
+            frames.append(read_pixels_rgba(*app.window.get_framebuffer_size()))
+            app.save_frame(str(tmp_path / "shot.png"))
+
+    from engine.app import run
+
+    run(app.window, app.clock, app.draw, frames=options.frames, after_frame=keep_last)
+    shot = frames[0]
+    assert app.clock.steps == 120
+    assert (tmp_path / "shot.png").stat().st_size > 1000
+    width, height = app.window.get_framebuffer_size()
+    # The same view without walkers (and without the panel) is the background to compare against.
+    app.window.switch_to()
+    app.renderer.draw([], app.camera, width, height)
+    from engine.render.gpu import read_pixels_rgba
+
+    empty = read_pixels_rgba(width, height)
+    hips = np.concatenate([b.joint_ws[:, 0, :3, 3] for b in gait_systems.walker_poses()])
+    chest_up = hips + [0.0, 0.15, 0.0]
+    px = app.camera.project(chest_up, width, height)
+    from game_demo.panel import PANEL_WIDTH
+
+    visible = [(int(x), int(height - 1 - y)) for x, y in px
+               if PANEL_WIDTH + 16 < x < width - 1 and 0 < y < height]
+    assert len(visible) >= 3, f"walkers should be on screen beside the panel, got pixels {px.tolist()}"
+    differ = [int(np.abs(shot[r, c, :3].astype(int) - empty[r, c, :3].astype(int)).sum()) > PIXEL_DIFFERENCE
+              for c, r in visible]
+    assert sum(differ) >= 0.8 * len(differ), f"walker pixels look like background at {visible}"
+    assert not np.array_equal(shot[:, :PANEL_WIDTH], empty[:, :PANEL_WIDTH]), "the panel is drawn"
+    app.close()
