@@ -243,3 +243,36 @@ def test_joint_frames_carry_no_unit_scale() -> None:
     for name in ("JointsInLN.dae", "CesiumMan.dae", "skin_4_influence.dae"):
         rest = _model(name).skeleton.rest_global()[:, :3, :3]
         np.testing.assert_allclose(np.abs(np.linalg.det(rest)), 1.0, atol=1e-3)
+
+
+_UP_TO_Y = {"Y_UP": lambda p: p, "Z_UP": lambda p: p[..., [0, 2, 1]] * [1, 1, -1],
+            "X_UP": lambda p: p[..., [1, 0, 2]] * [-1, 1, 1]}
+"""COLLADA's up axes (spec 1.4.1, <up_axis>) turned to Y up, written out independently of the loader."""
+
+STATIC = [p for p in COLLADA_FILES
+          if not _skin_joint_names(_analysis(p)) and p.name != "concave_polygons.dae"]
+
+
+@pytest.mark.filterwarnings("ignore::PendingDeprecationWarning")  # pycollada uses numpy.matrix
+@pytest.mark.parametrize("path", STATIC, ids=lambda p: p.name)
+def test_static_geometry_matches_pycollada(path: Path) -> None:
+    """pycollada (an independent reader; it fans polygons, so the concave file is left out) agrees."""
+    collada = pytest.importorskip("collada")
+    doc = collada.Collada(str(path))
+    convert = _UP_TO_Y[doc.assetInfo.upaxis]
+    theirs = []
+    for geometry in doc.scene.objects("geometry"):
+        for prim in geometry.primitives():
+            triangles = prim.triangleset() if hasattr(prim, "triangleset") else prim
+            theirs.append(convert(triangles.vertex[triangles.vertex_index]) * doc.assetInfo.unitmeter)
+    model = _load(path)
+    ours = np.concatenate([m.positions[m.indices] for m in model.meshes]).astype(float)
+    theirs_all = np.concatenate(theirs)
+    assert ours.shape == theirs_all.shape
+    scale = _size(model)
+
+    def canonical(tris: np.ndarray) -> np.ndarray:
+        keys = np.round(tris.reshape(len(tris), -1) / (1e-4 * scale)).astype(np.int64)
+        return tris[np.lexsort(keys.T[::-1])]
+
+    np.testing.assert_allclose(canonical(ours), canonical(theirs_all), atol=1e-5 * scale)
