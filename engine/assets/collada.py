@@ -3,21 +3,27 @@
 Conversion to the engine convention: with ``C`` the up-axis rotation times the
 unit scale (file units to metres, file up axis to +Y),
 
-* skinned positions ``= C @ bind_shape @ v``, static positions ``= C @ node_world @ v``;
+* skinned positions ``= C @ bind_shape @ v``, static positions ``= C @ node_world @ v``
+  (bind space of the skeleton where the scene is skinned);
 * joint globals ``= C @ B @ C^-1`` and inverse binds ``= C @ IBM @ C^-1``, where
   ``B`` is the joint's bind-pose global (``inv(IBM)`` for skin joints), so joint
-  frames carry no unit scale;
+  frames carry no unit scale (a scaled armature node still scales them);
 * the rest pose is the bind pose. Where the file's scene pose matches it (up
-  to one placement matrix, as in every Blender export), that is the scene
-  pose; where it does not (the COLLADA-CTS boy, Softimage's skin test) the
-  bind pose is used so mesh and skeleton agree, and the largest joint offset
-  of the scene pose is recorded as ``metadata["scene_pose_offset_m"]``.
+  to one placement matrix ``K = world @ IBM``, as in every Blender export),
+  that is the scene pose; where it does not (the COLLADA-CTS boy, Softimage's
+  skin test) the bind pose is used so mesh and skeleton agree, and the largest
+  joint offset of the scene pose is recorded as ``metadata["scene_pose_offset_m"]``.
   Joints outside the skin (helpers, control bones) ride rigidly with their
-  nearest skinned relative.
+  nearest skinned relative. The placement's uniform scale, if any, is kept
+  (``metadata["scene_scale"]``: the CTS boy's skeleton is instanced 18.9x
+  larger than its bind-space mesh), its rotation and offset are only recorded
+  (``metadata["scene_placement"]``).
 
 The skeleton holds every ``JOINT`` node of the scene plus every node a skin
 names. Skin joints are named as the skin names them (``Name_array`` sids or
-``IDREF_array`` ids); other joints by sid, id or name.
+``IDREF_array`` ids); other joints by sid, id or name (node names are in
+``metadata["joint_node_names"]``). Nothing is rotated to face +X; COLLADA has
+no forward-axis convention, so no ``forward_axis`` is recorded.
 """
 
 from __future__ import annotations
@@ -105,8 +111,11 @@ def _asset(doc: ColladaDocument) -> tuple[Array, dict[str, object]]:
             tool = tool_el.text.strip()
     conversion = identity()
     conversion[:3, :3] = UP_AXIS_ROTATION[up] * meter
+    animations = [a.get("id") or a.get("name") or "animation"
+                  for a in doc.root.iterfind(f"{doc.tag('library_animations')}/{doc.tag('animation')}")]
     return conversion, {"format": f"COLLADA {doc.version}".strip(), "up_axis": up, "unit_name": unit_name,
-                        "unit_meter": meter, "authoring_tool": tool}
+                        "unit_meter": meter, "authoring_tool": tool, "generator": tool,
+                        "animations": animations}
 
 
 @dataclass
@@ -295,9 +304,12 @@ class _Rig:
             placement = self.k_ref[root]
             scene = {j: np.linalg.solve(placement, nodes[j].world) for j in ibm}
             offset = max(float(np.linalg.norm(scene[j][:3, 3] - bind[j][:3, 3])) for j in ibm) * scale
+        spots = np.array([bind[j][:3, 3] for j in joints]) * scale
+        extent = float(np.linalg.norm(spots.max(axis=0) - spots.min(axis=0)))
         self.metadata.update({
             "skinned": bool(ibm),
             "scene_pose_offset_m": offset,
+            "scene_pose_is_bind_pose": offset <= 1e-4 * max(extent, 1e-3),
             "scene_placement": self.conversion @ placement @ self.conversion_inv,
             "joint_node_names": tuple(nodes[joints[o]].element.get("name") or names[o] for o in order),
         })

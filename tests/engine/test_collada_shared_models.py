@@ -217,9 +217,14 @@ def test_humanoids_have_plausible_heights_in_metres_standing_on_the_ground() -> 
 
 
 def test_scene_pose_that_is_not_the_bind_pose_is_recorded() -> None:
-    assert _model("CesiumMan.dae").metadata["scene_pose_offset_m"] < 1e-5
-    assert _model("JointsInLN.dae").metadata["scene_pose_offset_m"] > 0.01
-    assert _model("skin_4_influence.dae").metadata["scene_pose_offset_m"] > 0.1
+    for name in ("CesiumMan.dae", "RiggedFigure.dae", "leg-with-control-bones.dae"):
+        meta = _model(name).metadata
+        assert meta["scene_pose_offset_m"] < 1e-5 and meta["scene_pose_is_bind_pose"]
+    for name, at_least in (("JointsInLN.dae", 0.01), ("skin_4_influence.dae", 0.1)):
+        meta = _model(name).metadata
+        assert meta["scene_pose_offset_m"] > at_least and not meta["scene_pose_is_bind_pose"]
+    assert _model("JointsInLN.dae").metadata["scene_scale"] == pytest.approx(18.9133, rel=1e-4)
+    assert _model("CesiumMan.dae").metadata["animations"]  # 19 baked joint channels, recorded by id
 
 
 def test_influences_are_truncated_renormalised_and_unweighted_vertices_bound() -> None:
