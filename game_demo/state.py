@@ -22,6 +22,8 @@ from engine.assets import Model, load_model
 from engine.terrain.base import Terrain, foot_terrain_angle
 from engine.terrain.profile import HeightProfile
 from gait_systems import GaitParams
+from gait_systems.canonical import CANONICAL_JOINTS
+from gait_systems.rig_mapping import map_humanoid_joints
 from game_demo.terrains import COURSE_X, COURSE_Z, make_terrain
 
 Array = np.ndarray
@@ -154,6 +156,17 @@ def resolve_model(name_or_path: str) -> Model:
 _WORLD_COUNT = [0]
 
 
+def joint_map_for(model: Model) -> dict[str, str] | None:
+    """None for a model with the canonical joint names, else the rig mapping found from its skeleton.
+
+    Raises:
+        ValueError: the skeleton is not recognisably humanoid (the message says what is missing).
+    """
+    if all(model.skeleton.find(name) is not None for name in CANONICAL_JOINTS):
+        return None
+    return map_humanoid_joints(model.skeleton, forward_axis=model.metadata.get("forward_axis"))
+
+
 def new_state(model_name: str, terrain_kind: str = "flat", seed: int = 1, roughness: float = 0.5,
               walkers: int = 5) -> DemoState:
     """A fresh esper world with the gait systems and ``walkers`` walkers of ``model_name``.
@@ -198,7 +211,7 @@ def spawn_at(state: DemoState, x: float, z: float, heading: float = 0.0,
     params = params if params is not None else presets().get(preset_name, GaitParams())
     try:
         entity = gait_systems.spawn_walker(state.model, params=params, position=(float(x), float(z)),
-                                           heading=float(heading))
+                                           heading=float(heading), joint_map=joint_map_for(state.model))
     except (KeyError, ValueError, TypeError) as exc:
         state.message = f"cannot walk {state.model_name}: {' '.join(str(exc).split())}"
         return None
