@@ -390,12 +390,12 @@ def _mesh_primitive(name: str, mesh: RawMesh, prim: RawPrimitive, to_model: Arra
     welded: list[Array | None] = []
     for column, values in ((1, prim.normals), (2, prim.uvs)):
         if values is not None:  # exporters write one normal / uv per corner: weld equal values
-            values, canonical = np.unique(values, axis=0, return_inverse=True)
-            keys[:, column] = canonical.reshape(-1)[keys[:, column]]
+            values, canonical = unique_rows(values)
+            keys[:, column] = canonical[keys[:, column]]
         welded.append(values)
     source_normals, source_uvs = welded
-    keys, inverse = np.unique(keys, axis=0, return_inverse=True)
-    triangles = inverse.reshape(-1)[prim.triangles]
+    keys, inverse = unique_rows(keys)
+    triangles = inverse[prim.triangles]
     linear = to_model[:3, :3]
     if np.linalg.det(linear) < 0:
         triangles = triangles[:, ::-1]
@@ -423,6 +423,22 @@ def _mesh_primitive(name: str, mesh: RawMesh, prim: RawPrimitive, to_model: Arra
         weights=weights_per_position[pos_index].astype(np.float32),
         material=material,
     )
+
+
+def unique_rows(rows: Array) -> tuple[Array, Array]:
+    """``np.unique(rows, axis=0, return_inverse=True)`` for ``(N, K)`` arrays, by lexsort (much faster).
+
+    Returns:
+        The sorted unique rows ``(U, K)`` and ``inverse`` ``(N,)`` with ``unique[inverse] == rows``.
+    """
+    if rows.shape[0] == 0:
+        return rows[:0], np.zeros(0, dtype=np.int64)
+    order = np.lexsort(rows.T[::-1])
+    ordered = rows[order]
+    starts = np.r_[True, np.any(ordered[1:] != ordered[:-1], axis=1)]
+    inverse = np.empty(rows.shape[0], dtype=np.int64)
+    inverse[order] = np.cumsum(starts) - 1
+    return ordered[starts], inverse
 
 
 def _smooth_normals(positions: Array, triangles: Array) -> Array:

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from engine.assets import Model, load_model
+from engine.assets.collada import unique_rows
 from engine.assets.collada_scene import lookat_matrix
 from engine.skinning import skin_vertices
 
@@ -386,3 +387,13 @@ def test_two_skins_on_one_skeleton_with_different_bind_spaces(tmp_path: Path) ->
     assert len(strips) == 2
     np.testing.assert_allclose(strips[1].positions, strips[0].positions - [0, 0.5, 0], atol=1e-6)
     _assert_rest_skin_reproduces(model)
+
+
+def test_unique_rows_equals_numpy_unique() -> None:
+    rng = np.random.default_rng(1)
+    for rows in (rng.integers(0, 4, (500, 3)), rng.integers(0, 3, (200, 2)).astype(float) / 3,
+                 np.zeros((0, 3), dtype=np.int64)):
+        mine, inverse = unique_rows(rows)
+        expected, expected_inverse = np.unique(rows, axis=0, return_inverse=True)
+        np.testing.assert_array_equal(mine, expected)
+        np.testing.assert_array_equal(inverse, expected_inverse.reshape(-1))
