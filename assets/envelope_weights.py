@@ -38,6 +38,10 @@ class Envelope:
         head_radius: inner capsule radius at ``head``, metres.
         tail_radius: inner capsule radius at ``tail``, metres.
         blend: width of the outer band as a multiple of the local inner radius (> 0).
+        width_axis: ``(3,)`` unit vector across a flat bone (a foot), or None.
+        half_width: for a flat bone, the segment is widened into a ribbon
+            reaching this far (metres) both ways along ``width_axis``, so one
+            thin capsule radius can cover a wide, flat body part.
     """
 
     head: Array
@@ -45,6 +49,8 @@ class Envelope:
     head_radius: float
     tail_radius: float
     blend: float
+    width_axis: Array | None = None
+    half_width: float = 0.0
 
 
 def envelope_distance(points: Array, env: Envelope) -> tuple[Array, Array]:
@@ -53,9 +59,13 @@ def envelope_distance(points: Array, env: Envelope) -> tuple[Array, Array]:
     axis = env.tail - env.head
     length2 = float(axis @ axis)
     t = np.clip((points - env.head) @ axis / max(length2, 1e-18), 0.0, 1.0)
-    closest = env.head + t[:, None] * axis
+    offset = points - (env.head + t[:, None] * axis)
+    if env.width_axis is not None:
+        across = offset @ env.width_axis
+        excess = across - np.clip(across, -env.half_width, env.half_width)
+        offset = offset - excess[:, None] * env.width_axis
     radius = env.head_radius + t * (env.tail_radius - env.head_radius)
-    return np.linalg.norm(points - closest, axis=1) - radius, radius
+    return np.linalg.norm(offset, axis=1) - radius, radius
 
 
 def smootherstep_falloff(x: Array) -> Array:

@@ -115,7 +115,7 @@ def canonical_skeleton(spec: CharacterSpec) -> Skeleton:
 def _trunk_heights(spec: CharacterSpec) -> dict[str, float]:
     pos = joint_positions(spec)
     h = spec.height
-    return {"bottom": pos["hips"][1] - 0.045 * h, "hip": pos["hips"][1], "spine": pos["spine"][1],
+    return {"bottom": pos["hips"][1] - 0.035 * h, "hip": pos["hips"][1], "spine": pos["spine"][1],
             "chest": pos["chest"][1], "armpit": spec.shoulder_height * h - 0.03 * h,
             "shoulder": spec.shoulder_height * h, "top": spec.shoulder_height * h + 0.02 * h}
 
@@ -159,7 +159,7 @@ def _trunk(spec: CharacterSpec) -> Part:
              "belt_high": y["hip"] + 0.045 * h}
     return sweep_tube("trunk", heights, np.array([1.0, 0.0, 0.0]), radii,
                       ("hips", "spine", "chest", "neck", "shoulder.L", "shoulder.R", "thigh.L", "thigh.R"),
-                      sides=28, exponent=2.4, cap_length=(0.035 * h, 0.03 * h),
+                      sides=28, exponent=2.4, cap_length=(0.03 * h, 0.03 * h),
                       landmarks={k: v - y["bottom"] for k, v in marks.items()})
 
 
@@ -220,7 +220,7 @@ def _foot(spec: CharacterSpec, side: str) -> Part:
     ankle = joint_positions(spec)[f"foot.{side}"]
     heel_x = -HEEL_BEHIND_ANKLE * length
     prof = np.array(FOOT_PROFILE)
-    t = np.linspace(prof[0, 0], prof[-1, 0], 16)
+    t = np.linspace(prof[0, 0], prof[-1, 0], FOOT_RINGS)
     height = np.interp(t, prof[:, 0], prof[:, 1]) * h
     half_w = np.interp(t, prof[:, 0], prof[:, 2]) * h * g
     centres = np.stack([heel_x + t * length, 0.5 * height, np.full_like(t, ankle[2])], axis=1)
@@ -253,14 +253,36 @@ def _neck_and_head(spec: CharacterSpec) -> list[Part]:
     return [neck, head, nose]
 
 
+THIGH_TOP_ENVELOPE = 1.3
+"""Thigh envelope radius at the hip joint, in units of the thigh's radius there."""
+
+TRUNK_BLEND = 0.6
+"""Fall-off of the three trunk bones: they lie end to end inside one thick body, so a shorter band
+keeps the chest's influence above the waist and the hips' below it."""
+
+FOOT_ENVELOPE = (0.035, 0.015, 2.0, 0.016)
+"""Foot bone envelope: heel and ball radius, blend, ribbon half width (fractions of H except blend)."""
+
+TOE_ENVELOPE = (0.015, 0.010, 2.0, 0.022)
+"""Toe bone envelope: ball and tip radius, blend, ribbon half width."""
+
+FOOT_RINGS = 16
+"""Rings along the shoe between its end caps."""
+
+
 def bone_envelopes(spec: CharacterSpec) -> dict[str, Envelope]:
     """The envelope of every canonical joint's bone.
 
     Segments run from a joint to its child; the leaves run to the crown
     (``head``), the fingertips (``hand``) and the toe tip (``toe``); ``foot``
     runs from above the heel to the ball of the foot so the whole heel follows
-    the foot. Inner radii are the body's thickness there; the fall-off band is
-    :data:`ENVELOPE_BLEND` times the local inner radius.
+    the foot, and foot and toe are ribbons as wide as the shoe. Inner radii are
+    the body's thickness there, except the thigh's top, which is
+    :data:`THIGH_TOP_ENVELOPE` times thicker so the buttock and groin blend
+    over a longer distance (a hip flexing 70 degrees folds no triangle). The
+    fall-off band is :data:`ENVELOPE_BLEND` times the local inner radius
+    (:data:`TRUNK_BLEND` for spine and chest, the foot and toe values in
+    :data:`FOOT_ENVELOPE` and :data:`TOE_ENVELOPE`).
     """
     h, g = spec.height, spec.girth
     pos = joint_positions(spec)
@@ -275,21 +297,27 @@ def bone_envelopes(spec: CharacterSpec) -> dict[str, Envelope]:
         "head": (pos["head"], np.array([centre[0], h, 0.0]), r["neck"], semi[2]),
     }
     for s in "LR":
-        ankle, ball = pos[f"foot.{s}"], pos[f"toe.{s}"]
-        heel = np.array([(0.1 - HEEL_BEHIND_ANKLE) * length, 0.025 * h, ankle[2]])
-        toe_tip = np.array([(1.0 - HEEL_BEHIND_ANKLE) * length, ball[1], ball[2]])
         segs |= {
             f"shoulder.{s}": (pos[f"shoulder.{s}"], pos[f"upper_arm.{s}"], 0.03 * g * h, r["shoulder"]),
             f"upper_arm.{s}": (pos[f"upper_arm.{s}"], pos[f"forearm.{s}"], r["shoulder"], r["elbow"]),
             f"forearm.{s}": (pos[f"forearm.{s}"], pos[f"hand.{s}"], r["forearm"], r["wrist"]),
             f"hand.{s}": (pos[f"hand.{s}"], fingertip(spec, s), r["palm"], 0.7 * r["palm"]),
-            f"thigh.{s}": (pos[f"thigh.{s}"], pos[f"shin.{s}"], r["thigh_top"], r["knee"]),
-            f"shin.{s}": (pos[f"shin.{s}"], ankle, r["calf"], r["ankle"]),
-            f"foot.{s}": (heel, ball, 0.03 * h, 0.02 * h),
-            f"toe.{s}": (ball, toe_tip, 0.015 * h, 0.012 * h),
+            f"thigh.{s}": (pos[f"thigh.{s}"], pos[f"shin.{s}"], THIGH_TOP_ENVELOPE * r["thigh_top"],
+                           r["knee"]),
+            f"shin.{s}": (pos[f"shin.{s}"], pos[f"foot.{s}"], r["calf"], r["ankle"]),
         }
-    return {name: Envelope(a, b, ra, rb, ENVELOPE_BLEND)
-            for name, (a, b, ra, rb) in segs.items()}
+    envelopes = {name: Envelope(a, b, ra, rb, TRUNK_BLEND if name in ("spine", "chest") else ENVELOPE_BLEND)
+                 for name, (a, b, ra, rb) in segs.items()}
+    across = np.array([0.0, 0.0, 1.0])
+    for s in "LR":  # flat bones: a thin ribbon as wide as the shoe, so the bend stays at the ball
+        ball = pos[f"toe.{s}"]
+        heel = np.array([(0.1 - HEEL_BEHIND_ANKLE) * length, 0.025 * h, ball[2]])
+        toe_tip = np.array([(1.0 - HEEL_BEHIND_ANKLE) * length, ball[1], ball[2]])
+        envelopes[f"foot.{s}"] = Envelope(heel, ball, FOOT_ENVELOPE[0] * h, FOOT_ENVELOPE[1] * h,
+                                          FOOT_ENVELOPE[2], across, FOOT_ENVELOPE[3] * g * h)
+        envelopes[f"toe.{s}"] = Envelope(ball, toe_tip, TOE_ENVELOPE[0] * h, TOE_ENVELOPE[1] * h,
+                                         TOE_ENVELOPE[2], across, TOE_ENVELOPE[3] * g * h)
+    return {name: envelopes[name] for name in CANONICAL_JOINTS}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

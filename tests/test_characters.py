@@ -15,7 +15,7 @@ from assets.generate_characters import body_parts
 from assets.generate_characters import main as generate_main
 from engine.assets import load_model
 from engine.assets.model import Model
-from engine.maths.transforms import rotation_z
+from engine.maths.transforms import rotation_x, rotation_z
 from engine.skinning import skin_vertices, skinning_palette
 from gait_systems.canonical import CANONICAL_JOINTS, CANONICAL_PARENTS
 
@@ -202,36 +202,63 @@ def test_no_vertex_is_pulled_by_a_far_joint(character):
     assert spread <= INFLUENCE_SPREAD
 
 
-@pytest.mark.parametrize(("joint", "angle"), [
-    ("shin.L", -np.pi / 2), ("shin.R", -np.pi / 2), ("forearm.L", np.pi / 2), ("forearm.R", np.pi / 2)])
-def test_bending_a_knee_or_elbow_90_degrees_deforms_cleanly(character, joint, angle):
-    """Flip criterion: a triangle flips when its bent normal points away (dot <= 0) from its rest normal
-    turned by the rotation of its dominant bone (the joint with the largest summed weight on its corners)."""
-    spec, model = character
+def _bend(model: Model, joint: str, rotation: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Rest and posed vertices ``(N, 3)`` and the skinning palette with ``joint`` turned by ``rotation``."""
     skel, mesh = model.skeleton, model.meshes[0]
     local = skel.rest_local.copy()
     j = skel.index(joint)
-    local[j] = local[j] @ rotation_z(angle)  # knees bend back (-Z rotation), elbows forward
-    posed = skel.forward_kinematics(local)
-    palette = skinning_palette(posed, skel.inverse_bind)
+    local[j] = local[j] @ rotation
+    palette = skinning_palette(skel.forward_kinematics(local), skel.inverse_bind)
     rest = mesh.positions.astype(float)
-    bent = skin_vertices(rest, mesh.joints, mesh.weights, palette)
-    head = mesh.joints[:, 0] == skel.index("head")
-    assert np.abs(bent[head] - rest[head]).max() < 1e-6 * spec.height  # the bend is local
+    return rest, skin_vertices(rest, mesh.joints, mesh.weights, palette), palette
+
+
+def _assert_no_flips_or_collapse(model: Model, rest: np.ndarray, bent: np.ndarray, palette: np.ndarray
+                                 ) -> None:
+    """Flip criterion: a triangle flips when its bent normal points away (dot <= 0) from its rest normal
+    turned by the rotation of its dominant bone (the joint with the largest summed weight on its corners).
+    Collapse / tearing: its area leaves :data:`AREA_RANGE` times the rest area."""
+    mesh = model.meshes[0]
     tri0, tri1 = rest[mesh.indices], bent[mesh.indices]
     n0 = np.cross(tri0[:, 1] - tri0[:, 0], tri0[:, 2] - tri0[:, 0])
     n1 = np.cross(tri1[:, 1] - tri1[:, 0], tri1[:, 2] - tri1[:, 0])
-    per_joint = np.zeros((mesh.vertex_count, skel.joint_count))
+    per_joint = np.zeros((mesh.vertex_count, model.skeleton.joint_count))
     np.add.at(per_joint, (np.arange(mesh.vertex_count)[:, None], mesh.joints.astype(int)), mesh.weights)
     dominant = np.argmax(per_joint[mesh.indices].sum(axis=1), axis=1)
     expected = np.einsum("tij,tj->ti", palette[dominant, :3, :3], n0)
     assert np.all(np.einsum("ti,ti->t", expected, n1) > 0.0), "triangle flipped"
     area = np.linalg.norm(n1, axis=1) / np.linalg.norm(n0, axis=1)
     assert AREA_RANGE[0] <= area.min() and area.max() <= AREA_RANGE[1]
+
+
+@pytest.mark.parametrize(("joint", "angle"), [
+    ("shin.L", -np.pi / 2), ("shin.R", -np.pi / 2), ("forearm.L", np.pi / 2), ("forearm.R", np.pi / 2),
+    ("foot.L", 0.5), ("foot.R", -0.6), ("toe.L", 0.6)])
+def test_bending_a_knee_elbow_ankle_or_toe_deforms_cleanly(character, joint, angle):
+    """Knees bend back (-Z rotation) and elbows forward 90 degrees; ankles 30 / -35 degrees, the toe 35."""
+    spec, model = character
+    skel, mesh = model.skeleton, model.meshes[0]
+    rest, bent, palette = _bend(model, joint, rotation_z(angle))
+    head = mesh.joints[:, 0] == skel.index("head")
+    assert np.abs(bent[head] - rest[head]).max() < 1e-6 * spec.height  # the bend is local
+    _assert_no_flips_or_collapse(model, rest, bent, palette)
+    posed = palette @ np.linalg.inv(skel.inverse_bind)
     moved_away = (_nearest_bone_distance(bent, posed, skel.parents)
                   - _nearest_bone_distance(rest, skel.rest_global(), skel.parents))
     assert moved_away.max() <= PULL_BOUND * spec.height
-    assert np.abs(bent - rest).max() > 0.1 * spec.height  # the limb really moved
+    assert np.abs(bent - rest).max() > 0.01 * spec.height  # the part really moved
+
+
+@pytest.mark.parametrize(("joint", "rotation"), [
+    ("thigh.L", rotation_z(1.2)), ("thigh.R", rotation_z(-0.6)), ("thigh.L", rotation_x(0.6)),
+    ("upper_arm.L", rotation_z(1.2)), ("upper_arm.R", rotation_z(-0.8)), ("spine", rotation_z(0.5)),
+    ("neck", rotation_x(0.5))], ids=["hip-flex", "hip-extend", "hip-abduct", "shoulder-flex",
+                                     "shoulder-extend", "spine-bend", "neck-tilt"])
+def test_hips_shoulders_and_spine_bend_without_flips(character, joint, rotation):
+    """The same criteria at the ball joints (there the nearest bone changes as the limb swings past the
+    trunk, so the distance-to-bone bound does not apply)."""
+    _, model = character
+    _assert_no_flips_or_collapse(model, *_bend(model, joint, rotation))
 
 
 def test_regenerating_gives_the_committed_files_byte_for_byte(tmp_path):
