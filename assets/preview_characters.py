@@ -6,6 +6,10 @@ orthographic painter's-algorithm renderer in matplotlib (no OpenGL): triangles
 sorted back to front, coloured by the texture at their centre and lit by a
 fixed light; the skeleton is drawn over the skin, as the renderer does after
 clearing depth. An optional pose (e.g. bent knees) checks the skinning by eye.
+
+``--gl`` draws the same sheet with the project's own GPU renderer
+(:class:`engine.render.scene.SceneRenderer`) instead; run it with
+``PYGLET_HEADLESS=true PYOPENGL_PLATFORM=egl`` when there is no display.
 """
 
 from __future__ import annotations
@@ -29,8 +33,10 @@ from engine.skinning import skin_vertices, skinning_palette  # noqa: E402
 
 Array = np.ndarray
 
-DEFAULT_OUT = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                           "docs", "images", "characters.png")
+_IMAGES = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "docs", "images")
+DEFAULT_OUT = {"gl": os.path.join(_IMAGES, "characters.png"),
+               "matplotlib": os.path.join(_IMAGES, "characters_matplotlib.png")}
+"""Where the sheets go by default: the README shows the GPU renderer's."""
 
 VIEWS = {  # name: (screen right axis, screen up axis, towards the viewer), model space
     "front": (np.array([0.0, 0.0, -1.0]), np.array([0.0, 1.0, 0.0]), np.array([1.0, 0.0, 0.0])),
@@ -115,15 +121,61 @@ def render_sheet(out: str, names: Sequence[str], pose_angle: float = 0.0) -> Non
     plt.close(fig)
 
 
+GL_TILE = (260, 470)
+"""Width and height of one view in the GL sheet, pixels."""
+
+
+def render_sheet_gl(out: str, names: Sequence[str], pose_angle: float = 0.0) -> None:
+    """The same sheet drawn by :class:`engine.render.scene.SceneRenderer` (needs a GL context).
+
+    Columns are (character, mode), rows the front and side views; the camera
+    looks level at mid-height from the same distance for every character, so
+    their sizes compare.
+    """
+    import pyglet
+
+    from engine.assets.png import write_png
+    from engine.render.camera import OrbitCamera
+    from engine.render.gpu import read_pixels_rgba
+    from engine.render.scene import DrawBatch, SceneRenderer
+
+    width, height = GL_TILE
+    window = pyglet.window.Window(width, height, visible=False)
+    window.switch_to()
+    try:
+        renderer = SceneRenderer()
+        models = [build_character(CHARACTERS[n]) for n in names]
+        top = max(m.bounds()[1][1] for m in models)
+        modes = ("skin", "skeleton", "both")
+        sheet = np.zeros((2 * height, len(models) * len(modes) * width, 4), np.uint8)
+        yaws = {"front": 0.5 * np.pi, "side": np.pi}  # eye on +X (the face), eye on -Z (the left flank)
+        for c, model in enumerate(models):
+            local = bent_pose(model, np.radians(pose_angle)) if pose_angle else model.skeleton.rest_local
+            batch = DrawBatch(model, model.skeleton.forward_kinematics(local)[None])
+            for k, mode in enumerate(modes):
+                for r, view in enumerate(VIEWS):
+                    camera = OrbitCamera(target=np.array([0.0, 0.5 * top, 0.0]), yaw=yaws[view], pitch=0.0,
+                                         distance=4.2 * top, fov_y=np.radians(15.0))
+                    renderer.draw([batch], camera, width, height, display=mode)
+                    col = (c * len(modes) + k) * width
+                    sheet[r * height:(r + 1) * height, col:col + width] = read_pixels_rgba(width, height)
+        write_png(out, sheet)
+    finally:
+        window.close()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Command line: write the preview sheet."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default=DEFAULT_OUT, help="output PNG (default: docs/images/characters.png)")
+    parser.add_argument("--out", help="output PNG (default: docs/images/characters.png with --gl, "
+                        "else docs/images/characters_matplotlib.png)")
     parser.add_argument("--bend", type=float, default=0.0, help="bend knees and elbows by this many degrees")
+    parser.add_argument("--gl", action="store_true", help="draw with the GPU renderer (engine.render)")
     parser.add_argument("names", nargs="*", default=sorted(CHARACTERS), help="characters to draw")
     args = parser.parse_args(argv)
-    render_sheet(args.out, args.names, args.bend)
-    print(f"wrote {args.out}")
+    out = args.out or DEFAULT_OUT["gl" if args.gl else "matplotlib"]
+    (render_sheet_gl if args.gl else render_sheet)(out, args.names, args.bend)
+    print(f"wrote {out}")
     return 0
 
 
