@@ -17,6 +17,10 @@ from gait_systems.canonical import CANONICAL_JOINTS
 
 Rgb = tuple[int, int, int]
 
+COLOUR_REGIONS = ("shirt_front", "shirt_back", "sleeve_left", "sleeve_right", "trousers_left",
+                  "trousers_right", "belt", "shoe", "sole", "skin", "hair", "eye", "mouth")
+"""The regions every character's ``colours`` must name (see :mod:`assets.character_texture`)."""
+
 
 @dataclass(frozen=True)
 class CharacterSpec:
@@ -85,8 +89,21 @@ class CharacterSpec:
         return table[region]
 
     def __post_init__(self) -> None:
-        if not self.height > 0:
-            raise ValueError(f"CharacterSpec {self.name!r}: height must be > 0, got {self.height}")
+        positive = ("height", "upper_arm", "forearm", "hand", "foot_length", "hip_width", "shoulder_width",
+                    "head_height", "girth")
+        for field_name in positive:
+            value = getattr(self, field_name)
+            if not (np.isfinite(value) and value > 0):
+                raise ValueError(f"CharacterSpec {self.name!r}: {field_name} must be > 0, got {value}")
+        if not 0.0 < self.hip_joint_spacing < 1.0:
+            raise ValueError(f"CharacterSpec {self.name!r}: hip_joint_spacing must be in (0, 1), "
+                             f"got {self.hip_joint_spacing}")
+        if not 0.0 <= self.arm_abduction <= np.pi / 3:
+            raise ValueError(f"CharacterSpec {self.name!r}: arm_abduction must be in [0, pi/3] radians, "
+                             f"got {self.arm_abduction}")
+        missing = sorted(set(COLOUR_REGIONS) - {region for region, _ in self.colours})
+        if missing:
+            raise ValueError(f"CharacterSpec {self.name!r}: colours lack the regions {missing}")
         chain = (self.ankle_height, self.knee_height, self.hip_height, self.shoulder_height,
                  1.0 - self.head_height)
         if not all(a < b for a, b in zip(chain[:-1], chain[1:], strict=True)) or chain[0] <= 0:

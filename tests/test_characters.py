@@ -324,6 +324,10 @@ def test_every_body_part_is_closed_and_faces_outward(name):
 
 @pytest.mark.parametrize(("field", "value", "message"), [
     ("height", 0.0, "height must be > 0"),
+    ("girth", float("nan"), "girth must be > 0"),
+    ("hip_joint_spacing", 1.2, r"hip_joint_spacing must be in \(0, 1\)"),
+    ("arm_abduction", -0.1, "arm_abduction must be in"),
+    ("colours", (("skin", (1, 2, 3)),), "colours lack the regions .*'belt'"),
     ("knee_height", 0.6, "ankle < knee < hip"),
     ("head_height", 0.3, "shoulder < chin"),
 ])
