@@ -72,7 +72,7 @@ def load_gltf(path: str | os.PathLike[str]) -> Model:
         mesh_index = d.index(node, "mesh", f"nodes[{node_index}]", "meshes", required=False)
         if mesh_index is not None:
             raws.extend(_read_node_meshes(d, tree, joints, node_index, mesh_index, skipped))
-    skeleton, meshes, rest_is_bind = bind_meshes(path, joints, tree, raws)
+    skeleton, meshes, rest_is_bind = bind_meshes(path, joints, tree, raws, skipped)
     if any(m.material < 0 for m in meshes):
         for m in meshes:
             m.material = len(materials) if m.material < 0 else m.material

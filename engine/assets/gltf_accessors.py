@@ -181,7 +181,7 @@ class GltfDocument:
             raise self.fail(f"{where}.componentType",
                             f"{ctype} not allowed here (expected {list(components)})")
         kind = acc.get("type")
-        if kind not in TYPE_SIZES:
+        if not isinstance(kind, str) or kind not in TYPE_SIZES:
             raise self.fail(f"{where}.type", f"{kind!r} is not a glTF accessor type")
         if types is not None and kind not in types:
             raise self.fail(f"{where}.type", f"is {kind} but {'/'.join(types)} is expected here")

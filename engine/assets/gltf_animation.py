@@ -86,7 +86,8 @@ def read_gltf_clips(path: str | os.PathLike[str]) -> dict[str, GltfClip]:
             target = chan.get("target") if isinstance(chan, dict) else None
             if not isinstance(target, dict):
                 raise d.fail(f"{cwhere}.target", "must be an object")
-            if target.get("path") not in _PATHS or "node" not in target:
+            prop = target.get("path")
+            if not (isinstance(prop, str) and prop in _PATHS) or "node" not in target:
                 continue  # morph weights, or a target defined by an extension
             node = d.ref(target["node"], f"{cwhere}.target.node", "nodes")
             s = d.whole_number(chan.get("sampler"), f"{cwhere}.sampler")

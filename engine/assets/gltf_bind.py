@@ -69,16 +69,18 @@ class RawPrimitive:
     anchor: int = 0
 
 
-def bind_meshes(path: str, joints: JointTree, tree: NodeTree,
-                raws: list[RawPrimitive]) -> tuple[Skeleton, list[MeshPrimitive], bool]:
+def bind_meshes(path: str, joints: JointTree, tree: NodeTree, raws: list[RawPrimitive],
+                skipped: list[str]) -> tuple[Skeleton, list[MeshPrimitive], bool]:
     """Final skeleton and drawable primitives (see the module docstring).
+
+    Rigid parts whose node is scaled to nothing (hidden) are left out and named in ``skipped``.
 
     Returns:
         ``(skeleton, meshes, rest_is_bind)``.
 
     Raises:
         ModelLoadError: two skins bind shared joints differently and no common
-            correction maps one onto the other.
+            correction maps one onto the other; transforms that overflow float32.
     """
     rest = joints.skeleton
     rest_global = rest.rest_global()
@@ -93,6 +95,9 @@ def bind_meshes(path: str, joints: JointTree, tree: NodeTree,
     meshes = []
     for r in raws:
         if r.skin is None:
+            if not abs(np.linalg.det(tree.global_[r.node][:3, :3])) > 1e-30:
+                skipped.append(f"{r.name} (its node is scaled to zero)")
+                continue
             m = np.linalg.inv(rest_global[r.anchor] @ ibm[r.anchor]) @ tree.global_[r.node]
             pos, nrm, flip = _transform(m, r.positions, r.normals)
             jnt = np.zeros((pos.shape[0], 4), dtype=np.int64)
@@ -108,10 +113,15 @@ def bind_meshes(path: str, joints: JointTree, tree: NodeTree,
             pos, nrm, flip = _transform(corr, r.positions, r.normals)
             jnt, wgt = r.joints, r.weights
         indices = r.indices[:, ::-1].copy() if flip else r.indices
+        if not (np.all(np.abs(pos) < np.finfo(np.float32).max) and np.all(np.isfinite(nrm))):
+            raise ModelLoadError(path, f"nodes[{r.node}]", f"transforms take {r.name} out of the float range")
         meshes.append(MeshPrimitive(r.name, pos.astype(np.float32), nrm.astype(np.float32),
                                     r.uvs.astype(np.float32), indices, jnt.astype(np.uint16),
                                     wgt.astype(np.float32), r.material))
-    skel, order = Skeleton.build(rest.names, rest.parents, rest.rest_local, ibm)
+    try:
+        skel, order = Skeleton.build(rest.names, rest.parents, rest.rest_local, ibm)
+    except ValueError as exc:
+        raise ModelLoadError(path, "skins[*].inverseBindMatrices", str(exc)) from None
     if not np.array_equal(order, np.arange(rest.joint_count)):
         raise AssertionError("a parent-first skeleton must keep its order when rebuilt")
     return skel, meshes, rest_is_bind

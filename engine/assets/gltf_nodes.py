@@ -188,6 +188,9 @@ def build_joint_tree(d: GltfDocument, tree: NodeTree) -> JointTree:
     is_joint = set(union)
     parents_in, local = [], []
     for node in union:
+        if not abs(np.linalg.det(tree.global_[node][:3, :3])) > 1e-30:
+            raise d.fail(f"nodes[{node}]", f"joint {tree.names[node]!r} has a singular (zero-scale) or "
+                         "non-finite rest transform, so no inverse bind can be derived from it")
         m = tree.local[node]
         p = int(tree.parents[node])
         while p >= 0 and p not in is_joint:
@@ -195,7 +198,10 @@ def build_joint_tree(d: GltfDocument, tree: NodeTree) -> JointTree:
             p = int(tree.parents[p])
         parents_in.append(union.index(p) if p >= 0 else -1)
         local.append(m)
-    skel, order = Skeleton.build([tree.names[n] for n in union], parents_in, np.stack(local))
+    try:
+        skel, order = Skeleton.build([tree.names[n] for n in union], parents_in, np.stack(local))
+    except ValueError as exc:
+        raise d.fail("skins", str(exc)) from None
     remap = np.argsort(order)
     joint_of_node = {node: int(remap[k]) for k, node in enumerate(union)}
     skin_joints, skin_ibm = [], []

@@ -408,3 +408,24 @@ def test_garbage_json(tmp_path):
     path = tmp_path / "junk.gltf"
     path.write_bytes(b"{\"asset\": ")
     expect_error(path, "JSON")
+
+
+def test_accessor_type_of_the_wrong_json_kind(tmp_path):
+    path = _mutated(tmp_path, lambda doc, data: doc["accessors"][0].update(type=["VEC3"]))
+    expect_error(path, "accessors[0].type")
+
+
+def test_zero_scale_joint(tmp_path):
+    path = _mutated(tmp_path, lambda doc, data: doc["nodes"][1].update(scale=[0, 0, 0]))
+    expect_error(path, "nodes[1]")
+
+
+def test_zero_scale_rigid_part_is_left_out(tmp_path):
+    model = load_model(_mutated(tmp_path, lambda doc, data: doc["nodes"][3].update(scale=[0, 0, 0])))
+    assert [m.name.split("/")[0] for m in model.meshes] == ["strip"]
+    assert "scaled to zero" in model.metadata["skipped_primitives"][0]
+
+
+def test_translation_overflowing_float32(tmp_path):
+    path = _mutated(tmp_path, lambda doc, data: doc["nodes"][3].update(translation=[1e300, 0, 0]))
+    expect_error(path, "nodes[3]")
