@@ -66,30 +66,21 @@ OPEN_LOADER_BUGS: dict[str, str] = {
     "gltf-accessor-type-array": "TypeError: unhashable type: 'list' (gltf_accessors.accessor, TYPE_SIZES)",
     "gltf-accessor-type-object": "TypeError: unhashable type: 'dict' (gltf_accessors.accessor)",
     "gltf-extensions-required-nested": "TypeError: unhashable type: 'list' (gltf._check_asset)",
-    "dae-duplicate-ids": "loads; '#hip' silently resolves to one of the two elements",
-    "dae-external-dtd-entity": "loads; the undeclared &xxe; reference is dropped silently (nothing is read)",
-    "dae-image-uri-dotdot": "loads with texture_path = <root>/secret.txt (outside the model's folder)",
-    "dae-image-uri-percent-dotdot": "loads with texture_path = <root>/secret.txt",
-    "dae-image-uri-absolute": "loads with texture_path = <root>/secret.txt",
-    "dae-image-uri-file-scheme": "loads with texture_path = <root>/secret.txt",
-    "dae-image-uri-etc-passwd": "loads with texture_path = /etc/passwd",
-    "dae-image-uri-symlink-out": "loads with texture_path = <root>/model/link.png -> <root>/secret.txt",
-    "zae-corrupt-deflate-data": "zlib.error: Error -3 while decompressing (collada_archive._read_member)",
-    "zae-encrypted-member": "RuntimeError: File 'manifest.xml' is encrypted, password required",
-    "zae-unknown-compression": "NotImplementedError: That compression method is not supported",
-    "zae-zip-bomb-under-cap": (
-        "refused only by libxml2's text-node limit after 2.8 s and a 1 GiB peak: "
-        "collada_archive.MAX_MEMBER_BYTES (512 MiB) is read whole"
+    "gltf-5000-sibling-nodes": "loads, but takes 2.1 s: GltfDocument.array() re-checks the whole array on "
+    "every ref(), so N node references cost O(N^2)",
+    "gltf-3000-node-chain": "loads, but takes about 3 s, for the same O(N^2) reason",
+    "dae-20000-sibling-nodes": "loads, but takes 9 s: collada_scene._check_expansion keys nodes by "
+    "tree.getpath(el), which counts preceding siblings, so N siblings cost O(N^2)",
+    "zae-large-member-low-ratio": (
+        "a 10.7 MiB archive whose document inflates 18-fold to 192 MiB passes the 256 MiB member cap and "
+        "the 100x ratio check; refused by libxml2's text-node limit after 0.5 s with a 440 MiB traced peak"
     ),
 }
 """Cases the current loaders get wrong (name -> what happens), kept out of the default test run and
 reported instead; ``python -m tests.robustness.corpus_report`` still runs them."""
 
 OPEN_BUG_SIGNATURES: dict[str, str] = {
-    "raised zlib.error instead of ModelLoadError": "zae-corrupt-deflate-data",
     "raised TypeError instead of ModelLoadError: unhashable type": "gltf-accessor-type-array",
-    "raised RuntimeError instead of ModelLoadError: File ": "zae-encrypted-member",
-    "raised NotImplementedError instead of ModelLoadError: That compression": "zae-unknown-compression",
 }
 """Problem texts the fuzzer may meet again -> the open bug above that already records them."""
 
@@ -579,6 +570,33 @@ gltf_case(
     patch=(b'"@@DEEP@@"', b"[" * 200_000 + b"]" * 200_000),
 )
 
+# sparse accessors (substitutions over the positions)
+_SPARSE = {"indices": {"bufferView": 5, "componentType": 5123}, "values": {"bufferView": 0}}
+for _name, _sparse, _mention in [
+    ("huge-count", {"count": 10**12, **_SPARSE}, "sparse"),
+    ("count-over-accessor", {"count": 4, **_SPARSE}, "sparse"),
+    (
+        "index-out-of-range",
+        # uint16 at byte 2 of the inverse-bind view is the high half of float 1.0: index 16256
+        {"count": 1, **_SPARSE, "indices": {"bufferView": 6, "componentType": 5123, "byteOffset": 2}},
+        "sparse",
+    ),
+    ("not-an-object", [1, 2], "sparse"),
+    ("missing-values", {"count": 1, "indices": _SPARSE["indices"]}, "values"),
+    (
+        "bad-index-type",
+        {"count": 1, **_SPARSE, "indices": {"bufferView": 5, "componentType": 5126}},
+        "componentType",
+    ),
+]:
+    gltf_case(
+        f"gltf-sparse-{_name}",
+        "counts" if "huge" not in _name else "huge",
+        f"POSITION sparse {_name}",
+        setter(("accessors", ACCESSOR["POSITION"], "sparse"), _sparse),
+        mentions=(_mention,),
+    )
+
 # cycles and broken node trees
 gltf_case(
     "gltf-node-own-child",
@@ -696,6 +714,39 @@ gltf_case(
     "buffer uri is a number",
     setter(("buffers", 0, "uri"), 7),
     mentions=("buffers[0].uri",),
+)
+
+
+def _many_nodes(count: int, chain: bool) -> GltfEdit:
+    """An edit adding ``count`` empty nodes under the knee: siblings, or a chain, each a child of the last."""
+
+    def edit(doc: dict, blob: bytearray, folder: Path) -> None:
+        first = len(doc["nodes"])
+        extra = [{"name": f"n{k}"} for k in range(count)]
+        if chain:
+            for k in range(count - 1):
+                extra[k]["children"] = [first + k + 1]
+            doc["nodes"][1]["children"] = [first]
+        else:
+            doc["nodes"][1]["children"] = list(range(first, first + count))
+        doc["nodes"] += extra
+
+    return edit
+
+
+gltf_case(
+    "gltf-5000-sibling-nodes",
+    "huge",
+    "5,000 empty sibling nodes (a 0.2 MB file)",
+    _many_nodes(5000, False),
+    expect=EITHER,
+)
+gltf_case(
+    "gltf-3000-node-chain",
+    "huge",
+    "a chain of 3,000 nested empty nodes",
+    _many_nodes(3000, True),
+    expect=EITHER,
 )
 
 
@@ -1124,6 +1175,25 @@ dae_replace(
     mentions=("up_axis",),
 )
 
+# many nodes
+dae_replace(
+    "dae-20000-sibling-nodes",
+    "huge",
+    "20,000 empty sibling nodes (a 0.6 MB file)",
+    '<node id="body" name="body" type="NODE">',
+    "".join(f'<node id="s{k}" name="s{k}"/>' for k in range(20_000))
+    + '<node id="body" name="body" type="NODE">',
+    expect=EITHER,
+)
+dae_replace(
+    "dae-300-nested-nodes",
+    "huge",
+    "nodes nested 300 deep (libxml2's default depth limit is 256)",
+    '<node id="body" name="body" type="NODE">',
+    '<node name="deep">' * 300 + "</node>" * 300 + '<node id="body" name="body" type="NODE">',
+    expect=EITHER,
+)
+
 # cycles
 dae_replace(
     "dae-instance-node-cycle",
@@ -1471,36 +1541,42 @@ zae_case(
 )
 
 
-def _zip_bomb(root: Path, mebibytes: int) -> Path:
-    """A .zae whose document inflates to ``mebibytes`` MiB of spaces (about 1 kB per MiB compressed)."""
+def _zae_with_padding(root: Path, blocks: int, block: bytes) -> Path:
+    """A .zae whose document has ``blocks`` copies of ``block`` (whitespace) inside <COLLADA>."""
     folder = model_folder(root)
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "model.zae"
-    text = collada_text().encode()
-    head, tail = text.split(b"<asset>", 1)
+    head, tail = collada_text().encode().split(b"<asset>", 1)
     with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED, compresslevel=1) as zf:
         zf.writestr("manifest.xml", _manifest("model.dae"))
         with zf.open("model.dae", "w", force_zip64=True) as member:
             member.write(head)
-            chunk = b" " * (1 << 24)
-            for _ in range(mebibytes >> 4):
-                member.write(chunk)
+            for _ in range(blocks):
+                member.write(block)
             member.write(b"<asset>" + tail)
     return path
 
 
+def _sparse_whitespace(mebibytes: int) -> bytes:
+    """Spaces with 2 % zeros at random: deflates only about 18-fold, so no ratio check catches it."""
+    rng = np.random.default_rng(0)
+    return np.where(rng.random(mebibytes << 20) < 0.02, ord("0"), ord(" ")).astype(np.uint8).tobytes()
+
+
+for _mib in (16, 480, 600):
+    _add(
+        f"zae-zip-bomb-{_mib}mib",
+        "huge",
+        f"document inflates ~220-fold to {_mib} MiB of spaces",
+        lambda root, _m=_mib: _zae_with_padding(root, _m, b" " * (1 << 20)),
+        mentions=("model.dae",),
+    )
 _add(
-    "zae-zip-bomb",
+    "zae-large-member-low-ratio",
     "huge",
-    "document member inflates to 600 MiB",
-    lambda root: _zip_bomb(root, 600),
+    "10.7 MiB archive, document inflates 18-fold to 192 MiB",
+    lambda root: _zae_with_padding(root, 12, _sparse_whitespace(16)),
     mentions=("model.dae",),
-)
-_add(
-    "zae-zip-bomb-under-cap",
-    "huge",
-    "document member inflates to 480 MiB, under the loader's 512 MiB cap",
-    lambda root: _zip_bomb(root, 480),
 )
 
 

@@ -26,7 +26,7 @@ MEMORY_LIMIT_BYTES = 64 * 2**20
 """Peak memory a loader may allocate for one of these small files (Python objects and numpy
 arrays, as :mod:`tracemalloc` sees them; libxml2's own buffers are not traced)."""
 
-HANG_GUARD_S = 15
+HANG_GUARD_S = 10
 """A loader still running after this long is interrupted, so a hang fails the test instead of the run."""
 
 
@@ -108,6 +108,18 @@ def run_loader(path: Path) -> LoadOutcome:
     return LoadOutcome(model, error, seconds, peak)
 
 
+def limit_problems(outcome: LoadOutcome) -> list[str]:
+    """Whether the load, however it ended, kept within the time and memory bounds."""
+    problems = []
+    if outcome.seconds > TIME_LIMIT_S:
+        problems.append(f"took {outcome.seconds:.2f} s (limit {TIME_LIMIT_S} s)")
+    if outcome.peak_bytes > MEMORY_LIMIT_BYTES:
+        problems.append(
+            f"peak memory {outcome.peak_bytes / 2**20:.1f} MiB (limit {MEMORY_LIMIT_BYTES / 2**20} MiB)"
+        )
+    return problems
+
+
 def refusal_problems(outcome: LoadOutcome, path: Path, secrets: tuple[str, ...] = ()) -> list[str]:
     """What is wrong with how a malformed file was handled (empty when it was refused cleanly)."""
     problems = []
@@ -122,10 +134,4 @@ def refusal_problems(outcome: LoadOutcome, path: Path, secrets: tuple[str, ...] 
         if not outcome.error.where or not outcome.error.problem:
             problems.append(f"message does not say where and what: {message}")
         problems += [f"message reveals secret content: {message}" for s in secrets if s in message]
-    if outcome.seconds > TIME_LIMIT_S:
-        problems.append(f"took {outcome.seconds:.2f} s (limit {TIME_LIMIT_S} s)")
-    if outcome.peak_bytes > MEMORY_LIMIT_BYTES:
-        problems.append(
-            f"peak memory {outcome.peak_bytes / 2**20:.1f} MiB (limit {MEMORY_LIMIT_BYTES / 2**20} MiB)"
-        )
-    return problems
+    return problems + limit_problems(outcome)

@@ -8,7 +8,7 @@ import numpy as np
 
 from engine.assets import Model, ModelLoadError
 from tests.robustness.loader_corpus import EITHER, LOAD_SAFELY, CorpusCase
-from tests.robustness.loader_limits import LoadOutcome, refusal_problems
+from tests.robustness.loader_limits import LoadOutcome, limit_problems, refusal_problems
 from tests.robustness.model_files import SECRET
 
 
@@ -18,7 +18,7 @@ def case_problems(case: CorpusCase, path: Path, outcome: LoadOutcome) -> list[st
         problems = [] if outcome.error is None else [f"refused a legal file: {outcome.describe()}"]
         if outcome.model is not None:
             problems += model_leaks(outcome.model, path.parent) + contract_breaches(outcome.model)
-        return problems
+        return problems + limit_problems(outcome)
     problems = refusal_problems(outcome, path, secrets=(SECRET,))
     if isinstance(outcome.error, ModelLoadError):
         message = str(outcome.error).lower()
