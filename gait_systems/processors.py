@@ -151,7 +151,7 @@ class LegsProcessor(GaitStage):
         s = {k: p.view(k) for k in p.a}
         crossed = self.gait.crossed
         phase, t = s["phase"], s["t"]
-        stride = 2.0 * s["params"][:, self.gait.param_col["step_length"]] * s["len_scale"]
+        stride = 2.0 * s["params"][:, self.gait.param_col["step_length"]]  # reference-leg stride
         legs.enter_phases(s, phase, crossed, stride)
         self._record_events(s, crossed, phase)
         hip_z = s["rest_rel_ms"][:, [CJ["thigh.L"], CJ["thigh.R"]], 2]

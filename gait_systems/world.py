@@ -22,7 +22,7 @@ from gait_systems.components import GaitParamsComponent, Walker, WalkerModel
 from gait_systems.kernels import clock, pelvis, pose
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
 from gait_systems.kernels.legs import heel_off_foot
-from gait_systems.kernels.planning import REACH_MARGIN, SIDE, flat_foot, lower_double_support_for_reach
+from gait_systems.kernels.planning import REACH_MARGIN, SIDE, double_support_drop, flat_foot
 from gait_systems.kernels.swing import LANDING_PITCH
 from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams
 from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent, P, WalkerPool
@@ -132,6 +132,7 @@ class GaitWorld:
         scale = a["len_scale"][rows]
         return {
             "step": prm[:, P["step_length"]] * scale,
+            "stride_ref": 2.0 * prm[:, P["step_length"]],
             "width": prm[:, P["step_width"]] * scale,
             "fpa": np.radians(prm[:, P["foot_progression_angle"]]),
             "offset": prm[:, P["pelvis_midstance_offset"]] * scale,
@@ -243,7 +244,7 @@ class GaitWorld:
         a["anchor_pitch"][slot] = pitch
         a["ground_pitch"][slot] = pitch
         a["land_rel"][slot] = LANDING_PITCH - pitch
-        a["ho_stride"][slot] = 2.0 * step
+        a["ho_stride"][slot] = eff["stride_ref"][0]
         a["swing_rotation"][slot, :, :, 1] = LANDING_PITCH
         a["swing_rotation"][slot, :, :, 0] = np.linspace(0.0, 1.0, 4)
         a["tau"][slot] = 0.0
@@ -260,13 +261,13 @@ class GaitWorld:
         a["keys"][slot, 2] = (ms_l[0] + 0.5 * step, ds[1], 0.0)
         a["keys"][slot, 3] = (ms_l[0] + step, ms_r[1], 0.5 * lateral)
         land_ankle = holds[0] - apply(yaw_pitch_matrix(yaws[0], LANDING_PITCH), a["heel_off_ms"][slot, 0])
-        push_ankle, _, _ = heel_off_foot(toe[1:], yaws[1:], pitch[1:], np.array([2.0 * step]), np.ones(1),
+        push_ankle, _, _ = heel_off_foot(toe[1:], yaws[1:], pitch[1:], eff["stride_ref"], np.ones(1),
                                          a["toe_off_ms"][slot, 1:])
         reach = (a["thigh_len"][slot] + a["shin_len"][slot]) * REACH_MARGIN
         hip_rel = a["rest_rel_ms"][slot, [CJ["thigh.L"], CJ["thigh.R"]]]
-        lower_double_support_for_reach(a["keys"][slot:slot + 1], np.zeros(1, dtype=np.int64),
-                                       a["curves"][slot:slot + 1], hip_rel[:1], hip_rel[1:], land_ankle[None],
-                                       push_ankle, reach[:1], reach[1:])
+        a["keys"][slot, 0, 1] -= double_support_drop(
+            a["keys"][slot:slot + 1], np.zeros(1, dtype=np.int64), a["curves"][slot:slot + 1], hip_rel[:1],
+            hip_rel[1:], land_ankle[None], push_ankle, reach[:1], reach[1:])[0]
         # Until the first process: the rest pose at the pelvis's start, feet at their poses.
         a["joint_pos_wf"][slot] = a["rest_rel_ms"][slot] + pelvis.pelvis_position(
             np.zeros(1), a["keys"][slot:slot + 1])[0]

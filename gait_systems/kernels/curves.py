@@ -24,7 +24,31 @@ HEEL_OFF_STRIDE = 1.8
 SWING_HEEL_REFERENCE = 0.20
 """Heel height above the terrain at swing start the heel-height curve is made for, metres."""
 
-_SINE_HANDLE = np.pi / 6.0  # quarter sine on [0, 1]: y'(0) = pi/2, handle at x = 1/3
+
+def uniform_segment_y(ys: Array, u: Array) -> Array:
+    """``y(x)`` of single cubic segments whose x handles sit at thirds, at ``x = u`` in [0, 1].
+
+    With x control points ``0, 1/3, 2/3, 1`` the curve's ``x(t)`` is ``t``, so
+    the Regula Falsi of :func:`engine.maths.bezier.y_at_x` would return
+    ``t = u`` at once; this evaluates that cubic directly (the fixed shapes
+    below are all of this kind).
+
+    Args:
+        ys: ``(..., 4)`` control point y values (broadcast against ``u``).
+        u: ``(...)`` abscissae, clamped to [0, 1].
+    """
+    t = np.clip(u, 0.0, 1.0)
+    s = 1.0 - t
+    return (s * s * s * ys[..., 0] + 3.0 * s * s * t * ys[..., 1] + 3.0 * s * t * t * ys[..., 2]
+            + t * t * t * ys[..., 3])
+
+
+SWING_FORWARD_Y = np.array([0.0, 0.30, 0.92, 1.0])
+"""Forward travel of the swing heel, fraction of the distance to go (fig. 6.6, Chung & Hahn):
+slow at both ends, fastest in the middle."""
+
+EASE_Y = np.array([0.0, 0.0, 1.0, 1.0])
+"""Easing from 0 to 1 with zero slope at both ends (width, fig. 6.7; pelvis height and lateral)."""
 
 
 def chain(knots_x: Array, knots_y: Array, slopes: Array) -> Array:
@@ -95,45 +119,27 @@ def pelvic_tilt_curve(amplitude_rad: Array) -> Array:
     return chain(np.linspace(0.0, 1.0, 5), ys, np.zeros(5))
 
 
-def heel_off_curve(stride_len: Array) -> Array:
-    """Foot angle to the ground over heel-off (x in [0, 1]), radians, >= 0 means heel up.
+def heel_off_y(stride_len: Array) -> Array:
+    """Foot angle to the ground over heel-off, as thirds-spaced segment y values ``(..., 4)``, radians.
 
     Fig. 6.5: rises slowly while the knee stays straight (to the phase's
     middle), then faster, to 1.2 rad for a 1.8 m stride, scaled by
-    ``(stride / 1.8)^2``. One segment.
+    ``(stride / 1.8)^2``. Evaluate with :func:`uniform_segment_y`.
     """
     c = (np.asarray(stride_len, dtype=float) / HEEL_OFF_STRIDE) ** 2
-    ys = c[..., None] * HEEL_OFF_MAX_ANGLE * np.array([0.0, 0.0, 0.32, 1.0])
-    xs = np.broadcast_to(np.array([0.0, 1 / 3, 2 / 3, 1.0]), ys.shape)
-    return np.stack([xs, ys], axis=-1)
+    return c[..., None] * HEEL_OFF_MAX_ANGLE * np.array([0.0, 0.0, 0.32, 1.0])
 
 
-def swing_forward_curve(shape: tuple[int, ...]) -> Array:
-    """Forward travel of the swing heel, fraction of the distance to go (fig. 6.6, Chung & Hahn).
+def pelvis_progression_y(variation: float = 0.12) -> tuple[Array, Array]:
+    """The level-walking forward progression split in two (fig. 6.15, Chung & Hahn), as y values.
 
-    Slow at both ends, fastest in the middle; one segment from (0, 0) to (1, 1).
-    """
-    pts = np.array([[0.0, 0.0], [1 / 3, 0.10], [2 / 3, 0.97], [1.0, 1.0]])
-    return np.broadcast_to(pts, (*shape, 4, 2)).copy()
-
-
-def ease_curve(shape: tuple[int, ...]) -> Array:
-    """Easing from (0, 0) to (1, 1) with zero slope at both ends (width, fig. 6.7; pelvis height)."""
-    pts = np.array([[0.0, 0.0], [1 / 3, 0.0], [2 / 3, 1.0], [1.0, 1.0]])
-    return np.broadcast_to(pts, (*shape, 4, 2)).copy()
-
-
-def pelvis_progression_curves(shape: tuple[int, ...], variation: float = 0.12) -> tuple[Array, Array]:
-    """The level-walking forward progression split in two (fig. 6.15, Chung & Hahn).
-
-    Returns ``(ds_to_ms, ms_to_ds)``: each from (0, 0) to (1, 1); the pelvis
-    is fastest in double support (slope ``1 + variation``) and slowest at
-    mid-stance (``1 - variation``).
+    Returns ``(ds_to_ms, ms_to_ds)`` ``(4,)`` each, thirds-spaced segments
+    from 0 to 1 (see :func:`uniform_segment_y`): the pelvis is fastest in
+    double support (slope ``1 + variation``) and slowest at mid-stance
+    (``1 - variation``).
     """
     fast, slow = 1.0 + variation, 1.0 - variation
-    a = np.array([[0.0, 0.0], [1 / 3, fast / 3], [2 / 3, 1 - slow / 3], [1.0, 1.0]])
-    b = np.array([[0.0, 0.0], [1 / 3, slow / 3], [2 / 3, 1 - fast / 3], [1.0, 1.0]])
-    return np.broadcast_to(a, (*shape, 4, 2)).copy(), np.broadcast_to(b, (*shape, 4, 2)).copy()
+    return (np.array([0.0, fast / 3, 1 - slow / 3, 1.0]), np.array([0.0, slow / 3, 1 - fast / 3, 1.0]))
 
 
 def heel_height_curve(start_height: Array) -> Array:
@@ -154,13 +160,15 @@ def swing_rotation_curve(start_angle: Array, landing_angle: Array) -> Array:
     """Swing foot pitch (toes up positive), radians, from its push-off angle to the landing angle.
 
     Fig. 6.8's swing part (plantar flexion back to about neutral), scaled by
-    the actual push-off angle. One segment; points 2 and 3 set the landing,
+    the actual push-off angle; it leaves push-off with zero rate (the foot
+    pauses as it turns from plantar flexing to dorsiflexing, which keeps the
+    ankle smooth at toe off). One segment; points 2 and 3 set the landing,
     which the uphill correction shifts (fig. 6.9).
     """
     s = np.asarray(start_angle, dtype=float)
     land = np.broadcast_to(np.asarray(landing_angle, dtype=float), s.shape)
-    ys = np.stack([s, 0.15 * s, land, land], axis=-1)
-    xs = np.broadcast_to(np.array([0.0, 0.25, 0.6, 1.0]), ys.shape)
+    ys = np.stack([s, s, land, land], axis=-1)
+    xs = np.broadcast_to(np.array([0.0, 0.3, 0.65, 1.0]), ys.shape)
     return np.stack([xs, ys], axis=-1)
 
 

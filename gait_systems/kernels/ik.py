@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.maths.transforms import normalize
+from gait_systems.kernels.frames import cross, unit
 
 Array = np.ndarray
 
@@ -35,7 +35,7 @@ def solve_two_bone_ik(root: Array, target: Array, upper_len: Array, lower_len: A
         ``(middle, end, hinge)``: knee positions ``(..., 3)``, reached ankle
         positions ``(..., 3)`` (the target when reachable, else the nearest
         point the limb reaches along root->target), and unit hinge axes
-        ``(..., 3)`` = ``normalize(pole_perp x axis)``, about which flexion is a
+        ``(..., 3)`` = ``unit(pole_perp x axis)``, about which flexion is a
         positive rotation of the lower bone relative to the upper.
     """
     root = np.asarray(root, dtype=float)
@@ -51,8 +51,8 @@ def solve_two_bone_ik(root: Array, target: Array, upper_len: Array, lower_len: A
     perp = pole - np.sum(pole * axis, axis=-1, keepdims=True) * axis
     perp_len = np.linalg.norm(perp, axis=-1, keepdims=True)
     helper = np.where(np.abs(axis[..., 1:2]) < 0.9, [0.0, 1.0, 0.0], [1.0, 0.0, 0.0])
-    fallback = np.cross(axis, np.cross(helper, axis))
-    bend = np.where(perp_len > 1e-6, perp / np.maximum(perp_len, _EPS), normalize(fallback))
+    fallback = cross(axis, cross(helper, axis))
+    bend = np.where(perp_len > 1e-6, perp / np.maximum(perp_len, _EPS), unit(fallback))
     reach_max = l1 + l2
     reach_min = np.abs(l1 - l2) + 1e-6
     d = np.clip(dist, reach_min, reach_max)
@@ -60,12 +60,12 @@ def solve_two_bone_ik(root: Array, target: Array, upper_len: Array, lower_len: A
     sin_a = np.sqrt(1.0 - cos_a * cos_a)
     middle = root + l1[..., None] * (cos_a[..., None] * axis + sin_a[..., None] * bend)
     end = root + d[..., None] * axis
-    hinge = normalize(np.cross(bend, axis))
+    hinge = unit(cross(bend, axis))
     return middle, end, hinge
 
 
 def chain_angles(root: Array, middle: Array, end: Array) -> Array:
     """Interior flexion at the middle joint, radians ``(...)`` (0 = straight)."""
-    u = normalize(middle - root)
-    v = normalize(end - middle)
+    u = unit(middle - root)
+    v = unit(end - middle)
     return np.arccos(np.clip(np.sum(u * v, axis=-1), -1.0, 1.0))

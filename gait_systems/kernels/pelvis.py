@@ -33,6 +33,9 @@ KEY_SPACING = 0.25
 
 RING = 8
 
+PROGRESSION = curves.pelvis_progression_y()
+"""Forward progression y values, double support -> mid-stance and mid-stance -> double support."""
+
 
 def key_number(tau: Array) -> Array:
     """Number ``k`` of the last key at or before cycle time ``tau`` (int array)."""
@@ -64,17 +67,15 @@ def pelvis_position(tau: Array, keys: Array) -> Array:
     k = key_number(tau)
     u = (tau - key_time(k)) / KEY_SPACING
     a, b = _gather(keys, k), _gather(keys, k + 1)
-    shape = u.shape
-    ds_to_ms, ms_to_ds = curves.pelvis_progression_curves(shape)
     from_ds = np.mod(k, 2) == 0
-    fwd = np.where(from_ds, y_at_x(ds_to_ms, u), y_at_x(ms_to_ds, u))
-    ease = curves.ease_curve(shape)
+    ds_to_ms, ms_to_ds = PROGRESSION
+    fwd = curves.uniform_segment_y(np.where(from_ds[..., None], ds_to_ms, ms_to_ds), u)
     x = a[..., 0] + (b[..., 0] - a[..., 0]) * fwd
-    y = a[..., 1] + (b[..., 1] - a[..., 1]) * y_at_x(ease, u)
+    y = a[..., 1] + (b[..., 1] - a[..., 1]) * curves.uniform_segment_y(curves.EASE_Y, u)
     k_ms = np.where(from_ds, k - 1, k)
     ms_a, ms_b = _gather(keys, k_ms), _gather(keys, k_ms + 2)
     u_lat = (tau - key_time(k_ms)) / (2 * KEY_SPACING)
-    z = ms_a[..., 2] + (ms_b[..., 2] - ms_a[..., 2]) * y_at_x(ease, u_lat)
+    z = ms_a[..., 2] + (ms_b[..., 2] - ms_a[..., 2]) * curves.uniform_segment_y(curves.EASE_Y, u_lat)
     return np.stack([x, y, z], axis=-1)
 
 

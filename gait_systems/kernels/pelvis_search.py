@@ -10,6 +10,8 @@ reach are dropped; 5 across the feasible range, then 5 around the best.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from gait_systems.kernels.legs import sagittal_leg_angles, solve_leg_ik
@@ -19,6 +21,9 @@ Array = np.ndarray
 
 HALF_SAMPLES = 25
 """Samples per half of the simulated step."""
+
+DROP_TOLERANCE = 0.004
+"""Metres of extra vertical drop a candidate may need over the best one and still compete."""
 
 FEASIBLE = (0.25, 0.75)
 """Share of the way from one mid-stance key to the next the first candidates span."""
@@ -68,24 +73,41 @@ def score_candidates(keys: Array, k_ds: Array, candidates: Array, stance: dict[s
 
 
 def choose_double_support(keys: Array, k_ds: Array, stance: dict[str, Array], hip_offset_wf: Array,
-                          weights: Array) -> Array:
+                          weights: Array, drop: Callable[[Array, Array], Array] | None = None) -> Array:
     """Forward position ``(N,)`` of double-support key ``k_ds``: 5 candidates, then 5 around the best.
 
     Among candidates that keep the stance foot in reach the cheapest wins;
     where none does, the least-cost one of all (the legs then straighten
-    toward their targets).
+    toward their targets). With ``drop`` (``drop(keys (M, 8, 3), rows (M,))``
+    -> how far the minimum must come down for the landing and trailing legs to
+    reach, :func:`gait_systems.kernels.planning.double_support_drop`), only
+    candidates within :data:`DROP_TOLERANCE` of the least drop compete: the
+    pelvis path stays as close to its vertical amplitude as reach allows.
     """
     x_prev = _ring(keys, k_ds - 1)[:, 0]
     x_next = _ring(keys, k_ds + 1)[:, 0]
     span = x_next - x_prev
     first = x_prev[:, None] + span[:, None] * np.linspace(*FEASIBLE, 5)[None, :]
     cost1, ok1 = score_candidates(keys, k_ds, first, stance, hip_offset_wf, weights)
+    ok1 &= _low_drop(keys, k_ds, first, drop)
     best = _pick(first, cost1, ok1)
     step = span * (FEASIBLE[1] - FEASIBLE[0]) / 4
     second = best[:, None] + step[:, None] * np.linspace(-0.5, 0.5, 5)[None, :]
     both = np.concatenate([first, second], axis=1)
     cost2, ok2 = score_candidates(keys, k_ds, second, stance, hip_offset_wf, weights)
+    ok2 &= _low_drop(keys, k_ds, second, drop)
     return _pick(both, np.concatenate([cost1, cost2], 1), np.concatenate([ok1, ok2], 1))
+
+
+def _low_drop(keys: Array, k_ds: Array, candidates: Array, drop) -> Array:
+    """``(N, C)`` True where a candidate's needed drop is within tolerance of the least one."""
+    if drop is None:
+        return np.ones(candidates.shape, dtype=bool)
+    n, c = candidates.shape
+    trial = np.repeat(keys, c, axis=0)
+    trial[np.arange(n * c), np.repeat(np.mod(k_ds, 8), c), 0] = candidates.ravel()
+    need = drop(trial, np.repeat(np.arange(n), c)).reshape(n, c)
+    return need <= need.min(axis=1, keepdims=True) + DROP_TOLERANCE
 
 
 def _ring(keys: Array, k: Array) -> Array:

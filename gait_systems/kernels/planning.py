@@ -82,7 +82,8 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
         walkers: ``(N,)`` walker rows.
         legs: ``(N,)`` 0 (left) or 1 (right).
         eff: effective parameters ``(N,)`` each, scaled to the walker's leg:
-            ``step``, ``width``, ``fpa`` (rad), ``offset``, ``lateral``, ``vertical``,
+            ``step``, ``stride_ref`` (stride of the reference leg, for the heel-off
+            curve), ``width``, ``fpa`` (rad), ``offset``, ``lateral``, ``vertical``,
             ``height`` (hip height at mid-stance above the ground), ``knee_lift``,
             ``weights`` ``(N, 3)``.
         ground: terrain heights at walker-frame ``(x, z)`` of shape ``(N, ...)``.
@@ -122,7 +123,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     yaw_o = s["foothold_yaw"][w, other]
     ankle_o, toe_o, pitch_o = flat_foot(hold_other, yaw_o, heel_off_o, toe_off_o, ground)
     u_ho = (0.25 * half / 0.31)[None, :]
-    stride = np.repeat((2.0 * eff["step"])[:, None], HALF_SAMPLES, 1)
+    stride = np.repeat(eff["stride_ref"][:, None], HALF_SAMPLES, 1)
     ankle1, pitch1, _ = heel_off_foot(toe_o[:, None], yaw_o[:, None], pitch_o[:, None], stride,
                                       np.broadcast_to(u_ho, stride.shape), toe_off_o[:, None])
     ankle_n, _, pitch_n = flat_foot(hold_new, yaw_new, heel_off, toe_off, ground)
@@ -141,18 +142,24 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     hip_rel = s["rest_rel_ms"][w][:, THIGHS]
     offs = np.concatenate([hip_offsets(angles[:, :HALF_SAMPLES], hip_rel[rows, other]),
                            hip_offsets(angles[:, HALF_SAMPLES:], hip_rel[rows, leg])], 1)
-    keys[rows, np.mod(k_ds, 8), 0] = choose_double_support(keys, k_ds, stance, offs, eff["weights"])
-
-    # 3. Keep both legs in reach around the landing: lower the minimum (and the new maximum) if needed.
+    # The new mid-stance maximum must let the stance leg reach its flat foot.
     reach_l = (thigh + shin) * REACH_MARGIN
     reach_o = (s["thigh_len"][w, other] + s["shin_len"][w, other]) * REACH_MARGIN
     ms_hip = ms_new + hip_offsets(pelvis_angles(curves_now, key_time(k_ds + 1)[:, None]),
                                   hip_rel[rows, leg])[:, 0]
     keys[rows, np.mod(k_ds + 1, 8), 1] -= np.maximum(_excess(ms_hip, ankle_n, reach_l), 0.0)
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
-    push_ankle, _, _ = heel_off_foot(toe_o, yaw_o, pitch_o, 2.0 * eff["step"], np.ones(n), toe_off_o)
-    lower_double_support_for_reach(keys, k_ds, curves_now, hip_rel[rows, leg], hip_rel[rows, other],
-                                   land_ankle, push_ankle, reach_l, reach_o)
+    push_ankle, _, _ = heel_off_foot(toe_o, yaw_o, pitch_o, eff["stride_ref"], np.ones(n), toe_off_o)
+
+    def drop_for(trial_keys: Array, idx: Array) -> Array:
+        return double_support_drop(trial_keys, k_ds[idx], curves_now[idx], hip_rel[idx, leg[idx]],
+                                   hip_rel[idx, other[idx]], land_ankle[idx], push_ankle[idx],
+                                   reach_l[idx], reach_o[idx])
+
+    keys[rows, np.mod(k_ds, 8), 0] = choose_double_support(keys, k_ds, stance, offs, eff["weights"], drop_for)
+
+    # 3. Keep both legs in reach around the landing: lower the minimum if still needed.
+    keys[rows, np.mod(k_ds, 8), 1] -= drop_for(keys, np.arange(n))
 
     # 4. The swing: curves, uphill landing try, adaptation to terrain at 50 samples.
     ankle_end, pitch_start, bend = heel_off_foot(
@@ -185,25 +192,24 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     s["plan_pending"][w, leg] = False
 
 
-def lower_double_support_for_reach(keys: Array, k_ds: Array, curves: Array, hip_rel_landing: Array,
-                                   hip_rel_trailing: Array, land_ankle_wf: Array, push_ankle_wf: Array,
-                                   reach_landing: Array, reach_trailing: Array) -> None:
-    """Lower double-support keys ``k_ds`` (in place on ``keys`` ``(N, 8, 3)``) so both legs reach.
+def double_support_drop(keys: Array, k_ds: Array, curves: Array, hip_rel_landing: Array,
+                        hip_rel_trailing: Array, land_ankle_wf: Array, push_ankle_wf: Array,
+                        reach_landing: Array, reach_trailing: Array) -> Array:
+    """How far ``(N,)`` double-support keys ``k_ds`` must come down so both legs reach.
 
     The landing leg must reach its ankle at heel strike (0.06 cycles before the
     key) and the trailing leg its ankle at toe off (0.06 after); the vertical
     minimum comes down by what is missing (the spec lowers it for lower
-    footholds; this also covers long steps on level ground).
+    footholds; this also covers long steps on level ground). Zero when both reach.
 
     Args:
-        keys: pelvis key rings, modified in place.
+        keys: ``(N, 8, 3)`` pelvis key rings.
         k_ds: ``(N,)`` double-support key numbers.
         curves: ``(N, >=3, 13, 2)`` pelvis rotation curves.
         hip_rel_landing, hip_rel_trailing: ``(N, 3)`` rest hip offsets from the pelvis.
         land_ankle_wf, push_ankle_wf: ``(N, 3)`` ankle at heel strike / at toe off.
         reach_landing, reach_trailing: ``(N,)`` allowed hip-ankle distances.
     """
-    rows = np.arange(keys.shape[0])
     tau_land = key_time(k_ds) - 0.06
     times = np.stack([tau_land, tau_land + 0.12], axis=1)
     hips_at = pelvis_position(times, keys[:, None]) + np.stack([
@@ -211,7 +217,7 @@ def lower_double_support_for_reach(keys: Array, k_ds: Array, curves: Array, hip_
         hip_offsets(pelvis_angles(curves, times[:, 1:]), hip_rel_trailing)[:, 0]], axis=1)
     excess = np.maximum(_excess(hips_at[:, 0], land_ankle_wf, reach_landing),
                         _excess(hips_at[:, 1], push_ankle_wf, reach_trailing))
-    keys[rows, np.mod(k_ds, 8), 1] -= np.maximum(excess, 0.0) / EASE_AT_LANDING
+    return np.maximum(excess, 0.0) / EASE_AT_LANDING
 
 
 def _excess(hip_wf: Array, ankle_wf: Array, reach: Array) -> Array:

@@ -117,7 +117,9 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
         reach_lift = np.where(horiz2 < reach**2, np.maximum(-d[..., 1] - vertical_ok, 0.0), 0.0)
         g_heel = ground(heel[..., 0], heel[..., 2])
         g_toe = ground(toe[..., 0], toe[..., 2])
-        ground_lift = np.maximum(np.maximum(g_heel - heel[..., 1], g_toe - toe[..., 1]) + CLEARANCE, 0.0)
+        # The toes leave the ground at u = 0: the clearance asked for grows over the first tenth.
+        wanted = CLEARANCE * np.minimum(u / 0.1, 1.0)
+        ground_lift = np.maximum(np.maximum(g_heel - heel[..., 1], g_toe - toe[..., 1]) + wanted, 0.0)
         lift = np.maximum(reach_lift, ground_lift)
         lift[:, -3:] = 0.0  # the landing stays where it is planned
         worst = np.argmax(lift, axis=1)
