@@ -39,13 +39,15 @@ def write_collada(model: Model, path: str | os.PathLike[str]) -> None:
     """Write ``model`` to ``path`` (``.dae``), replacing it atomically.
 
     Texture paths of the materials are written relative to the file's folder.
-    A material with only embedded ``texture_bytes`` (e.g. from a GLB) gets them
-    written next to the file as ``<material>_D.png`` / ``.jpg`` (COLLADA 1.4.1
-    has no embedded images). Same model in, same bytes out.
+    A texture outside that folder is copied next to the file as
+    ``<material>_D.<ext>`` (loaders, ours included, refuse image paths that
+    leave the model's folder), and so are embedded ``texture_bytes`` (e.g. from
+    a GLB; COLLADA 1.4.1 has no embedded images). Same model in, same bytes out.
 
     Raises:
         ValueError: a mesh whose arrays disagree in length, triangle or joint
             indices out of range, or a material index that does not exist.
+        OSError: a texture file to copy cannot be read.
     """
     path = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(path))
@@ -57,14 +59,22 @@ def write_collada(model: Model, path: str | os.PathLike[str]) -> None:
 
 
 def _image_file(mat: Material, base: str, folder: str) -> str | None:
-    """The texture's path relative to ``folder``, writing embedded bytes there first."""
+    """The texture's path relative to ``folder``, writing it there first when it is not inside it."""
     if mat.texture_path is not None:
-        return os.path.relpath(os.path.abspath(mat.texture_path), folder).replace(os.sep, "/")
-    if mat.texture_bytes is None:
+        source = os.path.abspath(mat.texture_path)
+        rel = os.path.relpath(source, folder)
+        if not rel.startswith(os.pardir + os.sep) and rel != os.pardir:
+            return rel.replace(os.sep, "/")
+        with open(source, "rb") as f:  # loaders refuse paths that leave the model's folder: copy it in
+            data = f.read()
+        ext = os.path.splitext(source)[1] or ".png"
+    elif mat.texture_bytes is not None:
+        data = mat.texture_bytes
+        ext = ".jpg" if data[:3] == _JPEG_MAGIC else ".png"
+    else:
         return None
-    ext = ".jpg" if mat.texture_bytes[:3] == _JPEG_MAGIC else ".png"
-    name = f"{base}_D{ext}"
-    write_bytes_atomically(os.path.join(folder, name), mat.texture_bytes)
+    name = f"{base}_D{ext.lower()}"
+    write_bytes_atomically(os.path.join(folder, name), data)
     return name
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 import collada
 import numpy as np
@@ -17,6 +18,8 @@ from engine.maths.transforms import rotation_axis_angle, translation
 from engine.skeleton import Skeleton
 
 NS = {"c": "http://www.collada.org/2005/11/COLLADASchema"}
+SHARED_MODELS = Path(__file__).resolve().parents[2] / ".." / "shared" / "models"
+"""Real rigged models made by others (read-only test data next to the repository)."""
 FLOAT_TOLERANCE = 1e-6
 """Numbers are printed with 7 significant digits: read-back agrees to 5e-7 relative; 1e-6 leaves margin."""
 
@@ -99,19 +102,17 @@ def test_matrices_are_row_major_in_the_file(model, tmp_path):
     assert values[1, 3] == pytest.approx(0.5)  # translation in the last column, read row by row
 
 
-def test_write_then_load_gives_the_same_data(model, tmp_path):
-    path = tmp_path / "m.dae"
-    write_collada(model, path)
-    back = load_model(path)
+def _assert_same_model(back: Model, model: Model) -> None:
+    """Same joints, bind pose and meshes; the same rest pose where the original's rest pose is its bind
+    pose (the COLLADA loader always rests a skin in its bind pose; the file keeps the node matrices)."""
     skel, ref = back.skeleton, model.skeleton
     assert skel.names == ref.names
     np.testing.assert_array_equal(skel.parents, ref.parents)
-    np.testing.assert_allclose(skel.rest_local, ref.rest_local, atol=FLOAT_TOLERANCE)
     np.testing.assert_allclose(skel.inverse_bind, ref.inverse_bind, atol=FLOAT_TOLERANCE)
-    assert [m.name for m in back.materials] == ["skin", "felt"]
-    assert back.materials[0].texture_path == os.path.abspath(tmp_path / "tex" / "skin_D.png")
-    assert back.materials[1].texture_path is None
-    assert back.materials[1].diffuse_color == pytest.approx((0.2, 0.4, 0.6, 1.0), abs=FLOAT_TOLERANCE)
+    if np.allclose(ref.rest_global(), ref.bind_global(), atol=1e-5):
+        np.testing.assert_allclose(skel.rest_local, ref.rest_local, atol=FLOAT_TOLERANCE)
+    else:
+        np.testing.assert_allclose(skel.rest_global(), ref.bind_global(), atol=1e-5)
     assert len(back.meshes) == len(model.meshes)
     for got, want in zip(back.meshes, model.meshes, strict=True):
         assert got.material == want.material
@@ -122,6 +123,40 @@ def test_write_then_load_gives_the_same_data(model, tmp_path):
         for g, w in zip(_influences(got), _influences(want), strict=True):
             assert g.keys() == w.keys()
             assert [g[j] for j in w] == pytest.approx(list(w.values()), abs=FLOAT_TOLERANCE)
+
+
+@pytest.mark.parametrize("relative", [
+    "glb_cesiumman_collada2gltf/CesiumMan.glb", "gltf_kaykit_rig_medium_mannequin/manny_med_mod.gltf",
+    "dae_cesiumman_blender/CesiumMan.dae", "dae_cts_boy_joints_in_library_nodes/JointsInLN.dae",
+    "glb_robot_expressive/RobotExpressive.glb"])
+def test_shared_models_survive_a_round_trip(relative, tmp_path):
+    """Other people's rigs (several primitives and materials, embedded and external textures) written
+    as COLLADA read back to the same data, with every texture next to the new file."""
+    model = load_model(SHARED_MODELS / relative)
+    write_collada(model, tmp_path / "copy.dae")
+    back = load_model(tmp_path / "copy.dae")
+    _assert_same_model(back, model)
+    nodes = etree.parse(str(tmp_path / "copy.dae")).findall(".//c:node[@type='JOINT']/c:matrix", NS)
+    written = np.array([np.array(n.text.split(), float).reshape(4, 4) for n in nodes])
+    order = [model.skeleton.index(n.getparent().get("name")) for n in nodes]
+    np.testing.assert_allclose(written, model.skeleton.rest_local[order], rtol=1e-6, atol=1e-6)
+    assert [m.name for m in back.materials] == [m.name for m in model.materials]
+    for got, want in zip(back.materials, model.materials, strict=True):
+        has_texture = want.texture_path is not None or want.texture_bytes is not None
+        assert (got.texture_path is not None) == has_texture
+        if has_texture:
+            assert Path(got.texture_path).parent == tmp_path
+
+
+def test_write_then_load_gives_the_same_data(model, tmp_path):
+    path = tmp_path / "m.dae"
+    write_collada(model, path)
+    back = load_model(path)
+    _assert_same_model(back, model)
+    assert [m.name for m in back.materials] == ["skin", "felt"]
+    assert back.materials[0].texture_path == os.path.abspath(tmp_path / "tex" / "skin_D.png")
+    assert back.materials[1].texture_path is None
+    assert back.materials[1].diffuse_color == pytest.approx((0.2, 0.4, 0.6, 1.0), abs=FLOAT_TOLERANCE)
 
 
 def test_same_model_same_bytes_wherever_it_is_written(model, tmp_path):
@@ -137,15 +172,18 @@ def test_negative_zero_is_written_as_zero(model, tmp_path):
     assert "-0 " not in (tmp_path / "m.dae").read_text()
 
 
-def test_embedded_texture_bytes_are_written_next_to_the_file(model, tmp_path):
+def test_outside_and_embedded_textures_are_written_next_to_the_file(model, tmp_path):
     out = tmp_path / "out"
     out.mkdir()
     jpeg = b"\xff\xd8\xff\xe0 fake jpeg"
     model.materials[1] = Material("felt", texture_bytes=jpeg)
     write_collada(model, out / "m.dae")
     assert (out / "felt_D.jpg").read_bytes() == jpeg
+    assert (out / "skin_D.png").read_bytes() == (tmp_path / "tex" / "skin_D.png").read_bytes()
     doc = collada.Collada(str(out / "m.dae"))
-    assert sorted(im.path for im in doc.images) == ["../tex/skin_D.png", "felt_D.jpg"]
+    assert sorted(im.path for im in doc.images) == ["felt_D.jpg", "skin_D.png"]
+    back = load_model(out / "m.dae")
+    assert [m.texture_path for m in back.materials] == [str(out / "skin_D.png"), str(out / "felt_D.jpg")]
 
 
 @pytest.mark.parametrize(("mutate", "message"), [
