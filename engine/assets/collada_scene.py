@@ -66,8 +66,29 @@ def lookat_matrix(eye: Array, interest: Array, up: Array) -> Array:
     return m
 
 
+def skew_matrix(angle_deg: float, rotation_axis: Array, translation_axis: Array) -> Array:
+    """The ``<skew>`` transform (RenderMan skew, as OpenCOLLADA writes it): ``I + tan(angle) b a^T``.
+
+    Points move along the translation axis ``b`` by ``tan(angle)`` times their
+    component along the rotation axis ``a`` (both normalised), so ``a`` turns
+    by ``angle`` toward ``b`` when the two are perpendicular.
+    """
+    a = np.asarray(rotation_axis, float)
+    b = np.asarray(translation_axis, float)
+    if np.linalg.norm(a) < 1e-12 or np.linalg.norm(b) < 1e-12:
+        raise ValueError("skew axis has zero length")
+    if not -90.0 < angle_deg < 90.0:
+        raise ValueError(f"skew angle {angle_deg} must lie strictly between -90 and 90 degrees")
+    m = identity()
+    m[:3, :3] += np.tan(np.radians(angle_deg)) * np.outer(b / np.linalg.norm(b), a / np.linalg.norm(a))
+    return m
+
+
 def node_transform(doc: ColladaDocument, node: Element) -> Array:
-    """The ``(4, 4)`` local transform of a ``<node>``: its transform children multiplied in order."""
+    """The ``(4, 4)`` local transform of a ``<node>``: its transform children multiplied in order.
+
+    ``<matrix>``, ``<translate>``, ``<rotate>``, ``<scale>``, ``<lookat>`` and ``<skew>``.
+    """
     m = identity()
     for el in node:
         kind = doc.local(el)
@@ -89,7 +110,11 @@ def node_transform(doc: ColladaDocument, node: Element) -> Array:
             except ValueError as exc:
                 raise doc.error(el, str(exc)) from None
         elif kind == "skew":
-            raise doc.error(el, "<skew> transforms are not supported")
+            v = doc.floats(el, 7)
+            try:
+                step = skew_matrix(v[0], v[1:4], v[4:])
+            except ValueError as exc:
+                raise doc.error(el, str(exc)) from None
         else:
             continue
         m = m @ step

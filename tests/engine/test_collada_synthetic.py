@@ -15,7 +15,7 @@ import pytest
 
 from engine.assets import Model, load_model
 from engine.assets.collada import unique_rows
-from engine.assets.collada_scene import lookat_matrix
+from engine.assets.collada_scene import lookat_matrix, skew_matrix
 from engine.skinning import skin_vertices
 
 IDENTITY = "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1"
@@ -397,3 +397,14 @@ def test_unique_rows_equals_numpy_unique() -> None:
         expected, expected_inverse = np.unique(rows, axis=0, return_inverse=True)
         np.testing.assert_array_equal(mine, expected)
         np.testing.assert_array_equal(inverse, expected_inverse.reshape(-1))
+
+
+def test_skew_shears_along_the_translation_axis_by_the_rotation_axis_component(tmp_path: Path) -> None:
+    m = skew_matrix(45.0, [0, 2, 0], [3, 0, 0])
+    np.testing.assert_allclose(m[:3, :3] @ [0.0, 1.0, 0.0], [1, 1, 0], atol=1e-12)
+    np.testing.assert_allclose(m[:3, :3] @ [1.0, 0.0, 5.0], [1, 0, 5], atol=1e-12)
+    model = _load(tmp_path, static_node='<node id="sheared"><skew>45 0 0 1 1 0 0</skew>'
+                                        '<instance_geometry url="#tri"/></node>')
+    sheared = [m for m in model.meshes if m.name.startswith("tri")][-1]
+    top = sheared.positions[np.argmax(sheared.positions[:, 1])]
+    np.testing.assert_allclose(top, [0.1, 0.1, 0.0], atol=1e-6)  # file z -> engine y, moved along x
