@@ -7,8 +7,12 @@ effects, materials, one geometry per mesh primitive with ``<triangles>``
 per geometry (identity bind shape matrix, joint ``Name_array``, inverse bind
 matrices, weights, ``vertex_weights``), and a visual scene holding the joint
 tree (``type="JOINT"`` nodes whose ``id``, ``name`` and ``sid`` are all the
-joint name) plus one node per mesh with ``<instance_controller>``,
-``<skeleton>`` and ``<bind_material>``.
+joint name, which the ``Name_array`` repeats) plus one node per mesh with
+``<instance_controller>``, ``<skeleton>`` and ``<bind_material>``. COLLADA
+1.4.1 wants every ``id``, ``sid`` and ``name`` to be an NCName, so a name
+with spaces or other odd characters is written with ``_`` in their place
+(joint ids get a suffix where that makes two alike); canonical names pass
+unchanged.
 
 Output is deterministic: numbers are printed with ``%.7g`` (float32 keeps
 about 7 significant digits, so a read-back agrees to a relative 5e-7), the
@@ -20,7 +24,7 @@ from __future__ import annotations
 import os
 from collections.abc import Iterable
 from urllib.parse import quote
-from xml.sax.saxutils import escape, quoteattr
+from xml.sax.saxutils import escape
 
 import numpy as np
 
@@ -99,10 +103,11 @@ def _document(model: Model, ids: _MaterialIds, images: list[str | None]) -> str:
     for k, mesh in enumerate(model.meshes):
         parts += _geometry(mesh, _mesh_id(k, mesh), ids)
     parts += ["  </library_geometries>", "  <library_controllers>"]
+    sids = _joint_sids(model, ids)
     for k, mesh in enumerate(model.meshes):
-        parts += _controller(model, mesh, _mesh_id(k, mesh))
+        parts += _controller(model, mesh, _mesh_id(k, mesh), sids)
     parts += ["  </library_controllers>"]
-    parts += _visual_scene(model, ids)
+    parts += _visual_scene(model, ids, sids)
     parts += ['  <scene><instance_visual_scene url="#Scene"/></scene>', "</COLLADA>", ""]
     return "\n".join(parts)
 
@@ -135,7 +140,8 @@ def _ints(values: np.ndarray) -> str:
 
 
 def _xml_id(text: str) -> str:
-    """A valid XML ID (NCName) derived from ``text``."""
+    """A valid XML ID / NCName derived from ``text`` (COLLADA 1.4.1 ``id``, ``sid`` and ``name``
+    attributes are all NCNames: no spaces, colons or leading digits)."""
     out = "".join(c if c.isalnum() or c in "-_." else "_" for c in text)
     return out if out and (out[0].isalpha() or out[0] == "_") else "_" + out
 
@@ -172,7 +178,7 @@ def _library_images(materials: list[Material], ids: _MaterialIds, images: list[s
     for k, (mat, rel) in enumerate(zip(materials, images, strict=True)):
         if rel is None:
             continue
-        lines.append(f'    <image id="{ids.image(k)}" name={quoteattr(mat.name)}>'
+        lines.append(f'    <image id="{ids.image(k)}" name="{_xml_id(mat.name)}">'
                      f"<init_from>{escape(quote(rel))}</init_from></image>")
     return [*lines, "  </library_images>"]
 
@@ -207,7 +213,7 @@ def _library_effects(materials: list[Material], ids: _MaterialIds, images: list[
 def _library_materials(materials: list[Material], ids: _MaterialIds) -> list[str]:
     lines = ["  <library_materials>"]
     for k, mat in enumerate(materials):
-        lines.append(f'    <material id="{ids.material(k)}" name={quoteattr(mat.name)}>'
+        lines.append(f'    <material id="{ids.material(k)}" name="{_xml_id(mat.name)}">'
                      f'<instance_effect url="#{ids.effect(k)}"/></material>')
     return [*lines, "  </library_materials>"]
 
@@ -228,7 +234,7 @@ def _float_source(source_id: str, values: np.ndarray, params: tuple[str, ...]) -
 
 def _geometry(mesh: MeshPrimitive, mesh_id: str, ids: _MaterialIds) -> list[str]:
     geo = f"{mesh_id}-mesh"
-    lines = [f'    <geometry id="{geo}" name={quoteattr(mesh.name)}>', "      <mesh>"]
+    lines = [f'    <geometry id="{geo}" name="{_xml_id(mesh.name)}">', "      <mesh>"]
     lines += _float_source(f"{geo}-positions", mesh.positions, ("X", "Y", "Z"))
     lines += _float_source(f"{geo}-normals", mesh.normals, ("X", "Y", "Z"))
     lines += _float_source(f"{geo}-map-0", mesh.uvs, ("S", "T"))
@@ -250,9 +256,9 @@ def _geometry(mesh: MeshPrimitive, mesh_id: str, ids: _MaterialIds) -> list[str]
     return lines
 
 
-def _controller(model: Model, mesh: MeshPrimitive, mesh_id: str) -> list[str]:
+def _controller(model: Model, mesh: MeshPrimitive, mesh_id: str, sids: list[str]) -> list[str]:
     skin = f"{mesh_id}-skin"
-    names = model.skeleton.names
+    names = sids
     joints = np.asarray(mesh.joints, dtype=np.int64)
     weights = np.asarray(mesh.weights, dtype=float)
     used = weights > 0
@@ -260,7 +266,7 @@ def _controller(model: Model, mesh: MeshPrimitive, mesh_id: str) -> list[str]:
     weight_values = weights[used]  # row-major: vertex by vertex, influences in slot order
     pairs = np.stack([joints[used], np.arange(weight_values.shape[0])], axis=1)
     return [
-        f'    <controller id="{skin}" name={quoteattr(mesh.name)}>',
+        f'    <controller id="{skin}" name="{_xml_id(mesh.name)}">',
         f'      <skin source="#{mesh_id}-mesh">',
         f"        <bind_shape_matrix>{_numbers(np.eye(4))}</bind_shape_matrix>",
         f'        <source id="{skin}-joints">',
@@ -295,31 +301,52 @@ def _controller(model: Model, mesh: MeshPrimitive, mesh_id: str) -> list[str]:
     ]
 
 
-def _joint_nodes(model: Model, joint: int, depth: int) -> list[str]:
+def _joint_sids(model: Model, ids: _MaterialIds) -> list[str]:
+    """Per joint, one valid XML ID used as node ``id``, node ``sid`` and ``Name_array`` entry.
+
+    It is the joint name where that is a valid, unused ID (all canonical names
+    are); otherwise odd characters become ``_`` and a suffix keeps it unique.
+    """
+    taken = {"Scene"} | {f"{b}-{kind}" for b in ids.base
+                         for kind in ("material", "effect", "image", "surface", "sampler")}
+    for k, mesh in enumerate(model.meshes):
+        taken |= {f"{_mesh_id(k, mesh)}-{kind}" for kind in ("mesh", "skin", "node")}
+    out = []
+    for name in model.skeleton.names:
+        sid = candidate = _xml_id(name)
+        n = 1
+        while sid in taken:
+            n += 1
+            sid = f"{candidate}_{n}"
+        taken.add(sid)
+        out.append(sid)
+    return out
+
+
+def _joint_nodes(model: Model, joint: int, depth: int, sids: list[str]) -> list[str]:
     pad = "  " * depth
-    name = model.skeleton.names[joint]
-    node_id = _xml_id(name)
-    lines = [f'{pad}<node id="{node_id}" name={quoteattr(name)} sid="{node_id}" type="JOINT">',
+    name, sid = model.skeleton.names[joint], sids[joint]
+    lines = [f'{pad}<node id="{sid}" name="{_xml_id(name)}" sid="{sid}" type="JOINT">',
              f'{pad}  <matrix sid="transform">{_numbers(model.skeleton.rest_local[joint])}</matrix>']
     for child in model.skeleton.children(joint):
-        lines += _joint_nodes(model, child, depth + 1)
+        lines += _joint_nodes(model, child, depth + 1, sids)
     return [*lines, f"{pad}</node>"]
 
 
-def _visual_scene(model: Model, ids: _MaterialIds) -> list[str]:
+def _visual_scene(model: Model, ids: _MaterialIds, sids: list[str]) -> list[str]:
     skel = model.skeleton
     roots = [j for j in range(skel.joint_count) if skel.parents[j] < 0]
     lines = ["  <library_visual_scenes>", '    <visual_scene id="Scene" name="Scene">']
     for root in roots:
-        lines += _joint_nodes(model, root, 3)
+        lines += _joint_nodes(model, root, 3, sids)
     for k, mesh in enumerate(model.meshes):
         mesh_id = _mesh_id(k, mesh)
         lines += [
-            f'      <node id="{mesh_id}-node" name={quoteattr(mesh.name)} type="NODE">',
+            f'      <node id="{mesh_id}-node" name="{_xml_id(mesh.name)}" type="NODE">',
             f'        <matrix sid="transform">{_numbers(np.eye(4))}</matrix>',
             f'        <instance_controller url="#{mesh_id}-skin">',
         ]
-        lines += [f"          <skeleton>#{_xml_id(skel.names[r])}</skeleton>" for r in roots]
+        lines += [f"          <skeleton>#{sids[r]}</skeleton>" for r in roots]
         if ids.base:
             lines += [
                 "          <bind_material><technique_common>",

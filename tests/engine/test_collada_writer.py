@@ -90,7 +90,7 @@ def test_file_is_valid_against_the_collada_141_schema(model, tmp_path):
     path = tmp_path / "m.dae"
     write_collada(model, path)
     validator = schema.ColladaValidator()
-    assert validator.validate(etree.parse(str(path))), validator.error_log
+    assert validator.validate(etree.parse(str(path))), validator.COLLADA_SCHEMA_1_4_1_INSTANCE.error_log
 
 
 def test_matrices_are_row_major_in_the_file(model, tmp_path):
@@ -157,6 +157,24 @@ def test_write_then_load_gives_the_same_data(model, tmp_path):
     assert back.materials[0].texture_path == os.path.abspath(tmp_path / "tex" / "skin_D.png")
     assert back.materials[1].texture_path is None
     assert back.materials[1].diffuse_color == pytest.approx((0.2, 0.4, 0.6, 1.0), abs=FLOAT_TOLERANCE)
+
+
+def test_odd_names_become_valid_and_joint_ids_unique(model, tmp_path):
+    odd = ["left hand", "Scene", "left_hand"]  # a space, a clash with the scene id, a clash after cleaning
+    model.materials[0] = Material("my skin: 2", texture_path=model.materials[0].texture_path)
+    model.meshes[1].name = "3 hat"
+    skel = model.skeleton
+    model.skeleton, _ = Skeleton.build(odd, skel.parents, skel.rest_local, skel.inverse_bind)
+    path = tmp_path / "odd.dae"
+    write_collada(model, path)
+    validator = schema.ColladaValidator()
+    assert validator.validate(etree.parse(str(path))), validator.COLLADA_SCHEMA_1_4_1_INSTANCE.error_log
+    nodes = etree.parse(str(path)).findall(".//c:node[@type='JOINT']", NS)
+    assert [n.get("name") for n in nodes] == ["left_hand", "Scene", "left_hand"]
+    sids = [n.get("sid") for n in nodes]
+    assert sids == ["left_hand", "Scene_2", "left_hand_2"]
+    assert [n.get("id") for n in nodes] == sids
+    assert load_model(path).skeleton.names == tuple(sids)  # skins name joints by sid
 
 
 def test_same_model_same_bytes_wherever_it_is_written(model, tmp_path):
