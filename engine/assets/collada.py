@@ -73,10 +73,11 @@ def load_collada(path: str | os.PathLike[str]) -> Model:
     meshes: list[MeshPrimitive] = []
     skipped: list[str] = []
     try:
-        rig = _Rig.build(doc, nodes, instances, conversion)
-        for inst in instances:
-            skipped.extend(inst.mesh.skipped)
-            meshes.extend(rig.primitives(inst, materials))
+        with np.errstate(over="ignore", invalid="ignore"):  # overflow is caught by the finiteness checks
+            rig = _Rig.build(doc, nodes, instances, conversion)
+            for inst in instances:
+                skipped.extend(inst.mesh.skipped)
+                meshes.extend(rig.primitives(inst, materials))
     except np.linalg.LinAlgError as exc:  # e.g. a joint scaled to zero
         raise ModelLoadError(path, "node transforms",
                              f"a singular transform where an inverse is needed: {exc}") from None
@@ -345,7 +346,8 @@ class _Rig:
         out = []
         for p, prim in enumerate(mesh.primitives):
             material = materials.index_for(prim.material_symbol, inst.element)
-            out.append(_mesh_primitive(f"{mesh.name}/{p}", mesh, prim, to_model, joints, weights, material))
+            out.append(_mesh_primitive(self.doc, f"{mesh.name}/{p}", mesh, prim, to_model, joints, weights,
+                                       material))
         return out
 
     def _hanging_joint(self, node: int, joint: int) -> int:
@@ -378,7 +380,7 @@ def _unique(names: list[str]) -> list[str]:
     return out
 
 
-def _mesh_primitive(name: str, mesh: RawMesh, prim: RawPrimitive, to_model: Array,
+def _mesh_primitive(doc: ColladaDocument, name: str, mesh: RawMesh, prim: RawPrimitive, to_model: Array,
                     joints_per_position: Array, weights_per_position: Array, material: int) -> MeshPrimitive:
     """Weld a primitive's corners into unique vertices and transform them into model space.
 
@@ -413,6 +415,10 @@ def _mesh_primitive(name: str, mesh: RawMesh, prim: RawPrimitive, to_model: Arra
         smooth = _smooth_normals(positions_all, pos_index[triangles])[pos_index]
         normals = smooth if normals is None else np.where(np.isnan(normals), smooth, normals)
     uvs = source_uvs[keys[:, 2]] if source_uvs is not None else np.zeros((keys.shape[0], 2))
+    if not (np.all(np.isfinite(positions)) and np.all(np.isfinite(normals))
+            and np.abs(positions).max(initial=0.0) < np.finfo(np.float32).max):
+        raise doc.error(mesh.geometry, "transformed positions overflow (node, bind shape or unit transforms "
+                                       "too large)")
     return MeshPrimitive(
         name=name,
         positions=positions.astype(np.float32),

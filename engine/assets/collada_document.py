@@ -22,6 +22,9 @@ COLLADA_NAMESPACES = (
     "http://www.collada.org/2008/03/COLLADASchema",
 )
 
+MAX_MAGNITUDE = 1e18
+"""Largest accepted absolute value of a number (a light year is 9.5e15 m; squares stay finite)."""
+
 _PARAM_WIDTH = {"float4x4": 16, "float3x3": 9, "float2x2": 4, "float4": 4, "float3": 3, "float2": 2}
 
 
@@ -146,6 +149,10 @@ class ColladaDocument:
         if not np.all(np.isfinite(values)):
             where = int(np.nonzero(~np.isfinite(values))[0][0])
             raise self.error(el, f"value {where} is {tokens[where]!r}: NaN or infinity is not allowed")
+        if values.size and np.abs(values).max() > MAX_MAGNITUDE:
+            where = int(np.argmax(np.abs(values)))
+            raise self.error(el, f"value {where} is {tokens[where]!r}: magnitudes above {MAX_MAGNITUDE:g} "
+                                 "are refused (they overflow once multiplied)")
         return values
 
     def ints(self, el: Element) -> Array:

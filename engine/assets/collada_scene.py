@@ -146,7 +146,8 @@ def scene_nodes(doc: ColladaDocument) -> list[SceneNode]:
     while stack:
         el, parent = stack.pop()
         local = node_transform(doc, el)
-        world = local if parent < 0 else nodes[parent].world @ local
+        with np.errstate(over="ignore", invalid="ignore"):  # the loader checks what it derives from it
+            world = local if parent < 0 else nodes[parent].world @ local
         kept = [c for c in el if doc.local(c) in ("instance_geometry", "instance_controller")]
         nodes.append(SceneNode(el, parent, local, world, kept))
         index = len(nodes) - 1

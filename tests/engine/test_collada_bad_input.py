@@ -317,3 +317,14 @@ def test_node_scaled_to_zero_still_gives_finite_data(tmp_path: Path) -> None:
     for mesh in model.meshes:
         assert np.all(np.isfinite(mesh.positions)) and np.all(np.isfinite(mesh.normals))
         np.testing.assert_allclose(np.linalg.norm(mesh.normals, axis=1), 1.0, atol=1e-5)
+
+
+def test_absurd_magnitudes_are_refused(tmp_path: Path) -> None:
+    path = write_collada(tmp_path, positions=DEFAULTS["positions"].replace("0 0 2", "0 0 1e300"))
+    _fails(path, '<float_array id="strip-positions-array">', "magnitudes above")
+
+
+def test_transforms_that_overflow_are_refused(tmp_path: Path) -> None:
+    scales = "".join(f'<node id="s{i}"><scale>1e17 1e17 1e17</scale>' for i in range(20))
+    nodes = scales + '<instance_geometry url="#tri"/>' + "</node>" * 20
+    _fails(write_collada(tmp_path, static_node=nodes), '<geometry id="tri"', "overflow")
