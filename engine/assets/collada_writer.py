@@ -96,17 +96,14 @@ def _document(model: Model, ids: _MaterialIds, images: list[str | None]) -> str:
         "    <up_axis>Y_UP</up_axis>",
         "  </asset>",
     ]
-    parts += _library_images(model.materials, ids, images)
-    parts += _library_effects(model.materials, ids, images)
-    parts += _library_materials(model.materials, ids)
-    parts += ["  <library_geometries>"]
-    for k, mesh in enumerate(model.meshes):
-        parts += _geometry(mesh, _mesh_id(k, mesh), ids)
-    parts += ["  </library_geometries>", "  <library_controllers>"]
     sids = _joint_sids(model, ids)
-    for k, mesh in enumerate(model.meshes):
-        parts += _controller(model, mesh, _mesh_id(k, mesh), sids)
-    parts += ["  </library_controllers>"]
+    parts += _library("images", _images(model.materials, ids, images))
+    parts += _library("effects", _effects(model.materials, ids, images))
+    parts += _library("materials", _materials(model.materials, ids))
+    parts += _library("geometries", [line for k, mesh in enumerate(model.meshes)
+                                     for line in _geometry(mesh, _mesh_id(k, mesh), ids)])
+    parts += _library("controllers", [line for k, mesh in enumerate(model.meshes)
+                                      for line in _controller(model, mesh, _mesh_id(k, mesh), sids)])
     parts += _visual_scene(model, ids, sids)
     parts += ['  <scene><instance_visual_scene url="#Scene"/></scene>', "</COLLADA>", ""]
     return "\n".join(parts)
@@ -173,18 +170,23 @@ class _MaterialIds:
         return f"{self.base[k]}-image"
 
 
-def _library_images(materials: list[Material], ids: _MaterialIds, images: list[str | None]) -> list[str]:
-    lines = ["  <library_images>"]
+def _library(kind: str, content: list[str]) -> list[str]:
+    """``<library_<kind>>`` around ``content``, or nothing: the schema forbids empty libraries."""
+    return [f"  <library_{kind}>", *content, f"  </library_{kind}>"] if content else []
+
+
+def _images(materials: list[Material], ids: _MaterialIds, images: list[str | None]) -> list[str]:
+    lines = []
     for k, (mat, rel) in enumerate(zip(materials, images, strict=True)):
         if rel is None:
             continue
         lines.append(f'    <image id="{ids.image(k)}" name="{_xml_id(mat.name)}">'
                      f"<init_from>{escape(quote(rel))}</init_from></image>")
-    return [*lines, "  </library_images>"]
+    return lines
 
 
-def _library_effects(materials: list[Material], ids: _MaterialIds, images: list[str | None]) -> list[str]:
-    lines = ["  <library_effects>"]
+def _effects(materials: list[Material], ids: _MaterialIds, images: list[str | None]) -> list[str]:
+    lines = []
     for k, mat in enumerate(materials):
         lines.append(f'    <effect id="{ids.effect(k)}"><profile_COMMON>')
         if images[k] is None:
@@ -207,15 +209,12 @@ def _library_effects(materials: list[Material], ids: _MaterialIds, images: list[
             "      </phong></technique>",
             "    </profile_COMMON></effect>",
         ]
-    return [*lines, "  </library_effects>"]
+    return lines
 
 
-def _library_materials(materials: list[Material], ids: _MaterialIds) -> list[str]:
-    lines = ["  <library_materials>"]
-    for k, mat in enumerate(materials):
-        lines.append(f'    <material id="{ids.material(k)}" name="{_xml_id(mat.name)}">'
-                     f'<instance_effect url="#{ids.effect(k)}"/></material>')
-    return [*lines, "  </library_materials>"]
+def _materials(materials: list[Material], ids: _MaterialIds) -> list[str]:
+    return [f'    <material id="{ids.material(k)}" name="{_xml_id(mat.name)}">'
+            f'<instance_effect url="#{ids.effect(k)}"/></material>' for k, mat in enumerate(materials)]
 
 
 def _float_source(source_id: str, values: np.ndarray, params: tuple[str, ...]) -> list[str]:

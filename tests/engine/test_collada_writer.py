@@ -93,6 +93,18 @@ def test_file_is_valid_against_the_collada_141_schema(model, tmp_path):
     assert validator.validate(etree.parse(str(path))), validator.COLLADA_SCHEMA_1_4_1_INSTANCE.error_log
 
 
+def test_models_without_materials_or_meshes_are_still_valid(model, tmp_path):
+    validator = schema.ColladaValidator()
+    bare = Model("bare", model.skeleton, [model.meshes[0]], [])
+    bare.meshes[0].material = 0
+    write_collada(bare, tmp_path / "bare.dae")
+    assert validator.validate(etree.parse(str(tmp_path / "bare.dae")))
+    back = load_model(tmp_path / "bare.dae")
+    np.testing.assert_allclose(back.meshes[0].positions, model.meshes[0].positions, atol=FLOAT_TOLERANCE)
+    write_collada(Model("joints only", model.skeleton, [], []), tmp_path / "joints.dae")
+    assert validator.validate(etree.parse(str(tmp_path / "joints.dae")))
+
+
 def test_matrices_are_row_major_in_the_file(model, tmp_path):
     path = tmp_path / "m.dae"
     write_collada(model, path)
@@ -136,7 +148,10 @@ def test_shared_models_survive_a_round_trip(relative, tmp_path):
     write_collada(model, tmp_path / "copy.dae")
     back = load_model(tmp_path / "copy.dae")
     _assert_same_model(back, model)
-    nodes = etree.parse(str(tmp_path / "copy.dae")).findall(".//c:node[@type='JOINT']/c:matrix", NS)
+    tree = etree.parse(str(tmp_path / "copy.dae"))
+    validator = schema.ColladaValidator()
+    assert validator.validate(tree), validator.COLLADA_SCHEMA_1_4_1_INSTANCE.error_log
+    nodes = tree.findall(".//c:node[@type='JOINT']/c:matrix", NS)
     written = np.array([np.array(n.text.split(), float).reshape(4, 4) for n in nodes])
     order = [model.skeleton.index(n.getparent().get("name")) for n in nodes]
     np.testing.assert_allclose(written, model.skeleton.rest_local[order], rtol=1e-6, atol=1e-6)
