@@ -68,19 +68,23 @@ def ear_clip(points: Array) -> Array:
     n = pts.shape[0]
     if n < 3:
         return np.zeros((0, 3), dtype=np.int64)
+    pts = pts - pts.mean(axis=0)
+    extent = float(np.abs(pts).max())
+    if not 0.0 < extent < np.inf:
+        return _fan(n)
+    pts = pts / extent  # unit size: the tolerances below are absolute
     if pts.shape[1] == 3:
         normal = newell_normal(pts)
-        if np.linalg.norm(normal) <= _EPS * max(1.0, float(np.abs(pts).max()) ** 2):
+        if np.linalg.norm(normal) <= _EPS:
             return _fan(n)
         pts = _plane_coordinates(pts, normal)
     area2 = float(np.sum(pts[:, 0] * np.roll(pts[:, 1], -1) - np.roll(pts[:, 0], -1) * pts[:, 1]))
-    scale = float(np.abs(pts - pts.mean(axis=0)).max()) ** 2 + _EPS
-    if abs(area2) <= 1e-12 * scale:
+    if abs(area2) <= 1e-12:
         return _fan(n)
+    tol = 1e-10
     sign = 1.0 if area2 > 0 else -1.0  # work counter-clockwise, emit in the input's order
     remaining = list(range(n))
     triangles: list[tuple[int, int, int]] = []
-    tol = 1e-10 * scale
     while len(remaining) > 3:
         m = len(remaining)
         best = None

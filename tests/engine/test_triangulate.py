@@ -105,3 +105,10 @@ def test_degenerate_polygon_does_not_fail() -> None:
     line = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0], [3, 0, 0]])
     assert ear_clip(line).shape[1] == 3
     assert ear_clip(line[:2]).shape == (0, 3)
+
+
+@pytest.mark.parametrize("scale", [1e-200, 1e-3, 1e3, 1e200])
+def test_ear_clipping_does_not_depend_on_size_or_position(scale: float) -> None:
+    rng = np.random.default_rng(11)
+    points = _in_plane(_star_polygon(rng, 11), rng)
+    np.testing.assert_array_equal(ear_clip(points * scale + 5 * scale), ear_clip(points))
