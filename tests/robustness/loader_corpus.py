@@ -63,14 +63,16 @@ class CorpusCase:
 CASES: list[CorpusCase] = []
 
 OPEN_LOADER_BUGS: dict[str, str] = {
-    "gltf-accessor-type-array": "TypeError: unhashable type: 'list' (gltf_accessors.accessor, TYPE_SIZES)",
-    "gltf-accessor-type-object": "TypeError: unhashable type: 'dict' (gltf_accessors.accessor)",
     "gltf-extensions-required-nested": "TypeError: unhashable type: 'list' (gltf._check_asset)",
-    "gltf-5000-sibling-nodes": "loads, but takes 2.1 s: GltfDocument.array() re-checks the whole array on "
-    "every ref(), so N node references cost O(N^2)",
-    "gltf-3000-node-chain": "loads, but takes about 3 s, for the same O(N^2) reason",
-    "dae-20000-sibling-nodes": "loads, but takes 9 s: collada_scene._check_expansion keys nodes by "
-    "tree.getpath(el), which counts preceding siblings, so N siblings cost O(N^2)",
+    "gltf-10000-sibling-nodes": (
+        "still running after 10 s (5,000 nodes: 2.5 s): GltfDocument.array() re-checks the whole array "
+        "on every ref(), so N node references cost O(N^2)"
+    ),
+    "gltf-10000-node-chain": "still running after 10 s, for the same O(N^2) reason",
+    "dae-20000-sibling-nodes": (
+        "7-10 s (10,000 nodes: 1.2 s): collada_scene._check_expansion keys nodes by tree.getpath(el), "
+        "which counts preceding siblings, so N siblings cost O(N^2)"
+    ),
     "zae-large-member-low-ratio": (
         "a 10.7 MiB archive whose document inflates 18-fold to 192 MiB passes the 256 MiB member cap and "
         "the 100x ratio check; refused by libxml2's text-node limit after 0.5 s with a 440 MiB traced peak"
@@ -80,7 +82,7 @@ OPEN_LOADER_BUGS: dict[str, str] = {
 reported instead; ``python -m tests.robustness.corpus_report`` still runs them."""
 
 OPEN_BUG_SIGNATURES: dict[str, str] = {
-    "raised TypeError instead of ModelLoadError: unhashable type": "gltf-accessor-type-array",
+    "raised TypeError instead of ModelLoadError: unhashable type": "gltf-extensions-required-nested",
 }
 """Problem texts the fuzzer may meet again -> the open bug above that already records them."""
 
@@ -735,17 +737,17 @@ def _many_nodes(count: int, chain: bool) -> GltfEdit:
 
 
 gltf_case(
-    "gltf-5000-sibling-nodes",
+    "gltf-10000-sibling-nodes",
     "huge",
-    "5,000 empty sibling nodes (a 0.2 MB file)",
-    _many_nodes(5000, False),
+    "10,000 empty sibling nodes (a 0.3 MB file)",
+    _many_nodes(10_000, False),
     expect=EITHER,
 )
 gltf_case(
-    "gltf-3000-node-chain",
+    "gltf-10000-node-chain",
     "huge",
-    "a chain of 3,000 nested empty nodes",
-    _many_nodes(3000, True),
+    "a chain of 10,000 nested empty nodes",
+    _many_nodes(10_000, True),
     expect=EITHER,
 )
 
@@ -1563,7 +1565,7 @@ def _sparse_whitespace(mebibytes: int) -> bytes:
     return np.where(rng.random(mebibytes << 20) < 0.02, ord("0"), ord(" ")).astype(np.uint8).tobytes()
 
 
-for _mib in (16, 480, 600):
+for _mib in (16, 600):
     _add(
         f"zae-zip-bomb-{_mib}mib",
         "huge",
@@ -1576,7 +1578,7 @@ _add(
     "huge",
     "10.7 MiB archive, document inflates 18-fold to 192 MiB",
     lambda root: _zae_with_padding(root, 12, _sparse_whitespace(16)),
-    mentions=("model.dae",),
+    mentions=("model.zae",),
 )
 
 

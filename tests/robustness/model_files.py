@@ -167,14 +167,17 @@ def _floats(a: np.ndarray) -> str:
     return " ".join(f"{v:g}" for v in np.asarray(a, dtype=float).ravel())
 
 
-def _source(ident: str, values: str, stride: int, params: str, kind: str = "float",
-            array: str = "float_array") -> str:
+def _source(
+    ident: str, values: str, stride: int, params: str, kind: str = "float", array: str = "float_array"
+) -> str:
     """A COLLADA ``<source>`` with its array and an accessor of ``stride`` over it (one param per name)."""
     count = len(values.split())
     fields = "".join(f'<param name="{name}" type="{kind}"/>' for name in params.split())
-    return (f'<source id="{ident}"><{array} id="{ident}-array" count="{count}">{values}</{array}>\n'
-            f'          <technique_common><accessor source="#{ident}-array" count="{count // stride}" '
-            f'stride="{stride}">{fields}</accessor></technique_common></source>')
+    return (
+        f'<source id="{ident}"><{array} id="{ident}-array" count="{count}">{values}</{array}>\n'
+        f'          <technique_common><accessor source="#{ident}-array" count="{count // stride}" '
+        f'stride="{stride}">{fields}</accessor></technique_common></source>'
+    )
 
 
 def collada_text() -> str:
