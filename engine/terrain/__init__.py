@@ -7,6 +7,15 @@ a game can supply its own terrain by implementing the same two methods.
 """
 
 from engine.terrain.base import Terrain, foot_terrain_angle
+from engine.terrain.heightfield import HeightField, heightfield_from_grid
+from engine.terrain.heightfield_generators import (
+    TerrainCourse,
+    TerrainFeature,
+    flat_heightfield,
+    hills_heightfield,
+    ramp_heightfield,
+    stairs_heightfield,
+)
 from engine.terrain.profile import (
     HeightProfile,
     flat_profile,
@@ -16,11 +25,19 @@ from engine.terrain.profile import (
 )
 
 __all__ = [
+    "HeightField",
     "HeightProfile",
     "Terrain",
+    "TerrainCourse",
+    "TerrainFeature",
+    "flat_heightfield",
     "flat_profile",
     "foot_terrain_angle",
+    "heightfield_from_grid",
+    "hills_heightfield",
     "midpoint_displacement_profile",
     "profile_from_samples",
+    "ramp_heightfield",
+    "stairs_heightfield",
     "stairs_profile",
 ]
