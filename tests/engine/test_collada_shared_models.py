@@ -281,3 +281,31 @@ def test_static_geometry_matches_pycollada(path: Path) -> None:
         return tris[np.lexsort(keys.T[::-1])]
 
     np.testing.assert_allclose(canonical(ours), canonical(theirs_all), atol=1e-5 * scale)
+
+
+BIND_POSED = [p for p in SKINNED if "Blender" in _analysis(p).get("authoring_tool", "")]
+
+
+@pytest.mark.filterwarnings("ignore::PendingDeprecationWarning")  # pycollada uses numpy.matrix
+@pytest.mark.parametrize("path", BIND_POSED, ids=lambda p: p.name)
+def test_joints_stand_where_pycollada_places_the_scene_nodes(path: Path) -> None:
+    """Blender exports its scene in the bind pose, so our rest pose must be pycollada's scene pose."""
+    collada = pytest.importorskip("collada")
+    doc = collada.Collada(str(path))
+    world: dict[str, np.ndarray] = {}
+
+    def walk(node, parent: np.ndarray) -> None:
+        if isinstance(node, collada.scene.Node):
+            here = parent @ np.asarray(node.matrix)
+            world[node.xmlnode.get("sid") or node.id] = here
+            for child in node.children:
+                walk(child, here)
+
+    for node in doc.scene.nodes:
+        walk(node, np.eye(4))
+    model = _load(path)
+    convert = _UP_TO_Y[doc.assetInfo.upaxis]
+    ours = model.skeleton.rest_global()[:, :3, 3]
+    unit = doc.assetInfo.unitmeter
+    theirs = np.array([convert(world[name][:3, 3]) * unit for name in model.skeleton.names])
+    np.testing.assert_allclose(ours, theirs, atol=1e-5 * _size(model))
