@@ -130,6 +130,7 @@ class _Instance:
 
 
 def _instances(doc: ColladaDocument, nodes: list[SceneNode]) -> list[_Instance]:
+    """Every geometry / controller instance of the scene, each geometry and skin read once."""
     meshes: dict[str, RawMesh] = {}
     skins: dict[str, RawSkin] = {}
     tree = doc.root.getroottree()
