@@ -135,6 +135,16 @@ def test_nan_queries_give_nan_without_raising():
     assert np.isnan(field.normal(np.nan, 3.0)).all()
 
 
+def test_public_entry_point_takes_heights_cell_size_and_origin():
+    import engine.terrain
+
+    heights = np.array([[0.0, 1.0, 2.0], [0.0, 1.0, 2.0]])  # rows along z, columns along x
+    field = engine.terrain.heightfield_from_grid(heights, 0.5, origin=(10.0, -3.0))
+    assert field.height(10.5, -3.0) == pytest.approx(1.0)
+    assert field.height(11.0, -2.5) == pytest.approx(2.0)
+    assert field.extent == (10.0, -3.0, 11.0, -2.5)
+
+
 def test_heightfield_is_a_terrain():
     assert isinstance(random_field("cubic"), Terrain)
     assert isinstance(TerrainCourse(random_field("linear")), Terrain)
