@@ -121,7 +121,8 @@ def _paint_head(spec: CharacterSpec, part: Part, theta: Array, v: Array) -> Arra
     # The head's ring front axis is +X (theta = 0 faces forward); v runs chin (0) to crown (1).
     out = _fill(spec, v.shape, "skin")
     facing = np.cos(theta)
-    out[(v > 0.80) | ((facing < -0.1) & (v > 0.40)) | ((facing < 0.45) & (v > 0.62))] = spec.colour("hair")
+    hairline = 0.62 + 0.2 * facing - 0.04 * facing**2  # forehead 0.78, temples 0.62, nape 0.38
+    out[v > hairline] = spec.colour("hair")
     wrapped = np.angle(np.exp(1j * theta))
     for eye in (-0.36, 0.36):
         out[(np.abs(wrapped - eye) < 0.11) & (np.abs(v - 0.56) < 0.035)] = spec.colour("eye")

@@ -150,8 +150,8 @@ def _trunk(spec: CharacterSpec) -> Part:
         (y["spine"], 0.055 * g * h, 0.82 * half_hip),
         (y["chest"], 0.064 * g * h, 0.68 * half_sh),
         (y["armpit"], 0.062 * g * h, 0.76 * half_sh),
-        (y["shoulder"], 0.052 * g * h, 0.70 * half_sh),
-        (y["top"], 0.040 * g * h, 0.42 * half_sh),
+        (y["shoulder"], 0.054 * g * h, 0.78 * half_sh),
+        (y["top"], 0.042 * g * h, 0.50 * half_sh),
     ]
     heights, _ = path_through(np.array([[0.0, y["bottom"], 0.0], [0.0, y["top"], 0.0]]), RING_SPACING * h)
     radii = _interp_radii(heights[:, 1], keys)
@@ -204,7 +204,7 @@ def _arm(spec: CharacterSpec, side: str) -> Part:
     radii = _interp_radii(_arc_lengths(centres), keys)
     return sweep_tube(f"arm.{side}", centres, np.array([1.0, 0.0, 0.0]), radii,
                       (f"shoulder.{side}", f"upper_arm.{side}", f"forearm.{side}", f"hand.{side}"),
-                      sides=14, cap_length=(r["shoulder"], tip_cap),
+                      sides=14, cap_length=(0.6 * r["shoulder"], tip_cap),
                       landmarks={"wrist": a_wr})
 
 
