@@ -75,7 +75,8 @@ _PREFIXES = {"mixamorig", "def", "org", "bip01", "bip001", "bip", "b", "bn", "jn
              "character", "cc", "base", "joint", "bone", "rig", "null"}
 _HELPER_TOKENS = {"ik", "fk", "mch", "end", "nub", "pole", "target", "ctrl", "control", "orient", "tweak",
                   "twist", "roll", "helper", "socket", "slot", "tracker", "prop", "weapon", "aim", "look"}
-_HELPER_SUBSTRINGS = ("control", "orient", "target", "tracker", "handslot", "twist", "helper", "pole")
+_HELPER_SUBSTRINGS = ("control", "orient", "target", "tracker", "handslot", "twist", "helper", "pole",
+                      "corrective")
 _SIDE_TOKENS = {"l": "L", "left": "L", "r": "R", "right": "R"}
 
 # (role, regex on the joined role word): checked in this order, first match wins.

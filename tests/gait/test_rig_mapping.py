@@ -204,6 +204,8 @@ CTS_BOY = _sided({"hips": "root", "spine": "pelvis", "chest": "spine", "neck": "
       ("mixamorig:HeadTop_End", "mixamorig:Head", "head"),
       ("mixamorig:LeftHandIndex1", "mixamorig:LeftHand", "hand.L")]),
     (UNREAL, [("thigh_twist_01_l", "thigh_l", "thigh.L"), ("calf_twist_01_r", "calf_r", "shin.R"),
+              ("lowerarm_correctiveRoot_l", "upperarm_l", "upper_arm.L"),
+              ("thigh_correctiveRoot_r", "pelvis", "hips"),
               ("ik_foot_root", "pelvis", "hips"), ("ik_foot_l", "ik_foot_root", "foot.L"),
               ("ik_hand_r", "ik_foot_root", "hand.R")]),
     (RIGIFY, [("ORG-thigh.L", "DEF-spine", "thigh.L"), ("MCH-thigh_ik.L", "DEF-spine", "thigh.L"),
