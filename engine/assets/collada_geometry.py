@@ -5,8 +5,8 @@ COLLADA. A primitive is read into per-corner index keys (position, normal, uv)
 and triangles over those corners; the loader later turns unique keys into
 vertices. ``<triangles>``, ``<polylist>``, ``<polygons>``, ``<trifans>`` and
 ``<tristrips>`` are read; n-gons are triangulated (concave ones by ear
-clipping); line primitives and the holes of ``<ph>`` polygons are skipped and
-reported.
+clipping, holes of ``<ph>`` bridged into their outline); line primitives are
+skipped and reported.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from engine.assets.collada_document import ColladaDocument, Element, describe
-from engine.maths.triangulate import triangulate_polygons
+from engine.maths.triangulate import bridge_holes, ear_clip, triangulate_polygons
 
 Array = np.ndarray
 
@@ -53,7 +53,7 @@ class RawMesh:
         geometry: the ``<geometry>`` element.
         positions: ``(V, 3)`` float64 positions (the ``<vertices>`` POSITION source).
         primitives: its triangulated primitives.
-        skipped: descriptions of what was not read (line primitives, polygon holes).
+        skipped: descriptions of primitives that were not read (lines).
     """
 
     geometry: Element
@@ -105,9 +105,6 @@ def read_mesh(doc: ColladaDocument, geometry: Element) -> RawMesh:
         kind = doc.local(el)
         if kind in POLYGON_PRIMITIVES:
             prim = _read_primitive(doc, el, vertices, vertex_inputs, positions)
-            holes = [h for ph in doc.children(el, "ph") for h in doc.children(ph, "h")]
-            if holes:
-                skipped.append(f"{len(holes)} polygon holes <h> of {describe(el)} (outer outline kept)")
             if prim.triangles.shape[0]:
                 primitives.append(prim)
         elif kind in LINE_PRIMITIVES:
@@ -174,15 +171,22 @@ def _read_primitive(doc: ColladaDocument, el: Element, vertices: Element,
                             f"<p> has {p.size} indices but {sizes.size} polygons with {int(sizes.sum())} "
                             f"corners of {stride} inputs need {needed}")
         groups = [p]
+        holed: list[list[int]] = []
     else:
-        groups = [doc.ints(g) for g in el if doc.local(g) == "p"]
-        groups += [doc.ints(doc.require(g, "p")) for g in el if doc.local(g) == "ph"]
-        if count >= 0 and len(groups) != count:
-            raise doc.error(el, f"count={count} but it holds {len(groups)} <p> elements")
+        # Plain polygons first, then each <ph> as its outline followed by its holes.
+        plain = [doc.ints(g) for g in el if doc.local(g) == "p"]
+        with_holes = [[doc.ints(doc.require(g, "p")), *(doc.ints(h) for h in doc.children(g, "h"))]
+                      for g in el if doc.local(g) == "ph"]
+        if count >= 0 and len(plain) + len(with_holes) != count:
+            raise doc.error(el, f"count={count} but it holds {len(plain) + len(with_holes)} polygons")
+        groups = plain + [ring for rings in with_holes for ring in rings]
         for g in groups:
             if g.size % stride:
-                raise doc.error(el, f"a <p> holds {g.size} indices, not a multiple of {stride} inputs")
+                raise doc.error(el, f"a <p> or <h> holds {g.size} indices, not a multiple of {stride} inputs")
         sizes = np.array([g.size // stride for g in groups], dtype=np.int64)
+        holed = [[int(n) for n in sizes[k:k + len(rings)]] for k, rings in
+                 zip(np.cumsum([len(plain)] + [len(r) for r in with_holes])[:-1], with_holes, strict=True)]
+        sizes = sizes[:len(plain)]
     flat = np.concatenate(groups) if groups else np.zeros(0, dtype=np.int64)
     corners = flat.reshape(-1, stride)
     keys = np.full((corners.shape[0], 3), -1, dtype=np.int64)
@@ -207,10 +211,31 @@ def _read_primitive(doc: ColladaDocument, el: Element, vertices: Element,
             uv_set = inp.set
             keys[:, 2] = column
     if kind in ("triangles", "polylist", "polygons"):
-        triangles = triangulate_polygons(positions[keys[:, 0]], sizes)
+        plain_corners = int(sizes.sum())
+        triangles = triangulate_polygons(positions[keys[:plain_corners, 0]], sizes)
+        if holed:
+            bridged = _holed_triangles(positions[keys[:, 0]], plain_corners, holed)
+            triangles = np.concatenate([triangles, bridged])
     else:
         triangles = _strip_or_fan_triangles(sizes, fan=(kind == "trifans"))
     return RawPrimitive(el, el.get("material"), keys, triangles, normals, uvs)
+
+
+def _holed_triangles(points: Array, start: int, polygons: list[list[int]]) -> Array:
+    """Corner triangles of polygons with holes, laid out from corner ``start`` as ring sizes per polygon."""
+    out = []
+    for rings in polygons:
+        bounds = start + np.concatenate([[0], np.cumsum(rings)])
+        loops = [points[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+        start = int(bounds[-1])
+        if rings[0] < 3:
+            continue
+        try:
+            ring = bridge_holes(loops[0], [h for h in loops[1:] if len(h) >= 3])
+        except ValueError:  # a hole outside its outline: fill the outline alone
+            ring = np.arange(rings[0])
+        out.append(bounds[0] + ring[ear_clip(points[bounds[0] + ring])])
+    return np.concatenate(out).astype(np.int64) if out else np.zeros((0, 3), dtype=np.int64)
 
 
 def _strip_or_fan_triangles(sizes: Array, fan: bool) -> Array:

@@ -131,6 +131,73 @@ def _inside(q: Array, a: Array, b: Array, c: Array, sign: float, tol: float) -> 
     return d1 >= -tol and d2 >= -tol and d3 >= -tol
 
 
+def bridge_holes(outer: Array, holes: list[Array]) -> Array:
+    """Join holes into their outer polygon by bridge edges, so ear clipping can fill the ring.
+
+    Each hole is cut open at its rightmost corner (in the outer polygon's plane)
+    and connected to a corner of the ring it can see (Eberly's method); the
+    bridge runs there and back, so the result is one weakly simple polygon.
+
+    Args:
+        outer: ``(n, 3)`` outer corners in order.
+        holes: ``(m_k, 3)`` corners of each hole (either winding), inside ``outer``.
+
+    Returns:
+        Indices into ``concatenate([outer, *holes])`` walking the bridged ring,
+        wound like ``outer``; the two corners of each bridge appear twice.
+    """
+    everything = np.concatenate([outer, *holes]).astype(float)
+    normal = newell_normal(np.asarray(outer, dtype=float))
+    flat = _plane_coordinates(everything, normal)
+    ring = list(range(len(outer)))
+    starts = np.cumsum([len(outer), *(len(h) for h in holes)])[:-1]
+    loops = []
+    for start, hole in zip(starts, holes, strict=True):
+        loop = list(range(int(start), int(start) + len(hole)))
+        x, y = flat[loop, 0], flat[loop, 1]
+        area2 = float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+        loops.append(loop if area2 < 0 else loop[::-1])  # holes run clockwise
+    loops.sort(key=lambda loop: -flat[loop, 0].max())
+    for loop in loops:
+        m = max(range(len(loop)), key=lambda k: flat[loop[k], 0])
+        at = _visible_ring_position(flat, ring, flat[loop[m]])
+        ring = ring[:at + 1] + loop[m:] + loop[:m] + [loop[m], ring[at]] + ring[at + 1:]
+    return np.asarray(ring, dtype=np.int64)
+
+
+def _visible_ring_position(flat: Array, ring: list[int], corner: Array) -> int:
+    """Position in ``ring`` (counter-clockwise, 2-D ``flat``) of a corner visible from ``corner``."""
+    mx, my = corner
+    best, hit, edge = np.inf, None, None
+    for k in range(len(ring)):
+        a, b = flat[ring[k]], flat[ring[(k + 1) % len(ring)]]
+        if (a[1] - my) * (b[1] - my) > 0 or a[1] == b[1]:
+            continue
+        x = a[0] + (my - a[1]) * (b[0] - a[0]) / (b[1] - a[1])
+        if mx <= x < best:
+            best, hit, edge = x, np.array([x, my]), k
+    if edge is None:
+        raise ValueError("a hole is not inside its outer polygon")
+    k0, k1 = edge, (edge + 1) % len(ring)
+    at = k0 if flat[ring[k0], 0] > flat[ring[k1], 0] else k1
+    target = flat[ring[at]]
+    if np.allclose(target, hit):
+        return at
+    # Reflex ring corners inside the triangle (corner, hit, target) would block the view: take the one
+    # seen at the smallest angle from the ray.
+    blockers = []
+    n = len(ring)
+    for k in range(n):
+        p = flat[ring[k]]
+        if k == at or _cross(flat[ring[k - 1]], p, flat[ring[(k + 1) % n]]) >= 0:
+            continue
+        inside = _cross(corner, hit, p), _cross(hit, target, p), _cross(target, corner, p)
+        if all(d > 0 for d in inside) or all(d < 0 for d in inside):
+            offset = p - corner
+            blockers.append((-offset[0] / np.hypot(*offset), np.hypot(*offset), k))
+    return min(blockers)[2] if blockers else at
+
+
 def _fan(n: int) -> Array:
     k = np.arange(1, n - 1)
     return np.stack([np.zeros_like(k), k, k + 1], axis=-1)

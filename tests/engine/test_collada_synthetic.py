@@ -360,12 +360,24 @@ def test_unskinned_document_gets_a_single_root_joint_with_baked_transforms(tmp_p
     assert all(np.all(m.joints == 0) for m in placed)
 
 
-def test_polygon_holes_are_reported_and_the_outline_kept(tmp_path: Path) -> None:
-    polygons = ('<polygons count="1"><input semantic="VERTEX" source="#strip-vertices" offset="0"/>'
-                "<ph><p>0 1 5 4</p><h>2 3 3</h></ph></polygons>")
-    model = _load(tmp_path, primitive=polygons)
-    assert _strip(model).triangle_count == 2
-    assert any("holes" in note for note in model.metadata["skipped_primitives"])
+def test_polygon_with_holes_is_filled_around_them(tmp_path: Path) -> None:
+    # The static triangle becomes a 4 x 4 square with a 2 x 2 square hole (file XZ plane, facing -Y).
+    square = "0 0 0 4 0 0 4 0 4 0 0 4 1 0 1 1 0 3 3 0 3 3 0 1"
+    accessor = '<accessor source="#tri-positions-array" count="{}"'
+    text = collada_text().replace('count="9">0 0 0 0.1 0 0 0 0 0.1<', f'count="24">{square}<').replace(
+        accessor.format(3), accessor.format(8))
+    text = text.replace('<triangles count="1"><input semantic="VERTEX" source="#tri-vertices" offset="0"/>\n'
+                        "        <p>0 1 2</p></triangles>",
+                        '<polygons count="1"><input semantic="VERTEX" source="#tri-vertices" offset="0"/>'
+                        "<ph><p>0 1 2 3</p><h>4 5 6 7</h></ph></polygons>")
+    path = tmp_path / "holed.dae"
+    path.write_text(text, encoding="utf-8")
+    holed = next(m for m in load_model(path).meshes if m.name.startswith("tri"))
+    tri = holed.positions[holed.indices].astype(float)
+    cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    assert np.all(cross[:, 2] > 0)  # file -Y is engine +Z
+    assert 0.5 * np.linalg.norm(cross, axis=1).sum() == pytest.approx(16.0 - 4.0)
+    assert holed.triangle_count == 8
 
 
 def test_two_skins_on_one_skeleton_with_different_bind_spaces(tmp_path: Path) -> None:

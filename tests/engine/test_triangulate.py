@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from engine.maths.transforms import rotation_axis_angle
-from engine.maths.triangulate import ear_clip, newell_normal, triangulate_polygons
+from engine.maths.triangulate import bridge_holes, ear_clip, newell_normal, triangulate_polygons
 
 
 def _star_polygon(rng: np.random.Generator, n: int) -> np.ndarray:
@@ -112,3 +112,29 @@ def test_ear_clipping_does_not_depend_on_size_or_position(scale: float) -> None:
     rng = np.random.default_rng(11)
     points = _in_plane(_star_polygon(rng, 11), rng)
     np.testing.assert_array_equal(ear_clip(points * scale + 5 * scale), ear_clip(points))
+
+
+def test_holes_are_bridged_and_left_empty() -> None:
+    rng = np.random.default_rng(5)
+    square = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], dtype=float)
+    holes = [np.array([[2, 2], [4, 2], [4, 4], [2, 4]], dtype=float),  # counter-clockwise: must be flipped
+             np.array([[6, 7], [8, 5], [7, 8]], dtype=float)[::-1],
+             np.array([[6, 2], [8, 2], [8, 3], [7, 2.5], [6, 3]], dtype=float)]  # a concave hole
+    rot = rotation_axis_angle(rng.normal(size=3), 1.0)[:3, :3]
+    lift = [np.c_[p, np.zeros(len(p))] @ rot.T for p in (square, *holes)]
+    ring = bridge_holes(lift[0], lift[1:])
+    everything = np.concatenate(lift)
+    assert len(ring) == 4 + 4 + 3 + 5 + 2 * 3
+    triangles = ring[ear_clip(everything[ring])]
+    tri = everything[triangles]
+    cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    up = newell_normal(lift[0])
+    assert np.all(cross @ up > 0)
+    hole_area = sum(0.5 * np.linalg.norm(newell_normal(h)) for h in lift[1:])
+    assert 0.5 * np.linalg.norm(cross, axis=1).sum() == pytest.approx(100.0 - hole_area, rel=1e-9)
+    centroids = tri.mean(axis=1) @ rot  # back in the square's plane
+    for hole in holes:
+        lo, hi = hole.min(axis=0), hole.max(axis=0)
+        inside = np.all((centroids[:, :2] > lo + 1e-9) & (centroids[:, :2] < hi - 1e-9), axis=1)
+        if len(hole) == 4:
+            assert not inside.any()  # nothing fills the square hole
