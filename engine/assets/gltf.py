@@ -77,7 +77,8 @@ def load_gltf(path: str | os.PathLike[str]) -> Model:
         for m in meshes:
             m.material = len(materials) if m.material < 0 else m.material
         materials.append(DEFAULT_MATERIAL)
-    rigid = {r.node: skeleton.names[r.anchor] for r in raws if r.skin is None}
+    kept = {m.name for m in meshes}
+    rigid = {r.node: skeleton.names[r.anchor] for r in raws if r.skin is None and r.name in kept}
     doc = d.file.doc
     metadata: dict[str, object] = {
         "format": "glTF 2.0",
@@ -105,7 +106,7 @@ def _check_asset(d: GltfDocument) -> None:
     required = d.file.doc.get("extensionsRequired", [])
     if not isinstance(required, list):
         raise d.fail("extensionsRequired", "must be an array")
-    unsupported = [e for e in required if e not in IGNORABLE_EXTENSIONS]
+    unsupported = [e for e in required if not isinstance(e, str) or e not in IGNORABLE_EXTENSIONS]
     if unsupported:
         raise d.fail("extensionsRequired", f"needs {unsupported}, which this loader does not support "
                      "(e.g. Draco or meshopt compression: decompress the file first)")
@@ -219,7 +220,7 @@ def _read_primitive(d: GltfDocument, prim: dict, where: str, mode: int) -> tuple
     if normals is None or not np.all(np.linalg.norm(normals, axis=1) > 1e-6):
         normals = _vertex_normals(pos, tris) if normals is None else _repair_normals(normals, pos, tris)
     if "TEXCOORD_0" in attrs:
-        uvs = _attribute(d, attrs, "TEXCOORD_0", awhere, n, ("VEC2",), (5126, 5121, 5123))
+        uvs = _attribute(d, attrs, "TEXCOORD_0", awhere, n, ("VEC2",))
         uvs[:, 1] = 1.0 - uvs[:, 1]
     else:
         uvs = np.zeros((n, 2))

@@ -399,6 +399,11 @@ def test_unsupported_required_extension(tmp_path):
     expect_error(path, "extensionsRequired")
 
 
+def test_required_extension_of_the_wrong_json_kind(tmp_path):
+    path = _mutated(tmp_path, lambda doc, data: doc.update(extensionsRequired=[["KHR_x"]]))
+    expect_error(path, "extensionsRequired")
+
+
 def test_not_gltf_2(tmp_path):
     path = _mutated(tmp_path, lambda doc, data: doc.update(asset={"version": "1.0"}))
     expect_error(path, "asset.version")
@@ -422,7 +427,7 @@ def test_zero_scale_joint(tmp_path):
 
 def test_zero_scale_rigid_part_is_left_out(tmp_path):
     model = load_model(_mutated(tmp_path, lambda doc, data: doc["nodes"][3].update(scale=[0, 0, 0])))
-    assert [m.name.split("/")[0] for m in model.meshes] == ["strip"]
+    assert [m.name.split("/")[0] for m in model.meshes] == ["strip"] and model.metadata["rigid_parts"] == []
     assert "scaled to zero" in model.metadata["skipped_primitives"][0]
 
 
