@@ -39,6 +39,17 @@ def gl_window():
     window.close()
 
 
+@pytest.fixture(autouse=True)
+def _current_gl_context(request):
+    """Make the shared window's context current again for every test that uses it.
+
+    The demo tests open and close windows of their own, which leaves another context current.
+    """
+    if "gl_window" in request.fixturenames:
+        request.getfixturevalue("gl_window").switch_to()
+    yield
+
+
 def box_chain_model(segments: int = 3, length: float = 0.5, path: str = "<box chain>") -> Model:
     """A vertical chain of ``segments`` boxes, each skinned to its own joint, blending at the seams.
 

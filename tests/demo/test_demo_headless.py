@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import gait_systems
+from engine.render.picking import ray_terrain
 from gait_systems.components import GaitParamsComponent
 from game_demo import state as actions
 from game_demo.options import parse_options
@@ -141,3 +142,45 @@ def test_demo_runs_120_frames_with_the_panel_and_draws_the_walkers(gl_window, tm
     assert sum(differ) >= 0.8 * len(differ), f"walker pixels look like background at {visible}"
     assert not np.array_equal(shot[:, :PANEL_WIDTH], empty[:, :PANEL_WIDTH]), "the panel is drawn"
     app.close()
+
+
+@pytest.mark.gl
+def test_click_selects_the_walker_under_the_cursor_and_s_spawns_on_the_ground(gl_window):
+    from pyglet.window import key, mouse
+
+    from engine.app import run
+    from game_demo.app import DemoApp
+
+    options = parse_options(["--frames", "3", "--walkers", "3", "--camera", "front", "--size", "640x360",
+                             "--no-panel"])
+    state = actions.new_state(options.model, walkers=options.walkers)
+    state.camera_mode = options.camera
+    app = DemoApp(options, state)
+    run(app.window, app.clock, app.draw, frames=options.frames)
+    target = state.walkers[2]
+    assert state.selected != target
+    batch = gait_systems.walker_poses()[0]
+    k = batch.entities.tolist().index(target)
+    chest = batch.joint_ws[k, 0, :3, 3] + [0.0, 0.2, 0.0]
+    x, y = app.camera.project(chest, *app.window.get_size())
+    app.on_mouse_press(x, y, mouse.LEFT, 0)
+    app.on_mouse_release(x, y, mouse.LEFT, 0)
+    assert state.selected == target
+    cursor = (320, 54)  # ground in front of the camera
+    app.on_mouse_motion(*cursor, 0, 0)
+    app.on_key_press(key.S, 0)
+    assert len(state.walkers) == 4 and state.selected == state.walkers[-1]
+    ground = ray_terrain(state.terrain, *app.camera.ray(*cursor, *app.window.get_size()))
+    spawned = gait_systems.probe(state.selected).root_ws
+    assert np.hypot(spawned[0] - ground[0], spawned[2] - ground[2]) < 0.3, "spawned under the cursor"
+    assert spawned[1] > ground[1] + 0.5, "standing on the ground, hips above it"
+    app.close()
+
+
+@pytest.mark.gl
+def test_record_writes_every_frame(tmp_path):
+    result = run_demo_cli("--frames", "3", "--walkers", "1", "--size", "200x150", "--no-panel",
+                          "--record", str(tmp_path / "frames"))
+    assert result.returncode == 0, result.stderr
+    assert sorted(p.name for p in (tmp_path / "frames").iterdir()) == [
+        "frame_00000.png", "frame_00001.png", "frame_00002.png"]
