@@ -22,6 +22,15 @@ COLOUR_REGIONS = ("shirt_front", "shirt_back", "sleeve_left", "sleeve_right", "t
 """The regions every character's ``colours`` must name (see :mod:`assets.character_texture`)."""
 
 
+def palette(*rgb: Rgb) -> tuple[tuple[str, Rgb], ...]:
+    """``(region, rgb)`` pairs from one colour per :data:`COLOUR_REGIONS` entry, in that order
+    (shirt front, back; sleeves left, right; trousers left, right; belt, shoe, sole, skin, hair,
+    eye, mouth)."""
+    if len(rgb) != len(COLOUR_REGIONS):
+        raise ValueError(f"palette: need {len(COLOUR_REGIONS)} colours {COLOUR_REGIONS}, got {len(rgb)}")
+    return tuple(zip(COLOUR_REGIONS, rgb, strict=True))
+
+
 @dataclass(frozen=True)
 class CharacterSpec:
     """Height, proportions and clothing colours of one character.
@@ -65,20 +74,9 @@ class CharacterSpec:
     hip_joint_spacing: float = 0.50
     girth: float = 1.0
     arm_abduction: float = float(np.radians(12.0))
-    colours: tuple[tuple[str, Rgb], ...] = (
-        ("shirt_front", (46, 112, 190)),
-        ("shirt_back", (28, 66, 120)),
-        ("sleeve_left", (200, 70, 60)),
-        ("sleeve_right", (235, 190, 60)),
-        ("trousers_left", (70, 80, 70)),
-        ("trousers_right", (120, 125, 110)),
-        ("belt", (60, 40, 25)),
-        ("shoe", (35, 30, 30)),
-        ("sole", (15, 15, 15)),
-        ("skin", (226, 180, 150)),
-        ("hair", (70, 45, 25)),
-        ("eye", (20, 25, 40)),
-        ("mouth", (160, 70, 70)),
+    colours: tuple[tuple[str, Rgb], ...] = palette(
+        (46, 112, 190), (28, 66, 120), (200, 70, 60), (235, 190, 60), (70, 80, 70), (120, 125, 110),
+        (60, 40, 25), (35, 30, 30), (15, 15, 15), (226, 180, 150), (70, 45, 25), (20, 25, 40), (160, 70, 70),
     )
 
     def colour(self, region: str) -> Rgb:
@@ -129,20 +127,10 @@ CHILD = CharacterSpec(
     shoulder_width=0.250,
     head_height=0.160,
     girth=0.95,
-    colours=(
-        ("shirt_front", (220, 90, 40)),
-        ("shirt_back", (150, 55, 25)),
-        ("sleeve_left", (60, 150, 80)),
-        ("sleeve_right", (240, 220, 90)),
-        ("trousers_left", (40, 70, 140)),
-        ("trousers_right", (90, 130, 200)),
-        ("belt", (40, 40, 40)),
-        ("shoe", (120, 30, 40)),
-        ("sole", (230, 230, 230)),
-        ("skin", (240, 200, 170)),
-        ("hair", (200, 160, 80)),
-        ("eye", (20, 40, 60)),
-        ("mouth", (180, 80, 80)),
+    colours=palette(
+        (220, 90, 40), (150, 55, 25), (60, 150, 80), (240, 220, 90), (40, 70, 140), (90, 130, 200),
+        (40, 40, 40), (120, 30, 40), (230, 230, 230), (240, 200, 170), (200, 160, 80), (20, 40, 60),
+        (180, 80, 80),
     ),
 )
 """A child of about 8 years, 1.25 m: larger head, shorter legs relative to height."""
@@ -160,20 +148,9 @@ TALL = CharacterSpec(
     head_height=0.122,
     girth=0.85,
     arm_abduction=float(np.radians(10.0)),
-    colours=(
-        ("shirt_front", (240, 240, 235)),
-        ("shirt_back", (150, 150, 160)),
-        ("sleeve_left", (130, 40, 130)),
-        ("sleeve_right", (40, 160, 160)),
-        ("trousers_left", (25, 30, 45)),
-        ("trousers_right", (70, 75, 95)),
-        ("belt", (110, 70, 30)),
-        ("shoe", (90, 55, 30)),
-        ("sole", (30, 20, 10)),
-        ("skin", (150, 105, 75)),
-        ("hair", (25, 20, 20)),
-        ("eye", (10, 10, 10)),
-        ("mouth", (120, 50, 50)),
+    colours=palette(
+        (240, 240, 235), (150, 150, 160), (130, 40, 130), (40, 160, 160), (25, 30, 45), (70, 75, 95),
+        (110, 70, 30), (90, 55, 30), (30, 20, 10), (150, 105, 75), (25, 20, 20), (10, 10, 10), (120, 50, 50),
     ),
 )
 """A tall slim adult, 1.92 m: longer legs relative to height, narrower hips and shoulders."""
