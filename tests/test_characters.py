@@ -5,8 +5,11 @@ from __future__ import annotations
 from collections import deque
 from pathlib import Path
 
+import collada
 import numpy as np
 import pytest
+from collada import schema
+from lxml import etree
 
 from assets import CHARACTER_NAMES, character_path
 from assets.character_spec import ADULT, CHARACTERS, CHILD, TALL, CharacterSpec
@@ -82,6 +85,20 @@ def test_loads_with_the_canonical_skeleton(character):
     np.testing.assert_allclose(skel.rest_local[:, :3, :3], np.broadcast_to(np.eye(3), (21, 3, 3)), atol=1e-6)
     assert len(model.meshes) == 1 and len(model.materials) == 1
     assert Path(model.materials[0].texture_path).name == f"{spec.name}_D.png"
+
+
+def test_other_readers_accept_the_file(character):
+    """pycollada (an independent reader) sees the skin, and the file is valid COLLADA 1.4.1."""
+    spec, model = character
+    path = character_path(spec.name)
+    doc = collada.Collada(path, ignore=[])
+    (skin,) = doc.controllers
+    assert [str(n) for n in skin.weight_joints.data.ravel()] == list(CANONICAL_JOINTS)
+    assert len(skin.vcounts) == model.vertex_count and skin.vcounts.max() <= 4
+    assert len(list(doc.scene.objects("controller"))) == 1
+    assert doc.images[0].path == f"{spec.name}_D.png"
+    validator = schema.ColladaValidator()
+    assert validator.validate(etree.parse(path)), validator.COLLADA_SCHEMA_1_4_1_INSTANCE.error_log
 
 
 def test_bind_pose_skinning_reproduces_the_mesh(character):
