@@ -15,7 +15,9 @@ from engine.maths.transforms import translation
 from engine.skeleton import Skeleton
 from engine.skinning import skin_vertices
 from engine.terrain import flat_profile
+from gait_systems import metrics
 from gait_systems.canonical import CANONICAL_JOINTS, CANONICAL_PARENTS, SIDES
+from gait_systems.recording import record_walk
 from gait_systems.rig_mapping import (
     REQUIRED_JOINTS,
     SYNTHETIC_PREFIX,
@@ -366,27 +368,34 @@ def test_prepared_model_faces_x_and_has_every_canonical_joint(rel):
         assert not any(n.startswith(SYNTHETIC_PREFIX) for n in used)
 
 
+SLIP_LIMIT_M = 0.003
+PENETRATION_LIMIT_M = 0.005
+"""The walking issue's limits for planted-foot slip and feet below the ground."""
+
+
 @pytest.mark.parametrize("rel", ALL_SHARED, ids=lambda r: r.split("/")[-1])
 def test_every_shared_humanoid_walks(rel, request):
-    """Spawned through the rig mapping, each walks forward along heading 0 (+X), feet taking turns."""
+    """Spawned through the rig mapping, each walks forward along heading 0 (+X) on flat ground:
+    feet take turns, planted feet hold, nothing goes through the floor or turns NaN."""
     name = f"test-{request.node.name}"
     esper.switch_world(name)
     try:
-        gs.install_gait_systems(flat_profile())
+        terrain = flat_profile()
+        gs.install_gait_systems(terrain)
         prepared, joint_map = prepare_humanoid(load_model(MODELS / rel))
         entity = gs.spawn_walker(prepared, joint_map=joint_map)
         start = gs.probe(entity).root_ws.copy()
-        contacts = []
-        for _ in range(45):
-            esper.process(1 / 30)
-            contacts.append(gs.probe(entity).contact.copy())
-            batch = next(b for b in gs.walker_poses() if entity in b.entities)
-            assert np.all(np.isfinite(batch.joint_ws))
+        rec = record_walk(150, 1 / 60)
+        assert metrics.all_finite(rec)
+        assert np.all(np.isfinite(next(b for b in gs.walker_poses() if entity in b.entities).joint_ws))
         moved = gs.probe(entity).root_ws - start
         leg = prepared.skeleton.rest_global()[prepared.skeleton.index(joint_map["thigh.L"]), 1, 3]
         assert moved[0] > 0.5 * leg and abs(moved[2]) < 0.2 * moved[0]
-        contacts = np.array(contacts)
-        assert contacts[:, 0].any() and contacts[:, 1].any() and not contacts.all()
+        stance, _ = metrics.stance_and_double_support(rec)
+        assert np.all((stance > 0.4) & (stance < 0.9))  # each foot both stands and swings
+        assert metrics.planted_slip(rec).max() < SLIP_LIMIT_M
+        height, _ = metrics.clearance(rec, terrain)
+        assert height.min() > -PENETRATION_LIMIT_M
     finally:
         esper.switch_world("default")
         esper.delete_world(name)
