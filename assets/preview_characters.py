@@ -35,7 +35,8 @@ Array = np.ndarray
 
 _IMAGES = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "docs", "images")
 DEFAULT_OUT = {"gl": os.path.join(_IMAGES, "characters.png"),
-               "matplotlib": os.path.join(_IMAGES, "characters_matplotlib.png")}
+               "matplotlib": os.path.join(_IMAGES, "characters_matplotlib.png"),
+               "weights": os.path.join(_IMAGES, "characters_weights.png")}
 """Where the sheets go by default: the README shows the GPU renderer's."""
 
 VIEWS = {  # name: (screen right axis, screen up axis, towards the viewer), model space
@@ -60,11 +61,12 @@ def bent_pose(model: Model, angle: float) -> Array:
 def draw(
     ax: plt.Axes, model: Model, texture: Array, view: str, mode: str, local: Array | None = None
 ) -> None:
-    """Draw ``model`` into ``ax`` from ``view`` as ``"skin"``, ``"skeleton"`` or ``"both"``."""
+    """Draw ``model`` into ``ax`` from ``view`` as ``"skin"``, ``"skeleton"``, ``"both"`` or ``"weights"``
+    (each vertex coloured by the weight-blended colours of its joints, to spot spiky weights)."""
     right, up, toward = VIEWS[view]
     skel = model.skeleton
     globals_ = skel.forward_kinematics(skel.rest_local if local is None else local)
-    if mode in ("skin", "both"):
+    if mode in ("skin", "both", "weights"):
         mesh = model.meshes[0]
         pos, nrm = skin_vertices(mesh.positions, mesh.joints, mesh.weights,
                                  skinning_palette(globals_, skel.inverse_bind), mesh.normals)
@@ -74,11 +76,16 @@ def draw(
         tri, face_n = tri[facing], face_n[facing]
         depth = tri.mean(axis=1) @ toward
         order = np.argsort(depth, kind="stable")
-        uv = mesh.uvs[mesh.indices[facing]].mean(axis=1)
-        size = texture.shape[0]
-        px = np.clip((uv[:, 0] * size).astype(int), 0, size - 1)
-        py = np.clip(((1.0 - uv[:, 1]) * size).astype(int), 0, size - 1)
-        colour = texture[py, px, :3] / 255.0
+        if mode == "weights":
+            joint_rgb = plt.get_cmap("tab20")(np.arange(skel.joint_count) % 20)[:, :3]
+            vertex_rgb = np.einsum("nk,nkc->nc", mesh.weights, joint_rgb[mesh.joints.astype(int)])
+            colour = vertex_rgb[mesh.indices[facing]].mean(axis=1)
+        else:
+            uv = mesh.uvs[mesh.indices[facing]].mean(axis=1)
+            size = texture.shape[0]
+            px = np.clip((uv[:, 0] * size).astype(int), 0, size - 1)
+            py = np.clip(((1.0 - uv[:, 1]) * size).astype(int), 0, size - 1)
+            colour = texture[py, px, :3] / 255.0
         light = toward + up * 0.6 + right * 0.3
         light /= np.linalg.norm(light)
         unit = face_n / np.linalg.norm(face_n, axis=1, keepdims=True)
@@ -99,10 +106,10 @@ def draw(
     ax.set_axis_off()
 
 
-def render_sheet(out: str, names: Sequence[str], pose_angle: float = 0.0) -> None:
+def render_sheet(out: str, names: Sequence[str], pose_angle: float = 0.0,
+                 modes: Sequence[str] = ("skin", "skeleton", "both")) -> None:
     """One picture: a column per (character, mode), a row per view, shared metric scale."""
     models = [(build_character(CHARACTERS[n]), character_texture(CHARACTERS[n])) for n in names]
-    modes = ("skin", "skeleton", "both")
     fig, axes = plt.subplots(2, len(models) * len(modes), figsize=(2.0 * len(models) * len(modes), 8.0),
                              squeeze=False)
     top = max(m.bounds()[1][1] for m, _ in models) + 0.05
@@ -171,10 +178,15 @@ def main(argv: Sequence[str] | None = None) -> int:
                         "else docs/images/characters_matplotlib.png)")
     parser.add_argument("--bend", type=float, default=0.0, help="bend knees and elbows by this many degrees")
     parser.add_argument("--gl", action="store_true", help="draw with the GPU renderer (engine.render)")
+    parser.add_argument("--weights", action="store_true", help="matplotlib sheet of the skin weights")
     parser.add_argument("names", nargs="*", default=sorted(CHARACTERS), help="characters to draw")
     args = parser.parse_args(argv)
-    out = args.out or DEFAULT_OUT["gl" if args.gl else "matplotlib"]
-    (render_sheet_gl if args.gl else render_sheet)(out, args.names, args.bend)
+    out = args.out or DEFAULT_OUT["gl" if args.gl else "weights" if args.weights else "matplotlib"]
+    if args.gl:
+        render_sheet_gl(out, args.names, args.bend)
+    else:
+        modes = ("weights",) if args.weights else ("skin", "skeleton", "both")
+        render_sheet(out, args.names, args.bend, modes)
     print(f"wrote {out}")
     return 0
 
