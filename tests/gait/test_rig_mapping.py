@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import gait_systems as gs
+from assets import character_path
 from engine.assets import load_model
 from engine.maths.transforms import translation
 from engine.skeleton import Skeleton
@@ -399,3 +400,11 @@ def test_every_shared_humanoid_walks(rel, request):
     finally:
         esper.switch_world("default")
         esper.delete_world(name)
+
+
+def test_shipped_characters_are_already_prepared():
+    model = load_model(character_path("adult"))
+    prepared, joint_map = prepare_humanoid(model)
+    assert joint_map == {c: c for c in CANONICAL_JOINTS} and prepared.metadata["synthesized_joints"] == []
+    np.testing.assert_allclose(prepared.skeleton.rest_local, model.skeleton.rest_local, atol=1e-12)
+    np.testing.assert_allclose(prepared.meshes[0].positions, model.meshes[0].positions, atol=1e-6)
