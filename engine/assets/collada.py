@@ -131,15 +131,13 @@ class _Instance:
 
 def _instances(doc: ColladaDocument, nodes: list[SceneNode]) -> list[_Instance]:
     """Every geometry / controller instance of the scene, each geometry and skin read once."""
-    meshes: dict[str, RawMesh] = {}
-    skins: dict[str, RawSkin] = {}
-    tree = doc.root.getroottree()
+    meshes: dict[Element, RawMesh] = {}  # keyed by element proxies, kept alive by the dicts
+    skins: dict[Element, RawSkin] = {}
 
     def mesh_of(geometry: Element) -> RawMesh:
-        key = tree.getpath(geometry)
-        if key not in meshes:
-            meshes[key] = read_mesh(doc, geometry)
-        return meshes[key]
+        if geometry not in meshes:
+            meshes[geometry] = read_mesh(doc, geometry)
+        return meshes[geometry]
 
     out: list[_Instance] = []
     for i, node in enumerate(nodes):
@@ -159,10 +157,9 @@ def _instances(doc: ColladaDocument, nodes: list[SceneNode]) -> list[_Instance]:
                 out.append(_Instance(i, inst, mesh_of(skin_geometry(doc, morph)), None))
                 continue
             mesh = mesh_of(skin_geometry(doc, skin_el))
-            key = tree.getpath(controller)
-            if key not in skins:
-                skins[key] = read_skin(doc, controller, mesh.positions.shape[0])
-            out.append(_Instance(i, inst, mesh, skins[key]))
+            if controller not in skins:
+                skins[controller] = read_skin(doc, controller, mesh.positions.shape[0])
+            out.append(_Instance(i, inst, mesh, skins[controller]))
     return out
 
 

@@ -20,8 +20,8 @@ from urllib.parse import unquote
 from engine.assets.errors import ModelLoadError
 from engine.assets.xml_safety import parse_xml_bytes
 
-MAX_MEMBER_BYTES = 256 * 1024 * 1024
-"""Largest archive member (document or image) that is read."""
+MAX_MEMBER_BYTES = 64 * 1024 * 1024
+"""Largest archive member (document or image) that is read (the shared human.zae document is 1.7 MB)."""
 
 MAX_COMPRESSION_RATIO = 100
 """Members over 1 MiB that inflate more than this are refused (XML and images compress far less)."""

@@ -176,27 +176,26 @@ def _check_expansion(doc: ColladaDocument, scene: Element, tops: list[Element]) 
     Counts the expanded tree per distinct node element (memoised, iterative), so a
     doubling chain of 40 instances is refused in microseconds.
     """
-    tree = doc.root.getroottree()
-    size: dict[str, int] = {}
-    active: set[str] = set()
+    # Keyed by the element proxies themselves: the dict keeps them alive, so lxml hands out the
+    # same proxy for the same node and identity hashing is exact (and O(1), unlike getpath).
+    size: dict[Element, int] = {}
+    active: set[Element] = set()
     for top in tops:
         stack: list[tuple[Element, bool]] = [(top, False)]
         while stack:
             el, done = stack.pop()
-            key = tree.getpath(el)
             if done:
-                active.discard(key)
-                size[key] = min(1 + sum(size[tree.getpath(k)] for k in _child_nodes(doc, el)),
-                                MAX_SCENE_NODES + 1)
+                active.discard(el)
+                size[el] = min(1 + sum(size[k] for k in _child_nodes(doc, el)), MAX_SCENE_NODES + 1)
                 continue
-            if key in size:
+            if el in size:
                 continue
-            if key in active:
+            if el in active:
                 raise doc.error(el, "<instance_node> cycle: the node instances itself")
-            active.add(key)
+            active.add(el)
             stack.append((el, True))
             stack.extend((k, False) for k in _child_nodes(doc, el))
-    if sum(size[tree.getpath(t)] for t in tops) > MAX_SCENE_NODES:
+    if sum(size[t] for t in tops) > MAX_SCENE_NODES:
         raise doc.error(scene, f"node instancing expands to more than {MAX_SCENE_NODES} nodes")
 
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine.assets import ModelLoadError, load_model
+from engine.assets import ModelLoadError, collada_archive, load_model
 from engine.assets.xml_safety import parse_xml_bytes
 from tests.engine.test_collada_synthetic import (
     DEFAULTS,
@@ -328,3 +328,18 @@ def test_transforms_that_overflow_are_refused(tmp_path: Path) -> None:
     scales = "".join(f'<node id="s{i}"><scale>1e17 1e17 1e17</scale>' for i in range(20))
     nodes = scales + '<instance_geometry url="#tri"/>' + "</node>" * 20
     _fails(write_collada(tmp_path, static_node=nodes), '<geometry id="tri"', "overflow")
+
+
+def test_many_sibling_nodes_load_fast(tmp_path: Path) -> None:
+    path = write_collada(tmp_path, extra_scene="".join(f'<node id="n{i}"/>' for i in range(20_000)))
+    start = time.perf_counter()
+    assert load_model(path).skeleton.names == ("J0", "J1")
+    assert time.perf_counter() - start < 5.0  # linear, not quadratic, in the node count
+
+
+def test_zae_member_above_the_size_cap(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(collada_archive, "MAX_MEMBER_BYTES", 4096)  # the real cap is 64 MiB
+    path = tmp_path / "large.zae"
+    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+        zf.writestr("model.dae", collada_text())
+    _fails(path, "zip member 'model.dae'", "4096 byte limit")
