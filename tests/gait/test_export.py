@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import esper
 import numpy as np
@@ -15,18 +16,27 @@ from engine.assets.gltf_animation import read_gltf_clips, sample_clip
 from engine.terrain import flat_profile
 from gait_systems.components import WalkerModel
 from gait_systems.export import export_motion, local_from_global
+from gait_systems.rig_mapping import prepare_humanoid
 
 POSE_TOLERANCE_M = 1e-3
 
 
-@pytest.fixture
+ROBOT = Path(__file__).resolve().parents[2] / ".." / "shared" / "models" / "glb_robot_expressive" / \
+    "RobotExpressive.glb"
+
+
+@pytest.fixture(params=["adult", "RobotExpressive"])
 def walker(request: pytest.FixtureRequest):
-    """A fresh esper world on flat ground with the shipped adult walking in it."""
+    """A fresh esper world on flat ground with one walker: the shipped adult, or the glTF robot
+    (4 merged skins, rigid parts, rest pose off the hands' bind pose) prepared by the rig mapping."""
     name = f"test-{request.node.name}"
     esper.switch_world(name)
     gs.install_gait_systems(flat_profile())
-    entity = gs.spawn_walker(load_model(character_path("adult")), heading=0.3)
-    yield entity
+    if request.param == "adult":
+        model, joint_map = load_model(character_path("adult")), None
+    else:
+        model, joint_map = prepare_humanoid(load_model(ROBOT))
+    yield gs.spawn_walker(model, heading=0.3, joint_map=joint_map)
     esper.switch_world("default")
     esper.delete_world(name)
 
@@ -43,19 +53,20 @@ def test_exported_walk_reads_back_to_the_same_poses(tmp_path, walker, ext):
     for k in (0, 7, 15, 30):
         posed = model.skeleton.forward_kinematics(sample_clip(clip, model.skeleton, motion.times[k]))
         np.testing.assert_allclose(posed[:, :3, 3], motion.joint_ws[k, :, :3, 3], atol=POSE_TOLERANCE_M)
-        np.testing.assert_allclose(posed[:, :3, :3], motion.joint_ws[k, :, :3, :3], atol=1e-4)
-    hips = model.skeleton.index("hips")
-    travelled = motion.joint_ws[-1, hips, :3, 3] - motion.joint_ws[0, hips, :3, 3]
+        scale = max(1.0, float(np.abs(motion.joint_ws[k, :, :3, :3]).max()))  # the robot's bones carry x100
+        np.testing.assert_allclose(posed[:, :3, :3], motion.joint_ws[k, :, :3, :3], atol=1e-4 * scale)
+    travelled = np.mean(motion.joint_ws[-1, :, :3, 3] - motion.joint_ws[0, :, :3, 3], axis=0)
     assert np.linalg.norm(travelled[[0, 2]]) > 0.5  # it walked
     assert math.atan2(-travelled[2], travelled[0]) == pytest.approx(0.3, abs=0.15)  # along its heading
 
 
 def test_export_continues_the_simulation(tmp_path, walker):
-    before = gs.probe(walker).root_ws.copy()
+    before = gs.probe(walker).joint_ws("hand.L").copy()
     motion = export_motion(walker, tmp_path / "a.glb", seconds=0.5, fps=20)
     assert motion.times.size == 11
-    np.testing.assert_allclose(gs.probe(walker).root_ws, motion.joint_ws[-1, 0, :3, 3], atol=1e-5)
-    assert not np.allclose(before, gs.probe(walker).root_ws)
+    hand = gs.probe(walker).joint_ws("hand.L")
+    assert np.min(np.linalg.norm(motion.joint_ws[-1, :, :3, 3] - hand, axis=1)) < 1e-5  # last key = now
+    assert not np.allclose(before, hand)
 
 
 def test_local_from_global_inverts_forward_kinematics(walker):
