@@ -243,10 +243,15 @@ class _Rig:
                 end[p] = max(end[p], end[i])
         scopes = [[i for r in roots for i in range(r, int(end[r]))], range(len(nodes))]
         attrs = ("id",) if skin.joints_are_ids else ("sid", "name", "id")
+        lookup: dict[tuple[int, str, str], int] = {}  # (scope, attribute, value) -> first node
+        for s, scope in enumerate(scopes):
+            for i in scope:
+                for attr in attrs:
+                    lookup.setdefault((s, attr, nodes[i].element.get(attr) or ""), i)
         found: list[int] = []
         for name in skin.joint_names:
-            hit = next((i for scope in scopes for attr in attrs for i in scope
-                        if nodes[i].element.get(attr) == name), None)
+            hit = next((lookup[key] for key in ((s, a, name) for s in range(2) for a in attrs)
+                        if key in lookup), None)
             if hit is None:
                 raise doc.error(skin.controller, f"joint {name!r} is not a node of the visual scene")
             found.append(hit)
