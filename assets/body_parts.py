@@ -96,6 +96,7 @@ def sweep_tube(
     cap_rings: int = 4,
     cap_length: tuple[float, float] | None = None,
     landmarks: dict[str, float] | None = None,
+    direction: Array | None = None,
 ) -> Part:
     """A closed tube of superellipse rings swept along ``centres``.
 
@@ -113,6 +114,9 @@ def sweep_tube(
             default is the mean end radius (a hemisphere).
         landmarks: named arc lengths along ``centres`` (metres from the first
             centre), converted to ``v`` values.
+        direction: ``(3,)`` unit sweep direction for every ring, instead of the
+            path's own tangent (a shoe whose centre line rises and falls keeps
+            upright rings and its exact length).
 
     Returns:
         The part, outward-facing.
@@ -120,8 +124,10 @@ def sweep_tube(
     centres = np.asarray(centres, dtype=float)
     radii = np.asarray(radii, dtype=float)
     exponent = np.broadcast_to(np.asarray(exponent, dtype=float), (centres.shape[0],))
-    tangent = np.gradient(centres, axis=0)
-    tangent = normalize(tangent)
+    if direction is None:
+        tangent = normalize(np.gradient(centres, axis=0))
+    else:
+        tangent = np.broadcast_to(normalize(np.asarray(direction, dtype=float)), centres.shape)
     front = normalize(forward - np.sum(forward * tangent, axis=1, keepdims=True) * tangent)
     side = np.cross(tangent, front)
     if cap_length is None:

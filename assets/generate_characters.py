@@ -228,7 +228,8 @@ def _foot(spec: CharacterSpec, side: str) -> Part:
     return sweep_tube(f"foot.{side}", centres, np.array([0.0, 1.0, 0.0]), radii,
                       (f"shin.{side}", f"foot.{side}", f"toe.{side}"), sides=16, exponent=3.0,
                       cap_length=(prof[0, 0] * length, (1.0 - prof[-1, 0]) * length),
-                      landmarks={"ball": (BALL_FROM_HEEL - prof[0, 0]) * length})
+                      landmarks={"ball": (BALL_FROM_HEEL - prof[0, 0]) * length},
+                      direction=np.array([1.0, 0.0, 0.0]))
 
 
 def _head_centre(spec: CharacterSpec) -> tuple[Array, Array]:

@@ -27,8 +27,8 @@ DRILLIS_CONTINI = {  # fractions of standing height H
     "upper_arm": 0.186, "forearm": 0.146, "hand": 0.108, "foot_length": 0.152,
     "hip_width": 0.191, "shoulder_width": 0.259,
 }
-PROPORTION_TOLERANCE = 0.03
-"""Measured proportions agree with the stated ratios within 3 % (relative)."""
+PROPORTION_TOLERANCE = 0.02
+"""Measured proportions agree with the stated ratios within 2 % (relative)."""
 
 BIND_TOLERANCE = 1e-4
 """Bind-pose skinning reproduces the mesh within this fraction of the height."""
