@@ -55,6 +55,10 @@ UP_AXIS_ROTATION = {
 """File axes to engine axes (right stays right, up becomes +Y), per COLLADA ``<up_axis>``."""
 
 
+MAX_JOINTS = 65536
+"""Vertex joint indices are ``uint16``."""
+
+
 def load_collada(path: str | os.PathLike[str]) -> Model:
     """Load a COLLADA ``.dae`` or zipped ``.zae`` file.
 
@@ -203,6 +207,9 @@ class _Rig:
             rig.metadata["skinned"] = False
             return rig
         joints = sorted(names)  # scene order: parents first
+        if len(joints) > MAX_JOINTS:
+            raise ModelLoadError(doc.path, "skeleton", f"{len(joints)} joints; vertex joint indices are "
+                                                       f"16-bit, so at most {MAX_JOINTS} are supported")
         member = {node: k for k, node in enumerate(joints)}
         parents = [nearest_ancestor(nodes, nodes[j].parent, member) if nodes[j].parent >= 0 else None
                    for j in joints]

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine.assets import ModelLoadError, collada_archive, load_model
+from engine.assets import ModelLoadError, collada, collada_archive, load_model
 from engine.assets.xml_safety import parse_xml_bytes
 from tests.engine.test_collada_synthetic import (
     DEFAULTS,
@@ -343,3 +343,8 @@ def test_zae_member_above_the_size_cap(tmp_path: Path, monkeypatch: pytest.Monke
     with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as zf:
         zf.writestr("model.dae", collada_text())
     _fails(path, "zip member 'model.dae'", "4096 byte limit")
+
+
+def test_more_joints_than_16_bit_indices_can_name(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(collada, "MAX_JOINTS", 1)  # the real limit is 65536
+    _fails(write_collada(tmp_path), "skeleton", "at most 1")
