@@ -32,13 +32,16 @@ from gait_systems.rig_mapping import (
 MODELS = Path(__file__).resolve().parents[2] / ".." / "shared" / "models"
 UP = np.array([0.0, 1.0, 0.0])
 
+CESIUM_MAN = {  # the same skeleton in the GLB and the DAE
+    "hips": "Skeleton_torso_joint_1", "spine": "Skeleton_torso_joint_2", "chest": "torso_joint_3",
+    "neck": "Skeleton_neck_joint_1", "head": "Skeleton_neck_joint_2", "thigh.L": "leg_joint_L_1",
+    "shin.L": "leg_joint_L_2", "foot.L": "leg_joint_L_3", "toe.L": "leg_joint_L_5",
+    "upper_arm.L": "Skeleton_arm_joint_L__4_", "hand.L": "Skeleton_arm_joint_L__2_",
+    "upper_arm.R": "Skeleton_arm_joint_R", "hand.R": "Skeleton_arm_joint_R__3_"}
 # The joints each model's SOURCE.txt hierarchy says play each part.
 SHARED = {
-    "glb_cesiumman_collada2gltf/CesiumMan.glb": {
-        "hips": "Skeleton_torso_joint_1", "chest": "torso_joint_3", "head": "Skeleton_neck_joint_2",
-        "thigh.L": "leg_joint_L_1", "shin.L": "leg_joint_L_2", "foot.L": "leg_joint_L_3",
-        "toe.L": "leg_joint_L_5", "upper_arm.R": "Skeleton_arm_joint_R",
-        "hand.R": "Skeleton_arm_joint_R__3_"},
+    "glb_cesiumman_collada2gltf/CesiumMan.glb": CESIUM_MAN,
+    "dae_cesiumman_blender/CesiumMan.dae": CESIUM_MAN,
     "glb_godot_platformer_robot/player.glb": {
         "hips": "hip", "spine": "waist", "chest": "chest", "neck": "neck", "head": "head",
         "thigh.R": "l-thigh", "shin.R": "l-leg", "foot.R": "l-foot", "upper_arm.L": "r-arm",
@@ -51,11 +54,6 @@ SHARED = {
         "hips": "hips", "spine": "spine", "chest": "chest", "head": "head", "upper_arm.L": "upperarm.l",
         "forearm.L": "lowerarm.l", "hand.L": "wrist.l", "thigh.R": "upperleg.r", "shin.R": "lowerleg.r",
         "foot.R": "foot.r", "toe.R": "toes.r"},
-    "dae_cesiumman_blender/CesiumMan.dae": {
-        "hips": "Skeleton_torso_joint_1", "spine": "Skeleton_torso_joint_2", "chest": "torso_joint_3",
-        "neck": "Skeleton_neck_joint_1", "head": "Skeleton_neck_joint_2", "thigh.R": "leg_joint_R_1",
-        "foot.R": "leg_joint_R_3", "upper_arm.L": "Skeleton_arm_joint_L__4_",
-        "hand.L": "Skeleton_arm_joint_L__2_"},
     "dae_riggedfigure_blender/RiggedFigure.dae": {
         "hips": "torso_joint_1", "spine": "torso_joint_2", "chest": "torso_joint_3", "neck": "neck_joint_1",
         "head": "neck_joint_2", "thigh.L": "leg_joint_L_1", "shin.L": "leg_joint_L_2",
