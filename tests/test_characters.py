@@ -14,7 +14,7 @@ from lxml import etree
 from assets import CHARACTER_NAMES, character_path
 from assets.character_spec import ADULT, CHARACTERS, CHILD, TALL, CharacterSpec
 from assets.envelope_weights import Envelope, envelope_weights, smootherstep_falloff
-from assets.generate_characters import body_parts
+from assets.generate_characters import body_parts, build_character
 from assets.generate_characters import main as generate_main
 from engine.assets import load_model
 from engine.assets.model import Model
@@ -85,6 +85,21 @@ def test_loads_with_the_canonical_skeleton(character):
     np.testing.assert_allclose(skel.rest_local[:, :3, :3], np.broadcast_to(np.eye(3), (21, 3, 3)), atol=1e-6)
     assert len(model.meshes) == 1 and len(model.materials) == 1
     assert Path(model.materials[0].texture_path).name == f"{spec.name}_D.png"
+
+
+def test_the_file_holds_exactly_the_generated_model(character):
+    """Write-then-read: the loaded file equals :func:`build_character` within the writer's 7 significant
+    digits (1e-6 absolute on metre-scale values, weights and UVs)."""
+    spec, model = character
+    built = build_character(spec)
+    for name in ("rest_local", "inverse_bind"):
+        np.testing.assert_allclose(getattr(model.skeleton, name), getattr(built.skeleton, name), atol=1e-6)
+    got, want = model.meshes[0], built.meshes[0]
+    for name in ("positions", "normals", "uvs", "weights"):
+        np.testing.assert_allclose(getattr(got, name), getattr(want, name), atol=1e-6, err_msg=name)
+    np.testing.assert_array_equal(got.indices, want.indices)
+    used = want.weights > 0  # unused slots may name any joint
+    np.testing.assert_array_equal(got.joints[used], want.joints[used])
 
 
 def test_other_readers_accept_the_file(character):
