@@ -434,3 +434,31 @@ def test_zero_scale_rigid_part_is_left_out(tmp_path):
 def test_translation_overflowing_float32(tmp_path):
     path = _mutated(tmp_path, lambda doc, data: doc["nodes"][3].update(translation=[1e300, 0, 0]))
     expect_error(path, "nodes[3]")
+
+
+def test_normalised_byte_weights_and_a_second_influence_set(tmp_path):
+    """WEIGHTS_0 as normalised unsigned bytes; JOINTS_1/WEIGHTS_1 add influences, the 4 largest are kept."""
+    doc, data = make_doc()
+    w0 = np.round(WEIGHTS * 0.6 * 255).astype(np.uint8)  # 60 % of each weight in set 0 ...
+    j1 = np.array([[1, 0, 0, 0]] * 6, dtype=np.uint8)
+    w1 = np.zeros((6, 4), dtype=np.float32)
+    w1[:, 0] = 0.4  # ... and 40 % on the knee in set 1
+    base = len(data)
+    data += w0.tobytes() + j1.tobytes() + w1.tobytes()
+    doc["bufferViews"] += [{"buffer": 0, "byteOffset": base + off, "byteLength": n}
+                           for off, n in ((0, 24), (24, 24), (48, 96))]
+    n = len(doc["accessors"])
+    doc["accessors"] += [
+        {"bufferView": 5, "componentType": 5121, "normalized": True, "count": 6, "type": "VEC4"},
+        {"bufferView": 6, "componentType": 5121, "count": 6, "type": "VEC4"},
+        {"bufferView": 7, "componentType": 5126, "count": 6, "type": "VEC4"},
+    ]
+    doc["buffers"][0]["byteLength"] = len(data)
+    doc["meshes"][0]["primitives"][0]["attributes"].update(WEIGHTS_0=n, JOINTS_1=n + 1, WEIGHTS_1=n + 2)
+    model = load_model(write_gltf(tmp_path, doc, data))
+    strip = next(m for m in model.meshes if m.name.startswith("strip/"))
+    knee = model.skeleton.index("knee")
+    on_knee = np.sum(np.where(strip.joints == knee, strip.weights, 0.0), axis=1)
+    # bottom rows: 0.6 hip + 0.4 knee; middle: 0.3 + 0.3 hip/knee + 0.4 knee; top: all knee
+    np.testing.assert_allclose(on_knee, [0.4, 0.4, 0.7, 0.7, 1.0, 1.0], atol=3e-3)
+    np.testing.assert_allclose(strip.weights.sum(axis=1), 1.0, atol=1e-6)
