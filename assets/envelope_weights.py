@@ -1,9 +1,10 @@
 """Skin weights by the envelope method (GAIT_SPEC §2, source 2.2.3).
 
 Each bone has an envelope: a tapered capsule around a segment (the bone's
-*inner* region, where it moves the skin fully) and a fall-off band of width
-``falloff`` around that (the *outer* region, where its influence fades
-smoothly to zero at the edge). The band is ``blend`` times the capsule's
+*inner* region, where it moves the skin fully; a flat bone such as a foot
+widens the segment into a ribbon) and a fall-off band around that (the
+*outer* region, where its influence fades smoothly to zero at the edge).
+The band is ``blend`` times the capsule's
 radius at the nearest point of the segment, so a thin part of a bone (a knee)
 blends over a short distance and a thick part (a thigh top) over a long one.
 A vertex gets from every bone it may use the influence
