@@ -63,28 +63,14 @@ class CorpusCase:
 CASES: list[CorpusCase] = []
 
 OPEN_LOADER_BUGS: dict[str, str] = {
-    "gltf-extensions-required-nested": "TypeError: unhashable type: 'list' (gltf._check_asset)",
     "gltf-10000-sibling-nodes": (
         "still running after 10 s (5,000 nodes: 2.5 s): GltfDocument.array() re-checks the whole array "
         "on every ref(), so N node references cost O(N^2)"
     ),
     "gltf-10000-node-chain": "still running after 10 s, for the same O(N^2) reason",
-    "dae-20000-sibling-nodes": (
-        "7-10 s (10,000 nodes: 1.2 s): collada_scene._check_expansion keys nodes by tree.getpath(el), "
-        "which counts preceding siblings, so N siblings cost O(N^2)"
-    ),
-    "zae-large-member-low-ratio": (
-        "a 10.7 MiB archive whose document inflates 18-fold to 192 MiB passes the 256 MiB member cap and "
-        "the 100x ratio check; refused by libxml2's text-node limit after 0.5 s with a 440 MiB traced peak"
-    ),
 }
 """Cases the current loaders get wrong (name -> what happens), kept out of the default test run and
 reported instead; ``python -m tests.robustness.corpus_report`` still runs them."""
-
-OPEN_BUG_SIGNATURES: dict[str, str] = {
-    "raised TypeError instead of ModelLoadError: unhashable type": "gltf-extensions-required-nested",
-}
-"""Problem texts the fuzzer may meet again -> the open bug above that already records them."""
 
 
 def _add(

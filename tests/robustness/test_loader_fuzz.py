@@ -18,11 +18,11 @@ import os
 import tempfile
 from pathlib import Path
 
-from hypothesis import HealthCheck, given, reject, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from lxml import etree
 
-from tests.robustness.loader_corpus import EITHER, OPEN_BUG_SIGNATURES, CorpusCase
+from tests.robustness.loader_corpus import EITHER, CorpusCase
 from tests.robustness.loader_limits import TIME_LIMIT_S, run_loader
 from tests.robustness.model_files import (
     SECRET,
@@ -53,8 +53,6 @@ def check(write) -> None:
         write_secret(folder)
         path = write(folder)
         problems = case_problems(FUZZED, path, run_loader(path))
-    if problems and all(any(sig in p for sig in OPEN_BUG_SIGNATURES) for p in problems):
-        reject()  # an open loader bug already in the corpus (OPEN_LOADER_BUGS) and the report
     assert problems == [], problems
 
 
