@@ -38,6 +38,10 @@ CESIUM_MAN = {  # the same skeleton in the GLB and the DAE
     "shin.L": "leg_joint_L_2", "foot.L": "leg_joint_L_3", "toe.L": "leg_joint_L_5",
     "upper_arm.L": "Skeleton_arm_joint_L__4_", "hand.L": "Skeleton_arm_joint_L__2_",
     "upper_arm.R": "Skeleton_arm_joint_R", "hand.R": "Skeleton_arm_joint_R__3_"}
+KAYKIT = {
+    "hips": "hips", "spine": "spine", "chest": "chest", "head": "head", "upper_arm.L": "upperarm.l",
+    "forearm.L": "lowerarm.l", "hand.L": "wrist.l", "thigh.R": "upperleg.r", "shin.R": "lowerleg.r",
+    "foot.R": "foot.r", "toe.R": "toes.r"}
 # The joints each model's SOURCE.txt hierarchy says play each part.
 SHARED = {
     "glb_cesiumman_collada2gltf/CesiumMan.glb": CESIUM_MAN,
@@ -50,10 +54,8 @@ SHARED = {
         "hips": "Body", "spine": "Abdomen", "chest": "Torso_1", "neck": "Neck", "head": "Head",
         "shoulder.L": "ShoulderL", "upper_arm.L": "UpperArmL", "forearm.L": "LowerArmL",
         "thigh.R": "UpperLegR", "shin.R": "LowerLegR", "foot.R": "FootR"},
-    "gltf_kaykit_rig_medium_mannequin/manny_med_mod.gltf": {
-        "hips": "hips", "spine": "spine", "chest": "chest", "head": "head", "upper_arm.L": "upperarm.l",
-        "forearm.L": "lowerarm.l", "hand.L": "wrist.l", "thigh.R": "upperleg.r", "shin.R": "lowerleg.r",
-        "foot.R": "foot.r", "toe.R": "toes.r"},
+    "gltf_kaykit_rig_medium_mannequin/manny_med_mod.gltf": KAYKIT,
+    "gltf_kaykit_rig_medium_mannequin/Med_MovementBasic.glb": KAYKIT,  # clips only: no mesh, + handslots
     "dae_riggedfigure_blender/RiggedFigure.dae": {
         "hips": "torso_joint_1", "spine": "torso_joint_2", "chest": "torso_joint_3", "neck": "neck_joint_1",
         "head": "neck_joint_2", "thigh.L": "leg_joint_L_1", "shin.L": "leg_joint_L_2",
@@ -73,6 +75,7 @@ MISSING = {
                                               "toe.L", "toe.R"),
     "glb_robot_expressive/RobotExpressive.glb": ("hand.L", "hand.R", "toe.L", "toe.R"),
     "gltf_kaykit_rig_medium_mannequin/manny_med_mod.gltf": ("neck", "shoulder.L", "shoulder.R"),
+    "gltf_kaykit_rig_medium_mannequin/Med_MovementBasic.glb": ("neck", "shoulder.L", "shoulder.R"),
 }
 MIRRORED_NAMES = {"glb_godot_platformer_robot/player.glb"}
 """l-* joints sit on the character's right: the feet point +Z (foot mesh check), l-thigh is at -X."""
@@ -107,7 +110,7 @@ def test_shared_humanoids_map_plausibly(rel):
             toe = at(f"toe.{s}") - at(f"foot.{s}")
             assert toe @ forward > 0.5 * np.linalg.norm(toe[[0, 2]])
     assert (at("thigh.L") - at("thigh.R")) @ left > 0  # left leg on the character's left
-    for s in SIDES:  # the feet, as meshed, point the way the mapping says the character faces
+    for s in SIDES if model.meshes else ():  # the feet, as meshed, point the way the character faces
         foot = skel.index(result.joints[f"foot.{s}"])
         toe = skel.find(result.joints.get(f"toe.{s}", ""))
         verts = np.concatenate([m.positions[np.isin(m.joints[:, 0], [foot, toe]) & (m.weights[:, 0] > 0.5)]
