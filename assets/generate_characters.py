@@ -327,11 +327,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("names", nargs="*", default=sorted(CHARACTERS), help="characters to write")
     parser.add_argument("--out", default=CHARACTER_DIR, help="output folder (default: assets/characters)")
     args = parser.parse_args(argv)
+    unknown = [n for n in args.names if n not in CHARACTERS]
+    if unknown:  # before writing anything
+        parser.error(f"unknown character {unknown[0]!r}; known: {sorted(CHARACTERS)}")
     for name in args.names:
-        if name not in CHARACTERS:
-            parser.error(f"unknown character {name!r}; known: {sorted(CHARACTERS)}")
-        path = write_character(CHARACTERS[name], args.out)
-        print(f"wrote {path}")
+        print(f"wrote {write_character(CHARACTERS[name], args.out)}")
     return 0
 
 

@@ -366,3 +366,11 @@ def test_every_body_part_is_closed_and_faces_outward(name):
 def test_bad_character_specs_are_rejected_by_name(field, value, message):
     with pytest.raises(ValueError, match=f"CharacterSpec 'bad': .*{message}"):
         CharacterSpec(**{"name": "bad", "height": 1.7, field: value})
+
+
+def test_generator_rejects_an_unknown_character_by_name(tmp_path, capsys):
+    with pytest.raises(SystemExit) as stop:
+        generate_main(["adult", "giant", "--out", str(tmp_path)])
+    assert stop.value.code != 0
+    assert "unknown character 'giant'" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
