@@ -129,6 +129,7 @@ def gltf_bytes_case(
     mangle: Callable[[bytes], bytes],
     container: str = "gltf",
     mentions: tuple[str, ...] = (),
+    expect: str = REFUSE,
 ) -> None:
     """A case made by mangling the bytes of a valid written ``.gltf`` / ``.glb`` file."""
 
@@ -138,7 +139,7 @@ def gltf_bytes_case(
         path.write_bytes(mangle(path.read_bytes()))
         return path
 
-    _add(name, group, what, build, mentions=mentions)
+    _add(name, group, what, build, expect, mentions)
 
 
 def put(doc: dict, path: tuple, value: object) -> None:
@@ -703,6 +704,52 @@ gltf_case(
     setter(("buffers", 0, "uri"), 7),
     mentions=("buffers[0].uri",),
 )
+gltf_case(
+    "gltf-data-uri-short",
+    "counts",
+    "buffers[0].byteLength 4096 but the data URI decodes to 304 bytes",
+    setter(("buffers", 0, "byteLength"), 4096),
+    "embedded",
+    mentions=("buffers[0]",),
+)
+
+# odd but survivable documents, and values that overflow to infinity
+gltf_bytes_case(
+    "gltf-color-overflow",
+    "nan",
+    "baseColorFactor [1e999, 0, 0, 1] (parses as infinity)",
+    replace_once(b"1.0,\n     0.8,", b"1e999,\n     0.8,"),
+    mentions=("baseColorFactor",),
+)
+gltf_case(
+    "gltf-color-out-of-range",
+    "nan",
+    "baseColorFactor [7, -2, 0, 1]",
+    setter(("materials", 0, "pbrMetallicRoughness", "baseColorFactor"), [7.0, -2.0, 0.0, 1.0]),
+    expect=EITHER,
+)
+gltf_bytes_case(
+    "gltf-asset-only",
+    "missing",
+    "a document with nothing but its asset object",
+    raw_json('{"asset": {"version": "2.0"}}'),
+    expect=EITHER,
+)
+gltf_case(
+    "gltf-no-primitives",
+    "missing",
+    "a mesh with an empty primitives array",
+    setter(("meshes", 0, "primitives"), []),
+    expect=EITHER,
+)
+gltf_case("gltf-negative-scene", "missing", "scene -1", setter(("scene",), -1), mentions=("scene",))
+gltf_case(
+    "gltf-lines-primitive",
+    "counts",
+    "the primitive drawn as lines (mode 1)",
+    setter(("meshes", 0, "primitives", 0, "mode"), 1),
+    expect=EITHER,
+)
 
 
 def _many_nodes(count: int, chain: bool) -> GltfEdit:
@@ -1161,6 +1208,93 @@ dae_replace(
     "<up_axis>Y_UP</up_axis>",
     "<up_axis>W_UP</up_axis>",
     mentions=("up_axis",),
+)
+
+# odd but survivable documents, other primitives, overflowing numbers, encodings
+dae_replace(
+    "dae-nan-color",
+    "nan",
+    "a diffuse <color> of nan 0 0 1",
+    '<diffuse><texture texture="skin-sampler" texcoord="UVMap"/></diffuse>',
+    "<diffuse><color>nan 0 0 1</color></diffuse>",
+    mentions=("color",),
+)
+dae_replace(
+    "dae-color-out-of-range",
+    "nan",
+    "a diffuse <color> of 7 -2 0 1",
+    '<diffuse><texture texture="skin-sampler" texcoord="UVMap"/></diffuse>',
+    "<diffuse><color>7 -2 0 1</color></diffuse>",
+    expect=EITHER,
+)
+dae_replace(
+    "dae-p-index-overflow",
+    "huge",
+    "vertex index 99999999999999999999 (beyond int64)",
+    _P,
+    "<p>0 0 0 1 0 1 99999999999999999999 0 2</p>",
+    mentions=("p",),
+)
+dae_replace(
+    "dae-lines-primitive",
+    "counts",
+    "the triangle given as <lines>",
+    '<triangles material="skin-symbol" count="1">',
+    '<lines material="skin-symbol" count="1">',
+    also=("</triangles>", "</lines>"),
+    expect=EITHER,
+)
+dae_replace(
+    "dae-tristrips-primitive",
+    "counts",
+    "the triangle given as <tristrips>",
+    '<triangles material="skin-symbol" count="1">',
+    '<tristrips material="skin-symbol" count="1">',
+    also=("</triangles>", "</tristrips>"),
+    expect=EITHER,
+)
+dae_replace(
+    "dae-polygons-with-hole",
+    "counts",
+    "a <polygons> polygon with a <ph> hole",
+    '<triangles material="skin-symbol" count="1">',
+    '<polygons material="skin-symbol" count="1">',
+    also=(
+        _P + "\n        </triangles>",
+        "<ph><p>0 0 0 1 0 1 2 0 2</p><h>0 0 0 1 0 1</h></ph>\n        </polygons>",
+    ),
+    expect=EITHER,
+)
+dae_replace(
+    "dae-morph-controller",
+    "counts",
+    "a <morph> controller instead of a <skin>",
+    '<skin source="#tri-mesh">',
+    '<morph source="#tri-mesh" method="NORMALIZED">',
+    also=("</skin>", "</morph>"),
+    expect=EITHER,
+)
+dae_replace(
+    "dae-external-instance-node",
+    "missing",
+    '<instance_node url="other.dae#n"> (another document)',
+    '<node id="body" name="body" type="NODE">',
+    '<node id="body" name="body" type="NODE"><instance_node url="other.dae#n"/>',
+    mentions=("other.dae",),
+)
+dae_case(
+    "dae-utf16-declared-utf8-bytes",
+    "truncated",
+    "declares encoding UTF-16 but is UTF-8",
+    lambda t, f: t.replace('encoding="utf-8"', 'encoding="UTF-16"'),
+    mentions=("XML",),
+)
+dae_case(
+    "dae-latin1-name",
+    "truncated",
+    "a Latin-1 byte in a UTF-8 document",
+    lambda t, f: t.encode().replace(b'name="knee"', b'name="kn\xe9e"'),
+    mentions=("XML",),
 )
 
 # many nodes

@@ -59,6 +59,10 @@ def contract_breaches(model: Model) -> list[str]:
             problems.append(f"{m.name}: joints out of range or weights not summing to 1")
         if not 0 <= m.material < len(model.materials):
             problems.append(f"{m.name}: material index {m.material} of {len(model.materials)}")
+    for mat in model.materials:
+        color = np.asarray(mat.diffuse_color, dtype=float)
+        if color.shape != (4,) or not np.isfinite(color).all() or (color < 0).any() or (color > 1).any():
+            problems.append(f"material {mat.name!r}: diffuse_color {mat.diffuse_color} is not RGBA in [0, 1]")
     return problems
 
 
