@@ -8,6 +8,7 @@ module and PyOpenGL are imported.
 from __future__ import annotations
 
 import os
+import time
 
 from imgui_bundle import imgui, implot
 
@@ -40,6 +41,7 @@ class Gui:
         implot.create_context()
         imgui.get_io().set_ini_filename("")  # keep no imgui.ini next to the user's files
         self._renderer = pyglet_backend.create_renderer(window)
+        self._last_frame: float | None = None
 
     @property
     def wants_mouse(self) -> bool:
@@ -52,8 +54,15 @@ class Gui:
         return bool(imgui.get_io().want_capture_keyboard)
 
     def new_frame(self) -> None:
-        """Start a GUI frame (feeds the elapsed time and input to ImGui)."""
-        self._renderer.process_inputs()
+        """Start a GUI frame, telling ImGui the real time since the previous one.
+
+        The backend's own ``process_inputs`` calls ``pyglet.clock.tick()``, which
+        would run the scheduled simulation from inside drawing; this does not.
+        """
+        now = time.perf_counter()
+        io = imgui.get_io()
+        io.delta_time = 1.0 / 60.0 if self._last_frame is None else max(now - self._last_frame, 1e-4)
+        self._last_frame = now
         imgui.new_frame()
 
     def render(self) -> None:
