@@ -50,7 +50,8 @@ def load_texture(material: Material) -> pyglet.image.Texture | None:
         if material.texture_bytes is not None:
             image = pyglet.image.load(f"{material.name}.png", file=io.BytesIO(material.texture_bytes))
         elif source is not None and os.path.isfile(source):
-            image = pyglet.image.load(source)
+            with open(source, "rb") as file:  # pyglet leaves a file it opened itself unclosed
+                image = pyglet.image.load(source, file=file)
         else:
             return None
     except Exception as exc:  # pyglet raises decoder-specific exception types
@@ -73,7 +74,13 @@ class ModelGPU:
 
     def __init__(self, program: ShaderProgram, model: Model):
         self.model = model
-        textures = [load_texture(m) for m in model.materials]
+        by_image: dict[object, pyglet.image.Texture | None] = {}
+        textures = []
+        for m in model.materials:  # materials sharing one image share one texture
+            key = m.texture_path if m.texture_bytes is None else m.texture_bytes
+            if key not in by_image:
+                by_image[key] = load_texture(m)
+            textures.append(by_image[key])
         self.primitives: list[PrimitiveGPU] = []
         for mesh in model.meshes:
             known = mesh.material < len(model.materials)

@@ -84,3 +84,25 @@ def test_bad_batches_are_refused_by_name(renderer):
         draw(renderer, [], display="wireframe")
     with pytest.raises(ValueError, match=r"joint_ws of <box chain> must be \(W, 3, 4, 4\)"):
         draw(renderer, [DrawBatch(model, np.zeros((2, 4, 4, 4)))])
+
+
+@pytest.mark.gl
+def test_unreadable_texture_falls_back_to_the_colour_with_a_warning(gl_window, tmp_path):
+    from engine.assets.model import Material
+    from engine.render.model_gpu import load_texture
+
+    broken = tmp_path / "skin_D.png"
+    broken.write_bytes(b"not a png at all")
+    with pytest.warns(UserWarning, match="skin_D.png"):
+        assert load_texture(Material("skin", texture_path=str(broken))) is None
+    assert load_texture(Material("plain")) is None
+    good = load_texture(Material("adult", texture_path=character_texture()))
+    assert good is not None and good.width > 0
+
+
+def character_texture() -> str:
+    from pathlib import Path
+
+    from assets import character_path
+
+    return str(Path(character_path("adult")).with_name("adult_D.png"))
