@@ -91,6 +91,20 @@ def test_preset_and_bad_model_switch(world):
     assert "model.glb" in world.message and len(world.walkers) == 3
 
 
+def test_model_and_terrain_switch_keep_the_crowd(world):
+    edited = world.walkers[0]
+    actions.select_walker(world, edited)
+    actions.apply_slider(world, "arm_spread", 20.0)
+    assert actions.switch_model(world, "child")
+    assert len(world.walkers) == 3 and world.message == ""
+    assert {b.model.path for b in gait_systems.walker_poses()} == {world.model.path}
+    assert "child" in world.model.path
+    assert walker_params(world.walkers[0]).arm_spread == pytest.approx(20.0), "parameters travel along"
+    actions.switch_terrain(world, "stairs")
+    assert world.terrain_kind == "stairs" and len(world.walkers) == 3
+    assert gait_systems.gait_world().terrain is world.terrain
+
+
 def test_options_parse_the_headless_flags():
     o = parse_options(["--frames", "5", "--walkers", "7", "--terrain", "stairs", "--display", "both",
                        "--skinning", "dqs", "--camera", "top", "--size", "400x300"])
