@@ -94,13 +94,13 @@ class GaitParams:
     pelvis_tilt: float = 2.0
     pelvis_lateral: float = 0.050
     pelvis_vertical: float = 0.040
-    max_pelvis_height: float = 0.98
+    max_pelvis_height: float = 0.967
     trunk_lean: float = 3.0
     pelvis_midstance_offset: float = 0.06
     step_length: float = 0.71
     step_width: float = 0.10
     foot_progression_angle: float = 7.0
-    knee_lift: float = 0.03
+    knee_lift: float = 0.02
     cycle_duration: float = 1.10
     shoulder_swing: float = 30.0
     elbow_swing: float = 20.0
@@ -135,7 +135,7 @@ class GaitParams:
             "pelvis_vertical": _clip("pelvis_vertical", 0.027 + 0.021 * k),
             "pelvis_lateral": _clip("pelvis_lateral", 0.070 - 0.031 * k),
             "step_width": _clip("step_width", 0.09 + 0.02 * k),
-            "max_pelvis_height": _clip("max_pelvis_height", 0.990 - 0.015 * max(k, 0.0)),
+            "max_pelvis_height": _clip("max_pelvis_height", 0.990 - 0.035 * max(k, 0.0)),
             "shoulder_swing": _clip("shoulder_swing", 18.0 + 16.0 * k),
             "elbow_swing": _clip("elbow_swing", 12.0 + 12.0 * k),
             "pelvis_rotation": _clip("pelvis_rotation", 3.0 + 2.0 * k),

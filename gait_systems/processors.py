@@ -18,7 +18,7 @@ import numpy as np
 from engine.terrain.base import foot_terrain_angle
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.kernels import clock, legs, pelvis, planning, pose, upper_body
-from gait_systems.kernels.frames import yaw_roll_pitch_matrix
+from gait_systems.kernels.frames import yaw_pitch_matrix, yaw_roll_pitch_matrix
 from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent
 
 if TYPE_CHECKING:
@@ -83,8 +83,10 @@ class GaitClockProcessor(GaitStage):
 
 
 class TerrainQueryProcessor(GaitStage):
-    """Samples the terrain under every heel and toe. Reads ``heel_wf``, ``toe_wf`` (last pose);
-    writes ``ground_heel_y``, ``ground_toe_y``, ``ground_pitch``, ``foot_terrain_angle``."""
+    """Samples the terrain under every foot. Reads ``heel_wf``, ``toe_wf`` (last pose) and
+    ``foothold_wf``/``heel_anchor_wf``; writes ``ground_heel_y``, ``ground_toe_y``,
+    ``foot_terrain_angle`` (under the foot as it is) and ``ground_pitch`` (the slope under the
+    planted foot: from its heel point to where its toe lies when flat)."""
 
     def step(self) -> None:
         """One batched terrain query for all feet of all walkers."""
@@ -92,13 +94,21 @@ class TerrainQueryProcessor(GaitStage):
         heel_ws = self.gait.to_world(p.view("heel_wf"))
         toe_ws = self.gait.to_world(p.view("toe_wf"))
         terrain = self.gait.terrain
-        gh = terrain.height(heel_ws[..., 0], heel_ws[..., 2])
-        gt = terrain.height(toe_ws[..., 0], toe_ws[..., 2])
-        run = np.maximum(np.hypot(*(toe_ws - heel_ws)[..., [0, 2]].transpose(2, 0, 1)), 1e-6)
-        p.view("ground_heel_y")[:] = gh
-        p.view("ground_toe_y")[:] = gt
-        p.view("ground_pitch")[:] = np.arctan2(gt - gh, run)
+        p.view("ground_heel_y")[:] = terrain.height(heel_ws[..., 0], heel_ws[..., 2])
+        p.view("ground_toe_y")[:] = terrain.height(toe_ws[..., 0], toe_ws[..., 2])
         p.view("foot_terrain_angle")[:] = foot_terrain_angle(terrain, heel_ws, toe_ws)
+        # The foothold is the planned landing in swing and loading response (where it is the heel
+        # anchor, also on the landing frame, before the legs record it); later the anchor.
+        phase = p.view("phase")
+        coming = (phase == clock.SWING) | (phase == clock.LOADING)
+        planted = np.where(coming[..., None], p.view("foothold_wf"), p.view("heel_anchor_wf"))
+        level = yaw_pitch_matrix(np.where(coming, p.view("foothold_yaw"), p.view("foot_yaw")),
+                                 np.zeros(phase.shape))
+        flat_toe = planted + np.einsum("wkij,wkj->wki", level, p.view("toe_off_ms") - p.view("heel_off_ms"))
+        g = terrain.height(*self.gait.to_world(np.stack([planted, flat_toe], axis=2))[..., [0, 2]]
+                           .transpose(3, 0, 1, 2))
+        run = np.maximum(np.hypot(*(flat_toe - planted)[..., [0, 2]].transpose(2, 0, 1)), 1e-6)
+        p.view("ground_pitch")[:] = np.arctan2(g[..., 1] - g[..., 0], run)
 
 
 class StepPlanningProcessor(GaitStage):

@@ -231,6 +231,7 @@ class GaitWorld:
         holds[:, 1] = ground(holds[None, :, 0], holds[None, :, 2])[0]
         yaws = -SIDE * eff["fpa"][0]
         a["foothold_wf"][slot] = holds
+        a["foothold_nominal_x"][slot] = holds[:, 0]
         a["foothold_yaw"][slot] = yaws
         a["foot_yaw"][slot] = yaws
         a["heel_anchor_wf"][slot] = holds
@@ -243,7 +244,7 @@ class GaitWorld:
         a["toe_anchor_wf"][slot] = toe
         a["anchor_pitch"][slot] = pitch
         a["ground_pitch"][slot] = pitch
-        a["land_rel"][slot] = LANDING_PITCH - pitch
+        a["land_rel"][slot] = LANDING_PITCH  # the left heel just struck, toes up from the ground
         a["ho_stride"][slot] = eff["stride_ref"][0]
         a["swing_rotation"][slot, :, :, 1] = LANDING_PITCH
         a["swing_rotation"][slot, :, :, 0] = np.linspace(0.0, 1.0, 4)
@@ -260,7 +261,8 @@ class GaitWorld:
             a["keys"][slot, k % 8] = key
         a["keys"][slot, 2] = (ms_l[0] + 0.5 * step, ds[1], 0.0)
         a["keys"][slot, 3] = (ms_l[0] + step, ms_r[1], 0.5 * lateral)
-        land_ankle = holds[0] - apply(yaw_pitch_matrix(yaws[0], LANDING_PITCH), a["heel_off_ms"][slot, 0])
+        land_ankle = holds[0] - apply(yaw_pitch_matrix(yaws[0], pitch[0] + LANDING_PITCH),
+                                      a["heel_off_ms"][slot, 0])
         push_ankle, _, _ = heel_off_foot(toe[1:], yaws[1:], pitch[1:], eff["stride_ref"], np.ones(1),
                                          a["toe_off_ms"][slot, 1:])
         reach = (a["thigh_len"][slot] + a["shin_len"][slot]) * REACH_MARGIN

@@ -4,7 +4,8 @@ Every builder returns control points ``(..., 3n+1, 2)`` for
 :mod:`engine.maths.bezier` (x = normalised time, y = value). Segment x
 handles sit at thirds of each segment, so ``x(t)`` is linear and Regula Falsi
 converges at once; the y values carry the shapes. Amplitudes broadcast over
-the leading (walker / leg) axes.
+the leading (walker / leg) axes. :data:`Y_TOL` is the x tolerance the gait
+evaluates them with.
 """
 
 from __future__ import annotations
@@ -14,6 +15,9 @@ import numpy as np
 from engine.maths.bezier import segment_count
 
 Array = np.ndarray
+
+Y_TOL = 1e-7
+"""Regula Falsi stopping tolerance on x for the gait's curves (1e-7 of a cycle is far below a frame)."""
 
 HEEL_OFF_MAX_ANGLE = 1.2
 """Foot angle to the ground at the end of heel-off for the longest stride, radians (fig. 6.5)."""
@@ -43,7 +47,7 @@ def uniform_segment_y(ys: Array, u: Array) -> Array:
             + t * t * t * ys[..., 3])
 
 
-SWING_FORWARD_Y = np.array([0.0, 0.30, 0.92, 1.0])
+SWING_FORWARD_Y = np.array([0.0, 0.15, 0.95, 1.0])
 """Forward travel of the swing heel, fraction of the distance to go (fig. 6.6, Chung & Hahn):
 slow at both ends, fastest in the middle."""
 
@@ -150,8 +154,8 @@ def heel_height_curve(start_height: Array) -> Array:
     multiplied by ``start_height / 0.2``.
     """
     c = np.asarray(start_height, dtype=float) / SWING_HEEL_REFERENCE
-    base = np.array([1.0, 1.2, 1.35, 1.35, 1.35, 0.95, 0.55, 0.15, 0.0, 0.0])
-    xs = np.array([0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.63, 0.76, 0.9, 1.0])
+    base = np.array([1.0, 1.12, 1.22, 1.22, 1.22, 0.9, 0.55, 0.107, 0.0, 0.0])
+    xs = np.array([0.0, 0.1, 0.2, 0.3, 0.41, 0.52, 0.63, 0.63 + 0.37 / 3, 1.0 - 0.37 / 3, 1.0])
     ys = c[..., None] * SWING_HEEL_REFERENCE * base
     return np.stack([np.broadcast_to(xs, ys.shape), ys], axis=-1)
 
@@ -160,15 +164,15 @@ def swing_rotation_curve(start_angle: Array, landing_angle: Array) -> Array:
     """Swing foot pitch (toes up positive), radians, from its push-off angle to the landing angle.
 
     Fig. 6.8's swing part (plantar flexion back to about neutral), scaled by
-    the actual push-off angle; it leaves push-off with zero rate (the foot
-    pauses as it turns from plantar flexing to dorsiflexing, which keeps the
-    ankle smooth at toe off). One segment; points 2 and 3 set the landing,
+    the actual push-off angle; it leaves push-off turning slowly back up (the
+    toes lift clear at once and the ankle stays smooth at toe off). One
+    segment; points 2 and 3 set the landing,
     which the uphill correction shifts (fig. 6.9).
     """
     s = np.asarray(start_angle, dtype=float)
     land = np.broadcast_to(np.asarray(landing_angle, dtype=float), s.shape)
-    ys = np.stack([s, s, land, land], axis=-1)
-    xs = np.broadcast_to(np.array([0.0, 0.3, 0.65, 1.0]), ys.shape)
+    ys = np.stack([s, 0.9 * s + 0.1 * land, land, land], axis=-1)
+    xs = np.broadcast_to(np.array([0.0, 1 / 3, 2 / 3, 1.0]), ys.shape)
     return np.stack([xs, ys], axis=-1)
 
 
@@ -179,7 +183,8 @@ def raise_curve_at(points: Array, x: Array, lift: Array) -> Array:
     their neighbouring handles (so joins stay collinear); the curve's own
     first and last points never move. In the middle segment the lift is split
     between its two joins by where ``x`` lies. The joins are scaled so the
-    curve rises by ``lift`` exactly at ``x``.
+    curve rises by ``lift`` at ``x`` (near the pinned ends, where the joins
+    barely move the curve, by less: the joins never move more than 3.3 x lift).
 
     Args:
         points: ``(..., 10, 2)`` control points (3 segments).
@@ -206,7 +211,7 @@ def raise_curve_at(points: Array, x: Array, lift: Array) -> Array:
     w_left = np.where(seg == 0, 0.0, np.where(seg == 1, 1.0 - t, 1.0))
     w_right = np.where(seg == 2, 0.0, np.where(seg == 1, t, 1.0))
     effect = w_left * rise_left + w_right * rise_right
-    delta = lift / np.maximum(effect, 0.05)
+    delta = lift / np.maximum(effect, 0.3)
     # Amount added to join 1 (index 3) and join 2 (index 6), each with both neighbouring handles.
     add1 = np.where(seg == 0, w_right, np.where(seg == 1, w_left, 0.0)) * delta
     add2 = np.where(seg == 1, w_right, np.where(seg == 2, w_left, 0.0)) * delta

@@ -72,8 +72,8 @@ def swing_heel(s: dict[str, Array], u: Array, hip_z_wf: Array) -> tuple[Array, A
     z = np.where(first, start[:, 2] + (hip_z_wf - start[:, 2]) * e,
                  hip_z_wf + (target[:, 2] - hip_z_wf) * e)
     x = start[:, 0] + (target[:, 0] - start[:, 0]) * forward
-    y = s["swing_ground_y"] + y_at_x(s["swing_height"], u)
-    pitch = y_at_x(s["swing_rotation"], u)
+    y = s["swing_ground_y"] + y_at_x(s["swing_height"], u, tol=curves.Y_TOL)
+    pitch = y_at_x(s["swing_rotation"], u, tol=curves.Y_TOL)
     turn = curves.uniform_segment_y(curves.EASE_Y, u)
     yaw = s["swing_start_yaw"] + (s["foothold_yaw"] - s["swing_start_yaw"]) * turn
     toe = s["swing_toe_bend"] * np.clip(1.0 - u / TOE_RETURN, 0.0, 1.0)

@@ -119,4 +119,4 @@ def blend_parameter_change(current: Array, changed: Array, x_now: Array) -> Arra
 
 def evaluate_periodic(current: Array, x: Array) -> Array:
     """Values ``(W, C)`` of the periodic curves ``(W, C, 13, 2)`` at ``x`` ``(W, C)``."""
-    return y_at_x(current, x)
+    return y_at_x(current, x, tol=curves.Y_TOL)

@@ -30,7 +30,7 @@ FEASIBLE = (0.25, 0.75)
 
 
 def score_candidates(keys: Array, k_ds: Array, candidates: Array, stance: dict[str, Array],
-                     hip_offset_wf: Array, weights: Array) -> tuple[Array, Array]:
+                     hip_offset_wf: Array, weights: Array, drops: Array | None = None) -> tuple[Array, Array]:
     """Cost and reach of each double-support forward position.
 
     Args:
@@ -42,6 +42,7 @@ def score_candidates(keys: Array, k_ds: Array, candidates: Array, stance: dict[s
             ``ankle_wf`` (3), ``foot_pitch``, ``foot_yaw``, ``thigh_len``, ``shin_len``.
         hip_offset_wf: ``(N, 2*HALF_SAMPLES, 3)`` stance hip minus pelvis at each sample.
         weights: ``(N, 3)`` hip, knee, ankle weights.
+        drops: ``(N, C)`` lowering of the double-support key each candidate needs (or None).
 
     Returns:
         ``(cost (N, C), reachable (N, C) bool)``.
@@ -55,6 +56,8 @@ def score_candidates(keys: Array, k_ds: Array, candidates: Array, stance: dict[s
     ring = np.broadcast_to(keys[:, None], (n, c, 8, 3)).copy()
     slot = np.mod(k_ds, 8)
     ring[np.arange(n), :, slot, 0] = candidates
+    if drops is not None:
+        ring[np.arange(n), :, slot, 1] -= drops
     pelvis = pelvis_position(tau[:, None, :], ring[:, :, None])  # (N, C, S, 3)
     hip = pelvis + hip_offset_wf[:, None]
     ankle_target = np.broadcast_to(stance["ankle_wf"][:, None], (n, c, s, 3))
@@ -82,39 +85,43 @@ def choose_double_support(keys: Array, k_ds: Array, stance: dict[str, Array], hi
     -> how far the minimum must come down for the landing and trailing legs to
     reach, :func:`gait_systems.kernels.planning.double_support_drop`), only
     candidates within :data:`DROP_TOLERANCE` of the least drop compete: the
-    pelvis path stays as close to its vertical amplitude as reach allows.
+    pelvis path stays as close to its vertical amplitude as reach allows; the
+    stance reach test then runs with each candidate's drop applied.
     """
     x_prev = _ring(keys, k_ds - 1)[:, 0]
     x_next = _ring(keys, k_ds + 1)[:, 0]
     span = x_next - x_prev
     first = x_prev[:, None] + span[:, None] * np.linspace(*FEASIBLE, 5)[None, :]
-    cost1, ok1 = score_candidates(keys, k_ds, first, stance, hip_offset_wf, weights)
-    ok1 &= _low_drop(keys, k_ds, first, drop)
-    best = _pick(first, cost1, ok1)
+    drop1 = _drops(keys, k_ds, first, drop)
+    cost1, ok1 = score_candidates(keys, k_ds, first, stance, hip_offset_wf, weights, drop1)
+    best = _pick(first, cost1, ok1, drop1)
     step = span * (FEASIBLE[1] - FEASIBLE[0]) / 4
     second = best[:, None] + step[:, None] * np.linspace(-0.5, 0.5, 5)[None, :]
     both = np.concatenate([first, second], axis=1)
-    cost2, ok2 = score_candidates(keys, k_ds, second, stance, hip_offset_wf, weights)
-    ok2 &= _low_drop(keys, k_ds, second, drop)
-    return _pick(both, np.concatenate([cost1, cost2], 1), np.concatenate([ok1, ok2], 1))
+    drop2 = _drops(keys, k_ds, second, drop)
+    cost2, ok2 = score_candidates(keys, k_ds, second, stance, hip_offset_wf, weights, drop2)
+    return _pick(both, np.concatenate([cost1, cost2], 1), np.concatenate([ok1, ok2], 1),
+                 np.concatenate([drop1, drop2], 1))
 
 
-def _low_drop(keys: Array, k_ds: Array, candidates: Array, drop) -> Array:
-    """``(N, C)`` True where a candidate's needed drop is within tolerance of the least one."""
+def _drops(keys: Array, k_ds: Array, candidates: Array, drop) -> Array:
+    """``(N, C)`` lowering of the double-support key each candidate needs (zeros without ``drop``)."""
     if drop is None:
-        return np.ones(candidates.shape, dtype=bool)
+        return np.zeros(candidates.shape)
     n, c = candidates.shape
     trial = np.repeat(keys, c, axis=0)
     trial[np.arange(n * c), np.repeat(np.mod(k_ds, 8), c), 0] = candidates.ravel()
-    need = drop(trial, np.repeat(np.arange(n), c)).reshape(n, c)
-    return need <= need.min(axis=1, keepdims=True) + DROP_TOLERANCE
+    return drop(trial, np.repeat(np.arange(n), c)).reshape(n, c)
 
 
 def _ring(keys: Array, k: Array) -> Array:
     return keys[np.arange(keys.shape[0]), np.mod(k, 8)]
 
 
-def _pick(candidates: Array, cost: Array, ok: Array) -> Array:
-    any_ok = np.any(ok, axis=1, keepdims=True)
-    masked = np.where(ok | ~any_ok, cost, np.inf)
+def _pick(candidates: Array, cost: Array, ok: Array, drops: Array) -> Array:
+    """Cheapest among reachable candidates needing (nearly) the least drop; fall back in steps."""
+    low = drops <= drops.min(axis=1, keepdims=True) + DROP_TOLERANCE
+    best = ok & low
+    usable = np.where(np.any(best, axis=1, keepdims=True), best, low)
+    masked = np.where(usable, cost, np.inf)
     return candidates[np.arange(candidates.shape[0]), np.argmin(masked, axis=1)]

@@ -19,6 +19,7 @@ import numpy as np
 from engine.maths.bezier import y_at_x
 from gait_systems.canonical import CANONICAL_INDEX
 from gait_systems.kernels.clock import LEG_OFFSETS
+from gait_systems.kernels.curves import Y_TOL
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix, yaw_roll_pitch_matrix
 from gait_systems.kernels.legs import heel_off_foot
 from gait_systems.kernels.pelvis import key_time, pelvis_position
@@ -37,7 +38,7 @@ Ground = Callable[[Array, Array], Array]
 PLAN_WINDOW = (0.35, 0.55)
 """Leg phase times between which a walker plans its leg's next step (its own offset inside)."""
 
-REACH_MARGIN = 0.995
+REACH_MARGIN = 0.985
 """Share of thigh + shin the planned stance and landing legs may stretch to."""
 
 EASE_AT_LANDING = 0.85
@@ -49,10 +50,10 @@ SIDE = np.array([-1.0, 1.0])
 """Lateral sign of the left and right leg (left is -Z)."""
 
 
-def pelvis_angles(curves: Array, tau: Array) -> Array:
+def pelvis_angles(periodic: Array, tau: Array) -> Array:
     """Pelvic rotation, list, tilt ``(N, S, 3)`` from the periodic curves ``(N, >=3, 13, 2)``."""
     x = np.mod(tau, 1.0)
-    return np.moveaxis(y_at_x(curves[:, :3, None], x[:, None, :]), 1, -1)
+    return np.moveaxis(y_at_x(periodic[:, :3, None], x[:, None, :], tol=Y_TOL), 1, -1)
 
 
 def hip_offsets(angles: Array, hip_rel_ms: Array) -> Array:
@@ -71,6 +72,35 @@ def flat_foot(heel_wf: Array, yaw: Array, heel_off_ms: Array, toe_off_ms: Array,
     rot = yaw_pitch_matrix(yaw, pitch)
     ankle = heel_wf - apply(rot, heel_off_ms)
     return ankle, ankle + apply(rot, toe_off_ms), pitch
+
+
+FOOTHOLD_SHIFTS = np.array([0.0, -0.04, 0.04, -0.08, 0.08, -0.12, 0.12, -0.16])
+"""Forward shifts (m) of a foothold tried, in order of preference, when the foot would straddle an edge."""
+
+EDGE_STEP = 0.02
+"""Height variation under a foot (m) above which the foothold is moved off the edge."""
+
+
+def foothold_shift(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Array, ground: Ground) -> Array:
+    """Forward shift ``(N,)`` that keeps a planned foot off a terrain edge (ours, beyond the spec).
+
+    The ground is sampled at 8 points from a little behind the heel to 60 %
+    beyond the toe point
+    for each shift in :data:`FOOTHOLD_SHIFTS`; the first shift whose height
+    variation stays under :data:`EDGE_STEP` wins (no shift on smooth ground),
+    else the shift with the least variation. Stairs then get whole-foot treads.
+    """
+    along = np.linspace(-0.5, 1.6, 8)
+    dx = heel_to_toe_ms[:, 0] * np.cos(yaw) + heel_to_toe_ms[:, 2] * np.sin(yaw)
+    dz = -heel_to_toe_ms[:, 0] * np.sin(yaw) + heel_to_toe_ms[:, 2] * np.cos(yaw)
+    xs = heel_x[:, None, None] + FOOTHOLD_SHIFTS[None, :, None] + dx[:, None, None] * along
+    zs = np.broadcast_to(heel_z[:, None, None] + dz[:, None, None] * along, xs.shape)
+    n, k, m = xs.shape
+    heights = ground(xs.reshape(n, k * m), zs.reshape(n, k * m)).reshape(n, k, m)
+    spread = np.ptp(heights, axis=2)
+    ok = spread < EDGE_STEP
+    choice = np.where(np.any(ok, axis=1), np.argmax(ok, axis=1), np.argmin(spread, axis=1))
+    return FOOTHOLD_SHIFTS[choice]
 
 
 def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
@@ -101,11 +131,12 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
 
     # 1. Next foothold and its pelvis keys.
     hold_other = s["foothold_wf"][w, other]
-    new_x = hold_other[:, 0] + eff["step"]
     new_z = side * 0.5 * eff["width"]
+    yaw_new = -side * eff["fpa"]
+    nominal = s["foothold_nominal_x"][w, other] + eff["step"]
+    new_x = nominal + foothold_shift(nominal, new_z, yaw_new, toe_off - heel_off, ground)
     new_y = ground(new_x[:, None], new_z[:, None])[:, 0]
     hold_new = np.stack([new_x, new_y, new_z], axis=1)
-    yaw_new = -side * eff["fpa"]
     keys = s["keys"][w].copy()
     rows = np.arange(n)
     ms_other = keys[rows, np.mod(k_ds - 1, 8)]
@@ -185,6 +216,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                                     heel_off, toe_off, ground)
     s["keys"][w] = keys
     s["foothold_wf"][w, leg] = hold_new
+    s["foothold_nominal_x"][w, leg] = nominal
     s["foothold_yaw"][w, leg] = yaw_new
     s["swing_height"][w, leg] = height
     s["swing_height_raw"][w, leg] = raw
@@ -192,7 +224,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     s["plan_pending"][w, leg] = False
 
 
-def double_support_drop(keys: Array, k_ds: Array, curves: Array, hip_rel_landing: Array,
+def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landing: Array,
                         hip_rel_trailing: Array, land_ankle_wf: Array, push_ankle_wf: Array,
                         reach_landing: Array, reach_trailing: Array) -> Array:
     """How far ``(N,)`` double-support keys ``k_ds`` must come down so both legs reach.
@@ -205,7 +237,7 @@ def double_support_drop(keys: Array, k_ds: Array, curves: Array, hip_rel_landing
     Args:
         keys: ``(N, 8, 3)`` pelvis key rings.
         k_ds: ``(N,)`` double-support key numbers.
-        curves: ``(N, >=3, 13, 2)`` pelvis rotation curves.
+        periodic: ``(N, >=3, 13, 2)`` pelvis rotation curves.
         hip_rel_landing, hip_rel_trailing: ``(N, 3)`` rest hip offsets from the pelvis.
         land_ankle_wf, push_ankle_wf: ``(N, 3)`` ankle at heel strike / at toe off.
         reach_landing, reach_trailing: ``(N,)`` allowed hip-ankle distances.
@@ -213,8 +245,8 @@ def double_support_drop(keys: Array, k_ds: Array, curves: Array, hip_rel_landing
     tau_land = key_time(k_ds) - 0.06
     times = np.stack([tau_land, tau_land + 0.12], axis=1)
     hips_at = pelvis_position(times, keys[:, None]) + np.stack([
-        hip_offsets(pelvis_angles(curves, times[:, :1]), hip_rel_landing)[:, 0],
-        hip_offsets(pelvis_angles(curves, times[:, 1:]), hip_rel_trailing)[:, 0]], axis=1)
+        hip_offsets(pelvis_angles(periodic, times[:, :1]), hip_rel_landing)[:, 0],
+        hip_offsets(pelvis_angles(periodic, times[:, 1:]), hip_rel_trailing)[:, 0]], axis=1)
     excess = np.maximum(_excess(hips_at[:, 0], land_ankle_wf, reach_landing),
                         _excess(hips_at[:, 1], push_ankle_wf, reach_trailing))
     return np.maximum(excess, 0.0) / EASE_AT_LANDING

@@ -21,11 +21,21 @@ Ground = Callable[[Array, Array], Array]
 SAMPLES = 50
 """Samples of the simulated step (spec §8)."""
 
-ADAPT_PASSES = 4
+ADAPT_PASSES = 6
 """Raise passes: each raises the curve where the simulated step misses most."""
 
 LANDING_PITCH = 0.12
 """Foot pitch above the ground at heel strike on level ground, radians (heel first)."""
+
+SWING_REACH = 0.99
+"""Share of thigh + shin the simulated swing may stretch to (keeps the knee off its singular,
+fully straight pose, where small moves of the foot turn the knee fast)."""
+
+UPHILL_RAMP_END = 0.75
+"""Swing progress by which an uphill step's height difference is climbed."""
+
+MAX_LIFT = 0.15
+"""Largest raise of one pass, metres (a step over more than this needs several passes)."""
 
 CLEARANCE = 0.008
 """Least height of heel and toe above the terrain the adaptation leaves, metres."""
@@ -38,12 +48,16 @@ def build_swing_curves(start_heel_y: Array, ground_start_y: Array, ground_end_y:
     The height curve starts at the actual heel height above the starting
     foothold, gets the knee-lift bump at mid-swing, and has the terrain
     difference to the next foothold added as a ramp ``x * h`` (keeps shape,
-    ends and collinearity). The rotation curve goes from the push-off pitch to
+    ends and collinearity; uphill the ramp ends at :data:`UPHILL_RAMP_END`). The rotation curve goes from the push-off pitch to
     :data:`LANDING_PITCH`.
     """
     height = curves.heel_height_curve(np.maximum(start_heel_y - ground_start_y, 0.02))
     height = curves.raise_curve_at(height, np.full(height.shape[0], 0.5), knee_lift)
-    height[..., 1] += height[..., 0] * (ground_end_y - ground_start_y)[:, None]
+    rise = (ground_end_y - ground_start_y)[:, None]
+    # Uphill the ramp is complete by 75 % of the swing, so the heel comes down onto the new level
+    # from above instead of rising into it; downhill it is the spec's plain ramp x * h.
+    ramp = np.where(rise > 0, np.minimum(height[..., 0] / UPHILL_RAMP_END, 1.0), height[..., 0])
+    height[..., 1] += ramp * rise
     rotation = curves.swing_rotation_curve(start_pitch, np.full_like(start_pitch, LANDING_PITCH))
     return height, rotation
 
@@ -101,7 +115,7 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
     n, s = hip_wf.shape[:2]
     rep = {k: np.repeat(v, s, axis=0) for k, v in rows.items()}
     uu = np.tile(u, n)
-    reach = (thigh_len + shin_len)[:, None] * 0.999
+    reach = (thigh_len + shin_len)[:, None] * SWING_REACH
     height = rows["swing_height"].copy()
     for _ in range(ADAPT_PASSES):
         rep["swing_height"] = np.repeat(height, s, axis=0)
@@ -117,13 +131,15 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
         reach_lift = np.where(horiz2 < reach**2, np.maximum(-d[..., 1] - vertical_ok, 0.0), 0.0)
         g_heel = ground(heel[..., 0], heel[..., 2])
         g_toe = ground(toe[..., 0], toe[..., 2])
-        # The toes leave the ground at u = 0: the clearance asked for grows over the first tenth.
-        wanted = CLEARANCE * np.minimum(u / 0.1, 1.0)
+        # The toes leave the ground at u = 0 and the heel lands at u = 1: the clearance asked for
+        # grows over the first tenth of the swing and shrinks over the last.
+        wanted = CLEARANCE * np.clip(np.minimum(u, 1.0 - u) / 0.1, 0.0, 1.0)
         ground_lift = np.maximum(np.maximum(g_heel - heel[..., 1], g_toe - toe[..., 1]) + wanted, 0.0)
         lift = np.maximum(reach_lift, ground_lift)
-        lift[:, -3:] = 0.0  # the landing stays where it is planned
+        lift[:, -1:] = 0.0  # the landing stays where it is planned
+        lift[:, u < 0.04] = 0.0  # so does the push-off: the curve's pinned start cannot be raised
         worst = np.argmax(lift, axis=1)
-        amount = lift[np.arange(n), worst]
+        amount = np.minimum(lift[np.arange(n), worst], MAX_LIFT)
         if not np.any(amount > 1e-4):
             break
         height = curves.raise_curve_at(height, u[worst], amount)

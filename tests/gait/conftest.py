@@ -68,3 +68,15 @@ def adult_model() -> Model:
 def twisted_model() -> Model:
     """The same body with random rest orientations."""
     return canonical_model(random_rest=True)
+
+
+@pytest.fixture(scope="session")
+def adult_character() -> Model:
+    """The shipped adult character (assets/characters/adult.dae) when present, else the fixture body."""
+    try:
+        from assets import character_path
+        from engine.assets import load_model
+
+        return load_model(character_path("adult"))
+    except (ImportError, OSError, ValueError):
+        return canonical_model()
