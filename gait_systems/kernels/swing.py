@@ -48,8 +48,8 @@ def build_swing_curves(start_heel_y: Array, ground_start_y: Array, ground_end_y:
     The height curve starts at the actual heel height above the starting
     foothold, gets the knee-lift bump at mid-swing, and has the terrain
     difference to the next foothold added as a ramp ``x * h`` (keeps shape,
-    ends and collinearity; uphill the ramp ends at :data:`UPHILL_RAMP_END`). The rotation curve goes from the push-off pitch to
-    :data:`LANDING_PITCH`.
+    ends and collinearity; uphill the ramp ends at :data:`UPHILL_RAMP_END`).
+    The rotation curve goes from the push-off pitch to :data:`LANDING_PITCH`.
     """
     height = curves.heel_height_curve(np.maximum(start_heel_y - ground_start_y, 0.02))
     height = curves.raise_curve_at(height, np.full(height.shape[0], 0.5), knee_lift)

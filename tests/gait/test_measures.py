@@ -84,7 +84,8 @@ def walk(adult_character):
     labels = []
     for k, lane in enumerate(LANES):
         for j, name in enumerate(gs.presets):
-            gs.spawn_walker(adult_character, gs.presets[name], position=(0.0, k * LANE_WIDTH + 0.35 * j + 0.3))
+            z = k * LANE_WIDTH + 0.35 * j + 0.3
+            gs.spawn_walker(adult_character, gs.presets[name], position=(0.0, z))
             labels.append((lane, name))
     for j, speed in enumerate((0.7, 1.3, 1.6)):
         gs.spawn_walker(adult_character, gs.GaitParams.for_speed(speed), position=(0.0, 2.2 + 0.25 * j))
@@ -133,7 +134,8 @@ def test_swing_feet_on_stairs_and_rough_ground_stay_near_the_surface(walk, lane)
     height, swing = metrics.clearance(walk.rec, walk.terrain)
     h = height[:, _rows(walk, lane)][swing[:, _rows(walk, lane)]]
     assert h.min() > -bound, f"{lane}: swing foot {h.min() * 1000:.1f} mm below ground"
-    assert np.mean(h < -SWING_TOLERANCE) < 0.01, f"{lane}: swing below ground in {np.mean(h < 0):.2%} of frames"
+    share = np.mean(h < -SWING_TOLERANCE)
+    assert share < 0.01, f"{lane}: swing below ground in {share:.2%} of frames"
 
 
 def test_stance_and_double_support_shares_at_normal_speed(walk) -> None:
