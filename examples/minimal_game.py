@@ -37,14 +37,13 @@ for i in range(4):
 
 # 3. Drawing only reads the poses the systems wrote.
 renderer = SceneRenderer()
-renderer.set_terrain(terrain, x_range=(-10.0, 40.0), z_range=(-6.0, 6.0), spacing=(0.1, 1.0))
-camera = OrbitCamera(yaw=0.8, pitch=0.25, distance=7.0)
+renderer.set_terrain(terrain, x_range=(-10.0, 40.0), z_range=(-8.0, 8.0), spacing=(0.1, 1.0))
+camera = OrbitCamera(yaw=0.8, pitch=0.25, distance=8.0)
 
 
 def draw() -> None:
-    poses = gait_systems.walker_poses()
-    hips = poses[0].joint_ws[0, 0, :3, 3]
-    camera.target = hips + (0.0, -0.1, 0.0)
+    poses = gait_systems.walker_poses()  # one batch per model: entities and joint matrices
+    camera.target = poses[0].joint_ws[:, 0, :3, 3].mean(axis=0)  # look at the group's hips
     renderer.draw(poses, camera, *window.get_framebuffer_size())
 
 
