@@ -16,6 +16,7 @@ from assets.character_spec import ADULT, CHARACTERS, CHILD, TALL, CharacterSpec
 from assets.envelope_weights import Envelope, envelope_weights, smootherstep_falloff
 from assets.generate_characters import body_parts, build_character
 from assets.generate_characters import main as generate_main
+from assets.skinning_quality import bend, deformation, segment_distance
 from engine.assets import load_model
 from engine.assets.model import Model
 from engine.maths.transforms import rotation_x, rotation_z
@@ -54,18 +55,6 @@ def character(request) -> tuple[CharacterSpec, Model]:
 def _dominant(model: Model) -> np.ndarray:
     mesh = model.meshes[0]
     return mesh.joints[np.arange(mesh.vertex_count), np.argmax(mesh.weights, axis=1)]
-
-
-def _segment_distance(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    ab = b - a
-    t = np.clip((points - a) @ ab / (ab @ ab), 0.0, 1.0)
-    return np.linalg.norm(points - (a + t[:, None] * ab), axis=1)
-
-
-def _nearest_bone_distance(points: np.ndarray, joint_globals: np.ndarray, parents: np.ndarray) -> np.ndarray:
-    """Distance ``(N,)`` to the nearest parent-child joint segment."""
-    g = joint_globals[:, :3, 3]
-    return np.min([_segment_distance(points, g[p], g[j]) for j, p in enumerate(parents) if p >= 0], axis=0)
 
 
 def test_every_name_has_a_spec_and_a_file():
@@ -225,7 +214,7 @@ def test_no_vertex_is_pulled_by_a_far_joint(character):
     bone = np.full((mesh.vertex_count, skel.joint_count), np.inf)
     for j in range(skel.joint_count):  # a joint's bone: to each child; a leaf continues its parent's line
         ends = [g[k] for k in skel.children(j)] or [2.0 * g[j] - g[skel.parents[j]]]
-        bone[:, j] = np.min([_segment_distance(pos, g[j], e) for e in ends], axis=0)
+        bone[:, j] = np.min([segment_distance(pos, g[j], e) for e in ends], axis=0)
     reach = np.where(used, np.take_along_axis(bone, mesh.joints.astype(int), axis=1), 0.0)
     assert reach.max() <= INFLUENCE_REACH * spec.height
     tree = _tree_distances()
@@ -234,33 +223,14 @@ def test_no_vertex_is_pulled_by_a_far_joint(character):
     assert spread <= INFLUENCE_SPREAD
 
 
-def _bend(model: Model, joint: str, rotation: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Rest and posed vertices ``(N, 3)`` and the skinning palette with ``joint`` turned by ``rotation``."""
-    skel, mesh = model.skeleton, model.meshes[0]
-    local = skel.rest_local.copy()
-    j = skel.index(joint)
-    local[j] = local[j] @ rotation
-    palette = skinning_palette(skel.forward_kinematics(local), skel.inverse_bind)
-    rest = mesh.positions.astype(float)
-    return rest, skin_vertices(rest, mesh.joints, mesh.weights, palette), palette
-
-
 def _assert_no_flips_or_collapse(model: Model, rest: np.ndarray, bent: np.ndarray, palette: np.ndarray
-                                 ) -> None:
-    """Flip criterion: a triangle flips when its bent normal points away (dot <= 0) from its rest normal
-    turned by the rotation of its dominant bone (the joint with the largest summed weight on its corners).
-    Collapse / tearing: its area leaves :data:`AREA_RANGE` times the rest area."""
-    mesh = model.meshes[0]
-    tri0, tri1 = rest[mesh.indices], bent[mesh.indices]
-    n0 = np.cross(tri0[:, 1] - tri0[:, 0], tri0[:, 2] - tri0[:, 0])
-    n1 = np.cross(tri1[:, 1] - tri1[:, 0], tri1[:, 2] - tri1[:, 0])
-    per_joint = np.zeros((mesh.vertex_count, model.skeleton.joint_count))
-    np.add.at(per_joint, (np.arange(mesh.vertex_count)[:, None], mesh.joints.astype(int)), mesh.weights)
-    dominant = np.argmax(per_joint[mesh.indices].sum(axis=1), axis=1)
-    expected = np.einsum("tij,tj->ti", palette[dominant, :3, :3], n0)
-    assert np.all(np.einsum("ti,ti->t", expected, n1) > 0.0), "triangle flipped"
-    area = np.linalg.norm(n1, axis=1) / np.linalg.norm(n0, axis=1)
-    assert AREA_RANGE[0] <= area.min() and area.max() <= AREA_RANGE[1]
+                                 ) -> dict[str, float]:
+    """No triangle turns 90 degrees or more from its rest normal carried by its dominant bone (the flip
+    criterion of :mod:`assets.skinning_quality`), and none leaves :data:`AREA_RANGE` times its rest area."""
+    figures = deformation(model, rest, bent, palette)
+    assert figures["worst_turn_deg"] < 90.0, "triangle flipped"
+    assert AREA_RANGE[0] <= figures["area_min"] and figures["area_max"] <= AREA_RANGE[1], figures
+    return figures
 
 
 @pytest.mark.parametrize(("joint", "angle"), [
@@ -270,14 +240,11 @@ def test_bending_a_knee_elbow_ankle_or_toe_deforms_cleanly(character, joint, ang
     """Knees bend back (-Z rotation) and elbows forward 90 degrees; ankles 30 / -35 degrees, the toe 35."""
     spec, model = character
     skel, mesh = model.skeleton, model.meshes[0]
-    rest, bent, palette = _bend(model, joint, rotation_z(angle))
+    rest, bent, palette = bend(model, joint, rotation_z(angle))
     head = mesh.joints[:, 0] == skel.index("head")
     assert np.abs(bent[head] - rest[head]).max() < 1e-6 * spec.height  # the bend is local
-    _assert_no_flips_or_collapse(model, rest, bent, palette)
-    posed = palette @ np.linalg.inv(skel.inverse_bind)
-    moved_away = (_nearest_bone_distance(bent, posed, skel.parents)
-                  - _nearest_bone_distance(rest, skel.rest_global(), skel.parents))
-    assert moved_away.max() <= PULL_BOUND * spec.height
+    figures = _assert_no_flips_or_collapse(model, rest, bent, palette)
+    assert figures["pull_m"] <= PULL_BOUND * spec.height
     assert np.abs(bent - rest).max() > 0.01 * spec.height  # the part really moved
 
 
@@ -290,7 +257,7 @@ def test_hips_shoulders_and_spine_bend_without_flips(character, joint, rotation)
     """The same criteria at the ball joints (there the nearest bone changes as the limb swings past the
     trunk, so the distance-to-bone bound does not apply)."""
     _, model = character
-    _assert_no_flips_or_collapse(model, *_bend(model, joint, rotation))
+    _assert_no_flips_or_collapse(model, *bend(model, joint, rotation))
 
 
 def test_regenerating_gives_the_committed_files_byte_for_byte(tmp_path):
