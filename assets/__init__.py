@@ -2,7 +2,8 @@
 
 The characters (``assets/characters/<name>.dae`` + ``<name>_D.png``) are made
 by :mod:`assets.generate_characters` (``python -m assets.generate_characters``
-rewrites them byte for byte); :mod:`assets.preview_characters` draws them.
+rewrites them byte for byte); :mod:`assets.preview_characters` draws them and
+:mod:`assets.skinning_quality` prints how cleanly they bend.
 """
 
 from __future__ import annotations
