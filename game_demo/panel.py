@@ -26,6 +26,7 @@ class PanelInputs:
     """Text fields and pending choices the panel keeps between frames."""
 
     model_path: str = ""
+    preset_path: str = "my_walk.json"
     seed: int = 1
     roughness: float = 0.5
     spawn_request: bool = False
@@ -68,7 +69,7 @@ def draw_panel(state: actions.DemoState, clock: FixedStepClock, timer: Processor
     _view_section(state, on_camera)
     _model_section(state, inputs)
     _terrain_section(state, inputs)
-    _preset_section(state)
+    _preset_section(state, inputs)
     _parameter_sections(state)
     _plot_section(state)
     if state.message:
@@ -146,7 +147,7 @@ def _terrain_section(state: actions.DemoState, inputs: PanelInputs) -> None:
         actions.switch_terrain(state, kind, inputs.seed, inputs.roughness)
 
 
-def _preset_section(state: actions.DemoState) -> None:
+def _preset_section(state: actions.DemoState, inputs: PanelInputs) -> None:
     if not imgui.collapsing_header("Presets"):
         return
     for i, name in enumerate(sorted(actions.presets())):
@@ -154,6 +155,12 @@ def _preset_section(state: actions.DemoState) -> None:
             imgui.same_line()
         if imgui.button(name, (110, 0)):
             actions.apply_preset(state, name)
+    _, inputs.preset_path = imgui.input_text("Preset file", inputs.preset_path)
+    if imgui.button("Save shown parameters"):
+        actions.save_preset_file(state, inputs.preset_path)
+    imgui.same_line()
+    if imgui.button("Load into edited walkers"):
+        actions.load_preset_file(state, inputs.preset_path)
 
 
 def _parameter_sections(state: actions.DemoState) -> None:

@@ -24,6 +24,7 @@ from engine.terrain.profile import HeightProfile
 from gait_systems import GaitParams
 from gait_systems.canonical import CANONICAL_JOINTS
 from gait_systems.rig_mapping import map_humanoid_joints
+from game_demo.preset_files import PresetFileError, load_preset, save_preset
 from game_demo.terrains import COURSE_X, COURSE_Z, make_terrain
 
 Array = np.ndarray
@@ -294,6 +295,31 @@ def apply_preset(state: DemoState, name: str) -> None:
         gait_systems.set_params(entity, table[name])
         state.params[entity] = table[name]
         state.preset[entity] = name
+
+
+def save_preset_file(state: DemoState, path: str) -> bool:
+    """Save the parameters the sliders show to a preset file; on failure the error goes to ``message``."""
+    try:
+        save_preset(path, shown_params(state))
+    except PresetFileError as exc:
+        state.message = str(exc)
+        return False
+    state.message = f"saved {path}"
+    return True
+
+
+def load_preset_file(state: DemoState, path: str) -> bool:
+    """Give the edited walkers the parameters of a preset file; on failure the error goes to ``message``."""
+    try:
+        params = load_preset(path)
+    except PresetFileError as exc:
+        state.message = str(exc)
+        return False
+    for entity in edited_walkers(state):
+        gait_systems.set_params(entity, params)
+        state.params[entity] = params
+    state.message = f"loaded {path}"
+    return True
 
 
 def _respawn_all(state: DemoState) -> None:
