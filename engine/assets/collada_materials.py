@@ -57,7 +57,7 @@ class MaterialTable:
     def _read(self, material: Element) -> Material:
         doc = self._doc
         name = material.get("name") or material.get("id") or "material"
-        color = (0.8, 0.8, 0.8, 1.0)
+        color: tuple[float, float, float, float] | None = None
         path = data = None
         inst = doc.child(material, "instance_effect")
         if inst is None:
@@ -90,6 +90,8 @@ class MaterialTable:
                 path, data = self._source.find_image(f"{stem}_D.png", describe(material))
                 if path is not None or data is not None:
                     break
+        if color is None:  # a textured slot has no colour: the texture is the colour, unscaled
+            color = (0.8, 0.8, 0.8, 1.0) if path is None and data is None else (1.0, 1.0, 1.0, 1.0)
         if data is not None:
             return Material(name, color, None, data)
         return Material(name, color, path)
