@@ -192,14 +192,21 @@ def new_state(model_name: str, terrain_kind: str = "flat", seed: int = 1, roughn
     return state
 
 
+def crowd_position(i: int, count: int) -> tuple[float, float]:
+    """World ``(x, z)`` of walker ``i`` of ``count``: rows of up to 7 across the course, staggered.
+
+    The first walker (the one selected) is nearest the side camera (+z).
+    """
+    across = max(1, min(count, 7))
+    row, col = divmod(i, across)
+    return START_X - 1.8 * row + 0.45 * (col % 2), (0.5 * (across - 1) - col) * 1.3
+
+
 def spawn_crowd(state: DemoState, count: int) -> None:
     """Spawn ``count`` walkers in rows across the course, cycling through the presets."""
     names = sorted(presets())
-    across = max(1, min(count, 7))
     for i in range(count):
-        row, col = divmod(i, across)
-        z = (0.5 * (across - 1) - col) * 1.3  # the first (selected) walker nearest the side camera
-        x = START_X - 1.8 * row + 0.45 * (col % 2)
+        x, z = crowd_position(i, count)
         if spawn_at(state, x, z, preset_name=names[(i + 1) % len(names)] if i else "normal") is None:
             return
     if state.walkers and state.selected is None:
@@ -291,10 +298,16 @@ def apply_preset(state: DemoState, name: str) -> None:
     table = presets()
     if name not in table:
         raise DemoError(f"no preset {name!r}; presets are {sorted(table)}")
+    _give_params(state, table[name], name)
+
+
+def _give_params(state: DemoState, params: GaitParams, preset_name: str | None = None) -> None:
+    """Set ``params`` on every edited walker (and the preset its speed slider derives from)."""
     for entity in edited_walkers(state):
-        gait_systems.set_params(entity, table[name])
-        state.params[entity] = table[name]
-        state.preset[entity] = name
+        gait_systems.set_params(entity, params)
+        state.params[entity] = params
+        if preset_name is not None:
+            state.preset[entity] = preset_name
 
 
 def save_preset_file(state: DemoState, path: str) -> bool:
@@ -315,9 +328,7 @@ def load_preset_file(state: DemoState, path: str) -> bool:
     except PresetFileError as exc:
         state.message = str(exc)
         return False
-    for entity in edited_walkers(state):
-        gait_systems.set_params(entity, params)
-        state.params[entity] = params
+    _give_params(state, params)
     state.message = f"loaded {path}"
     return True
 
@@ -328,11 +339,8 @@ def _respawn_all(state: DemoState) -> None:
     for entity in list(state.walkers):
         despawn(state, entity)
     state.plots.clear()
-    across = max(1, min(len(old), 7))
     for i, (params, preset_name) in enumerate(old):
-        row, col = divmod(i, across)
-        spawn_at(state, START_X - 1.8 * row, (0.5 * (across - 1) - col) * 1.3, preset_name=preset_name,
-                 params=params)
+        spawn_at(state, *crowd_position(i, len(old)), preset_name=preset_name, params=params)
     if state.walkers:
         select_walker(state, state.walkers[0])
 
