@@ -179,15 +179,26 @@ def _catmull_rom(t: Array) -> tuple[Array, Array]:
 
 
 def _bicubic(padded: Array, i: Array, j: Array, tu: Array, tv: Array) -> tuple[Array, Array, Array]:
-    """Bicubic Catmull-Rom height and derivatives per cell unit on the once-padded grid."""
-    taps = np.arange(4)
-    patch = padded[(i[..., None, None] + taps[:, None]), (j[..., None, None] + taps[None, :])]
+    """Bicubic Catmull-Rom height and derivatives per cell unit on the once-padded grid.
+
+    Gathers the 4 x 4 nodes one at a time (16 arrays of shape ``S``) rather than as one
+    ``(S, 4, 4)`` patch, so a million-point query needs no 128 MB temporary.
+    """
     wu, dwu = _catmull_rom(tu)
     wv, dwv = _catmull_rom(tv)
-    along_x = np.einsum("...ab,...b->...a", patch, wu)  # (S, 4): each row interpolated along x
-    h = np.einsum("...a,...a->...", wv, along_x)
-    du = np.einsum("...a,...ab,...b->...", wv, patch, dwu)
-    dv = np.einsum("...a,...a->...", dwv, along_x)
+    h = np.zeros(np.shape(tu))
+    du = np.zeros_like(h)
+    dv = np.zeros_like(h)
+    for r in range(4):
+        row = np.zeros_like(h)
+        row_du = np.zeros_like(h)
+        for c in range(4):
+            node = padded[i + r, j + c]
+            row += wu[..., c] * node
+            row_du += dwu[..., c] * node
+        h += wv[..., r] * row
+        du += wv[..., r] * row_du
+        dv += dwv[..., r] * row
     return h, du, dv
 
 
