@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import gc
 import signal
+import subprocess
+import sys
 import time
 import tracemalloc
 from collections.abc import Iterator
@@ -106,6 +108,43 @@ def run_loader(path: Path) -> LoadOutcome:
     finally:
         tracemalloc.stop()
     return LoadOutcome(model, error, seconds, peak)
+
+
+_RSS_PROBE = """
+import sys
+from engine.assets import load_model
+
+
+def high_water_kib():
+    with open("/proc/self/status") as status:
+        return next(int(line.split()[1]) for line in status if line.startswith("VmHWM:"))
+
+
+before = high_water_kib()
+try:
+    load_model(sys.argv[1])
+except Exception:
+    pass
+print(high_water_kib() - before)
+"""
+
+
+def resident_peak_growth(path: Path) -> int:
+    """Growth in bytes of a fresh process's peak resident memory (``VmHWM``) while it loads ``path``.
+
+    Unlike :mod:`tracemalloc` this sees every allocation, libxml2's and zlib's included.
+    Linux only; ``VmHWM`` rather than ``ru_maxrss``, which a child inherits from its parent.
+    """
+    repo = Path(__file__).resolve().parents[2]
+    run = subprocess.run(
+        [sys.executable, "-c", _RSS_PROBE, str(path)],
+        cwd=repo,
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=True,
+    )
+    return int(run.stdout.split()[-1]) * 1024
 
 
 def limit_problems(outcome: LoadOutcome) -> list[str]:
