@@ -54,7 +54,7 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
     # parameters (raw GaitParams fields) and smoothed scalars
     "params": ((len(PARAM_NAMES),), F8), "lean": ((), F8), "spread": ((), F8), "elbow_min": ((), F8),
     # clock
-    "tau": ((), F8), "t": ((2,), F8), "phase": ((2,), I8),
+    "tau": ((), F8), "t": ((2,), F8), "phase": ((2,), I8), "cycle_s": ((), F8),
     # legs
     "heel_anchor_wf": ((2, 3), F8), "ankle_anchor_wf": ((2, 3), F8), "toe_anchor_wf": ((2, 3), F8),
     "land_rel": ((2,), F8), "anchor_pitch": ((2,), F8), "ho_stride": ((2,), F8),

@@ -26,6 +26,9 @@ if TYPE_CHECKING:
 
 Array = np.ndarray
 
+CYCLE_RATE = 0.4
+"""Largest change of the cycle duration per second of walking (s/s)."""
+
 PARAM_RATE = np.radians(40.0)
 """Largest change per second of the directly used angles (lean, spread, elbow), rad/s."""
 
@@ -49,7 +52,8 @@ class GaitStage(esper.Processor):
 
 
 class GaitClockProcessor(GaitStage):
-    """Advances time. Reads ``params``, ``time_scale``; writes ``tau``, ``t``, ``phase`` and the
+    """Advances time. Reads ``params``, ``time_scale``; writes ``cycle_s`` (moving toward the cycle
+    duration at :data:`CYCLE_RATE`, so a new tempo does not jerk), ``tau``, ``t``, ``phase`` and the
     crossing masks the legs use; validates ``dt`` and runs extra sub-steps."""
 
     def process(self, dt: float) -> None:
@@ -72,7 +76,9 @@ class GaitClockProcessor(GaitStage):
     def step(self) -> None:
         """Advance every walker's cycle time by ``sub_dt / cycle_duration``."""
         p = self.pool
-        cycle = p.view("params")[:, self.gait.param_col["cycle_duration"]] * p.view("time_scale")
+        wanted = p.view("params")[:, self.gait.param_col["cycle_duration"]] * p.view("time_scale")
+        cycle = p.view("cycle_s")
+        cycle += np.clip(wanted - cycle, -CYCLE_RATE * p.sub_dt, CYCLE_RATE * p.sub_dt)
         self.gait.tau_old = p.view("tau").copy()
         tau_new, _, t_new, phase_new, crossed = clock.advance_phase(p.view("tau"), p.sub_dt / cycle)
         p.view("tau")[:] = tau_new

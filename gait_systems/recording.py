@@ -83,8 +83,7 @@ def record_walk(frames: int, dt: float = 1.0 / 60.0, on_frame=None) -> Recording
                           ("pelvis", "pelvis_wf"), ("angles", "pelvis_angles")):
             keep[key].append(pool.view(name).copy())
     eff = gait.effective_params(np.arange(w))
-    col = gait.param_col
-    cycle = pool.view("params")[:, col["cycle_duration"]] * pool.view("time_scale")
+    cycle = pool.view("cycle_s")
     return Recording(
         dt=dt, entities=pool.view("entity").copy(),
         joints_ws=np.array(keep["joints"]), rot_ws=np.array(keep["rot"]),

@@ -186,6 +186,7 @@ class GaitWorld:
         scale = rig.leg_length / REFERENCE_LEG_LENGTH
         a["len_scale"][slot] = scale
         a["time_scale"][slot] = math.sqrt(scale)
+        a["cycle_s"][slot] = params.cycle_duration * math.sqrt(scale)
         hips = rig.rest_pos_ms[CJ["hips"]]
         a["hips_height"][slot] = hips[1] - rig.sole_y
         for name, value in (("thigh_len", rig.thigh_len), ("shin_len", rig.shin_len),

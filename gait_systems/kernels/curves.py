@@ -154,7 +154,7 @@ def heel_height_curve(start_height: Array) -> Array:
     multiplied by ``start_height / 0.2``.
     """
     c = np.asarray(start_height, dtype=float) / SWING_HEEL_REFERENCE
-    base = np.array([1.0, 1.12, 1.22, 1.22, 1.22, 0.9, 0.55, 0.107, 0.0, 0.0])
+    base = np.array([1.0, 1.12, 1.22, 1.22, 1.22, 0.9, 0.55, 0.55 - 0.35 / 0.11 * 0.37 / 3, 0.0, 0.0])
     xs = np.array([0.0, 0.1, 0.2, 0.3, 0.41, 0.52, 0.63, 0.63 + 0.37 / 3, 1.0 - 0.37 / 3, 1.0])
     ys = c[..., None] * SWING_HEEL_REFERENCE * base
     return np.stack([np.broadcast_to(xs, ys.shape), ys], axis=-1)

@@ -103,9 +103,21 @@ def periodic_x(tau: Array, offsets: Array) -> Array:
 
 
 def advance_periodic_curves(current: Array, target: Array, x_old: Array, x_new: Array) -> None:
-    """Swap in the target curves of walkers whose curve cycle wrapped (in place on ``current``)."""
+    """Start a new cycle of every curve that wrapped (in place on ``current`` ``(W, C, 13, 2)``).
+
+    The new cycle is the target curve, except that its first point and handle
+    continue the cycle just finished (spec §6 across the wrap: the segment
+    after the last one is the next cycle's first); from the next wrap on the
+    curve is the target's own, whose ends meet.
+    """
     wrapped = x_new < x_old
-    current[wrapped] = target[wrapped]
+    if not np.any(wrapped):
+        return
+    old = current[wrapped]
+    new = target[wrapped].copy()
+    new[..., 0, 1] = old[..., -1, 1]
+    new[..., 1, 1] = old[..., -1, 1] + (old[..., -1, 1] - old[..., -2, 1])
+    current[wrapped] = new
 
 
 def blend_parameter_change(current: Array, changed: Array, x_now: Array) -> Array:
