@@ -199,8 +199,6 @@ class DemoApp:
     def run(self) -> None:
         """Play interactively, or for ``options.frames`` frames saving the screenshot / frames asked for."""
         o = self.options
-        if o.record:
-            os.makedirs(o.record, exist_ok=True)
 
         def after_frame(frame: int) -> None:
             if o.record:

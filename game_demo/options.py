@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 from dataclasses import dataclass
 
 from engine.render.modes import DISPLAY_MODES
@@ -61,7 +62,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def parse_options(argv: list[str] | None) -> DemoOptions:
-    """Parse and check ``argv`` (without the program name).
+    """Parse and check ``argv`` (without the program name); makes the ``--record`` folder.
 
     Raises:
         OptionError: an unknown option or a value out of range.
@@ -83,5 +84,12 @@ def parse_options(argv: list[str] | None) -> DemoOptions:
         raise OptionError(f"--size must be between 64x64 and 8192x8192, got {a.size!r}")
     if a.screenshot and not a.screenshot.lower().endswith(".png"):
         raise OptionError(f"--screenshot must name a .png file, got {a.screenshot!r}")
+    if a.screenshot and not os.path.isdir(os.path.dirname(os.path.abspath(a.screenshot))):
+        raise OptionError(f"--screenshot {a.screenshot!r}: its folder does not exist")
+    if a.record:
+        try:
+            os.makedirs(a.record, exist_ok=True)
+        except OSError as exc:
+            raise OptionError(f"--record {a.record!r}: cannot make the folder ({exc.strerror})") from None
     return DemoOptions(a.frames, a.screenshot, a.record, a.walkers, a.terrain, a.seed, a.roughness, a.model,
                        a.display, a.skinning, a.camera, width, height, not a.no_panel, a.stats)

@@ -39,6 +39,7 @@ def run_demo_cli(*args: str) -> subprocess.CompletedProcess:
     (["--display", "wireframe"], "wireframe"),
     (["--frames", "0"], "--frames"),
     (["--screenshot", "out.png"], "--frames"),
+    (["--frames", "1", "--screenshot", "/no/such/dir/shot.png"], "folder does not exist"),
 ])
 def test_bad_input_exits_non_zero_with_one_line(args, fragment):
     result = run_demo_cli(*args)
