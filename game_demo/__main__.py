@@ -28,9 +28,17 @@ def main(argv: list[str] | None = None) -> int:
         print(f"pyglet-gait-demo: error: {exc}", file=sys.stderr)
         return 2
     state.display, state.skinning, state.camera_mode = options.display, options.skinning, options.camera
-    from game_demo.app import DemoApp
-
-    DemoApp(options, state).run()
+    try:
+        from game_demo.app import DemoApp  # importing pyglet.window opens pyglet's hidden shadow window
+    except Exception as exc:  # pyglet raises platform-specific types (xlib, EGL, WGL, Cocoa)
+        print(f"pyglet-gait-demo: error: cannot open an OpenGL window: {exc}", file=sys.stderr)
+        return 1
+    try:
+        app = DemoApp(options, state)
+    except DemoError as exc:
+        print(f"pyglet-gait-demo: error: {exc}", file=sys.stderr)
+        return 1
+    app.run()
     return 0
 
 

@@ -27,15 +27,26 @@ FOLLOW_BLEND = 0.08
 """Fraction of the way the camera target moves toward the followed walker per frame."""
 
 
+def open_window(options: DemoOptions) -> pyglet.window.Window:
+    """The demo's window (hidden for a fixed number of frames).
+
+    Raises:
+        DemoError: no OpenGL 3.3 context could be made (no display and no EGL, or an old driver).
+    """
+    try:
+        return pyglet.window.Window(options.width, options.height, caption="pyglet-gait demo",
+                                    resizable=options.frames is None, visible=options.frames is None)
+    except Exception as exc:  # pyglet raises platform-specific types (xlib, EGL, WGL, Cocoa)
+        raise actions.DemoError(f"cannot open an OpenGL 3.3 window: {exc}") from None
+
+
 class DemoApp:
     """Owns the window, renderer, GUI and state; :meth:`run` plays it."""
 
     def __init__(self, options: DemoOptions, state: actions.DemoState):
         self.options = options
         self.state = state
-        self.window = pyglet.window.Window(options.width, options.height, caption="pyglet-gait demo",
-                                           resizable=options.frames is None,
-                                           visible=options.frames is None)
+        self.window = open_window(options)
         self.renderer = SceneRenderer()
         self.renderer.set_terrain(state.terrain, **actions.terrain_mesh_args(state))
         self._terrain_shown = state.terrain

@@ -201,3 +201,13 @@ def test_record_writes_every_frame(tmp_path):
     assert result.returncode == 0, result.stderr
     assert sorted(p.name for p in (tmp_path / "frames").iterdir()) == [
         "frame_00000.png", "frame_00001.png", "frame_00002.png"]
+
+
+def test_no_usable_display_is_one_line():
+    env = {k: v for k, v in os.environ.items() if k not in ("PYGLET_HEADLESS", "PYOPENGL_PLATFORM")}
+    env["DISPLAY"] = ":987"  # no X server there: pyglet's shadow window cannot open
+    result = subprocess.run([sys.executable, "-m", "game_demo", "--frames", "1", "--walkers", "1"], cwd=REPO,
+                            env=env, capture_output=True, text=True, timeout=60)
+    assert result.returncode != 0
+    assert result.stderr.strip().splitlines() == [result.stderr.strip()]
+    assert "OpenGL window" in result.stderr and "Traceback" not in result.stderr
