@@ -177,7 +177,7 @@ class SceneRenderer:
         if display in ("skeleton", "both"):
             if display == "both":
                 gl.glClear(gl.GL_DEPTH_BUFFER_BIT)
-            self._draw_bones(batches, vp, eye, light)
+            self._draw_bones(batches, highlight, vp, eye, light)
         gl.glUseProgram(0)
 
     def _draw_skins(self, batches: Sequence[PosedInstances], highlight: list[int], vp: tuple[float, ...],
@@ -192,7 +192,7 @@ class SceneRenderer:
         prog.use()
         set_uniforms(prog, u_view_proj=vp, u_light_dir=light, u_eye_ws=eye, u_palette=0, u_texture=1,
                      u_palette_width=self._palette.width, u_texels_per_joint=TEXELS_PER_JOINT[skinning],
-                     u_skinning=int(skinning == "dqs"))
+                     u_skinning=int(skinning == "dqs"), u_highlight_color=(1.0, 0.75, 0.2))
         for batch, gpu, offset, tint in zip(batches, gpus, offsets, highlight, strict=True):
             if not len(batch.joint_ws):
                 continue
@@ -208,13 +208,14 @@ class SceneRenderer:
                 self.draw_calls += 1
         gl.glActiveTexture(gl.GL_TEXTURE0)
 
-    def _draw_bones(self, batches: Sequence[PosedInstances], vp: tuple[float, ...], eye: tuple[float, ...],
-                    light: tuple[float, ...]) -> None:
+    def _draw_bones(self, batches: Sequence[PosedInstances], highlight: list[int], vp: tuple[float, ...],
+                    eye: tuple[float, ...], light: tuple[float, ...]) -> None:
         prog = self._bone
         prog.use()
         set_uniforms(prog, u_view_proj=vp, u_light_dir=light, u_eye_ws=eye, u_color=(0.95, 0.85, 0.35, 1.0),
-                     u_has_texture=0, u_highlight=-1)
-        for batch in batches:
+                     u_has_texture=0, u_highlight_color=(0.2, 0.55, 1.0))
+        for batch, tint in zip(batches, highlight, strict=True):
+            set_uniforms(prog, u_joint_count=batch.model.skeleton.joint_count, u_highlight=tint)
             self.model_gpu(batch.model)
             offsets = self._bone_offsets[id(batch.model)]
             bones_ws = np.asarray(batch.joint_ws, dtype=np.float32) @ offsets

@@ -10,6 +10,7 @@ uniform vec4 u_color;
 uniform sampler2D u_texture;
 uniform int u_has_texture;
 uniform int u_highlight;       // instance drawn tinted (the selected walker), -1 for none
+uniform vec3 u_highlight_color;
 
 out vec4 frag_color;
 
@@ -27,7 +28,7 @@ void main() {
     float specular = diffuse > 0.0 ? pow(max(dot(reflect(-u_light_dir, n), v), 0.0), 24.0) : 0.0;
     vec3 colour = base.rgb * (0.35 + 0.65 * diffuse) + 0.15 * specular;
     if (v_instance == u_highlight) {
-        colour = mix(colour, vec3(1.0, 0.75, 0.2), 0.35);
+        colour = mix(colour, u_highlight_color, 0.45);
     }
     frag_color = vec4(colour, 1.0);
 }
