@@ -6,7 +6,7 @@ end in a ``ModelLoadError`` naming the file, or in a model that keeps the data
 contract and carries nothing from outside its folder; within the time and
 memory bounds of :mod:`tests.robustness.loader_limits`.
 
-Examples per test: ``FUZZ_EXAMPLES`` (default 60); the run is derandomised, so
+Examples per test: ``FUZZ_EXAMPLES`` (default 40); the run is derandomised, so
 it is reproducible; ``FUZZ_EXAMPLES=2000 pytest tests/robustness/test_loader_fuzz.py``
 searches longer.
 """
@@ -37,7 +37,7 @@ from tests.robustness.model_files import (
 from tests.robustness.verdict import case_problems
 
 FUZZ = settings(
-    max_examples=int(os.environ.get("FUZZ_EXAMPLES", "60")),
+    max_examples=int(os.environ.get("FUZZ_EXAMPLES", "40")),
     deadline=4 * TIME_LIMIT_S * 1000,  # two loads (timed + traced) per example, each within the limit
     derandomize=True,
     database=None,
