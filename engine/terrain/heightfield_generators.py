@@ -8,7 +8,16 @@ Directions are headings (radians about +Y, engine convention: 0 walks toward
 
 :class:`TerrainCourse` pastes features (any :class:`~engine.terrain.base.Terrain`)
 onto a base terrain inside rectangles, so a game course can mix smooth hills
-(cubic) with sharp stairs (bilinear) without either spoiling the other.
+(cubic) with sharp stairs (bilinear) without either spoiling the other. A
+course with hills, a stair hill to walk over at an angle and a ramp::
+
+    hills = hills_heightfield((60.0, 60.0), 0.5, roughness=0.7, seed=3, amplitude=0.3)
+    stairs = stairs_heightfield((10.0, 10.0), 0.02, start=(23.0, 27.0), heading=0.5, step_height=0.15,
+                                step_depth=0.3, steps=6, top_length=1.5, width=2.0, origin=(20.0, 20.0))
+    ramp = ramp_heightfield((12.0, 4.0), 0.25, start=(40.0, 10.0), heading=0.0,
+                            angle=math.radians(12), length=8.0, origin=(38.0, 8.0))
+    course = TerrainCourse(hills, [TerrainFeature(stairs, mode="max"),
+                                   TerrainFeature(ramp, mode="replace")])
 """
 
 from __future__ import annotations
@@ -51,15 +60,17 @@ def flat_heightfield(size: tuple[float, float], cell_size: float, origin: tuple[
 def stairs_heightfield(size: tuple[float, float], cell_size: float, *, start: tuple[float, float],
                        heading: float, step_height: float, step_depth: float, steps: int,
                        flights: int = 1, landing_length: float = 1.0, width: float | None = None,
-                       base_height: float = 0.0,
+                       top_length: float | None = None, base_height: float = 0.0,
                        origin: tuple[float, float] = (0.0, 0.0)) -> HeightField:
     """Stair flights rising along ``heading``, with flat landings between them; sharp (bilinear) edges.
 
     The first riser stands on the line through ``start`` across ``heading``;
     each flight has ``steps`` risers ``step_depth`` apart, flights are joined by
-    landings ``landing_length`` long, and the top continues flat. Before the first
-    riser, and farther than ``width / 2`` sideways from ``start`` (if given), the
-    ground is at ``base_height``. Walking the other way walks down.
+    landings ``landing_length`` long, and the top continues flat, or, with
+    ``top_length``, the same flights lead down again after a top landing that
+    long (a stair hill to walk over). Before the first riser, and farther than
+    ``width / 2`` sideways from ``start`` (if given), the ground is at
+    ``base_height``. Walking the other way walks down.
 
     Args:
         size: grid extent ``(size_x, size_z)``, metres.
@@ -72,6 +83,8 @@ def stairs_heightfield(size: tuple[float, float], cell_size: float, *, start: tu
         flights: number of flights, >= 1.
         landing_length: landing depth between flights, metres, >= ``step_depth``.
         width: flight width across ``heading``, metres, or None for unbounded.
+        top_length: length of the top landing before the mirrored descent, metres
+            (>= ``step_depth``), or None for no descent.
         base_height: ground height below the stairs, metres.
         origin: world ``(x0, z0)`` of the grid's first node, metres.
     """
@@ -91,6 +104,12 @@ def stairs_heightfield(size: tuple[float, float], cell_size: float, *, start: tu
     along, across = _along_across(x, z, start, heading)
     flight_run = (n_steps - 1) * depth + landing
     risers = (np.arange(n_flights)[:, None] * flight_run + np.arange(n_steps)[None, :] * depth).ravel()
+    if top_length is not None:
+        top = check_positive("top_length", top_length)
+        if top < depth:
+            raise ValueError(f"top_length: need at least step_depth = {depth} m, got {top}")
+        middle = risers[-1] + top / 2
+        along = np.where(along > middle, 2 * middle - along, along)  # mirror the ascent
     heights = np.searchsorted(risers, along, side="right") * rise
     if half_width is not None:
         heights = np.where(np.abs(across) <= half_width, heights, 0.0)

@@ -227,6 +227,27 @@ def test_stair_landing_normals_point_straight_up():
                                np.broadcast_to([0.0, 1.0, 0.0], (on_landing.sum(), 3)), atol=1e-12)
 
 
+@pytest.mark.parametrize("heading", [0.0, 2.2])
+def test_stairs_with_a_top_landing_lead_down_again(heading):
+    start, depth, rise, steps, top = (6.0, 6.0), 0.3, 0.17, 5, 1.2
+    field = stairs_heightfield((12.0, 12.0), 0.02, start=start, heading=heading, step_height=rise,
+                               step_depth=depth, steps=steps, top_length=top, base_height=0.5)
+    middle = (steps - 1) * depth + top / 2
+    s = np.linspace(-0.5, 2 * middle + 0.5, 400)
+    x, z = start[0] + s * math.cos(heading), start[1] - s * math.sin(heading)
+    up = field.height(x, z)
+    mirrored = field.height(start[0] + (2 * middle - s) * math.cos(heading),
+                            start[1] - (2 * middle - s) * math.sin(heading))
+    blur = 0.02 * (abs(math.cos(heading)) + abs(math.sin(heading)))
+    away_from_risers = np.abs(((s + blur) % depth) - blur) > 2 * blur
+    np.testing.assert_allclose(up[away_from_risers], mirrored[away_from_risers], atol=1e-12)
+    top_landing = field.height(start[0] + middle * math.cos(heading), start[1] - middle * math.sin(heading))
+    assert top_landing == pytest.approx(0.5 + steps * rise)
+    assert up[0] == pytest.approx(0.5) and up[-1] == pytest.approx(0.5)  # back down to the base
+    treads = np.unique(np.round(up[away_from_risers], 9))
+    np.testing.assert_allclose(treads, 0.5 + rise * np.arange(steps + 1), atol=1e-9)
+
+
 def test_stairs_with_a_width_fall_back_to_the_base_beside_them():
     field = stairs_heightfield((6.0, 6.0), 0.05, start=(1.0, 3.0), heading=0.0, step_height=0.2,
                                step_depth=0.3, steps=4, width=2.0, base_height=-0.5)
@@ -246,6 +267,8 @@ def test_stairs_with_a_width_fall_back_to_the_base_beside_them():
         ({"steps": 2.5}, "steps: need an integer >= 1"),
         ({"flights": True}, "flights: need an integer >= 1"),
         ({"landing_length": 0.2}, "landing_length: need at least step_depth"),
+        ({"top_length": 0.2}, "top_length: need at least step_depth"),
+        ({"top_length": -1.0}, "top_length: need a value > 0"),
         ({"width": 0.0}, "width: need a value > 0"),
         ({"heading": float("nan")}, "heading: need a finite number"),
         ({"start": (1.0, 2.0, 3.0)}, "start: need world"),
