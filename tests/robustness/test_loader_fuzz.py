@@ -22,18 +22,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from lxml import etree
 
+from tests.robustness import model_files as seeds
 from tests.robustness.loader_corpus import EITHER, CorpusCase
 from tests.robustness.loader_limits import TIME_LIMIT_S, run_loader
-from tests.robustness.model_files import (
-    SECRET,
-    collada_text,
-    gltf_document,
-    write_collada,
-    write_gltf,
-    write_secret,
-    write_zae,
-    zae_entries,
-)
 from tests.robustness.verdict import case_problems
 
 FUZZ = settings(
@@ -50,7 +41,7 @@ def check(write) -> None:
     """Write a mutated model with ``write(folder) -> path`` and assert the load ends safely."""
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp) / "model"
-        write_secret(folder)
+        seeds.write_secret(folder)
         path = write(folder)
         problems = case_problems(FUZZED, path, run_loader(path))
     assert problems == [], problems
@@ -86,7 +77,7 @@ def mutate_bytes(data: bytes, mutations: list[tuple[str, float, int]]) -> bytes:
 
 
 def _glb_bytes(folder: Path) -> bytes:
-    return write_gltf(folder, *gltf_document(), container="glb").read_bytes()
+    return seeds.write_gltf(folder, *seeds.gltf_document(), container="glb").read_bytes()
 
 
 @FUZZ
@@ -104,7 +95,7 @@ def test_byte_mutated_glb(mutations):
 @given(st.lists(MUTATION, min_size=1, max_size=6))
 def test_byte_mutated_gltf_with_external_buffer(mutations):
     def write(folder: Path) -> Path:
-        path = write_gltf(folder, *gltf_document())
+        path = seeds.write_gltf(folder, *seeds.gltf_document())
         bin_path = folder / "model.bin"
         bin_path.write_bytes(mutate_bytes(bin_path.read_bytes(), mutations[1:]))
         path.write_bytes(mutate_bytes(path.read_bytes(), mutations[:1]))
@@ -116,7 +107,7 @@ def test_byte_mutated_gltf_with_external_buffer(mutations):
 @FUZZ
 @given(st.lists(MUTATION, min_size=1, max_size=6))
 def test_byte_mutated_collada(mutations):
-    check(lambda folder: write_collada(folder, mutate_bytes(collada_text().encode(), mutations)))
+    check(lambda folder: seeds.write_collada(folder, mutate_bytes(seeds.collada_text().encode(), mutations)))
 
 
 @FUZZ
@@ -124,10 +115,10 @@ def test_byte_mutated_collada(mutations):
 def test_byte_mutated_zae(mutations, target):
     def write(folder: Path) -> Path:
         if target == "document":
-            entries = zae_entries()
+            entries = seeds.zae_entries()
             entries["model.dae"] = mutate_bytes(entries["model.dae"], mutations)
-            return write_zae(folder, entries)
-        path = write_zae(folder, zae_entries())
+            return seeds.write_zae(folder, entries)
+        path = seeds.write_zae(folder, seeds.zae_entries())
         path.write_bytes(mutate_bytes(path.read_bytes(), mutations))
         return path
 
@@ -184,7 +175,7 @@ def json_paths(doc: object, prefix: tuple = ()) -> list[tuple]:
     return paths
 
 
-GLTF_PATHS = json_paths(gltf_document()[0] | {"buffers": [{"byteLength": 1, "uri": "model.bin"}]})
+GLTF_PATHS = json_paths(seeds.gltf_document()[0] | {"buffers": [{"byteLength": 1, "uri": "model.bin"}]})
 
 
 @FUZZ
@@ -193,7 +184,7 @@ GLTF_PATHS = json_paths(gltf_document()[0] | {"buffers": [{"byteLength": 1, "uri
     st.sampled_from(["gltf", "glb", "embedded"]),
 )
 def test_field_mutated_gltf(edits, container):
-    doc, blob = gltf_document()
+    doc, blob = seeds.gltf_document()
     doc = copy.deepcopy(doc)
     for path, value, delete in edits:
         parent = doc
@@ -206,10 +197,10 @@ def test_field_mutated_gltf(edits, container):
                 parent[path[-1]] = value
         except (KeyError, IndexError, TypeError):
             continue  # an earlier edit removed or replaced this path
-    check(lambda folder: write_gltf(folder, doc, blob, container))
+    check(lambda folder: seeds.write_gltf(folder, doc, blob, container))
 
 
-SEED_TREE = etree.fromstring(collada_text().encode())
+SEED_TREE = etree.fromstring(seeds.collada_text().encode())
 ELEMENTS = [el for el in SEED_TREE.iter() if isinstance(el.tag, str)]
 XML_TOKENS = st.one_of(
     st.integers(-3, 40).map(str),
@@ -267,17 +258,21 @@ def test_element_mutated_collada(edits):
             parent.remove(el)
         elif kind == "copy" and parent is not None:
             parent.append(copy.deepcopy(el))
-    check(lambda folder: write_collada(folder, etree.tostring(root, xml_declaration=True, encoding="utf-8")))
+    check(
+        lambda folder: seeds.write_collada(
+            folder, etree.tostring(root, xml_declaration=True, encoding="utf-8")
+        )
+    )
 
 
 def test_fuzz_check_is_not_vacuous():
     # A mutation that keeps the file valid loads; the check then inspects the model, and would flag a leak.
-    check(lambda folder: write_collada(folder, collada_text()))
-    leaky = collada_text().replace(
-        "<authoring_tool>pyglet-gait robustness corpus", f"<authoring_tool>{SECRET}"
+    check(lambda folder: seeds.write_collada(folder, seeds.collada_text()))
+    leaky = seeds.collada_text().replace(
+        "<authoring_tool>pyglet-gait robustness corpus", f"<authoring_tool>{seeds.SECRET}"
     )
     try:
-        check(lambda folder: write_collada(folder, leaky))
+        check(lambda folder: seeds.write_collada(folder, leaky))
     except AssertionError as exc:
         assert "secret" in str(exc)
     else:
