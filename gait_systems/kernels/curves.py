@@ -25,6 +25,9 @@ HEEL_OFF_MAX_ANGLE = 1.2
 HEEL_OFF_STRIDE = 1.8
 """Stride length the heel-off curve is made for, metres."""
 
+HEEL_OFF_EXPONENT = 2.0
+"""The heel-off curve is scaled by ``(stride / 1.8) ** HEEL_OFF_EXPONENT`` (the source squares it)."""
+
 SWING_HEEL_REFERENCE = 0.20
 """Heel height above the terrain at swing start the heel-height curve is made for, metres."""
 
@@ -130,7 +133,7 @@ def heel_off_y(stride_len: Array) -> Array:
     middle), then faster, to 1.2 rad for a 1.8 m stride, scaled by
     ``(stride / 1.8)^2``. Evaluate with :func:`uniform_segment_y`.
     """
-    c = (np.asarray(stride_len, dtype=float) / HEEL_OFF_STRIDE) ** 2
+    c = (np.asarray(stride_len, dtype=float) / HEEL_OFF_STRIDE) ** HEEL_OFF_EXPONENT
     return c[..., None] * HEEL_OFF_MAX_ANGLE * np.array([0.0, 0.0, 0.32, 1.0])
 
 

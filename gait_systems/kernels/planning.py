@@ -39,7 +39,8 @@ PLAN_WINDOW = (0.35, 0.55)
 """Leg phase times between which a walker plans its leg's next step (its own offset inside)."""
 
 REACH_MARGIN = 0.985
-"""Share of thigh + shin the planned stance and landing legs may stretch to."""
+"""Share of thigh + shin the planned stance, landing and pushing-off legs may stretch to (the knee
+stays about 20 deg off straight, where it would turn fast for small foot moves)."""
 
 EASE_AT_LANDING = 0.85
 """How much of a change of the double-support height the pelvis shows at heel strike and toe off."""

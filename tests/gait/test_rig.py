@@ -1,0 +1,89 @@
+"""The gait rig: canonical joints found by name or map, measured rest pose, leg-length scaling."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import esper
+import numpy as np
+import pytest
+
+import gait_systems as gs
+from engine.assets.model import Model
+from engine.skeleton import Skeleton
+from engine.terrain import flat_profile
+from gait_systems.canonical import CANONICAL_JOINTS
+from gait_systems.rig import build_gait_rig
+
+from .conftest import canonical_model
+
+
+def _renamed(model: Model, prefix: str) -> Model:
+    skel = model.skeleton
+    names = [prefix + n for n in skel.names]
+    new, _ = Skeleton.build(names, skel.parents, skel.rest_local, skel.inverse_bind)
+    return Model(path=model.path + " renamed", skeleton=new, meshes=[], materials=[])
+
+
+def test_rest_measurements_of_the_fixture(adult_model) -> None:
+    rig = build_gait_rig(adult_model)
+    assert np.isclose(rig.leg_length, 0.530 * 1.75)
+    assert np.allclose(rig.thigh_len + rig.shin_len, np.linalg.norm(
+        rig.rest_pos_ms[[13, 17]] - rig.rest_pos_ms[[15, 19]], axis=1), rtol=0.01)
+    # Heel below the ankle and toe below the ball, both on the sole plane (y = 0 here).
+    assert np.allclose(rig.heel_off_ms[:, [0, 2]], 0.0)
+    assert np.allclose(rig.heel_off_ms[:, 1], -0.039 * 1.75)
+    assert np.all(rig.toe_off_ms[:, 0] > 0.1)
+    # Knees flex about -Z (forward), elbows about +Z.
+    assert np.allclose(rig.knee_axis_ms, [[0, 0, -1]] * 2, atol=0.02)
+    assert np.allclose(rig.elbow_axis_ms, [[0, 0, 1]] * 2, atol=0.05)
+
+
+def test_random_rest_orientations_give_the_same_measurements(adult_model, twisted_model) -> None:
+    a, b = build_gait_rig(adult_model), build_gait_rig(twisted_model)
+    for field in ("leg_length", "thigh_len", "shin_len", "heel_off_ms", "toe_off_ms", "knee_axis_ms",
+                  "arm_hang_dirs_ms", "trunk_lengths"):
+        assert np.allclose(getattr(a, field), getattr(b, field)), field
+    assert not np.allclose(a.heel_fs, b.heel_fs)  # foot-space points do depend on the rest frame
+
+
+def test_joint_map_and_missing_joints(adult_model) -> None:
+    renamed = _renamed(adult_model, "mixamorig:")
+    with pytest.raises(ValueError, match=r"lacks canonical joints .*hips"):
+        build_gait_rig(renamed)
+    rig = build_gait_rig(renamed, {c: "mixamorig:" + c for c in CANONICAL_JOINTS})
+    assert np.allclose(rig.rest_pos_ms, build_gait_rig(adult_model).rest_pos_ms)
+    with pytest.raises(ValueError, match="unknown canonical"):
+        build_gait_rig(adult_model, {"tail": "tail"})
+
+
+def test_a_child_walks_with_shorter_quicker_steps() -> None:
+    esper.switch_world("test-rig-child")
+    gs.install_gait_systems(flat_profile())
+    adult, child = canonical_model(1.75), canonical_model(1.10)
+    ea = gs.spawn_walker(adult, position=(0.0, 0.0))
+    ec = gs.spawn_walker(child, position=(0.0, 2.0))
+    events = []
+    for _ in range(360):
+        esper.process(1 / 60)
+        events.extend(gs.footstep_events())
+    strikes = {e: [ev for ev in events if ev.entity == e and ev.kind == "heel_strike"] for e in (ea, ec)}
+    steps = {e: np.median(np.abs(np.diff([ev.position_ws[0] for ev in s]))) for e, s in strikes.items()}
+    times = {e: np.median(np.diff([ev.time for ev in s])) for e, s in strikes.items()}
+    ratio = 1.10 / 1.75
+    assert np.isclose(steps[ec] / steps[ea], ratio, rtol=0.05)
+    assert np.isclose(times[ec] / times[ea], np.sqrt(ratio), rtol=0.05)
+    assert np.all(np.isfinite(gs.walker_poses()[1].joint_ws))
+    esper.switch_world("default")
+    esper.delete_world("test-rig-child")
+
+
+def test_rig_rejects_a_model_lying_down(adult_model) -> None:
+    skel = adult_model.skeleton
+    flip = np.diag([1.0, -1.0, -1.0, 1.0])
+    local = skel.rest_local.copy()
+    local[0] = flip @ local[0]
+    upside, _ = Skeleton.build(skel.names, skel.parents, local)
+    model = dataclasses.replace(adult_model, skeleton=upside)
+    with pytest.raises(ValueError, match="hip joints are not above the feet"):
+        build_gait_rig(model)
