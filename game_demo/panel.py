@@ -21,6 +21,20 @@ PANEL_WIDTH = 390
 """Panel width in pixels (the camera centres the scene in the rest of the window)."""
 
 
+LABEL_WIDTH = 172
+"""Pixels kept right of each slider for its label (the longest parameter name fits)."""
+
+EXPAND_ALL = False
+"""Open every section and tree (tests set it so that every widget of the panel runs)."""
+
+
+def _header(label: str, default_open: bool = False) -> bool:
+    """A collapsing section header; True when the section is open."""
+    if EXPAND_ALL:
+        imgui.set_next_item_open(True)
+    return imgui.collapsing_header(label, imgui.TreeNodeFlags_.default_open if default_open else 0)
+
+
 @dataclass
 class PanelInputs:
     """Text fields and pending choices the panel keeps between frames."""
@@ -64,7 +78,12 @@ def draw_panel(state: actions.DemoState, clock: FixedStepClock, timer: Processor
     imgui.set_next_window_pos((8, 8), imgui.Cond_.first_use_ever)
     imgui.set_next_window_size((PANEL_WIDTH, window_height - 16), imgui.Cond_.first_use_ever)
     imgui.begin("pyglet-gait")
+    imgui.push_item_width(-LABEL_WIDTH)
     _stats_section(state, stats, timer)
+    if state.message:
+        imgui.push_style_color(imgui.Col_.text, (1.0, 0.55, 0.45, 1.0))
+        imgui.text_wrapped(state.message)  # a long loader error stays inside the panel
+        imgui.pop_style_color()
     _simulation_section(state, clock, inputs)
     _view_section(state, on_camera)
     _model_section(state, inputs)
@@ -72,9 +91,7 @@ def draw_panel(state: actions.DemoState, clock: FixedStepClock, timer: Processor
     _preset_section(state, inputs)
     _parameter_sections(state)
     _plot_section(state)
-    if state.message:
-        imgui.separator()
-        imgui.text_colored((1.0, 0.45, 0.35, 1.0), state.message)
+    imgui.pop_item_width()
     imgui.end()
 
 
@@ -82,6 +99,8 @@ def _stats_section(state: actions.DemoState, stats: FrameStats, timer: Processor
     imgui.text(f"{stats.fps:5.1f} fps   frame {stats.frame_ms:5.1f} ms   draw {stats.draw_ms:5.1f} ms")
     imgui.text(f"simulation {stats.sim_ms:5.1f} ms per step")
     imgui.text(f"{len(state.walkers)} walkers   {stats.draw_calls} draw calls")
+    if EXPAND_ALL:
+        imgui.set_next_item_open(True)
     if timer is not None and timer.mean_ms and imgui.tree_node("Time per system"):
         for name, ms in timer.mean_ms.items():
             imgui.text(f"{name:<28s} {ms:7.3f} ms")
@@ -89,7 +108,7 @@ def _stats_section(state: actions.DemoState, stats: FrameStats, timer: Processor
 
 
 def _simulation_section(state: actions.DemoState, clock: FixedStepClock, inputs: PanelInputs) -> None:
-    if not imgui.collapsing_header("Simulation"):
+    if not _header("Simulation"):
         return
     _, clock.paused = imgui.checkbox("Pause (space)", clock.paused)
     imgui.same_line()
@@ -106,7 +125,7 @@ def _simulation_section(state: actions.DemoState, clock: FixedStepClock, inputs:
 
 
 def _view_section(state: actions.DemoState, on_camera: Callable[[str], None]) -> None:
-    if not imgui.collapsing_header("View", imgui.TreeNodeFlags_.default_open):
+    if not _header("View", default_open=True):
         return
     state.display = _radio_row("Display", DISPLAY_MODES, state.display)
     state.skinning = _radio_row("Skinning", SKINNING_MODES, state.skinning)
@@ -125,7 +144,7 @@ def _radio_row(label: str, choices: tuple[str, ...], current: str) -> str:
 
 
 def _model_section(state: actions.DemoState, inputs: PanelInputs) -> None:
-    if not imgui.collapsing_header("Model"):
+    if not _header("Model"):
         return
     for name in assets.CHARACTER_NAMES:
         if imgui.radio_button(name, state.model_name == name) and state.model_name != name:
@@ -138,7 +157,7 @@ def _model_section(state: actions.DemoState, inputs: PanelInputs) -> None:
 
 
 def _terrain_section(state: actions.DemoState, inputs: PanelInputs) -> None:
-    if not imgui.collapsing_header("Terrain"):
+    if not _header("Terrain"):
         return
     kind = _radio_row("Kind", TERRAIN_KINDS, state.terrain_kind)
     _, inputs.roughness = imgui.slider_float("Roughness H", inputs.roughness, 0.0, 1.0)
@@ -148,7 +167,7 @@ def _terrain_section(state: actions.DemoState, inputs: PanelInputs) -> None:
 
 
 def _preset_section(state: actions.DemoState, inputs: PanelInputs) -> None:
-    if not imgui.collapsing_header("Presets"):
+    if not _header("Presets"):
         return
     for i, name in enumerate(sorted(actions.presets())):
         if i % 3:
@@ -167,8 +186,7 @@ def _parameter_sections(state: actions.DemoState) -> None:
     ranges = gait_systems.param_ranges()
     shown = actions.shown_params(state)
     for group, names in actions.PARAM_GROUPS.items():
-        if not imgui.collapsing_header(f"Parameters: {group}", imgui.TreeNodeFlags_.default_open
-                                       if group == "Top level" else 0):
+        if not _header(f"Parameters: {group}", default_open=group == "Top level"):
             continue
         for name in names:
             low, high = ranges[name]
@@ -178,7 +196,7 @@ def _parameter_sections(state: actions.DemoState) -> None:
 
 
 def _plot_section(state: actions.DemoState) -> None:
-    if not imgui.collapsing_header("Curves of the selected walker", imgui.TreeNodeFlags_.default_open):
+    if not _header("Curves of the selected walker", default_open=True):
         return
     plots = state.plots
     if len(plots.time) < 2:

@@ -23,6 +23,7 @@ from engine.terrain.base import Terrain, foot_terrain_angle
 from engine.terrain.profile import HeightProfile
 from gait_systems import GaitParams
 from gait_systems.canonical import CANONICAL_JOINTS
+from gait_systems.rig import build_gait_rig
 from gait_systems.rig_mapping import map_humanoid_joints
 from game_demo.preset_files import PresetFileError, load_preset, save_preset
 from game_demo.terrains import COURSE_X, COURSE_Z, make_terrain
@@ -349,8 +350,9 @@ def switch_model(state: DemoState, name_or_path: str) -> bool:
     """Use another model for every walker; on failure keep the old one and put the error in ``message``."""
     try:
         model = resolve_model(name_or_path)
-    except DemoError as exc:
-        state.message = str(exc)
+        build_gait_rig(model, joint_map_for(model))  # can it walk? (before the crowd is replaced)
+    except (DemoError, ValueError) as exc:
+        state.message = f"cannot walk {name_or_path}: {' '.join(str(exc).split())}"
         return False
     state.model, state.model_name = model, name_or_path
     state.message = ""

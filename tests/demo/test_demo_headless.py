@@ -19,6 +19,7 @@ from game_demo import state as actions
 from game_demo.options import parse_options
 
 REPO = Path(__file__).resolve().parents[2]
+SHARED_MODELS = REPO / ".." / "shared" / "models"
 PIXEL_DIFFERENCE = 30  # summed RGB difference that counts as "something is drawn here"
 
 
@@ -90,6 +91,11 @@ def test_preset_and_bad_model_switch(world):
     assert walker_params(world.selected) == actions.presets()["elderly"]
     assert not actions.switch_model(world, "/no/such/model.glb")
     assert "model.glb" in world.message and len(world.walkers) == 3
+    unwalkable = str(SHARED_MODELS / "dae_riggedsimple_blender" / "riggedSimple.dae")  # two bones
+    old_model = world.model
+    assert not actions.switch_model(world, unwalkable)
+    assert "riggedSimple.dae" in world.message
+    assert world.model is old_model and len(world.walkers) == 3, "the crowd keeps its model"
 
 
 def test_model_and_terrain_switch_keep_the_crowd(world):
@@ -114,8 +120,11 @@ def test_options_parse_the_headless_flags():
 
 
 @pytest.mark.gl
-def test_demo_runs_120_frames_with_the_panel_and_draws_the_walkers(gl_window, tmp_path):
+def test_demo_runs_120_frames_with_the_panel_and_draws_the_walkers(gl_window, tmp_path, monkeypatch):
+    from game_demo import panel
     from game_demo.app import DemoApp
+
+    monkeypatch.setattr(panel, "EXPAND_ALL", True)  # every section open: every widget runs
 
     options = parse_options(["--frames", "120", "--walkers", "10", "--camera", "front", "--size", "800x450"])
     state = actions.new_state(options.model, options.terrain, options.seed, options.roughness,
