@@ -59,6 +59,7 @@ class DemoApp:
         self._last_frame = time.perf_counter()
         self._mouse = (options.width // 2, options.height // 2)
         self._press = None
+        self._size: tuple[object, float] = (None, 1.75)
         self.set_camera_mode(state.camera_mode)
         self.window.push_handlers(self)
 
@@ -100,7 +101,8 @@ class DemoApp:
         selected = self.selection(batches)
         if selected is not None:
             root = np.asarray(batches[selected[0]].joint_ws[selected[1], 0, :3, 3], dtype=float)
-            follow_camera(self.camera, actions.ground_under(self.state, root), FOLLOW_BLEND)
+            ground = actions.ground_under(self.state, root)
+            follow_camera(self.camera, ground, FOLLOW_BLEND, self.walker_size())
         width, height = self.window.get_framebuffer_size()
         self.camera.lens_shift = (PANEL_WIDTH / max(self.window.width, 1) if self.gui else 0.0, 0.0)
         start = time.perf_counter()
@@ -128,7 +130,15 @@ class DemoApp:
         selected = self.selection(batches)
         root = np.zeros(3) if selected is None else batches[selected[0]].joint_ws[selected[1], 0, :3, 3]
         ground = actions.ground_under(self.state, root)
-        place_camera(self.camera, mode, ground, 0.0)
+        place_camera(self.camera, mode, ground, 0.0, self.walker_size())
+
+    def walker_size(self) -> float:
+        """Height of the walkers' model in its bind pose, metres (measured once per model)."""
+        model = self.state.model
+        if self._size[0] is not model:
+            low, high = model.bounds()
+            self._size = (model, float(max(high[1] - low[1], 0.1)))
+        return self._size[1]
 
     # --- picking and input --------------------------------------------------------------------------
     def pick_walker(self, x: float, y: float) -> int | None:

@@ -19,15 +19,17 @@ _PLACEMENT = {  # mode -> (yaw relative to the walker's heading, pitch, distance
 }
 ORBIT_RATE = 0.25
 """Radians per simulated second of the orbit camera."""
-TARGET_HEIGHT = 0.9
-"""How far above the walker's ground point the camera looks, metres."""
+LOOK_FRACTION = 0.5
+"""The camera looks at this fraction of the walker's height above its ground point."""
 
 
-def place_camera(camera: OrbitCamera, mode: str, ground_ws: Array, heading: float) -> None:
+def place_camera(camera: OrbitCamera, mode: str, ground_ws: Array, heading: float,
+                 size: float = 1.75) -> None:
     """Set yaw, pitch and distance for ``mode`` around a walker at ``ground_ws`` ``(3,)`` with ``heading``.
 
     A yaw equal to the heading puts the eye on the walker's right (+Z at
-    heading 0), i.e. a side view of the walk.
+    heading 0), i.e. a side view of the walk. Distances are for a 1.75 m
+    walker and scale with ``size`` (the walker's height, metres).
 
     Raises:
         ValueError: unknown mode.
@@ -35,13 +37,20 @@ def place_camera(camera: OrbitCamera, mode: str, ground_ws: Array, heading: floa
     if mode not in _PLACEMENT:
         raise ValueError(f"camera must be one of {CAMERA_MODES}, got {mode!r}")
     yaw, pitch, distance = _PLACEMENT[mode]
-    camera.yaw, camera.pitch, camera.distance = float(heading) + yaw, pitch, distance
-    follow_camera(camera, ground_ws, 1.0)
+    camera.yaw, camera.pitch, camera.distance = float(heading) + yaw, pitch, distance * size / 1.75
+    follow_camera(camera, ground_ws, 1.0, size)
 
 
-def follow_camera(camera: OrbitCamera, ground_ws: Array, blend: float) -> None:
-    """Move the look-at point toward ``ground_ws`` ``(3,)`` plus :data:`TARGET_HEIGHT` by ``blend`` (0..1)."""
-    goal = np.asarray(ground_ws, dtype=float) + [0.0, TARGET_HEIGHT, 0.0]
+def follow_camera(camera: OrbitCamera, ground_ws: Array, blend: float, size: float = 1.75) -> None:
+    """Move the look-at point toward the middle of a walker of height ``size`` standing at ``ground_ws``.
+
+    Args:
+        camera: the camera to move.
+        ground_ws: the walker's ground point ``(3,)``, world metres.
+        blend: fraction of the way to go this frame (0..1).
+        size: the walker's height, metres.
+    """
+    goal = np.asarray(ground_ws, dtype=float) + [0.0, LOOK_FRACTION * size, 0.0]
     camera.target = np.asarray(camera.target, dtype=float) + blend * (goal - camera.target)
 
 
