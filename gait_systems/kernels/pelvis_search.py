@@ -15,7 +15,7 @@ from collections.abc import Callable
 import numpy as np
 
 from gait_systems.kernels.legs import sagittal_leg_angles, solve_leg_ik
-from gait_systems.kernels.pelvis import KEY_SPACING, pelvis_position
+from gait_systems.kernels.pelvis import KEY_SPACING, KEY_START, pelvis_position
 
 Array = np.ndarray
 
@@ -49,7 +49,7 @@ def score_candidates(keys: Array, k_ds: Array, candidates: Array, stance: dict[s
     """
     n, c = candidates.shape
     s = 2 * HALF_SAMPLES
-    tau0 = 0.06 + KEY_SPACING * (k_ds - 1.0)
+    tau0 = KEY_START + KEY_SPACING * (k_ds - 1.0)
     tau = tau0[:, None] + np.concatenate([
         np.linspace(0.0, KEY_SPACING, HALF_SAMPLES, endpoint=False),
         np.linspace(KEY_SPACING, 2 * KEY_SPACING, HALF_SAMPLES)])[None, :]

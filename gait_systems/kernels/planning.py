@@ -19,10 +19,10 @@ import numpy as np
 from engine.maths.bezier import y_at_x
 from gait_systems.canonical import CANONICAL_INDEX
 from gait_systems.kernels.clock import LEG_OFFSETS
-from gait_systems.kernels.curves import Y_TOL
+from gait_systems.kernels.curves import EASE_Y, Y_TOL, uniform_segment_y
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix, yaw_roll_pitch_matrix
 from gait_systems.kernels.legs import heel_off_foot
-from gait_systems.kernels.pelvis import key_time, pelvis_position
+from gait_systems.kernels.pelvis import KEY_START, key_time, pelvis_position
 from gait_systems.kernels.pelvis_search import HALF_SAMPLES, choose_double_support
 from gait_systems.kernels.swing import (
     LANDING_PITCH,
@@ -42,11 +42,10 @@ REACH_MARGIN = 0.985
 """Share of thigh + shin the planned stance, landing and pushing-off legs may stretch to (the knee
 stays about 20 deg off straight, where it would turn fast for small foot moves)."""
 
-EASE_AT_LANDING = 0.85
-"""How much of a change of the double-support height the pelvis shows at heel strike and toe off."""
 
 THIGHS = [CANONICAL_INDEX["thigh.L"], CANONICAL_INDEX["thigh.R"]]
 SWING_START = 0.62
+HEEL_OFF_START = 0.31
 SIDE = np.array([-1.0, 1.0])
 """Lateral sign of the left and right leg (left is -Z)."""
 
@@ -154,7 +153,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     tau_s = tau_ms_other[:, None] + 0.25 * np.concatenate([half, 1.0 + np.linspace(0, 1, HALF_SAMPLES)])
     yaw_o = s["foothold_yaw"][w, other]
     ankle_o, toe_o, pitch_o = flat_foot(hold_other, yaw_o, heel_off_o, toe_off_o, ground)
-    u_ho = (0.25 * half / 0.31)[None, :]
+    u_ho = ((KEY_START + 0.25 * (1.0 + half) - HEEL_OFF_START) / (SWING_START - HEEL_OFF_START))[None, :]
     stride = np.repeat(eff["stride_ref"][:, None], HALF_SAMPLES, 1)
     ankle1, pitch1, _ = heel_off_foot(toe_o[:, None], yaw_o[:, None], pitch_o[:, None], stride,
                                       np.broadcast_to(u_ho, stride.shape), toe_off_o[:, None])
@@ -230,8 +229,8 @@ def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landi
                         reach_landing: Array, reach_trailing: Array) -> Array:
     """How far ``(N,)`` double-support keys ``k_ds`` must come down so both legs reach.
 
-    The landing leg must reach its ankle at heel strike (0.06 cycles before the
-    key) and the trailing leg its ankle at toe off (0.06 after); the vertical
+    The landing leg must reach its ankle at heel strike (just before the key)
+    and the trailing leg its ankle at toe off (0.12 cycles after heel strike); the vertical
     minimum comes down by what is missing (the spec lowers it for lower
     footholds; this also covers long steps on level ground). Zero when both reach.
 
@@ -243,14 +242,22 @@ def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landi
         land_ankle_wf, push_ankle_wf: ``(N, 3)`` ankle at heel strike / at toe off.
         reach_landing, reach_trailing: ``(N,)`` allowed hip-ankle distances.
     """
-    tau_land = key_time(k_ds) - 0.06
-    times = np.stack([tau_land, tau_land + 0.12], axis=1)
+    tau_land = key_time(k_ds) - KEY_START
+    times = np.stack([tau_land, tau_land + SWING_START - 0.5], axis=1)
     hips_at = pelvis_position(times, keys[:, None]) + np.stack([
         hip_offsets(pelvis_angles(periodic, times[:, :1]), hip_rel_landing)[:, 0],
         hip_offsets(pelvis_angles(periodic, times[:, 1:]), hip_rel_trailing)[:, 0]], axis=1)
     excess = np.maximum(_excess(hips_at[:, 0], land_ankle_wf, reach_landing),
                         _excess(hips_at[:, 1], push_ankle_wf, reach_trailing))
-    return np.maximum(excess, 0.0) / EASE_AT_LANDING
+    return np.maximum(excess, 0.0) / _drop_share()
+
+
+def _drop_share() -> float:
+    """Least share of a change of the double-support key's height the pelvis shows at heel strike
+    (end of the segment into the key) and at toe off (start of the segment out of it)."""
+    u_land = 1.0 - KEY_START / 0.25
+    u_off = (SWING_START - 0.5 - KEY_START) / 0.25
+    return float(min(uniform_segment_y(EASE_Y, u_land), 1.0 - uniform_segment_y(EASE_Y, u_off)))
 
 
 def _excess(hip_wf: Array, ankle_wf: Array, reach: Array) -> Array:
