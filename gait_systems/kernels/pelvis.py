@@ -50,6 +50,8 @@ def key_time(k: Array) -> Array:
 def _gather(keys: Array, k: Array) -> Array:
     """Rows ``keys[..., k mod 8, :]`` for ``keys`` ``(..., 8, 3)`` and ``k`` broadcasting to ``(...)``."""
     idx = np.mod(k, RING)
+    if keys.ndim == 3 and idx.shape == keys.shape[:1]:  # one time per walker: plain indexing
+        return keys[np.arange(keys.shape[0]), idx]
     batch = np.broadcast_shapes(keys.shape[:-2], idx.shape)
     keys = np.broadcast_to(keys, (*batch, RING, 3))
     idx = np.broadcast_to(idx, batch)
