@@ -14,10 +14,11 @@ import subprocess
 import sys
 import time
 import tracemalloc
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from engine.assets import Model, ModelLoadError, load_model
 
@@ -41,13 +42,13 @@ class LoadOutcome:
     """How one load ended.
 
     Attributes:
-        model: the loaded model, or None.
+        model: what the loader returned (a :class:`Model` for ``load_model``), or None.
         error: the exception raised, or None.
         seconds: wall time of the untraced run.
         peak_bytes: peak traced allocation during a second, traced run.
     """
 
-    model: Model | None
+    model: Model | Any
     error: BaseException | None
     seconds: float
     peak_bytes: int
@@ -85,25 +86,28 @@ def hang_guard(seconds: float = HANG_GUARD_S) -> Iterator[None]:
         signal.signal(signal.SIGALRM, previous)
 
 
-def _load(path: Path) -> tuple[Model | None, BaseException | None]:
+Loader = Callable[[Path], Any]
+
+
+def _load(path: Path, load: Loader) -> tuple[Any, BaseException | None]:
     try:
         with hang_guard():
-            return load_model(path), None
+            return load(path), None
     except Exception as exc:  # the point is to see every kind of failure
         return None, exc
 
 
-def run_loader(path: Path) -> LoadOutcome:
-    """Load ``path`` twice: once timed, once under :mod:`tracemalloc` for the peak."""
+def run_loader(path: Path, load: Loader = load_model) -> LoadOutcome:
+    """Load ``path`` with ``load`` twice: once timed, once under :mod:`tracemalloc` for the peak."""
     gc.collect()
     start = time.perf_counter()
-    model, error = _load(path)
+    model, error = _load(path, load)
     seconds = time.perf_counter() - start
     del model
     gc.collect()
     tracemalloc.start()
     try:
-        model, _ = _load(path)
+        model, _ = _load(path, load)
         peak = tracemalloc.get_traced_memory()[1]
     finally:
         tracemalloc.stop()

@@ -61,15 +61,23 @@ _ACCESSORS = [
     ("indices", INDICES, 5123, "SCALAR"),
     ("inverseBindMatrices", _IBM_COLUMN_MAJOR, 5126, "MAT4"),
 ]
-ACCESSOR = {name: k for k, (name, *_rest) in enumerate(_ACCESSORS)}
-"""Index of each accessor by its role, for cases that break one."""
+KEY_TIMES = np.array([0.0, 0.5, 1.0], dtype=np.float32)
+KNEE_KEYS = np.array(
+    [[0.0, KNEE_OFFSET, 0.0], [0.1, KNEE_OFFSET, 0.0], [0.0, KNEE_OFFSET, 0.0]], dtype=np.float32
+)
+_ANIMATION_ACCESSORS = [("times", KEY_TIMES[:, None], 5126, "SCALAR"), ("knee_keys", KNEE_KEYS, 5126, "VEC3")]
+ACCESSOR = {name: k for k, (name, *_rest) in enumerate(_ACCESSORS + _ANIMATION_ACCESSORS)}
+"""Index of each accessor by its role, for cases that break one (the animation's come last)."""
 
 
-def gltf_document() -> tuple[dict, bytes]:
-    """The valid glTF JSON (without ``buffers[0].uri``) and its binary buffer."""
+def gltf_document(animated: bool = False) -> tuple[dict, bytes]:
+    """The valid glTF JSON (without ``buffers[0].uri``) and its binary buffer.
+
+    ``animated`` adds one clip ("sway": the knee's translation at 3 linear keys over 1 s).
+    """
     blob = bytearray()
     views, accessors = [], []
-    for name, array, component, kind in _ACCESSORS:
+    for name, array, component, kind in _ACCESSORS + (_ANIMATION_ACCESSORS if animated else []):
         data = array.tobytes()
         views.append({"buffer": 0, "byteOffset": len(blob), "byteLength": len(data)})
         blob += data + b"\x00" * (-len(data) % 4)
@@ -79,9 +87,9 @@ def gltf_document() -> tuple[dict, bytes]:
             "count": int(array.shape[0]),
             "type": kind,
         }
-        if name == "POSITION":
-            acc["min"] = POSITIONS.min(axis=0).tolist()
-            acc["max"] = POSITIONS.max(axis=0).tolist()
+        if name in ("POSITION", "times"):
+            acc["min"] = array.min(axis=0).tolist()
+            acc["max"] = array.max(axis=0).tolist()
         accessors.append(acc)
     attributes = {
         name: ACCESSOR[name] for name in ("POSITION", "NORMAL", "TEXCOORD_0", "JOINTS_0", "WEIGHTS_0")
@@ -119,6 +127,16 @@ def gltf_document() -> tuple[dict, bytes]:
         "bufferViews": views,
         "accessors": accessors,
     }
+    if animated:
+        doc["animations"] = [
+            {
+                "name": "sway",
+                "samplers": [
+                    {"input": ACCESSOR["times"], "output": ACCESSOR["knee_keys"], "interpolation": "LINEAR"}
+                ],
+                "channels": [{"sampler": 0, "target": {"node": 1, "path": "translation"}}],
+            }
+        ]
     return doc, bytes(blob)
 
 
