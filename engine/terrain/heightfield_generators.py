@@ -273,13 +273,15 @@ def terrain_height_and_gradient(terrain: Terrain, x: Array, z: Array) -> tuple[A
     """Height and slopes ``dh/dx``, ``dh/dz`` ``(S)`` of any terrain at world ``x``, ``z`` ``(S)``.
 
     Uses the terrain's own ``height_and_gradient`` when it has one, otherwise
-    derives the slopes from its normal (``dh/dx = -n_x / n_y``).
+    derives the slopes from its normal (``dh/dx = -n_x / n_y``; a vertical wall,
+    ``n_y = 0``, gets a finite slope of 10^9 rather than infinity).
     """
     own = getattr(terrain, "height_and_gradient", None)
     if own is not None:
         return own(x, z)
     n = np.asarray(terrain.normal(x, z), dtype=float)
-    return np.asarray(terrain.height(x, z), dtype=float), -n[..., 0] / n[..., 1], -n[..., 2] / n[..., 1]
+    up = np.maximum(n[..., 1], 1e-9)
+    return np.asarray(terrain.height(x, z), dtype=float), -n[..., 0] / up, -n[..., 2] / up
 
 
 def _checked_feature(index: int, feature: TerrainFeature) -> TerrainFeature:

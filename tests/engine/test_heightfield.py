@@ -385,6 +385,23 @@ def test_gradient_of_a_protocol_only_terrain_comes_from_its_normal():
     np.testing.assert_allclose(gz, 0.05)
 
 
+class WallTerrain(ProtocolOnlyTerrain):
+    """A game terrain whose normal is horizontal (a vertical wall face) everywhere."""
+
+    def normal(self, x, z):
+        x, z = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(z, dtype=float))
+        return np.stack([np.ones(x.shape), np.zeros(x.shape), np.zeros(x.shape)], axis=-1)
+
+
+def test_a_pasted_wall_gives_finite_slopes_and_normals():
+    wall = TerrainFeature(WallTerrain(), (1.0, 1.0, 2.0, 2.0))
+    course = TerrainCourse(flat_heightfield((4.0, 4.0), 0.5), [wall])
+    _, gx, _ = course.height_and_gradient(np.array([1.5]), np.array([1.5]))
+    n = course.normal(np.array([1.5, 3.0]), np.array([1.5, 3.0]))
+    assert np.isfinite(gx).all() and np.isfinite(n).all()
+    np.testing.assert_allclose(n, [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], atol=1e-8)  # the wall's own normal
+
+
 def course():
     """Hills with a stair block (max), a dip (add), a ramp (replace) and an up-and-down flight (min)."""
     hills = hills_heightfield((40.0, 40.0), 0.5, roughness=0.7, seed=5, amplitude=0.3)
