@@ -1,18 +1,19 @@
-"""The demo's terrains (GAIT_SPEC §5): flat, a flight of stairs up and down, random midpoint displacement."""
+"""The demo's terrains (GAIT_SPEC §5): flat, stairs up and down, random midpoint displacement, 2-D hills."""
 
 from __future__ import annotations
 
 import numpy as np
 
+from engine.terrain.base import Terrain
+from engine.terrain.heightfield_generators import hills_heightfield
 from engine.terrain.profile import (
-    HeightProfile,
     flat_profile,
     midpoint_displacement_profile,
     profile_from_samples,
     stairs_profile,
 )
 
-TERRAIN_KINDS = ("flat", "stairs", "random")
+TERRAIN_KINDS = ("flat", "stairs", "random", "hills")
 
 STEP_HEIGHT = 0.15
 """Stair rise, metres."""
@@ -24,13 +25,18 @@ COURSE_X = (-12.0, 48.0)
 COURSE_Z = (-8.0, 8.0)
 
 
-def make_terrain(kind: str, seed: int = 0, roughness: float = 0.5) -> HeightProfile:
+HILLS_AMPLITUDE = 0.6
+"""Random range of the hills' first level, metres."""
+
+
+def make_terrain(kind: str, seed: int = 0, roughness: float = 0.5) -> Terrain:
     """The terrain ``kind`` (one of :data:`TERRAIN_KINDS`).
 
     Args:
-        kind: ``"flat"``, ``"stairs"`` (up a flight, a landing, down again) or ``"random"``.
-        seed: random seed of the random terrain.
-        roughness: H in [0, 1] of the random terrain (large: smooth, small: rough).
+        kind: ``"flat"``, ``"stairs"`` (up a flight, a landing, down again),
+            ``"random"`` (a 1-D profile, the source's) or ``"hills"`` (a 2-D height field).
+        seed: random seed of the random terrains (non-negative).
+        roughness: H in [0, 1] of the random terrains (large: smooth, small: rough).
 
     Raises:
         ValueError: unknown kind or roughness outside [0, 1].
@@ -51,4 +57,8 @@ def make_terrain(kind: str, seed: int = 0, roughness: float = 0.5) -> HeightProf
         length = COURSE_X[1] - COURSE_X[0] + 40.0
         return midpoint_displacement_profile(float(roughness), int(seed), length=length,
                                              start=COURSE_X[0] - 20.0)
+    if kind == "hills":
+        size = (COURSE_X[1] - COURSE_X[0] + 8.0, COURSE_Z[1] - COURSE_Z[0] + 8.0)
+        return hills_heightfield(size, 0.5, roughness=float(roughness), seed=abs(int(seed)),
+                                 amplitude=HILLS_AMPLITUDE, origin=(COURSE_X[0] - 4.0, COURSE_Z[0] - 4.0))
     raise ValueError(f"terrain must be one of {TERRAIN_KINDS}, got {kind!r}")

@@ -107,9 +107,12 @@ def test_model_and_terrain_switch_keep_the_crowd(world):
     assert {b.model.path for b in gait_systems.walker_poses()} == {world.model.path}
     assert "child" in world.model.path
     assert walker_params(world.walkers[0]).arm_spread == pytest.approx(20.0), "parameters travel along"
-    actions.switch_terrain(world, "stairs")
-    assert world.terrain_kind == "stairs" and len(world.walkers) == 3
-    assert gait_systems.gait_world().terrain is world.terrain
+    for kind in ("stairs", "hills"):
+        actions.switch_terrain(world, kind, seed=2, roughness=0.6)
+        assert world.terrain_kind == kind and len(world.walkers) == 3
+        assert gait_systems.gait_world().terrain is world.terrain
+    hips = gait_systems.probe(world.walkers[0]).root_ws
+    assert 0.5 < hips[1] - world.terrain.height(np.array(hips[0]), np.array(hips[2])) < 1.2
 
 
 def test_options_parse_the_headless_flags():
