@@ -223,3 +223,18 @@ def test_no_usable_display_is_one_line():
     assert result.returncode != 0
     assert result.stderr.strip().splitlines() == [result.stderr.strip()]
     assert "OpenGL window" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_walkers_at_the_course_end_start_again_with_their_parameters(world):
+    from game_demo.terrains import COURSE_X
+
+    far = actions.spawn_at(world, COURSE_X[1] - 3.0, 1.0, preset_name="brisk")
+    actions.select_walker(world, far)
+    actions.apply_slider(world, "step_width", 0.25)
+    esper.process(1 / 60)
+    actions.wrap_walkers(world)
+    assert far not in world.walkers and len(world.walkers) == 4
+    again = world.selected
+    assert again is not None and again != far, "the selection follows the restarted walker"
+    assert world.params[again].step_width == pytest.approx(0.25) and world.preset[again] == "brisk"
+    assert gait_systems.probe(again).root_ws[0] < actions.START_X + 1.0
