@@ -50,6 +50,7 @@ class DemoApp:
         self.renderer = SceneRenderer()
         self.renderer.set_terrain(state.terrain, **actions.terrain_mesh_args(state))
         self._terrain_shown = state.terrain
+        self._model_shown = state.model
         self.camera = OrbitCamera()
         self.gui = Gui(self.window) if options.panel else None
         self.inputs = PanelInputs(seed=state.seed, roughness=state.roughness)
@@ -94,6 +95,9 @@ class DemoApp:
         self._last_frame = now
         self.stats.frame_ms += 0.1 * (1000.0 * frame_s - self.stats.frame_ms)
         self.stats.fps = 1000.0 / max(self.stats.frame_ms, 1e-6)
+        if self.state.model is not self._model_shown:  # a model switch: free the old model's GPU copy
+            self.renderer.forget_model(self._model_shown)
+            self._model_shown = self.state.model
         if self.state.terrain is not self._terrain_shown:
             self.renderer.set_terrain(self.state.terrain, **actions.terrain_mesh_args(self.state))
             self._terrain_shown = self.state.terrain

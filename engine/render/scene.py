@@ -161,6 +161,7 @@ class SceneRenderer:
         eye = tuple(float(v) for v in camera.eye())
         light = tuple(float(v) for v in LIGHT_DIRECTION)
         gl.glViewport(0, 0, width, height)
+        gl.glDisable(gl.GL_SCISSOR_TEST)  # a GUI drawn last frame may have left it on
         gl.glClearColor(*SKY_COLOR)
         gl.glClear(gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT)
         gl.glEnable(gl.GL_DEPTH_TEST)
