@@ -36,6 +36,9 @@ ARM_JOINTS = np.array([[CJ[f"{n}.{s}"] for n in ("shoulder", "upper_arm", "forea
 
 DOWN = np.array([0.0, -1.0, 0.0])
 
+OPTIONAL_JOINTS = ("neck", "shoulder", "hand", "toe")
+"""Canonical joints a rig may lack; the gait places virtual ones (see :func:`build_gait_rig`)."""
+
 
 @dataclass(frozen=True, eq=False)
 class GaitRig:
@@ -43,7 +46,8 @@ class GaitRig:
 
     Attributes:
         model: the model.
-        joint_index: ``(21,)`` model skeleton index of each canonical joint.
+        joint_index: ``(21,)`` model skeleton index of each canonical joint (-1 for a virtual
+            one: :data:`OPTIONAL_JOINTS` the rig lacks are placed from their neighbours).
         rest_pos_ms: ``(21, 3)`` rest positions of the canonical joints.
         rest_rot_ms: ``(21, 3, 3)`` rest global linear parts (rotation, and any scale the
             rig carries) of the canonical joints.
@@ -55,6 +59,8 @@ class GaitRig:
         elbow_axis_ms: ``(2, 3)`` rest elbow hinge axis.
         heel_fs, toe_fs: ``(2, 3)`` heel and toe points in foot-joint space (spec §8).
         heel_off_ms, toe_off_ms: ``(2, 3)`` heel and toe minus the ankle, rest model space.
+        facing_ms: ``(3, 3)`` yaw that turns the model to face +X; every ``_ms`` array here is
+            already turned by it (so "model space" below means the model facing +X).
         arm_hang_dirs_ms: ``(2, 2, 3)`` unit upper-arm and forearm directions of
             the arms hung by IK at initialisation (spec §11).
         arm_hang_hinge_ms: ``(2, 3)`` elbow hinge axes of the hung arms.
@@ -82,6 +88,7 @@ class GaitRig:
     toe_fs: Array
     heel_off_ms: Array
     toe_off_ms: Array
+    facing_ms: Array
     arm_hang_dirs_ms: Array
     arm_hang_hinge_ms: Array
     arm_hang_flexion: Array
@@ -110,14 +117,18 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
         raise ValueError(f"gait rig for {model.path}: joint_map names unknown canonical joints {unknown}")
     names = [joint_map.get(c, c) for c in CANONICAL_JOINTS]
     missing = [f"{c} (as {n!r})" if n != c else c for c, n in zip(CANONICAL_JOINTS, names, strict=True)
-               if skel.find(n) is None]
+               if skel.find(n) is None and c.partition(".")[0] not in OPTIONAL_JOINTS]
     if missing:
         raise ValueError(f"gait rig for {model.path}: skeleton lacks canonical joints {missing}; "
                          f"its joints are {list(skel.names)}")
-    index = np.array([skel.index(n) for n in names])
+    index = np.array([-1 if skel.find(n) is None else skel.index(n) for n in names])
     rest_g = skel.rest_global()
-    pos = rest_g[index, :3, 3].copy()
-    rot = rest_g[index, :3, :3].copy()
+    pos = np.where((index >= 0)[:, None], rest_g[index, :3, 3], 0.0)
+    rot = np.where((index >= 0)[:, None, None], rest_g[index, :3, :3], np.eye(3))
+    facing = _facing_rotation(model, index, pos)
+    pos = pos @ facing.T
+    rot = facing @ rot
+    _place_virtual_joints(model, index, pos, rot, facing)
 
     def seg(a: str, b: str) -> Array:
         return np.array([np.linalg.norm(pos[CJ[f"{b}.{s}"]] - pos[CJ[f"{a}.{s}"]]) for s in "LR"])
@@ -138,8 +149,8 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
     toe_ms = np.column_stack([ball[:, 0], np.full(2, sole_y), ball[:, 2]])
     foot_g = rest_g[index[LEG_JOINTS[:, 2]]]
     inv_foot = np.linalg.inv(foot_g)
-    heel_fs = np.einsum("kij,kj->ki", inv_foot[:, :3, :3], heel_ms) + inv_foot[:, :3, 3]
-    toe_fs = np.einsum("kij,kj->ki", inv_foot[:, :3, :3], toe_ms) + inv_foot[:, :3, 3]
+    heel_fs = np.einsum("kij,kj->ki", inv_foot[:, :3, :3], heel_ms @ facing) + inv_foot[:, :3, 3]
+    toe_fs = np.einsum("kij,kj->ki", inv_foot[:, :3, :3], toe_ms @ facing) + inv_foot[:, :3, 3]
     knee_axis = _hinge_axis(pos[LEG_JOINTS[:, 1]] - pos[LEG_JOINTS[:, 0]], np.array([0.0, 0.0, -1.0]))
     elbow_axis = _hinge_axis(pos[ARM_JOINTS[:, 2]] - pos[ARM_JOINTS[:, 1]], np.array([0.0, 0.0, 1.0]))
     trunk = np.array([np.linalg.norm(pos[CJ[b]] - pos[CJ[a]])
@@ -150,21 +161,88 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
     bones = np.stack([legs[:, 1] - legs[:, 0], legs[:, 2] - legs[:, 1],
                       arms[:, 2] - arms[:, 1], arms[:, 3] - arms[:, 2]], axis=1)
     source = np.full(skel.joint_count, -1)
-    source[index] = np.arange(len(CANONICAL_JOINTS))
+    real = index >= 0
+    source[index[real]] = np.arange(len(CANONICAL_JOINTS))[real]
     rig = GaitRig(
         model=model, joint_index=index, rest_pos_ms=pos, rest_rot_ms=rot, sole_y=float(sole_y),
         leg_length=float(np.mean(hip_y) - sole_y), thigh_len=thigh, shin_len=shin,
         upper_arm_len=upper, forearm_len=fore, knee_axis_ms=knee_axis, elbow_axis_ms=elbow_axis,
         heel_fs=heel_fs, toe_fs=toe_fs, heel_off_ms=heel_ms - ankle, toe_off_ms=toe_ms - ankle,
-        arm_hang_dirs_ms=hang_dirs, arm_hang_hinge_ms=hang_hinge, arm_hang_flexion=flexion,
+        facing_ms=facing, arm_hang_dirs_ms=hang_dirs, arm_hang_hinge_ms=hang_hinge, arm_hang_flexion=flexion,
         rest_bone_dirs_ms=normalize(bones), trunk_lengths=trunk, retarget_source=source,
     )
     return rig
 
 
+def _facing_rotation(model: Model, index: Array, pos: Array) -> Array:
+    """Yaw ``(3, 3)`` turning the model to face +X (the gait's convention).
+
+    The facing comes from the toes (ankle -> ball, snapped to the nearest
+    horizontal axis) when the rig has them, else from the loader's
+    ``metadata["forward_axis"]`` (glTF characters face +Z), else +X.
+    """
+    toes = [index[CJ[f"toe.{s}"]] >= 0 for s in "LR"]
+    if all(toes):
+        d = np.mean(pos[LEG_JOINTS[:, 3]] - pos[LEG_JOINTS[:, 2]], axis=0)
+        axis = ("+X" if d[0] > 0 else "-X") if abs(d[0]) >= abs(d[2]) else ("+Z" if d[2] > 0 else "-Z")
+    else:
+        axis = str(model.metadata.get("forward_axis", "+X"))
+    angle = {"+X": 0.0, "+Z": np.pi / 2, "-X": np.pi, "-Z": -np.pi / 2}.get(axis)
+    if angle is None:
+        raise ValueError(f"gait rig for {model.path}: metadata forward_axis {axis!r} is not one of "
+                         "+X, -X, +Z, -Z")
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def _place_virtual_joints(model: Model, index: Array, pos: Array, rot: Array, facing: Array) -> None:
+    """Rest positions (in place) of optional canonical joints the rig lacks (index -1).
+
+    A missing clavicle sits at its upper arm, a missing neck halfway from chest
+    to head, a missing hand (wrist) one forearm length on along the forearm
+    (0.15 of it), a missing toe (ball) ahead of the ankle by 0.7 of the
+    ankle-to-front distance of the foot's skinned vertices (0.16 of the leg
+    length without a mesh), on the ankle's height. Virtual joints have the
+    rest orientation of their canonical parent and are never written to the model.
+    """
+    from gait_systems.canonical import CANONICAL_PARENTS
+
+    def place(name: str, where: Array) -> None:
+        i = CJ[name]
+        pos[i] = where
+        rot[i] = rot[CJ[CANONICAL_PARENTS[name]]]
+
+    if index[CJ["neck"]] < 0:
+        place("neck", 0.5 * (pos[CJ["chest"]] + pos[CJ["head"]]))
+    for s in "LR":
+        if index[CJ[f"shoulder.{s}"]] < 0:
+            place(f"shoulder.{s}", pos[CJ[f"upper_arm.{s}"]])
+        if index[CJ[f"hand.{s}"]] < 0:
+            elbow, shoulder = pos[CJ[f"forearm.{s}"]], pos[CJ[f"upper_arm.{s}"]]
+            place(f"hand.{s}", elbow + 0.85 * (elbow - shoulder))
+        if index[CJ[f"toe.{s}"]] < 0:
+            ankle = pos[CJ[f"foot.{s}"]]
+            reach = _foot_front(model, index[CJ[f"foot.{s}"]], ankle, facing)
+            if reach is None:
+                reach = 0.16 * (pos[CJ[f"thigh.{s}"]][1] - ankle[1])
+            place(f"toe.{s}", ankle + np.array([0.7 * reach, 0.0, 0.0]))
+
+
+def _foot_front(model: Model, foot: int, ankle: Array, facing: Array) -> float | None:
+    """How far forward the vertices mostly skinned to ``foot`` reach ahead of the ankle (gait frame)."""
+    fronts = []
+    for mesh in model.meshes:
+        share = np.sum(np.where(mesh.joints == foot, mesh.weights, 0.0), axis=1)
+        sel = share > 0.5
+        if np.any(sel):
+            fronts.append(float((mesh.positions[sel] @ facing.T)[:, 0].max() - ankle[0]))
+    return max(fronts) if fronts and max(fronts) > 0.02 else None
+
+
 def _sole_height(model: Model, index: Array) -> float:
     """Lowest vertex mostly skinned to a foot or toe joint; 0 (the model's floor) without a mesh."""
     feet = index[LEG_JOINTS[:, 2:].ravel()]
+    feet = feet[feet >= 0]
     lows = []
     for mesh in model.meshes:
         on_foot = np.isin(mesh.joints, feet)
@@ -226,5 +304,7 @@ def retarget_globals(rig: GaitRig, canonical_ws: Array, root_ws: Array) -> Array
         elif parent >= 0:
             out[:, j] = out[:, parent] @ skel.rest_local[j].astype(np.float32)
         else:
-            out[:, j] = root_ws @ skel.rest_local[j]
+            turn = np.eye(4)
+            turn[:3, :3] = rig.facing_ms
+            out[:, j] = root_ws @ turn @ skel.rest_local[j]
     return out

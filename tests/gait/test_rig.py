@@ -87,3 +87,35 @@ def test_rig_rejects_a_model_lying_down(adult_model) -> None:
     model = dataclasses.replace(adult_model, skeleton=upside)
     with pytest.raises(ValueError, match="hip joints are not above the feet"):
         build_gait_rig(model)
+
+
+@pytest.mark.parametrize("folder, name", [
+    ("gltf_kaykit_rig_medium_mannequin", "manny_med_mod.gltf"),
+    ("glb_cesiumman_collada2gltf", "CesiumMan.glb"),
+    ("dae_cts_boy_joints_in_library_nodes", "JointsInLN.dae"),
+])
+def test_real_rigs_walk_through_their_joint_maps(folder, name) -> None:
+    """Rigs without clavicles, neck, hands or toes get virtual ones; +Z-facing glTF is turned."""
+    from pathlib import Path
+
+    from engine.assets import load_model
+
+    path = Path(__file__).resolve().parents[2] / ".." / "shared" / "models" / folder / name
+    if not path.is_file():
+        pytest.skip(f"shared test model {path} not present")
+    from gait_systems.rig_mapping import map_humanoid_joints
+
+    model = load_model(path)
+    joint_map = map_humanoid_joints(model.skeleton, forward_axis=model.metadata.get("forward_axis"))
+    rig = build_gait_rig(model, joint_map)
+    assert np.all(rig.rest_pos_ms[[16, 20], 0] > rig.rest_pos_ms[[15, 19], 0])  # toes ahead: faces +X
+    esper.switch_world(f"test-rig-{name}")
+    gs.install_gait_systems(flat_profile())
+    e = gs.spawn_walker(model, joint_map=joint_map)
+    start = gs.probe(e).root_ws
+    for _ in range(120):
+        esper.process(1 / 60)
+    assert np.all(np.isfinite(gs.walker_poses()[0].joint_ws))
+    assert gs.probe(e).root_ws[0] - start[0] > 1.0
+    esper.switch_world("default")
+    esper.delete_world(f"test-rig-{name}")
