@@ -44,6 +44,7 @@ class GltfDocument:
         self.file = gltf
         self.path = gltf.path
         self._buffers: dict[int, bytes] = {}
+        self._arrays: dict[str, list[dict]] = {}
 
     def fail(self, where: str, problem: str) -> ModelLoadError:
         """The error for ``problem`` at JSON path ``where`` (to be raised by the caller)."""
@@ -52,13 +53,21 @@ class GltfDocument:
     # -- typed JSON fields --------------------------------------------------------------------
 
     def array(self, name: str) -> list[dict]:
-        """Top-level array ``name`` (empty if absent), each entry checked to be an object."""
+        """Top-level array ``name`` (empty if absent), each entry checked to be an object.
+
+        Checked once and cached: references look their collection up for every
+        node, so re-checking would make loading quadratic in the node count.
+        """
+        cached = self._arrays.get(name)
+        if cached is not None:
+            return cached
         value = self.file.doc.get(name, [])
         if not isinstance(value, list):
             raise self.fail(name, "must be an array")
         for i, item in enumerate(value):
             if not isinstance(item, dict):
                 raise self.fail(f"{name}[{i}]", "must be an object")
+        self._arrays[name] = value
         return value
 
     def integer(self, obj: dict, key: str, where: str, *, default: int | None = None,

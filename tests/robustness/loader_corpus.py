@@ -62,14 +62,7 @@ class CorpusCase:
 
 CASES: list[CorpusCase] = []
 
-OPEN_LOADER_BUGS: dict[str, str] = {
-    "gltf-10000-sibling-nodes": (
-        "loads after 7 s, or is still loading at 10 s under load (5,000 nodes: 2.5 s): GltfDocument.array() "
-        "re-checks the whole array "
-        "on every ref(), so N node references cost O(N^2)"
-    ),
-    "gltf-10000-node-chain": "loads after 6.7 s (or still loading at 10 s), for the same O(N^2) reason",
-}
+OPEN_LOADER_BUGS: dict[str, str] = {}
 """Cases the current loaders get wrong (name -> what happens), kept out of the default test run and
 reported instead; ``python -m tests.robustness.corpus_report`` still runs them."""
 
