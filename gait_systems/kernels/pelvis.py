@@ -1,7 +1,7 @@
 """Pelvis trajectory (GAIT_SPEC §10): keyed translation and cycle rotation curves, batched.
 
-**Keys.** Key ``k`` sits at cycle time ``0.06 + 0.25 k``: even keys are the
-middle of a double support (vertical minimum, forward position chosen by the
+**Keys.** Key ``k`` sits at cycle time ``KEY_START + 0.25 k``: even keys lie
+early in a double support (vertical minimum, forward position chosen by the
 search), odd keys mid-stance (vertical maximum above the stance foot, lateral
 extreme toward it, forward position a parameter ahead of the stance heel).
 Each walker keeps them in a ring ``(8, 3)`` (x forward, y height, z lateral,
@@ -25,8 +25,10 @@ from gait_systems.kernels import curves
 
 Array = np.ndarray
 
-KEY_START = 0.06
-"""Cycle time of key 0 (middle of the first double support)."""
+KEY_START = 0.03
+"""Cycle time of key 0: the vertical minimum a quarter into double support (spec: minimum in
+double support). Earlier than its middle (0.06) so the pelvis has nearly stopped falling when the
+heel strikes: the landing knee then flexes gently instead of snapping from near-straight."""
 
 KEY_SPACING = 0.25
 """Cycle time between keys."""

@@ -38,9 +38,9 @@ Ground = Callable[[Array, Array], Array]
 PLAN_WINDOW = (0.35, 0.55)
 """Leg phase times between which a walker plans its leg's next step (its own offset inside)."""
 
-REACH_MARGIN = 0.985
+REACH_MARGIN = 0.995
 """Share of thigh + shin the planned stance, landing and pushing-off legs may stretch to (the knee
-stays about 20 deg off straight, where it would turn fast for small foot moves)."""
+stays about 11 deg off straight, where it would turn fast for small foot moves)."""
 
 
 THIGHS = [CANONICAL_INDEX["thigh.L"], CANONICAL_INDEX["thigh.R"]]
