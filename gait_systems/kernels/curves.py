@@ -4,8 +4,7 @@ Every builder returns control points ``(..., 3n+1, 2)`` for
 :mod:`engine.maths.bezier` (x = normalised time, y = value). Segment x
 handles sit at thirds of each segment, so ``x(t)`` is linear and Regula Falsi
 converges at once; the y values carry the shapes. Amplitudes broadcast over
-the leading (walker / leg) axes. :data:`Y_TOL` is the x tolerance the gait
-evaluates them with.
+the leading (walker / leg) axes; :func:`thirds_y_at_x` evaluates them.
 """
 
 from __future__ import annotations
@@ -15,9 +14,6 @@ import numpy as np
 from engine.maths.bezier import segment_count
 
 Array = np.ndarray
-
-Y_TOL = 1e-7
-"""Regula Falsi stopping tolerance on x for the gait's curves (1e-7 of a cycle is far below a frame)."""
 
 HEEL_OFF_MAX_ANGLE = 1.2
 """Foot angle to the ground at the end of heel-off for the longest stride, radians (fig. 6.5)."""
@@ -48,6 +44,34 @@ def uniform_segment_y(ys: Array, u: Array) -> Array:
     s = 1.0 - t
     return (s * s * s * ys[..., 0] + 3.0 * s * s * t * ys[..., 1] + 3.0 * s * t * t * ys[..., 2]
             + t * t * t * ys[..., 3])
+
+
+def thirds_y_at_x(points: Array, x: Array) -> Array:
+    """``y(x)`` of piecewise curves ``(..., 3n+1, 2)`` whose x handles sit at thirds of each segment.
+
+    For such curves ``x(t)`` is linear in each segment, so the Regula Falsi of
+    :func:`engine.maths.bezier.y_at_x` lands on ``t = (x - x0) / (x3 - x0)`` at
+    its first step; this takes that step directly (every curve the gait builds
+    is of this kind, and this runs for all walkers every frame). ``x`` is
+    clamped to the curve's span; ``points`` and ``x`` broadcast over leading axes.
+    """
+    points = np.asarray(points, dtype=float)
+    x = np.asarray(x, dtype=float)
+    n = (points.shape[-2] - 1) // 3
+    knots = points[..., 0::3, 0]  # (..., n+1)
+    batch = np.broadcast_shapes(points.shape[:-2], x.shape)
+    knots = np.broadcast_to(knots, (*batch, n + 1))
+    xb = np.broadcast_to(x, batch)
+    seg = np.clip(np.sum(xb[..., None] >= knots[..., 1:-1], axis=-1), 0, n - 1)
+    ys = np.broadcast_to(points[..., 1], (*batch, 3 * n + 1))
+    idx = 3 * seg[..., None] + np.arange(4)
+    quad = np.take_along_axis(ys, idx, axis=-1)
+    x0 = np.take_along_axis(knots, seg[..., None], axis=-1)[..., 0]
+    x3 = np.take_along_axis(knots, seg[..., None] + 1, axis=-1)[..., 0]
+    t = np.clip((xb - x0) / np.maximum(x3 - x0, 1e-12), 0.0, 1.0)
+    s = 1.0 - t
+    return (s * s * s * quad[..., 0] + 3.0 * s * s * t * quad[..., 1] + 3.0 * s * t * t * quad[..., 2]
+            + t * t * t * quad[..., 3])
 
 
 SWING_FORWARD_Y = np.array([0.0, 0.15, 0.95, 1.0])

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.maths.bezier import y_at_x
 from gait_systems.kernels import curves
 from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE, PHASE_ENDS, PHASE_STARTS, SWING
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
@@ -72,8 +71,8 @@ def swing_heel(s: dict[str, Array], u: Array, hip_z_wf: Array) -> tuple[Array, A
     z = np.where(first, start[:, 2] + (hip_z_wf - start[:, 2]) * e,
                  hip_z_wf + (target[:, 2] - hip_z_wf) * e)
     x = start[:, 0] + (target[:, 0] - start[:, 0]) * forward
-    y = s["swing_ground_y"] + y_at_x(s["swing_height"], u, tol=curves.Y_TOL)
-    pitch = y_at_x(s["swing_rotation"], u, tol=curves.Y_TOL)
+    y = s["swing_ground_y"] + curves.thirds_y_at_x(s["swing_height"], u)
+    pitch = curves.thirds_y_at_x(s["swing_rotation"], u)
     turn = curves.uniform_segment_y(curves.EASE_Y, u)
     yaw = s["swing_start_yaw"] + (s["foothold_yaw"] - s["swing_start_yaw"]) * turn
     toe = s["swing_toe_bend"] * np.clip(1.0 - u / TOE_RETURN, 0.0, 1.0)

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.maths.bezier import apply_change_from_next_segment, find_segment, y_at_x
+from engine.maths.bezier import apply_change_from_next_segment, find_segment
 from gait_systems.kernels import curves
 
 Array = np.ndarray
@@ -135,4 +135,4 @@ def blend_parameter_change(current: Array, changed: Array, x_now: Array) -> Arra
 
 def evaluate_periodic(current: Array, x: Array) -> Array:
     """Values ``(W, C)`` of the periodic curves ``(W, C, 13, 2)`` at ``x`` ``(W, C)``."""
-    return y_at_x(current, x, tol=curves.Y_TOL)
+    return curves.thirds_y_at_x(current, x)

@@ -16,10 +16,9 @@ from collections.abc import Callable
 
 import numpy as np
 
-from engine.maths.bezier import y_at_x
 from gait_systems.canonical import CANONICAL_INDEX
 from gait_systems.kernels.clock import LEG_OFFSETS
-from gait_systems.kernels.curves import EASE_Y, Y_TOL, uniform_segment_y
+from gait_systems.kernels.curves import EASE_Y, thirds_y_at_x, uniform_segment_y
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix, yaw_roll_pitch_matrix
 from gait_systems.kernels.legs import heel_off_foot
 from gait_systems.kernels.pelvis import KEY_START, key_time, pelvis_position
@@ -53,7 +52,7 @@ SIDE = np.array([-1.0, 1.0])
 def pelvis_angles(periodic: Array, tau: Array) -> Array:
     """Pelvic rotation, list, tilt ``(N, S, 3)`` from the periodic curves ``(N, >=3, 13, 2)``."""
     x = np.mod(tau, 1.0)
-    return np.moveaxis(y_at_x(periodic[:, :3, None], x[:, None, :], tol=Y_TOL), 1, -1)
+    return np.moveaxis(thirds_y_at_x(periodic[:, :3, None], x[:, None, :]), 1, -1)
 
 
 def hip_offsets(angles: Array, hip_rel_ms: Array) -> Array:

@@ -16,6 +16,21 @@ def test_uniform_segment_matches_regula_falsi() -> None:
     assert np.allclose(curves.uniform_segment_y(ys, u), y_at_x(pts, u), atol=1e-9)
 
 
+def test_thirds_evaluation_matches_regula_falsi_on_every_gait_curve() -> None:
+    rng = np.random.default_rng(4)
+    amp = rng.uniform(0.01, 0.2, 5)
+    shapes = [
+        curves.heel_height_curve(rng.uniform(0.05, 0.2, 5)),
+        curves.raise_curve_at(curves.heel_height_curve(np.full(5, 0.1)), rng.uniform(0, 1, 5), amp),
+        curves.swing_rotation_curve(-amp * 5, amp),
+        curves.pelvic_list_curve(amp), curves.pelvic_rotation_curve(amp), curves.pelvic_tilt_curve(amp),
+        curves.periodic_cosine(amp, 0.3 * amp),
+    ]
+    x = rng.uniform(-0.1, 1.1, (40, 5))
+    for pts in shapes:
+        assert np.allclose(curves.thirds_y_at_x(pts, x), y_at_x(pts, x), atol=1e-9)
+
+
 def test_heel_off_curve_scales_with_stride_squared() -> None:
     end = curves.uniform_segment_y(curves.heel_off_y(np.array([1.8, 0.9])), 1.0)
     assert np.allclose(end, [1.2, 0.3])
