@@ -4,13 +4,14 @@ One esper world holds every preset on each terrain lane (flat, stairs, two
 seeds of H = 0.3 and of H = 0.1), side by side along z, plus walkers derived
 at 0.7, 1.3 and 1.6 m/s on the flat lane for the speed trends. Lanes are
 terrains constant along z within their strip, so one batched simulation
-covers them all. 30 s at 60 Hz (1800 frames) keeps the suite quick; the
-report (``python -m gait_systems.report``) runs longer walks.
+covers them all. 30 s at 60 Hz (1800 frames) keeps the suite quick;
+``GAIT_MEASURE_SECONDS=60`` runs the issue's full minute.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import os
 
 import esper
 import numpy as np
@@ -21,7 +22,7 @@ from engine.terrain import flat_profile, midpoint_displacement_profile, stairs_p
 from gait_systems import metrics
 from gait_systems.recording import record_walk
 
-SECONDS = 30.0
+SECONDS = float(os.environ.get("GAIT_MEASURE_SECONDS", "30"))
 LANE_WIDTH = 3.0
 ORENDURFF = {0.7: (0.027, 0.070), 1.6: (0.048, 0.039)}  # m/s -> (vertical, lateral) peak-to-peak, m
 
