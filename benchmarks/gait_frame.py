@@ -49,13 +49,13 @@ def measure(count: int, frames: int, model) -> dict[str, float]:
     for _ in range(60):
         esper.process(1 / 60)
     times, planned = [], []
-    pending = gait.pool.view("plan_pending")
+    pending = gait.pool.view("plan_stage")
     for _ in range(frames):
         before = int(pending.sum())
         t0 = time.perf_counter()
         esper.process(1 / 60)
         times.append(time.perf_counter() - t0)
-        pending = gait.pool.view("plan_pending")
+        pending = gait.pool.view("plan_stage")
         planned.append(int(pending.sum()) < before)
     times_ms = np.array(times) * 1000
     planned = np.array(planned)

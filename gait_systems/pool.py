@@ -61,7 +61,7 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
     "foot_yaw": ((2,), F8), "foot_pitch": ((2,), F8), "toe_bend": ((2,), F8),
     "ankle_target_wf": ((2, 3), F8), "heel_wf": ((2, 3), F8), "toe_wf": ((2, 3), F8),
     "foothold_wf": ((2, 3), F8), "foothold_yaw": ((2,), F8), "foothold_nominal_x": ((2,), F8),
-    "plan_pending": ((2,), B1),
+    "plan_stage": ((2,), I8),
     "swing_start_wf": ((2, 3), F8), "swing_start_yaw": ((2,), F8), "swing_toe_bend": ((2,), F8),
     "swing_ground_y": ((2,), F8), "swing_height": ((2, 10, 2), F8), "swing_height_raw": ((2, 10, 2), F8),
     "swing_rotation": ((2, 4, 2), F8),

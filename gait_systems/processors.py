@@ -122,17 +122,25 @@ class StepPlanningProcessor(GaitStage):
     terrain; writes ``foothold_*``, pelvis ``keys``, ``swing_height``, ``swing_rotation``."""
 
     def step(self) -> None:
-        """Plan (batched) every leg due: in heel-off past its walker's offset, or entering swing."""
+        """Plan (batched) every leg due: the pelvis stage in heel-off past its walker's offset, the
+        swing stage a little later; both at once for a leg already entering swing."""
         p = self.pool
         start = planning.PLAN_WINDOW[0] + (planning.PLAN_WINDOW[1] - planning.PLAN_WINDOW[0]) * \
             p.view("plan_offset")[:, None]
-        phase, t = p.view("phase"), p.view("t")
-        due = p.view("plan_pending") & (((phase == clock.HEEL_OFF) & (t >= start)) | (phase == clock.SWING))
-        if not np.any(due):
-            return
-        walkers, leg = np.nonzero(due)
-        eff = self.gait.effective_params(walkers)
-        planning.plan_steps(p.a, walkers, leg, eff, self.gait.ground_wf(walkers))
+        phase, t, stage = p.view("phase"), p.view("t"), p.view("plan_stage")
+        swinging = phase == clock.SWING
+        rolling = phase == clock.HEEL_OFF
+        first = (stage == planning.PELVIS_DUE) & ((rolling & (t >= start)) | swinging)
+        if np.any(first):
+            walkers, leg = np.nonzero(first)
+            planning.plan_steps(p.a, walkers, leg, self.gait.effective_params(walkers),
+                                self.gait.ground_wf(walkers))
+        later = rolling & (t >= start + planning.SWING_PLAN_DELAY) & ~first
+        second = (stage == planning.SWING_DUE) & (later | swinging)
+        if np.any(second):
+            walkers, leg = np.nonzero(second)
+            planning.plan_swings(p.a, walkers, leg, self.gait.effective_params(walkers),
+                                 self.gait.ground_wf(walkers))
 
 
 class PelvisProcessor(GaitStage):

@@ -22,7 +22,7 @@ from gait_systems.components import GaitParamsComponent, Walker, WalkerModel
 from gait_systems.kernels import clock, pelvis, pose
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
 from gait_systems.kernels.legs import heel_off_foot
-from gait_systems.kernels.planning import REACH_MARGIN, SIDE, double_support_drop, flat_foot
+from gait_systems.kernels.planning import PELVIS_DUE, REACH_MARGIN, SIDE, double_support_drop, flat_foot
 from gait_systems.kernels.swing import LANDING_PITCH
 from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams
 from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent, P, WalkerPool
@@ -252,7 +252,7 @@ class GaitWorld:
         a["tau"][slot] = 0.0
         a["t"][slot] = clock.LEG_OFFSETS
         a["phase"][slot] = clock.phase_of(clock.LEG_OFFSETS)
-        a["plan_pending"][slot] = True
+        a["plan_stage"][slot] = PELVIS_DUE
         height, lateral, vertical = eff["height"][0], eff["lateral"][0], eff["vertical"][0]
         ms_r = (x_right + off, holds[1, 1] + height, 0.5 * lateral)
         ms_l = (x_right + step + off, holds[0, 1] + height, -0.5 * lateral)

@@ -94,7 +94,7 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, stride_l
         s["heel_anchor_wf"][land] = s["foothold_wf"][land]
         s["foot_yaw"][land] = s["foothold_yaw"][land]
         s["land_rel"][land] = (pitch_end - s["ground_pitch"])[land]
-        s["plan_pending"][land] = True
+        s["plan_stage"][land] = 2  # planning.PELVIS_DUE: the next step is still to plan
     mid = crossed & (phase_new == MIDSTANCE)
     if np.any(mid):
         rot = yaw_pitch_matrix(s["foot_yaw"], s["ground_pitch"])

@@ -37,6 +37,12 @@ Ground = Callable[[Array, Array], Array]
 PLAN_WINDOW = (0.35, 0.55)
 """Leg phase times between which a walker plans its leg's next step (its own offset inside)."""
 
+SWING_PLAN_DELAY = 0.03
+"""Leg phase time between the pelvis planning of a step and its swing planning."""
+
+PLANNED, SWING_DUE, PELVIS_DUE = 0, 1, 2
+"""``plan_stage`` values of a leg: step fully planned, swing still to plan, nothing planned yet."""
+
 REACH_MARGIN = 0.995
 """Share of thigh + shin the planned stance, landing and pushing-off legs may stretch to (the knee
 stays about 11 deg off straight, where it would turn fast for small foot moves)."""
@@ -104,7 +110,8 @@ def foothold_shift(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Arr
 
 def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
                ground: Ground) -> None:
-    """Plan the next step of leg ``legs[i]`` of walker ``walkers[i]`` (writes into ``s`` in place).
+    """First planning stage of leg ``legs[i]`` of walker ``walkers[i]``'s next step (in place on ``s``):
+    the foothold, its pelvis keys and the double-support search (:func:`plan_swings` follows).
 
     Args:
         s: pool arrays (full rows, indexed by walker).
@@ -191,7 +198,34 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     # 3. Keep both legs in reach around the landing: lower the minimum if still needed.
     keys[rows, np.mod(k_ds, 8), 1] -= drop_for(keys, np.arange(n))
 
-    # 4. The swing: curves, uphill landing try, adaptation to terrain at 50 samples.
+    s["keys"][w] = keys
+    s["foothold_wf"][w, leg] = hold_new
+    s["foothold_nominal_x"][w, leg] = nominal
+    s["foothold_yaw"][w, leg] = yaw_new
+    s["plan_stage"][w, leg] = SWING_DUE
+
+
+def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
+                ground: Ground) -> None:
+    """Second planning stage: the swing's curves, uphill landing try and adaptation to terrain.
+
+    Runs a few frames after :func:`plan_steps` (the pelvis keys and the
+    foothold are known), so a step's two expensive parts fall in different
+    frames. Arguments as :func:`plan_steps`; writes ``swing_height``,
+    ``swing_height_raw``, ``swing_rotation``.
+    """
+    n = walkers.size
+    w, leg = walkers, legs
+    rows = np.arange(n)
+    tau = s["tau"][w]
+    tau_land = tau + (1.0 - np.mod(tau + LEG_OFFSETS[leg], 1.0))
+    heel_off, toe_off = s["heel_off_ms"][w, leg], s["toe_off_ms"][w, leg]
+    thigh, shin = s["thigh_len"][w, leg], s["shin_len"][w, leg]
+    hold_new, yaw_new = s["foothold_wf"][w, leg], s["foothold_yaw"][w, leg]
+    new_y = hold_new[:, 1]
+    keys = s["keys"][w]
+    curves_now = s["curves"][w]
+    hip_rel = s["rest_rel_ms"][w][:, THIGHS]
     ankle_end, pitch_start, bend = heel_off_foot(
         s["toe_anchor_wf"][w, leg], s["foot_yaw"][w, leg], s["anchor_pitch"][w, leg],
         s["ho_stride"][w, leg], np.ones(n), toe_off)
@@ -213,14 +247,10 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     }
     height = adapt_swing_to_terrain(swing_rows, hip_sw, u, hip_rel[rows, leg, 2], thigh, shin,
                                     heel_off, toe_off, ground)
-    s["keys"][w] = keys
-    s["foothold_wf"][w, leg] = hold_new
-    s["foothold_nominal_x"][w, leg] = nominal
-    s["foothold_yaw"][w, leg] = yaw_new
     s["swing_height"][w, leg] = height
     s["swing_height_raw"][w, leg] = raw
     s["swing_rotation"][w, leg] = rotation
-    s["plan_pending"][w, leg] = False
+    s["plan_stage"][w, leg] = PLANNED
 
 
 def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landing: Array,
