@@ -26,7 +26,7 @@ from gait_systems.kernels.planning import PELVIS_DUE, REACH_MARGIN, SIDE, double
 from gait_systems.kernels.swing import LANDING_PITCH
 from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams
 from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent, P, WalkerPool
-from gait_systems.rig import ARM_JOINTS, LEG_JOINTS, GaitRig, build_gait_rig, retarget_globals
+from gait_systems.rig import GaitRig, build_gait_rig, retarget_globals
 
 if TYPE_CHECKING:
     from gait_systems.processors import GaitStage
@@ -326,7 +326,8 @@ class GaitWorld:
 
 _WORLDS: dict[str, GaitWorld] = {}
 
-__all__ = ["ARM_JOINTS", "LEG_JOINTS", "FootstepEvent", "GaitWorld", "PoseBatch", "WalkerProbe"]
+__all__ = ["FootstepEvent", "GaitWorld", "PoseBatch", "WalkerProbe", "despawn_walker", "footstep_events",
+           "gait_world", "install_gait_systems", "probe", "set_params", "spawn_walker", "walker_poses"]
 
 
 def install_gait_systems(terrain: Terrain) -> GaitWorld:
