@@ -141,26 +141,28 @@ def write_plots(rec: Recording, out: Path, title: str) -> list[Path]:
         ax.plot(u, y_at_x(rec.swing_height_raw[0, leg], u), ls="--", color=f"C{leg}",
                 label=f"{sfx} planned (before adaptation)")
         ax.plot(u, y_at_x(rec.swing_height[0, leg], u), color=f"C{leg}", label=f"{sfx} adapted")
-    ax.set_xlabel("swing progress")
-    ax.set_ylabel("heel height above starting foothold (m)")
-    ax.legend(fontsize=8)
-    ax.set_title(f"Swing heel-height curve of the last planned steps - {title}")
-    paths.append(out / "heel_height.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_finish(plt, fig, ax, ("swing progress", "heel height above starting foothold (m)"),
+                         f"Swing heel-height curve of the last planned steps - {title}",
+                         out / "heel_height.png"))
 
     slip = metrics.planted_slip(rec) * 1000
     fig, ax = plt.subplots(figsize=(7, 3.5))
     ax.bar(np.arange(slip.size), slip)
     ax.axhline(3.0, color="C3", ls="--", label="3 mm limit")
-    ax.set_xlabel("stance (step)")
-    ax.set_ylabel("planted-foot slip (mm)")
-    ax.legend(fontsize=8)
-    ax.set_title(f"Planted-foot slip per step - {title}")
-    paths.append(out / "slip.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_finish(plt, fig, ax, ("stance (step)", "planted-foot slip (mm)"),
+                         f"Planted-foot slip per step - {title}", out / "slip.png"))
     return paths
+
+
+def _finish(plt, fig, ax, labels: tuple[str, str], title: str, path: Path) -> Path:
+    """Label a one-axes figure, save it to ``path`` and close it."""
+    ax.set_xlabel(labels[0])
+    ax.set_ylabel(labels[1])
+    ax.legend(fontsize=8)
+    ax.set_title(title)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
 
 
 def main(argv: list[str] | None = None) -> int:

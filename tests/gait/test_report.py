@@ -1,0 +1,22 @@
+"""The report writes its plots and figures (matplotlib is a test extra)."""
+
+from __future__ import annotations
+
+import pytest
+
+from gait_systems import report
+
+
+def test_report_writes_pngs_and_figures(tmp_path, capsys) -> None:
+    pytest.importorskip("matplotlib")
+    assert report.main(["--out", str(tmp_path), "--seconds", "4"]) == 0
+    names = sorted(p.name for p in tmp_path.glob("*.png"))
+    assert names == ["heel_height.png", "joint_angles.png", "pelvis.png", "slip.png"]
+    assert all(p.stat().st_size > 10_000 for p in tmp_path.glob("*.png"))
+    out = capsys.readouterr().out
+    assert "knee_swing_peak_deg" in out and "slip_max_mm" in out
+
+
+def test_report_refuses_a_missing_model(tmp_path, capsys) -> None:
+    assert report.main(["--out", str(tmp_path), "--model", str(tmp_path / "nope.dae")]) == 2
+    assert "cannot load model" in capsys.readouterr().err
