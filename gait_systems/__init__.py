@@ -5,6 +5,7 @@ Public entry points (all act on esper's current world):
 * :func:`install_gait_systems` (terrain) adds the gait processors, in the
   order declared once in :data:`gait_systems.processors.GAIT_PIPELINE`;
 * :func:`spawn_walker` / :func:`despawn_walker`;
+* :class:`WalkIntent` / :class:`PathFollower` components steer a walker (``esper.add_component``);
 * :class:`GaitParams`, :func:`param_ranges`, :data:`presets`, :func:`set_params`;
 * :func:`probe` (one walker's joints, heels, toes, phases, contacts);
 * :func:`footstep_events` (heel strikes and toe offs of the last frame, as data);
@@ -13,6 +14,7 @@ Public entry points (all act on esper's current world):
 Does not import pyglet's GL or window modules: it runs and is tested without a display.
 """
 
+from gait_systems.components import PathFollower, WalkIntent
 from gait_systems.params import GaitParams, load_presets, param_ranges, preset_for_speed
 from gait_systems.pool import FootstepEvent
 from gait_systems.processors import GAIT_PIPELINE
@@ -38,7 +40,9 @@ __all__ = [
     "FootstepEvent",
     "GaitParams",
     "GaitWorld",
+    "PathFollower",
     "PoseBatch",
+    "WalkIntent",
     "WalkerProbe",
     "despawn_walker",
     "footstep_events",

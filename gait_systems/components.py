@@ -6,7 +6,8 @@ an entity holds its slot there, its parameters and its model.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 
 from engine.assets.model import Model
 from gait_systems.params import GaitParams
@@ -31,3 +32,88 @@ class WalkerModel:
     """The model the walker animates."""
 
     model: Model
+
+
+def _finite(owner: str, name: str, value: float, low: float = -math.inf) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{owner}: {name} must be a number, got {value!r}") from None
+    if not math.isfinite(value) or value < low:
+        raise ValueError(f"{owner}: {name} must be finite and >= {low}, got {value!r}")
+    return value
+
+
+def _point(owner: str, name: str, value: object) -> tuple[float, float]:
+    try:
+        x, z = (float(v) for v in value)  # type: ignore[union-attr]
+    except (TypeError, ValueError):
+        raise ValueError(f"{owner}: {name} must be a world (x, z) pair, got {value!r}") from None
+    if not (math.isfinite(x) and math.isfinite(z)):
+        raise ValueError(f"{owner}: {name} must be finite, got {value!r}")
+    return x, z
+
+
+@dataclass
+class WalkIntent:
+    """Where a walker wants to go; the steering stage turns it into the gait's speed and heading.
+
+    Change the fields at any time (a game's controls write them each frame).
+
+    Attributes:
+        speed: desired walking speed, m/s (0 stops with the feet side by side; the gait
+            keeps within its own speed range, about 0.3-2 m/s, and stands below it).
+        heading: desired walking direction about +Y, radians (0 walks toward +X).
+        target: world ``(x, z)`` to walk to and stop at, or None; overrides ``heading``.
+        arrive_radius: distance (m) from ``target`` at which the walker stops.
+    """
+
+    speed: float = 1.3
+    heading: float = 0.0
+    target: tuple[float, float] | None = None
+    arrive_radius: float = 0.15
+
+    def __post_init__(self) -> None:
+        self.speed = _finite("WalkIntent", "speed", self.speed, 0.0)
+        self.heading = _finite("WalkIntent", "heading", self.heading)
+        self.arrive_radius = _finite("WalkIntent", "arrive_radius", self.arrive_radius, 0.0)
+        if self.target is not None:
+            self.target = _point("WalkIntent", "target", self.target)
+
+
+@dataclass
+class PathFollower:
+    """A list of world ``(x, z)`` waypoints walked in order (the steering stage advances ``index``).
+
+    A walker with a PathFollower walks toward ``waypoints[index]``; within
+    ``arrive_radius`` it moves on to the next. Without ``loop`` it stops at the
+    last one (``done`` becomes True); with ``loop`` it starts again at the first.
+
+    Attributes:
+        waypoints: world ``(x, z)`` points, at least one.
+        loop: walk the path again and again.
+        arrive_radius: distance (m) at which a waypoint counts as reached (the last one of
+            an open path is approached to within a few centimetres of where the walker stops).
+        speed: walking speed along the path, m/s.
+        index: the waypoint walked to now.
+        done: True once the last waypoint of an open path is reached.
+    """
+
+    waypoints: list[tuple[float, float]] = field(default_factory=list)
+    loop: bool = False
+    arrive_radius: float = 0.5
+    speed: float = 1.3
+    index: int = 0
+    done: bool = False
+
+    def __post_init__(self) -> None:
+        if isinstance(self.waypoints, (str, bytes)) or not hasattr(self.waypoints, "__iter__"):
+            raise ValueError(f"PathFollower: waypoints must be a list of (x, z), got {self.waypoints!r}")
+        self.waypoints = [_point("PathFollower", f"waypoints[{i}]", p) for i, p in enumerate(self.waypoints)]
+        if not self.waypoints:
+            raise ValueError("PathFollower: waypoints must hold at least one (x, z) point")
+        self.arrive_radius = _finite("PathFollower", "arrive_radius", self.arrive_radius, 0.0)
+        self.speed = _finite("PathFollower", "speed", self.speed, 0.0)
+        if not 0 <= int(self.index) < len(self.waypoints):
+            raise ValueError(f"PathFollower: index {self.index!r} outside 0..{len(self.waypoints) - 1}")
+        self.index = int(self.index)
