@@ -1,0 +1,214 @@
+"""Crowd benchmark (issue 8): simulation cost per 60 Hz frame for 1 / 10 / 100 / 1000 walkers, and rendering.
+
+Run: ``python -m benchmarks.crowd [--frames 300] [--counts 1 10 100 1000] [--render 100 1000]
+[--lod] [--no-render] [--plot docs/images/crowd_cost.png]``.
+
+Walkers (the shipped adult, or the test skeleton when the assets are
+missing) stand at random places and headings on random 2-D hills
+(:func:`engine.terrain.hills_heightfield`), all presets mixed, and are spawned
+over one second so their cycles are at spread phases, as in a game where
+people come and go. After two seconds of warm-up, each of ``--frames``
+frames is timed (``esper.process(1 / 60)``). Prints per count: median, 95th
+percentile and slowest frame (ms), slowest / median, microseconds per walker
+(median / count), pool bytes per walker and the traced peak of all memory
+the walkers and their frames allocate, per walker (tracemalloc, a separate
+pass, not timed). ``--lod`` installs :class:`gait_systems.lod.LodSettings`
+with the listener at the crowd's centre. Then, with a GL context (pyglet
+headless EGL without a display), frames per second of the renderer for the
+``--render`` counts, walking poses, and the plot of cost against count.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+import tracemalloc
+from pathlib import Path
+
+import esper
+import numpy as np
+
+import gait_systems as gs
+from benchmarks.gait_frame import _model
+from engine.terrain import hills_heightfield
+
+Array = np.ndarray
+FRAME_DT = 1.0 / 60.0
+SPAWN_FRAMES = 60
+WARMUP_FRAMES = 120
+
+
+def crowd_terrain(count: int):
+    """Random hills (seed 8) wide enough for ``count`` walkers and a few seconds of walking."""
+    half = 20.0 + crowd_radius(count)
+    return hills_heightfield((2 * half, 2 * half), 1.0, roughness=0.8, seed=8, amplitude=1.5,
+                             origin=(-half, -half))
+
+
+def crowd_radius(count: int) -> float:
+    """Radius (m) of the disc the crowd starts in: about 3 m^2 per walker."""
+    return max(2.0, math.sqrt(3.0 * count / math.pi))
+
+
+def spawn_crowd(count: int, model, seed: int = 0, lod: bool = False) -> gs.GaitWorld:
+    """A fresh esper world ``crowd-<count>`` with ``count`` walkers spawned over :data:`SPAWN_FRAMES`.
+
+    Places are uniform in a disc of :func:`crowd_radius`, headings uniform,
+    presets in turn. ``lod`` installs level of detail centred on the crowd.
+    """
+    name = f"crowd-{count}"
+    if name in esper.list_worlds():
+        esper.switch_world("default")
+        esper.delete_world(name)
+    esper.switch_world(name)
+    gait = gs.install_gait_systems(crowd_terrain(count))
+    if lod:
+        from gait_systems.lod import LodSettings, set_lod
+
+        set_lod(LodSettings(), listener=(0.0, 0.0))
+    rng = np.random.default_rng(seed)
+    radius = crowd_radius(count) * np.sqrt(rng.uniform(0.0, 1.0, count))
+    angle = rng.uniform(-np.pi, np.pi, count)
+    headings = rng.uniform(-np.pi, np.pi, count)
+    presets = list(gs.presets.values())
+    per_frame = math.ceil(count / SPAWN_FRAMES)
+    for i in range(count):
+        gs.spawn_walker(model, presets[i % len(presets)],
+                        position=(float(radius[i] * np.cos(angle[i])), float(radius[i] * np.sin(angle[i]))),
+                        heading=float(headings[i]))
+        if (i + 1) % per_frame == 0:
+            esper.process(FRAME_DT)
+    for _ in range(WARMUP_FRAMES):
+        esper.process(FRAME_DT)
+    return gait
+
+
+def time_frames(frames: int) -> Array:
+    """Seconds of each of ``frames`` calls of ``esper.process(1 / 60)`` in the current world."""
+    times = np.empty(frames)
+    for i in range(frames):
+        t0 = time.perf_counter()
+        esper.process(FRAME_DT)
+        times[i] = time.perf_counter() - t0
+    return times
+
+
+def traced_peak_per_walker(count: int, model, lod: bool) -> float:
+    """Peak bytes per walker that spawning ``count`` walkers and 30 of their frames allocate (tracemalloc)."""
+    tracemalloc.start()
+    base = tracemalloc.get_traced_memory()[0]
+    spawn_crowd(count, model, seed=1, lod=lod)
+    for _ in range(30):
+        esper.process(FRAME_DT)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    return (peak - base) / count
+
+
+def measure_simulation(count: int, frames: int, model, lod: bool = False) -> dict[str, float]:
+    """Frame-time figures of ``count`` walkers (see the module docstring)."""
+    gait = spawn_crowd(count, model, lod=lod)
+    ms = time_frames(frames) * 1000.0
+    pool = gait.pool
+    pool_bytes = sum(a.nbytes for a in pool.a.values()) / pool.a["entity"].shape[0]
+    med = float(np.median(ms))
+    return {"median_ms": med, "p95_ms": float(np.percentile(ms, 95)), "max_ms": float(ms.max()),
+            "max_over_median": float(ms.max() / med), "us_per_walker": 1000.0 * med / count,
+            "pool_bytes": pool_bytes, "peak_bytes": traced_peak_per_walker(count, model, lod)}
+
+
+def measure_rendering(counts: list[int], model, frames: int, lod: bool) -> list[tuple[int, dict[str, float]]]:
+    """Renderer frame time of walking crowds of each count, 1280 x 720 off-screen."""
+    from benchmarks.render import measure_render, open_headless_window
+
+    width, height = 1280, 720
+    window = open_headless_window(width, height)
+    from engine.render.camera import OrbitCamera
+    from engine.render.scene import DrawBatch, SceneRenderer
+
+    results = []
+    for count in counts:
+        gait = spawn_crowd(count, model, lod=lod)
+        renderer = SceneRenderer()
+        r = crowd_radius(count) + 5.0
+        renderer.set_terrain(gait.terrain, (-r, r), (-r, r), spacing=(0.5, 0.5))
+        camera = OrbitCamera(target=np.array([0.0, 0.5, 0.0]), yaw=0.6, pitch=0.5, distance=2.2 * r)
+        camera.far = max(camera.far, 6.0 * r)
+        batches = [DrawBatch(b.model, b.joint_ws) for b in gs.walker_poses()]
+        results.append((count, measure_render(renderer, batches, camera, width, height, frames)))
+    window.close()
+    return results
+
+
+def plot_cost(rows: list[tuple[int, dict[str, float]]], path: Path) -> None:
+    """Median / p95 / slowest frame and microseconds per walker against walker count (log-log) to ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    counts = [c for c, _ in rows]
+    fig, ax = plt.subplots(figsize=(7.0, 4.2))
+    for key, label in (("median_ms", "median"), ("p95_ms", "95th percentile"), ("max_ms", "slowest")):
+        ax.plot(counts, [r[key] for _, r in rows], marker="o", label=f"{label} frame (ms)")
+    ax.axhline(1000.0 / 60.0, color="grey", linestyle=":", label="60 Hz frame (16.7 ms)")
+    ax.axhline(8.0, color="red", linestyle=":", label="target median at 1,000 (8 ms)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("walkers")
+    ax.set_ylabel("simulation time per frame (ms)")
+    per = ax.twinx()
+    per.plot(counts, [r["us_per_walker"] for _, r in rows], color="black", linestyle="--", marker="s",
+             label="per walker (us, right)")
+    per.set_yscale("log")
+    per.set_ylabel("microseconds per walker")
+    lines = ax.get_legend_handles_labels()[0] + per.get_legend_handles_labels()[0]
+    labels = ax.get_legend_handles_labels()[1] + per.get_legend_handles_labels()[1]
+    ax.legend(lines, labels, fontsize=8, loc="upper left")
+    ax.set_title("pyglet-gait: simulation cost per 60 Hz frame (one process, random hills, mixed presets)",
+                 fontsize=9)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Print the simulation and rendering figures and write the plot."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--frames", type=int, default=300)
+    parser.add_argument("--counts", type=int, nargs="+", default=[1, 10, 100, 1000])
+    parser.add_argument("--render", type=int, nargs="*", default=[100, 1000])
+    parser.add_argument("--render-frames", type=int, default=5)
+    parser.add_argument("--no-render", action="store_true", help="skip the rendering benchmark")
+    parser.add_argument("--lod", action="store_true", help="level of detail on (listener at the centre)")
+    parser.add_argument("--plot", type=Path, default=None, help="write the cost plot here (PNG)")
+    args = parser.parse_args(argv)
+    if args.frames < 1 or any(c < 1 for c in args.counts):
+        parser.error("--frames and --counts must be >= 1")
+    model = _model()
+    print(f"simulation, {args.frames} frames of 1/60 s each, lod {'on' if args.lod else 'off'}")
+    print(f"{'walkers':>7} {'median':>8} {'p95':>8} {'max':>8} {'max/med':>7} {'us/walker':>9} "
+          f"{'pool KB/w':>9} {'peak KB/w':>9}")
+    rows = []
+    for count in args.counts:
+        r = measure_simulation(count, args.frames, model, args.lod)
+        rows.append((count, r))
+        print(f"{count:7d} {r['median_ms']:8.2f} {r['p95_ms']:8.2f} {r['max_ms']:8.2f} "
+              f"{r['max_over_median']:7.2f} {r['us_per_walker']:9.1f} {r['pool_bytes'] / 1024:9.1f} "
+              f"{r['peak_bytes'] / 1024:9.1f}", flush=True)
+    if args.plot is not None:
+        plot_cost(rows, args.plot)
+        print(f"plot: {args.plot}")
+    if not args.no_render and args.render:
+        print("rendering, 1280x720 off-screen, linear blend skinning, walking poses")
+        for count, r in measure_rendering(args.render, model, args.render_frames, args.lod):
+            print(f"{count:7d} walkers: {r['ms']:8.1f} ms per frame ({r['fps']:6.1f} fps), "
+                  f"{r['draw_calls']:.0f} draw calls, {r['palette_uploads']:.0f} palette upload")
+    esper.switch_world("default")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
