@@ -9,12 +9,14 @@ Public entry points (all act on esper's current world):
 * :class:`GaitParams`, :func:`param_ranges`, :data:`presets`, :func:`set_params`;
 * :func:`probe` (one walker's joints, heels, toes, phases, contacts);
 * :func:`footstep_events` (heel strikes and toe offs of the last frame, as data);
-* :func:`walker_poses` (per model: entities and world matrices of all joints).
+* :func:`walker_poses` (per model: entities and world matrices of all joints);
+* :func:`export_motion` (bake a walker's motion into a glTF 2.0 clip).
 
 Does not import pyglet's GL or window modules: it runs and is tested without a display.
 """
 
 from gait_systems.components import PathFollower, WalkIntent
+from gait_systems.export import export_motion
 from gait_systems.params import GaitParams, load_presets, param_ranges, preset_for_speed
 from gait_systems.pool import FootstepEvent
 from gait_systems.processors import GAIT_PIPELINE
@@ -45,6 +47,7 @@ __all__ = [
     "WalkIntent",
     "WalkerProbe",
     "despawn_walker",
+    "export_motion",
     "footstep_events",
     "gait_world",
     "install_gait_systems",

@@ -24,6 +24,7 @@ from engine.assets.model import Model
 from engine.maths.transforms import normalize, rotation_between
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.canonical import CANONICAL_JOINTS
+from gait_systems.rig_mapping import joint_map_for
 
 Array = np.ndarray
 
@@ -101,7 +102,9 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
     """Measure a model's skeleton for walking.
 
     Args:
-        model: a model whose skeleton holds the canonical joints (or ``joint_map`` targets).
+        model: any humanoid model: one with the canonical joint names, or any
+            other rig (mapped automatically by :func:`gait_systems.rig_mapping.joint_map_for`
+            when ``joint_map`` is None).
         joint_map: canonical name -> model joint name; canonical names not in it
             are looked up by their own name.
 
@@ -111,7 +114,7 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
             (zero-length limbs, feet not below the hips).
     """
     skel = model.skeleton
-    joint_map = dict(joint_map or {})
+    joint_map = dict((joint_map_for(model) if joint_map is None else joint_map) or {})
     unknown = sorted(set(joint_map) - set(CANONICAL_JOINTS))
     if unknown:
         raise ValueError(f"gait rig for {model.path}: joint_map names unknown canonical joints {unknown}")

@@ -25,8 +25,10 @@ Names first, topology second, geometry last:
    not, and swaps the named sides when they contradict it (a rig named from the
    viewer's side).
 
-Required: hips and both legs' thigh, shin, foot. Everything else is optional;
-:data:`SYNTHESIZABLE` says how the gait can stand in for a missing one.
+Required: hips and both legs' thigh, shin, foot. Everything else is optional
+here; the gait rig (:func:`gait_systems.rig.build_gait_rig`) places virtual
+joints for the ones it can do without (:data:`gait_systems.rig.OPTIONAL_JOINTS`)
+and names any other it lacks.
 An explicit JSON map ``{canonical: model_joint}`` (:func:`load_joint_map`)
 overrides any automatic choice.
 """
@@ -34,18 +36,16 @@ overrides any automatic choice.
 from __future__ import annotations
 
 import json
-import math
 import os
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from engine.assets.model import MeshPrimitive, Model
-from engine.maths.transforms import rotation_y
+from engine.assets.model import Model
 from engine.skeleton import Skeleton
-from gait_systems.canonical import CANONICAL_JOINTS, CANONICAL_PARENTS, SIDES
+from gait_systems.canonical import CANONICAL_JOINTS, SIDES
 
 Array = np.ndarray
 JointMapSource = Mapping[str, str] | str | os.PathLike[str] | None
@@ -55,18 +55,6 @@ REQUIRED_JOINTS: tuple[str, ...] = ("hips",) + tuple(
     f"{role}.{s}" for s in SIDES for role in ("thigh", "shin", "foot"))
 """Canonical joints without which a model cannot walk."""
 
-SYNTHESIZABLE: dict[str, str] = {
-    "toe": "ball of the foot from the foot's mesh (lowest, most forward foot vertices)",
-    "spine": "the hips joint carries the trunk",
-    "chest": "the spine joint carries the chest",
-    "neck": "the chest joint carries the head",
-    "head": "no head motion (it follows the neck or chest)",
-    "shoulder": "the upper arm hangs from the chest",
-    "upper_arm": "no arm swing",
-    "forearm": "no elbow bend",
-    "hand": "wrist at the forearm's end",
-}
-"""Canonical role (without side) -> how the gait stands in when a model lacks it."""
 
 _AXES = {"+X": (1, 0, 0), "-X": (-1, 0, 0), "+Y": (0, 1, 0), "-Y": (0, -1, 0),
          "+Z": (0, 0, 1), "-Z": (0, 0, -1)}
@@ -411,120 +399,18 @@ def _swap_sides(found: dict[str, int]) -> dict[str, int]:
     return {(f"{c[:-1]}{swap[c[-1]]}" if c[-2:] in (".L", ".R") else c): j for c, j in found.items()}
 
 
-# -- preparing any humanoid model for the gait --------------------------------------------------------
+def joint_map_for(model: Model) -> dict[str, str] | None:
+    """None for a model with every required canonical joint name, else its automatic joint map.
 
-SYNTHETIC_PREFIX = "synthetic:"
-"""Name prefix of the zero-weight joints :func:`prepare_humanoid` adds for missing canonical joints."""
-
-
-def prepare_humanoid(model: Model, mapping: JointMapSource = None) -> tuple[Model, dict[str, str]]:
-    """A copy of ``model`` that the gait can drive, and its joint map.
-
-    The copy faces +X (the engine's convention; a glTF character facing +Z is
-    turned about +Y: the root rest transforms, vertices and inverse bind
-    matrices change together, so it skins exactly as before, turned), and every
-    canonical joint the model lacks becomes a zero-weight leaf joint named
-    ``synthetic:<canonical>`` where :data:`SYNTHESIZABLE` says (toe at the ball
-    of the foot's mesh, wrist at the end of the forearm's mesh or at the
-    fingers' roots, shoulder between chest and upper arm, ...). Skinning of the
-    model's own vertices is unchanged.
-
-    Args:
-        model: a humanoid model (``metadata["forward_axis"]`` is used as a hint).
-        mapping: explicit joint map entries (see :func:`find_humanoid_joints`).
-
-    Returns:
-        ``(model copy, {canonical joint: joint name})`` with all 21 canonical joints.
+    The map comes from :func:`find_humanoid_joints` with the loader's
+    ``metadata["forward_axis"]`` as the facing hint.
 
     Raises:
-        ValueError: required joints missing (see :func:`find_humanoid_joints`).
+        ValueError: required joints missing (naming them, the model file and its joints).
     """
-    found = find_humanoid_joints(model.skeleton, mapping, forward_axis=model.metadata.get("forward_axis"))
-    turn = _turn_to_face_x(found.forward_ms)
-    skel = model.skeleton
-    local = skel.rest_local.copy()
-    roots = skel.parents < 0
-    local[roots] = turn @ local[roots]
-    inv_turn = np.linalg.inv(turn)
-    ibm = skel.inverse_bind @ inv_turn
-    meshes = [replace(m, positions=(m.positions @ turn[:3, :3].T).astype(np.float32),
-                      normals=(m.normals @ turn[:3, :3].T).astype(np.float32)) for m in model.meshes]
-    names, parents = list(skel.names), list(skel.parents)
-    rest_g = list(skel.forward_kinematics(local))
-    index = {c: skel.index(n) for c, n in found.joints.items()}
-    for c in found.missing_optional:
-        parent = index[CANONICAL_PARENTS[c]]
-        pos = _synthetic_position(c, index, np.array([g[:3, 3] for g in rest_g]), meshes, skel)
-        g = rest_g[parent].copy()
-        g[:3, 3] = pos
-        names.append(SYNTHETIC_PREFIX + c)
-        parents.append(parent)
-        local = np.concatenate([local, (np.linalg.inv(rest_g[parent]) @ g)[None]])
-        ibm = np.concatenate([ibm, np.linalg.inv(g)[None]])
-        rest_g.append(g)
-        index[c] = len(names) - 1
-    new_skel, order = Skeleton.build(names, parents, local, ibm)
-    remap = np.argsort(order).astype(np.uint16)
-    meshes = [replace(m, joints=remap[m.joints]) for m in meshes]
-    metadata = dict(model.metadata, forward_axis="+X", turned_from=found.forward_ms.tolist(),
-                    synthesized_joints=list(found.missing_optional), sides_from=found.sides_from)
-    prepared = Model(model.path, new_skel, meshes, list(model.materials), metadata)
-    return prepared, {c: names[i] for c, i in index.items()}
-
-
-def _turn_to_face_x(forward_ms: Array) -> Array:
-    """``(4, 4)`` rotation about +Y taking the horizontal ``forward_ms`` to +X."""
-    angle = math.atan2(float(forward_ms[2]), float(forward_ms[0]))  # rotating by +angle about Y: f -> +X
-    return rotation_y(angle)
-
-
-def _weighted_vertices(meshes: list[MeshPrimitive], joint: int) -> Array:
-    """``(N, 3)`` vertices skinned mostly (> 50 %) to ``joint``."""
-    pts = [m.positions[np.sum(np.where(m.joints == joint, m.weights, 0.0), axis=1) > 0.5] for m in meshes]
-    return np.concatenate(pts) if pts else np.zeros((0, 3))
-
-
-def _synthetic_position(c: str, index: dict[str, int], pos: Array, meshes: list[MeshPrimitive],
-                        skel: Skeleton) -> Array:
-    """Rest position (model space, facing +X) of a missing canonical joint ``c``."""
-    role, _, side = c.partition(".")
-    at = {k: pos[j] for k, j in index.items()}
-    leg = float(np.linalg.norm(at.get(f"thigh.{side or 'L'}", at["hips"]) - at[f"foot.{side or 'L'}"]))
-    if role == "toe":
-        ankle = at[f"foot.{side}"]
-        verts = _weighted_vertices(meshes, index[f"foot.{side}"])
-        if verts.shape[0]:
-            tip, sole = float(verts[:, 0].max()), float(verts[:, 1].min())
-            ball_x = ankle[0] + 0.75 * max(tip - ankle[0], 0.05 * leg)
-            return np.array([ball_x, sole + 0.3 * (ankle[1] - sole), ankle[2]])
-        return ankle + np.array([0.12 * leg, -0.5 * max(ankle[1], 0.0), 0.0])
-    if role == "hand":
-        fore, upper = at[f"forearm.{side}"], at[f"upper_arm.{side}"]
-        kids = [k for k in skel.children(index[f"forearm.{side}"])
-                if not read_joint_name(skel.names[k]).helper]
-        if kids:
-            return pos[kids].mean(axis=0)
-        direction = (fore - upper) / max(float(np.linalg.norm(fore - upper)), 1e-9)
-        verts = _weighted_vertices(meshes, index[f"forearm.{side}"])
-        reach = float(((verts - fore) @ direction).max()) if verts.shape[0] else 0.0
-        return fore + direction * (0.8 * reach if reach > 0 else float(np.linalg.norm(fore - upper)))
-    if role == "shoulder":
-        upper = at[f"upper_arm.{side}"]
-        chest = at["chest"]
-        return np.array([0.5 * (chest[0] + upper[0]), upper[1], 0.5 * (chest[2] + upper[2])])
-    if role == "upper_arm":
-        sign = -1.0 if side == "L" else 1.0
-        return at["chest"] + np.array([0.0, 0.1 * leg, sign * 0.2 * leg])
-    if role == "forearm":
-        return at[f"upper_arm.{side}"] + np.array([0.0, -0.33 * leg, 0.0])
-    if role == "neck":
-        if "head" in at:
-            return 0.5 * (at["chest"] + at["head"])
-        return at["chest"] + np.array([0.0, 0.25 * leg, 0.0])
-    if role == "head":
-        return at["neck"] + np.array([0.0, 0.12 * leg, 0.0])
-    if role == "chest":
-        top = at.get("neck", at.get("head", at["spine"] + np.array([0.0, 0.4 * leg, 0.0])))
-        return 0.5 * (at["spine"] + top)
-    top = at.get("chest", at.get("neck", at["hips"] + np.array([0.0, 0.5 * leg, 0.0])))  # spine
-    return at["hips"] + 0.3 * (top - at["hips"])
+    if all(model.skeleton.find(name) is not None for name in REQUIRED_JOINTS):
+        return None
+    try:
+        return map_humanoid_joints(model.skeleton, forward_axis=model.metadata.get("forward_axis"))
+    except ValueError as exc:
+        raise ValueError(f"{model.path}: {exc}") from None

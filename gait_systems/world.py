@@ -374,11 +374,12 @@ def spawn_walker(model: Model, params: GaitParams | None = None, position: tuple
     """Create a walker entity standing on the terrain at ``position`` = world (x, z), already in gait.
 
     Args:
-        model: a model with the canonical joints (or ``joint_map`` to them).
+        model: any humanoid: the canonical joint names, or another rig mapped
+            automatically (:func:`gait_systems.rig_mapping.joint_map_for`, once per model).
         params: walking parameters (default ``GaitParams()``, the normal walk).
         position: world ``(x, z)`` of the walker's start (the pelvis starts above it).
         heading: walking direction about +Y, radians (0 walks toward +X).
-        joint_map: canonical joint name -> model joint name for other rigs.
+        joint_map: canonical joint name -> model joint name, overriding the automatic mapping.
 
     Returns:
         The entity.

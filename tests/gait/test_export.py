@@ -15,8 +15,7 @@ from engine.assets import load_model
 from engine.assets.gltf_animation import read_gltf_clips, sample_clip
 from engine.terrain import flat_profile
 from gait_systems.components import WalkerModel
-from gait_systems.export import export_motion, local_from_global
-from gait_systems.rig_mapping import prepare_humanoid
+from gait_systems.export import local_from_global
 
 POSE_TOLERANCE_M = 1e-3
 
@@ -28,15 +27,13 @@ ROBOT = Path(__file__).resolve().parents[2] / ".." / "shared" / "models" / "glb_
 @pytest.fixture(params=["adult", "RobotExpressive"])
 def walker(request: pytest.FixtureRequest):
     """A fresh esper world on flat ground with one walker: the shipped adult, or the glTF robot
-    (4 merged skins, rigid parts, rest pose off the hands' bind pose) prepared by the rig mapping."""
+    (4 merged skins, rigid parts, rest pose off the hands' bind pose, facing +Z, no hand or toe
+    joints) mapped automatically by spawn_walker."""
     name = f"test-{request.node.name}"
     esper.switch_world(name)
     gs.install_gait_systems(flat_profile())
-    if request.param == "adult":
-        model, joint_map = load_model(character_path("adult")), None
-    else:
-        model, joint_map = prepare_humanoid(load_model(ROBOT))
-    yield gs.spawn_walker(model, heading=0.3, joint_map=joint_map)
+    model = load_model(character_path("adult") if request.param == "adult" else ROBOT)
+    yield gs.spawn_walker(model, heading=0.3)
     esper.switch_world("default")
     esper.delete_world(name)
 
@@ -44,7 +41,7 @@ def walker(request: pytest.FixtureRequest):
 @pytest.mark.parametrize("ext", [".glb", ".gltf"])
 def test_exported_walk_reads_back_to_the_same_poses(tmp_path, walker, ext):
     out = tmp_path / f"walk{ext}"
-    motion = export_motion(walker, out, seconds=1.0, fps=30)
+    motion = gs.export_motion(walker, out, seconds=1.0, fps=30)
     assert motion.times.shape == (31,) and motion.joint_ws.shape[0] == 31
     assert (tmp_path / "walk.bin").exists() == (ext == ".gltf")
     model = load_model(out)
@@ -61,12 +58,12 @@ def test_exported_walk_reads_back_to_the_same_poses(tmp_path, walker, ext):
 
 
 def test_export_continues_the_simulation(tmp_path, walker):
-    before = gs.probe(walker).joint_ws("hand.L").copy()
-    motion = export_motion(walker, tmp_path / "a.glb", seconds=0.5, fps=20)
+    before = gs.probe(walker).joint_ws("forearm.L").copy()  # a model joint (the robot has no hand joint)
+    motion = gs.export_motion(walker, tmp_path / "a.glb", seconds=0.5, fps=20)
     assert motion.times.size == 11
-    hand = gs.probe(walker).joint_ws("hand.L")
-    assert np.min(np.linalg.norm(motion.joint_ws[-1, :, :3, 3] - hand, axis=1)) < 1e-5  # last key = now
-    assert not np.allclose(before, hand)
+    elbow = gs.probe(walker).joint_ws("forearm.L")
+    assert np.min(np.linalg.norm(motion.joint_ws[-1, :, :3, 3] - elbow, axis=1)) < 1e-5  # last key = now
+    assert not np.allclose(before, elbow)
 
 
 def test_local_from_global_inverts_forward_kinematics(walker):
@@ -82,14 +79,14 @@ def test_local_from_global_inverts_forward_kinematics(walker):
 ])
 def test_bad_arguments(tmp_path, walker, kwargs, problem):
     with pytest.raises(ValueError, match=problem):
-        export_motion(walker, tmp_path / "x.glb", **kwargs)
+        gs.export_motion(walker, tmp_path / "x.glb", **kwargs)
     assert not list(tmp_path.iterdir())
 
 
 def test_not_a_walker_or_bad_extension(tmp_path, walker):
     other = esper.create_entity()
     with pytest.raises(ValueError, match="not a walker"):
-        export_motion(other, tmp_path / "x.glb", seconds=1.0)
+        gs.export_motion(other, tmp_path / "x.glb", seconds=1.0)
     with pytest.raises(ValueError, match="extension"):
-        export_motion(walker, tmp_path / "x.bvh", seconds=1.0)
+        gs.export_motion(walker, tmp_path / "x.bvh", seconds=1.0)
     assert not list(tmp_path.iterdir())

@@ -50,9 +50,10 @@ def test_random_rest_orientations_give_the_same_measurements(adult_model, twiste
 def test_joint_map_and_missing_joints(adult_model) -> None:
     renamed = _renamed(adult_model, "mixamorig:")
     with pytest.raises(ValueError, match=r"lacks canonical joints .*hips"):
-        build_gait_rig(renamed)
+        build_gait_rig(renamed, {"thigh.L": "mixamorig:thigh.L"})  # an explicit map is not extended
     rig = build_gait_rig(renamed, {c: "mixamorig:" + c for c in CANONICAL_JOINTS})
     assert np.allclose(rig.rest_pos_ms, build_gait_rig(adult_model).rest_pos_ms)
+    assert np.allclose(build_gait_rig(renamed).rest_pos_ms, rig.rest_pos_ms)  # no map: found by name
     with pytest.raises(ValueError, match="unknown canonical"):
         build_gait_rig(adult_model, {"tail": "tail"})
 

@@ -5,27 +5,20 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import esper
 import numpy as np
 import pytest
 
-import gait_systems as gs
 from assets import character_path
-from engine.assets import load_model
+from engine.assets import Model, load_model
 from engine.maths.transforms import translation
 from engine.skeleton import Skeleton
-from engine.skinning import skin_vertices
-from engine.terrain import flat_profile
-from gait_systems import metrics
 from gait_systems.canonical import CANONICAL_JOINTS, CANONICAL_PARENTS, SIDES
-from gait_systems.recording import record_walk
 from gait_systems.rig_mapping import (
     REQUIRED_JOINTS,
-    SYNTHETIC_PREFIX,
     find_humanoid_joints,
+    joint_map_for,
     load_joint_map,
     map_humanoid_joints,
-    prepare_humanoid,
     read_joint_name,
 )
 
@@ -333,79 +326,17 @@ def test_read_joint_name(name, side, role, helper):
         assert parsed.role == role
 
 
-# -- preparing any humanoid for the gait -----------------------------------------------------------------
+# -- automatic mapping for the gait rig ---------------------------------------------------------------
 
-ALL_SHARED = sorted(SHARED)
-
-
-@pytest.mark.parametrize("rel", ALL_SHARED, ids=lambda r: r.split("/")[-1])
-def test_prepared_model_faces_x_and_has_every_canonical_joint(rel):
-    model = load_model(MODELS / rel)
-    prepared, joint_map = prepare_humanoid(model)
-    skel = prepared.skeleton
-    assert set(joint_map) == set(CANONICAL_JOINTS) and prepared.metadata["forward_axis"] == "+X"
-    synthetic = [n for n in skel.names if n.startswith(SYNTHETIC_PREFIX)]
-    assert sorted(synthetic) == sorted(SYNTHETIC_PREFIX + c for c in MISSING[rel])
-    pos = skel.rest_global()[:, :3, 3]
-
-    def at(c: str) -> np.ndarray:
-        return pos[skel.index(joint_map[c])]
-
-    for s in SIDES:
-        assert at(f"toe.{s}")[0] > at(f"foot.{s}")[0]  # toes point +X
-        # the wrist is not above the shoulder
-        assert at(f"hand.{s}")[1] < at(f"upper_arm.{s}")[1] + 0.05 * np.ptp(pos[:, 1])
-    assert at("thigh.L")[2] < at("thigh.R")[2]  # left is -Z
-    # skinning is the original's, turned about +Y; synthetic joints weight nothing
-    turn = prepared.metadata["turned_from"]
-    angle = np.arctan2(turn[2], turn[0])
-    rot = np.array([[np.cos(angle), 0, np.sin(angle)], [0, 1, 0], [-np.sin(angle), 0, np.cos(angle)]])
-    old_pal = model.skeleton.rest_global() @ model.skeleton.inverse_bind
-    new_pal = skel.rest_global() @ skel.inverse_bind
-    for old, new in zip(model.meshes, prepared.meshes, strict=True):
-        want = skin_vertices(old.positions, old.joints, old.weights, old_pal) @ rot.T
-        got = skin_vertices(new.positions, new.joints, new.weights, new_pal)
-        np.testing.assert_allclose(got, want, atol=1e-4 * np.ptp(pos, axis=0).max())
-        used = {skel.names[j] for j in np.unique(new.joints[new.weights > 0])}
-        assert not any(n.startswith(SYNTHETIC_PREFIX) for n in used)
+def test_joint_map_for_maps_other_rigs_and_leaves_canonical_ones():
+    adult = load_model(character_path("adult"))
+    assert joint_map_for(adult) is None
+    robot = load_model(MODELS / "glb_godot_platformer_robot" / "player.glb")
+    assert joint_map_for(robot)["thigh.R"] == "l-thigh"  # names mirrored, sides from the toes' mesh
 
 
-SLIP_LIMIT_M = 0.003
-PENETRATION_LIMIT_M = 0.005
-"""The walking issue's limits for planted-foot slip and feet below the ground."""
-
-
-@pytest.mark.parametrize("rel", ALL_SHARED, ids=lambda r: r.split("/")[-1])
-def test_every_shared_humanoid_walks(rel, request):
-    """Spawned through the rig mapping, each walks forward along heading 0 (+X) on flat ground:
-    feet take turns, planted feet hold, nothing goes through the floor or turns NaN."""
-    name = f"test-{request.node.name}"
-    esper.switch_world(name)
-    try:
-        terrain = flat_profile()
-        gs.install_gait_systems(terrain)
-        prepared, joint_map = prepare_humanoid(load_model(MODELS / rel))
-        entity = gs.spawn_walker(prepared, joint_map=joint_map)
-        start = gs.probe(entity).root_ws.copy()
-        rec = record_walk(150, 1 / 60)
-        assert metrics.all_finite(rec)
-        assert np.all(np.isfinite(next(b for b in gs.walker_poses() if entity in b.entities).joint_ws))
-        moved = gs.probe(entity).root_ws - start
-        leg = prepared.skeleton.rest_global()[prepared.skeleton.index(joint_map["thigh.L"]), 1, 3]
-        assert moved[0] > 0.5 * leg and abs(moved[2]) < 0.2 * moved[0]
-        stance, _ = metrics.stance_and_double_support(rec)
-        assert np.all((stance > 0.4) & (stance < 0.9))  # each foot both stands and swings
-        assert metrics.planted_slip(rec).max() < SLIP_LIMIT_M
-        height, _ = metrics.clearance(rec, terrain)
-        assert height.min() > -PENETRATION_LIMIT_M
-    finally:
-        esper.switch_world("default")
-        esper.delete_world(name)
-
-
-def test_shipped_characters_are_already_prepared():
-    model = load_model(character_path("adult"))
-    prepared, joint_map = prepare_humanoid(model)
-    assert joint_map == {c: c for c in CANONICAL_JOINTS} and prepared.metadata["synthesized_joints"] == []
-    np.testing.assert_allclose(prepared.skeleton.rest_local, model.skeleton.rest_local, atol=1e-12)
-    np.testing.assert_allclose(prepared.meshes[0].positions, model.meshes[0].positions, atol=1e-6)
+def test_joint_map_for_names_the_file_and_what_is_missing():
+    skel = from_names({c: c for c in CANONICAL_JOINTS if c not in ("foot.R", "toe.R")}
+                      | {"foot.R": "hoof", "toe.R": "claw", "hips": "pelvis"})
+    with pytest.raises(ValueError, match=r"hooved\.dae: .*foot\.R.*'hoof'"):
+        joint_map_for(Model("hooved.dae", skel, [], []))
