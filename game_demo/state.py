@@ -22,9 +22,7 @@ from engine.assets import Model, load_model
 from engine.terrain.base import Terrain, foot_terrain_angle
 from engine.terrain.profile import HeightProfile
 from gait_systems import GaitParams
-from gait_systems.canonical import CANONICAL_JOINTS
 from gait_systems.rig import build_gait_rig
-from gait_systems.rig_mapping import map_humanoid_joints
 from game_demo.preset_files import PresetFileError, load_preset, save_preset
 from game_demo.terrains import COURSE_X, COURSE_Z, make_terrain
 
@@ -158,17 +156,6 @@ def resolve_model(name_or_path: str) -> Model:
 _WORLD_COUNT = [0]
 
 
-def joint_map_for(model: Model) -> dict[str, str] | None:
-    """None for a model with the canonical joint names, else the rig mapping found from its skeleton.
-
-    Raises:
-        ValueError: the skeleton is not recognisably humanoid (the message says what is missing).
-    """
-    if all(model.skeleton.find(name) is not None for name in CANONICAL_JOINTS):
-        return None
-    return map_humanoid_joints(model.skeleton, forward_axis=model.metadata.get("forward_axis"))
-
-
 def new_state(model_name: str, terrain_kind: str = "flat", seed: int = 1, roughness: float = 0.5,
               walkers: int = 5) -> DemoState:
     """A fresh esper world with the gait systems and ``walkers`` walkers of ``model_name``.
@@ -220,7 +207,7 @@ def spawn_at(state: DemoState, x: float, z: float, heading: float = 0.0,
     params = params if params is not None else presets().get(preset_name, GaitParams())
     try:
         entity = gait_systems.spawn_walker(state.model, params=params, position=(float(x), float(z)),
-                                           heading=float(heading), joint_map=joint_map_for(state.model))
+                                           heading=float(heading))
     except (KeyError, ValueError, TypeError) as exc:
         state.message = f"cannot walk {state.model_name}: {' '.join(str(exc).split())}"
         return None
@@ -350,7 +337,7 @@ def switch_model(state: DemoState, name_or_path: str) -> bool:
     """Use another model for every walker; on failure keep the old one and put the error in ``message``."""
     try:
         model = resolve_model(name_or_path)
-        build_gait_rig(model, joint_map_for(model))  # can it walk? (before the crowd is replaced)
+        build_gait_rig(model)  # can it walk, mapped as spawn_walker maps it? (before the crowd is replaced)
     except (DemoError, ValueError) as exc:
         state.message = f"cannot walk {name_or_path}: {' '.join(str(exc).split())}"
         return False
