@@ -23,6 +23,7 @@ from gait_systems.kernels.frames import apply, yaw_pitch_matrix, yaw_roll_pitch_
 from gait_systems.kernels.legs import heel_off_foot
 from gait_systems.kernels.pelvis import KEY_START, key_time, pelvis_position
 from gait_systems.kernels.pelvis_search import HALF_SAMPLES, choose_double_support
+from gait_systems.kernels.safety import foot_slope, safe_foothold
 from gait_systems.kernels.swing import (
     LANDING_PITCH,
     SAMPLES,
@@ -139,9 +140,17 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     hold_other = s["foothold_wf"][w, other]
     new_z = side * 0.5 * eff["width"]
     yaw_new = -side * eff["fpa"]
+
+    def place(nominal_x: Array) -> tuple[Array, Array, Array]:
+        x = nominal_x + foothold_shift(nominal_x, new_z, yaw_new, toe_off - heel_off, ground)
+        return x, ground(x[:, None], new_z[:, None])[:, 0], foot_slope(x, new_z, yaw_new, toe_off - heel_off,
+                                                                       ground)
+
     nominal = s["foothold_nominal_x"][w, other] + eff["step"]
-    new_x = nominal + foothold_shift(nominal, new_z, yaw_new, toe_off - heel_off, ground)
-    new_y = ground(new_x[:, None], new_z[:, None])[:, 0]
+    new_x, new_y, slope = place(nominal)
+    nominal, new_x, new_y = safe_foothold(nominal, new_x, new_y, slope, s["foothold_nominal_x"][w, other],
+                                          hold_other[:, 0], hold_other[:, 1], eff["step"], thigh + shin,
+                                          place)
     hold_new = np.stack([new_x, new_y, new_z], axis=1)
     keys = s["keys"][w].copy()
     rows = np.arange(n)
