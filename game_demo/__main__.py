@@ -1,4 +1,4 @@
-"""``python -m game_demo`` / ``pyglet-gait-demo``: the demo, interactive or headless.
+"""``python -m game_demo`` / ``pyglet-gait-demo``: the beacon game or the walkers to watch, interactive or headless.
 
 Headless (no ``DISPLAY``), pyglet and the ImGui backend use off-screen EGL.
 A bad option or model exits with status 2 and one line on stderr.
@@ -28,6 +28,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"pyglet-gait-demo: error: {exc}", file=sys.stderr)
         return 2
     state.display, state.skinning, state.camera_mode = options.display, options.skinning, options.camera
+    if options.play:
+        from game_demo.play import start_game
+
+        state.game = start_game(state.walkers, options.seed)
     try:
         from game_demo.app import DemoApp  # importing pyglet.window opens pyglet's hidden shadow window
     except Exception as exc:  # pyglet raises platform-specific types (xlib, EGL, WGL, Cocoa)

@@ -13,18 +13,25 @@ import numpy as np
 import pyglet
 from pyglet.window import key, mouse
 
+import gait_systems
 from engine.app import FixedStepClock, ProcessorTimer, run
 from engine.render.camera import OrbitCamera
+from engine.render.markers import MarkerDrawer
 from engine.render.picking import ray_capsules, ray_terrain, walker_capsules
 from engine.render.scene import SceneRenderer
+from game_demo import play
 from game_demo import state as actions
-from game_demo.cameras import CAMERA_MODES, follow_camera, orbit_step, place_camera
+from game_demo.cameras import CAMERA_MODES, chase_camera, follow_camera, orbit_step, place_camera
 from game_demo.gui_backend import Gui
 from game_demo.options import DemoOptions
 from game_demo.panel import PANEL_WIDTH, FrameStats, PanelInputs, draw_panel
 
 FOLLOW_BLEND = 0.08
 """Fraction of the way the camera target moves toward the followed walker per frame."""
+
+STEER_KEYS = {key.UP: "forward", key.W: "forward", key.DOWN: "back", key.S: "back", key.LEFT: "left",
+              key.A: "left", key.RIGHT: "right", key.D: "right", key.LSHIFT: "brisk", key.RSHIFT: "brisk"}
+"""Keys that steer the player while playing -> the :class:`game_demo.game.SteerKeys` field they hold."""
 
 
 def open_window(options: DemoOptions) -> pyglet.window.Window:
@@ -48,6 +55,9 @@ class DemoApp:
         self.state = state
         self.window = open_window(options)
         self.renderer = SceneRenderer()
+        self.markers = MarkerDrawer()
+        self.hud = pyglet.text.Label("", font_size=15, weight="bold", color=(20, 20, 30, 255), anchor_x="center",
+                                     anchor_y="top")
         self.renderer.set_terrain(state.terrain, **actions.terrain_mesh_args(state))
         self._terrain_shown = state.terrain
         self._model_shown = state.model
@@ -75,7 +85,13 @@ class DemoApp:
         self.stats.total_sim_s += spent
         self.stats.steps += 1
         self.state.sim_time += dt
-        actions.wrap_walkers(self.state)
+        game = self.state.game
+        if game is None:
+            actions.wrap_walkers(self.state)
+        elif game.player in self.state.walkers:
+            play.game_step(game, self.state.walkers, dt)
+        elif self.state.walkers:  # a model or terrain switch made new walkers: play on with them
+            self.state.game = play.start_game(self.state.walkers, game.seed)
         actions.record_plots(self.state)
         orbit_step(self.camera, self.state.camera_mode, dt)
 
@@ -106,12 +122,20 @@ class DemoApp:
         if selected is not None:
             root = np.asarray(batches[selected[0]].joint_ws[selected[1], 0, :3, 3], dtype=float)
             ground = actions.ground_under(self.state, root)
-            follow_camera(self.camera, ground, FOLLOW_BLEND, self.walker_size())
+            if self.state.camera_mode == "chase" and self.state.selected is not None:
+                heading = float(gait_systems.probe(self.state.selected).heading)
+                chase_camera(self.camera, ground, heading, FOLLOW_BLEND, self.walker_size())
+            else:
+                follow_camera(self.camera, ground, FOLLOW_BLEND, self.walker_size())
         width, height = self.window.get_framebuffer_size()
         self.camera.lens_shift = (PANEL_WIDTH / max(self.window.width, 1) if self.gui else 0.0, 0.0)
         start = time.perf_counter()
         self.renderer.draw(batches, self.camera, width, height, self.state.display, self.state.skinning,
                            selected)
+        if self.state.game is not None:
+            self.markers.draw(play.beacon_markers(self.state.game, self.state.terrain), self.camera, width,
+                              height)
+            self.draw_hud(self.state.game)
         drawn = time.perf_counter() - start
         self.stats.draw_ms += 0.1 * (1000.0 * drawn - self.stats.draw_ms)
         self.stats.total_draw_s += drawn
@@ -126,6 +150,13 @@ class DemoApp:
         if self.inputs.spawn_request:
             self.inputs.spawn_request = False
             self.spawn_under(0.6 * width, 0.3 * height)  # ground in front of the camera, right of the panel
+
+    def draw_hud(self, game: play.Game) -> None:
+        """The game's line (clock, score, streak) at the top of the scene, right of the panel."""
+        left = PANEL_WIDTH if self.gui is not None else 0
+        self.hud.text = game.run.hud_line()
+        self.hud.x, self.hud.y = (left + self.window.width) // 2, self.window.height - 10
+        self.hud.draw()
 
     def set_camera_mode(self, mode: str) -> None:
         """Switch camera placement (see :data:`game_demo.cameras.CAMERA_MODES`)."""
@@ -200,7 +231,14 @@ class DemoApp:
     def on_key_press(self, symbol: int, modifiers: int) -> None:
         if self.gui is not None and self.gui.wants_keyboard:
             return
-        if symbol == key.SPACE:
+        game = self.state.game
+        if game is not None and symbol in STEER_KEYS:
+            setattr(game.keys, STEER_KEYS[symbol], True)
+        elif game is not None and symbol == key.R:
+            self.state.game = play.start_game(self.state.walkers, game.seed + 1)
+        elif game is not None and symbol == key.N:
+            self.spawn_under(*self._mouse)
+        elif symbol == key.SPACE:
             self.clock.paused = not self.clock.paused
         elif symbol == key.PERIOD:
             self.clock.single_step()
@@ -215,6 +253,10 @@ class DemoApp:
             self.state.display = ("skin", "skeleton", "both")[symbol - key._1]
         elif symbol == key.ESCAPE:
             self.window.close()
+
+    def on_key_release(self, symbol: int, modifiers: int) -> None:
+        if self.state.game is not None and symbol in STEER_KEYS:
+            setattr(self.state.game.keys, STEER_KEYS[symbol], False)
 
     # --- running ------------------------------------------------------------------------------------
     def save_frame(self, path: str) -> None:

@@ -1,4 +1,4 @@
-"""Camera placements of the demo: follow, side, front, top and a slow orbit around the selected walker."""
+"""Camera placements of the demo: follow, chase (behind), side, front, top and a slow orbit of a walker."""
 
 from __future__ import annotations
 
@@ -8,10 +8,11 @@ from engine.render.camera import OrbitCamera
 
 Array = np.ndarray
 
-CAMERA_MODES = ("follow", "side", "front", "top", "orbit")
+CAMERA_MODES = ("follow", "chase", "side", "front", "top", "orbit")
 
 _PLACEMENT = {  # mode -> (yaw relative to the walker's heading, pitch, distance), radians and metres
     "follow": (0.75, 0.28, 5.5),
+    "chase": (-0.5 * np.pi + 0.2, 0.38, 6.0),
     "side": (0.0, 0.08, 4.5),
     "front": (0.5 * np.pi, 0.08, 4.5),
     "top": (0.3, 1.35, 7.0),
@@ -58,3 +59,12 @@ def orbit_step(camera: OrbitCamera, mode: str, dt: float) -> None:
     """Advance the automatic orbit (only in ``"orbit"`` mode) by ``dt`` simulated seconds."""
     if mode == "orbit":
         camera.yaw += ORBIT_RATE * dt
+
+
+def chase_camera(camera: OrbitCamera, ground_ws: Array, heading: float, blend: float,
+                 size: float = 1.75) -> None:
+    """Swing the eye behind a walker facing ``heading`` (radians) and follow it (:func:`follow_camera`)."""
+    goal = float(heading) + _PLACEMENT["chase"][0]
+    turn = (goal - camera.yaw + np.pi) % (2.0 * np.pi) - np.pi
+    camera.yaw += blend * turn
+    follow_camera(camera, ground_ws, blend, size)

@@ -35,6 +35,7 @@ class DemoOptions:
     height: int
     panel: bool
     stats: bool = False
+    play: bool = False
 
 
 class _Parser(argparse.ArgumentParser):
@@ -48,16 +49,22 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--screenshot", metavar="PNG", help="save the last frame to this PNG file")
     p.add_argument("--record", metavar="DIR", help="save every frame as DIR/frame_00000.png ...")
     p.add_argument("--walkers", type=int, default=5, help="walkers to spawn (default 5)")
-    p.add_argument("--terrain", choices=TERRAIN_KINDS, default="flat")
+    p.add_argument("--terrain", choices=TERRAIN_KINDS,
+                   help="ground to walk on (default: course when playing, else flat)")
     p.add_argument("--seed", type=int, default=1, help="seed of the random terrain")
     p.add_argument("--roughness", type=float, default=0.5, help="H of the random terrain, 0 (rough) .. 1")
     p.add_argument("--model", default="adult", help="a shipped character name or a model file path")
     p.add_argument("--display", choices=DISPLAY_MODES, default="skin")
     p.add_argument("--skinning", choices=SKINNING_MODES, default="lbs")
-    p.add_argument("--camera", choices=CAMERA_MODES, default="follow")
+    p.add_argument("--camera", choices=CAMERA_MODES, help="default: chase when playing, else follow")
     p.add_argument("--size", default="1280x720", help="window size WIDTHxHEIGHT")
     p.add_argument("--no-panel", action="store_true", help="hide the ImGui panel")
     p.add_argument("--stats", action="store_true", help="print mean frame, draw and simulation times at exit")
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument("--play", action="store_true",
+                      help="play the beacon game (the default without --frames): steer the first walker")
+    mode.add_argument("--watch", action="store_true",
+                      help="only watch the walkers (the default with --frames)")
     return p
 
 
@@ -91,5 +98,10 @@ def parse_options(argv: list[str] | None) -> DemoOptions:
             os.makedirs(a.record, exist_ok=True)
         except OSError as exc:
             raise OptionError(f"--record {a.record!r}: cannot make the folder ({exc.strerror})") from None
-    return DemoOptions(a.frames, a.screenshot, a.record, a.walkers, a.terrain, a.seed, a.roughness, a.model,
-                       a.display, a.skinning, a.camera, width, height, not a.no_panel, a.stats)
+    play = a.play or (a.frames is None and not a.watch)
+    if play and a.walkers < 1:
+        raise OptionError("--play needs --walkers >= 1 (the first walker is the player)")
+    terrain = a.terrain or ("course" if play else "flat")
+    camera = a.camera or ("chase" if play else "follow")
+    return DemoOptions(a.frames, a.screenshot, a.record, a.walkers, terrain, a.seed, a.roughness, a.model,
+                       a.display, a.skinning, camera, width, height, not a.no_panel, a.stats, play)

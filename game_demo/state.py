@@ -23,8 +23,9 @@ from engine.terrain.base import Terrain, foot_terrain_angle
 from engine.terrain.profile import HeightProfile
 from gait_systems import GaitParams
 from gait_systems.rig import build_gait_rig
+from game_demo.play import Game
 from game_demo.preset_files import PresetFileError, load_preset, save_preset
-from game_demo.terrains import COURSE_X, COURSE_Z, make_terrain
+from game_demo.terrains import COURSE, COURSE_X, COURSE_Z, make_terrain
 
 Array = np.ndarray
 
@@ -107,6 +108,7 @@ class DemoState:
         plots: the selected walker's curve history.
         sim_time: simulated seconds.
         gait: the gait systems of the demo's esper world (their ``stages`` are timed).
+        game: the running game (player, beacons, score), or None when only watching.
     """
 
     terrain: Terrain
@@ -127,6 +129,7 @@ class DemoState:
     plots: PlotHistory = field(default_factory=PlotHistory)
     sim_time: float = 0.0
     gait: gait_systems.GaitWorld | None = None
+    game: Game | None = None
 
 
 def presets() -> dict[str, GaitParams]:
@@ -408,6 +411,9 @@ def record_plots(state: DemoState) -> None:
 def terrain_mesh_args(state: DemoState) -> dict:
     """Keyword arguments for ``SceneRenderer.set_terrain`` drawing the course (stair edges kept sharp)."""
     terrain = state.terrain
+    if state.terrain_kind == "course":
+        return {"x_range": COURSE.x_range, "z_range": COURSE.z_range, "spacing": (0.2, 0.2),
+                "x_extra": np.concatenate([COURSE.riser_x() - 1e-3, COURSE.riser_x() + 1e-3])}
     dense = isinstance(terrain, HeightProfile)
     return {"x_range": COURSE_X, "z_range": COURSE_Z,
             "spacing": (0.1, 1.0) if dense else (0.2, 0.2),

@@ -22,6 +22,7 @@ _PROGRAMS = {
     "bone": (("bone.vert",), "lit.frag"),
     "terrain": (("terrain.vert",), "terrain.frag"),
     "shadow": (("shadow.vert",), "shadow.frag"),
+    "marker": (("marker.vert",), "marker.frag"),
 }
 
 
@@ -31,7 +32,7 @@ def shader_source(*names: str) -> str:
 
 
 def program(name: str) -> ShaderProgram:
-    """The compiled program ``name`` (one of ``skinned``, ``readback``, ``bone``, ``terrain``, ``shadow``).
+    """The compiled program ``name`` (a key of ``_PROGRAMS``: ``skinned``, ``bone``, ``marker`` ...).
 
     Compiled in the current GL context; callers keep the program they draw with.
     """

@@ -1,0 +1,266 @@
+"""The game's rules, without esper, GL or keys: player steering, beacons against the clock, wanderer paths.
+
+Everything here takes plain positions and times, so tests drive it directly;
+:mod:`game_demo.play` connects it to the walkers. Headings follow the engine
+convention: 0 walks toward +x, positive turns left (toward -z).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from game_demo.terrains import CourseLayout
+
+Rect = tuple[float, float, float, float]
+Point = tuple[float, float]
+
+MIN_WALK_SPEED = 0.3
+"""Slowest walk the gait takes (m/s); a desired speed below it means standing."""
+MAX_SPEED = 1.6
+"""Fastest cruise the up key reaches, m/s."""
+BRISK_SPEED = 1.9
+"""Speed while the brisk key is held, m/s."""
+SPEED_RATE = 0.8
+"""Change of the desired speed per second while up or down is held, m/s^2."""
+TURN_RATE = 1.5
+"""Turn rate while left or right is held, rad/s."""
+TURN_LEAD = 0.6
+"""Most the desired heading runs ahead of the walker's own heading, radians (so turning stops on release)."""
+
+REACH_RADIUS = 1.0
+"""Player within this horizontal distance of a beacon (m) reaches it."""
+START_TIME_S = 60.0
+"""Clock at the start, seconds."""
+BEACON_TIME_S = 12.0
+"""Seconds added to the clock per beacon reached."""
+POINTS_PER_BEACON = 100
+POINTS_PER_SECOND = 10
+"""Time bonus per second a beacon is reached under its par time."""
+PAR_SPEED = 1.0
+"""A beacon's par time is its distance at this speed (m/s) plus :data:`PAR_SLACK_S`."""
+PAR_SLACK_S = 4.0
+MAX_STREAK = 5
+"""The streak multiplier stops growing here."""
+BEACON_SPACING = 8.0
+"""A hill beacon lies at least this far from the previous beacon, metres."""
+AREA_MARGIN = 3.0
+"""Beacons and waypoints keep this far inside the playing area, metres."""
+PIECE_CLEARANCE = 1.5
+"""Hill beacons and wanderer legs keep this far from the stairs and the ramp (except crossing them), m."""
+
+
+@dataclass
+class SteerKeys:
+    """Which steering keys are held (arrows / WASD, and the brisk key)."""
+
+    forward: bool = False
+    back: bool = False
+    left: bool = False
+    right: bool = False
+    brisk: bool = False
+
+
+@dataclass
+class PlayerSteering:
+    """The player's desired walk: a cruise speed the up/down keys change, a heading left/right turn.
+
+    Attributes:
+        cruise: desired speed without the brisk key, m/s (0: standing).
+        heading: desired heading, radians.
+    """
+
+    cruise: float = 0.0
+    heading: float = 0.0
+
+    def update(self, keys: SteerKeys, dt: float, walker_heading: float) -> None:
+        """Apply ``dt`` seconds of held keys; ``walker_heading`` is where the walker faces now (radians)."""
+        if keys.forward:
+            self.cruise = min(MAX_SPEED, max(self.cruise, MIN_WALK_SPEED) + SPEED_RATE * dt)
+        if keys.back:
+            self.cruise -= SPEED_RATE * dt
+            if self.cruise < MIN_WALK_SPEED:
+                self.cruise = 0.0
+        turn = (float(keys.left) - float(keys.right)) * TURN_RATE * dt
+        lead = wrap_angle(self.heading + turn - walker_heading)
+        self.heading = walker_heading + float(np.clip(lead, -TURN_LEAD, TURN_LEAD))
+
+    def speed(self, keys: SteerKeys) -> float:
+        """The speed to walk at now, m/s: brisk while its key is held, else the cruise."""
+        return BRISK_SPEED if keys.brisk else self.cruise
+
+
+def wrap_angle(a: float) -> float:
+    """``a`` in radians wrapped to ``[-pi, pi)``."""
+    return (float(a) + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def heading_toward(start: Point, goal: Point) -> float:
+    """Heading (radians) of the direction from ``start`` to ``goal`` (world ``(x, z)``)."""
+    return math.atan2(-(goal[1] - start[1]), goal[0] - start[0])
+
+
+@dataclass
+class BeaconRun:
+    """Beacons to reach against the clock, one lit at a time, with the next one shown.
+
+    Reaching a beacon scores :data:`POINTS_PER_BEACON` plus a time bonus for the
+    seconds under its par time, times the streak (beacons in a row reached
+    within par, up to :data:`MAX_STREAK`), adds :data:`BEACON_TIME_S` to the
+    clock and lights the next beacon. The run is over when the clock reaches 0.
+
+    Attributes:
+        spots: where the beacons go, in order (endless).
+        beacon: the lit beacon ``(x, z)``.
+        upcoming: the one after it ``(x, z)``.
+        time_left: clock, seconds.
+        score: points so far.
+        streak: current streak (1 after a slow beacon).
+        reached: beacons reached.
+        beacon_age: seconds since the lit beacon was placed.
+        par_s: its par time, seconds.
+        last_points: points of the latest beacon (for the HUD).
+    """
+
+    spots: Iterator[Point]
+    player_start: Point
+    beacon: Point = (0.0, 0.0)
+    upcoming: Point = (0.0, 0.0)
+    time_left: float = START_TIME_S
+    score: int = 0
+    streak: int = 0
+    reached: int = 0
+    beacon_age: float = 0.0
+    par_s: float = 0.0
+    last_points: int = 0
+
+    def __post_init__(self) -> None:
+        self.beacon, self.upcoming = next(self.spots), next(self.spots)
+        self.par_s = par_time(self.player_start, self.beacon)
+
+    @property
+    def over(self) -> bool:
+        """True once the clock has run out."""
+        return self.time_left <= 0.0
+
+    def update(self, player_xz: Point, dt: float) -> bool:
+        """Advance the clock by ``dt`` s with the player at ``player_xz``; True when a beacon was reached."""
+        if self.over:
+            return False
+        self.time_left = max(0.0, self.time_left - dt)
+        self.beacon_age += dt
+        if math.dist(player_xz, self.beacon) > REACH_RADIUS:
+            return False
+        in_par = self.beacon_age <= self.par_s
+        self.streak = min(self.streak + 1, MAX_STREAK) if in_par else 1
+        bonus = POINTS_PER_SECOND * max(0.0, self.par_s - self.beacon_age)
+        self.last_points = int(round((POINTS_PER_BEACON + bonus) * self.streak))
+        self.score += self.last_points
+        self.reached += 1
+        self.time_left += BEACON_TIME_S
+        previous, self.beacon, self.upcoming = self.beacon, self.upcoming, next(self.spots)
+        self.par_s = par_time(previous, self.beacon)
+        self.beacon_age = 0.0
+        return True
+
+    def hud_line(self) -> str:
+        """One line for the HUD: clock, score, streak, beacons, and the distance hint."""
+        if self.over:
+            return f"TIME UP   score {self.score}   beacons {self.reached}   (R: play again)"
+        par_left = max(0.0, self.par_s - self.beacon_age)
+        return (f"time {self.time_left:5.1f} s   score {self.score}   streak x{max(self.streak, 1)}   "
+                f"beacons {self.reached}   bonus {POINTS_PER_SECOND * par_left:4.0f}")
+
+
+def par_time(start: Point, goal: Point) -> float:
+    """Par time (s) from ``start`` to ``goal``: the distance at :data:`PAR_SPEED` plus slack."""
+    return math.dist(start, goal) / PAR_SPEED + PAR_SLACK_S
+
+
+def _expanded(rect: Rect, margin: float) -> Rect:
+    return rect[0] - margin, rect[1] - margin, rect[2] + margin, rect[3] + margin
+
+
+def _inside(rect: Rect, x: np.ndarray, z: np.ndarray) -> np.ndarray:
+    return (x >= rect[0]) & (x <= rect[2]) & (z >= rect[1]) & (z <= rect[3])
+
+
+def segment_clear(a: Point, b: Point, rects: list[Rect], margin: float = PIECE_CLEARANCE) -> bool:
+    """True when the straight leg ``a`` -> ``b`` keeps ``margin`` metres off every rectangle in ``rects``."""
+    n = max(2, int(math.dist(a, b) / 0.2) + 1)
+    t = np.linspace(0.0, 1.0, n)
+    x, z = a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])
+    return not any(_inside(_expanded(r, margin), x, z).any() for r in rects)
+
+
+@dataclass
+class CourseSpots:
+    """Random places on a course: open hill ground, and the tops of its stair hill and ramp."""
+
+    layout: CourseLayout
+    rng: np.random.Generator
+    pieces: list[Rect] = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.pieces = [self.layout.stairs_rect(), self.layout.ramp_rect()]
+
+    def open_ground(self, away_from: Point | None = None, spacing: float = 0.0, tries: int = 200) -> Point:
+        """A point inside the area, clear of the pieces, at least ``spacing`` m from ``away_from``."""
+        (x0, x1), (z0, z1) = self.layout.x_range, self.layout.z_range
+        point = (0.0, 0.0)
+        for _ in range(tries):
+            point = (float(self.rng.uniform(x0 + AREA_MARGIN, x1 - AREA_MARGIN)),
+                     float(self.rng.uniform(z0 + AREA_MARGIN, z1 - AREA_MARGIN)))
+            far = away_from is None or math.dist(point, away_from) >= spacing
+            if far and segment_clear(point, point, self.pieces):
+                return point
+        return point
+
+    def beacons(self) -> Iterator[Point]:
+        """Endless beacon places: stair top, open hill, ramp top, open hill, and again."""
+        previous: Point | None = None
+        while True:
+            for piece in ("stairs", "hill", "ramp", "hill"):
+                if piece == "stairs":
+                    previous = self.layout.stairs_top()
+                elif piece == "ramp":
+                    previous = self.layout.ramp_top_point()
+                else:
+                    previous = self.open_ground(previous, BEACON_SPACING)
+                yield previous
+
+    def wander_path(self, start: Point, legs: int = 3) -> list[Point]:
+        """Waypoints ``(x, z)`` for a wanderer at ``start``: open-ground legs clear of the pieces.
+
+        A third of the paths instead cross the stair hill or the ramp along its
+        length (so the crowd walks over them too) when the way there is clear.
+        """
+        if self.rng.random() < 1.0 / 3.0:
+            crossing = self._crossing(start)
+            if crossing is not None:
+                return crossing
+        path, here = [], start
+        for _ in range(legs):
+            for _ in range(30):
+                goal = self.open_ground(here, 4.0)
+                if segment_clear(here, goal, self.pieces, 0.8):
+                    break
+            path.append(goal)
+            here = goal
+        return path
+
+    def _crossing(self, start: Point) -> list[Point] | None:
+        """Waypoints over a random piece along its length, or None when the approach is blocked."""
+        x0, z0, x1, z1 = self.pieces[int(self.rng.integers(len(self.pieces)))]
+        cx, cz = 0.5 * (x0 + x1), 0.5 * (z0 + z1)
+        if x1 - x0 > z1 - z0:  # the stairs run along x
+            ends = [(x0 - 2.0, cz), (x1 + 2.0, cz)]
+        else:
+            ends = [(cx, z0 - 2.0), (cx, z1 + 2.0)]
+        ends.sort(key=lambda p: math.dist(p, start))
+        if not segment_clear(start, ends[0], self.pieces, 0.8):
+            return None
+        return ends

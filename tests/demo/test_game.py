@@ -1,0 +1,214 @@
+"""The beacon game: keys steer the player's walker, beacons score and move on, the clock runs out, wanderers wander."""
+
+from __future__ import annotations
+
+import math
+
+import esper
+import numpy as np
+import pytest
+
+import gait_systems
+from game_demo import game as rules
+from game_demo import play
+from game_demo import state as actions
+from game_demo.options import parse_options
+from game_demo.terrains import COURSE, COURSE_RAMP_ANGLE, STEP_HEIGHT, course_terrain
+
+STEP = 1.0 / 60.0
+
+
+def run_game(state: actions.DemoState, seconds: float) -> None:
+    """Simulate ``seconds`` as the demo does: the gait, then the game's step."""
+    for _ in range(int(round(seconds / STEP))):
+        esper.process(STEP)
+        play.game_step(state.game, state.walkers, STEP)
+
+
+@pytest.fixture
+def course_game():
+    state = actions.new_state("adult", "course", walkers=3)
+    state.game = play.start_game(state.walkers, seed=4)
+    return state
+
+
+def test_keys_speed_up_slow_down_and_turn_the_desired_walk():
+    steer, keys = rules.PlayerSteering(0.0, 0.3), rules.SteerKeys(forward=True)
+    for _ in range(60):
+        steer.update(keys, STEP, walker_heading=0.3)
+    assert steer.cruise == pytest.approx(rules.MIN_WALK_SPEED + rules.SPEED_RATE, abs=1e-9)
+    assert steer.speed(rules.SteerKeys(brisk=True)) == rules.BRISK_SPEED
+    keys = rules.SteerKeys(left=True)
+    steer.update(keys, 0.2, walker_heading=0.3)
+    assert steer.heading == pytest.approx(0.3 + 0.2 * rules.TURN_RATE), "left turns toward positive heading"
+    for _ in range(120):
+        steer.update(keys, STEP, walker_heading=0.3)
+    assert steer.heading == pytest.approx(0.3 + rules.TURN_LEAD), "the wish runs only so far ahead of the walker"
+    steer.update(rules.SteerKeys(right=True), 0.1, walker_heading=0.3 + rules.TURN_LEAD)
+    assert steer.heading == pytest.approx(0.3 + rules.TURN_LEAD - 0.1 * rules.TURN_RATE)
+    for _ in range(200):
+        steer.update(rules.SteerKeys(back=True), STEP, walker_heading=0.0)
+    assert steer.cruise == 0.0 and steer.speed(rules.SteerKeys()) == 0.0, "slowing past the slowest walk stands"
+
+
+def test_held_keys_steer_the_players_walker(course_game):
+    game = course_game.game
+    intent = esper.component_for_entity(game.player, gait_systems.WalkIntent)
+    start = gait_systems.probe(game.player)
+    heading0 = float(start.heading)
+    game.keys.forward = True
+    run_game(course_game, 2.0)
+    assert intent.speed > 1.0, "holding up speeds the walk up"
+    game.keys.forward = False
+    run_game(course_game, 2.0)
+    moved = gait_systems.probe(game.player).root_ws - start.root_ws
+    forward = np.array([math.cos(heading0), 0.0, -math.sin(heading0)])
+    assert float(moved @ forward) > 1.5, f"the walker walked ahead, moved {moved}"
+    game.keys.left = True
+    run_game(course_game, 2.0)
+    game.keys.left = False
+    assert intent.heading > heading0 + 0.5, "holding left turns the wish left"
+    middle = gait_systems.probe(game.player)
+    run_game(course_game, 3.0)
+    end = gait_systems.probe(game.player)
+    assert rules.wrap_angle(end.heading - heading0) > 0.5, "the walker turned left"
+    leftward = np.array([-math.sin(heading0), 0.0, -math.cos(heading0)])
+    assert float((end.root_ws - middle.root_ws) @ leftward) > 0.8, "and walks off to its left"
+
+
+def scripted_run(spots: list[tuple[float, float]]) -> rules.BeaconRun:
+    return rules.BeaconRun(iter(spots), player_start=(0.0, 0.0))
+
+
+def test_reaching_a_beacon_scores_and_lights_the_next():
+    run = scripted_run([(5.0, 0.0), (5.0, 8.0), (-3.0, 8.0), (0.0, 0.0)])
+    assert (run.beacon, run.upcoming) == ((5.0, 0.0), (5.0, 8.0))
+    assert not run.update((3.0, 0.0), 1.0), "two metres short is not there"
+    assert run.score == 0 and run.time_left == pytest.approx(rules.START_TIME_S - 1.0)
+    assert run.update((5.0, 0.5), 1.0)
+    par = 5.0 / rules.PAR_SPEED + rules.PAR_SLACK_S
+    assert run.last_points == round(rules.POINTS_PER_BEACON + rules.POINTS_PER_SECOND * (par - 2.0))
+    assert run.score == run.last_points and run.reached == 1 and run.streak == 1
+    assert (run.beacon, run.upcoming) == ((5.0, 8.0), (-3.0, 8.0)), "the next beacon is lit, another shown"
+    assert run.time_left == pytest.approx(rules.START_TIME_S - 2.0 + rules.BEACON_TIME_S)
+    first = run.score
+    assert run.update((5.0, 8.0), 3.0)
+    assert run.streak == 2 and run.score > first + 2 * rules.POINTS_PER_BEACON, "a streak doubles the points"
+
+
+def test_a_slow_beacon_breaks_the_streak_and_earns_no_bonus():
+    run = scripted_run([(2.0, 0.0), (4.0, 0.0), (60.0, 0.0), (0.0, 0.0), (1.0, 1.0)])
+    run.update((2.0, 0.0), 0.5)
+    run.update((4.0, 0.0), 0.5)
+    assert run.streak == 2
+    run.update((10.0, 0.0), run.par_s + 1.0)
+    assert run.update((4.0, 0.0), 0.0) is False, "the beacon moved on: the old place scores nothing"
+    assert run.update((60.0, 0.0), 0.0)
+    assert run.streak == 1 and run.last_points == rules.POINTS_PER_BEACON
+
+
+def test_the_clock_runs_out_and_the_player_stops(course_game):
+    game = course_game.game
+    game.keys.forward = True
+    game.run.time_left = 0.5
+    run_game(course_game, 0.6)
+    assert game.run.over and game.run.time_left == 0.0
+    assert "TIME UP" in game.run.hud_line()
+    score = game.run.score
+    assert not game.run.update(game.run.beacon, 1.0), "nothing scores after the clock ran out"
+    assert game.run.score == score
+    assert esper.component_for_entity(game.player, gait_systems.WalkIntent).speed == 0.0
+
+
+def test_wanderers_receive_paths_and_new_ones_when_done(course_game):
+    game = course_game.game
+    wanderers = [e for e in course_game.walkers if e != game.player]
+    assert not esper.has_component(game.player, gait_systems.PathFollower), "the player is steered by keys"
+    paths = {e: esper.component_for_entity(e, gait_systems.PathFollower) for e in wanderers}
+    pieces = [COURSE.stairs_rect(), COURSE.ramp_rect()]
+    (x0, x1), (z0, z1) = COURSE.x_range, COURSE.z_range
+    for follower in paths.values():
+        assert len(follower.waypoints) >= 2 and not follower.loop
+        for x, z in follower.waypoints:
+            assert x0 < x < x1 and z0 < z < z1, "waypoints stay on the course"
+            assert rules.segment_clear((x, z), (x, z), pieces, 0.5), "no waypoint on the stairs' or ramp's side"
+    done = wanderers[0]
+    paths[done].done = True
+    assert play.give_paths(game, course_game.walkers) == [done]
+    assert esper.component_for_entity(done, gait_systems.PathFollower) is not paths[done]
+
+
+def test_beacons_visit_the_stairs_the_ramp_and_open_hills():
+    spots = rules.CourseSpots(COURSE, np.random.default_rng(0)).beacons()
+    places = [next(spots) for _ in range(12)]
+    assert places[0] == COURSE.stairs_top() and places[2] == COURSE.ramp_top_point()
+    assert places[4] == COURSE.stairs_top()
+    hills = places[1::2]
+    pieces = [COURSE.stairs_rect(), COURSE.ramp_rect()]
+    assert all(rules.segment_clear(p, p, pieces) for p in hills)
+    assert len(set(hills)) == len(hills), "each hill beacon is a new place"
+    for i in range(1, len(places), 2):
+        assert math.dist(places[i - 1], places[i]) >= rules.BEACON_SPACING, "hill beacons lie well apart"
+
+
+def test_course_has_a_stair_hill_and_a_ramp_that_meet_level_ground():
+    terrain = course_terrain(seed=3, roughness=0.6)
+    top_x, top_z = COURSE.stairs_top()
+    assert terrain.height(np.array(top_x), np.array(top_z)) == pytest.approx(5 * STEP_HEIGHT)
+    rx, rz = COURSE.ramp_top_point()
+    rise = math.tan(COURSE_RAMP_ANGLE) * COURSE.ramp_length
+    assert terrain.height(np.array(rx), np.array(rz)) == pytest.approx(rise)
+    x0, z0, x1, z1 = COURSE.stairs_rect()
+    ends = terrain.height(np.array([x0 - 0.3, x1 + 0.3, rx, rx]), np.array([top_z, top_z, z0 - 9.0, z1 + 0.3]))
+    assert np.abs(ends[[0, 1]]).max() < 0.02, "the stairs start and end on level ground"
+    ramp_ends = terrain.height(np.array([rx, rx]), np.array([COURSE.ramp_rect()[1] - 0.3,
+                                                             COURSE.ramp_rect()[3] + 0.3]))
+    assert np.abs(ramp_ends).max() < 0.02, "so does the ramp"
+    xs, zs = np.meshgrid(np.linspace(*COURSE.x_range, 50), np.linspace(*COURSE.z_range, 40))
+    assert np.ptp(terrain.height(xs, zs)) > 0.3, "the rest is hills"
+
+
+def test_play_is_the_default_without_frames():
+    interactive = parse_options([])
+    assert interactive.play and interactive.terrain == "course" and interactive.camera == "chase"
+    headless = parse_options(["--frames", "3"])
+    assert not headless.play and headless.terrain == "flat" and headless.camera == "follow"
+    assert parse_options(["--frames", "3", "--play"]).play
+    with pytest.raises(ValueError, match="--walkers"):
+        parse_options(["--play", "--walkers", "0"])
+
+
+@pytest.mark.gl
+def test_the_game_window_steers_with_keys_and_draws_beacons_and_the_hud(gl_window):
+    from pyglet.window import key
+
+    from engine.app import run
+    from engine.render.gpu import read_pixels_rgba
+    from game_demo.app import DemoApp
+
+    options = parse_options(["--frames", "30", "--walkers", "2", "--play", "--size", "640x360", "--no-panel"])
+    state = actions.new_state(options.model, options.terrain, options.seed, options.roughness, options.walkers)
+    state.game = play.start_game(state.walkers, options.seed)
+    state.camera_mode = options.camera
+    app = DemoApp(options, state)
+    app.on_key_press(key.UP, 0)
+    app.on_key_press(key.A, 0)
+    assert state.game.keys.forward and state.game.keys.left
+    app.on_key_release(key.A, 0)
+    assert not state.game.keys.left
+    shots = []
+    run(app.window, app.clock, app.draw, frames=options.frames,
+        after_frame=lambda f: shots.append(read_pixels_rgba(640, 360)) if f == options.frames - 1 else None)
+    assert esper.component_for_entity(state.game.player, gait_systems.WalkIntent).speed > 0.5
+    width, height = app.window.get_framebuffer_size()
+    app.window.switch_to()
+    app.renderer.draw(gait_systems.walker_poses(), app.camera, width, height)
+    plain = read_pixels_rgba(width, height)
+    changed = np.abs(shots[0][..., :3].astype(int) - plain[..., :3].astype(int)).sum(axis=-1) > 30
+    assert changed[:40].any(), "the HUD line is drawn at the top"
+    beacon = app.camera.project(np.array([*state.game.run.beacon[:1], 1.5, state.game.run.beacon[1]]), width,
+                                height)
+    col, row = int(beacon[0]), int(height - 1 - beacon[1])
+    assert 0 <= col < width and 40 <= row < height, "the first beacon is in view ahead"
+    assert changed[row - 3:row + 4, col - 3:col + 4].all(), "the beacon pillar is drawn"
+    app.close()
