@@ -65,8 +65,18 @@ class HeightField:
                 self.origin[1] + self.cell_size * np.arange(nz))
 
     def height(self, x: Array, z: Array) -> Array:
-        """Ground height ``(S)`` in metres at world ``x``, ``z`` ``(S)`` (broadcastable)."""
-        return self.height_and_gradient(x, z)[0]
+        """Ground height ``(S)`` in metres at world ``x``, ``z`` ``(S)`` (broadcastable).
+
+        The same values as :meth:`height_and_gradient`'s first result, without the slope work
+        (the gait asks for heights far more often than for normals).
+        """
+        x, z, i, j, tu, tv, _, _ = self._cells(x, z)
+        if self._padded is None:
+            h = _bilinear(self.heights, i, j, tu, tv)[0]
+        else:
+            h = _bicubic_height(self._padded, i, j, tu, tv)
+        bad = np.isnan(x) | np.isnan(z)
+        return np.where(bad, np.nan, h) if bad.any() else h
 
     def normal(self, x: Array, z: Array) -> Array:
         """Unit upward normal ``(S, 3)`` at world ``x``, ``z`` ``(S)``, from the analytic gradient."""
@@ -77,10 +87,7 @@ class HeightField:
 
         NaN coordinates give NaN results; infinite ones clamp to the edge.
         """
-        x, z = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(z, dtype=float))
-        nz, nx = self.shape
-        j, tu, inside_x = _cell(x, self.origin[0], self.cell_size, nx)
-        i, tv, inside_z = _cell(z, self.origin[1], self.cell_size, nz)
+        x, z, i, j, tu, tv, inside_x, inside_z = self._cells(x, z)
         if self._padded is None:
             h, du, dv = _bilinear(self.heights, i, j, tu, tv)
         else:
@@ -91,6 +98,16 @@ class HeightField:
         if bad.any():
             h, gx, gz = (np.where(bad, np.nan, a) for a in (h, gx, gz))
         return h, gx, gz
+
+
+    def _cells(self, x: Array, z: Array) -> tuple[Array, ...]:
+        """Broadcast ``x``, ``z`` ``(S)``, their cell rows ``i`` / columns ``j``, fractions ``tv`` / ``tu``
+        and inside-grid masks along x and z."""
+        x, z = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(z, dtype=float))
+        nz, nx = self.shape
+        j, tu, inside_x = _cell(x, self.origin[0], self.cell_size, nx)
+        i, tv, inside_z = _cell(z, self.origin[1], self.cell_size, nz)
+        return x, z, i, j, tu, tv, inside_x, inside_z
 
 
 def heightfield_from_grid(heights: Array, cell_size: float, origin: tuple[float, float] = (0.0, 0.0),
@@ -200,6 +217,26 @@ def _bicubic(padded: Array, i: Array, j: Array, tu: Array, tv: Array) -> tuple[A
         du += wv[..., r] * row_du
         dv += dwv[..., r] * row
     return h, du, dv
+
+
+def _bicubic_height(padded: Array, i: Array, j: Array, tu: Array, tv: Array) -> Array:
+    """Height alone of :func:`_bicubic` (same sums in the same order), gathering the 16 taps from the
+    flattened grid by one index array each."""
+    def weights(t: Array) -> tuple[Array, Array, Array, Array]:
+        t2, t3 = t * t, t * t * t
+        return 0.5 * (-t3 + 2 * t2 - t), 0.5 * (3 * t3 - 5 * t2 + 2), 0.5 * (-3 * t3 + 4 * t2 + t), 0.5 * (t3 - t2)
+
+    wu, wv = weights(tu), weights(tv)
+    flat = padded.ravel()
+    cols = padded.shape[1]
+    base = i * cols + j
+    h = np.zeros(np.shape(tu))
+    for r in range(4):
+        row = np.zeros_like(h)
+        for c in range(4):
+            row += wu[c] * flat.take(base + (r * cols + c))
+        h += wv[r] * row
+    return h
 
 
 def _pad_linear(grid: Array) -> Array:
