@@ -224,7 +224,8 @@ def _bicubic_height(padded: Array, i: Array, j: Array, tu: Array, tv: Array) -> 
     flattened grid by one index array each."""
     def weights(t: Array) -> tuple[Array, Array, Array, Array]:
         t2, t3 = t * t, t * t * t
-        return 0.5 * (-t3 + 2 * t2 - t), 0.5 * (3 * t3 - 5 * t2 + 2), 0.5 * (-3 * t3 + 4 * t2 + t), 0.5 * (t3 - t2)
+        return (0.5 * (-t3 + 2 * t2 - t), 0.5 * (3 * t3 - 5 * t2 + 2), 0.5 * (-3 * t3 + 4 * t2 + t),
+                0.5 * (t3 - t2))
 
     wu, wv = weights(tu), weights(tv)
     flat = padded.ravel()
