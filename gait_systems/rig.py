@@ -37,6 +37,11 @@ ARM_JOINTS = np.array([[CJ[f"{n}.{s}"] for n in ("shoulder", "upper_arm", "forea
 
 DOWN = np.array([0.0, -1.0, 0.0])
 
+REACH_SHARE = (0.530 - 0.039) / 0.530
+"""Thigh + shin over the standing hip-joint height in the reference body (Drillis & Contini: hip
+joint at 0.530, ankle at 0.039 of body height). A rig's gait scale is its thigh + shin over this, so
+short-shinned, big-footed characters step for the legs they have, not for their hip height."""
+
 OPTIONAL_JOINTS = ("neck", "shoulder", "hand", "toe")
 """Canonical joints a rig may lack; the gait places virtual ones (see :func:`build_gait_rig`)."""
 
@@ -53,7 +58,11 @@ class GaitRig:
         rest_rot_ms: ``(21, 3, 3)`` rest global linear parts (rotation, and any scale the
             rig carries) of the canonical joints.
         sole_y: height of the sole plane in model space.
-        leg_length: hip joint height above the sole (mean of both legs).
+        leg_length: the gait's length scale: the rest hip-joint height above the sole, or
+            mean thigh + shin over :data:`REACH_SHARE` (the hip height of a reference-proportioned
+            body with these legs) where that is less: steps must suit the legs the rig has.
+        standing_hips_height: hips joint above the sole with both legs straight (ankle
+            height + thigh + shin + the hips joint's rest offset above the hip joints).
         thigh_len, shin_len: ``(2,)`` hip->knee and knee->ankle lengths.
         upper_arm_len, forearm_len: ``(2,)`` shoulder->elbow and elbow->wrist lengths.
         knee_axis_ms: ``(2, 3)`` rest knee hinge axis (flexion is a positive turn about it).
@@ -79,6 +88,7 @@ class GaitRig:
     rest_rot_ms: Array
     sole_y: float
     leg_length: float
+    standing_hips_height: float
     thigh_len: Array
     shin_len: Array
     upper_arm_len: Array
@@ -131,7 +141,9 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
     facing = _facing_rotation(model, index, pos)
     pos = pos @ facing.T
     rot = facing @ rot
-    _place_virtual_joints(model, index, pos, rot, facing)
+    sole_y = _sole_height(model, index)
+    balls = [_ball_x(model, index[CJ[f"foot.{s}"]], pos[CJ[f"foot.{s}"], 1], sole_y, facing) for s in "LR"]
+    _place_virtual_joints(index, pos, rot, balls)
 
     def seg(a: str, b: str) -> Array:
         return np.array([np.linalg.norm(pos[CJ[f"{b}.{s}"]] - pos[CJ[f"{a}.{s}"]]) for s in "LR"])
@@ -141,13 +153,13 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
     for label, arr in (("thigh", thigh), ("shin", shin), ("upper_arm", upper), ("forearm", fore)):
         if np.any(arr < 1e-4):
             raise ValueError(f"gait rig for {model.path}: {label} bone has zero length in the rest pose")
-    sole_y = _sole_height(model, index)
     hip_y = pos[LEG_JOINTS[:, 0], 1]
     if np.any(hip_y - sole_y < 0.1):
         raise ValueError(f"gait rig for {model.path}: hip joints are not above the feet "
                          f"(hip y {hip_y}, sole y {sole_y:.3f}); is the model Y-up?")
     ankle = pos[LEG_JOINTS[:, 2]]
-    ball = pos[LEG_JOINTS[:, 3]]
+    ball = pos[LEG_JOINTS[:, 3]].copy()
+    ball[:, 0] = [b if b is not None else x for b, x in zip(balls, ball[:, 0], strict=True)]
     heel_ms = np.column_stack([ankle[:, 0], np.full(2, sole_y), ankle[:, 2]])
     toe_ms = np.column_stack([ball[:, 0], np.full(2, sole_y), ball[:, 2]])
     foot_g = rest_g[index[LEG_JOINTS[:, 2]]]
@@ -168,7 +180,9 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
     source[index[real]] = np.arange(len(CANONICAL_JOINTS))[real]
     rig = GaitRig(
         model=model, joint_index=index, rest_pos_ms=pos, rest_rot_ms=rot, sole_y=float(sole_y),
-        leg_length=float(np.mean(hip_y) - sole_y), thigh_len=thigh, shin_len=shin,
+        leg_length=float(min(np.mean(hip_y) - sole_y, np.mean(thigh + shin) / REACH_SHARE)),
+        thigh_len=thigh, shin_len=shin,
+        standing_hips_height=float(np.mean(ankle[:, 1] + thigh + shin - hip_y) + pos[CJ["hips"], 1] - sole_y),
         upper_arm_len=upper, forearm_len=fore, knee_axis_ms=knee_axis, elbow_axis_ms=elbow_axis,
         heel_fs=heel_fs, toe_fs=toe_fs, heel_off_ms=heel_ms - ankle, toe_off_ms=toe_ms - ankle,
         facing_ms=facing, arm_hang_dirs_ms=hang_dirs, arm_hang_hinge_ms=hang_hinge, arm_hang_flexion=flexion,
@@ -198,15 +212,15 @@ def _facing_rotation(model: Model, index: Array, pos: Array) -> Array:
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
-def _place_virtual_joints(model: Model, index: Array, pos: Array, rot: Array, facing: Array) -> None:
+def _place_virtual_joints(index: Array, pos: Array, rot: Array, balls: list[float | None]) -> None:
     """Rest positions (in place) of optional canonical joints the rig lacks (index -1).
 
     A missing clavicle sits at its upper arm, a missing neck halfway from chest
     to head, a missing hand (wrist) one forearm length on along the forearm
-    (0.15 of it), a missing toe (ball) ahead of the ankle by 0.7 of the
-    ankle-to-front distance of the foot's skinned vertices (0.16 of the leg
-    length without a mesh), on the ankle's height. Virtual joints have the
-    rest orientation of their canonical parent and are never written to the model.
+    (0.85 of it), a missing toe at the ball of the foot ``balls`` (x from the
+    foot's mesh, see :func:`_ball_x`; 0.11 of the leg length ahead of the ankle
+    without a mesh), on the ankle's height. Virtual joints have the rest
+    orientation of their canonical parent and are never written to the model.
     """
     from gait_systems.canonical import CANONICAL_PARENTS
 
@@ -217,7 +231,7 @@ def _place_virtual_joints(model: Model, index: Array, pos: Array, rot: Array, fa
 
     if index[CJ["neck"]] < 0:
         place("neck", 0.5 * (pos[CJ["chest"]] + pos[CJ["head"]]))
-    for s in "LR":
+    for k, s in enumerate("LR"):
         if index[CJ[f"shoulder.{s}"]] < 0:
             place(f"shoulder.{s}", pos[CJ[f"upper_arm.{s}"]])
         if index[CJ[f"hand.{s}"]] < 0:
@@ -225,21 +239,38 @@ def _place_virtual_joints(model: Model, index: Array, pos: Array, rot: Array, fa
             place(f"hand.{s}", elbow + 0.85 * (elbow - shoulder))
         if index[CJ[f"toe.{s}"]] < 0:
             ankle = pos[CJ[f"foot.{s}"]]
-            reach = _foot_front(model, index[CJ[f"foot.{s}"]], ankle, facing)
-            if reach is None:
-                reach = 0.16 * (pos[CJ[f"thigh.{s}"]][1] - ankle[1])
-            place(f"toe.{s}", ankle + np.array([0.7 * reach, 0.0, 0.0]))
+            ball = balls[k]
+            if ball is None:
+                ball = ankle[0] + 0.11 * (pos[CJ[f"thigh.{s}"]][1] - ankle[1])
+            place(f"toe.{s}", np.array([ball, ankle[1], ankle[2]]))
 
 
-def _foot_front(model: Model, foot: int, ankle: Array, facing: Array) -> float | None:
-    """How far forward the vertices mostly skinned to ``foot`` reach ahead of the ankle (gait frame)."""
-    fronts = []
+BALL_SHARE = 0.73
+"""The ball of the foot (metatarsal heads) lies at 0.73 of the foot's length from the back of the heel."""
+
+
+def _ball_x(model: Model, foot: int, ankle_y: float, sole_y: float, facing: Array) -> float | None:
+    """Forward (gait frame, facing +X) position of the ball of the foot from the sole's footprint.
+
+    The footprint is the vertices mostly skinned to ``foot`` or joints below it
+    that lie in the lowest third between sole and ankle; the ball is
+    :data:`BALL_SHARE` of the way from its back to its front. Rig toe joints
+    are not trusted for this: CesiumMan's sits 3 cm ahead of the ankle and the
+    COLLADA-CTS boy's at the tip. None without such a mesh.
+    """
+    below = [foot]
+    for j in range(foot + 1, model.skeleton.joint_count):  # parents come before their children
+        if model.skeleton.parents[j] in below:
+            below.append(j)
+    xs = []
     for mesh in model.meshes:
-        share = np.sum(np.where(mesh.joints == foot, mesh.weights, 0.0), axis=1)
-        sel = share > 0.5
-        if np.any(sel):
-            fronts.append(float((mesh.positions[sel] @ facing.T)[:, 0].max() - ankle[0]))
-    return max(fronts) if fronts and max(fronts) > 0.02 else None
+        share = np.sum(np.where(np.isin(mesh.joints, below), mesh.weights, 0.0), axis=1)
+        pts = mesh.positions[share > 0.5] @ facing.T
+        xs.append(pts[pts[:, 1] <= sole_y + (ankle_y - sole_y) / 3.0, 0])
+    xs = np.concatenate(xs) if xs else np.zeros(0)
+    if xs.size < 4 or np.ptp(xs) < 0.02:
+        return None
+    return float(xs.min() + BALL_SHARE * np.ptp(xs))
 
 
 def _sole_height(model: Model, index: Array) -> float:
