@@ -22,7 +22,14 @@ from gait_systems.components import GaitParamsComponent, Walker, WalkerModel
 from gait_systems.kernels import clock, pelvis, pose
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
 from gait_systems.kernels.legs import heel_off_foot
-from gait_systems.kernels.planning import PELVIS_DUE, REACH_MARGIN, SIDE, double_support_drop, flat_foot
+from gait_systems.kernels.planning import (
+    PELVIS_DUE,
+    REACH_MARGIN,
+    SIDE,
+    double_support_drop,
+    flat_foot,
+    stance_reach_drop,
+)
 from gait_systems.kernels.swing import LANDING_PITCH
 from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams
 from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent, P, WalkerPool
@@ -269,6 +276,8 @@ class GaitWorld:
                                          a["toe_off_ms"][slot, 1:])
         reach = (a["thigh_len"][slot] + a["shin_len"][slot]) * REACH_MARGIN
         hip_rel = a["rest_rel_ms"][slot, [CJ["thigh.L"], CJ["thigh.R"]]]
+        a["keys"][slot, 1, 1] -= stance_reach_drop(a["keys"][slot, 1:2] + hip_rel[:1], ankle[:1], reach[:1],
+                                                   eff["step"])[0]
         a["keys"][slot, 0, 1] -= double_support_drop(
             a["keys"][slot:slot + 1], np.zeros(1, dtype=np.int64), a["curves"][slot:slot + 1], hip_rel[:1],
             hip_rel[1:], land_ankle[None], push_ankle, reach[:1], reach[1:])[0]

@@ -193,7 +193,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     reach_o = (s["thigh_len"][w, other] + s["shin_len"][w, other]) * REACH_MARGIN
     ms_hip = ms_new + hip_offsets(pelvis_angles(curves_now, key_time(k_ds + 1)[:, None]),
                                   hip_rel[rows, leg])[:, 0]
-    keys[rows, np.mod(k_ds + 1, 8), 1] -= np.maximum(_excess(ms_hip, ankle_n, reach_l), 0.0)
+    keys[rows, np.mod(k_ds + 1, 8), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
     push_ankle, _, _ = heel_off_foot(toe_o, yaw_o, pitch_o, eff["stride_ref"], np.ones(n), toe_off_o)
 
@@ -288,6 +288,20 @@ def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landi
     excess = np.maximum(_excess(hips_at[:, 0], land_ankle_wf, reach_landing),
                         _excess(hips_at[:, 1], push_ankle_wf, reach_trailing))
     return np.maximum(excess, 0.0) / _drop_share()
+
+
+def stance_reach_drop(ms_hip_wf: Array, ankle_wf: Array, reach: Array, step: Array) -> Array:
+    """How far ``(N,)`` a mid-stance key must come down so the stance leg reaches its flat foot, at the
+    key and still at heel-off, when the pelvis has moved on (its travel bounded linearly): else the
+    stretched leg pulls the planted foot along.
+
+    Args:
+        ms_hip_wf: ``(N, 3)`` stance hip at the key; ankle_wf: ``(N, 3)`` its flat-foot ankle.
+        reach: ``(N,)`` allowed hip-ankle distance; step: ``(N,)`` step length, metres.
+    """
+    late = ms_hip_wf.copy()
+    late[:, 0] += (HEEL_OFF_START - 0.25 - KEY_START) * 2.0 * step
+    return np.maximum(np.maximum(_excess(ms_hip_wf, ankle_wf, reach), _excess(late, ankle_wf, reach)), 0.0)
 
 
 def _drop_share() -> float:
