@@ -1,0 +1,21 @@
+"""Short soak and spawn/despawn churn (the full hour: ``python -m benchmarks.soak --hours 1``)."""
+
+from __future__ import annotations
+
+from benchmarks.soak import LIMITS, run_soak, spawn_cycles
+from tests.gait.conftest import canonical_model
+
+
+def test_short_soak_with_random_parameters_stays_on_the_ground() -> None:
+    result = run_soak(canonical_model(1.75), walkers=10, seconds=8.0, seed=1)
+    w = result.watch
+    assert w.frames > 400 and result.param_changes > 25
+    assert w.non_finite is None, w.non_finite
+    assert w.penetration < LIMITS["penetration_m"], w
+    assert w.planted_drift < LIMITS["planted_drift_m"], w
+
+
+def test_spawning_and_despawning_leaves_memory_and_pool_flat() -> None:
+    first, last, cap_first, cap_last = spawn_cycles(canonical_model(1.75), cycles=1500, alive=5)
+    assert cap_last == cap_first, "the pool reuses its rows"
+    assert last - first < 0.5, f"traced memory grew {last - first:.2f} MB over 1350 spawn/despawn cycles"
