@@ -1,4 +1,4 @@
-"""``python -m game_demo`` / ``pyglet-gait-demo``: the beacon game or the walkers to watch, interactive or headless.
+"""``python -m game_demo`` / ``pyglet-gait-demo``: the beacon game, or walkers to watch; windowed or headless.
 
 Headless (no ``DISPLAY``), pyglet and the ImGui backend use off-screen EGL.
 A bad option or model exits with status 2 and one line on stderr.

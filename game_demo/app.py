@@ -56,8 +56,8 @@ class DemoApp:
         self.window = open_window(options)
         self.renderer = SceneRenderer()
         self.markers = MarkerDrawer()
-        self.hud = pyglet.text.Label("", font_size=15, weight="bold", color=(20, 20, 30, 255), anchor_x="center",
-                                     anchor_y="top")
+        self.hud = pyglet.text.Label("", font_size=15, weight="bold", color=(20, 20, 30, 255),
+                                     anchor_x="center", anchor_y="top")
         self.renderer.set_terrain(state.terrain, **actions.terrain_mesh_args(state))
         self._terrain_shown = state.terrain
         self._model_shown = state.model

@@ -40,9 +40,9 @@ BEACON_TIME_S = 12.0
 POINTS_PER_BEACON = 100
 POINTS_PER_SECOND = 10
 """Time bonus per second a beacon is reached under its par time."""
-PAR_SPEED = 1.0
+PAR_SPEED = 0.8
 """A beacon's par time is its distance at this speed (m/s) plus :data:`PAR_SLACK_S`."""
-PAR_SLACK_S = 4.0
+PAR_SLACK_S = 5.0
 MAX_STREAK = 5
 """The streak multiplier stops growing here."""
 BEACON_SPACING = 8.0

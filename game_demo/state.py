@@ -412,7 +412,7 @@ def terrain_mesh_args(state: DemoState) -> dict:
     """Keyword arguments for ``SceneRenderer.set_terrain`` drawing the course (stair edges kept sharp)."""
     terrain = state.terrain
     if state.terrain_kind == "course":
-        return {"x_range": COURSE.x_range, "z_range": COURSE.z_range, "spacing": (0.2, 0.2),
+        return {"x_range": COURSE.x_range, "z_range": COURSE.z_range, "spacing": (0.2, 0.1),
                 "x_extra": np.concatenate([COURSE.riser_x() - 1e-3, COURSE.riser_x() + 1e-3])}
     dense = isinstance(terrain, HeightProfile)
     return {"x_range": COURSE_X, "z_range": COURSE_Z,

@@ -1,4 +1,4 @@
-"""The beacon game: keys steer the player's walker, beacons score and move on, the clock runs out, wanderers wander."""
+"""The beacon game: keys steer the player, beacons score and move on, the clock runs out, wanderers wander."""
 
 from __future__ import annotations
 
@@ -43,37 +43,76 @@ def test_keys_speed_up_slow_down_and_turn_the_desired_walk():
     assert steer.heading == pytest.approx(0.3 + 0.2 * rules.TURN_RATE), "left turns toward positive heading"
     for _ in range(120):
         steer.update(keys, STEP, walker_heading=0.3)
-    assert steer.heading == pytest.approx(0.3 + rules.TURN_LEAD), "the wish runs only so far ahead of the walker"
+    assert steer.heading == pytest.approx(0.3 + rules.TURN_LEAD), "the wish runs only so far ahead"
     steer.update(rules.SteerKeys(right=True), 0.1, walker_heading=0.3 + rules.TURN_LEAD)
     assert steer.heading == pytest.approx(0.3 + rules.TURN_LEAD - 0.1 * rules.TURN_RATE)
     for _ in range(200):
         steer.update(rules.SteerKeys(back=True), STEP, walker_heading=0.0)
-    assert steer.cruise == 0.0 and steer.speed(rules.SteerKeys()) == 0.0, "slowing past the slowest walk stands"
+    assert steer.cruise == 0.0 and steer.speed(rules.SteerKeys()) == 0.0, "below the slowest walk: stand"
 
 
-def test_held_keys_steer_the_players_walker(course_game):
+@pytest.fixture
+def lone_player():
+    state = actions.new_state("adult", "course", walkers=1)
+    state.game = play.start_game(state.walkers, seed=4)
+    return state
+
+
+def test_held_keys_steer_the_players_walker(lone_player):
+    course_game = lone_player
     game = course_game.game
     intent = esper.component_for_entity(game.player, gait_systems.WalkIntent)
     start = gait_systems.probe(game.player)
     heading0 = float(start.heading)
     game.keys.forward = True
-    run_game(course_game, 2.0)
+    run_game(course_game, 1.5)
     assert intent.speed > 1.0, "holding up speeds the walk up"
     game.keys.forward = False
-    run_game(course_game, 2.0)
+    run_game(course_game, 1.5)
     moved = gait_systems.probe(game.player).root_ws - start.root_ws
     forward = np.array([math.cos(heading0), 0.0, -math.sin(heading0)])
     assert float(moved @ forward) > 1.5, f"the walker walked ahead, moved {moved}"
     game.keys.left = True
-    run_game(course_game, 2.0)
+    run_game(course_game, 1.5)
     game.keys.left = False
     assert intent.heading > heading0 + 0.5, "holding left turns the wish left"
     middle = gait_systems.probe(game.player)
-    run_game(course_game, 3.0)
+    run_game(course_game, 2.5)
     end = gait_systems.probe(game.player)
     assert rules.wrap_angle(end.heading - heading0) > 0.5, "the walker turned left"
     leftward = np.array([-math.sin(heading0), 0.0, -math.cos(heading0)])
     assert float((end.root_ws - middle.root_ws) @ leftward) > 0.8, "and walks off to its left"
+
+
+def press_keys_toward(game: play.Game, goal: tuple[float, float]) -> None:
+    """Hold left or right to face ``goal`` and up to keep walking at about 1.2 m/s (a player's thumbs)."""
+    probe = gait_systems.probe(game.player)
+    error = rules.wrap_angle(rules.heading_toward((probe.root_ws[0], probe.root_ws[2]), goal) - probe.heading)
+    game.keys.left, game.keys.right = error > 0.1, error < -0.1
+    game.keys.forward = game.steering.cruise < 1.2
+
+
+def test_keys_take_the_player_up_the_stair_hill_to_its_beacon():
+    state = actions.new_state("adult", "course", walkers=1)
+    state.game = game = play.start_game(state.walkers, seed=1)
+    assert game.run.beacon == COURSE.stairs_top(), "the first beacon is on the stair hill"
+    x0, z0, x1, z1 = COURSE.stairs_rect()
+    route = [(x0 - 1.5, 0.5 * (z0 + z1)), game.run.beacon]  # round to the foot of the stairs, then up
+    highest = -np.inf
+    for _ in range(int(25.0 / STEP)):
+        here = gait_systems.probe(game.player).root_ws
+        highest = max(highest, float(here[1] - state.terrain.height(np.array(x0 - 3.0), np.array(z0))))
+        if len(route) > 1 and math.dist((here[0], here[2]), route[0]) < 0.6:
+            route.pop(0)
+        press_keys_toward(game, route[0])
+        esper.process(STEP)
+        if play.game_step(game, state.walkers, STEP):
+            break
+    assert game.run.reached == 1 and game.run.score > rules.POINTS_PER_BEACON, "reached within par"
+    assert game.run.beacon != COURSE.stairs_top(), "the next beacon is elsewhere"
+    hips = gait_systems.probe(game.player).root_ws
+    assert hips[1] - state.terrain.height(np.array(hips[0]), np.array(hips[2])) > 0.6, "standing on the top"
+    assert highest > 0.6 + 4 * STEP_HEIGHT, "the hips rose with the stairs"
 
 
 def scripted_run(spots: list[tuple[float, float]]) -> rules.BeaconRun:
@@ -131,7 +170,7 @@ def test_wanderers_receive_paths_and_new_ones_when_done(course_game):
         assert len(follower.waypoints) >= 2 and not follower.loop
         for x, z in follower.waypoints:
             assert x0 < x < x1 and z0 < z < z1, "waypoints stay on the course"
-            assert rules.segment_clear((x, z), (x, z), pieces, 0.5), "no waypoint on the stairs' or ramp's side"
+            assert rules.segment_clear((x, z), (x, z), pieces, 0.5), "no waypoint by a piece's side"
     done = wanderers[0]
     paths[done].done = True
     assert play.give_paths(game, course_game.walkers) == [done]
@@ -159,8 +198,8 @@ def test_course_has_a_stair_hill_and_a_ramp_that_meet_level_ground():
     rise = math.tan(COURSE_RAMP_ANGLE) * COURSE.ramp_length
     assert terrain.height(np.array(rx), np.array(rz)) == pytest.approx(rise)
     x0, z0, x1, z1 = COURSE.stairs_rect()
-    ends = terrain.height(np.array([x0 - 0.3, x1 + 0.3, rx, rx]), np.array([top_z, top_z, z0 - 9.0, z1 + 0.3]))
-    assert np.abs(ends[[0, 1]]).max() < 0.02, "the stairs start and end on level ground"
+    ends = terrain.height(np.array([x0 - 0.3, x1 + 0.3]), np.array([top_z, top_z]))
+    assert np.abs(ends).max() < 0.02, "the stairs start and end on level ground"
     ramp_ends = terrain.height(np.array([rx, rx]), np.array([COURSE.ramp_rect()[1] - 0.3,
                                                              COURSE.ramp_rect()[3] + 0.3]))
     assert np.abs(ramp_ends).max() < 0.02, "so does the ramp"
@@ -187,7 +226,7 @@ def test_the_game_window_steers_with_keys_and_draws_beacons_and_the_hud(gl_windo
     from game_demo.app import DemoApp
 
     options = parse_options(["--frames", "30", "--walkers", "2", "--play", "--size", "640x360", "--no-panel"])
-    state = actions.new_state(options.model, options.terrain, options.seed, options.roughness, options.walkers)
+    state = actions.new_state(options.model, options.terrain, options.seed, walkers=options.walkers)
     state.game = play.start_game(state.walkers, options.seed)
     state.camera_mode = options.camera
     app = DemoApp(options, state)
