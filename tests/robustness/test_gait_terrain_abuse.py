@@ -8,11 +8,10 @@ import numpy as np
 import pytest
 
 import gait_systems as gs
+from benchmarks.soak import GaitWatch
 from engine.terrain import heightfield_from_grid, profile_from_samples, stairs_heightfield
 from gait_systems.kernels.safety import MAX_RISE_SHARE, safe_foothold
 from tests.gait.conftest import canonical_model
-
-from .gait_helpers import GaitWatch
 
 EDGE = 2.0
 
@@ -54,7 +53,7 @@ def test_walker_on_hard_terrain_stays_safe(name: str, height: float) -> None:
         watch = GaitWatch()
         for _ in range(300):  # 5 s: the edge is reached after about 1.5 s
             esper.process(1 / 60)
-            watch.check(terrain, [walker])
+            watch.check(terrain)
         assert watch.non_finite is None, watch.non_finite
         assert watch.penetration < 0.01, f"{name}: a foot {watch.penetration:.3f} m inside the ground"
         assert watch.planted_drift < 0.005, f"{name}: a planted foot slid {watch.planted_drift:.4f} m"
