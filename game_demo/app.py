@@ -234,7 +234,7 @@ class DemoApp:
         game = self.state.game
         if game is not None and symbol in STEER_KEYS:
             setattr(game.keys, STEER_KEYS[symbol], True)
-        elif game is not None and symbol == key.R:
+        elif game is not None and symbol == key.R and self.state.walkers:
             self.state.game = play.start_game(self.state.walkers, game.seed + 1)
         elif game is not None and symbol == key.N:
             self.spawn_under(*self._mouse)

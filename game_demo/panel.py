@@ -12,6 +12,7 @@ import gait_systems
 from engine.app import FixedStepClock, ProcessorTimer
 from engine.render.modes import DISPLAY_MODES
 from engine.render.palette import SKINNING_MODES
+from game_demo import play
 from game_demo import state as actions
 from game_demo.cameras import CAMERA_MODES
 from game_demo.gui_backend import imgui, implot
@@ -80,6 +81,8 @@ def draw_panel(state: actions.DemoState, clock: FixedStepClock, timer: Processor
     imgui.begin("pyglet-gait")
     imgui.push_item_width(-LABEL_WIDTH)
     _stats_section(state, stats, timer)
+    if state.game is not None:
+        _game_section(state)
     if state.message:
         imgui.push_style_color(imgui.Col_.text, (1.0, 0.55, 0.45, 1.0))
         imgui.text_wrapped(state.message)  # a long loader error stays inside the panel
@@ -105,6 +108,17 @@ def _stats_section(state: actions.DemoState, stats: FrameStats, timer: Processor
         for name, ms in timer.mean_ms.items():
             imgui.text(f"{name:<28s} {ms:7.3f} ms")
         imgui.tree_pop()
+
+
+def _game_section(state: actions.DemoState) -> None:
+    if not _header("Game", default_open=True):
+        return
+    game = state.game
+    imgui.text_wrapped(game.run.hud_line())
+    imgui.text_wrapped("Up/W faster, Down/S slower (stop), Left/A and Right/D turn, Shift brisk; "
+                       "reach the orange beacon, the blue one is next. N spawns a walker, R plays again.")
+    if imgui.button("Play again (R)") and state.walkers:
+        state.game = play.start_game(state.walkers, game.seed + 1)
 
 
 def _simulation_section(state: actions.DemoState, clock: FixedStepClock, inputs: PanelInputs) -> None:

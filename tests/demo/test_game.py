@@ -224,8 +224,9 @@ def test_the_game_window_steers_with_keys_and_draws_beacons_and_the_hud(gl_windo
     from engine.app import run
     from engine.render.gpu import read_pixels_rgba
     from game_demo.app import DemoApp
+    from game_demo.panel import PANEL_WIDTH
 
-    options = parse_options(["--frames", "30", "--walkers", "2", "--play", "--size", "640x360", "--no-panel"])
+    options = parse_options(["--frames", "30", "--walkers", "2", "--play", "--size", "960x360"])
     state = actions.new_state(options.model, options.terrain, options.seed, walkers=options.walkers)
     state.game = play.start_game(state.walkers, options.seed)
     state.camera_mode = options.camera
@@ -237,14 +238,14 @@ def test_the_game_window_steers_with_keys_and_draws_beacons_and_the_hud(gl_windo
     assert not state.game.keys.left
     shots = []
     run(app.window, app.clock, app.draw, frames=options.frames,
-        after_frame=lambda f: shots.append(read_pixels_rgba(640, 360)) if f == options.frames - 1 else None)
+        after_frame=lambda f: shots.append(read_pixels_rgba(960, 360)) if f == options.frames - 1 else None)
     assert esper.component_for_entity(state.game.player, gait_systems.WalkIntent).speed > 0.5
     width, height = app.window.get_framebuffer_size()
     app.window.switch_to()
     app.renderer.draw(gait_systems.walker_poses(), app.camera, width, height)
     plain = read_pixels_rgba(width, height)
     changed = np.abs(shots[0][..., :3].astype(int) - plain[..., :3].astype(int)).sum(axis=-1) > 30
-    assert changed[:40].any(), "the HUD line is drawn at the top"
+    assert changed[:40, PANEL_WIDTH + 10:].sum() > 100, "the HUD line is drawn at the top, beside the panel"
     beacon = app.camera.project(np.array([*state.game.run.beacon[:1], 1.5, state.game.run.beacon[1]]), width,
                                 height)
     col, row = int(beacon[0]), int(height - 1 - beacon[1])
