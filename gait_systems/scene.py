@@ -16,7 +16,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, fields
 
 import esper
@@ -145,18 +145,18 @@ def load_scene(path: str | os.PathLike[str]) -> Scene:
 
 
 def capture_scene(model_name: Callable[[Model], str], terrain: Mapping[str, bool | int | float | str],
-                  presets: Mapping[int, str] | None = None) -> Scene:
-    """The current esper world's walkers as a scene, each where its hips are now, in slot order.
+                  presets: Mapping[int, str] | None = None, entities: Sequence[int] | None = None) -> Scene:
+    """Walkers of the current esper world as a scene, each where its hips are now.
 
     Args:
         model_name: model -> the name or path the game resolves it by again.
         terrain: the game's terrain settings.
         presets: entity -> preset name, where known.
+        entities: the walkers to save, in this order (default: all, in pool order).
     """
-    gait = gait_world()
+    chosen = [int(e) for e in gait_world().pool.view("entity")] if entities is None else entities
     walkers = []
-    for entity in gait.pool.view("entity"):
-        entity = int(entity)
+    for entity in chosen:
         snapshot = probe(entity)
         root = snapshot.root_ws
         walkers.append(WalkerSpec(model_name(esper.component_for_entity(entity, WalkerModel).model),

@@ -145,3 +145,42 @@ def test_capture_and_spawn_reproduce_the_walkers(tmp_path) -> None:
     finally:
         esper.switch_world("default")
         esper.delete_world("scene-files")
+
+
+def test_demo_saves_and_loads_its_scene_and_a_bad_file_changes_nothing(tmp_path) -> None:
+    from game_demo import state as actions
+    from game_demo.scene_files import load_scene_file, save_scene_file
+
+    before = esper.current_world
+    world = actions.new_state("adult", terrain_kind="hills", seed=4, roughness=0.6, walkers=3)
+    try:
+        actions.apply_slider(world, "trunk_lean", 12.0)
+        for _ in range(20):
+            esper.process(1 / 60)
+        path = tmp_path / "demo_scene.json"
+        assert save_scene_file(world, str(path)), world.message
+        saved = load_scene(path)
+        assert saved.terrain == {"kind": "hills", "seed": 4, "roughness": 0.6}
+        assert [w.model for w in saved.walkers] == ["adult"] * 3
+        actions.switch_terrain(world, "flat")
+        actions.despawn(world, world.walkers[0])
+        bad = tmp_path / "bad.json"
+        data = json.loads(path.read_text())
+        data["terrain"]["kind"] = "lava"
+        bad.write_text(json.dumps(data))
+        walkers_before = list(world.walkers)
+        assert not load_scene_file(world, str(bad))
+        assert "terrain.kind" in world.message and world.walkers == walkers_before
+        assert world.terrain_kind == "flat"
+        assert load_scene_file(world, str(path)), world.message
+        assert (world.terrain_kind, world.seed, world.roughness) == ("hills", 4, 0.6)
+        assert len(world.walkers) == 3 and world.selected == world.walkers[0]
+        leans = sorted(world.params[e].trunk_lean for e in world.walkers)
+        assert leans == sorted(w.params.trunk_lean for w in saved.walkers) and 12.0 in leans
+        for spec, entity in zip(saved.walkers, world.walkers, strict=True):
+            assert np.allclose(spec.position, gs.probe(entity).root_ws[[0, 2]], atol=0.3)
+    finally:
+        demo_world = esper.current_world
+        esper.switch_world(before)
+        if demo_world != before:
+            esper.delete_world(demo_world)
