@@ -94,9 +94,9 @@ class GaitParams:
     pelvis_tilt: float = 2.0
     pelvis_lateral: float = 0.050
     pelvis_vertical: float = 0.040
-    max_pelvis_height: float = 0.967
+    max_pelvis_height: float = 0.994
     trunk_lean: float = 3.0
-    pelvis_midstance_offset: float = 0.06
+    pelvis_midstance_offset: float = 0.0
     step_length: float = 0.71
     step_width: float = 0.10
     foot_progression_angle: float = 7.0
@@ -117,8 +117,9 @@ class GaitParams:
         Cadence from the walk ratio: ``v = WALK_RATIO * cadence^2 / 60``;
         pelvis vertical / lateral peak-to-peak interpolate Orendurff et al.
         2004 (2.7 / 7.0 cm at 0.7 m/s, 4.8 / 3.9 cm at 1.6 m/s); step width and
-        arm swing rise with speed; the pelvis maximum height is lowered as the
-        step lengthens so the legs still reach.
+        arm swing rise with speed; the pelvis maximum height is nearly the
+        standing hip height up to 1.3 m/s (legs almost straight at mid-stance)
+        and is lowered above it as the step lengthens, so the legs still reach.
 
         Raises:
             ValueError: speed or an override out of range, or an unknown override name.
@@ -135,7 +136,8 @@ class GaitParams:
             "pelvis_vertical": _clip("pelvis_vertical", 0.027 + 0.021 * k),
             "pelvis_lateral": _clip("pelvis_lateral", 0.070 - 0.031 * k),
             "step_width": _clip("step_width", 0.09 + 0.02 * k),
-            "max_pelvis_height": _clip("max_pelvis_height", 0.990 - 0.035 * max(k, 0.0)),
+            "max_pelvis_height": _clip("max_pelvis_height", 0.998 - 0.006 * min(max(k, 0.0), 2 / 3)
+                                       - 0.085 * max(k - 2 / 3, 0.0)),
             "shoulder_swing": _clip("shoulder_swing", 18.0 + 16.0 * k),
             "elbow_swing": _clip("elbow_swing", 12.0 + 12.0 * k),
             "pelvis_rotation": _clip("pelvis_rotation", 3.0 + 2.0 * k),

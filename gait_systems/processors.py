@@ -139,14 +139,8 @@ class StepPlanningProcessor(GaitStage):
         second = (stage == planning.SWING_DUE) & (later | swinging)
         if np.any(second):
             walkers, leg = np.nonzero(second)
-            lod = self.gait.lod
-            far = lod.far(self.gait, walkers) if lod is not None else np.zeros(walkers.size, dtype=bool)
-            for rows, samples in ((~far, planning.SAMPLES),
-                                  (far, lod.settings.far_swing_samples if lod else planning.SAMPLES)):
-                if np.any(rows):
-                    w, lg = walkers[rows], leg[rows]
-                    planning.plan_swings(p.a, w, lg, self.gait.effective_params(w), self.gait.ground_wf(w),
-                                         samples)
+            planning.plan_swings(p.a, walkers, leg, self.gait.effective_params(walkers),
+                                 self.gait.ground_wf(walkers))
 
 
 class PelvisProcessor(GaitStage):

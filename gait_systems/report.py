@@ -20,8 +20,12 @@ import gait_systems as gs
 from engine.maths.bezier import y_at_x
 from engine.terrain import flat_profile, midpoint_displacement_profile, stairs_profile
 from gait_systems import metrics
-from gait_systems.kernels.clock import LOADING, SWING
+from gait_systems.kernels.clock import LOADING, PHASE_STARTS, SWING
 from gait_systems.recording import Recording, record_walk
+from gait_systems.rig import build_gait_rig
+
+TOE_OFF_PCT = int(round(PHASE_STARTS[SWING] * 100))
+"""Our toe off in % of the cycle (normal gait: about 60-62 %)."""
 
 TERRAINS = {
     "flat": lambda seed: flat_profile(),
@@ -54,8 +58,12 @@ def normalised(values: np.ndarray, spans: list[tuple[int, int]], points: int = 1
     return np.array([np.interp(grid, np.linspace(0.0, 1.0, b - a), values[a:b]) for a, b in spans])
 
 
-def summary(rec: Recording, terrain) -> dict[str, float]:
-    """The measured figures of one recording (walker 0's cycles for the angles)."""
+def summary(rec: Recording, terrain, rest_hips: float) -> dict[str, float]:
+    """The measured figures of one recording (walker 0's cycles for the angles).
+
+    ``rest_hips`` is the walker's standing hips height above the sole (m): the pelvis's lowest and
+    highest point are given as percentages of it (how crouched the walk is; flat ground).
+    """
     angles = np.degrees(metrics.leg_angles(rec))
     spans = cycles_of(rec)[1:]
     knee = normalised(angles[:, 0, 1], spans)
@@ -76,11 +84,14 @@ def summary(rec: Recording, terrain) -> dict[str, float]:
         "pelvis_lateral_cm": float(lat[0] * 100),
         "knee_loading_peak_deg": float(knee[:, :25].max(axis=1).mean()),
         "knee_swing_peak_deg": float(knee[:, 55:].max(axis=1).mean()),
-        "knee_toe_off_deg": float(knee[:, 62].mean()),
-        "ankle_toe_off_deg": float(ankle[:, 62].mean()),
+        "knee_midstance_deg": float(knee[:, 25:36].mean()),
+        "knee_toe_off_deg": float(knee[:, TOE_OFF_PCT].mean()),
+        "ankle_toe_off_deg": float(ankle[:, TOE_OFF_PCT].mean()),
         "hip_heel_strike_deg": float(hip[:, 0].mean()),
         "hip_min_deg": float(hip.min(axis=1).mean()),
         "joint_step_max_deg": float(np.degrees(metrics.joint_angle_steps(rec).max())),
+        "pelvis_lowest_pct_of_rest": float(rec.pelvis_wf[spans[0][0]:, 0, 1].min() / rest_hips * 100),
+        "pelvis_highest_pct_of_rest": float(rec.pelvis_wf[spans[0][0]:, 0, 1].max() / rest_hips * 100),
     }
 
 
@@ -109,7 +120,7 @@ def write_plots(rec: Recording, out: Path, title: str) -> list[Path]:
         ax.plot(pct, curves.mean(axis=0), color="C0", lw=2, label="ours (left leg, mean of cycles)")
         xs, ys, text = normal[name]
         ax.plot(xs, ys, "o", color="C3", label=text)
-        ax.axvline(62, color="0.5", ls=":", lw=1)
+        ax.axvline(TOE_OFF_PCT, color="0.5", ls=":", lw=1)
         ax.set_ylabel(f"{name} (deg)")
         ax.legend(fontsize=7, loc="upper left")
     axes[-1].set_xlabel("gait cycle (%), heel strike to heel strike; dotted: toe off")
@@ -195,7 +206,8 @@ def main(argv: list[str] | None = None) -> int:
     title = f"{args.preset} on {args.terrain}"
     for path in write_plots(rec, Path(args.out), title):
         print(f"wrote {path}")
-    for key, value in summary(rec, terrain).items():
+    rest_hips = build_gait_rig(model).standing_hips_height
+    for key, value in summary(rec, terrain, rest_hips).items():
         print(f"{key:24s} {value:8.2f}")
     return 0
 

@@ -21,8 +21,14 @@ HEEL_OFF_MAX_ANGLE = 1.2
 HEEL_OFF_STRIDE = 1.8
 """Stride length the heel-off curve is made for, metres."""
 
-HEEL_OFF_EXPONENT = 2.0
-"""The heel-off curve is scaled by ``(stride / 1.8) ** HEEL_OFF_EXPONENT`` (the source squares it)."""
+HEEL_OFF_EXPONENT = 0.5
+"""The heel-off curve is scaled by ``(stride / 1.8) ** HEEL_OFF_EXPONENT``. The source squares the ratio;
+ours takes its square root (a departure): a normal 1.4 m stride then ends heel-off at about 60 deg of
+heel rise as people do (Perry), not 40, so the trailing leg reaches its toes without the pelvis
+dropping and the ankle plantar-flexes 15-25 deg at toe off."""
+
+HEEL_OFF_SHAPE = np.array([0.0, 0.0, 0.32, 1.0])
+"""Thirds-spaced y values of the heel-off curve, as fractions of its end angle."""
 
 SWING_HEEL_REFERENCE = 0.20
 """Heel height above the terrain at swing start the heel-height curve is made for, metres."""
@@ -158,7 +164,7 @@ def heel_off_y(stride_len: Array) -> Array:
     ``(stride / 1.8)^2``. Evaluate with :func:`uniform_segment_y`.
     """
     c = (np.asarray(stride_len, dtype=float) / HEEL_OFF_STRIDE) ** HEEL_OFF_EXPONENT
-    return c[..., None] * HEEL_OFF_MAX_ANGLE * np.array([0.0, 0.0, 0.32, 1.0])
+    return c[..., None] * HEEL_OFF_MAX_ANGLE * HEEL_OFF_SHAPE
 
 
 def pelvis_progression_y(variation: float = 0.12) -> tuple[Array, Array]:
@@ -176,12 +182,13 @@ def pelvis_progression_y(variation: float = 0.12) -> tuple[Array, Array]:
 def heel_height_curve(start_height: Array) -> Array:
     """Swing heel height above the starting foothold's ground (fig. 6.10, Dadashi et al.), metres.
 
-    Three segments (10 points): up from the start to a plateau early in swing,
-    down through mid-swing, landing flat at 0. Made for a 0.2 m start and
+    Three segments (10 points): a little up from the start early in swing (the
+    knee then peaks near 65 deg, not 85), down through mid-swing, landing flat
+    at 0. Made for a 0.2 m start and
     multiplied by ``start_height / 0.2``.
     """
     c = np.asarray(start_height, dtype=float) / SWING_HEEL_REFERENCE
-    base = np.array([1.0, 1.12, 1.22, 1.22, 1.22, 0.9, 0.55, 0.55 - 0.35 / 0.11 * 0.37 / 3, 0.0, 0.0])
+    base = np.array([1.0, 1.12, 1.12, 1.0, 0.868, 0.8, 0.45, 0.45 - 0.35 / 0.11 * 0.37 / 3, 0.0, 0.0])
     xs = np.array([0.0, 0.1, 0.2, 0.3, 0.41, 0.52, 0.63, 0.63 + 0.37 / 3, 1.0 - 0.37 / 3, 1.0])
     ys = c[..., None] * SWING_HEEL_REFERENCE * base
     return np.stack([np.broadcast_to(xs, ys.shape), ys], axis=-1)

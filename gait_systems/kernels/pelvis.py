@@ -25,10 +25,10 @@ from gait_systems.kernels import curves
 
 Array = np.ndarray
 
-KEY_START = 0.03
-"""Cycle time of key 0: the vertical minimum a quarter into double support (spec: minimum in
-double support). Earlier than its middle (0.06) so the pelvis has nearly stopped falling when the
-heel strikes: the landing knee then flexes gently instead of snapping from near-straight."""
+KEY_START = 0.015
+"""Cycle time of key 0: the vertical minimum early in double support (spec: minimum in double
+support). Earlier than its middle (0.05) so the pelvis has nearly stopped falling when the heel
+strikes and is rising through loading response: the landing knee flexes less (25 deg, was 39)."""
 
 KEY_SPACING = 0.25
 """Cycle time between keys."""

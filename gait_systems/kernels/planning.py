@@ -17,7 +17,7 @@ from collections.abc import Callable
 import numpy as np
 
 from gait_systems.canonical import CANONICAL_INDEX
-from gait_systems.kernels.clock import LEG_OFFSETS
+from gait_systems.kernels.clock import HEEL_OFF, LEG_OFFSETS, PHASE_STARTS, SWING
 from gait_systems.kernels.curves import EASE_Y, thirds_y_at_x, uniform_segment_y
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix, yaw_roll_pitch_matrix
 from gait_systems.kernels.legs import heel_off_foot
@@ -50,8 +50,8 @@ stays about 11 deg off straight, where it would turn fast for small foot moves).
 
 
 THIGHS = [CANONICAL_INDEX["thigh.L"], CANONICAL_INDEX["thigh.R"]]
-SWING_START = 0.62
-HEEL_OFF_START = 0.31
+SWING_START = float(PHASE_STARTS[SWING])
+HEEL_OFF_START = float(PHASE_STARTS[HEEL_OFF])
 SIDE = np.array([-1.0, 1.0])
 """Lateral sign of the left and right leg (left is -Z)."""
 
@@ -215,14 +215,13 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
 
 
 def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
-                ground: Ground, samples: int = SAMPLES) -> None:
+                ground: Ground) -> None:
     """Second planning stage: the swing's curves, uphill landing try and adaptation to terrain.
 
     Runs a few frames after :func:`plan_steps` (the pelvis keys and the
     foothold are known), so a step's two expensive parts fall in different
-    frames. Arguments as :func:`plan_steps`, and ``samples``: swing samples the
-    terrain adaptation checks (fewer for distant walkers, :mod:`gait_systems.lod`);
-    writes ``swing_height``, ``swing_height_raw``, ``swing_rotation``.
+    frames. Arguments as :func:`plan_steps`; writes ``swing_height``,
+    ``swing_height_raw``, ``swing_rotation``.
     """
     n = walkers.size
     w, leg = walkers, legs
@@ -244,7 +243,7 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     height, rotation = build_swing_curves(start_heel[:, 1], ground_start, new_y, pitch_start,
                                           eff["knee_lift"])
     raw = height.copy()
-    u = np.linspace(1.0 / samples, 1.0, samples)
+    u = np.linspace(1.0 / SAMPLES, 1.0, SAMPLES)
     tau_sw = tau_land[:, None] - (1.0 - SWING_START) * (1.0 - u)[None, :]
     hip_sw = (pelvis_position(tau_sw, keys[:, None]) +
               hip_offsets(pelvis_angles(curves_now, tau_sw), hip_rel[rows, leg]))

@@ -56,7 +56,7 @@ def test_spawned_walker_stands_on_terrain_and_poses_cover_the_skeleton(world, ad
     assert batch.joint_ws.shape == (1, adult_model.skeleton.joint_count, 4, 4)
     assert batch.joint_ws.dtype == np.float32
     pr = gs.probe(e)
-    assert np.all(np.abs(pr.heel_ws[:, 1]) < 0.05) and np.min(pr.heel_ws[:, 1]) < 0.005
+    assert np.all(np.abs(pr.heel_ws[:, 1]) < 0.10) and np.min(pr.heel_ws[:, 1]) < 0.005  # one heel rising
     assert abs(pr.root_ws[0] - 1.0) < 0.3 and abs(pr.root_ws[2] - 2.0) < 0.1
     for name in CANONICAL_JOINTS:
         j = adult_model.skeleton.index(name)

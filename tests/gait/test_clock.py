@@ -28,16 +28,16 @@ def test_split_time_step() -> None:
 
 
 def test_phases_and_boundaries() -> None:
-    t = np.array([0.0, 0.1199, 0.12, 0.30, 0.31, 0.61, 0.62, 0.999])
+    t = np.array([0.0, 0.1199, 0.12, 0.30, 0.31, 0.59, 0.60, 0.999])
     assert phase_of(t).tolist() == [LOADING, LOADING, MIDSTANCE, MIDSTANCE, HEEL_OFF, HEEL_OFF, SWING, SWING]
 
 
 def test_advance_reports_crossings_and_wraps_with_right_leg_half_a_cycle_later() -> None:
-    tau = np.array([0.10, 0.99, 0.30])
+    tau = np.array([0.095, 0.99, 0.30])
     tau_new, t_old, t_new, phase, crossed = advance_phase(tau, np.full(3, 0.03))
     assert np.allclose(tau_new, tau + 0.03)
     assert np.allclose(t_new[:, 1], np.mod(t_new[:, 0] + 0.5, 1.0))
-    assert crossed[0].tolist() == [True, True]  # left enters mid-stance, right (0.60 -> 0.63) swing
+    assert crossed[0].tolist() == [True, True]  # left enters mid-stance, right (0.595 -> 0.625) swing
     assert phase[0].tolist() == [MIDSTANCE, SWING]
     assert t_new[1, 0] < 0.05 and phase[1, 0] == LOADING and crossed[1, 0]  # wrap 0.99 -> 0.02
     assert phase[2, 0] == HEEL_OFF and crossed[2, 0]

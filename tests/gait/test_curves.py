@@ -31,9 +31,9 @@ def test_thirds_evaluation_matches_regula_falsi_on_every_gait_curve() -> None:
         assert np.allclose(curves.thirds_y_at_x(pts, x), y_at_x(pts, x), atol=1e-9)
 
 
-def test_heel_off_curve_scales_with_stride_squared() -> None:
+def test_heel_off_curve_scales_with_stride_power() -> None:
     end = curves.uniform_segment_y(curves.heel_off_y(np.array([1.8, 0.9])), 1.0)
-    assert np.allclose(end, [1.2, 0.3])
+    assert np.allclose(end, [1.2, 1.2 * 0.5 ** curves.HEEL_OFF_EXPONENT])
     mid = curves.uniform_segment_y(curves.heel_off_y(np.array([1.8])), 0.5)
     assert mid[0] < 0.5 * 1.2 * 0.5  # slow first half, faster second
 
