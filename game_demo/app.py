@@ -119,12 +119,12 @@ class DemoApp:
             self._terrain_shown = self.state.terrain
         batches = actions.pose_batches(self.state)
         selected = self.selection(batches)
-        if selected is not None:
-            root = np.asarray(batches[selected[0]].joint_ws[selected[1], 0, :3, 3], dtype=float)
-            ground = actions.ground_under(self.state, root)
-            if self.state.camera_mode == "chase" and self.state.selected is not None:
-                heading = float(gait_systems.probe(self.state.selected).heading)
-                chase_camera(self.camera, ground, heading, FOLLOW_BLEND, self.walker_size())
+        followed = self.state.game.player if self.state.game is not None else self.state.selected
+        if followed is not None and followed in self.state.walkers:  # playing: the camera stays on the player
+            probe = gait_systems.probe(followed)
+            ground = actions.ground_under(self.state, probe.root_ws)
+            if self.state.camera_mode == "chase":
+                chase_camera(self.camera, ground, float(probe.heading), FOLLOW_BLEND, self.walker_size())
             else:
                 follow_camera(self.camera, ground, FOLLOW_BLEND, self.walker_size())
         width, height = self.window.get_framebuffer_size()

@@ -145,7 +145,7 @@ COURSE_STAIRS_TOP = 2.0
 """Length of the stair hill's top landing, metres."""
 COURSE_RAMP_ANGLE = math.radians(10.0)
 """Incline of the course's ramp."""
-COURSE_HILLS_AMPLITUDE = 0.45
+COURSE_HILLS_AMPLITUDE = 0.6
 """Random range of the course hills' first level, metres."""
 _COURSE_CELL = 0.5
 _STAIRS_CELL = 0.05

@@ -171,6 +171,11 @@ def test_wanderers_receive_paths_and_new_ones_when_done(course_game):
         for x, z in follower.waypoints:
             assert x0 < x < x1 and z0 < z < z1, "waypoints stay on the course"
             assert rules.segment_clear((x, z), (x, z), pieces, 0.5), "no waypoint by a piece's side"
+    run_game(course_game, 4.0)  # time to turn round toward a waypoint behind
+    for e in wanderers:
+        probe = gait_systems.probe(e)
+        toward = rules.heading_toward(play._xz(e), paths[e].waypoints[paths[e].index])
+        assert abs(rules.wrap_angle(toward - probe.heading)) < 0.5, "wanderers turn to walk their paths"
     done = wanderers[0]
     paths[done].done = True
     assert play.give_paths(game, course_game.walkers) == [done]
