@@ -22,6 +22,7 @@ import numpy as np
 
 from engine.assets.model import Model
 from engine.maths.transforms import normalize, rotation_between
+from engine.skinning import skin_vertices, skinning_palette
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.canonical import CANONICAL_JOINTS
 from gait_systems.rig_mapping import joint_map_for
@@ -141,8 +142,10 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
     facing = _facing_rotation(model, index, pos)
     pos = pos @ facing.T
     rot = facing @ rot
-    sole_y = _sole_height(model, index)
-    balls = [_ball_x(model, index[CJ[f"foot.{s}"]], pos[CJ[f"foot.{s}"], 1], sole_y, facing) for s in "LR"]
+    verts = _rest_vertices(model, rest_g)
+    sole_y = _sole_height(model, verts, index)
+    balls = [_ball_x(model, verts, index[CJ[f"foot.{s}"]], pos[CJ[f"foot.{s}"], 1], sole_y, facing)
+             for s in "LR"]
     _place_virtual_joints(index, pos, rot, balls)
 
     def seg(a: str, b: str) -> Array:
@@ -249,7 +252,17 @@ BALL_SHARE = 0.73
 """The ball of the foot (metatarsal heads) lies at 0.73 of the foot's length from the back of the heel."""
 
 
-def _ball_x(model: Model, foot: int, ankle_y: float, sole_y: float, facing: Array) -> float | None:
+def _rest_vertices(model: Model, rest_g: Array) -> list[Array]:
+    """``(N, 3)`` vertices of each mesh skinned to the rest pose ``rest_g`` ``(J, 4, 4)``, model space.
+
+    The rest pose is what the gait measures; glTF files may bind their meshes in another pose.
+    """
+    palette = skinning_palette(rest_g, model.skeleton.inverse_bind)
+    return [skin_vertices(m.positions, m.joints, m.weights, palette) for m in model.meshes]
+
+
+def _ball_x(model: Model, verts: list[Array], foot: int, ankle_y: float, sole_y: float,
+            facing: Array) -> float | None:
     """Forward (gait frame, facing +X) position of the ball of the foot from the sole's footprint.
 
     The footprint is the vertices mostly skinned to ``foot`` or joints below it
@@ -263,9 +276,9 @@ def _ball_x(model: Model, foot: int, ankle_y: float, sole_y: float, facing: Arra
         if model.skeleton.parents[j] in below:
             below.append(j)
     xs = []
-    for mesh in model.meshes:
+    for mesh, rest in zip(model.meshes, verts, strict=True):
         share = np.sum(np.where(np.isin(mesh.joints, below), mesh.weights, 0.0), axis=1)
-        pts = mesh.positions[share > 0.5] @ facing.T
+        pts = rest[share > 0.5] @ facing.T
         xs.append(pts[pts[:, 1] <= sole_y + (ankle_y - sole_y) / 3.0, 0])
     xs = np.concatenate(xs) if xs else np.zeros(0)
     if xs.size < 4 or np.ptp(xs) < 0.02:
@@ -273,17 +286,17 @@ def _ball_x(model: Model, foot: int, ankle_y: float, sole_y: float, facing: Arra
     return float(xs.min() + BALL_SHARE * np.ptp(xs))
 
 
-def _sole_height(model: Model, index: Array) -> float:
+def _sole_height(model: Model, verts: list[Array], index: Array) -> float:
     """Lowest vertex mostly skinned to a foot or toe joint; 0 (the model's floor) without a mesh."""
     feet = index[LEG_JOINTS[:, 2:].ravel()]
     feet = feet[feet >= 0]
     lows = []
-    for mesh in model.meshes:
+    for mesh, rest in zip(model.meshes, verts, strict=True):
         on_foot = np.isin(mesh.joints, feet)
         share = np.sum(np.where(on_foot, mesh.weights, 0.0), axis=1)
         sel = share > 0.5
         if np.any(sel):
-            lows.append(float(mesh.positions[sel, 1].min()))
+            lows.append(float(rest[sel, 1].min()))
     return min(lows) if lows else 0.0
 
 

@@ -17,10 +17,13 @@ import numpy as np
 import pytest
 
 import gait_systems as gs
-from engine.assets import load_model
+from engine.assets import Model, load_model
+from engine.maths.transforms import translation
+from engine.skeleton import Skeleton
 from engine.terrain import flat_profile, midpoint_displacement_profile
 from gait_systems import metrics
 from gait_systems.recording import Recording, record_walk
+from gait_systems.rig import build_gait_rig
 
 MODELS_DIR = Path(__file__).resolve().parents[2] / ".." / "shared" / "models"
 HUMANOIDS = {
@@ -162,3 +165,20 @@ def test_no_joint_angle_jumps(walks, terrain, name) -> None:
     worst = float(np.degrees(metrics.joint_angle_steps(_one(walk.rec, walk.names.index(name))).max()))
     limit = KNOWN_JUMP_DEG.get(name, JUMP_MAX_DEG) if terrain == "flat" else ROUGH_JUMP_DEG
     assert worst < limit, f"{name} on {terrain}: a joint turns {worst:.1f} degrees in one frame"
+
+
+def test_feet_are_measured_in_the_rest_pose_whatever_the_bind_pose(models) -> None:
+    """glTF files may bind the mesh in another pose than the rest pose (RobotExpressive's hands):
+    the sole and the ball of the foot come from the mesh skinned to the rest pose."""
+    model = models["CesiumMan.glb"]
+    shift = translation(np.array([0.3, 1.0, -0.2]))
+    skel = model.skeleton
+    rebound, _ = Skeleton.build(list(skel.names), skel.parents, skel.rest_local,
+                                skel.inverse_bind @ np.linalg.inv(shift))
+    meshes = [dataclasses.replace(m, positions=(m.positions + shift[:3, 3]).astype(np.float32))
+              for m in model.meshes]
+    moved = Model(model.path, rebound, meshes, model.materials, model.metadata)
+    a, b = build_gait_rig(model), build_gait_rig(moved)
+    assert b.sole_y == pytest.approx(a.sole_y, abs=1e-5)
+    np.testing.assert_allclose(b.toe_off_ms, a.toe_off_ms, atol=1e-5)
+    np.testing.assert_allclose(b.heel_off_ms, a.heel_off_ms, atol=1e-5)

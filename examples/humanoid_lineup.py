@@ -1,0 +1,103 @@
+"""Every humanoid of ``../shared/models`` (and the shipped adult) walking, side by side mid-stride.
+
+``python examples/humanoid_lineup.py [--out docs/images/humanoids.png]`` spawns
+each model with ``gait_systems.spawn_walker(model)`` alone (other rigs are
+mapped automatically), walks it on flat ground until just after its second
+heel strike (both feet down, the stride at its widest), draws it with
+:class:`engine.render.scene.SceneRenderer` from the same three-quarter side
+view, framed to its height, and sets the tiles in a row with the rig's
+name, format and height. Off-screen through EGL when there is no display.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+import pyglet
+
+ROOT = Path(__file__).resolve().parents[1]
+SHARED = ROOT / ".." / "shared" / "models"
+LINEUP = {
+    "adult (shipped)": None,
+    "RiggedFigure (.dae)": "dae_riggedfigure_blender/RiggedFigure.dae",
+    "CesiumMan (.dae)": "dae_cesiumman_blender/CesiumMan.dae",
+    "CesiumMan (.glb)": "glb_cesiumman_collada2gltf/CesiumMan.glb",
+    "COLLADA-CTS boy (.dae)": "dae_cts_boy_joints_in_library_nodes/JointsInLN.dae",
+    "KayKit mannequin (.gltf)": "gltf_kaykit_rig_medium_mannequin/manny_med_mod.gltf",
+    "Godot robot (.glb)": "glb_godot_platformer_robot/player.glb",
+    "RobotExpressive (.glb)": "glb_robot_expressive/RobotExpressive.glb",
+}
+"""Tile title -> model path under ``../shared/models`` (None: the shipped adult character)."""
+TILE = (300, 420)
+"""Width and height of one tile, pixels."""
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default=str(ROOT / "docs" / "images" / "humanoids.png"))
+    args = parser.parse_args()
+    if not os.environ.get("DISPLAY"):
+        pyglet.options["headless"] = True
+
+    import esper
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    import gait_systems
+    from assets import character_path
+    from engine.assets import load_model
+    from engine.render.camera import OrbitCamera
+    from engine.render.gpu import read_pixels_rgba
+    from engine.render.scene import SceneRenderer
+    from engine.skinning import skin_vertices, skinning_palette
+    from engine.terrain import flat_profile
+
+    window = pyglet.window.Window(*TILE, visible=False)
+    renderer = SceneRenderer()
+    terrain = flat_profile()
+    renderer.set_terrain(terrain, x_range=(-5.0, 15.0), z_range=(-5.0, 5.0), spacing=(0.5, 0.5))
+    tiles = []
+    for title, rel in LINEUP.items():
+        model = load_model(character_path("adult") if rel is None else SHARED / rel)
+        esper.switch_world(f"lineup-{title}")
+        gait_systems.install_gait_systems(terrain)
+        walker = gait_systems.spawn_walker(model)
+        strikes = 0
+        for _ in range(600):
+            esper.process(1 / 60)
+            events = gait_systems.footstep_events()
+            strikes += sum(e.kind == "heel_strike" and e.entity == walker for e in events)
+            if strikes >= 2:
+                break
+        for _ in range(3):  # into the loading response: both feet flat on the ground
+            esper.process(1 / 60)
+        poses = gait_systems.walker_poses()
+        palette = skinning_palette(poses[0].joint_ws[0].astype(float), model.skeleton.inverse_bind)
+        height = max(float(skin_vertices(m.positions, m.joints, m.weights, palette)[:, 1].max())
+                     for m in model.meshes)  # as it walks: the ground is at y = 0
+        hips = gait_systems.probe(walker).root_ws
+        camera = OrbitCamera(target=np.array([hips[0], 0.5 * height, hips[2]]), yaw=0.45, pitch=0.12,
+                             distance=2.3 * height)
+        window.switch_to()
+        renderer.draw(poses, camera, *window.get_framebuffer_size())
+        tiles.append((title, height, read_pixels_rgba(*window.get_framebuffer_size())))
+        renderer.forget_model(model)
+        esper.switch_world("default")
+        esper.delete_world(f"lineup-{title}")
+    fig, axes = plt.subplots(1, len(tiles), figsize=(1.6 * len(tiles), 2.9), squeeze=False)
+    for ax, (title, height, pixels) in zip(axes[0], tiles, strict=True):
+        ax.imshow(pixels)
+        ax.set_title(f"{title}\n{height:.2f} m tall", fontsize=6.5)
+        ax.set_axis_off()
+    fig.tight_layout(pad=0.3)
+    fig.savefig(args.out, dpi=200)
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
