@@ -182,3 +182,23 @@ def test_feet_are_measured_in_the_rest_pose_whatever_the_bind_pose(models) -> No
     assert b.sole_y == pytest.approx(a.sole_y, abs=1e-5)
     np.testing.assert_allclose(b.toe_off_ms, a.toe_off_ms, atol=1e-5)
     np.testing.assert_allclose(b.heel_off_ms, a.heel_off_ms, atol=1e-5)
+
+
+def test_the_demo_model_box_loads_and_walks_each() -> None:
+    """The demo's open-file box (game_demo.state.switch_model) takes each shared humanoid by path."""
+    from game_demo import state as demo
+
+    world = demo.new_state("adult", walkers=2)
+    try:
+        for rel in HUMANOIDS.values():
+            path = str(MODELS_DIR / rel)
+            assert demo.switch_model(world, path), world.message
+            assert world.message == "" and len(world.walkers) == 2
+            for _ in range(30):
+                esper.process(1 / 60)
+            (batch,) = gs.walker_poses()
+            assert batch.model is world.model and np.all(np.isfinite(batch.joint_ws))
+    finally:
+        name = esper.current_world
+        esper.switch_world("default")
+        esper.delete_world(name)
