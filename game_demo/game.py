@@ -43,6 +43,8 @@ POINTS_PER_SECOND = 10
 PAR_SPEED = 0.8
 """A beacon's par time is its distance at this speed (m/s) plus :data:`PAR_SLACK_S`."""
 PAR_SLACK_S = 5.0
+NOTICE_S = 2.0
+"""The points of a beacon just reached stay on the HUD line this long, seconds."""
 MAX_STREAK = 5
 """The streak multiplier stops growing here."""
 BEACON_SPACING = 8.0
@@ -51,6 +53,10 @@ AREA_MARGIN = 3.0
 """Beacons and waypoints keep this far inside the playing area, metres."""
 PIECE_CLEARANCE = 1.5
 """Hill beacons and wanderer legs keep this far from the stairs and the ramp (except crossing them), m."""
+STUCK_S = 6.0
+"""A wanderer that has not moved :data:`STUCK_DISTANCE` in this many seconds gets a new path."""
+STUCK_DISTANCE = 0.5
+"""Metres."""
 
 
 @dataclass
@@ -171,8 +177,11 @@ class BeaconRun:
         if self.over:
             return f"TIME UP   score {self.score}   beacons {self.reached}   (R: play again)"
         par_left = max(0.0, self.par_s - self.beacon_age)
-        return (f"time {self.time_left:5.1f} s   score {self.score}   streak x{max(self.streak, 1)}   "
+        line = (f"time {self.time_left:5.1f} s   score {self.score}   streak x{max(self.streak, 1)}   "
                 f"beacons {self.reached}   bonus {POINTS_PER_SECOND * par_left:4.0f}")
+        if self.reached and self.beacon_age < NOTICE_S:
+            line += f"   +{self.last_points}!"
+        return line
 
 
 def par_time(start: Point, goal: Point) -> float:
@@ -264,3 +273,35 @@ class CourseSpots:
         if not segment_clear(start, ends[0], self.pieces, 0.8):
             return None
         return ends
+
+
+@dataclass
+class StuckWatch:
+    """Notices walkers that stay within :data:`STUCK_DISTANCE` for :data:`STUCK_S` (marking time at a wall).
+
+    Attributes:
+        anchors: entity -> where it was when it last moved far enough, world ``(x, z)``.
+        still_s: entity -> seconds since then.
+    """
+
+    anchors: dict[int, Point] = field(default_factory=dict)
+    still_s: dict[int, float] = field(default_factory=dict)
+
+    def update(self, positions: dict[int, Point], dt: float) -> list[int]:
+        """Account ``dt`` s with walkers at ``positions`` (entity -> ``(x, z)``); returns the stuck ones.
+
+        A walker reported stuck starts a new watch; walkers missing from ``positions`` are forgotten.
+        """
+        stuck = []
+        for entity, here in positions.items():
+            anchor = self.anchors.get(entity)
+            if anchor is None or math.dist(anchor, here) > STUCK_DISTANCE:
+                self.anchors[entity], self.still_s[entity] = here, 0.0
+                continue
+            self.still_s[entity] += dt
+            if self.still_s[entity] >= STUCK_S:
+                stuck.append(entity)
+                self.anchors[entity], self.still_s[entity] = here, 0.0
+        for gone in set(self.anchors) - set(positions):
+            del self.anchors[gone], self.still_s[gone]
+        return stuck

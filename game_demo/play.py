@@ -16,7 +16,7 @@ import gait_systems
 from engine.render.marker_shapes import Markers
 from engine.terrain.base import Terrain
 from gait_systems.components import GaitParamsComponent
-from game_demo.game import REACH_RADIUS, BeaconRun, CourseSpots, PlayerSteering, SteerKeys
+from game_demo.game import REACH_RADIUS, BeaconRun, CourseSpots, PlayerSteering, SteerKeys, StuckWatch
 from game_demo.terrains import COURSE, CourseLayout
 
 WANDER_LEGS = 3
@@ -40,6 +40,7 @@ class Game:
         spots: random places on the course (beacons, wanderer waypoints).
         seed: the seed the run started from (a restart uses it again).
         layout: the course's layout.
+        stuck: watches the wanderers for ones that make no headway (they get a new path).
     """
 
     player: int
@@ -49,11 +50,23 @@ class Game:
     spots: CourseSpots
     seed: int
     layout: CourseLayout = field(default=COURSE)
+    stuck: StuckWatch = field(default_factory=StuckWatch)
 
 
 def _xz(entity: int) -> tuple[float, float]:
     root = gait_systems.probe(entity).root_ws
     return float(root[0]), float(root[2])
+
+
+def wanderer_positions(game: Game) -> dict[int, tuple[float, float]]:
+    """Entity -> world ``(x, z)`` of every walker but the player, from the gait's latest poses."""
+    out = {}
+    for batch in gait_systems.walker_poses():
+        roots = np.asarray(batch.joint_ws[:, 0, :3, 3], dtype=float)
+        for entity, (x, _, z) in zip(np.asarray(batch.entities).tolist(), roots.tolist(), strict=True):
+            if entity != game.player:
+                out[entity] = (x, z)
+    return out
 
 
 def start_game(walkers: list[int], seed: int = 1, layout: CourseLayout = COURSE) -> Game:
@@ -107,6 +120,9 @@ def game_step(game: Game, walkers: list[int], dt: float) -> bool:
     else:
         game.steering.update(game.keys, dt, float(probe.heading))
         intent.speed, intent.heading = game.steering.speed(game.keys), game.steering.heading
+    for entity in game.stuck.update(wanderer_positions(game), dt):
+        if esper.has_component(entity, gait_systems.PathFollower):
+            esper.component_for_entity(entity, gait_systems.PathFollower).done = True
     give_paths(game, walkers)
     return game.run.update((float(probe.root_ws[0]), float(probe.root_ws[2])), dt)
 

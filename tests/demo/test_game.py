@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import math
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import esper
 import numpy as np
@@ -130,8 +134,11 @@ def test_reaching_a_beacon_scores_and_lights_the_next():
     assert run.score == run.last_points and run.reached == 1 and run.streak == 1
     assert (run.beacon, run.upcoming) == ((5.0, 8.0), (-3.0, 8.0)), "the next beacon is lit, another shown"
     assert run.time_left == pytest.approx(rules.START_TIME_S - 2.0 + rules.BEACON_TIME_S)
+    assert f"+{run.last_points}!" in run.hud_line(), "the points show for a moment"
+    run.update((0.0, 0.0), rules.NOTICE_S)
+    assert "!" not in run.hud_line()
     first = run.score
-    assert run.update((5.0, 8.0), 3.0)
+    assert run.update((5.0, 8.0), 1.0)
     assert run.streak == 2 and run.score > first + 2 * rules.POINTS_PER_BEACON, "a streak doubles the points"
 
 
@@ -180,6 +187,15 @@ def test_wanderers_receive_paths_and_new_ones_when_done(course_game):
     paths[done].done = True
     assert play.give_paths(game, course_game.walkers) == [done]
     assert esper.component_for_entity(done, gait_systems.PathFollower) is not paths[done]
+
+
+def test_a_wanderer_that_makes_no_headway_gets_a_new_path():
+    watch = rules.StuckWatch()
+    steps = int(rules.STUCK_S / 0.5)
+    for i in range(steps):
+        assert watch.update({1: (0.01 * i, 0.0), 2: (0.3 * i, 0.0)}, 0.5) == [], "not yet / walking on"
+    assert watch.update({1: (0.1, 0.0), 2: (0.3 * steps, 0.0)}, 0.5) == [1], "marking time for STUCK_S"
+    assert watch.update({2: (0.3 * steps, 0.0)}, 0.5) == [] and 1 not in watch.anchors, "gone: forgotten"
 
 
 def test_beacons_visit_the_stairs_the_ramp_and_open_hills():
@@ -257,3 +273,15 @@ def test_the_game_window_steers_with_keys_and_draws_beacons_and_the_hud(gl_windo
     assert 0 <= col < width and 40 <= row < height, "the first beacon is in view ahead"
     assert changed[row - 3:row + 4, col - 3:col + 4].all(), "the beacon pillar is drawn"
     app.close()
+
+
+@pytest.mark.gl
+def test_the_command_line_plays_headless_and_saves_a_screenshot(tmp_path):
+    shot = tmp_path / "game.png"
+    env = dict(os.environ, PYGLET_HEADLESS="true", PYOPENGL_PLATFORM="egl")
+    result = subprocess.run([sys.executable, "-m", "game_demo", "--play", "--frames", "3", "--walkers", "2",
+                             "--size", "320x200", "--no-panel", "--screenshot", str(shot)],
+                            cwd=Path(__file__).resolve().parents[2], env=env, capture_output=True, text=True,
+                            timeout=60)
+    assert result.returncode == 0, result.stderr
+    assert shot.stat().st_size > 1000
