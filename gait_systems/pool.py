@@ -75,6 +75,11 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
     # output pose (walker frame positions and delta rotations of the canonical joints)
     "joint_pos_wf": ((N_CANON, 3), F8), "joint_rot_wf": ((N_CANON, 3, 3), F8),
     "knee_flex": ((2,), F8),
+    # steering (issue 6; kernels/steering.py): set up by the steering stage on a row's first sub-step
+    "steer_ready": ((), B1), "steer_steered": ((), B1), "steer_speed": ((), F8), "steer_heading": ((), F8),
+    "steer_scale": ((), F8), "steer_turn": ((), F8), "steer_yaw_offset": ((), F8), "steer_yaw_rate": ((), F8),
+    "steer_ho_scale": ((2,), F8), "steer_closing": ((2,), B1), "steer_hold": ((), B1),
+    "steer_hold_tau": ((), F8), "steer_target": ((2,), F8), "steer_has_target": ((), B1),
 }
 """Pool array name -> (trailing shape, dtype)."""
 

@@ -17,8 +17,9 @@ import numpy as np
 
 from engine.terrain.base import foot_terrain_angle
 from gait_systems.canonical import CANONICAL_INDEX as CJ
-from gait_systems.kernels import clock, legs, pelvis, planning, pose, upper_body
-from gait_systems.kernels.frames import yaw_pitch_matrix, yaw_roll_pitch_matrix
+from gait_systems.components import PathFollower, Walker, WalkIntent
+from gait_systems.kernels import clock, legs, pelvis, planning, pose, steering, upper_body
+from gait_systems.kernels.frames import apply, yaw_pitch_matrix, yaw_roll_pitch_matrix
 from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent
 
 if TYPE_CHECKING:
@@ -31,6 +32,10 @@ CYCLE_RATE = 0.4
 
 PARAM_RATE = np.radians(40.0)
 """Largest change per second of the directly used angles (lean, spread, elbow), rad/s."""
+
+UPPER_JOINTS = [i for name, i in CJ.items()
+                if name.split(".")[0] not in ("hips", "thigh", "shin", "foot", "toe")]
+"""Canonical joints the upper-body stage poses (trunk, head, arms)."""
 
 
 class GaitStage(esper.Processor):
@@ -80,12 +85,117 @@ class GaitClockProcessor(GaitStage):
         cycle = p.view("cycle_s")
         cycle += np.clip(wanted - cycle, -CYCLE_RATE * p.sub_dt, CYCLE_RATE * p.sub_dt)
         self.gait.tau_old = p.view("tau").copy()
-        tau_new, _, t_new, phase_new, crossed = clock.advance_phase(p.view("tau"), p.sub_dt / cycle)
+        step_cycles = p.sub_dt / cycle
+        hold = p.view("steer_hold")
+        if np.any(hold):  # a stopping walker's clock halts with its feet side by side
+            step_cycles = np.where(hold, np.clip(p.view("steer_hold_tau") - p.view("tau"), 0.0, step_cycles),
+                                   step_cycles)
+        tau_new, _, t_new, phase_new, crossed = clock.advance_phase(p.view("tau"), step_cycles)
         p.view("tau")[:] = tau_new
         p.view("t")[:] = t_new
         p.view("phase")[:] = phase_new
         self.gait.crossed = crossed
         p.time += p.sub_dt
+
+
+FINAL_ARRIVE = 0.05
+"""Arrive radius (m) at the last waypoint of an open path (where the walker stops)."""
+
+
+class SteeringProcessor(GaitStage):
+    """Turns :class:`WalkIntent` / :class:`PathFollower` components into walking. Reads the
+    components, ``pelvis_wf``, the clock's crossings; writes ``steer_*`` (speed, step share, body
+    yaw offset, clock hold) and, when a foot of a steered walker lands, turns its walker frame toward
+    the wished heading (:func:`steering.reanchor`). A PathFollower takes precedence over a
+    WalkIntent; walkers with neither keep walking straight at their parameters' speed."""
+
+    def step(self) -> None:
+        """Wishes, avoidance, speed, frame turns at landings, body-yaw blend and stop holds."""
+        p = self.pool
+        col = self.gait.param_col
+        heading, cycle = p.view("heading"), p.view("cycle_s")
+        nominal = 2.0 * p.view("params")[:, col["step_length"]] * p.view("len_scale") / cycle
+        fresh = ~p.view("steer_ready")
+        if np.any(fresh):
+            for name, value in (("steer_scale", 1.0), ("steer_ho_scale", 1.0), ("steer_ready", True)):
+                p.view(name)[fresh] = value
+            p.view("steer_speed")[fresh] = nominal[fresh]
+        pos = self.gait.to_world(p.view("pelvis_wf")[:, None])[:, 0, ::2]
+        front = np.zeros((p.count, 1, 3))
+        front[:, 0, 0] = np.max(p.view("foothold_wf")[..., 0], axis=1)
+        aim = self.gait.to_world(front)[:, 0, ::2]
+        steered, wish_h, wish_v, target, has_target, radius = self._wishes(pos, aim, heading, nominal)
+        h, v = steering.desired_motion(pos, aim, heading, wish_h, wish_v, target, has_target, radius)
+        h, v = steering.avoid_neighbours(pos, h, v, steered)
+        speed = p.view("steer_speed")
+        v = np.where(steered, v, nominal)
+        speed += np.clip(v - speed, -steering.ACCEL * p.sub_dt, steering.ACCEL * p.sub_dt)
+        p.view("steer_steered")[:] = steered
+        p.view("steer_target")[:], p.view("steer_has_target")[:] = target, has_target
+        p.view("steer_heading")[:] = np.where(steered, h, heading)
+        err = np.where(steered, steering.wrap_angle(h - heading), 0.0)
+        share = steering.step_scale(speed, nominal, p.view("steer_turn"))
+        p.view("steer_scale")[:] = np.where(steered, share, 1.0)
+        landed = steered & np.any(self.gait.crossed & (p.view("phase") == clock.LOADING), axis=1)
+        if np.any(landed):
+            self._turn(np.nonzero(landed)[0], err)
+        offset = p.view("steer_yaw_offset")
+        lifted = steered & np.any(self.gait.crossed & (p.view("phase") == clock.SWING), axis=1)
+        p.view("steer_yaw_rate")[lifted] = np.abs(offset[lifted]) / (steering.BLEND_CYCLES * cycle[lifted])
+        blend = p.view("steer_yaw_rate") * p.sub_dt
+        offset -= np.clip(offset, -blend, blend)
+        self._hold(steered & (speed < steering.STOP_SPEED) & (np.abs(err) < steering.HEADING_TOLERANCE))
+
+    def _wishes(self, pos: Array, aim: Array, heading: Array, nominal: Array) -> tuple[Array, ...]:
+        """Per-walker wishes gathered from the components (paths advanced to their next waypoint)."""
+        n = self.pool.count
+        steered, has_target = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
+        wish_h, wish_v = heading.copy(), nominal.copy()
+        target, radius = np.zeros((n, 2)), np.zeros(n)
+        for _, (walker, intent) in esper.get_components(Walker, WalkIntent):
+            k = walker.slot
+            steered[k], wish_h[k], wish_v[k] = True, intent.heading, intent.speed
+            radius[k] = intent.arrive_radius
+            if intent.target is not None:
+                has_target[k], target[k] = True, intent.target
+        for _, (walker, path) in esper.get_components(Walker, PathFollower):
+            k = walker.slot
+            last = len(path.waypoints) - 1
+            goal = np.asarray(path.waypoints[path.index])
+            reached = min(np.hypot(*(goal - pos[k])), np.hypot(*(goal - aim[k]))) < path.arrive_radius
+            if reached and (path.loop or path.index < last):
+                path.index = (path.index + 1) % (last + 1)
+            final = not path.loop and path.index == last
+            steered[k], wish_v[k], has_target[k] = True, path.speed, final
+            target[k] = path.waypoints[path.index]
+            wish_h[k] = steering.heading_to(aim[k:k + 1], target[k:k + 1])[0]
+            radius[k] = FINAL_ARRIVE
+            path.done = final and bool(self.pool.a["steer_hold"][k])
+        return steered, wish_h, wish_v, target, has_target, radius
+
+    def _turn(self, rows: Array, err: Array) -> None:
+        """Turn the frames of walkers ``rows`` (a foot just landed) by their heading error, at most
+        :data:`steering.MAX_TURN`, about the foremost foothold's point of the walking line."""
+        a = self.pool.a
+        turn = np.clip(err[rows], -steering.MAX_TURN, steering.MAX_TURN)
+        steering.reanchor(a, rows, turn, np.max(a["foothold_wf"][rows, :, 0], axis=1))
+        a["steer_turn"][rows] = turn
+        a["steer_yaw_rate"][rows] = 0.0  # the body turns once the trailing foot is off the ground
+        # A step planned in the old frame but not yet begun is planned again along the new heading.
+        replan = (a["phase"][rows] == clock.HEEL_OFF) & (np.abs(turn) > 1e-3)[:, None]
+        r, leg = np.nonzero(replan)
+        a["plan_stage"][rows[r], leg] = planning.PELVIS_DUE
+
+    def _hold(self, want_stop: Array) -> None:
+        """Halt the clock of walkers that want to stand once their closing step's foot is down."""
+        p = self.pool
+        phase, t, hold = p.view("phase"), p.view("t"), p.view("steer_hold")
+        closing = p.view("steer_closing") & (phase == clock.LOADING) & (t <= steering.HOLD_T)
+        start = want_stop & np.any(closing, axis=1) & ~hold
+        if np.any(start):
+            t_closing = np.min(np.where(closing, t, np.inf), axis=1)
+            p.view("steer_hold_tau")[start] = (p.view("tau") - t_closing + steering.HOLD_T)[start]
+        hold[:] = want_stop & (hold | start)
 
 
 class TerrainQueryProcessor(GaitStage):
@@ -121,6 +231,26 @@ class StepPlanningProcessor(GaitStage):
     """Plans the next step of legs whose planning moment came. Reads leg and pelvis state and the
     terrain; writes ``foothold_*``, pelvis ``keys``, ``swing_height``, ``swing_rotation``."""
 
+    def _steered_params(self, walkers: Array, leg: Array) -> dict[str, Array]:
+        """Effective parameters with the steering's step share (0: a closing step beside the other
+        foot), recorded for the other foot's coming heel-off and the stop hold."""
+        eff = self.gait.effective_params(walkers)
+        a = self.pool.a
+        step = eff["step"] * a["steer_scale"][walkers]
+        aimed = a["steer_has_target"][walkers]
+        if np.any(aimed):  # never step past a target: end the step where it lies along the walking line
+            h = a["heading"][walkers]
+            rel = a["steer_target"][walkers] - a["origin_ws"][walkers][:, ::2]
+            left = rel[:, 0] * np.cos(h) - rel[:, 1] * np.sin(h) - a["foothold_wf"][walkers, 1 - leg, 0]
+            capped = np.minimum(step, np.maximum(left, 0.0))
+            step = np.where(aimed, np.where(capped < steering.MIN_STEP, 0.0, capped), step)
+        scale = step / np.maximum(eff["step"], 1e-9)
+        eff["step"] = step
+        eff["stride_ref"] = eff["stride_ref"] * scale
+        a["steer_closing"][walkers, leg] = scale == 0.0
+        a["steer_ho_scale"][walkers, 1 - leg] = scale
+        return eff
+
     def step(self) -> None:
         """Plan (batched) every leg due: the pelvis stage in heel-off past its walker's offset, the
         swing stage a little later; both at once for a leg already entering swing."""
@@ -133,14 +263,20 @@ class StepPlanningProcessor(GaitStage):
         first = (stage == planning.PELVIS_DUE) & ((rolling & (t >= start)) | swinging)
         if np.any(first):
             walkers, leg = np.nonzero(first)
-            planning.plan_steps(p.a, walkers, leg, self.gait.effective_params(walkers),
+            planning.plan_steps(p.a, walkers, leg, self._steered_params(walkers, leg),
                                 self.gait.ground_wf(walkers))
         later = rolling & (t >= start + planning.SWING_PLAN_DELAY) & ~first
         second = (stage == planning.SWING_DUE) & (later | swinging)
         if np.any(second):
             walkers, leg = np.nonzero(second)
-            planning.plan_swings(p.a, walkers, leg, self.gait.effective_params(walkers),
-                                 self.gait.ground_wf(walkers))
+            lod = self.gait.lod
+            far = lod.far(self.gait, walkers) if lod is not None else np.zeros(walkers.size, dtype=bool)
+            for rows, samples in ((~far, planning.SAMPLES),
+                                  (far, lod.settings.far_swing_samples if lod else planning.SAMPLES)):
+                if np.any(rows):
+                    w, lg = walkers[rows], leg[rows]
+                    planning.plan_swings(p.a, w, lg, self.gait.effective_params(w), self.gait.ground_wf(w),
+                                         samples)
 
 
 class PelvisProcessor(GaitStage):
@@ -158,11 +294,12 @@ class PelvisProcessor(GaitStage):
         self.gait.curve_values = values
         angles = values[:, :3]
         p.view("pelvis_angles")[:] = angles
-        pos = pelvis.pelvis_position(tau, p.view("keys"))
+        pos = steering.pelvis_turned(tau, p.view("keys"), p.view("steer_yaw_offset"))
         p.view("pelvis_wf")[:] = pos
         hips = CJ["hips"]
         p.view("joint_pos_wf")[:, hips] = pos
-        p.view("joint_rot_wf")[:, hips] = yaw_roll_pitch_matrix(angles[:, 0], angles[:, 1], -angles[:, 2])
+        p.view("joint_rot_wf")[:, hips] = yaw_roll_pitch_matrix(angles[:, 0] + p.view("steer_yaw_offset"),
+                                                                angles[:, 1], -angles[:, 2])
 
 
 class LegsProcessor(GaitStage):
@@ -177,6 +314,8 @@ class LegsProcessor(GaitStage):
         phase, t = s["phase"], s["t"]
         stride = 2.0 * s["params"][:, self.gait.param_col["step_length"]]  # reference-leg stride
         legs.enter_phases(s, phase, crossed, stride)
+        roll = crossed & (phase == clock.HEEL_OFF)
+        s["ho_stride"][roll] *= s["steer_ho_scale"][roll]  # steered steps' own stride (1 when unsteered)
         self._record_events(s, crossed, phase)
         hip_z = s["rest_rel_ms"][:, [CJ["thigh.L"], CJ["thigh.R"]], 2]
         legs.evaluate_feet(s, t, phase, hip_z)
@@ -225,11 +364,24 @@ class UpperBodyProcessor(GaitStage):
             cur += np.clip(np.radians(params[:, col[field]]) - cur, -limit, limit)
         values = self.gait.curve_values
         arm_len = np.stack([p.view("upper_arm_len"), p.view("forearm_len")], axis=-1)
+        offset = p.view("steer_yaw_offset")
+        turned = np.any(offset != 0.0)
+        if turned:  # pose the trunk in the frame's heading, then turn it with the pelvis below
+            hips = CJ["hips"]
+            p.view("joint_rot_wf")[:, hips] = yaw_pitch_matrix(-offset, np.zeros_like(offset)) @ \
+                p.view("joint_rot_wf")[:, hips]
         upper_body.pose_upper_body(
             p.view("joint_pos_wf"), p.view("joint_rot_wf"), p.view("pelvis_angles"), p.view("lean"),
             p.view("spread"), p.view("elbow_min"), values[:, 3:5], values[:, 5:7], p.view("rest_rel_ms"),
             p.view("trunk_lengths"), p.view("arm_hang_ms"), p.view("arm_hinge_ms"), p.view("arm_flexion"),
             arm_len, p.view("rest_bone_dirs_ms"), p.view("elbow_axis_ms"))
+        if turned:
+            turn = yaw_pitch_matrix(offset, np.zeros_like(offset))
+            pos, rot = p.view("joint_pos_wf"), p.view("joint_rot_wf")
+            rot[:, hips] = turn @ rot[:, hips]
+            rot[:, UPPER_JOINTS] = turn[:, None] @ rot[:, UPPER_JOINTS]
+            rel = pos[:, UPPER_JOINTS] - pos[:, hips, None]
+            pos[:, UPPER_JOINTS] = pos[:, hips, None] + apply(turn[:, None], rel)
 
 
 class PoseProcessor(GaitStage):
@@ -245,6 +397,7 @@ class PoseProcessor(GaitStage):
 
 GAIT_PIPELINE: tuple[tuple[type[GaitStage], int], ...] = (
     (GaitClockProcessor, 70),
+    (SteeringProcessor, 65),
     (TerrainQueryProcessor, 60),
     (StepPlanningProcessor, 50),
     (PelvisProcessor, 40),

@@ -70,11 +70,11 @@ def record_walk(frames: int, dt: float = 1.0 / 60.0, on_frame=None) -> Recording
     w = pool.count
     keep: dict[str, list[Array]] = {k: [] for k in ("joints", "rot", "heel", "toe", "phase", "t", "yaw",
                                                     "pitch", "pelvis", "angles")}
-    turn = yaw_pitch_matrix(pool.view("heading"), np.zeros(w))
     for i in range(frames):
         if on_frame is not None:
             on_frame(i)
         esper.process(dt)
+        turn = yaw_pitch_matrix(pool.view("heading"), np.zeros(w))  # steered walkers' frames turn
         keep["joints"].append(gait.to_world(pool.view("joint_pos_wf")))
         keep["rot"].append(turn[:, None] @ pool.view("joint_rot_wf"))
         keep["heel"].append(gait.to_world(pool.view("heel_wf")))

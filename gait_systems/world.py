@@ -36,6 +36,7 @@ from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent, P, WalkerPool
 from gait_systems.rig import GaitRig, build_gait_rig, retarget_globals
 
 if TYPE_CHECKING:
+    from gait_systems.lod import LodState
     from gait_systems.processors import GaitStage
 
 Array = np.ndarray
@@ -69,7 +70,8 @@ class WalkerProbe:
         phase: ``(name, t)`` per leg, left then right (t = leg phase time in [0, 1)).
         contact: ``(2,)`` bool, True while the foot is in stance.
         root_ws: ``(3,)`` hips (root joint) world position.
-        heading: walking direction about +Y.
+        heading: the body's walking direction about +Y (it follows a turn of the walker's frame
+            smoothly, see :mod:`gait_systems.kernels.steering`).
         knee_flexion: ``(2,)`` knee flexion, radians.
     """
 
@@ -104,6 +106,8 @@ class GaitWorld:
         self.curve_values = np.zeros((0, len(PERIODIC_OFFSETS)))
         self.poses: list[PoseBatch] = []
         self._rigs: dict[tuple[int, tuple], GaitRig] = {}
+        self.lod: LodState | None = None
+        """Level of detail (:func:`gait_systems.lod.set_lod`); None: every walker in full detail."""
 
     # -- geometry helpers used by the stages -------------------------------------------------
     def to_world(self, pts_wf: Array, rows: Array | None = None) -> Array:
@@ -161,23 +165,31 @@ class GaitWorld:
         return next(i for i, r in enumerate(self.pool.rigs) if r is rig), rig
 
     def write_poses(self) -> None:
-        """Recompute :attr:`poses` from the pose rows (one batch per model in use)."""
+        """Recompute :attr:`poses` from the pose rows (one batch per model in use; with level of
+        detail on, far walkers' limbs only on their frames, see :mod:`gait_systems.lod`)."""
+        if self.lod is not None:
+            self.poses = self.lod.poses(self)
+            return
         p = self.pool
         models = p.view("model")
-        batches = []
-        for mid in np.unique(models):
-            rows = np.nonzero(models == mid)[0]
-            rig = p.rigs[mid]
-            canon = pose.canonical_world_matrices(p.a["joint_pos_wf"][rows], p.a["joint_rot_wf"][rows],
-                                                  rig.rest_rot_ms, p.a["origin_ws"][rows],
-                                                  p.a["heading"][rows])
-            root = np.zeros((rows.size, 4, 4))
-            root[:, :3, :3] = yaw_pitch_matrix(p.a["heading"][rows], np.zeros(rows.size))
-            root[:, :3, 3] = p.a["origin_ws"][rows]
-            root[:, 3, 3] = 1.0
-            batches.append(PoseBatch(rig.model, p.a["entity"][rows].copy(),
-                                     retarget_globals(rig, canon, root)))
-        self.poses = batches
+        self.poses = [PoseBatch(p.rigs[mid].model, p.a["entity"][rows].copy(), self.pose_rows(int(mid), rows))
+                      for mid in np.unique(models) for rows in (np.nonzero(models == mid)[0],)]
+
+    def pose_shape(self, model_id: int) -> tuple[int, int, int]:
+        """Shape ``(J, 4, 4)`` of one walker's joint matrices for model ``model_id``."""
+        return (self.pool.rigs[model_id].model.skeleton.joint_count, 4, 4)
+
+    def pose_rows(self, model_id: int, rows: Array) -> Array:
+        """World matrices ``(N, J, 4, 4)`` float32 of every joint of model ``model_id`` for pool rows
+        ``rows`` (all using that model), from their posed canonical joints."""
+        a, rig = self.pool.a, self.pool.rigs[model_id]
+        canon = pose.canonical_world_matrices(a["joint_pos_wf"][rows], a["joint_rot_wf"][rows],
+                                              rig.rest_rot_ms, a["origin_ws"][rows], a["heading"][rows])
+        root = np.zeros((rows.size, 4, 4))
+        root[:, :3, :3] = yaw_pitch_matrix(a["heading"][rows], np.zeros(rows.size))
+        root[:, :3, 3] = a["origin_ws"][rows]
+        root[:, 3, 3] = 1.0
+        return retarget_globals(rig, canon, root)
 
     # -- walkers --------------------------------------------------------------------------------
     def spawn(self, entity: int, model_id: int, rig: GaitRig, params: GaitParams,
@@ -315,7 +327,8 @@ class GaitWorld:
         phases = tuple((clock.PHASE_NAMES[int(ph)], float(t)) for ph, t in zip(a["phase"][slot], a["t"][slot],
                                                                                   strict=True))
         return WalkerProbe(entity, joints, heel, toe, phases, a["phase"][slot] != clock.SWING,
-                           joints["hips"], float(a["heading"][slot]), a["knee_flex"][slot].copy())
+                           joints["hips"], float(a["heading"][slot] + a["steer_yaw_offset"][slot]),
+                           a["knee_flex"][slot].copy())
 
     def slot_of(self, entity: int) -> int:
         """Pool row of ``entity``; ValueError if it is not a walker of this world."""

@@ -68,9 +68,15 @@ def swing_heel(s: dict[str, Array], u: Array, hip_z_wf: Array) -> tuple[Array, A
     forward = curves.uniform_segment_y(curves.SWING_FORWARD_Y, u)
     first = u < 0.5
     e = curves.uniform_segment_y(curves.EASE_Y, np.where(first, 2.0 * u, 2.0 * u - 1.0))
-    z = np.where(first, start[:, 2] + (hip_z_wf - start[:, 2]) * e,
-                 hip_z_wf + (target[:, 2] - hip_z_wf) * e)
-    x = start[:, 0] + (target[:, 0] - start[:, 0]) * forward
+    # Forward along the start-target line, bulging sideways toward the hip line at mid-swing; built
+    # along the line (not the frame's x) so a step planned before a turn of the frame keeps its path.
+    dx, dz = target[:, 0] - start[:, 0], target[:, 2] - start[:, 2]
+    length = np.hypot(dx, dz)
+    safe = np.where(length > 1e-6, length, 1.0)
+    cx, cz = np.where(length > 1e-6, dx / safe, 1.0), np.where(length > 1e-6, dz / safe, 0.0)
+    bulge = (hip_z_wf - target[:, 2]) * np.where(first, e, 1.0 - e)
+    x = start[:, 0] + dx * forward - cz * bulge
+    z = start[:, 2] + dz * forward + cx * bulge
     y = s["swing_ground_y"] + curves.thirds_y_at_x(s["swing_height"], u)
     pitch = curves.thirds_y_at_x(s["swing_rotation"], u)
     turn = curves.uniform_segment_y(curves.EASE_Y, u)

@@ -24,6 +24,7 @@ from gait_systems.kernels.legs import heel_off_foot
 from gait_systems.kernels.pelvis import KEY_START, key_time, pelvis_position
 from gait_systems.kernels.pelvis_search import HALF_SAMPLES, choose_double_support
 from gait_systems.kernels.safety import foot_slope, safe_foothold
+from gait_systems.kernels.steering import body_yaw_ahead, pelvis_turned
 from gait_systems.kernels.swing import (
     LANDING_PITCH,
     SAMPLES,
@@ -215,13 +216,14 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
 
 
 def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
-                ground: Ground) -> None:
+                ground: Ground, samples: int = SAMPLES) -> None:
     """Second planning stage: the swing's curves, uphill landing try and adaptation to terrain.
 
     Runs a few frames after :func:`plan_steps` (the pelvis keys and the
     foothold are known), so a step's two expensive parts fall in different
-    frames. Arguments as :func:`plan_steps`; writes ``swing_height``,
-    ``swing_height_raw``, ``swing_rotation``.
+    frames. Arguments as :func:`plan_steps`, and ``samples``: swing samples the
+    terrain adaptation checks (fewer for distant walkers, :mod:`gait_systems.lod`);
+    writes ``swing_height``, ``swing_height_raw``, ``swing_rotation``.
     """
     n = walkers.size
     w, leg = walkers, legs
@@ -243,10 +245,13 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     height, rotation = build_swing_curves(start_heel[:, 1], ground_start, new_y, pitch_start,
                                           eff["knee_lift"])
     raw = height.copy()
-    u = np.linspace(1.0 / SAMPLES, 1.0, SAMPLES)
+    u = np.linspace(1.0 / samples, 1.0, samples)
     tau_sw = tau_land[:, None] - (1.0 - SWING_START) * (1.0 - u)[None, :]
-    hip_sw = (pelvis_position(tau_sw, keys[:, None]) +
-              hip_offsets(pelvis_angles(curves_now, tau_sw), hip_rel[rows, leg]))
+    yaw_ahead = body_yaw_ahead(s, w, tau_sw)  # a turning body still catching up with its frame
+    angles_sw = pelvis_angles(curves_now, tau_sw)
+    angles_sw[..., 0] += yaw_ahead
+    hip_sw = pelvis_turned(tau_sw, np.broadcast_to(keys[:, None], (*tau_sw.shape, 8, 3)), yaw_ahead) + \
+        hip_offsets(angles_sw, hip_rel[rows, leg])
     rotation = correct_uphill_landing(rotation, hip_sw[:, -1], hold_new, yaw_new, thigh, shin,
                                       heel_off, toe_off, ground)
     swing_rows = {

@@ -17,6 +17,7 @@ from gait_systems.processors import (
     LegsProcessor,
     PelvisProcessor,
     PoseProcessor,
+    SteeringProcessor,
     StepPlanningProcessor,
     TerrainQueryProcessor,
     UpperBodyProcessor,
@@ -36,7 +37,7 @@ def world(request: pytest.FixtureRequest):
 
 def test_pipeline_order_is_declared_once_and_installed(world) -> None:
     assert [cls for cls, _ in GAIT_PIPELINE] == [
-        GaitClockProcessor, TerrainQueryProcessor, StepPlanningProcessor, PelvisProcessor,
+        GaitClockProcessor, SteeringProcessor, TerrainQueryProcessor, StepPlanningProcessor, PelvisProcessor,
         LegsProcessor, UpperBodyProcessor, PoseProcessor]
     priorities = [prio for _, prio in GAIT_PIPELINE]
     assert priorities == sorted(priorities, reverse=True)

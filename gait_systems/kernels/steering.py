@@ -1,0 +1,277 @@
+"""Steering (issue 6): where each walker wants to go, neighbour avoidance and walker-frame turns.
+
+Pure numpy kernels batched over walkers; :class:`gait_systems.processors.SteeringProcessor`
+is the glue. Angles are headings about +Y (0 walks toward +X, the walking
+direction is ``(cos h, -sin h)`` in world ``(x, z)``); positions are world
+``(x, z)`` metres.
+
+Turning follows Chung & Hahn: the walker frame (origin, heading) turns by
+at most :data:`MAX_TURN` per step, each time a foot lands (both feet are on
+the ground then, so no swing curve is bent mid-flight). :func:`reanchor`
+turns the frame about a point of the walking line and transforms every
+stored walker-frame position and yaw, so nothing moves in the world; the
+body's yaw is blended into the new heading over a part of the step.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gait_systems.kernels.clock import HEEL_OFF, LEG_OFFSETS, LOADING, PHASE_ENDS, PHASE_STARTS, SWING
+
+Array = np.ndarray
+
+MAX_TURN = np.radians(25.0)
+"""Largest turn of the walker frame (and so of each foot) per step, radians."""
+
+TURN_SHORTEN = 0.35
+"""A step turning by :data:`MAX_TURN` is this share shorter (Chung & Hahn shorten turning steps)."""
+
+MAX_STEP_SCALE = 1.4
+"""Longest step, as a share of the parameters' step length, a faster wish may ask for."""
+
+STOP_SPEED = 0.12
+"""Desired speed (m/s) below which the next step closes the feet side by side and the walker stands."""
+
+MIN_STEP = 0.08
+"""A step toward a target shorter than this (m) becomes the closing step (feet side by side)."""
+
+ACCEL = 1.0
+"""Largest change of a walker's speed per second, m/s^2 (speed changes are gradual, not jerks)."""
+
+ARRIVE_GAIN = 1.2
+"""Near a target the desired speed is this many times the remaining distance (1/s)."""
+
+TURN_SLOWEST = 0.3
+"""Share of the wished speed kept while the wished heading is 90 degrees or more away."""
+
+HOLD_DISTANCE = 0.4
+"""Closer than this to its target (m), a walker keeps its heading (the pelvis sway would swing it)."""
+
+HEADING_TOLERANCE = np.radians(8.0)
+"""A standing walker asked to face more than this away from its heading turns on the spot."""
+
+AVOID_RADIUS = 1.2
+"""Walkers closer than this (m, pelvis to pelvis) push each other aside."""
+
+AVOID_GAIN = 1.5
+"""Strength of the push, in shares of the walker's own desired speed at full overlap."""
+
+HOLD_T = min(PHASE_ENDS[LOADING], PHASE_STARTS[SWING] - LEG_OFFSETS[1]) - 0.004
+"""Leg phase time of the closing step's foot at which a stopping walker's clock halts: late in
+loading response, just before the other foot would lift (both feet down, side by side)."""
+
+BLEND_CYCLES = 0.15
+"""Share of a gait cycle over which the body's yaw follows a turn of the walker frame: from the
+trailing foot's toe off (turning earlier would stretch that leg) to about mid-stance."""
+
+POINT_COLUMNS = ("heel_anchor_wf", "ankle_anchor_wf", "toe_anchor_wf", "ankle_target_wf", "heel_wf",
+                 "toe_wf", "foothold_wf", "swing_start_wf", "pelvis_wf", "joint_pos_wf", "keys")
+"""Pool arrays of walker-frame points (last axis x, y, z) a re-anchoring transforms."""
+
+YAW_COLUMNS = ("foot_yaw", "foothold_yaw", "swing_start_yaw")
+"""Pool arrays of walker-frame yaws a re-anchoring turns."""
+
+
+def wrap_angle(a: Array) -> Array:
+    """Angles ``(...)`` wrapped into [-pi, pi)."""
+    return np.mod(np.asarray(a, dtype=float) + np.pi, 2.0 * np.pi) - np.pi
+
+
+def heading_to(pos_xz: Array, target_xz: Array) -> Array:
+    """Heading ``(N,)`` from world points ``(N, 2)`` toward targets ``(N, 2)``."""
+    d = target_xz - pos_xz
+    return np.arctan2(-d[:, 1], d[:, 0])
+
+
+def desired_motion(pos_xz: Array, aim_xz: Array, heading: Array, wish_heading: Array, wish_speed: Array,
+                   target_xz: Array, has_target: Array, arrive_radius: Array) -> tuple[Array, Array]:
+    """Desired heading and speed ``(N,)`` each from the walkers' wishes.
+
+    Args:
+        pos_xz: ``(N, 2)`` walker positions (pelvis), world.
+        aim_xz: ``(N, 2)`` where the next step starts (world): headings toward a target are taken
+            from there, since a turn decided now bends the path from the foremost foot on.
+        heading: ``(N,)`` current walker-frame headings.
+        wish_heading, wish_speed: ``(N,)`` asked heading (rad) and speed (m/s).
+        target_xz: ``(N, 2)`` target points (read where ``has_target``).
+        has_target: ``(N,)`` bool: walk to ``target_xz`` and stop there instead of a heading.
+        arrive_radius: ``(N,)`` distance to the target at which the walker stops, m.
+    """
+    dist = np.hypot(*(target_xz - pos_xz).T)
+    near = np.minimum(dist, np.hypot(*(target_xz - aim_xz).T)) < HOLD_DISTANCE
+    toward = np.where(near, heading, heading_to(aim_xz, target_xz))
+    arrive = ARRIVE_GAIN * np.maximum(dist - arrive_radius, 0.0)
+    h = np.where(has_target, toward, wish_heading)
+    v = np.where(has_target, np.minimum(wish_speed, arrive), wish_speed)
+    # Slow down to turn: a sharp turn is walked in short steps, so the walker does not circle its goal.
+    facing = np.cos(np.minimum(np.abs(wrap_angle(h - heading)), np.pi / 2))
+    return h, v * np.maximum(facing, TURN_SLOWEST)
+
+
+def neighbour_pairs(pos_xz: Array, radius: float) -> tuple[Array, Array]:
+    """Ordered pairs ``(i, j)`` (i != j) of points ``(N, 2)`` closer than ``radius``.
+
+    A spatial hash: points are sorted by grid cell of side ``radius`` and each
+    looks only into its own and the 8 neighbouring cells, so the work grows
+    with the number of close pairs, not with N^2.
+    """
+    n = pos_xz.shape[0]
+    if n < 2:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    cell = np.floor(pos_xz / radius).astype(np.int64)
+    cell -= cell.min(axis=0)
+    span = int(cell[:, 1].max()) + 3
+    key = (cell[:, 0] + 1) * span + cell[:, 1] + 1
+    order = np.argsort(key, kind="stable")
+    sorted_key = key[order]
+    firsts, seconds = [], []
+    for dx in (-1, 0, 1):
+        for dz in (-1, 0, 1):
+            look = key + dx * span + dz
+            lo = np.searchsorted(sorted_key, look, side="left")
+            count = np.searchsorted(sorted_key, look, side="right") - lo
+            total = int(count.sum())
+            if total == 0:
+                continue
+            i = np.repeat(np.arange(n), count)
+            start = np.repeat(lo - np.cumsum(count) + count, count)
+            firsts.append(i)
+            seconds.append(order[start + np.arange(total)])
+    i, j = np.concatenate(firsts), np.concatenate(seconds)
+    d = pos_xz[i] - pos_xz[j]
+    keep = (i != j) & (np.einsum("ij,ij->i", d, d) < radius * radius)
+    return i[keep], j[keep]
+
+
+def avoid_neighbours(pos_xz: Array, heading: Array, speed: Array, steered: Array,
+                     radius: float = AVOID_RADIUS) -> tuple[Array, Array]:
+    """Desired heading and speed ``(N,)`` bent away from close walkers (steered walkers only).
+
+    Each neighbour within ``radius`` adds a push away from it and, when it
+    lies ahead, a push to the side the walker already is on (to its right when
+    dead ahead), weighted by ``(1 - d / radius)^2``; a walker with someone
+    close ahead also slows. Unsteered walkers are obstacles and keep their wish.
+
+    Args:
+        pos_xz: ``(N, 2)`` positions; heading, speed: ``(N,)`` desired motion; steered: ``(N,)`` bool.
+    """
+    i, j = neighbour_pairs(pos_xz, radius)
+    sel = steered[i]
+    i, j = i[sel], j[sel]
+    if i.size == 0:
+        return heading, speed
+    fwd = np.stack([np.cos(heading), -np.sin(heading)], axis=1)
+    right = np.stack([np.sin(heading), np.cos(heading)], axis=1)
+    d = pos_xz[i] - pos_xz[j]
+    dist = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-6)
+    away = d / dist[:, None]
+    weight = (1.0 - dist / radius) ** 2
+    ahead = np.maximum(-np.einsum("ij,ij->i", away, fwd[i]), 0.0)
+    side = np.where(np.einsum("ij,ij->i", away, right[i]) < -1e-3, -1.0, 1.0)
+    push = weight[:, None] * (away + (ahead * side)[:, None] * right[i])
+    total = np.zeros_like(pos_xz)
+    np.add.at(total, i, push)
+    block = np.zeros(pos_xz.shape[0])
+    np.add.at(block, i, weight * ahead)
+    vel = fwd * speed[:, None] + AVOID_GAIN * np.maximum(speed, STOP_SPEED)[:, None] * total
+    new_heading = np.where(steered, np.arctan2(-vel[:, 1], vel[:, 0]), heading)
+    slowed = speed * np.clip(1.0 - block, 0.3, 1.0)
+    return new_heading, np.where(steered, slowed, speed)
+
+
+def reanchor(a: dict[str, Array], rows: Array, turn: Array, pivot_x: Array) -> None:
+    """Turn the walker frames of pool ``rows`` by ``turn`` about ``(pivot_x, 0, 0)`` (in place).
+
+    The new frame's origin is the pivot (a point of the walking line, world)
+    and its heading ``heading + turn``; every stored walker-frame point,
+    yaw and joint rotation is transformed so that world positions stay
+    exactly as they were, and the body-yaw offset takes the turn up (the
+    caller blends it out).
+
+    Args:
+        a: the pool arrays (full capacity).
+        rows: ``(N,)`` walker rows.
+        turn: ``(N,)`` frame turn, radians.
+        pivot_x: ``(N,)`` walker-frame x of the pivot on the walking line (z = 0).
+    """
+    c, s = np.cos(turn), np.sin(turn)
+    h = a["heading"][rows]
+    a["origin_ws"][rows, 0] += np.cos(h) * pivot_x
+    a["origin_ws"][rows, 2] -= np.sin(h) * pivot_x
+    a["heading"][rows] = wrap_angle(h + turn)
+    nominal = a["foothold_nominal_x"][rows] - pivot_x[:, None]  # a point at its foothold's z
+    a["foothold_nominal_x"][rows] = c[:, None] * nominal - s[:, None] * a["foothold_wf"][rows, :, 2]
+    for name in POINT_COLUMNS:
+        pts = a[name][rows]
+        extra = pts.ndim - 2
+        cc = c.reshape(-1, *([1] * extra))
+        ss = s.reshape(-1, *([1] * extra))
+        qx = pts[..., 0] - pivot_x.reshape(-1, *([1] * extra))
+        qz = pts[..., 2].copy()
+        pts[..., 0] = cc * qx - ss * qz
+        pts[..., 2] = ss * qx + cc * qz
+        a[name][rows] = pts
+    for name in YAW_COLUMNS:
+        a[name][rows] -= turn.reshape(-1, *([1] * (a[name].ndim - 1)))
+    unturn = np.zeros((rows.size, 3, 3))
+    unturn[:, 0, 0], unturn[:, 0, 2], unturn[:, 1, 1] = c, -s, 1.0
+    unturn[:, 2, 0], unturn[:, 2, 2] = s, c
+    a["joint_rot_wf"][rows] = unturn[:, None] @ a["joint_rot_wf"][rows]
+    a["steer_yaw_offset"][rows] -= turn
+
+
+def step_scale(speed: Array, nominal_speed: Array, turn: Array) -> Array:
+    """Step length ``(N,)`` as a share of the parameters' step for walking at ``speed`` (m/s).
+
+    0 (a closing step, feet side by side) below :data:`STOP_SPEED`; shorter
+    by up to :data:`TURN_SHORTEN` for steps turning by up to :data:`MAX_TURN`.
+    """
+    share = np.clip(speed / np.maximum(nominal_speed, 1e-6), 0.0, MAX_STEP_SCALE)
+    share = share * (1.0 - TURN_SHORTEN * np.minimum(np.abs(turn) / MAX_TURN, 1.0))
+    return np.where(speed < STOP_SPEED, 0.0, share)
+
+
+def body_yaw_ahead(a: dict[str, Array], rows: Array, tau: Array) -> Array:
+    """Body-yaw offset ``(N, S)`` walkers ``rows`` will still have at cycle times ``tau`` ``(N, S)``.
+
+    The offset left by a frame turn waits for the trailing foot's toe off,
+    then shrinks linearly to 0 over :data:`BLEND_CYCLES`; the planning adds it
+    to the pelvic rotation so the hips it predicts are where the turning body
+    will carry them.
+    """
+    offset = a["steer_yaw_offset"][rows]
+    cycle = a["cycle_s"][rows]
+    rate = a["steer_yaw_rate"][rows]
+    waiting = (rate == 0.0) & (offset != 0.0)
+    to_lift = np.where(a["phase"][rows] == HEEL_OFF, PHASE_STARTS[SWING] - a["t"][rows], 0.0).max(axis=1)
+    wait = np.where(waiting, to_lift, 0.0)
+    rate = np.where(waiting, np.abs(offset) / (BLEND_CYCLES * cycle), rate)
+    ahead_s = np.maximum(tau - (a["tau"][rows] + wait)[:, None], 0.0) * cycle[:, None]
+    left = np.maximum(np.abs(offset)[:, None] - rate[:, None] * ahead_s, 0.0)
+    return np.sign(offset)[:, None] * left
+
+
+def pelvis_turned(tau: Array, keys: Array, offset: Array) -> Array:
+    """Pelvis position ``(..., 3)`` (walker frame) with its keys interpolated ``offset`` radians turned.
+
+    The pelvis interpolates its keys per axis (forward, height, lateral by
+    different curves), which a turn of the walker frame would bend: right after
+    :func:`reanchor` the keys are interpolated in the old frame's orientation
+    (``offset`` = the body-yaw offset, broadcast against ``tau``) and the offset
+    blends that orientation into the new frame's, so the pelvis never jumps.
+
+    Args:
+        tau: ``(...)`` cycle times; keys: ``(..., 8, 3)`` walker-frame key rings; offset: ``(...)``.
+    """
+    from gait_systems.kernels.pelvis import pelvis_position
+
+    c, s = np.cos(offset), np.sin(offset)
+    turned = keys.copy()
+    turned[..., 0] = c[..., None] * keys[..., 0] - s[..., None] * keys[..., 2]
+    turned[..., 2] = s[..., None] * keys[..., 0] + c[..., None] * keys[..., 2]
+    p = pelvis_position(tau, turned)
+    out = p.copy()
+    out[..., 0] = c * p[..., 0] + s * p[..., 2]
+    out[..., 2] = -s * p[..., 0] + c * p[..., 2]
+    return out
