@@ -12,7 +12,7 @@ import gait_systems
 from engine.app import FixedStepClock, ProcessorTimer
 from engine.render.modes import DISPLAY_MODES
 from engine.render.palette import SKINNING_MODES
-from game_demo import play
+from game_demo import play, scene_files
 from game_demo import state as actions
 from game_demo.cameras import CAMERA_MODES
 from game_demo.gui_backend import imgui, implot
@@ -42,6 +42,7 @@ class PanelInputs:
 
     model_path: str = ""
     preset_path: str = "my_walk.json"
+    scene_path: str = "my_scene.json"
     seed: int = 1
     roughness: float = 0.5
     spawn_request: bool = False
@@ -194,6 +195,12 @@ def _preset_section(state: actions.DemoState, inputs: PanelInputs) -> None:
     imgui.same_line()
     if imgui.button("Load into edited walkers"):
         actions.load_preset_file(state, inputs.preset_path)
+    _, inputs.scene_path = imgui.input_text("Scene file", inputs.scene_path)
+    if imgui.button("Save scene"):
+        scene_files.save_scene_file(state, inputs.scene_path)
+    imgui.same_line()
+    if imgui.button("Load scene"):
+        scene_files.load_scene_file(state, inputs.scene_path)
 
 
 def _parameter_sections(state: actions.DemoState) -> None:
