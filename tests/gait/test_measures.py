@@ -1,11 +1,13 @@
 """Issue 4's measured checks on one shared simulation (module scope).
 
-One esper world holds every preset on each terrain lane (flat, stairs, two
-seeds of H = 0.3 and of H = 0.1), side by side along z, plus walkers derived
+One esper world holds every preset on each terrain lane (flat, stairs up and
+down, three seeds of H = 0.3 and of H = 0.1), side by side along z, plus walkers derived
 at 0.7, 1.3 and 1.6 m/s on the flat lane for the speed trends. Lanes are
 terrains constant along z within their strip, so one batched simulation
 covers them all. 30 s at 60 Hz (1800 frames) keeps the suite quick;
-``GAIT_MEASURE_SECONDS=60`` runs the issue's full minute.
+``GAIT_MEASURE_SECONDS=60`` runs the issue's full minute. The bounds are the
+issue's own, on every walker of every lane; lanes a bound is not met on yet are
+strict xfails naming the measured shortfall (see :func:`_lanes`).
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import numpy as np
 import pytest
 
 import gait_systems as gs
-from engine.terrain import flat_profile, midpoint_displacement_profile, stairs_profile
+from engine.terrain import flat_profile, midpoint_displacement_profile, profile_from_samples
 from gait_systems import metrics
 from gait_systems.recording import record_walk
 
@@ -27,8 +29,8 @@ LANE_WIDTH = 3.0
 ORENDURFF = {0.7: (0.027, 0.070), 1.6: (0.048, 0.039)}  # m/s -> (vertical, lateral) peak-to-peak, m
 
 SLIP_MAX = 0.003
-STANCE_PENETRATION_MAX = 0.005
-SWING_TOLERANCE = 0.001  # the toes may skim 1 mm in the frame after toe off on slopes
+PENETRATION_MAX = 0.005
+SWING_TOLERANCE = 1e-4  # "never below": 0.1 mm allows for float round-off at toe off and landing
 JUMP_MAX = np.radians(10.0)
 
 
@@ -60,13 +62,28 @@ class LaneTerrain:
         return out
 
 
+def stair_hills(rise: float = 0.12, depth: float = 0.35, flight: int = 10, landing: float = 2.0,
+                length: float = 130.0):
+    """Flights of ``flight`` stairs up, a landing, as many down, a landing, repeated (test terrain)."""
+    xs, ys, x, y = [-5.0, 2.0], [0.0, 0.0], 2.0, 0.0
+    while x < length:
+        for sign in (1.0, -1.0):
+            for _ in range(flight):
+                y += sign * rise
+                xs += [x + 0.01, x + depth]
+                ys += [y, y]
+                x += depth
+            xs.append(x + landing)
+            ys.append(y)
+            x += landing
+    return profile_from_samples(np.array(xs), np.array(ys))
+
+
 LANES = {
     "flat": flat_profile(),
-    "stairs": stairs_profile(0.12, 0.35, start=2.0, count=40),
-    "H0.3-s1": midpoint_displacement_profile(0.3, seed=1),
-    "H0.3-s2": midpoint_displacement_profile(0.3, seed=2),
-    "H0.1-s1": midpoint_displacement_profile(0.1, seed=1),
-    "H0.1-s2": midpoint_displacement_profile(0.1, seed=2),
+    "stairs": stair_hills(),
+    **{f"H{h}-s{seed}": midpoint_displacement_profile(h, seed=seed, length=135.0)
+       for h in (0.3, 0.1) for seed in (1, 2, 3)},
 }
 
 
@@ -112,45 +129,58 @@ def test_planted_feet_do_not_slide(walk) -> None:
     assert slip.max() < SLIP_MAX, f"worst planted slip {slip.max() * 1000:.2f} mm"
 
 
-@pytest.mark.parametrize("lane", list(LANES))
-def test_planted_feet_stay_within_5_mm_of_the_terrain(walk, lane) -> None:
+def _lanes(shortfalls: dict[str, str]) -> list:
+    """Every lane; those in ``shortfalls`` (lane -> measured figure) are expected to fail (strict: a
+    lane that starts to pass fails the run, so its mark is removed). They are issue 4's open
+    shortfalls, measured at 30 s, listed rather than hidden behind looser bounds."""
+    def mark(lane: str):
+        return pytest.mark.xfail(strict=True, reason=f"open shortfall: {shortfalls[lane]}")
+
+    return [pytest.param(lane, marks=mark(lane)) if lane in shortfalls else lane for lane in LANES]
+
+
+TOE_SCUFF = "the toe brushes a stair nosing early in swing (-11 mm)"
+SWING_TOE_SCUFF = {"stairs": TOE_SCUFF,
+                   **{f"H0.1-s{s}": "the toe dips 1.5-2.5 mm into a bump after toe off" for s in (1, 2, 3)}}
+ROUGH_JUMPS = {"stairs": "knee and ankle up to 37 deg in a frame at toe off",
+               **{f"H0.3-s{s}": "knee and ankle 10-17 deg in a frame at toe off (brisk, confident, normal)"
+                  for s in (1, 2, 3)},
+               **{f"H0.1-s{s}": "knee and ankle 10-24 deg in a frame at toe off" for s in (1, 2, 3)}}
+
+
+@pytest.mark.parametrize("lane", _lanes({"stairs": TOE_SCUFF}))
+def test_heel_and_toe_never_more_than_5_mm_below_the_terrain(walk, lane) -> None:
+    height, _ = metrics.clearance(walk.rec, walk.terrain)
+    h = height[:, _rows(walk, lane)]
+    assert h.min() > -PENETRATION_MAX, f"{lane}: heel or toe {h.min() * 1000:.1f} mm below the terrain"
+
+
+@pytest.mark.parametrize("lane", _lanes(SWING_TOE_SCUFF))
+def test_swing_feet_never_go_below_the_terrain(walk, lane) -> None:
     height, swing = metrics.clearance(walk.rec, walk.terrain)
-    stance = height[:, _rows(walk, lane)][~swing[:, _rows(walk, lane)]]
-    assert stance.min() > -STANCE_PENETRATION_MAX, f"{lane}: stance foot {stance.min() * 1000:.1f} mm deep"
-
-
-@pytest.mark.parametrize("lane", ["flat", "H0.3-s1", "H0.3-s2"])
-def test_swing_feet_stay_above_the_terrain(walk, lane) -> None:
-    height, swing = metrics.clearance(walk.rec, walk.terrain)
-    h = height[:, _rows(walk, lane)][swing[:, _rows(walk, lane)]]
-    assert h.min() > -SWING_TOLERANCE, f"{lane}: swing foot {h.min() * 1000:.1f} mm below ground"
-
-
-@pytest.mark.parametrize("lane", ["stairs", "H0.1-s1", "H0.1-s2"])
-def test_swing_feet_on_stairs_and_rough_ground_stay_near_the_surface(walk, lane) -> None:
-    """Known shortfall (see the issue's closing note): early in swing the trailing leg can be out of
-    reach on stairs and on H = 0.1, and the reached toe then brushes a riser or a bump it was
-    planned to clear. This bounds that: a few millimetres on H = 0.1, under 2.5 cm on stairs."""
-    bound = {"stairs": 0.025}.get(lane, 0.005)
-    height, swing = metrics.clearance(walk.rec, walk.terrain)
-    h = height[:, _rows(walk, lane)][swing[:, _rows(walk, lane)]]
-    assert h.min() > -bound, f"{lane}: swing foot {h.min() * 1000:.1f} mm below ground"
-    share = np.mean(h < -SWING_TOLERANCE)
-    assert share < 0.01, f"{lane}: swing below ground in {share:.2%} of frames"
+    rows = _rows(walk, lane)
+    h = height[:, rows][swing[:, rows]]
+    masked = np.where(swing[:, rows, :, None], height[:, rows], np.inf)
+    worst = np.unravel_index(np.argmin(masked), masked.shape)
+    assert h.min() >= -SWING_TOLERANCE, (
+        f"{lane}: swing foot {h.min() * 1000:.2f} mm below the terrain ({walk.labels[rows[worst[1]]][1]}, "
+        f"frame {worst[0]}, {'heel toe'.split()[worst[3]]})")
 
 
 def test_stance_and_double_support_shares_at_normal_speed(walk) -> None:
     stance, double = metrics.stance_and_double_support(walk.rec)
-    for i in _rows(walk, "flat", "normal") + _rows(walk, "flat", "v1.3"):
-        assert np.all(np.abs(stance[i] - 0.60) <= 0.03), stance[i]
-        assert abs(double[i] - 0.10) <= 0.03, double[i]
+    rows = _rows(walk, label="normal") + _rows(walk, "flat", "v1.3")
+    assert len(rows) == len(LANES) + 1
+    for i in rows:
+        assert np.all(np.abs(stance[i] - 0.60) <= 0.03), (walk.labels[i], stance[i])
+        assert abs(double[i] - 0.10) <= 0.03, (walk.labels[i], double[i])
 
 
 def test_average_speed_matches_stride_over_cycle(walk) -> None:
-    rows = _rows(walk, "flat")
-    speed = metrics.average_speed(walk.rec)[rows]
-    wanted = walk.rec.stride_len[rows] / walk.rec.cycle_s[rows]
-    assert np.all(np.abs(speed / wanted - 1.0) < 0.03), speed / wanted
+    speed = metrics.average_speed(walk.rec)
+    ratio = speed / (walk.rec.stride_len / walk.rec.cycle_s)
+    bad = {walk.labels[i]: round(float(r), 3) for i, r in enumerate(ratio) if abs(r - 1.0) >= 0.03}
+    assert not bad, f"average speed / (stride / cycle) off by 3 % or more: {bad}"
 
 
 def test_pelvis_displacement_follows_speed_and_orendurff(walk) -> None:
@@ -169,15 +199,12 @@ def test_knees_never_bend_backwards(walk) -> None:
     assert metrics.knee_bend_side(walk.rec).min() > -1e-6
 
 
-NORMAL_SPEED_WALKS = ("normal", "stroll", "elderly", "weary", "v0.7", "v1.3")
-
-
-def test_no_joint_angle_jumps_at_normal_speeds_on_level_ground(walk) -> None:
-    """10 degrees per 60 Hz frame (600 deg/s). Brisk and long strides and rough lanes go beyond it
-    (late-swing knee extension, up to about 2x on H = 0.1); the report lists those figures."""
-    steps = metrics.joint_angle_steps(walk.rec)
-    worst = np.degrees(steps.max(axis=(0, 2)))
-    rows = [i for i in _rows(walk, "flat") if walk.labels[i][1] in NORMAL_SPEED_WALKS]
-    assert len(rows) == len(NORMAL_SPEED_WALKS)
-    bad = {walk.labels[i]: round(float(worst[i]), 1) for i in rows if worst[i] > np.degrees(JUMP_MAX)}
+@pytest.mark.parametrize("lane", _lanes(ROUGH_JUMPS))
+def test_no_joint_angle_jumps_more_than_10_degrees_between_frames(walk, lane) -> None:
+    """Every walker (every preset): no joint's local rotation changes by 10 degrees or more in one
+    60 Hz frame (600 deg/s)."""
+    rows = _rows(walk, lane)
+    worst = np.degrees(metrics.joint_angle_steps(walk.rec)[:, rows].max(axis=(0, 2)))
+    bad = {walk.labels[i]: round(float(w), 1) for i, w in zip(rows, worst, strict=True)
+           if w >= np.degrees(JUMP_MAX)}
     assert not bad, f"joint rotation changes over 10 degrees in one frame: {bad}"
