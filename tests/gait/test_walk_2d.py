@@ -1,0 +1,223 @@
+"""Issue 6's measured checks: walking in a 2-D world (turns, paths, start and stop, targets).
+
+Three module-scoped simulations (flat, hills, stairs at an angle), each with
+several steered walkers far enough apart not to meet. On each, the walking
+issue's measures (planted slip < 3 mm, stance penetration < 5 mm, no NaN, no
+joint rotation step > 10 degrees per 60 Hz frame) must hold, and walkers sent
+to targets stand within 0.3 m of them at the end.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import esper
+import numpy as np
+import pytest
+
+import gait_systems as gs
+from engine.terrain import flat_heightfield, hills_heightfield, stairs_heightfield
+from gait_systems import metrics
+from gait_systems.recording import Recording, record_walk
+from tests.gait.conftest import canonical_model
+
+SLIP_MAX = 0.003
+STANCE_PENETRATION_MAX = 0.005
+JUMP_MAX = np.radians(10.0)
+TARGET_REACH = 0.3
+DT = 1.0 / 60.0
+
+
+@dataclasses.dataclass
+class Walk:
+    terrain: object
+    rec: Recording
+    entities: dict[str, int]
+    targets: dict[str, tuple[float, float]]
+    centres: dict[str, tuple[float, float]]
+    final: dict[str, gs.WalkerProbe]
+
+    def row(self, label: str) -> int:
+        return int(np.nonzero(self.rec.entities == self.entities[label])[0][0])
+
+
+def circle(centre: tuple[float, float], radius: float, points: int = 24, start: float = -np.pi / 2):
+    """Waypoints around a circle, counter-clockwise seen from above (+Y), first after ``start``."""
+    angles = start + np.linspace(0.0, 2 * np.pi, points, endpoint=False)[1:]
+    angles = np.append(angles, start + 2 * np.pi)
+    return [(centre[0] + radius * np.cos(a), centre[1] - radius * np.sin(a)) for a in angles]
+
+
+def _simulate(world: str, terrain, walkers: dict[str, dict], frames: int, schedule=None) -> Walk:
+    esper.switch_world(world)
+    esper.clear_database()
+    gs.install_gait_systems(terrain)
+    model = canonical_model()
+    entities, targets, centres = {}, {}, {}
+    for label, spec in walkers.items():
+        e = gs.spawn_walker(model, position=spec["at"], heading=spec.get("heading", 0.0))
+        if "component" in spec:
+            esper.add_component(e, spec["component"])
+        entities[label] = e
+        if "target" in spec:
+            targets[label] = spec["target"]
+        if "centre" in spec:
+            centres[label] = spec["centre"]
+    on_frame = None if schedule is None else (lambda i: schedule(i, entities))
+    rec = record_walk(frames, DT, on_frame)
+    final = {label: gs.probe(e) for label, e in entities.items()}
+    walk = Walk(terrain, rec, entities, targets, centres, final)
+    esper.switch_world("default")
+    esper.delete_world(world)
+    return walk
+
+
+def _start_stop(i: int, entities: dict[str, int]) -> None:
+    """Speed changes at any time: walk, stop, stand, start, slow, turn on the spot, walk on."""
+    plan = {0: (1.3, 0.0), 150: (0.0, 0.0), 330: (1.0, 0.0), 420: (0.5, 0.0), 480: (0.0, 1.6),
+            660: (1.3, 1.6), 780: (0.0, 1.6)}
+    if i in plan:
+        intent = esper.component_for_entity(entities["start_stop"], gs.WalkIntent)
+        intent.speed, intent.heading = plan[i]
+
+
+@pytest.fixture(scope="module")
+def flat() -> Walk:
+    terrain = flat_heightfield((60.0, 60.0), 1.0, origin=(-30.0, -30.0))
+    zig = [(3.0 * k, 8.0 + (0.8 if k % 2 else -0.8)) for k in range(1, 5)]
+    return _simulate("walk2d-flat", terrain, {
+        "circle": {"at": (0.0, 0.0), "centre": (0.0, -2.0),
+                   "component": gs.PathFollower(waypoints=circle((0.0, -2.0), 2.0), loop=True,
+                                                arrive_radius=0.45, speed=1.1)},
+        "zigzag": {"at": (0.0, 8.0), "component": gs.PathFollower(waypoints=zig, arrive_radius=0.6)},
+        "start_stop": {"at": (0.0, 16.0), "component": gs.WalkIntent(speed=1.3, heading=0.0)},
+        "target": {"at": (-10.0, -12.0), "target": (-4.0, -16.0),
+                   "component": gs.WalkIntent(speed=1.3, target=(-4.0, -16.0))},
+        "behind": {"at": (-20.0, 0.0), "heading": 0.0, "target": (-22.5, 0.5),
+                   "component": gs.WalkIntent(speed=1.0, target=(-22.5, 0.5))},
+    }, 960, _start_stop)
+
+
+@pytest.fixture(scope="module")
+def hills() -> Walk:
+    terrain = hills_heightfield((40.0, 40.0), 0.5, roughness=0.8, seed=4, amplitude=0.8,
+                                origin=(-20.0, -20.0))
+    return _simulate("walk2d-hills", terrain, {
+        "target": {"at": (-8.0, -8.0), "target": (-2.0, -3.0),
+                   "component": gs.WalkIntent(speed=1.2, target=(-2.0, -3.0))},
+        "target2": {"at": (8.0, 8.0), "heading": 2.0, "target": (3.0, 12.0),
+                    "component": gs.WalkIntent(speed=1.0, target=(3.0, 12.0))},
+        "circle": {"at": (6.0, -6.0), "centre": (6.0, -8.0),
+                   "component": gs.PathFollower(waypoints=circle((6.0, -8.0), 2.0), loop=True,
+                                                arrive_radius=0.45, speed=1.1)},
+    }, 720)
+
+
+@pytest.fixture(scope="module")
+def stairs() -> Walk:
+    # Flights rising toward heading 0.5 with a top landing and the same flights down again; walkers
+    # cross them at an angle (about 25 degrees off the flights' direction), up and over.
+    terrain = stairs_heightfield((40.0, 40.0), 0.1, start=(0.0, 0.0), heading=0.5, step_height=0.12,
+                                 step_depth=0.4, steps=6, flights=1, top_length=1.6, origin=(-20.0, -20.0))
+    over = [(2.0 * np.cos(0.07) * k, -2.0 * np.sin(0.07) * k) for k in range(1, 5)]
+    return _simulate("walk2d-stairs", terrain, {
+        "over": {"at": (-2.5, 0.6),
+                 "component": gs.PathFollower(waypoints=over, arrive_radius=0.4, speed=1.1)},
+        "target": {"at": (-2.0, 3.0), "target": (2.2, 0.4),
+                   "component": gs.WalkIntent(speed=1.0, target=(2.2, 0.4))},
+        # Unsteered walkers crossing the same stairs straight: the base gait's own figures.
+        "straight": {"at": (-2.5, -1.5), "heading": 0.5 - 0.45},
+        "straight2": {"at": (-2.5, -3.5), "heading": 0.5 + 0.45},
+    }, 720)
+
+
+WALKS = ("flat", "hills", "stairs")
+
+
+@pytest.fixture(params=WALKS)
+def walk(request) -> Walk:
+    return request.getfixturevalue(request.param)
+
+
+def test_no_nan_or_infinity(walk) -> None:
+    assert metrics.all_finite(walk.rec)
+
+
+def test_planted_feet_do_not_slide(walk) -> None:
+    slip = metrics.planted_slip(walk.rec)
+    assert slip.size >= 10
+    assert slip.max() < SLIP_MAX, f"worst planted slip {slip.max() * 1000:.2f} mm"
+
+
+def test_planted_feet_stay_within_5_mm_of_the_terrain(walk) -> None:
+    height, swing = metrics.clearance(walk.rec, walk.terrain)
+    stance = height[~swing]
+    assert stance.min() > -STANCE_PENETRATION_MAX, f"stance foot {stance.min() * 1000:.1f} mm deep"
+
+
+def test_no_joint_angle_jumps(walk) -> None:
+    """10 degrees per 60 Hz frame. On stairs the straight gait itself goes beyond that (late-swing
+    knee extension over the nosings, issue 4's figures), so there steering must add nothing to it."""
+    worst = {label: float(np.degrees(metrics.joint_angle_steps(walk.rec)[:, walk.row(label)].max()))
+             for label in walk.entities}
+    limit = max([np.degrees(JUMP_MAX)] + [v for k, v in worst.items() if k.startswith("straight")])
+    bad = {label: round(v, 1) for label, v in worst.items() if v > limit}
+    assert not bad, f"joint rotation changes over {limit:.1f} degrees in one frame: {bad}"
+
+
+def test_walkers_reach_their_targets(walk) -> None:
+    assert walk.targets
+    for label, target in walk.targets.items():
+        root = walk.final[label].root_ws
+        miss = float(np.hypot(root[0] - target[0], root[2] - target[1]))
+        assert miss < TARGET_REACH, f"{label}: stopped {miss:.2f} m from its target"
+        assert all(walk.final[label].contact), f"{label}: not standing on both feet"
+
+
+def test_circle_walkers_keep_to_a_2_m_radius(walk) -> None:
+    """After the first quarter turn (the walker starts on the circle heading along its tangent)."""
+    for label, centre in walk.centres.items():
+        pelvis = walk.rec.joints_ws[240:, walk.row(label), 0]
+        radius = np.hypot(pelvis[:, 0] - centre[0], pelvis[:, 2] - centre[1])
+        assert 1.6 < radius.min() and radius.max() < 2.4, (label, radius.min(), radius.max())
+        turned = np.unwrap(np.arctan2(-(pelvis[:, 2] - centre[1]), pelvis[:, 0] - centre[0]))
+        assert turned[-1] - turned[0] > np.pi, f"{label}: {np.degrees(turned[-1] - turned[0]):.0f} deg round"
+
+
+def test_zigzag_turns_both_ways_and_ends_at_its_last_waypoint(flat) -> None:
+    row = flat.row("zigzag")
+    z = flat.rec.joints_ws[:, row, 0, 2]
+    assert z.max() - z.min() > 1.0
+    root = flat.final["zigzag"].root_ws
+    assert np.hypot(root[0] - 12.0, root[2] - 7.2) < TARGET_REACH
+
+
+def test_start_stop_sequence_stands_still_with_feet_side_by_side(flat) -> None:
+    row = flat.row("start_stop")
+    heel = flat.rec.heel_ws[:, row]
+    for frame in (320, 950):  # standing after the first stop and after the turn and last stop
+        moved = np.abs(heel[frame] - heel[frame - 30]).max()
+        assert moved < 1e-9, f"frame {frame}: feet moved {moved * 1000:.2f} mm while standing"
+        beside = heel[frame, 0] - heel[frame, 1]  # left minus right: to the left (-Z) across the heading
+        heading = flat.final["start_stop"].heading if frame > 900 else 0.0
+        forward = beside[0] * np.cos(heading) - beside[2] * np.sin(heading)
+        across = beside[0] * np.sin(heading) + beside[2] * np.cos(heading)
+        assert abs(forward) < 0.05 and -0.25 < across < -0.03 and abs(beside[1]) < 0.01, (forward, across)
+    pelvis = flat.rec.joints_ws[:, row, 0]
+    assert np.hypot(*(pelvis[440] - pelvis[340])[::2]) > 0.5  # it started again
+
+
+def test_turn_on_the_spot_faces_the_wished_heading(flat) -> None:
+    """Asked to face 1.6 rad while standing (frame 480), it steps round on the spot, then walks."""
+    row = flat.row("start_stop")
+    pelvis = flat.rec.joints_ws[:, row, 0]
+    on_spot = np.hypot(*(pelvis[650] - pelvis[480])[::2])
+    assert on_spot < 0.5, f"turning on the spot moved the pelvis {on_spot:.2f} m"
+    walked = pelvis[775] - pelvis[660]
+    assert abs(np.arctan2(-walked[2], walked[0]) - 1.6) < 0.25
+    assert abs(flat.final["start_stop"].heading - 1.6) < 0.15
+
+
+def test_a_target_behind_turns_the_walker_round(flat) -> None:
+    root = flat.final["behind"].root_ws
+    assert np.hypot(root[0] + 22.5, root[2] - 0.5) < TARGET_REACH
