@@ -22,6 +22,7 @@ from engine.render.scene import SceneRenderer
 from game_demo import play
 from game_demo import state as actions
 from game_demo.cameras import CAMERA_MODES, chase_camera, follow_camera, orbit_step, place_camera
+from game_demo.game import SteerKeys
 from game_demo.gui_backend import Gui
 from game_demo.options import DemoOptions
 from game_demo.panel import PANEL_WIDTH, FrameStats, PanelInputs, draw_panel
@@ -257,6 +258,11 @@ class DemoApp:
     def on_key_release(self, symbol: int, modifiers: int) -> None:
         if self.state.game is not None and symbol in STEER_KEYS:
             setattr(self.state.game.keys, STEER_KEYS[symbol], False)
+
+    def on_deactivate(self) -> None:
+        """The window lost the keyboard: its key releases will not come, so let go of every steering key."""
+        if self.state.game is not None:
+            self.state.game.keys = SteerKeys()
 
     # --- running ------------------------------------------------------------------------------------
     def save_frame(self, path: str) -> None:

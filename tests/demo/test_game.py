@@ -257,6 +257,10 @@ def test_the_game_window_steers_with_keys_and_draws_beacons_and_the_hud(gl_windo
     assert state.game.keys.forward and state.game.keys.left
     app.on_key_release(key.A, 0)
     assert not state.game.keys.left
+    app.on_key_press(key.LSHIFT, 0)
+    app.on_deactivate()
+    assert not state.game.keys.brisk and not state.game.keys.forward, "focus lost: no key stays held"
+    app.on_key_press(key.W, 0)
     shots = []
     run(app.window, app.clock, app.draw, frames=options.frames,
         after_frame=lambda f: shots.append(read_pixels_rgba(960, 360)) if f == options.frames - 1 else None)
