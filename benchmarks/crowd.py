@@ -9,8 +9,9 @@ missing) stand at random places and headings on random 2-D hills
 over one second so their cycles are at spread phases, as in a game where
 people come and go. After two seconds of warm-up, each of ``--frames``
 frames is timed (``esper.process(1 / 60)``). Prints per count: median, 95th
-percentile and slowest frame (ms), slowest / median, microseconds per walker
-(median / count), pool bytes per walker and the traced peak of all memory
+percentile and slowest frame (ms, wall clock), slowest / median, microseconds per walker
+(median / count), the same three of the process's CPU time (what the frames cost where
+other processes share the cores), pool bytes per walker and the traced peak of all memory
 the walkers and their frames allocate, per walker (tracemalloc, a separate
 pass, not timed). ``--lod`` installs :class:`gait_systems.lod.LodSettings`
 with the listener at the crowd's centre. Then, with a GL context (pyglet
@@ -84,14 +85,16 @@ def spawn_crowd(count: int, model, seed: int = 0, lod: bool = False) -> gs.GaitW
     return gait
 
 
-def time_frames(frames: int) -> Array:
-    """Seconds of each of ``frames`` calls of ``esper.process(1 / 60)`` in the current world."""
-    times = np.empty(frames)
+def time_frames(frames: int) -> tuple[Array, Array]:
+    """Wall-clock and process CPU seconds ``(frames,)`` each of ``frames`` calls of
+    ``esper.process(1 / 60)`` in the current world (CPU time leaves out the time other processes
+    on a shared machine take the core away)."""
+    wall, cpu = np.empty(frames), np.empty(frames)
     for i in range(frames):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         esper.process(FRAME_DT)
-        times[i] = time.perf_counter() - t0
-    return times
+        wall[i], cpu[i] = time.perf_counter() - t0, time.process_time() - c0
+    return wall, cpu
 
 
 def traced_peak_per_walker(count: int, model, lod: bool) -> float:
@@ -109,13 +112,16 @@ def traced_peak_per_walker(count: int, model, lod: bool) -> float:
 def measure_simulation(count: int, frames: int, model, lod: bool = False) -> dict[str, float]:
     """Frame-time figures of ``count`` walkers (see the module docstring)."""
     gait = spawn_crowd(count, model, lod=lod)
-    ms = time_frames(frames) * 1000.0
+    wall, cpu = time_frames(frames)
+    ms, cpu_ms = wall * 1000.0, cpu * 1000.0
     pool = gait.pool
     pool_bytes = sum(a.nbytes for a in pool.a.values()) / pool.a["entity"].shape[0]
     med = float(np.median(ms))
     return {"median_ms": med, "p95_ms": float(np.percentile(ms, 95)), "max_ms": float(ms.max()),
             "max_over_median": float(ms.max() / med), "us_per_walker": 1000.0 * med / count,
-            "pool_bytes": pool_bytes, "peak_bytes": traced_peak_per_walker(count, model, lod)}
+            "cpu_median_ms": float(np.median(cpu_ms)), "cpu_p95_ms": float(np.percentile(cpu_ms, 95)),
+            "cpu_max_ms": float(cpu_ms.max()), "pool_bytes": pool_bytes,
+            "peak_bytes": traced_peak_per_walker(count, model, lod)}
 
 
 def measure_rendering(counts: list[int], model, frames: int, lod: bool) -> list[tuple[int, dict[str, float]]]:
@@ -150,7 +156,8 @@ def plot_cost(rows: list[tuple[int, dict[str, float]]], path: Path) -> None:
 
     counts = [c for c, _ in rows]
     fig, ax = plt.subplots(figsize=(7.0, 4.2))
-    for key, label in (("median_ms", "median"), ("p95_ms", "95th percentile"), ("max_ms", "slowest")):
+    for key, label in (("median_ms", "median"), ("p95_ms", "95th percentile"), ("max_ms", "slowest"),
+                       ("cpu_median_ms", "median CPU time")):
         ax.plot(counts, [r[key] for _, r in rows], marker="o", label=f"{label} frame (ms)")
     ax.axhline(1000.0 / 60.0, color="grey", linestyle=":", label="60 Hz frame (16.7 ms)")
     ax.axhline(8.0, color="red", linestyle=":", label="target median at 1,000 (8 ms)")
@@ -190,13 +197,14 @@ def main(argv: list[str] | None = None) -> int:
     model = _model()
     print(f"simulation, {args.frames} frames of 1/60 s each, lod {'on' if args.lod else 'off'}")
     print(f"{'walkers':>7} {'median':>8} {'p95':>8} {'max':>8} {'max/med':>7} {'us/walker':>9} "
-          f"{'pool KB/w':>9} {'peak KB/w':>9}")
+          f"{'cpu med':>8} {'cpu p95':>8} {'cpu max':>8} {'pool KB/w':>9} {'peak KB/w':>9}")
     rows = []
     for count in args.counts:
         r = measure_simulation(count, args.frames, model, args.lod)
         rows.append((count, r))
         print(f"{count:7d} {r['median_ms']:8.2f} {r['p95_ms']:8.2f} {r['max_ms']:8.2f} "
-              f"{r['max_over_median']:7.2f} {r['us_per_walker']:9.1f} {r['pool_bytes'] / 1024:9.1f} "
+              f"{r['max_over_median']:7.2f} {r['us_per_walker']:9.1f} {r['cpu_median_ms']:8.2f} "
+              f"{r['cpu_p95_ms']:8.2f} {r['cpu_max_ms']:8.2f} {r['pool_bytes'] / 1024:9.1f} "
               f"{r['peak_bytes'] / 1024:9.1f}", flush=True)
     if args.plot is not None:
         plot_cost(rows, args.plot)
