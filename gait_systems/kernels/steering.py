@@ -51,8 +51,11 @@ HOLD_DISTANCE = 0.4
 HEADING_TOLERANCE = np.radians(8.0)
 """A standing walker asked to face more than this away from its heading turns on the spot."""
 
-AVOID_RADIUS = 1.2
-"""Walkers closer than this (m, pelvis to pelvis) push each other aside."""
+AVOID_RADIUS = 1.0
+"""Clearance (m, pelvis to pelvis) walkers keep from each other."""
+
+AVOID_LOOKAHEAD = 2.0
+"""How far ahead (s) walkers foresee each other's paths when avoiding."""
 
 AVOID_GAIN = 1.5
 """Strength of the push, in shares of the walker's own desired speed at full overlap."""
@@ -146,37 +149,46 @@ def neighbour_pairs(pos_xz: Array, radius: float) -> tuple[Array, Array]:
 
 def avoid_neighbours(pos_xz: Array, heading: Array, speed: Array, steered: Array,
                      radius: float = AVOID_RADIUS) -> tuple[Array, Array]:
-    """Desired heading and speed ``(N,)`` bent away from close walkers (steered walkers only).
+    """Desired heading and speed ``(N,)`` bent away from walkers about to come close (steered only).
 
-    Each neighbour within ``radius`` adds a push away from it and, when it
-    lies ahead, a push to the side the walker already is on (to its right when
-    dead ahead), weighted by ``(1 - d / radius)^2``; a walker with someone
-    close ahead also slows. Unsteered walkers are obstacles and keep their wish.
+    Every pair within reach of the look-ahead is extrapolated along its wished
+    velocities for up to :data:`AVOID_LOOKAHEAD` seconds; where the closest
+    approach falls under ``radius`` the walker is pushed away from where the
+    other will be (to its own right when they would meet head on), the more the
+    closer and the sooner; a walker about to meet someone ahead also slows. Pairs come from
+    :func:`neighbour_pairs` (a spatial hash), so crowds cost what their close pairs cost.
+    Unsteered walkers are obstacles that keep their wish.
 
     Args:
         pos_xz: ``(N, 2)`` positions; heading, speed: ``(N,)`` desired motion; steered: ``(N,)`` bool.
+        radius: wanted clearance between walkers, m.
     """
-    i, j = neighbour_pairs(pos_xz, radius)
+    vel = np.stack([np.cos(heading), -np.sin(heading)], axis=1) * speed[:, None]
+    reach = radius + 2.0 * AVOID_LOOKAHEAD * max(float(np.max(speed, initial=0.0)), STOP_SPEED)
+    i, j = neighbour_pairs(pos_xz, reach)
     sel = steered[i]
     i, j = i[sel], j[sel]
     if i.size == 0:
         return heading, speed
-    fwd = np.stack([np.cos(heading), -np.sin(heading)], axis=1)
-    right = np.stack([np.sin(heading), np.cos(heading)], axis=1)
-    d = pos_xz[i] - pos_xz[j]
-    dist = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-6)
-    away = d / dist[:, None]
-    weight = (1.0 - dist / radius) ** 2
-    ahead = np.maximum(-np.einsum("ij,ij->i", away, fwd[i]), 0.0)
-    side = np.where(np.einsum("ij,ij->i", away, right[i]) < -1e-3, -1.0, 1.0)
-    push = weight[:, None] * (away + (ahead * side)[:, None] * right[i])
+    dp, dv = pos_xz[i] - pos_xz[j], vel[i] - vel[j]
+    t_close = np.clip(-np.einsum("ij,ij->i", dp, dv) / np.maximum(np.einsum("ij,ij->i", dv, dv), 1e-9),
+                      0.0, AVOID_LOOKAHEAD)
+    apart = dp + dv * t_close[:, None]
+    dist = np.hypot(apart[:, 0], apart[:, 1])
+    right = np.stack([np.sin(heading), np.cos(heading)], axis=1)[i]
+    head_on = dist < 1e-3 * radius
+    away = np.where(head_on[:, None], right, apart / np.maximum(dist, 1e-9)[:, None])
+    weight = np.maximum(1.0 - dist / radius, 0.0) * (1.0 - 0.5 * t_close / AVOID_LOOKAHEAD)
     total = np.zeros_like(pos_xz)
-    np.add.at(total, i, push)
+    np.add.at(total, i, weight[:, None] * away)
+    fwd = vel[i] / np.maximum(speed[i], 1e-9)[:, None]
+    toward = -dp / np.maximum(np.hypot(dp[:, 0], dp[:, 1]), 1e-9)[:, None]
+    ahead = weight * np.maximum(np.einsum("ij,ij->i", toward, fwd), 0.0)
     block = np.zeros(pos_xz.shape[0])
-    np.add.at(block, i, weight * ahead)
-    vel = fwd * speed[:, None] + AVOID_GAIN * np.maximum(speed, STOP_SPEED)[:, None] * total
-    new_heading = np.where(steered, np.arctan2(-vel[:, 1], vel[:, 0]), heading)
-    slowed = speed * np.clip(1.0 - block, 0.3, 1.0)
+    np.add.at(block, i, ahead * (t_close < 0.5 * AVOID_LOOKAHEAD))
+    new_vel = vel + AVOID_GAIN * np.maximum(speed, STOP_SPEED)[:, None] * total
+    new_heading = np.where(steered, np.arctan2(-new_vel[:, 1], new_vel[:, 0]), heading)
+    slowed = speed * np.clip(1.0 - block, 0.4, 1.0)
     return new_heading, np.where(steered, slowed, speed)
 
 

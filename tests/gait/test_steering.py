@@ -1,0 +1,145 @@
+"""Steering kernels and components (issue 6): neighbour search, frame re-anchoring, wishes, avoidance."""
+
+from __future__ import annotations
+
+import esper
+import numpy as np
+import pytest
+
+import gait_systems as gs
+from engine.terrain import flat_heightfield
+from gait_systems.kernels import steering
+from gait_systems.recording import record_walk
+from tests.gait.conftest import canonical_model
+
+
+@pytest.fixture
+def world(request: pytest.FixtureRequest):
+    name = f"steer-{request.node.name}"
+    esper.switch_world(name)
+    gait = gs.install_gait_systems(flat_heightfield((60.0, 60.0), 1.0, origin=(-30.0, -30.0)))
+    yield gait
+    esper.switch_world("default")
+    esper.delete_world(name)
+
+
+def test_neighbour_pairs_match_a_brute_force_search() -> None:
+    rng = np.random.default_rng(2)
+    pos = rng.uniform(-6.0, 6.0, size=(300, 2))
+    pos[:5] = pos[5]  # coincident points count as close
+    i, j = steering.neighbour_pairs(pos, 1.2)
+    d = np.linalg.norm(pos[:, None] - pos[None], axis=-1)
+    want = {(a, b) for a, b in zip(*np.nonzero(d < 1.2), strict=True) if a != b}
+    assert set(zip(i.tolist(), j.tolist(), strict=True)) == want
+    assert steering.neighbour_pairs(pos[:1], 1.2)[0].size == 0
+
+
+def test_wrap_angle_and_heading_to_follow_the_engine_convention() -> None:
+    assert np.allclose(steering.wrap_angle([3 * np.pi, -3 * np.pi + 0.1]), [-np.pi, -np.pi + 0.1])
+    # heading 0 walks toward +X; +pi/2 toward -Z (left is -Z, heading turns about +Y).
+    h = steering.heading_to(np.zeros((2, 2)), np.array([[1.0, 0.0], [0.0, -1.0]]))
+    assert np.allclose(h, [0.0, np.pi / 2])
+
+
+def test_desired_motion_slows_near_a_target_and_for_sharp_turns() -> None:
+    pos = np.zeros((3, 2))
+    target = np.array([[5.0, 0.0], [0.5, 0.0], [0.0, 5.0]])
+    h, v = steering.desired_motion(pos, pos, np.zeros(3), np.zeros(3), np.full(3, 1.3), target,
+                                   np.ones(3, dtype=bool), np.full(3, 0.1))
+    assert v[0] == pytest.approx(1.3)
+    assert v[1] == pytest.approx(steering.ARRIVE_GAIN * 0.4)
+    assert h[2] == pytest.approx(-np.pi / 2) and v[2] == pytest.approx(1.3 * steering.TURN_SLOWEST)
+
+
+def test_step_scale_closes_below_the_stop_speed_and_shortens_turning_steps() -> None:
+    share = steering.step_scale(np.array([0.05, 1.3, 1.3, 9.0]), np.full(4, 1.3),
+                                np.array([0.0, 0.0, steering.MAX_TURN, 0.0]))
+    assert share[0] == 0.0 and share[1] == pytest.approx(1.0)
+    assert share[2] == pytest.approx(1.0 - steering.TURN_SHORTEN)
+    assert share[3] == pytest.approx(steering.MAX_STEP_SCALE)
+
+
+def test_reanchor_keeps_every_world_position(world) -> None:
+    e = gs.spawn_walker(canonical_model(), position=(1.0, 2.0), heading=0.4)
+    for _ in range(40):
+        esper.process(1 / 60)
+    a, rows = world.pool.a, np.array([0])
+    before = {name: world.to_world(a[name][rows].reshape(1, -1, 3)).copy() for name in steering.POINT_COLUMNS}
+    yaw_before = a["foot_yaw"][0] + a["heading"][0]
+    body_before = gs.probe(e).heading
+    steering.reanchor(a, rows, np.array([0.3]), np.array([0.5]))
+    assert a["heading"][0] == pytest.approx(0.7)
+    for name in steering.POINT_COLUMNS:
+        assert np.allclose(world.to_world(a[name][rows].reshape(1, -1, 3)), before[name]), name
+    assert np.allclose(a["foot_yaw"][0] + a["heading"][0], yaw_before)
+    assert gs.probe(e).heading == pytest.approx(body_before)  # the body keeps its yaw for now
+
+
+def test_pelvis_turned_with_zero_offset_is_the_plain_pelvis() -> None:
+    from gait_systems.kernels.pelvis import pelvis_position
+
+    rng = np.random.default_rng(0)
+    keys = rng.normal(size=(4, 8, 3))
+    tau = rng.uniform(0, 3, size=4)
+    assert np.allclose(steering.pelvis_turned(tau, keys, np.zeros(4)), pelvis_position(tau, keys))
+
+
+def test_components_refuse_bad_values_naming_the_field() -> None:
+    with pytest.raises(ValueError, match="speed"):
+        gs.WalkIntent(speed=-1.0)
+    with pytest.raises(ValueError, match="heading"):
+        gs.WalkIntent(heading=float("nan"))
+    with pytest.raises(ValueError, match="target"):
+        gs.WalkIntent(target=(1.0,))
+    with pytest.raises(ValueError, match="at least one"):
+        gs.PathFollower(waypoints=[])
+    with pytest.raises(ValueError, match=r"waypoints\[1\]"):
+        gs.PathFollower(waypoints=[(0.0, 0.0), ("x", 1.0)])
+    with pytest.raises(ValueError, match="index"):
+        gs.PathFollower(waypoints=[(0.0, 0.0)], index=3)
+
+
+def test_a_walker_without_a_component_walks_straight_as_before(world) -> None:
+    e = gs.spawn_walker(canonical_model(), position=(0.0, 0.0), heading=0.3)
+    rec = record_walk(240)
+    assert np.all(rec.heading == 0.3) and gs.probe(e).heading == 0.3
+    pelvis = rec.joints_ws[:, 0, 0]
+    lateral = (pelvis[:, 0] * np.sin(0.3) + pelvis[:, 2] * np.cos(0.3))
+    assert np.abs(lateral).max() < 0.05
+
+
+def test_the_body_heading_turns_smoothly_toward_the_wish(world) -> None:
+    e = gs.spawn_walker(canonical_model(), position=(0.0, 0.0))
+    esper.add_component(e, gs.WalkIntent(speed=1.2, heading=1.2))
+    headings = []
+    for _ in range(240):
+        esper.process(1 / 60)
+        headings.append(gs.probe(e).heading)
+    steps = np.abs(np.diff(headings))
+    assert steps.max() < np.radians(3.0), np.degrees(steps.max())
+    assert headings[-1] == pytest.approx(1.2, abs=0.05)
+
+
+def test_avoidance_keeps_two_walkers_sent_through_each_other_apart(world) -> None:
+    model = canonical_model()
+    a = gs.spawn_walker(model, position=(-4.0, 0.0), heading=0.0)
+    b = gs.spawn_walker(model, position=(4.0, 0.05), heading=np.pi)
+    esper.add_component(a, gs.WalkIntent(speed=1.2, target=(4.0, 0.0)))
+    esper.add_component(b, gs.WalkIntent(speed=1.2, target=(-4.0, 0.0)))
+    rec = record_walk(600)
+    rows = [int(np.nonzero(rec.entities == e)[0][0]) for e in (a, b)]
+    gap = np.linalg.norm(rec.joints_ws[:, rows[0], 0, ::2] - rec.joints_ws[:, rows[1], 0, ::2], axis=-1)
+    assert gap.min() > 0.5, f"pelvises came {gap.min():.2f} m apart"
+    for e, goal in ((a, 4.0), (b, -4.0)):
+        assert abs(gs.probe(e).root_ws[0] - goal) < 0.6  # both still get where they were sent
+
+
+def test_path_follower_walks_its_waypoints_and_reports_done(world) -> None:
+    e = gs.spawn_walker(canonical_model(), position=(0.0, 0.0))
+    path = gs.PathFollower(waypoints=[(2.5, 0.0), (2.5, 2.5)], arrive_radius=0.5, speed=1.2)
+    esper.add_component(e, path)
+    for _ in range(600):
+        esper.process(1 / 60)
+    root = gs.probe(e).root_ws
+    assert path.index == 1 and path.done
+    assert np.hypot(root[0] - 2.5, root[2] - 2.5) < 0.3
