@@ -18,6 +18,11 @@ from game_demo.terrains import CourseLayout
 Rect = tuple[float, float, float, float]
 Point = tuple[float, float]
 
+KEYS_HELP = ("Up/W faster, Down/S slower (stop), Left/A and Right/D turn, Shift brisk; reach the orange "
+             "beacon before the clock runs out (the blue one is next). N spawns a walker under the cursor, "
+             "R plays again, Space pauses, C changes the camera.")
+"""The game's keys, for the panel and ``--help``."""
+
 MIN_WALK_SPEED = 0.3
 """Slowest walk the gait takes (m/s); a desired speed below it means standing."""
 MAX_SPEED = 1.6

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from engine.render.modes import DISPLAY_MODES
 from engine.render.palette import SKINNING_MODES
 from game_demo.cameras import CAMERA_MODES
+from game_demo.game import KEYS_HELP
 from game_demo.terrains import TERRAIN_KINDS
 
 
@@ -44,7 +45,8 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="python -m game_demo", description="Procedural walkers on terrain (pyglet-gait demo).")
+    p = _Parser(prog="python -m game_demo", description="Procedural walkers on terrain (pyglet-gait demo).",
+                epilog=f"Playing: {KEYS_HELP}")
     p.add_argument("--frames", type=int, help="run this many frames (1/60 s each), then exit")
     p.add_argument("--screenshot", metavar="PNG", help="save the last frame to this PNG file")
     p.add_argument("--record", metavar="DIR", help="save every frame as DIR/frame_00000.png ...")

@@ -15,6 +15,7 @@ from engine.render.palette import SKINNING_MODES
 from game_demo import play, scene_files
 from game_demo import state as actions
 from game_demo.cameras import CAMERA_MODES
+from game_demo.game import KEYS_HELP
 from game_demo.gui_backend import imgui, implot
 from game_demo.terrains import TERRAIN_KINDS
 
@@ -116,8 +117,7 @@ def _game_section(state: actions.DemoState) -> None:
         return
     game = state.game
     imgui.text_wrapped(game.run.hud_line())
-    imgui.text_wrapped("Up/W faster, Down/S slower (stop), Left/A and Right/D turn, Shift brisk; "
-                       "reach the orange beacon, the blue one is next. N spawns a walker, R plays again.")
+    imgui.text_wrapped(KEYS_HELP)
     if imgui.button("Play again (R)") and state.walkers:
         state.game = play.start_game(state.walkers, game.seed + 1)
 
