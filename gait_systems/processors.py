@@ -37,6 +37,8 @@ UPPER_JOINTS = [i for name, i in CJ.items()
                 if name.split(".")[0] not in ("hips", "thigh", "shin", "foot", "toe")]
 """Canonical joints the upper-body stage poses (trunk, head, arms)."""
 
+FEET, TOES = [CJ["foot.L"], CJ["foot.R"]], [CJ["toe.L"], CJ["toe.R"]]
+
 
 class GaitStage(esper.Processor):
     """Base of the gait processors: ``process(dt)`` runs ``step()`` unless the frame had no time."""
@@ -331,6 +333,18 @@ class LegsProcessor(GaitStage):
                        s["rest_rel_ms"], s["rest_bone_dirs_ms"], s["knee_axis_ms"])
         s["heel_wf"][:], s["toe_wf"][:] = legs.foot_points(ankle, s["foot_yaw"], s["foot_pitch"],
                                                           s["heel_off_ms"], s["toe_off_ms"])
+        self._roll_feet(s, pos, rot)
+
+    def _roll_feet(self, s: dict[str, Array], pos: Array, rot: Array) -> None:
+        """Feet follow the terrain's side slope, at a bounded rate (see :func:`legs.side_roll_target`)."""
+        lift = np.minimum(s["heel_wf"][..., 1] - s["ground_heel_y"], s["toe_wf"][..., 1] - s["ground_toe_y"])
+        want = legs.side_roll_target(s["heel_wf"], s["toe_wf"], s["foot_yaw"], lift,
+                                     self.gait.ground_wf(np.arange(self.pool.count)))
+        roll = s["sideroll_foot"]
+        limit = legs.SIDE_ROLL_RATE * self.pool.sub_dt
+        roll += np.clip(want - roll, -limit, limit)
+        if np.any(roll != 0.0):
+            legs.roll_feet(pos, rot, roll, s["foot_yaw"], FEET, TOES)
 
     def _record_events(self, s: dict[str, Array], crossed: Array, phase: Array) -> None:
         strike = crossed & (phase == clock.LOADING)

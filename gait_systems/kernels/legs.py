@@ -14,7 +14,7 @@ import numpy as np
 
 from gait_systems.kernels import curves
 from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE, PHASE_ENDS, PHASE_STARTS, SWING
-from gait_systems.kernels.frames import apply, yaw_pitch_matrix
+from gait_systems.kernels.frames import apply, axis_angle_matrix, yaw_pitch_matrix
 from gait_systems.kernels.ik import solve_two_bone_ik
 
 Array = np.ndarray
@@ -187,3 +187,51 @@ def sagittal_leg_angles(hip_wf: Array, knee_wf: Array, ankle_wf: Array, foot_pit
     thigh_incl = np.arctan2(thigh[..., 0], -thigh[..., 1])
     shin_incl = np.arctan2(shin[..., 0], -shin[..., 1])
     return np.stack([thigh_incl, thigh_incl - shin_incl, foot_pitch - shin_incl], axis=-1)
+
+
+SIDE_ROLL_MAX = np.radians(20.0)
+"""Largest inversion/eversion of a foot to the terrain's side slope (anatomical range, about 20 deg)."""
+
+SIDE_ROLL_RATE = np.radians(240.0)
+"""Fastest change of a foot's side roll, rad/s (a stair edge under a foot must not snap it)."""
+
+SIDE_PROBE = 0.04
+"""Half the sideways span (m) over which the side slope under heel and toe is measured."""
+
+
+def side_roll_target(heel_wf: Array, toe_wf: Array, yaw: Array, lift: Array, ground) -> Array:
+    """Side roll ``(W, 2)`` that lays each foot's sole on the terrain's side slope, radians.
+
+    The slope is measured by heights :data:`SIDE_PROBE` to either side of the
+    heel and of the toe (a tread, however it is turned, gives none), limited to
+    :data:`SIDE_ROLL_MAX`, and faded out as the foot rises ``lift`` metres
+    (0 on the ground, none from 5 cm up). Positive rolls the sole's top toward
+    the foot's right (+Z at yaw 0), as the ground rising to the left asks.
+
+    Args:
+        heel_wf, toe_wf: ``(W, 2, 3)`` heel and toe points, walker frame.
+        yaw: ``(W, 2)`` foot yaw; lift: ``(W, 2)`` height of the lower of heel and toe above the ground, m.
+        ground: terrain height for walker-frame ``(x, z)`` arrays ``(W, ...)``.
+    """
+    right = np.stack([np.sin(yaw), np.zeros_like(yaw), np.cos(yaw)], axis=-1)
+    pts = np.stack([heel_wf, toe_wf], axis=2)[:, :, :, None, :] + \
+        np.array([-SIDE_PROBE, SIDE_PROBE])[None, None, None, :, None] * right[:, :, None, None, :]
+    h = ground(pts[..., 0].reshape(pts.shape[0], -1), pts[..., 2].reshape(pts.shape[0], -1)).reshape(
+        pts.shape[:-1])
+    rise_right = np.mean(h[..., 1] - h[..., 0], axis=2) / (2 * SIDE_PROBE)
+    fade = np.clip(1.0 - lift / 0.05, 0.0, 1.0)
+    return np.clip(-np.arctan(rise_right), -SIDE_ROLL_MAX, SIDE_ROLL_MAX) * fade
+
+
+def roll_feet(pos: Array, rot: Array, roll: Array, yaw: Array, foot_idx: list[int],
+              toe_idx: list[int]) -> None:
+    """Roll the foot and toe joints ``(W, 2)`` by ``roll`` about each foot's forward axis (in place).
+
+    The roll turns about the ankle (the foot joint), as the subtalar joint does;
+    heel and toe points used for contact stay those of the unrolled foot.
+    """
+    forward = np.stack([np.cos(yaw), np.zeros_like(yaw), -np.sin(yaw)], axis=-1)
+    turn = axis_angle_matrix(forward, roll)
+    pos[:, toe_idx] = pos[:, foot_idx] + apply(turn, pos[:, toe_idx] - pos[:, foot_idx])
+    rot[:, foot_idx] = turn @ rot[:, foot_idx]
+    rot[:, toe_idx] = turn @ rot[:, toe_idx]

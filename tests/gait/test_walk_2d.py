@@ -16,8 +16,9 @@ import numpy as np
 import pytest
 
 import gait_systems as gs
-from engine.terrain import flat_heightfield, hills_heightfield, stairs_heightfield
+from engine.terrain import flat_heightfield, heightfield_from_grid, hills_heightfield, stairs_heightfield
 from gait_systems import metrics
+from gait_systems.kernels.clock import MIDSTANCE
 from gait_systems.recording import Recording, record_walk
 from tests.gait.conftest import canonical_model
 
@@ -36,6 +37,7 @@ class Walk:
     targets: dict[str, tuple[float, float]]
     centres: dict[str, tuple[float, float]]
     final: dict[str, gs.WalkerProbe]
+    roll: np.ndarray  # (F, W, 2) feet's side roll, radians
 
     def row(self, label: str) -> int:
         return int(np.nonzero(self.rec.entities == self.entities[label])[0][0])
@@ -63,10 +65,18 @@ def _simulate(world: str, terrain, walkers: dict[str, dict], frames: int, schedu
             targets[label] = spec["target"]
         if "centre" in spec:
             centres[label] = spec["centre"]
-    on_frame = None if schedule is None else (lambda i: schedule(i, entities))
+    rolls = []
+
+    def on_frame(i: int) -> None:
+        if i:
+            rolls.append(gs.gait_world().pool.view("sideroll_foot").copy())
+        if schedule is not None:
+            schedule(i, entities)
+
     rec = record_walk(frames, DT, on_frame)
+    rolls.append(gs.gait_world().pool.view("sideroll_foot").copy())
     final = {label: gs.probe(e) for label, e in entities.items()}
-    walk = Walk(terrain, rec, entities, targets, centres, final)
+    walk = Walk(terrain, rec, entities, targets, centres, final, np.array(rolls))
     esper.switch_world("default")
     esper.delete_world(world)
     return walk
@@ -221,3 +231,28 @@ def test_turn_on_the_spot_faces_the_wished_heading(flat) -> None:
 def test_a_target_behind_turns_the_walker_round(flat) -> None:
     root = flat.final["behind"].root_ws
     assert np.hypot(root[0] + 22.5, root[2] - 0.5) < TARGET_REACH
+
+
+def _side_slope(angle_deg: float):
+    """Ground rising to the walkers' left (-Z) by ``angle_deg`` (a 2-D grid as a game would pass one)."""
+    z = np.arange(0.0, 16.01, 0.5) - 8.0
+    rows = -np.tan(np.radians(angle_deg)) * z
+    return heightfield_from_grid(np.repeat(rows[:, None], 41, axis=1), 0.5, origin=(-10.0, -8.0))
+
+
+def test_feet_roll_to_the_side_slope_within_their_range() -> None:
+    """Walking across a slope rising to the left, planted feet roll with it (the slope along each
+    foot's own side axis), up to the anatomical limit of 20 deg; the contacts stay planted."""
+    for angle in (12.0, 30.0):
+        walk = _simulate("walk2d-side", _side_slope(angle), {"across": {"at": (-3.0, 0.0)}}, 180)
+        assert metrics.planted_slip(walk.rec).max() < SLIP_MAX
+        yaw = walk.rec.foot_yaw[60:, 0]
+        mid = walk.rec.phase[60:, 0] == MIDSTANCE
+        want = np.minimum(np.degrees(np.arctan(np.tan(np.radians(angle)) * np.cos(yaw))), 20.0)
+        got = np.degrees(walk.roll[60:, 0])
+        assert mid.sum() > 20
+        assert np.allclose(got[mid], want[mid], atol=0.05), (angle, got[mid].min(), got[mid].max())
+        assert np.abs(got).max() <= 20.0 + 1e-9
+    flat_roll = _simulate("walk2d-level", flat_heightfield((20.0, 20.0), 1.0, origin=(-10.0, -10.0)),
+                          {"level": {"at": (0.0, 0.0)}}, 60).roll
+    assert np.all(flat_roll == 0.0)
