@@ -97,17 +97,3 @@ def safe_foothold(nominal: Array, x: Array, y: Array, slope: Array, other_nomina
             return nominal, x, y
     nominal[bad], x[bad], y[bad] = other_nominal[bad], other_x[bad], other_y[bad]
     return nominal, x, y
-    nominal, x, y = nominal.copy(), x.copy(), y.copy()
-    for fraction in STEP_FRACTIONS:
-        trial_nominal = other_nominal + fraction * step
-        if fraction == 0.0:
-            trial_x, trial_y = other_x, other_y
-        else:
-            trial_x, trial_y, trial_slope = place(trial_nominal)
-        fits = within_reach(trial_y - other_y, leg_length) & (trial_slope <= MAX_FOOT_SLOPE)
-        take = bad & fits if fraction else bad
-        nominal[take], x[take], y[take] = trial_nominal[take], trial_x[take], trial_y[take]
-        bad &= ~take
-        if not np.any(bad):
-            break
-    return nominal, x, y

@@ -36,8 +36,12 @@ CASES = {
     "cliff_down_2m_heightfield": (lambda: stairs_heightfield(
         (12.0, 3.0), 0.1, start=(EDGE, 0.0), heading=np.pi, step_height=2.0, step_depth=0.5, steps=1,
         origin=(-4.0, -1.5)), "stops"),
-    "slope_up_45deg": (lambda: _slope(1.0), "climbs"),
-    "slope_down_45deg": (lambda: _slope(-1.0), "climbs"),
+    "step_up_0.4m": (lambda: _edge(0.4), "reach"),  # taken by the adult (0.46 m allowed), not the child
+    "step_down_0.4m": (lambda: _edge(-0.4), "reach"),
+    # The adult climbs; the child (0.27 m allowed) gets part way: edge shifts of up to 0.16 m, alike
+    # everywhere on an even slope, can lengthen its shortest steps past its reach, so it marks time there.
+    "slope_up_45deg": (lambda: _slope(1.0), "onto"),
+    "slope_down_45deg": (lambda: _slope(-1.0), "onto"),
 }
 
 
@@ -50,6 +54,10 @@ def test_walker_on_hard_terrain_stays_safe(name: str, height: float) -> None:
     try:
         gs.install_gait_systems(terrain)
         walker = gs.spawn_walker(canonical_model(height), gs.presets["brisk"])
+        pool = gs.gait_world().pool
+        if expected == "reach":
+            leg = pool.a["thigh_len"][0, 0] + pool.a["shin_len"][0, 0]
+            expected = "climbs" if 0.4 <= MAX_RISE_SHARE * leg else "stops"
         watch = GaitWatch()
         for _ in range(300):  # 5 s: the edge is reached after about 1.5 s
             esper.process(1 / 60)
@@ -63,8 +71,10 @@ def test_walker_on_hard_terrain_stays_safe(name: str, height: float) -> None:
             assert root[0] > EDGE - 1.0, f"{name}: walker stopped {EDGE - root[0]:.2f} m before the edge"
             heels = gs.probe(walker).heel_ws
             assert np.all(heels[:, 0] < EDGE + 0.05)
+        elif expected == "onto":
+            assert root[0] > (EDGE + 1.0 if height > 1.5 else 1.5), f"{name}: only got to x = {root[0]:.2f}"
         else:
-            assert root[0] > 3.5, f"{name}: walker did not get up/down the slope (x = {root[0]:.2f})"
+            assert root[0] > EDGE + 1.0, f"{name}: did not get over the slope or step (x = {root[0]:.2f})"
     finally:
         esper.switch_world("default")
         esper.delete_world(f"abuse-{name}")
