@@ -154,25 +154,33 @@ class SteeringProcessor(GaitStage):
         steered, has_target = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
         wish_h, wish_v = heading.copy(), nominal.copy()
         target, radius = np.zeros((n, 2)), np.zeros(n)
-        for _, (walker, intent) in esper.get_components(Walker, WalkIntent):
-            k = walker.slot
-            steered[k], wish_h[k], wish_v[k] = True, intent.heading, intent.speed
-            radius[k] = intent.arrive_radius
-            if intent.target is not None:
-                has_target[k], target[k] = True, intent.target
-        for _, (walker, path) in esper.get_components(Walker, PathFollower):
-            k = walker.slot
-            last = len(path.waypoints) - 1
-            goal = np.asarray(path.waypoints[path.index])
-            reached = min(np.hypot(*(goal - pos[k])), np.hypot(*(goal - aim[k]))) < path.arrive_radius
-            if reached and (path.loop or path.index < last):
-                path.index = (path.index + 1) % (last + 1)
-            final = not path.loop and path.index == last
-            steered[k], wish_v[k], has_target[k] = True, path.speed, final
-            target[k] = path.waypoints[path.index]
-            wish_h[k] = steering.heading_to(aim[k:k + 1], target[k:k + 1])[0]
-            radius[k] = FINAL_ARRIVE
-            path.done = final and bool(self.pool.a["steer_hold"][k])
+        intents = [(w.slot, c) for _, (w, c) in esper.get_components(Walker, WalkIntent)]
+        if intents:
+            k = np.array([slot for slot, _ in intents])
+            steered[k] = True
+            wish_h[k] = [c.heading for _, c in intents]
+            wish_v[k] = [c.speed for _, c in intents]
+            radius[k] = [c.arrive_radius for _, c in intents]
+            aimed = [(slot, c.target) for slot, c in intents if c.target is not None]
+            if aimed:
+                ka = np.array([slot for slot, _ in aimed])
+                has_target[ka], target[ka] = True, [t for _, t in aimed]
+        paths = [(w.slot, c) for _, (w, c) in esper.get_components(Walker, PathFollower)]
+        if paths:
+            k = np.array([slot for slot, _ in paths])
+            goal = np.array([c.waypoints[c.index] for _, c in paths])
+            near = np.minimum(np.hypot(*(goal - pos[k]).T), np.hypot(*(goal - aim[k]).T))
+            for i in np.nonzero(near < [c.arrive_radius for _, c in paths])[0]:
+                c = paths[i][1]
+                if c.loop or c.index < len(c.waypoints) - 1:
+                    c.index = (c.index + 1) % len(c.waypoints)
+                    goal[i] = c.waypoints[c.index]
+            final = np.array([not c.loop and c.index == len(c.waypoints) - 1 for _, c in paths])
+            steered[k], has_target[k], target[k], radius[k] = True, final, goal, FINAL_ARRIVE
+            wish_v[k] = [c.speed for _, c in paths]
+            wish_h[k] = steering.heading_to(aim[k], goal)
+            for i in np.nonzero(final)[0]:
+                paths[i][1].done = bool(self.pool.a["steer_hold"][k[i]])
         return steered, wish_h, wish_v, target, has_target, radius
 
     def _turn(self, rows: Array, err: Array) -> None:

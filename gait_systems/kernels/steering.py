@@ -163,6 +163,8 @@ def avoid_neighbours(pos_xz: Array, heading: Array, speed: Array, steered: Array
         pos_xz: ``(N, 2)`` positions; heading, speed: ``(N,)`` desired motion; steered: ``(N,)`` bool.
         radius: wanted clearance between walkers, m.
     """
+    if not np.any(steered):
+        return heading, speed
     vel = np.stack([np.cos(heading), -np.sin(heading)], axis=1) * speed[:, None]
     reach = radius + 2.0 * AVOID_LOOKAHEAD * max(float(np.max(speed, initial=0.0)), STOP_SPEED)
     i, j = neighbour_pairs(pos_xz, reach)
@@ -179,13 +181,12 @@ def avoid_neighbours(pos_xz: Array, heading: Array, speed: Array, steered: Array
     head_on = dist < 1e-3 * radius
     away = np.where(head_on[:, None], right, apart / np.maximum(dist, 1e-9)[:, None])
     weight = np.maximum(1.0 - dist / radius, 0.0) * (1.0 - 0.5 * t_close / AVOID_LOOKAHEAD)
-    total = np.zeros_like(pos_xz)
-    np.add.at(total, i, weight[:, None] * away)
+    n = pos_xz.shape[0]
+    total = np.stack([np.bincount(i, weight * away[:, 0], n), np.bincount(i, weight * away[:, 1], n)], axis=1)
     fwd = vel[i] / np.maximum(speed[i], 1e-9)[:, None]
     toward = -dp / np.maximum(np.hypot(dp[:, 0], dp[:, 1]), 1e-9)[:, None]
     ahead = weight * np.maximum(np.einsum("ij,ij->i", toward, fwd), 0.0)
-    block = np.zeros(pos_xz.shape[0])
-    np.add.at(block, i, ahead * (t_close < 0.5 * AVOID_LOOKAHEAD))
+    block = np.bincount(i, ahead * (t_close < 0.5 * AVOID_LOOKAHEAD), n)
     new_vel = vel + AVOID_GAIN * np.maximum(speed, STOP_SPEED)[:, None] * total
     new_heading = np.where(steered, np.arctan2(-new_vel[:, 1], new_vel[:, 0]), heading)
     slowed = speed * np.clip(1.0 - block, 0.4, 1.0)
