@@ -38,7 +38,7 @@ class Game:
         steering: the player's desired speed and heading.
         run: beacons, clock and score.
         spots: random places on the course (beacons, wanderer waypoints).
-        seed: the seed the run started from (a restart uses it again).
+        seed: the seed of this run's beacons and paths (R plays again with the next one).
         layout: the course's layout.
         stuck: watches the wanderers for ones that make no headway (they get a new path).
     """
