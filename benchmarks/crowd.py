@@ -155,7 +155,7 @@ def plot_cost(rows: list[tuple[int, dict[str, float]]], path: Path) -> None:
     import matplotlib.pyplot as plt
 
     counts = [c for c, _ in rows]
-    fig, ax = plt.subplots(figsize=(7.0, 4.2))
+    fig, ax = plt.subplots(figsize=(9.5, 4.4))
     for key, label in (("median_ms", "median"), ("p95_ms", "95th percentile"), ("max_ms", "slowest"),
                        ("cpu_median_ms", "median CPU time")):
         ax.plot(counts, [r[key] for _, r in rows], marker="o", label=f"{label} frame (ms)")
@@ -172,9 +172,9 @@ def plot_cost(rows: list[tuple[int, dict[str, float]]], path: Path) -> None:
     per.set_ylabel("microseconds per walker")
     lines = ax.get_legend_handles_labels()[0] + per.get_legend_handles_labels()[0]
     labels = ax.get_legend_handles_labels()[1] + per.get_legend_handles_labels()[1]
-    ax.legend(lines, labels, fontsize=8, loc="upper left")
-    ax.set_title("pyglet-gait: simulation cost per 60 Hz frame (one process, random hills, mixed presets)",
-                 fontsize=9)
+    ax.legend(lines, labels, fontsize=8, loc="upper left", bbox_to_anchor=(1.12, 1.0))
+    ax.set_title("pyglet-gait: simulation cost per 60 Hz frame (one process, random hills, mixed presets;\n"
+                 "wall clock on a shared 2-core machine, CPU time: the process's own)", fontsize=9)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
