@@ -10,6 +10,7 @@ Public entry points (all act on esper's current world):
 * :func:`probe` (one walker's joints, heels, toes, phases, contacts);
 * :func:`footstep_events` (heel strikes and toe offs of the last frame, as data);
 * :func:`walker_poses` (per model: entities and world matrices of all joints);
+* :func:`set_lod` / :class:`LodSettings` / :func:`set_lod_listener`: level of detail for crowds;
 * :func:`export_motion` (bake a walker's motion into a glTF 2.0 clip).
 
 Does not import pyglet's GL or window modules: it runs and is tested without a display.
@@ -17,6 +18,7 @@ Does not import pyglet's GL or window modules: it runs and is tested without a d
 
 from gait_systems.components import PathFollower, WalkIntent
 from gait_systems.export import export_motion
+from gait_systems.lod import LodSettings, set_lod, set_lod_listener
 from gait_systems.params import GaitParams, load_presets, param_ranges, preset_for_speed
 from gait_systems.pool import FootstepEvent
 from gait_systems.processors import GAIT_PIPELINE
@@ -42,6 +44,7 @@ __all__ = [
     "FootstepEvent",
     "GaitParams",
     "GaitWorld",
+    "LodSettings",
     "PathFollower",
     "PoseBatch",
     "WalkIntent",
@@ -55,6 +58,8 @@ __all__ = [
     "preset_for_speed",
     "presets",
     "probe",
+    "set_lod",
+    "set_lod_listener",
     "set_params",
     "spawn_walker",
     "walker_poses",

@@ -116,33 +116,45 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
     """
     n, s = hip_wf.shape[:2]
     rep = {k: np.repeat(v, s, axis=0) for k, v in rows.items()}
-    uu = np.tile(u, n)
     reach = (thigh_len + shin_len)[:, None] * SWING_REACH
     height = rows["swing_height"].copy()
+    # Raising the height curve moves the foot straight up: its path's x and z, its turn and pitch,
+    # the ground under heel and toe and the hips' horizontal reach stay as they are, found once.
+    heel, pitch, yaw, _ = swing_heel(rep, np.tile(u, n), np.repeat(hip_z_wf, s))
+    rot = yaw_pitch_matrix(yaw, pitch)
+    heel_to_ankle = apply(rot, np.repeat(heel_off_ms, s, axis=0)).reshape(n, s, 3)
+    ankle_to_toe = apply(rot, np.repeat(toe_off_ms, s, axis=0)).reshape(n, s, 3)
+    heel = heel.reshape(n, s, 3)
+    ankle = heel - heel_to_ankle
+    toe = ankle + ankle_to_toe
+    g_heel = ground(heel[..., 0], heel[..., 2])
+    g_toe = ground(toe[..., 0], toe[..., 2])
+    d = ankle - hip_wf
+    horiz2 = d[..., 0] ** 2 + d[..., 2] ** 2
+    # Lift that brings the ankle to the reach sphere (0 when inside, or when no lift can).
+    vertical_ok = np.sqrt(np.maximum(reach**2 - horiz2, 0.0))
+    inside = horiz2 < reach**2
+    # The toes leave the ground at u = 0 and the heel lands at u = 1: the clearance asked for
+    # grows over the first tenth of the swing and shrinks over the last.
+    wanted = CLEARANCE * np.clip(np.minimum(u, 1.0 - u) / 0.1, 0.0, 1.0)
+    ground_y = rep["swing_ground_y"].reshape(n, s)
+    active = np.arange(n)  # steps a pass may still raise (one not raised in a pass is done)
     for _ in range(ADAPT_PASSES):
-        rep["swing_height"] = np.repeat(height, s, axis=0)
-        heel, pitch, yaw, _ = swing_heel(rep, uu, np.repeat(hip_z_wf, s))
-        rot = yaw_pitch_matrix(yaw, pitch)
-        ankle = heel - apply(rot, np.repeat(heel_off_ms, s, axis=0))
-        toe = ankle + apply(rot, np.repeat(toe_off_ms, s, axis=0))
-        ankle, heel, toe = (a.reshape(n, s, 3) for a in (ankle, heel, toe))
-        d = ankle - hip_wf
-        horiz2 = d[..., 0] ** 2 + d[..., 2] ** 2
-        # Lift that brings the ankle to the reach sphere (0 when inside, or when no lift can).
-        vertical_ok = np.sqrt(np.maximum(reach**2 - horiz2, 0.0))
-        reach_lift = np.where(horiz2 < reach**2, np.maximum(-d[..., 1] - vertical_ok, 0.0), 0.0)
-        g_heel = ground(heel[..., 0], heel[..., 2])
-        g_toe = ground(toe[..., 0], toe[..., 2])
-        # The toes leave the ground at u = 0 and the heel lands at u = 1: the clearance asked for
-        # grows over the first tenth of the swing and shrinks over the last.
-        wanted = CLEARANCE * np.clip(np.minimum(u, 1.0 - u) / 0.1, 0.0, 1.0)
-        ground_lift = np.maximum(np.maximum(g_heel - heel[..., 1], g_toe - toe[..., 1]) + wanted, 0.0)
+        m = active.size
+        heel_y = ground_y[active] + curves.thirds_y_at_x(np.repeat(height[active], s, axis=0),
+                                                         np.tile(u, m)).reshape(m, s)  # as swing_heel
+        ankle_y = heel_y - heel_to_ankle[active, :, 1]
+        toe_y = ankle_y + ankle_to_toe[active, :, 1]
+        d_y = ankle_y - hip_wf[active, :, 1]
+        reach_lift = np.where(inside[active], np.maximum(-d_y - vertical_ok[active], 0.0), 0.0)
+        ground_lift = np.maximum(np.maximum(g_heel[active] - heel_y, g_toe[active] - toe_y) + wanted, 0.0)
         lift = np.maximum(reach_lift, ground_lift)
         lift[:, -1:] = 0.0  # the landing stays where it is planned
         lift[:, u < 0.04] = 0.0  # so does the push-off: the curve's pinned start cannot be raised
         worst = np.argmax(lift, axis=1)
-        amount = np.minimum(lift[np.arange(n), worst], MAX_LIFT)
+        amount = np.minimum(lift[np.arange(m), worst], MAX_LIFT)
         if not np.any(amount > 1e-4):
             break
-        height = curves.raise_curve_at(height, u[worst], amount)
+        height[active] = curves.raise_curve_at(height[active], u[worst], amount)
+        active = active[amount > 0.0]
     return height
