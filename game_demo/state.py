@@ -9,6 +9,7 @@ tests drive.
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -267,12 +268,14 @@ def apply_slider(state: DemoState, name: str, value: float) -> float:
         The clamped value applied.
 
     Raises:
-        DemoError: an unknown parameter name.
+        DemoError: an unknown parameter name or a value that is not a finite number.
     """
     ranges = gait_systems.param_ranges()
     if name not in ranges:
         raise DemoError(f"unknown gait parameter {name!r}")
     low, high = ranges[name]
+    if not math.isfinite(float(value)):
+        raise DemoError(f"gait parameter {name!r} must be a finite number, got {value!r}")
     value = float(min(max(float(value), low), high))
     for entity in edited_walkers(state):
         if name == "speed":

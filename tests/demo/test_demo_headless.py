@@ -79,6 +79,13 @@ def test_slider_clamps_to_the_range_and_edits_all_at_once(world):
     assert all(walker_params(e).knee_lift == pytest.approx(high) for e in world.walkers)
 
 
+def test_slider_refuses_a_value_that_is_not_a_number(world):
+    before = walker_params(world.selected)
+    with pytest.raises(actions.DemoError, match="knee_lift.*finite"):
+        actions.apply_slider(world, "knee_lift", float("nan"))
+    assert walker_params(world.selected) == before
+
+
 def test_speed_slider_rederives_the_speed_dependent_fields(world):
     slow = actions.apply_slider(world, "speed", 0.8)
     params = walker_params(world.selected)
