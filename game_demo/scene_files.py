@@ -21,13 +21,7 @@ def demo_scene(state: actions.DemoState) -> Scene:
 
 def save_scene_file(state: actions.DemoState, path: str) -> bool:
     """Save the demo's scene to ``path`` atomically; on failure the error goes to ``message``."""
-    try:
-        save_scene(path, demo_scene(state))
-    except SceneFileError as exc:
-        state.message = str(exc)
-        return False
-    state.message = f"saved {path}"
-    return True
+    return actions.save_reported(state, path, lambda: save_scene(path, demo_scene(state)), SceneFileError)
 
 
 def load_scene_file(state: actions.DemoState, path: str) -> bool:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import esper
@@ -304,15 +304,21 @@ def _give_params(state: DemoState, params: GaitParams, preset_name: str | None =
             state.preset[entity] = preset_name
 
 
-def save_preset_file(state: DemoState, path: str) -> bool:
-    """Save the parameters the sliders show to a preset file; on failure the error goes to ``message``."""
+def save_reported(state: DemoState, path: str, save: Callable[[], None],
+                  errors: type[Exception] | tuple[type[Exception], ...]) -> bool:
+    """Run ``save()`` (which writes ``path``) and say the outcome in ``message``; False on ``errors``."""
     try:
-        save_preset(path, shown_params(state))
-    except PresetFileError as exc:
+        save()
+    except errors as exc:
         state.message = str(exc)
         return False
     state.message = f"saved {path}"
     return True
+
+
+def save_preset_file(state: DemoState, path: str) -> bool:
+    """Save the parameters the sliders show to a preset file; on failure the error goes to ``message``."""
+    return save_reported(state, path, lambda: save_preset(path, shown_params(state)), PresetFileError)
 
 
 def load_preset_file(state: DemoState, path: str) -> bool:
