@@ -49,6 +49,12 @@ REACH_MARGIN = 0.995
 """Share of thigh + shin the planned stance, landing and pushing-off legs may stretch to (the knee
 stays about 11 deg off straight, where it would turn fast for small foot moves)."""
 
+DS_REACH_MARGIN = 0.97
+"""Share of thigh + shin the landing leg (at heel strike) and the pushing-off leg (at toe off) may
+stretch to in the double-support drop (knee about 28 deg off straight): at :data:`REACH_MARGIN` a leg
+met full reach around those instants on rough ground and stairs, and its knee, near straight, turned
+10-37 deg in a frame as the pelvis kept moving (issue 4's joint-jump measure)."""
+
 
 THIGHS = [CANONICAL_INDEX["thigh.L"], CANONICAL_INDEX["thigh.R"]]
 SWING_START = float(PHASE_STARTS[SWING])
@@ -191,7 +197,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                            hip_offsets(angles[:, HALF_SAMPLES:], hip_rel[rows, leg])], 1)
     # The new mid-stance maximum must let the stance leg reach its flat foot.
     reach_l = (thigh + shin) * REACH_MARGIN
-    reach_o = (s["thigh_len"][w, other] + s["shin_len"][w, other]) * REACH_MARGIN
+    reach_o = (s["thigh_len"][w, other] + s["shin_len"][w, other]) * DS_REACH_MARGIN
     ms_hip = ms_new + hip_offsets(pelvis_angles(curves_now, key_time(k_ds + 1)[:, None]),
                                   hip_rel[rows, leg])[:, 0]
     keys[rows, np.mod(k_ds + 1, 8), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
@@ -201,7 +207,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     def drop_for(trial_keys: Array, idx: Array) -> Array:
         return double_support_drop(trial_keys, k_ds[idx], curves_now[idx], hip_rel[idx, leg[idx]],
                                    hip_rel[idx, other[idx]], land_ankle[idx], push_ankle[idx],
-                                   reach_l[idx], reach_o[idx])
+                                   reach_l[idx] * (DS_REACH_MARGIN / REACH_MARGIN), reach_o[idx])
 
     keys[rows, np.mod(k_ds, 8), 0] = choose_double_support(keys, k_ds, stance, offs, eff["weights"], drop_for)
 
