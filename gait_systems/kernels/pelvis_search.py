@@ -14,7 +14,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from gait_systems.kernels.legs import sagittal_leg_angles, solve_leg_ik
+from gait_systems.kernels.frames import cross, unit
+from gait_systems.kernels.ik import _EPS
 from gait_systems.kernels.pelvis import KEY_SPACING, KEY_START, pelvis_position
 
 Array = np.ndarray
@@ -30,7 +31,8 @@ FEASIBLE = (0.25, 0.75)
 
 
 def score_candidates(keys: Array, k_ds: Array, candidates: Array, stance: dict[str, Array],
-                     hip_offset_wf: Array, weights: Array, drops: Array | None = None) -> tuple[Array, Array]:
+                     hip_offset_wf: Array, weights: Array, drops: Array | None = None,
+                     prep: dict[str, Array] | None = None) -> tuple[Array, Array]:
     """Cost and reach of each double-support forward position.
 
     Args:
@@ -43,36 +45,83 @@ def score_candidates(keys: Array, k_ds: Array, candidates: Array, stance: dict[s
         hip_offset_wf: ``(N, 2*HALF_SAMPLES, 3)`` stance hip minus pelvis at each sample.
         weights: ``(N, 3)`` hip, knee, ankle weights.
         drops: ``(N, C)`` lowering of the double-support key each candidate needs (or None).
+        prep: what :func:`_prepare` computes from the other arguments (computed when None);
+            :func:`choose_double_support` shares it between its two rounds.
 
     Returns:
         ``(cost (N, C), reachable (N, C) bool)``.
+
+    The pelvis is linear in the double-support key's forward position and
+    height, so it is evaluated once per sample (key zeroed) plus per-unit
+    responses, not once per candidate; the IK keeps only what the sagittal
+    angles and the reach test use.
     """
+    if prep is None:
+        prep = _prepare(keys, k_ds, stance, hip_offset_wf)
+    y_key = np.broadcast_to(prep["y_key"][:, None], candidates.shape)
+    if drops is not None:
+        y_key = y_key - drops
+    hip = prep["hip0"][:, None] + candidates[:, :, None, None] * prep["dx"][:, None] + \
+        y_key[:, :, None, None] * prep["dy"][:, None]  # (N, C, S, 3)
+    to_target = prep["ankle"][:, None] - hip
+    dist = np.linalg.norm(to_target, axis=-1)
+    axis = to_target / np.maximum(dist, _EPS)[..., None]
+    flat = dist <= _EPS
+    if np.any(flat):
+        axis[flat] = [0.0, -1.0, 0.0]
+    pole = prep["pole"][:, None]
+    dot = pole[..., 0] * axis[..., 0] + pole[..., 2] * axis[..., 2]
+    perp = pole - dot[..., None] * axis
+    perp_len = np.linalg.norm(perp, axis=-1)
+    bend = perp / np.maximum(perp_len, _EPS)[..., None]
+    odd = perp_len <= 1e-6
+    if np.any(odd):
+        ax = axis[odd]
+        helper = np.where(np.abs(ax[..., 1:2]) < 0.9, [0.0, 1.0, 0.0], [1.0, 0.0, 0.0])
+        bend[odd] = unit(cross(ax, cross(helper, ax)))
+    l1, l1sq, l1x2, l2sq = prep["l1"], prep["l1sq"], prep["l1x2"], prep["l2sq"]
+    d = np.clip(dist, prep["reach_min"], prep["reach_max"])
+    cos_a = np.clip((l1sq + d * d - l2sq) / (l1x2 * d), -1.0, 1.0)
+    sin_a = np.sqrt(1.0 - cos_a * cos_a)
+    hx, hy = hip[..., 0], hip[..., 1]
+    knee_x = hx + l1 * (cos_a * axis[..., 0] + sin_a * bend[..., 0])
+    knee_y = hy + l1 * (cos_a * axis[..., 1] + sin_a * bend[..., 1])
+    thigh_incl = np.arctan2(knee_x - hx, -(knee_y - hy))
+    shin_incl = np.arctan2((hx + d * axis[..., 0]) - knee_x, -((hy + d * axis[..., 1]) - knee_y))
+    angles = np.stack([thigh_incl, thigh_incl - shin_incl, prep["pitch"] - shin_incl], axis=-1)
+    dt = KEY_SPACING / HALF_SAMPLES
     n, c = candidates.shape
-    s = 2 * HALF_SAMPLES
+    cost = np.zeros((n, c))
+    for half in (slice(0, HALF_SAMPLES), slice(HALF_SAMPLES, 2 * HALF_SAMPLES)):
+        acc = np.abs(np.diff(angles[:, :, half], n=2, axis=2)) / dt
+        cost += np.einsum("ncsj,nj->nc", acc, weights)
+    miss = dist - prep["reach_max"]
+    return cost, np.all(miss <= 1e-3, axis=-1)
+
+
+def _prepare(keys: Array, k_ds: Array, stance: dict[str, Array], hip_offset_wf: Array) -> dict[str, Array]:
+    """What :func:`score_candidates` needs that does not depend on the candidates."""
+    n = keys.shape[0]
     tau0 = KEY_START + KEY_SPACING * (k_ds - 1.0)
     tau = tau0[:, None] + np.concatenate([
         np.linspace(0.0, KEY_SPACING, HALF_SAMPLES, endpoint=False),
         np.linspace(KEY_SPACING, 2 * KEY_SPACING, HALF_SAMPLES)])[None, :]
-    ring = np.broadcast_to(keys[:, None], (n, c, 8, 3)).copy()
-    slot = np.mod(k_ds, 8)
-    ring[np.arange(n), :, slot, 0] = candidates
-    if drops is not None:
-        ring[np.arange(n), :, slot, 1] -= drops
-    pelvis = pelvis_position(tau[:, None, :], ring[:, :, None])  # (N, C, S, 3)
-    hip = pelvis + hip_offset_wf[:, None]
-    ankle_target = np.broadcast_to(stance["ankle_wf"][:, None], (n, c, s, 3))
-    yaw = np.broadcast_to(stance["foot_yaw"][:, None], (n, c, s))
-    l1 = np.broadcast_to(stance["thigh_len"][:, None], (n, c, s))
-    l2 = np.broadcast_to(stance["shin_len"][:, None], (n, c, s))
-    knee, ankle, _ = solve_leg_ik(hip, ankle_target, yaw, l1, l2)
-    angles = sagittal_leg_angles(hip, knee, ankle, np.broadcast_to(stance["foot_pitch"][:, None], (n, c, s)))
-    dt = KEY_SPACING / HALF_SAMPLES
-    cost = np.zeros((n, c))
-    for half in (slice(0, HALF_SAMPLES), slice(HALF_SAMPLES, s)):
-        acc = np.abs(np.diff(angles[:, :, half], n=2, axis=2)) / dt
-        cost += np.einsum("ncsj,nj->nc", acc, weights)
-    miss = np.linalg.norm(ankle_target - hip, axis=-1) - (l1 + l2)
-    return cost, np.all(miss <= 1e-3, axis=-1)
+    rows, slot = np.arange(n), np.mod(k_ds, 8)
+    ring = np.repeat(keys[:, None], 3, axis=1)  # key zeroed, unit forward, unit height
+    ring[rows, :, slot, :2] = 0.0
+    ring[rows, 1, slot, 0] = 1.0
+    ring[rows, 2, slot, 1] = 1.0
+    p = pelvis_position(tau[:, None, :], ring[:, :, None])  # (N, 3, S, 3)
+    yaw = stance["foot_yaw"]
+    l1, l2 = stance["thigh_len"][:, None], stance["shin_len"][:, None]
+    return {
+        "hip0": p[:, 0] + hip_offset_wf, "dx": p[:, 1] - p[:, 0], "dy": p[:, 2] - p[:, 0],
+        "y_key": keys[rows, slot, 1], "ankle": stance["ankle_wf"],
+        "pole": np.stack([np.cos(yaw), np.zeros_like(yaw), -np.sin(yaw)], axis=-1),
+        "pitch": stance["foot_pitch"][:, None],
+        "l1": l1, "l1sq": l1 * l1, "l1x2": 2.0 * l1, "l2sq": l2 * l2,
+        "reach_max": l1 + l2, "reach_min": np.abs(l1 - l2) + 1e-6,
+    }
 
 
 def choose_double_support(keys: Array, k_ds: Array, stance: dict[str, Array], hip_offset_wf: Array,
@@ -91,15 +140,16 @@ def choose_double_support(keys: Array, k_ds: Array, stance: dict[str, Array], hi
     x_prev = _ring(keys, k_ds - 1)[:, 0]
     x_next = _ring(keys, k_ds + 1)[:, 0]
     span = x_next - x_prev
+    prep = _prepare(keys, k_ds, stance, hip_offset_wf)
     first = x_prev[:, None] + span[:, None] * np.linspace(*FEASIBLE, 5)[None, :]
     drop1 = _drops(keys, k_ds, first, drop)
-    cost1, ok1 = score_candidates(keys, k_ds, first, stance, hip_offset_wf, weights, drop1)
+    cost1, ok1 = score_candidates(keys, k_ds, first, stance, hip_offset_wf, weights, drop1, prep)
     best = _pick(first, cost1, ok1, drop1)
     step = span * (FEASIBLE[1] - FEASIBLE[0]) / 4
     second = best[:, None] + step[:, None] * np.linspace(-0.5, 0.5, 5)[None, :]
     both = np.concatenate([first, second], axis=1)
     drop2 = _drops(keys, k_ds, second, drop)
-    cost2, ok2 = score_candidates(keys, k_ds, second, stance, hip_offset_wf, weights, drop2)
+    cost2, ok2 = score_candidates(keys, k_ds, second, stance, hip_offset_wf, weights, drop2, prep)
     return _pick(both, np.concatenate([cost1, cost2], 1), np.concatenate([ok1, ok2], 1),
                  np.concatenate([drop1, drop2], 1))
 
