@@ -198,10 +198,13 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
     push_ankle, _, _ = heel_off_foot(toe_o, yaw_o, pitch_o, eff["stride_ref"], np.ones(n), toe_off_o)
 
+    # The hip offsets at heel strike and toe off do not depend on the keys: once per walker.
+    offs_at = ds_hip_offsets(k_ds, curves_now, hip_rel[rows, leg], hip_rel[rows, other])
+
     def drop_for(trial_keys: Array, idx: Array) -> Array:
         return double_support_drop(trial_keys, k_ds[idx], curves_now[idx], hip_rel[idx, leg[idx]],
                                    hip_rel[idx, other[idx]], land_ankle[idx], push_ankle[idx],
-                                   reach_l[idx], reach_o[idx])
+                                   reach_l[idx], reach_o[idx], offs_at[idx])
 
     keys[rows, np.mod(k_ds, 8), 0] = choose_double_support(keys, k_ds, stance, offs, eff["weights"], drop_for)
 
@@ -269,7 +272,8 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
 
 def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landing: Array,
                         hip_rel_trailing: Array, land_ankle_wf: Array, push_ankle_wf: Array,
-                        reach_landing: Array, reach_trailing: Array) -> Array:
+                        reach_landing: Array, reach_trailing: Array,
+                        hip_offsets_at: Array | None = None) -> Array:
     """How far ``(N,)`` double-support keys ``k_ds`` must come down so both legs reach.
 
     The landing leg must reach its ankle at heel strike (just before the key)
@@ -284,15 +288,30 @@ def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landi
         hip_rel_landing, hip_rel_trailing: ``(N, 3)`` rest hip offsets from the pelvis.
         land_ankle_wf, push_ankle_wf: ``(N, 3)`` ankle at heel strike / at toe off.
         reach_landing, reach_trailing: ``(N,)`` allowed hip-ankle distances.
+        hip_offsets_at: ``(N, 2, 3)`` :func:`ds_hip_offsets` of these rows, when already known.
     """
-    tau_land = key_time(k_ds) - KEY_START
-    times = np.stack([tau_land, tau_land + SWING_START - 0.5], axis=1)
-    hips_at = pelvis_position(times, keys[:, None]) + np.stack([
-        hip_offsets(pelvis_angles(periodic, times[:, :1]), hip_rel_landing)[:, 0],
-        hip_offsets(pelvis_angles(periodic, times[:, 1:]), hip_rel_trailing)[:, 0]], axis=1)
+    times = _ds_times(k_ds)
+    if hip_offsets_at is None:
+        hip_offsets_at = ds_hip_offsets(k_ds, periodic, hip_rel_landing, hip_rel_trailing)
+    hips_at = pelvis_position(times, keys[:, None]) + hip_offsets_at
     excess = np.maximum(_excess(hips_at[:, 0], land_ankle_wf, reach_landing),
                         _excess(hips_at[:, 1], push_ankle_wf, reach_trailing))
     return np.maximum(excess, 0.0) / _drop_share()
+
+
+def _ds_times(k_ds: Array) -> Array:
+    """``(N, 2)`` heel strike before double-support key ``k_ds`` and toe off after it."""
+    tau_land = key_time(k_ds) - KEY_START
+    return np.stack([tau_land, tau_land + SWING_START - 0.5], axis=1)
+
+
+def ds_hip_offsets(k_ds: Array, periodic: Array, hip_rel_landing: Array, hip_rel_trailing: Array) -> Array:
+    """``(N, 2, 3)`` landing hip at heel strike and trailing hip at toe off, minus the pelvis
+    (:func:`double_support_drop`'s times; independent of the pelvis keys)."""
+    times = _ds_times(k_ds)
+    return np.stack([
+        hip_offsets(pelvis_angles(periodic, times[:, :1]), hip_rel_landing)[:, 0],
+        hip_offsets(pelvis_angles(periodic, times[:, 1:]), hip_rel_trailing)[:, 0]], axis=1)
 
 
 def stance_reach_drop(ms_hip_wf: Array, ankle_wf: Array, reach: Array, step: Array) -> Array:
