@@ -65,19 +65,35 @@ def thirds_y_at_x(points: Array, x: Array) -> Array:
     x = np.asarray(x, dtype=float)
     n = (points.shape[-2] - 1) // 3
     knots = points[..., 0::3, 0]  # (..., n+1)
-    batch = np.broadcast_shapes(points.shape[:-2], x.shape)
-    knots = np.broadcast_to(knots, (*batch, n + 1))
-    xb = np.broadcast_to(x, batch)
-    seg = np.clip(np.sum(xb[..., None] >= knots[..., 1:-1], axis=-1), 0, n - 1)
-    ys = np.broadcast_to(points[..., 1], (*batch, 3 * n + 1))
-    idx = 3 * seg[..., None] + np.arange(4)
-    quad = np.take_along_axis(ys, idx, axis=-1)
-    x0 = np.take_along_axis(knots, seg[..., None], axis=-1)[..., 0]
-    x3 = np.take_along_axis(knots, seg[..., None] + 1, axis=-1)[..., 0]
-    t = np.clip((xb - x0) / np.maximum(x3 - x0, 1e-12), 0.0, 1.0)
+    seg = np.clip(np.sum(x[..., None] >= knots[..., 1:-1], axis=-1), 0, n - 1)
+    # Gathers by fancy indexing on the unbroadcast points (take_along_axis on broadcast copies
+    # was most of this function's time).
+    axes = batch_index(points.shape[:-2], seg.ndim)
+    ys = points[..., 1]
+    i0 = 3 * seg
+    q0, q1, q2, q3 = (ys[(*axes, i0 + j)] for j in range(4))
+    x0 = knots[(*axes, seg)]
+    x3 = knots[(*axes, seg + 1)]
+    t = np.clip((x - x0) / np.maximum(x3 - x0, 1e-12), 0.0, 1.0)
     s = 1.0 - t
-    return (s * s * s * quad[..., 0] + 3.0 * s * s * t * quad[..., 1] + 3.0 * s * t * t * quad[..., 2]
-            + t * t * t * quad[..., 3])
+    return s * s * s * q0 + 3.0 * s * s * t * q1 + 3.0 * s * t * t * q2 + t * t * t * q3
+
+
+def batch_index(lead: tuple[int, ...], ndim: int) -> list[Array]:
+    """Index arrays for the leading axes ``lead`` of an array, right-aligned to ``ndim`` batch
+    axes (size-1 axes broadcast): ``arr[(*batch_index(arr.shape[:-1], idx.ndim), idx)]`` gathers
+    ``arr[..., idx]`` with ``arr``'s leading axes broadcast against ``idx``, nothing materialised."""
+    nb = max(len(lead), ndim)
+    off = nb - len(lead)
+    axes = []
+    for i, size in enumerate(lead):
+        shape = [1] * nb
+        if size == 1:
+            axes.append(np.zeros(shape, dtype=np.intp))
+        else:
+            shape[off + i] = size
+            axes.append(np.arange(size).reshape(shape))
+    return axes
 
 
 SWING_FORWARD_Y = np.array([0.0, 0.15, 0.95, 1.0])

@@ -54,10 +54,9 @@ def _gather(keys: Array, k: Array) -> Array:
     idx = np.mod(k, RING)
     if keys.ndim == 3 and idx.shape == keys.shape[:1]:  # one time per walker: plain indexing
         return keys[np.arange(keys.shape[0]), idx]
-    batch = np.broadcast_shapes(keys.shape[:-2], idx.shape)
-    keys = np.broadcast_to(keys, (*batch, RING, 3))
-    idx = np.broadcast_to(idx, batch)
-    return np.take_along_axis(keys, idx[..., None, None], axis=-2)[..., 0, :]
+    # Fancy indexing on the unbroadcast ring: several times faster than take_along_axis on it broadcast.
+    axes = curves.batch_index(keys.shape[:-2], idx.ndim)
+    return keys[(*axes, idx)]
 
 
 def pelvis_position(tau: Array, keys: Array) -> Array:

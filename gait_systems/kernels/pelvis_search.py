@@ -92,9 +92,9 @@ def score_candidates(keys: Array, k_ds: Array, candidates: Array, stance: dict[s
     dt = KEY_SPACING / HALF_SAMPLES
     n, c = candidates.shape
     cost = np.zeros((n, c))
-    for half in (slice(0, HALF_SAMPLES), slice(HALF_SAMPLES, 2 * HALF_SAMPLES)):
-        acc = np.abs(np.diff(angles[:, :, half], n=2, axis=2)) / dt
-        cost += np.einsum("ncsj,nj->nc", acc, weights)
+    acc = np.abs(np.diff(angles, n=2, axis=2)) / dt  # the two entries across the halves unused
+    for half in (slice(0, HALF_SAMPLES - 2), slice(HALF_SAMPLES, 2 * HALF_SAMPLES - 2)):
+        cost += np.einsum("ncsj,nj->nc", acc[:, :, half], weights)
     miss = dist - prep["reach_max"]
     return cost, np.all(miss <= 1e-3, axis=-1)
 

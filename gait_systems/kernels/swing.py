@@ -141,8 +141,7 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
     active = np.arange(n)  # steps a pass may still raise (one not raised in a pass is done)
     for _ in range(ADAPT_PASSES):
         m = active.size
-        heel_y = ground_y[active] + curves.thirds_y_at_x(np.repeat(height[active], s, axis=0),
-                                                         np.tile(u, m)).reshape(m, s)  # as swing_heel
+        heel_y = ground_y[active] + curves.thirds_y_at_x(height[active][:, None], u)  # as swing_heel
         ankle_y = heel_y - heel_to_ankle[active, :, 1]
         toe_y = ankle_y + ankle_to_toe[active, :, 1]
         d_y = ankle_y - hip_wf[active, :, 1]
