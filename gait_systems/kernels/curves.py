@@ -65,7 +65,10 @@ def thirds_y_at_x(points: Array, x: Array) -> Array:
     x = np.asarray(x, dtype=float)
     n = (points.shape[-2] - 1) // 3
     knots = points[..., 0::3, 0]  # (..., n+1)
-    seg = np.clip(np.sum(x[..., None] >= knots[..., 1:-1], axis=-1), 0, n - 1)
+    seg = np.zeros(np.broadcast_shapes(x.shape, knots.shape[:-1]), dtype=np.intp)
+    for j in range(1, n):  # interior knots at or below x (a few compares, not a 4-D reduction)
+        seg += x >= knots[..., j]
+    seg = np.minimum(seg, n - 1)
     # Gathers by fancy indexing on the unbroadcast points (take_along_axis on broadcast copies
     # was most of this function's time).
     axes = batch_index(points.shape[:-2], seg.ndim)
