@@ -143,7 +143,7 @@ TOE_SCUFF = "the toe brushes a stair nosing early in swing (-15 mm)"
 SWING_TOE_SCUFF = {"stairs": TOE_SCUFF,
                    **{f"H0.1-s{s}": "the toe dips 1.5-2.5 mm into a bump after toe off" for s in (1, 2, 3)}}
 ROUGH_JUMPS = {"stairs": "knee and ankle up to 22 deg in a frame at toe off",
-               **{f"H0.3-s{s}": "ankle 11-14 deg in a frame at toe off (brisk, confident)" for s in (1, 2, 3)},
+               **{f"H0.3-s{s}": "ankle 11-14 deg a frame at toe off (brisk, confident)" for s in (1, 2, 3)},
                **{f"H0.1-s{s}": "knee and ankle 10-15 deg in a frame at toe off" for s in (1, 2, 3)}}
 
 
