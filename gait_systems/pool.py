@@ -50,7 +50,7 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
     "rest_rel_ms": ((N_CANON, 3), F8), "trunk_lengths": ((3,), F8),
     "knee_axis_ms": ((2, 3), F8), "rest_bone_dirs_ms": ((2, 4, 3), F8),
     "arm_hang_ms": ((2, 2, 3), F8), "arm_hinge_ms": ((2, 3), F8), "arm_flexion": ((2,), F8),
-    "elbow_axis_ms": ((2, 3), F8),
+    "elbow_axis_ms": ((2, 3), F8), "ho_stride_scale": ((), F8), "extra_width": ((), F8),
     # parameters (raw GaitParams fields) and smoothed scalars
     "params": ((len(PARAM_NAMES),), F8), "lean": ((), F8), "spread": ((), F8), "elbow_min": ((), F8),
     # clock

@@ -322,7 +322,8 @@ class LegsProcessor(GaitStage):
         s = {k: p.view(k) for k in p.a}
         crossed = self.gait.crossed
         phase, t = s["phase"], s["t"]
-        stride = 2.0 * s["params"][:, self.gait.param_col["step_length"]]  # reference-leg stride
+        # the reference-leg stride the heel-off curve is read at, scaled for the rig's foot lever
+        stride = 2.0 * s["params"][:, self.gait.param_col["step_length"]] * s["ho_stride_scale"]
         legs.enter_phases(s, phase, crossed, stride)
         roll = crossed & (phase == clock.HEEL_OFF)
         s["ho_stride"][roll] *= s["steer_ho_scale"][roll]  # steered steps' own stride (1 when unsteered)

@@ -43,6 +43,17 @@ REACH_SHARE = (0.530 - 0.039) / 0.530
 joint at 0.530, ankle at 0.039 of body height). A rig's gait scale is its thigh + shin over this, so
 short-shinned, big-footed characters step for the legs they have, not for their hip height."""
 
+FOOT_LEVER_SHARE = 0.152
+"""Ball of the foot ahead of the ankle over thigh + shin in the shipped adult (0.130 m on 0.859 m), the
+foot the heel-off curve (an angle) is written for. Longer levers lift the heel and the ankle further
+for the same angle: :attr:`GaitRig.heel_off_gain` turns their heel-off down to the adult's heel rise."""
+
+HIP_WIDTH_SHARE = 0.195
+"""Hip-joint spacing over thigh + shin in the shipped adult (0.167 m on 0.859 m), the body the step
+width is written for. Rigs with wider hips (KayKit 0.91, RobotExpressive 0.83) step wider by the
+excess (:attr:`GaitRig.extra_step_width`): the feet under the hips, as the adult's are, not tucked
+toward the middle line by legs leaning 20 degrees inwards, which lowered the pelvis and folded the knees."""
+
 OPTIONAL_JOINTS = ("neck", "shoulder", "hand", "toe")
 """Canonical joints a rig may lack; the gait places virtual ones (see :func:`build_gait_rig`)."""
 
@@ -81,6 +92,14 @@ class GaitRig:
         trunk_lengths: ``(3,)`` hips->spine, spine->chest, chest->neck lengths.
         retarget_source: ``(J,)`` canonical index each model joint copies, or -1
             for joints that follow their parent.
+        heel_off_gain: share of the heel-off angle this rig's feet rise by, at most 1:
+            :data:`FOOT_LEVER_SHARE` over the rig's mean ball distance over thigh + shin.
+        extra_step_width: metres added to the scaled step width: the hip-joint spacing beyond
+            :data:`HIP_WIDTH_SHARE` of thigh + shin (0 for human proportions).
+        hip_height: rest hip-joint height above the sole, the pendulum the gait's durations
+            scale with (Froude's leg length: hip to ground). ``leg_length`` scales lengths and is
+            less where the legs are short for the hip height (KayKit: 0.41 m of lengths, 0.52 m
+            of pendulum; timed by its lengths it stepped 13 % quicker, knees over 10 deg a frame).
     """
 
     model: Model
@@ -107,6 +126,9 @@ class GaitRig:
     rest_bone_dirs_ms: Array
     trunk_lengths: Array
     retarget_source: Array
+    heel_off_gain: float
+    extra_step_width: float
+    hip_height: float
 
 
 def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> GaitRig:
@@ -142,10 +164,13 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
     facing = _facing_rotation(model, index, pos)
     pos = pos @ facing.T
     rot = facing @ rot
+    turn = _head_turn(model, index, rest_g)
+    if turn != 0.0:  # about the vertical through the head joint: the head and all it carries look ahead
+        rot[CJ["head"]] = _yaw_matrix(turn) @ rot[CJ["head"]]
     verts = _rest_vertices(model, rest_g)
     sole_y = _sole_height(model, verts, index)
-    balls = [_ball_x(model, verts, index[CJ[f"foot.{s}"]], pos[CJ[f"foot.{s}"], 1], sole_y, facing)
-             for s in "LR"]
+    balls = [_ball_x(model, verts, index[CJ[f"foot.{s}"]], index[CJ[f"toe.{s}"]], pos[CJ[f"foot.{s}"], 1],
+                     pos[CJ[f"toe.{s}"], 0], sole_y, facing) for s in "LR"]
     _place_virtual_joints(index, pos, rot, balls)
 
     def seg(a: str, b: str) -> Array:
@@ -181,6 +206,8 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
     source = np.full(skel.joint_count, -1)
     real = index >= 0
     source[index[real]] = np.arange(len(CANONICAL_JOINTS))[real]
+    legs_len = float(np.mean(thigh + shin))
+    hip_width = float(np.linalg.norm(np.subtract(*pos[LEG_JOINTS[:, 0]])))
     rig = GaitRig(
         model=model, joint_index=index, rest_pos_ms=pos, rest_rot_ms=rot, sole_y=float(sole_y),
         leg_length=float(min(np.mean(hip_y) - sole_y, np.mean(thigh + shin) / REACH_SHARE)),
@@ -190,6 +217,9 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
         heel_fs=heel_fs, toe_fs=toe_fs, heel_off_ms=heel_ms - ankle, toe_off_ms=toe_ms - ankle,
         facing_ms=facing, arm_hang_dirs_ms=hang_dirs, arm_hang_hinge_ms=hang_hinge, arm_hang_flexion=flexion,
         rest_bone_dirs_ms=normalize(bones), trunk_lengths=trunk, retarget_source=source,
+        heel_off_gain=float(min(1.0, FOOT_LEVER_SHARE * legs_len / np.mean(toe_ms[:, 0] - ankle[:, 0]))),
+        extra_step_width=max(0.0, hip_width - HIP_WIDTH_SHARE * legs_len),
+        hip_height=float(np.mean(hip_y) - sole_y),
     )
     return rig
 
@@ -211,6 +241,51 @@ def _facing_rotation(model: Model, index: Array, pos: Array) -> Array:
     if angle is None:
         raise ValueError(f"gait rig for {model.path}: metadata forward_axis {axis!r} is not one of "
                          "+X, -X, +Z, -Z")
+    return _yaw_matrix(angle)
+
+
+HEAD_TURN_LIMIT = np.pi / 2
+"""A head held more than this (radians) about the vertical away from how the model's own clips hold it."""
+
+
+def _head_turn(model: Model, index: Array, rest_g: Array) -> float:
+    """Turn about the vertical (radians) that brings the head's rest orientation to its clips' one.
+
+    The stored pose of a glTF file is just the pose it was saved in. For each of
+    the file's clips at its first key, the head's turn about the vertical
+    relative to the chest is compared with the rest pose's; when the median
+    differs by more than :data:`HEAD_TURN_LIMIT`, the rest pose holds the head
+    turned away from how the model's animations hold it (RobotExpressive's is
+    turned 174 degrees: its face plate behind its head while its toes and all 14
+    clips look +Z), and that median is the correction. 0 otherwise, and for
+    models without clips or glTF files.
+    """
+    if not model.metadata.get("animations") or not str(model.path).lower().endswith((".glb", ".gltf")):
+        return 0.0
+    from engine.assets.gltf_animation import read_gltf_clips, sample_clip
+
+    head, chest = index[CJ["head"]], index[CJ["chest"]]
+    rest = _relative_yaw(rest_g[head, :3, :3], rest_g[chest, :3, :3])
+    turns = []
+    for clip in read_gltf_clips(model.path).values():
+        posed = model.skeleton.forward_kinematics(sample_clip(clip, model.skeleton, 0.0))
+        turns.append(_relative_yaw(posed[head, :3, :3], posed[chest, :3, :3]) - rest)
+    turn = float(np.median(np.angle(np.exp(1j * np.array(turns))))) if turns else 0.0
+    return turn if abs(turn) > HEAD_TURN_LIMIT else 0.0
+
+
+def _relative_yaw(a: Array, b: Array) -> float:
+    """Turn about +Y (radians) of linear part ``a`` relative to ``b`` (scale removed): how far the
+    relative rotation swings a horizontal line, the larger of two perpendicular ones."""
+    rel = (a / np.linalg.norm(a, axis=0)) @ (b / np.linalg.norm(b, axis=0)).T
+    angles = [np.arctan2(-f[2], f[0]) - np.arctan2(-v[2], v[0])
+              for v in (np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0])) for f in [rel @ v]]
+    wrapped = np.angle(np.exp(1j * np.array(angles)))
+    return float(wrapped[np.argmax(np.abs(wrapped))])
+
+
+def _yaw_matrix(angle: float) -> Array:
+    """``(3, 3)`` turn by ``angle`` radians about +Y."""
     c, s = np.cos(angle), np.sin(angle)
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
@@ -261,28 +336,39 @@ def _rest_vertices(model: Model, rest_g: Array) -> list[Array]:
     return [skin_vertices(m.positions, m.joints, m.weights, palette) for m in model.meshes]
 
 
-def _ball_x(model: Model, verts: list[Array], foot: int, ankle_y: float, sole_y: float,
-            facing: Array) -> float | None:
-    """Forward (gait frame, facing +X) position of the ball of the foot from the sole's footprint.
+def _ball_x(model: Model, verts: list[Array], foot: int, toe: int, ankle_y: float, toe_x: float,
+            sole_y: float, facing: Array) -> float | None:
+    """Forward (gait frame, facing +X) position of the ball of the foot, where the sole bends.
 
     The footprint is the vertices mostly skinned to ``foot`` or joints below it
-    that lie in the lowest third between sole and ankle; the ball is
-    :data:`BALL_SHARE` of the way from its back to its front. Rig toe joints
-    are not trusted for this: CesiumMan's sits 3 cm ahead of the ankle and the
-    COLLADA-CTS boy's at the tip. None without such a mesh.
+    that lie in the lowest third between sole and ankle. A rig toe joint
+    ``toe`` (at forward position ``toe_x``) is the ball when the mesh bends
+    there: it lies in the footprint's front half and carries the footprint's
+    front (KayKit's toes bend at 0.57 of its boot; pinned further on, the bent
+    toes hovered and the heel rose on a lever half again as long). Otherwise the
+    ball is :data:`BALL_SHARE` of the way from the footprint's back to its
+    front: CesiumMan's toe joint sits 3 cm ahead of the ankle and the
+    COLLADA-CTS boy's at the tip, skinning nothing. None without such a mesh.
     """
     below = [foot]
     for j in range(foot + 1, model.skeleton.joint_count):  # parents come before their children
         if model.skeleton.parents[j] in below:
             below.append(j)
-    xs = []
+    xs, on_toe = [], []
     for mesh, rest in zip(model.meshes, verts, strict=True):
         share = np.sum(np.where(np.isin(mesh.joints, below), mesh.weights, 0.0), axis=1)
+        toe_share = np.sum(np.where(mesh.joints == toe, mesh.weights, 0.0), axis=1)
         pts = rest[share > 0.5] @ facing.T
-        xs.append(pts[pts[:, 1] <= sole_y + (ankle_y - sole_y) / 3.0, 0])
+        low = pts[:, 1] <= sole_y + (ankle_y - sole_y) / 3.0
+        xs.append(pts[low, 0])
+        on_toe.append(toe >= 0 and (toe_share[share > 0.5][low] > 0.5))
     xs = np.concatenate(xs) if xs else np.zeros(0)
     if xs.size < 4 or np.ptp(xs) < 0.02:
         return None
+    front = xs >= xs.min() + 0.9 * np.ptp(xs)
+    toe_carries_front = toe >= 0 and np.mean(np.concatenate(on_toe)[front]) > 0.5
+    if toe_carries_front and xs.min() + 0.5 * np.ptp(xs) <= toe_x < xs.max():
+        return float(toe_x)
     return float(xs.min() + BALL_SHARE * np.ptp(xs))
 
 

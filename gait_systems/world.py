@@ -20,6 +20,7 @@ from engine.terrain.base import Terrain
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import GaitParamsComponent, Walker, WalkerModel
 from gait_systems.kernels import clock, pelvis, pose
+from gait_systems.kernels.curves import HEEL_OFF_EXPONENT
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
 from gait_systems.kernels.legs import heel_off_foot
 from gait_systems.kernels.planning import (
@@ -28,6 +29,8 @@ from gait_systems.kernels.planning import (
     SIDE,
     double_support_drop,
     flat_foot,
+    hip_offsets,
+    pelvis_angles,
     stance_reach_drop,
 )
 from gait_systems.kernels.swing import LANDING_PITCH
@@ -143,8 +146,8 @@ class GaitWorld:
         scale = a["len_scale"][rows]
         return {
             "step": prm[:, P["step_length"]] * scale,
-            "stride_ref": 2.0 * prm[:, P["step_length"]],
-            "width": prm[:, P["step_width"]] * scale,
+            "stride_ref": 2.0 * prm[:, P["step_length"]] * a["ho_stride_scale"][rows],
+            "width": prm[:, P["step_width"]] * scale + a["extra_width"][rows],
             "fpa": np.radians(prm[:, P["foot_progression_angle"]]),
             "offset": prm[:, P["pelvis_midstance_offset"]] * scale,
             "lateral": prm[:, P["pelvis_lateral"]] * scale,
@@ -205,10 +208,13 @@ class GaitWorld:
         a["origin_ws"][slot] = (position[0], 0.0, position[1])
         scale = rig.leg_length / REFERENCE_LEG_LENGTH
         a["len_scale"][slot] = scale
-        a["time_scale"][slot] = math.sqrt(scale)
-        a["cycle_s"][slot] = params.cycle_duration * math.sqrt(scale)
+        a["time_scale"][slot] = math.sqrt(rig.hip_height / REFERENCE_LEG_LENGTH)  # Froude: hip height
+        a["cycle_s"][slot] = params.cycle_duration * a["time_scale"][slot]
         hips = rig.rest_pos_ms[CJ["hips"]]
         a["hips_height"][slot] = rig.standing_hips_height
+        # the heel-off angle goes with stride ** HEEL_OFF_EXPONENT: read it at the stride giving the gain
+        a["ho_stride_scale"][slot] = rig.heel_off_gain ** (1.0 / HEEL_OFF_EXPONENT)
+        a["extra_width"][slot] = rig.extra_step_width
         for name, value in (("thigh_len", rig.thigh_len), ("shin_len", rig.shin_len),
                             ("upper_arm_len", rig.upper_arm_len), ("forearm_len", rig.forearm_len),
                             ("heel_off_ms", rig.heel_off_ms), ("toe_off_ms", rig.toe_off_ms),
@@ -288,8 +294,10 @@ class GaitWorld:
                                          a["toe_off_ms"][slot, 1:])
         reach = (a["thigh_len"][slot] + a["shin_len"][slot]) * REACH_MARGIN
         hip_rel = a["rest_rel_ms"][slot, [CJ["thigh.L"], CJ["thigh.R"]]]
-        a["keys"][slot, 1, 1] -= stance_reach_drop(a["keys"][slot, 1:2] + hip_rel[:1], ankle[:1], reach[:1],
-                                                   eff["step"])[0]
+        # the left hip at its mid-stance key with the pelvis turned and listed there, as planning has it
+        ms_angles = pelvis_angles(a["curves"][slot:slot + 1], pelvis.key_time(np.ones((1, 1))))
+        ms_hip = a["keys"][slot, 1:2] + hip_offsets(ms_angles, hip_rel[:1])[:, 0]
+        a["keys"][slot, 1, 1] -= stance_reach_drop(ms_hip, ankle[:1], reach[:1], eff["step"])[0]
         a["keys"][slot, 0, 1] -= double_support_drop(
             a["keys"][slot:slot + 1], np.zeros(1, dtype=np.int64), a["curves"][slot:slot + 1], hip_rel[:1],
             hip_rel[1:], land_ankle[None], push_ankle, reach[:1], reach[1:])[0]

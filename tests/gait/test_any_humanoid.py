@@ -20,8 +20,10 @@ import gait_systems as gs
 from engine.assets import Model, load_model
 from engine.maths.transforms import translation
 from engine.skeleton import Skeleton
+from engine.skinning import skin_vertices, skinning_palette
 from engine.terrain import flat_profile, midpoint_displacement_profile
 from gait_systems import metrics
+from gait_systems.canonical import CANONICAL_INDEX
 from gait_systems.recording import Recording, record_walk
 from gait_systems.rig import build_gait_rig
 
@@ -47,21 +49,6 @@ SLIP_MAX = 0.003
 PENETRATION_MAX = 0.005
 JUMP_MAX_DEG = 10.0
 
-KNOWN_SLIP = {"KayKit": 0.03, "Godot robot": 0.05, "CTS boy": 0.04}
-"""Known shortfall on random ground (metres; measured 18, 42 and 30 mm on H0.3-s1 since the pelvis
-rides at 0.994 of standing height, 1815ab6, and 5, 14, 9 mm before): from the start of heel-off
-these legs are at full reach (hip to ankle = thigh + shin) and the pinned toes are dragged while
-the hips move on (the double-support search and stance_reach_drop look at the flat foot, not at
-the heel-off foot as the hips pass over it). Their feet are long levers for
-their legs: ankle height and ball distance over thigh + shin are 0.39 and 0.47 for KayKit, 0.09
-and 0.39 for the Godot robot, 0.19 and 0.38 for the CTS boy, 0.08 and 0.16 for the shipped adult;
-the heel-off rotation is an angle from the reference stride, the same for every foot, so it lifts
-their ankles two to three times as far for their legs. The heel-off angle should follow the lever."""
-KNOWN_JUMP_DEG = {"KayKit": 20.0, "Godot robot": 12.0, "RobotExpressive": 12.0}
-"""Known shortfall on flat ground (measured 15.3, 10.9 and 11.3 degrees): the same over-reach
-straightens KayKit's knee through heel-off and it bends again at toe off; the Godot robot's thigh
-is 0.19 m on a 0.43 m shin, so lifting the swing foot folds its knee past 100 degrees and late swing
-unfolds it fast; RobotExpressive's largest step is its first swing after spawning (frame 15)."""
 ROUGH_JUMP_DEG = 26.0
 """On random ground even the shipped adult steps past 10 degrees (late-swing knee extension onto a
 bump, up to 17 degrees); the other rigs stay within this bound (issue 4's closing note)."""
@@ -77,6 +64,7 @@ class Walk:
     rec: Recording
     start_x: np.ndarray
     poses_finite: bool
+    last_pose: dict[str, np.ndarray]
 
 
 @pytest.fixture(scope="module")
@@ -96,9 +84,12 @@ def walks(models) -> dict[str, Walk]:
                         for i, model in enumerate(models.values())]
             start = np.array([gs.probe(e).root_ws[0] for e in entities])
             rec = record_walk(int(SECONDS * 60))
-            finite = all(np.all(np.isfinite(b.joint_ws)) for b in gs.walker_poses())
+            batches = gs.walker_poses()
+            finite = all(np.all(np.isfinite(b.joint_ws)) for b in batches)
             assert [int(e) for e in rec.entities] == entities
-            out[tname] = Walk(list(models), models, terrain, rec, start, finite)
+            last = {name: np.asarray(b.joint_ws[list(b.entities).index(e)], dtype=float)
+                    for name, e in zip(models, entities, strict=True) for b in batches if e in b.entities}
+            out[tname] = Walk(list(models), models, terrain, rec, start, finite, last)
         finally:
             esper.switch_world("default")
             esper.delete_world(world)
@@ -155,8 +146,7 @@ def test_planted_feet_hold_and_stay_on_the_ground(walks, terrain, name) -> None:
     rec = _one(walk.rec, walk.names.index(name))
     slip = metrics.planted_slip(rec)
     assert slip.size >= 2 * int(SECONDS / rec.cycle_s[0]) - 4
-    limit = KNOWN_SLIP.get(name, SLIP_MAX) if terrain != "flat" else SLIP_MAX
-    assert slip.max() < limit, f"{name} on {terrain}: planted slip {slip.max() * 1000:.1f} mm"
+    assert slip.max() < SLIP_MAX, f"{name} on {terrain}: planted slip {slip.max() * 1000:.1f} mm"
     height, swing = metrics.clearance(rec, walk.terrain)
     deepest = height[~swing].min()
     assert deepest > -PENETRATION_MAX, f"{name} on {terrain}: stance foot {deepest * 1000:.1f} mm deep"
@@ -167,8 +157,58 @@ def test_planted_feet_hold_and_stay_on_the_ground(walks, terrain, name) -> None:
 def test_no_joint_angle_jumps(walks, terrain, name) -> None:
     walk = walks[terrain]
     worst = float(np.degrees(metrics.joint_angle_steps(_one(walk.rec, walk.names.index(name))).max()))
-    limit = KNOWN_JUMP_DEG.get(name, JUMP_MAX_DEG) if terrain == "flat" else ROUGH_JUMP_DEG
+    limit = JUMP_MAX_DEG if terrain == "flat" else ROUGH_JUMP_DEG
     assert worst < limit, f"{name} on {terrain}: a joint turns {worst:.1f} degrees in one frame"
+
+
+FACE_PARTS = {
+    "CTS boy": "glass",  # its sunglasses (material)
+    "KayKit": "Head_Screen",  # the screen with the face on its helmet
+    "Godot robot": "player_glow",  # its glowing eyes (material; the head's part of it)
+    "RobotExpressive": "Head_4",  # the face plate (three.js drives its expression morph targets)
+}
+"""Each model's face part, a mesh name part or a material name; the others have no face to tell
+(RiggedFigure's head is a box, CesiumMan's a round helmet)."""
+
+
+def _part_vertices(model: Model, joint_ws: np.ndarray, keep) -> np.ndarray:
+    """World vertices of the posed model's primitives for which ``keep(mesh, material_name)``."""
+    palette = skinning_palette(joint_ws, model.skeleton.inverse_bind)
+    out = [skin_vertices(m.positions, m.joints, m.weights, palette) for m in model.meshes
+           if keep(m, model.materials[m.material].name if isinstance(m.material, int) else str(m.material))]
+    return np.concatenate(out)
+
+
+@pytest.mark.parametrize("name", list(HUMANOIDS))
+def test_walks_where_its_toes_point_and_its_face_looks(walks, models, name) -> None:
+    """Facing from the posed mesh after the flat walk: each foot's mesh lies ahead of its ankle along
+    the way walked, and the face part ahead of the head joint (RobotExpressive's stored pose holds
+    its head turned backwards: the gait turns it to its clips' forward-looking hold)."""
+    walk = walks["flat"]
+    model, pose = models[name], walk.last_pose[name]
+    w = walk.names.index(name)
+    way = walk.rec.joints_ws[-1, w, 0] - walk.rec.joints_ws[0, w, 0]
+    way = np.array([way[0], 0.0, way[2]]) / np.hypot(way[0], way[2])
+    rig = build_gait_rig(model)
+    pts = _part_vertices(model, pose, lambda m, _: True)
+    for side in "LR":
+        foot = rig.joint_index[CANONICAL_INDEX[f"foot.{side}"]]
+        below = [foot]
+        for j in range(foot + 1, model.skeleton.joint_count):  # parents come before their children
+            if model.skeleton.parents[j] in below:
+                below.append(j)
+        share = np.concatenate([np.sum(np.where(np.isin(m.joints, below), m.weights, 0.0), axis=1)
+                                for m in model.meshes])
+        ahead = (pts[share > 0.5] - pose[foot, :3, 3]) @ way
+        assert np.mean(ahead) > 0.0 and ahead.max() > -ahead.min(), f"{name}: {side} toes point backwards"
+    if name in FACE_PARTS:
+        key = FACE_PARTS[name]
+        face = _part_vertices(model, pose, lambda m, mat: key in m.name or key == mat)
+        head = pose[rig.joint_index[CANONICAL_INDEX["head"]], :3, 3]
+        neck = rig.rest_pos_ms[CANONICAL_INDEX["neck"], 1] - rig.rest_pos_ms[CANONICAL_INDEX["head"], 1]
+        off = face[face[:, 1] > head[1] + neck].mean(axis=0) - head  # the part above the neck
+        off[1] = 0.0
+        assert off @ way > 0.5 * np.linalg.norm(off), f"{name}: face looks along {off.round(3)}, walks {way}"
 
 
 def test_feet_are_measured_in_the_rest_pose_whatever_the_bind_pose(models) -> None:

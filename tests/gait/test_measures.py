@@ -139,12 +139,12 @@ def _lanes(shortfalls: dict[str, str]) -> list:
     return [pytest.param(lane, marks=mark(lane)) if lane in shortfalls else lane for lane in LANES]
 
 
-TOE_SCUFF = "the toe brushes a stair nosing early in swing (-15 mm)"
+TOE_SCUFF = "the toe brushes a stair nosing early in swing (-13 mm)"
 SWING_TOE_SCUFF = {"stairs": TOE_SCUFF,
                    **{f"H0.1-s{s}": "the toe dips 1.5-2.5 mm into a bump after toe off" for s in (1, 2, 3)}}
 ROUGH_JUMPS = {"stairs": "knee and ankle up to 22 deg in a frame at toe off",
                **{f"H0.3-s{s}": "ankle 11-14 deg a frame at toe off (brisk, confident)" for s in (1, 2, 3)},
-               **{f"H0.1-s{s}": "knee and ankle 10-15 deg in a frame at toe off" for s in (1, 2, 3)}}
+               **{f"H0.1-s{s}": "knee and ankle 10-16 deg in a frame at toe off" for s in (1, 2, 3)}}
 
 
 @pytest.mark.parametrize("lane", _lanes({"stairs": TOE_SCUFF}))
