@@ -1,11 +1,13 @@
-"""Bake a walker's motion into a glTF 2.0 animation that other tools can play.
+"""Bake a walker's motion into a glTF 2.0 animation or a BVH file that other tools can play.
 
 :func:`export_motion` runs the esper world forward at a fixed step, records the
 walker's joint world matrices each frame (the same matrices the renderer
-skins with, :func:`gait_systems.walker_poses`), turns them into local joint
-transforms and writes the model with that clip through
-:func:`engine.assets.gltf_writer.write_gltf`. Root joints carry the walker's
-world placement, so the clip walks through the scene as the game showed it.
+skins with, :func:`gait_systems.walker_poses`), and writes them: ``.glb`` /
+``.gltf`` as the model with the clip of local joint transforms
+(:func:`engine.assets.gltf_writer.write_gltf`), ``.bvh`` as the model's skeleton
+with Euler rotations per frame (:func:`engine.assets.bvh_writer.write_bvh`).
+Root joints carry the walker's world placement, so the clip walks through the
+scene as the game showed it.
 """
 
 from __future__ import annotations
@@ -17,12 +19,16 @@ from dataclasses import dataclass
 import esper
 import numpy as np
 
+from engine.assets.bvh_writer import write_bvh
 from engine.assets.gltf_writer import write_gltf
 from engine.skeleton import Skeleton
 from gait_systems.components import WalkerModel
 from gait_systems.world import gait_world, walker_poses
 
 Array = np.ndarray
+
+FORMATS = (".glb", ".gltf", ".bvh")
+"""File extensions :func:`export_motion` writes."""
 
 MAX_FRAMES = 100_000
 """Most frames one export may bake (about 55 minutes at 30 fps)."""
@@ -53,7 +59,8 @@ def export_motion(entity: int, path: str | os.PathLike[str], seconds: float,
 
     Args:
         entity: a walker of esper's current world.
-        path: ``.glb`` or ``.gltf`` (with a ``.bin`` beside it).
+        path: ``.glb``, ``.gltf`` (with a ``.bin`` beside it) or ``.bvh`` (skeleton and motion
+            only; ZXY Euler degrees, model units).
         seconds: clip length, > 0.
         fps: keys per second, > 0.
 
@@ -62,7 +69,7 @@ def export_motion(entity: int, path: str | os.PathLike[str], seconds: float,
 
     Raises:
         ValueError: not a walker, seconds/fps not positive and finite, too many
-            frames, or a bad file extension.
+            frames, or a file extension not in :data:`FORMATS` (named in the message).
     """
     seconds, fps = float(seconds), float(fps)
     if not (math.isfinite(seconds) and seconds > 0):
@@ -72,8 +79,10 @@ def export_motion(entity: int, path: str | os.PathLike[str], seconds: float,
     steps = max(1, round(seconds * fps))
     if steps + 1 > MAX_FRAMES:
         raise ValueError(f"export_motion: {steps + 1} frames exceed the limit of {MAX_FRAMES}")
-    if os.path.splitext(os.fspath(path))[1].lower() not in (".glb", ".gltf"):
-        raise ValueError(f"export_motion: {path}: extension must be .glb or .gltf")
+    ext = os.path.splitext(os.fspath(path))[1].lower()
+    if ext not in FORMATS:
+        raise ValueError(f"export_motion: {path}: unknown extension {ext or '(none)'!r}; "
+                         f"use one of {', '.join(FORMATS)}")
     gait_world().slot_of(entity)
     model = esper.component_for_entity(entity, WalkerModel).model
     frames = [_joint_ws(entity)]
@@ -82,8 +91,11 @@ def export_motion(entity: int, path: str | os.PathLike[str], seconds: float,
         frames.append(_joint_ws(entity))
     joint_ws = np.stack(frames)
     times = np.arange(steps + 1) / fps
-    write_gltf(model, path, times=times, local_ls=local_from_global(model.skeleton, joint_ws),
-               animation_name="walk", generator="pyglet-gait gait_systems.export_motion")
+    if ext == ".bvh":
+        write_bvh(model.skeleton, path, joint_ws, 1.0 / fps)
+    else:
+        write_gltf(model, path, times=times, local_ls=local_from_global(model.skeleton, joint_ws),
+                   animation_name="walk", generator="pyglet-gait gait_systems.export_motion")
     return ExportedMotion(os.fspath(path), times, joint_ws)
 
 

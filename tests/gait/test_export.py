@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 
 import esper
@@ -12,10 +13,12 @@ import pytest
 import gait_systems as gs
 from assets import character_path
 from engine.assets import load_model
+from engine.assets.bvh_writer import bvh_joint_names
 from engine.assets.gltf_animation import read_gltf_clips, sample_clip
 from engine.terrain import flat_profile
 from gait_systems.components import WalkerModel
 from gait_systems.export import local_from_global
+from tests.gait.bvh_reader import read_bvh
 
 POSE_TOLERANCE_M = 1e-3
 
@@ -87,6 +90,47 @@ def test_not_a_walker_or_bad_extension(tmp_path, walker):
     other = esper.create_entity()
     with pytest.raises(ValueError, match="not a walker"):
         gs.export_motion(other, tmp_path / "x.glb", seconds=1.0)
-    with pytest.raises(ValueError, match="extension"):
-        gs.export_motion(walker, tmp_path / "x.bvh", seconds=1.0)
+    for name in ("x.fbx", "x"):
+        with pytest.raises(ValueError, match=r"unknown extension '(\.fbx|\(none\))'.*\.glb, \.gltf, \.bvh"):
+            gs.export_motion(walker, tmp_path / name, seconds=1.0)
     assert not list(tmp_path.iterdir())
+
+
+def test_exported_bvh_reads_back_to_the_same_joint_positions(tmp_path, walker):
+    """The skeleton's joints in hierarchy order, rest offsets, ZXY Euler motion: read back by the
+    test's own reader, every joint's world position within 1 mm and rotation (scale removed) at
+    every frame; the robot's nodes carry x100 scales, which BVH cannot hold."""
+    out = tmp_path / "walk.bvh"
+    motion = gs.export_motion(walker, out, seconds=1.0, fps=30)
+    model = esper.component_for_entity(walker, WalkerModel).model
+    clip = read_bvh(out)
+    assert clip.frame_time == pytest.approx(1 / 30) and clip.motion.shape[0] == 31
+    assert sorted(clip.names) == sorted(bvh_joint_names(model.skeleton.names))
+    order = [bvh_joint_names(model.skeleton.names).index(n) for n in clip.names]
+    assert [clip.parents[i] < 0 for i in range(len(order))] == [model.skeleton.parents[j] < 0 for j in order]
+    assert all(c[-3:] == ["Zrotation", "Xrotation", "Yrotation"] for c in clip.channels)
+    assert all(len(clip.channels[i]) == 6 for i, j in enumerate(order) if model.skeleton.parents[j] < 0)
+    world = clip.world_matrices()
+    expected = motion.joint_ws[:, order]
+    np.testing.assert_allclose(world[..., :3, 3], expected[..., :3, 3], atol=POSE_TOLERANCE_M)
+    scale = np.linalg.norm(expected[..., :3, :3], axis=-2, keepdims=True)  # column norms
+    np.testing.assert_allclose(world[..., :3, :3], expected[..., :3, :3] / scale, atol=1e-4)
+    rest = model.skeleton.rest_global()[:, :3, 3]
+    for i, j in enumerate(order):  # OFFSET: the rest distance to the parent
+        p = model.skeleton.parents[j]
+        if p >= 0:
+            length = np.linalg.norm(rest[j] - rest[p])
+            assert np.linalg.norm(clip.offsets[i]) == pytest.approx(length, abs=1e-5)
+
+
+def test_bvh_write_failure_leaves_the_old_file(tmp_path, walker, monkeypatch):
+    out = tmp_path / "walk.bvh"
+    out.write_text("old")
+
+    def fail(*_args):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(os, "replace", fail)
+    with pytest.raises(OSError, match="disk full"):
+        gs.export_motion(walker, out, seconds=0.2, fps=10)
+    assert out.read_text() == "old" and [p.name for p in tmp_path.iterdir()] == ["walk.bvh"]
