@@ -7,6 +7,11 @@ heel strike (both feet down, the stride at its widest), draws it with
 :class:`engine.render.scene.SceneRenderer` from the same three-quarter side
 view, framed to its height, and sets the tiles in a row with the rig's
 name, format and height. Off-screen through EGL when there is no display.
+
+``--measures`` draws nothing: it walks them all for 10 s on flat ground and on
+two random H = 0.3 profiles (as ``tests/gait/test_any_humanoid.py`` does) and
+prints each one's largest joint-angle step per 60 Hz frame, planted slip and
+deepest stance foot.
 """
 
 from __future__ import annotations
@@ -37,7 +42,11 @@ TILE = (300, 420)
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=str(ROOT / "docs" / "images" / "humanoids.png"))
+    parser.add_argument("--measures", action="store_true", help="print the walking measures, draw nothing")
     args = parser.parse_args()
+    if args.measures:
+        print_measures()
+        return
     if not os.environ.get("DISPLAY"):
         pyglet.options["headless"] = True
 
@@ -97,6 +106,43 @@ def main() -> None:
     fig.tight_layout(pad=0.3)
     fig.savefig(args.out, dpi=200)
     print(f"wrote {args.out}")
+
+
+def print_measures(seconds: float = 10.0) -> None:
+    """Largest joint step (deg/frame), planted slip (mm) and deepest stance heel or toe (mm) of each
+    humanoid on flat ground and two random H = 0.3 profiles, all walkers of a terrain in one world."""
+    import dataclasses
+
+    import esper
+    import numpy as np
+
+    import gait_systems
+    from assets import character_path
+    from engine.assets import load_model
+    from engine.terrain import flat_profile, midpoint_displacement_profile
+    from gait_systems import metrics
+    from gait_systems.recording import record_walk
+
+    models = {title: load_model(character_path("adult") if rel is None else SHARED / rel)
+              for title, rel in LINEUP.items()}
+    terrains = {"flat": flat_profile(), "H0.3-s1": midpoint_displacement_profile(0.3, seed=1),
+                "H0.3-s2": midpoint_displacement_profile(0.3, seed=2)}
+    for name, terrain in terrains.items():
+        esper.switch_world(f"measures-{name}")
+        gait_systems.install_gait_systems(terrain)
+        for i, model in enumerate(models.values()):
+            gait_systems.spawn_walker(model, position=(0.0, 2.5 * i))
+        rec = record_walk(int(seconds * 60))
+        steps = np.degrees(metrics.joint_angle_steps(rec).max(axis=(0, 2)))
+        height, swing = metrics.clearance(rec, terrain)
+        for w, title in enumerate(models):
+            one = dataclasses.replace(rec, phase=rec.phase[:, w:w + 1], heel_ws=rec.heel_ws[:, w:w + 1],
+                                      toe_ws=rec.toe_ws[:, w:w + 1])
+            slip, deepest = metrics.planted_slip(one).max(), height[:, w][~swing[:, w]].min()
+            print(f"{name:8s} {title:26s} step {steps[w]:5.1f} deg  slip {slip * 1e3:5.1f} mm  "
+                  f"deepest {deepest * 1e3:6.1f} mm")
+        esper.switch_world("default")
+        esper.delete_world(f"measures-{name}")
 
 
 if __name__ == "__main__":
