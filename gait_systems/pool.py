@@ -80,6 +80,7 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
     "steer_scale": ((), F8), "steer_turn": ((), F8), "steer_yaw_offset": ((), F8), "steer_yaw_rate": ((), F8),
     "steer_ho_scale": ((2,), F8), "steer_closing": ((2,), B1), "steer_hold": ((), B1),
     "steer_hold_tau": ((), F8), "steer_target": ((2,), F8), "steer_has_target": ((), B1),
+    "steer_tempo": ((), F8),
     # feet rolled to the terrain's side slope (issue 6; legs.side_roll_target)
     "sideroll_foot": ((2,), F8),
 }

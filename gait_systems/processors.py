@@ -61,7 +61,8 @@ class GaitStage(esper.Processor):
 class GaitClockProcessor(GaitStage):
     """Advances time. Reads ``params``, ``time_scale``; writes ``cycle_s`` (moving toward the cycle
     duration at :data:`CYCLE_RATE`, so a new tempo does not jerk), ``tau``, ``t``, ``phase`` and the
-    crossing masks the legs use; validates ``dt`` and runs extra sub-steps."""
+    crossing masks the legs use; validates ``dt`` and runs extra sub-steps. A steered walker's cycle
+    duration is scaled by its ``steer_tempo`` (the steering's speed wish)."""
 
     def process(self, dt: float) -> None:
         """Split ``dt`` into sub-steps (ValueError for negative / NaN), run all but the last."""
@@ -84,6 +85,7 @@ class GaitClockProcessor(GaitStage):
         """Advance every walker's cycle time by ``sub_dt / cycle_duration``."""
         p = self.pool
         wanted = p.view("params")[:, self.gait.param_col["cycle_duration"]] * p.view("time_scale")
+        wanted = np.where(p.view("steer_steered"), wanted * p.view("steer_tempo"), wanted)  # a speed wish
         cycle = p.view("cycle_s")
         cycle += np.clip(wanted - cycle, -CYCLE_RATE * p.sub_dt, CYCLE_RATE * p.sub_dt)
         self.gait.tau_old = p.view("tau").copy()
@@ -106,32 +108,39 @@ FINAL_ARRIVE = 0.05
 
 class SteeringProcessor(GaitStage):
     """Turns :class:`WalkIntent` / :class:`PathFollower` components into walking. Reads the
-    components, ``pelvis_wf``, the clock's crossings; writes ``steer_*`` (speed, step share, body
-    yaw offset, clock hold) and, when a foot of a steered walker lands, turns its walker frame toward
-    the wished heading (:func:`steering.reanchor`). A PathFollower takes precedence over a
-    WalkIntent; walkers with neither keep walking straight at their parameters' speed."""
+    components, ``pelvis_wf``, the clock's crossings; writes ``steer_*`` (speed, the tempo the
+    clock follows and the step share, body yaw offset, clock hold) and, when a foot of a steered
+    walker lands, turns its walker frame toward the wished heading (:func:`steering.reanchor`). A
+    PathFollower takes precedence over a WalkIntent; walkers with neither keep walking straight at
+    their parameters' speed."""
 
     def step(self) -> None:
         """Wishes, avoidance, speed, frame turns at landings, body-yaw blend and stop holds."""
         p = self.pool
         col = self.gait.param_col
         heading, cycle = p.view("heading"), p.view("cycle_s")
-        nominal = 2.0 * p.view("params")[:, col["step_length"]] * p.view("len_scale") / cycle
+        cycle_ref = p.view("params")[:, col["cycle_duration"]]
+        step_len = 2.0 * p.view("params")[:, col["step_length"]] * p.view("len_scale")
+        nominal = step_len / cycle  # the parameters' steps at the present cadence
+        own = step_len / (cycle_ref * p.view("time_scale"))  # the parameters' own speed
         fresh = ~p.view("steer_ready")
         if np.any(fresh):
-            for name, value in (("steer_scale", 1.0), ("steer_ho_scale", 1.0), ("steer_ready", True)):
+            for name, value in (("steer_scale", 1.0), ("steer_ho_scale", 1.0), ("steer_tempo", 1.0),
+                                ("steer_ready", True)):
                 p.view(name)[fresh] = value
-            p.view("steer_speed")[fresh] = nominal[fresh]
+            p.view("steer_speed")[fresh] = own[fresh]
         pos = self.gait.to_world(p.view("pelvis_wf")[:, None])[:, 0, ::2]
         front = np.zeros((p.count, 1, 3))
         front[:, 0, 0] = np.max(p.view("foothold_wf")[..., 0], axis=1)
         aim = self.gait.to_world(front)[:, 0, ::2]
-        steered, wish_h, wish_v, target, has_target, radius = self._wishes(pos, aim, heading, nominal)
+        steered, wish_h, wish_v, target, has_target, radius = self._wishes(pos, aim, heading, own)
         h, v = steering.desired_motion(pos, aim, heading, wish_h, wish_v, target, has_target, radius)
         h, v = steering.avoid_neighbours(pos, h, v, steered)
         speed = p.view("steer_speed")
-        v = np.where(steered, v, nominal)
+        v = np.where(steered, v, own)
         speed += np.clip(v - speed, -steering.ACCEL * p.sub_dt, steering.ACCEL * p.sub_dt)
+        tempo = p.view("steer_tempo")
+        tempo[:] = steering.tempo_for_speed(wish_v, own, cycle_ref, tempo)
         p.view("steer_steered")[:] = steered
         p.view("steer_target")[:], p.view("steer_has_target")[:] = target, has_target
         p.view("steer_heading")[:] = np.where(steered, h, heading)
@@ -148,11 +157,11 @@ class SteeringProcessor(GaitStage):
         offset -= np.clip(offset, -blend, blend)
         self._hold(steered & (speed < steering.STOP_SPEED) & (np.abs(err) < steering.HEADING_TOLERANCE))
 
-    def _wishes(self, pos: Array, aim: Array, heading: Array, nominal: Array) -> tuple[Array, ...]:
+    def _wishes(self, pos: Array, aim: Array, heading: Array, own: Array) -> tuple[Array, ...]:
         """Per-walker wishes gathered from the components (paths advanced to their next waypoint)."""
         n = self.pool.count
         steered, has_target = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
-        wish_h, wish_v = heading.copy(), nominal.copy()
+        wish_h, wish_v = heading.copy(), own.copy()
         target, radius = np.zeros((n, 2)), np.zeros(n)
         intents = [(w.slot, c) for _, (w, c) in esper.get_components(Walker, WalkIntent)]
         if intents:

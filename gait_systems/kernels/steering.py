@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from gait_systems.kernels.clock import HEEL_OFF, LEG_OFFSETS, LOADING, PHASE_ENDS, PHASE_STARTS, SWING
+from gait_systems.params import param_ranges
 
 Array = np.ndarray
 
@@ -29,6 +30,19 @@ TURN_SHORTEN = 0.35
 
 MAX_STEP_SCALE = 1.4
 """Longest step, as a share of the parameters' step length, a faster wish may ask for."""
+
+CADENCE_EXPONENT = 0.5
+"""Cadence grows as speed to this power and the step length takes the rest (speed = step x cadence):
+0.5 keeps the walker's own walk ratio (step / cadence), the law :meth:`GaitParams.for_speed` derives
+step and cycle by (Terrier & Schutz 2003). For the default parameters: 85 / 100 / 113 / 128 steps/min
+at 0.8 / 1.1 / 1.4 / 1.8 m/s (people: about 90 / 110 / 125 at 0.7 / 1.3 / 1.8; a smaller power,
+closer to those, makes the fast steps longer and their ankle turn more than 10 degrees a frame)."""
+
+CADENCE_FLOOR = 0.5
+"""Wished speed (m/s) under which the cadence stays as at this speed and only the steps shorten."""
+
+CYCLE_RANGE = param_ranges()["cycle_duration"]
+"""Cycle durations (s, reference leg) a speed wish may ask for (the parameter's range)."""
 
 STOP_SPEED = 0.12
 """Desired speed (m/s) below which the next step closes the feet side by side and the walker stands."""
@@ -234,11 +248,31 @@ def reanchor(a: dict[str, Array], rows: Array, turn: Array, pivot_x: Array) -> N
     a["steer_yaw_offset"][rows] -= turn
 
 
+def tempo_for_speed(wish: Array, own_speed: Array, cycle_ref: Array, tempo: Array) -> Array:
+    """Cycle-duration factor ``(N,)`` for cruising at the wished ``wish`` (m/s), not at ``own_speed``.
+
+    Cadence scales as ``(wish / own_speed) ** CADENCE_EXPONENT`` (wishes under
+    :data:`CADENCE_FLOOR` count as the floor), so at its own speed a walker keeps
+    its parameters' cycle exactly; where the steps would grow past :data:`MAX_STEP_SCALE`
+    the cadence takes the rest. The wish is the asked cruising speed: slowing for a
+    turn, an arrival or a neighbour shortens the steps instead (:func:`step_scale`), as
+    does stopping, which keeps the present ``tempo`` ``(N,)`` (the closing step comes at
+    the walking rhythm). ``cycle_ref`` ``(N,)``: the parameters' cycle duration (reference
+    leg), kept within :data:`CYCLE_RANGE` after the factor.
+    """
+    ratio = np.maximum(wish, CADENCE_FLOOR) / np.maximum(own_speed, 1e-6)
+    factor = np.minimum(ratio ** -CADENCE_EXPONENT, MAX_STEP_SCALE / ratio)  # steps past their longest
+    cycle = np.clip(cycle_ref * factor, *CYCLE_RANGE)
+    return np.where(wish < STOP_SPEED, tempo, cycle / cycle_ref)
+
+
 def step_scale(speed: Array, nominal_speed: Array, turn: Array) -> Array:
     """Step length ``(N,)`` as a share of the parameters' step for walking at ``speed`` (m/s).
 
-    0 (a closing step, feet side by side) below :data:`STOP_SPEED`; shorter
-    by up to :data:`TURN_SHORTEN` for steps turning by up to :data:`MAX_TURN`.
+    ``nominal_speed``: the parameters' step at the walker's present cadence (m/s), so the
+    step makes up whatever the cadence (still moving toward its tempo) does not. 0 (a
+    closing step, feet side by side) below :data:`STOP_SPEED`; shorter by up to
+    :data:`TURN_SHORTEN` for steps turning by up to :data:`MAX_TURN`.
     """
     share = np.clip(speed / np.maximum(nominal_speed, 1e-6), 0.0, MAX_STEP_SCALE)
     share = share * (1.0 - TURN_SHORTEN * np.minimum(np.abs(turn) / MAX_TURN, 1.0))
