@@ -62,7 +62,9 @@ class WalkIntent:
 
     Attributes:
         speed: desired walking speed, m/s (0 stops with the feet side by side; the gait
-            keeps within its own speed range, about 0.3-2 m/s, and stands below it).
+            keeps within its own speed range, about 0.3-2 m/s, and stands below it). A speed
+            other than the parameters' own changes cadence and step length together, the
+            walker's walk ratio kept (:func:`gait_systems.kernels.steering.tempo_for_speed`).
         heading: desired walking direction about +Y, radians (0 walks toward +X).
         target: world ``(x, z)`` to walk to and stop at, or None; overrides ``heading``.
         arrive_radius: distance (m) from ``target`` at which the walker stops.
@@ -85,8 +87,10 @@ class WalkIntent:
 class PathFollower:
     """A list of world ``(x, z)`` waypoints walked in order (the steering stage advances ``index``).
 
-    A walker with a PathFollower walks toward ``waypoints[index]``; within
-    ``arrive_radius`` it moves on to the next. Without ``loop`` it stops at the
+    A walker with a PathFollower walks toward ``waypoints[index]``; when the
+    waypoint lies within ``arrive_radius`` of the stretch its coming step walks
+    (pelvis to the foothold it lands on) it moves on to the next (0.25 m is
+    enough for a zig-zag of sharp corners). Without ``loop`` it stops at the
     last one (``done`` becomes True); with ``loop`` it starts again at the first.
 
     Attributes:

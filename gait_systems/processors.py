@@ -151,8 +151,6 @@ class SteeringProcessor(GaitStage):
         if np.any(landed):
             self._turn(np.nonzero(landed)[0], err)
         offset = p.view("steer_yaw_offset")
-        lifted = steered & np.any(self.gait.crossed & (p.view("phase") == clock.SWING), axis=1)
-        p.view("steer_yaw_rate")[lifted] = np.abs(offset[lifted]) / (steering.BLEND_CYCLES * cycle[lifted])
         blend = p.view("steer_yaw_rate") * p.sub_dt
         offset -= np.clip(offset, -blend, blend)
         self._hold(steered & (speed < steering.STOP_SPEED) & (np.abs(err) < steering.HEADING_TOLERANCE))
@@ -178,7 +176,7 @@ class SteeringProcessor(GaitStage):
         if paths:
             k = np.array([slot for slot, _ in paths])
             goal = np.array([c.waypoints[c.index] for _, c in paths])
-            near = np.minimum(np.hypot(*(goal - pos[k]).T), np.hypot(*(goal - aim[k]).T))
+            near = steering.segment_distance(goal, pos[k], aim[k])
             for i in np.nonzero(near < [c.arrive_radius for _, c in paths])[0]:
                 c = paths[i][1]
                 if c.loop or c.index < len(c.waypoints) - 1:
@@ -199,7 +197,8 @@ class SteeringProcessor(GaitStage):
         turn = np.clip(err[rows], -steering.MAX_TURN, steering.MAX_TURN)
         steering.reanchor(a, rows, turn, np.max(a["foothold_wf"][rows, :, 0], axis=1))
         a["steer_turn"][rows] = turn
-        a["steer_yaw_rate"][rows] = 0.0  # the body turns once the trailing foot is off the ground
+        blend_s = steering.BLEND_CYCLES * a["cycle_s"][rows]  # the body follows from this landing on
+        a["steer_yaw_rate"][rows] = np.abs(a["steer_yaw_offset"][rows]) / blend_s
         # A step planned in the old frame but not yet begun is planned again along the new heading.
         replan = (a["phase"][rows] == clock.HEEL_OFF) & (np.abs(turn) > 1e-3)[:, None]
         r, leg = np.nonzero(replan)

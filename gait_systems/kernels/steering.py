@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gait_systems.kernels.clock import HEEL_OFF, LEG_OFFSETS, LOADING, PHASE_ENDS, PHASE_STARTS, SWING
+from gait_systems.kernels.clock import LEG_OFFSETS, LOADING, PHASE_ENDS, PHASE_STARTS, SWING
 from gait_systems.params import param_ranges
 
 Array = np.ndarray
@@ -79,8 +79,10 @@ HOLD_T = min(PHASE_ENDS[LOADING], PHASE_STARTS[SWING] - LEG_OFFSETS[1]) - 0.004
 loading response, just before the other foot would lift (both feet down, side by side)."""
 
 BLEND_CYCLES = 0.15
-"""Share of a gait cycle over which the body's yaw follows a turn of the walker frame: from the
-trailing foot's toe off (turning earlier would stretch that leg) to about mid-stance."""
+"""Share of a gait cycle over which the body's yaw follows a turn of the walker frame, from the
+landing that turned it to just past the trailing foot's toe off. (Waiting for that toe off, as
+before, cost 0.1 cycle of turn latency; the planning foresees the turning hips, so the trailing
+leg does not stretch: the ankles still reach their IK targets.)"""
 
 POINT_COLUMNS = ("heel_anchor_wf", "ankle_anchor_wf", "toe_anchor_wf", "ankle_target_wf", "heel_wf",
                  "toe_wf", "foothold_wf", "swing_start_wf", "pelvis_wf", "joint_pos_wf", "keys")
@@ -99,6 +101,20 @@ def heading_to(pos_xz: Array, target_xz: Array) -> Array:
     """Heading ``(N,)`` from world points ``(N, 2)`` toward targets ``(N, 2)``."""
     d = target_xz - pos_xz
     return np.arctan2(-d[:, 1], d[:, 0])
+
+
+def segment_distance(point: Array, start: Array, end: Array) -> Array:
+    """Distance ``(N,)`` from world points ``(N, 2)`` to the segments ``start`` -> ``end`` ``(N, 2)`` each.
+
+    A waypoint counts as reached by the walker's coming step when it lies near the
+    stretch from the pelvis to the foothold the step lands on, even once that foothold
+    is past it (heading toward a waypoint behind the landing foot would turn the walker
+    round it).
+    """
+    d = end - start
+    along = np.clip(np.einsum("ij,ij->i", point - start, d) / np.maximum(np.einsum("ij,ij->i", d, d), 1e-12),
+                    0.0, 1.0)
+    return np.hypot(*(start + along[:, None] * d - point).T)
 
 
 def desired_motion(pos_xz: Array, aim_xz: Array, heading: Array, wish_heading: Array, wish_speed: Array,
@@ -282,19 +298,13 @@ def step_scale(speed: Array, nominal_speed: Array, turn: Array) -> Array:
 def body_yaw_ahead(a: dict[str, Array], rows: Array, tau: Array) -> Array:
     """Body-yaw offset ``(N, S)`` walkers ``rows`` will still have at cycle times ``tau`` ``(N, S)``.
 
-    The offset left by a frame turn waits for the trailing foot's toe off,
-    then shrinks linearly to 0 over :data:`BLEND_CYCLES`; the planning adds it
-    to the pelvic rotation so the hips it predicts are where the turning body
-    will carry them.
+    The offset left by a frame turn shrinks linearly to 0 at its blend rate
+    (over :data:`BLEND_CYCLES` from the turn); the planning adds it to the pelvic
+    rotation so the hips it predicts are where the turning body will carry them.
     """
     offset = a["steer_yaw_offset"][rows]
-    cycle = a["cycle_s"][rows]
     rate = a["steer_yaw_rate"][rows]
-    waiting = (rate == 0.0) & (offset != 0.0)
-    to_lift = np.where(a["phase"][rows] == HEEL_OFF, PHASE_STARTS[SWING] - a["t"][rows], 0.0).max(axis=1)
-    wait = np.where(waiting, to_lift, 0.0)
-    rate = np.where(waiting, np.abs(offset) / (BLEND_CYCLES * cycle), rate)
-    ahead_s = np.maximum(tau - (a["tau"][rows] + wait)[:, None], 0.0) * cycle[:, None]
+    ahead_s = np.maximum(tau - a["tau"][rows][:, None], 0.0) * a["cycle_s"][rows][:, None]
     left = np.maximum(np.abs(offset)[:, None] - rate[:, None] * ahead_s, 0.0)
     return np.sign(offset)[:, None] * left
 

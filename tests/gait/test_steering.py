@@ -120,6 +120,37 @@ def test_the_body_heading_turns_smoothly_toward_the_wish(world) -> None:
     assert headings[-1] == pytest.approx(1.2, abs=0.05)
 
 
+def test_the_body_starts_turning_within_half_a_cycle_of_a_heading_change(world) -> None:
+    """Heading wishes changed at ten moments spread over a step: the frame turns at the next landing
+    and the body follows from there (it used to wait for the trailing toe off: 0.38 s on average,
+    0.60 s at worst)."""
+    model = canonical_model()
+    walkers = [gs.spawn_walker(model, position=(0.0, 4.0 * k)) for k in range(10)]
+    for e in walkers:
+        esper.add_component(e, gs.WalkIntent(speed=1.3, heading=0.0))
+    frames = [240 + 7 * k for k in range(10)]  # 70 frames: more than half a 1.1 s cycle
+    headings = []
+    for i in range(frames[-1] + 60):
+        for e, f in zip(walkers, frames, strict=True):
+            if i == f:
+                esper.component_for_entity(e, gs.WalkIntent).heading = 0.6
+        esper.process(1 / 60)
+        headings.append([gs.probe(e).heading for e in walkers])
+    headings = np.array(headings)
+    latency = np.array([np.argmax(np.abs(headings[f:, k]) > np.radians(1.0)) / 60
+                        for k, f in enumerate(frames)])
+    assert np.all(latency > 0) and latency.max() <= 0.5 * 1.1 + 2 / 60, latency
+    assert latency.mean() < 0.3, latency
+    assert np.abs(np.diff(headings, axis=0)).max() < np.radians(3.0)  # no snap
+
+
+def test_segment_distance_measures_to_the_nearest_point_of_the_stretch() -> None:
+    start, end = np.zeros((3, 2)), np.tile([2.0, 0.0], (3, 1))
+    point = np.array([[1.0, 0.5], [-1.0, 0.0], [3.0, 1.0]])
+    assert np.allclose(steering.segment_distance(point, start, end), [0.5, 1.0, np.sqrt(2.0)])
+    assert steering.segment_distance(point[:1], start[:1], start[:1])[0] == pytest.approx(np.hypot(1.0, 0.5))
+
+
 def test_avoidance_keeps_two_walkers_sent_through_each_other_apart(world) -> None:
     model = canonical_model()
     a = gs.spawn_walker(model, position=(-4.0, 0.0), heading=0.0)

@@ -27,6 +27,9 @@ STANCE_PENETRATION_MAX = 0.005
 JUMP_MAX = np.radians(10.0)
 TARGET_REACH = 0.3
 DT = 1.0 / 60.0
+ZIG_RADIUS = 0.25
+"""The zig-zag's arrive radius (m): its waypoints count as reached when the coming step passes them
+this close; 0.3 m and less used to send the walker round its first waypoint (0.4 m needed)."""
 
 
 @dataclasses.dataclass
@@ -99,7 +102,7 @@ def flat() -> Walk:
         "circle": {"at": (0.0, 0.0), "centre": (0.0, -2.0),
                    "component": gs.PathFollower(waypoints=circle((0.0, -2.0), 2.0), loop=True,
                                                 arrive_radius=0.45, speed=1.1)},
-        "zigzag": {"at": (0.0, 8.0), "component": gs.PathFollower(waypoints=zig, arrive_radius=0.6)},
+        "zigzag": {"at": (0.0, 8.0), "component": gs.PathFollower(waypoints=zig, arrive_radius=ZIG_RADIUS)},
         "start_stop": {"at": (0.0, 16.0), "component": gs.WalkIntent(speed=1.3, heading=0.0)},
         "target": {"at": (-10.0, -12.0), "target": (-4.0, -16.0),
                    "component": gs.WalkIntent(speed=1.3, target=(-4.0, -16.0))},
@@ -195,9 +198,15 @@ def test_circle_walkers_keep_to_a_2_m_radius(walk) -> None:
 
 
 def test_zigzag_turns_both_ways_and_ends_at_its_last_waypoint(flat) -> None:
+    """It passes every waypoint (at 3 m spacing, 0.8 m either side) without circling one: it never
+    walks back along x, and swings out past the waypoints' line by a few decimetres at most."""
     row = flat.row("zigzag")
-    z = flat.rec.joints_ws[:, row, 0, 2]
+    pelvis = flat.rec.joints_ws[:, row, 0]
+    z = pelvis[:, 2]
     assert z.max() - z.min() > 1.0
+    back = np.max(np.maximum.accumulate(pelvis[:, 0]) - pelvis[:, 0])
+    assert back < 0.05, f"walked {back:.2f} m back along the zig-zag"
+    assert z.min() > 7.2 - 0.4 and z.max() < 8.8 + 0.4, (z.min(), z.max())
     root = flat.final["zigzag"].root_ws
     assert np.hypot(root[0] - 12.0, root[2] - 7.2) < TARGET_REACH
 
