@@ -66,6 +66,23 @@ def average_speed(rec: Recording, skip_s: float = 2.0) -> Array:
     return dist / (frames * rec.dt)
 
 
+def heel_strikes(rec: Recording, walker: int, leg: int, after_s: float = 0.0) -> tuple[Array, Array]:
+    """Times ``(K,)`` (s) and world heel positions ``(K, 3)`` of one foot's heel strikes after ``after_s``."""
+    ph = rec.phase[:, walker, leg]
+    frames = np.nonzero((ph[1:] == LOADING) & (ph[:-1] != LOADING))[0] + 1
+    frames = frames[frames * rec.dt >= after_s]
+    return frames * rec.dt, rec.heel_ws[frames, walker, leg]
+
+
+def cadence_stride_speed(rec: Recording, walker: int, after_s: float = 2.0) -> tuple[float, float, float]:
+    """Cadence (steps/min), mean stride (m) and speed (m/s, along the ground) of one walker, measured
+    between its first and last left heel strikes after ``after_s`` (whole strides, any heading)."""
+    t, at = heel_strikes(rec, walker, 0, after_s)
+    strides = np.linalg.norm(np.diff(at[:, ::2], axis=0), axis=1)
+    span = t[-1] - t[0]
+    return 120.0 * (t.size - 1) / span, float(strides.mean()), float(strides.sum() / span)
+
+
 def pelvis_peak_to_peak(rec: Recording, skip_s: float = 2.0) -> tuple[Array, Array]:
     """Median per-stride vertical and lateral peak-to-peak pelvis displacement ``(W,)`` each, metres."""
     start = int(round(skip_s / rec.dt))

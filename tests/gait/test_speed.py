@@ -18,7 +18,6 @@ from engine.terrain import flat_heightfield
 from gait_systems import metrics
 from gait_systems.components import Walker
 from gait_systems.kernels import steering
-from gait_systems.kernels.clock import LOADING
 from gait_systems.recording import Recording, record_walk
 from tests.gait.conftest import canonical_model
 
@@ -34,22 +33,6 @@ SETTLE_S = 6.0
 class SpeedWalk:
     rec: Recording
     rows: dict[str, int]
-
-
-def strikes(rec: Recording, row: int, leg: int, after_s: float) -> tuple[np.ndarray, np.ndarray]:
-    """Times ``(K,)`` and world heel positions ``(K, 3)`` of one foot's heel strikes after ``after_s``."""
-    ph = rec.phase[:, row, leg]
-    frames = np.nonzero((ph[1:] == LOADING) & (ph[:-1] != LOADING))[0] + 1
-    frames = frames[frames * rec.dt >= after_s]
-    return frames * rec.dt, rec.heel_ws[frames, row, leg]
-
-
-def gait_figures(rec: Recording, row: int, after_s: float) -> tuple[float, float, float]:
-    """Cadence (steps/min), stride (m) and speed (m/s) between the first and last left heel strikes."""
-    t, at = strikes(rec, row, 0, after_s)
-    strides = np.linalg.norm(np.diff(at[:, ::2], axis=0), axis=1)
-    span = t[-1] - t[0]
-    return 120.0 * (t.size - 1) / span, float(strides.mean()), float(strides.sum() / span)
 
 
 def test_tempo_keeps_the_own_cycle_at_the_own_speed_and_scales_the_cadence_with_speed() -> None:
@@ -94,13 +77,13 @@ def walk() -> SpeedWalk:
 
 def test_achieved_speed_is_within_5_percent_of_the_wish(walk) -> None:
     for v in SPEEDS:
-        got = gait_figures(walk.rec, walk.rows[v], SETTLE_S)[2]
+        got = metrics.cadence_stride_speed(walk.rec, walk.rows[v], SETTLE_S)[2]
         assert got == pytest.approx(v, rel=0.05), f"asked {v} m/s, walked {got:.3f} m/s"
 
 
 def test_cadence_and_stride_both_rise_with_speed(walk) -> None:
     """Roughly the human relation (about 90 / 110 / 125 steps/min at 0.7 / 1.3 / 1.8 m/s)."""
-    figures = np.array([gait_figures(walk.rec, walk.rows[v], SETTLE_S)[:2] for v in SPEEDS])
+    figures = np.array([metrics.cadence_stride_speed(walk.rec, walk.rows[v], SETTLE_S)[:2] for v in SPEEDS])
     cadence, stride = figures.T
     assert np.all(np.diff(cadence) > 2.0), cadence
     assert np.all(np.diff(stride) > 0.03), stride
@@ -119,8 +102,8 @@ def test_no_slip_and_no_joint_jumps(walk) -> None:
 
 def test_a_mid_walk_speed_change_reaches_the_new_speed_within_2_s(walk) -> None:
     row = walk.rows["change"]
-    before = gait_figures(walk.rec, row, 2.0)
-    t, at = strikes(walk.rec, row, 0, 0.0)
+    before = metrics.cadence_stride_speed(walk.rec, row, 2.0)
+    t, at = metrics.heel_strikes(walk.rec, row, 0, 0.0)
     strides = np.linalg.norm(np.diff(at[:, ::2], axis=0), axis=1) / np.diff(t)
     change_s = CHANGE_FRAME * DT
     pre = strides[t[1:] <= change_s]
