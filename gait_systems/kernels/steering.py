@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from gait_systems.kernels.clock import HEEL_OFF, LEG_OFFSETS, LOADING, PHASE_ENDS, PHASE_STARTS, SWING
+from gait_systems.kernels.clock import LEG_OFFSETS, LOADING, PHASE_ENDS, PHASE_STARTS, SWING
+from gait_systems.params import param_ranges
 
 Array = np.ndarray
 
@@ -29,6 +30,19 @@ TURN_SHORTEN = 0.35
 
 MAX_STEP_SCALE = 1.4
 """Longest step, as a share of the parameters' step length, a faster wish may ask for."""
+
+CADENCE_EXPONENT = 0.5
+"""Cadence grows as speed to this power and the step length takes the rest (speed = step x cadence):
+0.5 keeps the walker's own walk ratio (step / cadence), the law :meth:`GaitParams.for_speed` derives
+step and cycle by (Terrier & Schutz 2003). For the default parameters: 85 / 100 / 113 / 128 steps/min
+at 0.8 / 1.1 / 1.4 / 1.8 m/s (people: about 90 / 110 / 125 at 0.7 / 1.3 / 1.8; a smaller power,
+closer to those, makes the fast steps longer and their ankle turn more than 10 degrees a frame)."""
+
+CADENCE_FLOOR = 0.5
+"""Wished speed (m/s) under which the cadence stays as at this speed and only the steps shorten."""
+
+CYCLE_RANGE = param_ranges()["cycle_duration"]
+"""Cycle durations (s, reference leg) a speed wish may ask for (the parameter's range)."""
 
 STOP_SPEED = 0.12
 """Desired speed (m/s) below which the next step closes the feet side by side and the walker stands."""
@@ -65,8 +79,10 @@ HOLD_T = min(PHASE_ENDS[LOADING], PHASE_STARTS[SWING] - LEG_OFFSETS[1]) - 0.004
 loading response, just before the other foot would lift (both feet down, side by side)."""
 
 BLEND_CYCLES = 0.15
-"""Share of a gait cycle over which the body's yaw follows a turn of the walker frame: from the
-trailing foot's toe off (turning earlier would stretch that leg) to about mid-stance."""
+"""Share of a gait cycle over which the body's yaw follows a turn of the walker frame, from the
+landing that turned it to just past the trailing foot's toe off. (Waiting for that toe off, as
+before, cost 0.1 cycle of turn latency; the planning foresees the turning hips, so the trailing
+leg does not stretch: the ankles still reach their IK targets.)"""
 
 POINT_COLUMNS = ("heel_anchor_wf", "ankle_anchor_wf", "toe_anchor_wf", "ankle_target_wf", "heel_wf",
                  "toe_wf", "foothold_wf", "swing_start_wf", "pelvis_wf", "joint_pos_wf", "keys")
@@ -85,6 +101,20 @@ def heading_to(pos_xz: Array, target_xz: Array) -> Array:
     """Heading ``(N,)`` from world points ``(N, 2)`` toward targets ``(N, 2)``."""
     d = target_xz - pos_xz
     return np.arctan2(-d[:, 1], d[:, 0])
+
+
+def segment_distance(point: Array, start: Array, end: Array) -> Array:
+    """Distance ``(N,)`` from world points ``(N, 2)`` to the segments ``start`` -> ``end`` ``(N, 2)`` each.
+
+    A waypoint counts as reached by the walker's coming step when it lies near the
+    stretch from the pelvis to the foothold the step lands on, even once that foothold
+    is past it (heading toward a waypoint behind the landing foot would turn the walker
+    round it).
+    """
+    d = end - start
+    along = np.clip(np.einsum("ij,ij->i", point - start, d) / np.maximum(np.einsum("ij,ij->i", d, d), 1e-12),
+                    0.0, 1.0)
+    return np.hypot(*(start + along[:, None] * d - point).T)
 
 
 def desired_motion(pos_xz: Array, aim_xz: Array, heading: Array, wish_heading: Array, wish_speed: Array,
@@ -234,11 +264,31 @@ def reanchor(a: dict[str, Array], rows: Array, turn: Array, pivot_x: Array) -> N
     a["steer_yaw_offset"][rows] -= turn
 
 
+def tempo_for_speed(wish: Array, own_speed: Array, cycle_ref: Array, tempo: Array) -> Array:
+    """Cycle-duration factor ``(N,)`` for cruising at the wished ``wish`` (m/s), not at ``own_speed``.
+
+    Cadence scales as ``(wish / own_speed) ** CADENCE_EXPONENT`` (wishes under
+    :data:`CADENCE_FLOOR` count as the floor), so at its own speed a walker keeps
+    its parameters' cycle exactly; where the steps would grow past :data:`MAX_STEP_SCALE`
+    the cadence takes the rest. The wish is the asked cruising speed: slowing for a
+    turn, an arrival or a neighbour shortens the steps instead (:func:`step_scale`), as
+    does stopping, which keeps the present ``tempo`` ``(N,)`` (the closing step comes at
+    the walking rhythm). ``cycle_ref`` ``(N,)``: the parameters' cycle duration (reference
+    leg), kept within :data:`CYCLE_RANGE` after the factor.
+    """
+    ratio = np.maximum(wish, CADENCE_FLOOR) / np.maximum(own_speed, 1e-6)
+    factor = np.minimum(ratio ** -CADENCE_EXPONENT, MAX_STEP_SCALE / ratio)  # steps past their longest
+    cycle = np.clip(cycle_ref * factor, *CYCLE_RANGE)
+    return np.where(wish < STOP_SPEED, tempo, cycle / cycle_ref)
+
+
 def step_scale(speed: Array, nominal_speed: Array, turn: Array) -> Array:
     """Step length ``(N,)`` as a share of the parameters' step for walking at ``speed`` (m/s).
 
-    0 (a closing step, feet side by side) below :data:`STOP_SPEED`; shorter
-    by up to :data:`TURN_SHORTEN` for steps turning by up to :data:`MAX_TURN`.
+    ``nominal_speed``: the parameters' step at the walker's present cadence (m/s), so the
+    step makes up whatever the cadence (still moving toward its tempo) does not. 0 (a
+    closing step, feet side by side) below :data:`STOP_SPEED`; shorter by up to
+    :data:`TURN_SHORTEN` for steps turning by up to :data:`MAX_TURN`.
     """
     share = np.clip(speed / np.maximum(nominal_speed, 1e-6), 0.0, MAX_STEP_SCALE)
     share = share * (1.0 - TURN_SHORTEN * np.minimum(np.abs(turn) / MAX_TURN, 1.0))
@@ -248,19 +298,13 @@ def step_scale(speed: Array, nominal_speed: Array, turn: Array) -> Array:
 def body_yaw_ahead(a: dict[str, Array], rows: Array, tau: Array) -> Array:
     """Body-yaw offset ``(N, S)`` walkers ``rows`` will still have at cycle times ``tau`` ``(N, S)``.
 
-    The offset left by a frame turn waits for the trailing foot's toe off,
-    then shrinks linearly to 0 over :data:`BLEND_CYCLES`; the planning adds it
-    to the pelvic rotation so the hips it predicts are where the turning body
-    will carry them.
+    The offset left by a frame turn shrinks linearly to 0 at its blend rate
+    (over :data:`BLEND_CYCLES` from the turn); the planning adds it to the pelvic
+    rotation so the hips it predicts are where the turning body will carry them.
     """
     offset = a["steer_yaw_offset"][rows]
-    cycle = a["cycle_s"][rows]
     rate = a["steer_yaw_rate"][rows]
-    waiting = (rate == 0.0) & (offset != 0.0)
-    to_lift = np.where(a["phase"][rows] == HEEL_OFF, PHASE_STARTS[SWING] - a["t"][rows], 0.0).max(axis=1)
-    wait = np.where(waiting, to_lift, 0.0)
-    rate = np.where(waiting, np.abs(offset) / (BLEND_CYCLES * cycle), rate)
-    ahead_s = np.maximum(tau - (a["tau"][rows] + wait)[:, None], 0.0) * cycle[:, None]
+    ahead_s = np.maximum(tau - a["tau"][rows][:, None], 0.0) * a["cycle_s"][rows][:, None]
     left = np.maximum(np.abs(offset)[:, None] - rate[:, None] * ahead_s, 0.0)
     return np.sign(offset)[:, None] * left
 
