@@ -82,6 +82,8 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
     "steer_hold_tau": ((), F8), "steer_target": ((2,), F8), "steer_has_target": ((), B1),
     # feet rolled to the terrain's side slope (issue 6; legs.side_roll_target)
     "sideroll_foot": ((2,), F8),
+    # extra heel-off heel lift on steep slopes (issue 6; kernels/slope.limit_heel_off_dorsiflexion)
+    "heel_lift": ((2,), F8),
 }
 """Pool array name -> (trailing shape, dtype)."""
 

@@ -18,7 +18,7 @@ import numpy as np
 from engine.terrain.base import foot_terrain_angle
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import PathFollower, Walker, WalkIntent
-from gait_systems.kernels import clock, legs, pelvis, planning, pose, steering, upper_body
+from gait_systems.kernels import clock, legs, pelvis, planning, pose, slope, steering, upper_body
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix, yaw_roll_pitch_matrix
 from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent
 
@@ -333,6 +333,7 @@ class LegsProcessor(GaitStage):
         hips = CJ["hips"]
         hip_rel = s["rest_rel_ms"][:, [CJ["thigh.L"], CJ["thigh.R"]]]
         hip_wf = pos[:, hips, None] + np.einsum("wij,wkj->wki", rot[:, hips], hip_rel)
+        self._limit_dorsiflexion(s, t, phase, hip_wf)
         knee, ankle, hinge = legs.solve_leg_ik(hip_wf, s["ankle_target_wf"], s["foot_yaw"],
                                                s["thigh_len"], s["shin_len"])
         s["knee_flex"][:] = np.pi - np.arccos(np.clip(np.sum(
@@ -342,6 +343,23 @@ class LegsProcessor(GaitStage):
         s["heel_wf"][:], s["toe_wf"][:] = legs.foot_points(ankle, s["foot_yaw"], s["foot_pitch"],
                                                           s["heel_off_ms"], s["toe_off_ms"])
         self._roll_feet(s, pos, rot)
+
+    def _limit_dorsiflexion(self, s: dict[str, Array], t: Array, phase: Array, hip_wf: Array) -> None:
+        """Heel-off feet raised further where the ankle would bend too far (see
+        :func:`slope.limit_heel_off_dorsiflexion`); the toes bend back to stay flat."""
+        sel = phase == clock.HEEL_OFF
+        s["heel_lift"][~sel] = 0.0
+        if not np.any(sel):
+            return
+        cycle_s = np.broadcast_to(s["cycle_s"][:, None], t.shape)[sel]
+        time_left = (clock.PHASE_ENDS[clock.HEEL_OFF] - t[sel]) * cycle_s
+        pitch = s["foot_pitch"][sel]
+        ankle, new_pitch, lift = slope.limit_heel_off_dorsiflexion(
+            hip_wf[sel], s["toe_anchor_wf"][sel], s["foot_yaw"][sel], pitch, s["heel_lift"][sel],
+            slope.LIFT_RATE * self.pool.sub_dt, time_left, s["toe_off_ms"][sel], s["thigh_len"][sel],
+            s["shin_len"][sel])
+        s["ankle_target_wf"][sel], s["foot_pitch"][sel], s["heel_lift"][sel] = ankle, new_pitch, lift
+        s["toe_bend"][sel] += lift
 
     def _roll_feet(self, s: dict[str, Array], pos: Array, rot: Array) -> None:
         """Feet follow the terrain's side slope, at a bounded rate (see :func:`legs.side_roll_target`)."""

@@ -24,6 +24,7 @@ from gait_systems.kernels.legs import heel_off_foot
 from gait_systems.kernels.pelvis import KEY_START, key_time, pelvis_position
 from gait_systems.kernels.pelvis_search import HALF_SAMPLES, choose_double_support
 from gait_systems.kernels.safety import foot_slope, safe_foothold
+from gait_systems.kernels.slope import double_support_height
 from gait_systems.kernels.steering import body_yaw_ahead, pelvis_turned
 from gait_systems.kernels.swing import (
     LANDING_PITCH,
@@ -94,6 +95,11 @@ EDGE_STEP = 0.02
 """Height variation under a foot (m) above which the foothold is moved off the edge."""
 
 
+SPREAD_TIE = 0.002
+"""Height variations (m) within this of the least count as equal: an even slope, alike under every
+shift, keeps its foothold (was: the shift float noise made least, up to 0.16 m, issue 9)."""
+
+
 def foothold_shift(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Array, ground: Ground) -> Array:
     """Forward shift ``(N,)`` that keeps a planned foot off a terrain edge (ours, beyond the spec).
 
@@ -101,7 +107,7 @@ def foothold_shift(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Arr
     beyond the toe point
     for each shift in :data:`FOOTHOLD_SHIFTS`; the first shift whose height
     variation stays under :data:`EDGE_STEP` wins (no shift on smooth ground),
-    else the shift with the least variation. Stairs then get whole-foot treads.
+    else the first within :data:`SPREAD_TIE` of the least variation. Stairs then get whole-foot treads.
     """
     along = np.linspace(-0.5, 1.6, 8)
     dx = heel_to_toe_ms[:, 0] * np.cos(yaw) + heel_to_toe_ms[:, 2] * np.sin(yaw)
@@ -112,7 +118,8 @@ def foothold_shift(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Arr
     heights = ground(xs.reshape(n, k * m), zs.reshape(n, k * m)).reshape(n, k, m)
     spread = np.ptp(heights, axis=2)
     ok = spread < EDGE_STEP
-    choice = np.where(np.any(ok, axis=1), np.argmax(ok, axis=1), np.argmin(spread, axis=1))
+    least = np.argmax(spread <= spread.min(axis=1, keepdims=True) + SPREAD_TIE, axis=1)
+    choice = np.where(np.any(ok, axis=1), np.argmax(ok, axis=1), least)
     return FOOTHOLD_SHIFTS[choice]
 
 
@@ -162,9 +169,8 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     keys = s["keys"][w].copy()
     rows = np.arange(n)
     ms_other = keys[rows, np.mod(k_ds - 1, 8)]
-    ground_other = hold_other[:, 1]
-    ds_y = ms_other[:, 1] - eff["vertical"] + np.minimum(new_y - ground_other, 0.0)
     ms_new = np.stack([new_x + eff["offset"], new_y + eff["height"], side * 0.5 * eff["lateral"]], 1)
+    ds_y = double_support_height(ms_other[:, 1], ms_new[:, 1], eff["vertical"])
     keys[rows, np.mod(k_ds, 8)] = np.stack([0.5 * (ms_other[:, 0] + ms_new[:, 0]), ds_y,
                                             np.zeros(n)], 1)
     keys[rows, np.mod(k_ds + 1, 8)] = ms_new
