@@ -24,7 +24,7 @@ from gait_systems.kernels.legs import heel_off_foot
 from gait_systems.kernels.pelvis import KEY_START, key_time, pelvis_position
 from gait_systems.kernels.pelvis_search import HALF_SAMPLES, choose_double_support
 from gait_systems.kernels.safety import foot_slope, safe_foothold
-from gait_systems.kernels.slope import double_support_height
+from gait_systems.kernels.slope import double_support_height, downhill_landing, slope_step_share
 from gait_systems.kernels.steering import body_yaw_ahead, pelvis_turned
 from gait_systems.kernels.swing import (
     LANDING_PITCH,
@@ -162,15 +162,21 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
 
     nominal = s["foothold_nominal_x"][w, other] + eff["step"]
     new_x, new_y, slope = place(nominal)
+    share = slope_step_share(flat_foot(np.stack([new_x, new_y, new_z], 1), yaw_new, heel_off, toe_off,
+                                       ground)[2])
+    if np.any(share < 1.0):
+        nominal = s["foothold_nominal_x"][w, other] + share * eff["step"]
+        new_x, new_y, slope = place(nominal)
     nominal, new_x, new_y = safe_foothold(nominal, new_x, new_y, slope, s["foothold_nominal_x"][w, other],
-                                          hold_other[:, 0], hold_other[:, 1], eff["step"], thigh + shin,
-                                          place)
+                                          hold_other[:, 0], hold_other[:, 1], share * eff["step"],
+                                          thigh + shin, place)
     hold_new = np.stack([new_x, new_y, new_z], axis=1)
     keys = s["keys"][w].copy()
     rows = np.arange(n)
     ms_other = keys[rows, np.mod(k_ds - 1, 8)]
     ms_new = np.stack([new_x + eff["offset"], new_y + eff["height"], side * 0.5 * eff["lateral"]], 1)
-    ds_y = double_support_height(ms_other[:, 1], ms_new[:, 1], eff["vertical"])
+    ds_y = double_support_height(ms_other[:, 1], new_y - hold_other[:, 1], new_x - hold_other[:, 0],
+                                 eff["vertical"])
     keys[rows, np.mod(k_ds, 8)] = np.stack([0.5 * (ms_other[:, 0] + ms_new[:, 0]), ds_y,
                                             np.zeros(n)], 1)
     keys[rows, np.mod(k_ds + 1, 8)] = ms_new
@@ -260,6 +266,7 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     ground_start = s["heel_anchor_wf"][w, leg, 1]
     height, rotation = build_swing_curves(start_heel[:, 1], ground_start, new_y, pitch_start,
                                           eff["knee_lift"])
+    rotation = downhill_landing(rotation, flat_foot(hold_new, yaw_new, heel_off, toe_off, ground)[2])
     raw = height.copy()
     u = np.linspace(1.0 / samples, 1.0, samples)
     tau_sw = tau_land[:, None] - (1.0 - SWING_START) * (1.0 - u)[None, :]

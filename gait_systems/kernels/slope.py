@@ -1,15 +1,19 @@
-"""Walking up and down slopes (ours, beyond the spec; issue 6's steep-slope ankle).
+"""Walking up and down steep slopes (ours, beyond the spec; issue 6's "ankle bends unnaturally").
 
-The spec keys the double-support pelvis minimum at the previous mid-stance
-height less the vertical amplitude, and lowers it only for lower footholds. Up
-a slope the new mid-stance key lies a step's rise higher, so the pelvis sinks
-into double support and then climbs the whole rise during the new stance: the
-landing knee folds (54 deg on a 10 deg ramp) and the shin of both stance legs
-leans far over the foot (stance dorsiflexion up to 38 deg on 10 deg, 46 on 20).
-People climbing raise the body steadily instead. Here the minimum sits at the
-mean of the two mid-stance heights less the vertical amplitude whatever the
-ground does; the double-support reach drop still lowers it where a leg would
-not reach.
+On the source's gait a 10 deg ramp bent the stance ankle to 44 deg of
+dorsiflexion and a 20 deg one to 55 (people: about 15-25 and 25-30), with the
+landing knee folding to 60-80 deg. Four changes, each off on level ground:
+
+- :func:`double_support_height`: the spec keys the double-support pelvis
+  minimum at the previous mid-stance height less the vertical amplitude, so up
+  a slope the pelvis sinks into double support and climbs the whole rise in the
+  new stance. On steep slopes the minimum now sits halfway up (or down) the rise.
+- :func:`limit_heel_off_dorsiflexion`: in heel-off the heel rises earlier about
+  the pinned toes (a real heel-off, no slide) where the ankle would pass
+  :data:`MAX_STANCE_DORSIFLEXION` or the leg its reach.
+- :func:`downhill_landing`: the foot lands heel first above a downhill slope,
+  not above the level (it slapped down 37 deg on 20 deg).
+- :func:`slope_step_share`: steps onto steep ground shorten, as people's do.
 """
 
 from __future__ import annotations
@@ -22,31 +26,51 @@ from gait_systems.kernels.ik import solve_two_bone_ik
 Array = np.ndarray
 
 
-def double_support_height(ms_other_y: Array, ms_new_y: Array, vertical: Array) -> Array:
-    """Height ``(N,)`` of the double-support pelvis key between two mid-stance keys' heights ``(N,)``.
+STEEP_FROM, STEEP_FULL = np.tan(np.radians(6.0)), np.tan(np.radians(10.0))
+"""Ground slope between two footholds (rise over run) from which the double-support key starts to
+follow the rise, and from which it follows it fully (rougher, gentler ground keeps the spec's key:
+rigged models on H = 0.3 hills turned joints up to 28 deg a frame with the change there)."""
+
+
+def double_support_height(ms_other_y: Array, rise: Array, run: Array, vertical: Array) -> Array:
+    """Height ``(N,)`` of the double-support pelvis key: the spec's (previous mid-stance key's less the
+    vertical amplitude, lower by a lower foothold's drop), moved to half the ground's rise on steep
+    slopes (see :data:`STEEP_FROM`).
 
     Args:
-        ms_other_y: previous mid-stance key height (the stance leg about to push off), metres.
-        ms_new_y: new mid-stance key height (above the coming foothold), metres.
+        ms_other_y: ``(N,)`` previous mid-stance key height (the stance leg about to push off), metres.
+        rise: ``(N,)`` new foothold's ground height minus the stance foothold's, metres.
+        run: ``(N,)`` forward distance between the two footholds, metres.
         vertical: ``(N,)`` pelvis vertical amplitude, metres.
     """
-    return 0.5 * (ms_other_y + ms_new_y) - vertical
+    spec = np.minimum(rise, 0.0)
+    steep = np.clip((np.abs(rise) / np.maximum(run, 0.05) - STEEP_FROM) / (STEEP_FULL - STEEP_FROM), 0.0, 1.0)
+    return ms_other_y - vertical + spec + steep * (0.5 * rise - spec)
 
 
-MAX_STANCE_DORSIFLEXION = np.radians(25.0)
-"""Most dorsiflexion (shin forward over the foot) a foot in heel-off is left at, radians: the upper end
-of uphill walking's stance peak (15-25 deg on 10 deg, 25-30 on 20; McIntosh et al. 2006) and above
-level walking's (ours 23 deg), so level gait is unchanged."""
+MAX_STANCE_DORSIFLEXION = np.radians(23.5)
+"""Most dorsiflexion (shin forward over the foot) a foot in heel-off is left at, radians: within
+uphill walking's stance peak (15-25 deg on 10 deg, 25-30 on 20; McIntosh et al. 2006) and just above
+our level walking's (23.2 deg); the rate-limited lift overshoots it by up to 1 deg on the test
+ramps."""
 
 LIFT_STEPS = np.radians(np.arange(0.0, 41.0, 5.0))
 """Extra heel lifts tried (radians about the pinned toes), least first."""
 
-REACH_SHARE = 0.99
+REACH_SHARE = 0.998
 """Share of thigh + shin beyond which a heel-off ankle counts as out of reach (lifted too)."""
 
-LIFT_RATE = np.radians(120.0)
-"""Fastest change of the extra lift, rad/s (2 deg a 60 Hz frame): the knee, which bends as the ankle
-rises, stays well under 10 deg a frame."""
+LIFT_RATE = np.radians(150.0)
+"""Fastest change of the extra lift, rad/s (2.5 deg a 60 Hz frame): the knee, which bends as the ankle
+rises, stays under 10 deg a frame (at 180 deg/s it reached 9.5 across a 15 deg side slope)."""
+
+LEVEL_PITCH = np.radians(3.0)
+"""Ground pitch under the stance foot up to which the heel lift stays off: level and gently rolling
+ground keep the spec's heel-off (rigged models that reach 25 deg there turned joints 11-20 deg a
+frame with it)."""
+
+LEVEL_FADE = np.radians(3.0)
+"""Pitch over which the lift fades in above :data:`LEVEL_PITCH`."""
 
 
 def dorsiflexion(hip_wf: Array, ankle_wf: Array, yaw: Array, pitch: Array, thigh: Array,
@@ -60,8 +84,8 @@ def dorsiflexion(hip_wf: Array, ankle_wf: Array, yaw: Array, pitch: Array, thigh
 
 
 def limit_heel_off_dorsiflexion(hip_wf: Array, toe_anchor_wf: Array, yaw: Array, pitch: Array,
-                                lift: Array, max_change: float, time_left: Array, toe_off_ms: Array,
-                                thigh: Array, shin: Array) -> tuple[Array, Array, Array]:
+                                ground_pitch: Array, lift: Array, max_change: float, time_left: Array,
+                                toe_off_ms: Array, thigh: Array, shin: Array) -> tuple[Array, Array, Array]:
     """Heel-off feet ``(N,)`` raised further about their pinned toes where the shin would lean more
     than :data:`MAX_STANCE_DORSIFLEXION` over them or the leg would not reach (steep slopes: the heel
     rises earlier, as people's does), moving toward that lift by at most ``max_change``.
@@ -69,6 +93,8 @@ def limit_heel_off_dorsiflexion(hip_wf: Array, toe_anchor_wf: Array, yaw: Array,
     Args:
         hip_wf: ``(N, 3)`` hip joints; toe_anchor_wf: ``(N, 3)`` pinned toe points.
         yaw, pitch: ``(N,)`` foot yaw and heel-off pitch of the stride curve, radians.
+        ground_pitch: ``(N,)`` pitch of the ground the foot stood flat on, radians: nothing changes
+            under :data:`LEVEL_PITCH`, the full lift from :data:`LEVEL_PITCH` + :data:`LEVEL_FADE` on.
         lift: ``(N,)`` the extra lift of the previous sub-step (0 at heel-off's start), radians.
         max_change: most the lift may change in this sub-step, radians.
         time_left: ``(N,)`` seconds to toe off: the lift is back to 0 by then at :data:`LIFT_RATE`, so
@@ -96,6 +122,40 @@ def limit_heel_off_dorsiflexion(hip_wf: Array, toe_anchor_wf: Array, yaw: Array,
     share = np.where((first > 0) & (hi > lo), hi / np.where(hi > lo, hi - lo, 1.0), 0.0)
     want = LIFT_STEPS[prev] + np.clip(share, 0.0, 1.0) * (LIFT_STEPS[first] - LIFT_STEPS[prev])
     want = np.minimum(want, np.maximum(LIFT_RATE * time_left - max_change, 0.0))
+    want = want * np.clip((np.abs(ground_pitch) - LEVEL_PITCH) / LEVEL_FADE, 0.0, 1.0)
     lift = lift + np.clip(want - lift, -max_change, max_change)
     new_pitch = pitch - lift
     return toe_anchor_wf - apply(yaw_pitch_matrix(yaw, new_pitch), toe_off_ms), new_pitch, lift
+
+
+def downhill_landing(rotation: Array, ground_pitch: Array) -> Array:
+    """Swing rotation curves ``(N, 4, 2)`` with the landing turned down by a downhill foothold's slope:
+    the heel still lands first, :data:`gait_systems.kernels.swing.LANDING_PITCH` above the slope (was
+    above the level: 20 deg down it landed 37 deg toes-up to the slope, the ankle at 30 deg).
+
+    Args:
+        rotation: ``(N, 4, 2)`` foot-rotation curves of the planned swings (landing in points 2, 3).
+        ground_pitch: ``(N,)`` ground pitch under the new foothold, radians (< 0 downhill).
+    """
+    out = rotation.copy()
+    out[:, 2:, 1] += np.minimum(ground_pitch, 0.0)[:, None]
+    return out
+
+
+SHORTEN_FROM = np.radians(12.0)
+"""Ground pitch under a planned foothold above which steps shorten (level ground, stairs' treads and
+most rough ground keep their length)."""
+
+SHORTEN_PER_RADIAN = 1.2
+"""Share of the step length lost per radian of pitch beyond :data:`SHORTEN_FROM` (17 % at 20 deg):
+people shorten their steps on steep slopes, and each step then climbs or drops less."""
+
+SHORTEST_SHARE = 0.4
+"""Least share (from 41 deg on): steeper ground is left to :mod:`gait_systems.kernels.safety`'s reach
+rule, which shortens further where a step would climb or drop too much."""
+
+
+def slope_step_share(ground_pitch: Array) -> Array:
+    """Share ``(N,)`` of the step length to take onto ground pitched ``ground_pitch`` ``(N,)`` radians."""
+    return np.maximum(1.0 - SHORTEN_PER_RADIAN * np.maximum(np.abs(ground_pitch) - SHORTEN_FROM, 0.0),
+                      SHORTEST_SHARE)
