@@ -38,8 +38,9 @@ CASES = {
         origin=(-4.0, -1.5)), "stops"),
     "step_up_0.4m": (lambda: _edge(0.4), "reach"),  # taken by the adult (0.46 m allowed), not the child
     "step_down_0.4m": (lambda: _edge(-0.4), "reach"),
-    # The adult climbs; the child (0.27 m allowed) gets part way: edge shifts of up to 0.16 m, alike
-    # everywhere on an even slope, can lengthen its shortest steps past its reach, so it marks time there.
+    # Adult and child (0.27 m rise allowed) both get 1.8 m up or down in 5 s, in steps shortened to 0.4
+    # (kernels/slope.py) and, for the child, halved again by the reach rule (even slopes no longer get
+    # edge shifts, which pushed the child's half steps past its reach: it marked time at x = 1.86).
     "slope_up_45deg": (lambda: _slope(1.0), "onto"),
     "slope_down_45deg": (lambda: _slope(-1.0), "onto"),
 }
@@ -72,7 +73,7 @@ def test_walker_on_hard_terrain_stays_safe(name: str, height: float) -> None:
             heels = gs.probe(walker).heel_ws
             assert np.all(heels[:, 0] < EDGE + 0.05)
         elif expected == "onto":
-            assert root[0] > (EDGE + 1.0 if height > 1.5 else 1.5), f"{name}: only got to x = {root[0]:.2f}"
+            assert root[0] > EDGE + 0.8, f"{name}: only got to x = {root[0]:.2f}"
         else:
             assert root[0] > EDGE + 1.0, f"{name}: did not get over the slope or step (x = {root[0]:.2f})"
     finally:
