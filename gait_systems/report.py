@@ -3,8 +3,9 @@
 Plots (next to normal human gait, GAIT_SPEC §15): hip, knee and ankle
 sagittal angles over the normalised cycle; pelvis displacement and
 rotations; the swing heel-height curve before and after terrain adaptation;
-planted-foot slip per step. Also prints the measured figures. matplotlib is
-a test extra, imported only here.
+planted-foot slip per step. Also prints the measured figures. Terrains: flat, stairs,
+rough (``H0.3``, ``H0.1``) and ramps (``up10``, ``up20``, ``down10``, ``down20``: degrees, from
+x = 2 m). matplotlib is a test extra, imported only here.
 """
 
 from __future__ import annotations
@@ -18,7 +19,8 @@ import numpy as np
 
 import gait_systems as gs
 from engine.maths.bezier import y_at_x
-from engine.terrain import flat_profile, midpoint_displacement_profile, stairs_profile
+from engine.terrain import flat_profile, midpoint_displacement_profile, profile_from_samples, stairs_profile
+from engine.terrain.profile import HeightProfile
 from gait_systems import metrics
 from gait_systems.kernels.clock import LOADING, PHASE_STARTS, SWING
 from gait_systems.recording import Recording, record_walk
@@ -27,11 +29,24 @@ from gait_systems.rig import build_gait_rig
 TOE_OFF_PCT = int(round(PHASE_STARTS[SWING] * 100))
 """Our toe off in % of the cycle (normal gait: about 60-62 %)."""
 
+RAMP_START = 2.0
+"""Where the report's ramps start (m); the walker starts at 0."""
+
+
+def ramp_profile(angle_deg: float, length: float = 60.0) -> HeightProfile:
+    """Level ground, then an even incline of ``angle_deg`` (negative: down) from :data:`RAMP_START`."""
+    rise = np.tan(np.radians(angle_deg)) * length
+    return profile_from_samples(np.array([-1000.0, RAMP_START, RAMP_START + length]),
+                                np.array([0.0, 0.0, rise]))
+
+
 TERRAINS = {
     "flat": lambda seed: flat_profile(),
     "stairs": lambda seed: stairs_profile(0.12, 0.35, start=2.0, count=60),
     "H0.3": lambda seed: midpoint_displacement_profile(0.3, seed),
     "H0.1": lambda seed: midpoint_displacement_profile(0.1, seed),
+    **{f"{way}{angle}": (lambda seed, a=sign * angle: ramp_profile(a))
+       for way, sign in (("up", 1.0), ("down", -1.0)) for angle in (10, 20)},
 }
 
 
@@ -87,6 +102,7 @@ def summary(rec: Recording, terrain, rest_hips: float) -> dict[str, float]:
         "knee_midstance_deg": float(knee[:, 25:36].mean()),
         "knee_toe_off_deg": float(knee[:, TOE_OFF_PCT].mean()),
         "ankle_toe_off_deg": float(ankle[:, TOE_OFF_PCT].mean()),
+        "ankle_stance_peak_deg": float(ankle[:, :TOE_OFF_PCT].max(axis=1).mean()),
         "hip_heel_strike_deg": float(hip[:, 0].mean()),
         "hip_min_deg": float(hip.min(axis=1).mean()),
         "joint_step_max_deg": float(np.degrees(metrics.joint_angle_steps(rec).max())),
