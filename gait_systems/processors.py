@@ -355,7 +355,8 @@ class LegsProcessor(GaitStage):
         time_left = (clock.PHASE_ENDS[clock.HEEL_OFF] - t[sel]) * cycle_s
         pitch = s["foot_pitch"][sel]
         ankle, new_pitch, lift = slope.limit_heel_off_dorsiflexion(
-            hip_wf[sel], s["toe_anchor_wf"][sel], s["foot_yaw"][sel], pitch, s["anchor_pitch"][sel],
+            hip_wf[sel], s["toe_anchor_wf"][sel], s["foot_yaw"][sel], pitch,
+            np.maximum(np.abs(s["anchor_pitch"][sel]), np.abs(s["sideroll_foot"][sel])),
             s["heel_lift"][sel],
             slope.LIFT_RATE * self.pool.sub_dt, time_left, s["toe_off_ms"][sel],
             s["thigh_len"][sel], s["shin_len"][sel])

@@ -65,12 +65,12 @@ LIFT_RATE = np.radians(150.0)
 rises, stays under 10 deg a frame (at 180 deg/s it reached 9.5 across a 15 deg side slope)."""
 
 LEVEL_PITCH = np.radians(3.0)
-"""Ground pitch under the stance foot up to which the heel lift stays off: level and gently rolling
+"""Ground slope under the stance foot up to which the heel lift stays off: level and gently rolling
 ground keep the spec's heel-off (rigged models that reach 25 deg there turned joints 11-20 deg a
 frame with it)."""
 
 LEVEL_FADE = np.radians(3.0)
-"""Pitch over which the lift fades in above :data:`LEVEL_PITCH`."""
+"""Slope over which the lift fades in above :data:`LEVEL_PITCH`."""
 
 
 def dorsiflexion(hip_wf: Array, ankle_wf: Array, yaw: Array, pitch: Array, thigh: Array,
@@ -84,7 +84,7 @@ def dorsiflexion(hip_wf: Array, ankle_wf: Array, yaw: Array, pitch: Array, thigh
 
 
 def limit_heel_off_dorsiflexion(hip_wf: Array, toe_anchor_wf: Array, yaw: Array, pitch: Array,
-                                ground_pitch: Array, lift: Array, max_change: float, time_left: Array,
+                                ground_slope: Array, lift: Array, max_change: float, time_left: Array,
                                 toe_off_ms: Array, thigh: Array, shin: Array) -> tuple[Array, Array, Array]:
     """Heel-off feet ``(N,)`` raised further about their pinned toes where the shin would lean more
     than :data:`MAX_STANCE_DORSIFLEXION` over them or the leg would not reach (steep slopes: the heel
@@ -93,8 +93,9 @@ def limit_heel_off_dorsiflexion(hip_wf: Array, toe_anchor_wf: Array, yaw: Array,
     Args:
         hip_wf: ``(N, 3)`` hip joints; toe_anchor_wf: ``(N, 3)`` pinned toe points.
         yaw, pitch: ``(N,)`` foot yaw and heel-off pitch of the stride curve, radians.
-        ground_pitch: ``(N,)`` pitch of the ground the foot stood flat on, radians: nothing changes
-            under :data:`LEVEL_PITCH`, the full lift from :data:`LEVEL_PITCH` + :data:`LEVEL_FADE` on.
+        ground_slope: ``(N,)`` slope of the ground the foot stood flat on (the larger of its pitch
+            along the foot and its side roll), radians: nothing changes under :data:`LEVEL_PITCH`,
+            the full lift from :data:`LEVEL_PITCH` + :data:`LEVEL_FADE` on.
         lift: ``(N,)`` the extra lift of the previous sub-step (0 at heel-off's start), radians.
         max_change: most the lift may change in this sub-step, radians.
         time_left: ``(N,)`` seconds to toe off: the lift is back to 0 by then at :data:`LIFT_RATE`, so
@@ -122,7 +123,7 @@ def limit_heel_off_dorsiflexion(hip_wf: Array, toe_anchor_wf: Array, yaw: Array,
     share = np.where((first > 0) & (hi > lo), hi / np.where(hi > lo, hi - lo, 1.0), 0.0)
     want = LIFT_STEPS[prev] + np.clip(share, 0.0, 1.0) * (LIFT_STEPS[first] - LIFT_STEPS[prev])
     want = np.minimum(want, np.maximum(LIFT_RATE * time_left - max_change, 0.0))
-    want = want * np.clip((np.abs(ground_pitch) - LEVEL_PITCH) / LEVEL_FADE, 0.0, 1.0)
+    want = want * np.clip((ground_slope - LEVEL_PITCH) / LEVEL_FADE, 0.0, 1.0)
     lift = lift + np.clip(want - lift, -max_change, max_change)
     new_pitch = pitch - lift
     return toe_anchor_wf - apply(yaw_pitch_matrix(yaw, new_pitch), toe_off_ms), new_pitch, lift

@@ -112,9 +112,8 @@ def _ramps(shortfalls: dict[str, str]) -> list:
             if n in shortfalls else n for n in RAMPS]
 
 
-SHORTFALLS = {"side15": "the uphill-side (right) foot reaches 29.2 deg in heel-off, as before: the heel lift "
-                         "is off on ground level along the foot (rigged models turned joints 11-20 deg a "
-                         "frame on level ground with it)"}
+SHORTFALLS = {"side15": "the uphill-side (right) foot reaches 25.3 deg in heel-off (was 29.2): the "
+                         "rate-limited heel lift lags by 1.8 deg"}
 
 
 @pytest.mark.parametrize("name", _ramps(SHORTFALLS))
