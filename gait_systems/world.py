@@ -21,7 +21,6 @@ from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import GaitParamsComponent, Walker, WalkerModel
 from gait_systems.kernels import clock, pelvis, pose
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
-from gait_systems.kernels.legs import heel_off_foot
 from gait_systems.kernels.planning import (
     PELVIS_DUE,
     REACH_MARGIN,
@@ -29,6 +28,7 @@ from gait_systems.kernels.planning import (
     double_support_drop,
     flat_foot,
     stance_reach_drop,
+    trailing_heel_off,
 )
 from gait_systems.kernels.swing import LANDING_PITCH
 from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams
@@ -284,15 +284,16 @@ class GaitWorld:
         a["keys"][slot, 3] = (ms_l[0] + step, ms_r[1], 0.5 * lateral)
         land_ankle = holds[0] - apply(yaw_pitch_matrix(yaws[0], pitch[0] + LANDING_PITCH),
                                       a["heel_off_ms"][slot, 0])
-        push_ankle, _, _ = heel_off_foot(toe[1:], yaws[1:], pitch[1:], eff["stride_ref"], np.ones(1),
-                                         a["toe_off_ms"][slot, 1:])
-        reach = (a["thigh_len"][slot] + a["shin_len"][slot]) * REACH_MARGIN
+        leg_len = a["thigh_len"][slot] + a["shin_len"][slot]
+        trail_ankle, trail_reach = trailing_heel_off(toe[1:], yaws[1:], pitch[1:], eff["stride_ref"],
+                                                     a["toe_off_ms"][slot, 1:], leg_len[1:])
+        reach = leg_len * REACH_MARGIN
         hip_rel = a["rest_rel_ms"][slot, [CJ["thigh.L"], CJ["thigh.R"]]]
         a["keys"][slot, 1, 1] -= stance_reach_drop(a["keys"][slot, 1:2] + hip_rel[:1], ankle[:1], reach[:1],
                                                    eff["step"])[0]
         a["keys"][slot, 0, 1] -= double_support_drop(
             a["keys"][slot:slot + 1], np.zeros(1, dtype=np.int64), a["curves"][slot:slot + 1], hip_rel[:1],
-            hip_rel[1:], land_ankle[None], push_ankle, reach[:1], reach[1:])[0]
+            hip_rel[1:], land_ankle[None], trail_ankle, reach[:1], trail_reach)[0]
         # Until the first process: the rest pose at the pelvis's start, feet at their poses.
         a["joint_pos_wf"][slot] = a["rest_rel_ms"][slot] + pelvis.pelvis_position(
             np.zeros(1), a["keys"][slot:slot + 1])[0]

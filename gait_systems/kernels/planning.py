@@ -197,19 +197,19 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                            hip_offsets(angles[:, HALF_SAMPLES:], hip_rel[rows, leg])], 1)
     # The new mid-stance maximum must let the stance leg reach its flat foot.
     reach_l = (thigh + shin) * REACH_MARGIN
-    reach_o = (s["thigh_len"][w, other] + s["shin_len"][w, other]) * DS_REACH_MARGIN
     ms_hip = ms_new + hip_offsets(pelvis_angles(curves_now, key_time(k_ds + 1)[:, None]),
                                   hip_rel[rows, leg])[:, 0]
     keys[rows, np.mod(k_ds + 1, 8), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
-    push_ankle, _, _ = heel_off_foot(toe_o, yaw_o, pitch_o, eff["stride_ref"], np.ones(n), toe_off_o)
+    trail_ankle, reach_o = trailing_heel_off(toe_o, yaw_o, pitch_o, eff["stride_ref"], toe_off_o,
+                                             s["thigh_len"][w, other] + s["shin_len"][w, other])
 
-    # The hip offsets at heel strike and toe off do not depend on the keys: once per walker.
+    # The hip offsets at heel strike and through heel-off do not depend on the keys: once per walker.
     offs_at = ds_hip_offsets(k_ds, curves_now, hip_rel[rows, leg], hip_rel[rows, other])
 
     def drop_for(trial_keys: Array, idx: Array) -> Array:
         return double_support_drop(trial_keys, k_ds[idx], curves_now[idx], hip_rel[idx, leg[idx]],
-                                   hip_rel[idx, other[idx]], land_ankle[idx], push_ankle[idx],
+                                   hip_rel[idx, other[idx]], land_ankle[idx], trail_ankle[idx],
                                    reach_l[idx] * (DS_REACH_MARGIN / REACH_MARGIN), reach_o[idx],
                                    offs_at[idx])
 
@@ -277,48 +277,76 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     s["plan_stage"][w, leg] = PLANNED
 
 
+TRAIL_U = np.linspace(0.2, 1.0, 9)
+"""Heel-off progress at which the trailing leg's reach is checked in the double-support drop (the
+last is toe off). Long-lever feet (ankle high, ball far ahead for their legs: the COLLADA-CTS boy,
+KayKit, the Godot robot) were out of reach from early heel-off to the double-support key, so the
+pelvis dragged their pinned toes 18-34 mm (issue 7): toe off alone is not the worst instant."""
+
+
+def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, stride: Array, toe_off_ms: Array,
+                      leg_len: Array) -> tuple[Array, Array]:
+    """Trailing leg's ankles ``(N, M, 3)`` at heel-off progress :data:`TRAIL_U` and the reach ``(N, M)``
+    allowed there: :data:`REACH_MARGIN` of ``leg_len`` before toe off, :data:`DS_REACH_MARGIN` at it.
+
+    Args:
+        toe_wf: ``(N, 3)`` pinned toes; yaw, pitch: ``(N,)`` the flat foot's; stride: ``(N,)`` of the
+            heel-off curve; toe_off_ms: ``(N, 3)`` toe point from the ankle; leg_len: ``(N,)`` thigh + shin.
+    """
+    m = TRAIL_U.size
+    ankle, _, _ = heel_off_foot(toe_wf[:, None], yaw[:, None], pitch[:, None],
+                                np.repeat(stride[:, None], m, 1), np.broadcast_to(TRAIL_U, (yaw.size, m)),
+                                toe_off_ms[:, None])
+    margin = np.where(TRAIL_U < 1.0, REACH_MARGIN, DS_REACH_MARGIN)
+    return ankle, leg_len[:, None] * margin
+
+
 def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landing: Array,
-                        hip_rel_trailing: Array, land_ankle_wf: Array, push_ankle_wf: Array,
+                        hip_rel_trailing: Array, land_ankle_wf: Array, trail_ankle_wf: Array,
                         reach_landing: Array, reach_trailing: Array,
                         hip_offsets_at: Array | None = None) -> Array:
     """How far ``(N,)`` double-support keys ``k_ds`` must come down so both legs reach.
 
     The landing leg must reach its ankle at heel strike (just before the key)
-    and the trailing leg its ankle at toe off (0.12 cycles after heel strike); the vertical
-    minimum comes down by what is missing (the spec lowers it for lower
-    footholds; this also covers long steps on level ground). Zero when both reach.
+    and the trailing leg its heel-off foot (toes pinned, heel rising) from
+    early heel-off to toe off (0.1 cycles after heel strike), at
+    :data:`TRAIL_U`; the vertical minimum comes down by what is missing at the
+    worst of those instants, each divided by the share of the key's height
+    the pelvis shows then (the spec lowers it for lower footholds; this also
+    covers long steps on level ground and long-lever feet). Zero when both reach.
 
     Args:
         keys: ``(N, 8, 3)`` pelvis key rings.
         k_ds: ``(N,)`` double-support key numbers.
         periodic: ``(N, >=3, 13, 2)`` pelvis rotation curves.
         hip_rel_landing, hip_rel_trailing: ``(N, 3)`` rest hip offsets from the pelvis.
-        land_ankle_wf, push_ankle_wf: ``(N, 3)`` ankle at heel strike / at toe off.
-        reach_landing, reach_trailing: ``(N,)`` allowed hip-ankle distances.
-        hip_offsets_at: ``(N, 2, 3)`` :func:`ds_hip_offsets` of these rows, when already known.
+        land_ankle_wf: ``(N, 3)`` ankle at heel strike; trail_ankle_wf: ``(N, M, 3)`` trailing ankles
+            (:func:`trailing_heel_off`).
+        reach_landing: ``(N,)``, reach_trailing: ``(N, M)`` allowed hip-ankle distances.
+        hip_offsets_at: ``(N, 1 + M, 3)`` :func:`ds_hip_offsets` of these rows, when already known.
     """
     times = _ds_times(k_ds)
     if hip_offsets_at is None:
         hip_offsets_at = ds_hip_offsets(k_ds, periodic, hip_rel_landing, hip_rel_trailing)
     hips_at = pelvis_position(times, keys[:, None]) + hip_offsets_at
-    excess = np.maximum(_excess(hips_at[:, 0], land_ankle_wf, reach_landing),
-                        _excess(hips_at[:, 1], push_ankle_wf, reach_trailing))
-    return np.maximum(excess, 0.0) / _drop_share()
+    excess = np.concatenate([_excess(hips_at[:, :1], land_ankle_wf[:, None], reach_landing[:, None]),
+                             _excess(hips_at[:, 1:], trail_ankle_wf, reach_trailing)], axis=1)
+    return np.maximum(np.max(excess / _DROP_SHARES, axis=1), 0.0)
 
 
 def _ds_times(k_ds: Array) -> Array:
-    """``(N, 2)`` heel strike before double-support key ``k_ds`` and toe off after it."""
+    """``(N, 1 + M)`` heel strike before double-support key ``k_ds``, then the trailing leg's
+    :data:`TRAIL_U` instants of heel-off (the last is toe off)."""
     tau_land = key_time(k_ds) - KEY_START
-    return np.stack([tau_land, tau_land + SWING_START - 0.5], axis=1)
+    return tau_land[:, None] + np.concatenate([[0.0], _TRAIL_LEG_T - 0.5])
 
 
 def ds_hip_offsets(k_ds: Array, periodic: Array, hip_rel_landing: Array, hip_rel_trailing: Array) -> Array:
-    """``(N, 2, 3)`` landing hip at heel strike and trailing hip at toe off, minus the pelvis
-    (:func:`double_support_drop`'s times; independent of the pelvis keys)."""
+    """``(N, 1 + M, 3)`` landing hip at heel strike and trailing hip at its heel-off instants, minus the
+    pelvis (:func:`double_support_drop`'s times; independent of the pelvis keys)."""
     times = _ds_times(k_ds)
-    return np.stack([
-        hip_offsets(pelvis_angles(periodic, times[:, :1]), hip_rel_landing)[:, 0],
-        hip_offsets(pelvis_angles(periodic, times[:, 1:]), hip_rel_trailing)[:, 0]], axis=1)
+    return np.concatenate([hip_offsets(pelvis_angles(periodic, times[:, :1]), hip_rel_landing),
+                           hip_offsets(pelvis_angles(periodic, times[:, 1:]), hip_rel_trailing)], axis=1)
 
 
 def stance_reach_drop(ms_hip_wf: Array, ankle_wf: Array, reach: Array, step: Array) -> Array:
@@ -335,16 +363,24 @@ def stance_reach_drop(ms_hip_wf: Array, ankle_wf: Array, reach: Array, step: Arr
     return np.maximum(np.maximum(_excess(ms_hip_wf, ankle_wf, reach), _excess(late, ankle_wf, reach)), 0.0)
 
 
-def _drop_share() -> float:
-    """Least share of a change of the double-support key's height the pelvis shows at heel strike
-    (end of the segment into the key) and at toe off (start of the segment out of it)."""
-    u_land = 1.0 - KEY_START / 0.25
-    u_off = (SWING_START - 0.5 - KEY_START) / 0.25
-    return float(min(uniform_segment_y(EASE_Y, u_land), 1.0 - uniform_segment_y(EASE_Y, u_off)))
+_TRAIL_LEG_T = HEEL_OFF_START + TRAIL_U * (SWING_START - HEEL_OFF_START)
+"""Trailing leg's phase times at :data:`TRAIL_U` (it is at 0.5 when the landing leg strikes)."""
+
+
+def _key_shares() -> Array:
+    """Share ``(1 + M,)`` of a change of the double-support key's height the pelvis shows at
+    :func:`_ds_times` (in the segment into the key, then in the one out of it)."""
+    rel = np.concatenate([[0.0], _TRAIL_LEG_T - 0.5]) - KEY_START  # cycle time after the key
+    into = uniform_segment_y(EASE_Y, 1.0 + rel / 0.25)
+    out_of = 1.0 - uniform_segment_y(EASE_Y, rel / 0.25)
+    return np.where(rel < 0.0, into, out_of)
+
+
+_DROP_SHARES = _key_shares()
 
 
 def _excess(hip_wf: Array, ankle_wf: Array, reach: Array) -> Array:
-    """Height ``(N,)`` by which the hips must come down so ``ankle_wf`` is within ``reach`` of them."""
+    """Height ``(N, ...)`` by which the hips must come down so ``ankle_wf`` is within ``reach`` of them."""
     d = ankle_wf - hip_wf
-    horiz2 = d[:, 0] ** 2 + d[:, 2] ** 2
-    return -d[:, 1] - np.sqrt(np.maximum(reach**2 - horiz2, 0.0))
+    horiz2 = d[..., 0] ** 2 + d[..., 2] ** 2
+    return -d[..., 1] - np.sqrt(np.maximum(reach**2 - horiz2, 0.0))

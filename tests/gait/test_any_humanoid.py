@@ -47,24 +47,16 @@ SLIP_MAX = 0.003
 PENETRATION_MAX = 0.005
 JUMP_MAX_DEG = 10.0
 
-KNOWN_SLIP = {"KayKit": 0.03, "Godot robot": 0.05, "CTS boy": 0.04}
-"""Known shortfall on random ground (metres; measured 18, 42 and 30 mm on H0.3-s1 since the pelvis
-rides at 0.994 of standing height, 1815ab6, and 5, 14, 9 mm before): from the start of heel-off
-these legs are at full reach (hip to ankle = thigh + shin) and the pinned toes are dragged while
-the hips move on (the double-support search and stance_reach_drop look at the flat foot, not at
-the heel-off foot as the hips pass over it). Their feet are long levers for
-their legs: ankle height and ball distance over thigh + shin are 0.39 and 0.47 for KayKit, 0.09
-and 0.39 for the Godot robot, 0.19 and 0.38 for the CTS boy, 0.08 and 0.16 for the shipped adult;
-the heel-off rotation is an angle from the reference stride, the same for every foot, so it lifts
-their ankles two to three times as far for their legs. The heel-off angle should follow the lever."""
-KNOWN_JUMP_DEG = {"KayKit": 20.0, "Godot robot": 12.0, "RobotExpressive": 12.0}
-"""Known shortfall on flat ground (measured 15.3, 10.9 and 11.3 degrees): the same over-reach
-straightens KayKit's knee through heel-off and it bends again at toe off; the Godot robot's thigh
-is 0.19 m on a 0.43 m shin, so lifting the swing foot folds its knee past 100 degrees and late swing
-unfolds it fast; RobotExpressive's largest step is its first swing after spawning (frame 15)."""
-ROUGH_JUMP_DEG = 26.0
-"""On random ground even the shipped adult steps past 10 degrees (late-swing knee extension onto a
-bump, up to 17 degrees); the other rigs stay within this bound (issue 4's closing note)."""
+KNOWN_JUMP_DEG = {"KayKit": 20.0, "Godot robot": 12.0}
+"""Known shortfall on flat ground (measured 15.3 and 10.1 degrees): KayKit's long-lever foot (ankle
+height and ball distance over thigh + shin 0.39 and 0.47; 0.08 and 0.16 for the shipped adult) turns
+its knee fast as the heel-off rotation lifts its ankle; the Godot robot's thigh is 0.19 m on a 0.43 m
+shin, so lifting the swing foot folds its knee past 100 degrees and late swing unfolds it fast."""
+ROUGH_JUMP_DEG = 20.0
+"""On random ground even the shipped adult steps past 10 degrees (knee and ankle at toe off, 10-12
+degrees; issue 4's open shortfall); KayKit steps 19.0, the other rigs at most 12.2 (10 s, H0.3 seeds
+1 and 2). Before the trailing leg's heel-off reach was planned (``planning.TRAIL_U``) the COLLADA-CTS
+boy and the Godot robot stepped 25 degrees as their stretched legs dragged the pinned toes."""
 
 
 @dataclasses.dataclass
@@ -155,8 +147,7 @@ def test_planted_feet_hold_and_stay_on_the_ground(walks, terrain, name) -> None:
     rec = _one(walk.rec, walk.names.index(name))
     slip = metrics.planted_slip(rec)
     assert slip.size >= 2 * int(SECONDS / rec.cycle_s[0]) - 4
-    limit = KNOWN_SLIP.get(name, SLIP_MAX) if terrain != "flat" else SLIP_MAX
-    assert slip.max() < limit, f"{name} on {terrain}: planted slip {slip.max() * 1000:.1f} mm"
+    assert slip.max() < SLIP_MAX, f"{name} on {terrain}: planted slip {slip.max() * 1000:.1f} mm"
     height, swing = metrics.clearance(rec, walk.terrain)
     deepest = height[~swing].min()
     assert deepest > -PENETRATION_MAX, f"{name} on {terrain}: stance foot {deepest * 1000:.1f} mm deep"
