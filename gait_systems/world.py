@@ -27,6 +27,9 @@ from gait_systems.kernels.planning import (
     SIDE,
     double_support_drop,
     flat_foot,
+    hip_offsets,
+    keep_planned_stance_in_reach,
+    pelvis_angles,
     stance_reach_drop,
     trailing_heel_off,
 )
@@ -289,8 +292,9 @@ class GaitWorld:
                                                      a["toe_off_ms"][slot, 1:], leg_len[1:])
         reach = leg_len * REACH_MARGIN
         hip_rel = a["rest_rel_ms"][slot, [CJ["thigh.L"], CJ["thigh.R"]]]
-        a["keys"][slot, 1, 1] -= stance_reach_drop(a["keys"][slot, 1:2] + hip_rel[:1], ankle[:1], reach[:1],
-                                                   eff["step"])[0]
+        ms_hip = a["keys"][slot, 1:2] + hip_offsets(  # the stance hip as the pelvis turns and lists
+            pelvis_angles(a["curves"][slot:slot + 1], pelvis.key_time(np.ones((1, 1)))), hip_rel[:1])[:, 0]
+        a["keys"][slot, 1, 1] -= stance_reach_drop(ms_hip, ankle[:1], reach[:1], eff["step"])[0]
         a["keys"][slot, 0, 1] -= double_support_drop(
             a["keys"][slot:slot + 1], np.zeros(1, dtype=np.int64), a["curves"][slot:slot + 1], hip_rel[:1],
             hip_rel[1:], land_ankle[None], trail_ankle, reach[:1], trail_reach)[0]
@@ -346,6 +350,8 @@ class GaitWorld:
         slot = self.slot_of(entity)
         esper.component_for_entity(entity, GaitParamsComponent).params = params
         self._write_params(slot, params, initial=False)
+        rows = np.array([slot])
+        keep_planned_stance_in_reach(self.pool.a, rows, self.ground_wf(rows))
 
 
 _WORLDS: dict[str, GaitWorld] = {}

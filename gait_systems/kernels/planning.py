@@ -21,7 +21,7 @@ from gait_systems.kernels.clock import HEEL_OFF, LEG_OFFSETS, PHASE_STARTS, SWIN
 from gait_systems.kernels.curves import EASE_Y, thirds_y_at_x, uniform_segment_y
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix, yaw_roll_pitch_matrix
 from gait_systems.kernels.legs import heel_off_foot
-from gait_systems.kernels.pelvis import KEY_START, key_time, pelvis_position
+from gait_systems.kernels.pelvis import KEY_START, key_number, key_time, pelvis_position
 from gait_systems.kernels.pelvis_search import HALF_SAMPLES, choose_double_support
 from gait_systems.kernels.safety import foot_slope, safe_foothold
 from gait_systems.kernels.steering import body_yaw_ahead, pelvis_turned
@@ -63,10 +63,23 @@ SIDE = np.array([-1.0, 1.0])
 """Lateral sign of the left and right leg (left is -Z)."""
 
 
-def pelvis_angles(periodic: Array, tau: Array) -> Array:
-    """Pelvic rotation, list, tilt ``(N, S, 3)`` from the periodic curves ``(N, >=3, 13, 2)``."""
+def pelvis_angles(periodic: Array, tau: Array, later: tuple[Array, Array] | None = None) -> Array:
+    """Pelvic rotation, list, tilt ``(N, S, 3)`` from the periodic curves ``(N, >=3, 13, 2)``.
+
+    ``later``: ``(target curves (N, >=3, 13, 2), tau_now (N,))``; times in a later cycle than
+    ``tau_now`` then read the target curves, which replace the current ones when their cycle wraps
+    (a parameter change is in the target at once, in the current curves from their next segment):
+    a step planned after a change and landing in the next cycle gets the hips it will have.
+    """
     x = np.mod(tau, 1.0)
-    return np.moveaxis(thirds_y_at_x(periodic[:, :3, None], x[:, None, :]), 1, -1)
+    angles = np.moveaxis(thirds_y_at_x(periodic[:, :3, None], x[:, None, :]), 1, -1)
+    if later is not None:
+        target, tau_now = later
+        past = np.floor(tau) > np.floor(tau_now)[:, None]
+        rows = np.nonzero(np.any(past, axis=1) & np.any(periodic[:, :3] != target[:, :3], axis=(1, 2, 3)))[0]
+        if rows.size:
+            angles[rows] = np.where(past[rows, :, None], pelvis_angles(target[rows], tau[rows]), angles[rows])
+    return angles
 
 
 def hip_offsets(angles: Array, hip_rel_ms: Array) -> Array:
@@ -191,13 +204,14 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                                     np.repeat(shin[:, None], HALF_SAMPLES, 1)], 1),
     }
     curves_now = s["curves"][w]
-    angles = pelvis_angles(curves_now, tau_s)
+    later = (s["curves_target"][w], tau)
+    angles = pelvis_angles(curves_now, tau_s, later)
     hip_rel = s["rest_rel_ms"][w][:, THIGHS]
     offs = np.concatenate([hip_offsets(angles[:, :HALF_SAMPLES], hip_rel[rows, other]),
                            hip_offsets(angles[:, HALF_SAMPLES:], hip_rel[rows, leg])], 1)
     # The new mid-stance maximum must let the stance leg reach its flat foot.
     reach_l = (thigh + shin) * REACH_MARGIN
-    ms_hip = ms_new + hip_offsets(pelvis_angles(curves_now, key_time(k_ds + 1)[:, None]),
+    ms_hip = ms_new + hip_offsets(pelvis_angles(curves_now, key_time(k_ds + 1)[:, None], later),
                                   hip_rel[rows, leg])[:, 0]
     keys[rows, np.mod(k_ds + 1, 8), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
@@ -205,7 +219,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                                              s["thigh_len"][w, other] + s["shin_len"][w, other])
 
     # The hip offsets at heel strike and through heel-off do not depend on the keys: once per walker.
-    offs_at = ds_hip_offsets(k_ds, curves_now, hip_rel[rows, leg], hip_rel[rows, other])
+    offs_at = ds_hip_offsets(k_ds, curves_now, hip_rel[rows, leg], hip_rel[rows, other], later)
 
     def drop_for(trial_keys: Array, idx: Array) -> Array:
         return double_support_drop(trial_keys, k_ds[idx], curves_now[idx], hip_rel[idx, leg[idx]],
@@ -258,7 +272,7 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     u = np.linspace(1.0 / samples, 1.0, samples)
     tau_sw = tau_land[:, None] - (1.0 - SWING_START) * (1.0 - u)[None, :]
     yaw_ahead = body_yaw_ahead(s, w, tau_sw)  # a turning body still catching up with its frame
-    angles_sw = pelvis_angles(curves_now, tau_sw)
+    angles_sw = pelvis_angles(curves_now, tau_sw, (s["curves_target"][w], tau))
     angles_sw[..., 0] += yaw_ahead
     hip_sw = pelvis_turned(tau_sw, np.broadcast_to(keys[:, None], (*tau_sw.shape, 8, 3)), yaw_ahead) + \
         hip_offsets(angles_sw, hip_rel[rows, leg])
@@ -275,6 +289,53 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     s["swing_height_raw"][w, leg] = raw
     s["swing_rotation"][w, leg] = rotation
     s["plan_stage"][w, leg] = PLANNED
+
+
+def keep_planned_stance_in_reach(s: dict[str, Array], walkers: Array, ground: Ground) -> None:
+    """Lower the planned mid-stance keys of walkers ``walkers`` that the pelvis is not yet heading
+    for, so their stance legs still reach the flat feet with the rotation curves as they are now.
+
+    A parameter change blends the pelvis rotation, list and tilt in from the next curve segment, which
+    moves the hips of steps planned before it: the stance leg of a coming mid-stance lost reach (up to
+    0.7 % of thigh + shin) and the flat heel rose and fell 3-5 mm (issue 9's soak). Run after a
+    parameter change (in place on ``s``). A key is only moved while the pelvis is before the segment
+    that ends on it, so the pelvis path does not jump: in a mid-stance -> double-support segment
+    (key ``k`` odd) the mid-stance keys ``k + 2`` (planned) and ``k + 4`` (when planned), else ``k + 3``
+    (when planned).
+
+    Args:
+        s: pool arrays (full rows); walkers: ``(N,)`` rows; ground: terrain heights as in :func:`plan_steps`.
+    """
+    k = key_number(s["tau"][walkers])
+    odd = np.mod(k, 2) == 1
+    for k_ms, always in ((k + np.where(odd, 2, 3), odd), (k + 4, np.zeros_like(odd))):
+        leg = np.mod((k_ms - 1) // 2, 2)  # the leg landing at the double-support key before k_ms
+        ready = (always | (s["plan_stage"][walkers, leg] != PELVIS_DUE)) & (odd | (k_ms == k + 3))
+        if np.any(ready):
+            _lower_to_reach(s, walkers[ready], leg[ready], k_ms[ready], _rows_of(ground, ready))
+
+
+def _lower_to_reach(s: dict[str, Array], w: Array, leg: Array, k_ms: Array, ground: Ground) -> None:
+    """Lower mid-stance keys ``k_ms`` of walkers ``w`` by :func:`stance_reach_drop` of leg ``leg``."""
+    rows = np.arange(w.size)
+    ms_key, ms_prev = s["keys"][w, np.mod(k_ms, 8)], s["keys"][w, np.mod(k_ms - 2, 8)]
+    hip_rel = s["rest_rel_ms"][w][rows, np.array(THIGHS)[leg]]
+    angles = pelvis_angles(s["curves"][w], key_time(k_ms)[:, None], (s["curves_target"][w], s["tau"][w]))
+    ms_hip = ms_key + hip_offsets(angles, hip_rel)[:, 0]
+    ankle, _, _ = flat_foot(s["foothold_wf"][w, leg], s["foothold_yaw"][w, leg], s["heel_off_ms"][w, leg],
+                            s["toe_off_ms"][w, leg], ground)
+    reach = (s["thigh_len"][w, leg] + s["shin_len"][w, leg]) * REACH_MARGIN
+    s["keys"][w, np.mod(k_ms, 8), 1] -= stance_reach_drop(ms_hip, ankle, reach, ms_key[:, 0] - ms_prev[:, 0])
+
+
+def _rows_of(ground: Ground, keep: Array) -> Ground:
+    """``ground`` for the walkers ``keep`` (bool ``(N,)``) of those it was made for."""
+    def sub(x: Array, z: Array) -> Array:
+        full_x = np.zeros((keep.size, *x.shape[1:]))
+        full_z = np.zeros_like(full_x)
+        full_x[keep], full_z[keep] = x, z
+        return ground(full_x, full_z)[keep]
+    return sub
 
 
 TRAIL_U = np.linspace(0.2, 1.0, 9)
@@ -341,12 +402,15 @@ def _ds_times(k_ds: Array) -> Array:
     return tau_land[:, None] + np.concatenate([[0.0], _TRAIL_LEG_T - 0.5])
 
 
-def ds_hip_offsets(k_ds: Array, periodic: Array, hip_rel_landing: Array, hip_rel_trailing: Array) -> Array:
+def ds_hip_offsets(k_ds: Array, periodic: Array, hip_rel_landing: Array, hip_rel_trailing: Array,
+                   later: tuple[Array, Array] | None = None) -> Array:
     """``(N, 1 + M, 3)`` landing hip at heel strike and trailing hip at its heel-off instants, minus the
-    pelvis (:func:`double_support_drop`'s times; independent of the pelvis keys)."""
+    pelvis (:func:`double_support_drop`'s times; independent of the pelvis keys; ``later`` as
+    :func:`pelvis_angles`)."""
     times = _ds_times(k_ds)
-    return np.concatenate([hip_offsets(pelvis_angles(periodic, times[:, :1]), hip_rel_landing),
-                           hip_offsets(pelvis_angles(periodic, times[:, 1:]), hip_rel_trailing)], axis=1)
+    angles = pelvis_angles(periodic, times, later)
+    return np.concatenate([hip_offsets(angles[:, :1], hip_rel_landing),
+                           hip_offsets(angles[:, 1:], hip_rel_trailing)], axis=1)
 
 
 def stance_reach_drop(ms_hip_wf: Array, ankle_wf: Array, reach: Array, step: Array) -> Array:
