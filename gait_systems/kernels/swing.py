@@ -99,7 +99,8 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
     wanted ankle is beyond thigh + shin, the curve is raised by what brings it
     into reach; then wherever heel or toe is below the terrain (plus
     :data:`CLEARANCE`), by the depth. Each pass raises at the worst sample
-    (spec fig. 6.11 keeps it smooth); the last sample (the landing) is fixed.
+    (spec fig. 6.11 keeps it smooth); the last sample (the landing) is fixed. Last, the
+    curve's end handles clear the ground next to push-off and landing (:func:`_clear_ends`).
 
     Args:
         rows: swing rows for :func:`gait_systems.kernels.legs.swing_heel`,
@@ -156,4 +157,43 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
             break
         height[active] = curves.raise_curve_at(height[active], u[worst], amount)
         active = active[amount > 0.0]
-    return height
+    return _clear_ends(rows, height, hip_z_wf, heel_off_ms, toe_off_ms, ground)
+
+
+END_U = np.linspace(0.0025, 0.2, 40)
+"""Swing progress after push-off (and as much before the landing) at which :func:`_clear_ends`
+checks that heel and toe stay above the terrain."""
+
+
+def _clear_ends(rows: dict[str, Array], height: Array, hip_z_wf: Array, heel_off_ms: Array,
+                toe_off_ms: Array, ground: Ground) -> Array:
+    """Raise the height curve's first (last) handle where heel or toe would brush the ground just
+    after push-off (before the landing); ours, beyond the spec's fig. 6.11, whose raise moves the
+    curve's joins and so cannot lift it near its pinned ends: the toes left ground rising ahead of
+    them and cut into it in the first frames of swing (1.5-2.4 mm into bumps on H = 0.1, 15 mm into
+    a stair nosing, whose 1 cm riser also fell between the 50 samples), and heels came down into a
+    bump or stair edge behind the foothold (0.6-6.5 mm; issue 4).
+
+    A handle's lift is the largest shortfall over its samples (:data:`END_U`, inside the curve's first
+    segment, 0.3 of the swing, and its last, 0.37), each divided by the handle's Bernstein weight
+    there, so every sample clears; the curve's ends and joins stay.
+    """
+    n, s = height.shape[0], 2 * END_U.size
+    u = np.concatenate([END_U, 1.0 - END_U])
+    rep = {k: np.repeat(v, s, axis=0) for k, v in rows.items()}
+    rep["swing_height"] = np.repeat(height, s, axis=0)
+    heel, pitch, yaw, _ = swing_heel(rep, np.tile(u, n), np.repeat(hip_z_wf, s))
+    heel_off, toe_off = np.repeat(heel_off_ms, s, axis=0), np.repeat(toe_off_ms, s, axis=0)
+    ankle = heel - apply(yaw_pitch_matrix(yaw, pitch), heel_off)
+    _, toe = foot_points(ankle, yaw, pitch, heel_off, toe_off)
+    heel, toe = heel.reshape(n, s, 3), toe.reshape(n, s, 3)
+    wanted = CLEARANCE * np.clip(np.minimum(u, 1.0 - u) / 0.1, 0.0, 1.0)
+    short = np.maximum(np.maximum(ground(heel[..., 0], heel[..., 2]) - heel[..., 1],
+                                  ground(toe[..., 0], toe[..., 2]) - toe[..., 1]) + wanted, 0.0)
+    first = u[None, :] / height[:, 3:4, 0]  # within the first segment
+    last = (u[None, :] - height[:, 6:7, 0]) / (1.0 - height[:, 6:7, 0])  # within the last
+    out = height.copy()
+    k = END_U.size
+    out[:, 1, 1] += np.max(short[:, :k] / (3.0 * first[:, :k] * (1.0 - first[:, :k]) ** 2), axis=1)
+    out[:, 8, 1] += np.max(short[:, k:] / (3.0 * last[:, k:] ** 2 * (1.0 - last[:, k:])), axis=1)
+    return out

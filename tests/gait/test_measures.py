@@ -139,22 +139,20 @@ def _lanes(shortfalls: dict[str, str]) -> list:
     return [pytest.param(lane, marks=mark(lane)) if lane in shortfalls else lane for lane in LANES]
 
 
-TOE_SCUFF = "the toe brushes a stair nosing early in swing (-15 mm)"
-SWING_TOE_SCUFF = {"stairs": TOE_SCUFF,
-                   **{f"H0.1-s{s}": "the toe dips 1.5-2.5 mm into a bump after toe off" for s in (1, 2, 3)}}
-ROUGH_JUMPS = {"stairs": "knee and ankle up to 22 deg in a frame at toe off",
-               **{f"H0.3-s{s}": "ankle 11-14 deg a frame at toe off (brisk, confident)" for s in (1, 2, 3)},
-               **{f"H0.1-s{s}": "knee and ankle 10-15 deg in a frame at toe off" for s in (1, 2, 3)}}
+ROUGH_JUMPS = {"stairs": "knee and ankle up to 21.3 deg in a frame at toe off",
+               **{f"H0.3-s{s}": "knee and ankle 11.7-13.2 deg a frame at toe off (brisk, confident)"
+                  for s in (1, 2, 3)},
+               **{f"H0.1-s{s}": "knee and ankle 13.9-14.3 deg in a frame at toe off" for s in (1, 2, 3)}}
 
 
-@pytest.mark.parametrize("lane", _lanes({"stairs": TOE_SCUFF}))
+@pytest.mark.parametrize("lane", LANES)
 def test_heel_and_toe_never_more_than_5_mm_below_the_terrain(walk, lane) -> None:
     height, _ = metrics.clearance(walk.rec, walk.terrain)
     h = height[:, _rows(walk, lane)]
     assert h.min() > -PENETRATION_MAX, f"{lane}: heel or toe {h.min() * 1000:.1f} mm below the terrain"
 
 
-@pytest.mark.parametrize("lane", _lanes(SWING_TOE_SCUFF))
+@pytest.mark.parametrize("lane", LANES)
 def test_swing_feet_never_go_below_the_terrain(walk, lane) -> None:
     height, swing = metrics.clearance(walk.rec, walk.terrain)
     rows = _rows(walk, lane)
