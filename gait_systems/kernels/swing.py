@@ -160,7 +160,7 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
     return _clear_ends(rows, height, hip_z_wf, heel_off_ms, toe_off_ms, ground)
 
 
-END_U = np.linspace(0.0025, 0.2, 40)
+END_U = np.linspace(0.0025, 0.2, 32)
 """Swing progress after push-off (and as much before the landing) at which :func:`_clear_ends`
 checks that heel and toe stay above the terrain."""
 
