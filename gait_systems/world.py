@@ -22,7 +22,6 @@ from gait_systems.components import GaitParamsComponent, Walker, WalkerModel
 from gait_systems.kernels import clock, pelvis, pose
 from gait_systems.kernels.curves import HEEL_OFF_EXPONENT
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
-from gait_systems.kernels.legs import heel_off_foot
 from gait_systems.kernels.planning import (
     PELVIS_DUE,
     REACH_MARGIN,
@@ -30,8 +29,10 @@ from gait_systems.kernels.planning import (
     double_support_drop,
     flat_foot,
     hip_offsets,
+    keep_planned_stance_in_reach,
     pelvis_angles,
     stance_reach_drop,
+    trailing_heel_off,
 )
 from gait_systems.kernels.swing import LANDING_PITCH
 from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams
@@ -290,9 +291,10 @@ class GaitWorld:
         a["keys"][slot, 3] = (ms_l[0] + step, ms_r[1], 0.5 * lateral)
         land_ankle = holds[0] - apply(yaw_pitch_matrix(yaws[0], pitch[0] + LANDING_PITCH),
                                       a["heel_off_ms"][slot, 0])
-        push_ankle, _, _ = heel_off_foot(toe[1:], yaws[1:], pitch[1:], eff["stride_ref"], np.ones(1),
-                                         a["toe_off_ms"][slot, 1:])
-        reach = (a["thigh_len"][slot] + a["shin_len"][slot]) * REACH_MARGIN
+        leg_len = a["thigh_len"][slot] + a["shin_len"][slot]
+        trail_ankle, trail_reach = trailing_heel_off(toe[1:], yaws[1:], pitch[1:], eff["stride_ref"],
+                                                     a["toe_off_ms"][slot, 1:], leg_len[1:])
+        reach = leg_len * REACH_MARGIN
         hip_rel = a["rest_rel_ms"][slot, [CJ["thigh.L"], CJ["thigh.R"]]]
         # the left hip at its mid-stance key with the pelvis turned and listed there, as planning has it
         ms_angles = pelvis_angles(a["curves"][slot:slot + 1], pelvis.key_time(np.ones((1, 1))))
@@ -300,7 +302,7 @@ class GaitWorld:
         a["keys"][slot, 1, 1] -= stance_reach_drop(ms_hip, ankle[:1], reach[:1], eff["step"])[0]
         a["keys"][slot, 0, 1] -= double_support_drop(
             a["keys"][slot:slot + 1], np.zeros(1, dtype=np.int64), a["curves"][slot:slot + 1], hip_rel[:1],
-            hip_rel[1:], land_ankle[None], push_ankle, reach[:1], reach[1:])[0]
+            hip_rel[1:], land_ankle[None], trail_ankle, reach[:1], trail_reach)[0]
         # Until the first process: the rest pose at the pelvis's start, feet at their poses.
         a["joint_pos_wf"][slot] = a["rest_rel_ms"][slot] + pelvis.pelvis_position(
             np.zeros(1), a["keys"][slot:slot + 1])[0]
@@ -353,6 +355,8 @@ class GaitWorld:
         slot = self.slot_of(entity)
         esper.component_for_entity(entity, GaitParamsComponent).params = params
         self._write_params(slot, params, initial=False)
+        rows = np.array([slot])
+        keep_planned_stance_in_reach(self.pool.a, rows, self.ground_wf(rows))
 
 
 _WORLDS: dict[str, GaitWorld] = {}

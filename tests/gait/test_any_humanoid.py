@@ -49,9 +49,11 @@ SLIP_MAX = 0.003
 PENETRATION_MAX = 0.005
 JUMP_MAX_DEG = 10.0
 
-ROUGH_JUMP_DEG = 26.0
-"""On random ground even the shipped adult steps past 10 degrees (late-swing knee extension onto a
-bump, up to 17 degrees); the other rigs stay within this bound (issue 4's closing note)."""
+ROUGH_JUMP_DEG = 20.0
+"""On random ground even the shipped adult steps past 10 degrees (knee and ankle at toe off, 10-12
+degrees; issue 4's open shortfall); KayKit steps 19.0, the other rigs at most 12.2 (10 s, H0.3 seeds
+1 and 2). Before the trailing leg's heel-off reach was planned (``planning.TRAIL_U``) the COLLADA-CTS
+boy and the Godot robot stepped 25 degrees as their stretched legs dragged the pinned toes."""
 
 
 @dataclasses.dataclass
