@@ -15,7 +15,19 @@ than :attr:`LodSettings.near_distance` from it (horizontal distance) is *far*:
 
 Everything else (clock, planning of footholds and pelvis, IK, events) runs
 for all walkers every frame, so a far walker that comes near is already in
-the right state. Without :func:`set_lod` nothing changes.
+the right state.
+
+With :attr:`LodSettings.far_update_interval` N > 1, far walkers are instead
+*simulated* only every N frames, all stages at once (each on its own frame,
+by entity): on that frame the pool is narrowed to the walkers due (near ones
+and that frame's share of far ones) and a far walker steps the time it owes,
+so it keeps the world's pace in steps of N frames (at most
+:data:`FAR_STEP_CYCLES` of its cycle per sub-step; longer debts carry over).
+Its pose is drawn interpolated between its last two updates, N frames
+behind its simulation; the pose interval does not apply then. Near walkers
+are simulated as without level of detail (steered ones see the far walkers
+not simulated this frame as obstacles at their last place and motion).
+Without :func:`set_lod` nothing changes.
 """
 
 from __future__ import annotations
@@ -31,6 +43,10 @@ from gait_systems.world import GaitWorld, PoseBatch, gait_world
 
 Array = np.ndarray
 
+FAR_STEP_CYCLES = 0.1
+"""Longest sub-step of a far walker catching up, in its cycles: the clock lets a leg cross one phase
+boundary per sub-step, and the shortest phase (loading response) lasts 0.12 cycles."""
+
 
 @dataclass(frozen=True)
 class LodSettings:
@@ -42,11 +58,14 @@ class LodSettings:
             (1: every frame).
         far_swing_samples: swing samples of far walkers' terrain adaptation, an integer in
             1..SAMPLES that divides SAMPLES (50), so they are a subset of the full samples.
+        far_update_interval: far walkers are simulated every this many frames and drawn interpolated
+            between, integer >= 1 (1: simulated every frame, posed every ``far_pose_interval``).
     """
 
     near_distance: float = 20.0
     far_pose_interval: int = 4
     far_swing_samples: int = 10
+    far_update_interval: int = 1
 
     def validate(self) -> None:
         """ValueError naming the setting that is out of range."""
@@ -54,10 +73,10 @@ class LodSettings:
                 and self.near_distance >= 0):
             raise ValueError(f"LodSettings.near_distance must be a finite number >= 0 m, "
                              f"got {self.near_distance!r}")
-        if isinstance(self.far_pose_interval, bool) or not isinstance(self.far_pose_interval, int) \
-                or self.far_pose_interval < 1:
-            raise ValueError(f"LodSettings.far_pose_interval must be an integer >= 1 frames, "
-                             f"got {self.far_pose_interval!r}")
+        for name in ("far_pose_interval", "far_update_interval"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ValueError(f"LodSettings.{name} must be an integer >= 1 frames, got {value!r}")
         n = self.far_swing_samples
         if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= SAMPLES or SAMPLES % n:
             raise ValueError(f"LodSettings.far_swing_samples must be an integer in 1..{SAMPLES} dividing "
@@ -75,13 +94,38 @@ class _PoseCache:
 
 
 @dataclass
+class _TweenCache:
+    """The last two updates' poses of each walker of one model (far walkers' simulation every N
+    frames): entities ``(W,)``, joint matrices ``prev`` and ``last`` ``(W, J, 4, 4)`` float32, the
+    frame of the last update ``(W,)`` and whether the walker was near then ``(W,)``."""
+
+    entities: Array
+    prev: Array
+    last: Array
+    frame: Array
+    near: Array
+
+
+@dataclass
 class LodState:
-    """The level of detail of one gait world: settings, listener, frame count and pose caches."""
+    """The level of detail of one gait world: settings, listener, frame count and pose caches; while
+    a frame is simulated on a narrowed pool (``far_update_interval`` > 1) the rows kept and the
+    full arrays (:meth:`begin_frame`, :meth:`end_frame`)."""
 
     settings: LodSettings
     listener: Array
     frame: int = 0
-    cache: dict[int, _PoseCache] = field(default_factory=dict)
+    cache: dict[int, _PoseCache | _TweenCache] = field(default_factory=dict)
+    fresh: Array | None = None
+    """``(count,)`` True for the walkers simulated this frame (None outside a frame)."""
+    near: Array | None = None
+    """``(count,)`` True for the walkers within the near distance this frame."""
+    narrowed: tuple[Array, dict[str, Array], int] | None = None
+    """The pool's kept rows, full arrays and count while it is narrowed."""
+    row_of_slot: Array | None = None
+    """Full pool slot -> narrowed row (-1: not simulated this frame), while narrowed."""
+    obstacles: tuple[Array, Array, Array] | None = None
+    """World ``(x, z)`` positions, headings and speeds of the walkers not simulated this frame."""
 
     def hips_ws(self, gait: GaitWorld, rows: Array) -> Array:
         """World positions ``(N, 3)`` of the posed hips joint of pool rows ``rows``."""
@@ -93,9 +137,53 @@ class LodState:
         d2 = (hips[:, 0] - self.listener[0]) ** 2 + (hips[:, 2] - self.listener[1]) ** 2
         return d2 > self.settings.near_distance ** 2
 
+    def begin_frame(self, gait: GaitWorld, dt: float, substeps: int) -> Array | float:
+        """Pick this frame's simulated walkers, narrow the pool to them (far walkers every
+        ``far_update_interval`` frames) and return the time ``(count,)`` each steps per sub-step on
+        top of the frame's (its debt shared over the sub-steps; 0.0 when nothing is narrowed)."""
+        self.end_frame(gait)  # a frame that raised midway left the pool narrowed
+        interval = self.settings.far_update_interval
+        if interval == 1:
+            return 0.0
+        p = gait.pool
+        rows = np.arange(p.count)
+        entities = p.view("entity")
+        self.near = ~self.far(gait, rows)
+        posed = np.zeros(p.count, dtype=bool)
+        for old in self.cache.values():
+            posed |= np.isin(entities, old.entities)
+        fresh = self.near | ((entities + self.frame) % interval == 0) | ~posed
+        self.fresh = fresh
+        self.frame += 1
+        debt = p.view("lod_debt_s")
+        debt[~fresh] += dt
+        sub = dt / substeps
+        cap = np.maximum(FAR_STEP_CYCLES * p.view("cycle_s")[fresh] - sub, 0.0)
+        extra = np.clip(debt[fresh] / substeps, 0.0, cap)
+        left = debt[fresh] - substeps * extra
+        debt[fresh] = np.where(left > 1e-9, left, 0.0)
+        if np.all(fresh):
+            return extra
+        idle = ~fresh
+        self.obstacles = (gait.to_world(p.view("pelvis_wf")[idle, None], rows[idle])[:, 0, ::2],
+                          p.view("steer_heading")[idle].copy(), p.view("steer_speed")[idle].copy())
+        kept = rows[fresh]
+        self.row_of_slot = np.full(p.count, -1)
+        self.row_of_slot[kept] = np.arange(kept.size)
+        self.narrowed = (kept, *p.narrow(kept))
+        return extra
+
+    def end_frame(self, gait: GaitWorld) -> None:
+        """Write the narrowed rows back and restore the full pool (no-op when not narrowed)."""
+        if self.narrowed is not None:
+            gait.pool.widen(*self.narrowed)
+            self.narrowed = self.row_of_slot = self.obstacles = None
+
     def poses(self, gait: GaitWorld) -> list[PoseBatch]:
         """One :class:`PoseBatch` per model: near walkers, far walkers due this frame and walkers
         not posed before get a full pose; the other far walkers their last pose moved with the hips."""
+        if self.settings.far_update_interval > 1:
+            return self._tweened_poses(gait)
         p = gait.pool
         models = p.view("model")
         interval = self.settings.far_pose_interval
@@ -125,6 +213,52 @@ class LodState:
             batches.append(PoseBatch(p.rigs[mid].model, entities, joint_ws))
         self.cache = cache
         self.frame += 1
+        return batches
+
+    def _tweened_poses(self, gait: GaitWorld) -> list[PoseBatch]:
+        """Poses with far walkers simulated every N frames: walkers simulated this frame get a new
+        pose; near ones show it, far ones are drawn ``(age / N)`` of the way from their previous
+        update's pose to their last (age: frames since the last update), so N frames behind."""
+        p = gait.pool
+        models = p.view("model")
+        interval = self.settings.far_update_interval
+        fresh, near = self.fresh, self.near
+        if fresh is None or fresh.size != p.count:  # drawn outside a frame (a despawn): nothing new
+            fresh = near = np.zeros(p.count, dtype=bool)
+        batches, cache = [], {}
+        for mid in np.unique(models):
+            rows = np.nonzero(models == mid)[0]
+            entities = p.a["entity"][rows].copy()
+            old = self.cache.get(int(mid))
+            held = np.full(rows.size, -1)
+            if isinstance(old, _TweenCache) and old.entities.size:
+                order = np.argsort(old.entities)
+                pos = np.minimum(np.searchsorted(old.entities, entities, sorter=order), order.size - 1)
+                found = old.entities[order[pos]] == entities
+                held[found] = order[pos[found]]
+            due = fresh[rows] | (held < 0)
+            src = held[~due]
+            shape = (rows.size, *gait.pose_shape(int(mid)))
+            prev, last = np.empty(shape, dtype=np.float32), np.empty(shape, dtype=np.float32)
+            frame, was_near = np.full(rows.size, self.frame - 1), near[rows].copy()
+            if np.any(due):
+                new = gait.pose_rows(int(mid), rows[due])
+                prev[due] = last[due] = new
+                again = due & (held >= 0)
+                if np.any(again):
+                    prev[again] = old.last[held[again]]
+            if src.size:
+                prev[~due], last[~due] = old.prev[src], old.last[src]
+                frame[~due], was_near[~due] = old.frame[src], old.near[src]
+            cache[int(mid)] = _TweenCache(entities, prev, last, frame, was_near)
+            shown = last.copy()
+            tween = ~was_near
+            if np.any(tween):
+                w = np.clip((self.frame - 1 - frame[tween]) / interval, 0.0, 1.0).astype(np.float32)
+                shown[tween] = prev[tween] + (last[tween] - prev[tween]) * w[:, None, None, None]
+            batches.append(PoseBatch(p.rigs[mid].model, entities, shown))
+        self.cache = cache
+        self.fresh = self.near = None
         return batches
 
 

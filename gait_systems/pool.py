@@ -82,6 +82,8 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
     "steer_hold_tau": ((), F8), "steer_target": ((2,), F8), "steer_has_target": ((), B1),
     # feet rolled to the terrain's side slope (issue 6; legs.side_roll_target)
     "sideroll_foot": ((2,), F8),
+    # level of detail (issue 8; gait_systems.lod): seconds a far walker's simulation lags the world clock
+    "lod_debt_s": ((), F8),
 }
 """Pool array name -> (trailing shape, dtype)."""
 
@@ -116,6 +118,8 @@ class WalkerPool:
         time: simulated seconds so far.
         events: footstep events of the last ``esper.process`` call.
         sub_dt: length of the sub-step being processed.
+        step_dt: ``(count,)`` each live row's length of that sub-step: ``sub_dt``, more for a far walker
+            catching up (see :mod:`gait_systems.lod`); the stages' rates use it.
         final_substep: True while the stages run the frame's last sub-step.
     """
 
@@ -126,6 +130,7 @@ class WalkerPool:
     time: float = 0.0
     events: list[FootstepEvent] = field(default_factory=list)
     sub_dt: float = 0.0
+    step_dt: Array = field(default_factory=lambda: np.zeros(0))
     final_substep: bool = True
     stages: list = field(default_factory=list)
 
@@ -157,6 +162,20 @@ class WalkerPool:
             moved = int(self.a["entity"][slot])
         self.count -= 1
         return moved
+
+    def narrow(self, rows: Array) -> tuple[dict[str, Array], int]:
+        """Make rows ``rows`` (ascending) the live rows ``0 .. rows.size - 1`` (copied), so stages run
+        on them only; returns the full arrays and count for :meth:`widen`."""
+        full, count = self.a, self.count
+        self.a = {name: arr[rows] for name, arr in full.items()}
+        self.count = int(rows.size)
+        return full, count
+
+    def widen(self, rows: Array, full: dict[str, Array], count: int) -> None:
+        """Undo :meth:`narrow`: write the narrowed rows back to ``rows`` of ``full`` and restore it."""
+        for name, arr in self.a.items():
+            full[name][rows] = arr
+        self.a, self.count = full, count
 
     def view(self, name: str) -> Array:
         """The live rows of array ``name`` (a view: writes go to the pool)."""

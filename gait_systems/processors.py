@@ -66,28 +66,35 @@ class GaitClockProcessor(GaitStage):
     def process(self, dt: float) -> None:
         """Split ``dt`` into sub-steps (ValueError for negative / NaN), run all but the last."""
         subs = clock.split_time_step(float(dt))
-        self.pool.events = []
-        self.pool.sub_dt = 0.0
-        if not subs or not self.pool.count:
-            self.pool.time += float(dt) if subs else 0.0
+        p = self.pool
+        p.events = []
+        p.sub_dt = 0.0
+        if not subs or not p.count:
+            p.time += float(dt) if subs else 0.0
             return
-        self.pool.final_substep = False
-        for sub in subs[:-1]:
-            self.pool.sub_dt = sub
-            for stage in self.gait.stages:
-                stage.step()
-        self.pool.sub_dt = subs[-1]
-        self.pool.final_substep = True
-        self.step()
+        lod = self.gait.lod
+        extra = lod.begin_frame(self.gait, float(dt), len(subs)) if lod is not None else 0.0
+        p.final_substep = False
+        if p.count:
+            for sub in subs[:-1]:
+                p.sub_dt, p.step_dt = sub, np.full(p.count, sub) + extra
+                for stage in self.gait.stages:
+                    stage.step()
+        p.sub_dt, p.step_dt = subs[-1], np.full(p.count, subs[-1]) + extra
+        p.final_substep = True
+        if p.count:
+            self.step()
+        else:  # level of detail: no walker is simulated this frame, but the far ones are drawn
+            p.time += float(dt)
 
     def step(self) -> None:
         """Advance every walker's cycle time by ``sub_dt / cycle_duration``."""
         p = self.pool
         wanted = p.view("params")[:, self.gait.param_col["cycle_duration"]] * p.view("time_scale")
         cycle = p.view("cycle_s")
-        cycle += np.clip(wanted - cycle, -CYCLE_RATE * p.sub_dt, CYCLE_RATE * p.sub_dt)
+        cycle += np.clip(wanted - cycle, -CYCLE_RATE * p.step_dt, CYCLE_RATE * p.step_dt)
         self.gait.tau_old = p.view("tau").copy()
-        step_cycles = p.sub_dt / cycle
+        step_cycles = p.step_dt / cycle
         hold = p.view("steer_hold")
         if np.any(hold):  # a stopping walker's clock halts with its feet side by side
             step_cycles = np.where(hold, np.clip(p.view("steer_hold_tau") - p.view("tau"), 0.0, step_cycles),
@@ -128,10 +135,10 @@ class SteeringProcessor(GaitStage):
         aim = self.gait.to_world(front)[:, 0, ::2]
         steered, wish_h, wish_v, target, has_target, radius = self._wishes(pos, aim, heading, nominal)
         h, v = steering.desired_motion(pos, aim, heading, wish_h, wish_v, target, has_target, radius)
-        h, v = steering.avoid_neighbours(pos, h, v, steered)
+        h, v = self._avoid(pos, h, v, steered)
         speed = p.view("steer_speed")
         v = np.where(steered, v, nominal)
-        speed += np.clip(v - speed, -steering.ACCEL * p.sub_dt, steering.ACCEL * p.sub_dt)
+        speed += np.clip(v - speed, -steering.ACCEL * p.step_dt, steering.ACCEL * p.step_dt)
         p.view("steer_steered")[:] = steered
         p.view("steer_target")[:], p.view("steer_has_target")[:] = target, has_target
         p.view("steer_heading")[:] = np.where(steered, h, heading)
@@ -144,9 +151,30 @@ class SteeringProcessor(GaitStage):
         offset = p.view("steer_yaw_offset")
         lifted = steered & np.any(self.gait.crossed & (p.view("phase") == clock.SWING), axis=1)
         p.view("steer_yaw_rate")[lifted] = np.abs(offset[lifted]) / (steering.BLEND_CYCLES * cycle[lifted])
-        blend = p.view("steer_yaw_rate") * p.sub_dt
+        blend = p.view("steer_yaw_rate") * p.step_dt
         offset -= np.clip(offset, -blend, blend)
         self._hold(steered & (speed < steering.STOP_SPEED) & (np.abs(err) < steering.HEADING_TOLERANCE))
+
+    def _avoid(self, pos: Array, h: Array, v: Array, steered: Array) -> tuple[Array, Array]:
+        """:func:`steering.avoid_neighbours` among the walkers simulated now and, with level of
+        detail narrowing the pool, the others as obstacles at their last place and motion."""
+        others = self.gait.lod.obstacles if self.gait.lod is not None else None
+        if others is None or not np.any(steered):
+            return steering.avoid_neighbours(pos, h, v, steered)
+        n = h.size
+        h, v = steering.avoid_neighbours(np.concatenate([pos, others[0]]), np.concatenate([h, others[1]]),
+                                         np.concatenate([v, others[2]]),
+                                         np.concatenate([steered, np.zeros(others[1].size, dtype=bool)]))
+        return h[:n], v[:n]
+
+    def _rows(self, component: type) -> list[tuple[int, object]]:
+        """(pool row, component) of the walkers with ``component`` that are simulated now (level of
+        detail may have narrowed the pool to some of them)."""
+        pairs = [(w.slot, c) for _, (w, c) in esper.get_components(Walker, component)]
+        lod = self.gait.lod
+        if lod is None or lod.row_of_slot is None:
+            return pairs
+        return [(int(lod.row_of_slot[slot]), c) for slot, c in pairs if lod.row_of_slot[slot] >= 0]
 
     def _wishes(self, pos: Array, aim: Array, heading: Array, nominal: Array) -> tuple[Array, ...]:
         """Per-walker wishes gathered from the components (paths advanced to their next waypoint)."""
@@ -154,7 +182,7 @@ class SteeringProcessor(GaitStage):
         steered, has_target = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
         wish_h, wish_v = heading.copy(), nominal.copy()
         target, radius = np.zeros((n, 2)), np.zeros(n)
-        intents = [(w.slot, c) for _, (w, c) in esper.get_components(Walker, WalkIntent)]
+        intents = self._rows(WalkIntent)
         if intents:
             k = np.array([slot for slot, _ in intents])
             steered[k] = True
@@ -165,7 +193,7 @@ class SteeringProcessor(GaitStage):
             if aimed:
                 ka = np.array([slot for slot, _ in aimed])
                 has_target[ka], target[ka] = True, [t for _, t in aimed]
-        paths = [(w.slot, c) for _, (w, c) in esper.get_components(Walker, PathFollower)]
+        paths = self._rows(PathFollower)
         if paths:
             k = np.array([slot for slot, _ in paths])
             goal = np.array([c.waypoints[c.index] for _, c in paths])
@@ -349,7 +377,7 @@ class LegsProcessor(GaitStage):
         want = legs.side_roll_target(s["heel_wf"], s["toe_wf"], s["foot_yaw"], lift,
                                      self.gait.ground_wf(np.arange(self.pool.count)))
         roll = s["sideroll_foot"]
-        limit = legs.SIDE_ROLL_RATE * self.pool.sub_dt
+        limit = legs.SIDE_ROLL_RATE * self.pool.step_dt[:, None]
         roll += np.clip(want - roll, -limit, limit)
         if np.any(roll != 0.0):
             legs.roll_feet(pos, rot, roll, s["foot_yaw"], FEET, TOES)
@@ -379,7 +407,7 @@ class UpperBodyProcessor(GaitStage):
         p = self.pool
         col = self.gait.param_col
         params = p.view("params")
-        limit = PARAM_RATE * p.sub_dt
+        limit = PARAM_RATE * p.step_dt
         for name, field in (("lean", "trunk_lean"), ("spread", "arm_spread"),
                             ("elbow_min", "max_elbow_extension")):
             cur = p.view(name)
@@ -409,6 +437,12 @@ class UpperBodyProcessor(GaitStage):
 class PoseProcessor(GaitStage):
     """World matrices of every model joint. Reads the posed canonical joints; writes the
     per-model :class:`gait_systems.world.PoseBatch` list :func:`gait_systems.walker_poses` returns."""
+
+    def process(self, dt: float) -> None:
+        """End the frame: restore a pool level of detail narrowed, then pose."""
+        if self.gait.lod is not None:
+            self.gait.lod.end_frame(self.gait)
+        super().process(dt)
 
     def step(self) -> None:
         """Retarget the canonical pose onto each model's skeleton (skipped on inner sub-steps)."""

@@ -1,0 +1,198 @@
+"""Level of detail with far walkers simulated every N frames (issue 8, ``far_update_interval``).
+
+Near walkers must come out as without level of detail; far ones keep walking at the world's pace in
+N-frame steps (no NaN, feet planted and above the ground, the same footsteps) and are drawn
+interpolated between their updates; each frame simulates the near walkers and one N-th of the far.
+"""
+
+from __future__ import annotations
+
+import esper
+import numpy as np
+import pytest
+
+import gait_systems as gs
+from engine.terrain import flat_profile, hills_heightfield
+from gait_systems.kernels import clock
+from gait_systems.lod import LodSettings, set_lod
+from gait_systems.processors import LegsProcessor
+from tests.gait.conftest import canonical_model
+
+FRAMES = 180
+INTERVAL = 4
+NEAR = 10.0
+# (x, z), heading, preset: four walkers around the listener at (0, 0), eight 30-45 m away.
+CROWD = [((0.0, 0.0), 0.3, "normal"), ((2.0, 1.0), 2.0, "brisk"), ((-1.5, 2.0), -1.0, "elderly"),
+         ((1.0, -2.5), 3.0, "stroll"), ((40.0, 0.0), 1.0, "normal"), ((41.0, 3.0), -2.0, "weary"),
+         ((38.0, -3.0), 0.0, "confident"), ((0.0, 42.0), -0.6, "brisk"), ((-35.0, 5.0), 2.5, "stroll"),
+         ((-30.0, -30.0), 0.8, "elderly"), ((5.0, -40.0), -2.2, "normal"), ((30.0, 30.0), 1.7, "weary")]
+N_NEAR = 4
+
+
+def simulate(terrain) -> tuple[dict, int]:
+    """Per LOD off / on: per entity per frame drawn joint matrices, probed heel and toe heights above
+    the ground, heel points, contacts and canonical joints; footstep events; rows simulated per
+    frame; the pool's time debts. And the hips joint's index."""
+    model = canonical_model()
+    out = {}
+    for lod in (False, True):
+        esper.switch_world("lod-update-test")
+        gait = gs.install_gait_systems(terrain)
+        if lod:
+            set_lod(LodSettings(near_distance=NEAR, far_update_interval=INTERVAL), listener=(0.0, 0.0))
+        legs = next(s for s in gait.stages if isinstance(s, LegsProcessor))
+        simulated = []
+        step = legs.step
+        legs.step = lambda seen=simulated, pool=gait.pool, step=step: (seen.append(pool.count), step())
+        entities = [gs.spawn_walker(model, gs.presets[p], position=xz, heading=h) for xz, h, p in CROWD]
+        poses, feet, events = {e: [] for e in entities}, {e: [] for e in entities}, []
+        for _ in range(FRAMES):
+            esper.process(1 / 60)
+            drawn = {int(e): m for b in gs.walker_poses()
+                     for e, m in zip(b.entities, b.joint_ws, strict=True)}
+            for e in entities:
+                poses[e].append(drawn[e].copy())
+                pr = gs.probe(e)
+                pts = np.concatenate([pr.heel_ws, pr.toe_ws])
+                phase = [clock.PHASE_NAMES.index(name) for name, _ in pr.phase]
+                feet[e].append(np.concatenate([pts[:, 1] - terrain.height(pts[:, 0], pts[:, 2]),
+                                               pts.ravel(), phase, *pr.joints_ws.values()]))
+            events += [(ev.entity, ev.foot, ev.kind, ev.time, *ev.position_ws) for ev in gs.footstep_events()]
+        debt = gait.pool.view("lod_debt_s").copy()
+        esper.switch_world("default")
+        esper.delete_world("lod-update-test")
+        out[lod] = ({e: np.array(p) for e, p in poses.items()}, {e: np.array(f) for e, f in feet.items()},
+                    events, np.array(simulated), debt)
+    return out, model.skeleton.names.index("hips")
+
+
+@pytest.fixture(scope="module")
+def runs():
+    """:func:`simulate` on random hills."""
+    return simulate(hills_heightfield((120.0, 120.0), 1.0, roughness=0.7, seed=11, amplitude=1.2,
+                                      origin=(-60.0, -60.0)))
+
+
+@pytest.fixture(scope="module")
+def flat_runs():
+    """:func:`simulate` on flat ground."""
+    return simulate(flat_profile())
+
+
+def test_near_walkers_are_unchanged_on_flat_ground(flat_runs):
+    off, on = flat_runs[0][False], flat_runs[0][True]
+    for e in list(off[0])[:N_NEAR]:
+        # Simulated state (float64 probes: feet, canonical joints) to rounding (the trunk's root
+        # search stops when all rows of its batch converged: 1e-7 radians), drawn float32 poses to
+        # their last bit (a rounding difference may flip it).
+        np.testing.assert_allclose(on[1][e], off[1][e], rtol=0.0, atol=1e-7, err_msg=f"near walker {e}")
+        np.testing.assert_allclose(on[0][e], off[0][e], rtol=2e-7, atol=2e-7, err_msg=f"near walker {e}")
+
+
+def test_near_walkers_are_unchanged_on_hills(runs):
+    off, on = runs[0][False], runs[0][True]
+    for e in list(off[0])[:N_NEAR]:
+        # Within 3 mm: swing adaptation (kernels/swing.py) ends its lifting passes for a whole batch
+        # at once, so a step's curve may get one more sub-0.1 mm lift when other walkers of its
+        # batch still need one, and level of detail changes who shares a near walker's batch.
+        np.testing.assert_allclose(on[1][e], off[1][e], rtol=0.0, atol=3e-3, err_msg=f"near walker {e}")
+
+
+def test_each_frame_simulates_the_near_walkers_and_a_share_of_the_far(runs):
+    simulated = runs[0][True][3]
+    far = len(CROWD) - N_NEAR
+    assert simulated.size == FRAMES
+    # After the first frame (everyone is posed once) a frame simulates the near walkers and the far
+    # walkers whose turn it is (by entity); the eight far walkers share the four frames.
+    assert np.all(simulated[1:] >= N_NEAR)
+    assert np.all(simulated[1:] < N_NEAR + far)
+    assert np.sum(simulated[1:] - N_NEAR) == pytest.approx((FRAMES - 1) * far / INTERVAL, abs=far)
+
+
+def test_far_walkers_keep_the_pace_and_step_where_they_did(runs):
+    (ev_off, ev_on), debt = (runs[0][False][2], runs[0][True][2]), runs[0][True][4]
+    assert np.all(debt < INTERVAL / 60 + 1e-9)  # at most one update behind the world clock
+    for e in list(runs[0][False][0])[N_NEAR:]:
+        off = [ev for ev in ev_off if ev[0] == e and ev[2] == "heel_strike"]
+        on = [ev for ev in ev_on if ev[0] == e and ev[2] == "heel_strike"]
+        assert len(off) >= 4 and abs(len(on) - len(off)) <= 1, f"far walker {e}: {len(on)} vs {len(off)}"
+        n = min(len(on), len(off))
+        assert [ev[1] for ev in on[:n]] == [ev[1] for ev in off[:n]]
+        # The same heel strikes, at most one update late, within 3 cm.
+        lag = np.array([a[3] - b[3] for a, b in zip(on[:n], off[:n], strict=True)])
+        assert np.all(lag > -1e-9) and np.all(lag < INTERVAL / 60 + 1e-9), f"far walker {e}: {lag}"
+        where = np.array([np.subtract(a[4:], b[4:]) for a, b in zip(on[:n], off[:n], strict=True)])
+        assert np.max(np.hypot(where[:, 0], where[:, 2])) < 0.03, f"far walker {e}"
+
+
+def test_far_walkers_feet_are_planted_and_above_the_ground(runs):
+    feet_off, feet_on = runs[0][False][1], runs[0][True][1]
+    for e in list(feet_off)[N_NEAR:]:
+        on, off = feet_on[e], feet_off[e]
+        assert np.all(np.isfinite(on))
+        # Heel and toe points no lower under the ground than in full detail (+ 5 mm).
+        assert np.min(on[:, :4]) > min(np.min(off[:, :4]), 0.0) - 0.005, f"far walker {e}"
+        points, phase = on[:, 4:16].reshape(-1, 2, 2, 3), on[:, 16:18]
+        for side in (0, 1):
+            # The heel stays where it landed until heel off, then the toe until toe off (1 mm).
+            for point, phases in ((0, (clock.LOADING, clock.MIDSTANCE)), (1, (clock.HEEL_OFF,))):
+                held = np.isin(phase[1:, side], phases) & (phase[1:, side] == phase[:-1, side])
+                moved = np.linalg.norm(np.diff(points[:, point, side], axis=0), axis=1)[held]
+                assert moved.size > 10 and np.max(moved) < 1e-3, f"far walker {e} foot {side} point {point}"
+
+
+def test_far_walkers_are_drawn_between_their_updates(runs):
+    (off, on), hips = (runs[0][False][0], runs[0][True][0]), runs[1]
+    for e in list(off)[N_NEAR:]:
+        assert np.all(np.isfinite(on[e]))
+        # The drawn hips move on every frame (interpolated), not in N-frame jumps...
+        step = np.linalg.norm(np.diff(on[e][INTERVAL:, hips, :3, 3], axis=0), axis=1)
+        assert np.all(step > 1e-4) and np.max(step) < 3.0 * np.median(step), f"far walker {e}"
+        # ...about N frames behind where the full simulation has them.
+        lagged = on[e][2 * INTERVAL:, hips, :3, 3] - off[e][INTERVAL:-INTERVAL, hips, :3, 3]
+        assert np.max(np.linalg.norm(lagged, axis=1)) < 0.05, f"far walker {e}"
+
+
+def test_bad_update_interval_names_the_field():
+    esper.switch_world("lod-update-bad")
+    gs.install_gait_systems(hills_heightfield((4.0, 4.0), 1.0, roughness=0.5, seed=1))
+    try:
+        for bad in (0, 2.0, True):
+            with pytest.raises(ValueError, match="far_update_interval"):
+                set_lod(LodSettings(far_update_interval=bad))
+    finally:
+        esper.switch_world("default")
+        esper.delete_world("lod-update-bad")
+
+
+def test_steered_far_walkers_reach_their_goals():
+    """Far walkers with a WalkIntent target or a PathFollower get there in N-frame steps, and near
+    ones steer around each other as without level of detail (the far ones are obstacles)."""
+    esper.switch_world("lod-update-steer")
+    gs.install_gait_systems(flat_profile())
+    try:
+        set_lod(LodSettings(near_distance=NEAR, far_update_interval=INTERVAL), listener=(0.0, 0.0))
+        model = canonical_model()
+        goals = {}
+        for i, (x, z) in enumerate([(30.0, 0.0), (0.0, 35.0), (-32.0, 4.0), (20.0, -25.0)]):
+            e = gs.spawn_walker(model, gs.presets["normal"], position=(x, z), heading=0.5 * i)
+            goals[e] = (x + 3.0, z - 2.0)
+            esper.add_component(e, gs.WalkIntent(target=goals[e], arrive_radius=0.2))
+        path = gs.PathFollower(waypoints=[(42.0, 0.0), (42.0, 3.0)], speed=1.2)
+        follower = gs.spawn_walker(model, gs.presets["brisk"], position=(38.0, 0.0), heading=0.0)
+        esper.add_component(follower, path)
+        near = [gs.spawn_walker(model, gs.presets["normal"], position=(-2.0 * s, 0.0), heading=0.0 if s > 0
+                                else np.pi) for s in (1.0, -1.0)]
+        for e, s in zip(near, (1.0, -1.0), strict=True):
+            esper.add_component(e, gs.WalkIntent(target=(2.0 * s, 0.0), arrive_radius=0.2))
+        for _ in range(600):
+            esper.process(1 / 60)
+        for e, goal in goals.items():
+            assert np.hypot(*(gs.probe(e).root_ws[::2] - goal)) < 0.6, f"far walker {e}"
+        assert path.done
+        assert np.hypot(*(gs.probe(follower).root_ws[::2] - (42.0, 3.0))) < 0.6
+        for e, s in zip(near, (1.0, -1.0), strict=True):
+            assert np.hypot(*(gs.probe(e).root_ws[::2] - (2.0 * s, 0.0))) < 0.6, f"near walker {e}"
+    finally:
+        esper.switch_world("default")
+        esper.delete_world("lod-update-steer")
