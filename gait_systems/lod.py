@@ -194,12 +194,8 @@ class LodState:
             hips = self.hips_ws(gait, rows)
             due = ~self.far(gait, rows) | ((entities + self.frame) % interval == 0)
             old = self.cache.get(int(mid))
-            held = np.zeros(rows.size, dtype=np.int64) - 1
-            if old is not None:
-                order = np.argsort(old.entities)
-                pos = np.minimum(np.searchsorted(old.entities, entities, sorter=order), order.size - 1)
-                found = old.entities[order[pos]] == entities
-                held[found] = order[pos[found]]
+            old = old if isinstance(old, _PoseCache) else None
+            held = _rows_in(old.entities, entities) if old is not None else np.full(rows.size, -1)
             due |= held < 0
             joint_ws = np.empty((rows.size, *gait.pose_shape(int(mid))), dtype=np.float32)
             if np.any(due):
@@ -221,7 +217,6 @@ class LodState:
         update's pose to their last (age: frames since the last update), so N frames behind."""
         p = gait.pool
         models = p.view("model")
-        interval = self.settings.far_update_interval
         fresh, near = self.fresh, self.near
         if fresh is None or fresh.size != p.count:  # drawn outside a frame (a despawn): nothing new
             fresh = near = np.zeros(p.count, dtype=bool)
@@ -230,36 +225,50 @@ class LodState:
             rows = np.nonzero(models == mid)[0]
             entities = p.a["entity"][rows].copy()
             old = self.cache.get(int(mid))
-            held = np.full(rows.size, -1)
-            if isinstance(old, _TweenCache) and old.entities.size:
-                order = np.argsort(old.entities)
-                pos = np.minimum(np.searchsorted(old.entities, entities, sorter=order), order.size - 1)
-                found = old.entities[order[pos]] == entities
-                held[found] = order[pos[found]]
+            old = old if isinstance(old, _TweenCache) else None
+            held = _rows_in(old.entities, entities) if old is not None else np.full(rows.size, -1)
+            if old is not None and np.array_equal(old.entities, entities):
+                cur = old  # the same walkers in the same rows (no spawn or despawn): update in place
+            else:
+                shape = (rows.size, *gait.pose_shape(int(mid)))
+                cur = _TweenCache(entities, np.empty(shape, dtype=np.float32),
+                                  np.empty(shape, dtype=np.float32), np.full(rows.size, self.frame - 1),
+                                  near[rows].copy())
+                kept = held >= 0
+                if np.any(kept):
+                    src = held[kept]
+                    cur.prev[kept], cur.last[kept] = old.prev[src], old.last[src]
+                    cur.frame[kept], cur.near[kept] = old.frame[src], old.near[src]
             due = fresh[rows] | (held < 0)
-            src = held[~due]
-            shape = (rows.size, *gait.pose_shape(int(mid)))
-            prev, last = np.empty(shape, dtype=np.float32), np.empty(shape, dtype=np.float32)
-            frame, was_near = np.full(rows.size, self.frame - 1), near[rows].copy()
             if np.any(due):
                 new = gait.pose_rows(int(mid), rows[due])
-                prev[due] = last[due] = new
                 again = due & (held >= 0)
-                if np.any(again):
-                    prev[again] = old.last[held[again]]
-            if src.size:
-                prev[~due], last[~due] = old.prev[src], old.last[src]
-                frame[~due], was_near[~due] = old.frame[src], old.near[src]
-            cache[int(mid)] = _TweenCache(entities, prev, last, frame, was_near)
-            shown = last.copy()
-            tween = ~was_near
-            if np.any(tween):
-                w = np.clip((self.frame - 1 - frame[tween]) / interval, 0.0, 1.0).astype(np.float32)
-                shown[tween] = prev[tween] + (last[tween] - prev[tween]) * w[:, None, None, None]
+                cur.prev[again] = cur.last[again]
+                cur.prev[due & (held < 0)] = new[(held < 0)[due]]
+                cur.last[due] = new
+                cur.frame[due], cur.near[due] = self.frame - 1, near[rows][due]
+            cache[int(mid)] = cur
+            shown = cur.last.copy()
+            tween = np.nonzero(~cur.near)[0]
+            if tween.size:
+                w = np.clip((self.frame - 1 - cur.frame[tween]) / self.settings.far_update_interval, 0.0, 1.0)
+                prev = cur.prev[tween]
+                shown[tween] = prev + (cur.last[tween] - prev) * w.astype(np.float32)[:, None, None, None]
             batches.append(PoseBatch(p.rigs[mid].model, entities, shown))
         self.cache = cache
         self.fresh = self.near = None
         return batches
+
+
+def _rows_in(old: Array, new: Array) -> Array:
+    """For each entity of ``new`` its row in ``old`` (-1: not there)."""
+    held = np.full(new.size, -1)
+    if old.size:
+        order = np.argsort(old)
+        pos = np.minimum(np.searchsorted(old, new, sorter=order), order.size - 1)
+        found = old[order[pos]] == new
+        held[found] = order[pos[found]]
+    return held
 
 
 def set_lod(settings: LodSettings | None = None, listener: tuple[float, float] = (0.0, 0.0)) -> None:
