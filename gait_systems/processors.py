@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 import esper
 import numpy as np
 
-from engine.terrain.base import foot_terrain_angle
+from engine.terrain.base import foot_ground_angle
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import PathFollower, Walker, WalkIntent
 from gait_systems.kernels import clock, legs, pelvis, planning, pose, steering, upper_body
@@ -245,12 +245,6 @@ class TerrainQueryProcessor(GaitStage):
     def step(self) -> None:
         """One batched terrain query for all feet of all walkers."""
         p = self.pool
-        heel_ws = self.gait.to_world(p.view("heel_wf"))
-        toe_ws = self.gait.to_world(p.view("toe_wf"))
-        terrain = self.gait.terrain
-        p.view("ground_heel_y")[:] = terrain.height(heel_ws[..., 0], heel_ws[..., 2])
-        p.view("ground_toe_y")[:] = terrain.height(toe_ws[..., 0], toe_ws[..., 2])
-        p.view("foot_terrain_angle")[:] = foot_terrain_angle(terrain, heel_ws, toe_ws)
         # The foothold is the planned landing in swing and loading response (where it is the heel
         # anchor, also on the landing frame, before the legs record it); later the anchor.
         phase = p.view("phase")
@@ -259,10 +253,14 @@ class TerrainQueryProcessor(GaitStage):
         level = yaw_pitch_matrix(np.where(coming, p.view("foothold_yaw"), p.view("foot_yaw")),
                                  np.zeros(phase.shape))
         flat_toe = planted + np.einsum("wkij,wkj->wki", level, p.view("toe_off_ms") - p.view("heel_off_ms"))
-        g = terrain.height(*self.gait.to_world(np.stack([planted, flat_toe], axis=2))[..., [0, 2]]
-                           .transpose(3, 0, 1, 2))
+        # One terrain query for heel, toe, planted heel and flat toe of every foot.
+        pts = self.gait.to_world(np.stack([p.view("heel_wf"), p.view("toe_wf"), planted, flat_toe], axis=2))
+        g = self.gait.terrain.height(pts[..., 0], pts[..., 2])
+        p.view("ground_heel_y")[:], p.view("ground_toe_y")[:] = g[..., 0], g[..., 1]
+        p.view("foot_terrain_angle")[:] = foot_ground_angle(pts[..., 0, :], pts[..., 1, :],
+                                                            g[..., 0], g[..., 1])
         run = np.maximum(np.hypot(*(flat_toe - planted)[..., [0, 2]].transpose(2, 0, 1)), 1e-6)
-        p.view("ground_pitch")[:] = np.arctan2(g[..., 1] - g[..., 0], run)
+        p.view("ground_pitch")[:] = np.arctan2(g[..., 3] - g[..., 2], run)
 
 
 class StepPlanningProcessor(GaitStage):
@@ -308,9 +306,10 @@ class StepPlanningProcessor(GaitStage):
         if np.any(second):
             walkers, leg = np.nonzero(second)
             lod = self.gait.lod
-            far = lod.far(self.gait, walkers) if lod is not None else np.zeros(walkers.size, dtype=bool)
+            cheap = lod is not None and lod.settings.far_swing_samples != planning.SAMPLES
+            far = lod.far(self.gait, walkers) if cheap else np.zeros(walkers.size, dtype=bool)
             for rows, samples in ((~far, planning.SAMPLES),
-                                  (far, lod.settings.far_swing_samples if lod else planning.SAMPLES)):
+                                  (far, lod.settings.far_swing_samples if cheap else planning.SAMPLES)):
                 if np.any(rows):
                     w, lg = walkers[rows], leg[rows]
                     planning.plan_swings(p.a, w, lg, self.gait.effective_params(w), self.gait.ground_wf(w),

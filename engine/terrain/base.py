@@ -44,9 +44,14 @@ def foot_terrain_angle(terrain: Terrain, heel_ws: Array, toe_ws: Array) -> Array
     """
     heel_ws = np.asarray(heel_ws, dtype=float)
     toe_ws = np.asarray(toe_ws, dtype=float)
+    return foot_ground_angle(heel_ws, toe_ws, terrain.height(heel_ws[..., 0], heel_ws[..., 2]),
+                             terrain.height(toe_ws[..., 0], toe_ws[..., 2]))
+
+
+def foot_ground_angle(heel_ws: Array, toe_ws: Array, ground_heel: Array, ground_toe: Array) -> Array:
+    """:func:`foot_terrain_angle` from the ground heights ``(...)`` below heel and toe, already
+    queried (the gait samples them with other points in one terrain call)."""
     foot = toe_ws - heel_ws
-    ground_heel = terrain.height(heel_ws[..., 0], heel_ws[..., 2])
-    ground_toe = terrain.height(toe_ws[..., 0], toe_ws[..., 2])
     run = np.linalg.norm(foot[..., [0, 2]], axis=-1)
     foot_pitch = np.arctan2(foot[..., 1], run)
     ground_pitch = np.arctan2(ground_toe - ground_heel, run)

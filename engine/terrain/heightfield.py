@@ -172,7 +172,7 @@ def _cell(coord: Array, start: float, cell_size: float, nodes: int) -> tuple[Arr
     """Cell index ``(S)`` int, fraction in [0, 1] ``(S)`` and inside-grid mask ``(S)`` for one axis."""
     u = (coord - start) / cell_size
     inside = (u >= 0.0) & (u <= nodes - 1)
-    u = np.clip(np.nan_to_num(u, nan=0.0), 0.0, nodes - 1)
+    u = np.minimum(np.fmax(u, 0.0), nodes - 1.0)  # NaN -> 0 (fmax drops it), +-inf to the edges
     k = np.minimum(np.floor(u).astype(np.intp), nodes - 2)
     return k, u - k, inside
 
