@@ -183,10 +183,12 @@ class GaitWorld:
         """World matrices ``(N, J, 4, 4)`` float32 of every joint of model ``model_id`` for pool rows
         ``rows`` (all using that model), from their posed canonical joints."""
         a, rig = self.pool.a, self.pool.rigs[model_id]
+        if rows.size == self.pool.count:  # every walker (rows ascending, unique): views, not copies
+            rows = slice(0, rows.size)
         canon = pose.canonical_world_matrices(a["joint_pos_wf"][rows], a["joint_rot_wf"][rows],
                                               rig.rest_rot_ms, a["origin_ws"][rows], a["heading"][rows])
-        root = np.zeros((rows.size, 4, 4))
-        root[:, :3, :3] = yaw_pitch_matrix(a["heading"][rows], np.zeros(rows.size))
+        root = np.zeros((canon.shape[0], 4, 4))
+        root[:, :3, :3] = yaw_pitch_matrix(a["heading"][rows], np.zeros(canon.shape[0]))
         root[:, :3, 3] = a["origin_ws"][rows]
         root[:, 3, 3] = 1.0
         return retarget_globals(rig, canon, root)

@@ -54,7 +54,7 @@ def canonical_world_matrices(pos_wf: Array, rot_wf: Array, rest_rot_ms: Array, o
     # of 3 x 3 matrices costs several times the plain products.
     c, s = np.cos(heading)[:, None, None], np.sin(heading)[:, None, None]
     m = rot_wf @ rest_rot_ms
-    out = np.zeros((*pos_wf.shape[:2], 4, 4))
+    out = np.empty((*pos_wf.shape[:2], 4, 4))
     out[..., 0, :3] = c * m[..., 0, :] + s * m[..., 2, :]
     out[..., 1, :3] = m[..., 1, :]
     out[..., 2, :3] = c * m[..., 2, :] - s * m[..., 0, :]
@@ -62,5 +62,5 @@ def canonical_world_matrices(pos_wf: Array, rot_wf: Array, rest_rot_ms: Array, o
     out[..., 0, 3] = c * pos_wf[..., 0] + s * pos_wf[..., 2] + origin_ws[:, None, 0]
     out[..., 1, 3] = pos_wf[..., 1] + origin_ws[:, None, 1]
     out[..., 2, 3] = c * pos_wf[..., 2] - s * pos_wf[..., 0] + origin_ws[:, None, 2]
-    out[..., 3, 3] = 1.0
+    out[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
     return out
