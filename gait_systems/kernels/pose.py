@@ -10,10 +10,15 @@ from gait_systems.kernels.frames import apply, frame_delta, yaw_pitch_matrix
 Array = np.ndarray
 
 
+LEG_JOINTS = {name: np.array([CJ[f"{name}.L"], CJ[f"{name}.R"]]) for name in ("thigh", "shin", "foot", "toe")}
+"""Canonical rows of each leg joint, left and right."""
+
+
 def pose_legs(pos: Array, rot: Array, knee: Array, ankle: Array, hinge: Array, foot_yaw: Array,
               foot_pitch: Array, toe_bend: Array, rest_rel: Array, rest_dirs: Array,
               knee_axis: Array) -> None:
-    """Write thigh, shin, foot and toe joints into ``pos``/``rot`` (in place; hips row set).
+    """Write thigh, shin, foot and toe joints into ``pos``/``rot`` (in place; hips row set), both legs
+    in each numpy call.
 
     Args:
         pos, rot: ``(W, 21, 3)`` / ``(W, 21, 3, 3)`` walker-frame joints and deltas.
@@ -23,19 +28,16 @@ def pose_legs(pos: Array, rot: Array, knee: Array, ankle: Array, hinge: Array, f
         rest_dirs: ``(W, 2, 4, 3)`` rest bone directions; knee_axis ``(W, 2, 3)`` rest knee hinges.
     """
     hips = CJ["hips"]
-    for side in (0, 1):
-        sfx = "LR"[side]
-        th, sh, ft, to = (CJ[f"{n}.{sfx}"] for n in ("thigh", "shin", "foot", "toe"))
-        pos[:, th] = pos[:, hips] + apply(rot[:, hips], rest_rel[:, th] - rest_rel[:, hips])
-        pos[:, sh] = knee[:, side]
-        pos[:, ft] = ankle[:, side]
-        rot[:, th] = frame_delta(rest_dirs[:, side, 0], knee_axis[:, side], knee[:, side] - pos[:, th],
-                                 hinge[:, side])
-        rot[:, sh] = frame_delta(rest_dirs[:, side, 1], knee_axis[:, side], ankle[:, side] - knee[:, side],
-                                 hinge[:, side])
-        rot[:, ft] = yaw_pitch_matrix(foot_yaw[:, side], foot_pitch[:, side])
-        pos[:, to] = ankle[:, side] + apply(rot[:, ft], rest_rel[:, to] - rest_rel[:, ft])
-        rot[:, to] = yaw_pitch_matrix(foot_yaw[:, side], foot_pitch[:, side] + toe_bend[:, side])
+    th, sh, ft, to = (LEG_JOINTS[n] for n in ("thigh", "shin", "foot", "toe"))
+    thigh = pos[:, hips, None] + apply(rot[:, hips, None], rest_rel[:, th] - rest_rel[:, hips, None])
+    pos[:, th], pos[:, sh], pos[:, ft] = thigh, knee, ankle
+    bones = frame_delta(rest_dirs[:, :, :2], knee_axis[:, :, None],
+                        np.stack([knee - thigh, ankle - knee], axis=2), hinge[:, :, None])
+    rot[:, th], rot[:, sh] = bones[:, :, 0], bones[:, :, 1]
+    foot = yaw_pitch_matrix(foot_yaw, foot_pitch)
+    rot[:, ft] = foot
+    pos[:, to] = ankle + apply(foot, rest_rel[:, to] - rest_rel[:, ft])
+    rot[:, to] = yaw_pitch_matrix(foot_yaw, foot_pitch + toe_bend)
 
 
 def canonical_world_matrices(pos_wf: Array, rot_wf: Array, rest_rot_ms: Array, origin_ws: Array,

@@ -26,7 +26,12 @@ from gait_systems.kernels.frames import apply, axis_angle_matrix, frame_delta, y
 
 Array = np.ndarray
 
-TRUNK_CHAIN = (("hips", "spine"), ("spine", "chest"), ("chest", "neck"), ("neck", "head"))
+ARM_JOINTS = {name: np.array([CJ[f"{name}.L"], CJ[f"{name}.R"]])
+              for name in ("shoulder", "upper_arm", "forearm", "hand")}
+"""Canonical rows of each arm joint, left and right."""
+
+SIDE_SIGN = np.array([1.0, -1.0])
+"""Sign of the arm abduction (roll) per side, left and right."""
 
 
 def trunk_bend(pelvic_list: Array, lengths: Array) -> Array:
@@ -71,32 +76,30 @@ def pose_upper_body(pos: Array, rot: Array, angles: Array, lean: Array, spread: 
     alpha = trunk_bend(th, trunk_lengths)
     roll_chest = th + 2 * alpha
     zero = np.zeros_like(r)
-    deltas = {
-        "spine": yaw_roll_pitch_matrix(r / 3, th + alpha, -0.5 * lean),
-        "chest": yaw_roll_pitch_matrix(-r / 3, roll_chest, -lean),
-        "neck": yaw_roll_pitch_matrix(-r / 2, 0.5 * roll_chest, -0.5 * lean),
-        "head": yaw_roll_pitch_matrix(zero, zero, zero),
-    }
-    for parent, child in TRUNK_CHAIN:
-        p, c = CJ[parent], CJ[child]
-        pos[:, c] = pos[:, p] + apply(rot[:, p], rest_rel[:, c] - rest_rel[:, p])
-        rot[:, c] = deltas[child]
-    shoulder_rot = yaw_roll_pitch_matrix(-r, roll_chest, -lean)
+    # Spine, chest, neck, head and shoulder deltas in one call (the head stays level).
+    yaw = np.stack([r / 3, -r / 3, -r / 2, zero, -r], axis=1)
+    roll = np.stack([th + alpha, roll_chest, 0.5 * roll_chest, zero, roll_chest], axis=1)
+    pitch = np.stack([-0.5 * lean, -lean, -0.5 * lean, zero, -lean], axis=1)
+    deltas = yaw_roll_pitch_matrix(yaw, roll, pitch)
+    chain = [CJ[name] for name in ("hips", "spine", "chest", "neck", "head")]
+    parents = np.concatenate([rot[:, chain[0], None], deltas[:, :3]], axis=1)
+    offsets = apply(parents, rest_rel[:, chain[1:]] - rest_rel[:, chain[:-1]])
+    for link, c in enumerate(chain[1:]):
+        pos[:, c] = pos[:, chain[link]] + offsets[:, link]
+    rot[:, chain[1:]] = deltas[:, :4]
+    shoulder_rot = deltas[:, 4]
     chest = CJ["chest"]
-    for side, sign in ((0, 1.0), (1, -1.0)):
-        sfx = "LR"[side]
-        sh, ua, fa, hd = (CJ[f"{n}.{sfx}"] for n in ("shoulder", "upper_arm", "forearm", "hand"))
-        pos[:, sh] = pos[:, chest] + apply(rot[:, chest], rest_rel[:, sh] - rest_rel[:, chest])
-        rot[:, sh] = shoulder_rot
-        pos[:, ua] = pos[:, sh] + apply(shoulder_rot, rest_rel[:, ua] - rest_rel[:, sh])
-        swing = yaw_roll_pitch_matrix(zero, sign * spread, shoulder_swing[:, side])
-        upper = apply(swing, arm_hang[:, side, 0])
-        hinge = apply(swing, arm_hinge[:, side])
-        flex = np.maximum(arm_flexion[:, side] + elbow_swing[:, side], elbow_min)
-        fore = apply(axis_angle_matrix(hinge, flex - arm_flexion[:, side]),
-                     apply(swing, arm_hang[:, side, 1]))
-        pos[:, fa] = pos[:, ua] + arm_lengths[:, side, 0, None] * upper
-        pos[:, hd] = pos[:, fa] + arm_lengths[:, side, 1, None] * fore
-        rot[:, ua] = frame_delta(rest_dirs[:, side, 2], elbow_axis[:, side], upper, hinge)
-        rot[:, fa] = frame_delta(rest_dirs[:, side, 3], elbow_axis[:, side], fore, hinge)
-        rot[:, hd] = rot[:, fa]
+    sh, ua, fa, hd = (ARM_JOINTS[n] for n in ("shoulder", "upper_arm", "forearm", "hand"))
+    pos[:, sh] = pos[:, chest, None] + apply(rot[:, chest, None], rest_rel[:, sh] - rest_rel[:, chest, None])
+    rot[:, sh] = shoulder_rot[:, None]
+    pos[:, ua] = pos[:, sh] + apply(shoulder_rot[:, None], rest_rel[:, ua] - rest_rel[:, sh])
+    swing = yaw_roll_pitch_matrix(zero[:, None], SIDE_SIGN * spread[:, None], shoulder_swing)
+    upper = apply(swing, arm_hang[:, :, 0])
+    hinge = apply(swing, arm_hinge)
+    flex = np.maximum(arm_flexion + elbow_swing, elbow_min[:, None])
+    fore = apply(axis_angle_matrix(hinge, flex - arm_flexion), apply(swing, arm_hang[:, :, 1]))
+    pos[:, fa] = pos[:, ua] + arm_lengths[:, :, 0, None] * upper
+    pos[:, hd] = pos[:, fa] + arm_lengths[:, :, 1, None] * fore
+    bones = frame_delta(rest_dirs[:, :, 2:], elbow_axis[:, :, None], np.stack([upper, fore], axis=2),
+                        hinge[:, :, None])
+    rot[:, ua], rot[:, fa], rot[:, hd] = bones[:, :, 0], bones[:, :, 1], bones[:, :, 1]
