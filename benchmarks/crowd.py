@@ -1,7 +1,7 @@
 """Crowd benchmark (issue 8): simulation cost per 60 Hz frame for 1 / 10 / 100 / 1000 walkers, and rendering.
 
 Run: ``python -m benchmarks.crowd [--frames 300] [--counts 1 10 100 1000] [--render 100 1000]
-[--lod] [--no-render] [--plot docs/images/crowd_cost.png]``.
+[--lod [--lod-near M] [--lod-update N] [--lod-swing S]] [--no-render] [--plot docs/images/crowd_cost.png]``.
 
 Walkers (the shipped adult, or the test skeleton when the assets are
 missing) stand at random places and headings on random 2-D hills
@@ -14,8 +14,10 @@ percentile and slowest frame (ms, wall clock), slowest / median, microseconds pe
 other processes share the cores), pool bytes per walker and the traced peak of all memory
 the walkers and their frames allocate, per walker (tracemalloc, a separate
 pass, not timed). ``--lod`` installs :class:`gait_systems.lod.LodSettings`
-with the listener at the crowd's centre. Then, with a GL context (pyglet
-headless EGL without a display), frames per second of the renderer for the
+(``--lod-near``: near distance, m; ``--lod-update``: far walkers simulated every N frames;
+``--lod-swing``: their swing samples; the others at their defaults) with the listener at the
+crowd's centre (the crowd's radius is about 31 m at 1,000 walkers). Then, with a GL context
+(pyglet headless EGL without a display), frames per second of the renderer for the
 ``--render`` counts, walking poses, and the plot of cost against count.
 """
 
@@ -33,6 +35,7 @@ import numpy as np
 import gait_systems as gs
 from benchmarks.gait_frame import _model
 from engine.terrain import hills_heightfield
+from gait_systems.lod import LodSettings, set_lod
 
 Array = np.ndarray
 FRAME_DT = 1.0 / 60.0
@@ -52,11 +55,11 @@ def crowd_radius(count: int) -> float:
     return max(2.0, math.sqrt(3.0 * count / math.pi))
 
 
-def spawn_crowd(count: int, model, seed: int = 0, lod: bool = False) -> gs.GaitWorld:
+def spawn_crowd(count: int, model, seed: int = 0, lod: LodSettings | None = None) -> gs.GaitWorld:
     """A fresh esper world ``crowd-<count>`` with ``count`` walkers spawned over :data:`SPAWN_FRAMES`.
 
     Places are uniform in a disc of :func:`crowd_radius`, headings uniform,
-    presets in turn. ``lod`` installs level of detail centred on the crowd.
+    presets in turn. ``lod``: level of detail with these settings, centred on the crowd.
     """
     name = f"crowd-{count}"
     if name in esper.list_worlds():
@@ -64,10 +67,8 @@ def spawn_crowd(count: int, model, seed: int = 0, lod: bool = False) -> gs.GaitW
         esper.delete_world(name)
     esper.switch_world(name)
     gait = gs.install_gait_systems(crowd_terrain(count))
-    if lod:
-        from gait_systems.lod import LodSettings, set_lod
-
-        set_lod(LodSettings(), listener=(0.0, 0.0))
+    if lod is not None:
+        set_lod(lod, listener=(0.0, 0.0))
     rng = np.random.default_rng(seed)
     radius = crowd_radius(count) * np.sqrt(rng.uniform(0.0, 1.0, count))
     angle = rng.uniform(-np.pi, np.pi, count)
@@ -97,7 +98,7 @@ def time_frames(frames: int) -> tuple[Array, Array]:
     return wall, cpu
 
 
-def traced_peak_per_walker(count: int, model, lod: bool) -> float:
+def traced_peak_per_walker(count: int, model, lod: LodSettings | None) -> float:
     """Peak bytes per walker that spawning ``count`` walkers and 30 of their frames allocate (tracemalloc)."""
     tracemalloc.start()
     base = tracemalloc.get_traced_memory()[0]
@@ -109,7 +110,7 @@ def traced_peak_per_walker(count: int, model, lod: bool) -> float:
     return (peak - base) / count
 
 
-def measure_simulation(count: int, frames: int, model, lod: bool = False) -> dict[str, float]:
+def measure_simulation(count: int, frames: int, model, lod: LodSettings | None = None) -> dict[str, float]:
     """Frame-time figures of ``count`` walkers (see the module docstring)."""
     gait = spawn_crowd(count, model, lod=lod)
     wall, cpu = time_frames(frames)
@@ -124,7 +125,8 @@ def measure_simulation(count: int, frames: int, model, lod: bool = False) -> dic
             "peak_bytes": traced_peak_per_walker(count, model, lod)}
 
 
-def measure_rendering(counts: list[int], model, frames: int, lod: bool) -> list[tuple[int, dict[str, float]]]:
+def measure_rendering(counts: list[int], model, frames: int,
+                      lod: LodSettings | None) -> list[tuple[int, dict[str, float]]]:
     """Renderer frame time of walking crowds of each count, 1280 x 720 off-screen."""
     from benchmarks.render import measure_render, open_headless_window
 
@@ -190,17 +192,26 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--render-frames", type=int, default=5)
     parser.add_argument("--no-render", action="store_true", help="skip the rendering benchmark")
     parser.add_argument("--lod", action="store_true", help="level of detail on (listener at the centre)")
+    parser.add_argument("--lod-near", type=float, default=LodSettings.near_distance, help="near distance, m")
+    parser.add_argument("--lod-update", type=int, default=LodSettings.far_update_interval,
+                        help="far walkers simulated every N frames")
+    parser.add_argument("--lod-swing", type=int, default=LodSettings.far_swing_samples,
+                        help="far walkers' swing samples")
     parser.add_argument("--plot", type=Path, default=None, help="write the cost plot here (PNG)")
     args = parser.parse_args(argv)
     if args.frames < 1 or any(c < 1 for c in args.counts):
         parser.error("--frames and --counts must be >= 1")
+    lod = LodSettings(near_distance=args.lod_near, far_update_interval=args.lod_update,
+                      far_swing_samples=args.lod_swing) if args.lod else None
+    if lod is not None:
+        lod.validate()
     model = _model()
-    print(f"simulation, {args.frames} frames of 1/60 s each, lod {'on' if args.lod else 'off'}")
+    print(f"simulation, {args.frames} frames of 1/60 s each, lod {lod if lod else 'off'}")
     print(f"{'walkers':>7} {'median':>8} {'p95':>8} {'max':>8} {'max/med':>7} {'us/walker':>9} "
           f"{'cpu med':>8} {'cpu p95':>8} {'cpu max':>8} {'pool KB/w':>9} {'peak KB/w':>9}")
     rows = []
     for count in args.counts:
-        r = measure_simulation(count, args.frames, model, args.lod)
+        r = measure_simulation(count, args.frames, model, lod)
         rows.append((count, r))
         print(f"{count:7d} {r['median_ms']:8.2f} {r['p95_ms']:8.2f} {r['max_ms']:8.2f} "
               f"{r['max_over_median']:7.2f} {r['us_per_walker']:9.1f} {r['cpu_median_ms']:8.2f} "
@@ -211,7 +222,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"plot: {args.plot}")
     if not args.no_render and args.render:
         print("rendering, 1280x720 off-screen, linear blend skinning, walking poses")
-        for count, r in measure_rendering(args.render, model, args.render_frames, args.lod):
+        for count, r in measure_rendering(args.render, model, args.render_frames, lod):
             print(f"{count:7d} walkers: {r['ms']:8.1f} ms per frame ({r['fps']:6.1f} fps), "
                   f"{r['draw_calls']:.0f} draw calls, {r['palette_uploads']:.0f} palette upload")
     esper.switch_world("default")
