@@ -11,8 +11,15 @@ import numpy as np
 Array = np.ndarray
 
 
+def _broadcast(*arrays: Array) -> tuple[Array, ...]:
+    """``arrays`` broadcast to one shape (as given when they already share it: np.broadcast_arrays
+    costs more than the small kernels that call this)."""
+    shape = arrays[0].shape
+    return arrays if all(a.shape == shape for a in arrays) else tuple(np.broadcast_arrays(*arrays))
+
+
 def _empty(*arrays: Array) -> tuple[Array, tuple[Array, ...]]:
-    arrays = np.broadcast_arrays(*arrays)
+    arrays = _broadcast(*arrays)
     return np.empty((*arrays[0].shape, 3, 3)), arrays
 
 
@@ -65,7 +72,7 @@ def apply(rot: Array, v: Array) -> Array:
 
 def cross(a: Array, b: Array) -> Array:
     """Cross products along the last axis (``(..., 3)``), without ``np.cross``'s overhead."""
-    a, b = np.broadcast_arrays(a, b)
+    a, b = _broadcast(a, b)
     out = np.empty(a.shape)
     out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
     out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
@@ -75,7 +82,7 @@ def cross(a: Array, b: Array) -> Array:
 
 def unit(v: Array) -> Array:
     """Unit vectors along the last axis (zero stays zero)."""
-    n = np.sqrt(np.sum(v * v, axis=-1, keepdims=True))
+    n = np.sqrt(np.add.reduce(v * v, axis=-1, keepdims=True))
     return v / np.maximum(n, 1e-12)
 
 
@@ -87,7 +94,7 @@ def frame_delta(dir0: Array, axis0: Array, dir1: Array, axis1: Array) -> Array:
     """
     def basis(d: Array, n: Array) -> Array:
         d = unit(d)
-        n = unit(n - np.sum(n * d, axis=-1, keepdims=True) * d)
+        n = unit(n - np.add.reduce(n * d, axis=-1, keepdims=True) * d)
         out = np.empty((*np.broadcast_shapes(d.shape, n.shape)[:-1], 3, 3))
         out[..., :, 0], out[..., :, 1], out[..., :, 2] = d, n, cross(d, n)
         return out
