@@ -29,6 +29,11 @@ CROWD = [((0.0, 0.0), 0.3, "normal"), ((2.0, 1.0), 2.0, "brisk"), ((-1.5, 2.0), 
 N_NEAR = 4
 
 
+def _drawn() -> dict[int, np.ndarray]:
+    """Entity -> drawn joint matrices ``(J, 4, 4)`` of the last frame."""
+    return {int(e): m for b in gs.walker_poses() for e, m in zip(b.entities, b.joint_ws, strict=True)}
+
+
 def simulate(terrain) -> tuple[dict, int]:
     """Per LOD off / on: per entity per frame drawn joint matrices, probed heel and toe heights above
     the ground, heel points, contacts and canonical joints; footstep events; rows simulated per
@@ -48,8 +53,7 @@ def simulate(terrain) -> tuple[dict, int]:
         poses, feet, events = {e: [] for e in entities}, {e: [] for e in entities}, []
         for _ in range(FRAMES):
             esper.process(1 / 60)
-            drawn = {int(e): m for b in gs.walker_poses()
-                     for e, m in zip(b.entities, b.joint_ws, strict=True)}
+            drawn = _drawn()
             for e in entities:
                 poses[e].append(drawn[e].copy())
                 pr = gs.probe(e)
@@ -196,3 +200,36 @@ def test_steered_far_walkers_reach_their_goals():
     finally:
         esper.switch_world("default")
         esper.delete_world("lod-update-steer")
+
+
+def test_spawn_and_despawn_keep_the_drawn_crowd_whole_and_smooth():
+    """Walkers come and go while far ones are drawn between updates: every live walker is drawn,
+    finite, and a far one's drawn hips do not jump when the rows around it move."""
+    esper.switch_world("lod-update-churn")
+    gs.install_gait_systems(flat_profile())
+    try:
+        set_lod(LodSettings(near_distance=NEAR, far_update_interval=3), listener=(0.0, 0.0))
+        model = canonical_model()
+        spots = [(0.0, 0.0), (30.0, 0.0), (0.0, 30.0), (-30.0, 2.0), (2.0, 2.0), (25.0, -25.0)]
+        alive = [gs.spawn_walker(model, gs.presets["normal"], position=xz, heading=0.4 * i)
+                 for i, xz in enumerate(spots)]
+        hips = model.skeleton.names.index("hips")
+        last = {}
+        for frame in range(90):
+            if frame == 30:
+                gs.despawn_walker(alive.pop(1))  # a far walker: the last row moves into its slot
+                gs.despawn_walker(alive.pop(3))  # a near one
+            if frame == 50:
+                alive.append(gs.spawn_walker(model, gs.presets["brisk"], position=(-20.0, -28.0)))
+            esper.process(1 / 60)
+            drawn = _drawn()
+            assert sorted(drawn) == sorted(alive)
+            for e, m in drawn.items():
+                assert np.all(np.isfinite(m))
+                if e in last:
+                    assert np.linalg.norm(m[hips, :3, 3] - last[e]) < 0.05, f"walker {e} at frame {frame}"
+                last[e] = m[hips, :3, 3].copy()
+        assert np.hypot(*(last[alive[-1]][::2] - (-20.0, -28.0))) < 1.5
+    finally:
+        esper.switch_world("default")
+        esper.delete_world("lod-update-churn")
