@@ -183,12 +183,19 @@ class GaitWorld:
         """World matrices ``(N, J, 4, 4)`` float32 of every joint of model ``model_id`` for pool rows
         ``rows`` (all using that model), from their posed canonical joints."""
         a, rig = self.pool.a, self.pool.rigs[model_id]
-        if rows.size == self.pool.count:  # every walker (rows ascending, unique): views, not copies
-            rows = slice(0, rows.size)
-        canon = pose.canonical_world_matrices(a["joint_pos_wf"][rows], a["joint_rot_wf"][rows],
-                                              rig.rest_rot_ms, a["origin_ws"][rows], a["heading"][rows])
-        root = np.zeros((canon.shape[0], 4, 4))
-        root[:, :3, :3] = yaw_pitch_matrix(a["heading"][rows], np.zeros(canon.shape[0]))
+        count = rows.size
+        if count == self.pool.count:  # every walker (rows ascending, unique): views, not copies
+            rows = slice(0, count)
+        args = (a["joint_pos_wf"][rows], a["joint_rot_wf"][rows], rig.rest_rot_ms, a["origin_ws"][rows],
+                a["heading"][rows])
+        source = rig.retarget_source
+        if source.size == a["joint_pos_wf"].shape[1] and np.array_equal(source, np.arange(source.size)):
+            # The model's joints are the canonical ones in order: retargeting is a copy, skip it.
+            return pose.canonical_world_matrices(*args, out=np.empty((count, *self.pose_shape(model_id)),
+                                                                      dtype=np.float32))
+        canon = pose.canonical_world_matrices(*args)
+        root = np.zeros((count, 4, 4))
+        root[:, :3, :3] = yaw_pitch_matrix(a["heading"][rows], np.zeros(count))
         root[:, :3, 3] = a["origin_ws"][rows]
         root[:, 3, 3] = 1.0
         return retarget_globals(rig, canon, root)
