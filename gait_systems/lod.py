@@ -24,7 +24,9 @@ and that frame's share of far ones) and a far walker steps the time it owes,
 so it keeps the world's pace in steps of N frames (at most
 :data:`FAR_STEP_CYCLES` of its cycle per sub-step; longer debts carry over).
 Its pose is drawn interpolated between its last two updates, N frames
-behind its simulation; the pose interval does not apply then. Near walkers
+behind its simulation (by frame count: after a long frame the far walkers'
+drawn motion catches up over the next N frames); the pose interval does not
+apply then. Near walkers
 are simulated as without level of detail (steered ones see the far walkers
 not simulated this frame as obstacles at their last place and motion).
 Without :func:`set_lod` nothing changes.

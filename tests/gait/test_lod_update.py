@@ -203,8 +203,9 @@ def test_steered_far_walkers_reach_their_goals():
 
 
 def test_spawn_and_despawn_keep_the_drawn_crowd_whole_and_smooth():
-    """Walkers come and go while far ones are drawn between updates: every live walker is drawn,
-    finite, and a far one's drawn hips do not jump when the rows around it move."""
+    """Walkers come and go while far ones are drawn between updates (and a long frame and an empty
+    one pass): every live walker is drawn, finite, and a far one's drawn hips do not jump when the
+    rows around it move."""
     esper.switch_world("lod-update-churn")
     gs.install_gait_systems(flat_profile())
     try:
@@ -214,20 +215,24 @@ def test_spawn_and_despawn_keep_the_drawn_crowd_whole_and_smooth():
         alive = [gs.spawn_walker(model, gs.presets["normal"], position=xz, heading=0.4 * i)
                  for i, xz in enumerate(spots)]
         hips = model.skeleton.names.index("hips")
-        last = {}
+        last, dts = {}, []
         for frame in range(90):
             if frame == 30:
                 gs.despawn_walker(alive.pop(1))  # a far walker: the last row moves into its slot
                 gs.despawn_walker(alive.pop(3))  # a near one
             if frame == 50:
                 alive.append(gs.spawn_walker(model, gs.presets["brisk"], position=(-20.0, -28.0)))
-            esper.process(1 / 60)
+            dts.append({60: 0.1, 61: 0.0}.get(frame, 1 / 60))
+            esper.process(dts[-1])
+            # A far walker updates every 3 frames and is drawn between its last two updates over the
+            # next 3: a frame draws at most the motion of the longest of the last 7 frames.
+            reach = 0.03 + 2.0 * max(dts[-7:])  # m, at 2 m/s
             drawn = _drawn()
             assert sorted(drawn) == sorted(alive)
             for e, m in drawn.items():
                 assert np.all(np.isfinite(m))
                 if e in last:
-                    assert np.linalg.norm(m[hips, :3, 3] - last[e]) < 0.05, f"walker {e} at frame {frame}"
+                    assert np.linalg.norm(m[hips, :3, 3] - last[e]) < reach, f"walker {e} at frame {frame}"
                 last[e] = m[hips, :3, 3].copy()
         assert np.hypot(*(last[alive[-1]][::2] - (-20.0, -28.0))) < 1.5
     finally:
