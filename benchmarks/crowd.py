@@ -1,7 +1,8 @@
 """Crowd benchmark (issue 8): simulation cost per 60 Hz frame for 1 / 10 / 100 / 1000 walkers, and rendering.
 
 Run: ``python -m benchmarks.crowd [--frames 300] [--counts 1 10 100 1000] [--render 100 1000]
-[--lod [--lod-near M] [--lod-update N] [--lod-swing S]] [--no-render] [--plot docs/images/crowd_cost.png]``.
+[--lod] [--lod-near M] [--lod-update N] [--lod-swing S] [--lod-also] [--no-render]
+[--plot docs/images/crowd_cost.png]``.
 
 Walkers (the shipped adult, or the test skeleton when the assets are
 missing) stand at random places and headings on random 2-D hills
@@ -16,9 +17,10 @@ the walkers and their frames allocate, per walker (tracemalloc, a separate
 pass, not timed). ``--lod`` installs :class:`gait_systems.lod.LodSettings`
 (``--lod-near``: near distance, m; ``--lod-update``: far walkers simulated every N frames;
 ``--lod-swing``: their swing samples; the others at their defaults) with the listener at the
-crowd's centre (the crowd's radius is about 31 m at 1,000 walkers). Then, with a GL context
-(pyglet headless EGL without a display), frames per second of the renderer for the
-``--render`` counts, walking poses, and the plot of cost against count.
+crowd's centre (the crowd's radius is about 31 m at 1,000 walkers); ``--lod-also`` measures the
+counts again with those settings after the main run (its CPU medians go into the plot too).
+Then, with a GL context (pyglet headless EGL without a display), frames per second of the
+renderer for the ``--render`` counts, walking poses, and the plot of cost against count.
 """
 
 from __future__ import annotations
@@ -149,8 +151,11 @@ def measure_rendering(counts: list[int], model, frames: int,
     return results
 
 
-def plot_cost(rows: list[tuple[int, dict[str, float]]], path: Path) -> None:
-    """Median / p95 / slowest frame and microseconds per walker against walker count (log-log) to ``path``."""
+def plot_cost(rows: list[tuple[int, dict[str, float]]], path: Path,
+              lod_rows: list[tuple[int, dict[str, float]]] | None = None,
+              lod: LodSettings | None = None) -> None:
+    """Median / p95 / slowest frame and microseconds per walker against walker count (log-log) to
+    ``path``; with ``lod_rows`` also their median CPU time (level of detail ``lod``)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -161,6 +166,11 @@ def plot_cost(rows: list[tuple[int, dict[str, float]]], path: Path) -> None:
     for key, label in (("median_ms", "median"), ("p95_ms", "95th percentile"), ("max_ms", "slowest"),
                        ("cpu_median_ms", "median CPU time")):
         ax.plot(counts, [r[key] for _, r in rows], marker="o", label=f"{label} frame (ms)")
+    if lod_rows is not None:
+        label = (f"median CPU time, LOD: near {lod.near_distance:g} m,\n"
+                 f"far simulated every {lod.far_update_interval} frames")
+        ax.plot([c for c, _ in lod_rows], [r["cpu_median_ms"] for _, r in lod_rows], marker="^",
+                color="purple", label=label)
     ax.axhline(1000.0 / 60.0, color="grey", linestyle=":", label="60 Hz frame (16.7 ms)")
     ax.axhline(8.0, color="red", linestyle=":", label="target median at 1,000 (8 ms)")
     ax.set_xscale("log")
@@ -183,6 +193,22 @@ def plot_cost(rows: list[tuple[int, dict[str, float]]], path: Path) -> None:
     plt.close(fig)
 
 
+def simulate_counts(counts: list[int], frames: int, model, lod: LodSettings | None) -> list[tuple[int, dict]]:
+    """Measure and print (one line per count) the simulation figures of each count."""
+    print(f"simulation, {frames} frames of 1/60 s each, lod {lod if lod else 'off'}")
+    print(f"{'walkers':>7} {'median':>8} {'p95':>8} {'max':>8} {'max/med':>7} {'us/walker':>9} "
+          f"{'cpu med':>8} {'cpu p95':>8} {'cpu max':>8} {'pool KB/w':>9} {'peak KB/w':>9}")
+    rows = []
+    for count in counts:
+        r = measure_simulation(count, frames, model, lod)
+        rows.append((count, r))
+        print(f"{count:7d} {r['median_ms']:8.2f} {r['p95_ms']:8.2f} {r['max_ms']:8.2f} "
+              f"{r['max_over_median']:7.2f} {r['us_per_walker']:9.1f} {r['cpu_median_ms']:8.2f} "
+              f"{r['cpu_p95_ms']:8.2f} {r['cpu_max_ms']:8.2f} {r['pool_bytes'] / 1024:9.1f} "
+              f"{r['peak_bytes'] / 1024:9.1f}", flush=True)
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     """Print the simulation and rendering figures and write the plot."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -197,28 +223,21 @@ def main(argv: list[str] | None = None) -> int:
                         help="far walkers simulated every N frames")
     parser.add_argument("--lod-swing", type=int, default=LodSettings.far_swing_samples,
                         help="far walkers' swing samples")
+    parser.add_argument("--lod-also", action="store_true",
+                        help="then the same counts with the --lod-* settings, also in the plot")
     parser.add_argument("--plot", type=Path, default=None, help="write the cost plot here (PNG)")
     args = parser.parse_args(argv)
     if args.frames < 1 or any(c < 1 for c in args.counts):
         parser.error("--frames and --counts must be >= 1")
-    lod = LodSettings(near_distance=args.lod_near, far_update_interval=args.lod_update,
-                      far_swing_samples=args.lod_swing) if args.lod else None
-    if lod is not None:
-        lod.validate()
+    settings = LodSettings(near_distance=args.lod_near, far_update_interval=args.lod_update,
+                           far_swing_samples=args.lod_swing)
+    settings.validate()
+    lod = settings if args.lod else None
     model = _model()
-    print(f"simulation, {args.frames} frames of 1/60 s each, lod {lod if lod else 'off'}")
-    print(f"{'walkers':>7} {'median':>8} {'p95':>8} {'max':>8} {'max/med':>7} {'us/walker':>9} "
-          f"{'cpu med':>8} {'cpu p95':>8} {'cpu max':>8} {'pool KB/w':>9} {'peak KB/w':>9}")
-    rows = []
-    for count in args.counts:
-        r = measure_simulation(count, args.frames, model, lod)
-        rows.append((count, r))
-        print(f"{count:7d} {r['median_ms']:8.2f} {r['p95_ms']:8.2f} {r['max_ms']:8.2f} "
-              f"{r['max_over_median']:7.2f} {r['us_per_walker']:9.1f} {r['cpu_median_ms']:8.2f} "
-              f"{r['cpu_p95_ms']:8.2f} {r['cpu_max_ms']:8.2f} {r['pool_bytes'] / 1024:9.1f} "
-              f"{r['peak_bytes'] / 1024:9.1f}", flush=True)
+    rows = simulate_counts(args.counts, args.frames, model, lod)
+    lod_rows = simulate_counts(args.counts, args.frames, model, settings) if args.lod_also else None
     if args.plot is not None:
-        plot_cost(rows, args.plot)
+        plot_cost(rows, args.plot, lod_rows, settings)
         print(f"plot: {args.plot}")
     if not args.no_render and args.render:
         print("rendering, 1280x720 off-screen, linear blend skinning, walking poses")
