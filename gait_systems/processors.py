@@ -6,6 +6,12 @@ docstring says what it reads and writes. Their order is declared once, in
 :data:`GAIT_PIPELINE`. The clock splits a frame's ``dt`` into sub-steps of at
 most 0.04 s and runs all stages for every sub-step but the last itself; the
 last runs as esper calls the processors.
+
+Stages touch only the pool's live rows (``pool.view``, ``pool.count``) and use
+``pool.step_dt`` (per row) for time: level of detail may narrow the pool to the
+walkers simulated this frame (:meth:`gait_systems.lod.LodState.begin_frame`),
+giving far ones longer steps, and restores it before posing. A component's
+``Walker.slot`` is a row of the full pool: map it with ``SteeringProcessor._rows``.
 """
 
 from __future__ import annotations
