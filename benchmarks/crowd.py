@@ -1,7 +1,8 @@
 """Crowd benchmark (issue 8): simulation cost per 60 Hz frame for 1 / 10 / 100 / 1000 walkers, and rendering.
 
 Run: ``python -m benchmarks.crowd [--frames 300] [--counts 1 10 100 1000] [--render 100 1000]
-[--lod] [--no-render] [--plot docs/images/crowd_cost.png]``.
+[--lod] [--lod-near M] [--lod-update N] [--lod-swing S] [--lod-also] [--no-render]
+[--plot docs/images/crowd_cost.png]``.
 
 Walkers (the shipped adult, or the test skeleton when the assets are
 missing) stand at random places and headings on random 2-D hills
@@ -14,9 +15,12 @@ percentile and slowest frame (ms, wall clock), slowest / median, microseconds pe
 other processes share the cores), pool bytes per walker and the traced peak of all memory
 the walkers and their frames allocate, per walker (tracemalloc, a separate
 pass, not timed). ``--lod`` installs :class:`gait_systems.lod.LodSettings`
-with the listener at the crowd's centre. Then, with a GL context (pyglet
-headless EGL without a display), frames per second of the renderer for the
-``--render`` counts, walking poses, and the plot of cost against count.
+(``--lod-near``: near distance, m; ``--lod-update``: far walkers simulated every N frames;
+``--lod-swing``: their swing samples; the others at their defaults) with the listener at the
+crowd's centre (the crowd's radius is about 31 m at 1,000 walkers); ``--lod-also`` measures the
+counts again with those settings after the main run (its CPU medians go into the plot too).
+Then, with a GL context (pyglet headless EGL without a display), frames per second of the
+renderer for the ``--render`` counts, walking poses, and the plot of cost against count.
 """
 
 from __future__ import annotations
@@ -33,6 +37,7 @@ import numpy as np
 import gait_systems as gs
 from benchmarks.gait_frame import _model
 from engine.terrain import hills_heightfield
+from gait_systems.lod import LodSettings, set_lod
 
 Array = np.ndarray
 FRAME_DT = 1.0 / 60.0
@@ -52,11 +57,11 @@ def crowd_radius(count: int) -> float:
     return max(2.0, math.sqrt(3.0 * count / math.pi))
 
 
-def spawn_crowd(count: int, model, seed: int = 0, lod: bool = False) -> gs.GaitWorld:
+def spawn_crowd(count: int, model, seed: int = 0, lod: LodSettings | None = None) -> gs.GaitWorld:
     """A fresh esper world ``crowd-<count>`` with ``count`` walkers spawned over :data:`SPAWN_FRAMES`.
 
     Places are uniform in a disc of :func:`crowd_radius`, headings uniform,
-    presets in turn. ``lod`` installs level of detail centred on the crowd.
+    presets in turn. ``lod``: level of detail with these settings, centred on the crowd.
     """
     name = f"crowd-{count}"
     if name in esper.list_worlds():
@@ -64,10 +69,8 @@ def spawn_crowd(count: int, model, seed: int = 0, lod: bool = False) -> gs.GaitW
         esper.delete_world(name)
     esper.switch_world(name)
     gait = gs.install_gait_systems(crowd_terrain(count))
-    if lod:
-        from gait_systems.lod import LodSettings, set_lod
-
-        set_lod(LodSettings(), listener=(0.0, 0.0))
+    if lod is not None:
+        set_lod(lod, listener=(0.0, 0.0))
     rng = np.random.default_rng(seed)
     radius = crowd_radius(count) * np.sqrt(rng.uniform(0.0, 1.0, count))
     angle = rng.uniform(-np.pi, np.pi, count)
@@ -97,7 +100,7 @@ def time_frames(frames: int) -> tuple[Array, Array]:
     return wall, cpu
 
 
-def traced_peak_per_walker(count: int, model, lod: bool) -> float:
+def traced_peak_per_walker(count: int, model, lod: LodSettings | None) -> float:
     """Peak bytes per walker that spawning ``count`` walkers and 30 of their frames allocate (tracemalloc)."""
     tracemalloc.start()
     base = tracemalloc.get_traced_memory()[0]
@@ -109,7 +112,7 @@ def traced_peak_per_walker(count: int, model, lod: bool) -> float:
     return (peak - base) / count
 
 
-def measure_simulation(count: int, frames: int, model, lod: bool = False) -> dict[str, float]:
+def measure_simulation(count: int, frames: int, model, lod: LodSettings | None = None) -> dict[str, float]:
     """Frame-time figures of ``count`` walkers (see the module docstring)."""
     gait = spawn_crowd(count, model, lod=lod)
     wall, cpu = time_frames(frames)
@@ -124,7 +127,8 @@ def measure_simulation(count: int, frames: int, model, lod: bool = False) -> dic
             "peak_bytes": traced_peak_per_walker(count, model, lod)}
 
 
-def measure_rendering(counts: list[int], model, frames: int, lod: bool) -> list[tuple[int, dict[str, float]]]:
+def measure_rendering(counts: list[int], model, frames: int,
+                      lod: LodSettings | None) -> list[tuple[int, dict[str, float]]]:
     """Renderer frame time of walking crowds of each count, 1280 x 720 off-screen."""
     from benchmarks.render import measure_render, open_headless_window
 
@@ -147,8 +151,11 @@ def measure_rendering(counts: list[int], model, frames: int, lod: bool) -> list[
     return results
 
 
-def plot_cost(rows: list[tuple[int, dict[str, float]]], path: Path) -> None:
-    """Median / p95 / slowest frame and microseconds per walker against walker count (log-log) to ``path``."""
+def plot_cost(rows: list[tuple[int, dict[str, float]]], path: Path,
+              lod_rows: list[tuple[int, dict[str, float]]] | None = None,
+              lod: LodSettings | None = None) -> None:
+    """Median / p95 / slowest frame and microseconds per walker against walker count (log-log) to
+    ``path``; with ``lod_rows`` also their median CPU time (level of detail ``lod``)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -159,6 +166,11 @@ def plot_cost(rows: list[tuple[int, dict[str, float]]], path: Path) -> None:
     for key, label in (("median_ms", "median"), ("p95_ms", "95th percentile"), ("max_ms", "slowest"),
                        ("cpu_median_ms", "median CPU time")):
         ax.plot(counts, [r[key] for _, r in rows], marker="o", label=f"{label} frame (ms)")
+    if lod_rows is not None:
+        label = (f"median CPU time, LOD: near {lod.near_distance:g} m,\n"
+                 f"far simulated every {lod.far_update_interval} frames")
+        ax.plot([c for c, _ in lod_rows], [r["cpu_median_ms"] for _, r in lod_rows], marker="^",
+                color="purple", label=label)
     ax.axhline(1000.0 / 60.0, color="grey", linestyle=":", label="60 Hz frame (16.7 ms)")
     ax.axhline(8.0, color="red", linestyle=":", label="target median at 1,000 (8 ms)")
     ax.set_xscale("log")
@@ -181,6 +193,22 @@ def plot_cost(rows: list[tuple[int, dict[str, float]]], path: Path) -> None:
     plt.close(fig)
 
 
+def simulate_counts(counts: list[int], frames: int, model, lod: LodSettings | None) -> list[tuple[int, dict]]:
+    """Measure and print (one line per count) the simulation figures of each count."""
+    print(f"simulation, {frames} frames of 1/60 s each, lod {lod if lod else 'off'}")
+    print(f"{'walkers':>7} {'median':>8} {'p95':>8} {'max':>8} {'max/med':>7} {'us/walker':>9} "
+          f"{'cpu med':>8} {'cpu p95':>8} {'cpu max':>8} {'pool KB/w':>9} {'peak KB/w':>9}")
+    rows = []
+    for count in counts:
+        r = measure_simulation(count, frames, model, lod)
+        rows.append((count, r))
+        print(f"{count:7d} {r['median_ms']:8.2f} {r['p95_ms']:8.2f} {r['max_ms']:8.2f} "
+              f"{r['max_over_median']:7.2f} {r['us_per_walker']:9.1f} {r['cpu_median_ms']:8.2f} "
+              f"{r['cpu_p95_ms']:8.2f} {r['cpu_max_ms']:8.2f} {r['pool_bytes'] / 1024:9.1f} "
+              f"{r['peak_bytes'] / 1024:9.1f}", flush=True)
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     """Print the simulation and rendering figures and write the plot."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -190,28 +218,30 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--render-frames", type=int, default=5)
     parser.add_argument("--no-render", action="store_true", help="skip the rendering benchmark")
     parser.add_argument("--lod", action="store_true", help="level of detail on (listener at the centre)")
+    parser.add_argument("--lod-near", type=float, default=LodSettings.near_distance, help="near distance, m")
+    parser.add_argument("--lod-update", type=int, default=LodSettings.far_update_interval,
+                        help="far walkers simulated every N frames")
+    parser.add_argument("--lod-swing", type=int, default=LodSettings.far_swing_samples,
+                        help="far walkers' swing samples")
+    parser.add_argument("--lod-also", action="store_true",
+                        help="then the same counts with the --lod-* settings, also in the plot")
     parser.add_argument("--plot", type=Path, default=None, help="write the cost plot here (PNG)")
     args = parser.parse_args(argv)
     if args.frames < 1 or any(c < 1 for c in args.counts):
         parser.error("--frames and --counts must be >= 1")
+    settings = LodSettings(near_distance=args.lod_near, far_update_interval=args.lod_update,
+                           far_swing_samples=args.lod_swing)
+    settings.validate()
+    lod = settings if args.lod else None
     model = _model()
-    print(f"simulation, {args.frames} frames of 1/60 s each, lod {'on' if args.lod else 'off'}")
-    print(f"{'walkers':>7} {'median':>8} {'p95':>8} {'max':>8} {'max/med':>7} {'us/walker':>9} "
-          f"{'cpu med':>8} {'cpu p95':>8} {'cpu max':>8} {'pool KB/w':>9} {'peak KB/w':>9}")
-    rows = []
-    for count in args.counts:
-        r = measure_simulation(count, args.frames, model, args.lod)
-        rows.append((count, r))
-        print(f"{count:7d} {r['median_ms']:8.2f} {r['p95_ms']:8.2f} {r['max_ms']:8.2f} "
-              f"{r['max_over_median']:7.2f} {r['us_per_walker']:9.1f} {r['cpu_median_ms']:8.2f} "
-              f"{r['cpu_p95_ms']:8.2f} {r['cpu_max_ms']:8.2f} {r['pool_bytes'] / 1024:9.1f} "
-              f"{r['peak_bytes'] / 1024:9.1f}", flush=True)
+    rows = simulate_counts(args.counts, args.frames, model, lod)
+    lod_rows = simulate_counts(args.counts, args.frames, model, settings) if args.lod_also else None
     if args.plot is not None:
-        plot_cost(rows, args.plot)
+        plot_cost(rows, args.plot, lod_rows, settings)
         print(f"plot: {args.plot}")
     if not args.no_render and args.render:
         print("rendering, 1280x720 off-screen, linear blend skinning, walking poses")
-        for count, r in measure_rendering(args.render, model, args.render_frames, args.lod):
+        for count, r in measure_rendering(args.render, model, args.render_frames, lod):
             print(f"{count:7d} walkers: {r['ms']:8.1f} ms per frame ({r['fps']:6.1f} fps), "
                   f"{r['draw_calls']:.0f} draw calls, {r['palette_uploads']:.0f} palette upload")
     esper.switch_world("default")

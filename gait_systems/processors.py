@@ -6,6 +6,12 @@ docstring says what it reads and writes. Their order is declared once, in
 :data:`GAIT_PIPELINE`. The clock splits a frame's ``dt`` into sub-steps of at
 most 0.04 s and runs all stages for every sub-step but the last itself; the
 last runs as esper calls the processors.
+
+Stages touch only the pool's live rows (``pool.view``, ``pool.count``) and use
+``pool.step_dt`` (per row) for time: level of detail may narrow the pool to the
+walkers simulated this frame (:meth:`gait_systems.lod.LodState.begin_frame`),
+giving far ones longer steps, and restores it before posing. A component's
+``Walker.slot`` is a row of the full pool: map it with ``SteeringProcessor._rows``.
 """
 
 from __future__ import annotations
@@ -15,7 +21,7 @@ from typing import TYPE_CHECKING
 import esper
 import numpy as np
 
-from engine.terrain.base import foot_terrain_angle
+from engine.terrain.base import foot_ground_angle
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import PathFollower, Walker, WalkIntent
 from gait_systems.kernels import clock, legs, pelvis, planning, pose, slope, steering, upper_body
@@ -67,19 +73,26 @@ class GaitClockProcessor(GaitStage):
     def process(self, dt: float) -> None:
         """Split ``dt`` into sub-steps (ValueError for negative / NaN), run all but the last."""
         subs = clock.split_time_step(float(dt))
-        self.pool.events = []
-        self.pool.sub_dt = 0.0
-        if not subs or not self.pool.count:
-            self.pool.time += float(dt) if subs else 0.0
+        p = self.pool
+        p.events = []
+        p.sub_dt = 0.0
+        if not subs or not p.count:
+            p.time += float(dt) if subs else 0.0
             return
-        self.pool.final_substep = False
-        for sub in subs[:-1]:
-            self.pool.sub_dt = sub
-            for stage in self.gait.stages:
-                stage.step()
-        self.pool.sub_dt = subs[-1]
-        self.pool.final_substep = True
-        self.step()
+        lod = self.gait.lod
+        extra = lod.begin_frame(self.gait, float(dt), len(subs)) if lod is not None else 0.0
+        p.final_substep = False
+        if p.count:
+            for sub in subs[:-1]:
+                p.sub_dt, p.step_dt = sub, np.full(p.count, sub) + extra
+                for stage in self.gait.stages:
+                    stage.step()
+        p.sub_dt, p.step_dt = subs[-1], np.full(p.count, subs[-1]) + extra
+        p.final_substep = True
+        if p.count:
+            self.step()
+        else:  # level of detail: no walker is simulated this frame, but the far ones are drawn
+            p.time += float(dt)
 
     def step(self) -> None:
         """Advance every walker's cycle time by ``sub_dt / cycle_duration``."""
@@ -87,9 +100,9 @@ class GaitClockProcessor(GaitStage):
         wanted = p.view("params")[:, self.gait.param_col["cycle_duration"]] * p.view("time_scale")
         wanted = np.where(p.view("steer_steered"), wanted * p.view("steer_tempo"), wanted)  # a speed wish
         cycle = p.view("cycle_s")
-        cycle += np.clip(wanted - cycle, -CYCLE_RATE * p.sub_dt, CYCLE_RATE * p.sub_dt)
+        cycle += np.clip(wanted - cycle, -CYCLE_RATE * p.step_dt, CYCLE_RATE * p.step_dt)
         self.gait.tau_old = p.view("tau").copy()
-        step_cycles = p.sub_dt / cycle
+        step_cycles = p.step_dt / cycle
         hold = p.view("steer_hold")
         if np.any(hold):  # a stopping walker's clock halts with its feet side by side
             step_cycles = np.where(hold, np.clip(p.view("steer_hold_tau") - p.view("tau"), 0.0, step_cycles),
@@ -135,10 +148,10 @@ class SteeringProcessor(GaitStage):
         aim = self.gait.to_world(front)[:, 0, ::2]
         steered, wish_h, wish_v, target, has_target, radius = self._wishes(pos, aim, heading, own)
         h, v = steering.desired_motion(pos, aim, heading, wish_h, wish_v, target, has_target, radius)
-        h, v = steering.avoid_neighbours(pos, h, v, steered)
+        h, v = self._avoid(pos, h, v, steered)
         speed = p.view("steer_speed")
         v = np.where(steered, v, own)
-        speed += np.clip(v - speed, -steering.ACCEL * p.sub_dt, steering.ACCEL * p.sub_dt)
+        speed += np.clip(v - speed, -steering.ACCEL * p.step_dt, steering.ACCEL * p.step_dt)
         tempo = p.view("steer_tempo")
         tempo[:] = steering.tempo_for_speed(wish_v, own, cycle_ref, tempo)
         p.view("steer_steered")[:] = steered
@@ -151,9 +164,30 @@ class SteeringProcessor(GaitStage):
         if np.any(landed):
             self._turn(np.nonzero(landed)[0], err)
         offset = p.view("steer_yaw_offset")
-        blend = p.view("steer_yaw_rate") * p.sub_dt
+        blend = p.view("steer_yaw_rate") * p.step_dt
         offset -= np.clip(offset, -blend, blend)
         self._hold(steered & (speed < steering.STOP_SPEED) & (np.abs(err) < steering.HEADING_TOLERANCE))
+
+    def _avoid(self, pos: Array, h: Array, v: Array, steered: Array) -> tuple[Array, Array]:
+        """:func:`steering.avoid_neighbours` among the walkers simulated now and, with level of
+        detail narrowing the pool, the others as obstacles at their last place and motion."""
+        others = self.gait.lod.obstacles if self.gait.lod is not None else None
+        if others is None or not np.any(steered):
+            return steering.avoid_neighbours(pos, h, v, steered)
+        n = h.size
+        h, v = steering.avoid_neighbours(np.concatenate([pos, others[0]]), np.concatenate([h, others[1]]),
+                                         np.concatenate([v, others[2]]),
+                                         np.concatenate([steered, np.zeros(others[1].size, dtype=bool)]))
+        return h[:n], v[:n]
+
+    def _rows(self, component: type) -> list[tuple[int, object]]:
+        """(pool row, component) of the walkers with ``component`` that are simulated now (level of
+        detail may have narrowed the pool to some of them)."""
+        pairs = [(w.slot, c) for _, (w, c) in esper.get_components(Walker, component)]
+        lod = self.gait.lod
+        if lod is None or lod.row_of_slot is None:
+            return pairs
+        return [(int(lod.row_of_slot[slot]), c) for slot, c in pairs if lod.row_of_slot[slot] >= 0]
 
     def _wishes(self, pos: Array, aim: Array, heading: Array, own: Array) -> tuple[Array, ...]:
         """Per-walker wishes gathered from the components (paths advanced to their next waypoint)."""
@@ -161,7 +195,7 @@ class SteeringProcessor(GaitStage):
         steered, has_target = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
         wish_h, wish_v = heading.copy(), own.copy()
         target, radius = np.zeros((n, 2)), np.zeros(n)
-        intents = [(w.slot, c) for _, (w, c) in esper.get_components(Walker, WalkIntent)]
+        intents = self._rows(WalkIntent)
         if intents:
             k = np.array([slot for slot, _ in intents])
             steered[k] = True
@@ -172,7 +206,7 @@ class SteeringProcessor(GaitStage):
             if aimed:
                 ka = np.array([slot for slot, _ in aimed])
                 has_target[ka], target[ka] = True, [t for _, t in aimed]
-        paths = [(w.slot, c) for _, (w, c) in esper.get_components(Walker, PathFollower)]
+        paths = self._rows(PathFollower)
         if paths:
             k = np.array([slot for slot, _ in paths])
             goal = np.array([c.waypoints[c.index] for _, c in paths])
@@ -225,12 +259,6 @@ class TerrainQueryProcessor(GaitStage):
     def step(self) -> None:
         """One batched terrain query for all feet of all walkers."""
         p = self.pool
-        heel_ws = self.gait.to_world(p.view("heel_wf"))
-        toe_ws = self.gait.to_world(p.view("toe_wf"))
-        terrain = self.gait.terrain
-        p.view("ground_heel_y")[:] = terrain.height(heel_ws[..., 0], heel_ws[..., 2])
-        p.view("ground_toe_y")[:] = terrain.height(toe_ws[..., 0], toe_ws[..., 2])
-        p.view("foot_terrain_angle")[:] = foot_terrain_angle(terrain, heel_ws, toe_ws)
         # The foothold is the planned landing in swing and loading response (where it is the heel
         # anchor, also on the landing frame, before the legs record it); later the anchor.
         phase = p.view("phase")
@@ -239,10 +267,14 @@ class TerrainQueryProcessor(GaitStage):
         level = yaw_pitch_matrix(np.where(coming, p.view("foothold_yaw"), p.view("foot_yaw")),
                                  np.zeros(phase.shape))
         flat_toe = planted + np.einsum("wkij,wkj->wki", level, p.view("toe_off_ms") - p.view("heel_off_ms"))
-        g = terrain.height(*self.gait.to_world(np.stack([planted, flat_toe], axis=2))[..., [0, 2]]
-                           .transpose(3, 0, 1, 2))
+        # One terrain query for heel, toe, planted heel and flat toe of every foot.
+        pts = self.gait.to_world(np.stack([p.view("heel_wf"), p.view("toe_wf"), planted, flat_toe], axis=2))
+        g = self.gait.terrain.height(pts[..., 0], pts[..., 2])
+        p.view("ground_heel_y")[:], p.view("ground_toe_y")[:] = g[..., 0], g[..., 1]
+        p.view("foot_terrain_angle")[:] = foot_ground_angle(pts[..., 0, :], pts[..., 1, :],
+                                                            g[..., 0], g[..., 1])
         run = np.maximum(np.hypot(*(flat_toe - planted)[..., [0, 2]].transpose(2, 0, 1)), 1e-6)
-        p.view("ground_pitch")[:] = np.arctan2(g[..., 1] - g[..., 0], run)
+        p.view("ground_pitch")[:] = np.arctan2(g[..., 3] - g[..., 2], run)
 
 
 class StepPlanningProcessor(GaitStage):
@@ -288,9 +320,10 @@ class StepPlanningProcessor(GaitStage):
         if np.any(second):
             walkers, leg = np.nonzero(second)
             lod = self.gait.lod
-            far = lod.far(self.gait, walkers) if lod is not None else np.zeros(walkers.size, dtype=bool)
+            cheap = lod is not None and lod.settings.far_swing_samples != planning.SAMPLES
+            far = lod.far(self.gait, walkers) if cheap else np.zeros(walkers.size, dtype=bool)
             for rows, samples in ((~far, planning.SAMPLES),
-                                  (far, lod.settings.far_swing_samples if lod else planning.SAMPLES)):
+                                  (far, lod.settings.far_swing_samples if cheap else planning.SAMPLES)):
                 if np.any(rows):
                     w, lg = walkers[rows], leg[rows]
                     planning.plan_swings(p.a, w, lg, self.gait.effective_params(w), self.gait.ground_wf(w),
@@ -361,13 +394,14 @@ class LegsProcessor(GaitStage):
         if not np.any(sel):
             return
         cycle_s = np.broadcast_to(s["cycle_s"][:, None], t.shape)[sel]
+        step_dt = np.broadcast_to(self.pool.step_dt[:, None], t.shape)[sel]
         time_left = (clock.PHASE_ENDS[clock.HEEL_OFF] - t[sel]) * cycle_s
         pitch = s["foot_pitch"][sel]
         ankle, new_pitch, lift = slope.limit_heel_off_dorsiflexion(
             hip_wf[sel], s["toe_anchor_wf"][sel], s["foot_yaw"][sel], pitch,
             np.maximum(np.abs(s["anchor_pitch"][sel]), np.abs(s["sideroll_foot"][sel])),
             s["heel_lift"][sel],
-            slope.LIFT_RATE * self.pool.sub_dt, time_left, s["toe_off_ms"][sel],
+            slope.LIFT_RATE * step_dt, time_left, s["toe_off_ms"][sel],
             s["thigh_len"][sel], s["shin_len"][sel])
         s["ankle_target_wf"][sel], s["foot_pitch"][sel], s["heel_lift"][sel] = ankle, new_pitch, lift
         s["toe_bend"][sel] += lift
@@ -378,7 +412,7 @@ class LegsProcessor(GaitStage):
         want = legs.side_roll_target(s["heel_wf"], s["toe_wf"], s["foot_yaw"], lift,
                                      self.gait.ground_wf(np.arange(self.pool.count)))
         roll = s["sideroll_foot"]
-        limit = legs.SIDE_ROLL_RATE * self.pool.sub_dt
+        limit = legs.SIDE_ROLL_RATE * self.pool.step_dt[:, None]
         roll += np.clip(want - roll, -limit, limit)
         if np.any(roll != 0.0):
             legs.roll_feet(pos, rot, roll, s["foot_yaw"], FEET, TOES)
@@ -408,7 +442,7 @@ class UpperBodyProcessor(GaitStage):
         p = self.pool
         col = self.gait.param_col
         params = p.view("params")
-        limit = PARAM_RATE * p.sub_dt
+        limit = PARAM_RATE * p.step_dt
         for name, field in (("lean", "trunk_lean"), ("spread", "arm_spread"),
                             ("elbow_min", "max_elbow_extension")):
             cur = p.view(name)
@@ -438,6 +472,12 @@ class UpperBodyProcessor(GaitStage):
 class PoseProcessor(GaitStage):
     """World matrices of every model joint. Reads the posed canonical joints; writes the
     per-model :class:`gait_systems.world.PoseBatch` list :func:`gait_systems.walker_poses` returns."""
+
+    def process(self, dt: float) -> None:
+        """End the frame: restore a pool level of detail narrowed, then pose."""
+        if self.gait.lod is not None:
+            self.gait.lod.end_frame(self.gait)
+        super().process(dt)
 
     def step(self) -> None:
         """Retarget the canonical pose onto each model's skeleton (skipped on inner sub-steps)."""

@@ -10,10 +10,15 @@ from gait_systems.kernels.frames import apply, frame_delta, yaw_pitch_matrix
 Array = np.ndarray
 
 
+LEG_JOINTS = {name: np.array([CJ[f"{name}.L"], CJ[f"{name}.R"]]) for name in ("thigh", "shin", "foot", "toe")}
+"""Canonical rows of each leg joint, left and right."""
+
+
 def pose_legs(pos: Array, rot: Array, knee: Array, ankle: Array, hinge: Array, foot_yaw: Array,
               foot_pitch: Array, toe_bend: Array, rest_rel: Array, rest_dirs: Array,
               knee_axis: Array) -> None:
-    """Write thigh, shin, foot and toe joints into ``pos``/``rot`` (in place; hips row set).
+    """Write thigh, shin, foot and toe joints into ``pos``/``rot`` (in place; hips row set), both legs
+    in each numpy call.
 
     Args:
         pos, rot: ``(W, 21, 3)`` / ``(W, 21, 3, 3)`` walker-frame joints and deltas.
@@ -23,23 +28,20 @@ def pose_legs(pos: Array, rot: Array, knee: Array, ankle: Array, hinge: Array, f
         rest_dirs: ``(W, 2, 4, 3)`` rest bone directions; knee_axis ``(W, 2, 3)`` rest knee hinges.
     """
     hips = CJ["hips"]
-    for side in (0, 1):
-        sfx = "LR"[side]
-        th, sh, ft, to = (CJ[f"{n}.{sfx}"] for n in ("thigh", "shin", "foot", "toe"))
-        pos[:, th] = pos[:, hips] + apply(rot[:, hips], rest_rel[:, th] - rest_rel[:, hips])
-        pos[:, sh] = knee[:, side]
-        pos[:, ft] = ankle[:, side]
-        rot[:, th] = frame_delta(rest_dirs[:, side, 0], knee_axis[:, side], knee[:, side] - pos[:, th],
-                                 hinge[:, side])
-        rot[:, sh] = frame_delta(rest_dirs[:, side, 1], knee_axis[:, side], ankle[:, side] - knee[:, side],
-                                 hinge[:, side])
-        rot[:, ft] = yaw_pitch_matrix(foot_yaw[:, side], foot_pitch[:, side])
-        pos[:, to] = ankle[:, side] + apply(rot[:, ft], rest_rel[:, to] - rest_rel[:, ft])
-        rot[:, to] = yaw_pitch_matrix(foot_yaw[:, side], foot_pitch[:, side] + toe_bend[:, side])
+    th, sh, ft, to = (LEG_JOINTS[n] for n in ("thigh", "shin", "foot", "toe"))
+    thigh = pos[:, hips, None] + apply(rot[:, hips, None], rest_rel[:, th] - rest_rel[:, hips, None])
+    pos[:, th], pos[:, sh], pos[:, ft] = thigh, knee, ankle
+    bones = frame_delta(rest_dirs[:, :, :2], knee_axis[:, :, None],
+                        np.stack([knee - thigh, ankle - knee], axis=2), hinge[:, :, None])
+    rot[:, th], rot[:, sh] = bones[:, :, 0], bones[:, :, 1]
+    foot = yaw_pitch_matrix(foot_yaw, foot_pitch)
+    rot[:, ft] = foot
+    pos[:, to] = ankle + apply(foot, rest_rel[:, to] - rest_rel[:, ft])
+    rot[:, to] = yaw_pitch_matrix(foot_yaw, foot_pitch + toe_bend)
 
 
 def canonical_world_matrices(pos_wf: Array, rot_wf: Array, rest_rot_ms: Array, origin_ws: Array,
-                             heading: Array) -> Array:
+                             heading: Array, out: Array | None = None) -> Array:
     """World matrices ``(W, 21, 4, 4)`` of the canonical joints.
 
     ``G = [Ry(heading) @ delta @ rest_rot | Ry(heading) @ p_wf + origin]``.
@@ -49,12 +51,14 @@ def canonical_world_matrices(pos_wf: Array, rot_wf: Array, rest_rot_ms: Array, o
         rot_wf: ``(W, 21, 3, 3)`` delta rotations, walker frame.
         rest_rot_ms: ``(W, 21, 3, 3)`` rest global linear parts.
         origin_ws: ``(W, 3)`` walker frame origins; heading ``(W,)`` radians.
+        out: where to write them (float32 for a model whose joints are the canonical ones, in
+            order: computed in float64, rounded once); default a new float64 array.
     """
     # Ry(heading) written out (rows [c 0 s], [0 1 0], [-s 0 c]): a broadcast (W, 1) @ (W, 21) matmul
     # of 3 x 3 matrices costs several times the plain products.
     c, s = np.cos(heading)[:, None, None], np.sin(heading)[:, None, None]
     m = rot_wf @ rest_rot_ms
-    out = np.zeros((*pos_wf.shape[:2], 4, 4))
+    out = np.empty((*pos_wf.shape[:2], 4, 4)) if out is None else out
     out[..., 0, :3] = c * m[..., 0, :] + s * m[..., 2, :]
     out[..., 1, :3] = m[..., 1, :]
     out[..., 2, :3] = c * m[..., 2, :] - s * m[..., 0, :]
@@ -62,5 +66,5 @@ def canonical_world_matrices(pos_wf: Array, rot_wf: Array, rest_rot_ms: Array, o
     out[..., 0, 3] = c * pos_wf[..., 0] + s * pos_wf[..., 2] + origin_ws[:, None, 0]
     out[..., 1, 3] = pos_wf[..., 1] + origin_ws[:, None, 1]
     out[..., 2, 3] = c * pos_wf[..., 2] - s * pos_wf[..., 0] + origin_ws[:, None, 2]
-    out[..., 3, 3] = 1.0
+    out[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
     return out

@@ -84,7 +84,7 @@ def dorsiflexion(hip_wf: Array, ankle_wf: Array, yaw: Array, pitch: Array, thigh
 
 
 def limit_heel_off_dorsiflexion(hip_wf: Array, toe_anchor_wf: Array, yaw: Array, pitch: Array,
-                                ground_slope: Array, lift: Array, max_change: float, time_left: Array,
+                                ground_slope: Array, lift: Array, max_change: Array | float, time_left: Array,
                                 toe_off_ms: Array, thigh: Array, shin: Array) -> tuple[Array, Array, Array]:
     """Heel-off feet ``(N,)`` raised further about their pinned toes where the shin would lean more
     than :data:`MAX_STANCE_DORSIFLEXION` over them or the leg would not reach (steep slopes: the heel
@@ -97,7 +97,7 @@ def limit_heel_off_dorsiflexion(hip_wf: Array, toe_anchor_wf: Array, yaw: Array,
             along the foot and its side roll), radians: nothing changes under :data:`LEVEL_PITCH`,
             the full lift from :data:`LEVEL_PITCH` + :data:`LEVEL_FADE` on.
         lift: ``(N,)`` the extra lift of the previous sub-step (0 at heel-off's start), radians.
-        max_change: most the lift may change in this sub-step, radians.
+        max_change: most the lift may change in this sub-step, radians (per foot or one for all).
         time_left: ``(N,)`` seconds to toe off: the lift is back to 0 by then at :data:`LIFT_RATE`, so
             the swing starts from the stride curve's foot it was planned from.
         toe_off_ms: ``(N, 3)`` toe point minus ankle in the rest foot; thigh, shin: ``(N,)``.
