@@ -139,7 +139,7 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
     # grows over the first tenth of the swing and shrinks over the last.
     wanted = CLEARANCE * np.clip(np.minimum(u, 1.0 - u) / 0.1, 0.0, 1.0)
     ground_y = rep["swing_ground_y"].reshape(n, s)
-    active = np.arange(n)  # steps a pass may still raise (one not raised in a pass is done)
+    active = np.arange(n)  # steps a pass may still raise (one needing under 0.1 mm is done)
     for _ in range(ADAPT_PASSES):
         m = active.size
         heel_y = ground_y[active] + curves.thirds_y_at_x(height[active][:, None], u)  # as swing_heel
@@ -153,10 +153,11 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
         lift[:, u < 0.04] = 0.0  # so does the push-off: the curve's pinned start cannot be raised
         worst = np.argmax(lift, axis=1)
         amount = np.minimum(lift[np.arange(m), worst], MAX_LIFT)
-        if not np.any(amount > 1e-4):
+        keep = amount > 1e-4  # each step stops on its own, whoever shares its planning batch
+        if not np.any(keep):
             break
+        active, worst, amount = active[keep], worst[keep], amount[keep]
         height[active] = curves.raise_curve_at(height[active], u[worst], amount)
-        active = active[amount > 0.0]
     return _clear_ends(rows, height, hip_z_wf, heel_off_ms, toe_off_ms, ground)
 
 

@@ -15,6 +15,7 @@ import pytest
 
 import gait_systems as gs
 from engine.terrain import hills_heightfield
+from gait_systems.kernels import planning
 from tests.gait.conftest import canonical_model
 
 FRAMES = 180
@@ -89,3 +90,48 @@ def test_batched_crowd_equals_each_walker_alone(terrain, models):
     # The walkers moved and posed (not a trivially equal standstill).
     first = crowd[1]["poses"]
     assert np.linalg.norm(first[FRAMES - 1][0, :3, 3] - first[0][0, :3, 3]) > 2.0
+
+
+def _one_row(ground, row: int, n: int):
+    """``ground`` (heights for walker-frame points of ``n`` rows) asked for row ``row`` only."""
+    def g(x: np.ndarray, z: np.ndarray) -> np.ndarray:
+        big_x, big_z = np.zeros((n, *x.shape[1:])), np.zeros((n, *z.shape[1:]))
+        big_x[row], big_z[row] = x[0], z[0]
+        return ground(big_x, big_z)[row:row + 1]
+    return g
+
+
+def test_swing_adaptation_gives_each_step_what_it_gets_alone(monkeypatch):
+    """A step's adapted swing curve does not depend on the other steps of its planning batch (the
+    lifting passes stop per step), so crowds and level of detail change nobody's footpath."""
+    real = planning.adapt_swing_to_terrain
+    batches = []
+
+    def spy(rows, hip_wf, u, hip_z_wf, thigh, shin, heel_off, toe_off, ground):
+        out = real(rows, hip_wf, u, hip_z_wf, thigh, shin, heel_off, toe_off, ground)
+        batches.append(((rows, hip_wf, u, hip_z_wf, thigh, shin, heel_off, toe_off, ground), out))
+        return out
+
+    monkeypatch.setattr(planning, "adapt_swing_to_terrain", spy)
+    esper.switch_world("swing-batches")
+    gs.install_gait_systems(hills_heightfield((30.0, 30.0), 0.5, roughness=1.0, seed=3, amplitude=1.5,
+                                              origin=(-15.0, -15.0)))
+    model = canonical_model()
+    for i in range(40):  # spawned together: their steps are planned in shared batches
+        gs.spawn_walker(model, gs.presets["brisk"], position=(0.3 * i - 2.0, 1.1 * (i % 4) - 2.0))
+    for _ in range(240):
+        esper.process(DT)
+    esper.switch_world("default")
+    esper.delete_world("swing-batches")
+    shared = [b for b in batches if b[1].shape[0] > 1]
+    assert len(shared) >= 5
+    raised = 0
+    for (rows, hip_wf, u, hip_z, thigh, shin, heel_off, toe_off, ground), out in shared:
+        n = out.shape[0]
+        raised += int(np.sum(np.any(out != rows["swing_height"], axis=(1, 2))))
+        for r in range(n):
+            alone = real({k: v[r:r + 1] for k, v in rows.items()}, hip_wf[r:r + 1], u, hip_z[r:r + 1],
+                         thigh[r:r + 1], shin[r:r + 1], heel_off[r:r + 1], toe_off[r:r + 1],
+                         _one_row(ground, r, n))
+            np.testing.assert_allclose(out[r], alone[0], rtol=0.0, atol=1e-12, err_msg=f"row {r} of {n}")
+    assert raised >= 5  # the hills made the adaptation lift curves (not a trivially equal flat walk)

@@ -83,23 +83,17 @@ def flat_runs():
     return simulate(flat_profile())
 
 
-def test_near_walkers_are_unchanged_on_flat_ground(flat_runs):
-    off, on = flat_runs[0][False], flat_runs[0][True]
+@pytest.mark.parametrize("ground", ["flat_runs", "runs"])
+def test_near_walkers_are_unchanged(request, ground):
+    """On flat ground and on hills (where swing adaptation lifts: each step stops lifting on its own,
+    so level of detail changing who shares a near walker's planning batch changes nothing)."""
+    off, on = request.getfixturevalue(ground)[0][False], request.getfixturevalue(ground)[0][True]
     for e in list(off[0])[:N_NEAR]:
         # Simulated state (float64 probes: feet, canonical joints) to rounding (the trunk's root
         # search stops when all rows of its batch converged: 1e-7 radians), drawn float32 poses to
         # their last bit (a rounding difference may flip it).
         np.testing.assert_allclose(on[1][e], off[1][e], rtol=0.0, atol=1e-7, err_msg=f"near walker {e}")
         np.testing.assert_allclose(on[0][e], off[0][e], rtol=2e-7, atol=2e-7, err_msg=f"near walker {e}")
-
-
-def test_near_walkers_are_unchanged_on_hills(runs):
-    off, on = runs[0][False], runs[0][True]
-    for e in list(off[0])[:N_NEAR]:
-        # Within 3 mm: swing adaptation (kernels/swing.py) ends its lifting passes for a whole batch
-        # at once, so a step's curve may get one more sub-0.1 mm lift when other walkers of its
-        # batch still need one, and level of detail changes who shares a near walker's batch.
-        np.testing.assert_allclose(on[1][e], off[1][e], rtol=0.0, atol=3e-3, err_msg=f"near walker {e}")
 
 
 def test_each_frame_simulates_the_near_walkers_and_a_share_of_the_far(runs):
