@@ -73,6 +73,7 @@ class GaitClockProcessor(GaitStage):
     def process(self, dt: float) -> None:
         """Split ``dt`` into sub-steps (ValueError for negative / NaN), run all but the last."""
         subs = clock.split_time_step(float(dt))
+        self.gait.drop_deleted_walkers()
         p = self.pool
         p.events = []
         p.sub_dt = 0.0

@@ -326,10 +326,32 @@ class GaitWorld:
         if walker is None:
             raise ValueError(f"despawn_walker: entity {entity} is not a walker of world "
                              f"{esper.current_world!r}")
-        moved = self.pool.release(walker.slot)
-        if moved is not None:
-            esper.component_for_entity(moved, Walker).slot = walker.slot
+        self._release(walker.slot)
         esper.delete_entity(entity, immediate=True)
+        self.write_poses()
+
+    def _release(self, slot: int) -> None:
+        """Free pool row ``slot``; the walker moved into it learns its new row."""
+        moved = self.pool.release(slot)
+        if moved is not None:
+            esper.component_for_entity(moved, Walker).slot = slot
+
+    def drop_deleted_walkers(self) -> None:
+        """Forget the pool rows of walkers whose entities are gone without :func:`despawn_walker`
+        (``esper.delete_entity``, ``esper.clear_database``, which also restarts entity ids), so no
+        ghost walks on and a new entity with a reused id is not confused with it. Cheap when nothing
+        was deleted: esper caches the component query."""
+        walkers = esper.get_component(Walker)
+        count = self.pool.count
+        if len(walkers) >= count:
+            return
+        entity_of = self.pool.a["entity"]
+        live = np.zeros(count, dtype=bool)
+        for entity, walker in walkers:
+            if walker.slot < count and entity_of[walker.slot] == entity:
+                live[walker.slot] = True
+        for slot in np.nonzero(~live)[0][::-1]:  # highest first: the row moved down is always live
+            self._release(int(slot))
         self.write_poses()
 
     def probe(self, entity: int) -> WalkerProbe:

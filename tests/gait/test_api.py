@@ -131,6 +131,30 @@ def test_despawn_keeps_the_other_walkers(world, adult_model, twisted_model) -> N
         gs.despawn_walker(a)
 
 
+def test_walkers_deleted_through_esper_stop_walking(world, adult_model) -> None:
+    """``esper.delete_entity`` and ``esper.clear_database`` (which restarts entity ids) leave no ghost
+    walker: the next frame forgets its row, and a new walker with the reused id is only itself."""
+    a = gs.spawn_walker(adult_model, position=(0.0, 0.0))
+    b = gs.spawn_walker(adult_model, position=(0.0, 3.0))
+    c = gs.spawn_walker(adult_model, position=(0.0, 6.0))
+    esper.process(1 / 60)
+    esper.delete_entity(a)
+    esper.process(1 / 60)
+    assert world.pool.count == 2
+    assert sorted(int(e) for bt in gs.walker_poses() for e in bt.entities) == sorted([b, c])
+    assert abs(gs.probe(c).root_ws[2] - 6.0) < 0.1 and abs(gs.probe(b).root_ws[2] - 3.0) < 0.1
+    esper.clear_database()
+    assert gs.install_gait_systems(flat_profile()) is world  # processors stay: the same gait world
+    d = gs.spawn_walker(adult_model, position=(0.0, 9.0))
+    e = gs.spawn_walker(adult_model, position=(0.0, 12.0))
+    assert e in (b, c)  # the id of a cleared walker whose row was still in the pool
+    for _ in range(3):
+        esper.process(1 / 60)
+    assert world.pool.count == 2
+    assert sorted(int(x) for bt in gs.walker_poses() for x in bt.entities) == sorted([d, e])
+    assert abs(gs.probe(d).root_ws[2] - 9.0) < 0.1 and abs(gs.probe(e).root_ws[2] - 12.0) < 0.1
+
+
 def test_random_rest_orientations_walk_the_same(world, adult_model, twisted_model) -> None:
     a = gs.spawn_walker(adult_model, position=(0.0, 0.0))
     b = gs.spawn_walker(twisted_model, position=(0.0, 2.0))
