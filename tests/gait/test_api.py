@@ -117,13 +117,17 @@ def test_large_time_steps_are_split(world, adult_model) -> None:
     assert abs(pr.phase[0][1] - 0.5 / gs.GaitParams().cycle_duration) < 1e-3 * 5
 
 
-def test_despawn_keeps_the_other_walkers(world, adult_model, twisted_model) -> None:
+@pytest.mark.parametrize("remove", ["despawn_walker", "esper.delete_entity"])
+def test_removing_a_walker_keeps_the_others(world, adult_model, twisted_model, remove) -> None:
+    """Also an entity deleted through esper, not :func:`despawn_walker`: the next frame forgets its
+    row, so no ghost walks on."""
     a = gs.spawn_walker(adult_model, position=(0.0, 0.0))
     b = gs.spawn_walker(twisted_model, position=(0.0, 3.0))
     c = gs.spawn_walker(adult_model, position=(0.0, 6.0))
     esper.process(1 / 60)
-    gs.despawn_walker(a)
+    (gs.despawn_walker if remove == "despawn_walker" else esper.delete_entity)(a)
     esper.process(1 / 60)
+    assert world.pool.count == 2
     assert abs(gs.probe(c).root_ws[2] - 6.0) < 0.1
     assert abs(gs.probe(b).root_ws[2] - 3.0) < 0.1
     assert sorted(int(e) for bt in gs.walker_poses() for e in bt.entities) == sorted([b, c])
@@ -131,23 +135,16 @@ def test_despawn_keeps_the_other_walkers(world, adult_model, twisted_model) -> N
         gs.despawn_walker(a)
 
 
-def test_walkers_deleted_through_esper_stop_walking(world, adult_model) -> None:
-    """``esper.delete_entity`` and ``esper.clear_database`` (which restarts entity ids) leave no ghost
-    walker: the next frame forgets its row, and a new walker with the reused id is only itself."""
-    a = gs.spawn_walker(adult_model, position=(0.0, 0.0))
-    b = gs.spawn_walker(adult_model, position=(0.0, 3.0))
-    c = gs.spawn_walker(adult_model, position=(0.0, 6.0))
+def test_clearing_esper_leaves_no_ghost_walker(world, adult_model) -> None:
+    """``esper.clear_database`` keeps the processors and restarts entity ids: the cleared walkers'
+    rows are dropped, and a new walker with a reused id is only itself."""
+    old = [gs.spawn_walker(adult_model, position=(0.0, 3.0 * i)) for i in range(3)]
     esper.process(1 / 60)
-    esper.delete_entity(a)
-    esper.process(1 / 60)
-    assert world.pool.count == 2
-    assert sorted(int(e) for bt in gs.walker_poses() for e in bt.entities) == sorted([b, c])
-    assert abs(gs.probe(c).root_ws[2] - 6.0) < 0.1 and abs(gs.probe(b).root_ws[2] - 3.0) < 0.1
     esper.clear_database()
     assert gs.install_gait_systems(flat_profile()) is world  # processors stay: the same gait world
     d = gs.spawn_walker(adult_model, position=(0.0, 9.0))
     e = gs.spawn_walker(adult_model, position=(0.0, 12.0))
-    assert e in (b, c)  # the id of a cleared walker whose row was still in the pool
+    assert e in old  # the id of a cleared walker whose row was still in the pool
     for _ in range(3):
         esper.process(1 / 60)
     assert world.pool.count == 2
