@@ -24,7 +24,7 @@ import numpy as np
 from engine.terrain.base import foot_ground_angle
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import PathFollower, Walker, WalkIntent
-from gait_systems.kernels import clock, legs, pelvis, planning, pose, slope, steering, upper_body
+from gait_systems.kernels import clock, ik, legs, pelvis, planning, pose, slope, steering, upper_body
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix, yaw_roll_pitch_matrix
 from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent
 
@@ -44,6 +44,12 @@ UPPER_JOINTS = [i for name, i in CJ.items()
 """Canonical joints the upper-body stage poses (trunk, head, arms)."""
 
 FEET, TOES = [CJ["foot.L"], CJ["foot.R"]], [CJ["toe.L"], CJ["toe.R"]]
+
+STANCE_REACH = 0.999
+"""Share of thigh + shin a planted leg may span (knee about 5 degrees for equal segments): the
+planning keeps stance legs within 0.995; the legs stage lowers the pelvis past this."""
+STANCE_REACH_SOFTNESS = 0.001
+"""Metres over which that pelvis drop eases in (:func:`gait_systems.kernels.ik.drop_into_reach`)."""
 
 
 class GaitStage(esper.Processor):
@@ -356,7 +362,8 @@ class PelvisProcessor(GaitStage):
 
 class LegsProcessor(GaitStage):
     """Leg phases and IK. Reads the clock's crossings, terrain samples, plans and the hips;
-    writes foot state, ``ankle_target_wf``, ``heel_wf``/``toe_wf``, leg joints, footstep events."""
+    writes foot state, ``ankle_target_wf``, ``heel_wf``/``toe_wf``, leg joints, footstep events, and
+    lowers the pelvis where it would over-stretch a planted leg."""
 
     def step(self) -> None:
         """Phase entries at their boundaries, then every foot at its new time, then IK."""
@@ -377,6 +384,7 @@ class LegsProcessor(GaitStage):
         hip_rel = s["rest_rel_ms"][:, [CJ["thigh.L"], CJ["thigh.R"]]]
         hip_wf = pos[:, hips, None] + np.einsum("wij,wkj->wki", rot[:, hips], hip_rel)
         self._limit_dorsiflexion(s, t, phase, hip_wf)
+        self._keep_stance_in_reach(s, phase, pos, hip_wf)
         knee, ankle, hinge = legs.solve_leg_ik(hip_wf, s["ankle_target_wf"], s["foot_yaw"],
                                                s["thigh_len"], s["shin_len"])
         s["knee_flex"][:] = np.pi - np.arccos(np.clip(np.sum(
@@ -386,6 +394,20 @@ class LegsProcessor(GaitStage):
         s["heel_wf"][:], s["toe_wf"][:] = legs.foot_points(ankle, s["foot_yaw"], s["foot_pitch"],
                                                           s["heel_off_ms"], s["toe_off_ms"])
         self._roll_feet(s, pos, rot)
+
+    def _keep_stance_in_reach(self, s: dict[str, Array], phase: Array, pos: Array, hip_wf: Array) -> None:
+        """The net under the planning: where the planned pelvis would stretch a planted leg past
+        :data:`STANCE_REACH` of its length (a parameter change, curved ground), lower the whole pelvis
+        smoothly by what that leg needs, so the IK never pulls a planted foot off its anchor."""
+        planted = phase != clock.SWING
+        reach = STANCE_REACH * (s["thigh_len"] + s["shin_len"])
+        drop = np.max(np.where(planted, ik.drop_into_reach(hip_wf, s["ankle_target_wf"], reach,
+                                                            STANCE_REACH_SOFTNESS), 0.0), axis=1)
+        if np.any(drop > 1e-9):
+            hips = CJ["hips"]
+            pos[:, hips, 1] -= drop
+            s["pelvis_wf"][:, 1] -= drop
+            hip_wf[..., 1] -= drop[:, None]
 
     def _limit_dorsiflexion(self, s: dict[str, Array], t: Array, phase: Array, hip_wf: Array) -> None:
         """Heel-off feet raised further where the ankle would bend too far (see

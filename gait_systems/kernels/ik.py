@@ -69,3 +69,21 @@ def chain_angles(root: Array, middle: Array, end: Array) -> Array:
     u = unit(middle - root)
     v = unit(end - middle)
     return np.arccos(np.clip(np.sum(u * v, axis=-1), -1.0, 1.0))
+
+
+def drop_into_reach(root: Array, target: Array, reach: Array, softness: float) -> Array:
+    """How far ``(...)`` to lower each root so it comes within ``reach`` of its target, eased in
+    smoothly over ``softness`` metres (a soft maximum of 0 and the excess height: continuous, with a
+    continuous rate, and practically 0 a few ``softness`` inside the reach). A target farther than
+    ``reach`` horizontally asks for nothing: lowering cannot help there.
+
+    Args:
+        root: ``(..., 3)`` hip positions; target: ``(..., 3)`` ankle targets (Y up).
+        reach: ``(...)`` the longest root-target distance wanted, metres.
+        softness: metres over which the drop eases in, > 0.
+    """
+    d = root - target
+    horiz2 = d[..., 0] ** 2 + d[..., 2] ** 2
+    highest = np.sqrt(np.maximum(reach**2 - horiz2, 0.0))
+    excess = np.where(horiz2 < reach**2, d[..., 1] - highest, -np.inf)
+    return softness * np.logaddexp(0.0, excess / softness)
