@@ -153,7 +153,7 @@ def walk(request) -> Walk:
 
 
 STAIR_JUMPS = ("the steered walker crossing the stairs turns a joint 14.8 deg in a frame at toe off, the "
-               "straight ones 13.5 (issue 4's toe-off knee jump on stairs)")
+               "straight ones 11.5 (issue 4's toe-off knee jump on stairs)")
 
 
 def test_no_nan_or_infinity(walk) -> None:
