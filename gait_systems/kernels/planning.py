@@ -22,7 +22,7 @@ from gait_systems.kernels.curves import EASE_Y, thirds_y_at_x, uniform_segment_y
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix, yaw_roll_pitch_matrix
 from gait_systems.kernels.legs import heel_off_foot
 from gait_systems.kernels.pelvis import KEY_START, key_number, key_time, pelvis_position
-from gait_systems.kernels.pelvis_search import HALF_SAMPLES, choose_double_support
+from gait_systems.kernels.pelvis_search import FEASIBLE, HALF_SAMPLES, choose_double_support
 from gait_systems.kernels.safety import foot_slope, safe_foothold
 from gait_systems.kernels.slope import (
     climb_midstance_drop,
@@ -60,6 +60,14 @@ DS_REACH_MARGIN = 0.97
 stretch to in the double-support drop (knee about 28 deg off straight): at :data:`REACH_MARGIN` a leg
 met full reach around those instants on rough ground and stairs, and its knee, near straight, turned
 10-37 deg in a frame as the pelvis kept moving (issue 4's joint-jump measure)."""
+
+DS_SPAN = FEASIBLE
+"""Shares of the way between the two mid-stance keys the double-support key's forward position is
+kept within: the search's first-round span, which its second round overshot up to 0.81. The pelvis's
+forward speed into and out of double support then differs at most 3:1: at the top of the down 10 deg
+ramp it fell from 4.1 to 0.9 cm a frame at heel strike, and the trailing knee, its toes pinned,
+straightened 13.0 deg in that frame (now 6.8 at most; (0.3, 0.7) bent the up-20 stance ankle to 33 deg
+and the down-10 knee to 67)."""
 
 
 THIGHS = [CANONICAL_INDEX["thigh.L"], CANONICAL_INDEX["thigh.R"]]
@@ -248,6 +256,9 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                                    offs_at[idx])
 
     keys[rows, np.mod(k_ds, 8), 0] = choose_double_support(keys, k_ds, stance, offs, eff["weights"], drop_for)
+    x_ms, span = ms_other[:, 0], keys[rows, np.mod(k_ds + 1, 8), 0] - ms_other[:, 0]
+    keys[rows, np.mod(k_ds, 8), 0] = np.clip(keys[rows, np.mod(k_ds, 8), 0], x_ms + DS_SPAN[0] * span,
+                                             x_ms + DS_SPAN[1] * span)
 
     # 3. Keep both legs in reach around the landing: lower the minimum if still needed.
     keys[rows, np.mod(k_ds, 8), 1] -= drop_for(keys, np.arange(n))

@@ -139,8 +139,8 @@ def _lanes(shortfalls: dict[str, str]) -> list:
     return [pytest.param(lane, marks=mark(lane)) if lane in shortfalls else lane for lane in LANES]
 
 
-ROUGH_JUMPS = {"stairs": "knee and ankle up to 18.3 deg in a frame at toe off (brisk; confident 17.4 at "
-                         "a heel strike on the way down)",
+ROUGH_JUMPS = {"stairs": "knee and ankle up to 18.3 deg in a frame at toe off (brisk; confident 16.0, "
+                         "normal 15.4)",
                **{f"H0.3-s{s}": "knee and ankle 11.2-13.6 deg a frame at toe off (brisk, confident)"
                   for s in (1, 2, 3)},
                **{f"H0.1-s{s}": "knee and ankle 13.5-16.1 deg in a frame around toe off (brisk)"

@@ -143,11 +143,7 @@ def test_dorsiflexion_rises_with_the_uphill_slope(ramps) -> None:
     assert level["up20"] > level["up10"] + 3.0, level
 
 
-JUMP_SHORTFALLS = {"down10": "a knee turns 10.1 deg in a frame at toe off where the ramp begins (issue 4's "
-                             "toe-off knee jump)"}
-
-
-@pytest.mark.parametrize("name", _ramps(JUMP_SHORTFALLS))
+@pytest.mark.parametrize("name", list(RAMPS))
 def test_the_walking_measures_hold_on_ramps(ramps, name) -> None:
     ramp = ramps[name]
     assert metrics.all_finite(ramp.rec)

@@ -152,10 +152,6 @@ def walk(request) -> Walk:
     return request.getfixturevalue(request.param)
 
 
-STAIR_JUMPS = ("the steered walker crossing the stairs turns a joint 14.8 deg in a frame at toe off, the "
-               "straight ones 11.5 (issue 4's toe-off knee jump on stairs)")
-
-
 def test_no_nan_or_infinity(walk) -> None:
     assert metrics.all_finite(walk.rec)
 
@@ -172,11 +168,9 @@ def test_planted_feet_stay_within_5_mm_of_the_terrain(walk) -> None:
     assert stance.min() > -STANCE_PENETRATION_MAX, f"stance foot {stance.min() * 1000:.1f} mm deep"
 
 
-@pytest.mark.parametrize("walk", [pytest.param(w, marks=pytest.mark.xfail(strict=True, reason=STAIR_JUMPS))
-                                  if w == "stairs" else w for w in WALKS], indirect=True)
 def test_no_joint_angle_jumps(walk) -> None:
-    """10 degrees per 60 Hz frame. On stairs the straight gait itself goes beyond that (late-swing
-    knee extension over the nosings, issue 4's figures), so there steering must add nothing to it."""
+    """10 degrees per 60 Hz frame. On stairs the straight gait itself goes beyond that (11.0-11.5 deg at
+    toe off, issue 4's figures), so there steering must add nothing to it (the steered walker 10.1)."""
     worst = {label: float(np.degrees(metrics.joint_angle_steps(walk.rec)[:, walk.row(label)].max()))
              for label in walk.entities}
     limit = max([np.degrees(JUMP_MAX)] + [v for k, v in worst.items() if k.startswith("straight")])
