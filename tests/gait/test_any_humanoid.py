@@ -50,10 +50,11 @@ PENETRATION_MAX = 0.005
 JUMP_MAX_DEG = 10.0
 
 ROUGH_JUMP_DEG = 20.0
-"""On random ground even the shipped adult steps past 10 degrees (knee and ankle at toe off, 10-12
-degrees; issue 4's open shortfall); KayKit steps 19.0, the other rigs at most 12.2 (10 s, H0.3 seeds
-1 and 2). Before the trailing leg's heel-off reach was planned (``planning.TRAIL_U``) the COLLADA-CTS
-boy and the Godot robot stepped 25 degrees as their stretched legs dragged the pinned toes."""
+"""On random ground rigs step past 10 degrees (knee and ankle at toe off; issue 4's open shortfall):
+the Godot robot 13.5, KayKit 11.1, the CTS boy 10.4, the other rigs at most 8.2 (10 s, H0.3 seeds 1
+and 2; KayKit stepped 19.0 before later changes). Before the trailing leg's heel-off reach was
+planned (``planning.TRAIL_U``) the COLLADA-CTS boy and the Godot robot stepped 25 degrees as their
+stretched legs dragged the pinned toes."""
 
 
 @dataclasses.dataclass
