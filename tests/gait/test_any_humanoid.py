@@ -49,12 +49,12 @@ SLIP_MAX = 0.003
 PENETRATION_MAX = 0.005
 JUMP_MAX_DEG = 10.0
 
-ROUGH_JUMP_DEG = 20.0
-"""On random ground rigs step past 10 degrees (knee and ankle at toe off; issue 4's open shortfall):
-the Godot robot 13.5, KayKit 11.1, the CTS boy 10.4, the other rigs at most 8.2 (10 s, H0.3 seeds 1
-and 2; KayKit stepped 19.0 before later changes). Before the trailing leg's heel-off reach was
-planned (``planning.TRAIL_U``) the COLLADA-CTS boy and the Godot robot stepped 25 degrees as their
-stretched legs dragged the pinned toes."""
+ROUGH_JUMP_DEG = 15.0
+"""On random ground three rigs step past 10 degrees (knee and ankle at toe off; issue 4's open
+shortfall): the Godot robot 13.5 and 11.2, KayKit 10.9 and 11.0, the COLLADA-CTS boy 10.4 (10 s,
+H0.3 seeds 1 and 2; ``python examples/humanoid_lineup.py --measures``); the shipped adult and the
+other rigs at most 8.2. Before the trailing leg's heel-off reach was planned (``planning.TRAIL_U``)
+the CTS boy and the Godot robot stepped 25 degrees as their stretched legs dragged the pinned toes."""
 
 
 @dataclasses.dataclass
