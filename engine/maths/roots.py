@@ -21,10 +21,11 @@ def regula_falsi(
     Regula Falsi with the Illinois modification (the retained end's value is
     halved when the same end is kept twice), so convergence stays superlinear
     on convex pieces where plain false position stalls. ``f`` is evaluated on
-    whole arrays. Iteration stops when every element moved less than ``tol``
-    (the source's stopping rule ``|x_k - x_{k-1}| < eps``) or after
-    ``max_iter`` iterations. Brackets without a sign change return the end
-    with the smaller ``|f|``.
+    whole arrays. Each element stops (its root is kept from then on) once it
+    moved less than ``tol`` (the source's stopping rule ``|x_k - x_{k-1}| <
+    eps``), so an element's root does not depend on the others it is solved
+    with; the loop ends when all have, or after ``max_iter`` iterations.
+    Brackets without a sign change return the end with the smaller ``|f|``.
 
     Returns:
         The roots (shape of the broadcast brackets) and the iterations used.
@@ -37,11 +38,13 @@ def regula_falsi(
     x_prev = best_end
     side = np.zeros(a.shape, dtype=np.int8)
     x = x_prev
+    stopped = no_sign_change.copy()
     iterations = 0
     for iterations in range(1, max_iter + 1):  # noqa: B007 - reported to the caller
         denom = fb - fa
         safe = np.abs(denom) > 1e-300
         x = np.where(safe, b - (b - a) / np.where(safe, denom, 1.0) * fb, 0.5 * (a + b))
+        x = np.where(stopped, x_prev, x)  # a stopped element keeps its root
         fx = f(x)
         left = fa * fx < 0  # root in [a, x]: x becomes the new b
         # Illinois: halve the value at the end that is kept a second time.
@@ -55,9 +58,9 @@ def regula_falsi(
         exact = fx == 0
         a = np.where(exact, x, a)
         b = np.where(exact, x, b)
-        done = np.all((np.abs(x - x_prev) < tol) | exact | no_sign_change)
+        stopped |= (np.abs(x - x_prev) < tol) | exact
         x_prev = x
-        if done:
+        if np.all(stopped):
             break
     x = np.where(no_sign_change, best_end, x)
     return x, iterations

@@ -98,6 +98,23 @@ def test_regula_falsi_without_sign_change_returns_best_end():
     np.testing.assert_allclose(roots, [0.0, 0.0])
 
 
+def test_regula_falsi_gives_each_element_what_it_gets_alone():
+    """An element's root does not depend on what it is solved with: it stops at its own tolerance
+    even while slower elements of the batch iterate on."""
+    target = np.array([0.3, -0.7, 0.05, 0.9, 0.5])
+    k = np.array([1.0, 40.0, 0.2, 8.0, 3.0])  # different curvatures: different iteration counts
+
+    def f(x, t=target, k=k):
+        return np.tanh(k * x) / k + x - t
+
+    batched, _ = regula_falsi(f, -2.0, 2.0, tol=1e-7, max_iter=30)
+    for i in range(target.size):
+        alone, _ = regula_falsi(lambda x, i=i: f(x, target[i:i + 1], k[i:i + 1]), -2.0, 2.0, tol=1e-7,
+                                max_iter=30)
+        assert batched[i] == alone[0]
+    np.testing.assert_allclose(f(batched), 0.0, atol=1e-6)
+
+
 @pytest.mark.parametrize("angle", [0.0, 1e-9, np.pi])
 def test_rotation_axis_angle_edge_angles(angle):
     r = rotation_axis_angle([0, 0, 1], angle)

@@ -89,10 +89,10 @@ def test_near_walkers_are_unchanged(request, ground):
     so level of detail changing who shares a near walker's planning batch changes nothing)."""
     off, on = request.getfixturevalue(ground)[0][False], request.getfixturevalue(ground)[0][True]
     for e in list(off[0])[:N_NEAR]:
-        # Simulated state (float64 probes: feet, canonical joints) to rounding (the trunk's root
-        # search stops when all rows of its batch converged: 1e-7 radians), drawn float32 poses to
-        # their last bit (a rounding difference may flip it).
-        np.testing.assert_allclose(on[1][e], off[1][e], rtol=0.0, atol=1e-7, err_msg=f"near walker {e}")
+        # Simulated state (float64 probes: feet, canonical joints) to rounding (every root search
+        # and swing adaptation stops per row, whoever shares the batch; numpy may round batches of
+        # other sizes differently, 1e-9 seen), drawn float32 poses to their last bit.
+        np.testing.assert_allclose(on[1][e], off[1][e], rtol=0.0, atol=1e-8, err_msg=f"near walker {e}")
         np.testing.assert_allclose(on[0][e], off[0][e], rtol=2e-7, atol=2e-7, err_msg=f"near walker {e}")
 
 
