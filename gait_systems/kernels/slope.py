@@ -44,8 +44,13 @@ def double_support_height(ms_other_y: Array, rise: Array, run: Array, vertical: 
         vertical: ``(N,)`` pelvis vertical amplitude, metres.
     """
     spec = np.minimum(rise, 0.0)
-    steep = np.clip((np.abs(rise) / np.maximum(run, 0.05) - STEEP_FROM) / (STEEP_FULL - STEEP_FROM), 0.0, 1.0)
-    return ms_other_y - vertical + spec + steep * (0.5 * rise - spec)
+    return ms_other_y - vertical + spec + _steepness(rise, run) * (0.5 * rise - spec)
+
+
+def _steepness(rise: Array, run: Array) -> Array:
+    """``(N,)`` 0 on ground gentler than :data:`STEEP_FROM` between two footholds, 1 from
+    :data:`STEEP_FULL`, linear between (``run`` taken as at least 5 cm)."""
+    return np.clip((np.abs(rise) / np.maximum(run, 0.05) - STEEP_FROM) / (STEEP_FULL - STEEP_FROM), 0.0, 1.0)
 
 
 CLIMB_MIDSTANCE_SHARE = 0.3
@@ -61,9 +66,8 @@ def climb_midstance_drop(rise: Array, run: Array, ground_pitch: Array) -> Array:
     the ``rise`` to the new foothold over the forward ``run`` as steep (see :data:`STEEP_FROM`), and
     none where the new foothold's ground is pitched (``ground_pitch``, radians: ramps keep their
     height, a lower pelvis there bends the stance ankle past people's 25 deg on 10 deg)."""
-    steep = np.clip((rise / np.maximum(run, 0.05) - STEEP_FROM) / (STEEP_FULL - STEEP_FROM), 0.0, 1.0)
     level = np.clip(1.0 - (np.abs(ground_pitch) - LEVEL_PITCH) / LEVEL_FADE, 0.0, 1.0)
-    return CLIMB_MIDSTANCE_SHARE * np.maximum(rise, 0.0) * steep * level
+    return CLIMB_MIDSTANCE_SHARE * np.maximum(rise, 0.0) * _steepness(rise, run) * level
 
 
 MAX_STANCE_DORSIFLEXION = np.radians(23.5)
