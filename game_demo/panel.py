@@ -189,18 +189,24 @@ def _preset_section(state: actions.DemoState, inputs: PanelInputs) -> None:
             imgui.same_line()
         if imgui.button(name, (110, 0)):
             actions.apply_preset(state, name)
-    _, inputs.preset_path = imgui.input_text("Preset file", inputs.preset_path)
-    if imgui.button("Save shown parameters"):
-        actions.save_preset_file(state, inputs.preset_path)
-    imgui.same_line()
-    if imgui.button("Load into edited walkers"):
-        actions.load_preset_file(state, inputs.preset_path)
-    _, inputs.scene_path = imgui.input_text("Scene file", inputs.scene_path)
-    if imgui.button("Save scene"):
-        scene_files.save_scene_file(state, inputs.scene_path)
-    imgui.same_line()
-    if imgui.button("Load scene"):
-        scene_files.load_scene_file(state, inputs.scene_path)
+    inputs.preset_path = _file_row("Preset file", inputs.preset_path, state, (
+        ("Save shown parameters", actions.save_preset_file),
+        ("Load into edited walkers", actions.load_preset_file)))
+    inputs.scene_path = _file_row("Scene file", inputs.scene_path, state, (
+        ("Save scene", scene_files.save_scene_file), ("Load scene", scene_files.load_scene_file)))
+
+
+def _file_row(label: str, path: str, state: actions.DemoState,
+              buttons: tuple[tuple[str, Callable[[actions.DemoState, str], object]], ...]) -> str:
+    """A file-name field and its buttons on one row; a pressed button runs ``action(state, path)``.
+    Returns the (edited) path."""
+    _, path = imgui.input_text(label, path)
+    for i, (text, action) in enumerate(buttons):
+        if i:
+            imgui.same_line()
+        if imgui.button(text):
+            action(state, path)
+    return path
 
 
 def _parameter_sections(state: actions.DemoState) -> None:
