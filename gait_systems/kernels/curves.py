@@ -27,8 +27,11 @@ ours takes its square root (a departure): a normal 1.4 m stride then ends heel-o
 heel rise as people do (Perry), not 40, so the trailing leg reaches its toes without the pelvis
 dropping and the ankle plantar-flexes 15-25 deg at toe off."""
 
-HEEL_OFF_SHAPE = np.array([0.0, 0.0, 0.32, 1.0])
-"""Thirds-spaced y values of the heel-off curve, as fractions of its end angle."""
+HEEL_OFF_SHAPE = np.array([0.0, 0.0, 0.4, 1.0])
+"""Thirds-spaced y values of the heel-off curve, as fractions of its end angle. The third handle at 0.4
+(was 0.32) eases the curve's end: the foot pitches 1.8 rather than 2.0 end angles per phase at toe off,
+so a brisk walker's ankle turns under 10 deg a frame there on rough H = 0.3 ground (issue 4: 10.3-10.5
+-> 9.7 deg, `pytest tests/gait/test_measures.py --runxfail -k jump`)."""
 
 SWING_HEEL_REFERENCE = 0.20
 """Heel height above the terrain at swing start the heel-height curve is made for, metres."""

@@ -109,7 +109,11 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, stride_l
     roll = crossed & (phase_new == HEEL_OFF)
     if np.any(roll):
         rot = yaw_pitch_matrix(s["foot_yaw"], s["anchor_pitch"])
-        s["toe_anchor_wf"][roll] = (s["ankle_anchor_wf"] + apply(rot, toe_off))[roll]
+        toe = (s["ankle_anchor_wf"] + apply(rot, toe_off))[roll]
+        # the toes pivot on the ground: a flat foot on jagged ground can hold its toe point up to ~1 mm
+        # under it (the foot lies on the heel-toe chord), which the swing then started from
+        toe[:, 1] = np.maximum(toe[:, 1], s["ground_toe_y"][roll])
+        s["toe_anchor_wf"][roll] = toe
         s["ho_stride"][roll] = np.broadcast_to(stride_len[:, None], roll.shape)[roll]
     lift = crossed & (phase_new == SWING)
     if np.any(lift):

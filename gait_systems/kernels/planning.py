@@ -37,6 +37,7 @@ from gait_systems.kernels.swing import (
     adapt_swing_to_terrain,
     build_swing_curves,
     correct_uphill_landing,
+    ground_rows,
 )
 
 Array = np.ndarray
@@ -114,26 +115,46 @@ def flat_foot(heel_wf: Array, yaw: Array, heel_off_ms: Array, toe_off_ms: Array,
     return ankle, ankle + apply(rot, toe_off_ms), pitch
 
 
-FOOTHOLD_SHIFTS = np.array([0.0, -0.04, 0.04, -0.08, 0.08, -0.12, 0.12, -0.16])
-"""Forward shifts (m) of a foothold tried, in order of preference, when the foot would straddle an edge."""
+FOOTHOLD_SHIFTS = np.array([0.0, -0.04, 0.04, -0.08, 0.08, -0.12, 0.12, -0.16, -0.20, -0.24])
+"""Forward shifts (m) of a foothold tried when the foot would stand on uneven ground; on a tie of
+:func:`foothold_shift`'s cost the earlier one wins."""
 
 EDGE_STEP = 0.02
-"""Height variation under a foot (m) above which the foothold is moved off the edge."""
+"""Height variation under a foot (m) from which a foothold costs more (see :func:`foothold_shift`)."""
 
+EDGE_LIMIT = 0.05
+"""Height variation under a foot (m) a foothold is never given while another shift avoids it: stairs'
+edges (12 cm) always get whole-foot treads."""
 
 SPREAD_TIE = 0.002
-"""Height variations (m) within this of the least count as equal: an even slope, alike under every
-shift, keeps its foothold (was: the shift float noise made least, up to 0.16 m, issue 9)."""
+"""Height variations (m) within this of the least count as equal when every shift straddles an edge:
+an even slope, alike under every shift, keeps its foothold (was: the shift float noise made least, up to
+0.16 m, issue 9)."""
+
+LONG_STEP_WEIGHT = 2.0
+"""Cost per square metre of a step made longer than its nominal length by the shifts of its two footholds
+(this one's minus the stance foot's), against 1 per square metre of shift: a foot set back stays back a
+step or two rather than being followed by a long step, whose double support the pelvis must crouch through
+(issue 4: steps of 1.0-1.07 m for a 0.83 m nominal drove toe-off joint turns of 12-16 deg a frame)."""
+
+SPREAD_WEIGHT = 1.0
+"""Cost per square metre of height variation under the foot beyond :data:`EDGE_STEP`: on rough ground a
+slightly uneven foothold beats a shift (the hard rule of 2 cm sent brisk walkers on H = 0.3 ground into
+long steps, 13.6 deg a frame at toe off; now 9.7)."""
 
 
-def foothold_shift(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Array, ground: Ground) -> Array:
-    """Forward shift ``(N,)`` that keeps a planned foot off a terrain edge (ours, beyond the spec).
+def foothold_shift(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Array, ground: Ground,
+                   prev_shift: Array) -> Array:
+    """Forward shift ``(N,)`` that keeps a planned foot off terrain edges and steps near their length
+    (ours, beyond the spec).
 
-    The ground is sampled at 8 points from a little behind the heel to 60 %
-    beyond the toe point
-    for each shift in :data:`FOOTHOLD_SHIFTS`; the first shift whose height
-    variation stays under :data:`EDGE_STEP` wins (no shift on smooth ground),
-    else the first within :data:`SPREAD_TIE` of the least variation. Stairs then get whole-foot treads.
+    The ground is sampled at 8 points from a little behind the heel to 60 % beyond the toe point for
+    each shift in :data:`FOOTHOLD_SHIFTS`. Shifts whose height variation reaches :data:`EDGE_LIMIT` are
+    out while any other is in (else those within :data:`SPREAD_TIE` of the least variation remain);
+    of the rest the cheapest wins: shift squared, the lengthening of the step beyond its nominal
+    (``shift - prev_shift``, the stance foot's own shift) squared times :data:`LONG_STEP_WEIGHT`, and
+    the variation beyond :data:`EDGE_STEP` squared times :data:`SPREAD_WEIGHT`. Smooth ground keeps
+    the nominal foothold; stairs get whole-foot treads.
     """
     along = np.linspace(-0.5, 1.6, 8)
     dx = heel_to_toe_ms[:, 0] * np.cos(yaw) + heel_to_toe_ms[:, 2] * np.sin(yaw)
@@ -143,10 +164,13 @@ def foothold_shift(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Arr
     n, k, m = xs.shape
     heights = ground(xs.reshape(n, k * m), zs.reshape(n, k * m)).reshape(n, k, m)
     spread = np.ptp(heights, axis=2)
-    ok = spread < EDGE_STEP
-    least = np.argmax(spread <= spread.min(axis=1, keepdims=True) + SPREAD_TIE, axis=1)
-    choice = np.where(np.any(ok, axis=1), np.argmax(ok, axis=1), least)
-    return FOOTHOLD_SHIFTS[choice]
+    ok = spread < EDGE_LIMIT
+    tie = spread <= spread.min(axis=1, keepdims=True) + SPREAD_TIE
+    allowed = np.where(np.any(ok, axis=1, keepdims=True), ok, tie)
+    longer = np.maximum(FOOTHOLD_SHIFTS - prev_shift[:, None], 0.0)
+    cost = (FOOTHOLD_SHIFTS ** 2 + LONG_STEP_WEIGHT * longer ** 2
+            + SPREAD_WEIGHT * np.maximum(spread - EDGE_STEP, 0.0) ** 2 + 1e-9 * np.arange(k))
+    return FOOTHOLD_SHIFTS[np.argmin(np.where(allowed, cost, np.inf), axis=1)]
 
 
 def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
@@ -181,8 +205,10 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     new_z = side * 0.5 * eff["width"]
     yaw_new = -side * eff["fpa"]
 
+    prev_shift = hold_other[:, 0] - s["foothold_nominal_x"][w, other]
+
     def place(nominal_x: Array) -> tuple[Array, Array, Array]:
-        x = nominal_x + foothold_shift(nominal_x, new_z, yaw_new, toe_off - heel_off, ground)
+        x = nominal_x + foothold_shift(nominal_x, new_z, yaw_new, toe_off - heel_off, ground, prev_shift)
         return x, ground(x[:, None], new_z[:, None])[:, 0], foot_slope(x, new_z, yaw_new, toe_off - heel_off,
                                                                        ground)
 
@@ -344,7 +370,7 @@ def keep_planned_stance_in_reach(s: dict[str, Array], walkers: Array, ground: Gr
         leg = np.mod((k_ms - 1) // 2, 2)  # the leg landing at the double-support key before k_ms
         ready = (always | (s["plan_stage"][walkers, leg] != PELVIS_DUE)) & (odd | (k_ms == k + 3))
         if np.any(ready):
-            _lower_to_reach(s, walkers[ready], leg[ready], k_ms[ready], _rows_of(ground, ready))
+            _lower_to_reach(s, walkers[ready], leg[ready], k_ms[ready], ground_rows(ground, ready))
 
 
 def _lower_to_reach(s: dict[str, Array], w: Array, leg: Array, k_ms: Array, ground: Ground) -> None:
@@ -358,16 +384,6 @@ def _lower_to_reach(s: dict[str, Array], w: Array, leg: Array, k_ms: Array, grou
                             s["toe_off_ms"][w, leg], ground)
     reach = (s["thigh_len"][w, leg] + s["shin_len"][w, leg]) * REACH_MARGIN
     s["keys"][w, np.mod(k_ms, 8), 1] -= stance_reach_drop(ms_hip, ankle, reach, ms_key[:, 0] - ms_prev[:, 0])
-
-
-def _rows_of(ground: Ground, keep: Array) -> Ground:
-    """``ground`` for the walkers ``keep`` (bool ``(N,)``) of those it was made for."""
-    def sub(x: Array, z: Array) -> Array:
-        full_x = np.zeros((keep.size, *x.shape[1:]))
-        full_z = np.zeros_like(full_x)
-        full_x[keep], full_z[keep] = x, z
-        return ground(full_x, full_z)[keep]
-    return sub
 
 
 TRAIL_U = np.linspace(0.2, 1.0, 9)

@@ -99,14 +99,16 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
     wanted ankle is beyond thigh + shin, the curve is raised by what brings it
     into reach; then wherever heel or toe is below the terrain (plus
     :data:`CLEARANCE`), by the depth. Each pass raises at the worst sample
-    (spec fig. 6.11 keeps it smooth); the last sample (the landing) is fixed. Last, the
-    curve's end handles clear the ground next to push-off and landing (:func:`_clear_ends`).
+    (spec fig. 6.11 keeps it smooth); the last sample (the landing) is fixed. Steps whose path
+    crosses a terrain edge (a stair nose between two samples) are checked again on
+    :data:`EDGE_DENSITY` times the samples. Last, the curve's end handles clear the ground next to
+    push-off and landing (:func:`_clear_ends`).
 
     Args:
         rows: swing rows for :func:`gait_systems.kernels.legs.swing_heel`,
             leading shape ``(N,)``; ``rows["swing_height"]`` is the curve adapted.
         hip_wf: ``(N, S, 3)`` hip joint positions at the samples.
-        u: ``(S,)`` swing progress of the samples.
+        u: ``(S,)`` swing progress of the samples, evenly spaced, ending at 1.
         hip_z_wf: ``(N,)`` lateral hip line.
         thigh_len, shin_len: ``(N,)``.
         heel_off_ms, toe_off_ms: ``(N, 3)``.
@@ -115,10 +117,49 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
     Returns:
         The adapted heel-height curves ``(N, 10, 2)``.
     """
+    legs = (thigh_len, shin_len, heel_off_ms, toe_off_ms)
+    height, edgy = _raise_passes(rows, rows["swing_height"], hip_wf, u, hip_z_wf, *legs, ground)
+    if np.any(edgy):
+        dense = np.linspace(u[0] / EDGE_DENSITY, 1.0, EDGE_DENSITY * u.size)
+        at = np.clip(np.interp(dense, u, np.arange(u.size)), 0.0, u.size - 1.0)
+        lo = np.minimum(at.astype(int), u.size - 2)
+        f = (at - lo)[None, :, None]
+        hip_dense = hip_wf[edgy][:, lo] * (1.0 - f) + hip_wf[edgy][:, lo + 1] * f
+        sub = {k: v[edgy] for k, v in rows.items()}
+        height[edgy] = _raise_passes(sub, height[edgy], hip_dense, dense, hip_z_wf[edgy],
+                                     *(a[edgy] for a in legs), ground_rows(ground, edgy))[0]
+    return _clear_ends(rows, height, hip_z_wf, heel_off_ms, toe_off_ms, ground)
+
+
+def ground_rows(ground: Ground, keep: Array) -> Ground:
+    """``ground`` for the walkers ``keep`` (bool ``(N,)``) of those it was made for."""
+    def sub(x: Array, z: Array) -> Array:
+        full_x = np.zeros((keep.size, *x.shape[1:]))
+        full_z = np.zeros_like(full_x)
+        full_x[keep], full_z[keep] = x, z
+        return ground(full_x, full_z)[keep]
+    return sub
+
+
+EDGE_RISE = 0.02
+"""Ground height change (m) between neighbouring swing samples taken as a terrain edge."""
+
+EDGE_DENSITY = 4
+"""Times more samples a swing crossing an edge is checked on again: a heel crossing a stair nose
+between two of the 50 samples cut 4 mm into it (with 200, under 0.5 mm)."""
+
+
+def _raise_passes(rows: dict[str, Array], height: Array, hip_wf: Array, u: Array, hip_z_wf: Array,
+                  thigh_len: Array, shin_len: Array, heel_off_ms: Array, toe_off_ms: Array,
+                  ground: Ground) -> tuple[Array, Array]:
+    """:func:`adapt_swing_to_terrain`'s raise passes on samples ``u`` from the curves ``height``:
+    the raised curves and ``(N,)`` True where the ground under heel or toe jumps by over
+    :data:`EDGE_RISE` between neighbouring samples."""
     n, s = hip_wf.shape[:2]
+    rows = {**rows, "swing_height": height}
     rep = {k: np.repeat(v, s, axis=0) for k, v in rows.items()}
     reach = (thigh_len + shin_len)[:, None] * SWING_REACH
-    height = rows["swing_height"].copy()
+    height = height.copy()
     # Raising the height curve moves the foot straight up: its path's x and z, its turn and pitch,
     # the ground under heel and toe and the hips' horizontal reach stay as they are, found once.
     heel, pitch, yaw, _ = swing_heel(rep, np.tile(u, n), np.repeat(hip_z_wf, s))
@@ -130,6 +171,7 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
     toe = ankle + ankle_to_toe
     g_heel = ground(heel[..., 0], heel[..., 2])
     g_toe = ground(toe[..., 0], toe[..., 2])
+    edgy = np.any(np.abs(np.diff(np.stack([g_heel, g_toe], 1), axis=2)) > EDGE_RISE, axis=(1, 2))
     d = ankle - hip_wf
     horiz2 = d[..., 0] ** 2 + d[..., 2] ** 2
     # Lift that brings the ankle to the reach sphere (0 when inside, or when no lift can).
@@ -158,7 +200,7 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
             break
         active, worst, amount = active[keep], worst[keep], amount[keep]
         height[active] = curves.raise_curve_at(height[active], u[worst], amount)
-    return _clear_ends(rows, height, hip_z_wf, heel_off_ms, toe_off_ms, ground)
+    return height, edgy
 
 
 END_U = np.linspace(0.0025, 0.2, 32)

@@ -51,9 +51,10 @@ JUMP_MAX_DEG = 10.0
 
 ROUGH_JUMP_DEG = 15.0
 """On random ground three rigs step past 10 degrees (knee and ankle at toe off; issue 4's open
-shortfall): the Godot robot 13.5 and 11.2, KayKit 10.9 and 11.0, the COLLADA-CTS boy 10.4 (10 s,
-H0.3 seeds 1 and 2; ``python examples/humanoid_lineup.py --measures``); the shipped adult and the
-other rigs at most 8.2. Before the trailing leg's heel-off reach was planned (``planning.TRAIL_U``)
+shortfall): the Godot robot 11.8 and 11.5 (was 13.5 and 11.2 before footholds weighed step length),
+KayKit 11.1 and 11.2, the COLLADA-CTS boy 10.9 and 10.6 (10 s, H0.3 seeds 1 and 2;
+``python examples/humanoid_lineup.py --measures``); the shipped adult and the other rigs at most 8.2.
+Before the trailing leg's heel-off reach was planned (``planning.TRAIL_U``)
 the CTS boy and the Godot robot stepped 25 degrees as their stretched legs dragged the pinned toes."""
 
 

@@ -35,7 +35,7 @@ def test_heel_off_curve_scales_with_stride_power() -> None:
     end = curves.uniform_segment_y(curves.heel_off_y(np.array([1.8, 0.9])), 1.0)
     assert np.allclose(end, [1.2, 1.2 * 0.5 ** curves.HEEL_OFF_EXPONENT])
     mid = curves.uniform_segment_y(curves.heel_off_y(np.array([1.8])), 0.5)
-    assert mid[0] < 0.5 * 1.2 * 0.5  # slow first half, faster second
+    assert mid[0] < 1.2 - 2.0 * mid[0]  # slow first half: under half the second half's rise
 
 
 def test_raise_keeps_ends_joins_collinear_and_lifts_at_x() -> None:

@@ -139,11 +139,9 @@ def _lanes(shortfalls: dict[str, str]) -> list:
     return [pytest.param(lane, marks=mark(lane)) if lane in shortfalls else lane for lane in LANES]
 
 
-ROUGH_JUMPS = {"stairs": "knee and ankle up to 18.3 deg in a frame at toe off (brisk; confident 16.0, "
-                         "normal 15.4)",
-               **{f"H0.3-s{s}": "knee and ankle 11.2-13.6 deg a frame at toe off (brisk, confident)"
-                  for s in (1, 2, 3)},
-               **{f"H0.1-s{s}": "knee and ankle 13.5-16.1 deg in a frame around toe off (brisk)"
+ROUGH_JUMPS = {"stairs": "knee up to 21.2 deg in a frame at toe off and swing start (brisk; confident 17.8, "
+                         "normal 14.2, elderly 10.4)",
+               **{f"H0.1-s{s}": "knee and ankle 10.0-18.3 deg a frame at toe off (brisk, confident, normal)"
                   for s in (1, 2, 3)}}
 
 

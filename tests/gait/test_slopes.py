@@ -112,7 +112,7 @@ def _ramps(shortfalls: dict[str, str]) -> list:
             if n in shortfalls else n for n in RAMPS]
 
 
-SHORTFALLS = {"side15": "the uphill-side (right) foot reaches 25.3 deg in heel-off (was 29.2): the "
+SHORTFALLS = {"side15": "the uphill-side (right) foot reaches 25.2 deg in heel-off (was 29.2): the "
                          "rate-limited heel lift lags by 1.8 deg"}
 
 
@@ -127,7 +127,7 @@ def test_stance_dorsiflexion_within_what_people_show(ramps, name) -> None:
 
 
 KNEE_MAX = 65.0
-KNEE_SHORTFALLS = {"down20": "the trailing knee flexes to 86 deg late in stance (was 84): the pelvis falls "
+KNEE_SHORTFALLS = {"down20": "the trailing knee flexes to 82.7 deg late in stance: the pelvis falls "
                              "toward the lower foothold while the trailing foot is still planted high"}
 
 
