@@ -424,7 +424,8 @@ class LegsProcessor(GaitStage):
             hip_wf[sel], s["toe_anchor_wf"][sel], s["foot_yaw"][sel], pitch,
             np.maximum(np.abs(s["anchor_pitch"][sel]), np.abs(s["sideroll_foot"][sel])),
             s["heel_lift"][sel],
-            slope.LIFT_RATE * step_dt, time_left, s["toe_off_ms"][sel],
+            slope.lift_rate(s["toe_off_ms"][sel], s["thigh_len"][sel] + s["shin_len"][sel]), step_dt,
+            time_left, s["toe_off_ms"][sel],
             s["thigh_len"][sel], s["shin_len"][sel])
         s["ankle_target_wf"][sel], s["foot_pitch"][sel], s["heel_lift"][sel] = ankle, new_pitch, lift
         s["toe_bend"][sel] += lift

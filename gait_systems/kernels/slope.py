@@ -86,6 +86,20 @@ LIFT_RATE = np.radians(150.0)
 """Fastest change of the extra lift, rad/s (2.5 deg a 60 Hz frame): the knee, which bends as the ankle
 rises, stays under 10 deg a frame (at 180 deg/s it reached 9.5 across a 15 deg side slope)."""
 
+LIFT_LEVER = 0.18
+"""Toe lever (ankle to toe point) over leg length (thigh + shin) up to which :data:`LIFT_RATE` holds
+(the shipped adult's is 0.171; the test rigs' 0.26-0.49)."""
+
+
+def lift_rate(toe_off_ms: Array, leg_len: Array) -> Array:
+    """Fastest change ``(N,)`` of the extra heel lift, rad/s: :data:`LIFT_RATE`, slower for feet whose
+    toe lever is longer against the leg than the adult's (:data:`LIFT_LEVER`), so the ankle rises as
+    fast against the leg's length (rigs with long feet on short legs, such as KayKit's, ratio 0.49,
+    turned the knee 10.6 deg in the frame the lift started)."""
+    lever = np.linalg.norm(toe_off_ms, axis=-1) / leg_len
+    return LIFT_RATE * np.minimum(1.0, LIFT_LEVER / lever)
+
+
 LEVEL_PITCH = np.radians(3.0)
 """Ground slope under the stance foot up to which the heel lift stays off: level and gently rolling
 ground keep the spec's heel-off (rigged models that reach 25 deg there turned joints 11-20 deg a
@@ -106,7 +120,7 @@ def dorsiflexion(hip_wf: Array, ankle_wf: Array, yaw: Array, pitch: Array, thigh
 
 
 def limit_heel_off_dorsiflexion(hip_wf: Array, toe_anchor_wf: Array, yaw: Array, pitch: Array,
-                                ground_slope: Array, lift: Array, max_change: Array | float, time_left: Array,
+                                ground_slope: Array, lift: Array, rate: Array, dt: Array, time_left: Array,
                                 toe_off_ms: Array, thigh: Array, shin: Array) -> tuple[Array, Array, Array]:
     """Heel-off feet ``(N,)`` raised further about their pinned toes where the shin would lean more
     than :data:`MAX_STANCE_DORSIFLEXION` over them or the leg would not reach (steep slopes: the heel
@@ -119,9 +133,10 @@ def limit_heel_off_dorsiflexion(hip_wf: Array, toe_anchor_wf: Array, yaw: Array,
             along the foot and its side roll), radians: nothing changes under :data:`LEVEL_PITCH`,
             the full lift from :data:`LEVEL_PITCH` + :data:`LEVEL_FADE` on.
         lift: ``(N,)`` the extra lift of the previous sub-step (0 at heel-off's start), radians.
-        max_change: most the lift may change in this sub-step, radians (per foot or one for all).
-        time_left: ``(N,)`` seconds to toe off: the lift is back to 0 by then at :data:`LIFT_RATE`, so
-            the swing starts from the stride curve's foot it was planned from.
+        rate: ``(N,)`` fastest change of the lift, rad/s (:func:`lift_rate`); dt: ``(N,)`` this
+            sub-step's duration, seconds.
+        time_left: ``(N,)`` seconds to toe off: the lift is back to 0 by then at ``rate``, so the
+            swing starts from the stride curve's foot it was planned from.
         toe_off_ms: ``(N, 3)`` toe point minus ankle in the rest foot; thigh, shin: ``(N,)``.
 
     Returns:
@@ -144,7 +159,8 @@ def limit_heel_off_dorsiflexion(hip_wf: Array, toe_anchor_wf: Array, yaw: Array,
     hi, lo = over[rows, prev], over[rows, first]
     share = np.where((first > 0) & (hi > lo), hi / np.where(hi > lo, hi - lo, 1.0), 0.0)
     want = LIFT_STEPS[prev] + np.clip(share, 0.0, 1.0) * (LIFT_STEPS[first] - LIFT_STEPS[prev])
-    want = np.minimum(want, np.maximum(LIFT_RATE * time_left - max_change, 0.0))
+    max_change = rate * dt
+    want = np.minimum(want, np.maximum(rate * time_left - max_change, 0.0))
     want = want * np.clip((ground_slope - LEVEL_PITCH) / LEVEL_FADE, 0.0, 1.0)
     lift = lift + np.clip(want - lift, -max_change, max_change)
     new_pitch = pitch - lift

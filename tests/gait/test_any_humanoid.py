@@ -49,14 +49,6 @@ SLIP_MAX = 0.003
 PENETRATION_MAX = 0.005
 JUMP_MAX_DEG = 10.0
 
-ROUGH_JUMP_DEG = 15.0
-"""On random ground three rigs step past 10 degrees (knee and ankle at toe off; issue 4's open
-shortfall): the Godot robot 11.8 and 11.5 (was 13.5 and 11.2 before footholds weighed step length),
-KayKit 11.1 and 11.2, the COLLADA-CTS boy 10.9 and 10.6 (10 s, H0.3 seeds 1 and 2;
-``python examples/humanoid_lineup.py --measures``); the shipped adult and the other rigs at most 8.2.
-Before the trailing leg's heel-off reach was planned (``planning.TRAIL_U``)
-the CTS boy and the Godot robot stepped 25 degrees as their stretched legs dragged the pinned toes."""
-
 
 @dataclasses.dataclass
 class Walk:
@@ -161,8 +153,7 @@ def test_planted_feet_hold_and_stay_on_the_ground(walks, terrain, name) -> None:
 def test_no_joint_angle_jumps(walks, terrain, name) -> None:
     walk = walks[terrain]
     worst = float(np.degrees(metrics.joint_angle_steps(_one(walk.rec, walk.names.index(name))).max()))
-    limit = JUMP_MAX_DEG if terrain == "flat" else ROUGH_JUMP_DEG
-    assert worst < limit, f"{name} on {terrain}: a joint turns {worst:.1f} degrees in one frame"
+    assert worst < JUMP_MAX_DEG, f"{name} on {terrain}: a joint turns {worst:.1f} degrees in one frame"
 
 
 FACE_PARTS = {
