@@ -70,11 +70,12 @@ def climb_midstance_drop(rise: Array, run: Array, ground_pitch: Array) -> Array:
     return CLIMB_MIDSTANCE_SHARE * np.maximum(rise, 0.0) * _steepness(rise, run) * level
 
 
-MAX_STANCE_DORSIFLEXION = np.radians(23.5)
+MAX_STANCE_DORSIFLEXION = np.radians(23.0)
 """Most dorsiflexion (shin forward over the foot) a foot in heel-off is left at, radians: within
-uphill walking's stance peak (15-25 deg on 10 deg, 25-30 on 20; McIntosh et al. 2006) and just above
-our level walking's (23.2 deg); the rate-limited lift overshoots it by up to 1 deg on the test
-ramps."""
+uphill walking's stance peak (15-25 deg on 10 deg, 25-30 on 20; McIntosh et al. 2006), a little under
+our level walking's 23.2 deg (the lift stays off on level ground, :data:`LEVEL_PITCH`). The rate-limited
+lift overshoots it by up to 1.4 deg on the test ramps: the side-slope's uphill foot peaks at 24.4 deg
+(25.4 with a 23.5 limit; people's bound 25)."""
 
 LIFT_STEPS = np.radians(np.arange(0.0, 41.0, 5.0))
 """Extra heel lifts tried (radians about the pinned toes), least first."""

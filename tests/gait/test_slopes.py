@@ -112,11 +112,7 @@ def _ramps(shortfalls: dict[str, str]) -> list:
             if n in shortfalls else n for n in RAMPS]
 
 
-SHORTFALLS = {"side15": "the uphill-side (right) foot reaches 25.2 deg in heel-off (was 29.2): the "
-                         "rate-limited heel lift lags by 1.8 deg"}
-
-
-@pytest.mark.parametrize("name", _ramps(SHORTFALLS))
+@pytest.mark.parametrize("name", list(RAMPS))
 def test_stance_dorsiflexion_within_what_people_show(ramps, name) -> None:
     peaks = _peak_dorsiflexion(ramps[name])
     assert peaks.size >= 10, f"{name}: only {peaks.size} stances on the incline"
@@ -127,7 +123,7 @@ def test_stance_dorsiflexion_within_what_people_show(ramps, name) -> None:
 
 
 KNEE_MAX = 65.0
-KNEE_SHORTFALLS = {"down20": "the trailing knee flexes to 82.7 deg late in stance: the pelvis falls "
+KNEE_SHORTFALLS = {"down20": "the trailing knee flexes to 82.9 deg late in stance: the pelvis falls "
                              "toward the lower foothold while the trailing foot is still planted high"}
 
 
