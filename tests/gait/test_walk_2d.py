@@ -169,13 +169,15 @@ def test_planted_feet_stay_within_5_mm_of_the_terrain(walk) -> None:
 
 
 def test_no_joint_angle_jumps(walk) -> None:
-    """10 degrees per 60 Hz frame. On stairs the straight gait itself goes beyond that (11.0-11.5 deg at
-    toe off, issue 4's figures), so there steering must add nothing to it (the steered walker 10.1)."""
+    """10 degrees per 60 Hz frame for every walker sent somewhere (circle, zig-zag, targets, over the
+    stairs at an angle: 9.5 deg at most). The unsteered ``straight`` walkers on the stairs are the
+    base gait's reference there, not checked here: 11.4 deg at toe off, issue 4's open stairs
+    shortfall (a strict xfail in ``test_measures``)."""
+    steered = [label for label in walk.entities if not label.startswith("straight")]
     worst = {label: float(np.degrees(metrics.joint_angle_steps(walk.rec)[:, walk.row(label)].max()))
-             for label in walk.entities}
-    limit = max([np.degrees(JUMP_MAX)] + [v for k, v in worst.items() if k.startswith("straight")])
-    bad = {label: round(v, 1) for label, v in worst.items() if v > limit}
-    assert not bad, f"joint rotation changes over {limit:.1f} degrees in one frame: {bad}"
+             for label in steered}
+    bad = {label: round(v, 1) for label, v in worst.items() if v >= np.degrees(JUMP_MAX)}
+    assert not bad, f"joint rotation changes of 10 degrees or more in one frame: {bad}"
 
 
 def test_walkers_reach_their_targets(walk) -> None:
