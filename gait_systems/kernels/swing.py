@@ -141,6 +141,10 @@ def ground_rows(ground: Ground, keep: Array) -> Ground:
     return sub
 
 
+PUSH_OFF_U = 0.1
+"""Swing progress before which the raise passes leave the curve to :func:`_clear_ends`."""
+
+
 EDGE_RISE = 0.02
 """Ground height change (m) between neighbouring swing samples taken as a terrain edge."""
 
@@ -192,7 +196,11 @@ def _raise_passes(rows: dict[str, Array], height: Array, hip_wf: Array, u: Array
         ground_lift = np.maximum(np.maximum(g_heel[active] - heel_y, g_toe[active] - toe_y) + wanted, 0.0)
         lift = np.maximum(reach_lift, ground_lift)
         lift[:, -1:] = 0.0  # the landing stays where it is planned
-        lift[:, u < 0.04] = 0.0  # so does the push-off: the curve's pinned start cannot be raised
+        # so does the push-off: a raise within the swing's first tenth (where the clearance asked for
+        # grows from 0) lifts the whole early curve by many times the need, as the pinned start holds
+        # it there: on jagged ground a toe 2 cm short 0.06 into the swing raised the heel 38 cm and
+        # flexed the knee 18 deg a frame. _clear_ends raises the first handle for those samples.
+        lift[:, u < PUSH_OFF_U] = 0.0
         worst = np.argmax(lift, axis=1)
         amount = np.minimum(lift[np.arange(m), worst], MAX_LIFT)
         keep = amount > 1e-4  # each step stops on its own, whoever shares its planning batch
