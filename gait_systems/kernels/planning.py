@@ -289,6 +289,10 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     # 3. Keep both legs in reach around the landing: lower the minimum if still needed.
     keys[rows, np.mod(k_ds, 8), 1] -= drop_for(keys, np.arange(n))
 
+    # 4. A deep double support recovers over the next steps, not in one quarter cycle.
+    top = keys[rows, np.mod(k_ds, 8), 1] + recovery_rise(eff["vertical"], new_y - hold_other[:, 1])
+    keys[rows, np.mod(k_ds + 1, 8), 1] = np.minimum(keys[rows, np.mod(k_ds + 1, 8), 1], top)
+
     s["keys"][w] = keys
     s["foothold_wf"][w, leg] = hold_new
     s["foothold_nominal_x"][w, leg] = nominal
@@ -384,6 +388,25 @@ def _lower_to_reach(s: dict[str, Array], w: Array, leg: Array, k_ms: Array, grou
                             s["toe_off_ms"][w, leg], ground)
     reach = (s["thigh_len"][w, leg] + s["shin_len"][w, leg]) * REACH_MARGIN
     s["keys"][w, np.mod(k_ms, 8), 1] -= stance_reach_drop(ms_hip, ankle, reach, ms_key[:, 0] - ms_prev[:, 0])
+
+
+RECOVERY_AMPLITUDES = 2.0
+"""Most the pelvis rises from a double-support key to the next mid-stance key, in vertical amplitudes
+(:func:`recovery_rise`)."""
+
+RECOVERY_CLIMB_SHARE = 0.5
+"""Share of the ground's climb to the new foothold the pelvis may rise on top (stairs, slopes up)."""
+
+
+def recovery_rise(vertical: Array, climb: Array) -> Array:
+    """Most the pelvis may rise ``(N,)`` from the double-support key to the next mid-stance key, metres
+    (ours, beyond the spec): :data:`RECOVERY_AMPLITUDES` times the ``vertical`` amplitude plus
+    :data:`RECOVERY_CLIMB_SHARE` of a positive ``climb`` (new foothold's ground minus the stance
+    foot's). Level walking rises one amplitude and is unchanged; after a long step on rough ground the
+    pelvis crouches 15-25 cm to keep both legs in reach, and rising all of it in a quarter cycle
+    (3-4 cm a frame) straightened the trailing knee 16 deg a frame at toe off; the capped mid-stance
+    is lower (the stance knee stays bent) and the next steps recover the rest."""
+    return RECOVERY_AMPLITUDES * vertical + RECOVERY_CLIMB_SHARE * np.maximum(climb, 0.0)
 
 
 TRAIL_U = np.linspace(0.2, 1.0, 9)
