@@ -129,12 +129,14 @@ class LodState:
     obstacles: tuple[Array, Array, Array] | None = None
     """World ``(x, z)`` positions, headings and speeds of the walkers not simulated this frame."""
 
-    def hips_ws(self, gait: GaitWorld, rows: Array) -> Array:
-        """World positions ``(N, 3)`` of the posed hips joint of pool rows ``rows``."""
-        return gait.to_world(gait.pool.a["joint_pos_wf"][rows, CJ["hips"]][:, None], rows)[:, 0]
+    def hips_ws(self, gait: GaitWorld, rows: Array | None = None) -> Array:
+        """World positions ``(N, 3)`` of the posed hips joint of pool rows ``rows`` (default all)."""
+        hips = gait.pool.view("joint_pos_wf")[:, CJ["hips"]] if rows is None else \
+            gait.pool.a["joint_pos_wf"][rows, CJ["hips"]]
+        return gait.to_world(hips[:, None], rows)[:, 0]
 
-    def far(self, gait: GaitWorld, rows: Array) -> Array:
-        """``(N,)`` True for the walkers in pool rows ``rows`` beyond the near distance."""
+    def far(self, gait: GaitWorld, rows: Array | None = None) -> Array:
+        """``(N,)`` True for the walkers in pool rows ``rows`` (default all) beyond the near distance."""
         hips = self.hips_ws(gait, rows)
         d2 = (hips[:, 0] - self.listener[0]) ** 2 + (hips[:, 2] - self.listener[1]) ** 2
         return d2 > self.settings.near_distance ** 2
@@ -148,32 +150,36 @@ class LodState:
         if interval == 1:
             return 0.0
         p = gait.pool
-        rows = np.arange(p.count)
         entities = p.view("entity")
-        self.near = ~self.far(gait, rows)
-        posed = np.zeros(p.count, dtype=bool)
-        for old in self.cache.values():
-            posed |= np.isin(entities, old.entities)
-        fresh = self.near | ((entities + self.frame) % interval == 0) | ~posed
+        self.near = ~self.far(gait)
+        fresh = self.near | ((entities + self.frame) % interval == 0) | ~self._posed(entities)
         self.fresh = fresh
         self.frame += 1
         debt = p.view("lod_debt_s")
-        debt[~fresh] += dt
-        sub = dt / substeps
-        cap = np.maximum(FAR_STEP_CYCLES * p.view("cycle_s")[fresh] - sub, 0.0)
-        extra = np.clip(debt[fresh] / substeps, 0.0, cap)
-        left = debt[fresh] - substeps * extra
-        debt[fresh] = np.where(left > 1e-9, left, 0.0)
-        if np.all(fresh):
-            return extra
         idle = ~fresh
+        debt[idle] += dt
+        sub = dt / substeps
+        cycle_s, owed = p.view("cycle_s")[fresh], debt[fresh]
+        extra = np.clip(owed / substeps, 0.0, np.maximum(FAR_STEP_CYCLES * cycle_s - sub, 0.0))
+        left = owed - substeps * extra
+        debt[fresh] = np.where(left > 1e-9, left, 0.0)
+        if not np.any(idle):
+            return extra
+        rows = np.arange(p.count)
         self.obstacles = (gait.to_world(p.view("pelvis_wf")[idle, None], rows[idle])[:, 0, ::2],
-                          p.view("steer_heading")[idle].copy(), p.view("steer_speed")[idle].copy())
+                          p.view("steer_heading")[idle], p.view("steer_speed")[idle])
         kept = rows[fresh]
         self.row_of_slot = np.full(p.count, -1)
         self.row_of_slot[kept] = np.arange(kept.size)
         self.narrowed = (kept, *p.narrow(kept))
         return extra
+
+    def _posed(self, entities: Array) -> Array:
+        """``(count,)`` True for the walkers with a cached pose (all of them but those just spawned)."""
+        known = [old.entities for old in self.cache.values()]
+        if len(known) == 1 and np.array_equal(known[0], entities):
+            return np.ones(entities.size, dtype=bool)
+        return np.isin(entities, np.concatenate(known)) if known else np.zeros(entities.size, dtype=bool)
 
     def end_frame(self, gait: GaitWorld) -> None:
         """Write the narrowed rows back and restore the full pool (no-op when not narrowed)."""
@@ -225,41 +231,46 @@ class LodState:
         batches, cache = [], {}
         for mid in np.unique(models):
             rows = np.nonzero(models == mid)[0]
-            entities = p.a["entity"][rows].copy()
-            old = self.cache.get(int(mid))
-            old = old if isinstance(old, _TweenCache) else None
-            held = _rows_in(old.entities, entities) if old is not None else np.full(rows.size, -1)
-            if old is not None and np.array_equal(old.entities, entities):
-                cur = old  # the same walkers in the same rows (no spawn or despawn): update in place
-            else:
-                shape = (rows.size, *gait.pose_shape(int(mid)))
-                cur = _TweenCache(entities, np.empty(shape, dtype=np.float32),
-                                  np.empty(shape, dtype=np.float32), np.full(rows.size, self.frame - 1),
-                                  near[rows].copy())
-                kept = held >= 0
-                if np.any(kept):
-                    src = held[kept]
-                    cur.prev[kept], cur.last[kept] = old.prev[src], old.last[src]
-                    cur.frame[kept], cur.near[kept] = old.frame[src], old.near[src]
-            due = fresh[rows] | (held < 0)
+            entities = p.a["entity"][rows]
+            cur, added = self._tween_cache(gait, int(mid), entities, near[rows])
+            due = fresh[rows] | added
             if np.any(due):
                 new = gait.pose_rows(int(mid), rows[due])
-                again = due & (held >= 0)
+                again = due & ~added
                 cur.prev[again] = cur.last[again]
-                cur.prev[due & (held < 0)] = new[(held < 0)[due]]
+                cur.prev[added] = new[added[due]]
                 cur.last[due] = new
                 cur.frame[due], cur.near[due] = self.frame - 1, near[rows][due]
             cache[int(mid)] = cur
-            shown = cur.last.copy()
-            tween = np.nonzero(~cur.near)[0]
-            if tween.size:
-                w = np.clip((self.frame - 1 - cur.frame[tween]) / self.settings.far_update_interval, 0.0, 1.0)
-                prev = cur.prev[tween]
-                shown[tween] = prev + (cur.last[tween] - prev) * w.astype(np.float32)[:, None, None, None]
+            # last - (last - prev) * (1 - age / N): exactly the last pose where the weight is 0 (near)
+            back = np.where(cur.near, 0.0, 1.0 - np.clip((self.frame - 1 - cur.frame)
+                                                          / self.settings.far_update_interval, 0.0, 1.0))
+            shown = np.subtract(cur.last, cur.prev)
+            shown *= back.astype(np.float32)[:, None, None, None]
+            np.subtract(cur.last, shown, out=shown)
             batches.append(PoseBatch(p.rigs[mid].model, entities, shown))
         self.cache = cache
         self.fresh = self.near = None
         return batches
+
+    def _tween_cache(self, gait: GaitWorld, model_id: int, entities: Array,
+                     near: Array) -> tuple[_TweenCache, Array]:
+        """The pose cache of model ``model_id``'s walkers ``entities`` (in their pool order: the last
+        frame's, or rebuilt from it after a spawn or despawn) and ``(W,)`` True for walkers not in it."""
+        old = self.cache.get(model_id)
+        old = old if isinstance(old, _TweenCache) else None
+        if old is not None and np.array_equal(old.entities, entities):
+            return old, np.zeros(entities.size, dtype=bool)  # the same walkers in the same rows
+        held = _rows_in(old.entities, entities) if old is not None else np.full(entities.size, -1)
+        shape = (entities.size, *gait.pose_shape(model_id))
+        cur = _TweenCache(entities, np.empty(shape, dtype=np.float32), np.empty(shape, dtype=np.float32),
+                          np.full(entities.size, self.frame - 1), near.copy())
+        kept = held >= 0
+        if np.any(kept):
+            src = held[kept]
+            cur.prev[kept], cur.last[kept] = old.prev[src], old.last[src]
+            cur.frame[kept], cur.near[kept] = old.frame[src], old.near[src]
+        return cur, ~kept
 
 
 def _rows_in(old: Array, new: Array) -> Array:

@@ -90,6 +90,14 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
 }
 """Pool array name -> (trailing shape, dtype)."""
 
+FIXED: frozenset[str] = frozenset({
+    "entity", "model", "plan_offset", "len_scale", "time_scale", "hips_height", "thigh_len", "shin_len",
+    "upper_arm_len", "forearm_len", "heel_off_ms", "toe_off_ms", "rest_rel_ms", "trunk_lengths",
+    "knee_axis_ms", "rest_bone_dirs_ms", "arm_hang_ms", "arm_hinge_ms", "arm_flexion", "elbow_axis_ms",
+    "ho_stride_scale", "extra_width"})
+"""Arrays written only at spawn (identity, rig constants): the stages read them and never write them,
+so a narrowed pool (:meth:`WalkerPool.narrow`) holds them read-only and does not write them back."""
+
 
 @dataclass
 class FootstepEvent:
@@ -136,6 +144,8 @@ class WalkerPool:
     step_dt: Array = field(default_factory=lambda: np.zeros(0))
     final_substep: bool = True
     stages: list = field(default_factory=list)
+    _narrowed: dict[str, Array] = field(default_factory=dict, repr=False)
+    """Buffers the narrowed rows live in (:meth:`narrow`), reused from frame to frame."""
 
     def __post_init__(self) -> None:
         if not self.a:
@@ -167,17 +177,29 @@ class WalkerPool:
         return moved
 
     def narrow(self, rows: Array) -> tuple[dict[str, Array], int]:
-        """Make rows ``rows`` (ascending) the live rows ``0 .. rows.size - 1`` (copied), so stages run
-        on them only; returns the full arrays and count for :meth:`widen`."""
+        """Make rows ``rows`` (ascending) the live rows ``0 .. rows.size - 1`` (copied into buffers
+        kept between frames, so no frame allocates them), so stages run on them only; returns the
+        full arrays and count for :meth:`widen`. The :data:`FIXED` arrays are read-only meanwhile."""
         full, count = self.a, self.count
-        self.a = {name: arr[rows] for name, arr in full.items()}
-        self.count = int(rows.size)
+        k = int(rows.size)
+        buffers = self._narrowed
+        if not buffers or next(iter(buffers.values())).shape[0] < k:
+            buffers = self._narrowed = {name: np.empty((count, *arr.shape[1:]), dtype=arr.dtype)
+                                        for name, arr in full.items()}
+        self.a = {}
+        for name, arr in full.items():
+            part = np.take(arr, rows, axis=0, out=buffers[name][:k])
+            part.flags.writeable = name not in FIXED
+            self.a[name] = part
+        self.count = k
         return full, count
 
     def widen(self, rows: Array, full: dict[str, Array], count: int) -> None:
-        """Undo :meth:`narrow`: write the narrowed rows back to ``rows`` of ``full`` and restore it."""
+        """Undo :meth:`narrow`: write the narrowed rows back to ``rows`` of ``full`` (all but the
+        :data:`FIXED` arrays, which the stages did not change) and restore it."""
         for name, arr in self.a.items():
-            full[name][rows] = arr
+            if name not in FIXED:
+                full[name][rows] = arr
         self.a, self.count = full, count
 
     def view(self, name: str) -> Array:
