@@ -48,9 +48,9 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
     "thigh_len": ((2,), F8), "shin_len": ((2,), F8), "upper_arm_len": ((2,), F8),
     "forearm_len": ((2,), F8), "heel_off_ms": ((2, 3), F8), "toe_off_ms": ((2, 3), F8),
     "rest_rel_ms": ((N_CANON, 3), F8), "trunk_lengths": ((3,), F8),
-    "knee_axis_ms": ((2, 3), F8), "rest_bone_dirs_ms": ((2, 4, 3), F8),
+    "rest_bone_frames_ms": ((2, 4, 3, 3), F8),  # thigh, shin, upper arm, forearm: frames.bone_frame
     "arm_hang_ms": ((2, 2, 3), F8), "arm_hinge_ms": ((2, 3), F8), "arm_flexion": ((2,), F8),
-    "elbow_axis_ms": ((2, 3), F8), "ho_stride_scale": ((), F8), "extra_width": ((), F8),
+    "ho_stride_scale": ((), F8), "extra_width": ((), F8),
     # parameters (raw GaitParams fields) and smoothed scalars
     "params": ((len(PARAM_NAMES),), F8), "lean": ((), F8), "spread": ((), F8), "elbow_min": ((), F8),
     # clock
@@ -93,7 +93,7 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
 FIXED: frozenset[str] = frozenset({
     "entity", "model", "plan_offset", "len_scale", "time_scale", "hips_height", "thigh_len", "shin_len",
     "upper_arm_len", "forearm_len", "heel_off_ms", "toe_off_ms", "rest_rel_ms", "trunk_lengths",
-    "knee_axis_ms", "rest_bone_dirs_ms", "arm_hang_ms", "arm_hinge_ms", "arm_flexion", "elbow_axis_ms",
+    "rest_bone_frames_ms", "arm_hang_ms", "arm_hinge_ms", "arm_flexion",
     "ho_stride_scale", "extra_width"})
 """Arrays written only at spawn (identity, rig constants): the stages read them and never write them,
 so a narrowed pool (:meth:`WalkerPool.narrow`) holds them read-only and does not write them back."""

@@ -390,7 +390,7 @@ class LegsProcessor(GaitStage):
         s["knee_flex"][:] = np.pi - np.arccos(np.clip(np.sum(
             (hip_wf - knee) * (ankle - knee), -1) / (s["thigh_len"] * s["shin_len"]), -1.0, 1.0))
         pose.pose_legs(pos, rot, knee, ankle, hinge, s["foot_yaw"], s["foot_pitch"], s["toe_bend"],
-                       s["rest_rel_ms"], s["rest_bone_dirs_ms"], s["knee_axis_ms"])
+                       s["rest_rel_ms"], s["rest_bone_frames_ms"])
         s["heel_wf"][:], s["toe_wf"][:] = legs.foot_points(ankle, s["foot_yaw"], s["foot_pitch"],
                                                           s["heel_off_ms"], s["toe_off_ms"])
         self._roll_feet(s, pos, rot)
@@ -482,7 +482,7 @@ class UpperBodyProcessor(GaitStage):
             p.view("joint_pos_wf"), p.view("joint_rot_wf"), p.view("pelvis_angles"), p.view("lean"),
             p.view("spread"), p.view("elbow_min"), values[:, 3:5], values[:, 5:7], p.view("rest_rel_ms"),
             p.view("trunk_lengths"), p.view("arm_hang_ms"), p.view("arm_hinge_ms"), p.view("arm_flexion"),
-            arm_len, p.view("rest_bone_dirs_ms"), p.view("elbow_axis_ms"))
+            arm_len, p.view("rest_bone_frames_ms"))
         if turned:
             turn = yaw_pitch_matrix(offset, np.zeros_like(offset))
             pos, rot = p.view("joint_pos_wf"), p.view("joint_rot_wf")

@@ -21,7 +21,7 @@ from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import GaitParamsComponent, Walker, WalkerModel
 from gait_systems.kernels import clock, pelvis, pose
 from gait_systems.kernels.curves import HEEL_OFF_EXPONENT
-from gait_systems.kernels.frames import apply, yaw_pitch_matrix
+from gait_systems.kernels.frames import apply, bone_frame, yaw_pitch_matrix
 from gait_systems.kernels.planning import (
     PELVIS_DUE,
     REACH_MARGIN,
@@ -228,12 +228,13 @@ class GaitWorld:
         for name, value in (("thigh_len", rig.thigh_len), ("shin_len", rig.shin_len),
                             ("upper_arm_len", rig.upper_arm_len), ("forearm_len", rig.forearm_len),
                             ("heel_off_ms", rig.heel_off_ms), ("toe_off_ms", rig.toe_off_ms),
-                            ("trunk_lengths", rig.trunk_lengths), ("knee_axis_ms", rig.knee_axis_ms),
-                            ("rest_bone_dirs_ms", rig.rest_bone_dirs_ms),
+                            ("trunk_lengths", rig.trunk_lengths),
                             ("arm_hang_ms", rig.arm_hang_dirs_ms),
-                            ("arm_hinge_ms", rig.arm_hang_hinge_ms), ("arm_flexion", rig.arm_hang_flexion),
-                            ("elbow_axis_ms", rig.elbow_axis_ms)):
+                            ("arm_hinge_ms", rig.arm_hang_hinge_ms), ("arm_flexion", rig.arm_hang_flexion)):
             a[name][slot] = value
+        # Rest frames of thigh, shin (hinge: the knee axis), upper arm and forearm (the elbow axis).
+        hinges = np.repeat(np.stack([rig.knee_axis_ms, rig.elbow_axis_ms], axis=1), 2, axis=1)
+        a["rest_bone_frames_ms"][slot] = bone_frame(rig.rest_bone_dirs_ms, hinges)
         a["rest_rel_ms"][slot] = rig.rest_pos_ms - hips
         self._write_params(slot, params, initial=True)
         self._start_walking(slot)

@@ -86,17 +86,21 @@ def unit(v: Array) -> Array:
     return v / np.maximum(n, 1e-12)
 
 
-def frame_delta(dir0: Array, axis0: Array, dir1: Array, axis1: Array) -> Array:
-    """Rotation ``(..., 3, 3)`` taking the frame (bone ``dir0``, hinge ``axis0``) to (``dir1``, ``axis1``).
+def bone_frame(d: Array, n: Array) -> Array:
+    """Orthonormal frames ``(..., 3, 3)`` with columns: the bone direction ``d`` (unit), the hinge ``n``
+    made perpendicular to it, and their cross product."""
+    d = unit(d)
+    n = unit(n - np.add.reduce(n * d, axis=-1, keepdims=True) * d)
+    out = np.empty((*np.broadcast_shapes(d.shape, n.shape)[:-1], 3, 3))
+    out[..., :, 0], out[..., :, 1], out[..., :, 2] = d, n, cross(d, n)
+    return out
 
-    Both hinges are made perpendicular to their bones first, so the bone
-    direction maps exactly and the twist about it follows the hinge.
+
+def frame_delta(rest_frame: Array, dir1: Array, axis1: Array) -> Array:
+    """Rotation ``(..., 3, 3)`` taking a bone's rest frame (:func:`bone_frame` of its rest direction
+    and hinge: a rig constant, made once per walker) to the frame of bone ``dir1``, hinge ``axis1``.
+
+    Both hinges are perpendicular to their bones, so the bone direction maps exactly and the twist
+    about it follows the hinge.
     """
-    def basis(d: Array, n: Array) -> Array:
-        d = unit(d)
-        n = unit(n - np.add.reduce(n * d, axis=-1, keepdims=True) * d)
-        out = np.empty((*np.broadcast_shapes(d.shape, n.shape)[:-1], 3, 3))
-        out[..., :, 0], out[..., :, 1], out[..., :, 2] = d, n, cross(d, n)
-        return out
-
-    return basis(dir1, axis1) @ np.swapaxes(basis(dir0, axis0), -1, -2)
+    return bone_frame(dir1, axis1) @ np.swapaxes(rest_frame, -1, -2)

@@ -43,16 +43,21 @@ def solve_two_bone_ik(root: Array, target: Array, upper_len: Array, lower_len: A
     l1 = np.asarray(upper_len, dtype=float)
     l2 = np.asarray(lower_len, dtype=float)
     to_target = target - root
-    dist = np.linalg.norm(to_target, axis=-1)
+    dist = np.sqrt(np.add.reduce(to_target * to_target, axis=-1))
     pole = np.asarray(pole, dtype=float)
-    axis = np.where((dist > _EPS)[..., None], to_target / np.maximum(dist, _EPS)[..., None],
-                    [0.0, -1.0, 0.0])
+    axis = to_target / np.maximum(dist, _EPS)[..., None]
+    at_root = ~(dist > _EPS)  # NaN too
+    if np.any(at_root):
+        axis[at_root] = (0.0, -1.0, 0.0)
     # Bend direction: the pole's part perpendicular to the axis (fallback: any perpendicular).
-    perp = pole - np.sum(pole * axis, axis=-1, keepdims=True) * axis
-    perp_len = np.linalg.norm(perp, axis=-1, keepdims=True)
-    helper = np.where(np.abs(axis[..., 1:2]) < 0.9, [0.0, 1.0, 0.0], [1.0, 0.0, 0.0])
-    fallback = cross(axis, cross(helper, axis))
-    bend = np.where(perp_len > 1e-6, perp / np.maximum(perp_len, _EPS), unit(fallback))
+    perp = pole - np.add.reduce(pole * axis, axis=-1, keepdims=True) * axis
+    perp_len = np.sqrt(np.add.reduce(perp * perp, axis=-1, keepdims=True))
+    bend = perp / np.maximum(perp_len, _EPS)
+    along = ~(perp_len[..., 0] > 1e-6)
+    if np.any(along):
+        a = axis[along]
+        helper = np.where(np.abs(a[..., 1:2]) < 0.9, [0.0, 1.0, 0.0], [1.0, 0.0, 0.0])
+        bend[along] = unit(cross(a, cross(helper, a)))
     reach_max = l1 + l2
     reach_min = np.abs(l1 - l2) + 1e-6
     d = np.clip(dist, reach_min, reach_max)

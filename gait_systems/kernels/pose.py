@@ -15,8 +15,7 @@ LEG_JOINTS = {name: np.array([CJ[f"{name}.L"], CJ[f"{name}.R"]]) for name in ("t
 
 
 def pose_legs(pos: Array, rot: Array, knee: Array, ankle: Array, hinge: Array, foot_yaw: Array,
-              foot_pitch: Array, toe_bend: Array, rest_rel: Array, rest_dirs: Array,
-              knee_axis: Array) -> None:
+              foot_pitch: Array, toe_bend: Array, rest_rel: Array, rest_frames: Array) -> None:
     """Write thigh, shin, foot and toe joints into ``pos``/``rot`` (in place; hips row set), both legs
     in each numpy call.
 
@@ -25,14 +24,15 @@ def pose_legs(pos: Array, rot: Array, knee: Array, ankle: Array, hinge: Array, f
         knee, ankle, hinge: ``(W, 2, 3)`` IK results.
         foot_yaw, foot_pitch, toe_bend: ``(W, 2)`` radians.
         rest_rel: ``(W, 21, 3)`` rest positions relative to the hips.
-        rest_dirs: ``(W, 2, 4, 3)`` rest bone directions; knee_axis ``(W, 2, 3)`` rest knee hinges.
+        rest_frames: ``(W, 2, 4, 3, 3)`` rest bone frames (thigh, shin, upper arm, forearm; see
+            :data:`gait_systems.pool.SCHEMA` ``rest_bone_frames_ms``).
     """
     hips = CJ["hips"]
     th, sh, ft, to = (LEG_JOINTS[n] for n in ("thigh", "shin", "foot", "toe"))
     thigh = pos[:, hips, None] + apply(rot[:, hips, None], rest_rel[:, th] - rest_rel[:, hips, None])
     pos[:, th], pos[:, sh], pos[:, ft] = thigh, knee, ankle
-    bones = frame_delta(rest_dirs[:, :, :2], knee_axis[:, :, None],
-                        np.stack([knee - thigh, ankle - knee], axis=2), hinge[:, :, None])
+    bones = frame_delta(rest_frames[:, :, :2], np.stack([knee - thigh, ankle - knee], axis=2),
+                        hinge[:, :, None])
     rot[:, th], rot[:, sh] = bones[:, :, 0], bones[:, :, 1]
     foot = yaw_pitch_matrix(foot_yaw, foot_pitch)
     rot[:, ft] = foot

@@ -54,7 +54,7 @@ def trunk_bend(pelvic_list: Array, lengths: Array) -> Array:
 def pose_upper_body(pos: Array, rot: Array, angles: Array, lean: Array, spread: Array,
                     elbow_min: Array, shoulder_swing: Array, elbow_swing: Array, rest_rel: Array,
                     trunk_lengths: Array, arm_hang: Array, arm_hinge: Array, arm_flexion: Array,
-                    arm_lengths: Array, rest_dirs: Array, elbow_axis: Array) -> None:
+                    arm_lengths: Array, rest_frames: Array) -> None:
     """Write trunk, head and arm joints into ``pos`` ``(W, 21, 3)`` and ``rot`` ``(W, 21, 3, 3)``.
 
     Args:
@@ -69,8 +69,8 @@ def pose_upper_body(pos: Array, rot: Array, angles: Array, lean: Array, spread: 
         arm_hang: ``(W, 2, 2, 3)`` hung upper-arm and forearm directions.
         arm_hinge: ``(W, 2, 3)`` hung elbow hinges; arm_flexion ``(W, 2)`` their flexion.
         arm_lengths: ``(W, 2, 2)`` upper-arm and forearm lengths.
-        rest_dirs: ``(W, 2, 4, 3)`` rest bone directions (thigh, shin, upper arm, forearm).
-        elbow_axis: ``(W, 2, 3)`` rest elbow hinges.
+        rest_frames: ``(W, 2, 4, 3, 3)`` rest bone frames (thigh, shin, upper arm, forearm; see
+            :data:`gait_systems.pool.SCHEMA` ``rest_bone_frames_ms``).
     """
     r, th = angles[:, 0], angles[:, 1]
     alpha = trunk_bend(th, trunk_lengths)
@@ -100,6 +100,5 @@ def pose_upper_body(pos: Array, rot: Array, angles: Array, lean: Array, spread: 
     fore = apply(axis_angle_matrix(hinge, flex - arm_flexion), apply(swing, arm_hang[:, :, 1]))
     pos[:, fa] = pos[:, ua] + arm_lengths[:, :, 0, None] * upper
     pos[:, hd] = pos[:, fa] + arm_lengths[:, :, 1, None] * fore
-    bones = frame_delta(rest_dirs[:, :, 2:], elbow_axis[:, :, None], np.stack([upper, fore], axis=2),
-                        hinge[:, :, None])
+    bones = frame_delta(rest_frames[:, :, 2:], np.stack([upper, fore], axis=2), hinge[:, :, None])
     rot[:, ua], rot[:, fa], rot[:, hd] = bones[:, :, 0], bones[:, :, 1], bones[:, :, 1]
