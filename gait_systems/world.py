@@ -45,6 +45,9 @@ if TYPE_CHECKING:
 
 Array = np.ndarray
 
+_IDENTITIES = np.broadcast_to(np.eye(3), (len(CJ), 3, 3))
+"""One identity rotation per canonical joint (a rig's rest rotations are compared with them)."""
+
 
 @dataclass(eq=False)
 class PoseBatch:
@@ -190,7 +193,8 @@ class GaitWorld:
         count = rows.size
         if count == self.pool.count:  # every walker (rows ascending, unique): views, not copies
             rows = slice(0, count)
-        args = (a["joint_pos_wf"][rows], a["joint_rot_wf"][rows], rig.rest_rot_ms, a["origin_ws"][rows],
+        rest = None if np.array_equal(rig.rest_rot_ms, _IDENTITIES) else rig.rest_rot_ms  # skip identities
+        args = (a["joint_pos_wf"][rows], a["joint_rot_wf"][rows], rest, a["origin_ws"][rows],
                 a["heading"][rows])
         source = rig.retarget_source
         if source.size == a["joint_pos_wf"].shape[1] and np.array_equal(source, np.arange(source.size)):

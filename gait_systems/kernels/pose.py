@@ -40,7 +40,7 @@ def pose_legs(pos: Array, rot: Array, knee: Array, ankle: Array, hinge: Array, f
     rot[:, to] = yaw_pitch_matrix(foot_yaw, foot_pitch + toe_bend)
 
 
-def canonical_world_matrices(pos_wf: Array, rot_wf: Array, rest_rot_ms: Array, origin_ws: Array,
+def canonical_world_matrices(pos_wf: Array, rot_wf: Array, rest_rot_ms: Array | None, origin_ws: Array,
                              heading: Array, out: Array | None = None) -> Array:
     """World matrices ``(W, 21, 4, 4)`` of the canonical joints.
 
@@ -49,7 +49,9 @@ def canonical_world_matrices(pos_wf: Array, rot_wf: Array, rest_rot_ms: Array, o
     Args:
         pos_wf: ``(W, 21, 3)`` joint positions, walker frame.
         rot_wf: ``(W, 21, 3, 3)`` delta rotations, walker frame.
-        rest_rot_ms: ``(W, 21, 3, 3)`` rest global linear parts.
+        rest_rot_ms: ``(W, 21, 3, 3)`` rest global linear parts; None where they are all the identity
+            (as in the shipped characters): the product with them is then skipped (the same result
+            for finite poses, at half the cost).
         origin_ws: ``(W, 3)`` walker frame origins; heading ``(W,)`` radians.
         out: where to write them (float32 for a model whose joints are the canonical ones, in
             order: computed in float64, rounded once); default a new float64 array.
@@ -57,7 +59,7 @@ def canonical_world_matrices(pos_wf: Array, rot_wf: Array, rest_rot_ms: Array, o
     # Ry(heading) written out (rows [c 0 s], [0 1 0], [-s 0 c]): a broadcast (W, 1) @ (W, 21) matmul
     # of 3 x 3 matrices costs several times the plain products.
     c, s = np.cos(heading)[:, None, None], np.sin(heading)[:, None, None]
-    m = rot_wf @ rest_rot_ms
+    m = rot_wf if rest_rot_ms is None else rot_wf @ rest_rot_ms
     out = np.empty((*pos_wf.shape[:2], 4, 4)) if out is None else out
     out[..., 0, :3] = c * m[..., 0, :] + s * m[..., 2, :]
     out[..., 1, :3] = m[..., 1, :]
