@@ -23,10 +23,13 @@ by entity): on that frame the pool is narrowed to the walkers due (near ones
 and that frame's share of far ones) and a far walker steps the time it owes,
 so it keeps the world's pace in steps of N frames (at most
 :data:`FAR_STEP_CYCLES` of its cycle per sub-step; longer debts carry over).
-Its pose is drawn interpolated between its last two updates, N frames
-behind its simulation (by frame count: after a long frame the far walkers'
-drawn motion catches up over the next N frames); the pose interval does not
-apply then. Near walkers
+A walker whose cycle is too short to step N frames in one sub-step (brisk
+walkers at 60 Hz and N >= 6) is simulated every ``floor(FAR_STEP_CYCLES *
+cycle / sub-step)`` frames instead, so no far walker falls behind the world
+clock. Its pose is drawn interpolated between its last two updates, its
+interval behind its simulation (by frame count: after a long frame the far
+walkers' drawn motion catches up over the next frames); the pose interval
+does not apply then. Near walkers
 are simulated as without level of detail (steered ones see the far walkers
 not simulated this frame as obstacles at their last place and motion).
 Without :func:`set_lod` nothing changes.
@@ -60,8 +63,10 @@ class LodSettings:
             (1: every frame).
         far_swing_samples: swing samples of far walkers' terrain adaptation, an integer in
             1..SAMPLES that divides SAMPLES (50), so they are a subset of the full samples.
-        far_update_interval: far walkers are simulated every this many frames and drawn interpolated
-            between, integer >= 1 (1: simulated every frame, posed every ``far_pose_interval``).
+        far_update_interval: far walkers are simulated every this many frames (fewer for walkers whose
+            cycle is too short to keep the pace at it, see the module docstring) and drawn
+            interpolated between, integer >= 1 (1: simulated every frame, posed every
+            ``far_pose_interval``).
     """
 
     near_distance: float = 20.0
@@ -99,13 +104,15 @@ class _PoseCache:
 class _TweenCache:
     """The last two updates' poses of each walker of one model (far walkers' simulation every N
     frames): entities ``(W,)``, joint matrices ``prev`` and ``last`` ``(W, J, 4, 4)`` float32, the
-    frame of the last update ``(W,)`` and whether the walker was near then ``(W,)``."""
+    frame of the last update ``(W,)``, whether the walker was near then ``(W,)`` and its update
+    interval then ``(W,)`` (frames)."""
 
     entities: Array
     prev: Array
     last: Array
     frame: Array
     near: Array
+    interval: Array
 
 
 @dataclass
@@ -122,6 +129,8 @@ class LodState:
     """``(count,)`` True for the walkers simulated this frame (None outside a frame)."""
     near: Array | None = None
     """``(count,)`` True for the walkers within the near distance this frame."""
+    intervals: Array | None = None
+    """``(count,)`` each walker's update interval this frame (frames; see the module docstring)."""
     narrowed: tuple[Array, dict[str, Array], int] | None = None
     """The pool's kept rows, full arrays and count while it is narrowed."""
     row_of_slot: Array | None = None
@@ -150,17 +159,18 @@ class LodState:
         if interval == 1:
             return 0.0
         p = gait.pool
-        entities = p.view("entity")
+        entities, cycle_s = p.view("entity"), p.view("cycle_s")
+        sub = dt / substeps
+        self.intervals = self.update_intervals(cycle_s, sub)
         self.near = ~self.far(gait)
-        fresh = self.near | ((entities + self.frame) % interval == 0) | ~self._posed(entities)
+        fresh = self.near | ((entities + self.frame) % self.intervals == 0) | ~self._posed(entities)
         self.fresh = fresh
         self.frame += 1
         debt = p.view("lod_debt_s")
         idle = ~fresh
         debt[idle] += dt
-        sub = dt / substeps
-        cycle_s, owed = p.view("cycle_s")[fresh], debt[fresh]
-        extra = np.clip(owed / substeps, 0.0, np.maximum(FAR_STEP_CYCLES * cycle_s - sub, 0.0))
+        owed = debt[fresh]
+        extra = np.clip(owed / substeps, 0.0, np.maximum(FAR_STEP_CYCLES * cycle_s[fresh] - sub, 0.0))
         left = owed - substeps * extra
         debt[fresh] = np.where(left > 1e-9, left, 0.0)
         if not np.any(idle):
@@ -173,6 +183,13 @@ class LodState:
         self.row_of_slot[kept] = np.arange(kept.size)
         self.narrowed = (kept, *p.narrow(kept))
         return extra
+
+    def update_intervals(self, cycle_s: Array, sub_dt: float) -> Array:
+        """``(W,)`` frames between a far walker's updates: ``far_update_interval``, or the most frames
+        of sub-steps ``sub_dt`` long that one sub-step of :data:`FAR_STEP_CYCLES` of its cycle
+        ``cycle_s`` ``(W,)`` carries (at least 1), so it keeps the world's pace."""
+        carried = np.floor(FAR_STEP_CYCLES * cycle_s / sub_dt + 1e-9)
+        return np.clip(carried, 1, self.settings.far_update_interval).astype(np.int64)
 
     def _posed(self, entities: Array) -> Array:
         """``(count,)`` True for the walkers with a cached pose (all of them but those just spawned)."""
@@ -225,14 +242,15 @@ class LodState:
         update's pose to their last (age: frames since the last update), so N frames behind."""
         p = gait.pool
         models = p.view("model")
-        fresh, near = self.fresh, self.near
+        fresh, near, intervals = self.fresh, self.near, self.intervals
         if fresh is None or fresh.size != p.count:  # drawn outside a frame (a despawn): nothing new
             fresh = near = np.zeros(p.count, dtype=bool)
+            intervals = np.ones(p.count, dtype=np.int64)
         batches, cache = [], {}
         for mid in np.unique(models):
             rows = np.nonzero(models == mid)[0]
             entities = p.a["entity"][rows]
-            cur, added = self._tween_cache(gait, int(mid), entities, near[rows])
+            cur, added = self._tween_cache(gait, int(mid), entities, near[rows], intervals[rows])
             due = fresh[rows] | added
             if np.any(due):
                 new = gait.pose_rows(int(mid), rows[due])
@@ -240,21 +258,22 @@ class LodState:
                 cur.prev[again] = cur.last[again]
                 cur.prev[added] = new[added[due]]
                 cur.last[due] = new
-                cur.frame[due], cur.near[due] = self.frame - 1, near[rows][due]
+                cur.frame[due], cur.near[due], cur.interval[due] = self.frame - 1, near[rows][due], \
+                    intervals[rows][due]
             cache[int(mid)] = cur
-            # last - (last - prev) * (1 - age / N): exactly the last pose where the weight is 0 (near)
-            back = np.where(cur.near, 0.0, 1.0 - np.clip((self.frame - 1 - cur.frame)
-                                                          / self.settings.far_update_interval, 0.0, 1.0))
+            # last - (last - prev) * (1 - age / interval): exactly the last pose where that is 0 (near)
+            age = (self.frame - 1 - cur.frame) / cur.interval
+            back = np.where(cur.near, 0.0, 1.0 - np.clip(age, 0.0, 1.0))
             shown = np.subtract(cur.last, cur.prev)
             shown *= back.astype(np.float32)[:, None, None, None]
             np.subtract(cur.last, shown, out=shown)
             batches.append(PoseBatch(p.rigs[mid].model, entities, shown))
         self.cache = cache
-        self.fresh = self.near = None
+        self.fresh = self.near = self.intervals = None
         return batches
 
-    def _tween_cache(self, gait: GaitWorld, model_id: int, entities: Array,
-                     near: Array) -> tuple[_TweenCache, Array]:
+    def _tween_cache(self, gait: GaitWorld, model_id: int, entities: Array, near: Array,
+                     intervals: Array) -> tuple[_TweenCache, Array]:
         """The pose cache of model ``model_id``'s walkers ``entities`` (in their pool order: the last
         frame's, or rebuilt from it after a spawn or despawn) and ``(W,)`` True for walkers not in it."""
         old = self.cache.get(model_id)
@@ -264,12 +283,13 @@ class LodState:
         held = _rows_in(old.entities, entities) if old is not None else np.full(entities.size, -1)
         shape = (entities.size, *gait.pose_shape(model_id))
         cur = _TweenCache(entities, np.empty(shape, dtype=np.float32), np.empty(shape, dtype=np.float32),
-                          np.full(entities.size, self.frame - 1), near.copy())
+                          np.full(entities.size, self.frame - 1), near.copy(), intervals.copy())
         kept = held >= 0
         if np.any(kept):
             src = held[kept]
             cur.prev[kept], cur.last[kept] = old.prev[src], old.last[src]
-            cur.frame[kept], cur.near[kept] = old.frame[src], old.near[src]
+            for name in ("frame", "near", "interval"):
+                getattr(cur, name)[kept] = getattr(old, name)[src]
         return cur, ~kept
 
 

@@ -20,6 +20,8 @@ from tests.gait.conftest import canonical_model
 
 FRAMES = 180
 INTERVAL = 4
+INTERVALS = (4, 8)
+"""Update intervals the far walkers are checked at (8: the crowd benchmark's recommended setting)."""
 NEAR = 10.0
 # (x, z), heading, preset: four walkers around the listener at (0, 0), eight 30-45 m away.
 CROWD = [((0.0, 0.0), 0.3, "normal"), ((2.0, 1.0), 2.0, "brisk"), ((-1.5, 2.0), -1.0, "elderly"),
@@ -34,17 +36,19 @@ def _drawn() -> dict[int, np.ndarray]:
     return {int(e): m for b in gs.walker_poses() for e, m in zip(b.entities, b.joint_ws, strict=True)}
 
 
-def simulate(terrain) -> tuple[dict, int]:
-    """Per LOD off / on: per entity per frame drawn joint matrices, probed heel and toe heights above
-    the ground, heel points, contacts and canonical joints; footstep events; rows simulated per
-    frame; the pool's time debts. And the hips joint's index."""
+def simulate(terrain, interval: int = INTERVAL) -> tuple[dict, int, dict[int, int]]:
+    """Per LOD off / on (far walkers simulated every ``interval`` frames): per entity per frame drawn
+    joint matrices, probed heel and toe heights above the ground, heel points, contacts and canonical
+    joints; footstep events; rows simulated per frame; the pool's time debts. And the hips joint's
+    index and each entity's update interval at the end (frames: ``interval``, fewer for a walker whose
+    sub-step cannot carry that many frames)."""
     model = canonical_model()
     out = {}
     for lod in (False, True):
         esper.switch_world("lod-update-test")
         gait = gs.install_gait_systems(terrain)
         if lod:
-            set_lod(LodSettings(near_distance=NEAR, far_update_interval=INTERVAL), listener=(0.0, 0.0))
+            set_lod(LodSettings(near_distance=NEAR, far_update_interval=interval), listener=(0.0, 0.0))
         legs = next(s for s in gait.stages if isinstance(s, LegsProcessor))
         simulated = []
         step = legs.step
@@ -63,18 +67,21 @@ def simulate(terrain) -> tuple[dict, int]:
                                                pts.ravel(), phase, *pr.joints_ws.values()]))
             events += [(ev.entity, ev.foot, ev.kind, ev.time, *ev.position_ws) for ev in gs.footstep_events()]
         debt = gait.pool.view("lod_debt_s").copy()
+        if lod:
+            own = gait.lod.update_intervals(gait.pool.view("cycle_s"), 1 / 60)
+            intervals = dict(zip(gait.pool.view("entity").tolist(), own.tolist(), strict=True))
         esper.switch_world("default")
         esper.delete_world("lod-update-test")
         out[lod] = ({e: np.array(p) for e, p in poses.items()}, {e: np.array(f) for e, f in feet.items()},
                     events, np.array(simulated), debt)
-    return out, model.skeleton.names.index("hips")
+    return out, model.skeleton.names.index("hips"), intervals
 
 
-@pytest.fixture(scope="module")
-def runs():
-    """:func:`simulate` on random hills."""
+@pytest.fixture(scope="module", params=INTERVALS, ids=lambda n: f"every{n}")
+def runs(request):
+    """:func:`simulate` on random hills, far walkers simulated every 4 and every 8 frames."""
     return simulate(hills_heightfield((120.0, 120.0), 1.0, roughness=0.7, seed=11, amplitude=1.2,
-                                      origin=(-60.0, -60.0)))
+                                      origin=(-60.0, -60.0)), request.param)
 
 
 @pytest.fixture(scope="module")
@@ -83,11 +90,18 @@ def flat_runs():
     return simulate(flat_profile())
 
 
-@pytest.mark.parametrize("ground", ["flat_runs", "runs"])
-def test_near_walkers_are_unchanged(request, ground):
-    """On flat ground and on hills (where swing adaptation lifts: each step stops lifting on its own,
-    so level of detail changing who shares a near walker's planning batch changes nothing)."""
-    off, on = request.getfixturevalue(ground)[0][False], request.getfixturevalue(ground)[0][True]
+def test_near_walkers_are_unchanged_on_flat_ground(flat_runs):
+    _assert_near_walkers_unchanged(flat_runs)
+
+
+def test_near_walkers_are_unchanged_on_hills(runs):
+    """Where swing adaptation lifts: each step stops lifting on its own, so level of detail changing
+    who shares a near walker's planning batch changes nothing."""
+    _assert_near_walkers_unchanged(runs)
+
+
+def _assert_near_walkers_unchanged(run) -> None:
+    off, on = run[0][False], run[0][True]
     for e in list(off[0])[:N_NEAR]:
         # Simulated state (float64 probes: feet, canonical joints) to rounding (every root search
         # and swing adaptation stops per row, whoever shares the batch; numpy may round batches of
@@ -97,20 +111,22 @@ def test_near_walkers_are_unchanged(request, ground):
 
 
 def test_each_frame_simulates_the_near_walkers_and_a_share_of_the_far(runs):
-    simulated = runs[0][True][3]
+    simulated, intervals = runs[0][True][3], runs[2]
     far = len(CROWD) - N_NEAR
     assert simulated.size == FRAMES
     # After the first frame (everyone is posed once) a frame simulates the near walkers and the far
-    # walkers whose turn it is (by entity); the eight far walkers share the four frames.
+    # walkers whose turn it is (by entity, each every its interval frames).
     assert np.all(simulated[1:] >= N_NEAR)
     assert np.all(simulated[1:] < N_NEAR + far)
-    assert np.sum(simulated[1:] - N_NEAR) == pytest.approx((FRAMES - 1) * far / INTERVAL, abs=far)
+    per_frame = sum(1.0 / intervals[e] for e in list(intervals)[N_NEAR:])
+    assert np.sum(simulated[1:] - N_NEAR) == pytest.approx((FRAMES - 1) * per_frame, abs=far)
 
 
 def test_far_walkers_keep_the_pace_and_step_where_they_did(runs):
-    (ev_off, ev_on), debt = (runs[0][False][2], runs[0][True][2]), runs[0][True][4]
-    assert np.all(debt < INTERVAL / 60 + 1e-9)  # at most one update behind the world clock
+    (ev_off, ev_on), debt, intervals = (runs[0][False][2], runs[0][True][2]), runs[0][True][4], runs[2]
+    assert np.all(debt < np.array(list(intervals.values())) / 60 + 1e-9)  # at most one update behind
     for e in list(runs[0][False][0])[N_NEAR:]:
+        interval = intervals[e]
         off = [ev for ev in ev_off if ev[0] == e and ev[2] == "heel_strike"]
         on = [ev for ev in ev_on if ev[0] == e and ev[2] == "heel_strike"]
         assert len(off) >= 4 and abs(len(on) - len(off)) <= 1, f"far walker {e}: {len(on)} vs {len(off)}"
@@ -118,7 +134,7 @@ def test_far_walkers_keep_the_pace_and_step_where_they_did(runs):
         assert [ev[1] for ev in on[:n]] == [ev[1] for ev in off[:n]]
         # The same heel strikes, at most one update late, within 3 cm.
         lag = np.array([a[3] - b[3] for a, b in zip(on[:n], off[:n], strict=True)])
-        assert np.all(lag > -1e-9) and np.all(lag < INTERVAL / 60 + 1e-9), f"far walker {e}: {lag}"
+        assert np.all(lag > -1e-9) and np.all(lag < interval / 60 + 1e-9), f"far walker {e}: {lag}"
         where = np.array([np.subtract(a[4:], b[4:]) for a, b in zip(on[:n], off[:n], strict=True)])
         assert np.max(np.hypot(where[:, 0], where[:, 2])) < 0.03, f"far walker {e}"
 
@@ -140,14 +156,15 @@ def test_far_walkers_feet_are_planted_and_above_the_ground(runs):
 
 
 def test_far_walkers_are_drawn_between_their_updates(runs):
-    (off, on), hips = (runs[0][False][0], runs[0][True][0]), runs[1]
+    (off, on), hips, intervals = (runs[0][False][0], runs[0][True][0]), runs[1], runs[2]
     for e in list(off)[N_NEAR:]:
+        n = intervals[e]
         assert np.all(np.isfinite(on[e]))
         # The drawn hips move on every frame (interpolated), not in N-frame jumps...
-        step = np.linalg.norm(np.diff(on[e][INTERVAL:, hips, :3, 3], axis=0), axis=1)
+        step = np.linalg.norm(np.diff(on[e][n:, hips, :3, 3], axis=0), axis=1)
         assert np.all(step > 1e-4) and np.max(step) < 3.0 * np.median(step), f"far walker {e}"
         # ...about N frames behind where the full simulation has them.
-        lagged = on[e][2 * INTERVAL:, hips, :3, 3] - off[e][INTERVAL:-INTERVAL, hips, :3, 3]
+        lagged = on[e][2 * n:, hips, :3, 3] - off[e][n:-n, hips, :3, 3]
         assert np.max(np.linalg.norm(lagged, axis=1)) < 0.05, f"far walker {e}"
 
 
