@@ -16,9 +16,11 @@ other processes share the cores), pool bytes per walker and the traced peak of a
 the walkers and their frames allocate, per walker (tracemalloc, a separate
 pass, not timed). ``--lod`` installs :class:`gait_systems.lod.LodSettings`
 (``--lod-near``: near distance, m; ``--lod-update``: far walkers simulated every N frames;
-``--lod-swing``: their swing samples; the others at their defaults) with the listener at the
-crowd's centre (the crowd's radius is about 31 m at 1,000 walkers); ``--lod-also`` measures the
-counts again with those settings after the main run (its CPU medians go into the plot too).
+``--lod-swing``: their swing samples; the others at their defaults; all three default to
+:data:`RECOMMENDED_LOD`) with the listener at the crowd's centre (the crowd's radius is about
+31 m at 1,000 walkers); ``--lod-also`` measures the counts again with those settings after the
+main run (its CPU medians go into the plot too), so ``python -m benchmarks.crowd --lod-also``
+compares full quality with the recommended level of detail.
 Then, with a GL context (pyglet headless EGL without a display), frames per second of the
 renderer for the ``--render`` counts, walking poses, and the plot of cost against count.
 """
@@ -41,6 +43,11 @@ from gait_systems.lod import LodSettings, set_lod
 
 Array = np.ndarray
 FRAME_DT = 1.0 / 60.0
+RECOMMENDED_LOD = LodSettings(near_distance=10.0, far_update_interval=8, far_swing_samples=50)
+"""The level of detail the README's figures recommend for big crowds: full detail within 10 m of the
+listener (about one walker in ten of this crowd at 1,000), far walkers simulated at most every 8th
+frame (a brisk walker every 5th: its sub-step carries no more), their swings on all terrain samples
+(fewer would cost a second planning call most frames, more than the samples save)."""
 SPAWN_FRAMES = 60
 WARMUP_FRAMES = 120
 
@@ -168,7 +175,7 @@ def plot_cost(rows: list[tuple[int, dict[str, float]]], path: Path,
         ax.plot(counts, [r[key] for _, r in rows], marker="o", label=f"{label} frame (ms)")
     if lod_rows is not None:
         label = (f"median CPU time, LOD: near {lod.near_distance:g} m,\n"
-                 f"far simulated every {lod.far_update_interval} frames")
+                 f"far simulated at most every {lod.far_update_interval} frames")
         ax.plot([c for c, _ in lod_rows], [r["cpu_median_ms"] for _, r in lod_rows], marker="^",
                 color="purple", label=label)
     ax.axhline(1000.0 / 60.0, color="grey", linestyle=":", label="60 Hz frame (16.7 ms)")
@@ -218,10 +225,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--render-frames", type=int, default=5)
     parser.add_argument("--no-render", action="store_true", help="skip the rendering benchmark")
     parser.add_argument("--lod", action="store_true", help="level of detail on (listener at the centre)")
-    parser.add_argument("--lod-near", type=float, default=LodSettings.near_distance, help="near distance, m")
-    parser.add_argument("--lod-update", type=int, default=LodSettings.far_update_interval,
+    parser.add_argument("--lod-near", type=float, default=RECOMMENDED_LOD.near_distance,
+                        help="near distance, m")
+    parser.add_argument("--lod-update", type=int, default=RECOMMENDED_LOD.far_update_interval,
                         help="far walkers simulated every N frames")
-    parser.add_argument("--lod-swing", type=int, default=LodSettings.far_swing_samples,
+    parser.add_argument("--lod-swing", type=int, default=RECOMMENDED_LOD.far_swing_samples,
                         help="far walkers' swing samples")
     parser.add_argument("--lod-also", action="store_true",
                         help="then the same counts with the --lod-* settings, also in the plot")
