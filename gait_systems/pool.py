@@ -183,8 +183,9 @@ class WalkerPool:
         full, count = self.a, self.count
         k = int(rows.size)
         buffers = self._narrowed
-        if not buffers or next(iter(buffers.values())).shape[0] < k:
-            buffers = self._narrowed = {name: np.empty((count, *arr.shape[1:]), dtype=arr.dtype)
+        if not buffers or next(iter(buffers.values())).shape[0] < k:  # a quarter spare: rows vary
+            rows_kept = min(count, k + k // 4 + 16)
+            buffers = self._narrowed = {name: np.empty((rows_kept, *arr.shape[1:]), dtype=arr.dtype)
                                         for name, arr in full.items()}
         self.a = {}
         for name, arr in full.items():
