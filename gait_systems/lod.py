@@ -19,8 +19,9 @@ the right state.
 
 With :attr:`LodSettings.far_update_interval` N > 1, far walkers are instead
 *simulated* only every N frames, all stages at once (each on its own frame,
-by entity): on that frame the pool is narrowed to the walkers due (near ones
-and that frame's share of far ones) and a far walker steps the time it owes,
+by its planning offset, spread evenly over the N): on that frame the pool
+is narrowed to the walkers due (near ones and that frame's share of far
+ones) and a far walker steps the time it owes,
 so it keeps the world's pace in steps of N frames (at most
 :data:`FAR_STEP_CYCLES` of its cycle per sub-step; longer debts carry over).
 A walker whose cycle is too short to step N frames in one sub-step (brisk
@@ -163,7 +164,10 @@ class LodState:
         sub = dt / substeps
         self.intervals = self.update_intervals(cycle_s, sub)
         self.near = ~self.far(gait)
-        fresh = self.near | ((entities + self.frame) % self.intervals == 0) | ~self._posed(entities)
+        # Each walker's turn by its planning offset (golden-ratio spread whatever the interval: by
+        # entity, walkers of one preset spawned in turn would share the turn of their interval).
+        turn = (p.view("plan_offset") * self.intervals).astype(np.int64)
+        fresh = self.near | ((turn + self.frame) % self.intervals == 0) | ~self._posed(entities)
         self.fresh = fresh
         self.frame += 1
         debt = p.view("lod_debt_s")
