@@ -19,14 +19,18 @@ the right state.
 
 With :attr:`LodSettings.far_update_interval` N > 1, far walkers are instead
 *simulated* only every N frames, all stages at once (each on its own frame,
-by entity): on that frame the pool is narrowed to the walkers due (near ones
-and that frame's share of far ones) and a far walker steps the time it owes,
+by its planning offset, spread evenly over the N): on that frame the pool
+is narrowed to the walkers due (near ones and that frame's share of far
+ones) and a far walker steps the time it owes,
 so it keeps the world's pace in steps of N frames (at most
 :data:`FAR_STEP_CYCLES` of its cycle per sub-step; longer debts carry over).
-Its pose is drawn interpolated between its last two updates, N frames
-behind its simulation (by frame count: after a long frame the far walkers'
-drawn motion catches up over the next N frames); the pose interval does not
-apply then. Near walkers
+A walker whose cycle is too short to step N frames in one sub-step (brisk
+walkers at 60 Hz and N >= 6) is simulated every ``floor(FAR_STEP_CYCLES *
+cycle / sub-step)`` frames instead, so no far walker falls behind the world
+clock. Its pose is drawn interpolated between its last two updates, its
+interval behind its simulation (by frame count: after a long frame the far
+walkers' drawn motion catches up over the next frames); the pose interval
+does not apply then. Near walkers
 are simulated as without level of detail (steered ones see the far walkers
 not simulated this frame as obstacles at their last place and motion).
 Without :func:`set_lod` nothing changes.
@@ -60,8 +64,10 @@ class LodSettings:
             (1: every frame).
         far_swing_samples: swing samples of far walkers' terrain adaptation, an integer in
             1..SAMPLES that divides SAMPLES (50), so they are a subset of the full samples.
-        far_update_interval: far walkers are simulated every this many frames and drawn interpolated
-            between, integer >= 1 (1: simulated every frame, posed every ``far_pose_interval``).
+        far_update_interval: far walkers are simulated every this many frames (fewer for walkers whose
+            cycle is too short to keep the pace at it, see the module docstring) and drawn
+            interpolated between, integer >= 1 (1: simulated every frame, posed every
+            ``far_pose_interval``).
     """
 
     near_distance: float = 20.0
@@ -99,13 +105,15 @@ class _PoseCache:
 class _TweenCache:
     """The last two updates' poses of each walker of one model (far walkers' simulation every N
     frames): entities ``(W,)``, joint matrices ``prev`` and ``last`` ``(W, J, 4, 4)`` float32, the
-    frame of the last update ``(W,)`` and whether the walker was near then ``(W,)``."""
+    frame of the last update ``(W,)``, whether the walker was near then ``(W,)`` and its update
+    interval then ``(W,)`` (frames)."""
 
     entities: Array
     prev: Array
     last: Array
     frame: Array
     near: Array
+    interval: Array
 
 
 @dataclass
@@ -122,6 +130,8 @@ class LodState:
     """``(count,)`` True for the walkers simulated this frame (None outside a frame)."""
     near: Array | None = None
     """``(count,)`` True for the walkers within the near distance this frame."""
+    intervals: Array | None = None
+    """``(count,)`` each walker's update interval this frame (frames; see the module docstring)."""
     narrowed: tuple[Array, dict[str, Array], int] | None = None
     """The pool's kept rows, full arrays and count while it is narrowed."""
     row_of_slot: Array | None = None
@@ -129,12 +139,14 @@ class LodState:
     obstacles: tuple[Array, Array, Array] | None = None
     """World ``(x, z)`` positions, headings and speeds of the walkers not simulated this frame."""
 
-    def hips_ws(self, gait: GaitWorld, rows: Array) -> Array:
-        """World positions ``(N, 3)`` of the posed hips joint of pool rows ``rows``."""
-        return gait.to_world(gait.pool.a["joint_pos_wf"][rows, CJ["hips"]][:, None], rows)[:, 0]
+    def hips_ws(self, gait: GaitWorld, rows: Array | None = None) -> Array:
+        """World positions ``(N, 3)`` of the posed hips joint of pool rows ``rows`` (default all)."""
+        hips = gait.pool.view("joint_pos_wf")[:, CJ["hips"]] if rows is None else \
+            gait.pool.a["joint_pos_wf"][rows, CJ["hips"]]
+        return gait.to_world(hips[:, None], rows)[:, 0]
 
-    def far(self, gait: GaitWorld, rows: Array) -> Array:
-        """``(N,)`` True for the walkers in pool rows ``rows`` beyond the near distance."""
+    def far(self, gait: GaitWorld, rows: Array | None = None) -> Array:
+        """``(N,)`` True for the walkers in pool rows ``rows`` (default all) beyond the near distance."""
         hips = self.hips_ws(gait, rows)
         d2 = (hips[:, 0] - self.listener[0]) ** 2 + (hips[:, 2] - self.listener[1]) ** 2
         return d2 > self.settings.near_distance ** 2
@@ -148,32 +160,47 @@ class LodState:
         if interval == 1:
             return 0.0
         p = gait.pool
-        rows = np.arange(p.count)
-        entities = p.view("entity")
-        self.near = ~self.far(gait, rows)
-        posed = np.zeros(p.count, dtype=bool)
-        for old in self.cache.values():
-            posed |= np.isin(entities, old.entities)
-        fresh = self.near | ((entities + self.frame) % interval == 0) | ~posed
+        entities, cycle_s = p.view("entity"), p.view("cycle_s")
+        sub = dt / substeps
+        self.intervals = self.update_intervals(cycle_s, sub)
+        self.near = ~self.far(gait)
+        # Each walker's turn by its planning offset (golden-ratio spread whatever the interval: by
+        # entity, walkers of one preset spawned in turn would share the turn of their interval).
+        turn = (p.view("plan_offset") * self.intervals).astype(np.int64)
+        fresh = self.near | ((turn + self.frame) % self.intervals == 0) | ~self._posed(entities)
         self.fresh = fresh
         self.frame += 1
         debt = p.view("lod_debt_s")
-        debt[~fresh] += dt
-        sub = dt / substeps
-        cap = np.maximum(FAR_STEP_CYCLES * p.view("cycle_s")[fresh] - sub, 0.0)
-        extra = np.clip(debt[fresh] / substeps, 0.0, cap)
-        left = debt[fresh] - substeps * extra
-        debt[fresh] = np.where(left > 1e-9, left, 0.0)
-        if np.all(fresh):
-            return extra
         idle = ~fresh
+        debt[idle] += dt
+        owed = debt[fresh]
+        extra = np.clip(owed / substeps, 0.0, np.maximum(FAR_STEP_CYCLES * cycle_s[fresh] - sub, 0.0))
+        left = owed - substeps * extra
+        debt[fresh] = np.where(left > 1e-9, left, 0.0)
+        if not np.any(idle):
+            return extra
+        rows = np.arange(p.count)
         self.obstacles = (gait.to_world(p.view("pelvis_wf")[idle, None], rows[idle])[:, 0, ::2],
-                          p.view("steer_heading")[idle].copy(), p.view("steer_speed")[idle].copy())
+                          p.view("steer_heading")[idle], p.view("steer_speed")[idle])
         kept = rows[fresh]
         self.row_of_slot = np.full(p.count, -1)
         self.row_of_slot[kept] = np.arange(kept.size)
         self.narrowed = (kept, *p.narrow(kept))
         return extra
+
+    def update_intervals(self, cycle_s: Array, sub_dt: float) -> Array:
+        """``(W,)`` frames between a far walker's updates: ``far_update_interval``, or the most frames
+        of sub-steps ``sub_dt`` long that one sub-step of :data:`FAR_STEP_CYCLES` of its cycle
+        ``cycle_s`` ``(W,)`` carries (at least 1), so it keeps the world's pace."""
+        carried = np.floor(FAR_STEP_CYCLES * cycle_s / sub_dt + 1e-9)
+        return np.clip(carried, 1, self.settings.far_update_interval).astype(np.int64)
+
+    def _posed(self, entities: Array) -> Array:
+        """``(count,)`` True for the walkers with a cached pose (all of them but those just spawned)."""
+        known = [old.entities for old in self.cache.values()]
+        if len(known) == 1 and np.array_equal(known[0], entities):
+            return np.ones(entities.size, dtype=bool)
+        return np.isin(entities, np.concatenate(known)) if known else np.zeros(entities.size, dtype=bool)
 
     def end_frame(self, gait: GaitWorld) -> None:
         """Write the narrowed rows back and restore the full pool (no-op when not narrowed)."""
@@ -219,47 +246,55 @@ class LodState:
         update's pose to their last (age: frames since the last update), so N frames behind."""
         p = gait.pool
         models = p.view("model")
-        fresh, near = self.fresh, self.near
+        fresh, near, intervals = self.fresh, self.near, self.intervals
         if fresh is None or fresh.size != p.count:  # drawn outside a frame (a despawn): nothing new
             fresh = near = np.zeros(p.count, dtype=bool)
+            intervals = np.ones(p.count, dtype=np.int64)
         batches, cache = [], {}
         for mid in np.unique(models):
             rows = np.nonzero(models == mid)[0]
-            entities = p.a["entity"][rows].copy()
-            old = self.cache.get(int(mid))
-            old = old if isinstance(old, _TweenCache) else None
-            held = _rows_in(old.entities, entities) if old is not None else np.full(rows.size, -1)
-            if old is not None and np.array_equal(old.entities, entities):
-                cur = old  # the same walkers in the same rows (no spawn or despawn): update in place
-            else:
-                shape = (rows.size, *gait.pose_shape(int(mid)))
-                cur = _TweenCache(entities, np.empty(shape, dtype=np.float32),
-                                  np.empty(shape, dtype=np.float32), np.full(rows.size, self.frame - 1),
-                                  near[rows].copy())
-                kept = held >= 0
-                if np.any(kept):
-                    src = held[kept]
-                    cur.prev[kept], cur.last[kept] = old.prev[src], old.last[src]
-                    cur.frame[kept], cur.near[kept] = old.frame[src], old.near[src]
-            due = fresh[rows] | (held < 0)
+            entities = p.a["entity"][rows]
+            cur, added = self._tween_cache(gait, int(mid), entities, near[rows], intervals[rows])
+            due = fresh[rows] | added
             if np.any(due):
                 new = gait.pose_rows(int(mid), rows[due])
-                again = due & (held >= 0)
+                again = due & ~added
                 cur.prev[again] = cur.last[again]
-                cur.prev[due & (held < 0)] = new[(held < 0)[due]]
+                cur.prev[added] = new[added[due]]
                 cur.last[due] = new
-                cur.frame[due], cur.near[due] = self.frame - 1, near[rows][due]
+                cur.frame[due], cur.near[due], cur.interval[due] = self.frame - 1, near[rows][due], \
+                    intervals[rows][due]
             cache[int(mid)] = cur
-            shown = cur.last.copy()
-            tween = np.nonzero(~cur.near)[0]
-            if tween.size:
-                w = np.clip((self.frame - 1 - cur.frame[tween]) / self.settings.far_update_interval, 0.0, 1.0)
-                prev = cur.prev[tween]
-                shown[tween] = prev + (cur.last[tween] - prev) * w.astype(np.float32)[:, None, None, None]
+            # last - (last - prev) * (1 - age / interval): exactly the last pose where that is 0 (near)
+            age = (self.frame - 1 - cur.frame) / cur.interval
+            back = np.where(cur.near, 0.0, 1.0 - np.clip(age, 0.0, 1.0))
+            shown = np.subtract(cur.last, cur.prev)
+            shown *= back.astype(np.float32)[:, None, None, None]
+            np.subtract(cur.last, shown, out=shown)
             batches.append(PoseBatch(p.rigs[mid].model, entities, shown))
         self.cache = cache
-        self.fresh = self.near = None
+        self.fresh = self.near = self.intervals = None
         return batches
+
+    def _tween_cache(self, gait: GaitWorld, model_id: int, entities: Array, near: Array,
+                     intervals: Array) -> tuple[_TweenCache, Array]:
+        """The pose cache of model ``model_id``'s walkers ``entities`` (in their pool order: the last
+        frame's, or rebuilt from it after a spawn or despawn) and ``(W,)`` True for walkers not in it."""
+        old = self.cache.get(model_id)
+        old = old if isinstance(old, _TweenCache) else None
+        if old is not None and np.array_equal(old.entities, entities):
+            return old, np.zeros(entities.size, dtype=bool)  # the same walkers in the same rows
+        held = _rows_in(old.entities, entities) if old is not None else np.full(entities.size, -1)
+        shape = (entities.size, *gait.pose_shape(model_id))
+        cur = _TweenCache(entities, np.empty(shape, dtype=np.float32), np.empty(shape, dtype=np.float32),
+                          np.full(entities.size, self.frame - 1), near.copy(), intervals.copy())
+        kept = held >= 0
+        if np.any(kept):
+            src = held[kept]
+            cur.prev[kept], cur.last[kept] = old.prev[src], old.last[src]
+            for name in ("frame", "near", "interval"):
+                getattr(cur, name)[kept] = getattr(old, name)[src]
+        return cur, ~kept
 
 
 def _rows_in(old: Array, new: Array) -> Array:
