@@ -43,11 +43,12 @@ from gait_systems.lod import LodSettings, set_lod
 
 Array = np.ndarray
 FRAME_DT = 1.0 / 60.0
-RECOMMENDED_LOD = LodSettings(near_distance=10.0, far_update_interval=8, far_swing_samples=50)
+RECOMMENDED_LOD = LodSettings(near_distance=10.0)
 """The level of detail the README's figures recommend for big crowds: full detail within 10 m of the
 listener (about one walker in ten of this crowd at 1,000), far walkers simulated at most every 8th
 frame (a brisk walker every 5th: its sub-step carries no more), their swings on all terrain samples
-(fewer would cost a second planning call most frames, more than the samples save)."""
+(fewer would cost a second planning call most frames, more than the samples save): the defaults of
+:class:`LodSettings` but for the near distance."""
 SPAWN_FRAMES = 60
 WARMUP_FRAMES = 120
 

@@ -56,7 +56,10 @@ boundary per sub-step, and the shortest phase (loading response) lasts 0.12 cycl
 
 @dataclass(frozen=True)
 class LodSettings:
-    """How much detail far walkers lose (see the module docstring).
+    """How much detail far walkers lose (see the module docstring). The defaults are the settings the
+    README's crowd figures recommend (``benchmarks.crowd``: 1,000 walkers 20.7 against 29.5 ms CPU a
+    frame): far walkers simulated at most every 8th frame, their swings planned on every sample (fewer
+    samples cost a second planning call, about 2 ms a frame, for about 0.05 ms saved per far step).
 
     Attributes:
         near_distance: metres (horizontal, hips to listener) within which walkers keep full detail, >= 0.
@@ -72,8 +75,8 @@ class LodSettings:
 
     near_distance: float = 20.0
     far_pose_interval: int = 4
-    far_swing_samples: int = 10
-    far_update_interval: int = 1
+    far_swing_samples: int = SAMPLES
+    far_update_interval: int = 8
 
     def validate(self) -> None:
         """ValueError naming the setting that is out of range."""

@@ -31,7 +31,8 @@ def runs():
         esper.switch_world("lod-test")
         gs.install_gait_systems(terrain)
         if lod:
-            set_lod(LodSettings(near_distance=NEAR, far_pose_interval=INTERVAL, far_swing_samples=10),
+            set_lod(LodSettings(near_distance=NEAR, far_pose_interval=INTERVAL, far_swing_samples=10,
+                                far_update_interval=1),
                     listener=(5.0, 5.0))
             set_lod_listener((0.0, 0.0))
         entities = [gs.spawn_walker(model, gs.presets[p], position=xz, heading=h) for xz, h, p in CROWD]
