@@ -79,6 +79,8 @@ class DemoApp:
     def _step(self, dt: float) -> None:
         import esper
 
+        target = self.camera.target
+        actions.update_lod(self.state, (float(target[0]), float(target[2])))
         start = time.perf_counter()
         esper.process(dt)
         spent = time.perf_counter() - start

@@ -103,7 +103,9 @@ def draw_panel(state: actions.DemoState, clock: FixedStepClock, timer: Processor
 def _stats_section(state: actions.DemoState, stats: FrameStats, timer: ProcessorTimer | None) -> None:
     imgui.text(f"{stats.fps:5.1f} fps   frame {stats.frame_ms:5.1f} ms   draw {stats.draw_ms:5.1f} ms")
     imgui.text(f"simulation {stats.sim_ms:5.1f} ms per step")
-    imgui.text(f"{len(state.walkers)} walkers   {stats.draw_calls} draw calls")
+    lod_on = state.gait is not None and gait_systems.gait_world().lod is not None
+    imgui.text(f"{len(state.walkers)} walkers   {stats.draw_calls} draw calls"
+               + ("   (level of detail)" if lod_on else ""))
     if EXPAND_ALL:
         imgui.set_next_item_open(True)
     if timer is not None and timer.mean_ms and imgui.tree_node("Time per system"):

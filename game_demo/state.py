@@ -388,6 +388,29 @@ def walker_ground_points(state: DemoState) -> Array | None:
     return out
 
 
+LOD_FROM_WALKERS = 60
+"""Crowds of this many walkers or more get level of detail (:func:`update_lod`)."""
+
+LOD_NEAR = 15.0
+"""Distance (m) from the camera's look-at point within which walkers keep full detail."""
+
+
+def update_lod(state: DemoState, listener_xz: tuple[float, float]) -> None:
+    """Level of detail on for crowds of :data:`LOD_FROM_WALKERS` or more, centred on ``listener_xz``
+    (world ``(x, z)``, the camera's look-at point), off for smaller ones: far walkers are then
+    simulated at most every 8th frame (:class:`gait_systems.LodSettings`' defaults)."""
+    if state.gait is None:
+        return
+    crowd = len(state.walkers) >= LOD_FROM_WALKERS
+    lod = gait_systems.gait_world().lod  # the world's own (a terrain switch reinstalls the gait)
+    if crowd and lod is None:
+        gait_systems.set_lod(gait_systems.LodSettings(near_distance=LOD_NEAR), listener=listener_xz)
+    elif crowd:
+        gait_systems.set_lod_listener(listener_xz)
+    elif lod is not None:
+        gait_systems.set_lod(None)
+
+
 def wrap_walkers(state: DemoState) -> None:
     """Walkers near the end of the course start again at its beginning (same z, parameters and preset)."""
     points = walker_ground_points(state)

@@ -245,3 +245,22 @@ def test_walkers_at_the_course_end_start_again_with_their_parameters(world):
     assert again is not None and again != far, "the selection follows the restarted walker"
     assert world.params[again].step_width == pytest.approx(0.25) and world.preset[again] == "brisk"
     assert gait_systems.probe(again).root_ws[0] < actions.START_X + 1.0
+
+
+def test_a_big_crowd_gets_level_of_detail_around_the_camera_and_a_small_one_none(world):
+    actions.update_lod(world, (0.0, 0.0))
+    assert gait_systems.gait_world().lod is None, "3 walkers: full detail"
+    while len(world.walkers) < actions.LOD_FROM_WALKERS:
+        actions.spawn_at(world, -20.0 + 0.7 * len(world.walkers), 6.0)
+    actions.update_lod(world, (3.0, -1.0))
+    lod = gait_systems.gait_world().lod
+    assert lod is not None and lod.settings.near_distance == actions.LOD_NEAR
+    assert tuple(lod.listener) == (3.0, -1.0)
+    actions.update_lod(world, (5.0, 2.0))
+    assert tuple(gait_systems.gait_world().lod.listener) == (5.0, 2.0), "the listener follows the camera"
+    for _ in range(10):
+        esper.process(1 / 60)
+    assert all(np.all(np.isfinite(b.joint_ws)) for b in actions.pose_batches(world))
+    actions.despawn(world, world.walkers[-1])
+    actions.update_lod(world, (5.0, 2.0))
+    assert gait_systems.gait_world().lod is None, "below the crowd size: full detail again"
