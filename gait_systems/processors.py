@@ -308,21 +308,30 @@ class StepPlanningProcessor(GaitStage):
         a["steer_ho_scale"][walkers, 1 - leg] = scale
         return eff
 
+    def __init__(self, gait: GaitWorld) -> None:
+        super().__init__(gait)
+        self.turn = 0
+        """Sub-steps run so far: the pelvis stage plans on even ones, the swing stage on odd ones."""
+
     def step(self) -> None:
         """Plan (batched) every leg due: the pelvis stage in heel-off past its walker's offset, the
-        swing stage a little later; both at once for a leg already entering swing."""
+        swing stage a little later; both at once for a leg already entering swing. The two stages
+        take turns by sub-step (each waits at most one for its turn), so a frame pays the fixed cost
+        of one planning call, not two (about 2.5 ms of numpy's per-call cost)."""
         p = self.pool
         start = planning.PLAN_WINDOW[0] + (planning.PLAN_WINDOW[1] - planning.PLAN_WINDOW[0]) * \
             p.view("plan_offset")[:, None]
         phase, t, stage = p.view("phase"), p.view("t"), p.view("plan_stage")
         swinging = phase == clock.SWING
         rolling = phase == clock.HEEL_OFF
-        first = (stage == planning.PELVIS_DUE) & ((rolling & (t >= start)) | swinging)
+        pelvis_turn = self.turn % 2 == 0
+        self.turn += 1
+        first = (stage == planning.PELVIS_DUE) & ((rolling & (t >= start) & pelvis_turn) | swinging)
         if np.any(first):
             walkers, leg = np.nonzero(first)
             planning.plan_steps(p.a, walkers, leg, self._steered_params(walkers, leg),
                                 self.gait.ground_wf(walkers))
-        later = rolling & (t >= start + planning.SWING_PLAN_DELAY) & ~first
+        later = rolling & (t >= start + planning.SWING_PLAN_DELAY) & ~first & (not pelvis_turn)
         second = (stage == planning.SWING_DUE) & (later | swinging)
         if np.any(second):
             walkers, leg = np.nonzero(second)

@@ -388,8 +388,10 @@ def walker_ground_points(state: DemoState) -> Array | None:
     return out
 
 
-LOD_FROM_WALKERS = 60
-"""Crowds of this many walkers or more get level of detail (:func:`update_lod`)."""
+LOD_FROM_WALKERS = 500
+"""Crowds of this many walkers or more get level of detail (:func:`update_lod`): below it the level
+of detail's own cost outweighs what it saves (``python -m benchmarks.crowd --counts 200 400 1000
+--lod-also``: CPU medians 8.8 / 12.5 / 23.4 ms without, 10.9 / 13.1 / 18.9 ms with)."""
 
 LOD_NEAR = 15.0
 """Distance (m) from the camera's look-at point within which walkers keep full detail."""

@@ -247,7 +247,8 @@ def test_walkers_at_the_course_end_start_again_with_their_parameters(world):
     assert gait_systems.probe(again).root_ws[0] < actions.START_X + 1.0
 
 
-def test_a_big_crowd_gets_level_of_detail_around_the_camera_and_a_small_one_none(world):
+def test_a_big_crowd_gets_level_of_detail_around_the_camera_and_a_small_one_none(world, monkeypatch):
+    monkeypatch.setattr(actions, "LOD_FROM_WALKERS", 6)  # a small "big crowd": quick to spawn
     actions.update_lod(world, (0.0, 0.0))
     assert gait_systems.gait_world().lod is None, "3 walkers: full detail"
     while len(world.walkers) < actions.LOD_FROM_WALKERS:
