@@ -57,7 +57,7 @@ boundary per sub-step, and the shortest phase (loading response) lasts 0.12 cycl
 @dataclass(frozen=True)
 class LodSettings:
     """How much detail far walkers lose (see the module docstring). The defaults are the settings the
-    README's crowd figures recommend (``benchmarks.crowd``: 1,000 walkers 20.7 against 29.5 ms CPU a
+    README's crowd figures recommend (``benchmarks.crowd``: 1,000 walkers 19.1 against 24.4 ms CPU a
     frame): far walkers simulated at most every 8th frame, their swings planned on every sample (fewer
     samples cost a second planning call, about 2 ms a frame, for about 0.05 ms saved per far step).
 
