@@ -288,6 +288,11 @@ class StepPlanningProcessor(GaitStage):
     """Plans the next step of legs whose planning moment came. Reads leg and pelvis state and the
     terrain; writes ``foothold_*``, pelvis ``keys``, ``swing_height``, ``swing_rotation``."""
 
+    def __init__(self, gait: GaitWorld) -> None:
+        super().__init__(gait)
+        self.turn = 0
+        """Sub-steps run so far: the pelvis stage plans on even ones, the swing stage on odd ones."""
+
     def _steered_params(self, walkers: Array, leg: Array) -> dict[str, Array]:
         """Effective parameters with the steering's step share (0: a closing step beside the other
         foot), recorded for the other foot's coming heel-off and the stop hold."""
@@ -308,11 +313,6 @@ class StepPlanningProcessor(GaitStage):
         a["steer_ho_scale"][walkers, 1 - leg] = scale
         return eff
 
-    def __init__(self, gait: GaitWorld) -> None:
-        super().__init__(gait)
-        self.turn = 0
-        """Sub-steps run so far: the pelvis stage plans on even ones, the swing stage on odd ones."""
-
     def step(self) -> None:
         """Plan (batched) every leg due: the pelvis stage in heel-off past its walker's offset, the
         swing stage a little later; both at once for a leg already entering swing. The two stages
@@ -324,14 +324,14 @@ class StepPlanningProcessor(GaitStage):
         phase, t, stage = p.view("phase"), p.view("t"), p.view("plan_stage")
         swinging = phase == clock.SWING
         rolling = phase == clock.HEEL_OFF
-        pelvis_turn = self.turn % 2 == 0
+        pelvis_turn = np.bool_(self.turn % 2 == 0)
         self.turn += 1
         first = (stage == planning.PELVIS_DUE) & ((rolling & (t >= start) & pelvis_turn) | swinging)
         if np.any(first):
             walkers, leg = np.nonzero(first)
             planning.plan_steps(p.a, walkers, leg, self._steered_params(walkers, leg),
                                 self.gait.ground_wf(walkers))
-        later = rolling & (t >= start + planning.SWING_PLAN_DELAY) & ~first & (not pelvis_turn)
+        later = rolling & (t >= start + planning.SWING_PLAN_DELAY) & ~first & ~pelvis_turn
         second = (stage == planning.SWING_DUE) & (later | swinging)
         if np.any(second):
             walkers, leg = np.nonzero(second)
