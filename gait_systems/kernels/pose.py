@@ -1,11 +1,13 @@
-"""Pose output: posed canonical joints to world matrices (batched over walkers)."""
+"""Pose output: posed canonical joints to world matrices (batched over walkers, compiled loops)."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
 from gait_systems.canonical import CANONICAL_INDEX as CJ
-from gait_systems.kernels.frames import apply, frame_delta, yaw_pitch_matrix
+from gait_systems.kernels.frames import as_rows, frame_delta_into, jit, offset_into, yaw_pitch_into
 
 Array = np.ndarray
 
@@ -13,11 +15,14 @@ Array = np.ndarray
 LEG_JOINTS = {name: np.array([CJ[f"{name}.L"], CJ[f"{name}.R"]]) for name in ("thigh", "shin", "foot", "toe")}
 """Canonical rows of each leg joint, left and right."""
 
+_HIPS = CJ["hips"]
+_THIGH, _SHIN, _FOOT, _TOE = (tuple(int(j) for j in LEG_JOINTS[n]) for n in ("thigh", "shin", "foot", "toe"))
+
 
 def pose_legs(pos: Array, rot: Array, knee: Array, ankle: Array, hinge: Array, foot_yaw: Array,
               foot_pitch: Array, toe_bend: Array, rest_rel: Array, rest_frames: Array) -> None:
     """Write thigh, shin, foot and toe joints into ``pos``/``rot`` (in place; hips row set), both legs
-    in each numpy call.
+    of every walker in one compiled loop.
 
     Args:
         pos, rot: ``(W, 21, 3)`` / ``(W, 21, 3, 3)`` walker-frame joints and deltas.
@@ -27,17 +32,28 @@ def pose_legs(pos: Array, rot: Array, knee: Array, ankle: Array, hinge: Array, f
         rest_frames: ``(W, 2, 4, 3, 3)`` rest bone frames (thigh, shin, upper arm, forearm; see
             :data:`gait_systems.pool.SCHEMA` ``rest_bone_frames_ms``).
     """
-    hips = CJ["hips"]
-    th, sh, ft, to = (LEG_JOINTS[n] for n in ("thigh", "shin", "foot", "toe"))
-    thigh = pos[:, hips, None] + apply(rot[:, hips, None], rest_rel[:, th] - rest_rel[:, hips, None])
-    pos[:, th], pos[:, sh], pos[:, ft] = thigh, knee, ankle
-    bones = frame_delta(rest_frames[:, :, :2], np.stack([knee - thigh, ankle - knee], axis=2),
-                        hinge[:, :, None])
-    rot[:, th], rot[:, sh] = bones[:, :, 0], bones[:, :, 1]
-    foot = yaw_pitch_matrix(foot_yaw, foot_pitch)
-    rot[:, ft] = foot
-    pos[:, to] = ankle + apply(foot, rest_rel[:, to] - rest_rel[:, ft])
-    rot[:, to] = yaw_pitch_matrix(foot_yaw, foot_pitch + toe_bend)
+    _pose_legs(pos, rot, *(as_rows(a) for a in (knee, ankle, hinge, foot_yaw, foot_pitch, toe_bend,
+                                                rest_rel, rest_frames)))
+
+
+@jit
+def _pose_legs(pos: Array, rot: Array, knee: Array, ankle: Array, hinge: Array, foot_yaw: Array,
+               foot_pitch: Array, toe_bend: Array, rest_rel: Array, rest_frames: Array) -> None:
+    bone = np.empty(3)
+    for w in range(pos.shape[0]):
+        for leg in range(2):
+            th, sh, ft, to = _THIGH[leg], _SHIN[leg], _FOOT[leg], _TOE[leg]
+            offset_into(pos[w, _HIPS], rot[w, _HIPS], rest_rel[w, th], rest_rel[w, _HIPS], pos[w, th])
+            for i in range(3):
+                bone[i] = knee[w, leg, i] - pos[w, th, i]
+                pos[w, sh, i], pos[w, ft, i] = knee[w, leg, i], ankle[w, leg, i]
+            frame_delta_into(rest_frames[w, leg, 0], bone, hinge[w, leg], rot[w, th])
+            for i in range(3):
+                bone[i] = ankle[w, leg, i] - knee[w, leg, i]
+            frame_delta_into(rest_frames[w, leg, 1], bone, hinge[w, leg], rot[w, sh])
+            yaw_pitch_into(foot_yaw[w, leg], foot_pitch[w, leg], rot[w, ft])
+            offset_into(ankle[w, leg], rot[w, ft], rest_rel[w, to], rest_rel[w, ft], pos[w, to])
+            yaw_pitch_into(foot_yaw[w, leg], foot_pitch[w, leg] + toe_bend[w, leg], rot[w, to])
 
 
 def canonical_world_matrices(pos_wf: Array, rot_wf: Array, rest_rot_ms: Array | None, origin_ws: Array,
@@ -49,24 +65,43 @@ def canonical_world_matrices(pos_wf: Array, rot_wf: Array, rest_rot_ms: Array | 
     Args:
         pos_wf: ``(W, 21, 3)`` joint positions, walker frame.
         rot_wf: ``(W, 21, 3, 3)`` delta rotations, walker frame.
-        rest_rot_ms: ``(W, 21, 3, 3)`` rest global linear parts; None where they are all the identity
-            (as in the shipped characters): the product with them is then skipped (the same result
-            for finite poses, at half the cost).
+        rest_rot_ms: ``(W, 21, 3, 3)`` (or ``(21, 3, 3)`` for all) rest global linear parts; None where
+            they are all the identity (as in the shipped characters): the product with them is then
+            skipped (the same result for finite poses, at half the cost).
         origin_ws: ``(W, 3)`` walker frame origins; heading ``(W,)`` radians.
         out: where to write them (float32 for a model whose joints are the canonical ones, in
             order: computed in float64, rounded once); default a new float64 array.
     """
-    # Ry(heading) written out (rows [c 0 s], [0 1 0], [-s 0 c]): a broadcast (W, 1) @ (W, 21) matmul
-    # of 3 x 3 matrices costs several times the plain products.
-    c, s = np.cos(heading)[:, None, None], np.sin(heading)[:, None, None]
-    m = rot_wf if rest_rot_ms is None else rot_wf @ rest_rot_ms
     out = np.empty((*pos_wf.shape[:2], 4, 4)) if out is None else out
-    out[..., 0, :3] = c * m[..., 0, :] + s * m[..., 2, :]
-    out[..., 1, :3] = m[..., 1, :]
-    out[..., 2, :3] = c * m[..., 2, :] - s * m[..., 0, :]
-    c, s = c[..., 0], s[..., 0]
-    out[..., 0, 3] = c * pos_wf[..., 0] + s * pos_wf[..., 2] + origin_ws[:, None, 0]
-    out[..., 1, 3] = pos_wf[..., 1] + origin_ws[:, None, 1]
-    out[..., 2, 3] = c * pos_wf[..., 2] - s * pos_wf[..., 0] + origin_ws[:, None, 2]
-    out[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
+    joints = pos_wf.shape[1]
+    rest = np.empty((0, joints, 3, 3)) if rest_rot_ms is None else \
+        as_rows(rest_rot_ms).reshape(-1, joints, 3, 3)
+    _world_matrices(as_rows(pos_wf), as_rows(rot_wf), rest, as_rows(origin_ws), as_rows(heading), out)
     return out
+
+
+@jit
+def _world_matrices(pos: Array, rot: Array, rest: Array, origin: Array, heading: Array, out: Array) -> None:
+    # Ry(heading) written out (rows [c 0 s], [0 1 0], [-s 0 c]).
+    m = np.empty((3, 3))
+    for w in range(pos.shape[0]):
+        c, s = math.cos(heading[w]), math.sin(heading[w])
+        r = w if rest.shape[0] > 1 else 0  # one rest set per walker, or one for all
+        for j in range(pos.shape[1]):
+            for i in range(3):
+                for k in range(3):
+                    if rest.shape[0] == 0:
+                        m[i, k] = rot[w, j, i, k]
+                    else:
+                        m[i, k] = rot[w, j, i, 0] * rest[r, j, 0, k] + rot[w, j, i, 1] * rest[r, j, 1, k] \
+                            + rot[w, j, i, 2] * rest[r, j, 2, k]
+            g = out[w, j]
+            for k in range(3):
+                g[0, k] = c * m[0, k] + s * m[2, k]
+                g[1, k] = m[1, k]
+                g[2, k] = c * m[2, k] - s * m[0, k]
+            p = pos[w, j]
+            g[0, 3] = c * p[0] + s * p[2] + origin[w, 0]
+            g[1, 3] = p[1] + origin[w, 1]
+            g[2, 3] = c * p[2] - s * p[0] + origin[w, 2]
+            g[3, 0], g[3, 1], g[3, 2], g[3, 3] = 0.0, 0.0, 0.0, 1.0

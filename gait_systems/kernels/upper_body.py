@@ -22,7 +22,15 @@ import numpy as np
 
 from engine.maths.roots import regula_falsi
 from gait_systems.canonical import CANONICAL_INDEX as CJ
-from gait_systems.kernels.frames import apply, axis_angle_matrix, frame_delta, yaw_roll_pitch_matrix
+from gait_systems.kernels.frames import (
+    apply_into,
+    as_rows,
+    axis_angle_into,
+    frame_delta_into,
+    jit,
+    offset_into,
+    yaw_roll_pitch_into,
+)
 
 Array = np.ndarray
 
@@ -72,33 +80,59 @@ def pose_upper_body(pos: Array, rot: Array, angles: Array, lean: Array, spread: 
         rest_frames: ``(W, 2, 4, 3, 3)`` rest bone frames (thigh, shin, upper arm, forearm; see
             :data:`gait_systems.pool.SCHEMA` ``rest_bone_frames_ms``).
     """
-    r, th = angles[:, 0], angles[:, 1]
-    alpha = trunk_bend(th, trunk_lengths)
-    roll_chest = th + 2 * alpha
-    zero = np.zeros_like(r)
-    # Spine, chest, neck, head and shoulder deltas in one call (the head stays level).
-    yaw = np.stack([r / 3, -r / 3, -r / 2, zero, -r], axis=1)
-    roll = np.stack([th + alpha, roll_chest, 0.5 * roll_chest, zero, roll_chest], axis=1)
-    pitch = np.stack([-0.5 * lean, -lean, -0.5 * lean, zero, -lean], axis=1)
-    deltas = yaw_roll_pitch_matrix(yaw, roll, pitch)
-    chain = [CJ[name] for name in ("hips", "spine", "chest", "neck", "head")]
-    parents = np.concatenate([rot[:, chain[0], None], deltas[:, :3]], axis=1)
-    offsets = apply(parents, rest_rel[:, chain[1:]] - rest_rel[:, chain[:-1]])
-    for link, c in enumerate(chain[1:]):
-        pos[:, c] = pos[:, chain[link]] + offsets[:, link]
-    rot[:, chain[1:]] = deltas[:, :4]
-    shoulder_rot = deltas[:, 4]
-    chest = CJ["chest"]
-    sh, ua, fa, hd = (ARM_JOINTS[n] for n in ("shoulder", "upper_arm", "forearm", "hand"))
-    pos[:, sh] = pos[:, chest, None] + apply(rot[:, chest, None], rest_rel[:, sh] - rest_rel[:, chest, None])
-    rot[:, sh] = shoulder_rot[:, None]
-    pos[:, ua] = pos[:, sh] + apply(shoulder_rot[:, None], rest_rel[:, ua] - rest_rel[:, sh])
-    swing = yaw_roll_pitch_matrix(zero[:, None], SIDE_SIGN * spread[:, None], shoulder_swing)
-    upper = apply(swing, arm_hang[:, :, 0])
-    hinge = apply(swing, arm_hinge)
-    flex = np.maximum(arm_flexion + elbow_swing, elbow_min[:, None])
-    fore = apply(axis_angle_matrix(hinge, flex - arm_flexion), apply(swing, arm_hang[:, :, 1]))
-    pos[:, fa] = pos[:, ua] + arm_lengths[:, :, 0, None] * upper
-    pos[:, hd] = pos[:, fa] + arm_lengths[:, :, 1, None] * fore
-    bones = frame_delta(rest_frames[:, :, 2:], np.stack([upper, fore], axis=2), hinge[:, :, None])
-    rot[:, ua], rot[:, fa], rot[:, hd] = bones[:, :, 0], bones[:, :, 1], bones[:, :, 1]
+    alpha = trunk_bend(angles[:, 1], trunk_lengths)
+    _pose_upper_body(pos, rot, *(as_rows(a) for a in (
+        angles, alpha, lean, spread, elbow_min, shoulder_swing, elbow_swing, rest_rel, arm_hang, arm_hinge,
+        arm_flexion, arm_lengths, rest_frames)))
+
+
+_CHAIN = tuple(CJ[name] for name in ("hips", "spine", "chest", "neck", "head"))
+_SHOULDER, _UPPER_ARM, _FOREARM, _HAND = (tuple(int(j) for j in ARM_JOINTS[n])
+                                          for n in ("shoulder", "upper_arm", "forearm", "hand"))
+
+
+@jit
+def _pose_upper_body(pos: Array, rot: Array, angles: Array, alpha: Array, lean: Array, spread: Array,
+                     elbow_min: Array, shoulder_swing: Array, elbow_swing: Array, rest_rel: Array,
+                     arm_hang: Array, arm_hinge: Array, arm_flexion: Array, arm_lengths: Array,
+                     rest_frames: Array) -> None:
+    deltas = np.empty((5, 3, 3))
+    swing, bend = np.empty((3, 3)), np.empty((3, 3))
+    vectors = np.empty((4, 3))
+    upper, hinge, hung, fore = vectors[0], vectors[1], vectors[2], vectors[3]
+    chest = _CHAIN[2]
+    for w in range(pos.shape[0]):
+        r, th, a, ln = angles[w, 0], angles[w, 1], alpha[w], lean[w]
+        roll_chest = th + 2 * a
+        # Spine, chest, neck, head and shoulder deltas (the head stays level).
+        yaw_roll_pitch_into(r / 3, th + a, -0.5 * ln, deltas[0])
+        yaw_roll_pitch_into(-r / 3, roll_chest, -ln, deltas[1])
+        yaw_roll_pitch_into(-r / 2, 0.5 * roll_chest, -0.5 * ln, deltas[2])
+        yaw_roll_pitch_into(0.0, 0.0, 0.0, deltas[3])
+        yaw_roll_pitch_into(-r, roll_chest, -ln, deltas[4])
+        offset_into(pos[w, _CHAIN[0]], rot[w, _CHAIN[0]], rest_rel[w, _CHAIN[1]], rest_rel[w, _CHAIN[0]],
+                    pos[w, _CHAIN[1]])
+        for link in range(1, 4):
+            parent, child = _CHAIN[link], _CHAIN[link + 1]
+            offset_into(pos[w, parent], deltas[link - 1], rest_rel[w, child], rest_rel[w, parent],
+                        pos[w, child])
+        for link in range(4):
+            rot[w, _CHAIN[link + 1]] = deltas[link]
+        for side in range(2):
+            sh, ua, fa, hd = _SHOULDER[side], _UPPER_ARM[side], _FOREARM[side], _HAND[side]
+            offset_into(pos[w, chest], rot[w, chest], rest_rel[w, sh], rest_rel[w, chest], pos[w, sh])
+            rot[w, sh] = deltas[4]
+            offset_into(pos[w, sh], deltas[4], rest_rel[w, ua], rest_rel[w, sh], pos[w, ua])
+            yaw_roll_pitch_into(0.0, SIDE_SIGN[side] * spread[w], shoulder_swing[w, side], swing)
+            apply_into(swing, arm_hang[w, side, 0], upper)
+            apply_into(swing, arm_hinge[w, side], hinge)
+            flex = max(arm_flexion[w, side] + elbow_swing[w, side], elbow_min[w])
+            axis_angle_into(hinge[0], hinge[1], hinge[2], flex - arm_flexion[w, side], bend)
+            apply_into(swing, arm_hang[w, side, 1], hung)
+            apply_into(bend, hung, fore)
+            for i in range(3):
+                pos[w, fa, i] = pos[w, ua, i] + arm_lengths[w, side, 0] * upper[i]
+                pos[w, hd, i] = pos[w, fa, i] + arm_lengths[w, side, 1] * fore[i]
+            frame_delta_into(rest_frames[w, side, 2], upper, hinge, rot[w, ua])
+            frame_delta_into(rest_frames[w, side, 3], fore, hinge, rot[w, fa])
+            rot[w, hd] = rot[w, fa]
