@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from engine.maths.bezier import segment_count
+from gait_systems.kernels.frames import jit
 
 Array = np.ndarray
 
@@ -49,10 +50,10 @@ def uniform_segment_y(ys: Array, u: Array) -> Array:
         ys: ``(..., 4)`` control point y values (broadcast against ``u``).
         u: ``(...)`` abscissae, clamped to [0, 1].
     """
-    t = np.clip(u, 0.0, 1.0)
-    s = 1.0 - t
-    return (s * s * s * ys[..., 0] + 3.0 * s * s * t * ys[..., 1] + 3.0 * s * t * t * ys[..., 2]
-            + t * t * t * ys[..., 3])
+    shape, rows, which, u = _curve_rows(ys, 1, u)
+    out = np.empty(u.size)
+    _uniform_rows(rows, which, u, out)
+    return out.reshape(shape)
 
 
 def thirds_y_at_x(points: Array, x: Array) -> Array:
@@ -64,25 +65,64 @@ def thirds_y_at_x(points: Array, x: Array) -> Array:
     is of this kind, and this runs for all walkers every frame). ``x`` is
     clamped to the curve's span; ``points`` and ``x`` broadcast over leading axes.
     """
-    points = np.asarray(points, dtype=float)
-    x = np.asarray(x, dtype=float)
-    n = (points.shape[-2] - 1) // 3
-    knots = points[..., 0::3, 0]  # (..., n+1)
-    seg = np.zeros(np.broadcast_shapes(x.shape, knots.shape[:-1]), dtype=np.intp)
-    for j in range(1, n):  # interior knots at or below x (a few compares, not a 4-D reduction)
-        seg += x >= knots[..., j]
-    seg = np.minimum(seg, n - 1)
-    # Gathers by fancy indexing on the unbroadcast points (take_along_axis on broadcast copies
-    # was most of this function's time).
-    axes = batch_index(points.shape[:-2], seg.ndim)
-    ys = points[..., 1]
-    i0 = 3 * seg
-    q0, q1, q2, q3 = (ys[(*axes, i0 + j)] for j in range(4))
-    x0 = knots[(*axes, seg)]
-    x3 = knots[(*axes, seg + 1)]
-    t = np.clip((x - x0) / np.maximum(x3 - x0, 1e-12), 0.0, 1.0)
+    shape, rows, which, x = _curve_rows(points, 2, x)
+    out = np.empty(x.size)
+    _thirds_rows(rows, which, x, out)
+    return out.reshape(shape)
+
+
+def _curve_rows(table: Array, trailing: int, x: Array) -> tuple[tuple[int, ...], Array, Array, Array]:
+    """For curves ``table`` ``(..., *trailing axes)`` evaluated at ``x`` ``(...)``: the broadcast shape,
+    the curves as rows ``(P, ...)``, the row of each flat query ``(S,)`` and the flat queries ``(S,)``
+    (curves shared by many queries are not copied for each)."""
+    table = np.asarray(table, dtype=np.float64)
+    x = np.asarray(x, dtype=np.float64)
+    lead = table.shape[:table.ndim - trailing]
+    shape = np.broadcast_shapes(x.shape, lead)
+    rows = np.ascontiguousarray(table).reshape(-1, *table.shape[table.ndim - trailing:])
+    which = np.broadcast_to(np.arange(rows.shape[0]).reshape(lead), shape).ravel()
+    return shape, rows, which, np.ascontiguousarray(np.broadcast_to(x, shape)).ravel()
+
+
+@jit
+def _clip01(t: float) -> float:
+    """``t`` clamped to [0, 1] (NaN stays NaN, as ``np.clip``)."""
+    if t < 0.0:
+        return 0.0
+    if t > 1.0:
+        return 1.0
+    return t
+
+
+@jit
+def _cubic(q0: float, q1: float, q2: float, q3: float, t: float) -> float:
     s = 1.0 - t
     return s * s * s * q0 + 3.0 * s * s * t * q1 + 3.0 * s * t * t * q2 + t * t * t * q3
+
+
+@jit
+def _uniform_rows(ys: Array, which: Array, u: Array, out: Array) -> None:
+    for k in range(u.size):
+        q = ys[which[k]]
+        out[k] = _cubic(q[0], q[1], q[2], q[3], _clip01(u[k]))
+
+
+@jit
+def _thirds_rows(points: Array, which: Array, x: Array, out: Array) -> None:
+    n = (points.shape[1] - 1) // 3
+    for k in range(x.size):
+        p = points[which[k]]
+        xk = x[k]
+        seg = 0
+        for j in range(1, n):  # interior knots at or below x
+            if xk >= p[3 * j, 0]:
+                seg += 1
+        i0 = 3 * seg
+        span = p[i0 + 3, 0] - p[i0, 0]
+        if span < 1e-12:
+            span = 1e-12
+        t = _clip01((xk - p[i0, 0]) / span)
+        out[k] = _cubic(p[i0, 1], p[i0 + 1, 1], p[i0 + 2, 1], p[i0 + 3, 1], t)
 
 
 def batch_index(lead: tuple[int, ...], ndim: int) -> list[Array]:
