@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from engine.maths.bezier import segment_count
-from gait_systems.kernels.frames import jit
+from engine.maths.compiled import as_rows, jit
 
 Array = np.ndarray
 
@@ -73,15 +73,20 @@ def thirds_y_at_x(points: Array, x: Array) -> Array:
 
 def _curve_rows(table: Array, trailing: int, x: Array) -> tuple[tuple[int, ...], Array, Array, Array]:
     """For curves ``table`` ``(..., *trailing axes)`` evaluated at ``x`` ``(...)``: the broadcast shape,
-    the curves as rows ``(P, ...)``, the row of each flat query ``(S,)`` and the flat queries ``(S,)``
-    (curves shared by many queries are not copied for each)."""
-    table = np.asarray(table, dtype=np.float64)
-    x = np.asarray(x, dtype=np.float64)
+    the curves as rows ``(P, ...)``, the row of each flat query ``(S,)`` (empty where query ``k`` reads
+    row ``k``) and the flat queries ``(S,)``: curves shared by many queries are not copied for each."""
+    table = as_rows(table)
+    x = as_rows(x)
     lead = table.shape[:table.ndim - trailing]
+    rows = table.reshape(-1, *table.shape[table.ndim - trailing:])
+    if x.shape == lead:
+        return lead, rows, _SAME_ROW, x.reshape(-1)
     shape = np.broadcast_shapes(x.shape, lead)
-    rows = np.ascontiguousarray(table).reshape(-1, *table.shape[table.ndim - trailing:])
     which = np.broadcast_to(np.arange(rows.shape[0]).reshape(lead), shape).ravel()
-    return shape, rows, which, np.ascontiguousarray(np.broadcast_to(x, shape)).ravel()
+    return shape, rows, which, (x if x.shape == shape else np.broadcast_to(x, shape)).ravel()
+
+
+_SAME_ROW = np.empty(0, dtype=np.intp)
 
 
 @jit
@@ -103,7 +108,7 @@ def _cubic(q0: float, q1: float, q2: float, q3: float, t: float) -> float:
 @jit
 def _uniform_rows(ys: Array, which: Array, u: Array, out: Array) -> None:
     for k in range(u.size):
-        q = ys[which[k]]
+        q = ys[which[k] if which.size else k]
         out[k] = _cubic(q[0], q[1], q[2], q[3], _clip01(u[k]))
 
 
@@ -111,7 +116,7 @@ def _uniform_rows(ys: Array, which: Array, u: Array, out: Array) -> None:
 def _thirds_rows(points: Array, which: Array, x: Array, out: Array) -> None:
     n = (points.shape[1] - 1) // 3
     for k in range(x.size):
-        p = points[which[k]]
+        p = points[which[k] if which.size else k]
         xk = x[k]
         seg = 0
         for j in range(1, n):  # interior knots at or below x

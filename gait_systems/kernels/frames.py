@@ -10,28 +10,11 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
+from engine.maths.compiled import flat_rows, jit
+
 Array = np.ndarray
-
-jit = numba.njit(cache=True, nogil=True)
-"""How every gait kernel is compiled: cached on disk (``__pycache__``), no fast-math (the results
-equal the numpy expressions they replace to rounding)."""
-
-
-def flat_rows(*arrays: Array) -> tuple[tuple[int, ...], list[Array]]:
-    """The broadcast shape of float ``arrays`` and each of them broadcast to it as one flat,
-    contiguous float64 row axis (a view where an array already has the shape)."""
-    arrays = [np.asarray(a, dtype=np.float64) for a in arrays]
-    shape = np.broadcast_shapes(*(a.shape for a in arrays))
-    return shape, [np.ascontiguousarray(np.broadcast_to(a, shape)).reshape(-1) for a in arrays]
-
-
-def as_rows(a: Array) -> Array:
-    """``a`` as a C-contiguous float64 array (itself when it already is one): what the compiled
-    kernels take."""
-    return np.ascontiguousarray(a, dtype=np.float64)
 
 
 @jit

@@ -6,8 +6,9 @@ import math
 
 import numpy as np
 
+from engine.maths.compiled import as_rows, jit
 from gait_systems.canonical import CANONICAL_INDEX as CJ
-from gait_systems.kernels.frames import as_rows, frame_delta_into, jit, offset_into, yaw_pitch_into
+from gait_systems.kernels.frames import frame_delta_into, offset_into, yaw_pitch_into
 
 Array = np.ndarray
 

@@ -20,14 +20,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from engine.maths.compiled import as_rows, jit
 from engine.maths.roots import regula_falsi
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.kernels.frames import (
     apply_into,
-    as_rows,
     axis_angle_into,
     frame_delta_into,
-    jit,
     offset_into,
     yaw_roll_pitch_into,
 )
