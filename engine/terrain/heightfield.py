@@ -15,9 +15,12 @@ from the interpolant's analytic derivatives.
 
 from __future__ import annotations
 
+import math
 import numbers
 
 import numpy as np
+
+from engine.maths.compiled import flat_rows, jit
 
 Array = np.ndarray
 
@@ -70,13 +73,7 @@ class HeightField:
         The same values as :meth:`height_and_gradient`'s first result, without the slope work
         (the gait asks for heights far more often than for normals).
         """
-        x, z, i, j, tu, tv, _, _ = self._cells(x, z)
-        if self._padded is None:
-            h = _bilinear(self.heights, i, j, tu, tv)[0]
-        else:
-            h = _bicubic_height(self._padded, i, j, tu, tv)
-        bad = np.isnan(x) | np.isnan(z)
-        return np.where(bad, np.nan, h) if bad.any() else h
+        return self._sample(x, z, False)[0]
 
     def normal(self, x: Array, z: Array) -> Array:
         """Unit upward normal ``(S, 3)`` at world ``x``, ``z`` ``(S)``, from the analytic gradient."""
@@ -87,27 +84,18 @@ class HeightField:
 
         NaN coordinates give NaN results; infinite ones clamp to the edge.
         """
-        x, z, i, j, tu, tv, inside_x, inside_z = self._cells(x, z)
-        if self._padded is None:
-            h, du, dv = _bilinear(self.heights, i, j, tu, tv)
-        else:
-            h, du, dv = _bicubic(self._padded, i, j, tu, tv)
-        gx = np.where(inside_x, du, 0.0) / self.cell_size
-        gz = np.where(inside_z, dv, 0.0) / self.cell_size
-        bad = np.isnan(x) | np.isnan(z)
-        if bad.any():
-            h, gx, gz = (np.where(bad, np.nan, a) for a in (h, gx, gz))
-        return h, gx, gz
+        return self._sample(x, z, True)
 
-
-    def _cells(self, x: Array, z: Array) -> tuple[Array, ...]:
-        """Broadcast ``x``, ``z`` ``(S)``, their cell rows ``i`` / columns ``j``, fractions ``tv`` / ``tu``
-        and inside-grid masks along x and z."""
-        x, z = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(z, dtype=float))
-        nz, nx = self.shape
-        j, tu, inside_x = _cell(x, self.origin[0], self.cell_size, nx)
-        i, tv, inside_z = _cell(z, self.origin[1], self.cell_size, nz)
-        return x, z, i, j, tu, tv, inside_x, inside_z
+    def _sample(self, x: Array, z: Array, gradient: bool) -> tuple[Array, Array, Array]:
+        """Heights ``(S)`` at world ``x``, ``z`` (broadcast), and with ``gradient`` their slopes (else
+        two empty arrays), by one compiled loop over the points."""
+        shape, (x, z) = flat_rows(x, z)
+        h = np.empty(x.size)
+        gx, gz = (np.empty(x.size) if gradient else np.empty(0) for _ in range(2))
+        cubic = self._padded is not None
+        _sample_grid(self._padded if cubic else self.heights, cubic, self.origin[0], self.origin[1],
+                     self.cell_size, x, z, h, gx, gz)
+        return h.reshape(shape), gx.reshape(shape if gradient else -1), gz.reshape(shape if gradient else -1)
 
 
 def heightfield_from_grid(heights: Array, cell_size: float, origin: tuple[float, float] = (0.0, 0.0),
@@ -168,76 +156,70 @@ def check_positive(name: str, value: object) -> float:
     return v
 
 
-def _cell(coord: Array, start: float, cell_size: float, nodes: int) -> tuple[Array, Array, Array]:
-    """Cell index ``(S)`` int, fraction in [0, 1] ``(S)`` and inside-grid mask ``(S)`` for one axis."""
+@jit
+def _sample_grid(grid: Array, cubic: bool, x0: float, z0: float, cell_size: float, x: Array, z: Array,
+                 h: Array, gx: Array, gz: Array) -> None:
+    """Heights into ``h`` ``(S)`` at points ``x``, ``z`` ``(S)``, and slopes into ``gx``, ``gz`` unless they
+    are empty: bicubic Catmull-Rom on the once-padded ``grid`` (``cubic``) or bilinear on the plain one.
+    Outside the grid the point clamps to the edge, where the slope across the edge is 0; NaN
+    coordinates give NaN."""
+    pad = 1 if cubic else 0
+    nz, nx = grid.shape[0] - 2 * pad, grid.shape[1] - 2 * pad
+    gradient = gx.size > 0
+    wu, wv, dwu, dwv = np.empty(4), np.empty(4), np.empty(4), np.empty(4)
+    for k in range(x.size):
+        if math.isnan(x[k]) or math.isnan(z[k]):
+            h[k] = np.nan
+            if gradient:
+                gx[k], gz[k] = np.nan, np.nan
+            continue
+        j, tu, inside_x = _cell(x[k], x0, cell_size, nx)
+        i, tv, inside_z = _cell(z[k], z0, cell_size, nz)
+        if cubic:
+            _catmull_rom(tu, wu, dwu)
+            _catmull_rom(tv, wv, dwv)
+            hk, du, dv = 0.0, 0.0, 0.0
+            for r in range(4):
+                row, row_du = 0.0, 0.0
+                for c in range(4):
+                    node = grid[i + r, j + c]
+                    row += wu[c] * node
+                    row_du += dwu[c] * node
+                hk += wv[r] * row
+                du += wv[r] * row_du
+                dv += dwv[r] * row
+        else:
+            h00, h01 = grid[i, j], grid[i, j + 1]
+            h10, h11 = grid[i + 1, j], grid[i + 1, j + 1]
+            bottom = h00 + tu * (h01 - h00)
+            top = h10 + tu * (h11 - h10)
+            du = (1.0 - tv) * (h01 - h00) + tv * (h11 - h10)
+            hk, dv = bottom + tv * (top - bottom), top - bottom
+        h[k] = hk
+        if gradient:
+            gx[k] = (du if inside_x else 0.0) / cell_size
+            gz[k] = (dv if inside_z else 0.0) / cell_size
+
+
+@jit
+def _cell(coord: float, start: float, cell_size: float, nodes: int) -> tuple[int, float, bool]:
+    """Cell index, fraction in [0, 1] and inside-grid flag of one coordinate along one axis
+    (+-inf clamps to the edges)."""
     u = (coord - start) / cell_size
-    inside = (u >= 0.0) & (u <= nodes - 1)
-    u = np.minimum(np.fmax(u, 0.0), nodes - 1.0)  # NaN -> 0 (fmax drops it), +-inf to the edges
-    k = np.minimum(np.floor(u).astype(np.intp), nodes - 2)
+    inside = u >= 0.0 and u <= nodes - 1
+    u = min(max(u, 0.0), nodes - 1.0)
+    k = min(int(math.floor(u)), nodes - 2)
     return k, u - k, inside
 
 
-def _bilinear(grid: Array, i: Array, j: Array, tu: Array, tv: Array) -> tuple[Array, Array, Array]:
-    """Bilinear height and derivatives per cell unit (d/du along x, d/dv along z)."""
-    h00, h01 = grid[i, j], grid[i, j + 1]
-    h10, h11 = grid[i + 1, j], grid[i + 1, j + 1]
-    bottom = h00 + tu * (h01 - h00)
-    top = h10 + tu * (h11 - h10)
-    du = (1.0 - tv) * (h01 - h00) + tv * (h11 - h10)
-    return bottom + tv * (top - bottom), du, top - bottom
-
-
-def _catmull_rom(t: Array) -> tuple[Array, Array]:
-    """Catmull-Rom weights ``(S, 4)`` for nodes k-1..k+2 at fraction ``t`` ``(S)``, and their d/dt."""
+@jit
+def _catmull_rom(t: float, w: Array, dw: Array) -> None:
+    """Catmull-Rom weights for nodes k-1..k+2 at fraction ``t`` into ``w`` ``(4,)``, d/dt into ``dw``."""
     t2, t3 = t * t, t * t * t
-    w = 0.5 * np.stack([-t3 + 2 * t2 - t, 3 * t3 - 5 * t2 + 2, -3 * t3 + 4 * t2 + t, t3 - t2], axis=-1)
-    dw = 0.5 * np.stack([-3 * t2 + 4 * t - 1, 9 * t2 - 10 * t, -9 * t2 + 8 * t + 1, 3 * t2 - 2 * t], axis=-1)
-    return w, dw
-
-
-def _bicubic(padded: Array, i: Array, j: Array, tu: Array, tv: Array) -> tuple[Array, Array, Array]:
-    """Bicubic Catmull-Rom height and derivatives per cell unit on the once-padded grid.
-
-    Gathers the 4 x 4 nodes one at a time (16 arrays of shape ``S``) rather than as one
-    ``(S, 4, 4)`` patch, so a million-point query needs no 128 MB temporary.
-    """
-    wu, dwu = _catmull_rom(tu)
-    wv, dwv = _catmull_rom(tv)
-    h = np.zeros(np.shape(tu))
-    du = np.zeros_like(h)
-    dv = np.zeros_like(h)
-    for r in range(4):
-        row = np.zeros_like(h)
-        row_du = np.zeros_like(h)
-        for c in range(4):
-            node = padded[i + r, j + c]
-            row += wu[..., c] * node
-            row_du += dwu[..., c] * node
-        h += wv[..., r] * row
-        du += wv[..., r] * row_du
-        dv += dwv[..., r] * row
-    return h, du, dv
-
-
-def _bicubic_height(padded: Array, i: Array, j: Array, tu: Array, tv: Array) -> Array:
-    """Height alone of :func:`_bicubic` (same sums in the same order), gathering the 16 taps from the
-    flattened grid by one index array each."""
-    def weights(t: Array) -> tuple[Array, Array, Array, Array]:
-        t2, t3 = t * t, t * t * t
-        return (0.5 * (-t3 + 2 * t2 - t), 0.5 * (3 * t3 - 5 * t2 + 2), 0.5 * (-3 * t3 + 4 * t2 + t),
-                0.5 * (t3 - t2))
-
-    wu, wv = weights(tu), weights(tv)
-    flat = padded.ravel()
-    cols = padded.shape[1]
-    base = i * cols + j
-    h = np.zeros(np.shape(tu))
-    for r in range(4):
-        row = np.zeros_like(h)
-        for c in range(4):
-            row += wu[c] * flat.take(base + (r * cols + c))
-        h += wv[r] * row
-    return h
+    w[0], w[1] = 0.5 * (-t3 + 2 * t2 - t), 0.5 * (3 * t3 - 5 * t2 + 2)
+    w[2], w[3] = 0.5 * (-3 * t3 + 4 * t2 + t), 0.5 * (t3 - t2)
+    dw[0], dw[1] = 0.5 * (-3 * t2 + 4 * t - 1), 0.5 * (9 * t2 - 10 * t)
+    dw[2], dw[3] = 0.5 * (-9 * t2 + 8 * t + 1), 0.5 * (3 * t2 - 2 * t)
 
 
 def _pad_linear(grid: Array) -> Array:
