@@ -114,20 +114,24 @@ def _uniform_rows(ys: Array, which: Array, u: Array, out: Array) -> None:
 
 @jit
 def _thirds_rows(points: Array, which: Array, x: Array, out: Array) -> None:
-    n = (points.shape[1] - 1) // 3
     for k in range(x.size):
-        p = points[which[k] if which.size else k]
-        xk = x[k]
-        seg = 0
-        for j in range(1, n):  # interior knots at or below x
-            if xk >= p[3 * j, 0]:
-                seg += 1
-        i0 = 3 * seg
-        span = p[i0 + 3, 0] - p[i0, 0]
-        if span < 1e-12:
-            span = 1e-12
-        t = _clip01((xk - p[i0, 0]) / span)
-        out[k] = _cubic(p[i0, 1], p[i0 + 1, 1], p[i0 + 2, 1], p[i0 + 3, 1], t)
+        out[k] = thirds_at(points[which[k] if which.size else k], x[k])
+
+
+@jit
+def thirds_at(p: Array, xk: float) -> float:
+    """:func:`thirds_y_at_x` of one curve ``(3n+1, 2)`` at one abscissa (for compiled kernels)."""
+    n = (p.shape[0] - 1) // 3
+    seg = 0
+    for j in range(1, n):  # interior knots at or below x
+        if xk >= p[3 * j, 0]:
+            seg += 1
+    i0 = 3 * seg
+    span = p[i0 + 3, 0] - p[i0, 0]
+    if span < 1e-12:
+        span = 1e-12
+    t = _clip01((xk - p[i0, 0]) / span)
+    return _cubic(p[i0, 1], p[i0 + 1, 1], p[i0 + 2, 1], p[i0 + 3, 1], t)
 
 
 def batch_index(lead: tuple[int, ...], ndim: int) -> list[Array]:
@@ -298,25 +302,36 @@ def raise_curve_at(points: Array, x: Array, lift: Array) -> Array:
     points = np.asarray(points, dtype=float)
     if segment_count(points) != 3:
         raise ValueError(f"raise_curve_at: needs a 3-segment curve, got {points.shape[-2]} points")
-    x = np.asarray(x, dtype=float)
-    lift = np.asarray(lift, dtype=float)
-    j1, j2 = points[..., 3, 0], points[..., 6, 0]
-    x0, x3 = points[..., 0, 0], points[..., 9, 0]
-    seg = np.where(x < j1, 0, np.where(x < j2, 1, 2))
-    # Local parameter within the segment (x is linear in t for thirds-spaced handles).
-    lo = np.choose(seg, [x0, j1, j2])
-    hi = np.choose(seg, [j1, j2, x3])
-    t = np.clip((x - lo) / np.maximum(hi - lo, 1e-12), 0.0, 1.0)
+    shape = np.broadcast_shapes(points.shape[:-2], np.shape(x), np.shape(lift))
+    out = np.broadcast_to(points, (*shape, 10, 2)).reshape(-1, 10, 2).copy()
+    x, lift = (np.broadcast_to(np.asarray(a, dtype=float), shape).ravel() for a in (x, lift))
+    _raise_rows(out, x, lift)
+    return out.reshape(*shape, 10, 2)
+
+
+@jit
+def _raise_rows(points: Array, x: Array, lift: Array) -> None:
+    for k in range(x.size):
+        raise_at_into(points[k], x[k], lift[k])
+
+
+@jit
+def raise_at_into(p: Array, x: float, lift: float) -> None:
+    """:func:`raise_curve_at` of one curve ``(10, 2)``, in place (for compiled kernels)."""
+    j1, j2 = p[3, 0], p[6, 0]
+    seg = 0 if x < j1 else (1 if x < j2 else 2)
+    lo = p[0, 0] if seg == 0 else (j1 if seg == 1 else j2)
+    hi = j1 if seg == 0 else (j2 if seg == 1 else p[9, 0])
+    t = _clip01((x - lo) / max(hi - lo, 1e-12))
     rise_right = 3 * (1 - t) * t * t + t**3  # effect of lifting the segment's end join + handle
     rise_left = (1 - t) ** 3 + 3 * (1 - t) ** 2 * t  # effect of lifting its start join + handle
-    w_left = np.where(seg == 0, 0.0, np.where(seg == 1, 1.0 - t, 1.0))
-    w_right = np.where(seg == 2, 0.0, np.where(seg == 1, t, 1.0))
-    effect = w_left * rise_left + w_right * rise_right
-    delta = lift / np.maximum(effect, 0.3)
+    w_left = 0.0 if seg == 0 else (1.0 - t if seg == 1 else 1.0)
+    w_right = 0.0 if seg == 2 else (t if seg == 1 else 1.0)
+    delta = lift / max(w_left * rise_left + w_right * rise_right, 0.3)
     # Amount added to join 1 (index 3) and join 2 (index 6), each with both neighbouring handles.
-    add1 = np.where(seg == 0, w_right, np.where(seg == 1, w_left, 0.0)) * delta
-    add2 = np.where(seg == 1, w_right, np.where(seg == 2, w_left, 0.0)) * delta
-    out = points.copy()
-    out[..., 2:5, 1] += add1[..., None]
-    out[..., 5:8, 1] += add2[..., None]
-    return out
+    add1 = (w_right if seg == 0 else (w_left if seg == 1 else 0.0)) * delta
+    add2 = (w_right if seg == 1 else (w_left if seg == 2 else 0.0)) * delta
+    for i in range(2, 5):
+        p[i, 1] += add1
+    for i in range(5, 8):
+        p[i, 1] += add2

@@ -11,8 +11,11 @@ returns NaN.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from engine.maths.compiled import jit
 from gait_systems.kernels.frames import cross, unit
 
 Array = np.ndarray
@@ -92,3 +95,34 @@ def drop_into_reach(root: Array, target: Array, reach: Array, softness: float) -
     highest = np.sqrt(np.maximum(reach**2 - horiz2, 0.0))
     excess = np.where(horiz2 < reach**2, d[..., 1] - highest, -np.inf)
     return softness * np.logaddexp(0.0, excess / softness)
+
+
+@jit
+def two_bone_into(root: Array, target: Array, l1: float, l2: float, pole: Array, middle: Array,
+                  end: Array) -> None:
+    """:func:`solve_two_bone_ik` of one limb (``(3,)`` vectors) into ``middle`` and ``end``, for the
+    compiled kernels: the same operations in the same order, so the same results."""
+    t0, t1, t2 = target[0] - root[0], target[1] - root[1], target[2] - root[2]
+    dist = math.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
+    if dist > _EPS:
+        a0, a1, a2 = t0 / dist, t1 / dist, t2 / dist
+    else:  # at the root (or NaN)
+        a0, a1, a2 = 0.0, -1.0, 0.0
+    dot = pole[0] * a0 + pole[1] * a1 + pole[2] * a2
+    p0, p1, p2 = pole[0] - dot * a0, pole[1] - dot * a1, pole[2] - dot * a2
+    perp_len = math.sqrt(p0 * p0 + p1 * p1 + p2 * p2)
+    if perp_len > 1e-6:
+        b0, b1, b2 = p0 / perp_len, p1 / perp_len, p2 / perp_len
+    else:  # pole along the axis: a fixed perpendicular, a x (helper x a)
+        h0, h1, h2 = (0.0, 1.0, 0.0) if abs(a1) < 0.9 else (1.0, 0.0, 0.0)
+        c0, c1, c2 = h1 * a2 - h2 * a1, h2 * a0 - h0 * a2, h0 * a1 - h1 * a0
+        b0, b1, b2 = a1 * c2 - a2 * c1, a2 * c0 - a0 * c2, a0 * c1 - a1 * c0
+        n = max(math.sqrt(b0 * b0 + b1 * b1 + b2 * b2), 1e-12)
+        b0, b1, b2 = b0 / n, b1 / n, b2 / n
+    d = min(max(dist, abs(l1 - l2) + 1e-6), l1 + l2)
+    cos_a = min(max((l1 * l1 + d * d - l2 * l2) / (2.0 * l1 * d), -1.0), 1.0)
+    sin_a = math.sqrt(1.0 - cos_a * cos_a)
+    middle[0] = root[0] + l1 * (cos_a * a0 + sin_a * b0)
+    middle[1] = root[1] + l1 * (cos_a * a1 + sin_a * b1)
+    middle[2] = root[2] + l1 * (cos_a * a2 + sin_a * b2)
+    end[0], end[1], end[2] = root[0] + d * a0, root[1] + d * a1, root[2] + d * a2

@@ -18,10 +18,13 @@ landing knee folding to 60-80 deg. Four changes, each off on level ground:
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from gait_systems.kernels.frames import apply, yaw_pitch_matrix
-from gait_systems.kernels.ik import solve_two_bone_ik
+from engine.maths.compiled import as_rows, jit
+from gait_systems.kernels.frames import apply_into, yaw_pitch_into
+from gait_systems.kernels.ik import two_bone_into
 
 Array = np.ndarray
 
@@ -110,16 +113,6 @@ LEVEL_FADE = np.radians(3.0)
 """Slope over which the lift fades in above :data:`LEVEL_PITCH`."""
 
 
-def dorsiflexion(hip_wf: Array, ankle_wf: Array, yaw: Array, pitch: Array, thigh: Array,
-                 shin: Array) -> Array:
-    """Ankle dorsiflexion ``(...)`` (foot pitch minus the shin's forward lean) of legs reaching from
-    ``hip_wf`` to ``ankle_wf`` ``(..., 3)``, in each foot's own sagittal plane, radians."""
-    forward = np.stack([np.cos(yaw), np.zeros_like(yaw), -np.sin(yaw)], axis=-1)
-    knee, ankle, _ = solve_two_bone_ik(hip_wf, ankle_wf, thigh, shin, forward)
-    leg = ankle - knee
-    return pitch - np.arctan2(np.sum(leg * forward, axis=-1), -leg[..., 1])
-
-
 def limit_heel_off_dorsiflexion(hip_wf: Array, toe_anchor_wf: Array, yaw: Array, pitch: Array,
                                 ground_slope: Array, lift: Array, rate: Array, dt: Array, time_left: Array,
                                 toe_off_ms: Array, thigh: Array, shin: Array) -> tuple[Array, Array, Array]:
@@ -142,30 +135,62 @@ def limit_heel_off_dorsiflexion(hip_wf: Array, toe_anchor_wf: Array, yaw: Array,
 
     Returns:
         ``(ankle_wf (N, 3), pitch (N,), lift (N,))``: the wanted lift is the least (interpolated
-        between :data:`LIFT_STEPS`) that brings the ankle to the limit, or the largest tried.
+        between :data:`LIFT_STEPS`) that brings the ankle to the limit, or the largest tried. The
+        dorsiflexion is the foot's pitch minus the shin's forward lean (IK from the hip, knee toward
+        the foot's forward), in the foot's sagittal plane. One compiled loop over the feet; level
+        ground tries no lift at all.
     """
-    trial = pitch[:, None] - LIFT_STEPS  # (N, K)
+    n = pitch.size
+    ankle, new_pitch, new_lift = np.empty((n, 3)), np.empty(n), np.empty(n)
+    _limit_rows(*(as_rows(a) for a in (hip_wf, toe_anchor_wf, yaw, pitch, ground_slope, lift, rate, dt,
+                                       time_left, toe_off_ms, thigh, shin)), ankle, new_pitch, new_lift)
+    return ankle, new_pitch, new_lift
+
+
+@jit
+def _limit_rows(hip: Array, toe: Array, yaw: Array, pitch: Array, ground_slope: Array, lift: Array,
+                rate: Array, dt: Array, time_left: Array, toe_off: Array, thigh: Array, shin: Array,
+                ankle_out: Array, pitch_out: Array, lift_out: Array) -> None:
     k = LIFT_STEPS.size
-    ankle = toe_anchor_wf[:, None] - apply(yaw_pitch_matrix(np.repeat(yaw[:, None], k, 1), trial),
-                                           toe_off_ms[:, None])
-    over = dorsiflexion(hip_wf[:, None], ankle, yaw[:, None], trial, thigh[:, None],
-                        shin[:, None]) - MAX_STANCE_DORSIFLEXION
-    # An ankle out of reach (the leg straight, its shin leaning less than it will) counts as over.
-    stretch = np.linalg.norm(ankle - hip_wf[:, None], axis=-1) - REACH_SHARE * (thigh + shin)[:, None]
-    over = np.maximum(over, stretch)
-    ok = over <= 0.0
-    first = np.where(np.any(ok, axis=1), np.argmax(ok, axis=1), k - 1)
-    rows = np.arange(pitch.size)
-    prev = np.maximum(first - 1, 0)
-    hi, lo = over[rows, prev], over[rows, first]
-    share = np.where((first > 0) & (hi > lo), hi / np.where(hi > lo, hi - lo, 1.0), 0.0)
-    want = LIFT_STEPS[prev] + np.clip(share, 0.0, 1.0) * (LIFT_STEPS[first] - LIFT_STEPS[prev])
-    max_change = rate * dt
-    want = np.minimum(want, np.maximum(rate * time_left - max_change, 0.0))
-    want = want * np.clip((ground_slope - LEVEL_PITCH) / LEVEL_FADE, 0.0, 1.0)
-    lift = lift + np.clip(want - lift, -max_change, max_change)
-    new_pitch = pitch - lift
-    return toe_anchor_wf - apply(yaw_pitch_matrix(yaw, new_pitch), toe_off_ms), new_pitch, lift
+    over = np.empty(k)
+    rot, step, knee, reached, pole = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    for i in range(pitch.size):
+        level = min(max((ground_slope[i] - LEVEL_PITCH) / LEVEL_FADE, 0.0), 1.0)
+        want = 0.0
+        if level > 0.0:
+            pole[0], pole[1], pole[2] = math.cos(yaw[i]), 0.0, -math.sin(yaw[i])
+            first = -1
+            for j in range(k):
+                trial = pitch[i] - LIFT_STEPS[j]
+                yaw_pitch_into(yaw[i], trial, rot)
+                apply_into(rot, toe_off[i], step)
+                for c in range(3):
+                    step[c] = toe[i, c] - step[c]  # the ankle of this trial
+                two_bone_into(hip[i], step, thigh[i], shin[i], pole, knee, reached)
+                along = ((reached[0] - knee[0]) * pole[0] + (reached[1] - knee[1]) * pole[1]
+                         + (reached[2] - knee[2]) * pole[2])
+                bend = trial - math.atan2(along, -(reached[1] - knee[1])) - MAX_STANCE_DORSIFLEXION
+                # an ankle out of reach (the leg straight, its shin leaning less than it will) is over too
+                d0, d1, d2 = step[0] - hip[i, 0], step[1] - hip[i, 1], step[2] - hip[i, 2]
+                stretch = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2) - REACH_SHARE * (thigh[i] + shin[i])
+                over[j] = max(bend, stretch)
+                if over[j] <= 0.0:
+                    first = j
+                    break
+            if first < 0:
+                first = k - 1
+            prev = max(first - 1, 0)
+            hi, lo = over[prev], over[first]
+            share = hi / (hi - lo) if first > 0 and hi > lo else 0.0
+            want = LIFT_STEPS[prev] + min(max(share, 0.0), 1.0) * (LIFT_STEPS[first] - LIFT_STEPS[prev])
+        max_change = rate[i] * dt[i]
+        want = min(want, max(rate[i] * time_left[i] - max_change, 0.0)) * level
+        lift_out[i] = lift[i] + min(max(want - lift[i], -max_change), max_change)
+        pitch_out[i] = pitch[i] - lift_out[i]
+        yaw_pitch_into(yaw[i], pitch_out[i], rot)
+        apply_into(rot, toe_off[i], step)
+        for c in range(3):
+            ankle_out[i, c] = toe[i, c] - step[c]
 
 
 def downhill_landing(rotation: Array, ground_pitch: Array) -> Array:

@@ -11,6 +11,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from engine.maths.compiled import as_rows, jit
 from gait_systems.kernels import curves
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
 from gait_systems.kernels.legs import foot_points, solve_leg_ik, swing_heel
@@ -184,31 +185,40 @@ def _raise_passes(rows: dict[str, Array], height: Array, hip_wf: Array, u: Array
     # The toes leave the ground at u = 0 and the heel lands at u = 1: the clearance asked for
     # grows over the first tenth of the swing and shrinks over the last.
     wanted = CLEARANCE * np.clip(np.minimum(u, 1.0 - u) / 0.1, 0.0, 1.0)
-    ground_y = rep["swing_ground_y"].reshape(n, s)
-    active = np.arange(n)  # steps a pass may still raise (one needing under 0.1 mm is done)
-    for _ in range(ADAPT_PASSES):
-        m = active.size
-        heel_y = ground_y[active] + curves.thirds_y_at_x(height[active][:, None], u)  # as swing_heel
-        ankle_y = heel_y - heel_to_ankle[active, :, 1]
-        toe_y = ankle_y + ankle_to_toe[active, :, 1]
-        d_y = ankle_y - hip_wf[active, :, 1]
-        reach_lift = np.where(inside[active], np.maximum(-d_y - vertical_ok[active], 0.0), 0.0)
-        ground_lift = np.maximum(np.maximum(g_heel[active] - heel_y, g_toe[active] - toe_y) + wanted, 0.0)
-        lift = np.maximum(reach_lift, ground_lift)
-        lift[:, -1:] = 0.0  # the landing stays where it is planned
-        # so does the push-off: a raise within the swing's first tenth (where the clearance asked for
-        # grows from 0) lifts the whole early curve by many times the need, as the pinned start holds
-        # it there: on jagged ground a toe 2 cm short 0.06 into the swing raised the heel 38 cm and
-        # flexed the knee 18 deg a frame. _clear_ends raises the first handle for those samples.
-        lift[:, u < PUSH_OFF_U] = 0.0
-        worst = np.argmax(lift, axis=1)
-        amount = np.minimum(lift[np.arange(m), worst], MAX_LIFT)
-        keep = amount > 1e-4  # each step stops on its own, whoever shares its planning batch
-        if not np.any(keep):
-            break
-        active, worst, amount = active[keep], worst[keep], amount[keep]
-        height[active] = curves.raise_curve_at(height[active], u[worst], amount)
+    _raise_rows(height, as_rows(u), as_rows(rows["swing_ground_y"]), as_rows(heel_to_ankle[..., 1]),
+                as_rows(ankle_to_toe[..., 1]), as_rows(hip_wf[..., 1]), inside, as_rows(vertical_ok),
+                as_rows(g_heel), as_rows(g_toe), wanted)
     return height, edgy
+
+
+@jit
+def _raise_rows(height: Array, u: Array, ground_y: Array, heel_to_ankle_y: Array, ankle_to_toe_y: Array,
+                hip_y: Array, inside: Array, vertical_ok: Array, g_heel: Array, g_toe: Array,
+                wanted: Array) -> None:
+    """:func:`_raise_passes`' passes, step by step: each raises the curve ``height[i]`` (in place) at
+    the sample that misses most, until none misses by 0.1 mm or :data:`ADAPT_PASSES` are done."""
+    lift = np.empty(u.size)
+    for i in range(height.shape[0]):
+        for _ in range(ADAPT_PASSES):
+            for k in range(u.size):
+                heel_y = ground_y[i] + curves.thirds_at(height[i], u[k])  # as swing_heel
+                ankle_y = heel_y - heel_to_ankle_y[i, k]
+                reach = max(hip_y[i, k] - ankle_y - vertical_ok[i, k], 0.0) if inside[i, k] else 0.0
+                ground = max(max(g_heel[i, k] - heel_y, g_toe[i, k] - (ankle_y + ankle_to_toe_y[i, k]))
+                             + wanted[k], 0.0)
+                lift[k] = max(reach, ground)
+                # the landing stays where it is planned, and so does the push-off: a raise within the
+                # swing's first tenth (where the clearance asked for grows from 0) lifts the whole early
+                # curve by many times the need, as the pinned start holds it there: on jagged ground a
+                # toe 2 cm short 0.06 into the swing raised the heel 38 cm and flexed the knee 18 deg a
+                # frame. _clear_ends raises the first handle for those samples.
+                if k == u.size - 1 or u[k] < PUSH_OFF_U:
+                    lift[k] = 0.0
+            worst = np.argmax(lift)
+            amount = min(lift[worst], MAX_LIFT)
+            if not amount > 1e-4:  # each step stops on its own, whoever shares its planning batch
+                break
+            curves.raise_at_into(height[i], u[worst], amount)
 
 
 END_U = np.linspace(0.0025, 0.2, 32)
