@@ -18,9 +18,12 @@ replaces the old one when its cycle wraps.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from engine.maths.bezier import apply_change_from_next_segment, find_segment
+from engine.maths.compiled import jit
 from gait_systems.kernels import curves
 
 Array = np.ndarray
@@ -49,37 +52,55 @@ def key_time(k: Array) -> Array:
     return KEY_START + KEY_SPACING * np.asarray(k, dtype=float)
 
 
-def _gather(keys: Array, k: Array) -> Array:
-    """Rows ``keys[..., k mod 8, :]`` for ``keys`` ``(..., 8, 3)`` and ``k`` broadcasting to ``(...)``."""
-    idx = np.mod(k, RING)
-    if keys.ndim == 3 and idx.shape == keys.shape[:1]:  # one time per walker: plain indexing
-        return keys[np.arange(keys.shape[0]), idx]
-    # Fancy indexing on the unbroadcast ring: several times faster than take_along_axis on it broadcast.
-    axes = curves.batch_index(keys.shape[:-2], idx.ndim)
-    return keys[(*axes, idx)]
-
-
-def pelvis_position(tau: Array, keys: Array) -> Array:
+def pelvis_position(tau: Array, keys: Array, turn: Array | None = None) -> Array:
     """Pelvis (hips joint) position ``(..., 3)`` in the walker frame at cycle time ``tau``.
+
+    One compiled loop over the queries; key rings shared by many queries are not copied.
 
     Args:
         tau: ``(...)`` cycle times.
         keys: ``(..., 8, 3)`` key rings (broadcast against ``tau``).
+        turn: ``(...)`` radians about +Y, or None: the keys are interpolated turned by it and the
+            position turned back (see :func:`gait_systems.kernels.steering.pelvis_turned`).
     """
-    tau = np.asarray(tau, dtype=float)
-    k = key_number(tau)
-    u = (tau - key_time(k)) / KEY_SPACING
-    a, b = _gather(keys, k), _gather(keys, k + 1)
-    from_ds = np.mod(k, 2) == 0
-    ds_to_ms, ms_to_ds = PROGRESSION
-    fwd = curves.uniform_segment_y(np.where(from_ds[..., None], ds_to_ms, ms_to_ds), u)
-    x = a[..., 0] + (b[..., 0] - a[..., 0]) * fwd
-    y = a[..., 1] + (b[..., 1] - a[..., 1]) * curves.uniform_segment_y(curves.EASE_Y, u)
-    k_ms = np.where(from_ds, k - 1, k)
-    ms_a, ms_b = _gather(keys, k_ms), _gather(keys, k_ms + 2)
-    u_lat = (tau - key_time(k_ms)) / (2 * KEY_SPACING)
-    z = ms_a[..., 2] + (ms_b[..., 2] - ms_a[..., 2]) * curves.uniform_segment_y(curves.EASE_Y, u_lat)
-    return np.stack([x, y, z], axis=-1)
+    shape, rings, which, tau = curves._curve_rows(keys, 2, tau)
+    turn = np.zeros(1) if turn is None else np.broadcast_to(np.asarray(turn, dtype=float), shape).ravel()
+    out = np.empty((tau.size, 3))
+    _position_rows(rings, which, tau, turn, out)
+    return out.reshape(*shape, 3)
+
+
+_DS_TO_MS, _MS_TO_DS = PROGRESSION
+_EASE = curves.EASE_Y
+
+
+@jit
+def _turned(key: Array, c: float, s: float) -> tuple[float, float, float]:
+    return c * key[0] - s * key[2], key[1], s * key[0] + c * key[2]
+
+
+@jit
+def _position_rows(rings: Array, which: Array, tau: Array, turn: Array, out: Array) -> None:
+    for q in range(tau.size):
+        keys = rings[which[q] if which.size else q]
+        c, s = 1.0, 0.0
+        if turn.size > 1 or turn[0] != 0.0:
+            c, s = math.cos(turn[q if turn.size > 1 else 0]), math.sin(turn[q if turn.size > 1 else 0])
+        k = int(math.floor((tau[q] - KEY_START) / KEY_SPACING))
+        u = curves._clip01((tau[q] - (KEY_START + KEY_SPACING * k)) / KEY_SPACING)
+        a, b = _turned(keys[k % RING], c, s), _turned(keys[(k + 1) % RING], c, s)
+        # forward by the split progression curve (fastest in double support), height by an ease
+        fwd = _DS_TO_MS if k % 2 == 0 else _MS_TO_DS
+        x = a[0] + (b[0] - a[0]) * curves._cubic(fwd[0], fwd[1], fwd[2], fwd[3], u)
+        out[q, 1] = a[1] + (b[1] - a[1]) * curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], u)
+        # lateral: an ease between the mid-stance keys, one lateral period per stride
+        k_ms = k - 1 if k % 2 == 0 else k
+        u_lat = curves._clip01((tau[q] - (KEY_START + KEY_SPACING * k_ms)) / (2 * KEY_SPACING))
+        za, zb = _turned(keys[k_ms % RING], c, s)[2], _turned(keys[(k_ms + 2) % RING], c, s)[2]
+        z = za + (zb - za) * curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], u_lat)
+        if turn.size > 1 or turn[0] != 0.0:
+            x, z = c * x + s * z, -s * x + c * z
+        out[q, 0], out[q, 2] = x, z
 
 
 def build_periodic_curves(rotation: Array, pelvic_list: Array, tilt: Array, shoulder: Array,

@@ -323,12 +323,4 @@ def pelvis_turned(tau: Array, keys: Array, offset: Array) -> Array:
     """
     from gait_systems.kernels.pelvis import pelvis_position
 
-    c, s = np.cos(offset), np.sin(offset)
-    turned = keys.copy()
-    turned[..., 0] = c[..., None] * keys[..., 0] - s[..., None] * keys[..., 2]
-    turned[..., 2] = s[..., None] * keys[..., 0] + c[..., None] * keys[..., 2]
-    p = pelvis_position(tau, turned)
-    out = p.copy()
-    out[..., 0] = c * p[..., 0] + s * p[..., 2]
-    out[..., 2] = -s * p[..., 0] + c * p[..., 2]
-    return out
+    return pelvis_position(tau, keys, offset)
