@@ -10,8 +10,11 @@ arrays with leading axes ``(W, 2)`` (walker, left/right).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from engine.maths.compiled import as_rows, jit
 from gait_systems.kernels import curves
 from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE, PHASE_ENDS, PHASE_STARTS, SWING
 from gait_systems.kernels.frames import apply, axis_angle_matrix, yaw_pitch_matrix
@@ -56,33 +59,57 @@ def heel_off_foot(toe_anchor_wf: Array, yaw: Array, anchor_pitch: Array, stride_
 def swing_heel(s: dict[str, Array], u: Array, hip_z_wf: Array) -> tuple[Array, Array, Array, Array]:
     """Swing foot from its four curves at swing progress ``u`` in [0, 1] (fig. 6.6-6.10).
 
+    Forward along the start-target line (not the frame's x, so a step planned before a turn of the
+    frame keeps its path), bulging sideways toward the hip line at mid-swing; height above the
+    starting foothold's ground and pitch from the step's curves; yaw eased from the start's to the
+    foothold's; the bent toes return to rest over :data:`TOE_RETURN`. One compiled loop.
+
     Args:
         s: leg state rows (``swing_*``, ``foothold_*``) for the legs evaluated, leading shape ``(N,)``.
-        u: ``(N,)`` swing progress.
+        u: ``(N,)`` swing progress, or ``(N, S)``: ``S`` samples of each row's step.
         hip_z_wf: ``(N,)`` lateral position of the leg's hip line the foot passes at mid-swing.
 
     Returns:
-        ``(heel_wf (N, 3), pitch (N,), yaw (N,), toe_bend (N,))``.
+        ``(heel_wf (*u.shape, 3), pitch, yaw, toe_bend (*u.shape,))``.
     """
-    start, target = s["swing_start_wf"], s["foothold_wf"]
-    forward = curves.uniform_segment_y(curves.SWING_FORWARD_Y, u)
-    first = u < 0.5
-    e = curves.uniform_segment_y(curves.EASE_Y, np.where(first, 2.0 * u, 2.0 * u - 1.0))
-    # Forward along the start-target line, bulging sideways toward the hip line at mid-swing; built
-    # along the line (not the frame's x) so a step planned before a turn of the frame keeps its path.
-    dx, dz = target[:, 0] - start[:, 0], target[:, 2] - start[:, 2]
-    length = np.hypot(dx, dz)
-    safe = np.where(length > 1e-6, length, 1.0)
-    cx, cz = np.where(length > 1e-6, dx / safe, 1.0), np.where(length > 1e-6, dz / safe, 0.0)
-    bulge = (hip_z_wf - target[:, 2]) * np.where(first, e, 1.0 - e)
-    x = start[:, 0] + dx * forward - cz * bulge
-    z = start[:, 2] + dz * forward + cx * bulge
-    y = s["swing_ground_y"] + curves.thirds_y_at_x(s["swing_height"], u)
-    pitch = curves.thirds_y_at_x(s["swing_rotation"], u)
-    turn = curves.uniform_segment_y(curves.EASE_Y, u)
-    yaw = s["swing_start_yaw"] + (s["foothold_yaw"] - s["swing_start_yaw"]) * turn
-    toe = s["swing_toe_bend"] * np.clip(1.0 - u / TOE_RETURN, 0.0, 1.0)
-    return np.stack([x, y, z], axis=-1), pitch, yaw, toe
+    u = np.asarray(u, dtype=float)
+    n = s["swing_start_wf"].shape[0]
+    samples = as_rows(u.reshape(n, -1))
+    heel = np.empty((*samples.shape, 3))
+    pitch, yaw, toe = np.empty(samples.shape), np.empty(samples.shape), np.empty(samples.shape)
+    _swing_rows(*(as_rows(s[k]) for k in ("swing_start_wf", "foothold_wf", "swing_ground_y", "swing_height",
+                                          "swing_rotation", "swing_start_yaw", "foothold_yaw",
+                                          "swing_toe_bend")),
+                samples, as_rows(hip_z_wf), heel, pitch, yaw, toe)
+    return heel.reshape(*u.shape, 3), pitch.reshape(u.shape), yaw.reshape(u.shape), toe.reshape(u.shape)
+
+
+_FORWARD, _EASE = curves.SWING_FORWARD_Y, curves.EASE_Y
+
+
+@jit
+def _swing_rows(start: Array, target: Array, ground_y: Array, height: Array, rotation: Array,
+                start_yaw: Array, target_yaw: Array, toe_bend: Array, u: Array, hip_z: Array,
+                heel: Array, pitch: Array, yaw: Array, toe: Array) -> None:
+    for i in range(u.shape[0]):
+        dx, dz = target[i, 0] - start[i, 0], target[i, 2] - start[i, 2]
+        length = math.hypot(dx, dz)
+        cx, cz = (dx / length, dz / length) if length > 1e-6 else (1.0, 0.0)
+        for j in range(u.shape[1]):
+            uj = u[i, j]
+            t = curves._clip01(uj)
+            forward = curves._cubic(_FORWARD[0], _FORWARD[1], _FORWARD[2], _FORWARD[3], t)
+            first = uj < 0.5
+            e = curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3],
+                              curves._clip01(2.0 * uj if first else 2.0 * uj - 1.0))
+            bulge = (hip_z[i] - target[i, 2]) * (e if first else 1.0 - e)
+            heel[i, j, 0] = start[i, 0] + dx * forward - cz * bulge
+            heel[i, j, 1] = ground_y[i] + curves.thirds_at(height[i], uj)
+            heel[i, j, 2] = start[i, 2] + dz * forward + cx * bulge
+            pitch[i, j] = curves.thirds_at(rotation[i], uj)
+            turn = curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], t)
+            yaw[i, j] = start_yaw[i] + (target_yaw[i] - start_yaw[i]) * turn
+            toe[i, j] = toe_bend[i] * min(max(1.0 - uj / TOE_RETURN, 0.0), 1.0)
 
 
 def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, stride_len: Array) -> None:

@@ -161,17 +161,14 @@ def _raise_passes(rows: dict[str, Array], height: Array, hip_wf: Array, u: Array
     the raised curves and ``(N,)`` True where the ground under heel or toe jumps by over
     :data:`EDGE_RISE` between neighbouring samples."""
     n, s = hip_wf.shape[:2]
-    rows = {**rows, "swing_height": height}
-    rep = {k: np.repeat(v, s, axis=0) for k, v in rows.items()}
     reach = (thigh_len + shin_len)[:, None] * SWING_REACH
     height = height.copy()
     # Raising the height curve moves the foot straight up: its path's x and z, its turn and pitch,
     # the ground under heel and toe and the hips' horizontal reach stay as they are, found once.
-    heel, pitch, yaw, _ = swing_heel(rep, np.tile(u, n), np.repeat(hip_z_wf, s))
+    heel, pitch, yaw, _ = swing_heel({**rows, "swing_height": height}, np.broadcast_to(u, (n, s)), hip_z_wf)
     rot = yaw_pitch_matrix(yaw, pitch)
-    heel_to_ankle = apply(rot, np.repeat(heel_off_ms, s, axis=0)).reshape(n, s, 3)
-    ankle_to_toe = apply(rot, np.repeat(toe_off_ms, s, axis=0)).reshape(n, s, 3)
-    heel = heel.reshape(n, s, 3)
+    heel_to_ankle = apply(rot, heel_off_ms[:, None])
+    ankle_to_toe = apply(rot, toe_off_ms[:, None])
     ankle = heel - heel_to_ankle
     toe = ankle + ankle_to_toe
     g_heel = ground(heel[..., 0], heel[..., 2])
@@ -241,13 +238,10 @@ def _clear_ends(rows: dict[str, Array], height: Array, hip_z_wf: Array, heel_off
     """
     n, s = height.shape[0], 2 * END_U.size
     u = np.concatenate([END_U, 1.0 - END_U])
-    rep = {k: np.repeat(v, s, axis=0) for k, v in rows.items()}
-    rep["swing_height"] = np.repeat(height, s, axis=0)
-    heel, pitch, yaw, _ = swing_heel(rep, np.tile(u, n), np.repeat(hip_z_wf, s))
-    heel_off, toe_off = np.repeat(heel_off_ms, s, axis=0), np.repeat(toe_off_ms, s, axis=0)
+    heel, pitch, yaw, _ = swing_heel({**rows, "swing_height": height}, np.broadcast_to(u, (n, s)), hip_z_wf)
+    heel_off, toe_off = heel_off_ms[:, None], toe_off_ms[:, None]
     ankle = heel - apply(yaw_pitch_matrix(yaw, pitch), heel_off)
     _, toe = foot_points(ankle, yaw, pitch, heel_off, toe_off)
-    heel, toe = heel.reshape(n, s, 3), toe.reshape(n, s, 3)
     wanted = CLEARANCE * np.clip(np.minimum(u, 1.0 - u) / 0.1, 0.0, 1.0)
     short = np.maximum(np.maximum(ground(heel[..., 0], heel[..., 2]) - heel[..., 1],
                                   ground(toe[..., 0], toe[..., 2]) - toe[..., 1]) + wanted, 0.0)
