@@ -32,3 +32,29 @@ def flat_rows(*arrays: Array) -> tuple[tuple[int, ...], list[Array]]:
         shape = np.broadcast_shapes(*(a.shape for a in arrays))
         arrays = [a if a.shape == shape else np.broadcast_to(a, shape).copy() for a in arrays]
     return shape, [a.reshape(-1) for a in arrays]
+
+
+def shared_rows(table: Array, trailing: int, shape: tuple[int, ...]) -> tuple[Array, Array]:
+    """``table`` ``(..., *trailing axes)``, whose leading axes broadcast to ``shape``, as rows ``(P, ...)``
+    and the row each flat entry of ``shape`` reads (empty where entry ``k`` reads row ``k``): a table
+    shared by many entries is not copied for each."""
+    table = as_rows(table)
+    lead = table.shape[:table.ndim - trailing]
+    rows = table.reshape(-1, *table.shape[table.ndim - trailing:])
+    if lead == shape:
+        return rows, SAME_ROW
+    return rows, np.broadcast_to(np.arange(rows.shape[0]).reshape(lead), shape).ravel()
+
+
+SAME_ROW = np.empty(0, dtype=np.intp)
+"""The row index array meaning "entry ``k`` reads row ``k``" (see :func:`shared_rows`)."""
+
+
+def broadcast_rows(arrays: list[tuple[Array, int]]) -> tuple[tuple[int, ...], list[Array]]:
+    """The broadcast shape of the leading axes of ``(array, trailing axes)`` pairs, and each array
+    broadcast to it as flat rows ``(S, *trailing axes)`` (a view where it already has the shape)."""
+    arrays = [(as_rows(a), k) for a, k in arrays]
+    leads = [a.shape[:a.ndim - k] for a, k in arrays]
+    shape = leads[0] if all(s == leads[0] for s in leads) else np.broadcast_shapes(*leads)
+    return shape, [(a if s == shape else np.broadcast_to(a, (*shape, *a.shape[a.ndim - k:])).copy())
+                   .reshape(-1, *a.shape[a.ndim - k:]) for (a, k), s in zip(arrays, leads, strict=True)]

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from engine.maths.bezier import segment_count
-from engine.maths.compiled import as_rows, jit
+from engine.maths.compiled import as_rows, jit, shared_rows
 
 Array = np.ndarray
 
@@ -73,20 +73,14 @@ def thirds_y_at_x(points: Array, x: Array) -> Array:
 
 def _curve_rows(table: Array, trailing: int, x: Array) -> tuple[tuple[int, ...], Array, Array, Array]:
     """For curves ``table`` ``(..., *trailing axes)`` evaluated at ``x`` ``(...)``: the broadcast shape,
-    the curves as rows ``(P, ...)``, the row of each flat query ``(S,)`` (empty where query ``k`` reads
-    row ``k``) and the flat queries ``(S,)``: curves shared by many queries are not copied for each."""
+    the curves as rows with the row of each flat query (:func:`engine.maths.compiled.shared_rows`)
+    and the flat queries ``(S,)``."""
     table = as_rows(table)
     x = as_rows(x)
     lead = table.shape[:table.ndim - trailing]
-    rows = table.reshape(-1, *table.shape[table.ndim - trailing:])
-    if x.shape == lead:
-        return lead, rows, _SAME_ROW, x.reshape(-1)
-    shape = np.broadcast_shapes(x.shape, lead)
-    which = np.broadcast_to(np.arange(rows.shape[0]).reshape(lead), shape).ravel()
+    shape = lead if x.shape == lead else np.broadcast_shapes(x.shape, lead)
+    rows, which = shared_rows(table, trailing, shape)
     return shape, rows, which, (x if x.shape == shape else np.broadcast_to(x, shape)).ravel()
-
-
-_SAME_ROW = np.empty(0, dtype=np.intp)
 
 
 @jit

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from engine.maths.compiled import flat_rows, jit
+from engine.maths.compiled import as_rows, flat_rows, jit, shared_rows
 
 Array = np.ndarray
 
@@ -139,7 +139,18 @@ def axis_angle_matrix(axis: Array, angle: Array) -> Array:
 
 def apply(rot: Array, v: Array) -> Array:
     """``rot @ v`` for ``(..., 3, 3)`` rotations and ``(..., 3)`` vectors."""
-    return np.matmul(rot, v[..., None])[..., 0]
+    rot, v = as_rows(rot), as_rows(v)
+    shape = np.broadcast_shapes(rot.shape[:-2], v.shape[:-1])
+    (rows, rot_row), (vectors, v_row) = shared_rows(rot, 2, shape), shared_rows(v, 1, shape)
+    out = np.empty((math.prod(shape), 3))
+    _apply_rows(rows, rot_row, vectors, v_row, out)
+    return out.reshape(*shape, 3)
+
+
+@jit
+def _apply_rows(rot: Array, rot_row: Array, v: Array, v_row: Array, out: Array) -> None:
+    for k in range(out.shape[0]):
+        apply_into(rot[rot_row[k] if rot_row.size else k], v[v_row[k] if v_row.size else k], out[k])
 
 
 def cross(a: Array, b: Array) -> Array:
