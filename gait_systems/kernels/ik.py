@@ -11,9 +11,12 @@ returns NaN.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from gait_systems.kernels.frames import cross, unit
+from engine.maths.compiled import broadcast_rows, jit
+from gait_systems.kernels.frames import unit
 
 Array = np.ndarray
 
@@ -38,35 +41,58 @@ def solve_two_bone_ik(root: Array, target: Array, upper_len: Array, lower_len: A
         ``(..., 3)`` = ``unit(pole_perp x axis)``, about which flexion is a
         positive rotation of the lower bone relative to the upper.
     """
-    root = np.asarray(root, dtype=float)
-    target = np.asarray(target, dtype=float)
-    l1 = np.asarray(upper_len, dtype=float)
-    l2 = np.asarray(lower_len, dtype=float)
-    to_target = target - root
-    dist = np.sqrt(np.add.reduce(to_target * to_target, axis=-1))
-    pole = np.asarray(pole, dtype=float)
-    axis = to_target / np.maximum(dist, _EPS)[..., None]
-    at_root = ~(dist > _EPS)  # NaN too
-    if np.any(at_root):
-        axis[at_root] = (0.0, -1.0, 0.0)
-    # Bend direction: the pole's part perpendicular to the axis (fallback: any perpendicular).
-    perp = pole - np.add.reduce(pole * axis, axis=-1, keepdims=True) * axis
-    perp_len = np.sqrt(np.add.reduce(perp * perp, axis=-1, keepdims=True))
-    bend = perp / np.maximum(perp_len, _EPS)
-    along = ~(perp_len[..., 0] > 1e-6)
-    if np.any(along):
-        a = axis[along]
-        helper = np.where(np.abs(a[..., 1:2]) < 0.9, [0.0, 1.0, 0.0], [1.0, 0.0, 0.0])
-        bend[along] = unit(cross(a, cross(helper, a)))
-    reach_max = l1 + l2
-    reach_min = np.abs(l1 - l2) + 1e-6
-    d = np.clip(dist, reach_min, reach_max)
-    cos_a = np.clip((l1 * l1 + d * d - l2 * l2) / (2.0 * l1 * d), -1.0, 1.0)
-    sin_a = np.sqrt(1.0 - cos_a * cos_a)
-    middle = root + l1[..., None] * (cos_a[..., None] * axis + sin_a[..., None] * bend)
-    end = root + d[..., None] * axis
-    hinge = unit(cross(bend, axis))
-    return middle, end, hinge
+    shape, (root, target, l1, l2, pole) = broadcast_rows(
+        [(root, 1), (target, 1), (upper_len, 0), (lower_len, 0), (pole, 1)])
+    middle, end, hinge = (np.empty((l1.size, 3)) for _ in range(3))
+    _two_bone_rows(root, target, l1, l2, pole, middle, end, hinge)
+    return middle.reshape(*shape, 3), end.reshape(*shape, 3), hinge.reshape(*shape, 3)
+
+
+@jit
+def _clip(x: float, lo: float, hi: float) -> float:
+    """``np.clip`` of one value (NaN stays NaN)."""
+    return lo if x < lo else (hi if x > hi else x)
+
+
+@jit
+def _unit_into(x: float, y: float, z: float, out: Array) -> None:
+    """:func:`gait_systems.kernels.frames.unit` of one vector into ``out`` ``(3,)``."""
+    n = max(math.sqrt(x * x + y * y + z * z), 1e-12)
+    out[0], out[1], out[2] = x / n, y / n, z / n
+
+
+@jit
+def _two_bone_rows(root: Array, target: Array, l1: Array, l2: Array, pole: Array, middle: Array, end: Array,
+                   hinge: Array) -> None:
+    axis, bend = np.empty(3), np.empty(3)
+    for k in range(l1.size):
+        tx, ty, tz = target[k, 0] - root[k, 0], target[k, 1] - root[k, 1], target[k, 2] - root[k, 2]
+        dist = math.sqrt(tx * tx + ty * ty + tz * tz)
+        if dist > _EPS:
+            axis[0], axis[1], axis[2] = tx / dist, ty / dist, tz / dist
+        else:  # at the root (or NaN)
+            axis[0], axis[1], axis[2] = 0.0, -1.0, 0.0
+        # Bend direction: the pole's part perpendicular to the axis (fallback: any perpendicular).
+        p = pole[k]
+        dot = p[0] * axis[0] + p[1] * axis[1] + p[2] * axis[2]
+        px, py, pz = p[0] - dot * axis[0], p[1] - dot * axis[1], p[2] - dot * axis[2]
+        perp_len = math.sqrt(px * px + py * py + pz * pz)
+        if perp_len > 1e-6:
+            bend[0], bend[1], bend[2] = px / perp_len, py / perp_len, pz / perp_len
+        else:  # unit(axis x (helper x axis))
+            hx, hy, hz = (0.0, 1.0, 0.0) if abs(axis[1]) < 0.9 else (1.0, 0.0, 0.0)
+            cx, cy, cz = hy * axis[2] - hz * axis[1], hz * axis[0] - hx * axis[2], hx * axis[1] - hy * axis[0]
+            _unit_into(axis[1] * cz - axis[2] * cy, axis[2] * cx - axis[0] * cz, axis[0] * cy - axis[1] * cx,
+                       bend)
+        a, b = l1[k], l2[k]
+        d = _clip(dist, abs(a - b) + 1e-6, a + b)
+        cos_a = _clip((a * a + d * d - b * b) / (2.0 * a * d), -1.0, 1.0)
+        sin_a = math.sqrt(1.0 - cos_a * cos_a)
+        for i in range(3):
+            middle[k, i] = root[k, i] + a * (cos_a * axis[i] + sin_a * bend[i])
+            end[k, i] = root[k, i] + d * axis[i]
+        _unit_into(bend[1] * axis[2] - bend[2] * axis[1], bend[2] * axis[0] - bend[0] * axis[2],
+                   bend[0] * axis[1] - bend[1] * axis[0], hinge[k])
 
 
 def chain_angles(root: Array, middle: Array, end: Array) -> Array:
