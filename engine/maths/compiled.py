@@ -58,3 +58,9 @@ def broadcast_rows(arrays: list[tuple[Array, int]]) -> tuple[tuple[int, ...], li
     shape = leads[0] if all(s == leads[0] for s in leads) else np.broadcast_shapes(*leads)
     return shape, [(a if s == shape else np.broadcast_to(a, (*shape, *a.shape[a.ndim - k:])).copy())
                    .reshape(-1, *a.shape[a.ndim - k:]) for (a, k), s in zip(arrays, leads, strict=True)]
+
+
+@jit
+def clip_value(x: float, lo: float, hi: float) -> float:
+    """``np.clip`` of one value, for compiled loops (NaN stays NaN)."""
+    return lo if x < lo else (hi if x > hi else x)

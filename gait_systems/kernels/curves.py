@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from engine.maths.bezier import segment_count
-from engine.maths.compiled import as_rows, jit, shared_rows
+from engine.maths.compiled import as_rows, clip_value, jit, shared_rows
 
 Array = np.ndarray
 
@@ -84,16 +84,6 @@ def _curve_rows(table: Array, trailing: int, x: Array) -> tuple[tuple[int, ...],
 
 
 @jit
-def _clip01(t: float) -> float:
-    """``t`` clamped to [0, 1] (NaN stays NaN, as ``np.clip``)."""
-    if t < 0.0:
-        return 0.0
-    if t > 1.0:
-        return 1.0
-    return t
-
-
-@jit
 def _cubic(q0: float, q1: float, q2: float, q3: float, t: float) -> float:
     s = 1.0 - t
     return s * s * s * q0 + 3.0 * s * s * t * q1 + 3.0 * s * t * t * q2 + t * t * t * q3
@@ -103,7 +93,7 @@ def _cubic(q0: float, q1: float, q2: float, q3: float, t: float) -> float:
 def _uniform_rows(ys: Array, which: Array, u: Array, out: Array) -> None:
     for k in range(u.size):
         q = ys[which[k] if which.size else k]
-        out[k] = _cubic(q[0], q[1], q[2], q[3], _clip01(u[k]))
+        out[k] = _cubic(q[0], q[1], q[2], q[3], clip_value(u[k], 0.0, 1.0))
 
 
 @jit
@@ -120,7 +110,7 @@ def _thirds_rows(points: Array, which: Array, x: Array, out: Array) -> None:
         span = p[i0 + 3, 0] - p[i0, 0]
         if span < 1e-12:
             span = 1e-12
-        t = _clip01((xk - p[i0, 0]) / span)
+        t = clip_value((xk - p[i0, 0]) / span, 0.0, 1.0)
         out[k] = _cubic(p[i0, 1], p[i0 + 1, 1], p[i0 + 2, 1], p[i0 + 3, 1], t)
 
 

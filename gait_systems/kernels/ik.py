@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from engine.maths.compiled import broadcast_rows, jit
+from engine.maths.compiled import broadcast_rows, clip_value, jit
 from gait_systems.kernels.frames import unit
 
 Array = np.ndarray
@@ -49,16 +49,19 @@ def solve_two_bone_ik(root: Array, target: Array, upper_len: Array, lower_len: A
 
 
 @jit
-def _clip(x: float, lo: float, hi: float) -> float:
-    """``np.clip`` of one value (NaN stays NaN)."""
-    return lo if x < lo else (hi if x > hi else x)
-
-
-@jit
 def _unit_into(x: float, y: float, z: float, out: Array) -> None:
     """:func:`gait_systems.kernels.frames.unit` of one vector into ``out`` ``(3,)``."""
     n = max(math.sqrt(x * x + y * y + z * z), 1e-12)
     out[0], out[1], out[2] = x / n, y / n, z / n
+
+
+@jit
+def perpendicular_into(axis: Array, out: Array) -> None:
+    """A unit vector perpendicular to unit ``axis`` ``(3,)`` into ``out``: ``unit(axis x (helper x axis))``
+    with helper +Y (+X where the axis is near vertical), the bend of a pole along the axis."""
+    hx, hy, hz = (0.0, 1.0, 0.0) if abs(axis[1]) < 0.9 else (1.0, 0.0, 0.0)
+    cx, cy, cz = hy * axis[2] - hz * axis[1], hz * axis[0] - hx * axis[2], hx * axis[1] - hy * axis[0]
+    _unit_into(axis[1] * cz - axis[2] * cy, axis[2] * cx - axis[0] * cz, axis[0] * cy - axis[1] * cx, out)
 
 
 @jit
@@ -79,14 +82,11 @@ def _two_bone_rows(root: Array, target: Array, l1: Array, l2: Array, pole: Array
         perp_len = math.sqrt(px * px + py * py + pz * pz)
         if perp_len > 1e-6:
             bend[0], bend[1], bend[2] = px / perp_len, py / perp_len, pz / perp_len
-        else:  # unit(axis x (helper x axis))
-            hx, hy, hz = (0.0, 1.0, 0.0) if abs(axis[1]) < 0.9 else (1.0, 0.0, 0.0)
-            cx, cy, cz = hy * axis[2] - hz * axis[1], hz * axis[0] - hx * axis[2], hx * axis[1] - hy * axis[0]
-            _unit_into(axis[1] * cz - axis[2] * cy, axis[2] * cx - axis[0] * cz, axis[0] * cy - axis[1] * cx,
-                       bend)
+        else:
+            perpendicular_into(axis, bend)
         a, b = l1[k], l2[k]
-        d = _clip(dist, abs(a - b) + 1e-6, a + b)
-        cos_a = _clip((a * a + d * d - b * b) / (2.0 * a * d), -1.0, 1.0)
+        d = clip_value(dist, abs(a - b) + 1e-6, a + b)
+        cos_a = clip_value((a * a + d * d - b * b) / (2.0 * a * d), -1.0, 1.0)
         sin_a = math.sqrt(1.0 - cos_a * cos_a)
         for i in range(3):
             middle[k, i] = root[k, i] + a * (cos_a * axis[i] + sin_a * bend[i])

@@ -10,12 +10,13 @@ reach are dropped; 5 across the feasible range, then 5 around the best.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
 
-from gait_systems.kernels.frames import cross, unit
-from gait_systems.kernels.ik import _EPS
+from engine.maths.compiled import as_rows, clip_value, jit
+from gait_systems.kernels.ik import _EPS, perpendicular_into
 from gait_systems.kernels.pelvis import KEY_SPACING, KEY_START, pelvis_position
 
 Array = np.ndarray
@@ -61,42 +62,68 @@ def score_candidates(keys: Array, k_ds: Array, candidates: Array, stance: dict[s
     y_key = np.broadcast_to(prep["y_key"][:, None], candidates.shape)
     if drops is not None:
         y_key = y_key - drops
-    hip = prep["hip0"][:, None] + candidates[:, :, None, None] * prep["dx"][:, None] + \
-        y_key[:, :, None, None] * prep["dy"][:, None]  # (N, C, S, 3)
-    to_target = prep["ankle"][:, None] - hip
-    dist = np.linalg.norm(to_target, axis=-1)
-    axis = to_target / np.maximum(dist, _EPS)[..., None]
-    flat = dist <= _EPS
-    if np.any(flat):
-        axis[flat] = [0.0, -1.0, 0.0]
-    pole = prep["pole"][:, None]
-    dot = pole[..., 0] * axis[..., 0] + pole[..., 2] * axis[..., 2]
-    perp = pole - dot[..., None] * axis
-    perp_len = np.linalg.norm(perp, axis=-1)
-    bend = perp / np.maximum(perp_len, _EPS)[..., None]
-    odd = perp_len <= 1e-6
-    if np.any(odd):
-        ax = axis[odd]
-        helper = np.where(np.abs(ax[..., 1:2]) < 0.9, [0.0, 1.0, 0.0], [1.0, 0.0, 0.0])
-        bend[odd] = unit(cross(ax, cross(helper, ax)))
-    l1, l1sq, l1x2, l2sq = prep["l1"], prep["l1sq"], prep["l1x2"], prep["l2sq"]
-    d = np.clip(dist, prep["reach_min"], prep["reach_max"])
-    cos_a = np.clip((l1sq + d * d - l2sq) / (l1x2 * d), -1.0, 1.0)
-    sin_a = np.sqrt(1.0 - cos_a * cos_a)
-    hx, hy = hip[..., 0], hip[..., 1]
-    knee_x = hx + l1 * (cos_a * axis[..., 0] + sin_a * bend[..., 0])
-    knee_y = hy + l1 * (cos_a * axis[..., 1] + sin_a * bend[..., 1])
-    thigh_incl = np.arctan2(knee_x - hx, -(knee_y - hy))
-    shin_incl = np.arctan2((hx + d * axis[..., 0]) - knee_x, -((hy + d * axis[..., 1]) - knee_y))
-    angles = np.stack([thigh_incl, thigh_incl - shin_incl, prep["pitch"] - shin_incl], axis=-1)
-    dt = KEY_SPACING / HALF_SAMPLES
-    n, c = candidates.shape
-    cost = np.zeros((n, c))
-    acc = np.abs(np.diff(angles, n=2, axis=2)) / dt  # the two entries across the halves unused
-    for half in (slice(0, HALF_SAMPLES - 2), slice(HALF_SAMPLES, 2 * HALF_SAMPLES - 2)):
-        cost += np.einsum("ncsj,nj->nc", acc[:, :, half], weights)
-    miss = dist - prep["reach_max"]
-    return cost, np.all(miss <= 1e-3, axis=-1)
+    cost = np.empty(candidates.shape)
+    reachable = np.empty(candidates.shape, dtype=np.bool_)
+    _score_rows(as_rows(candidates), as_rows(y_key), *(as_rows(prep[k]) for k in _SCORED),
+                as_rows(weights), KEY_SPACING / HALF_SAMPLES, HALF_SAMPLES, cost, reachable)
+    return cost, reachable
+
+
+_SCORED = ("hip0", "dx", "dy", "ankle", "pole", "pitch", "l1", "l1sq", "l1x2", "l2sq", "reach_min",
+           "reach_max")
+"""The :func:`_prepare` arrays :func:`_score_rows` reads, in its argument order."""
+
+
+@jit
+def _score_rows(candidates: Array, y_key: Array, hip0: Array, dx: Array, dy: Array, ankle: Array,
+                pole: Array, pitch: Array, l1: Array, l1sq: Array, l1x2: Array, l2sq: Array,
+                reach_min: Array, reach_max: Array, weights: Array, dt: float, half: int, cost: Array,
+                reachable: Array) -> None:
+    """:func:`score_candidates` for every walker and candidate: stance IK at each sample (sagittal
+    hip, knee and ankle angles), weighted absolute second differences summed over each half."""
+    samples = hip0.shape[1]
+    angles = np.empty((samples, 3))
+    axis, bend, hip = np.empty(3), np.empty(3), np.empty(3)
+    for n in range(candidates.shape[0]):
+        for c in range(candidates.shape[1]):
+            ok = True
+            for s in range(samples):
+                for i in range(3):
+                    hip[i] = hip0[n, s, i] + candidates[n, c] * dx[n, s, i] + y_key[n, c] * dy[n, s, i]
+                tx, ty, tz = ankle[n, s, 0] - hip[0], ankle[n, s, 1] - hip[1], ankle[n, s, 2] - hip[2]
+                dist = math.sqrt(tx * tx + ty * ty + tz * tz)
+                if dist <= _EPS:
+                    axis[0], axis[1], axis[2] = 0.0, -1.0, 0.0
+                else:
+                    axis[0], axis[1], axis[2] = tx / dist, ty / dist, tz / dist
+                p = pole[n, s]
+                dot = p[0] * axis[0] + p[2] * axis[2]  # the pole is horizontal
+                px, py, pz = p[0] - dot * axis[0], p[1] - dot * axis[1], p[2] - dot * axis[2]
+                perp_len = math.sqrt(px * px + py * py + pz * pz)
+                if perp_len <= 1e-6:
+                    perpendicular_into(axis, bend)
+                else:
+                    bend[0], bend[1], bend[2] = px / perp_len, py / perp_len, pz / perp_len
+                d = clip_value(dist, reach_min[n, s], reach_max[n, s])
+                cos_a = clip_value((l1sq[n, s] + d * d - l2sq[n, s]) / (l1x2[n, s] * d), -1.0, 1.0)
+                sin_a = math.sqrt(1.0 - cos_a * cos_a)
+                hx, hy = hip[0], hip[1]
+                knee_x = hx + l1[n, s] * (cos_a * axis[0] + sin_a * bend[0])
+                knee_y = hy + l1[n, s] * (cos_a * axis[1] + sin_a * bend[1])
+                thigh = math.atan2(knee_x - hx, -(knee_y - hy))
+                shin = math.atan2((hx + d * axis[0]) - knee_x, -((hy + d * axis[1]) - knee_y))
+                angles[s, 0], angles[s, 1], angles[s, 2] = thigh, thigh - shin, pitch[n, s] - shin
+                ok = ok and dist - reach_max[n, s] <= 1e-3
+            total = 0.0
+            for start in (0, half):
+                part = 0.0
+                for s in range(start, start + half - 2):
+                    for j in range(3):
+                        second = (angles[s + 2, j] - angles[s + 1, j]) - (angles[s + 1, j] - angles[s, j])
+                        part += abs(second) / dt * weights[n, j]
+                total += part
+            cost[n, c] = total
+            reachable[n, c] = ok
 
 
 def _prepare(keys: Array, k_ds: Array, stance: dict[str, Array], hip_offset_wf: Array) -> dict[str, Array]:
@@ -113,12 +140,12 @@ def _prepare(keys: Array, k_ds: Array, stance: dict[str, Array], hip_offset_wf: 
     ring[rows, 2, slot, 1] = 1.0
     p = pelvis_position(tau[:, None, :], ring[:, :, None])  # (N, 3, S, 3)
     yaw = stance["foot_yaw"]
-    l1, l2 = stance["thigh_len"][:, None], stance["shin_len"][:, None]
+    l1, l2 = stance["thigh_len"], stance["shin_len"]
     return {
         "hip0": p[:, 0] + hip_offset_wf, "dx": p[:, 1] - p[:, 0], "dy": p[:, 2] - p[:, 0],
         "y_key": keys[rows, slot, 1], "ankle": stance["ankle_wf"],
         "pole": np.stack([np.cos(yaw), np.zeros_like(yaw), -np.sin(yaw)], axis=-1),
-        "pitch": stance["foot_pitch"][:, None],
+        "pitch": stance["foot_pitch"],
         "l1": l1, "l1sq": l1 * l1, "l1x2": 2.0 * l1, "l2sq": l2 * l2,
         "reach_max": l1 + l2, "reach_min": np.abs(l1 - l2) + 1e-6,
     }
