@@ -7,14 +7,23 @@ keep their numpy-array signatures and flatten their inputs with these helpers.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numba
 import numpy as np
 
 Array = np.ndarray
 
-jit = numba.njit(cache=True, nogil=True)
-"""How every kernel is compiled: cached on disk (``__pycache__``, or numba's user cache where the
-package is read-only), no fast-math (results equal the numpy expressions they replace to rounding)."""
+
+def jit(func: Callable) -> Callable:
+    """How every kernel is compiled: no fast-math (results equal the numpy expressions they replace to
+    rounding), cached on disk (the package's ``__pycache__``, else numba's user cache directory or
+    ``NUMBA_CACHE_DIR``); where none of those is writable numba refuses ``cache=True`` at import, so the
+    kernel is then compiled in memory on first use, every run."""
+    try:
+        return numba.njit(cache=True, nogil=True)(func)
+    except RuntimeError:  # "cannot cache function ...: no locator available"
+        return numba.njit(nogil=True)(func)
 
 
 def as_rows(a: Array) -> Array:
