@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from engine.maths.bezier import segment_count
-from engine.maths.compiled import as_rows, jit
+from engine.maths.compiled import as_rows, clip_value, jit, shared_rows
 
 Array = np.ndarray
 
@@ -73,30 +73,14 @@ def thirds_y_at_x(points: Array, x: Array) -> Array:
 
 def _curve_rows(table: Array, trailing: int, x: Array) -> tuple[tuple[int, ...], Array, Array, Array]:
     """For curves ``table`` ``(..., *trailing axes)`` evaluated at ``x`` ``(...)``: the broadcast shape,
-    the curves as rows ``(P, ...)``, the row of each flat query ``(S,)`` (empty where query ``k`` reads
-    row ``k``) and the flat queries ``(S,)``: curves shared by many queries are not copied for each."""
+    the curves as rows with the row of each flat query (:func:`engine.maths.compiled.shared_rows`)
+    and the flat queries ``(S,)``."""
     table = as_rows(table)
     x = as_rows(x)
     lead = table.shape[:table.ndim - trailing]
-    rows = table.reshape(-1, *table.shape[table.ndim - trailing:])
-    if x.shape == lead:
-        return lead, rows, _SAME_ROW, x.reshape(-1)
-    shape = np.broadcast_shapes(x.shape, lead)
-    which = np.broadcast_to(np.arange(rows.shape[0]).reshape(lead), shape).ravel()
+    shape = lead if x.shape == lead else np.broadcast_shapes(x.shape, lead)
+    rows, which = shared_rows(table, trailing, shape)
     return shape, rows, which, (x if x.shape == shape else np.broadcast_to(x, shape)).ravel()
-
-
-_SAME_ROW = np.empty(0, dtype=np.intp)
-
-
-@jit
-def _clip01(t: float) -> float:
-    """``t`` clamped to [0, 1] (NaN stays NaN, as ``np.clip``)."""
-    if t < 0.0:
-        return 0.0
-    if t > 1.0:
-        return 1.0
-    return t
 
 
 @jit
@@ -109,7 +93,7 @@ def _cubic(q0: float, q1: float, q2: float, q3: float, t: float) -> float:
 def _uniform_rows(ys: Array, which: Array, u: Array, out: Array) -> None:
     for k in range(u.size):
         q = ys[which[k] if which.size else k]
-        out[k] = _cubic(q[0], q[1], q[2], q[3], _clip01(u[k]))
+        out[k] = _cubic(q[0], q[1], q[2], q[3], clip_value(u[k], 0.0, 1.0))
 
 
 @jit
@@ -130,7 +114,7 @@ def thirds_at(p: Array, xk: float) -> float:
     span = p[i0 + 3, 0] - p[i0, 0]
     if span < 1e-12:
         span = 1e-12
-    t = _clip01((xk - p[i0, 0]) / span)
+    t = clip_value((xk - p[i0, 0]) / span, 0.0, 1.0)
     return _cubic(p[i0, 1], p[i0 + 1, 1], p[i0 + 2, 1], p[i0 + 3, 1], t)
 
 
@@ -322,7 +306,7 @@ def raise_at_into(p: Array, x: float, lift: float) -> None:
     seg = 0 if x < j1 else (1 if x < j2 else 2)
     lo = p[0, 0] if seg == 0 else (j1 if seg == 1 else j2)
     hi = j1 if seg == 0 else (j2 if seg == 1 else p[9, 0])
-    t = _clip01((x - lo) / max(hi - lo, 1e-12))
+    t = clip_value((x - lo) / max(hi - lo, 1e-12), 0.0, 1.0)
     rise_right = 3 * (1 - t) * t * t + t**3  # effect of lifting the segment's end join + handle
     rise_left = (1 - t) ** 3 + 3 * (1 - t) ** 2 * t  # effect of lifting its start join + handle
     w_left = 0.0 if seg == 0 else (1.0 - t if seg == 1 else 1.0)

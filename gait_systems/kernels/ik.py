@@ -15,8 +15,8 @@ import math
 
 import numpy as np
 
-from engine.maths.compiled import jit
-from gait_systems.kernels.frames import cross, unit
+from engine.maths.compiled import broadcast_rows, clip_value, jit
+from gait_systems.kernels.frames import unit
 
 Array = np.ndarray
 
@@ -41,35 +41,65 @@ def solve_two_bone_ik(root: Array, target: Array, upper_len: Array, lower_len: A
         ``(..., 3)`` = ``unit(pole_perp x axis)``, about which flexion is a
         positive rotation of the lower bone relative to the upper.
     """
-    root = np.asarray(root, dtype=float)
-    target = np.asarray(target, dtype=float)
-    l1 = np.asarray(upper_len, dtype=float)
-    l2 = np.asarray(lower_len, dtype=float)
-    to_target = target - root
-    dist = np.sqrt(np.add.reduce(to_target * to_target, axis=-1))
-    pole = np.asarray(pole, dtype=float)
-    axis = to_target / np.maximum(dist, _EPS)[..., None]
-    at_root = ~(dist > _EPS)  # NaN too
-    if np.any(at_root):
-        axis[at_root] = (0.0, -1.0, 0.0)
+    shape, (root, target, l1, l2, pole) = broadcast_rows(
+        [(root, 1), (target, 1), (upper_len, 0), (lower_len, 0), (pole, 1)])
+    middle, end, hinge = (np.empty((l1.size, 3)) for _ in range(3))
+    _two_bone_rows(root, target, l1, l2, pole, middle, end, hinge)
+    return middle.reshape(*shape, 3), end.reshape(*shape, 3), hinge.reshape(*shape, 3)
+
+
+@jit
+def _unit_into(x: float, y: float, z: float, out: Array) -> None:
+    """:func:`gait_systems.kernels.frames.unit` of one vector into ``out`` ``(3,)``."""
+    n = max(math.sqrt(x * x + y * y + z * z), 1e-12)
+    out[0], out[1], out[2] = x / n, y / n, z / n
+
+
+@jit
+def perpendicular_into(axis: Array, out: Array) -> None:
+    """A unit vector perpendicular to unit ``axis`` ``(3,)`` into ``out``: ``unit(axis x (helper x axis))``
+    with helper +Y (+X where the axis is near vertical), the bend of a pole along the axis."""
+    hx, hy, hz = (0.0, 1.0, 0.0) if abs(axis[1]) < 0.9 else (1.0, 0.0, 0.0)
+    cx, cy, cz = hy * axis[2] - hz * axis[1], hz * axis[0] - hx * axis[2], hx * axis[1] - hy * axis[0]
+    _unit_into(axis[1] * cz - axis[2] * cy, axis[2] * cx - axis[0] * cz, axis[0] * cy - axis[1] * cx, out)
+
+
+@jit
+def _two_bone_rows(root: Array, target: Array, l1: Array, l2: Array, pole: Array, middle: Array, end: Array,
+                   hinge: Array) -> None:
+    for k in range(l1.size):
+        two_bone_into(root[k], target[k], l1[k], l2[k], pole[k], middle[k], end[k], hinge[k])
+
+
+@jit
+def two_bone_into(root: Array, target: Array, a: float, b: float, p: Array, middle: Array, end: Array,
+                  hinge: Array) -> None:
+    """:func:`solve_two_bone_ik` of one limb (``(3,)`` vectors, bone lengths ``a``, ``b``, pole ``p``)
+    into ``middle``, ``end`` and ``hinge``: the per-limb maths the compiled kernels share."""
+    tx, ty, tz = target[0] - root[0], target[1] - root[1], target[2] - root[2]
+    dist = math.sqrt(tx * tx + ty * ty + tz * tz)
+    if dist > _EPS:
+        ax, ay, az = tx / dist, ty / dist, tz / dist
+    else:  # at the root (or NaN)
+        ax, ay, az = 0.0, -1.0, 0.0
     # Bend direction: the pole's part perpendicular to the axis (fallback: any perpendicular).
-    perp = pole - np.add.reduce(pole * axis, axis=-1, keepdims=True) * axis
-    perp_len = np.sqrt(np.add.reduce(perp * perp, axis=-1, keepdims=True))
-    bend = perp / np.maximum(perp_len, _EPS)
-    along = ~(perp_len[..., 0] > 1e-6)
-    if np.any(along):
-        a = axis[along]
-        helper = np.where(np.abs(a[..., 1:2]) < 0.9, [0.0, 1.0, 0.0], [1.0, 0.0, 0.0])
-        bend[along] = unit(cross(a, cross(helper, a)))
-    reach_max = l1 + l2
-    reach_min = np.abs(l1 - l2) + 1e-6
-    d = np.clip(dist, reach_min, reach_max)
-    cos_a = np.clip((l1 * l1 + d * d - l2 * l2) / (2.0 * l1 * d), -1.0, 1.0)
-    sin_a = np.sqrt(1.0 - cos_a * cos_a)
-    middle = root + l1[..., None] * (cos_a[..., None] * axis + sin_a[..., None] * bend)
-    end = root + d[..., None] * axis
-    hinge = unit(cross(bend, axis))
-    return middle, end, hinge
+    dot = p[0] * ax + p[1] * ay + p[2] * az
+    px, py, pz = p[0] - dot * ax, p[1] - dot * ay, p[2] - dot * az
+    perp_len = math.sqrt(px * px + py * py + pz * pz)
+    if perp_len > 1e-6:
+        bx, by, bz = px / perp_len, py / perp_len, pz / perp_len
+    else:
+        bend = np.empty(3)
+        perpendicular_into(np.array([ax, ay, az]), bend)
+        bx, by, bz = bend[0], bend[1], bend[2]
+    d = clip_value(dist, abs(a - b) + 1e-6, a + b)
+    cos_a = clip_value((a * a + d * d - b * b) / (2.0 * a * d), -1.0, 1.0)
+    sin_a = math.sqrt(1.0 - cos_a * cos_a)
+    middle[0] = root[0] + a * (cos_a * ax + sin_a * bx)
+    middle[1] = root[1] + a * (cos_a * ay + sin_a * by)
+    middle[2] = root[2] + a * (cos_a * az + sin_a * bz)
+    end[0], end[1], end[2] = root[0] + d * ax, root[1] + d * ay, root[2] + d * az
+    _unit_into(by * az - bz * ay, bz * ax - bx * az, bx * ay - by * ax, hinge)
 
 
 def chain_angles(root: Array, middle: Array, end: Array) -> Array:
@@ -95,34 +125,3 @@ def drop_into_reach(root: Array, target: Array, reach: Array, softness: float) -
     highest = np.sqrt(np.maximum(reach**2 - horiz2, 0.0))
     excess = np.where(horiz2 < reach**2, d[..., 1] - highest, -np.inf)
     return softness * np.logaddexp(0.0, excess / softness)
-
-
-@jit
-def two_bone_into(root: Array, target: Array, l1: float, l2: float, pole: Array, middle: Array,
-                  end: Array) -> None:
-    """:func:`solve_two_bone_ik` of one limb (``(3,)`` vectors) into ``middle`` and ``end``, for the
-    compiled kernels: the same operations in the same order, so the same results."""
-    t0, t1, t2 = target[0] - root[0], target[1] - root[1], target[2] - root[2]
-    dist = math.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
-    if dist > _EPS:
-        a0, a1, a2 = t0 / dist, t1 / dist, t2 / dist
-    else:  # at the root (or NaN)
-        a0, a1, a2 = 0.0, -1.0, 0.0
-    dot = pole[0] * a0 + pole[1] * a1 + pole[2] * a2
-    p0, p1, p2 = pole[0] - dot * a0, pole[1] - dot * a1, pole[2] - dot * a2
-    perp_len = math.sqrt(p0 * p0 + p1 * p1 + p2 * p2)
-    if perp_len > 1e-6:
-        b0, b1, b2 = p0 / perp_len, p1 / perp_len, p2 / perp_len
-    else:  # pole along the axis: a fixed perpendicular, a x (helper x a)
-        h0, h1, h2 = (0.0, 1.0, 0.0) if abs(a1) < 0.9 else (1.0, 0.0, 0.0)
-        c0, c1, c2 = h1 * a2 - h2 * a1, h2 * a0 - h0 * a2, h0 * a1 - h1 * a0
-        b0, b1, b2 = a1 * c2 - a2 * c1, a2 * c0 - a0 * c2, a0 * c1 - a1 * c0
-        n = max(math.sqrt(b0 * b0 + b1 * b1 + b2 * b2), 1e-12)
-        b0, b1, b2 = b0 / n, b1 / n, b2 / n
-    d = min(max(dist, abs(l1 - l2) + 1e-6), l1 + l2)
-    cos_a = min(max((l1 * l1 + d * d - l2 * l2) / (2.0 * l1 * d), -1.0), 1.0)
-    sin_a = math.sqrt(1.0 - cos_a * cos_a)
-    middle[0] = root[0] + l1 * (cos_a * a0 + sin_a * b0)
-    middle[1] = root[1] + l1 * (cos_a * a1 + sin_a * b1)
-    middle[2] = root[2] + l1 * (cos_a * a2 + sin_a * b2)
-    end[0], end[1], end[2] = root[0] + d * a0, root[1] + d * a1, root[2] + d * a2

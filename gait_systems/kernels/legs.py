@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from engine.maths.compiled import as_rows, jit
+from engine.maths.compiled import as_rows, clip_value, jit
 from gait_systems.kernels import curves
 from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE, PHASE_ENDS, PHASE_STARTS, SWING
 from gait_systems.kernels.frames import apply, axis_angle_matrix, yaw_pitch_matrix
@@ -97,11 +97,11 @@ def _swing_rows(start: Array, target: Array, ground_y: Array, height: Array, rot
         cx, cz = (dx / length, dz / length) if length > 1e-6 else (1.0, 0.0)
         for j in range(u.shape[1]):
             uj = u[i, j]
-            t = curves._clip01(uj)
+            t = clip_value(uj, 0.0, 1.0)
             forward = curves._cubic(_FORWARD[0], _FORWARD[1], _FORWARD[2], _FORWARD[3], t)
             first = uj < 0.5
             e = curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3],
-                              curves._clip01(2.0 * uj if first else 2.0 * uj - 1.0))
+                              clip_value(2.0 * uj if first else 2.0 * uj - 1.0, 0.0, 1.0))
             bulge = (hip_z[i] - target[i, 2]) * (e if first else 1.0 - e)
             heel[i, j, 0] = start[i, 0] + dx * forward - cz * bulge
             heel[i, j, 1] = ground_y[i] + curves.thirds_at(height[i], uj)

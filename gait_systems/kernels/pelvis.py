@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from engine.maths.bezier import apply_change_from_next_segment, find_segment
-from engine.maths.compiled import jit
+from engine.maths.compiled import clip_value, jit
 from gait_systems.kernels import curves
 
 Array = np.ndarray
@@ -87,7 +87,7 @@ def _position_rows(rings: Array, which: Array, tau: Array, turn: Array, out: Arr
         if turn.size > 1 or turn[0] != 0.0:
             c, s = math.cos(turn[q if turn.size > 1 else 0]), math.sin(turn[q if turn.size > 1 else 0])
         k = int(math.floor((tau[q] - KEY_START) / KEY_SPACING))
-        u = curves._clip01((tau[q] - (KEY_START + KEY_SPACING * k)) / KEY_SPACING)
+        u = clip_value((tau[q] - (KEY_START + KEY_SPACING * k)) / KEY_SPACING, 0.0, 1.0)
         a, b = _turned(keys[k % RING], c, s), _turned(keys[(k + 1) % RING], c, s)
         # forward by the split progression curve (fastest in double support), height by an ease
         fwd = _DS_TO_MS if k % 2 == 0 else _MS_TO_DS
@@ -95,7 +95,7 @@ def _position_rows(rings: Array, which: Array, tau: Array, turn: Array, out: Arr
         out[q, 1] = a[1] + (b[1] - a[1]) * curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], u)
         # lateral: an ease between the mid-stance keys, one lateral period per stride
         k_ms = k - 1 if k % 2 == 0 else k
-        u_lat = curves._clip01((tau[q] - (KEY_START + KEY_SPACING * k_ms)) / (2 * KEY_SPACING))
+        u_lat = clip_value((tau[q] - (KEY_START + KEY_SPACING * k_ms)) / (2 * KEY_SPACING), 0.0, 1.0)
         za, zb = _turned(keys[k_ms % RING], c, s)[2], _turned(keys[(k_ms + 2) % RING], c, s)[2]
         z = za + (zb - za) * curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], u_lat)
         if turn.size > 1 or turn[0] != 0.0:

@@ -153,7 +153,8 @@ def _limit_rows(hip: Array, toe: Array, yaw: Array, pitch: Array, ground_slope: 
                 ankle_out: Array, pitch_out: Array, lift_out: Array) -> None:
     k = LIFT_STEPS.size
     over = np.empty(k)
-    rot, step, knee, reached, pole = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    rot, step, knee, reached = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
+    pole, hinge = np.empty(3), np.empty(3)
     for i in range(pitch.size):
         level = min(max((ground_slope[i] - LEVEL_PITCH) / LEVEL_FADE, 0.0), 1.0)
         want = 0.0
@@ -166,7 +167,7 @@ def _limit_rows(hip: Array, toe: Array, yaw: Array, pitch: Array, ground_slope: 
                 apply_into(rot, toe_off[i], step)
                 for c in range(3):
                     step[c] = toe[i, c] - step[c]  # the ankle of this trial
-                two_bone_into(hip[i], step, thigh[i], shin[i], pole, knee, reached)
+                two_bone_into(hip[i], step, thigh[i], shin[i], pole, knee, reached, hinge)
                 along = ((reached[0] - knee[0]) * pole[0] + (reached[1] - knee[1]) * pole[1]
                          + (reached[2] - knee[2]) * pole[2])
                 bend = trial - math.atan2(along, -(reached[1] - knee[1])) - MAX_STANCE_DORSIFLEXION
