@@ -14,10 +14,10 @@ import math
 
 import numpy as np
 
-from engine.maths.compiled import as_rows, clip_value, jit
+from engine.maths.compiled import as_rows, clip_value, flat_rows, jit
 from gait_systems.kernels import curves
 from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE, PHASE_ENDS, PHASE_STARTS, SWING
-from gait_systems.kernels.frames import apply, apply_into, axis_angle_into, yaw_pitch_matrix
+from gait_systems.kernels.frames import apply, apply_into, axis_angle_into, yaw_pitch_into, yaw_pitch_matrix
 from gait_systems.kernels.ik import solve_two_bone_ik
 
 Array = np.ndarray
@@ -38,9 +38,29 @@ def heel_off_angle(stride_len: Array, u: Array) -> Array:
     """Heel-rise angle of the foot to the ground at heel-off progress ``u`` in [0, 1], radians.
 
     ``stride_len`` is the stride of the reference leg (the parameter), so the
-    curve scales with the walker's leg length.
+    curve scales with the walker's leg length (:func:`gait_systems.kernels.curves.heel_off_y`).
     """
-    return curves.uniform_segment_y(curves.heel_off_y(stride_len), u)
+    shape, (stride_len, u) = flat_rows(stride_len, u)
+    out = np.empty(u.size)
+    _heel_off_rows(stride_len, u, out)
+    return out.reshape(shape)
+
+
+@jit
+def _heel_off_rows(stride_len: Array, u: Array, out: Array) -> None:
+    for k in range(u.size):
+        out[k] = heel_off_at(stride_len[k], u[k])
+
+
+_HO_SHAPE = curves.HEEL_OFF_SHAPE
+
+
+@jit
+def heel_off_at(stride_len: float, u: float) -> float:
+    """:func:`heel_off_angle` of one foot."""
+    c = (stride_len / curves.HEEL_OFF_STRIDE) ** curves.HEEL_OFF_EXPONENT * curves.HEEL_OFF_MAX_ANGLE
+    return curves._cubic(c * _HO_SHAPE[0], c * _HO_SHAPE[1], c * _HO_SHAPE[2], c * _HO_SHAPE[3],
+                         clip_value(u, 0.0, 1.0))
 
 
 def heel_off_foot(toe_anchor_wf: Array, yaw: Array, anchor_pitch: Array, stride_len: Array, u: Array,
@@ -92,24 +112,33 @@ def _swing_rows(start: Array, target: Array, ground_y: Array, height: Array, rot
                 start_yaw: Array, target_yaw: Array, toe_bend: Array, u: Array, hip_z: Array,
                 heel: Array, pitch: Array, yaw: Array, toe: Array) -> None:
     for i in range(u.shape[0]):
-        dx, dz = target[i, 0] - start[i, 0], target[i, 2] - start[i, 2]
-        length = math.hypot(dx, dz)
-        cx, cz = (dx / length, dz / length) if length > 1e-6 else (1.0, 0.0)
         for j in range(u.shape[1]):
-            uj = u[i, j]
-            t = clip_value(uj, 0.0, 1.0)
-            forward = curves._cubic(_FORWARD[0], _FORWARD[1], _FORWARD[2], _FORWARD[3], t)
-            first = uj < 0.5
-            e = curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3],
-                              clip_value(2.0 * uj if first else 2.0 * uj - 1.0, 0.0, 1.0))
-            bulge = (hip_z[i] - target[i, 2]) * (e if first else 1.0 - e)
-            heel[i, j, 0] = start[i, 0] + dx * forward - cz * bulge
-            heel[i, j, 1] = ground_y[i] + curves.thirds_at(height[i], uj)
-            heel[i, j, 2] = start[i, 2] + dz * forward + cx * bulge
-            pitch[i, j] = curves.thirds_at(rotation[i], uj)
-            turn = curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], t)
-            yaw[i, j] = start_yaw[i] + (target_yaw[i] - start_yaw[i]) * turn
-            toe[i, j] = toe_bend[i] * min(max(1.0 - uj / TOE_RETURN, 0.0), 1.0)
+            pitch[i, j], yaw[i, j], toe[i, j] = swing_at(
+                start[i], target[i], ground_y[i], height[i], rotation[i], start_yaw[i], target_yaw[i],
+                toe_bend[i], u[i, j], hip_z[i], heel[i, j])
+
+
+@jit
+def swing_at(start: Array, target: Array, ground_y: float, height: Array, rotation: Array, start_yaw: float,
+             target_yaw: float, toe_bend: float, u: float, hip_z: float,
+             heel: Array) -> tuple[float, float, float]:
+    """:func:`swing_heel` of one step at one progress ``u``: the heel into ``heel`` ``(3,)``, and
+    ``(pitch, yaw, toe_bend)``."""
+    dx, dz = target[0] - start[0], target[2] - start[2]
+    length = math.hypot(dx, dz)
+    cx, cz = (dx / length, dz / length) if length > 1e-6 else (1.0, 0.0)
+    t = clip_value(u, 0.0, 1.0)
+    forward = curves._cubic(_FORWARD[0], _FORWARD[1], _FORWARD[2], _FORWARD[3], t)
+    first = u < 0.5
+    e = curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], clip_value(2.0 * u if first else 2.0 * u - 1.0,
+                                                                          0.0, 1.0))
+    bulge = (hip_z - target[2]) * (e if first else 1.0 - e)
+    heel[0] = start[0] + dx * forward - cz * bulge
+    heel[1] = ground_y + curves.thirds_at(height, u)
+    heel[2] = start[2] + dz * forward + cx * bulge
+    turn = curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], t)
+    return (curves.thirds_at(rotation, u), start_yaw + (target_yaw - start_yaw) * turn,
+            toe_bend * min(max(1.0 - u / TOE_RETURN, 0.0), 1.0))
 
 
 def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, stride_len: Array) -> None:
@@ -155,40 +184,69 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, stride_l
 
 
 def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_z_wf: Array) -> None:
-    """Foot pose of every leg at leg phase time ``t`` ``(W, 2)`` (in place).
+    """Foot pose of every leg at leg phase time ``t`` ``(W, 2)`` (in place), in one compiled loop.
 
-    Writes ``ankle_target_wf``, ``foot_pitch``, ``foot_yaw``, ``toe_bend``,
-    ``heel_wf`` and ``toe_wf`` (the latter two for the pose the IK aims at).
+    Loading response turns the foot down about its landed heel, mid-stance holds it flat, heel-off
+    raises the heel about the pinned toes (:func:`heel_off_foot`), the swing follows its curves
+    (:func:`swing_heel`). Writes ``ankle_target_wf``, ``foot_pitch``, ``foot_yaw``, ``toe_bend``,
+    ``heel_wf`` and ``toe_wf`` (the latter two for the pose the IK aims at); these must be the pool's
+    own (C-contiguous) arrays.
     """
-    heel_off, toe_off = s["heel_off_ms"], s["toe_off_ms"]
-    ankle, pitch, yaw = s["ankle_target_wf"], s["foot_pitch"], s["foot_yaw"]
-    toe_bend = s["toe_bend"]
-    u = (t - PHASE_STARTS[phase]) / (PHASE_ENDS[phase] - PHASE_STARTS[phase])
-    sel = phase == LOADING
-    if np.any(sel):
-        p = s["ground_pitch"][sel] + s["land_rel"][sel] * (1.0 - u[sel])
-        pitch[sel] = p
-        ankle[sel] = s["heel_anchor_wf"][sel] - apply(yaw_pitch_matrix(yaw[sel], p), heel_off[sel])
-        toe_bend[sel] = 0.0
-    sel = phase == MIDSTANCE
-    if np.any(sel):
-        pitch[sel] = s["anchor_pitch"][sel]
-        ankle[sel] = s["ankle_anchor_wf"][sel]
-        toe_bend[sel] = 0.0
-    sel = phase == HEEL_OFF
-    if np.any(sel):
-        a, p, bend = heel_off_foot(s["toe_anchor_wf"][sel], yaw[sel], s["anchor_pitch"][sel],
-                                   s["ho_stride"][sel], u[sel], toe_off[sel])
-        ankle[sel], pitch[sel], toe_bend[sel] = a, p, bend
-    sel = phase == SWING
-    if np.any(sel):
-        rows = {k: s[k][sel] for k in ("swing_start_wf", "foothold_wf", "swing_ground_y", "swing_height",
-                                      "swing_rotation", "swing_start_yaw", "foothold_yaw",
-                                      "swing_toe_bend")}
-        heel, p, y, bend = swing_heel(rows, u[sel], hip_z_wf[sel])
-        pitch[sel], yaw[sel], toe_bend[sel] = p, y, bend
-        ankle[sel] = heel - apply(yaw_pitch_matrix(y, p), heel_off[sel])
-    s["heel_wf"][...], s["toe_wf"][...] = foot_points(ankle, yaw, pitch, heel_off, toe_off)
+    _feet_rows(*(as_rows(s[k]) for k in (
+        "heel_off_ms", "toe_off_ms", "ground_pitch", "land_rel", "heel_anchor_wf", "anchor_pitch",
+        "ankle_anchor_wf", "toe_anchor_wf", "ho_stride", "swing_start_wf", "foothold_wf", "swing_ground_y",
+        "swing_height", "swing_rotation", "swing_start_yaw", "foothold_yaw", "swing_toe_bend")),
+        as_rows(t), phase, as_rows(hip_z_wf),
+        *(s[k] for k in ("ankle_target_wf", "foot_pitch", "foot_yaw", "toe_bend", "heel_wf", "toe_wf")))
+
+
+@jit
+def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: Array, heel_anchor: Array,
+               anchor_pitch: Array, ankle_anchor: Array, toe_anchor: Array, ho_stride: Array,
+               swing_start: Array, foothold: Array, swing_ground_y: Array, swing_height: Array,
+               swing_rotation: Array, swing_start_yaw: Array, foothold_yaw: Array, swing_toe_bend: Array,
+               t: Array, phase: Array, hip_z: Array, ankle: Array, pitch: Array, yaw: Array, toe_bend: Array,
+               heel_wf: Array, toe_wf: Array) -> None:
+    rot, step, heel = np.empty((3, 3)), np.empty(3), np.empty(3)
+    for w in range(t.shape[0]):
+        for leg in range(2):
+            ph = phase[w, leg]
+            u = (t[w, leg] - PHASE_STARTS[ph]) / (PHASE_ENDS[ph] - PHASE_STARTS[ph])
+            if ph == LOADING:  # the foot turns down about the landed heel
+                pitch[w, leg] = ground_pitch[w, leg] + land_rel[w, leg] * (1.0 - u)
+                yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
+                apply_into(rot, heel_off[w, leg], step)
+                for c in range(3):
+                    ankle[w, leg, c] = heel_anchor[w, leg, c] - step[c]
+                toe_bend[w, leg] = 0.0
+            elif ph == MIDSTANCE:
+                pitch[w, leg] = anchor_pitch[w, leg]
+                ankle[w, leg] = ankle_anchor[w, leg]
+                toe_bend[w, leg] = 0.0
+            elif ph == HEEL_OFF:  # toes pinned, heel raised along the stride-scaled curve
+                angle = heel_off_at(ho_stride[w, leg], u)
+                pitch[w, leg] = anchor_pitch[w, leg] - angle
+                yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
+                apply_into(rot, toe_off[w, leg], step)
+                for c in range(3):
+                    ankle[w, leg, c] = toe_anchor[w, leg, c] - step[c]
+                toe_bend[w, leg] = angle
+            else:
+                pitch[w, leg], yaw[w, leg], toe_bend[w, leg] = swing_at(
+                    swing_start[w, leg], foothold[w, leg], swing_ground_y[w, leg], swing_height[w, leg],
+                    swing_rotation[w, leg], swing_start_yaw[w, leg], foothold_yaw[w, leg],
+                    swing_toe_bend[w, leg], u, hip_z[w, leg], heel)
+                yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
+                apply_into(rot, heel_off[w, leg], step)
+                for c in range(3):
+                    ankle[w, leg, c] = heel[c] - step[c]
+            yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
+            apply_into(rot, heel_off[w, leg], step)
+            for c in range(3):
+                heel_wf[w, leg, c] = ankle[w, leg, c] + step[c]
+            apply_into(rot, toe_off[w, leg], step)
+            for c in range(3):
+                toe_wf[w, leg, c] = ankle[w, leg, c] + step[c]
 
 
 def solve_leg_ik(hip_wf: Array, ankle_target_wf: Array, foot_yaw: Array, thigh_len: Array,
