@@ -12,14 +12,16 @@ its own offset in that window, so a crowd spreads the cost over frames.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
 
+from engine.maths.compiled import as_rows, jit
 from gait_systems.canonical import CANONICAL_INDEX
 from gait_systems.kernels.clock import HEEL_OFF, LEG_OFFSETS, PHASE_STARTS, SWING
-from gait_systems.kernels.curves import EASE_Y, thirds_y_at_x, uniform_segment_y
-from gait_systems.kernels.frames import apply, yaw_pitch_matrix, yaw_roll_pitch_matrix
+from gait_systems.kernels.curves import EASE_Y, thirds_at, uniform_segment_y
+from gait_systems.kernels.frames import apply, apply_into, yaw_pitch_matrix, yaw_roll_pitch_into
 from gait_systems.kernels.legs import heel_off_foot
 from gait_systems.kernels.pelvis import KEY_START, key_number, key_time, pelvis_position
 from gait_systems.kernels.pelvis_search import FEASIBLE, HALF_SAMPLES, choose_double_support
@@ -79,28 +81,46 @@ SIDE = np.array([-1.0, 1.0])
 
 
 def pelvis_angles(periodic: Array, tau: Array, later: tuple[Array, Array] | None = None) -> Array:
-    """Pelvic rotation, list, tilt ``(N, S, 3)`` from the periodic curves ``(N, >=3, 13, 2)``.
+    """Pelvic rotation, list, tilt ``(N, S, 3)`` from the periodic curves ``(N, >=3, 13, 2)`` at cycle
+    times ``tau`` ``(N, S)``.
 
     ``later``: ``(target curves (N, >=3, 13, 2), tau_now (N,))``; times in a later cycle than
     ``tau_now`` then read the target curves, which replace the current ones when their cycle wraps
     (a parameter change is in the target at once, in the current curves from their next segment):
     a step planned after a change and landing in the next cycle gets the hips it will have.
     """
-    x = np.mod(tau, 1.0)
-    angles = np.moveaxis(thirds_y_at_x(periodic[:, :3, None], x[:, None, :]), 1, -1)
-    if later is not None:
-        target, tau_now = later
-        past = np.floor(tau) > np.floor(tau_now)[:, None]
-        rows = np.nonzero(np.any(past, axis=1) & np.any(periodic[:, :3] != target[:, :3], axis=(1, 2, 3)))[0]
-        if rows.size:
-            angles[rows] = np.where(past[rows, :, None], pelvis_angles(target[rows], tau[rows]), angles[rows])
-    return angles
+    tau = as_rows(tau)
+    target, tau_now = later if later is not None else (periodic, np.full(tau.shape[0], np.inf))
+    out = np.empty((*tau.shape, 3))
+    _angle_rows(as_rows(periodic), as_rows(target), tau, as_rows(tau_now), out)
+    return out
+
+
+@jit
+def _angle_rows(periodic: Array, target: Array, tau: Array, tau_now: Array, out: Array) -> None:
+    for i in range(tau.shape[0]):
+        for j in range(tau.shape[1]):
+            curves = target[i] if math.floor(tau[i, j]) > math.floor(tau_now[i]) else periodic[i]
+            x = tau[i, j] % 1.0
+            for c in range(3):
+                out[i, j, c] = thirds_at(curves[c], x)
 
 
 def hip_offsets(angles: Array, hip_rel_ms: Array) -> Array:
     """Hip joint minus pelvis ``(N, S, 3)`` for pelvis angles ``(N, S, 3)`` and rest offsets ``(N, 3)``."""
-    rot = yaw_roll_pitch_matrix(angles[..., 0], angles[..., 1], -angles[..., 2])
-    return apply(rot, hip_rel_ms[:, None, :])
+    angles = as_rows(angles)
+    out = np.empty(angles.shape)
+    _hip_rows(angles, as_rows(hip_rel_ms), out)
+    return out
+
+
+@jit
+def _hip_rows(angles: Array, hip_rel: Array, out: Array) -> None:
+    rot = np.empty((3, 3))
+    for i in range(angles.shape[0]):
+        for j in range(angles.shape[1]):
+            yaw_roll_pitch_into(angles[i, j, 0], angles[i, j, 1], -angles[i, j, 2], rot)
+            apply_into(rot, hip_rel[i], out[i, j])
 
 
 def flat_foot(heel_wf: Array, yaw: Array, heel_off_ms: Array, toe_off_ms: Array,
