@@ -7,7 +7,12 @@ keep their numpy-array signatures and flatten their inputs with these helpers.
 
 from __future__ import annotations
 
+import functools
+import hashlib
+import importlib.util
+import os
 from collections.abc import Callable
+from pathlib import Path
 
 import numba
 import numpy as np
@@ -15,15 +20,51 @@ import numpy as np
 Array = np.ndarray
 
 
+_ENGINE = Path(__file__).resolve().parents[1]
+
+
+@functools.cache
+def cache_dir(package: str) -> Path:
+    """Where the kernels of top-level ``package`` are cached: one folder per version of its sources and
+    the engine's (a SHA-1 of every ``.py`` file of both). numba invalidates a cached kernel when its own
+    file changes, not when a helper it calls or inlines from another file does (its documented cache
+    limitation), so an edit anywhere starts a fresh cache instead of running stale machine code. Under
+    ``NUMBA_CACHE_DIR`` if set, else the user cache folder; old folders can be deleted at any time."""
+    digest = hashlib.sha1()
+    for root in dict.fromkeys((_ENGINE, Path(importlib.util.find_spec(package).origin).parent)):
+        for path in sorted(root.rglob("*.py")):
+            digest.update(path.relative_to(root.parent).as_posix().encode() + path.read_bytes())
+    base = os.environ.get("NUMBA_CACHE_DIR") or Path(os.environ.get("XDG_CACHE_HOME") or
+                                                      Path.home() / ".cache") / "pyglet-gait"
+    return Path(base) / f"{package}-{digest.hexdigest()[:16]}"
+
+
+def _compile(func: Callable, **options) -> Callable:
+    """``numba.njit`` with the shared options, cached in :func:`cache_dir` of the function's package
+    (numba's ``CACHE_DIR`` is set only while the kernel is made, so other numba code in the process
+    keeps its own cache); where no cache location is writable numba refuses ``cache=True``, and the
+    kernel is compiled in memory on first use, every run."""
+    before = numba.config.CACHE_DIR
+    numba.config.CACHE_DIR = str(cache_dir(func.__module__.split(".")[0]))
+    try:
+        return numba.njit(cache=True, nogil=True, **options)(func)
+    except RuntimeError:  # "cannot cache function ...: no locator available"
+        return numba.njit(nogil=True, **options)(func)
+    finally:
+        numba.config.CACHE_DIR = before
+
+
 def jit(func: Callable) -> Callable:
     """How every kernel is compiled: no fast-math (results equal the numpy expressions they replace to
-    rounding), cached on disk (the package's ``__pycache__``, else numba's user cache directory or
-    ``NUMBA_CACHE_DIR``); where none of those is writable numba refuses ``cache=True`` at import, so the
-    kernel is then compiled in memory on first use, every run."""
-    try:
-        return numba.njit(cache=True, nogil=True)(func)
-    except RuntimeError:  # "cannot cache function ...: no locator available"
-        return numba.njit(nogil=True)(func)
+    rounding), cached on disk (:func:`cache_dir`)."""
+    return _compile(func)
+
+
+def jit_inline(func: Callable) -> Callable:
+    """:func:`jit` for the small per-row helpers the compiled loops call (``*_into``, ``*_at``):
+    inlined into each caller (numba IR), which halved the swing-foot kernel's time against a call
+    per sample; still callable on its own."""
+    return _compile(func, inline="always")
 
 
 def as_rows(a: Array) -> Array:
@@ -69,7 +110,7 @@ def broadcast_rows(arrays: list[tuple[Array, int]]) -> tuple[tuple[int, ...], li
                    .reshape(-1, *a.shape[a.ndim - k:]) for (a, k), s in zip(arrays, leads, strict=True)]
 
 
-@jit
+@jit_inline
 def clip_value(x: float, lo: float, hi: float) -> float:
     """``np.clip`` of one value, for compiled loops (NaN stays NaN)."""
     return lo if x < lo else (hi if x > hi else x)

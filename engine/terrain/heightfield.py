@@ -20,7 +20,7 @@ import numbers
 
 import numpy as np
 
-from engine.maths.compiled import flat_rows, jit
+from engine.maths.compiled import flat_rows, jit, jit_inline
 
 Array = np.ndarray
 
@@ -201,7 +201,7 @@ def _sample_grid(grid: Array, cubic: bool, x0: float, z0: float, cell_size: floa
             gz[k] = (dv if inside_z else 0.0) / cell_size
 
 
-@jit
+@jit_inline
 def _cell(coord: float, start: float, cell_size: float, nodes: int) -> tuple[int, float, bool]:
     """Cell index, fraction in [0, 1] and inside-grid flag of one coordinate along one axis
     (+-inf clamps to the edges)."""
@@ -212,7 +212,7 @@ def _cell(coord: float, start: float, cell_size: float, nodes: int) -> tuple[int
     return k, u - k, inside
 
 
-@jit
+@jit_inline
 def _catmull_rom(t: float, w: Array, dw: Array) -> None:
     """Catmull-Rom weights for nodes k-1..k+2 at fraction ``t`` into ``w`` ``(4,)``, d/dt into ``dw``."""
     t2, t3 = t * t, t * t * t

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from engine.maths.bezier import segment_count
-from engine.maths.compiled import as_rows, clip_value, jit, shared_rows
+from engine.maths.compiled import as_rows, clip_value, jit, jit_inline, shared_rows
 
 Array = np.ndarray
 
@@ -83,7 +83,7 @@ def _curve_rows(table: Array, trailing: int, x: Array) -> tuple[tuple[int, ...],
     return shape, rows, which, (x if x.shape == shape else np.broadcast_to(x, shape)).ravel()
 
 
-@jit
+@jit_inline
 def _cubic(q0: float, q1: float, q2: float, q3: float, t: float) -> float:
     s = 1.0 - t
     return s * s * s * q0 + 3.0 * s * s * t * q1 + 3.0 * s * t * t * q2 + t * t * t * q3
@@ -102,7 +102,7 @@ def _thirds_rows(points: Array, which: Array, x: Array, out: Array) -> None:
         out[k] = thirds_at(points[which[k] if which.size else k], x[k])
 
 
-@jit
+@jit_inline
 def thirds_at(p: Array, xk: float) -> float:
     """:func:`thirds_y_at_x` of one curve ``(3n+1, 2)`` at one abscissa (for compiled kernels)."""
     n = (p.shape[0] - 1) // 3
@@ -299,7 +299,7 @@ def _raise_rows(points: Array, x: Array, lift: Array) -> None:
         raise_at_into(points[k], x[k], lift[k])
 
 
-@jit
+@jit_inline
 def raise_at_into(p: Array, x: float, lift: float) -> None:
     """:func:`raise_curve_at` of one curve ``(10, 2)``, in place (for compiled kernels)."""
     j1, j2 = p[3, 0], p[6, 0]

@@ -12,12 +12,12 @@ import math
 
 import numpy as np
 
-from engine.maths.compiled import as_rows, flat_rows, jit, shared_rows
+from engine.maths.compiled import as_rows, flat_rows, jit, jit_inline, shared_rows
 
 Array = np.ndarray
 
 
-@jit
+@jit_inline
 def yaw_pitch_into(yaw: float, pitch: float, out: Array) -> None:
     """``Ry(yaw) @ Rz(pitch)`` into ``out`` ``(3, 3)``."""
     cy, sy, cp, sp = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch)
@@ -26,7 +26,7 @@ def yaw_pitch_into(yaw: float, pitch: float, out: Array) -> None:
     out[2, 0], out[2, 1], out[2, 2] = -sy * cp, sy * sp, cy
 
 
-@jit
+@jit_inline
 def yaw_roll_pitch_into(yaw: float, roll: float, pitch: float, out: Array) -> None:
     """``Ry(yaw) @ Rx(roll) @ Rz(pitch)`` into ``out`` ``(3, 3)``."""
     cy, sy = math.cos(yaw), math.sin(yaw)
@@ -41,7 +41,7 @@ def yaw_roll_pitch_into(yaw: float, roll: float, pitch: float, out: Array) -> No
     out[2, 2] = cy * cr
 
 
-@jit
+@jit_inline
 def axis_angle_into(x: float, y: float, z: float, angle: float, out: Array) -> None:
     """Rodrigues rotation about unit axis ``(x, y, z)`` by ``angle`` into ``out`` ``(3, 3)``."""
     c, s = math.cos(angle), math.sin(angle)
@@ -51,14 +51,14 @@ def axis_angle_into(x: float, y: float, z: float, angle: float, out: Array) -> N
     out[2, 0], out[2, 1], out[2, 2] = z * x * k - y * s, z * y * k + x * s, c + z * z * k
 
 
-@jit
+@jit_inline
 def apply_into(rot: Array, v: Array, out: Array) -> None:
     """``rot @ v`` for one ``(3, 3)`` rotation and ``(3,)`` vector into ``out`` ``(3,)`` (not ``v``)."""
     for i in range(3):
         out[i] = rot[i, 0] * v[0] + rot[i, 1] * v[1] + rot[i, 2] * v[2]
 
 
-@jit
+@jit_inline
 def offset_into(origin: Array, rot: Array, a: Array, b: Array, out: Array) -> None:
     """``origin + rot @ (a - b)`` into ``out`` ``(3,)``: a child joint placed from its parent's position
     and rotation and the two rest positions."""
@@ -67,7 +67,7 @@ def offset_into(origin: Array, rot: Array, a: Array, b: Array, out: Array) -> No
         out[i] = origin[i] + (rot[i, 0] * r0 + rot[i, 1] * r1 + rot[i, 2] * r2)
 
 
-@jit
+@jit_inline
 def frame_delta_into(rest_frame: Array, d: Array, n: Array, out: Array) -> None:
     """:func:`frame_delta` of one bone into ``out`` ``(3, 3)``: ``bone_frame(d, n) @ rest_frame.T``."""
     dl = max(math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), 1e-12)

@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from engine.maths.compiled import broadcast_rows, clip_value, jit
+from engine.maths.compiled import broadcast_rows, clip_value, jit, jit_inline
 from gait_systems.kernels.frames import unit
 
 Array = np.ndarray
@@ -48,14 +48,14 @@ def solve_two_bone_ik(root: Array, target: Array, upper_len: Array, lower_len: A
     return middle.reshape(*shape, 3), end.reshape(*shape, 3), hinge.reshape(*shape, 3)
 
 
-@jit
+@jit_inline
 def _unit_into(x: float, y: float, z: float, out: Array) -> None:
     """:func:`gait_systems.kernels.frames.unit` of one vector into ``out`` ``(3,)``."""
     n = max(math.sqrt(x * x + y * y + z * z), 1e-12)
     out[0], out[1], out[2] = x / n, y / n, z / n
 
 
-@jit
+@jit_inline
 def perpendicular_into(axis: Array, out: Array) -> None:
     """A unit vector perpendicular to unit ``axis`` ``(3,)`` into ``out``: ``unit(axis x (helper x axis))``
     with helper +Y (+X where the axis is near vertical), the bend of a pole along the axis."""
@@ -71,7 +71,7 @@ def _two_bone_rows(root: Array, target: Array, l1: Array, l2: Array, pole: Array
         two_bone_into(root[k], target[k], l1[k], l2[k], pole[k], middle[k], end[k], hinge[k])
 
 
-@jit
+@jit_inline
 def two_bone_into(root: Array, target: Array, a: float, b: float, p: Array, middle: Array, end: Array,
                   hinge: Array) -> None:
     """:func:`solve_two_bone_ik` of one limb (``(3,)`` vectors, bone lengths ``a``, ``b``, pole ``p``)

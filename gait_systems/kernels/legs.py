@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from engine.maths.compiled import as_rows, clip_value, flat_rows, jit
+from engine.maths.compiled import as_rows, clip_value, flat_rows, jit, jit_inline
 from gait_systems.kernels import curves
 from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE, PHASE_ENDS, PHASE_STARTS, SWING
 from gait_systems.kernels.frames import apply, apply_into, axis_angle_into, yaw_pitch_into, yaw_pitch_matrix
@@ -55,7 +55,7 @@ def _heel_off_rows(stride_len: Array, u: Array, out: Array) -> None:
 _HO_SHAPE = curves.HEEL_OFF_SHAPE
 
 
-@jit
+@jit_inline
 def heel_off_at(stride_len: float, u: float) -> float:
     """:func:`heel_off_angle` of one foot."""
     c = (stride_len / curves.HEEL_OFF_STRIDE) ** curves.HEEL_OFF_EXPONENT * curves.HEEL_OFF_MAX_ANGLE
@@ -118,7 +118,7 @@ def _swing_rows(start: Array, target: Array, ground_y: Array, height: Array, rot
                 toe_bend[i], u[i, j], hip_z[i], heel[i, j])
 
 
-@jit
+@jit_inline
 def swing_at(start: Array, target: Array, ground_y: float, height: Array, rotation: Array, start_yaw: float,
              target_yaw: float, toe_bend: float, u: float, hip_z: float,
              heel: Array) -> tuple[float, float, float]:

@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from engine.maths.bezier import apply_change_from_next_segment, find_segment
-from engine.maths.compiled import clip_value, jit
+from engine.maths.compiled import clip_value, jit, jit_inline
 from gait_systems.kernels import curves
 
 Array = np.ndarray
@@ -74,7 +74,7 @@ _DS_TO_MS, _MS_TO_DS = PROGRESSION
 _EASE = curves.EASE_Y
 
 
-@jit
+@jit_inline
 def _turned(key: Array, c: float, s: float) -> tuple[float, float, float]:
     return c * key[0] - s * key[2], key[1], s * key[0] + c * key[2]
 
