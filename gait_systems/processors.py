@@ -421,23 +421,18 @@ class LegsProcessor(GaitStage):
     def _limit_dorsiflexion(self, s: dict[str, Array], t: Array, phase: Array, hip_wf: Array) -> None:
         """Heel-off feet raised further where the ankle would bend too far (see
         :func:`slope.limit_heel_off_dorsiflexion`); the toes bend back to stay flat."""
-        sel = phase == clock.HEEL_OFF
-        s["heel_lift"][~sel] = 0.0
-        if not np.any(sel):
-            return
-        cycle_s = np.broadcast_to(s["cycle_s"][:, None], t.shape)[sel]
-        step_dt = np.broadcast_to(self.pool.step_dt[:, None], t.shape)[sel]
-        time_left = (clock.PHASE_ENDS[clock.HEEL_OFF] - t[sel]) * cycle_s
-        pitch = s["foot_pitch"][sel]
-        ankle, new_pitch, lift = slope.limit_heel_off_dorsiflexion(
-            hip_wf[sel], s["toe_anchor_wf"][sel], s["foot_yaw"][sel], pitch,
-            np.maximum(np.abs(s["anchor_pitch"][sel]), np.abs(s["sideroll_foot"][sel])),
-            s["heel_lift"][sel],
-            slope.lift_rate(s["toe_off_ms"][sel], s["thigh_len"][sel] + s["shin_len"][sel]), step_dt,
-            time_left, s["toe_off_ms"][sel],
-            s["thigh_len"][sel], s["shin_len"][sel])
-        s["ankle_target_wf"][sel], s["foot_pitch"][sel], s["heel_lift"][sel] = ankle, new_pitch, lift
-        s["toe_bend"][sel] += lift
+        time_left = (clock.PHASE_ENDS[clock.HEEL_OFF] - t) * s["cycle_s"][:, None]
+        step_dt = np.broadcast_to(self.pool.step_dt[:, None], t.shape)
+        ground_slope = np.maximum(np.abs(s["anchor_pitch"]), np.abs(s["sideroll_foot"]))
+        rate = slope.lift_rate(s["toe_off_ms"], s["thigh_len"] + s["shin_len"])
+        # the pool's own arrays, flattened to feet (views), are written in place
+        slope.limit_heel_off_dorsiflexion(
+            (phase == clock.HEEL_OFF).ravel(), hip_wf.reshape(-1, 3), s["toe_anchor_wf"].reshape(-1, 3),
+            s["foot_yaw"].ravel(), s["foot_pitch"].reshape(-1), ground_slope.ravel(),
+            s["heel_lift"].reshape(-1), rate.ravel(), step_dt.ravel(), time_left.ravel(),
+            s["toe_off_ms"].reshape(-1, 3), s["thigh_len"].ravel(), s["shin_len"].ravel(),
+            s["ankle_target_wf"].reshape(-1, 3),
+            s["toe_bend"].reshape(-1))
 
     def _roll_feet(self, s: dict[str, Array], pos: Array, rot: Array) -> None:
         """Feet follow the terrain's side slope, at a bounded rate (see :func:`legs.side_roll_target`)."""

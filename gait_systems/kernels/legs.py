@@ -147,40 +147,59 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, stride_l
     The old phase is finished as if time were at its end, then the new one
     records its anchor: loading response the landed heel and the landing
     angle, mid-stance the ankle, heel-off the toes (and the stride its heel
-    curve uses), swing its start heel. ``s`` holds ``(W, 2, ...)`` leg arrays.
+    curve uses), swing its start heel. ``s`` holds ``(W, 2, ...)`` leg arrays (the pool's own,
+    written in place by one compiled loop).
     """
-    heel_off, toe_off = s["heel_off_ms"], s["toe_off_ms"]
-    land = crossed & (phase_new == LOADING)
-    if np.any(land):
-        pitch_end = s["swing_rotation"][..., -1, 1]
-        s["heel_anchor_wf"][land] = s["foothold_wf"][land]
-        s["foot_yaw"][land] = s["foothold_yaw"][land]
-        s["land_rel"][land] = (pitch_end - s["ground_pitch"])[land]
-        s["plan_stage"][land] = 2  # planning.PELVIS_DUE: the next step is still to plan
-    mid = crossed & (phase_new == MIDSTANCE)
-    if np.any(mid):
-        rot = yaw_pitch_matrix(s["foot_yaw"], s["ground_pitch"])
-        s["ankle_anchor_wf"][mid] = (s["heel_anchor_wf"] - apply(rot, heel_off))[mid]
-        s["anchor_pitch"][mid] = s["ground_pitch"][mid]
-    roll = crossed & (phase_new == HEEL_OFF)
-    if np.any(roll):
-        rot = yaw_pitch_matrix(s["foot_yaw"], s["anchor_pitch"])
-        toe = (s["ankle_anchor_wf"] + apply(rot, toe_off))[roll]
-        # the toes pivot on the ground: a flat foot on jagged ground can hold its toe point up to ~1 mm
-        # under it (the foot lies on the heel-toe chord), which the swing then started from
-        toe[:, 1] = np.maximum(toe[:, 1], s["ground_toe_y"][roll])
-        s["toe_anchor_wf"][roll] = toe
-        s["ho_stride"][roll] = np.broadcast_to(stride_len[:, None], roll.shape)[roll]
-    lift = crossed & (phase_new == SWING)
-    if np.any(lift):
-        ankle, pitch, angle = heel_off_foot(s["toe_anchor_wf"][lift], s["foot_yaw"][lift],
-                                            s["anchor_pitch"][lift], s["ho_stride"][lift],
-                                            np.ones(int(lift.sum())), toe_off[lift])
-        rot = yaw_pitch_matrix(s["foot_yaw"][lift], pitch)
-        s["swing_start_wf"][lift] = ankle + apply(rot, heel_off[lift])
-        s["swing_start_yaw"][lift] = s["foot_yaw"][lift]
-        s["swing_toe_bend"][lift] = angle
-        s["swing_ground_y"][lift] = s["heel_anchor_wf"][lift][:, 1]
+    _enter_rows(*(as_rows(s[k]) for k in ("heel_off_ms", "toe_off_ms", "foothold_wf", "foothold_yaw",
+                                          "swing_rotation", "ground_pitch", "ground_toe_y")),
+                as_rows(stride_len), phase_new, crossed,
+                *(s[k] for k in ("heel_anchor_wf", "foot_yaw", "land_rel", "plan_stage", "ankle_anchor_wf",
+                                 "anchor_pitch", "toe_anchor_wf", "ho_stride", "swing_start_wf",
+                                 "swing_start_yaw", "swing_toe_bend", "swing_ground_y")))
+
+
+@jit
+def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: Array, swing_rotation: Array,
+                ground_pitch: Array, ground_toe_y: Array, stride_len: Array, phase_new: Array, crossed: Array,
+                heel_anchor: Array, foot_yaw: Array, land_rel: Array, plan_stage: Array, ankle_anchor: Array,
+                anchor_pitch: Array, toe_anchor: Array, ho_stride: Array, swing_start: Array,
+                swing_start_yaw: Array, swing_toe_bend: Array, swing_ground_y: Array) -> None:
+    rot, step, back = np.empty((3, 3)), np.empty(3), np.empty(3)
+    for w in range(crossed.shape[0]):
+        for leg in range(2):
+            if not crossed[w, leg]:
+                continue
+            ph = phase_new[w, leg]
+            if ph == LOADING:
+                heel_anchor[w, leg] = foothold[w, leg]
+                foot_yaw[w, leg] = foothold_yaw[w, leg]
+                land_rel[w, leg] = swing_rotation[w, leg, -1, 1] - ground_pitch[w, leg]
+                plan_stage[w, leg] = 2  # planning.PELVIS_DUE: the next step is still to plan
+            elif ph == MIDSTANCE:
+                yaw_pitch_into(foot_yaw[w, leg], ground_pitch[w, leg], rot)
+                apply_into(rot, heel_off[w, leg], step)
+                for c in range(3):
+                    ankle_anchor[w, leg, c] = heel_anchor[w, leg, c] - step[c]
+                anchor_pitch[w, leg] = ground_pitch[w, leg]
+            elif ph == HEEL_OFF:
+                yaw_pitch_into(foot_yaw[w, leg], anchor_pitch[w, leg], rot)
+                apply_into(rot, toe_off[w, leg], step)
+                for c in range(3):
+                    toe_anchor[w, leg, c] = ankle_anchor[w, leg, c] + step[c]
+                # the toes pivot on the ground: a flat foot on jagged ground can hold its toe point up
+                # to ~1 mm under it (the foot lies on the heel-toe chord), which the swing then started from
+                toe_anchor[w, leg, 1] = max(toe_anchor[w, leg, 1], ground_toe_y[w, leg])
+                ho_stride[w, leg] = stride_len[w]
+            elif ph == SWING:  # the heel where heel-off's curve ends
+                angle = heel_off_at(ho_stride[w, leg], 1.0)
+                yaw_pitch_into(foot_yaw[w, leg], anchor_pitch[w, leg] - angle, rot)
+                apply_into(rot, toe_off[w, leg], step)
+                apply_into(rot, heel_off[w, leg], back)
+                for c in range(3):
+                    swing_start[w, leg, c] = (toe_anchor[w, leg, c] - step[c]) + back[c]
+                swing_start_yaw[w, leg] = foot_yaw[w, leg]
+                swing_toe_bend[w, leg] = angle
+                swing_ground_y[w, leg] = heel_anchor[w, leg, 1]
 
 
 def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_z_wf: Array) -> None:

@@ -113,14 +113,20 @@ LEVEL_FADE = np.radians(3.0)
 """Slope over which the lift fades in above :data:`LEVEL_PITCH`."""
 
 
-def limit_heel_off_dorsiflexion(hip_wf: Array, toe_anchor_wf: Array, yaw: Array, pitch: Array,
+def limit_heel_off_dorsiflexion(feet: Array, hip_wf: Array, toe_anchor_wf: Array, yaw: Array, pitch: Array,
                                 ground_slope: Array, lift: Array, rate: Array, dt: Array, time_left: Array,
-                                toe_off_ms: Array, thigh: Array, shin: Array) -> tuple[Array, Array, Array]:
-    """Heel-off feet ``(N,)`` raised further about their pinned toes where the shin would lean more
-    than :data:`MAX_STANCE_DORSIFLEXION` over them or the leg would not reach (steep slopes: the heel
-    rises earlier, as people's does), moving toward that lift by at most ``max_change``.
+                                toe_off_ms: Array, thigh: Array, shin: Array, ankle_wf: Array,
+                                toe_bend: Array) -> None:
+    """Heel-off feet raised further about their pinned toes where the shin would lean more than
+    :data:`MAX_STANCE_DORSIFLEXION` over them or the leg would not reach (steep slopes: the heel rises
+    earlier, as people's does), moving toward that lift by at most ``rate * dt``.
+
+    In place on the feet ``feet`` (bool ``(N,)``, the legs in heel-off): their ``ankle_wf``, ``pitch``
+    and ``lift`` become the lifted foot's and ``toe_bend`` grows by the lift (the toes stay flat); every
+    other foot's ``lift`` is reset to 0. One compiled loop over the feet; level ground tries no lift.
 
     Args:
+        feet: ``(N,)`` the feet to limit.
         hip_wf: ``(N, 3)`` hip joints; toe_anchor_wf: ``(N, 3)`` pinned toe points.
         yaw, pitch: ``(N,)`` foot yaw and heel-off pitch of the stride curve, radians.
         ground_slope: ``(N,)`` slope of the ground the foot stood flat on (the larger of its pitch
@@ -132,30 +138,28 @@ def limit_heel_off_dorsiflexion(hip_wf: Array, toe_anchor_wf: Array, yaw: Array,
         time_left: ``(N,)`` seconds to toe off: the lift is back to 0 by then at ``rate``, so the
             swing starts from the stride curve's foot it was planned from.
         toe_off_ms: ``(N, 3)`` toe point minus ankle in the rest foot; thigh, shin: ``(N,)``.
+        ankle_wf: ``(N, 3)`` the feet's ankles; toe_bend: ``(N,)`` their toe joints' bend.
 
-    Returns:
-        ``(ankle_wf (N, 3), pitch (N,), lift (N,))``: the wanted lift is the least (interpolated
-        between :data:`LIFT_STEPS`) that brings the ankle to the limit, or the largest tried. The
-        dorsiflexion is the foot's pitch minus the shin's forward lean (IK from the hip, knee toward
-        the foot's forward), in the foot's sagittal plane. One compiled loop over the feet; level
-        ground tries no lift at all.
+    The wanted lift is the least (interpolated between :data:`LIFT_STEPS`) that brings the ankle to the
+    limit, or the largest tried. The dorsiflexion is the foot's pitch minus the shin's forward lean (IK
+    from the hip, knee toward the foot's forward), in the foot's sagittal plane.
     """
-    n = pitch.size
-    ankle, new_pitch, new_lift = np.empty((n, 3)), np.empty(n), np.empty(n)
-    _limit_rows(*(as_rows(a) for a in (hip_wf, toe_anchor_wf, yaw, pitch, ground_slope, lift, rate, dt,
-                                       time_left, toe_off_ms, thigh, shin)), ankle, new_pitch, new_lift)
-    return ankle, new_pitch, new_lift
+    _limit_rows(feet, *(as_rows(a) for a in (hip_wf, toe_anchor_wf, yaw, ground_slope, rate, dt, time_left,
+                                             toe_off_ms, thigh, shin)), pitch, lift, ankle_wf, toe_bend)
 
 
 @jit
-def _limit_rows(hip: Array, toe: Array, yaw: Array, pitch: Array, ground_slope: Array, lift: Array,
-                rate: Array, dt: Array, time_left: Array, toe_off: Array, thigh: Array, shin: Array,
-                ankle_out: Array, pitch_out: Array, lift_out: Array) -> None:
+def _limit_rows(feet: Array, hip: Array, toe: Array, yaw: Array, ground_slope: Array, rate: Array, dt: Array,
+                time_left: Array, toe_off: Array, thigh: Array, shin: Array, pitch: Array, lift: Array,
+                ankle: Array, toe_bend: Array) -> None:
     k = LIFT_STEPS.size
     over = np.empty(k)
     rot, step, knee, reached = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
     pole, hinge = np.empty(3), np.empty(3)
-    for i in range(pitch.size):
+    for i in range(feet.size):
+        if not feet[i]:
+            lift[i] = 0.0
+            continue
         level = min(max((ground_slope[i] - LEVEL_PITCH) / LEVEL_FADE, 0.0), 1.0)
         want = 0.0
         if level > 0.0:
@@ -186,12 +190,13 @@ def _limit_rows(hip: Array, toe: Array, yaw: Array, pitch: Array, ground_slope: 
             want = LIFT_STEPS[prev] + min(max(share, 0.0), 1.0) * (LIFT_STEPS[first] - LIFT_STEPS[prev])
         max_change = rate[i] * dt[i]
         want = min(want, max(rate[i] * time_left[i] - max_change, 0.0)) * level
-        lift_out[i] = lift[i] + min(max(want - lift[i], -max_change), max_change)
-        pitch_out[i] = pitch[i] - lift_out[i]
-        yaw_pitch_into(yaw[i], pitch_out[i], rot)
+        lift[i] = lift[i] + min(max(want - lift[i], -max_change), max_change)
+        pitch[i] = pitch[i] - lift[i]
+        toe_bend[i] += lift[i]
+        yaw_pitch_into(yaw[i], pitch[i], rot)
         apply_into(rot, toe_off[i], step)
         for c in range(3):
-            ankle_out[i, c] = toe[i, c] - step[c]
+            ankle[i, c] = toe[i, c] - step[c]
 
 
 def downhill_landing(rotation: Array, ground_pitch: Array) -> Array:
