@@ -47,7 +47,10 @@ class HeightField:
         self.cell_size = float(cell_size)
         self.origin = (float(origin[0]), float(origin[1]))
         self.interpolation = interpolation
-        self._padded = _pad_linear(self.heights) if interpolation == "cubic" else None
+        # What the compiled sampler reads: the once-padded grid (cubic) or the nodes (linear), as one
+        # writable C-ordered float64 array type whatever order the heights came in (one compiled version).
+        self._samples = np.ascontiguousarray(_pad_linear(self.heights) if interpolation == "cubic"
+                                             else self.heights.copy())
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -92,8 +95,7 @@ class HeightField:
         shape, (x, z) = flat_rows(x, z)
         h = np.empty(x.size)
         gx, gz = (np.empty(x.size) if gradient else np.empty(0) for _ in range(2))
-        cubic = self._padded is not None
-        _sample_grid(self._padded if cubic else self.heights, cubic, self.origin[0], self.origin[1],
+        _sample_grid(self._samples, self.interpolation == "cubic", self.origin[0], self.origin[1],
                      self.cell_size, x, z, h, gx, gz)
         return h.reshape(shape), gx.reshape(shape if gradient else -1), gz.reshape(shape if gradient else -1)
 
