@@ -30,8 +30,12 @@ def cache_dir(package: str) -> Path:
     file changes, not when a helper it calls or inlines from another file does (its documented cache
     limitation), so an edit anywhere starts a fresh cache instead of running stale machine code. Under
     ``NUMBA_CACHE_DIR`` if set, else the user cache folder; old folders can be deleted at any time."""
+    try:
+        origin = importlib.util.find_spec(package).origin
+    except (AttributeError, ValueError):  # no spec: a script's __main__, an interactive session
+        origin = None
     digest = hashlib.sha1()
-    for root in dict.fromkeys((_ENGINE, Path(importlib.util.find_spec(package).origin).parent)):
+    for root in dict.fromkeys((_ENGINE, *([Path(origin).parent] if origin else []))):
         for path in sorted(root.rglob("*.py")):
             digest.update(path.relative_to(root.parent).as_posix().encode() + path.read_bytes())
     base = os.environ.get("NUMBA_CACHE_DIR") or Path(os.environ.get("XDG_CACHE_HOME") or
