@@ -27,9 +27,20 @@ def jit(func: Callable) -> Callable:
 
 
 def as_rows(a: Array) -> Array:
-    """``a`` as a C-contiguous float64 array (itself when it already is one): what the compiled
-    kernels take."""
-    return np.asarray(a, dtype=np.float64, order="C")
+    """``a`` as the compiled kernels read it: a C-contiguous float64 array (``a`` itself when it is
+    one), typed writable even where ``a`` is a read-only view (the pool's fixed arrays while the level
+    of detail narrows it, broadcast views). The kernels only read these; a read-only input would
+    otherwise need a second compiled version of the kernel (numba types read-only arrays apart),
+    loaded or compiled mid-game the first time it comes."""
+    a = np.asarray(a, dtype=np.float64, order="C")
+    if a.flags.writeable:
+        return a
+    alias = a.view()
+    try:
+        alias.flags.writeable = True
+    except ValueError:  # memory read-only at its source
+        return a.copy()
+    return alias
 
 
 def flat_rows(*arrays: Array) -> tuple[tuple[int, ...], list[Array]]:
@@ -52,7 +63,7 @@ def shared_rows(table: Array, trailing: int, shape: tuple[int, ...]) -> tuple[Ar
     rows = table.reshape(-1, *table.shape[table.ndim - trailing:])
     if lead == shape:
         return rows, SAME_ROW
-    return rows, np.broadcast_to(np.arange(rows.shape[0]).reshape(lead), shape).ravel()
+    return rows, np.broadcast_to(np.arange(rows.shape[0]).reshape(lead), shape).flatten()
 
 
 SAME_ROW = np.empty(0, dtype=np.intp)

@@ -80,7 +80,7 @@ def _curve_rows(table: Array, trailing: int, x: Array) -> tuple[tuple[int, ...],
     lead = table.shape[:table.ndim - trailing]
     shape = lead if x.shape == lead else np.broadcast_shapes(x.shape, lead)
     rows, which = shared_rows(table, trailing, shape)
-    return shape, rows, which, (x if x.shape == shape else np.broadcast_to(x, shape)).ravel()
+    return shape, rows, which, (x if x.shape == shape else np.broadcast_to(x, shape).flatten()).reshape(-1)
 
 
 @jit

@@ -57,3 +57,23 @@ def test_kernels_compile_in_memory_where_no_cache_can_be_written(monkeypatch) ->
     kernel = compiled.jit(twice)
     assert kernel(1.5) == 3.0
     assert kernel.signatures  # compiled by numba, not the Python function run as it is
+
+
+def test_read_only_inputs_share_the_writable_compiled_version() -> None:
+    """A read-only view (the pool's fixed arrays while level of detail narrows it) reaches the kernels
+    typed writable: no second compiled version, loaded or compiled mid-game when it first comes."""
+    from gait_systems.kernels import frames
+
+    owner = np.tile(np.eye(3), (8, 1, 1))
+    view = owner[:4]
+    view.flags.writeable = False
+    alias = compiled.as_rows(view)
+    assert alias.flags.writeable and np.shares_memory(alias, owner)
+    sealed = np.ones(3)
+    sealed.flags.writeable = False
+    assert compiled.as_rows(sealed).flags.writeable  # a copy: its memory is read-only at the source
+    v = np.ones((4, 3))
+    frames.apply(owner[:4], v)
+    versions = len(frames._apply_rows.signatures)
+    assert np.array_equal(frames.apply(view, v), v)
+    assert len(frames._apply_rows.signatures) == versions
