@@ -21,7 +21,7 @@ from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import GaitParamsComponent, Walker, WalkerModel
 from gait_systems.kernels import clock, pelvis, pose
 from gait_systems.kernels.curves import HEEL_OFF_EXPONENT
-from gait_systems.kernels.frames import apply, bone_frame, yaw_pitch_matrix
+from gait_systems.kernels.frames import apply, bone_frame, walker_to_world_xz, yaw_pitch_matrix
 from gait_systems.kernels.planning import (
     PELVIS_DUE,
     REACH_MARGIN,
@@ -121,12 +121,10 @@ class GaitWorld:
         """Walker-frame points ``(W, ..., 3)`` (rows ``rows`` of the pool, default all) to world."""
         origin = self.pool.view("origin_ws") if rows is None else self.pool.a["origin_ws"][rows]
         heading = self.pool.view("heading") if rows is None else self.pool.a["heading"][rows]
-        extra = pts_wf.ndim - 2
-        c = np.cos(heading).reshape(-1, *([1] * extra))
-        s = np.sin(heading).reshape(-1, *([1] * extra))
-        o = origin.reshape(-1, *([1] * extra), 3)
-        x, y, z = pts_wf[..., 0], pts_wf[..., 1], pts_wf[..., 2]
-        return np.stack([o[..., 0] + c * x + s * z, y, o[..., 2] - s * x + c * z], axis=-1)
+        out = np.empty(pts_wf.shape)
+        out[..., 0], out[..., 2] = walker_to_world_xz(origin, heading, pts_wf[..., 0], pts_wf[..., 2])
+        out[..., 1] = pts_wf[..., 1]
+        return out
 
     def ground_wf(self, rows: Array):
         """Terrain height callable for walker-frame ``(x, z)`` arrays ``(N, ...)`` of walkers ``rows``."""
@@ -134,12 +132,7 @@ class GaitWorld:
         heading = self.pool.a["heading"][rows]
 
         def ground(x: Array, z: Array) -> Array:
-            extra = x.ndim - 1
-            c = np.cos(heading).reshape(-1, *([1] * extra))
-            s = np.sin(heading).reshape(-1, *([1] * extra))
-            ox = origin[:, 0].reshape(-1, *([1] * extra))
-            oz = origin[:, 2].reshape(-1, *([1] * extra))
-            return self.terrain.height(ox + c * x + s * z, oz - s * x + c * z)
+            return self.terrain.height(*walker_to_world_xz(origin, heading, x, z))
 
         return ground
 

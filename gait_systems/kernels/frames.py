@@ -170,6 +170,28 @@ def unit(v: Array) -> Array:
     return v / np.maximum(n, 1e-12)
 
 
+def walker_to_world_xz(origin: Array, heading: Array, x: Array, z: Array) -> tuple[Array, Array]:
+    """World ``x`` and ``z`` (the broadcast shape of ``x``, ``z``: ``(W, ...)``) of walker-frame ``x``,
+    ``z`` of walkers with frame origins ``origin`` ``(W, 3)`` and headings ``heading`` ``(W,)``: each
+    walker's frame turned by ``Ry(heading)`` and moved to its origin (the height needs neither)."""
+    shape, (x, z) = flat_rows(x, z)
+    walkers = heading.shape[0]
+    wx, wz = np.empty(x.size), np.empty(x.size)
+    per = x.size // max(walkers, 1)
+    _walker_to_world(as_rows(origin), as_rows(heading), x.reshape(walkers, per), z.reshape(walkers, per),
+                     wx.reshape(walkers, per), wz.reshape(walkers, per))
+    return wx.reshape(shape), wz.reshape(shape)
+
+
+@jit
+def _walker_to_world(origin: Array, heading: Array, x: Array, z: Array, wx: Array, wz: Array) -> None:
+    for w in range(x.shape[0]):
+        c, s = math.cos(heading[w]), math.sin(heading[w])
+        for k in range(x.shape[1]):
+            wx[w, k] = origin[w, 0] + c * x[w, k] + s * z[w, k]
+            wz[w, k] = origin[w, 2] - s * x[w, k] + c * z[w, k]
+
+
 def bone_frame(d: Array, n: Array) -> Array:
     """Orthonormal frames ``(..., 3, 3)`` with columns: the bone direction ``d`` (unit), the hinge ``n``
     made perpendicular to it, and their cross product."""
