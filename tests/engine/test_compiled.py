@@ -105,3 +105,23 @@ def test_kernels_compile_and_cache_there(tmp_path, monkeypatch) -> None:
         assert any((tmp_path / "cache").rglob("*.nbi")), "no cache index written"
     finally:
         compiled.cache_dir.cache_clear()
+
+
+def test_read_only_inputs_share_the_writable_compiled_version() -> None:
+    """A read-only view (the pool's fixed arrays while level of detail narrows it) reaches the kernels
+    typed writable: no second compiled version, loaded or compiled mid-game when it first comes."""
+    from gait_systems.kernels import frames
+
+    owner = np.tile(np.eye(3), (8, 1, 1))
+    view = owner[:4]
+    view.flags.writeable = False
+    alias = compiled.as_rows(view)
+    assert alias.flags.writeable and np.shares_memory(alias, owner)
+    sealed = np.ones(3)
+    sealed.flags.writeable = False
+    assert compiled.as_rows(sealed).flags.writeable  # a copy: its memory is read-only at the source
+    v = np.ones((4, 3))
+    frames.apply(owner[:4], v)
+    versions = len(frames._apply_rows.signatures)
+    assert np.array_equal(frames.apply(view, v), v)
+    assert len(frames._apply_rows.signatures) == versions
