@@ -266,21 +266,15 @@ class TerrainQueryProcessor(GaitStage):
     def step(self) -> None:
         """One batched terrain query for all feet of all walkers."""
         p = self.pool
-        # The foothold is the planned landing in swing and loading response (where it is the heel
-        # anchor, also on the landing frame, before the legs record it); later the anchor.
-        phase = p.view("phase")
-        coming = (phase == clock.SWING) | (phase == clock.LOADING)
-        planted = np.where(coming[..., None], p.view("foothold_wf"), p.view("heel_anchor_wf"))
-        level = yaw_pitch_matrix(np.where(coming, p.view("foothold_yaw"), p.view("foot_yaw")),
-                                 np.zeros(phase.shape))
-        flat_toe = planted + np.einsum("wkij,wkj->wki", level, p.view("toe_off_ms") - p.view("heel_off_ms"))
+        pts_wf, run = legs.terrain_sample_points(p.view("phase"), *(p.view(k) for k in (
+            "foothold_wf", "heel_anchor_wf", "foothold_yaw", "foot_yaw", "heel_off_ms", "toe_off_ms",
+            "heel_wf", "toe_wf")))
         # One terrain query for heel, toe, planted heel and flat toe of every foot.
-        pts = self.gait.to_world(np.stack([p.view("heel_wf"), p.view("toe_wf"), planted, flat_toe], axis=2))
+        pts = self.gait.to_world(pts_wf)
         g = self.gait.terrain.height(pts[..., 0], pts[..., 2])
         p.view("ground_heel_y")[:], p.view("ground_toe_y")[:] = g[..., 0], g[..., 1]
         p.view("foot_terrain_angle")[:] = foot_ground_angle(pts[..., 0, :], pts[..., 1, :],
                                                             g[..., 0], g[..., 1])
-        run = np.maximum(np.hypot(*(flat_toe - planted)[..., [0, 2]].transpose(2, 0, 1)), 1e-6)
         p.view("ground_pitch")[:] = np.arctan2(g[..., 3] - g[..., 2], run)
 
 

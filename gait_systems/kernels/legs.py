@@ -268,6 +268,43 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                 toe_wf[w, leg, c] = ankle[w, leg, c] + step[c]
 
 
+def terrain_sample_points(phase: Array, foothold_wf: Array, heel_anchor_wf: Array, foothold_yaw: Array,
+                          foot_yaw: Array, heel_off_ms: Array, toe_off_ms: Array, heel_wf: Array,
+                          toe_wf: Array) -> tuple[Array, Array]:
+    """Walker-frame points ``(W, 2, 4, 3)`` each foot's terrain query reads (heel, toe, planted heel,
+    planted toe laid flat) and the planted foot's horizontal heel-toe run ``(W, 2)``.
+
+    The planted heel is the planned landing in swing and loading response (where it is the heel
+    anchor, also on the landing frame, before the legs record it), later the anchor; its flat toe is
+    the rest foot's heel-toe offset turned by the foot's (planned) yaw. One compiled loop.
+    """
+    w = phase.shape[0]
+    pts, run = np.empty((w, 2, 4, 3)), np.empty((w, 2))
+    _sample_rows(phase, *(as_rows(a) for a in (foothold_wf, heel_anchor_wf, foothold_yaw, foot_yaw,
+                                               heel_off_ms, toe_off_ms, heel_wf, toe_wf)), pts, run)
+    return pts, run
+
+
+@jit
+def _sample_rows(phase: Array, foothold: Array, heel_anchor: Array, foothold_yaw: Array, foot_yaw: Array,
+                 heel_off: Array, toe_off: Array, heel: Array, toe: Array, pts: Array, run: Array) -> None:
+    rot, off, step = np.empty((3, 3)), np.empty(3), np.empty(3)
+    for w in range(phase.shape[0]):
+        for leg in range(2):
+            coming = phase[w, leg] == SWING or phase[w, leg] == LOADING
+            planted = foothold[w, leg] if coming else heel_anchor[w, leg]
+            yaw_pitch_into(foothold_yaw[w, leg] if coming else foot_yaw[w, leg], 0.0, rot)
+            for c in range(3):
+                off[c] = toe_off[w, leg, c] - heel_off[w, leg, c]
+            apply_into(rot, off, step)
+            for c in range(3):
+                pts[w, leg, 0, c] = heel[w, leg, c]
+                pts[w, leg, 1, c] = toe[w, leg, c]
+                pts[w, leg, 2, c] = planted[c]
+                pts[w, leg, 3, c] = planted[c] + step[c]
+            run[w, leg] = max(math.hypot(step[0], step[2]), 1e-6)
+
+
 def solve_leg_ik(hip_wf: Array, ankle_target_wf: Array, foot_yaw: Array, thigh_len: Array,
                  shin_len: Array) -> tuple[Array, Array, Array]:
     """Two-bone IK of the legs with the horizontal reference turned by the foot's yaw (spec §9).

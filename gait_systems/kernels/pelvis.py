@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from engine.maths.bezier import apply_change_from_next_segment, find_segment
-from engine.maths.compiled import clip_value, jit, jit_inline
+from engine.maths.compiled import as_rows, clip_value, jit, jit_inline
 from gait_systems.kernels import curves
 
 Array = np.ndarray
@@ -123,7 +123,17 @@ def build_periodic_curves(rotation: Array, pelvic_list: Array, tilt: Array, shou
 
 def periodic_x(tau: Array, offsets: Array) -> Array:
     """Curve abscissae ``(W, C)`` of the periodic curves at cycle times ``tau`` ``(W,)``."""
-    return np.mod(tau[:, None] - offsets, 1.0)
+    tau = as_rows(tau)
+    out = np.empty((tau.size, offsets.size))
+    _periodic_rows(tau, as_rows(offsets), out)
+    return out
+
+
+@jit
+def _periodic_rows(tau: Array, offsets: Array, out: Array) -> None:
+    for w in range(tau.size):
+        for c in range(offsets.size):
+            out[w, c] = (tau[w] - offsets[c]) % 1.0
 
 
 def advance_periodic_curves(current: Array, target: Array, x_old: Array, x_new: Array) -> None:
