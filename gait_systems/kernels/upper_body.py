@@ -18,10 +18,12 @@ All rotations are walker-frame deltas applied to the rest orientations.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from engine.maths.compiled import as_rows, jit
-from engine.maths.roots import regula_falsi
+from engine.maths.compiled import as_rows, jit, jit_inline
+from engine.maths.roots import regula_falsi_at
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.kernels.frames import (
     apply_into,
@@ -42,20 +44,32 @@ SIDE_SIGN = np.array([1.0, -1.0])
 
 
 def trunk_bend(pelvic_list: Array, lengths: Array) -> Array:
-    """Spine and chest bend ``alpha`` ``(W,)`` that puts the neck above the pelvis (fig. 6.16).
+    """Spine and chest bend ``alpha`` ``(W,)`` that puts the neck above the pelvis (fig. 6.16): the root
+    of :func:`_neck_offset` by Regula Falsi in [-0.6, 0.6] rad, one compiled loop over the walkers.
 
     Args:
         pelvic_list: ``(W,)`` pelvic list theta, radians.
         lengths: ``(W, 3)`` hips->spine, spine->chest, chest->neck lengths.
     """
-    th = pelvic_list
-    l1, l2, l3 = lengths[:, 0], lengths[:, 1], lengths[:, 2]
+    th, lengths = as_rows(pelvic_list), as_rows(lengths)
+    out = np.empty(th.size)
+    _bend_rows(th, lengths, out)
+    return out
 
-    def f(alpha: Array) -> Array:
-        return l1 * np.sin(th) + l2 * np.sin(th + alpha) + l3 * np.sin(th + 2 * alpha)
 
-    alpha, _ = regula_falsi(f, np.full_like(th, -0.6), np.full_like(th, 0.6), tol=1e-7, max_iter=12)
-    return alpha
+@jit_inline
+def _neck_offset(alpha: float, body: tuple[float, float, float, float]) -> float:
+    """Sideways offset of the neck from above the pelvis for a spine and chest bent by ``alpha``, of a
+    body ``(pelvic list, hips->spine, spine->chest, chest->neck)``."""
+    th, l1, l2, l3 = body
+    return l1 * math.sin(th) + l2 * math.sin(th + alpha) + l3 * math.sin(th + 2 * alpha)
+
+
+@jit
+def _bend_rows(th: Array, lengths: Array, out: Array) -> None:
+    for w in range(th.size):
+        out[w] = regula_falsi_at(_neck_offset, (th[w], lengths[w, 0], lengths[w, 1], lengths[w, 2]),
+                                 -0.6, 0.6, 1e-7, 12)
 
 
 def pose_upper_body(pos: Array, rot: Array, angles: Array, lean: Array, spread: Array,

@@ -119,3 +119,29 @@ def test_regula_falsi_gives_each_element_what_it_gets_alone():
 def test_rotation_axis_angle_edge_angles(angle):
     r = rotation_axis_angle([0, 0, 1], angle)
     assert np.all(np.isfinite(r))
+
+
+def test_regula_falsi_at_gives_the_batched_root_of_each_element():
+    """The compiled one-bracket Regula Falsi (for kernels) takes the batched version's steps."""
+    import math
+
+    from engine.maths.compiled import jit
+    from engine.maths.roots import regula_falsi_at
+
+    target = np.array([0.3, -0.7, 0.05, 0.9, 0.5, 3.0])  # the last has no root in the bracket
+    k = np.array([1.0, 40.0, 0.2, 8.0, 3.0, 1.0])
+
+    @jit
+    def f(x, p):
+        return math.tanh(p[1] * x) / p[1] + x - p[0]
+
+    @jit
+    def roots(target, k, out):
+        for i in range(target.size):
+            out[i] = regula_falsi_at(f, (target[i], k[i]), -2.0, 2.0, 1e-7, 30)
+
+    compiled_roots = np.empty(target.size)
+    roots(target, k, compiled_roots)
+    batched, _ = regula_falsi(lambda x: np.tanh(k * x) / k + x - target, -2.0, 2.0, tol=1e-7, max_iter=30)
+    np.testing.assert_allclose(compiled_roots, batched, rtol=0, atol=1e-15)
+    assert compiled_roots[-1] == 2.0  # no sign change: the end nearer a root
