@@ -388,14 +388,12 @@ class LegsProcessor(GaitStage):
         hip_wf = pos[:, hips, None] + np.einsum("wij,wkj->wki", rot[:, hips], hip_rel)
         self._limit_dorsiflexion(s, t, phase, hip_wf)
         self._keep_stance_in_reach(s, phase, pos, hip_wf)
-        knee, ankle, hinge = legs.solve_leg_ik(hip_wf, s["ankle_target_wf"], s["foot_yaw"],
-                                               s["thigh_len"], s["shin_len"])
-        s["knee_flex"][:] = np.pi - np.arccos(np.clip(np.sum(
-            (hip_wf - knee) * (ankle - knee), -1) / (s["thigh_len"] * s["shin_len"]), -1.0, 1.0))
+        knee, ankle, hinge, heel, toe = legs.leg_chains(
+            hip_wf, s["ankle_target_wf"], s["foot_yaw"], s["foot_pitch"], s["thigh_len"], s["shin_len"],
+            s["heel_off_ms"], s["toe_off_ms"], s["knee_flex"])
         pose.pose_legs(pos, rot, knee, ankle, hinge, s["foot_yaw"], s["foot_pitch"], s["toe_bend"],
                        s["rest_rel_ms"], s["rest_bone_frames_ms"])
-        s["heel_wf"][:], s["toe_wf"][:] = legs.foot_points(ankle, s["foot_yaw"], s["foot_pitch"],
-                                                          s["heel_off_ms"], s["toe_off_ms"])
+        s["heel_wf"][:], s["toe_wf"][:] = heel, toe
         self._roll_feet(s, pos, rot)
 
     def _keep_stance_in_reach(self, s: dict[str, Array], phase: Array, pos: Array, hip_wf: Array) -> None:

@@ -388,10 +388,11 @@ def walker_ground_points(state: DemoState) -> Array | None:
     return out
 
 
-LOD_FROM_WALKERS = 500
+LOD_FROM_WALKERS = 1500
 """Crowds of this many walkers or more get level of detail (:func:`update_lod`): below it the level
-of detail's own cost outweighs what it saves (``python -m benchmarks.crowd --counts 200 400 1000
---lod-also``: CPU medians 8.8 / 12.5 / 23.4 ms without, 10.9 / 13.1 / 18.9 ms with)."""
+of detail's own cost outweighs what it saves, now that the kernels are compiled
+(``python -m benchmarks.crowd --no-render --frames 150 --counts 1000 2000 --lod-also``: medians
+8.3 / 14.9 ms without, 8.3 / 12.8 ms with, and a worse 95th percentile with it at 1,000)."""
 
 LOD_NEAR = 15.0
 """Distance (m) from the camera's look-at point within which walkers keep full detail."""

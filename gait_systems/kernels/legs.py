@@ -14,11 +14,11 @@ import math
 
 import numpy as np
 
-from engine.maths.compiled import as_rows, clip_value, flat_rows, jit, jit_inline
+from engine.maths.compiled import as_rows, broadcast_rows, clip_value, flat_rows, jit, jit_inline
 from gait_systems.kernels import curves
 from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE, PHASE_ENDS, PHASE_STARTS, SWING
 from gait_systems.kernels.frames import apply, apply_into, axis_angle_into, yaw_pitch_into, yaw_pitch_matrix
-from gait_systems.kernels.ik import solve_two_bone_ik
+from gait_systems.kernels.ik import two_bone_into
 
 Array = np.ndarray
 
@@ -317,8 +317,67 @@ def solve_leg_ik(hip_wf: Array, ankle_target_wf: Array, foot_yaw: Array, thigh_l
     Returns:
         ``(knee_wf, ankle_wf, hinge)`` as :func:`gait_systems.kernels.ik.solve_two_bone_ik`.
     """
-    pole = np.stack([np.cos(foot_yaw), np.zeros_like(foot_yaw), -np.sin(foot_yaw)], axis=-1)
-    return solve_two_bone_ik(hip_wf, ankle_target_wf, thigh_len, shin_len, pole)
+    shape, (hip, target, yaw, thigh, shin) = broadcast_rows(
+        [(hip_wf, 1), (ankle_target_wf, 1), (foot_yaw, 0), (thigh_len, 0), (shin_len, 0)])
+    knee, ankle, hinge = (np.empty((yaw.size, 3)) for _ in range(3))
+    _leg_ik_rows(hip, target, yaw, thigh, shin, knee, ankle, hinge)
+    return knee.reshape(*shape, 3), ankle.reshape(*shape, 3), hinge.reshape(*shape, 3)
+
+
+@jit
+def _leg_ik_rows(hip: Array, target: Array, yaw: Array, thigh: Array, shin: Array, knee: Array, ankle: Array,
+                 hinge: Array) -> None:
+    pole = np.empty(3)
+    for k in range(yaw.size):
+        leg_ik_into(hip[k], target[k], yaw[k], thigh[k], shin[k], pole, knee[k], ankle[k], hinge[k])
+
+
+@jit_inline
+def leg_ik_into(hip: Array, target: Array, yaw: float, thigh: float, shin: float, pole: Array, knee: Array,
+                ankle: Array, hinge: Array) -> None:
+    """:func:`solve_leg_ik` of one leg (``pole`` a scratch ``(3,)``)."""
+    pole[0], pole[1], pole[2] = math.cos(yaw), 0.0, -math.sin(yaw)
+    two_bone_into(hip, target, thigh, shin, pole, knee, ankle, hinge)
+
+
+def leg_chains(hip_wf: Array, ankle_target_wf: Array, foot_yaw: Array, foot_pitch: Array, thigh_len: Array,
+               shin_len: Array, heel_off_ms: Array, toe_off_ms: Array,
+               knee_flex: Array) -> tuple[Array, Array, Array, Array, Array]:
+    """Every leg ``(W, 2)`` solved for its ankle target (:func:`solve_leg_ik`), its knee flexion written
+    into ``knee_flex`` (in place, radians, 0 straight) and its foot's heel and toe points placed
+    (:func:`foot_points`), in one compiled loop.
+
+    Returns:
+        ``(knee_wf, ankle_wf, hinge, heel_wf, toe_wf)``, ``(W, 2, 3)`` each.
+    """
+    w = foot_yaw.shape[0]
+    out = [np.empty((w, 2, 3)) for _ in range(5)]
+    _chain_rows(*(as_rows(a) for a in (hip_wf, ankle_target_wf, foot_yaw, foot_pitch, thigh_len, shin_len,
+                                       heel_off_ms, toe_off_ms)), knee_flex, *out)
+    return tuple(out)
+
+
+@jit
+def _chain_rows(hip: Array, target: Array, yaw: Array, pitch: Array, thigh: Array, shin: Array,
+                heel_off: Array, toe_off: Array, knee_flex: Array, knee: Array, ankle: Array, hinge: Array,
+                heel: Array, toe: Array) -> None:
+    pole, rot, step = np.empty(3), np.empty((3, 3)), np.empty(3)
+    for w in range(yaw.shape[0]):
+        for leg in range(2):
+            leg_ik_into(hip[w, leg], target[w, leg], yaw[w, leg], thigh[w, leg], shin[w, leg], pole,
+                        knee[w, leg], ankle[w, leg], hinge[w, leg])
+            dot = 0.0
+            for c in range(3):
+                dot += (hip[w, leg, c] - knee[w, leg, c]) * (ankle[w, leg, c] - knee[w, leg, c])
+            cos_flex = clip_value(dot / (thigh[w, leg] * shin[w, leg]), -1.0, 1.0)
+            knee_flex[w, leg] = math.pi - math.acos(cos_flex)
+            yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
+            apply_into(rot, heel_off[w, leg], step)
+            for c in range(3):
+                heel[w, leg, c] = ankle[w, leg, c] + step[c]
+            apply_into(rot, toe_off[w, leg], step)
+            for c in range(3):
+                toe[w, leg, c] = ankle[w, leg, c] + step[c]
 
 
 def sagittal_leg_angles(hip_wf: Array, knee_wf: Array, ankle_wf: Array, foot_pitch: Array) -> Array:
