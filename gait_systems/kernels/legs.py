@@ -14,11 +14,11 @@ import math
 
 import numpy as np
 
-from engine.maths.compiled import as_rows, broadcast_rows, clip_value, flat_rows, jit, jit_inline
+from engine.maths.compiled import as_rows, clip_value, flat_rows, jit, jit_inline
 from gait_systems.kernels import curves
 from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE, PHASE_ENDS, PHASE_STARTS, SWING
 from gait_systems.kernels.frames import apply, apply_into, axis_angle_into, yaw_pitch_into, yaw_pitch_matrix
-from gait_systems.kernels.ik import two_bone_into
+from gait_systems.kernels.ik import solve_two_bone_ik, two_bone_into
 
 Array = np.ndarray
 
@@ -32,6 +32,19 @@ def foot_points(ankle_wf: Array, yaw: Array, pitch: Array, heel_off_ms: Array,
     """Heel and toe positions ``(..., 3)`` of feet posed at ``ankle_wf`` with ``yaw``/``pitch`` (rad)."""
     rot = yaw_pitch_matrix(yaw, pitch)
     return ankle_wf + apply(rot, heel_off_ms), ankle_wf + apply(rot, toe_off_ms)
+
+
+@jit_inline
+def foot_points_into(ankle: Array, yaw: float, pitch: float, heel_off: Array, toe_off: Array, rot: Array,
+                     step: Array, heel: Array, toe: Array) -> None:
+    """:func:`foot_points` of one foot into ``heel`` and ``toe`` (``rot``, ``step``: scratch)."""
+    yaw_pitch_into(yaw, pitch, rot)
+    apply_into(rot, heel_off, step)
+    for c in range(3):
+        heel[c] = ankle[c] + step[c]
+    apply_into(rot, toe_off, step)
+    for c in range(3):
+        toe[c] = ankle[c] + step[c]
 
 
 def heel_off_angle(stride_len: Array, u: Array) -> Array:
@@ -259,13 +272,8 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                 apply_into(rot, heel_off[w, leg], step)
                 for c in range(3):
                     ankle[w, leg, c] = heel[c] - step[c]
-            yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
-            apply_into(rot, heel_off[w, leg], step)
-            for c in range(3):
-                heel_wf[w, leg, c] = ankle[w, leg, c] + step[c]
-            apply_into(rot, toe_off[w, leg], step)
-            for c in range(3):
-                toe_wf[w, leg, c] = ankle[w, leg, c] + step[c]
+            foot_points_into(ankle[w, leg], yaw[w, leg], pitch[w, leg], heel_off[w, leg], toe_off[w, leg],
+                             rot, step, heel_wf[w, leg], toe_wf[w, leg])
 
 
 def terrain_sample_points(phase: Array, foothold_wf: Array, heel_anchor_wf: Array, foothold_yaw: Array,
@@ -317,25 +325,14 @@ def solve_leg_ik(hip_wf: Array, ankle_target_wf: Array, foot_yaw: Array, thigh_l
     Returns:
         ``(knee_wf, ankle_wf, hinge)`` as :func:`gait_systems.kernels.ik.solve_two_bone_ik`.
     """
-    shape, (hip, target, yaw, thigh, shin) = broadcast_rows(
-        [(hip_wf, 1), (ankle_target_wf, 1), (foot_yaw, 0), (thigh_len, 0), (shin_len, 0)])
-    knee, ankle, hinge = (np.empty((yaw.size, 3)) for _ in range(3))
-    _leg_ik_rows(hip, target, yaw, thigh, shin, knee, ankle, hinge)
-    return knee.reshape(*shape, 3), ankle.reshape(*shape, 3), hinge.reshape(*shape, 3)
-
-
-@jit
-def _leg_ik_rows(hip: Array, target: Array, yaw: Array, thigh: Array, shin: Array, knee: Array, ankle: Array,
-                 hinge: Array) -> None:
-    pole = np.empty(3)
-    for k in range(yaw.size):
-        leg_ik_into(hip[k], target[k], yaw[k], thigh[k], shin[k], pole, knee[k], ankle[k], hinge[k])
+    pole = np.stack([np.cos(foot_yaw), np.zeros_like(foot_yaw), -np.sin(foot_yaw)], axis=-1)
+    return solve_two_bone_ik(hip_wf, ankle_target_wf, thigh_len, shin_len, pole)
 
 
 @jit_inline
 def leg_ik_into(hip: Array, target: Array, yaw: float, thigh: float, shin: float, pole: Array, knee: Array,
                 ankle: Array, hinge: Array) -> None:
-    """:func:`solve_leg_ik` of one leg (``pole`` a scratch ``(3,)``)."""
+    """:func:`solve_leg_ik` of one leg (``pole`` a scratch ``(3,)``): the pole is the foot's forward."""
     pole[0], pole[1], pole[2] = math.cos(yaw), 0.0, -math.sin(yaw)
     two_bone_into(hip, target, thigh, shin, pole, knee, ankle, hinge)
 
@@ -371,13 +368,8 @@ def _chain_rows(hip: Array, target: Array, yaw: Array, pitch: Array, thigh: Arra
                 dot += (hip[w, leg, c] - knee[w, leg, c]) * (ankle[w, leg, c] - knee[w, leg, c])
             cos_flex = clip_value(dot / (thigh[w, leg] * shin[w, leg]), -1.0, 1.0)
             knee_flex[w, leg] = math.pi - math.acos(cos_flex)
-            yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
-            apply_into(rot, heel_off[w, leg], step)
-            for c in range(3):
-                heel[w, leg, c] = ankle[w, leg, c] + step[c]
-            apply_into(rot, toe_off[w, leg], step)
-            for c in range(3):
-                toe[w, leg, c] = ankle[w, leg, c] + step[c]
+            foot_points_into(ankle[w, leg], yaw[w, leg], pitch[w, leg], heel_off[w, leg], toe_off[w, leg],
+                             rot, step, heel[w, leg], toe[w, leg])
 
 
 def sagittal_leg_angles(hip_wf: Array, knee_wf: Array, ankle_wf: Array, foot_pitch: Array) -> Array:
