@@ -57,9 +57,10 @@ boundary per sub-step, and the shortest phase (loading response) lasts 0.12 cycl
 @dataclass(frozen=True)
 class LodSettings:
     """How much detail far walkers lose (see the module docstring). The defaults are the settings the
-    README's crowd figures recommend (``benchmarks.crowd``: 1,000 walkers 19.1 against 24.4 ms CPU a
-    frame): far walkers simulated at most every 8th frame, their swings planned on every sample (fewer
-    samples cost a second planning call, about 2 ms a frame, for about 0.05 ms saved per far step).
+    README's crowd figures recommend for crowds above about 1,000 walkers (``benchmarks.crowd``, with
+    the compiled kernels: 2,000 walkers 12.8 against 14.9 ms a frame; at 1,000 both 8.3): far walkers
+    simulated at most every 8th frame, their swings planned on every sample (fewer samples cost a
+    second planning call a frame for about 0.05 ms saved per far step).
 
     Attributes:
         near_distance: metres (horizontal, hips to listener) within which walkers keep full detail, >= 0.
