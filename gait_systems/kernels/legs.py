@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from engine.maths.compiled import as_rows, clip_value, flat_rows, jit, jit_inline
+from engine.maths.compiled import as_rows, broadcast_rows, clip_value, jit, jit_inline
 from gait_systems.kernels import curves
 from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE, PHASE_ENDS, PHASE_STARTS, SWING
 from gait_systems.kernels.frames import apply, apply_into, axis_angle_into, yaw_pitch_into, yaw_pitch_matrix
@@ -35,10 +35,10 @@ def foot_points(ankle_wf: Array, yaw: Array, pitch: Array, heel_off_ms: Array,
 
 
 @jit_inline
-def foot_points_into(ankle: Array, yaw: float, pitch: float, heel_off: Array, toe_off: Array, rot: Array,
-                     step: Array, heel: Array, toe: Array) -> None:
-    """:func:`foot_points` of one foot into ``heel`` and ``toe`` (``rot``, ``step``: scratch)."""
-    yaw_pitch_into(yaw, pitch, rot)
+def foot_points_into(ankle: Array, rot: Array, heel_off: Array, toe_off: Array, step: Array, heel: Array,
+                     toe: Array) -> None:
+    """:func:`foot_points` of one foot turned by ``rot`` (its yaw-pitch matrix) into ``heel`` and ``toe``
+    (``step``: scratch)."""
     apply_into(rot, heel_off, step)
     for c in range(3):
         heel[c] = ankle[c] + step[c]
@@ -47,30 +47,14 @@ def foot_points_into(ankle: Array, yaw: float, pitch: float, heel_off: Array, to
         toe[c] = ankle[c] + step[c]
 
 
-def heel_off_angle(stride_len: Array, u: Array) -> Array:
-    """Heel-rise angle of the foot to the ground at heel-off progress ``u`` in [0, 1], radians.
-
-    ``stride_len`` is the stride of the reference leg (the parameter), so the
-    curve scales with the walker's leg length (:func:`gait_systems.kernels.curves.heel_off_y`).
-    """
-    shape, (stride_len, u) = flat_rows(stride_len, u)
-    out = np.empty(u.size)
-    _heel_off_rows(stride_len, u, out)
-    return out.reshape(shape)
-
-
-@jit
-def _heel_off_rows(stride_len: Array, u: Array, out: Array) -> None:
-    for k in range(u.size):
-        out[k] = heel_off_at(stride_len[k], u[k])
-
-
 _HO_SHAPE = curves.HEEL_OFF_SHAPE
 
 
 @jit_inline
 def heel_off_at(stride_len: float, u: float) -> float:
-    """:func:`heel_off_angle` of one foot."""
+    """Heel-rise angle of one foot to the ground at heel-off progress ``u`` in [0, 1], radians
+    (:func:`gait_systems.kernels.curves.heel_off_y`). ``stride_len`` is the stride of the reference leg
+    (the parameter), so the curve scales with the walker's leg length."""
     c = (stride_len / curves.HEEL_OFF_STRIDE) ** curves.HEEL_OFF_EXPONENT * curves.HEEL_OFF_MAX_ANGLE
     return curves._cubic(c * _HO_SHAPE[0], c * _HO_SHAPE[1], c * _HO_SHAPE[2], c * _HO_SHAPE[3],
                          clip_value(u, 0.0, 1.0))
@@ -83,10 +67,34 @@ def heel_off_foot(toe_anchor_wf: Array, yaw: Array, anchor_pitch: Array, stride_
     Returns ``(ankle_wf, pitch, toe_bend)``; the toe joint bends by the heel
     angle so the toes stay flat on the ground.
     """
-    angle = heel_off_angle(stride_len, u)
+    shape, (toe, yaw, anchor, stride, u, toe_off) = broadcast_rows(
+        [(toe_anchor_wf, 1), (yaw, 0), (anchor_pitch, 0), (stride_len, 0), (u, 0), (toe_off_ms, 1)])
+    ankle, pitch, angle = np.empty((u.size, 3)), np.empty(u.size), np.empty(u.size)
+    _heel_off_foot_rows(toe, yaw, anchor, stride, u, toe_off, ankle, pitch, angle)
+    return ankle.reshape(*shape, 3), pitch.reshape(shape), angle.reshape(shape)
+
+
+@jit
+def _heel_off_foot_rows(toe: Array, yaw: Array, anchor: Array, stride: Array, u: Array, toe_off: Array,
+                        ankle: Array, pitch: Array, angle: Array) -> None:
+    rot, step = np.empty((3, 3)), np.empty(3)
+    for k in range(u.size):
+        pitch[k], angle[k] = heel_off_foot_into(toe[k], yaw[k], anchor[k], stride[k], u[k], toe_off[k], rot,
+                                                step, ankle[k])
+
+
+@jit_inline
+def heel_off_foot_into(toe_anchor: Array, yaw: float, anchor_pitch: float, stride_len: float, u: float,
+                       toe_off: Array, rot: Array, step: Array, ankle: Array) -> tuple[float, float]:
+    """:func:`heel_off_foot` of one foot: its ankle into ``ankle``, ``rot`` left as the foot's yaw-pitch
+    matrix (``step``: scratch); returns ``(pitch, toe_bend)``."""
+    angle = heel_off_at(stride_len, u)
     pitch = anchor_pitch - angle
-    ankle = toe_anchor_wf - apply(yaw_pitch_matrix(yaw, pitch), toe_off_ms)
-    return ankle, pitch, angle
+    yaw_pitch_into(yaw, pitch, rot)
+    apply_into(rot, toe_off, step)
+    for c in range(3):
+        ankle[c] = toe_anchor[c] - step[c]
+    return pitch, angle
 
 
 def swing_heel(s: dict[str, Array], u: Array, hip_z_wf: Array) -> tuple[Array, Array, Array, Array]:
@@ -177,7 +185,7 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
                 heel_anchor: Array, foot_yaw: Array, land_rel: Array, plan_stage: Array, ankle_anchor: Array,
                 anchor_pitch: Array, toe_anchor: Array, ho_stride: Array, swing_start: Array,
                 swing_start_yaw: Array, swing_toe_bend: Array, swing_ground_y: Array) -> None:
-    rot, step, back = np.empty((3, 3)), np.empty(3), np.empty(3)
+    rot, step, ankle = np.empty((3, 3)), np.empty(3), np.empty(3)
     for w in range(crossed.shape[0]):
         for leg in range(2):
             if not crossed[w, leg]:
@@ -204,12 +212,11 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
                 toe_anchor[w, leg, 1] = max(toe_anchor[w, leg, 1], ground_toe_y[w, leg])
                 ho_stride[w, leg] = stride_len[w]
             elif ph == SWING:  # the heel where heel-off's curve ends
-                angle = heel_off_at(ho_stride[w, leg], 1.0)
-                yaw_pitch_into(foot_yaw[w, leg], anchor_pitch[w, leg] - angle, rot)
-                apply_into(rot, toe_off[w, leg], step)
-                apply_into(rot, heel_off[w, leg], back)
+                _, angle = heel_off_foot_into(toe_anchor[w, leg], foot_yaw[w, leg], anchor_pitch[w, leg],
+                                              ho_stride[w, leg], 1.0, toe_off[w, leg], rot, step, ankle)
+                apply_into(rot, heel_off[w, leg], step)
                 for c in range(3):
-                    swing_start[w, leg, c] = (toe_anchor[w, leg, c] - step[c]) + back[c]
+                    swing_start[w, leg, c] = ankle[c] + step[c]
                 swing_start_yaw[w, leg] = foot_yaw[w, leg]
                 swing_toe_bend[w, leg] = angle
                 swing_ground_y[w, leg] = heel_anchor[w, leg, 1]
@@ -255,14 +262,11 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                 pitch[w, leg] = anchor_pitch[w, leg]
                 ankle[w, leg] = ankle_anchor[w, leg]
                 toe_bend[w, leg] = 0.0
-            elif ph == HEEL_OFF:  # toes pinned, heel raised along the stride-scaled curve
-                angle = heel_off_at(ho_stride[w, leg], u)
-                pitch[w, leg] = anchor_pitch[w, leg] - angle
                 yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
-                apply_into(rot, toe_off[w, leg], step)
-                for c in range(3):
-                    ankle[w, leg, c] = toe_anchor[w, leg, c] - step[c]
-                toe_bend[w, leg] = angle
+            elif ph == HEEL_OFF:  # toes pinned, heel raised along the stride-scaled curve
+                pitch[w, leg], toe_bend[w, leg] = heel_off_foot_into(
+                    toe_anchor[w, leg], yaw[w, leg], anchor_pitch[w, leg], ho_stride[w, leg], u,
+                    toe_off[w, leg], rot, step, ankle[w, leg])
             else:
                 pitch[w, leg], yaw[w, leg], toe_bend[w, leg] = swing_at(
                     swing_start[w, leg], foothold[w, leg], swing_ground_y[w, leg], swing_height[w, leg],
@@ -272,8 +276,8 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                 apply_into(rot, heel_off[w, leg], step)
                 for c in range(3):
                     ankle[w, leg, c] = heel[c] - step[c]
-            foot_points_into(ankle[w, leg], yaw[w, leg], pitch[w, leg], heel_off[w, leg], toe_off[w, leg],
-                             rot, step, heel_wf[w, leg], toe_wf[w, leg])
+            foot_points_into(ankle[w, leg], rot, heel_off[w, leg], toe_off[w, leg], step, heel_wf[w, leg],
+                             toe_wf[w, leg])
 
 
 def terrain_sample_points(phase: Array, foothold_wf: Array, heel_anchor_wf: Array, foothold_yaw: Array,
@@ -368,8 +372,9 @@ def _chain_rows(hip: Array, target: Array, yaw: Array, pitch: Array, thigh: Arra
                 dot += (hip[w, leg, c] - knee[w, leg, c]) * (ankle[w, leg, c] - knee[w, leg, c])
             cos_flex = clip_value(dot / (thigh[w, leg] * shin[w, leg]), -1.0, 1.0)
             knee_flex[w, leg] = math.pi - math.acos(cos_flex)
-            foot_points_into(ankle[w, leg], yaw[w, leg], pitch[w, leg], heel_off[w, leg], toe_off[w, leg],
-                             rot, step, heel[w, leg], toe[w, leg])
+            yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
+            foot_points_into(ankle[w, leg], rot, heel_off[w, leg], toe_off[w, leg], step, heel[w, leg],
+                             toe[w, leg])
 
 
 def sagittal_leg_angles(hip_wf: Array, knee_wf: Array, ankle_wf: Array, foot_pitch: Array) -> Array:
