@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from gait_systems.canonical import CANONICAL_JOINTS
+from gait_systems.kernels.curves import TIMING_KNOTS
 from gait_systems.params import GaitParams
 
 Array = np.ndarray
@@ -64,7 +65,7 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
     "plan_stage": ((2,), I8),
     "swing_start_wf": ((2, 3), F8), "swing_start_yaw": ((2,), F8), "swing_toe_bend": ((2,), F8),
     "swing_ground_y": ((2,), F8), "swing_height": ((2, 10, 2), F8), "swing_height_raw": ((2, 10, 2), F8),
-    "swing_rotation": ((2, 4, 2), F8),
+    "swing_rotation": ((2, 4, 2), F8), "swing_timing": ((2, TIMING_KNOTS + 1), F8),
     # terrain samples (heel, toe per foot)
     "ground_heel_y": ((2,), F8), "ground_toe_y": ((2,), F8), "ground_pitch": ((2,), F8),
     "foot_terrain_angle": ((2,), F8),

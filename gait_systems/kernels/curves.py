@@ -319,3 +319,16 @@ def raise_at_into(p: Array, x: float, lift: float) -> None:
         p[i, 1] += add1
     for i in range(5, 8):
         p[i, 1] += add2
+
+
+TIMING_KNOTS = 20
+"""Intervals of a swing's timing table (:mod:`gait_systems.kernels.swing_timing`)."""
+
+
+@jit_inline
+def timed_progress(table: Array, s: float) -> float:
+    """Swing progress ``u`` at swing time ``s`` in [0, 1] by a step's timing ``table``."""
+    x = min(max(s, 0.0), 1.0) * TIMING_KNOTS
+    k = min(int(x), TIMING_KNOTS - 1)
+    f = x - k
+    return s + table[k] * (1.0 - f) + table[k + 1] * f

@@ -227,14 +227,15 @@ def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_z_wf: Array) 
 
     Loading response turns the foot down about its landed heel, mid-stance holds it flat, heel-off
     raises the heel about the pinned toes (:func:`heel_off_foot`), the swing follows its curves
-    (:func:`swing_heel`). Writes ``ankle_target_wf``, ``foot_pitch``, ``foot_yaw``, ``toe_bend``,
-    ``heel_wf`` and ``toe_wf`` (the latter two for the pose the IK aims at); these must be the pool's
-    own (C-contiguous) arrays.
+    (:func:`swing_heel`) at the step's planned pace (:mod:`gait_systems.kernels.swing_timing`).
+    Writes ``ankle_target_wf``, ``foot_pitch``, ``foot_yaw``, ``toe_bend``, ``heel_wf`` and ``toe_wf``
+    (the latter two for the pose the IK aims at); these must be the pool's own (C-contiguous) arrays.
     """
     _feet_rows(*(as_rows(s[k]) for k in (
         "heel_off_ms", "toe_off_ms", "ground_pitch", "land_rel", "heel_anchor_wf", "anchor_pitch",
         "ankle_anchor_wf", "toe_anchor_wf", "ho_stride", "swing_start_wf", "foothold_wf", "swing_ground_y",
-        "swing_height", "swing_rotation", "swing_start_yaw", "foothold_yaw", "swing_toe_bend")),
+        "swing_height", "swing_rotation", "swing_start_yaw", "foothold_yaw", "swing_toe_bend",
+        "swing_timing")),
         as_rows(t), phase, as_rows(hip_z_wf),
         *(s[k] for k in ("ankle_target_wf", "foot_pitch", "foot_yaw", "toe_bend", "heel_wf", "toe_wf")))
 
@@ -244,8 +245,8 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                anchor_pitch: Array, ankle_anchor: Array, toe_anchor: Array, ho_stride: Array,
                swing_start: Array, foothold: Array, swing_ground_y: Array, swing_height: Array,
                swing_rotation: Array, swing_start_yaw: Array, foothold_yaw: Array, swing_toe_bend: Array,
-               t: Array, phase: Array, hip_z: Array, ankle: Array, pitch: Array, yaw: Array, toe_bend: Array,
-               heel_wf: Array, toe_wf: Array) -> None:
+               swing_timing: Array, t: Array, phase: Array, hip_z: Array, ankle: Array, pitch: Array,
+               yaw: Array, toe_bend: Array, heel_wf: Array, toe_wf: Array) -> None:
     rot, step, heel = np.empty((3, 3)), np.empty(3), np.empty(3)
     for w in range(t.shape[0]):
         for leg in range(2):
@@ -271,7 +272,8 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                 pitch[w, leg], yaw[w, leg], toe_bend[w, leg] = swing_at(
                     swing_start[w, leg], foothold[w, leg], swing_ground_y[w, leg], swing_height[w, leg],
                     swing_rotation[w, leg], swing_start_yaw[w, leg], foothold_yaw[w, leg],
-                    swing_toe_bend[w, leg], u, hip_z[w, leg], heel)
+                    swing_toe_bend[w, leg], curves.timed_progress(swing_timing[w, leg], u), hip_z[w, leg],
+                    heel)
                 yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
                 apply_into(rot, heel_off[w, leg], step)
                 for c in range(3):

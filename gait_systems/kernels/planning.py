@@ -41,6 +41,7 @@ from gait_systems.kernels.swing import (
     correct_uphill_landing,
     ground_rows,
 )
+from gait_systems.kernels.swing_timing import swing_pace, timing_table
 
 Array = np.ndarray
 Ground = Callable[[Array, Array], Array]
@@ -322,13 +323,14 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
 
 def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
                 ground: Ground, samples: int = SAMPLES) -> None:
-    """Second planning stage: the swing's curves, uphill landing try and adaptation to terrain.
+    """Second planning stage: the swing's curves, uphill landing try, adaptation to terrain and pace.
 
     Runs a few frames after :func:`plan_steps` (the pelvis keys and the
     foothold are known), so a step's two expensive parts fall in different
     frames. Arguments as :func:`plan_steps`, and ``samples``: swing samples the
     terrain adaptation checks (fewer for distant walkers, :mod:`gait_systems.lod`);
-    writes ``swing_height``, ``swing_height_raw``, ``swing_rotation``.
+    writes ``swing_height``, ``swing_height_raw``, ``swing_rotation`` and the swing's pace
+    ``swing_timing`` (:mod:`gait_systems.kernels.swing_timing`).
     """
     n = walkers.size
     w, leg = walkers, legs
@@ -351,7 +353,7 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
                                           eff["knee_lift"])
     rotation = downhill_landing(rotation, flat_foot(hold_new, yaw_new, heel_off, toe_off, ground)[2])
     raw = height.copy()
-    u = np.linspace(1.0 / samples, 1.0, samples)
+    u = np.linspace(0.0, 1.0, samples + 1)  # the push-off (u = 0) is simulated for the timing only
     tau_sw = tau_land[:, None] - (1.0 - SWING_START) * (1.0 - u)[None, :]
     yaw_ahead = body_yaw_ahead(s, w, tau_sw)  # a turning body still catching up with its frame
     angles_sw = pelvis_angles(curves_now, tau_sw, (s["curves_target"][w], tau))
@@ -365,8 +367,11 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
         "swing_height": height, "swing_rotation": rotation,
         "swing_start_yaw": s["foot_yaw"][w, leg], "foothold_yaw": yaw_new, "swing_toe_bend": bend,
     }
-    height = adapt_swing_to_terrain(swing_rows, hip_sw, u, hip_rel[rows, leg, 2], thigh, shin,
+    height = adapt_swing_to_terrain(swing_rows, hip_sw[:, 1:], u[1:], hip_rel[rows, leg, 2], thigh, shin,
                                     heel_off, toe_off, ground)
+    progress = swing_pace({**swing_rows, "swing_height": height}, hip_sw, hip_rel[rows, leg, 2], thigh, shin,
+                          heel_off, toe_off)
+    s["swing_timing"][w, leg] = timing_table(progress)
     s["swing_height"][w, leg] = height
     s["swing_height_raw"][w, leg] = raw
     s["swing_rotation"][w, leg] = rotation
