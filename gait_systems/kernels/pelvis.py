@@ -55,6 +55,15 @@ def key_time(k: Array) -> Array:
 def pelvis_position(tau: Array, keys: Array, turn: Array | None = None) -> Array:
     """Pelvis (hips joint) position ``(..., 3)`` in the walker frame at cycle time ``tau``.
 
+    Forward by the split progression curve (fig. 6.15): fastest at the double-support keys (1.12 x the
+    mean), slowest at mid-stance (0.88 x). The spec sets each quarter's end speeds from that quarter
+    alone, so a double-support key off the middle of its two mid-stance keys changed the pelvis's
+    speed there up to 3:1 in a frame (confident walkers on stairs: 1.0 to 2.9 m/s at heel strike, the
+    landing knee turned 14 deg a frame). Ours: the speed at a double-support key is 1.12 x the mean
+    over its two quarters, the same on both sides, so the pelvis moves smoothly through it; evenly
+    spaced keys (level walking) keep the spec's curve, mid-stance keys keep theirs. Affine in the key
+    positions, as the double-support search's basis rings need.
+
     One compiled loop over the queries; key rings shared by many queries are not copied.
 
     Args:
@@ -70,7 +79,8 @@ def pelvis_position(tau: Array, keys: Array, turn: Array | None = None) -> Array
     return out.reshape(*shape, 3)
 
 
-_DS_TO_MS, _MS_TO_DS = PROGRESSION
+_FAST, _SLOW = 3.0 * PROGRESSION[0][1], 3.0 * PROGRESSION[1][1]
+"""Forward speed at the double-support and mid-stance keys, in units of the mean speed (1 +- 0.12)."""
 _EASE = curves.EASE_Y
 
 
@@ -89,9 +99,15 @@ def _position_rows(rings: Array, which: Array, tau: Array, turn: Array, out: Arr
         k = int(math.floor((tau[q] - KEY_START) / KEY_SPACING))
         u = clip_value((tau[q] - (KEY_START + KEY_SPACING * k)) / KEY_SPACING, 0.0, 1.0)
         a, b = _turned(keys[k % RING], c, s), _turned(keys[(k + 1) % RING], c, s)
-        # forward by the split progression curve (fastest in double support), height by an ease
-        fwd = _DS_TO_MS if k % 2 == 0 else _MS_TO_DS
-        x = a[0] + (b[0] - a[0]) * curves._cubic(fwd[0], fwd[1], fwd[2], fwd[3], u)
+        # forward by the split progression curve (fastest in double support), height by an ease; the
+        # speed at a double-support key is from the mid-stance keys either side (C1 through it)
+        if k % 2 == 0:
+            ds = 0.5 * _FAST * (b[0] - _turned(keys[(k - 1) % RING], c, s)[0])
+            h1, h2 = a[0] + ds / 3.0, b[0] - _SLOW * (b[0] - a[0]) / 3.0
+        else:
+            ds = 0.5 * _FAST * (_turned(keys[(k + 2) % RING], c, s)[0] - a[0])
+            h1, h2 = a[0] + _SLOW * (b[0] - a[0]) / 3.0, b[0] - ds / 3.0
+        x = curves._cubic(a[0], h1, h2, b[0], u)
         out[q, 1] = a[1] + (b[1] - a[1]) * curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], u)
         # lateral: an ease between the mid-stance keys, one lateral period per stride
         k_ms = k - 1 if k % 2 == 0 else k

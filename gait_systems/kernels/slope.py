@@ -73,12 +73,15 @@ def climb_midstance_drop(rise: Array, run: Array, ground_pitch: Array) -> Array:
     return CLIMB_MIDSTANCE_SHARE * np.maximum(rise, 0.0) * _steepness(rise, run) * level
 
 
-MAX_STANCE_DORSIFLEXION = np.radians(23.0)
-"""Most dorsiflexion (shin forward over the foot) a foot in heel-off is left at, radians: within
-uphill walking's stance peak (15-25 deg on 10 deg, 25-30 on 20; McIntosh et al. 2006), a little under
-our level walking's 23.2 deg (the lift stays off on level ground, :data:`LEVEL_PITCH`). The rate-limited
-lift overshoots it by up to 1.4 deg on the test ramps: the side-slope's uphill foot peaks at 24.4 deg
-(25.4 with a 23.5 limit; people's bound 25)."""
+MAX_STANCE_DORSIFLEXION = np.radians(21.0)
+"""Most dorsiflexion (shin forward over the foot) a foot in heel-off is left at, radians, by the
+limiter's own measure (in the foot's plane, the knee toward the foot's forward), which reads 2-4 deg
+under the walker-frame sagittal angle people's figures use. Uphill walking's stance peak is 15-25 deg
+on 10 deg, 25-30 on 20 (McIntosh et al. 2006); the lift stays off on level ground
+(:data:`LEVEL_PITCH`). With the pelvis smooth through double support
+(:func:`gait_systems.kernels.pelvis.pelvis_position`) the side-slope's uphill foot peaked at 25.0 deg
+under a 23 deg limit (22.5 and 22: the same); at 21 it is 23.8 (people's bound 25), up 10 deg 22.3,
+up 20 29.8, down 10 23.2, down 20 21.5 (``tests/gait/test_slopes.py``)."""
 
 LIFT_STEPS = np.radians(np.arange(0.0, 41.0, 5.0))
 """Extra heel lifts tried (radians about the pinned toes), least first."""
