@@ -28,11 +28,13 @@ ours takes its square root (a departure): a normal 1.4 m stride then ends heel-o
 heel rise as people do (Perry), not 40, so the trailing leg reaches its toes without the pelvis
 dropping and the ankle plantar-flexes 15-25 deg at toe off."""
 
-HEEL_OFF_SHAPE = np.array([0.0, 0.0, 0.4, 1.0])
-"""Thirds-spaced y values of the heel-off curve, as fractions of its end angle. The third handle at 0.4
-(was 0.32) eases the curve's end: the foot pitches 1.8 rather than 2.0 end angles per phase at toe off,
-so a brisk walker's ankle turns under 10 deg a frame there on rough H = 0.3 ground (issue 4: 10.3-10.5
--> 9.7 deg, `pytest tests/gait/test_measures.py --runxfail -k jump`)."""
+HEEL_OFF_SHAPE = np.array([0.0, 0.0, 0.5, 1.0])
+"""Thirds-spaced y values of the heel-off curve, as fractions of its end angle. The third handle at 0.5
+(the spec's curve had 0.32; 0.4 before) eases the curve's end: the foot pitches 1.5 end angles per
+phase at toe off (2.0 at 0.32), the steepest anywhere on the curve, so the ankle and knee of a walker
+pushing off turn less in the last frames of heel-off (issue 4, 30 s of every preset: brisk's worst
+joint step on flat ground 9.0 -> 8.2 deg a frame, on H = 0.3 9.7 -> 8.8; frames over 10 deg on
+stairs and H = 0.1 76 -> 63)."""
 
 SWING_HEEL_REFERENCE = 0.20
 """Heel height above the terrain at swing start the heel-height curve is made for, metres."""
