@@ -65,6 +65,20 @@ stretch to in the double-support drop (knee about 28 deg off straight): at :data
 met full reach around those instants on rough ground and stairs, and its knee, near straight, turned
 10-37 deg in a frame as the pelvis kept moving (issue 4's joint-jump measure)."""
 
+ROUGH_REACH_MARGIN = 0.93
+""":data:`DS_REACH_MARGIN` over rough ground (knee about 43 deg off straight): where the ground between
+the trailing toes and the new foothold leaves their straight line by :data:`ROUGH_DEPTH` or more (a
+stair's nose, a jag of H = 0.1 ground), the pelvis comes lower through double support, so neither the
+landing knee nor the pushing-off knee meets full reach while the pelvis climbs or falls onto the new
+level (issue 4, 30 s of every preset: frames with a joint over 10 deg a frame, stairs 46 -> 17, H = 0.1
+17 -> 2). Level ground and even ramps keep :data:`DS_REACH_MARGIN`: a lower pelvis there deepens the
+stance knee and ankle beyond people's (up 10 deg: dorsiflexion 32 deg) and doubles the pelvis's vertical
+travel at 0.7 m/s."""
+
+ROUGH_DEPTH = 0.04
+"""Departure (m) of the ground from the straight line between trailing toes and new foothold from which
+the double support uses :data:`ROUGH_REACH_MARGIN` (between, in proportion)."""
+
 DS_SPAN = FEASIBLE
 """Shares of the way between the two mid-stance keys the double-support key's forward position is
 kept within: the search's first-round span, which its second round overshot up to 0.81. The pelvis's
@@ -290,8 +304,9 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                                   hip_rel[rows, leg])[:, 0]
     keys[rows, np.mod(k_ds + 1, 8), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
+    margin = double_support_margin(toe_o, hold_new, ground)
     trail_ankle, reach_o = trailing_heel_off(toe_o, yaw_o, pitch_o, eff["stride_ref"], toe_off_o,
-                                             s["thigh_len"][w, other] + s["shin_len"][w, other])
+                                             s["thigh_len"][w, other] + s["shin_len"][w, other], margin)
 
     # The hip offsets at heel strike and through heel-off do not depend on the keys: once per walker.
     offs_at = ds_hip_offsets(k_ds, curves_now, hip_rel[rows, leg], hip_rel[rows, other], later)
@@ -299,7 +314,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     def drop_for(trial_keys: Array, idx: Array) -> Array:
         return double_support_drop(trial_keys, k_ds[idx], curves_now[idx], hip_rel[idx, leg[idx]],
                                    hip_rel[idx, other[idx]], land_ankle[idx], trail_ankle[idx],
-                                   reach_l[idx] * (DS_REACH_MARGIN / REACH_MARGIN), reach_o[idx],
+                                   reach_l[idx] * (margin[idx] / REACH_MARGIN), reach_o[idx],
                                    offs_at[idx])
 
     keys[rows, np.mod(k_ds, 8), 0] = choose_double_support(keys, k_ds, stance, offs, eff["weights"], drop_for)
@@ -442,20 +457,33 @@ pelvis dragged their pinned toes 18-34 mm (issue 7): toe off alone is not the wo
 
 
 def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, stride: Array, toe_off_ms: Array,
-                      leg_len: Array) -> tuple[Array, Array]:
+                      leg_len: Array, ds_margin: Array | float = DS_REACH_MARGIN) -> tuple[Array, Array]:
     """Trailing leg's ankles ``(N, M, 3)`` at heel-off progress :data:`TRAIL_U` and the reach ``(N, M)``
-    allowed there: :data:`REACH_MARGIN` of ``leg_len`` before toe off, :data:`DS_REACH_MARGIN` at it.
+    allowed there: :data:`REACH_MARGIN` of ``leg_len`` before toe off, ``ds_margin`` at it.
 
     Args:
         toe_wf: ``(N, 3)`` pinned toes; yaw, pitch: ``(N,)`` the flat foot's; stride: ``(N,)`` of the
-            heel-off curve; toe_off_ms: ``(N, 3)`` toe point from the ankle; leg_len: ``(N,)`` thigh + shin.
+            heel-off curve; toe_off_ms: ``(N, 3)`` toe point from the ankle; leg_len: ``(N,)`` thigh + shin;
+            ds_margin: share of ``leg_len`` allowed at toe off, ``(N,)`` or one for all
+            (:func:`double_support_margin`).
     """
     m = TRAIL_U.size
     ankle, _, _ = heel_off_foot(toe_wf[:, None], yaw[:, None], pitch[:, None],
                                 np.repeat(stride[:, None], m, 1), np.broadcast_to(TRAIL_U, (yaw.size, m)),
                                 toe_off_ms[:, None])
-    margin = np.where(TRAIL_U < 1.0, REACH_MARGIN, DS_REACH_MARGIN)
+    margin = np.where(TRAIL_U < 1.0, REACH_MARGIN, np.reshape(ds_margin, (-1, 1)))
     return ankle, leg_len[:, None] * margin
+
+
+def double_support_margin(toe_wf: Array, hold_wf: Array, ground: Ground) -> Array:
+    """Share ``(N,)`` of thigh + shin the legs may stretch to through a step's double support:
+    :data:`DS_REACH_MARGIN`, down to :data:`ROUGH_REACH_MARGIN` as the ground between the trailing toes
+    ``toe_wf`` and the new foothold ``hold_wf`` (``(N, 3)`` each, on the ground) departs from their
+    straight line by up to :data:`ROUGH_DEPTH` (9 samples)."""
+    f = np.linspace(0.0, 1.0, 11)[1:-1]
+    along = toe_wf[:, None] + f[None, :, None] * (hold_wf - toe_wf)[:, None]
+    depart = np.abs(ground(along[..., 0], along[..., 2]) - along[..., 1]).max(axis=1)
+    return DS_REACH_MARGIN - (DS_REACH_MARGIN - ROUGH_REACH_MARGIN) * np.minimum(depart / ROUGH_DEPTH, 1.0)
 
 
 def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landing: Array,

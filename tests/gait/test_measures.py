@@ -139,9 +139,9 @@ def _lanes(shortfalls: dict[str, str]) -> list:
     return [pytest.param(lane, marks=mark(lane)) if lane in shortfalls else lane for lane in LANES]
 
 
-ROUGH_JUMPS = {"stairs": "knee up to 14.7 deg in a frame at toe off (brisk; confident 11.0)",
-               **{f"H0.1-s{s}": "knee 10.8-13.5 deg a frame at heel strike (brisk; confident "
-                                "10.4 on seed 3)" for s in (1, 2, 3)}}
+ROUGH_JUMPS = {"stairs": "knee up to 11.5 deg in a frame just before heel strike (brisk; confident 10.4)",
+               "H0.1-s1": "knee 10.3 deg a frame just before heel strike (brisk)",
+               "H0.1-s3": "knee 10.0 deg a frame just before heel strike (brisk)"}
 
 
 @pytest.mark.parametrize("lane", LANES)
