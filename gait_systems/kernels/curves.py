@@ -323,8 +323,9 @@ def raise_at_into(p: Array, x: float, lift: float) -> None:
         p[i, 1] += add2
 
 
-TIMING_KNOTS = 20
-"""Intervals of a swing's timing table (:mod:`gait_systems.kernels.swing_timing`)."""
+TIMING_KNOTS = 25
+"""Intervals of a swing's timing table (:mod:`gait_systems.kernels.swing_timing`): about a 60 Hz frame
+each for a brisk swing."""
 
 
 @jit_inline

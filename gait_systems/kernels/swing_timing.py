@@ -30,8 +30,10 @@ Array = np.ndarray
 PACE_RANGE = (0.4, 2.5)
 """Least and most pace of the foot along its path, as multiples of the even pace."""
 
-PACE_INTERVALS = 25
-"""Swing intervals the pace is found on (about a 60 Hz frame each; the planning's 50 halved)."""
+PACE_INTERVALS = KNOTS
+"""Swing intervals the pace is found on (about a 60 Hz frame each; the planning's 50 halved), those of
+the stored table, so the feet walk the pace found exactly (at 20 knots, averaging the pace over the
+swing's last stretch sped the landing up: the stairs' brisk knee 11.5 deg a frame, now 11.2)."""
 
 ROUNDS = 5
 """Rounds of :func:`swing_pace`'s pace correction."""

@@ -139,9 +139,8 @@ def _lanes(shortfalls: dict[str, str]) -> list:
     return [pytest.param(lane, marks=mark(lane)) if lane in shortfalls else lane for lane in LANES]
 
 
-ROUGH_JUMPS = {"stairs": "knee up to 11.5 deg in a frame just before heel strike (brisk; confident 10.4)",
-               "H0.1-s1": "knee 10.3 deg a frame just before heel strike (brisk)",
-               "H0.1-s3": "knee 10.0 deg a frame just before heel strike (brisk)"}
+ROUGH_JUMPS = {"stairs": "knee up to 11.2 deg in a frame just before heel strike (brisk; confident 10.1)",
+               "H0.1-s1": "knee 10.1 deg a frame just before heel strike (brisk)"}
 
 
 @pytest.mark.parametrize("lane", LANES)

@@ -96,8 +96,8 @@ def test_the_stored_table_reads_back_the_pace(planned) -> None:
     table = timing_table(progress[:1])[0]
     got = np.empty(times.size)
     _read(table, times, got)
-    # a table of 21 knots holds the 51-sample pace to within a few thousandths of the swing
-    assert np.abs(got - progress[0]).max() < 0.01
+    # the table's knots are the pace's samples: the feet walk exactly the pace found
+    assert np.abs(got - progress[0]).max() < 1e-12
     assert got[0] == 0.0 and got[-1] == 1.0 and np.all(np.diff(got) > 0.0)
     _read(np.zeros_like(table), times, got)
     np.testing.assert_array_equal(got, times)  # a zeroed table (a new walker's) is the even pace
