@@ -323,9 +323,8 @@ def raise_at_into(p: Array, x: float, lift: float) -> None:
         p[i, 1] += add2
 
 
-TIMING_KNOTS = 25
-"""Intervals of a swing's timing table (:mod:`gait_systems.kernels.swing_timing`): about a 60 Hz frame
-each for a brisk swing."""
+TIMING_KNOTS = 50
+"""Intervals of a swing's timing table (:mod:`gait_systems.kernels.swing_timing`)."""
 
 
 @jit_inline

@@ -385,7 +385,7 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     height = adapt_swing_to_terrain(swing_rows, hip_sw[:, 1:], u[1:], hip_rel[rows, leg, 2], thigh, shin,
                                     heel_off, toe_off, ground)
     progress = swing_pace({**swing_rows, "swing_height": height}, hip_sw, hip_rel[rows, leg, 2], thigh, shin,
-                          heel_off, toe_off)
+                          heel_off, toe_off, (1.0 - SWING_START) * s["cycle_s"][w])
     s["swing_timing"][w, leg] = timing_table(progress)
     s["swing_height"][w, leg] = height
     s["swing_height_raw"][w, leg] = raw

@@ -27,13 +27,18 @@ from gait_systems.kernels.swing import SWING_REACH
 
 Array = np.ndarray
 
+RETIME_FROM = np.radians(420.0)
+"""Joint rate (rad/s; 7 deg a 60 Hz frame) at the even pace below which a step keeps the spec's even
+pace (and the planning its time): the retiming is for swings near issue 4's 10 deg a frame."""
+
 PACE_RANGE = (0.4, 2.5)
 """Least and most pace of the foot along its path, as multiples of the even pace."""
 
 PACE_INTERVALS = KNOTS
-"""Swing intervals the pace is found on (about a 60 Hz frame each; the planning's 50 halved), those of
-the stored table, so the feet walk the pace found exactly (at 20 knots, averaging the pace over the
-swing's last stretch sped the landing up: the stairs' brisk knee 11.5 deg a frame, now 11.2)."""
+"""Swing intervals the pace is found on, those of the stored table, so the feet walk the pace found
+exactly: the planning's 50 samples, two or three per 60 Hz frame. At 25 the knee, unfolding fastest in
+the first half of the swing's last interval, turned 11.2 deg in a brisk walker's last frame of swing on
+stairs for a planned 9.0 (now 10.8 at toe off there; H = 0.1: 10.1 -> 9.6)."""
 
 ROUNDS = 5
 """Rounds of :func:`swing_pace`'s pace correction."""
@@ -66,12 +71,14 @@ def joint_turns(rows: dict[str, Array], hip_wf: Array, u: Array, hip_z_wf: Array
 
 
 def swing_pace(rows: dict[str, Array], hip_wf: Array, hip_z_wf: Array, thigh_len: Array,
-               shin_len: Array, heel_off_ms: Array, toe_off_ms: Array) -> Array:
+               shin_len: Array, heel_off_ms: Array, toe_off_ms: Array, swing_s: Array) -> Array:
     """Swing progress ``(N, S')`` at ``S'`` evenly spaced swing times, from push-off to landing, of
     planned steps walked at an even joint rate.
 
     ``hip_wf`` ``(N, S, 3)``: the hips at ``S`` evenly spaced times; every
-    ``(S - 1) / (S' - 1)``-th is used, about :data:`PACE_INTERVALS` intervals. Starting from the even
+    ``(S - 1) / (S' - 1)``-th is used, about :data:`PACE_INTERVALS` intervals.
+    ``swing_s`` ``(N,)``: the swings' durations, seconds. A step whose joints
+    turn slower than :data:`RETIME_FROM` at the even pace keeps it. Else, starting from the even
     pace, each of :data:`ROUNDS` walks the foot's path at the current pace,
     measures the leg's largest joint turn between samples (:func:`joint_turns`)
     and scales the pace there by the square root of the mean turn over that
@@ -91,7 +98,8 @@ def swing_pace(rows: dict[str, Array], hip_wf: Array, hip_z_wf: Array, thigh_len
     hip_wf = hip_wf[:, ::stride]
     out = np.empty(hip_wf.shape[:2])
     _pace_rows(*(as_rows(rows[k]) for k in _ROW_KEYS), as_rows(hip_z_wf), as_rows(hip_wf),
-               as_rows(thigh_len), as_rows(shin_len), as_rows(heel_off_ms), as_rows(toe_off_ms), out)
+               as_rows(thigh_len), as_rows(shin_len), as_rows(heel_off_ms), as_rows(toe_off_ms),
+               as_rows(swing_s), out)
     return out
 
 
@@ -166,7 +174,7 @@ def _progress_into(pace: Array, out: Array) -> None:
 @jit
 def _pace_rows(start: Array, target: Array, ground_y: Array, height: Array, rotation: Array, start_yaw: Array,
                target_yaw: Array, toe_bend: Array, hip_z: Array, hip: Array, thigh: Array, shin: Array,
-               heel_off: Array, toe_off: Array, out: Array) -> None:
+               heel_off: Array, toe_off: Array, swing_s: Array, out: Array) -> None:
     s = hip.shape[1]
     even = np.empty(s)
     for k in range(s):
@@ -174,16 +182,20 @@ def _pace_rows(start: Array, target: Array, ground_y: Array, height: Array, rota
     pace, progress, trial = np.empty(s - 1), np.empty(s), np.empty(s)
     turn, over, allowed = np.empty(s - 1), np.empty(s), np.empty(s)
     for i in range(hip.shape[0]):
+        _turns_at(i, start, target, ground_y, height, rotation, start_yaw, target_yaw, toe_bend, hip_z, hip,
+                  thigh, shin, heel_off, toe_off, even, turn, over)
+        best_turn = turn.max()
+        if best_turn * (s - 1) < RETIME_FROM * swing_s[i]:  # slow enough at the even pace
+            out[i] = even
+            continue
+        for k in range(s):
+            allowed[k] = max(over[k], 0.0) + REACH_SLACK
         pace[:] = 1.0
-        best_turn = 0.0
         for r in range(ROUNDS):
-            _progress_into(pace, progress)
-            _turns_at(i, start, target, ground_y, height, rotation, start_yaw, target_yaw, toe_bend, hip_z,
-                      hip, thigh, shin, heel_off, toe_off, progress, turn, over)
-            if r == 0:  # the even pace
-                best_turn = turn.max()
-                for k in range(s):
-                    allowed[k] = max(over[k], 0.0) + REACH_SLACK
+            if r > 0:
+                _progress_into(pace, progress)
+                _turns_at(i, start, target, ground_y, height, rotation, start_yaw, target_yaw, toe_bend,
+                          hip_z, hip, thigh, shin, heel_off, toe_off, progress, turn, over)
             mean = turn.mean()
             for k in range(s - 1):
                 pace[k] = min(max(pace[k] * math.sqrt(mean / max(turn[k], 1e-9)), _SLOWEST), _FASTEST)

@@ -139,8 +139,7 @@ def _lanes(shortfalls: dict[str, str]) -> list:
     return [pytest.param(lane, marks=mark(lane)) if lane in shortfalls else lane for lane in LANES]
 
 
-ROUGH_JUMPS = {"stairs": "knee up to 11.2 deg in a frame just before heel strike (brisk; confident 10.1)",
-               "H0.1-s1": "knee 10.1 deg a frame just before heel strike (brisk)"}
+ROUGH_JUMPS = {"stairs": "knee 10.8 deg in a frame at toe off (brisk; the other presets 9.1 or less)"}
 
 
 @pytest.mark.parametrize("lane", LANES)

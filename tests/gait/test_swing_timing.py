@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 
 import gait_systems as gs
-from engine.maths.compiled import jit
 from engine.terrain import stairs_profile
 from gait_systems.kernels import curves, planning
 from gait_systems.kernels.swing_timing import REACH_SLACK, joint_turns, swing_pace, timing_table
@@ -44,7 +43,7 @@ def planned():
 
 def _legs(args, progress):
     """Swing rows, the hips at the pace's samples (every k-th planned one) and the legs' arrays."""
-    rows, hip_wf, *legs = args
+    rows, hip_wf, *legs, _ = args  # the last: the swings' durations
     return rows, hip_wf[:, ::(hip_wf.shape[1] - 1) // (progress.shape[1] - 1)], legs
 
 
@@ -84,8 +83,10 @@ def test_a_step_gets_the_pace_it_gets_alone(planned) -> None:
             np.testing.assert_allclose(progress[r], alone[0], rtol=0.0, atol=1e-12)
 
 
-@jit
 def _read(table: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
+    """The feet kernel's reading of a table (the compiled helper called from Python: a kernel of this
+    test package would be cached by the tests' sources, not gait_systems', and could inline a stale
+    copy of it)."""
     for i in range(s.size):
         out[i] = curves.timed_progress(table, s[i])
 
