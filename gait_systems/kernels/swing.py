@@ -37,6 +37,13 @@ fully straight pose). Above the planning's landing reach (0.995): a lower value 
 UPHILL_RAMP_END = 0.75
 """Swing progress by which an uphill step's height difference is climbed."""
 
+DOWNHILL_RAMP_START = 0.4
+"""Swing progress from which a downhill step's height difference is descended (the spec's ramp starts
+at push-off): the heel crosses the upper level's edge before it comes down, as people's does over a
+stair nose. The spec's ramp put the heel 9 cm under a top tread at u = 0.86 and the raise there,
+amplified near the pinned landing, lifted the curve's second join 40 cm (issue 4: stairs, frames with
+a joint over 10 deg a frame in 30 s, 13 -> 6)."""
+
 MAX_LIFT = 0.15
 """Largest raise of one pass, metres (a step over more than this needs several passes)."""
 
@@ -51,15 +58,18 @@ def build_swing_curves(start_heel_y: Array, ground_start_y: Array, ground_end_y:
     The height curve starts at the actual heel height above the starting
     foothold, gets the knee-lift bump at mid-swing, and has the terrain
     difference to the next foothold added as a ramp ``x * h`` (keeps shape,
-    ends and collinearity; uphill the ramp ends at :data:`UPHILL_RAMP_END`).
+    ends and collinearity; uphill the ramp ends at :data:`UPHILL_RAMP_END`,
+    downhill it starts at :data:`DOWNHILL_RAMP_START`).
     The rotation curve goes from the push-off pitch to :data:`LANDING_PITCH`.
     """
     height = curves.heel_height_curve(np.maximum(start_heel_y - ground_start_y, 0.02))
     height = curves.raise_curve_at(height, np.full(height.shape[0], 0.5), knee_lift)
     rise = (ground_end_y - ground_start_y)[:, None]
     # Uphill the ramp is complete by 75 % of the swing, so the heel comes down onto the new level
-    # from above instead of rising into it; downhill it is the spec's plain ramp x * h.
-    ramp = np.where(rise > 0, np.minimum(height[..., 0] / UPHILL_RAMP_END, 1.0), height[..., 0])
+    # from above instead of rising into it; downhill it waits until 40 %, so the heel crosses the edge
+    # before coming down.
+    ramp = np.where(rise > 0, np.minimum(height[..., 0] / UPHILL_RAMP_END, 1.0),
+                    np.clip((height[..., 0] - DOWNHILL_RAMP_START) / (1.0 - DOWNHILL_RAMP_START), 0.0, 1.0))
     height[..., 1] += ramp * rise
     rotation = curves.swing_rotation_curve(start_pitch, np.full_like(start_pitch, LANDING_PITCH))
     return height, rotation
