@@ -155,6 +155,10 @@ def ground_rows(ground: Ground, keep: Array) -> Ground:
 PUSH_OFF_U = 0.1
 """Swing progress before which the raise passes leave the curve to :func:`_clear_ends`."""
 
+LANDING_U = 0.85
+"""Swing progress after which the raise passes leave the ground clearance to :func:`_clear_ends` (the
+reach they still raise for)."""
+
 
 EDGE_RISE = 0.02
 """Ground height change (m) between neighbouring swing samples taken as a terrain edge."""
@@ -213,12 +217,13 @@ def _raise_rows(height: Array, u: Array, ground_y: Array, heel_to_ankle_y: Array
                 reach = max(hip_y[i, k] - ankle_y - vertical_ok[i, k], 0.0) if inside[i, k] else 0.0
                 ground = max(max(g_heel[i, k] - heel_y, g_toe[i, k] - (ankle_y + ankle_to_toe_y[i, k]))
                              + wanted[k], 0.0)
-                lift[k] = max(reach, ground)
                 # the landing stays where it is planned, and so does the push-off: a raise within the
                 # swing's first tenth (where the clearance asked for grows from 0) lifts the whole early
                 # curve by many times the need, as the pinned start holds it there: on jagged ground a
                 # toe 2 cm short 0.06 into the swing raised the heel 38 cm and flexed the knee 18 deg a
-                # frame. _clear_ends raises the first handle for those samples.
+                # frame. Near the landing likewise for the ground: a heel 9 cm under a top tread at
+                # u = 0.88 raised the second join 36 cm. _clear_ends raises the end handles there.
+                lift[k] = max(reach, ground if u[k] <= LANDING_U else 0.0)
                 if k == u.size - 1 or u[k] < PUSH_OFF_U:
                     lift[k] = 0.0
             worst = np.argmax(lift)

@@ -139,7 +139,8 @@ def _lanes(shortfalls: dict[str, str]) -> list:
     return [pytest.param(lane, marks=mark(lane)) if lane in shortfalls else lane for lane in LANES]
 
 
-ROUGH_JUMPS = {"stairs": "knee 10.8 deg in a frame at toe off (brisk; the other presets 9.1 or less)"}
+ROUGH_JUMPS = {"stairs": "knee 10.8 deg in a frame at toe off going up (brisk, 2 frames in 30 s; the "
+                         "other presets 8.5 or less)"}
 
 
 @pytest.mark.parametrize("lane", LANES)
