@@ -27,7 +27,6 @@ from gait_systems.kernels.pelvis import KEY_START, key_number, key_time, pelvis_
 from gait_systems.kernels.pelvis_search import FEASIBLE, HALF_SAMPLES, choose_double_support
 from gait_systems.kernels.safety import foot_slope, safe_foothold
 from gait_systems.kernels.slope import (
-    climb_midstance_drop,
     double_support_height,
     downhill_landing,
     slope_step_share,
@@ -261,10 +260,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     keys = s["keys"][w].copy()
     rows = np.arange(n)
     ms_other = keys[rows, np.mod(k_ds - 1, 8)]
-    pitch_new = np.arctan(foot_slope(new_x, new_z, yaw_new, toe_off - heel_off, ground))
-    ms_y = new_y + eff["height"] - climb_midstance_drop(new_y - hold_other[:, 1], new_x - hold_other[:, 0],
-                                                        pitch_new)
-    ms_new = np.stack([new_x + eff["offset"], ms_y, side * 0.5 * eff["lateral"]], 1)
+    ms_new = np.stack([new_x + eff["offset"], new_y + eff["height"], side * 0.5 * eff["lateral"]], 1)
     ds_y = double_support_height(ms_other[:, 1], new_y - hold_other[:, 1], new_x - hold_other[:, 0],
                                  eff["vertical"])
     keys[rows, np.mod(k_ds, 8)] = np.stack([0.5 * (ms_other[:, 0] + ms_new[:, 0]), ds_y,

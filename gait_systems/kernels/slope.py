@@ -56,23 +56,6 @@ def _steepness(rise: Array, run: Array) -> Array:
     return np.clip((np.abs(rise) / np.maximum(run, 0.05) - STEEP_FROM) / (STEEP_FULL - STEEP_FROM), 0.0, 1.0)
 
 
-CLIMB_MIDSTANCE_SHARE = 0.3
-"""Share of a steep step's rise (stairs) the mid-stance pelvis key is left below the spec's height over
-the higher foothold: the stance knee stays bent through mid-stance on the way up, as in people's stair
-ascent, so the double-support minimum (kept down by the trailing leg's reach at toe off) sits less far
-below it and the pelvis climbs less fast at toe off (issue 4, test_measures' stairs at 30 s: brisk 21.9
--> 18.3 deg a frame, normal 17.0 -> 16.4; at 0.5 stroll's knee turned 10.6 at swing start, 8.5 at 0)."""
-
-
-def climb_midstance_drop(rise: Array, run: Array, ground_pitch: Array) -> Array:
-    """How far ``(N,)`` the mid-stance pelvis key of a step up a stair comes down, metres: a share of
-    the ``rise`` to the new foothold over the forward ``run`` as steep (see :data:`STEEP_FROM`), and
-    none where the new foothold's ground is pitched (``ground_pitch``, radians: ramps keep their
-    height, a lower pelvis there bends the stance ankle past people's 25 deg on 10 deg)."""
-    level = np.clip(1.0 - (np.abs(ground_pitch) - LEVEL_PITCH) / LEVEL_FADE, 0.0, 1.0)
-    return CLIMB_MIDSTANCE_SHARE * np.maximum(rise, 0.0) * _steepness(rise, run) * level
-
-
 MAX_STANCE_DORSIFLEXION = np.radians(21.0)
 """Most dorsiflexion (shin forward over the foot) a foot in heel-off is left at, radians, by the
 limiter's own measure (in the foot's plane, the knee toward the foot's forward), which reads 2-4 deg

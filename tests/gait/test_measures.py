@@ -6,8 +6,7 @@ at 0.7, 1.3 and 1.6 m/s on the flat lane for the speed trends. Lanes are
 terrains constant along z within their strip, so one batched simulation
 covers them all. 30 s at 60 Hz (1800 frames) keeps the suite quick;
 ``GAIT_MEASURE_SECONDS=60`` runs the issue's full minute. The bounds are the
-issue's own, on every walker of every lane; lanes a bound is not met on yet are
-strict xfails naming the measured shortfall (see :func:`_lanes`).
+issue's own, on every walker of every lane.
 """
 
 from __future__ import annotations
@@ -129,20 +128,6 @@ def test_planted_feet_do_not_slide(walk) -> None:
     assert slip.max() < SLIP_MAX, f"worst planted slip {slip.max() * 1000:.2f} mm"
 
 
-def _lanes(shortfalls: dict[str, str]) -> list:
-    """Every lane; those in ``shortfalls`` (lane -> measured figure) are expected to fail (strict: a
-    lane that starts to pass fails the run, so its mark is removed). They are issue 4's open
-    shortfalls, measured at 30 s, listed rather than hidden behind looser bounds."""
-    def mark(lane: str):
-        return pytest.mark.xfail(strict=True, reason=f"open shortfall: {shortfalls[lane]}")
-
-    return [pytest.param(lane, marks=mark(lane)) if lane in shortfalls else lane for lane in LANES]
-
-
-ROUGH_JUMPS = {"stairs": "knee 10.8 deg in a frame at toe off going up (brisk, 2 frames in 30 s; the "
-                         "other presets 8.5 or less)"}
-
-
 @pytest.mark.parametrize("lane", LANES)
 def test_heel_and_toe_never_more_than_5_mm_below_the_terrain(walk, lane) -> None:
     height, _ = metrics.clearance(walk.rec, walk.terrain)
@@ -194,7 +179,7 @@ def test_knees_never_bend_backwards(walk) -> None:
     assert metrics.knee_bend_side(walk.rec).min() > -1e-6
 
 
-@pytest.mark.parametrize("lane", _lanes(ROUGH_JUMPS))
+@pytest.mark.parametrize("lane", LANES)
 def test_no_joint_angle_jumps_more_than_10_degrees_between_frames(walk, lane) -> None:
     """Every walker (every preset): no joint's local rotation changes by 10 degrees or more in one
     60 Hz frame (600 deg/s)."""
