@@ -64,15 +64,16 @@ stretch to in the double-support drop (knee about 28 deg off straight): at :data
 met full reach around those instants on rough ground and stairs, and its knee, near straight, turned
 10-37 deg in a frame as the pelvis kept moving (issue 4's joint-jump measure)."""
 
-ROUGH_REACH_MARGIN = 0.93
-""":data:`DS_REACH_MARGIN` over rough ground (knee about 43 deg off straight): where the ground between
+ROUGH_REACH_MARGIN = 0.91
+""":data:`DS_REACH_MARGIN` over rough ground (knee about 49 deg off straight): where the ground between
 the trailing toes and the new foothold leaves their straight line by :data:`ROUGH_DEPTH` or more (a
 stair's nose, a jag of H = 0.1 ground), the pelvis comes lower through double support, so neither the
 landing knee nor the pushing-off knee meets full reach while the pelvis climbs or falls onto the new
 level (issue 4, 30 s of every preset: frames with a joint over 10 deg a frame, stairs 46 -> 17, H = 0.1
-17 -> 2). Level ground and even ramps keep :data:`DS_REACH_MARGIN`: a lower pelvis there deepens the
-stance knee and ankle beyond people's (up 10 deg: dorsiflexion 32 deg) and doubles the pelvis's vertical
-travel at 0.7 m/s."""
+17 -> 2 at 0.93; at 0.91 the issue's 60 s keeps one frame over 10 deg (10.4) where 0.93 kept three (up
+to 11.2), 0.89 one (10.1), 0.95 eleven). Level ground and even ramps keep :data:`DS_REACH_MARGIN`: a
+lower pelvis there deepens the stance knee and ankle beyond people's (up 10 deg: dorsiflexion 32 deg)
+and doubles the pelvis's vertical travel at 0.7 m/s."""
 
 ROUGH_DEPTH = 0.04
 """Departure (m) of the ground from the straight line between trailing toes and new foothold from which
