@@ -27,9 +27,11 @@ from gait_systems.kernels.swing import SWING_REACH
 
 Array = np.ndarray
 
-RETIME_FROM = np.radians(420.0)
-"""Joint rate (rad/s; 7 deg a 60 Hz frame) at the even pace below which a step keeps the spec's even
-pace (and the planning its time): the retiming is for swings near issue 4's 10 deg a frame."""
+RETIME_FROM = np.radians(480.0)
+"""Joint rate (rad/s; 8 deg a 60 Hz frame) at the even pace below which a step keeps the spec's even
+pace (and the planning its time): the retiming is for swings near issue 4's 10 deg a frame. At 7 deg
+the toes' return alone retimed level walking's swings and the knee's swing peak came late (88 % of the
+cycle, people's 72; ours 78 % at the even pace)."""
 
 PACE_RANGE = (0.4, 2.5)
 """Least and most pace of the foot along its path, as multiples of the even pace."""
