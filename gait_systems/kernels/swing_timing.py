@@ -27,11 +27,12 @@ from gait_systems.kernels.swing import SWING_REACH
 
 Array = np.ndarray
 
-RETIME_FROM = np.radians(480.0)
-"""Joint rate (rad/s; 8 deg a 60 Hz frame) at the even pace below which a step keeps the spec's even
+RETIME_FROM = np.radians(540.0)
+"""Joint rate (rad/s; 9 deg a 60 Hz frame) at the even pace below which a step keeps the spec's even
 pace (and the planning its time): the retiming is for swings near issue 4's 10 deg a frame. At 7 deg
 the toes' return alone retimed level walking's swings and the knee's swing peak came late (88 % of the
-cycle, people's 72; ours 78 % at the even pace)."""
+cycle, people's 72; ours 78 % at the even pace); from 8 to 9 the test lanes keep their figures and a
+crowd on hills retimes fewer swings (0.74 -> 0.47 ms a frame at 1,000 walkers)."""
 
 PACE_RANGE = (0.4, 2.5)
 """Least and most pace of the foot along its path, as multiples of the even pace."""
@@ -110,10 +111,9 @@ _SLOWEST, _FASTEST = PACE_RANGE
 
 
 @jit_inline
-def _angle_into(a: Array, b: Array) -> float:
-    """Angle between two ``(3,)`` vectors, radians."""
-    cx, cy, cz = a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]
-    return math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), a[0] * b[0] + a[1] * b[1] + a[2] * b[2])
+def _angle_of(a: Array, b: Array, lengths: float) -> float:
+    """Angle between two ``(3,)`` vectors whose lengths multiply to ``lengths``, radians."""
+    return math.acos(min(max((a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) / lengths, -1.0), 1.0))
 
 
 @jit_inline
@@ -128,6 +128,7 @@ def _turns_at(i: int, start: Array, target: Array, ground_y: Array, height: Arra
     heel_to_toe = np.empty(3)
     for c in range(3):
         heel_to_toe[c] = toe_off[i, c] - heel_off[i, c]
+    foot = math.sqrt(heel_to_toe[0] ** 2 + heel_to_toe[1] ** 2 + heel_to_toe[2] ** 2)
     reach = (thigh[i] + shin[i]) * SWING_REACH
     prev_knee = prev_ankle = prev_bend = 0.0
     for k in range(u.size):
@@ -141,13 +142,16 @@ def _turns_at(i: int, start: Array, target: Array, ground_y: Array, height: Arra
         apply_into(rot, heel_to_toe, foot_v)
         for c in range(3):
             thigh_v[c], shin_v[c] = knee[c] - hip[i, k, c], ankle[c] - knee[c]
-        knee_a, ankle_a = _angle_into(thigh_v, shin_v), _angle_into(shin_v, foot_v)
+        # the IK keeps the bones' lengths, so the angles need no norms
+        knee_a = _angle_of(thigh_v, shin_v, thigh[i] * shin[i])
+        ankle_a = _angle_of(shin_v, foot_v, shin[i] * foot)
         dx, dy, dz = (ankle_target[0] - hip[i, k, 0], ankle_target[1] - hip[i, k, 1],
                       ankle_target[2] - hip[i, k, 2])
         over[k] = math.sqrt(dx * dx + dy * dy + dz * dz) - reach
         if k > 0:
-            turn[k - 1] = max(max(_angle_into(thigh_v, prev_thigh), abs(knee_a - prev_knee)),
-                              max(abs(ankle_a - prev_ankle), abs(bend - prev_bend)))
+            swung = _angle_of(thigh_v, prev_thigh, thigh[i] * thigh[i])
+            turn[k - 1] = max(max(swung, abs(knee_a - prev_knee)), max(abs(ankle_a - prev_ankle),
+                                                                       abs(bend - prev_bend)))
         prev_knee, prev_ankle, prev_bend = knee_a, ankle_a, bend
         for c in range(3):
             prev_thigh[c] = thigh_v[c]
