@@ -43,7 +43,7 @@ exactly: the planning's 50 samples, two or three per 60 Hz frame. At 25 the knee
 the first half of the swing's last interval, turned 11.2 deg in a brisk walker's last frame of swing on
 stairs for a planned 9.0 (now 10.8 at toe off there; H = 0.1: 10.1 -> 9.6)."""
 
-ROUNDS = 5
+ROUNDS = 4
 """Rounds of :func:`swing_pace`'s pace correction."""
 
 BLENDS = (1.0, 0.75, 0.5, 0.25)
@@ -228,9 +228,12 @@ def _pace_rows(start: Array, target: Array, ground_y: Array, height: Array, rota
 def timing_table(progress: Array) -> Array:
     """Timing tables ``(N, KNOTS + 1)`` (``u - s`` at the knots) of swing progress ``(N, S)`` at evenly
     spaced times."""
-    times = np.linspace(0.0, 1.0, progress.shape[1])
-    table = np.empty((progress.shape[0], KNOTS + 1))
-    for i in range(progress.shape[0]):
-        table[i] = np.interp(_S, times, progress[i]) - _S
+    if progress.shape[1] == KNOTS + 1:  # the pace's samples are the knots
+        table = progress - _S
+    else:
+        times = np.linspace(0.0, 1.0, progress.shape[1])
+        table = np.empty((progress.shape[0], KNOTS + 1))
+        for i in range(progress.shape[0]):
+            table[i] = np.interp(_S, times, progress[i]) - _S
     table[:, 0] = table[:, -1] = 0.0
     return table
