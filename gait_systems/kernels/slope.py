@@ -63,8 +63,8 @@ under the walker-frame sagittal angle people's figures use. Uphill walking's sta
 on 10 deg, 25-30 on 20 (McIntosh et al. 2006); the lift stays off on level ground
 (:data:`LEVEL_PITCH`). With the pelvis smooth through double support
 (:func:`gait_systems.kernels.pelvis.pelvis_position`) the side-slope's uphill foot peaked at 25.0 deg
-under a 23 deg limit (22.5 and 22: the same); at 21 it is 23.8 (people's bound 25), up 10 deg 22.3,
-up 20 29.8, down 10 23.2, down 20 21.5 (``tests/gait/test_slopes.py``)."""
+under a 23 deg limit (22.5 and 22: the same); at 21 it is 23.4 (people's bound 25), up 10 deg 22.3,
+up 20 29.6, down 10 22.4, down 20 21.2 (``tests/gait/test_slopes.py``'s walker)."""
 
 LIFT_STEPS = np.radians(np.arange(0.0, 41.0, 5.0))
 """Extra heel lifts tried (radians about the pinned toes), least first."""

@@ -41,7 +41,7 @@ PACE_INTERVALS = KNOTS
 """Swing intervals the pace is found on, those of the stored table, so the feet walk the pace found
 exactly: the planning's 50 samples, two or three per 60 Hz frame. At 25 the knee, unfolding fastest in
 the first half of the swing's last interval, turned 11.2 deg in a brisk walker's last frame of swing on
-stairs for a planned 9.0 (now 10.8 at toe off there; H = 0.1: 10.1 -> 9.6)."""
+stairs for a planned 9.0."""
 
 ROUNDS = 4
 """Rounds of :func:`swing_pace`'s pace correction."""
