@@ -427,9 +427,12 @@ def _lower_to_reach(s: dict[str, Array], w: Array, leg: Array, k_ms: Array, grou
     s["keys"][w, np.mod(k_ms, 8), 1] -= stance_reach_drop(ms_hip, ankle, reach, ms_key[:, 0] - ms_prev[:, 0])
 
 
-RECOVERY_AMPLITUDES = 2.0
+RECOVERY_AMPLITUDES = 2.5
 """Most the pelvis rises from a double-support key to the next mid-stance key, in vertical amplitudes
-(:func:`recovery_rise`)."""
+(:func:`recovery_rise`). At 2 the deeper double support over rough ground (:data:`ROUGH_REACH_MARGIN`)
+left walkers crouched on the stairs' 2 m landings (pelvis over the ground, normal 0.841 m, brisk 0.767;
+0.875 / 0.819 before); at 2.5 0.861 / 0.803 with no joint step of 10 deg in 30 s; at 3 0.871 / 0.828
+but the stairs' brisk knee 10.3 deg a frame at toe off."""
 
 RECOVERY_CLIMB_SHARE = 0.5
 """Share of the ground's climb to the new foothold the pelvis may rise on top (stairs, slopes up)."""
