@@ -75,6 +75,13 @@ to 11.2), 0.89 one (10.1), 0.95 eleven). Level ground and even ramps keep :data:
 lower pelvis there deepens the stance knee and ankle beyond people's (up 10 deg: dorsiflexion 32 deg)
 and doubles the pelvis's vertical travel at 0.7 m/s."""
 
+STEP_UP_MARGIN, STEP_UP_FULL = 0.02, 0.1
+"""Share of thigh + shin the landing leg's double-support margin drops by further over rough ground
+when the new foothold is higher (in proportion up to :data:`STEP_UP_FULL` metres of rise): landing
+onto a high jag of H = 0.1 ground with the knee near its margin, the knee then folded 10.4 deg in the
+first frame of loading response as the pelvis came over it (the issue's 60 s; now every lane stays
+under 10 deg a frame for the full minute)."""
+
 ROUGH_DEPTH = 0.04
 """Departure (m) of the ground from the straight line between trailing toes and new foothold from which
 the double support uses :data:`ROUGH_REACH_MARGIN` (between, in proportion)."""
@@ -302,6 +309,10 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     keys[rows, np.mod(k_ds + 1, 8), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
     margin = double_support_margin(toe_o, hold_new, ground)
+    # onto higher rough ground the landing leg bends a little more at heel strike
+    rough = (DS_REACH_MARGIN - margin) / (DS_REACH_MARGIN - ROUGH_REACH_MARGIN)
+    step_up = np.clip((new_y - hold_other[:, 1]) / STEP_UP_FULL, 0.0, 1.0)
+    land_margin = margin - STEP_UP_MARGIN * rough * step_up
     trail_ankle, reach_o = trailing_heel_off(toe_o, yaw_o, pitch_o, eff["stride_ref"], toe_off_o,
                                              s["thigh_len"][w, other] + s["shin_len"][w, other], margin)
 
@@ -311,7 +322,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     def drop_for(trial_keys: Array, idx: Array) -> Array:
         return double_support_drop(trial_keys, k_ds[idx], curves_now[idx], hip_rel[idx, leg[idx]],
                                    hip_rel[idx, other[idx]], land_ankle[idx], trail_ankle[idx],
-                                   reach_l[idx] * (margin[idx] / REACH_MARGIN), reach_o[idx],
+                                   reach_l[idx] * (land_margin[idx] / REACH_MARGIN), reach_o[idx],
                                    offs_at[idx])
 
     keys[rows, np.mod(k_ds, 8), 0] = choose_double_support(keys, k_ds, stance, offs, eff["weights"], drop_for)
