@@ -70,10 +70,10 @@ the trailing toes and the new foothold leaves their straight line by :data:`ROUG
 stair's nose, a jag of H = 0.1 ground), the pelvis comes lower through double support, so neither the
 landing knee nor the pushing-off knee meets full reach while the pelvis climbs or falls onto the new
 level (issue 4, 30 s of every preset: frames with a joint over 10 deg a frame, stairs 46 -> 17, H = 0.1
-17 -> 2 at 0.93; at 0.91 the issue's 60 s keeps one frame over 10 deg (10.4) where 0.93 kept three (up
-to 11.2), 0.89 one (10.1), 0.95 eleven). Level ground and even ramps keep :data:`DS_REACH_MARGIN`: a
-lower pelvis there deepens the stance knee and ankle beyond people's (up 10 deg: dorsiflexion 32 deg)
-and doubles the pelvis's vertical travel at 0.7 m/s."""
+17 -> 2 at 0.93; in the issue's 60 s, before :data:`STEP_UP_MARGIN`, 0.91 kept one frame over 10 deg
+(10.4), 0.93 three (up to 11.2), 0.89 one (10.1), 0.95 eleven). Level ground and even ramps keep
+:data:`DS_REACH_MARGIN`: a lower pelvis there deepens the stance knee and ankle beyond people's (up 10
+deg: dorsiflexion 32 deg) and doubles the pelvis's vertical travel at 0.7 m/s."""
 
 STEP_UP_MARGIN, STEP_UP_FULL = 0.02, 0.1
 """Share of thigh + shin the landing leg's double-support margin drops by further over rough ground
@@ -308,11 +308,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                                   hip_rel[rows, leg])[:, 0]
     keys[rows, np.mod(k_ds + 1, 8), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
-    margin = double_support_margin(toe_o, hold_new, ground)
-    # onto higher rough ground the landing leg bends a little more at heel strike
-    rough = (DS_REACH_MARGIN - margin) / (DS_REACH_MARGIN - ROUGH_REACH_MARGIN)
-    step_up = np.clip((new_y - hold_other[:, 1]) / STEP_UP_FULL, 0.0, 1.0)
-    land_margin = margin - STEP_UP_MARGIN * rough * step_up
+    margin, land_margin = double_support_margins(toe_o, hold_new, new_y - hold_other[:, 1], ground)
     trail_ankle, reach_o = trailing_heel_off(toe_o, yaw_o, pitch_o, eff["stride_ref"], toe_off_o,
                                              s["thigh_len"][w, other] + s["shin_len"][w, other], margin)
 
@@ -476,7 +472,7 @@ def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, stride: Array, to
         toe_wf: ``(N, 3)`` pinned toes; yaw, pitch: ``(N,)`` the flat foot's; stride: ``(N,)`` of the
             heel-off curve; toe_off_ms: ``(N, 3)`` toe point from the ankle; leg_len: ``(N,)`` thigh + shin;
             ds_margin: share of ``leg_len`` allowed at toe off, ``(N,)`` or one for all
-            (:func:`double_support_margin`).
+            (:func:`double_support_margins`).
     """
     m = TRAIL_U.size
     ankle, _, _ = heel_off_foot(toe_wf[:, None], yaw[:, None], pitch[:, None],
@@ -486,15 +482,19 @@ def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, stride: Array, to
     return ankle, leg_len[:, None] * margin
 
 
-def double_support_margin(toe_wf: Array, hold_wf: Array, ground: Ground) -> Array:
-    """Share ``(N,)`` of thigh + shin the legs may stretch to through a step's double support:
-    :data:`DS_REACH_MARGIN`, down to :data:`ROUGH_REACH_MARGIN` as the ground between the trailing toes
-    ``toe_wf`` and the new foothold ``hold_wf`` (``(N, 3)`` each, on the ground) departs from their
-    straight line by up to :data:`ROUGH_DEPTH` (9 samples)."""
+def double_support_margins(toe_wf: Array, hold_wf: Array, rise: Array, ground: Ground) -> tuple[Array, Array]:
+    """Shares ``(N,)`` of thigh + shin the trailing leg and the landing leg may stretch to through a
+    step's double support: :data:`DS_REACH_MARGIN`, down to :data:`ROUGH_REACH_MARGIN` as the ground
+    between the trailing toes ``toe_wf`` and the new foothold ``hold_wf`` (``(N, 3)`` each, on the
+    ground) departs from their straight line by up to :data:`ROUGH_DEPTH` (9 samples); the landing leg's
+    by :data:`STEP_UP_MARGIN` more on rough ground as the new foothold's ``rise`` reaches
+    :data:`STEP_UP_FULL`."""
     f = np.linspace(0.0, 1.0, 11)[1:-1]
     along = toe_wf[:, None] + f[None, :, None] * (hold_wf - toe_wf)[:, None]
     depart = np.abs(ground(along[..., 0], along[..., 2]) - along[..., 1]).max(axis=1)
-    return DS_REACH_MARGIN - (DS_REACH_MARGIN - ROUGH_REACH_MARGIN) * np.minimum(depart / ROUGH_DEPTH, 1.0)
+    rough = np.minimum(depart / ROUGH_DEPTH, 1.0)
+    trailing = DS_REACH_MARGIN - (DS_REACH_MARGIN - ROUGH_REACH_MARGIN) * rough
+    return trailing, trailing - STEP_UP_MARGIN * rough * np.clip(rise / STEP_UP_FULL, 0.0, 1.0)
 
 
 def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landing: Array,
