@@ -128,11 +128,14 @@ def game_step(game: Game, walkers: list[int], dt: float) -> bool:
 
 
 def beacon_markers(game: Game, terrain: Terrain) -> Markers:
-    """What to draw for the beacons: the lit one as a tall pillar in a reach ring, the next one faint."""
+    """What to draw for the beacons: the lit one as a tall pillar in a reach ring, the next one faint.
+
+    Nothing (no markers) once the run is over.
+    """
+    if game.run.over:
+        return Markers.concatenate([])
     (bx, bz), (ux, uz) = game.run.beacon, game.run.upcoming
     ground = np.asarray(terrain.height(np.array([bx, bx, ux]), np.array([bz, bz, uz])), dtype=float)
     base = np.stack([[bx, bx, ux], ground - _MARKER_SINK, [bz, bz, uz]], axis=-1)
-    if game.run.over:
-        base = base[:0]
-    return Markers(base, radius=[0.3, REACH_RADIUS, 0.18][: len(base)], height=[6.0, 0.45, 3.5][: len(base)],
-                   color=[BEACON_COLOR, BEACON_COLOR[:3] + (0.55,), UPCOMING_COLOR][: len(base)])
+    return Markers(base, radius=[0.3, REACH_RADIUS, 0.18], height=[6.0, 0.45, 3.5],
+                   color=[BEACON_COLOR, BEACON_COLOR[:3] + (0.55,), UPCOMING_COLOR])

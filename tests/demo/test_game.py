@@ -289,3 +289,26 @@ def test_the_command_line_plays_headless_and_saves_a_screenshot(tmp_path):
                             timeout=60)
     assert result.returncode == 0, result.stderr
     assert shot.stat().st_size > 1000
+
+
+def test_game_over_draws_no_beacons_instead_of_failing(course_game):
+    game = course_game.game
+    assert len(play.beacon_markers(game, course_game.terrain).base_ws) == 3, "lit pillar, its ring, next"
+    game.run.time_left = 0.0
+    markers = play.beacon_markers(game, course_game.terrain)
+    assert markers.base_ws.shape == (0, 3) and markers.color.shape == (0, 4), "time up: nothing to draw"
+
+
+@pytest.mark.gl
+def test_the_window_draws_through_game_over(gl_window):
+    from engine.app import run
+    from game_demo.app import DemoApp
+
+    options = parse_options(["--frames", "6", "--walkers", "1", "--play", "--size", "320x200"])
+    state = actions.new_state(options.model, options.terrain, options.seed, walkers=options.walkers)
+    state.game = play.start_game(state.walkers, options.seed)
+    state.game.run.time_left = 2 * STEP  # the clock runs out on the window's third frame
+    app = DemoApp(options, state)
+    run(app.window, app.clock, app.draw, frames=options.frames)
+    assert state.game.run.over
+    app.close()
