@@ -107,6 +107,15 @@ class DemoApp:
                 return i, entities.index(self.state.selected)
         return None
 
+    def followed_walker(self) -> int | None:
+        """The walker the camera follows: the player when playing, else the selected walker, else the
+        first one (nothing is selected until the user clicks a walker)."""
+        game, walkers = self.state.game, self.state.walkers
+        for entity in (game.player if game is not None else None, self.state.selected, *walkers[:1]):
+            if entity is not None and entity in walkers:
+                return entity
+        return None
+
     def draw(self) -> None:
         """Render the scene and the panel into the window's framebuffer."""
         now = time.perf_counter()
@@ -122,8 +131,8 @@ class DemoApp:
             self._terrain_shown = self.state.terrain
         batches = actions.pose_batches(self.state)
         selected = self.selection(batches)
-        followed = self.state.game.player if self.state.game is not None else self.state.selected
-        if followed is not None and followed in self.state.walkers:  # playing: the camera stays on the player
+        followed = self.followed_walker()
+        if followed is not None:  # playing: the camera stays on the player
             probe = gait_systems.probe(followed)
             ground = actions.ground_under(self.state, probe.root_ws)
             if self.state.camera_mode == "chase":
@@ -164,9 +173,8 @@ class DemoApp:
     def set_camera_mode(self, mode: str) -> None:
         """Switch camera placement (see :data:`game_demo.cameras.CAMERA_MODES`)."""
         self.state.camera_mode = mode
-        batches = actions.pose_batches(self.state)
-        selected = self.selection(batches)
-        root = np.zeros(3) if selected is None else batches[selected[0]].joint_ws[selected[1], 0, :3, 3]
+        followed = self.followed_walker()
+        root = np.zeros(3) if followed is None else gait_systems.probe(followed).root_ws
         ground = actions.ground_under(self.state, root)
         place_camera(self.camera, mode, ground, 0.0, self.walker_size())
 

@@ -138,7 +138,8 @@ def _simulation_section(state: actions.DemoState, clock: FixedStepClock, inputs:
     if imgui.button("Remove selected") and state.selected is not None:
         actions.despawn(state, state.selected)
     _, state.edit_all = imgui.checkbox("Edit all walkers at once", state.edit_all)
-    imgui.text(f"selected: {state.selected if state.selected is not None else '-'} (click a walker)")
+    shown = state.selected if state.selected is not None else "- (the sliders edit all)"
+    imgui.text(f"selected: {shown} (click a walker)")
 
 
 def _view_section(state: actions.DemoState, on_camera: Callable[[str], None]) -> None:

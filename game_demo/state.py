@@ -187,7 +187,8 @@ def new_state(model_name: str, terrain_kind: str = "flat", seed: int = 1, roughn
 def crowd_position(i: int, count: int) -> tuple[float, float]:
     """World ``(x, z)`` of walker ``i`` of ``count``: rows of up to 7 across the course, staggered.
 
-    The first walker (the one selected) is nearest the side camera (+z).
+    The first walker (the one the camera follows until the user selects one) is nearest the side
+    camera (+z).
     """
     across = max(1, min(count, 7))
     row, col = divmod(i, across)
@@ -201,8 +202,6 @@ def spawn_crowd(state: DemoState, count: int) -> None:
         x, z = crowd_position(i, count)
         if spawn_at(state, x, z, preset_name=names[(i + 1) % len(names)] if i else "normal") is None:
             return
-    if state.walkers and state.selected is None:
-        select_walker(state, state.walkers[0])
 
 
 def spawn_at(state: DemoState, x: float, z: float, heading: float = 0.0,
@@ -230,7 +229,7 @@ def despawn(state: DemoState, entity: int) -> None:
     state.params.pop(entity)
     state.preset.pop(entity, None)
     if state.selected == entity:
-        state.selected = state.walkers[0] if state.walkers else None
+        state.selected = None
         state.plots.clear()
 
 
@@ -244,10 +243,11 @@ def select_walker(state: DemoState, entity: int | None) -> None:
 
 
 def edited_walkers(state: DemoState) -> list[int]:
-    """The walkers a slider or preset changes: all of them, or the selected one."""
-    if state.edit_all:
+    """The walkers a slider or preset changes: all of them, or the selected one (all while nothing is
+    selected)."""
+    if state.edit_all or state.selected is None:
         return list(state.walkers)
-    return [state.selected] if state.selected is not None else []
+    return [state.selected]
 
 
 def shown_params(state: DemoState) -> GaitParams:

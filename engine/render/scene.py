@@ -1,4 +1,4 @@
-"""Draws a frame: lit terrain, blob shadows, instanced skinned models and skeletons.
+"""Draws a frame: lit terrain (with highlight rings), blob shadows, instanced skinned models and skeletons.
 
 Per frame the renderer packs the skinning palettes of every batch into one
 float texture (one upload), then issues one instanced draw call per mesh
@@ -19,6 +19,7 @@ from engine.assets.model import Model
 from engine.render.bone_shapes import bone_offsets, octahedron_bone
 from engine.render.camera import OrbitCamera
 from engine.render.gpu import Buffer, TexelTexture, VertexArray
+from engine.render.highlight import RING_RADIUS_SHARE, RING_WIDTH_SHARE, Highlight, ring_uniforms
 from engine.render.model_gpu import ModelGPU
 from engine.render.modes import DISPLAY_MODES
 from engine.render.palette import TEXELS_PER_JOINT, check_skinning_mode, pack_palettes
@@ -77,6 +78,7 @@ class SceneRenderer:
         self._models: dict[int, ModelGPU] = {}
         self._bone_offsets: dict[int, Array] = {}
         self._shadow_joints: dict[int, tuple[Array, Array]] = {}
+        self._ring_radius: dict[int, float] = {}
         bone_p, bone_n, bone_i = octahedron_bone()
         self._bones = VertexArray()
         self._bones.attribute(self._bone, "position", bone_p)
@@ -117,6 +119,8 @@ class SceneRenderer:
             self._models[key] = ModelGPU(self._skinned, model)
             self._bone_offsets[key] = bone_offsets(model.skeleton).astype(np.float32)
             self._shadow_joints[key] = shadow_casters(model)
+            low, high = model.bounds()
+            self._ring_radius[key] = RING_RADIUS_SHARE * float(max(high[1] - low[1], 1e-3))
         return self._models[key]
 
     def forget_model(self, model: Model) -> None:
@@ -126,9 +130,11 @@ class SceneRenderer:
             gpu.delete()
         self._bone_offsets.pop(id(model), None)
         self._shadow_joints.pop(id(model), None)
+        self._ring_radius.pop(id(model), None)
 
     def draw(self, batches: Sequence[PosedInstances], camera: OrbitCamera, width: int, height: int,
-             display: str = "skin", skinning: str = "lbs", selected: tuple[int, int] | None = None) -> None:
+             display: str = "skin", skinning: str = "lbs", selected: tuple[int, int] | None = None,
+             highlights: Sequence[Highlight] = ()) -> None:
         """Render one frame.
 
         Args:
@@ -138,7 +144,10 @@ class SceneRenderer:
             height: viewport height, pixels.
             display: ``"skin"``, ``"skeleton"`` or ``"both"``.
             skinning: ``"lbs"`` or ``"dqs"``.
-            selected: ``(batch index, instance index)`` drawn tinted, or None.
+            selected: ``(batch index, instance index)`` of the user's selection, or None: drawn as
+                ``Highlight(*selected)`` (an orange ring on the ground; the model keeps its colours).
+            highlights: more rings (a game's player, team marks ...), see
+                :class:`engine.render.highlight.Highlight`; ones naming no drawn instance are skipped.
 
         Raises:
             ValueError: unknown display or skinning mode, or a batch whose
@@ -147,9 +156,7 @@ class SceneRenderer:
         if display not in DISPLAY_MODES:
             raise ValueError(f"display mode must be one of {DISPLAY_MODES}, got {display!r}")
         check_skinning_mode(skinning)
-        highlight = [-1] * len(batches)
-        if selected is not None and 0 <= selected[0] < len(batches):
-            highlight[selected[0]] = int(selected[1])
+        rings = [*highlights, *([Highlight(*selected)] if selected is not None else [])]
         for b in batches:
             shape = np.shape(b.joint_ws)
             if shape[1:] != (b.model.skeleton.joint_count, 4, 4):
@@ -169,20 +176,21 @@ class SceneRenderer:
         gl.glDisable(gl.GL_BLEND)
         if self._terrain_vao is not None:
             self._terrain.use()
-            set_uniforms(self._terrain, u_view_proj=vp, u_light_dir=light, u_eye_ws=eye)
+            set_uniforms(self._terrain, u_view_proj=vp, u_light_dir=light, u_eye_ws=eye,
+                         **self._ring_uniforms(batches, rings))
             self._terrain_vao.draw_instanced(1)
             self.draw_calls += 1
         self._draw_shadows(batches, vp)
         if display in ("skin", "both"):
-            self._draw_skins(batches, highlight, vp, eye, light, skinning)
+            self._draw_skins(batches, vp, eye, light, skinning)
         if display in ("skeleton", "both"):
             if display == "both":
                 gl.glClear(gl.GL_DEPTH_BUFFER_BIT)
-            self._draw_bones(batches, highlight, vp, eye, light)
+            self._draw_bones(batches, vp, eye, light)
         gl.glUseProgram(0)
 
-    def _draw_skins(self, batches: Sequence[PosedInstances], highlight: list[int], vp: tuple[float, ...],
-                    eye: tuple[float, ...], light: tuple[float, ...], skinning: str) -> None:
+    def _draw_skins(self, batches: Sequence[PosedInstances], vp: tuple[float, ...], eye: tuple[float, ...],
+                    light: tuple[float, ...], skinning: str) -> None:
         gpus = [self.model_gpu(b.model) for b in batches]
         texels, offsets = pack_palettes([(b.joint_ws, b.model.skeleton.inverse_bind) for b in batches],
                                         skinning)
@@ -193,12 +201,11 @@ class SceneRenderer:
         prog.use()
         set_uniforms(prog, u_view_proj=vp, u_light_dir=light, u_eye_ws=eye, u_palette=0, u_texture=1,
                      u_palette_width=self._palette.width, u_texels_per_joint=TEXELS_PER_JOINT[skinning],
-                     u_skinning=int(skinning == "dqs"), u_highlight_color=(1.0, 0.75, 0.2))
-        for batch, gpu, offset, tint in zip(batches, gpus, offsets, highlight, strict=True):
+                     u_skinning=int(skinning == "dqs"))
+        for batch, gpu, offset in zip(batches, gpus, offsets, strict=True):
             if not len(batch.joint_ws):
                 continue
-            set_uniforms(prog, u_palette_offset=offset, u_joint_count=batch.model.skeleton.joint_count,
-                         u_highlight=tint)
+            set_uniforms(prog, u_palette_offset=offset, u_joint_count=batch.model.skeleton.joint_count)
             for prim in gpu.primitives:
                 has_texture = prim.texture is not None
                 if has_texture:
@@ -209,20 +216,36 @@ class SceneRenderer:
                 self.draw_calls += 1
         gl.glActiveTexture(gl.GL_TEXTURE0)
 
-    def _draw_bones(self, batches: Sequence[PosedInstances], highlight: list[int], vp: tuple[float, ...],
-                    eye: tuple[float, ...], light: tuple[float, ...]) -> None:
+    def _draw_bones(self, batches: Sequence[PosedInstances], vp: tuple[float, ...], eye: tuple[float, ...],
+                    light: tuple[float, ...]) -> None:
         prog = self._bone
         prog.use()
         set_uniforms(prog, u_view_proj=vp, u_light_dir=light, u_eye_ws=eye, u_color=(0.95, 0.85, 0.35, 1.0),
-                     u_has_texture=0, u_highlight_color=(0.2, 0.55, 1.0))
-        for batch, tint in zip(batches, highlight, strict=True):
-            set_uniforms(prog, u_joint_count=batch.model.skeleton.joint_count, u_highlight=tint)
+                     u_has_texture=0)
+        for batch in batches:
             self.model_gpu(batch.model)
             offsets = self._bone_offsets[id(batch.model)]
             bones_ws = np.asarray(batch.joint_ws, dtype=np.float32) @ offsets
             self._bone_matrices.upload(np.swapaxes(bones_ws, -1, -2).reshape(-1, 4, 4))
             self._bones.draw_instanced(bones_ws.shape[0] * bones_ws.shape[1])
             self.draw_calls += 1
+
+    def _ring_uniforms(self, batches: Sequence[PosedInstances], rings: Sequence[Highlight]) -> dict:
+        """The terrain shader's ring uniforms: rings around the highlighted instances (those naming a drawn
+        one), each centred on the instance's shadow casters (root and feet), sized to its model."""
+        rings = [h for h in rings
+                 if 0 <= h.batch < len(batches) and 0 <= h.instance < len(batches[h.batch].joint_ws)]
+        centres, radii = [], []
+        for h in rings:
+            model = batches[h.batch].model
+            self.model_gpu(model)
+            joints = self._shadow_joints[id(model)][0]
+            feet = np.asarray(batches[h.batch].joint_ws[h.instance], dtype=float)[joints, :3, 3]
+            centres.append(feet[:, ::2].mean(axis=0))
+            radii.append(self._ring_radius[id(model)])
+        packed, colors, count = ring_uniforms(rings, np.reshape(centres, (-1, 2)), radii)
+        return {"u_rings": packed, "u_ring_colors": colors, "u_ring_count": count,
+                "u_ring_width": RING_WIDTH_SHARE}
 
     def _draw_shadows(self, batches: Sequence[PosedInstances], vp: tuple[float, ...]) -> None:
         if self.terrain is None or not batches:

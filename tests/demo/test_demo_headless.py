@@ -54,6 +54,8 @@ def test_bad_input_exits_non_zero_with_one_line(args, fragment):
 @pytest.fixture
 def world():
     state = actions.new_state("adult", "flat", walkers=3)
+    assert state.selected is None, "nothing is selected until the user selects"
+    actions.select_walker(state, state.walkers[0])
     return state
 
 

@@ -13,7 +13,8 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[2]
 GL_FREE = ["engine.render", "engine.render.camera", "engine.render.picking", "engine.render.palette",
            "engine.render.terrain_mesh", "engine.render.bone_shapes", "engine.render.shadow_points",
-           "engine.render.modes", "game_demo.options", "game_demo.cameras", "game_demo.terrains"]
+           "engine.render.modes", "engine.render.highlight", "game_demo.options", "game_demo.cameras",
+           "game_demo.terrains"]
 
 
 def test_gl_free_modules_do_not_import_pyglet():

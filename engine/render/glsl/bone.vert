@@ -7,12 +7,10 @@ in vec4 bone_ws2;
 in vec4 bone_ws3;
 
 uniform mat4 u_view_proj;
-uniform int u_joint_count;  // bones per walker: instance i is joint i % J of walker i / J
 
 out vec3 v_position_ws;
 out vec3 v_normal_ws;
 out vec2 v_uv;
-flat out int v_instance;
 
 void main() {
     mat4 bone_ws = mat4(bone_ws0, bone_ws1, bone_ws2, bone_ws3);
@@ -20,6 +18,5 @@ void main() {
     v_position_ws = p.xyz;
     v_normal_ws = normalize(transpose(inverse(mat3(bone_ws))) * normal);
     v_uv = vec2(0.0);
-    v_instance = gl_InstanceID / u_joint_count;
     gl_Position = u_view_proj * p;
 }

@@ -2,15 +2,12 @@
 in vec3 v_position_ws;
 in vec3 v_normal_ws;
 in vec2 v_uv;
-flat in int v_instance;
 
 uniform vec3 u_light_dir;      // unit vector toward the light, world space
 uniform vec3 u_eye_ws;
 uniform vec4 u_color;
 uniform sampler2D u_texture;
 uniform int u_has_texture;
-uniform int u_highlight;       // instance drawn tinted (the selected walker), -1 for none
-uniform vec3 u_highlight_color;
 
 out vec4 frag_color;
 
@@ -27,8 +24,5 @@ void main() {
     float diffuse = max(dot(n, u_light_dir), 0.0);
     float specular = diffuse > 0.0 ? pow(max(dot(reflect(-u_light_dir, n), v), 0.0), 24.0) : 0.0;
     vec3 colour = base.rgb * (0.35 + 0.65 * diffuse) + 0.15 * specular;
-    if (v_instance == u_highlight) {
-        colour = mix(colour, u_highlight_color, 0.45);
-    }
     frag_color = vec4(colour, 1.0);
 }

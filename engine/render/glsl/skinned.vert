@@ -9,7 +9,6 @@ uniform mat4 u_view_proj;
 out vec3 v_position_ws;
 out vec3 v_normal_ws;
 out vec2 v_uv;
-flat out int v_instance;
 
 void main() {
     vec3 p, n;
@@ -17,6 +16,5 @@ void main() {
     v_position_ws = p;
     v_normal_ws = n;
     v_uv = uv;
-    v_instance = gl_InstanceID;
     gl_Position = u_view_proj * vec4(p, 1.0);
 }
