@@ -8,7 +8,9 @@ Public entry points (all act on esper's current world):
 * :class:`WalkIntent` / :class:`PathFollower` components steer a walker (``esper.add_component``);
 * :class:`GaitParams`, :func:`param_ranges`, :data:`presets`, :func:`set_params`;
 * :func:`probe` (one walker's joints, heels, toes, phases, contacts);
-* :func:`footstep_events` (heel strikes and toe offs of the last frame, as data);
+* :func:`walker_transforms` (every walker's root, heading, speed and phases as arrays, cheaply);
+* :func:`footstep_events` / :func:`footstep_queue` (heel strikes and toe offs as data, each kept
+  until read);
 * :func:`walker_poses` (per model: entities and world matrices of all joints);
 * :func:`set_lod` / :class:`LodSettings` / :func:`set_lod_listener`: level of detail for crowds;
 * :func:`export_motion` (bake a walker's motion into a glTF 2.0 clip).
@@ -18,16 +20,19 @@ Does not import pyglet's GL or window modules: it runs and is tested without a d
 
 from gait_systems.components import PathFollower, WalkIntent
 from gait_systems.export import export_motion
+from gait_systems.footsteps import FootstepQueue
 from gait_systems.lod import LodSettings, set_lod, set_lod_listener
 from gait_systems.params import GaitParams, load_presets, param_ranges, preset_for_speed
 from gait_systems.pool import FootstepEvent
 from gait_systems.processors import GAIT_PIPELINE
+from gait_systems.walker_transforms import WalkerTransforms, walker_transforms
 from gait_systems.world import (
     GaitWorld,
     PoseBatch,
     WalkerProbe,
     despawn_walker,
     footstep_events,
+    footstep_queue,
     gait_world,
     install_gait_systems,
     probe,
@@ -42,6 +47,7 @@ presets: dict[str, GaitParams] = load_presets()
 __all__ = [
     "GAIT_PIPELINE",
     "FootstepEvent",
+    "FootstepQueue",
     "GaitParams",
     "GaitWorld",
     "LodSettings",
@@ -49,9 +55,11 @@ __all__ = [
     "PoseBatch",
     "WalkIntent",
     "WalkerProbe",
+    "WalkerTransforms",
     "despawn_walker",
     "export_motion",
     "footstep_events",
+    "footstep_queue",
     "gait_world",
     "install_gait_systems",
     "param_ranges",
@@ -63,4 +71,5 @@ __all__ = [
     "set_params",
     "spawn_walker",
     "walker_poses",
+    "walker_transforms",
 ]

@@ -54,6 +54,10 @@ def _point(owner: str, name: str, value: object) -> tuple[float, float]:
     return x, z
 
 
+def _speed(owner: str, value: object) -> float | None:
+    return None if value is None else _finite(owner, "speed", value, 0.0)
+
+
 @dataclass
 class WalkIntent:
     """Where a walker wants to go; the steering stage turns it into the gait's speed and heading.
@@ -61,22 +65,26 @@ class WalkIntent:
     Change the fields at any time (a game's controls write them each frame).
 
     Attributes:
-        speed: desired walking speed, m/s (0 stops with the feet side by side; the gait
-            keeps within its own speed range, about 0.3-2 m/s, and stands below it). A speed
-            other than the parameters' own changes cadence and step length together, the
-            walker's walk ratio kept (:func:`gait_systems.kernels.steering.tempo_for_speed`).
+        speed: desired walking speed, m/s, or None (the default): the walker's own speed, the
+            one its parameters give (``2 * step_length / cycle_duration`` on its legs; a preset's
+            speed, and after :func:`gait_systems.set_params` the new parameters'). 0 stops with the
+            feet side by side; the gait keeps within its own speed range, about 0.3-2 m/s, and
+            stands below it. A number other than the parameters' own speed overrides it (also
+            after a ``set_params``) and changes cadence and step length together, the walker's
+            walk ratio kept; its style (pelvis, arms, lean) stays the parameters'
+            (:func:`gait_systems.kernels.steering.tempo_for_speed`).
         heading: desired walking direction about +Y, radians (0 walks toward +X).
         target: world ``(x, z)`` to walk to and stop at, or None; overrides ``heading``.
         arrive_radius: distance (m) from ``target`` at which the walker stops.
     """
 
-    speed: float = 1.3
+    speed: float | None = None
     heading: float = 0.0
     target: tuple[float, float] | None = None
     arrive_radius: float = 0.15
 
     def __post_init__(self) -> None:
-        self.speed = _finite("WalkIntent", "speed", self.speed, 0.0)
+        self.speed = _speed("WalkIntent", self.speed)
         self.heading = _finite("WalkIntent", "heading", self.heading)
         self.arrive_radius = _finite("WalkIntent", "arrive_radius", self.arrive_radius, 0.0)
         if self.target is not None:
@@ -98,7 +106,8 @@ class PathFollower:
         loop: walk the path again and again.
         arrive_radius: distance (m) at which a waypoint counts as reached (the last one of
             an open path is approached to within a few centimetres of where the walker stops).
-        speed: walking speed along the path, m/s.
+        speed: walking speed along the path, m/s, or None (the default): the walker's own
+            speed, as for :attr:`WalkIntent.speed`.
         index: the waypoint walked to now.
         done: True once the last waypoint of an open path is reached.
     """
@@ -106,7 +115,7 @@ class PathFollower:
     waypoints: list[tuple[float, float]] = field(default_factory=list)
     loop: bool = False
     arrive_radius: float = 0.5
-    speed: float = 1.3
+    speed: float | None = None
     index: int = 0
     done: bool = False
 
@@ -117,7 +126,7 @@ class PathFollower:
         if not self.waypoints:
             raise ValueError("PathFollower: waypoints must hold at least one (x, z) point")
         self.arrive_radius = _finite("PathFollower", "arrive_radius", self.arrive_radius, 0.0)
-        self.speed = _finite("PathFollower", "speed", self.speed, 0.0)
+        self.speed = _speed("PathFollower", self.speed)
         if not 0 <= int(self.index) < len(self.waypoints):
             raise ValueError(f"PathFollower: index {self.index!r} outside 0..{len(self.waypoints) - 1}")
         self.index = int(self.index)

@@ -207,7 +207,7 @@ class SteeringProcessor(GaitStage):
             k = np.array([slot for slot, _ in intents])
             steered[k] = True
             wish_h[k] = [c.heading for _, c in intents]
-            wish_v[k] = [c.speed for _, c in intents]
+            wish_v[k] = [own[slot] if c.speed is None else c.speed for slot, c in intents]  # None: own
             radius[k] = [c.arrive_radius for _, c in intents]
             aimed = [(slot, c.target) for slot, c in intents if c.target is not None]
             if aimed:
@@ -225,7 +225,7 @@ class SteeringProcessor(GaitStage):
                     goal[i] = c.waypoints[c.index]
             final = np.array([not c.loop and c.index == len(c.waypoints) - 1 for _, c in paths])
             steered[k], has_target[k], target[k], radius[k] = True, final, goal, FINAL_ARRIVE
-            wish_v[k] = [c.speed for _, c in paths]
+            wish_v[k] = [own[slot] if c.speed is None else c.speed for slot, c in paths]
             wish_h[k] = steering.heading_to(aim[k], goal)
             for i in np.nonzero(final)[0]:
                 paths[i][1].done = bool(self.pool.a["steer_hold"][k[i]])
@@ -448,9 +448,10 @@ class LegsProcessor(GaitStage):
             if w.size == 0:
                 continue
             pts = self.gait.to_world(s[where][w, leg], rows=w)
-            for i in range(w.size):
-                self.pool.events.append(FootstepEvent(int(s["entity"][w[i]]), "LR"[leg[i]], kind,
-                                                      self.pool.time, pts[i]))
+            events = [FootstepEvent(int(s["entity"][w[i]]), "LR"[leg[i]], kind, self.pool.time, pts[i])
+                      for i in range(w.size)]
+            self.pool.events.extend(events)
+            self.gait.footsteps.publish(events)  # every subscribed queue keeps them until read
 
 
 class UpperBodyProcessor(GaitStage):

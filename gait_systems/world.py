@@ -19,6 +19,7 @@ from engine.assets.model import Model
 from engine.terrain.base import Terrain
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import GaitParamsComponent, Walker, WalkerModel
+from gait_systems.footsteps import MAX_UNREAD, FootstepHub, FootstepQueue
 from gait_systems.kernels import clock, pelvis, pose
 from gait_systems.kernels.curves import HEEL_OFF_EXPONENT
 from gait_systems.kernels.frames import apply, bone_frame, walker_to_world_xz, yaw_pitch_matrix
@@ -115,6 +116,8 @@ class GaitWorld:
         self._rigs: dict[tuple[int, tuple], GaitRig] = {}
         self.lod: LodState | None = None
         """Level of detail (:func:`gait_systems.lod.set_lod`); None: every walker in full detail."""
+        self.footsteps = FootstepHub()
+        """The queues of this world's footstep events (:func:`footstep_events`, :func:`footstep_queue`)."""
 
     # -- geometry helpers used by the stages -------------------------------------------------
     def to_world(self, pts_wf: Array, rows: Array | None = None) -> Array:
@@ -391,7 +394,8 @@ class GaitWorld:
 _WORLDS: dict[str, GaitWorld] = {}
 
 __all__ = ["FootstepEvent", "GaitWorld", "PoseBatch", "WalkerProbe", "despawn_walker", "footstep_events",
-           "gait_world", "install_gait_systems", "probe", "set_params", "spawn_walker", "walker_poses"]
+           "footstep_queue", "gait_world", "install_gait_systems", "probe", "set_params", "spawn_walker",
+           "walker_poses"]
 
 
 def install_gait_systems(terrain: Terrain) -> GaitWorld:
@@ -502,7 +506,21 @@ def walker_poses() -> list[PoseBatch]:
 
 
 def footstep_events() -> list[FootstepEvent]:
-    """Heel strikes and toe offs of the last ``esper.process`` call (returned and cleared)."""
-    gait = gait_world()
-    events, gait.pool.events = gait.pool.events, []
-    return events
+    """Heel strikes and toe offs since the last call (returned and cleared), however many
+    ``esper.process`` calls and sub-steps ran between two calls: none is lost.
+
+    This is the world's default :class:`~gait_systems.footsteps.FootstepQueue`; a game where two
+    systems want every event (sounds and dust, say) gives each its own :func:`footstep_queue`.
+    """
+    return gait_world().footsteps.default.read()
+
+
+def footstep_queue(max_unread: int = MAX_UNREAD) -> FootstepQueue:
+    """A new queue receiving every footstep event of esper's current world from now on, kept until
+    its :meth:`~gait_systems.footsteps.FootstepQueue.read` (``close()`` unsubscribes it).
+
+    Args:
+        max_unread: most events held unread; beyond it the oldest are dropped and counted in
+            ``queue.dropped``.
+    """
+    return gait_world().footsteps.subscribe(max_unread)

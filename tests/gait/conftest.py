@@ -80,3 +80,18 @@ def adult_character() -> Model:
         return load_model(character_path("adult"))
     except (ImportError, OSError, ValueError):
         return canonical_model()
+
+
+@pytest.fixture
+def flat_world(request: pytest.FixtureRequest):
+    """A fresh esper world of its own with the gait systems on flat ground (its GaitWorld)."""
+    import esper
+
+    import gait_systems as gs
+    from engine.terrain import flat_profile
+
+    name = f"flat-{request.node.name}"
+    esper.switch_world(name)
+    yield gs.install_gait_systems(flat_profile())
+    esper.switch_world("default")
+    esper.delete_world(name)
