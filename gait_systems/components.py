@@ -130,3 +130,7 @@ class PathFollower:
         if not 0 <= int(self.index) < len(self.waypoints):
             raise ValueError(f"PathFollower: index {self.index!r} outside 0..{len(self.waypoints) - 1}")
         self.index = int(self.index)
+
+
+WALKER_COMPONENTS: tuple[type, ...] = (Walker, GaitParamsComponent, WalkerModel, WalkIntent, PathFollower)
+"""Every component type the gait stages read (what :func:`gait_systems.scratch.scratch_copy` copies)."""

@@ -1,13 +1,15 @@
 """Bake a walker's motion into a glTF 2.0 animation or a BVH file that other tools can play.
 
-:func:`export_motion` runs the esper world forward at a fixed step, records the
-walker's joint world matrices each frame (the same matrices the renderer
+:func:`export_motion` runs a scratch copy of the esper world forward at a fixed step
+(:func:`gait_systems.scratch.scratch_copy`: same terrain, every walker as it is now, the
+gait stages only), records the walker's joint world matrices each frame (the same matrices the renderer
 skins with, :func:`gait_systems.walker_poses`), and writes them: ``.glb`` /
 ``.gltf`` as the model with the clip of local joint transforms
 (:func:`engine.assets.gltf_writer.write_gltf`), ``.bvh`` as the model's skeleton
 with Euler rotations per frame (:func:`engine.assets.bvh_writer.write_bvh`).
 Root joints carry the walker's world placement, so the clip walks through the
-scene as the game showed it.
+scene as the game showed it. The game's world is left as it was: its walkers, clock,
+processors and footstep queues.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from engine.assets.bvh_writer import write_bvh
 from engine.assets.gltf_writer import write_gltf
 from engine.skeleton import Skeleton
 from gait_systems.components import WalkerModel
+from gait_systems.scratch import scratch_copy
 from gait_systems.world import gait_world, walker_poses
 
 Array = np.ndarray
@@ -51,11 +54,15 @@ class ExportedMotion:
 
 def export_motion(entity: int, path: str | os.PathLike[str], seconds: float,
                   fps: float = 30) -> ExportedMotion:
-    """Simulate the world forward and write ``entity``'s model with the baked walk to ``path``.
+    """Simulate ``entity`` forward in a scratch copy of its world and write its model with the baked
+    walk to ``path``; the game's world does not move.
 
-    The first key is the walker's pose now; then ``esper.process(1 / fps)`` runs
-    ``round(seconds * fps)`` times (every walker and processor of the current
-    esper world advances, as in the game).
+    The first key is the walker's pose now; then the copy steps ``round(seconds * fps)``
+    times by ``1 / fps`` with the gait stages only: the same terrain, every other walker
+    walking on from where it is (they avoid each other as in the game), each walker's
+    :class:`WalkIntent` / :class:`PathFollower` as it stands now. The game's own processors
+    do not run in the copy, and the game's walkers, clock, processors and footstep events
+    are exactly as before the call.
 
     Args:
         entity: a walker of esper's current world.
@@ -85,10 +92,11 @@ def export_motion(entity: int, path: str | os.PathLike[str], seconds: float,
                          f"use one of {', '.join(FORMATS)}")
     gait_world().slot_of(entity)
     model = esper.component_for_entity(entity, WalkerModel).model
-    frames = [_joint_ws(entity)]
-    for _ in range(steps):
-        esper.process(1.0 / fps)
-        frames.append(_joint_ws(entity))
+    with scratch_copy():
+        frames = [_joint_ws(entity)]
+        for _ in range(steps):
+            esper.process(1.0 / fps)
+            frames.append(_joint_ws(entity))
     joint_ws = np.stack(frames)
     times = np.arange(steps + 1) / fps
     if ext == ".bvh":

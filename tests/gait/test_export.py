@@ -60,13 +60,13 @@ def test_exported_walk_reads_back_to_the_same_poses(tmp_path, walker, ext):
     assert math.atan2(-travelled[2], travelled[0]) == pytest.approx(0.3, abs=0.15)  # along its heading
 
 
-def test_export_continues_the_simulation(tmp_path, walker):
+def test_export_starts_from_now_and_leaves_the_walker_where_it_is(tmp_path, walker):
     before = gs.probe(walker).joint_ws("forearm.L").copy()  # a model joint (the robot has no hand joint)
     motion = gs.export_motion(walker, tmp_path / "a.glb", seconds=0.5, fps=20)
     assert motion.times.size == 11
-    elbow = gs.probe(walker).joint_ws("forearm.L")
-    assert np.min(np.linalg.norm(motion.joint_ws[-1, :, :3, 3] - elbow, axis=1)) < 1e-5  # last key = now
-    assert not np.allclose(before, elbow)
+    assert np.min(np.linalg.norm(motion.joint_ws[0, :, :3, 3] - before, axis=1)) < 1e-5  # first key = now
+    assert np.array_equal(gs.probe(walker).joint_ws("forearm.L"), before)  # baked in a scratch copy
+    assert np.min(np.linalg.norm(motion.joint_ws[-1, :, :3, 3] - before, axis=1)) > 0.1  # the clip walks
 
 
 def test_local_from_global_inverts_forward_kinematics(walker):
