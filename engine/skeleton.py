@@ -166,20 +166,6 @@ class Skeleton:
                 out[..., j, :, :] = out[..., p, :, :] @ local[..., j, :, :]
         return out
 
-    def bone_lengths(self) -> Array:
-        """Display length per joint: distance to its first child, leaves half their parent's."""
-        g = self.rest_global()
-        lengths = np.zeros(self.joint_count)
-        for j in range(self.joint_count):
-            kids = self.children(j)
-            if kids:
-                lengths[j] = max(np.linalg.norm(g[k, :3, 3] - g[j, :3, 3]) for k in kids)
-        for j in range(self.joint_count):
-            if not self.children(j):
-                p = self.parents[j]
-                lengths[j] = 0.5 * lengths[p] if p >= 0 else 0.1
-        return lengths
-
 
 def _globals(parents: Array, local: Array) -> Array:
     out = identity((len(parents),))

@@ -25,6 +25,7 @@ from engine.maths.transforms import normalize, rotation_between
 from engine.skinning import skin_vertices, skinning_palette
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.canonical import CANONICAL_JOINTS
+from gait_systems.rig_arms import FINGERTIP_FLOOR, arm_meshes, elbow_axes, hang_arms, virtual_wrist
 from gait_systems.rig_mapping import joint_map_for
 
 Array = np.ndarray
@@ -171,7 +172,9 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
     sole_y = _sole_height(model, verts, index)
     balls = [_ball_x(model, verts, index[CJ[f"foot.{s}"]], index[CJ[f"toe.{s}"]], pos[CJ[f"foot.{s}"], 1],
                      pos[CJ[f"toe.{s}"], 0], sole_y, facing) for s in "LR"]
-    _place_virtual_joints(index, pos, rot, balls)
+    wrists = [virtual_wrist(model, verts, index[CJ[f"forearm.{s}"]], pos[CJ[f"forearm.{s}"]],
+                            pos[CJ[f"upper_arm.{s}"]], facing) for s in "LR"]
+    _place_virtual_joints(index, pos, rot, balls, wrists)
 
     def seg(a: str, b: str) -> Array:
         return np.array([np.linalg.norm(pos[CJ[f"{b}.{s}"]] - pos[CJ[f"{a}.{s}"]]) for s in "LR"])
@@ -195,10 +198,15 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
     heel_fs = np.einsum("kij,kj->ki", inv_foot[:, :3, :3], heel_ms @ facing) + inv_foot[:, :3, 3]
     toe_fs = np.einsum("kij,kj->ki", inv_foot[:, :3, :3], toe_ms @ facing) + inv_foot[:, :3, 3]
     knee_axis = _hinge_axis(pos[LEG_JOINTS[:, 1]] - pos[LEG_JOINTS[:, 0]], np.array([0.0, 0.0, -1.0]))
-    elbow_axis = _hinge_axis(pos[ARM_JOINTS[:, 2]] - pos[ARM_JOINTS[:, 1]], np.array([0.0, 0.0, 1.0]))
+    upper_bones = pos[ARM_JOINTS[:, 2]] - pos[ARM_JOINTS[:, 1]]
+    elbow_axis = elbow_axes(upper_bones, pos[ARM_JOINTS[:, 3]] - pos[ARM_JOINTS[:, 2]],
+                            _hinge_axis(upper_bones, np.array([0.0, 0.0, 1.0])))
     trunk = np.array([np.linalg.norm(pos[CJ[b]] - pos[CJ[a]])
                       for a, b in (("hips", "spine"), ("spine", "chest"), ("chest", "neck"))])
-    hang_dirs, hang_hinge = _hang_arms(pos, upper, fore)
+    hip_height = float(np.mean(hip_y) - sole_y)
+    hang_dirs, hang_hinge = hang_arms(pos[ARM_JOINTS[:, 1]], upper, fore,
+                                      arm_meshes(model, verts, index, pos, facing),
+                                      sole_y + FINGERTIP_FLOOR * hip_height)
     flexion = np.arccos(np.clip(np.sum(hang_dirs[:, 0] * hang_dirs[:, 1], axis=-1), -1.0, 1.0))
     legs, arms = pos[LEG_JOINTS], pos[ARM_JOINTS]
     bones = np.stack([legs[:, 1] - legs[:, 0], legs[:, 2] - legs[:, 1],
@@ -219,7 +227,7 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
         rest_bone_dirs_ms=normalize(bones), trunk_lengths=trunk, retarget_source=source,
         heel_off_gain=float(min(1.0, FOOT_LEVER_SHARE * legs_len / np.mean(toe_ms[:, 0] - ankle[:, 0]))),
         extra_step_width=max(0.0, hip_width - HIP_WIDTH_SHARE * legs_len),
-        hip_height=float(np.mean(hip_y) - sole_y),
+        hip_height=hip_height,
     )
     return rig
 
@@ -290,14 +298,15 @@ def _yaw_matrix(angle: float) -> Array:
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
-def _place_virtual_joints(index: Array, pos: Array, rot: Array, balls: list[float | None]) -> None:
+def _place_virtual_joints(index: Array, pos: Array, rot: Array, balls: list[float | None],
+                          wrists: list[Array]) -> None:
     """Rest positions (in place) of optional canonical joints the rig lacks (index -1).
 
     A missing clavicle sits at its upper arm, a missing neck halfway from chest
-    to head, a missing hand (wrist) one forearm length on along the forearm
-    (0.85 of it), a missing toe at the ball of the foot ``balls`` (x from the
-    foot's mesh, see :func:`_ball_x`; 0.11 of the leg length ahead of the ankle
-    without a mesh), on the ankle's height. Virtual joints have the rest
+    to head, a missing hand at ``wrists`` (from the forearm's children or mesh, see
+    :func:`gait_systems.rig_arms.virtual_wrist`), a missing toe at the ball of the
+    foot ``balls`` (x from the foot's mesh, see :func:`_ball_x`; 0.11 of the leg
+    length ahead of the ankle without a mesh), on the ankle's height. Virtual joints have the rest
     orientation of their canonical parent and are never written to the model.
     """
     from gait_systems.canonical import CANONICAL_PARENTS
@@ -313,8 +322,7 @@ def _place_virtual_joints(index: Array, pos: Array, rot: Array, balls: list[floa
         if index[CJ[f"shoulder.{s}"]] < 0:
             place(f"shoulder.{s}", pos[CJ[f"upper_arm.{s}"]])
         if index[CJ[f"hand.{s}"]] < 0:
-            elbow, shoulder = pos[CJ[f"forearm.{s}"]], pos[CJ[f"upper_arm.{s}"]]
-            place(f"hand.{s}", elbow + 0.85 * (elbow - shoulder))
+            place(f"hand.{s}", wrists[k])
         if index[CJ[f"toe.{s}"]] < 0:
             ankle = pos[CJ[f"foot.{s}"]]
             ball = balls[k]
@@ -400,44 +408,52 @@ def _hinge_axis(bone_ms: Array, axis_when_hanging: Array) -> Array:
     return normalize(axis - np.sum(axis * d, axis=-1, keepdims=True) * d)
 
 
-def _hang_arms(pos: Array, upper: Array, fore: Array) -> tuple[Array, Array]:
-    """Upper-arm and forearm directions ``(2, 2, 3)`` and hinges ``(2, 3)`` of arms hung by IK.
-
-    The hand target lies straight below the shoulder joint at 97 % of the
-    arm's reach, slightly forward, so the elbow rests a little bent (spec §11).
-    """
-    from gait_systems.kernels.ik import solve_two_bone_ik
-
-    shoulder = pos[ARM_JOINTS[:, 1]]
-    reach = 0.97 * (upper + fore)
-    target = shoulder + np.column_stack([0.15 * reach, -np.sqrt(1 - 0.15**2) * reach, np.zeros(2)])
-    pole = np.tile([-1.0, 0.0, 0.0], (2, 1))
-    elbow, hand, hinge = solve_two_bone_ik(shoulder, target, upper, fore, pole)
-    return np.stack([normalize(elbow - shoulder), normalize(hand - elbow)], axis=1), hinge
-
-
 def retarget_globals(rig: GaitRig, canonical_ws: Array, root_ws: Array) -> Array:
     """World matrices of every model joint from posed canonical joints.
 
     Args:
         rig: the model's gait rig.
         canonical_ws: ``(W, 21, 4, 4)`` posed world matrices of the canonical joints.
-        root_ws: ``(W, 4, 4)`` walker frames, used for unmapped root joints.
+        root_ws: ``(W, 4, 4)`` walker frames; their linear part (the heading) turns unmapped roots.
 
     Returns:
-        ``(W, J, 4, 4)`` float32 in ``rig.model.skeleton`` order: a canonical
-        joint copies its posed matrix; any other joint is ``parent @ rest_local``.
+        ``(W, J, 4, 4)`` float32 in ``rig.model.skeleton`` order: a canonical joint copies its posed
+        matrix; any other joint is ``parent @ rest_local``, and an unmapped root (KayKit's ``root``,
+        the Godot robot's ``MASTER``, RobotExpressive's ``Bone``) is placed by
+        :func:`placement_matrices`: it walks with the walker instead of staying at the spawn point.
     """
     skel = rig.model.skeleton
     count = canonical_ws.shape[0]
     out = np.empty((count, skel.joint_count, 4, 4), dtype=np.float32)
+    placement = None
     for j, (src, parent) in enumerate(zip(rig.retarget_source, skel.parents, strict=True)):
         if src >= 0:
             out[:, j] = canonical_ws[:, src]
         elif parent >= 0:
             out[:, j] = out[:, parent] @ skel.rest_local[j].astype(np.float32)
         else:
-            turn = np.eye(4)
-            turn[:3, :3] = rig.facing_ms
-            out[:, j] = root_ws @ turn @ skel.rest_local[j]
+            if placement is None:
+                placement = placement_matrices(rig, canonical_ws, root_ws[:, :3, :3])
+            out[:, j] = placement @ skel.rest_local[j]
+    return out
+
+
+def placement_matrices(rig: GaitRig, canonical_ws: Array, heading_ws: Array) -> Array:
+    """``(W, 4, 4)`` where each walker's model space lies now: the model's own placement.
+
+    The model (as loaded, before :attr:`GaitRig.facing_ms`) turned to the walker's heading
+    ``heading_ws`` ``(W, 3, 3)`` and moved so that its floor point under the rest hips lies under
+    the posed hips, on the floor of the lower foot (its ankle less the ankle's rest height above the
+    sole). A root joint placed by it keeps its rest offset from the hips horizontally and stands
+    on the ground the walker stands on.
+    """
+    hips = canonical_ws[:, CJ["hips"], :3, 3]
+    ankles = LEG_JOINTS[:, 2]
+    ankle_rise = rig.rest_pos_ms[ankles, 1] - rig.sole_y
+    floor = np.min(canonical_ws[:, ankles, 1, 3] - ankle_rise, axis=1)
+    under_hips_ms = np.array([rig.rest_pos_ms[CJ["hips"], 0], rig.sole_y, rig.rest_pos_ms[CJ["hips"], 2]])
+    out = np.zeros((canonical_ws.shape[0], 4, 4))
+    out[:, :3, :3] = heading_ws @ rig.facing_ms
+    out[:, :3, 3] = np.column_stack([hips[:, 0], floor, hips[:, 2]]) - heading_ws @ under_hips_ms
+    out[:, 3, 3] = 1.0
     return out

@@ -76,7 +76,7 @@ class SceneRenderer:
         self._shadow = program("shadow")
         self._palette = TexelTexture()
         self._models: dict[int, ModelGPU] = {}
-        self._bone_offsets: dict[int, Array] = {}
+        self._bone_offsets: dict[int, tuple[Array, Array]] = {}
         self._shadow_joints: dict[int, tuple[Array, Array]] = {}
         self._ring_radius: dict[int, float] = {}
         bone_p, bone_n, bone_i = octahedron_bone()
@@ -117,7 +117,8 @@ class SceneRenderer:
         key = id(model)
         if key not in self._models:
             self._models[key] = ModelGPU(self._skinned, model)
-            self._bone_offsets[key] = bone_offsets(model.skeleton).astype(np.float32)
+            joints, offsets = bone_offsets(model)
+            self._bone_offsets[key] = (joints, offsets.astype(np.float32))
             self._shadow_joints[key] = shadow_casters(model)
             low, high = model.bounds()
             self._ring_radius[key] = RING_RADIUS_SHARE * float(max(high[1] - low[1], 1e-3))
@@ -224,8 +225,8 @@ class SceneRenderer:
                      u_has_texture=0)
         for batch in batches:
             self.model_gpu(batch.model)
-            offsets = self._bone_offsets[id(batch.model)]
-            bones_ws = np.asarray(batch.joint_ws, dtype=np.float32) @ offsets
+            joints, offsets = self._bone_offsets[id(batch.model)]
+            bones_ws = np.asarray(batch.joint_ws, dtype=np.float32)[:, joints] @ offsets
             self._bone_matrices.upload(np.swapaxes(bones_ws, -1, -2).reshape(-1, 4, 4))
             self._bones.draw_instanced(bones_ws.shape[0] * bones_ws.shape[1])
             self.draw_calls += 1

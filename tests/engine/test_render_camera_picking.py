@@ -93,7 +93,9 @@ def test_terrain_grid_rejects_empty_range():
 def test_bones_reach_from_joint_to_child():
     model = box_chain_model()
     rest = model.skeleton.rest_global()
-    bones = rest @ bone_offsets(model.skeleton)
+    joints, offsets = bone_offsets(model)
+    assert joints.tolist() == [0, 1, 2]
+    bones = rest[joints] @ offsets
     tip = bones[0] @ np.array([0.0, 1.0, 0.0, 1.0])
     np.testing.assert_allclose(tip[:3], rest[1, :3, 3], atol=1e-9)
     positions, normals, _ = octahedron_bone()

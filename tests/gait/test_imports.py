@@ -36,7 +36,7 @@ def _forbidden(name: str) -> bool:
 def test_sources_are_found() -> None:
     files = _sources()
     assert any(f.name == "world.py" for f in files)
-    assert not any("render" in f.parts for f in files if "engine" in f.parts)
+    assert not any("render" in f.relative_to(ROOT).parts for f in files)  # (a checkout may be named render)
 
 
 @pytest.mark.parametrize("path", _sources(), ids=lambda p: str(p.relative_to(ROOT)))
