@@ -261,10 +261,11 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     if np.any(share < 1.0):
         nominal = s["foothold_nominal_x"][w, other] + share * eff["step"]
         new_x, new_y, slope = place(nominal)
-    nominal, new_x, new_y = safe_foothold(nominal, new_x, new_y, slope, s["foothold_nominal_x"][w, other],
-                                          hold_other[:, 0], hold_other[:, 1], share * eff["step"],
-                                          thigh + shin, place)
-    hold_new = np.stack([new_x, new_y, new_z], axis=1)
+    nominal, hold_new = safe_foothold(nominal, np.stack([new_x, new_y, new_z], axis=1), slope,
+                                      s["foothold_nominal_x"][w, other], hold_other,
+                                      s["foothold_nominal_x"][w, leg], s["foothold_wf"][w, leg],
+                                      share * eff["step"], thigh + shin, place, ground)
+    new_x, new_y = hold_new[:, 0], hold_new[:, 1]
     keys = s["keys"][w].copy()
     rows = np.arange(n)
     ms_other = keys[rows, np.mod(k_ds - 1, 8)]

@@ -1,15 +1,18 @@
-"""Footholds out of reach refused (ours, beyond the spec): cliffs, walls and too-steep slopes.
+"""Footholds out of reach refused (ours, beyond the spec): cliffs, walls, too-steep slopes and edges.
 
 The spec plans every step one step length ahead whatever the ground does
 there. A 2 m cliff, a 1 m step or a 45 degree slope then asks a leg for more
 than it has, and the feet end up floating or inside the ground. Here a
 foothold whose ground lies more than :data:`MAX_RISE_SHARE` of the leg's
-length above or below the stance foot's is refused, and the step is
-shortened through :data:`STEP_FRACTIONS` down to none at all: on a steep slope
-the walker takes short steps, at a cliff edge or a wall it marks time with its
-feet side by side until the game turns it. A foothold whose toes would hang
-over an edge (ground steeper than :data:`MAX_FOOT_SLOPE` under the foot) is
-refused alike.
+length above or below the stance foot's is refused, and so is one whose swing
+(from where the foot stands now) or whose stance (from the other foot) crosses
+an edge higher than the gait takes in one step (:func:`edge_limits`: a block
+or a wall face, not an even slope); the step is shortened through
+:data:`STEP_FRACTIONS` down to none at all: on a steep slope the walker takes
+short steps, at a cliff edge or a wall it marks time with its feet side by side
+until the game turns it (:mod:`gait_systems.kernels.obstacles` stops it
+before). A foothold whose toes would hang over an edge (ground steeper than
+:data:`MAX_FOOT_SLOPE` under the foot) is refused alike.
 """
 
 from __future__ import annotations
@@ -17,6 +20,8 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+
+from engine.maths.compiled import as_rows, jit
 
 Array = np.ndarray
 Placement = Callable[[Array], tuple[Array, Array, Array]]
@@ -29,6 +34,25 @@ MAX_RISE_SHARE = 0.5
 MAX_FOOT_SLOPE = float(np.tan(np.radians(60.0)))
 """Steepest ground (rise over run) allowed between two points under a planted foot: a 45 degree slope
 is walked, a cliff edge under the toes (a near-vertical face) is not."""
+
+EDGE_SHARE = 0.28
+"""Highest edge (ground rising or falling within :data:`EDGE_RUN`) a step may cross, as a share of thigh
++ shin: 0.24 m down for the adult (block steps down kept every joint under 10 deg a frame to 0.23 m, 10.4
+at 0.25, 14 at 0.35) and, for short legs, up as well (0.157 m for the shipped child: the course's
+0.15 m stairs). ``python -m benchmarks.block_steps`` gives the figures."""
+
+MAX_EDGE_UP = 0.17
+"""Highest edge (m) a step up may cross, whatever the leg: the highest block step every shipped character
+climbed with every joint under 10 deg a frame (adult 10.0 deg at 0.17 m, 13.1 at 0.19, 43 at 0.23 with
+the heel flung 0.73 m up; child 9.3 at 0.17; tall 8.4 at 0.17, 11.9 at 0.25): longer legs do not take
+more, the adult's long brisk steps fail first."""
+
+EDGE_RUN = 0.15
+"""Horizontal run (m) within which a change of the ground counts as an edge: a stair riser, a block or a
+wall face, not a slope (a 20 degree ramp changes 5.5 cm over it, rough H = 0.1 ground 9 cm)."""
+
+EDGE_SAMPLES = 32
+"""Samples of the ground along each line a step's edges are looked for on."""
 
 STEP_FRACTIONS = np.array([0.75, 0.5, 0.25, 0.0, -0.25])
 """Shares of the step length tried, in order, after the full step was refused; when none fits, the foot
@@ -43,6 +67,48 @@ def within_reach(rise: Array, leg_length: Array) -> Array:
         leg_length: ``(N,)`` thigh + shin of the stepping leg, metres.
     """
     return np.abs(rise) <= MAX_RISE_SHARE * leg_length
+
+
+def edge_limits(leg_length: Array) -> tuple[Array, Array]:
+    """Highest edge up and down ``(N,)`` each (m) a step of legs ``leg_length`` ``(N,)`` may cross."""
+    down = EDGE_SHARE * np.asarray(leg_length, dtype=float)
+    return np.minimum(down, MAX_EDGE_UP), down
+
+
+def edge_heights(start_xz: Array, end_xz: Array, ground: Ground) -> tuple[Array, Array]:
+    """Highest edge up and down ``(N,)`` each (m) on the straight lines ``start_xz`` -> ``end_xz`` ``(N, 2)``.
+
+    The ground is sampled at :data:`EDGE_SAMPLES` points along each line; an edge is the largest rise
+    (fall) between two of them at most :data:`EDGE_RUN` apart, walking from start to end.
+    """
+    f = np.linspace(0.0, 1.0, EDGE_SAMPLES)
+    pts = start_xz[:, None] + f[None, :, None] * (end_xz - start_xz)[:, None]
+    heights = ground(pts[..., 0], pts[..., 1])
+    spacing = np.hypot(*(end_xz - start_xz).T) / (EDGE_SAMPLES - 1)
+    up, down = np.empty(start_xz.shape[0]), np.empty(start_xz.shape[0])
+    _edge_rows(as_rows(heights), as_rows(spacing), EDGE_RUN, up, down)
+    return up, down
+
+
+@jit
+def _edge_rows(heights: Array, spacing: Array, run: float, up: Array, down: Array) -> None:
+    n, m = heights.shape
+    for i in range(n):
+        window = m - 1 if spacing[i] * (m - 1) <= run else max(1, int(run / spacing[i]))
+        rise, fall = 0.0, 0.0
+        for a in range(m - 1):
+            for b in range(a + 1, min(m, a + window + 1)):
+                d = heights[i, b] - heights[i, a]
+                rise, fall = max(rise, d), max(fall, -d)
+        up[i], down[i] = rise, fall
+
+
+def crosses_edge(start_xz: Array, end_xz: Array, leg_length: Array, ground: Ground) -> Array:
+    """True ``(N,)`` where the line ``start_xz`` -> ``end_xz`` ``(N, 2)`` crosses an edge higher than legs
+    ``leg_length`` ``(N,)`` take (:func:`edge_limits`)."""
+    up, down = edge_heights(start_xz, end_xz, ground)
+    max_up, max_down = edge_limits(leg_length)
+    return (up > max_up) | (down > max_down)
 
 
 def foot_slope(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Array, ground: Ground) -> Array:
@@ -62,38 +128,47 @@ def foot_slope(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Array, 
     return np.max(np.abs(np.diff(heights, axis=1)), axis=1) / run
 
 
-def safe_foothold(nominal: Array, x: Array, y: Array, slope: Array, other_nominal: Array, other_x: Array,
-                  other_y: Array, step: Array, leg_length: Array,
-                  place: Placement) -> tuple[Array, Array, Array]:
-    """The planned foothold, shortened where its ground is out of reach.
+def safe_foothold(nominal: Array, hold: Array, slope: Array, other_nominal: Array, other_hold: Array,
+                  own_nominal: Array, own_hold: Array, step: Array, leg_length: Array, place: Placement,
+                  ground: Ground) -> tuple[Array, Array]:
+    """The planned foothold, shortened where its ground is out of reach or past an edge.
 
     Args:
         nominal: ``(N,)`` walker-frame x of the full step before edge shifts, metres.
-        x, y: ``(N,)`` walker-frame x and ground height of the full step's foothold.
+        hold: ``(N, 3)`` walker-frame foothold of the full step (x, ground height, z).
         slope: ``(N,)`` its :func:`foot_slope`.
-        other_nominal, other_x, other_y: ``(N,)`` nominal x, x and ground height of the
-            stance foot's foothold.
+        other_nominal, other_hold: ``(N,)`` nominal x and ``(N, 3)`` foothold of the stance foot.
+        own_nominal, own_hold: ``(N,)`` nominal x and ``(N, 3)`` foothold the stepping foot stands on now.
         step: ``(N,)`` step length, metres.
         leg_length: ``(N,)`` thigh + shin of the stepping leg.
-        place: nominal x ``(N,)`` -> (foothold x, ground height, foot slope) ``(N,)`` each,
-            the planner's own placement (edge shifts included).
+        place: nominal x ``(N,)`` -> (foothold x, ground height, foot slope) ``(N,)`` each at the
+            foothold's z, the planner's own placement (edge shifts included).
+        ground: terrain heights at walker-frame ``(x, z)`` arrays ``(N, ...)``.
 
     Returns:
-        ``(nominal, x, y)`` ``(N,)`` each: unchanged where the full step is allowed,
-        else those of the longest allowed shorter step (a quarter step back, or
-        beside the other foot on its own ground, at worst).
+        ``(nominal (N,), hold (N, 3))``: unchanged where the full step is allowed, else those of
+        the longest allowed shorter step (a quarter step back at worst); where none is allowed the
+        foot steps where it stands (it never crosses an edge it cannot take, nor floats beside the
+        other foot over lower ground).
     """
-    bad = ~within_reach(y - other_y, leg_length) | (slope > MAX_FOOT_SLOPE)
+    def allowed(h: Array, foot_slope_: Array) -> Array:
+        ok = within_reach(h[:, 1] - other_hold[:, 1], leg_length) & (foot_slope_ <= MAX_FOOT_SLOPE)
+        for start in (own_hold, other_hold):  # the swing's path, and the two feet apart
+            ok &= ~crosses_edge(start[:, ::2], h[:, ::2], leg_length, ground)
+        return ok
+
+    bad = ~allowed(hold, slope)
     if not np.any(bad):
-        return nominal, x, y
-    nominal, x, y = nominal.copy(), x.copy(), y.copy()
+        return nominal, hold
+    nominal, hold = nominal.copy(), hold.copy()
     for fraction in STEP_FRACTIONS:
         trial_nominal = other_nominal + fraction * step
         trial_x, trial_y, trial_slope = place(trial_nominal)
-        take = bad & within_reach(trial_y - other_y, leg_length) & (trial_slope <= MAX_FOOT_SLOPE)
-        nominal[take], x[take], y[take] = trial_nominal[take], trial_x[take], trial_y[take]
+        trial = np.stack([trial_x, trial_y, hold[:, 2]], axis=1)
+        take = bad & allowed(trial, trial_slope)
+        nominal[take], hold[take] = trial_nominal[take], trial[take]
         bad &= ~take
         if not np.any(bad):
-            return nominal, x, y
-    nominal[bad], x[bad], y[bad] = other_nominal[bad], other_x[bad], other_y[bad]
-    return nominal, x, y
+            return nominal, hold
+    nominal[bad], hold[bad] = own_nominal[bad], own_hold[bad]
+    return nominal, hold
