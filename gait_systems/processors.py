@@ -24,7 +24,18 @@ import numpy as np
 from engine.terrain.base import foot_ground_angle
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import PathFollower, Walker, WalkIntent
-from gait_systems.kernels import clock, ik, legs, pelvis, planning, pose, slope, steering, upper_body
+from gait_systems.kernels import (
+    clock,
+    ik,
+    legs,
+    obstacles,
+    pelvis,
+    planning,
+    pose,
+    slope,
+    steering,
+    upper_body,
+)
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix, yaw_roll_pitch_matrix
 from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent
 
@@ -128,11 +139,12 @@ FINAL_ARRIVE = 0.05
 
 class SteeringProcessor(GaitStage):
     """Turns :class:`WalkIntent` / :class:`PathFollower` components into walking. Reads the
-    components, ``pelvis_wf``, the clock's crossings; writes ``steer_*`` (speed, the tempo the
-    clock follows and the step share, body yaw offset, clock hold) and, when a foot of a steered
-    walker lands, turns its walker frame toward the wished heading (:func:`steering.reanchor`). A
-    PathFollower takes precedence over a WalkIntent; walkers with neither keep walking straight at
-    their parameters' speed."""
+    components, ``pelvis_wf``, the clock's crossings and the terrain ahead; writes ``steer_*``
+    (speed, the tempo the clock follows and the step share, body yaw offset, clock hold) and
+    ``ahead_*`` (walls and ledges, :mod:`gait_systems.kernels.obstacles`) and, when a foot of a
+    steered walker lands, turns its walker frame toward the wished heading
+    (:func:`steering.reanchor`). A PathFollower takes precedence over a WalkIntent; walkers with
+    neither keep walking straight at their parameters' speed, and stop at a wall or ledge."""
 
     def step(self) -> None:
         """Wishes, avoidance, speed, frame turns at landings, body-yaw blend and stop holds."""
@@ -155,10 +167,16 @@ class SteeringProcessor(GaitStage):
         aim = self.gait.to_world(front)[:, 0, ::2]
         steered, wish_h, wish_v, target, has_target, radius = self._wishes(pos, aim, heading, own)
         h, v = steering.desired_motion(pos, aim, heading, wish_h, wish_v, target, has_target, radius)
+        wish = h
         h, v = self._avoid(pos, h, v, steered)
-        speed = p.view("steer_speed")
         v = np.where(steered, v, own)
+        h, v, blocked = self._ahead(aim, wish, h, v, steered, step_len)
+        steered = steered | blocked
+        target = np.where(blocked[:, None], p.view("ahead_stop"), target)
+        has_target = has_target | blocked
+        speed = p.view("steer_speed")
         speed += np.clip(v - speed, -steering.ACCEL * p.step_dt, steering.ACCEL * p.step_dt)
+        speed[:] = np.where(blocked, np.minimum(speed, v), speed)  # a wall stops at once
         tempo = p.view("steer_tempo")
         tempo[:] = steering.tempo_for_speed(wish_v, own, cycle_ref, tempo)
         p.view("steer_steered")[:] = steered
@@ -174,6 +192,41 @@ class SteeringProcessor(GaitStage):
         blend = p.view("steer_yaw_rate") * p.step_dt
         offset -= np.clip(offset, -blend, blend)
         self._hold(steered & (speed < steering.STOP_SPEED) & (np.abs(err) < steering.HEADING_TOLERANCE))
+
+    def _ahead(self, aim: Array, wish: Array, h: Array, v: Array, steered: Array,
+               stride: Array) -> tuple[Array, Array, Array]:
+        """Walls and ledges ahead of the foremost footholds ``aim`` ``(N, 2)``: checked where a foot
+        landed, a new walker and a wished heading ``wish`` ``(N,)`` moved by :data:`obstacles.RECHECK`
+        (:func:`obstacles.clear_distances`); then the desired heading and speed ``h``, ``v`` ``(N,)`` bent
+        along a wall met at a slant, and the walkers to stop short of the edge (``ahead_stop``)."""
+        p = self.pool
+        ready, blocked = p.view("ahead_ready"), p.view("ahead_blocked")
+        landed = np.any(self.gait.crossed & (p.view("phase") == clock.LOADING), axis=1)
+        moved = np.abs(steering.wrap_angle(wish - p.view("ahead_wish"))) > obstacles.RECHECK
+        due = np.nonzero(~ready | landed | moved)[0]
+        if due.size:
+            leg = p.view("thigh_len")[due, 0] + p.view("shin_len")[due, 0]
+            step = 0.5 * stride[due] * np.maximum(p.view("steer_scale")[due], 1.0)
+            foot = p.view("toe_off_ms")[due, 0, 0] - p.view("heel_off_ms")[due, 0, 0]
+            free, pick, stop = obstacles.look_ahead(aim[due], wish[due], leg, step, foot, self.gait.terrain)
+            stop |= ~steered[due] & (pick != 0)  # walkers nobody steers stop rather than turn
+            newly = due[stop & ~(ready[due] & blocked[due])]
+            p.view("ahead_wish")[due] = wish[due]
+            p.view("ahead_heading")[due] = wish[due] + obstacles.FAN[pick]
+            short = np.maximum(free - foot - obstacles.STOP_MARGIN, 0.0)
+            p.view("ahead_stop")[due] = aim[due] + short[:, None] * np.stack(
+                [np.cos(wish[due]), -np.sin(wish[due])], axis=1)
+            blocked[due], ready[due] = stop, True
+            if newly.size:  # a step planned before the wall was seen is planned again, capped short of it
+                stage = p.view("plan_stage")
+                stage[newly] = np.where(p.view("phase")[newly] == clock.HEEL_OFF, planning.PELVIS_DUE,
+                                        stage[newly])
+        bend = steering.wrap_angle(p.view("ahead_heading") - p.view("ahead_wish"))
+        bend = np.where(blocked | ~(steered | blocked), 0.0, bend)
+        # Steps up to the stop point are capped there (a target); once there, stand (no tiny steps).
+        there = np.hypot(*(p.view("ahead_stop") - aim).T) < 2.0 * steering.MIN_STEP
+        v = np.where(blocked, np.where(there, 0.0, v), v * np.cos(bend))
+        return h + bend, v, blocked.copy()
 
     def _avoid(self, pos: Array, h: Array, v: Array, steered: Array) -> tuple[Array, Array]:
         """:func:`steering.avoid_neighbours` among the walkers simulated now and, with level of

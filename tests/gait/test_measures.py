@@ -78,12 +78,22 @@ def stair_hills(rise: float = 0.12, depth: float = 0.35, flight: int = 10, landi
     return profile_from_samples(np.array(xs), np.array(ys))
 
 
+def sheer_side(height: float, at: float = 8.0):
+    """Level ground to a sheer face of ``height`` metres at ``at`` (negative: a drop), as the sides of the
+    game course's stair hill and ramp (0.7-0.75 m): the walkers stop short of it (issue 17)."""
+    return profile_from_samples(np.array([-5.0, at, at + 0.001, 135.0]), np.array([0.0, 0.0, height, height]))
+
+
 LANES = {
     "flat": flat_profile(),
     "stairs": stair_hills(),
     **{f"H{h}-s{seed}": midpoint_displacement_profile(h, seed=seed, length=135.0)
        for h in (0.3, 0.1) for seed in (1, 2, 3)},
+    "wall": sheer_side(0.75),
+    "ledge": sheer_side(-0.75),
 }
+STOPPING = ("wall", "ledge")
+"""Lanes whose walkers stop (the measures of walking on, speed and stance shares, leave them out)."""
 
 
 @dataclasses.dataclass
@@ -115,7 +125,7 @@ def walk(adult_character):
 
 def _rows(walk: Walk, lane: str | None = None, label: str | None = None) -> list[int]:
     return [i for i, (ln, lb) in enumerate(walk.labels) if (lane is None or ln == lane)
-            and (label is None or lb == label)]
+            and (label is None or lb == label) and (lane is not None or ln not in STOPPING)]
 
 
 def test_no_nan_or_infinity(walk) -> None:
@@ -150,7 +160,7 @@ def test_swing_feet_never_go_below_the_terrain(walk, lane) -> None:
 def test_stance_and_double_support_shares_at_normal_speed(walk) -> None:
     stance, double = metrics.stance_and_double_support(walk.rec)
     rows = _rows(walk, label="normal") + _rows(walk, "flat", "v1.3")
-    assert len(rows) == len(LANES) + 1
+    assert len(rows) == len(LANES) - len(STOPPING) + 1
     for i in rows:
         assert np.all(np.abs(stance[i] - 0.60) <= 0.03), (walk.labels[i], stance[i])
         assert abs(double[i] - 0.10) <= 0.03, (walk.labels[i], double[i])
@@ -159,7 +169,7 @@ def test_stance_and_double_support_shares_at_normal_speed(walk) -> None:
 def test_average_speed_matches_stride_over_cycle(walk) -> None:
     speed = metrics.average_speed(walk.rec)
     ratio = speed / (walk.rec.stride_len / walk.rec.cycle_s)
-    bad = {walk.labels[i]: round(float(r), 3) for i, r in enumerate(ratio) if abs(r - 1.0) >= 0.03}
+    bad = {walk.labels[i]: round(float(ratio[i]), 3) for i in _rows(walk) if abs(ratio[i] - 1.0) >= 0.03}
     assert not bad, f"average speed / (stride / cycle) off by 3 % or more: {bad}"
 
 
@@ -188,3 +198,12 @@ def test_no_joint_angle_jumps_more_than_10_degrees_between_frames(walk, lane) ->
     bad = {walk.labels[i]: round(float(w), 1) for i, w in zip(rows, worst, strict=True)
            if w >= np.degrees(JUMP_MAX)}
     assert not bad, f"joint rotation changes over 10 degrees in one frame: {bad}"
+
+
+@pytest.mark.parametrize("lane", STOPPING)
+def test_walkers_stop_short_of_a_sheer_side_with_their_feet_planted(walk, lane) -> None:
+    feet = np.concatenate([walk.rec.heel_ws, walk.rec.toe_ws], axis=2)[:, _rows(walk, lane)]
+    assert feet[..., 0].max() < 8.0, f"{lane}: a foot at x = {feet[..., 0].max():.2f}, past the face at 8 m"
+    assert feet[-1, ..., 0].min() > 7.0, f"{lane}: one stopped {8.0 - feet[-1, ..., 0].min():.2f} m short"
+    last = feet[-60:]
+    assert np.abs(last - last[0]).max() < 1e-3, f"{lane}: feet still moving at the end (marking time)"
