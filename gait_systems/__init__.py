@@ -1,4 +1,4 @@
-"""Procedural walking as esper systems (GAIT_SPEC §5-§12).
+"""Procedural walking as esper systems: Bézier gait phases, two-bone IK, pelvis, trunk and arms.
 
 Public entry points (all act on esper's current world):
 
@@ -13,19 +13,24 @@ Public entry points (all act on esper's current world):
   until read);
 * :func:`walker_poses` (per model: entities and world matrices of all joints);
 * :func:`set_lod` / :class:`LodSettings` / :func:`set_lod_listener`: level of detail for crowds;
-* :func:`export_motion` (bake a walker's motion into a glTF 2.0 clip).
+* :func:`export_motion` (bake a walker's motion into a glTF 2.0 clip, in a scratch copy of the world);
+* :mod:`gait_systems.scene` (scenes as JSON files), :mod:`gait_systems.rig_mapping` (any humanoid).
+
+Units: metres, seconds; headings radians about +Y (0 walks toward +X); the angles of
+:class:`GaitParams` degrees. ``docs/YOUR_OWN_GAME.md`` is the guide for a game of your own.
 
 Does not import pyglet's GL or window modules: it runs and is tested without a display.
 """
 
-from gait_systems.components import PathFollower, WalkIntent
+from gait_systems import rig_mapping, scene
+from gait_systems.components import GaitParamsComponent, PathFollower, WalkerModel, WalkIntent
 from gait_systems.export import export_motion
 from gait_systems.footsteps import FootstepQueue
 from gait_systems.lod import LodSettings, set_lod, set_lod_listener
 from gait_systems.params import GaitParams, load_presets, param_ranges, preset_for_speed
 from gait_systems.pool import FootstepEvent
 from gait_systems.processors import GAIT_PIPELINE
-from gait_systems.walker_transforms import WalkerTransforms, walker_transforms
+from gait_systems.walker_arrays import WalkerTransforms, walker_transforms
 from gait_systems.world import (
     GaitWorld,
     PoseBatch,
@@ -49,11 +54,13 @@ __all__ = [
     "FootstepEvent",
     "FootstepQueue",
     "GaitParams",
+    "GaitParamsComponent",
     "GaitWorld",
     "LodSettings",
     "PathFollower",
     "PoseBatch",
     "WalkIntent",
+    "WalkerModel",
     "WalkerProbe",
     "WalkerTransforms",
     "despawn_walker",
@@ -66,6 +73,8 @@ __all__ = [
     "preset_for_speed",
     "presets",
     "probe",
+    "rig_mapping",
+    "scene",
     "set_lod",
     "set_lod_listener",
     "set_params",

@@ -1,6 +1,8 @@
-"""Walking parameters (GAIT_SPEC §12), their ranges, and the speed that drives them.
+"""Walking parameters, their ranges, and the speed that drives them.
 
-:class:`GaitParams` holds every parameter of spec §12. Lengths are given for
+:class:`GaitParams` holds every parameter of the walk (pelvis motion, trunk lean,
+steps, cycle duration, arms, and the weights of the pelvis search), frozen and
+checked when made; change fields with :meth:`GaitParams.replace`. Lengths are given for
 the reference leg (:data:`REFERENCE_LEG_LENGTH`, hip joint height above the
 sole of a 1.75 m adult); a walker scales them by its own leg length ``L``
 (lengths by ``L / L_ref``, durations by ``sqrt(L / L_ref)``, so a child walks
@@ -58,7 +60,13 @@ _RANGES: dict[str, tuple[float, float]] = {
 
 @dataclass(frozen=True)
 class GaitParams:
-    """Every walking parameter of GAIT_SPEC §12 (ranges: :func:`param_ranges`).
+    """Every walking parameter, with its unit: angles in degrees (headings elsewhere are radians),
+    lengths in metres for the reference leg (:data:`REFERENCE_LEG_LENGTH`; each walker scales them
+    to its own legs), durations in seconds. Ranges: :func:`param_ranges`.
+
+    Frozen and checked when made (``ValueError`` naming a field outside its range); change
+    fields with :meth:`replace` (``params.replace(trunk_lean=12.0)``), or derive every
+    speed-dependent field from a speed with :meth:`for_speed`.
 
     Attributes:
         speed: top-level walking speed the other fields were derived for, m/s
@@ -149,6 +157,22 @@ class GaitParams:
         params = replace(params, **{key: float(val) for key, val in overrides.items()})
         params.validate()
         return params
+
+    def __post_init__(self) -> None:
+        self.validate()  # checked when made: GaitParams(step_length=5.0) raises, naming the field
+
+    def replace(self, **changes: float) -> GaitParams:
+        """A copy with ``changes`` (field name -> value), checked, e.g. ``params.replace(trunk_lean=12.0)``
+        (the fields are frozen). Unlike :meth:`for_speed` nothing else is re-derived.
+
+        Raises:
+            ValueError: an unknown field name, or a value outside its range (naming the field).
+        """
+        unknown = sorted(set(changes) - set(_RANGES))
+        if unknown:
+            raise ValueError(f"GaitParams.replace: unknown parameter(s) {unknown}; "
+                             f"fields are {sorted(_RANGES)}")
+        return replace(self, **changes)
 
     def validate(self) -> None:
         """Raise ``ValueError`` naming the first field outside its range (or not finite)."""

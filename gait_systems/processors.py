@@ -324,7 +324,7 @@ class TerrainQueryProcessor(GaitStage):
             "heel_wf", "toe_wf")))
         # One terrain query for heel, toe, planted heel and flat toe of every foot.
         pts = self.gait.to_world(pts_wf)
-        g = self.gait.terrain.height(pts[..., 0], pts[..., 2])
+        g = self.gait.ground.height(pts[..., 0], pts[..., 2])  # the game's terrain, its result checked
         p.view("ground_heel_y")[:], p.view("ground_toe_y")[:] = g[..., 0], g[..., 1]
         p.view("foot_terrain_angle")[:] = foot_ground_angle(pts[..., 0, :], pts[..., 1, :],
                                                             g[..., 0], g[..., 1])

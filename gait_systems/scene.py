@@ -219,9 +219,8 @@ def _walker(value: object, where: str) -> WalkerSpec:
     names = {f.name for f in fields(GaitParams)}
     _only(params, f"{where}.params", names)
     values = {name: _number(v, f"{where}.params.{name}") for name, v in params.items()}
-    gait_params = GaitParams(**values)
     try:
-        gait_params.validate()
+        gait_params = GaitParams(**values)  # checked when made
     except ValueError as exc:
         raise ValueError(f"{where}.params: {exc}") from None
     heading = _number(obj.get("heading", 0.0), f"{where}.heading")

@@ -16,7 +16,8 @@ import esper
 import numpy as np
 
 from engine.assets.model import Model
-from engine.terrain.base import Terrain
+from engine.terrain.base import GroundHeight
+from engine.terrain.checked import CheckedGround
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import GaitParamsComponent, Walker, WalkerModel
 from gait_systems.footsteps import MAX_UNREAD, FootstepHub, FootstepQueue
@@ -102,10 +103,16 @@ class WalkerProbe:
 
 
 class GaitWorld:
-    """Walking state and stages of one esper world (see :func:`install_gait_systems`)."""
+    """Walking state and stages of one esper world (see :func:`install_gait_systems`).
 
-    def __init__(self, terrain: Terrain) -> None:
-        self.terrain = terrain
+    Attributes:
+        terrain: the game's terrain object, as installed.
+        ground: what the stages query: ``terrain.height`` checked at every call
+            (:class:`engine.terrain.CheckedGround`).
+    """
+
+    def __init__(self, terrain: GroundHeight) -> None:
+        self.ground = CheckedGround(terrain)
         self.pool = WalkerPool()
         self.param_col = P
         self.stages: list[GaitStage] = []
@@ -118,6 +125,15 @@ class GaitWorld:
         """Level of detail (:func:`gait_systems.lod.set_lod`); None: every walker in full detail."""
         self.footsteps = FootstepHub()
         """The queues of this world's footstep events (:func:`footstep_events`, :func:`footstep_queue`)."""
+
+    @property
+    def terrain(self) -> GroundHeight:
+        """The game's terrain (setting it swaps the ground the walkers walk on)."""
+        return self.ground.terrain
+
+    @terrain.setter
+    def terrain(self, terrain: GroundHeight) -> None:
+        self.ground = CheckedGround(terrain)
 
     # -- geometry helpers used by the stages -------------------------------------------------
     def to_world(self, pts_wf: Array, rows: Array | None = None) -> Array:
@@ -135,7 +151,7 @@ class GaitWorld:
         heading = self.pool.a["heading"][rows]
 
         def ground(x: Array, z: Array) -> Array:
-            return self.terrain.height(*walker_to_world_xz(origin, heading, x, z))
+            return self.ground.height(*walker_to_world_xz(origin, heading, x, z))
 
         return ground
 
@@ -368,7 +384,7 @@ class GaitWorld:
         toe = self.to_world(a["toe_wf"][rows], rows)[0]
         phases = tuple((clock.PHASE_NAMES[int(ph)], float(t)) for ph, t in zip(a["phase"][slot], a["t"][slot],
                                                                                   strict=True))
-        return WalkerProbe(entity, joints, heel, toe, phases, a["phase"][slot] != clock.SWING,
+        return WalkerProbe(int(entity), joints, heel, toe, phases, a["phase"][slot] != clock.SWING,
                            joints["hips"], float(a["heading"][slot] + a["steer_yaw_offset"][slot]),
                            a["knee_flex"][slot].copy())
 
@@ -398,23 +414,26 @@ __all__ = ["FootstepEvent", "GaitWorld", "PoseBatch", "WalkerProbe", "despawn_wa
            "walker_poses"]
 
 
-def install_gait_systems(terrain: Terrain) -> GaitWorld:
+def install_gait_systems(terrain: GroundHeight) -> GaitWorld:
     """Add the gait processors to esper's current world, in :data:`GAIT_PIPELINE` order.
 
+    ``terrain`` is anything with a vectorised ``height(x, z)``: numpy arrays of world x and z of
+    one shape in, the ground heights in metres of that shape out, all finite. That is the only
+    method the walk calls, and what it returns is checked at every call
+    (:class:`engine.terrain.TerrainError` names the method and the first bad point). A
+    ``normal(x, z)`` is needed only to draw the ground with :class:`engine.render.scene.SceneRenderer`.
     Installing again in the same world swaps the terrain and keeps the walkers.
 
     Raises:
-        TypeError: ``terrain`` lacks ``height``/``normal``.
+        TypeError: ``terrain`` has no ``height`` method.
     """
     from gait_systems.processors import GAIT_PIPELINE
 
-    if not isinstance(terrain, Terrain):
-        raise TypeError(f"install_gait_systems: terrain must implement height(x, z) and normal(x, z), "
-                        f"got {type(terrain).__name__}")
+    ground = CheckedGround(terrain)  # TypeError naming what is missing
     name = esper.current_world
     gait = _WORLDS.get(name)
     if gait is not None and all(esper.get_processor(cls) is not None for cls, _ in GAIT_PIPELINE):
-        gait.terrain = terrain
+        gait.ground = ground
         return gait
     gait = GaitWorld(terrain)
     for cls, priority in GAIT_PIPELINE:
@@ -467,11 +486,18 @@ def spawn_walker(model: Model, params: GaitParams | None = None, position: tuple
         x, z = (float(v) for v in position)
     except (TypeError, ValueError):
         raise ValueError(f"spawn_walker: position must be (x, z), got {position!r}") from None
-    if not all(math.isfinite(v) for v in (x, z, float(heading))):
-        raise ValueError(f"spawn_walker: position {position!r} and heading {heading!r} must be finite")
+    if not (math.isfinite(x) and math.isfinite(z)):
+        raise ValueError(f"spawn_walker: position must be finite (x, z) metres, got {position!r}")
+    try:
+        heading = float(heading)
+    except (TypeError, ValueError):
+        raise ValueError(f"spawn_walker: heading must be a number (radians about +Y), "
+                         f"got {heading!r}") from None
+    if not math.isfinite(heading):
+        raise ValueError(f"spawn_walker: heading must be finite (radians about +Y), got {heading!r}")
     model_id, rig = gait.rig_for(model, joint_map)
     entity = esper.create_entity(GaitParamsComponent(params), WalkerModel(model))
-    slot = gait.spawn(entity, model_id, rig, params, (x, z), float(heading))
+    slot = gait.spawn(entity, model_id, rig, params, (x, z), heading)
     esper.add_component(entity, Walker(slot))
     gait.write_poses()
     return entity
@@ -483,7 +509,7 @@ def despawn_walker(entity: int) -> None:
 
 
 def set_params(entity: int, params: GaitParams) -> None:
-    """Change a walker's parameters while it walks, with no jump (spec §6).
+    """Change a walker's parameters while it walks, with no jump.
 
     Curves blend the change in from their next segment; steps already planned
     finish as planned; lean, arm spread and elbow limit move toward their new

@@ -90,6 +90,11 @@ class Model:
     materials: list[Material]
     metadata: dict[str, object] = field(default_factory=dict)
 
+    def __repr__(self) -> str:
+        """A summary, not the arrays: path, joints, meshes, vertices (a walker's components print it)."""
+        return (f"Model(path={self.path!r}, joints={self.skeleton.joint_count}, meshes={len(self.meshes)}, "
+                f"vertices={self.vertex_count}, materials={len(self.materials)})")
+
     @property
     def vertex_count(self) -> int:
         """Vertices over all meshes."""

@@ -10,11 +10,23 @@ Array = np.ndarray
 
 
 @runtime_checkable
+class GroundHeight(Protocol):
+    """What the walk needs of a terrain: ``height(x, z)`` alone (checked at every call, see
+    :mod:`engine.terrain.checked`)."""
+
+    def height(self, x: Array, z: Array) -> Array:
+        """Ground height ``(S)`` in metres at world ``x``, ``z`` ``(S)``, all finite."""
+        ...
+
+
+@runtime_checkable
 class Terrain(Protocol):
-    """A height field y = h(x, z) in world space (metres).
+    """A height field y = h(x, z) in world space (metres), as the shipped terrains implement it.
 
     Both methods take arrays of any matching (broadcastable) shape ``S`` and
     must be vectorised: the gait samples every foot of every walker in one call.
+    The walk calls only ``height`` (:class:`GroundHeight`); ``normal`` is for the
+    renderer's ground mesh and :class:`engine.terrain.TerrainCourse`'s slopes.
     """
 
     def height(self, x: Array, z: Array) -> Array:
@@ -27,7 +39,7 @@ class Terrain(Protocol):
 
 
 def foot_terrain_angle(terrain: Terrain, heel_ws: Array, toe_ws: Array) -> Array:
-    """Signed angle between a foot and the ground below it (GAIT_SPEC §5), radians.
+    """Signed angle between a foot and the ground below it, radians (what the walk keeps small).
 
     The angle is between the vector heel -> toe and the vector between the
     ground points below heel and toe, measured in the vertical plane through

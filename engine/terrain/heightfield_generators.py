@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine.terrain.base import Terrain
+from engine.terrain.checked import check_normals, checked_heights
 from engine.terrain.heightfield import (
     HeightField,
     check_finite,
@@ -279,9 +280,9 @@ def terrain_height_and_gradient(terrain: Terrain, x: Array, z: Array) -> tuple[A
     own = getattr(terrain, "height_and_gradient", None)
     if own is not None:
         return own(x, z)
-    n = np.asarray(terrain.normal(x, z), dtype=float)
+    n = check_normals(terrain, x, z)  # a TerrainError names the base terrain's method if it is wrong
     up = np.maximum(n[..., 1], 1e-9)
-    return np.asarray(terrain.height(x, z), dtype=float), -n[..., 0] / up, -n[..., 2] / up
+    return checked_heights(terrain, x, z), -n[..., 0] / up, -n[..., 2] / up
 
 
 def _checked_feature(index: int, feature: TerrainFeature) -> TerrainFeature:

@@ -1,4 +1,4 @@
-"""1-D terrain profiles (GAIT_SPEC §5): heights along world x, constant along z.
+"""1-D terrain profiles: heights along world x, constant along z (the method's test terrains).
 
 A profile is piecewise linear between sample points ``(x_i, h_i)`` (strictly
 increasing x); outside the samples the end heights continue flat. It
@@ -130,7 +130,7 @@ def stairs_profile(step_height: float, step_depth: float, start: float = 2.0, co
 def midpoint_displacement_profile(roughness_h: float, seed: int, length: float = 100.0,
                                   amplitude: float = 0.3, spacing: float = 0.5,
                                   start: float = -5.0) -> HeightProfile:
-    """Random terrain by 1-D midpoint displacement (GAIT_SPEC §5).
+    """Random terrain by 1-D midpoint displacement, rougher for smaller ``roughness_h``.
 
     Starts from one level segment over ``[start, start + length]``; each level
     displaces every segment's midpoint by a uniform value in

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from functools import partial
 
 import esper
 import numpy as np
@@ -38,7 +39,14 @@ def test_every_out_of_range_field_is_refused_everywhere_naming_it_and_its_range(
     model = canonical_model(1.75)
     before = gs.gait_world().pool.view("params").copy()
     for value in _bad_values(name):
-        bad = dataclasses.replace(gs.GaitParams(), **{name: value})
+        change = {name: value}
+        for make in (partial(gs.GaitParams, **change), partial(gs.GaitParams().replace, **change),
+                     partial(dataclasses.replace, gs.GaitParams(), **change)):  # refused when made
+            with pytest.raises(ValueError) as err:
+                make()
+            assert repr(name) in str(err.value) and str(list(RANGES[name])).strip("[]") in str(err.value)
+        bad = gs.GaitParams()
+        object.__setattr__(bad, name, value)  # one made past the check: refused where it is used
         calls = ((bad.validate, ()), (gs.set_params, (walker, bad)), (gs.spawn_walker, (model, bad)))
         for call, args in calls:
             with pytest.raises(ValueError) as err:
