@@ -22,14 +22,13 @@ Units: metres, seconds; headings radians about +Y (0 walks toward +X); the angle
 Does not import pyglet's GL or window modules: it runs and is tested without a display.
 """
 
-from gait_systems import rig_mapping, scene
+from gait_systems import processors, rig_mapping, scene
 from gait_systems.components import GaitParamsComponent, PathFollower, WalkerModel, WalkIntent
 from gait_systems.export import export_motion
 from gait_systems.footsteps import FootstepQueue
 from gait_systems.lod import LodSettings, set_lod, set_lod_listener
 from gait_systems.params import GaitParams, load_presets, param_ranges, preset_for_speed
 from gait_systems.pool import FootstepEvent
-from gait_systems.processors import GAIT_PIPELINE
 from gait_systems.walker_arrays import WalkerTransforms, walker_transforms
 from gait_systems.world import (
     GaitWorld,
@@ -45,6 +44,11 @@ from gait_systems.world import (
     spawn_walker,
     walker_poses,
 )
+
+GAIT_PIPELINE = processors.GAIT_PIPELINE
+"""The gait processors in run order with their esper priorities, 70 (the clock) down to 10 (the
+poses): a game's own processors go above 70 (they write intents, spawn, despawn) or below 10 (they
+read poses, walker_transforms and footstep queues), not in between (docs/YOUR_OWN_GAME.md)."""
 
 presets: dict[str, GaitParams] = load_presets()
 """Named walks (normal, stroll, brisk, elderly, confident, weary), from ``presets/*.json``."""
