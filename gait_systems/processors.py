@@ -208,7 +208,7 @@ class SteeringProcessor(GaitStage):
             leg = p.view("thigh_len")[due, 0] + p.view("shin_len")[due, 0]
             step = 0.5 * stride[due] * np.maximum(p.view("steer_scale")[due], 1.0)
             foot = p.view("toe_off_ms")[due, 0, 0] - p.view("heel_off_ms")[due, 0, 0]
-            free, pick, stop = obstacles.look_ahead(aim[due], wish[due], leg, step, foot, self.gait.terrain)
+            free, pick, stop = obstacles.look_ahead(aim[due], wish[due], leg, step, foot, self.gait.ground)
             stop |= ~steered[due] & (pick != 0)  # walkers nobody steers stop rather than turn
             newly = due[stop & ~(ready[due] & blocked[due])]
             p.view("ahead_wish")[due] = wish[due]
