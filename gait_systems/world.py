@@ -9,6 +9,7 @@ belongs to each esper world, keyed by ``esper.current_world``, so
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -145,7 +146,7 @@ class GaitWorld:
         out[..., 1] = pts_wf[..., 1]
         return out
 
-    def ground_wf(self, rows: Array):
+    def ground_wf(self, rows: Array) -> Callable[[Array, Array], Array]:
         """Terrain height callable for walker-frame ``(x, z)`` arrays ``(N, ...)`` of walkers ``rows``."""
         origin = self.pool.a["origin_ws"][rows]
         heading = self.pool.a["heading"][rows]

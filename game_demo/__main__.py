@@ -22,6 +22,14 @@ def main(argv: list[str] | None = None) -> int:
     configure_headless()
     from game_demo.state import DemoError, new_state
 
+    window = None
+    if options.frames is None:  # a cold kernel cache compiles behind a loading screen, in the demo window
+        try:
+            from game_demo.loading import loading_window
+
+            window = loading_window(options)
+        except Exception as exc:  # no window (pyglet's platform-specific errors): compile without one
+            print(f"pyglet-gait-demo: no loading screen ({exc})", file=sys.stderr)
     try:
         state = new_state(options.model, options.terrain, options.seed, options.roughness, options.walkers)
     except DemoError as exc:
@@ -38,7 +46,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"pyglet-gait-demo: error: cannot open an OpenGL window: {exc}", file=sys.stderr)
         return 1
     try:
-        app = DemoApp(options, state)
+        app = DemoApp(options, state, window)
     except DemoError as exc:
         print(f"pyglet-gait-demo: error: {exc}", file=sys.stderr)
         return 1

@@ -51,10 +51,11 @@ def open_window(options: DemoOptions) -> pyglet.window.Window:
 class DemoApp:
     """Owns the window, renderer, GUI and state; :meth:`run` plays it."""
 
-    def __init__(self, options: DemoOptions, state: actions.DemoState):
+    def __init__(self, options: DemoOptions, state: actions.DemoState,
+                 window: pyglet.window.Window | None = None):
         self.options = options
         self.state = state
-        self.window = open_window(options)
+        self.window = window if window is not None else open_window(options)  # the loading screen's
         self.renderer = SceneRenderer()
         self.markers = MarkerDrawer()
         self.hud = pyglet.text.Label("", font_size=15, weight="bold", color=(20, 20, 30, 255),

@@ -3,8 +3,10 @@
 Conversion to the engine convention: with ``C`` the up-axis rotation times the
 unit scale (file units to metres, file up axis to +Y),
 
-* skinned positions ``= C @ bind_shape @ v``, static positions ``= C @ node_world @ v``
-  (bind space of the skeleton where the scene is skinned);
+* skinned positions ``= C @ node_world @ bind_shape @ v``, static positions ``= C @ node_world @ v``
+  (bind space of the skeleton where the scene is skinned); ``node_world`` of a skin is the world
+  transform of the node that instances its controller, as Blender and three.js place it (identity
+  in every exporter seen but Blender 4.5's, which writes a skin under a turned armature);
 * joint globals ``= C @ B @ C^-1`` and inverse binds ``= C @ IBM @ C^-1``, where
   ``B`` is the joint's bind-pose global (``inv(IBM)`` for skin joints), so joint
   frames carry no unit scale (a scaled armature node still scales them);
@@ -20,8 +22,10 @@ unit scale (file units to metres, file up axis to +Y),
   (``metadata["scene_placement"]``).
 
 The skeleton holds every ``JOINT`` node of the scene plus every node a skin
-names. Skin joints are named as the skin names them (``Name_array`` sids or
-``IDREF_array`` ids); other joints by sid, id or name (node names are in
+names (found as :mod:`engine.assets.collada_joints` says: under the
+``<skeleton>`` roots, then in the whole scene, by sid, id or name). Skin joints
+are named as the skin names them (``Name_array`` sids or ``IDREF_array`` ids);
+other joints by sid, id or name (node names are in
 ``metadata["joint_node_names"]``). Nothing is rotated to face +X; COLLADA has
 no forward-axis convention, so no ``forward_axis`` is recorded.
 """
@@ -36,6 +40,7 @@ import numpy as np
 from engine.assets.collada_archive import open_collada
 from engine.assets.collada_document import ColladaDocument, Element, describe
 from engine.assets.collada_geometry import RawMesh, RawPrimitive, read_mesh
+from engine.assets.collada_joints import JointFinder
 from engine.assets.collada_materials import MaterialTable
 from engine.assets.collada_scene import SceneNode, nearest_ancestor, scene_nodes
 from engine.assets.collada_skin import RawSkin, read_skin, skin_geometry
@@ -179,8 +184,8 @@ class _Rig:
         self.joint_of_node: dict[int, int] = {}  # scene node -> skeleton index
         self.node_of_joint: dict[int, int] = {}  # skeleton index -> scene node
         self.k_ref: dict[int, Array] = {}  # scene node (joint) -> placement K (file space)
-        self.skin_joints: dict[int, list[int]] = {}  # id(RawSkin) -> scene node per skin joint
-        self.skin_fold: dict[int, Array] = {}  # id(RawSkin) -> K_s folded into its positions
+        self.skin_joints: dict[int, list[int]] = {}  # id(_Instance) -> scene node per skin joint
+        self.skin_fold: dict[int, Array] = {}  # id(_Instance) -> K_s folded into its positions
         self.metadata: dict[str, object] = {}
 
     @classmethod
@@ -191,17 +196,17 @@ class _Rig:
         names: dict[int, str] = {i: n.label for i, n in enumerate(nodes) if n.is_joint}
         ibm: dict[int, Array] = {}
         skins = [inst for inst in instances if inst.skin is not None]
+        finder = JointFinder(doc, nodes)
         for inst in skins:
             skin = inst.skin
-            key = id(skin)
-            if key in rig.skin_joints:
-                continue
-            found = rig._resolve_skin_joints(inst)
-            rig.skin_joints[key] = found
+            found = finder.find(inst.element, skin.joint_names, skin.joints_are_ids, skin.controller)
+            rig.skin_joints[id(inst)] = found
             for k, node in enumerate(found):
                 if node not in ibm:
                     names[node] = skin.joint_names[k]
                     ibm[node] = skin.inverse_bind[k]
+        if finder.notes:
+            rig.metadata["skeleton_notes"] = finder.notes
         if not names:
             rig.skeleton, _ = Skeleton.build(["root"], [-1], identity((1,)))
             rig.metadata["skinned"] = False
@@ -229,40 +234,10 @@ class _Rig:
         rig.joint_of_node = {j: int(remap[k]) for k, j in enumerate(joints)}
         rig.node_of_joint = {v: k for k, v in rig.joint_of_node.items()}
         for inst in skins:
-            key = id(inst.skin)
-            if key not in rig.skin_fold:
-                first = rig.skin_joints[key][0]
-                rig.skin_fold[key] = bind[first] @ inst.skin.inverse_bind[0]
+            first = rig.skin_joints[id(inst)][0]
+            rig.skin_fold[id(inst)] = bind[first] @ inst.skin.inverse_bind[0]
         rig._pose_metadata(joints, ibm, bind, [names[j] for j in joints], order)
         return rig
-
-    def _resolve_skin_joints(self, inst: _Instance) -> list[int]:
-        """Scene node of every joint the skin names, searched under its ``<skeleton>`` roots first."""
-        doc, nodes, skin = self.doc, self.nodes, inst.skin
-        roots: list[int] = []
-        for sk in doc.children(inst.element, "skeleton"):
-            target = doc.resolve(sk.text, sk, "skeleton")
-            roots.extend(i for i, n in enumerate(nodes) if n.element is target)
-        end = np.arange(len(nodes)) + 1
-        for i in range(len(nodes) - 1, -1, -1):
-            p = nodes[i].parent
-            if p >= 0:
-                end[p] = max(end[p], end[i])
-        scopes = [[i for r in roots for i in range(r, int(end[r]))], range(len(nodes))]
-        attrs = ("id",) if skin.joints_are_ids else ("sid", "name", "id")
-        lookup: dict[tuple[int, str, str], int] = {}  # (scope, attribute, value) -> first node
-        for s, scope in enumerate(scopes):
-            for i in scope:
-                for attr in attrs:
-                    lookup.setdefault((s, attr, nodes[i].element.get(attr) or ""), i)
-        found: list[int] = []
-        for name in skin.joint_names:
-            hit = next((lookup[key] for key in ((s, a, name) for s in range(2) for a in attrs)
-                        if key in lookup), None)
-            if hit is None:
-                raise doc.error(skin.controller, f"joint {name!r} is not a node of the visual scene")
-            found.append(hit)
-        return found
 
     def _bind_globals(self, joints: list[int], ibm: dict[int, Array]) -> dict[int, Array]:
         """Bind-pose global ``B`` (file space) per joint node: ``inv(IBM)`` or ``inv(K_ref) @ world``."""
@@ -330,9 +305,12 @@ class _Rig:
         """The engine-space mesh primitives of one instance."""
         mesh, count = inst.mesh, inst.mesh.positions.shape[0]
         if inst.skin is not None:
-            key = id(inst.skin)
+            key = id(inst)
             fallback = self._hanging_joint(inst.node, self.joint_of_node[self.skin_joints[key][0]])
-            to_model = self.conversion @ self.skin_fold[key] @ inst.skin.bind_shape
+            # The instancing node's world places the bind shape, as Blender and three.js read it: Blender
+            # 4.5 exports a skin under a turned armature with an identity bind shape matrix.
+            placed = self.nodes[inst.node].world @ inst.skin.bind_shape
+            to_model = self.conversion @ self.skin_fold[key] @ placed
             lut = np.array([self.joint_of_node[n] for n in self.skin_joints[key]] + [fallback],
                            dtype=np.int64)
             joints = lut[inst.skin.joints]  # -1 picks the fallback
@@ -357,7 +335,7 @@ class _Rig:
         for p, prim in enumerate(mesh.primitives):
             material = materials.index_for(prim.material_symbol, inst.element)
             out.append(_mesh_primitive(self.doc, f"{mesh.name}/{p}", mesh, prim, to_model, joints, weights,
-                                       material))
+                                       material, inst.skin is not None))
         return out
 
     def _hanging_joint(self, node: int, joint: int) -> int:
@@ -391,7 +369,8 @@ def _unique(names: list[str]) -> list[str]:
 
 
 def _mesh_primitive(doc: ColladaDocument, name: str, mesh: RawMesh, prim: RawPrimitive, to_model: Array,
-                    joints_per_position: Array, weights_per_position: Array, material: int) -> MeshPrimitive:
+                    joints_per_position: Array, weights_per_position: Array, material: int,
+                    skinned: bool) -> MeshPrimitive:
     """Weld a primitive's corners into unique vertices and transform them into model space.
 
     Args:
@@ -438,6 +417,7 @@ def _mesh_primitive(doc: ColladaDocument, name: str, mesh: RawMesh, prim: RawPri
         joints=joints_per_position[pos_index].astype(np.uint16),
         weights=weights_per_position[pos_index].astype(np.float32),
         material=material,
+        skinned=skinned,
     )
 
 

@@ -126,8 +126,9 @@ def open_collada(path: str) -> ColladaFile:
 def _open_zip(path: str) -> zipfile.ZipFile:
     try:
         return zipfile.ZipFile(path)
-    except (zipfile.BadZipFile, OSError) as exc:
-        raise ModelLoadError(path, "zip archive", f"not a readable .zae (zip) archive: {exc}") from None
+    except Exception as exc:  # BadZipFile, OSError; NotImplementedError for a mangled version field (fuzzing)
+        raise ModelLoadError(path, "zip archive", f"not a readable .zae (zip) archive: "
+                                                  f"{type(exc).__name__}: {exc}") from None
 
 
 def _read_member(path: str, zf: zipfile.ZipFile, name: str) -> bytes:

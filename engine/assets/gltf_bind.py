@@ -117,7 +117,7 @@ def bind_meshes(path: str, joints: JointTree, tree: NodeTree, raws: list[RawPrim
             raise ModelLoadError(path, f"nodes[{r.node}]", f"transforms take {r.name} out of the float range")
         meshes.append(MeshPrimitive(r.name, pos.astype(np.float32), nrm.astype(np.float32),
                                     r.uvs.astype(np.float32), indices, jnt.astype(np.uint16),
-                                    wgt.astype(np.float32), r.material))
+                                    wgt.astype(np.float32), r.material, r.skin is not None))
     try:
         skel, order = Skeleton.build(rest.names, rest.parents, rest.rest_local, ibm)
     except ValueError as exc:

@@ -49,6 +49,8 @@ class MeshPrimitive:
         joints: ``(N, 4)`` uint16 indices into the model's skeleton.
         weights: ``(N, 4)`` float32, non-negative, each row sums to 1.
         material: index into :attr:`Model.materials`.
+        skinned: True where the vertices follow a skin's weights; False for a rigid part hung with
+            weight 1 from one joint (a COLLADA ``<instance_geometry>``, a glTF mesh without a skin).
     """
 
     name: str
@@ -59,6 +61,7 @@ class MeshPrimitive:
     joints: Array
     weights: Array
     material: int = 0
+    skinned: bool = True
 
     @property
     def vertex_count(self) -> int:

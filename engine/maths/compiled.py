@@ -11,6 +11,7 @@ import functools
 import hashlib
 import importlib.util
 import os
+import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -43,19 +44,63 @@ def cache_dir(package: str) -> Path:
     return Path(base) / f"{package}-{digest.hexdigest()[:16]}"
 
 
+KERNELS: list = []
+"""Every dispatcher :func:`jit` made (not the inlined helpers, which compile inside their callers),
+in definition order: what :func:`compiled_kernels` counts."""
+
+_CHECKED: set[str] = set()
+
+
+def cache_is_warm(package: str) -> bool:
+    """Whether this version of ``package``'s sources has its kernels in its cache folder
+    (:func:`cache_dir`): at least one index file per kernel of the package defined so far, and one at
+    all; False on a first run, after any edit of the sources, or without a cache."""
+    folder = cache_dir(package)
+    if not folder.is_dir():
+        return False
+    defined = sum(1 for k in KERNELS if k.py_func.__module__.split(".")[0] == package)
+    return sum(1 for _ in folder.rglob("*.nbi")) >= max(defined, 1)
+
+
+def compiled_kernels() -> tuple[int, int]:
+    """``(compiled or loaded from the cache, defined)`` over :data:`KERNELS` so far: progress for a
+    warm-up (:mod:`gait_systems.warmup`) or a loading screen."""
+    return sum(1 for k in KERNELS if k.signatures), len(KERNELS)
+
+
+def _announce_cold_cache(package: str) -> None:
+    """Say on stderr, once a process, that this run compiles kernels (a start otherwise silent for half
+    a minute), the first time a package's cache is found cold. ``PYGLET_GAIT_QUIET=1`` keeps it quiet."""
+    if package in _CHECKED:
+        return
+    _CHECKED.add(package)
+    if "cold" in _CHECKED or os.environ.get("PYGLET_GAIT_QUIET") or cache_is_warm(package):
+        return
+    _CHECKED.add("cold")
+    print("pyglet-gait: first start of this version: compiling the numba kernels as they are first used "
+          f"(about 30 s on 2 cores, once; cached in {cache_dir(package).parent}). "
+          "`python -m gait_systems.warmup` (run by scripts/setup.sh) does it ahead.", file=sys.stderr,
+          flush=True)
+
+
 def _compile(func: Callable, **options) -> Callable:
     """``numba.njit`` with the shared options, cached in :func:`cache_dir` of the function's package
     (numba's ``CACHE_DIR`` is set only while the kernel is made, so other numba code in the process
     keeps its own cache); where no cache location is writable numba refuses ``cache=True``, and the
     kernel is compiled in memory on first use, every run."""
+    package = func.__module__.split(".")[0]
+    _announce_cold_cache(package)
     before = numba.config.CACHE_DIR
-    numba.config.CACHE_DIR = str(cache_dir(func.__module__.split(".")[0]))
+    numba.config.CACHE_DIR = str(cache_dir(package))
     try:
-        return numba.njit(cache=True, nogil=True, **options)(func)
+        kernel = numba.njit(cache=True, nogil=True, **options)(func)
     except RuntimeError:  # "cannot cache function ...: no locator available"
-        return numba.njit(nogil=True, **options)(func)
+        kernel = numba.njit(nogil=True, **options)(func)
     finally:
         numba.config.CACHE_DIR = before
+    if options.get("inline") != "always":
+        KERNELS.append(kernel)
+    return kernel
 
 
 def jit(func: Callable) -> Callable:

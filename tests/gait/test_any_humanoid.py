@@ -68,28 +68,31 @@ def models():
     return {name: load_model(MODELS_DIR / rel) for name, rel in HUMANOIDS.items()}
 
 
+def walk_side_by_side(models: dict[str, Model], terrain, world: str, seconds: float = SECONDS) -> Walk:
+    """Spawn ``models`` side by side along z on ``terrain`` in esper world ``world`` (deleted
+    afterwards), as loaded, and record ``seconds`` of walking."""
+    esper.switch_world(world)
+    try:
+        gs.install_gait_systems(terrain)
+        entities = [gs.spawn_walker(model, position=(0.0, LANE * i))
+                    for i, model in enumerate(models.values())]
+        start = np.array([gs.probe(e).root_ws[0] for e in entities])
+        rec = record_walk(int(seconds * 60))
+        batches = gs.walker_poses()
+        finite = all(np.all(np.isfinite(b.joint_ws)) for b in batches)
+        assert [int(e) for e in rec.entities] == entities
+        last = {name: np.asarray(b.joint_ws[list(b.entities).index(e)], dtype=float)
+                for name, e in zip(models, entities, strict=True) for b in batches if e in b.entities}
+        return Walk(list(models), models, terrain, rec, start, finite, last)
+    finally:
+        esper.switch_world("default")
+        esper.delete_world(world)
+
+
 @pytest.fixture(scope="module")
 def walks(models) -> dict[str, Walk]:
-    out = {}
-    for tname, terrain in TERRAINS.items():
-        world = f"test-any-humanoid-{tname}"
-        esper.switch_world(world)
-        try:
-            gs.install_gait_systems(terrain)
-            entities = [gs.spawn_walker(model, position=(0.0, LANE * i))
-                        for i, model in enumerate(models.values())]
-            start = np.array([gs.probe(e).root_ws[0] for e in entities])
-            rec = record_walk(int(SECONDS * 60))
-            batches = gs.walker_poses()
-            finite = all(np.all(np.isfinite(b.joint_ws)) for b in batches)
-            assert [int(e) for e in rec.entities] == entities
-            last = {name: np.asarray(b.joint_ws[list(b.entities).index(e)], dtype=float)
-                    for name, e in zip(models, entities, strict=True) for b in batches if e in b.entities}
-            out[tname] = Walk(list(models), models, terrain, rec, start, finite, last)
-        finally:
-            esper.switch_world("default")
-            esper.delete_world(world)
-    return out
+    return {tname: walk_side_by_side(models, terrain, f"test-any-humanoid-{tname}")
+            for tname, terrain in TERRAINS.items()}
 
 
 def _one(rec: Recording, w: int) -> Recording:

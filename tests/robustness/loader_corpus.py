@@ -1373,7 +1373,6 @@ for _name, _old, _new, _mention in [
     ),
     ("material", 'target="#skin-material"', 'target="#nope"', "instance_material"),
     ("effect", '<instance_effect url="#skin-effect"/>', '<instance_effect url="#nope"/>', "instance_effect"),
-    ("skeleton", "<skeleton>#hip</skeleton>", "<skeleton>#nope</skeleton>", "skeleton"),
     ("joint-name", ">hip knee</Name_array>", ">hip ankle</Name_array>", "ankle"),
     (
         "vertices-position",
@@ -1396,6 +1395,14 @@ for _name, _old, _new, _mention in [
         _new,
         mentions=(_mention,),
     )
+dae_replace(
+    "dae-dangling-skeleton",
+    "missing",
+    "<skeleton>#nope</skeleton> names nothing (as MakeHuman writes #HipsSkeleton): joints found in the scene",
+    "<skeleton>#hip</skeleton>",
+    "<skeleton>#nope</skeleton>",
+    expect=LOAD_SAFELY,
+)
 dae_replace(
     "dae-no-scene-element",
     "missing",

@@ -1,0 +1,34 @@
+"""Blender reads every model file of the corpus and the shared models as we do (issue 19, item 1).
+
+Marked ``interop``: they need Blender as a Python module (``bpy`` 4.5, Python 3.11) in its own
+environment, ``.venv-bpy`` (or ``GAIT_BLENDER_PYTHON``), and skip without it. Run them with
+``bash scripts/interop.sh`` (makes ``.venv-bpy`` once, about 350 MB, then runs these tests); the
+figures per file: ``python -m tests.interop.compare``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from tests.interop.compare import blender_available, compare, model_files
+
+pytestmark = [pytest.mark.interop,
+              pytest.mark.skipif(not blender_available(), reason="no bpy: run scripts/interop.sh")]
+
+EXCEPTIONS: dict[str, dict[str, float]] = {
+    # The COLLADA-CTS boy's skeleton is instanced 18.9x larger than its bind-space mesh: we take the
+    # size the scene shows (metadata["scene_scale"]), Blender keeps the bind-space size.
+    "JointsInLN.dae": {"placement_scale": 1 / 18.9133},
+    # Its stored pose is not its bind pose: we bind each mesh with one correction (gltf_bind.py),
+    # Blender bakes every vertex's blend of bind-to-rest transforms; 1.1 cm at most on a hand.
+    "RobotExpressive.glb": {"posed_bound": 3e-3},
+}
+"""Files where we differ from Blender on purpose, with the bound each needs (and why)."""
+
+
+@pytest.mark.parametrize("path", model_files(), ids=lambda p: p.name)
+def test_we_read_it_as_blender_does(path: Path) -> None:
+    agreement = compare(path)
+    assert agreement.problems(**EXCEPTIONS.get(path.name, {})) == [], agreement.line()

@@ -1,0 +1,37 @@
+"""A one-minute coverage-guided fuzz run of every reader, in CI (issue 19, item 6).
+
+Each target of :mod:`tests.robustness.fuzz_atheris` runs for :data:`SECONDS` from its seeds in a
+fresh folder; libFuzzer's exit status is 0 only where no input broke a rule (an exception other
+than the allowed refusal, a refusal not naming the file, a model off the data contract, an input
+over 2 s of CPU, or the memory bound). The long runs and their figures: docs/RELIABILITY.md.
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("atheris", reason="atheris has no build for this Python")
+
+from tests.robustness.fuzz_atheris import TARGETS  # noqa: E402  (imports atheris)
+
+REPO = Path(__file__).resolve().parents[2]
+SECONDS = 10
+"""Fuzzing time per target: six targets, one minute in all."""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("target", TARGETS)
+def test_a_short_fuzz_run_finds_nothing(target: str, tmp_path: Path) -> None:
+    run = subprocess.run([sys.executable, "-m", "tests.robustness.fuzz_atheris", target, "--seconds",
+                          str(SECONDS), "--work", str(tmp_path)], cwd=REPO, capture_output=True, text=True,
+                         timeout=SECONDS + 240)
+    log = run.stdout + run.stderr
+    assert run.returncode == 0, log[-4000:]
+    executed = re.search(r"stat::number_of_executed_units: (\d+)", log)
+    assert executed is not None and int(executed.group(1)) > 20, log[-2000:]
+    assert not list((tmp_path / target / "artifacts").iterdir())
