@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numba
 import numpy as np
+from numba.core import event
 
 Array = np.ndarray
 
@@ -48,8 +49,6 @@ KERNELS: list = []
 """Every dispatcher :func:`jit` made (not the inlined helpers, which compile inside their callers),
 in definition order: what :func:`compiled_kernels` counts."""
 
-_CHECKED: set[str] = set()
-
 
 def cache_is_warm(package: str) -> bool:
     """Whether this version of ``package``'s sources has its kernels in its cache folder
@@ -68,19 +67,29 @@ def compiled_kernels() -> tuple[int, int]:
     return sum(1 for k in KERNELS if k.signatures), len(KERNELS)
 
 
-def _announce_cold_cache(package: str) -> None:
-    """Say on stderr, once a process, that this run compiles kernels (a start otherwise silent for half
-    a minute), the first time a package's cache is found cold. ``PYGLET_GAIT_QUIET=1`` keeps it quiet."""
-    if package in _CHECKED:
-        return
-    _CHECKED.add(package)
-    if "cold" in _CHECKED or os.environ.get("PYGLET_GAIT_QUIET") or cache_is_warm(package):
-        return
-    _CHECKED.add("cold")
-    print("pyglet-gait: first start of this version: compiling the numba kernels as they are first used "
-          f"(about 30 s on 2 cores, once; cached in {cache_dir(package).parent}). "
-          "`python -m gait_systems.warmup` (run by scripts/setup.sh) does it ahead.", file=sys.stderr,
-          flush=True)
+class _ColdCacheNotice(event.Listener):
+    """Says on stderr, once a process, that kernels are being compiled: numba's ``numba:compile`` event
+    starts only on a cache miss, so a start with a cold cache (a first run, any edit of the sources)
+    is no longer silent for half a minute. ``PYGLET_GAIT_QUIET=1`` keeps it quiet."""
+
+    said = False
+
+    def on_start(self, ev: event.Event) -> None:
+        func = getattr(ev.data.get("dispatcher"), "py_func", None)
+        package = getattr(func, "__module__", "").split(".")[0]
+        if self.said or package not in ("engine", "gait_systems") or os.environ.get("PYGLET_GAIT_QUIET"):
+            return
+        type(self).said = True
+        print("pyglet-gait: compiling the numba kernels of this version of the sources as they are first "
+              f"used (about 30 s on 2 cores, once; cached in {cache_dir(package).parent}). "
+              "`python -m gait_systems.warmup` (run by scripts/setup.sh) does it ahead.", file=sys.stderr,
+              flush=True)
+
+    def on_end(self, ev: event.Event) -> None:
+        pass
+
+
+event.register("numba:compile", _ColdCacheNotice())
 
 
 def _compile(func: Callable, **options) -> Callable:
@@ -89,7 +98,6 @@ def _compile(func: Callable, **options) -> Callable:
     keeps its own cache); where no cache location is writable numba refuses ``cache=True``, and the
     kernel is compiled in memory on first use, every run."""
     package = func.__module__.split(".")[0]
-    _announce_cold_cache(package)
     before = numba.config.CACHE_DIR
     numba.config.CACHE_DIR = str(cache_dir(package))
     try:
