@@ -5,9 +5,10 @@ where the search for the skin's joints starts; a ``Name_array`` of joints holds 
 under those roots; an ``IDREF_array`` holds ids. Exporters stray from it in many small ways, and
 importers (Blender's OpenCOLLADA importer, assimp, three.js) accept them; so does this:
 
-* no ``<skeleton>``, or one naming no element, an element that is not a node, a node the scene
-  never instances or another document: that root is left out (the reason goes into the model's
-  ``metadata["skeleton_notes"]``) and the joints are searched in the whole scene;
+* no ``<skeleton>``, or one naming no element, an element that is not a node or another document:
+  that root is left out (the reason goes into the model's ``metadata["skeleton_notes"]``) and the
+  joints are searched in the whole scene; a library node the scene never instances is instanced at
+  the top of the scene as the skeleton (:func:`engine.assets.collada_scene.scene_nodes`);
 * several ``<skeleton>`` elements: searched in their order, then the whole scene, so a root that
   holds only some of the joints finds those and the scene the rest;
 * in each scope a joint name matches a node's ``sid`` first, then its ``id``, then its ``name``

@@ -142,6 +142,33 @@ def scene_nodes(doc: ColladaDocument) -> list[SceneNode]:
         return nodes
     tops = doc.children(scene, "node")
     _check_expansion(doc, scene, tops)
+    _expand(doc, tops, nodes)
+    skeletons = _uninstanced_skeletons(doc, nodes)
+    if skeletons:
+        _check_expansion(doc, scene, tops + skeletons)
+        _expand(doc, skeletons, nodes)
+    return nodes
+
+
+def _uninstanced_skeletons(doc: ColladaDocument, nodes: list[SceneNode]) -> list[Element]:
+    """Library ``<node>`` elements a ``<skeleton>`` names but the scene never instances (the COLLADA-CTS
+    ``instance_node_of_controller`` test, Maya's exports of it): the skeleton is instanced at the top of
+    the scene, where Blender puts it, so the skin finds its joints."""
+    present = {n.element for n in nodes}
+    found: list[Element] = []
+    for n in nodes:
+        for inst in n.instances:
+            for sk in doc.children(inst, "skeleton"):
+                url = (sk.text or "").strip()
+                target = doc.element_by_id(url[1:]) if url.startswith("#") else None
+                if target is not None and doc.local(target) == "node" and target not in present:
+                    present.add(target)
+                    found.append(target)
+    return found
+
+
+def _expand(doc: ColladaDocument, tops: list[Element], nodes: list[SceneNode]) -> None:
+    """Append the instanced trees under ``tops`` (top-level) to ``nodes``, parent before child."""
     stack: list[tuple[Element, int]] = [(el, -1) for el in reversed(tops)]
     while stack:
         el, parent = stack.pop()
@@ -152,7 +179,6 @@ def scene_nodes(doc: ColladaDocument) -> list[SceneNode]:
         nodes.append(SceneNode(el, parent, local, world, kept))
         index = len(nodes) - 1
         stack.extend((k, index) for k in reversed(_child_nodes(doc, el)))
-    return nodes
 
 
 def _child_nodes(doc: ColladaDocument, el: Element) -> list[Element]:

@@ -76,11 +76,12 @@ def test_a_skeleton_naming_a_non_node_is_noted(tmp_path: Path, reference: str, s
     assert says in model.metadata["skeleton_notes"][0]
 
 
-def test_a_skeleton_naming_a_library_node_the_scene_never_instances_is_noted(tmp_path: Path) -> None:
-    library = '<library_nodes><node id="Unused" sid="J0" type="JOINT"/></library_nodes>'
-    model = _skeleton(tmp_path, "<skeleton>#Unused</skeleton>", library_nodes=library)
+def test_a_skeleton_kept_only_in_library_nodes_is_instanced_as_the_skeleton(tmp_path: Path) -> None:
+    # COLLADA-CTS instance_node_of_controller: the joints live in <library_nodes>, named by <skeleton> only.
+    library = f"<library_nodes>{DEFAULTS['skeleton_root'].replace('{j1}', DEFAULTS['j1'])}</library_nodes>"
+    model = _skeleton(tmp_path, SKELETON, library_nodes=library, skeleton_root="")
     _assert_binds_like_the_base(model)
-    assert "does not instance" in model.metadata["skeleton_notes"][0]
+    assert "skeleton_notes" not in model.metadata
 
 
 def test_a_root_holding_only_some_joints_finds_the_rest_in_the_scene(tmp_path: Path) -> None:
