@@ -218,7 +218,7 @@ class _Rig:
         member = {node: k for k, node in enumerate(joints)}
         parents = [nearest_ancestor(nodes, nodes[j].parent, member) if nodes[j].parent >= 0 else None
                    for j in joints]
-        bind = rig._bind_globals(joints, ibm)
+        bind = rig._bind_globals(joints, ibm, rig._instance_shifts(skins, ibm))
         rig._adopt_scene_scale(min(ibm) if ibm else None)
         c, c_inv = rig.conversion, rig.conversion_inv
         globals_e = c @ np.stack([bind[j] for j in joints]) @ c_inv
@@ -239,8 +239,27 @@ class _Rig:
         rig._pose_metadata(joints, ibm, bind, [names[j] for j in joints], order)
         return rig
 
-    def _bind_globals(self, joints: list[int], ibm: dict[int, Array]) -> dict[int, Array]:
-        """Bind-pose global ``B`` (file space) per joint node: ``inv(IBM)`` or ``inv(K_ref) @ world``."""
+    def _instance_shifts(self, skins: list[_Instance], ibm: dict[int, Array]) -> dict[int, Array]:
+        """Per skin joint node, where its skeleton instance sits against the first one's: one controller
+        instanced on two skeletons (COLLADA-CTS ``different_materials_skeletons``) shares its inverse
+        binds, so both skeletons' bind poses coincide; each is moved by ``inv(K_first) @ K_instance``
+        (``K = world @ IBM`` of the instance's first joint) to where the scene shows it, as Blender does.
+        Identity for every node of the first instance and wherever instances share their joints."""
+        shifts: dict[int, Array] = {}
+        first = None
+        for inst in skins:
+            found = self.skin_joints[id(inst)]
+            k = self.nodes[found[0]].world @ ibm[found[0]]
+            first = k if first is None else first
+            shift = np.linalg.solve(first, k)
+            for node in found:
+                shifts.setdefault(node, shift)
+        return shifts
+
+    def _bind_globals(self, joints: list[int], ibm: dict[int, Array],
+                      shifts: dict[int, Array]) -> dict[int, Array]:
+        """Bind-pose global ``B`` (file space) per joint node: ``shift @ inv(IBM)`` or
+        ``shift @ inv(K_ref) @ world`` (``shift``: :meth:`_instance_shifts`)."""
         nodes = self.nodes
         placement = {j: nodes[j].world @ ibm[j] for j in ibm}
         first_skinned = min(ibm) if ibm else None
@@ -248,7 +267,7 @@ class _Rig:
         for j in joints:
             if j in ibm:
                 k = placement[j]
-                bind[j] = np.linalg.inv(ibm[j])
+                bind[j] = shifts.get(j, np.eye(4)) @ np.linalg.inv(ibm[j])
             else:
                 ref = nearest_ancestor(nodes, j, placement)
                 if ref is None:
@@ -256,7 +275,8 @@ class _Rig:
                     ref_node = min(below) if below else first_skinned
                     ref = placement[ref_node] if ref_node is not None else np.eye(4)
                 k = ref
-                bind[j] = np.linalg.solve(k, nodes[j].world)
+                anchor = nearest_ancestor(nodes, j, shifts)
+                bind[j] = (np.eye(4) if anchor is None else anchor) @ np.linalg.solve(k, nodes[j].world)
             self.k_ref[j] = k
         return bind
 

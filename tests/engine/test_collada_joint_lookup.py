@@ -144,6 +144,10 @@ def test_one_controller_instanced_on_two_skeletons_binds_each_to_its_own(tmp_pat
     model = _load_text(tmp_path, text)
     assert _bound_nodes(model) == [["J0", "J1"], ["B_J0", "B_J1"]]
     strips = [m for m in model.meshes if m.name.startswith("strip")]
+    # Both share the controller's inverse binds; the second body stands where its skeleton is, 3 m on.
+    np.testing.assert_allclose(strips[1].positions, strips[0].positions + [3.0, 0.0, 0.0], atol=1e-6)
+    b_j0 = model.metadata["joint_node_names"].index("B_J0")
+    np.testing.assert_allclose(model.skeleton.rest_global()[b_j0, :3, 3], [3.0, 0.0, 0.0], atol=1e-9)
     # Bending the second skeleton's J1 moves the second body only.
     skel = model.skeleton
     local = skel.rest_local.copy()

@@ -57,8 +57,9 @@ def blender_available() -> bool:
 
 
 def model_files() -> list[Path]:
-    """Every model file of the corpus (``tests/data/``) and of the shared models (``../shared/models``)."""
-    roots = [REPO / "tests" / "data", REPO.parent / "shared" / "models"]
+    """Every model file of the corpus (``tests/data/``), the shipped characters and the shared models
+    (``../shared/models``)."""
+    roots = [REPO / "tests" / "data", REPO / "assets" / "characters", REPO.parent / "shared" / "models"]
     return [p for root in roots if root.is_dir() for p in sorted(root.rglob("*"))
             if p.suffix.lower() in MODEL_SUFFIXES]
 
@@ -105,12 +106,14 @@ class Agreement:
     worst: tuple = ()
     """Our vertex farthest from Blender's when posed: rest position, joints, weights."""
 
-    def problems(self, posed_bound: float = POSED_BOUND, placement_scale: float = 1.0) -> list[str]:
+    def problems(self, posed_bound: float = POSED_BOUND, placement_scale: float = 1.0,
+                 placement_turn: float = 0.0) -> list[str]:
         """The bounds this file breaks (empty: we agree with Blender).
 
         Args:
             posed_bound: the posed-vertex bound for this file (a documented exception may widen it).
             placement_scale: the scale Blender's placement of the model may differ from ours by.
+            placement_turn: the turn (degrees) Blender's placement may differ from ours by.
         """
         if self.blender_problem is not None:
             return []  # Blender refuses it: ours may refuse it too or read it
@@ -131,7 +134,8 @@ class Agreement:
         if self.unmatched_vertices:
             out.append(f"{self.unmatched_vertices} of our vertices have no Blender vertex at rest")
         scale, turn, offset = self.alignment
-        if abs(scale / placement_scale - 1.0) > 1e-4 or turn > 0.01 or offset > REST_BOUND:
+        if (abs(scale / placement_scale - 1.0) > 1e-4 or abs(turn - placement_turn) > 0.01
+                or offset > REST_BOUND):
             out.append(f"Blender places the model otherwise: scale {scale:.4g}, turn {turn:.2f} deg, "
                        f"offset {offset:.2g} heights")
         if self.max_influences <= 4 and self.posed_gap > posed_bound:

@@ -20,15 +20,20 @@ pytestmark = [pytest.mark.interop,
 EXCEPTIONS: dict[str, dict[str, float]] = {
     # The COLLADA-CTS boy's skeleton is instanced 18.9x larger than its bind-space mesh: we take the
     # size the scene shows (metadata["scene_scale"]), Blender keeps the bind-space size.
-    "JointsInLN.dae": {"placement_scale": 1 / 18.9133},
+    "dae_cts_boy_joints_in_library_nodes/JointsInLN.dae": {"placement_scale": 1 / 18.9133},
     # Its stored pose is not its bind pose: we bind each mesh with one correction (gltf_bind.py),
     # Blender bakes every vertex's blend of bind-to-rest transforms; 1.1 cm at most on a hand.
-    "RobotExpressive.glb": {"posed_bound": 3e-3},
+    "glb_robot_expressive/RobotExpressive.glb": {"posed_bound": 3e-3},
+    # Our shipped characters are Y_UP: Blender 4.5's COLLADA importer turns a Y_UP file's static
+    # meshes up (MakeHuman's human.zae agrees with us) but leaves skinned ones and their armature
+    # lying on their back, with or without an armature node above the joints.
+    "characters/adult.dae": {"placement_turn": 90.0},
+    "characters/child.dae": {"placement_turn": 90.0},
 }
-"""Files where we differ from Blender on purpose, with the bound each needs (and why)."""
+"""Files (``folder/name``) where we differ from Blender on purpose, with the bound each needs (and why)."""
 
 
-@pytest.mark.parametrize("path", model_files(), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", model_files(), ids=lambda p: f"{p.parent.name}/{p.name}")
 def test_we_read_it_as_blender_does(path: Path) -> None:
     agreement = compare(path)
-    assert agreement.problems(**EXCEPTIONS.get(path.name, {})) == [], agreement.line()
+    assert agreement.problems(**EXCEPTIONS.get(f"{path.parent.name}/{path.name}", {})) == [], agreement.line()
