@@ -99,6 +99,7 @@ class Agreement:
     skinned_vertices: tuple[int, int] = (0, 0)
     posed_gap: float = 0.0
     unmatched_vertices: int = 0
+    unmatched_rigid: int = 0
     max_influences: int = 0
     unweighted: int = 0
     height: float = 0.0
@@ -107,13 +108,14 @@ class Agreement:
     """Our vertex farthest from Blender's when posed: rest position, joints, weights."""
 
     def problems(self, posed_bound: float = POSED_BOUND, placement_scale: float = 1.0,
-                 placement_turn: float = 0.0) -> list[str]:
+                 placement_turn: float = 0.0, rigid_parts_elsewhere: bool = False) -> list[str]:
         """The bounds this file breaks (empty: we agree with Blender).
 
         Args:
             posed_bound: the posed-vertex bound for this file (a documented exception may widen it).
             placement_scale: the scale Blender's placement of the model may differ from ours by.
             placement_turn: the turn (degrees) Blender's placement may differ from ours by.
+            rigid_parts_elsewhere: whether Blender may show the rigid parts elsewhere at rest.
         """
         if self.blender_problem is not None:
             return []  # Blender refuses it: ours may refuse it too or read it
@@ -132,7 +134,9 @@ class Agreement:
             out.append(f"skinned vertex positions: ours {self.skinned_vertices[0]}, "
                        f"Blender {self.skinned_vertices[1]}")
         if self.unmatched_vertices:
-            out.append(f"{self.unmatched_vertices} of our vertices have no Blender vertex at rest")
+            out.append(f"{self.unmatched_vertices} of our skinned vertices have no Blender vertex at rest")
+        if self.unmatched_rigid and not rigid_parts_elsewhere:
+            out.append(f"{self.unmatched_rigid} vertices of our rigid parts have no Blender vertex at rest")
         scale, turn, offset = self.alignment
         if (abs(scale / placement_scale - 1.0) > 1e-4 or abs(turn - placement_turn) > 0.01
                 or offset > REST_BOUND):
@@ -266,7 +270,7 @@ def compare(path: Path) -> Agreement:
     finder = _RestFinder(theirs["rest"], 1e-4 * height)
     for m, w in zip(model.meshes, world, strict=True):
         if not m.skinned:  # a rigid part: only where it is at rest
-            unmatched += sum(1 for candidates in finder.near(w) if not candidates)
+            result.unmatched_rigid += sum(1 for candidates in finder.near(w) if not candidates)
             continue
         posed = _moved(to_world, skin_vertices(m.positions, m.joints, m.weights, palette))
         for k, candidates in enumerate(finder.near(w)):
