@@ -54,10 +54,20 @@ def skin_vertices(
     return out, n
 
 
-def palette_to_dual_quaternions(palette: Array) -> tuple[Array, Array]:
-    """Real and dual parts ``(..., J, 4)`` (x, y, z, w) of rigid skinning matrices.
+def palette_scales(palette: Array) -> Array:
+    """Uniform scale ``(..., J)`` of each skinning matrix (the mean length of its linear part's columns).
 
-    Scale in the matrices is ignored (dual quaternions carry rotation and translation).
+    Dual quaternions carry rotation and translation only; a joint that also scales (RobotExpressive's
+    hands, bound at 100 times their rest scale) is skinned as ``DQ(s p)``: the blended scale applied to
+    the bind-pose point first, then the blended rigid motion (exact where a vertex's joints share one
+    scale)."""
+    return np.mean(np.linalg.norm(np.asarray(palette, dtype=float)[..., :3, :3], axis=-2), axis=-1)
+
+
+def palette_to_dual_quaternions(palette: Array) -> tuple[Array, Array]:
+    """Real and dual parts ``(..., J, 4)`` (x, y, z, w) of skinning matrices' rigid motion.
+
+    Scale in the matrices is left out here (see :func:`palette_scales`).
     """
     palette = np.asarray(palette, dtype=float)
     basis = palette[..., :3, :3]
@@ -72,10 +82,12 @@ def palette_to_dual_quaternions(palette: Array) -> tuple[Array, Array]:
 def skin_vertices_dual_quaternion(
     positions: Array, joints: Array, weights: Array, palette: Array
 ) -> Array:
-    """Dual quaternion skinning of ``(N, 3)`` positions by ``(..., J, 4, 4)`` rigid palettes."""
-    positions = np.asarray(positions, dtype=float)
+    """Dual quaternion skinning of ``(N, 3)`` positions by ``(..., J, 4, 4)`` palettes of rigid motions
+    with uniform scale (the blended scale first, see :func:`palette_scales`)."""
     joints = np.asarray(joints, dtype=np.intp)
     weights = np.asarray(weights, dtype=float)
+    scale = np.sum(weights * palette_scales(palette)[..., joints], axis=-1)
+    positions = np.asarray(positions, dtype=float) * scale[..., None]
     real, dual = palette_to_dual_quaternions(palette)
     r = real[..., joints, :]  # (..., N, 4, 4q)
     d = dual[..., joints, :]

@@ -4,7 +4,8 @@ The GPU reads joint ``j`` of instance ``i`` of a batch starting at joint
 offset ``o`` from texel ``(o + i * J + j) * texels_per_joint`` (``skinning.glsl``).
 Linear blend skinning stores each matrix as its 4 columns (GL's column-major
 order, i.e. the numpy matrix transposed); dual quaternion skinning stores the
-real and the dual quaternion ``(x, y, z, w)``.
+real and the dual quaternion ``(x, y, z, w)`` and the joint's uniform scale
+``(s, 0, 0, 0)`` (:func:`engine.skinning.palette_scales`).
 """
 
 from __future__ import annotations
@@ -13,14 +14,14 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from engine.skinning import palette_to_dual_quaternions, skinning_palette
+from engine.skinning import palette_scales, palette_to_dual_quaternions, skinning_palette
 
 Array = np.ndarray
 
 SKINNING_MODES = ("lbs", "dqs")
 """Linear blend skinning and dual quaternion skinning."""
 
-TEXELS_PER_JOINT = {"lbs": 4, "dqs": 2}
+TEXELS_PER_JOINT = {"lbs": 4, "dqs": 3}
 """How many ``vec4`` texels one joint takes in each skinning mode."""
 
 
@@ -37,14 +38,16 @@ def palette_texels(joint_ws: Array, inverse_bind: Array, skinning: str = "lbs") 
     Args:
         joint_ws: joint globals ``(W, J, 4, 4)``, world space.
         inverse_bind: inverse bind matrices ``(J, 4, 4)``, model space -> joint space.
-        skinning: ``"lbs"`` (matrix columns) or ``"dqs"`` (real, dual quaternions).
+        skinning: ``"lbs"`` (matrix columns) or ``"dqs"`` (real, dual quaternions, scale).
     """
     palette = skinning_palette(joint_ws, inverse_bind)
     if check_skinning_mode(skinning) == "lbs":
         texels = np.swapaxes(palette, -1, -2)
     else:
         real, dual = palette_to_dual_quaternions(palette)
-        texels = np.stack([real, dual], axis=-2)
+        scale = np.zeros_like(real)
+        scale[..., 0] = palette_scales(palette)
+        texels = np.stack([real, dual, scale], axis=-2)
     return np.ascontiguousarray(texels, dtype=np.float32).reshape(-1, 4)
 
 

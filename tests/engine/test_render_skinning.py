@@ -10,6 +10,7 @@ import pytest
 from assets import character_path
 from engine.assets import load_model
 from engine.maths.quaternions import quat_from_axis_angle, quat_to_matrix
+from engine.maths.transforms import scaling
 from engine.render.palette import pack_palettes, palette_texels
 from engine.skinning import skin_vertices, skin_vertices_dual_quaternion, skinning_palette
 from tests.conftest import box_chain_model
@@ -51,7 +52,7 @@ def test_packed_offsets_count_joints_of_earlier_batches():
     texels, offsets = pack_palettes([(random_pose(a.skeleton, 4, 2), a.skeleton.inverse_bind),
                                      (random_pose(b.skeleton, 2, 3), b.skeleton.inverse_bind)], "dqs")
     assert offsets == [0, 12]
-    assert texels.shape == ((12 + 10) * 2, 4)
+    assert texels.shape == ((12 + 10) * 3, 4)  # real and dual quaternion, scale
 
 
 def test_unknown_skinning_mode_is_named():
@@ -90,3 +91,21 @@ def test_gpu_skinning_matches_cpu_reference(gl_window, make_model):
     cpu_dq = skin_vertices_dual_quaternion(mesh.positions, mesh.joints, mesh.weights, palette)
     np.testing.assert_allclose(gpu_dq, cpu_dq, atol=POSITION_TOL * scale)
     assert not np.allclose(cpu_dq, cpu_p, atol=1e-3), "the pose must bend enough for LBS and DQS to differ"
+
+
+def test_dual_quaternions_keep_a_joints_uniform_scale():
+    """Dual quaternions carry rotation and translation only: RobotExpressive's hand joints, which skin
+    with 100 times scale at rest, were drawn as long spikes. The joints' scale is applied first."""
+    chain = box_chain_model()
+    motion = random_pose(chain.skeleton, 1, seed=4)[0, 0] @ scaling(np.full(3, 2.0))  # the whole body, scaled
+    palette = skinning_palette(motion @ chain.skeleton.bind_global(), chain.skeleton.inverse_bind)
+    m = chain.meshes[0]
+    np.testing.assert_allclose(skin_vertices_dual_quaternion(m.positions, m.joints, m.weights, palette),
+                               skin_vertices(m.positions, m.joints, m.weights, palette), atol=1e-9)
+    robot = shared_model("glb_robot_expressive/RobotExpressive.glb")
+    palette = skinning_palette(robot.skeleton.rest_global(), robot.skeleton.inverse_bind)
+    assert np.max(np.linalg.norm(palette[:, :3, :3], axis=-2)) > 10.0, "some joints scale"
+    for mesh in robot.meshes:
+        lbs = skin_vertices(mesh.positions, mesh.joints, mesh.weights, palette)
+        dqs = skin_vertices_dual_quaternion(mesh.positions, mesh.joints, mesh.weights, palette)
+        assert np.max(np.linalg.norm(dqs - lbs, axis=-1)) < 0.05, mesh.name  # 4.5 m tall; LBS and DQS blend

@@ -6,7 +6,7 @@ uniform sampler2D u_palette;
 uniform int u_palette_width;
 uniform int u_palette_offset;
 uniform int u_joint_count;
-uniform int u_texels_per_joint;  // 4: LBS matrix columns; 2: DQS real + dual quaternion
+uniform int u_texels_per_joint;  // 4: LBS matrix columns; 3: DQS real + dual quaternion, scale
 uniform int u_skinning;          // 0: linear blend, 1: dual quaternion
 
 vec4 palette_texel(int index) {
@@ -43,18 +43,21 @@ void skin_linear(vec3 p, vec3 n, uvec4 joints, vec4 weights, out vec3 p_out, out
 }
 
 // Dual quaternion: blend (real, dual) with hemisphere alignment to the first influence, normalise,
-// rotate by the real part and translate by 2 * dual * conj(real).
+// scale the point by the blended joint scale, rotate by the real part, translate by 2 * dual * conj(real).
 void skin_dual_quaternion(vec3 p, vec3 n, uvec4 joints, vec4 weights, out vec3 p_out, out vec3 n_out) {
     vec4 r0 = palette_texel(joint_texel(joints.x));
     vec4 real = vec4(0.0);
     vec4 dual = vec4(0.0);
+    float scale = 0.0;
     for (int k = 0; k < 4; ++k) {
         int t = joint_texel(joints[k]);
         vec4 r = palette_texel(t);
         float w = dot(r, r0) < 0.0 ? -weights[k] : weights[k];
         real += w * r;
         dual += w * palette_texel(t + 1);
+        scale += weights[k] * palette_texel(t + 2).x;
     }
+    p *= scale;
     float len = length(real);
     real /= len;
     dual /= len;
