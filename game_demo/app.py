@@ -16,9 +16,9 @@ from pyglet.window import key, mouse
 import gait_systems
 from engine.app import FixedStepClock, ProcessorTimer, run
 from engine.render.camera import OrbitCamera
-from engine.render.markers import MarkerDrawer
 from engine.render.picking import ray_capsules, ray_terrain, walker_capsules
-from engine.render.scene import SceneRenderer
+from engine.render.scene import MSAA_SAMPLES, SceneRenderer
+from engine.render.window import open_window as open_gl_window
 from game_demo import play
 from game_demo import state as actions
 from game_demo.cameras import CAMERA_MODES, chase_camera, follow_camera, orbit_step, place_camera
@@ -36,14 +36,15 @@ STEER_KEYS = {key.UP: "forward", key.W: "forward", key.DOWN: "back", key.S: "bac
 
 
 def open_window(options: DemoOptions) -> pyglet.window.Window:
-    """The demo's window (hidden for a fixed number of frames).
+    """The demo's window (hidden for a fixed number of frames), 8-bit colour
+    (:func:`engine.render.window.open_window`).
 
     Raises:
         DemoError: no OpenGL 3.3 context could be made (no display and no EGL, or an old driver).
     """
     try:
-        return pyglet.window.Window(options.width, options.height, caption="pyglet-gait demo",
-                                    resizable=options.frames is None, visible=options.frames is None)
+        return open_gl_window(options.width, options.height, caption="pyglet-gait demo",
+                              resizable=options.frames is None, visible=options.frames is None)
     except Exception as exc:  # pyglet raises platform-specific types (xlib, EGL, WGL, Cocoa)
         raise actions.DemoError(f"cannot open an OpenGL 3.3 window: {exc}") from None
 
@@ -56,8 +57,7 @@ class DemoApp:
         self.options = options
         self.state = state
         self.window = window if window is not None else open_window(options)  # the loading screen's
-        self.renderer = SceneRenderer()
-        self.markers = MarkerDrawer()
+        self.renderer = SceneRenderer(msaa=MSAA_SAMPLES if options.msaa else 0)
         self.hud = pyglet.text.Label("", font_size=15, weight="bold", color=(20, 20, 30, 255),
                                      anchor_x="center", anchor_y="top")
         self.renderer.set_terrain(state.terrain, **actions.terrain_mesh_args(state))
@@ -143,12 +143,12 @@ class DemoApp:
         width, height = self.window.get_framebuffer_size()
         self.camera.lens_shift = (PANEL_WIDTH / max(self.window.width, 1) if self.gui else 0.0, 0.0)
         start = time.perf_counter()
+        game = self.state.game
+        beacons = None if game is None else play.beacon_markers(game, self.state.terrain)
         self.renderer.draw(batches, self.camera, width, height, self.state.display, self.state.skinning,
-                           selected)
-        if self.state.game is not None:
-            self.markers.draw(play.beacon_markers(self.state.game, self.state.terrain), self.camera, width,
-                              height)
-            self.draw_hud(self.state.game)
+                           selected, markers=beacons)
+        if game is not None:
+            self.draw_hud(game)
         drawn = time.perf_counter() - start
         self.stats.draw_ms += 0.1 * (1000.0 * drawn - self.stats.draw_ms)
         self.stats.total_draw_s += drawn

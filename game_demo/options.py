@@ -37,6 +37,7 @@ class DemoOptions:
     panel: bool
     stats: bool = False
     play: bool = False
+    msaa: bool = True
 
 
 class _Parser(argparse.ArgumentParser):
@@ -61,6 +62,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--camera", choices=CAMERA_MODES, help="default: chase when playing, else follow")
     p.add_argument("--size", default="1280x720", help="window size WIDTHxHEIGHT")
     p.add_argument("--no-panel", action="store_true", help="hide the ImGui panel")
+    p.add_argument("--no-msaa", action="store_true",
+                   help="no multisampled anti-aliasing (on by default where the OpenGL driver offers it)")
     p.add_argument("--stats", action="store_true", help="print mean frame, draw and simulation times at exit")
     mode = p.add_mutually_exclusive_group()
     mode.add_argument("--play", action="store_true",
@@ -106,4 +109,5 @@ def parse_options(argv: list[str] | None) -> DemoOptions:
     terrain = a.terrain or ("course" if play else "flat")
     camera = a.camera or ("chase" if play else "follow")
     return DemoOptions(a.frames, a.screenshot, a.record, a.walkers, terrain, a.seed, a.roughness, a.model,
-                       a.display, a.skinning, camera, width, height, not a.no_panel, a.stats, play)
+                       a.display, a.skinning, camera, width, height, not a.no_panel, a.stats, play,
+                       not a.no_msaa)

@@ -29,9 +29,9 @@ def gl_window():
         pytest.fail("GL tests need PYGLET_HEADLESS=true PYOPENGL_PLATFORM=egl in the environment "
                     "(set before pyglet is imported), or a DISPLAY", pytrace=False)
     try:
-        import pyglet
+        from engine.render.window import open_window
 
-        window = pyglet.window.Window(*GL_WINDOW_SIZE, visible=False)
+        window = open_window(*GL_WINDOW_SIZE, visible=False)  # 8-bit colour (not pyglet's RGB565 default)
     except Exception as exc:
         pytest.fail(f"cannot create an OpenGL context for the GL tests: {exc}", pytrace=False)
     window.switch_to()

@@ -67,10 +67,13 @@ class MaterialTable:
         shading = None
         if technique is not None:
             shading = next((c for c in technique if doc.local(c) in SHADING_MODELS), None)
+        emissive = (0.0, 0.0, 0.0)
         if shading is not None:
             slot = doc.child(shading, "diffuse")
             if slot is None:
                 slot = doc.child(shading, "emission")
+            else:
+                emissive = self._emission(shading)
             if slot is not None:
                 col = doc.child(slot, "color")
                 if col is not None:
@@ -92,9 +95,19 @@ class MaterialTable:
                     break
         if color is None:  # a textured slot has no colour: the texture is the colour, unscaled
             color = (0.8, 0.8, 0.8, 1.0) if path is None and data is None else (1.0, 1.0, 1.0, 1.0)
-        if data is not None:
-            return Material(name, color, None, data)
-        return Material(name, color, path)
+        return Material(name, color, path if data is None else None, data, emissive)
+
+    def _emission(self, shading: Element) -> tuple[float, float, float]:
+        """The ``<emission><color>`` of a shading element (black without one)."""
+        doc = self._doc
+        col = doc.find_path(shading, "emission/color")
+        if col is None:
+            return (0.0, 0.0, 0.0)
+        values = doc.floats(col)
+        if values.size not in (3, 4):
+            raise doc.error(col, f"colour needs 3 or 4 values, has {values.size}")
+        rgb = np.clip(values[:3], 0.0, 1.0)
+        return (float(rgb[0]), float(rgb[1]), float(rgb[2]))
 
     def _image_for_texture(self, effect: Element, tex: Element) -> Element | None:
         doc = self._doc

@@ -30,6 +30,7 @@ import numpy as np
 
 from engine.assets.model import Material, MeshPrimitive, Model
 from engine.assets.png import write_bytes_atomically
+from engine.maths.color import linear_to_srgb
 
 FLOAT_FORMAT = "%.7g"
 """How every number is printed (relative precision 5e-7, enough for float32 data)."""
@@ -189,8 +190,10 @@ def _effects(materials: list[Material], ids: _MaterialIds, images: list[str | No
     lines = []
     for k, mat in enumerate(materials):
         lines.append(f'    <effect id="{ids.effect(k)}"><profile_COMMON>')
+        encoded = (lambda c: [float(v) for v in linear_to_srgb(c)]) if mat.linear_colors else list
         if images[k] is None:
-            diffuse = f'<color sid="diffuse">{_numbers(mat.diffuse_color)}</color>'
+            color = [*encoded(mat.diffuse_color[:3]), float(mat.diffuse_color[3])]
+            diffuse = f'<color sid="diffuse">{_numbers(color)}</color>'
         else:
             surface, sampler = f"{ids.base[k]}-surface", f"{ids.base[k]}-sampler"
             lines += [
@@ -202,7 +205,8 @@ def _effects(materials: list[Material], ids: _MaterialIds, images: list[str | No
             diffuse = f'<texture texture="{sampler}" texcoord="UVMap"/>'
         lines += [
             '      <technique sid="common"><phong>',
-            '        <emission><color sid="emission">0 0 0 1</color></emission>',
+            f'        <emission><color sid="emission">{_numbers([*encoded(mat.emissive_color), 1.0])}</color>'
+            "</emission>",
             f"        <diffuse>{diffuse}</diffuse>",
             '        <specular><color sid="specular">0.1 0.1 0.1 1</color></specular>',
             '        <shininess><float sid="shininess">20</float></shininess>',

@@ -113,7 +113,8 @@ def _check_asset(d: GltfDocument) -> None:
 
 
 def _read_material(d: GltfDocument, mat: dict, i: int) -> Material:
-    """``materials[i]``: baseColorFactor as the diffuse colour, the baseColorTexture image."""
+    """``materials[i]``: baseColorFactor and emissiveFactor (times KHR_materials_emissive_strength) as
+    linear colours, the baseColorTexture and emissiveTexture images."""
     where = f"materials[{i}]"
     pbr = mat.get("pbrMetallicRoughness", {})
     if not isinstance(pbr, dict):
@@ -121,19 +122,38 @@ def _read_material(d: GltfDocument, mat: dict, i: int) -> Material:
     color = d.numbers(pbr, "baseColorFactor", f"{where}.pbrMetallicRoughness", 4, (1.0, 1.0, 1.0, 1.0))
     if np.any(color < 0) or np.any(color > 1):
         raise d.fail(f"{where}.pbrMetallicRoughness.baseColorFactor", "must lie in [0, 1]")
+    emissive = d.numbers(mat, "emissiveFactor", where, 3, (0.0, 0.0, 0.0))
+    if np.any(emissive < 0) or np.any(emissive > 1):
+        raise d.fail(f"{where}.emissiveFactor", "must lie in [0, 1]")
+    strength = mat.get("extensions", {}).get("KHR_materials_emissive_strength") \
+        if isinstance(mat.get("extensions"), dict) else None
+    if strength is not None:
+        swhere = f"{where}.extensions.KHR_materials_emissive_strength"
+        if not isinstance(strength, dict):
+            raise d.fail(swhere, "must be an object")
+        factor = strength.get("emissiveStrength", 1.0)
+        if isinstance(factor, bool) or not isinstance(factor, int | float) or not np.isfinite(factor) \
+                or factor < 0:
+            raise d.fail(f"{swhere}.emissiveStrength", "must be a finite number >= 0")
+        emissive = emissive * float(factor)
     name = mat.get("name") if isinstance(mat.get("name"), str) else f"material{i}"
-    texture_path, texture_bytes = None, None
-    info = pbr.get("baseColorTexture")
-    if info is not None:
-        twhere = f"{where}.pbrMetallicRoughness.baseColorTexture"
-        if not isinstance(info, dict):
-            raise d.fail(twhere, "must be an object")
-        tex_index = d.index(info, "index", twhere, "textures")
-        source = d.index(d.array("textures")[tex_index], "source", f"textures[{tex_index}]", "images",
-                         required=False)
-        if source is not None:
-            texture_path, texture_bytes = _read_image(d, source)
-    return Material(name, tuple(float(c) for c in color), texture_path, texture_bytes)
+    texture_path, texture_bytes = _read_texture(d, pbr.get("baseColorTexture"),
+                                                f"{where}.pbrMetallicRoughness.baseColorTexture")
+    glow_path, glow_bytes = _read_texture(d, mat.get("emissiveTexture"), f"{where}.emissiveTexture")
+    return Material(name, tuple(float(c) for c in color), texture_path, texture_bytes,
+                    tuple(float(c) for c in emissive), glow_path, glow_bytes, linear_colors=True)
+
+
+def _read_texture(d: GltfDocument, info: object, where: str) -> tuple[str | None, bytes | None]:
+    """The image of a texture info object ``info`` (None: no texture) as :func:`_read_image` gives it."""
+    if info is None:
+        return None, None
+    if not isinstance(info, dict):
+        raise d.fail(where, "must be an object")
+    tex_index = d.index(info, "index", where, "textures")
+    source = d.index(d.array("textures")[tex_index], "source", f"textures[{tex_index}]", "images",
+                     required=False)
+    return (None, None) if source is None else _read_image(d, source)
 
 
 def _read_image(d: GltfDocument, i: int) -> tuple[str | None, bytes | None]:

@@ -21,6 +21,7 @@ import numpy as np
 from engine.assets.gltf_container import GLB_BIN_CHUNK, GLB_JSON_CHUNK, GLB_MAGIC
 from engine.assets.model import Material, MeshPrimitive, Model
 from engine.assets.png import write_bytes_atomically
+from engine.maths.color import srgb_to_linear
 from engine.maths.quaternions import quat_from_matrix
 from engine.maths.transforms import decompose_trs
 
@@ -110,6 +111,8 @@ def write_gltf(model: Model, path: str | os.PathLike[str], *, times: Array | Non
         if images:
             doc["images"] = images
             doc["textures"] = [{"source": i} for i in range(len(images))]
+        if any("extensions" in m for m in doc["materials"]):
+            doc["extensionsUsed"] = ["KHR_materials_emissive_strength"]
     if local_ls is not None or times is not None:
         doc["animations"] = [_animation(buf, skel.joint_count, times, local_ls, animation_name)]
     if buf.data:
@@ -152,22 +155,43 @@ def _primitive(buf: _Buffer, mesh: MeshPrimitive) -> dict:
 
 
 def _material(buf: _Buffer, mat: Material, images: list[dict], embedded: dict[bytes, int]) -> dict:
-    """A PBR material from the diffuse colour, its texture image embedded in the buffer once.
+    """A PBR material from the diffuse and emissive colours (linear, as glTF wants them), their texture
+    images embedded in the buffer once.
 
     ``embedded`` maps image bytes already written to their ``images`` index.
     """
-    pbr: dict = {"baseColorFactor": [float(c) for c in mat.diffuse_color], "metallicFactor": 0.0,
-                 "roughnessFactor": 1.0}
-    raw = mat.texture_bytes
-    if raw is None and mat.texture_path is not None and os.path.isfile(mat.texture_path):
-        raw = Path(mat.texture_path).read_bytes()
+    linear = (lambda c: [float(v) for v in c]) if mat.linear_colors else \
+        (lambda c: [float(v) for v in srgb_to_linear(c)])
+    color = [*linear(mat.diffuse_color[:3]), float(mat.diffuse_color[3])]
+    pbr: dict = {"baseColorFactor": color, "metallicFactor": 0.0, "roughnessFactor": 1.0}
+    out: dict = {"name": mat.name, "pbrMetallicRoughness": pbr}
+    base = _embed(buf, mat.texture_bytes, mat.texture_path, images, embedded)
+    if base is not None:
+        pbr["baseColorTexture"] = {"index": base}
+    if any(c > 0 for c in mat.emissive_color):
+        glow = np.asarray(linear(mat.emissive_color))
+        out["emissiveFactor"] = [float(v) for v in glow / max(1.0, glow.max())]
+        if glow.max() > 1.0:
+            out["extensions"] = {"KHR_materials_emissive_strength": {"emissiveStrength": float(glow.max())}}
+        glow_image = _embed(buf, mat.emissive_texture_bytes, mat.emissive_texture_path, images, embedded)
+        if glow_image is not None:
+            out["emissiveTexture"] = {"index": glow_image}
+    return out
+
+
+def _embed(buf: _Buffer, raw: bytes | None, path: str | None, images: list[dict],
+           embedded: dict[bytes, int]) -> int | None:
+    """The texture index of an image (its bytes, or the file at ``path``), embedded once; None without
+    a PNG or JPEG image."""
+    if raw is None and path is not None and os.path.isfile(path):
+        raw = Path(path).read_bytes()
     mime = _image_mime(raw) if raw else None
-    if mime is not None:
-        if raw not in embedded:
-            embedded[raw] = len(images)
-            images.append({"bufferView": buf.view(raw), "mimeType": mime})
-        pbr["baseColorTexture"] = {"index": embedded[raw]}
-    return {"name": mat.name, "pbrMetallicRoughness": pbr}
+    if mime is None:
+        return None
+    if raw not in embedded:
+        embedded[raw] = len(images)
+        images.append({"bufferView": buf.view(raw), "mimeType": mime})
+    return embedded[raw]
 
 
 def _image_mime(raw: bytes) -> str | None:

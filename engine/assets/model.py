@@ -23,17 +23,29 @@ class Material:
 
     Attributes:
         name: material name from the file.
-        diffuse_color: RGBA in [0, 1].
+        diffuse_color: RGBA in [0, 1]: sRGB-encoded RGB (as a colour picker shows it; COLLADA and
+            the shipped characters), or linear RGB where :attr:`linear_colors` (glTF's factors).
+            Alpha is linear either way.
         texture_path: absolute path of the diffuse texture image, or None.
         texture_bytes: the encoded image file (PNG, JPEG, ...) of an embedded
             diffuse texture (GLB buffer view or data URI), or None; nothing is
             written to disk for embedded images.
+        emissive_color: light the surface gives off, RGB >= 0 in the same encoding as
+            ``diffuse_color`` (glTF ``emissiveFactor`` times ``KHR_materials_emissive_strength``,
+            COLLADA ``<emission>``); black for none.
+        emissive_texture_path, emissive_texture_bytes: the emissive texture image (its RGB scales
+            ``emissive_color``), as for the diffuse texture, or None.
+        linear_colors: the colours are linear values (glTF); texture images are sRGB either way.
     """
 
     name: str
     diffuse_color: tuple[float, float, float, float] = (0.8, 0.8, 0.8, 1.0)
     texture_path: str | None = None
     texture_bytes: bytes | None = field(default=None, repr=False)
+    emissive_color: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    emissive_texture_path: str | None = None
+    emissive_texture_bytes: bytes | None = field(default=None, repr=False)
+    linear_colors: bool = False
 
 
 @dataclass(eq=False)

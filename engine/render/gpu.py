@@ -1,4 +1,4 @@
-"""Thin wrappers over raw OpenGL objects: buffers, vertex arrays, float textures, programs.
+"""Thin wrappers over raw OpenGL objects: buffers, vertex arrays, float and image textures, programs.
 
 pyglet's ``ShaderProgram`` compiles and sets uniforms; the buffers here are raw
 GL because the renderer needs integer attributes, per-instance attributes and
@@ -164,6 +164,116 @@ class TexelTexture:
     def delete(self) -> None:
         """Free the texture."""
         gl.glDeleteTextures(1, ctypes.byref(gl.GLuint(self.id)))
+
+
+class ImageTexture:
+    """An 8-bit RGBA image texture, mipmapped and repeating; sRGB-encoded colour (``GL_SRGB8_ALPHA8``: the
+    sampler returns linear values, filtered in linear) unless ``srgb`` is False.
+
+    Attributes:
+        width, height: pixels.
+    """
+
+    def __init__(self, pixels: Array, srgb: bool = True):
+        """``pixels`` ``(H, W, 4)`` uint8, row 0 at the bottom (GL's and pyglet's order)."""
+        pixels = np.ascontiguousarray(pixels, dtype=np.uint8)
+        self.height, self.width = int(pixels.shape[0]), int(pixels.shape[1])
+        self.target = gl.GL_TEXTURE_2D
+        handle = gl.GLuint()
+        gl.glGenTextures(1, ctypes.byref(handle))
+        self.id = handle.value
+        gl.glBindTexture(self.target, self.id)
+        gl.glPixelStorei(gl.GL_UNPACK_ALIGNMENT, 1)
+        internal = gl.GL_SRGB8_ALPHA8 if srgb else gl.GL_RGBA8
+        gl.glTexImage2D(self.target, 0, internal, self.width, self.height, 0, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE,
+                        pixels.ctypes.data_as(ctypes.c_void_p))
+        gl.glGenerateMipmap(self.target)
+        for param, value in ((gl.GL_TEXTURE_MIN_FILTER, gl.GL_LINEAR_MIPMAP_LINEAR),
+                             (gl.GL_TEXTURE_MAG_FILTER, gl.GL_LINEAR), (gl.GL_TEXTURE_WRAP_S, gl.GL_REPEAT),
+                             (gl.GL_TEXTURE_WRAP_T, gl.GL_REPEAT)):
+            gl.glTexParameteri(self.target, param, value)
+        gl.glBindTexture(self.target, 0)
+
+    def bind(self, unit: int) -> None:
+        """Bind to texture unit ``unit``."""
+        gl.glActiveTexture(gl.GL_TEXTURE0 + unit)
+        gl.glBindTexture(self.target, self.id)
+
+    def delete(self) -> None:
+        """Free the texture."""
+        gl.glDeleteTextures(1, ctypes.byref(gl.GLuint(self.id)))
+
+
+class MultisampleFramebuffer:
+    """A multisampled RGBA8 + 24-bit depth framebuffer to draw a frame into, then resolved (blitted) into
+    the framebuffer that was bound before. Resized to the viewport on :meth:`begin`.
+
+    Attributes:
+        samples: samples per pixel (at most ``GL_MAX_SAMPLES``); 0 when the GL offers no multisampling
+            or the framebuffer cannot be completed, and :meth:`begin` then draws straight through.
+    """
+
+    def __init__(self, samples: int):
+        most = gl.GLint()
+        gl.glGetIntegerv(gl.GL_MAX_SAMPLES, ctypes.byref(most))
+        self.samples = min(int(samples), int(most.value)) if samples >= 2 and most.value >= 2 else 0
+        self._size = (0, 0)
+        self._fbo = self._colour = self._depth = None
+        self._previous = 0
+
+    def begin(self, width: int, height: int) -> bool:
+        """Bind the multisampled framebuffer for a ``width`` x ``height`` frame; False (nothing bound)
+        where there is none."""
+        if self.samples == 0:
+            return False
+        if self._size != (width, height):
+            self._allocate(width, height)
+            if self.samples == 0:
+                return False
+        previous = gl.GLint()
+        gl.glGetIntegerv(gl.GL_DRAW_FRAMEBUFFER_BINDING, ctypes.byref(previous))
+        self._previous = previous.value
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, self._fbo)
+        return True
+
+    def resolve(self) -> None:
+        """Average the samples into the framebuffer bound before :meth:`begin`, and bind it again."""
+        width, height = self._size
+        gl.glBindFramebuffer(gl.GL_READ_FRAMEBUFFER, self._fbo)
+        gl.glBindFramebuffer(gl.GL_DRAW_FRAMEBUFFER, self._previous)
+        gl.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, gl.GL_COLOR_BUFFER_BIT, gl.GL_NEAREST)
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, self._previous)
+
+    def _allocate(self, width: int, height: int) -> None:
+        self.delete()
+        fbo, colour, depth = gl.GLuint(), gl.GLuint(), gl.GLuint()
+        gl.glGenFramebuffers(1, ctypes.byref(fbo))
+        gl.glGenRenderbuffers(1, ctypes.byref(colour))
+        gl.glGenRenderbuffers(1, ctypes.byref(depth))
+        self._fbo, self._colour, self._depth = fbo.value, colour.value, depth.value
+        previous = gl.GLint()
+        gl.glGetIntegerv(gl.GL_DRAW_FRAMEBUFFER_BINDING, ctypes.byref(previous))
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, self._fbo)
+        for buffer, fmt, attachment in ((self._colour, gl.GL_RGBA8, gl.GL_COLOR_ATTACHMENT0),
+                                        (self._depth, gl.GL_DEPTH_COMPONENT24, gl.GL_DEPTH_ATTACHMENT)):
+            gl.glBindRenderbuffer(gl.GL_RENDERBUFFER, buffer)
+            gl.glRenderbufferStorageMultisample(gl.GL_RENDERBUFFER, self.samples, fmt, width, height)
+            gl.glFramebufferRenderbuffer(gl.GL_FRAMEBUFFER, attachment, gl.GL_RENDERBUFFER, buffer)
+        complete = gl.glCheckFramebufferStatus(gl.GL_FRAMEBUFFER) == gl.GL_FRAMEBUFFER_COMPLETE
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, previous.value)
+        self._size = (width, height)
+        if not complete:  # the fallback: draw straight into the window from now on
+            self.delete()
+            self.samples = 0
+
+    def delete(self) -> None:
+        """Free the framebuffer and its buffers."""
+        if self._fbo is not None:
+            gl.glDeleteFramebuffers(1, ctypes.byref(gl.GLuint(self._fbo)))
+            for buffer in (self._colour, self._depth):
+                gl.glDeleteRenderbuffers(1, ctypes.byref(gl.GLuint(buffer)))
+        self._fbo = self._colour = self._depth = None
+        self._size = (0, 0)
 
 
 def read_pixels_rgba(width: int, height: int, float_pixels: bool = False) -> Array:

@@ -14,9 +14,9 @@ from pyglet import gl
 
 from engine.render.camera import OrbitCamera
 from engine.render.gpu import Buffer, VertexArray
+from engine.render.lighting import LIGHT_DIRECTION
 from engine.render.marker_shapes import Markers, unit_cylinder
-from engine.render.scene import LIGHT_DIRECTION, _mat
-from engine.render.shaders import program, set_uniforms
+from engine.render.shaders import gl_matrix, program, set_uniforms
 
 
 class MarkerDrawer:
@@ -76,7 +76,7 @@ class MarkerDrawer:
         gl.glBlendFunc(gl.GL_SRC_ALPHA, gl.GL_ONE_MINUS_SRC_ALPHA)
         gl.glDepthMask(gl.GL_FALSE)
         self._program.use()
-        set_uniforms(self._program, u_view_proj=_mat(camera.view_projection(width, height)),
+        set_uniforms(self._program, u_view_proj=gl_matrix(camera.view_projection(width, height)),
                      u_light_dir=tuple(float(v) for v in LIGHT_DIRECTION), u_fade=float(fade))
         self._vao.draw_instanced(count)
         self.draw_calls = 1

@@ -9,22 +9,40 @@ from dataclasses import dataclass
 
 import numpy as np
 import pyglet
-from pyglet import gl
 from pyglet.graphics.shader import ShaderProgram
 
 from engine.assets.model import Material, MeshPrimitive, Model
-from engine.render.gpu import VertexArray
+from engine.maths.color import srgb_to_linear
+from engine.render.gpu import ImageTexture, VertexArray
 
 Array = np.ndarray
 
 
 @dataclass
 class PrimitiveGPU:
-    """One drawable primitive: its vertex array, colour and optional diffuse texture."""
+    """One drawable primitive: its vertex array, linear colours and optional sRGB textures.
+
+    Attributes:
+        vertex_array: the bind-pose attributes.
+        color: linear RGB and alpha of the material's diffuse colour.
+        emissive: linear RGB the surface gives off.
+        texture, emissive_texture: the diffuse and emissive images, or None.
+    """
 
     vertex_array: VertexArray
     color: tuple[float, float, float, float]
-    texture: pyglet.image.Texture | None
+    emissive: tuple[float, float, float]
+    texture: ImageTexture | None
+    emissive_texture: ImageTexture | None
+
+
+def linear_colors(material: Material) -> tuple[tuple[float, float, float, float], tuple[float, float, float]]:
+    """The material's diffuse RGBA and emissive RGB as linear values (sRGB-encoded ones decoded)."""
+    decode = (lambda c: np.asarray(c, dtype=float)) if material.linear_colors else srgb_to_linear
+    rgb = decode(material.diffuse_color[:3])
+    color = (float(rgb[0]), float(rgb[1]), float(rgb[2]), float(material.diffuse_color[3]))
+    glow = np.maximum(decode(material.emissive_color), 0.0)
+    return color, (float(glow[0]), float(glow[1]), float(glow[2]))
 
 
 def mesh_vertex_array(program: ShaderProgram, mesh: MeshPrimitive, with_indices: bool = True) -> VertexArray:
@@ -40,33 +58,35 @@ def mesh_vertex_array(program: ShaderProgram, mesh: MeshPrimitive, with_indices:
     return vao
 
 
-def load_texture(material: Material) -> pyglet.image.Texture | None:
-    """The material's diffuse texture (file or embedded bytes), or None to use its colour.
+def _image_source(material: Material, emissive: bool) -> tuple[str | None, bytes | None]:
+    """``(path, bytes)`` of the material's diffuse or emissive texture image."""
+    if emissive:
+        return material.emissive_texture_path, material.emissive_texture_bytes
+    return material.texture_path, material.texture_bytes
+
+
+def load_texture(material: Material, emissive: bool = False) -> ImageTexture | None:
+    """The material's diffuse (or ``emissive``) texture from its file or embedded bytes, or None to use
+    its colour alone. The image is sRGB: the sampler decodes it to linear values.
 
     An unreadable image is reported with a warning naming it, and the colour is used.
     """
-    source = material.texture_path
+    source, data = _image_source(material, emissive)
     try:
-        if material.texture_bytes is not None:
-            image = pyglet.image.load(f"{material.name}.png", file=io.BytesIO(material.texture_bytes))
+        if data is not None:
+            image = pyglet.image.load(f"{material.name}.png", file=io.BytesIO(data))
         elif source is not None and os.path.isfile(source):
             with open(source, "rb") as file:  # pyglet leaves a file it opened itself unclosed
                 image = pyglet.image.load(source, file=file)
         else:
             return None
+        raw = image.get_image_data().get_data("RGBA", image.width * 4)
     except Exception as exc:  # pyglet raises decoder-specific exception types
         warnings.warn(f"material {material.name!r}: cannot read texture {source or '(embedded)'}: {exc}; "
                       "using the material colour", stacklevel=2)
         return None
-    texture = image.get_texture()
-    gl.glBindTexture(texture.target, texture.id)
-    gl.glGenerateMipmap(texture.target)
-    gl.glTexParameteri(texture.target, gl.GL_TEXTURE_MIN_FILTER, gl.GL_LINEAR_MIPMAP_LINEAR)
-    gl.glTexParameteri(texture.target, gl.GL_TEXTURE_MAG_FILTER, gl.GL_LINEAR)
-    gl.glTexParameteri(texture.target, gl.GL_TEXTURE_WRAP_S, gl.GL_REPEAT)
-    gl.glTexParameteri(texture.target, gl.GL_TEXTURE_WRAP_T, gl.GL_REPEAT)
-    gl.glBindTexture(texture.target, 0)
-    return texture
+    pixels = np.frombuffer(raw, dtype=np.uint8).reshape(image.height, image.width, 4)
+    return ImageTexture(pixels)
 
 
 class ModelGPU:
@@ -74,22 +94,29 @@ class ModelGPU:
 
     def __init__(self, program: ShaderProgram, model: Model):
         self.model = model
-        by_image: dict[object, pyglet.image.Texture | None] = {}
-        textures = []
-        for m in model.materials:  # materials sharing one image share one texture
-            key = m.texture_path if m.texture_bytes is None else m.texture_bytes
-            if key not in by_image:
-                by_image[key] = load_texture(m)
-            textures.append(by_image[key])
+        self._textures: dict[object, ImageTexture | None] = {}  # one texture per image
         self.primitives: list[PrimitiveGPU] = []
         for mesh in model.meshes:
             known = mesh.material < len(model.materials)
             material = model.materials[mesh.material] if known else Material("")
-            texture = textures[mesh.material] if known else None
-            self.primitives.append(PrimitiveGPU(mesh_vertex_array(program, mesh), material.diffuse_color,
-                                                texture))
+            color, emissive = linear_colors(material)
+            textures = (self._texture(material, False), self._texture(material, True))
+            self.primitives.append(PrimitiveGPU(mesh_vertex_array(program, mesh), color, emissive, *textures))
+
+    def _texture(self, material: Material, emissive: bool) -> ImageTexture | None:
+        path, data = _image_source(material, emissive)
+        key = data if data is not None else path
+        if key is None:
+            return None
+        if key not in self._textures:
+            self._textures[key] = load_texture(material, emissive)
+        return self._textures[key]
 
     def delete(self) -> None:
-        """Free the vertex arrays (textures belong to pyglet and are freed with it)."""
+        """Free the vertex arrays and textures."""
         for p in self.primitives:
             p.vertex_array.delete()
+        for texture in self._textures.values():
+            if texture is not None:
+                texture.delete()
+        self._textures.clear()

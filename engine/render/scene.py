@@ -16,24 +16,36 @@ import numpy as np
 from pyglet import gl
 
 from engine.assets.model import Model
+from engine.maths.color import srgb_to_linear
 from engine.render.bone_shapes import bone_offsets, octahedron_bone
 from engine.render.camera import OrbitCamera
-from engine.render.gpu import Buffer, TexelTexture, VertexArray
+from engine.render.gpu import Buffer, MultisampleFramebuffer, TexelTexture, VertexArray
 from engine.render.highlight import RING_RADIUS_SHARE, RING_WIDTH_SHARE, Highlight, ring_uniforms
+from engine.render.lighting import (
+    FOG_RANGE,
+    SKY_COLOR,
+    SPECULAR,
+    TERRAIN_APRON,
+    light_uniforms,
+    sky_linear,
+)
+from engine.render.marker_shapes import Markers
+from engine.render.markers import MarkerDrawer
 from engine.render.model_gpu import ModelGPU
 from engine.render.modes import DISPLAY_MODES
 from engine.render.palette import TEXELS_PER_JOINT, check_skinning_mode, pack_palettes
-from engine.render.shaders import program, set_uniforms
+from engine.render.shaders import gl_matrix, program, set_uniforms
 from engine.render.shadow_points import shadow_casters
 from engine.render.terrain_mesh import terrain_grid
 from engine.terrain.base import Terrain
 
 Array = np.ndarray
 
-LIGHT_DIRECTION = np.array([0.45, 1.0, 0.35]) / np.linalg.norm([0.45, 1.0, 0.35])
-"""Unit vector toward the directional light, world space."""
+MSAA_SAMPLES = 4
+"""Samples per pixel of the renderer's anti-aliasing by default (the most Mesa's llvmpipe offers)."""
 
-SKY_COLOR = (0.70, 0.78, 0.86, 1.0)
+BONE_COLOR = (0.95, 0.85, 0.35)
+"""Display (sRGB) colour of the skeleton view's bones."""
 
 
 class PosedInstances(Protocol):
@@ -56,20 +68,24 @@ class DrawBatch:
     joint_ws: Array
 
 
-def _mat(m: Array) -> tuple[float, ...]:
-    """A numpy ``(4, 4)`` matrix as 16 floats in GL's column-major order."""
-    return tuple(float(v) for v in np.asarray(m, dtype=float).T.ravel())
-
-
 class SceneRenderer:
     """Owns the GL programs and buffers; :meth:`draw` renders one frame into the current framebuffer.
+
+    Each frame is drawn into a multisampled framebuffer and resolved into the one bound when
+    :meth:`draw` is called (anti-aliased silhouettes), where the GL offers multisampling; else straight
+    into it.
 
     Attributes:
         draw_calls: draw calls issued by the last :meth:`draw`.
         palette_uploads: palette texture uploads in the last :meth:`draw` (1 when anything is skinned).
+        msaa_samples: samples per pixel of the anti-aliasing (0: none).
     """
 
-    def __init__(self) -> None:
+    def __init__(self, msaa: int = MSAA_SAMPLES) -> None:
+        """Make the programs and buffers in the current GL context; ``msaa`` samples per pixel (0: none,
+        fewer where the GL offers fewer)."""
+        self._multisample = MultisampleFramebuffer(msaa)
+        self._marker_drawer: MarkerDrawer | None = None
         self._skinned = program("skinned")
         self._bone = program("bone")
         self._terrain = program("terrain")
@@ -99,10 +115,18 @@ class SceneRenderer:
         self.draw_calls = 0
         self.palette_uploads = 0
 
+    @property
+    def msaa_samples(self) -> int:
+        """Samples per pixel of the anti-aliasing (0: none)."""
+        return self._multisample.samples
+
     def set_terrain(self, terrain: Terrain, x_range: tuple[float, float], z_range: tuple[float, float],
-                    spacing: tuple[float, float] = (0.25, 0.25), x_extra: Array | None = None) -> None:
-        """Build the ground mesh from ``terrain`` (see :func:`engine.render.terrain_mesh.terrain_grid`)."""
-        positions, normals, indices = terrain_grid(terrain, x_range, z_range, spacing, x_extra)
+                    spacing: tuple[float, float] = (0.25, 0.25), x_extra: Array | None = None,
+                    z_extra: Array | None = None) -> None:
+        """Build the ground mesh from ``terrain`` (see :func:`engine.render.terrain_mesh.terrain_grid`),
+        with :data:`engine.render.lighting.TERRAIN_APRON` metres of flat ground around it."""
+        positions, normals, indices = terrain_grid(terrain, x_range, z_range, spacing, x_extra, TERRAIN_APRON,
+                                                   z_extra)
         if self._terrain_vao is not None:
             self._terrain_vao.delete()
         vao = VertexArray()
@@ -135,7 +159,7 @@ class SceneRenderer:
 
     def draw(self, batches: Sequence[PosedInstances], camera: OrbitCamera, width: int, height: int,
              display: str = "skin", skinning: str = "lbs", selected: tuple[int, int] | None = None,
-             highlights: Sequence[Highlight] = ()) -> None:
+             highlights: Sequence[Highlight] = (), markers: Markers | None = None) -> None:
         """Render one frame.
 
         Args:
@@ -149,6 +173,8 @@ class SceneRenderer:
                 ``Highlight(*selected)`` (an orange ring on the ground; the model keeps its colours).
             highlights: more rings (a game's player, team marks ...), see
                 :class:`engine.render.highlight.Highlight`; ones naming no drawn instance are skipped.
+            markers: translucent cylinders (beacons) drawn over the scene, hidden behind what stands in
+                front of them (:class:`engine.render.markers.MarkerDrawer`).
 
         Raises:
             ValueError: unknown display or skinning mode, or a batch whose
@@ -165,33 +191,42 @@ class SceneRenderer:
                                  f"{b.model.skeleton.joint_count}, 4, 4), got {shape}")
         self.draw_calls = 0
         self.palette_uploads = 0
-        vp = _mat(camera.view_projection(width, height))
+        vp = gl_matrix(camera.view_projection(width, height))
         eye = tuple(float(v) for v in camera.eye())
-        light = tuple(float(v) for v in LIGHT_DIRECTION)
+        light = light_uniforms()
+        multisampled = self._multisample.begin(width, height)
         gl.glViewport(0, 0, width, height)
         gl.glDisable(gl.GL_SCISSOR_TEST)  # a GUI drawn last frame may have left it on
-        gl.glClearColor(*SKY_COLOR)
+        gl.glDisable(gl.GL_DITHER)  # exact colours, no noise
+        gl.glClearColor(*SKY_COLOR, 1.0)
         gl.glClear(gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT)
         gl.glEnable(gl.GL_DEPTH_TEST)
         gl.glDisable(gl.GL_CULL_FACE)
         gl.glDisable(gl.GL_BLEND)
         if self._terrain_vao is not None:
             self._terrain.use()
-            set_uniforms(self._terrain, u_view_proj=vp, u_light_dir=light, u_eye_ws=eye,
-                         **self._ring_uniforms(batches, rings))
+            set_uniforms(self._terrain, u_view_proj=vp, u_eye_ws=eye, u_fog_color=sky_linear(),
+                         u_fog_range=self.fog_range(camera), **light, **self._ring_uniforms(batches, rings))
             self._terrain_vao.draw_instanced(1)
             self.draw_calls += 1
         self._draw_shadows(batches, vp)
         if display in ("skin", "both"):
             self._draw_skins(batches, vp, eye, light, skinning)
+        if markers is not None:
+            if self._marker_drawer is None:
+                self._marker_drawer = MarkerDrawer()
+            self._marker_drawer.draw(markers, camera, width, height)
+            self.draw_calls += self._marker_drawer.draw_calls
         if display in ("skeleton", "both"):
             if display == "both":
                 gl.glClear(gl.GL_DEPTH_BUFFER_BIT)
             self._draw_bones(batches, vp, eye, light)
         gl.glUseProgram(0)
+        if multisampled:
+            self._multisample.resolve()
 
     def _draw_skins(self, batches: Sequence[PosedInstances], vp: tuple[float, ...], eye: tuple[float, ...],
-                    light: tuple[float, ...], skinning: str) -> None:
+                    light: dict, skinning: str) -> None:
         gpus = [self.model_gpu(b.model) for b in batches]
         texels, offsets = pack_palettes([(b.joint_ws, b.model.skeleton.inverse_bind) for b in batches],
                                         skinning)
@@ -200,29 +235,31 @@ class SceneRenderer:
         self._palette.bind(0)
         prog = self._skinned
         prog.use()
-        set_uniforms(prog, u_view_proj=vp, u_light_dir=light, u_eye_ws=eye, u_palette=0, u_texture=1,
+        set_uniforms(prog, u_view_proj=vp, u_eye_ws=eye, u_palette=0, u_texture=1, u_emissive_texture=2,
                      u_palette_width=self._palette.width, u_texels_per_joint=TEXELS_PER_JOINT[skinning],
-                     u_skinning=int(skinning == "dqs"))
+                     u_skinning=int(skinning == "dqs"), u_specular=SPECULAR, **light)
         for batch, gpu, offset in zip(batches, gpus, offsets, strict=True):
             if not len(batch.joint_ws):
                 continue
             set_uniforms(prog, u_palette_offset=offset, u_joint_count=batch.model.skeleton.joint_count)
             for prim in gpu.primitives:
-                has_texture = prim.texture is not None
-                if has_texture:
-                    gl.glActiveTexture(gl.GL_TEXTURE1)
-                    gl.glBindTexture(prim.texture.target, prim.texture.id)
-                set_uniforms(prog, u_color=tuple(prim.color), u_has_texture=int(has_texture))
+                for unit, texture in ((1, prim.texture), (2, prim.emissive_texture)):
+                    if texture is not None:
+                        texture.bind(unit)
+                set_uniforms(prog, u_color=prim.color, u_emissive=prim.emissive,
+                             u_has_texture=int(prim.texture is not None),
+                             u_has_emissive_texture=int(prim.emissive_texture is not None))
                 prim.vertex_array.draw_instanced(len(batch.joint_ws))
                 self.draw_calls += 1
         gl.glActiveTexture(gl.GL_TEXTURE0)
 
     def _draw_bones(self, batches: Sequence[PosedInstances], vp: tuple[float, ...], eye: tuple[float, ...],
-                    light: tuple[float, ...]) -> None:
+                    light: dict) -> None:
         prog = self._bone
         prog.use()
-        set_uniforms(prog, u_view_proj=vp, u_light_dir=light, u_eye_ws=eye, u_color=(0.95, 0.85, 0.35, 1.0),
-                     u_has_texture=0)
+        color = (*(float(c) for c in srgb_to_linear(BONE_COLOR)), 1.0)
+        set_uniforms(prog, u_view_proj=vp, u_eye_ws=eye, u_color=color, u_emissive=(0.0, 0.0, 0.0),
+                     u_has_texture=0, u_has_emissive_texture=0, u_specular=SPECULAR, **light)
         for batch in batches:
             self.model_gpu(batch.model)
             joints, offsets = self._bone_offsets[id(batch.model)]
@@ -230,6 +267,12 @@ class SceneRenderer:
             self._bone_matrices.upload(np.swapaxes(bones_ws, -1, -2).reshape(-1, 4, 4))
             self._bones.draw_instanced(bones_ws.shape[0] * bones_ws.shape[1])
             self.draw_calls += 1
+
+    @staticmethod
+    def fog_range(camera: OrbitCamera) -> tuple[float, float]:
+        """Eye distances where the fog starts and where it is complete (:data:`FOG_RANGE` of the far
+        clip distance)."""
+        return (FOG_RANGE[0] * float(camera.far), FOG_RANGE[1] * float(camera.far))
 
     def _ring_uniforms(self, batches: Sequence[PosedInstances], rings: Sequence[Highlight]) -> dict:
         """The terrain shader's ring uniforms: rings around the highlighted instances (those naming a drawn

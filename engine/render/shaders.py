@@ -2,13 +2,15 @@
 
 Every skinned vertex shader is ``skinning.glsl`` followed by its own ``main``,
 so the drawing shader and the readback shader the tests compare against the
-CPU reference run the same skinning code.
+CPU reference run the same skinning code; every lit fragment shader starts with
+``colour.glsl`` (sRGB transfer functions and the scene's light).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 from pyglet.graphics.shader import ShaderProgram
 
 from engine.render.gpu import compile_program
@@ -17,13 +19,14 @@ GLSL_VERSION = "#version 330 core\n"
 _DIR = Path(__file__).resolve().parent / "glsl"
 
 _PROGRAMS = {
-    "skinned": (("skinning.glsl", "skinned.vert"), "lit.frag"),
-    "readback": (("skinning.glsl", "readback.vert"), "readback.frag"),
-    "bone": (("bone.vert",), "lit.frag"),
-    "terrain": (("terrain.vert",), "terrain.frag"),
-    "shadow": (("shadow.vert",), "shadow.frag"),
-    "marker": (("marker.vert",), "marker.frag"),
+    "skinned": (("skinning.glsl", "skinned.vert"), ("colour.glsl", "lit.frag")),
+    "readback": (("skinning.glsl", "readback.vert"), ("readback.frag",)),
+    "bone": (("bone.vert",), ("colour.glsl", "lit.frag")),
+    "terrain": (("terrain.vert",), ("colour.glsl", "terrain.frag")),
+    "shadow": (("shadow.vert",), ("shadow.frag",)),
+    "marker": (("marker.vert",), ("marker.frag",)),
 }
+"""Program name -> (vertex shader files, fragment shader files), concatenated in order."""
 
 
 def shader_source(*names: str) -> str:
@@ -37,7 +40,7 @@ def program(name: str) -> ShaderProgram:
     Compiled in the current GL context; callers keep the program they draw with.
     """
     vertex, fragment = _PROGRAMS[name]
-    return compile_program(shader_source(*vertex), shader_source(fragment))
+    return compile_program(shader_source(*vertex), shader_source(*fragment))
 
 
 def set_uniforms(prog: ShaderProgram, **values: object) -> None:
@@ -46,3 +49,8 @@ def set_uniforms(prog: ShaderProgram, **values: object) -> None:
     for name, value in values.items():
         if name in present:
             prog[name] = value
+
+
+def gl_matrix(m: np.ndarray) -> tuple[float, ...]:
+    """A numpy ``(4, 4)`` matrix as the 16 floats of a ``mat4`` uniform (GL's column-major order)."""
+    return tuple(float(v) for v in np.asarray(m, dtype=float).T.ravel())

@@ -48,18 +48,22 @@ def test_marker_drawer_draws_every_marker_in_one_call_where_it_stands(gl_window)
 
     size = 160
     camera = OrbitCamera(target=np.array([0.0, 1.0, 0.0]), yaw=0.0, pitch=0.0, distance=8.0)
-    scene, drawer = SceneRenderer(), MarkerDrawer()
+    scene, drawer = SceneRenderer(msaa=0), MarkerDrawer()
     markers = Markers([[-1.5, 0.0, 0.0], [1.5, 0.0, 0.0]], radius=0.3, height=2.0,
                       color=[(1.0, 0.0, 0.0, 1.0), (0.0, 0.0, 1.0, 1.0)])
     gl_window.switch_to()
-    scene.draw([], camera, size, size)
+    scene.draw([], camera, size, size)  # drawn straight into the window: the drawer adds to it
     drawer.draw(markers, camera, size, size, fade=1.0)
     pixels = read_pixels_rgba(size, size)[..., :3].astype(int)
     assert drawer.draw_calls == 1
+    multisampled = SceneRenderer()  # the scene draws them itself into its multisampled frame
+    multisampled.draw([], camera, size, size, markers=markers)
+    assert multisampled.draw_calls == 1
     (lx, ly), (rx, ry) = camera.project(markers.base_ws + [0.0, 1.0, 0.0], size, size)
-    left, right = pixels[size - 1 - int(ly), int(lx)], pixels[size - 1 - int(ry), int(rx)]
-    assert left[0] > 120 and left[2] < 60, f"red marker on the left, got {left}"
-    assert right[2] > 120 and right[0] < 60, f"blue marker on the right, got {right}"
-    sky = np.round(np.array(SKY_COLOR[:3]) * 255)
+    for shot in (pixels, read_pixels_rgba(size, size)[..., :3].astype(int)):
+        left, right = shot[size - 1 - int(ly), int(lx)], shot[size - 1 - int(ry), int(rx)]
+        assert left[0] > 120 and left[2] < 60, f"red marker on the left, got {left}"
+        assert right[2] > 120 and right[0] < 60, f"blue marker on the right, got {right}"
+    sky = np.round(np.array(SKY_COLOR) * 255)
     assert np.abs(pixels[size // 2, size // 2] - sky).sum() < 12, "nothing drawn between them"
     drawer.delete()
