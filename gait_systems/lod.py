@@ -140,8 +140,9 @@ class LodState:
     """The pool's kept rows, full arrays and count while it is narrowed."""
     row_of_slot: Array | None = None
     """Full pool slot -> narrowed row (-1: not simulated this frame), while narrowed."""
-    obstacles: tuple[Array, Array, Array] | None = None
-    """World ``(x, z)`` positions, headings and speeds of the walkers not simulated this frame."""
+    obstacles: tuple[Array, Array, Array, Array] | None = None
+    """World ``(x, z)`` positions, headings, speeds and clearances of the walkers not simulated this
+    frame."""
 
     def hips_ws(self, gait: GaitWorld, rows: Array | None = None) -> Array:
         """World positions ``(N, 3)`` of the posed hips joint of pool rows ``rows`` (default all)."""
@@ -185,7 +186,8 @@ class LodState:
             return extra
         rows = np.arange(p.count)
         self.obstacles = (gait.to_world(p.view("pelvis_wf")[idle, None], rows[idle])[:, 0, ::2],
-                          p.view("steer_heading")[idle], p.view("steer_speed")[idle])
+                          p.view("steer_heading")[idle], p.view("steer_speed")[idle],
+                          p.view("clearance")[idle])
         kept = rows[fresh]
         self.row_of_slot = np.full(p.count, -1)
         self.row_of_slot[kept] = np.arange(kept.size)

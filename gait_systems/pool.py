@@ -51,7 +51,7 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
     "rest_rel_ms": ((N_CANON, 3), F8), "trunk_lengths": ((3,), F8),
     "rest_bone_frames_ms": ((2, 4, 3, 3), F8),  # thigh, shin, upper arm, forearm: frames.bone_frame
     "arm_hang_ms": ((2, 2, 3), F8), "arm_hinge_ms": ((2, 3), F8), "arm_flexion": ((2,), F8),
-    "ho_stride_scale": ((), F8), "extra_width": ((), F8),
+    "ho_stride_scale": ((), F8), "extra_width": ((), F8), "clearance": ((), F8),
     # parameters (raw GaitParams fields) and smoothed scalars
     "params": ((len(PARAM_NAMES),), F8), "lean": ((), F8), "spread": ((), F8), "elbow_min": ((), F8),
     # clock
@@ -98,7 +98,7 @@ FIXED: frozenset[str] = frozenset({
     "entity", "model", "plan_offset", "len_scale", "time_scale", "hips_height", "thigh_len", "shin_len",
     "upper_arm_len", "forearm_len", "heel_off_ms", "toe_off_ms", "rest_rel_ms", "trunk_lengths",
     "rest_bone_frames_ms", "arm_hang_ms", "arm_hinge_ms", "arm_flexion",
-    "ho_stride_scale", "extra_width"})
+    "ho_stride_scale", "extra_width", "clearance"})
 """Arrays written only at spawn (identity, rig constants): the stages read them and never write them,
 so a narrowed pool (:meth:`WalkerPool.narrow`) holds them read-only and does not write them back."""
 

@@ -232,12 +232,14 @@ class SteeringProcessor(GaitStage):
         """:func:`steering.avoid_neighbours` among the walkers simulated now and, with level of
         detail narrowing the pool, the others as obstacles at their last place and motion."""
         others = self.gait.lod.obstacles if self.gait.lod is not None else None
+        clearance = self.pool.view("clearance")
         if others is None or not np.any(steered):
-            return steering.avoid_neighbours(pos, h, v, steered)
+            return steering.avoid_neighbours(pos, h, v, steered, clearance)
         n = h.size
         h, v = steering.avoid_neighbours(np.concatenate([pos, others[0]]), np.concatenate([h, others[1]]),
                                          np.concatenate([v, others[2]]),
-                                         np.concatenate([steered, np.zeros(others[1].size, dtype=bool)]))
+                                         np.concatenate([steered, np.zeros(others[1].size, dtype=bool)]),
+                                         np.concatenate([clearance, others[3]]))
         return h[:n], v[:n]
 
     def _rows(self, component: type) -> list[tuple[int, object]]:

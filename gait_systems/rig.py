@@ -55,6 +55,9 @@ width is written for. Rigs with wider hips (KayKit 0.91, RobotExpressive 0.83) s
 excess (:attr:`GaitRig.extra_step_width`): the feet under the hips, as the adult's are, not tucked
 toward the middle line by legs leaning 20 degrees inwards, which lowered the pelvis and folded the knees."""
 
+REFERENCE_BODY_HEIGHT = 1.75
+"""Height of the body the walking's distances between walkers are written for (the shipped adult)."""
+
 OPTIONAL_JOINTS = ("neck", "shoulder", "hand", "toe")
 """Canonical joints a rig may lack; the gait places virtual ones (see :func:`build_gait_rig`)."""
 
@@ -101,6 +104,9 @@ class GaitRig:
             scale with (Froude's leg length: hip to ground). ``leg_length`` scales lengths and is
             less where the legs are short for the hip height (KayKit: 0.41 m of lengths, 0.52 m
             of pendulum; timed by its lengths it stepped 13 % quicker, knees over 10 deg a frame).
+        body_scale: the rest body's height (sole to the top of the mesh, or of the joints without
+            one) over :data:`REFERENCE_BODY_HEIGHT`: how far walkers keep from each other
+            (RobotExpressive, authored 4.5 m tall: 2.5).
     """
 
     model: Model
@@ -130,6 +136,7 @@ class GaitRig:
     heel_off_gain: float
     extra_step_width: float
     hip_height: float
+    body_scale: float
 
 
 def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> GaitRig:
@@ -228,6 +235,7 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
         heel_off_gain=float(min(1.0, FOOT_LEVER_SHARE * legs_len / np.mean(toe_ms[:, 0] - ankle[:, 0]))),
         extra_step_width=max(0.0, hip_width - HIP_WIDTH_SHARE * legs_len),
         hip_height=hip_height,
+        body_scale=_body_height(model, verts, sole_y) / REFERENCE_BODY_HEIGHT,
     )
     return rig
 
@@ -378,6 +386,13 @@ def _ball_x(model: Model, verts: list[Array], foot: int, toe: int, ankle_y: floa
     if toe_carries_front and xs.min() + 0.5 * np.ptp(xs) <= toe_x < xs.max():
         return float(toe_x)
     return float(xs.min() + BALL_SHARE * np.ptp(xs))
+
+
+def _body_height(model: Model, verts: list[Array], sole_y: float) -> float:
+    """Top of the rest mesh (of the joints without one) above the sole, in the model's up axis."""
+    tops = [float(v[:, 1].max()) for v in verts if len(v)]
+    top = max(tops) if tops else float(model.skeleton.rest_global()[:, 1, 3].max())
+    return max(top - sole_y, 1e-3)
 
 
 def _sole_height(model: Model, verts: list[Array], index: Array) -> float:

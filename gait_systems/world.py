@@ -22,7 +22,7 @@ from engine.terrain.checked import CheckedGround
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import GaitParamsComponent, Walker, WalkerModel
 from gait_systems.footsteps import MAX_UNREAD, FootstepHub, FootstepQueue
-from gait_systems.kernels import clock, pelvis, pose
+from gait_systems.kernels import clock, pelvis, pose, steering
 from gait_systems.kernels.curves import HEEL_OFF_EXPONENT
 from gait_systems.kernels.frames import apply, bone_frame, walker_to_world_xz, yaw_pitch_matrix
 from gait_systems.kernels.planning import (
@@ -242,6 +242,7 @@ class GaitWorld:
         # the heel-off angle goes with stride ** HEEL_OFF_EXPONENT: read it at the stride giving the gain
         a["ho_stride_scale"][slot] = rig.heel_off_gain ** (1.0 / HEEL_OFF_EXPONENT)
         a["extra_width"][slot] = rig.extra_step_width
+        a["clearance"][slot] = steering.AVOID_RADIUS * rig.body_scale  # a bigger body keeps further off
         for name, value in (("thigh_len", rig.thigh_len), ("shin_len", rig.shin_len),
                             ("upper_arm_len", rig.upper_arm_len), ("forearm_len", rig.forearm_len),
                             ("heel_off_ms", rig.heel_off_ms), ("toe_off_ms", rig.toe_off_ms),

@@ -184,22 +184,31 @@ def new_state(model_name: str, terrain_kind: str = "flat", seed: int = 1, roughn
     return state
 
 
-def crowd_position(i: int, count: int) -> tuple[float, float]:
-    """World ``(x, z)`` of walker ``i`` of ``count``: rows of up to 7 across the course, staggered.
+def crowd_position(i: int, count: int, spacing: float = 1.0) -> tuple[float, float]:
+    """World ``(x, z)`` of walker ``i`` of ``count``: rows of up to 7 across the course (14 m at most),
+    staggered, ``spacing`` times a person's distances apart (:func:`model_spacing`).
 
     The first walker (the one the camera follows until the user selects one) is nearest the side
     camera (+z).
     """
-    across = max(1, min(count, 7))
+    across = max(1, min(count, 7, int(14.0 / (1.3 * spacing)) + 1))  # a row spans at most 14 m
     row, col = divmod(i, across)
-    return START_X - 1.8 * row + 0.45 * (col % 2), (0.5 * (across - 1) - col) * 1.3
+    return START_X - spacing * (1.8 * row - 0.45 * (col % 2)), spacing * (0.5 * (across - 1) - col) * 1.3
+
+
+def model_spacing(model: Model) -> float:
+    """How far apart walkers of ``model`` stand, in shares of a person's distances: its height over the
+    shipped adult's 1.75 m, never less (RobotExpressive, authored 4.5 m tall, stood in its neighbours)."""
+    low, high = model.bounds()
+    return max(1.0, float(high[1] - low[1]) / 1.75)
 
 
 def spawn_crowd(state: DemoState, count: int) -> None:
     """Spawn ``count`` walkers in rows across the course, cycling through the presets."""
     names = sorted(presets())
+    spacing = model_spacing(state.model)
     for i in range(count):
-        x, z = crowd_position(i, count)
+        x, z = crowd_position(i, count, spacing)
         if spawn_at(state, x, z, preset_name=names[(i + 1) % len(names)] if i else "normal") is None:
             return
 
@@ -336,13 +345,15 @@ def load_preset_file(state: DemoState, path: str) -> bool:
 def _respawn_all(state: DemoState) -> None:
     """Despawn every walker and spawn it again with ``state.model`` (same place across, start of course)."""
     old = [(state.params[e], state.preset[e]) for e in state.walkers]
+    chosen = state.walkers.index(state.selected) if state.selected in state.walkers else None
     for entity in list(state.walkers):
         despawn(state, entity)
     state.plots.clear()
+    spacing = model_spacing(state.model)
     for i, (params, preset_name) in enumerate(old):
-        spawn_at(state, *crowd_position(i, len(old)), preset_name=preset_name, params=params)
-    if state.walkers:
-        select_walker(state, state.walkers[0])
+        spawn_at(state, *crowd_position(i, len(old), spacing), preset_name=preset_name, params=params)
+    if chosen is not None and chosen < len(state.walkers):  # the selection stays with its place
+        select_walker(state, state.walkers[chosen])
 
 
 def switch_model(state: DemoState, name_or_path: str) -> bool:
@@ -447,8 +458,12 @@ def terrain_mesh_args(state: DemoState) -> dict:
     """Keyword arguments for ``SceneRenderer.set_terrain`` drawing the course (stair edges kept sharp)."""
     terrain = state.terrain
     if state.terrain_kind == "course":
+        (_, sz0, _, sz1), (rx0, _, rx1, _) = COURSE.stairs_rect(), COURSE.ramp_rect()
+        x_edges = np.concatenate([COURSE.riser_x(), [rx0, rx1]])  # the risers, the ramp's sides
+        z_edges = np.array([sz0, sz1])  # the stair hill's sides
         return {"x_range": COURSE.x_range, "z_range": COURSE.z_range, "spacing": (0.2, 0.1),
-                "x_extra": np.concatenate([COURSE.riser_x() - 1e-3, COURSE.riser_x() + 1e-3])}
+                "x_extra": np.concatenate([x_edges - 1e-3, x_edges + 1e-3]),
+                "z_extra": np.concatenate([z_edges - 1e-3, z_edges + 1e-3])}
     dense = isinstance(terrain, HeightProfile)
     return {"x_range": COURSE_X, "z_range": COURSE_Z,
             "spacing": (0.1, 1.0) if dense else (0.2, 0.2),

@@ -178,7 +178,7 @@ def neighbour_pairs(pos_xz: Array, radius: float) -> tuple[Array, Array]:
 
 
 def avoid_neighbours(pos_xz: Array, heading: Array, speed: Array, steered: Array,
-                     radius: float = AVOID_RADIUS) -> tuple[Array, Array]:
+                     radius: float | Array = AVOID_RADIUS) -> tuple[Array, Array]:
     """Desired heading and speed ``(N,)`` bent away from walkers about to come close (steered only).
 
     Every pair within reach of the look-ahead is extrapolated along its wished
@@ -191,17 +191,20 @@ def avoid_neighbours(pos_xz: Array, heading: Array, speed: Array, steered: Array
 
     Args:
         pos_xz: ``(N, 2)`` positions; heading, speed: ``(N,)`` desired motion; steered: ``(N,)`` bool.
-        radius: wanted clearance between walkers, m.
+        radius: wanted clearance between walkers, m: one for all, or ``(N,)`` each walker's own
+            (a pair keeps the mean of its two: a 4.5 m robot keeps 2.5 times a person's distance).
     """
     if not np.any(steered):
         return heading, speed
+    own = np.broadcast_to(np.asarray(radius, dtype=float), heading.shape)
     vel = np.stack([np.cos(heading), -np.sin(heading)], axis=1) * speed[:, None]
-    reach = radius + 2.0 * AVOID_LOOKAHEAD * max(float(np.max(speed, initial=0.0)), STOP_SPEED)
+    reach = float(np.max(own)) + 2.0 * AVOID_LOOKAHEAD * max(float(np.max(speed, initial=0.0)), STOP_SPEED)
     i, j = neighbour_pairs(pos_xz, reach)
     sel = steered[i]
     i, j = i[sel], j[sel]
     if i.size == 0:
         return heading, speed
+    radius = 0.5 * (own[i] + own[j])
     dp, dv = pos_xz[i] - pos_xz[j], vel[i] - vel[j]
     t_close = np.clip(-np.einsum("ij,ij->i", dp, dv) / np.maximum(np.einsum("ij,ij->i", dv, dv), 1e-9),
                       0.0, AVOID_LOOKAHEAD)
