@@ -139,15 +139,14 @@ def render_sheet_gl(out: str, names: Sequence[str], pose_angle: float = 0.0) -> 
     looks level at mid-height from the same distance for every character, so
     their sizes compare.
     """
-    import pyglet
-
     from engine.assets.png import write_png
     from engine.render.camera import OrbitCamera
     from engine.render.gpu import read_pixels_rgba
     from engine.render.scene import DrawBatch, SceneRenderer
+    from engine.render.window import open_window
 
     width, height = GL_TILE
-    window = pyglet.window.Window(width, height, visible=False)
+    window = open_window(width, height, visible=False)  # 8-bit colour (the off-screen default is RGB565)
     window.switch_to()
     try:
         renderer = SceneRenderer()

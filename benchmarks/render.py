@@ -25,7 +25,9 @@ def open_headless_window(width: int, height: int):
 
     if not os.environ.get("DISPLAY"):
         pyglet.options["headless"] = True
-    return pyglet.window.Window(width, height, visible=False)
+    from engine.render.window import open_window
+
+    return open_window(width, height, visible=False)
 
 
 def measure_render(renderer, batches: Sequence, camera, width: int, height: int, frames: int,

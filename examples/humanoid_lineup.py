@@ -11,7 +11,9 @@ name, format and height. Off-screen through EGL when there is no display.
 ``--measures`` draws nothing: it walks them all for 10 s on flat ground and on
 two random H = 0.3 profiles (as ``tests/gait/test_any_humanoid.py`` does) and
 prints each one's largest joint-angle step per 60 Hz frame, planted slip and
-deepest stance foot.
+deepest stance foot; then, walked 6 s on flat ground, how far each forearm (as
+its mesh shows) hangs ahead of the vertical in mid-stance and the range of its
+elbow's flexion (as ``tests/gait/test_rig_pose.py`` bounds them).
 """
 
 from __future__ import annotations
@@ -46,6 +48,7 @@ def main() -> None:
     args = parser.parse_args()
     if args.measures:
         print_measures()
+        print_arm_measures()
         return
     if not os.environ.get("DISPLAY"):
         pyglet.options["headless"] = True
@@ -63,10 +66,11 @@ def main() -> None:
     from engine.render.camera import OrbitCamera
     from engine.render.gpu import read_pixels_rgba
     from engine.render.scene import SceneRenderer
+    from engine.render.window import open_window
     from engine.skinning import skin_vertices, skinning_palette
     from engine.terrain import flat_profile
 
-    window = pyglet.window.Window(*TILE, visible=False)
+    window = open_window(*TILE, visible=False)  # 8-bit colour (pyglet's off-screen default is RGB565)
     renderer = SceneRenderer()
     terrain = flat_profile()
     renderer.set_terrain(terrain, x_range=(-5.0, 15.0), z_range=(-5.0, 5.0), spacing=(0.5, 0.5))
@@ -143,6 +147,58 @@ def print_measures(seconds: float = 10.0) -> None:
                   f"deepest {deepest * 1e3:6.1f} mm")
         esper.switch_world("default")
         esper.delete_world(f"measures-{name}")
+
+
+def print_arm_measures(seconds: float = 6.0) -> None:
+    """Each humanoid's forearm angle ahead of the vertical at its foot's mid-stance (the foot passing
+    under the hips) and its elbow flexion over the walk, both arms, degrees, on flat ground."""
+    import esper
+    import numpy as np
+
+    import gait_systems
+    from assets import character_path
+    from engine.assets import load_model
+    from engine.terrain import flat_profile
+    from gait_systems.canonical import CANONICAL_INDEX as CJ
+    from gait_systems.rig_arms import posed_arm_directions
+
+    models = {title: load_model(character_path("adult") if rel is None else SHARED / rel)
+              for title, rel in LINEUP.items()}
+    esper.switch_world("arm-measures")
+    gait = gait_systems.install_gait_systems(flat_profile())
+    walkers = {t: gait_systems.spawn_walker(m, position=(0.0, 2.5 * i))
+               for i, (t, m) in enumerate(models.items())}
+    poses = {t: [] for t in models}
+    mid = {t: [] for t in models}
+    before = {}
+    for frame in range(int(seconds * 60)):
+        esper.process(1 / 60)
+        rows = {int(e): (b, i) for b in gait_systems.walker_poses() for i, e in enumerate(b.entities)}
+        for title, walker in walkers.items():
+            batch, row = rows[walker]
+            poses[title].append(np.asarray(batch.joint_ws[row], dtype=float))
+            probe = gait_systems.probe(walker)
+            forward = np.array([np.cos(probe.heading), 0.0, -np.sin(probe.heading)])
+            for k, side in enumerate("LR"):
+                ahead = float((probe.joint_ws(f"foot.{side}") - probe.root_ws) @ forward)
+                if before.get((title, k), -1.0) > 0.0 >= ahead and probe.contact[k]:
+                    mid[title].append((frame, side, forward))
+                before[(title, k)] = ahead
+    for title, model in models.items():
+        rig = gait.rig_for(model, None)[1]
+        joint_ws = np.stack(poses[title])
+        ahead, flexion = [], []
+        for side in "LR":
+            upper, fore = posed_arm_directions(model, rig.joint_index[CJ[f"upper_arm.{side}"]],
+                                               rig.joint_index[CJ[f"forearm.{side}"]], joint_ws)
+            flexion.append(np.degrees(np.arccos(np.clip(np.sum(upper * fore, axis=-1), -1.0, 1.0))))
+            ahead += [np.degrees(np.arctan2(fore[f] @ fwd, -fore[f, 1]))
+                      for f, s, fwd in mid[title] if s == side]
+        flexion = np.concatenate(flexion)
+        print(f"{title:26s} forearm ahead of vertical in mid-stance {min(ahead):5.1f}..{max(ahead):5.1f} "
+              f"deg  elbow flexion {flexion.min():5.1f}..{flexion.max():5.1f} deg")
+    esper.switch_world("default")
+    esper.delete_world("arm-measures")
 
 
 if __name__ == "__main__":

@@ -186,3 +186,30 @@ def _hang(shoulder: Array, upper: Array, fore: Array, share: Array, target_z: Ar
     down = np.sqrt(np.maximum(reach**2 - forward**2 - across**2, 1e-12))
     target = shoulder + np.column_stack([forward, -down, across])
     return solve(shoulder, target, upper, fore, np.tile([-1.0, 0.0, 0.0], (len(upper), 1)))
+
+
+def posed_arm_directions(model: Model, upper_arm: int, forearm: int, joint_ws: Array) -> tuple[Array, Array]:
+    """Unit upper-arm (shoulder -> elbow joint) and forearm (elbow -> centroid of the mesh the forearm
+    and all below it move) directions ``(F, 3)`` of ``model`` posed by ``joint_ws`` ``(F, J, 4, 4)``
+    (skeleton indices ``upper_arm``, ``forearm``): the arm as it shows, whatever the rig's joints say.
+    Without such a mesh the forearm points to its first child joint, or on along the upper arm."""
+    from engine.skinning import skin_vertices, skinning_palette
+
+    below = _subtree(model.skeleton, forearm)
+    parts = []
+    for mesh in model.meshes:
+        owner = np.asarray(mesh.joints)[np.arange(mesh.vertex_count), np.argmax(mesh.weights, axis=1)]
+        keep = np.isin(owner, below)
+        if keep.any():
+            parts.append((mesh.positions[keep], mesh.joints[keep], mesh.weights[keep]))
+    joint_ws = np.asarray(joint_ws, dtype=float)
+    elbow = joint_ws[:, forearm, :3, 3]
+    upper = normalize(elbow - joint_ws[:, upper_arm, :3, 3])
+    if parts:
+        palette = skinning_palette(joint_ws, model.skeleton.inverse_bind)
+        skinned = [skin_vertices(p, j, w, palette) for p, j, w in parts]
+        centroid = np.concatenate(skinned, axis=-2).mean(axis=-2)
+        return upper, normalize(centroid - elbow)
+    if len(below) > 1:
+        return upper, normalize(joint_ws[:, below[1], :3, 3] - elbow)
+    return upper, upper

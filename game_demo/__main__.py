@@ -36,6 +36,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"pyglet-gait-demo: error: {exc}", file=sys.stderr)
         return 2
     state.display, state.skinning, state.camera_mode = options.display, options.skinning, options.camera
+    if options.select is not None and options.select <= len(state.walkers):
+        from game_demo.state import select_walker
+
+        select_walker(state, state.walkers[options.select - 1])
     if options.play:
         from game_demo.play import start_game
 

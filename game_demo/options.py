@@ -38,6 +38,7 @@ class DemoOptions:
     stats: bool = False
     play: bool = False
     msaa: bool = True
+    select: int | None = None
 
 
 class _Parser(argparse.ArgumentParser):
@@ -65,6 +66,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--no-msaa", action="store_true",
                    help="no multisampled anti-aliasing (on by default where the OpenGL driver offers it)")
     p.add_argument("--stats", action="store_true", help="print mean frame, draw and simulation times at exit")
+    p.add_argument("--select", type=int, metavar="N",
+                   help="select walker N (1: the first) at start, as a click would (default: none)")
     mode = p.add_mutually_exclusive_group()
     mode.add_argument("--play", action="store_true",
                       help="play the beacon game (the default without --frames): steer the first walker")
@@ -108,6 +111,8 @@ def parse_options(argv: list[str] | None) -> DemoOptions:
         raise OptionError("--play needs --walkers >= 1 (the first walker is the player)")
     terrain = a.terrain or ("course" if play else "flat")
     camera = a.camera or ("chase" if play else "follow")
+    if a.select is not None and not 1 <= a.select <= a.walkers:
+        raise OptionError(f"--select {a.select}: there are walkers 1 to {a.walkers}")
     return DemoOptions(a.frames, a.screenshot, a.record, a.walkers, terrain, a.seed, a.roughness, a.model,
                        a.display, a.skinning, camera, width, height, not a.no_panel, a.stats, play,
-                       not a.no_msaa)
+                       not a.no_msaa, a.select)

@@ -17,11 +17,10 @@ import pytest
 
 import gait_systems as gs
 from engine.assets import load_model
-from engine.skinning import skin_vertices, skinning_palette
 from engine.terrain import midpoint_displacement_profile
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.rig import build_gait_rig
-from gait_systems.rig_arms import BENT_REST, elbow_axes
+from gait_systems.rig_arms import BENT_REST, elbow_axes, posed_arm_directions
 
 from .test_any_humanoid import HUMANOIDS, LANE, MODELS_DIR
 
@@ -157,29 +156,9 @@ def test_a_root_above_the_hips_walks_on_the_ground_under_the_walker(walked, name
 
 
 def _forearm_directions(w: Walked, side: str, frames: list[int]) -> tuple[np.ndarray, np.ndarray]:
-    """Unit upper-arm (shoulder -> elbow joint) and forearm (elbow -> centroid of the mesh the forearm
-    and all below it move) directions ``(F, 3)`` at ``frames``."""
-    skel = w.model.skeleton
+    """Unit upper-arm and forearm (as its mesh shows) directions ``(F, 3)`` at ``frames``."""
     upper, fore = w.rig.joint_index[CJ[f"upper_arm.{side}"]], w.rig.joint_index[CJ[f"forearm.{side}"]]
-    below = [fore]
-    for j in range(fore + 1, skel.joint_count):
-        if skel.parents[j] in below:
-            below.append(j)
-    parts = []
-    for mesh in w.model.meshes:
-        owner = np.asarray(mesh.joints)[np.arange(mesh.vertex_count), np.argmax(mesh.weights, axis=1)]
-        keep = np.isin(owner, below)
-        if keep.any():
-            parts.append((mesh.positions[keep], mesh.joints[keep], mesh.weights[keep]))
-    ups, fores = [], []
-    for f in frames:
-        palette = skinning_palette(w.poses[f], skel.inverse_bind)
-        centroid = np.concatenate([skin_vertices(p, j, wt, palette) for p, j, wt in parts]).mean(axis=0)
-        elbow = w.poses[f, fore, :3, 3]
-        ups.append(elbow - w.poses[f, upper, :3, 3])
-        fores.append(centroid - elbow)
-    unit = lambda v: np.asarray(v) / np.linalg.norm(v, axis=-1, keepdims=True)  # noqa: E731
-    return unit(ups), unit(fores)
+    return posed_arm_directions(w.model, upper, fore, w.poses[frames])
 
 
 @pytest.mark.parametrize("name", list(HUMANOIDS))
