@@ -7,6 +7,7 @@ keep their numpy-array signatures and flatten their inputs with these helpers.
 
 from __future__ import annotations
 
+import ast
 import functools
 import hashlib
 import importlib.util
@@ -25,21 +26,67 @@ Array = np.ndarray
 _ENGINE = Path(__file__).resolve().parents[1]
 
 
+def _module_name(root: Path, path: Path) -> tuple[str, ...]:
+    """The dotted name of ``path`` in the package folder ``root``, as parts (``__init__`` dropped)."""
+    parts = (root.name, *path.relative_to(root).with_suffix("").parts)
+    return parts[:-1] if parts[-1] == "__init__" else parts
+
+
+def _imports(root: Path, path: Path) -> set[tuple[str, ...]]:
+    """The modules of ``root``'s package that ``path`` imports, absolute or relative, anywhere in the
+    file; for ``from X import name`` both ``X`` and ``X.name`` (which may be a submodule)."""
+    here = _module_name(root, path)
+    package = here if path.name == "__init__.py" else here[:-1]
+    found: set[tuple[str, ...]] = set()
+    for node in ast.walk(ast.parse(path.read_bytes(), filename=str(path))):
+        if isinstance(node, ast.Import):
+            found.update(tuple(alias.name.split(".")) for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = tuple(node.module.split(".")) if node.module else ()
+            if node.level:
+                base = package[:len(package) - node.level + 1] + base
+            found.add(base)
+            found.update((*base, alias.name) for alias in node.names)
+    return {name for name in found if name[:1] == (root.name,)}
+
+
+def kernel_sources(root: Path) -> list[Path]:
+    """The files of the package folder ``root`` whose edits can change compiled machine code: those that
+    define kernels (mention ``jit``) and every package module they import, transitively (a package's
+    ``__init__`` only where it is imported from); sorted. A report, a lab script or glue no kernel
+    module imports is left out, so editing it does not recompile."""
+    files = {_module_name(root, p): p for p in root.rglob("*.py")}
+    todo = [name for name, path in files.items()
+            if "jit" in path.read_text(encoding="utf-8", errors="replace")]
+    seen: set[tuple[str, ...]] = set()
+    while todo:
+        name = todo.pop()
+        if name in seen or name not in files:
+            continue
+        seen.add(name)
+        todo.extend(_imports(root, files[name]))
+    return sorted(files[name] for name in seen)
+
+
 @functools.cache
 def cache_dir(package: str) -> Path:
-    """Where the kernels of top-level ``package`` are cached: one folder per version of its sources and
-    the engine's (a SHA-1 of every ``.py`` file of both). numba invalidates a cached kernel when its own
-    file changes, not when a helper it calls or inlines from another file does (its documented cache
-    limitation), so an edit anywhere starts a fresh cache instead of running stale machine code. Under
-    ``NUMBA_CACHE_DIR`` if set, else the user cache folder; old folders can be deleted at any time."""
+    """Where the kernels of top-level ``package`` are cached: one folder per version of the engine's
+    sources and of the package's :func:`kernel_sources` (a SHA-1 of those files). numba invalidates a
+    cached kernel when its own file changes, not when a helper it calls or inlines from another file
+    does (its documented cache limitation), so such an edit starts a fresh cache instead of running
+    stale machine code. Under ``NUMBA_CACHE_DIR`` if set, else the user cache folder; old folders can be
+    deleted at any time."""
     try:
         origin = importlib.util.find_spec(package).origin
     except (AttributeError, ValueError):  # no spec: a script's __main__, an interactive session
         origin = None
+    sources = [(_ENGINE, path) for path in sorted(_ENGINE.rglob("*.py"))]
+    if origin and Path(origin).parent != _ENGINE:
+        root = Path(origin).parent
+        sources += [(root, path) for path in kernel_sources(root)]
     digest = hashlib.sha1()
-    for root in dict.fromkeys((_ENGINE, *([Path(origin).parent] if origin else []))):
-        for path in sorted(root.rglob("*.py")):
-            digest.update(path.relative_to(root.parent).as_posix().encode() + path.read_bytes())
+    for root, path in sources:
+        digest.update(path.relative_to(root.parent).as_posix().encode() + path.read_bytes())
     base = os.environ.get("NUMBA_CACHE_DIR") or Path(os.environ.get("XDG_CACHE_HOME") or
                                                       Path.home() / ".cache") / "pyglet-gait"
     return Path(base) / f"{package}-{digest.hexdigest()[:16]}"

@@ -64,11 +64,15 @@ def test_kernels_compile_in_memory_where_no_cache_can_be_written(monkeypatch) ->
 
 @pytest.fixture()
 def package(tmp_path, monkeypatch):
-    """A throwaway top-level package ``gait_cache_probe`` with one kernel module."""
+    """A throwaway top-level package ``gait_cache_probe``: a kernel module that calls a helper module,
+    and a report module no kernel imports."""
     root = tmp_path / "gait_cache_probe"
     root.mkdir()
     (root / "__init__.py").write_text("")
-    (root / "kernel.py").write_text("def add(a, b):\n    return a + b\n")
+    (root / "kernel.py").write_text("from engine.maths.compiled import jit\nfrom . import helper\n\n\n"
+                                    "@jit\ndef add(a, b):\n    return a + b + helper.one()\n")
+    (root / "helper.py").write_text("def one():\n    return 1\n")
+    (root / "report.py").write_text("from gait_cache_probe.kernel import add\n")
     monkeypatch.syspath_prepend(str(tmp_path))
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "cache"))
     yield root
@@ -81,11 +85,22 @@ def test_cache_folder_is_named_by_the_sources(package, tmp_path) -> None:
     assert first.parent == tmp_path / "cache"
     assert first.name.startswith("gait_cache_probe-")
     assert compiled.cache_dir.__wrapped__("gait_cache_probe") == first  # same sources, same folder
-    (package / "helper.py").write_text("def one():\n    return 1\n")  # an edit in another file
+    (package / "helper.py").write_text("def one():\n    return 2\n")  # an edit in a file the kernel calls
     second = compiled.cache_dir.__wrapped__("gait_cache_probe")
     assert second != first
-    (package / "helper.py").write_text("def one():\n    return 2\n")
+    (package / "kernel.py").write_text((package / "kernel.py").read_text() + "\n")
     assert compiled.cache_dir.__wrapped__("gait_cache_probe") not in (first, second)
+
+
+def test_edits_outside_the_kernels_keep_the_cache(package) -> None:
+    """A report or scene module that no kernel imports does not change machine code: editing it must not
+    recompile every kernel (minutes on 2 cores)."""
+    kernel_files = [package / name for name in ("__init__.py", "helper.py", "kernel.py")]
+    assert compiled.kernel_sources(package) == kernel_files
+    first = compiled.cache_dir.__wrapped__("gait_cache_probe")
+    (package / "report.py").write_text("from gait_cache_probe.kernel import add\n\nprint(add(1, 2))\n")
+    (package / "notes.py").write_text("X = 1\n")
+    assert compiled.cache_dir.__wrapped__("gait_cache_probe") == first
 
 
 def test_kernels_of_scripts_are_cached_by_the_engine_sources(tmp_path, monkeypatch) -> None:
