@@ -9,12 +9,15 @@ from gait_systems import report
 
 def test_report_writes_pngs_and_figures(tmp_path, capsys) -> None:
     pytest.importorskip("matplotlib")
-    assert report.main(["--out", str(tmp_path), "--seconds", "4"]) == 0
+    assert report.main(["--out", str(tmp_path), "--seconds", "6", "--presets", "normal,brisk"]) == 0
     names = sorted(p.name for p in tmp_path.glob("*.png"))
-    assert names == ["heel_height.png", "joint_angles.png", "pelvis.png", "slip.png"]
+    assert names == ["heel_height.png", "joint_angles_brisk.png", "joint_angles_normal.png",
+                     "movement_profile.png", "pelvis.png", "slip.png"]
     assert all(p.stat().st_size > 10_000 for p in tmp_path.glob("*.png"))
     out = capsys.readouterr().out
-    assert "knee_swing_peak_deg" in out and "slip_max_mm" in out
+    for key in ("gvs_knee_flexion", "gait_profile_score", "knee_swing_peak", "slip_max_mm"):
+        assert out.count(key) >= 1, key
+    assert out.count("gait_profile_score") == 2  # one lab block per preset
 
 
 def test_report_refuses_a_missing_model(tmp_path, capsys) -> None:

@@ -1,0 +1,56 @@
+"""The walk scored against people (issue 16): Gait Variable Scores from the public probe.
+
+The simulation is deterministic, so these are tests, not benchmarks. The frontal and transverse bounds
+are the issue's (people's own variation); the sagittal ones are today's figures with a degree or two of
+room, a guard against the walk getting further from people while the crouch is being removed (the
+issue's goal is 5 degrees: the README's "How close to people" table has today's figures, and
+``python -m gait_systems.report --presets stroll,normal,brisk`` draws them).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+import gait_systems as gs
+from engine.terrain import flat_profile
+from gait_systems.gait_lab import gait_scores
+from gait_systems.normative import VARIABLES
+from gait_systems.report import lab_figures, simulate
+from gait_systems.rig import build_gait_rig
+
+SECONDS = 14.0
+WALKS = {**{name: gs.presets[name] for name in ("stroll", "normal", "brisk")},
+         **{f"v{v}": gs.GaitParams.for_speed(v) for v in (0.8, 1.1, 1.4, 1.7)}}
+
+SAGITTAL_MOST = {"knee_flexion": 29.5, "ankle_dorsiflexion": 15.0, "thigh_inclination": 16.0}
+"""Largest sagittal Gait Variable Score of any walk, degrees (today's worst, brisk: 28.2, 13.4 and 14.6;
+people's own: about 5)."""
+OTHER_MOST = 4.0
+"""Largest frontal or transverse Gait Variable Score (the issue's bound; today's worst 3.5)."""
+PROFILE_MOST = 14.5
+"""Largest Gait Profile Score, the RMS of the seven (today's worst 13.1)."""
+
+
+@pytest.fixture(scope="module")
+def figures(adult_character) -> dict[str, dict[str, float]]:
+    terrain = flat_profile()
+    rig = build_gait_rig(adult_character)
+    _, traces = simulate(adult_character, WALKS, terrain, SECONDS)
+    return {label: lab_figures(gait_scores(trace, rig.hip_height), trace, terrain)
+            for label, trace in traces.items()}
+
+
+@pytest.mark.parametrize("label", WALKS)
+def test_gait_variable_scores_are_bounded(figures, label) -> None:
+    f = figures[label]
+    for name in VARIABLES:
+        most = SAGITTAL_MOST.get(name, OTHER_MOST)
+        assert f[f"gvs_{name}"] <= most, f"{label}: {name} scores {f[f'gvs_{name}']:.1f} deg (> {most})"
+    assert f["gait_profile_score"] <= PROFILE_MOST, f"{label}: profile score {f['gait_profile_score']:.1f}"
+
+
+def test_scores_are_measured_at_each_walks_own_speed(figures) -> None:
+    """The lab's speed is the probe's, and the walks keep their order of speed."""
+    speeds = [figures[f"v{v}"]["speed_m_s"] for v in (0.8, 1.1, 1.4, 1.7)]
+    assert speeds == sorted(speeds)
+    assert all(abs(s - v) < 0.1 * v for s, v in zip(speeds, (0.8, 1.1, 1.4, 1.7), strict=True)), speeds
