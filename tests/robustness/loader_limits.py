@@ -23,7 +23,9 @@ from typing import Any
 from engine.assets import Model, ModelLoadError, load_model
 
 TIME_LIMIT_S = 2.0
-"""Longest a loader may take to refuse a file (measured without tracing)."""
+"""Longest a loader may take to refuse a file: processor time of this process, measured without
+tracing (on a 2-core machine shared by a whole test run, wall time counts the others' work too;
+:data:`HANG_GUARD_S` is the wall-clock bound)."""
 
 MEMORY_LIMIT_BYTES = 64 * 2**20
 """Peak memory a loader may allocate for one of these small files (Python objects and numpy
@@ -44,7 +46,7 @@ class LoadOutcome:
     Attributes:
         model: what the loader returned (a :class:`Model` for ``load_model``), or None.
         error: the exception raised, or None.
-        seconds: wall time of the untraced run.
+        seconds: processor time of the untraced run.
         peak_bytes: peak traced allocation during a second, traced run.
     """
 
@@ -100,9 +102,9 @@ def _load(path: Path, load: Loader) -> tuple[Any, BaseException | None]:
 def run_loader(path: Path, load: Loader = load_model) -> LoadOutcome:
     """Load ``path`` with ``load`` twice: once timed, once under :mod:`tracemalloc` for the peak."""
     gc.collect()
-    start = time.perf_counter()
+    start = time.process_time()
     model, error = _load(path, load)
-    seconds = time.perf_counter() - start
+    seconds = time.process_time() - start
     del model
     gc.collect()
     tracemalloc.start()
