@@ -8,7 +8,7 @@ import pytest
 
 import gait_systems as gs
 from engine.terrain import flat_heightfield
-from gait_systems.kernels import steering
+from gait_systems.kernels import neighbours, steering
 from gait_systems.recording import record_walk
 from tests.gait.conftest import canonical_model
 
@@ -23,15 +23,22 @@ def world(request: pytest.FixtureRequest):
     esper.delete_world(name)
 
 
-def test_neighbour_pairs_match_a_brute_force_search() -> None:
+@pytest.mark.parametrize("side", [3.0, 12.0, 80.0])  # dense (33 per m^2), crowd-like, sparse
+def test_nearest_neighbours_match_a_brute_force_search(side: float) -> None:
     rng = np.random.default_rng(2)
-    pos = rng.uniform(-6.0, 6.0, size=(300, 2))
-    pos[:5] = pos[5]  # coincident points count as close
-    i, j = steering.neighbour_pairs(pos, 1.2)
-    d = np.linalg.norm(pos[:, None] - pos[None], axis=-1)
-    want = {(a, b) for a, b in zip(*np.nonzero(d < 1.2), strict=True) if a != b}
-    assert set(zip(i.tolist(), j.tolist(), strict=True)) == want
-    assert steering.neighbour_pairs(pos[:1], 1.2)[0].size == 0
+    pos = rng.uniform(-side / 2, side / 2, size=(300, 2))
+    pos[:5] = pos[5]  # coincident points count as neighbours, never as their own
+    pos[6] = (1e5, -3e5)  # one far from everyone: bigger cells, same answers
+    query = np.arange(0, 300, 3)
+    idx, dist = neighbours.nearest_neighbours(pos, query, 4.0, 7)
+    d = np.linalg.norm(pos[query, None] - pos[None], axis=-1)
+    d[np.arange(query.size), query] = np.inf
+    want = np.sort(np.where(d < 4.0, d, np.inf), axis=1)[:, :7]
+    assert np.array_equal(np.isinf(dist), np.isinf(want)) and np.array_equal(idx < 0, np.isinf(want))
+    assert np.allclose(dist[~np.isinf(want)], want[~np.isinf(want)])
+    got = np.take_along_axis(d, np.maximum(idx, 0), axis=1)
+    assert np.allclose(np.where(idx < 0, np.inf, got), dist)  # the rows named are at those distances
+    assert neighbours.nearest_neighbours(pos[:1], [0], 4.0, 7)[0].tolist() == [[-1] * 7]
 
 
 def test_wrap_angle_and_heading_to_follow_the_engine_convention() -> None:
