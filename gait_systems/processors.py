@@ -168,14 +168,17 @@ class SteeringProcessor(GaitStage):
         steered, wish_h, wish_v, target, has_target, radius = self._wishes(pos, aim, heading, own)
         h, v = steering.desired_motion(pos, aim, heading, wish_h, wish_v, target, has_target, radius)
         wish = h
-        h, v = self._avoid(pos, h, v, steered)
+        landing = np.any(self.gait.crossed & (p.view("phase") == clock.LOADING), axis=1)
+        free_v = v
+        h, v = self._avoid(pos, h, v, steered, target, has_target)
         v = np.where(steered, v, own)
         h, v, blocked = self._ahead(aim, wish, h, v, steered, step_len)
         steered = steered | blocked
         target = np.where(blocked[:, None], p.view("ahead_stop"), target)
         has_target = has_target | blocked
         speed = p.view("steer_speed")
-        speed += np.clip(v - speed, -steering.ACCEL * p.step_dt, steering.ACCEL * p.step_dt)
+        brake = np.where(v < free_v, steering.BRAKE, steering.ACCEL) * p.step_dt  # slowing for others
+        speed += np.clip(v - speed, -brake, steering.ACCEL * p.step_dt)
         speed[:] = np.where(blocked, np.minimum(speed, v), speed)  # a wall stops at once
         tempo = p.view("steer_tempo")
         tempo[:] = steering.tempo_for_speed(wish_v, own, cycle_ref, tempo)
@@ -185,7 +188,7 @@ class SteeringProcessor(GaitStage):
         err = np.where(steered, steering.wrap_angle(h - heading), 0.0)
         share = steering.step_scale(speed, nominal, p.view("steer_turn"))
         p.view("steer_scale")[:] = np.where(steered, share, 1.0)
-        landed = steered & np.any(self.gait.crossed & (p.view("phase") == clock.LOADING), axis=1)
+        landed = steered & landing
         if np.any(landed):
             self._turn(np.nonzero(landed)[0], err)
         offset = p.view("steer_yaw_offset")
@@ -228,18 +231,23 @@ class SteeringProcessor(GaitStage):
         v = np.where(blocked, np.where(there, 0.0, v), v * np.cos(bend))
         return h + bend, v, blocked.copy()
 
-    def _avoid(self, pos: Array, h: Array, v: Array, steered: Array) -> tuple[Array, Array]:
+    def _avoid(self, pos: Array, h: Array, v: Array, steered: Array, target: Array,
+               has_target: Array) -> tuple[Array, Array]:
         """:func:`steering.avoid_neighbours` among the walkers simulated now and, with level of
         detail narrowing the pool, the others as obstacles at their last place and motion."""
+        p = self.pool
         others = self.gait.lod.obstacles if self.gait.lod is not None else None
-        clearance = self.pool.view("clearance")
+        clearance, heading, speed = p.view("clearance"), p.view("heading"), p.view("steer_speed")
         if others is None or not np.any(steered):
-            return steering.avoid_neighbours(pos, h, v, steered, clearance)
-        n = h.size
-        h, v = steering.avoid_neighbours(np.concatenate([pos, others[0]]), np.concatenate([h, others[1]]),
-                                         np.concatenate([v, others[2]]),
-                                         np.concatenate([steered, np.zeros(others[1].size, dtype=bool)]),
-                                         np.concatenate([clearance, others[3]]))
+            return steering.avoid_neighbours(pos, h, v, steered, clearance, now_heading=heading,
+                                             now_speed=speed, target_xz=target, has_target=has_target)
+        n, m = h.size, others[1].size
+        no = np.zeros(m, dtype=bool)
+        h, v = steering.avoid_neighbours(
+            np.concatenate([pos, others[0]]), np.concatenate([h, others[1]]), np.concatenate([v, others[2]]),
+            np.concatenate([steered, no]), np.concatenate([clearance, others[3]]),
+            now_heading=np.concatenate([heading, others[1]]), now_speed=np.concatenate([speed, others[2]]),
+            target_xz=np.concatenate([target, np.zeros((m, 2))]), has_target=np.concatenate([has_target, no]))
         return h[:n], v[:n]
 
     def _rows(self, component: type) -> list[tuple[int, object]]:

@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from gait_systems.kernels import avoidance, neighbours
+from gait_systems.kernels.avoidance import STOP_SPEED  # noqa: F401 - the steering's, shared with avoidance
 from gait_systems.kernels.clock import LEG_OFFSETS, LOADING, PHASE_ENDS, PHASE_STARTS, SWING
 from gait_systems.params import param_ranges
 
@@ -44,14 +46,15 @@ CADENCE_FLOOR = 0.5
 CYCLE_RANGE = param_ranges()["cycle_duration"]
 """Cycle durations (s, reference leg) a speed wish may ask for (the parameter's range)."""
 
-STOP_SPEED = 0.12
-"""Desired speed (m/s) below which the next step closes the feet side by side and the walker stands."""
 
 MIN_STEP = 0.08
 """A step toward a target shorter than this (m) becomes the closing step (feet side by side)."""
 
 ACCEL = 1.0
 """Largest change of a walker's speed per second, m/s^2 (speed changes are gradual, not jerks)."""
+
+BRAKE = 5.0
+"""Largest slowing per second (m/s^2) of a walker slowing for others (people stop within a step or two)."""
 
 ARRIVE_GAIN = 1.2
 """Near a target the desired speed is this many times the remaining distance (1/s)."""
@@ -67,12 +70,6 @@ HEADING_TOLERANCE = np.radians(8.0)
 
 AVOID_RADIUS = 1.0
 """Clearance (m, pelvis to pelvis) walkers keep from each other."""
-
-AVOID_LOOKAHEAD = 2.0
-"""How far ahead (s) walkers foresee each other's paths when avoiding."""
-
-AVOID_GAIN = 1.5
-"""Strength of the push, in shares of the walker's own desired speed at full overlap."""
 
 HOLD_T = min(PHASE_ENDS[LOADING], PHASE_STARTS[SWING] - LEG_OFFSETS[1]) - 0.004
 """Leg phase time of the closing step's foot at which a stopping walker's clock halts: late in
@@ -142,88 +139,39 @@ def desired_motion(pos_xz: Array, aim_xz: Array, heading: Array, wish_heading: A
     return h, v * np.maximum(facing, TURN_SLOWEST)
 
 
-def neighbour_pairs(pos_xz: Array, radius: float) -> tuple[Array, Array]:
-    """Ordered pairs ``(i, j)`` (i != j) of points ``(N, 2)`` closer than ``radius``.
-
-    A spatial hash: points are sorted by grid cell of side ``radius`` and each
-    looks only into its own and the 8 neighbouring cells, so the work grows
-    with the number of close pairs, not with N^2.
-    """
-    n = pos_xz.shape[0]
-    if n < 2:
-        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
-    cell = np.floor(pos_xz / radius).astype(np.int64)
-    cell -= cell.min(axis=0)
-    span = int(cell[:, 1].max()) + 3
-    key = (cell[:, 0] + 1) * span + cell[:, 1] + 1
-    order = np.argsort(key, kind="stable")
-    sorted_key = key[order]
-    firsts, seconds = [], []
-    for dx in (-1, 0, 1):
-        for dz in (-1, 0, 1):
-            look = key + dx * span + dz
-            lo = np.searchsorted(sorted_key, look, side="left")
-            count = np.searchsorted(sorted_key, look, side="right") - lo
-            total = int(count.sum())
-            if total == 0:
-                continue
-            i = np.repeat(np.arange(n), count)
-            start = np.repeat(lo - np.cumsum(count) + count, count)
-            firsts.append(i)
-            seconds.append(order[start + np.arange(total)])
-    i, j = np.concatenate(firsts), np.concatenate(seconds)
-    d = pos_xz[i] - pos_xz[j]
-    keep = (i != j) & (np.einsum("ij,ij->i", d, d) < radius * radius)
-    return i[keep], j[keep]
-
-
 def avoid_neighbours(pos_xz: Array, heading: Array, speed: Array, steered: Array,
-                     radius: float | Array = AVOID_RADIUS) -> tuple[Array, Array]:
-    """Desired heading and speed ``(N,)`` bent away from walkers about to come close (steered only).
+                     radius: float | Array = AVOID_RADIUS, *, now_heading: Array | None = None,
+                     now_speed: Array | None = None, target_xz: Array | None = None,
+                     has_target: Array | None = None) -> tuple[Array, Array]:
+    """Desired heading and speed ``(N,)`` bent to step aside for the nearest walkers (steered only).
 
-    Every pair within reach of the look-ahead is extrapolated along its wished
-    velocities for up to :data:`AVOID_LOOKAHEAD` seconds; where the closest
-    approach falls under ``radius`` the walker is pushed away from where the
-    other will be (to its own right when they would meet head on), the more the
-    closer and the sooner; a walker about to meet someone ahead also slows. Pairs come from
-    :func:`neighbour_pairs` (a spatial hash), so crowds cost what their close pairs cost.
+    Each steered walker looks at its :data:`avoidance.NEIGHBOUR_POOL` nearest neighbours within
+    :data:`avoidance.NEIGHBOUR_DISTANCE` times the largest clearance (:mod:`gait_systems.kernels.neighbours`),
+    so the work per walker is bounded at any density, and steps aside for the most urgent
+    :data:`avoidance.MAX_NEIGHBOURS` of them (:mod:`gait_systems.kernels.avoidance`: time to collision).
     Unsteered walkers are obstacles that keep their wish.
 
     Args:
         pos_xz: ``(N, 2)`` positions; heading, speed: ``(N,)`` desired motion; steered: ``(N,)`` bool.
         radius: wanted clearance between walkers, m: one for all, or ``(N,)`` each walker's own
             (a pair keeps the mean of its two: a 4.5 m robot keeps 2.5 times a person's distance).
+        now_heading, now_speed: ``(N,)`` present motion (default: the desired one).
+        target_xz, has_target: ``(N, 2)``, ``(N,)``: walkers sent to a point (default: none), which
+            settle behind others standing at (about) the same point.
     """
+    n = heading.shape[0]
     if not np.any(steered):
         return heading, speed
-    own = np.broadcast_to(np.asarray(radius, dtype=float), heading.shape)
-    vel = np.stack([np.cos(heading), -np.sin(heading)], axis=1) * speed[:, None]
-    reach = float(np.max(own)) + 2.0 * AVOID_LOOKAHEAD * max(float(np.max(speed, initial=0.0)), STOP_SPEED)
-    i, j = neighbour_pairs(pos_xz, reach)
-    sel = steered[i]
-    i, j = i[sel], j[sel]
-    if i.size == 0:
-        return heading, speed
-    radius = 0.5 * (own[i] + own[j])
-    dp, dv = pos_xz[i] - pos_xz[j], vel[i] - vel[j]
-    t_close = np.clip(-np.einsum("ij,ij->i", dp, dv) / np.maximum(np.einsum("ij,ij->i", dv, dv), 1e-9),
-                      0.0, AVOID_LOOKAHEAD)
-    apart = dp + dv * t_close[:, None]
-    dist = np.hypot(apart[:, 0], apart[:, 1])
-    right = np.stack([np.sin(heading), np.cos(heading)], axis=1)[i]
-    head_on = dist < 1e-3 * radius
-    away = np.where(head_on[:, None], right, apart / np.maximum(dist, 1e-9)[:, None])
-    weight = np.maximum(1.0 - dist / radius, 0.0) * (1.0 - 0.5 * t_close / AVOID_LOOKAHEAD)
-    n = pos_xz.shape[0]
-    total = np.stack([np.bincount(i, weight * away[:, 0], n), np.bincount(i, weight * away[:, 1], n)], axis=1)
-    fwd = vel[i] / np.maximum(speed[i], 1e-9)[:, None]
-    toward = -dp / np.maximum(np.hypot(dp[:, 0], dp[:, 1]), 1e-9)[:, None]
-    ahead = weight * np.maximum(np.einsum("ij,ij->i", toward, fwd), 0.0)
-    block = np.bincount(i, ahead * (t_close < 0.5 * AVOID_LOOKAHEAD), n)
-    new_vel = vel + AVOID_GAIN * np.maximum(speed, STOP_SPEED)[:, None] * total
-    new_heading = np.where(steered, np.arctan2(-new_vel[:, 1], new_vel[:, 0]), heading)
-    slowed = speed * np.clip(1.0 - block, 0.4, 1.0)
-    return new_heading, np.where(steered, slowed, speed)
+    own = np.broadcast_to(np.asarray(radius, dtype=float), (n,))
+    query = np.nonzero(steered)[0]
+    near, _ = neighbours.nearest_neighbours(pos_xz, query, avoidance.NEIGHBOUR_DISTANCE * float(np.max(own)),
+                                            avoidance.NEIGHBOUR_POOL)
+    pool = np.full((n, avoidance.NEIGHBOUR_POOL), -1, dtype=np.int64)
+    pool[query] = near
+    return avoidance.avoid(pos_xz, heading if now_heading is None else now_heading,
+                           speed if now_speed is None else now_speed, heading, speed, steered, own,
+                           np.zeros((n, 2)) if target_xz is None else target_xz,
+                           np.zeros(n, dtype=bool) if has_target is None else has_target, pool, MAX_TURN)
 
 
 def reanchor(a: dict[str, Array], rows: Array, turn: Array, pivot_x: Array) -> None:

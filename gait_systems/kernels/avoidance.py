@@ -1,0 +1,312 @@
+"""Walkers stepping aside for each other (issue 18): anticipation by time to collision.
+
+Each steered walker weighs its :data:`MAX_NEIGHBOURS` most urgent neighbours among its
+:data:`NEIGHBOUR_POOL` nearest within :data:`NEIGHBOUR_DISTANCE` (:mod:`gait_systems.kernels.neighbours`),
+so the work per walker is bounded at any density. The avoidance is Karamouzas, Skinner and Guy's
+time-to-collision law (Physical Review Letters 113, 2014: pedestrians' interaction energy falls with
+the time to their next collision, ``E = k / t^2 exp(-t / t0)``), whose force on each walker, over its
+reaction time :data:`REACTION`, bends the wished velocity into the velocity asked of the gait. Its
+inputs are the walkers' present motions (frame heading and speed), so a walker turning only where a
+foot lands (:func:`gait_systems.kernels.steering.reanchor`) is foreseen as it really walks; walkers
+nobody steers, and ones standing, are obstacles that keep their motion. The law is smooth in the
+positions and motions, so the asked heading does not flip between two choices (no turning back and
+forth); a slight preference for stepping to the right (:data:`RIGHT_BIAS`) breaks exact head-on
+symmetry the same way for everyone. A walker sent to a point where another walker with (about) the
+same goal already stands in its way stops there too, so a crowd sent to one point settles round it
+instead of treading in place.
+
+Positions are world ``(x, z)``; headings as :mod:`gait_systems.kernels.steering`'s (direction
+``(cos h, -sin h)``, positive turns left, the walker's right is ``(sin h, cos h)``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from engine.maths.compiled import jit, jit_inline
+
+Array = np.ndarray
+
+MAX_NEIGHBOURS = 10
+"""Neighbours each walker weighs its candidate motions against (RVO2's default ``maxNeighbors``): the
+most urgent of its :data:`NEIGHBOUR_POOL` nearest."""
+
+NEIGHBOUR_POOL = 24
+"""Nearest neighbours looked at, of which the :data:`MAX_NEIGHBOURS` that would come closest soonest
+at their present motions are weighed: in a group walking together the nearest are one's own, and
+someone crossing the group's path would otherwise be seen only at arm's length."""
+
+NEIGHBOUR_DISTANCE = 6.0
+"""Reach (m) of the neighbour search for a person-sized clearance (1 m); scaled by the largest clearance."""
+
+HORIZON = 4.0
+"""Contacts foreseen later than this (s) are ignored (the law's force is negligible by then)."""
+
+K, TAU0, POWER = 1.5, 3.0, 2.0
+"""The law's strength (m^2/s^2), its anticipation time (s) and the power of ``t`` (Karamouzas et al.)."""
+
+REACTION = 0.54
+"""Reaction time (s) over which the force bends the wished velocity (the law's relaxation time)."""
+
+MAX_FORCE = 10.0
+"""Largest avoidance force (m/s^2) one walker feels."""
+
+RADIUS_SHARE = 0.65
+"""Hips closer than this share of a pair's clearance count as a collision (0.65 m for two adults)."""
+
+PUSH = 4.0
+"""Force (m/s^2 per metre of overlap) pushing apart two walkers already closer than that."""
+
+RIGHT_BIAS = 0.15
+"""Share of each neighbour's force turned toward the walker's right (right-hand traffic: a symmetric
+meeting, head on or at right angles, resolves the same way for both)."""
+
+MAX_BEND = np.pi / 2
+"""Largest angle (rad) between the wished heading and the asked one: past it the walker slows."""
+
+STOP_SPEED = 0.12
+"""Desired speed (m/s) below which the next step closes the feet side by side and the walker stands
+(:mod:`gait_systems.kernels.steering`'s; here a walker this slow counts as standing)."""
+
+SHARED_GOAL = 0.5
+"""Goals closer than this share of the pair's clearance count as one (walkers sent to one point)."""
+
+GAP_SHARE = 0.6
+"""Hips closer than this share of a pair's clearance are a contact to keep out of (0.6 m for two adults)."""
+
+HEADWAY = 1.0
+"""Contacts (within :data:`GAP_SHARE` of a clearance) a walker's next step may not lead to this soon (s):
+a step already planned when it slows still lands, and the other walker may not have seen it."""
+
+STOP_AHEAD = 0.8
+"""Nor this soon (s) should the neighbour stop where it is (it may be slowing for someone else)."""
+
+PERSON_CLEARANCE = 1.0
+"""A person's clearance (m, ``steering.AVOID_RADIUS``): the times above are a person's; a pair keeping
+more keeps them times the square root of its clearance over this (steps of bigger bodies take longer)."""
+
+SPEED_SHARES = np.array([1.0, 0.65, 0.35])
+"""Shares of its free speed a walker whose way is taken tries, fastest first (then it stands)."""
+
+DETOURS = np.radians(np.array([0.0, -20.0, 20.0, -40.0, 40.0, -60.0, 60.0, -80.0, 80.0]))
+"""Headings (rad, from the asked one; negative: to the right) a walker whose way is taken may detour by
+(DetourCrowd samples its candidate velocities the same way)."""
+
+KEEP_HEADING = 0.05
+"""Score lost per radian a detour turns from the present heading (shares of the free speed)."""
+
+RIGHT_DETOUR = 0.02
+"""Score lost per radian of detour to the left (shares of the free speed): ties go right."""
+
+
+def avoid(pos_xz: Array, heading: Array, speed: Array, wish_heading: Array, wish_speed: Array,
+          steered: Array, clearance: Array, target_xz: Array, has_target: Array,
+          pool: Array, max_turn: float) -> tuple[Array, Array]:
+    """Asked heading and speed ``(N,)`` of every walker (its wish where not steered or nobody is near).
+
+    Args:
+        pos_xz: ``(N, 2)`` positions; heading, speed: ``(N,)`` present motion (frame heading, speed).
+        wish_heading, wish_speed: ``(N,)`` the wished motion (:func:`steering.desired_motion`).
+        steered: ``(N,)`` bool: these walkers avoid; the others keep their wish and are obstacles.
+        clearance: ``(N,)`` each walker's wanted distance, hips to hips (a pair keeps its mean).
+        target_xz, has_target: ``(N, 2)`` and ``(N,)`` where walkers are sent (shared goals settle).
+        pool: ``(N, P)`` each walker's nearest neighbours' rows (-1 padded,
+            :func:`neighbours.nearest_neighbours` with :data:`NEIGHBOUR_POOL`).
+        max_turn: largest turn (rad) of a walker's heading per step (``steering.MAX_TURN``).
+    """
+    out_h, out_v = wish_heading.astype(float).copy(), wish_speed.astype(float).copy()
+    _avoid_rows(np.ascontiguousarray(pos_xz, dtype=float), np.ascontiguousarray(heading, dtype=float),
+                np.ascontiguousarray(speed, dtype=float), np.ascontiguousarray(steered, dtype=np.bool_),
+                np.ascontiguousarray(clearance, dtype=float), np.ascontiguousarray(target_xz, dtype=float),
+                np.ascontiguousarray(has_target, dtype=np.bool_), np.ascontiguousarray(pool, dtype=np.int64),
+                float(max_turn), out_h, out_v)
+    return out_h, out_v
+
+
+@jit_inline
+def _force_into(i: int, idx: Array, pos: Array, now_x: Array, now_z: Array, heading: Array,
+                clearance: Array, force: Array) -> None:
+    """The avoidance force ``force`` ``(2,)`` on walker ``i`` from its neighbours ``idx[i]`` (m/s^2)."""
+    fx, fz = 0.0, 0.0
+    rx, rz = math.sin(heading[i]), math.cos(heading[i])  # the walker's right
+    for m in range(idx.shape[1]):
+        j = idx[i, m]
+        if j < 0:
+            break
+        wx, wz = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
+        vx, vz = now_x[i] - now_x[j], now_z[i] - now_z[j]
+        radius = RADIUS_SHARE * 0.5 * (clearance[i] + clearance[j])
+        dist = math.sqrt(wx * wx + wz * wz)
+        if dist < radius:  # already too close: push apart, and foresee the rest of the overlap
+            push = PUSH * (radius - dist) / max(dist, 1e-6)
+            fx -= push * wx
+            fz -= push * wz
+            radius = radius - dist
+        a = vx * vx + vz * vz
+        b = wx * vx + wz * vz
+        c = wx * wx + wz * wz - radius * radius
+        disc = b * b - a * c
+        if disc <= 0.0 or a < 1e-9:
+            continue
+        root = math.sqrt(disc)
+        t = (b - root) / a
+        if t <= 0.0 or t > HORIZON:
+            continue
+        scale = -K * math.exp(-t / TAU0) / (a * t ** POWER) * (POWER / t + 1.0 / TAU0)
+        px, pz = scale * (vx - (b * vx - a * wx) / root), scale * (vz - (b * vz - a * wz) / root)
+        side = RIGHT_BIAS * math.sqrt(px * px + pz * pz)  # the same way for everyone: no symmetric standoff
+        fx += px + side * rx
+        fz += pz + side * rz
+    size = math.sqrt(fx * fx + fz * fz)
+    if size > MAX_FORCE:
+        fx, fz = fx * MAX_FORCE / size, fz * MAX_FORCE / size
+    force[0], force[1] = fx, fz
+
+
+@jit_inline
+def _urgent_into(i: int, pool: Array, pos: Array, now_x: Array, now_z: Array, clearance: Array,
+                 score: Array, idx: Array) -> None:
+    """Row ``i`` of ``idx`` ``(N, K)``: the ``K`` neighbours of ``pool[i]`` (nearest first, -1 padded)
+    whose hips would come nearest, soonest, at the present motions (gap at the closest approach within
+    :data:`HORIZON`, over the pair's clearance, plus the time to it over the horizon), most urgent first."""
+    k = idx.shape[1]
+    found = 0
+    for m in range(pool.shape[1]):
+        j = pool[i, m]
+        if j < 0:
+            break
+        px, pz = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
+        wx, wz = now_x[i] - now_x[j], now_z[i] - now_z[j]
+        a = wx * wx + wz * wz
+        t = min(max((wx * px + wz * pz) / a, 0.0), HORIZON) if a > 1e-12 else 0.0
+        u = math.hypot(px - wx * t, pz - wz * t) / (0.5 * (clearance[i] + clearance[j])) + t / HORIZON
+        if found == k and u >= score[k - 1]:
+            continue
+        slot = found if found < k else k - 1
+        while slot > 0 and score[slot - 1] > u:
+            score[slot], idx[i, slot] = score[slot - 1], idx[i, slot - 1]
+            slot -= 1
+        score[slot], idx[i, slot] = u, j
+        if found < k:
+            found += 1
+    for m in range(found, k):
+        idx[i, m] = -1
+
+
+@jit
+def _avoid_rows(pos: Array, heading: Array, speed: Array, steered: Array, clearance: Array, target: Array,
+                has_target: Array, pool: Array, max_turn: float, out_h: Array, out_v: Array) -> None:
+    n = pos.shape[0]
+    now_x, now_z = np.empty(n), np.empty(n)
+    for i in range(n):
+        now_x[i], now_z[i] = speed[i] * math.cos(heading[i]), -speed[i] * math.sin(heading[i])
+    idx = np.full((n, MAX_NEIGHBOURS), -1, np.int64)
+    score = np.empty(MAX_NEIGHBOURS)
+    force = np.empty(2)
+    for i in range(n):
+        if not steered[i] or pool[i, 0] < 0:
+            continue
+        if has_target[i] and _goal_taken(i, pos, speed, clearance, target, has_target, pool):
+            out_h[i], out_v[i] = heading[i], 0.0  # settle behind those already standing at the goal
+            continue
+        wish = out_v[i]
+        if wish < STOP_SPEED:
+            continue  # a walker wishing to stand keeps its wished heading (and may turn on the spot)
+        _urgent_into(i, pool, pos, now_x, now_z, clearance, score, idx)
+        _force_into(i, idx, pos, now_x, now_z, heading, clearance, force)
+        ax = wish * math.cos(out_h[i]) + REACTION * force[0]
+        az = -wish * math.sin(out_h[i]) + REACTION * force[1]
+        bend = math.atan2(-az, ax) - out_h[i]
+        bend = (bend + math.pi) % (2.0 * math.pi) - math.pi
+        bent = min(max(bend, -MAX_BEND), MAX_BEND)
+        asked = out_h[i] + bent
+        free = min(math.sqrt(ax * ax + az * az) * max(math.cos(bend - bent), 0.0), wish)
+        out_h[i], out_v[i] = _way_through(i, asked, free, heading[i], max_turn, idx, pos, now_x, now_z,
+                                          clearance)
+
+
+@jit_inline
+def _way_through(i: int, asked: float, free: float, now: float, max_turn: float, idx: Array, pos: Array,
+                 now_x: Array, now_z: Array, clearance: Array) -> tuple[float, float]:
+    """Heading and speed of walker ``i`` among :data:`DETOURS` around the ``asked`` heading. The next
+    step walks at most ``max_turn`` from the present heading ``now`` (the frame turns where a foot
+    lands), at the speed its way allows along that step (:func:`_safe_speed`, at most ``free``): the
+    detour whose step goes furthest along the asked heading wins, a little in favour of ``now`` (no
+    flipping) and of the right (no standoff)."""
+    best_h, best_v, best = asked, 0.0, -np.inf
+    for m in range(DETOURS.size):
+        h = asked + DETOURS[m]
+        turn = min(max((h - now + math.pi) % (2.0 * math.pi) - math.pi, -max_turn), max_turn)
+        v = _safe_speed(i, now + turn, free, idx, pos, now_x, now_z, clearance)
+        cost = KEEP_HEADING * abs(turn) + RIGHT_DETOUR * DETOURS[m]
+        score = v * math.cos(now + turn - asked) - free * cost
+        if score > best:
+            best_h, best_v, best = h, v, score
+    return best_h, best_v
+
+
+@jit_inline
+def _meets(px: float, pz: float, wx: float, wz: float, reach: float, within: float) -> bool:
+    """Whether a neighbour at ``(px, pz)`` (m) comes within ``reach`` at relative velocity ``(wx, wz)``
+    (the walker's minus the neighbour's) within ``within`` seconds; pairs already closer meet
+    unless they draw apart."""
+    b = px * wx + pz * wz
+    if b <= 0.0:
+        return False  # drawing apart
+    c = px * px + pz * pz - reach * reach
+    if c < 0.0:
+        return True
+    a = wx * wx + wz * wz
+    disc = b * b - a * c
+    return disc > 0.0 and b - math.sqrt(disc) < within * a
+
+
+@jit_inline
+def _safe_speed(i: int, h: float, free: float, idx: Array, pos: Array, now_x: Array, now_z: Array,
+                clearance: Array) -> float:
+    """Fastest of :data:`SPEED_SHARES` of ``free`` at which walker ``i`` may walk along heading ``h``
+    and come no nearer than :data:`GAP_SHARE` of a clearance to any neighbour ``idx[i]`` within
+    :data:`HEADWAY` at their present motions, nor within :data:`STOP_AHEAD` should they stop (0 if
+    none is): a velocity-obstacle test, so nobody walks into anyone, whatever the forces say."""
+    ex, ez = math.cos(h), -math.sin(h)
+    for s in range(SPEED_SHARES.size):
+        v = free * SPEED_SHARES[s]
+        safe = True
+        for m in range(idx.shape[1]):
+            j = idx[i, m]
+            if j < 0:
+                break
+            px, pz = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
+            pair = 0.5 * (clearance[i] + clearance[j])
+            slow = math.sqrt(pair / PERSON_CLEARANCE)  # a bigger body's steps take longer (Froude)
+            if _meets(px, pz, v * ex - now_x[j], v * ez - now_z[j], GAP_SHARE * pair, HEADWAY * slow) or \
+                    _meets(px, pz, v * ex, v * ez, GAP_SHARE * pair, STOP_AHEAD * slow):
+                safe = False
+                break
+        if safe:
+            return v
+    return 0.0
+
+
+@jit_inline
+def _goal_taken(i: int, pos: Array, speed: Array, clearance: Array, target: Array, has_target: Array,
+                idx: Array) -> bool:
+    """Whether a standing neighbour sent to (about) walker ``i``'s goal stands between it and the goal,
+    touching distance ahead: ``i`` has arrived as near as the crowd lets it."""
+    gx, gz = target[i, 0] - pos[i, 0], target[i, 1] - pos[i, 1]
+    to_goal = math.hypot(gx, gz)
+    for m in range(idx.shape[1]):
+        j = idx[i, m]
+        if j < 0:
+            break
+        pair = 0.5 * (clearance[i] + clearance[j])
+        px, pz = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
+        d = math.hypot(px, pz)
+        if d > pair:
+            break  # nearest first: the others are farther still
+        same = math.hypot(target[j, 0] - target[i, 0], target[j, 1] - target[i, 1]) < SHARED_GOAL * pair
+        if has_target[j] and same and speed[j] < STOP_SPEED and px * gx + pz * gz > 0.5 * d * to_goal:
+            return True
+    return False
