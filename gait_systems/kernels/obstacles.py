@@ -54,16 +54,17 @@ def look_distance(step: Array, foot: Array) -> Array:
     return 1.5 * step + foot + STOP_MARGIN
 
 
-def track_points(start_xz: Array, headings: Array, half_width: Array, reach: Array) -> Array:
+def track_points(start_xz: Array, headings: Array, half_width: Array, reach: Array,
+                 fan: Array = FAN) -> Array:
     """Sample points ``(N, F, T, S, 2)`` of the :data:`TRACKS` tracks (left to right) of each fan heading.
 
     Args:
         start_xz: ``(N, 2)`` where the tracks begin (the foremost foothold on the walking line).
-        headings: ``(N,)`` wished headings; the fan :data:`FAN` is laid around them.
+        headings: ``(N,)`` wished headings; the fan (``F`` angles, default :data:`FAN`) is laid around them.
         half_width: ``(N,)`` lateral distance of the outer tracks from the line, metres.
         reach: ``(N,)`` length of the tracks, metres.
     """
-    h = headings[:, None] + FAN[None, :]
+    h = headings[:, None] + fan[None, :]
     ahead = np.stack([np.cos(h), -np.sin(h)], axis=-1)  # (N, F, 2)
     left = np.stack([ahead[..., 1], -ahead[..., 0]], axis=-1)  # the walker's left (-z at heading 0)
     along = np.linspace(0.0, 1.0, SAMPLES)[None, :] * reach[:, None]  # (N, S)
@@ -132,7 +133,9 @@ def choose(free: Array, need: Array) -> tuple[Array, Array]:
 
 def look_ahead(start_xz: Array, wish: Array, leg: Array, step: Array, foot: Array,
                terrain: Terrain) -> tuple[Array, Array, Array]:
-    """The whole check for ``N`` walkers: tracks, one terrain query, clear distances and the choice.
+    """The whole check for ``N`` walkers: tracks, terrain queries, clear distances and the choice (the
+    fan's other headings are sampled only for the walkers whose wished heading is blocked: on open
+    ground a seventh of the terrain queries, the same results).
 
     Args:
         start_xz: ``(N, 2)`` foremost footholds on the walking lines, world.
@@ -145,7 +148,16 @@ def look_ahead(start_xz: Array, wish: Array, leg: Array, step: Array, foot: Arra
     """
     reach = look_distance(step, foot)
     half = TRACK_SHARE * leg
-    pts = track_points(start_xz, wish, half, reach)
-    free = clear_distances(terrain.height(pts[..., 0], pts[..., 1]), reach, half, *edge_limits(leg))
-    pick, stop = choose(free, step + foot + STOP_MARGIN)
+    up, down = edge_limits(leg)
+    need = step + foot + STOP_MARGIN
+    free = np.zeros((wish.size, FAN.size))  # the other headings matter only where the wish is blocked
+    for rows, fan in ((np.arange(wish.size), slice(0, 1)), (None, slice(1, None))):
+        if rows is None:
+            rows = np.nonzero(free[:, 0] < need)[0]
+            if rows.size == 0:
+                break
+        pts = track_points(start_xz[rows], wish[rows], half[rows], reach[rows], FAN[fan])
+        free[rows, fan] = clear_distances(terrain.height(pts[..., 0], pts[..., 1]), reach[rows], half[rows],
+                                          up[rows], down[rows])
+    pick, stop = choose(free, need)
     return free[:, 0], pick, stop
