@@ -2,7 +2,8 @@
 
 Run: ``python -m benchmarks.crowd [--frames 300] [--counts 1 10 100 1000] [--render 100 1000]
 [--lod] [--lod-near M] [--lod-update N] [--lod-swing S] [--lod-also] [--no-render]
-[--plot docs/images/crowd_cost.png]``.
+[--plot docs/images/crowd_cost.png]``; ``--steered`` runs :mod:`benchmarks.steered_crowd` instead
+(steered walkers across densities, time per stage).
 
 Walkers (the shipped adult, or the test skeleton when the assets are
 missing) stand at random places and headings on random 2-D hills
@@ -235,7 +236,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--lod-also", action="store_true",
                         help="then the same counts with the --lod-* settings, also in the plot")
     parser.add_argument("--plot", type=Path, default=None, help="write the cost plot here (PNG)")
-    args = parser.parse_args(argv)
+    parser.add_argument("--steered", action="store_true",
+                        help="instead: steered walkers across densities (benchmarks.steered_crowd; "
+                             "its own options after --)")
+    args, rest = parser.parse_known_args(argv)
+    if args.steered:
+        from benchmarks import steered_crowd
+
+        return steered_crowd.main([a for a in rest if a != "--"])
+    if rest:
+        parser.error(f"unrecognised arguments: {' '.join(rest)}")
     if args.frames < 1 or any(c < 1 for c in args.counts):
         parser.error("--frames and --counts must be >= 1")
     settings = LodSettings(near_distance=args.lod_near, far_update_interval=args.lod_update,

@@ -1,0 +1,118 @@
+"""Steered crowd benchmark (issue 18): CPU time per 60 Hz frame, per stage, across crowd densities.
+
+Run: ``python -m benchmarks.steered_crowd [--count 1000] [--densities 0.1 0.5 1 2] [--frames 120]``
+(also ``python -m benchmarks.crowd --steered``).
+
+``--count`` walkers (the shipped adult, or the test skeleton without the assets) on the random 2-D
+hills of :mod:`benchmarks.crowd`, spread uniformly over a square of ``count / density`` m^2: half
+with a :class:`gait_systems.WalkIntent` toward a random point of the square, half with a looping
+:class:`gait_systems.PathFollower` round four random points of it, all steered round each other.
+After :data:`WARMUP_FRAMES` frames, each of ``--frames`` frames is timed (process CPU time, which
+leaves out what other processes on a shared machine take) and, inside it, each gait stage; prints
+the median frame and the median of each stage (the steering stage holds the neighbour search and
+the avoidance), in ms.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import esper
+import numpy as np
+
+import gait_systems as gs
+from benchmarks.crowd import FRAME_DT
+from benchmarks.gait_frame import _model
+from engine.terrain import hills_heightfield
+
+Array = np.ndarray
+WARMUP_FRAMES = 60
+
+
+def spawn_steered(count: int, density: float, model, seed: int = 0) -> float:
+    """A fresh world ``steered-<count>`` of ``count`` steered walkers at ``density`` per m^2; returns
+    the side (m) of the square they walk in."""
+    name = f"steered-{count}"
+    if name in esper.list_worlds():
+        esper.switch_world("default")
+        esper.delete_world(name)
+    esper.switch_world(name)
+    side = math.sqrt(count / density)
+    half = 0.5 * side + 15.0
+    gs.install_gait_systems(hills_heightfield((2 * half, 2 * half), 1.0, roughness=0.8, seed=8, amplitude=1.5,
+                                              origin=(-half, -half)))
+    rng = np.random.default_rng(seed)
+    start = rng.uniform(-0.5 * side, 0.5 * side, (count, 2))
+    presets = list(gs.presets.values())
+    for i in range(count):
+        e = gs.spawn_walker(model, presets[i % len(presets)], position=tuple(map(float, start[i])),
+                            heading=float(rng.uniform(-np.pi, np.pi)))
+        points = rng.uniform(-0.5 * side, 0.5 * side, (4, 2))
+        if i % 2 == 0:
+            esper.add_component(e, gs.WalkIntent(target=tuple(map(float, points[0]))))
+        else:
+            loop = [tuple(map(float, p)) for p in points]
+            esper.add_component(e, gs.PathFollower(waypoints=loop, loop=True))
+    return side
+
+
+def time_stages(frames: int) -> tuple[Array, dict[str, Array]]:
+    """CPU seconds ``(frames,)`` of each frame and of each processor within it (by class name)."""
+    spent: dict[str, list[float]] = {}
+    wrapped = []
+    for proc in esper._processors:
+        name = type(proc).__name__
+        inner = proc.process
+
+        def timed(dt: float, inner=inner, name=name) -> None:
+            c0 = time.process_time()
+            inner(dt)
+            spent.setdefault(name, []).append(time.process_time() - c0)
+
+        proc.process = timed
+        wrapped.append(proc)
+    total = np.empty(frames)
+    for f in range(frames):
+        c0 = time.process_time()
+        esper.process(FRAME_DT)
+        total[f] = time.process_time() - c0
+    for proc in wrapped:
+        del proc.process
+    return total, {k: np.asarray(v) for k, v in spent.items()}
+
+
+def measure(count: int, density: float, frames: int, model) -> dict[str, float]:
+    """Median CPU ms of the frame and of each stage for ``count`` steered walkers at ``density``."""
+    spawn_steered(count, density, model)
+    for _ in range(WARMUP_FRAMES):
+        esper.process(FRAME_DT)
+    total, stages = time_stages(frames)
+    out = {"frame": 1000.0 * float(np.median(total))}
+    out.update({k: 1000.0 * float(np.median(v)) for k, v in stages.items()})
+    esper.switch_world("default")
+    esper.delete_world(f"steered-{count}")
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Print the frame and stage medians of each density."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--count", type=int, default=1000)
+    parser.add_argument("--densities", type=float, nargs="+", default=[0.1, 0.5, 1.0, 2.0])
+    parser.add_argument("--frames", type=int, default=120)
+    args = parser.parse_args(argv)
+    if args.count < 2 or args.frames < 1 or any(d <= 0 for d in args.densities):
+        parser.error("--count must be >= 2, --frames >= 1 and every density > 0")
+    model = _model()
+    for density in args.densities:
+        m = measure(args.count, density, args.frames, model)
+        stages = ", ".join(f"{k.removesuffix('Processor')} {v:.2f}" for k, v in m.items() if k != "frame")
+        print(f"{args.count} steered walkers at {density:g}/m^2: frame {m['frame']:.2f} ms CPU median; "
+              f"stages (ms): {stages}", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
