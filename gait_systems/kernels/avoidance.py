@@ -98,7 +98,8 @@ KEEP_HEADING = 0.05
 """Score lost per radian a detour turns from the present heading (shares of the free speed)."""
 
 RIGHT_DETOUR = 0.02
-"""Score lost per radian of detour to the left (shares of the free speed): ties go right."""
+"""Score lost per radian of detour to the left (shares of the free speed): ties go right, and a walker
+turned as far as a step turns keeps asking for the right's widest detour, so a blocked crowd forms lanes."""
 
 
 def avoid(pos_xz: Array, heading: Array, speed: Array, wish_heading: Array, wish_speed: Array,
@@ -230,20 +231,21 @@ def _avoid_rows(pos: Array, heading: Array, speed: Array, steered: Array, cleara
 @jit_inline
 def _way_through(i: int, asked: float, free: float, now: float, max_turn: float, idx: Array, pos: Array,
                  now_x: Array, now_z: Array, clearance: Array) -> tuple[float, float]:
-    """Heading and speed of walker ``i`` among :data:`DETOURS` around the ``asked`` heading. The next
-    step walks at most ``max_turn`` from the present heading ``now`` (the frame turns where a foot
-    lands), at the speed its way allows along that step (:func:`_safe_speed`, at most ``free``): the
-    detour whose step goes furthest along the asked heading wins, a little in favour of ``now`` (no
-    flipping) and of the right (no standoff)."""
+    """Heading and speed of walker ``i``'s next step among :data:`DETOURS` around the ``asked``
+    heading. The step walks at most ``max_turn`` from the present heading ``now`` (the frame turns
+    where a foot lands), at the speed its way allows (:func:`_safe_speed`, at most ``free``). A walker
+    whose asked step is clear at full speed takes it; else the detour whose step goes furthest along
+    the asked heading wins, a little in favour of ``now`` (no flipping) and of the right (no standoff)."""
     best_h, best_v, best = asked, 0.0, -np.inf
     for m in range(DETOURS.size):
-        h = asked + DETOURS[m]
-        turn = min(max((h - now + math.pi) % (2.0 * math.pi) - math.pi, -max_turn), max_turn)
+        turn = min(max((asked + DETOURS[m] - now + math.pi) % (2.0 * math.pi) - math.pi, -max_turn), max_turn)
         v = _safe_speed(i, now + turn, free, idx, pos, now_x, now_z, clearance)
-        cost = KEEP_HEADING * abs(turn) + RIGHT_DETOUR * DETOURS[m]
-        score = v * math.cos(now + turn - asked) - free * cost
+        if m == 0 and v >= free:
+            return asked, v  # the way asked is clear (as far as this step turns)
+        off = (now + turn - asked + math.pi) % (2.0 * math.pi) - math.pi
+        score = v * math.cos(off) - free * (KEEP_HEADING * abs(turn) + RIGHT_DETOUR * DETOURS[m])
         if score > best:
-            best_h, best_v, best = h, v, score
+            best_h, best_v, best = asked + DETOURS[m], v, score
     return best_h, best_v
 
 

@@ -13,28 +13,23 @@ import pytest
 from benchmarks import crowd_scenarios as cs
 
 
-def assert_bounds(figures: dict, time_factor: float = cs.TIME_FACTOR) -> None:
+def assert_bounds(figures: dict) -> None:
     assert figures["closest_m"] >= cs.CONTACT, figures
     assert figures["under_0.5_share"] <= 0.01, figures
-    assert figures["worst_time_factor"] <= time_factor, figures
+    assert figures["reached"] == figures["walkers"], figures
+    assert figures["worst_time_factor"] <= cs.TIME_FACTOR, figures
     assert figures["most_reversals_1s"] <= 2, figures
     assert figures["planted_slip_m"] < 0.003, figures
 
 
 @pytest.mark.slow
 def test_two_groups_crossing_at_right_angles_pass_through_each_other() -> None:
-    """Every walker gets across, none through another; not all within the issue's 1.6 x its straight
-    walking time yet (some wait for the other group: see the README's crowd figures)."""
-    figures = cs.measure(cs.run_scenario(cs.crossing(12)))
-    assert_bounds(figures, time_factor=2.0)
-    assert figures["reached"] >= 0.9 * figures["walkers"], figures
+    assert_bounds(cs.measure(cs.run_scenario(cs.crossing(12))))
 
 
 @pytest.mark.slow
 def test_two_groups_head_on_in_a_corridor_pass_each_other() -> None:
-    """Between the corridor's walls, all get through, none through another (within 2 x the straight
-    walking time, not yet the issue's 1.6 x for all)."""
-    assert_bounds(cs.measure(cs.run_scenario(cs.corridor(8))), time_factor=2.0)
+    assert_bounds(cs.measure(cs.run_scenario(cs.corridor(8))))
 
 
 @pytest.mark.slow
