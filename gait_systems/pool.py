@@ -84,7 +84,7 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
     "steer_tempo": ((), F8),
     # walls and ledges ahead (issue 17; kernels/obstacles.py), checked at landings and new wishes
     "ahead_ready": ((), B1), "ahead_wish": ((), F8), "ahead_heading": ((), F8), "ahead_blocked": ((), B1),
-    "ahead_stop": ((2,), F8),
+    "ahead_stop": ((2,), F8), "ahead_age": ((), F8),
     # feet rolled to the terrain's side slope (issue 6; legs.side_roll_target)
     "sideroll_foot": ((2,), F8),
     # extra heel-off heel lift on steep slopes (issue 6; kernels/slope.limit_heel_off_dorsiflexion)

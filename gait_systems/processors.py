@@ -199,14 +199,18 @@ class SteeringProcessor(GaitStage):
     def _ahead(self, aim: Array, wish: Array, h: Array, v: Array, steered: Array,
                stride: Array) -> tuple[Array, Array, Array]:
         """Walls and ledges ahead of the foremost footholds ``aim`` ``(N, 2)``: checked where a foot
-        landed, a new walker and a wished heading ``wish`` ``(N,)`` moved by :data:`obstacles.RECHECK`
-        (:func:`obstacles.clear_distances`); then the desired heading and speed ``h``, ``v`` ``(N,)`` bent
-        along a wall met at a slant, and the walkers to stop short of the edge (``ahead_stop``)."""
+        landed, for a new walker, a wished heading ``wish`` ``(N,)`` moved by :data:`obstacles.RECHECK`
+        and every :data:`obstacles.RECHECK_S` (:func:`obstacles.clear_distances`); then the desired
+        heading and speed ``h``, ``v`` ``(N,)`` bent along a wall met at a slant, and the walkers to
+        stop short of the edge (``ahead_stop``)."""
         p = self.pool
         ready, blocked = p.view("ahead_ready"), p.view("ahead_blocked")
         landed = np.any(self.gait.crossed & (p.view("phase") == clock.LOADING), axis=1)
         moved = np.abs(steering.wrap_angle(wish - p.view("ahead_wish"))) > obstacles.RECHECK
-        due = np.nonzero(~ready | landed | moved)[0]
+        age = p.view("ahead_age")
+        age += p.step_dt
+        due = np.nonzero(~ready | landed | moved | (age > obstacles.RECHECK_S))[0]
+        age[due] = 0.0
         if due.size:
             leg = p.view("thigh_len")[due, 0] + p.view("shin_len")[due, 0]
             step = 0.5 * stride[due] * np.maximum(p.view("steer_scale")[due], 1.0)
@@ -225,7 +229,7 @@ class SteeringProcessor(GaitStage):
                 stage[newly] = np.where(p.view("phase")[newly] == clock.HEEL_OFF, planning.PELVIS_DUE,
                                         stage[newly])
         bend = steering.wrap_angle(p.view("ahead_heading") - p.view("ahead_wish"))
-        bend = np.where(blocked | ~(steered | blocked), 0.0, bend)
+        bend = np.where(blocked | ~steered | (v < steering.STOP_SPEED), 0.0, bend)  # standing: turn freely
         # Steps up to the stop point are capped there (a target); once there, stand (no tiny steps).
         there = np.hypot(*(p.view("ahead_stop") - aim).T) < 2.0 * steering.MIN_STEP
         v = np.where(blocked, np.where(there, 0.0, v), v * np.cos(bend))

@@ -43,7 +43,8 @@ def main(argv: list[str] | None = None) -> int:
     if options.play:
         from game_demo.play import start_game
 
-        state.game = start_game(state.walkers, options.seed)
+        state.game = start_game(state.walkers, state.arena, options.seed, state.layout,
+                                cruise_control=options.cruise)
     try:
         from game_demo.app import DemoApp  # importing pyglet.window opens pyglet's hidden shadow window
     except Exception as exc:  # pyglet raises platform-specific types (xlib, EGL, WGL, Cocoa)

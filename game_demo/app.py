@@ -1,13 +1,16 @@
-"""The demo window: simulation clock, scene drawing, mouse and keys, panel, screenshots.
+"""The demo window: scene drawing, mouse and keys, panel, HUD, screenshots.
 
-The simulation runs in fixed steps (:class:`engine.app.FixedStepClock`); the
-draw callback only reads the gait's poses and the state.
+The simulation and the keys' actions live in :class:`game_demo.session.Session` (no window); this
+module gives it the window's keys by name, draws what the state holds and keeps what needs the
+picture (picking, spawning under the cursor, the camera).
 """
 
 from __future__ import annotations
 
+import math
 import os
 import time
+from collections import deque
 
 import numpy as np
 import pyglet
@@ -22,17 +25,14 @@ from engine.render.window import open_window as open_gl_window
 from game_demo import play
 from game_demo import state as actions
 from game_demo.cameras import CAMERA_MODES, chase_camera, follow_camera, orbit_step, place_camera
-from game_demo.game import SteerKeys
 from game_demo.gui_backend import Gui
+from game_demo.hud import Hud, HudView, result_lines, screen_angle
 from game_demo.options import DemoOptions
 from game_demo.panel import PANEL_WIDTH, FrameStats, PanelInputs, draw_panel
+from game_demo.session import Session
 
-FOLLOW_BLEND = 0.08
-"""Fraction of the way the camera target moves toward the followed walker per frame."""
-
-STEER_KEYS = {key.UP: "forward", key.W: "forward", key.DOWN: "back", key.S: "back", key.LEFT: "left",
-              key.A: "left", key.RIGHT: "right", key.D: "right", key.LSHIFT: "brisk", key.RSHIFT: "brisk"}
-"""Keys that steer the player while playing -> the :class:`game_demo.game.SteerKeys` field they hold."""
+FPS_WINDOW_S = 1.0
+"""Real seconds of frames the frame rate is counted over."""
 
 
 def open_window(options: DemoOptions) -> pyglet.window.Window:
@@ -50,16 +50,16 @@ def open_window(options: DemoOptions) -> pyglet.window.Window:
 
 
 class DemoApp:
-    """Owns the window, renderer, GUI and state; :meth:`run` plays it."""
+    """Owns the window, renderer, GUI and the session; :meth:`run` plays it."""
 
     def __init__(self, options: DemoOptions, state: actions.DemoState,
                  window: pyglet.window.Window | None = None):
         self.options = options
         self.state = state
+        self.session = Session(state, on_step=lambda dt: orbit_step(self.camera, self.state.camera_mode, dt))
         self.window = window if window is not None else open_window(options)  # the loading screen's
         self.renderer = SceneRenderer(msaa=MSAA_SAMPLES if options.msaa else 0)
-        self.hud = pyglet.text.Label("", font_size=15, weight="bold", color=(20, 20, 30, 255),
-                                     anchor_x="center", anchor_y="top")
+        self.hud = Hud()
         self.renderer.set_terrain(state.terrain, **actions.terrain_mesh_args(state))
         self._terrain_shown = state.terrain
         self._model_shown = state.model
@@ -67,37 +67,20 @@ class DemoApp:
         self.gui = Gui(self.window) if options.panel else None
         self.inputs = PanelInputs(seed=state.seed, roughness=state.roughness)
         self.stats = FrameStats()
-        self.clock = FixedStepClock(process=self._step)
         self.timer = ProcessorTimer(state.gait.stages if state.gait is not None else [])
-        self._last_frame = time.perf_counter()
+        self._last_frame: float | None = None
+        self._last_sim = 0.0
+        self._frame_times: deque[float] = deque()
         self._mouse = (options.width // 2, options.height // 2)
         self._press = None
         self._size: tuple[object, float] = (None, 1.75)
         self.set_camera_mode(state.camera_mode)
         self.window.push_handlers(self)
 
-    # --- simulation ---------------------------------------------------------------------------------
-    def _step(self, dt: float) -> None:
-        import esper
-
-        target = self.camera.target
-        actions.update_lod(self.state, (float(target[0]), float(target[2])))
-        start = time.perf_counter()
-        esper.process(dt)
-        spent = time.perf_counter() - start
-        self.stats.sim_ms += 0.1 * (1000.0 * spent - self.stats.sim_ms)
-        self.stats.total_sim_s += spent
-        self.stats.steps += 1
-        self.state.sim_time += dt
-        game = self.state.game
-        if game is None:
-            actions.wrap_walkers(self.state)
-        elif game.player in self.state.walkers:
-            play.game_step(game, self.state.walkers, dt)
-        elif self.state.walkers:  # a model or terrain switch made new walkers: play on with them
-            self.state.game = play.start_game(self.state.walkers, game.seed)
-        actions.record_plots(self.state)
-        orbit_step(self.camera, self.state.camera_mode, dt)
+    @property
+    def clock(self) -> FixedStepClock:
+        """The simulation clock (the session's)."""
+        return self.session.clock
 
     # --- drawing (reads state only) -----------------------------------------------------------------
     def selection(self, batches: list) -> tuple[int, int] | None:
@@ -117,13 +100,30 @@ class DemoApp:
                 return entity
         return None
 
-    def draw(self) -> None:
-        """Render the scene and the panel into the window's framebuffer."""
+    def panel_shown(self) -> bool:
+        """True when the parameter panel is drawn (it is there and the session has it open)."""
+        return self.gui is not None and self.session.panel_open
+
+    def _count_frame(self) -> tuple[float, float]:
+        """Real and simulated seconds since the previous frame (0 on the first), counted into the frame
+        rate and the game clock's share of real time."""
         now = time.perf_counter()
-        frame_s = now - self._last_frame
+        frame_s = 0.0 if self._last_frame is None else now - self._last_frame
         self._last_frame = now
-        self.stats.frame_ms += 0.1 * (1000.0 * frame_s - self.stats.frame_ms)
-        self.stats.fps = 1000.0 / max(self.stats.frame_ms, 1e-6)
+        if frame_s > 0.0:
+            self._frame_times.append(frame_s)
+            while sum(self._frame_times) - self._frame_times[0] > FPS_WINDOW_S:
+                self._frame_times.popleft()
+            self.stats.count_frame(frame_s, len(self._frame_times) / sum(self._frame_times))
+        sim_s = self.clock.sim_time - self._last_sim
+        if self.options.frames is None:  # interactive: is the game clock keeping to real time?
+            self.session.measure_clock(frame_s, sim_s)
+        self._last_sim = self.clock.sim_time
+        return frame_s, sim_s
+
+    def draw(self) -> None:
+        """Render the scene, the markers, the HUD and the panel into the window's framebuffer."""
+        frame_s, sim_s = self._count_frame()
         if self.state.model is not self._model_shown:  # a model switch: free the old model's GPU copy
             self.renderer.forget_model(self._model_shown)
             self._model_shown = self.state.model
@@ -132,52 +132,76 @@ class DemoApp:
             self._terrain_shown = self.state.terrain
         batches = actions.pose_batches(self.state)
         selected = self.selection(batches)
-        followed = self.followed_walker()
-        if followed is not None:  # playing: the camera stays on the player
-            probe = gait_systems.probe(followed)
-            ground = actions.ground_under(self.state, probe.root_ws)
-            if self.state.camera_mode == "chase":
-                chase_camera(self.camera, ground, float(probe.heading), FOLLOW_BLEND, self.walker_size())
-            else:
-                follow_camera(self.camera, ground, FOLLOW_BLEND, self.walker_size())
+        self._follow(frame_s if self.options.frames is None else sim_s)  # a fixed run: its simulated time
         width, height = self.window.get_framebuffer_size()
-        self.camera.lens_shift = (PANEL_WIDTH / max(self.window.width, 1) if self.gui else 0.0, 0.0)
+        self.camera.lens_shift = (PANEL_WIDTH / max(self.window.width, 1) if self.panel_shown() else 0.0, 0.0)
         start = time.perf_counter()
         game = self.state.game
-        beacons = None if game is None else play.beacon_markers(game, self.state.terrain)
+        playing = game is not None and game.player in self.state.walkers
+        beacons = play.beacon_markers(game, self.state.terrain) if playing else None
         self.renderer.draw(batches, self.camera, width, height, self.state.display, self.state.skinning,
                            selected, markers=beacons)
-        if game is not None:
-            self.draw_hud(game)
-        drawn = time.perf_counter() - start
-        self.stats.draw_ms += 0.1 * (1000.0 * drawn - self.stats.draw_ms)
-        self.stats.total_draw_s += drawn
-        self.stats.total_frame_s += frame_s
-        self.stats.frames += 1
+        self.hud.draw(self.hud_view(), self.window.width, self.window.height,
+                      PANEL_WIDTH if self.panel_shown() else 0)
+        self.stats.count_draw(time.perf_counter() - start)
+        self.stats.sim_ms, self.stats.total_sim_s, self.stats.steps = (self.session.sim_ms or 0.0,
+                                                                       self.session.total_sim_s,
+                                                                       self.session.steps)
         self.stats.draw_calls = self.renderer.draw_calls
-        if self.gui is not None:
+        if self.panel_shown():
             self.gui.new_frame()
-            draw_panel(self.state, self.clock, self.timer, self.stats, self.inputs, self.set_camera_mode,
+            draw_panel(self.state, self.session, self.timer, self.stats, self.inputs, self.set_camera_mode,
                        self.window.height)
             self.gui.render()
         if self.inputs.spawn_request:
             self.inputs.spawn_request = False
             self.spawn_under(0.6 * width, 0.3 * height)  # ground in front of the camera, right of the panel
 
-    def draw_hud(self, game: play.Game) -> None:
-        """The game's line (clock, score, streak) at the top of the scene, right of the panel."""
-        left = PANEL_WIDTH if self.gui is not None else 0
-        self.hud.text = game.run.hud_line()
-        self.hud.x, self.hud.y = (left + self.window.width) // 2, self.window.height - 10
-        self.hud.draw()
+    def _follow(self, dt: float) -> None:
+        """Keep the camera on the player (playing) or the selected walker."""
+        game, followed = self.state.game, self.followed_walker()
+        if followed is None:
+            return
+        probe = gait_systems.probe(followed)
+        ground = actions.ground_under(self.state, probe.root_ws)
+        if self.state.camera_mode == "chase":
+            aim = game.steering.heading if game is not None else float(probe.heading)
+            chase_camera(self.camera, ground, aim, dt, self.walker_size())
+        else:
+            follow_camera(self.camera, ground, dt, self.walker_size())
+        self.session.focus = (float(self.camera.target[0]), float(self.camera.target[2]))
+
+    def hud_view(self) -> HudView:
+        """What the HUD shows now (the game's clock, score and arrow; help, pause, result)."""
+        game, session = self.state.game, self.session
+        view = HudView(paused=self.clock.paused, help=session.help and game is not None,
+                       slow=session.clock_share)
+        if game is None or game.player not in self.state.walkers:
+            view.hint = "Tab panel   Space pause" if self.gui is not None else "Space pause"
+            return view
+        run_ = game.run
+        view.clock = f"time {run_.time_left:.1f} s"
+        view.score = f"score {run_.score}   beacons {run_.reached}   streak x{max(run_.streak, 1)}"
+        view.bonus = f"bonus {run_.bonus:.0f}" + (f"   {run_.notice}" if run_.notice else "")
+        if run_.over:
+            view.bonus = ""
+            view.result = result_lines(run_.score, run_.reached, run_.best_streak, session.best_before)
+        else:
+            player = play.player_xz(game)
+            view.arrow = screen_angle(self.camera.yaw, player, run_.beacon)
+            view.distance = math.dist(player, run_.beacon)
+        return view
 
     def set_camera_mode(self, mode: str) -> None:
         """Switch camera placement (see :data:`game_demo.cameras.CAMERA_MODES`)."""
         self.state.camera_mode = mode
-        followed = self.followed_walker()
-        root = np.zeros(3) if followed is None else gait_systems.probe(followed).root_ws
-        ground = actions.ground_under(self.state, root)
-        place_camera(self.camera, mode, ground, 0.0, self.walker_size())
+        game, followed = self.state.game, self.followed_walker()
+        root, heading = np.zeros(3), 0.0
+        if followed is not None:
+            probe = gait_systems.probe(followed)
+            root = probe.root_ws
+            heading = game.steering.heading if game is not None else float(probe.heading)
+        place_camera(self.camera, mode, actions.ground_under(self.state, root), heading, self.walker_size())
 
     def walker_size(self) -> float:
         """Height of the walkers' model in its bind pose, metres (measured once per model)."""
@@ -202,19 +226,19 @@ class DemoApp:
         return None if hit is None else int(entities[hit])
 
     def spawn_under(self, x: float, y: float) -> None:
-        """Spawn a walker on the ground under pixel ``(x, y)`` and select it."""
+        """Spawn a walker on free, reachable ground under pixel ``(x, y)`` (or nearest it) and select it."""
         width, height = self.window.get_size()
         origin, direction = self.camera.ray(x, y, width, height)
         point = ray_terrain(self.state.terrain, origin, direction)
         if point is None:
             self.state.message = "no ground under the cursor to spawn on"
             return
-        entity = actions.spawn_at(self.state, point[0], point[2])
+        entity = actions.spawn_near(self.state, point[0], point[2])
         if entity is not None:
             actions.select_walker(self.state, entity)
 
     def _gui_has_mouse(self) -> bool:
-        return self.gui is not None and self.gui.wants_mouse
+        return self.panel_shown() and self.gui.wants_mouse
 
     def on_mouse_motion(self, x: int, y: int, dx: int, dy: int) -> None:
         self._mouse = (x, y)
@@ -241,39 +265,23 @@ class DemoApp:
             self.camera.zoom(0.9 ** scroll_y)
 
     def on_key_press(self, symbol: int, modifiers: int) -> None:
-        if self.gui is not None and self.gui.wants_keyboard:
+        if self.panel_shown() and self.gui.wants_keyboard:
             return
-        game = self.state.game
-        if game is not None and symbol in STEER_KEYS:
-            setattr(game.keys, STEER_KEYS[symbol], True)
-        elif game is not None and symbol == key.R and self.state.walkers:
-            self.state.game = play.start_game(self.state.walkers, game.seed + 1)
-        elif game is not None and symbol == key.N:
+        todo = self.session.press(key.symbol_string(symbol))
+        if todo == "spawn":
             self.spawn_under(*self._mouse)
-        elif symbol == key.SPACE:
-            self.clock.paused = not self.clock.paused
-        elif symbol == key.PERIOD:
-            self.clock.single_step()
-        elif symbol == key.S:
-            self.spawn_under(*self._mouse)
-        elif symbol == key.C:
+        elif todo == "camera":
             modes = CAMERA_MODES
             self.set_camera_mode(modes[(modes.index(self.state.camera_mode) + 1) % len(modes)])
-        elif symbol == key.D:
-            self.state.skinning = "dqs" if self.state.skinning == "lbs" else "lbs"
-        elif symbol in (key._1, key._2, key._3):
-            self.state.display = ("skin", "skeleton", "both")[symbol - key._1]
-        elif symbol == key.ESCAPE:
+        elif todo == "close":
             self.window.close()
 
     def on_key_release(self, symbol: int, modifiers: int) -> None:
-        if self.state.game is not None and symbol in STEER_KEYS:
-            setattr(self.state.game.keys, STEER_KEYS[symbol], False)
+        self.session.release(key.symbol_string(symbol))
 
     def on_deactivate(self) -> None:
         """The window lost the keyboard: its key releases will not come, so let go of every steering key."""
-        if self.state.game is not None:
-            self.state.game.keys = SteerKeys()
+        self.session.release_all()
 
     # --- running ------------------------------------------------------------------------------------
     def save_frame(self, path: str) -> None:

@@ -1,6 +1,12 @@
-"""Camera placements of the demo: follow, chase (behind), side, front, top and a slow orbit of a walker."""
+"""Camera placements of the demo: follow, chase (behind), side, front, top and a slow orbit of a walker.
+
+The following cameras ease toward their goal with time constants (so the motion is the same at any
+frame rate, and never overshoots).
+"""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -22,6 +28,16 @@ ORBIT_RATE = 0.25
 """Radians per simulated second of the orbit camera."""
 LOOK_FRACTION = 0.5
 """The camera looks at this fraction of the walker's height above its ground point."""
+FOLLOW_S = 0.2
+"""Time constant (s) of the look-at point following its walker."""
+CHASE_TURN_S = 0.12
+"""Time constant (s) of the chase camera turning to the player's aim (which turns as the keys are held
+and stops when they are let go, so the view neither lags a turn nor swings past it)."""
+
+
+def ease(dt: float, tau: float) -> float:
+    """Share of the way to its goal a quantity easing with time constant ``tau`` goes in ``dt`` seconds."""
+    return 1.0 - math.exp(-max(float(dt), 0.0) / tau)
 
 
 def place_camera(camera: OrbitCamera, mode: str, ground_ws: Array, heading: float,
@@ -39,20 +55,20 @@ def place_camera(camera: OrbitCamera, mode: str, ground_ws: Array, heading: floa
         raise ValueError(f"camera must be one of {CAMERA_MODES}, got {mode!r}")
     yaw, pitch, distance = _PLACEMENT[mode]
     camera.yaw, camera.pitch, camera.distance = float(heading) + yaw, pitch, distance * size / 1.75
-    follow_camera(camera, ground_ws, 1.0, size)
+    follow_camera(camera, ground_ws, math.inf, size)
 
 
-def follow_camera(camera: OrbitCamera, ground_ws: Array, blend: float, size: float = 1.75) -> None:
-    """Move the look-at point toward the middle of a walker of height ``size`` standing at ``ground_ws``.
+def follow_camera(camera: OrbitCamera, ground_ws: Array, dt: float, size: float = 1.75) -> None:
+    """Ease the look-at point toward the middle of a walker of height ``size`` standing at ``ground_ws``.
 
     Args:
         camera: the camera to move.
         ground_ws: the walker's ground point ``(3,)``, world metres.
-        blend: fraction of the way to go this frame (0..1).
+        dt: seconds since the last call (``math.inf``: jump there).
         size: the walker's height, metres.
     """
     goal = np.asarray(ground_ws, dtype=float) + [0.0, LOOK_FRACTION * size, 0.0]
-    camera.target = np.asarray(camera.target, dtype=float) + blend * (goal - camera.target)
+    camera.target = np.asarray(camera.target, dtype=float) + ease(dt, FOLLOW_S) * (goal - camera.target)
 
 
 def orbit_step(camera: OrbitCamera, mode: str, dt: float) -> None:
@@ -61,10 +77,11 @@ def orbit_step(camera: OrbitCamera, mode: str, dt: float) -> None:
         camera.yaw += ORBIT_RATE * dt
 
 
-def chase_camera(camera: OrbitCamera, ground_ws: Array, heading: float, blend: float,
+def chase_camera(camera: OrbitCamera, ground_ws: Array, heading: float, dt: float,
                  size: float = 1.75) -> None:
-    """Swing the eye behind a walker facing ``heading`` (radians) and follow it (:func:`follow_camera`)."""
+    """Turn the eye behind a walker aiming along ``heading`` (radians) and follow it (:func:`follow_camera`)
+    over ``dt`` seconds."""
     goal = float(heading) + _PLACEMENT["chase"][0]
     turn = (goal - camera.yaw + np.pi) % (2.0 * np.pi) - np.pi
-    camera.yaw += blend * turn
-    follow_camera(camera, ground_ws, blend, size)
+    camera.yaw += ease(dt, CHASE_TURN_S) * turn
+    follow_camera(camera, ground_ws, dt, size)

@@ -13,28 +13,36 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from game_demo.arena import Arena
 from game_demo.terrains import CourseLayout
 
 Rect = tuple[float, float, float, float]
 Point = tuple[float, float]
 
-KEYS_HELP = ("Up/W faster, Down/S slower (stop), Left/A and Right/D turn, Shift brisk; reach the orange "
-             "beacon before the clock runs out (the blue one is next). N spawns a walker under the cursor, "
-             "R plays again, Space pauses, C changes the camera.")
-"""The game's keys, for the panel and ``--help``."""
+KEYS_HELP = ("Hold Up/W to walk (Shift: brisk, Down/S: slowly), Left/A and Right/D to turn; reach the "
+             "orange beacon before the clock runs out (the arrow at the top points to it, the blue one is "
+             "next). H help, Tab panel, Space pause, R play again, K cruise control, C camera, "
+             "N spawns a walker under the cursor.")
+"""The game's keys, for the help screen, the panel and ``--help``."""
 
 MIN_WALK_SPEED = 0.3
 """Slowest walk the gait takes (m/s); a desired speed below it means standing."""
+WALK_SPEED = 1.4
+"""Speed while the walk key is held, m/s."""
+SLOW_SPEED = 0.6
+"""Speed while the slow key is held (careful steps), m/s."""
 MAX_SPEED = 1.6
-"""Fastest cruise the up key reaches, m/s."""
+"""Fastest cruise the up key reaches with cruise control on, m/s."""
 BRISK_SPEED = 1.9
 """Speed while the brisk key is held, m/s."""
 SPEED_RATE = 0.8
-"""Change of the desired speed per second while up or down is held, m/s^2."""
+"""Change of the cruise speed per second while up or down is held (cruise control), m/s^2."""
 TURN_RATE = 1.5
-"""Turn rate while left or right is held, rad/s."""
-TURN_LEAD = 0.6
-"""Most the desired heading runs ahead of the walker's own heading, radians (so turning stops on release)."""
+"""Turn rate of the aim while left or right is held, rad/s."""
+TURN_LEAD = math.radians(25.0)
+"""Most the aim runs ahead of the walker's own heading (radians): the walker's most turn in one step
+(``gait_systems.kernels.steering.MAX_TURN``), so it turns at its fastest while the key is held and at
+most one step's turn after the key is let go."""
 
 REACH_RADIUS = 1.0
 """Player within this horizontal distance of a beacon (m) reaches it."""
@@ -77,21 +85,24 @@ class SteerKeys:
 
 @dataclass
 class PlayerSteering:
-    """The player's desired walk: a cruise speed the up/down keys change, a heading left/right turn.
+    """The player's desired walk: a speed from the held keys (or a cruise speed they change) and an aim.
 
     Attributes:
-        cruise: desired speed without the brisk key, m/s (0: standing).
-        heading: desired heading, radians.
+        heading: the aim, radians: the turn keys turn it (at most :data:`TURN_LEAD` ahead of the walker,
+            so turning stops soon after the key is let go); the chase camera looks along it.
+        cruise: cruise control on: the desired speed up/down change and keep, m/s (0: standing).
+        cruise_control: False (the default): walk while the walk key is held, stand when it is not.
     """
 
-    cruise: float = 0.0
     heading: float = 0.0
+    cruise: float = 0.0
+    cruise_control: bool = False
 
     def update(self, keys: SteerKeys, dt: float, walker_heading: float) -> None:
         """Apply ``dt`` seconds of held keys; ``walker_heading`` is where the walker faces now (radians)."""
-        if keys.forward:
+        if self.cruise_control and keys.forward:
             self.cruise = min(MAX_SPEED, max(self.cruise, MIN_WALK_SPEED) + SPEED_RATE * dt)
-        if keys.back:
+        if self.cruise_control and keys.back:
             self.cruise -= SPEED_RATE * dt
             if self.cruise < MIN_WALK_SPEED:
                 self.cruise = 0.0
@@ -100,8 +111,13 @@ class PlayerSteering:
         self.heading = walker_heading + float(np.clip(lead, -TURN_LEAD, TURN_LEAD))
 
     def speed(self, keys: SteerKeys) -> float:
-        """The speed to walk at now, m/s: brisk while its key is held, else the cruise."""
-        return BRISK_SPEED if keys.brisk else self.cruise
+        """The speed to walk at now, m/s: brisk while its key is held (with the walk key, or cruising),
+        else the walk or slow key's speed, or the cruise speed with cruise control."""
+        if self.cruise_control:
+            return BRISK_SPEED if keys.brisk else self.cruise
+        if keys.forward:
+            return BRISK_SPEED if keys.brisk else WALK_SPEED
+        return SLOW_SPEED if keys.back else 0.0
 
 
 def wrap_angle(a: float) -> float:
@@ -134,6 +150,7 @@ class BeaconRun:
         beacon_age: seconds since the lit beacon was placed.
         par_s: its par time, seconds.
         last_points: points of the latest beacon (for the HUD).
+        best_streak: the longest streak of this run.
     """
 
     spots: Iterator[Point]
@@ -147,6 +164,7 @@ class BeaconRun:
     beacon_age: float = 0.0
     par_s: float = 0.0
     last_points: int = 0
+    best_streak: int = 0
 
     def __post_init__(self) -> None:
         self.beacon, self.upcoming = next(self.spots), next(self.spots)
@@ -167,6 +185,7 @@ class BeaconRun:
             return False
         in_par = self.beacon_age <= self.par_s
         self.streak = min(self.streak + 1, MAX_STREAK) if in_par else 1
+        self.best_streak = max(self.best_streak, self.streak)
         bonus = POINTS_PER_SECOND * max(0.0, self.par_s - self.beacon_age)
         self.last_points = int(round((POINTS_PER_BEACON + bonus) * self.streak))
         self.score += self.last_points
@@ -177,16 +196,23 @@ class BeaconRun:
         self.beacon_age = 0.0
         return True
 
+    @property
+    def bonus(self) -> float:
+        """Time bonus the lit beacon still gives, points (before the streak)."""
+        return POINTS_PER_SECOND * max(0.0, self.par_s - self.beacon_age)
+
+    @property
+    def notice(self) -> str:
+        """``+points!`` of a beacon reached in the last :data:`NOTICE_S` seconds, else ``""``."""
+        return f"+{self.last_points}!" if self.reached and self.beacon_age < NOTICE_S else ""
+
     def hud_line(self) -> str:
-        """One line for the HUD: clock, score, streak, beacons, and the distance hint."""
+        """One line for the panel: clock, score, streak, beacons, the bonus left."""
         if self.over:
             return f"TIME UP   score {self.score}   beacons {self.reached}   (R: play again)"
-        par_left = max(0.0, self.par_s - self.beacon_age)
         line = (f"time {self.time_left:5.1f} s   score {self.score}   streak x{max(self.streak, 1)}   "
-                f"beacons {self.reached}   bonus {POINTS_PER_SECOND * par_left:4.0f}")
-        if self.reached and self.beacon_age < NOTICE_S:
-            line += f"   +{self.last_points}!"
-        return line
+                f"beacons {self.reached}   bonus {self.bonus:4.0f}")
+        return f"{line}   {self.notice}" if self.notice else line
 
 
 def par_time(start: Point, goal: Point) -> float:
@@ -212,32 +238,38 @@ def segment_clear(a: Point, b: Point, rects: list[Rect], margin: float = PIECE_C
 
 @dataclass
 class CourseSpots:
-    """Random places on a course: open hill ground, and the tops of its stair hill and ramp."""
+    """Random places of a game on ground the walkers reach: open ground (beacons, wanderer waypoints)
+    and, on the course, the tops of its stair hill and ramp."""
 
-    layout: CourseLayout
+    arena: Arena
     rng: np.random.Generator
-    pieces: list[Rect] = field(init=False)
+    layout: CourseLayout | None = None
+    """The course's layout (beacons on its pieces' tops), None on the other terrains."""
 
-    def __post_init__(self) -> None:
-        self.pieces = [self.layout.stairs_rect(), self.layout.ramp_rect()]
-
-    def open_ground(self, away_from: Point | None = None, spacing: float = 0.0, tries: int = 200) -> Point:
-        """A point inside the area, clear of the pieces, at least ``spacing`` m from ``away_from``."""
-        (x0, x1), (z0, z1) = self.layout.x_range, self.layout.z_range
-        point = (0.0, 0.0)
+    def open_ground(self, away_from: Point | None = None, spacing: float = 0.0, tries: int = 300) -> Point:
+        """A standable point of the arena clear of its pieces, at least ``spacing`` m from ``away_from``
+        (the nearest to that when none is that far)."""
+        (x0, x1), (z0, z1) = self.arena.x_range, self.arena.z_range
+        best, best_far = self.arena.start, -1.0
         for _ in range(tries):
             point = (float(self.rng.uniform(x0 + AREA_MARGIN, x1 - AREA_MARGIN)),
                      float(self.rng.uniform(z0 + AREA_MARGIN, z1 - AREA_MARGIN)))
-            far = away_from is None or math.dist(point, away_from) >= spacing
-            if far and segment_clear(point, point, self.pieces):
+            if not (segment_clear(point, point, self.arena.pieces) and self.arena.standable(*point)):
+                continue
+            far = math.inf if away_from is None else math.dist(point, away_from)
+            if far >= spacing:
                 return point
-        return point
+            if far > best_far:
+                best, best_far = point, far
+        return best
 
     def beacons(self) -> Iterator[Point]:
-        """Endless beacon places: stair top, open hill, ramp top, open hill, and again."""
+        """Endless beacon places: on the course stair top, open ground, ramp top, open ground, and again;
+        elsewhere open ground each :data:`BEACON_SPACING` or more from the last."""
         previous: Point | None = None
+        pieces = ("stairs", "hill", "ramp", "hill") if self.layout is not None else ("hill",)
         while True:
-            for piece in ("stairs", "hill", "ramp", "hill"):
+            for piece in pieces:
                 if piece == "stairs":
                     previous = self.layout.stairs_top()
                 elif piece == "ramp":
@@ -252,7 +284,7 @@ class CourseSpots:
         A third of the paths instead cross the stair hill or the ramp along its
         length (so the crowd walks over them too) when the way there is clear.
         """
-        if self.rng.random() < 1.0 / 3.0:
+        if self.arena.pieces and self.rng.random() < 1.0 / 3.0:
             crossing = self._crossing(start)
             if crossing is not None:
                 return crossing
@@ -260,7 +292,7 @@ class CourseSpots:
         for _ in range(legs):
             for _ in range(30):
                 goal = self.open_ground(here, 4.0)
-                if segment_clear(here, goal, self.pieces, 0.8):
+                if segment_clear(here, goal, self.arena.pieces, 0.8):
                     break
             path.append(goal)
             here = goal
@@ -268,14 +300,15 @@ class CourseSpots:
 
     def _crossing(self, start: Point) -> list[Point] | None:
         """Waypoints over a random piece along its length, or None when the approach is blocked."""
-        x0, z0, x1, z1 = self.pieces[int(self.rng.integers(len(self.pieces)))]
+        pieces = self.arena.pieces
+        x0, z0, x1, z1 = pieces[int(self.rng.integers(len(pieces)))]
         cx, cz = 0.5 * (x0 + x1), 0.5 * (z0 + z1)
         if x1 - x0 > z1 - z0:  # the stairs run along x
             ends = [(x0 - 2.0, cz), (x1 + 2.0, cz)]
         else:
             ends = [(cx, z0 - 2.0), (cx, z1 + 2.0)]
         ends.sort(key=lambda p: math.dist(p, start))
-        if not segment_clear(start, ends[0], self.pieces, 0.8):
+        if not segment_clear(start, ends[0], pieces, 0.8) or not all(self.arena.standable(*e) for e in ends):
             return None
         return ends
 

@@ -39,6 +39,7 @@ class DemoOptions:
     play: bool = False
     msaa: bool = True
     select: int | None = None
+    cruise: bool = False
 
 
 class _Parser(argparse.ArgumentParser):
@@ -68,6 +69,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--stats", action="store_true", help="print mean frame, draw and simulation times at exit")
     p.add_argument("--select", type=int, metavar="N",
                    help="select walker N (1: the first) at start, as a click would (default: none)")
+    p.add_argument("--cruise", action="store_true",
+                   help="cruise control: up/down set a speed that is kept (default: walk while up is held)")
     mode = p.add_mutually_exclusive_group()
     mode.add_argument("--play", action="store_true",
                       help="play the beacon game (the default without --frames): steer the first walker")
@@ -115,4 +118,4 @@ def parse_options(argv: list[str] | None) -> DemoOptions:
         raise OptionError(f"--select {a.select}: there are walkers 1 to {a.walkers}")
     return DemoOptions(a.frames, a.screenshot, a.record, a.walkers, terrain, a.seed, a.roughness, a.model,
                        a.display, a.skinning, camera, width, height, not a.no_panel, a.stats, play,
-                       not a.no_msaa, a.select)
+                       not a.no_msaa, a.select, a.cruise)

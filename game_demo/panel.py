@@ -9,14 +9,15 @@ import numpy as np
 
 import assets
 import gait_systems
-from engine.app import FixedStepClock, ProcessorTimer
+from engine.app import ProcessorTimer
 from engine.render.modes import DISPLAY_MODES
 from engine.render.palette import SKINNING_MODES
-from game_demo import play, scene_files
+from game_demo import scene_files
 from game_demo import state as actions
 from game_demo.cameras import CAMERA_MODES
 from game_demo.game import KEYS_HELP
 from game_demo.gui_backend import imgui, implot
+from game_demo.session import Session
 from game_demo.terrains import TERRAIN_KINDS
 
 PANEL_WIDTH = 390
@@ -52,9 +53,13 @@ class PanelInputs:
 
 @dataclass
 class FrameStats:
-    """What the stats section shows."""
+    """What the stats section shows (times smoothed from their first value on, so no early nonsense).
 
-    fps: float = 0.0
+    Attributes:
+        fps: frames per real second over the last second of frames, None before the second frame.
+    """
+
+    fps: float | None = None
     frame_ms: float = 0.0
     draw_ms: float = 0.0
     sim_ms: float = 0.0
@@ -65,16 +70,30 @@ class FrameStats:
     total_sim_s: float = 0.0
     steps: int = 0
 
+    def count_frame(self, frame_s: float, fps: float) -> None:
+        """A frame ``frame_s`` real seconds after the previous one, at ``fps`` over the last second."""
+        self.fps = fps
+        self.frame_ms = 1000.0 * frame_s if self.frames <= 1 else self.frame_ms + 0.1 * (1000.0 * frame_s
+                                                                                         - self.frame_ms)
+        self.total_frame_s += frame_s
+
+    def count_draw(self, draw_s: float) -> None:
+        """A frame drawn in ``draw_s`` seconds (every frame, the first too)."""
+        self.draw_ms = 1000.0 * draw_s if not self.frames else self.draw_ms + 0.1 * (1000.0 * draw_s
+                                                                                     - self.draw_ms)
+        self.total_draw_s += draw_s
+        self.frames += 1
+
     def summary(self) -> str:
         """Mean figures over the whole run, one line."""
         n, s = max(self.frames, 1), max(self.steps, 1)
-        frame = 1000.0 * self.total_frame_s / n
+        frame = 1000.0 * self.total_frame_s / max(self.frames - 1, 1)
         return (f"{self.frames} frames: {frame:.1f} ms per frame ({1000.0 / max(frame, 1e-9):.1f} fps), "
                 f"scene draw {1000.0 * self.total_draw_s / n:.1f} ms, simulation "
                 f"{1000.0 * self.total_sim_s / s:.1f} ms per step, {self.draw_calls} draw calls per frame")
 
 
-def draw_panel(state: actions.DemoState, clock: FixedStepClock, timer: ProcessorTimer | None,
+def draw_panel(state: actions.DemoState, session: Session, timer: ProcessorTimer | None,
                stats: FrameStats, inputs: PanelInputs, on_camera: Callable[[str], None],
                window_height: int) -> None:
     """Lay out the whole panel for this frame (between ``Gui.new_frame`` and ``Gui.render``)."""
@@ -84,12 +103,12 @@ def draw_panel(state: actions.DemoState, clock: FixedStepClock, timer: Processor
     imgui.push_item_width(-LABEL_WIDTH)
     _stats_section(state, stats, timer)
     if state.game is not None:
-        _game_section(state)
+        _game_section(state, session)
     if state.message:
         imgui.push_style_color(imgui.Col_.text, (1.0, 0.55, 0.45, 1.0))
         imgui.text_wrapped(state.message)  # a long loader error stays inside the panel
         imgui.pop_style_color()
-    _simulation_section(state, clock, inputs)
+    _simulation_section(state, session, inputs)
     _view_section(state, on_camera)
     _model_section(state, inputs)
     _terrain_section(state, inputs)
@@ -101,7 +120,8 @@ def draw_panel(state: actions.DemoState, clock: FixedStepClock, timer: Processor
 
 
 def _stats_section(state: actions.DemoState, stats: FrameStats, timer: ProcessorTimer | None) -> None:
-    imgui.text(f"{stats.fps:5.1f} fps   frame {stats.frame_ms:5.1f} ms   draw {stats.draw_ms:5.1f} ms")
+    fps = "  --" if stats.fps is None else f"{stats.fps:5.1f}"
+    imgui.text(f"{fps} fps   frame {stats.frame_ms:5.1f} ms   draw {stats.draw_ms:5.1f} ms")
     imgui.text(f"simulation {stats.sim_ms:5.1f} ms per step")
     lod_on = state.gait is not None and gait_systems.gait_world().lod is not None
     imgui.text(f"{len(state.walkers)} walkers   {stats.draw_calls} draw calls"
@@ -114,25 +134,28 @@ def _stats_section(state: actions.DemoState, stats: FrameStats, timer: Processor
         imgui.tree_pop()
 
 
-def _game_section(state: actions.DemoState) -> None:
+def _game_section(state: actions.DemoState, session: Session) -> None:
     if not _header("Game", default_open=True):
         return
     game = state.game
     imgui.text_wrapped(game.run.hud_line())
     imgui.text_wrapped(KEYS_HELP)
+    _, game.steering.cruise_control = imgui.checkbox("Cruise control (K): the speed stays",
+                                                     game.steering.cruise_control)
     if imgui.button("Play again (R)") and state.walkers:
-        state.game = play.start_game(state.walkers, game.seed + 1)
+        session.play_again()
 
 
-def _simulation_section(state: actions.DemoState, clock: FixedStepClock, inputs: PanelInputs) -> None:
+def _simulation_section(state: actions.DemoState, session: Session, inputs: PanelInputs) -> None:
     if not _header("Simulation"):
         return
+    clock = session.clock
     _, clock.paused = imgui.checkbox("Pause (space)", clock.paused)
     imgui.same_line()
     if imgui.button("Single step (.)"):
         clock.single_step()
     _, clock.time_scale = imgui.slider_float("Time scale", clock.time_scale, 0.05, 1.0)
-    if imgui.button("Spawn walker (S: under the cursor)"):
+    if imgui.button("Spawn walker (N: under the cursor)"):
         inputs.spawn_request = True
     imgui.same_line()
     if imgui.button("Remove selected") and state.selected is not None:
@@ -153,9 +176,13 @@ def _view_section(state: actions.DemoState, on_camera: Callable[[str], None]) ->
 
 
 def _radio_row(label: str, choices: tuple[str, ...], current: str) -> str:
+    """A label and a radio button per choice, wrapped onto more lines where the panel is too narrow."""
     imgui.text(label)
     for choice in choices:
+        needed = imgui.calc_text_size(choice).x + 2.0 * imgui.get_frame_height()
         imgui.same_line()
+        if imgui.get_content_region_avail().x < needed:
+            imgui.new_line()
         if imgui.radio_button(f"{choice}##{label}", current == choice):
             current = choice
     return current

@@ -1,8 +1,8 @@
 """The game on the demo's walkers: the player's keys become a ``WalkIntent``, the others wander on paths.
 
-:func:`start_game` turns a demo state into a game (the first walker is the
-player); :func:`game_step` runs once per simulation step after
-``esper.process``. The rules themselves live in :mod:`game_demo.game`.
+:func:`start_game` turns a demo state's walkers into a game (the first walker is the player);
+:func:`game_step` runs once per simulation step after ``esper.process``. The rules themselves live
+in :mod:`game_demo.game`, the playing area in :mod:`game_demo.arena`.
 """
 
 from __future__ import annotations
@@ -16,14 +16,27 @@ import gait_systems
 from engine.render.marker_shapes import Markers
 from engine.terrain.base import Terrain
 from gait_systems.components import GaitParamsComponent
-from game_demo.game import REACH_RADIUS, BeaconRun, CourseSpots, PlayerSteering, SteerKeys, StuckWatch
-from game_demo.terrains import COURSE, CourseLayout
+from game_demo.arena import Arena
+from game_demo.game import (
+    REACH_RADIUS,
+    START_TIME_S,
+    BeaconRun,
+    CourseSpots,
+    PlayerSteering,
+    SteerKeys,
+    StuckWatch,
+)
+from game_demo.terrains import CourseLayout
 
 WANDER_LEGS = 3
 """Waypoints per wanderer path; a new path is given when one is done."""
 
 BEACON_COLOR = (1.0, 0.62, 0.1, 0.8)
 UPCOMING_COLOR = (0.25, 0.55, 1.0, 0.45)
+PLAYER_COLOR = (0.2, 0.85, 1.0, 1.0)
+"""The ring on the ground under the player (the HUD's arrow to the beacon has its colour too)."""
+PLAYER_RING = (0.45, 0.3)
+"""Radius and height of the player's ring, metres (its top 15 cm above the ground)."""
 _MARKER_SINK = 0.15
 """Markers start this far below the ground so that slopes show no gap under them, metres."""
 
@@ -35,12 +48,13 @@ class Game:
     Attributes:
         player: the walker the keys steer.
         keys: the steering keys held now (the window writes them).
-        steering: the player's desired speed and heading.
+        steering: the player's desired speed and aim.
         run: beacons, clock and score.
-        spots: random places on the course (beacons, wanderer waypoints).
-        seed: the seed of this run's beacons and paths (R plays again with the next one).
-        layout: the course's layout.
+        spots: random places on the arena (beacons, wanderer waypoints).
+        seed: the seed of this run's beacons and paths (play again takes the next one).
+        arena: where the game is played (the player is fenced in, spots are on reachable ground).
         stuck: watches the wanderers for ones that make no headway (they get a new path).
+        started: the player has taken a first step: the clock runs from then on.
     """
 
     player: int
@@ -49,13 +63,19 @@ class Game:
     run: BeaconRun
     spots: CourseSpots
     seed: int
-    layout: CourseLayout = field(default=COURSE)
+    arena: Arena
     stuck: StuckWatch = field(default_factory=StuckWatch)
+    started: bool = False
 
 
 def _xz(entity: int) -> tuple[float, float]:
     root = gait_systems.probe(entity).root_ws
     return float(root[0]), float(root[2])
+
+
+def player_xz(game: Game) -> tuple[float, float]:
+    """World ``(x, z)`` of the player's hips."""
+    return _xz(game.player)
 
 
 def wanderer_positions(game: Game) -> dict[int, tuple[float, float]]:
@@ -69,8 +89,17 @@ def wanderer_positions(game: Game) -> dict[int, tuple[float, float]]:
     return out
 
 
-def start_game(walkers: list[int], seed: int = 1, layout: CourseLayout = COURSE) -> Game:
+def start_game(walkers: list[int], arena: Arena, seed: int = 1, layout: CourseLayout | None = None,
+               cruise_control: bool = False, start_time: float = START_TIME_S) -> Game:
     """A new game: ``walkers[0]`` (standing, facing its heading) is the player, the others wander.
+
+    Args:
+        walkers: the walkers, the player first.
+        arena: the playing area of the terrain they walk on.
+        seed: seed of the beacons and wanderer paths.
+        layout: the course's layout when playing on it (beacons on the stair hill and ramp tops).
+        cruise_control: the up/down keys set a speed that is kept (default: walk while held).
+        start_time: the clock at the start, seconds.
 
     Raises:
         ValueError: no walkers.
@@ -79,13 +108,13 @@ def start_game(walkers: list[int], seed: int = 1, layout: CourseLayout = COURSE)
         raise ValueError("start_game: need at least one walker (the player)")
     player = walkers[0]
     heading = float(gait_systems.probe(player).heading)
-    steering = PlayerSteering(0.0, heading)
+    steering = PlayerSteering(heading, cruise_control=cruise_control)
     esper.add_component(player, gait_systems.WalkIntent(speed=0.0, heading=heading))
     if esper.has_component(player, gait_systems.PathFollower):
         esper.remove_component(player, gait_systems.PathFollower)
-    spots = CourseSpots(layout, np.random.default_rng(seed))
-    run = BeaconRun(spots.beacons(), _xz(player))
-    game = Game(player, SteerKeys(), steering, run, spots, seed, layout)
+    spots = CourseSpots(arena, np.random.default_rng(seed), layout)
+    run = BeaconRun(spots.beacons(), _xz(player), time_left=float(start_time))
+    game = Game(player, SteerKeys(), steering, run, spots, seed, arena)
     give_paths(game, walkers)
     return game
 
@@ -108,34 +137,41 @@ def give_paths(game: Game, walkers: list[int]) -> list[int]:
 
 
 def game_step(game: Game, walkers: list[int], dt: float) -> bool:
-    """One step of ``dt`` seconds: steer the player from the held keys, renew paths, run the clock.
+    """One step of ``dt`` seconds: steer the player from the held keys (fenced in at the ground's edge),
+    renew paths, run the clock (from the player's first step on).
 
     Returns:
         True when the player reached a beacon this step.
     """
     probe = gait_systems.probe(game.player)
     intent = esper.component_for_entity(game.player, gait_systems.WalkIntent)
+    x, z = float(probe.root_ws[0]), float(probe.root_ws[2])
     if game.run.over:
         intent.speed = 0.0
     else:
         game.steering.update(game.keys, dt, float(probe.heading))
-        intent.speed, intent.heading = game.steering.speed(game.keys), game.steering.heading
+        heading, share = game.arena.fence(x, z, game.steering.heading)
+        intent.speed, intent.heading = game.steering.speed(game.keys) * share, heading
     for entity in game.stuck.update(wanderer_positions(game), dt):
         if esper.has_component(entity, gait_systems.PathFollower):
             esper.component_for_entity(entity, gait_systems.PathFollower).done = True
     give_paths(game, walkers)
-    return game.run.update((float(probe.root_ws[0]), float(probe.root_ws[2])), dt)
+    game.started = game.started or game.keys.forward or game.steering.speed(game.keys) > 0.0
+    return game.run.update((x, z), dt) if game.started else False
 
 
 def beacon_markers(game: Game, terrain: Terrain) -> Markers:
-    """What to draw for the beacons: the lit one as a tall pillar in a reach ring, the next one faint.
-
-    Nothing (no markers) once the run is over.
-    """
-    if game.run.over:
-        return Markers.concatenate([])
-    (bx, bz), (ux, uz) = game.run.beacon, game.run.upcoming
-    ground = np.asarray(terrain.height(np.array([bx, bx, ux]), np.array([bz, bz, uz])), dtype=float)
-    base = np.stack([[bx, bx, ux], ground - _MARKER_SINK, [bz, bz, uz]], axis=-1)
-    return Markers(base, radius=[0.3, REACH_RADIUS, 0.18], height=[6.0, 0.45, 3.5],
-                   color=[BEACON_COLOR, BEACON_COLOR[:3] + (0.55,), UPCOMING_COLOR])
+    """What to draw on the ground: the player's ring, and while the run lasts the lit beacon as a tall
+    pillar in a reach ring and the next one faint."""
+    px, pz = player_xz(game)
+    xs, zs = [px], [pz]
+    radius, height, color = [PLAYER_RING[0]], [PLAYER_RING[1]], [PLAYER_COLOR]
+    if not game.run.over:
+        (bx, bz), (ux, uz) = game.run.beacon, game.run.upcoming
+        xs, zs = xs + [bx, bx, ux], zs + [bz, bz, uz]
+        radius += [0.3, REACH_RADIUS, 0.18]
+        height += [6.0, 0.45, 3.5]
+        color += [BEACON_COLOR, BEACON_COLOR[:3] + (0.55,), UPCOMING_COLOR]
+    x, z = np.array(xs), np.array(zs)
+    base = np.stack([x, np.asarray(terrain.height(x, z), dtype=float) - _MARKER_SINK, z], axis=-1)
+    return Markers(base, radius=radius, height=height, color=color)

@@ -24,9 +24,10 @@ from engine.terrain.base import Terrain, foot_terrain_angle
 from engine.terrain.profile import HeightProfile
 from gait_systems import GaitParams
 from gait_systems.rig import build_gait_rig
+from game_demo.arena import Arena
 from game_demo.play import Game
 from game_demo.preset_files import PresetFileError, load_preset, save_preset
-from game_demo.terrains import COURSE, COURSE_X, COURSE_Z, make_terrain
+from game_demo.terrains import COURSE, COURSE_X, COURSE_Z, CourseLayout, make_terrain
 
 Array = np.ndarray
 
@@ -110,6 +111,8 @@ class DemoState:
         sim_time: simulated seconds.
         gait: the gait systems of the demo's esper world (their ``stages`` are timed).
         game: the running game (player, beacons, score), or None when only watching.
+        arena: the drawn ground the walkers reach (:mod:`game_demo.arena`; rebuilt with the terrain
+            and the model).
     """
 
     terrain: Terrain
@@ -131,6 +134,12 @@ class DemoState:
     sim_time: float = 0.0
     gait: gait_systems.GaitWorld | None = None
     game: Game | None = None
+    arena: Arena | None = None
+
+    @property
+    def layout(self) -> CourseLayout | None:
+        """The course's layout when the terrain is the course, else None."""
+        return COURSE if self.terrain_kind == "course" else None
 
 
 def presets() -> dict[str, GaitParams]:
@@ -178,10 +187,24 @@ def new_state(model_name: str, terrain_kind: str = "flat", seed: int = 1, roughn
     if old.startswith("game_demo_"):
         esper.delete_world(old)
     state.gait = gait_systems.install_gait_systems(terrain)
+    build_arena(state)
     spawn_crowd(state, walkers)
     if walkers and not state.walkers:
         raise DemoError(state.message)
     return state
+
+
+def build_arena(state: DemoState) -> None:
+    """The playing area of ``state``'s terrain (the course's, else the drawn strip), filled from the
+    start for the legs of ``state.model``."""
+    rig = build_gait_rig(state.model)
+    leg = float(np.mean(rig.thigh_len + rig.shin_len))
+    layout = state.layout
+    if layout is not None:
+        x_range, z_range, pieces = layout.x_range, layout.z_range, [layout.stairs_rect(), layout.ramp_rect()]
+    else:
+        x_range, z_range, pieces = COURSE_X, COURSE_Z, []
+    state.arena = Arena.build(state.terrain, x_range, z_range, crowd_position(0, 1), leg, pieces)
 
 
 def crowd_position(i: int, count: int, spacing: float = 1.0) -> tuple[float, float]:
@@ -211,6 +234,27 @@ def spawn_crowd(state: DemoState, count: int) -> None:
         x, z = crowd_position(i, count, spacing)
         if spawn_at(state, x, z, preset_name=names[(i + 1) % len(names)] if i else "normal") is None:
             return
+    show_walkers(state)
+
+
+def show_walkers(state: DemoState) -> None:
+    """Pose every walker now, so that walkers spawned while paused are drawn before the next step."""
+    if state.gait is not None:
+        gait_systems.gait_world().write_poses()
+
+
+def spawn_near(state: DemoState, x: float, z: float) -> int | None:
+    """Spawn a walker at the free, reachable place nearest world ``(x, z)`` (:meth:`Arena.free_spot`:
+    never inside another walker, over the void or on a wall); None (and a message) when there is none."""
+    points = walker_ground_points(state)
+    others = [] if points is None else [(float(p[0]), float(p[2])) for p in points]
+    spot = state.arena.free_spot(x, z, others) if state.arena is not None else (x, z)
+    if spot is None:
+        state.message = "no room to spawn a walker there (the ground's edge, a wall or other walkers)"
+        return None
+    entity = spawn_at(state, *spot)
+    show_walkers(state)
+    return entity
 
 
 def spawn_at(state: DemoState, x: float, z: float, heading: float = 0.0,
@@ -342,7 +386,7 @@ def load_preset_file(state: DemoState, path: str) -> bool:
     return True
 
 
-def _respawn_all(state: DemoState) -> None:
+def restart_crowd(state: DemoState) -> None:
     """Despawn every walker and spawn it again with ``state.model`` (same place across, start of course)."""
     old = [(state.params[e], state.preset[e]) for e in state.walkers]
     chosen = state.walkers.index(state.selected) if state.selected in state.walkers else None
@@ -354,6 +398,7 @@ def _respawn_all(state: DemoState) -> None:
         spawn_at(state, *crowd_position(i, len(old), spacing), preset_name=preset_name, params=params)
     if chosen is not None and chosen < len(state.walkers):  # the selection stays with its place
         select_walker(state, state.walkers[chosen])
+    show_walkers(state)
 
 
 def switch_model(state: DemoState, name_or_path: str) -> bool:
@@ -366,7 +411,8 @@ def switch_model(state: DemoState, name_or_path: str) -> bool:
         return False
     state.model, state.model_name = model, name_or_path
     state.message = ""
-    _respawn_all(state)
+    build_arena(state)  # legs of another length reach other ground
+    restart_crowd(state)
     return True
 
 
@@ -378,7 +424,8 @@ def switch_terrain(state: DemoState, kind: str, seed: int | None = None,
     state.terrain = make_terrain(kind, seed, roughness)
     state.terrain_kind, state.seed, state.roughness = kind, seed, roughness
     gait_systems.install_gait_systems(state.terrain)  # same world: swaps the terrain
-    _respawn_all(state)
+    build_arena(state)
+    restart_crowd(state)
 
 
 def pose_batches(state: DemoState) -> list:

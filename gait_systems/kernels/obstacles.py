@@ -44,7 +44,10 @@ STOP_MARGIN = 0.05
 """Room (m) kept between a stopped walker's toes and the edge it stopped at."""
 
 RECHECK = np.radians(5.0)
-"""A standing walker's wished heading moving this far from the one last checked is checked again."""
+"""A walker's wished heading moving this far from the one last checked is checked again at once."""
+
+RECHECK_S = 0.5
+"""A walker is checked again at least this often (seconds): one standing still does not land."""
 
 
 def look_distance(step: Array, foot: Array) -> Array:

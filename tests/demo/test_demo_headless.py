@@ -183,7 +183,7 @@ def test_demo_runs_120_frames_with_the_panel_and_draws_the_walkers(gl_window, tm
 
 
 @pytest.mark.gl
-def test_click_selects_the_walker_under_the_cursor_and_s_spawns_on_the_ground(gl_window):
+def test_click_selects_the_walker_under_the_cursor_and_n_spawns_on_the_ground(gl_window):
     from pyglet.window import key, mouse
 
     from engine.app import run
@@ -206,7 +206,7 @@ def test_click_selects_the_walker_under_the_cursor_and_s_spawns_on_the_ground(gl
     assert state.selected == target
     cursor = (320, 54)  # ground in front of the camera
     app.on_mouse_motion(*cursor, 0, 0)
-    app.on_key_press(key.S, 0)
+    app.on_key_press(key.N, 0)
     assert len(state.walkers) == 4 and state.selected == state.walkers[-1]
     ground = ray_terrain(state.terrain, *app.camera.ray(*cursor, *app.window.get_size()))
     spawned = gait_systems.probe(state.selected).root_ws

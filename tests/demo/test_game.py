@@ -32,12 +32,17 @@ def run_game(state: actions.DemoState, seconds: float) -> None:
 @pytest.fixture
 def course_game():
     state = actions.new_state("adult", "course", walkers=3)
-    state.game = play.start_game(state.walkers, seed=4)
+    state.game = play.start_game(state.walkers, state.arena, 4, state.layout)
     return state
 
 
-def test_keys_speed_up_slow_down_and_turn_the_desired_walk():
-    steer, keys = rules.PlayerSteering(0.0, 0.3), rules.SteerKeys(forward=True)
+def test_held_keys_give_the_walk_speed_and_cruise_control_keeps_one():
+    steer = rules.PlayerSteering(0.3)
+    assert steer.speed(rules.SteerKeys()) == 0.0, "nothing held: stand"
+    assert steer.speed(rules.SteerKeys(forward=True)) == rules.WALK_SPEED
+    assert steer.speed(rules.SteerKeys(forward=True, brisk=True)) == rules.BRISK_SPEED
+    assert steer.speed(rules.SteerKeys(back=True)) == rules.SLOW_SPEED
+    steer, keys = rules.PlayerSteering(0.3, cruise_control=True), rules.SteerKeys(forward=True)
     for _ in range(60):
         steer.update(keys, STEP, walker_heading=0.3)
     assert steer.cruise == pytest.approx(rules.MIN_WALK_SPEED + rules.SPEED_RATE, abs=1e-9)
@@ -58,7 +63,7 @@ def test_keys_speed_up_slow_down_and_turn_the_desired_walk():
 @pytest.fixture
 def lone_player():
     state = actions.new_state("adult", "course", walkers=1)
-    state.game = play.start_game(state.walkers, seed=4)
+    state.game = play.start_game(state.walkers, state.arena, 4, state.layout)
     return state
 
 
@@ -71,8 +76,7 @@ def test_held_keys_steer_the_players_walker(lone_player):
     game.keys.forward = True
     run_game(course_game, 1.5)
     assert intent.speed > 1.0, "holding up speeds the walk up"
-    game.keys.forward = False
-    run_game(course_game, 1.5)
+    run_game(course_game, 1.0)
     moved = gait_systems.probe(game.player).root_ws - start.root_ws
     forward = np.array([math.cos(heading0), 0.0, -math.sin(heading0)])
     assert float(moved @ forward) > 1.5, f"the walker walked ahead, moved {moved}"
@@ -89,16 +93,16 @@ def test_held_keys_steer_the_players_walker(lone_player):
 
 
 def press_keys_toward(game: play.Game, goal: tuple[float, float]) -> None:
-    """Hold left or right to face ``goal`` and up to keep walking at about 1.2 m/s (a player's thumbs)."""
+    """Hold left or right to face ``goal`` and up to walk (a player's thumbs)."""
     probe = gait_systems.probe(game.player)
     error = rules.wrap_angle(rules.heading_toward((probe.root_ws[0], probe.root_ws[2]), goal) - probe.heading)
     game.keys.left, game.keys.right = error > 0.1, error < -0.1
-    game.keys.forward = game.steering.cruise < 1.2
+    game.keys.forward = True
 
 
 def test_keys_take_the_player_up_the_stair_hill_to_its_beacon():
     state = actions.new_state("adult", "course", walkers=1)
-    state.game = game = play.start_game(state.walkers, seed=1)
+    state.game = game = play.start_game(state.walkers, state.arena, 1, state.layout)
     assert game.run.beacon == COURSE.stairs_top(), "the first beacon is on the stair hill"
     x0, z0, x1, z1 = COURSE.stairs_rect()
     route = [(x0 - 1.5, 0.5 * (z0 + z1)), game.run.beacon]  # round to the foot of the stairs, then up
@@ -199,7 +203,8 @@ def test_a_wanderer_that_makes_no_headway_gets_a_new_path():
 
 
 def test_beacons_visit_the_stairs_the_ramp_and_open_hills():
-    spots = rules.CourseSpots(COURSE, np.random.default_rng(0)).beacons()
+    arena = actions.new_state("adult", "course", walkers=0).arena
+    spots = rules.CourseSpots(arena, np.random.default_rng(0), COURSE).beacons()
     places = [next(spots) for _ in range(12)]
     assert places[0] == COURSE.stairs_top() and places[2] == COURSE.ramp_top_point()
     assert places[4] == COURSE.stairs_top()
@@ -249,7 +254,7 @@ def test_the_game_window_steers_with_keys_and_draws_beacons_and_the_hud(gl_windo
 
     options = parse_options(["--frames", "30", "--walkers", "2", "--play", "--size", "960x360"])
     state = actions.new_state(options.model, options.terrain, options.seed, walkers=options.walkers)
-    state.game = play.start_game(state.walkers, options.seed)
+    state.game = play.start_game(state.walkers, state.arena, options.seed, state.layout)
     state.camera_mode = options.camera
     app = DemoApp(options, state)
     app.on_key_press(key.UP, 0)
@@ -293,10 +298,12 @@ def test_the_command_line_plays_headless_and_saves_a_screenshot(tmp_path):
 
 def test_game_over_draws_no_beacons_instead_of_failing(course_game):
     game = course_game.game
-    assert len(play.beacon_markers(game, course_game.terrain).base_ws) == 3, "lit pillar, its ring, next"
+    markers = play.beacon_markers(game, course_game.terrain)
+    assert len(markers.base_ws) == 4, "the player's ring, the lit pillar, its ring, the next one"
+    assert tuple(markers.color[0]) == play.PLAYER_COLOR
     game.run.time_left = 0.0
     markers = play.beacon_markers(game, course_game.terrain)
-    assert markers.base_ws.shape == (0, 3) and markers.color.shape == (0, 4), "time up: nothing to draw"
+    assert markers.base_ws.shape == (1, 3) and markers.color.shape == (1, 4), "time up: the player's ring"
 
 
 @pytest.mark.gl
@@ -306,7 +313,8 @@ def test_the_window_draws_through_game_over(gl_window):
 
     options = parse_options(["--frames", "6", "--walkers", "1", "--play", "--size", "320x200"])
     state = actions.new_state(options.model, options.terrain, options.seed, walkers=options.walkers)
-    state.game = play.start_game(state.walkers, options.seed)
+    state.game = play.start_game(state.walkers, state.arena, options.seed, state.layout)
+    state.game.started = True  # (the clock runs from the player's first step)
     state.game.run.time_left = 2 * STEP  # the clock runs out on the window's third frame
     app = DemoApp(options, state)
     run(app.window, app.clock, app.draw, frames=options.frames)
