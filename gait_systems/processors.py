@@ -217,17 +217,14 @@ class SteeringProcessor(GaitStage):
             foot = p.view("toe_off_ms")[due, 0, 0] - p.view("heel_off_ms")[due, 0, 0]
             free, pick, stop = obstacles.look_ahead(aim[due], wish[due], leg, step, foot, self.gait.ground)
             stop |= ~steered[due] & (pick != 0)  # walkers nobody steers stop rather than turn
-            newly = due[stop & ~(ready[due] & blocked[due])]
             p.view("ahead_wish")[due] = wish[due]
             p.view("ahead_heading")[due] = wish[due] + obstacles.FAN[pick]
             short = np.maximum(free - foot - obstacles.STOP_MARGIN, 0.0)
             p.view("ahead_stop")[due] = aim[due] + short[:, None] * np.stack(
                 [np.cos(wish[due]), -np.sin(wish[due])], axis=1)
+            # (the tracks start at the foremost foothold, planned or planted: a step already planned
+            # ends short of the stop point, the planner having refused an edge crossing)
             blocked[due], ready[due] = stop, True
-            if newly.size:  # a step planned before the wall was seen is planned again, capped short of it
-                stage = p.view("plan_stage")
-                stage[newly] = np.where(p.view("phase")[newly] == clock.HEEL_OFF, planning.PELVIS_DUE,
-                                        stage[newly])
         bend = steering.wrap_angle(p.view("ahead_heading") - p.view("ahead_wish"))
         bend = np.where(blocked | ~steered | (v < steering.STOP_SPEED), 0.0, bend)  # standing: turn freely
         # Steps up to the stop point are capped there (a target); once there, stand (no tiny steps).

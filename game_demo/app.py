@@ -7,7 +7,6 @@ picture (picking, spawning under the cursor, the camera).
 
 from __future__ import annotations
 
-import math
 import os
 import time
 from collections import deque
@@ -29,10 +28,13 @@ from game_demo.gui_backend import Gui
 from game_demo.hud import Hud, HudView, result_lines, screen_angle
 from game_demo.options import DemoOptions
 from game_demo.panel import PANEL_WIDTH, FrameStats, PanelInputs, draw_panel
+from game_demo.route import point_along, way_length
 from game_demo.session import Session
 
 FPS_WINDOW_S = 1.0
 """Real seconds of frames the frame rate is counted over."""
+ARROW_AHEAD = 2.5
+"""The HUD's arrow points at the place this far (m) along the way to the beacon (round walls, to stairs)."""
 
 
 def open_window(options: DemoOptions) -> pyglet.window.Window:
@@ -187,9 +189,9 @@ class DemoApp:
             view.bonus = ""
             view.result = result_lines(run_.score, run_.reached, run_.best_streak, session.best_before)
         else:
-            player = play.player_xz(game)
-            view.arrow = screen_angle(self.camera.yaw, player, run_.beacon)
-            view.distance = math.dist(player, run_.beacon)
+            player, way = play.player_xz(game), session.guide.way or [run_.beacon]
+            view.arrow = screen_angle(self.camera.yaw, player, point_along(player, way, ARROW_AHEAD))
+            view.distance = way_length(player, way)
         return view
 
     def set_camera_mode(self, mode: str) -> None:

@@ -20,7 +20,7 @@ SLOW_CLOCK = 0.95
 
 HELP_LINES = (
     "Reach the orange beacon before the clock runs out.",
-    "The arrow at the top points to it; the blue beacon is next.",
+    "The arrow at the top shows the way to it; the blue beacon is next.",
     "",
     "Hold Up or W to walk (with Shift: brisk; Down or S: slowly)",
     "Left / A and Right / D turn",
@@ -46,8 +46,8 @@ class HudView:
         clock: the time line (``"45.3 s"``), or ``""`` when no game runs.
         score: the score line.
         bonus: the bonus and notice line.
-        arrow: angle (radians, 0 up the screen, clockwise) toward the lit beacon, or None.
-        distance: metres to it.
+        arrow: angle (radians, 0 up the screen, clockwise) along the way to the lit beacon, or None.
+        distance: metres to it along the way.
         slow: share of real time the game clock runs at, when it is slowed (None: real time).
         help: show the help screen.
         paused: show the pause overlay.

@@ -18,6 +18,7 @@ from engine.app import FixedStepClock
 from game_demo import play
 from game_demo import state as actions
 from game_demo.game import SteerKeys
+from game_demo.route import Guide
 
 CATCH_UP_STEPS = 15
 """Most simulation steps one tick of the clock runs (a quarter second at 60 Hz): a slow frame is
@@ -48,6 +49,7 @@ class Session:
         best_before: the best score before the latest finished game (its result screen compares).
         focus: world ``(x, z)`` the level of detail centres on (the window sets the camera's look-at).
         on_step: called with ``dt`` after every simulation step (the window's orbit camera).
+        guide: the way from the player to the lit beacon (the HUD's arrow points along it).
         sim_ms: smoothed time per simulation step, milliseconds; total_sim_s, steps: over the run.
     """
 
@@ -59,6 +61,7 @@ class Session:
         self.best_score = self.best_before = 0
         self.focus: tuple[float, float] | None = None
         self.on_step = on_step
+        self.guide = Guide()
         self.sim_ms: float | None = None
         self.total_sim_s = 0.0
         self.steps = 0
@@ -84,6 +87,8 @@ class Session:
         elif game.player in state.walkers:
             was_over = game.run.over
             play.game_step(game, state.walkers, dt)
+            if not game.run.over:
+                self.guide.update(game.arena, play.player_xz(game), game.run.beacon, dt)
             if game.run.over and not was_over:
                 self.best_before, self.best_score = self.best_score, max(self.best_score, game.run.score)
         elif state.walkers:  # a model or terrain switch made new walkers: a new game with them
@@ -120,6 +125,7 @@ class Session:
         cruise = old.steering.cruise_control if old is not None else False
         self.state.game = play.start_game(self.state.walkers, self.state.arena, seed, self.state.layout,
                                           cruise_control=cruise)
+        self.guide.forget()
 
     def play_again(self) -> None:
         """Every walker back at the start, a new game with the next seed (help stays as it is)."""
