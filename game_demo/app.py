@@ -141,8 +141,9 @@ class DemoApp:
         game = self.state.game
         playing = game is not None and game.player in self.state.walkers
         beacons = play.beacon_markers(game, self.state.terrain) if playing else None
+        player = play.player_highlight(game, batches) if playing else None
         self.renderer.draw(batches, self.camera, width, height, self.state.display, self.state.skinning,
-                           selected, markers=beacons)
+                           selected, highlights=[player] if player is not None else [], markers=beacons)
         self.hud.draw(self.hud_view(), self.window.width, self.window.height,
                       PANEL_WIDTH if self.panel_shown() else 0)
         self.stats.count_draw(time.perf_counter() - start)

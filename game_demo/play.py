@@ -13,6 +13,7 @@ import esper
 import numpy as np
 
 import gait_systems
+from engine.render.highlight import Highlight
 from engine.render.marker_shapes import Markers
 from engine.terrain.base import Terrain
 from gait_systems.components import GaitParamsComponent
@@ -33,10 +34,8 @@ WANDER_LEGS = 3
 
 BEACON_COLOR = (1.0, 0.62, 0.1, 0.8)
 UPCOMING_COLOR = (0.25, 0.55, 1.0, 0.45)
-PLAYER_COLOR = (0.2, 0.85, 1.0, 1.0)
-"""The ring on the ground under the player (the HUD's arrow to the beacon has its colour too)."""
-PLAYER_RING = (0.45, 0.3)
-"""Radius and height of the player's ring, metres (its top 15 cm above the ground)."""
+PLAYER_COLOR = (0.2, 0.85, 1.0)
+"""The player's dashed ring on the ground (the selection's is solid orange); the HUD's arrow has it too."""
 _MARKER_SINK = 0.15
 """Markers start this far below the ground so that slopes show no gap under them, metres."""
 
@@ -161,17 +160,21 @@ def game_step(game: Game, walkers: list[int], dt: float) -> bool:
 
 
 def beacon_markers(game: Game, terrain: Terrain) -> Markers:
-    """What to draw on the ground: the player's ring, and while the run lasts the lit beacon as a tall
-    pillar in a reach ring and the next one faint."""
-    px, pz = player_xz(game)
-    xs, zs = [px], [pz]
-    radius, height, color = [PLAYER_RING[0]], [PLAYER_RING[1]], [PLAYER_COLOR]
-    if not game.run.over:
-        (bx, bz), (ux, uz) = game.run.beacon, game.run.upcoming
-        xs, zs = xs + [bx, bx, ux], zs + [bz, bz, uz]
-        radius += [0.3, REACH_RADIUS, 0.18]
-        height += [6.0, 0.45, 3.5]
-        color += [BEACON_COLOR, BEACON_COLOR[:3] + (0.55,), UPCOMING_COLOR]
-    x, z = np.array(xs), np.array(zs)
+    """What to draw for the beacons: the lit one as a tall pillar in a reach ring, the next one faint;
+    nothing once the run is over."""
+    if game.run.over:
+        return Markers.concatenate([])
+    (bx, bz), (ux, uz) = game.run.beacon, game.run.upcoming
+    x, z = np.array([bx, bx, ux]), np.array([bz, bz, uz])
     base = np.stack([x, np.asarray(terrain.height(x, z), dtype=float) - _MARKER_SINK, z], axis=-1)
-    return Markers(base, radius=radius, height=height, color=color)
+    return Markers(base, radius=[0.3, REACH_RADIUS, 0.18], height=[6.0, 0.45, 3.5],
+                   color=[BEACON_COLOR, BEACON_COLOR[:3] + (0.55,), UPCOMING_COLOR])
+
+
+def player_highlight(game: Game, batches: list) -> Highlight | None:
+    """The player's ring (dashed, :data:`PLAYER_COLOR`) in the drawn ``batches``, or None when not drawn."""
+    for i, batch in enumerate(batches):
+        rows = np.nonzero(np.asarray(batch.entities) == game.player)[0]
+        if rows.size:
+            return Highlight(i, int(rows[0]), color=PLAYER_COLOR, dashed=True)
+    return None

@@ -298,12 +298,10 @@ def test_the_command_line_plays_headless_and_saves_a_screenshot(tmp_path):
 
 def test_game_over_draws_no_beacons_instead_of_failing(course_game):
     game = course_game.game
-    markers = play.beacon_markers(game, course_game.terrain)
-    assert len(markers.base_ws) == 4, "the player's ring, the lit pillar, its ring, the next one"
-    assert tuple(markers.color[0]) == play.PLAYER_COLOR
+    assert len(play.beacon_markers(game, course_game.terrain).base_ws) == 3, "lit pillar, its ring, next"
     game.run.time_left = 0.0
     markers = play.beacon_markers(game, course_game.terrain)
-    assert markers.base_ws.shape == (1, 3) and markers.color.shape == (1, 4), "time up: the player's ring"
+    assert markers.base_ws.shape == (0, 3) and markers.color.shape == (0, 4), "time up: nothing to draw"
 
 
 @pytest.mark.gl

@@ -12,6 +12,7 @@ import pytest
 import assets
 import gait_systems
 from engine.app import run
+from engine.render.highlight import RING_RADIUS_SHARE
 from game_demo import play
 from game_demo import state as actions
 from game_demo.options import parse_options
@@ -67,13 +68,13 @@ def test_the_player_is_marked_the_panel_opens_with_tab_and_pause_shades_the_scen
     playing = read_pixels_rgba(640, 400)
     x, z = play.player_xz(app.state.game)
     ground = float(app.state.terrain.height(np.array(x), np.array(z)))
-    around = np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False)
-    ring = np.stack([x + play.PLAYER_RING[0] * np.cos(around), np.full(16, ground + 0.08),
-                     z + play.PLAYER_RING[0] * np.sin(around)], axis=1)
+    around = np.linspace(0.0, 2.0 * np.pi, 24, endpoint=False)
+    radius = RING_RADIUS_SHARE * app.walker_size()
+    ring = np.stack([x + radius * np.cos(around), np.full(24, ground), z + radius * np.sin(around)], axis=1)
     px = app.camera.project(ring, 640, 400).astype(int)
-    near = [playing[400 - 1 - r - 1:400 - 1 - r + 2, c - 1:c + 2, :3].astype(int) for c, r in px]
+    near = [playing[400 - 1 - r - 2:400 - 1 - r + 3, c - 2:c + 3, :3].astype(int) for c, r in px]
     ringed = [np.any((p[..., 2] > p[..., 0] + 60) & (p[..., 1] > p[..., 0] + 40)) for p in near]
-    assert sum(ringed) >= 6, f"a cyan ring round the player's feet ({sum(ringed)} of 16 points)"
+    assert sum(ringed) >= 6, f"a cyan ring round the player's feet ({sum(ringed)} of 24 points)"
     app.session.press("SPACE")
     run(app.window, app.clock, app.draw, frames=1)
     paused = read_pixels_rgba(640, 400)
