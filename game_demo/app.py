@@ -178,6 +178,7 @@ class DemoApp:
         """What the HUD shows now (the game's clock, score and arrow; help, pause, result)."""
         game, session = self.state.game, self.session
         view = HudView(paused=self.clock.paused, help=session.help and game is not None,
+                       started=game is not None and game.started,
                        slow=session.clock_share)
         if game is None or game.player not in self.state.walkers:
             view.hint = "Tab panel   Space pause" if self.gui is not None else "Space pause"

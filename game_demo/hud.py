@@ -27,9 +27,10 @@ HELP_LINES = (
     "Space pause    R play again    K cruise control",
     "Tab panel    C camera    H this help",
     "",
-    "The clock starts with your first step: press Up or W",
 )
-"""The help screen shown at the start (and on H)."""
+"""The help screen shown at the start (and on H), less its last line (:func:`help_lines`)."""
+HELP_START = "The clock starts with your first step: press Up or W"
+HELP_PAUSED = "The game waits while you read: H or Up/W plays on"
 
 TEXT = (20, 20, 30, 255)
 LIGHT = (250, 250, 245, 255)
@@ -50,6 +51,7 @@ class HudView:
         distance: metres to it along the way.
         slow: share of real time the game clock runs at, when it is slowed (None: real time).
         help: show the help screen.
+        started: the clock runs (the help then says the game waits, not that the first step starts it).
         paused: show the pause overlay.
         result: the result screen's lines (empty: none).
         hint: keys reminder for the bottom left.
@@ -62,6 +64,7 @@ class HudView:
     distance: float = 0.0
     slow: float | None = None
     help: bool = False
+    started: bool = False
     paused: bool = False
     result: list[str] = field(default_factory=list)
     hint: str = "H help   Tab panel   Space pause"
@@ -83,6 +86,12 @@ def result_lines(score: int, beacons: int, best_streak: int, best_before: int) -
     return ["Time up!", f"score {score}{record}", f"beacons {beacons}",
             f"best streak x{best_streak}" + (" (the most)" if best_streak >= MAX_STREAK else ""),
             f"best so far {best}", "", "R: play again"]
+
+
+def help_lines(started: bool) -> list[str]:
+    """The help screen's lines: before the first step it says the step starts the clock; opened during a
+    game (which then waits, :meth:`game_demo.session.Session.press`) it says how to play on."""
+    return [*HELP_LINES, HELP_PAUSED if started else HELP_START]
 
 
 def fit_font(label: pyglet.text.Label, width: float, size: float, smallest: float = 8.0) -> float:
@@ -192,7 +201,7 @@ class Hud:
     def _overlay(self, view: HudView, left: int, free: int, height: float, size: float) -> None:
         """The pause shade over the free part of the window, the help or result box centred in it below
         ``height`` (the HUD's lines above)."""
-        lines = view.result or (list(HELP_LINES) if view.help else [])
+        lines = view.result or (help_lines(view.started) if view.help else [])
         self.shade.visible = view.paused
         if view.paused:
             self.shade.x, self.shade.y, self.shade.width, self.shade.height = left, 0, free, height

@@ -43,7 +43,8 @@ class Session:
     Attributes:
         state: the demo state (walkers, terrain, the game or None).
         clock: the fixed-step clock; its ``process`` is :meth:`step`.
-        help: show the help screen (a new game starts with it, a walking key or H closes it).
+        help: show the help screen (a new game starts with it, a walking key or H closes it; opened by H
+            while the clock runs, it pauses the game until closed).
         panel_open: show the parameter panel (closed while playing, Tab opens it).
         best_score: the best score of this session's finished games.
         best_before: the best score before the latest finished game (its result screen compares).
@@ -57,6 +58,7 @@ class Session:
         self.state = state
         self.clock = FixedStepClock(process=self.step, max_steps=CATCH_UP_STEPS)
         self.help = state.game is not None
+        self._help_paused = False
         self.panel_open = state.game is None
         self.best_score = self.best_before = 0
         self.focus: tuple[float, float] | None = None
@@ -143,18 +145,19 @@ class Session:
         game, state = self.state.game, self.state
         if game is not None and name in STEER_KEYS:
             setattr(game.keys, STEER_KEYS[name], True)
-            self.help = self.help and name not in WALK_KEYS
+            if self.help and name in WALK_KEYS:
+                self._show_help(False)
         elif name == "R" and game is not None and state.walkers:
             self.play_again()
         elif name == "K" and game is not None:
             game.steering.cruise_control = not game.steering.cruise_control
             game.steering.cruise = 0.0
         elif name == "H":
-            self.help = not self.help
+            self._show_help(not self.help)
         elif name == "TAB":
             self.panel_open = not self.panel_open
         elif name == "SPACE":
-            self.clock.paused = not self.clock.paused
+            self.clock.paused, self._help_paused = not self.clock.paused, False
         elif name == "PERIOD":
             self.clock.single_step()
         elif name == "D":  # when watching (playing, D turns right)
@@ -164,6 +167,15 @@ class Session:
         else:
             return {"N": "spawn", "C": "camera", "ESCAPE": "close"}.get(name)
         return None
+
+    def _show_help(self, shown: bool) -> None:
+        """Open or close the help screen; opened while the game's clock runs, it pauses until closed."""
+        game = self.state.game
+        self.help = shown
+        if shown and game is not None and game.started and not game.run.over and not self.clock.paused:
+            self.clock.paused = self._help_paused = True
+        elif not shown and self._help_paused:
+            self.clock.paused = self._help_paused = False
 
     def release(self, name: str) -> None:
         """A key let go."""

@@ -90,6 +90,27 @@ def test_r_brings_every_walker_back_to_the_start_with_a_new_game():
     assert len(state.walkers) == 3
 
 
+def test_help_opened_during_a_game_stops_its_clock_until_closed():
+    session = new_session()
+    run = session.state.game.run
+    advance(session, 1.0)
+    assert run.time_left == play.START_TIME_S and not session.clock.paused, "before the first step"
+    session.press("UP")
+    advance(session, 1.0)
+    session.press("H")
+    left = run.time_left
+    advance(session, 2.0)
+    assert session.help and session.clock.paused and run.time_left == left, "reading the help costs no time"
+    session.press("H")
+    advance(session, 1.0)
+    assert not session.clock.paused and run.time_left < left, "H closes it and the clock runs on"
+    session.press("H")
+    session.press("SPACE")
+    assert not session.clock.paused, "Space plays on under the help"
+    session.press("H")
+    assert not session.help and not session.clock.paused, "closing the help leaves the play running"
+
+
 def test_whole_games_through_game_over_and_play_again(monkeypatch):
     """Three games of a short clock, each played to its end and started again with R."""
     session = new_session(walkers=3)
