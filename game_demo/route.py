@@ -27,6 +27,9 @@ STRAY = 1.5
 """A walker further than this (m) from its way gets a new one at once."""
 PASSED = 0.7
 """Way points this near (m) count as passed (a walker cannot circle a point inside its turn)."""
+SWITCH_SHARE = 0.85
+"""A way planned again replaces the one followed only when it is this share of its length or shorter:
+where two ways round a hill are about as long, the arrow keeps to one instead of flipping between them."""
 
 
 def wall_costs(clear: np.ndarray) -> np.ndarray:
@@ -125,15 +128,19 @@ class Guide:
 
     def update(self, arena: Arena, here: Point, goal: Point, dt: float) -> None:
         """Account ``dt`` seconds with the walker at ``here``: drop passed points, plan again when the
-        goal moved, :data:`REPLAN_S` passed or the walker strayed :data:`STRAY` from its way."""
+        goal moved or the walker strayed :data:`STRAY` from its way, and every :data:`REPLAN_S` (keeping
+        the way followed unless the new one is :data:`SWITCH_SHARE` of its length or shorter)."""
         self._age += dt
         while len(self.way) > 1 and math.dist(here, self.way[0]) < PASSED:
             self.way.pop(0)
         strayed = bool(self.way) and min(math.dist(here, p) for p in self.way) > STRAY
-        if goal != self._goal or self._age > REPLAN_S or not self.way or strayed:
+        fresh = goal != self._goal or not self.way or strayed
+        if fresh or self._age > REPLAN_S:
             if self._costs is None or self._costs.shape != arena.clear.shape:
                 self._costs = wall_costs(arena.clear)
-            self.way = plan_way(arena, here, goal, self._costs)
+            way = plan_way(arena, here, goal, self._costs)
+            if fresh or way_length(here, way) <= SWITCH_SHARE * way_length(here, self.way):
+                self.way = way
             self._goal, self._age = goal, 0.0
 
     def forget(self) -> None:
