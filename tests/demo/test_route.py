@@ -45,3 +45,10 @@ def test_a_walker_pacing_where_two_ways_are_as_long_keeps_to_one(course):
         guide.update(arena, here, goal, 1.5)
         headed.append(point_along(here, guide.way, 1.0)[0] > here[0])
     assert len(set(headed)) == 1, f"the arrow flipped between the two ways: {headed}"
+
+
+def test_points_a_walker_cut_past_are_dropped_not_walked_back_to(course):
+    guide = Guide(way=[(0.25 * k, 0.0) for k in range(20)])
+    guide._goal, guide._age = guide.way[-1], 0.0  # followed now, not due to be planned again
+    guide.update(course.arena, (1.5, 0.9), guide.way[-1], 0.01)  # 0.9 m beside the way, 1.5 m along it
+    assert guide.way[0] == (1.5, 0.0), "the way goes on from its point nearest the walker"
