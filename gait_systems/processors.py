@@ -200,16 +200,16 @@ class SteeringProcessor(GaitStage):
                stride: Array) -> tuple[Array, Array, Array]:
         """Walls and ledges ahead of the foremost footholds ``aim`` ``(N, 2)``: checked where a foot
         landed, for a new walker, a wished heading ``wish`` ``(N,)`` moved by :data:`obstacles.RECHECK`
-        and every :data:`obstacles.RECHECK_S` (:func:`obstacles.clear_distances`); then the desired
-        heading and speed ``h``, ``v`` ``(N,)`` bent along a wall met at a slant, and the walkers to
-        stop short of the edge (``ahead_stop``)."""
+        and, for a stopped walker, every :data:`obstacles.RECHECK_S` (:func:`obstacles.clear_distances`);
+        then the desired heading and speed ``h``, ``v`` ``(N,)`` bent along a wall met at a slant, and the
+        walkers to stop short of the edge (``ahead_stop``)."""
         p = self.pool
         ready, blocked = p.view("ahead_ready"), p.view("ahead_blocked")
         landed = np.any(self.gait.crossed & (p.view("phase") == clock.LOADING), axis=1)
         moved = np.abs(steering.wrap_angle(wish - p.view("ahead_wish"))) > obstacles.RECHECK
         age = p.view("ahead_age")
         age += p.step_dt
-        due = np.nonzero(~ready | landed | moved | (age > obstacles.RECHECK_S))[0]
+        due = np.nonzero(~ready | landed | moved | (blocked & (age > obstacles.RECHECK_S)))[0]
         age[due] = 0.0
         if due.size:
             leg = p.view("thigh_len")[due, 0] + p.view("shin_len")[due, 0]

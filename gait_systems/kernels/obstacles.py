@@ -47,7 +47,9 @@ RECHECK = np.radians(5.0)
 """A walker's wished heading moving this far from the one last checked is checked again at once."""
 
 RECHECK_S = 0.5
-"""A walker is checked again at least this often (seconds): one standing still does not land."""
+"""A walker stopped short of an edge is checked again at least this often (seconds): standing, it does not
+land a foot. Walkers that walk are checked at landings (checking them mid-step too stopped the walk along
+a wall met at a slant, ``tests/gait/test_walls.py``)."""
 
 
 def look_distance(step: Array, foot: Array) -> Array:
