@@ -117,6 +117,7 @@ def test_a_random_player_drives_every_control_for_thousands_of_frames(gl_window,
     ranges = gait_systems.param_ranges()
     names = sorted(ranges)
     kinds = ("flat", "stairs", "random", "hills", "course")
+    running = 0  # frames not paused (Space, or H's help during a game, pause)
     for frame in range(int(os.environ.get("FUZZ_FRAMES", "2000"))):
         if rng.random() < 0.25:
             name = str(rng.choice(KEYS))
@@ -151,9 +152,10 @@ def test_a_random_player_drives_every_control_for_thousands_of_frames(gl_window,
         if rng.random() < 0.01:
             app.state.game.run.time_left = 0.0  # the clock runs out now and then
         app.window.switch_to()
+        running += not app.clock.paused
         app.clock.advance(app.clock.step_s)
         app.draw()
         app.window.flip()
         assert all(np.all(np.isfinite(b.joint_ws)) for b in gait_systems.walker_poses()), f"frame {frame}"
-    assert app.clock.steps > 0.4 * frame
+    assert running > 0.1 * frame and app.clock.steps >= 0.95 * running, "the game ran whenever not paused"
     app.close()
