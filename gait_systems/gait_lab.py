@@ -67,6 +67,10 @@ class ProbeTrace:
         """Number of frames recorded."""
         return self.heading.size
 
+    def spans(self, leg: int = 0, skip_s: float = 2.0) -> list[tuple[int, int]]:
+        """Whole cycles of ``leg`` (:func:`cycles`) that start ``skip_s`` seconds or more in."""
+        return cycles(self.contact[:, leg], int(round(skip_s / self.dt)))
+
 
 def _walker_axes(heading: Array) -> tuple[Array, Array]:
     """Forward and right unit vectors ``(F, 3)`` of the walking plane (heading about +Y, 0 = +X)."""
@@ -183,7 +187,7 @@ def gait_scores(trace: ProbeTrace, leg_length: float, leg: int = 0, skip_s: floa
         speed_matched: Schwartz et al. 2008 at the measured speed; else Pinzone et al. 2014 (free speed).
     """
     contact = trace.contact[:, leg]
-    spans = cycles(contact, int(round(skip_s / trace.dt)))
+    spans = trace.spans(leg, skip_s)
     if not spans:
         raise ValueError("gait_scores: no whole gait cycle after the skipped start")
     speed = walking_speed(trace, spans)

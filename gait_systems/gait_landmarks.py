@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gait_systems.gait_lab import LabReport, ProbeTrace, cycles, resample_cycles
+from gait_systems.gait_lab import LabReport, ProbeTrace
 
 Array = np.ndarray
 
@@ -76,9 +76,8 @@ def out_of_bounds(marks: dict[str, float]) -> dict[str, tuple[float, tuple[float
 
 def pelvis_travel(trace: ProbeTrace, leg: int = 0, skip_s: float = 2.0) -> float:
     """Median peak-to-peak vertical travel (m) of the hips over the whole cycles of ``leg``."""
-    spans = cycles(trace.contact[:, leg], int(round(skip_s / trace.dt)))
     y = trace.joints["hips"][:, 1]
-    return float(np.median([np.ptp(y[a:b + 1]) for a, b in spans]))
+    return float(np.median([np.ptp(y[a:b + 1]) for a, b in trace.spans(leg, skip_s)]))
 
 
 def thigh_range(report: LabReport) -> float:
@@ -92,10 +91,9 @@ def mid_swing_toe_clearance(trace: ProbeTrace, ground, leg: int = 0, skip_s: flo
     (a terrain with ``height(x, z)``) within ``window`` of the swing (as shares of it): the minimum toe
     clearance gait labs report at mid-swing (Winter 1992: 1.3 cm)."""
     contact = trace.contact[:, leg]
-    spans = cycles(contact, int(round(skip_s / trace.dt)))
     toe = trace.toe[:, leg]
     out = []
-    for a, b in spans:
+    for a, b in trace.spans(leg, skip_s):
         swing = np.nonzero(~contact[a:b])[0]
         if swing.size < 3:
             continue
@@ -104,8 +102,3 @@ def mid_swing_toe_clearance(trace: ProbeTrace, ground, leg: int = 0, skip_s: flo
         pts = toe[lo:hi + 1]
         out.append(float(np.min(pts[:, 1] - ground.height(pts[:, 0], pts[:, 2]))))
     return float(np.median(out))
-
-
-def mean_curves(trace: ProbeTrace, values: Array, leg: int = 0, skip_s: float = 2.0) -> Array:
-    """``(cycles, 51)`` resampled cycles of any per-frame ``values`` ``(F,)`` (for plots)."""
-    return resample_cycles(values, cycles(trace.contact[:, leg], int(round(skip_s / trace.dt))))
