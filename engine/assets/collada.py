@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine.assets.collada_archive import open_collada
-from engine.assets.collada_document import ColladaDocument, Element, describe
+from engine.assets.collada_document import ColladaDocument, Element, decimal_point, describe
 from engine.assets.collada_geometry import RawMesh, RawPrimitive, read_mesh
 from engine.assets.collada_joints import JointFinder
 from engine.assets.collada_materials import MaterialTable
@@ -93,6 +93,8 @@ def load_collada(path: str | os.PathLike[str]) -> Model:
     metadata.update(rig.metadata)
     if skipped:
         metadata["skipped_primitives"] = skipped
+    if materials.notes:
+        metadata["material_notes"] = materials.notes
     return Model(path, rig.skeleton, meshes, materials.materials, metadata)
 
 
@@ -105,7 +107,7 @@ def _asset(doc: ColladaDocument) -> tuple[Array, dict[str, object]]:
         if unit is not None:
             raw = unit.get("meter", "1")
             try:
-                meter = float(raw)
+                meter = float(decimal_point(raw))
             except ValueError:
                 raise doc.error(unit, f"meter={raw!r} is not a number") from None
             if not np.isfinite(meter) or meter <= 0:

@@ -7,6 +7,7 @@ from a declared size; each failure names the element (tag, id, line).
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,6 +25,16 @@ COLLADA_NAMESPACES = (
 
 MAX_MAGNITUDE = 1e18
 """Largest accepted absolute value of a number (a light year is 9.5e15 m; squares stay finite)."""
+
+DECIMAL_COMMA = re.compile(r"[+-]?[0-9]+,[0-9]+")
+"""A number written with a decimal comma (``-7,589569``), as exporters run in such a locale write
+them (Autodesk's FBX COLLADA exporter: assimp's ``earthCylindrical.DAE``, ``teapots.DAE``)."""
+
+
+def decimal_point(token: str) -> str:
+    """``token`` with a decimal comma made a point (``0,01`` -> ``0.01``); any other token as it is."""
+    return token.replace(",", ".", 1) if DECIMAL_COMMA.fullmatch(token) else token
+
 
 _PARAM_WIDTH = {"float4x4": 16, "float3x3": 9, "float2x2": 4, "float4": 4, "float3": 3, "float2": 2}
 
@@ -70,11 +81,16 @@ class ColladaDocument:
         self.namespace = qname.namespace
         self.version = root.get("version", "")
         self._ids: dict[str, Element] = {}
+        self._clashes: dict[str, Element] = {}
+        first_text: dict[str, bytes] = {}
         for el in root.iterfind(".//*[@id]"):
-            first = self._ids.setdefault(el.get("id"), el)
-            if first is not el:
-                raise self.error(el, f"duplicate id {el.get('id')!r} (first used by {describe(first)}): "
-                                     "references to it would be ambiguous")
+            ident = el.get("id")
+            first = self._ids.setdefault(ident, el)
+            if first is not el and ident not in self._clashes:
+                if ident not in first_text:
+                    first_text[ident] = etree.tostring(first, with_tail=False)
+                if etree.tostring(el, with_tail=False) != first_text[ident]:
+                    self._clashes[ident] = el
 
     # -- lookup --------------------------------------------------------------------
     def tag(self, name: str) -> str:
@@ -105,7 +121,20 @@ class ColladaDocument:
         return found
 
     def element_by_id(self, ident: str) -> Element | None:
-        """The element with ``id`` or None."""
+        """The element with ``id`` or None.
+
+        Exporters repeat ids (Blender 2.48's Illusoft exporter writes one ``<image>`` per use,
+        ColladaMaya an empty ``<light>`` before the full one): copies of one element stand for it,
+        and ids never looked up do no harm, so only a lookup of an id that names different elements
+        is refused.
+
+        Raises:
+            ModelLoadError: ``ident`` names two different elements.
+        """
+        clash = self._clashes.get(ident)
+        if clash is not None:
+            raise self.error(clash, f"duplicate id {ident!r} (first used by {describe(self._ids[ident])}): "
+                                    "references to it are ambiguous")
         return self._ids.get(ident)
 
     def resolve(self, url: str | None, referrer: Element, what: str = "url") -> Element:
@@ -123,7 +152,7 @@ class ColladaDocument:
             raise self.error(referrer, f"{what} {url!r} refers to another document (not supported)")
         else:
             ident = url
-        found = self._ids.get(ident)
+        found = self.element_by_id(ident)
         if found is None:
             raise self.error(referrer, f"{what} {url!r}: no element with id {ident!r} in the document")
         return found
@@ -144,8 +173,11 @@ class ColladaDocument:
         try:
             values = np.array(tokens, dtype=np.float64)
         except ValueError:
-            bad = next(t for t in tokens if not _is_float(t))
-            raise self.error(el, f"{bad!r} is not a number") from None
+            tokens = [decimal_point(t) for t in tokens]
+            bad = next((t for t in tokens if not _is_float(t)), None)
+            if bad is not None:
+                raise self.error(el, f"{bad!r} is not a number") from None
+            values = np.array(tokens, dtype=np.float64)
         if not np.all(np.isfinite(values)):
             where = int(np.nonzero(~np.isfinite(values))[0][0])
             raise self.error(el, f"value {where} is {tokens[where]!r}: NaN or infinity is not allowed")

@@ -26,6 +26,8 @@ class MaterialTable:
         self._source = source
         self.materials: list[Material] = []
         self._index: dict[str, int] = {}
+        self.notes: list[str] = []
+        """Material bindings read otherwise than written (``metadata["material_notes"]``)."""
 
     def index_for(self, symbol: str | None, instance: Element) -> int:
         """Material index for a primitive's ``material`` symbol under a geometry/controller instance."""
@@ -33,10 +35,16 @@ class MaterialTable:
         bound: dict[str, str] = {}
         for im in instance.iterfind(".//" + doc.tag("instance_material")):
             bound.setdefault(im.get("symbol") or "", im.get("target") or "")
-        if symbol is not None and symbol in bound:
-            element = doc.resolve(bound[symbol], instance, "instance_material target")
-        elif symbol is None and len(bound) == 1:
+        target = bound.get(symbol) if symbol is not None else None
+        if symbol is None and len(bound) == 1:
             target = next(iter(bound.values()))
+        if target is not None:
+            if target.startswith("#") and doc.element_by_id(target[1:]) is None:
+                # ColladaMaya's "empty tags" file binds a material it never writes; Blender draws
+                # those faces without one: so do we, with the default material
+                self.notes.append(f"{describe(instance)}: instance_material target {target!r} names no "
+                                  "element: the default material")
+                return self._default()
             element = doc.resolve(target, instance, "instance_material target")
         else:
             element = doc.element_by_id(symbol) if symbol else None

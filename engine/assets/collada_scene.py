@@ -87,7 +87,8 @@ def skew_matrix(angle_deg: float, rotation_axis: Array, translation_axis: Array)
 def node_transform(doc: ColladaDocument, node: Element) -> Array:
     """The ``(4, 4)`` local transform of a ``<node>``: its transform children multiplied in order.
 
-    ``<matrix>``, ``<translate>``, ``<rotate>``, ``<scale>``, ``<lookat>`` and ``<skew>``.
+    ``<matrix>``, ``<translate>``, ``<rotate>``, ``<scale>``, ``<lookat>`` and ``<skew>``; a
+    ``<rotate>`` about a zero-length axis turns nothing.
     """
     m = identity()
     for el in node:
@@ -98,8 +99,8 @@ def node_transform(doc: ColladaDocument, node: Element) -> Array:
             step = translation(doc.floats(el, 3))
         elif kind == "rotate":
             v = doc.floats(el, 4)
-            if np.linalg.norm(v[:3]) < 1e-12:
-                raise doc.error(el, "rotation axis has zero length")
+            if np.linalg.norm(v[:3]) < 1e-12:  # about no axis (3ds Max's FBX exporter writes
+                continue  # "0 0 0 0" pivots): no turn, as Blender and assimp read it
             step = rotation_axis_angle(v[:3], np.radians(v[3]))
         elif kind == "scale":
             step = scaling(doc.floats(el, 3))

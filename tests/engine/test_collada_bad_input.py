@@ -253,8 +253,12 @@ def test_error_is_a_value_error_with_its_parts(tmp_path: Path) -> None:
     assert "SIDEWAYS" in error.problem
 
 
-def test_duplicate_ids_are_ambiguous(tmp_path: Path) -> None:
-    _fails(_changed(tmp_path, '<node id="Body"', '<node id="J1"'), '<node id="J1"', "duplicate id 'J1'")
+def test_a_reference_to_a_duplicate_id_naming_different_elements_is_ambiguous(tmp_path: Path) -> None:
+    """The skin's ``#strip`` names two different geometries (tests/engine/test_collada_exporter_quirks.py:
+    copies of one element, and duplicates never looked up, are read)."""
+    text = collada_text().replace('<geometry id="tri"', '<geometry id="strip"', 1)
+    text = text.replace('"#tri"', '"#strip"')
+    _fails(_write(tmp_path, text), '<geometry id="strip"', "duplicate id 'strip'", "ambiguous")
 
 
 def test_reference_to_an_entity_of_an_external_dtd(tmp_path: Path) -> None:

@@ -1371,7 +1371,6 @@ for _name, _old, _new, _mention in [
         '<instance_visual_scene url="#nope"/>',
         "instance_visual_scene",
     ),
-    ("material", 'target="#skin-material"', 'target="#nope"', "instance_material"),
     ("effect", '<instance_effect url="#skin-effect"/>', '<instance_effect url="#nope"/>', "instance_effect"),
     ("joint-name", ">hip knee</Name_array>", ">hip ankle</Name_array>", "ankle"),
     (
@@ -1395,6 +1394,14 @@ for _name, _old, _new, _mention in [
         _new,
         mentions=(_mention,),
     )
+dae_replace(
+    "dae-missing-material",
+    "missing",
+    "instance_material target '#nope' names nothing (as in cube_emptyTags.dae): the default material",
+    'target="#skin-material"',
+    'target="#nope"',
+    expect=LOAD_SAFELY,
+)
 dae_replace(
     "dae-dangling-skeleton",
     "missing",
