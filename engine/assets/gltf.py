@@ -27,6 +27,7 @@ import os
 
 import numpy as np
 
+from engine.assets.errors import ModelLoadError
 from engine.assets.gltf_accessors import GltfDocument
 from engine.assets.gltf_bind import RawPrimitive, bind_meshes
 from engine.assets.gltf_container import read_gltf_file, resolve_uri
@@ -72,7 +73,11 @@ def load_gltf(path: str | os.PathLike[str]) -> Model:
         mesh_index = d.index(node, "mesh", f"nodes[{node_index}]", "meshes", required=False)
         if mesh_index is not None:
             raws.extend(_read_node_meshes(d, tree, joints, node_index, mesh_index, skipped))
-    skeleton, meshes, rest_is_bind = bind_meshes(path, joints, tree, raws, skipped)
+    try:
+        skeleton, meshes, rest_is_bind = bind_meshes(path, joints, tree, raws, skipped)
+    except np.linalg.LinAlgError as exc:  # e.g. an inverse bind matrix scaled to zero
+        raise ModelLoadError(path, "skins[*].inverseBindMatrices",
+                             f"a singular matrix where an inverse is needed: {exc}") from None
     if any(m.material < 0 for m in meshes):
         for m in meshes:
             m.material = len(materials) if m.material < 0 else m.material
