@@ -11,6 +11,9 @@ and writes them back out with Blender's own exporters: the adult through the COL
 (``blender45_collada/adult.dae``), the child through the glTF exporter as a binary ``.glb``
 (``blender45_gltf/child.glb``). The files are the exporters' output, unchanged; their SOURCE.txt says
 how they were made.
+
+``make_blender_exports.py --fbx CHARACTER OUT.fbx`` writes one character through Blender's FBX
+exporter instead, the first step of ``make_tool_exports.sh`` (FBX2glTF reads FBX only).
 """
 
 from __future__ import annotations
@@ -37,7 +40,19 @@ def _fresh(character: str) -> None:
             obj.matrix_world = stand_up @ obj.matrix_world
 
 
+def fbx(character: str, out: Path) -> None:
+    """``character`` through Blender's FBX exporter to ``out`` (no leaf bones, no animation)."""
+    _fresh(character)
+    result = bpy.ops.export_scene.fbx(filepath=str(out), add_leaf_bones=False, bake_anim=False,
+                                      path_mode="COPY", embed_textures=False)
+    if "FINISHED" not in result:
+        sys.exit(f"Blender could not export {character} as FBX")
+
+
 def main() -> None:
+    if sys.argv[1:2] == ["--fbx"]:
+        fbx(sys.argv[2], Path(sys.argv[3]))
+        return
     _fresh("adult")
     out = HERE / "blender45_collada"
     out.mkdir(exist_ok=True)

@@ -28,6 +28,12 @@ DATA = Path(__file__).resolve().parents[1] / "data"
 CORPUS = {
     "Blender 4.5 COLLADA": "blender45_collada/adult.dae",
     "Blender 4.5 glTF": "blender45_gltf/child.glb",
+    "Assimp 5.2 COLLADA": "assimp52_collada/tall.dae",
+    "Assimp 5.2 glTF": "assimp52_gltf/child.glb",
+    "FBX2glTF 0.9.7": "fbx2gltf097_glb/adult.glb",
+    "gltf-pipeline 4.3.1": "gltf_pipeline431_embedded/tall.gltf",
+    "glTF-Transform 4.5.1 quantized": "gltf_transform451_quantized/child.glb",
+    "three.js r187": "three187_gltf/child.glb",
 }
 """The humanoids of the corpus (tests/data/*/SOURCE.txt says where each comes from)."""
 SECONDS = 8.0
@@ -70,3 +76,25 @@ def test_walks_within_the_any_humanoid_bounds(corpus_walks, terrain: str, name: 
     assert height[~swing].min() > -bounds["penetration"], f"{name} on {terrain}: stance foot in the ground"
     worst = float(np.degrees(metrics.joint_angle_steps(rec).max()))
     assert worst < bounds["jump_deg"], f"{name} on {terrain}: a joint turns {worst:.1f} degrees in a frame"
+
+
+def main() -> None:
+    """Print each corpus file's worst figures over the three terrains, as the test measures them
+    (``python -m tests.gait.test_corpus_walks``)."""
+    models = {name: load_model(DATA / rel) for name, rel in CORPUS.items()}
+    walks = {t: walk_side_by_side(models, terrain, f"corpus-figures-{t}", SECONDS)
+             for t, terrain in TERRAINS.items()}
+    print(f"{'file':32s} {'slip mm':>8s} {'deepest stance mm':>18s} {'joint step deg':>15s}")
+    for name in CORPUS:
+        slip = deep = step = 0.0
+        for walk in walks.values():
+            rec = _one(walk.rec, walk.names.index(name))
+            height, swing = metrics.clearance(rec, walk.terrain)
+            slip = max(slip, float(metrics.planted_slip(rec).max()))
+            deep = max(deep, float(-height[~swing].min()))
+            step = max(step, float(np.degrees(metrics.joint_angle_steps(rec).max())))
+        print(f"{name:32s} {slip * 1000:8.3f} {deep * 1000:18.3f} {step:15.2f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -31,6 +31,8 @@ EXCEPTIONS: dict[str, dict[str, float]] = {
     # meshes up (MakeHuman's human.zae agrees with us) but leaves skinned ones and their armature
     # lying on their back, with or without an armature node above the joints.
     "characters/*": {"placement_turn": 90.0},
+    # The same for assimp's COLLADA export of the tall character (Y_UP, as its input).
+    "assimp52_collada/tall.dae": {"placement_turn": 90.0},
 }
 """Files (``folder/name``) where we differ from Blender on purpose, with the bound each needs (and why)."""
 

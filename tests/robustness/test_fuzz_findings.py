@@ -22,7 +22,7 @@ FINDINGS = [
      "AEYAAAAIAAAAAAAAAAAAAACAAYwWcwAAa2luLnBuZ1BLBQYAAAAAAwADAKcAAAD4FAAAAAD//////////////////////////////w=="),
     # numpy's LinAlgError ("Singular matrix") from inverting a skin's inverse bind matrices, mutated to
     # a singular one in a document whose stored pose is not its bind pose; it escaped load_model
-    # (atheris, gltf target seeded with issue 19's corpus, 23k inputs).
+    # (atheris, gltf target, 23k inputs).
     ("gltf-singular-inverse-bind", ".gltf",
      "ewogImFzc2V0IjogewogICJ2ZXJzaW9uIjogIjIuMCIsCiAgImdlbmVyYXRvciI6ICJweWdsZXQtZ2FpdCByb2J1c3RuZXNzIGNvcnB1"
      "cyIKIH0sCiAic2NlbmUiOiAwLAogInNjZW5lcyI6IFsKICB7CiAgICJub2RlcyI6IFsKICAgIDAsCiAgICAyCiAgIF0KICB9CiBdLAog"
