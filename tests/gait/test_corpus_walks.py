@@ -34,6 +34,7 @@ CORPUS = {
     "gltf-pipeline 4.3.1": "gltf_pipeline431_embedded/tall.gltf",
     "glTF-Transform 4.5.1 quantized": "gltf_transform451_quantized/child.glb",
     "three.js r187": "three187_gltf/child.glb",
+    "Babylon.js 9.28": "babylon928_glb/child.glb",
 }
 """The humanoids of the corpus (tests/data/*/SOURCE.txt says where each comes from)."""
 SECONDS = 8.0
@@ -56,6 +57,13 @@ def test_maps_to_the_canonical_joints(name: str) -> None:
     assert min(index) >= 0 and len(set(index)) == len(CANONICAL_JOINTS)  # each on a model joint of its own
     hips, head = (rig.rest_pos_ms[CANONICAL_INDEX[j], 1] for j in ("hips", "head"))
     assert 0.0 < hips < head  # standing up, feet at the ground
+
+
+def test_every_model_file_of_the_corpus_is_walked() -> None:
+    """A file added under tests/data/ is walked here too (the interop comparison globs the folder)."""
+    found = {p.relative_to(DATA).as_posix() for p in DATA.rglob("*")
+             if p.suffix.lower() in (".dae", ".zae", ".gltf", ".glb")}
+    assert found == set(CORPUS.values())
 
 
 CASES = [(t, n) for t in TERRAINS for n in CORPUS]
