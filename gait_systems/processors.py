@@ -11,7 +11,8 @@ Stages touch only the pool's live rows (``pool.view``, ``pool.count``) and use
 ``pool.step_dt`` (per row) for time: level of detail may narrow the pool to the
 walkers simulated this frame (:meth:`gait_systems.lod.LodState.begin_frame`),
 giving far ones longer steps, and restores it before posing. A component's
-``Walker.slot`` is a row of the full pool: map it with ``SteeringProcessor._rows``.
+``Walker.slot`` is a row of the full pool: map it with ``lod.row_of_slot``
+(:class:`gait_systems.steering_wishes.ComponentRows`).
 """
 
 from __future__ import annotations
@@ -23,7 +24,6 @@ import numpy as np
 
 from engine.terrain.base import foot_ground_angle
 from gait_systems.canonical import CANONICAL_INDEX as CJ
-from gait_systems.components import PathFollower, Walker, WalkIntent
 from gait_systems.kernels import (
     clock,
     ik,
@@ -36,8 +36,9 @@ from gait_systems.kernels import (
     steering,
     upper_body,
 )
-from gait_systems.kernels.frames import apply, yaw_pitch_matrix, yaw_roll_pitch_matrix
+from gait_systems.kernels.frames import yaw_roll_pitch_matrix
 from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent
+from gait_systems.steering_wishes import WishGatherer
 
 if TYPE_CHECKING:
     from gait_systems.world import GaitWorld
@@ -50,9 +51,12 @@ CYCLE_RATE = 0.4
 PARAM_RATE = np.radians(40.0)
 """Largest change per second of the directly used angles (lean, spread, elbow), rad/s."""
 
-UPPER_JOINTS = [i for name, i in CJ.items()
-                if name.split(".")[0] not in ("hips", "thigh", "shin", "foot", "toe")]
+UPPER_JOINTS = np.array([i for name, i in CJ.items()
+                         if name.split(".")[0] not in ("hips", "thigh", "shin", "foot", "toe")])
 """Canonical joints the upper-body stage poses (trunk, head, arms)."""
+
+NO_JOINTS = np.zeros(0, dtype=np.int64)
+"""No joints (:func:`steering.turn_about_hips` turning the hips alone)."""
 
 FEET, TOES = [CJ["foot.L"], CJ["foot.R"]], [CJ["toe.L"], CJ["toe.R"]]
 
@@ -133,10 +137,6 @@ class GaitClockProcessor(GaitStage):
         p.time += p.sub_dt
 
 
-FINAL_ARRIVE = 0.05
-"""Arrive radius (m) at the last waypoint of an open path (where the walker stops)."""
-
-
 class SteeringProcessor(GaitStage):
     """Turns :class:`WalkIntent` / :class:`PathFollower` components into walking. Reads the
     components, ``pelvis_wf``, the clock's crossings and the terrain ahead; writes ``steer_*``
@@ -145,6 +145,11 @@ class SteeringProcessor(GaitStage):
     steered walker lands, turns its walker frame toward the wished heading
     (:func:`steering.reanchor`). A PathFollower takes precedence over a WalkIntent; walkers with
     neither keep walking straight at their parameters' speed, and stop at a wall or ledge."""
+
+    def __init__(self, gait: GaitWorld) -> None:
+        super().__init__(gait)
+        self.wishes = WishGatherer()
+        """The components' wishes as arrays (:mod:`gait_systems.steering_wishes`)."""
 
     def step(self) -> None:
         """Wishes, avoidance, speed, frame turns at landings, body-yaw blend and stop holds."""
@@ -165,7 +170,8 @@ class SteeringProcessor(GaitStage):
         front = np.zeros((p.count, 1, 3))
         front[:, 0, 0] = np.max(p.view("foothold_wf")[..., 0], axis=1)
         aim = self.gait.to_world(front)[:, 0, ::2]
-        steered, wish_h, wish_v, target, has_target, radius = self._wishes(pos, aim, heading, own)
+        steered, wish_h, wish_v, target, has_target, radius = self.wishes.gather(
+            self.gait, pos, aim, heading, own)
         h, v = steering.desired_motion(pos, aim, heading, wish_h, wish_v, target, has_target, radius)
         wish = h
         landing = np.any(self.gait.crossed & (p.view("phase") == clock.LOADING), axis=1)
@@ -250,50 +256,6 @@ class SteeringProcessor(GaitStage):
             now_heading=np.concatenate([heading, others[1]]), now_speed=np.concatenate([speed, others[2]]),
             target_xz=np.concatenate([target, np.zeros((m, 2))]), has_target=np.concatenate([has_target, no]))
         return h[:n], v[:n]
-
-    def _rows(self, component: type) -> list[tuple[int, object]]:
-        """(pool row, component) of the walkers with ``component`` that are simulated now (level of
-        detail may have narrowed the pool to some of them)."""
-        pairs = [(w.slot, c) for _, (w, c) in esper.get_components(Walker, component)]
-        lod = self.gait.lod
-        if lod is None or lod.row_of_slot is None:
-            return pairs
-        return [(int(lod.row_of_slot[slot]), c) for slot, c in pairs if lod.row_of_slot[slot] >= 0]
-
-    def _wishes(self, pos: Array, aim: Array, heading: Array, own: Array) -> tuple[Array, ...]:
-        """Per-walker wishes gathered from the components (paths advanced to their next waypoint)."""
-        n = self.pool.count
-        steered, has_target = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
-        wish_h, wish_v = heading.copy(), own.copy()
-        target, radius = np.zeros((n, 2)), np.zeros(n)
-        intents = self._rows(WalkIntent)
-        if intents:
-            k = np.array([slot for slot, _ in intents])
-            steered[k] = True
-            wish_h[k] = [c.heading for _, c in intents]
-            wish_v[k] = [own[slot] if c.speed is None else c.speed for slot, c in intents]  # None: own
-            radius[k] = [c.arrive_radius for _, c in intents]
-            aimed = [(slot, c.target) for slot, c in intents if c.target is not None]
-            if aimed:
-                ka = np.array([slot for slot, _ in aimed])
-                has_target[ka], target[ka] = True, [t for _, t in aimed]
-        paths = self._rows(PathFollower)
-        if paths:
-            k = np.array([slot for slot, _ in paths])
-            goal = np.array([c.waypoints[c.index] for _, c in paths])
-            near = steering.segment_distance(goal, pos[k], aim[k])
-            for i in np.nonzero(near < [c.arrive_radius for _, c in paths])[0]:
-                c = paths[i][1]
-                if c.loop or c.index < len(c.waypoints) - 1:
-                    c.index = (c.index + 1) % len(c.waypoints)
-                    goal[i] = c.waypoints[c.index]
-            final = np.array([not c.loop and c.index == len(c.waypoints) - 1 for _, c in paths])
-            steered[k], has_target[k], target[k], radius[k] = True, final, goal, FINAL_ARRIVE
-            wish_v[k] = [own[slot] if c.speed is None else c.speed for slot, c in paths]
-            wish_h[k] = steering.heading_to(aim[k], goal)
-            for i in np.nonzero(final)[0]:
-                paths[i][1].done = bool(self.pool.a["steer_hold"][k[i]])
-        return steered, wish_h, wish_v, target, has_target, radius
 
     def _turn(self, rows: Array, err: Array) -> None:
         """Turn the frames of walkers ``rows`` (a foot just landed) by their heading error, at most
@@ -535,23 +497,15 @@ class UpperBodyProcessor(GaitStage):
         values = self.gait.curve_values
         arm_len = np.stack([p.view("upper_arm_len"), p.view("forearm_len")], axis=-1)
         offset = p.view("steer_yaw_offset")
-        turned = np.any(offset != 0.0)
-        if turned:  # pose the trunk in the frame's heading, then turn it with the pelvis below
-            hips = CJ["hips"]
-            p.view("joint_rot_wf")[:, hips] = yaw_pitch_matrix(-offset, np.zeros_like(offset)) @ \
-                p.view("joint_rot_wf")[:, hips]
+        pos, rot = p.view("joint_pos_wf"), p.view("joint_rot_wf")
+        # pose the trunk in the frame's heading, then turn it with the pelvis below
+        steering.turn_about_hips(pos, rot, -offset, CJ["hips"], NO_JOINTS)
         upper_body.pose_upper_body(
             p.view("joint_pos_wf"), p.view("joint_rot_wf"), p.view("pelvis_angles"), p.view("lean"),
             p.view("spread"), p.view("elbow_min"), values[:, 3:5], values[:, 5:7], p.view("rest_rel_ms"),
             p.view("trunk_lengths"), p.view("arm_hang_ms"), p.view("arm_hinge_ms"), p.view("arm_flexion"),
             arm_len, p.view("rest_bone_frames_ms"))
-        if turned:
-            turn = yaw_pitch_matrix(offset, np.zeros_like(offset))
-            pos, rot = p.view("joint_pos_wf"), p.view("joint_rot_wf")
-            rot[:, hips] = turn @ rot[:, hips]
-            rot[:, UPPER_JOINTS] = turn[:, None] @ rot[:, UPPER_JOINTS]
-            rel = pos[:, UPPER_JOINTS] - pos[:, hips, None]
-            pos[:, UPPER_JOINTS] = pos[:, hips, None] + apply(turn[:, None], rel)
+        steering.turn_about_hips(pos, rot, offset, CJ["hips"], UPPER_JOINTS)
 
 
 class PoseProcessor(GaitStage):

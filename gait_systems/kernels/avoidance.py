@@ -182,7 +182,8 @@ def _urgent_into(i: int, pool: Array, pos: Array, now_x: Array, now_z: Array, cl
         wx, wz = now_x[i] - now_x[j], now_z[i] - now_z[j]
         a = wx * wx + wz * wz
         t = min(max((wx * px + wz * pz) / a, 0.0), HORIZON) if a > 1e-12 else 0.0
-        u = math.hypot(px - wx * t, pz - wz * t) / (0.5 * (clearance[i] + clearance[j])) + t / HORIZON
+        gx, gz = px - wx * t, pz - wz * t  # (sqrt, not hypot: this loop is half the kernel's time)
+        u = math.sqrt(gx * gx + gz * gz) / (0.5 * (clearance[i] + clearance[j])) + t / HORIZON
         if found == k and u >= score[k - 1]:
             continue
         slot = found if found < k else k - 1
@@ -206,6 +207,7 @@ def _avoid_rows(pos: Array, heading: Array, speed: Array, steered: Array, cleara
     idx = np.full((n, MAX_NEIGHBOURS), -1, np.int64)
     score = np.empty(MAX_NEIGHBOURS)
     force = np.empty(2)
+    near = np.empty((7, MAX_NEIGHBOURS))
     for i in range(n):
         if not steered[i] or pool[i, 0] < 0:
             continue
@@ -225,21 +227,34 @@ def _avoid_rows(pos: Array, heading: Array, speed: Array, steered: Array, cleara
         asked = out_h[i] + bent
         free = min(math.sqrt(ax * ax + az * az) * max(math.cos(bend - bent), 0.0), wish)
         out_h[i], out_v[i] = _way_through(i, asked, free, heading[i], max_turn, idx, pos, now_x, now_z,
-                                          clearance)
+                                          clearance, near)
 
 
 @jit_inline
 def _way_through(i: int, asked: float, free: float, now: float, max_turn: float, idx: Array, pos: Array,
-                 now_x: Array, now_z: Array, clearance: Array) -> tuple[float, float]:
+                 now_x: Array, now_z: Array, clearance: Array, near: Array) -> tuple[float, float]:
     """Heading and speed of walker ``i``'s next step among :data:`DETOURS` around the ``asked``
     heading. The step walks at most ``max_turn`` from the present heading ``now`` (the frame turns
     where a foot lands), at the speed its way allows (:func:`_safe_speed`, at most ``free``). A walker
     whose asked step is clear at full speed takes it; else the detour whose step goes furthest along
-    the asked heading wins, a little in favour of ``now`` (no flipping) and of the right (no standoff)."""
+    the asked heading wins, a little in favour of ``now`` (no flipping) and of the right (no standoff).
+    ``near`` ``(7, K)``: scratch for :func:`_neighbour_table`. Detours past the step's largest turn all
+    walk that turn, so its speed is found once for each side."""
+    count = _neighbour_table(i, idx, pos, now_x, now_z, clearance, near)
     best_h, best_v, best = asked, 0.0, -np.inf
+    v_left, v_right = -1.0, -1.0
     for m in range(DETOURS.size):
         turn = min(max((asked + DETOURS[m] - now + math.pi) % (2.0 * math.pi) - math.pi, -max_turn), max_turn)
-        v = _safe_speed(i, now + turn, free, idx, pos, now_x, now_z, clearance)
+        if turn == max_turn and v_left >= 0.0:
+            v = v_left
+        elif turn == -max_turn and v_right >= 0.0:
+            v = v_right
+        else:
+            v = _safe_speed(now + turn, free, near, count)
+            if turn == max_turn:
+                v_left = v
+            elif turn == -max_turn:
+                v_right = v
         if m == 0 and v >= free:
             return asked, v  # the way asked is clear (as far as this step turns)
         off = (now + turn - asked + math.pi) % (2.0 * math.pi) - math.pi
@@ -247,6 +262,26 @@ def _way_through(i: int, asked: float, free: float, now: float, max_turn: float,
         if score > best:
             best_h, best_v, best = asked + DETOURS[m], v, score
     return best_h, best_v
+
+
+@jit_inline
+def _neighbour_table(i: int, idx: Array, pos: Array, now_x: Array, now_z: Array, clearance: Array,
+                     near: Array) -> int:
+    """Rows of ``near`` ``(7, K)`` for walker ``i``'s neighbours ``idx[i]``: relative position x, z,
+    motion x, z, contact reach (:data:`GAP_SHARE` of the pair's clearance) and the :data:`HEADWAY` and
+    :data:`STOP_AHEAD` times for the pair's size; returns how many neighbours there are."""
+    count = 0
+    for m in range(idx.shape[1]):
+        j = idx[i, m]
+        if j < 0:
+            break
+        pair = 0.5 * (clearance[i] + clearance[j])
+        slow = math.sqrt(pair / PERSON_CLEARANCE)  # a bigger body's steps take longer (Froude)
+        near[0, m], near[1, m] = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
+        near[2, m], near[3, m] = now_x[j], now_z[j]
+        near[4, m], near[5, m], near[6, m] = GAP_SHARE * pair, HEADWAY * slow, STOP_AHEAD * slow
+        count += 1
+    return count
 
 
 @jit_inline
@@ -266,25 +301,20 @@ def _meets(px: float, pz: float, wx: float, wz: float, reach: float, within: flo
 
 
 @jit_inline
-def _safe_speed(i: int, h: float, free: float, idx: Array, pos: Array, now_x: Array, now_z: Array,
-                clearance: Array) -> float:
-    """Fastest of :data:`SPEED_SHARES` of ``free`` at which walker ``i`` may walk along heading ``h``
-    and come no nearer than :data:`GAP_SHARE` of a clearance to any neighbour ``idx[i]`` within
-    :data:`HEADWAY` at their present motions, nor within :data:`STOP_AHEAD` should they stop (0 if
-    none is): a velocity-obstacle test, so nobody walks into anyone, whatever the forces say."""
+def _safe_speed(h: float, free: float, near: Array, count: int) -> float:
+    """Fastest of :data:`SPEED_SHARES` of ``free`` at which a walker may walk along heading ``h``
+    and come no nearer than :data:`GAP_SHARE` of a clearance to any of its ``count`` neighbours
+    ``near`` (:func:`_neighbour_table`) within :data:`HEADWAY` at their present motions, nor within
+    :data:`STOP_AHEAD` should they stop (0 if none is): a velocity-obstacle test, so nobody walks
+    into anyone, whatever the forces say."""
     ex, ez = math.cos(h), -math.sin(h)
     for s in range(SPEED_SHARES.size):
         v = free * SPEED_SHARES[s]
         safe = True
-        for m in range(idx.shape[1]):
-            j = idx[i, m]
-            if j < 0:
-                break
-            px, pz = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
-            pair = 0.5 * (clearance[i] + clearance[j])
-            slow = math.sqrt(pair / PERSON_CLEARANCE)  # a bigger body's steps take longer (Froude)
-            if _meets(px, pz, v * ex - now_x[j], v * ez - now_z[j], GAP_SHARE * pair, HEADWAY * slow) or \
-                    _meets(px, pz, v * ex, v * ez, GAP_SHARE * pair, STOP_AHEAD * slow):
+        for m in range(count):
+            px, pz = near[0, m], near[1, m]
+            if _meets(px, pz, v * ex - near[2, m], v * ez - near[3, m], near[4, m], near[5, m]) or \
+                    _meets(px, pz, v * ex, v * ez, near[4, m], near[6, m]):
                 safe = False
                 break
         if safe:

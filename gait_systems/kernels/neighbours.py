@@ -85,6 +85,7 @@ def _nearest_rows(pos: Array, query: Array, reach: float, idx: Array, dist: Arra
         order[fill[c]], sx[fill[c]], sz[fill[c]] = i, pos[i, 0], pos[i, 1]
         fill[c] += 1
     reach2 = reach * reach
+    best2, best = np.empty(k), np.empty(k, np.int64)  # squared distances (no root per candidate)
     for q in range(query.size):
         i = query[q]
         found, ring = 0, 0
@@ -104,21 +105,20 @@ def _nearest_rows(pos: Array, query: Array, reach: float, idx: Array, dist: Arra
                         j = order[m]
                         ex, ez = sx[m] - pos[i, 0], sz[m] - pos[i, 1]
                         d2 = ex * ex + ez * ez
-                        if d2 >= reach2 or j == i:
-                            continue
-                        d = math.sqrt(d2)
-                        if found == k and d >= dist[q, k - 1]:
+                        if d2 >= reach2 or j == i or (found == k and d2 >= best2[k - 1]):
                             continue
                         slot = found if found < k else k - 1
-                        while slot > 0 and dist[q, slot - 1] > d:
-                            dist[q, slot], idx[q, slot] = dist[q, slot - 1], idx[q, slot - 1]
+                        while slot > 0 and best2[slot - 1] > d2:
+                            best2[slot], best[slot] = best2[slot - 1], best[slot - 1]
                             slot -= 1
-                        dist[q, slot], idx[q, slot] = d, j
+                        best2[slot], best[slot] = d2, j
                         if found < k:
                             found += 1
             # every point outside the scanned block lies at least ``ring * cell`` away
             covered = ring * cell
-            if covered >= reach or (found == k and dist[q, k - 1] <= covered) or \
+            if covered >= reach or (found == k and best2[k - 1] <= covered * covered) or \
                     (ring > nx and ring > nz):
                 break
             ring += 1
+        for m in range(found):
+            idx[q, m], dist[q, m] = best[m], math.sqrt(best2[m])

@@ -15,8 +15,11 @@ body's yaw is blended into the new heading over a part of the step.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from engine.maths.compiled import jit
 from gait_systems.kernels import avoidance, neighbours
 from gait_systems.kernels.avoidance import STOP_SPEED  # noqa: F401 - the steering's, shared with avoidance
 from gait_systems.kernels.clock import LEG_OFFSETS, LOADING, PHASE_ENDS, PHASE_STARTS, SWING
@@ -275,3 +278,28 @@ def pelvis_turned(tau: Array, keys: Array, offset: Array) -> Array:
     from gait_systems.kernels.pelvis import pelvis_position
 
     return pelvis_position(tau, keys, offset)
+
+
+def turn_about_hips(pos_wf: Array, rot_wf: Array, yaw: Array, hips: int, joints: Array) -> None:
+    """Turn the pose rows by ``yaw`` ``(N,)`` about +Y through joint ``hips`` (in place): the hips'
+    rotation, and the rotations and positions (about the hips) of ``joints`` ``(J,)``; rows with no
+    yaw are left alone. ``Ry(yaw) @`` each, as the numpy products it replaces (which cost 2.5 ms a
+    frame for a thousand steered walkers, every one of them turned whenever any one is)."""
+    _turn_rows(pos_wf, rot_wf, np.ascontiguousarray(yaw, dtype=float), int(hips),
+               np.ascontiguousarray(joints, dtype=np.int64))
+
+
+@jit
+def _turn_rows(pos: Array, rot: Array, yaw: Array, hips: int, joints: Array) -> None:
+    for w in range(yaw.size):
+        if yaw[w] == 0.0:
+            continue
+        c, s = math.cos(yaw[w]), math.sin(yaw[w])
+        for m in range(joints.size + 1):
+            j = hips if m == 0 else joints[m - 1]
+            for k in range(3):
+                r0, r2 = rot[w, j, 0, k], rot[w, j, 2, k]
+                rot[w, j, 0, k], rot[w, j, 2, k] = c * r0 + s * r2, -s * r0 + c * r2
+            if m:
+                x, z = pos[w, j, 0] - pos[w, hips, 0], pos[w, j, 2] - pos[w, hips, 2]
+                pos[w, j, 0], pos[w, j, 2] = pos[w, hips, 0] + c * x + s * z, pos[w, hips, 2] - s * x + c * z
