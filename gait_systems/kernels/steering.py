@@ -192,30 +192,52 @@ def reanchor(a: dict[str, Array], rows: Array, turn: Array, pivot_x: Array) -> N
         turn: ``(N,)`` frame turn, radians.
         pivot_x: ``(N,)`` walker-frame x of the pivot on the walking line (z = 0).
     """
-    c, s = np.cos(turn), np.sin(turn)
+    rows = np.ascontiguousarray(rows, dtype=np.int64)
+    turn, pivot_x = np.ascontiguousarray(turn, dtype=float), np.ascontiguousarray(pivot_x, dtype=float)
     h = a["heading"][rows]
     a["origin_ws"][rows, 0] += np.cos(h) * pivot_x
     a["origin_ws"][rows, 2] -= np.sin(h) * pivot_x
     a["heading"][rows] = wrap_angle(h + turn)
+    c, s = np.cos(turn), np.sin(turn)
     nominal = a["foothold_nominal_x"][rows] - pivot_x[:, None]  # a point at its foothold's z
     a["foothold_nominal_x"][rows] = c[:, None] * nominal - s[:, None] * a["foothold_wf"][rows, :, 2]
-    for name in POINT_COLUMNS:
-        pts = a[name][rows]
-        extra = pts.ndim - 2
-        cc = c.reshape(-1, *([1] * extra))
-        ss = s.reshape(-1, *([1] * extra))
-        qx = pts[..., 0] - pivot_x.reshape(-1, *([1] * extra))
-        qz = pts[..., 2].copy()
-        pts[..., 0] = cc * qx - ss * qz
-        pts[..., 2] = ss * qx + cc * qz
-        a[name][rows] = pts
+    for name in POINT_COLUMNS:  # (one compiled pass a column: numpy took 0.5 ms a frame in a crowd)
+        _turn_points(_in_place(a[name], (3,)), rows, c, s, pivot_x)
     for name in YAW_COLUMNS:
         a[name][rows] -= turn.reshape(-1, *([1] * (a[name].ndim - 1)))
-    unturn = np.zeros((rows.size, 3, 3))
-    unturn[:, 0, 0], unturn[:, 0, 2], unturn[:, 1, 1] = c, -s, 1.0
-    unturn[:, 2, 0], unturn[:, 2, 2] = s, c
-    a["joint_rot_wf"][rows] = unturn[:, None] @ a["joint_rot_wf"][rows]
+    _unturn_rotations(_in_place(a["joint_rot_wf"], (3, 3)), rows, c, s)
     a["steer_yaw_offset"][rows] -= turn
+
+
+def _in_place(column: Array, trailing: tuple[int, ...]) -> Array:
+    """Pool ``column`` as rows of items of shape ``trailing`` ``(W, K, *trailing)``, a view (the kernels
+    write the pool through it)."""
+    if not column.flags.c_contiguous:
+        raise ValueError(f"reanchor: a pool column of shape {column.shape} is not contiguous")
+    return column.reshape(column.shape[0], -1, *trailing)
+
+
+@jit
+def _turn_points(pts: Array, rows: Array, cos: Array, sin: Array, pivot_x: Array) -> None:
+    """Points ``pts[rows]`` ``(., K, 3)`` moved to the frame turned by the angles of cosines ``cos`` and
+    sines ``sin`` about ``(pivot_x, 0, 0)``."""
+    for r in range(rows.size):
+        w, c, s = rows[r], cos[r], sin[r]
+        for k in range(pts.shape[1]):
+            qx, qz = pts[w, k, 0] - pivot_x[r], pts[w, k, 2]
+            pts[w, k, 0], pts[w, k, 2] = c * qx - s * qz, s * qx + c * qz
+
+
+@jit
+def _unturn_rotations(rot: Array, rows: Array, cos: Array, sin: Array) -> None:
+    """Rotations ``rot[rows]`` ``(., J, 3, 3)`` left-multiplied by ``Ry(-turn)`` of the turns' cosines
+    ``cos`` and sines ``sin`` (the frame's turn undone)."""
+    for r in range(rows.size):
+        w, c, s = rows[r], cos[r], sin[r]
+        for j in range(rot.shape[1]):
+            for k in range(3):
+                r0, r2 = rot[w, j, 0, k], rot[w, j, 2, k]
+                rot[w, j, 0, k], rot[w, j, 2, k] = c * r0 - s * r2, s * r0 + c * r2
 
 
 def tempo_for_speed(wish: Array, own_speed: Array, cycle_ref: Array, tempo: Array) -> Array:

@@ -61,3 +61,37 @@ def test_the_measures_count_what_they_say() -> None:
     run = cs.ScenarioRun(scenario, np.zeros((6, 1, 2)), np.zeros((6, 1)), np.zeros((6, 1), bool),
                          np.ones(1), heel, heel.copy(), phase, 0.0)
     assert cs.planted_slip(run) == pytest.approx(0.008)
+
+
+def test_a_despawned_walker_leaves_every_other_wish_on_its_own_row() -> None:
+    """The steering keeps the (row, component) pairs between frames: a walker removed moves the last
+    row into its slot, and each walker still walks to its own target (and its path's waypoint)."""
+    import esper
+    import numpy as np
+
+    import gait_systems as gs
+    from engine.terrain import flat_heightfield
+    from tests.gait.conftest import canonical_model
+
+    esper.switch_world("despawn-steered")
+    try:
+        gait = gs.install_gait_systems(flat_heightfield((60.0, 60.0), 1.0, origin=(-30.0, -30.0)))
+        model = canonical_model()
+        walkers = [gs.spawn_walker(model, position=(4.0 * i, 0.0)) for i in range(4)]
+        goals = {e: (4.0 * i, 8.0 + i) for i, e in enumerate(walkers)}
+        for e in walkers[:3]:
+            esper.add_component(e, gs.WalkIntent(target=goals[e]))
+        esper.add_component(walkers[3], gs.PathFollower(waypoints=[goals[walkers[3]]]))
+        for _ in range(10):
+            esper.process(1 / 60)
+        gs.despawn_walker(walkers[0])  # the path follower's row moves into slot 0
+        for _ in range(3):
+            esper.process(1 / 60)
+        a = gait.pool.a
+        for e in walkers[1:]:
+            slot = gait.slot_of(e)
+            assert a["entity"][slot] == e and a["steer_has_target"][slot]
+            assert np.allclose(a["steer_target"][slot], goals[e])
+    finally:
+        esper.switch_world("default")
+        esper.delete_world("despawn-steered")
