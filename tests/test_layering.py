@@ -1,0 +1,142 @@
+"""The packages' layering (issue 21): ``game_demo -> assets -> gait_systems -> engine``, no import cycles.
+
+A module imports from its own package or the packages below it, at module level and inside functions;
+imports under ``if TYPE_CHECKING:`` are annotations only and are left out of both checks. ``assets``
+sits above ``gait_systems``: its character generator takes the canonical joint names from it.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+LAYERS = ("engine", "gait_systems", "assets", "game_demo")
+"""Packages from the bottom up."""
+
+UPWARD_TOOLS = {
+    "gait_systems.report": "assets",
+    "gait_systems.warmup": "assets",
+}
+"""Tools inside ``gait_systems`` that still reach up, inside a function, for the shipped characters
+(the gait report walks them, the kernel warm-up compiles on one). Issue 21 asks for them to move out of
+``gait_systems``; nothing else may join this list."""
+
+
+def module_name(path: Path) -> str:
+    """Dotted module name of a source file under ROOT."""
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def imports(source: str, name: str, is_package: bool) -> tuple[set[str], set[str]]:
+    """Modules ``(at module level, inside functions)`` a module's source imports (absolute names,
+    relative imports resolved; ``from a import b`` yields ``a`` and ``a.b``), leaving out imports under
+    ``if TYPE_CHECKING:``."""
+    top: set[str] = set()
+    lazy: set[str] = set()
+
+    def visit(node: ast.AST, into: set[str]) -> None:
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, ast.If) and "TYPE_CHECKING" in ast.unparse(child.test):
+                continue
+            here = lazy if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)) else into
+            if isinstance(child, ast.Import):
+                here.update(alias.name for alias in child.names)
+            elif isinstance(child, ast.ImportFrom):
+                base = child.module or ""
+                if child.level:
+                    package = name.split(".") if is_package else name.split(".")[:-1]
+                    package = package[:len(package) - child.level + 1]
+                    base = ".".join(package + ([base] if base else []))
+                here.add(base)
+                here.update(f"{base}.{alias.name}" for alias in child.names)
+            visit(child, here)
+
+    visit(ast.parse(source), top)
+    return top, lazy
+
+
+def _graph() -> tuple[dict[str, set[str]], dict[str, set[str]]]:
+    files = {module_name(p): p for layer in LAYERS for p in (ROOT / layer).rglob("*.py")}
+    top, lazy = {}, {}
+    for name, path in files.items():
+        t, f = imports(path.read_text(encoding="utf-8"), name, path.name == "__init__.py")
+        top[name] = {m for m in t if m in files and m != name}
+        lazy[name] = {m for m in f if m in files and m != name}
+    return top, lazy
+
+
+def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """Strongly connected components of more than one module (Tarjan, iterative)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    found: list[list[str]] = []
+    for start in graph:
+        if start in index:
+            continue
+        work = [(start, iter(sorted(graph[start])))]
+        index[start] = low[start] = len(index)
+        stack.append(start)
+        on_stack.add(start)
+        while work:
+            node, children = work[-1]
+            child = next(children, None)
+            if child is not None:
+                if child not in index:
+                    index[child] = low[child] = len(index)
+                    stack.append(child)
+                    on_stack.add(child)
+                    work.append((child, iter(sorted(graph.get(child, ())))))
+                elif child in on_stack:
+                    low[node] = min(low[node], index[child])
+                continue
+            work.pop()
+            if work:
+                low[work[-1][0]] = min(low[work[-1][0]], low[node])
+            if low[node] == index[node]:
+                component = []
+                while True:
+                    member = stack.pop()
+                    on_stack.discard(member)
+                    component.append(member)
+                    if member == node:
+                        break
+                if len(component) > 1:
+                    found.append(sorted(component))
+    return found
+
+
+TOP, LAZY = _graph()
+
+
+def _layer(module: str) -> int:
+    return LAYERS.index(module.split(".")[0])
+
+
+def test_the_graph_is_read() -> None:
+    assert "gait_systems.kernels.legs" in TOP["gait_systems.processors"]
+    assert "engine.assets" in LAZY["gait_systems.report"] | TOP["gait_systems.report"]
+
+
+@pytest.mark.parametrize("layer", LAYERS)
+def test_no_import_reaches_a_higher_package(layer: str) -> None:
+    bad = sorted((m, d) for m in TOP if m.split(".")[0] == layer for d in TOP[m] | LAZY[m]
+                 if _layer(d) > _layer(m) and UPWARD_TOOLS.get(m) != d.split(".")[0])
+    assert not bad, f"{layer} imports upward: {bad}"
+
+
+def test_no_import_cycles() -> None:
+    assert not cycles({m: TOP[m] | LAZY[m] for m in TOP})
+
+
+def test_the_checks_catch_what_they_look_for() -> None:
+    top, lazy = imports("from . import b\nif TYPE_CHECKING:\n    import c\ndef f():\n    import game_demo\n",
+                        "engine.a", False)
+    assert top == {"engine", "engine.b"} and lazy == {"game_demo"}
+    assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+    assert cycles({"a": {"b"}, "b": set()}) == []
