@@ -129,7 +129,7 @@ class WalkerPool:
     Attributes:
         a: pool arrays by name (:data:`SCHEMA`), capacity rows, first ``count`` live.
         count: number of live walkers.
-        rigs: gait rigs by model id; ``model_ids`` maps ``id(model)`` to it.
+        rigs: gait rigs, indexed by the rows' ``model`` column.
         time: simulated seconds so far.
         events: footstep events of the last ``esper.process`` call.
         sub_dt: length of the sub-step being processed.
@@ -141,13 +141,11 @@ class WalkerPool:
     a: dict[str, Array] = field(default_factory=dict)
     count: int = 0
     rigs: list = field(default_factory=list)
-    model_ids: dict[int, int] = field(default_factory=dict)
     time: float = 0.0
     events: list[FootstepEvent] = field(default_factory=list)
     sub_dt: float = 0.0
     step_dt: Array = field(default_factory=lambda: np.zeros(0))
     final_substep: bool = True
-    stages: list = field(default_factory=list)
     _narrowed: dict[str, Array] = field(default_factory=dict, repr=False)
     """Buffers the narrowed rows live in (:meth:`narrow`), reused from frame to frame."""
 

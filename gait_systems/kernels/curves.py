@@ -120,23 +120,6 @@ def thirds_at(p: Array, xk: float) -> float:
     return _cubic(p[i0, 1], p[i0 + 1, 1], p[i0 + 2, 1], p[i0 + 3, 1], t)
 
 
-def batch_index(lead: tuple[int, ...], ndim: int) -> list[Array]:
-    """Index arrays for the leading axes ``lead`` of an array, right-aligned to ``ndim`` batch
-    axes (size-1 axes broadcast): ``arr[(*batch_index(arr.shape[:-1], idx.ndim), idx)]`` gathers
-    ``arr[..., idx]`` with ``arr``'s leading axes broadcast against ``idx``, nothing materialised."""
-    nb = max(len(lead), ndim)
-    off = nb - len(lead)
-    axes = []
-    for i, size in enumerate(lead):
-        shape = [1] * nb
-        if size == 1:
-            axes.append(np.zeros(shape, dtype=np.intp))
-        else:
-            shape[off + i] = size
-            axes.append(np.arange(size).reshape(shape))
-    return axes
-
-
 SWING_FORWARD_Y = np.array([0.0, 0.15, 0.95, 1.0])
 """Forward travel of the swing heel, fraction of the distance to go (fig. 6.6, Chung & Hahn):
 slow at both ends, fastest in the middle."""
