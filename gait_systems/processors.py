@@ -166,10 +166,8 @@ class SteeringProcessor(GaitStage):
                                 ("steer_ready", True)):
                 p.view(name)[fresh] = value
             p.view("steer_speed")[fresh] = own[fresh]
-        pos = self.gait.to_world(p.view("pelvis_wf")[:, None])[:, 0, ::2]
-        front = np.zeros((p.count, 1, 3))
-        front[:, 0, 0] = np.max(p.view("foothold_wf")[..., 0], axis=1)
-        aim = self.gait.to_world(front)[:, 0, ::2]
+        pos, aim = steering.walker_points(p.view("origin_ws"), heading, p.view("pelvis_wf"),
+                                          p.view("foothold_wf"))
         steered, wish_h, wish_v, target, has_target, radius = self.wishes.gather(
             self.gait, pos, aim, heading, own)
         h, v = steering.desired_motion(pos, aim, heading, wish_h, wish_v, target, has_target, radius)
@@ -178,22 +176,15 @@ class SteeringProcessor(GaitStage):
         free_v = v
         h, v = self._avoid(pos, h, v, steered, target, has_target)
         v = np.where(steered, v, own)
-        h, v, blocked = self._ahead(aim, wish, h, v, steered, step_len)
+        h, v, blocked = self._ahead(aim, wish, h, v, steered, step_len, landing)
         steered = steered | blocked
         target = np.where(blocked[:, None], p.view("ahead_stop"), target)
         has_target = has_target | blocked
+        err = steering.pace(h, v, free_v, blocked, steered, wish_v, own, cycle_ref, nominal, p.step_dt,
+                            {k: p.view(k) for k in steering.PACE_COLUMNS})
         speed = p.view("steer_speed")
-        brake = np.where(v < free_v, steering.BRAKE, steering.ACCEL) * p.step_dt  # slowing for others
-        speed += np.clip(v - speed, -brake, steering.ACCEL * p.step_dt)
-        speed[:] = np.where(blocked, np.minimum(speed, v), speed)  # a wall stops at once
-        tempo = p.view("steer_tempo")
-        tempo[:] = steering.tempo_for_speed(wish_v, own, cycle_ref, tempo)
         p.view("steer_steered")[:] = steered
         p.view("steer_target")[:], p.view("steer_has_target")[:] = target, has_target
-        p.view("steer_heading")[:] = np.where(steered, h, heading)
-        err = np.where(steered, steering.wrap_angle(h - heading), 0.0)
-        share = steering.step_scale(speed, nominal, p.view("steer_turn"))
-        p.view("steer_scale")[:] = np.where(steered, share, 1.0)
         landed = steered & landing
         if np.any(landed):
             self._turn(np.nonzero(landed)[0], err)
@@ -203,20 +194,15 @@ class SteeringProcessor(GaitStage):
         self._hold(steered & (speed < steering.STOP_SPEED) & (np.abs(err) < steering.HEADING_TOLERANCE))
 
     def _ahead(self, aim: Array, wish: Array, h: Array, v: Array, steered: Array,
-               stride: Array) -> tuple[Array, Array, Array]:
+               stride: Array, landed: Array) -> tuple[Array, Array, Array]:
         """Walls and ledges ahead of the foremost footholds ``aim`` ``(N, 2)``: checked where a foot
-        landed, for a new walker, a wished heading ``wish`` ``(N,)`` moved by :data:`obstacles.RECHECK`
+        ``landed``, for a new walker, a wished heading ``wish`` ``(N,)`` moved by :data:`obstacles.RECHECK`
         and, for a stopped walker, every :data:`obstacles.RECHECK_S` (:func:`obstacles.clear_distances`);
         then the desired heading and speed ``h``, ``v`` ``(N,)`` bent along a wall met at a slant, and the
         walkers to stop short of the edge (``ahead_stop``)."""
         p = self.pool
         ready, blocked = p.view("ahead_ready"), p.view("ahead_blocked")
-        landed = np.any(self.gait.crossed & (p.view("phase") == clock.LOADING), axis=1)
-        moved = np.abs(steering.wrap_angle(wish - p.view("ahead_wish"))) > obstacles.RECHECK
-        age = p.view("ahead_age")
-        age += p.step_dt
-        due = np.nonzero(~ready | landed | moved | (blocked & (age > obstacles.RECHECK_S)))[0]
-        age[due] = 0.0
+        due = steering.ahead_due(wish, landed, p.step_dt, {k: p.view(k) for k in steering.AHEAD_COLUMNS})
         if due.size:
             leg = p.view("thigh_len")[due, 0] + p.view("shin_len")[due, 0]
             step = 0.5 * stride[due] * np.maximum(p.view("steer_scale")[due], 1.0)
@@ -231,12 +217,8 @@ class SteeringProcessor(GaitStage):
             # (the tracks start at the foremost foothold, planned or planted: a step already planned
             # ends short of the stop point, the planner having refused an edge crossing)
             blocked[due], ready[due] = stop, True
-        bend = steering.wrap_angle(p.view("ahead_heading") - p.view("ahead_wish"))
-        bend = np.where(blocked | ~steered | (v < steering.STOP_SPEED), 0.0, bend)  # standing: turn freely
-        # Steps up to the stop point are capped there (a target); once there, stand (no tiny steps).
-        there = np.hypot(*(p.view("ahead_stop") - aim).T) < 2.0 * steering.MIN_STEP
-        v = np.where(blocked, np.where(there, 0.0, v), v * np.cos(bend))
-        return h + bend, v, blocked.copy()
+        h, v = steering.ahead_bend(aim, h, v, steered, {k: p.view(k) for k in steering.AHEAD_COLUMNS})
+        return h, v, blocked.copy()
 
     def _avoid(self, pos: Array, h: Array, v: Array, steered: Array, target: Array,
                has_target: Array) -> tuple[Array, Array]:

@@ -19,8 +19,8 @@ import math
 
 import numpy as np
 
-from engine.maths.compiled import jit
-from gait_systems.kernels import avoidance, neighbours
+from engine.maths.compiled import as_rows, flat_rows, jit, jit_inline
+from gait_systems.kernels import avoidance, neighbours, obstacles
 from gait_systems.kernels.avoidance import STOP_SPEED  # noqa: F401 - the steering's, shared with avoidance
 from gait_systems.kernels.clock import LEG_OFFSETS, LOADING, PHASE_ENDS, PHASE_STARTS, SWING
 from gait_systems.params import param_ranges
@@ -131,15 +131,26 @@ def desired_motion(pos_xz: Array, aim_xz: Array, heading: Array, wish_heading: A
         has_target: ``(N,)`` bool: walk to ``target_xz`` and stop there instead of a heading.
         arrive_radius: ``(N,)`` distance to the target at which the walker stops, m.
     """
-    dist = np.hypot(*(target_xz - pos_xz).T)
-    near = np.minimum(dist, np.hypot(*(target_xz - aim_xz).T)) < HOLD_DISTANCE
-    toward = np.where(near, heading, heading_to(aim_xz, target_xz))
-    arrive = ARRIVE_GAIN * np.maximum(dist - arrive_radius, 0.0)
-    h = np.where(has_target, toward, wish_heading)
-    v = np.where(has_target, np.minimum(wish_speed, arrive), wish_speed)
-    # Slow down to turn: a sharp turn is walked in short steps, so the walker does not circle its goal.
-    facing = np.cos(np.minimum(np.abs(wrap_angle(h - heading)), np.pi / 2))
-    return h, v * np.maximum(facing, TURN_SLOWEST)
+    h, v = np.empty(heading.shape[0]), np.empty(heading.shape[0])
+    _desired_rows(as_rows(pos_xz), as_rows(aim_xz), as_rows(heading), as_rows(wish_heading),
+                  as_rows(wish_speed), as_rows(target_xz), np.ascontiguousarray(has_target, dtype=np.bool_),
+                  as_rows(arrive_radius), h, v)
+    return h, v
+
+
+@jit
+def _desired_rows(pos: Array, aim: Array, heading: Array, wish_heading: Array, wish_speed: Array,
+                  target: Array, has_target: Array, arrive_radius: Array, out_h: Array, out_v: Array) -> None:
+    for i in range(heading.size):
+        h, v = wish_heading[i], wish_speed[i]
+        if has_target[i]:
+            dist = math.hypot(target[i, 0] - pos[i, 0], target[i, 1] - pos[i, 1])
+            dx, dz = target[i, 0] - aim[i, 0], target[i, 1] - aim[i, 1]
+            h = heading[i] if min(dist, math.hypot(dx, dz)) < HOLD_DISTANCE else math.atan2(-dz, dx)
+            v = min(v, ARRIVE_GAIN * max(dist - arrive_radius[i], 0.0))
+        # Slow down to turn: a sharp turn is walked in short steps, so the walker does not circle its goal.
+        facing = math.cos(min(abs((h - heading[i] + math.pi) % (2.0 * math.pi) - math.pi), math.pi / 2))
+        out_h[i], out_v[i] = h, v * max(facing, TURN_SLOWEST)
 
 
 def avoid_neighbours(pos_xz: Array, heading: Array, speed: Array, steered: Array,
@@ -252,10 +263,26 @@ def tempo_for_speed(wish: Array, own_speed: Array, cycle_ref: Array, tempo: Arra
     the walking rhythm). ``cycle_ref`` ``(N,)``: the parameters' cycle duration (reference
     leg), kept within :data:`CYCLE_RANGE` after the factor.
     """
-    ratio = np.maximum(wish, CADENCE_FLOOR) / np.maximum(own_speed, 1e-6)
-    factor = np.minimum(ratio ** -CADENCE_EXPONENT, MAX_STEP_SCALE / ratio)  # steps past their longest
-    cycle = np.clip(cycle_ref * factor, *CYCLE_RANGE)
-    return np.where(wish < STOP_SPEED, tempo, cycle / cycle_ref)
+    shape, (wish, own_speed, cycle_ref, tempo) = flat_rows(wish, own_speed, cycle_ref, tempo)
+    out = np.empty(wish.size)
+    _tempo_rows(wish, own_speed, cycle_ref, tempo, out)
+    return out.reshape(shape)
+
+
+@jit_inline
+def _tempo_at(wish: float, own_speed: float, cycle_ref: float, tempo: float) -> float:
+    """:func:`tempo_for_speed` of one walker."""
+    if wish < STOP_SPEED:
+        return tempo
+    ratio = max(wish, CADENCE_FLOOR) / max(own_speed, 1e-6)
+    factor = min(ratio ** -CADENCE_EXPONENT, MAX_STEP_SCALE / ratio)  # steps past their longest
+    return min(max(cycle_ref * factor, CYCLE_RANGE[0]), CYCLE_RANGE[1]) / cycle_ref
+
+
+@jit
+def _tempo_rows(wish: Array, own_speed: Array, cycle_ref: Array, tempo: Array, out: Array) -> None:
+    for i in range(wish.size):
+        out[i] = _tempo_at(wish[i], own_speed[i], cycle_ref[i], tempo[i])
 
 
 def step_scale(speed: Array, nominal_speed: Array, turn: Array) -> Array:
@@ -266,9 +293,134 @@ def step_scale(speed: Array, nominal_speed: Array, turn: Array) -> Array:
     closing step, feet side by side) below :data:`STOP_SPEED`; shorter by up to
     :data:`TURN_SHORTEN` for steps turning by up to :data:`MAX_TURN`.
     """
-    share = np.clip(speed / np.maximum(nominal_speed, 1e-6), 0.0, MAX_STEP_SCALE)
-    share = share * (1.0 - TURN_SHORTEN * np.minimum(np.abs(turn) / MAX_TURN, 1.0))
-    return np.where(speed < STOP_SPEED, 0.0, share)
+    shape, (speed, nominal_speed, turn) = flat_rows(speed, nominal_speed, turn)
+    out = np.empty(speed.size)
+    _share_rows(speed, nominal_speed, turn, out)
+    return out.reshape(shape)
+
+
+@jit_inline
+def _share_at(speed: float, nominal_speed: float, turn: float) -> float:
+    """:func:`step_scale` of one walker."""
+    if speed < STOP_SPEED:
+        return 0.0
+    share = min(max(speed / max(nominal_speed, 1e-6), 0.0), MAX_STEP_SCALE)
+    return share * (1.0 - TURN_SHORTEN * min(abs(turn) / MAX_TURN, 1.0))
+
+
+@jit
+def _share_rows(speed: Array, nominal_speed: Array, turn: Array, out: Array) -> None:
+    for i in range(speed.size):
+        out[i] = _share_at(speed[i], nominal_speed[i], turn[i])
+
+
+PACE_COLUMNS = ("heading", "steer_turn", "steer_speed", "steer_tempo", "steer_scale", "steer_heading")
+"""The pool columns :func:`pace` reads and writes."""
+
+
+def pace(h: Array, v: Array, free_v: Array, blocked: Array, steered: Array, wish_v: Array, own: Array,
+         cycle_ref: Array, nominal: Array, step_dt: Array, a: dict[str, Array]) -> Array:
+    """The steering's speed, tempo, step share and heading for the live rows, in one compiled pass,
+    written to the pool columns :data:`PACE_COLUMNS` in ``a`` (their live rows); returns each walker's
+    heading error ``(N,)`` (0 where not ``steered``).
+
+    The speed moves toward the asked ``v`` at :data:`ACCEL`, or :data:`BRAKE` where ``v`` is under the
+    free ``free_v`` (slowing for others), and a walker ``blocked`` by a wall slows to ``v`` at once;
+    the tempo follows the wished cruising speed ``wish_v`` (:func:`tempo_for_speed`, ``own``: the
+    parameters' speed, ``cycle_ref`` their cycle) and the ``steered`` walkers' step share the speed
+    (:func:`step_scale` at the present cadence's ``nominal`` speed and the last turn ``steer_turn``)
+    and their ``steer_heading`` the asked ``h``; the others keep a share of 1 and their frame's
+    heading. All ``(N,)``; ``step_dt`` each row's sub-step, s."""
+    err = np.empty(h.shape[0])
+    _pace_rows(as_rows(h), as_rows(v), as_rows(free_v), np.ascontiguousarray(blocked),
+               np.ascontiguousarray(steered), as_rows(wish_v), as_rows(own), as_rows(cycle_ref),
+               as_rows(nominal), as_rows(step_dt), *(a[k] for k in PACE_COLUMNS), err)
+    return err
+
+
+@jit
+def _pace_rows(h: Array, v: Array, free_v: Array, blocked: Array, steered: Array, wish_v: Array, own: Array,
+               cycle_ref: Array, nominal: Array, step_dt: Array, heading: Array, turn: Array, speed: Array,
+               tempo: Array, scale: Array, steer_heading: Array, err: Array) -> None:
+    for i in range(v.size):
+        brake = (BRAKE if v[i] < free_v[i] else ACCEL) * step_dt[i]
+        speed[i] += min(max(v[i] - speed[i], -brake), ACCEL * step_dt[i])
+        if blocked[i]:
+            speed[i] = min(speed[i], v[i])  # a wall stops at once
+        tempo[i] = _tempo_at(wish_v[i], own[i], cycle_ref[i], tempo[i])
+        scale[i] = _share_at(speed[i], nominal[i], turn[i]) if steered[i] else 1.0
+        steer_heading[i] = h[i] if steered[i] else heading[i]
+        err[i] = (h[i] - heading[i] + math.pi) % (2.0 * math.pi) - math.pi if steered[i] else 0.0
+
+
+AHEAD_COLUMNS = ("ahead_ready", "ahead_wish", "ahead_heading", "ahead_blocked", "ahead_stop", "ahead_age")
+"""The pool columns of the check for walls and ledges ahead (:mod:`gait_systems.kernels.obstacles`)."""
+
+
+def ahead_due(wish: Array, landed: Array, step_dt: Array, a: dict[str, Array]) -> Array:
+    """Rows ``(M,)`` whose ground ahead is to be checked now: not checked yet, a foot ``landed``, the
+    wished heading ``wish`` ``(N,)`` moved by :data:`obstacles.RECHECK` since the check, or a walker
+    stopped (blocked) at an edge checked :data:`obstacles.RECHECK_S` ago; each row's ``ahead_age``
+    (seconds since its check, in the columns :data:`AHEAD_COLUMNS` of ``a``) grows by ``step_dt``
+    and restarts at those rows."""
+    due = np.empty(wish.shape[0], dtype=np.bool_)
+    _ahead_due_rows(as_rows(wish), np.ascontiguousarray(landed), as_rows(step_dt), a["ahead_ready"],
+                    a["ahead_wish"], a["ahead_blocked"], a["ahead_age"], due)
+    return np.nonzero(due)[0]
+
+
+@jit
+def _ahead_due_rows(wish: Array, landed: Array, step_dt: Array, ready: Array, checked: Array, blocked: Array,
+                    age: Array, due: Array) -> None:
+    for i in range(wish.size):
+        age[i] += step_dt[i]
+        moved = abs((wish[i] - checked[i] + math.pi) % (2.0 * math.pi) - math.pi) > obstacles.RECHECK
+        due[i] = not ready[i] or landed[i] or moved or (blocked[i] and age[i] > obstacles.RECHECK_S)
+        if due[i]:
+            age[i] = 0.0
+
+
+def ahead_bend(aim: Array, h: Array, v: Array, steered: Array, a: dict[str, Array]) -> tuple[Array, Array]:
+    """The desired heading and speed ``h``, ``v`` ``(N,)`` after the check ahead (the columns
+    :data:`AHEAD_COLUMNS` of ``a``): bent along a wall met at a slant (a walker standing, or not
+    steered, turns freely instead), and for a walker blocked at an edge capped at its stop point
+    (a target) and 0 once its foremost foothold ``aim`` ``(N, 2)`` is there (no tiny steps)."""
+    out_h, out_v = np.empty(h.shape[0]), np.empty(h.shape[0])
+    _ahead_bend_rows(as_rows(aim), as_rows(h), as_rows(v), np.ascontiguousarray(steered), a["ahead_heading"],
+                     a["ahead_wish"], a["ahead_blocked"], a["ahead_stop"], out_h, out_v)
+    return out_h, out_v
+
+
+@jit
+def _ahead_bend_rows(aim: Array, h: Array, v: Array, steered: Array, heading: Array, checked: Array,
+                     blocked: Array, stop: Array, out_h: Array, out_v: Array) -> None:
+    for i in range(h.size):
+        bend = (heading[i] - checked[i] + math.pi) % (2.0 * math.pi) - math.pi
+        if blocked[i] or not steered[i] or v[i] < STOP_SPEED:
+            bend = 0.0  # standing: turn freely
+        there = math.hypot(stop[i, 0] - aim[i, 0], stop[i, 1] - aim[i, 1]) < 2.0 * MIN_STEP
+        out_h[i] = h[i] + bend
+        out_v[i] = (0.0 if there else v[i]) if blocked[i] else v[i] * math.cos(bend)
+
+
+def walker_points(origin: Array, heading: Array, pelvis_wf: Array, foothold_wf: Array) -> tuple[Array, Array]:
+    """World ``(x, z)`` ``(N, 2)`` each of the walkers' pelvis and of the point of their walking line
+    level with the foremost foothold (where the next step starts), from the frames' ``origin``
+    ``(N, 3)`` and ``heading`` ``(N,)``, ``pelvis_wf`` ``(N, 3)`` and ``foothold_wf`` ``(N, 2, 3)``."""
+    pos, aim = np.empty((heading.shape[0], 2)), np.empty((heading.shape[0], 2))
+    _points_rows(as_rows(origin), as_rows(heading), as_rows(pelvis_wf), as_rows(foothold_wf), pos, aim)
+    return pos, aim
+
+
+@jit
+def _points_rows(origin: Array, heading: Array, pelvis: Array, foothold: Array, pos: Array,
+                 aim: Array) -> None:
+    for w in range(heading.size):
+        c, s = math.cos(heading[w]), math.sin(heading[w])
+        x, z = pelvis[w, 0], pelvis[w, 2]
+        pos[w, 0], pos[w, 1] = origin[w, 0] + c * x + s * z, origin[w, 2] - s * x + c * z
+        x = max(foothold[w, 0, 0], foothold[w, 1, 0])
+        aim[w, 0], aim[w, 1] = origin[w, 0] + c * x, origin[w, 2] - s * x
 
 
 def body_yaw_ahead(a: dict[str, Array], rows: Array, tau: Array) -> Array:
