@@ -1,7 +1,7 @@
 """Steered crowd benchmark (issue 18): CPU time per 60 Hz frame, per stage, across crowd densities.
 
-Run: ``python -m benchmarks.steered_crowd [--count 1000] [--densities 0.1 0.5 1 2] [--frames 120]``
-(also ``python -m benchmarks.crowd --steered``).
+Run: ``python -m benchmarks.steered_crowd [--count 1000 ...] [--densities 0.1 0.5 1 2] [--frames 120]
+[--unsteered]`` (also ``python -m benchmarks.crowd --steered``).
 
 ``--count`` walkers (the shipped adult, or the test skeleton without the assets) on the random 2-D
 hills of :mod:`benchmarks.crowd`, spread uniformly over a square of ``count / density`` m^2: half
@@ -10,7 +10,8 @@ with a :class:`gait_systems.WalkIntent` toward a random point of the square, hal
 After :data:`WARMUP_FRAMES` frames, each of ``--frames`` frames is timed (process CPU time, which
 leaves out what other processes on a shared machine take) and, inside it, each gait stage; prints
 the median frame and the median of each stage (the steering stage holds the neighbour search and
-the avoidance), in ms.
+the avoidance), in ms. ``--unsteered`` times :mod:`benchmarks.crowd`'s crowd (walkers that only walk
+straight) of each ``--count`` the same way instead, to see which stages cost the same at any count.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ import esper
 import numpy as np
 
 import gait_systems as gs
-from benchmarks.crowd import FRAME_DT
+from benchmarks.crowd import FRAME_DT, spawn_crowd
 from benchmarks.gait_frame import _model
 from engine.terrain import hills_heightfield
 
@@ -83,34 +84,43 @@ def time_stages(frames: int) -> tuple[Array, dict[str, Array]]:
     return total, {k: np.asarray(v) for k, v in spent.items()}
 
 
-def measure(count: int, density: float, frames: int, model) -> dict[str, float]:
-    """Median CPU ms of the frame and of each stage for ``count`` steered walkers at ``density``."""
-    spawn_steered(count, density, model)
-    for _ in range(WARMUP_FRAMES):
-        esper.process(FRAME_DT)
+def measure(count: int, density: float | None, frames: int, model) -> dict[str, float]:
+    """Median CPU ms of the frame and of each stage for ``count`` steered walkers at ``density``
+    (None: :func:`benchmarks.crowd.spawn_crowd`'s unsteered crowd, warmed up as that benchmark's)."""
+    if density is None:
+        spawn_crowd(count, model)
+        world = f"crowd-{count}"
+    else:
+        spawn_steered(count, density, model)
+        world = f"steered-{count}"
+        for _ in range(WARMUP_FRAMES):
+            esper.process(FRAME_DT)
     total, stages = time_stages(frames)
     out = {"frame": 1000.0 * float(np.median(total))}
     out.update({k: 1000.0 * float(np.median(v)) for k, v in stages.items()})
     esper.switch_world("default")
-    esper.delete_world(f"steered-{count}")
+    esper.delete_world(world)
     return out
 
 
 def main(argv: list[str] | None = None) -> int:
     """Print the frame and stage medians of each density."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--count", type=int, default=1000)
+    parser.add_argument("--count", type=int, nargs="+", default=[1000])
     parser.add_argument("--densities", type=float, nargs="+", default=[0.1, 0.5, 1.0, 2.0])
     parser.add_argument("--frames", type=int, default=120)
+    parser.add_argument("--unsteered", action="store_true",
+                        help="time benchmarks.crowd's unsteered crowd of each --count instead")
     args = parser.parse_args(argv)
-    if args.count < 2 or args.frames < 1 or any(d <= 0 for d in args.densities):
+    if min(args.count) < 2 or args.frames < 1 or any(d <= 0 for d in args.densities):
         parser.error("--count must be >= 2, --frames >= 1 and every density > 0")
     model = _model()
-    for density in args.densities:
-        m = measure(args.count, density, args.frames, model)
-        stages = ", ".join(f"{k.removesuffix('Processor')} {v:.2f}" for k, v in m.items() if k != "frame")
-        print(f"{args.count} steered walkers at {density:g}/m^2: frame {m['frame']:.2f} ms CPU median; "
-              f"stages (ms): {stages}", flush=True)
+    for count in args.count:
+        for density in [None] if args.unsteered else args.densities:
+            m = measure(count, density, args.frames, model)
+            stages = ", ".join(f"{k.removesuffix('Processor')} {v:.2f}" for k, v in m.items() if k != "frame")
+            crowd = "unsteered walkers" if density is None else f"steered walkers at {density:g}/m^2"
+            print(f"{count} {crowd}: frame {m['frame']:.2f} ms CPU median; stages (ms): {stages}", flush=True)
     return 0
 
 
