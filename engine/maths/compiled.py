@@ -11,6 +11,7 @@ import ast
 import functools
 import hashlib
 import importlib.util
+import math
 import os
 import sys
 from collections.abc import Callable
@@ -229,3 +230,9 @@ def broadcast_rows(arrays: list[tuple[Array, int]]) -> tuple[tuple[int, ...], li
 def clip_value(x: float, lo: float, hi: float) -> float:
     """``np.clip`` of one value, for compiled loops (NaN stays NaN)."""
     return lo if x < lo else (hi if x > hi else x)
+
+
+@jit_inline
+def wrap_value(angle: float) -> float:
+    """``angle`` (radians) wrapped into [-pi, pi), for compiled loops (as ``np.mod(a + pi, 2 pi) - pi``)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi

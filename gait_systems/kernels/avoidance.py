@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-from engine.maths.compiled import jit, jit_inline
+from engine.maths.compiled import jit, jit_inline, wrap_value
 
 Array = np.ndarray
 
@@ -222,7 +222,7 @@ def _avoid_rows(pos: Array, heading: Array, speed: Array, steered: Array, cleara
         ax = wish * math.cos(out_h[i]) + REACTION * force[0]
         az = -wish * math.sin(out_h[i]) + REACTION * force[1]
         bend = math.atan2(-az, ax) - out_h[i]
-        bend = (bend + math.pi) % (2.0 * math.pi) - math.pi
+        bend = wrap_value(bend)
         bent = min(max(bend, -MAX_BEND), MAX_BEND)
         asked = out_h[i] + bent
         free = min(math.sqrt(ax * ax + az * az) * max(math.cos(bend - bent), 0.0), wish)
@@ -244,7 +244,7 @@ def _way_through(i: int, asked: float, free: float, now: float, max_turn: float,
     best_h, best_v, best = asked, 0.0, -np.inf
     v_left, v_right = -1.0, -1.0
     for m in range(DETOURS.size):
-        turn = min(max((asked + DETOURS[m] - now + math.pi) % (2.0 * math.pi) - math.pi, -max_turn), max_turn)
+        turn = min(max(wrap_value(asked + DETOURS[m] - now), -max_turn), max_turn)
         if turn == max_turn and v_left >= 0.0:
             v = v_left
         elif turn == -max_turn and v_right >= 0.0:
@@ -257,7 +257,7 @@ def _way_through(i: int, asked: float, free: float, now: float, max_turn: float,
                 v_right = v
         if m == 0 and v >= free:
             return asked, v  # the way asked is clear (as far as this step turns)
-        off = (now + turn - asked + math.pi) % (2.0 * math.pi) - math.pi
+        off = wrap_value(now + turn - asked)
         score = v * math.cos(off) - free * (KEEP_HEADING * abs(turn) + RIGHT_DETOUR * DETOURS[m])
         if score > best:
             best_h, best_v, best = asked + DETOURS[m], v, score

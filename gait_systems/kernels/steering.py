@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from engine.maths.compiled import as_rows, flat_rows, jit, jit_inline
+from engine.maths.compiled import as_rows, flat_rows, jit, jit_inline, wrap_value
 from gait_systems.kernels import avoidance, neighbours, obstacles
 from gait_systems.kernels.avoidance import STOP_SPEED  # noqa: F401 - the steering's, shared with avoidance
 from gait_systems.kernels.clock import LEG_OFFSETS, LOADING, PHASE_ENDS, PHASE_STARTS, SWING
@@ -149,7 +149,7 @@ def _desired_rows(pos: Array, aim: Array, heading: Array, wish_heading: Array, w
             h = heading[i] if min(dist, math.hypot(dx, dz)) < HOLD_DISTANCE else math.atan2(-dz, dx)
             v = min(v, ARRIVE_GAIN * max(dist - arrive_radius[i], 0.0))
         # Slow down to turn: a sharp turn is walked in short steps, so the walker does not circle its goal.
-        facing = math.cos(min(abs((h - heading[i] + math.pi) % (2.0 * math.pi) - math.pi), math.pi / 2))
+        facing = math.cos(min(abs(wrap_value(h - heading[i])), math.pi / 2))
         out_h[i], out_v[i] = h, v * max(facing, TURN_SLOWEST)
 
 
@@ -220,6 +220,13 @@ def reanchor(a: dict[str, Array], rows: Array, turn: Array, pivot_x: Array) -> N
     a["steer_yaw_offset"][rows] -= turn
 
 
+@jit_inline
+def _yawed(x: float, z: float, c: float, s: float) -> tuple[float, float]:
+    """The ``x``, ``z`` of a vector (a point's, or a rotation's column) turned about +Y by the angle of
+    cosine ``c`` and sine ``s``: ``Ry @ (x, y, z)``."""
+    return c * x + s * z, c * z - s * x
+
+
 def _in_place(column: Array, trailing: tuple[int, ...]) -> Array:
     """Pool ``column`` as rows of items of shape ``trailing`` ``(W, K, *trailing)``, a view (the kernels
     write the pool through it)."""
@@ -233,10 +240,9 @@ def _turn_points(pts: Array, rows: Array, cos: Array, sin: Array, pivot_x: Array
     """Points ``pts[rows]`` ``(., K, 3)`` moved to the frame turned by the angles of cosines ``cos`` and
     sines ``sin`` about ``(pivot_x, 0, 0)``."""
     for r in range(rows.size):
-        w, c, s = rows[r], cos[r], sin[r]
+        w, c, s = rows[r], cos[r], -sin[r]
         for k in range(pts.shape[1]):
-            qx, qz = pts[w, k, 0] - pivot_x[r], pts[w, k, 2]
-            pts[w, k, 0], pts[w, k, 2] = c * qx - s * qz, s * qx + c * qz
+            pts[w, k, 0], pts[w, k, 2] = _yawed(pts[w, k, 0] - pivot_x[r], pts[w, k, 2], c, s)
 
 
 @jit
@@ -244,11 +250,10 @@ def _unturn_rotations(rot: Array, rows: Array, cos: Array, sin: Array) -> None:
     """Rotations ``rot[rows]`` ``(., J, 3, 3)`` left-multiplied by ``Ry(-turn)`` of the turns' cosines
     ``cos`` and sines ``sin`` (the frame's turn undone)."""
     for r in range(rows.size):
-        w, c, s = rows[r], cos[r], sin[r]
+        w, c, s = rows[r], cos[r], -sin[r]
         for j in range(rot.shape[1]):
             for k in range(3):
-                r0, r2 = rot[w, j, 0, k], rot[w, j, 2, k]
-                rot[w, j, 0, k], rot[w, j, 2, k] = c * r0 - s * r2, s * r0 + c * r2
+                rot[w, j, 0, k], rot[w, j, 2, k] = _yawed(rot[w, j, 0, k], rot[w, j, 2, k], c, s)
 
 
 def tempo_for_speed(wish: Array, own_speed: Array, cycle_ref: Array, tempo: Array) -> Array:
@@ -350,7 +355,7 @@ def _pace_rows(h: Array, v: Array, free_v: Array, blocked: Array, steered: Array
         tempo[i] = _tempo_at(wish_v[i], own[i], cycle_ref[i], tempo[i])
         scale[i] = _share_at(speed[i], nominal[i], turn[i]) if steered[i] else 1.0
         steer_heading[i] = h[i] if steered[i] else heading[i]
-        err[i] = (h[i] - heading[i] + math.pi) % (2.0 * math.pi) - math.pi if steered[i] else 0.0
+        err[i] = wrap_value(h[i] - heading[i]) if steered[i] else 0.0
 
 
 AHEAD_COLUMNS = ("ahead_ready", "ahead_wish", "ahead_heading", "ahead_blocked", "ahead_stop", "ahead_age")
@@ -374,7 +379,7 @@ def _ahead_due_rows(wish: Array, landed: Array, step_dt: Array, ready: Array, ch
                     age: Array, due: Array) -> None:
     for i in range(wish.size):
         age[i] += step_dt[i]
-        moved = abs((wish[i] - checked[i] + math.pi) % (2.0 * math.pi) - math.pi) > obstacles.RECHECK
+        moved = abs(wrap_value(wish[i] - checked[i])) > obstacles.RECHECK
         due[i] = not ready[i] or landed[i] or moved or (blocked[i] and age[i] > obstacles.RECHECK_S)
         if due[i]:
             age[i] = 0.0
@@ -395,7 +400,7 @@ def ahead_bend(aim: Array, h: Array, v: Array, steered: Array, a: dict[str, Arra
 def _ahead_bend_rows(aim: Array, h: Array, v: Array, steered: Array, heading: Array, checked: Array,
                      blocked: Array, stop: Array, out_h: Array, out_v: Array) -> None:
     for i in range(h.size):
-        bend = (heading[i] - checked[i] + math.pi) % (2.0 * math.pi) - math.pi
+        bend = wrap_value(heading[i] - checked[i])
         if blocked[i] or not steered[i] or v[i] < STOP_SPEED:
             bend = 0.0  # standing: turn freely
         there = math.hypot(stop[i, 0] - aim[i, 0], stop[i, 1] - aim[i, 1]) < 2.0 * MIN_STEP
@@ -472,8 +477,7 @@ def _turn_rows(pos: Array, rot: Array, yaw: Array, hips: int, joints: Array) -> 
         for m in range(joints.size + 1):
             j = hips if m == 0 else joints[m - 1]
             for k in range(3):
-                r0, r2 = rot[w, j, 0, k], rot[w, j, 2, k]
-                rot[w, j, 0, k], rot[w, j, 2, k] = c * r0 + s * r2, -s * r0 + c * r2
+                rot[w, j, 0, k], rot[w, j, 2, k] = _yawed(rot[w, j, 0, k], rot[w, j, 2, k], c, s)
             if m:
-                x, z = pos[w, j, 0] - pos[w, hips, 0], pos[w, j, 2] - pos[w, hips, 2]
-                pos[w, j, 0], pos[w, j, 2] = pos[w, hips, 0] + c * x + s * z, pos[w, hips, 2] - s * x + c * z
+                x, z = _yawed(pos[w, j, 0] - pos[w, hips, 0], pos[w, j, 2] - pos[w, hips, 2], c, s)
+                pos[w, j, 0], pos[w, j, 2] = pos[w, hips, 0] + x, pos[w, hips, 2] + z
