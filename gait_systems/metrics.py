@@ -22,19 +22,22 @@ def planted_slip(rec: Recording) -> Array:
     """Horizontal slip of each planted contact, metres, one value per stance (step).
 
     The contact point is the heel in loading response, heel and toe in
-    mid-stance, the toe in heel-off; within each phase it is compared with
-    its position in the phase's first frame. Returns ``(S,)`` the largest
-    slip of every stance that started and ended inside the recording.
+    mid-stance, the toes' tip in heel-off (which stays on the ground as the
+    heel rises about the ball and the foot then rolls onto the toes, lifting the
+    ball); within each phase it is compared with its position in the phase's
+    first frame. Returns ``(S,)`` the largest slip of every stance that started
+    and ended inside the recording.
     """
     out = []
     for w in range(rec.phase.shape[1]):
         for leg in range(2):
             ph = rec.phase[:, w, leg]
             heel, toe = rec.heel_ws[:, w, leg][:, [0, 2]], rec.toe_ws[:, w, leg][:, [0, 2]]
+            tip = rec.tip_ws[:, w, leg][:, [0, 2]]
             stance_start = np.nonzero((ph[1:] != SWING) & (ph[:-1] == SWING))[0] + 1
             for a, b in zip(stance_start[:-1], stance_start[1:], strict=True):
                 worst = 0.0
-                for phase, points in ((LOADING, (heel,)), (MIDSTANCE, (heel, toe)), (HEEL_OFF, (toe,))):
+                for phase, points in ((LOADING, (heel,)), (MIDSTANCE, (heel, toe)), (HEEL_OFF, (tip,))):
                     idx = np.arange(a, b)[ph[a:b] == phase]
                     for pts in points:
                         if idx.size:

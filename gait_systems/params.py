@@ -30,6 +30,12 @@ from pathlib import Path
 REFERENCE_LEG_LENGTH = 0.92
 """Hip-joint height above the sole (m) the length parameters are written for."""
 
+MIDSTANCE_HEIGHT = 0.997
+"""Hip height at mid-stance over the standing one that :meth:`GaitParams.for_speed` derives at every
+speed: people's hips peak at 99.7-99.9 % of it (rebuilt from normative joint angles at slow, free and
+fast speed); the heel-off leg raises its heel as far as it needs to reach (kernels/legs.py), so long
+fast strides need no lower pelvis."""
+
 WALK_RATIO = 0.0065
 """Step length / cadence, m per (step/min) (Terrier & Schutz 2003)."""
 
@@ -108,7 +114,7 @@ class GaitParams:
     step_length: float = 0.71
     step_width: float = 0.10
     foot_progression_angle: float = 7.0
-    knee_lift: float = 0.02
+    knee_lift: float = 0.0
     cycle_duration: float = 1.10
     shoulder_swing: float = 30.0
     elbow_swing: float = 20.0
@@ -144,8 +150,8 @@ class GaitParams:
             "pelvis_vertical": _clip("pelvis_vertical", 0.027 + 0.021 * k),
             "pelvis_lateral": _clip("pelvis_lateral", 0.070 - 0.031 * k),
             "step_width": _clip("step_width", 0.09 + 0.02 * k),
-            "max_pelvis_height": _clip("max_pelvis_height", 0.998 - 0.006 * min(max(k, 0.0), 2 / 3)
-                                       - 0.085 * max(k - 2 / 3, 0.0)),
+            "max_pelvis_height": MIDSTANCE_HEIGHT,
+            "pelvis_midstance_offset": _clip("pelvis_midstance_offset", 0.06 + 0.03 * k),
             "shoulder_swing": _clip("shoulder_swing", 18.0 + 16.0 * k),
             "elbow_swing": _clip("elbow_swing", 12.0 + 12.0 * k),
             "pelvis_rotation": _clip("pelvis_rotation", 3.0 + 2.0 * k),

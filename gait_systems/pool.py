@@ -47,18 +47,19 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
     # rig constants copied per walker (scaled metres, model rest space relative to hips)
     "len_scale": ((), F8), "time_scale": ((), F8), "hips_height": ((), F8),
     "thigh_len": ((2,), F8), "shin_len": ((2,), F8), "upper_arm_len": ((2,), F8),
-    "forearm_len": ((2,), F8), "heel_off_ms": ((2, 3), F8), "toe_off_ms": ((2, 3), F8),
+    "forearm_len": ((2,), F8), "heel_off_ms": ((2, 3), F8), "toe_off_ms": ((2, 3), F8), "toe_len": ((2,), F8),
     "rest_rel_ms": ((N_CANON, 3), F8), "trunk_lengths": ((3,), F8),
     "rest_bone_frames_ms": ((2, 4, 3, 3), F8),  # thigh, shin, upper arm, forearm: frames.bone_frame
     "arm_hang_ms": ((2, 2, 3), F8), "arm_hinge_ms": ((2, 3), F8), "arm_flexion": ((2,), F8),
-    "ho_stride_scale": ((), F8), "extra_width": ((), F8), "clearance": ((), F8),
+    "extra_width": ((), F8), "clearance": ((), F8),
     # parameters (raw GaitParams fields) and smoothed scalars
     "params": ((len(PARAM_NAMES),), F8), "lean": ((), F8), "spread": ((), F8), "elbow_min": ((), F8),
     # clock
     "tau": ((), F8), "t": ((2,), F8), "phase": ((2,), I8), "cycle_s": ((), F8),
     # legs
     "heel_anchor_wf": ((2, 3), F8), "ankle_anchor_wf": ((2, 3), F8), "toe_anchor_wf": ((2, 3), F8),
-    "land_rel": ((2,), F8), "anchor_pitch": ((2,), F8), "ho_stride": ((2,), F8),
+    "land_rel": ((2,), F8), "anchor_pitch": ((2,), F8), "ho_knee0": ((2,), F8), "ho_lift": ((2,), F8),
+    "ho_base": ((2,), F8),
     "foot_yaw": ((2,), F8), "foot_pitch": ((2,), F8), "toe_bend": ((2,), F8),
     "ankle_target_wf": ((2, 3), F8), "heel_wf": ((2, 3), F8), "toe_wf": ((2, 3), F8),
     "foothold_wf": ((2, 3), F8), "foothold_yaw": ((2,), F8), "foothold_nominal_x": ((2,), F8),
@@ -79,7 +80,7 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
     # steering (issue 6; kernels/steering.py): set up by the steering stage on a row's first sub-step
     "steer_ready": ((), B1), "steer_steered": ((), B1), "steer_speed": ((), F8), "steer_heading": ((), F8),
     "steer_scale": ((), F8), "steer_turn": ((), F8), "steer_yaw_offset": ((), F8), "steer_yaw_rate": ((), F8),
-    "steer_ho_scale": ((2,), F8), "steer_closing": ((2,), B1), "steer_hold": ((), B1),
+    "steer_closing": ((2,), B1), "steer_hold": ((), B1),
     "steer_hold_tau": ((), F8), "steer_target": ((2,), F8), "steer_has_target": ((), B1),
     "steer_tempo": ((), F8),
     # walls and ledges ahead (issue 17; kernels/obstacles.py), checked at landings and new wishes
@@ -96,9 +97,9 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
 
 FIXED: frozenset[str] = frozenset({
     "entity", "model", "plan_offset", "len_scale", "time_scale", "hips_height", "thigh_len", "shin_len",
-    "upper_arm_len", "forearm_len", "heel_off_ms", "toe_off_ms", "rest_rel_ms", "trunk_lengths",
+    "upper_arm_len", "forearm_len", "heel_off_ms", "toe_off_ms", "toe_len", "rest_rel_ms", "trunk_lengths",
     "rest_bone_frames_ms", "arm_hang_ms", "arm_hinge_ms", "arm_flexion",
-    "ho_stride_scale", "extra_width", "clearance"})
+    "extra_width", "clearance"})
 """Arrays written only at spawn (identity, rig constants): the stages read them and never write them,
 so a narrowed pool (:meth:`WalkerPool.narrow`) holds them read-only and does not write them back."""
 

@@ -26,6 +26,7 @@ from engine.terrain.base import foot_ground_angle
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.kernels import (
     clock,
+    heel_off,
     ik,
     legs,
     obstacles,
@@ -162,7 +163,7 @@ class SteeringProcessor(GaitStage):
         own = step_len / (cycle_ref * p.view("time_scale"))  # the parameters' own speed
         fresh = ~p.view("steer_ready")
         if np.any(fresh):
-            for name, value in (("steer_scale", 1.0), ("steer_ho_scale", 1.0), ("steer_tempo", 1.0),
+            for name, value in (("steer_scale", 1.0), ("steer_tempo", 1.0),
                                 ("steer_ready", True)):
                 p.view(name)[fresh] = value
             p.view("steer_speed")[fresh] = own[fresh]
@@ -297,7 +298,7 @@ class StepPlanningProcessor(GaitStage):
 
     def _steered_params(self, walkers: Array, leg: Array) -> dict[str, Array]:
         """Effective parameters with the steering's step share (0: a closing step beside the other
-        foot), recorded for the other foot's coming heel-off and the stop hold."""
+        foot, recorded for the stop hold)."""
         eff = self.gait.effective_params(walkers)
         a = self.pool.a
         step = eff["step"] * a["steer_scale"][walkers]
@@ -310,9 +311,7 @@ class StepPlanningProcessor(GaitStage):
             step = np.where(aimed, np.where(capped < steering.MIN_STEP, 0.0, capped), step)
         scale = step / np.maximum(eff["step"], 1e-9)
         eff["step"] = step
-        eff["stride_ref"] = eff["stride_ref"] * scale
         a["steer_closing"][walkers, leg] = scale == 0.0
-        a["steer_ho_scale"][walkers, 1 - leg] = scale
         return eff
 
     def step(self) -> None:
@@ -382,18 +381,16 @@ class LegsProcessor(GaitStage):
         s = {k: p.view(k) for k in p.a}
         crossed = self.gait.crossed
         phase, t = s["phase"], s["t"]
-        # the reference-leg stride the heel-off curve is read at, scaled for the rig's foot lever
-        stride = 2.0 * s["params"][:, self.gait.param_col["step_length"]] * s["ho_stride_scale"]
-        legs.enter_phases(s, phase, crossed, stride)
-        roll = crossed & (phase == clock.HEEL_OFF)
-        s["ho_stride"][roll] *= s["steer_ho_scale"][roll]  # steered steps' own stride (1 when unsteered)
-        self._record_events(s, crossed, phase)
-        hip_z = s["rest_rel_ms"][:, [CJ["thigh.L"], CJ["thigh.R"]], 2]
-        legs.evaluate_feet(s, t, phase, hip_z)
         pos, rot = s["joint_pos_wf"], s["joint_rot_wf"]
         hips = CJ["hips"]
         hip_rel = s["rest_rel_ms"][:, [CJ["thigh.L"], CJ["thigh.R"]]]
         hip_wf = pos[:, hips, None] + np.einsum("wij,wkj->wki", rot[:, hips], hip_rel)
+        step = s["params"][:, self.gait.param_col["step_length"]] * s["len_scale"] * s["steer_scale"]
+        legs.enter_phases(s, phase, crossed, heel_off.heel_off_base(step, s["thigh_len"].mean(axis=1) +
+                                                                    s["shin_len"].mean(axis=1)),
+                          hip_wf, self.pool.step_dt)
+        self._record_events(s, crossed, phase)
+        legs.evaluate_feet(s, t, phase, hip_wf, self.pool.step_dt)
         self._limit_dorsiflexion(s, t, phase, hip_wf)
         self._keep_stance_in_reach(s, phase, pos, hip_wf)
         knee, ankle, hinge, heel, toe = legs.leg_chains(
@@ -428,9 +425,11 @@ class LegsProcessor(GaitStage):
         # the pool's own arrays, flattened to feet (views), are written in place
         slope.limit_heel_off_dorsiflexion(
             (phase == clock.HEEL_OFF).ravel(), hip_wf.reshape(-1, 3), s["toe_anchor_wf"].reshape(-1, 3),
-            s["foot_yaw"].ravel(), s["foot_pitch"].reshape(-1), ground_slope.ravel(),
+            s["foot_yaw"].ravel(), s["anchor_pitch"].ravel(), s["foot_pitch"].reshape(-1),
+            ground_slope.ravel(),
             s["heel_lift"].reshape(-1), rate.ravel(), step_dt.ravel(), time_left.ravel(),
-            s["toe_off_ms"].reshape(-1, 3), s["thigh_len"].ravel(), s["shin_len"].ravel(),
+            s["toe_off_ms"].reshape(-1, 3), s["toe_len"].ravel(), s["thigh_len"].ravel(),
+            s["shin_len"].ravel(),
             s["ankle_target_wf"].reshape(-1, 3),
             s["toe_bend"].reshape(-1))
 

@@ -27,6 +27,9 @@ class Recording:
         joints_ws: ``(F, W, 21, 3)`` canonical joint positions.
         rot_ws: ``(F, W, 21, 3, 3)`` canonical joint delta rotations (world, rest removed).
         heel_ws, toe_ws: ``(F, W, 2, 3)``.
+        tip_ws: ``(F, W, 2, 3)`` the toes' tips (the toe point, the ball, plus the toes' length along the
+            toes: the contact a heel-off foot rolls onto,
+            :func:`gait_systems.kernels.heel_off.heel_off_ankle_into`).
         phase, t: ``(F, W, 2)`` leg phases and phase times.
         foot_yaw, foot_pitch: ``(F, W, 2)`` walker-frame foot yaw and pitch.
         pelvis_wf: ``(F, W, 3)`` pelvis in the walker frame (x forward, z right).
@@ -43,6 +46,7 @@ class Recording:
     rot_ws: Array
     heel_ws: Array
     toe_ws: Array
+    tip_ws: Array
     phase: Array
     t: Array
     foot_yaw: Array
@@ -54,6 +58,13 @@ class Recording:
     cycle_s: Array
     swing_height_raw: Array
     swing_height: Array
+
+
+def toe_tips(toe_wf: Array, yaw: Array, toes_pitch: Array, toe_len: Array) -> Array:
+    """Tips ``(..., 3)`` of toes of length ``toe_len`` from the toe points ``toe_wf`` ``(..., 3)``, pitched
+    ``toes_pitch`` (the foot's pitch plus the toe joint's bend) and turned ``yaw``, walker frame."""
+    c = np.cos(toes_pitch)
+    return toe_wf + toe_len[..., None] * np.stack([np.cos(yaw) * c, np.sin(toes_pitch), -np.sin(yaw) * c], -1)
 
 
 def record_walk(frames: int, dt: float = 1.0 / 60.0, on_frame=None) -> Recording:
@@ -68,8 +79,8 @@ def record_walk(frames: int, dt: float = 1.0 / 60.0, on_frame=None) -> Recording
     gait = gait_world()
     pool = gait.pool
     w = pool.count
-    keep: dict[str, list[Array]] = {k: [] for k in ("joints", "rot", "heel", "toe", "phase", "t", "yaw",
-                                                    "pitch", "pelvis", "angles")}
+    keep: dict[str, list[Array]] = {k: [] for k in ("joints", "rot", "heel", "toe", "tip", "phase", "t",
+                                                    "yaw", "pitch", "pelvis", "angles")}
     for i in range(frames):
         if on_frame is not None:
             on_frame(i)
@@ -79,6 +90,9 @@ def record_walk(frames: int, dt: float = 1.0 / 60.0, on_frame=None) -> Recording
         keep["rot"].append(turn[:, None] @ pool.view("joint_rot_wf"))
         keep["heel"].append(gait.to_world(pool.view("heel_wf")))
         keep["toe"].append(gait.to_world(pool.view("toe_wf")))
+        keep["tip"].append(gait.to_world(toe_tips(pool.view("toe_wf"), pool.view("foot_yaw"),
+                                                  pool.view("foot_pitch") + pool.view("toe_bend"),
+                                                  pool.view("toe_len"))))
         for key, name in (("phase", "phase"), ("t", "t"), ("yaw", "foot_yaw"), ("pitch", "foot_pitch"),
                           ("pelvis", "pelvis_wf"), ("angles", "pelvis_angles")):
             keep[key].append(pool.view(name).copy())
@@ -87,7 +101,7 @@ def record_walk(frames: int, dt: float = 1.0 / 60.0, on_frame=None) -> Recording
     return Recording(
         dt=dt, entities=pool.view("entity").copy(),
         joints_ws=np.array(keep["joints"]), rot_ws=np.array(keep["rot"]),
-        heel_ws=np.array(keep["heel"]), toe_ws=np.array(keep["toe"]),
+        heel_ws=np.array(keep["heel"]), toe_ws=np.array(keep["toe"]), tip_ws=np.array(keep["tip"]),
         phase=np.array(keep["phase"]), t=np.array(keep["t"]), foot_yaw=np.array(keep["yaw"]),
         foot_pitch=np.array(keep["pitch"]), pelvis_wf=np.array(keep["pelvis"]),
         pelvis_angles=np.array(keep["angles"]), heading=pool.view("heading").copy(),

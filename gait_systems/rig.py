@@ -44,11 +44,6 @@ REACH_SHARE = (0.530 - 0.039) / 0.530
 joint at 0.530, ankle at 0.039 of body height). A rig's gait scale is its thigh + shin over this, so
 short-shinned, big-footed characters step for the legs they have, not for their hip height."""
 
-FOOT_LEVER_SHARE = 0.152
-"""Ball of the foot ahead of the ankle over thigh + shin in the shipped adult (0.130 m on 0.859 m), the
-foot the heel-off curve (an angle) is written for. Longer levers lift the heel and the ankle further
-for the same angle: :attr:`GaitRig.heel_off_gain` turns their heel-off down to the adult's heel rise."""
-
 HIP_WIDTH_SHARE = 0.195
 """Hip-joint spacing over thigh + shin in the shipped adult (0.167 m on 0.859 m), the body the step
 width is written for. Rigs with wider hips (KayKit 0.91, RobotExpressive 0.83) step wider by the
@@ -57,6 +52,15 @@ toward the middle line by legs leaning 20 degrees inwards, which lowered the pel
 
 REFERENCE_BODY_HEIGHT = 1.75
 """Height of the body the walking's distances between walkers are written for (the shipped adult)."""
+
+HEEL_BACK_SHARE = 0.3
+"""The heel point lies this share of the ankle-to-ball distance behind the ankle (the adult's: 3.9 cm;
+people's heel strikes behind the ankle and the foot rolls down over it, the heel rocker). The spec puts
+it under the ankle, which lengthens the landing leg's reach by as much and bends its knee."""
+
+TOE_SHARE = 0.58
+"""The toes' length over the ankle-to-ball run of a rig without a foot mesh (the shipped adult's: 7.5 cm
+on 13 cm)."""
 
 OPTIONAL_JOINTS = ("neck", "shoulder", "hand", "toe")
 """Canonical joints a rig may lack; the gait places virtual ones (see :func:`build_gait_rig`)."""
@@ -85,6 +89,9 @@ class GaitRig:
         elbow_axis_ms: ``(2, 3)`` rest elbow hinge axis.
         heel_fs, toe_fs: ``(2, 3)`` heel and toe points in foot-joint space (spec §8).
         heel_off_ms, toe_off_ms: ``(2, 3)`` heel and toe minus the ankle, rest model space.
+        toe_len: ``(2,)`` the toes' length from the toe point (the ball) to the footprint's front, metres
+            (:data:`TOE_SHARE` of the ankle-to-ball run without a foot mesh): the late heel-off rolls
+            onto their tip.
         facing_ms: ``(3, 3)`` yaw that turns the model to face +X; every ``_ms`` array here is
             already turned by it (so "model space" below means the model facing +X).
         arm_hang_dirs_ms: ``(2, 2, 3)`` unit upper-arm and forearm directions of
@@ -96,8 +103,6 @@ class GaitRig:
         trunk_lengths: ``(3,)`` hips->spine, spine->chest, chest->neck lengths.
         retarget_source: ``(J,)`` canonical index each model joint copies, or -1
             for joints that follow their parent.
-        heel_off_gain: share of the heel-off angle this rig's feet rise by, at most 1:
-            :data:`FOOT_LEVER_SHARE` over the rig's mean ball distance over thigh + shin.
         extra_step_width: metres added to the scaled step width: the hip-joint spacing beyond
             :data:`HIP_WIDTH_SHARE` of thigh + shin (0 for human proportions).
         hip_height: rest hip-joint height above the sole, the pendulum the gait's durations
@@ -126,6 +131,7 @@ class GaitRig:
     toe_fs: Array
     heel_off_ms: Array
     toe_off_ms: Array
+    toe_len: Array
     facing_ms: Array
     arm_hang_dirs_ms: Array
     arm_hang_hinge_ms: Array
@@ -133,7 +139,6 @@ class GaitRig:
     rest_bone_dirs_ms: Array
     trunk_lengths: Array
     retarget_source: Array
-    heel_off_gain: float
     extra_step_width: float
     hip_height: float
     body_scale: float
@@ -177,8 +182,10 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
         rot[CJ["head"]] = _yaw_matrix(turn) @ rot[CJ["head"]]
     verts = _rest_vertices(model, rest_g)
     sole_y = _sole_height(model, verts, index)
-    balls = [_ball_x(model, verts, index[CJ[f"foot.{s}"]], index[CJ[f"toe.{s}"]], pos[CJ[f"foot.{s}"], 1],
-                     pos[CJ[f"toe.{s}"], 0], sole_y, facing) for s in "LR"]
+    balls, tips = zip(*(_ball_x(model, verts, index[CJ[f"foot.{s}"]], index[CJ[f"toe.{s}"]],
+                                pos[CJ[f"foot.{s}"], 1], pos[CJ[f"toe.{s}"], 0], sole_y, facing)
+                           for s in "LR"),
+                      strict=True)
     wrists = [virtual_wrist(model, verts, index[CJ[f"forearm.{s}"]], pos[CJ[f"forearm.{s}"]],
                             pos[CJ[f"upper_arm.{s}"]], facing) for s in "LR"]
     _place_virtual_joints(index, pos, rot, balls, wrists)
@@ -198,8 +205,11 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
     ankle = pos[LEG_JOINTS[:, 2]]
     ball = pos[LEG_JOINTS[:, 3]].copy()
     ball[:, 0] = [b if b is not None else x for b, x in zip(balls, ball[:, 0], strict=True)]
-    heel_ms = np.column_stack([ankle[:, 0], np.full(2, sole_y), ankle[:, 2]])
+    heel_ms = np.column_stack([ankle[:, 0] - HEEL_BACK_SHARE * (ball[:, 0] - ankle[:, 0]), np.full(2, sole_y),
+                               ankle[:, 2]])
     toe_ms = np.column_stack([ball[:, 0], np.full(2, sole_y), ball[:, 2]])
+    toe_len = np.array([t - b if t is not None else TOE_SHARE * (b - a)
+                        for t, b, a in zip(tips, ball[:, 0], ankle[:, 0], strict=True)]).clip(0.0)
     foot_g = rest_g[index[LEG_JOINTS[:, 2]]]
     inv_foot = np.linalg.inv(foot_g)
     heel_fs = np.einsum("kij,kj->ki", inv_foot[:, :3, :3], heel_ms @ facing) + inv_foot[:, :3, 3]
@@ -230,9 +240,9 @@ def build_gait_rig(model: Model, joint_map: dict[str, str] | None = None) -> Gai
         standing_hips_height=float(np.mean(ankle[:, 1] + thigh + shin - hip_y) + pos[CJ["hips"], 1] - sole_y),
         upper_arm_len=upper, forearm_len=fore, knee_axis_ms=knee_axis, elbow_axis_ms=elbow_axis,
         heel_fs=heel_fs, toe_fs=toe_fs, heel_off_ms=heel_ms - ankle, toe_off_ms=toe_ms - ankle,
+        toe_len=toe_len,
         facing_ms=facing, arm_hang_dirs_ms=hang_dirs, arm_hang_hinge_ms=hang_hinge, arm_hang_flexion=flexion,
         rest_bone_dirs_ms=normalize(bones), trunk_lengths=trunk, retarget_source=source,
-        heel_off_gain=float(min(1.0, FOOT_LEVER_SHARE * legs_len / np.mean(toe_ms[:, 0] - ankle[:, 0]))),
         extra_step_width=max(0.0, hip_width - HIP_WIDTH_SHARE * legs_len),
         hip_height=hip_height,
         body_scale=_body_height(model, verts, sole_y) / REFERENCE_BODY_HEIGHT,
@@ -353,8 +363,9 @@ def _rest_vertices(model: Model, rest_g: Array) -> list[Array]:
 
 
 def _ball_x(model: Model, verts: list[Array], foot: int, toe: int, ankle_y: float, toe_x: float,
-            sole_y: float, facing: Array) -> float | None:
-    """Forward (gait frame, facing +X) position of the ball of the foot, where the sole bends.
+            sole_y: float, facing: Array) -> tuple[float | None, float | None]:
+    """Forward (gait frame, facing +X) positions of the ball of the foot, where the sole bends, and of the
+    footprint's front (the toes' tip).
 
     The footprint is the vertices mostly skinned to ``foot`` or joints below it
     that lie in the lowest third between sole and ankle. A rig toe joint
@@ -364,7 +375,7 @@ def _ball_x(model: Model, verts: list[Array], foot: int, toe: int, ankle_y: floa
     toes hovered and the heel rose on a lever half again as long). Otherwise the
     ball is :data:`BALL_SHARE` of the way from the footprint's back to its
     front: CesiumMan's toe joint sits 3 cm ahead of the ankle and the
-    COLLADA-CTS boy's at the tip, skinning nothing. None without such a mesh.
+    COLLADA-CTS boy's at the tip, skinning nothing. ``(None, None)`` without such a mesh.
     """
     below = [foot]
     for j in range(foot + 1, model.skeleton.joint_count):  # parents come before their children
@@ -380,12 +391,12 @@ def _ball_x(model: Model, verts: list[Array], foot: int, toe: int, ankle_y: floa
         on_toe.append(toe >= 0 and (toe_share[share > 0.5][low] > 0.5))
     xs = np.concatenate(xs) if xs else np.zeros(0)
     if xs.size < 4 or np.ptp(xs) < 0.02:
-        return None
+        return None, None
     front = xs >= xs.min() + 0.9 * np.ptp(xs)
     toe_carries_front = toe >= 0 and np.mean(np.concatenate(on_toe)[front]) > 0.5
     if toe_carries_front and xs.min() + 0.5 * np.ptp(xs) <= toe_x < xs.max():
-        return float(toe_x)
-    return float(xs.min() + BALL_SHARE * np.ptp(xs))
+        return float(toe_x), float(xs.max())
+    return float(xs.min() + BALL_SHARE * np.ptp(xs)), float(xs.max())
 
 
 def _body_height(model: Model, verts: list[Array], sole_y: float) -> float:

@@ -22,9 +22,9 @@ from engine.terrain.checked import CheckedGround
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import GaitParamsComponent, Walker, WalkerModel
 from gait_systems.footsteps import MAX_UNREAD, FootstepHub, FootstepQueue
-from gait_systems.kernels import clock, pelvis, pose, steering
-from gait_systems.kernels.curves import HEEL_OFF_EXPONENT
+from gait_systems.kernels import clock, gait_shape, pelvis, pose, steering
 from gait_systems.kernels.frames import apply, bone_frame, walker_to_world_xz, yaw_pitch_matrix
+from gait_systems.kernels.heel_off import heel_off_base, heel_off_foot
 from gait_systems.kernels.planning import (
     PELVIS_DUE,
     REACH_MARGIN,
@@ -163,7 +163,6 @@ class GaitWorld:
         scale = a["len_scale"][rows]
         return {
             "step": prm[:, P["step_length"]] * scale,
-            "stride_ref": 2.0 * prm[:, P["step_length"]] * a["ho_stride_scale"][rows],
             "width": prm[:, P["step_width"]] * scale + a["extra_width"][rows],
             "fpa": np.radians(prm[:, P["foot_progression_angle"]]),
             "offset": prm[:, P["pelvis_midstance_offset"]] * scale,
@@ -239,13 +238,12 @@ class GaitWorld:
         a["cycle_s"][slot] = params.cycle_duration * a["time_scale"][slot]
         hips = rig.rest_pos_ms[CJ["hips"]]
         a["hips_height"][slot] = rig.standing_hips_height
-        # the heel-off angle goes with stride ** HEEL_OFF_EXPONENT: read it at the stride giving the gain
-        a["ho_stride_scale"][slot] = rig.heel_off_gain ** (1.0 / HEEL_OFF_EXPONENT)
         a["extra_width"][slot] = rig.extra_step_width
         a["clearance"][slot] = steering.AVOID_RADIUS * rig.body_scale  # a bigger body keeps further off
         for name, value in (("thigh_len", rig.thigh_len), ("shin_len", rig.shin_len),
                             ("upper_arm_len", rig.upper_arm_len), ("forearm_len", rig.forearm_len),
                             ("heel_off_ms", rig.heel_off_ms), ("toe_off_ms", rig.toe_off_ms),
+                            ("toe_len", rig.toe_len),
                             ("trunk_lengths", rig.trunk_lengths),
                             ("arm_hang_ms", rig.arm_hang_dirs_ms),
                             ("arm_hinge_ms", rig.arm_hang_hinge_ms), ("arm_flexion", rig.arm_hang_flexion)):
@@ -301,7 +299,8 @@ class GaitWorld:
         a["anchor_pitch"][slot] = pitch
         a["ground_pitch"][slot] = pitch
         a["land_rel"][slot] = LANDING_PITCH  # the left heel just struck, toes up from the ground
-        a["ho_stride"][slot] = eff["stride_ref"][0]
+        # the right leg is in heel-off, the left just landed
+        a["ho_knee0"][slot] = gait_shape.value(gait_shape.KNEE_TERMINAL)
         a["swing_rotation"][slot, :, :, 1] = LANDING_PITCH
         a["swing_rotation"][slot, :, :, 0] = np.linspace(0.0, 1.0, 4)
         a["tau"][slot] = 0.0
@@ -320,8 +319,12 @@ class GaitWorld:
         land_ankle = holds[0] - apply(yaw_pitch_matrix(yaws[0], pitch[0] + LANDING_PITCH),
                                       a["heel_off_ms"][slot, 0])
         leg_len = a["thigh_len"][slot] + a["shin_len"][slot]
-        trail_ankle, trail_reach = trailing_heel_off(toe[1:], yaws[1:], pitch[1:], eff["stride_ref"],
-                                                     a["toe_off_ms"][slot, 1:], leg_len[1:])
+        a["ho_base"][slot] = heel_off_base(step, leg_len)
+        trail_ankle, trail_reach = trailing_heel_off(toe[1:], yaws[1:], pitch[1:], a["ho_knee0"][slot, 1:],
+                                                     a["ho_base"][slot, 1:], a["cycle_s"][slot:slot + 1],
+                                                     a["toe_off_ms"][slot, 1:],
+                                                     a["toe_len"][slot, 1:], a["thigh_len"][slot, 1:],
+                                                     a["shin_len"][slot, 1:])
         reach = leg_len * REACH_MARGIN
         hip_rel = a["rest_rel_ms"][slot, [CJ["thigh.L"], CJ["thigh.R"]]]
         # the left hip at its mid-stance key with the pelvis turned and listed there, as planning has it
@@ -338,6 +341,14 @@ class GaitWorld:
         foot_rot = yaw_pitch_matrix(yaws, pitch)
         a["heel_wf"][slot] = ankle + apply(foot_rot, a["heel_off_ms"][slot])
         a["toe_wf"][slot] = toe
+        # the right heel already raised as far as its knee's course asks for the hips as they start
+        hip_right = a["joint_pos_wf"][slot, CJ["thigh.R"]]
+        u_right = (clock.LEG_OFFSETS[1] - clock.PHASE_STARTS[clock.HEEL_OFF]) / (
+            clock.PHASE_ENDS[clock.HEEL_OFF] - clock.PHASE_STARTS[clock.HEEL_OFF])
+        a["ho_lift"][slot, 1] = pitch[1] - heel_off_foot(
+            toe[1], yaws[1], pitch[1], a["ho_knee0"][slot, 1], a["ho_base"][slot, 1], u_right,
+            a["toe_off_ms"][slot, 1], a["toe_len"][slot, 1], hip_right, a["thigh_len"][slot, 1],
+            a["shin_len"][slot, 1])[1]
 
     def despawn(self, entity: int) -> None:
         """Remove a walker from the pool and delete its entity."""

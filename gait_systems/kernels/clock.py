@@ -17,12 +17,14 @@ LOADING, MIDSTANCE, HEEL_OFF, SWING = 0, 1, 2, 3
 
 PHASE_NAMES = ("loading_response", "mid_stance", "heel_off", "swing")
 
-PHASE_STARTS = np.array([0.0, 0.12, 0.31, 0.60])
+PHASE_STARTS = np.array([0.0, 0.12, 0.22, 0.60])
 """Start of each phase in leg phase time; each ends where the next starts (swing at 1). Toe off at
 0.60, not the spec's 0.62 (ours): stance 64.2 - 3.5 v % is 59.7 % at 1.3 m/s (Kirtley et al.), and a
-shorter double support lets the trailing leg reach its toes without the pelvis dropping (less crouch)."""
+shorter double support lets the trailing leg reach its toes without the pelvis dropping (less crouch).
+Heel-off from 0.22, not the spec's 0.31 (ours): the heel rises only as far as the leg needs
+(:func:`gait_systems.kernels.heel_off.heel_lift_at`), from when people's first does (22-25 %)."""
 
-PHASE_ENDS = np.array([0.12, 0.31, 0.60, 1.0])
+PHASE_ENDS = np.array([0.12, 0.22, 0.60, 1.0])
 
 LEG_OFFSETS = np.array([0.0, 0.5])
 """Phase of the left and right leg relative to the walker's cycle time (left, right)."""

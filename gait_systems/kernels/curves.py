@@ -16,30 +16,6 @@ from engine.maths.compiled import as_rows, clip_value, jit, jit_inline, shared_r
 
 Array = np.ndarray
 
-HEEL_OFF_MAX_ANGLE = 1.2
-"""Foot angle to the ground at the end of heel-off for the longest stride, radians (fig. 6.5)."""
-
-HEEL_OFF_STRIDE = 1.8
-"""Stride length the heel-off curve is made for, metres."""
-
-HEEL_OFF_EXPONENT = 0.5
-"""The heel-off curve is scaled by ``(stride / 1.8) ** HEEL_OFF_EXPONENT``. The source squares the ratio;
-ours takes its square root (a departure): a normal 1.4 m stride then ends heel-off at about 60 deg of
-heel rise as people do (Perry), not 40, so the trailing leg reaches its toes without the pelvis
-dropping and the ankle plantar-flexes 15-25 deg at toe off."""
-
-HEEL_OFF_SHAPE = np.array([0.0, 0.0, 0.5, 1.0])
-"""Thirds-spaced y values of the heel-off curve, as fractions of its end angle. The third handle at 0.5
-(the spec's curve had 0.32; 0.4 before) eases the curve's end: the foot pitches 1.5 end angles per
-phase at toe off (2.0 at 0.32), the steepest anywhere on the curve, so the ankle and knee of a walker
-pushing off turn less in the last frames of heel-off (issue 4, 30 s of every preset: brisk's worst
-joint step on flat ground 9.0 -> 8.2 deg a frame, on H = 0.3 9.7 -> 8.8; frames over 10 deg on
-stairs and H = 0.1 76 -> 63)."""
-
-SWING_HEEL_REFERENCE = 0.20
-"""Heel height above the terrain at swing start the heel-height curve is made for, metres."""
-
-
 def uniform_segment_y(ys: Array, u: Array) -> Array:
     """``y(x)`` of single cubic segments whose x handles sit at thirds, at ``x = u`` in [0, 1].
 
@@ -120,9 +96,6 @@ def thirds_at(p: Array, xk: float) -> float:
     return _cubic(p[i0, 1], p[i0 + 1, 1], p[i0 + 2, 1], p[i0 + 3, 1], t)
 
 
-SWING_FORWARD_Y = np.array([0.0, 0.15, 0.95, 1.0])
-"""Forward travel of the swing heel, fraction of the distance to go (fig. 6.6, Chung & Hahn):
-slow at both ends, fastest in the middle."""
 
 EASE_Y = np.array([0.0, 0.0, 1.0, 1.0])
 """Easing from 0 to 1 with zero slope at both ends (width, fig. 6.7; pelvis height and lateral)."""
@@ -196,17 +169,6 @@ def pelvic_tilt_curve(amplitude_rad: Array) -> Array:
     return chain(np.linspace(0.0, 1.0, 5), ys, np.zeros(5))
 
 
-def heel_off_y(stride_len: Array) -> Array:
-    """Foot angle to the ground over heel-off, as thirds-spaced segment y values ``(..., 4)``, radians.
-
-    Fig. 6.5: rises slowly while the knee stays straight (to the phase's
-    middle), then faster, to 1.2 rad for a 1.8 m stride, scaled by
-    ``(stride / 1.8)^2``. Evaluate with :func:`uniform_segment_y`.
-    """
-    c = (np.asarray(stride_len, dtype=float) / HEEL_OFF_STRIDE) ** HEEL_OFF_EXPONENT
-    return c[..., None] * HEEL_OFF_MAX_ANGLE * HEEL_OFF_SHAPE
-
-
 def pelvis_progression_y(variation: float = 0.12) -> tuple[Array, Array]:
     """The level-walking forward progression split in two (fig. 6.15, Chung & Hahn), as y values.
 
@@ -219,33 +181,44 @@ def pelvis_progression_y(variation: float = 0.12) -> tuple[Array, Array]:
     return (np.array([0.0, fast / 3, 1 - slow / 3, 1.0]), np.array([0.0, slow / 3, 1 - fast / 3, 1.0]))
 
 
-def heel_height_curve(start_height: Array) -> Array:
-    """Swing heel height above the starting foothold's ground (fig. 6.10, Dadashi et al.), metres.
+HEEL_HEIGHT_X = np.array([0.0, 0.2 / 3, 0.4 / 3, 0.2, 0.2 + 0.35 / 3, 0.2 + 0.7 / 3, 0.55, 0.7, 0.85, 1.0])
+"""Abscissae (swing progress) of the heel-height curve's control points: joins at 0.2 (its top) and 0.55."""
 
-    Three segments (10 points): a little up from the start early in swing (the
-    knee then peaks near 65 deg, not 85), down through mid-swing, landing flat
-    at 0. Made for a 0.2 m start and
-    multiplied by ``start_height / 0.2``.
-    """
-    c = np.asarray(start_height, dtype=float) / SWING_HEEL_REFERENCE
-    base = np.array([1.0, 1.12, 1.12, 1.0, 0.868, 0.8, 0.45, 0.45 - 0.35 / 0.11 * 0.37 / 3, 0.0, 0.0])
-    xs = np.array([0.0, 0.1, 0.2, 0.3, 0.41, 0.52, 0.63, 0.63 + 0.37 / 3, 1.0 - 0.37 / 3, 1.0])
-    ys = c[..., None] * SWING_HEEL_REFERENCE * base
-    return np.stack([np.broadcast_to(xs, ys.shape), ys], axis=-1)
+HEEL_HEIGHT_Y = np.array([1.0, 1.24, 1.46, 1.46, 1.46, 0.925, 0.54, 0.045, 0.2, 0.0])
+"""Heel height over the swing, as multiples of its height at push-off (ours, fitted to people's heel
+rebuilt from normative joint angles at free speed: up by half as much again in the first fifth of the
+swing while the knee folds, back to the push-off height at 40 %, a third of it at 60 %, gliding a few
+centimetres over the ground through terminal swing). The spec's fig. 6.10 shape rose by an eighth and
+came down late, so the swing knee folded late and the leg reached forward stretched."""
+
+
+def heel_height_curve(start_height: Array) -> Array:
+    """Swing heel height above the starting foothold's ground (fig. 6.10, Dadashi et al.), metres:
+    three segments (10 points, :data:`HEEL_HEIGHT_X`, :data:`HEEL_HEIGHT_Y`) scaled by the actual heel
+    height at push-off ``start_height``."""
+    ys = np.asarray(start_height, dtype=float)[..., None] * HEEL_HEIGHT_Y
+    return np.stack([np.broadcast_to(HEEL_HEIGHT_X, ys.shape), ys], axis=-1)
+
+
+SWING_ROTATION_HANDLES = (-0.1, 1.25)
+"""The swing foot pitch curve's two handles, as shares of the way from push-off to landing (ours, fitted
+to people's foot rebuilt from normative joint angles at free speed: it pitches on down for a tenth of
+the swing after toe off, is level at 70 % of the swing and lifts its toes past the landing angle before
+landing). The spec's curve (0.1, 1.0) rose at once, so the mid-swing foot hung toes-up and the knee
+folded further to clear it."""
 
 
 def swing_rotation_curve(start_angle: Array, landing_angle: Array) -> Array:
     """Swing foot pitch (toes up positive), radians, from its push-off angle to the landing angle.
 
     Fig. 6.8's swing part (plantar flexion back to about neutral), scaled by
-    the actual push-off angle; it leaves push-off turning slowly back up (the
-    toes lift clear at once and the ankle stays smooth at toe off). One
-    segment; points 2 and 3 set the landing,
-    which the uphill correction shifts (fig. 6.9).
+    the actual push-off angle, with :data:`SWING_ROTATION_HANDLES`. One
+    segment; points 2 and 3 set the landing, which the uphill correction shifts (fig. 6.9).
     """
     s = np.asarray(start_angle, dtype=float)
     land = np.broadcast_to(np.asarray(landing_angle, dtype=float), s.shape)
-    ys = np.stack([s, 0.9 * s + 0.1 * land, land, land], axis=-1)
+    a, b = SWING_ROTATION_HANDLES
+    ys = np.stack([s, s + a * (land - s), s + b * (land - s), land], axis=-1)
     xs = np.broadcast_to(np.array([0.0, 1 / 3, 2 / 3, 1.0]), ys.shape)
     return np.stack([xs, ys], axis=-1)
 

@@ -14,18 +14,17 @@ import math
 
 import numpy as np
 
-from engine.maths.compiled import as_rows, broadcast_rows, clip_value, jit, jit_inline
+from engine.maths.compiled import as_rows, clip_value, jit, jit_inline
+from gait_systems.canonical import CANONICAL_INDEX
 from gait_systems.kernels import curves
+from gait_systems.kernels import gait_shape as gs
 from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE, PHASE_ENDS, PHASE_STARTS, SWING
 from gait_systems.kernels.frames import apply, apply_into, axis_angle_into, yaw_pitch_into, yaw_pitch_matrix
+from gait_systems.kernels.heel_off import END as _HO_END
+from gait_systems.kernels.heel_off import advance_lift, heel_lift_at, heel_off_ankle_into
 from gait_systems.kernels.ik import solve_two_bone_ik, two_bone_into
 
 Array = np.ndarray
-
-TOE_RETURN = 0.3
-"""Fraction of swing over which the bent toes return to rest (spec §8 says a fifth; 0.3 keeps the
-toe joint under 10 degrees per frame at 60 Hz for brisk strides)."""
-
 
 def foot_points(ankle_wf: Array, yaw: Array, pitch: Array, heel_off_ms: Array,
                 toe_off_ms: Array) -> tuple[Array, Array]:
@@ -47,63 +46,47 @@ def foot_points_into(ankle: Array, rot: Array, heel_off: Array, toe_off: Array, 
         toe[c] = ankle[c] + step[c]
 
 
-_HO_SHAPE = curves.HEEL_OFF_SHAPE
+_THIGHS = np.array([CANONICAL_INDEX["thigh.L"], CANONICAL_INDEX["thigh.R"]])
 
 
 @jit_inline
-def heel_off_at(stride_len: float, u: float) -> float:
-    """Heel-rise angle of one foot to the ground at heel-off progress ``u`` in [0, 1], radians
-    (:func:`gait_systems.kernels.curves.heel_off_y`). ``stride_len`` is the stride of the reference leg
-    (the parameter), so the curve scales with the walker's leg length."""
-    c = (stride_len / curves.HEEL_OFF_STRIDE) ** curves.HEEL_OFF_EXPONENT * curves.HEEL_OFF_MAX_ANGLE
-    return curves._cubic(c * _HO_SHAPE[0], c * _HO_SHAPE[1], c * _HO_SHAPE[2], c * _HO_SHAPE[3],
-                         clip_value(u, 0.0, 1.0))
+def trim_swing_ankle_into(hip: Array, ankle: Array, thigh: float, shin: float, u: float,
+                          shape: Array) -> None:
+    """Pull a swing ankle target ``ankle`` ``(3,)`` toward ``hip`` (in place) where the swing would stretch
+    the leg straighter than the table's ``early_knee`` early in the swing (eased in from none at toe off
+    over its ``early_full``: a trailing knee that left the ground nearly straight was folded 12 deg in the
+    swing's first frame), or than its ``landing_knee`` +
+    ``trim_slope`` ``(1 - u)`` through terminal swing (ours: people's leg swings out to its full length
+    over the last tenth of the swing while the pelvis still falls toward heel strike, and the planned
+    path, landing nearly straight, passed a few millimetres beyond reach there; a long stride's
+    pushed-off foot trailed out of reach as the pelvis rose after double support). Lands where planned:
+    at ``u = 1`` the landing reach is ``landing_knee``'s."""
+    until = shape[gs.EARLY_UNTIL]
+    if u >= shape[gs.TRIM_FROM]:
+        knee = shape[gs.LANDING_KNEE] + shape[gs.TRIM_SLOPE] * (1.0 - u)
+    elif u < until:
+        full = shape[gs.EARLY_FULL]
+        knee = shape[gs.EARLY_KNEE] * min(u / full, 1.0, (until - u) / (until - full))
+    else:
+        return
+    allowed = math.sqrt(thigh * thigh + shin * shin + 2.0 * thigh * shin * math.cos(knee))
+    dx, dy, dz = ankle[0] - hip[0], ankle[1] - hip[1], ankle[2] - hip[2]
+    d = math.sqrt(dx * dx + dy * dy + dz * dz)
+    if d > allowed:
+        f = allowed / d
+        ankle[0], ankle[1], ankle[2] = hip[0] + dx * f, hip[1] + dy * f, hip[2] + dz * f
 
 
-def heel_off_foot(toe_anchor_wf: Array, yaw: Array, anchor_pitch: Array, stride_len: Array, u: Array,
-                  toe_off_ms: Array) -> tuple[Array, Array, Array]:
-    """Foot in heel-off: toes pinned, heel raised along the stride-scaled curve.
-
-    Returns ``(ankle_wf, pitch, toe_bend)``; the toe joint bends by the heel
-    angle so the toes stay flat on the ground.
-    """
-    shape, (toe, yaw, anchor, stride, u, toe_off) = broadcast_rows(
-        [(toe_anchor_wf, 1), (yaw, 0), (anchor_pitch, 0), (stride_len, 0), (u, 0), (toe_off_ms, 1)])
-    ankle, pitch, angle = np.empty((u.size, 3)), np.empty(u.size), np.empty(u.size)
-    _heel_off_foot_rows(toe, yaw, anchor, stride, u, toe_off, ankle, pitch, angle)
-    return ankle.reshape(*shape, 3), pitch.reshape(shape), angle.reshape(shape)
-
-
-@jit
-def _heel_off_foot_rows(toe: Array, yaw: Array, anchor: Array, stride: Array, u: Array, toe_off: Array,
-                        ankle: Array, pitch: Array, angle: Array) -> None:
-    rot, step = np.empty((3, 3)), np.empty(3)
-    for k in range(u.size):
-        pitch[k], angle[k] = heel_off_foot_into(toe[k], yaw[k], anchor[k], stride[k], u[k], toe_off[k], rot,
-                                                step, ankle[k])
-
-
-@jit_inline
-def heel_off_foot_into(toe_anchor: Array, yaw: float, anchor_pitch: float, stride_len: float, u: float,
-                       toe_off: Array, rot: Array, step: Array, ankle: Array) -> tuple[float, float]:
-    """:func:`heel_off_foot` of one foot: its ankle into ``ankle``, ``rot`` left as the foot's yaw-pitch
-    matrix (``step``: scratch); returns ``(pitch, toe_bend)``."""
-    angle = heel_off_at(stride_len, u)
-    pitch = anchor_pitch - angle
-    yaw_pitch_into(yaw, pitch, rot)
-    apply_into(rot, toe_off, step)
-    for c in range(3):
-        ankle[c] = toe_anchor[c] - step[c]
-    return pitch, angle
-
-
-def swing_heel(s: dict[str, Array], u: Array, hip_z_wf: Array) -> tuple[Array, Array, Array, Array]:
+def swing_heel(s: dict[str, Array], u: Array, hip_z_wf: Array,
+               shape: Array = gs.TABLE) -> tuple[Array, Array, Array, Array]:
     """Swing foot from its four curves at swing progress ``u`` in [0, 1] (fig. 6.6-6.10).
 
     Forward along the start-target line (not the frame's x, so a step planned before a turn of the
     frame keeps its path), bulging sideways toward the hip line at mid-swing; height above the
     starting foothold's ground and pitch from the step's curves; yaw eased from the start's to the
-    foothold's; the bent toes return to rest over :data:`TOE_RETURN`. One compiled loop.
+    foothold's; the bent toes return to rest over the table's ``toe_return`` of the swing (``shape``:
+    :mod:`gait_systems.kernels.gait_shape`'s table, which also gives the forward curve). One compiled
+    loop.
 
     Args:
         s: leg state rows (``swing_*``, ``foothold_*``) for the legs evaluated, leading shape ``(N,)``.
@@ -121,27 +104,27 @@ def swing_heel(s: dict[str, Array], u: Array, hip_z_wf: Array) -> tuple[Array, A
     _swing_rows(*(as_rows(s[k]) for k in ("swing_start_wf", "foothold_wf", "swing_ground_y", "swing_height",
                                           "swing_rotation", "swing_start_yaw", "foothold_yaw",
                                           "swing_toe_bend")),
-                samples, as_rows(hip_z_wf), heel, pitch, yaw, toe)
+                samples, as_rows(hip_z_wf), shape, heel, pitch, yaw, toe)
     return heel.reshape(*u.shape, 3), pitch.reshape(u.shape), yaw.reshape(u.shape), toe.reshape(u.shape)
 
 
-_FORWARD, _EASE = curves.SWING_FORWARD_Y, curves.EASE_Y
+_EASE = curves.EASE_Y
 
 
 @jit
 def _swing_rows(start: Array, target: Array, ground_y: Array, height: Array, rotation: Array,
-                start_yaw: Array, target_yaw: Array, toe_bend: Array, u: Array, hip_z: Array,
+                start_yaw: Array, target_yaw: Array, toe_bend: Array, u: Array, hip_z: Array, shape: Array,
                 heel: Array, pitch: Array, yaw: Array, toe: Array) -> None:
     for i in range(u.shape[0]):
         for j in range(u.shape[1]):
             pitch[i, j], yaw[i, j], toe[i, j] = swing_at(
                 start[i], target[i], ground_y[i], height[i], rotation[i], start_yaw[i], target_yaw[i],
-                toe_bend[i], u[i, j], hip_z[i], heel[i, j])
+                toe_bend[i], u[i, j], hip_z[i], shape, heel[i, j])
 
 
 @jit_inline
 def swing_at(start: Array, target: Array, ground_y: float, height: Array, rotation: Array, start_yaw: float,
-             target_yaw: float, toe_bend: float, u: float, hip_z: float,
+             target_yaw: float, toe_bend: float, u: float, hip_z: float, shape: Array,
              heel: Array) -> tuple[float, float, float]:
     """:func:`swing_heel` of one step at one progress ``u``: the heel into ``heel`` ``(3,)``, and
     ``(pitch, yaw, toe_bend)``."""
@@ -149,7 +132,7 @@ def swing_at(start: Array, target: Array, ground_y: float, height: Array, rotati
     length = math.hypot(dx, dz)
     cx, cz = (dx / length, dz / length) if length > 1e-6 else (1.0, 0.0)
     t = clip_value(u, 0.0, 1.0)
-    forward = curves._cubic(_FORWARD[0], _FORWARD[1], _FORWARD[2], _FORWARD[3], t)
+    forward = curves._cubic(0.0, shape[gs.FORWARD_1], shape[gs.FORWARD_2], 1.0, t)
     first = u < 0.5
     e = curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], clip_value(2.0 * u if first else 2.0 * u - 1.0,
                                                                           0.0, 1.0))
@@ -159,33 +142,43 @@ def swing_at(start: Array, target: Array, ground_y: float, height: Array, rotati
     heel[2] = start[2] + dz * forward + cx * bulge
     turn = curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], t)
     return (curves.thirds_at(rotation, u), start_yaw + (target_yaw - start_yaw) * turn,
-            toe_bend * min(max(1.0 - u / TOE_RETURN, 0.0), 1.0))
+            toe_bend * min(max(1.0 - u / shape[gs.TOE_RETURN], 0.0), 1.0))
 
 
-def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, stride_len: Array) -> None:
+def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Array, hip_wf: Array,
+                 step_dt: Array, shape: Array = gs.TABLE) -> None:
     """Entry actions of legs that just crossed a boundary, at the exact boundary (in place).
 
-    The old phase is finished as if time were at its end, then the new one
-    records its anchor: loading response the landed heel and the landing
-    angle, mid-stance the ankle, heel-off the toes (and the stride its heel
-    curve uses), swing its start heel. ``s`` holds ``(W, 2, ...)`` leg arrays (the pool's own,
-    written in place by one compiled loop).
+    The old phase is finished as if time were at its end, then the new one records its anchor: loading
+    response the landed heel and the landing angle, mid-stance the ankle, heel-off the toes, the knee's
+    flexion (which :func:`gait_systems.kernels.heel_off.heel_off_knee_at` eases from) and the least heel
+    rise ``base`` ``(W,)`` (until the step's planning sets its own), swing its start heel: the heel-off
+    foot carried on to the phase's end at its rate limit, for the hips ``hip_wf`` ``(W, 2, 3)`` and the
+    rows' sub-steps ``step_dt`` ``(W,)`` seconds; a swing planned for the push-off the pelvis keys
+    foresaw starts from the foot as it is (its curves' first point and handle move). ``s`` holds
+    ``(W, 2, ...)`` leg arrays (the pool's own, written in place by one compiled loop); ``shape``:
+    :mod:`gait_systems.kernels.gait_shape`'s table.
     """
     _enter_rows(*(as_rows(s[k]) for k in ("heel_off_ms", "toe_off_ms", "foothold_wf", "foothold_yaw",
-                                          "swing_rotation", "ground_pitch", "ground_toe_y")),
-                as_rows(stride_len), phase_new, crossed,
+                                          "ground_pitch", "ground_toe_y", "knee_flex", "toe_len", "thigh_len",
+                                          "shin_len", "t", "cycle_s")),
+                as_rows(base), as_rows(hip_wf), as_rows(step_dt), shape, phase_new, crossed,
                 *(s[k] for k in ("heel_anchor_wf", "foot_yaw", "land_rel", "plan_stage", "ankle_anchor_wf",
-                                 "anchor_pitch", "toe_anchor_wf", "ho_stride", "swing_start_wf",
-                                 "swing_start_yaw", "swing_toe_bend", "swing_ground_y")))
+                                 "anchor_pitch", "toe_anchor_wf", "ho_knee0", "ho_lift", "ho_base",
+                                 "swing_start_wf",
+                                 "swing_start_yaw", "swing_toe_bend", "swing_ground_y", "swing_height",
+                                 "swing_rotation")))
 
 
 @jit
-def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: Array, swing_rotation: Array,
-                ground_pitch: Array, ground_toe_y: Array, stride_len: Array, phase_new: Array, crossed: Array,
-                heel_anchor: Array, foot_yaw: Array, land_rel: Array, plan_stage: Array, ankle_anchor: Array,
-                anchor_pitch: Array, toe_anchor: Array, ho_stride: Array, swing_start: Array,
-                swing_start_yaw: Array, swing_toe_bend: Array, swing_ground_y: Array) -> None:
-    rot, step, ankle = np.empty((3, 3)), np.empty(3), np.empty(3)
+def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: Array, ground_pitch: Array,
+                ground_toe_y: Array, knee_flex: Array, toe_len: Array, thigh: Array, shin: Array, t: Array,
+                cycle_s: Array, base: Array, hip: Array, step_dt: Array, shape: Array, phase_new: Array,
+                crossed: Array, heel_anchor: Array, foot_yaw: Array, land_rel: Array, plan_stage: Array,
+                ankle_anchor: Array, anchor_pitch: Array, toe_anchor: Array, ho_knee0: Array, ho_lift: Array,
+                ho_base: Array, swing_start: Array, swing_start_yaw: Array, swing_toe_bend: Array,
+                swing_ground_y: Array, swing_height: Array, swing_rotation: Array) -> None:
+    rot, step, ankle, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
     for w in range(crossed.shape[0]):
         for leg in range(2):
             if not crossed[w, leg]:
@@ -210,44 +203,65 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
                 # the toes pivot on the ground: a flat foot on jagged ground can hold its toe point up
                 # to ~1 mm under it (the foot lies on the heel-toe chord), which the swing then started from
                 toe_anchor[w, leg, 1] = max(toe_anchor[w, leg, 1], ground_toe_y[w, leg])
-                ho_stride[w, leg] = stride_len[w]
-            elif ph == SWING:  # the heel where heel-off's curve ends
-                _, angle = heel_off_foot_into(toe_anchor[w, leg], foot_yaw[w, leg], anchor_pitch[w, leg],
-                                              ho_stride[w, leg], 1.0, toe_off[w, leg], rot, step, ankle)
+                ho_knee0[w, leg] = knee_flex[w, leg]
+                ho_lift[w, leg] = 0.0
+                ho_base[w, leg] = base[w]
+            elif ph == SWING:  # the heel where heel-off ends: its last lift carried on to the boundary
+                want = heel_lift_at(hip[w, leg], toe_anchor[w, leg], foot_yaw[w, leg], anchor_pitch[w, leg],
+                                    ho_knee0[w, leg], ho_base[w, leg], 1.0, toe_off[w, leg], toe_len[w, leg],
+                                    thigh[w, leg], shin[w, leg], shape, rot, step, scratch)
+                before = max(step_dt[w] - (t[w, leg] - _HO_END) * cycle_s[w], 0.0)
+                ho_lift[w, leg] = advance_lift(ho_lift[w, leg], want, before, shape)
+                pitch, angle = heel_off_ankle_into(toe_anchor[w, leg], foot_yaw[w, leg], anchor_pitch[w, leg],
+                                                   ho_lift[w, leg], toe_off[w, leg], toe_len[w, leg], rot,
+                                                   step,
+                                                   ankle)
                 apply_into(rot, heel_off[w, leg], step)
                 for c in range(3):
                     swing_start[w, leg, c] = ankle[c] + step[c]
                 swing_start_yaw[w, leg] = foot_yaw[w, leg]
                 swing_toe_bend[w, leg] = angle
                 swing_ground_y[w, leg] = heel_anchor[w, leg, 1]
+                rise = swing_start[w, leg, 1] - swing_ground_y[w, leg] - swing_height[w, leg, 0, 1]
+                turn = pitch - swing_rotation[w, leg, 0, 1]
+                for i in range(2):
+                    swing_height[w, leg, i, 1] += rise
+                    swing_rotation[w, leg, i, 1] += turn
 
 
-def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_z_wf: Array) -> None:
+def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, step_dt: Array,
+                  shape: Array = gs.TABLE) -> None:
     """Foot pose of every leg at leg phase time ``t`` ``(W, 2)`` (in place), in one compiled loop.
 
     Loading response turns the foot down about its landed heel, mid-stance holds it flat, heel-off
-    raises the heel about the pinned toes (:func:`heel_off_foot`), the swing follows its curves
-    (:func:`swing_heel`) at the step's planned pace (:mod:`gait_systems.kernels.swing_timing`).
-    Writes ``ankle_target_wf``, ``foot_pitch``, ``foot_yaw``, ``toe_bend``, ``heel_wf`` and ``toe_wf``
-    (the latter two for the pose the IK aims at); these must be the pool's own (C-contiguous) arrays.
+    raises the heel about the pinned ball as far as the leg's knee course asks
+    (:func:`gait_systems.kernels.heel_off.heel_lift_at`, for the hips ``hip_wf`` ``(W, 2, 3)``; at the
+    table's rate over each row's ``step_dt`` ``(W,)`` seconds, ``ho_lift`` keeping it), the swing follows
+    its curves (:func:`swing_heel`) at the step's planned pace (:mod:`gait_systems.kernels.swing_timing`),
+    held within reach (:func:`trim_swing_ankle_into`). Writes ``ankle_target_wf``, ``foot_pitch``,
+    ``foot_yaw``, ``toe_bend``, ``heel_wf`` and ``toe_wf`` (the latter two for the pose the IK aims at);
+    these must be the pool's own (C-contiguous) arrays. ``shape``: :mod:`gait_systems.kernels.gait_shape`'s
+    table.
     """
     _feet_rows(*(as_rows(s[k]) for k in (
         "heel_off_ms", "toe_off_ms", "ground_pitch", "land_rel", "heel_anchor_wf", "anchor_pitch",
-        "ankle_anchor_wf", "toe_anchor_wf", "ho_stride", "swing_start_wf", "foothold_wf", "swing_ground_y",
+        "ankle_anchor_wf", "toe_anchor_wf", "ho_knee0", "swing_start_wf", "foothold_wf", "swing_ground_y",
         "swing_height", "swing_rotation", "swing_start_yaw", "foothold_yaw", "swing_toe_bend",
-        "swing_timing")),
-        as_rows(t), phase, as_rows(hip_z_wf),
+        "swing_timing", "rest_rel_ms", "thigh_len", "shin_len", "toe_len", "ho_base")),
+        as_rows(t), phase, as_rows(hip_wf), as_rows(step_dt), shape, s["ho_lift"],
         *(s[k] for k in ("ankle_target_wf", "foot_pitch", "foot_yaw", "toe_bend", "heel_wf", "toe_wf")))
 
 
 @jit
 def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: Array, heel_anchor: Array,
-               anchor_pitch: Array, ankle_anchor: Array, toe_anchor: Array, ho_stride: Array,
+               anchor_pitch: Array, ankle_anchor: Array, toe_anchor: Array, ho_knee0: Array,
                swing_start: Array, foothold: Array, swing_ground_y: Array, swing_height: Array,
                swing_rotation: Array, swing_start_yaw: Array, foothold_yaw: Array, swing_toe_bend: Array,
-               swing_timing: Array, t: Array, phase: Array, hip_z: Array, ankle: Array, pitch: Array,
-               yaw: Array, toe_bend: Array, heel_wf: Array, toe_wf: Array) -> None:
-    rot, step, heel = np.empty((3, 3)), np.empty(3), np.empty(3)
+               swing_timing: Array, rest_rel: Array, thigh: Array, shin: Array, toe_len: Array,
+               ho_base: Array, t: Array, phase: Array, hip: Array, step_dt: Array, shape: Array,
+               ho_lift: Array, ankle: Array, pitch: Array, yaw: Array, toe_bend: Array, heel_wf: Array,
+               toe_wf: Array) -> None:
+    rot, step, heel, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
     for w in range(t.shape[0]):
         for leg in range(2):
             ph = phase[w, leg]
@@ -264,20 +278,26 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                 ankle[w, leg] = ankle_anchor[w, leg]
                 toe_bend[w, leg] = 0.0
                 yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
-            elif ph == HEEL_OFF:  # toes pinned, heel raised along the stride-scaled curve
-                pitch[w, leg], toe_bend[w, leg] = heel_off_foot_into(
-                    toe_anchor[w, leg], yaw[w, leg], anchor_pitch[w, leg], ho_stride[w, leg], u,
-                    toe_off[w, leg], rot, step, ankle[w, leg])
+            elif ph == HEEL_OFF:  # ball pinned, heel raised as far as the knee's course asks
+                want = heel_lift_at(hip[w, leg], toe_anchor[w, leg], yaw[w, leg], anchor_pitch[w, leg],
+                                    ho_knee0[w, leg], ho_base[w, leg], u, toe_off[w, leg], toe_len[w, leg],
+                                    thigh[w, leg], shin[w, leg], shape, rot, step, scratch)
+                ho_lift[w, leg] = advance_lift(ho_lift[w, leg], want, step_dt[w], shape)
+                pitch[w, leg], toe_bend[w, leg] = heel_off_ankle_into(
+                    toe_anchor[w, leg], yaw[w, leg], anchor_pitch[w, leg], ho_lift[w, leg], toe_off[w, leg],
+                    toe_len[w, leg], rot, step, ankle[w, leg])
             else:
+                progress = curves.timed_progress(swing_timing[w, leg], u)
                 pitch[w, leg], yaw[w, leg], toe_bend[w, leg] = swing_at(
                     swing_start[w, leg], foothold[w, leg], swing_ground_y[w, leg], swing_height[w, leg],
                     swing_rotation[w, leg], swing_start_yaw[w, leg], foothold_yaw[w, leg],
-                    swing_toe_bend[w, leg], curves.timed_progress(swing_timing[w, leg], u), hip_z[w, leg],
-                    heel)
+                    swing_toe_bend[w, leg], progress, rest_rel[w, _THIGHS[leg], 2], shape, heel)
                 yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
                 apply_into(rot, heel_off[w, leg], step)
                 for c in range(3):
                     ankle[w, leg, c] = heel[c] - step[c]
+                trim_swing_ankle_into(hip[w, leg], ankle[w, leg], thigh[w, leg], shin[w, leg], progress,
+                                      shape)
             foot_points_into(ankle[w, leg], rot, heel_off[w, leg], toe_off[w, leg], step, heel_wf[w, leg],
                              toe_wf[w, leg])
 

@@ -25,13 +25,16 @@ import numpy as np
 from engine.maths.bezier import apply_change_from_next_segment, find_segment
 from engine.maths.compiled import as_rows, clip_value, jit, jit_inline
 from gait_systems.kernels import curves
+from gait_systems.kernels import gait_shape as gs
 
 Array = np.ndarray
 
-KEY_START = 0.015
-"""Cycle time of key 0: the vertical minimum early in double support (spec: minimum in double
-support). Earlier than its middle (0.05) so the pelvis has nearly stopped falling when the heel
-strikes and is rising through loading response: the landing knee flexes less (25 deg, was 39)."""
+KEY_START = 0.0
+"""Cycle time of key 0: the vertical minimum at heel strike (spec: minimum in double support). Ours:
+the pelvis stops falling as the heel strikes and rises through loading response at once, as the hips
+vault over the planted leg: the landing leg, nearly straight, then flexes its knee a few degrees a
+frame (at 0.015 the pelvis still fell 6 mm after heel strike and the knee, near straight, turned
+14 deg in that frame)."""
 
 KEY_SPACING = 0.25
 """Cycle time between keys."""
@@ -52,7 +55,7 @@ def key_time(k: Array) -> Array:
     return KEY_START + KEY_SPACING * np.asarray(k, dtype=float)
 
 
-def pelvis_position(tau: Array, keys: Array, turn: Array | None = None) -> Array:
+def pelvis_position(tau: Array, keys: Array, turn: Array | None = None, shape: Array = gs.TABLE) -> Array:
     """Pelvis (hips joint) position ``(..., 3)`` in the walker frame at cycle time ``tau``.
 
     Forward by the split progression curve (fig. 6.15): fastest at the double-support keys (1.12 x the
@@ -62,7 +65,9 @@ def pelvis_position(tau: Array, keys: Array, turn: Array | None = None) -> Array
     landing knee turned 14 deg a frame). Ours: the speed at a double-support key is 1.12 x the mean
     over its two quarters, the same on both sides, so the pelvis moves smoothly through it; evenly
     spaced keys (level walking) keep the spec's curve, mid-stance keys keep theirs. Affine in the key
-    positions, as the double-support search's basis rings need.
+    positions, as the double-support search's basis rings need. Height: from a double-support key up to a
+    mid-stance key and back down by :func:`height_ease` (``shape``:
+    :mod:`gait_systems.kernels.gait_shape`'s table).
 
     One compiled loop over the queries; key rings shared by many queries are not copied.
 
@@ -72,16 +77,24 @@ def pelvis_position(tau: Array, keys: Array, turn: Array | None = None) -> Array
         turn: ``(...)`` radians about +Y, or None: the keys are interpolated turned by it and the
             position turned back (see :func:`gait_systems.kernels.steering.pelvis_turned`).
     """
-    shape, rings, which, tau = curves._curve_rows(keys, 2, tau)
-    turn = np.zeros(1) if turn is None else np.broadcast_to(np.asarray(turn, dtype=float), shape).ravel()
+    lead, rings, which, tau = curves._curve_rows(keys, 2, tau)
+    turn = np.zeros(1) if turn is None else np.broadcast_to(np.asarray(turn, dtype=float), lead).ravel()
     out = np.empty((tau.size, 3))
-    _position_rows(rings, which, tau, turn, out)
-    return out.reshape(*shape, 3)
+    _position_rows(rings, which, tau, turn, shape, out)
+    return out.reshape(*lead, 3)
 
 
 _FAST, _SLOW = 3.0 * PROGRESSION[0][1], 3.0 * PROGRESSION[1][1]
 """Forward speed at the double-support and mid-stance keys, in units of the mean speed (1 +- 0.12)."""
 _EASE = curves.EASE_Y
+
+def height_ease(shape: Array = gs.TABLE) -> tuple[Array, Array]:
+    """Thirds-spaced y values ``(4,)`` of the pelvis's height from a double-support key up to the next
+    mid-stance key and from a mid-stance key down to the next double-support key, as shares of the rise
+    and fall (the table's ``pelvis_rise`` and ``pelvis_fall``, see
+    :class:`gait_systems.kernels.gait_shape.WalkShape`)."""
+    return (np.array([0.0, shape[gs.PELVIS_RISE], 1.0, 1.0]),
+            np.array([0.0, 0.0, shape[gs.PELVIS_FALL], 1.0]))
 
 
 @jit_inline
@@ -90,7 +103,8 @@ def _turned(key: Array, c: float, s: float) -> tuple[float, float, float]:
 
 
 @jit
-def _position_rows(rings: Array, which: Array, tau: Array, turn: Array, out: Array) -> None:
+def _position_rows(rings: Array, which: Array, tau: Array, turn: Array, shape: Array, out: Array) -> None:
+    rise, fall = shape[gs.PELVIS_RISE], shape[gs.PELVIS_FALL]
     for q in range(tau.size):
         keys = rings[which[q] if which.size else q]
         c, s = 1.0, 0.0
@@ -108,7 +122,8 @@ def _position_rows(rings: Array, which: Array, tau: Array, turn: Array, out: Arr
             ds = 0.5 * _FAST * (_turned(keys[(k + 2) % RING], c, s)[0] - a[0])
             h1, h2 = a[0] + _SLOW * (b[0] - a[0]) / 3.0, b[0] - ds / 3.0
         x = curves._cubic(a[0], h1, h2, b[0], u)
-        out[q, 1] = a[1] + (b[1] - a[1]) * curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], u)
+        ease = curves._cubic(0.0, rise, 1.0, 1.0, u) if k % 2 == 0 else curves._cubic(0.0, 0.0, fall, 1.0, u)
+        out[q, 1] = a[1] + (b[1] - a[1]) * ease
         # lateral: an ease between the mid-stance keys, one lateral period per stride
         k_ms = k - 1 if k % 2 == 0 else k
         u_lat = clip_value((tau[q] - (KEY_START + KEY_SPACING * k_ms)) / (2 * KEY_SPACING), 0.0, 1.0)

@@ -19,11 +19,22 @@ import numpy as np
 
 from engine.maths.compiled import as_rows, jit
 from gait_systems.canonical import CANONICAL_INDEX
+from gait_systems.kernels import gait_shape
 from gait_systems.kernels.clock import HEEL_OFF, LEG_OFFSETS, PHASE_STARTS, SWING
-from gait_systems.kernels.curves import EASE_Y, thirds_at, uniform_segment_y
+from gait_systems.kernels.curves import thirds_at, uniform_segment_y
 from gait_systems.kernels.frames import apply, apply_into, yaw_pitch_matrix, yaw_roll_pitch_into
-from gait_systems.kernels.legs import heel_off_foot
-from gait_systems.kernels.pelvis import KEY_START, key_number, key_time, pelvis_position
+from gait_systems.kernels.heel_off import (
+    BALL_LIFT,
+    MAX_LIFT,
+    heel_off_ankle,
+    heel_off_base,
+    heel_off_floor,
+    heel_off_foot,
+    heel_off_knee,
+    knee_reach,
+    lift_at_toe_off,
+)
+from gait_systems.kernels.pelvis import KEY_START, height_ease, key_number, key_time, pelvis_position
 from gait_systems.kernels.pelvis_search import FEASIBLE, HALF_SAMPLES, choose_double_support
 from gait_systems.kernels.safety import foot_slope, safe_foothold
 from gait_systems.kernels.slope import (
@@ -185,24 +196,33 @@ slightly uneven foothold beats a shift (the hard rule of 2 cm sent brisk walkers
 long steps, 13.6 deg a frame at toe off; now 9.7)."""
 
 
-def foothold_shift(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Array, ground: Ground,
-                   prev_shift: Array) -> Array:
+FOOT_MARGIN = 0.01
+"""Ground (m) sampled behind the heel and beyond the toes' tip when a foothold is chosen."""
+
+
+def foothold_shift(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Array, toe_len: Array,
+                   ground: Ground, prev_shift: Array) -> Array:
     """Forward shift ``(N,)`` that keeps a planned foot off terrain edges and steps near their length
     (ours, beyond the spec).
 
-    The ground is sampled at 8 points from a little behind the heel to 60 % beyond the toe point for
-    each shift in :data:`FOOTHOLD_SHIFTS`. Shifts whose height variation reaches :data:`EDGE_LIMIT` are
+    The ground is sampled at 8 points over the foot's own length, from :data:`FOOT_MARGIN` behind the
+    heel to as far beyond the toes' tip (``toe_len`` ahead of the toe point), for each shift in
+    :data:`FOOTHOLD_SHIFTS`: a longer span (it was 2.1 heel-to-ball lengths, 0.36 m for the adult)
+    straddles every 35 cm tread, so no shift was free of the edge and a toe landed 4 cm inside the
+    riser. Shifts whose height variation reaches :data:`EDGE_LIMIT` are
     out while any other is in (else those within :data:`SPREAD_TIE` of the least variation remain);
     of the rest the cheapest wins: shift squared, the lengthening of the step beyond its nominal
     (``shift - prev_shift``, the stance foot's own shift) squared times :data:`LONG_STEP_WEIGHT`, and
     the variation beyond :data:`EDGE_STEP` squared times :data:`SPREAD_WEIGHT`. Smooth ground keeps
     the nominal foothold; stairs get whole-foot treads.
     """
-    along = np.linspace(-0.5, 1.6, 8)
+    run = np.maximum(np.hypot(heel_to_toe_ms[:, 0], heel_to_toe_ms[:, 2]), 1e-6)
+    along = (np.linspace(0.0, 1.0, 8)[None] * (run + toe_len + 2.0 * FOOT_MARGIN)[:, None]
+             - FOOT_MARGIN) / run[:, None]
     dx = heel_to_toe_ms[:, 0] * np.cos(yaw) + heel_to_toe_ms[:, 2] * np.sin(yaw)
     dz = -heel_to_toe_ms[:, 0] * np.sin(yaw) + heel_to_toe_ms[:, 2] * np.cos(yaw)
-    xs = heel_x[:, None, None] + FOOTHOLD_SHIFTS[None, :, None] + dx[:, None, None] * along
-    zs = np.broadcast_to(heel_z[:, None, None] + dz[:, None, None] * along, xs.shape)
+    xs = heel_x[:, None, None] + FOOTHOLD_SHIFTS[None, :, None] + (dx[:, None] * along)[:, None, :]
+    zs = np.broadcast_to(heel_z[:, None, None] + (dz[:, None] * along)[:, None, :], xs.shape)
     n, k, m = xs.shape
     heights = ground(xs.reshape(n, k * m), zs.reshape(n, k * m)).reshape(n, k, m)
     spread = np.ptp(heights, axis=2)
@@ -225,8 +245,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
         walkers: ``(N,)`` walker rows.
         legs: ``(N,)`` 0 (left) or 1 (right).
         eff: effective parameters ``(N,)`` each, scaled to the walker's leg:
-            ``step``, ``stride_ref`` (stride of the reference leg, for the heel-off
-            curve), ``width``, ``fpa`` (rad), ``offset``, ``lateral``, ``vertical``,
+            ``step``, ``width``, ``fpa`` (rad), ``offset``, ``lateral``, ``vertical``,
             ``height`` (hip height at mid-stance above the ground), ``knee_lift``,
             ``weights`` ``(N, 3)``.
         ground: terrain heights at walker-frame ``(x, z)`` of shape ``(N, ...)``.
@@ -250,7 +269,8 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     prev_shift = hold_other[:, 0] - s["foothold_nominal_x"][w, other]
 
     def place(nominal_x: Array) -> tuple[Array, Array, Array]:
-        x = nominal_x + foothold_shift(nominal_x, new_z, yaw_new, toe_off - heel_off, ground, prev_shift)
+        x = nominal_x + foothold_shift(nominal_x, new_z, yaw_new, toe_off - heel_off, s["toe_len"][w, leg],
+                                         ground, prev_shift)
         return x, ground(x[:, None], new_z[:, None])[:, 0], foot_slope(x, new_z, yaw_new, toe_off - heel_off,
                                                                        ground)
 
@@ -282,10 +302,21 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     tau_s = tau_ms_other[:, None] + 0.25 * np.concatenate([half, 1.0 + np.linspace(0, 1, HALF_SAMPLES)])
     yaw_o = s["foothold_yaw"][w, other]
     ankle_o, toe_o, pitch_o = flat_foot(hold_other, yaw_o, heel_off_o, toe_off_o, ground)
+    curves_now = s["curves"][w]
+    later = (s["curves_target"][w], tau)
+    angles = pelvis_angles(curves_now, tau_s, later)
+    hip_rel = s["rest_rel_ms"][w][:, THIGHS]
+    offs = np.concatenate([hip_offsets(angles[:, :HALF_SAMPLES], hip_rel[rows, other]),
+                           hip_offsets(angles[:, HALF_SAMPLES:], hip_rel[rows, leg])], 1)
+    # the old stance foot in heel-off under the hips of the keys as they stand (the double-support key
+    # at its first guess), as the legs will raise its heel
     u_ho = ((KEY_START + 0.25 * (1.0 + half) - HEEL_OFF_START) / (SWING_START - HEEL_OFF_START))[None, :]
-    stride = np.repeat(eff["stride_ref"][:, None], HALF_SAMPLES, 1)
-    ankle1, pitch1, _ = heel_off_foot(toe_o[:, None], yaw_o[:, None], pitch_o[:, None], stride,
-                                      np.broadcast_to(u_ho, stride.shape), toe_off_o[:, None])
+    hip_first = pelvis_position(tau_s[:, :HALF_SAMPLES], keys[:, None]) + offs[:, :HALF_SAMPLES]
+    ankle1, pitch1, _ = heel_off_foot(toe_o[:, None], yaw_o[:, None], pitch_o[:, None],
+                                      s["ho_knee0"][w, other][:, None], s["ho_base"][w, other][:, None],
+                                      np.broadcast_to(u_ho, hip_first.shape[:2]),
+                                      toe_off_o[:, None], s["toe_len"][w, other][:, None], hip_first,
+                                      s["thigh_len"][w, other][:, None], s["shin_len"][w, other][:, None])
     ankle_n, _, pitch_n = flat_foot(hold_new, yaw_new, heel_off, toe_off, ground)
     stance = {
         "ankle_wf": np.concatenate([ankle1, np.repeat(ankle_n[:, None], HALF_SAMPLES, 1)], 1),
@@ -297,21 +328,21 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
         "shin_len": np.concatenate([np.repeat(s["shin_len"][w, other][:, None], HALF_SAMPLES, 1),
                                     np.repeat(shin[:, None], HALF_SAMPLES, 1)], 1),
     }
-    curves_now = s["curves"][w]
-    later = (s["curves_target"][w], tau)
-    angles = pelvis_angles(curves_now, tau_s, later)
-    hip_rel = s["rest_rel_ms"][w][:, THIGHS]
-    offs = np.concatenate([hip_offsets(angles[:, :HALF_SAMPLES], hip_rel[rows, other]),
-                           hip_offsets(angles[:, HALF_SAMPLES:], hip_rel[rows, leg])], 1)
     # The new mid-stance maximum must let the stance leg reach its flat foot.
     reach_l = (thigh + shin) * REACH_MARGIN
     ms_hip = ms_new + hip_offsets(pelvis_angles(curves_now, key_time(k_ds + 1)[:, None], later),
                                   hip_rel[rows, leg])[:, 0]
     keys[rows, np.mod(k_ds + 1, 8), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
-    margin, land_margin = double_support_margins(toe_o, hold_new, new_y - hold_other[:, 1], ground)
-    trail_ankle, reach_o = trailing_heel_off(toe_o, yaw_o, pitch_o, eff["stride_ref"], toe_off_o,
-                                             s["thigh_len"][w, other] + s["shin_len"][w, other], margin)
+    margin, land_margin = double_support_margins(toe_o, hold_new, new_y - hold_other[:, 1], ground,
+                                                 knee_reach(thigh, shin,
+                                                            gait_shape.value(gait_shape.LANDING_KNEE))
+                                                 / (thigh + shin))
+    trail_ankle, reach_o = trailing_heel_off(toe_o, yaw_o, pitch_o, s["ho_knee0"][w, other],
+                                             heel_off_base(eff["step"], thigh + shin), s["cycle_s"][w],
+                                             toe_off_o,
+                                             s["toe_len"][w, other], s["thigh_len"][w, other],
+                                             s["shin_len"][w, other], margin)
 
     # The hip offsets at heel strike and through heel-off do not depend on the keys: once per walker.
     offs_at = ds_hip_offsets(k_ds, curves_now, hip_rel[rows, leg], hip_rel[rows, other], later)
@@ -339,6 +370,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     s["foothold_nominal_x"][w, leg] = nominal
     s["foothold_yaw"][w, leg] = yaw_new
     s["plan_stage"][w, leg] = SWING_DUE
+    s["ho_base"][w, leg] = heel_off_base(eff["step"], thigh + shin)  # this heel-off's least rise: the step's
 
 
 def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
@@ -361,25 +393,28 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     thigh, shin = s["thigh_len"][w, leg], s["shin_len"][w, leg]
     hold_new, yaw_new = s["foothold_wf"][w, leg], s["foothold_yaw"][w, leg]
     new_y = hold_new[:, 1]
-    keys = s["keys"][w]
-    curves_now = s["curves"][w]
     hip_rel = s["rest_rel_ms"][w][:, THIGHS]
-    ankle_end, pitch_start, bend = heel_off_foot(
-        s["toe_anchor_wf"][w, leg], s["foot_yaw"][w, leg], s["anchor_pitch"][w, leg],
-        s["ho_stride"][w, leg], np.ones(n), toe_off)
-    start_heel = ankle_end + apply(yaw_pitch_matrix(s["foot_yaw"][w, leg], pitch_start), heel_off)
+    u = np.linspace(0.0, 1.0, samples + 1)  # the push-off (u = 0) is simulated for the timing only
+    tau_sw = tau_land[:, None] - (1.0 - SWING_START) * (1.0 - u)[None, :]
+    hip_sw = _hips_at(s, w, leg, tau, tau_sw)
+    # the foot at toe off, its heel raised as the legs will raise it for the hips of the rest of heel-off
+    t_now = np.mod(tau + LEG_OFFSETS[leg], 1.0)
+    t_from = np.clip(t_now, HEEL_OFF_START, SWING_START)
+    t_ho = t_from[:, None] + (SWING_START - t_from)[:, None] * np.arange(1, TOE_OFF_STEPS + 1) / TOE_OFF_STEPS
+    yaw, anchor_pitch = s["foot_yaw"][w, leg], s["anchor_pitch"][w, leg]
+    toe_anchor, toe_len = s["toe_anchor_wf"][w, leg], s["toe_len"][w, leg]
+    lift = lift_at_toe_off(np.where(s["phase"][w, leg] >= HEEL_OFF, s["ho_lift"][w, leg], 0.0), t_from,
+                           _hips_at(s, w, leg, tau, tau[:, None] + t_ho - t_now[:, None]), s["cycle_s"][w],
+                           toe_anchor, yaw, anchor_pitch, s["ho_knee0"][w, leg], s["ho_base"][w, leg],
+                           toe_off, toe_len, thigh, shin)
+    ankle_end = heel_off_ankle(toe_anchor, yaw, anchor_pitch, lift, toe_off, toe_len)
+    pitch_start, bend = anchor_pitch - lift, np.minimum(lift, BALL_LIFT)
+    start_heel = ankle_end + apply(yaw_pitch_matrix(yaw, pitch_start), heel_off)
     ground_start = s["heel_anchor_wf"][w, leg, 1]
     height, rotation = build_swing_curves(start_heel[:, 1], ground_start, new_y, pitch_start,
                                           eff["knee_lift"])
     rotation = downhill_landing(rotation, flat_foot(hold_new, yaw_new, heel_off, toe_off, ground)[2])
     raw = height.copy()
-    u = np.linspace(0.0, 1.0, samples + 1)  # the push-off (u = 0) is simulated for the timing only
-    tau_sw = tau_land[:, None] - (1.0 - SWING_START) * (1.0 - u)[None, :]
-    yaw_ahead = body_yaw_ahead(s, w, tau_sw)  # a turning body still catching up with its frame
-    angles_sw = pelvis_angles(curves_now, tau_sw, (s["curves_target"][w], tau))
-    angles_sw[..., 0] += yaw_ahead
-    hip_sw = pelvis_turned(tau_sw, np.broadcast_to(keys[:, None], (*tau_sw.shape, 8, 3)), yaw_ahead) + \
-        hip_offsets(angles_sw, hip_rel[rows, leg])
     rotation = correct_uphill_landing(rotation, hip_sw[:, -1], hold_new, yaw_new, thigh, shin,
                                       heel_off, toe_off, ground)
     swing_rows = {
@@ -396,6 +431,22 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     s["swing_height_raw"][w, leg] = raw
     s["swing_rotation"][w, leg] = rotation
     s["plan_stage"][w, leg] = PLANNED
+
+
+TOE_OFF_STEPS = 6
+"""Instants from the planning to toe off at which :func:`plan_swings` follows the heel's rise."""
+
+
+def _hips_at(s: dict[str, Array], w: Array, leg: Array, tau: Array, tau_at: Array) -> Array:
+    """Hips ``(N, M, 3)`` of legs ``leg`` of walkers ``w`` (walker frame) at cycle times ``tau_at``
+    ``(N, M)`` as the pelvis keys and curves now plan them (``tau``: ``(N,)`` the walkers' cycle time), the
+    body turned as far as it will still be catching up with its frame."""
+    yaw_ahead = body_yaw_ahead(s, w, tau_at)
+    angles = pelvis_angles(s["curves"][w], tau_at, (s["curves_target"][w], tau))
+    angles[..., 0] += yaw_ahead
+    keys = np.broadcast_to(s["keys"][w][:, None], (*tau_at.shape, 8, 3))
+    hip_rel = s["rest_rel_ms"][w, np.asarray(THIGHS)[leg]]
+    return pelvis_turned(tau_at, keys, yaw_ahead) + hip_offsets(angles, hip_rel)
 
 
 def keep_planned_stance_in_reach(s: dict[str, Array], walkers: Array, ground: Ground) -> None:
@@ -457,35 +508,51 @@ def recovery_rise(vertical: Array, climb: Array) -> Array:
     return RECOVERY_AMPLITUDES * vertical + RECOVERY_CLIMB_SHARE * np.maximum(climb, 0.0)
 
 
-TRAIL_U = np.linspace(0.2, 1.0, 9)
-"""Heel-off progress at which the trailing leg's reach is checked in the double-support drop (the
-last is toe off). Long-lever feet (ankle high, ball far ahead for their legs: the COLLADA-CTS boy,
-KayKit, the Godot robot) were out of reach from early heel-off to the double-support key, so the
-pelvis dragged their pinned toes 18-34 mm (issue 7): toe off alone is not the worst instant."""
+TRAIL_T = np.linspace(0.44, 0.6, 9)
+"""Leg phase times at which the trailing leg's reach is checked in the double-support drop (the last is
+toe off): from when the coming double-support key shows in the pelvis's height (earlier the heel rises
+as the knee's course asks, and the key barely moves the hips). Long-lever feet (ankle high, ball far
+ahead for their legs: the COLLADA-CTS boy, KayKit, the Godot robot) were out of reach before the
+double-support key, so the pelvis dragged their pinned toes 18-34 mm (issue 7): toe off alone is not
+the worst instant."""
 
+TRAIL_U = (TRAIL_T - HEEL_OFF_START) / (SWING_START - HEEL_OFF_START)
+"""Heel-off progress at :data:`TRAIL_T`."""
 
-def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, stride: Array, toe_off_ms: Array,
-                      leg_len: Array, ds_margin: Array | float = DS_REACH_MARGIN) -> tuple[Array, Array]:
-    """Trailing leg's ankles ``(N, M, 3)`` at heel-off progress :data:`TRAIL_U` and the reach ``(N, M)``
-    allowed there: :data:`REACH_MARGIN` of ``leg_len`` before toe off, ``ds_margin`` at it.
+def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, knee0: Array, base: Array, cycle_s: Array,
+                      toe_off_ms: Array, toe_len: Array, thigh_len: Array, shin_len: Array,
+                      ds_margin: Array | float = DS_REACH_MARGIN) -> tuple[Array, Array]:
+    """Trailing leg's ankles ``(N, M, 3)`` at :data:`TRAIL_T`, its heel raised as far as the legs can raise
+    it by then (its least rise, :func:`gait_systems.kernels.heel_off.heel_off_floor_at` of ``base``, and from
+    the first of those instants on as fast as the shape table's ``lift_rate`` allows in a
+    cycle of ``cycle_s`` ``(N,)`` seconds), and the reach ``(N, M)`` its knee course asks there
+    (:func:`gait_systems.kernels.heel_off.heel_off_knee_at`), at toe off up to ``ds_margin`` of thigh + shin
+    (a long stride's trailing knee straightens there rather than the pelvis coming down for it: the
+    double-support key shows only half in the pelvis's height at toe off).
 
     Args:
-        toe_wf: ``(N, 3)`` pinned toes; yaw, pitch: ``(N,)`` the flat foot's; stride: ``(N,)`` of the
-            heel-off curve; toe_off_ms: ``(N, 3)`` toe point from the ankle; leg_len: ``(N,)`` thigh + shin;
-            ds_margin: share of ``leg_len`` allowed at toe off, ``(N,)`` or one for all
+        toe_wf: ``(N, 3)`` pinned toes; yaw, pitch: ``(N,)`` the flat foot's; knee0: ``(N,)`` the knee's
+            flexion as heel-off began; toe_off_ms: ``(N, 3)`` toe point from the ankle; toe_len: ``(N,)``
+            the toes' length (:func:`gait_systems.kernels.heel_off.heel_off_ankle_into`); thigh_len,
+            shin_len: ``(N,)``; ds_margin: share of thigh + shin allowed at toe off, ``(N,)`` or one for all
             (:func:`double_support_margins`).
     """
-    m = TRAIL_U.size
-    ankle, _, _ = heel_off_foot(toe_wf[:, None], yaw[:, None], pitch[:, None],
-                                np.repeat(stride[:, None], m, 1), np.broadcast_to(TRAIL_U, (yaw.size, m)),
-                                toe_off_ms[:, None])
-    margin = np.where(TRAIL_U < 1.0, REACH_MARGIN, np.reshape(ds_margin, (-1, 1)))
-    return ankle, leg_len[:, None] * margin
+    lift = np.minimum(heel_off_floor(base[:, None], TRAIL_T)
+                      + gait_shape.value(gait_shape.LIFT_RATE) * cycle_s[:, None] * (TRAIL_T - TRAIL_T[0]),
+                      MAX_LIFT)
+    ankle = heel_off_ankle(toe_wf[:, None], yaw[:, None], pitch[:, None], lift,
+                           toe_off_ms[:, None], toe_len[:, None])
+    reach = knee_reach(thigh_len[:, None], shin_len[:, None], heel_off_knee(knee0[:, None], TRAIL_U[None, :]))
+    reach[:, -1] = np.maximum(reach[:, -1], np.reshape(ds_margin, -1) * (thigh_len + shin_len))
+    return ankle, reach
 
 
-def double_support_margins(toe_wf: Array, hold_wf: Array, rise: Array, ground: Ground) -> tuple[Array, Array]:
+def double_support_margins(toe_wf: Array, hold_wf: Array, rise: Array, ground: Ground,
+                           landing: Array) -> tuple[Array, Array]:
     """Shares ``(N,)`` of thigh + shin the trailing leg and the landing leg may stretch to through a
-    step's double support: :data:`DS_REACH_MARGIN`, down to :data:`ROUGH_REACH_MARGIN` as the ground
+    step's double support: :data:`DS_REACH_MARGIN` for the trailing leg and ``landing`` (``(N,)``, the
+    share at the shape table's ``landing_knee``) for the landing one on even ground, both
+    down to :data:`ROUGH_REACH_MARGIN` as the ground
     between the trailing toes ``toe_wf`` and the new foothold ``hold_wf`` (``(N, 3)`` each, on the
     ground) departs from their straight line by up to :data:`ROUGH_DEPTH` (9 samples); the landing leg's
     by :data:`STEP_UP_MARGIN` more on rough ground as the new foothold's ``rise`` reaches
@@ -495,7 +562,8 @@ def double_support_margins(toe_wf: Array, hold_wf: Array, rise: Array, ground: G
     depart = np.abs(ground(along[..., 0], along[..., 2]) - along[..., 1]).max(axis=1)
     rough = np.minimum(depart / ROUGH_DEPTH, 1.0)
     trailing = DS_REACH_MARGIN - (DS_REACH_MARGIN - ROUGH_REACH_MARGIN) * rough
-    return trailing, trailing - STEP_UP_MARGIN * rough * np.clip(rise / STEP_UP_FULL, 0.0, 1.0)
+    landing = landing - (landing - ROUGH_REACH_MARGIN) * rough
+    return trailing, landing - STEP_UP_MARGIN * rough * np.clip(rise / STEP_UP_FULL, 0.0, 1.0)
 
 
 def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landing: Array,
@@ -507,7 +575,7 @@ def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landi
     The landing leg must reach its ankle at heel strike (just before the key)
     and the trailing leg its heel-off foot (toes pinned, heel rising) from
     early heel-off to toe off (0.1 cycles after heel strike), at
-    :data:`TRAIL_U`; the vertical minimum comes down by what is missing at the
+    :data:`TRAIL_T`; the vertical minimum comes down by what is missing at the
     worst of those instants, each divided by the share of the key's height
     the pelvis shows then (the spec lowers it for lower footholds; this also
     covers long steps on level ground and long-lever feet). Zero when both reach.
@@ -528,14 +596,14 @@ def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landi
     hips_at = pelvis_position(times, keys[:, None]) + hip_offsets_at
     excess = np.concatenate([_excess(hips_at[:, :1], land_ankle_wf[:, None], reach_landing[:, None]),
                              _excess(hips_at[:, 1:], trail_ankle_wf, reach_trailing)], axis=1)
-    return np.maximum(np.max(excess / _DROP_SHARES, axis=1), 0.0)
+    return np.maximum(np.max(excess / _key_shares(), axis=1), 0.0)
 
 
 def _ds_times(k_ds: Array) -> Array:
     """``(N, 1 + M)`` heel strike before double-support key ``k_ds``, then the trailing leg's
-    :data:`TRAIL_U` instants of heel-off (the last is toe off)."""
+    :data:`TRAIL_T` instants of heel-off (the last is toe off)."""
     tau_land = key_time(k_ds) - KEY_START
-    return tau_land[:, None] + np.concatenate([[0.0], _TRAIL_LEG_T - 0.5])
+    return tau_land[:, None] + np.concatenate([[0.0], TRAIL_T - 0.5])
 
 
 def ds_hip_offsets(k_ds: Array, periodic: Array, hip_rel_landing: Array, hip_rel_trailing: Array,
@@ -563,20 +631,16 @@ def stance_reach_drop(ms_hip_wf: Array, ankle_wf: Array, reach: Array, step: Arr
     return np.maximum(np.maximum(_excess(ms_hip_wf, ankle_wf, reach), _excess(late, ankle_wf, reach)), 0.0)
 
 
-_TRAIL_LEG_T = HEEL_OFF_START + TRAIL_U * (SWING_START - HEEL_OFF_START)
-"""Trailing leg's phase times at :data:`TRAIL_U` (it is at 0.5 when the landing leg strikes)."""
 
 
 def _key_shares() -> Array:
     """Share ``(1 + M,)`` of a change of the double-support key's height the pelvis shows at
     :func:`_ds_times` (in the segment into the key, then in the one out of it)."""
-    rel = np.concatenate([[0.0], _TRAIL_LEG_T - 0.5]) - KEY_START  # cycle time after the key
-    into = uniform_segment_y(EASE_Y, 1.0 + rel / 0.25)
-    out_of = 1.0 - uniform_segment_y(EASE_Y, rel / 0.25)
+    rel = np.concatenate([[0.0], TRAIL_T - 0.5]) - KEY_START  # cycle time after the key
+    rise, fall = height_ease()
+    into = uniform_segment_y(fall, 1.0 + rel / 0.25)
+    out_of = 1.0 - uniform_segment_y(rise, rel / 0.25)
     return np.where(rel < 0.0, into, out_of)
-
-
-_DROP_SHARES = _key_shares()
 
 
 def _excess(hip_wf: Array, ankle_wf: Array, reach: Array) -> Array:

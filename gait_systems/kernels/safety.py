@@ -59,14 +59,38 @@ STEP_FRACTIONS = np.array([0.75, 0.5, 0.25, 0.0, -0.25])
 goes beside the other one."""
 
 
-def within_reach(rise: Array, leg_length: Array) -> Array:
-    """True ``(N,)`` where a foothold ``rise`` metres above (or below) the stance foot is allowed.
+STEP_RISE_SHARE = 0.23
+"""Largest height change a step across a riser (:data:`RISER_HEIGHT`) takes, as a share of thigh +
+shin (0.197 m for the adult), and never less than the riser itself: people climb and descend a
+building's stairs (15-18 cm risers) a tread a step. Two 17 cm risers in one step had the stance knee at
+131 deg (people's: under 100). Smooth slopes keep :data:`MAX_RISE_SHARE` (their steps shorten in
+:mod:`gait_systems.kernels.slope`)."""
+
+RISER_HEIGHT = 0.05
+"""Least change of the ground (m) within :data:`RISER_RUN` that counts as a stair riser or a block's face
+(a 45 degree slope changes 3 cm there)."""
+
+RISER_RUN = 0.03
+"""Horizontal run (m) within which a change of the ground counts as a riser."""
+
+
+def within_reach(rise: Array, leg_length: Array, riser: Array | None = None) -> Array:
+    """True ``(N,)`` where a foothold ``rise`` metres above (or below) the stance foot is allowed: within
+    :data:`MAX_RISE_SHARE` of the leg, and where the feet stand either side of a riser, within
+    :data:`STEP_RISE_SHARE` of it or the riser's height.
 
     Args:
         rise: ``(N,)`` foothold ground height minus stance foothold height, metres.
         leg_length: ``(N,)`` thigh + shin of the stepping leg, metres.
+        riser: ``(N,)`` highest riser (m) between the two footholds (:func:`edge_heights` over
+            :data:`RISER_RUN`); None: no riser.
     """
-    return np.abs(rise) <= MAX_RISE_SHARE * leg_length
+    leg_length = np.asarray(leg_length, dtype=float)
+    most = MAX_RISE_SHARE * leg_length
+    if riser is not None:
+        stairs = np.minimum(np.maximum(STEP_RISE_SHARE * leg_length, riser), most)
+        most = np.where(riser > RISER_HEIGHT, stairs, most)
+    return np.abs(rise) <= most
 
 
 def edge_limits(leg_length: Array) -> tuple[Array, Array]:
@@ -75,18 +99,19 @@ def edge_limits(leg_length: Array) -> tuple[Array, Array]:
     return np.minimum(down, MAX_EDGE_UP), down
 
 
-def edge_heights(start_xz: Array, end_xz: Array, ground: Ground) -> tuple[Array, Array]:
+def edge_heights(start_xz: Array, end_xz: Array, ground: Ground,
+                 run: float = EDGE_RUN) -> tuple[Array, Array]:
     """Highest edge up and down ``(N,)`` each (m) on the straight lines ``start_xz`` -> ``end_xz`` ``(N, 2)``.
 
     The ground is sampled at :data:`EDGE_SAMPLES` points along each line; an edge is the largest rise
-    (fall) between two of them at most :data:`EDGE_RUN` apart, walking from start to end.
+    (fall) between two of them at most ``run`` apart (at least neighbours), walking from start to end.
     """
     f = np.linspace(0.0, 1.0, EDGE_SAMPLES)
     pts = start_xz[:, None] + f[None, :, None] * (end_xz - start_xz)[:, None]
     heights = ground(pts[..., 0], pts[..., 1])
     spacing = np.hypot(*(end_xz - start_xz).T) / (EDGE_SAMPLES - 1)
     up, down = np.empty(start_xz.shape[0]), np.empty(start_xz.shape[0])
-    _edge_rows(as_rows(heights), as_rows(spacing), EDGE_RUN, up, down)
+    _edge_rows(as_rows(heights), as_rows(spacing), run, up, down)
     return up, down
 
 
@@ -152,7 +177,8 @@ def safe_foothold(nominal: Array, hold: Array, slope: Array, other_nominal: Arra
         other foot over lower ground).
     """
     def allowed(h: Array, foot_slope_: Array) -> Array:
-        ok = within_reach(h[:, 1] - other_hold[:, 1], leg_length) & (foot_slope_ <= MAX_FOOT_SLOPE)
+        riser = np.max(edge_heights(other_hold[:, ::2], h[:, ::2], ground, RISER_RUN), axis=0)
+        ok = within_reach(h[:, 1] - other_hold[:, 1], leg_length, riser) & (foot_slope_ <= MAX_FOOT_SLOPE)
         for start in (own_hold, other_hold):  # the swing's path, and the two feet apart
             ok &= ~crosses_edge(start[:, ::2], h[:, ::2], leg_length, ground)
         return ok

@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from engine.maths.compiled import as_rows, jit
-from gait_systems.kernels.frames import apply_into, yaw_pitch_into
+from gait_systems.kernels.heel_off import heel_off_ankle_into
 from gait_systems.kernels.ik import two_bone_into
 
 Array = np.ndarray
@@ -99,22 +99,25 @@ LEVEL_FADE = np.radians(3.0)
 """Slope over which the lift fades in above :data:`LEVEL_PITCH`."""
 
 
-def limit_heel_off_dorsiflexion(feet: Array, hip_wf: Array, toe_anchor_wf: Array, yaw: Array, pitch: Array,
-                                ground_slope: Array, lift: Array, rate: Array, dt: Array, time_left: Array,
-                                toe_off_ms: Array, thigh: Array, shin: Array, ankle_wf: Array,
-                                toe_bend: Array) -> None:
+def limit_heel_off_dorsiflexion(feet: Array, hip_wf: Array, toe_anchor_wf: Array, yaw: Array,
+                                anchor_pitch: Array, pitch: Array, ground_slope: Array, lift: Array,
+                                rate: Array,
+                                dt: Array, time_left: Array, toe_off_ms: Array, toe_len: Array, thigh: Array,
+                                shin: Array, ankle_wf: Array, toe_bend: Array) -> None:
     """Heel-off feet raised further about their pinned toes where the shin would lean more than
     :data:`MAX_STANCE_DORSIFLEXION` over them or the leg would not reach (steep slopes: the heel rises
     earlier, as people's does), moving toward that lift by at most ``rate * dt``.
 
-    In place on the feet ``feet`` (bool ``(N,)``, the legs in heel-off): their ``ankle_wf``, ``pitch``
-    and ``lift`` become the lifted foot's and ``toe_bend`` grows by the lift (the toes stay flat); every
-    other foot's ``lift`` is reset to 0. One compiled loop over the feet; level ground tries no lift.
+    In place on the feet ``feet`` (bool ``(N,)``, the legs in heel-off): their ``ankle_wf``, ``pitch``,
+    ``toe_bend`` and ``lift`` become the lifted foot's
+    (:func:`gait_systems.kernels.heel_off.heel_off_ankle_into`'s); every other foot's ``lift`` is reset to 0.
+    One compiled loop over the feet; level ground tries no lift.
 
     Args:
         feet: ``(N,)`` the feet to limit.
         hip_wf: ``(N, 3)`` hip joints; toe_anchor_wf: ``(N, 3)`` pinned toe points.
-        yaw, pitch: ``(N,)`` foot yaw and heel-off pitch of the stride curve, radians.
+        yaw, anchor_pitch, pitch: ``(N,)`` foot yaw, the flat foot's pitch and the heel-off pitch the legs
+            gave it, radians.
         ground_slope: ``(N,)`` slope of the ground the foot stood flat on (the larger of its pitch
             along the foot and its side roll), radians: nothing changes under :data:`LEVEL_PITCH`,
             the full lift from :data:`LEVEL_PITCH` + :data:`LEVEL_FADE` on.
@@ -123,24 +126,27 @@ def limit_heel_off_dorsiflexion(feet: Array, hip_wf: Array, toe_anchor_wf: Array
             sub-step's duration, seconds.
         time_left: ``(N,)`` seconds to toe off: the lift is back to 0 by then at ``rate``, so the
             swing starts from the stride curve's foot it was planned from.
-        toe_off_ms: ``(N, 3)`` toe point minus ankle in the rest foot; thigh, shin: ``(N,)``.
+        toe_off_ms: ``(N, 3)`` toe point minus ankle in the rest foot; toe_len, thigh, shin: ``(N,)``.
         ankle_wf: ``(N, 3)`` the feet's ankles; toe_bend: ``(N,)`` their toe joints' bend.
 
     The wanted lift is the least (interpolated between :data:`LIFT_STEPS`) that brings the ankle to the
     limit, or the largest tried. The dorsiflexion is the foot's pitch minus the shin's forward lean (IK
     from the hip, knee toward the foot's forward), in the foot's sagittal plane.
     """
-    _limit_rows(feet, *(as_rows(a) for a in (hip_wf, toe_anchor_wf, yaw, ground_slope, rate, dt, time_left,
-                                             toe_off_ms, thigh, shin)), pitch, lift, ankle_wf, toe_bend)
+    _limit_rows(feet, *(as_rows(a) for a in (hip_wf, toe_anchor_wf, yaw, anchor_pitch, ground_slope, rate, dt,
+                                             time_left, toe_off_ms, toe_len, thigh, shin)), pitch, lift,
+                                             ankle_wf,
+                toe_bend)
 
 
 @jit
-def _limit_rows(feet: Array, hip: Array, toe: Array, yaw: Array, ground_slope: Array, rate: Array, dt: Array,
-                time_left: Array, toe_off: Array, thigh: Array, shin: Array, pitch: Array, lift: Array,
-                ankle: Array, toe_bend: Array) -> None:
+def _limit_rows(feet: Array, hip: Array, toe: Array, yaw: Array, anchor: Array, ground_slope: Array,
+                rate: Array, dt: Array, time_left: Array, toe_off: Array, toe_len: Array, thigh: Array,
+                shin: Array,
+                pitch: Array, lift: Array, ankle: Array, toe_bend: Array) -> None:
     k = LIFT_STEPS.size
     over = np.empty(k)
-    rot, step, knee, reached = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
+    rot, step, knee, reached, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     pole, hinge = np.empty(3), np.empty(3)
     for i in range(feet.size):
         if not feet[i]:
@@ -152,11 +158,10 @@ def _limit_rows(feet: Array, hip: Array, toe: Array, yaw: Array, ground_slope: A
             pole[0], pole[1], pole[2] = math.cos(yaw[i]), 0.0, -math.sin(yaw[i])
             first = -1
             for j in range(k):
-                trial = pitch[i] - LIFT_STEPS[j]
-                yaw_pitch_into(yaw[i], trial, rot)
-                apply_into(rot, toe_off[i], step)
-                for c in range(3):
-                    step[c] = toe[i, c] - step[c]  # the ankle of this trial
+                # this trial's ankle
+                trial, _ = heel_off_ankle_into(toe[i], yaw[i], anchor[i],
+                                               anchor[i] - pitch[i] + LIFT_STEPS[j], toe_off[i], toe_len[i],
+                                               rot, scratch, step)
                 two_bone_into(hip[i], step, thigh[i], shin[i], pole, knee, reached, hinge)
                 along = ((reached[0] - knee[0]) * pole[0] + (reached[1] - knee[1]) * pole[1]
                          + (reached[2] - knee[2]) * pole[2])
@@ -177,12 +182,8 @@ def _limit_rows(feet: Array, hip: Array, toe: Array, yaw: Array, ground_slope: A
         max_change = rate[i] * dt[i]
         want = min(want, max(rate[i] * time_left[i] - max_change, 0.0)) * level
         lift[i] = lift[i] + min(max(want - lift[i], -max_change), max_change)
-        pitch[i] = pitch[i] - lift[i]
-        toe_bend[i] += lift[i]
-        yaw_pitch_into(yaw[i], pitch[i], rot)
-        apply_into(rot, toe_off[i], step)
-        for c in range(3):
-            ankle[i, c] = toe[i, c] - step[c]
+        pitch[i], toe_bend[i] = heel_off_ankle_into(toe[i], yaw[i], anchor[i], anchor[i] - pitch[i] + lift[i],
+                                                    toe_off[i], toe_len[i], rot, scratch, ankle[i])
 
 
 def downhill_landing(rotation: Array, ground_pitch: Array) -> Array:

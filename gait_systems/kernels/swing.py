@@ -13,6 +13,7 @@ import numpy as np
 
 from engine.maths.compiled import as_rows, jit
 from gait_systems.kernels import curves
+from gait_systems.kernels import gait_shape as gs
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
 from gait_systems.kernels.legs import foot_points, solve_leg_ik, swing_heel
 
@@ -198,14 +199,14 @@ def _raise_passes(rows: dict[str, Array], height: Array, hip_wf: Array, u: Array
     wanted = CLEARANCE * np.clip(np.minimum(u, 1.0 - u) / 0.1, 0.0, 1.0)
     _raise_rows(height, as_rows(u), as_rows(rows["swing_ground_y"]), as_rows(heel_to_ankle[..., 1]),
                 as_rows(ankle_to_toe[..., 1]), as_rows(hip_wf[..., 1]), inside, as_rows(vertical_ok),
-                as_rows(g_heel), as_rows(g_toe), wanted)
+                as_rows(g_heel), as_rows(g_toe), wanted, gs.value(gs.TRIM_FROM))
     return height, edgy
 
 
 @jit
 def _raise_rows(height: Array, u: Array, ground_y: Array, heel_to_ankle_y: Array, ankle_to_toe_y: Array,
                 hip_y: Array, inside: Array, vertical_ok: Array, g_heel: Array, g_toe: Array,
-                wanted: Array) -> None:
+                wanted: Array, trim_from: float) -> None:
     """:func:`_raise_passes`' passes, step by step: each raises the curve ``height[i]`` (in place) at
     the sample that misses most, until none misses by 0.1 mm or :data:`ADAPT_PASSES` are done."""
     lift = np.empty(u.size)
@@ -214,7 +215,9 @@ def _raise_rows(height: Array, u: Array, ground_y: Array, heel_to_ankle_y: Array
             for k in range(u.size):
                 heel_y = ground_y[i] + curves.thirds_at(height[i], u[k])  # as swing_heel
                 ankle_y = heel_y - heel_to_ankle_y[i, k]
-                reach = max(hip_y[i, k] - ankle_y - vertical_ok[i, k], 0.0) if inside[i, k] else 0.0
+                # terminal swing is held in reach by the legs (legs.trim_swing_ankle_into), not raised
+                reach = max(hip_y[i, k] - ankle_y - vertical_ok[i, k], 0.0) \
+                    if inside[i, k] and u[k] < trim_from else 0.0
                 ground = max(max(g_heel[i, k] - heel_y, g_toe[i, k] - (ankle_y + ankle_to_toe_y[i, k]))
                              + wanted[k], 0.0)
                 # the landing stays where it is planned, and so does the push-off: a raise within the
@@ -233,8 +236,9 @@ def _raise_rows(height: Array, u: Array, ground_y: Array, heel_to_ankle_y: Array
             curves.raise_at_into(height[i], u[worst], amount)
 
 
-END_U = np.linspace(0.0025, 0.2, 32)
-"""Swing progress after push-off (and as much before the landing) at which :func:`_clear_ends`
+END_U = np.linspace(0.0025, 0.15, 32)
+"""Swing progress after push-off (and as much before the landing), inside the height curve's first and
+last segments, at which :func:`_clear_ends`
 checks that heel and toe stay above the terrain."""
 
 

@@ -31,13 +31,6 @@ def test_thirds_evaluation_matches_regula_falsi_on_every_gait_curve() -> None:
         assert np.allclose(curves.thirds_y_at_x(pts, x), y_at_x(pts, x), atol=1e-9)
 
 
-def test_heel_off_curve_scales_with_stride_power() -> None:
-    end = curves.uniform_segment_y(curves.heel_off_y(np.array([1.8, 0.9])), 1.0)
-    assert np.allclose(end, [1.2, 1.2 * 0.5 ** curves.HEEL_OFF_EXPONENT])
-    mid = curves.uniform_segment_y(curves.heel_off_y(np.array([1.8])), 0.5)
-    assert mid[0] < 1.2 - 2.0 * mid[0]  # slow first half: under half the second half's rise
-
-
 def test_raise_keeps_ends_joins_collinear_and_lifts_at_x() -> None:
     base = curves.heel_height_curve(np.array([0.1, 0.1, 0.1]))
     x = np.array([0.15, 0.45, 0.8])

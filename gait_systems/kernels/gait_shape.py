@@ -1,0 +1,114 @@
+"""The walk's shape: the curve constants the compiled kernels read at run time, as one table.
+
+The kernels take the table as an argument (``shape``, ``(K,)`` float64, :data:`TABLE`) instead of
+freezing module constants into their machine code, so a gait is data: the values below were fitted to
+people's joint angles (:mod:`gait_systems.gait_lab`), and a changed table takes effect at once, with no
+recompilation. Indices are module-level ``int`` constants, compile-time constants in the kernels.
+Angles are radians, times are leg phase times (fractions of a cycle) or swing progress.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import astuple, dataclass, fields
+
+import numpy as np
+
+Array = np.ndarray
+
+
+@dataclass(frozen=True)
+class WalkShape:
+    """The walk's curve constants (see the module docstring).
+
+    Attributes:
+        pelvis_fall: second handle of the pelvis's height from a mid-stance key down to the next
+            double-support key, as a share of the fall (thirds-spaced ``[0, 0, h, 1]``): people's hips
+            stay up while the stance leg vaults over its foot and come down fastest just before heel
+            strike (rebuilt from normative joint angles at free speed: 7 % of the fall 7.5 % of the cycle
+            after the mid-stance key, 37 % at 15.5 %, 81 % at 23.5 %). The spec eases both ways, which
+            lowered the hips through terminal stance and bent the knee there.
+        pelvis_rise: first handle of the height from a double-support key up to the next mid-stance
+            key (``[0, h, 1, 1]``): the hips rise at once after heel strike, as fast as the landing leg,
+            nearly straight, allows its knee to flex (people's: 26 % of the rise 6.5 % of the cycle
+            after the key, 70 % at 14.5 %).
+        knee_terminal: knee flexion the heel-off leg holds through terminal stance while its heel rises
+            (people's: 6-7 deg at 40-45 % of the cycle, Schwartz et al. 2008).
+        knee_toe_off: knee flexion of the heel-off leg at toe off (people's: 35-40 deg).
+        knee_rise: leg phase time from which that knee flexes from ``knee_terminal`` toward toe off.
+        knee_shape: third thirds-spaced handle of that flexion (``[0, 0, h, 1]``: slow, then fast, as
+            people's pre-swing knee doubles its flexion in the last 5 % of stance).
+        knee_entry: leg phase time over which the knee eases from its flexion at heel-off's start into
+            the course above.
+        floor_from: leg phase time from which the least heel rise grows to toe off.
+        floor_power: power of the time since ``floor_from`` it grows as (people's heel: 2.5-2.9, 8 / 20 /
+            39 deg at 44 / 50 / 56 % of 60 at toe off).
+        forward_1, forward_2: handles of the swing heel's forward travel (``[0, a, b, 1]`` of the way),
+            fitted to people's heel (25 / 48 / 76 / 93 % of the way at 32 / 51 / 71 / 85 % of the swing):
+            it lands still moving forward at about the pelvis's speed. The spec's curve (0.15, 0.95) ran
+            ahead in mid-swing and crept onto the foothold.
+        landing_knee: knee flexion of the landing leg at heel strike on even ground (people's: 5-8 deg):
+            the double-support pelvis comes only as low as this leg needs.
+        trim_from: swing progress from which the swing ankle is held within reach at a knee flexion of at
+            least ``landing_knee`` + ``trim_slope`` (1 - u) (people's leg swings out to its full length over
+            the last tenth of the swing).
+        trim_slope: see ``trim_from``, radians per unit of swing progress before the landing.
+        early_knee: least knee flexion of the swing leg from ``early_full`` of the swing (eased in from
+            none at toe off), easing out by ``early_until`` (a long stride's pushed-off foot trailed out
+            of reach as the pelvis rose).
+        early_full, early_until: see ``early_knee``.
+        lift_rate: fastest heel rise, rad/s (people's foot turns up to 9 deg a 60 Hz frame at toe off).
+        lower_share: share of ``lift_rate`` at which a raised heel may come back down within heel-off.
+        toe_return: share of the swing over which the bent toes return to rest (the spec's fifth turned
+            the toes over 10 deg a frame for brisk strides).
+    """
+
+    pelvis_fall: float = 0.28
+    pelvis_rise: float = 0.5
+    knee_terminal: float = math.radians(6.5)
+    knee_toe_off: float = math.radians(36.0)
+    knee_rise: float = 0.42
+    knee_shape: float = 0.2
+    knee_entry: float = 0.12
+    floor_from: float = 0.3
+    floor_power: float = 2.5
+    forward_1: float = 0.08
+    forward_2: float = 0.89
+    landing_knee: float = math.radians(7.0)
+    trim_from: float = 0.8
+    trim_slope: float = math.radians(30.0)
+    early_knee: float = math.radians(20.0)
+    early_full: float = 0.2
+    early_until: float = 0.35
+    lift_rate: float = math.radians(540.0)
+    lower_share: float = 0.25
+    toe_return: float = 0.3
+
+    def as_array(self) -> Array:
+        """The table ``(K,)`` the kernels read, in field order."""
+        return np.array(astuple(self), dtype=np.float64)
+
+
+NAMES: tuple[str, ...] = tuple(f.name for f in fields(WalkShape))
+"""Field names in table order."""
+
+(PELVIS_FALL, PELVIS_RISE, KNEE_TERMINAL, KNEE_TOE_OFF, KNEE_RISE, KNEE_SHAPE, KNEE_ENTRY, FLOOR_FROM,
+ FLOOR_POWER, FORWARD_1, FORWARD_2, LANDING_KNEE, TRIM_FROM, TRIM_SLOPE, EARLY_KNEE, EARLY_FULL, EARLY_UNTIL,
+ LIFT_RATE, LOWER_SHARE, TOE_RETURN) = range(len(NAMES))
+"""Table indices, one per :class:`WalkShape` field."""
+
+WALK = WalkShape()
+"""The walk."""
+
+TABLE: Array = WALK.as_array()
+"""The table the kernels are handed (the walk's, unless :func:`use_shape` set another)."""
+
+
+def use_shape(shape: WalkShape) -> None:
+    """Make ``shape`` the table every kernel reads from now on (in place: the kernels hold :data:`TABLE`)."""
+    TABLE[:] = shape.as_array()
+
+
+def value(index: int) -> float:
+    """The current table's entry ``index`` (for the numpy-side planning)."""
+    return float(TABLE[index])

@@ -1,0 +1,292 @@
+"""The heel-off foot (GAIT_SPEC §8, heel-off; ours beyond it): how far the heel rises about the pinned
+ball of the foot, and the roll onto the toes' tip in late pre-swing.
+
+The spec raises the heel along one fixed curve and leaves the knee to the IK, so the knee bent
+wherever the curve lifted the heel before the leg needed it (a crouch through terminal stance). Ours
+turns it round, as people do: the knee keeps a course (:func:`heel_off_knee_at`: nearly straight
+through terminal stance, then flexing to toe off) and the heel rises as far as that course asks for
+the hips where they are (:func:`heel_lift_at`, a closed form about the ball and a bisection on the
+toes' roll), at least as far as a floor that grows with the stride as the spec's curve does
+(:func:`heel_off_floor_at`), at a bounded rate (the legs stage). Every shape constant comes from
+:mod:`gait_systems.kernels.gait_shape`'s table, handed in as ``shape``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from engine.maths.compiled import broadcast_rows, clip_value, jit, jit_inline
+from gait_systems.kernels import curves
+from gait_systems.kernels import gait_shape as gs
+from gait_systems.kernels.clock import HEEL_OFF, PHASE_ENDS, PHASE_STARTS
+from gait_systems.kernels.frames import apply_into, yaw_pitch_into
+
+Array = np.ndarray
+
+BALL_LIFT = math.radians(50.0)
+"""Heel rise about the ball up to which the toes bend and stay flat (people's toes extend 50-55 deg in
+pre-swing); beyond it the foot rolls on about the toes' tip."""
+
+MAX_LIFT = math.radians(80.0)
+"""Largest heel rise (radians, about the ball and then the toes' tip)."""
+
+BASE_LIFT = math.radians(55.0)
+"""Least heel rise at toe off, radians, for a stride of :data:`BASE_STRIDE` leg lengths (people's foot
+stands 60 deg at toe off at their preferred speed); it goes with the stride squared as the spec's
+heel-off curve does (people's: 37 deg at 0.8 m/s), up to :data:`BASE_MOST` of it."""
+
+BASE_STRIDE = 1.65
+"""Stride over thigh + shin for which the least heel rise at toe off is :data:`BASE_LIFT` (the adult's at
+1.3 m/s: 1.42 m on 0.86 m)."""
+
+BASE_MOST = 1.0
+"""Largest share of :data:`BASE_LIFT` the least heel rise reaches for long strides (their knees' course
+lifts their heels further)."""
+
+SOLVE_STEPS = 16
+"""Bisection steps of the heel rise on the toes' roll (80 deg / 2^16)."""
+
+START, END = float(PHASE_STARTS[HEEL_OFF]), float(PHASE_ENDS[HEEL_OFF])
+"""Leg phase times of heel-off's start and end (toe off)."""
+
+_EASE = curves.EASE_Y
+
+
+@jit_inline
+def heel_off_knee_at(knee0: float, u: float, shape: Array) -> float:
+    """Knee flexion (radians) the heel-off leg is held at, at heel-off progress ``u`` in [0, 1]: from
+    ``knee0`` (its flexion as heel-off began) into the table's ``knee_terminal``, then up to its
+    ``knee_toe_off``."""
+    t = START + u * (END - START)
+    rise = shape[gs.KNEE_RISE]
+    r = clip_value((t - rise) / (END - rise), 0.0, 1.0)
+    terminal = shape[gs.KNEE_TERMINAL]
+    ease = curves._cubic(0.0, 0.0, shape[gs.KNEE_SHAPE], 1.0, r)
+    knee = terminal + (shape[gs.KNEE_TOE_OFF] - terminal) * ease
+    e = curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3],
+                      clip_value((t - START) / shape[gs.KNEE_ENTRY], 0.0, 1.0))
+    return knee + (knee0 - terminal) * (1.0 - e)
+
+
+def heel_off_knee(knee0: Array, u: Array, shape: Array = gs.TABLE) -> Array:
+    """:func:`heel_off_knee_at` broadcast over ``knee0`` and ``u`` (radians)."""
+    lead, (k0, uu) = broadcast_rows([(knee0, 0), (u, 0)])
+    out = np.empty(uu.size)
+    _knee_rows(k0, uu, shape, out)
+    return out.reshape(lead)
+
+
+@jit
+def _knee_rows(knee0: Array, u: Array, shape: Array, out: Array) -> None:
+    for k in range(u.size):
+        out[k] = heel_off_knee_at(knee0[k], u[k], shape)
+
+
+def knee_reach(thigh_len: Array, shin_len: Array, knee: Array) -> Array:
+    """Hip-ankle distance ``(...)`` of legs flexed ``knee`` radians at the knee (law of cosines)."""
+    return np.sqrt(thigh_len**2 + shin_len**2 + 2.0 * thigh_len * shin_len * np.cos(knee))
+
+
+def heel_off_base(step_len: Array, leg_len: Array) -> Array:
+    """Least heel rise at toe off ``(...)``, radians, of a heel-off foot whose step is ``step_len`` metres
+    on legs of thigh + shin ``leg_len`` (:data:`BASE_LIFT`)."""
+    share = 2.0 * np.asarray(step_len, dtype=float) / (np.asarray(leg_len, dtype=float) * BASE_STRIDE)
+    return BASE_LIFT * np.minimum(share**2, BASE_MOST)
+
+
+@jit_inline
+def heel_off_floor_at(base: float, t: float, shape: Array) -> float:
+    """Least heel rise (radians) at leg phase time ``t`` of a heel-off foot whose least rise at toe off is
+    ``base`` (:func:`heel_off_base`): the table's ``floor_power`` of the time since its ``floor_from``."""
+    start = shape[gs.FLOOR_FROM]
+    r = clip_value((t - start) / (END - start), 0.0, 1.0)
+    return base * r ** shape[gs.FLOOR_POWER]
+
+
+def heel_off_floor(base: Array, t: Array, shape: Array = gs.TABLE) -> Array:
+    """:func:`heel_off_floor_at` broadcast over ``base`` and ``t`` (radians)."""
+    lead, (b, tt) = broadcast_rows([(base, 0), (t, 0)])
+    out = np.empty(tt.size)
+    _floor_rows(b, tt, shape, out)
+    return out.reshape(lead)
+
+
+@jit
+def _floor_rows(base: Array, t: Array, shape: Array, out: Array) -> None:
+    for k in range(t.size):
+        out[k] = heel_off_floor_at(base[k], t[k], shape)
+
+
+@jit_inline
+def heel_off_ankle_into(toe_anchor: Array, yaw: float, anchor_pitch: float, lift: float, toe_off: Array,
+                        toe_len: float, rot: Array, step: Array, ankle: Array) -> tuple[float, float]:
+    """A heel-off foot raised ``lift`` radians: about the ball (``toe_anchor``, pinned) up to
+    :data:`BALL_LIFT`, the toes bending to stay flat, then the foot and its bent toes roll on about the
+    toes' tip, ``toe_len`` ahead of the ball (people's pre-swing: the toes leave the ground last). Its
+    ankle into ``ankle``, ``rot`` left as the foot's yaw-pitch matrix (``step``: scratch); returns
+    ``(pitch, toe_bend)``."""
+    roll = max(lift - BALL_LIFT, 0.0)
+    tilted = anchor_pitch - roll
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    dc, ds = math.cos(anchor_pitch) - math.cos(tilted), math.sin(anchor_pitch) - math.sin(tilted)
+    pitch = anchor_pitch - lift
+    yaw_pitch_into(yaw, pitch, rot)
+    apply_into(rot, toe_off, step)
+    ankle[0] = toe_anchor[0] + toe_len * cy * dc - step[0]
+    ankle[1] = toe_anchor[1] + toe_len * ds - step[1]
+    ankle[2] = toe_anchor[2] - toe_len * sy * dc - step[2]
+    return pitch, lift - roll
+
+
+def heel_off_ankle(toe_anchor_wf: Array, yaw: Array, anchor_pitch: Array, lift: Array, toe_off_ms: Array,
+                   toe_len: Array) -> Array:
+    """Ankles ``(..., 3)`` of heel-off feet raised ``lift`` radians (:func:`heel_off_ankle_into`),
+    arguments broadcast over leading axes."""
+    lead, (toe, yaw, anchor, lift, toe_off, toe_len) = broadcast_rows(
+        [(toe_anchor_wf, 1), (yaw, 0), (anchor_pitch, 0), (lift, 0), (toe_off_ms, 1), (toe_len, 0)])
+    ankle = np.empty((lift.size, 3))
+    _lifted_rows(toe, yaw, anchor, lift, toe_off, toe_len, ankle)
+    return ankle.reshape(*lead, 3)
+
+
+@jit
+def _lifted_rows(toe: Array, yaw: Array, anchor: Array, lift: Array, toe_off: Array, toe_len: Array,
+                 ankle: Array) -> None:
+    rot, step = np.empty((3, 3)), np.empty(3)
+    for k in range(lift.size):
+        heel_off_ankle_into(toe[k], yaw[k], anchor[k], lift[k], toe_off[k], toe_len[k], rot, step, ankle[k])
+
+
+@jit_inline
+def _ball_lift_for_reach(hip: Array, toe_anchor: Array, yaw: float, anchor_pitch: float, toe_off: Array,
+                         reach: float) -> float:
+    """Least rise ``a`` about the ball alone that puts the ankle ``reach`` from ``hip`` (0 where the flat
+    foot reaches; -1 where no rise does). Closed form: the ankle runs on a circle about the ball, and its
+    squared distance to the hip is ``K + 2 (A cos p + B sin p)`` in the foot's pitch ``p``."""
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    wx, wy, wz = hip[0] - toe_anchor[0], hip[1] - toe_anchor[1], hip[2] - toe_anchor[2]
+    qx, qy, qz = cy * wx - sy * wz, wy, sy * wx + cy * wz  # the hip from the ball, in the foot's yaw
+    vx, vy, vz = toe_off[0], toe_off[1], toe_off[2]
+    k = qx * qx + qy * qy + qz * qz + vx * vx + vy * vy + vz * vz + 2.0 * qz * vz
+    a_, b_ = qx * vx + qy * vy, qy * vx - qx * vy
+    if k + 2.0 * (a_ * math.cos(anchor_pitch) + b_ * math.sin(anchor_pitch)) <= reach * reach:
+        return 0.0
+    amp = math.sqrt(a_ * a_ + b_ * b_)
+    r = 0.5 * (reach * reach - k)
+    if amp < 1e-12 or abs(r) > amp:
+        return -1.0
+    phi, spread = math.atan2(b_, a_), math.acos(r / amp)
+    best = -1.0
+    for root in (phi + spread, phi - spread):
+        lift = (anchor_pitch - root) % (2.0 * math.pi)
+        if best < 0.0 or lift < best:
+            best = lift
+    return best
+
+
+@jit_inline
+def _too_far(hip: Array, toe_anchor: Array, yaw: float, anchor_pitch: float, lift: float, toe_off: Array,
+             toe_len: float, reach: float, rot: Array, step: Array, ankle: Array) -> bool:
+    """Whether the ankle of the foot raised ``lift`` lies beyond ``reach`` from ``hip``."""
+    heel_off_ankle_into(toe_anchor, yaw, anchor_pitch, lift, toe_off, toe_len, rot, step, ankle)
+    return (ankle[0] - hip[0]) ** 2 + (ankle[1] - hip[1]) ** 2 + (ankle[2] - hip[2]) ** 2 > reach * reach
+
+
+@jit_inline
+def heel_lift_for_reach(hip: Array, toe_anchor: Array, yaw: float, anchor_pitch: float, toe_off: Array,
+                        toe_len: float, reach: float, rot: Array, step: Array, ankle: Array) -> float:
+    """Least heel rise in [0, :data:`MAX_LIFT`] (radians, :func:`heel_off_ankle_into`'s) that puts the
+    ankle ``reach`` metres from ``hip``: 0 where the flat foot's ankle is within it, the largest where
+    not even that reaches. Closed form about the ball, then bisection on the toes' roll (``rot``,
+    ``step``, ``ankle``: scratch)."""
+    ball = _ball_lift_for_reach(hip, toe_anchor, yaw, anchor_pitch, toe_off, reach)
+    if 0.0 <= ball <= BALL_LIFT:
+        return ball
+    lo, hi = BALL_LIFT, MAX_LIFT
+    if _too_far(hip, toe_anchor, yaw, anchor_pitch, hi, toe_off, toe_len, reach, rot, step, ankle):
+        return hi
+    for _ in range(SOLVE_STEPS):
+        mid = 0.5 * (lo + hi)
+        if _too_far(hip, toe_anchor, yaw, anchor_pitch, mid, toe_off, toe_len, reach, rot, step, ankle):
+            lo = mid
+        else:
+            hi = mid
+    return hi
+
+
+@jit_inline
+def heel_lift_at(hip: Array, toe_anchor: Array, yaw: float, anchor_pitch: float, knee0: float, base: float,
+                 u: float, toe_off: Array, toe_len: float, thigh: float, shin: float, shape: Array,
+                 rot: Array, step: Array, ankle: Array) -> float:
+    """Heel rise (radians, :func:`heel_off_ankle_into`'s) a heel-off foot at progress ``u`` asks for with
+    its leg's hip at ``hip``: what holds the knee at :func:`heel_off_knee_at`, and at least
+    :func:`heel_off_floor_at` of ``base`` (``rot``, ``step``, ``ankle``: scratch)."""
+    if u <= 0.0:
+        return 0.0
+    knee = heel_off_knee_at(knee0, u, shape)
+    reach = math.sqrt(max(thigh * thigh + shin * shin + 2.0 * thigh * shin * math.cos(knee), 0.0))
+    return max(heel_lift_for_reach(hip, toe_anchor, yaw, anchor_pitch, toe_off, toe_len, reach, rot, step,
+                                   ankle),
+               heel_off_floor_at(base, START + u * (END - START), shape))
+
+
+def heel_off_foot(toe_anchor_wf: Array, yaw: Array, anchor_pitch: Array, knee0: Array, base: Array, u: Array,
+                  toe_off_ms: Array, toe_len: Array, hip_wf: Array, thigh_len: Array, shin_len: Array,
+                  shape: Array = gs.TABLE) -> tuple[Array, Array, Array]:
+    """Foot in heel-off: ball pinned, heel raised as :func:`heel_lift_at` asks, rolling onto the toes'
+    tip late (what the legs do but for their rate limit, the table's ``lift_rate``).
+
+    Returns ``(ankle_wf, pitch, toe_bend)``; the toe joint bends so the toes stay on the ground.
+    Arguments broadcast over leading axes (``_wf`` arrays ``(..., 3)``).
+    """
+    lead, (toe, yaw, anchor, knee0, base, u, toe_off, toe_len, hip, thigh, shin) = broadcast_rows(
+        [(toe_anchor_wf, 1), (yaw, 0), (anchor_pitch, 0), (knee0, 0), (base, 0), (u, 0), (toe_off_ms, 1),
+         (toe_len, 0), (hip_wf, 1), (thigh_len, 0), (shin_len, 0)])
+    ankle, pitch, angle = np.empty((u.size, 3)), np.empty(u.size), np.empty(u.size)
+    _heel_off_foot_rows(toe, yaw, anchor, knee0, base, u, toe_off, toe_len, hip, thigh, shin, shape, ankle,
+                        pitch, angle)
+    return ankle.reshape(*lead, 3), pitch.reshape(lead), angle.reshape(lead)
+
+
+@jit
+def _heel_off_foot_rows(toe: Array, yaw: Array, anchor: Array, knee0: Array, base: Array, u: Array,
+                        toe_off: Array, toe_len: Array, hip: Array, thigh: Array, shin: Array, shape: Array,
+                        ankle: Array, pitch: Array, angle: Array) -> None:
+    rot, step, scratch = np.empty((3, 3)), np.empty(3), np.empty(3)
+    for k in range(u.size):
+        lift = heel_lift_at(hip[k], toe[k], yaw[k], anchor[k], knee0[k], base[k], u[k], toe_off[k],
+                            toe_len[k],
+                            thigh[k], shin[k], shape, rot, step, scratch)
+        pitch[k], angle[k] = heel_off_ankle_into(toe[k], yaw[k], anchor[k], lift, toe_off[k], toe_len[k], rot,
+                                                 step, ankle[k])
+
+
+def lift_at_toe_off(lift: Array, t_from: Array, hips_wf: Array, cycle_s: Array, toe_anchor_wf: Array,
+                    yaw: Array, anchor_pitch: Array, knee0: Array, base: Array, toe_off_ms: Array,
+                    toe_len: Array, thigh_len: Array, shin_len: Array, shape: Array = gs.TABLE) -> Array:
+    """Heel rise ``(N,)`` (radians) a heel-off foot reaches at toe off, from ``lift`` at leg phase time
+    ``t_from`` ``(N,)``: it chases what :func:`heel_lift_at` asks for the hips ``hips_wf`` ``(N, M, 3)`` at
+    ``M`` evenly spaced instants after ``t_from``, the last at toe off, at most as fast as the legs raise
+    it (:func:`advance_lift`, cycles of ``cycle_s`` seconds). The swing is planned from this foot: planned
+    from the unhurried rise (a brisk walker's heel 80 deg at toe off, where the legs got it to 68) its
+    curves started above the foot, and the first frames of swing folded the knee 13-15 deg a frame."""
+    steps = hips_wf.shape[1]
+    dt = (END - t_from) / steps
+    most = shape[gs.LIFT_RATE] * dt * cycle_s
+    for k in range(steps):
+        u = (t_from + (k + 1) * dt - START) / (END - START)
+        _, pitch, _ = heel_off_foot(toe_anchor_wf, yaw, anchor_pitch, knee0, base, u, toe_off_ms, toe_len,
+                                    hips_wf[:, k], thigh_len, shin_len, shape)
+        lift = lift + np.clip(anchor_pitch - pitch - lift, -shape[gs.LOWER_SHARE] * most, most)
+    return lift
+
+
+@jit_inline
+def advance_lift(lift: float, want: float, dt: float, shape: Array) -> float:
+    """The heel rise ``lift`` moved toward ``want`` over ``dt`` seconds: up at most the table's
+    ``lift_rate``, down at most its ``lower_share`` of that (a heel dropping at the full rate, as the
+    pelvis rose or a step was replanned shorter, bent the knee 15 deg a frame)."""
+    most = shape[gs.LIFT_RATE] * dt
+    return lift + clip_value(want - lift, -shape[gs.LOWER_SHARE] * most, most)
