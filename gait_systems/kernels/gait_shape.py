@@ -80,7 +80,7 @@ class WalkShape:
     early_knee: float = math.radians(20.0)
     early_full: float = 0.2
     early_until: float = 0.35
-    lift_rate: float = math.radians(540.0)
+    lift_rate: float = math.radians(480.0)
     lower_share: float = 0.25
     toe_return: float = 0.3
 
