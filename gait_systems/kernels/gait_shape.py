@@ -49,14 +49,16 @@ class WalkShape:
             ahead in mid-swing and crept onto the foothold.
         landing_knee: knee flexion of the landing leg at heel strike on even ground (people's: 5-8 deg):
             the double-support pelvis comes only as low as this leg needs.
-        trim_from: swing progress from which the swing ankle is held within reach at a knee flexion of at
-            least ``landing_knee`` + ``trim_slope`` (1 - u) (people's leg swings out to its full length over
-            the last tenth of the swing).
-        trim_slope: see ``trim_from``, radians per unit of swing progress before the landing.
-        early_knee: least knee flexion of the swing leg from ``early_full`` of the swing (eased in from
-            none at toe off), easing out by ``early_until`` (a long stride's pushed-off foot trailed out
-            of reach as the pelvis rose).
-        early_full, early_until: see ``early_knee``.
+        trim_from: swing progress from which the swing planning leaves the leg's reach to the legs'
+            least knee flexion (:func:`gait_systems.kernels.legs.trim_swing_ankle_into`) instead of
+            raising the path (people's leg swings out to its full length over the last tenth of the
+            swing).
+        trim_slope: the swing leg's least knee flexion is at most ``landing_knee`` + ``trim_slope``
+            (1 - u), radians per unit of swing progress before the landing.
+        early_knee: least knee flexion of the swing leg from ``early_full`` of the swing on (eased in
+            from none at toe off; a long stride's pushed-off foot trailed out of reach as the pelvis
+            rose), under the ``trim_slope`` line.
+        early_full: see ``early_knee``.
         lift_rate: fastest heel rise, rad/s (people's foot turns up to 9 deg a 60 Hz frame at toe off).
         lower_share: share of ``lift_rate`` at which a raised heel may come back down within heel-off.
         toe_return: share of the swing over which the bent toes return to rest (the spec's fifth turned
@@ -79,8 +81,7 @@ class WalkShape:
     trim_slope: float = math.radians(30.0)
     early_knee: float = math.radians(20.0)
     early_full: float = 0.2
-    early_until: float = 0.35
-    lift_rate: float = math.radians(480.0)
+    lift_rate: float = math.radians(450.0)
     lower_share: float = 0.25
     toe_return: float = 0.3
 
@@ -93,7 +94,7 @@ NAMES: tuple[str, ...] = tuple(f.name for f in fields(WalkShape))
 """Field names in table order."""
 
 (PELVIS_FALL, PELVIS_RISE, KNEE_TERMINAL, KNEE_TOE_OFF, KNEE_RISE, KNEE_SHAPE, KNEE_ENTRY, FLOOR_FROM,
- FLOOR_POWER, FORWARD_1, FORWARD_2, LANDING_KNEE, TRIM_FROM, TRIM_SLOPE, EARLY_KNEE, EARLY_FULL, EARLY_UNTIL,
+ FLOOR_POWER, FORWARD_1, FORWARD_2, LANDING_KNEE, TRIM_FROM, TRIM_SLOPE, EARLY_KNEE, EARLY_FULL,
  LIFT_RATE, LOWER_SHARE, TOE_RETURN) = range(len(NAMES))
 """Table indices, one per :class:`WalkShape` field."""
 

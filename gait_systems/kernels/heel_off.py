@@ -32,7 +32,7 @@ pre-swing); beyond it the foot rolls on about the toes' tip."""
 MAX_LIFT = math.radians(80.0)
 """Largest heel rise (radians, about the ball and then the toes' tip)."""
 
-BASE_LIFT = math.radians(64.0)
+BASE_LIFT = math.radians(66.0)
 """Least heel rise at toe off, radians, for a stride of :data:`BASE_STRIDE` leg lengths (people's foot
 stands 60 deg at toe off at their preferred speed); it goes with the stride squared as the spec's
 heel-off curve does (people's: 37 deg at 0.8 m/s), up to :data:`BASE_MOST` of it."""

@@ -53,22 +53,17 @@ _THIGHS = np.array([CANONICAL_INDEX["thigh.L"], CANONICAL_INDEX["thigh.R"]])
 def trim_swing_ankle_into(hip: Array, ankle: Array, thigh: float, shin: float, u: float,
                           shape: Array) -> None:
     """Pull a swing ankle target ``ankle`` ``(3,)`` toward ``hip`` (in place) where the swing would stretch
-    the leg straighter than the table's ``early_knee`` early in the swing (eased in from none at toe off
-    over its ``early_full``: a trailing knee that left the ground nearly straight was folded 12 deg in the
-    swing's first frame), or than its ``landing_knee`` +
-    ``trim_slope`` ``(1 - u)`` through terminal swing (ours: people's leg swings out to its full length
-    over the last tenth of the swing while the pelvis still falls toward heel strike, and the planned
-    path, landing nearly straight, passed a few millimetres beyond reach there; a long stride's
-    pushed-off foot trailed out of reach as the pelvis rose after double support). Lands where planned:
-    at ``u = 1`` the landing reach is ``landing_knee``'s."""
-    until = shape[gs.EARLY_UNTIL]
-    if u >= shape[gs.TRIM_FROM]:
-        knee = shape[gs.LANDING_KNEE] + shape[gs.TRIM_SLOPE] * (1.0 - u)
-    elif u < until:
-        full = shape[gs.EARLY_FULL]
-        knee = shape[gs.EARLY_KNEE] * min(u / full, 1.0, (until - u) / (until - full))
-    else:
-        return
+    the leg straighter than a least knee flexion: the table's ``early_knee`` eased in from none at toe off
+    over its ``early_full`` (a trailing knee that left the ground nearly straight was folded 12 deg in the
+    swing's first frame), and never more than its ``landing_knee`` + ``trim_slope`` ``(1 - u)`` (ours:
+    people's leg swings out to its full length over the last tenth of the swing while the pelvis still
+    falls toward heel strike, and the planned path, landing nearly straight, passed a few millimetres
+    beyond reach there; a long stride's pushed-off foot trailed out of reach as the pelvis rose after
+    double support; a long step down on rough ground stretched the knee to 0 in mid-swing, 13 deg a
+    frame, where the floor stopped at 35 % of the swing). Lands where planned: at ``u = 1`` the
+    landing reach is ``landing_knee``'s."""
+    knee = min(shape[gs.EARLY_KNEE] * u / shape[gs.EARLY_FULL],
+               shape[gs.LANDING_KNEE] + shape[gs.TRIM_SLOPE] * (1.0 - u))
     allowed = math.sqrt(thigh * thigh + shin * shin + 2.0 * thigh * shin * math.cos(knee))
     dx, dy, dz = ankle[0] - hip[0], ankle[1] - hip[1], ankle[2] - hip[2]
     d = math.sqrt(dx * dx + dy * dy + dz * dz)
@@ -155,7 +150,8 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
     rise ``base`` ``(W,)`` (until the step's planning sets its own), swing its start heel: the heel-off
     foot carried on to the phase's end at its rate limit, for the hips ``hip_wf`` ``(W, 2, 3)`` and the
     rows' sub-steps ``step_dt`` ``(W,)`` seconds; a swing planned for the push-off the pelvis keys
-    foresaw starts from the foot as it is (its curves' first point and handle move). ``s`` holds
+    foresaw starts from the foot as it is (its height curve's first point and handle move, its pitch
+    curve's first point). ``s`` holds
     ``(W, 2, ...)`` leg arrays (the pool's own, written in place by one compiled loop); ``shape``:
     :mod:`gait_systems.kernels.gait_shape`'s table.
     """
@@ -226,7 +222,9 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
                 turn = pitch - swing_rotation[w, leg, 0, 1]
                 for i in range(2):
                     swing_height[w, leg, i, 1] += rise
-                    swing_rotation[w, leg, i, 1] += turn
+                # the pitch's first point only: its one cubic spans the swing, and moving its first handle
+                # too moved the mid-swing pitch by half the difference (toes 3-5 mm into rough ground)
+                swing_rotation[w, leg, 0, 1] += turn
 
 
 def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, step_dt: Array,

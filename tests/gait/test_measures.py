@@ -61,7 +61,11 @@ class LaneTerrain:
         return out
 
 
-def stair_hills(rise: float = 0.12, depth: float = 0.35, flight: int = 10, landing: float = 2.0,
+STAIR_RISE = 0.12
+"""Riser height of the stairs lane, metres."""
+
+
+def stair_hills(rise: float = STAIR_RISE, depth: float = 0.35, flight: int = 10, landing: float = 2.0,
                 length: float = 130.0):
     """Flights of ``flight`` stairs up, a landing, as many down, a landing, repeated (test terrain)."""
     xs, ys, x, y = [-5.0, 2.0], [0.0, 0.0], 2.0, 0.0
@@ -167,10 +171,25 @@ def test_stance_and_double_support_shares_at_normal_speed(walk) -> None:
 
 
 def test_average_speed_matches_stride_over_cycle(walk) -> None:
+    """Speed = stride / cycle: the parameters' stride on every lane but the stairs, where walkers take a
+    tread a step as people do (issue 16: two 12 cm risers a step had the stance knee at 108 deg) and
+    keep their cadence, so their speed is the strides they take over the cycle."""
     speed = metrics.average_speed(walk.rec)
-    ratio = speed / (walk.rec.stride_len / walk.rec.cycle_s)
+    stride = walk.rec.stride_len.copy()
+    for i in _rows(walk, "stairs"):
+        stride[i] = metrics.cadence_stride_speed(walk.rec, i)[1]
+    ratio = speed / (stride / walk.rec.cycle_s)
     bad = {walk.labels[i]: round(float(ratio[i]), 3) for i in _rows(walk) if abs(ratio[i] - 1.0) >= 0.03}
     assert not bad, f"average speed / (stride / cycle) off by 3 % or more: {bad}"
+
+
+def test_stairs_are_taken_a_tread_a_step(walk) -> None:
+    """On the 12 cm stairs no step climbs or descends more than one riser (people's way on stairs)."""
+    for i in _rows(walk, "stairs"):
+        heights = np.concatenate([metrics.heel_strikes(walk.rec, i, leg, 2.0)[1] for leg in range(2)])
+        times = np.concatenate([metrics.heel_strikes(walk.rec, i, leg, 2.0)[0] for leg in range(2)])
+        rise = np.abs(np.diff(heights[np.argsort(times), 1]))
+        assert rise.max() <= STAIR_RISE + 0.01, (walk.labels[i], rise.max())
 
 
 def test_pelvis_displacement_follows_speed_and_orendurff(walk) -> None:
