@@ -67,7 +67,7 @@ class WalkShape:
 
     pelvis_fall: float = 0.28
     pelvis_rise: float = 0.5
-    knee_terminal: float = math.radians(6.5)
+    knee_terminal: float = math.radians(8.0)
     knee_toe_off: float = math.radians(36.0)
     knee_rise: float = 0.42
     knee_shape: float = 0.2

@@ -45,6 +45,12 @@ BASE_MOST = 1.35
 """Largest share of :data:`BASE_LIFT` the least heel rise reaches for long strides (their knees' course
 lifts their heels further)."""
 
+HANDOFF = math.radians(4.0)
+"""Width (radians) of the smooth larger-of between the rise that holds the knee's course and the least
+rise (:func:`heel_lift_at`): where the least rise took over with a kink, the heel's rate went from 1 to
+5 deg a frame at once and the knee, nearly straight, turned 12.5 deg in that frame (1 cm of the
+hip-ankle distance is 20 deg of knee at 7 deg of flexion)."""
+
 SOLVE_STEPS = 16
 """Bisection steps of the heel rise on the toes' roll (80 deg / 2^16)."""
 
@@ -222,14 +228,15 @@ def heel_lift_at(hip: Array, toe_anchor: Array, yaw: float, anchor_pitch: float,
                  rot: Array, step: Array, ankle: Array) -> float:
     """Heel rise (radians, :func:`heel_off_ankle_into`'s) a heel-off foot at progress ``u`` asks for with
     its leg's hip at ``hip``: what holds the knee at :func:`heel_off_knee_at`, and at least
-    :func:`heel_off_floor_at` of ``base`` (``rot``, ``step``, ``ankle``: scratch)."""
+    :func:`heel_off_floor_at` of ``base``, the larger of the two smoothed over :data:`HANDOFF`
+    (``rot``, ``step``, ``ankle``: scratch)."""
     if u <= 0.0:
         return 0.0
     knee = heel_off_knee_at(knee0, u, shape)
     reach = math.sqrt(max(thigh * thigh + shin * shin + 2.0 * thigh * shin * math.cos(knee), 0.0))
-    return max(heel_lift_for_reach(hip, toe_anchor, yaw, anchor_pitch, toe_off, toe_len, reach, rot, step,
-                                   ankle),
-               heel_off_floor_at(base, START + u * (END - START), shape))
+    held = heel_lift_for_reach(hip, toe_anchor, yaw, anchor_pitch, toe_off, toe_len, reach, rot, step, ankle)
+    floor = heel_off_floor_at(base, START + u * (END - START), shape)
+    return 0.5 * (held + floor + math.sqrt((held - floor) ** 2 + HANDOFF * HANDOFF))
 
 
 def heel_off_foot(toe_anchor_wf: Array, yaw: Array, anchor_pitch: Array, knee0: Array, base: Array, u: Array,
