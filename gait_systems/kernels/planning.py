@@ -433,7 +433,7 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     s["plan_stage"][w, leg] = PLANNED
 
 
-TOE_OFF_STEPS = 6
+TOE_OFF_STEPS = 12
 """Instants from the planning to toe off at which :func:`plan_swings` follows the heel's rise."""
 
 

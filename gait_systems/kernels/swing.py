@@ -48,8 +48,10 @@ a joint over 10 deg a frame in 30 s, 13 -> 6)."""
 MAX_LIFT = 0.15
 """Largest raise of one pass, metres (a step over more than this needs several passes)."""
 
-CLEARANCE = 0.008
-"""Least height of heel and toe above the terrain the adaptation leaves, metres."""
+CLEARANCE = 0.015
+"""Least height of heel and toe above the terrain the adaptation leaves, metres (at 8 mm a stair
+climber's toes, pushed off 1-2 cm higher and 4-7 deg further down than the planning foresaw, passed 2 mm
+into the next riser)."""
 
 
 def build_swing_curves(start_heel_y: Array, ground_start_y: Array, ground_end_y: Array,
