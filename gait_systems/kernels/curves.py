@@ -96,7 +96,6 @@ def thirds_at(p: Array, xk: float) -> float:
     return _cubic(p[i0, 1], p[i0 + 1, 1], p[i0 + 2, 1], p[i0 + 3, 1], t)
 
 
-
 EASE_Y = np.array([0.0, 0.0, 1.0, 1.0])
 """Easing from 0 to 1 with zero slope at both ends (width, fig. 6.7; pelvis height and lateral)."""
 
