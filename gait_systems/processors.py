@@ -66,6 +66,10 @@ STANCE_REACH = 0.999
 planning keeps stance legs within 0.995; the legs stage lowers the pelvis past this."""
 STANCE_REACH_SOFTNESS = 0.001
 """Metres over which that pelvis drop eases in (:func:`gait_systems.kernels.ik.drop_into_reach`)."""
+STANCE_REACH_RELAX = 0.1
+"""Metres a second at which that drop may shrink: a leg leaving the ground (or a planted leg
+coming back within reach) lets the pelvis up gradually, not in one frame (a brisk walker stopping at
+a wall rose 1.6 cm in one frame at toe off)."""
 
 
 class GaitStage(esper.Processor):
@@ -404,11 +408,14 @@ class LegsProcessor(GaitStage):
     def _keep_stance_in_reach(self, s: dict[str, Array], phase: Array, pos: Array, hip_wf: Array) -> None:
         """The net under the planning: where the planned pelvis would stretch a planted leg past
         :data:`STANCE_REACH` of its length (a parameter change, curved ground), lower the whole pelvis
-        smoothly by what that leg needs, so the IK never pulls a planted foot off its anchor."""
+        smoothly by what that leg needs, so the IK never pulls a planted foot off its anchor. The drop
+shrinks back at most :data:`STANCE_REACH_RELAX` (``reach_drop`` holds it between sub-steps)."""
         planted = phase != clock.SWING
         reach = STANCE_REACH * (s["thigh_len"] + s["shin_len"])
-        drop = np.max(np.where(planted, ik.drop_into_reach(hip_wf, s["ankle_target_wf"], reach,
+        need = np.max(np.where(planted, ik.drop_into_reach(hip_wf, s["ankle_target_wf"], reach,
                                                             STANCE_REACH_SOFTNESS), 0.0), axis=1)
+        drop = np.maximum(need, s["reach_drop"] - STANCE_REACH_RELAX * self.pool.step_dt)
+        s["reach_drop"][:] = drop
         if np.any(drop > 1e-9):
             hips = CJ["hips"]
             pos[:, hips, 1] -= drop
