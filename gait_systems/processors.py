@@ -390,9 +390,9 @@ class LegsProcessor(GaitStage):
         hip_rel = s["rest_rel_ms"][:, [CJ["thigh.L"], CJ["thigh.R"]]]
         hip_wf = pos[:, hips, None] + np.einsum("wij,wkj->wki", rot[:, hips], hip_rel)
         step = s["params"][:, self.gait.param_col["step_length"]] * s["len_scale"] * s["steer_scale"]
-        legs.enter_phases(s, phase, crossed, heel_off.heel_off_base(step, s["thigh_len"].mean(axis=1) +
-                                                                    s["shin_len"].mean(axis=1)),
-                          hip_wf, self.pool.step_dt)
+        base = heel_off.heel_off_base(step, s["thigh_len"].mean(axis=1) + s["shin_len"].mean(axis=1),
+                                      np.linalg.norm(s["toe_off_ms"], axis=-1).mean(axis=1))
+        legs.enter_phases(s, phase, crossed, base, hip_wf, self.pool.step_dt)
         self._record_events(s, crossed, phase)
         legs.evaluate_feet(s, t, phase, hip_wf, self.pool.step_dt)
         self._limit_dorsiflexion(s, t, phase, hip_wf)

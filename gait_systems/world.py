@@ -319,7 +319,7 @@ class GaitWorld:
         land_ankle = holds[0] - apply(yaw_pitch_matrix(yaws[0], pitch[0] + LANDING_PITCH),
                                       a["heel_off_ms"][slot, 0])
         leg_len = a["thigh_len"][slot] + a["shin_len"][slot]
-        a["ho_base"][slot] = heel_off_base(step, leg_len)
+        a["ho_base"][slot] = heel_off_base(step, leg_len, np.linalg.norm(a["toe_off_ms"][slot], axis=-1))
         trail_ankle, trail_reach = trailing_heel_off(toe[1:], yaws[1:], pitch[1:], a["ho_knee0"][slot, 1:],
                                                      a["ho_base"][slot, 1:], a["cycle_s"][slot:slot + 1],
                                                      a["toe_off_ms"][slot, 1:],

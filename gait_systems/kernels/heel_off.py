@@ -45,11 +45,20 @@ BASE_MOST = 1.35
 """Largest share of :data:`BASE_LIFT` the least heel rise reaches for long strides (their knees' course
 lifts their heels further)."""
 
+BASE_BALL = 0.18
+"""Ankle-to-ball distance over thigh + shin up to which a foot takes the whole least rise (the adult's
+0.147 m on 0.859 m; people's 0.15-0.19). A longer foot (the shared robots and toy figures: 0.25-0.49)
+rises by the angle that lifts its ankle as far for its leg (the sine scaled): at people's angles their
+ankles rose two to three times as far, bent the knees 70 deg at toe off and turned a foot 10 deg a frame."""
+
 HANDOFF = math.radians(4.0)
 """Width (radians) of the smooth larger-of between the rise that holds the knee's course and the least
 rise (:func:`heel_lift_at`): where the least rise took over with a kink, the heel's rate went from 1 to
 5 deg a frame at once and the knee, nearly straight, turned 12.5 deg in that frame (1 cm of the
-hip-ankle distance is 20 deg of knee at 7 deg of flexion)."""
+hip-ankle distance is 20 deg of knee at 7 deg of flexion). The width narrows with the least rise
+(``HANDOFF f / (f + HANDOFF)``) so that it is 0 while the least rise is: at full width the smooth max of
+two zeros raised the heel 2 deg as heel-off began, and a small robot's straight knee bent 12 deg in that
+frame."""
 
 SOLVE_STEPS = 16
 """Bisection steps of the heel rise on the toes' roll (80 deg / 2^16)."""
@@ -95,11 +104,16 @@ def knee_reach(thigh_len: Array, shin_len: Array, knee: Array) -> Array:
     return np.sqrt(thigh_len**2 + shin_len**2 + 2.0 * thigh_len * shin_len * np.cos(knee))
 
 
-def heel_off_base(step_len: Array, leg_len: Array) -> Array:
+def heel_off_base(step_len: Array, leg_len: Array, ball_len: Array) -> Array:
     """Least heel rise at toe off ``(...)``, radians, of a heel-off foot whose step is ``step_len`` metres
-    on legs of thigh + shin ``leg_len`` (:data:`BASE_LIFT`)."""
-    share = 2.0 * np.asarray(step_len, dtype=float) / (np.asarray(leg_len, dtype=float) * BASE_STRIDE)
-    return BASE_LIFT * np.minimum(share**2, BASE_MOST)
+    on legs of thigh + shin ``leg_len`` with the ball ``ball_len`` metres from the ankle
+    (:data:`BASE_LIFT`; a foot longer for its leg than :data:`BASE_BALL` rises less, to lift its
+    ankle the same share of its leg)."""
+    leg = np.asarray(leg_len, dtype=float)
+    share = 2.0 * np.asarray(step_len, dtype=float) / (leg * BASE_STRIDE)
+    base = BASE_LIFT * np.minimum(share**2, BASE_MOST)
+    long_foot = np.minimum(1.0, BASE_BALL * leg / np.maximum(np.asarray(ball_len, dtype=float), 1e-9))
+    return np.arcsin(np.minimum(np.sin(np.minimum(base, 0.5 * math.pi)) * long_foot, 1.0))
 
 
 @jit_inline
@@ -228,7 +242,7 @@ def heel_lift_at(hip: Array, toe_anchor: Array, yaw: float, anchor_pitch: float,
                  rot: Array, step: Array, ankle: Array) -> float:
     """Heel rise (radians, :func:`heel_off_ankle_into`'s) a heel-off foot at progress ``u`` asks for with
     its leg's hip at ``hip``: what holds the knee at :func:`heel_off_knee_at`, and at least
-    :func:`heel_off_floor_at` of ``base``, the larger of the two smoothed over :data:`HANDOFF`
+    :func:`heel_off_floor_at` of ``base``, the larger of the two smoothed over up to :data:`HANDOFF`
     (``rot``, ``step``, ``ankle``: scratch)."""
     if u <= 0.0:
         return 0.0
@@ -236,7 +250,8 @@ def heel_lift_at(hip: Array, toe_anchor: Array, yaw: float, anchor_pitch: float,
     reach = math.sqrt(max(thigh * thigh + shin * shin + 2.0 * thigh * shin * math.cos(knee), 0.0))
     held = heel_lift_for_reach(hip, toe_anchor, yaw, anchor_pitch, toe_off, toe_len, reach, rot, step, ankle)
     floor = heel_off_floor_at(base, START + u * (END - START), shape)
-    return 0.5 * (held + floor + math.sqrt((held - floor) ** 2 + HANDOFF * HANDOFF))
+    width = HANDOFF * floor / (floor + HANDOFF)
+    return 0.5 * (held + floor + math.sqrt((held - floor) ** 2 + width * width))
 
 
 def heel_off_foot(toe_anchor_wf: Array, yaw: Array, anchor_pitch: Array, knee0: Array, base: Array, u: Array,

@@ -338,9 +338,9 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                                                  knee_reach(thigh, shin,
                                                             gait_shape.value(gait_shape.LANDING_KNEE))
                                                  / (thigh + shin))
-    trail_ankle, reach_o = trailing_heel_off(toe_o, yaw_o, pitch_o, s["ho_knee0"][w, other],
-                                             heel_off_base(eff["step"], thigh + shin), s["cycle_s"][w],
-                                             toe_off_o,
+    base_o = heel_off_base(eff["step"], thigh + shin, np.linalg.norm(toe_off_o, axis=-1))
+    trail_ankle, reach_o = trailing_heel_off(toe_o, yaw_o, pitch_o, s["ho_knee0"][w, other], base_o,
+                                             s["cycle_s"][w], toe_off_o,
                                              s["toe_len"][w, other], s["thigh_len"][w, other],
                                              s["shin_len"][w, other], margin)
 
@@ -370,7 +370,9 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     s["foothold_nominal_x"][w, leg] = nominal
     s["foothold_yaw"][w, leg] = yaw_new
     s["plan_stage"][w, leg] = SWING_DUE
-    s["ho_base"][w, leg] = heel_off_base(eff["step"], thigh + shin)  # this heel-off's least rise: the step's
+    # the least heel rise of this leg's next heel-off, from this step
+    s["ho_base"][w, leg] = heel_off_base(eff["step"], thigh + shin,
+                                         np.linalg.norm(s["toe_off_ms"][w, leg], axis=-1))
 
 
 def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],

@@ -61,6 +61,7 @@ class Walk:
     start_x: np.ndarray
     poses_finite: bool
     last_pose: dict[str, np.ndarray]
+    flat_foot_pose: dict[tuple[str, str], np.ndarray]
 
 
 @pytest.fixture(scope="module")
@@ -81,12 +82,33 @@ def walk_side_by_side(models: dict[str, Model], terrain, world: str, seconds: fl
         batches = gs.walker_poses()
         finite = all(np.all(np.isfinite(b.joint_ws)) for b in batches)
         assert [int(e) for e in rec.entities] == entities
-        last = {name: np.asarray(b.joint_ws[list(b.entities).index(e)], dtype=float)
-                for name, e in zip(models, entities, strict=True) for b in batches if e in b.entities}
-        return Walk(list(models), models, terrain, rec, start, finite, last)
+        last = _poses(models, entities)
+        flat = _flat_foot_poses(models, entities)
+        return Walk(list(models), models, terrain, rec, start, finite, last, flat)
     finally:
         esper.switch_world("default")
         esper.delete_world(world)
+
+
+def _poses(models: dict[str, Model], entities: list[int]) -> dict[str, np.ndarray]:
+    """Each model's posed joint matrices now, by name."""
+    batches = gs.walker_poses()
+    return {name: np.asarray(b.joint_ws[list(b.entities).index(e)], dtype=float)
+            for name, e in zip(models, entities, strict=True) for b in batches if e in b.entities}
+
+
+def _flat_foot_poses(models: dict[str, Model], entities: list[int]) -> dict[tuple[str, str], np.ndarray]:
+    """Walking on, each model's pose at the first frame its foot ``side`` is in mid-stance (flat on
+    the ground: a heel-off foot stands 60-80 degrees steep, its sole behind the ankle), by
+    ``(name, side)``."""
+    out: dict[tuple[str, str], np.ndarray] = {}
+    for _ in range(120):
+        esper.process(1 / 60)
+        for name, e in zip(models, entities, strict=True):
+            for leg, side in enumerate("LR"):
+                if (name, side) not in out and gs.probe(e).phase[leg][0] == "mid_stance":
+                    out[name, side] = _poses({name: models[name]}, [e])[name]
+    return out
 
 
 @pytest.fixture(scope="module")
@@ -179,17 +201,19 @@ def _part_vertices(model: Model, joint_ws: np.ndarray, keep) -> np.ndarray:
 
 @pytest.mark.parametrize("name", list(HUMANOIDS))
 def test_walks_where_its_toes_point_and_its_face_looks(walks, models, name) -> None:
-    """Facing from the posed mesh after the flat walk: each foot's mesh lies ahead of its ankle along
-    the way walked, and the face part ahead of the head joint (RobotExpressive's stored pose holds
-    its head turned backwards: the gait turns it to its clips' forward-looking hold)."""
+    """Facing from the posed mesh after the flat walk: each foot's mesh, posed in that foot's
+    mid-stance, lies ahead of its ankle along the way walked, and the face part ahead of the head
+    joint (RobotExpressive's stored pose holds its head turned backwards: the gait turns it to its
+    clips' forward-looking hold)."""
     walk = walks["flat"]
     model, pose = models[name], walk.last_pose[name]
     w = walk.names.index(name)
     way = walk.rec.joints_ws[-1, w, 0] - walk.rec.joints_ws[0, w, 0]
     way = np.array([way[0], 0.0, way[2]]) / np.hypot(way[0], way[2])
     rig = build_gait_rig(model)
-    pts = _part_vertices(model, pose, lambda m, _: True)
     for side in "LR":
+        flat = walk.flat_foot_pose[name, side]
+        pts = _part_vertices(model, flat, lambda m, _: True)
         foot = rig.joint_index[CANONICAL_INDEX[f"foot.{side}"]]
         below = [foot]
         for j in range(foot + 1, model.skeleton.joint_count):  # parents come before their children
@@ -197,7 +221,7 @@ def test_walks_where_its_toes_point_and_its_face_looks(walks, models, name) -> N
                 below.append(j)
         share = np.concatenate([np.sum(np.where(np.isin(m.joints, below), m.weights, 0.0), axis=1)
                                 for m in model.meshes])
-        ahead = (pts[share > 0.5] - pose[foot, :3, 3]) @ way
+        ahead = (pts[share > 0.5] - flat[foot, :3, 3]) @ way
         assert np.mean(ahead) > 0.0 and ahead.max() > -ahead.min(), f"{name}: {side} toes point backwards"
     if name in FACE_PARTS:
         key = FACE_PARTS[name]
