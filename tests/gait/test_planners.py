@@ -6,11 +6,21 @@ from __future__ import annotations
 import numpy as np
 
 from gait_systems.kernels.pelvis import KEY_START, build_periodic_curves, key_time, pelvis_position
-from gait_systems.kernels.planning import EDGE_LIMIT, FOOTHOLD_SHIFTS, double_support_drop, foothold_shift
+from gait_systems.kernels.planning import (
+    EDGE_LIMIT,
+    FOOT_MARGIN,
+    FOOTHOLD_SHIFTS,
+    double_support_drop,
+    foothold_shift,
+)
 from gait_systems.kernels.safety import MAX_RISE_SHARE, within_reach
 
 HEEL_TO_TOE = np.array([0.17, 0.0, 0.0])
-"""Heel to toe point of a foot facing +x, model space (m): the adult's is about this."""
+"""Heel to toe point (the ball) of a foot facing +x, model space (m): the adult's is about this."""
+TOE_LEN = 0.075
+"""The toes beyond the toe point (m), the adult's."""
+BACK, FRONT = -FOOT_MARGIN, HEEL_TO_TOE[0] + TOE_LEN + FOOT_MARGIN
+"""The ground a foothold is judged by, from the heel (m): a margin behind it to one past the toes' tip."""
 
 
 def _ground(step_at: float | None = None, rise: float = 0.12, slope: float = 0.0):
@@ -23,11 +33,11 @@ def _ground(step_at: float | None = None, rise: float = 0.12, slope: float = 0.0
     return ground
 
 
-def _shift(heel_x, ground, prev_shift=0.0) -> np.ndarray:
+def _shift(heel_x, ground, prev_shift=0.0, toe_len=TOE_LEN) -> np.ndarray:
     heel_x = np.atleast_1d(np.asarray(heel_x, dtype=float))
     n = heel_x.size
-    return foothold_shift(heel_x, np.zeros(n), np.zeros(n), np.tile(HEEL_TO_TOE, (n, 1)), ground,
-                          np.full(n, prev_shift))
+    return foothold_shift(heel_x, np.zeros(n), np.zeros(n), np.tile(HEEL_TO_TOE, (n, 1)), np.full(n, toe_len),
+                          ground, np.full(n, prev_shift))
 
 
 def test_even_ground_keeps_the_nominal_foothold() -> None:
@@ -37,11 +47,23 @@ def test_even_ground_keeps_the_nominal_foothold() -> None:
 
 def test_a_foot_over_a_step_edge_is_moved_onto_one_level() -> None:
     ground = _ground(step_at=1.0)
-    heels = np.array([0.80, 0.88, 0.95, 1.02])  # toes or heel over the edge
+    heels = np.array([0.76, 0.84, 0.92, 1.0])  # the toes' tip, the ball or the heel over the edge
+    assert np.all((heels + BACK < 1.0) & (heels + FRONT > 1.0))
     shift = _shift(heels, ground)
     assert np.all(np.isin(shift, FOOTHOLD_SHIFTS)) and np.all(shift != 0.0)
-    heel, toe = heels + shift, heels + shift + HEEL_TO_TOE[0]
-    assert np.all(np.abs(ground(toe, 0.0) - ground(heel, 0.0)) < EDGE_LIMIT), (heel, toe)
+    back, front = heels + shift + BACK, heels + shift + FRONT
+    assert np.all(np.abs(ground(front, 0.0) - ground(back, 0.0)) < EDGE_LIMIT), (back, front)
+
+
+def test_the_foothold_is_judged_by_the_foot_from_heel_to_toes_tip() -> None:
+    """An edge just beyond the toes' tip (and its margin) or just behind the heel leaves the foothold
+    alone; just inside either end it moves it; the toes beyond the toe point count: without them the
+    same edge lies past the foot."""
+    ground = _ground(step_at=1.0)
+    short_of, past = 1.0 - FRONT - 0.005, 1.0 - BACK + 0.005
+    assert np.all(_shift([short_of, past], ground) == 0.0)
+    assert np.all(_shift([short_of + 0.01, past - 0.01], ground) != 0.0)
+    assert _shift(short_of + 0.01, ground, toe_len=0.0)[0] == 0.0
 
 
 def test_the_least_shift_that_clears_the_edge_wins() -> None:
@@ -51,7 +73,7 @@ def test_the_least_shift_that_clears_the_edge_wins() -> None:
     for heel in (0.80, 0.9, 0.98):
         got = _shift(heel, ground)[0]
         clear = [s for s in FOOTHOLD_SHIFTS
-                 if np.ptp(ground(np.linspace(heel + s - 0.1, heel + s + 0.3, 41), 0.0)) < EDGE_LIMIT]
+                 if np.ptp(ground(np.linspace(heel + s + BACK, heel + s + FRONT, 41), 0.0)) < EDGE_LIMIT]
         assert abs(got) <= min(abs(s) for s in clear) + 0.04 + 1e-12, (heel, got, clear)
 
 
@@ -110,12 +132,18 @@ def test_the_drop_is_what_the_landing_leg_needs_at_heel_strike() -> None:
     land = pelvis - np.stack([np.zeros(3), 0.86 + miss, np.zeros(3)], 1)
     trail = np.repeat((pelvis - np.array([0.0, 0.5, 0.0]))[:, None], 9, axis=1)
     drop = _drop(keys, land, trail)
-    assert drop[0] == 0.0 and np.all(drop[1:] >= miss[1:])
 
     def reach_after(lowered: np.ndarray) -> np.ndarray:
         moved = keys.copy()
         moved[:, 4, 1] -= lowered
         return np.linalg.norm(pelvis_position(strike, moved) - land, axis=1)
+
+    # the miss over the share of the key's height the pelvis shows at heel strike (1 where the strike
+    # falls on the key): never less than the miss, to rounding
+    share = (reach_after(np.zeros(3)) - reach_after(np.full(3, 1e-3))) / 1e-3
+    assert np.all((share > 0.0) & (share <= 1.0 + 1e-9))
+    assert drop[0] == 0.0
+    np.testing.assert_allclose(drop[1:], miss[1:] / share[1:], rtol=1e-6)
 
     np.testing.assert_allclose(reach_after(drop)[1:], 0.86, atol=1e-9)
     assert np.all(reach_after(0.9 * drop)[1:] > 0.86)
