@@ -10,6 +10,8 @@ from gait_systems.kernels.clock import (
     LOADING,
     MAX_SUBSTEP,
     MIDSTANCE,
+    PHASE_ENDS,
+    PHASE_STARTS,
     SWING,
     advance_phase,
     phase_of,
@@ -28,12 +30,24 @@ def test_split_time_step() -> None:
 
 
 def test_phases_and_boundaries() -> None:
-    t = np.array([0.0, 0.1199, 0.12, 0.30, 0.31, 0.59, 0.60, 0.999])
-    assert phase_of(t).tolist() == [LOADING, LOADING, MIDSTANCE, MIDSTANCE, HEEL_OFF, HEEL_OFF, SWING, SWING]
+    """Each phase runs from its PHASE_STARTS entry up to the next one's (swing up to 1), in the spec's
+    order; toe off and heel-off where the table's note puts them."""
+    order = [LOADING, MIDSTANCE, HEEL_OFF, SWING]
+    assert PHASE_STARTS[0] == 0.0 and np.all(np.diff(PHASE_STARTS) > 0.0)
+    assert np.array_equal(PHASE_ENDS, np.append(PHASE_STARTS[1:], 1.0))
+    for p in order:
+        start, end = PHASE_STARTS[p], PHASE_ENDS[p]
+        inside = np.array([start, 0.5 * (start + end), np.nextafter(end, start)])
+        assert phase_of(inside).tolist() == [p] * 3, p
+    assert phase_of(np.array([0.999])).tolist() == [SWING]
+    # toe off at 0.60: stance 64.2 - 3.5 v % at 1.3 m/s (Kirtley et al.); heel-off from people's first
+    # heel rise, 22-25 % of the cycle
+    assert np.isclose(PHASE_STARTS[SWING], (64.2 - 3.5 * 1.3) / 100.0, atol=0.005)
+    assert 0.22 <= PHASE_STARTS[HEEL_OFF] <= 0.25
 
 
 def test_advance_reports_crossings_and_wraps_with_right_leg_half_a_cycle_later() -> None:
-    tau = np.array([0.095, 0.99, 0.30])
+    tau = np.array([0.095, 0.99, PHASE_STARTS[HEEL_OFF] - 0.01])  # the last 0.01 before heel-off
     tau_new, t_old, t_new, phase, crossed = advance_phase(tau, np.full(3, 0.03))
     assert np.allclose(tau_new, tau + 0.03)
     assert np.allclose(t_new[:, 1], np.mod(t_new[:, 0] + 0.5, 1.0))
