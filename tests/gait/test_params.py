@@ -11,7 +11,7 @@ import pytest
 
 import gait_systems as gs
 from engine.terrain import flat_profile
-from gait_systems.params import WALK_RATIO, load_presets
+from gait_systems.params import MIDSTANCE_HEIGHT, WALK_RATIO, load_presets
 
 MOTION_DIFF_MAX = 0.02
 
@@ -43,7 +43,12 @@ def test_speed_drives_the_other_fields() -> None:
         assert np.isclose(p.step_length / cadence, WALK_RATIO)
     assert fast.step_length > slow.step_length and fast.cycle_duration < slow.cycle_duration
     assert fast.pelvis_vertical > slow.pelvis_vertical and fast.pelvis_lateral < slow.pelvis_lateral
-    assert fast.step_width > slow.step_width and fast.max_pelvis_height < slow.max_pelvis_height
+    assert fast.step_width > slow.step_width
+    assert fast.pelvis_midstance_offset > slow.pelvis_midstance_offset  # the hips further ahead of the heel
+    # the mid-stance hip height is people's at every speed (99.7-99.9 % of standing): the heel-off leg
+    # raises its heel as far as a long stride needs instead of the pelvis coming down for it
+    for p in (slow, fast, gs.GaitParams.for_speed(1.3)):
+        assert p.max_pelvis_height == MIDSTANCE_HEIGHT and 0.997 <= p.max_pelvis_height <= 0.999
     assert gs.GaitParams.for_speed(1.0, trunk_lean=12.0).trunk_lean == 12.0
     with pytest.raises(ValueError, match="unknown"):
         gs.GaitParams.for_speed(1.0, wings=2.0)
