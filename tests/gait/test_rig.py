@@ -12,8 +12,9 @@ import gait_systems as gs
 from engine.assets.model import Model
 from engine.skeleton import Skeleton
 from engine.terrain import flat_profile
+from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.canonical import CANONICAL_JOINTS
-from gait_systems.rig import build_gait_rig
+from gait_systems.rig import HEEL_BACK_SHARE, TOE_SHARE, build_gait_rig
 
 from .conftest import canonical_model
 
@@ -30,10 +31,19 @@ def test_rest_measurements_of_the_fixture(adult_model) -> None:
     assert np.isclose(rig.leg_length, 0.530 * 1.75)
     assert np.allclose(rig.thigh_len + rig.shin_len, np.linalg.norm(
         rig.rest_pos_ms[[13, 17]] - rig.rest_pos_ms[[15, 19]], axis=1), rtol=0.01)
-    # Heel below the ankle and toe below the ball, both on the sole plane (y = 0 here).
-    assert np.allclose(rig.heel_off_ms[:, [0, 2]], 0.0)
-    assert np.allclose(rig.heel_off_ms[:, 1], -0.039 * 1.75)
-    assert np.all(rig.toe_off_ms[:, 0] > 0.1)
+    # No foot mesh: the ball is the toe joint. The heel point lies HEEL_BACK_SHARE of the ankle-to-ball
+    # run behind the ankle, in its sagittal line; the toe point under the ball; both on the sole plane
+    # (y = 0 here, the ankle 0.039 of body height above it); the toes TOE_SHARE of that run long.
+    ankle, ball = rig.rest_pos_ms[[CJ["foot.L"], CJ["foot.R"]]], rig.rest_pos_ms[[CJ["toe.L"], CJ["toe.R"]]]
+    run = ball[:, 0] - ankle[:, 0]
+    assert np.allclose(run, 0.085 * 1.75)
+    np.testing.assert_allclose(rig.heel_off_ms, np.column_stack([-HEEL_BACK_SHARE * run,
+                                                                 np.full(2, -0.039 * 1.75), np.zeros(2)]))
+    np.testing.assert_allclose(rig.toe_off_ms, np.column_stack([run, np.full(2, -0.039 * 1.75),
+                                                                ball[:, 2] - ankle[:, 2]]))
+    np.testing.assert_allclose(rig.toe_len, TOE_SHARE * run)
+    # heel point to the toes' tip: a person's foot length (0.152 of body height, Drillis & Contini)
+    assert np.allclose(rig.toe_off_ms[:, 0] + rig.toe_len - rig.heel_off_ms[:, 0], 0.152 * 1.75, rtol=0.1)
     # Knees flex about -Z (forward), elbows about +Z.
     assert np.allclose(rig.knee_axis_ms, [[0, 0, -1]] * 2, atol=0.02)
     assert np.allclose(rig.elbow_axis_ms, [[0, 0, 1]] * 2, atol=0.05)
@@ -41,8 +51,8 @@ def test_rest_measurements_of_the_fixture(adult_model) -> None:
 
 def test_random_rest_orientations_give_the_same_measurements(adult_model, twisted_model) -> None:
     a, b = build_gait_rig(adult_model), build_gait_rig(twisted_model)
-    for field in ("leg_length", "thigh_len", "shin_len", "heel_off_ms", "toe_off_ms", "knee_axis_ms",
-                  "arm_hang_dirs_ms", "trunk_lengths"):
+    for field in ("leg_length", "thigh_len", "shin_len", "heel_off_ms", "toe_off_ms", "toe_len",
+                  "knee_axis_ms", "arm_hang_dirs_ms", "trunk_lengths"):
         assert np.allclose(getattr(a, field), getattr(b, field)), field
     assert not np.allclose(a.heel_fs, b.heel_fs)  # foot-space points do depend on the rest frame
 
