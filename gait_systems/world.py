@@ -25,6 +25,7 @@ from gait_systems.footsteps import MAX_UNREAD, FootstepHub, FootstepQueue
 from gait_systems.kernels import clock, gait_shape, pelvis, pose, steering
 from gait_systems.kernels.frames import apply, bone_frame, walker_to_world_xz, yaw_pitch_matrix
 from gait_systems.kernels.heel_off import heel_off_base, heel_off_foot
+from gait_systems.kernels.legs import foot_points
 from gait_systems.kernels.planning import (
     PELVIS_DUE,
     REACH_MARGIN,
@@ -338,17 +339,23 @@ class GaitWorld:
         a["joint_pos_wf"][slot] = a["rest_rel_ms"][slot] + pelvis.pelvis_position(
             np.zeros(1), a["keys"][slot:slot + 1])[0]
         a["joint_rot_wf"][slot] = np.eye(3)
-        foot_rot = yaw_pitch_matrix(yaws, pitch)
-        a["heel_wf"][slot] = ankle + apply(foot_rot, a["heel_off_ms"][slot])
-        a["toe_wf"][slot] = toe
         # the right heel already raised as far as its knee's course asks for the hips as they start
         hip_right = a["joint_pos_wf"][slot, CJ["thigh.R"]]
         u_right = (clock.LEG_OFFSETS[1] - clock.PHASE_STARTS[clock.HEEL_OFF]) / (
             clock.PHASE_ENDS[clock.HEEL_OFF] - clock.PHASE_STARTS[clock.HEEL_OFF])
-        a["ho_lift"][slot, 1] = pitch[1] - heel_off_foot(
+        ankle_right, pitch_right, bend_right = heel_off_foot(
             toe[1], yaws[1], pitch[1], a["ho_knee0"][slot, 1], a["ho_base"][slot, 1], u_right,
             a["toe_off_ms"][slot, 1], a["toe_len"][slot, 1], hip_right, a["thigh_len"][slot, 1],
-            a["shin_len"][slot, 1])[1]
+            a["shin_len"][slot, 1])
+        a["ho_lift"][slot, 1] = pitch[1] - pitch_right
+        # the feet posed as their phases have them (the left toes up about the landed heel, the right
+        # heel raised): a far walker (level of detail) shows this pose until its first update
+        feet = np.stack([land_ankle, ankle_right])
+        a["foot_pitch"][slot] = (pitch[0] + LANDING_PITCH, pitch_right)
+        a["toe_bend"][slot] = (0.0, bend_right)
+        a["ankle_target_wf"][slot] = feet
+        a["heel_wf"][slot], a["toe_wf"][slot] = foot_points(feet, yaws, a["foot_pitch"][slot],
+                                                            a["heel_off_ms"][slot], a["toe_off_ms"][slot])
 
     def despawn(self, entity: int) -> None:
         """Remove a walker from the pool and delete its entity."""
