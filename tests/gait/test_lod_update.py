@@ -16,6 +16,7 @@ from engine.terrain import flat_profile, hills_heightfield
 from gait_systems.kernels import clock
 from gait_systems.lod import LodSettings, set_lod
 from gait_systems.processors import LegsProcessor
+from gait_systems.recording import toe_tips
 from tests.gait.conftest import canonical_model
 
 FRAMES = 180
@@ -36,12 +37,21 @@ def _drawn() -> dict[int, np.ndarray]:
     return {int(e): m for b in gs.walker_poses() for e, m in zip(b.entities, b.joint_ws, strict=True)}
 
 
+def _toe_tips_ws(gait) -> dict[int, np.ndarray]:
+    """Entity -> the toes' tips ``(2, 3)`` in the world (the contact a heel-off foot rolls onto), as
+    :func:`gait_systems.recording.record_walk` records them."""
+    p = gait.pool
+    toes_pitch = p.view("foot_pitch") + p.view("toe_bend")
+    tips = gait.to_world(toe_tips(p.view("toe_wf"), p.view("foot_yaw"), toes_pitch, p.view("toe_len")))
+    return dict(zip(p.view("entity").tolist(), tips, strict=True))
+
+
 def simulate(terrain, interval: int = INTERVAL) -> tuple[dict, int, dict[int, int]]:
     """Per LOD off / on (far walkers simulated every ``interval`` frames): per entity per frame drawn
-    joint matrices, probed heel and toe heights above the ground, heel points, contacts and canonical
-    joints; footstep events; rows simulated per frame; the pool's time debts. And the hips joint's
-    index and each entity's update interval at the end (frames: ``interval``, fewer for a walker whose
-    sub-step cannot carry that many frames)."""
+    joint matrices, probed heel and toe heights above the ground, heel, toe and toes' tip points, leg
+    phases and canonical joints; footstep events; rows simulated per frame; the pool's time debts. And the
+    hips joint's index and each entity's update interval at the end (frames: ``interval``, fewer for a
+    walker whose sub-step cannot carry that many frames)."""
     model = canonical_model()
     out = {}
     for lod in (False, True):
@@ -58,12 +68,13 @@ def simulate(terrain, interval: int = INTERVAL) -> tuple[dict, int, dict[int, in
         for _ in range(FRAMES):
             esper.process(1 / 60)
             drawn = _drawn()
+            tips = _toe_tips_ws(gait)
             for e in entities:
                 poses[e].append(drawn[e].copy())
                 pr = gs.probe(e)
-                pts = np.concatenate([pr.heel_ws, pr.toe_ws])
+                pts = np.concatenate([pr.heel_ws, pr.toe_ws, tips[e]])
                 phase = [clock.PHASE_NAMES.index(name) for name, _ in pr.phase]
-                feet[e].append(np.concatenate([pts[:, 1] - terrain.height(pts[:, 0], pts[:, 2]),
+                feet[e].append(np.concatenate([pts[:4, 1] - terrain.height(pts[:4, 0], pts[:4, 2]),
                                                pts.ravel(), phase, *pr.joints_ws.values()]))
             events += [(ev.entity, ev.foot, ev.kind, ev.time, *ev.position_ws) for ev in gs.footstep_events()]
         debt = gait.pool.view("lod_debt_s").copy()
@@ -146,10 +157,11 @@ def test_far_walkers_feet_are_planted_and_above_the_ground(runs):
         assert np.all(np.isfinite(on))
         # Heel and toe points no lower under the ground than in full detail (+ 5 mm).
         assert np.min(on[:, :4]) > min(np.min(off[:, :4]), 0.0) - 0.005, f"far walker {e}"
-        points, phase = on[:, 4:16].reshape(-1, 2, 2, 3), on[:, 16:18]
+        points, phase = on[:, 4:22].reshape(-1, 3, 2, 3), on[:, 22:24]
         for side in (0, 1):
-            # The heel stays where it landed until heel off, then the toe until toe off (1 mm).
-            for point, phases in ((0, (clock.LOADING, clock.MIDSTANCE)), (1, (clock.HEEL_OFF,))):
+            # The heel stays where it landed until heel off, then the toes' tip until toe off (1 mm): the
+            # heel rises about the ball, then the foot rolls on onto the tip, lifting the ball.
+            for point, phases in ((0, (clock.LOADING, clock.MIDSTANCE)), (2, (clock.HEEL_OFF,))):
                 held = np.isin(phase[1:, side], phases) & (phase[1:, side] == phase[:-1, side])
                 moved = np.linalg.norm(np.diff(points[:, point, side], axis=0), axis=1)[held]
                 assert moved.size > 10 and np.max(moved) < 1e-3, f"far walker {e} foot {side} point {point}"
