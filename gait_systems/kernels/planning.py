@@ -397,16 +397,20 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     u = np.linspace(0.0, 1.0, samples + 1)  # the push-off (u = 0) is simulated for the timing only
     tau_sw = tau_land[:, None] - (1.0 - SWING_START) * (1.0 - u)[None, :]
     hip_sw = _hips_at(s, w, leg, tau, tau_sw)
-    # the foot at toe off, its heel raised as the legs will raise it for the hips of the rest of heel-off
+    # the foot at toe off, its heel raised as the legs will raise it for the hips of heel-off, followed
+    # from heel-off's start whenever the planning runs (from the lift at the planning, the swing
+    # depended on the walker's planning offset and on its planning turn: a crowd, a lone walker and
+    # two walkers of one model then walked millimetres apart); a leg already in swing has its own
     t_now = np.mod(tau + LEG_OFFSETS[leg], 1.0)
-    t_from = np.clip(t_now, HEEL_OFF_START, SWING_START)
-    t_ho = t_from[:, None] + (SWING_START - t_from)[:, None] * np.arange(1, TOE_OFF_STEPS + 1) / TOE_OFF_STEPS
+    t_ho = HEEL_OFF_START + (SWING_START - HEEL_OFF_START) * np.arange(1, TOE_OFF_STEPS + 1) / TOE_OFF_STEPS
     yaw, anchor_pitch = s["foot_yaw"][w, leg], s["anchor_pitch"][w, leg]
     toe_anchor, toe_len = s["toe_anchor_wf"][w, leg], s["toe_len"][w, leg]
-    lift = lift_at_toe_off(np.where(s["phase"][w, leg] >= HEEL_OFF, s["ho_lift"][w, leg], 0.0), t_from,
-                           _hips_at(s, w, leg, tau, tau[:, None] + t_ho - t_now[:, None]), s["cycle_s"][w],
-                           toe_anchor, yaw, anchor_pitch, s["ho_knee0"][w, leg], s["ho_base"][w, leg],
-                           toe_off, toe_len, thigh, shin)
+    swinging = s["phase"][w, leg] == SWING
+    lift = lift_at_toe_off(np.where(swinging, s["ho_lift"][w, leg], 0.0),
+                           np.where(swinging, SWING_START, HEEL_OFF_START),
+                           _hips_at(s, w, leg, tau, tau[:, None] + t_ho[None, :] - t_now[:, None]),
+                           s["cycle_s"][w], toe_anchor, yaw, anchor_pitch, s["ho_knee0"][w, leg],
+                           s["ho_base"][w, leg], toe_off, toe_len, thigh, shin)
     ankle_end = heel_off_ankle(toe_anchor, yaw, anchor_pitch, lift, toe_off, toe_len)
     pitch_start, bend = anchor_pitch - lift, np.minimum(lift, BALL_LIFT)
     start_heel = ankle_end + apply(yaw_pitch_matrix(yaw, pitch_start), heel_off)
@@ -433,8 +437,9 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     s["plan_stage"][w, leg] = PLANNED
 
 
-TOE_OFF_STEPS = 12
-"""Instants from the planning to toe off at which :func:`plan_swings` follows the heel's rise."""
+TOE_OFF_STEPS = 20
+"""Evenly spaced instants of heel-off, the last at toe off, at which :func:`plan_swings` follows the
+heel's rise (0.019 cycles apart, as the 12 from the planning to toe off were)."""
 
 
 def _hips_at(s: dict[str, Array], w: Array, leg: Array, tau: Array, tau_at: Array) -> Array:
