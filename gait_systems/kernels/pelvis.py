@@ -178,11 +178,16 @@ def advance_periodic_curves(current: Array, target: Array, x_old: Array, x_new: 
     wrapped = x_new < x_old
     if not np.any(wrapped):
         return
-    old = current[wrapped]
-    new = target[wrapped].copy()
-    new[..., 0, 1] = old[..., -1, 1]
-    new[..., 1, 1] = old[..., -1, 1] + (old[..., -1, 1] - old[..., -2, 1])
-    current[wrapped] = new
+    current[wrapped] = next_cycle_curves(current[wrapped], target[wrapped])
+
+
+def next_cycle_curves(current: Array, target: Array) -> Array:
+    """The curves ``(..., 13, 2)`` the cycle after ``current``'s runs on: ``target`` with its first point
+    and handle continuing ``current``'s last (:func:`advance_periodic_curves`)."""
+    new = target.copy()
+    new[..., 0, 1] = current[..., -1, 1]
+    new[..., 1, 1] = current[..., -1, 1] + (current[..., -1, 1] - current[..., -2, 1])
+    return new
 
 
 def blend_parameter_change(current: Array, changed: Array, x_now: Array) -> Array:

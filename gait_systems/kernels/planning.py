@@ -34,7 +34,14 @@ from gait_systems.kernels.heel_off import (
     knee_reach,
     lift_at_toe_off,
 )
-from gait_systems.kernels.pelvis import KEY_START, height_ease, key_number, key_time, pelvis_position
+from gait_systems.kernels.pelvis import (
+    KEY_START,
+    height_ease,
+    key_number,
+    key_time,
+    next_cycle_curves,
+    pelvis_position,
+)
 from gait_systems.kernels.pelvis_search import FEASIBLE, HALF_SAMPLES, choose_double_support
 from gait_systems.kernels.safety import foot_slope, safe_foothold
 from gait_systems.kernels.slope import (
@@ -120,10 +127,16 @@ def pelvis_angles(periodic: Array, tau: Array, later: tuple[Array, Array] | None
     ``later``: ``(target curves (N, >=3, 13, 2), tau_now (N,))``; times in a later cycle than
     ``tau_now`` then read the target curves, which replace the current ones when their cycle wraps
     (a parameter change is in the target at once, in the current curves from their next segment):
-    a step planned after a change and landing in the next cycle gets the hips it will have.
+    a step planned after a change and landing in the next cycle gets the hips it will have. They
+    read them as the wrap makes them, their first point and handle continuing the current curves
+    (:func:`gait_systems.kernels.pelvis.next_cycle_curves`): read as they stand, a step planned just
+    before its walker's cycle wrapped got other hips than one planned just after (0.1 deg of list).
     """
     tau = as_rows(tau)
-    target, tau_now = later if later is not None else (periodic, np.full(tau.shape[0], np.inf))
+    if later is None:
+        target, tau_now = periodic, np.full(tau.shape[0], np.inf)
+    else:
+        target, tau_now = next_cycle_curves(periodic, later[0]), later[1]
     out = np.empty((*tau.shape, 3))
     _angle_rows(as_rows(periodic), as_rows(target), tau, as_rows(tau_now), out)
     return out
