@@ -417,6 +417,7 @@ shrinks back at most :data:`STANCE_REACH_RELAX` (``reach_drop`` holds it between
         drop = np.maximum(need, s["reach_drop"] - STANCE_REACH_RELAX * self.pool.step_dt)
         s["reach_drop"][:] = drop
         if np.any(drop > 1e-9):
+            drop = np.where(drop > 1e-9, drop, 0.0)  # per row, whoever shares the batch
             hips = CJ["hips"]
             pos[:, hips, 1] -= drop
             s["pelvis_wf"][:, 1] -= drop
