@@ -383,9 +383,13 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     s["foothold_nominal_x"][w, leg] = nominal
     s["foothold_yaw"][w, leg] = yaw_new
     s["plan_stage"][w, leg] = SWING_DUE
-    # the least heel rise of this leg's next heel-off, from this step
-    s["ho_base"][w, leg] = heel_off_base(eff["step"], thigh + shin,
-                                         np.linalg.norm(s["toe_off_ms"][w, leg], axis=-1))
+    # the least heel rise of this leg's next heel-off, from this step; a heel-off under way keeps its own
+    # (a stop replanned mid heel-off shortened it: the heel stopped rising for a frame as the hips went on,
+    # and the knee straightened 10 deg)
+    rising = s["phase"][w, leg] == HEEL_OFF
+    s["ho_base"][w, leg] = np.where(rising, s["ho_base"][w, leg],
+                                    heel_off_base(eff["step"], thigh + shin,
+                                                  np.linalg.norm(s["toe_off_ms"][w, leg], axis=-1)))
 
 
 def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
