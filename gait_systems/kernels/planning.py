@@ -203,6 +203,11 @@ LONG_STEP_WEIGHT = 2.0
 step or two rather than being followed by a long step, whose double support the pelvis must crouch through
 (issue 4: steps of 1.0-1.07 m for a 0.83 m nominal drove toe-off joint turns of 12-16 deg a frame)."""
 
+LONGEST_GROWTH = 0.2
+"""Most (m) the shifts may lengthen a step beyond its nominal length: a longer one is never chosen (on
+rough ground the only even foothold was 27 cm beyond a stance foot set back, and the legs spanned
+1.07 m and 20 cm up through a 38 cm deep double support)."""
+
 SPREAD_WEIGHT = 1.0
 """Cost per square metre of height variation under the foot beyond :data:`EDGE_STEP`: on rough ground a
 slightly uneven foothold beats a shift (the hard rule of 2 cm sent brisk walkers on H = 0.3 ground into
@@ -239,10 +244,11 @@ def foothold_shift(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Arr
     n, k, m = xs.shape
     heights = ground(xs.reshape(n, k * m), zs.reshape(n, k * m)).reshape(n, k, m)
     spread = np.ptp(heights, axis=2)
-    ok = spread < EDGE_LIMIT
-    tie = spread <= spread.min(axis=1, keepdims=True) + SPREAD_TIE
-    allowed = np.where(np.any(ok, axis=1, keepdims=True), ok, tie)
     longer = np.maximum(FOOTHOLD_SHIFTS - prev_shift[:, None], 0.0)
+    short = longer <= LONGEST_GROWTH
+    ok = (spread < EDGE_LIMIT) & short
+    tie = spread <= np.min(np.where(short, spread, np.inf), axis=1, keepdims=True) + SPREAD_TIE
+    allowed = np.where(np.any(ok, axis=1, keepdims=True), ok, tie & short)
     cost = (FOOTHOLD_SHIFTS ** 2 + LONG_STEP_WEIGHT * longer ** 2
             + SPREAD_WEIGHT * np.maximum(spread - EDGE_STEP, 0.0) ** 2 + 1e-9 * np.arange(k))
     return FOOTHOLD_SHIFTS[np.argmin(np.where(allowed, cost, np.inf), axis=1)]
