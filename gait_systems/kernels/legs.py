@@ -49,6 +49,17 @@ def foot_points_into(ankle: Array, rot: Array, heel_off: Array, toe_off: Array, 
 _THIGHS = np.array([CANONICAL_INDEX["thigh.L"], CANONICAL_INDEX["thigh.R"]])
 
 
+TRIM_SOFTNESS = 0.004
+"""Metres over which the swing ankle's hold within reach (:func:`trim_swing_ankle_into`) eases in: a hard
+hold stopped a knee that was straightening 5 deg a frame at once, and a 1.6 m/s walker's knee turned
+10.3 deg in the frame the hold took over (4 mm of hip-ankle distance is about 8 deg of a nearly straight
+knee)."""
+
+TRIM_SOFT_UNTIL = 0.1
+"""Share of the swing before the landing over which that easing narrows to none: the foot lands where
+planned."""
+
+
 @jit_inline
 def trim_swing_ankle_into(hip: Array, ankle: Array, thigh: float, shin: float, u: float,
                           shape: Array) -> None:
@@ -67,8 +78,14 @@ def trim_swing_ankle_into(hip: Array, ankle: Array, thigh: float, shin: float, u
     allowed = math.sqrt(thigh * thigh + shin * shin + 2.0 * thigh * shin * math.cos(knee))
     dx, dy, dz = ankle[0] - hip[0], ankle[1] - hip[1], ankle[2] - hip[2]
     d = math.sqrt(dx * dx + dy * dy + dz * dz)
-    if d > allowed:
-        f = allowed / d
+    soft = TRIM_SOFTNESS * clip_value((1.0 - u) / TRIM_SOFT_UNTIL, 0.0, 1.0)
+    if soft > 0.0:  # a smooth smaller-of: allowed - soft * log(1 + exp((allowed - d) / soft))
+        x = (allowed - d) / soft
+        held = allowed - soft * (x + math.log1p(math.exp(-x)) if x > 0.0 else math.log1p(math.exp(x)))
+    else:
+        held = min(d, allowed)
+    if d > held:
+        f = held / d
         ankle[0], ankle[1], ankle[2] = hip[0] + dx * f, hip[1] + dy * f, hip[2] + dz * f
 
 
