@@ -115,7 +115,7 @@ def _at_toe_off(lift: float, late: float) -> dict[str, np.ndarray]:
     crossed = np.ones((2, 2), dtype=bool)
     _enter(s, LOADING, crossed)
     _enter(s, MIDSTANCE, crossed)
-    _enter(s, HEEL_OFF, crossed, base=float(heel_off_base(0.7, THIGH + SHIN)))
+    _enter(s, HEEL_OFF, crossed, base=float(heel_off_base(0.7, THIGH + SHIN, np.linalg.norm(TOE_OFF_MS))))
     s["ho_lift"][:] = lift
     s["t"][:] = PHASE_ENDS[HEEL_OFF] + late / s["cycle_s"][:, None]
     return s
