@@ -131,9 +131,11 @@ class GaitParams:
         Cadence from the walk ratio: ``v = WALK_RATIO * cadence^2 / 60``;
         pelvis vertical / lateral peak-to-peak interpolate Orendurff et al.
         2004 (2.7 / 7.0 cm at 0.7 m/s, 4.8 / 3.9 cm at 1.6 m/s); step width and
-        arm swing rise with speed; the pelvis maximum height is nearly the
-        standing hip height up to 1.3 m/s (legs almost straight at mid-stance)
-        and is lowered above it as the step lengthens, so the legs still reach.
+        arm swing rise with speed; the pelvis maximum height is
+        ``MIDSTANCE_HEIGHT`` of the standing hip height at every speed (people's
+        hips peak at 99.7-99.9 % of standing; the heel-off rise lets long strides
+        reach without a lower pelvis) and the pelvis's mid-stance position moves
+        forward with speed.
 
         Raises:
             ValueError: speed or an override out of range, or an unknown override name.

@@ -164,7 +164,7 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
     The old phase is finished as if time were at its end, then the new one records its anchor: loading
     response the landed heel and the landing angle, mid-stance the ankle, heel-off the toes, the knee's
     flexion (which :func:`gait_systems.kernels.heel_off.heel_off_knee_at` eases from) and the least heel
-    rise ``base`` ``(W,)`` (until the step's planning sets its own), swing its start heel: the heel-off
+    rise ``base`` ``(W,)`` (kept through heel-off: a step replanned there keeps it), swing its start heel: the heel-off
     foot carried on to the phase's end at its rate limit, for the hips ``hip_wf`` ``(W, 2, 3)`` and the
     rows' sub-steps ``step_dt`` ``(W,)`` seconds; a swing planned for the push-off the pelvis keys
     foresaw starts from the foot as it is (its height curve's first point and handle move, its pitch
