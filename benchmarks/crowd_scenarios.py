@@ -32,6 +32,7 @@ import gait_systems as gs
 from engine.terrain import flat_heightfield, heightfield_from_grid
 from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE
 from gait_systems.kernels.neighbours import nearest_neighbours
+from gait_systems.recording import toe_tips
 
 Array = np.ndarray
 DT = 1.0 / 60.0
@@ -64,8 +65,8 @@ class Scenario:
 class ScenarioRun:
     """What :func:`run_scenario` recorded: hips ``(F, W, 2)``, body headings ``(F, W)``, whether each
     walker has reached its goal ``(F, W)`` (hips within 0.35 m of it; sent to a shared point: standing),
-    its own speed ``(W,)`` (m/s), and the feet (world ``x, z`` of heel and toe ``(F, W, 2, 2)``, phases
-    ``(F, W, 2)``); ``cpu_s``: CPU seconds of the simulation."""
+    its own speed ``(W,)`` (m/s), and the feet (world ``x, z`` of heel, toe point and toes' tip
+    ``(F, W, 2, 2)``, phases ``(F, W, 2)``); ``cpu_s``: CPU seconds of the simulation."""
 
     scenario: Scenario
     hips: Array
@@ -74,6 +75,7 @@ class ScenarioRun:
     own_speed: Array
     heel: Array
     toe: Array
+    tip: Array
     phase: Array
     cpu_s: float
     extra: dict = field(default_factory=dict)
@@ -175,7 +177,7 @@ def run_scenario(scenario: Scenario, model=None) -> ScenarioRun:
         w = len(entities)
         hips, heading = np.empty((frames, w, 2)), np.empty((frames, w))
         arrived = np.zeros((frames, w), dtype=bool)
-        heel, toe = np.empty((frames, w, 2, 2)), np.empty((frames, w, 2, 2))
+        heel, toe, tip = (np.empty((frames, w, 2, 2)) for _ in range(3))
         phase = np.empty((frames, w, 2), dtype=np.int8)
         own = None
         cpu = 0.0
@@ -191,10 +193,13 @@ def run_scenario(scenario: Scenario, model=None) -> ScenarioRun:
             arrived[f] = near | (p.view("steer_hold")[order] & scenario.shared_goal)  # there, or settled
             heel[f] = gait.to_world(p.view("heel_wf"))[order][..., ::2]
             toe[f] = gait.to_world(p.view("toe_wf"))[order][..., ::2]
+            tip[f] = gait.to_world(toe_tips(p.view("toe_wf"), p.view("foot_yaw"),
+                                            p.view("foot_pitch") + p.view("toe_bend"),
+                                            p.view("toe_len")))[order][..., ::2]
             phase[f] = p.view("phase")[order]
             if own is None:
                 own = p.view("steer_speed")[order].copy()  # a fresh walker starts at its own speed
-        return ScenarioRun(scenario, hips, heading, arrived, own, heel, toe, phase, cpu)
+        return ScenarioRun(scenario, hips, heading, arrived, own, heel, toe, tip, phase, cpu)
     finally:
         esper.switch_world("default")
         esper.delete_world(world)
@@ -241,14 +246,15 @@ def goal_times(run: ScenarioRun) -> Array:
 
 def planted_slip(run: ScenarioRun) -> float:
     """The most any planted contact slid within its phase (m; as :func:`gait_systems.metrics.planted_slip`:
-    the heel in loading response, heel and toe in mid-stance, the toe in heel-off, each against its
-    place in the phase's first frame), over every walker and stance."""
+    the heel in loading response, heel and toe point in mid-stance, the toes' tip in heel-off (the foot
+    rolls onto it late in heel-off, lifting the ball), each against its place in the phase's first
+    frame), over every walker and stance."""
     frames = np.arange(run.phase.shape[0])[:, None, None]
     changed = np.ones(run.phase.shape, dtype=bool)
     changed[1:] = run.phase[1:] != run.phase[:-1]
     first = np.maximum.accumulate(np.where(changed, frames, 0), axis=0)  # first frame of each phase
     worst = 0.0
-    for phase, parts in ((LOADING, (run.heel,)), (MIDSTANCE, (run.heel, run.toe)), (HEEL_OFF, (run.toe,))):
+    for phase, parts in ((LOADING, (run.heel,)), (MIDSTANCE, (run.heel, run.toe)), (HEEL_OFF, (run.tip,))):
         held = (run.phase == phase) & (first > 0)  # phases begun inside the recording
         for pts in parts:
             start = np.take_along_axis(pts, first[..., None], axis=0)

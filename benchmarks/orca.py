@@ -212,7 +212,7 @@ def run_orca(scenario: Scenario) -> ScenarioRun:
         hips[f], heading[f] = pos, last
         arrived[f] = (np.hypot(*(scenario.goal - pos).T) < 0.35) | standing
     zeros = np.zeros((frames, n, 2, 2))
-    return ScenarioRun(scenario, hips, heading, arrived, np.full(n, SPEED), zeros, zeros,
+    return ScenarioRun(scenario, hips, heading, arrived, np.full(n, SPEED), zeros, zeros, zeros,
                        np.zeros((frames, n, 2), dtype=np.int8), cpu)
 
 

@@ -50,7 +50,7 @@ def test_the_measures_count_what_they_say() -> None:
     zigzag[1::2, 0] = 0.01  # a turn one way, then back, every frame
     assert cs.reversals_per_second(zigzag)[0] >= 58
     assert cs.reversals_per_second(np.linspace(0.0, 1.0, 61)[:, None])[0] == 0
-    from gait_systems.kernels.clock import LOADING, SWING
+    from gait_systems.kernels.clock import HEEL_OFF, LOADING, SWING
 
     phase = np.full((6, 1, 2), SWING, dtype=np.int8)
     phase[1:, 0, 0] = LOADING  # the left heel lands in frame 1 and is then dragged 2 mm a frame
@@ -59,8 +59,17 @@ def test_the_measures_count_what_they_say() -> None:
     heel[:, 0, 1, 0] = np.arange(6)  # the right foot swings: it may move
     scenario = cs.shared(1)
     run = cs.ScenarioRun(scenario, np.zeros((6, 1, 2)), np.zeros((6, 1)), np.zeros((6, 1), bool),
-                         np.ones(1), heel, heel.copy(), phase, 0.0)
+                         np.ones(1), heel, heel.copy(), heel.copy(), phase, 0.0)
     assert cs.planted_slip(run) == pytest.approx(0.008)
+    phase[1:, 0, 0] = HEEL_OFF  # the left foot rolls onto its toes' tip: the ball moves, the tip stays
+    ball = np.zeros((6, 1, 2, 2))
+    ball[:, 0, 0, 0] = 0.01 * np.arange(6)
+    still = np.zeros((6, 1, 2, 2))
+    rolled = cs.ScenarioRun(scenario, np.zeros((6, 1, 2)), np.zeros((6, 1)), np.zeros((6, 1), bool),
+                            np.ones(1), still, ball, still, phase, 0.0)
+    assert cs.planted_slip(rolled) == 0.0
+    rolled.tip = ball  # a tip dragged 1 cm a frame slides
+    assert cs.planted_slip(rolled) == pytest.approx(0.04)
 
 
 def test_a_despawned_walker_leaves_every_other_wish_on_its_own_row() -> None:
