@@ -44,6 +44,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from gait_systems.canonical import CANONICAL_INDEX as CJ
+from gait_systems.kernels import steering
 from gait_systems.kernels.swing import SAMPLES
 from gait_systems.world import GaitWorld, PoseBatch, gait_world
 
@@ -185,7 +186,9 @@ class LodState:
         if not np.any(idle):
             return extra
         rows = np.arange(p.count)
-        self.obstacles = (gait.to_world(p.view("pelvis_wf")[idle, None], rows[idle])[:, 0, ::2],
+        points = steering.walker_points(*(p.view(k)[idle] for k in ("origin_ws", "heading", "pelvis_wf",
+                                                                     "foothold_wf")))
+        self.obstacles = (steering.avoidance_points(*points),  # placed as the simulated ones are
                           p.view("steer_heading")[idle], p.view("steer_speed")[idle],
                           p.view("clearance")[idle])
         kept = rows[fresh]

@@ -179,7 +179,7 @@ class SteeringProcessor(GaitStage):
         wish = h
         landing = np.any(self.gait.crossed & (p.view("phase") == clock.LOADING), axis=1)
         free_v = v
-        h, v = self._avoid(pos, h, v, steered, target, has_target)
+        h, v = self._avoid(steering.avoidance_points(pos, aim), h, v, steered, target, has_target)
         v = np.where(steered, v, own)
         h, v, blocked = self._ahead(aim, wish, h, v, steered, step_len, landing)
         steered = steered | blocked

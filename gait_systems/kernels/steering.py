@@ -74,6 +74,15 @@ HEADING_TOLERANCE = np.radians(8.0)
 AVOID_RADIUS = 1.0
 """Clearance (m, pelvis to pelvis) walkers keep from each other."""
 
+AVOID_AHEAD = 0.4
+"""Share of the way from a walker's pelvis to the point of its walking line level with its foremost
+foothold (:func:`walker_points`) at which the avoidance places it (:func:`avoidance_points`). The body
+goes where the planned feet are: a slowing walker's pelvis lags its landing heel by about 0.22 m
+whatever the step (the new walk lands on a nearly straight knee), so one told to stop still carries
+its hips that far toward whoever it stops for. Placed at the pelvis, two walkers sent through each other
+came 0.15-0.6 m apart (11 lateral offsets, -0.25 to 0.25 m; 8 of them under 0.5), placed at this share
+0.40-0.70 (2 under 0.5); shares of 0.3-0.6 all gain, 0.4 the most."""
+
 HOLD_T = min(PHASE_ENDS[LOADING], PHASE_STARTS[SWING] - LEG_OFFSETS[1]) - 0.004
 """Leg phase time of the closing step's foot at which a stopping walker's clock halts: late in
 loading response, just before the other foot would lift (both feet down, side by side)."""
@@ -426,6 +435,12 @@ def _points_rows(origin: Array, heading: Array, pelvis: Array, foothold: Array, 
         pos[w, 0], pos[w, 1] = origin[w, 0] + c * x + s * z, origin[w, 2] - s * x + c * z
         x = max(foothold[w, 0, 0], foothold[w, 1, 0])
         aim[w, 0], aim[w, 1] = origin[w, 0] + c * x, origin[w, 2] - s * x
+
+
+def avoidance_points(pos_xz: Array, aim_xz: Array) -> Array:
+    """Where the avoidance places each walker ``(N, 2)``: :data:`AVOID_AHEAD` of the way from its pelvis
+    ``pos_xz`` toward ``aim_xz`` (``(N, 2)`` each, world, as :func:`walker_points` gives them)."""
+    return pos_xz + AVOID_AHEAD * (aim_xz - pos_xz)
 
 
 def body_yaw_ahead(a: dict[str, Array], rows: Array, tau: Array) -> Array:
