@@ -74,14 +74,15 @@ HEADING_TOLERANCE = np.radians(8.0)
 AVOID_RADIUS = 1.0
 """Clearance (m, pelvis to pelvis) walkers keep from each other."""
 
-AVOID_AHEAD = 0.4
+AVOID_AHEAD = 0.5
 """Share of the way from a walker's pelvis to the point of its walking line level with its foremost
-foothold (:func:`walker_points`) at which the avoidance places it (:func:`avoidance_points`). The body
-goes where the planned feet are: a slowing walker's pelvis lags its landing heel by about 0.22 m
-whatever the step (the new walk lands on a nearly straight knee), so one told to stop still carries
-its hips that far toward whoever it stops for. Placed at the pelvis, two walkers sent through each other
-came 0.15-0.6 m apart (11 lateral offsets, -0.25 to 0.25 m; 8 of them under 0.5), placed at this share
-0.40-0.70 (2 under 0.5); shares of 0.3-0.6 all gain, 0.4 the most."""
+foothold (:func:`walker_points`) at which the avoidance places it (:func:`avoidance_points`): halfway
+to where the planned feet take the body. A slowing walker's pelvis lags its landing heel by about
+0.22 m whatever the step (the walk lands on a nearly straight knee), so one told to stop still carries
+its hips that far toward whoever it stops for. Two walkers sent through each other (11 lateral
+offsets, -0.25 to 0.25 m) came 0.16-0.6 m apart placed at the pelvis (8 under 0.5), 0.41-0.70 at this
+share (2 under 0.5); shares of 0.3-0.6 all gain there, but the crowd scenarios are chaotic in it (in
+the corridor 2, 1, 0 and 3 of three seeds leave a walker late at 0.4, 0.45, 0.5 and 0.55)."""
 
 HOLD_T = min(PHASE_ENDS[LOADING], PHASE_STARTS[SWING] - LEG_OFFSETS[1]) - 0.004
 """Leg phase time of the closing step's foot at which a stopping walker's clock halts: late in
