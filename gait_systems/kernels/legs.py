@@ -164,14 +164,12 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
     The old phase is finished as if time were at its end, then the new one records its anchor: loading
     response the landed heel and the landing angle, mid-stance the ankle, heel-off the toes, the knee's
     flexion (which :func:`gait_systems.kernels.heel_off.heel_off_knee_at` eases from) and the least heel
-    rise ``base`` ``(W,)`` (kept through heel-off: a step replanned there keeps it), swing its start heel: the heel-off
-    foot carried on to the phase's end at its rate limit, for the hips ``hip_wf`` ``(W, 2, 3)`` and the
-    rows' sub-steps ``step_dt`` ``(W,)`` seconds; a swing planned for the push-off the pelvis keys
-    foresaw starts from the foot as it is (its height curve's first point and handle move, its pitch
-    curve's first point). ``s`` holds
-    ``(W, 2, ...)`` leg arrays (the pool's own, written in place by one compiled loop); ``shape``:
-    :mod:`gait_systems.kernels.gait_shape`'s table.
-    """
+    rise ``base`` ``(W,)`` (kept through heel-off: a step replanned there keeps it), swing its start heel:
+    the heel-off foot carried on to the phase's end at its rate limit, for the hips ``hip_wf``
+    ``(W, 2, 3)`` and the rows' sub-steps ``step_dt`` ``(W,)`` seconds; a swing planned for the push-off
+    the pelvis keys foresaw starts from the foot as it is (its height curve's first point and handle move,
+    its pitch curve's first point). ``s`` holds ``(W, 2, ...)`` leg arrays (the pool's own, written in
+    place by one compiled loop); ``shape``: :mod:`gait_systems.kernels.gait_shape`'s table."""
     _enter_rows(*(as_rows(s[k]) for k in ("heel_off_ms", "toe_off_ms", "foothold_wf", "foothold_yaw",
                                           "ground_pitch", "ground_toe_y", "knee_flex", "toe_len", "thigh_len",
                                           "shin_len", "t", "cycle_s")),
