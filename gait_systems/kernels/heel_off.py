@@ -85,12 +85,17 @@ def heel_off_knee_at(knee0: float, u: float, shape: Array) -> float:
     return knee + (knee0 - terminal) * (1.0 - e)
 
 
+def _pairwise(rows, a: Array, b: Array, shape: Array) -> Array:
+    """``rows(a, b, shape, out)`` (a compiled loop over scalar pairs) with ``a`` and ``b`` broadcast."""
+    lead, (aa, bb) = broadcast_rows([(a, 0), (b, 0)])
+    out = np.empty(bb.size)
+    rows(aa, bb, shape, out)
+    return out.reshape(lead)
+
+
 def heel_off_knee(knee0: Array, u: Array, shape: Array = gs.TABLE) -> Array:
     """:func:`heel_off_knee_at` broadcast over ``knee0`` and ``u`` (radians)."""
-    lead, (k0, uu) = broadcast_rows([(knee0, 0), (u, 0)])
-    out = np.empty(uu.size)
-    _knee_rows(k0, uu, shape, out)
-    return out.reshape(lead)
+    return _pairwise(_knee_rows, knee0, u, shape)
 
 
 @jit
@@ -127,10 +132,7 @@ def heel_off_floor_at(base: float, t: float, shape: Array) -> float:
 
 def heel_off_floor(base: Array, t: Array, shape: Array = gs.TABLE) -> Array:
     """:func:`heel_off_floor_at` broadcast over ``base`` and ``t`` (radians)."""
-    lead, (b, tt) = broadcast_rows([(base, 0), (t, 0)])
-    out = np.empty(tt.size)
-    _floor_rows(b, tt, shape, out)
-    return out.reshape(lead)
+    return _pairwise(_floor_rows, base, t, shape)
 
 
 @jit
