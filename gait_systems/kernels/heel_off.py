@@ -296,15 +296,31 @@ def lift_at_toe_off(lift: Array, t_from: Array, hips_wf: Array, cycle_s: Array, 
     it (:func:`advance_lift`, cycles of ``cycle_s`` seconds). The swing is planned from this foot: planned
     from the unhurried rise (a brisk walker's heel 80 deg at toe off, where the legs got it to 68) its
     curves started above the foot, and the first frames of swing folded the knee 13-15 deg a frame."""
-    steps = hips_wf.shape[1]
-    dt = (END - t_from) / steps
-    most = shape[gs.LIFT_RATE] * dt * cycle_s
-    for k in range(steps):
-        u = (t_from + (k + 1) * dt - START) / (END - START)
-        _, pitch, _ = heel_off_foot(toe_anchor_wf, yaw, anchor_pitch, knee0, base, u, toe_off_ms, toe_len,
-                                    hips_wf[:, k], thigh_len, shin_len, shape)
-        lift = lift + np.clip(anchor_pitch - pitch - lift, -shape[gs.LOWER_SHARE] * most, most)
-    return lift
+    n = hips_wf.shape[0]
+    rows = [np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), (n, *tail)))
+            for a, tail in ((lift, ()), (t_from, ()), (cycle_s, ()), (toe_anchor_wf, (3,)), (yaw, ()),
+                            (anchor_pitch, ()), (knee0, ()), (base, ()), (toe_off_ms, (3,)), (toe_len, ()),
+                            (thigh_len, ()), (shin_len, ()))]
+    out = np.empty(n)
+    _chase_rows(np.ascontiguousarray(hips_wf, dtype=float), *rows, shape, out)
+    return out
+
+
+@jit
+def _chase_rows(hips: Array, lift: Array, t_from: Array, cycle_s: Array, toe: Array, yaw: Array,
+                anchor: Array, knee0: Array, base: Array, toe_off: Array, toe_len: Array, thigh: Array,
+                shin: Array, shape: Array, out: Array) -> None:
+    rot, step, scratch = np.empty((3, 3)), np.empty(3), np.empty(3)
+    steps = hips.shape[1]
+    for k in range(hips.shape[0]):
+        dt = (END - t_from[k]) / steps
+        now = lift[k]
+        for m in range(steps):
+            u = (t_from[k] + (m + 1) * dt - START) / (END - START)
+            want = heel_lift_at(hips[k, m], toe[k], yaw[k], anchor[k], knee0[k], base[k], u, toe_off[k],
+                                toe_len[k], thigh[k], shin[k], shape, rot, step, scratch)
+            now = advance_lift(now, want, dt * cycle_s[k], shape)
+        out[k] = now
 
 
 @jit_inline
