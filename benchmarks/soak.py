@@ -32,7 +32,7 @@ from gait_systems.kernels.clock import PHASE_NAMES
 LIMITS = {"penetration_m": 0.01, "planted_drift_m": 0.001, "rss_growth_mb": 20.0}
 """Limits the soak must stay under (metres; resident megabytes gained after the first minute). A
 planted heel slid up to 5.8 mm in a frame until the planner read the pelvis curves a parameter change
-brings in (``planning.pelvis_angles``' ``later``, ``keep_planned_stance_in_reach``); it measures
+brings in (``hip_geometry.pelvis_angles``' ``later``, ``keep_planned_stance_in_reach``); it measures
 0.000 mm since, so 1 mm is issue 9's "no drift" with room for rounding."""
 
 MID_STANCE = PHASE_NAMES.index("mid_stance")

@@ -23,21 +23,13 @@ from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import GaitParamsComponent, Walker, WalkerModel
 from gait_systems.footsteps import MAX_UNREAD, FootstepHub, FootstepQueue
 from gait_systems.kernels import clock, gait_shape, pelvis, pose, steering
+from gait_systems.kernels.footholds import flat_foot
 from gait_systems.kernels.frames import apply, bone_frame, walker_to_world_xz, yaw_pitch_matrix
 from gait_systems.kernels.heel_off import heel_off_base, heel_off_foot
+from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
 from gait_systems.kernels.legs import foot_points
-from gait_systems.kernels.planning import (
-    PELVIS_DUE,
-    REACH_MARGIN,
-    SIDE,
-    double_support_drop,
-    flat_foot,
-    hip_offsets,
-    keep_planned_stance_in_reach,
-    pelvis_angles,
-    stance_reach_drop,
-    trailing_heel_off,
-)
+from gait_systems.kernels.planning import PELVIS_DUE, SIDE, keep_planned_stance_in_reach
+from gait_systems.kernels.reach import REACH_MARGIN, double_support_drop, stance_reach_drop, trailing_heel_off
 from gait_systems.kernels.swing import LANDING_PITCH
 from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams
 from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent, P, WalkerPool

@@ -159,7 +159,7 @@ def choose_double_support(keys: Array, k_ds: Array, stance: dict[str, Array], hi
     where none does, the least-cost one of all (the legs then straighten
     toward their targets). With ``drop`` (``drop(keys (M, 8, 3), rows (M,))``
     -> how far the minimum must come down for the landing and trailing legs to
-    reach, :func:`gait_systems.kernels.planning.double_support_drop`), only
+    reach, :func:`gait_systems.kernels.reach.double_support_drop`), only
     candidates within :data:`DROP_TOLERANCE` of the least drop compete: the
     pelvis path stays as close to its vertical amplitude as reach allows; the
     stance reach test then runs with each candidate's drop applied.

@@ -5,14 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from gait_systems.kernels.footholds import EDGE_LIMIT, FOOT_MARGIN, FOOTHOLD_SHIFTS, foothold_shift
 from gait_systems.kernels.pelvis import KEY_START, build_periodic_curves, key_time, pelvis_position
-from gait_systems.kernels.planning import (
-    EDGE_LIMIT,
-    FOOT_MARGIN,
-    FOOTHOLD_SHIFTS,
-    double_support_drop,
-    foothold_shift,
-)
+from gait_systems.kernels.reach import double_support_drop
 from gait_systems.kernels.safety import MAX_RISE_SHARE, within_reach
 
 HEEL_TO_TOE = np.array([0.17, 0.0, 0.0])

@@ -1,0 +1,223 @@
+"""Reach constraints of the planned pelvis (GAIT_SPEC §8.3, and ours beyond it): how far the double-support
+and mid-stance keys must come down so the landing, trailing and stance legs reach their feet, the margins
+they may stretch to, and how far the pelvis may rise back."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from gait_systems.kernels import gait_shape
+from gait_systems.kernels.clock import HEEL_OFF, PHASE_STARTS, SWING
+from gait_systems.kernels.curves import uniform_segment_y
+from gait_systems.kernels.heel_off import MAX_LIFT, heel_off_ankle, heel_off_floor, heel_off_knee, knee_reach
+from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
+from gait_systems.kernels.pelvis import KEY_START, height_ease, key_time, pelvis_position
+
+Array = np.ndarray
+Ground = Callable[[Array, Array], Array]
+HEEL_OFF_START = float(PHASE_STARTS[HEEL_OFF])
+SWING_START = float(PHASE_STARTS[SWING])
+
+
+REACH_MARGIN = 0.995
+"""Share of thigh + shin the planned stance, landing and pushing-off legs may stretch to (the knee
+stays about 11 deg off straight, where it would turn fast for small foot moves)."""
+
+
+DS_REACH_MARGIN = 0.97
+"""Share of thigh + shin the landing leg (at heel strike) and the pushing-off leg (at toe off) may
+stretch to in the double-support drop (knee about 28 deg off straight): at :data:`REACH_MARGIN` a leg
+met full reach around those instants on rough ground and stairs, and its knee, near straight, turned
+10-37 deg in a frame as the pelvis kept moving (issue 4's joint-jump measure)."""
+
+
+ROUGH_REACH_MARGIN = 0.91
+""":data:`DS_REACH_MARGIN` over rough ground (knee about 49 deg off straight): where the ground between
+the trailing toes and the new foothold leaves their straight line by :data:`ROUGH_DEPTH` or more (a
+stair's nose, a jag of H = 0.1 ground), the pelvis comes lower through double support, so neither the
+landing knee nor the pushing-off knee meets full reach while the pelvis climbs or falls onto the new
+level (issue 4, 30 s of every preset: frames with a joint over 10 deg a frame, stairs 46 -> 17, H = 0.1
+17 -> 2 at 0.93; in the issue's 60 s, before :data:`STEP_UP_MARGIN`, 0.91 kept one frame over 10 deg
+(10.4), 0.93 three (up to 11.2), 0.89 one (10.1), 0.95 eleven). Level ground and even ramps keep
+:data:`DS_REACH_MARGIN`: a lower pelvis there deepens the stance knee and ankle beyond people's (up 10
+deg: dorsiflexion 32 deg) and doubles the pelvis's vertical travel at 0.7 m/s."""
+
+
+STEP_UP_MARGIN, STEP_UP_FULL = 0.02, 0.1
+"""Share of thigh + shin the landing leg's double-support margin drops by further over rough ground
+when the new foothold is higher (in proportion up to :data:`STEP_UP_FULL` metres of rise): landing
+onto a high jag of H = 0.1 ground with the knee near its margin, the knee then folded 10.4 deg in the
+first frame of loading response as the pelvis came over it (the issue's 60 s; now every lane stays
+under 10 deg a frame for the full minute)."""
+
+
+ROUGH_DEPTH = 0.04
+"""Departure (m) of the ground from the straight line between trailing toes and new foothold from which
+the double support uses :data:`ROUGH_REACH_MARGIN` (between, in proportion)."""
+
+
+RECOVERY_AMPLITUDES = 2.5
+"""Most the pelvis rises from a double-support key to the next mid-stance key, in vertical amplitudes
+(:func:`recovery_rise`). At 2 the deeper double support over rough ground (:data:`ROUGH_REACH_MARGIN`)
+left walkers crouched on the stairs' 2 m landings (pelvis over the ground, normal 0.841 m, brisk 0.767;
+0.875 / 0.819 before); at 2.5 0.861 / 0.803 with no joint step of 10 deg in 30 s; at 3 0.871 / 0.828
+but the stairs' brisk knee 10.3 deg a frame at toe off."""
+
+
+RECOVERY_CLIMB_SHARE = 0.5
+"""Share of the ground's climb to the new foothold the pelvis may rise on top (stairs, slopes up)."""
+
+
+def recovery_rise(vertical: Array, climb: Array) -> Array:
+    """Most the pelvis may rise ``(N,)`` from the double-support key to the next mid-stance key, metres
+    (ours, beyond the spec): :data:`RECOVERY_AMPLITUDES` times the ``vertical`` amplitude plus
+    :data:`RECOVERY_CLIMB_SHARE` of a positive ``climb`` (new foothold's ground minus the stance
+    foot's). Level walking rises one amplitude and is unchanged; after a long step on rough ground the
+    pelvis crouches 15-25 cm to keep both legs in reach, and rising all of it in a quarter cycle
+    (3-4 cm a frame) straightened the trailing knee 16 deg a frame at toe off; the capped mid-stance
+    is lower (the stance knee stays bent) and the next steps recover the rest."""
+    return RECOVERY_AMPLITUDES * vertical + RECOVERY_CLIMB_SHARE * np.maximum(climb, 0.0)
+
+
+TRAIL_T = np.linspace(0.44, 0.6, 9)
+"""Leg phase times at which the trailing leg's reach is checked in the double-support drop (the last is
+toe off): from when the coming double-support key shows in the pelvis's height (earlier the heel rises
+as the knee's course asks, and the key barely moves the hips). Long-lever feet (ankle high, ball far
+ahead for their legs: the COLLADA-CTS boy, KayKit, the Godot robot) were out of reach before the
+double-support key, so the pelvis dragged their pinned toes 18-34 mm (issue 7): toe off alone is not
+the worst instant."""
+
+
+TRAIL_U = (TRAIL_T - HEEL_OFF_START) / (SWING_START - HEEL_OFF_START)
+"""Heel-off progress at :data:`TRAIL_T`."""
+
+
+def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, knee0: Array, base: Array, cycle_s: Array,
+                      toe_off_ms: Array, toe_len: Array, thigh_len: Array, shin_len: Array,
+                      ds_margin: Array | float = DS_REACH_MARGIN) -> tuple[Array, Array]:
+    """Trailing leg's ankles ``(N, M, 3)`` at :data:`TRAIL_T`, its heel raised as far as the legs can raise
+    it by then (its least rise, :func:`gait_systems.kernels.heel_off.heel_off_floor_at` of ``base``, and from
+    the first of those instants on as fast as the shape table's ``lift_rate`` allows in a
+    cycle of ``cycle_s`` ``(N,)`` seconds), and the reach ``(N, M)`` its knee course asks there
+    (:func:`gait_systems.kernels.heel_off.heel_off_knee_at`), at toe off up to ``ds_margin`` of thigh + shin
+    (a long stride's trailing knee straightens there rather than the pelvis coming down for it: the
+    double-support key shows only half in the pelvis's height at toe off).
+
+    Args:
+        toe_wf: ``(N, 3)`` pinned toes; yaw, pitch: ``(N,)`` the flat foot's; knee0: ``(N,)`` the knee's
+            flexion as heel-off began; toe_off_ms: ``(N, 3)`` toe point from the ankle; toe_len: ``(N,)``
+            the toes' length (:func:`gait_systems.kernels.heel_off.heel_off_ankle_into`); thigh_len,
+            shin_len: ``(N,)``; ds_margin: share of thigh + shin allowed at toe off, ``(N,)`` or one for all
+            (:func:`double_support_margins`).
+    """
+    lift = np.minimum(heel_off_floor(base[:, None], TRAIL_T)
+                      + gait_shape.value(gait_shape.LIFT_RATE) * cycle_s[:, None] * (TRAIL_T - TRAIL_T[0]),
+                      MAX_LIFT)
+    ankle = heel_off_ankle(toe_wf[:, None], yaw[:, None], pitch[:, None], lift,
+                           toe_off_ms[:, None], toe_len[:, None])
+    reach = knee_reach(thigh_len[:, None], shin_len[:, None], heel_off_knee(knee0[:, None], TRAIL_U[None, :]))
+    reach[:, -1] = np.maximum(reach[:, -1], np.reshape(ds_margin, -1) * (thigh_len + shin_len))
+    return ankle, reach
+
+
+def double_support_margins(toe_wf: Array, hold_wf: Array, rise: Array, ground: Ground,
+                           landing: Array) -> tuple[Array, Array]:
+    """Shares ``(N,)`` of thigh + shin the trailing leg and the landing leg may stretch to through a
+    step's double support: :data:`DS_REACH_MARGIN` for the trailing leg and ``landing`` (``(N,)``, the
+    share at the shape table's ``landing_knee``) for the landing one on even ground, both
+    down to :data:`ROUGH_REACH_MARGIN` as the ground
+    between the trailing toes ``toe_wf`` and the new foothold ``hold_wf`` (``(N, 3)`` each, on the
+    ground) departs from their straight line by up to :data:`ROUGH_DEPTH` (9 samples); the landing leg's
+    by :data:`STEP_UP_MARGIN` more on rough ground as the new foothold's ``rise`` reaches
+    :data:`STEP_UP_FULL`."""
+    f = np.linspace(0.0, 1.0, 11)[1:-1]
+    along = toe_wf[:, None] + f[None, :, None] * (hold_wf - toe_wf)[:, None]
+    depart = np.abs(ground(along[..., 0], along[..., 2]) - along[..., 1]).max(axis=1)
+    rough = np.minimum(depart / ROUGH_DEPTH, 1.0)
+    trailing = DS_REACH_MARGIN - (DS_REACH_MARGIN - ROUGH_REACH_MARGIN) * rough
+    landing = landing - (landing - ROUGH_REACH_MARGIN) * rough
+    return trailing, landing - STEP_UP_MARGIN * rough * np.clip(rise / STEP_UP_FULL, 0.0, 1.0)
+
+
+def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landing: Array,
+                        hip_rel_trailing: Array, land_ankle_wf: Array, trail_ankle_wf: Array,
+                        reach_landing: Array, reach_trailing: Array,
+                        hip_offsets_at: Array | None = None) -> Array:
+    """How far ``(N,)`` double-support keys ``k_ds`` must come down so both legs reach.
+
+    The landing leg must reach its ankle at heel strike (just before the key)
+    and the trailing leg its heel-off foot (toes pinned, heel rising) from
+    early heel-off to toe off (0.1 cycles after heel strike), at
+    :data:`TRAIL_T`; the vertical minimum comes down by what is missing at the
+    worst of those instants, each divided by the share of the key's height
+    the pelvis shows then (the spec lowers it for lower footholds; this also
+    covers long steps on level ground and long-lever feet). Zero when both reach.
+
+    Args:
+        keys: ``(N, 8, 3)`` pelvis key rings.
+        k_ds: ``(N,)`` double-support key numbers.
+        periodic: ``(N, >=3, 13, 2)`` pelvis rotation curves.
+        hip_rel_landing, hip_rel_trailing: ``(N, 3)`` rest hip offsets from the pelvis.
+        land_ankle_wf: ``(N, 3)`` ankle at heel strike; trail_ankle_wf: ``(N, M, 3)`` trailing ankles
+            (:func:`trailing_heel_off`).
+        reach_landing: ``(N,)``, reach_trailing: ``(N, M)`` allowed hip-ankle distances.
+        hip_offsets_at: ``(N, 1 + M, 3)`` :func:`ds_hip_offsets` of these rows, when already known.
+    """
+    times = _ds_times(k_ds)
+    if hip_offsets_at is None:
+        hip_offsets_at = ds_hip_offsets(k_ds, periodic, hip_rel_landing, hip_rel_trailing)
+    hips_at = pelvis_position(times, keys[:, None]) + hip_offsets_at
+    excess = np.concatenate([_excess(hips_at[:, :1], land_ankle_wf[:, None], reach_landing[:, None]),
+                             _excess(hips_at[:, 1:], trail_ankle_wf, reach_trailing)], axis=1)
+    return np.maximum(np.max(excess / _key_shares(), axis=1), 0.0)
+
+
+def _ds_times(k_ds: Array) -> Array:
+    """``(N, 1 + M)`` heel strike before double-support key ``k_ds``, then the trailing leg's
+    :data:`TRAIL_T` instants of heel-off (the last is toe off)."""
+    tau_land = key_time(k_ds) - KEY_START
+    return tau_land[:, None] + np.concatenate([[0.0], TRAIL_T - 0.5])
+
+
+def ds_hip_offsets(k_ds: Array, periodic: Array, hip_rel_landing: Array, hip_rel_trailing: Array,
+                   later: tuple[Array, Array] | None = None) -> Array:
+    """``(N, 1 + M, 3)`` landing hip at heel strike and trailing hip at its heel-off instants, minus the
+    pelvis (:func:`double_support_drop`'s times; independent of the pelvis keys; ``later`` as
+    :func:`gait_systems.kernels.hip_geometry.pelvis_angles`)."""
+    times = _ds_times(k_ds)
+    angles = pelvis_angles(periodic, times, later)
+    return np.concatenate([hip_offsets(angles[:, :1], hip_rel_landing),
+                           hip_offsets(angles[:, 1:], hip_rel_trailing)], axis=1)
+
+
+def stance_reach_drop(ms_hip_wf: Array, ankle_wf: Array, reach: Array, step: Array) -> Array:
+    """How far ``(N,)`` a mid-stance key must come down so the stance leg reaches its flat foot, at the
+    key and still at heel-off, when the pelvis has moved on (its travel bounded linearly): else the
+    stretched leg pulls the planted foot along.
+
+    Args:
+        ms_hip_wf: ``(N, 3)`` stance hip at the key; ankle_wf: ``(N, 3)`` its flat-foot ankle.
+        reach: ``(N,)`` allowed hip-ankle distance; step: ``(N,)`` step length, metres.
+    """
+    late = ms_hip_wf.copy()
+    late[:, 0] += (HEEL_OFF_START - 0.25 - KEY_START) * 2.0 * step
+    return np.maximum(np.maximum(_excess(ms_hip_wf, ankle_wf, reach), _excess(late, ankle_wf, reach)), 0.0)
+
+
+def _key_shares() -> Array:
+    """Share ``(1 + M,)`` of a change of the double-support key's height the pelvis shows at
+    :func:`_ds_times` (in the segment into the key, then in the one out of it)."""
+    rel = np.concatenate([[0.0], TRAIL_T - 0.5]) - KEY_START  # cycle time after the key
+    rise, fall = height_ease()
+    into = uniform_segment_y(fall, 1.0 + rel / 0.25)
+    out_of = 1.0 - uniform_segment_y(rise, rel / 0.25)
+    return np.where(rel < 0.0, into, out_of)
+
+
+def _excess(hip_wf: Array, ankle_wf: Array, reach: Array) -> Array:
+    """Height ``(N, ...)`` by which the hips must come down so ``ankle_wf`` is within ``reach`` of them."""
+    d = ankle_wf - hip_wf
+    horiz2 = d[..., 0] ** 2 + d[..., 2] ** 2
+    return -d[..., 1] - np.sqrt(np.maximum(reach**2 - horiz2, 0.0))
