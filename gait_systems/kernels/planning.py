@@ -346,7 +346,8 @@ def keep_planned_stance_in_reach(s: dict[str, Array], walkers: Array, ground: Gr
 
 
 def _lower_to_reach(s: dict[str, Array], w: Array, leg: Array, k_ms: Array, ground: Ground) -> None:
-    """Lower mid-stance keys ``k_ms`` of walkers ``w`` by :func:`gait_systems.kernels.reach.stance_reach_drop` of leg ``leg``."""
+    """Lower mid-stance keys ``k_ms`` of walkers ``w`` by
+    :func:`gait_systems.kernels.reach.stance_reach_drop` of leg ``leg``."""
     rows = np.arange(w.size)
     ms_key, ms_prev = s["keys"][w, np.mod(k_ms, 8)], s["keys"][w, np.mod(k_ms - 2, 8)]
     hip_rel = s["rest_rel_ms"][w][rows, np.array(THIGHS)[leg]]
