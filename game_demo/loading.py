@@ -66,6 +66,8 @@ def loading_window(options: DemoOptions) -> pyglet.window.Window | None:
     """
     if compiled.cache_is_warm("gait_systems") and compiled.cache_is_warm("engine"):
         return None
+    from assets import character_path
+    from engine.assets import load_model
     from gait_systems.warmup import warm_up_in_background
     from game_demo.app import open_window  # pyglet's window modules: only once a window is wanted
 
@@ -79,7 +81,7 @@ def loading_window(options: DemoOptions) -> pyglet.window.Window | None:
         finished.set()
 
     start = time.perf_counter()
-    warm_up_in_background(done)
+    warm_up_in_background(load_model(character_path("adult")), done)
     while not finished.is_set() and not window.has_exit:
         window.dispatch_events()
         screen.draw(*compiled.compiled_kernels(), time.perf_counter() - start)

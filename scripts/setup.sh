@@ -34,5 +34,5 @@ fi
 # game starts in seconds (about 30 s once per version of the sources on 2 cores; a few seconds when
 # they are cached already). SETUP_SKIP_WARMUP=1 leaves it to the first start.
 if [ -z "${SETUP_SKIP_WARMUP:-}" ]; then
-  .venv/bin/python -m gait_systems.warmup
+  .venv/bin/python -m game_demo.warmup
 fi

@@ -16,14 +16,6 @@ ROOT = Path(__file__).resolve().parents[1]
 LAYERS = ("engine", "gait_systems", "assets", "game_demo")
 """Packages from the bottom up."""
 
-UPWARD_TOOLS = {
-    "gait_systems.report": "assets",
-    "gait_systems.warmup": "assets",
-}
-"""Tools inside ``gait_systems`` that still reach up, inside a function, for the shipped characters
-(the gait report walks them, the kernel warm-up compiles on one). Issue 21 asks for them to move out of
-``gait_systems``; nothing else may join this list."""
-
 
 def module_name(path: Path) -> str:
     """Dotted module name of a source file under ROOT."""
@@ -120,13 +112,13 @@ def _layer(module: str) -> int:
 
 def test_the_graph_is_read() -> None:
     assert "gait_systems.kernels.legs" in TOP["gait_systems.processors"]
-    assert "engine.assets" in LAZY["gait_systems.report"] | TOP["gait_systems.report"]
+    assert "engine.assets" in LAZY["game_demo.loading"] | TOP["game_demo.loading"]  # inside a function
 
 
 @pytest.mark.parametrize("layer", LAYERS)
 def test_no_import_reaches_a_higher_package(layer: str) -> None:
     bad = sorted((m, d) for m in TOP if m.split(".")[0] == layer for d in TOP[m] | LAZY[m]
-                 if _layer(d) > _layer(m) and UPWARD_TOOLS.get(m) != d.split(".")[0])
+                 if _layer(d) > _layer(m))
     assert not bad, f"{layer} imports upward: {bad}"
 
 

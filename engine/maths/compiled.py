@@ -111,7 +111,7 @@ def cache_is_warm(package: str) -> bool:
 
 def compiled_kernels() -> tuple[int, int]:
     """``(compiled or loaded from the cache, defined)`` over :data:`KERNELS` so far: progress for a
-    warm-up (:mod:`gait_systems.warmup`) or a loading screen."""
+    warm-up (:mod:`gait_systems.warmup`, ``python -m game_demo.warmup``) or a loading screen."""
     return sum(1 for k in KERNELS if k.signatures), len(KERNELS)
 
 
@@ -130,7 +130,7 @@ class _ColdCacheNotice(event.Listener):
         type(self).said = True
         print("pyglet-gait: compiling the numba kernels of this version of the sources as they are first "
               f"used (about 30 s on 2 cores, once; cached in {cache_dir(package).parent}). "
-              "`python -m gait_systems.warmup` (run by scripts/setup.sh) does it ahead.", file=sys.stderr,
+              "`python -m game_demo.warmup` (run by scripts/setup.sh) does it ahead.", file=sys.stderr,
               flush=True)
 
     def on_end(self, ev: event.Event) -> None:

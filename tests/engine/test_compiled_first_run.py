@@ -25,7 +25,7 @@ def test_the_first_compile_of_our_kernels_is_announced_once(capsys, monkeypatch)
     notice.on_start(_compile_event("gait_systems.kernels.legs"))
     notice.on_start(_compile_event("engine.maths.roots"))
     err = capsys.readouterr().err
-    assert err.count("pyglet-gait: compiling the numba kernels") == 1 and "gait_systems.warmup" in err
+    assert err.count("pyglet-gait: compiling the numba kernels") == 1 and "game_demo.warmup" in err
 
 
 def test_the_notice_keeps_quiet_when_asked(capsys, monkeypatch) -> None:

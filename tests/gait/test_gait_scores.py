@@ -4,7 +4,7 @@ The simulation is deterministic, so these are tests, not benchmarks. The frontal
 are the issue's (people's own variation); the sagittal ones are today's figures with a degree or two of
 room, a guard against the walk getting further from people while the crouch is being removed (the
 issue's goal is 5 degrees: the README's "How close to people" table has today's figures, and
-``python -m gait_systems.report --presets stroll,normal,brisk`` draws them).
+``python -m game_demo.report --presets stroll,normal,brisk`` draws them).
 """
 
 from __future__ import annotations
@@ -15,8 +15,8 @@ import gait_systems as gs
 from engine.terrain import flat_profile
 from gait_systems.gait_lab import gait_scores
 from gait_systems.normative import VARIABLES
-from gait_systems.report import lab_figures, simulate
 from gait_systems.rig import build_gait_rig
+from game_demo.report import lab_figures, simulate
 
 SECONDS = 14.0
 WALKS = {**{name: gs.presets[name] for name in ("stroll", "normal", "brisk")},

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from gait_systems import report
+from game_demo import report
 
 
 def test_report_writes_pngs_and_figures(tmp_path, capsys) -> None:

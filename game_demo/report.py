@@ -1,5 +1,5 @@
-"""``python -m gait_systems.report``: simulate walkers, measure them as a gait laboratory would and
-write PNG plots to look at.
+"""``python -m game_demo.report`` (the ``pyglet-gait-report`` command): simulate walkers, measure them
+as a gait laboratory would and write PNG plots to look at.
 
 Each walk is measured from :func:`gait_systems.probe` alone (:mod:`gait_systems.gait_lab`): the seven
 angles' mean cycle against normative data at the walk's own speed (plotted over the people's mean +- 1 SD
@@ -22,6 +22,8 @@ import esper
 import numpy as np
 
 import gait_systems as gs
+from assets import character_path
+from engine.assets import Model, load_model
 from engine.terrain import flat_profile, midpoint_displacement_profile, profile_from_samples, stairs_profile
 from engine.terrain.profile import HeightProfile
 from gait_systems import metrics
@@ -65,14 +67,8 @@ TERRAINS = {
 }
 
 
-def _load_model(name: str):
-    from engine.assets import load_model
-
-    if Path(name).suffix:
-        return load_model(name)
-    from assets import character_path
-
-    return load_model(character_path(name))
+def _load_model(name: str) -> Model:
+    return load_model(name if Path(name).suffix else character_path(name))
 
 
 def summary(rec: Recording, terrain, rest_hips: float) -> dict[str, float]:
@@ -159,7 +155,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--model", default="adult", help="shipped character name or a model file")
     args = parser.parse_args(argv)
     try:
-        from gait_systems import report_plots
+        from game_demo import report_plots
     except ImportError:
         print("gait report: matplotlib is not installed (pip install 'pyglet-gait[test]')", file=sys.stderr)
         return 2
