@@ -46,7 +46,8 @@ import numpy as np
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.kernels import steering
 from gait_systems.kernels.swing import SAMPLES
-from gait_systems.world import GaitWorld, PoseBatch, gait_world
+from gait_systems.outputs import PoseBatch
+from gait_systems.state import GaitWorld, gait_world
 
 Array = np.ndarray
 

@@ -1,6 +1,6 @@
 """The gait stages as esper processors: thin glue between the pool and the kernels.
 
-Each processor receives the world's :class:`gait_systems.world.GaitWorld` in
+Each processor receives the world's :class:`gait_systems.state.GaitWorld` in
 ``__init__`` and runs its kernel on the pool's live rows in ``step()``; its
 docstring says what it reads and writes. Their order is declared once, in
 :data:`GAIT_PIPELINE`. The clock splits a frame's ``dt`` into sub-steps of at
@@ -16,8 +16,6 @@ giving far ones longer steps, and restores it before posing. A component's
 """
 
 from __future__ import annotations
-
-from typing import TYPE_CHECKING
 
 import esper
 import numpy as np
@@ -39,10 +37,8 @@ from gait_systems.kernels import (
 )
 from gait_systems.kernels.frames import yaw_roll_pitch_matrix
 from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent
+from gait_systems.state import GaitWorld
 from gait_systems.steering_wishes import WishGatherer
-
-if TYPE_CHECKING:
-    from gait_systems.world import GaitWorld
 
 Array = np.ndarray
 

@@ -21,7 +21,7 @@ import esper
 
 from gait_systems.components import WALKER_COMPONENTS, WalkerModel
 from gait_systems.footsteps import FootstepHub
-from gait_systems.world import _WORLDS, GaitWorld, gait_world
+from gait_systems.state import _WORLDS, GaitWorld, gait_world
 
 _SCRATCH_IDS = itertools.count()
 

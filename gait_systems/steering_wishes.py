@@ -11,16 +11,13 @@ components whose tuple differs from last frame's are written into the arrays kep
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 import esper
 import numpy as np
 
 from gait_systems.components import PathFollower, Walker, WalkIntent
 from gait_systems.kernels import steering
-
-if TYPE_CHECKING:
-    from gait_systems.world import GaitWorld
+from gait_systems.state import GaitWorld
 
 Array = np.ndarray
 

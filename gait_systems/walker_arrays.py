@@ -76,7 +76,7 @@ def walker_transforms() -> WalkerTransforms:
 def _fill(origin: Array, heading: Array, joint_pos_wf: Array, hips: int, yaw_offset: Array, tau: Array,
           phase: Array, root: Array, body_heading: Array, cycle: Array, contact: Array) -> None:
     """One pass over the live rows (``phase.shape[0]``): joint ``hips`` of the walker-frame pose turned
-    by Ry(heading) to world (as :meth:`gait_systems.world.GaitWorld.to_world`), the body heading, the
+    by Ry(heading) to world (as :meth:`gait_systems.state.GaitWorld.to_world`), the body heading, the
     cycle time and the contacts (one compiled call: its fixed cost is most of a small crowd's)."""
     for w in range(phase.shape[0]):
         c, s = math.cos(heading[w]), math.sin(heading[w])
