@@ -90,7 +90,7 @@ SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
     "sideroll_foot": ((2,), F8),
     # extra heel-off heel lift on steep slopes (issue 6; kernels/slope.limit_heel_off_dorsiflexion)
     "heel_lift": ((2,), F8),
-    # the legs stage's pelvis drop keeping planted legs within reach (processors._keep_stance_in_reach)
+    # the legs stage's pelvis drop keeping planted legs in reach (stance_limits.keep_stance_in_reach)
     "reach_drop": ((), F8),
     # level of detail (issue 8; gait_systems.lod): seconds a far walker's simulation lags the world clock
     "lod_debt_s": ((), F8),

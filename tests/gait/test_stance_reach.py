@@ -15,7 +15,7 @@ import gait_systems as gs
 from engine.terrain import flat_profile
 from gait_systems.kernels.clock import HEEL_OFF, SWING
 from gait_systems.kernels.ik import drop_into_reach
-from gait_systems.processors import STANCE_REACH
+from gait_systems.kernels.stance_limits import STANCE_REACH
 from tests.gait.conftest import canonical_model
 
 SOFT = 0.001
