@@ -18,6 +18,7 @@ import numpy as np
 
 from gait_systems.canonical import CANONICAL_JOINTS
 from gait_systems.kernels.curves import TIMING_KNOTS
+from gait_systems.kernels.spaces import FRAME, NO_SPACE, TURNED, WF_POINT, WF_ROTATION, WF_X, WF_YAW
 from gait_systems.params import GaitParams
 
 Array = np.ndarray
@@ -40,70 +41,124 @@ PERIODIC_OFFSETS = np.array([0.0, 0.0, 0.0, 0.06, 0.56, 0.06, 0.56])
 
 F8, I8, I4, B1 = np.float64, np.int8, np.int64, np.bool_
 
-SCHEMA: dict[str, tuple[tuple[int, ...], type]] = {
-    # identity and placement
-    "entity": ((), I4), "model": ((), I4), "plan_offset": ((), F8),
-    "origin_ws": ((3,), F8), "heading": ((), F8),
-    # rig constants copied per walker (scaled metres, model rest space relative to hips)
-    "len_scale": ((), F8), "time_scale": ((), F8), "hips_height": ((), F8),
-    "thigh_len": ((2,), F8), "shin_len": ((2,), F8), "upper_arm_len": ((2,), F8),
-    "forearm_len": ((2,), F8), "heel_off_ms": ((2, 3), F8), "toe_off_ms": ((2, 3), F8), "toe_len": ((2,), F8),
-    "rest_rel_ms": ((N_CANON, 3), F8), "trunk_lengths": ((3,), F8),
-    "rest_bone_frames_ms": ((2, 4, 3, 3), F8),  # thigh, shin, upper arm, forearm: frames.bone_frame
-    "arm_hang_ms": ((2, 2, 3), F8), "arm_hinge_ms": ((2, 3), F8), "arm_flexion": ((2,), F8),
-    "extra_width": ((), F8), "clearance": ((), F8),
-    # parameters (raw GaitParams fields) and smoothed scalars
-    "params": ((len(PARAM_NAMES),), F8), "lean": ((), F8), "spread": ((), F8), "elbow_min": ((), F8),
-    # clock
-    "tau": ((), F8), "t": ((2,), F8), "phase": ((2,), I8), "cycle_s": ((), F8),
-    # legs
-    "heel_anchor_wf": ((2, 3), F8), "ankle_anchor_wf": ((2, 3), F8), "toe_anchor_wf": ((2, 3), F8),
-    "land_rel": ((2,), F8), "anchor_pitch": ((2,), F8), "ho_knee0": ((2,), F8), "ho_lift": ((2,), F8),
-    "ho_base": ((2,), F8),
-    "foot_yaw": ((2,), F8), "foot_pitch": ((2,), F8), "toe_bend": ((2,), F8),
-    "ankle_target_wf": ((2, 3), F8), "heel_wf": ((2, 3), F8), "toe_wf": ((2, 3), F8),
-    "foothold_wf": ((2, 3), F8), "foothold_yaw": ((2,), F8), "foothold_nominal_x": ((2,), F8),
-    "plan_stage": ((2,), I8),
-    "swing_start_wf": ((2, 3), F8), "swing_start_yaw": ((2,), F8), "swing_toe_bend": ((2,), F8),
-    "swing_ground_y": ((2,), F8), "swing_height": ((2, 10, 2), F8), "swing_height_raw": ((2, 10, 2), F8),
-    "swing_rotation": ((2, 4, 2), F8), "swing_timing": ((2, TIMING_KNOTS + 1), F8),
-    # terrain samples (heel, toe per foot)
-    "ground_heel_y": ((2,), F8), "ground_toe_y": ((2,), F8), "ground_pitch": ((2,), F8),
-    "foot_terrain_angle": ((2,), F8),
-    # pelvis
-    "keys": ((KEY_RING, 3), F8), "curves": ((len(PERIODIC_CURVES), 13, 2), F8),
-    "curves_target": ((len(PERIODIC_CURVES), 13, 2), F8),
-    "pelvis_wf": ((3,), F8), "pelvis_angles": ((3,), F8),
-    # output pose (walker frame positions and delta rotations of the canonical joints)
-    "joint_pos_wf": ((N_CANON, 3), F8), "joint_rot_wf": ((N_CANON, 3, 3), F8),
-    "knee_flex": ((2,), F8),
-    # steering (issue 6; kernels/steering.py): set up by the steering stage on a row's first sub-step
-    "steer_ready": ((), B1), "steer_steered": ((), B1), "steer_speed": ((), F8), "steer_heading": ((), F8),
-    "steer_scale": ((), F8), "steer_turn": ((), F8), "steer_yaw_offset": ((), F8), "steer_yaw_rate": ((), F8),
-    "steer_closing": ((2,), B1), "steer_hold": ((), B1),
-    "steer_hold_tau": ((), F8), "steer_target": ((2,), F8), "steer_has_target": ((), B1),
-    "steer_tempo": ((), F8),
-    # walls and ledges ahead (issue 17; kernels/obstacles.py), checked at landings and new wishes
-    "ahead_ready": ((), B1), "ahead_wish": ((), F8), "ahead_heading": ((), F8), "ahead_blocked": ((), B1),
-    "ahead_stop": ((2,), F8), "ahead_age": ((), F8),
-    # feet rolled to the terrain's side slope (issue 6; legs.side_roll_target)
-    "sideroll_foot": ((2,), F8),
-    # extra heel-off heel lift on steep slopes (issue 6; kernels/slope.limit_heel_off_dorsiflexion)
-    "heel_lift": ((2,), F8),
-    # the legs stage's pelvis drop keeping planted legs in reach (stance_limits.keep_stance_in_reach)
-    "reach_drop": ((), F8),
-    # level of detail (issue 8; gait_systems.lod): seconds a far walker's simulation lags the world clock
-    "lod_debt_s": ((), F8),
-}
-"""Pool array name -> (trailing shape, dtype)."""
+SPAWN, PARAMS = "spawn", "params"
+"""Owners outside the stages: written when a walker is spawned (identity, rig constants), and by
+:func:`gait_systems.set_params` (and spawn) between frames."""
 
-FIXED: frozenset[str] = frozenset({
-    "entity", "model", "plan_offset", "len_scale", "time_scale", "hips_height", "thigh_len", "shin_len",
-    "upper_arm_len", "forearm_len", "heel_off_ms", "toe_off_ms", "toe_len", "rest_rel_ms", "trunk_lengths",
-    "rest_bone_frames_ms", "arm_hang_ms", "arm_hinge_ms", "arm_flexion",
-    "extra_width", "clearance"})
+STAGES = ("clock", "steering", "terrain", "planning", "pelvis", "legs", "upper_body")
+"""The stages that own pool columns, in run order (each processor's ``stage``; the posing writes none)."""
+
+LOD = "lod"
+"""Level of detail (:mod:`gait_systems.lod`), which keeps a far walker's lag between frames."""
+
+OWNERS = (SPAWN, PARAMS, *STAGES, LOD)
+"""Everything a column's owner can be."""
+
+
+
+@dataclass(frozen=True)
+class Column:
+    """One pool column: trailing shape, dtype, the one stage that writes it during a frame (or
+    :data:`SPAWN` / :data:`PARAMS`), its space and the value a spawned row starts from."""
+
+    shape: tuple[int, ...]
+    dtype: type
+    owner: str
+    space: str = NO_SPACE
+    """One of :mod:`gait_systems.kernels.spaces`'."""
+    default: float = 0.0
+
+
+def _cols(owner: str, space: str = NO_SPACE, default: float = 0.0, dtype: type = F8,
+          **shapes: tuple[int, ...]) -> dict[str, Column]:
+    return {name: Column(shape, dtype, owner, space, default) for name, shape in shapes.items()}
+
+
+PERIODIC_SHAPE = (len(PERIODIC_CURVES), 13, 2)
+
+SCHEMA: dict[str, Column] = {
+    # identity and rig constants copied per walker (scaled metres, model rest space relative to hips)
+    **_cols(SPAWN, dtype=I4, entity=(), model=()),
+    **_cols(SPAWN, plan_offset=(), len_scale=(), time_scale=(), hips_height=(), thigh_len=(2,), shin_len=(2,),
+            upper_arm_len=(2,), forearm_len=(2,), heel_off_ms=(2, 3), toe_off_ms=(2, 3), toe_len=(2,),
+            rest_rel_ms=(N_CANON, 3), trunk_lengths=(3,),
+            rest_bone_frames_ms=(2, 4, 3, 3),  # thigh, shin, upper arm, forearm: frames.bone_frame
+            arm_hang_ms=(2, 2, 3), arm_hinge_ms=(2, 3), arm_flexion=(2,), extra_width=(), clearance=()),
+    # parameters (raw GaitParams fields) and the pelvis curves they ask for
+    **_cols(PARAMS, params=(len(PARAM_NAMES),), curves_target=PERIODIC_SHAPE),
+    # the walker frame (turned at landings by the steering)
+    **_cols("steering", FRAME, origin_ws=(3,), heading=()),
+    # clock; tau_old and crossed: the sub-step's start and the legs that crossed a phase boundary in it
+    **_cols("clock", tau=(), tau_old=(), t=(2,), cycle_s=()),
+    **_cols("clock", dtype=I8, phase=(2,)),
+    **_cols("clock", dtype=B1, crossed=(2,)),
+    # steering (issue 6; kernels/steering.py): set up by the steering stage on a row's first sub-step
+    **_cols("steering", dtype=B1, steer_ready=(), steer_steered=(), steer_hold=(), steer_has_target=(),
+            ahead_ready=(), ahead_blocked=(), steer_replan=(2,)),
+    **_cols("steering", steer_speed=(), steer_heading=(), steer_turn=(), steer_yaw_rate=(),
+            steer_hold_tau=(), steer_target=(2,)),
+    **_cols("steering", default=1.0, steer_scale=(), steer_tempo=()),
+    **_cols("steering", WF_YAW, steer_yaw_offset=()),
+    # walls and ledges ahead (issue 17; kernels/obstacles.py), checked at landings and new wishes
+    **_cols("steering", ahead_wish=(), ahead_heading=(), ahead_stop=(2,), ahead_age=()),
+    # terrain samples (heel, toe per foot)
+    **_cols("terrain", ground_heel_y=(2,), ground_toe_y=(2,), ground_pitch=(2,), foot_terrain_angle=(2,)),
+    # step planning: footholds, the pelvis keys, the swing's curves and pace
+    **_cols("planning", WF_POINT, foothold_wf=(2, 3), keys=(KEY_RING, 3)),
+    **_cols("planning", WF_YAW, foothold_yaw=(2,)),
+    **_cols("planning", WF_X, foothold_nominal_x=(2,)),
+    **_cols("planning", dtype=I8, plan_stage=(2,)),
+    **_cols("planning", dtype=B1, steer_closing=(2,)),
+    **_cols("planning", swing_height=(2, 10, 2), swing_height_raw=(2, 10, 2), swing_rotation=(2, 4, 2),
+            swing_timing=(2, TIMING_KNOTS + 1)),
+    # pelvis; curve_values: the periodic curves' values this sub-step (the arms' read theirs)
+    **_cols("pelvis", curves=PERIODIC_SHAPE, pelvis_angles=(3,), curve_values=(len(PERIODIC_CURVES),)),
+    **_cols("pelvis", WF_POINT, pelvis_wf=(3,), joint_pos_wf=(N_CANON, 3)),
+    **_cols("pelvis", WF_ROTATION, joint_rot_wf=(N_CANON, 3, 3)),
+    # legs: anchors, heel-off, the foot's pose, the swing's start, the stance limits
+    **_cols("legs", WF_POINT, heel_anchor_wf=(2, 3), ankle_anchor_wf=(2, 3), toe_anchor_wf=(2, 3),
+            ankle_target_wf=(2, 3), heel_wf=(2, 3), toe_wf=(2, 3), swing_start_wf=(2, 3)),
+    **_cols("legs", WF_YAW, foot_yaw=(2,), swing_start_yaw=(2,)),
+    **_cols("legs", land_rel=(2,), anchor_pitch=(2,), ho_knee0=(2,), ho_lift=(2,), ho_base=(2,),
+            foot_pitch=(2,), toe_bend=(2,), swing_toe_bend=(2,), swing_ground_y=(2,), knee_flex=(2,),
+            sideroll_foot=(2,),  # feet rolled to the terrain's side slope (legs.side_roll_target)
+            heel_lift=(2,),  # extra heel-off lift on steep slopes (slope.limit_heel_off_dorsiflexion)
+            reach_drop=()),  # the pelvis drop keeping planted legs in reach (stance_limits)
+    # upper body: the directly used angles, moving toward their parameters
+    **_cols("upper_body", lean=(), spread=(), elbow_min=()),
+    # level of detail (issue 8; gait_systems.lod): seconds a far walker's simulation lags the world clock
+    **_cols(LOD, lod_debt_s=()),
+}
+"""Pool column name -> :class:`Column` (shape, dtype, owner, space, default)."""
+
+SHARED_WRITES: dict[tuple[str, str], str] = {
+    ("joint_pos_wf", "legs"): "the pose: the legs stage writes the leg joints' rows",
+    ("joint_rot_wf", "legs"): "the pose: the legs stage writes the leg joints' rows",
+    ("joint_pos_wf", "upper_body"): "the pose: the upper body writes the trunk, head and arm rows",
+    ("joint_rot_wf", "upper_body"): "the pose: the upper body writes the trunk, head and arm rows",
+    ("pelvis_wf", "legs"): "the stance reach net lowers the pelvis (stance_limits.keep_stance_in_reach)",
+    ("plan_stage", "legs"): "a landing marks its leg's next step due (legs.enter_phases)",
+    ("ho_base", "planning"): "a step planned before its heel-off predicts the least heel rise it gets",
+    ("swing_height", "legs"): "the swing starts from the foot as it is (legs.enter_phases)",
+    ("swing_rotation", "legs"): "the swing starts from the foot as it is (legs.enter_phases)",
+}
+"""The writes by a stage of a column another owns, each with its reason: what issue 21's one-owner rule
+still has to take apart. ``tests/gait/test_column_owners.py`` fails on any other write, and on an entry
+here that no stage makes any more."""
+
+FIXED: frozenset[str] = frozenset(name for name, col in SCHEMA.items() if col.owner == SPAWN)
 """Arrays written only at spawn (identity, rig constants): the stages read them and never write them,
 so a narrowed pool (:meth:`WalkerPool.narrow`) holds them read-only and does not write them back."""
+
+
+def columns_in(space: str) -> tuple[str, ...]:
+    """The pool columns declared in ``space`` (:mod:`gait_systems.kernels.spaces`)."""
+    return tuple(name for name, col in SCHEMA.items() if col.space == space)
+
+
+TURNED_COLUMNS: dict[str, tuple[str, ...]] = {space: columns_in(space) for space in TURNED}
+"""Space -> the columns in it that a turn of the walker frame transforms
+(:func:`gait_systems.kernels.steering.reanchor`)."""
 
 
 @dataclass
@@ -154,10 +209,10 @@ class WalkerPool:
 
     def __post_init__(self) -> None:
         if not self.a:
-            self.a = {name: np.zeros((4, *shape), dtype=dt) for name, (shape, dt) in SCHEMA.items()}
+            self.a = {name: np.zeros((4, *col.shape), dtype=col.dtype) for name, col in SCHEMA.items()}
 
     def allocate(self) -> int:
-        """Append one zeroed walker row, growing capacity by doubling; returns the slot."""
+        """Append one walker row at its columns' defaults, growing capacity by doubling; returns the slot."""
         cap = self.a["entity"].shape[0]
         if self.count == cap:
             for name, arr in self.a.items():
@@ -165,8 +220,8 @@ class WalkerPool:
                 grown[:cap] = arr
                 self.a[name] = grown
         slot = self.count
-        for arr in self.a.values():
-            arr[slot] = 0
+        for name, arr in self.a.items():
+            arr[slot] = SCHEMA[name].default
         self.count += 1
         return slot
 

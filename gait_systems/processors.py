@@ -35,7 +35,7 @@ from gait_systems.kernels import (
     upper_body,
 )
 from gait_systems.kernels.frames import yaw_roll_pitch_matrix
-from gait_systems.pool import PERIODIC_OFFSETS, FootstepEvent
+from gait_systems.pool import PERIODIC_OFFSETS, TURNED_COLUMNS, FootstepEvent
 from gait_systems.state import GaitWorld
 from gait_systems.steering_wishes import WishGatherer
 
@@ -55,7 +55,13 @@ NO_JOINTS = np.zeros(0, dtype=np.int64)
 """No joints (:func:`steering.turn_about_hips` turning the hips alone)."""
 
 class GaitStage(esper.Processor):
-    """Base of the gait processors: ``process(dt)`` runs ``step()`` unless the frame had no time."""
+    """Base of the gait processors: ``process(dt)`` runs ``step()`` unless the frame had no time.
+
+    ``stage`` names the stage: it writes the pool columns :data:`gait_systems.pool.SCHEMA` declares it
+    the owner of (and those :data:`gait_systems.pool.SHARED_WRITES` lists), no others.
+    """
+
+    stage: str = ""
 
     def __init__(self, gait: GaitWorld) -> None:
         super().__init__()
@@ -77,6 +83,8 @@ class GaitClockProcessor(GaitStage):
     duration at :data:`CYCLE_RATE`, so a new tempo does not jerk), ``tau``, ``t``, ``phase`` and the
     crossing masks the legs use; validates ``dt`` and runs extra sub-steps. A steered walker's cycle
     duration is scaled by its ``steer_tempo`` (the steering's speed wish)."""
+
+    stage = "clock"
 
     def process(self, dt: float) -> None:
         """Split ``dt`` into sub-steps (ValueError for negative / NaN), run all but the last."""
@@ -110,7 +118,7 @@ class GaitClockProcessor(GaitStage):
         wanted = np.where(p.view("steer_steered"), wanted * p.view("steer_tempo"), wanted)  # a speed wish
         cycle = p.view("cycle_s")
         cycle += np.clip(wanted - cycle, -CYCLE_RATE * p.step_dt, CYCLE_RATE * p.step_dt)
-        self.gait.tau_old = p.view("tau").copy()
+        p.view("tau_old")[:] = p.view("tau")
         step_cycles = p.step_dt / cycle
         hold = p.view("steer_hold")
         if np.any(hold):  # a stopping walker's clock halts with its feet side by side
@@ -120,7 +128,7 @@ class GaitClockProcessor(GaitStage):
         p.view("tau")[:] = tau_new
         p.view("t")[:] = t_new
         p.view("phase")[:] = phase_new
-        self.gait.crossed = crossed
+        p.view("crossed")[:] = crossed
         p.time += p.sub_dt
 
 
@@ -132,6 +140,8 @@ class SteeringProcessor(GaitStage):
     steered walker lands, turns its walker frame toward the wished heading
     (:func:`steering.reanchor`). A PathFollower takes precedence over a WalkIntent; walkers with
     neither keep walking straight at their parameters' speed, and stop at a wall or ledge."""
+
+    stage = "steering"
 
     def __init__(self, gait: GaitWorld) -> None:
         super().__init__(gait)
@@ -148,18 +158,17 @@ class SteeringProcessor(GaitStage):
         nominal = step_len / cycle  # the parameters' steps at the present cadence
         own = step_len / (cycle_ref * p.view("time_scale"))  # the parameters' own speed
         fresh = ~p.view("steer_ready")
-        if np.any(fresh):
-            for name, value in (("steer_scale", 1.0), ("steer_tempo", 1.0),
-                                ("steer_ready", True)):
-                p.view(name)[fresh] = value
+        if np.any(fresh):  # (the step share and tempo start at their declared default, 1)
+            p.view("steer_ready")[fresh] = True
             p.view("steer_speed")[fresh] = own[fresh]
+        p.view("steer_replan")[:] = False
         pos, aim = steering.walker_points(p.view("origin_ws"), heading, p.view("pelvis_wf"),
                                           p.view("foothold_wf"))
         steered, wish_h, wish_v, target, has_target, radius = self.wishes.gather(
             self.gait, pos, aim, heading, own)
         h, v = steering.desired_motion(pos, aim, heading, wish_h, wish_v, target, has_target, radius)
         wish = h
-        landing = np.any(self.gait.crossed & (p.view("phase") == clock.LOADING), axis=1)
+        landing = np.any(p.view("crossed") & (p.view("phase") == clock.LOADING), axis=1)
         free_v = v
         h, v = self._avoid(steering.avoidance_points(pos, aim), h, v, steered, target, has_target)
         v = np.where(steered, v, own)
@@ -231,14 +240,14 @@ class SteeringProcessor(GaitStage):
         :data:`steering.MAX_TURN`, about the foremost foothold's point of the walking line."""
         a = self.pool.a
         turn = np.clip(err[rows], -steering.MAX_TURN, steering.MAX_TURN)
-        steering.reanchor(a, rows, turn, np.max(a["foothold_wf"][rows, :, 0], axis=1))
+        steering.reanchor(a, rows, turn, np.max(a["foothold_wf"][rows, :, 0], axis=1), TURNED_COLUMNS)
         a["steer_turn"][rows] = turn
         blend_s = steering.BLEND_CYCLES * a["cycle_s"][rows]  # the body follows from this landing on
         a["steer_yaw_rate"][rows] = np.abs(a["steer_yaw_offset"][rows]) / blend_s
         # A step planned in the old frame but not yet begun is planned again along the new heading.
         replan = (a["phase"][rows] == clock.HEEL_OFF) & (np.abs(turn) > 1e-3)[:, None]
         r, leg = np.nonzero(replan)
-        a["plan_stage"][rows[r], leg] = planning.PELVIS_DUE
+        a["steer_replan"][rows[r], leg] = True
 
     def _hold(self, want_stop: Array) -> None:
         """Halt the clock of walkers that want to stand once their closing step's foot is down."""
@@ -258,6 +267,8 @@ class TerrainQueryProcessor(GaitStage):
     ``foot_terrain_angle`` (under the foot as it is) and ``ground_pitch`` (the slope under the
     planted foot: from its heel point to where its toe lies when flat)."""
 
+    stage = "terrain"
+
     def step(self) -> None:
         """One batched terrain query for all feet of all walkers."""
         p = self.pool
@@ -274,8 +285,13 @@ class TerrainQueryProcessor(GaitStage):
 
 
 class StepPlanningProcessor(GaitStage):
-    """Plans the next step of legs whose planning moment came. Reads leg and pelvis state and the
-    terrain; writes ``foothold_*``, pelvis ``keys``, ``swing_height``, ``swing_rotation``."""
+    """Plans the next step of legs whose planning moment came. Reads leg and pelvis state, the
+    steering's step share, target and replanning marks, and the terrain; writes ``foothold_*``, pelvis
+    ``keys``, ``plan_stage``, ``steer_closing`` (a closing step), the swing's curves ``swing_height``,
+    ``swing_height_raw``, ``swing_rotation`` and its pace ``swing_timing``, and the planned leg's least
+    heel rise ``ho_base``."""
+
+    stage = "planning"
 
     def __init__(self, gait: GaitWorld) -> None:
         super().__init__(gait)
@@ -309,6 +325,7 @@ class StepPlanningProcessor(GaitStage):
         start = planning.PLAN_WINDOW[0] + (planning.PLAN_WINDOW[1] - planning.PLAN_WINDOW[0]) * \
             p.view("plan_offset")[:, None]
         phase, t, stage = p.view("phase"), p.view("t"), p.view("plan_stage")
+        stage[p.view("steer_replan")] = planning.PELVIS_DUE  # planned in a frame the steering turned since
         swinging = phase == clock.SWING
         rolling = phase == clock.HEEL_OFF
         pelvis_turn = np.bool_(self.turn % 2 == 0)
@@ -337,15 +354,17 @@ class PelvisProcessor(GaitStage):
     """Moves the pelvis. Reads ``tau``, ``keys``, ``curves``; writes ``pelvis_wf``, ``pelvis_angles``,
     the hips row of the pose and swaps in changed curves when their cycle wraps."""
 
+    stage = "pelvis"
+
     def step(self) -> None:
         """Evaluate the keyed translation and the rotation curves."""
         p = self.pool
         tau = p.view("tau")
         x_new = pelvis.periodic_x(tau, PERIODIC_OFFSETS)
-        x_old = pelvis.periodic_x(self.gait.tau_old, PERIODIC_OFFSETS)
+        x_old = pelvis.periodic_x(p.view("tau_old"), PERIODIC_OFFSETS)
         pelvis.advance_periodic_curves(p.view("curves"), p.view("curves_target"), x_old, x_new)
         values = pelvis.evaluate_periodic(p.view("curves"), x_new)
-        self.gait.curve_values = values
+        p.view("curve_values")[:] = values
         angles = values[:, :3]
         p.view("pelvis_angles")[:] = angles
         pos = steering.pelvis_turned(tau, p.view("keys"), p.view("steer_yaw_offset"))
@@ -361,11 +380,13 @@ class LegsProcessor(GaitStage):
     writes foot state, ``ankle_target_wf``, ``heel_wf``/``toe_wf``, leg joints, footstep events, and
     lowers the pelvis where it would over-stretch a planted leg."""
 
+    stage = "legs"
+
     def step(self) -> None:
         """Phase entries at their boundaries, then every foot at its new time, then IK."""
         p = self.pool
         s = {k: p.view(k) for k in p.a}
-        crossed = self.gait.crossed
+        crossed = s["crossed"]
         phase, t = s["phase"], s["t"]
         pos, rot = s["joint_pos_wf"], s["joint_rot_wf"]
         hips = CJ["hips"]
@@ -409,6 +430,8 @@ class UpperBodyProcessor(GaitStage):
     """Trunk, head and arms. Reads pelvis angles, arm curve values, smoothed lean/spread/elbow;
     writes the trunk, head and arm rows of the pose."""
 
+    stage = "upper_body"
+
     def step(self) -> None:
         """Move the directly used angles toward their parameters, then pose the upper body."""
         p = self.pool
@@ -419,7 +442,7 @@ class UpperBodyProcessor(GaitStage):
                             ("elbow_min", "max_elbow_extension")):
             cur = p.view(name)
             cur += np.clip(np.radians(params[:, col[field]]) - cur, -limit, limit)
-        values = self.gait.curve_values
+        values = p.view("curve_values")
         arm_len = np.stack([p.view("upper_arm_len"), p.view("forearm_len")], axis=-1)
         offset = p.view("steer_yaw_offset")
         pos, rot = p.view("joint_pos_wf"), p.view("joint_rot_wf")
@@ -436,6 +459,8 @@ class UpperBodyProcessor(GaitStage):
 class PoseProcessor(GaitStage):
     """World matrices of every model joint. Reads the posed canonical joints; writes the
     per-model :class:`gait_systems.world.PoseBatch` list :func:`gait_systems.walker_poses` returns."""
+
+    stage = "pose"
 
     def process(self, dt: float) -> None:
         """End the frame: restore a pool level of detail narrowed, then pose."""

@@ -53,9 +53,6 @@ class GaitWorld:
         self.pool = WalkerPool()
         self.param_col = P
         self.stages: list[GaitStage] = []
-        self.crossed = np.zeros((0, 2), dtype=bool)
-        self.tau_old = np.zeros(0)
-        self.curve_values = np.zeros((0, len(PERIODIC_OFFSETS)))
         self.poses: list[PoseBatch] = []
         self._rigs: dict[tuple[int, tuple], GaitRig] = {}
         self.lod: LodState | None = None

@@ -16,6 +16,7 @@ body's yaw is blended into the new heading over a part of the step.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
@@ -23,6 +24,7 @@ from engine.maths.compiled import as_rows, flat_rows, jit, jit_inline, wrap_valu
 from gait_systems.kernels import avoidance, neighbours, obstacles
 from gait_systems.kernels.avoidance import STOP_SPEED  # noqa: F401 - the steering's, shared with avoidance
 from gait_systems.kernels.clock import LEG_OFFSETS, LOADING, PHASE_ENDS, PHASE_STARTS, SWING
+from gait_systems.kernels.spaces import WF_POINT, WF_ROTATION, WF_X, WF_YAW
 from gait_systems.params import param_ranges
 
 Array = np.ndarray
@@ -93,14 +95,6 @@ BLEND_CYCLES = 0.15
 landing that turned it to just past the trailing foot's toe off. (Waiting for that toe off, as
 before, cost 0.1 cycle of turn latency; the planning foresees the turning hips, so the trailing
 leg does not stretch: the ankles still reach their IK targets.)"""
-
-POINT_COLUMNS = ("heel_anchor_wf", "ankle_anchor_wf", "toe_anchor_wf", "ankle_target_wf", "heel_wf",
-                 "toe_wf", "foothold_wf", "swing_start_wf", "pelvis_wf", "joint_pos_wf", "keys")
-"""Pool arrays of walker-frame points (last axis x, y, z) a re-anchoring transforms."""
-
-YAW_COLUMNS = ("foot_yaw", "foothold_yaw", "swing_start_yaw")
-"""Pool arrays of walker-frame yaws a re-anchoring turns."""
-
 
 def wrap_angle(a: Array) -> Array:
     """Angles ``(...)`` wrapped into [-pi, pi)."""
@@ -198,20 +192,23 @@ def avoid_neighbours(pos_xz: Array, heading: Array, speed: Array, steered: Array
                            np.zeros(n, dtype=bool) if has_target is None else has_target, pool, MAX_TURN)
 
 
-def reanchor(a: dict[str, Array], rows: Array, turn: Array, pivot_x: Array) -> None:
+def reanchor(a: dict[str, Array], rows: Array, turn: Array, pivot_x: Array,
+             columns: Mapping[str, Sequence[str]]) -> None:
     """Turn the walker frames of pool ``rows`` by ``turn`` about ``(pivot_x, 0, 0)`` (in place).
 
     The new frame's origin is the pivot (a point of the walking line, world)
-    and its heading ``heading + turn``; every stored walker-frame point,
-    yaw and joint rotation is transformed so that world positions stay
-    exactly as they were, and the body-yaw offset takes the turn up (the
-    caller blends it out).
+    and its heading ``heading + turn``; every stored walker-frame point, x,
+    yaw and rotation is transformed so that world positions stay exactly as
+    they were, and the body-yaw offset (a walker-frame yaw) takes the turn up
+    (the caller blends it out).
 
     Args:
         a: the pool arrays (full capacity).
         rows: ``(N,)`` walker rows.
         turn: ``(N,)`` frame turn, radians.
         pivot_x: ``(N,)`` walker-frame x of the pivot on the walking line (z = 0).
+        columns: :mod:`gait_systems.kernels.spaces` space -> the columns declared in it
+            (:data:`gait_systems.pool.TURNED_COLUMNS`).
     """
     rows = np.ascontiguousarray(rows, dtype=np.int64)
     turn, pivot_x = np.ascontiguousarray(turn, dtype=float), np.ascontiguousarray(pivot_x, dtype=float)
@@ -220,14 +217,15 @@ def reanchor(a: dict[str, Array], rows: Array, turn: Array, pivot_x: Array) -> N
     a["origin_ws"][rows, 2] -= np.sin(h) * pivot_x
     a["heading"][rows] = wrap_angle(h + turn)
     c, s = np.cos(turn), np.sin(turn)
-    nominal = a["foothold_nominal_x"][rows] - pivot_x[:, None]  # a point at its foothold's z
-    a["foothold_nominal_x"][rows] = c[:, None] * nominal - s[:, None] * a["foothold_wf"][rows, :, 2]
-    for name in POINT_COLUMNS:  # (one compiled pass a column: numpy took 0.5 ms a frame in a crowd)
+    for name in columns[WF_X]:  # points at their foothold's z
+        nominal = a[name][rows] - pivot_x[:, None]
+        a[name][rows] = c[:, None] * nominal - s[:, None] * a["foothold_wf"][rows, :, 2]
+    for name in columns[WF_POINT]:  # (one compiled pass a column: numpy took 0.5 ms a frame in a crowd)
         _turn_points(_in_place(a[name], (3,)), rows, c, s, pivot_x)
-    for name in YAW_COLUMNS:
+    for name in columns[WF_YAW]:
         a[name][rows] -= turn.reshape(-1, *([1] * (a[name].ndim - 1)))
-    _unturn_rotations(_in_place(a["joint_rot_wf"], (3, 3)), rows, c, s)
-    a["steer_yaw_offset"][rows] -= turn
+    for name in columns[WF_ROTATION]:
+        _unturn_rotations(_in_place(a[name], (3, 3)), rows, c, s)
 
 
 @jit_inline

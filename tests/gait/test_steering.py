@@ -9,6 +9,8 @@ import pytest
 import gait_systems as gs
 from engine.terrain import flat_heightfield
 from gait_systems.kernels import neighbours, steering
+from gait_systems.kernels.spaces import WF_POINT
+from gait_systems.pool import TURNED_COLUMNS, columns_in
 from gait_systems.recording import record_walk
 from tests.gait.conftest import canonical_model
 
@@ -71,12 +73,12 @@ def test_reanchor_keeps_every_world_position(world) -> None:
     for _ in range(40):
         esper.process(1 / 60)
     a, rows = world.pool.a, np.array([0])
-    before = {name: world.to_world(a[name][rows].reshape(1, -1, 3)).copy() for name in steering.POINT_COLUMNS}
+    before = {name: world.to_world(a[name][rows].reshape(1, -1, 3)).copy() for name in columns_in(WF_POINT)}
     yaw_before = a["foot_yaw"][0] + a["heading"][0]
     body_before = gs.probe(e).heading
-    steering.reanchor(a, rows, np.array([0.3]), np.array([0.5]))
+    steering.reanchor(a, rows, np.array([0.3]), np.array([0.5]), TURNED_COLUMNS)
     assert a["heading"][0] == pytest.approx(0.7)
-    for name in steering.POINT_COLUMNS:
+    for name in columns_in(WF_POINT):
         assert np.allclose(world.to_world(a[name][rows].reshape(1, -1, 3)), before[name]), name
     assert np.allclose(a["foot_yaw"][0] + a["heading"][0], yaw_before)
     assert gs.probe(e).heading == pytest.approx(body_before)  # the body keeps its yaw for now
