@@ -18,6 +18,7 @@ import numpy as np
 
 from gait_systems.canonical import CANONICAL_JOINTS
 from gait_systems.kernels.curves import TIMING_KNOTS
+from gait_systems.kernels.pelvis import RING
 from gait_systems.kernels.spaces import FRAME, NO_SPACE, TURNED, WF_POINT, WF_ROTATION, WF_X, WF_YAW
 from gait_systems.params import GaitParams
 
@@ -30,8 +31,6 @@ P = {name: i for i, name in enumerate(PARAM_NAMES)}
 """Parameter name -> column."""
 
 N_CANON = len(CANONICAL_JOINTS)
-KEY_RING = 8
-"""Pelvis keys kept per walker (ring buffer indexed by key number mod 8)."""
 
 PERIODIC_CURVES = ("rotation", "list", "tilt", "shoulder_l", "shoulder_r", "elbow_l", "elbow_r")
 """Cycle curves with parameter-driven amplitudes, in ``pool.a["curves"]`` order."""
@@ -104,7 +103,7 @@ SCHEMA: dict[str, Column] = {
     # terrain samples (heel, toe per foot)
     **_cols("terrain", ground_heel_y=(2,), ground_toe_y=(2,), ground_pitch=(2,), foot_terrain_angle=(2,)),
     # step planning: footholds, the pelvis keys, the swing's curves and pace
-    **_cols("planning", WF_POINT, foothold_wf=(2, 3), keys=(KEY_RING, 3)),
+    **_cols("planning", WF_POINT, foothold_wf=(2, 3), keys=(RING, 3)),
     **_cols("planning", WF_YAW, foothold_yaw=(2,)),
     **_cols("planning", WF_X, foothold_nominal_x=(2,)),
     **_cols("planning", dtype=I8, plan_stage=(2,)),

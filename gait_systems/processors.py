@@ -367,7 +367,7 @@ class PelvisProcessor(GaitStage):
         p.view("curve_values")[:] = values
         angles = values[:, :3]
         p.view("pelvis_angles")[:] = angles
-        pos = steering.pelvis_turned(tau, p.view("keys"), p.view("steer_yaw_offset"))
+        pos = pelvis.pelvis_position(tau, p.view("keys"), p.view("steer_yaw_offset"))
         p.view("pelvis_wf")[:] = pos
         hips = CJ["hips"]
         p.view("joint_pos_wf")[:, hips] = pos

@@ -66,7 +66,7 @@ def start_walking(a: dict[str, Array], slot: int, eff: dict[str, Array],
     ds = (0.5 * (ms_r[0] + ms_l[0]), min(ms_r[1], ms_l[1]) - vertical, 0.0)
     a["keys"][slot] = 0.0
     for k, key in ((-1, ms_r), (0, ds), (1, ms_l)):
-        a["keys"][slot, k % 8] = key
+        a["keys"][slot, k % pelvis.RING] = key
     a["keys"][slot, 2] = (ms_l[0] + 0.5 * step, ds[1], 0.0)
     a["keys"][slot, 3] = (ms_l[0] + step, ms_r[1], 0.5 * lateral)
     land_ankle = holds[0] - apply(yaw_pitch_matrix(yaws[0], pitch[0] + LANDING_PITCH),

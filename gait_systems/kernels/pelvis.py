@@ -40,6 +40,7 @@ KEY_SPACING = 0.25
 """Cycle time between keys."""
 
 RING = 8
+"""Pelvis keys kept per walker: a ring buffer indexed by key number mod ``RING`` (the pool's ``keys``)."""
 
 PROGRESSION = curves.pelvis_progression_y()
 """Forward progression y values, double support -> mid-stance and mid-stance -> double support."""
@@ -75,7 +76,11 @@ def pelvis_position(tau: Array, keys: Array, turn: Array | None = None, shape: A
         tau: ``(...)`` cycle times.
         keys: ``(..., 8, 3)`` key rings (broadcast against ``tau``).
         turn: ``(...)`` radians about +Y, or None: the keys are interpolated turned by it and the
-            position turned back (see :func:`gait_systems.kernels.steering.pelvis_turned`).
+            position turned back. The keys are interpolated per axis (forward, height, lateral by
+            different curves), which a turn of the walker frame would bend: right after
+            :func:`gait_systems.kernels.steering.reanchor` they are interpolated in the old frame's
+            orientation (``turn`` = the body-yaw offset) and the offset blends that orientation into
+            the new frame's, so the pelvis never jumps.
     """
     lead, rings, which, tau = curves._curve_rows(keys, 2, tau)
     turn = np.zeros(1) if turn is None else np.broadcast_to(np.asarray(turn, dtype=float), lead).ravel()

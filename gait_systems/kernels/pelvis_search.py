@@ -17,7 +17,7 @@ import numpy as np
 
 from engine.maths.compiled import as_rows, clip_value, jit
 from gait_systems.kernels.ik import _EPS, perpendicular_into
-from gait_systems.kernels.pelvis import KEY_SPACING, KEY_START, pelvis_position
+from gait_systems.kernels.pelvis import KEY_SPACING, KEY_START, RING, pelvis_position
 
 Array = np.ndarray
 
@@ -133,7 +133,7 @@ def _prepare(keys: Array, k_ds: Array, stance: dict[str, Array], hip_offset_wf: 
     tau = tau0[:, None] + np.concatenate([
         np.linspace(0.0, KEY_SPACING, HALF_SAMPLES, endpoint=False),
         np.linspace(KEY_SPACING, 2 * KEY_SPACING, HALF_SAMPLES)])[None, :]
-    rows, slot = np.arange(n), np.mod(k_ds, 8)
+    rows, slot = np.arange(n), np.mod(k_ds, RING)
     ring = np.repeat(keys[:, None], 3, axis=1)  # key zeroed, unit forward, unit height
     ring[rows, :, slot, :2] = 0.0
     ring[rows, 1, slot, 0] = 1.0
@@ -187,12 +187,12 @@ def _drops(keys: Array, k_ds: Array, candidates: Array, drop) -> Array:
         return np.zeros(candidates.shape)
     n, c = candidates.shape
     trial = np.repeat(keys, c, axis=0)
-    trial[np.arange(n * c), np.repeat(np.mod(k_ds, 8), c), 0] = candidates.ravel()
+    trial[np.arange(n * c), np.repeat(np.mod(k_ds, RING), c), 0] = candidates.ravel()
     return drop(trial, np.repeat(np.arange(n), c)).reshape(n, c)
 
 
 def _ring(keys: Array, k: Array) -> Array:
-    return keys[np.arange(keys.shape[0]), np.mod(k, 8)]
+    return keys[np.arange(keys.shape[0]), np.mod(k, RING)]
 
 
 def _pick(candidates: Array, cost: Array, ok: Array, drops: Array) -> Array:

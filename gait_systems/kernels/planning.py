@@ -56,7 +56,7 @@ from gait_systems.kernels.slope import (
     downhill_landing,
     slope_step_share,
 )
-from gait_systems.kernels.steering import body_yaw_ahead, pelvis_turned
+from gait_systems.kernels.steering import body_yaw_ahead
 from gait_systems.kernels.swing import (
     LANDING_PITCH,
     SAMPLES,
@@ -318,7 +318,7 @@ def _hips_at(s: dict[str, Array], w: Array, leg: Array, tau: Array, tau_at: Arra
     angles[..., 0] += yaw_ahead
     keys = np.broadcast_to(s["keys"][w][:, None], (*tau_at.shape, 8, 3))
     hip_rel = s["rest_rel_ms"][w, np.asarray(THIGHS)[leg]]
-    return pelvis_turned(tau_at, keys, yaw_ahead) + hip_offsets(angles, hip_rel)
+    return pelvis_position(tau_at, keys, yaw_ahead) + hip_offsets(angles, hip_rel)
 
 
 def keep_planned_stance_in_reach(s: dict[str, Array], walkers: Array, ground: Ground) -> None:

@@ -456,23 +456,6 @@ def body_yaw_ahead(a: dict[str, Array], rows: Array, tau: Array) -> Array:
     return np.sign(offset)[:, None] * left
 
 
-def pelvis_turned(tau: Array, keys: Array, offset: Array) -> Array:
-    """Pelvis position ``(..., 3)`` (walker frame) with its keys interpolated ``offset`` radians turned.
-
-    The pelvis interpolates its keys per axis (forward, height, lateral by
-    different curves), which a turn of the walker frame would bend: right after
-    :func:`reanchor` the keys are interpolated in the old frame's orientation
-    (``offset`` = the body-yaw offset, broadcast against ``tau``) and the offset
-    blends that orientation into the new frame's, so the pelvis never jumps.
-
-    Args:
-        tau: ``(...)`` cycle times; keys: ``(..., 8, 3)`` walker-frame key rings; offset: ``(...)``.
-    """
-    from gait_systems.kernels.pelvis import pelvis_position
-
-    return pelvis_position(tau, keys, offset)
-
-
 def turn_about_hips(pos_wf: Array, rot_wf: Array, yaw: Array, hips: int, joints: Array) -> None:
     """Turn the pose rows by ``yaw`` ``(N,)`` about +Y through joint ``hips`` (in place): the hips'
     rotation, and the rotations and positions (about the hips) of ``joints`` ``(J,)``; rows with no

@@ -84,13 +84,13 @@ def test_reanchor_keeps_every_world_position(world) -> None:
     assert gs.probe(e).heading == pytest.approx(body_before)  # the body keeps its yaw for now
 
 
-def test_pelvis_turned_with_zero_offset_is_the_plain_pelvis() -> None:
+def test_pelvis_turned_by_zero_is_the_plain_pelvis() -> None:
     from gait_systems.kernels.pelvis import pelvis_position
 
     rng = np.random.default_rng(0)
     keys = rng.normal(size=(4, 8, 3))
     tau = rng.uniform(0, 3, size=4)
-    assert np.allclose(steering.pelvis_turned(tau, keys, np.zeros(4)), pelvis_position(tau, keys))
+    assert np.allclose(pelvis_position(tau, keys, np.zeros(4)), pelvis_position(tau, keys))
 
 
 def test_components_refuse_bad_values_naming_the_field() -> None:
