@@ -21,7 +21,7 @@ from engine.render.camera import OrbitCamera
 from engine.render.picking import ray_capsules, ray_terrain, walker_capsules
 from engine.render.scene import MSAA_SAMPLES, SceneRenderer
 from engine.render.window import open_window as open_gl_window
-from game_demo import play
+from game_demo import play, terrain_view
 from game_demo import state as actions
 from game_demo.cameras import CAMERA_MODES, chase_camera, follow_camera, orbit_step, place_camera
 from game_demo.gui_backend import Gui
@@ -62,7 +62,7 @@ class DemoApp:
         self.window = window if window is not None else open_window(options)  # the loading screen's
         self.renderer = SceneRenderer(msaa=MSAA_SAMPLES if options.msaa else 0)
         self.hud = Hud()
-        self.renderer.set_terrain(state.terrain, **actions.terrain_mesh_args(state))
+        self.renderer.set_terrain(state.terrain, **terrain_view.terrain_mesh_args(state))
         self._terrain_shown = state.terrain
         self._model_shown = state.model
         self.camera = OrbitCamera()
@@ -130,7 +130,7 @@ class DemoApp:
             self.renderer.forget_model(self._model_shown)
             self._model_shown = self.state.model
         if self.state.terrain is not self._terrain_shown:
-            self.renderer.set_terrain(self.state.terrain, **actions.terrain_mesh_args(self.state))
+            self.renderer.set_terrain(self.state.terrain, **terrain_view.terrain_mesh_args(self.state))
             self._terrain_shown = self.state.terrain
         batches = actions.pose_batches(self.state)
         selected = self.selection(batches)
@@ -166,7 +166,7 @@ class DemoApp:
         if followed is None:
             return
         probe = gait_systems.probe(followed)
-        ground = actions.ground_under(self.state, probe.root_ws)
+        ground = terrain_view.ground_under(self.state, probe.root_ws)
         if self.state.camera_mode == "chase":
             aim = game.steering.heading if game is not None else float(probe.heading)
             chase_camera(self.camera, ground, aim, dt, self.walker_size())
@@ -205,7 +205,8 @@ class DemoApp:
             probe = gait_systems.probe(followed)
             root = probe.root_ws
             heading = game.steering.heading if game is not None else float(probe.heading)
-        place_camera(self.camera, mode, actions.ground_under(self.state, root), heading, self.walker_size())
+        place_camera(self.camera, mode, terrain_view.ground_under(self.state, root), heading,
+                     self.walker_size())
 
     def walker_size(self) -> float:
         """Height of the walkers' model in its bind pose, metres (measured once per model)."""

@@ -15,7 +15,7 @@ from collections.abc import Callable
 import esper
 
 from engine.app import FixedStepClock
-from game_demo import play
+from game_demo import play, plots
 from game_demo import state as actions
 from game_demo.game import SteerKeys
 from game_demo.route import Guide
@@ -95,7 +95,7 @@ class Session:
                 self.best_before, self.best_score = self.best_score, max(self.best_score, game.run.score)
         elif state.walkers:  # a model or terrain switch made new walkers: a new game with them
             self.new_game(game.seed)
-        actions.record_plots(state)
+        plots.record_plots(state)
         if self.on_step is not None:
             self.on_step(dt)
 

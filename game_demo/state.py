@@ -11,7 +11,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import esper
@@ -20,12 +20,12 @@ import numpy as np
 import assets
 import gait_systems
 from engine.assets import Model, load_model
-from engine.terrain.base import Terrain, foot_terrain_angle
-from engine.terrain.profile import HeightProfile
+from engine.terrain.base import Terrain
 from gait_systems import GaitParams
 from gait_systems.rig import build_gait_rig
 from game_demo.arena import Arena
 from game_demo.play import Game
+from game_demo.plots import PlotHistory
 from game_demo.preset_files import PresetFileError, load_preset, save_preset
 from game_demo.terrains import COURSE, COURSE_X, COURSE_Z, CourseLayout, make_terrain
 
@@ -41,9 +41,6 @@ PARAM_GROUPS: dict[str, tuple[str, ...]] = {
 }
 """Sliders grouped as in GAIT_SPEC §12."""
 
-PLOT_SAMPLES = 360
-"""Samples kept in each live plot (6 s at 60 Hz)."""
-
 WRAP_MARGIN = 4.0
 """Walkers this close to the course end (m) start again at its beginning."""
 
@@ -53,38 +50,6 @@ START_X = -3.0
 
 class DemoError(ValueError):
     """Something the user asked for that cannot be done (shown in the panel or as one CLI line)."""
-
-
-@dataclass
-class PlotHistory:
-    """The selected walker's curves as they adapt, newest last.
-
-    Attributes:
-        time: simulated seconds ``(S,)``.
-        heel_height: heel above the ground ``(S, 2)`` (left, right), metres.
-        pelvis_height: hips above the ground ``(S,)``, metres.
-        foot_angle: foot vs ground ``(S, 2)``, degrees (positive: toes up).
-    """
-
-    time: list[float] = field(default_factory=list)
-    heel_height: list[tuple[float, float]] = field(default_factory=list)
-    pelvis_height: list[float] = field(default_factory=list)
-    foot_angle: list[tuple[float, float]] = field(default_factory=list)
-
-    def append(self, t: float, heel: Sequence[float], pelvis: float, angle: Sequence[float]) -> None:
-        """Add one sample, dropping the oldest beyond :data:`PLOT_SAMPLES`."""
-        self.time.append(t)
-        self.heel_height.append((float(heel[0]), float(heel[1])))
-        self.pelvis_height.append(float(pelvis))
-        self.foot_angle.append((float(angle[0]), float(angle[1])))
-        if len(self.time) > PLOT_SAMPLES:
-            for series in (self.time, self.heel_height, self.pelvis_height, self.foot_angle):
-                del series[0]
-
-    def clear(self) -> None:
-        """Forget every sample (new selection or terrain)."""
-        for series in (self.time, self.heel_height, self.pelvis_height, self.foot_angle):
-            series.clear()
 
 
 @dataclass
@@ -486,38 +451,3 @@ def wrap_walkers(state: DemoState) -> None:
                            preset_name=preset_name, params=params)
             if was_selected and new is not None:
                 select_walker(state, new)
-
-
-def record_plots(state: DemoState) -> None:
-    """Append the selected walker's heel heights, pelvis height and foot angles to the plots."""
-    if state.selected is None:
-        return
-    probe = gait_systems.probe(state.selected)
-    heel, toe = np.asarray(probe.heel_ws, dtype=float), np.asarray(probe.toe_ws, dtype=float)
-    ground = state.terrain.height(heel[:, 0], heel[:, 2])
-    hips = np.asarray(probe.root_ws, dtype=float)
-    pelvis = hips[1] - float(state.terrain.height(np.array(hips[0]), np.array(hips[2])))
-    angle = np.degrees(foot_terrain_angle(state.terrain, heel, toe))
-    state.plots.append(state.sim_time, heel[:, 1] - ground, pelvis, angle)
-
-
-def terrain_mesh_args(state: DemoState) -> dict:
-    """Keyword arguments for ``SceneRenderer.set_terrain`` drawing the course (stair edges kept sharp)."""
-    terrain = state.terrain
-    if state.terrain_kind == "course":
-        (_, sz0, _, sz1), (rx0, _, rx1, _) = COURSE.stairs_rect(), COURSE.ramp_rect()
-        x_edges = np.concatenate([COURSE.riser_x(), [rx0, rx1]])  # the risers, the ramp's sides
-        z_edges = np.array([sz0, sz1])  # the stair hill's sides
-        return {"x_range": COURSE.x_range, "z_range": COURSE.z_range, "spacing": (0.2, 0.1),
-                "x_extra": np.concatenate([x_edges - 1e-3, x_edges + 1e-3]),
-                "z_extra": np.concatenate([z_edges - 1e-3, z_edges + 1e-3])}
-    dense = isinstance(terrain, HeightProfile)
-    return {"x_range": COURSE_X, "z_range": COURSE_Z,
-            "spacing": (0.1, 1.0) if dense else (0.2, 0.2),
-            "x_extra": terrain.x if dense else None}
-
-
-def ground_under(state: DemoState, point_ws: Array) -> Array:
-    """The terrain point below ``point_ws`` ``(3,)``."""
-    p = np.asarray(point_ws, dtype=float)
-    return np.array([p[0], float(state.terrain.height(np.array(p[0]), np.array(p[2]))), p[2]])
