@@ -85,6 +85,7 @@ SCHEMA: dict[str, Column] = {
             arm_hang_ms=(2, 2, 3), arm_hinge_ms=(2, 3), arm_flexion=(2,), extra_width=(), clearance=()),
     # parameters (raw GaitParams fields) and the pelvis curves they ask for
     **_cols(PARAMS, params=(len(PARAM_NAMES),), curves_target=PERIODIC_SHAPE),
+    **_cols(PARAMS, dtype=I8, gait=()),  # the row's gait table (kernels/gaits.py; 0: the walk)
     # the walker frame (turned at landings by the steering)
     **_cols("steering", FRAME, origin_ws=(3,), heading=()),
     # clock; tau_old and crossed: the sub-step's start and the legs that crossed a phase boundary in it

@@ -124,7 +124,8 @@ class GaitClockProcessor(GaitStage):
         if np.any(hold):  # a stopping walker's clock halts with its feet side by side
             step_cycles = np.where(hold, np.clip(p.view("steer_hold_tau") - p.view("tau"), 0.0, step_cycles),
                                    step_cycles)
-        tau_new, _, t_new, phase_new, crossed = clock.advance_phase(p.view("tau"), step_cycles)
+        tau_new, _, t_new, phase_new, crossed = clock.advance_phase(p.view("tau"), step_cycles,
+                                                                    p.view("gait"))
         p.view("tau")[:] = tau_new
         p.view("t")[:] = t_new
         p.view("phase")[:] = phase_new
@@ -272,7 +273,7 @@ class TerrainQueryProcessor(GaitStage):
     def step(self) -> None:
         """One batched terrain query for all feet of all walkers."""
         p = self.pool
-        pts_wf, run = legs.terrain_sample_points(p.view("phase"), *(p.view(k) for k in (
+        pts_wf, run = legs.terrain_sample_points(p.view("phase"), p.view("gait"), *(p.view(k) for k in (
             "foothold_wf", "heel_anchor_wf", "foothold_yaw", "foot_yaw", "heel_off_ms", "toe_off_ms",
             "heel_wf", "toe_wf")))
         # One terrain query for heel, toe, planted heel and flat toe of every foot.

@@ -11,6 +11,7 @@ from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.kernels import clock, gait_shape, pelvis
 from gait_systems.kernels.footholds import flat_foot
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
+from gait_systems.kernels.gaits import TABLES
 from gait_systems.kernels.heel_off import heel_off_base, heel_off_foot
 from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
 from gait_systems.kernels.legs import foot_points
@@ -57,8 +58,8 @@ def start_walking(a: dict[str, Array], slot: int, eff: dict[str, Array],
     a["swing_rotation"][slot, :, :, 1] = LANDING_PITCH
     a["swing_rotation"][slot, :, :, 0] = np.linspace(0.0, 1.0, 4)
     a["tau"][slot] = 0.0
-    a["t"][slot] = clock.LEG_OFFSETS
-    a["phase"][slot] = clock.phase_of(clock.LEG_OFFSETS)
+    a["t"][slot] = TABLES.leg_offsets[a["gait"][slot]]
+    a["phase"][slot] = clock.phase_of(a["t"][slot:slot + 1], a["gait"][slot:slot + 1])[0]
     a["plan_stage"][slot] = PELVIS_DUE
     height, lateral, vertical = eff["height"][0], eff["lateral"][0], eff["vertical"][0]
     ms_r = (x_right + off, holds[1, 1] + height, 0.5 * lateral)

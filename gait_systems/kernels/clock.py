@@ -1,7 +1,7 @@
 """The gait clock (GAIT_SPEC §7, §8, §10): leg phases, boundaries, sub-steps.
 
-Each leg keeps its phase time ``t`` in [0, 1) (fraction of a cycle) and one
-of four animation phases; the right leg runs half a cycle after the left.
+Each leg keeps its phase time ``t`` in [0, 1) (fraction of a cycle) and one of its gait's phases
+(:mod:`gait_systems.kernels.gaits`: the walk's four, the right leg half a cycle after the left).
 """
 
 from __future__ import annotations
@@ -10,23 +10,22 @@ import math
 
 import numpy as np
 
+from gait_systems.kernels.gaits import TABLES, WALK
+
 Array = np.ndarray
 
 LOADING, MIDSTANCE, HEEL_OFF, SWING = 0, 1, 2, 3
-"""Animation phase numbers (spec §8 table order)."""
+"""The walk's phase numbers (spec §8 table order; :data:`gait_systems.kernels.gaits.WALK`)."""
 
-PHASE_NAMES = ("loading_response", "mid_stance", "heel_off", "swing")
+PHASE_NAMES = WALK.phase_names
 
-PHASE_STARTS = np.array([0.0, 0.12, 0.22, 0.60])
-"""Start of each phase in leg phase time; each ends where the next starts (swing at 1). Toe off at
-0.60, not the spec's 0.62 (ours): stance 64.2 - 3.5 v % is 59.7 % at 1.3 m/s (Kirtley et al.), and a
-shorter double support lets the trailing leg reach its toes without the pelvis dropping (less crouch).
-Heel-off from 0.22, not the spec's 0.31 (ours): the heel rises only as far as the leg needs
-(:func:`gait_systems.kernels.heel_off.heel_lift_at`), from when people's first does (22-25 %)."""
+PHASE_STARTS = np.array(WALK.phase_starts)
+"""Start of each of the walk's phases in leg phase time; each ends where the next starts (swing at 1).
+The departures from the spec and why: :data:`gait_systems.kernels.gaits.WALK`."""
 
-PHASE_ENDS = np.array([0.12, 0.22, 0.60, 1.0])
+PHASE_ENDS = np.array(WALK.phase_ends)
 
-LEG_OFFSETS = np.array([0.0, 0.5])
+LEG_OFFSETS = np.array(WALK.leg_offsets)
 """Phase of the left and right leg relative to the walker's cycle time (left, right)."""
 
 MAX_SUBSTEP = 0.04
@@ -49,12 +48,14 @@ def split_time_step(dt: float) -> list[float]:
     return [dt / count] * count
 
 
-def phase_of(t: Array) -> Array:
-    """Animation phase ``(...)`` int8 of leg phase times ``t`` in [0, 1)."""
-    return (np.searchsorted(PHASE_STARTS, t, side="right") - 1).astype(np.int8)
+def phase_of(t: Array, gait: Array | None = None) -> Array:
+    """Phase ``(W, 2)`` int8 of leg phase times ``t`` ``(W, 2)`` in [0, 1) in each row's gait ``gait``
+    ``(W,)`` (:data:`gait_systems.kernels.gaits.TABLES`; None: the walk, and ``t`` of any shape)."""
+    starts = TABLES.phase_starts[0] if gait is None else TABLES.phase_starts[gait][:, None, :]
+    return (np.sum(starts <= np.asarray(t)[..., None], axis=-1) - 1).astype(np.int8)
 
 
-def advance_phase(tau: Array, dt_cycles: Array) -> tuple[Array, Array, Array, Array, Array]:
+def advance_phase(tau: Array, dt_cycles: Array, gait: Array) -> tuple[Array, Array, Array, Array, Array]:
     """Advance each walker's cycle time and report the legs' phase changes.
 
     The step must be short enough that each leg crosses at most one phase
@@ -63,15 +64,17 @@ def advance_phase(tau: Array, dt_cycles: Array) -> tuple[Array, Array, Array, Ar
     Args:
         tau: ``(W,)`` cycle time of each walker (cycles, the left leg's phase is ``tau mod 1``).
         dt_cycles: ``(W,)`` elapsed cycles this step (``dt / cycle_duration``), >= 0.
+        gait: ``(W,)`` each row's gait (its table's leg offsets and phases).
 
     Returns:
         ``(tau_new, t_old, t_new, phase_new, crossed)``: new cycle times ``(W,)``,
         leg phase times before and after ``(W, 2)``, the new phases ``(W, 2)``,
         and ``(W, 2)`` bool, True where a leg entered a new phase this step.
     """
+    offsets = TABLES.leg_offsets[gait]
     tau_new = tau + dt_cycles
-    t_old = np.mod(tau[:, None] + LEG_OFFSETS, 1.0)
-    t_new = np.mod(tau_new[:, None] + LEG_OFFSETS, 1.0)
-    phase_old = phase_of(t_old)
-    phase_new = phase_of(t_new)
+    t_old = np.mod(tau[:, None] + offsets, 1.0)
+    t_new = np.mod(tau_new[:, None] + offsets, 1.0)
+    phase_old = phase_of(t_old, gait)
+    phase_new = phase_of(t_new, gait)
     return tau_new, t_old, t_new, phase_new, phase_new != phase_old

@@ -18,9 +18,8 @@ from engine.maths.compiled import as_rows, clip_value, jit, jit_inline
 from gait_systems.canonical import CANONICAL_INDEX
 from gait_systems.kernels import curves
 from gait_systems.kernels import gait_shape as gs
-from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE, PHASE_ENDS, PHASE_STARTS, SWING
 from gait_systems.kernels.frames import apply, apply_into, axis_angle_into, yaw_pitch_into, yaw_pitch_matrix
-from gait_systems.kernels.heel_off import END as _HO_END
+from gait_systems.kernels.gaits import AIRBORNE, FLAT, HEEL_PIVOT, TABLES, TOE_PIVOT
 from gait_systems.kernels.heel_off import advance_lift, heel_lift_at, heel_off_ankle_into
 from gait_systems.kernels.ik import solve_two_bone_ik, two_bone_into
 
@@ -173,7 +172,8 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
     _enter_rows(*(as_rows(s[k]) for k in ("heel_off_ms", "toe_off_ms", "foothold_wf", "foothold_yaw",
                                           "ground_pitch", "ground_toe_y", "knee_flex", "toe_len", "thigh_len",
                                           "shin_len", "t", "cycle_s")),
-                as_rows(base), as_rows(hip_wf), as_rows(step_dt), shape, phase_new, crossed,
+                as_rows(base), as_rows(hip_wf), as_rows(step_dt), shape, s["gait"], TABLES.phase_starts,
+                TABLES.foot, phase_new, crossed,
                 *(s[k] for k in ("heel_anchor_wf", "foot_yaw", "land_rel", "plan_stage", "ankle_anchor_wf",
                                  "anchor_pitch", "toe_anchor_wf", "ho_knee0", "ho_lift", "ho_base",
                                  "swing_start_wf",
@@ -184,29 +184,31 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
 @jit
 def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: Array, ground_pitch: Array,
                 ground_toe_y: Array, knee_flex: Array, toe_len: Array, thigh: Array, shin: Array, t: Array,
-                cycle_s: Array, base: Array, hip: Array, step_dt: Array, shape: Array, phase_new: Array,
-                crossed: Array, heel_anchor: Array, foot_yaw: Array, land_rel: Array, plan_stage: Array,
-                ankle_anchor: Array, anchor_pitch: Array, toe_anchor: Array, ho_knee0: Array, ho_lift: Array,
-                ho_base: Array, swing_start: Array, swing_start_yaw: Array, swing_toe_bend: Array,
-                swing_ground_y: Array, swing_height: Array, swing_rotation: Array) -> None:
+                cycle_s: Array, base: Array, hip: Array, step_dt: Array, shape: Array, gait: Array,
+                phase_starts: Array, foot: Array, phase_new: Array, crossed: Array, heel_anchor: Array,
+                foot_yaw: Array, land_rel: Array, plan_stage: Array, ankle_anchor: Array, anchor_pitch: Array,
+                toe_anchor: Array, ho_knee0: Array, ho_lift: Array, ho_base: Array, swing_start: Array,
+                swing_start_yaw: Array, swing_toe_bend: Array, swing_ground_y: Array, swing_height: Array,
+                swing_rotation: Array) -> None:
     rot, step, ankle, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
     for w in range(crossed.shape[0]):
         for leg in range(2):
             if not crossed[w, leg]:
                 continue
             ph = phase_new[w, leg]
-            if ph == LOADING:
+            kind = foot[gait[w], ph]
+            if kind == HEEL_PIVOT:
                 heel_anchor[w, leg] = foothold[w, leg]
                 foot_yaw[w, leg] = foothold_yaw[w, leg]
                 land_rel[w, leg] = swing_rotation[w, leg, -1, 1] - ground_pitch[w, leg]
                 plan_stage[w, leg] = 2  # planning.PELVIS_DUE: the next step is still to plan
-            elif ph == MIDSTANCE:
+            elif kind == FLAT:
                 yaw_pitch_into(foot_yaw[w, leg], ground_pitch[w, leg], rot)
                 apply_into(rot, heel_off[w, leg], step)
                 for c in range(3):
                     ankle_anchor[w, leg, c] = heel_anchor[w, leg, c] - step[c]
                 anchor_pitch[w, leg] = ground_pitch[w, leg]
-            elif ph == HEEL_OFF:
+            elif kind == TOE_PIVOT:
                 yaw_pitch_into(foot_yaw[w, leg], anchor_pitch[w, leg], rot)
                 apply_into(rot, toe_off[w, leg], step)
                 for c in range(3):
@@ -217,11 +219,11 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
                 ho_knee0[w, leg] = knee_flex[w, leg]
                 ho_lift[w, leg] = 0.0
                 ho_base[w, leg] = base[w]
-            elif ph == SWING:  # the heel where heel-off ends: its last lift carried on to the boundary
+            elif kind == AIRBORNE:  # the heel where heel-off ends: its last lift carried on to the boundary
                 want = heel_lift_at(hip[w, leg], toe_anchor[w, leg], foot_yaw[w, leg], anchor_pitch[w, leg],
                                     ho_knee0[w, leg], ho_base[w, leg], 1.0, toe_off[w, leg], toe_len[w, leg],
                                     thigh[w, leg], shin[w, leg], shape, rot, step, scratch)
-                before = max(step_dt[w] - (t[w, leg] - _HO_END) * cycle_s[w], 0.0)
+                before = max(step_dt[w] - (t[w, leg] - phase_starts[gait[w], ph]) * cycle_s[w], 0.0)
                 ho_lift[w, leg] = advance_lift(ho_lift[w, leg], want, before, shape)
                 pitch, angle = heel_off_ankle_into(toe_anchor[w, leg], foot_yaw[w, leg], anchor_pitch[w, leg],
                                                    ho_lift[w, leg], toe_off[w, leg], toe_len[w, leg], rot,
@@ -261,7 +263,8 @@ def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, st
         "ankle_anchor_wf", "toe_anchor_wf", "ho_knee0", "swing_start_wf", "foothold_wf", "swing_ground_y",
         "swing_height", "swing_rotation", "swing_start_yaw", "foothold_yaw", "swing_toe_bend",
         "swing_timing", "rest_rel_ms", "thigh_len", "shin_len", "toe_len", "ho_base")),
-        as_rows(t), phase, as_rows(hip_wf), as_rows(step_dt), shape, s["ho_lift"],
+        as_rows(t), phase, s["gait"], TABLES.phase_starts, TABLES.phase_ends, TABLES.foot, as_rows(hip_wf),
+        as_rows(step_dt), shape, s["ho_lift"],
         *(s[k] for k in ("ankle_target_wf", "foot_pitch", "foot_yaw", "toe_bend", "heel_wf", "toe_wf")))
 
 
@@ -271,27 +274,28 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                swing_start: Array, foothold: Array, swing_ground_y: Array, swing_height: Array,
                swing_rotation: Array, swing_start_yaw: Array, foothold_yaw: Array, swing_toe_bend: Array,
                swing_timing: Array, rest_rel: Array, thigh: Array, shin: Array, toe_len: Array,
-               ho_base: Array, t: Array, phase: Array, hip: Array, step_dt: Array, shape: Array,
-               ho_lift: Array, ankle: Array, pitch: Array, yaw: Array, toe_bend: Array, heel_wf: Array,
-               toe_wf: Array) -> None:
+               ho_base: Array, t: Array, phase: Array, gait: Array, phase_starts: Array, phase_ends: Array,
+               foot: Array, hip: Array, step_dt: Array, shape: Array, ho_lift: Array, ankle: Array,
+               pitch: Array, yaw: Array, toe_bend: Array, heel_wf: Array, toe_wf: Array) -> None:
     rot, step, heel, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
     for w in range(t.shape[0]):
         for leg in range(2):
-            ph = phase[w, leg]
-            u = (t[w, leg] - PHASE_STARTS[ph]) / (PHASE_ENDS[ph] - PHASE_STARTS[ph])
-            if ph == LOADING:  # the foot turns down about the landed heel
+            g, ph = gait[w], phase[w, leg]
+            kind = foot[g, ph]
+            u = (t[w, leg] - phase_starts[g, ph]) / (phase_ends[g, ph] - phase_starts[g, ph])
+            if kind == HEEL_PIVOT:  # the foot turns down about the landed heel
                 pitch[w, leg] = ground_pitch[w, leg] + land_rel[w, leg] * (1.0 - u)
                 yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
                 apply_into(rot, heel_off[w, leg], step)
                 for c in range(3):
                     ankle[w, leg, c] = heel_anchor[w, leg, c] - step[c]
                 toe_bend[w, leg] = 0.0
-            elif ph == MIDSTANCE:
+            elif kind == FLAT:
                 pitch[w, leg] = anchor_pitch[w, leg]
                 ankle[w, leg] = ankle_anchor[w, leg]
                 toe_bend[w, leg] = 0.0
                 yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
-            elif ph == HEEL_OFF:  # ball pinned, heel raised as far as the knee's course asks
+            elif kind == TOE_PIVOT:  # ball pinned, heel raised as far as the knee's course asks
                 want = heel_lift_at(hip[w, leg], toe_anchor[w, leg], yaw[w, leg], anchor_pitch[w, leg],
                                     ho_knee0[w, leg], ho_base[w, leg], u, toe_off[w, leg], toe_len[w, leg],
                                     thigh[w, leg], shin[w, leg], shape, rot, step, scratch)
@@ -315,30 +319,34 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                              toe_wf[w, leg])
 
 
-def terrain_sample_points(phase: Array, foothold_wf: Array, heel_anchor_wf: Array, foothold_yaw: Array,
-                          foot_yaw: Array, heel_off_ms: Array, toe_off_ms: Array, heel_wf: Array,
-                          toe_wf: Array) -> tuple[Array, Array]:
+def terrain_sample_points(phase: Array, gait: Array, foothold_wf: Array, heel_anchor_wf: Array,
+                          foothold_yaw: Array, foot_yaw: Array, heel_off_ms: Array, toe_off_ms: Array,
+                          heel_wf: Array, toe_wf: Array) -> tuple[Array, Array]:
     """Walker-frame points ``(W, 2, 4, 3)`` each foot's terrain query reads (heel, toe, planted heel,
     planted toe laid flat) and the planted foot's horizontal heel-toe run ``(W, 2)``.
 
-    The planted heel is the planned landing in swing and loading response (where it is the heel
+    The planted heel is the planned landing in the air and while the foot turns down about its heel
+    (``phase`` read by each row's ``gait`` table; where it is the heel
     anchor, also on the landing frame, before the legs record it), later the anchor; its flat toe is
     the rest foot's heel-toe offset turned by the foot's (planned) yaw. One compiled loop.
     """
     w = phase.shape[0]
     pts, run = np.empty((w, 2, 4, 3)), np.empty((w, 2))
-    _sample_rows(phase, *(as_rows(a) for a in (foothold_wf, heel_anchor_wf, foothold_yaw, foot_yaw,
-                                               heel_off_ms, toe_off_ms, heel_wf, toe_wf)), pts, run)
+    _sample_rows(phase, gait, TABLES.foot, *(as_rows(a) for a in (
+        foothold_wf, heel_anchor_wf, foothold_yaw, foot_yaw, heel_off_ms, toe_off_ms, heel_wf, toe_wf)),
+        pts, run)
     return pts, run
 
 
 @jit
-def _sample_rows(phase: Array, foothold: Array, heel_anchor: Array, foothold_yaw: Array, foot_yaw: Array,
-                 heel_off: Array, toe_off: Array, heel: Array, toe: Array, pts: Array, run: Array) -> None:
+def _sample_rows(phase: Array, gait: Array, foot: Array, foothold: Array, heel_anchor: Array,
+                 foothold_yaw: Array, foot_yaw: Array, heel_off: Array, toe_off: Array, heel: Array,
+                 toe: Array, pts: Array, run: Array) -> None:
     rot, off, step = np.empty((3, 3)), np.empty(3), np.empty(3)
     for w in range(phase.shape[0]):
         for leg in range(2):
-            coming = phase[w, leg] == SWING or phase[w, leg] == LOADING
+            kind = foot[gait[w], phase[w, leg]]
+            coming = kind == AIRBORNE or kind == HEEL_PIVOT
             planted = foothold[w, leg] if coming else heel_anchor[w, leg]
             yaw_pitch_into(foothold_yaw[w, leg] if coming else foot_yaw[w, leg], 0.0, rot)
             for c in range(3):

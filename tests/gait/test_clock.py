@@ -48,7 +48,7 @@ def test_phases_and_boundaries() -> None:
 
 def test_advance_reports_crossings_and_wraps_with_right_leg_half_a_cycle_later() -> None:
     tau = np.array([0.095, 0.99, PHASE_STARTS[HEEL_OFF] - 0.01])  # the last 0.01 before heel-off
-    tau_new, t_old, t_new, phase, crossed = advance_phase(tau, np.full(3, 0.03))
+    tau_new, t_old, t_new, phase, crossed = advance_phase(tau, np.full(3, 0.03), np.zeros(3, dtype=np.int8))
     assert np.allclose(tau_new, tau + 0.03)
     assert np.allclose(t_new[:, 1], np.mod(t_new[:, 0] + 0.5, 1.0))
     assert crossed[0].tolist() == [True, True]  # left enters mid-stance, right (0.595 -> 0.625) swing

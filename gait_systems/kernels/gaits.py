@@ -1,0 +1,161 @@
+"""Gaits as data (issue 21 item 1): one validated, frozen :class:`GaitTable` per gait, stacked into
+arrays (:data:`TABLES`) that the kernels index by each walker row's ``gait`` column.
+
+A table gives a leg's phases over its cycle (where each starts and what the foot does in it: pivot on
+the heel, stand flat, pivot on the toes, or swing in the air), the legs' offsets in the walker's cycle,
+and the pelvis keys of a cycle (their times and whether each is a low or a high point). The walk of
+today is the first table, :data:`WALK`; a run or a side step is another table read by the same kernels,
+not a branch in each of them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+Array = np.ndarray
+
+HEEL_PIVOT, FLAT, TOE_PIVOT, AIRBORNE = 0, 1, 2, 3
+"""What a foot does in a phase: turns down about its landed heel, stands flat, rolls up about its
+ball with the toes pinned, or swings through the air."""
+
+FOOT_BEHAVIOURS = ("heel_pivot", "flat", "toe_pivot", "airborne")
+
+LOW, HIGH = 0, 1
+"""Kinds of pelvis key: a low point (the walk's double support) or a high one (its mid-stance)."""
+
+
+class GaitTableError(ValueError):
+    """A gait table that cannot drive the kernels (the message names the gait and the field)."""
+
+
+@dataclass(frozen=True)
+class GaitTable:
+    """One gait's shape.
+
+    Attributes:
+        name: the gait's name.
+        phase_names: one name per phase of a leg's cycle.
+        phase_starts: leg phase time (fraction of a cycle) at which each phase starts: 0 first,
+            ascending, each below 1; a phase ends where the next starts, the last at 1.
+        foot: the foot's behaviour in each phase (:data:`HEEL_PIVOT`, :data:`FLAT`,
+            :data:`TOE_PIVOT`, :data:`AIRBORNE`); contact is every behaviour but airborne.
+        leg_offsets: phase time of the left and the right leg relative to the walker's cycle time.
+        key_times: cycle times of the pelvis keys in one cycle, ascending in [0, 1), evenly spaced.
+        key_kinds: :data:`LOW` or :data:`HIGH` per key.
+    """
+
+    name: str
+    phase_names: tuple[str, ...]
+    phase_starts: tuple[float, ...]
+    foot: tuple[int, ...]
+    leg_offsets: tuple[float, float]
+    key_times: tuple[float, ...]
+    key_kinds: tuple[int, ...]
+
+    def __post_init__(self) -> None:
+        self.validate()
+
+    @property
+    def phase_ends(self) -> tuple[float, ...]:
+        """Where each phase ends: the next one's start, the last at 1."""
+        return (*self.phase_starts[1:], 1.0)
+
+    @property
+    def contact(self) -> tuple[bool, ...]:
+        """Whether the foot is on the ground in each phase."""
+        return tuple(f != AIRBORNE for f in self.foot)
+
+    def validate(self) -> None:
+        """Raise :class:`GaitTableError` naming the gait and the field where the table is unusable."""
+        def bad(field: str, why: str) -> GaitTableError:
+            return GaitTableError(f"gait table {self.name!r}: {field} {why}")
+
+        n = len(self.phase_starts)
+        if n < 2:
+            raise bad("phase_starts", f"must give at least 2 phases, got {n}")
+        for field in ("phase_names", "foot"):
+            if len(getattr(self, field)) != n:
+                raise bad(field, f"must have one entry per phase ({n}), got {len(getattr(self, field))}")
+        starts = np.asarray(self.phase_starts, dtype=float)
+        if not np.all(np.isfinite(starts)) or starts[0] != 0.0 or np.any(np.diff(starts) <= 0) \
+                or starts[-1] >= 1:
+            raise bad("phase_starts", f"must start at 0 and ascend strictly below 1, got {self.phase_starts}")
+        if any(f not in (HEEL_PIVOT, FLAT, TOE_PIVOT, AIRBORNE) for f in self.foot):
+            raise bad("foot", f"must be behaviours 0-3 {FOOT_BEHAVIOURS}, got {self.foot}")
+        if all(self.contact) or not any(self.contact):
+            raise bad("foot", "must have a foot on the ground in some phases and in the air in others")
+        offsets = np.asarray(self.leg_offsets, dtype=float)
+        if offsets.shape != (2,) or not np.all((offsets >= 0) & (offsets < 1)):
+            raise bad("leg_offsets", f"must be two phase times in [0, 1), got {self.leg_offsets}")
+        k = len(self.key_times)
+        times = np.asarray(self.key_times, dtype=float)
+        if k < 2 or len(self.key_kinds) != k:
+            raise bad("key_times", f"and key_kinds must give the same 2 or more keys, got {k} and "
+                      f"{len(self.key_kinds)}")
+        if times[0] != 0.0 or not np.allclose(np.diff(times), 1.0 / k):
+            raise bad("key_times", f"must be {k} evenly spaced cycle times from 0, got {self.key_times}")
+        if any(kind not in (LOW, HIGH) for kind in self.key_kinds):
+            raise bad("key_kinds", f"must be LOW (0) or HIGH (1), got {self.key_kinds}")
+
+
+WALK = GaitTable(
+    name="walk",
+    phase_names=("loading_response", "mid_stance", "heel_off", "swing"),
+    # Toe off at 0.60, not the spec's 0.62 (ours): stance 64.2 - 3.5 v % is 59.7 % at 1.3 m/s (Kirtley
+    # et al.), and a shorter double support lets the trailing leg reach its toes without the pelvis
+    # dropping. Heel-off from 0.22, not the spec's 0.31 (ours): the heel rises only as far as the leg
+    # needs (:func:`gait_systems.kernels.heel_off.heel_lift_at`), from when people's first does.
+    phase_starts=(0.0, 0.12, 0.22, 0.60),
+    foot=(HEEL_PIVOT, FLAT, TOE_PIVOT, AIRBORNE),
+    leg_offsets=(0.0, 0.5),
+    key_times=(0.0, 0.25, 0.5, 0.75),  # double support at each heel strike, mid-stance between
+    key_kinds=(LOW, HIGH, LOW, HIGH),
+)
+"""The walk (GAIT_SPEC §7, §8, with the departures noted)."""
+
+GAITS: tuple[GaitTable, ...] = (WALK,)
+"""Every gait, in the order of the ``gait`` column's values."""
+
+GAIT_INDEX = {g.name: i for i, g in enumerate(GAITS)}
+"""Gait name -> its ``gait`` column value."""
+
+
+@dataclass(frozen=True)
+class StackedTables:
+    """:data:`GAITS` stacked for the kernels: arrays with the gait first (rows index them by ``gait``).
+
+    Attributes:
+        phase_starts, phase_ends: ``(G, P)`` leg phase times.
+        foot: ``(G, P)`` int64 foot behaviours; contact: ``(G, P)`` bool.
+        leg_offsets: ``(G, 2)``.
+        key_times: ``(G, K)``; key_kinds: ``(G, K)`` int64.
+    """
+
+    phase_starts: Array
+    phase_ends: Array
+    foot: Array
+    contact: Array
+    leg_offsets: Array
+    key_times: Array
+    key_kinds: Array
+
+
+def stack(gaits: tuple[GaitTable, ...]) -> StackedTables:
+    """The tables ``gaits`` as arrays (:class:`StackedTables`); GaitTableError where their phase or key
+    counts differ (the kernels index one shape)."""
+    for field in ("phase_starts", "key_times"):
+        counts = {len(getattr(g, field)) for g in gaits}
+        if len(counts) > 1:
+            raise GaitTableError(f"gait tables {[g.name for g in gaits]}: {field} counts differ ({counts})")
+
+    def arr(field: str, dtype: type = float) -> Array:
+        return np.array([getattr(g, field) for g in gaits], dtype=dtype)
+
+    return StackedTables(arr("phase_starts"), arr("phase_ends"), arr("foot", np.int64), arr("contact", bool),
+                         arr("leg_offsets"), arr("key_times"), arr("key_kinds", np.int64))
+
+
+TABLES = stack(GAITS)
+"""The stacked :data:`GAITS` the kernels read."""

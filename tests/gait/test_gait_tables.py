@@ -1,0 +1,74 @@
+"""Gaits as data (issue 21 item 1): the tables validate what the kernels rely on, the walk is the first
+table, and the clock reads each row's own table."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from gait_systems.kernels import clock
+from gait_systems.kernels.gaits import (
+    AIRBORNE,
+    FLAT,
+    GAITS,
+    HEEL_PIVOT,
+    HIGH,
+    LOW,
+    TABLES,
+    TOE_PIVOT,
+    WALK,
+    GaitTableError,
+    stack,
+)
+
+
+def _table(**changes) -> dict:
+    return {f.name: getattr(WALK, f.name) for f in dataclasses.fields(WALK)} | changes
+
+
+def test_the_walk_is_the_first_table_and_the_clock_reads_it() -> None:
+    assert GAITS[0] is WALK
+    assert np.array_equal(clock.PHASE_STARTS, TABLES.phase_starts[0])
+    assert np.array_equal(clock.PHASE_ENDS, TABLES.phase_ends[0])
+    assert np.array_equal(clock.LEG_OFFSETS, TABLES.leg_offsets[0])
+    assert WALK.foot == (HEEL_PIVOT, FLAT, TOE_PIVOT, AIRBORNE)
+    assert WALK.contact == (True, True, True, False)
+    assert WALK.key_kinds == (LOW, HIGH, LOW, HIGH)  # double support low, mid-stance high
+
+
+@pytest.mark.parametrize(("changes", "field"), [
+    ({"phase_starts": (0.1, 0.2, 0.3, 0.6)}, "phase_starts"),
+    ({"phase_starts": (0.0, 0.3, 0.2, 0.6)}, "phase_starts"),
+    ({"phase_starts": (0.0, 0.2, 0.6, 1.0)}, "phase_starts"),
+    ({"foot": (HEEL_PIVOT, FLAT, TOE_PIVOT)}, "foot"),
+    ({"foot": (HEEL_PIVOT, FLAT, TOE_PIVOT, 7)}, "foot"),
+    ({"foot": (FLAT, FLAT, FLAT, FLAT)}, "foot"),
+    ({"leg_offsets": (0.0, 1.5)}, "leg_offsets"),
+    ({"key_times": (0.0, 0.3, 0.5, 0.75)}, "key_times"),
+    ({"key_kinds": (LOW, HIGH, LOW)}, "key_times"),
+    ({"key_kinds": (LOW, 5, LOW, HIGH)}, "key_kinds"),
+])
+def test_a_bad_table_is_refused_naming_the_gait_and_the_field(changes, field) -> None:
+    with pytest.raises(GaitTableError, match=f"gait table 'walk': {field}"):
+        type(WALK)(**_table(**changes))
+
+
+def test_tables_of_different_shapes_are_not_stacked() -> None:
+    short = type(WALK)(**_table(name="hop", phase_names=("stance", "flight"), phase_starts=(0.0, 0.4),
+                                foot=(FLAT, AIRBORNE)))
+    with pytest.raises(GaitTableError, match="phase_starts counts differ"):
+        stack((WALK, short))
+
+
+def test_the_clock_reads_each_rows_own_table(monkeypatch) -> None:
+    run = type(WALK)(**_table(name="run", phase_starts=(0.0, 0.1, 0.2, 0.36), leg_offsets=(0.0, 0.5),
+                              key_kinds=(HIGH, LOW, HIGH, LOW)))
+    monkeypatch.setattr(clock, "TABLES", stack((WALK, run)))
+    t = np.array([[0.3, 0.8], [0.4, 0.8]])
+    gait = np.array([0, 1], dtype=np.int8)
+    assert clock.phase_of(t, gait).tolist() == [[clock.HEEL_OFF, clock.SWING], [3, 3]]  # the run's in the air
+    tau_new, _, _, phase, crossed = clock.advance_phase(np.array([0.35, 0.35]), np.full(2, 0.02), gait)
+    assert phase.tolist() == [[clock.HEEL_OFF, clock.SWING], [3, 3]]
+    assert crossed.tolist() == [[False, False], [True, False]]  # only the run's left leg took off at 0.36
