@@ -121,7 +121,7 @@ SCHEMA: dict[str, Column] = {
     **_cols("legs", WF_YAW, foot_yaw=(2,), swing_start_yaw=(2,)),
     **_cols("legs", land_rel=(2,), anchor_pitch=(2,), ho_knee0=(2,), ho_lift=(2,), ho_base=(2,),
             foot_pitch=(2,), toe_bend=(2,), swing_toe_bend=(2,), swing_ground_y=(2,), knee_flex=(2,),
-            sideroll_foot=(2,),  # feet rolled to the terrain's side slope (legs.side_roll_target)
+            sideroll_foot=(2,),  # feet rolled to the terrain's side slope (side_roll.side_roll_target)
             heel_lift=(2,),  # extra heel-off lift on steep slopes (slope.limit_heel_off_dorsiflexion)
             reach_drop=()),  # the pelvis drop keeping planted legs in reach (stance_limits)
     # upper body: the directly used angles, moving toward their parameters

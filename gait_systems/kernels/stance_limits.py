@@ -12,7 +12,7 @@ from collections.abc import Callable
 import numpy as np
 
 from gait_systems.canonical import CANONICAL_INDEX as CJ
-from gait_systems.kernels import clock, ik, legs, slope
+from gait_systems.kernels import clock, ik, side_roll, slope
 
 Array = np.ndarray
 
@@ -72,11 +72,11 @@ def limit_dorsiflexion(s: dict[str, Array], t: Array, phase: Array, hip_wf: Arra
 def roll_feet(s: dict[str, Array], pos: Array, rot: Array, ground: Callable[[Array, Array], Array],
               step_dt: Array) -> None:
     """Feet follow the terrain's side slope (walker-frame ``ground``), at a bounded rate (see
-    :func:`legs.side_roll_target`); ``pos``, ``rot``: the pose's joints."""
+    :func:`side_roll.side_roll_target`); ``pos``, ``rot``: the pose's joints."""
     lift = np.minimum(s["heel_wf"][..., 1] - s["ground_heel_y"], s["toe_wf"][..., 1] - s["ground_toe_y"])
-    want = legs.side_roll_target(s["heel_wf"], s["toe_wf"], s["foot_yaw"], lift, ground)
+    want = side_roll.side_roll_target(s["heel_wf"], s["toe_wf"], s["foot_yaw"], lift, ground)
     roll = s["sideroll_foot"]
-    limit = legs.SIDE_ROLL_RATE * step_dt[:, None]
+    limit = side_roll.SIDE_ROLL_RATE * step_dt[:, None]
     roll += np.clip(want - roll, -limit, limit)
     if np.any(roll != 0.0):
-        legs.roll_feet(pos, rot, roll, s["foot_yaw"], FEET, TOES)
+        side_roll.roll_feet(pos, rot, roll, s["foot_yaw"], FEET, TOES)
