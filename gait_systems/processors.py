@@ -168,12 +168,13 @@ class SteeringProcessor(GaitStage):
         steered, wish_h, wish_v, target, has_target, radius = self.wishes.gather(
             self.gait, pos, aim, heading, own)
         h, v = steering.desired_motion(pos, aim, heading, wish_h, wish_v, target, has_target, radius)
-        wish = h
         landing = np.any(p.view("crossed") & (p.view("phase") == clock.LOADING), axis=1)
         free_v = v
         h, v = self._avoid(steering.avoidance_points(pos, aim), h, v, steered, target, has_target)
         v = np.where(steered, v, own)
-        h, v, blocked = self._ahead(aim, wish, h, v, steered, step_len, landing)
+        # The ground is checked along the heading the avoidance chose (a detour walked unchecked took
+        # walkers to a wall's foot, where every heading looked blocked and they stood for good).
+        h, v, blocked = self._ahead(aim, h, h, v, steered, step_len, landing)
         steered = steered | blocked
         target = np.where(blocked[:, None], p.view("ahead_stop"), target)
         has_target = has_target | blocked

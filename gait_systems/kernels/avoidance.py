@@ -73,8 +73,18 @@ STOP_SPEED = 0.12
 SHARED_GOAL = 0.5
 """Goals closer than this share of the pair's clearance count as one (walkers sent to one point)."""
 
+SETTLE_CONE = 0.5
+"""Cosine of the half angle about the way to its goal within which a standing neighbour sent to the same
+point stops a walker there (60 degrees)."""
+
 GAP_SHARE = 0.6
 """Hips closer than this share of a pair's clearance are a contact to keep out of (0.6 m for two adults)."""
+
+STAND_GAP_SHARE = 0.55
+"""The same for a neighbour standing (0.55 m for two adults): a walker may pass between two people
+standing 1.1 m apart. (With :data:`GAP_SHARE`, walkers of a group standing at their goals, 1.2 m apart
+give or take, walled in the goal of one still coming: the corridor's walker stood behind them for good;
+0.5 let hips pass 0.30 m apart.)"""
 
 HEADWAY = 1.0
 """Contacts (within :data:`GAP_SHARE` of a clearance) a walker's next step may not lead to this soon (s):
@@ -211,9 +221,12 @@ def _avoid_rows(pos: Array, heading: Array, speed: Array, steered: Array, cleara
     for i in range(n):
         if not steered[i] or pool[i, 0] < 0:
             continue
-        if has_target[i] and _goal_taken(i, pos, speed, clearance, target, has_target, pool):
+        if has_target[i] and _goal_taken(i, pos, speed, clearance, target, has_target, pool, SETTLE_CONE):
             out_h[i], out_v[i] = heading[i], 0.0  # settle behind those already standing at the goal
             continue
+        # (beside those standing at its goal, a blocked walker waits there rather than turning away)
+        may_turn = not (has_target[i] and _goal_taken(i, pos, speed, clearance, target, has_target, pool,
+                                                      -1.0))
         wish = out_v[i]
         if wish < STOP_SPEED:
             continue  # a walker wishing to stand keeps its wished heading (and may turn on the spot)
@@ -227,19 +240,23 @@ def _avoid_rows(pos: Array, heading: Array, speed: Array, steered: Array, cleara
         asked = out_h[i] + bent
         free = min(math.sqrt(ax * ax + az * az) * max(math.cos(bend - bent), 0.0), wish)
         out_h[i], out_v[i] = _way_through(i, asked, free, heading[i], max_turn, idx, pos, now_x, now_z,
-                                          clearance, near)
+                                          clearance, near, may_turn)
 
 
 @jit_inline
 def _way_through(i: int, asked: float, free: float, now: float, max_turn: float, idx: Array, pos: Array,
-                 now_x: Array, now_z: Array, clearance: Array, near: Array) -> tuple[float, float]:
+                 now_x: Array, now_z: Array, clearance: Array, near: Array,
+                 may_turn: bool) -> tuple[float, float]:
     """Heading and speed of walker ``i``'s next step among :data:`DETOURS` around the ``asked``
     heading. The step walks at most ``max_turn`` from the present heading ``now`` (the frame turns
     where a foot lands), at the speed its way allows (:func:`_safe_speed`, at most ``free``). A walker
     whose asked step is clear at full speed takes it; else the detour whose step goes furthest along
-    the asked heading wins, a little in favour of ``now`` (no flipping) and of the right (no standoff).
-    ``near`` ``(7, K)``: scratch for :func:`_neighbour_table`. Detours past the step's largest turn all
-    walk that turn, so its speed is found once for each side."""
+    the asked heading wins, a little in favour of ``now`` (no flipping) and of the right (no standoff);
+    ``now`` itself is one of the detours (a walker that stepped aside walks on beside the one it passes
+    instead of turning back toward it every other step). Where no step walks, a walker that ``may_turn``
+    stands and turns toward a clear detour (:func:`_turn_on_the_spot`). ``near`` ``(7, K)``: scratch
+    for :func:`_neighbour_table`. Detours past the step's largest turn all walk that turn, so its speed
+    is found once for each side."""
     count = _neighbour_table(i, idx, pos, now_x, now_z, clearance, near)
     best_h, best_v, best = asked, 0.0, -np.inf
     v_left, v_right = -1.0, -1.0
@@ -261,7 +278,33 @@ def _way_through(i: int, asked: float, free: float, now: float, max_turn: float,
         score = v * math.cos(off) - free * (KEEP_HEADING * abs(turn) + RIGHT_DETOUR * DETOURS[m])
         if score > best:
             best_h, best_v, best = asked + DETOURS[m], v, score
-    return best_h, best_v
+    off = wrap_value(now - asked)  # the present heading, a detour of its own (no turn)
+    v = _safe_speed(now, free, near, count)
+    if v * math.cos(off) - free * RIGHT_DETOUR * off > best:
+        best_h, best_v = now, v
+    if best_v > 0.0 or not may_turn:
+        return best_h, best_v
+    return _turn_on_the_spot(asked, free, now, near, count, best_h)
+
+
+@jit_inline
+def _turn_on_the_spot(asked: float, free: float, now: float, near: Array, count: int,
+                      blocked: float) -> tuple[float, float]:
+    """Heading to stand and turn toward (speed 0) for a walker whose every step within a step's turn
+    is blocked: the detour of :data:`DETOURS` whose own heading is clear and goes furthest along
+    ``asked``, turning least from ``now``; ``blocked`` (standing as it is) when none is clear. Two
+    walkers stopped face to face would otherwise each keep facing the other for good."""
+    best_h, best = blocked, -np.inf
+    for m in range(DETOURS.size):
+        h = asked + DETOURS[m]
+        v = _safe_speed(h, free, near, count)
+        if v <= 0.0:
+            continue
+        score = v * math.cos(DETOURS[m]) - free * (KEEP_HEADING * abs(wrap_value(h - now))
+                                                    + RIGHT_DETOUR * DETOURS[m])
+        if score > best:
+            best_h, best = h, score
+    return best_h, 0.0
 
 
 @jit_inline
@@ -279,7 +322,9 @@ def _neighbour_table(i: int, idx: Array, pos: Array, now_x: Array, now_z: Array,
         slow = math.sqrt(pair / PERSON_CLEARANCE)  # a bigger body's steps take longer (Froude)
         near[0, m], near[1, m] = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
         near[2, m], near[3, m] = now_x[j], now_z[j]
-        near[4, m], near[5, m], near[6, m] = GAP_SHARE * pair, HEADWAY * slow, STOP_AHEAD * slow
+        moving = now_x[j] * now_x[j] + now_z[j] * now_z[j] >= STOP_SPEED * STOP_SPEED
+        gap = GAP_SHARE if moving else STAND_GAP_SHARE
+        near[4, m], near[5, m], near[6, m] = gap * pair, HEADWAY * slow, STOP_AHEAD * slow
         count += 1
     return count
 
@@ -324,9 +369,10 @@ def _safe_speed(h: float, free: float, near: Array, count: int) -> float:
 
 @jit_inline
 def _goal_taken(i: int, pos: Array, speed: Array, clearance: Array, target: Array, has_target: Array,
-                idx: Array) -> bool:
-    """Whether a standing neighbour sent to (about) walker ``i``'s goal stands between it and the goal,
-    touching distance ahead: ``i`` has arrived as near as the crowd lets it."""
+                idx: Array, cone: float) -> bool:
+    """Whether a standing neighbour sent to (about) walker ``i``'s goal stands within touching distance
+    and within the angle of cosine ``cone`` of the way to the goal (:data:`SETTLE_CONE`: between it and
+    the goal, so ``i`` has arrived as near as the crowd lets it; -1: anywhere round it)."""
     gx, gz = target[i, 0] - pos[i, 0], target[i, 1] - pos[i, 1]
     to_goal = math.hypot(gx, gz)
     for m in range(idx.shape[1]):
@@ -339,6 +385,6 @@ def _goal_taken(i: int, pos: Array, speed: Array, clearance: Array, target: Arra
         if d > pair:
             break  # nearest first: the others are farther still
         same = math.hypot(target[j, 0] - target[i, 0], target[j, 1] - target[i, 1]) < SHARED_GOAL * pair
-        if has_target[j] and same and speed[j] < STOP_SPEED and px * gx + pz * gz > 0.5 * d * to_goal:
+        if has_target[j] and same and speed[j] < STOP_SPEED and px * gx + pz * gz > cone * d * to_goal:
             return True
     return False

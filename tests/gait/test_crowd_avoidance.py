@@ -47,15 +47,12 @@ def test_two_groups_head_on_in_a_corridor_pass_each_other(corridor_figures) -> N
     assert_safe(corridor_figures)
 
 
-CORRIDOR_JAM = ("on the natural walk (issue 16) 14 of 16 reach their goals in time: a walker stands 0.54 m "
-                "behind one of its own group already standing at its goal, and every detour up to 80 deg "
-                "still heads into it, so it waits (the outcome flips with the avoidance's AVOID_AHEAD: 0.5 "
-                "jams here, 0.55 and 0.6 pass here and fail the pair of test_steering)")
-
-
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=f"open shortfall (issue 18): {CORRIDOR_JAM}")
 def test_two_groups_head_on_in_a_corridor_all_arrive_in_time(corridor_figures) -> None:
+    """14 of 16 did before: one walker, behind its group standing at their goals 1.1-1.2 m apart,
+    found no way between them and waited for good (held-out seeds also left two walkers stopped face to
+    face, and one at the wall's foot): :data:`avoidance.STAND_GAP_SHARE`, the avoidance's turning on the
+    spot, and the check of the ground along the avoidance's heading."""
     assert_arrived(corridor_figures)
 
 
