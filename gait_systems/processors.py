@@ -32,6 +32,7 @@ from gait_systems.kernels import (
     pose,
     stance_limits,
     steering,
+    step_share,
     upper_body,
 )
 from gait_systems.kernels.frames import yaw_roll_pitch_matrix
@@ -301,21 +302,14 @@ class StepPlanningProcessor(GaitStage):
         """Sub-steps run so far: the pelvis stage plans on even ones, the swing stage on odd ones."""
 
     def _steered_params(self, walkers: Array, leg: Array) -> dict[str, Array]:
-        """Effective parameters with the steering's step share (0: a closing step beside the other
-        foot, recorded for the stop hold)."""
+        """Effective parameters with the steering's step length (:func:`step_share.steered_step`;
+        a closing step recorded for the stop hold)."""
         eff = self.gait.effective_params(walkers)
         a = self.pool.a
-        step = eff["step"] * a["steer_scale"][walkers]
-        aimed = a["steer_has_target"][walkers]
-        if np.any(aimed):  # never step past a target: end the step where it lies along the walking line
-            h = a["heading"][walkers]
-            rel = a["steer_target"][walkers] - a["origin_ws"][walkers][:, ::2]
-            left = rel[:, 0] * np.cos(h) - rel[:, 1] * np.sin(h) - a["foothold_wf"][walkers, 1 - leg, 0]
-            capped = np.minimum(step, np.maximum(left, 0.0))
-            step = np.where(aimed, np.where(capped < steering.MIN_STEP, 0.0, capped), step)
-        scale = step / np.maximum(eff["step"], 1e-9)
-        eff["step"] = step
-        a["steer_closing"][walkers, leg] = scale == 0.0
+        eff["step"], a["steer_closing"][walkers, leg] = step_share.steered_step(
+            eff["step"], a["steer_scale"][walkers], a["steer_has_target"][walkers],
+            a["steer_target"][walkers], a["origin_ws"][walkers][:, ::2], a["heading"][walkers],
+            a["foothold_wf"][walkers, 1 - leg, 0])
         return eff
 
     def step(self) -> None:

@@ -16,6 +16,8 @@ from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
 from gait_systems.kernels.pelvis import RING, key_time
 from gait_systems.kernels.planning import PELVIS_DUE, PLANNED, SWING_DUE, THIGHS
 from gait_systems.kernels.reach import REACH_MARGIN
+from gait_systems.kernels.steering import MIN_STEP
+from gait_systems.kernels.step_share import steered_step
 
 from .conftest import canonical_model
 
@@ -35,8 +37,9 @@ def _walker(terrain, position=(0.0, 0.0)):
 @pytest.fixture(autouse=True)
 def _own_world():
     yield
-    esper.switch_world("default")
-    esper.delete_world("plan-steps")
+    if esper.current_world == "plan-steps":  # a test that made one (:func:`_walker`)
+        esper.switch_world("default")
+        esper.delete_world("plan-steps")
 
 
 def _plan(gait, rows, eff) -> tuple[dict, int]:
@@ -121,3 +124,13 @@ def test_the_swing_planning_finishes_the_step_with_a_pace_from_lift_to_landing()
     assert np.all(np.diff(height[:, 0]) >= -1e-12)  # the height curve runs forward through the swing
     assert height[:, 1].max() > 0.0  # the heel rises over the ground on its way
     assert np.all(np.isfinite(a["swing_rotation"][0, RIGHT]))
+
+
+def test_a_steered_step_is_its_share_and_never_passes_a_target() -> None:
+    step = np.full(4, 0.7)
+    share = np.array([1.0, 0.5, 1.0, 1.0])
+    aimed = np.array([False, False, True, True])
+    target = np.array([[0.0, 0.0], [0.0, 0.0], [3.4, 0.0], [3.0 + 0.5 * MIN_STEP, 0.0]])  # world x, z
+    out, closing = steered_step(step, share, aimed, target, np.zeros((4, 2)), np.zeros(4), np.full(4, 3.0))
+    assert out == pytest.approx([0.7, 0.35, 0.4, 0.0])  # the third ends at its target, 0.4 ahead
+    assert closing.tolist() == [False, False, False, True]  # shorter than MIN_STEP: feet together
