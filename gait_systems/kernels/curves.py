@@ -183,12 +183,18 @@ def pelvis_progression_y(variation: float = 0.12) -> tuple[Array, Array]:
 HEEL_HEIGHT_X = np.array([0.0, 0.2 / 3, 0.4 / 3, 0.2, 0.2 + 0.35 / 3, 0.2 + 0.7 / 3, 0.55, 0.7, 0.85, 1.0])
 """Abscissae (swing progress) of the heel-height curve's control points: joins at 0.2 (its top) and 0.55."""
 
-HEEL_HEIGHT_Y = np.array([1.0, 1.24, 1.46, 1.46, 1.46, 0.925, 0.54, 0.045, 0.2, 0.0])
-"""Heel height over the swing, as multiples of its height at push-off (ours, fitted to people's heel
-rebuilt from normative joint angles at free speed: up by half as much again in the first fifth of the
-swing while the knee folds, back to the push-off height at 40 %, a third of it at 60 %, gliding a few
-centimetres over the ground through terminal swing). The spec's fig. 6.10 shape rose by an eighth and
-came down late, so the swing knee folded late and the leg reached forward stretched."""
+HEEL_HEIGHT_Y = np.array([1.0, 1.22, 1.38, 1.38, 1.38, 0.845, 0.495, 0.045, 0.2, 0.0])
+"""Heel height over the swing, as multiples of its height at push-off (ours, fitted to people's joint
+angles at free speed: up by 38 % again in the first fifth of the swing while the knee folds, under the
+push-off height from 40 %, gliding a few centimetres over the ground through terminal swing). The
+spec's fig. 6.10 shape rose by an eighth and came down late, so the swing knee folded late and the leg
+reached forward stretched; our first fit (up by 46 %, 54 % of the push-off height at 55 %) held the
+foot high through mid-swing: with the toes hanging up (:data:`SWING_ROTATION_HANDLES`) they cleared
+level ground by 5.4 cm (people's 1-2.5), the knee peaked at 71 deg (people's 55-65) and stayed 12-16
+deg more bent than people's through terminal swing. Lower still (30 % up, 45 % at 55 %), the far
+walkers' coarser terrain check put a swing foot 25 cm from the full one on hills
+(``tests/gait/test_lod.py``), and a lower glide (3 mm at 70 %) let a brisk walker's knee straighten
+into a step down's landing and turn 10.4 deg in a frame."""
 
 
 def heel_height_curve(start_height: Array) -> Array:
@@ -199,12 +205,13 @@ def heel_height_curve(start_height: Array) -> Array:
     return np.stack([np.broadcast_to(HEEL_HEIGHT_X, ys.shape), ys], axis=-1)
 
 
-SWING_ROTATION_HANDLES = (-0.1, 1.25)
+SWING_ROTATION_HANDLES = (-0.2, 1.15)
 """The swing foot pitch curve's two handles, as shares of the way from push-off to landing (ours, fitted
-to people's foot rebuilt from normative joint angles at free speed: it pitches on down for a tenth of
-the swing after toe off, is level at 70 % of the swing and lifts its toes past the landing angle before
-landing). The spec's curve (0.1, 1.0) rose at once, so the mid-swing foot hung toes-up and the knee
-folded further to clear it."""
+to people's foot rebuilt from normative joint angles at free speed: it pitches on down for a fifth of
+the swing after toe off, is level late in the swing and lifts its toes a little past the landing angle
+before landing). The spec's curve (0.1, 1.0) rose at once, so the mid-swing foot hung toes-up and the
+knee folded further to clear it; at (-0.1, 1.25) the swing ankle still dorsiflexed 14 deg through
+terminal swing (people's about 2) and the toes rose 5 cm over level ground."""
 
 
 def swing_rotation_curve(start_angle: Array, landing_angle: Array) -> Array:
