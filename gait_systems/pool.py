@@ -137,7 +137,6 @@ SHARED_WRITES: dict[tuple[str, str], str] = {
     ("joint_pos_wf", "upper_body"): "the pose: the upper body writes the trunk, head and arm rows",
     ("joint_rot_wf", "upper_body"): "the pose: the upper body writes the trunk, head and arm rows",
     ("pelvis_wf", "legs"): "the stance reach net lowers the pelvis (stance_limits.keep_stance_in_reach)",
-    ("plan_stage", "legs"): "a landing marks its leg's next step due (legs.enter_phases)",
     ("ho_base", "planning"): "a step planned before its heel-off predicts the least heel rise it gets",
     ("swing_height", "legs"): "the swing starts from the foot as it is (legs.enter_phases)",
     ("swing_rotation", "legs"): "the swing starts from the foot as it is (legs.enter_phases)",

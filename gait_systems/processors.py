@@ -36,6 +36,7 @@ from gait_systems.kernels import (
     upper_body,
 )
 from gait_systems.kernels.frames import yaw_roll_pitch_matrix
+from gait_systems.kernels.gaits import HEEL_PIVOT, TABLES
 from gait_systems.pool import PERIODIC_OFFSETS, TURNED_COLUMNS, FootstepEvent
 from gait_systems.state import GaitWorld
 from gait_systems.steering_wishes import WishGatherer
@@ -321,7 +322,8 @@ class StepPlanningProcessor(GaitStage):
         start = planning.PLAN_WINDOW[0] + (planning.PLAN_WINDOW[1] - planning.PLAN_WINDOW[0]) * \
             p.view("plan_offset")[:, None]
         phase, t, stage = p.view("phase"), p.view("t"), p.view("plan_stage")
-        stage[p.view("steer_replan")] = planning.PELVIS_DUE  # planned in a frame the steering turned since
+        landed = p.view("crossed") & (TABLES.foot[p.view("gait")[:, None], phase] == HEEL_PIVOT)
+        stage[landed | p.view("steer_replan")] = planning.PELVIS_DUE  # a landing; a frame turned since
         swinging = phase == clock.SWING
         rolling = phase == clock.HEEL_OFF
         pelvis_turn = np.bool_(self.turn % 2 == 0)

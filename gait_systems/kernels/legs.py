@@ -174,7 +174,7 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
                                           "shin_len", "t", "cycle_s")),
                 as_rows(base), as_rows(hip_wf), as_rows(step_dt), shape, s["gait"], TABLES.phase_starts,
                 TABLES.foot, phase_new, crossed,
-                *(s[k] for k in ("heel_anchor_wf", "foot_yaw", "land_rel", "plan_stage", "ankle_anchor_wf",
+                *(s[k] for k in ("heel_anchor_wf", "foot_yaw", "land_rel", "ankle_anchor_wf",
                                  "anchor_pitch", "toe_anchor_wf", "ho_knee0", "ho_lift", "ho_base",
                                  "swing_start_wf",
                                  "swing_start_yaw", "swing_toe_bend", "swing_ground_y", "swing_height",
@@ -186,7 +186,7 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
                 ground_toe_y: Array, knee_flex: Array, toe_len: Array, thigh: Array, shin: Array, t: Array,
                 cycle_s: Array, base: Array, hip: Array, step_dt: Array, shape: Array, gait: Array,
                 phase_starts: Array, foot: Array, phase_new: Array, crossed: Array, heel_anchor: Array,
-                foot_yaw: Array, land_rel: Array, plan_stage: Array, ankle_anchor: Array, anchor_pitch: Array,
+                foot_yaw: Array, land_rel: Array, ankle_anchor: Array, anchor_pitch: Array,
                 toe_anchor: Array, ho_knee0: Array, ho_lift: Array, ho_base: Array, swing_start: Array,
                 swing_start_yaw: Array, swing_toe_bend: Array, swing_ground_y: Array, swing_height: Array,
                 swing_rotation: Array) -> None:
@@ -201,7 +201,6 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
                 heel_anchor[w, leg] = foothold[w, leg]
                 foot_yaw[w, leg] = foothold_yaw[w, leg]
                 land_rel[w, leg] = swing_rotation[w, leg, -1, 1] - ground_pitch[w, leg]
-                plan_stage[w, leg] = 2  # planning.PELVIS_DUE: the next step is still to plan
             elif kind == FLAT:
                 yaw_pitch_into(foot_yaw[w, leg], ground_pitch[w, leg], rot)
                 apply_into(rot, heel_off[w, leg], step)

@@ -10,7 +10,7 @@ from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE, PHASE_ENDS,
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
 from gait_systems.kernels.heel_off import BALL_LIFT, heel_off_base
 from gait_systems.kernels.legs import enter_phases
-from gait_systems.kernels.planning import PELVIS_DUE, PLANNED
+from gait_systems.kernels.planning import PLANNED
 from gait_systems.pool import WalkerPool
 
 HEEL_OFF_MS = np.array([-0.05, -0.08, 0.0])
@@ -52,14 +52,14 @@ def _enter(s: dict[str, np.ndarray], phase: int, crossed: np.ndarray, hips: np.n
     enter_phases(s, np.full(crossed.shape, phase), crossed, np.full(w, base), hips, np.full(w, STEP_DT))
 
 
-def test_loading_response_takes_its_foothold_and_asks_for_the_next_plan() -> None:
+def test_loading_response_takes_its_foothold_and_the_landing_angle() -> None:
     s = _rows()
     crossed = np.array([[True, False], [False, True]])
     _enter(s, LOADING, crossed)
     np.testing.assert_array_equal(s["heel_anchor_wf"][crossed], s["foothold_wf"][crossed])
     np.testing.assert_array_equal(s["foot_yaw"][crossed], s["foothold_yaw"][crossed])
     np.testing.assert_allclose(s["land_rel"][crossed], 0.3 - 0.05)
-    assert np.all(s["plan_stage"][crossed] == PELVIS_DUE) and np.all(s["plan_stage"][~crossed] == PLANNED)
+    assert np.all(s["plan_stage"] == PLANNED)  # the planning stage marks the next step due (its column)
     assert np.all(s["heel_anchor_wf"][~crossed] == 0.0)  # the legs that crossed nothing: untouched
 
 

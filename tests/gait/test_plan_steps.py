@@ -134,3 +134,15 @@ def test_a_steered_step_is_its_share_and_never_passes_a_target() -> None:
     out, closing = steered_step(step, share, aimed, target, np.zeros((4, 2)), np.zeros(4), np.full(4, 3.0))
     assert out == pytest.approx([0.7, 0.35, 0.4, 0.0])  # the third ends at its target, 0.4 ahead
     assert closing.tolist() == [False, False, False, True]  # shorter than MIN_STEP: feet together
+
+
+def test_the_planning_stage_marks_a_landed_legs_next_step_due() -> None:
+    gait, rows, eff = _walker(flat_profile())
+    a = gait.pool.a
+    a["plan_stage"][0] = (PLANNED, SWING_DUE)
+    a["crossed"][0] = (True, False)  # the left leg has just landed (loading response)
+    assert a["phase"][0, 0] == clock.LOADING
+    planner = next(stage for stage in gait.stages if stage.stage == "planning")
+    gait.pool.sub_dt, gait.pool.step_dt = 1 / 60, np.full(1, 1 / 60)
+    planner.step()
+    assert a["plan_stage"][0, 0] == PELVIS_DUE
