@@ -170,13 +170,12 @@ class SteeringProcessor(GaitStage):
         steered, wish_h, wish_v, target, has_target, radius = self.wishes.gather(
             self.gait, pos, aim, heading, own)
         h, v = steering.desired_motion(pos, aim, heading, wish_h, wish_v, target, has_target, radius)
+        wish = h
         landing = np.any(p.view("crossed") & (p.view("phase") == clock.LOADING), axis=1)
         free_v = v
         h, v = self._avoid(steering.avoidance_points(pos, aim), h, v, steered, target, has_target)
         v = np.where(steered, v, own)
-        # The ground is checked along the heading the avoidance chose (a detour walked unchecked took
-        # walkers to a wall's foot, where every heading looked blocked and they stood for good).
-        h, v, blocked = self._ahead(aim, h, h, v, steered, step_len, landing)
+        h, v, blocked = self._ahead(aim, wish, h, v, steered, step_len, landing)
         steered = steered | blocked
         target = np.where(blocked[:, None], p.view("ahead_stop"), target)
         has_target = has_target | blocked
@@ -197,9 +196,11 @@ class SteeringProcessor(GaitStage):
                stride: Array, landed: Array) -> tuple[Array, Array, Array]:
         """Walls and ledges ahead of the foremost footholds ``aim`` ``(N, 2)``: checked where a foot
         ``landed``, for a new walker, a wished heading ``wish`` ``(N,)`` moved by :data:`obstacles.RECHECK`
-        and, for a stopped walker, every :data:`obstacles.RECHECK_S` (:func:`obstacles.clear_distances`);
-        then the desired heading and speed ``h``, ``v`` ``(N,)`` bent along a wall met at a slant, and the
-        walkers to stop short of the edge (``ahead_stop``)."""
+        and, for a stopped walker, every :data:`obstacles.RECHECK_S` (:func:`obstacles.clear_distances`),
+        along the heading ``h`` ``(N,)`` the avoidance chose (a detour walked unchecked took walkers to a
+        wall's foot, where every heading looked blocked and they stood for good); then ``h`` and the
+        speed ``v`` ``(N,)`` bent along a wall met at a slant, and the walkers to stop short of the edge
+        (``ahead_stop``). (``ahead_heading`` minus ``ahead_wish`` is the bend the check found.)"""
         p = self.pool
         ready, blocked = p.view("ahead_ready"), p.view("ahead_blocked")
         due = steering.ahead_due(wish, landed, p.step_dt, {k: p.view(k) for k in steering.AHEAD_COLUMNS})
@@ -207,13 +208,13 @@ class SteeringProcessor(GaitStage):
             leg = p.view("thigh_len")[due, 0] + p.view("shin_len")[due, 0]
             step = 0.5 * stride[due] * np.maximum(p.view("steer_scale")[due], 1.0)
             foot = p.view("toe_off_ms")[due, 0, 0] - p.view("heel_off_ms")[due, 0, 0]
-            free, pick, stop = obstacles.look_ahead(aim[due], wish[due], leg, step, foot, self.gait.ground)
+            free, pick, stop = obstacles.look_ahead(aim[due], h[due], leg, step, foot, self.gait.ground)
             stop |= ~steered[due] & (pick != 0)  # walkers nobody steers stop rather than turn
             p.view("ahead_wish")[due] = wish[due]
             p.view("ahead_heading")[due] = wish[due] + obstacles.FAN[pick]
             short = np.maximum(free - foot - obstacles.STOP_MARGIN, 0.0)
             p.view("ahead_stop")[due] = aim[due] + short[:, None] * np.stack(
-                [np.cos(wish[due]), -np.sin(wish[due])], axis=1)
+                [np.cos(h[due]), -np.sin(h[due])], axis=1)
             # (the tracks start at the foremost foothold, planned or planted: a step already planned
             # ends short of the stop point, the planner having refused an edge crossing)
             blocked[due], ready[due] = stop, True

@@ -224,9 +224,6 @@ def _avoid_rows(pos: Array, heading: Array, speed: Array, steered: Array, cleara
         if has_target[i] and _goal_taken(i, pos, speed, clearance, target, has_target, pool, SETTLE_CONE):
             out_h[i], out_v[i] = heading[i], 0.0  # settle behind those already standing at the goal
             continue
-        # (beside those standing at its goal, a blocked walker waits there rather than turning away)
-        may_turn = not (has_target[i] and _goal_taken(i, pos, speed, clearance, target, has_target, pool,
-                                                      -1.0))
         wish = out_v[i]
         if wish < STOP_SPEED:
             continue  # a walker wishing to stand keeps its wished heading (and may turn on the spot)
@@ -239,25 +236,26 @@ def _avoid_rows(pos: Array, heading: Array, speed: Array, steered: Array, cleara
         bent = min(max(bend, -MAX_BEND), MAX_BEND)
         asked = out_h[i] + bent
         free = min(math.sqrt(ax * ax + az * az) * max(math.cos(bend - bent), 0.0), wish)
-        out_h[i], out_v[i] = _way_through(i, asked, free, heading[i], max_turn, idx, pos, now_x, now_z,
-                                          clearance, near, may_turn)
+        count = _neighbour_table(i, idx, pos, now_x, now_z, clearance, near)
+        out_h[i], out_v[i] = _way_through(asked, free, heading[i], max_turn, near, count)
+        if out_v[i] <= 0.0 and not (has_target[i] and _goal_taken(i, pos, speed, clearance, target,
+                                                                  has_target, pool, -1.0)):
+            # (beside those standing at its goal, a blocked walker waits there rather than turning away)
+            out_h[i] = _turn_on_the_spot(asked, free, heading[i], max_turn, near, count, out_h[i])
 
 
 @jit_inline
-def _way_through(i: int, asked: float, free: float, now: float, max_turn: float, idx: Array, pos: Array,
-                 now_x: Array, now_z: Array, clearance: Array, near: Array,
-                 may_turn: bool) -> tuple[float, float]:
-    """Heading and speed of walker ``i``'s next step among :data:`DETOURS` around the ``asked``
+def _way_through(asked: float, free: float, now: float, max_turn: float, near: Array,
+                 count: int) -> tuple[float, float]:
+    """Heading and speed of a walker's next step among :data:`DETOURS` around the ``asked``
     heading. The step walks at most ``max_turn`` from the present heading ``now`` (the frame turns
     where a foot lands), at the speed its way allows (:func:`_safe_speed`, at most ``free``). A walker
     whose asked step is clear at full speed takes it; else the detour whose step goes furthest along
     the asked heading wins, a little in favour of ``now`` (no flipping) and of the right (no standoff);
     ``now`` itself is one of the detours (a walker that stepped aside walks on beside the one it passes
-    instead of turning back toward it every other step). Where no step walks, a walker that ``may_turn``
-    stands and turns toward a clear detour (:func:`_turn_on_the_spot`). ``near`` ``(7, K)``: scratch
-    for :func:`_neighbour_table`. Detours past the step's largest turn all walk that turn, so its speed
+    instead of turning back toward it every other step). ``near``, ``count``: its neighbours
+    (:func:`_neighbour_table`). Detours past the step's largest turn all walk that turn, so its speed
     is found once for each side."""
-    count = _neighbour_table(i, idx, pos, now_x, now_z, clearance, near)
     best_h, best_v, best = asked, 0.0, -np.inf
     v_left, v_right = -1.0, -1.0
     for m in range(DETOURS.size):
@@ -282,21 +280,22 @@ def _way_through(i: int, asked: float, free: float, now: float, max_turn: float,
     v = _safe_speed(now, free, near, count)
     if v * math.cos(off) - free * RIGHT_DETOUR * off > best:
         best_h, best_v = now, v
-    if best_v > 0.0 or not may_turn:
-        return best_h, best_v
-    return _turn_on_the_spot(asked, free, now, near, count, best_h)
+    return best_h, best_v
 
 
 @jit_inline
-def _turn_on_the_spot(asked: float, free: float, now: float, near: Array, count: int,
-                      blocked: float) -> tuple[float, float]:
-    """Heading to stand and turn toward (speed 0) for a walker whose every step within a step's turn
-    is blocked: the detour of :data:`DETOURS` whose own heading is clear and goes furthest along
-    ``asked``, turning least from ``now``; ``blocked`` (standing as it is) when none is clear. Two
-    walkers stopped face to face would otherwise each keep facing the other for good."""
+def _turn_on_the_spot(asked: float, free: float, now: float, max_turn: float, near: Array, count: int,
+                      blocked: float) -> float:
+    """Heading to stand and turn toward for a walker whose every step within a step's turn is blocked
+    (:func:`_way_through` gave speed 0): the detour of :data:`DETOURS` whose own heading is clear and
+    goes furthest along ``asked``, turning least from ``now``; ``blocked`` (standing as it is) when none
+    is clear. Two walkers stopped face to face would otherwise each keep facing the other for good.
+    (Detours within ``max_turn`` of ``now`` were tried as steps, and blocked.)"""
     best_h, best = blocked, -np.inf
     for m in range(DETOURS.size):
         h = asked + DETOURS[m]
+        if abs(wrap_value(h - now)) <= max_turn:
+            continue
         v = _safe_speed(h, free, near, count)
         if v <= 0.0:
             continue
@@ -304,7 +303,7 @@ def _turn_on_the_spot(asked: float, free: float, now: float, near: Array, count:
                                                     + RIGHT_DETOUR * DETOURS[m])
         if score > best:
             best_h, best = h, score
-    return best_h, 0.0
+    return best_h
 
 
 @jit_inline
