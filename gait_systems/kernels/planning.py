@@ -36,6 +36,7 @@ from gait_systems.kernels.heel_off import (
 from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
 from gait_systems.kernels.pelvis import (
     KEY_START,
+    RING,
     key_number,
     key_time,
     pelvis_position,
@@ -149,13 +150,13 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     new_x, new_y = hold_new[:, 0], hold_new[:, 1]
     keys = s["keys"][w].copy()
     rows = np.arange(n)
-    ms_other = keys[rows, np.mod(k_ds - 1, 8)]
+    ms_other = keys[rows, np.mod(k_ds - 1, RING)]
     ms_new = np.stack([new_x + eff["offset"], new_y + eff["height"], side * 0.5 * eff["lateral"]], 1)
     ds_y = double_support_height(ms_other[:, 1], new_y - hold_other[:, 1], new_x - hold_other[:, 0],
                                  eff["vertical"])
-    keys[rows, np.mod(k_ds, 8)] = np.stack([0.5 * (ms_other[:, 0] + ms_new[:, 0]), ds_y,
+    keys[rows, np.mod(k_ds, RING)] = np.stack([0.5 * (ms_other[:, 0] + ms_new[:, 0]), ds_y,
                                             np.zeros(n)], 1)
-    keys[rows, np.mod(k_ds + 1, 8)] = ms_new
+    keys[rows, np.mod(k_ds + 1, RING)] = ms_new
 
     # 2. Double-support search: stance foot of both halves at 25 + 25 samples.
     half = np.linspace(0.0, 1.0, HALF_SAMPLES, endpoint=False)
@@ -193,7 +194,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     reach_l = (thigh + shin) * REACH_MARGIN
     ms_hip = ms_new + hip_offsets(pelvis_angles(curves_now, key_time(k_ds + 1)[:, None], later),
                                   hip_rel[rows, leg])[:, 0]
-    keys[rows, np.mod(k_ds + 1, 8), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
+    keys[rows, np.mod(k_ds + 1, RING), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
     margin, land_margin = double_support_margins(toe_o, hold_new, new_y - hold_other[:, 1], ground,
                                                  knee_reach(thigh, shin,
@@ -214,17 +215,18 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                                    reach_l[idx] * (land_margin[idx] / REACH_MARGIN), reach_o[idx],
                                    offs_at[idx])
 
-    keys[rows, np.mod(k_ds, 8), 0] = choose_double_support(keys, k_ds, stance, offs, eff["weights"], drop_for)
-    x_ms, span = ms_other[:, 0], keys[rows, np.mod(k_ds + 1, 8), 0] - ms_other[:, 0]
-    keys[rows, np.mod(k_ds, 8), 0] = np.clip(keys[rows, np.mod(k_ds, 8), 0], x_ms + DS_SPAN[0] * span,
+    keys[rows, np.mod(k_ds, RING), 0] = choose_double_support(keys, k_ds, stance, offs, eff["weights"],
+                                                              drop_for)
+    x_ms, span = ms_other[:, 0], keys[rows, np.mod(k_ds + 1, RING), 0] - ms_other[:, 0]
+    keys[rows, np.mod(k_ds, RING), 0] = np.clip(keys[rows, np.mod(k_ds, RING), 0], x_ms + DS_SPAN[0] * span,
                                              x_ms + DS_SPAN[1] * span)
 
     # 3. Keep both legs in reach around the landing: lower the minimum if still needed.
-    keys[rows, np.mod(k_ds, 8), 1] -= drop_for(keys, np.arange(n))
+    keys[rows, np.mod(k_ds, RING), 1] -= drop_for(keys, np.arange(n))
 
     # 4. A deep double support recovers over the next steps, not in one quarter cycle.
-    top = keys[rows, np.mod(k_ds, 8), 1] + recovery_rise(eff["vertical"], new_y - hold_other[:, 1])
-    keys[rows, np.mod(k_ds + 1, 8), 1] = np.minimum(keys[rows, np.mod(k_ds + 1, 8), 1], top)
+    top = keys[rows, np.mod(k_ds, RING), 1] + recovery_rise(eff["vertical"], new_y - hold_other[:, 1])
+    keys[rows, np.mod(k_ds + 1, RING), 1] = np.minimum(keys[rows, np.mod(k_ds + 1, RING), 1], top)
 
     s["keys"][w] = keys
     s["foothold_wf"][w, leg] = hold_new
@@ -316,7 +318,7 @@ def _hips_at(s: dict[str, Array], w: Array, leg: Array, tau: Array, tau_at: Arra
     yaw_ahead = body_yaw_ahead(s, w, tau_at)
     angles = pelvis_angles(s["curves"][w], tau_at, (s["curves_target"][w], tau))
     angles[..., 0] += yaw_ahead
-    keys = np.broadcast_to(s["keys"][w][:, None], (*tau_at.shape, 8, 3))
+    keys = np.broadcast_to(s["keys"][w][:, None], (*tau_at.shape, RING, 3))
     hip_rel = s["rest_rel_ms"][w, np.asarray(THIGHS)[leg]]
     return pelvis_position(tau_at, keys, yaw_ahead) + hip_offsets(angles, hip_rel)
 
@@ -349,13 +351,14 @@ def _lower_to_reach(s: dict[str, Array], w: Array, leg: Array, k_ms: Array, grou
     """Lower mid-stance keys ``k_ms`` of walkers ``w`` by
     :func:`gait_systems.kernels.reach.stance_reach_drop` of leg ``leg``."""
     rows = np.arange(w.size)
-    ms_key, ms_prev = s["keys"][w, np.mod(k_ms, 8)], s["keys"][w, np.mod(k_ms - 2, 8)]
+    ms_key, ms_prev = s["keys"][w, np.mod(k_ms, RING)], s["keys"][w, np.mod(k_ms - 2, RING)]
     hip_rel = s["rest_rel_ms"][w][rows, np.array(THIGHS)[leg]]
     angles = pelvis_angles(s["curves"][w], key_time(k_ms)[:, None], (s["curves_target"][w], s["tau"][w]))
     ms_hip = ms_key + hip_offsets(angles, hip_rel)[:, 0]
     ankle, _, _ = flat_foot(s["foothold_wf"][w, leg], s["foothold_yaw"][w, leg], s["heel_off_ms"][w, leg],
                             s["toe_off_ms"][w, leg], ground)
     reach = (s["thigh_len"][w, leg] + s["shin_len"][w, leg]) * REACH_MARGIN
-    s["keys"][w, np.mod(k_ms, 8), 1] -= stance_reach_drop(ms_hip, ankle, reach, ms_key[:, 0] - ms_prev[:, 0])
+    s["keys"][w, np.mod(k_ms, RING), 1] -= stance_reach_drop(ms_hip, ankle, reach,
+                                                             ms_key[:, 0] - ms_prev[:, 0])
 
 
