@@ -38,19 +38,16 @@ ROUGH_REACH_MARGIN = 0.91
 the trailing toes and the new foothold leaves their straight line by :data:`ROUGH_DEPTH` or more (a
 stair's nose, a jag of H = 0.1 ground), the pelvis comes lower through double support, so neither the
 landing knee nor the pushing-off knee meets full reach while the pelvis climbs or falls onto the new
-level (issue 4, 30 s of every preset: frames with a joint over 10 deg a frame, stairs 46 -> 17, H = 0.1
-17 -> 2 at 0.93; in the issue's 60 s, before :data:`STEP_UP_MARGIN`, 0.91 kept one frame over 10 deg
-(10.4), 0.93 three (up to 11.2), 0.89 one (10.1), 0.95 eleven). Level ground and even ramps keep
-:data:`DS_REACH_MARGIN`: a lower pelvis there deepens the stance knee and ankle beyond people's (up 10
-deg: dorsiflexion 32 deg) and doubles the pelvis's vertical travel at 0.7 m/s."""
+level, a near-straight knee turning over 10 deg in a frame. Level ground and even ramps keep
+:data:`DS_REACH_MARGIN`: a lower pelvis there deepens the stance knee and ankle beyond people's and
+doubles the pelvis's vertical travel at slow speeds."""
 
 
 STEP_UP_MARGIN, STEP_UP_FULL = 0.02, 0.1
 """Share of thigh + shin the landing leg's double-support margin drops by further over rough ground
 when the new foothold is higher (in proportion up to :data:`STEP_UP_FULL` metres of rise): landing
-onto a high jag of H = 0.1 ground with the knee near its margin, the knee then folded 10.4 deg in the
-first frame of loading response as the pelvis came over it (the issue's 60 s; now every lane stays
-under 10 deg a frame for the full minute)."""
+onto a high jag of rough ground with the knee near its margin, the knee otherwise folds over 10 deg in
+the first frame of loading response as the pelvis comes over it."""
 
 
 ROUGH_DEPTH = 0.04
@@ -60,10 +57,9 @@ the double support uses :data:`ROUGH_REACH_MARGIN` (between, in proportion)."""
 
 RECOVERY_AMPLITUDES = 2.5
 """Most the pelvis rises from a double-support key to the next mid-stance key, in vertical amplitudes
-(:func:`recovery_rise`). At 2 the deeper double support over rough ground (:data:`ROUGH_REACH_MARGIN`)
-left walkers crouched on the stairs' 2 m landings (pelvis over the ground, normal 0.841 m, brisk 0.767;
-0.875 / 0.819 before); at 2.5 0.861 / 0.803 with no joint step of 10 deg in 30 s; at 3 0.871 / 0.828
-but the stairs' brisk knee 10.3 deg a frame at toe off."""
+(:func:`recovery_rise`): less leaves walkers crouched for steps after the deeper double support over
+rough ground (:data:`ROUGH_REACH_MARGIN`), more lets a brisk knee straighten over 10 deg a frame at toe
+off on the stairs."""
 
 
 RECOVERY_CLIMB_SHARE = 0.5
