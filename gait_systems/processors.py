@@ -36,7 +36,7 @@ from gait_systems.kernels import (
     upper_body,
 )
 from gait_systems.kernels.frames import yaw_roll_pitch_matrix
-from gait_systems.kernels.gaits import HEEL_PIVOT, TABLES
+from gait_systems.kernels.gaits import AIRBORNE, HEEL_PIVOT, entered
 from gait_systems.pool import PERIODIC_OFFSETS, TURNED_COLUMNS, FootstepEvent
 from gait_systems.state import GaitWorld
 from gait_systems.steering_wishes import WishGatherer
@@ -171,7 +171,7 @@ class SteeringProcessor(GaitStage):
             self.gait, pos, aim, heading, own)
         h, v = steering.desired_motion(pos, aim, heading, wish_h, wish_v, target, has_target, radius)
         wish = h
-        landing = np.any(p.view("crossed") & (p.view("phase") == clock.LOADING), axis=1)
+        landing = np.any(entered(p.view("crossed"), p.view("phase"), p.view("gait"), HEEL_PIVOT), axis=1)
         free_v = v
         h, v = self._avoid(steering.avoidance_points(pos, aim), h, v, steered, target, has_target)
         v = np.where(steered, v, own)
@@ -323,7 +323,7 @@ class StepPlanningProcessor(GaitStage):
         start = planning.PLAN_WINDOW[0] + (planning.PLAN_WINDOW[1] - planning.PLAN_WINDOW[0]) * \
             p.view("plan_offset")[:, None]
         phase, t, stage = p.view("phase"), p.view("t"), p.view("plan_stage")
-        landed = p.view("crossed") & (TABLES.foot[p.view("gait")[:, None], phase] == HEEL_PIVOT)
+        landed = entered(p.view("crossed"), phase, p.view("gait"), HEEL_PIVOT)
         stage[landed | p.view("steer_replan")] = planning.PELVIS_DUE  # a landing; a frame turned since
         swinging = phase == clock.SWING
         rolling = phase == clock.HEEL_OFF
@@ -409,8 +409,8 @@ class LegsProcessor(GaitStage):
                                 self.pool.step_dt)
 
     def _record_events(self, s: dict[str, Array], crossed: Array, phase: Array) -> None:
-        strike = crossed & (phase == clock.LOADING)
-        lift = crossed & (phase == clock.SWING)
+        strike = entered(crossed, phase, s["gait"], HEEL_PIVOT)
+        lift = entered(crossed, phase, s["gait"], AIRBORNE)
         if not (np.any(strike) or np.any(lift)):
             return
         for mask, kind, where in ((strike, "heel_strike", "heel_anchor_wf"),

@@ -159,3 +159,9 @@ def stack(gaits: tuple[GaitTable, ...]) -> StackedTables:
 
 TABLES = stack(GAITS)
 """The stacked :data:`GAITS` the kernels read."""
+
+
+def entered(crossed: Array, phase: Array, gait: Array, behaviour: int) -> Array:
+    """``(W, 2)`` legs that crossed (``crossed``) into a phase whose foot ``behaviour`` is the given one
+    in their row's ``gait`` table (:data:`HEEL_PIVOT`: a landing, :data:`AIRBORNE`: a push-off)."""
+    return crossed & (TABLES.foot[gait[:, None], phase] == behaviour)
