@@ -217,7 +217,7 @@ def _avoid_rows(pos: Array, heading: Array, speed: Array, steered: Array, cleara
     idx = np.full((n, MAX_NEIGHBOURS), -1, np.int64)
     score = np.empty(MAX_NEIGHBOURS)
     force = np.empty(2)
-    near = np.empty((7, MAX_NEIGHBOURS))
+    near = np.empty((TABLE_ROWS, MAX_NEIGHBOURS))
     for i in range(n):
         if not steered[i] or pool[i, 0] < 0:
             continue
@@ -236,7 +236,7 @@ def _avoid_rows(pos: Array, heading: Array, speed: Array, steered: Array, cleara
         bent = min(max(bend, -MAX_BEND), MAX_BEND)
         asked = out_h[i] + bent
         free = min(math.sqrt(ax * ax + az * az) * max(math.cos(bend - bent), 0.0), wish)
-        count = _neighbour_table(i, idx, pos, now_x, now_z, clearance, near)
+        count = _neighbour_table(i, idx, pos, now_x, now_z, clearance, free, near)
         out_h[i], out_v[i] = _way_through(asked, free, heading[i], max_turn, near, count)
         if out_v[i] <= 0.0 and not (has_target[i] and _goal_taken(i, pos, speed, clearance, target,
                                                                   has_target, pool, -1.0)):
@@ -306,12 +306,25 @@ def _turn_on_the_spot(asked: float, free: float, now: float, max_turn: float, ne
     return best_h
 
 
+TABLE_ROWS = 8
+"""Rows of a walker's neighbour table (:func:`_neighbour_table`)."""
+
+MEETS_MARGIN = 1e-6
+"""Slack (m, and per metre of distance) by which a neighbour must be out of reach of a velocity test
+to be left out of it (:func:`_neighbour_table`): far more than the tests' rounding."""
+
+
 @jit_inline
 def _neighbour_table(i: int, idx: Array, pos: Array, now_x: Array, now_z: Array, clearance: Array,
-                     near: Array) -> int:
-    """Rows of ``near`` ``(7, K)`` for walker ``i``'s neighbours ``idx[i]``: relative position x, z,
-    motion x, z, contact reach (:data:`GAP_SHARE` of the pair's clearance) and the :data:`HEADWAY` and
-    :data:`STOP_AHEAD` times for the pair's size; returns how many neighbours there are."""
+                     free: float, near: Array) -> int:
+    """Columns of ``near`` ``(TABLE_ROWS, K)`` for walker ``i``'s neighbours ``idx[i]`` that a step at
+    up to ``free`` (m/s) could bring within contact reach in time: relative position x, z, motion x,
+    z, the contact test's constant (squared distance less the squared reach: :data:`GAP_SHARE` of the
+    pair's clearance, or :data:`STAND_GAP_SHARE`), the :data:`HEADWAY` and :data:`STOP_AHEAD` times for
+    the pair's size, and 0 / 1 / 2 / 3: in reach of neither test, of the test at the present motions,
+    of the test should it stop, of both. Returns how many columns there are. A neighbour farther than
+    the reach plus what the fastest step closes in a test's time never meets in it (the tests'
+    closing speed is at most the step's plus its own), so the tests skip it: the same answers."""
     count = 0
     for m in range(idx.shape[1]):
         j = idx[i, m]
@@ -319,24 +332,30 @@ def _neighbour_table(i: int, idx: Array, pos: Array, now_x: Array, now_z: Array,
             break
         pair = 0.5 * (clearance[i] + clearance[j])
         slow = math.sqrt(pair / PERSON_CLEARANCE)  # a bigger body's steps take longer (Froude)
-        near[0, m], near[1, m] = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
-        near[2, m], near[3, m] = now_x[j], now_z[j]
+        px, pz = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
         moving = now_x[j] * now_x[j] + now_z[j] * now_z[j] >= STOP_SPEED * STOP_SPEED
-        gap = GAP_SHARE if moving else STAND_GAP_SHARE
-        near[4, m], near[5, m], near[6, m] = gap * pair, HEADWAY * slow, STOP_AHEAD * slow
+        reach = (GAP_SHARE if moving else STAND_GAP_SHARE) * pair
+        headway, stop = HEADWAY * slow, STOP_AHEAD * slow
+        out = math.sqrt(px * px + pz * pz) - reach - MEETS_MARGIN * (1.0 + math.sqrt(px * px + pz * pz))
+        tests = (out <= (free + math.sqrt(now_x[j] * now_x[j] + now_z[j] * now_z[j])) * headway) + \
+            2 * (out <= free * stop)
+        if tests == 0:
+            continue
+        near[0, count], near[1, count], near[2, count], near[3, count] = px, pz, now_x[j], now_z[j]
+        near[4, count] = px * px + pz * pz - reach * reach
+        near[5, count], near[6, count], near[7, count] = headway, stop, tests
         count += 1
     return count
 
 
 @jit_inline
-def _meets(px: float, pz: float, wx: float, wz: float, reach: float, within: float) -> bool:
-    """Whether a neighbour at ``(px, pz)`` (m) comes within ``reach`` at relative velocity ``(wx, wz)``
-    (the walker's minus the neighbour's) within ``within`` seconds; pairs already closer meet
-    unless they draw apart."""
+def _meets(px: float, pz: float, wx: float, wz: float, c: float, within: float) -> bool:
+    """Whether a neighbour at ``(px, pz)`` (m) comes within contact reach (``c``: its squared distance
+    less the reach's square) at relative velocity ``(wx, wz)`` (the walker's minus the neighbour's)
+    within ``within`` seconds; pairs already closer meet unless they draw apart."""
     b = px * wx + pz * wz
     if b <= 0.0:
         return False  # drawing apart
-    c = px * px + pz * pz - reach * reach
     if c < 0.0:
         return True
     a = wx * wx + wz * wz
@@ -356,9 +375,10 @@ def _safe_speed(h: float, free: float, near: Array, count: int) -> float:
         v = free * SPEED_SHARES[s]
         safe = True
         for m in range(count):
-            px, pz = near[0, m], near[1, m]
-            if _meets(px, pz, v * ex - near[2, m], v * ez - near[3, m], near[4, m], near[5, m]) or \
-                    _meets(px, pz, v * ex, v * ez, near[4, m], near[6, m]):
+            px, pz, tests = near[0, m], near[1, m], near[7, m]
+            if (tests != 2.0 and _meets(px, pz, v * ex - near[2, m], v * ez - near[3, m], near[4, m],
+                                        near[5, m])) or \
+                    (tests >= 2.0 and _meets(px, pz, v * ex, v * ez, near[4, m], near[6, m])):
                 safe = False
                 break
         if safe:
