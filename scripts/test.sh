@@ -10,7 +10,7 @@ if [ -z "${DISPLAY:-}" ]; then
 fi
 .venv/bin/python -m ruff check .
 set +e
-.venv/bin/python -m pytest -q "$@"
+.venv/bin/python -m pytest -q -rs --durations=15 "$@"
 rc=$?
 set -e
 if [ "$rc" = "5" ]; then

@@ -17,9 +17,9 @@ from engine.render.picking import ray_terrain
 from gait_systems.components import GaitParamsComponent
 from game_demo import state as actions
 from game_demo.options import parse_options
+from tests.shared_models import SHARED_MODELS, needs_shared_models
 
 REPO = Path(__file__).resolve().parents[2]
-SHARED_MODELS = REPO / ".." / "shared" / "models"
 PIXEL_DIFFERENCE = 30  # summed RGB difference that counts as "something is drawn here"
 
 
@@ -95,6 +95,7 @@ def test_speed_slider_rederives_the_speed_dependent_fields(world):
     assert params.step_length < gait_systems.GaitParams().step_length
 
 
+@needs_shared_models
 def test_preset_and_bad_model_switch(world):
     actions.apply_preset(world, "elderly")
     assert walker_params(world.selected) == actions.presets()["elderly"]

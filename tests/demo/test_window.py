@@ -111,7 +111,7 @@ def test_a_random_player_drives_every_control_for_thousands_of_frames(gl_window,
     from game_demo import panel
 
     monkeypatch.setattr(panel, "EXPAND_ALL", True)  # with the panel open every widget runs
-    app = open_game("320x200", walkers=3)
+    app = open_game("320x200", walkers=3, extra=("--no-msaa",))  # software GL's MSAA tripled the test's time
     rng = np.random.default_rng(17)
     held: set[str] = set()
     ranges = gait_systems.param_ranges()

@@ -14,8 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
+from tests.shared_models import SHARED_MODELS as MODELS_DIR
+
 ROOT = Path(__file__).resolve().parents[2]
-MODELS_DIR = ROOT / ".." / "shared" / "models"
 REFERENCES = Path(__file__).resolve().parent / "references"
 
 HUMANOIDS = {

@@ -16,11 +16,12 @@ from lxml import etree
 
 from engine.assets import Model, load_model
 from engine.skinning import skin_vertices
+from tests.shared_models import SHARED_MODELS as MODELS
+from tests.shared_models import needs_shared_models
 
-MODELS = Path(__file__).resolve().parents[2] / ".." / "shared" / "models"
 COLLADA_FILES = sorted([*MODELS.glob("*/*.dae"), *MODELS.glob("*/*.zae")])
 
-pytestmark = pytest.mark.skipif(not COLLADA_FILES, reason="../shared/models is not present")
+pytestmark = needs_shared_models
 
 
 def _analysis(path: Path) -> dict[str, str]:

@@ -16,9 +16,9 @@ from engine.assets.collada_writer import write_collada
 from engine.assets.model import Material, MeshPrimitive, Model
 from engine.maths.transforms import rotation_axis_angle, translation
 from engine.skeleton import Skeleton
+from tests.shared_models import SHARED_MODELS, needs_shared_models
 
 NS = {"c": "http://www.collada.org/2005/11/COLLADASchema"}
-SHARED_MODELS = Path(__file__).resolve().parents[2] / ".." / "shared" / "models"
 """Real rigged models made by others (read-only test data next to the repository)."""
 FLOAT_TOLERANCE = 1e-6
 """Numbers are printed with 7 significant digits: read-back agrees to 5e-7 relative; 1e-6 leaves margin."""
@@ -137,6 +137,7 @@ def _assert_same_model(back: Model, model: Model) -> None:
             assert [g[j] for j in w] == pytest.approx(list(w.values()), abs=FLOAT_TOLERANCE)
 
 
+@needs_shared_models
 @pytest.mark.parametrize("relative", [
     "glb_cesiumman_collada2gltf/CesiumMan.glb", "gltf_kaykit_rig_medium_mannequin/manny_med_mod.gltf",
     "dae_cesiumman_blender/CesiumMan.dae", "dae_cts_boy_joints_in_library_nodes/JointsInLN.dae",

@@ -21,8 +21,11 @@ from engine.assets.gltf_container import read_gltf_file
 from engine.assets.gltf_nodes import read_node_tree
 from engine.maths.quaternions import quat_from_axis_angle, quat_to_matrix
 from engine.skinning import skin_vertices
+from tests.shared_models import SHARED_MODELS as MODELS
+from tests.shared_models import needs_shared_models
 
-MODELS = Path(__file__).resolve().parents[2] / ".." / "shared" / "models"
+pytestmark = needs_shared_models
+
 RELATIVE_TOLERANCE = 1e-4
 """Skinned positions must agree within this fraction of the model's size."""
 

@@ -14,18 +14,20 @@ from engine.assets import ModelLoadError, load_model
 from engine.assets.gltf_animation import read_gltf_clips, sample_clip
 from engine.assets.gltf_writer import write_gltf
 from engine.maths.transforms import rotation_axis_angle, rotation_z, translation
+from tests.shared_models import SHARED_MODELS as MODELS
+from tests.shared_models import needs_shared_models
 
-MODELS = Path(__file__).resolve().parents[2] / ".." / "shared" / "models"
 SOURCES = [
-    MODELS / "glb_cesiumman_collada2gltf" / "CesiumMan.glb",
-    MODELS / "glb_robot_expressive" / "RobotExpressive.glb",
-    MODELS / "gltf_kaykit_rig_medium_mannequin" / "manny_med_mod.gltf",
-    MODELS / "gltf_kaykit_rig_medium_mannequin" / "Med_MovementBasic.glb",
-    Path(character_path("adult")),
+    *(pytest.param(MODELS / rel, marks=needs_shared_models, id=Path(rel).name) for rel in (
+        "glb_cesiumman_collada2gltf/CesiumMan.glb",
+        "glb_robot_expressive/RobotExpressive.glb",
+        "gltf_kaykit_rig_medium_mannequin/manny_med_mod.gltf",
+        "gltf_kaykit_rig_medium_mannequin/Med_MovementBasic.glb")),
+    pytest.param(Path(character_path("adult")), id=Path(character_path("adult")).name),
 ]
 
 
-@pytest.mark.parametrize("source", SOURCES, ids=lambda p: p.name)
+@pytest.mark.parametrize("source", SOURCES)
 @pytest.mark.parametrize("ext", [".glb", ".gltf"])
 def test_model_round_trip(tmp_path, source, ext):
     model = load_model(source)
@@ -101,6 +103,7 @@ def test_bad_clips_refused(tmp_path, times, local_shape, problem):
     # CesiumMan's last key is close to, not at, its first (about 5 cm off)
     ("glb_cesiumman_collada2gltf/CesiumMan.glb", "animation0", ("leg_joint_L_3", "leg_joint_R_3"), 0.06),
 ])
+@needs_shared_models
 def test_shared_walk_clips_loop_and_alternate_the_feet(rel, clip_name, feet, loop_m):
     model = load_model(MODELS / rel)
     skel = model.skeleton

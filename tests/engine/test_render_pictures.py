@@ -17,6 +17,7 @@ from tests.engine.render_references import (
     difference,
     reference_path,
 )
+from tests.shared_models import needs_shared_models
 
 
 def _read_png(path) -> np.ndarray:
@@ -26,6 +27,7 @@ def _read_png(path) -> np.ndarray:
         return np.asarray(image.convert("RGB"))
 
 
+@needs_shared_models
 @pytest.mark.gl
 @pytest.mark.parametrize("name", list(HUMANOIDS))
 def test_the_picture_matches_its_reference(gl_window, name, tmp_path):

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -14,8 +12,8 @@ from engine.maths.transforms import scaling
 from engine.render.palette import pack_palettes, palette_texels
 from engine.skinning import skin_vertices, skin_vertices_dual_quaternion, skinning_palette
 from tests.conftest import box_chain_model
+from tests.shared_models import SHARED_MODELS, needs_shared_models
 
-SHARED_MODELS = Path(__file__).resolve().parents[2] / ".." / "shared" / "models"
 POSITION_TOL = 1e-4  # metres; float32 shader arithmetic against float64 numpy
 NORMAL_TOL = 1e-3
 
@@ -66,9 +64,10 @@ def _models():
     robot = "glb_robot_expressive/RobotExpressive.glb"
     return [pytest.param(lambda: box_chain_model(), id="box_chain"),
             pytest.param(lambda: load_model(character_path("adult")), id="adult_character"),
-            pytest.param(lambda: shared_model("dae_cesiumman_blender/CesiumMan.dae"), id="cesiumman_dae"),
-            pytest.param(lambda: shared_model(cesium), id="cesiumman_glb"),
-            pytest.param(lambda: shared_model(robot), id="robot_glb")]
+            pytest.param(lambda: shared_model("dae_cesiumman_blender/CesiumMan.dae"), id="cesiumman_dae",
+                         marks=needs_shared_models),
+            pytest.param(lambda: shared_model(cesium), id="cesiumman_glb", marks=needs_shared_models),
+            pytest.param(lambda: shared_model(robot), id="robot_glb", marks=needs_shared_models)]
 
 
 @pytest.mark.gl
@@ -93,6 +92,7 @@ def test_gpu_skinning_matches_cpu_reference(gl_window, make_model):
     assert not np.allclose(cpu_dq, cpu_p, atol=1e-3), "the pose must bend enough for LBS and DQS to differ"
 
 
+@needs_shared_models
 def test_dual_quaternions_keep_a_joints_uniform_scale():
     """Dual quaternions carry rotation and translation only: RobotExpressive's hand joints, which skin
     with 100 times scale at rest, were drawn as long spikes. The joints' scale is applied first."""

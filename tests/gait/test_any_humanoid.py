@@ -10,7 +10,6 @@ stance feet in the ground, NaN, and joint-angle steps per 60 Hz frame.
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
 
 import esper
 import numpy as np
@@ -26,8 +25,11 @@ from gait_systems import metrics
 from gait_systems.canonical import CANONICAL_INDEX
 from gait_systems.recording import Recording, record_walk
 from gait_systems.rig import build_gait_rig
+from tests.shared_models import SHARED_MODELS as MODELS_DIR
+from tests.shared_models import needs_shared_models
 
-MODELS_DIR = Path(__file__).resolve().parents[2] / ".." / "shared" / "models"
+pytestmark = needs_shared_models
+
 HUMANOIDS = {
     "RiggedFigure": "dae_riggedfigure_blender/RiggedFigure.dae",
     "CesiumMan.dae": "dae_cesiumman_blender/CesiumMan.dae",

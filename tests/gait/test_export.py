@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import os
-from pathlib import Path
 
 import esper
 import numpy as np
@@ -19,15 +18,15 @@ from engine.terrain import flat_profile
 from gait_systems.components import WalkerModel
 from gait_systems.export import local_from_global
 from tests.gait.bvh_reader import read_bvh
+from tests.shared_models import SHARED_MODELS, needs_shared_models
 
 POSE_TOLERANCE_M = 1e-3
 
 
-ROBOT = Path(__file__).resolve().parents[2] / ".." / "shared" / "models" / "glb_robot_expressive" / \
-    "RobotExpressive.glb"
+ROBOT = SHARED_MODELS / "glb_robot_expressive" / "RobotExpressive.glb"
 
 
-@pytest.fixture(params=["adult", "RobotExpressive"])
+@pytest.fixture(params=["adult", pytest.param("RobotExpressive", marks=needs_shared_models)])
 def walker(request: pytest.FixtureRequest):
     """A fresh esper world on flat ground with one walker: the shipped adult, or the glTF robot
     (4 merged skins, rigid parts, rest pose off the hands' bind pose, facing +Z, no hand or toe

@@ -15,6 +15,7 @@ from engine.terrain import flat_profile
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.canonical import CANONICAL_JOINTS
 from gait_systems.rig import HEEL_BACK_SHARE, TOE_SHARE, build_gait_rig
+from tests.shared_models import SHARED_MODELS, needs_shared_models
 
 from .conftest import canonical_model
 
@@ -105,15 +106,12 @@ def test_rig_rejects_a_model_lying_down(adult_model) -> None:
     ("glb_cesiumman_collada2gltf", "CesiumMan.glb"),
     ("dae_cts_boy_joints_in_library_nodes", "JointsInLN.dae"),
 ])
+@needs_shared_models
 def test_real_rigs_walk_through_their_joint_maps(folder, name) -> None:
     """Rigs without clavicles, neck, hands or toes get virtual ones; +Z-facing glTF is turned."""
-    from pathlib import Path
-
     from engine.assets import load_model
 
-    path = Path(__file__).resolve().parents[2] / ".." / "shared" / "models" / folder / name
-    if not path.is_file():
-        pytest.skip(f"shared test model {path} not present")
+    path = SHARED_MODELS / folder / name
     from gait_systems.rig_mapping import map_humanoid_joints
 
     model = load_model(path)

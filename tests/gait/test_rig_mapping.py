@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -21,8 +20,9 @@ from gait_systems.rig_mapping import (
     map_humanoid_joints,
     read_joint_name,
 )
+from tests.shared_models import SHARED_MODELS as MODELS
+from tests.shared_models import needs_shared_models
 
-MODELS = Path(__file__).resolve().parents[2] / ".." / "shared" / "models"
 UP = np.array([0.0, 1.0, 0.0])
 
 CESIUM_MAN = {  # the same skeleton in the GLB and the DAE
@@ -76,6 +76,7 @@ FOOT_OUTSIDE_SHIN = {"glb_robot_expressive/RobotExpressive.glb"}
 """IK-style rig: FootL/FootR hang from the root bone, not from the lower legs (SOURCE.txt)."""
 
 
+@needs_shared_models
 @pytest.mark.parametrize("rel", sorted(SHARED), ids=lambda r: r.split("/")[-1])
 def test_shared_humanoids_map_plausibly(rel):
     model = load_model(MODELS / rel)
@@ -328,6 +329,7 @@ def test_read_joint_name(name, side, role, helper):
 
 # -- automatic mapping for the gait rig ---------------------------------------------------------------
 
+@needs_shared_models
 def test_joint_map_for_maps_other_rigs_and_leaves_canonical_ones():
     adult = load_model(character_path("adult"))
     assert joint_map_for(adult) is None

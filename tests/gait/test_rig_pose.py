@@ -21,8 +21,11 @@ from engine.terrain import midpoint_displacement_profile
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.rig import build_gait_rig
 from gait_systems.rig_arms import BENT_REST, elbow_axes, posed_arm_directions
+from tests.shared_models import needs_shared_models
 
 from .test_any_humanoid import HUMANOIDS, LANE, MODELS_DIR
+
+pytestmark = needs_shared_models
 
 SECONDS = 6.0
 TERRAIN = midpoint_displacement_profile(0.3, seed=1)

@@ -3,8 +3,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import esper
 import numpy as np
 import pytest
@@ -17,9 +15,11 @@ from gait_systems.kernels import steering
 from gait_systems.recording import record_walk
 from gait_systems.rig import build_gait_rig
 from game_demo.state import crowd_position, model_spacing
+from tests.shared_models import SHARED_MODELS, needs_shared_models
 
-ROBOT = Path(__file__).resolve().parents[2] / ".." / "shared" / "models" / "glb_robot_expressive" / \
-    "RobotExpressive.glb"
+pytestmark = needs_shared_models
+
+ROBOT = SHARED_MODELS / "glb_robot_expressive" / "RobotExpressive.glb"
 
 
 @pytest.fixture(scope="module")

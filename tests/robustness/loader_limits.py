@@ -100,19 +100,27 @@ def _load(path: Path, load: Loader) -> tuple[Any, BaseException | None]:
 
 
 def run_loader(path: Path, load: Loader = load_model) -> LoadOutcome:
-    """Load ``path`` with ``load`` twice: once timed, once under :mod:`tracemalloc` for the peak."""
-    gc.collect()
-    start = time.process_time()
-    model, error = _load(path, load)
-    seconds = time.process_time() - start
-    del model
-    gc.collect()
-    tracemalloc.start()
+    """Load ``path`` with ``load`` twice: once timed, once under :mod:`tracemalloc` for the peak.
+
+    The objects alive before are frozen out of the garbage collector meanwhile, so its passes here
+    visit only what the loads made: late in the whole suite a full pass over everything else took
+    about 0.5 s, and the fuzz tests' time was 15 times their time alone.
+    """
+    gc.freeze()
     try:
-        model, _ = _load(path, load)
-        peak = tracemalloc.get_traced_memory()[1]
+        start = time.process_time()
+        model, error = _load(path, load)
+        seconds = time.process_time() - start
+        del model
+        gc.collect()
+        tracemalloc.start()
+        try:
+            model, _ = _load(path, load)
+            peak = tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
     finally:
-        tracemalloc.stop()
+        gc.unfreeze()
     return LoadOutcome(model, error, seconds, peak)
 
 

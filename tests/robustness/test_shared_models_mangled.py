@@ -18,8 +18,11 @@ from tests.robustness.loader_corpus import EITHER, REFUSE, CorpusCase
 from tests.robustness.loader_limits import run_loader
 from tests.robustness.model_files import write_secret
 from tests.robustness.verdict import case_problems
+from tests.shared_models import SHARED_MODELS as SHARED
+from tests.shared_models import needs_shared_models
 
-SHARED = Path(__file__).resolve().parents[2] / ".." / "shared" / "models"
+pytestmark = needs_shared_models
+
 MODELS = sorted(p for ext in ("dae", "zae", "gltf", "glb") for p in SHARED.glob(f"*/*.{ext}"))
 CORRUPTIBLE = [p for p in MODELS if p.suffix != ".zae"]  # an archive's data is covered by its CRC
 FLIPS = 16
