@@ -39,8 +39,7 @@ from engine.render.camera import OrbitCamera  # noqa: E402
 from engine.render.scene import SceneRenderer  # noqa: E402
 
 STEP_S = 1.0 / 60.0
-FIRST = max(priority for _, priority in gait_systems.GAIT_PIPELINE)  # the gait's first stage
-LAST = min(priority for _, priority in gait_systems.GAIT_PIPELINE)  # and its last
+WALK = gait_systems.GAIT_PRIORITY  # the walk's esper priority: the game's processors go above or below it
 rng = np.random.default_rng(args.seed)
 
 
@@ -93,7 +92,7 @@ class Kind:
 # -- the game's own processors ----------------------------------------------------------------------
 class Population(esper.Processor):
     """Keeps ``count`` walkers alive: despawns those whose lifetime ran out, spawns new ones. Runs
-    before the gait (priority above GAIT_PIPELINE's), like anything that spawns or despawns."""
+    before the walk (priority above GAIT_PRIORITY), like anything that spawns or despawns."""
 
     def __init__(self, models: dict[str, object], count: int) -> None:
         self.models, self.count = models, count
@@ -160,7 +159,7 @@ class Moods(esper.Processor):
 
 class FootstepSounds(esper.Processor):
     """Footstep sounds as events: every heel strike becomes a cue (when, which walker, how loud at the
-    listener). Runs after the gait (priority below GAIT_PIPELINE's) on a footstep queue of its own."""
+    listener). Runs after the walk (priority below GAIT_PRIORITY) on a footstep queue of its own."""
 
     def __init__(self) -> None:
         self.queue = gait_systems.footstep_queue()
@@ -180,11 +179,11 @@ terrain = Meadow()
 gait_systems.install_gait_systems(terrain)
 models = {name: load_model(character_path(name)) for name in ("adult", "child", "tall")}
 population = Population(models, args.walkers)
-esper.add_processor(population, priority=FIRST + 30)
-esper.add_processor(Moods(), priority=FIRST + 20)
-esper.add_processor(Wandering(), priority=FIRST + 10)
+esper.add_processor(population, priority=WALK + 30)
+esper.add_processor(Moods(), priority=WALK + 20)
+esper.add_processor(Wandering(), priority=WALK + 10)
 sounds = FootstepSounds()
-esper.add_processor(sounds, priority=LAST - 1)
+esper.add_processor(sounds, priority=WALK - 1)
 hero = population.spawn(lifetime=math.inf)  # the walker the camera rides on; it never leaves
 
 renderer = SceneRenderer()

@@ -2,8 +2,9 @@
 
 Public entry points (all act on esper's current world):
 
-* :func:`install_gait_systems` (terrain) adds the gait processors, in the
-  order declared once in :data:`gait_systems.processors.GAIT_PIPELINE`;
+* :func:`install_gait_systems` (terrain) adds the walk as one esper processor
+  (:class:`GaitSystem`, priority :data:`GAIT_PRIORITY`) running the stages of
+  :data:`GAIT_PIPELINE` for each sub-step of a frame;
 * :func:`spawn_walker` / :func:`despawn_walker`;
 * :class:`WalkIntent` / :class:`PathFollower` components steer a walker (``esper.add_component``);
 * :class:`GaitParams`, :func:`param_ranges`, :data:`presets`, :func:`set_params`;
@@ -22,10 +23,11 @@ Units: metres, seconds; headings radians about +Y (0 walks toward +X); the angle
 Does not import pyglet's GL or window modules: it runs and is tested without a display.
 """
 
-from gait_systems import processors, rig_mapping, scene
+from gait_systems import frame, processors, rig_mapping, scene
 from gait_systems.components import GaitParamsComponent, PathFollower, WalkerModel, WalkIntent
 from gait_systems.export import export_motion
 from gait_systems.footsteps import FootstepQueue
+from gait_systems.frame import GaitSystem, StageTimes
 from gait_systems.lod import LodSettings, set_lod, set_lod_listener
 from gait_systems.params import GaitParams, load_presets, param_ranges, preset_for_speed
 from gait_systems.pool import FootstepEvent
@@ -46,23 +48,30 @@ from gait_systems.world import (
 )
 
 GAIT_PIPELINE = processors.GAIT_PIPELINE
-"""The gait processors in run order with their esper priorities, 70 (the clock) down to 10 (the
-poses): a game's own processors go above 70 (they write intents, spawn, despawn) or below 10 (they
-read poses, walker_transforms and footstep queues), not in between (docs/YOUR_OWN_GAME.md)."""
+"""The gait stages in run order, the clock first and the poses last; :class:`GaitSystem` runs them.
+A game's own processors go above :data:`GAIT_PRIORITY` (they write intents, spawn, despawn) or below
+it (they read poses, walker_transforms and footstep queues): docs/YOUR_OWN_GAME.md."""
+
+GAIT_PRIORITY = frame.GAIT_PRIORITY
+"""esper priority of the walk (:class:`GaitSystem`): a game's processors above it run before the whole
+walk of a frame, those below it after."""
 
 presets: dict[str, GaitParams] = load_presets()
 """Named walks (normal, stroll, brisk, elderly, confident, weary), from ``presets/*.json``."""
 
 __all__ = [
     "GAIT_PIPELINE",
+    "GAIT_PRIORITY",
     "FootstepEvent",
     "FootstepQueue",
     "GaitParams",
     "GaitParamsComponent",
+    "GaitSystem",
     "GaitWorld",
     "LodSettings",
     "PathFollower",
     "PoseBatch",
+    "StageTimes",
     "WalkIntent",
     "WalkerModel",
     "WalkerProbe",

@@ -192,7 +192,6 @@ class WalkerPool:
         sub_dt: length of the sub-step being processed.
         step_dt: ``(count,)`` each live row's length of that sub-step: ``sub_dt``, more for a far walker
             catching up (see :mod:`gait_systems.lod`); the stages' rates use it.
-        final_substep: True while the stages run the frame's last sub-step.
     """
 
     a: dict[str, Array] = field(default_factory=dict)
@@ -202,7 +201,6 @@ class WalkerPool:
     events: list[FootstepEvent] = field(default_factory=list)
     sub_dt: float = 0.0
     step_dt: Array = field(default_factory=lambda: np.zeros(0))
-    final_substep: bool = True
     _narrowed: dict[str, Array] = field(default_factory=dict, repr=False)
     """Buffers the narrowed rows live in (:meth:`narrow`), reused from frame to frame."""
 

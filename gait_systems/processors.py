@@ -1,11 +1,9 @@
-"""The gait stages as esper processors: thin glue between the pool and the kernels.
+"""The gait stages: thin glue between the pool and the kernels.
 
-Each processor receives the world's :class:`gait_systems.state.GaitWorld` in
-``__init__`` and runs its kernel on the pool's live rows in ``step()``; its
-docstring says what it reads and writes. Their order is declared once, in
-:data:`GAIT_PIPELINE`. The clock splits a frame's ``dt`` into sub-steps of at
-most 0.04 s and runs all stages for every sub-step but the last itself; the
-last runs as esper calls the processors.
+Each stage receives the world's :class:`gait_systems.state.GaitWorld` in ``__init__`` and runs its
+kernel on the pool's live rows in ``step()``; its docstring says what it reads and writes. Their order
+is declared once, in :data:`GAIT_PIPELINE`, and :class:`gait_systems.frame.GaitSystem` (the one esper
+processor of the walk) runs them in it for each sub-step of a frame.
 
 Stages touch only the pool's live rows (``pool.view``, ``pool.count``) and use
 ``pool.step_dt`` (per row) for time: level of detail may narrow the pool to the
@@ -17,7 +15,6 @@ giving far ones longer steps, and restores it before posing. A component's
 
 from __future__ import annotations
 
-import esper
 import numpy as np
 
 from engine.terrain.base import foot_ground_angle
@@ -56,24 +53,20 @@ UPPER_JOINTS = np.array([i for name, i in CJ.items()
 NO_JOINTS = np.zeros(0, dtype=np.int64)
 """No joints (:func:`steering.turn_about_hips` turning the hips alone)."""
 
-class GaitStage(esper.Processor):
-    """Base of the gait processors: ``process(dt)`` runs ``step()`` unless the frame had no time.
+class GaitStage:
+    """Base of the gait stages: ``step()`` runs the stage on all live walkers for ``pool.sub_dt``.
 
     ``stage`` names the stage: it writes the pool columns :data:`gait_systems.pool.SCHEMA` declares it
     the owner of (and those :data:`gait_systems.pool.SHARED_WRITES` lists), no others.
+    ``once_per_frame``: the stage runs once after a frame's sub-steps (the poses), not in each.
     """
 
     stage: str = ""
+    once_per_frame: bool = False
 
     def __init__(self, gait: GaitWorld) -> None:
-        super().__init__()
         self.gait = gait
         self.pool = gait.pool
-
-    def process(self, dt: float) -> None:
-        """Run this stage for the frame's last sub-step (the clock prepared it)."""
-        if self.pool.sub_dt > 0 and self.pool.count:
-            self.step()
 
     def step(self) -> None:  # pragma: no cover - every stage overrides it
         """Run the stage on all live walkers for ``pool.sub_dt`` seconds."""
@@ -83,35 +76,10 @@ class GaitStage(esper.Processor):
 class GaitClockProcessor(GaitStage):
     """Advances time. Reads ``params``, ``time_scale``; writes ``cycle_s`` (moving toward the cycle
     duration at :data:`CYCLE_RATE`, so a new tempo does not jerk), ``tau``, ``t``, ``phase`` and the
-    crossing masks the legs use; validates ``dt`` and runs extra sub-steps. A steered walker's cycle
-    duration is scaled by its ``steer_tempo`` (the steering's speed wish)."""
+    crossing masks the legs use. A steered walker's cycle duration is scaled by its ``steer_tempo``
+    (the steering's speed wish)."""
 
     stage = "clock"
-
-    def process(self, dt: float) -> None:
-        """Split ``dt`` into sub-steps (ValueError for negative / NaN), run all but the last."""
-        subs = clock.split_time_step(float(dt))
-        self.gait.drop_deleted_walkers()
-        p = self.pool
-        p.events = []
-        p.sub_dt = 0.0
-        if not subs or not p.count:
-            p.time += float(dt) if subs else 0.0
-            return
-        lod = self.gait.lod
-        extra = lod.begin_frame(self.gait, float(dt), len(subs)) if lod is not None else 0.0
-        p.final_substep = False
-        if p.count:
-            for sub in subs[:-1]:
-                p.sub_dt, p.step_dt = sub, np.full(p.count, sub) + extra
-                for stage in self.gait.stages:
-                    stage.step()
-        p.sub_dt, p.step_dt = subs[-1], np.full(p.count, subs[-1]) + extra
-        p.final_substep = True
-        if p.count:
-            self.step()
-        else:  # level of detail: no walker is simulated this frame, but the far ones are drawn
-            p.time += float(dt)
 
     def step(self) -> None:
         """Advance every walker's cycle time by ``sub_dt / cycle_duration``."""
@@ -456,32 +424,26 @@ class UpperBodyProcessor(GaitStage):
 
 
 class PoseProcessor(GaitStage):
-    """World matrices of every model joint. Reads the posed canonical joints; writes the
-    per-model :class:`gait_systems.world.PoseBatch` list :func:`gait_systems.walker_poses` returns."""
+    """World matrices of every model joint, once a frame after its sub-steps. Reads the posed
+    canonical joints; writes the per-model :class:`gait_systems.world.PoseBatch` list
+    :func:`gait_systems.walker_poses` returns."""
 
     stage = "pose"
-
-    def process(self, dt: float) -> None:
-        """End the frame: restore a pool level of detail narrowed, then pose."""
-        if self.gait.lod is not None:
-            self.gait.lod.end_frame(self.gait)
-        super().process(dt)
+    once_per_frame = True
 
     def step(self) -> None:
-        """Retarget the canonical pose onto each model's skeleton (skipped on inner sub-steps)."""
-        if not self.pool.final_substep:
-            return
+        """Retarget the canonical pose onto each model's skeleton."""
         self.gait.write_poses()
 
 
-GAIT_PIPELINE: tuple[tuple[type[GaitStage], int], ...] = (
-    (GaitClockProcessor, 70),
-    (SteeringProcessor, 65),
-    (TerrainQueryProcessor, 60),
-    (StepPlanningProcessor, 50),
-    (PelvisProcessor, 40),
-    (LegsProcessor, 30),
-    (UpperBodyProcessor, 20),
-    (PoseProcessor, 10),
+GAIT_PIPELINE: tuple[type[GaitStage], ...] = (
+    GaitClockProcessor,
+    SteeringProcessor,
+    TerrainQueryProcessor,
+    StepPlanningProcessor,
+    PelvisProcessor,
+    LegsProcessor,
+    UpperBodyProcessor,
+    PoseProcessor,
 )
-"""The gait stages in run order with their esper priorities (higher runs first), declared once."""
+"""The gait stages in run order, declared once (:class:`gait_systems.frame.GaitSystem` runs them)."""

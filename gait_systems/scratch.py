@@ -4,7 +4,7 @@
 detail and the walkers' gait components (:data:`gait_systems.components.WALKER_COMPONENTS`)
 into an esper world of its own, with the same entity ids and the same terrain,
 rigs and models (shared, not copied: they are never written). Inside the
-``with`` block that world is current, so ``esper.process`` runs the gait stages
+``with`` block that world is current, so ``esper.process`` runs the walk
 there only: the game's own processors, components and footstep queues are not
 run, read or fed, and the game world is exactly as it was afterwards.
 :func:`gait_systems.export_motion` bakes its clips in one.
@@ -21,6 +21,7 @@ import esper
 
 from gait_systems.components import WALKER_COMPONENTS, WalkerModel
 from gait_systems.footsteps import FootstepHub
+from gait_systems.frame import GAIT_PRIORITY, GaitSystem
 from gait_systems.state import _WORLDS, GaitWorld, gait_world
 
 _SCRATCH_IDS = itertools.count()
@@ -44,9 +45,7 @@ def scratch_copy() -> Iterator[GaitWorld]:
     name = f"__gait_scratch_{next(_SCRATCH_IDS)}"
     esper.switch_world(name)
     try:
-        for stage in gait.stages:
-            stage.__dict__.pop("process", None)  # a timing wrapper of the game's stage (ProcessorTimer)
-            esper.add_processor(stage, priority=stage.priority)
+        esper.add_processor(GaitSystem(gait), priority=GAIT_PRIORITY)
         for entity in sorted(entities):
             while (made := esper.create_entity()) < entity:  # the same id: skip the ids below it
                 pass

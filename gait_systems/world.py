@@ -18,6 +18,7 @@ from engine.terrain.base import GroundHeight
 from engine.terrain.checked import CheckedGround
 from gait_systems.components import GaitParamsComponent, Walker, WalkerModel
 from gait_systems.footsteps import MAX_UNREAD, FootstepQueue
+from gait_systems.frame import GAIT_PRIORITY, GaitSystem
 from gait_systems.outputs import PoseBatch, WalkerProbe
 from gait_systems.params import GaitParams
 from gait_systems.pool import FootstepEvent
@@ -32,7 +33,8 @@ __all__ = ["FootstepEvent", "GaitWorld", "PoseBatch", "WalkerProbe", "despawn_wa
 
 
 def install_gait_systems(terrain: GroundHeight) -> GaitWorld:
-    """Add the gait processors to esper's current world, in :data:`GAIT_PIPELINE` order.
+    """Add the walk to esper's current world: one processor, :class:`gait_systems.frame.GaitSystem`, at
+    priority :data:`gait_systems.frame.GAIT_PRIORITY`, running the stages of :data:`GAIT_PIPELINE`.
 
     ``terrain`` is anything with a vectorised ``height(x, z)``: numpy arrays of world x and z of
     one shape in, the ground heights in metres of that shape out, all finite. That is the only
@@ -47,17 +49,14 @@ def install_gait_systems(terrain: GroundHeight) -> GaitWorld:
     ground = CheckedGround(terrain)  # TypeError naming what is missing
     name = esper.current_world
     gait = _WORLDS.get(name)
-    if gait is not None and all(esper.get_processor(cls) is not None for cls, _ in GAIT_PIPELINE):
+    if gait is not None and esper.get_processor(GaitSystem) is not None:
         gait.ground = ground
         return gait
     gait = GaitWorld(terrain)
-    for cls, priority in GAIT_PIPELINE:
-        old = esper.get_processor(cls)
-        if old is not None:
-            esper.remove_processor(cls)
-        stage = cls(gait)
-        gait.stages.append(stage)
-        esper.add_processor(stage, priority=priority)
+    gait.stages = [cls(gait) for cls in GAIT_PIPELINE]
+    if esper.get_processor(GaitSystem) is not None:
+        esper.remove_processor(GaitSystem)
+    esper.add_processor(GaitSystem(gait), priority=GAIT_PRIORITY)
     _WORLDS[name] = gait
     return gait
 

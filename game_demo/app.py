@@ -11,12 +11,13 @@ import os
 import time
 from collections import deque
 
+import esper
 import numpy as np
 import pyglet
 from pyglet.window import key, mouse
 
 import gait_systems
-from engine.app import FixedStepClock, ProcessorTimer, run
+from engine.app import FixedStepClock, run
 from engine.render.camera import OrbitCamera
 from engine.render.picking import ray_capsules, ray_terrain, walker_capsules
 from engine.render.scene import MSAA_SAMPLES, SceneRenderer
@@ -51,6 +52,12 @@ def open_window(options: DemoOptions) -> pyglet.window.Window:
         raise actions.DemoError(f"cannot open an OpenGL 3.3 window: {exc}") from None
 
 
+def stage_times() -> gait_systems.StageTimes | None:
+    """The gait stages' times in esper's current world (None before the walk is installed)."""
+    system = esper.get_processor(gait_systems.GaitSystem)
+    return system.times if system is not None else None
+
+
 class DemoApp:
     """Owns the window, renderer, GUI and the session; :meth:`run` plays it."""
 
@@ -69,7 +76,6 @@ class DemoApp:
         self.gui = Gui(self.window) if options.panel else None
         self.inputs = PanelInputs(seed=state.seed, roughness=state.roughness)
         self.stats = FrameStats()
-        self.timer = ProcessorTimer(state.gait.stages if state.gait is not None else [])
         self._last_frame: float | None = None
         self._last_sim = 0.0
         self._frame_times: deque[float] = deque()
@@ -153,7 +159,7 @@ class DemoApp:
         self.stats.draw_calls = self.renderer.draw_calls
         if self.panel_shown():
             self.gui.new_frame()
-            draw_panel(self.state, self.session, self.timer, self.stats, self.inputs, self.set_camera_mode,
+            draw_panel(self.state, self.session, stage_times(), self.stats, self.inputs, self.set_camera_mode,
                        self.window.height)
             self.gui.render()
         if self.inputs.spawn_request:

@@ -9,7 +9,6 @@ import numpy as np
 
 import assets
 import gait_systems
-from engine.app import ProcessorTimer
 from engine.render.modes import DISPLAY_MODES
 from engine.render.palette import SKINNING_MODES
 from game_demo import scene_files
@@ -93,7 +92,7 @@ class FrameStats:
                 f"{1000.0 * self.total_sim_s / s:.1f} ms per step, {self.draw_calls} draw calls per frame")
 
 
-def draw_panel(state: actions.DemoState, session: Session, timer: ProcessorTimer | None,
+def draw_panel(state: actions.DemoState, session: Session, times: gait_systems.StageTimes | None,
                stats: FrameStats, inputs: PanelInputs, on_camera: Callable[[str], None],
                window_height: int) -> None:
     """Lay out the whole panel for this frame (between ``Gui.new_frame`` and ``Gui.render``)."""
@@ -101,7 +100,7 @@ def draw_panel(state: actions.DemoState, session: Session, timer: ProcessorTimer
     imgui.set_next_window_size((PANEL_WIDTH, window_height - 16), imgui.Cond_.first_use_ever)
     imgui.begin("pyglet-gait")
     imgui.push_item_width(-LABEL_WIDTH)
-    _stats_section(state, stats, timer)
+    _stats_section(state, stats, times)
     if state.game is not None:
         _game_section(state, session)
     if state.message:
@@ -119,7 +118,8 @@ def draw_panel(state: actions.DemoState, session: Session, timer: ProcessorTimer
     imgui.end()
 
 
-def _stats_section(state: actions.DemoState, stats: FrameStats, timer: ProcessorTimer | None) -> None:
+def _stats_section(state: actions.DemoState, stats: FrameStats,
+                   times: gait_systems.StageTimes | None) -> None:
     fps = "  --" if stats.fps is None else f"{stats.fps:5.1f}"
     imgui.text(f"{fps} fps   frame {stats.frame_ms:5.1f} ms   draw {stats.draw_ms:5.1f} ms")
     imgui.text(f"simulation {stats.sim_ms:5.1f} ms per step")
@@ -128,8 +128,8 @@ def _stats_section(state: actions.DemoState, stats: FrameStats, timer: Processor
                + ("   (level of detail)" if lod_on else ""))
     if EXPAND_ALL:
         imgui.set_next_item_open(True)
-    if timer is not None and timer.mean_ms and imgui.tree_node("Time per system"):
-        for name, ms in timer.mean_ms.items():
+    if times is not None and times.mean_ms and imgui.tree_node("Time per gait stage"):
+        for name, ms in times.mean_ms.items():
             imgui.text(f"{name:<28s} {ms:7.3f} ms")
         imgui.tree_pop()
 

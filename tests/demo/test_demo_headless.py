@@ -135,7 +135,7 @@ def test_options_parse_the_headless_flags():
 @pytest.mark.gl
 def test_demo_runs_120_frames_with_the_panel_and_draws_the_walkers(gl_window, tmp_path, monkeypatch):
     from game_demo import panel
-    from game_demo.app import DemoApp
+    from game_demo.app import DemoApp, stage_times
 
     monkeypatch.setattr(panel, "EXPAND_ALL", True)  # every section open: every widget runs
 
@@ -158,8 +158,8 @@ def test_demo_runs_120_frames_with_the_panel_and_draws_the_walkers(gl_window, tm
     run(app.window, app.clock, app.draw, frames=options.frames, after_frame=keep_last)
     shot = frames[0]
     assert app.clock.steps == 120
-    stages = {cls.__name__ for cls, _ in gait_systems.GAIT_PIPELINE}
-    assert set(app.timer.mean_ms) == stages, "every system is timed for the panel"
+    stages = [cls.__name__ for cls in gait_systems.GAIT_PIPELINE]
+    assert list(stage_times().mean_ms) == stages, "every gait stage is timed for the panel"
     assert (tmp_path / "shot.png").stat().st_size > 1000
     width, height = app.window.get_framebuffer_size()
     # The same view without walkers (and without the panel) is the background to compare against.

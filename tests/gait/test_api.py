@@ -36,14 +36,49 @@ def world(request: pytest.FixtureRequest):
 
 
 def test_pipeline_order_is_declared_once_and_installed(world) -> None:
-    assert [cls for cls, _ in GAIT_PIPELINE] == [
+    assert list(GAIT_PIPELINE) == [
         GaitClockProcessor, SteeringProcessor, TerrainQueryProcessor, StepPlanningProcessor, PelvisProcessor,
         LegsProcessor, UpperBodyProcessor, PoseProcessor]
-    priorities = [prio for _, prio in GAIT_PIPELINE]
-    assert priorities == sorted(priorities, reverse=True)
-    assert [type(s) for s in world.stages] == [cls for cls, _ in GAIT_PIPELINE]
-    for cls, _ in GAIT_PIPELINE:
-        assert esper.get_processor(cls) is not None
+    assert [type(s) for s in world.stages] == list(GAIT_PIPELINE)
+    system = esper.get_processor(gs.GaitSystem)
+    assert system is not None and system.gait is world and system.priority == gs.GAIT_PRIORITY
+    with pytest.raises(ValueError, match="GAIT_PIPELINE"):
+        gs.GaitSystem(_world_with(world, world.stages[::-1]))
+
+
+def _world_with(gait: gs.GaitWorld, stages: list) -> gs.GaitWorld:
+    other = gs.GaitWorld(gait.terrain)
+    other.stages = stages
+    return other
+
+
+def test_a_games_processors_see_whole_frames_before_or_after_the_walk(world, adult_model) -> None:
+    """A frame of 0.1 s is three sub-steps: a processor above GAIT_PRIORITY sees it before any of them,
+    one below after all, each once a frame; every stage's time is summed over the sub-steps."""
+    gs.spawn_walker(adult_model)
+    seen: list[tuple[str, float, int]] = []
+
+    class Watch(esper.Processor):
+        def __init__(self, name: str) -> None:
+            self.name = name
+
+        def process(self, dt: float) -> None:
+            seen.append((self.name, world.pool.time))
+
+    esper.add_processor(Watch("before"), priority=gs.GAIT_PRIORITY + 1)
+    esper.add_processor(Watch("after"), priority=gs.GAIT_PRIORITY - 1)
+    calls = []
+    clock = world.stages[0]
+    step = clock.step
+    clock.step = lambda: (calls.append(world.pool.sub_dt), step())[1]
+    for _ in range(2):
+        esper.process(0.1)
+    assert len(calls) == 6 and sum(calls) == pytest.approx(0.2)
+    assert [name for name, _ in seen] == ["before", "after", "before", "after"]
+    assert [t for _, t in seen] == pytest.approx([0.0, 0.1, 0.1, 0.2])
+    times = esper.get_processor(gs.GaitSystem).times
+    assert list(times.last_ms) == [cls.__name__ for cls in GAIT_PIPELINE]
+    assert all(ms > 0.0 for ms in times.last_ms.values()) and times.mean_ms.keys() == times.last_ms.keys()
 
 
 def test_spawned_walker_stands_on_terrain_and_poses_cover_the_skeleton(world, adult_model) -> None:

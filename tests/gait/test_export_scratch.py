@@ -68,7 +68,7 @@ def test_export_equals_running_the_world_and_leaves_it_untouched(tmp_path, adult
                           for poses in reference for b in poses if entity in b.entities])
 
         entity, counter = _game("export-scratch", adult_model, lod)
-        timer = ProcessorTimer([*gs.gait_world().stages, counter])  # the demo wraps the stages so
+        timer = ProcessorTimer([esper.get_processor(gs.GaitSystem), counter])  # as a game times them
         queue = gs.footstep_queue()
         before = _state()
         calls, timed = counter.calls, dict(timer.last_ms)

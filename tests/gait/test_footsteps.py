@@ -95,8 +95,8 @@ def test_a_queue_nobody_reads_keeps_the_newest_and_counts_the_dropped(walkers) -
 
 
 def test_a_game_processor_after_the_gait_pipeline_sees_each_step_events(walkers) -> None:
-    """The documented pattern for per-step reading: a processor below the lowest gait priority."""
-    lowest = min(priority for _, priority in gs.GAIT_PIPELINE)
+    """The documented pattern for per-step reading: a processor below the gait's priority."""
+    lowest = gs.GAIT_PRIORITY
 
     class Sounds(esper.Processor):
         def __init__(self) -> None:
