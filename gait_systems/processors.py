@@ -33,7 +33,7 @@ from gait_systems.kernels import (
     upper_body,
 )
 from gait_systems.kernels.frames import yaw_roll_pitch_matrix
-from gait_systems.kernels.gaits import AIRBORNE, HEEL_PIVOT, entered
+from gait_systems.kernels.gaits import AIRBORNE, HEEL_PIVOT, TOE_PIVOT, entered, foot_modes
 from gait_systems.pool import PERIODIC_OFFSETS, TURNED_COLUMNS, FootstepEvent
 from gait_systems.state import GaitWorld
 from gait_systems.steering_wishes import WishGatherer
@@ -293,8 +293,9 @@ class StepPlanningProcessor(GaitStage):
         phase, t, stage = p.view("phase"), p.view("t"), p.view("plan_stage")
         landed = entered(p.view("crossed"), phase, p.view("gait"), HEEL_PIVOT)
         stage[landed | p.view("steer_replan")] = planning.PELVIS_DUE  # a landing; a frame turned since
-        swinging = phase == clock.SWING
-        rolling = phase == clock.HEEL_OFF
+        modes = foot_modes(phase, p.view("gait"))
+        swinging = modes == AIRBORNE
+        rolling = modes == TOE_PIVOT
         pelvis_turn = np.bool_(self.turn % 2 == 0)
         self.turn += 1
         first = (stage == planning.PELVIS_DUE) & ((rolling & (t >= start) & pelvis_turn) | swinging)

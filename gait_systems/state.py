@@ -20,8 +20,9 @@ from engine.terrain.checked import CheckedGround
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import GaitParamsComponent, Walker
 from gait_systems.footsteps import FootstepHub
-from gait_systems.kernels import clock, pelvis, pose, steering
+from gait_systems.kernels import pelvis, pose, steering
 from gait_systems.kernels.frames import bone_frame, walker_to_world_xz, yaw_pitch_matrix
+from gait_systems.kernels.gaits import AIRBORNE, GAITS, foot_modes
 from gait_systems.kernels.planning import keep_planned_stance_in_reach
 from gait_systems.outputs import PoseBatch, WalkerProbe
 from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams
@@ -251,9 +252,11 @@ class GaitWorld:
         joints = {name: canon[i, :3, 3].copy() for name, i in CJ.items()}
         heel = self.to_world(a["heel_wf"][rows], rows)[0]
         toe = self.to_world(a["toe_wf"][rows], rows)[0]
-        phases = tuple((clock.PHASE_NAMES[int(ph)], float(t)) for ph, t in zip(a["phase"][slot], a["t"][slot],
-                                                                                  strict=True))
-        return WalkerProbe(int(entity), joints, heel, toe, phases, a["phase"][slot] != clock.SWING,
+        names = GAITS[int(a["gait"][slot])].phase_names  # the row's gait's phases
+        phases = tuple((names[int(ph)], float(t)) for ph, t in zip(a["phase"][slot], a["t"][slot],
+                                                                   strict=True))
+        contact = foot_modes(a["phase"][rows], a["gait"][rows])[0] != AIRBORNE
+        return WalkerProbe(int(entity), joints, heel, toe, phases, contact,
                            joints["hips"], float(a["heading"][slot] + a["steer_yaw_offset"][slot]),
                            a["knee_flex"][slot].copy())
 

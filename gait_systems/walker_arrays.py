@@ -16,7 +16,8 @@ import numpy as np
 
 from engine.maths.compiled import jit
 from gait_systems.canonical import CANONICAL_INDEX as CJ
-from gait_systems.kernels.clock import PHASE_NAMES, SWING
+from gait_systems.kernels.clock import PHASE_NAMES
+from gait_systems.kernels.gaits import TABLES
 from gait_systems.world import gait_world
 
 Array = np.ndarray
@@ -68,16 +69,18 @@ def walker_transforms() -> WalkerTransforms:
     out = WalkerTransforms(a["entity"][:n].copy(), np.empty((n, 3)), np.empty(n), a["steer_speed"][:n].copy(),
                            np.empty(n), a["phase"][:n].copy(), np.empty((n, 2), dtype=bool))
     _fill(a["origin_ws"], a["heading"], a["joint_pos_wf"], CJ["hips"], a["steer_yaw_offset"], a["tau"],
-          out.phase, out.root_ws, out.heading, out.cycle, out.contact)
+          out.phase, a["gait"], TABLES.contact, out.root_ws, out.heading, out.cycle, out.contact)
     return out
 
 
 @jit
 def _fill(origin: Array, heading: Array, joint_pos_wf: Array, hips: int, yaw_offset: Array, tau: Array,
-          phase: Array, root: Array, body_heading: Array, cycle: Array, contact: Array) -> None:
+          phase: Array, gait: Array, contact_table: Array, root: Array, body_heading: Array, cycle: Array,
+          contact: Array) -> None:
     """One pass over the live rows (``phase.shape[0]``): joint ``hips`` of the walker-frame pose turned
     by Ry(heading) to world (as :meth:`gait_systems.state.GaitWorld.to_world`), the body heading, the
-    cycle time and the contacts (one compiled call: its fixed cost is most of a small crowd's)."""
+    cycle time and the contacts (``contact_table``: :data:`gait_systems.kernels.gaits.TABLES` ``.contact``,
+    read by each row's ``gait``; one compiled call: its fixed cost is most of a small crowd's)."""
     for w in range(phase.shape[0]):
         c, s = math.cos(heading[w]), math.sin(heading[w])
         x, z = joint_pos_wf[w, hips, 0], joint_pos_wf[w, hips, 2]
@@ -87,4 +90,4 @@ def _fill(origin: Array, heading: Array, joint_pos_wf: Array, hips: int, yaw_off
         body_heading[w] = heading[w] + yaw_offset[w]
         cycle[w] = tau[w] - math.floor(tau[w])
         for leg in range(2):
-            contact[w, leg] = phase[w, leg] != SWING
+            contact[w, leg] = contact_table[gait[w], phase[w, leg]]

@@ -161,7 +161,13 @@ TABLES = stack(GAITS)
 """The stacked :data:`GAITS` the kernels read."""
 
 
+def foot_modes(phase: Array, gait: Array) -> Array:
+    """``(W, 2)`` what each leg's foot does now (:data:`HEEL_PIVOT` ... :data:`AIRBORNE`): its phase
+    ``(W, 2)`` read in its row's ``gait`` table ``(W,)``. Stages ask this, not for phase numbers."""
+    return TABLES.foot[gait[:, None], phase]
+
+
 def entered(crossed: Array, phase: Array, gait: Array, behaviour: int) -> Array:
     """``(W, 2)`` legs that crossed (``crossed``) into a phase whose foot ``behaviour`` is the given one
     in their row's ``gait`` table (:data:`HEEL_PIVOT`: a landing, :data:`AIRBORNE`: a push-off)."""
-    return crossed & (TABLES.foot[gait[:, None], phase] == behaviour)
+    return crossed & (foot_modes(phase, gait) == behaviour)
