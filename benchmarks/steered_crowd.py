@@ -1,7 +1,7 @@
 """Steered crowd benchmark (issue 18): CPU time per 60 Hz frame, per stage, across crowd densities.
 
 Run: ``python -m benchmarks.steered_crowd [--count 1000 ...] [--densities 0.1 0.5 1 2] [--frames 120]
-[--unsteered]`` (also ``python -m benchmarks.crowd --steered``).
+[--unsteered] [--threads N]`` (also ``python -m benchmarks.crowd --steered``).
 
 ``--count`` walkers (the shipped adult, or the test skeleton without the assets) on the random 2-D
 hills of :mod:`benchmarks.crowd`, spread uniformly over a square of ``count / density`` m^2: half
@@ -12,6 +12,9 @@ leaves out what other processes on a shared machine take) and, inside it, each g
 the median frame and the median of each stage (the steering stage holds the neighbour search and
 the avoidance), in ms. ``--unsteered`` times :mod:`benchmarks.crowd`'s crowd (walkers that only walk
 straight) of each ``--count`` the same way instead, to see which stages cost the same at any count.
+``--threads N`` runs in the threaded mode (:func:`gait_systems.set_threads`); the process's CPU time
+then counts every thread's, so the wall-clock medians are printed too (meaningful only on cores
+nobody else uses).
 """
 
 from __future__ import annotations
@@ -59,34 +62,39 @@ def spawn_steered(count: int, density: float, model, seed: int = 0) -> float:
     return side
 
 
-def time_stages(frames: int) -> tuple[Array, dict[str, Array]]:
-    """CPU seconds ``(frames,)`` of each frame and of each processor within it (by class name)."""
+def time_stages(frames: int) -> tuple[Array, dict[str, Array], Array, dict[str, Array]]:
+    """CPU seconds ``(frames,)`` of each frame and of each processor within it (by class name), and the
+    same in wall-clock seconds."""
     spent: dict[str, list[float]] = {}
+    spent_wall: dict[str, list[float]] = {}
     wrapped = []
     for proc in esper._processors:
         name = type(proc).__name__
         inner = proc.process
 
         def timed(dt: float, inner=inner, name=name) -> None:
-            c0 = time.process_time()
+            t0, c0 = time.perf_counter(), time.process_time()
             inner(dt)
             spent.setdefault(name, []).append(time.process_time() - c0)
+            spent_wall.setdefault(name, []).append(time.perf_counter() - t0)
 
         proc.process = timed
         wrapped.append(proc)
-    total = np.empty(frames)
+    total, wall = np.empty(frames), np.empty(frames)
     for f in range(frames):
-        c0 = time.process_time()
+        t0, c0 = time.perf_counter(), time.process_time()
         esper.process(FRAME_DT)
-        total[f] = time.process_time() - c0
+        total[f], wall[f] = time.process_time() - c0, time.perf_counter() - t0
     for proc in wrapped:
         del proc.process
-    return total, {k: np.asarray(v) for k, v in spent.items()}
+    return (total, {k: np.asarray(v) for k, v in spent.items()}, wall,
+            {k: np.asarray(v) for k, v in spent_wall.items()})
 
 
 def measure(count: int, density: float | None, frames: int, model) -> dict[str, float]:
-    """Median CPU ms of the frame and of each stage for ``count`` steered walkers at ``density``
-    (None: :func:`benchmarks.crowd.spawn_crowd`'s unsteered crowd, warmed up as that benchmark's)."""
+    """Median CPU ms of the frame (``frame``) and of each stage (by class name) for ``count`` steered
+    walkers at ``density`` (None: :func:`benchmarks.crowd.spawn_crowd`'s unsteered crowd, warmed up as
+    that benchmark's), and the wall-clock medians (``wall``, ``<stage> wall``)."""
     if density is None:
         spawn_crowd(count, model)
         world = f"crowd-{count}"
@@ -95,9 +103,10 @@ def measure(count: int, density: float | None, frames: int, model) -> dict[str, 
         world = f"steered-{count}"
         for _ in range(WARMUP_FRAMES):
             esper.process(FRAME_DT)
-    total, stages = time_stages(frames)
-    out = {"frame": 1000.0 * float(np.median(total))}
+    total, stages, wall, stages_wall = time_stages(frames)
+    out = {"frame": 1000.0 * float(np.median(total)), "wall": 1000.0 * float(np.median(wall))}
     out.update({k: 1000.0 * float(np.median(v)) for k, v in stages.items()})
+    out.update({f"{k} wall": 1000.0 * float(np.median(v)) for k, v in stages_wall.items()})
     esper.switch_world("default")
     esper.delete_world(world)
     return out
@@ -111,16 +120,26 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--frames", type=int, default=120)
     parser.add_argument("--unsteered", action="store_true",
                         help="time benchmarks.crowd's unsteered crowd of each --count instead")
+    parser.add_argument("--threads", type=int, default=1, help="the threaded mode's threads (gs.set_threads)")
     args = parser.parse_args(argv)
     if min(args.count) < 2 or args.frames < 1 or any(d <= 0 for d in args.densities):
         parser.error("--count must be >= 2, --frames >= 1 and every density > 0")
+    try:
+        gs.set_threads(args.threads)
+    except ValueError as e:
+        parser.error(str(e))
     model = _model()
     for count in args.count:
         for density in [None] if args.unsteered else args.densities:
             m = measure(count, density, args.frames, model)
-            stages = ", ".join(f"{k.removesuffix('Processor')} {v:.2f}" for k, v in m.items() if k != "frame")
             crowd = "unsteered walkers" if density is None else f"steered walkers at {density:g}/m^2"
-            print(f"{count} {crowd}: frame {m['frame']:.2f} ms CPU median; stages (ms): {stages}", flush=True)
+            for kind, suffix in (("CPU", ""), ("wall-clock", " wall"))[:1 + (args.threads > 1)]:
+                stages = ", ".join(f"{k.removesuffix(suffix).removesuffix('Processor')} {v:.2f}"
+                                   for k, v in m.items()
+                                   if k not in ("frame", "wall") and k.endswith(" wall") == bool(suffix))
+                frame = m["wall" if suffix else "frame"]
+                print(f"{count} {crowd}, {args.threads} thread(s): frame {frame:.2f} ms {kind} median; "
+                      f"stages (ms): {stages}", flush=True)
     return 0
 
 

@@ -14,6 +14,8 @@ Public entry points (all act on esper's current world):
   until read);
 * :func:`walker_poses` (per model: entities and world matrices of all joints);
 * :func:`set_lod` / :class:`LodSettings` / :func:`set_lod_listener`: level of detail for crowds;
+* :func:`set_threads`: the opt-in threaded mode (the crowd steering's kernels on several cores,
+  results identical);
 * :func:`export_motion` (bake a walker's motion into a glTF 2.0 clip, in a scratch copy of the world);
 * :mod:`gait_systems.scene` (scenes as JSON files), :mod:`gait_systems.rig_mapping` (any humanoid).
 
@@ -23,6 +25,7 @@ Units: metres, seconds; headings radians about +Y (0 walks toward +X); the angle
 Does not import pyglet's GL or window modules: it runs and is tested without a display.
 """
 
+from engine.maths.compiled import set_threads
 from gait_systems import frame, processors, rig_mapping, scene
 from gait_systems.components import GaitParamsComponent, PathFollower, WalkerModel, WalkIntent
 from gait_systems.export import export_motion
@@ -91,6 +94,7 @@ __all__ = [
     "set_lod",
     "set_lod_listener",
     "set_params",
+    "set_threads",
     "spawn_walker",
     "walker_poses",
     "walker_transforms",

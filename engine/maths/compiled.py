@@ -154,7 +154,7 @@ def _compile(func: Callable, **options) -> Callable:
         kernel = numba.njit(nogil=True, **options)(func)
     finally:
         numba.config.CACHE_DIR = before
-    if options.get("inline") != "always":
+    if options.get("inline") != "always" and not options.get("parallel"):
         KERNELS.append(kernel)
     return kernel
 
@@ -170,6 +170,65 @@ def jit_inline(func: Callable) -> Callable:
     inlined into each caller (numba IR), which halved the swing-foot kernel's time against a call
     per sample; still callable on its own."""
     return _compile(func, inline="always")
+
+
+_THREADS = [1]
+"""How many threads the :func:`jit_threaded` kernels share their rows among (:func:`set_threads`)."""
+
+
+def set_threads(count: int) -> None:
+    """The opt-in threaded mode: the kernels made with :func:`jit_threaded` split their rows among
+    ``count`` threads (numba's parallel loops; at most ``numba.config.NUMBA_NUM_THREADS``, the cores by
+    default), each row worked out exactly as on one thread, so the results are identical. 1 (the
+    default): one thread, the kernels' plain versions. The threaded versions compile on their first
+    threaded call (cached like the others)."""
+    limit = numba.config.NUMBA_NUM_THREADS
+    if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= limit:
+        raise ValueError(f"set_threads: count must be a whole number from 1 to {limit} (the cores numba "
+                         f"may use, NUMBA_NUM_THREADS), got {count!r}")
+    numba.set_num_threads(count)
+    _THREADS[0] = count
+
+
+def threads() -> int:
+    """The threads :func:`set_threads` asked for (1: single-threaded)."""
+    return _THREADS[0]
+
+
+def jit_threaded(func: Callable) -> Callable:
+    """:func:`jit` for a kernel whose outer loop over independent rows is a ``numba.prange``: compiled
+    once as a plain loop (one thread, the default) and, on the first call after :func:`set_threads`
+    asked for more, once with numba's parallel loops; each call runs the version the setting picks.
+    The rows must not depend on each other (each writes only its own outputs), so the results are
+    the same on any number of threads. Per-row scratch arrays are made per block of rows
+    (:func:`row_blocks`)."""
+    plain = _compile(func)
+    threaded: list[Callable] = []
+
+    @functools.wraps(func)
+    def run(*args):
+        if _THREADS[0] == 1:
+            return plain(*args)
+        if not threaded:
+            threaded.append(_compile(func, parallel=True))
+        return threaded[0](*args)
+
+    run.plain = plain
+    return run
+
+
+def row_blocks(rows: int) -> int:
+    """How many blocks of rows a :func:`jit_threaded` kernel's ``prange`` should run over (the caller
+    passes it in: a kernel asking numba for its threads could not be cached): a few per thread (crowd
+    rows differ in cost, so one block per thread would leave threads idle), never more than the rows;
+    1 single-threaded."""
+    return 1 if _THREADS[0] == 1 else max(min(rows, 4 * _THREADS[0]), 1)
+
+
+@jit_inline
+def block_span(block: int, blocks: int, rows: int) -> tuple[int, int]:
+    """The rows ``[start, end)`` of block ``block`` of ``blocks`` over ``rows`` rows."""
+    return block * rows // blocks, (block + 1) * rows // blocks
 
 
 def as_rows(a: Array) -> Array:

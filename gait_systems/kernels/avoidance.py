@@ -24,8 +24,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import prange
 
-from engine.maths.compiled import jit, jit_inline, wrap_value
+from engine.maths.compiled import block_span, jit_inline, jit_threaded, row_blocks, wrap_value
 
 Array = np.ndarray
 
@@ -132,7 +133,7 @@ def avoid(pos_xz: Array, heading: Array, speed: Array, wish_heading: Array, wish
                 np.ascontiguousarray(speed, dtype=float), np.ascontiguousarray(steered, dtype=np.bool_),
                 np.ascontiguousarray(clearance, dtype=float), np.ascontiguousarray(target_xz, dtype=float),
                 np.ascontiguousarray(has_target, dtype=np.bool_), np.ascontiguousarray(pool, dtype=np.int64),
-                float(max_turn), out_h, out_v)
+                float(max_turn), out_h, out_v, row_blocks(pos_xz.shape[0]))
     return out_h, out_v
 
 
@@ -207,41 +208,52 @@ def _urgent_into(i: int, pool: Array, pos: Array, now_x: Array, now_z: Array, cl
         idx[i, m] = -1
 
 
-@jit
+@jit_threaded
 def _avoid_rows(pos: Array, heading: Array, speed: Array, steered: Array, clearance: Array, target: Array,
-                has_target: Array, pool: Array, max_turn: float, out_h: Array, out_v: Array) -> None:
+                has_target: Array, pool: Array, max_turn: float, out_h: Array, out_v: Array,
+                blocks: int) -> None:
     n = pos.shape[0]
     now_x, now_z = np.empty(n), np.empty(n)
     for i in range(n):
         now_x[i], now_z[i] = speed[i] * math.cos(heading[i]), -speed[i] * math.sin(heading[i])
     idx = np.full((n, MAX_NEIGHBOURS), -1, np.int64)
-    score = np.empty(MAX_NEIGHBOURS)
-    force = np.empty(2)
-    near = np.empty((TABLE_ROWS, MAX_NEIGHBOURS))
-    for i in range(n):
-        if not steered[i] or pool[i, 0] < 0:
-            continue
-        if has_target[i] and _goal_taken(i, pos, speed, clearance, target, has_target, pool, SETTLE_CONE):
-            out_h[i], out_v[i] = heading[i], 0.0  # settle behind those already standing at the goal
-            continue
-        wish = out_v[i]
-        if wish < STOP_SPEED:
-            continue  # a walker wishing to stand keeps its wished heading (and may turn on the spot)
-        _urgent_into(i, pool, pos, now_x, now_z, clearance, score, idx)
-        _force_into(i, idx, pos, now_x, now_z, heading, clearance, force)
-        ax = wish * math.cos(out_h[i]) + REACTION * force[0]
-        az = -wish * math.sin(out_h[i]) + REACTION * force[1]
-        bend = math.atan2(-az, ax) - out_h[i]
-        bend = wrap_value(bend)
-        bent = min(max(bend, -MAX_BEND), MAX_BEND)
-        asked = out_h[i] + bent
-        free = min(math.sqrt(ax * ax + az * az) * max(math.cos(bend - bent), 0.0), wish)
-        count = _neighbour_table(i, idx, pos, now_x, now_z, clearance, free, near)
-        out_h[i], out_v[i] = _way_through(asked, free, heading[i], max_turn, near, count)
-        if out_v[i] <= 0.0 and not (has_target[i] and _goal_taken(i, pos, speed, clearance, target,
-                                                                  has_target, pool, -1.0)):
-            # (beside those standing at its goal, a blocked walker waits there rather than turning away)
-            out_h[i] = _turn_on_the_spot(asked, free, heading[i], max_turn, near, count, out_h[i])
+    for block in prange(blocks):  # (rows apart: each writes only its own idx, out_h and out_v)
+        score = np.empty(MAX_NEIGHBOURS)
+        force = np.empty(2)
+        near = np.empty((TABLE_ROWS, MAX_NEIGHBOURS))
+        lo, hi = block_span(block, blocks, n)
+        for i in range(lo, hi):
+            if steered[i] and pool[i, 0] >= 0:
+                _avoid_row(i, pos, heading, speed, clearance, target, has_target, pool, max_turn, now_x,
+                           now_z, idx, score, force, near, out_h, out_v)
+
+
+@jit_inline
+def _avoid_row(i: int, pos: Array, heading: Array, speed: Array, clearance: Array, target: Array,
+               has_target: Array, pool: Array, max_turn: float, now_x: Array, now_z: Array, idx: Array,
+               score: Array, force: Array, near: Array, out_h: Array, out_v: Array) -> None:
+    """Steered walker ``i``'s asked heading and speed into ``out_h[i]``, ``out_v[i]`` (its wish there)."""
+    if has_target[i] and _goal_taken(i, pos, speed, clearance, target, has_target, pool, SETTLE_CONE):
+        out_h[i], out_v[i] = heading[i], 0.0  # settle behind those already standing at the goal
+        return
+    wish = out_v[i]
+    if wish < STOP_SPEED:
+        return  # a walker wishing to stand keeps its wished heading (and may turn on the spot)
+    _urgent_into(i, pool, pos, now_x, now_z, clearance, score, idx)
+    _force_into(i, idx, pos, now_x, now_z, heading, clearance, force)
+    ax = wish * math.cos(out_h[i]) + REACTION * force[0]
+    az = -wish * math.sin(out_h[i]) + REACTION * force[1]
+    bend = math.atan2(-az, ax) - out_h[i]
+    bend = wrap_value(bend)
+    bent = min(max(bend, -MAX_BEND), MAX_BEND)
+    asked = out_h[i] + bent
+    free = min(math.sqrt(ax * ax + az * az) * max(math.cos(bend - bent), 0.0), wish)
+    count = _neighbour_table(i, idx, pos, now_x, now_z, clearance, free, near)
+    out_h[i], out_v[i] = _way_through(asked, free, heading[i], max_turn, near, count)
+    if out_v[i] <= 0.0 and not (has_target[i] and _goal_taken(i, pos, speed, clearance, target,
+                                                              has_target, pool, -1.0)):
+        # (beside those standing at its goal, a blocked walker waits there rather than turning away)
+        out_h[i] = _turn_on_the_spot(asked, free, heading[i], max_turn, near, count, out_h[i])
 
 
 @jit_inline

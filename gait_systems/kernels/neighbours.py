@@ -18,8 +18,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import prange
 
-from engine.maths.compiled import as_rows, jit
+from engine.maths.compiled import as_rows, block_span, jit, jit_threaded, row_blocks
 
 Array = np.ndarray
 
@@ -53,13 +54,14 @@ def nearest_neighbours(pos_xz: Array, query: Array, reach: float, k: int) -> tup
     idx = np.full((query.size, k), -1, dtype=np.int64)
     dist = np.full((query.size, k), np.inf)
     if pos_xz.shape[0] > 1 and query.size:
-        _nearest_rows(as_rows(pos_xz), query, float(reach), idx, dist)
+        _nearest_rows(as_rows(pos_xz), query, float(reach), idx, dist, row_blocks(query.size))
     return idx, dist
 
 
-@jit
-def _nearest_rows(pos: Array, query: Array, reach: float, idx: Array, dist: Array) -> None:
-    """:func:`nearest_neighbours` into ``idx``, ``dist`` (filled with -1 / inf by the caller)."""
+@jit_threaded
+def _nearest_rows(pos: Array, query: Array, reach: float, idx: Array, dist: Array, blocks: int) -> None:
+    """:func:`nearest_neighbours` into ``idx``, ``dist`` (filled with -1 / inf by the caller), the queries
+    in ``blocks`` blocks (:func:`engine.maths.compiled.row_blocks`)."""
     n, k = pos.shape[0], idx.shape[1]
     x0, z0, x1, z1 = pos[0, 0], pos[0, 1], pos[0, 0], pos[0, 1]
     for i in range(n):
@@ -85,40 +87,51 @@ def _nearest_rows(pos: Array, query: Array, reach: float, idx: Array, dist: Arra
         order[fill[c]], sx[fill[c]], sz[fill[c]] = i, pos[i, 0], pos[i, 1]
         fill[c] += 1
     reach2 = reach * reach
-    best2, best = np.empty(k), np.empty(k, np.int64)  # squared distances (no root per candidate)
-    for q in range(query.size):
-        i = query[q]
-        found, ring = 0, 0
-        while True:
-            for dz in range(-ring, ring + 1):
-                z = cz[i] + dz
-                if z < 0 or z >= nz:
+    for block in prange(blocks):  # (queries apart: each writes only its own row of idx and dist)
+        best2, best = np.empty(k), np.empty(k, np.int64)  # squared distances (no root per candidate)
+        lo, hi = block_span(block, blocks, query.size)
+        for q in range(lo, hi):
+            _nearest_row(q, query[q], pos, k, nx, nz, cell, reach, reach2, cx, cz, start, order, sx, sz,
+                         best2, best, idx, dist)
+
+
+@jit
+def _nearest_row(q: int, i: int, pos: Array, k: int, nx: int, nz: int, cell: float, reach: float,
+                 reach2: float, cx: Array, cz: Array, start: Array, order: Array, sx: Array, sz: Array,
+                 best2: Array, best: Array, idx: Array, dist: Array) -> None:
+    """Row ``q`` of ``idx``, ``dist``: the ``k`` nearest of point ``i`` on the grid :func:`_nearest_rows`
+    sorted the points into (``best2``, ``best``: scratch of ``k``)."""
+    found, ring = 0, 0
+    while True:
+        for dz in range(-ring, ring + 1):
+            z = cz[i] + dz
+            if z < 0 or z >= nz:
+                continue
+            full = dz == -ring or dz == ring
+            for side in range(1 if full else 2):
+                lo_x = cx[i] - ring if (full or side == 0) else cx[i] + ring
+                hi_x = cx[i] + ring if (full or side == 1) else cx[i] - ring
+                lo_x, hi_x = max(lo_x, 0), min(hi_x, nx - 1)
+                if lo_x > hi_x:
                     continue
-                full = dz == -ring or dz == ring
-                for side in range(1 if full else 2):
-                    lo_x = cx[i] - ring if (full or side == 0) else cx[i] + ring
-                    hi_x = cx[i] + ring if (full or side == 1) else cx[i] - ring
-                    lo_x, hi_x = max(lo_x, 0), min(hi_x, nx - 1)
-                    if lo_x > hi_x:
+                for m in range(start[z * nx + lo_x], start[z * nx + hi_x + 1]):
+                    j = order[m]
+                    ex, ez = sx[m] - pos[i, 0], sz[m] - pos[i, 1]
+                    d2 = ex * ex + ez * ez
+                    if d2 >= reach2 or j == i or (found == k and d2 >= best2[k - 1]):
                         continue
-                    for m in range(start[z * nx + lo_x], start[z * nx + hi_x + 1]):
-                        j = order[m]
-                        ex, ez = sx[m] - pos[i, 0], sz[m] - pos[i, 1]
-                        d2 = ex * ex + ez * ez
-                        if d2 >= reach2 or j == i or (found == k and d2 >= best2[k - 1]):
-                            continue
-                        slot = found if found < k else k - 1
-                        while slot > 0 and best2[slot - 1] > d2:
-                            best2[slot], best[slot] = best2[slot - 1], best[slot - 1]
-                            slot -= 1
-                        best2[slot], best[slot] = d2, j
-                        if found < k:
-                            found += 1
-            # every point outside the scanned block lies at least ``ring * cell`` away
-            covered = ring * cell
-            if covered >= reach or (found == k and best2[k - 1] <= covered * covered) or \
-                    (ring > nx and ring > nz):
-                break
-            ring += 1
-        for m in range(found):
-            idx[q, m], dist[q, m] = best[m], math.sqrt(best2[m])
+                    slot = found if found < k else k - 1
+                    while slot > 0 and best2[slot - 1] > d2:
+                        best2[slot], best[slot] = best2[slot - 1], best[slot - 1]
+                        slot -= 1
+                    best2[slot], best[slot] = d2, j
+                    if found < k:
+                        found += 1
+        # every point outside the scanned block lies at least ``ring * cell`` away
+        covered = ring * cell
+        if covered >= reach or (found == k and best2[k - 1] <= covered * covered) or \
+                (ring > nx and ring > nz):
+            break
+        ring += 1
+    for m in range(found):
+        idx[q, m], dist[q, m] = best[m], math.sqrt(best2[m])

@@ -183,3 +183,42 @@ def test_path_follower_walks_its_waypoints_and_reports_done(world) -> None:
     root = gs.probe(e).root_ws
     assert path.index == 1 and path.done
     assert np.hypot(root[0] - 2.5, root[2] - 2.5) < 0.3
+
+
+def test_the_threaded_mode_steers_exactly_as_one_thread() -> None:
+    """gs.set_threads: the neighbour search and the avoidance share their rows among threads, each row
+    worked out as on one thread, so a dense crowd's asked headings and speeds are the same bit for bit."""
+    import numba
+
+    rng = np.random.default_rng(5)
+    n = 600
+    pos = rng.uniform(0.0, 17.0, (n, 2))  # about 2 walkers per m^2
+    wish_h, now_h = rng.uniform(-np.pi, np.pi, n), rng.uniform(-np.pi, np.pi, n)
+    wish_v, now_v = rng.uniform(0.0, 1.8, n), rng.uniform(0.0, 1.6, n)
+    steered, has_target = rng.uniform(size=n) < 0.8, rng.uniform(size=n) < 0.5
+    target = rng.uniform(0.0, 17.0, (n, 2))
+
+    def steer() -> tuple[np.ndarray, ...]:
+        h, v = steering.avoid_neighbours(pos, wish_h, wish_v, steered, 1.0, now_heading=now_h,
+                                         now_speed=now_v, target_xz=target, has_target=has_target)
+        return h, v, neighbours.nearest_neighbours(pos, np.arange(n), 6.0, 24)[0]
+
+    one = steer()
+    assert np.any(one[1][steered] < wish_v[steered] - 0.1) and np.any(one[0][steered] != wish_h[steered])
+    if numba.config.NUMBA_NUM_THREADS < 2:  # a one-core machine has no threaded mode to compare
+        with pytest.raises(ValueError, match="set_threads: count"):
+            gs.set_threads(2)
+        return
+    try:
+        gs.set_threads(2)
+        two = steer()
+    finally:
+        gs.set_threads(1)
+    for a, b in zip(one, two, strict=True):
+        assert np.array_equal(a, b)
+
+
+@pytest.mark.parametrize("count", [0, -1, 2.0, True, 10_000])
+def test_set_threads_refuses_a_bad_count_naming_it(count) -> None:
+    with pytest.raises(ValueError, match="set_threads: count must be a whole number"):
+        gs.set_threads(count)
