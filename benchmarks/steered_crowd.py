@@ -63,30 +63,33 @@ def spawn_steered(count: int, density: float, model, seed: int = 0) -> float:
 
 
 def time_stages(frames: int) -> tuple[Array, dict[str, Array], Array, dict[str, Array]]:
-    """CPU seconds ``(frames,)`` of each frame and of each processor within it (by class name), and the
-    same in wall-clock seconds."""
+    """CPU seconds ``(frames,)`` of each frame and of each gait stage within it (by class name, summed
+    over the frame's sub-steps), and the same in wall-clock seconds."""
     spent: dict[str, list[float]] = {}
     spent_wall: dict[str, list[float]] = {}
-    wrapped = []
-    for proc in esper._processors:
-        name = type(proc).__name__
-        inner = proc.process
+    stages = gs.gait_world().stages
+    names = [type(stage).__name__ for stage in stages]  # (in pipeline order)
+    for stage in stages:
+        name = type(stage).__name__
+        inner = stage.step
 
-        def timed(dt: float, inner=inner, name=name) -> None:
+        def timed(inner=inner, name=name) -> None:
             t0, c0 = time.perf_counter(), time.process_time()
-            inner(dt)
-            spent.setdefault(name, []).append(time.process_time() - c0)
-            spent_wall.setdefault(name, []).append(time.perf_counter() - t0)
+            inner()
+            spent[name][-1] += time.process_time() - c0
+            spent_wall[name][-1] += time.perf_counter() - t0
 
-        proc.process = timed
-        wrapped.append(proc)
+        stage.step = timed
     total, wall = np.empty(frames), np.empty(frames)
     for f in range(frames):
+        for name in names:
+            spent.setdefault(name, []).append(0.0)
+            spent_wall.setdefault(name, []).append(0.0)
         t0, c0 = time.perf_counter(), time.process_time()
         esper.process(FRAME_DT)
         total[f], wall[f] = time.process_time() - c0, time.perf_counter() - t0
-    for proc in wrapped:
-        del proc.process
+    for stage in stages:
+        del stage.step
     return (total, {k: np.asarray(v) for k, v in spent.items()}, wall,
             {k: np.asarray(v) for k, v in spent_wall.items()})
 
