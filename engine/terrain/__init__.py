@@ -25,6 +25,7 @@ from engine.terrain.profile import (
     flat_profile,
     midpoint_displacement_profile,
     profile_from_samples,
+    stair_flights_profile,
     stairs_profile,
 )
 
@@ -48,5 +49,6 @@ __all__ = [
     "profile_from_samples",
     "ramp_heightfield",
     "stairs_heightfield",
+    "stair_flights_profile",
     "stairs_profile",
 ]

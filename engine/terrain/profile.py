@@ -127,6 +127,39 @@ def stairs_profile(step_height: float, step_depth: float, start: float = 2.0, co
                                 np.concatenate([[0.0], hs, [hs[-1]]]))
 
 
+def stair_flights_profile(step_height: float, step_depth: float, flight: int = 10, landing: float = 2.0,
+                          length: float = 130.0, start: float = 2.0,
+                          riser_run: float = 0.01) -> HeightProfile:
+    """Flights of ``flight`` stairs up, a ``landing`` metres long, as many down, a landing, repeated from
+    world x = ``start`` to past ``length``: a building's stairs to walk up and down along x.
+
+    Raises:
+        ValueError: non-finite or out-of-range arguments (the message names the argument).
+    """
+    for name, value in (("step_height", step_height), ("step_depth", step_depth), ("landing", landing),
+                        ("length", length), ("start", start), ("riser_run", riser_run)):
+        if not np.isfinite(value):
+            raise ValueError(f"stair_flights_profile: {name} = {value} must be finite")
+    if not 0 < riser_run < step_depth:
+        raise ValueError(f"stair_flights_profile: riser_run = {riser_run} must be > 0 and below step_depth "
+                         f"= {step_depth}")
+    if int(flight) < 1 or landing <= 0 or length <= start:
+        raise ValueError(f"stair_flights_profile: flight = {flight} must be >= 1, landing = {landing} > 0 "
+                         f"and length = {length} > start = {start}")
+    xs, ys, x, y = [start - 7.0, start], [0.0, 0.0], start, 0.0
+    while x < length:
+        for sign in (1.0, -1.0):
+            for _ in range(int(flight)):
+                y += sign * step_height
+                xs += [x + riser_run, x + step_depth]
+                ys += [y, y]
+                x += step_depth
+            xs.append(x + landing)
+            ys.append(y)
+            x += landing
+    return profile_from_samples(np.array(xs), np.array(ys))
+
+
 def midpoint_displacement_profile(roughness_h: float, seed: int, length: float = 100.0,
                                   amplitude: float = 0.3, spacing: float = 0.5,
                                   start: float = -5.0) -> HeightProfile:

@@ -11,6 +11,7 @@ from engine.terrain import (
     foot_terrain_angle,
     midpoint_displacement_profile,
     profile_from_samples,
+    stair_flights_profile,
     stairs_profile,
 )
 
@@ -55,6 +56,16 @@ def test_flat_and_stairs() -> None:
         stairs_profile(0.15, 0.005)
     with pytest.raises(ValueError, match="count"):
         stairs_profile(0.15, 0.3, count=0)
+
+
+def test_stair_flights_go_up_a_landing_and_down_again() -> None:
+    st = stair_flights_profile(0.17, 0.28, flight=3, landing=1.0, length=10.0, start=1.0)
+    x = np.array([0.5, 1.1, 1.4, 1.7, 1.9, 2.7, 2.95, 3.2, 3.5, 4.0])
+    assert np.allclose(st.height(x, None), [0.0, 0.17, 0.34, 0.51, 0.51, 0.51, 0.34, 0.17, 0.0, 0.0])
+    for bad, match in (({"landing": 0.0}, "landing"), ({"riser_run": 0.3}, "riser_run"),
+                       ({"step_height": np.nan}, "step_height"), ({"flight": 0}, "flight")):
+        with pytest.raises(ValueError, match=match):
+            stair_flights_profile(**{"step_height": 0.17, "step_depth": 0.28, **bad})
 
 
 def test_midpoint_displacement_is_seeded_and_roughness_shrinks_detail() -> None:

@@ -19,7 +19,12 @@ import numpy as np
 import pytest
 
 import gait_systems as gs
-from engine.terrain import flat_profile, midpoint_displacement_profile, profile_from_samples
+from engine.terrain import (
+    flat_profile,
+    midpoint_displacement_profile,
+    profile_from_samples,
+    stair_flights_profile,
+)
 from gait_systems import metrics
 from gait_systems.recording import record_walk
 
@@ -65,21 +70,9 @@ STAIR_RISE = 0.12
 """Riser height of the stairs lane, metres."""
 
 
-def stair_hills(rise: float = STAIR_RISE, depth: float = 0.35, flight: int = 10, landing: float = 2.0,
-                length: float = 130.0):
-    """Flights of ``flight`` stairs up, a landing, as many down, a landing, repeated (test terrain)."""
-    xs, ys, x, y = [-5.0, 2.0], [0.0, 0.0], 2.0, 0.0
-    while x < length:
-        for sign in (1.0, -1.0):
-            for _ in range(flight):
-                y += sign * rise
-                xs += [x + 0.01, x + depth]
-                ys += [y, y]
-                x += depth
-            xs.append(x + landing)
-            ys.append(y)
-            x += landing
-    return profile_from_samples(np.array(xs), np.array(ys))
+def stair_hills(rise: float = STAIR_RISE, depth: float = 0.35):
+    """Flights of ten stairs up, a landing, as many down, a landing, repeated (the stairs lane)."""
+    return stair_flights_profile(rise, depth)
 
 
 def sheer_side(height: float, at: float = 8.0):
