@@ -93,10 +93,15 @@ def within_reach(rise: Array, leg_length: Array, riser: Array | None = None) -> 
     return np.abs(rise) <= most
 
 
+EDGE_ROUNDING = 1e-9
+"""Slack (m) on the edge limits for rounding: a flight's 17 cm risers, heights summed riser by riser,
+measure up to 0.17000000000000004 m, and the walkers stopped at the fourth of them."""
+
+
 def edge_limits(leg_length: Array) -> tuple[Array, Array]:
     """Highest edge up and down ``(N,)`` each (m) a step of legs ``leg_length`` ``(N,)`` may cross."""
     down = EDGE_SHARE * np.asarray(leg_length, dtype=float)
-    return np.minimum(down, MAX_EDGE_UP), down
+    return np.minimum(down, MAX_EDGE_UP) + EDGE_ROUNDING, down + EDGE_ROUNDING
 
 
 def edge_heights(start_xz: Array, end_xz: Array, ground: Ground,
