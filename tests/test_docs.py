@@ -89,3 +89,40 @@ def test_api_reference_builds_without_warnings_and_documents_every_public_name(t
             else:
                 assert f'id="{name}"' in page, f"{package.__name__}.{name} missing from the reference"
             assert doc is not None and doc.docstring.strip(), f"{package.__name__}.{name} has no docstring"
+
+
+GUIDE = REPO / "docs" / "YOUR_OWN_GAME.md"
+GUIDE_CONTEXT = {"np", "walker", "camera", "play_step_sound"}
+"""Names the guide's snippets take from the reader's game: numpy, a walker entity, a camera, a sound."""
+
+
+def test_the_guides_snippets_use_only_names_defined_before_them(tmp_path: Path) -> None:
+    """Each python block of docs/YOUR_OWN_GAME.md, read after the blocks before it, names nothing
+    undefined but the reader's own :data:`GUIDE_CONTEXT` (a rename in the API left `last` dangling)."""
+    blocks = python_blocks(GUIDE)
+    assert len(blocks) >= 4
+    source = tmp_path / "guide.py"
+    source.write_text("\n".join(blocks), encoding="utf-8")
+    found = subprocess.run([sys.executable, "-m", "ruff", "check", "--isolated", "--select", "F821",
+                            "--output-format", "json", str(source)], capture_output=True, text=True)
+    undefined = {re.search(r"`(.+?)`", item["message"]).group(1) for item in json.loads(found.stdout)}
+    assert undefined <= GUIDE_CONTEXT, (
+        f"undefined in the guide's snippets: {sorted(undefined - GUIDE_CONTEXT)}")
+
+
+def test_every_gait_systems_name_the_guide_and_readme_give_exists() -> None:
+    import gait_systems
+
+    for doc in (GUIDE, README):
+        for dotted in sorted(set(re.findall(r"\bgait_systems\.([A-Za-z_][A-Za-z0-9_.]*[A-Za-z0-9_])",
+                                            doc.read_text(encoding="utf-8")))):
+            obj = gait_systems
+            for i, part in enumerate(dotted.split(".")):
+                if not hasattr(obj, part):  # a submodule not imported by the package, or a missing name
+                    module = "gait_systems." + ".".join(dotted.split(".")[:i + 1])
+                    try:
+                        obj = __import__(module, fromlist=["_"])
+                    except ImportError:
+                        pytest.fail(f"{doc.name} names gait_systems.{dotted}, which does not exist")
+                else:
+                    obj = getattr(obj, part)
