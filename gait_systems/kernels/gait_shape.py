@@ -40,7 +40,10 @@ class WalkShape:
             people's pre-swing knee doubles its flexion in the last 5 % of stance).
         knee_entry: leg phase time over which the knee eases from its flexion at heel-off's start into
             the course above.
-        floor_from: leg phase time from which the least heel rise grows to toe off.
+        floor_from: leg phase time from which the least heel rise grows to toe off (from 0.32 it is
+            people's 8 / 20 deg at 44 / 50 %; from 0.3 it was 10 / 24, and since the landing leg strikes
+            straighter, with the hips further back, that lift bent the trailing knee 5-13 deg more than
+            people's through double support).
         floor_power: power of the time since ``floor_from`` it grows as (people's heel: 2.5-2.9, 8 / 20 /
             39 deg at 44 / 50 / 56 % of 60 at toe off).
         forward_1, forward_2: handles of the swing heel's forward travel (``[0, a, b, 1]`` of the way),
@@ -72,7 +75,7 @@ class WalkShape:
     knee_rise: float = 0.42
     knee_shape: float = 0.2
     knee_entry: float = 0.12
-    floor_from: float = 0.3
+    floor_from: float = 0.32
     floor_power: float = 2.5
     forward_1: float = 0.08
     forward_2: float = 0.89

@@ -47,8 +47,11 @@ from gait_systems.kernels.reach import (
     double_support_drop,
     double_support_margins,
     ds_hip_offsets,
+    ground_roughness,
     recovery_rise,
     stance_reach_drop,
+    strike_limit_x,
+    strike_share,
     trailing_heel_off,
 )
 from gait_systems.kernels.safety import foot_slope, safe_foothold
@@ -196,10 +199,9 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                                   hip_rel[rows, leg])[:, 0]
     keys[rows, np.mod(k_ds + 1, RING), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
-    margin, land_margin = double_support_margins(toe_o, hold_new, new_y - hold_other[:, 1], ground,
-                                                 knee_reach(thigh, shin,
-                                                            gait_shape.value(gait_shape.LANDING_KNEE))
-                                                 / (thigh + shin))
+    rough = ground_roughness(toe_o, hold_new, ground)
+    land_reach = knee_reach(thigh, shin, gait_shape.value(gait_shape.LANDING_KNEE))
+    margin, land_margin = double_support_margins(rough, new_y - hold_other[:, 1], land_reach / (thigh + shin))
     base_o = heel_off_base(eff["step"], thigh + shin, np.linalg.norm(toe_off_o, axis=-1))
     trail_ankle, reach_o = trailing_heel_off(toe_o, yaw_o, pitch_o, s["ho_knee0"][w, other], base_o,
                                              s["cycle_s"][w], toe_off_o,
@@ -220,6 +222,15 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     x_ms, span = ms_other[:, 0], keys[rows, np.mod(k_ds + 1, RING), 0] - ms_other[:, 0]
     keys[rows, np.mod(k_ds, RING), 0] = np.clip(keys[rows, np.mod(k_ds, RING), 0], x_ms + DS_SPAN[0] * span,
                                              x_ms + DS_SPAN[1] * span)
+
+    # 2b. On even, level ground the key moves back toward the trailing foot until the landing leg strikes
+    # with no more than the shape table's landing knee, the knee the drop (3.) and the swing's trim keep
+    # too (reach.strike_limit_x; not for short steps: reach.strike_share).
+    ds_key = keys[rows, np.mod(k_ds, RING)]
+    limit = strike_limit_x(ds_key + offs_at[:, 0], land_ankle, land_reach)
+    back = strike_share(rough, s["steer_scale"][w], new_y - hold_other[:, 1], new_x - hold_other[:, 0]) \
+        * np.maximum(ds_key[:, 0] + offs_at[:, 0, 0] - limit, 0.0)
+    keys[rows, np.mod(k_ds, RING), 0] = np.maximum(ds_key[:, 0] - back, x_ms + DS_SPAN[0] * span)
 
     # 3. Keep both legs in reach around the landing: lower the minimum if still needed.
     keys[rows, np.mod(k_ds, RING), 1] -= drop_for(keys, np.arange(n))

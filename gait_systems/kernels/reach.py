@@ -118,23 +118,71 @@ def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, knee0: Array, bas
     return ankle, reach
 
 
-def double_support_margins(toe_wf: Array, hold_wf: Array, rise: Array, ground: Ground,
-                           landing: Array) -> tuple[Array, Array]:
-    """Shares ``(N,)`` of thigh + shin the trailing leg and the landing leg may stretch to through a
-    step's double support: :data:`DS_REACH_MARGIN` for the trailing leg and ``landing`` (``(N,)``, the
-    share at the shape table's ``landing_knee``) for the landing one on even ground, both
-    down to :data:`ROUGH_REACH_MARGIN` as the ground
-    between the trailing toes ``toe_wf`` and the new foothold ``hold_wf`` (``(N, 3)`` each, on the
-    ground) departs from their straight line by up to :data:`ROUGH_DEPTH` (9 samples); the landing leg's
-    by :data:`STEP_UP_MARGIN` more on rough ground as the new foothold's ``rise`` reaches
-    :data:`STEP_UP_FULL`."""
+def ground_roughness(toe_wf: Array, hold_wf: Array, ground: Ground) -> Array:
+    """How rough ``(N,)`` in [0, 1] the ground of a step's double support is: its largest departure from
+    the straight line between the trailing toes ``toe_wf`` and the new foothold ``hold_wf`` (``(N, 3)``
+    each, on the ground; 9 samples) over :data:`ROUGH_DEPTH` (1 from there on; 0 on level ground and
+    even ramps)."""
     f = np.linspace(0.0, 1.0, 11)[1:-1]
     along = toe_wf[:, None] + f[None, :, None] * (hold_wf - toe_wf)[:, None]
     depart = np.abs(ground(along[..., 0], along[..., 2]) - along[..., 1]).max(axis=1)
-    rough = np.minimum(depart / ROUGH_DEPTH, 1.0)
+    return np.minimum(depart / ROUGH_DEPTH, 1.0)
+
+
+def double_support_margins(rough: Array, rise: Array, landing: Array) -> tuple[Array, Array]:
+    """Shares ``(N,)`` of thigh + shin the trailing leg and the landing leg may stretch to through a
+    step's double support: :data:`DS_REACH_MARGIN` for the trailing leg and ``landing`` (``(N,)``, the
+    share at the shape table's ``landing_knee``) for the landing one on even ground, both
+    down to :data:`ROUGH_REACH_MARGIN` as the ground's ``rough`` (:func:`ground_roughness`) reaches 1;
+    the landing leg's by :data:`STEP_UP_MARGIN` more on rough ground as the new foothold's ``rise``
+    reaches :data:`STEP_UP_FULL`."""
     trailing = DS_REACH_MARGIN - (DS_REACH_MARGIN - ROUGH_REACH_MARGIN) * rough
     landing = landing - (landing - ROUGH_REACH_MARGIN) * rough
     return trailing, landing - STEP_UP_MARGIN * rough * np.clip(rise / STEP_UP_FULL, 0.0, 1.0)
+
+
+STRIKE_SHARES = (0.97, 1.0)
+"""The steering's step shares (``steer_scale``: the step's length over the walk's own) over which
+:func:`strike_share` grows from 0 to 1: only a walk's own steps move their keys back. Shorter steps
+(slowing, a stop, turning on the spot, a crowd's steps round each other) keep the search's key: pulled
+back, the stop and turn on the spot of ``tests/gait/test_walk_2d.py`` moved the pelvis 4 cm further
+(0.50 m against 0.46). The head-on corridor (``tests/gait/test_crowd_avoidance.py``, seed 0) is chaotic
+under any change of the walk: from 0.9 two of its walkers were late (14 of 16 arrived), from 0.97 and
+0.999 all arrive; of seeds 0-5, four keep every bound with the pull-back from 0.9 (1, 2, 4, 5) and four
+without it (0, 1, 4, 5)."""
+
+STRIKE_SLOPE = 0.03
+"""Rise of the new foothold over the other, per metre of step, at which :func:`strike_share` is 0 (1 on
+level steps): people land with the knee bent on slopes, and pulled back there KayKit's swing knee
+straightened 12-13 deg in the frame before heel strike on H = 0.3 hills."""
+
+
+def strike_share(rough: Array, scale: Array, rise: Array, step: Array) -> Array:
+    """How much ``(N,)`` in [0, 1] of :func:`strike_limit_x`'s pull-back a step takes: all of it on even
+    (``rough`` 0, :func:`ground_roughness`), level ground for steps of the walk's own length (the
+    steering's step share ``scale`` ``(N,)`` from :data:`STRIKE_SHARES` on), none as the ground gets
+    rough, the step shorter or its ``rise`` ``(N,)`` over its length ``step`` ``(N,)`` (metres) steep
+    (:data:`STRIKE_SLOPE`)."""
+    lo, hi = STRIKE_SHARES
+    own = np.clip((scale - lo) / (hi - lo), 0.0, 1.0)
+    level = np.clip(1.0 - np.abs(rise) / (STRIKE_SLOPE * np.maximum(step, 1e-6)), 0.0, 1.0)
+    return (1.0 - rough) * own * level
+
+
+def strike_limit_x(hip_wf: Array, ankle_wf: Array, reach: Array) -> Array:
+    """Most forward position ``(N,)`` along the walker frame's x of a hip at ``hip_wf``'s height and side
+    offset (``(N, 3)``) from which the landing ankle ``ankle_wf`` is ``reach`` ``(N,)`` or more away
+    (the ankle's own x where even straight above it the hip is nearer).
+
+    The planning moves a double-support key no further forward than this, with ``reach`` the landing
+    leg's at the shape table's ``landing_knee``: the search's smoothest key put slow walks' hips over
+    their short steps' lead foot, 0.2 m behind it on a 0.56 m step (people's: 0.27), and the leg
+    struck at 26 deg (0.8-1.1 m/s; people's: at most 8), and an asymmetric 2-cycle settled at
+    ``normal`` (left 9, right 18 deg). A limit looser than the landing knee (10 deg against 7) let
+    the swing's trim stretch the leg the last 3 deg in the frames before heel strike: KayKit's knee
+    turned 13 deg in a frame (7.5 without the limit, 6.7 with it at the landing knee)."""
+    d = ankle_wf - hip_wf
+    return ankle_wf[:, 0] - np.sqrt(np.maximum(reach**2 - d[:, 1] ** 2 - d[:, 2] ** 2, 0.0))
 
 
 def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landing: Array,

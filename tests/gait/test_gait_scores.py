@@ -31,22 +31,46 @@ PROFILE_MOST = 7.5
 """Largest Gait Profile Score, the RMS of the seven (today's worst 6.4, at 0.8 m/s)."""
 
 
+STRIKE_MOST = 14.0
+"""Largest knee flexion at heel strike of either leg, degrees (people's: at most 8; the slow walks struck
+at 26 and ``normal``'s right leg at 18 before the double-support key moved back for the landing leg,
+:func:`gait_systems.kernels.reach.strike_limit_x`; today's 8-13, brisk's 13)."""
+
+
 @pytest.fixture(scope="module")
-def figures(adult_character) -> dict[str, dict[str, float]]:
+def both_legs(adult_character) -> dict[str, tuple[dict[str, float], dict[str, float]]]:
+    """Each walk's lab figures of its left and its right leg (a lab scores both sides: a walk may limp)."""
     terrain = flat_profile()
     rig = build_gait_rig(adult_character)
     _, traces = simulate(adult_character, WALKS, terrain, SECONDS)
-    return {label: lab_figures(gait_scores(trace, rig.hip_height), trace, terrain)
+    return {label: tuple(lab_figures(gait_scores(trace, rig.hip_height, leg=leg), trace, terrain)
+                         for leg in (0, 1))
             for label, trace in traces.items()}
 
 
+@pytest.fixture(scope="module")
+def figures(both_legs) -> dict[str, dict[str, float]]:
+    """The left leg's figures of each walk."""
+    return {label: legs[0] for label, legs in both_legs.items()}
+
+
 @pytest.mark.parametrize("label", WALKS)
-def test_gait_variable_scores_are_bounded(figures, label) -> None:
-    f = figures[label]
-    for name in VARIABLES:
-        most = SAGITTAL_MOST.get(name, OTHER_MOST)
-        assert f[f"gvs_{name}"] <= most, f"{label}: {name} scores {f[f'gvs_{name}']:.1f} deg (> {most})"
-    assert f["gait_profile_score"] <= PROFILE_MOST, f"{label}: profile score {f['gait_profile_score']:.1f}"
+def test_gait_variable_scores_are_bounded(both_legs, label) -> None:
+    for side, f in zip("LR", both_legs[label], strict=True):
+        for name in VARIABLES:
+            most = SAGITTAL_MOST.get(name, OTHER_MOST)
+            score = f[f"gvs_{name}"]
+            assert score <= most, f"{label} {side}: {name} scores {score:.1f} deg (> {most})"
+        assert f["gait_profile_score"] <= PROFILE_MOST, \
+            f"{label} {side}: profile score {f['gait_profile_score']:.1f}"
+
+
+@pytest.mark.parametrize("label", WALKS)
+def test_both_legs_strike_nearly_straight(both_legs, label) -> None:
+    """Both legs land with the knee nearly straight, the slow walks' short steps too."""
+    for side, f in zip("LR", both_legs[label], strict=True):
+        assert f["knee_heel_strike"] <= STRIKE_MOST, \
+            f"{label} {side}: the knee strikes at {f['knee_heel_strike']:.1f} deg"
 
 
 def test_scores_are_measured_at_each_walks_own_speed(figures) -> None:
