@@ -15,6 +15,7 @@ from engine.app import run
 from engine.render.highlight import RING_RADIUS_SHARE
 from game_demo import play
 from game_demo import state as actions
+from game_demo.app import FPS_WINDOW_S
 from game_demo.options import parse_options
 
 pytestmark = pytest.mark.gl
@@ -92,9 +93,12 @@ def test_the_frame_rate_is_honest_from_the_first_frame(gl_window):
     app = open_game("320x200")
     run(app.window, app.clock, app.draw, frames=1)
     assert app.stats.fps is None, "one frame: no rate yet (was 1071.7 fps)"
-    start = time.perf_counter()
-    run(app.window, app.clock, app.draw, frames=20)
-    rate = 20.0 / (time.perf_counter() - start)
+    stamps = [time.perf_counter()]
+    run(app.window, app.clock, app.draw, frames=20, after_frame=lambda _: stamps.append(time.perf_counter()))
+    gaps = list(np.diff(stamps))
+    while sum(gaps) - gaps[0] > FPS_WINDOW_S:  # the last second of frames, which the panel's rate counts
+        gaps.pop(0)
+    rate = len(gaps) / sum(gaps)  # on a loaded machine the 20 frames' mean rate was 35 % off it
     assert app.stats.fps == pytest.approx(rate, rel=0.35), "the rate the frames came at"
     app.close()
 
