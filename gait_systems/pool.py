@@ -145,6 +145,54 @@ SHARED_WRITES: dict[tuple[str, str], str] = {
 still has to take apart. ``tests/gait/test_column_owners.py`` fails on any other write, and on an entry
 here that no stage makes any more."""
 
+STAGE_READS: dict[str, tuple[str, ...]] = {
+    "clock": (
+        "gait", "params", "steer_hold", "steer_hold_tau", "steer_steered", "steer_tempo", "time_scale",
+    ),
+    "steering": (
+        "ankle_anchor_wf", "ankle_target_wf", "clearance", "crossed", "cycle_s", "entity", "foot_yaw",
+        "foothold_nominal_x", "foothold_wf", "foothold_yaw", "gait", "heel_anchor_wf", "heel_off_ms",
+        "heel_wf", "joint_pos_wf", "joint_rot_wf", "keys", "len_scale", "params", "pelvis_wf", "phase",
+        "shin_len", "steer_closing", "swing_start_wf", "swing_start_yaw", "t", "tau", "thigh_len",
+        "time_scale", "toe_anchor_wf", "toe_off_ms", "toe_wf",
+    ),
+    "terrain": (
+        "foot_yaw", "foothold_wf", "foothold_yaw", "gait", "heading", "heel_anchor_wf", "heel_off_ms",
+        "heel_wf", "origin_ws", "phase", "toe_off_ms", "toe_wf",
+    ),
+    "planning": (
+        "anchor_pitch", "crossed", "curves", "curves_target", "cycle_s", "extra_width", "foot_yaw", "gait",
+        "heading", "heel_anchor_wf", "heel_off_ms", "hips_height", "ho_knee0", "ho_lift", "len_scale",
+        "origin_ws", "params", "phase", "plan_offset", "rest_rel_ms", "shin_len", "steer_has_target",
+        "steer_replan", "steer_scale", "steer_target", "steer_yaw_offset", "steer_yaw_rate", "t", "tau",
+        "thigh_len", "toe_anchor_wf", "toe_len", "toe_off_ms",
+    ),
+    "pelvis": (
+        "curves_target", "keys", "steer_yaw_offset", "tau", "tau_old",
+    ),
+    "legs": (
+        "crossed", "cycle_s", "entity", "foothold_wf", "foothold_yaw", "gait", "ground_heel_y",
+        "ground_pitch", "ground_toe_y", "heading", "heel_off_ms", "len_scale", "origin_ws", "params",
+        "phase", "rest_bone_frames_ms", "rest_rel_ms", "shin_len", "steer_scale", "swing_timing", "t",
+        "thigh_len", "toe_len", "toe_off_ms",
+    ),
+    "upper_body": (
+        "arm_flexion", "arm_hang_ms", "arm_hinge_ms", "curve_values", "forearm_len", "params",
+        "pelvis_angles", "rest_bone_frames_ms", "rest_rel_ms", "steer_yaw_offset", "trunk_lengths",
+        "upper_arm_len",
+    ),
+}
+"""Stage -> the columns it reads that it neither owns nor writes by :data:`SHARED_WRITES`: with those, the
+whole of what the stage touches (:data:`STAGE_COLUMNS`). ``tests/gait/test_column_owners.py`` records
+every read over a mixed walk and fails on a read not listed here, or on a listed one no longer made."""
+
+STAGE_COLUMNS: dict[str, frozenset[str]] = {
+    stage: frozenset(name for name, col in SCHEMA.items() if col.owner == stage)
+    | {name for name, writer in SHARED_WRITES if writer == stage} | set(reads)
+    for stage, reads in STAGE_READS.items()}
+"""Stage -> every column it may read or write (:meth:`WalkerPool.stage_view`)."""
+
+
 FIXED: frozenset[str] = frozenset(name for name, col in SCHEMA.items() if col.owner == SPAWN)
 """Arrays written only at spawn (identity, rig constants): the stages read them and never write them,
 so a narrowed pool (:meth:`WalkerPool.narrow`) holds them read-only and does not write them back."""
@@ -158,6 +206,19 @@ def columns_in(space: str) -> tuple[str, ...]:
 TURNED_COLUMNS: dict[str, tuple[str, ...]] = {space: columns_in(space) for space in TURNED}
 """Space -> the columns in it that a turn of the walker frame transforms
 (:func:`gait_systems.kernels.steering.reanchor`)."""
+
+
+class StageView(dict):
+    """The live rows of the columns one stage touches (:data:`STAGE_COLUMNS`), by name: the stage's typed
+    contract with the pool. A column outside it raises KeyError naming the stage and the column."""
+
+    def __init__(self, stage: str, arrays: dict[str, Array]) -> None:
+        super().__init__(arrays)
+        self.stage = stage
+
+    def __missing__(self, name: str) -> Array:
+        raise KeyError(f"stage {self.stage!r} touches pool column {name!r}, which it neither owns nor "
+                       "declares in gait_systems.pool.STAGE_READS")
 
 
 @dataclass
@@ -263,3 +324,7 @@ class WalkerPool:
     def view(self, name: str) -> Array:
         """The live rows of array ``name`` (a view: writes go to the pool)."""
         return self.a[name][: self.count]
+
+    def stage_view(self, stage: str) -> StageView:
+        """The live rows of every column ``stage`` touches (:data:`STAGE_COLUMNS`), as views."""
+        return StageView(stage, {name: self.a[name][: self.count] for name in STAGE_COLUMNS[stage]})

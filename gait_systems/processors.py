@@ -275,7 +275,7 @@ class StepPlanningProcessor(GaitStage):
         """Effective parameters with the steering's step length (:func:`step_share.steered_step`;
         a closing step recorded for the stop hold)."""
         eff = self.gait.effective_params(walkers)
-        a = self.pool.a
+        a = self.pool.stage_view(self.stage)
         eff["step"], a["steer_closing"][walkers, leg] = step_share.steered_step(
             eff["step"], a["steer_scale"][walkers], a["steer_has_target"][walkers],
             a["steer_target"][walkers], a["origin_ws"][walkers][:, ::2], a["heading"][walkers],
@@ -301,7 +301,7 @@ class StepPlanningProcessor(GaitStage):
         first = (stage == planning.PELVIS_DUE) & ((rolling & (t >= start) & pelvis_turn) | swinging)
         if np.any(first):
             walkers, leg = np.nonzero(first)
-            planning.plan_steps(p.a, walkers, leg, self._steered_params(walkers, leg),
+            planning.plan_steps(p.stage_view(self.stage), walkers, leg, self._steered_params(walkers, leg),
                                 self.gait.ground_wf(walkers))
         later = rolling & (t >= start + planning.SWING_PLAN_DELAY) & ~first & ~pelvis_turn
         second = (stage == planning.SWING_DUE) & (later | swinging)
@@ -314,7 +314,8 @@ class StepPlanningProcessor(GaitStage):
                                   (far, lod.settings.far_swing_samples if cheap else planning.SAMPLES)):
                 if np.any(rows):
                     w, lg = walkers[rows], leg[rows]
-                    planning.plan_swings(p.a, w, lg, self.gait.effective_params(w), self.gait.ground_wf(w),
+                    planning.plan_swings(p.stage_view(self.stage), w, lg, self.gait.effective_params(w),
+                                         self.gait.ground_wf(w),
                                          samples)
 
 
@@ -353,7 +354,7 @@ class LegsProcessor(GaitStage):
     def step(self) -> None:
         """Phase entries at their boundaries, then every foot at its new time, then IK."""
         p = self.pool
-        s = {k: p.view(k) for k in p.a}
+        s = p.stage_view(self.stage)
         crossed = s["crossed"]
         phase, t = s["phase"], s["t"]
         pos, rot = s["joint_pos_wf"], s["joint_rot_wf"]

@@ -2,8 +2,11 @@
 :data:`gait_systems.pool.SCHEMA` gives it, the frame turn only walker-frame columns, and the writes
 :data:`gait_systems.pool.SHARED_WRITES` still allows are all still made (so the list only shrinks).
 
-Each stage's ``step`` is wrapped to compare the pool's live rows before and after it, over a mixed
-walk: rough ground, a steered walker turning, a path, a parameter change, a stop and level of detail.
+Each stage's ``step`` is wrapped to compare the pool's live rows before and after it, and to record
+every column it reads, over a mixed walk: rough ground, a steered walker turning, a path, a parameter
+change, a stop and level of detail. A stage reads only the columns it owns, writes by
+:data:`gait_systems.pool.SHARED_WRITES` or declares in :data:`gait_systems.pool.STAGE_READS`, and
+every declared read is made.
 """
 
 from __future__ import annotations
@@ -19,7 +22,19 @@ import gait_systems as gs
 from engine.terrain import midpoint_displacement_profile
 from gait_systems.kernels import steering
 from gait_systems.kernels.spaces import FRAME, TURNED
-from gait_systems.pool import LOD, OWNERS, PARAMS, SCHEMA, SHARED_WRITES, SPAWN, STAGES, WalkerPool
+from gait_systems.pool import (
+    LOD,
+    OWNERS,
+    PARAMS,
+    SCHEMA,
+    SHARED_WRITES,
+    SPAWN,
+    STAGE_COLUMNS,
+    STAGE_READS,
+    STAGES,
+    StageView,
+    WalkerPool,
+)
 
 from .conftest import canonical_model
 
@@ -36,9 +51,37 @@ def _snapshot(pool: WalkerPool) -> dict[str, np.ndarray]:
     return {name: arr[:pool.count].copy() for name, arr in pool.a.items()}
 
 
-def _watch(gait, monkeypatch: pytest.MonkeyPatch) -> dict[str, set[str]]:
-    """Wrap every stage (and the frame turn inside the steering's); returns writer -> columns written."""
+class _Reading(dict):
+    """The pool's arrays while a stage runs, noting the names it reads into ``log``."""
+
+    def __init__(self, arrays: dict[str, np.ndarray], log: set[str]) -> None:
+        super().__init__(arrays)
+        self.log = log
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        self.log.add(name)
+        return super().__getitem__(name)
+
+    def get(self, name: str, default=None):
+        self.log.add(name)
+        return super().get(name, default)
+
+
+class _ReadingView(StageView):
+    """A stage's :class:`StageView`, noting the names it reads (an undeclared one still raises)."""
+
+    log: set[str] = set()
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        self.log.add(name)
+        return super().__getitem__(name)
+
+
+def _watch(gait, monkeypatch: pytest.MonkeyPatch) -> tuple[dict[str, set[str]], dict[str, set[str]]]:
+    """Wrap every stage (and the frame turn inside the steering's); returns writer -> columns written
+    and stage -> columns read."""
     writes: dict[str, set[str]] = collections.defaultdict(set)
+    reads: dict[str, set[str]] = collections.defaultdict(set)
     pool = gait.pool
     current: list[str] = []
     marks: list[dict[str, np.ndarray]] = []
@@ -49,11 +92,25 @@ def _watch(gait, monkeypatch: pytest.MonkeyPatch) -> dict[str, set[str]]:
         def step() -> None:
             current.append(stage.stage)
             marks.append(_snapshot(pool))
-            real()
+            plain = pool.a
+            pool.a = _Reading(plain, reads[stage.stage])
+            try:
+                real()
+            finally:
+                pool.a = plain
             writes[stage.stage] |= _changed(marks.pop(), pool)
             current.pop()
 
         stage.step = step
+
+    def stage_view(self: WalkerPool, stage: str) -> StageView:
+        arrays = dict.items(self.a)  # the arrays themselves: building the view reads nothing
+        view = _ReadingView(stage, {name: arr[: self.count] for name, arr in arrays
+                                    if name in STAGE_COLUMNS[stage]})
+        view.log = reads[stage]
+        return view
+
+    monkeypatch.setattr(WalkerPool, "stage_view", stage_view)
 
     real_turn: Callable = steering.reanchor
 
@@ -67,11 +124,11 @@ def _watch(gait, monkeypatch: pytest.MonkeyPatch) -> dict[str, set[str]]:
     for stage in gait.stages:
         wrap(stage)
     monkeypatch.setattr(steering, "reanchor", reanchor)
-    return writes
+    return writes, reads
 
 
 @pytest.fixture(scope="module")
-def writes() -> dict[str, set[str]]:
+def watched() -> tuple[dict[str, set[str]], dict[str, set[str]]]:
     name = "column-owners"
     esper.switch_world(name)
     gait = gs.install_gait_systems(midpoint_displacement_profile(0.3, seed=2, length=80.0, start=-10.0))
@@ -91,7 +148,40 @@ def writes() -> dict[str, set[str]]:
             esper.process(1 / 60)
     esper.switch_world("default")
     esper.delete_world(name)
-    return dict(seen)
+    return dict(seen[0]), dict(seen[1])
+
+
+@pytest.fixture(scope="module")
+def writes(watched) -> dict[str, set[str]]:
+    return watched[0]
+
+
+@pytest.fixture(scope="module")
+def reads(watched) -> dict[str, set[str]]:
+    return watched[1]
+
+
+def test_stages_read_only_the_columns_they_own_or_declare(reads) -> None:
+    assert set(STAGE_READS) == set(STAGES)
+    undeclared = sorted((stage, column) for stage in STAGES for column in reads.get(stage, ())
+                        if column not in STAGE_COLUMNS[stage])
+    assert not undeclared, f"stage reads of columns not in pool.STAGE_READS: {undeclared}"
+
+
+def test_every_declared_read_is_made(reads) -> None:
+    stale = sorted((stage, column) for stage, columns in STAGE_READS.items() for column in columns
+                   if column not in reads.get(stage, ()))
+    assert not stale, f"pool.STAGE_READS lists reads no stage makes any more: {stale}"
+    assert all(SCHEMA[c].owner != stage for stage, columns in STAGE_READS.items() for c in columns)
+
+
+def test_a_stage_view_refuses_an_undeclared_column() -> None:
+    pool = WalkerPool()
+    pool.allocate()
+    view = pool.stage_view("pelvis")
+    assert view["tau"].shape == (1,)
+    with pytest.raises(KeyError, match="stage 'pelvis' touches pool column 'foothold_wf'"):
+        view["foothold_wf"]
 
 
 def test_every_column_declares_a_known_owner_and_space() -> None:
@@ -141,9 +231,10 @@ def test_the_watch_sees_a_foreign_write(monkeypatch) -> None:
             gait.pool.view("ground_heel_y")[:] += 1.0
 
         pelvis.step = trespass
-        seen = _watch(gait, monkeypatch)
+        written, read = _watch(gait, monkeypatch)
         esper.process(1 / 60)
-        assert "ground_heel_y" in seen["pelvis"] and SCHEMA["ground_heel_y"].owner == "terrain"
+        assert "ground_heel_y" in written["pelvis"] and SCHEMA["ground_heel_y"].owner == "terrain"
+        assert "ground_heel_y" in read["pelvis"] and "ground_heel_y" not in STAGE_COLUMNS["pelvis"]
     finally:
         esper.switch_world("default")
         esper.delete_world(name)
