@@ -205,13 +205,14 @@ def heel_height_curve(start_height: Array) -> Array:
     return np.stack([np.broadcast_to(HEEL_HEIGHT_X, ys.shape), ys], axis=-1)
 
 
-SWING_ROTATION_HANDLES = (-0.2, 1.15)
+SWING_ROTATION_HANDLES = (-0.3, 1.0)
 """The swing foot pitch curve's two handles, as shares of the way from push-off to landing (ours, fitted
-to people's foot rebuilt from normative joint angles at free speed: it pitches on down for a fifth of
-the swing after toe off, is level late in the swing and lifts its toes a little past the landing angle
-before landing). The spec's curve (0.1, 1.0) rose at once, so the mid-swing foot hung toes-up and the
+to people's foot rebuilt from normative joint angles at free speed and to the lab's scores: it pitches
+on down for a fifth of the swing after toe off and comes up to the landing angle late, without
+overshooting it). The spec's curve (0.1, 1.0) rose at once, so the mid-swing foot hung toes-up and the
 knee folded further to clear it; at (-0.1, 1.25) the swing ankle still dorsiflexed 14 deg through
-terminal swing (people's about 2) and the toes rose 5 cm over level ground."""
+terminal swing (people's about 2) and the toes rose 5 cm over level ground; at (-0.2, 1.15) 3 cm
+(people's 1-2.5: now 1.5-1.6), and the ankle scored 0.5-3 deg worse (stroll 7.6, now 5.2)."""
 
 
 def swing_rotation_curve(start_angle: Array, landing_angle: Array) -> Array:

@@ -22,19 +22,18 @@ SECONDS = 14.0
 WALKS = {**{name: gs.presets[name] for name in ("stroll", "normal", "brisk")},
          **{f"v{v}": gs.GaitParams.for_speed(v) for v in (0.8, 1.1, 1.4, 1.7)}}
 
-SAGITTAL_MOST = {"knee_flexion": 13.0, "ankle_dorsiflexion": 11.0, "thigh_inclination": 7.0}
-"""Largest sagittal Gait Variable Score of any walk, degrees (today's worst over these 14 s: the knee
-11.7 and ankle 9.8 at 0.8 m/s, the thigh 5.3 brisk; people's own: about 5)."""
+SAGITTAL_MOST = {"knee_flexion": 11.0, "ankle_dorsiflexion": 6.5, "thigh_inclination": 6.5}
+"""Largest sagittal Gait Variable Score of any walk and either leg, degrees (today's worst over these 14 s:
+the knee 9.9 at 0.8 m/s, the ankle 5.2 and the thigh 5.6 at 0.8 m/s; people's own: about 5)."""
 OTHER_MOST = 4.0
-"""Largest frontal or transverse Gait Variable Score (the issue's bound; today's worst 3.7)."""
-PROFILE_MOST = 7.5
-"""Largest Gait Profile Score, the RMS of the seven (today's worst 6.4, at 0.8 m/s)."""
-
+"""Largest frontal or transverse Gait Variable Score (the issue's bound; today's worst 3.5)."""
+PROFILE_MOST = 6.0
+"""Largest Gait Profile Score, the RMS of the seven (today's worst 5.2, at 0.8 m/s)."""
 
 STRIKE_MOST = 14.0
 """Largest knee flexion at heel strike of either leg, degrees (people's: at most 8; the slow walks struck
 at 26 and ``normal``'s right leg at 18 before the double-support key moved back for the landing leg,
-:func:`gait_systems.kernels.reach.strike_limit_x`; today's 8-13, brisk's 13)."""
+:func:`gait_systems.kernels.reach.strike_limit_x`; today's 8-11, brisk's 13)."""
 
 
 @pytest.fixture(scope="module")
@@ -82,11 +81,10 @@ def test_scores_are_measured_at_each_walks_own_speed(figures) -> None:
 
 @pytest.mark.parametrize("label", WALKS)
 def test_the_swing_knee_and_toes_stay_near_peoples(figures, label) -> None:
-    """The swing knee peaks near people's 55-65 deg and the toes clear level ground at mid-swing by
-    little more than people's 1-2.5 cm (the first natural walk: 71 deg and 5.4 cm, its foot held high
-    and toes up through mid-swing); bounds with a degree or half a centimetre of room over today's
-    figures (61-66 deg, 2.9-3.0 cm)."""
+    """The swing knee peaks within people's 55-65 deg (a degree over) and the toes clear level ground
+    at mid-swing by people's 1-2.5 cm (the first natural walk: 71 deg and 5.4 cm, its foot held high and
+    toes up through mid-swing; then 61-66 deg and 3 cm; today's 54-64 deg, 1.5-1.6 cm)."""
     f = figures[label]
-    assert f["knee_swing_peak"] <= 68.0, f"{label}: swing knee peak {f['knee_swing_peak']:.1f} deg"
-    assert 1.0 <= f["mid_swing_toe_clearance_cm"] <= 3.5, \
+    assert f["knee_swing_peak"] <= 66.0, f"{label}: swing knee peak {f['knee_swing_peak']:.1f} deg"
+    assert 1.0 <= f["mid_swing_toe_clearance_cm"] <= 2.5, \
         f"{label}: toes {f['mid_swing_toe_clearance_cm']:.1f} cm over the ground at mid-swing"
