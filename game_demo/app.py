@@ -21,13 +21,14 @@ from engine.app import FixedStepClock, run
 from engine.render.camera import OrbitCamera
 from engine.render.picking import ray_capsules, ray_terrain, walker_capsules
 from engine.render.scene import MSAA_SAMPLES, SceneRenderer
+from engine.render.window import is_software_renderer, renderer_name
 from engine.render.window import open_window as open_gl_window
 from game_demo import play, terrain_view
 from game_demo import state as actions
 from game_demo.cameras import CAMERA_MODES, chase_camera, follow_camera, orbit_step, place_camera
 from game_demo.gui_backend import Gui
 from game_demo.hud import Hud, HudView, result_lines, screen_angle
-from game_demo.options import DemoOptions
+from game_demo.options import DemoOptions, msaa_samples
 from game_demo.panel import PANEL_WIDTH, FrameStats, PanelInputs, draw_panel
 from game_demo.route import point_along, way_length
 from game_demo.session import Session
@@ -67,7 +68,8 @@ class DemoApp:
         self.state = state
         self.session = Session(state, on_step=lambda dt: orbit_step(self.camera, self.state.camera_mode, dt))
         self.window = window if window is not None else open_window(options)  # the loading screen's
-        self.renderer = SceneRenderer(msaa=MSAA_SAMPLES if options.msaa else 0)
+        self.renderer = SceneRenderer(msaa=msaa_samples(options.msaa, is_software_renderer(renderer_name()),
+                                                        MSAA_SAMPLES))
         self.hud = Hud()
         self.renderer.set_terrain(state.terrain, **terrain_view.terrain_mesh_args(state))
         self._terrain_shown = state.terrain

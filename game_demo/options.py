@@ -12,6 +12,15 @@ from game_demo.cameras import CAMERA_MODES
 from game_demo.game import KEYS_HELP
 from game_demo.terrains import TERRAIN_KINDS
 
+MSAA_MODES = ("auto", "on", "off")
+"""``--msaa`` choices: auto draws anti-aliasing unless the OpenGL renderer is a software rasteriser."""
+
+
+def msaa_samples(mode: str, software: bool, samples: int) -> int:
+    """Samples per pixel the demo asks the renderer for: ``samples`` when ``mode`` is on, or auto on a
+    GPU (``software`` False), else 0."""
+    return samples if mode == "on" or (mode == "auto" and not software) else 0
+
 
 class OptionError(ValueError):
     """A command-line option the demo cannot use (the message is shown as is)."""
@@ -37,7 +46,7 @@ class DemoOptions:
     panel: bool
     stats: bool = False
     play: bool = False
-    msaa: bool = True
+    msaa: str = "auto"
     select: int | None = None
     cruise: bool = False
 
@@ -64,8 +73,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--camera", choices=CAMERA_MODES, help="default: chase when playing, else follow")
     p.add_argument("--size", default="1280x720", help="window size WIDTHxHEIGHT")
     p.add_argument("--no-panel", action="store_true", help="hide the ImGui panel")
-    p.add_argument("--no-msaa", action="store_true",
-                   help="no multisampled anti-aliasing (on by default where the OpenGL driver offers it)")
+    p.add_argument("--msaa", choices=MSAA_MODES, default="auto",
+                   help="multisampled anti-aliasing: auto (the default) draws it on a GPU and not on a "
+                        "software rasteriser such as Mesa's llvmpipe, where it made frames 3 times slower")
+    p.add_argument("--no-msaa", action="store_const", const="off", dest="msaa", help="the same as --msaa off")
     p.add_argument("--stats", action="store_true", help="print mean frame, draw and simulation times at exit")
     p.add_argument("--select", type=int, metavar="N",
                    help="select walker N (1: the first) at start, as a click would (default: none)")
@@ -118,4 +129,4 @@ def parse_options(argv: list[str] | None) -> DemoOptions:
         raise OptionError(f"--select {a.select}: there are walkers 1 to {a.walkers}")
     return DemoOptions(a.frames, a.screenshot, a.record, a.walkers, terrain, a.seed, a.roughness, a.model,
                        a.display, a.skinning, camera, width, height, not a.no_panel, a.stats, play,
-                       not a.no_msaa, a.select, a.cruise)
+                       a.msaa, a.select, a.cruise)

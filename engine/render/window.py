@@ -9,7 +9,14 @@ off-screen windows report multisampled configurations but their pixels come back
 
 from __future__ import annotations
 
+import ctypes
+
 import pyglet
+
+SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "swiftshader", "software rasterizer",
+                      "software renderer", "gdi generic")
+"""Lower-case pieces of ``GL_RENDERER`` strings that name a rasteriser running on the CPU (Mesa's
+llvmpipe, softpipe and swrast, SwiftShader, Apple's and Windows' software fallbacks)."""
 
 
 def open_window(width: int, height: int, **kwargs: object) -> pyglet.window.Window:
@@ -24,3 +31,15 @@ def open_window(width: int, height: int, **kwargs: object) -> pyglet.window.Wind
         return pyglet.window.Window(width, height, config=config, **kwargs)
     except pyglet.window.NoSuchConfigException:
         return pyglet.window.Window(width, height, **kwargs)
+
+
+def is_software_renderer(renderer: str) -> bool:
+    """Whether a ``GL_RENDERER`` string names a CPU rasteriser (:data:`SOFTWARE_RENDERERS`)."""
+    name = renderer.lower()
+    return any(piece in name for piece in SOFTWARE_RENDERERS)
+
+
+def renderer_name() -> str:
+    """The current OpenGL context's ``GL_RENDERER`` string ("" where the driver gives none)."""
+    raw = pyglet.gl.glGetString(pyglet.gl.GL_RENDERER)
+    return ctypes.cast(raw, ctypes.c_char_p).value.decode("utf-8", "replace") if raw else ""

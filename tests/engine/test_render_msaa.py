@@ -9,15 +9,29 @@ import pytest
 from engine.assets.model import Material
 from engine.maths.transforms import rotation_z
 from engine.render.camera import OrbitCamera
-from game_demo.options import parse_options
+from engine.render.window import is_software_renderer, renderer_name
+from game_demo.options import MSAA_MODES, msaa_samples, parse_options
 from tests.conftest import box_chain_model
 
 SIZE = (160, 120)
 
 
-def test_the_demo_multisamples_unless_asked_not_to():
-    assert parse_options(["--frames", "1"]).msaa
-    assert not parse_options(["--frames", "1", "--no-msaa"]).msaa
+def test_the_demo_multisamples_on_a_gpu_unless_asked_not_to():
+    assert parse_options(["--frames", "1"]).msaa == "auto"
+    assert parse_options(["--frames", "1", "--no-msaa"]).msaa == "off"
+    assert parse_options(["--frames", "1", "--msaa", "on"]).msaa == "on"
+    assert [msaa_samples(mode, software, 4) for mode in MSAA_MODES for software in (False, True)] == \
+        [4, 0, 4, 4, 0, 0]  # auto, on, off, each on a GPU then on a software rasteriser
+
+
+def test_software_rasterisers_are_recognised(gl_window):
+    assert is_software_renderer("llvmpipe (LLVM 15.0.6, 256 bits)")
+    assert is_software_renderer("Google SwiftShader") and is_software_renderer("Apple Software Renderer")
+    assert is_software_renderer("GDI Generic") and is_software_renderer("softpipe")
+    assert not is_software_renderer("NVIDIA GeForce RTX 4090/PCIe/SSE2")
+    assert not is_software_renderer("AMD Radeon RX 7900 XTX (radeonsi, navi31, LLVM 15.0.7, DRM 3.54)")
+    name = renderer_name()
+    assert name and is_software_renderer(name) == ("llvmpipe" in name.lower() or "softpipe" in name.lower())
 
 
 def _glowing_boxes():
