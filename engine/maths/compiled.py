@@ -14,6 +14,7 @@ import importlib.util
 import math
 import os
 import sys
+import types
 from collections.abc import Callable
 from pathlib import Path
 
@@ -186,6 +187,10 @@ def set_threads(count: int) -> None:
     if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= limit:
         raise ValueError(f"set_threads: count must be a whole number from 1 to {limit} (the cores numba "
                          f"may use, NUMBA_NUM_THREADS), got {count!r}")
+    # OpenMP's idle threads otherwise spin between parallel loops, taking the core the rest of the frame
+    # needs: with 2 threads on a busy 2-core machine the steered frame took 45 ms instead of 20
+    # (passive: 21). Read when the threads start, so only before the first threaded call.
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
     numba.set_num_threads(count)
     _THREADS[0] = count
 
@@ -210,10 +215,10 @@ def jit_threaded(func: Callable) -> Callable:
         if _THREADS[0] == 1:
             return plain(*args)
         if not threaded:
-            threaded.append(_compile(func, parallel=True))
+            threaded.append(_compile(_renamed(func, "_threaded"), parallel=True))
         return threaded[0](*args)
 
-    run.plain = plain
+    run.plain, run.threaded = plain, threaded
     return run
 
 
@@ -223,6 +228,18 @@ def row_blocks(rows: int) -> int:
     rows differ in cost, so one block per thread would leave threads idle), never more than the rows;
     1 single-threaded."""
     return 1 if _THREADS[0] == 1 else max(min(rows, 4 * _THREADS[0]), 1)
+
+
+def _renamed(func: Callable, suffix: str) -> Callable:
+    """``func`` as a new function object whose qualified name ends in ``suffix``: numba's disk cache
+    files a kernel under its qualified name and signature, not its compile options, so the threaded
+    version compiled from the same function took the plain one's place in the cache, and every later
+    process ran the plain calls as parallel loops (16 ms of waking threads a call on a busy machine)."""
+    twin = types.FunctionType(func.__code__, func.__globals__, func.__name__ + suffix, func.__defaults__,
+                              func.__closure__)
+    twin.__qualname__, twin.__module__ = func.__qualname__ + suffix, func.__module__
+    twin.__annotations__, twin.__doc__ = func.__annotations__, func.__doc__
+    return twin
 
 
 @jit_inline

@@ -8,7 +8,7 @@ import pytest
 
 import gait_systems as gs
 from engine.terrain import flat_heightfield
-from gait_systems.kernels import neighbours, steering
+from gait_systems.kernels import avoidance, neighbours, steering
 from gait_systems.kernels.spaces import WF_POINT
 from gait_systems.pool import TURNED_COLUMNS, columns_in
 from gait_systems.recording import record_walk
@@ -216,6 +216,12 @@ def test_the_threaded_mode_steers_exactly_as_one_thread() -> None:
         gs.set_threads(1)
     for a, b in zip(one, two, strict=True):
         assert np.array_equal(a, b)
+    for kernel in (neighbours._nearest_rows, avoidance._avoid_rows):  # cached apart (the plain version
+        plain, threaded = kernel.plain, kernel.threaded[0]  # once loaded the threaded one from the cache)
+        assert plain.py_func.__qualname__ != threaded.py_func.__qualname__
+        files = [getattr(getattr(k._cache, "_cache_file", None), "_index_name", None)
+                 for k in (plain, threaded)]
+        assert files[0] != files[1] or files[0] is None  # (None: no cache where nothing is writable)
 
 
 @pytest.mark.parametrize("count", [0, -1, 2.0, True, 10_000])
