@@ -3,12 +3,17 @@
 GL tests are marked ``@pytest.mark.gl`` and run off-screen through pyglet's
 headless EGL mode, which must be chosen before pyglet is imported: run them
 with ``PYGLET_HEADLESS=true PYOPENGL_PLATFORM=egl`` in the environment.
+
+lxml is imported before anything else: ``pyglet.font`` (its fontconfig module) loads the system's libxml2,
+and once that is in the process before lxml's own, compiling the COLLADA XML schema (pycollada's
+validator, in the writer tests) crashes the interpreter with a segmentation fault.
 """
 
 from __future__ import annotations
 
 import os
 
+import lxml.etree  # noqa: F401  (first: see the module docstring)
 import numpy as np
 import pytest
 
