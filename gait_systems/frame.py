@@ -94,7 +94,6 @@ class GaitSystem(esper.Processor):
                 for stage in self._sub_steps:
                     self.times.run(stage)
         else:  # level of detail: no walker is simulated this frame, but the far ones are drawn
-            p.sub_dt = subs[-1]
             p.time += float(dt)
         if gait.lod is not None:
             gait.lod.end_frame(gait)

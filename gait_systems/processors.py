@@ -34,7 +34,7 @@ from gait_systems.kernels import (
 )
 from gait_systems.kernels.frames import yaw_roll_pitch_matrix
 from gait_systems.kernels.gaits import AIRBORNE, HEEL_PIVOT, TOE_PIVOT, entered, foot_modes
-from gait_systems.pool import PERIODIC_OFFSETS, TURNED_COLUMNS, FootstepEvent
+from gait_systems.pool import PERIODIC_OFFSETS, TURNED_COLUMNS, FootstepEvent, StageView
 from gait_systems.state import GaitWorld
 from gait_systems.steering_wishes import WishGatherer
 
@@ -273,11 +273,10 @@ class StepPlanningProcessor(GaitStage):
         self.turn = 0
         """Sub-steps run so far: the pelvis stage plans on even ones, the swing stage on odd ones."""
 
-    def _steered_params(self, walkers: Array, leg: Array) -> dict[str, Array]:
+    def _steered_params(self, a: StageView, walkers: Array, leg: Array) -> dict[str, Array]:
         """Effective parameters with the steering's step length (:func:`step_share.steered_step`;
-        a closing step recorded for the stop hold)."""
+        a closing step recorded for the stop hold in ``a``, the stage's view)."""
         eff = self.gait.effective_params(walkers)
-        a = self.pool.stage_view(self.stage)
         eff["step"], a["steer_closing"][walkers, leg] = step_share.steered_step(
             eff["step"], a["steer_scale"][walkers], a["steer_has_target"][walkers],
             a["steer_target"][walkers], a["origin_ws"][walkers][:, ::2], a["heading"][walkers],
@@ -301,11 +300,15 @@ class StepPlanningProcessor(GaitStage):
         pelvis_turn = np.bool_(self.turn % 2 == 0)
         self.turn += 1
         first = (stage == planning.PELVIS_DUE) & ((rolling & (t >= start) & pelvis_turn) | swinging)
+        later = rolling & (t >= start + planning.SWING_PLAN_DELAY) & ~first & ~pelvis_turn
+        second_due = (stage == planning.SWING_DUE) & (later | swinging)
+        if not (np.any(first) or np.any(second_due)):
+            return
+        s = p.stage_view(self.stage)  # one view for both planners
         if np.any(first):
             walkers, leg = np.nonzero(first)
-            planning.plan_steps(p.stage_view(self.stage), walkers, leg, self._steered_params(walkers, leg),
+            planning.plan_steps(s, walkers, leg, self._steered_params(s, walkers, leg),
                                 self.gait.ground_wf(walkers))
-        later = rolling & (t >= start + planning.SWING_PLAN_DELAY) & ~first & ~pelvis_turn
         second = (stage == planning.SWING_DUE) & (later | swinging)
         if np.any(second):
             walkers, leg = np.nonzero(second)
@@ -316,8 +319,7 @@ class StepPlanningProcessor(GaitStage):
                                   (far, lod.settings.far_swing_samples if cheap else planning.SAMPLES)):
                 if np.any(rows):
                     w, lg = walkers[rows], leg[rows]
-                    planning.plan_swings(p.stage_view(self.stage), w, lg, self.gait.effective_params(w),
-                                         self.gait.ground_wf(w),
+                    planning.plan_swings(s, w, lg, self.gait.effective_params(w), self.gait.ground_wf(w),
                                          samples)
 
 

@@ -21,7 +21,7 @@ from engine.app import FixedStepClock, run
 from engine.render.camera import OrbitCamera
 from engine.render.picking import ray_capsules, ray_terrain, walker_capsules
 from engine.render.scene import MSAA_SAMPLES, SceneRenderer
-from engine.render.window import is_software_renderer, renderer_name
+from engine.render.window import is_software_renderer
 from engine.render.window import open_window as open_gl_window
 from game_demo import play, terrain_view
 from game_demo import state as actions
@@ -68,8 +68,8 @@ class DemoApp:
         self.state = state
         self.session = Session(state, on_step=lambda dt: orbit_step(self.camera, self.state.camera_mode, dt))
         self.window = window if window is not None else open_window(options)  # the loading screen's
-        self.renderer = SceneRenderer(msaa=msaa_samples(options.msaa, is_software_renderer(renderer_name()),
-                                                        MSAA_SAMPLES))
+        software = is_software_renderer(self.window.context.get_info().get_renderer())
+        self.renderer = SceneRenderer(msaa=msaa_samples(options.msaa, software, MSAA_SAMPLES))
         self.hud = Hud()
         self.renderer.set_terrain(state.terrain, **terrain_view.terrain_mesh_args(state))
         self._terrain_shown = state.terrain

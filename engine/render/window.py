@@ -9,8 +9,6 @@ off-screen windows report multisampled configurations but their pixels come back
 
 from __future__ import annotations
 
-import ctypes
-
 import pyglet
 
 SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "swiftshader", "software rasterizer",
@@ -37,9 +35,3 @@ def is_software_renderer(renderer: str) -> bool:
     """Whether a ``GL_RENDERER`` string names a CPU rasteriser (:data:`SOFTWARE_RENDERERS`)."""
     name = renderer.lower()
     return any(piece in name for piece in SOFTWARE_RENDERERS)
-
-
-def renderer_name() -> str:
-    """The current OpenGL context's ``GL_RENDERER`` string ("" where the driver gives none)."""
-    raw = pyglet.gl.glGetString(pyglet.gl.GL_RENDERER)
-    return ctypes.cast(raw, ctypes.c_char_p).value.decode("utf-8", "replace") if raw else ""

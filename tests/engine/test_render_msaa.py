@@ -9,7 +9,7 @@ import pytest
 from engine.assets.model import Material
 from engine.maths.transforms import rotation_z
 from engine.render.camera import OrbitCamera
-from engine.render.window import is_software_renderer, renderer_name
+from engine.render.window import is_software_renderer
 from game_demo.options import MSAA_MODES, msaa_samples, parse_options
 from tests.conftest import box_chain_model
 
@@ -30,7 +30,7 @@ def test_software_rasterisers_are_recognised(gl_window):
     assert is_software_renderer("GDI Generic") and is_software_renderer("softpipe")
     assert not is_software_renderer("NVIDIA GeForce RTX 4090/PCIe/SSE2")
     assert not is_software_renderer("AMD Radeon RX 7900 XTX (radeonsi, navi31, LLVM 15.0.7, DRM 3.54)")
-    name = renderer_name()
+    name = gl_window.context.get_info().get_renderer()  # what the demo reads
     assert name and is_software_renderer(name) == ("llvmpipe" in name.lower() or "softpipe" in name.lower())
 
 
