@@ -46,6 +46,9 @@ def main() -> None:
     parser.add_argument("--out", default=str(ROOT / "docs" / "images" / "humanoids.png"))
     parser.add_argument("--measures", action="store_true", help="print the walking measures, draw nothing")
     args = parser.parse_args()
+    if not SHARED.is_dir():  # the models made by others live beside the checkout, not in it
+        parser.exit(2, f"humanoid_lineup: the humanoids it walks are in {SHARED.resolve()}, which is not "
+                       "there (the project's shared test models, kept outside the repository)\n")
     if args.measures:
         print_measures()
         print_arm_measures()

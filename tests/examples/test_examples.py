@@ -10,6 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tests.shared_models import needs_shared_models
+
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLES = REPO / "examples"
 
@@ -19,6 +21,9 @@ RUNS: dict[str, list[str]] = {
     "humanoid_lineup.py": ["--out", "{shot}"],
 }
 """Example file -> its command-line arguments for a short off-screen run that saves a picture."""
+
+NEEDS_SHARED = {"humanoid_lineup.py"}
+"""Examples that walk the shared models made by others (``../shared/models``)."""
 
 
 def test_every_example_is_run_here() -> None:
@@ -51,7 +56,8 @@ def distinct_colours(path: Path) -> int:
 
 
 @pytest.mark.gl
-@pytest.mark.parametrize("name", sorted(RUNS))
+@pytest.mark.parametrize("name", [pytest.param(name, marks=needs_shared_models) if name in NEEDS_SHARED
+                                  else name for name in sorted(RUNS)])
 def test_example_runs_off_screen_and_draws(name: str, tmp_path: Path) -> None:
     result, shot = run_example(name, tmp_path)
     assert distinct_colours(shot) > 50, "the picture shows terrain and walkers, not a flat clear colour"
@@ -62,3 +68,16 @@ def test_example_runs_off_screen_and_draws(name: str, tmp_path: Path) -> None:
         assert int(counts["spawned"]) > 21 and int(counts["despawned"]) > 0  # the population came and went
         assert int(counts["footstep sounds"]) > 100  # 21 walkers for 4 s: about two strikes a second each
         assert "the game world unmoved: True" in out and (tmp_path / "hero.glb").stat().st_size > 10_000
+
+
+def test_the_lineup_says_where_the_shared_models_should_be_when_they_are_not(tmp_path: Path) -> None:
+    """A checkout without ``../shared/models`` gets one line naming the folder, not a traceback."""
+    (tmp_path / "examples").mkdir()
+    copy = tmp_path / "examples" / "humanoid_lineup.py"
+    copy.write_text((EXAMPLES / "humanoid_lineup.py").read_text(encoding="utf-8"), encoding="utf-8")
+    env = dict(os.environ, PYTHONPATH=str(REPO))
+    result = subprocess.run([sys.executable, str(copy)], cwd=tmp_path, env=env, capture_output=True,
+                            text=True, timeout=120)
+    assert result.returncode == 2, result.stderr[-2000:]
+    assert str((tmp_path.parent / "shared" / "models").resolve()) in result.stderr  # beside the "checkout"
+    assert "Traceback" not in result.stderr
