@@ -5,11 +5,12 @@ kernel on the pool's live rows in ``step()``; its docstring says what it reads a
 is declared once, in :data:`GAIT_PIPELINE`, and :class:`gait_systems.frame.GaitSystem` (the one esper
 processor of the walk) runs them in it for each sub-step of a frame.
 
-Stages touch only the pool's live rows (``pool.view``, ``pool.count``) and use
-``pool.step_dt`` (per row) for time: level of detail may narrow the pool to the
-walkers simulated this frame (:meth:`gait_systems.lod.LodState.begin_frame`),
-giving far ones longer steps, and restores it before posing. A component's
-``Walker.slot`` is a row of the full pool: map it with ``lod.row_of_slot``
+Stages touch only the pool's live rows, through their stage view (``pool.stage_view(stage)``: the
+columns the stage owns or declares it reads, :data:`gait_systems.pool.STAGE_READS`; any other raises
+a KeyError naming the stage and column), and use ``pool.step_dt`` (per row) for time: level of
+detail may narrow the pool to the walkers simulated this frame
+(:meth:`gait_systems.lod.LodState.begin_frame`), giving far ones longer steps, and restores it before
+posing. A component's ``Walker.slot`` is a row of the full pool: map it with ``lod.row_of_slot``
 (:class:`gait_systems.steering_wishes.ComponentRows`).
 """
 
@@ -86,22 +87,23 @@ class GaitClockProcessor(GaitStage):
     def step(self) -> None:
         """Advance every walker's cycle time by ``sub_dt / cycle_duration``."""
         p = self.pool
-        wanted = p.view("params")[:, self.gait.param_col["cycle_duration"]] * p.view("time_scale")
-        wanted = np.where(p.view("steer_steered"), wanted * p.view("steer_tempo"), wanted)  # a speed wish
-        cycle = p.view("cycle_s")
+        s = p.stage_view(self.stage)
+        wanted = s["params"][:, self.gait.param_col["cycle_duration"]] * s["time_scale"]
+        wanted = np.where(s["steer_steered"], wanted * s["steer_tempo"], wanted)  # a speed wish
+        cycle = s["cycle_s"]
         cycle += np.clip(wanted - cycle, -CYCLE_RATE * p.step_dt, CYCLE_RATE * p.step_dt)
-        p.view("tau_old")[:] = p.view("tau")
+        s["tau_old"][:] = s["tau"]
         step_cycles = p.step_dt / cycle
-        hold = p.view("steer_hold")
+        hold = s["steer_hold"]
         if np.any(hold):  # a stopping walker's clock halts with its feet side by side
-            step_cycles = np.where(hold, np.clip(p.view("steer_hold_tau") - p.view("tau"), 0.0, step_cycles),
+            step_cycles = np.where(hold, np.clip(s["steer_hold_tau"] - s["tau"], 0.0, step_cycles),
                                    step_cycles)
-        tau_new, _, t_new, phase_new, crossed = clock.advance_phase(p.view("tau"), step_cycles,
-                                                                    p.view("gait"))
-        p.view("tau")[:] = tau_new
-        p.view("t")[:] = t_new
-        p.view("phase")[:] = phase_new
-        p.view("crossed")[:] = crossed
+        tau_new, _, t_new, phase_new, crossed = clock.advance_phase(s["tau"], step_cycles,
+                                                                    s["gait"])
+        s["tau"][:] = tau_new
+        s["t"][:] = t_new
+        s["phase"][:] = phase_new
+        s["crossed"][:] = crossed
         p.time += p.sub_dt
 
 
@@ -247,16 +249,17 @@ class TerrainQueryProcessor(GaitStage):
     def step(self) -> None:
         """One batched terrain query for all feet of all walkers."""
         p = self.pool
-        pts_wf, run = legs.terrain_sample_points(p.view("phase"), p.view("gait"), *(p.view(k) for k in (
+        s = p.stage_view(self.stage)
+        pts_wf, run = legs.terrain_sample_points(s["phase"], s["gait"], *(s[k] for k in (
             "foothold_wf", "heel_anchor_wf", "foothold_yaw", "foot_yaw", "heel_off_ms", "toe_off_ms",
             "heel_wf", "toe_wf")))
         # One terrain query for heel, toe, planted heel and flat toe of every foot.
         pts = self.gait.to_world(pts_wf)
         g = self.gait.ground.height(pts[..., 0], pts[..., 2])  # the game's terrain, its result checked
-        p.view("ground_heel_y")[:], p.view("ground_toe_y")[:] = g[..., 0], g[..., 1]
-        p.view("foot_terrain_angle")[:] = foot_ground_angle(pts[..., 0, :], pts[..., 1, :],
+        s["ground_heel_y"][:], s["ground_toe_y"][:] = g[..., 0], g[..., 1]
+        s["foot_terrain_angle"][:] = foot_ground_angle(pts[..., 0, :], pts[..., 1, :],
                                                             g[..., 0], g[..., 1])
-        p.view("ground_pitch")[:] = np.arctan2(g[..., 3] - g[..., 2], run)
+        s["ground_pitch"][:] = np.arctan2(g[..., 3] - g[..., 2], run)
 
 
 class StepPlanningProcessor(GaitStage):
@@ -332,19 +335,20 @@ class PelvisProcessor(GaitStage):
     def step(self) -> None:
         """Evaluate the keyed translation and the rotation curves."""
         p = self.pool
-        tau = p.view("tau")
+        s = p.stage_view(self.stage)
+        tau = s["tau"]
         x_new = pelvis.periodic_x(tau, PERIODIC_OFFSETS)
-        x_old = pelvis.periodic_x(p.view("tau_old"), PERIODIC_OFFSETS)
-        pelvis.advance_periodic_curves(p.view("curves"), p.view("curves_target"), x_old, x_new)
-        values = pelvis.evaluate_periodic(p.view("curves"), x_new)
-        p.view("curve_values")[:] = values
+        x_old = pelvis.periodic_x(s["tau_old"], PERIODIC_OFFSETS)
+        pelvis.advance_periodic_curves(s["curves"], s["curves_target"], x_old, x_new)
+        values = pelvis.evaluate_periodic(s["curves"], x_new)
+        s["curve_values"][:] = values
         angles = values[:, :3]
-        p.view("pelvis_angles")[:] = angles
-        pos = pelvis.pelvis_position(tau, p.view("keys"), p.view("steer_yaw_offset"))
-        p.view("pelvis_wf")[:] = pos
+        s["pelvis_angles"][:] = angles
+        pos = pelvis.pelvis_position(tau, s["keys"], s["steer_yaw_offset"])
+        s["pelvis_wf"][:] = pos
         hips = CJ["hips"]
-        p.view("joint_pos_wf")[:, hips] = pos
-        p.view("joint_rot_wf")[:, hips] = yaw_roll_pitch_matrix(angles[:, 0] + p.view("steer_yaw_offset"),
+        s["joint_pos_wf"][:, hips] = pos
+        s["joint_rot_wf"][:, hips] = yaw_roll_pitch_matrix(angles[:, 0] + s["steer_yaw_offset"],
                                                                 angles[:, 1], -angles[:, 2])
 
 
@@ -408,24 +412,25 @@ class UpperBodyProcessor(GaitStage):
     def step(self) -> None:
         """Move the directly used angles toward their parameters, then pose the upper body."""
         p = self.pool
+        s = p.stage_view(self.stage)
         col = self.gait.param_col
-        params = p.view("params")
+        params = s["params"]
         limit = PARAM_RATE * p.step_dt
         for name, field in (("lean", "trunk_lean"), ("spread", "arm_spread"),
                             ("elbow_min", "max_elbow_extension")):
-            cur = p.view(name)
+            cur = s[name]
             cur += np.clip(np.radians(params[:, col[field]]) - cur, -limit, limit)
-        values = p.view("curve_values")
-        arm_len = np.stack([p.view("upper_arm_len"), p.view("forearm_len")], axis=-1)
-        offset = p.view("steer_yaw_offset")
-        pos, rot = p.view("joint_pos_wf"), p.view("joint_rot_wf")
+        values = s["curve_values"]
+        arm_len = np.stack([s["upper_arm_len"], s["forearm_len"]], axis=-1)
+        offset = s["steer_yaw_offset"]
+        pos, rot = s["joint_pos_wf"], s["joint_rot_wf"]
         # pose the trunk in the frame's heading, then turn it with the pelvis below
         steering.turn_about_hips(pos, rot, -offset, CJ["hips"], NO_JOINTS)
         upper_body.pose_upper_body(
-            p.view("joint_pos_wf"), p.view("joint_rot_wf"), p.view("pelvis_angles"), p.view("lean"),
-            p.view("spread"), p.view("elbow_min"), values[:, 3:5], values[:, 5:7], p.view("rest_rel_ms"),
-            p.view("trunk_lengths"), p.view("arm_hang_ms"), p.view("arm_hinge_ms"), p.view("arm_flexion"),
-            arm_len, p.view("rest_bone_frames_ms"))
+            s["joint_pos_wf"], s["joint_rot_wf"], s["pelvis_angles"], s["lean"],
+            s["spread"], s["elbow_min"], values[:, 3:5], values[:, 5:7], s["rest_rel_ms"],
+            s["trunk_lengths"], s["arm_hang_ms"], s["arm_hinge_ms"], s["arm_flexion"],
+            arm_len, s["rest_bone_frames_ms"])
         steering.turn_about_hips(pos, rot, offset, CJ["hips"], UPPER_JOINTS)
 
 
