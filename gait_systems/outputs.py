@@ -42,6 +42,8 @@ class WalkerProbe:
         heading: the body's walking direction about +Y (it follows a turn of the walker's frame
             smoothly, see :mod:`gait_systems.kernels.steering`).
         knee_flexion: ``(2,)`` knee flexion, radians.
+        gait: the name of the gait the walker is in (``"walk"``, ``"run"``:
+            :data:`gait_systems.kernels.gaits.GAITS`).
     """
 
     entity: int
@@ -53,6 +55,12 @@ class WalkerProbe:
     root_ws: Array
     heading: float
     knee_flexion: Array
+    gait: str = "walk"
+
+    @property
+    def flight(self) -> bool:
+        """Whether neither foot is on the ground (a run's flight phase)."""
+        return not bool(self.contact.any())
 
     def joint_ws(self, name: str) -> Array:
         """World position ``(3,)`` of canonical joint ``name`` (KeyError naming the joints if unknown)."""

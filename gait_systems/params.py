@@ -40,7 +40,7 @@ WALK_RATIO = 0.0065
 """Step length / cadence, m per (step/min) (Terrier & Schutz 2003)."""
 
 _RANGES: dict[str, tuple[float, float]] = {
-    "speed": (0.3, 2.2),
+    "speed": (0.3, 5.5),
     "pelvis_rotation": (0.0, 15.0),
     "pelvis_list": (0.0, 12.0),
     "pelvis_tilt": (0.0, 10.0),
@@ -48,12 +48,12 @@ _RANGES: dict[str, tuple[float, float]] = {
     "pelvis_vertical": (0.0, 0.10),
     "max_pelvis_height": (0.85, 1.0),
     "trunk_lean": (-10.0, 30.0),
-    "pelvis_midstance_offset": (-0.15, 0.25),
-    "step_length": (0.15, 1.0),
+    "pelvis_midstance_offset": (-0.15, 0.4),
+    "step_length": (0.15, 2.0),
     "step_width": (0.0, 0.35),
     "foot_progression_angle": (-10.0, 30.0),
     "knee_lift": (0.0, 0.25),
-    "cycle_duration": (0.7, 2.5),
+    "cycle_duration": (0.55, 2.5),
     "shoulder_swing": (0.0, 70.0),
     "elbow_swing": (0.0, 60.0),
     "arm_spread": (0.0, 45.0),
@@ -61,7 +61,12 @@ _RANGES: dict[str, tuple[float, float]] = {
     "weight_hip": (0.0, 10.0),
     "weight_knee": (0.0, 10.0),
     "weight_ankle": (0.0, 10.0),
+    "run_speed": (1.2, 3.5),
+    "run_hysteresis": (0.05, 0.5),
+    "stance_knee": (20.0, 60.0),
+    "swing_heel": (0.0, 0.6),
 }
+
 
 
 @dataclass(frozen=True)
@@ -100,6 +105,14 @@ class GaitParams:
         weight_hip: weight of hip angular acceleration in the pelvis search.
         weight_knee: weight of knee angular acceleration in the pelvis search.
         weight_ankle: weight of ankle angular acceleration in the pelvis search.
+        run_speed: speed (m/s, reference leg) from which the walker runs (people's walk-run transition:
+            about Froude 0.5, 2.0 m/s for the adult).
+        run_hysteresis: how far (m/s) under ``run_speed`` a runner slows before it walks again (the
+            hysteresis people show: they go back to walking a little slower than they start running).
+        stance_knee: running: knee flexion at mid-stance, degrees (people's stance peak 35-50); the
+            pelvis comes as low as it puts the hips.
+        swing_heel: running: extra swing-heel height (metres, reference leg) kicked up behind early in the
+            swing, which folds the knee (people's swing peak 80-130 deg).
     """
 
     speed: float = 1.3
@@ -123,6 +136,16 @@ class GaitParams:
     weight_hip: float = 1.0
     weight_knee: float = 1.0
     weight_ankle: float = 0.5
+    run_speed: float = 2.0
+    run_hysteresis: float = 0.2
+    stance_knee: float = 40.0
+    swing_heel: float = 0.3
+
+    @property
+    def runs(self) -> bool:
+        """Whether these parameters ask for a run (``speed`` at or above ``run_speed``) rather than a
+        walk; within ``run_hysteresis`` under ``run_speed`` a walker keeps its gait (:func:`gait_for`)."""
+        return self.speed >= self.run_speed
 
     @classmethod
     def for_speed(cls, speed: float, **overrides: float) -> GaitParams:
@@ -137,11 +160,22 @@ class GaitParams:
         reach without a lower pelvis) and the pelvis's mid-stance position moves
         forward with speed.
 
+        At or above the run speed (``run_speed``, an override or the default) the fields are a run's
+        (:func:`running_fields`).
+
         Raises:
             ValueError: speed or an override out of range, or an unknown override name.
         """
         check_value("speed", speed)
         v = float(speed)
+        unknown = sorted(set(overrides) - set(_RANGES))
+        if unknown:
+            raise ValueError(f"GaitParams.for_speed: unknown parameter(s) {unknown}")
+        if v >= float(overrides.get("run_speed", cls.run_speed)):
+            params = replace(cls(), **running_fields(v))
+            params = replace(params, **{key: float(val) for key, val in overrides.items()})
+            params.validate()
+            return params
         cadence = math.sqrt(60.0 * v / WALK_RATIO)
         step = WALK_RATIO * cadence
         k = (v - 0.7) / 0.9
@@ -158,9 +192,6 @@ class GaitParams:
             "elbow_swing": _clip("elbow_swing", 12.0 + 12.0 * k),
             "pelvis_rotation": _clip("pelvis_rotation", 3.0 + 2.0 * k),
         }
-        unknown = sorted(set(overrides) - set(_RANGES))
-        if unknown:
-            raise ValueError(f"GaitParams.for_speed: unknown parameter(s) {unknown}")
         params = replace(cls(), **derived)
         params = replace(params, **{key: float(val) for key, val in overrides.items()})
         params.validate()
@@ -190,6 +221,55 @@ class GaitParams:
     def to_dict(self) -> dict[str, float]:
         """Field name -> value."""
         return asdict(self)
+
+
+RUN_CADENCE = (142.0, 7.5)
+"""Running step rate, steps/min, ``a + b v`` (m/s): 161 / 168 / 176 at 2.5 / 3.5 / 4.5 m/s, as people's
+rise slowly with speed (Fukuchi et al. 2017: 2.5-4.5 m/s; Novacheck 1998) while the step lengthens."""
+
+
+def running_fields(speed: float) -> dict[str, float]:
+    """The fields a run at ``speed`` m/s (reference leg) derives: step rate :data:`RUN_CADENCE`, the step
+    length that gives the speed, the pelvis's vertical travel falling from 8 cm with speed (people's
+    5-10 cm), a narrow step, the trunk leaning forward more the faster, the arms swinging wider with the
+    elbows bent about 90 deg (people's), a deeper stance knee and a higher heel kick the faster."""
+    v = float(speed)
+    cadence = RUN_CADENCE[0] + RUN_CADENCE[1] * v
+    k = v - 2.5
+    return {
+        "speed": v,
+        "step_length": _clip("step_length", 60.0 * v / cadence),
+        "cycle_duration": _clip("cycle_duration", 120.0 / cadence),
+        "pelvis_vertical": _clip("pelvis_vertical", 0.065 - 0.005 * k),
+        "pelvis_lateral": 0.02,
+        "step_width": 0.05,
+        "max_pelvis_height": MIDSTANCE_HEIGHT,
+        # the heel lands 0.25-0.29 m ahead of the hips, and the pelvis reaches its low key 0.18
+        # cycles (0.36 steps) after the landing
+        "pelvis_midstance_offset": _clip("pelvis_midstance_offset",
+                                         0.36 * 60.0 * v / cadence - (0.21 + 0.015 * v)),
+        "trunk_lean": _clip("trunk_lean", 5.0 + 1.5 * k),
+        "foot_progression_angle": 5.0,
+        "shoulder_swing": _clip("shoulder_swing", 45.0 + 8.0 * k),
+        "elbow_swing": 20.0,
+        "arm_spread": 10.0,
+        "max_elbow_extension": 75.0,
+        "pelvis_rotation": 6.0,
+        "pelvis_list": 5.0,
+        "pelvis_tilt": 3.0,
+        "stance_knee": _clip("stance_knee", 42.0 + 2.0 * k),
+        "swing_heel": _clip("swing_heel", 0.17 + 0.06 * k),
+    }
+
+
+def gait_for(params: GaitParams, running: bool) -> bool:
+    """Whether a walker with ``params`` runs, given whether it is ``running`` now: it starts running at
+    ``run_speed`` and walks again at ``run_hysteresis`` below it."""
+    if params.speed >= params.run_speed:
+        return True
+    if params.speed <= params.run_speed - params.run_hysteresis:
+        return False
+    return running
 
 
 def _clip(name: str, value: float) -> float:

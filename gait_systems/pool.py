@@ -164,11 +164,11 @@ STAGE_READS: dict[str, tuple[str, ...]] = {
         "anchor_pitch", "crossed", "curves", "curves_target", "cycle_s", "extra_width", "foot_yaw", "gait",
         "heading", "heel_anchor_wf", "heel_off_ms", "hips_height", "ho_knee0", "ho_lift", "len_scale",
         "origin_ws", "params", "phase", "plan_offset", "rest_rel_ms", "shin_len", "steer_has_target",
-        "steer_replan", "steer_scale", "steer_target", "steer_yaw_offset", "steer_yaw_rate", "t", "tau",
-        "thigh_len", "toe_anchor_wf", "toe_len", "toe_off_ms",
+        "steer_replan", "steer_scale", "steer_target", "steer_yaw_offset", "steer_yaw_rate", "swing_start_wf",
+        "swing_toe_bend", "t", "tau", "thigh_len", "toe_anchor_wf", "toe_len", "toe_off_ms",
     ),
     "pelvis": (
-        "curves_target", "keys", "steer_yaw_offset", "tau", "tau_old",
+        "curves_target", "gait", "keys", "steer_yaw_offset", "tau", "tau_old",
     ),
     "legs": (
         "crossed", "cycle_s", "entity", "foothold_wf", "foothold_yaw", "gait", "ground_heel_y",

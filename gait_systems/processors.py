@@ -16,6 +16,8 @@ posing. A component's ``Walker.slot`` is a row of the full pool: map it with ``l
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from engine.terrain.base import foot_ground_angle
@@ -28,13 +30,14 @@ from gait_systems.kernels import (
     pelvis,
     planning,
     pose,
+    run_planning,
     stance_limits,
     steering,
     step_share,
     upper_body,
 )
 from gait_systems.kernels.frames import yaw_roll_pitch_matrix
-from gait_systems.kernels.gaits import AIRBORNE, HEEL_PIVOT, TOE_PIVOT, entered, foot_modes
+from gait_systems.kernels.gaits import AIRBORNE, HEEL_PIVOT, TABLES, TOE_PIVOT, entered, foot_modes
 from gait_systems.pool import PERIODIC_OFFSETS, TURNED_COLUMNS, FootstepEvent, StageView
 from gait_systems.state import GaitWorld
 from gait_systems.steering_wishes import WishGatherer
@@ -292,12 +295,13 @@ class StepPlanningProcessor(GaitStage):
         take turns by sub-step (each waits at most one for its turn), so a frame pays the fixed cost
         of one planning call, not two (about 2.5 ms of numpy's per-call cost)."""
         p = self.pool
-        start = planning.PLAN_WINDOW[0] + (planning.PLAN_WINDOW[1] - planning.PLAN_WINDOW[0]) * \
-            p.view("plan_offset")[:, None]
+        gait = p.view("gait")
+        window = TABLES.plan_window[gait]
+        start = window[:, 0:1] + (window[:, 1:2] - window[:, 0:1]) * p.view("plan_offset")[:, None]
         phase, t, stage = p.view("phase"), p.view("t"), p.view("plan_stage")
-        landed = entered(p.view("crossed"), phase, p.view("gait"), HEEL_PIVOT)
+        landed = entered(p.view("crossed"), phase, gait, HEEL_PIVOT)
         stage[landed | p.view("steer_replan")] = planning.PELVIS_DUE  # a landing; a frame turned since
-        modes = foot_modes(phase, p.view("gait"))
+        modes = foot_modes(phase, gait)
         swinging = modes == AIRBORNE
         rolling = modes == TOE_PIVOT
         pelvis_turn = np.bool_(self.turn % 2 == 0)
@@ -308,27 +312,41 @@ class StepPlanningProcessor(GaitStage):
         if not (np.any(first) or np.any(second_due)):
             return
         s = p.stage_view(self.stage)  # one view for both planners
-        if np.any(first):
-            walkers, leg = np.nonzero(first)
-            planning.plan_steps(s, walkers, leg, self._steered_params(s, walkers, leg),
-                                self.gait.ground_wf(walkers))
-        second = (stage == planning.SWING_DUE) & (later | swinging)
-        if np.any(second):
-            walkers, leg = np.nonzero(second)
-            lod = self.gait.lod
-            cheap = lod is not None and lod.settings.far_swing_samples != planning.SAMPLES
-            far = lod.far(self.gait, walkers) if cheap else np.zeros(walkers.size, dtype=bool)
-            for rows, samples in ((~far, planning.SAMPLES),
-                                  (far, lod.settings.far_swing_samples if cheap else planning.SAMPLES)):
-                if np.any(rows):
-                    w, lg = walkers[rows], leg[rows]
-                    planning.plan_swings(s, w, lg, self.gait.effective_params(w), self.gait.ground_wf(w),
-                                         samples)
+        planner = TABLES.planner[gait]
+        for kind, (steps, swings) in enumerate(PLANNERS):
+            mine = (planner == kind)[:, None]
+            if np.any(first & mine):
+                walkers, leg = np.nonzero(first & mine)
+                steps(s, walkers, leg, self._steered_params(s, walkers, leg), self.gait.ground_wf(walkers))
+            second = (stage == planning.SWING_DUE) & (later | swinging) & mine
+            if np.any(second):
+                self._plan_swings(s, swings, *np.nonzero(second))
+
+    def _plan_swings(self, s: StageView, swings: Callable[..., None], walkers: Array, leg: Array) -> None:
+        """The swing planning ``swings`` of legs ``leg`` of ``walkers``, with fewer samples for far walkers
+        (level of detail)."""
+        lod = self.gait.lod
+        cheap = lod is not None and lod.settings.far_swing_samples != planning.SAMPLES
+        far = lod.far(self.gait, walkers) if cheap else np.zeros(walkers.size, dtype=bool)
+        for rows, samples in ((~far, planning.SAMPLES),
+                              (far, lod.settings.far_swing_samples if cheap else planning.SAMPLES)):
+            if np.any(rows):
+                w, lg = walkers[rows], leg[rows]
+                swings(s, w, lg, self.gait.effective_params(w), self.gait.ground_wf(w), samples)
+
+
+PLANNERS: tuple[tuple[Callable[..., None], Callable[..., None]], ...] = (
+    (planning.plan_steps, planning.plan_swings),
+    (run_planning.plan_run_steps, run_planning.plan_run_swings),
+)
+"""The step planners (first and second stage) in :data:`gait_systems.kernels.gaits.PLANNERS` order: a row
+plans with the one its gait table names."""
 
 
 class PelvisProcessor(GaitStage):
-    """Moves the pelvis. Reads ``tau``, ``keys``, ``curves``; writes ``pelvis_wf``, ``pelvis_angles``,
-    the hips row of the pose and swaps in changed curves when their cycle wraps."""
+    """Moves the pelvis. Reads ``tau``, ``keys`` (at its ``gait``'s key times), ``curves``; writes
+    ``pelvis_wf``, ``pelvis_angles``, the hips row of the pose and swaps in changed curves when their cycle
+    wraps."""
 
     stage = "pelvis"
 
@@ -344,7 +362,7 @@ class PelvisProcessor(GaitStage):
         s["curve_values"][:] = values
         angles = values[:, :3]
         s["pelvis_angles"][:] = angles
-        pos = pelvis.pelvis_position(tau, s["keys"], s["steer_yaw_offset"])
+        pos = pelvis.pelvis_position(tau, s["keys"], s["steer_yaw_offset"], gait=s["gait"])
         s["pelvis_wf"][:] = pos
         hips = CJ["hips"]
         s["joint_pos_wf"][:, hips] = pos

@@ -22,12 +22,13 @@ from gait_systems.components import GaitParamsComponent, Walker
 from gait_systems.footsteps import FootstepHub
 from gait_systems.kernels import pelvis, pose, steering
 from gait_systems.kernels.frames import bone_frame, walker_to_world_xz, yaw_pitch_matrix
-from gait_systems.kernels.gaits import AIRBORNE, GAITS, foot_modes
+from gait_systems.kernels.gaits import AIRBORNE, GAITS, RUN_GAIT, TABLES, WALK_GAIT, WALK_PLANNER, foot_modes
 from gait_systems.kernels.planning import keep_planned_stance_in_reach
 from gait_systems.outputs import PoseBatch, WalkerProbe
 from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams
 from gait_systems.pool import PERIODIC_OFFSETS, P, WalkerPool
 from gait_systems.rig import GaitRig, build_gait_rig, retarget_globals
+from gait_systems.run_start import start_running
 from gait_systems.start_pose import start_walking
 
 if TYPE_CHECKING:  # annotations only: both sit above this module
@@ -106,6 +107,8 @@ class GaitWorld:
             - (1.0 - prm[:, P["max_pelvis_height"]]) * scale * REFERENCE_LEG_LENGTH,
             "knee_lift": prm[:, P["knee_lift"]] * scale,
             "weights": prm[:, [P["weight_hip"], P["weight_knee"], P["weight_ankle"]]],
+            "stance_knee": np.radians(prm[:, P["stance_knee"]]),
+            "swing_heel": prm[:, P["swing_heel"]] * scale,
         }
 
     def rig_for(self, model: Model, joint_map: dict[str, str] | None) -> tuple[int, GaitRig]:
@@ -186,9 +189,11 @@ class GaitWorld:
         hinges = np.repeat(np.stack([rig.knee_axis_ms, rig.elbow_axis_ms], axis=1), 2, axis=1)
         a["rest_bone_frames_ms"][slot] = bone_frame(rig.rest_bone_dirs_ms, hinges)
         a["rest_rel_ms"][slot] = rig.rest_pos_ms - hips
+        a["gait"][slot] = RUN_GAIT if params.runs else WALK_GAIT
         self._write_params(slot, params, initial=True)
         rows = np.array([slot])
-        start_walking(self.pool.a, slot, self.effective_params(rows), self.ground_wf(rows))
+        start = start_running if params.runs else start_walking
+        start(self.pool.a, slot, self.effective_params(rows), self.ground_wf(rows))
         return slot
 
     def _write_params(self, slot: int, params: GaitParams, initial: bool) -> None:
@@ -258,7 +263,7 @@ class GaitWorld:
         contact = foot_modes(a["phase"][rows], a["gait"][rows])[0] != AIRBORNE
         return WalkerProbe(int(entity), joints, heel, toe, phases, contact,
                            joints["hips"], float(a["heading"][slot] + a["steer_yaw_offset"][slot]),
-                           a["knee_flex"][slot].copy())
+                           a["knee_flex"][slot].copy(), GAITS[int(a["gait"][slot])].name)
 
     def slot_of(self, entity: int) -> int:
         """Pool row of ``entity``; ValueError if it is not a walker of this world."""
@@ -276,7 +281,8 @@ class GaitWorld:
         esper.component_for_entity(entity, GaitParamsComponent).params = params
         self._write_params(slot, params, initial=False)
         rows = np.array([slot])
-        keep_planned_stance_in_reach(self.pool.a, rows, self.ground_wf(rows))
+        if TABLES.planner[self.pool.a["gait"][slot]] == WALK_PLANNER:
+            keep_planned_stance_in_reach(self.pool.a, rows, self.ground_wf(rows))
 
 
 _WORLDS: dict[str, GaitWorld] = {}

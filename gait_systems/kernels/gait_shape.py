@@ -1,10 +1,14 @@
-"""The walk's shape: the curve constants the compiled kernels read at run time, as one table.
+"""The gaits' shapes: the curve constants the compiled kernels read at run time, one row per gait.
 
-The kernels take the table as an argument (``shape``, ``(K,)`` float64, :data:`TABLE`) instead of
-freezing module constants into their machine code, so a gait is data: the values below were fitted to
-people's joint angles (:mod:`gait_systems.gait_lab`), and a changed table takes effect at once, with no
-recompilation. Indices are module-level ``int`` constants, compile-time constants in the kernels.
-Angles are radians, times are leg phase times (fractions of a cycle) or swing progress.
+The kernels take a row as an argument (``shape``, ``(K,)`` float64, :data:`TABLE` the walk's) or the
+rows (``shapes``, ``(G, K)``, :data:`SHAPES`, indexed by each walker row's ``gait`` column like
+:data:`gait_systems.kernels.gaits.TABLES`) instead of freezing module constants into their machine
+code, so a gait is data: the walk's values were fitted to people's joint angles
+(:mod:`gait_systems.gait_lab`), the run's to people's running (:data:`RUN`), and a changed table takes
+effect at once, with no recompilation. Indices are module-level ``int`` constants, compile-time constants
+in the kernels. Angles are radians, times are leg phase times (fractions of a cycle) or swing progress;
+the heel-off times (``knee_rise``, ``knee_entry``, ``floor_from``) are on the walk's heel-off scale
+(0.22 to 0.60), which a gait's own toe-pivot phase is mapped onto.
 """
 
 from __future__ import annotations
@@ -13,6 +17,8 @@ import math
 from dataclasses import astuple, dataclass, fields
 
 import numpy as np
+
+from gait_systems.kernels import curves
 
 Array = np.ndarray
 
@@ -66,6 +72,12 @@ class WalkShape:
         lower_share: share of ``lift_rate`` at which a raised heel may come back down within heel-off.
         toe_return: share of the swing over which the bent toes return to rest (the spec's fifth turned
             the toes over 10 deg a frame for brisk strides).
+        low_key_speed: forward speed of the pelvis at a low key (the walk's double support), in units of
+            the mean over its two quarters (the split progression curve, fig. 6.15: 1.12).
+        high_key_speed: the same at a high key (the walk's mid-stance: 0.88).
+        floor_share: share of the least heel rise at toe off
+            (:func:`gait_systems.kernels.heel_off.heel_off_base`)
+            the gait's heel-off floor grows to (the walk: all of it).
     """
 
     pelvis_fall: float = 0.28
@@ -87,6 +99,9 @@ class WalkShape:
     lift_rate: float = math.radians(450.0)
     lower_share: float = 0.25
     toe_return: float = 0.3
+    low_key_speed: float = float(3.0 * curves.pelvis_progression_y()[0][1])
+    high_key_speed: float = float(3.0 * curves.pelvis_progression_y()[1][1])
+    floor_share: float = 1.0
 
     def as_array(self) -> Array:
         """The table ``(K,)`` the kernels read, in field order."""
@@ -98,21 +113,42 @@ NAMES: tuple[str, ...] = tuple(f.name for f in fields(WalkShape))
 
 (PELVIS_FALL, PELVIS_RISE, KNEE_TERMINAL, KNEE_TOE_OFF, KNEE_RISE, KNEE_SHAPE, KNEE_ENTRY, FLOOR_FROM,
  FLOOR_POWER, FORWARD_1, FORWARD_2, LANDING_KNEE, TRIM_FROM, TRIM_SLOPE, EARLY_KNEE, EARLY_FULL,
- LIFT_RATE, LOWER_SHARE, TOE_RETURN) = range(len(NAMES))
+ LIFT_RATE, LOWER_SHARE, TOE_RETURN, LOW_KEY_SPEED, HIGH_KEY_SPEED, FLOOR_SHARE) = range(len(NAMES))
 """Table indices, one per :class:`WalkShape` field."""
 
 WALK = WalkShape()
 """The walk."""
 
-TABLE: Array = WALK.as_array()
-"""The table the kernels are handed (the walk's, unless :func:`use_shape` set another)."""
+RUN = WalkShape(
+    pelvis_fall=1.0,  # the pelvis eases out of each key and into the next: still at mid-stance and apex
+    pelvis_rise=0.0,
+    knee_terminal=math.radians(26.0),  # from the stance peak (~40 deg) the knee extends through push-off
+    knee_toe_off=math.radians(22.0),  # people's at toe off: 15-25 deg (Novacheck 1998)
+    knee_rise=0.5,
+    knee_entry=0.3,
+    floor_share=0.55,  # the foot stands about 45 deg at toe off, people's ankle ~20 deg plantar flexed
+    landing_knee=math.radians(12.0),  # people's at contact: 10-25 deg (it flexes on as the foot comes down)
+    trim_slope=math.radians(60.0),
+    early_knee=math.radians(35.0),
+    lift_rate=math.radians(900.0),  # a push-off of 0.12 s
+    low_key_speed=0.96,  # braking into mid-stance, pushing off out of it; a steady flight
+    high_key_speed=1.04,
+)
+"""The run (:data:`gait_systems.kernels.gaits.RUN`)."""
+
+SHAPES: Array = np.stack([WALK.as_array(), RUN.as_array()])
+"""One row per gait of :data:`gait_systems.kernels.gaits.GAITS`, in their order."""
+
+TABLE: Array = SHAPES[0]
+"""The walk's row the kernels are handed (the walk's, unless :func:`use_shape` set another; a view)."""
 
 
 def use_shape(shape: WalkShape) -> None:
-    """Make ``shape`` the table every kernel reads from now on (in place: the kernels hold :data:`TABLE`)."""
+    """Make ``shape`` the walk's row every kernel reads from now on (in place: the kernels hold
+    :data:`TABLE` and :data:`SHAPES`)."""
     TABLE[:] = shape.as_array()
 
 
-def value(index: int) -> float:
-    """The current table's entry ``index`` (for the numpy-side planning)."""
-    return float(TABLE[index])
+def value(index: int, gait: int = 0) -> float:
+    """Gait ``gait``'s entry ``index`` (for the numpy-side planning)."""
+    return float(SHAPES[gait, index])

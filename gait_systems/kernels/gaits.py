@@ -23,7 +23,15 @@ ball with the toes pinned, or swings through the air."""
 FOOT_BEHAVIOURS = ("heel_pivot", "flat", "toe_pivot", "airborne")
 
 LOW, HIGH = 0, 1
-"""Kinds of pelvis key: a low point (the walk's double support) or a high one (its mid-stance)."""
+"""Kinds of pelvis key: a low point (the walk's double support, the run's mid-stance) or a high one (the
+walk's mid-stance, the run's flight)."""
+
+PLANNERS = ("walk", "run")
+"""The step planners a table can name (:data:`WALK_PLANNER`, :data:`RUN_PLANNER`): the walk's plans a
+double support (:mod:`gait_systems.kernels.planning`), the run's a flight
+(:mod:`gait_systems.kernels.run_planning`)."""
+
+WALK_PLANNER, RUN_PLANNER = 0, 1
 
 
 class GaitTableError(ValueError):
@@ -42,8 +50,13 @@ class GaitTable:
         foot: the foot's behaviour in each phase (:data:`HEEL_PIVOT`, :data:`FLAT`,
             :data:`TOE_PIVOT`, :data:`AIRBORNE`); contact is every behaviour but airborne.
         leg_offsets: phase time of the left and the right leg relative to the walker's cycle time.
-        key_times: cycle times of the pelvis keys in one cycle, ascending in [0, 1), evenly spaced.
+        key_times: cycle times of the pelvis keys in one cycle, ascending in [0, 1), evenly spaced from
+            the first (a run's low key comes at mid-stance, after the landing).
         key_kinds: :data:`LOW` or :data:`HIGH` per key.
+        planner: index into :data:`PLANNERS` of the step planner the gait's rows use.
+        plan_window: leg phase times, before the foot lifts, between which a leg plans its next step
+            (each walker at its own offset inside; the planning stage plans while the foot pivots on its
+            toes, else as it lifts).
     """
 
     name: str
@@ -53,6 +66,8 @@ class GaitTable:
     leg_offsets: tuple[float, float]
     key_times: tuple[float, ...]
     key_kinds: tuple[int, ...]
+    planner: int = WALK_PLANNER
+    plan_window: tuple[float, float] = (0.35, 0.55)
 
     def __post_init__(self) -> None:
         self.validate()
@@ -94,10 +109,19 @@ class GaitTable:
         if k < 2 or len(self.key_kinds) != k:
             raise bad("key_times", f"and key_kinds must give the same 2 or more keys, got {k} and "
                       f"{len(self.key_kinds)}")
-        if times[0] != 0.0 or not np.allclose(np.diff(times), 1.0 / k):
-            raise bad("key_times", f"must be {k} evenly spaced cycle times from 0, got {self.key_times}")
+        if not 0.0 <= times[0] < 1.0 / k or not np.allclose(np.diff(times), 1.0 / k):
+            raise bad("key_times", f"must be {k} evenly spaced cycle times from one in [0, {1.0 / k:g}), "
+                      f"got {self.key_times}")
         if any(kind not in (LOW, HIGH) for kind in self.key_kinds):
             raise bad("key_kinds", f"must be LOW (0) or HIGH (1), got {self.key_kinds}")
+        if self.planner not in range(len(PLANNERS)):
+            raise bad("planner", f"must index {PLANNERS}, got {self.planner}")
+        lo, hi = (float(v) for v in self.plan_window)
+        lift = self.phase_starts[self.foot.index(AIRBORNE)]
+        if not 0.0 <= lo <= hi < lift:
+            raise bad("plan_window", f"must be two ascending leg phase times before the foot lifts at "
+                      f"{lift}, "
+                      f"got {self.plan_window}")
 
 
 WALK = GaitTable(
@@ -112,14 +136,35 @@ WALK = GaitTable(
     leg_offsets=(0.0, 0.5),
     key_times=(0.0, 0.25, 0.5, 0.75),  # double support at each heel strike, mid-stance between
     key_kinds=(LOW, HIGH, LOW, HIGH),
+    planner=WALK_PLANNER,
+    plan_window=(0.35, 0.55),
 )
 """The walk (GAIT_SPEC §7, §8, with the departures noted)."""
 
-GAITS: tuple[GaitTable, ...] = (WALK,)
+RUN = GaitTable(
+    name="run",
+    phase_names=("foot_strike", "mid_stance", "push_off", "swing"),
+    # Stance 36 % of the cycle, a flight of 14 % after each toe off (people's at 3.5 m/s: stance 35-40 %,
+    # Novacheck 1998; Fukuchi et al. 2017): the heel lands, the foot is flat by 6 % and rolls onto its
+    # ball from 17 %, just past mid-stance.
+    phase_starts=(0.0, 0.06, 0.17, 0.36),
+    foot=(HEEL_PIVOT, FLAT, TOE_PIVOT, AIRBORNE),
+    leg_offsets=(0.0, 0.5),
+    # the pelvis lowest at each mid-stance (the knee's stance flexion), highest in each flight
+    key_times=(0.18, 0.43, 0.68, 0.93),
+    key_kinds=(LOW, HIGH, LOW, HIGH),
+    planner=RUN_PLANNER,
+    plan_window=(0.19, 0.27),
+)
+"""The run: two flights a cycle, no double support, the same feet behaviours and legs as the walk."""
+
+GAITS: tuple[GaitTable, ...] = (WALK, RUN)
 """Every gait, in the order of the ``gait`` column's values."""
 
 GAIT_INDEX = {g.name: i for i, g in enumerate(GAITS)}
 """Gait name -> its ``gait`` column value."""
+
+WALK_GAIT, RUN_GAIT = GAIT_INDEX["walk"], GAIT_INDEX["run"]
 
 
 @dataclass(frozen=True)
@@ -131,6 +176,7 @@ class StackedTables:
         foot: ``(G, P)`` int64 foot behaviours; contact: ``(G, P)`` bool.
         leg_offsets: ``(G, 2)``.
         key_times: ``(G, K)``; key_kinds: ``(G, K)`` int64.
+        planner: ``(G,)`` int64; plan_window: ``(G, 2)``.
     """
 
     phase_starts: Array
@@ -140,6 +186,8 @@ class StackedTables:
     leg_offsets: Array
     key_times: Array
     key_kinds: Array
+    planner: Array
+    plan_window: Array
 
 
 def stack(gaits: tuple[GaitTable, ...]) -> StackedTables:
@@ -154,7 +202,9 @@ def stack(gaits: tuple[GaitTable, ...]) -> StackedTables:
         return np.array([getattr(g, field) for g in gaits], dtype=dtype)
 
     return StackedTables(arr("phase_starts"), arr("phase_ends"), arr("foot", np.int64), arr("contact", bool),
-                         arr("leg_offsets"), arr("key_times"), arr("key_kinds", np.int64))
+                         arr("leg_offsets"), arr("key_times"), arr("key_kinds", np.int64),
+                         arr("planner", np.int64),
+                         arr("plan_window"))
 
 
 TABLES = stack(GAITS)

@@ -124,10 +124,11 @@ def heel_off_base(step_len: Array, leg_len: Array, ball_len: Array) -> Array:
 @jit_inline
 def heel_off_floor_at(base: float, t: float, shape: Array) -> float:
     """Least heel rise (radians) at leg phase time ``t`` of a heel-off foot whose least rise at toe off is
-    ``base`` (:func:`heel_off_base`): the table's ``floor_power`` of the time since its ``floor_from``."""
+    ``base`` (:func:`heel_off_base`) times the table's ``floor_share``: its ``floor_power`` of the time since
+    its ``floor_from``."""
     start = shape[gs.FLOOR_FROM]
     r = clip_value((t - start) / (END - start), 0.0, 1.0)
-    return base * r ** shape[gs.FLOOR_POWER]
+    return base * shape[gs.FLOOR_SHARE] * r ** shape[gs.FLOOR_POWER]
 
 
 def heel_off_floor(base: Array, t: Array, shape: Array = gs.TABLE) -> Array:

@@ -157,7 +157,7 @@ def swing_at(start: Array, target: Array, ground_y: float, height: Array, rotati
 
 
 def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Array, hip_wf: Array,
-                 step_dt: Array, shape: Array = gs.TABLE) -> None:
+                 step_dt: Array, shapes: Array = gs.SHAPES) -> None:
     """Entry actions of legs that just crossed a boundary, at the exact boundary (in place).
 
     The old phase is finished as if time were at its end, then the new one records its anchor: loading
@@ -168,11 +168,12 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
     ``(W, 2, 3)`` and the rows' sub-steps ``step_dt`` ``(W,)`` seconds; a swing planned for the push-off
     the pelvis keys foresaw starts from the foot as it is (its height curve's first point and handle move,
     its pitch curve's first point). ``s`` holds ``(W, 2, ...)`` leg arrays (the pool's own, written in
-    place by one compiled loop); ``shape``: :mod:`gait_systems.kernels.gait_shape`'s table."""
+    place by one compiled loop); ``shapes``: :mod:`gait_systems.kernels.gait_shape`'s rows, each row
+    reading its ``gait``'s."""
     _enter_rows(*(as_rows(s[k]) for k in ("heel_off_ms", "toe_off_ms", "foothold_wf", "foothold_yaw",
                                           "ground_pitch", "ground_toe_y", "knee_flex", "toe_len", "thigh_len",
                                           "shin_len", "t", "cycle_s")),
-                as_rows(base), as_rows(hip_wf), as_rows(step_dt), shape, s["gait"], TABLES.phase_starts,
+                as_rows(base), as_rows(hip_wf), as_rows(step_dt), shapes, s["gait"], TABLES.phase_starts,
                 TABLES.foot, phase_new, crossed,
                 *(s[k] for k in ("heel_anchor_wf", "foot_yaw", "land_rel", "ankle_anchor_wf",
                                  "anchor_pitch", "toe_anchor_wf", "ho_knee0", "ho_lift", "ho_base",
@@ -184,7 +185,7 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
 @jit
 def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: Array, ground_pitch: Array,
                 ground_toe_y: Array, knee_flex: Array, toe_len: Array, thigh: Array, shin: Array, t: Array,
-                cycle_s: Array, base: Array, hip: Array, step_dt: Array, shape: Array, gait: Array,
+                cycle_s: Array, base: Array, hip: Array, step_dt: Array, shapes: Array, gait: Array,
                 phase_starts: Array, foot: Array, phase_new: Array, crossed: Array, heel_anchor: Array,
                 foot_yaw: Array, land_rel: Array, ankle_anchor: Array, anchor_pitch: Array,
                 toe_anchor: Array, ho_knee0: Array, ho_lift: Array, ho_base: Array, swing_start: Array,
@@ -197,6 +198,7 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
                 continue
             ph = phase_new[w, leg]
             kind = foot[gait[w], ph]
+            shape = shapes[gait[w]]
             if kind == HEEL_PIVOT:
                 heel_anchor[w, leg] = foothold[w, leg]
                 foot_yaw[w, leg] = foothold_yaw[w, leg]
@@ -244,7 +246,7 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
 
 
 def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, step_dt: Array,
-                  shape: Array = gs.TABLE) -> None:
+                  shapes: Array = gs.SHAPES) -> None:
     """Foot pose of every leg at leg phase time ``t`` ``(W, 2)`` (in place), in one compiled loop.
 
     Loading response turns the foot down about its landed heel, mid-stance holds it flat, heel-off
@@ -254,8 +256,8 @@ def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, st
     its curves (:func:`swing_heel`) at the step's planned pace (:mod:`gait_systems.kernels.swing_timing`),
     held within reach (:func:`trim_swing_ankle_into`). Writes ``ankle_target_wf``, ``foot_pitch``,
     ``foot_yaw``, ``toe_bend``, ``heel_wf`` and ``toe_wf`` (the latter two for the pose the IK aims at);
-    these must be the pool's own (C-contiguous) arrays. ``shape``: :mod:`gait_systems.kernels.gait_shape`'s
-    table.
+    these must be the pool's own (C-contiguous) arrays. ``shapes``: :mod:`gait_systems.kernels.gait_shape`'s
+    rows, each row reading its ``gait``'s.
     """
     _feet_rows(*(as_rows(s[k]) for k in (
         "heel_off_ms", "toe_off_ms", "ground_pitch", "land_rel", "heel_anchor_wf", "anchor_pitch",
@@ -263,7 +265,7 @@ def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, st
         "swing_height", "swing_rotation", "swing_start_yaw", "foothold_yaw", "swing_toe_bend",
         "swing_timing", "rest_rel_ms", "thigh_len", "shin_len", "toe_len", "ho_base")),
         as_rows(t), phase, s["gait"], TABLES.phase_starts, TABLES.phase_ends, TABLES.foot, as_rows(hip_wf),
-        as_rows(step_dt), shape, s["ho_lift"],
+        as_rows(step_dt), shapes, s["ho_lift"],
         *(s[k] for k in ("ankle_target_wf", "foot_pitch", "foot_yaw", "toe_bend", "heel_wf", "toe_wf")))
 
 
@@ -274,13 +276,13 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                swing_rotation: Array, swing_start_yaw: Array, foothold_yaw: Array, swing_toe_bend: Array,
                swing_timing: Array, rest_rel: Array, thigh: Array, shin: Array, toe_len: Array,
                ho_base: Array, t: Array, phase: Array, gait: Array, phase_starts: Array, phase_ends: Array,
-               foot: Array, hip: Array, step_dt: Array, shape: Array, ho_lift: Array, ankle: Array,
+               foot: Array, hip: Array, step_dt: Array, shapes: Array, ho_lift: Array, ankle: Array,
                pitch: Array, yaw: Array, toe_bend: Array, heel_wf: Array, toe_wf: Array) -> None:
     rot, step, heel, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
     for w in range(t.shape[0]):
         for leg in range(2):
             g, ph = gait[w], phase[w, leg]
-            kind = foot[g, ph]
+            kind, shape = foot[g, ph], shapes[g]
             u = (t[w, leg] - phase_starts[g, ph]) / (phase_ends[g, ph] - phase_starts[g, ph])
             if kind == HEEL_PIVOT:  # the foot turns down about the landed heel
                 pitch[w, leg] = ground_pitch[w, leg] + land_rel[w, leg] * (1.0 - u)

@@ -26,6 +26,7 @@ from engine.maths.bezier import apply_change_from_next_segment, find_segment
 from engine.maths.compiled import as_rows, clip_value, jit, jit_inline
 from gait_systems.kernels import curves
 from gait_systems.kernels import gait_shape as gs
+from gait_systems.kernels.gaits import TABLES
 
 Array = np.ndarray
 
@@ -42,21 +43,27 @@ KEY_SPACING = 0.25
 RING = 8
 """Pelvis keys kept per walker: a ring buffer indexed by key number mod ``RING`` (the pool's ``keys``)."""
 
-PROGRESSION = curves.pelvis_progression_y()
-"""Forward progression y values, double support -> mid-stance and mid-stance -> double support."""
 
 
-def key_number(tau: Array) -> Array:
-    """Number ``k`` of the last key at or before cycle time ``tau`` (int array)."""
-    return np.floor((np.asarray(tau) - KEY_START) / KEY_SPACING).astype(np.int64)
+def key_number(tau: Array, gait: Array | None = None) -> Array:
+    """Number ``k`` of the last key at or before cycle time ``tau`` (int array) in each row's ``gait``
+    (``(...)`` like ``tau``; None: the walk's keys)."""
+    return np.floor((np.asarray(tau) - key_start(gait)) / KEY_SPACING).astype(np.int64)
 
 
-def key_time(k: Array) -> Array:
-    """Cycle time of key ``k``."""
-    return KEY_START + KEY_SPACING * np.asarray(k, dtype=float)
+def key_time(k: Array, gait: Array | None = None) -> Array:
+    """Cycle time of key ``k`` in each row's ``gait`` (None: the walk's keys)."""
+    return key_start(gait) + KEY_SPACING * np.asarray(k, dtype=float)
 
 
-def pelvis_position(tau: Array, keys: Array, turn: Array | None = None, shape: Array = gs.TABLE) -> Array:
+def key_start(gait: Array | None = None) -> Array | float:
+    """Cycle time of key 0 in each row's ``gait`` (:data:`gait_systems.kernels.gaits.TABLES`' first key
+    time; None: the walk's, :data:`KEY_START`)."""
+    return KEY_START if gait is None else TABLES.key_times[np.asarray(gait), 0]
+
+
+def pelvis_position(tau: Array, keys: Array, turn: Array | None = None, shape: Array = gs.TABLE,
+                    gait: Array | None = None) -> Array:
     """Pelvis (hips joint) position ``(..., 3)`` in the walker frame at cycle time ``tau``.
 
     Forward by the split progression curve (fig. 6.15): fastest at the double-support keys (1.12 x the
@@ -68,7 +75,8 @@ def pelvis_position(tau: Array, keys: Array, turn: Array | None = None, shape: A
     spaced keys (level walking) keep the spec's curve, mid-stance keys keep theirs. Affine in the key
     positions, as the double-support search's basis rings need. Height: from a double-support key up to a
     mid-stance key and back down by :func:`height_ease` (``shape``:
-    :mod:`gait_systems.kernels.gait_shape`'s table).
+    :mod:`gait_systems.kernels.gait_shape`'s table; the speeds at the keys are its ``low_key_speed``
+    and ``high_key_speed``).
 
     One compiled loop over the queries; key rings shared by many queries are not copied.
 
@@ -81,16 +89,22 @@ def pelvis_position(tau: Array, keys: Array, turn: Array | None = None, shape: A
             :func:`gait_systems.kernels.steering.reanchor` they are interpolated in the old frame's
             orientation (``turn`` = the body-yaw offset) and the offset blends that orientation into
             the new frame's, so the pelvis never jumps.
+        gait: ``(...)`` each query's gait, or None: all walk with ``shape``. Given, each query reads
+            its gait's key times (:data:`gait_systems.kernels.gaits.TABLES`) and shape row
+            (:data:`gait_systems.kernels.gait_shape.SHAPES`).
     """
     lead, rings, which, tau = curves._curve_rows(keys, 2, tau)
     turn = np.zeros(1) if turn is None else np.broadcast_to(np.asarray(turn, dtype=float), lead).ravel()
+    if gait is None:
+        shapes, rows, starts = shape[None, :], np.zeros(1, dtype=np.int64), np.full(1, KEY_START)
+    else:
+        shapes, starts = gs.SHAPES, np.ascontiguousarray(TABLES.key_times[:, 0])
+        rows = np.ascontiguousarray(np.broadcast_to(np.asarray(gait, dtype=np.int64), lead).ravel())
     out = np.empty((tau.size, 3))
-    _position_rows(rings, which, tau, turn, shape, out)
+    _position_rows(rings, which, tau, turn, shapes, rows, starts, out)
     return out.reshape(*lead, 3)
 
 
-_FAST, _SLOW = 3.0 * PROGRESSION[0][1], 3.0 * PROGRESSION[1][1]
-"""Forward speed at the double-support and mid-stance keys, in units of the mean speed (1 +- 0.12)."""
 _EASE = curves.EASE_Y
 
 def height_ease(shape: Array = gs.TABLE) -> tuple[Array, Array]:
@@ -108,30 +122,34 @@ def _turned(key: Array, c: float, s: float) -> tuple[float, float, float]:
 
 
 @jit
-def _position_rows(rings: Array, which: Array, tau: Array, turn: Array, shape: Array, out: Array) -> None:
-    rise, fall = shape[gs.PELVIS_RISE], shape[gs.PELVIS_FALL]
+def _position_rows(rings: Array, which: Array, tau: Array, turn: Array, shapes: Array, gait: Array,
+                   starts: Array, out: Array) -> None:
     for q in range(tau.size):
+        g = gait[q if gait.size > 1 else 0]
+        shape, start = shapes[g], starts[g]
+        rise, fall = shape[gs.PELVIS_RISE], shape[gs.PELVIS_FALL]
+        fast, slow = shape[gs.LOW_KEY_SPEED], shape[gs.HIGH_KEY_SPEED]
         keys = rings[which[q] if which.size else q]
         c, s = 1.0, 0.0
         if turn.size > 1 or turn[0] != 0.0:
             c, s = math.cos(turn[q if turn.size > 1 else 0]), math.sin(turn[q if turn.size > 1 else 0])
-        k = int(math.floor((tau[q] - KEY_START) / KEY_SPACING))
-        u = clip_value((tau[q] - (KEY_START + KEY_SPACING * k)) / KEY_SPACING, 0.0, 1.0)
+        k = int(math.floor((tau[q] - start) / KEY_SPACING))
+        u = clip_value((tau[q] - (start + KEY_SPACING * k)) / KEY_SPACING, 0.0, 1.0)
         a, b = _turned(keys[k % RING], c, s), _turned(keys[(k + 1) % RING], c, s)
         # forward by the split progression curve (fastest in double support), height by an ease; the
         # speed at a double-support key is from the mid-stance keys either side (C1 through it)
         if k % 2 == 0:
-            ds = 0.5 * _FAST * (b[0] - _turned(keys[(k - 1) % RING], c, s)[0])
-            h1, h2 = a[0] + ds / 3.0, b[0] - _SLOW * (b[0] - a[0]) / 3.0
+            ds = 0.5 * fast * (b[0] - _turned(keys[(k - 1) % RING], c, s)[0])
+            h1, h2 = a[0] + ds / 3.0, b[0] - slow * (b[0] - a[0]) / 3.0
         else:
-            ds = 0.5 * _FAST * (_turned(keys[(k + 2) % RING], c, s)[0] - a[0])
-            h1, h2 = a[0] + _SLOW * (b[0] - a[0]) / 3.0, b[0] - ds / 3.0
+            ds = 0.5 * fast * (_turned(keys[(k + 2) % RING], c, s)[0] - a[0])
+            h1, h2 = a[0] + slow * (b[0] - a[0]) / 3.0, b[0] - ds / 3.0
         x = curves._cubic(a[0], h1, h2, b[0], u)
         ease = curves._cubic(0.0, rise, 1.0, 1.0, u) if k % 2 == 0 else curves._cubic(0.0, 0.0, fall, 1.0, u)
         out[q, 1] = a[1] + (b[1] - a[1]) * ease
         # lateral: an ease between the mid-stance keys, one lateral period per stride
         k_ms = k - 1 if k % 2 == 0 else k
-        u_lat = clip_value((tau[q] - (KEY_START + KEY_SPACING * k_ms)) / (2 * KEY_SPACING), 0.0, 1.0)
+        u_lat = clip_value((tau[q] - (start + KEY_SPACING * k_ms)) / (2 * KEY_SPACING), 0.0, 1.0)
         za, zb = _turned(keys[k_ms % RING], c, s)[2], _turned(keys[(k_ms + 2) % RING], c, s)[2]
         z = za + (zb - za) * curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], u_lat)
         if turn.size > 1 or turn[0] != 0.0:

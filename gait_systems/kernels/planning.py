@@ -7,7 +7,7 @@ new foothold, double support by the search of
 :mod:`gait_systems.kernels.pelvis_search`), then the swing's curves with the
 uphill landing try and the terrain adaptation of
 :mod:`gait_systems.kernels.swing`. Legs plan during heel-off, each walker at
-its own offset in that window, so a crowd spreads the cost over frames.
+its own offset in that window (its gait table's ``plan_window``), so a crowd spreads the cost over frames.
 
 The planners' parts live apart: the foothold choice in :mod:`gait_systems.kernels.footholds`, the hips
 for planned pelvis angles in :mod:`gait_systems.kernels.hip_geometry`, and how low the keys must come so
@@ -73,9 +73,6 @@ from gait_systems.kernels.swing_timing import swing_pace, timing_table
 
 Array = np.ndarray
 Ground = Callable[[Array, Array], Array]
-
-PLAN_WINDOW = (0.35, 0.55)
-"""Leg phase times between which a walker plans its leg's next step (its own offset inside)."""
 
 SWING_PLAN_DELAY = 0.03
 """Leg phase time between the pelvis planning of a step and its swing planning."""

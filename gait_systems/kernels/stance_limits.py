@@ -13,6 +13,7 @@ import numpy as np
 
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.kernels import clock, ik, side_roll, slope
+from gait_systems.kernels.gaits import TABLES
 
 Array = np.ndarray
 
@@ -53,7 +54,7 @@ def keep_stance_in_reach(s: dict[str, Array], phase: Array, pos: Array, hip_wf: 
 def limit_dorsiflexion(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, step_dt: Array) -> None:
     """Heel-off feet raised further where the ankle would bend too far (see
     :func:`slope.limit_heel_off_dorsiflexion`); the toes bend back to stay flat."""
-    time_left = (clock.PHASE_ENDS[clock.HEEL_OFF] - t) * s["cycle_s"][:, None]
+    time_left = (TABLES.phase_ends[s["gait"], clock.HEEL_OFF][:, None] - t) * s["cycle_s"][:, None]
     step_dt = np.broadcast_to(step_dt[:, None], t.shape)
     ground_slope = np.maximum(np.abs(s["anchor_pitch"]), np.abs(s["sideroll_foot"]))
     rate = slope.lift_rate(s["toe_off_ms"], s["thigh_len"] + s["shin_len"])

@@ -216,7 +216,7 @@ def test_bad_arguments_are_refused_by_name(world, adult_model) -> None:
     with pytest.raises(ValueError, match="finite"):
         gs.spawn_walker(adult_model, heading=float("nan"))
     e = gs.spawn_walker(adult_model)
-    with pytest.raises(ValueError, match=r"'step_length'.*\[0\.15, 1\.0\]"):
+    with pytest.raises(ValueError, match=r"'step_length'.*\[0\.15, 2\.0\]"):
         gs.set_params(e, dataclasses.replace(gs.GaitParams(), step_length=3.0))
     with pytest.raises(TypeError, match="install_gait_systems|terrain"):
         gs.install_gait_systems(object())

@@ -4,7 +4,7 @@
 
 Each stage's ``step`` is wrapped to compare the pool's live rows before and after it, and to record
 every column it reads, over a mixed walk: rough ground, a steered walker turning, a path, a parameter
-change, a stop and level of detail. A stage reads only the columns it owns, writes by
+change, a stop, a runner and level of detail. A stage reads only the columns it owns, writes by
 :data:`gait_systems.pool.SHARED_WRITES` or declares in :data:`gait_systems.pool.STAGE_READS`, and
 every declared read is made.
 """
@@ -135,6 +135,7 @@ def watched() -> tuple[dict[str, set[str]], dict[str, set[str]]]:
     model = canonical_model()
     walkers = [gs.spawn_walker(model, gs.presets[p], position=(0.0, 2.0 * k))
                for k, p in enumerate(("normal", "brisk", "stroll", "weary"))]
+    walkers.append(gs.spawn_walker(model, gs.GaitParams.for_speed(3.0), position=(0.0, -3.0)))  # a runner
     esper.add_component(walkers[1], gs.WalkIntent(speed=1.6, heading=0.5))
     esper.add_component(walkers[2], gs.PathFollower(waypoints=[(4.0, 2.0), (8.0, -1.0)]))
     gs.set_lod(gs.LodSettings(near_distance=3.0), listener=(0.0, 0.0))

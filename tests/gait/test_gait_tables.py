@@ -49,6 +49,8 @@ def test_the_walk_is_the_first_table_and_the_clock_reads_it() -> None:
     ({"key_times": (0.0, 0.3, 0.5, 0.75)}, "key_times"),
     ({"key_kinds": (LOW, HIGH, LOW)}, "key_times"),
     ({"key_kinds": (LOW, 5, LOW, HIGH)}, "key_kinds"),
+    ({"planner": 5}, "planner"),
+    ({"plan_window": (0.35, 0.65)}, "plan_window"),
 ])
 def test_a_bad_table_is_refused_naming_the_gait_and_the_field(changes, field) -> None:
     with pytest.raises(GaitTableError, match=f"gait table 'walk': {field}"):
@@ -57,13 +59,14 @@ def test_a_bad_table_is_refused_naming_the_gait_and_the_field(changes, field) ->
 
 def test_tables_of_different_shapes_are_not_stacked() -> None:
     short = type(WALK)(**_table(name="hop", phase_names=("stance", "flight"), phase_starts=(0.0, 0.4),
-                                foot=(FLAT, AIRBORNE)))
+                                foot=(FLAT, AIRBORNE), plan_window=(0.2, 0.3)))
     with pytest.raises(GaitTableError, match="phase_starts counts differ"):
         stack((WALK, short))
 
 
 def test_the_clock_reads_each_rows_own_table(monkeypatch) -> None:
     run = type(WALK)(**_table(name="run", phase_starts=(0.0, 0.1, 0.2, 0.36), leg_offsets=(0.0, 0.5),
+                              plan_window=(0.22, 0.3),
                               key_kinds=(HIGH, LOW, HIGH, LOW)))
     monkeypatch.setattr(clock, "TABLES", stack((WALK, run)))
     t = np.array([[0.3, 0.8], [0.4, 0.8]])

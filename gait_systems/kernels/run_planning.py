@@ -1,0 +1,217 @@
+"""The run's step planner (issue 22), batched over the legs that plan this frame: the planner a gait
+table names with :data:`gait_systems.kernels.gaits.RUN_PLANNER`.
+
+A running step has no double support to search: the foot lands one step ahead of the other's
+foothold, the pelvis is lowest at the new foot's mid-stance, as low as the stance knee's flexion puts it
+(``stance_knee``), and highest in the flight that follows (``pelvis_vertical`` higher, half a step on).
+The swing kicks the heel up behind (``swing_heel``) and lands it ahead; it is checked against the terrain
+and the leg's reach as the walk's is (:func:`gait_systems.kernels.swing.adapt_swing_to_terrain`). Phases,
+pelvis, legs, IK and the terrain queries are the walk's stages, reading the run's table
+(:data:`gait_systems.kernels.gaits.RUN`) and shape row (:data:`gait_systems.kernels.gait_shape.RUN`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from gait_systems.canonical import CANONICAL_INDEX
+from gait_systems.kernels import gait_shape as gs
+from gait_systems.kernels.clock import SWING
+from gait_systems.kernels.curves import raise_curve_at
+from gait_systems.kernels.footholds import flat_foot, foothold_shift
+from gait_systems.kernels.frames import apply, yaw_pitch_matrix
+from gait_systems.kernels.gaits import AIRBORNE, TABLES, TOE_PIVOT
+from gait_systems.kernels.heel_off import heel_off_ankle, heel_off_base, knee_reach
+from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
+from gait_systems.kernels.pelvis import RING, key_number, key_time, pelvis_position
+from gait_systems.kernels.steering import body_yaw_ahead
+from gait_systems.kernels.swing import (
+    LANDING_PITCH,
+    SAMPLES,
+    adapt_swing_to_terrain,
+    build_swing_curves,
+    correct_uphill_landing,
+)
+
+Array = np.ndarray
+Ground = Callable[[Array, Array], Array]
+
+THIGHS = np.array([CANONICAL_INDEX["thigh.L"], CANONICAL_INDEX["thigh.R"]])
+SIDE = np.array([-1.0, 1.0])
+"""Lateral sign of the left and right leg (left is -Z)."""
+
+PLANNED, SWING_DUE = 0, 1
+"""``plan_stage`` values (as :mod:`gait_systems.kernels.planning`'s)."""
+
+KICK_AT = 0.4
+"""Swing progress at which the swing heel is raised by ``swing_heel`` (people's running heel is highest,
+near the buttock, 35-45 % into the swing; the knee's swing peak)."""
+
+PUSH_OFF_LIFT = np.radians(50.0)
+"""Heel rise at toe off the swing is first planned from (a leg still pushing off); the swing starts from
+the foot as it is (:func:`gait_systems.kernels.legs.enter_phases` moves the curves' first points)."""
+
+
+def _swing_start(gait: Array) -> Array:
+    return TABLES.phase_starts[gait, SWING]
+
+
+def low_key_height(key_xz: Array, hip_offset: Array, ankle_wf: Array, reach: Array) -> Array:
+    """Height ``(N,)`` of a pelvis key at walker-frame ``key_xz`` ``(N, 2)`` (x, z) whose hip (the key plus
+    ``hip_offset`` ``(N, 3)``) stands ``reach`` ``(N,)`` from the flat stance foot's ankle ``ankle_wf``
+    ``(N, 3)``: the hip above the ankle by what is left of the reach after the horizontal distance (the
+    hip at the ankle's height where even that is out of reach)."""
+    dx = key_xz[:, 0] + hip_offset[:, 0] - ankle_wf[:, 0]
+    dz = key_xz[:, 1] + hip_offset[:, 2] - ankle_wf[:, 2]
+    return ankle_wf[:, 1] + np.sqrt(np.maximum(reach**2 - dx**2 - dz**2, 0.0)) - hip_offset[:, 1]
+
+
+def hip_offset_at(s: dict[str, Array], w: Array, leg: Array, tau_at: Array) -> Array:
+    """Hip offsets ``(N, 3)`` from the pelvis of legs ``leg`` of walkers ``w`` at cycle times ``tau_at``
+    ``(N,)`` as the pelvis curves plan them."""
+    angles = pelvis_angles(s["curves"][w], tau_at[:, None], (s["curves_target"][w], s["tau"][w]))
+    return hip_offsets(angles, s["rest_rel_ms"][w, THIGHS[leg]])[:, 0]
+
+
+def landing_drop(keys: Array, tau_land: Array, gait: Array, hip_offset: Array, ankle_wf: Array, reach: Array,
+                 slot: Array) -> Array:
+    """How far ``(N,)`` to lower key ``slot`` ``(N,)`` of the key rings ``keys`` ``(N, 8, 3)`` so the hip at
+    the landing (cycle time ``tau_land``, the pelvis there plus ``hip_offset`` ``(N, 3)``) is no further
+    than ``reach`` from the landing ankle ``ankle_wf`` ``(N, 3)`` (0 where it is): the pelvis's height there
+    is affine in the key's, its share measured by lowering the key a centimetre."""
+    at = pelvis_position(tau_land, keys, gait=gait) + hip_offset
+    lowered = keys.copy()
+    lowered[np.arange(slot.size), slot, 1] -= 0.01
+    share = np.maximum((at[:, 1] - (pelvis_position(tau_land, lowered, gait=gait) + hip_offset)[:, 1]) / 0.01,
+                       1e-3)
+    most = low_key_height(at[:, ::2] - hip_offset[:, ::2], hip_offset, ankle_wf, reach) + hip_offset[:, 1]
+    return np.maximum(at[:, 1] - most, 0.0) / share
+
+
+def plan_run_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
+                   ground: Ground) -> None:
+    """Plan running leg ``legs[i]`` of walker ``walkers[i]``'s next step (in place on ``s``): the foothold
+    and the two pelvis keys after it, the low one at its mid-stance and the high one in the flight after
+    (:func:`plan_run_swings` follows). The high key before the landing moves to halfway between the two
+    low keys around it (the pelvis has not reached the segment that key shapes yet).
+
+    Args:
+        s: pool arrays (full rows, indexed by walker).
+        walkers: ``(N,)`` walker rows; legs: ``(N,)`` 0 (left) or 1 (right).
+        eff: effective parameters ``(N,)`` each (:meth:`gait_systems.state.GaitWorld.effective_params`):
+            ``step``, ``width``, ``fpa``, ``offset``, ``lateral``, ``vertical``, ``stance_knee`` (rad).
+        ground: terrain heights at walker-frame ``(x, z)`` of shape ``(N, ...)``.
+    """
+    n = walkers.size
+    w, leg, other = walkers, legs, 1 - legs
+    rows = np.arange(n)
+    gait = s["gait"][w].astype(np.int64)
+    side = SIDE[leg]
+    tau = s["tau"][w]
+    tau_land = tau + (1.0 - np.mod(tau + TABLES.leg_offsets[gait, leg], 1.0))
+    k_low = key_number(tau_land, gait) + 1  # the first key after the landing: the new mid-stance
+    heel_off, toe_off = s["heel_off_ms"][w, leg], s["toe_off_ms"][w, leg]
+    thigh, shin = s["thigh_len"][w, leg], s["shin_len"][w, leg]
+
+    new_z = side * 0.5 * eff["width"]
+    yaw_new = -side * eff["fpa"]
+    prev_shift = s["foothold_wf"][w, other, 0] - s["foothold_nominal_x"][w, other]
+    nominal = s["foothold_nominal_x"][w, other] + eff["step"]
+    new_x = nominal + foothold_shift(nominal, new_z, yaw_new, toe_off - heel_off, s["toe_len"][w, leg],
+                                     ground, prev_shift)
+    new_y = ground(new_x[:, None], new_z[:, None])[:, 0]
+    hold_new = np.stack([new_x, new_y, new_z], axis=1)
+    ankle_n, _, _ = flat_foot(hold_new, yaw_new, heel_off, toe_off, ground)
+
+    keys = s["keys"][w].copy()
+    low_xz = np.stack([new_x + eff["offset"], side * 0.5 * eff["lateral"]], axis=1)
+    offset = hip_offset_at(s, w, leg, key_time(k_low, gait))
+    low_y = low_key_height(low_xz, offset, ankle_n, knee_reach(thigh, shin, eff["stance_knee"]))
+    low = np.stack([low_xz[:, 0], low_y, low_xz[:, 1]], axis=1)
+    before = keys[rows, np.mod(k_low - 2, RING)]
+    keys[rows, np.mod(k_low - 1, RING)] = np.stack(
+        [0.5 * (before[:, 0] + low[:, 0]), 0.5 * (before[:, 1] + low[:, 1]) + eff["vertical"], np.zeros(n)],
+        1)
+    keys[rows, np.mod(k_low, RING)] = low
+    keys[rows, np.mod(k_low + 1, RING)] = np.stack(
+        [low[:, 0] + 0.5 * eff["step"], low[:, 1] + eff["vertical"], np.zeros(n)], 1)
+    # the landing leg reaches its heel strike with the table's landing knee: lower the flight before it
+    land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
+    land_reach = knee_reach(thigh, shin, gs.SHAPES[gait, gs.LANDING_KNEE])
+    flight = np.mod(k_low - 1, RING)
+    land_offset = hip_offset_at(s, w, leg, tau_land)
+    keys[rows, flight, 1] -= landing_drop(keys, tau_land, gait, land_offset, land_ankle, land_reach, flight)
+    s["keys"][w] = keys
+    s["foothold_wf"][w, leg] = hold_new
+    s["foothold_nominal_x"][w, leg] = nominal
+    s["foothold_yaw"][w, leg] = yaw_new
+    s["plan_stage"][w, leg] = SWING_DUE
+    rising = TABLES.foot[gait, s["phase"][w, leg]] == TOE_PIVOT
+    s["ho_base"][w, leg] = np.where(rising, s["ho_base"][w, leg],
+                                    heel_off_base(eff["step"], thigh + shin,
+                                                  np.linalg.norm(toe_off, axis=-1)))
+
+
+def _hips_at(s: dict[str, Array], w: Array, leg: Array, tau: Array, tau_at: Array) -> Array:
+    """Hips ``(N, M, 3)`` of legs ``leg`` of walkers ``w`` at cycle times ``tau_at`` ``(N, M)`` as the keys
+    and curves now plan them (the body turned as far as it will still be catching up with its frame)."""
+    yaw_ahead = body_yaw_ahead(s, w, tau_at)
+    angles = pelvis_angles(s["curves"][w], tau_at, (s["curves_target"][w], tau))
+    angles[..., 0] += yaw_ahead
+    keys = np.broadcast_to(s["keys"][w][:, None], (*tau_at.shape, RING, 3))
+    gait = np.broadcast_to(s["gait"][w].astype(np.int64)[:, None], tau_at.shape)
+    hip_rel = s["rest_rel_ms"][w, THIGHS[leg]]
+    return pelvis_position(tau_at, keys, yaw_ahead, gait=gait) + hip_offsets(angles, hip_rel)
+
+
+def plan_run_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
+                    ground: Ground, samples: int = SAMPLES) -> None:
+    """Second planning stage of a running step: the swing's heel height (kicked up by ``swing_heel`` at
+    :data:`KICK_AT`) and pitch curves from the foot at toe off to the foothold, the uphill landing try
+    and the adaptation to terrain and reach; the swing keeps an even pace. Arguments as
+    :func:`plan_run_steps` (and ``eff["swing_heel"]``, metres); writes ``swing_height``,
+    ``swing_height_raw``, ``swing_rotation``, ``swing_timing`` and ``plan_stage``."""
+    n = walkers.size
+    w, leg = walkers, legs
+    gait = s["gait"][w].astype(np.int64)
+    tau = s["tau"][w]
+    tau_land = tau + (1.0 - np.mod(tau + TABLES.leg_offsets[gait, leg], 1.0))
+    heel_off, toe_off = s["heel_off_ms"][w, leg], s["toe_off_ms"][w, leg]
+    thigh, shin = s["thigh_len"][w, leg], s["shin_len"][w, leg]
+    hold_new, yaw_new = s["foothold_wf"][w, leg], s["foothold_yaw"][w, leg]
+    swinging = np.asarray(TABLES.foot[gait, s["phase"][w, leg]] == AIRBORNE)
+    # the heel at toe off: the foot as it left the ground, or, still pushing off, raised as it will be
+    yaw, pitch0 = s["foot_yaw"][w, leg], s["anchor_pitch"][w, leg]
+    ankle_end = heel_off_ankle(s["toe_anchor_wf"][w, leg], yaw, pitch0, np.full(n, PUSH_OFF_LIFT), toe_off,
+                               s["toe_len"][w, leg])
+    planned_heel = ankle_end + apply(yaw_pitch_matrix(yaw, pitch0 - PUSH_OFF_LIFT), heel_off)
+    start_heel = np.where(swinging[:, None], s["swing_start_wf"][w, leg], planned_heel)
+    pitch_start = np.where(swinging, s["swing_rotation"][w, leg, 0, 1], pitch0 - PUSH_OFF_LIFT)
+    ground_start = s["heel_anchor_wf"][w, leg, 1]
+    height, rotation = build_swing_curves(start_heel[:, 1], ground_start, hold_new[:, 1], pitch_start,
+                                          np.zeros(n))
+    height = raise_curve_at(height, np.full(n, KICK_AT), eff["swing_heel"])
+    rotation[:, 0, 1] = pitch_start
+    raw = height.copy()
+    swing_share = 1.0 - _swing_start(gait)
+    u = np.linspace(0.0, 1.0, samples + 1)
+    tau_sw = tau_land[:, None] - swing_share[:, None] * (1.0 - u)[None, :]
+    hip_sw = _hips_at(s, w, leg, tau, tau_sw)
+    rotation = correct_uphill_landing(rotation, hip_sw[:, -1], hold_new, yaw_new, thigh, shin, heel_off,
+                                      toe_off, ground)
+    swing_rows = {
+        "swing_start_wf": start_heel, "foothold_wf": hold_new, "swing_ground_y": ground_start,
+        "swing_height": height, "swing_rotation": rotation,
+        "swing_start_yaw": yaw, "foothold_yaw": yaw_new,
+        "swing_toe_bend": np.where(swinging, s["swing_toe_bend"][w, leg], 0.0),
+    }
+    hip_z = s["rest_rel_ms"][w, THIGHS[leg], 2]
+    height = adapt_swing_to_terrain(swing_rows, hip_sw[:, 1:], u[1:], hip_z, thigh, shin, heel_off, toe_off,
+                                    ground)
+    s["swing_timing"][w, leg] = 0.0  # an even pace
+    s["swing_height"][w, leg] = height
+    s["swing_height_raw"][w, leg] = raw
+    s["swing_rotation"][w, leg] = rotation
+    s["plan_stage"][w, leg] = PLANNED
