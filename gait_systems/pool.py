@@ -85,12 +85,13 @@ SCHEMA: dict[str, Column] = {
             arm_hang_ms=(2, 2, 3), arm_hinge_ms=(2, 3), arm_flexion=(2,), extra_width=(), clearance=()),
     # parameters (raw GaitParams fields) and the pelvis curves they ask for
     **_cols(PARAMS, params=(len(PARAM_NAMES),), curves_target=PERIODIC_SHAPE),
-    **_cols(PARAMS, dtype=I8, gait=()),  # the row's gait table (kernels/gaits.py; 0: the walk)
+    **_cols(PARAMS, dtype=I8, gait_wanted=()),  # the gait the parameters ask for (params.gait_for)
     # the walker frame (turned at landings by the steering)
     **_cols("steering", FRAME, origin_ws=(3,), heading=()),
     # clock; tau_old and crossed: the sub-step's start and the legs that crossed a phase boundary in it
     **_cols("clock", tau=(), tau_old=(), t=(2,), cycle_s=()),
-    **_cols("clock", dtype=I8, phase=(2,)),
+    **_cols("clock", dtype=I8, phase=(2,), gait=()),  # gait: the row's table (kernels/gaits.py; 0: the walk)
+    **_cols("clock", dtype=I8, default=-1, gait_from=()),  # the gait left this sub-step (kernels/gait_switch)
     **_cols("clock", dtype=B1, crossed=(2,)),
     # steering (issue 6; kernels/steering.py): set up by the steering stage on a row's first sub-step
     **_cols("steering", dtype=B1, steer_ready=(), steer_steered=(), steer_hold=(), steer_has_target=(),
@@ -107,7 +108,7 @@ SCHEMA: dict[str, Column] = {
     **_cols("planning", WF_POINT, foothold_wf=(2, 3), keys=(RING, 3)),
     **_cols("planning", WF_YAW, foothold_yaw=(2,)),
     **_cols("planning", WF_X, foothold_nominal_x=(2,)),
-    **_cols("planning", dtype=I8, plan_stage=(2,)),
+    **_cols("planning", dtype=I8, plan_stage=(2,), plan_gait=(2,)),  # plan_gait: the gait wished at the plan
     **_cols("planning", dtype=B1, steer_closing=(2,)),
     **_cols("planning", swing_height=(2, 10, 2), swing_height_raw=(2, 10, 2), swing_rotation=(2, 4, 2),
             swing_timing=(2, TIMING_KNOTS + 1)),
@@ -147,7 +148,8 @@ here that no stage makes any more."""
 
 STAGE_READS: dict[str, tuple[str, ...]] = {
     "clock": (
-        "gait", "params", "steer_hold", "steer_hold_tau", "steer_steered", "steer_tempo", "time_scale",
+        "gait_wanted", "params", "plan_gait", "steer_hold", "steer_hold_tau", "steer_steered", "steer_tempo",
+        "time_scale",
     ),
     "steering": (
         "ankle_anchor_wf", "ankle_target_wf", "clearance", "crossed", "cycle_s", "entity", "foot_yaw",
@@ -162,6 +164,7 @@ STAGE_READS: dict[str, tuple[str, ...]] = {
     ),
     "planning": (
         "anchor_pitch", "crossed", "curves", "curves_target", "cycle_s", "extra_width", "foot_yaw", "gait",
+        "gait_from", "gait_wanted",
         "heading", "heel_anchor_wf", "heel_off_ms", "hips_height", "ho_knee0", "ho_lift", "len_scale",
         "origin_ws", "params", "phase", "plan_offset", "rest_rel_ms", "shin_len", "steer_has_target",
         "steer_replan", "steer_scale", "steer_target", "steer_yaw_offset", "steer_yaw_rate", "swing_start_wf",

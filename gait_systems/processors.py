@@ -24,6 +24,7 @@ from engine.terrain.base import foot_ground_angle
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.kernels import (
     clock,
+    gait_switch,
     heel_off,
     legs,
     obstacles,
@@ -80,10 +81,11 @@ class GaitStage:
 
 
 class GaitClockProcessor(GaitStage):
-    """Advances time. Reads ``params``, ``time_scale``; writes ``cycle_s`` (moving toward the cycle
-    duration at :data:`CYCLE_RATE`, so a new tempo does not jerk), ``tau``, ``t``, ``phase`` and the
-    crossing masks the legs use. A steered walker's cycle duration is scaled by its ``steer_tempo``
-    (the steering's speed wish)."""
+    """Advances time. Reads ``params``, ``time_scale``, ``gait_wanted``; writes ``cycle_s`` (moving toward the
+    cycle duration at :data:`CYCLE_RATE`, so a new tempo does not jerk), ``tau``, ``t``, ``phase``, the
+    crossing masks the legs use and the row's ``gait`` (``gait_from``: the gait it left this sub-step,
+    :mod:`gait_systems.kernels.gait_switch`). A steered walker's cycle duration is scaled by its
+    ``steer_tempo`` (the steering's speed wish)."""
 
     stage = "clock"
 
@@ -103,8 +105,12 @@ class GaitClockProcessor(GaitStage):
                                    step_cycles)
         tau_new, _, t_new, phase_new, crossed = clock.advance_phase(s["tau"], step_cycles,
                                                                     s["gait"])
+        # a wished gait is taken when every foot does the same in it (kernels/gait_switch.py)
+        gait, phase_new, gait_from = gait_switch.switch_gaits(t_new, phase_new, s["gait"], s["gait_wanted"],
+                                                              s["plan_gait"])
         s["tau"][:] = tau_new
         s["t"][:] = t_new
+        s["gait"][:], s["gait_from"][:] = gait, gait_from
         s["phase"][:] = phase_new
         s["crossed"][:] = crossed
         p.time += p.sub_dt
@@ -287,6 +293,9 @@ class StepPlanningProcessor(GaitStage):
             eff["step"], a["steer_scale"][walkers], a["steer_has_target"][walkers],
             a["steer_target"][walkers], a["origin_ws"][walkers][:, ::2], a["heading"][walkers],
             a["foothold_wf"][walkers, 1 - leg, 0])
+        last = a["foothold_wf"][walkers, 1 - leg, 0] - a["foothold_wf"][walkers, leg, 0]
+        eff["step"] = gait_switch.switching_step(eff["step"], a["gait"][walkers], a["gait_wanted"][walkers],
+                                                 last)
         return eff
 
     def step(self) -> None:
@@ -301,6 +310,10 @@ class StepPlanningProcessor(GaitStage):
         phase, t, stage = p.view("phase"), p.view("t"), p.view("plan_stage")
         landed = entered(p.view("crossed"), phase, gait, HEEL_PIVOT)
         stage[landed | p.view("steer_replan")] = planning.PELVIS_DUE  # a landing; a frame turned since
+        switched = np.nonzero(p.view("gait_from") != gait_switch.NO_SWITCH)[0]
+        if switched.size:  # a new gait joins the old (its keys, the swing in flight, the next step)
+            gait_switch.plan_switch(p.stage_view(self.stage), switched, self.gait.effective_params(switched),
+                                    self.gait.ground_wf(switched))
         modes = foot_modes(phase, gait)
         swinging = modes == AIRBORNE
         rolling = modes == TOE_PIVOT

@@ -25,7 +25,7 @@ from gait_systems.kernels.frames import bone_frame, walker_to_world_xz, yaw_pitc
 from gait_systems.kernels.gaits import AIRBORNE, GAITS, RUN_GAIT, TABLES, WALK_GAIT, WALK_PLANNER, foot_modes
 from gait_systems.kernels.planning import keep_planned_stance_in_reach
 from gait_systems.outputs import PoseBatch, WalkerProbe
-from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams
+from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams, gait_for
 from gait_systems.pool import PERIODIC_OFFSETS, P, WalkerPool
 from gait_systems.rig import GaitRig, build_gait_rig, retarget_globals
 from gait_systems.run_start import start_running
@@ -189,7 +189,7 @@ class GaitWorld:
         hinges = np.repeat(np.stack([rig.knee_axis_ms, rig.elbow_axis_ms], axis=1), 2, axis=1)
         a["rest_bone_frames_ms"][slot] = bone_frame(rig.rest_bone_dirs_ms, hinges)
         a["rest_rel_ms"][slot] = rig.rest_pos_ms - hips
-        a["gait"][slot] = RUN_GAIT if params.runs else WALK_GAIT
+        a["gait"][slot] = a["gait_wanted"][slot] = RUN_GAIT if params.runs else WALK_GAIT
         self._write_params(slot, params, initial=True)
         rows = np.array([slot])
         start = start_running if params.runs else start_walking
@@ -273,12 +273,17 @@ class GaitWorld:
         return walker.slot
 
     def set_params(self, entity: int, params: GaitParams) -> None:
-        """New parameters for a walking walker, blended in without a jump."""
+        """New parameters for a walking walker, blended in without a jump; parameters past the walker's
+        run speed (or under it by its hysteresis, for a runner) ask for the other gait
+        (:func:`gait_systems.params.gait_for`), which it takes within a stride."""
         if not isinstance(params, GaitParams):
             raise TypeError(f"set_params: params must be GaitParams, got {type(params).__name__}")
         params.validate()
         slot = self.slot_of(entity)
         esper.component_for_entity(entity, GaitParamsComponent).params = params
+        a = self.pool.a
+        running = gait_for(params, running=bool(a["gait_wanted"][slot] == RUN_GAIT))
+        a["gait_wanted"][slot] = RUN_GAIT if running else WALK_GAIT  # taken within a stride (gait_switch)
         self._write_params(slot, params, initial=False)
         rows = np.array([slot])
         if TABLES.planner[self.pool.a["gait"][slot]] == WALK_PLANNER:

@@ -57,6 +57,11 @@ class GaitTable:
         plan_window: leg phase times, before the foot lifts, between which a leg plans its next step
             (each walker at its own offset inside; the planning stage plans while the foot pivots on its
             toes, else as it lifts).
+        lands_own_plan: a switch into this gait waits until the foot in the air was planned for it (the
+            walk's double support cannot span a running step); else it lands where the old gait planned.
+        pace_keys: pelvis keys after a switch into this gait placed at the pelvis's pace at the switch
+            rather than over the feet (a run starts at the walk's pace and speeds up step by step; a walk
+            slows down at once to its feet's).
     """
 
     name: str
@@ -68,6 +73,8 @@ class GaitTable:
     key_kinds: tuple[int, ...]
     planner: int = WALK_PLANNER
     plan_window: tuple[float, float] = (0.35, 0.55)
+    lands_own_plan: bool = True
+    pace_keys: int = 0
 
     def __post_init__(self) -> None:
         self.validate()
@@ -114,6 +121,8 @@ class GaitTable:
                       f"got {self.key_times}")
         if any(kind not in (LOW, HIGH) for kind in self.key_kinds):
             raise bad("key_kinds", f"must be LOW (0) or HIGH (1), got {self.key_kinds}")
+        if not 0 <= self.pace_keys <= 4:
+            raise bad("pace_keys", f"must be 0-4, got {self.pace_keys}")
         if self.planner not in range(len(PLANNERS)):
             raise bad("planner", f"must index {PLANNERS}, got {self.planner}")
         lo, hi = (float(v) for v in self.plan_window)
@@ -138,6 +147,8 @@ WALK = GaitTable(
     key_kinds=(LOW, HIGH, LOW, HIGH),
     planner=WALK_PLANNER,
     plan_window=(0.35, 0.55),
+    lands_own_plan=True,
+    pace_keys=1,
 )
 """The walk (GAIT_SPEC §7, §8, with the departures noted)."""
 
@@ -155,6 +166,8 @@ RUN = GaitTable(
     key_kinds=(LOW, HIGH, LOW, HIGH),
     planner=RUN_PLANNER,
     plan_window=(0.19, 0.27),
+    lands_own_plan=False,
+    pace_keys=4,
 )
 """The run: two flights a cycle, no double support, the same feet behaviours and legs as the walk."""
 
@@ -176,7 +189,8 @@ class StackedTables:
         foot: ``(G, P)`` int64 foot behaviours; contact: ``(G, P)`` bool.
         leg_offsets: ``(G, 2)``.
         key_times: ``(G, K)``; key_kinds: ``(G, K)`` int64.
-        planner: ``(G,)`` int64; plan_window: ``(G, 2)``.
+        planner: ``(G,)`` int64; plan_window: ``(G, 2)``; lands_own_plan: ``(G,)`` bool; pace_keys:
+        ``(G,)`` int64.
     """
 
     phase_starts: Array
@@ -188,6 +202,8 @@ class StackedTables:
     key_kinds: Array
     planner: Array
     plan_window: Array
+    lands_own_plan: Array
+    pace_keys: Array
 
 
 def stack(gaits: tuple[GaitTable, ...]) -> StackedTables:
@@ -203,8 +219,8 @@ def stack(gaits: tuple[GaitTable, ...]) -> StackedTables:
 
     return StackedTables(arr("phase_starts"), arr("phase_ends"), arr("foot", np.int64), arr("contact", bool),
                          arr("leg_offsets"), arr("key_times"), arr("key_kinds", np.int64),
-                         arr("planner", np.int64),
-                         arr("plan_window"))
+                         arr("planner", np.int64), arr("plan_window"), arr("lands_own_plan", bool),
+                         arr("pace_keys", np.int64))
 
 
 TABLES = stack(GAITS)

@@ -241,6 +241,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     s["foothold_nominal_x"][w, leg] = nominal
     s["foothold_yaw"][w, leg] = yaw_new
     s["plan_stage"][w, leg] = SWING_DUE
+    s["plan_gait"][w, leg] = s["gait_wanted"][w]  # (a switch of gait waits for a step planned for it)
     # the least heel rise of this leg's next heel-off, from this step; a heel-off under way keeps its own
     # (a stop replanned mid heel-off shortened it: the heel stopped rising for a frame as the hips went on,
     # and the knee straightened 10 deg)

@@ -148,6 +148,7 @@ def plan_run_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[s
     s["foothold_nominal_x"][w, leg] = nominal
     s["foothold_yaw"][w, leg] = yaw_new
     s["plan_stage"][w, leg] = SWING_DUE
+    s["plan_gait"][w, leg] = s["gait_wanted"][w]  # (a switch of gait waits for a step planned for it)
     rising = TABLES.foot[gait, s["phase"][w, leg]] == TOE_PIVOT
     s["ho_base"][w, leg] = np.where(rising, s["ho_base"][w, leg],
                                     heel_off_base(eff["step"], thigh + shin,

@@ -1,0 +1,121 @@
+"""Walk-run transitions (issue 22 item 3): parameters past the run speed make a walker run within a
+stride, and back (with hysteresis), with no joint turning more than 15 deg a 60 Hz frame, no pelvis jump,
+no slip; footstep events at every contact and push-off."""
+
+from __future__ import annotations
+
+import esper
+import numpy as np
+import pytest
+
+import gait_systems as gs
+from engine.terrain import flat_profile
+from gait_systems.params import GaitParams
+
+from .conftest import canonical_model
+
+RUN_AT, WALK_AT, FRAMES = 120, 330, 560
+"""Frames at which the runner's and the walker's parameters are set, and frames simulated."""
+
+
+def _angle(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    cos = np.sum(u * v, axis=-1) / (np.linalg.norm(u, axis=-1) * np.linalg.norm(v, axis=-1))
+    return np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+
+
+def _record() -> dict[str, np.ndarray]:
+    name = "run-transitions"
+    esper.switch_world(name)
+    gs.install_gait_systems(flat_profile())
+    entity = gs.spawn_walker(canonical_model(), gs.presets["normal"])
+    queue = gs.footstep_queue()
+    rec: dict[str, list] = {k: [] for k in ("gait", "contact", "root", "knee", "hip", "ankle", "heel", "toe",
+                                            "phase", "cycle")}
+    events = []
+    for frame in range(FRAMES):
+        if frame == RUN_AT:
+            gs.set_params(entity, GaitParams.for_speed(3.0))
+        if frame == WALK_AT:
+            gs.set_params(entity, gs.presets["normal"])
+        esper.process(1 / 60)
+        pr = gs.probe(entity)
+        rec["gait"].append(pr.gait)
+        rec["contact"].append(pr.contact.copy())
+        rec["root"].append(pr.root_ws.copy())
+        rec["knee"].append(np.degrees(pr.knee_flexion))
+        legs = [[pr.joint_ws(f"{j}.{s}") for j in ("thigh", "shin", "foot", "toe")] for s in "LR"]
+        legs = np.array(legs)
+        rec["hip"].append(_angle(legs[:, 1] - legs[:, 0], np.array([0.0, -1.0, 0.0])))
+        rec["ankle"].append(_angle(legs[:, 2] - legs[:, 1], legs[:, 3] - legs[:, 2]))
+        rec["heel"].append(pr.heel_ws.copy())
+        rec["toe"].append(pr.toe_ws.copy())
+        rec["phase"].append([p[0] for p in pr.phase])
+        rec["cycle"].append(gs.gait_world().pool.a["cycle_s"][0])
+        events += [(frame, e.foot, e.kind) for e in queue.read()]
+    esper.switch_world("default")
+    esper.delete_world(name)
+    out = {k: np.array(v) for k, v in rec.items()}
+    out["events"] = np.array(events, dtype=object)
+    return out
+
+
+@pytest.fixture(scope="module")
+def record() -> dict[str, np.ndarray]:
+    return _record()
+
+
+def _switch(rec: dict[str, np.ndarray], frm: str, to: str, after: int) -> int:
+    gait = rec["gait"]
+    frames = [f for f in range(after, FRAMES) if gait[f] == to and gait[f - 1] == frm]
+    assert frames, f"no switch from {frm} to {to} after frame {after}"
+    return frames[0]
+
+
+def test_a_walker_runs_within_a_stride_of_its_run_parameters_and_walks_again(record) -> None:
+    run_from = _switch(record, "walk", "run", RUN_AT)
+    walk_from = _switch(record, "run", "walk", WALK_AT)
+    assert (run_from - RUN_AT) / 60.0 < record["cycle"][RUN_AT]  # within one stride
+    assert (walk_from - WALK_AT) / 60.0 < record["cycle"][WALK_AT]
+    contact = record["contact"]
+    assert not np.any(contact[run_from + 30:walk_from].all(axis=1))  # running: no double support
+    assert np.any(~contact[run_from:walk_from].any(axis=1))  # flights
+    assert not np.any(~contact[walk_from:].any(axis=1))  # walking: a foot always down
+    assert np.any(contact[walk_from:].all(axis=1))
+
+
+def test_the_transitions_turn_no_joint_too_fast_nor_move_the_pelvis_by_a_jump(record) -> None:
+    for joint in ("hip", "knee", "ankle"):
+        step = np.abs(np.diff(record[joint], axis=0))
+        assert step.max() < 15.0, (joint, step.max(), np.unravel_index(step.argmax(), step.shape))
+    root = record["root"]
+    assert np.abs(np.diff(root[:, 1])).max() < 0.012  # height, m a frame (running: 6 mm)
+    assert np.linalg.norm(np.diff(root, axis=0), axis=1).max() < 5.0 / 60.0  # no faster than 5 m/s
+    assert all(np.all(np.isfinite(record[k])) for k in ("root", "knee", "heel", "toe"))
+
+
+def test_planted_feet_hold_through_the_transitions(record) -> None:
+    phase = record["phase"]
+    assert min(record["heel"][..., 1].min(), record["toe"][..., 1].min()) > -0.005
+    for leg in (0, 1):
+        flat = (phase[1:, leg] == "mid_stance") & (phase[:-1, leg] == "mid_stance")
+        for point in ("heel", "toe"):
+            slip = np.linalg.norm(np.diff(record[point][:, leg], axis=0), axis=-1)[flat]
+            assert slip.max() < 0.003
+
+
+def test_footstep_events_come_at_every_contact_and_push_off(record) -> None:
+    contact = record["contact"]
+    events = record["events"]
+    for leg, foot in ((0, "L"), (1, "R")):
+        landings = np.nonzero(contact[1:, leg] & ~contact[:-1, leg])[0] + 1
+        lifts = np.nonzero(~contact[1:, leg] & contact[:-1, leg])[0] + 1
+        strikes = [f for f, ft, kind in events if ft == foot and kind == "heel_strike"]
+        offs = [f for f, ft, kind in events if ft == foot and kind == "toe_off"]
+        assert sorted(strikes) == landings.tolist()
+        assert sorted(offs) == lifts.tolist()
+
+
+def test_between_the_speeds_a_walker_keeps_its_gait() -> None:
+    from gait_systems.params import gait_for
+    between = GaitParams.for_speed(1.9)  # under run_speed 2.0, over 2.0 - run_hysteresis 0.2
+    assert gait_for(between, running=True) and not gait_for(between, running=False)
