@@ -58,6 +58,11 @@ def _speed(owner: str, value: object) -> float | None:
     return None if value is None else _finite(owner, "speed", value, 0.0)
 
 
+def _facing(owner: str, facing: object, look_at: object) -> tuple[float | None, tuple[float, float] | None]:
+    return (None if facing is None else _finite(owner, "facing", facing),
+            None if look_at is None else _point(owner, "look_at", look_at))
+
+
 @dataclass
 class WalkIntent:
     """Where a walker wants to go; the steering stage turns it into the gait's speed and heading.
@@ -76,12 +81,18 @@ class WalkIntent:
         heading: desired walking direction about +Y, radians (0 walks toward +X).
         target: world ``(x, z)`` to walk to and stop at, or None; overrides ``heading``.
         arrive_radius: distance (m) from ``target`` at which the walker stops.
+        facing: the direction the walker faces, about +Y, radians, or None (the default): it faces
+            where it walks. Apart from ``heading`` it walks sideways, backward or at a slant, turning
+            its body (at most 25 degrees a step) to the facing; standing, it turns on the spot.
+        look_at: world ``(x, z)`` the walker faces, or None; overrides ``facing``.
     """
 
     speed: float | None = None
     heading: float = 0.0
     target: tuple[float, float] | None = None
     arrive_radius: float = 0.15
+    facing: float | None = None
+    look_at: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         self.speed = _speed("WalkIntent", self.speed)
@@ -89,6 +100,7 @@ class WalkIntent:
         self.arrive_radius = _finite("WalkIntent", "arrive_radius", self.arrive_radius, 0.0)
         if self.target is not None:
             self.target = _point("WalkIntent", "target", self.target)
+        self.facing, self.look_at = _facing("WalkIntent", self.facing, self.look_at)
 
 
 @dataclass
@@ -110,6 +122,8 @@ class PathFollower:
             speed, as for :attr:`WalkIntent.speed`.
         index: the waypoint walked to now.
         done: True once the last waypoint of an open path is reached.
+        facing, look_at: the direction (radians) or world ``(x, z)`` point the walker faces while it
+            walks the path, as for :attr:`WalkIntent.facing`; None (the default): along the path.
     """
 
     waypoints: list[tuple[float, float]] = field(default_factory=list)
@@ -118,6 +132,8 @@ class PathFollower:
     speed: float | None = None
     index: int = 0
     done: bool = False
+    facing: float | None = None
+    look_at: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         if isinstance(self.waypoints, (str, bytes)) or not hasattr(self.waypoints, "__iter__"):
@@ -130,6 +146,7 @@ class PathFollower:
         if not 0 <= int(self.index) < len(self.waypoints):
             raise ValueError(f"PathFollower: index {self.index!r} outside 0..{len(self.waypoints) - 1}")
         self.index = int(self.index)
+        self.facing, self.look_at = _facing("PathFollower", self.facing, self.look_at)
 
 
 WALKER_COMPONENTS: tuple[type, ...] = (Walker, GaitParamsComponent, WalkerModel, WalkIntent, PathFollower)

@@ -100,6 +100,9 @@ SCHEMA: dict[str, Column] = {
             steer_hold_tau=(), steer_target=(2,)),
     **_cols("steering", default=1.0, steer_scale=(), steer_tempo=()),
     **_cols("steering", WF_YAW, steer_yaw_offset=()),
+    # the walking direction relative to the body's facing (issue 23; kernels/travel.py): 0 walks where the
+    # walker faces; a frame turn leaves it (the body turns with the frame)
+    **_cols("steering", travel_yaw=()),
     # walls and ledges ahead (issue 17; kernels/obstacles.py), checked at landings and new wishes
     **_cols("steering", ahead_wish=(), ahead_heading=(), ahead_stop=(2,), ahead_age=()),
     # terrain samples (heel, toe per foot)
@@ -112,6 +115,9 @@ SCHEMA: dict[str, Column] = {
     **_cols("planning", dtype=B1, steer_closing=(2,)),
     **_cols("planning", swing_height=(2, 10, 2), swing_height_raw=(2, 10, 2), swing_rotation=(2, 4, 2),
             swing_timing=(2, TIMING_KNOTS + 1)),
+    # a step along a travel direction (swing_along): its swing's sideways bulge (else toward the hip line)
+    **_cols("planning", swing_bulge=(2,)),
+    **_cols("planning", dtype=B1, swing_along=(2,)),
     # pelvis; curve_values: the periodic curves' values this sub-step (the arms' read theirs)
     **_cols("pelvis", curves=PERIODIC_SHAPE, pelvis_angles=(3,), curve_values=(len(PERIODIC_CURVES),)),
     **_cols("pelvis", WF_POINT, pelvis_wf=(3,), joint_pos_wf=(N_CANON, 3)),
@@ -168,16 +174,16 @@ STAGE_READS: dict[str, tuple[str, ...]] = {
         "heading", "heel_anchor_wf", "heel_off_ms", "hips_height", "ho_knee0", "ho_lift", "len_scale",
         "origin_ws", "params", "phase", "plan_offset", "rest_rel_ms", "shin_len", "steer_has_target",
         "steer_replan", "steer_scale", "steer_target", "steer_yaw_offset", "steer_yaw_rate", "swing_start_wf",
-        "swing_toe_bend", "t", "tau", "thigh_len", "toe_anchor_wf", "toe_len", "toe_off_ms",
+        "swing_toe_bend", "t", "tau", "thigh_len", "toe_anchor_wf", "toe_len", "toe_off_ms", "travel_yaw",
     ),
     "pelvis": (
-        "curves_target", "gait", "keys", "steer_yaw_offset", "tau", "tau_old",
+        "curves_target", "gait", "keys", "steer_yaw_offset", "tau", "tau_old", "travel_yaw",
     ),
     "legs": (
         "crossed", "cycle_s", "entity", "foothold_wf", "foothold_yaw", "gait", "ground_heel_y",
         "ground_pitch", "ground_toe_y", "heading", "heel_off_ms", "len_scale", "origin_ws", "params",
-        "phase", "rest_bone_frames_ms", "rest_rel_ms", "shin_len", "steer_scale", "swing_timing", "t",
-        "thigh_len", "toe_len", "toe_off_ms",
+        "phase", "rest_bone_frames_ms", "rest_rel_ms", "shin_len", "steer_scale", "swing_along",
+        "swing_bulge", "swing_timing", "t", "thigh_len", "toe_len", "toe_off_ms", "travel_yaw",
     ),
     "upper_body": (
         "arm_flexion", "arm_hang_ms", "arm_hinge_ms", "curve_values", "forearm_len", "params",

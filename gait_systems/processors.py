@@ -35,11 +35,12 @@ from gait_systems.kernels import (
     stance_limits,
     steering,
     step_share,
+    travel,
     upper_body,
 )
 from gait_systems.kernels.frames import yaw_roll_pitch_matrix
 from gait_systems.kernels.gaits import AIRBORNE, HEEL_PIVOT, TABLES, TOE_PIVOT, entered, foot_modes
-from gait_systems.pool import PERIODIC_OFFSETS, TURNED_COLUMNS, FootstepEvent, StageView
+from gait_systems.pool import PERIODIC_OFFSETS, SCHEMA, TURNED_COLUMNS, FootstepEvent, StageView
 from gait_systems.state import GaitWorld
 from gait_systems.steering_wishes import WishGatherer
 
@@ -57,6 +58,9 @@ UPPER_JOINTS = np.array([i for name, i in CJ.items()
 
 NO_JOINTS = np.zeros(0, dtype=np.int64)
 """No joints (:func:`steering.turn_about_hips` turning the hips alone)."""
+
+PLANNED_COLUMNS = (*(name for name, col in SCHEMA.items() if col.owner == "planning"), "ho_base")
+"""The columns the step planner writes (:func:`travel.plan_along_travel` writes them back)."""
 
 class GaitStage:
     """Base of the gait stages: ``step()`` runs the stage on all live walkers for ``pool.sub_dt``.
@@ -145,23 +149,38 @@ class SteeringProcessor(GaitStage):
         if np.any(fresh):  # (the step share and tempo start at their declared default, 1)
             p.view("steer_ready")[fresh] = True
             p.view("steer_speed")[fresh] = own[fresh]
+            p.view("steer_heading")[fresh] = heading[fresh]  # walking ahead, as spawned
         p.view("steer_replan")[:] = False
         pos, aim = steering.walker_points(p.view("origin_ws"), heading, p.view("pelvis_wf"),
                                           p.view("foothold_wf"))
-        steered, wish_h, wish_v, target, has_target, radius = self.wishes.gather(
+        across = p.view("travel_yaw") != 0.0  # (as the last sub-step found them)
+        if np.any(across):
+            aim[across] = travel.travel_aim(pos[across], p.view("origin_ws")[across], heading[across],
+                                            p.view("foothold_wf")[across], p.view("steer_heading")[across])
+        steered, wish_h, wish_v, target, has_target, radius, facing = self.wishes.gather(
             self.gait, pos, aim, heading, own)
-        h, v = steering.desired_motion(pos, aim, heading, wish_h, wish_v, target, has_target, radius)
+        faced = steered & ~np.isnan(facing)  # facing apart from the walking heading (issue 23)
+        walking = np.where(faced, p.view("steer_heading"), heading) if np.any(faced) else heading
+        h, v = steering.desired_motion(pos, aim, walking, wish_h, wish_v, target, has_target, radius)
         wish = h
         landing = np.any(entered(p.view("crossed"), p.view("phase"), p.view("gait"), HEEL_PIVOT), axis=1)
         free_v = v
-        h, v = self._avoid(steering.avoidance_points(pos, aim), h, v, steered, target, has_target)
+        h, v = self._avoid(steering.avoidance_points(pos, aim), h, v, steered, target, has_target, walking)
         v = np.where(steered, v, own)
         h, v, blocked = self._ahead(aim, wish, h, v, steered, step_len, landing)
         steered = steered | blocked
         target = np.where(blocked[:, None], p.view("ahead_stop"), target)
         has_target = has_target | blocked
+        if np.any(faced):
+            body = heading + p.view("steer_yaw_offset")
+            limit = np.where(v < free_v, steering.BRAKE, steering.ACCEL) * p.step_dt
+            fv, fh = travel.blend_velocity(p.view("steer_speed"), walking, h, v, body, limit)
+            h, v = np.where(faced, fh, h), np.where(faced, fv, v)
+            wish_v = np.where(faced, travel.cadence_speed(wish_v, own, h - body), wish_v)
         err = steering.pace(h, v, free_v, blocked, steered, wish_v, own, cycle_ref, nominal, p.step_dt,
                             {k: p.view(k) for k in steering.PACE_COLUMNS})
+        if np.any(faced):  # the frame turns toward the facing
+            err = np.where(faced, steering.wrap_angle(facing - heading), err)
         speed = p.view("steer_speed")
         p.view("steer_steered")[:] = steered
         p.view("steer_target")[:], p.view("steer_has_target")[:] = target, has_target
@@ -172,6 +191,9 @@ class SteeringProcessor(GaitStage):
         blend = p.view("steer_yaw_rate") * p.step_dt
         offset -= np.clip(offset, -blend, blend)
         self._hold(steered & (speed < steering.STOP_SPEED) & (np.abs(err) < steering.HEADING_TOLERANCE))
+        if np.any(faced) or np.any(p.view("travel_yaw") != 0.0):
+            p.view("travel_yaw")[:] = np.where(faced, steering.wrap_angle(p.view("steer_heading") - heading
+                                                                         - offset), 0.0)
 
     def _ahead(self, aim: Array, wish: Array, h: Array, v: Array, steered: Array,
                stride: Array, landed: Array) -> tuple[Array, Array, Array]:
@@ -203,12 +225,13 @@ class SteeringProcessor(GaitStage):
         return h, v, blocked.copy()
 
     def _avoid(self, pos: Array, h: Array, v: Array, steered: Array, target: Array,
-               has_target: Array) -> tuple[Array, Array]:
+               has_target: Array, heading: Array) -> tuple[Array, Array]:
         """:func:`steering.avoid_neighbours` among the walkers simulated now and, with level of
-        detail narrowing the pool, the others as obstacles at their last place and motion."""
+        detail narrowing the pool, the others as obstacles at their last place and motion (``heading``
+        ``(N,)``: where each walks now)."""
         p = self.pool
         others = self.gait.lod.obstacles if self.gait.lod is not None else None
-        clearance, heading, speed = p.view("clearance"), p.view("heading"), p.view("steer_speed")
+        clearance, speed = p.view("clearance"), p.view("steer_speed")
         if others is None or not np.any(steered):
             return steering.avoid_neighbours(pos, h, v, steered, clearance, now_heading=heading,
                                              now_speed=speed, target_xz=target, has_target=has_target)
@@ -298,6 +321,17 @@ class StepPlanningProcessor(GaitStage):
                                                  last)
         return eff
 
+    def _plan_step(self, s: dict[str, Array], walkers: Array, leg: Array, body_yaw: Array | None,
+                   ground: planning.Ground) -> None:
+        """:func:`planning.plan_steps` of legs ``leg`` of rows ``walkers`` of ``s`` (the stage's view, or its
+        rows turned into their travel frame: :func:`travel.plan_along_travel`)."""
+        eff = self._steered_params(s, walkers, leg)
+        if body_yaw is not None:
+            eff["width"] = travel.side_step_width(eff["width"], eff["step"], body_yaw)
+            crouch = travel.SIDE_CROUCH * np.abs(np.sin(body_yaw)) * s["len_scale"][walkers]
+            eff["height"] = eff["height"] - crouch
+        planning.plan_steps(s, walkers, leg, eff, ground, body_yaw)
+
     def step(self) -> None:
         """Plan (batched) every leg due: the pelvis stage in heel-off past its walker's offset, the
         swing stage a little later; both at once for a leg already entering swing. The two stages
@@ -330,7 +364,11 @@ class StepPlanningProcessor(GaitStage):
             mine = (planner == kind)[:, None]
             if np.any(first & mine):
                 walkers, leg = np.nonzero(first & mine)
-                steps(s, walkers, leg, self._steered_params(s, walkers, leg), self.gait.ground_wf(walkers))
+                if steps is planning.plan_steps:  # the walk plans along each row's travel direction
+                    travel.plan_along_travel(s, walkers, leg, self._plan_step, self.gait.ground_wf,
+                                             self.gait.ground.height, TURNED_COLUMNS, PLANNED_COLUMNS)
+                else:
+                    steps(s, walkers, leg, self._steered_params(s, walkers, leg), self.gait.ground_wf(walkers))
             second = (stage == planning.SWING_DUE) & (later | swinging) & mine
             if np.any(second):
                 self._plan_swings(s, swings, *np.nonzero(second))
@@ -375,7 +413,8 @@ class PelvisProcessor(GaitStage):
         s["curve_values"][:] = values
         angles = values[:, :3]
         s["pelvis_angles"][:] = angles
-        pos = pelvis.pelvis_position(tau, s["keys"], s["steer_yaw_offset"], gait=s["gait"])
+        # the keys' frame: the body's, turned to the travel direction (kernels/travel.py)
+        pos = pelvis.pelvis_position(tau, s["keys"], s["steer_yaw_offset"] + s["travel_yaw"], gait=s["gait"])
         s["pelvis_wf"][:] = pos
         hips = CJ["hips"]
         s["joint_pos_wf"][:, hips] = pos
@@ -401,6 +440,9 @@ class LegsProcessor(GaitStage):
         hip_rel = s["rest_rel_ms"][:, [CJ["thigh.L"], CJ["thigh.R"]]]
         hip_wf = pos[:, hips, None] + np.einsum("wij,wkj->wki", rot[:, hips], hip_rel)
         step = s["params"][:, self.gait.param_col["step_length"]] * s["len_scale"] * s["steer_scale"]
+        across = s["travel_yaw"] != 0.0
+        if np.any(across):  # apart from the facing, the feet stand as far apart as their footholds
+            step = np.where(across, travel.foot_spread(s["foothold_wf"]), step)
         base = heel_off.heel_off_base(step, s["thigh_len"].mean(axis=1) + s["shin_len"].mean(axis=1),
                                       np.linalg.norm(s["toe_off_ms"], axis=-1).mean(axis=1))
         legs.enter_phases(s, phase, crossed, base, hip_wf, self.pool.step_dt)

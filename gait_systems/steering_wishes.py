@@ -26,9 +26,26 @@ FINAL_ARRIVE = 0.05
 
 
 def _path_fields(c: PathFollower) -> tuple:
-    """What the steering reads of a PathFollower (its present waypoint, radius, speed, loop, index and
-    length): kept a frame to see which changed."""
-    return c.waypoints[c.index], c.arrive_radius, c.speed, c.loop, c.index, len(c.waypoints)
+    """What the steering reads of a PathFollower (its present waypoint, radius, speed, loop, index,
+    length and facing): kept a frame to see which changed."""
+    return (c.waypoints[c.index], c.arrive_radius, c.speed, c.loop, c.index, len(c.waypoints), c.facing,
+            c.look_at)
+
+
+def _facing_values(facing: float | None, look_at: tuple[float, float] | None) -> tuple[float, float, float]:
+    """A component's facing and look-at point as numbers (NaN: none)."""
+    lx, lz = (math.nan, math.nan) if look_at is None else look_at
+    return math.nan if facing is None else facing, lx, lz
+
+
+def faced_headings(pos: Array, heading: Array, facing: Array, look: Array) -> Array:
+    """The facing heading ``(N,)`` of walkers at world ``pos`` ``(N, 2)`` with frame headings ``heading``:
+    toward ``look`` ``(N, 2)`` where it is a point (not NaN; the present heading within
+    :data:`steering.HOLD_DISTANCE` of it), else ``facing`` ``(N,)`` (NaN: none, it faces where it walks)."""
+    d = look - pos
+    near = np.hypot(d[:, 0], d[:, 1]) < steering.HOLD_DISTANCE
+    toward = np.where(near, heading, np.arctan2(-d[:, 1], d[:, 0]))
+    return np.where(np.isnan(look[:, 0]), facing, toward)
 
 
 def _changed(seen: list[tuple], last: list[tuple], rebuilt: bool) -> range | list[int]:
@@ -89,22 +106,25 @@ class WishGatherer:
         self.paths = ComponentRows(PathFollower)
         self._intent_seen: list = []
         self._path_seen: list = []
-        self.intent_values = np.zeros((0, 5))
-        """Per intent: heading, speed (NaN: the walker's own), arrive radius, target x, z (NaN: none)."""
-        self.path_values = np.zeros((0, 5))
+        self.intent_values = np.zeros((0, 8))
+        """Per intent: heading, speed (NaN: the walker's own), arrive radius, target x, z (NaN: none),
+        facing, look-at x, z (NaN: none)."""
+        self.path_values = np.zeros((0, 8))
         """Per path: goal x, z (its present waypoint), arrive radius, speed (NaN: own), 1 on the last
-        waypoint of an open path."""
+        waypoint of an open path, facing, look-at x, z (NaN: none)."""
 
     def gather(self, gait: GaitWorld, pos: Array, aim: Array, heading: Array,
                own: Array) -> tuple[Array, ...]:
-        """Per-walker wishes ``(steered, wish heading, wish speed, target, has target, arrive radius)``
-        for the pool's live rows, a PathFollower's waypoint advanced where its walker's coming step
-        reaches it (:func:`steering.segment_distance`) and its ``done`` set at the last one. A
-        PathFollower takes precedence over a WalkIntent; walkers with neither are not steered."""
+        """Per-walker wishes ``(steered, wish heading, wish speed, target, has target, arrive radius,
+        facing)`` for the pool's live rows (facing: the heading faced, NaN where the walker faces where
+        it walks), a PathFollower's waypoint advanced where its walker's coming step reaches it
+        (:func:`steering.segment_distance`) and its ``done`` set at the last one. A PathFollower takes
+        precedence over a WalkIntent; walkers with neither are not steered."""
         n = gait.pool.count
         steered, has_target = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
         wish_h, wish_v = heading.copy(), own.copy()
         target, radius = np.zeros((n, 2)), np.zeros(n)
+        faces = np.full((n, 3), math.nan)
         rows, index, rebuilt = self.intents.rows(gait)
         if rows.size:
             self._read_intents(rebuilt)
@@ -113,6 +133,7 @@ class WishGatherer:
             wish_v[rows] = np.where(np.isnan(v[:, 1]), own[rows], v[:, 1])
             aimed = ~np.isnan(v[:, 3])
             has_target[rows[aimed]], target[rows[aimed]] = True, v[aimed, 3:5]
+            faces[rows] = v[:, 5:8]
         rows, index, rebuilt = self.paths.rows(gait)
         if rows.size:
             self._read_paths(rebuilt)
@@ -122,34 +143,39 @@ class WishGatherer:
             steered[rows], has_target[rows], target[rows], radius[rows] = True, final, goal, FINAL_ARRIVE
             wish_v[rows] = np.where(np.isnan(v[:, 3]), own[rows], v[:, 3])
             wish_h[rows] = steering.heading_to(aim[rows], goal)
+            faces[rows] = v[:, 5:8]
             if np.any(final):
                 hold = gait.pool.view("steer_hold")
                 for r, i in zip(rows[final], index[final], strict=True):
                     self.paths.comps[i].done = bool(hold[r])
-        return steered, wish_h, wish_v, target, has_target, radius
+        return steered, wish_h, wish_v, target, has_target, radius, faced_headings(pos, heading, faces[:, 0],
+                                                                                    faces[:, 1:])
 
     def _read_intents(self, rebuilt: bool) -> None:
-        seen = [(c.heading, c.speed, c.arrive_radius, c.target) for c in self.intents.comps]
+        seen = [(c.heading, c.speed, c.arrive_radius, c.target, c.facing, c.look_at)
+                for c in self.intents.comps]
         if rebuilt or len(seen) != len(self._intent_seen):
-            self.intent_values = np.zeros((len(seen), 5))
+            self.intent_values = np.zeros((len(seen), 8))
         for i in _changed(seen, self._intent_seen, rebuilt):
-            h, speed, r, t = seen[i]
+            h, speed, r, t, facing, look_at = seen[i]
             tx, tz = (math.nan, math.nan) if t is None else t
-            self.intent_values[i] = (h, math.nan if speed is None else speed, r, tx, tz)
+            self.intent_values[i] = (h, math.nan if speed is None else speed, r, tx, tz,
+                                     *_facing_values(facing, look_at))
         self._intent_seen = seen
 
     def _read_paths(self, rebuilt: bool) -> None:
-        seen = [(c.waypoints[c.index], c.arrive_radius, c.speed, c.loop, c.index, len(c.waypoints))
-                for c in self.paths.comps]  # (as _path_fields, inlined: a call each costs more)
+        seen = [(c.waypoints[c.index], c.arrive_radius, c.speed, c.loop, c.index, len(c.waypoints), c.facing,
+                 c.look_at) for c in self.paths.comps]  # (as _path_fields, inlined: a call each costs more)
         if rebuilt or len(seen) != len(self._path_seen):
-            self.path_values = np.zeros((len(seen), 5))
+            self.path_values = np.zeros((len(seen), 8))
         for i in _changed(seen, self._path_seen, rebuilt):
             self._write_path(i, seen[i])
         self._path_seen = seen
 
     def _write_path(self, i: int, fields: tuple) -> None:
-        (gx, gz), r, speed, loop, at, size = fields
-        self.path_values[i] = (gx, gz, r, math.nan if speed is None else speed, not loop and at == size - 1)
+        (gx, gz), r, speed, loop, at, size, facing, look_at = fields
+        self.path_values[i] = (gx, gz, r, math.nan if speed is None else speed, not loop and at == size - 1,
+                               *_facing_values(facing, look_at))
 
     def _advance(self, rows: Array, index: Array, pos: Array, aim: Array) -> None:
         """Move on the paths whose present waypoint lies near the walker's coming step."""

@@ -263,7 +263,8 @@ def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, st
         "heel_off_ms", "toe_off_ms", "ground_pitch", "land_rel", "heel_anchor_wf", "anchor_pitch",
         "ankle_anchor_wf", "toe_anchor_wf", "ho_knee0", "swing_start_wf", "foothold_wf", "swing_ground_y",
         "swing_height", "swing_rotation", "swing_start_yaw", "foothold_yaw", "swing_toe_bend",
-        "swing_timing", "rest_rel_ms", "thigh_len", "shin_len", "toe_len", "ho_base")),
+        "swing_timing", "swing_along", "swing_bulge", "rest_rel_ms", "thigh_len", "shin_len", "toe_len",
+        "ho_base")),
         as_rows(t), phase, s["gait"], TABLES.phase_starts, TABLES.phase_ends, TABLES.foot, as_rows(hip_wf),
         as_rows(step_dt), shapes, s["ho_lift"],
         *(s[k] for k in ("ankle_target_wf", "foot_pitch", "foot_yaw", "toe_bend", "heel_wf", "toe_wf")))
@@ -274,8 +275,9 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                anchor_pitch: Array, ankle_anchor: Array, toe_anchor: Array, ho_knee0: Array,
                swing_start: Array, foothold: Array, swing_ground_y: Array, swing_height: Array,
                swing_rotation: Array, swing_start_yaw: Array, foothold_yaw: Array, swing_toe_bend: Array,
-               swing_timing: Array, rest_rel: Array, thigh: Array, shin: Array, toe_len: Array,
-               ho_base: Array, t: Array, phase: Array, gait: Array, phase_starts: Array, phase_ends: Array,
+               swing_timing: Array, swing_along: Array, swing_bulge: Array, rest_rel: Array, thigh: Array,
+               shin: Array, toe_len: Array, ho_base: Array, t: Array, phase: Array, gait: Array,
+               phase_starts: Array, phase_ends: Array,
                foot: Array, hip: Array, step_dt: Array, shapes: Array, ho_lift: Array, ankle: Array,
                pitch: Array, yaw: Array, toe_bend: Array, heel_wf: Array, toe_wf: Array) -> None:
     rot, step, heel, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
@@ -306,10 +308,13 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                     toe_len[w, leg], rot, step, ankle[w, leg])
             else:
                 progress = curves.timed_progress(swing_timing[w, leg], u)
+                hip_z = rest_rel[w, _THIGHS[leg], 2]
+                if swing_along[w, leg]:  # a step along a travel direction bulges as planned
+                    hip_z = foothold[w, leg, 2] + swing_bulge[w, leg]
                 pitch[w, leg], yaw[w, leg], toe_bend[w, leg] = swing_at(
                     swing_start[w, leg], foothold[w, leg], swing_ground_y[w, leg], swing_height[w, leg],
                     swing_rotation[w, leg], swing_start_yaw[w, leg], foothold_yaw[w, leg],
-                    swing_toe_bend[w, leg], progress, rest_rel[w, _THIGHS[leg], 2], shape, heel)
+                    swing_toe_bend[w, leg], progress, hip_z, shape, heel)
                 yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
                 apply_into(rot, heel_off[w, leg], step)
                 for c in range(3):

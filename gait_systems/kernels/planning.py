@@ -70,6 +70,7 @@ from gait_systems.kernels.swing import (
     ground_rows,
 )
 from gait_systems.kernels.swing_timing import swing_pace, timing_table
+from gait_systems.kernels.travel import swing_bulge
 
 Array = np.ndarray
 Ground = Callable[[Array, Array], Array]
@@ -98,7 +99,7 @@ SIDE = np.array([-1.0, 1.0])
 
 
 def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
-               ground: Ground) -> None:
+               ground: Ground, body_yaw: Array | None = None) -> None:
     """First planning stage of leg ``legs[i]`` of walker ``walkers[i]``'s next step (in place on ``s``):
     the foothold, its pelvis keys and the double-support search (:func:`plan_swings` follows).
 
@@ -111,8 +112,12 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
             ``height`` (hip height at mid-stance above the ground), ``knee_lift``,
             ``weights`` ``(N, 3)``.
         ground: terrain heights at walker-frame ``(x, z)`` of shape ``(N, ...)``.
+        body_yaw: ``(N,)`` the body's facing in the frame (rad; default 0, along +x, where the steps
+            go): the feet are set out across the body and turned with it, the step's progression along
+            +x (:mod:`gait_systems.kernels.travel` plans sideways and backward steps so).
     """
     n = walkers.size
+    across, along = (np.zeros(n), np.ones(n)) if body_yaw is None else (np.sin(body_yaw), np.cos(body_yaw))
     w, leg, other = walkers, legs, 1 - legs
     side = SIDE[leg]
     tau = s["tau"][w]
@@ -125,8 +130,13 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
 
     # 1. Next foothold and its pelvis keys.
     hold_other = s["foothold_wf"][w, other]
-    new_z = side * 0.5 * eff["width"]
-    yaw_new = -side * eff["fpa"]
+    new_z = side * 0.5 * eff["width"] * along
+    yaw_new = -side * eff["fpa"] if body_yaw is None else body_yaw - side * eff["fpa"]
+    lateral_x = side * eff["width"] * across  # the feet apart across the body, along +x
+    line_z = np.zeros(n)  # the walking line: z = 0, the frame's own, or beside the stance foot
+    if body_yaw is not None:
+        line_z = hold_other[:, 2] + new_z
+        new_z = line_z + new_z
 
     prev_shift = hold_other[:, 0] - s["foothold_nominal_x"][w, other]
 
@@ -136,26 +146,26 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
         return x, ground(x[:, None], new_z[:, None])[:, 0], foot_slope(x, new_z, yaw_new, toe_off - heel_off,
                                                                        ground)
 
-    nominal = s["foothold_nominal_x"][w, other] + eff["step"]
+    nominal = s["foothold_nominal_x"][w, other] + eff["step"] + lateral_x
     new_x, new_y, slope = place(nominal)
     share = slope_step_share(flat_foot(np.stack([new_x, new_y, new_z], 1), yaw_new, heel_off, toe_off,
                                        ground)[2])
     if np.any(share < 1.0):
-        nominal = s["foothold_nominal_x"][w, other] + share * eff["step"]
+        nominal = s["foothold_nominal_x"][w, other] + share * eff["step"] + lateral_x
         new_x, new_y, slope = place(nominal)
     nominal, hold_new = safe_foothold(nominal, np.stack([new_x, new_y, new_z], axis=1), slope,
-                                      s["foothold_nominal_x"][w, other], hold_other,
+                                      s["foothold_nominal_x"][w, other] + lateral_x, hold_other,
                                       s["foothold_nominal_x"][w, leg], s["foothold_wf"][w, leg],
                                       share * eff["step"], thigh + shin, place, ground)
     new_x, new_y = hold_new[:, 0], hold_new[:, 1]
     keys = s["keys"][w].copy()
     rows = np.arange(n)
     ms_other = keys[rows, np.mod(k_ds - 1, RING)]
-    ms_new = np.stack([new_x + eff["offset"], new_y + eff["height"], side * 0.5 * eff["lateral"]], 1)
+    ms_new = np.stack([new_x + eff["offset"] + side * 0.5 * (eff["lateral"] - eff["width"]) * across,
+                       new_y + eff["height"], line_z + side * 0.5 * eff["lateral"] * along], 1)
     ds_y = double_support_height(ms_other[:, 1], new_y - hold_other[:, 1], new_x - hold_other[:, 0],
                                  eff["vertical"])
-    keys[rows, np.mod(k_ds, RING)] = np.stack([0.5 * (ms_other[:, 0] + ms_new[:, 0]), ds_y,
-                                            np.zeros(n)], 1)
+    keys[rows, np.mod(k_ds, RING)] = np.stack([0.5 * (ms_other[:, 0] + ms_new[:, 0]), ds_y, line_z], 1)
     keys[rows, np.mod(k_ds + 1, RING)] = ms_new
 
     # 2. Double-support search: stance foot of both halves at 25 + 25 samples.
@@ -304,14 +314,21 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
         "swing_height": height, "swing_rotation": rotation,
         "swing_start_yaw": s["foot_yaw"][w, leg], "foothold_yaw": yaw_new, "swing_toe_bend": bend,
     }
-    height = adapt_swing_to_terrain(swing_rows, hip_sw[:, 1:], u[1:], hip_rel[rows, leg, 2], thigh, shin,
+    hip_z = hip_rel[rows, leg, 2]  # the hip line the swing bulges toward
+    bulge = np.zeros(n)
+    along = s["travel_yaw"][w] != 0.0
+    if np.any(along):  # a step along a travel direction: toward its mid-swing hip, across its path
+        bulge = np.where(along, swing_bulge(start_heel, hold_new, hip_sw[:, samples // 2]), 0.0)
+        hip_z = np.where(along, hold_new[:, 2] + bulge, hip_z)
+    height = adapt_swing_to_terrain(swing_rows, hip_sw[:, 1:], u[1:], hip_z, thigh, shin,
                                     heel_off, toe_off, ground)
-    progress = swing_pace({**swing_rows, "swing_height": height}, hip_sw, hip_rel[rows, leg, 2], thigh, shin,
+    progress = swing_pace({**swing_rows, "swing_height": height}, hip_sw, hip_z, thigh, shin,
                           heel_off, toe_off, (1.0 - SWING_START) * s["cycle_s"][w])
     s["swing_timing"][w, leg] = timing_table(progress)
     s["swing_height"][w, leg] = height
     s["swing_height_raw"][w, leg] = raw
     s["swing_rotation"][w, leg] = rotation
+    s["swing_bulge"][w, leg], s["swing_along"][w, leg] = bulge, along
     s["plan_stage"][w, leg] = PLANNED
 
 
@@ -329,7 +346,8 @@ def _hips_at(s: dict[str, Array], w: Array, leg: Array, tau: Array, tau_at: Arra
     angles[..., 0] += yaw_ahead
     keys = np.broadcast_to(s["keys"][w][:, None], (*tau_at.shape, RING, 3))
     hip_rel = s["rest_rel_ms"][w, np.asarray(THIGHS)[leg]]
-    return pelvis_position(tau_at, keys, yaw_ahead) + hip_offsets(angles, hip_rel)
+    path_yaw = yaw_ahead + s["travel_yaw"][w][:, None]  # the keys' frame: kernels/travel.py
+    return pelvis_position(tau_at, keys, path_yaw) + hip_offsets(angles, hip_rel)
 
 
 def keep_planned_stance_in_reach(s: dict[str, Array], walkers: Array, ground: Ground) -> None:

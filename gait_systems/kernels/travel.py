@@ -1,0 +1,176 @@
+"""Walking in a direction other than the facing (issue 23): steps planned along the travel direction.
+
+The walker frame follows the body's facing; the pool column ``travel_yaw`` holds the walking direction
+relative to it (about +Y, the headings' sign: positive is to the walker's left). The step planner
+(:func:`gait_systems.kernels.planning.plan_steps`) plans along its frame's +x, so the legs of walkers
+travelling another way are planned in a copy of their rows turned into the travel frame (the frame
+turned by ``travel_yaw``, every walker-frame column transformed as a frame turn transforms it,
+:func:`gait_systems.kernels.steering.reanchor`), with the body turned back by the travel angle
+(the pelvic rotation curves shifted by it, so the planned hips are where the facing body carries them)
+and the feet set out across the body (``body_yaw``); the plan is turned back and written to the pool.
+Walkers travelling where they face are planned in the pool's rows as before, bit for bit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+
+import numpy as np
+
+from gait_systems.kernels.frames import walker_to_world_xz
+from gait_systems.kernels.spaces import TURNED
+from gait_systems.kernels.steering import reanchor
+
+Array = np.ndarray
+Ground = Callable[[Array, Array], Array]
+Heights = Callable[[Array, Array], Array]
+Plan = Callable[[dict[str, Array], Array, Array, Array | None, Ground], None]
+"""A planner run on a pool view: ``plan(s, walkers, legs, body_yaw, ground)`` (``body_yaw`` None: along
+the frame)."""
+
+ROTATION_CURVE = 0
+"""Index of the pelvic rotation among the periodic curves (:data:`gait_systems.pool.PERIODIC_CURVES`)."""
+
+SIDE_STEP_GAP = 0.08
+"""Least distance (m) between the centre lines of the two feet (heel to toe tip) as the trailing foot of a
+side step closes in on the leading one (:func:`side_step_width`): the issue's 5 cm and 3 cm for the toes
+turned out and the swing's path."""
+
+
+SIDE_CROUCH = 0.04
+"""How much lower (m, for a walker of the reference size) the pelvis goes through a step straight
+sideways, a share of it for a slanting one: the legs spread across the body reach the wider footholds
+with a softer knee, and the heels need not rise fast at push-off."""
+
+
+def side_step_width(width: Array, step: Array, body_yaw: Array) -> Array:
+    """Step width ``(N,)`` for steps of length ``step`` planned along a travel direction at ``body_yaw``
+    from the facing (rad): the parameters' ``width`` walking forward or backward, growing with the
+    sideways share of the step so that the trailing foot of a side step stops :data:`SIDE_STEP_GAP`
+    short of the leading one (the feet never cross)."""
+    return np.maximum(width, np.abs(np.sin(body_yaw)) * (step + SIDE_STEP_GAP))
+
+
+def swing_bulge(start: Array, target: Array, hip: Array) -> Array:
+    """Sideways bulge ``(N,)`` (m) at mid-swing of swings from heel ``start`` to ``target`` ``(N, 3)`` each
+    (walker frame): the hip ``hip`` ``(N, 3)`` at mid-swing off the line from one to the other, measured
+    across it as :func:`gait_systems.kernels.legs.swing_at` bulges (toward the left of the path for
+    positive). Walking ahead that is the hip's z off the foothold's; along another travel direction
+    the frame's z says nothing of the path."""
+    d = target[:, ::2] - start[:, ::2]
+    length = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-6)
+    off = hip[:, ::2] - target[:, ::2]
+    return (d[:, 0] * off[:, 1] - d[:, 1] * off[:, 0]) / length
+
+
+def plan_along_travel(s: Mapping[str, Array], walkers: Array, legs: Array, plan: Plan,
+                      ground_wf: Callable[[Array], Ground], heights: Heights,
+                      turned: Mapping[str, tuple[str, ...]], written: tuple[str, ...]) -> None:
+    """Run ``plan`` for legs ``legs`` of walker rows ``walkers`` of the pool view ``s``, each along its
+    travel direction (see the module docstring).
+
+    Args:
+        s: the planning stage's view of the pool (live rows).
+        walkers, legs: ``(N,)`` rows and legs to plan.
+        plan: the planner (``body_yaw``: ``(N,)`` the facing in the planner's frame, or None: along it).
+        ground_wf: rows -> terrain heights at walker-frame ``(x, z)`` of those rows (the pool's frames).
+        heights: the terrain's heights at world ``(x, z)``.
+        turned: space -> the columns a frame turn transforms (:data:`gait_systems.pool.TURNED_COLUMNS`).
+        written: the columns the planner writes, per leg except ``keys`` (per walker).
+    """
+    travel = s["travel_yaw"][walkers]
+    ahead = travel == 0.0
+    if np.any(ahead):
+        w, leg = walkers[ahead], legs[ahead]
+        plan(s, w, leg, None, ground_wf(w))
+    if np.all(ahead):
+        return
+    w, leg, turn = walkers[~ahead], legs[~ahead], travel[~ahead]
+    rows = np.arange(w.size)
+    sub = {name: arr[w] for name, arr in s.items()}
+    spaces = {space: tuple(c for c in turned[space] if c in sub) for space in TURNED}
+    reanchor(sub, rows, turn, np.zeros(w.size), spaces)
+    for name in ("curves", "curves_target"):  # the body faces -turn in the travel frame
+        sub[name][:, ROTATION_CURVE, :, 1] -= turn[:, None]
+    origin, heading = sub["origin_ws"], sub["heading"]
+
+    def ground(x: Array, z: Array) -> Array:
+        return heights(*walker_to_world_xz(origin, heading, x, z))
+
+    plan(sub, rows, leg, -turn, ground)
+    reanchor(sub, rows, -turn, np.zeros(w.size), spaces)
+    for name in written:
+        if name == "keys":
+            s[name][w] = sub[name]
+        else:
+            s[name][w, leg] = sub[name][rows, leg]
+
+
+SIDE_SPEED = 0.8
+"""Fastest walk straight sideways, m/s (issue 23)."""
+
+BACK_SPEED = 1.0
+"""Fastest walk straight backward, m/s (issue 23)."""
+
+
+def speed_cap(travel: Array) -> Array:
+    """Fastest speed ``(N,)`` (m/s; infinite straight ahead) of walking at ``travel`` ``(N,)`` (rad) from the
+    facing: an ellipse through :data:`SIDE_SPEED` sideways and :data:`BACK_SPEED` backward, open ahead
+    (the forward half keeps the walker's own speeds, slanting steps capped by their sideways share)."""
+    c, s = np.cos(travel), np.sin(travel)
+    back = np.minimum(c, 0.0) / BACK_SPEED
+    inv = np.sqrt(back * back + (s / SIDE_SPEED) ** 2)
+    return np.where(inv > 1e-9, 1.0 / np.maximum(inv, 1e-9), np.inf)
+
+
+def blend_velocity(speed: Array, walking: Array, h: Array, v: Array, body: Array, limit: Array
+                   ) -> tuple[Array, Array]:
+    """Speed and walking heading ``(N,)`` each of walkers that face apart from where they walk, one
+    sub-step on: the velocity (``speed`` along ``walking``, world heading) moves by at most ``limit``
+    (m/s) toward the wished ``v`` along ``h``, ``v`` capped by :func:`speed_cap` of ``h`` from the
+    body's heading ``body``. A change of direction so passes through the speeds between (backing off
+    from walking ahead slows down, then speeds up backward), never a jump."""
+    v = np.minimum(v, speed_cap(h - body))
+    cur = speed[:, None] * np.stack([np.cos(walking), -np.sin(walking)], 1)
+    want = v[:, None] * np.stack([np.cos(h), -np.sin(h)], 1)
+    d = want - cur
+    size = np.hypot(d[:, 0], d[:, 1])
+    new = cur + d * np.minimum(1.0, limit / np.maximum(size, 1e-12))[:, None]
+    out_v = np.hypot(new[:, 0], new[:, 1])
+    return out_v, np.where(out_v > 1e-6, np.arctan2(-new[:, 1], new[:, 0]), h)
+
+
+def cadence_speed(wish: Array, own: Array, travel: Array) -> Array:
+    """The speed ``(N,)`` whose cadence a walker wishing ``wish`` m/s at ``travel`` (rad) from its facing
+    steps at (:func:`gait_systems.kernels.steering.tempo_for_speed`): the wish walking ahead or back, up
+    to the walker's ``own`` speed's cadence sideways (side steps are short, the feet kept under the body,
+    and quick)."""
+    return np.maximum(wish, own * np.abs(np.sin(travel)))
+
+
+def travel_aim(pos: Array, origin: Array, heading: Array, foothold_wf: Array, walking: Array) -> Array:
+    """Where the next step of walkers travelling apart from their facing starts ``(N, 2)`` (world
+    ``(x, z)``): the point of their line of travel through the pelvis ``pos`` ``(N, 2)``, along the
+    walking heading ``walking`` ``(N,)``, level with the foremost of the footholds ``foothold_wf``
+    ``(N, 2, 3)`` (frames ``origin`` ``(N, 3)``, ``heading`` ``(N,)``). Walking ahead it is
+    :func:`gait_systems.kernels.steering.walker_points`' aim; the frame's +x is not the way they go."""
+    x, z = walker_to_world_xz(origin, heading, foothold_wf[..., 0], foothold_wf[..., 2])
+    t = np.stack([np.cos(walking), -np.sin(walking)], 1)
+    ahead = np.max((x - pos[:, :1]) * t[:, :1] + (z - pos[:, 1:]) * t[:, 1:], axis=1)
+    return pos + np.maximum(ahead, 0.0)[:, None] * t
+
+
+ACROSS_SPREAD = 0.5
+"""Share of the feet's distance across the facing that counts toward the heel rise of
+:func:`foot_spread` (all of it raised the side steps' heels too late and fast, none the slanting
+steps' on ramps)."""
+
+
+def foot_spread(foothold_wf: Array) -> Array:
+    """Distance ``(N,)`` along the facing (the frame's x) between the two footholds ``(N, 2, 3)`` of each
+    walker: the step a heel-off of a walker travelling apart from its facing rises for
+    (:func:`gait_systems.kernels.heel_off.heel_off_base`; walking ahead, the step length). The heel
+    rises about the foot's cross axis, toward the hips behind it: a side step's feet side by side
+    rise only as far as the knee's course asks."""
+    d = foothold_wf[:, 0] - foothold_wf[:, 1]
+    return np.hypot(d[:, 0], ACROSS_SPREAD * d[:, 2])

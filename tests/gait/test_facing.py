@@ -1,0 +1,152 @@
+"""Issue 23: walking with a facing apart from the travel direction, on one shared simulation.
+
+On each lane (flat, random H = 0.3 ground, 10-degree ramps up and down, stairs) five walkers travel
++X while facing 0, 45, 90, 135 and 180 degrees away from it (so ahead, at a forward slant, sideways,
+at a backward slant and backward), each at a speed its direction allows; the walking issue's bounds
+hold for every one of them (planted slip < 3 mm, heel and toe < 5 mm below the ground, no NaN, no
+knee bent backward, no joint turning 10 degrees in a 60 Hz frame), the swing foot keeps 5 cm from
+the stance foot, and each walks where it is sent, facing where it is told.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import esper
+import numpy as np
+import pytest
+
+import gait_systems as gs
+from engine.terrain import flat_profile, midpoint_displacement_profile, profile_from_samples
+from gait_systems import metrics
+from gait_systems.recording import record_walk
+
+from .test_measures import JUMP_MAX, PENETRATION_MAX, SLIP_MAX, LaneTerrain, stair_hills
+
+SECONDS = 14.0
+TRAVEL = (0, 45, 90, 135, 180)
+"""Degrees from the facing to the travel direction (to the walker's left)."""
+
+SPEED = {0: None, 45: 0.6, 90: 0.5, 135: 0.5, 180: 0.6}
+"""Speed (m/s) asked of each travel direction (None: the walker's own, 1.33 m/s)."""
+
+FEET_GAP = 0.05
+"""Least distance (m) between a swinging foot's centre line and the stance foot's."""
+
+OWN_SPEED = gs.presets["normal"].speed
+"""The normal preset's own speed, m/s."""
+
+SPACING = 2.5
+"""Distance (m) between the walkers' lines of travel: each has a strip of ground to itself, clear of the
+others (walkers step aside for one another within 1 m)."""
+
+
+def ramp(degrees: float):
+    """Level to x = 2 m, then a ramp of ``degrees`` (negative: down)."""
+    return profile_from_samples(np.array([-10.0, 2.0, 60.0]), np.array([0.0, 0.0, 58.0 * math.tan(
+        math.radians(degrees))]))
+
+
+LANES = {
+    "flat": flat_profile(),
+    "H0.3": midpoint_displacement_profile(0.3, seed=1, length=135.0),
+    "up10": ramp(10.0),
+    "down10": ramp(-10.0),
+    "stairs": stair_hills(),
+}
+
+
+class WalkerLanes(LaneTerrain):
+    """The :data:`LANES` side by side along z, each :data:`SPACING` times as many travel directions wide."""
+
+    def _lane(self, z: np.ndarray) -> np.ndarray:
+        return np.clip(np.floor(np.asarray(z) / (SPACING * len(TRAVEL))), 0, len(self.lanes) - 1).astype(int)
+
+
+@dataclasses.dataclass
+class Walk:
+    terrain: LaneTerrain
+    rec: object
+    labels: list[tuple[str, int]]  # (lane, travel degrees) per walker
+
+
+@pytest.fixture(scope="module")
+def walk(adult_character):
+    esper.switch_world("gait-facing")
+    terrain = WalkerLanes(list(LANES.values()))
+    gs.install_gait_systems(terrain)
+    labels = []
+    for k, lane in enumerate(LANES):
+        for j, travel in enumerate(TRAVEL):
+            facing = -math.radians(travel)  # travel +X, `travel` degrees to the walker's left
+            z = SPACING * (len(TRAVEL) * k + j + 0.5)
+            e = gs.spawn_walker(adult_character, gs.presets["normal"], position=(0.0, z), heading=facing)
+            esper.add_component(e, gs.WalkIntent(speed=SPEED[travel], heading=0.0, facing=facing))
+            labels.append((lane, travel))
+    rec = record_walk(int(SECONDS * 60))
+    yield Walk(terrain, rec, labels)
+    esper.switch_world("default")
+    esper.delete_world("gait-facing")
+
+
+def _rows(walk: Walk, lane: str | None = None) -> list[int]:
+    return [i for i, (ln, _) in enumerate(walk.labels) if lane is None or ln == lane]
+
+
+def test_no_nan_or_infinity(walk) -> None:
+    assert metrics.all_finite(walk.rec)
+
+
+def test_walkers_travel_where_sent_and_face_where_told(walk) -> None:
+    """Over the last 8 s each walker moves +X (within 5 degrees) at its speed (within 15 %; on the
+    stairs at least half of it: a tread a step, as walking ahead there) and keeps its frame on its
+    facing."""
+    start = int(6.0 * 60)
+    hips = walk.rec.joints_ws[:, :, 0]
+    for i, (lane, travel) in enumerate(walk.labels):
+        d = hips[-1, i] - hips[start, i]
+        speed = math.hypot(d[0], d[2]) / ((hips.shape[0] - 1 - start) * walk.rec.dt)
+        direction = math.degrees(math.atan2(-d[2], d[0]))
+        assert abs(direction) < 5.0, (lane, travel, direction)
+        ratio = speed / (SPEED[travel] or OWN_SPEED)
+        assert (0.5 if lane == "stairs" else 0.85) < ratio < 1.15, (lane, travel, speed)
+        assert abs(math.degrees(walk.rec.heading[i]) + travel) < 1.0, (lane, travel, walk.rec.heading[i])
+
+
+def test_planted_feet_do_not_slide(walk) -> None:
+    slip = metrics.planted_slip(walk.rec)
+    assert slip.size > len(walk.labels) * 10
+    assert slip.max() < SLIP_MAX, f"worst planted slip {slip.max() * 1000:.2f} mm"
+
+
+@pytest.mark.parametrize("lane", LANES)
+def test_heel_and_toe_never_more_than_5_mm_below_the_terrain(walk, lane) -> None:
+    height, _ = metrics.clearance(walk.rec, walk.terrain)
+    h = height[:, _rows(walk, lane)]
+    worst = np.unravel_index(np.argmin(h), h.shape)
+    assert h.min() > -PENETRATION_MAX, (
+        f"{lane}: heel or toe {h.min() * 1000:.1f} mm below (travel {TRAVEL[worst[1]]}, frame {worst[0]})")
+
+
+def test_knees_never_bend_backwards(walk) -> None:
+    bend = metrics.knee_bend_side(walk.rec)
+    assert bend.min() > -1e-6, walk.labels[int(np.argmin(bend.min(axis=(0, 2))))]
+
+
+@pytest.mark.parametrize("lane", LANES)
+def test_no_joint_angle_jumps_more_than_10_degrees_between_frames(walk, lane) -> None:
+    rows = _rows(walk, lane)
+    worst = np.degrees(metrics.joint_angle_steps(walk.rec)[:, rows].max(axis=(0, 2)))
+    bad = {walk.labels[i][1]: round(float(w), 1) for i, w in zip(rows, worst, strict=True)
+           if w >= np.degrees(JUMP_MAX)}
+    assert not bad, f"{lane}: joint rotation changes over 10 degrees in one frame (travel: deg): {bad}"
+
+
+@pytest.mark.parametrize("lane", LANES)
+def test_the_swing_foot_keeps_5_cm_from_the_stance_foot(walk, lane) -> None:
+    rows = _rows(walk, lane)
+    gap = metrics.swing_foot_gap(walk.rec)[:, rows].min(axis=0)
+    bad = {walk.labels[i][1]: round(float(g) * 100, 1) for i, g in zip(rows, gap, strict=True)
+           if g < FEET_GAP}
+    assert not bad, f"{lane}: swing foot closer than 5 cm to the stance foot (travel: cm): {bad}"
