@@ -83,7 +83,9 @@ class WalkIntent:
         arrive_radius: distance (m) from ``target`` at which the walker stops.
         facing: the direction the walker faces, about +Y, radians, or None (the default): it faces
             where it walks. Apart from ``heading`` it walks sideways, backward or at a slant, turning
-            its body (at most 25 degrees a step) to the facing; standing, it turns on the spot.
+            its body (at most 25 degrees a step) to the facing; standing, it turns on the spot. Its
+            speed is capped by the direction (:func:`gait_systems.kernels.travel.speed_cap`). A running
+            gait ignores it.
         look_at: world ``(x, z)`` the walker faces, or None; overrides ``facing``.
     """
 

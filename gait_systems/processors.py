@@ -39,7 +39,15 @@ from gait_systems.kernels import (
     upper_body,
 )
 from gait_systems.kernels.frames import yaw_roll_pitch_matrix
-from gait_systems.kernels.gaits import AIRBORNE, HEEL_PIVOT, TABLES, TOE_PIVOT, entered, foot_modes
+from gait_systems.kernels.gaits import (
+    AIRBORNE,
+    HEEL_PIVOT,
+    TABLES,
+    TOE_PIVOT,
+    WALK_PLANNER,
+    entered,
+    foot_modes,
+)
 from gait_systems.pool import PERIODIC_OFFSETS, SCHEMA, TURNED_COLUMNS, FootstepEvent, StageView
 from gait_systems.state import GaitWorld
 from gait_systems.steering_wishes import WishGatherer
@@ -159,7 +167,8 @@ class SteeringProcessor(GaitStage):
                                             p.view("foothold_wf")[across], p.view("steer_heading")[across])
         steered, wish_h, wish_v, target, has_target, radius, facing = self.wishes.gather(
             self.gait, pos, aim, heading, own)
-        faced = steered & ~np.isnan(facing)  # facing apart from the walking heading (issue 23)
+        # facing apart from the walking heading (issue 23), walking gaits only (a runner runs where it heads)
+        faced = steered & ~np.isnan(facing) & (TABLES.planner[p.view("gait")] == WALK_PLANNER)
         walking = np.where(faced, p.view("steer_heading"), heading) if np.any(faced) else heading
         h, v = steering.desired_motion(pos, aim, walking, wish_h, wish_v, target, has_target, radius)
         wish = h
@@ -368,7 +377,8 @@ class StepPlanningProcessor(GaitStage):
                     travel.plan_along_travel(s, walkers, leg, self._plan_step, self.gait.ground_wf,
                                              self.gait.ground.height, TURNED_COLUMNS, PLANNED_COLUMNS)
                 else:
-                    steps(s, walkers, leg, self._steered_params(s, walkers, leg), self.gait.ground_wf(walkers))
+                    eff = self._steered_params(s, walkers, leg)
+                    steps(s, walkers, leg, eff, self.gait.ground_wf(walkers))
             second = (stage == planning.SWING_DUE) & (later | swinging) & mine
             if np.any(second):
                 self._plan_swings(s, swings, *np.nonzero(second))
