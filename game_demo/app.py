@@ -26,6 +26,7 @@ from engine.render.window import open_window as open_gl_window
 from game_demo import play, terrain_view
 from game_demo import state as actions
 from game_demo.cameras import CAMERA_MODES, chase_camera, follow_camera, orbit_step, place_camera
+from game_demo.game import view_heading
 from game_demo.gui_backend import Gui
 from game_demo.hud import Hud, HudView, result_lines, screen_angle
 from game_demo.options import DemoOptions, msaa_samples
@@ -143,6 +144,7 @@ class DemoApp:
         batches = actions.pose_batches(self.state)
         selected = self.selection(batches)
         self._follow(frame_s if self.options.frames is None else sim_s)  # a fixed run: its simulated time
+        self._aim_mouse()
         width, height = self.window.get_framebuffer_size()
         self.camera.lens_shift = (PANEL_WIDTH / max(self.window.width, 1) if self.panel_shown() else 0.0, 0.0)
         start = time.perf_counter()
@@ -181,6 +183,18 @@ class DemoApp:
         else:
             follow_camera(self.camera, ground, dt, self.walker_size())
         self.session.focus = (float(self.camera.target[0]), float(self.camera.target[2]))
+
+    def _aim_mouse(self) -> None:
+        """In the mouse-facing mode (M), tell the game the ground under the cursor and where the camera
+        looks (the keys move the walker relative to it)."""
+        game = self.state.game
+        if game is None or not game.mouse.on:
+            return
+        width, height = self.window.get_size()
+        origin, direction = self.camera.ray(*self._mouse, width, height)
+        point = ray_terrain(self.state.terrain, origin, direction)
+        game.mouse.look_at = None if point is None else (float(point[0]), float(point[2]))
+        game.mouse.view_heading = view_heading(self.camera.yaw)
 
     def hud_view(self) -> HudView:
         """What the HUD shows now (the game's clock, score and arrow; help, pause, result)."""

@@ -22,7 +22,8 @@ Point = tuple[float, float]
 KEYS_HELP = ("Hold Up/W to walk (Shift: brisk, Down/S: slowly), Left/A and Right/D to turn; reach the "
              "orange beacon before the clock runs out (the arrow at the top points to it, the blue one is "
              "next). H help, Tab panel, Space pause, R play again, K cruise control, C camera, "
-             "N spawns a walker under the cursor.")
+             "N spawns a walker under the cursor, M faces the mouse cursor (the keys then move the walker "
+             "up, down, left and right on the screen).")
 """The game's keys, for the help screen, the panel and ``--help``."""
 
 MIN_WALK_SPEED = 0.3
@@ -118,6 +119,38 @@ class PlayerSteering:
         if keys.forward:
             return BRISK_SPEED if keys.brisk else WALK_SPEED
         return SLOW_SPEED if keys.back else 0.0
+
+
+@dataclass
+class MouseFacing:
+    """The second control mode (M): the player's walker faces the ground under the mouse cursor while
+    the keys move it across the screen, up/W away from the camera, left/A to its left and so on, at the
+    walk speed (brisk with Shift); the gait slows a walk sideways or backward to what it can.
+
+    Attributes:
+        on: the mode is on.
+        look_at: world ``(x, z)`` of the ground under the cursor (None: none under it; the walker then
+            keeps facing as it does).
+        view_heading: the camera's horizontal view direction, radians (the window writes both).
+    """
+
+    on: bool = False
+    look_at: Point | None = None
+    view_heading: float = 0.0
+
+    def move(self, keys: SteerKeys) -> tuple[float, float] | None:
+        """Heading (radians) and speed (m/s) the held keys ask for, or None when no direction is held."""
+        ahead = float(keys.forward) - float(keys.back)
+        left = float(keys.left) - float(keys.right)
+        if ahead == 0.0 and left == 0.0:
+            return None
+        return self.view_heading + math.atan2(left, ahead), BRISK_SPEED if keys.brisk else WALK_SPEED
+
+
+def view_heading(camera_yaw: float) -> float:
+    """Heading (radians) the camera looks along over the ground, from its orbit yaw (the eye at
+    ``(sin yaw, cos yaw)`` from its target)."""
+    return math.atan2(math.cos(camera_yaw), -math.sin(camera_yaw))
 
 
 def wrap_angle(a: float) -> float:

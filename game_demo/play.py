@@ -23,6 +23,7 @@ from game_demo.game import (
     START_TIME_S,
     BeaconRun,
     CourseSpots,
+    MouseFacing,
     PlayerSteering,
     SteerKeys,
     StuckWatch,
@@ -54,6 +55,7 @@ class Game:
         arena: where the game is played (the player is fenced in, spots are on reachable ground).
         stuck: watches the wanderers for ones that make no headway (they get a new path).
         started: the player has taken a first step: the clock runs from then on.
+        mouse: the second control mode, facing the mouse cursor (M).
     """
 
     player: int
@@ -65,6 +67,7 @@ class Game:
     arena: Arena
     stuck: StuckWatch = field(default_factory=StuckWatch)
     started: bool = False
+    mouse: MouseFacing = field(default_factory=MouseFacing)
 
 
 def _xz(entity: int) -> tuple[float, float]:
@@ -145,17 +148,26 @@ def game_step(game: Game, walkers: list[int], dt: float) -> bool:
     probe = gait_systems.probe(game.player)
     intent = esper.component_for_entity(game.player, gait_systems.WalkIntent)
     x, z = float(probe.root_ws[0]), float(probe.root_ws[2])
+    move = game.mouse.move(game.keys) if game.mouse.on else None
     if game.run.over:
         intent.speed = 0.0
+    elif game.mouse.on:  # facing the cursor, the keys moving the walker across the screen
+        heading, speed = move if move is not None else (intent.heading, 0.0)
+        heading, share = game.arena.fence(x, z, heading)
+        intent.speed, intent.heading = speed * share, heading
+        intent.look_at = game.mouse.look_at
+        intent.facing = float(probe.heading) if game.mouse.look_at is None else None
     else:
         game.steering.update(game.keys, dt, float(probe.heading))
         heading, share = game.arena.fence(x, z, game.steering.heading)
         intent.speed, intent.heading = game.steering.speed(game.keys) * share, heading
+        intent.facing = intent.look_at = None
     for entity in game.stuck.update(wanderer_positions(game), dt):
         if esper.has_component(entity, gait_systems.PathFollower):
             esper.component_for_entity(entity, gait_systems.PathFollower).done = True
     give_paths(game, walkers)
-    game.started = game.started or game.keys.forward or game.steering.speed(game.keys) > 0.0
+    walks = game.keys.forward or game.steering.speed(game.keys) > 0.0 or move is not None
+    game.started = game.started or walks
     return game.run.update((x, z), dt) if game.started else False
 
 

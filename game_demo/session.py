@@ -152,6 +152,9 @@ class Session:
         elif name == "K" and game is not None:
             game.steering.cruise_control = not game.steering.cruise_control
             game.steering.cruise = 0.0
+        elif name == "M" and game is not None:
+            game.mouse.on = not game.mouse.on
+            state.message = "facing the mouse cursor: the keys move" if game.mouse.on else "keys steer"
         elif name == "H":
             self._show_help(not self.help)
         elif name == "TAB":

@@ -92,6 +92,36 @@ def test_held_keys_steer_the_players_walker(lone_player):
     assert float((end.root_ws - middle.root_ws) @ leftward) > 0.8, "and walks off to its left"
 
 
+def test_the_mouse_mode_faces_the_cursor_while_the_keys_move_the_walker(lone_player):
+    """M's mode: the walker turns to face the ground under the cursor and walks where the keys say
+    relative to the camera (here up: along the view), sideways to its facing."""
+    game = lone_player.game
+    start = gait_systems.probe(game.player)
+    heading0 = float(start.heading)
+    x0, z0 = float(start.root_ws[0]), float(start.root_ws[2])
+    left = (x0 - 20.0 * math.sin(heading0), z0 - 20.0 * math.cos(heading0))  # far off to its left
+    game.mouse.on, game.mouse.look_at, game.mouse.view_heading = True, left, heading0
+    run_game(lone_player, 4.0)
+    intent = esper.component_for_entity(game.player, gait_systems.WalkIntent)
+    assert intent.look_at == left and intent.speed == 0.0, "standing, it only looks"
+    now = gait_systems.probe(game.player)
+    toward = rules.heading_toward((float(now.root_ws[0]), float(now.root_ws[2])), left)
+    assert abs(rules.wrap_angle(now.heading - toward)) < math.radians(10.0), "it turned on the spot"
+    assert abs(rules.wrap_angle(now.heading - heading0 - math.pi / 2)) < math.radians(12.0)
+    game.keys.forward = True
+    middle = gait_systems.probe(game.player)
+    run_game(lone_player, 4.0)
+    end = gait_systems.probe(game.player)
+    moved = end.root_ws - middle.root_ws
+    ahead = np.array([math.cos(heading0), 0.0, -math.sin(heading0)])
+    assert float(moved @ ahead) > 1.2, f"up walks along the view (to the walker's right), moved {moved}"
+    toward = rules.heading_toward((float(end.root_ws[0]), float(end.root_ws[2])), left)
+    assert abs(rules.wrap_angle(end.heading - toward)) < math.radians(15.0), "still facing the cursor"
+    game.mouse.on = False
+    run_game(lone_player, 0.5)
+    assert intent.look_at is None and intent.facing is None, "the keys' mode faces where it walks again"
+
+
 def press_keys_toward(game: play.Game, goal: tuple[float, float]) -> None:
     """Hold left or right to face ``goal`` and up to walk (a player's thumbs)."""
     probe = gait_systems.probe(game.player)

@@ -19,6 +19,7 @@ RUNS: dict[str, list[str]] = {
     "minimal_game.py": ["--frames", "30", "--screenshot", "{shot}"],
     "own_game.py": ["--frames", "240", "--screenshot", "{shot}", "--export", "{tmp}/hero.glb"],
     "humanoid_lineup.py": ["--out", "{shot}"],
+    "facing.py": ["--frames", "90", "--screenshot", "{shot}"],
 }
 """Example file -> its command-line arguments for a short off-screen run that saves a picture."""
 
