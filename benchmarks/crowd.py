@@ -1,7 +1,7 @@
 """Crowd benchmark (issue 8): simulation cost per 60 Hz frame for 1 / 10 / 100 / 1000 walkers, and rendering.
 
 Run: ``python -m benchmarks.crowd [--frames 300] [--counts 1 10 100 1000] [--render 100 1000]
-[--lod] [--lod-near M] [--lod-update N] [--lod-swing S] [--lod-also] [--no-render]
+[--lod] [--lod-near M] [--lod-update N] [--lod-swing S] [--lod-also] [--no-render] [--runners SHARE]
 [--plot docs/images/crowd_cost.png]``; ``--steered`` runs :mod:`benchmarks.steered_crowd` instead
 (steered walkers across densities, time per stage).
 
@@ -66,11 +66,13 @@ def crowd_radius(count: int) -> float:
     return max(2.0, math.sqrt(3.0 * count / math.pi))
 
 
-def spawn_crowd(count: int, model, seed: int = 0, lod: LodSettings | None = None) -> gs.GaitWorld:
+def spawn_crowd(count: int, model, seed: int = 0, lod: LodSettings | None = None,
+                runners: float = 0.0) -> gs.GaitWorld:
     """A fresh esper world ``crowd-<count>`` with ``count`` walkers spawned over :data:`SPAWN_FRAMES`.
 
     Places are uniform in a disc of :func:`crowd_radius`, headings uniform,
-    presets in turn. ``lod``: level of detail with these settings, centred on the crowd.
+    presets in turn. ``lod``: level of detail with these settings, centred on the crowd. ``runners``:
+    the share of them (drawn at random) given the running presets in turn instead.
     """
     name = f"crowd-{count}"
     if name in esper.list_worlds():
@@ -85,9 +87,11 @@ def spawn_crowd(count: int, model, seed: int = 0, lod: LodSettings | None = None
     angle = rng.uniform(-np.pi, np.pi, count)
     headings = rng.uniform(-np.pi, np.pi, count)
     presets = list(gs.presets.values())
+    runs = list(gs.run_presets.values())
+    running = rng.uniform(0.0, 1.0, count) < runners
     per_frame = math.ceil(count / SPAWN_FRAMES)
     for i in range(count):
-        gs.spawn_walker(model, presets[i % len(presets)],
+        gs.spawn_walker(model, runs[i % len(runs)] if running[i] else presets[i % len(presets)],
                         position=(float(radius[i] * np.cos(angle[i])), float(radius[i] * np.sin(angle[i]))),
                         heading=float(headings[i]))
         if (i + 1) % per_frame == 0:
@@ -121,9 +125,10 @@ def traced_peak_per_walker(count: int, model, lod: LodSettings | None) -> float:
     return (peak - base) / count
 
 
-def measure_simulation(count: int, frames: int, model, lod: LodSettings | None = None) -> dict[str, float]:
-    """Frame-time figures of ``count`` walkers (see the module docstring)."""
-    gait = spawn_crowd(count, model, lod=lod)
+def measure_simulation(count: int, frames: int, model, lod: LodSettings | None = None,
+                       runners: float = 0.0) -> dict[str, float]:
+    """Frame-time figures of ``count`` walkers, a share ``runners`` of them running (module docstring)."""
+    gait = spawn_crowd(count, model, lod=lod, runners=runners)
     wall, cpu = time_frames(frames)
     ms, cpu_ms = wall * 1000.0, cpu * 1000.0
     pool = gait.pool
@@ -202,14 +207,15 @@ def plot_cost(rows: list[tuple[int, dict[str, float]]], path: Path,
     plt.close(fig)
 
 
-def simulate_counts(counts: list[int], frames: int, model, lod: LodSettings | None) -> list[tuple[int, dict]]:
+def simulate_counts(counts: list[int], frames: int, model, lod: LodSettings | None,
+                    runners: float = 0.0) -> list[tuple[int, dict]]:
     """Measure and print (one line per count) the simulation figures of each count."""
-    print(f"simulation, {frames} frames of 1/60 s each, lod {lod if lod else 'off'}")
+    print(f"simulation, {frames} frames of 1/60 s each, lod {lod if lod else 'off'}, running share {runners}")
     print(f"{'walkers':>7} {'median':>8} {'p95':>8} {'max':>8} {'max/med':>7} {'us/walker':>9} "
           f"{'cpu med':>8} {'cpu p95':>8} {'cpu max':>8} {'pool KB/w':>9} {'peak KB/w':>9}")
     rows = []
     for count in counts:
-        r = measure_simulation(count, frames, model, lod)
+        r = measure_simulation(count, frames, model, lod, runners)
         rows.append((count, r))
         print(f"{count:7d} {r['median_ms']:8.2f} {r['p95_ms']:8.2f} {r['max_ms']:8.2f} "
               f"{r['max_over_median']:7.2f} {r['us_per_walker']:9.1f} {r['cpu_median_ms']:8.2f} "
@@ -236,6 +242,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--lod-also", action="store_true",
                         help="then the same counts with the --lod-* settings, also in the plot")
     parser.add_argument("--plot", type=Path, default=None, help="write the cost plot here (PNG)")
+    parser.add_argument("--runners", type=float, default=0.0,
+                        help="share of the crowd running (the jog / run / sprint presets), 0-1")
     parser.add_argument("--steered", action="store_true",
                         help="instead: steered walkers across densities (benchmarks.steered_crowd; "
                              "its own options after --)")
@@ -253,7 +261,7 @@ def main(argv: list[str] | None = None) -> int:
     settings.validate()
     lod = settings if args.lod else None
     model = _model()
-    rows = simulate_counts(args.counts, args.frames, model, lod)
+    rows = simulate_counts(args.counts, args.frames, model, lod, args.runners)
     lod_rows = simulate_counts(args.counts, args.frames, model, settings) if args.lod_also else None
     if args.plot is not None:
         plot_cost(rows, args.plot, lod_rows, settings)

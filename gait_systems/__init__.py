@@ -7,7 +7,7 @@ Public entry points (all act on esper's current world):
   :data:`GAIT_PIPELINE` for each sub-step of a frame;
 * :func:`spawn_walker` / :func:`despawn_walker`;
 * :class:`WalkIntent` / :class:`PathFollower` components steer a walker (``esper.add_component``);
-* :class:`GaitParams`, :func:`param_ranges`, :data:`presets`, :func:`set_params`;
+* :class:`GaitParams`, :func:`param_ranges`, :data:`presets`, :data:`run_presets`, :func:`set_params`;
 * :func:`probe` (one walker's joints, heels, toes, phases, contacts);
 * :func:`walker_transforms` (every walker's root, heading, speed and phases as arrays, cheaply);
 * :func:`footstep_events` / :func:`footstep_queue` (heel strikes and toe offs as data, each kept
@@ -32,7 +32,7 @@ from gait_systems.export import export_motion
 from gait_systems.footsteps import FootstepQueue
 from gait_systems.frame import GaitSystem, StageTimes
 from gait_systems.lod import LodSettings, set_lod, set_lod_listener
-from gait_systems.params import GaitParams, load_presets, param_ranges, preset_for_speed
+from gait_systems.params import RUN_PRESET_DIR, GaitParams, load_presets, param_ranges, preset_for_speed
 from gait_systems.pool import FootstepEvent
 from gait_systems.walker_arrays import WalkerTransforms, walker_transforms
 from gait_systems.world import (
@@ -62,6 +62,9 @@ walk of a frame, those below it after."""
 presets: dict[str, GaitParams] = load_presets()
 """Named walks (normal, stroll, brisk, elderly, confident, weary), from ``presets/*.json``."""
 
+run_presets: dict[str, GaitParams] = load_presets(RUN_PRESET_DIR)
+"""Named runs (jog, run, sprint), from ``presets/run/*.json``: past the run speed, a walker given one runs."""
+
 __all__ = [
     "GAIT_PIPELINE",
     "GAIT_PRIORITY",
@@ -88,6 +91,7 @@ __all__ = [
     "param_ranges",
     "preset_for_speed",
     "presets",
+    "run_presets",
     "probe",
     "rig_mapping",
     "scene",

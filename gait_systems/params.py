@@ -27,6 +27,8 @@ import math
 from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 
+from gait_systems.kernels.gaits import GAIT_INDEX, GAITS
+
 REFERENCE_LEG_LENGTH = 0.92
 """Hip-joint height above the sole (m) the length parameters are written for."""
 
@@ -236,6 +238,7 @@ def running_fields(speed: float) -> dict[str, float]:
     v = float(speed)
     cadence = RUN_CADENCE[0] + RUN_CADENCE[1] * v
     k = v - 2.5
+    low_key = GAITS[GAIT_INDEX[run_table(v)]].key_times[0]  # cycles from the landing to the low key
     return {
         "speed": v,
         "step_length": _clip("step_length", 60.0 * v / cadence),
@@ -244,10 +247,10 @@ def running_fields(speed: float) -> dict[str, float]:
         "pelvis_lateral": 0.02,
         "step_width": 0.05,
         "max_pelvis_height": MIDSTANCE_HEIGHT,
-        # the heel lands 0.25-0.29 m ahead of the hips, and the pelvis reaches its low key 0.18
-        # cycles (0.36 steps) after the landing
+        # the heel lands 0.25-0.29 m ahead of the hips, and the pelvis reaches its low key (0.18 cycles,
+        # 0.36 steps, after the landing in the run) the rest of the way on
         "pelvis_midstance_offset": _clip("pelvis_midstance_offset",
-                                         0.36 * 60.0 * v / cadence - (0.21 + 0.015 * v)),
+                                         2.0 * low_key * 60.0 * v / cadence - (0.21 + 0.015 * v)),
         "trunk_lean": _clip("trunk_lean", 5.0 + 1.5 * k),
         "foot_progression_angle": 5.0,
         "shoulder_swing": _clip("shoulder_swing", 45.0 + 8.0 * k),
@@ -260,6 +263,16 @@ def running_fields(speed: float) -> dict[str, float]:
         "stance_knee": _clip("stance_knee", 42.0 + 2.0 * k),
         "swing_heel": _clip("swing_heel", 0.17 + 0.06 * k),
     }
+
+
+SPRINT_SPEED = 4.0
+"""Speed (m/s, reference leg) from which a run takes the sprint's table
+(:data:`gait_systems.kernels.gaits.SPRINT`: a stance of 30 % of the cycle, the run's 36 % below)."""
+
+
+def run_table(speed: float) -> str:
+    """The name of the running gait table for ``speed`` m/s (``"run"`` or ``"sprint"``)."""
+    return "sprint" if speed >= SPRINT_SPEED else "run"
 
 
 def gait_for(params: GaitParams, running: bool) -> bool:
@@ -295,6 +308,9 @@ def param_ranges() -> dict[str, tuple[float, float]]:
 
 PRESET_DIR = Path(__file__).resolve().parent / "presets"
 
+RUN_PRESET_DIR = PRESET_DIR / "run"
+"""The running presets (jog, run, sprint): their speeds are past the run speed."""
+
 
 def load_presets(folder: Path = PRESET_DIR) -> dict[str, GaitParams]:
     """Read every ``*.json`` preset (``{"speed": v, "overrides": {...}}``) in ``folder``.
@@ -322,8 +338,8 @@ def _read_preset_files(folder: Path) -> dict[str, dict]:
 
 
 def preset_for_speed(name: str, speed: float) -> GaitParams:
-    """The preset ``name`` re-derived at ``speed`` (its overrides kept)."""
-    specs = _read_preset_files(PRESET_DIR)
+    """The preset ``name`` (a walk's or a run's) re-derived at ``speed`` (its overrides kept)."""
+    specs = _read_preset_files(PRESET_DIR) | _read_preset_files(RUN_PRESET_DIR)
     if name not in specs:
         raise KeyError(f"no gait preset {name!r}; presets are {sorted(specs)}")
     return GaitParams.for_speed(speed, **specs[name]["overrides"])

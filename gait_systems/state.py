@@ -22,10 +22,18 @@ from gait_systems.components import GaitParamsComponent, Walker
 from gait_systems.footsteps import FootstepHub
 from gait_systems.kernels import pelvis, pose, steering
 from gait_systems.kernels.frames import bone_frame, walker_to_world_xz, yaw_pitch_matrix
-from gait_systems.kernels.gaits import AIRBORNE, GAITS, RUN_GAIT, TABLES, WALK_GAIT, WALK_PLANNER, foot_modes
+from gait_systems.kernels.gaits import (
+    AIRBORNE,
+    GAIT_INDEX,
+    GAITS,
+    TABLES,
+    WALK_GAIT,
+    WALK_PLANNER,
+    foot_modes,
+)
 from gait_systems.kernels.planning import keep_planned_stance_in_reach
 from gait_systems.outputs import PoseBatch, WalkerProbe
-from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams, gait_for
+from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams, gait_for, run_table
 from gait_systems.pool import PERIODIC_OFFSETS, P, WalkerPool
 from gait_systems.rig import GaitRig, build_gait_rig, retarget_globals
 from gait_systems.run_start import start_running
@@ -189,7 +197,8 @@ class GaitWorld:
         hinges = np.repeat(np.stack([rig.knee_axis_ms, rig.elbow_axis_ms], axis=1), 2, axis=1)
         a["rest_bone_frames_ms"][slot] = bone_frame(rig.rest_bone_dirs_ms, hinges)
         a["rest_rel_ms"][slot] = rig.rest_pos_ms - hips
-        a["gait"][slot] = a["gait_wanted"][slot] = RUN_GAIT if params.runs else WALK_GAIT
+        gait = GAIT_INDEX[run_table(params.speed)] if params.runs else WALK_GAIT
+        a["gait"][slot] = a["gait_wanted"][slot] = gait
         self._write_params(slot, params, initial=True)
         rows = np.array([slot])
         start = start_running if params.runs else start_walking
@@ -282,8 +291,9 @@ class GaitWorld:
         slot = self.slot_of(entity)
         esper.component_for_entity(entity, GaitParamsComponent).params = params
         a = self.pool.a
-        running = gait_for(params, running=bool(a["gait_wanted"][slot] == RUN_GAIT))
-        a["gait_wanted"][slot] = RUN_GAIT if running else WALK_GAIT  # taken within a stride (gait_switch)
+        running = gait_for(params, running=bool(a["gait_wanted"][slot] != WALK_GAIT))
+        # taken within a stride (kernels/gait_switch.py)
+        a["gait_wanted"][slot] = GAIT_INDEX[run_table(params.speed)] if running else WALK_GAIT
         self._write_params(slot, params, initial=False)
         rows = np.array([slot])
         if TABLES.planner[self.pool.a["gait"][slot]] == WALK_PLANNER:

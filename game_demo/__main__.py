@@ -32,6 +32,10 @@ def main(argv: list[str] | None = None) -> int:
             print(f"pyglet-gait-demo: no loading screen ({exc})", file=sys.stderr)
     try:
         state = new_state(options.model, options.terrain, options.seed, options.roughness, options.walkers)
+        if options.preset is not None:
+            from game_demo.state import apply_preset
+
+            apply_preset(state, options.preset)
     except DemoError as exc:
         print(f"pyglet-gait-demo: error: {exc}", file=sys.stderr)
         return 2

@@ -19,7 +19,7 @@ from game_demo.terrains import CourseLayout
 Rect = tuple[float, float, float, float]
 Point = tuple[float, float]
 
-KEYS_HELP = ("Hold Up/W to walk (Shift: brisk, Down/S: slowly), Left/A and Right/D to turn; reach the "
+KEYS_HELP = ("Hold Up/W to walk (Shift: run, Down/S: slowly), Left/A and Right/D to turn; reach the "
              "orange beacon before the clock runs out (the arrow at the top points to it, the blue one is "
              "next). H help, Tab panel, Space pause, R play again, K cruise control, C camera, "
              "N spawns a walker under the cursor, M faces the mouse cursor (the keys then move the walker "
@@ -34,8 +34,9 @@ SLOW_SPEED = 0.6
 """Speed while the slow key is held (careful steps), m/s."""
 MAX_SPEED = 1.6
 """Fastest cruise the up key reaches with cruise control on, m/s."""
-BRISK_SPEED = 1.9
-"""Speed while the brisk key is held, m/s."""
+RUN_SPEED = 3.2
+"""Speed while the run key (Shift) is held, m/s: past the run speed, so the player runs
+(:func:`game_demo.play.game_step` gives it the run preset's parameters)."""
 SPEED_RATE = 0.8
 """Change of the cruise speed per second while up or down is held (cruise control), m/s^2."""
 TURN_RATE = 1.5
@@ -75,7 +76,7 @@ STUCK_DISTANCE = 0.5
 
 @dataclass
 class SteerKeys:
-    """Which steering keys are held (arrows / WASD, and the brisk key)."""
+    """Which steering keys are held (arrows / WASD, and the run key, ``brisk``: Shift)."""
 
     forward: bool = False
     back: bool = False
@@ -112,12 +113,12 @@ class PlayerSteering:
         self.heading = walker_heading + float(np.clip(lead, -TURN_LEAD, TURN_LEAD))
 
     def speed(self, keys: SteerKeys) -> float:
-        """The speed to walk at now, m/s: brisk while its key is held (with the walk key, or cruising),
+        """The speed to walk at now, m/s: a run while its key is held (with the walk key, or cruising),
         else the walk or slow key's speed, or the cruise speed with cruise control."""
         if self.cruise_control:
-            return BRISK_SPEED if keys.brisk else self.cruise
+            return RUN_SPEED if keys.brisk else self.cruise
         if keys.forward:
-            return BRISK_SPEED if keys.brisk else WALK_SPEED
+            return RUN_SPEED if keys.brisk else WALK_SPEED
         return SLOW_SPEED if keys.back else 0.0
 
 
@@ -144,7 +145,7 @@ class MouseFacing:
         left = float(keys.left) - float(keys.right)
         if ahead == 0.0 and left == 0.0:
             return None
-        return self.view_heading + math.atan2(left, ahead), BRISK_SPEED if keys.brisk else WALK_SPEED
+        return self.view_heading + math.atan2(left, ahead), RUN_SPEED if keys.brisk else WALK_SPEED
 
 
 def view_heading(camera_yaw: float) -> float:

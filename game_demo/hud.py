@@ -22,7 +22,7 @@ HELP_LINES = (
     "Reach the orange beacon before the clock runs out.",
     "The arrow at the top shows the way to it; the blue beacon is next.",
     "",
-    "Hold Up or W to walk (with Shift: brisk; Down or S: slowly)",
+    "Hold Up or W to walk (with Shift: run; Down or S: slowly)",
     "Left / A and Right / D turn",
     "Space pause    R play again    K cruise control",
     "Tab panel    C camera    H this help",

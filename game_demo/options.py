@@ -49,6 +49,7 @@ class DemoOptions:
     msaa: str = "auto"
     select: int | None = None
     cruise: bool = False
+    preset: str | None = None
 
 
 class _Parser(argparse.ArgumentParser):
@@ -80,6 +81,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--stats", action="store_true", help="print mean frame, draw and simulation times at exit")
     p.add_argument("--select", type=int, metavar="N",
                    help="select walker N (1: the first) at start, as a click would (default: none)")
+    p.add_argument("--preset", default=None,
+                   help="give every walker this preset at the start: a walk's or a run's (jog, run, sprint)")
     p.add_argument("--cruise", action="store_true",
                    help="cruise control: up/down set a speed that is kept (default: walk while up is held)")
     mode = p.add_mutually_exclusive_group()
@@ -129,4 +132,4 @@ def parse_options(argv: list[str] | None) -> DemoOptions:
         raise OptionError(f"--select {a.select}: there are walkers 1 to {a.walkers}")
     return DemoOptions(a.frames, a.screenshot, a.record, a.walkers, terrain, a.seed, a.roughness, a.model,
                        a.display, a.skinning, camera, width, height, not a.no_panel, a.stats, play,
-                       a.msaa, a.select, a.cruise)
+                       a.msaa, a.select, a.cruise, a.preset)

@@ -17,9 +17,11 @@ from engine.render.highlight import Highlight
 from engine.render.marker_shapes import Markers
 from engine.terrain.base import Terrain
 from gait_systems.components import GaitParamsComponent
+from gait_systems.params import GaitParams
 from game_demo.arena import Arena
 from game_demo.game import (
     REACH_RADIUS,
+    RUN_SPEED,
     START_TIME_S,
     BeaconRun,
     CourseSpots,
@@ -32,6 +34,9 @@ from game_demo.terrains import CourseLayout
 
 WANDER_LEGS = 3
 """Waypoints per wanderer path; a new path is given when one is done."""
+
+JOG_SHARE = 0.25
+"""Share of the wanderers' paths jogged (the ``jog`` running preset) rather than walked."""
 
 BEACON_COLOR = (1.0, 0.62, 0.1, 0.8)
 UPCOMING_COLOR = (0.25, 0.55, 1.0, 0.45)
@@ -56,6 +61,9 @@ class Game:
         stuck: watches the wanderers for ones that make no headway (they get a new path).
         started: the player has taken a first step: the clock runs from then on.
         mouse: the second control mode, facing the mouse cursor (M).
+        walk_params: entity -> the parameters a runner (the player while Shift is held, a jogging
+            wanderer) walks with again.
+        jogs: the random draws of which wanderer paths are jogged (:data:`JOG_SHARE`).
     """
 
     player: int
@@ -68,6 +76,19 @@ class Game:
     stuck: StuckWatch = field(default_factory=StuckWatch)
     started: bool = False
     mouse: MouseFacing = field(default_factory=MouseFacing)
+    walk_params: dict[int, GaitParams] = field(default_factory=dict)
+    jogs: np.random.Generator = field(default_factory=lambda: np.random.default_rng(7))
+
+
+def set_running(game: Game, entity: int, run: GaitParams | None) -> None:
+    """Give walker ``entity`` the running parameters ``run`` (it runs within a stride), or, with None,
+    the walking ones it had before (it walks again); nothing when it is already so."""
+    params = esper.component_for_entity(entity, GaitParamsComponent).params
+    if run is not None and entity not in game.walk_params:
+        game.walk_params[entity] = params
+        gait_systems.set_params(entity, run)
+    elif run is None and entity in game.walk_params:
+        gait_systems.set_params(entity, game.walk_params.pop(entity))
 
 
 def _xz(entity: int) -> tuple[float, float]:
@@ -132,6 +153,7 @@ def give_paths(game: Game, walkers: list[int]) -> list[int]:
         if follower is not None and not follower.done:
             continue
         path = game.spots.wander_path(_xz(entity), WANDER_LEGS)
+        set_running(game, entity, gait_systems.run_presets["jog"] if game.jogs.random() < JOG_SHARE else None)
         speed = float(esper.component_for_entity(entity, GaitParamsComponent).params.speed)
         esper.add_component(entity, gait_systems.PathFollower(waypoints=path, speed=speed))
         given.append(entity)
@@ -162,6 +184,8 @@ def game_step(game: Game, walkers: list[int], dt: float) -> bool:
         heading, share = game.arena.fence(x, z, game.steering.heading)
         intent.speed, intent.heading = game.steering.speed(game.keys) * share, heading
         intent.facing = intent.look_at = None
+    running = intent.speed >= RUN_SPEED * 0.5 and game.keys.brisk  # Shift: the run preset, else walk again
+    set_running(game, game.player, gait_systems.preset_for_speed("run", RUN_SPEED) if running else None)
     for entity in game.stuck.update(wanderer_positions(game), dt):
         if esper.has_component(entity, gait_systems.PathFollower):
             esper.component_for_entity(entity, gait_systems.PathFollower).done = True

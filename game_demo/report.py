@@ -7,7 +7,10 @@ band), each Gait Variable Score and the Gait Profile Score, the landmarks clinic
 (:mod:`gait_systems.gait_landmarks`), the pelvis's vertical travel, mid-swing toe clearance and the
 thigh's range; a Movement Analysis Profile (one bar per variable) of every walk. The engineering plots of
 the first walk follow: pelvis, the swing heel-height curve before and after terrain adaptation,
-planted-foot slip per step, with its figures. Terrains: flat, stairs, rough (``H0.3``, ``H0.1``) and
+planted-foot slip per step, with its figures. A run (a ``jog``, ``run`` or ``sprint`` preset, or any past
+the run speed) is measured against people's running landmarks instead
+(:mod:`gait_systems.run_landmarks`) and its knee, ankle and thigh plotted over them. Terrains: flat,
+stairs, rough (``H0.3``, ``H0.1``) and
 ramps (``up10``, ``up20``, ``down10``, ``down20``: degrees, from x = 2 m). matplotlib is a test extra,
 imported only for the plots.
 """
@@ -39,6 +42,7 @@ from gait_systems.kernels.clock import PHASE_STARTS, SWING
 from gait_systems.normative import VARIABLES
 from gait_systems.recording import Recording, record_walk
 from gait_systems.rig import build_gait_rig
+from gait_systems.run_landmarks import RUN_BOUNDS, running_landmarks
 
 TOE_OFF_PCT = int(round(PHASE_STARTS[SWING] * 100))
 """Our toe off in % of the cycle (normal gait: about 60-62 %)."""
@@ -135,17 +139,18 @@ def simulate(model, walks: dict[str, gs.GaitParams], terrain, seconds: float) ->
 
 def _walks(args: argparse.Namespace) -> dict[str, gs.GaitParams]:
     names = args.presets.split(",") if args.presets else [args.preset]
-    unknown = [n for n in names if n not in gs.presets]
+    every = gs.presets | gs.run_presets
+    unknown = [n for n in names if n not in every]
     if unknown:
-        raise KeyError(f"no gait preset {unknown}; presets are {sorted(gs.presets)}")
-    return {n: (gs.presets[n] if args.speed is None else gs.preset_for_speed(n, args.speed)) for n in names}
+        raise KeyError(f"no gait preset {unknown}; presets are {sorted(every)}")
+    return {n: (every[n] if args.speed is None else gs.preset_for_speed(n, args.speed)) for n in names}
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``pyglet-gait-report``; returns the exit status."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="gait_report", help="output folder for the PNGs")
-    parser.add_argument("--preset", default="normal", choices=sorted(gs.presets))
+    parser.add_argument("--preset", default="normal", choices=sorted(gs.presets | gs.run_presets))
     parser.add_argument("--presets", default=None, help="comma-separated presets walked side by side "
                         "(instead of --preset), e.g. stroll,normal,brisk")
     parser.add_argument("--speed", type=float, default=None, help="derive the preset(s) at this speed (m/s)")
@@ -172,6 +177,17 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     reports = {}
     for label, trace in traces.items():
+        if walks[label].runs:  # a run: its landmarks against people's running (no normative running curves)
+            marks = running_landmarks(trace)
+            title = f"{label} on {args.terrain}"
+            path = report_plots.plot_run_angles(trace, marks, RUN_BOUNDS, out / f"run_angles_{label}.png",
+                                                title)
+            print(f"wrote {path}")
+            for key, value in marks.items():
+                bounds = RUN_BOUNDS.get(key)
+                miss = "" if bounds is None or bounds[0] <= value <= bounds[1] else f"  (people: {bounds})"
+                print(f"{key:36s} {value:8.2f}{miss}")
+            continue
         reports[label] = report = gait_scores(trace, rig.hip_height)
         title = f"{label} on {args.terrain}"
         print(f"wrote {report_plots.plot_lab_angles(report, out / f'joint_angles_{label}.png', title)}")
@@ -180,7 +196,8 @@ def main(argv: list[str] | None = None) -> int:
             bounds = LANDMARK_BOUNDS.get(key)
             miss = "" if bounds is None or bounds[0] <= value <= bounds[1] else f"  (people: {bounds})"
             print(f"{key:30s} {value:8.2f}{miss}")
-    print(f"wrote {report_plots.plot_movement_profile(reports, out / 'movement_profile.png')}")
+    if reports:
+        print(f"wrote {report_plots.plot_movement_profile(reports, out / 'movement_profile.png')}")
     first = next(iter(walks))
     for path in report_plots.plot_walk(rec, out, f"{first} on {args.terrain}"):
         print(f"wrote {path}")

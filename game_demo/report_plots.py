@@ -14,7 +14,7 @@ import numpy as np
 
 from engine.maths.bezier import y_at_x
 from gait_systems import metrics
-from gait_systems.gait_lab import LabReport
+from gait_systems.gait_lab import LabReport, ProbeTrace, lab_angles, resample_cycles
 from gait_systems.normative import VARIABLES
 from gait_systems.recording import Recording
 
@@ -59,6 +59,47 @@ def plot_lab_angles(report: LabReport, path: Path, title: str) -> Path:
     for ax in axes[-1]:
         ax.set_xlabel("gait cycle (%), heel strike to heel strike")
     fig.suptitle(f"Lab-measured joint angles - {title}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+RUN_ANGLES = {"knee_flexion": (("knee_contact_deg", 0.0), ("knee_stance_peak_deg", None),
+                                ("knee_swing_peak_deg", None)),
+              "ankle_dorsiflexion": (("ankle_stance_dorsiflexion_peak_deg", None),),
+              "thigh_inclination": ()}
+"""The running angles plotted, with the landmark ranges drawn on each (at the % of the cycle given, or
+as a band across it)."""
+
+
+def plot_run_angles(trace: ProbeTrace, marks: dict[str, float], bounds: dict[str, tuple[float, float]],
+                    path: Path, title: str, leg: int = 0, skip_s: float = 2.0) -> Path:
+    """A runner's knee, ankle and thigh mean cycle (contact to contact, every cycle thin) with people's
+    landmark ranges (``bounds``, :data:`gait_systems.run_landmarks.RUN_BOUNDS`) and our stance end."""
+    plt = _pyplot()
+    spans = trace.spans(leg, skip_s)
+    angles = lab_angles(trace, leg)
+    pct = np.linspace(0.0, 100.0, 51)
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4))
+    for ax, (name, marked) in zip(axes, RUN_ANGLES.items(), strict=True):
+        every = resample_cycles(angles[name], spans)
+        for cycle in every:
+            ax.plot(pct, cycle, color="C0", lw=0.5, alpha=0.3)
+        ax.plot(pct, every.mean(axis=0), color="C0", lw=2, label="ours (mean)")
+        for key, at in marked:
+            lo, hi = bounds[key]
+            if at is None:
+                ax.axhspan(lo, hi, color="0.85", zorder=0)
+            else:
+                ax.plot([at, at], [lo, hi], color="0.4", lw=6, alpha=0.5, solid_capstyle="butt")
+            ax.text(1.0, hi, f"people: {key} {lo:g}-{hi:g}", fontsize=7, va="bottom")
+        ax.axvline(marks["stance_pct"], color="0.5", ls=":", lw=1)
+        ax.set_title(TITLES[name], fontsize=10)
+        ax.set_xlabel("running cycle (%), contact to contact (dotted: our toe off)")
+        ax.set_ylabel("deg")
+        ax.legend(fontsize=7, loc="upper right")
+    fig.suptitle(f"Running joint angles - {title} ({marks['speed_m_s']:.2f} m/s, {len(spans)} cycles)")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)

@@ -38,6 +38,7 @@ PARAM_GROUPS: dict[str, tuple[str, ...]] = {
     "Legs": ("step_length", "step_width", "foot_progression_angle", "knee_lift", "cycle_duration"),
     "Arms": ("shoulder_swing", "elbow_swing", "arm_spread", "max_elbow_extension"),
     "Optimiser": ("weight_hip", "weight_knee", "weight_ankle"),
+    "Running": ("run_speed", "run_hysteresis", "stance_knee", "swing_heel"),
 }
 """Sliders grouped as in GAIT_SPEC §12."""
 
@@ -108,8 +109,8 @@ class DemoState:
 
 
 def presets() -> dict[str, GaitParams]:
-    """Preset name -> parameters (the gait package's presets)."""
-    return dict(gait_systems.presets)
+    """Preset name -> parameters (the gait package's walks and runs)."""
+    return dict(gait_systems.presets) | dict(gait_systems.run_presets)
 
 
 def resolve_model(name_or_path: str) -> Model:

@@ -130,13 +130,13 @@ RUN = WalkShape(
     landing_knee=math.radians(12.0),  # people's at contact: 10-25 deg (it flexes on as the foot comes down)
     trim_slope=math.radians(60.0),
     early_knee=math.radians(35.0),
-    lift_rate=math.radians(900.0),  # a push-off of 0.12 s
+    lift_rate=math.radians(700.0),  # a push-off of 0.12 s (12 deg a 60 Hz frame at most)
     low_key_speed=0.96,  # braking into mid-stance, pushing off out of it; a steady flight
     high_key_speed=1.04,
 )
 """The run (:data:`gait_systems.kernels.gaits.RUN`)."""
 
-SHAPES: Array = np.stack([WALK.as_array(), RUN.as_array()])
+SHAPES: Array = np.stack([WALK.as_array(), RUN.as_array(), RUN.as_array()])
 """One row per gait of :data:`gait_systems.kernels.gaits.GAITS`, in their order."""
 
 TABLE: Array = SHAPES[0]

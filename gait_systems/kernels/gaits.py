@@ -171,13 +171,30 @@ RUN = GaitTable(
 )
 """The run: two flights a cycle, no double support, the same feet behaviours and legs as the walk."""
 
-GAITS: tuple[GaitTable, ...] = (WALK, RUN)
+SPRINT = GaitTable(
+    name="sprint",
+    phase_names=RUN.phase_names,
+    # stance 30 % of the cycle (people's at 4.5-5 m/s: 28-33 %, Novacheck 1998): at the run's 36 % a 4.5 m/s
+    # stride carried the hips so far past the pushing foot that the pelvis sank 7 cm to keep it in reach
+    phase_starts=(0.0, 0.05, 0.14, 0.30),
+    foot=RUN.foot,
+    leg_offsets=RUN.leg_offsets,
+    key_times=(0.15, 0.40, 0.65, 0.90),
+    key_kinds=RUN.key_kinds,
+    planner=RUN_PLANNER,
+    plan_window=(0.16, 0.22),
+    lands_own_plan=False,
+    pace_keys=4,
+)
+"""The fast run: a shorter stance, longer flights."""
+
+GAITS: tuple[GaitTable, ...] = (WALK, RUN, SPRINT)
 """Every gait, in the order of the ``gait`` column's values."""
 
 GAIT_INDEX = {g.name: i for i, g in enumerate(GAITS)}
 """Gait name -> its ``gait`` column value."""
 
-WALK_GAIT, RUN_GAIT = GAIT_INDEX["walk"], GAIT_INDEX["run"]
+WALK_GAIT, RUN_GAIT, SPRINT_GAIT = GAIT_INDEX["walk"], GAIT_INDEX["run"], GAIT_INDEX["sprint"]
 
 
 @dataclass(frozen=True)

@@ -45,7 +45,7 @@ SIDE = np.array([-1.0, 1.0])
 PLANNED, SWING_DUE = 0, 1
 """``plan_stage`` values (as :mod:`gait_systems.kernels.planning`'s)."""
 
-KICK_AT = 0.4
+KICK_AT = 0.45
 """Swing progress at which the swing heel is raised by ``swing_heel`` (people's running heel is highest,
 near the buttock, 35-45 % into the swing; the knee's swing peak)."""
 

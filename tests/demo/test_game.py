@@ -40,13 +40,13 @@ def test_held_keys_give_the_walk_speed_and_cruise_control_keeps_one():
     steer = rules.PlayerSteering(0.3)
     assert steer.speed(rules.SteerKeys()) == 0.0, "nothing held: stand"
     assert steer.speed(rules.SteerKeys(forward=True)) == rules.WALK_SPEED
-    assert steer.speed(rules.SteerKeys(forward=True, brisk=True)) == rules.BRISK_SPEED
+    assert steer.speed(rules.SteerKeys(forward=True, brisk=True)) == rules.RUN_SPEED
     assert steer.speed(rules.SteerKeys(back=True)) == rules.SLOW_SPEED
     steer, keys = rules.PlayerSteering(0.3, cruise_control=True), rules.SteerKeys(forward=True)
     for _ in range(60):
         steer.update(keys, STEP, walker_heading=0.3)
     assert steer.cruise == pytest.approx(rules.MIN_WALK_SPEED + rules.SPEED_RATE, abs=1e-9)
-    assert steer.speed(rules.SteerKeys(brisk=True)) == rules.BRISK_SPEED
+    assert steer.speed(rules.SteerKeys(brisk=True)) == rules.RUN_SPEED
     keys = rules.SteerKeys(left=True)
     steer.update(keys, 0.2, walker_heading=0.3)
     assert steer.heading == pytest.approx(0.3 + 0.2 * rules.TURN_RATE), "left turns toward positive heading"

@@ -41,7 +41,7 @@ def test_the_walker_walks_while_up_is_held_and_stands_when_it_is_not():
     assert intent.speed == rules.WALK_SPEED
     session.press("LSHIFT")
     advance(session, 0.1)
-    assert intent.speed == rules.BRISK_SPEED
+    assert intent.speed == rules.RUN_SPEED
     session.release("LSHIFT")
     advance(session, 1.5)
     session.release("UP")

@@ -136,3 +136,13 @@ def test_a_runner_neither_slips_nor_sinks_and_turns_no_joint_too_fast(run) -> No
     down = np.array([0.0, -1.0, 0.0])
     joints = np.stack([angle(rec["thigh"], down), rec["knee"], angle(rec["shin"], rec["foot"])], axis=-1)
     assert np.abs(np.diff(joints, axis=0)).max() < 15.0
+
+
+def test_the_running_presets_are_data_files_that_run_and_the_fastest_sprints() -> None:
+    assert set(gs.run_presets) == {"jog", "run", "sprint"}
+    assert all(p.runs for p in gs.run_presets.values())
+    assert not any(p.runs for p in gs.presets.values())  # the walks stay walks
+    speeds = sorted(gs.run_presets.values(), key=lambda p: p.speed)
+    assert [gs.params.run_table(p.speed) for p in speeds] == ["run", "run", "sprint"]
+    assert gs.preset_for_speed("jog", 3.0).speed == 3.0
+    assert {"run_speed", "run_hysteresis", "stance_knee", "swing_heel"} <= set(gs.param_ranges())
