@@ -100,15 +100,17 @@ def pelvis_peak_to_peak(rec: Recording, skip_s: float = 2.0) -> tuple[Array, Arr
     return np.array(vert), np.array(lat)
 
 
-def knee_bend_side(rec: Recording) -> Array:
+def knee_bend_side(rec: Recording, heading: Array | None = None) -> Array:
     """Signed distance ``(F, W, 2)`` of each knee from its hip-ankle line toward the knee's
-    reference direction (forward, turned by the foot's yaw); negative means bent backwards."""
+    reference direction (forward, turned by the foot's yaw); negative means bent backwards.
+    ``heading``: the walkers' frame headings ``(F, W)`` frame by frame, for walkers that turned
+    (default: the recording's last, ``rec.heading``, for every frame)."""
     out = np.empty(rec.phase.shape)
     for leg, sfx in enumerate("LR"):
         hip = rec.joints_ws[:, :, CJ[f"thigh.{sfx}"]]
         knee = rec.joints_ws[:, :, CJ[f"shin.{sfx}"]]
         ankle = rec.joints_ws[:, :, CJ[f"foot.{sfx}"]]
-        yaw = rec.foot_yaw[:, :, leg] + rec.heading[None, :]
+        yaw = rec.foot_yaw[:, :, leg] + (rec.heading[None, :] if heading is None else heading)
         ref = np.stack([np.cos(yaw), np.zeros_like(yaw), -np.sin(yaw)], axis=-1)
         axis = ankle - hip
         axis /= np.linalg.norm(axis, axis=-1, keepdims=True)

@@ -194,12 +194,21 @@ class SteeringProcessor(GaitStage):
         p.view("steer_steered")[:] = steered
         p.view("steer_target")[:], p.view("steer_has_target")[:] = target, has_target
         landed = steered & landing
-        if np.any(landed):
-            self._turn(np.nonzero(landed)[0], err)
+        standing = faced & (speed < steering.STOP_SPEED)  # turning on the spot to a facing
+        # (standing still, both feet down, such a walker turns its frame at once, not at its next landing)
+        still = standing & p.view("steer_hold") & (np.abs(err) >= steering.HEADING_TOLERANCE) & ~landed
+        if np.any(landed | still):
+            most = np.where(standing, travel.standing_turn(err, p.view("t")), steering.MAX_TURN)
+            self._turn(np.nonzero(landed | still)[0], err, most)
         offset = p.view("steer_yaw_offset")
         blend = p.view("steer_yaw_rate") * p.step_dt
         offset -= np.clip(offset, -blend, blend)
-        self._hold(steered & (speed < steering.STOP_SPEED) & (np.abs(err) < steering.HEADING_TOLERANCE))
+        square = ~standing  # and it stands once both feet are turned to it
+        if np.any(standing):
+            fpa = np.radians(p.view("params")[:, self.gait.param_col["foot_progression_angle"]])
+            square = square | travel.feet_square(p.view("foot_yaw"), fpa)
+        faces = np.abs(err) < steering.HEADING_TOLERANCE
+        self._hold(steered & (speed < steering.STOP_SPEED) & faces & square)
         if np.any(faced) or np.any(p.view("travel_yaw") != 0.0):
             p.view("travel_yaw")[:] = np.where(faced, steering.wrap_angle(p.view("steer_heading") - heading
                                                                          - offset), 0.0)
@@ -253,11 +262,12 @@ class SteeringProcessor(GaitStage):
             target_xz=np.concatenate([target, np.zeros((m, 2))]), has_target=np.concatenate([has_target, no]))
         return h[:n], v[:n]
 
-    def _turn(self, rows: Array, err: Array) -> None:
+    def _turn(self, rows: Array, err: Array, most: Array) -> None:
         """Turn the frames of walkers ``rows`` (a foot just landed) by their heading error, at most
-        :data:`steering.MAX_TURN`, about the foremost foothold's point of the walking line."""
+        ``most`` ``(N,)`` (:data:`steering.MAX_TURN`, or :data:`travel.STANDING_TURN` for a walker turning
+        on the spot to a facing), about the foremost foothold's point of the walking line."""
         a = self.pool.a
-        turn = np.clip(err[rows], -steering.MAX_TURN, steering.MAX_TURN)
+        turn = np.clip(err[rows], -most[rows], most[rows])
         steering.reanchor(a, rows, turn, np.max(a["foothold_wf"][rows, :, 0], axis=1), TURNED_COLUMNS)
         a["steer_turn"][rows] = turn
         blend_s = steering.BLEND_CYCLES * a["cycle_s"][rows]  # the body follows from this landing on

@@ -19,7 +19,7 @@ import numpy as np
 
 from gait_systems.kernels.frames import walker_to_world_xz
 from gait_systems.kernels.spaces import TURNED
-from gait_systems.kernels.steering import reanchor
+from gait_systems.kernels.steering import HEADING_TOLERANCE, reanchor
 
 Array = np.ndarray
 Ground = Callable[[Array, Array], Array]
@@ -104,6 +104,33 @@ def plan_along_travel(s: Mapping[str, Array], walkers: Array, legs: Array, plan:
             s[name][w] = sub[name]
         else:
             s[name][w, leg] = sub[name][rows, leg]
+
+
+STANDING_TURN = np.radians(65.0)
+"""Largest turn of the frame (and feet) per step of a standing walker turning on the spot to a facing
+(issue 23: at most two steps per 90 degrees; walking, and without a facing, it is
+:data:`gait_systems.kernels.steering.MAX_TURN`)."""
+
+CLOSING_TURN = np.radians(25.0)
+"""Largest turn on the spot before a step of the foot away from the turn (the right foot turning left),
+which must come round the other without crossing it."""
+
+
+def standing_turn(err: Array, t: Array) -> Array:
+    """Largest frame turn ``(N,)`` now (rad) of walkers turning on the spot by ``err`` ``(N,)`` (rad,
+    positive to the left) whose legs are at phase times ``t`` ``(N, 2)``: :data:`STANDING_TURN` where
+    the foot to lift next (the later in its stance) is on the side of the turn and opens the turn,
+    :data:`CLOSING_TURN` where it is the other."""
+    opens = (np.argmax(t, axis=1) == 0) == (err > 0.0)
+    return np.where(opens, STANDING_TURN, CLOSING_TURN)
+
+
+def feet_square(foot_yaw: Array, fpa: Array) -> Array:
+    """Whether both feet ``(N, 2)`` (walker-frame yaws) point along the frame ``(N,)``, toes out by the
+    progression angle ``fpa`` ``(N,)`` (rad), within :data:`gait_systems.kernels.steering.HEADING_TOLERANCE`:
+    a walker turning on the spot stands only then (not with one foot still turned the old way)."""
+    square = foot_yaw + np.array([-1.0, 1.0]) * fpa[:, None]
+    return np.all(np.abs(np.mod(square + np.pi, 2.0 * np.pi) - np.pi) < HEADING_TOLERANCE, axis=1)
 
 
 SIDE_SPEED = 0.8
