@@ -148,6 +148,36 @@ class MouseFacing:
         return self.view_heading + math.atan2(left, ahead), RUN_SPEED if keys.brisk else WALK_SPEED
 
 
+LOOK_CHANCE = 0.4
+"""Share of the wanderers that, at the end of a path, stand and look around before their next one."""
+LOOK_TURNS = (math.radians(70.0), math.radians(-75.0), 0.0)
+"""The facings a wanderer looking around turns to, from its heading when it stopped (left, right, ahead)."""
+LOOK_S = 4.0
+"""Seconds a looking wanderer keeps each facing."""
+
+
+@dataclass
+class LookAround:
+    """A wanderer standing to look around: it faces each of ``facings`` (radians) for :data:`LOOK_S`,
+    then walks on."""
+
+    facings: list[float]
+    left_s: float = LOOK_S
+
+    @classmethod
+    def from_heading(cls, heading: float) -> LookAround:
+        """Looking round from ``heading`` (radians): :data:`LOOK_TURNS` away from it in turn."""
+        return cls([wrap_angle(heading + turn) for turn in LOOK_TURNS])
+
+    def step(self, dt: float) -> float | None:
+        """``dt`` seconds on: the facing to keep now, or None when done looking."""
+        self.left_s -= dt
+        while self.left_s <= 0.0 and self.facings:
+            self.facings.pop(0)
+            self.left_s += LOOK_S
+        return self.facings[0] if self.facings else None
+
+
 def view_heading(camera_yaw: float) -> float:
     """Heading (radians) the camera looks along over the ground, from its orbit yaw (the eye at
     ``(sin yaw, cos yaw)`` from its target)."""

@@ -20,11 +20,13 @@ from gait_systems.components import GaitParamsComponent
 from gait_systems.params import GaitParams
 from game_demo.arena import Arena
 from game_demo.game import (
+    LOOK_CHANCE,
     REACH_RADIUS,
     RUN_SPEED,
     START_TIME_S,
     BeaconRun,
     CourseSpots,
+    LookAround,
     MouseFacing,
     PlayerSteering,
     SteerKeys,
@@ -64,6 +66,7 @@ class Game:
         walk_params: entity -> the parameters a runner (the player while Shift is held, a jogging
             wanderer) walks with again.
         jogs: the random draws of which wanderer paths are jogged (:data:`JOG_SHARE`).
+        looking: wanderers standing to look around (entity -> what they look at next), between paths.
     """
 
     player: int
@@ -78,6 +81,7 @@ class Game:
     mouse: MouseFacing = field(default_factory=MouseFacing)
     walk_params: dict[int, GaitParams] = field(default_factory=dict)
     jogs: np.random.Generator = field(default_factory=lambda: np.random.default_rng(7))
+    looking: dict[int, LookAround] = field(default_factory=dict)
 
 
 def set_running(game: Game, entity: int, run: GaitParams | None) -> None:
@@ -143,15 +147,25 @@ def start_game(walkers: list[int], arena: Arena, seed: int = 1, layout: CourseLa
 
 
 def give_paths(game: Game, walkers: list[int]) -> list[int]:
-    """Give every wanderer without a path, or whose path is done, a new one; returns those given one."""
+    """Give every wanderer without a path, or whose path is done, a new one (one in
+    :data:`game_demo.game.LOOK_CHANCE` whose path is done first stands and looks around); returns those
+    given one."""
     given = []
     for entity in walkers:
-        if entity == game.player:
+        if entity == game.player or entity in game.looking:
             continue
         follower = (esper.component_for_entity(entity, gait_systems.PathFollower)
                     if esper.has_component(entity, gait_systems.PathFollower) else None)
         if follower is not None and not follower.done:
             continue
+        if follower is not None and game.spots.rng.random() < LOOK_CHANCE:
+            look = game.looking[entity] = LookAround.from_heading(float(gait_systems.probe(entity).heading))
+            esper.remove_component(entity, gait_systems.PathFollower)
+            set_running(game, entity, None)  # (a runner ignores a facing)
+            esper.add_component(entity, gait_systems.WalkIntent(speed=0.0, facing=look.facings[0]))
+            continue
+        if esper.has_component(entity, gait_systems.WalkIntent):  # (done looking around)
+            esper.remove_component(entity, gait_systems.WalkIntent)
         path = game.spots.wander_path(_xz(entity), WANDER_LEGS)
         set_running(game, entity, gait_systems.run_presets["jog"] if game.jogs.random() < JOG_SHARE else None)
         speed = float(esper.component_for_entity(entity, GaitParamsComponent).params.speed)
@@ -189,10 +203,21 @@ def game_step(game: Game, walkers: list[int], dt: float) -> bool:
     for entity in game.stuck.update(wanderer_positions(game), dt):
         if esper.has_component(entity, gait_systems.PathFollower):
             esper.component_for_entity(entity, gait_systems.PathFollower).done = True
+    look_around(game, dt)
     give_paths(game, walkers)
     walks = game.keys.forward or game.steering.speed(game.keys) > 0.0 or move is not None
     game.started = game.started or walks
     return game.run.update((x, z), dt) if game.started else False
+
+
+def look_around(game: Game, dt: float) -> None:
+    """Turn the wanderers looking around to their next facing; those done are left for a new path."""
+    for entity, look in list(game.looking.items()):
+        facing = look.step(dt) if esper.entity_exists(entity) else None
+        if facing is None:
+            del game.looking[entity]
+        else:
+            esper.component_for_entity(entity, gait_systems.WalkIntent).facing = facing
 
 
 def beacon_markers(game: Game, terrain: Terrain) -> Markers:

@@ -348,3 +348,31 @@ def test_the_window_draws_through_game_over(gl_window):
     run(app.window, app.clock, app.draw, frames=options.frames)
     assert state.game.run.over
     app.close()
+
+
+def test_a_looking_wanderer_faces_each_way_in_turn_then_walks_on():
+    look = rules.LookAround.from_heading(0.5)
+    assert look.step(0.1) == pytest.approx(rules.wrap_angle(0.5 + rules.LOOK_TURNS[0]))
+    assert look.step(rules.LOOK_S) == pytest.approx(rules.wrap_angle(0.5 + rules.LOOK_TURNS[1]))
+    assert look.step(rules.LOOK_S) == pytest.approx(0.5)
+    assert look.step(rules.LOOK_S) is None
+
+
+def test_wanderers_sometimes_stop_and_look_around_between_paths(course_game, monkeypatch):
+    monkeypatch.setattr(play, "LOOK_CHANCE", 1.0)
+    game = course_game.game
+    wanderer = course_game.walkers[1]
+    esper.component_for_entity(wanderer, gait_systems.PathFollower).done = True
+    heading = float(gait_systems.probe(wanderer).heading)
+    run_game(course_game, STEP)
+    assert wanderer in game.looking and not esper.has_component(wanderer, gait_systems.PathFollower)
+    intent = esper.component_for_entity(wanderer, gait_systems.WalkIntent)
+    assert intent.speed == 0.0
+    assert intent.facing == pytest.approx(rules.wrap_angle(heading + rules.LOOK_TURNS[0]))
+    run_game(course_game, rules.LOOK_S - 0.2)  # it stopped, then turned to look left
+    turned = float(gait_systems.probe(wanderer).heading)
+    assert abs(rules.wrap_angle(turned - heading - rules.LOOK_TURNS[0])) < math.radians(15.0), turned
+    run_game(course_game, 2 * rules.LOOK_S + 0.5)
+    assert wanderer not in game.looking, "done looking"
+    assert esper.has_component(wanderer, gait_systems.PathFollower), "it walks on along a new path"
+    assert not esper.has_component(wanderer, gait_systems.WalkIntent)
