@@ -105,7 +105,9 @@ class GaitClockProcessor(GaitStage):
         """Advance every walker's cycle time by ``sub_dt / cycle_duration``."""
         p = self.pool
         s = p.stage_view(self.stage)
-        wanted = s["params"][:, self.gait.param_col["cycle_duration"]] * s["time_scale"]
+        gait = s["gait"]  # the cycle within the gait's envelope (kernels/gaits.py)
+        wanted = np.clip(s["params"][:, self.gait.param_col["cycle_duration"]], TABLES.shortest_cycle[gait],
+                         TABLES.longest_cycle[gait]) * s["time_scale"]
         wanted = np.where(s["steer_steered"], wanted * s["steer_tempo"], wanted)  # a speed wish
         cycle = s["cycle_s"]
         cycle += np.clip(wanted - cycle, -CYCLE_RATE * p.step_dt, CYCLE_RATE * p.step_dt)

@@ -105,7 +105,8 @@ class GaitWorld:
         prm = a["params"][rows]
         scale = a["len_scale"][rows]
         return {
-            "step": prm[:, P["step_length"]] * scale,
+            "step": np.clip(prm[:, P["step_length"]], TABLES.shortest_step[a["gait"][rows]],
+                            TABLES.longest_step[a["gait"][rows]]) * scale,
             "width": prm[:, P["step_width"]] * scale + a["extra_width"][rows],
             "fpa": np.radians(prm[:, P["foot_progression_angle"]]),
             "offset": prm[:, P["pelvis_midstance_offset"]] * scale,

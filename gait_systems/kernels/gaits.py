@@ -62,6 +62,11 @@ class GaitTable:
         pace_keys: pelvis keys after a switch into this gait placed at the pelvis's pace at the switch
             rather than over the feet (a run starts at the walk's pace and speeds up step by step; a walk
             slows down at once to its feet's).
+        longest_step, shortest_cycle, shortest_step, longest_cycle: the gait's envelope: a row takes its
+            step (m, reference leg) and cycle (s) from its parameters within these, whose ranges span every
+            gait's (a run takes no walking cycle of 2 s; the
+            walk's are the ranges it had before running widened them: a soak walking random parameters
+            over the widened ranges put feet 34 cm into its hills).
     """
 
     name: str
@@ -75,6 +80,10 @@ class GaitTable:
     plan_window: tuple[float, float] = (0.35, 0.55)
     lands_own_plan: bool = True
     pace_keys: int = 0
+    longest_step: float = 2.0
+    shortest_cycle: float = 0.55
+    shortest_step: float = 0.15
+    longest_cycle: float = 2.5
 
     def __post_init__(self) -> None:
         self.validate()
@@ -149,6 +158,8 @@ WALK = GaitTable(
     plan_window=(0.35, 0.55),
     lands_own_plan=True,
     pace_keys=1,
+    longest_step=1.0,
+    shortest_cycle=0.7,
 )
 """The walk (GAIT_SPEC §7, §8, with the departures noted)."""
 
@@ -168,6 +179,8 @@ RUN = GaitTable(
     plan_window=(0.19, 0.27),
     lands_own_plan=False,
     pace_keys=4,
+    shortest_step=0.6,
+    longest_cycle=0.9,
 )
 """The run: two flights a cycle, no double support, the same feet behaviours and legs as the walk."""
 
@@ -185,6 +198,8 @@ SPRINT = GaitTable(
     plan_window=(0.16, 0.22),
     lands_own_plan=False,
     pace_keys=4,
+    shortest_step=0.6,
+    longest_cycle=0.9,
 )
 """The fast run: a shorter stance, longer flights."""
 
@@ -207,7 +222,7 @@ class StackedTables:
         leg_offsets: ``(G, 2)``.
         key_times: ``(G, K)``; key_kinds: ``(G, K)`` int64.
         planner: ``(G,)`` int64; plan_window: ``(G, 2)``; lands_own_plan: ``(G,)`` bool; pace_keys:
-        ``(G,)`` int64.
+        ``(G,)`` int64; longest_step, shortest_cycle, shortest_step, longest_cycle: ``(G,)``.
     """
 
     phase_starts: Array
@@ -221,6 +236,10 @@ class StackedTables:
     plan_window: Array
     lands_own_plan: Array
     pace_keys: Array
+    longest_step: Array
+    shortest_cycle: Array
+    shortest_step: Array
+    longest_cycle: Array
 
 
 def stack(gaits: tuple[GaitTable, ...]) -> StackedTables:
@@ -237,7 +256,8 @@ def stack(gaits: tuple[GaitTable, ...]) -> StackedTables:
     return StackedTables(arr("phase_starts"), arr("phase_ends"), arr("foot", np.int64), arr("contact", bool),
                          arr("leg_offsets"), arr("key_times"), arr("key_kinds", np.int64),
                          arr("planner", np.int64), arr("plan_window"), arr("lands_own_plan", bool),
-                         arr("pace_keys", np.int64))
+                         arr("pace_keys", np.int64), arr("longest_step"), arr("shortest_cycle"),
+                         arr("shortest_step"), arr("longest_cycle"))
 
 
 TABLES = stack(GAITS)
