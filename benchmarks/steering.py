@@ -22,7 +22,7 @@ import numpy as np
 
 import gait_systems as gs
 from engine.terrain import flat_heightfield
-from gait_systems.processors import SteeringProcessor
+from gait_systems.steering_stage import SteeringProcessor
 from tests.gait.conftest import canonical_model
 
 

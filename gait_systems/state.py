@@ -41,7 +41,7 @@ from gait_systems.start_pose import start_walking
 
 if TYPE_CHECKING:  # annotations only: both sit above this module
     from gait_systems.lod import LodState
-    from gait_systems.processors import GaitStage
+    from gait_systems.gait_stage import GaitStage
 
 Array = np.ndarray
 

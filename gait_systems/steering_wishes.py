@@ -1,5 +1,5 @@
 """The steering's wishes, gathered from the :class:`WalkIntent` / :class:`PathFollower` components into
-arrays (issue 18), for :class:`gait_systems.processors.SteeringProcessor`.
+arrays (issue 18), for :class:`gait_systems.steering_stage.SteeringProcessor`.
 
 A game may change a component's fields at any time, so every frame reads them; but a thousand
 walkers' fields read into numpy one by one took 2 ms a frame. Here the (row, component) pairs are

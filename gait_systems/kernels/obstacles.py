@@ -1,6 +1,6 @@
 """Walls, ledges and narrow gaps ahead (issue 17): where a walker's next steps can go.
 
-Pure kernels batched over walkers; :class:`gait_systems.processors.SteeringProcessor` is the glue.
+Pure kernels batched over walkers; :class:`gait_systems.steering_stage.SteeringProcessor` is the glue.
 When a foot lands (and when a standing walker's wish changes) the ground ahead of the walker's
 foremost foothold is sampled on tracks side by side, the outer ones a little wider than the feet
 and hips, along a fan of :data:`FAN` headings around the wished one. A heading is blocked at the

@@ -1,6 +1,6 @@
 """Steering (issue 6): where each walker wants to go, neighbour avoidance and walker-frame turns.
 
-Pure numpy kernels batched over walkers; :class:`gait_systems.processors.SteeringProcessor`
+Pure numpy kernels batched over walkers; :class:`gait_systems.steering_stage.SteeringProcessor`
 is the glue. Angles are headings about +Y (0 walks toward +X, the walking
 direction is ``(cos h, -sin h)`` in world ``(x, z)``); positions are world
 ``(x, z)`` metres.

@@ -1,0 +1,176 @@
+"""The steering stage: :class:`WalkIntent` / :class:`PathFollower` components turned into walking (glue
+between the components, the pool and :mod:`gait_systems.kernels.steering`, ``obstacles`` and ``travel``)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gait_systems.gait_stage import GaitStage
+from gait_systems.kernels import clock, obstacles, steering, travel
+from gait_systems.kernels.gaits import HEEL_PIVOT, TABLES, WALK_PLANNER, entered
+from gait_systems.pool import TURNED_COLUMNS
+from gait_systems.state import GaitWorld
+from gait_systems.steering_wishes import WishGatherer
+
+Array = np.ndarray
+
+
+class SteeringProcessor(GaitStage):
+    """Turns :class:`WalkIntent` / :class:`PathFollower` components into walking. Reads the
+    components, ``pelvis_wf``, the clock's crossings and the terrain ahead; writes ``steer_*``
+    (speed, the tempo the clock follows and the step share, body yaw offset, clock hold) and
+    ``ahead_*`` (walls and ledges, :mod:`gait_systems.kernels.obstacles`) and, when a foot of a
+    steered walker lands, turns its walker frame toward the wished heading
+    (:func:`steering.reanchor`). A PathFollower takes precedence over a WalkIntent; walkers with
+    neither keep walking straight at their parameters' speed, and stop at a wall or ledge."""
+
+    stage = "steering"
+
+    def __init__(self, gait: GaitWorld) -> None:
+        super().__init__(gait)
+        self.wishes = WishGatherer()
+        """The components' wishes as arrays (:mod:`gait_systems.steering_wishes`)."""
+
+    def step(self) -> None:
+        """Wishes, avoidance, speed, frame turns at landings, body-yaw blend and stop holds."""
+        p = self.pool
+        col = self.gait.param_col
+        heading, cycle = p.view("heading"), p.view("cycle_s")
+        cycle_ref = p.view("params")[:, col["cycle_duration"]]
+        step_len = 2.0 * p.view("params")[:, col["step_length"]] * p.view("len_scale")
+        nominal = step_len / cycle  # the parameters' steps at the present cadence
+        own = step_len / (cycle_ref * p.view("time_scale"))  # the parameters' own speed
+        fresh = ~p.view("steer_ready")
+        if np.any(fresh):  # (the step share and tempo start at their declared default, 1)
+            p.view("steer_ready")[fresh] = True
+            p.view("steer_speed")[fresh] = own[fresh]
+            p.view("steer_heading")[fresh] = heading[fresh]  # walking ahead, as spawned
+        p.view("steer_replan")[:] = False
+        pos, aim = steering.walker_points(p.view("origin_ws"), heading, p.view("pelvis_wf"),
+                                          p.view("foothold_wf"))
+        across = p.view("travel_yaw") != 0.0  # (as the last sub-step found them)
+        if np.any(across):
+            aim[across] = travel.travel_aim(pos[across], p.view("origin_ws")[across], heading[across],
+                                            p.view("foothold_wf")[across], p.view("steer_heading")[across])
+        steered, wish_h, wish_v, target, has_target, radius, facing = self.wishes.gather(
+            self.gait, pos, aim, heading, own)
+        # facing apart from the walking heading (issue 23), walking gaits only (a runner runs where it heads)
+        faced = steered & ~np.isnan(facing) & (TABLES.planner[p.view("gait")] == WALK_PLANNER)
+        walking = np.where(faced, p.view("steer_heading"), heading) if np.any(faced) else heading
+        h, v = steering.desired_motion(pos, aim, walking, wish_h, wish_v, target, has_target, radius)
+        wish = h
+        landing = np.any(entered(p.view("crossed"), p.view("phase"), p.view("gait"), HEEL_PIVOT), axis=1)
+        free_v = v
+        h, v = self._avoid(steering.avoidance_points(pos, aim), h, v, steered, target, has_target, walking)
+        v = np.where(steered, v, own)
+        h, v, blocked = self._ahead(aim, wish, h, v, steered, step_len, landing)
+        steered = steered | blocked
+        target = np.where(blocked[:, None], p.view("ahead_stop"), target)
+        has_target = has_target | blocked
+        if np.any(faced):
+            body = heading + p.view("steer_yaw_offset")
+            limit = np.where(v < free_v, steering.BRAKE, steering.ACCEL) * p.step_dt
+            fv, fh = travel.blend_velocity(p.view("steer_speed"), walking, h, v, body, limit)
+            h, v = np.where(faced, fh, h), np.where(faced, fv, v)
+            wish_v = np.where(faced, travel.cadence_speed(wish_v, own, h - body), wish_v)
+        err = steering.pace(h, v, free_v, blocked, steered, wish_v, own, cycle_ref, nominal, p.step_dt,
+                            {k: p.view(k) for k in steering.PACE_COLUMNS})
+        if np.any(faced):  # the frame turns toward the facing
+            err = np.where(faced, steering.wrap_angle(facing - heading), err)
+        speed = p.view("steer_speed")
+        p.view("steer_steered")[:] = steered
+        p.view("steer_target")[:], p.view("steer_has_target")[:] = target, has_target
+        landed = steered & landing
+        standing = faced & (speed < steering.STOP_SPEED)  # turning on the spot to a facing
+        # (standing still, both feet down, such a walker turns its frame at once, not at its next landing)
+        still = standing & p.view("steer_hold") & (np.abs(err) >= steering.HEADING_TOLERANCE) & ~landed
+        if np.any(landed | still):
+            most = np.where(standing, travel.standing_turn(err, p.view("t")), steering.MAX_TURN)
+            self._turn(np.nonzero(landed | still)[0], err, most)
+        offset = p.view("steer_yaw_offset")
+        blend = p.view("steer_yaw_rate") * p.step_dt
+        offset -= np.clip(offset, -blend, blend)
+        square = ~standing  # and it stands once both feet are turned to it
+        if np.any(standing):
+            fpa = np.radians(p.view("params")[:, self.gait.param_col["foot_progression_angle"]])
+            square = square | travel.feet_square(p.view("foot_yaw"), fpa)
+        faces = np.abs(err) < steering.HEADING_TOLERANCE
+        self._hold(steered & (speed < steering.STOP_SPEED) & faces & square)
+        if np.any(faced) or np.any(p.view("travel_yaw") != 0.0):
+            p.view("travel_yaw")[:] = np.where(faced, steering.wrap_angle(p.view("steer_heading") - heading
+                                                                         - offset), 0.0)
+
+    def _ahead(self, aim: Array, wish: Array, h: Array, v: Array, steered: Array,
+               stride: Array, landed: Array) -> tuple[Array, Array, Array]:
+        """Walls and ledges ahead of the foremost footholds ``aim`` ``(N, 2)``: checked where a foot
+        ``landed``, for a new walker, a wished heading ``wish`` ``(N,)`` moved by :data:`obstacles.RECHECK`
+        and, for a stopped walker, every :data:`obstacles.RECHECK_S` (:func:`obstacles.clear_distances`),
+        along the heading ``h`` ``(N,)`` the avoidance chose (a detour walked unchecked took walkers to a
+        wall's foot, where every heading looked blocked and they stood for good); then ``h`` and the
+        speed ``v`` ``(N,)`` bent along a wall met at a slant, and the walkers to stop short of the edge
+        (``ahead_stop``). (``ahead_heading`` minus ``ahead_wish`` is the bend the check found.)"""
+        p = self.pool
+        ready, blocked = p.view("ahead_ready"), p.view("ahead_blocked")
+        due = steering.ahead_due(wish, landed, p.step_dt, {k: p.view(k) for k in steering.AHEAD_COLUMNS})
+        if due.size:
+            leg = p.view("thigh_len")[due, 0] + p.view("shin_len")[due, 0]
+            step = 0.5 * stride[due] * np.maximum(p.view("steer_scale")[due], 1.0)
+            foot = p.view("toe_off_ms")[due, 0, 0] - p.view("heel_off_ms")[due, 0, 0]
+            free, pick, stop = obstacles.look_ahead(aim[due], h[due], leg, step, foot, self.gait.ground)
+            stop |= ~steered[due] & (pick != 0)  # walkers nobody steers stop rather than turn
+            p.view("ahead_wish")[due] = wish[due]
+            p.view("ahead_heading")[due] = wish[due] + obstacles.FAN[pick]
+            short = np.maximum(free - foot - obstacles.STOP_MARGIN, 0.0)
+            p.view("ahead_stop")[due] = aim[due] + short[:, None] * np.stack(
+                [np.cos(h[due]), -np.sin(h[due])], axis=1)
+            # (the tracks start at the foremost foothold, planned or planted: a step already planned
+            # ends short of the stop point, the planner having refused an edge crossing)
+            blocked[due], ready[due] = stop, True
+        h, v = steering.ahead_bend(aim, h, v, steered, {k: p.view(k) for k in steering.AHEAD_COLUMNS})
+        return h, v, blocked.copy()
+
+    def _avoid(self, pos: Array, h: Array, v: Array, steered: Array, target: Array,
+               has_target: Array, heading: Array) -> tuple[Array, Array]:
+        """:func:`steering.avoid_neighbours` among the walkers simulated now and, with level of
+        detail narrowing the pool, the others as obstacles at their last place and motion (``heading``
+        ``(N,)``: where each walks now)."""
+        p = self.pool
+        others = self.gait.lod.obstacles if self.gait.lod is not None else None
+        clearance, speed = p.view("clearance"), p.view("steer_speed")
+        if others is None or not np.any(steered):
+            return steering.avoid_neighbours(pos, h, v, steered, clearance, now_heading=heading,
+                                             now_speed=speed, target_xz=target, has_target=has_target)
+        n, m = h.size, others[1].size
+        no = np.zeros(m, dtype=bool)
+        h, v = steering.avoid_neighbours(
+            np.concatenate([pos, others[0]]), np.concatenate([h, others[1]]), np.concatenate([v, others[2]]),
+            np.concatenate([steered, no]), np.concatenate([clearance, others[3]]),
+            now_heading=np.concatenate([heading, others[1]]), now_speed=np.concatenate([speed, others[2]]),
+            target_xz=np.concatenate([target, np.zeros((m, 2))]), has_target=np.concatenate([has_target, no]))
+        return h[:n], v[:n]
+
+    def _turn(self, rows: Array, err: Array, most: Array) -> None:
+        """Turn the frames of walkers ``rows`` (a foot just landed) by their heading error, at most
+        ``most`` ``(N,)`` (:data:`steering.MAX_TURN`, or :data:`travel.STANDING_TURN` for a walker turning
+        on the spot to a facing), about the foremost foothold's point of the walking line."""
+        a = self.pool.a
+        turn = np.clip(err[rows], -most[rows], most[rows])
+        steering.reanchor(a, rows, turn, np.max(a["foothold_wf"][rows, :, 0], axis=1), TURNED_COLUMNS)
+        a["steer_turn"][rows] = turn
+        blend_s = steering.BLEND_CYCLES * a["cycle_s"][rows]  # the body follows from this landing on
+        a["steer_yaw_rate"][rows] = np.abs(a["steer_yaw_offset"][rows]) / blend_s
+        # A step planned in the old frame but not yet begun is planned again along the new heading.
+        replan = (a["phase"][rows] == clock.HEEL_OFF) & (np.abs(turn) > 1e-3)[:, None]
+        r, leg = np.nonzero(replan)
+        a["steer_replan"][rows[r], leg] = True
+
+    def _hold(self, want_stop: Array) -> None:
+        """Halt the clock of walkers that want to stand once their closing step's foot is down."""
+        p = self.pool
+        phase, t, hold = p.view("phase"), p.view("t"), p.view("steer_hold")
+        closing = p.view("steer_closing") & (phase == clock.LOADING) & (t <= steering.HOLD_T)
+        start = want_stop & np.any(closing, axis=1) & ~hold
+        if np.any(start):
+            t_closing = np.min(np.where(closing, t, np.inf), axis=1)
+            p.view("steer_hold_tau")[start] = (p.view("tau") - t_closing + steering.HOLD_T)[start]
+        hold[:] = want_stop & (hold | start)
