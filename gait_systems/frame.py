@@ -17,8 +17,8 @@ import time
 import esper
 import numpy as np
 
-from gait_systems.kernels import clock
 from gait_systems.gait_stage import GaitStage
+from gait_systems.kernels import clock
 from gait_systems.processors import GAIT_PIPELINE
 from gait_systems.state import GaitWorld
 

@@ -40,8 +40,8 @@ from gait_systems.run_start import start_running
 from gait_systems.start_pose import start_walking
 
 if TYPE_CHECKING:  # annotations only: both sit above this module
-    from gait_systems.lod import LodState
     from gait_systems.gait_stage import GaitStage
+    from gait_systems.lod import LodState
 
 Array = np.ndarray
 
