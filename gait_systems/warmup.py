@@ -1,7 +1,7 @@
 """Compile the walking's numba kernels ahead of the first game: :func:`warm_up` with the game's model.
 
-A first start of a new version otherwise compiles every kernel as it is first used (about half a
-minute on two cores) before the first frame. :func:`warm_up` walks a few walkers for a few seconds
+A first start of a new version otherwise compiles every kernel as it is first used (about a minute
+and a half on two cores) before the first frame. :func:`warm_up` walks a few walkers for a few seconds
 on the terrain kinds a game uses (a 1-D profile, rough ground, a 2-D height field), steered and not,
 with and without level of detail, so that every kernel is compiled with the argument types a game
 passes and written to the cache (:func:`engine.maths.compiled.cache_dir`); later starts load them.

@@ -1,6 +1,6 @@
 """The demo's loading screen: the kernels' first compile drawn as progress instead of a frozen window.
 
-A first start of a new version compiles the walking's numba kernels (about half a minute on two
+A first start of a new version compiles the walking's numba kernels (about a minute and a half on two
 cores) before the first frame. Where the cache is cold, :func:`loading_window` opens the demo's
 window at once and draws this screen while :func:`gait_systems.warmup.warm_up` compiles in a
 background thread; the demo then goes on in the same window. With a warm cache nothing is shown.

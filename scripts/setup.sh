@@ -31,7 +31,7 @@ fi
 .venv/bin/python -m pip install -q --upgrade pip >/dev/null
 .venv/bin/python -m pip install -q -e ".[test]"
 # Compile the walking's numba kernels into the cache now, with a progress bar, so that the first
-# game starts in seconds (about 30 s once per version of the sources on 2 cores; a few seconds when
+# game starts in seconds (about 1.5 min once per version of the sources on 2 cores; a few seconds when
 # they are cached already). SETUP_SKIP_WARMUP=1 leaves it to the first start.
 if [ -z "${SETUP_SKIP_WARMUP:-}" ]; then
   .venv/bin/python -m game_demo.warmup

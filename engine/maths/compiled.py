@@ -119,7 +119,7 @@ def compiled_kernels() -> tuple[int, int]:
 class _ColdCacheNotice(event.Listener):
     """Says on stderr, once a process, that kernels are being compiled: numba's ``numba:compile`` event
     starts only on a cache miss, so a start with a cold cache (a first run, any edit of the sources)
-    is no longer silent for half a minute. ``PYGLET_GAIT_QUIET=1`` keeps it quiet."""
+    is no longer silent for a minute or two. ``PYGLET_GAIT_QUIET=1`` keeps it quiet."""
 
     said = False
 
@@ -130,7 +130,7 @@ class _ColdCacheNotice(event.Listener):
             return
         type(self).said = True
         print("pyglet-gait: compiling the numba kernels of this version of the sources as they are first "
-              f"used (about 30 s on 2 cores, once; cached in {cache_dir(package).parent}). "
+              f"used (1-2 min on 2 cores, once; cached in {cache_dir(package).parent}). "
               "`python -m game_demo.warmup` (run by scripts/setup.sh) does it ahead.", file=sys.stderr,
               flush=True)
 
