@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from engine.assets.collada_document import ColladaDocument, Element, describe
-from engine.maths.triangulate import bridge_holes, ear_clip, triangulate_polygons
+from engine.maths.triangulate import PolygonTooLarge, bridge_holes, ear_clip, triangulate_polygons
 
 Array = np.ndarray
 
@@ -212,10 +212,13 @@ def _read_primitive(doc: ColladaDocument, el: Element, vertices: Element,
             keys[:, 2] = column
     if kind in ("triangles", "polylist", "polygons"):
         plain_corners = int(sizes.sum())
-        triangles = triangulate_polygons(positions[keys[:plain_corners, 0]], sizes)
-        if holed:
-            bridged = _holed_triangles(positions[keys[:, 0]], plain_corners, holed)
-            triangles = np.concatenate([triangles, bridged])
+        try:
+            triangles = triangulate_polygons(positions[keys[:plain_corners, 0]], sizes)
+            if holed:
+                bridged = _holed_triangles(positions[keys[:, 0]], plain_corners, holed)
+                triangles = np.concatenate([triangles, bridged])
+        except PolygonTooLarge as exc:
+            raise doc.error(el, str(exc)) from None
     else:
         triangles = _strip_or_fan_triangles(sizes, fan=(kind == "trifans"))
     return RawPrimitive(el, el.get("material"), keys, triangles, normals, uvs)
@@ -232,6 +235,8 @@ def _holed_triangles(points: Array, start: int, polygons: list[list[int]]) -> Ar
             continue
         try:
             ring = bridge_holes(loops[0], [h for h in loops[1:] if len(h) >= 3])
+        except PolygonTooLarge:
+            raise
         except ValueError:  # a hole outside its outline: fill the outline alone
             ring = np.arange(rings[0])
         out.append(bounds[0] + ring[ear_clip(points[bounds[0] + ring])])

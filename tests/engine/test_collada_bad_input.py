@@ -11,6 +11,7 @@ import pytest
 
 from engine.assets import ModelLoadError, collada, collada_archive, load_model
 from engine.assets.xml_safety import parse_xml_bytes
+from engine.maths.triangulate import MAX_EAR_CLIP_CORNERS
 from tests.engine.test_collada_synthetic import (
     DEFAULTS,
     collada_text,
@@ -117,6 +118,17 @@ def test_huge_declared_counts_fail_before_allocating(tmp_path: Path) -> None:
         start = time.perf_counter()
         _fails(path)
         assert time.perf_counter() - start < 2.0
+
+
+def test_a_concave_polygon_over_the_corner_limit(tmp_path: Path) -> None:
+    corners = MAX_EAR_CLIP_CORNERS + 4  # the strip's quad, round and round: a self-overlapping polygon
+    ring = " ".join(f"{k} {k}" for k in (0, 1, 3, 2) * (corners // 4))
+    primitive = ('<polylist material="mat" count="1">'
+                 '<input semantic="VERTEX" source="#strip-vertices" offset="0"/>'
+                 '<input semantic="TEXCOORD" source="#strip-uv" offset="1" set="0"/>'
+                 f"<vcount>{corners}</vcount><p>{ring}</p></polylist>")
+    _fails(write_collada(tmp_path, primitive=primitive), "<polylist>", f"{corners} corners",
+           f"at most {MAX_EAR_CLIP_CORNERS}")
 
 
 def test_skin_joint_index_out_of_range(tmp_path: Path) -> None:

@@ -6,7 +6,14 @@ import numpy as np
 import pytest
 
 from engine.maths.transforms import rotation_axis_angle
-from engine.maths.triangulate import bridge_holes, ear_clip, newell_normal, triangulate_polygons
+from engine.maths.triangulate import (
+    MAX_EAR_CLIP_CORNERS,
+    PolygonTooLarge,
+    bridge_holes,
+    ear_clip,
+    newell_normal,
+    triangulate_polygons,
+)
 
 
 def _star_polygon(rng: np.random.Generator, n: int) -> np.ndarray:
@@ -138,3 +145,23 @@ def test_holes_are_bridged_and_left_empty() -> None:
         inside = np.all((centroids[:, :2] > lo + 1e-9) & (centroids[:, :2] < hi - 1e-9), axis=1)
         if len(hole) == 4:
             assert not inside.any()  # nothing fills the square hole
+
+
+def test_a_concave_polygon_of_thousands_of_corners_is_covered() -> None:
+    rng = np.random.default_rng(3)
+    n = MAX_EAR_CLIP_CORNERS - 96
+    points = _in_plane(_star_polygon(rng, n), rng)
+    triangles = ear_clip(points)
+    assert triangles.shape == (n - 2, 3)
+    _check_cover(points, triangles)
+
+
+def test_a_polygon_over_the_corner_limit_is_refused_before_any_work() -> None:
+    rng = np.random.default_rng(4)
+    with pytest.raises(PolygonTooLarge, match=f"{MAX_EAR_CLIP_CORNERS + 1} corners"):
+        ear_clip(_star_polygon(rng, MAX_EAR_CLIP_CORNERS + 1))
+    square = np.array([[0, 0, 0], [100, 0, 0], [100, 100, 0], [0, 100, 0]], dtype=float)
+    tiny = np.array([[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0]])
+    holes = [tiny + [x, y, 0] for x, y in rng.uniform(1, 99, (MAX_EAR_CLIP_CORNERS // 5, 2))]
+    with pytest.raises(PolygonTooLarge, match=f"{len(holes)} holes"):
+        bridge_holes(square, holes)

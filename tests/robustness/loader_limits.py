@@ -126,6 +126,7 @@ def run_loader(path: Path, load: Loader = load_model) -> LoadOutcome:
 
 _RSS_PROBE = """
 import sys
+import engine.assets.collada, engine.assets.gltf  # the readers load_model imports lazily (numba, lxml): not the load's
 from engine.assets import load_model
 
 
