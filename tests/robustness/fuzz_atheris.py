@@ -41,6 +41,9 @@ from pathlib import Path
 
 import atheris
 
+# Plain, before the instrumented imports: numba cannot compile kernels whose bytecode carries coverage calls.
+from engine.maths.triangulate import compile_kernels
+
 with atheris.instrument_imports(include=["engine.assets"]):
     import engine.assets.collada  # noqa: F401  (load_model imports its readers lazily: instrument them now)
     import engine.assets.gltf  # noqa: F401
@@ -217,6 +220,8 @@ def main(argv: list[str] | None = None) -> int:
              f"-max_len={2 * MAX_SEED_BYTES}", f"-artifact_prefix={artifacts}/", "-print_final_stats=1"]
     if args.target in ("scene", "presets"):
         _settings_readers()  # import before the first input, so its time is not counted as the input's
+    else:
+        compile_kernels()  # compiling the ear clipper on the first concave input would count as its CPU
     with tempfile.TemporaryDirectory() as tmp:
         for side_file in companions(args.target):
             shutil.copyfile(side_file, Path(tmp) / side_file.name)

@@ -8,6 +8,7 @@ over 2 s of CPU, or the memory bound). The long runs and their figures: docs/REL
 
 from __future__ import annotations
 
+import base64
 import re
 import subprocess
 import sys
@@ -24,6 +25,19 @@ SECONDS = 10
 """Fuzzing time per target: six targets, one minute in all."""
 
 
+def _finding(stdout: str, stderr: str, artifacts: Path) -> str:
+    """What a failed run found: atheris prints the Python exception on stdout and libFuzzer its seed,
+    the input's mutations and the artifact on stderr; the input itself, base64, to turn into a test
+    (CI keeps no files)."""
+    uncaught = stdout.find("Uncaught Python exception")
+    exception = stdout[uncaught:uncaught + 3000] if uncaught >= 0 else stdout[-1500:]
+    seed = re.search(r"INFO: Seed: \d+", stderr)
+    inputs = "".join(f"\n{path.name} ({path.stat().st_size} bytes), base64:\n"
+                     f"{base64.b64encode(path.read_bytes()[:6000]).decode()}"
+                     for path in sorted(artifacts.iterdir())[:1]) if artifacts.is_dir() else ""
+    return f"{stderr[-1500:]}{inputs}\n{seed.group(0) if seed else 'seed not printed'}\n{exception}"
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("target", TARGETS)
 def test_a_short_fuzz_run_finds_nothing(target: str, tmp_path: Path) -> None:
@@ -31,7 +45,7 @@ def test_a_short_fuzz_run_finds_nothing(target: str, tmp_path: Path) -> None:
                           str(SECONDS), "--work", str(tmp_path)], cwd=REPO, capture_output=True, text=True,
                          timeout=SECONDS + 240)
     log = run.stdout + run.stderr
-    assert run.returncode == 0, log[-4000:]
+    assert run.returncode == 0, _finding(run.stdout, run.stderr, tmp_path / target / "artifacts")
     executed = re.search(r"stat::number_of_executed_units: (\d+)", log)
     assert executed is not None and int(executed.group(1)) > 20, log[-2000:]
     assert not list((tmp_path / target / "artifacts").iterdir())
