@@ -3,7 +3,7 @@
 A first start of a new version otherwise compiles every kernel as it is first used (about a minute
 and a half on two cores) before the first frame. :func:`warm_up` walks a few walkers for a few seconds
 on the terrain kinds a game uses (a 1-D profile, rough ground, a 2-D height field), steered and not,
-with and without level of detail, so that every kernel is compiled with the argument types a game
+running and walking sideways, with and without level of detail, so that every kernel is compiled with the argument types a game
 passes and written to the cache (:func:`engine.maths.compiled.cache_dir`); later starts load them.
 It runs in an esper world of its own, deleted afterwards, so a game's world is left as it was.
 
@@ -21,6 +21,7 @@ import esper
 
 import gait_systems
 from engine.assets import Model
+from engine.maths import triangulate
 from engine.terrain import flat_profile, hills_heightfield, midpoint_displacement_profile
 
 WORLD = "gait_systems_warmup"
@@ -37,6 +38,7 @@ def warm_up(model: Model, seconds: float = 2.0) -> None:
     takes): every kernel is compiled or loaded from the cache on the way."""
     before = esper.current_world
     names = sorted(gait_systems.presets)
+    triangulate.compile_kernels()  # the model loaders' one kernel pair: model files differ in what they need
     try:
         for t, terrain in enumerate(_terrains()):
             esper.switch_world(WORLD)
@@ -46,6 +48,10 @@ def warm_up(model: Model, seconds: float = 2.0) -> None:
                        for k in range(3)]
             esper.add_component(walkers[1], gait_systems.WalkIntent(speed=1.6, heading=0.4))
             esper.add_component(walkers[2], gait_systems.PathFollower(waypoints=[(4.0, 2.0), (8.0, -1.0)]))
+            runner = gait_systems.spawn_walker(model, gait_systems.run_presets["jog"], position=(-2.0, 3.0))
+            sideways = gait_systems.spawn_walker(model, gait_systems.presets[names[0]], position=(-2.0, -3.0))
+            esper.add_component(runner, gait_systems.WalkIntent(heading=0.2))
+            esper.add_component(sideways, gait_systems.WalkIntent(speed=0.5, heading=1.2, facing=-0.3))
             if t == len(_terrains()) - 1:
                 gait_systems.set_lod(gait_systems.LodSettings(near_distance=1.0), listener=(0.0, 0.0))
             for _ in range(int(seconds * 60)):
@@ -53,6 +59,7 @@ def warm_up(model: Model, seconds: float = 2.0) -> None:
                 gait_systems.walker_poses()
             gait_systems.probe(walkers[0])
             gait_systems.footstep_events()
+            gait_systems.walker_transforms()
             esper.switch_world(before)
             esper.delete_world(WORLD)
     finally:
