@@ -3,8 +3,9 @@
 A first start of a new version otherwise compiles every kernel as it is first used (about a minute
 and a half on two cores) before the first frame. :func:`warm_up` walks a few walkers for a few seconds
 on the terrain kinds a game uses (a 1-D profile, rough ground, a 2-D height field), steered and not,
-running and walking sideways, with and without level of detail, so that every kernel is compiled with the argument types a game
-passes and written to the cache (:func:`engine.maths.compiled.cache_dir`); later starts load them.
+running and walking sideways, with and without level of detail, so that every kernel is compiled with
+the argument types a game passes and written to the cache (:func:`engine.maths.compiled.cache_dir`);
+later starts load them.
 It runs in an esper world of its own, deleted afterwards, so a game's world is left as it was.
 
 The demo's ``python -m game_demo.warmup`` (run by ``scripts/setup.sh``) does it on the shipped adult

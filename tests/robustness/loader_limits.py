@@ -126,7 +126,8 @@ def run_loader(path: Path, load: Loader = load_model) -> LoadOutcome:
 
 _RSS_PROBE = """
 import sys
-import engine.assets.collada, engine.assets.gltf  # the readers load_model imports lazily (numba, lxml): not the load's
+# The readers load_model imports lazily (numba, lxml) are imported first: their memory is not the load's.
+import engine.assets.collada, engine.assets.gltf
 from engine.assets import load_model
 
 
