@@ -222,12 +222,14 @@ def main(argv: list[str] | None = None) -> int:
         _settings_readers()  # import before the first input, so its time is not counted as the input's
     else:
         compile_kernels()  # compiling the ear clipper on the first concave input would count as its CPU
-    with tempfile.TemporaryDirectory() as tmp:
-        for side_file in companions(args.target):
-            shutil.copyfile(side_file, Path(tmp) / side_file.name)
-        atheris.Setup([sys.argv[0], *flags, *libfuzzer, str(corpus)],
-                      _Reader(args.target, Path(tmp), work / "slowest.txt"))
-        atheris.Fuzz()  # libFuzzer exits the process: its final statistics are the report
+    scratch = work / "scratch"  # a fixed name, not a random one: the paths in refusals feed the fuzzer too
+    shutil.rmtree(scratch, ignore_errors=True)
+    scratch.mkdir()
+    for side_file in companions(args.target):
+        shutil.copyfile(side_file, scratch / side_file.name)
+    atheris.Setup([sys.argv[0], *flags, *libfuzzer, str(corpus)],
+                  _Reader(args.target, scratch, work / "slowest.txt"))
+    atheris.Fuzz()  # libFuzzer exits the process: its final statistics are the report
     return 0
 
 
