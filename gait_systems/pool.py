@@ -95,7 +95,7 @@ SCHEMA: dict[str, Column] = {
     **_cols("clock", dtype=B1, crossed=(2,)),
     # steering (issue 6; kernels/steering.py): set up by the steering stage on a row's first sub-step
     **_cols("steering", dtype=B1, steer_ready=(), steer_steered=(), steer_hold=(), steer_has_target=(),
-            ahead_ready=(), ahead_blocked=(), steer_replan=(2,)),
+            ahead_ready=(), ahead_blocked=(), steer_replan=(2,), steer_spot=()),
     **_cols("steering", steer_speed=(), steer_heading=(), steer_turn=(), steer_yaw_rate=(),
             steer_hold_tau=(), steer_target=(2,)),
     **_cols("steering", default=1.0, steer_scale=(), steer_tempo=()),

@@ -84,9 +84,17 @@ class SteeringProcessor(GaitStage):
         standing = faced & (speed < steering.STOP_SPEED)  # turning on the spot to a facing
         # (standing still, both feet down, such a walker turns its frame at once, not at its next landing)
         still = standing & p.view("steer_hold") & (np.abs(err) >= steering.HEADING_TOLERANCE) & ~landed
-        if np.any(landed | still):
-            most = np.where(standing, travel.standing_turn(err, p.view("t")), steering.MAX_TURN)
-            self._turn(np.nonzero(landed | still)[0], err, most)
+        spot = p.view("steer_spot")
+        spot[:] = (spot | still) & standing  # (until it walks off)
+        turning = landed | still
+        if np.any(turning):
+            most = np.where(spot, travel.STANDING_TURN, steering.MAX_TURN)
+            ahead = np.zeros(most.size)
+            if np.any(spot):
+                toe, heel = p.view("toe_off_ms")[:, 0, 0], p.view("heel_off_ms")[:, 0, 0]
+                foot = toe - heel + p.view("toe_len")[:, 0]  # heel to toe tip
+                ahead = np.where(spot, travel.spot_pivot(err, p.view("t"), foot, p.view("len_scale")), 0.0)
+            self._turn(np.nonzero(turning)[0], err, most, ahead, spot)
         offset = p.view("steer_yaw_offset")
         blend = p.view("steer_yaw_rate") * p.step_dt
         offset -= np.clip(offset, -blend, blend)
@@ -97,8 +105,9 @@ class SteeringProcessor(GaitStage):
         faces = np.abs(err) < steering.HEADING_TOLERANCE
         self._hold(steered & (speed < steering.STOP_SPEED) & faces & square)
         if np.any(faced) or np.any(p.view("travel_yaw") != 0.0):
-            p.view("travel_yaw")[:] = np.where(faced, steering.wrap_angle(p.view("steer_heading") - heading
-                                                                         - offset), 0.0)
+            # (a walker turning on the spot travels nowhere: its steps are planned in its frame)
+            p.view("travel_yaw")[:] = np.where(faced & ~spot, steering.wrap_angle(
+                p.view("steer_heading") - heading - offset), 0.0)
 
     def _ahead(self, aim: Array, wish: Array, h: Array, v: Array, steered: Array,
                stride: Array, landed: Array) -> tuple[Array, Array, Array]:
@@ -149,15 +158,18 @@ class SteeringProcessor(GaitStage):
             target_xz=np.concatenate([target, np.zeros((m, 2))]), has_target=np.concatenate([has_target, no]))
         return h[:n], v[:n]
 
-    def _turn(self, rows: Array, err: Array, most: Array) -> None:
-        """Turn the frames of walkers ``rows`` (a foot just landed) by their heading error, at most
-        ``most`` ``(N,)`` (:data:`steering.MAX_TURN`, or :data:`travel.STANDING_TURN` for a walker turning
-        on the spot to a facing), about the foremost foothold's point of the walking line."""
+    def _turn(self, rows: Array, err: Array, most: Array, ahead: Array, spot: Array) -> None:
+        """Turn the frames of walkers ``rows`` (a foot just landed, or both stand) by their heading error,
+        at most ``most`` ``(N,)`` (:data:`steering.MAX_TURN`, or :data:`travel.STANDING_TURN` for a walker
+        turning on the spot to a facing, ``spot``), about the foremost foothold's point of the walking
+        line moved ``ahead`` ``(N,)`` along it (:func:`travel.spot_pivot`)."""
         a = self.pool.a
         turn = np.clip(err[rows], -most[rows], most[rows])
-        steering.reanchor(a, rows, turn, np.max(a["foothold_wf"][rows, :, 0], axis=1), TURNED_COLUMNS)
+        pivot = np.max(a["foothold_wf"][rows, :, 0], axis=1) + ahead[rows]
+        steering.reanchor(a, rows, turn, pivot, TURNED_COLUMNS)
         a["steer_turn"][rows] = turn
-        blend_s = steering.BLEND_CYCLES * a["cycle_s"][rows]  # the body follows from this landing on
+        cycles = np.where(spot[rows], travel.SPOT_BLEND_CYCLES, steering.BLEND_CYCLES)
+        blend_s = cycles * a["cycle_s"][rows]  # the body follows from this landing on
         a["steer_yaw_rate"][rows] = np.abs(a["steer_yaw_offset"][rows]) / blend_s
         # A step planned in the old frame but not yet begun is planned again along the new heading.
         replan = (a["phase"][rows] == clock.HEEL_OFF) & (np.abs(turn) > 1e-3)[:, None]

@@ -106,23 +106,39 @@ def plan_along_travel(s: Mapping[str, Array], walkers: Array, legs: Array, plan:
             s[name][w, leg] = sub[name][rows, leg]
 
 
-STANDING_TURN = np.radians(65.0)
-"""Largest turn of the frame (and feet) per step of a standing walker turning on the spot to a facing
-(issue 23: at most two steps per 90 degrees; walking, and without a facing, it is
+STANDING_TURN = np.radians(90.0)
+"""Largest turn of the frame (and feet) per step of a walker turning on the spot to a facing (issue 23: at
+most two steps per 90 degrees, each foot turned once; walking, and without a facing, it is
 :data:`gait_systems.kernels.steering.MAX_TURN`)."""
 
-CLOSING_TURN = np.radians(25.0)
-"""Largest turn on the spot before a step of the foot away from the turn (the right foot turning left),
-which must come round the other without crossing it."""
+SPIN_GAP = 0.06
+"""How far (m, for a walker of the reference size) beyond the stance foot's toe tip the first foot of a
+spin turn lands (the foot away from the turn lifting first, the right foot of a turn to the left: it steps
+across in front of the other's toes, turned, and the other turns about its own place after it; Hase &
+Stein 1999's spin turn). A quarter turn so came 7.9 cm apart at the least (centre line to centre line; the
+frame turned about the heels, 1.0 cm)."""
+
+STEP_BACK = 0.1
+"""How far (m, reference size) behind the heels a walker turning on the spot turns its frame about when
+the foot on the side of the turn lifts first (a step turn: that foot opens the turn, stepping out and a
+little back, the other closes in beside it). About the heels the swing came 4.6 cm from the stance foot,
+10 cm behind them 7.2 cm."""
+
+SPOT_BLEND_CYCLES = 0.5
+"""Share of a gait cycle over which the body follows a turn on the spot (a turn of up to
+:data:`STANDING_TURN` at once; walking it is :data:`gait_systems.kernels.steering.BLEND_CYCLES`, whose
+0.15 spun the hips 9 degrees a frame)."""
 
 
-def standing_turn(err: Array, t: Array) -> Array:
-    """Largest frame turn ``(N,)`` now (rad) of walkers turning on the spot by ``err`` ``(N,)`` (rad,
-    positive to the left) whose legs are at phase times ``t`` ``(N, 2)``: :data:`STANDING_TURN` where
-    the foot to lift next (the later in its stance) is on the side of the turn and opens the turn,
-    :data:`CLOSING_TURN` where it is the other."""
+def spot_pivot(err: Array, t: Array, foot_len: Array, scale: Array) -> Array:
+    """Walker-frame x ``(N,)`` (m, from the foremost heel) of the point about which walkers turning on the
+    spot by ``err`` ``(N,)`` (rad, positive to the left), their legs at phase times ``t`` ``(N, 2)``, turn
+    their frames: a foot's length ``foot_len`` ``(N,)`` (heel to toe tip) and :data:`SPIN_GAP` ahead where
+    the foot to lift next (the later in its stance) is the one away from the turn, :data:`STEP_BACK` behind
+    where it is on the side of the turn (``scale`` ``(N,)``: the walkers' size). Their steps are planned
+    in the frame (``travel_yaw`` 0), so the turn's pivot places the feet."""
     opens = (np.argmax(t, axis=1) == 0) == (err > 0.0)
-    return np.where(opens, STANDING_TURN, CLOSING_TURN)
+    return np.where(opens, -STEP_BACK * scale, foot_len + SPIN_GAP * scale)
 
 
 def feet_square(foot_yaw: Array, fpa: Array) -> Array:

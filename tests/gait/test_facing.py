@@ -154,14 +154,18 @@ def test_the_swing_foot_keeps_5_cm_from_the_stance_foot(walk, lane) -> None:
     assert not bad, f"{lane}: swing foot closer than 5 cm to the stance foot (travel: cm): {bad}"
 
 
-TURNS = (90.0, -90.0, 180.0)
-"""Turns on the spot asked of standing walkers, degrees (positive: to the left)."""
+TURNS = (90.0, -90.0, 180.0, 45.0, 135.0)
+"""Turns on the spot asked of standing walkers, degrees (positive: to the left). Each stands with its right
+foot to lift first: to the left that is a spin turn (the right foot steps across in front of the left's
+toes), to the right a step turn (the right foot opens the turn, the left closes in)."""
 
-TURN_STEPS = {90.0: 3, -90.0: 3, 180.0: 5}
 ASK_FRAME = 180
 """Frame at which the standing walkers (stopped since about 1.5 s) are asked to turn."""
-"""Most steps each turn takes (the issue asks at most 2 per 90 degrees: a quarter turn takes 3 here when
-the foot that lifts first is the one away from the turn, which closes in by 25 degrees first)."""
+
+
+def most_steps(turn: float) -> int:
+    """The issue's bound: at most 2 steps per 90 degrees of turn (and 2 for less: each foot turns)."""
+    return max(2, math.ceil(2.0 * abs(turn) / 90.0))
 
 
 @pytest.fixture(scope="module")
@@ -207,7 +211,7 @@ def test_standing_walkers_turn_on_the_spot_in_few_steps_and_stand_square(turns) 
         off = math.degrees(steering.wrap_angle(heading[k] - math.radians(turn)))
         assert abs(off) < 1.0, (turn, heading[k])
         assert hold[k], f"turn {turn}: not standing at the end"
-        assert len(strikes[k]) <= TURN_STEPS[turn], (turn, strikes[k])
+        assert len(strikes[k]) <= most_steps(turn), (turn, strikes[k])
         assert np.all(np.abs(np.degrees(foot_yaw[k])) < 15.0), (turn, np.degrees(foot_yaw[k]))
 
 
