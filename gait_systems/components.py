@@ -73,11 +73,13 @@ class WalkIntent:
         speed: desired walking speed, m/s, or None (the default): the walker's own speed, the
             one its parameters give (``2 * step_length / cycle_duration`` on its legs; a preset's
             speed, and after :func:`gait_systems.set_params` the new parameters'). 0 stops with the
-            feet side by side; the gait keeps within its own speed range, about 0.3-2 m/s, and
-            stands below it. A number other than the parameters' own speed overrides it (also
-            after a ``set_params``) and changes cadence and step length together, the walker's
-            walk ratio kept; its style (pelvis, arms, lean) stays the parameters'
-            (:func:`gait_systems.kernels.steering.tempo_for_speed`).
+            feet side by side; the walk keeps within its speed range, about 0.3-2 m/s, and stands
+            below it. A number other than the parameters' own speed overrides it (also after a
+            ``set_params``) and changes cadence and step length together, the walker's walk ratio
+            kept; its style (pelvis, arms, lean) stays the parameters'
+            (:func:`gait_systems.kernels.steering.tempo_for_speed`). At or past the parameters'
+            ``run_speed`` (2 m/s for the adult) the walker runs, up to 5.5 m/s, and walks again
+            with its own parameters once asked a walking speed (:mod:`gait_systems.intent_gaits`).
         heading: desired walking direction about +Y, radians (0 walks toward +X).
         target: world ``(x, z)`` to walk to and stop at, or None; overrides ``heading``.
         arrive_radius: distance (m) from ``target`` at which the walker stops.

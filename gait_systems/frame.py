@@ -1,13 +1,14 @@
 """One frame of the walk: every gait stage, sub-step by sub-step, in :data:`GAIT_PIPELINE` order.
 
 :class:`GaitSystem` is the one esper processor :func:`gait_systems.install_gait_systems` adds, at
-:data:`GAIT_PRIORITY`. Each frame it drops despawned walkers, splits ``dt`` into sub-steps of at most
-0.04 s (:func:`gait_systems.kernels.clock.split_time_step`), lets level of detail narrow the pool to
-the walkers simulated this frame, runs the stages from the clock to the upper body for every sub-step,
-restores the pool, and poses once. A game's processors with a higher esper priority run before the whole
-walk of a frame (input, AI, anything that writes an intent, spawns or despawns), those with a lower one
-after it (cameras, sounds, anything that reads poses or footstep queues): none sees a frame half
-walked, however many sub-steps it took.
+:data:`GAIT_PRIORITY`. Each frame it drops despawned walkers, gives running parameters to those whose
+steering wish asks for a run (and walking ones back, :mod:`gait_systems.intent_gaits`), splits ``dt`` into
+sub-steps of at most 0.04 s (:func:`gait_systems.kernels.clock.split_time_step`), lets level of detail
+narrow the pool to the walkers simulated this frame, runs the stages from the clock to the upper body for
+every sub-step, restores the pool, and poses once. A game's processors with a higher esper priority run
+before the whole walk of a frame (input, AI, anything that writes an intent, spawns or despawns), those
+with a lower one after it (cameras, sounds, anything that reads poses or footstep queues): none sees a
+frame half walked, however many sub-steps it took.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import esper
 import numpy as np
 
 from gait_systems.gait_stage import GaitStage
+from gait_systems.intent_gaits import IntentGaits
 from gait_systems.kernels import clock
 from gait_systems.processors import GAIT_PIPELINE
 from gait_systems.state import GaitWorld
@@ -64,6 +66,8 @@ class GaitSystem(esper.Processor):
     Attributes:
         gait: the world's :class:`gait_systems.state.GaitWorld` (its ``stages`` in pipeline order).
         times: :class:`StageTimes` of the stages.
+        intent_gaits: the walkers running because their steering wish asked for a run
+            (:mod:`gait_systems.intent_gaits`).
     """
 
     def __init__(self, gait: GaitWorld) -> None:
@@ -75,12 +79,14 @@ class GaitSystem(esper.Processor):
         self.times = StageTimes(gait.stages)
         self._sub_steps = [s for s in gait.stages if not s.once_per_frame]
         self._per_frame = [s for s in gait.stages if s.once_per_frame]
+        self.intent_gaits = IntentGaits()
 
     def process(self, dt: float) -> None:
         """Walk every walker ``dt`` seconds on (ValueError for a negative or non-finite ``dt``)."""
         subs = clock.split_time_step(float(dt))
         gait, p = self.gait, self.gait.pool
         gait.drop_deleted_walkers()
+        self.intent_gaits.update(gait)  # steering wishes past the run speed run (as a game's set_params)
         p.events = []
         p.sub_dt = 0.0
         self.times.begin_frame()

@@ -337,6 +337,14 @@ def _read_preset_files(folder: Path) -> dict[str, dict]:
     return out
 
 
+def running_params(speed: float, **overrides: float) -> GaitParams:
+    """A run at ``speed`` m/s (reference leg, clipped to the parameters' speed range) in the style of the
+    run preset (:data:`gait_systems.run_presets`) whose speed is nearest, ``overrides`` on top."""
+    specs = _read_preset_files(RUN_PRESET_DIR)
+    nearest = min(specs, key=lambda name: abs(specs[name]["speed"] - speed))
+    return GaitParams.for_speed(_clip("speed", speed), **(specs[nearest]["overrides"] | overrides))
+
+
 def preset_for_speed(name: str, speed: float) -> GaitParams:
     """The preset ``name`` (a walk's or a run's) re-derived at ``speed`` (its overrides kept)."""
     specs = _read_preset_files(PRESET_DIR) | _read_preset_files(RUN_PRESET_DIR)

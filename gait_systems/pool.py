@@ -98,6 +98,8 @@ SCHEMA: dict[str, Column] = {
             ahead_ready=(), ahead_blocked=(), steer_replan=(2,), steer_spot=()),
     **_cols("steering", steer_speed=(), steer_heading=(), steer_turn=(), steer_yaw_rate=(),
             steer_hold_tau=(), steer_target=(2,)),
+    # the component's wished speed (m/s) before avoidance: past the run speed it runs (intent_gaits.py)
+    **_cols("steering", steer_wish=()),
     **_cols("steering", default=1.0, steer_scale=(), steer_tempo=()),
     **_cols("steering", WF_YAW, steer_yaw_offset=()),
     # the walking direction relative to the body's facing (issue 23; kernels/travel.py): 0 walks where the

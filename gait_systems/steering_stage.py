@@ -54,6 +54,7 @@ class SteeringProcessor(GaitStage):
                                             p.view("foothold_wf")[across], p.view("steer_heading")[across])
         steered, wish_h, wish_v, target, has_target, radius, facing = self.wishes.gather(
             self.gait, pos, aim, heading, own)
+        p.view("steer_wish")[:] = wish_v  # (a wish past the run speed runs: gait_systems/intent_gaits.py)
         # facing apart from the walking heading (issue 23), walking gaits only (a runner runs where it heads)
         faced = steered & ~np.isnan(facing) & (TABLES.planner[p.view("gait")] == WALK_PLANNER)
         walking = np.where(faced, p.view("steer_heading"), heading) if np.any(faced) else heading

@@ -22,7 +22,6 @@ from game_demo.arena import Arena
 from game_demo.game import (
     LOOK_CHANCE,
     REACH_RADIUS,
-    RUN_SPEED,
     START_TIME_S,
     BeaconRun,
     CourseSpots,
@@ -63,8 +62,7 @@ class Game:
         stuck: watches the wanderers for ones that make no headway (they get a new path).
         started: the player has taken a first step: the clock runs from then on.
         mouse: the second control mode, facing the mouse cursor (M).
-        walk_params: entity -> the parameters a runner (the player while Shift is held, a jogging
-            wanderer) walks with again.
+        walk_params: entity -> the parameters a jogging wanderer walks with again.
         jogs: the random draws of which wanderer paths are jogged (:data:`JOG_SHARE`).
         looking: wanderers standing to look around (entity -> what they look at next), between paths.
     """
@@ -198,8 +196,7 @@ def game_step(game: Game, walkers: list[int], dt: float) -> bool:
         heading, share = game.arena.fence(x, z, game.steering.heading)
         intent.speed, intent.heading = game.steering.speed(game.keys) * share, heading
         intent.facing = intent.look_at = None
-    running = intent.speed >= RUN_SPEED * 0.5 and game.keys.brisk  # Shift: the run preset, else walk again
-    set_running(game, game.player, gait_systems.preset_for_speed("run", RUN_SPEED) if running else None)
+    # (Shift asks game.RUN_SPEED: past the walker's run speed it runs, gait_systems.intent_gaits)
     for entity in game.stuck.update(wanderer_positions(game), dt):
         if esper.has_component(entity, gait_systems.PathFollower):
             esper.component_for_entity(entity, gait_systems.PathFollower).done = True

@@ -1,6 +1,6 @@
-"""Walk-run transitions (issue 22 item 3): parameters past the run speed make a walker run within a
-stride, and back (with hysteresis), with no joint turning more than 15 deg a 60 Hz frame, no pelvis jump,
-no slip; footstep events at every contact and push-off."""
+"""Walk-run transitions (issue 22 item 3): parameters past the run speed, or a WalkIntent asking for a
+speed past it, make a walker run within a stride, and back (with hysteresis), with no joint turning more
+than 15 deg a 60 Hz frame, no pelvis jump, no slip; footstep events at every contact and push-off."""
 
 from __future__ import annotations
 
@@ -23,19 +23,28 @@ def _angle(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     return np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
 
 
-def _record() -> dict[str, np.ndarray]:
+def _record(asked_by: str) -> dict[str, np.ndarray]:
+    """The walker asked to run at :data:`RUN_AT` and to walk at :data:`WALK_AT`, by its parameters or by
+    the speed of its WalkIntent."""
     name = "run-transitions"
     esper.switch_world(name)
     gs.install_gait_systems(flat_profile())
     entity = gs.spawn_walker(canonical_model(), gs.presets["normal"])
+    intent = gs.WalkIntent(speed=gs.presets["normal"].speed)
+    if asked_by == "intent":
+        esper.add_component(entity, intent)
     queue = gs.footstep_queue()
     rec: dict[str, list] = {k: [] for k in ("gait", "contact", "root", "knee", "hip", "ankle", "heel", "toe",
-                                            "phase", "cycle")}
+                                            "phase", "cycle", "pace")}
     events = []
     for frame in range(FRAMES):
-        if frame == RUN_AT:
+        if frame == RUN_AT and asked_by == "intent":
+            intent.speed = 3.0
+        elif frame == RUN_AT:
             gs.set_params(entity, GaitParams.for_speed(3.0))
-        if frame == WALK_AT:
+        if frame == WALK_AT and asked_by == "intent":
+            intent.speed = gs.presets["normal"].speed
+        elif frame == WALK_AT:
             gs.set_params(entity, gs.presets["normal"])
         esper.process(1 / 60)
         pr = gs.probe(entity)
@@ -50,18 +59,25 @@ def _record() -> dict[str, np.ndarray]:
         rec["heel"].append(pr.heel_ws.copy())
         rec["toe"].append(pr.toe_ws.copy())
         rec["phase"].append([p[0] for p in pr.phase])
-        rec["cycle"].append(gs.gait_world().pool.a["cycle_s"][0])
+        a = gs.gait_world().pool.a
+        rec["cycle"].append(a["cycle_s"][0])
+        rec["pace"].append(a["steer_speed"][0] * a["time_scale"][0] / a["len_scale"][0])  # reference leg
         events += [(frame, e.foot, e.kind) for e in queue.read()]
     esper.switch_world("default")
     esper.delete_world(name)
     out = {k: np.array(v) for k, v in rec.items()}
     out["events"] = np.array(events, dtype=object)
+    # asked to walk: at once by parameters; by an intent once its pace has come down to walking (a runner
+    # slows, then walks: intent_gaits.py)
+    slow = GaitParams.run_speed - GaitParams.run_hysteresis
+    slowed = WALK_AT + int(np.argmax(out["pace"][WALK_AT:] <= slow))
+    out["walk_asked"] = WALK_AT if asked_by == "params" else slowed
     return out
 
 
-@pytest.fixture(scope="module")
-def record() -> dict[str, np.ndarray]:
-    return _record()
+@pytest.fixture(scope="module", params=["params", "intent"])
+def record(request) -> dict[str, np.ndarray]:
+    return _record(request.param)
 
 
 def _switch(rec: dict[str, np.ndarray], frm: str, to: str, after: int) -> int:
@@ -75,7 +91,9 @@ def test_a_walker_runs_within_a_stride_of_its_run_parameters_and_walks_again(rec
     run_from = _switch(record, "walk", "run", RUN_AT)
     walk_from = _switch(record, "run", "walk", WALK_AT)
     assert (run_from - RUN_AT) / 60.0 < record["cycle"][RUN_AT]  # within one stride
-    assert (walk_from - WALK_AT) / 60.0 < record["cycle"][WALK_AT]
+    asked = record["walk_asked"]
+    assert WALK_AT <= asked < WALK_AT + 120  # an intent's runner slows to a walking pace within 2 s
+    assert 0 <= (walk_from - asked) / 60.0 < record["cycle"][asked]
     contact = record["contact"]
     assert not np.any(contact[run_from + 30:walk_from].all(axis=1))  # running: no double support
     assert np.any(~contact[run_from:walk_from].any(axis=1))  # flights
@@ -119,3 +137,49 @@ def test_between_the_speeds_a_walker_keeps_its_gait() -> None:
     from gait_systems.params import gait_for
     between = GaitParams.for_speed(1.9)  # under run_speed 2.0, over 2.0 - run_hysteresis 0.2
     assert gait_for(between, running=True) and not gait_for(between, running=False)
+
+
+def test_an_intent_runs_at_its_speed_and_gives_back_the_walkers_own_parameters() -> None:
+    esper.switch_world("intent-run")
+    gs.install_gait_systems(flat_profile())
+    brisk, stroll = gs.presets["brisk"], gs.presets["stroll"]
+    entity = gs.spawn_walker(canonical_model(), brisk)
+    intent = gs.WalkIntent(speed=3.2)
+    esper.add_component(entity, intent)
+
+    def run_for(seconds: float) -> float:
+        """Simulate; the hips' mean speed over the last second (m/s)."""
+        xs = []
+        for _ in range(int(seconds * 60)):
+            esper.process(1 / 60)
+            xs.append(gs.probe(entity).root_ws[[0, 2]])
+        return float(np.linalg.norm(xs[-1] - xs[-61]))
+
+    params = esper.component_for_entity(entity, gs.GaitParamsComponent)
+    try:
+        assert run_for(4.0) == pytest.approx(3.2, abs=0.25)
+        assert gs.probe(entity).gait == "run" and params.params.runs
+        intent.speed = 1.9  # within the hysteresis: it keeps running
+        run_for(2.0)
+        assert gs.probe(entity).gait == "run"
+        intent.speed = 1.2
+        assert run_for(4.0) == pytest.approx(1.2, abs=0.15)
+        assert gs.probe(entity).gait == "walk" and params.params is brisk
+        intent.speed = 3.2
+        run_for(2.0)
+        gs.set_params(entity, stroll)  # a game's walking parameters: what the run now comes back to
+        run_for(2.0)
+        assert gs.probe(entity).gait == "run"
+        intent.speed = None  # its own speed: the running parameters' (it runs on)
+        assert run_for(2.0) == pytest.approx(3.2, abs=0.25)
+        intent.speed = 0.8
+        assert run_for(4.0) == pytest.approx(0.8, abs=0.15)
+        assert params.params is stroll
+        jog = gs.run_presets["jog"]
+        gs.set_params(entity, jog)  # a game's running parameters are left as they are
+        intent.speed = 1.0
+        run_for(2.0)
+        assert params.params is jog and gs.probe(entity).gait == "run"
+    finally:
+        esper.switch_world("default")
+        esper.delete_world("intent-run")
