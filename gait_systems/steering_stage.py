@@ -99,12 +99,17 @@ class SteeringProcessor(GaitStage):
         offset = p.view("steer_yaw_offset")
         blend = p.view("steer_yaw_rate") * p.step_dt
         offset -= np.clip(offset, -blend, blend)
-        square = ~standing  # and it stands once both feet are turned to it
-        if np.any(standing):
+        stopping = steered & (speed < steering.STOP_SPEED)
+        # a walker turning where it stands (to a facing, or to a heading with no target to walk to) stands
+        # again once both feet point along its frame; walkers arriving at targets keep their last step as
+        # it landed (asked to square, the corridor crowd's walkers arrived later)
+        squaring = stopping & (faced | ~has_target)
+        square = ~squaring
+        if np.any(squaring):
             fpa = np.radians(p.view("params")[:, self.gait.param_col["foot_progression_angle"]])
             square = square | travel.feet_square(p.view("foot_yaw"), fpa)
         faces = np.abs(err) < steering.HEADING_TOLERANCE
-        self._hold(steered & (speed < steering.STOP_SPEED) & faces & square)
+        self._hold(stopping & faces & square)
         if np.any(faced) or np.any(p.view("travel_yaw") != 0.0):
             # (a walker turning on the spot travels nowhere: its steps are planned in its frame)
             p.view("travel_yaw")[:] = np.where(faced & ~spot, steering.wrap_angle(

@@ -159,6 +159,10 @@ TURNS = (90.0, -90.0, 180.0, 45.0, 135.0)
 foot to lift first: to the left that is a spin turn (the right foot steps across in front of the left's
 toes), to the right a step turn (the right foot opens the turn, the left closes in)."""
 
+HEADING_TURNS = (57.3, -90.0)
+"""Turns on the spot asked of standing walkers without a facing, by their WalkIntent's heading (degrees):
+they turn at most 25 degrees a step, as walking."""
+
 ASK_FRAME = 180
 """Frame at which the standing walkers (stopped since about 1.5 s) are asked to turn."""
 
@@ -175,11 +179,11 @@ def turns(adult_character):
     esper.switch_world("gait-facing-turns")
     gs.install_gait_systems(flat_profile())
     intents = []
-    for k in range(len(TURNS)):
+    for k in range(len(TURNS) + len(HEADING_TURNS)):
         e = gs.spawn_walker(adult_character, gs.presets["normal"], position=(0.0, 3.0 * k), heading=0.0)
-        intents.append(gs.WalkIntent(speed=0.0, heading=0.0, facing=0.0))
+        intents.append(gs.WalkIntent(speed=0.0, heading=0.0, facing=0.0 if k < len(TURNS) else None))
         esper.add_component(e, intents[-1])
-    strikes: list[list[float]] = [[] for _ in TURNS]
+    strikes: list[list[float]] = [[] for _ in intents]
     queue = gs.footstep_queue()
     pool = gait_world().pool
     rows = [int(e) for e in pool.view("entity")]
@@ -188,8 +192,11 @@ def turns(adult_character):
     def frame(i: int) -> None:
         if i == ASK_FRAME:
             queue.read()
-            for intent, turn in zip(intents, TURNS, strict=True):
-                intent.facing = math.radians(turn)
+            for intent, turn in zip(intents, TURNS + HEADING_TURNS, strict=True):
+                if intent.facing is None:
+                    intent.heading = math.radians(turn)
+                else:
+                    intent.facing = math.radians(turn)
         if i > ASK_FRAME:
             for event in queue.read():
                 if event.kind == "heel_strike":
@@ -218,8 +225,20 @@ def test_standing_walkers_turn_on_the_spot_in_few_steps_and_stand_square(turns) 
 def test_turning_on_the_spot_keeps_the_feet_apart_and_the_joints_smooth(turns) -> None:
     rec, headings = turns[0], turns[2]
     gap = metrics.swing_foot_gap(rec)[ASK_FRAME:].min(axis=0)
-    assert np.all(gap >= FEET_GAP), dict(zip(TURNS, np.round(gap * 100, 1), strict=True))
+    assert np.all(gap >= FEET_GAP), dict(zip(TURNS + HEADING_TURNS, np.round(gap * 100, 1), strict=True))
     worst = np.degrees(metrics.joint_angle_steps(rec)).max()
     assert worst < np.degrees(JUMP_MAX), worst
     assert metrics.knee_bend_side(rec, headings).min() > -1e-6
     assert metrics.planted_slip(rec).max() < SLIP_MAX
+
+
+def test_walkers_without_a_facing_stand_square_after_turning_on_the_spot(turns) -> None:
+    """A heading turned to on the spot ends with both feet along the frame, toes out by the progression
+    angle (within 8 degrees), not the last-but-one foot still turned up to 25 degrees the old way."""
+    _, strikes, headings, hold, foot_yaw = turns
+    fpa = math.radians(gs.presets["normal"].foot_progression_angle)
+    for k, turn in enumerate(HEADING_TURNS, start=len(TURNS)):
+        assert abs(math.degrees(steering.wrap_angle(headings[-1][k] - math.radians(turn)))) < 8.0, turn
+        assert hold[k], f"heading {turn}: not standing at the end"
+        off = np.degrees(foot_yaw[k] + np.array([-fpa, fpa]))
+        assert np.all(np.abs(off) < 8.0), (turn, off)
