@@ -124,10 +124,12 @@ the foot on the side of the turn lifts first (a step turn: that foot opens the t
 little back, the other closes in beside it). About the heels the swing came 4.6 cm from the stance foot,
 10 cm behind them 7.2 cm."""
 
-SPOT_BLEND_CYCLES = 0.5
-"""Share of a gait cycle over which the body follows a turn on the spot (a turn of up to
-:data:`STANDING_TURN` at once; walking it is :data:`gait_systems.kernels.steering.BLEND_CYCLES`, whose
-0.15 spun the hips 9 degrees a frame)."""
+SPOT_BLEND_CYCLES = 1.0
+"""Share of a gait cycle over which the body follows a turn on the spot (up to :data:`STANDING_TURN` at
+once), about the two steps of a quarter turn: the pelvis stays between the feet, a stance foot at most 61
+degrees from the pelvis's heading in normal's quarter and half turns (85 with the body following over half
+a cycle, 74-85 with the old 65 + 25 degree steps). Walking it is
+:data:`gait_systems.kernels.steering.BLEND_CYCLES`, whose 0.15 spun the hips 9 degrees a frame here."""
 
 
 def spot_pivot(err: Array, t: Array, foot_len: Array, scale: Array) -> Array:

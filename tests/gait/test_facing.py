@@ -21,6 +21,7 @@ import gait_systems as gs
 from engine.terrain import flat_profile, midpoint_displacement_profile, profile_from_samples
 from gait_systems import metrics
 from gait_systems.kernels import steering
+from gait_systems.kernels.clock import SWING
 from gait_systems.recording import record_walk
 from gait_systems.world import gait_world
 
@@ -230,6 +231,26 @@ def test_turning_on_the_spot_keeps_the_feet_apart_and_the_joints_smooth(turns) -
     assert worst < np.degrees(JUMP_MAX), worst
     assert metrics.knee_bend_side(rec, headings).min() > -1e-6
     assert metrics.planted_slip(rec).max() < SLIP_MAX
+
+
+HIP_TWIST = 65.0
+"""Most degrees between a stance foot and the pelvis (each's heading) while turning on the spot: the pelvis
+keeps between the feet, not turned round at once above a foot still pointing the old way."""
+
+
+def hip_twists(rec) -> np.ndarray:
+    """Degrees ``(F, W, 2)`` between each planted foot's heading (heel to toe) and the pelvis's (0: swing)."""
+    forward = rec.rot_ws[:, :, 0, :, 0]  # the hips' x axis: where the pelvis faces
+    pelvis = np.arctan2(-forward[..., 2], forward[..., 0])
+    along = rec.toe_ws - rec.heel_ws
+    foot = np.arctan2(-along[..., 2], along[..., 0])
+    twist = np.degrees(np.abs(steering.wrap_angle(foot - pelvis[..., None])))
+    return np.where(rec.phase == SWING, 0.0, twist)
+
+
+def test_turning_on_the_spot_keeps_the_pelvis_between_the_feet(turns) -> None:
+    twist = hip_twists(turns[0])[ASK_FRAME:].max(axis=(0, 2))
+    assert np.all(twist < HIP_TWIST), dict(zip(TURNS + HEADING_TURNS, np.round(twist), strict=True))
 
 
 def test_walkers_without_a_facing_stand_square_after_turning_on_the_spot(turns) -> None:
