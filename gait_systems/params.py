@@ -38,6 +38,22 @@ speed: people's hips peak at 99.7-99.9 % of it (rebuilt from normative joint ang
 fast speed); the heel-off leg raises its heel as far as it needs to reach (kernels/legs.py), so long
 fast strides need no lower pelvis."""
 
+SLOW_VERTICAL_CUT = 0.19
+"""Share by which :meth:`GaitParams.for_speed` lowers Orendurff et al.'s pelvis vertical travel at 0.8
+m/s and slower, less and less up to none at :data:`SLOW_VERTICAL_UNTIL` (ours, a departure from people's
+figure: at 0.8 m/s the hips travel 2.4 cm, Orendurff's 2.7-2.9). Our trailing foot, its heel risen as
+people's, holds its ankle 1-2 cm nearer the hip in double support than people's does (rebuilt from
+normative joint angles at free speed), so at people's travel the slow walks' double-support hips bent
+the trailing knee 12-22 deg more than people's from 44 to 56 % of the cycle; with the hips that much
+higher there, ``stroll`` scores knee / ankle / thigh 8.4 / 4.8 / 4.5 (were 9.8 / 5.2 / 5.6, profile 5.1
+-> 4.6), ``for_speed(1.1)`` 7.2 / 3.9 / 3.9 (7.8 / 3.9 / 4.3). Cut down to 1.6 m/s, it lowered
+``normal``'s too, and a ``normal`` walker stepping sideways up the test stairs at 0.5 m/s turned a joint
+10.4 deg in a frame."""
+
+SLOW_VERTICAL_UNTIL = 1.3
+"""Speed (m/s) from which :meth:`GaitParams.for_speed` keeps Orendurff's pelvis vertical travel (see
+:data:`SLOW_VERTICAL_CUT`); the cut grows to all of it over the 0.5 m/s below."""
+
 WALK_RATIO = 0.0065
 """Step length / cadence, m per (step/min) (Terrier & Schutz 2003)."""
 
@@ -155,7 +171,8 @@ class GaitParams:
 
         Cadence from the walk ratio: ``v = WALK_RATIO * cadence^2 / 60``;
         pelvis vertical / lateral peak-to-peak interpolate Orendurff et al.
-        2004 (2.7 / 7.0 cm at 0.7 m/s, 4.8 / 3.9 cm at 1.6 m/s); step width and
+        2004 (2.7 / 7.0 cm at 0.7 m/s, 4.8 / 3.9 cm at 1.6 m/s), the vertical
+        lowered under :data:`SLOW_VERTICAL_UNTIL` by up to :data:`SLOW_VERTICAL_CUT`; step width and
         arm swing rise with speed; the pelvis maximum height is
         ``MIDSTANCE_HEIGHT`` of the standing hip height at every speed (people's
         hips peak at 99.7-99.9 % of standing; the heel-off rise lets long strides
@@ -185,7 +202,9 @@ class GaitParams:
             "speed": v,
             "step_length": step,
             "cycle_duration": 120.0 / cadence,
-            "pelvis_vertical": _clip("pelvis_vertical", 0.027 + 0.021 * k),
+            "pelvis_vertical": _clip("pelvis_vertical", (0.027 + 0.021 * k)
+                                     * (1.0 - SLOW_VERTICAL_CUT * min(max((SLOW_VERTICAL_UNTIL - v) / 0.5,
+                                                                          0.0), 1.0))),
             "pelvis_lateral": _clip("pelvis_lateral", 0.070 - 0.031 * k),
             "step_width": _clip("step_width", 0.09 + 0.02 * k),
             "max_pelvis_height": MIDSTANCE_HEIGHT,

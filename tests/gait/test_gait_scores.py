@@ -22,13 +22,18 @@ SECONDS = 14.0
 WALKS = {**{name: gs.presets[name] for name in ("stroll", "normal", "brisk")},
          **{f"v{v}": gs.GaitParams.for_speed(v) for v in (0.8, 1.1, 1.4, 1.7)}}
 
-SAGITTAL_MOST = {"knee_flexion": 11.0, "ankle_dorsiflexion": 6.5, "thigh_inclination": 6.5}
+SAGITTAL_MOST = {"knee_flexion": 9.0, "ankle_dorsiflexion": 6.0, "thigh_inclination": 6.0}
 """Largest sagittal Gait Variable Score of any walk and either leg, degrees (today's worst over these 14 s:
-the knee 9.9 at 0.8 m/s, the ankle 5.2 and the thigh 5.6 at 0.8 m/s; people's own: about 5)."""
+the knee 8.5 at 0.8 m/s, the ankle 5.1 and the thigh 5.4, ``brisk``'s; people's own: about 5). Before the
+slow walks' higher double support (:data:`gait_systems.params.SLOW_VERTICAL_CUT`) the worst were 0.8
+m/s's: knee 9.9, ankle 5.2, thigh 5.6."""
+KNEE_MOST = {"v1.1": 8.0}
+"""Largest knee Gait Variable Score of ``for_speed(1.1)``, either leg (today's 7.2; it was 7.9)."""
 OTHER_MOST = 4.0
-"""Largest frontal or transverse Gait Variable Score (the issue's bound; today's worst 3.5)."""
-PROFILE_MOST = 6.0
-"""Largest Gait Profile Score, the RMS of the seven (today's worst 5.2, at 0.8 m/s)."""
+"""Largest frontal or transverse Gait Variable Score (the issue's bound; today's worst 3.6)."""
+PROFILE_MOST = 5.0
+"""Largest Gait Profile Score, the RMS of the seven (today's worst 4.6, at 0.8 m/s and ``brisk``; it was
+5.2, at 0.8 m/s)."""
 
 STRIKE_MOST = 14.0
 """Largest knee flexion at heel strike of either leg, degrees (people's: at most 8; the slow walks struck
@@ -57,7 +62,8 @@ def figures(both_legs) -> dict[str, dict[str, float]]:
 def test_gait_variable_scores_are_bounded(both_legs, label) -> None:
     for side, f in zip("LR", both_legs[label], strict=True):
         for name in VARIABLES:
-            most = SAGITTAL_MOST.get(name, OTHER_MOST)
+            most = KNEE_MOST.get(label, SAGITTAL_MOST[name]) if name == "knee_flexion" \
+                else SAGITTAL_MOST.get(name, OTHER_MOST)
             score = f[f"gvs_{name}"]
             assert score <= most, f"{label} {side}: {name} scores {score:.1f} deg (> {most})"
         assert f["gait_profile_score"] <= PROFILE_MOST, \
