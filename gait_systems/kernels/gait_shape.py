@@ -52,6 +52,15 @@ class WalkShape:
             people's through double support).
         floor_power: power of the time since ``floor_from`` it grows as (people's heel: 2.5-2.9, 8 / 20 /
             39 deg at 44 / 50 / 56 % of 60 at toe off).
+        floor_from_slow: added to ``floor_from`` per unit of ``1 - base / BASE_LIFT`` (the least rise at toe
+            off, :func:`gait_systems.kernels.heel_off.heel_off_base`, under
+            :data:`gait_systems.kernels.heel_off.BASE_LIFT`: 0 for strides of 1.3 m/s and over, 0.38 for
+            ``stroll``'s): a short stride's least rise starts later, as people's slow walks raise the heel
+            later (Schwartz et al. 2008: their trailing knee 10 deg or less to 48 % of the cycle at 0.8
+            m/s; ours, from 0.32 at every stride, bent 17-22 deg more than people's from 44 to 56 %).
+            0.1: ``stroll`` knee / ankle / thigh 8.4 / 4.8 / 4.5 -> 7.4 / 4.8 / 4.0, ``for_speed(1.1)``
+            7.2 / 3.9 / 3.9 -> 6.7 / 3.9 / 3.7. At 0.2 (``stroll`` 6.5 / 5.0 / 3.6) two crowd tests and
+            a far walker's 5 mm bound (``tests/gait/test_lod_update.py``) failed.
         forward_1, forward_2: handles of the swing heel's forward travel (``[0, a, b, 1]`` of the way),
             fitted to people's heel (25 / 48 / 76 / 93 % of the way at 32 / 51 / 71 / 85 % of the swing):
             it lands still moving forward at about the pelvis's speed. The spec's curve (0.15, 0.95) ran
@@ -89,6 +98,7 @@ class WalkShape:
     knee_entry: float = 0.12
     floor_from: float = 0.32
     floor_power: float = 2.5
+    floor_from_slow: float = 0.1
     forward_1: float = 0.08
     forward_2: float = 0.89
     landing_knee: float = math.radians(7.0)
@@ -112,8 +122,9 @@ NAMES: tuple[str, ...] = tuple(f.name for f in fields(WalkShape))
 """Field names in table order."""
 
 (PELVIS_FALL, PELVIS_RISE, KNEE_TERMINAL, KNEE_TOE_OFF, KNEE_RISE, KNEE_SHAPE, KNEE_ENTRY, FLOOR_FROM,
- FLOOR_POWER, FORWARD_1, FORWARD_2, LANDING_KNEE, TRIM_FROM, TRIM_SLOPE, EARLY_KNEE, EARLY_FULL,
- LIFT_RATE, LOWER_SHARE, TOE_RETURN, LOW_KEY_SPEED, HIGH_KEY_SPEED, FLOOR_SHARE) = range(len(NAMES))
+ FLOOR_POWER, FLOOR_FROM_SLOW, FORWARD_1, FORWARD_2, LANDING_KNEE, TRIM_FROM, TRIM_SLOPE, EARLY_KNEE,
+ EARLY_FULL, LIFT_RATE, LOWER_SHARE, TOE_RETURN, LOW_KEY_SPEED, HIGH_KEY_SPEED,
+ FLOOR_SHARE) = range(len(NAMES))
 """Table indices, one per :class:`WalkShape` field."""
 
 WALK = WalkShape()
@@ -126,6 +137,7 @@ RUN = WalkShape(
     knee_toe_off=math.radians(22.0),  # people's at toe off: 15-25 deg (Novacheck 1998)
     knee_rise=0.5,
     knee_entry=0.3,
+    floor_from_slow=0.0,
     floor_share=0.55,  # the foot stands about 45 deg at toe off, people's ankle ~20 deg plantar flexed
     landing_knee=math.radians(12.0),  # people's at contact: 10-25 deg (it flexes on as the foot comes down)
     trim_slope=math.radians(60.0),

@@ -125,8 +125,9 @@ def heel_off_base(step_len: Array, leg_len: Array, ball_len: Array) -> Array:
 def heel_off_floor_at(base: float, t: float, shape: Array) -> float:
     """Least heel rise (radians) at leg phase time ``t`` of a heel-off foot whose least rise at toe off is
     ``base`` (:func:`heel_off_base`) times the table's ``floor_share``: its ``floor_power`` of the time since
-    its ``floor_from``."""
-    start = shape[gs.FLOOR_FROM]
+    its ``floor_from``, later by its ``floor_from_slow`` for short strides (``base`` under
+    :data:`BASE_LIFT`)."""
+    start = shape[gs.FLOOR_FROM] + shape[gs.FLOOR_FROM_SLOW] * clip_value(1.0 - base / BASE_LIFT, 0.0, 1.0)
     r = clip_value((t - start) / (END - start), 0.0, 1.0)
     return base * shape[gs.FLOOR_SHARE] * r ** shape[gs.FLOOR_POWER]
 

@@ -24,16 +24,18 @@ WALKS = {**{name: gs.presets[name] for name in ("stroll", "normal", "brisk")},
 
 SAGITTAL_MOST = {"knee_flexion": 9.0, "ankle_dorsiflexion": 6.0, "thigh_inclination": 6.0}
 """Largest sagittal Gait Variable Score of any walk and either leg, degrees (today's worst over these 14 s:
-the knee 8.5 at 0.8 m/s, the ankle 5.1 and the thigh 5.4, ``brisk``'s; people's own: about 5). Before the
+the knee 8.2, the ankle 5.1 and the thigh 5.4, ``brisk``'s; people's own: about 5). Before the
 slow walks' higher double support (:data:`gait_systems.params.SLOW_VERTICAL_CUT`) the worst were 0.8
 m/s's: knee 9.9, ankle 5.2, thigh 5.6."""
-KNEE_MOST = {"v1.1": 8.0}
-"""Largest knee Gait Variable Score of ``for_speed(1.1)``, either leg (today's 7.2; it was 7.9)."""
+KNEE_MOST = {"stroll": 8.0, "v0.8": 8.0, "v1.1": 7.5}
+"""Largest knee Gait Variable Score of the slow walks, either leg (today's 7.4, 7.4 and 6.7; they were
+9.9, 9.9 and 7.9 before the travel cut and the later heel rise, ``floor_from_slow`` of
+:class:`gait_systems.kernels.gait_shape.WalkShape`)."""
 OTHER_MOST = 4.0
 """Largest frontal or transverse Gait Variable Score (the issue's bound; today's worst 3.6)."""
 PROFILE_MOST = 5.0
-"""Largest Gait Profile Score, the RMS of the seven (today's worst 4.6, at 0.8 m/s and ``brisk``; it was
-5.2, at 0.8 m/s)."""
+"""Largest Gait Profile Score, the RMS of the seven (today's worst 4.6, ``brisk``'s; it was 5.2, at 0.8
+m/s, whose is 4.3 today)."""
 
 STRIKE_MOST = 14.0
 """Largest knee flexion at heel strike of either leg, degrees (people's: at most 8; the slow walks struck
