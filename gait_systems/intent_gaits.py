@@ -21,7 +21,7 @@ from __future__ import annotations
 import esper
 import numpy as np
 
-from gait_systems.components import GaitParamsComponent
+from gait_systems.components import GaitParamsComponent, Walker
 from gait_systems.kernels.gaits import WALK_GAIT
 from gait_systems.params import GaitParams, running_params
 from gait_systems.state import GaitWorld
@@ -60,7 +60,8 @@ class IntentGaits:
                 self._run(gait, entity, walk, float(wish[row]))
         for entity, (walk, run) in list(self.runs.items()):
             held = esper.try_component(entity, GaitParamsComponent)
-            if held is None or held.params is not run:  # despawned, or the game set parameters of its own
+            if held is None or held.params is not run or not esper.has_component(entity, Walker):
+                # despawned (or its Walker component removed), or the game set parameters of its own
                 del self.runs[entity]
                 continue
             row = gait.slot_of(entity)

@@ -10,6 +10,7 @@ import pytest
 
 import gait_systems as gs
 from engine.terrain import flat_profile
+from gait_systems.components import Walker
 from gait_systems.params import GaitParams
 
 from .conftest import canonical_model
@@ -183,3 +184,22 @@ def test_an_intent_runs_at_its_speed_and_gives_back_the_walkers_own_parameters()
     finally:
         esper.switch_world("default")
         esper.delete_world("intent-run")
+
+
+def test_an_intent_runner_whose_walker_component_is_removed_is_forgotten() -> None:
+    esper.switch_world("intent-run-removed")
+    gs.install_gait_systems(flat_profile())
+    entity = gs.spawn_walker(canonical_model(), gs.presets["normal"])
+    gs.spawn_walker(canonical_model(), gs.presets["normal"], position=(0.0, 3.0))  # one walks on
+    esper.add_component(entity, gs.WalkIntent(speed=3.2))
+    try:
+        for _ in range(30):
+            esper.process(1 / 60)
+        assert esper.component_for_entity(entity, gs.GaitParamsComponent).params.runs
+        esper.remove_component(entity, Walker)  # a game's own despawn: the entity stays
+        for _ in range(3):
+            esper.process(1 / 60)
+        assert gs.gait_world().pool.count == 1
+    finally:
+        esper.switch_world("default")
+        esper.delete_world("intent-run-removed")
