@@ -60,11 +60,12 @@ class IntentGaits:
                 self._run(gait, entity, walk, float(wish[row]))
         for entity, (walk, run) in list(self.runs.items()):
             held = esper.try_component(entity, GaitParamsComponent)
-            if held is None or held.params is not run or not esper.has_component(entity, Walker):
+            walker = esper.try_component(entity, Walker)
+            if held is None or held.params is not run or walker is None:
                 # despawned (or its Walker component removed), or the game set parameters of its own
                 del self.runs[entity]
                 continue
-            row = gait.slot_of(entity)
+            row = walker.slot
             slow = walk.run_speed - walk.run_hysteresis
             if not steered[row] or (wish[row] <= slow and pace[row] <= slow):  # it runs until it is slow
                 del self.runs[entity]
