@@ -101,14 +101,14 @@ def read_skin(doc: ColladaDocument, controller: Element, vertex_count: int) -> R
             ibm = src.values.reshape(-1, 4, 4)
     if names is None or ibm is None:
         raise doc.error(joints_el, "needs JOINT and INV_BIND_MATRIX inputs")
+    if len(names) != ibm.shape[0]:  # first: the singular-matrix message below names a joint per matrix
+        raise doc.error(joints_el, f"{len(names)} joints but {ibm.shape[0]} inverse bind matrices")
     singular = np.abs(np.linalg.det(ibm[:, :3, :3])) < 1e-12
     if np.any(singular):
         raise doc.error(joints_el, f"inverse bind matrix of joint {names[int(np.argmax(singular))]!r} "
                                    "is singular")
     if np.abs(np.linalg.det(bind_shape[:3, :3])) < 1e-12:
         raise doc.error(bsm_el, "bind shape matrix is singular")
-    if len(names) != ibm.shape[0]:
-        raise doc.error(joints_el, f"{len(names)} joints but {ibm.shape[0]} inverse bind matrices")
     vertex_weights = doc.require(skin, "vertex_weights")
     joints, weights, stats = _vertex_weights(doc, vertex_weights, len(names), vertex_count)
     return RawSkin(controller, geometry, bind_shape, names, are_ids, ibm, joints, weights, *stats)

@@ -161,10 +161,14 @@ def test_joint_accessor_longer_than_its_name_array(tmp_path: Path) -> None:
     _fails(path, "<accessor>", "count=2")
 
 
-def test_joint_and_inverse_bind_counts_differ(tmp_path: Path) -> None:
+@pytest.mark.parametrize("extra", ["bind_shape", "zero"])
+def test_joint_and_inverse_bind_counts_differ(tmp_path: Path, extra: str) -> None:
+    # "zero": the extra matrix is also singular, and has no joint name to report (the zae fuzz run's
+    # IndexError from inside the singular-matrix message)
+    matrix = DEFAULTS["bind_shape"] if extra == "bind_shape" else " ".join(["0"] * 16)
     text = collada_text().replace('<float_array id="skin-ibm-array" count="32">',
                                   '<float_array id="skin-ibm-array" count="48">')
-    text = text.replace(DEFAULTS["ibm"], DEFAULTS["ibm"] + " " + DEFAULTS["bind_shape"])
+    text = text.replace(DEFAULTS["ibm"], DEFAULTS["ibm"] + " " + matrix)
     accessor = '<accessor source="#skin-ibm-array" count="{}"'
     text = text.replace(accessor.format(2), accessor.format(3))
     _fails(_write(tmp_path, text), "<joints>", "2 joints but 3 inverse bind matrices")
