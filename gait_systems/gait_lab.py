@@ -17,11 +17,12 @@ seven scored angles of one leg, by the definitions of the Conventional Gait Mode
 The walking plane is the walker's heading. :func:`mean_cycle` cuts the trace at heel strikes by the
 probe's contact flag and resamples each cycle to 51 points; :func:`gait_scores` gives each
 variable's Gait Variable Score (RMS difference from the normative mean, Baker et al. 2009) and their
-RMS, the Gait Profile Score.
+RMS, the Gait Profile Score; :func:`score_trace` does the same against any reference (a run's).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -175,6 +176,32 @@ def walking_speed(trace: ProbeTrace, spans: list[tuple[int, int]]) -> float:
     return float(np.hypot(d[0], d[2]) / ((b - a) * trace.dt))
 
 
+def score_trace(trace: ProbeTrace, leg_length: float,
+                references: Callable[[float], dict[str, NormativeCurve]], leg: int = 0,
+                skip_s: float = 2.0, what: str = "gait_scores") -> LabReport:
+    """Score leg ``leg`` of ``trace`` against ``references(speed_hat)`` (variable -> people's curve, at the
+    trace's own dimensionless speed): each variable's mean cycle from contact to contact, its Gait
+    Variable Score and their RMS. :func:`gait_scores` (a walk) and
+    :func:`gait_systems.run_scores.run_scores` (a run) are this with their references.
+
+    Raises:
+        ValueError: no whole cycle after ``skip_s`` (the message starts with ``what``).
+    """
+    contact = trace.contact[:, leg]
+    spans = trace.spans(leg, skip_s)
+    if not spans:
+        raise ValueError(f"{what}: no whole gait cycle after the skipped start")
+    speed = walking_speed(trace, spans)
+    speed_hat = normative.dimensionless_speed(speed, leg_length)
+    angles = lab_angles(trace, leg)
+    reference = references(speed_hat)
+    curves = {name: resample_cycles(angles[name], spans).mean(axis=0) for name in reference}
+    scores = {name: float(np.sqrt(np.mean((curves[name] - reference[name].mean) ** 2))) for name in reference}
+    offs = [np.argmax(~contact[a:b]) / (b - a) * 100.0 for a, b in spans]
+    return LabReport(speed, speed_hat, len(spans), curves, reference, scores,
+                     float(np.sqrt(np.mean(np.square(list(scores.values()))))), float(np.mean(offs)))
+
+
 def gait_scores(trace: ProbeTrace, leg_length: float, leg: int = 0, skip_s: float = 2.0,
                 speed_matched: bool = True) -> LabReport:
     """Score leg ``leg`` of ``trace`` against normative data at its own dimensionless speed.
@@ -186,16 +213,5 @@ def gait_scores(trace: ProbeTrace, leg_length: float, leg: int = 0, skip_s: floa
         skip_s: seconds at the start left out (gait initiation).
         speed_matched: Schwartz et al. 2008 at the measured speed; else Pinzone et al. 2014 (free speed).
     """
-    contact = trace.contact[:, leg]
-    spans = trace.spans(leg, skip_s)
-    if not spans:
-        raise ValueError("gait_scores: no whole gait cycle after the skipped start")
-    speed = walking_speed(trace, spans)
-    speed_hat = normative.dimensionless_speed(speed, leg_length)
-    angles = lab_angles(trace, leg)
-    curves = {name: resample_cycles(angles[name], spans).mean(axis=0) for name in VARIABLES}
-    reference = {name: normative_curve(name, speed_hat if speed_matched else None) for name in VARIABLES}
-    scores = {name: float(np.sqrt(np.mean((curves[name] - reference[name].mean) ** 2))) for name in VARIABLES}
-    offs = [np.argmax(~contact[a:b]) / (b - a) * 100.0 for a, b in spans]
-    return LabReport(speed, speed_hat, len(spans), curves, reference, scores,
-                     float(np.sqrt(np.mean(np.square(list(scores.values()))))), float(np.mean(offs)))
+    return score_trace(trace, leg_length, lambda speed_hat: {
+        name: normative_curve(name, speed_hat if speed_matched else None) for name in VARIABLES}, leg, skip_s)

@@ -8,11 +8,11 @@ band), each Gait Variable Score and the Gait Profile Score, the landmarks clinic
 thigh's range; a Movement Analysis Profile (one bar per variable) of every walk. The engineering plots of
 the first walk follow: pelvis, the swing heel-height curve before and after terrain adaptation,
 planted-foot slip per step, with its figures. A run (a ``jog``, ``run`` or ``sprint`` preset, or any past
-the run speed) is measured against people's running landmarks instead
-(:mod:`gait_systems.run_landmarks`) and its knee, ankle and thigh plotted over them. Terrains: flat,
-stairs, rough (``H0.3``, ``H0.1``) and
-ramps (``up10``, ``up20``, ``down10``, ``down20``: degrees, from x = 2 m). matplotlib is a test extra,
-imported only for the plots.
+the run speed) is scored against people's running curves instead (:mod:`gait_systems.run_scores`: each
+sagittal angle's Gait Variable Score) and measured against people's running landmarks
+(:mod:`gait_systems.run_landmarks`), its knee, ankle and thigh plotted over both. Terrains: flat,
+stairs, rough (``H0.3``, ``H0.1``) and ramps (``up10``, ``up20``, ``down10``, ``down20``: degrees, from
+x = 2 m). matplotlib is a test extra, imported only for the plots.
 """
 
 from __future__ import annotations
@@ -43,6 +43,7 @@ from gait_systems.normative import VARIABLES
 from gait_systems.recording import Recording, record_walk
 from gait_systems.rig import build_gait_rig
 from gait_systems.run_landmarks import RUN_BOUNDS, running_landmarks
+from gait_systems.run_scores import run_scores
 
 TOE_OFF_PCT = int(round(PHASE_STARTS[SWING] * 100))
 """Our toe off in % of the cycle (normal gait: about 60-62 %)."""
@@ -177,12 +178,16 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     reports = {}
     for label, trace in traces.items():
-        if walks[label].runs:  # a run: its landmarks against people's running (no normative running curves)
-            marks = running_landmarks(trace)
+        if walks[label].runs:  # a run: scored against people's running curves, and its landmarks
+            marks, scored = running_landmarks(trace), run_scores(trace, rig.hip_height)
             title = f"{label} on {args.terrain}"
-            path = report_plots.plot_run_angles(trace, marks, RUN_BOUNDS, out / f"run_angles_{label}.png",
-                                                title)
+            path = report_plots.plot_run_angles(trace, scored, marks, RUN_BOUNDS,
+                                                out / f"run_angles_{label}.png", title)
             print(f"wrote {path}")
+            print(f"-- {title}: {scored.reference['knee_flexion'].source}")
+            for name, score in scored.scores.items():
+                print(f"{'gvs_' + name:36s} {score:8.2f}")
+            print(f"{'run_profile_score':36s} {scored.profile_score:8.2f}")
             for key, value in marks.items():
                 bounds = RUN_BOUNDS.get(key)
                 miss = "" if bounds is None or bounds[0] <= value <= bounds[1] else f"  (people: {bounds})"

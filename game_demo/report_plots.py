@@ -3,7 +3,8 @@
 :func:`plot_lab_angles` draws the seven lab-measured angles' mean cycle over the normative mean +- 1 SD
 band at the walk's own speed; :func:`plot_movement_profile` the Movement Analysis Profile (Baker et al.
 2009: one bar per Gait Variable Score and the Gait Profile Score); :func:`plot_walk` the engineering
-plots (pelvis, swing heel height before and after terrain adaptation, slip per step).
+plots (pelvis, swing heel height before and after terrain adaptation, slip per step); :func:`plot_run_angles`
+a run's sagittal angles over people's running band and landmark ranges.
 """
 
 from __future__ import annotations
@@ -70,36 +71,48 @@ RUN_ANGLES = {"knee_flexion": (("knee_contact_deg", 0.0), ("knee_stance_peak_deg
               "ankle_dorsiflexion": (("ankle_stance_dorsiflexion_peak_deg", None),),
               "thigh_inclination": ()}
 """The running angles plotted, with the landmark ranges drawn on each (at the % of the cycle given, or
-as a band across it)."""
+as two dashed lines across it)."""
+
+RUN_TITLES = {"thigh_inclination": "thigh from vertical (people: hip flexion from standing)"}
+"""Running panel titles where the people's variable differs from the walk's (gait_systems.run_scores)."""
 
 
-def plot_run_angles(trace: ProbeTrace, marks: dict[str, float], bounds: dict[str, tuple[float, float]],
-                    path: Path, title: str, leg: int = 0, skip_s: float = 2.0) -> Path:
-    """A runner's knee, ankle and thigh mean cycle (contact to contact, every cycle thin) with people's
-    landmark ranges (``bounds``, :data:`gait_systems.run_landmarks.RUN_BOUNDS`) and our stance end."""
+def plot_run_angles(trace: ProbeTrace, report: LabReport, marks: dict[str, float],
+                    bounds: dict[str, tuple[float, float]], path: Path, title: str, leg: int = 0,
+                    skip_s: float = 2.0) -> Path:
+    """A runner's knee, ankle and thigh mean cycle (contact to contact, every cycle thin) over people's
+    running mean +- 1 SD band (``report``, :func:`gait_systems.run_scores.run_scores`) with its Gait
+    Variable Score, people's landmark ranges (``bounds``, :data:`gait_systems.run_landmarks.RUN_BOUNDS`)
+    and our stance end."""
     plt = _pyplot()
     spans = trace.spans(leg, skip_s)
     angles = lab_angles(trace, leg)
     pct = np.linspace(0.0, 100.0, 51)
-    fig, axes = plt.subplots(1, 3, figsize=(14, 4))
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.5))
     for ax, (name, marked) in zip(axes, RUN_ANGLES.items(), strict=True):
-        every = resample_cycles(angles[name], spans)
-        for cycle in every:
+        ref = report.reference[name]
+        ax.fill_between(pct, ref.mean - ref.sd, ref.mean + ref.sd, color="0.85", zorder=0,
+                        label="people: mean +- 1 SD")
+        ax.plot(pct, ref.mean, color="0.45", lw=1)
+        for cycle in resample_cycles(angles[name], spans):
             ax.plot(pct, cycle, color="C0", lw=0.5, alpha=0.3)
-        ax.plot(pct, every.mean(axis=0), color="C0", lw=2, label="ours (mean)")
+        ax.plot(pct, report.curves[name], color="C0", lw=2, label=f"ours (GVS {report.scores[name]:.1f} deg)")
         for key, at in marked:
             lo, hi = bounds[key]
             if at is None:
-                ax.axhspan(lo, hi, color="0.85", zorder=0)
+                ax.plot([1.0, 99.0], [lo, lo], color="C3", lw=0.8, ls="--")
+                ax.plot([1.0, 99.0], [hi, hi], color="C3", lw=0.8, ls="--")
             else:
-                ax.plot([at, at], [lo, hi], color="0.4", lw=6, alpha=0.5, solid_capstyle="butt")
-            ax.text(1.0, hi, f"people: {key} {lo:g}-{hi:g}", fontsize=7, va="bottom")
+                ax.plot([at, at], [lo, hi], color="C3", lw=6, alpha=0.5, solid_capstyle="butt")
+            ax.text(1.0, hi, f"people: {key} {lo:g}-{hi:g}", fontsize=7, va="bottom", color="C3")
         ax.axvline(marks["stance_pct"], color="0.5", ls=":", lw=1)
-        ax.set_title(TITLES[name], fontsize=10)
+        ax.set_title(RUN_TITLES.get(name, TITLES[name]), fontsize=10)
         ax.set_xlabel("running cycle (%), contact to contact (dotted: our toe off)")
         ax.set_ylabel("deg")
         ax.legend(fontsize=7, loc="upper right")
-    fig.suptitle(f"Running joint angles - {title} ({marks['speed_m_s']:.2f} m/s, {len(spans)} cycles)")
+    fig.suptitle(f"Running joint angles - {title} ({report.speed:.2f} m/s, {report.cycles} cycles; "
+                 f"{report.reference['knee_flexion'].source}; sagittal profile score "
+                 f"{report.profile_score:.1f} deg)", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)

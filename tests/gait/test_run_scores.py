@@ -1,0 +1,112 @@
+"""Running scored against people's running curves (issue 22 item 2): the derived table is the data set's
+(46 runners at 2.5 m/s, 51 points a cycle, people's landmarks where running studies put them), and a run
+measured from :func:`gait_systems.probe` alone scores at most what it does today (a deterministic
+simulation; the bounds are today's scores plus a margin, so a change that moves the run away from people's
+curves fails here)."""
+
+from __future__ import annotations
+
+import esper
+import numpy as np
+import pytest
+
+import gait_systems as gs
+from engine.terrain import flat_profile
+from gait_systems.gait_lab import ProbeTrace
+from gait_systems.params import GaitParams
+from gait_systems.rig import build_gait_rig
+from gait_systems.run_landmarks import RUN_BOUNDS
+from gait_systems.run_scores import RUN_VARIABLES, reference_speed, run_scores, running_curve
+
+from .conftest import canonical_model
+from .test_gait_lab import _leg_trace
+
+SECONDS = 7.0
+"""Simulated seconds at 60 Hz; the first 2 s are left out (as the report does)."""
+
+SCORE_BOUNDS: dict[float, dict[str, float]] = {
+    2.5: {"knee_flexion": 21.0, "ankle_dorsiflexion": 22.0, "thigh_inclination": 18.8, "profile": 20.5},
+    3.5: {"knee_flexion": 18.0, "ankle_dorsiflexion": 24.2, "thigh_inclination": 17.2, "profile": 20.0},
+}
+"""Speed (m/s) -> the most each Gait Variable Score (degrees) and their RMS may be: today's (20.2, 21.2,
+18.0, 19.8 at 2.5 m/s; 17.2, 23.4, 16.4, 19.3 at 3.5 m/s) plus 0.7-0.8 degrees."""
+
+
+def test_the_running_table_is_the_data_sets_people() -> None:
+    assert reference_speed() == pytest.approx(2.5, abs=0.01)
+    knee, ankle, thigh = (running_curve(n) for n in RUN_VARIABLES)
+    for curve in (knee, ankle, thigh):
+        assert curve.mean.shape == curve.sd.shape == (51,) and np.all(curve.sd > 0)
+        assert "46 runners" in curve.source
+    lo, hi = RUN_BOUNDS["knee_contact_deg"]
+    assert lo <= knee.mean[0] <= hi
+    stance_peak, swing_peak = knee.mean[:20].max(), knee.mean[20:].max()
+    assert RUN_BOUNDS["knee_stance_peak_deg"][0] <= stance_peak <= RUN_BOUNDS["knee_stance_peak_deg"][1]
+    assert RUN_BOUNDS["knee_swing_peak_deg"][0] <= swing_peak <= RUN_BOUNDS["knee_swing_peak_deg"][1]
+    assert 55 <= 2 * int(np.argmax(knee.mean)) <= 80  # the swing peak past mid-cycle
+    assert RUN_BOUNDS["ankle_stance_dorsiflexion_peak_deg"][0] <= ankle.mean[:20].max() <= 30.0
+    assert ankle.mean[18:30].min() < -10.0  # plantarflexed after toe off
+    assert thigh.mean[:5].mean() > 15.0  # flexed at the landing
+    assert thigh.mean[15:25].min() < -5.0  # extended at the push off
+    with pytest.raises(KeyError, match="pelvic_rotation"):
+        running_curve("pelvic_rotation")
+
+
+def _people_trace(knee_offset_deg: float, cycles_n: int = 6, frames: int = 43) -> ProbeTrace:
+    """A left leg running through people's knee, thigh and ankle curves (plus ``knee_offset_deg`` at the
+    knee), landing every ``frames`` frames (167 steps/min), on the ground 36 % of the cycle, at 3 m/s."""
+    ref = {n: running_curve(n).mean for n in RUN_VARIABLES}
+    f = cycles_n * frames + 1
+    phase = (np.arange(f) % frames) / frames
+    grid = np.linspace(0.0, 1.0, 51)
+    th, kn, ank = (np.interp(phase, grid, ref[n]) for n in ("thigh_inclination", "knee_flexion",
+                                                           "ankle_dorsiflexion"))
+    kn = kn + knee_offset_deg
+    legs = [_leg_trace(t, k, a + t - k) for t, k, a in zip(th, kn, ank, strict=True)]
+    joints = {k: np.concatenate([tr.joints[k] for tr in legs]) for k in legs[0].joints}
+    out = ProbeTrace(dt=1 / 60, joints=joints, **{n: np.concatenate([getattr(tr, n) for tr in legs])
+                                                  for n in ("heel", "toe", "contact", "heading")})
+    out.contact[:, 0] = phase < 0.36
+    out.contact[:, 1] = ((phase + 0.5) % 1.0) < 0.36
+    out.joints["hips"] = out.joints["hips"] + np.arange(f)[:, None] * [3.0 / 60, 0.0, 0.0]
+    return out
+
+
+def test_people_score_zero_and_an_offset_scores_itself() -> None:
+    exact = run_scores(_people_trace(0.0), leg_length=0.92, skip_s=0.0)
+    shifted = run_scores(_people_trace(6.0), leg_length=0.92, skip_s=0.0)
+    assert exact.speed == pytest.approx(3.0, rel=1e-6) and exact.cycles == 5
+    assert max(exact.scores.values()) < 1.0  # resampling a 43-frame cycle to 51 points
+    assert shifted.scores["knee_flexion"] == pytest.approx(6.0, abs=0.6)
+    assert shifted.scores["ankle_dorsiflexion"] < 1.0 and shifted.scores["thigh_inclination"] < 1.0
+    assert exact.foot_off_pct == pytest.approx(36.0, abs=2.5)
+    with pytest.raises(ValueError, match="run_scores: no whole"):
+        run_scores(_people_trace(0.0, cycles_n=1), leg_length=0.92, skip_s=0.0)
+
+
+def _trace(speed: float) -> ProbeTrace:
+    name = f"run-scores-{speed}"
+    esper.switch_world(name)
+    gs.install_gait_systems(flat_profile())
+    entity = gs.spawn_walker(canonical_model(), GaitParams.for_speed(speed))
+    probes = []
+    for _ in range(int(SECONDS * 60)):
+        esper.process(1 / 60)
+        probes.append(gs.probe(entity))
+    esper.switch_world("default")
+    esper.delete_world(name)
+    return ProbeTrace.from_probes(probes, 1 / 60)
+
+
+@pytest.mark.parametrize("speed", sorted(SCORE_BOUNDS))
+def test_a_run_scores_within_todays_bounds(speed: float) -> None:
+    report = run_scores(_trace(speed), build_gait_rig(canonical_model()).hip_height)
+    assert report.speed == pytest.approx(speed, rel=0.03) and report.cycles >= 5
+    assert set(report.scores) == set(RUN_VARIABLES)
+    bounds = SCORE_BOUNDS[speed]
+    for name, score in report.scores.items():
+        assert 0.0 < score <= bounds[name], (name, score)
+        rms = np.sqrt(np.mean((report.curves[name] - report.reference[name].mean) ** 2))
+        assert score == pytest.approx(rms)
+    assert report.profile_score <= bounds["profile"]
+    assert RUN_BOUNDS["stance_pct"][0] <= report.foot_off_pct <= RUN_BOUNDS["stance_pct"][1]
