@@ -14,7 +14,7 @@ the heel-off times (``knee_rise``, ``knee_entry``, ``floor_from``) are on the wa
 from __future__ import annotations
 
 import math
-from dataclasses import astuple, dataclass, fields
+from dataclasses import astuple, dataclass, fields, replace
 
 import numpy as np
 
@@ -148,7 +148,28 @@ RUN = WalkShape(
 )
 """The run (:data:`gait_systems.kernels.gaits.RUN`)."""
 
-SHAPES: Array = np.stack([WALK.as_array(), RUN.as_array(), RUN.as_array()])
+SPRINT = replace(
+    RUN,
+    # the heel rises from the push-off's start, evenly: at 4.5 m/s the run's late rise (from 0.32 on the
+    # walk's heel-off scale, to the 2.5th power) left the knee snapping straight at toe off (17 deg a 60 Hz
+    # frame) and the pelvis dipping 3 mm to keep the pushing foot in reach
+    floor_from=0.22,
+    floor_power=1.0,
+    floor_share=0.8,
+    # the pelvis holds a little higher through the flight and comes down into mid-stance later, so the
+    # knee lands less bent (the fall no longer eases into mid-stance: a turn of 4-7 mm a frame^2 there,
+    # people's 4-5 at 2.5-3 body weights)
+    pelvis_fall=0.7,
+    landing_knee=math.radians(14.0),  # the swing leg a little less straight as it lands: the knee turns
+    # less in the frame after the landing, as the pelvis comes down onto it (at 12 deg: 15 deg a frame)
+)
+"""The fast run (:data:`gait_systems.kernels.gaits.SPRINT`): the run's row, but for the push-off, the
+pelvis's fall into mid-stance and the landing knee. The sprint preset at 4.5 m/s (with its stance knee of
+42 deg) lands with the knee at 21.7 deg, dorsiflexes the ankle 29.4 deg in stance and turns no joint more
+than 13.6 deg a frame (``tests/gait/test_run_scores.py``; the run's row with the derived stance knee of 46
+deg: 27.6, 33.0 and 17.2)."""
+
+SHAPES: Array = np.stack([WALK.as_array(), RUN.as_array(), SPRINT.as_array()])
 """One row per gait of :data:`gait_systems.kernels.gaits.GAITS`, in their order."""
 
 TABLE: Array = SHAPES[0]

@@ -12,10 +12,10 @@ import pytest
 
 import gait_systems as gs
 from engine.terrain import flat_profile
-from gait_systems.gait_lab import ProbeTrace
+from gait_systems.gait_lab import ProbeTrace, lab_angles
 from gait_systems.params import GaitParams
 from gait_systems.rig import build_gait_rig
-from gait_systems.run_landmarks import RUN_BOUNDS
+from gait_systems.run_landmarks import RUN_BOUNDS, running_landmarks
 from gait_systems.run_scores import RUN_VARIABLES, reference_speed, run_scores, running_curve
 
 from .conftest import canonical_model
@@ -30,6 +30,13 @@ SCORE_BOUNDS: dict[float, dict[str, float]] = {
 }
 """Speed (m/s) -> the most each Gait Variable Score (degrees) and their RMS may be: today's (20.2, 21.2,
 18.0, 19.8 at 2.5 m/s; 17.2, 23.4, 16.4, 19.3 at 3.5 m/s) plus 0.7-0.8 degrees."""
+
+
+SPRINT_STEP_MAX = 15.0
+"""Degrees a 60 Hz frame no sagittal joint of the sprint may turn."""
+
+SPRINT_PROFILE = 26.0
+"""The most the sprint preset's three scores' RMS may be (today's 25.4 plus a margin)."""
 
 
 def test_the_running_table_is_the_data_sets_people() -> None:
@@ -84,11 +91,11 @@ def test_people_score_zero_and_an_offset_scores_itself() -> None:
         run_scores(_people_trace(0.0, cycles_n=1), leg_length=0.92, skip_s=0.0)
 
 
-def _trace(speed: float) -> ProbeTrace:
-    name = f"run-scores-{speed}"
+def _trace(params: GaitParams) -> ProbeTrace:
+    name = f"run-scores-{params.speed}"
     esper.switch_world(name)
     gs.install_gait_systems(flat_profile())
-    entity = gs.spawn_walker(canonical_model(), GaitParams.for_speed(speed))
+    entity = gs.spawn_walker(canonical_model(), params)
     probes = []
     for _ in range(int(SECONDS * 60)):
         esper.process(1 / 60)
@@ -100,7 +107,7 @@ def _trace(speed: float) -> ProbeTrace:
 
 @pytest.mark.parametrize("speed", sorted(SCORE_BOUNDS))
 def test_a_run_scores_within_todays_bounds(speed: float) -> None:
-    report = run_scores(_trace(speed), build_gait_rig(canonical_model()).hip_height)
+    report = run_scores(_trace(GaitParams.for_speed(speed)), build_gait_rig(canonical_model()).hip_height)
     assert report.speed == pytest.approx(speed, rel=0.03) and report.cycles >= 5
     assert set(report.scores) == set(RUN_VARIABLES)
     bounds = SCORE_BOUNDS[speed]
@@ -110,3 +117,26 @@ def test_a_run_scores_within_todays_bounds(speed: float) -> None:
         assert score == pytest.approx(rms)
     assert report.profile_score <= bounds["profile"]
     assert RUN_BOUNDS["stance_pct"][0] <= report.foot_off_pct <= RUN_BOUNDS["stance_pct"][1]
+
+
+def test_the_sprint_lands_and_pushes_off_in_peoples_ranges() -> None:
+    """The sprint preset (4.5 m/s, the sprint's own shape row, a stance knee of 42 deg): the knee lands
+    10-25 deg bent (21.7 today) and peaks 35-50 in stance (48.2), the ankle dorsiflexes 15-30 deg in stance
+    (29.4), and no sagittal joint turns 15 deg in a 60 Hz frame (13.6). With the run's row and the
+    derived stance knee (46) it landed at 27.6 deg, dorsiflexed 33.0 and turned the knee 17.2 deg a frame.
+    The pelvis travels 4.5 cm (people's 5-10): the flight's top is as high as the landing leg reaches, so
+    the shallower stance knee that keeps the ankle in costs travel."""
+    trace = _trace(gs.run_presets["sprint"])
+    marks = running_landmarks(trace)
+    assert marks["speed_m_s"] == pytest.approx(4.5, rel=0.03)
+    for key in ("knee_contact_deg", "knee_stance_peak_deg", "knee_swing_peak_deg",
+                "ankle_stance_dorsiflexion_peak_deg", "flights_per_cycle"):
+        lo, hi = RUN_BOUNDS[key]
+        assert lo <= marks[key] <= hi, (key, marks[key])
+    assert marks["pelvis_travel_cm"] >= 4.2
+    settled = int(round(1.5 * 60))
+    for leg in (0, 1):
+        angles = lab_angles(trace, leg)
+        for name in RUN_VARIABLES:
+            assert np.abs(np.diff(angles[name][settled:])).max() < SPRINT_STEP_MAX, (leg, name)
+    assert run_scores(trace, build_gait_rig(canonical_model()).hip_height).profile_score <= SPRINT_PROFILE
