@@ -35,8 +35,9 @@ SCORE_BOUNDS: dict[float, dict[str, float]] = {
 SPRINT_STEP_MAX = 15.0
 """Degrees a 60 Hz frame no sagittal joint of the sprint may turn."""
 
-SPRINT_PROFILE = 26.0
-"""The most the sprint preset's three scores' RMS may be (today's 25.4 plus a margin)."""
+SPRINT_PROFILE = 23.3
+"""The most the sprint preset's three scores' RMS may be (today's 22.5 plus a margin; 27.3 with the run's
+shape row and the derived stance knee and heel kick)."""
 
 
 def test_the_running_table_is_the_data_sets_people() -> None:
