@@ -35,9 +35,9 @@ SCORE_BOUNDS: dict[float, dict[str, float]] = {
 SPRINT_STEP_MAX = 15.0
 """Degrees a 60 Hz frame no sagittal joint of the sprint may turn."""
 
-SPRINT_PROFILE = 23.3
-"""The most the sprint preset's three scores' RMS may be (today's 22.5 plus a margin; 27.3 with the run's
-shape row and the derived stance knee and heel kick)."""
+PRESET_PROFILE = {"jog": 17.0, "run": 15.9, "sprint": 23.3}
+"""The most each running preset's three scores' RMS may be: today's (16.4, 15.2, 22.5) plus 0.6-0.8 deg
+(with the derived heel kick, and the sprint with the run's shape row: 19.9 at 2.5 m/s, 19.3, 26.8)."""
 
 
 def test_the_running_table_is_the_data_sets_people() -> None:
@@ -140,4 +140,9 @@ def test_the_sprint_lands_and_pushes_off_in_peoples_ranges() -> None:
         angles = lab_angles(trace, leg)
         for name in RUN_VARIABLES:
             assert np.abs(np.diff(angles[name][settled:])).max() < SPRINT_STEP_MAX, (leg, name)
-    assert run_scores(trace, build_gait_rig(canonical_model()).hip_height).profile_score <= SPRINT_PROFILE
+
+
+@pytest.mark.parametrize("name", sorted(PRESET_PROFILE))
+def test_the_running_presets_score_within_todays_bounds(name: str) -> None:
+    report = run_scores(_trace(gs.run_presets[name]), build_gait_rig(canonical_model()).hip_height)
+    assert report.profile_score <= PRESET_PROFILE[name], report.scores
