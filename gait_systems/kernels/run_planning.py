@@ -8,6 +8,11 @@ The swing kicks the heel up behind (``swing_heel``) and lands it ahead; it is ch
 and the leg's reach as the walk's is (:func:`gait_systems.kernels.swing.adapt_swing_to_terrain`). Phases,
 pelvis, legs, IK and the terrain queries are the walk's stages, reading the run's table
 (:data:`gait_systems.kernels.gaits.RUN`) and shape row (:data:`gait_systems.kernels.gait_shape.RUN`).
+
+On stairs (a riser between the foot and its nominal foothold) the step lands on a tread or two ahead
+(:func:`gait_systems.kernels.safety.tread_foothold`), the flight's pelvis key leaves the pushing knee bent
+and the landing one bent more going down, and the swing lifts the toes' tips over the risers
+(:func:`clear_tips`); ``python -m benchmarks.run_stairs`` gives the figures.
 """
 
 from __future__ import annotations
@@ -25,14 +30,25 @@ from gait_systems.kernels.frames import apply, yaw_pitch_matrix
 from gait_systems.kernels.gaits import AIRBORNE, TABLES, TOE_PIVOT
 from gait_systems.kernels.heel_off import heel_off_ankle, heel_off_base, knee_reach
 from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
+from gait_systems.kernels.legs import swing_heel
 from gait_systems.kernels.pelvis import RING, key_number, key_time, pelvis_position
+from gait_systems.kernels.safety import (
+    RISER_HEIGHT,
+    RUN_SHORTEST_TREAD_STEP,
+    RUN_STEP_RISE_SHARE,
+    run_stairs,
+    tread_foothold,
+)
 from gait_systems.kernels.steering import body_yaw_ahead
 from gait_systems.kernels.swing import (
+    CLEARANCE,
     LANDING_PITCH,
+    MAX_LIFT,
     SAMPLES,
     adapt_swing_to_terrain,
     build_swing_curves,
     correct_uphill_landing,
+    ground_rows,
 )
 
 Array = np.ndarray
@@ -90,6 +106,52 @@ def landing_drop(keys: Array, tau_land: Array, gait: Array, hip_offset: Array, a
     return np.maximum(at[:, 1] - most, 0.0) / share
 
 
+TOE_OFF_KNEE = np.radians(20.0)
+"""Least knee flexion (rad) the flight's pelvis key leaves the leg pushing off a tread at toe off (the flat
+run's is 23-25 deg at 3 m/s, people's about 20): up stairs the flight rose so steeply that the pushing leg
+straightened to 5 deg, and its swing flung out (the knee 30 deg in a frame)."""
+
+
+STAIRS_DOWN_LANDING_KNEE = np.radians(55.0)
+"""Least knee flexion (rad) the flight's pelvis key gives a leg landing a tread or two down: its heel
+drops past the upper tread's nose just before it lands, and from a straighter knee that drop turned the
+knee 28 deg in a frame (12 cm risers; 57 on 17 cm)."""
+
+
+def toe_off_ankle(s: dict[str, Array], w: Array, leg: Array, ground: Ground) -> Array:
+    """Ankles ``(N, 3)`` of legs ``leg`` of walkers ``w`` at the toe off of the step they stand (or will
+    stand) on at ``foothold_wf``: the flat foot's heel raised :data:`PUSH_OFF_LIFT` about its ball."""
+    yaw, toe_off = s["foothold_yaw"][w, leg], s["toe_off_ms"][w, leg]
+    _, toe, pitch = flat_foot(s["foothold_wf"][w, leg], yaw, s["heel_off_ms"][w, leg], toe_off, ground)
+    return heel_off_ankle(toe, yaw, pitch, np.full(w.size, PUSH_OFF_LIFT), toe_off, s["toe_len"][w, leg])
+
+
+STAIR_STEP_GROWTH = 1.25
+"""Most a running step near stairs grows over the one before it: off the top of a flight of 28 cm treads
+a full step left the last tread's foot a 2.2 m stride, and its tip, 1.3 cm from the riser ahead, went 5 cm
+into it as the knee turned 28 deg in a frame."""
+
+
+def stair_heel(s: dict[str, Array], w: Array, leg: Array, nominal: Array, ground: Ground) -> Array:
+    """Heel x ``(N,)`` of leg ``leg``'s step of walkers ``w`` onto stairs
+    (:func:`gait_systems.kernels.safety.tread_foothold`, the nominal heel ``nominal`` ``(N,)`` at most
+    :data:`STAIR_STEP_GROWTH` times the step before) where the ground from the foot's own foothold to the
+    nominal one has a riser; NaN elsewhere (and where no tread takes the foot)."""
+    heel_to_toe = s["toe_off_ms"][w, leg] - s["heel_off_ms"][w, leg]
+    ball = np.hypot(heel_to_toe[:, 0], heel_to_toe[:, 2])
+    span = ball + s["toe_len"][w, leg]
+    stance, own = s["foothold_wf"][w, 1 - leg], s["foothold_wf"][w, leg]
+    out = np.full(nominal.size, np.nan)
+    stairs = run_stairs(own, nominal, span, ground)
+    if np.any(stairs):
+        before = np.maximum(stance[:, 0] - own[:, 0], RUN_SHORTEST_TREAD_STEP)
+        wanted = np.minimum(nominal, stance[:, 0] + STAIR_STEP_GROWTH * before)
+        most = RUN_STEP_RISE_SHARE * (s["thigh_len"][w, leg] + s["shin_len"][w, leg])
+        out[stairs] = tread_foothold(stance[stairs], wanted[stairs], span[stairs], ball[stairs], most[stairs],
+                                     ground_rows(ground, stairs))
+    return out
+
+
 def plan_run_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
                    ground: Ground) -> None:
     """Plan running leg ``legs[i]`` of walker ``walkers[i]``'s next step (in place on ``s``): the foothold
@@ -121,6 +183,12 @@ def plan_run_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[s
     nominal = s["foothold_nominal_x"][w, other] + eff["step"]
     new_x = nominal + foothold_shift(nominal, new_z, yaw_new, toe_off - heel_off, s["toe_len"][w, leg],
                                      ground, prev_shift)
+    step = eff["step"]
+    tread_x = stair_heel(s, w, leg, nominal, ground)
+    stairs = np.isfinite(tread_x)
+    if np.any(stairs):  # a tread or two ahead, the whole foot on it (the nominal step moves with it)
+        nominal, new_x = np.where(stairs, tread_x, nominal), np.where(stairs, tread_x, new_x)
+        step = np.where(stairs, tread_x - s["foothold_wf"][w, other, 0], step)
     new_y = ground(new_x[:, None], new_z[:, None])[:, 0]
     hold_new = np.stack([new_x, new_y, new_z], axis=1)
     ankle_n, _, _ = flat_foot(hold_new, yaw_new, heel_off, toe_off, ground)
@@ -136,13 +204,23 @@ def plan_run_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[s
         1)
     keys[rows, np.mod(k_low, RING)] = low
     keys[rows, np.mod(k_low + 1, RING)] = np.stack(
-        [low[:, 0] + 0.5 * eff["step"], low[:, 1] + eff["vertical"], np.zeros(n)], 1)
+        [low[:, 0] + 0.5 * step, low[:, 1] + eff["vertical"], np.zeros(n)], 1)
     # the landing leg reaches its heel strike with the table's landing knee: lower the flight before it
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
-    land_reach = knee_reach(thigh, shin, gs.SHAPES[gait, gs.LANDING_KNEE])
+    down = stairs & (new_y < s["foothold_wf"][w, other, 1] - RISER_HEIGHT)
+    land_reach = knee_reach(thigh, shin, np.where(down, np.maximum(gs.SHAPES[gait, gs.LANDING_KNEE],
+                                                                   STAIRS_DOWN_LANDING_KNEE),
+                                                  gs.SHAPES[gait, gs.LANDING_KNEE]))
     flight = np.mod(k_low - 1, RING)
     land_offset = hip_offset_at(s, w, leg, tau_land)
     keys[rows, flight, 1] -= landing_drop(keys, tau_land, gait, land_offset, land_ankle, land_reach, flight)
+    if np.any(stairs):  # on stairs the other leg leaves the ground before it no straighter than TOE_OFF_KNEE
+        tau_off = tau_land - (TABLES.leg_offsets[gait, leg] - TABLES.leg_offsets[gait, other]) % 1.0 \
+            + _swing_start(gait)
+        off_reach = knee_reach(s["thigh_len"][w, other], s["shin_len"][w, other], np.full(n, TOE_OFF_KNEE))
+        drop = landing_drop(keys, tau_off, gait, hip_offset_at(s, w, other, tau_off),
+                            toe_off_ankle(s, w, other, ground), off_reach, flight)
+        keys[rows, flight, 1] -= np.where(stairs, drop, 0.0)
     s["keys"][w] = keys
     s["foothold_wf"][w, leg] = hold_new
     s["foothold_nominal_x"][w, leg] = nominal
@@ -151,7 +229,7 @@ def plan_run_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[s
     s["plan_gait"][w, leg] = s["gait_wanted"][w]  # (a switch of gait waits for a step planned for it)
     rising = TABLES.foot[gait, s["phase"][w, leg]] == TOE_PIVOT
     s["ho_base"][w, leg] = np.where(rising, s["ho_base"][w, leg],
-                                    heel_off_base(eff["step"], thigh + shin,
+                                    heel_off_base(step, thigh + shin,
                                                   np.linalg.norm(toe_off, axis=-1)))
 
 
@@ -165,6 +243,37 @@ def _hips_at(s: dict[str, Array], w: Array, leg: Array, tau: Array, tau_at: Arra
     gait = np.broadcast_to(s["gait"][w].astype(np.int64)[:, None], tau_at.shape)
     hip_rel = s["rest_rel_ms"][w, THIGHS[leg]]
     return pelvis_position(tau_at, keys, yaw_ahead, gait=gait) + hip_offsets(angles, hip_rel)
+
+
+TIP_U = np.linspace(0.04, 0.9, 44)
+"""Swing progress at which :func:`clear_tips` looks at the toes' tips."""
+
+TIP_PASSES = 6
+"""Raises :func:`clear_tips` makes at most, each where a tip misses most."""
+
+
+def clear_tips(rows: dict[str, Array], height: Array, hip_z: Array, heel_off: Array, tip_off: Array,
+               ground: Ground) -> Array:
+    """The height curves ``(N, 10, 2)`` raised (as the terrain adaptation raises them) where the toes'
+    tips (``tip_off`` ``(N, 3)`` from the ankle in the rest foot) pass under :data:`CLEARANCE` above a tread
+    higher than the one the foot left: the adaptation follows heel and ball, and up stairs the tips, 1-2 cm
+    from the next riser at toe off, went 6 cm into it. Arguments as
+    :func:`gait_systems.kernels.swing.adapt_swing_to_terrain`'s."""
+    n = height.shape[0]
+    u = np.broadcast_to(TIP_U, (n, TIP_U.size))
+    rows_n = np.arange(n)
+    for _ in range(TIP_PASSES):
+        heel, pitch, yaw, _ = swing_heel({**rows, "swing_height": height}, u, hip_z)
+        rot = yaw_pitch_matrix(yaw, pitch)
+        tip = heel + apply(rot, (tip_off - heel_off)[:, None])
+        g = ground(tip[..., 0], tip[..., 2])
+        short = np.where(g > rows["swing_ground_y"][:, None] + RISER_HEIGHT, g + CLEARANCE - tip[..., 1], 0.0)
+        worst = np.argmax(short, axis=1)
+        lift = np.clip(short[rows_n, worst], 0.0, MAX_LIFT)
+        if not np.any(lift > 1e-4):
+            break
+        height = raise_curve_at(height, TIP_U[worst], lift)
+    return height
 
 
 def plan_run_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
@@ -211,6 +320,12 @@ def plan_run_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[
     hip_z = s["rest_rel_ms"][w, THIGHS[leg], 2]
     height = adapt_swing_to_terrain(swing_rows, hip_sw[:, 1:], u[1:], hip_z, thigh, shin, heel_off, toe_off,
                                     ground)
+    tip_off = toe_off + s["toe_len"][w, leg][:, None] * np.array([1.0, 0.0, 0.0])
+    stairs = run_stairs(start_heel, hold_new[:, 0], np.zeros(n), ground)
+    if np.any(stairs):
+        height[stairs] = clear_tips({k: v[stairs] for k, v in swing_rows.items()}, height[stairs],
+                                    hip_z[stairs], heel_off[stairs], tip_off[stairs],
+                                    ground_rows(ground, stairs))
     s["swing_timing"][w, leg] = 0.0  # an even pace
     s["swing_height"][w, leg] = height
     s["swing_height_raw"][w, leg] = raw

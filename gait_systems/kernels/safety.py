@@ -13,6 +13,9 @@ short steps, at a cliff edge or a wall it marks time with its feet side by side
 until the game turns it (:mod:`gait_systems.kernels.obstacles` stops it
 before). A foothold whose toes would hang over an edge (ground steeper than
 :data:`MAX_FOOT_SLOPE` under the foot) is refused alike.
+
+The run has no step fractions to try: a running step onto stairs goes to a tread the foot fits, one or
+two ahead (:func:`tread_foothold`, :func:`run_stairs`).
 """
 
 from __future__ import annotations
@@ -203,3 +206,103 @@ def safe_foothold(nominal: Array, hold: Array, slope: Array, other_nominal: Arra
             return nominal, hold
     nominal[bad], hold[bad] = own_nominal[bad], own_hold[bad]
     return nominal, hold
+
+
+# The run's footholds on stairs (issue 22 item 4): a running step one or two treads long.
+
+TREAD_SAMPLE = 0.005
+"""Spacing (m) of the ground samples a running step's treads are found on: a tread then measures at most
+a centimetre short (a building's 28 cm tread still takes the adult's 24 cm foot)."""
+
+TREAD_LEVEL = 0.005
+"""Most a tread's ground (m) departs from its first sample's height: stair treads are level, a 1 degree
+slope changes 4 mm under a foot."""
+
+TREAD_MARGIN = 0.01
+"""Room (m) kept between the foot and a tread's edges (the heel and the tip up stairs, the ball down)."""
+
+NOSE_ROOM = 0.10
+"""Room (m) a running foot keeps, where its tread has it, from the tread's edge above it: on a tread down
+its heel lands this far past the upper tread's nose (the ball still on the tread, the toes may reach over
+its own nose: a heel landing 2.5 cm past a 17 cm nose had to fall past it in its swing's last frame), on a
+tread up its tip stops this far short of the next riser (the tip pushing off 1 cm from it went 6 cm in)."""
+
+RUN_TREADS = 2
+"""Most treads a running step climbs or descends: people take a building's stairs at a run one or two
+treads a step."""
+
+RUN_STEP_RISE_SHARE = 0.28
+"""Largest height change a running step onto stairs takes, as a share of thigh + shin (0.26 m for the
+adult): two 12 cm risers a step, one of 17 cm (two, 34 cm, bent the swing knee to 146 deg, flung the thigh
+to 88 and pushed the tips 6 cm into the riser ahead)."""
+
+RUN_SHORTEST_TREAD_STEP = 0.2
+"""Shortest running step (m) onto a tread."""
+
+
+def run_stairs(stance_heel: Array, nominal_x: Array, span: Array, ground: Ground) -> Array:
+    """True ``(N,)`` where the ground from the stance heel ``stance_heel`` ``(N, 3)`` to the toes' tips of a
+    foot at the nominal heel ``nominal_x`` ``(N,)`` (heel to tip ``span`` ``(N,)``) has a stair riser: the
+    ground changing more than :data:`RISER_HEIGHT` within :data:`RISER_RUN`."""
+    xs, g = _tread_samples(stance_heel, nominal_x + span, ground)
+    lag = int(round(RISER_RUN / TREAD_SAMPLE))
+    inside = xs[:, lag:] <= (nominal_x + span)[:, None]
+    return np.any((np.abs(g[:, lag:] - g[:, :-lag]) > RISER_HEIGHT) & inside, axis=1)
+
+
+def _tread_samples(stance_heel: Array, end_x: Array, ground: Ground) -> tuple[Array, Array]:
+    """Walker-frame x ``(N, S)`` every :data:`TREAD_SAMPLE` from the stance heel to the furthest of
+    ``end_x`` ``(N,)`` and the ground there, along the stance heel's z."""
+    count = int(np.ceil(np.max(end_x - stance_heel[:, 0]) / TREAD_SAMPLE)) + 2
+    xs = stance_heel[:, 0:1] + TREAD_SAMPLE * np.arange(max(count, 2))[None, :]
+    return xs, ground(xs, np.broadcast_to(stance_heel[:, 2:3], xs.shape))
+
+
+def tread_foothold(stance_heel: Array, nominal_x: Array, span: Array, ball: Array, most_rise: Array,
+                   ground: Ground) -> Array:
+    """Heel x ``(N,)`` of a running step onto stairs: on the stance foot's own tread ahead of it or on one
+    of the next :data:`RUN_TREADS` treads, at most ``most_rise`` ``(N,)`` above or below the stance heel
+    ``stance_heel`` ``(N, 3)``, as near the nominal heel ``nominal_x`` ``(N,)`` as the tread lets it, within
+    :data:`TREAD_MARGIN` of its edges and :data:`NOSE_ROOM` from the edge above it. On a tread up (or
+    level) the whole foot (heel to tip ``span`` ``(N,)``) stands on it, on a tread down the heel to the
+    ball (``ball`` ``(N,)``); a foot longer than the treads up has its heel to the ball on one (its tips
+    then reach into the riser ahead). NaN where no tread takes the foot."""
+    xs, g = _tread_samples(stance_heel, 2.0 * nominal_x - stance_heel[:, 0] + span, ground)
+    out = np.empty(nominal_x.size)
+    rows = [as_rows(a) for a in (g, stance_heel[:, 0], stance_heel[:, 1], nominal_x)]
+    _tread_rows(*rows, as_rows(span), as_rows(ball), as_rows(most_rise), TREAD_SAMPLE, out)
+    long_foot = np.isnan(out)
+    if np.any(long_foot):
+        short = np.empty(nominal_x.size)
+        _tread_rows(*rows, as_rows(ball), as_rows(ball), as_rows(most_rise), TREAD_SAMPLE, short)
+        out[long_foot] = short[long_foot]
+    return out
+
+
+@jit
+def _tread_rows(g: Array, x0: Array, y0: Array, nominal: Array, span: Array, ball: Array, most_rise: Array,
+                d: float, out: Array) -> None:
+    n, m = g.shape
+    for i in range(n):
+        best, cost = np.nan, np.inf
+        treads, j = 0, 0
+        while j < m and treads <= RUN_TREADS:
+            k = j
+            while k + 1 < m and abs(g[i, k + 1] - g[i, j]) <= TREAD_LEVEL:
+                k += 1
+            lo, hi = x0[i] + j * d, x0[i] + k * d
+            down = g[i, j] < y0[i] - RISER_HEIGHT
+            foot = ball[i] if down else span[i]
+            slack = hi - lo - foot - 2.0 * TREAD_MARGIN
+            if slack >= 0.0:
+                if j > 0:
+                    treads += 1
+                room = min(slack, NOSE_ROOM)
+                back = lo + TREAD_MARGIN + (room if down else 0.0)
+                heel = back if g[i, j] > y0[i] + RISER_HEIGHT else min(
+                    max(nominal[i], back), hi - foot - TREAD_MARGIN - (0.0 if down else room))
+                if (treads <= RUN_TREADS and heel - x0[i] >= RUN_SHORTEST_TREAD_STEP
+                        and abs(g[i, j] - y0[i]) <= most_rise[i] and abs(heel - nominal[i]) < cost):
+                    best, cost = heel, abs(heel - nominal[i])
+            j = k + 1
+        out[i] = best

@@ -1,7 +1,8 @@
-"""Runners on the walk's ground (issue 22 item 4): 10-degree ramps up and down and random H = 0.3 ground at
-3 m/s: planted feet hold (< 3 mm), no foot sinks (< 5 mm) and swinging ones clear the ground, no knee
-bends backwards, no joint turns 15 deg in a 60 Hz frame, nothing is NaN. (Stairs at a run are not yet
-safe: see the README.)"""
+"""Runners on the walk's ground (issue 22 item 4): 10-degree ramps up and down, random H = 0.3 ground and
+stairs at 3 m/s: planted feet hold (< 3 mm), no foot sinks (< 5 mm) and swinging ones clear the ground, no
+knee bends backwards, no joint turns 15 deg in a 60 Hz frame, nothing is NaN. On stairs (the demo's 12 x 35
+cm, a building's 17 x 28 cm, up and down, and flights of ten with 2 m landings) every landing is a tread or
+two ahead with the foot on it, and the toes' tips stay out of the risers too."""
 
 from __future__ import annotations
 
@@ -10,8 +11,18 @@ import numpy as np
 import pytest
 
 import gait_systems as gs
-from engine.terrain import midpoint_displacement_profile, profile_from_samples
+from assets import character_path
+from engine.assets import load_model
+from engine.terrain import (
+    midpoint_displacement_profile,
+    profile_from_samples,
+    stair_flights_profile,
+    stairs_profile,
+)
+from gait_systems import metrics
+from gait_systems.kernels.gaits import AIRBORNE, FLAT, RUN_GAIT, foot_modes
 from gait_systems.params import GaitParams
+from gait_systems.recording import record_walk
 
 from .conftest import canonical_model
 
@@ -65,3 +76,58 @@ def test_a_runner_keeps_the_walks_safety_bounds_on_ramps_and_rough_ground(ground
     assert knee.min() > 0.0
     steps = np.abs(np.diff(np.concatenate([knee[..., None], joints], axis=-1)[SETTLE:], axis=0))
     assert steps.max() < 15.0
+
+
+STAIRS = {"up12x35": (0.12, 0.35), "down12x35": (-0.12, 0.35), "up17x28": (0.17, 0.28),
+          "down17x28": (-0.17, 0.28), "flights12x35": (0.12, 0.35)}
+"""Riser (m, negative down) x tread of each stairs lane; the flights: ten up, a 2 m landing, ten down."""
+STAIRS_FRAMES = 600
+
+
+def _stairs(ground: str) -> object:
+    rise, tread = STAIRS[ground]
+    if ground.startswith("flights"):
+        return stair_flights_profile(rise, tread, start=4.0, length=40.0)
+    return stairs_profile(rise, tread, start=4.0, count=60)
+
+
+@pytest.mark.parametrize("ground", list(STAIRS))
+def test_a_runner_takes_stairs_a_tread_or_two_a_step(ground) -> None:
+    terrain = _stairs(ground)
+    rise, tread = STAIRS[ground]
+    esper.switch_world(f"run-{ground}")
+    gs.install_gait_systems(terrain)
+    # the shipped adult: the canonical test body's 28 cm foot (heel to tip) is longer than a 28 cm tread
+    entity = gs.spawn_walker(load_model(character_path("adult")), GaitParams.for_speed(3.0))
+    rec = record_walk(STAIRS_FRAMES)
+    still_running = gs.probe(entity).gait == "run"
+    esper.switch_world("default")
+    esper.delete_world(f"run-{ground}")
+    assert still_running
+    heel, toe, tip = rec.heel_ws[:, 0], rec.toe_ws[:, 0], rec.tip_ws[:, 0]
+    assert all(np.all(np.isfinite(v)) for v in (heel, toe, tip, rec.joints_ws))
+    assert heel[-1, :, 0].min() > 4.0 + 20 * tread  # it ran on: up, down, over landings
+    modes = np.stack([foot_modes(ph, np.full(1, RUN_GAIT))[0] for ph in rec.phase])
+    swing = modes == AIRBORNE
+
+    def above(p: np.ndarray) -> np.ndarray:
+        return p[..., 1] - terrain.height(p[..., 0], p[..., 2])
+
+    assert min(above(heel).min(), above(toe).min(), above(tip).min()) > -0.005  # into no tread nor riser
+    assert min(above(heel)[swing].min(), above(toe)[swing].min()) > 0.0
+    flat = (modes[1:] == FLAT) & (modes[:-1] == FLAT)
+    for points in (heel, toe):
+        assert np.linalg.norm(np.diff(points, axis=0), axis=-1)[flat].max() < 0.003
+    assert np.degrees(metrics.leg_angles(rec, 0)[SETTLE:, :, 1]).min() > 0.0  # knee
+    assert np.degrees(metrics.joint_angle_steps(rec)[SETTLE:]).max() < 15.0  # every joint
+    # every step lands on a tread (the whole foot up, heel to ball down) one or two treads on
+    strikes = [metrics.heel_strikes(rec, 0, leg, 1.0) for leg in range(2)]
+    order = np.argsort(np.concatenate([t for t, _ in strikes]))
+    landed = np.concatenate([h for _, h in strikes])[order]
+    assert np.abs(np.diff(landed[:, 1])).max() < 2.0 * abs(rise) + 1e-6
+    # a flat foot stands on one tread: the ground under its heel (5 mm behind it), its ball and, up the
+    # stairs, its tip (5 mm short of it) is one height
+    planted = modes == FLAT
+    ends = [heel - [0.005, 0.0, 0.0], toe] + ([tip - [0.005, 0.0, 0.0]] if ground.startswith("up") else [])
+    grounds = np.stack([terrain.height(p[..., 0], p[..., 2]) for p in ends])[:, planted]
+    assert np.ptp(grounds, axis=0).max() < 1e-6
