@@ -106,7 +106,7 @@ def landing_drop(keys: Array, tau_land: Array, gait: Array, hip_offset: Array, a
     return np.maximum(at[:, 1] - most, 0.0) / share
 
 
-TOE_OFF_KNEE = np.radians(20.0)
+TOE_OFF_KNEE = np.radians(30.0)
 """Least knee flexion (rad) the flight's pelvis key leaves the leg pushing off a tread at toe off (the flat
 run's is 23-25 deg at 3 m/s, people's about 20): up stairs the flight rose so steeply that the pushing leg
 straightened to 5 deg, and its swing flung out (the knee 30 deg in a frame)."""

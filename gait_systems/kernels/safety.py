@@ -262,7 +262,8 @@ def tread_foothold(stance_heel: Array, nominal_x: Array, span: Array, ball: Arra
                    ground: Ground) -> Array:
     """Heel x ``(N,)`` of a running step onto stairs: on the stance foot's own tread ahead of it or on one
     of the next :data:`RUN_TREADS` treads, at most ``most_rise`` ``(N,)`` above or below the stance heel
-    ``stance_heel`` ``(N, 3)``, as near the nominal heel ``nominal_x`` ``(N,)`` as the tread lets it, within
+    ``stance_heel`` ``(N, 3)`` (the next tread up to :data:`MAX_EDGE_UP` too: the riser the walk takes
+    whatever the leg), as near the nominal heel ``nominal_x`` ``(N,)`` as the tread lets it, within
     :data:`TREAD_MARGIN` of its edges and :data:`NOSE_ROOM` from the edge above it. On a tread up (or
     level) the whole foot (heel to tip ``span`` ``(N,)``) stands on it, on a tread down the heel to the
     ball (``ball`` ``(N,)``); a foot longer than the treads up has its heel to the ball on one (its tips
@@ -286,6 +287,7 @@ def _tread_rows(g: Array, x0: Array, y0: Array, nominal: Array, span: Array, bal
     for i in range(n):
         best, cost = np.nan, np.inf
         treads, j = 0, 0
+        one = max(most_rise[i], MAX_EDGE_UP + EDGE_ROUNDING)  # the next tread: a riser the walk climbs
         while j < m and treads <= RUN_TREADS:
             k = j
             while k + 1 < m and abs(g[i, k + 1] - g[i, j]) <= TREAD_LEVEL:
@@ -302,7 +304,8 @@ def _tread_rows(g: Array, x0: Array, y0: Array, nominal: Array, span: Array, bal
                 heel = back if g[i, j] > y0[i] + RISER_HEIGHT else min(
                     max(nominal[i], back), hi - foot - TREAD_MARGIN - (0.0 if down else room))
                 if (treads <= RUN_TREADS and heel - x0[i] >= RUN_SHORTEST_TREAD_STEP
-                        and abs(g[i, j] - y0[i]) <= most_rise[i] and abs(heel - nominal[i]) < cost):
+                        and abs(g[i, j] - y0[i]) <= (most_rise[i] if treads > 1 else one)
+                        and abs(heel - nominal[i]) < cost):
                     best, cost = heel, abs(heel - nominal[i])
             j = k + 1
         out[i] = best
