@@ -294,11 +294,15 @@ def plan_run_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[
     swinging = np.asarray(TABLES.foot[gait, s["phase"][w, leg]] == AIRBORNE)
     # the heel at toe off: the foot as it left the ground, or, still pushing off, raised as it will be
     yaw, pitch0 = s["foot_yaw"][w, leg], s["anchor_pitch"][w, leg]
-    ankle_end = heel_off_ankle(s["toe_anchor_wf"][w, leg], yaw, pitch0, np.full(n, PUSH_OFF_LIFT), toe_off,
-                               s["toe_len"][w, leg])
-    planned_heel = ankle_end + apply(yaw_pitch_matrix(yaw, pitch0 - PUSH_OFF_LIFT), heel_off)
+    # on stairs as high as the last toe off raised it, where that was higher: a sprint's heel rose to 71
+    # deg, and the swing planned from 50 left its tips to go 45 mm into the riser ahead
+    stairs = run_stairs(s["heel_anchor_wf"][w, leg], hold_new[:, 0], np.zeros(n), ground)
+    last = pitch0 - s["swing_rotation"][w, leg, 0, 1]
+    lift = np.where(stairs, np.maximum(PUSH_OFF_LIFT, last), PUSH_OFF_LIFT)
+    ankle_end = heel_off_ankle(s["toe_anchor_wf"][w, leg], yaw, pitch0, lift, toe_off, s["toe_len"][w, leg])
+    planned_heel = ankle_end + apply(yaw_pitch_matrix(yaw, pitch0 - lift), heel_off)
     start_heel = np.where(swinging[:, None], s["swing_start_wf"][w, leg], planned_heel)
-    pitch_start = np.where(swinging, s["swing_rotation"][w, leg, 0, 1], pitch0 - PUSH_OFF_LIFT)
+    pitch_start = np.where(swinging, s["swing_rotation"][w, leg, 0, 1], pitch0 - lift)
     ground_start = s["heel_anchor_wf"][w, leg, 1]
     height, rotation = build_swing_curves(start_heel[:, 1], ground_start, hold_new[:, 1], pitch_start,
                                           np.zeros(n))
@@ -321,7 +325,6 @@ def plan_run_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[
     height = adapt_swing_to_terrain(swing_rows, hip_sw[:, 1:], u[1:], hip_z, thigh, shin, heel_off, toe_off,
                                     ground)
     tip_off = toe_off + s["toe_len"][w, leg][:, None] * np.array([1.0, 0.0, 0.0])
-    stairs = run_stairs(start_heel, hold_new[:, 0], np.zeros(n), ground)
     if np.any(stairs):
         height[stairs] = clear_tips({k: v[stairs] for k, v in swing_rows.items()}, height[stairs],
                                     hip_z[stairs], heel_off[stairs], tip_off[stairs],

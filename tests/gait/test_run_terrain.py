@@ -1,8 +1,8 @@
 """Runners on the walk's ground (issue 22 item 4): 10-degree ramps up and down, random H = 0.3 ground and
 stairs at 3 m/s: planted feet hold (< 3 mm), no foot sinks (< 5 mm) and swinging ones clear the ground, no
 knee bends backwards, no joint turns 15 deg in a 60 Hz frame, nothing is NaN. On stairs (the demo's 12 x 35
-cm, a building's 17 x 28 cm, up and down, and flights of ten with 2 m landings) every landing is a tread or
-two ahead with the foot on it, and the toes' tips stay out of the risers too."""
+cm, a building's 17 x 28 cm, up and down, and flights of ten with 2 m landings; a sprinter up 17 x 28 cm)
+every landing is a tread or two ahead with the foot on it, and the toes' tips stay out of the risers too."""
 
 from __future__ import annotations
 
@@ -91,23 +91,23 @@ def _stairs(ground: str) -> object:
     return stairs_profile(rise, tread, start=4.0, count=60)
 
 
-@pytest.mark.parametrize("ground", list(STAIRS))
-def test_a_runner_takes_stairs_a_tread_or_two_a_step(ground) -> None:
+@pytest.mark.parametrize(("ground", "speed"), [(ground, 3.0) for ground in STAIRS] + [("up17x28", 4.5)])
+def test_a_runner_takes_stairs_a_tread_or_two_a_step(ground, speed) -> None:
     terrain = _stairs(ground)
     rise, tread = STAIRS[ground]
     esper.switch_world(f"run-{ground}")
     gs.install_gait_systems(terrain)
     # the shipped adult: the canonical test body's 28 cm foot (heel to tip) is longer than a 28 cm tread
-    entity = gs.spawn_walker(load_model(character_path("adult")), GaitParams.for_speed(3.0))
+    entity = gs.spawn_walker(load_model(character_path("adult")), GaitParams.for_speed(speed))
     rec = record_walk(STAIRS_FRAMES)
-    still_running = gs.probe(entity).gait == "run"
+    still_running = gs.probe(entity).gait in ("run", "sprint")
     esper.switch_world("default")
     esper.delete_world(f"run-{ground}")
     assert still_running
     heel, toe, tip = rec.heel_ws[:, 0], rec.toe_ws[:, 0], rec.tip_ws[:, 0]
     assert all(np.all(np.isfinite(v)) for v in (heel, toe, tip, rec.joints_ws))
     assert heel[-1, :, 0].min() > 4.0 + 20 * tread  # it ran on: up, down, over landings
-    modes = np.stack([foot_modes(ph, np.full(1, RUN_GAIT))[0] for ph in rec.phase])
+    modes = np.stack([foot_modes(ph, np.full(1, RUN_GAIT))[0] for ph in rec.phase])  # (the sprint's alike)
     swing = modes == AIRBORNE
 
     def above(p: np.ndarray) -> np.ndarray:
