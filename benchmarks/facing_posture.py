@@ -10,8 +10,9 @@ sideways and backward speeds asked (the slants: 0.6 m/s forward, the sideways sp
 test; default: the caps of :mod:`gait_systems.kernels.travel`). Over the last 8 of 14 s, per walker: the
 pelvis's median height above the ground under it and its lowest (m), and the 95th percentile of the
 stance knees' flexion (degrees; the probe's contact flags). Walking ahead the adult's pelvis rides about
-0.9 m up with the stance knee under 25 degrees; a walker backing off as people do (forward walking
-reversed in time, Grasso, Bianchi & Lacquaniti 1998) stands as tall.
+0.9 m up with the stance knee near 30 degrees at its 95th percentile; a walker backing off as people do
+(forward walking reversed in time, Grasso, Bianchi & Lacquaniti 1998) stands as tall: its backward steps
+are taken on the foot turned round (:mod:`gait_systems.kernels.foot_turn`).
 """
 
 from __future__ import annotations

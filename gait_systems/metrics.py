@@ -24,9 +24,11 @@ def planted_slip(rec: Recording) -> Array:
     The contact point is the heel in loading response, heel and toe in
     mid-stance, the toes' tip in heel-off (which stays on the ground as the
     heel rises about the ball and the foot then rolls onto the toes, lifting the
-    ball); within each phase it is compared with its position in the phase's
-    first frame. Returns ``(S,)`` the largest slip of every stance that started
-    and ended inside the recording.
+    ball); a foot turned round for a backward step (``rec.turned``) lands on the
+    toes' tip and rolls onto the heel, so its points swap parts. Within each phase
+    the point is compared with its position in the phase's first frame. Returns
+    ``(S,)`` the largest slip of every stance that started and ended inside the
+    recording.
     """
     out = []
     for w in range(rec.phase.shape[1]):
@@ -37,7 +39,8 @@ def planted_slip(rec: Recording) -> Array:
             stance_start = np.nonzero((ph[1:] != SWING) & (ph[:-1] == SWING))[0] + 1
             for a, b in zip(stance_start[:-1], stance_start[1:], strict=True):
                 worst = 0.0
-                for phase, points in ((LOADING, (heel,)), (MIDSTANCE, (heel, toe)), (HEEL_OFF, (tip,))):
+                land, lift = (tip, heel) if rec.turned[a, w, leg] else (heel, tip)
+                for phase, points in ((LOADING, (land,)), (MIDSTANCE, (heel, toe)), (HEEL_OFF, (lift,))):
                     idx = np.arange(a, b)[ph[a:b] == phase]
                     for pts in points:
                         if idx.size:

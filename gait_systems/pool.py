@@ -79,7 +79,7 @@ SCHEMA: dict[str, Column] = {
     # identity and rig constants copied per walker (scaled metres, model rest space relative to hips)
     **_cols(SPAWN, dtype=I4, entity=(), model=()),
     **_cols(SPAWN, plan_offset=(), len_scale=(), time_scale=(), hips_height=(), thigh_len=(2,), shin_len=(2,),
-            upper_arm_len=(2,), forearm_len=(2,), heel_off_ms=(2, 3), toe_off_ms=(2, 3), toe_len=(2,),
+            upper_arm_len=(2,), forearm_len=(2,), heel_rest_ms=(2, 3), toe_rest_ms=(2, 3), toe_len_rest=(2,),
             rest_rel_ms=(N_CANON, 3), trunk_lengths=(3,),
             rest_bone_frames_ms=(2, 4, 3, 3),  # thigh, shin, upper arm, forearm: frames.bone_frame
             arm_hang_ms=(2, 2, 3), arm_hinge_ms=(2, 3), arm_flexion=(2,), extra_width=(), clearance=()),
@@ -115,6 +115,7 @@ SCHEMA: dict[str, Column] = {
     **_cols("planning", WF_X, foothold_nominal_x=(2,)),
     **_cols("planning", dtype=I8, plan_stage=(2,), plan_gait=(2,)),  # plan_gait: the gait wished at the plan
     **_cols("planning", dtype=B1, steer_closing=(2,)),
+    **_cols("planning", foot_turn_next=(2,)),  # the foot the planned step lands on (1: turned round)
     **_cols("planning", swing_height=(2, 10, 2), swing_height_raw=(2, 10, 2), swing_rotation=(2, 4, 2),
             swing_timing=(2, TIMING_KNOTS + 1)),
     # a step along a travel direction (swing_along): its swing's sideways bulge (else toward the hip line)
@@ -124,7 +125,10 @@ SCHEMA: dict[str, Column] = {
     **_cols("pelvis", curves=PERIODIC_SHAPE, pelvis_angles=(3,), curve_values=(len(PERIODIC_CURVES),)),
     **_cols("pelvis", WF_POINT, pelvis_wf=(3,), joint_pos_wf=(N_CANON, 3)),
     **_cols("pelvis", WF_ROTATION, joint_rot_wf=(N_CANON, 3, 3)),
-    # legs: anchors, heel-off, the foot's pose, the swing's start, the stance limits
+    # legs: the foot each leg walks on (kernels/foot_turn.py: the rest foot, or turned round for a backward
+    # step; the rest geometry where foot_turned is 0), anchors, heel-off, the foot's pose, the swing's
+    # start, the stance limits
+    **_cols("legs", heel_off_ms=(2, 3), toe_off_ms=(2, 3), toe_len=(2,), foot_turned=(2,)),
     **_cols("legs", WF_POINT, heel_anchor_wf=(2, 3), ankle_anchor_wf=(2, 3), toe_anchor_wf=(2, 3),
             ankle_target_wf=(2, 3), heel_wf=(2, 3), toe_wf=(2, 3), swing_start_wf=(2, 3)),
     **_cols("legs", WF_YAW, foot_yaw=(2,), swing_start_yaw=(2,)),
@@ -160,10 +164,10 @@ STAGE_READS: dict[str, tuple[str, ...]] = {
         "time_scale",
     ),
     "steering": (
-        "ankle_anchor_wf", "ankle_target_wf", "clearance", "crossed", "cycle_s", "entity", "foot_yaw",
-        "foothold_nominal_x", "foothold_wf", "foothold_yaw", "gait", "heel_anchor_wf", "heel_off_ms",
-        "heel_wf", "joint_pos_wf", "joint_rot_wf", "keys", "len_scale", "params", "pelvis_wf", "phase",
-        "shin_len", "steer_closing", "swing_start_wf", "swing_start_yaw", "t", "tau", "thigh_len",
+        "ankle_anchor_wf", "ankle_target_wf", "clearance", "crossed", "cycle_s", "entity", "foot_turned",
+        "foot_yaw", "foothold_nominal_x", "foothold_wf", "foothold_yaw", "gait", "heel_anchor_wf",
+        "heel_off_ms", "heel_wf", "joint_pos_wf", "joint_rot_wf", "keys", "len_scale", "params", "pelvis_wf",
+        "phase", "shin_len", "steer_closing", "swing_start_wf", "swing_start_yaw", "t", "tau", "thigh_len",
         "time_scale", "toe_anchor_wf", "toe_off_ms", "toe_wf",
     ),
     "terrain": (
@@ -171,21 +175,21 @@ STAGE_READS: dict[str, tuple[str, ...]] = {
         "heel_wf", "origin_ws", "phase", "toe_off_ms", "toe_wf",
     ),
     "planning": (
-        "anchor_pitch", "crossed", "curves", "curves_target", "cycle_s", "extra_width", "foot_yaw", "gait",
-        "gait_from", "gait_wanted",
-        "heading", "heel_anchor_wf", "heel_off_ms", "hips_height", "ho_knee0", "ho_lift", "len_scale",
-        "origin_ws", "params", "phase", "plan_offset", "rest_rel_ms", "shin_len", "steer_has_target",
-        "steer_replan", "steer_scale", "steer_target", "steer_yaw_offset", "steer_yaw_rate", "swing_start_wf",
-        "swing_toe_bend", "t", "tau", "thigh_len", "toe_anchor_wf", "toe_len", "toe_off_ms", "travel_yaw",
+        "anchor_pitch", "crossed", "curves", "curves_target", "cycle_s", "extra_width", "foot_turned",
+        "foot_yaw", "gait", "gait_from", "gait_wanted", "heading", "heel_anchor_wf", "heel_off_ms",
+        "heel_rest_ms", "hips_height", "ho_knee0", "ho_lift", "len_scale", "origin_ws", "params", "phase",
+        "plan_offset", "rest_rel_ms", "shin_len", "steer_has_target", "steer_replan", "steer_scale",
+        "steer_target", "steer_yaw_offset", "steer_yaw_rate", "swing_start_wf", "swing_toe_bend", "t", "tau",
+        "thigh_len", "toe_anchor_wf", "toe_len", "toe_len_rest", "toe_off_ms", "toe_rest_ms", "travel_yaw",
     ),
     "pelvis": (
         "curves_target", "gait", "keys", "steer_yaw_offset", "tau", "tau_old", "travel_yaw",
     ),
     "legs": (
-        "crossed", "cycle_s", "entity", "foothold_wf", "foothold_yaw", "gait", "ground_heel_y",
-        "ground_pitch", "ground_toe_y", "heading", "heel_off_ms", "len_scale", "origin_ws", "params",
-        "phase", "rest_bone_frames_ms", "rest_rel_ms", "shin_len", "steer_scale", "swing_along",
-        "swing_bulge", "swing_timing", "t", "thigh_len", "toe_len", "toe_off_ms", "travel_yaw",
+        "crossed", "cycle_s", "entity", "foot_turn_next", "foothold_wf", "foothold_yaw", "gait",
+        "ground_heel_y", "ground_pitch", "ground_toe_y", "heading", "heel_rest_ms", "len_scale", "origin_ws",
+        "params", "phase", "rest_bone_frames_ms", "rest_rel_ms", "shin_len", "steer_scale", "swing_along",
+        "swing_bulge", "swing_timing", "t", "thigh_len", "toe_len_rest", "toe_rest_ms", "travel_yaw",
     ),
     "upper_body": (
         "arm_flexion", "arm_hang_ms", "arm_hinge_ms", "curve_values", "forearm_len", "params",

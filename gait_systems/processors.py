@@ -25,6 +25,7 @@ from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.gait_stage import GaitStage
 from gait_systems.kernels import (
     clock,
+    foot_turn,
     gait_switch,
     heel_off,
     legs,
@@ -163,8 +164,14 @@ class StepPlanningProcessor(GaitStage):
         """:func:`planning.plan_steps` of legs ``leg`` of rows ``walkers`` of ``s`` (the stage's view, or its
         rows turned into their travel frame: :func:`travel.plan_along_travel`)."""
         eff = self._steered_params(s, walkers, leg)
+        turned = np.zeros(walkers.size, dtype=bool) if body_yaw is None else foot_turn.wants_turn(body_yaw)
+        eff["turn_next"] = turned.astype(float)
+        eff["heel_off"], eff["toe_off"], eff["toe_len"] = foot_turn.foot_geometry(
+            s["heel_rest_ms"][walkers, leg], s["toe_rest_ms"][walkers, leg], s["toe_len_rest"][walkers, leg],
+            turned)
         if body_yaw is not None:
-            eff["width"] = travel.side_step_width(eff["width"], eff["step"], body_yaw)
+            eff["width"] = travel.side_step_width(eff["width"], eff["step"], body_yaw,
+                                                  travel.SIDE_STEP_GAP + travel.TURNED_GAP * turned)
             crouch = travel.SIDE_CROUCH * np.abs(np.sin(body_yaw)) * s["len_scale"][walkers]
             eff["height"] = eff["height"] - crouch
         planning.plan_steps(s, walkers, leg, eff, ground, body_yaw)
@@ -286,13 +293,16 @@ class LegsProcessor(GaitStage):
         legs.enter_phases(s, phase, crossed, base, hip_wf, self.pool.step_dt)
         self._record_events(s, crossed, phase)
         legs.evaluate_feet(s, t, phase, hip_wf, self.pool.step_dt)
+        s["toe_bend"][:] = foot_turn.toes_on_ground(s["toe_bend"], s["foot_pitch"], s["ground_pitch"],
+                                                    s["foot_turned"])
         stance_limits.limit_dorsiflexion(s, t, phase, hip_wf, self.pool.step_dt)
         stance_limits.keep_stance_in_reach(s, phase, pos, hip_wf, self.pool.step_dt)
         knee, ankle, hinge, heel, toe = legs.leg_chains(
             hip_wf, s["ankle_target_wf"], s["foot_yaw"], s["foot_pitch"], s["thigh_len"], s["shin_len"],
-            s["heel_off_ms"], s["toe_off_ms"], s["knee_flex"])
-        pose.pose_legs(pos, rot, knee, ankle, hinge, s["foot_yaw"], s["foot_pitch"], s["toe_bend"],
-                       s["rest_rel_ms"], s["rest_bone_frames_ms"])
+            s["heel_off_ms"], s["toe_off_ms"], s["knee_flex"], s["foot_turned"])
+        pose.pose_legs(pos, rot, knee, ankle, hinge, *foot_turn.real_foot_angles(
+            s["foot_yaw"], s["foot_pitch"], s["toe_bend"], s["foot_turned"]), s["rest_rel_ms"],
+            s["rest_bone_frames_ms"])
         s["heel_wf"][:], s["toe_wf"][:] = heel, toe
         stance_limits.roll_feet(s, pos, rot, self.gait.ground_wf(np.arange(self.pool.count)),
                                 self.pool.step_dt)

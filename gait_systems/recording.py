@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import esper
 import numpy as np
 
+from gait_systems.kernels.foot_turn import real_foot_angles, real_heel_toe
 from gait_systems.kernels.frames import yaw_pitch_matrix
 from gait_systems.world import gait_world
 
@@ -38,6 +39,8 @@ class Recording:
         stride_len, cycle_s: ``(W,)`` actual stride length (m) and cycle duration (s) at the end.
         swing_height_raw, swing_height: ``(W, 2, 10, 2)`` last planned heel-height
             curves before and after terrain adaptation.
+        turned: ``(F, W, 2)`` True where the leg walks on its foot turned round (a backward step lands
+            toe first and rolls onto the heel: :mod:`gait_systems.kernels.foot_turn`).
     """
 
     dt: float
@@ -58,6 +61,7 @@ class Recording:
     cycle_s: Array
     swing_height_raw: Array
     swing_height: Array
+    turned: Array
 
 
 def toe_tips(toe_wf: Array, yaw: Array, toes_pitch: Array, toe_len: Array) -> Array:
@@ -80,7 +84,7 @@ def record_walk(frames: int, dt: float = 1.0 / 60.0, on_frame=None) -> Recording
     pool = gait.pool
     w = pool.count
     keep: dict[str, list[Array]] = {k: [] for k in ("joints", "rot", "heel", "toe", "tip", "phase", "t",
-                                                    "yaw", "pitch", "pelvis", "angles")}
+                                                    "yaw", "pitch", "pelvis", "angles", "turned")}
     for i in range(frames):
         if on_frame is not None:
             on_frame(i)
@@ -88,13 +92,18 @@ def record_walk(frames: int, dt: float = 1.0 / 60.0, on_frame=None) -> Recording
         turn = yaw_pitch_matrix(pool.view("heading"), np.zeros(w))  # steered walkers' frames turn
         keep["joints"].append(gait.to_world(pool.view("joint_pos_wf")))
         keep["rot"].append(turn[:, None] @ pool.view("joint_rot_wf"))
-        keep["heel"].append(gait.to_world(pool.view("heel_wf")))
-        keep["toe"].append(gait.to_world(pool.view("toe_wf")))
-        keep["tip"].append(gait.to_world(toe_tips(pool.view("toe_wf"), pool.view("foot_yaw"),
-                                                  pool.view("foot_pitch") + pool.view("toe_bend"),
-                                                  pool.view("toe_len"))))
-        for key, name in (("phase", "phase"), ("t", "t"), ("yaw", "foot_yaw"), ("pitch", "foot_pitch"),
-                          ("pelvis", "pelvis_wf"), ("angles", "pelvis_angles")):
+        # the real feet (a backward step's foot walks turned round: kernels/foot_turn.py)
+        heel, toe = real_heel_toe(pool.a, np.arange(w))
+        yaw, pitch, bend = real_foot_angles(pool.view("foot_yaw"), pool.view("foot_pitch"),
+                                            pool.view("toe_bend"), pool.view("foot_turned"))
+        keep["heel"].append(gait.to_world(heel))
+        keep["toe"].append(gait.to_world(toe))
+        keep["tip"].append(gait.to_world(toe_tips(toe, yaw, pitch + bend, pool.view("toe_len_rest"))))
+        keep["yaw"].append(yaw)
+        keep["pitch"].append(pitch)
+        keep["turned"].append(pool.view("foot_turned") != 0.0)
+        for key, name in (("phase", "phase"), ("t", "t"), ("pelvis", "pelvis_wf"),
+                          ("angles", "pelvis_angles")):
             keep[key].append(pool.view(name).copy())
     eff = gait.effective_params(np.arange(w))
     cycle = pool.view("cycle_s")
@@ -107,4 +116,5 @@ def record_walk(frames: int, dt: float = 1.0 / 60.0, on_frame=None) -> Recording
         pelvis_angles=np.array(keep["angles"]), heading=pool.view("heading").copy(),
         stride_len=2.0 * eff["step"], cycle_s=cycle.copy(),
         swing_height_raw=pool.view("swing_height_raw").copy(), swing_height=pool.view("swing_height").copy(),
+        turned=np.array(keep["turned"]),
     )

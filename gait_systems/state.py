@@ -21,6 +21,7 @@ from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.components import GaitParamsComponent, Walker
 from gait_systems.footsteps import FootstepHub
 from gait_systems.kernels import pelvis, pose, steering
+from gait_systems.kernels.foot_turn import real_heel_toe
 from gait_systems.kernels.frames import bone_frame, walker_to_world_xz, yaw_pitch_matrix
 from gait_systems.kernels.gaits import (
     AIRBORNE,
@@ -189,7 +190,8 @@ class GaitWorld:
         for name, value in (("thigh_len", rig.thigh_len), ("shin_len", rig.shin_len),
                             ("upper_arm_len", rig.upper_arm_len), ("forearm_len", rig.forearm_len),
                             ("heel_off_ms", rig.heel_off_ms), ("toe_off_ms", rig.toe_off_ms),
-                            ("toe_len", rig.toe_len),
+                            ("toe_len", rig.toe_len), ("heel_rest_ms", rig.heel_off_ms),
+                            ("toe_rest_ms", rig.toe_off_ms), ("toe_len_rest", rig.toe_len),
                             ("trunk_lengths", rig.trunk_lengths),
                             ("arm_hang_ms", rig.arm_hang_dirs_ms),
                             ("arm_hinge_ms", rig.arm_hang_hinge_ms), ("arm_flexion", rig.arm_hang_flexion)):
@@ -265,8 +267,9 @@ class GaitWorld:
         canon = pose.canonical_world_matrices(a["joint_pos_wf"][rows], a["joint_rot_wf"][rows],
                                               rig.rest_rot_ms, a["origin_ws"][rows], a["heading"][rows])[0]
         joints = {name: canon[i, :3, 3].copy() for name, i in CJ.items()}
-        heel = self.to_world(a["heel_wf"][rows], rows)[0]
-        toe = self.to_world(a["toe_wf"][rows], rows)[0]
+        heel_wf, toe_wf = real_heel_toe(a, rows)
+        heel = self.to_world(heel_wf, rows)[0]
+        toe = self.to_world(toe_wf, rows)[0]
         names = GAITS[int(a["gait"][slot])].phase_names  # the row's gait's phases
         phases = tuple((names[int(ph)], float(t)) for ph, t in zip(a["phase"][slot], a["t"][slot],
                                                                    strict=True))

@@ -92,8 +92,8 @@ class SteeringProcessor(GaitStage):
             most = np.where(spot, travel.STANDING_TURN, steering.MAX_TURN)
             ahead = np.zeros(most.size)
             if np.any(spot):
-                toe, heel = p.view("toe_off_ms")[:, 0, 0], p.view("heel_off_ms")[:, 0, 0]
-                foot = toe - heel + p.view("toe_len")[:, 0]  # heel to toe tip
+                toe, heel = p.view("toe_rest_ms")[:, 0, 0], p.view("heel_rest_ms")[:, 0, 0]
+                foot = toe - heel + p.view("toe_len_rest")[:, 0]  # heel to toe tip
                 ahead = np.where(spot, travel.spot_pivot(err, p.view("t"), foot, p.view("len_scale")), 0.0)
             self._turn(np.nonzero(turning)[0], err, most, ahead, spot)
         offset = p.view("steer_yaw_offset")
@@ -107,7 +107,8 @@ class SteeringProcessor(GaitStage):
         square = ~squaring
         if np.any(squaring):
             fpa = np.radians(p.view("params")[:, self.gait.param_col["foot_progression_angle"]])
-            square = square | travel.feet_square(p.view("foot_yaw"), fpa)
+            real_yaw = p.view("foot_yaw") - np.pi * p.view("foot_turned")  # (kernels/foot_turn.py)
+            square = square | travel.feet_square(real_yaw, fpa)
         faces = np.abs(err) < steering.HEADING_TOLERANCE
         self._hold(stopping & faces & square)
         if np.any(faced) or np.any(p.view("travel_yaw") != 0.0):

@@ -150,7 +150,8 @@ def heel_off_ankle_into(toe_anchor: Array, yaw: float, anchor_pitch: float, lift
     :data:`BALL_LIFT`, the toes bending to stay flat, then the foot and its bent toes roll on about the
     toes' tip, ``toe_len`` ahead of the ball (people's pre-swing: the toes leave the ground last). Its
     ankle into ``ankle``, ``rot`` left as the foot's yaw-pitch matrix (``step``: scratch); returns
-    ``(pitch, toe_bend)``."""
+    ``(pitch, toe_bend)``; a foot without toes (``toe_len`` 0: a backward step's foot turned round,
+    rolling onto the real heel, :mod:`gait_systems.kernels.foot_turn`) bends none."""
     roll = max(lift - BALL_LIFT, 0.0)
     tilted = anchor_pitch - roll
     cy, sy = math.cos(yaw), math.sin(yaw)
@@ -161,7 +162,7 @@ def heel_off_ankle_into(toe_anchor: Array, yaw: float, anchor_pitch: float, lift
     ankle[0] = toe_anchor[0] + toe_len * cy * dc - step[0]
     ankle[1] = toe_anchor[1] + toe_len * ds - step[1]
     ankle[2] = toe_anchor[2] - toe_len * sy * dc - step[2]
-    return pitch, lift - roll
+    return pitch, (lift - roll) if toe_len > 0.0 else 0.0
 
 
 def heel_off_ankle(toe_anchor_wf: Array, yaw: Array, anchor_pitch: Array, lift: Array, toe_off_ms: Array,

@@ -18,6 +18,7 @@ from engine.maths.compiled import as_rows, clip_value, jit, jit_inline
 from gait_systems.canonical import CANONICAL_INDEX
 from gait_systems.kernels import curves
 from gait_systems.kernels import gait_shape as gs
+from gait_systems.kernels.foot_turn import turn_foot_round_into
 from gait_systems.kernels.frames import apply, apply_into, yaw_pitch_into, yaw_pitch_matrix
 from gait_systems.kernels.gaits import AIRBORNE, FLAT, HEEL_PIVOT, TABLES, TOE_PIVOT
 from gait_systems.kernels.heel_off import advance_lift, heel_lift_at, heel_off_ankle_into
@@ -172,26 +173,29 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
     reading its ``gait``'s."""
     _enter_rows(*(as_rows(s[k]) for k in ("heel_off_ms", "toe_off_ms", "foothold_wf", "foothold_yaw",
                                           "ground_pitch", "ground_toe_y", "knee_flex", "toe_len", "thigh_len",
-                                          "shin_len", "t", "cycle_s")),
+                                          "shin_len", "t", "cycle_s", "heel_rest_ms", "toe_rest_ms",
+                                          "toe_len_rest", "foot_turn_next")),
                 as_rows(base), as_rows(hip_wf), as_rows(step_dt), shapes, s["gait"], TABLES.phase_starts,
                 TABLES.foot, phase_new, crossed,
                 *(s[k] for k in ("heel_anchor_wf", "foot_yaw", "land_rel", "ankle_anchor_wf",
                                  "anchor_pitch", "toe_anchor_wf", "ho_knee0", "ho_lift", "ho_base",
                                  "swing_start_wf",
                                  "swing_start_yaw", "swing_toe_bend", "swing_ground_y", "swing_height",
-                                 "swing_rotation")))
+                                 "swing_rotation", "foot_turned")))
 
 
 @jit
 def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: Array, ground_pitch: Array,
                 ground_toe_y: Array, knee_flex: Array, toe_len: Array, thigh: Array, shin: Array, t: Array,
-                cycle_s: Array, base: Array, hip: Array, step_dt: Array, shapes: Array, gait: Array,
+                cycle_s: Array, heel_rest: Array, toe_rest: Array, toe_len_rest: Array, turn_next: Array,
+                base: Array, hip: Array, step_dt: Array, shapes: Array, gait: Array,
                 phase_starts: Array, foot: Array, phase_new: Array, crossed: Array, heel_anchor: Array,
                 foot_yaw: Array, land_rel: Array, ankle_anchor: Array, anchor_pitch: Array,
                 toe_anchor: Array, ho_knee0: Array, ho_lift: Array, ho_base: Array, swing_start: Array,
                 swing_start_yaw: Array, swing_toe_bend: Array, swing_ground_y: Array, swing_height: Array,
-                swing_rotation: Array) -> None:
+                swing_rotation: Array, turned: Array) -> None:
     rot, step, ankle, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
+    heel_pt, toe_pt = np.empty(3), np.empty(3)
     for w in range(crossed.shape[0]):
         for leg in range(2):
             if not crossed[w, leg]:
@@ -230,6 +234,16 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
                                                    ho_lift[w, leg], toe_off[w, leg], toe_len[w, leg], rot,
                                                    step,
                                                    ankle)
+                if turn_next[w, leg] != turned[w, leg]:  # in the air: onto the foot turned round, or back
+                    foot_yaw[w, leg], pitch, toe_len[w, leg] = turn_foot_round_into(
+                        foot_yaw[w, leg], pitch, turn_next[w, leg] != 0.0, heel_rest[w, leg],
+                        toe_rest[w, leg], toe_len_rest[w, leg], heel_off[w, leg], toe_off[w, leg], rot)
+                    foot_points_into(ankle, rot, heel_off[w, leg], toe_off[w, leg], step, heel_pt, toe_pt)
+                    turned[w, leg] = turn_next[w, leg]
+                    for c in range(3):  # as a heel-off ended on it (the swing's planning reads these)
+                        toe_anchor[w, leg, c] = toe_pt[c]
+                    anchor_pitch[w, leg] = pitch
+                    ho_lift[w, leg] = 0.0
                 apply_into(rot, heel_off[w, leg], step)
                 for c in range(3):
                     swing_start[w, leg, c] = ankle[c] + step[c]
@@ -391,11 +405,12 @@ def leg_ik_into(hip: Array, target: Array, yaw: float, thigh: float, shin: float
 
 
 def leg_chains(hip_wf: Array, ankle_target_wf: Array, foot_yaw: Array, foot_pitch: Array, thigh_len: Array,
-               shin_len: Array, heel_off_ms: Array, toe_off_ms: Array,
-               knee_flex: Array) -> tuple[Array, Array, Array, Array, Array]:
-    """Every leg ``(W, 2)`` solved for its ankle target (:func:`solve_leg_ik`), its knee flexion written
-    into ``knee_flex`` (in place, radians, 0 straight) and its foot's heel and toe points placed
-    (:func:`foot_points`), in one compiled loop.
+               shin_len: Array, heel_off_ms: Array, toe_off_ms: Array, knee_flex: Array,
+               foot_turned: Array) -> tuple[Array, Array, Array, Array, Array]:
+    """Every leg ``(W, 2)`` solved for its ankle target (:func:`solve_leg_ik`; a foot turned round,
+    ``foot_turned`` ``(W, 2)`` 1, bends the knee toward its real front:
+    :mod:`gait_systems.kernels.foot_turn`), its knee flexion written into ``knee_flex`` (in place, radians,
+    0 straight) and its foot's heel and toe points placed (:func:`foot_points`), in one compiled loop.
 
     Returns:
         ``(knee_wf, ankle_wf, hinge, heel_wf, toe_wf)``, ``(W, 2, 3)`` each.
@@ -403,18 +418,19 @@ def leg_chains(hip_wf: Array, ankle_target_wf: Array, foot_yaw: Array, foot_pitc
     w = foot_yaw.shape[0]
     out = [np.empty((w, 2, 3)) for _ in range(5)]
     _chain_rows(*(as_rows(a) for a in (hip_wf, ankle_target_wf, foot_yaw, foot_pitch, thigh_len, shin_len,
-                                       heel_off_ms, toe_off_ms)), knee_flex, *out)
+                                       heel_off_ms, toe_off_ms, foot_turned)), knee_flex, *out)
     return tuple(out)
 
 
 @jit
 def _chain_rows(hip: Array, target: Array, yaw: Array, pitch: Array, thigh: Array, shin: Array,
-                heel_off: Array, toe_off: Array, knee_flex: Array, knee: Array, ankle: Array, hinge: Array,
-                heel: Array, toe: Array) -> None:
+                heel_off: Array, toe_off: Array, turned: Array, knee_flex: Array, knee: Array, ankle: Array,
+                hinge: Array, heel: Array, toe: Array) -> None:
     pole, rot, step = np.empty(3), np.empty((3, 3)), np.empty(3)
     for w in range(yaw.shape[0]):
         for leg in range(2):
-            leg_ik_into(hip[w, leg], target[w, leg], yaw[w, leg], thigh[w, leg], shin[w, leg], pole,
+            front = yaw[w, leg] - math.pi if turned[w, leg] != 0.0 else yaw[w, leg]
+            leg_ik_into(hip[w, leg], target[w, leg], front, thigh[w, leg], shin[w, leg], pole,
                         knee[w, leg], ankle[w, leg], hinge[w, leg])
             dot = 0.0
             for c in range(3):

@@ -23,6 +23,7 @@ import numpy as np
 from gait_systems.canonical import CANONICAL_INDEX
 from gait_systems.kernels import gait_shape
 from gait_systems.kernels.clock import HEEL_OFF, LEG_OFFSETS, PHASE_STARTS, SWING
+from gait_systems.kernels.foot_turn import foot_geometry, hold_shift
 from gait_systems.kernels.footholds import flat_foot, foothold_shift
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
 from gait_systems.kernels.heel_off import (
@@ -115,6 +116,11 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
         body_yaw: ``(N,)`` the body's facing in the frame (rad; default 0, along +x, where the steps
             go): the feet are set out across the body and turned with it, the step's progression along
             +x (:mod:`gait_systems.kernels.travel` plans sideways and backward steps so).
+
+    ``eff["turn_next"]`` ``(N,)`` (optional, 1 where the step lands on the foot turned round,
+    :mod:`gait_systems.kernels.foot_turn`) with that foot's working ``eff["heel_off"]``, ``eff["toe_off"]``
+    ``(N, 3)`` and ``eff["toe_len"]``: the stepping leg's new foothold is planned for that foot (its yaw
+    turned by pi); without them, for the foot the leg walks on now.
     """
     n = walkers.size
     across, along = (np.zeros(n), np.ones(n)) if body_yaw is None else (np.sin(body_yaw), np.cos(body_yaw))
@@ -124,25 +130,32 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     t_leg = np.mod(tau + LEG_OFFSETS[leg], 1.0)
     tau_land = tau + (1.0 - t_leg)
     k_ds = np.rint(4.0 * tau_land).astype(np.int64)
-    heel_off, toe_off = s["heel_off_ms"][w, leg], s["toe_off_ms"][w, leg]
+    turn_next = eff.get("turn_next", s["foot_turned"][w, leg])
+    heel_off = eff.get("heel_off", s["heel_off_ms"][w, leg])
+    toe_off = eff.get("toe_off", s["toe_off_ms"][w, leg])
+    toe_len = eff.get("toe_len", s["toe_len"][w, leg])
     heel_off_o, toe_off_o = s["heel_off_ms"][w, other], s["toe_off_ms"][w, other]
     thigh, shin = s["thigh_len"][w, leg], s["shin_len"][w, leg]
 
     # 1. Next foothold and its pelvis keys.
     hold_other = s["foothold_wf"][w, other]
     new_z = side * 0.5 * eff["width"] * along
-    yaw_new = -side * eff["fpa"] if body_yaw is None else body_yaw - side * eff["fpa"]
-    lateral_x = side * eff["width"] * across  # the feet apart across the body, along +x
+    yaw_new = (-side * eff["fpa"] if body_yaw is None else body_yaw - side * eff["fpa"]) + np.pi * turn_next
+    # feet turned round (kernels/foot_turn.py) stand where real ones would: their footholds move by the run
+    shift_o = hold_shift(heel_off_o, toe_off_o, s["foothold_yaw"][w, other], s["foot_turned"][w, other])
+    shift = hold_shift(heel_off, toe_off, yaw_new, turn_next)
+    lateral_x = side * eff["width"] * across + shift[:, 0] - shift_o[:, 0]  # the feet apart across the body
     line_z = np.zeros(n)  # the walking line: z = 0, the frame's own, or beside the stance foot
     if body_yaw is not None:
-        line_z = hold_other[:, 2] + new_z
+        line_z = hold_other[:, 2] - shift_o[:, 1] + new_z
         new_z = line_z + new_z
+    new_z = new_z + shift[:, 1]
 
     prev_shift = hold_other[:, 0] - s["foothold_nominal_x"][w, other]
 
     def place(nominal_x: Array) -> tuple[Array, Array, Array]:
-        x = nominal_x + foothold_shift(nominal_x, new_z, yaw_new, toe_off - heel_off, s["toe_len"][w, leg],
-                                         ground, prev_shift)
+        x = nominal_x + foothold_shift(nominal_x, new_z, yaw_new, toe_off - heel_off, toe_len, ground,
+                                         prev_shift)
         return x, ground(x[:, None], new_z[:, None])[:, 0], foot_slope(x, new_z, yaw_new, toe_off - heel_off,
                                                                        ground)
 
@@ -250,6 +263,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     s["foothold_wf"][w, leg] = hold_new
     s["foothold_nominal_x"][w, leg] = nominal
     s["foothold_yaw"][w, leg] = yaw_new
+    s["foot_turn_next"][w, leg] = turn_next
     s["plan_stage"][w, leg] = SWING_DUE
     s["plan_gait"][w, leg] = s["gait_wanted"][w]  # (a switch of gait waits for a step planned for it)
     # the least heel rise of this leg's next heel-off, from this step; a heel-off under way keeps its own
@@ -258,7 +272,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     rising = s["phase"][w, leg] == HEEL_OFF
     s["ho_base"][w, leg] = np.where(rising, s["ho_base"][w, leg],
                                     heel_off_base(eff["step"], thigh + shin,
-                                                  np.linalg.norm(s["toe_off_ms"][w, leg], axis=-1)))
+                                                  np.linalg.norm(toe_off, axis=-1)))
 
 
 def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
@@ -300,7 +314,15 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
                            s["cycle_s"][w], toe_anchor, yaw, anchor_pitch, s["ho_knee0"][w, leg],
                            s["ho_base"][w, leg], toe_off, toe_len, thigh, shin)
     ankle_end = heel_off_ankle(toe_anchor, yaw, anchor_pitch, lift, toe_off, toe_len)
-    pitch_start, bend = anchor_pitch - lift, np.minimum(lift, BALL_LIFT)
+    pitch_start = anchor_pitch - lift
+    bend = np.where(toe_len > 0.0, np.minimum(lift, BALL_LIFT), 0.0)
+    # a step onto the foot turned round (or back, kernels/foot_turn.py): the swing is that foot's from toe off
+    cur, nxt = s["foot_turned"][w, leg], s["foot_turn_next"][w, leg]
+    if np.any(cur != nxt):
+        heel_off, toe_off, _ = foot_geometry(s["heel_rest_ms"][w, leg], s["toe_rest_ms"][w, leg],
+                                             s["toe_len_rest"][w, leg], nxt != 0.0)
+        yaw = yaw + np.pi * (nxt - cur)
+        pitch_start = np.where(cur != nxt, -pitch_start, pitch_start)
     start_heel = ankle_end + apply(yaw_pitch_matrix(yaw, pitch_start), heel_off)
     ground_start = s["heel_anchor_wf"][w, leg, 1]
     height, rotation = build_swing_curves(start_heel[:, 1], ground_start, new_y, pitch_start,
@@ -312,7 +334,7 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     swing_rows = {
         "swing_start_wf": start_heel, "foothold_wf": hold_new, "swing_ground_y": ground_start,
         "swing_height": height, "swing_rotation": rotation,
-        "swing_start_yaw": s["foot_yaw"][w, leg], "foothold_yaw": yaw_new, "swing_toe_bend": bend,
+        "swing_start_yaw": yaw, "foothold_yaw": yaw_new, "swing_toe_bend": bend,
     }
     hip_z = hip_rel[rows, leg, 2]  # the hip line the swing bulges toward
     bulge = np.zeros(n)

@@ -174,14 +174,15 @@ def plan_run_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[s
     tau = s["tau"][w]
     tau_land = tau + (1.0 - np.mod(tau + TABLES.leg_offsets[gait, leg], 1.0))
     k_low = key_number(tau_land, gait) + 1  # the first key after the landing: the new mid-stance
-    heel_off, toe_off = s["heel_off_ms"][w, leg], s["toe_off_ms"][w, leg]
+    # a running step lands on the real foot (a backward walker's turned foot turns back in the air)
+    heel_off, toe_off = s["heel_rest_ms"][w, leg], s["toe_rest_ms"][w, leg]
     thigh, shin = s["thigh_len"][w, leg], s["shin_len"][w, leg]
 
     new_z = side * 0.5 * eff["width"]
     yaw_new = -side * eff["fpa"]
     prev_shift = s["foothold_wf"][w, other, 0] - s["foothold_nominal_x"][w, other]
     nominal = s["foothold_nominal_x"][w, other] + eff["step"]
-    new_x = nominal + foothold_shift(nominal, new_z, yaw_new, toe_off - heel_off, s["toe_len"][w, leg],
+    new_x = nominal + foothold_shift(nominal, new_z, yaw_new, toe_off - heel_off, s["toe_len_rest"][w, leg],
                                      ground, prev_shift)
     step = eff["step"]
     tread_x = stair_heel(s, w, leg, nominal, ground)
@@ -225,6 +226,7 @@ def plan_run_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[s
     s["foothold_wf"][w, leg] = hold_new
     s["foothold_nominal_x"][w, leg] = nominal
     s["foothold_yaw"][w, leg] = yaw_new
+    s["foot_turn_next"][w, leg] = 0.0
     s["plan_stage"][w, leg] = SWING_DUE
     s["plan_gait"][w, leg] = s["gait_wanted"][w]  # (a switch of gait waits for a step planned for it)
     rising = TABLES.foot[gait, s["phase"][w, leg]] == TOE_PIVOT

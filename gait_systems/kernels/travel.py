@@ -37,18 +37,24 @@ side step closes in on the leading one (:func:`side_step_width`): the issue's 5 
 turned out and the swing's path."""
 
 
+TURNED_GAP = 0.03
+"""What a step on the foot turned round (:mod:`gait_systems.kernels.foot_turn`: a backward slant) adds to
+:data:`SIDE_STEP_GAP`: its swing leads with the ball, the heel trailing, and passed the stance foot's toes
+4.2 cm off on the stairs with the real foot's gap."""
+
+
 SIDE_CROUCH = 0.04
 """How much lower (m, for a walker of the reference size) the pelvis goes through a step straight
 sideways, a share of it for a slanting one: the legs spread across the body reach the wider footholds
 with a softer knee, and the heels need not rise fast at push-off."""
 
 
-def side_step_width(width: Array, step: Array, body_yaw: Array) -> Array:
+def side_step_width(width: Array, step: Array, body_yaw: Array, gap: Array | float = SIDE_STEP_GAP) -> Array:
     """Step width ``(N,)`` for steps of length ``step`` planned along a travel direction at ``body_yaw``
     from the facing (rad): the parameters' ``width`` walking forward or backward, growing with the
-    sideways share of the step so that the trailing foot of a side step stops :data:`SIDE_STEP_GAP`
-    short of the leading one (the feet never cross)."""
-    return np.maximum(width, np.abs(np.sin(body_yaw)) * (step + SIDE_STEP_GAP))
+    sideways share of the step so that the trailing foot of a side step stops ``gap`` (m) short of the
+    leading one (the feet never cross)."""
+    return np.maximum(width, np.abs(np.sin(body_yaw)) * (step + gap))
 
 
 def swing_bulge(start: Array, target: Array, hip: Array) -> Array:

@@ -21,7 +21,7 @@ import gait_systems as gs
 from engine.terrain import flat_profile, midpoint_displacement_profile, profile_from_samples
 from gait_systems import metrics
 from gait_systems.kernels import steering
-from gait_systems.kernels.clock import SWING
+from gait_systems.kernels.clock import LOADING, SWING
 from gait_systems.recording import record_walk
 from gait_systems.world import gait_world
 
@@ -153,6 +153,40 @@ def test_the_swing_foot_keeps_5_cm_from_the_stance_foot(walk, lane) -> None:
     bad = {walk.labels[i][1]: round(float(g) * 100, 1) for i, g in zip(rows, gap, strict=True)
            if g < FEET_GAP}
     assert not bad, f"{lane}: swing foot closer than 5 cm to the stance foot (travel: cm): {bad}"
+
+
+TALL_LANES = ("flat", "H0.3", "up10", "down10")
+"""Lanes on which a walker backing off keeps its pelvis as high as walking ahead (on the stairs, stepping
+down backward, it bends its knees more: 19 cm lower, reported by ``benchmarks.facing_posture``)."""
+
+TALL_WITHIN = 0.07
+"""Most metres the pelvis's median height above the ground of a walker travelling 135 or 180 degrees from
+its facing lies under that of the walker ahead on its lane (steps planned forward with the body turned
+round put it 18 cm lower on the flat, 47 cm lower up the 10-degree ramp)."""
+
+
+def test_walkers_backing_off_stand_as_tall_as_walking_ahead(walk) -> None:
+    start = int(6.0 * 60)
+    hips = walk.rec.joints_ws[start:, :, 0]
+    up = np.median(hips[..., 1] - walk.terrain.height(hips[..., 0], hips[..., 2]), axis=0)
+    for lane in TALL_LANES:
+        ahead = up[walk.labels.index((lane, 0))]
+        for travel in (135, 180):
+            low = ahead - up[walk.labels.index((lane, travel))]
+            assert low < TALL_WITHIN, f"{lane}, travel {travel}: pelvis {low * 100:.1f} cm lower than ahead"
+
+
+def test_backward_steps_land_toe_first(walk) -> None:
+    """Walking straight backward each foot lands on its ball, the heel at least 1 cm higher (people's
+    backward walking is the forward walk reversed in time: Grasso, Bianchi & Lacquaniti 1998)."""
+    rec, start = walk.rec, int(6.0 * 60)
+    for i in (k for k, (_, travel) in enumerate(walk.labels) if travel == 180):
+        for leg in range(2):
+            ph = rec.phase[start:, i, leg]
+            lands = np.nonzero((ph[1:] == LOADING) & (ph[:-1] == SWING))[0] + 1 + start
+            assert lands.size >= 4, walk.labels[i]
+            lift = rec.heel_ws[lands, i, leg, 1] - rec.toe_ws[lands, i, leg, 1]
+            assert lift.min() > 0.01, (walk.labels[i], leg, np.round(lift * 100, 1))
 
 
 TURNS = (90.0, -90.0, 180.0, 45.0, 135.0)
