@@ -132,24 +132,26 @@ a full step left the last tread's foot a 2.2 m stride, and its tip, 1.3 cm from 
 into it as the knee turned 28 deg in a frame."""
 
 
-def stair_heel(s: dict[str, Array], w: Array, leg: Array, nominal: Array, ground: Ground) -> Array:
+def stair_heel(s: dict[str, Array], w: Array, leg: Array, nominal: Array,
+               ground: Ground) -> tuple[Array, Array]:
     """Heel x ``(N,)`` of leg ``leg``'s step of walkers ``w`` onto stairs
     (:func:`gait_systems.kernels.safety.tread_foothold`, the nominal heel ``nominal`` ``(N,)`` at most
     :data:`STAIR_STEP_GROWTH` times the step before) where the ground from the foot's own foothold to the
-    nominal one has a riser; NaN elsewhere (and where no tread takes the foot)."""
+    nominal one has a riser, NaN elsewhere (and where no tread takes the foot), and the foot's extra toe-out
+    ``(N,)`` (rad) to fit its tread."""
     heel_to_toe = s["toe_off_ms"][w, leg] - s["heel_off_ms"][w, leg]
     ball = np.hypot(heel_to_toe[:, 0], heel_to_toe[:, 2])
     span = ball + s["toe_len"][w, leg]
     stance, own = s["foothold_wf"][w, 1 - leg], s["foothold_wf"][w, leg]
-    out = np.full(nominal.size, np.nan)
+    out, turn = np.full(nominal.size, np.nan), np.zeros(nominal.size)
     stairs = run_stairs(own, nominal, span, ground)
     if np.any(stairs):
         before = np.maximum(stance[:, 0] - own[:, 0], RUN_SHORTEST_TREAD_STEP)
         wanted = np.minimum(nominal, stance[:, 0] + STAIR_STEP_GROWTH * before)
         most = RUN_STEP_RISE_SHARE * (s["thigh_len"][w, leg] + s["shin_len"][w, leg])
-        out[stairs] = tread_foothold(stance[stairs], wanted[stairs], span[stairs], ball[stairs], most[stairs],
-                                     ground_rows(ground, stairs))
-    return out
+        out[stairs], turn[stairs] = tread_foothold(stance[stairs], wanted[stairs], span[stairs], ball[stairs],
+                                                   most[stairs], ground_rows(ground, stairs))
+    return out, turn
 
 
 def plan_run_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
@@ -185,11 +187,12 @@ def plan_run_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[s
     new_x = nominal + foothold_shift(nominal, new_z, yaw_new, toe_off - heel_off, s["toe_len_rest"][w, leg],
                                      ground, prev_shift)
     step = eff["step"]
-    tread_x = stair_heel(s, w, leg, nominal, ground)
+    tread_x, turn = stair_heel(s, w, leg, nominal, ground)
     stairs = np.isfinite(tread_x)
     if np.any(stairs):  # a tread or two ahead, the whole foot on it (the nominal step moves with it)
         nominal, new_x = np.where(stairs, tread_x, nominal), np.where(stairs, tread_x, new_x)
         step = np.where(stairs, tread_x - s["foothold_wf"][w, other, 0], step)
+        yaw_new = yaw_new - side * turn
     new_y = ground(new_x[:, None], new_z[:, None])[:, 0]
     hold_new = np.stack([new_x, new_y, new_z], axis=1)
     ankle_n, _, _ = flat_foot(hold_new, yaw_new, heel_off, toe_off, ground)

@@ -258,26 +258,36 @@ def _tread_samples(stance_heel: Array, end_x: Array, ground: Ground) -> tuple[Ar
     return xs, ground(xs, np.broadcast_to(stance_heel[:, 2:3], xs.shape))
 
 
+LONG_FOOT_TURN = float(np.radians(30.0))
+"""Toe-out (rad) a foot longer than a tread up turns by to stand on it, as people's do on short treads: the
+canonical test body's and the tall character's 28 cm feet on a building's 28 cm treads (their tips went
+into the riser ahead)."""
+
+
 def tread_foothold(stance_heel: Array, nominal_x: Array, span: Array, ball: Array, most_rise: Array,
-                   ground: Ground) -> Array:
+                   ground: Ground) -> tuple[Array, Array]:
     """Heel x ``(N,)`` of a running step onto stairs: on the stance foot's own tread ahead of it or on one
     of the next :data:`RUN_TREADS` treads, at most ``most_rise`` ``(N,)`` above or below the stance heel
     ``stance_heel`` ``(N, 3)`` (the next tread up to :data:`MAX_EDGE_UP` too: the riser the walk takes
     whatever the leg), as near the nominal heel ``nominal_x`` ``(N,)`` as the tread lets it, within
     :data:`TREAD_MARGIN` of its edges and :data:`NOSE_ROOM` from the edge above it. On a tread up (or
     level) the whole foot (heel to tip ``span`` ``(N,)``) stands on it, on a tread down the heel to the
-    ball (``ball`` ``(N,)``); a foot longer than the treads up has its heel to the ball on one (its tips
-    then reach into the riser ahead). NaN where no tread takes the foot."""
+    ball (``ball`` ``(N,)``); a foot longer than the treads up turns its toes out by :data:`LONG_FOOT_TURN`
+    to fit. Returns the heel x, NaN where no tread takes the foot, and the turn ``(N,)`` (rad, 0 or
+    :data:`LONG_FOOT_TURN`)."""
     xs, g = _tread_samples(stance_heel, 2.0 * nominal_x - stance_heel[:, 0] + span, ground)
     out = np.empty(nominal_x.size)
     rows = [as_rows(a) for a in (g, stance_heel[:, 0], stance_heel[:, 1], nominal_x)]
     _tread_rows(*rows, as_rows(span), as_rows(ball), as_rows(most_rise), TREAD_SAMPLE, out)
     long_foot = np.isnan(out)
+    turn = np.zeros(nominal_x.size)
     if np.any(long_foot):
-        short = np.empty(nominal_x.size)
-        _tread_rows(*rows, as_rows(ball), as_rows(ball), as_rows(most_rise), TREAD_SAMPLE, short)
-        out[long_foot] = short[long_foot]
-    return out
+        turned = np.empty(nominal_x.size)
+        _tread_rows(*rows, as_rows(span * np.cos(LONG_FOOT_TURN)), as_rows(ball), as_rows(most_rise),
+                    TREAD_SAMPLE, turned)
+        out[long_foot] = turned[long_foot]
+        turn[long_foot & np.isfinite(turned)] = LONG_FOOT_TURN
+    return out, turn
 
 
 @jit

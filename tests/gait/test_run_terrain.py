@@ -1,8 +1,9 @@
 """Runners on the walk's ground (issue 22 item 4): 10-degree ramps up and down, random H = 0.3 ground and
 stairs at 3 m/s: planted feet hold (< 3 mm), no foot sinks (< 5 mm) and swinging ones clear the ground, no
 knee bends backwards, no joint turns 15 deg in a 60 Hz frame, nothing is NaN. On stairs (the demo's 12 x 35
-cm, a building's 17 x 28 cm, up and down, and flights of ten with 2 m landings; a sprinter up 17 x 28 cm)
-every landing is a tread or two ahead with the foot on it, and the toes' tips stay out of the risers too."""
+cm, a building's 17 x 28 cm, up and down, and flights of ten with 2 m landings; a sprinter up 17 x 28 cm;
+a foot as long as the tread) every landing is a tread or two ahead with the foot on it, and the toes' tips
+stay out of the risers too."""
 
 from __future__ import annotations
 
@@ -91,14 +92,16 @@ def _stairs(ground: str) -> object:
     return stairs_profile(rise, tread, start=4.0, count=60)
 
 
-@pytest.mark.parametrize(("ground", "speed"), [(ground, 3.0) for ground in STAIRS] + [("up17x28", 4.5)])
-def test_a_runner_takes_stairs_a_tread_or_two_a_step(ground, speed) -> None:
+@pytest.mark.parametrize(("ground", "speed", "body"), [(ground, 3.0, "adult") for ground in STAIRS]
+                         + [("up17x28", 4.5, "adult"), ("up17x28", 3.0, "canonical")])
+def test_a_runner_takes_stairs_a_tread_or_two_a_step(ground, speed, body) -> None:
     terrain = _stairs(ground)
     rise, tread = STAIRS[ground]
     esper.switch_world(f"run-{ground}")
     gs.install_gait_systems(terrain)
-    # the shipped adult: the canonical test body's 28 cm foot (heel to tip) is longer than a 28 cm tread
-    entity = gs.spawn_walker(load_model(character_path("adult")), GaitParams.for_speed(speed))
+    # the shipped adult, and the canonical test body, whose 28 cm foot (heel to tip) turns out to fit 28 cm
+    model = canonical_model() if body == "canonical" else load_model(character_path(body))
+    entity = gs.spawn_walker(model, GaitParams.for_speed(speed))
     rec = record_walk(STAIRS_FRAMES)
     still_running = gs.probe(entity).gait in ("run", "sprint")
     esper.switch_world("default")
