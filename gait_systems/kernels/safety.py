@@ -259,9 +259,15 @@ def _tread_samples(stance_heel: Array, end_x: Array, ground: Ground) -> tuple[Ar
 
 
 LONG_FOOT_TURN = float(np.radians(30.0))
-"""Toe-out (rad) a foot longer than a tread up turns by to stand on it, as people's do on short treads: the
+"""Toe-out (rad) a foot too long for a tread up turns by to stand on it, as people's do on short treads: the
 canonical test body's and the tall character's 28 cm feet on a building's 28 cm treads (their tips went
 into the riser ahead)."""
+
+TIP_ROOM = 0.04
+"""Room (m) beyond its tip a foot needs on a tread up to stand on it straight (else it turns out by
+:data:`LONG_FOOT_TURN`): the adult's 24 cm foot straight on a 28 cm tread pushed off 1.7 cm from the riser
+ahead, and lifting its tips over it off the top of a flight turned the knee 16.1 deg in a frame (turned,
+14.7)."""
 
 
 def tread_foothold(stance_heel: Array, nominal_x: Array, span: Array, ball: Array, most_rise: Array,
@@ -272,13 +278,13 @@ def tread_foothold(stance_heel: Array, nominal_x: Array, span: Array, ball: Arra
     whatever the leg), as near the nominal heel ``nominal_x`` ``(N,)`` as the tread lets it, within
     :data:`TREAD_MARGIN` of its edges and :data:`NOSE_ROOM` from the edge above it. On a tread up (or
     level) the whole foot (heel to tip ``span`` ``(N,)``) stands on it, on a tread down the heel to the
-    ball (``ball`` ``(N,)``); a foot longer than the treads up turns its toes out by :data:`LONG_FOOT_TURN`
-    to fit. Returns the heel x, NaN where no tread takes the foot, and the turn ``(N,)`` (rad, 0 or
-    :data:`LONG_FOOT_TURN`)."""
+    ball (``ball`` ``(N,)``); a foot with less than :data:`TIP_ROOM` on the treads up turns its toes out by
+    :data:`LONG_FOOT_TURN` to fit. Returns the heel x, NaN where no tread takes the foot, and the turn
+    ``(N,)`` (rad, 0 or :data:`LONG_FOOT_TURN`)."""
     xs, g = _tread_samples(stance_heel, 2.0 * nominal_x - stance_heel[:, 0] + span, ground)
     out = np.empty(nominal_x.size)
     rows = [as_rows(a) for a in (g, stance_heel[:, 0], stance_heel[:, 1], nominal_x)]
-    _tread_rows(*rows, as_rows(span), as_rows(ball), as_rows(most_rise), TREAD_SAMPLE, out)
+    _tread_rows(*rows, as_rows(span + TIP_ROOM), as_rows(ball), as_rows(most_rise), TREAD_SAMPLE, out)
     long_foot = np.isnan(out)
     turn = np.zeros(nominal_x.size)
     if np.any(long_foot):

@@ -80,7 +80,7 @@ def test_a_runner_keeps_the_walks_safety_bounds_on_ramps_and_rough_ground(ground
 
 
 STAIRS = {"up12x35": (0.12, 0.35), "down12x35": (-0.12, 0.35), "up17x28": (0.17, 0.28),
-          "down17x28": (-0.17, 0.28), "flights12x35": (0.12, 0.35)}
+          "down17x28": (-0.17, 0.28), "flights12x35": (0.12, 0.35), "flights17x28": (0.17, 0.28)}
 """Riser (m, negative down) x tread of each stairs lane; the flights: ten up, a 2 m landing, ten down."""
 STAIRS_FRAMES = 600
 
