@@ -243,18 +243,19 @@ RUN_SHORTEST_TREAD_STEP = 0.2
 def run_stairs(stance_heel: Array, nominal_x: Array, span: Array, ground: Ground) -> Array:
     """True ``(N,)`` where the ground from the stance heel ``stance_heel`` ``(N, 3)`` to the toes' tips of a
     foot at the nominal heel ``nominal_x`` ``(N,)`` (heel to tip ``span`` ``(N,)``) has a stair riser: the
-    ground changing more than :data:`RISER_HEIGHT` within :data:`RISER_RUN`."""
-    xs, g = _tread_samples(stance_heel, nominal_x + span, ground)
-    lag = int(round(RISER_RUN / TREAD_SAMPLE))
-    inside = xs[:, lag:] <= (nominal_x + span)[:, None]
-    return np.any((np.abs(g[:, lag:] - g[:, :-lag]) > RISER_HEIGHT) & inside, axis=1)
+    ground changing more than :data:`RISER_HEIGHT` within :data:`RISER_RUN` (samples half that apart: a
+    runner plans every step through it)."""
+    xs, g = _tread_samples(stance_heel, nominal_x + span, ground, 0.5 * RISER_RUN)
+    inside = xs[:, 2:] <= (nominal_x + span)[:, None]
+    return np.any((np.abs(g[:, 2:] - g[:, :-2]) > RISER_HEIGHT) & inside, axis=1)
 
 
-def _tread_samples(stance_heel: Array, end_x: Array, ground: Ground) -> tuple[Array, Array]:
-    """Walker-frame x ``(N, S)`` every :data:`TREAD_SAMPLE` from the stance heel to the furthest of
-    ``end_x`` ``(N,)`` and the ground there, along the stance heel's z."""
-    count = int(np.ceil(np.max(end_x - stance_heel[:, 0]) / TREAD_SAMPLE)) + 2
-    xs = stance_heel[:, 0:1] + TREAD_SAMPLE * np.arange(max(count, 2))[None, :]
+def _tread_samples(stance_heel: Array, end_x: Array, ground: Ground,
+                   spacing: float = TREAD_SAMPLE) -> tuple[Array, Array]:
+    """Walker-frame x ``(N, S)`` every ``spacing`` from the stance heel to the furthest of ``end_x``
+    ``(N,)`` and the ground there, along the stance heel's z."""
+    count = int(np.ceil(np.max(end_x - stance_heel[:, 0]) / spacing)) + 2
+    xs = stance_heel[:, 0:1] + spacing * np.arange(max(count, 3))[None, :]
     return xs, ground(xs, np.broadcast_to(stance_heel[:, 2:3], xs.shape))
 
 
