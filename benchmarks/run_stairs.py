@@ -7,7 +7,9 @@ bound is 15 deg) and where, the planted feet's slip, how far heel and ball and, 
 reach into the ground (treads and risers; negative: below it), the swinging heel and ball's least
 clearance, the knee's range (sagittal, from the joints), the largest rise a step took and the treads the
 steps span on the flights (the median step over the tread). Bounds (tests/gait/test_run_terrain.py): slip
-< 3 mm, no point 5 mm into the ground, swinging heel and ball above it, the knee above 0.
+< 3 mm, no point 5 mm into the ground, swinging heel and ball above it, the knee above 0. ``--switch``
+measures a walker asked to run on the flight and to walk again instead (the game's Shift on stairs; the
+walk's own figures count too: its tips are not held out of the risers).
 """
 
 from __future__ import annotations
@@ -45,14 +47,28 @@ def lane_terrain(name: str) -> object:
     return stairs_profile(rise, tread, start=START, count=60)
 
 
-def measure(model: Model, name: str, speed: float, seconds: float) -> dict:
-    """One runner at ``speed`` m/s on lane ``name`` for ``seconds``: the figures the docstring lists."""
+SWITCH_AT = (2.5, 7.5)
+"""Seconds at which ``--switch`` asks the walker's WalkIntent for the run's speed, and for its walk again."""
+
+
+def measure(model: Model, name: str, speed: float, seconds: float, switch: bool = False) -> dict:
+    """One runner at ``speed`` m/s on lane ``name`` for ``seconds``: the figures the docstring lists; with
+    ``switch`` a walker (the normal preset) whose WalkIntent asks for ``speed`` at :data:`SWITCH_AT` on the
+    flight, and for its walking speed again later."""
     terrain = lane_terrain(name)
     esper.switch_world("run-stairs")
     esper.clear_database()
     gs.install_gait_systems(terrain)
-    gs.spawn_walker(model, gs.GaitParams.for_speed(speed))
-    rec = record_walk(int(round(seconds * 60)))
+    walker = gs.spawn_walker(model, gs.presets["normal"] if switch else gs.GaitParams.for_speed(speed))
+    intent = gs.WalkIntent(speed=gs.presets["normal"].speed)
+    if switch:
+        esper.add_component(walker, intent)
+
+    def ask(frame: int) -> None:
+        if switch and frame in (round(SWITCH_AT[0] * 60), round(SWITCH_AT[1] * 60)):
+            intent.speed = speed if frame == round(SWITCH_AT[0] * 60) else gs.presets["normal"].speed
+
+    rec = record_walk(int(round(seconds * 60)), on_frame=ask)
     esper.switch_world("default")
     esper.delete_world("run-stairs")
     heel, toe, tip = rec.heel_ws[:, 0], rec.toe_ws[:, 0], rec.tip_ws[:, 0]
@@ -85,13 +101,15 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--speeds", nargs="+", type=float, default=[3.0])
     parser.add_argument("--seconds", type=float, default=10.0)
     parser.add_argument("--lanes", nargs="+", default=list(LANES), choices=list(LANES))
+    parser.add_argument("--switch", action="store_true",
+                        help="a walker asked to run on the flight (at 2.5 s) and to walk again (at 7.5 s)")
     args = parser.parse_args(argv)
     model = resolve_model(args.model)
     print(f"{'lane':14s} {'m/s':>4s} {'joint step':>22s} {'slip':>7s} {'heel/ball':>9s} {'tip':>8s} "
           f"{'clear':>7s} {'knee':>11s} {'rise':>6s} {'treads':>6s} {'reached':>7s}")
     for speed in args.speeds:
         for name in args.lanes:
-            r = measure(model, name, speed, args.seconds)
+            r = measure(model, name, speed, args.seconds, args.switch)
             print(f"{r['name']:14s} {speed:4.1f} {r['step']:5.1f} deg {r['where']:>12s} "
                   f"{r['slip'] * 1e3:4.1f} mm {r['sole'] * 1e3:6.1f} mm {r['tip'] * 1e3:5.1f} mm "
                   f"{r['clear'] * 1e3:4.1f} mm "
