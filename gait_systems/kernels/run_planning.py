@@ -118,6 +118,14 @@ drops past the upper tread's nose just before it lands, and from a straighter kn
 knee 28 deg in a frame (12 cm risers; 57 on 17 cm)."""
 
 
+def landing_knee(gait: Array, stairs_down: Array) -> Array:
+    """Knee flexion (rad) ``(N,)`` the pelvis keys leave a running leg landing: its gait's shape row's
+    landing knee, at least :data:`STAIRS_DOWN_LANDING_KNEE` where ``stairs_down`` ``(N,)`` (a tread down
+    from the stance foot)."""
+    table = gs.SHAPES[gait, gs.LANDING_KNEE]
+    return np.where(stairs_down, np.maximum(table, STAIRS_DOWN_LANDING_KNEE), table)
+
+
 def toe_off_ankle(s: dict[str, Array], w: Array, leg: Array, ground: Ground) -> Array:
     """Ankles ``(N, 3)`` of legs ``leg`` of walkers ``w`` at the toe off of the step they stand (or will
     stand) on at ``foothold_wf``: the flat foot's heel raised :data:`PUSH_OFF_LIFT` about its ball."""
@@ -211,10 +219,8 @@ def plan_run_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[s
         [low[:, 0] + 0.5 * step, low[:, 1] + eff["vertical"], np.zeros(n)], 1)
     # the landing leg reaches its heel strike with the table's landing knee: lower the flight before it
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
-    down = stairs & (new_y < s["foothold_wf"][w, other, 1] - RISER_HEIGHT)
-    land_reach = knee_reach(thigh, shin, np.where(down, np.maximum(gs.SHAPES[gait, gs.LANDING_KNEE],
-                                                                   STAIRS_DOWN_LANDING_KNEE),
-                                                  gs.SHAPES[gait, gs.LANDING_KNEE]))
+    land_reach = knee_reach(thigh, shin, landing_knee(gait, stairs & (new_y < s["foothold_wf"][w, other, 1]
+                                                                     - RISER_HEIGHT)))
     flight = np.mod(k_low - 1, RING)
     land_offset = hip_offset_at(s, w, leg, tau_land)
     keys[rows, flight, 1] -= landing_drop(keys, tau_land, gait, land_offset, land_ankle, land_reach, flight)
