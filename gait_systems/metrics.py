@@ -25,7 +25,8 @@ def planted_slip(rec: Recording) -> Array:
     mid-stance, the toes' tip in heel-off (which stays on the ground as the
     heel rises about the ball and the foot then rolls onto the toes, lifting the
     ball); a foot turned round for a backward step (``rec.turned``) lands on the
-    toes' tip and rolls onto the heel, so its points swap parts. Within each phase
+    ball, its toes flat to their tip, and rolls onto the heel, so its points swap
+    parts (the tip held through loading, the heel through heel-off). Within each phase
     the point is compared with its position in the phase's first frame. Returns
     ``(S,)`` the largest slip of every stance that started and ended inside the
     recording.
