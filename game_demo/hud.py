@@ -24,6 +24,7 @@ HELP_LINES = (
     "",
     "Hold Up or W to walk (with Shift: run; Down or S: slowly)",
     "Left / A and Right / D turn",
+    "M faces the mouse (the keys then move you)",
     "Space pause    R play again    K cruise control",
     "Tab panel    C camera    H this help",
     "",
