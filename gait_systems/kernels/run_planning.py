@@ -33,6 +33,7 @@ from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
 from gait_systems.kernels.legs import swing_heel
 from gait_systems.kernels.pelvis import RING, key_number, key_time, pelvis_position
 from gait_systems.kernels.safety import (
+    NOSE_ROOM,
     RISER_HEIGHT,
     RUN_SHORTEST_TREAD_STEP,
     RUN_STEP_RISE_SHARE,
@@ -152,7 +153,7 @@ def stair_heel(s: dict[str, Array], w: Array, leg: Array, nominal: Array,
     span = ball + s["toe_len"][w, leg]
     stance, own = s["foothold_wf"][w, 1 - leg], s["foothold_wf"][w, leg]
     out, turn = np.full(nominal.size, np.nan), np.zeros(nominal.size)
-    stairs = run_stairs(own, nominal, span, ground)
+    stairs = run_stairs(own, nominal + NOSE_ROOM, span, ground)  # (a riser just past the tip counts)
     if np.any(stairs):
         before = np.maximum(stance[:, 0] - own[:, 0], RUN_SHORTEST_TREAD_STEP)
         wanted = np.minimum(nominal, stance[:, 0] + STAIR_STEP_GROWTH * before)
@@ -256,6 +257,11 @@ def _hips_at(s: dict[str, Array], w: Array, leg: Array, tau: Array, tau_at: Arra
     return pelvis_position(tau_at, keys, yaw_ahead, gait=gait) + hip_offsets(angles, hip_rel)
 
 
+STAIRS_KICK_SHARE = 0.3
+"""Share of a swing's rise up stairs its heel kick (``swing_heel``) gives up: the curve's uphill ramp lifts
+the heel already, and with both the knee flexed 16.7 deg a frame in the swing off the floor onto the
+fourth riser at 3.5 m/s (13.8 now; the swing knee's peak 135 -> 123 deg up 12 x 35 cm at 3 m/s)."""
+
 TIP_U = np.linspace(0.04, 0.9, 44)
 """Swing progress at which :func:`clear_tips` looks at the toes' tips."""
 
@@ -317,7 +323,9 @@ def plan_run_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[
     ground_start = s["heel_anchor_wf"][w, leg, 1]
     height, rotation = build_swing_curves(start_heel[:, 1], ground_start, hold_new[:, 1], pitch_start,
                                           np.zeros(n))
-    height = raise_curve_at(height, np.full(n, KICK_AT), eff["swing_heel"])
+    rise = np.where(stairs, np.maximum(hold_new[:, 1] - ground_start, 0.0), 0.0)
+    height = raise_curve_at(height, np.full(n, KICK_AT),
+                            np.maximum(eff["swing_heel"] - STAIRS_KICK_SHARE * rise, 0.0))
     rotation[:, 0, 1] = pitch_start
     raw = height.copy()
     swing_share = 1.0 - _swing_start(gait)

@@ -1,7 +1,8 @@
 """Runners on the walk's ground (issue 22 item 4): 10-degree ramps up and down, random H = 0.3 ground and
 stairs at 3 m/s: planted feet hold (< 3 mm), no foot sinks (< 5 mm) and swinging ones clear the ground, no
 knee bends backwards, no joint turns 15 deg in a 60 Hz frame, nothing is NaN. On stairs (the demo's 12 x 35
-cm, a building's 17 x 28 cm, up and down, and flights of ten with 2 m landings; a sprinter up 17 x 28 cm;
+cm, a building's 17 x 28 cm, up and down, and flights of ten with 2 m landings; 3.5 m/s up 12 x 35 cm, a
+sprinter up 17 x 28 cm;
 a foot as long as the tread) every landing is a tread or two ahead with the foot on it, and the toes' tips
 stay out of the risers too."""
 
@@ -92,8 +93,11 @@ def _stairs(ground: str) -> object:
     return stairs_profile(rise, tread, start=4.0, count=60)
 
 
-@pytest.mark.parametrize(("ground", "speed", "body"), [(ground, 3.0, "adult") for ground in STAIRS]
-                         + [("up17x28", 4.5, "adult"), ("up17x28", 3.0, "canonical")])
+LANES = [(ground, 3.0, "adult") for ground in STAIRS] + [("up12x35", 3.5, "adult"), ("up17x28", 4.5, "adult"),
+                                                         ("up17x28", 3.0, "canonical")]
+
+
+@pytest.mark.parametrize(("ground", "speed", "body"), LANES)
 def test_a_runner_takes_stairs_a_tread_or_two_a_step(ground, speed, body) -> None:
     terrain = _stairs(ground)
     rise, tread = STAIRS[ground]
