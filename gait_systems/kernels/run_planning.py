@@ -141,13 +141,20 @@ a full step left the last tread's foot a 2.2 m stride, and its tip, 1.3 cm from 
 into it as the knee turned 28 deg in a frame."""
 
 
+APPROACH_STEP_SHARE = 1.3
+"""Longest running step (a share of thigh + shin: 1.12 m for the adult, a 3 m/s step) taken while stairs
+lie a step ahead: at 5.5 m/s the swing onto the first treads (a 2.55 m stride) flung the heel 0.9 m up and
+turned the thigh 83-121 deg in a frame (now 14-17)."""
+
+
 def stair_heel(s: dict[str, Array], w: Array, leg: Array, nominal: Array,
                ground: Ground) -> tuple[Array, Array]:
     """Heel x ``(N,)`` of leg ``leg``'s step of walkers ``w`` onto stairs
     (:func:`gait_systems.kernels.safety.tread_foothold`, the nominal heel ``nominal`` ``(N,)`` at most
     :data:`STAIR_STEP_GROWTH` times the step before) where the ground from the foot's own foothold to the
-    nominal one has a riser, NaN elsewhere (and where no tread takes the foot), and the foot's extra toe-out
-    ``(N,)`` (rad) to fit its tread."""
+    nominal one has a riser, or a step at most :data:`APPROACH_STEP_SHARE` of the leg where the next one
+    would, NaN elsewhere (and where no tread takes the foot); and the foot's extra toe-out ``(N,)`` (rad) to
+    fit its tread."""
     heel_to_toe = s["toe_off_ms"][w, leg] - s["heel_off_ms"][w, leg]
     ball = np.hypot(heel_to_toe[:, 0], heel_to_toe[:, 2])
     span = ball + s["toe_len"][w, leg]
@@ -160,6 +167,13 @@ def stair_heel(s: dict[str, Array], w: Array, leg: Array, nominal: Array,
         most = RUN_STEP_RISE_SHARE * (s["thigh_len"][w, leg] + s["shin_len"][w, leg])
         out[stairs], turn[stairs] = tread_foothold(stance[stairs], wanted[stairs], span[stairs], ball[stairs],
                                                    most[stairs], ground_rows(ground, stairs))
+    step = nominal - stance[:, 0]
+    longest = APPROACH_STEP_SHARE * (s["thigh_len"][w, leg] + s["shin_len"][w, leg])
+    ahead = ~stairs & (step > longest)  # a longer step with stairs a step on is shortened, on flat ground
+    if np.any(ahead):
+        ahead[ahead] = run_stairs(own[ahead], (nominal + step + NOSE_ROOM)[ahead], span[ahead],
+                                  ground_rows(ground, ahead))
+        out[ahead] = stance[ahead, 0] + longest[ahead]
     return out, turn
 
 

@@ -2,7 +2,7 @@
 stairs at 3 m/s: planted feet hold (< 3 mm), no foot sinks (< 5 mm) and swinging ones clear the ground, no
 knee bends backwards, no joint turns 15 deg in a 60 Hz frame, nothing is NaN. On stairs (the demo's 12 x 35
 cm, a building's 17 x 28 cm, up and down, and flights of ten with 2 m landings; 3.5 m/s up 12 x 35 cm, a
-sprinter up 17 x 28 cm;
+sprinter up 17 x 28 cm at 4.5 and 5.5 m/s;
 a foot as long as the tread) every landing is a tread or two ahead with the foot on it, and the toes' tips
 stay out of the risers too."""
 
@@ -93,8 +93,9 @@ def _stairs(ground: str) -> object:
     return stairs_profile(rise, tread, start=4.0, count=60)
 
 
-LANES = [(ground, 3.0, "adult") for ground in STAIRS] + [("up12x35", 3.5, "adult"), ("up17x28", 4.5, "adult"),
-                                                         ("up17x28", 3.0, "canonical")]
+LANES = [(ground, 3.0, "adult") for ground in STAIRS] + [
+    ("up12x35", 3.5, "adult"), ("up17x28", 4.5, "adult"), ("up17x28", 5.5, "adult"),
+    ("up17x28", 3.0, "canonical")]
 
 
 @pytest.mark.parametrize(("ground", "speed", "body"), LANES)
