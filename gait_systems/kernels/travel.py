@@ -69,6 +69,11 @@ def swing_bulge(start: Array, target: Array, hip: Array) -> Array:
     return (d[:, 0] * off[:, 1] - d[:, 1] * off[:, 0]) / length
 
 
+LINE_DRIFT = 0.5
+"""Distance (m, reference size) of the stance foot from the frame's walking line past which a step is
+planned beside it (:func:`plan_along_travel`): walking ahead the feet keep within a step width of it."""
+
+
 def plan_along_travel(s: Mapping[str, Array], walkers: Array, legs: Array, plan: Plan,
                       ground_wf: Callable[[Array], Ground], heights: Heights,
                       turned: Mapping[str, tuple[str, ...]], written: tuple[str, ...]) -> None:
@@ -85,7 +90,11 @@ def plan_along_travel(s: Mapping[str, Array], walkers: Array, legs: Array, plan:
         written: the columns the planner writes, per leg except ``keys`` (per walker).
     """
     travel = s["travel_yaw"][walkers]
-    ahead = travel == 0.0
+    # a walker whose feet side-stepped off its frame's walking line (z = 0) plans beside its stance foot
+    # (turned by 0), not back onto the line: after a side step a turn on the spot put the next foot 1.4 m
+    # from the other and the pelvis 1.6 m down to reach both
+    drift = np.abs(s["foothold_wf"][walkers, 1 - legs, 2]) > LINE_DRIFT * s["len_scale"][walkers]
+    ahead = (travel == 0.0) & ~drift
     if np.any(ahead):
         w, leg = walkers[ahead], legs[ahead]
         plan(s, w, leg, None, ground_wf(w))

@@ -297,3 +297,29 @@ def test_walkers_without_a_facing_stand_square_after_turning_on_the_spot(turns) 
         assert hold[k], f"heading {turn}: not standing at the end"
         off = np.degrees(foot_yaw[k] + np.array([-fpa, fpa]))
         assert np.all(np.abs(off) < 8.0), (turn, off)
+
+
+def test_a_walker_that_side_stepped_then_turns_on_the_spot_stays_up(adult_character) -> None:
+    """Side steps carry the feet off the walker frame's walking line (its z = 0): 1.3 m of them, a stop and a
+    turn on the spot to a new facing. Planned back onto the line, the turn's first step landed 1.4 m from
+    the other foot and the pelvis went 1.6 m down (0.36 m into the ground) to reach both."""
+    esper.switch_world("gait-facing-drift")
+    gs.install_gait_systems(flat_profile())
+    walker = gs.spawn_walker(adult_character, gs.presets["normal"], heading=math.pi / 2)
+    intent = gs.WalkIntent(speed=0.5, heading=0.0, facing=math.pi / 2)  # sideways along +X
+    esper.add_component(walker, intent)
+
+    def frame(i: int) -> None:
+        if i == 240:
+            intent.speed = 0.0
+        if i == 360:
+            intent.facing = math.pi / 2 + 0.7
+
+    rec = record_walk(660, on_frame=frame)
+    esper.switch_world("default")
+    esper.delete_world("gait-facing-drift")
+    assert rec.joints_ws[240, 0, 0, 0] > 1.0  # it side-stepped (1.27 m in 4 s, from standing)
+    height, _ = metrics.clearance(rec, flat_profile())
+    assert height.min() > -PENETRATION_MAX
+    assert rec.joints_ws[360:, 0, 0, 1].min() > 0.75
+    assert metrics.planted_slip(rec).max() < SLIP_MAX
