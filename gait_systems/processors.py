@@ -165,6 +165,10 @@ class StepPlanningProcessor(GaitStage):
         rows turned into their travel frame: :func:`travel.plan_along_travel`)."""
         eff = self._steered_params(s, walkers, leg)
         turned = np.zeros(walkers.size, dtype=bool) if body_yaw is None else foot_turn.wants_turn(body_yaw)
+        # a foot changes model only as its swing starts (legs.enter_phases): a step replanned in the air (a
+        # frame turned mid-swing) lands on the foot the leg has, or its target yaw would be pi off
+        airborne = TABLES.foot[s["gait"][walkers], s["phase"][walkers, leg]] == AIRBORNE
+        turned = np.where(airborne, s["foot_turned"][walkers, leg] != 0.0, turned)
         eff["turn_next"] = turned.astype(float)
         eff["heel_off"], eff["toe_off"], eff["toe_len"] = foot_turn.foot_geometry(
             s["heel_rest_ms"][walkers, leg], s["toe_rest_ms"][walkers, leg], s["toe_len_rest"][walkers, leg],
