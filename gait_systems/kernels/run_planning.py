@@ -239,13 +239,18 @@ def plan_run_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[s
     flight = np.mod(k_low - 1, RING)
     land_offset = hip_offset_at(s, w, leg, tau_land)
     keys[rows, flight, 1] -= landing_drop(keys, tau_land, gait, land_offset, land_ankle, land_reach, flight)
-    if np.any(stairs):  # on stairs the other leg leaves the ground before it no straighter than TOE_OFF_KNEE
+    # on stairs and up slopes (the step rising over two risers' worth) the other leg leaves the ground
+    # before it no straighter than TOE_OFF_KNEE (up a 10-degree ramp the run preset's pushing knee
+    # straightened from 47 to 5 deg in three frames and folded back to 30 at toe off: a shin 21-27 deg a
+    # frame, every stride; from one riser's worth on, the random-parameter soak's feet went 21 mm under)
+    climbing = stairs | (new_y - s["foothold_wf"][w, other, 1] > 2.0 * RISER_HEIGHT)
+    if np.any(climbing):
         tau_off = tau_land - (TABLES.leg_offsets[gait, leg] - TABLES.leg_offsets[gait, other]) % 1.0 \
             + _swing_start(gait)
         off_reach = knee_reach(s["thigh_len"][w, other], s["shin_len"][w, other], np.full(n, TOE_OFF_KNEE))
         drop = landing_drop(keys, tau_off, gait, hip_offset_at(s, w, other, tau_off),
                             toe_off_ankle(s, w, other, ground), off_reach, flight)
-        keys[rows, flight, 1] -= np.where(stairs, drop, 0.0)
+        keys[rows, flight, 1] -= np.where(climbing, drop, 0.0)
     s["keys"][w] = keys
     s["foothold_wf"][w, leg] = hold_new
     s["foothold_nominal_x"][w, leg] = nominal

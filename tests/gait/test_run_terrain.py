@@ -45,12 +45,17 @@ def _angle(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     return np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
 
 
-@pytest.mark.parametrize("ground", ["up10", "down10", "H0.3"])
-def test_a_runner_keeps_the_walks_safety_bounds_on_ramps_and_rough_ground(ground) -> None:
+@pytest.mark.parametrize(("ground", "runner"), [("up10", "3.0"), ("down10", "3.0"), ("H0.3", "3.0"),
+                                                ("up10", "run"), ("up10", "sprint"), ("down10", "sprint")])
+def test_a_runner_keeps_the_walks_safety_bounds_on_ramps_and_rough_ground(ground, runner) -> None:
+    """``runner``: a speed for :meth:`GaitParams.for_speed`, or a running preset (up the ramp the ``run``
+    and ``sprint`` presets' pushing knee straightened to 5 deg before toe off, a shin turning 21-31 deg a
+    frame, every stride)."""
     terrain = TERRAINS[ground]()
     esper.switch_world(f"run-{ground}")
     gs.install_gait_systems(terrain)
-    entity = gs.spawn_walker(canonical_model(), GaitParams.for_speed(3.0))
+    params = gs.run_presets[runner] if runner in gs.run_presets else GaitParams.for_speed(float(runner))
+    entity = gs.spawn_walker(canonical_model(), params)
     heel, toe, contact, phase, knee, joints = [], [], [], [], [], []
     for _ in range(FRAMES):
         esper.process(1 / 60)
