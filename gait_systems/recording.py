@@ -99,8 +99,8 @@ def record_walk(frames: int, dt: float = 1.0 / 60.0, on_frame=None) -> Recording
         keep["heel"].append(gait.to_world(heel))
         keep["toe"].append(gait.to_world(toe))
         keep["tip"].append(gait.to_world(toe_tips(toe, yaw, pitch + bend, pool.view("toe_len_rest"))))
-        keep["yaw"].append(yaw)
-        keep["pitch"].append(pitch)
+        keep["yaw"].append(np.array(yaw))  # (copies: with no foot turned these are the pool's own)
+        keep["pitch"].append(np.array(pitch))
         keep["turned"].append(pool.view("foot_turned") != 0.0)
         for key, name in (("phase", "phase"), ("t", "t"), ("pelvis", "pelvis_wf"),
                           ("angles", "pelvis_angles")):

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from gait_systems.gait_stage import GaitStage
-from gait_systems.kernels import clock, obstacles, steering, travel
+from gait_systems.kernels import clock, foot_turn, obstacles, steering, travel
 from gait_systems.kernels.gaits import HEEL_PIVOT, TABLES, WALK_PLANNER, entered
 from gait_systems.pool import TURNED_COLUMNS
 from gait_systems.state import GaitWorld
@@ -107,7 +107,8 @@ class SteeringProcessor(GaitStage):
         square = ~squaring
         if np.any(squaring):
             fpa = np.radians(p.view("params")[:, self.gait.param_col["foot_progression_angle"]])
-            real_yaw = p.view("foot_yaw") - np.pi * p.view("foot_turned")  # (kernels/foot_turn.py)
+            real_yaw, _, _ = foot_turn.real_foot_angles(p.view("foot_yaw"), 0.0, 0.0,
+                                                        p.view("foot_turned"))
             square = square | travel.feet_square(real_yaw, fpa)
         faces = np.abs(err) < steering.HEADING_TOLERANCE
         self._hold(stopping & faces & square)

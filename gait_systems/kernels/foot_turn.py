@@ -28,7 +28,7 @@ import numpy as np
 
 from engine.maths.compiled import jit_inline
 from gait_systems.canonical import CANONICAL_INDEX
-from gait_systems.kernels.frames import yaw_pitch_into
+from gait_systems.kernels.frames import apply, yaw_pitch_into, yaw_pitch_matrix
 
 Array = np.ndarray
 
@@ -63,10 +63,8 @@ def hold_shift(heel_off: Array, toe_off: Array, yaw: Array, turned: Array) -> Ar
     Footholds of turned feet are moved by it, so that the feet stand where real ones would (anchored at the
     front, two feet toed out fanned from there, and a backward slant's landing toes met the other heel
     2.5 cm off)."""
-    run = heel_off - toe_off  # (the real foot's heel to ball, seen from the turned foot)
-    c, s = np.cos(yaw), np.sin(yaw)
-    on = np.asarray(turned, dtype=float)
-    return on[:, None] * np.stack([c * run[:, 0] + s * run[:, 2], -s * run[:, 0] + c * run[:, 2]], 1)
+    run = apply(yaw_pitch_matrix(yaw, np.zeros_like(yaw)), heel_off - toe_off)  # the real heel to ball
+    return np.asarray(turned, dtype=float)[:, None] * run[:, ::2]
 
 
 def toes_on_ground(toe_bend: Array, pitch: Array, ground_pitch: Array, turned: Array) -> Array:
@@ -74,14 +72,20 @@ def toes_on_ground(toe_bend: Array, pitch: Array, ground_pitch: Array, turned: A
     ``ground_pitch``: a turned foot (``turned`` 1) pointing its real toes down, its working toes up, bends
     them up by as much, to lie on the ground (people land backward on the ball with the toes flat), at least
     its ``toe_bend``; a real foot's ``toe_bend`` as it is."""
-    return np.where(np.asarray(turned) != 0.0, np.maximum(toe_bend, pitch - ground_pitch), toe_bend)
+    on = np.asarray(turned) != 0.0
+    if not np.any(on):  # (every frame, for every walker: most walk on their real feet)
+        return toe_bend
+    return np.where(on, np.maximum(toe_bend, pitch - ground_pitch), toe_bend)
 
 
 def real_foot_angles(yaw: Array, pitch: Array, toe_bend: Array, turned: Array) -> tuple[Array, Array, Array]:
     """The real foot's yaw, pitch and toe bend (``(...)`` each, radians) of working ones: a turned foot's
     yaw less pi, its pitch negated (its toes bend as the working foot's: only through a swing that began
-    on the real foot, the turned foot having none to bend)."""
+    on the real foot, the turned foot having none to bend). With no foot turned, the arrays themselves
+    (the pose reads these every frame)."""
     on = np.asarray(turned) != 0.0
+    if not np.any(on):
+        return yaw, pitch, toe_bend
     return np.where(on, yaw - math.pi, yaw), np.where(on, -pitch, pitch), np.broadcast_to(toe_bend, on.shape)
 
 
@@ -90,15 +94,10 @@ def real_foot_points(heel_wf: Array, toe_wf: Array, ankle_wf: Array, yaw: Array,
     """The real heel and ball ``(..., 3)`` of feet whose working points are ``heel_wf``, ``toe_wf``: as they
     are where the foot is not turned, else the rest offsets from the ankle ``ankle_wf`` turned by the real
     yaw and pitch (``yaw``, ``pitch``: :func:`real_foot_angles`')."""
-    cy, sy, cp, sp = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
-
-    def place(off: Array) -> Array:
-        x = cp * off[..., 0] - sp * off[..., 1]
-        return ankle_wf + np.stack([cy * x + sy * off[..., 2], sp * off[..., 0] + cp * off[..., 1],
-                                    -sy * x + cy * off[..., 2]], -1)
-
+    rot = yaw_pitch_matrix(yaw, pitch)
     on = (np.asarray(turned) != 0.0)[..., None]
-    return np.where(on, place(heel_rest), heel_wf), np.where(on, place(toe_rest), toe_wf)
+    return (np.where(on, ankle_wf + apply(rot, heel_rest), heel_wf),
+            np.where(on, ankle_wf + apply(rot, toe_rest), toe_wf))
 
 
 @jit_inline
