@@ -381,7 +381,9 @@ def _safe_speed(h: float, free: float, near: Array, count: int) -> float:
     and come no nearer than :data:`GAP_SHARE` of a clearance to any of its ``count`` neighbours
     ``near`` (:func:`_neighbour_table`) within :data:`HEADWAY` at their present motions, nor within
     :data:`STOP_AHEAD` should they stop (0 if none is): a velocity-obstacle test, so nobody walks
-    into anyone, whatever the forces say."""
+    into anyone, whatever the forces say. A neighbour that blocks a speed moves to the table's first
+    column, where the next speed and heading test it first (the answer is the same in any order; in a
+    crowd the one ahead blocks most of the headings tried)."""
     ex, ez = math.cos(h), -math.sin(h)
     for s in range(SPEED_SHARES.size):
         v = free * SPEED_SHARES[s]
@@ -391,6 +393,8 @@ def _safe_speed(h: float, free: float, near: Array, count: int) -> float:
             if (tests != 2.0 and _meets(px, pz, v * ex - near[2, m], v * ez - near[3, m], near[4, m],
                                         near[5, m])) or \
                     (tests >= 2.0 and _meets(px, pz, v * ex, v * ez, near[4, m], near[6, m])):
+                for r in range(TABLE_ROWS if m else 0):
+                    near[r, 0], near[r, m] = near[r, m], near[r, 0]
                 safe = False
                 break
         if safe:
