@@ -9,10 +9,12 @@ Each lane of :mod:`tests.gait.test_facing` (flat, random H = 0.3, 10-degree ramp
 sideways and backward speeds asked (the slants: 0.6 m/s forward, the sideways speed backward, as the
 test; default: the caps of :mod:`gait_systems.kernels.travel`). Over the last 8 of 14 s, per walker: the
 pelvis's median height above the ground under it and its lowest (m), and the 95th percentile of the
-stance knees' flexion (degrees; the probe's contact flags). Walking ahead the adult's pelvis rides about
-0.9 m up with the stance knee near 30 degrees at its 95th percentile; a walker backing off as people do
-(forward walking reversed in time, Grasso, Bianchi & Lacquaniti 1998) stands as tall: its backward steps
-are taken on the foot turned round (:mod:`gait_systems.kernels.foot_turn`).
+stance knees' flexion (degrees; the probe's contact flags); over the whole run, the worst joint step in
+a 60 Hz frame (degrees) and the least swing gap (cm, :func:`gait_systems.metrics.swing_foot_gap`).
+Walking ahead the adult's pelvis rides about 0.9 m up with the stance knee near 30 degrees at its 95th
+percentile; a walker backing off as people do (forward walking reversed in time, Grasso, Bianchi &
+Lacquaniti 1998) stands as tall: its backward steps are taken on the foot turned round
+(:mod:`gait_systems.kernels.foot_turn`).
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ import numpy as np
 import gait_systems as gs
 from assets import character_path
 from engine.assets import load_model
+from gait_systems import metrics
 from gait_systems.kernels import travel
 from gait_systems.recording import record_walk
 from tests.gait import test_facing as lanes
@@ -34,8 +37,10 @@ SKIP_S = 6.0
 """Seconds left out at the start (the walkers start walking ahead, then turn their travel)."""
 
 
-def measure(side: float, back: float, names: list[str]) -> list[tuple[str, int, float, float, float]]:
-    """``(lane, travel degrees, median pelvis height, lowest, stance knee p95)`` per walker."""
+def measure(side: float, back: float, names: list[str]
+            ) -> list[tuple[str, int, float, float, float, float, float]]:
+    """``(lane, travel degrees, median pelvis height, lowest, stance knee p95, worst joint step in a frame
+    (degrees), least swing gap (m))`` per walker, the last two over the whole run."""
     esper.switch_world("facing-posture")
     terrain = lanes.WalkerLanes([lanes.LANES[n] for n in names])
     gs.install_gait_systems(terrain)
@@ -58,11 +63,14 @@ def measure(side: float, back: float, names: list[str]) -> list[tuple[str, int, 
     up = hips[..., 1] - ground
     knee = _knee_flexion(rec.joints_ws[start:])
     stance = rec.phase[start:] != lanes.SWING
+    steps = np.degrees(metrics.joint_angle_steps(rec)).max(axis=(0, 2))
+    gaps = metrics.swing_foot_gap(rec).min(axis=0)
     out = []
     for i, (lane, degrees) in enumerate(labels):
         flex = knee[:, i][stance[:, i]]
         out.append((lane, degrees, float(np.median(up[:, i])), float(up[:, i].min()),
-                    float(np.percentile(flex, 95)) if flex.size else float("nan")))
+                    float(np.percentile(flex, 95)) if flex.size else float("nan"), float(steps[i]),
+                    float(gaps[i])))
     return out
 
 
@@ -88,9 +96,11 @@ def main() -> None:
     side, back = args.speeds
     travel.SIDE_SPEED, travel.BACK_SPEED = max(side, travel.SIDE_SPEED), max(back, travel.BACK_SPEED)
     print(f"sideways {side} m/s, backward {back} m/s; over the last {lanes.SECONDS - SKIP_S:.0f} s")
-    print(f"{'lane':7s} {'travel':>6s} {'pelvis median':>13s} {'lowest':>7s} {'stance knee p95':>15s}")
-    for lane, degrees, median, lowest, knee in measure(side, back, args.lanes):
-        print(f"{lane:7s} {degrees:6d} {median:13.3f} {lowest:7.3f} {knee:15.1f}")
+    print(f"{'lane':7s} {'travel':>6s} {'pelvis median':>13s} {'lowest':>7s} {'stance knee p95':>15s} "
+          f"{'joint step':>10s} {'swing gap cm':>12s}")
+    for lane, degrees, median, lowest, knee, step, gap in measure(side, back, args.lanes):
+        print(f"{lane:7s} {degrees:6d} {median:13.3f} {lowest:7.3f} {knee:15.1f} {step:10.1f} "
+              f"{gap * 100:12.1f}")
 
 
 if __name__ == "__main__":

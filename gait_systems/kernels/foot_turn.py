@@ -23,6 +23,7 @@ its ball sank 6.7 mm into random H = 0.3 ground.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -67,15 +68,25 @@ def hold_shift(heel_off: Array, toe_off: Array, yaw: Array, turned: Array) -> Ar
     return np.asarray(turned, dtype=float)[:, None] * run[:, ::2]
 
 
-def toes_on_ground(toe_bend: Array, pitch: Array, ground_pitch: Array, turned: Array) -> Array:
+TOES_DOWN_FROM = 0.25
+"""Share of a swing over which a turned foot's real toes come to lie along the ground under it
+(:func:`toes_on_ground`), from none: a foot turned round as its swing began, its real heel up, bent its
+toes from the real foot's bend to the ground under it at once, 9-11 deg in that frame on H = 0.3 ground
+(a walker reversing from walking ahead to backing off at 0.8-1.0 m/s)."""
+
+
+def toes_on_ground(toe_bend: Array, pitch: Array, ground_pitch: Array, turned: Array,
+                   down: Callable[[], Array]) -> Array:
     """Toe bend ``(W, 2)`` (radians, up from the foot) of feet of working ``pitch`` over ground of working
     ``ground_pitch``: a turned foot (``turned`` 1) pointing its real toes down, its working toes up, bends
     them up by as much, to lie on the ground (people land backward on the ball with the toes flat), at least
-    its ``toe_bend``; a real foot's ``toe_bend`` as it is."""
+    its ``toe_bend``; a real foot's ``toe_bend`` as it is. ``down()``: ``(W, 2)`` how much of that the toes
+    take, 1 in stance, rising over the first :data:`TOES_DOWN_FROM` of a swing (called only with a foot
+    turned)."""
     on = np.asarray(turned) != 0.0
     if not np.any(on):  # (every frame, for every walker: most walk on their real feet)
         return toe_bend
-    return np.where(on, np.maximum(toe_bend, pitch - ground_pitch), toe_bend)
+    return np.where(on, np.maximum(toe_bend, (pitch - ground_pitch) * down()), toe_bend)
 
 
 def real_foot_angles(yaw: Array, pitch: Array, toe_bend: Array, turned: Array) -> tuple[Array, Array, Array]:
