@@ -170,9 +170,8 @@ SIDE_SPEED = 0.5
 """Fastest walk straight sideways, m/s: the fastest the walking bounds are tested at (issue 23 asks 0.8;
 there a side step turns the trailing foot 11 deg in a frame, and a 45-degree slant a foot 12.4)."""
 
-BACK_SPEED = 0.6
-"""Fastest walk straight backward, m/s: the fastest the walking bounds are tested at (issue 23 asks 1.0;
-there a foot turns 11-14 deg a frame and a thigh 95 deg in one frame up a 10-degree ramp)."""
+BACK_SPEED = 1.0
+"""Fastest walk straight backward, m/s (issue 23's): the fastest the walking bounds are tested at."""
 
 
 def speed_cap(travel: Array) -> Array:
@@ -202,12 +201,20 @@ def blend_velocity(speed: Array, walking: Array, h: Array, v: Array, body: Array
     return out_v, np.where(out_v > 1e-6, np.arctan2(-new[:, 1], new[:, 0]), h)
 
 
+BACK_CADENCE = 2.0
+"""Backward steps come at the cadence of walking ahead this many times as fast: people's backward strides
+are shorter than their forward ones at a speed, their cadence higher (Grasso, Bianchi & Lacquaniti 1998).
+At 1.0 m/s backward the adult's pelvis rode 0.749 m above a 10-degree ramp at the cadence of the wish
+(0.902 walking ahead up it), 0.844 at twice it; 2.5 times turned a thigh 12 deg a frame on the stairs."""
+
+
 def cadence_speed(wish: Array, own: Array, travel: Array) -> Array:
     """The speed ``(N,)`` whose cadence a walker wishing ``wish`` m/s at ``travel`` (rad) from its facing
-    steps at (:func:`gait_systems.kernels.steering.tempo_for_speed`): the wish walking ahead or back, up
-    to the walker's ``own`` speed's cadence sideways (side steps are short, the feet kept under the body,
-    and quick)."""
-    return np.maximum(wish, own * np.abs(np.sin(travel)))
+    steps at (:func:`gait_systems.kernels.steering.tempo_for_speed`): the wish walking ahead, up to the
+    walker's ``own`` speed's cadence sideways (side steps are short, the feet kept under the body, and
+    quick), up to :data:`BACK_CADENCE` times the wish's backward."""
+    back = BACK_CADENCE * wish * np.maximum(-np.cos(travel), 0.0)
+    return np.maximum(np.maximum(wish, own * np.abs(np.sin(travel))), back)
 
 
 def travel_aim(pos: Array, origin: Array, heading: Array, foothold_wf: Array, walking: Array) -> Array:

@@ -31,7 +31,7 @@ SECONDS = 14.0
 TRAVEL = (0, 45, 90, 135, 180)
 """Degrees from the facing to the travel direction (to the walker's left)."""
 
-SPEED = {0: None, 45: 0.6, 90: 0.5, 135: 0.5, 180: 0.6}
+SPEED = {0: None, 45: 0.6, 90: 0.5, 135: 0.5, 180: 1.0}
 """Speed (m/s) asked of each travel direction (None: the walker's own, 1.33 m/s)."""
 
 FEET_GAP = 0.05
