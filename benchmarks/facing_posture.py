@@ -5,9 +5,9 @@ timed test.
 Run: ``python -m benchmarks.facing_posture [--speeds 0.5 0.6] [--lanes flat up10 down10 H0.3 stairs]``.
 
 Each lane of :mod:`tests.gait.test_facing` (flat, random H = 0.3, 10-degree ramps, stairs) holds five
-``normal`` walkers travelling +X while facing 0, 45, 90, 135 and 180 degrees away; ``--speeds`` are the
-sideways and backward speeds asked (the slants: 0.6 m/s forward, the sideways speed backward, as the
-test; default: the caps of :mod:`gait_systems.kernels.travel`). Over the last 8 of 14 s, per walker: the
+``normal`` walkers travelling +X while facing 0, 45, 90, 135 and 180 degrees away; ``--speeds`` set the
+sideways and backward caps (default: :mod:`gait_systems.kernels.travel`'s) and each direction is asked
+its cap (:func:`gait_systems.kernels.travel.speed_cap`, as the test). Over the last 8 of 14 s, per walker: the
 pelvis's median height above the ground under it and its lowest (m), and the 95th percentile of the
 stance knees' flexion (degrees; the probe's contact flags); over the whole run, the worst joint step in
 a 60 Hz frame (degrees) and the least swing gap (cm, :func:`gait_systems.metrics.swing_foot_gap`).
@@ -45,7 +45,9 @@ def measure(side: float, back: float, names: list[str]
     terrain = lanes.WalkerLanes([lanes.LANES[n] for n in names])
     gs.install_gait_systems(terrain)
     model = load_model(character_path("adult"))
-    speed = {0: None, 45: 0.6, 90: side, 135: side, 180: back}
+    travel.SIDE_SPEED, travel.BACK_SPEED = side, back  # (each direction is asked its cap, as in the test)
+    speed = {d: None if d == 0 else round(float(travel.speed_cap(np.radians([d]))[0]), 2)
+             for d in lanes.TRAVEL}
     labels = []
     for k, lane in enumerate(names):
         for j, degrees in enumerate(lanes.TRAVEL):
@@ -94,7 +96,6 @@ def main() -> None:
     parser.add_argument("--lanes", nargs="+", default=list(lanes.LANES), choices=list(lanes.LANES))
     args = parser.parse_args()
     side, back = args.speeds
-    travel.SIDE_SPEED, travel.BACK_SPEED = max(side, travel.SIDE_SPEED), max(back, travel.BACK_SPEED)
     print(f"sideways {side} m/s, backward {back} m/s; over the last {lanes.SECONDS - SKIP_S:.0f} s")
     print(f"{'lane':7s} {'travel':>6s} {'pelvis median':>13s} {'lowest':>7s} {'stance knee p95':>15s} "
           f"{'joint step':>10s} {'swing gap cm':>12s}")

@@ -174,6 +174,8 @@ class StepPlanningProcessor(GaitStage):
             s["heel_rest_ms"][walkers, leg], s["toe_rest_ms"][walkers, leg], s["toe_len_rest"][walkers, leg],
             turned)
         if body_yaw is not None:
+            eff["step"] = travel.side_step_length(eff["step"], body_yaw,
+                                                  s["thigh_len"][walkers, leg] + s["shin_len"][walkers, leg])
             eff["width"] = travel.side_step_width(eff["width"], eff["step"], body_yaw,
                                                   travel.SIDE_STEP_GAP + travel.TURNED_GAP * turned)
             crouch = travel.SIDE_CROUCH * np.abs(np.sin(body_yaw)) * s["len_scale"][walkers]
@@ -303,9 +305,10 @@ class LegsProcessor(GaitStage):
             step = np.where(across, travel.foot_spread(s["foothold_wf"]), step)
         base = heel_off.heel_off_base(step, s["thigh_len"].mean(axis=1) + s["shin_len"].mean(axis=1),
                                       np.linalg.norm(s["toe_off_ms"], axis=-1).mean(axis=1))
-        legs.enter_phases(s, phase, crossed, base, hip_wf, self.pool.step_dt)
+        rate = travel.lift_share(s["travel_yaw"])
+        legs.enter_phases(s, phase, crossed, base, hip_wf, self.pool.step_dt, lift_share=rate)
         self._record_events(s, crossed, phase)
-        legs.evaluate_feet(s, t, phase, hip_wf, self.pool.step_dt)
+        legs.evaluate_feet(s, t, phase, hip_wf, self.pool.step_dt, lift_share=rate)
         s["toe_bend"][:] = foot_turn.toes_on_ground(s["toe_bend"], s["foot_pitch"], s["ground_pitch"],
                                                     s["foot_turned"], lambda: _toes_down(s["gait"], phase, t))
         stance_limits.limit_dorsiflexion(s, t, phase, hip_wf, self.pool.step_dt)

@@ -157,8 +157,13 @@ def swing_at(start: Array, target: Array, ground_y: float, height: Array, rotati
             toe_bend * min(max(1.0 - u / shape[gs.TOE_RETURN], 0.0), 1.0))
 
 
+def _lift_share(share: Array | None, step_dt: Array) -> Array:
+    """Rows' shares ``(W,)`` of the table's heel rise rate (``lift_share``; None: 1, the whole rate)."""
+    return np.ones(np.shape(step_dt)) if share is None else as_rows(share)
+
+
 def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Array, hip_wf: Array,
-                 step_dt: Array, shapes: Array = gs.SHAPES) -> None:
+                 step_dt: Array, shapes: Array = gs.SHAPES, lift_share: Array | None = None) -> None:
     """Entry actions of legs that just crossed a boundary, at the exact boundary (in place).
 
     The old phase is finished as if time were at its end, then the new one records its anchor: loading
@@ -166,7 +171,8 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
     flexion (which :func:`gait_systems.kernels.heel_off.heel_off_knee_at` eases from) and the least heel
     rise ``base`` ``(W,)`` (kept through heel-off: a step replanned there keeps it), swing its start heel:
     the heel-off foot carried on to the phase's end at its rate limit, for the hips ``hip_wf``
-    ``(W, 2, 3)`` and the rows' sub-steps ``step_dt`` ``(W,)`` seconds; a swing planned for the push-off
+    ``(W, 2, 3)`` and the rows' sub-steps ``step_dt`` ``(W,)`` seconds (at ``lift_share`` ``(W,)`` of the
+    table's rate; None: all of it); a swing planned for the push-off
     the pelvis keys foresaw starts from the foot as it is (its height curve's first point and handle move,
     its pitch curve's first point). ``s`` holds ``(W, 2, ...)`` leg arrays (the pool's own, written in
     place by one compiled loop); ``shapes``: :mod:`gait_systems.kernels.gait_shape`'s rows, each row
@@ -175,7 +181,8 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
                                           "ground_pitch", "ground_toe_y", "knee_flex", "toe_len", "thigh_len",
                                           "shin_len", "t", "cycle_s", "heel_rest_ms", "toe_rest_ms",
                                           "toe_len_rest", "foot_turn_next")),
-                as_rows(base), as_rows(hip_wf), as_rows(step_dt), shapes, s["gait"], TABLES.phase_starts,
+                as_rows(base), as_rows(hip_wf), as_rows(step_dt), _lift_share(lift_share, step_dt), shapes,
+                s["gait"], TABLES.phase_starts,
                 TABLES.foot, phase_new, crossed,
                 *(s[k] for k in ("heel_anchor_wf", "foot_yaw", "land_rel", "ankle_anchor_wf",
                                  "anchor_pitch", "toe_anchor_wf", "ho_knee0", "ho_lift", "ho_base",
@@ -188,7 +195,7 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
 def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: Array, ground_pitch: Array,
                 ground_toe_y: Array, knee_flex: Array, toe_len: Array, thigh: Array, shin: Array, t: Array,
                 cycle_s: Array, heel_rest: Array, toe_rest: Array, toe_len_rest: Array, turn_next: Array,
-                base: Array, hip: Array, step_dt: Array, shapes: Array, gait: Array,
+                base: Array, hip: Array, step_dt: Array, lift_share: Array, shapes: Array, gait: Array,
                 phase_starts: Array, foot: Array, phase_new: Array, crossed: Array, heel_anchor: Array,
                 foot_yaw: Array, land_rel: Array, ankle_anchor: Array, anchor_pitch: Array,
                 toe_anchor: Array, ho_knee0: Array, ho_lift: Array, ho_base: Array, swing_start: Array,
@@ -229,7 +236,7 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
                                     ho_knee0[w, leg], ho_base[w, leg], 1.0, toe_off[w, leg], toe_len[w, leg],
                                     thigh[w, leg], shin[w, leg], shape, rot, step, scratch)
                 before = max(step_dt[w] - (t[w, leg] - phase_starts[gait[w], ph]) * cycle_s[w], 0.0)
-                ho_lift[w, leg] = advance_lift(ho_lift[w, leg], want, before, shape)
+                ho_lift[w, leg] = advance_lift(ho_lift[w, leg], want, before * lift_share[w], shape)
                 pitch, angle = heel_off_ankle_into(toe_anchor[w, leg], foot_yaw[w, leg], anchor_pitch[w, leg],
                                                    ho_lift[w, leg], toe_off[w, leg], toe_len[w, leg], rot,
                                                    step,
@@ -260,13 +267,14 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
 
 
 def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, step_dt: Array,
-                  shapes: Array = gs.SHAPES) -> None:
+                  shapes: Array = gs.SHAPES, lift_share: Array | None = None) -> None:
     """Foot pose of every leg at leg phase time ``t`` ``(W, 2)`` (in place), in one compiled loop.
 
     Loading response turns the foot down about its landed heel, mid-stance holds it flat, heel-off
     raises the heel about the pinned ball as far as the leg's knee course asks
     (:func:`gait_systems.kernels.heel_off.heel_lift_at`, for the hips ``hip_wf`` ``(W, 2, 3)``; at the
-    table's rate over each row's ``step_dt`` ``(W,)`` seconds, ``ho_lift`` keeping it), the swing follows
+    table's rate, or ``lift_share`` ``(W,)`` of it, over each row's ``step_dt`` ``(W,)`` seconds, ``ho_lift``
+    keeping it), the swing follows
     its curves (:func:`swing_heel`) at the step's planned pace (:mod:`gait_systems.kernels.swing_timing`),
     held within reach (:func:`trim_swing_ankle_into`). Writes ``ankle_target_wf``, ``foot_pitch``,
     ``foot_yaw``, ``toe_bend``, ``heel_wf`` and ``toe_wf`` (the latter two for the pose the IK aims at);
@@ -280,7 +288,7 @@ def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, st
         "swing_timing", "swing_along", "swing_bulge", "rest_rel_ms", "thigh_len", "shin_len", "toe_len",
         "ho_base")),
         as_rows(t), phase, s["gait"], TABLES.phase_starts, TABLES.phase_ends, TABLES.foot, as_rows(hip_wf),
-        as_rows(step_dt), shapes, s["ho_lift"],
+        as_rows(step_dt), _lift_share(lift_share, step_dt), shapes, s["ho_lift"],
         *(s[k] for k in ("ankle_target_wf", "foot_pitch", "foot_yaw", "toe_bend", "heel_wf", "toe_wf")))
 
 
@@ -292,7 +300,8 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                swing_timing: Array, swing_along: Array, swing_bulge: Array, rest_rel: Array, thigh: Array,
                shin: Array, toe_len: Array, ho_base: Array, t: Array, phase: Array, gait: Array,
                phase_starts: Array, phase_ends: Array,
-               foot: Array, hip: Array, step_dt: Array, shapes: Array, ho_lift: Array, ankle: Array,
+               foot: Array, hip: Array, step_dt: Array, lift_share: Array, shapes: Array, ho_lift: Array,
+               ankle: Array,
                pitch: Array, yaw: Array, toe_bend: Array, heel_wf: Array, toe_wf: Array) -> None:
     rot, step, heel, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
     for w in range(t.shape[0]):
@@ -316,7 +325,7 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                 want = heel_lift_at(hip[w, leg], toe_anchor[w, leg], yaw[w, leg], anchor_pitch[w, leg],
                                     ho_knee0[w, leg], ho_base[w, leg], u, toe_off[w, leg], toe_len[w, leg],
                                     thigh[w, leg], shin[w, leg], shape, rot, step, scratch)
-                ho_lift[w, leg] = advance_lift(ho_lift[w, leg], want, step_dt[w], shape)
+                ho_lift[w, leg] = advance_lift(ho_lift[w, leg], want, step_dt[w] * lift_share[w], shape)
                 pitch[w, leg], toe_bend[w, leg] = heel_off_ankle_into(
                     toe_anchor[w, leg], yaw[w, leg], anchor_pitch[w, leg], ho_lift[w, leg], toe_off[w, leg],
                     toe_len[w, leg], rot, step, ankle[w, leg])

@@ -71,7 +71,7 @@ from gait_systems.kernels.swing import (
     ground_rows,
 )
 from gait_systems.kernels.swing_timing import swing_pace, timing_table
-from gait_systems.kernels.travel import swing_bulge
+from gait_systems.kernels.travel import lift_share, swing_bulge
 
 Array = np.ndarray
 Ground = Callable[[Array, Array], Array]
@@ -223,8 +223,10 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     land_reach = knee_reach(thigh, shin, gait_shape.value(gait_shape.LANDING_KNEE))
     margin, land_margin = double_support_margins(rough, new_y - hold_other[:, 1], land_reach / (thigh + shin))
     base_o = heel_off_base(eff["step"], thigh + shin, np.linalg.norm(toe_off_o, axis=-1))
+    # (the heel's rate: a share of it stepping across the facing, kernels/travel.py's lift_share)
+    lift_cycle = s["cycle_s"][w] * lift_share(s["travel_yaw"][w])
     trail_ankle, reach_o = trailing_heel_off(toe_o, yaw_o, pitch_o, s["ho_knee0"][w, other], base_o,
-                                             s["cycle_s"][w], toe_off_o,
+                                             lift_cycle, toe_off_o,
                                              s["toe_len"][w, other], s["thigh_len"][w, other],
                                              s["shin_len"][w, other], margin)
 
@@ -311,7 +313,8 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     lift = lift_at_toe_off(np.where(swinging, s["ho_lift"][w, leg], 0.0),
                            np.where(swinging, SWING_START, HEEL_OFF_START),
                            _hips_at(s, w, leg, tau, tau[:, None] + t_ho[None, :] - t_now[:, None]),
-                           s["cycle_s"][w], toe_anchor, yaw, anchor_pitch, s["ho_knee0"][w, leg],
+                           s["cycle_s"][w] * lift_share(s["travel_yaw"][w]), toe_anchor, yaw, anchor_pitch,
+                           s["ho_knee0"][w, leg],
                            s["ho_base"][w, leg], toe_off, toe_len, thigh, shin)
     ankle_end = heel_off_ankle(toe_anchor, yaw, anchor_pitch, lift, toe_off, toe_len)
     pitch_start = anchor_pitch - lift

@@ -37,10 +37,10 @@ side step closes in on the leading one (:func:`side_step_width`): the issue's 5 
 turned out and the swing's path."""
 
 
-TURNED_GAP = 0.03
+TURNED_GAP = 0.06
 """What a step on the foot turned round (:mod:`gait_systems.kernels.foot_turn`: a backward slant) adds to
 :data:`SIDE_STEP_GAP`: its swing leads with the ball, the heel trailing, and passed the stance foot's toes
-4.2 cm off on the stairs with the real foot's gap."""
+4.2 cm off on the stairs with the real foot's gap, 4.3 cm at 0.63 m/s with 3 cm more (6.5 now)."""
 
 
 SIDE_CROUCH = 0.04
@@ -55,6 +55,33 @@ def side_step_width(width: Array, step: Array, body_yaw: Array, gap: Array | flo
     sideways share of the step so that the trailing foot of a side step stops ``gap`` (m) short of the
     leading one (the feet never cross)."""
     return np.maximum(width, np.abs(np.sin(body_yaw)) * (step + gap))
+
+
+SIDE_STEP_MOST = 0.37
+"""Longest advance of a step's sideways share (m per metre of thigh + shin): a side step's lead foot lands
+twice the advance and :data:`SIDE_STEP_GAP` beyond the other foot. From standing, the first lead step at
+0.8 m/s sideways spanned 0.87 m (0.66 m after it) and, the pelvis dropping 8 cm into it, the trailing
+foot turned 11-12.8 deg a frame as it lifted."""
+
+
+def side_step_length(step: Array, body_yaw: Array, leg: Array) -> Array:
+    """Step lengths ``(N,)`` of steps of length ``step`` along a travel direction at ``body_yaw`` (rad) from
+    the facing, for legs of thigh + shin ``leg`` ``(N,)``: their sideways share at most
+    :data:`SIDE_STEP_MOST` of the leg."""
+    return np.minimum(step, SIDE_STEP_MOST * leg / np.maximum(np.abs(np.sin(body_yaw)), 1e-6))
+
+
+SIDE_LIFT_SHARE = 0.76
+"""Share of the walk's heel rise rate (the shape table's ``lift_rate``) of a heel-off foot stepping straight
+sideways (:func:`lift_share`). Its heel rises as the hips move away across it, fastest in the last frames
+of stance, where walking ahead the shin tilting forward takes up part of the ankle's turn; at the whole
+rate the trailing foot turned 9.5-11.5 deg a frame at 0.8 m/s sideways."""
+
+
+def lift_share(travel_yaw: Array) -> Array:
+    """Rows' shares ``(N,)`` of the heel rise rate of walkers travelling ``travel_yaw`` ``(N,)`` (rad) from
+    their facing: 1 ahead (exactly), :data:`SIDE_LIFT_SHARE` straight sideways, between with the sine."""
+    return 1.0 - (1.0 - SIDE_LIFT_SHARE) * np.abs(np.sin(travel_yaw))
 
 
 def swing_bulge(start: Array, target: Array, hip: Array) -> Array:
@@ -166,21 +193,25 @@ def feet_square(foot_yaw: Array, fpa: Array) -> Array:
     return np.all(np.abs(np.mod(square + np.pi, 2.0 * np.pi) - np.pi) < HEADING_TOLERANCE, axis=1)
 
 
-SIDE_SPEED = 0.5
-"""Fastest walk straight sideways, m/s: the fastest the walking bounds are tested at (issue 23 asks 0.8;
-there a side step turns the trailing foot 11 deg in a frame, and a 45-degree slant a foot 12.4)."""
+SIDE_SPEED = 0.8
+"""Fastest walk straight sideways, m/s (issue 23's): the fastest the walking bounds are tested at."""
 
 BACK_SPEED = 1.0
 """Fastest walk straight backward, m/s (issue 23's): the fastest the walking bounds are tested at."""
 
+SLANT = 1.25
+"""How much a forward slant's cap falls below its sideways share's (:func:`speed_cap`): 0.6 m/s at 45
+degrees (0.7 turned a foot 11.5 deg a frame on the stairs, 0.9 a shin 15 up the 10-degree ramp)."""
+
 
 def speed_cap(travel: Array) -> Array:
     """Fastest speed ``(N,)`` (m/s; infinite straight ahead) of walking at ``travel`` ``(N,)`` (rad) from the
-    facing: an ellipse through :data:`SIDE_SPEED` sideways and :data:`BACK_SPEED` backward, open ahead
-    (the forward half keeps the walker's own speeds, slanting steps capped by their sideways share)."""
-    c, s = np.cos(travel), np.sin(travel)
-    back = np.minimum(c, 0.0) / BACK_SPEED
-    inv = np.sqrt(back * back + (s / SIDE_SPEED) ** 2)
+    facing: :data:`SIDE_SPEED` sideways and :data:`BACK_SPEED` backward, between them a straight line
+    (the sideways and backward shares' times summing to 1: 0.63 m/s at 135 degrees, where 0.7 turned a
+    turned foot 12.9 deg a frame landing on the stairs), and open ahead, the forward slants capped by
+    their sideways share and :data:`SLANT`."""
+    c, s = np.cos(travel), np.abs(np.sin(travel))
+    inv = np.where(c < 0.0, -c / BACK_SPEED + s / SIDE_SPEED, s * (1.0 + SLANT * c) / SIDE_SPEED)
     return np.where(inv > 1e-9, 1.0 / np.maximum(inv, 1e-9), np.inf)
 
 
@@ -208,13 +239,23 @@ At 1.0 m/s backward the adult's pelvis rode 0.749 m above a 10-degree ramp at th
 (0.902 walking ahead up it), 0.844 at twice it; 2.5 times turned a thigh 12 deg a frame on the stairs."""
 
 
+SIDE_CADENCE = 3.5
+"""Side steps come at the cadence of walking ahead this many times as fast (at least the walker's own
+speed's): at 0.8 m/s sideways at the own speed's the lead step spanned 1.0 m and the pelvis rode 0.457 m
+above the 10-degree ramp (0.902 walking ahead up it), 0.783 now (2.5 times: 0.66, before
+:data:`SIDE_STEP_MOST` and :func:`lift_share`)."""
+
+
 def cadence_speed(wish: Array, own: Array, travel: Array) -> Array:
     """The speed ``(N,)`` whose cadence a walker wishing ``wish`` m/s at ``travel`` (rad) from its facing
-    steps at (:func:`gait_systems.kernels.steering.tempo_for_speed`): the wish walking ahead, up to the
-    walker's ``own`` speed's cadence sideways (side steps are short, the feet kept under the body, and
-    quick), up to :data:`BACK_CADENCE` times the wish's backward."""
-    back = BACK_CADENCE * wish * np.maximum(-np.cos(travel), 0.0)
-    return np.maximum(np.maximum(wish, own * np.abs(np.sin(travel))), back)
+    steps at (:func:`gait_systems.kernels.steering.tempo_for_speed`): the wish walking ahead; sideways at
+    least the walker's ``own`` speed's cadence and :data:`SIDE_CADENCE` times the wish's (side steps are
+    short, the feet kept under the body, and quick), backward :data:`BACK_CADENCE` times the wish's; a wish
+    past :func:`speed_cap` counts as the cap."""
+    wish = np.minimum(wish, speed_cap(travel))
+    side, back = np.abs(np.sin(travel)), np.maximum(-np.cos(travel), 0.0)
+    quick = wish * np.maximum(SIDE_CADENCE * side, BACK_CADENCE * back)
+    return np.maximum(np.maximum(wish, own * side), quick)
 
 
 def travel_aim(pos: Array, origin: Array, heading: Array, foothold_wf: Array, walking: Array) -> Array:

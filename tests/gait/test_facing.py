@@ -22,6 +22,7 @@ from engine.terrain import flat_profile, midpoint_displacement_profile, profile_
 from gait_systems import metrics
 from gait_systems.kernels import steering
 from gait_systems.kernels.clock import LOADING, SWING
+from gait_systems.kernels.travel import speed_cap
 from gait_systems.recording import record_walk
 from gait_systems.world import gait_world
 
@@ -31,8 +32,9 @@ SECONDS = 14.0
 TRAVEL = (0, 45, 90, 135, 180)
 """Degrees from the facing to the travel direction (to the walker's left)."""
 
-SPEED = {0: None, 45: 0.6, 90: 0.5, 135: 0.5, 180: 1.0}
-"""Speed (m/s) asked of each travel direction (None: the walker's own, 1.33 m/s)."""
+SPEED = {d: None if d == 0 else round(float(speed_cap(np.radians([d]))[0]), 2) for d in TRAVEL}
+"""Speed (m/s) asked of each travel direction: its cap (:func:`gait_systems.kernels.travel.speed_cap`:
+0.6, 0.8, 0.63 and 1.0 m/s at 45, 90, 135 and 180 degrees; None ahead: the walker's own, 1.33 m/s)."""
 
 FEET_GAP = 0.05
 """Least distance (m) between a swinging foot's centre line and the stance foot's."""
