@@ -71,7 +71,7 @@ from gait_systems.kernels.swing import (
     ground_rows,
 )
 from gait_systems.kernels.swing_timing import swing_pace, timing_table
-from gait_systems.kernels.travel import lift_share, swing_bulge
+from gait_systems.kernels.travel import lift_share, swing_bulge, turning_swing
 
 Array = np.ndarray
 Ground = Callable[[Array, Array], Array]
@@ -341,8 +341,10 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     }
     hip_z = hip_rel[rows, leg, 2]  # the hip line the swing bulges toward
     bulge = np.zeros(n)
-    along = s["travel_yaw"][w] != 0.0
-    if np.any(along):  # a step along a travel direction: toward its mid-swing hip, across its path
+    # a step along a travel direction, or one turning its foot (a turn's steps: kernels/travel.py), bulges
+    # toward its mid-swing hip, across its path
+    along = (s["travel_yaw"][w] != 0.0) | turning_swing(yaw, yaw_new)
+    if np.any(along):
         bulge = np.where(along, swing_bulge(start_heel, hold_new, hip_sw[:, samples // 2]), 0.0)
         hip_z = np.where(along, hold_new[:, 2] + bulge, hip_z)
     height = adapt_swing_to_terrain(swing_rows, hip_sw[:, 1:], u[1:], hip_z, thigh, shin,

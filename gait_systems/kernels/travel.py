@@ -96,6 +96,19 @@ def swing_bulge(start: Array, target: Array, hip: Array) -> Array:
     return (d[:, 0] * off[:, 1] - d[:, 1] * off[:, 0]) / length
 
 
+TURNING_SWING = 0.15
+"""Least turn (rad) of a swinging foot's yaw, toe off to landing, for which its swing bulges as a step
+along a travel direction does (:func:`swing_bulge`, toward the mid-swing hip across its path), not toward
+the frame's hip line: a walker turned round from walking ahead crossed its swinging foot 1.0 cm from the
+stance foot (3.3 cm now). Walking straight the feet turn by none."""
+
+
+def turning_swing(start_yaw: Array, target_yaw: Array) -> Array:
+    """Whether swings from foot yaw ``start_yaw`` to ``target_yaw`` ``(N,)`` (rad) turn the foot by
+    :data:`TURNING_SWING` or more."""
+    return np.abs(np.mod(target_yaw - start_yaw + np.pi, 2.0 * np.pi) - np.pi) >= TURNING_SWING
+
+
 LINE_DRIFT = 0.5
 """Distance (m, reference size) of the stance foot from the frame's walking line past which a step is
 planned beside it (:func:`plan_along_travel`): walking ahead the feet keep within a step width of it."""
