@@ -9,9 +9,11 @@ with a :class:`gait_systems.WalkIntent` toward a random point of the square, hal
 :class:`gait_systems.PathFollower` round four random points of it, all steered round each other.
 After :data:`WARMUP_FRAMES` frames, each of ``--frames`` frames is timed (process CPU time, which
 leaves out what other processes on a shared machine take) and, inside it, each gait stage; prints
-the median frame and the median of each stage (the steering stage holds the neighbour search and
-the avoidance), in ms. ``--unsteered`` times :mod:`benchmarks.crowd`'s crowd (walkers that only walk
-straight) of each ``--count`` the same way instead, to see which stages cost the same at any count.
+the median frame and the median of each stage, in ms; after the steering stage, in brackets, the
+medians of its neighbour search (``search``) and avoidance kernel (``avoid``), the rest of it being
+the wishes, the walls ahead and the pace. ``--unsteered`` times :mod:`benchmarks.crowd`'s crowd
+(walkers that only walk straight) of each ``--count`` the same way instead, to see which stages cost
+the same at any count.
 ``--threads N`` runs in the threaded mode (:func:`gait_systems.set_threads`); the process's CPU time
 then counts every thread's, so the wall-clock medians are printed too (meaningful only on cores
 nobody else uses).
@@ -20,8 +22,10 @@ nobody else uses).
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 import time
+from collections.abc import Callable
 
 import esper
 import numpy as np
@@ -30,6 +34,7 @@ import gait_systems as gs
 from benchmarks.crowd import FRAME_DT, spawn_crowd
 from benchmarks.gait_frame import _model
 from engine.terrain import hills_heightfield
+from gait_systems.kernels import avoidance, neighbours
 
 Array = np.ndarray
 WARMUP_FRAMES = 60
@@ -62,24 +67,42 @@ def spawn_steered(count: int, density: float, model, seed: int = 0) -> float:
     return side
 
 
+PARTS = {"search": (neighbours, "nearest_neighbours"), "avoid": (avoidance, "avoid")}
+"""The steering stage's parts timed inside it (printed after it): the neighbour search and the avoidance
+kernel (the rest of the stage: the wishes, the walls ahead, the pace and the frame turns)."""
+
+
+def _timed(inner: Callable, name: str, spent: dict[str, list[float]],
+           spent_wall: dict[str, list[float]]) -> Callable:
+    """``inner`` adding its CPU and wall-clock seconds to the last entry of ``spent[name]`` and
+    ``spent_wall[name]``."""
+    @functools.wraps(inner)
+    def timed(*args, **kwargs):
+        t0, c0 = time.perf_counter(), time.process_time()
+        out = inner(*args, **kwargs)
+        spent[name][-1] += time.process_time() - c0
+        spent_wall[name][-1] += time.perf_counter() - t0
+        return out
+
+    return timed
+
+
 def time_stages(frames: int) -> tuple[Array, dict[str, Array], Array, dict[str, Array]]:
     """CPU seconds ``(frames,)`` of each frame and of each gait stage within it (by class name, summed
-    over the frame's sub-steps), and the same in wall-clock seconds."""
+    over the frame's sub-steps; the steering's :data:`PARTS` after it), and the same in wall-clock
+    seconds."""
     spent: dict[str, list[float]] = {}
     spent_wall: dict[str, list[float]] = {}
     stages = gs.gait_world().stages
-    names = [type(stage).__name__ for stage in stages]  # (in pipeline order)
+    names = []  # (in pipeline order)
     for stage in stages:
         name = type(stage).__name__
-        inner = stage.step
-
-        def timed(inner=inner, name=name) -> None:
-            t0, c0 = time.perf_counter(), time.process_time()
-            inner()
-            spent[name][-1] += time.process_time() - c0
-            spent_wall[name][-1] += time.perf_counter() - t0
-
-        stage.step = timed
+        names.append(name)
+        stage.step = _timed(stage.step, name, spent, spent_wall)
+        if stage.stage == "steering":  # (its parts are timed inside it)
+            names.extend(PARTS)
+    for part, (module, attr) in PARTS.items():
+        setattr(module, attr, _timed(getattr(module, attr), part, spent, spent_wall))
     total, wall = np.empty(frames), np.empty(frames)
     for f in range(frames):
         for name in names:
@@ -90,6 +113,8 @@ def time_stages(frames: int) -> tuple[Array, dict[str, Array], Array, dict[str, 
         total[f], wall[f] = time.process_time() - c0, time.perf_counter() - t0
     for stage in stages:
         del stage.step
+    for module, attr in PARTS.values():
+        setattr(module, attr, getattr(module, attr).__wrapped__)
     return (total, {k: np.asarray(v) for k, v in spent.items()}, wall,
             {k: np.asarray(v) for k, v in spent_wall.items()})
 
@@ -115,6 +140,18 @@ def measure(count: int, density: float | None, frames: int, model) -> dict[str, 
     return out
 
 
+def stage_text(ms: dict[str, float]) -> str:
+    """The stages' medians ``ms`` (by class name, the steering's :data:`PARTS` after it) as printed:
+    ``Steering 5.10 (search 1.20, avoid 2.70), TerrainQuery 0.70, ...``."""
+    out, parts = [], list(PARTS)
+    for k, v in ms.items():
+        if k in PARTS:
+            out[-1] += f"{' (' if k == parts[0] else ', '}{k} {v:.2f}{')' if k == parts[-1] else ''}"
+        else:
+            out.append(f"{k.removesuffix('Processor')} {v:.2f}")
+    return ", ".join(out)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Print the frame and stage medians of each density."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -137,9 +174,8 @@ def main(argv: list[str] | None = None) -> int:
             m = measure(count, density, args.frames, model)
             crowd = "unsteered walkers" if density is None else f"steered walkers at {density:g}/m^2"
             for kind, suffix in (("CPU", ""), ("wall-clock", " wall"))[:1 + (args.threads > 1)]:
-                stages = ", ".join(f"{k.removesuffix(suffix).removesuffix('Processor')} {v:.2f}"
-                                   for k, v in m.items()
-                                   if k not in ("frame", "wall") and k.endswith(" wall") == bool(suffix))
+                stages = stage_text({k.removesuffix(suffix): v for k, v in m.items()
+                                     if k not in ("frame", "wall") and k.endswith(" wall") == bool(suffix)})
                 frame = m["wall" if suffix else "frame"]
                 print(f"{count} {crowd}, {args.threads} thread(s): frame {frame:.2f} ms {kind} median; "
                       f"stages (ms): {stages}", flush=True)
