@@ -101,6 +101,10 @@ SCHEMA: dict[str, Column] = {
     # the component's wished speed (m/s) before avoidance: past the run speed it runs (intent_gaits.py)
     **_cols("steering", steer_wish=()),
     **_cols("steering", default=1.0, steer_scale=(), steer_tempo=()),
+    # the avoidance's last answer as a bend of the wished heading and a share of the wished speed, held
+    # between its refreshes (steering_stage.SteeringProcessor._avoid)
+    **_cols("steering", avoid_bend=(), avoid_age=()),
+    **_cols("steering", default=1.0, avoid_share=()),
     **_cols("steering", WF_YAW, steer_yaw_offset=()),
     # the walking direction relative to the body's facing (issue 23; kernels/travel.py): 0 walks where the
     # walker faces; a frame turn leaves it (the body turns with the frame)

@@ -62,7 +62,8 @@ class SteeringProcessor(GaitStage):
         wish = h
         landing = np.any(entered(p.view("crossed"), p.view("phase"), p.view("gait"), HEEL_PIVOT), axis=1)
         free_v = v
-        h, v = self._avoid(steering.avoidance_points(pos, aim), h, v, steered, target, has_target, walking)
+        h, v = self._avoid(steering.avoidance_points(pos, aim), h, v, steered, target, has_target, walking,
+                           landing, fresh)
         v = np.where(steered, v, own)
         h, v, blocked = self._ahead(aim, wish, h, v, steered, step_len, landing)
         steered = steered | blocked
@@ -147,24 +148,51 @@ class SteeringProcessor(GaitStage):
         return h, v, blocked.copy()
 
     def _avoid(self, pos: Array, h: Array, v: Array, steered: Array, target: Array,
-               has_target: Array, heading: Array) -> tuple[Array, Array]:
-        """:func:`steering.avoid_neighbours` among the walkers simulated now and, with level of
-        detail narrowing the pool, the others as obstacles at their last place and motion (``heading``
-        ``(N,)``: where each walks now)."""
+               has_target: Array, heading: Array, landed: Array, fresh: Array) -> tuple[Array, Array]:
+        """The wished heading and speed ``h``, ``v`` ``(N,)`` bent by :func:`steering.avoid_neighbours`
+        among the walkers simulated now and, with level of detail narrowing the pool, the others as
+        obstacles at their last place and motion (``heading`` ``(N,)``: where each walks now). The
+        avoidance answers the walkers a foot of which ``landed`` (the frame turns), the ``fresh`` ones,
+        those it last answered :data:`steering.AVOID_REFRESH` ago and those whose last answer no longer
+        passes its velocity tests against their nearest (:func:`steering.held_clear`); the others keep
+        it as a bend of their wished heading and a share of their wished speed (``avoid_bend``,
+        ``avoid_share``)."""
         p = self.pool
+        n = h.size
+        age = p.view("avoid_age")
+        due = steering.avoid_due(landed | fresh, p.step_dt, age) & steered
+        # (a new walker's next ask is a third, two or three of the interval on: a crowd spawned at once
+        # asks in thirds)
+        age[fresh] = steering.AVOID_REFRESH * (p.view("entity")[fresh] % 3) / 3.0
+        bend, share = p.view("avoid_bend"), p.view("avoid_share")
+        held_h, held_v = h + bend, v * share
+        held = np.nonzero(steered & ~due)[0]
+        if held.size == 0 and not np.any(due):
+            return h, v
+        join = self._with_others
+        pos, now_h, now_v, clearance = join(pos, 0), join(heading, 1), join(p.view("steer_speed"), 2), \
+            join(p.view("clearance"), 3)
+        if held.size:
+            again = held[~steering.held_clear(pos, held, join(held_h, 1), join(held_v, 2), join(h, 1),
+                                              join(v, 2), clearance, now_h, now_v)]
+            due[again], age[again] = True, 0.0
+        if np.any(due):
+            new_h, new_v = steering.avoid_neighbours(
+                pos, join(h, 1), join(v, 2), join(due), clearance, now_heading=now_h, now_speed=now_v,
+                target_xz=join(target), has_target=join(has_target))
+            new_h, new_v = new_h[:n], new_v[:n]
+            bend[due], share[due] = steering.wrap_angle(new_h - h)[due], steering.speed_share(new_v, v)[due]
+            held_h, held_v = np.where(due, new_h, held_h), np.where(due, new_v, held_v)
+        return np.where(steered, held_h, h), np.where(steered, held_v, v)
+
+    def _with_others(self, mine: Array, part: int | None = None) -> Array:
+        """``mine`` ``(N, ...)`` with, under level of detail, the walkers outside the narrowed pool after
+        it: their ``obstacles[part]`` (place, heading, speed, clearance), or zeros (``part`` None)."""
         others = self.gait.lod.obstacles if self.gait.lod is not None else None
-        clearance, speed = p.view("clearance"), p.view("steer_speed")
-        if others is None or not np.any(steered):
-            return steering.avoid_neighbours(pos, h, v, steered, clearance, now_heading=heading,
-                                             now_speed=speed, target_xz=target, has_target=has_target)
-        n, m = h.size, others[1].size
-        no = np.zeros(m, dtype=bool)
-        h, v = steering.avoid_neighbours(
-            np.concatenate([pos, others[0]]), np.concatenate([h, others[1]]), np.concatenate([v, others[2]]),
-            np.concatenate([steered, no]), np.concatenate([clearance, others[3]]),
-            now_heading=np.concatenate([heading, others[1]]), now_speed=np.concatenate([speed, others[2]]),
-            target_xz=np.concatenate([target, np.zeros((m, 2))]), has_target=np.concatenate([has_target, no]))
-        return h[:n], v[:n]
+        if others is None:
+            return mine
+        theirs = np.zeros((others[1].size, *mine.shape[1:]), mine.dtype) if part is None else others[part]
+        return np.concatenate([mine, theirs])
 
     def _turn(self, rows: Array, err: Array, most: Array, ahead: Array, spot: Array) -> None:
         """Turn the frames of walkers ``rows`` (a foot just landed, or both stand) by their heading error,

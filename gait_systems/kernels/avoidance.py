@@ -13,7 +13,8 @@ positions and motions, so the asked heading does not flip between two choices (n
 forth); a slight preference for stepping to the right (:data:`RIGHT_BIAS`) breaks exact head-on
 symmetry the same way for everyone. A walker sent to a point where another walker with (about) the
 same goal already stands in its way stops there too, so a crowd sent to one point settles round it
-instead of treading in place.
+instead of treading in place. Between its asks a walker keeps its last answer while
+:func:`still_clear` passes it (:data:`gait_systems.kernels.steering.AVOID_REFRESH`).
 
 Positions are world ``(x, z)``; headings as :mod:`gait_systems.kernels.steering`'s (direction
 ``(cos h, -sin h)``, positive turns left, the walker's right is ``(sin h, cos h)``).
@@ -26,7 +27,7 @@ import math
 import numpy as np
 from numba import prange
 
-from engine.maths.compiled import block_span, jit_inline, jit_threaded, row_blocks, wrap_value
+from engine.maths.compiled import block_span, jit, jit_inline, jit_threaded, row_blocks, wrap_value
 
 Array = np.ndarray
 
@@ -387,19 +388,57 @@ def _safe_speed(h: float, free: float, near: Array, count: int) -> float:
     ex, ez = math.cos(h), -math.sin(h)
     for s in range(SPEED_SHARES.size):
         v = free * SPEED_SHARES[s]
-        safe = True
-        for m in range(count):
-            px, pz, tests = near[0, m], near[1, m], near[7, m]
-            if (tests != 2.0 and _meets(px, pz, v * ex - near[2, m], v * ez - near[3, m], near[4, m],
-                                        near[5, m])) or \
-                    (tests >= 2.0 and _meets(px, pz, v * ex, v * ez, near[4, m], near[6, m])):
-                for r in range(TABLE_ROWS if m else 0):
-                    near[r, 0], near[r, m] = near[r, m], near[r, 0]
-                safe = False
-                break
-        if safe:
+        if _clear(v * ex, v * ez, near, count):
             return v
     return 0.0
+
+
+@jit_inline
+def _clear(ux: float, uz: float, near: Array, count: int) -> bool:
+    """Whether velocity ``(ux, uz)`` passes :func:`_safe_speed`'s tests against the ``count``
+    neighbours ``near``; the first that fails moves to the table's first column."""
+    for m in range(count):
+        px, pz, tests = near[0, m], near[1, m], near[7, m]
+        if (tests != 2.0 and _meets(px, pz, ux - near[2, m], uz - near[3, m], near[4, m], near[5, m])) or \
+                (tests >= 2.0 and _meets(px, pz, ux, uz, near[4, m], near[6, m])):
+            for r in range(TABLE_ROWS if m else 0):
+                near[r, 0], near[r, m] = near[r, m], near[r, 0]
+            return False
+    return True
+
+
+def still_clear(pos_xz: Array, heading: Array, speed: Array, clearance: Array, asked_h: Array,
+                asked_v: Array, wish_h: Array, wish_v: Array, nearest: Array) -> Array:
+    """Whether each walker's held answer, walking ``asked_h`` at ``asked_v`` ``(N,)``, still holds: it
+    passes the velocity tests of :func:`_safe_speed` against the neighbours ``nearest`` ``(N, K)``
+    (rows, -1 padded; all -1: not asked, True) at their present motions (``heading``, ``speed``
+    ``(N,)``), and, where it is slower than the wish ``wish_h``, ``wish_v`` ``(N,)``, the wish does
+    not (a walker slowed for someone walks on as soon as the way is clear). A walker asked to stand
+    passes the first test. The same tests as a full answer's, on fewer neighbours."""
+    out = np.ones(pos_xz.shape[0], dtype=np.bool_)
+    _still_clear_rows(*(np.ascontiguousarray(a, dtype=float) for a in
+                        (pos_xz, heading, speed, clearance, asked_h, asked_v, wish_h, wish_v)),
+                      np.ascontiguousarray(nearest, dtype=np.int64), out)
+    return out
+
+
+@jit
+def _still_clear_rows(pos: Array, heading: Array, speed: Array, clearance: Array, asked_h: Array,
+                      asked_v: Array, wish_h: Array, wish_v: Array, nearest: Array, out: Array) -> None:
+    n = pos.shape[0]
+    now_x, now_z = np.empty(n), np.empty(n)
+    for i in range(n):
+        now_x[i], now_z[i] = speed[i] * math.cos(heading[i]), -speed[i] * math.sin(heading[i])
+    near = np.empty((TABLE_ROWS, nearest.shape[1]))
+    for i in range(n):
+        if nearest[i, 0] < 0:
+            continue
+        v, w = asked_v[i], wish_v[i]
+        count = _neighbour_table(i, nearest, pos, now_x, now_z, clearance, max(v, w), near)
+        if v >= STOP_SPEED:
+            out[i] = _clear(v * math.cos(asked_h[i]), -v * math.sin(asked_h[i]), near, count)
+        if out[i] and v < w and w >= STOP_SPEED:
+            out[i] = not _clear(w * math.cos(wish_h[i]), -w * math.sin(wish_h[i]), near, count)
 
 
 @jit_inline

@@ -174,6 +174,28 @@ def test_avoidance_keeps_two_walkers_sent_through_each_other_apart(world) -> Non
         assert abs(gs.probe(e).root_ws[0] - goal) < 0.6  # both still get where they were sent
 
 
+def test_a_held_avoidance_answer_is_asked_again_when_it_walks_into_someone_or_slows_for_nobody() -> None:
+    """Between its asks a walker keeps the avoidance's last answer while it passes the velocity tests
+    against its nearest and does not slow the walker where the way it wishes is clear."""
+    pos = np.array([[0.0, 0.0], [1.5, 0.0]])  # walker 0 walks +x; walker 1 stands 1.5 m ahead of it
+    motion = dict(heading=np.zeros(2), speed=np.array([1.2, 0.0]), clearance=np.ones(2),
+                  nearest=np.array([[1], [-1]]))
+
+    def holds(h: float, v: float, wish_h: float, wish_v: float) -> bool:
+        return bool(avoidance.still_clear(pos, asked_h=np.array([h, 0.0]), asked_v=np.array([v, 0.0]),
+                                          wish_h=np.array([wish_h, 0.0]), wish_v=np.array([wish_v, 0.0]),
+                                          **motion)[0])
+
+    assert not holds(0.0, 1.2, 0.0, 1.2)  # on into it: within 0.55 m in 0.8 s, under the 1 s headway
+    assert holds(np.pi / 2, 1.2, np.pi / 2, 1.2)  # stepping aside past it
+    assert holds(0.0, 0.0, 0.0, 1.2)  # standing for it, its wish blocked
+    assert not holds(np.pi / 2, 0.4, np.pi / 2, 1.2)  # slowed, its wish clear: it asks again
+    # and it asks every third 60 Hz sub-step, or at once where a foot lands (walker 1, the first)
+    age, landed, dt = np.zeros(2), np.array([False, True]), np.full(2, 1.0 / 60.0)
+    due = [steering.avoid_due(landed if f == 0 else np.zeros(2, dtype=bool), dt, age) for f in range(4)]
+    assert [d.tolist() for d in due] == [[False, True], [False, False], [True, False], [False, True]]
+
+
 def test_path_follower_walks_its_waypoints_and_reports_done(world) -> None:
     e = gs.spawn_walker(canonical_model(), position=(0.0, 0.0))
     path = gs.PathFollower(waypoints=[(2.5, 0.0), (2.5, 2.5)], arrive_radius=0.5, speed=1.2)
