@@ -178,6 +178,22 @@ def test_walkers_backing_off_stand_as_tall_as_walking_ahead(walk) -> None:
             assert low < TALL_WITHIN, f"{lane}, travel {travel}: pelvis {low * 100:.1f} cm lower than ahead"
 
 
+SIDE_LANES = ("flat", "H0.3", "down10")
+"""Lanes on which a walker side-stepping at its cap keeps its pelvis within :data:`TALL_WITHIN` of the walker
+ahead (up the 10-degree ramp it rides 12 cm lower, on the stairs 7: ``benchmarks.facing_posture``)."""
+
+
+def test_side_steppers_stand_nearly_as_tall_as_walking_ahead(walk) -> None:
+    """At 0.8 m/s sideways with the walker's own cadence the lead step spanned 1.0 m and the pelvis rode
+    13 cm lower than ahead on the flat."""
+    start = int(6.0 * 60)
+    hips = walk.rec.joints_ws[start:, :, 0]
+    up = np.median(hips[..., 1] - walk.terrain.height(hips[..., 0], hips[..., 2]), axis=0)
+    for lane in SIDE_LANES:
+        low = up[walk.labels.index((lane, 0))] - up[walk.labels.index((lane, 90))]
+        assert low < TALL_WITHIN, f"{lane}: the side-stepping pelvis {low * 100:.1f} cm lower than ahead"
+
+
 def test_backward_steps_land_toe_first(walk) -> None:
     """Walking straight backward each foot lands on its ball, the heel at least 1 cm higher (people's
     backward walking is the forward walk reversed in time: Grasso, Bianchi & Lacquaniti 1998)."""
