@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from gait_systems.gait_stage import GaitStage
-from gait_systems.kernels import clock, foot_turn, obstacles, steering, travel
+from gait_systems.kernels import avoid_query, clock, foot_turn, obstacles, steering, travel
 from gait_systems.kernels.gaits import HEEL_PIVOT, TABLES, WALK_PLANNER, entered
 from gait_systems.pool import TURNED_COLUMNS
 from gait_systems.state import GaitWorld
@@ -149,21 +149,21 @@ class SteeringProcessor(GaitStage):
 
     def _avoid(self, pos: Array, h: Array, v: Array, steered: Array, target: Array,
                has_target: Array, heading: Array, landed: Array, fresh: Array) -> tuple[Array, Array]:
-        """The wished heading and speed ``h``, ``v`` ``(N,)`` bent by :func:`steering.avoid_neighbours`
+        """The wished heading and speed ``h``, ``v`` ``(N,)`` bent by :func:`avoid_query.avoid_neighbours`
         among the walkers simulated now and, with level of detail narrowing the pool, the others as
         obstacles at their last place and motion (``heading`` ``(N,)``: where each walks now). The
         avoidance answers the walkers a foot of which ``landed`` (the frame turns), the ``fresh`` ones,
-        those it last answered :data:`steering.AVOID_REFRESH` ago and those whose last answer no longer
-        passes its velocity tests against their nearest (:func:`steering.held_clear`); the others keep
+        those it last answered :data:`avoid_query.AVOID_REFRESH` ago and those whose last answer no longer
+        passes its velocity tests against their nearest (:func:`avoid_query.held_clear`); the others keep
         it as a bend of their wished heading and a share of their wished speed (``avoid_bend``,
         ``avoid_share``)."""
         p = self.pool
         n = h.size
         age = p.view("avoid_age")
-        due = steering.avoid_due(landed | fresh, p.step_dt, age) & steered
+        due = avoid_query.avoid_due(landed | fresh, p.step_dt, age) & steered
         # (a new walker's next ask is a third, two or three of the interval on: a crowd spawned at once
         # asks in thirds)
-        age[fresh] = steering.AVOID_REFRESH * (p.view("entity")[fresh] % 3) / 3.0
+        age[fresh] = avoid_query.AVOID_REFRESH * (p.view("entity")[fresh] % 3) / 3.0
         bend, share = p.view("avoid_bend"), p.view("avoid_share")
         held_h, held_v = h + bend, v * share
         held = np.nonzero(steered & ~due)[0]
@@ -173,15 +173,16 @@ class SteeringProcessor(GaitStage):
         pos, now_h, now_v, clearance = join(pos, 0), join(heading, 1), join(p.view("steer_speed"), 2), \
             join(p.view("clearance"), 3)
         if held.size:
-            again = held[~steering.held_clear(pos, held, join(held_h, 1), join(held_v, 2), join(h, 1),
+            again = held[~avoid_query.held_clear(pos, held, join(held_h, 1), join(held_v, 2), join(h, 1),
                                               join(v, 2), clearance, now_h, now_v)]
             due[again], age[again] = True, 0.0
         if np.any(due):
-            new_h, new_v = steering.avoid_neighbours(
+            new_h, new_v = avoid_query.avoid_neighbours(
                 pos, join(h, 1), join(v, 2), join(due), clearance, now_heading=now_h, now_speed=now_v,
                 target_xz=join(target), has_target=join(has_target))
             new_h, new_v = new_h[:n], new_v[:n]
-            bend[due], share[due] = steering.wrap_angle(new_h - h)[due], steering.speed_share(new_v, v)[due]
+            bend[due] = steering.wrap_angle(new_h - h)[due]
+            share[due] = avoid_query.speed_share(new_v, v)[due]
             held_h, held_v = np.where(due, new_h, held_h), np.where(due, new_v, held_v)
         return np.where(steered, held_h, h), np.where(steered, held_v, v)
 

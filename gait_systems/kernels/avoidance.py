@@ -14,7 +14,7 @@ forth); a slight preference for stepping to the right (:data:`RIGHT_BIAS`) break
 symmetry the same way for everyone. A walker sent to a point where another walker with (about) the
 same goal already stands in its way stops there too, so a crowd sent to one point settles round it
 instead of treading in place. Between its asks a walker keeps its last answer while
-:func:`still_clear` passes it (:data:`gait_systems.kernels.steering.AVOID_REFRESH`).
+:func:`still_clear` passes it (:data:`gait_systems.kernels.avoid_query.AVOID_REFRESH`).
 
 Positions are world ``(x, z)``; headings as :mod:`gait_systems.kernels.steering`'s (direction
 ``(cos h, -sin h)``, positive turns left, the walker's right is ``(sin h, cos h)``).

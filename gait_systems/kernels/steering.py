@@ -1,4 +1,5 @@
-"""Steering (issue 6): where each walker wants to go, neighbour avoidance and walker-frame turns.
+"""Steering (issue 6): where each walker wants to go, its pace and walker-frame turns (asking the
+neighbour avoidance: :mod:`gait_systems.kernels.avoid_query`).
 
 Pure numpy kernels batched over walkers; :class:`gait_systems.steering_stage.SteeringProcessor`
 is the glue. Angles are headings about +Y (0 walks toward +X, the walking
@@ -21,7 +22,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from engine.maths.compiled import as_rows, flat_rows, jit, jit_inline, wrap_value
-from gait_systems.kernels import avoidance, neighbours, obstacles
+from gait_systems.kernels import obstacles
 from gait_systems.kernels.avoidance import STOP_SPEED  # noqa: F401 - the steering's, shared with avoidance
 from gait_systems.kernels.clock import LEG_OFFSETS, LOADING, PHASE_ENDS, PHASE_STARTS, SWING
 from gait_systems.kernels.spaces import WF_POINT, WF_ROTATION, WF_X, WF_YAW
@@ -155,96 +156,6 @@ def _desired_rows(pos: Array, aim: Array, heading: Array, wish_heading: Array, w
         # Slow down to turn: a sharp turn is walked in short steps, so the walker does not circle its goal.
         facing = math.cos(min(abs(wrap_value(h - heading[i])), math.pi / 2))
         out_h[i], out_v[i] = h, v * max(facing, TURN_SLOWEST)
-
-
-AVOID_REFRESH = 3.0 / 60.0
-"""Longest time (s, three 60 Hz frames) a walker keeps the avoidance's answer before asking again
-(:func:`avoid_due`); it asks too whenever one of its feet lands (its frame turns there), and at once
-where the answer it holds no longer passes the velocity tests against its nearest or slows it though
-the way it wishes is clear (:func:`held_clear`). So a frame asks the neighbour search and the
-avoidance for about a third of a crowd, and checks the rest against a few neighbours: a walker's
-heading changes only where a foot lands, and its speed eases by at most 0.05 / 0.25 m/s
-(:data:`ACCEL` / :data:`BRAKE`) over the interval. Asking every 2 or 3 frames without the check let
-hips come 0.33 / 0.31 m apart in the corridor of ``tests/gait/test_crowd_avoidance.py``."""
-
-
-def avoid_due(now: Array, step_dt: Array, age: Array) -> Array:
-    """Whether each walker asks the avoidance this sub-step ``(N,)``: ``now`` ``(N,)`` (a foot landed, a
-    new walker) or its last answer :data:`AVOID_REFRESH` old; ``age`` ``(N,)`` (s since that answer)
-    grows by ``step_dt`` ``(N,)`` and restarts where it asks."""
-    due = np.empty(now.shape[0], dtype=np.bool_)
-    _avoid_due_rows(np.ascontiguousarray(now), as_rows(step_dt), age, due)
-    return due
-
-
-@jit
-def _avoid_due_rows(now: Array, step_dt: Array, age: Array, due: Array) -> None:
-    for i in range(now.size):
-        age[i] += step_dt[i]
-        due[i] = now[i] or age[i] >= AVOID_REFRESH * (1.0 - 1e-6)  # (three sub-steps of 1/60 s sum to it)
-        if due[i]:
-            age[i] = 0.0
-
-
-HELD_NEIGHBOURS = 6
-"""Nearest neighbours a walker's held answer is checked against at every sub-step between its asks
-(:func:`held_clear`; DetourCrowd's agents weigh 6)."""
-
-
-def held_clear(pos_xz: Array, rows: Array, asked_h: Array, asked_v: Array, wish_h: Array, wish_v: Array,
-               radius: Array, now_heading: Array, now_speed: Array) -> Array:
-    """Whether walkers ``rows`` ``(R,)`` may keep walking their held answers ``asked_h``, ``asked_v``
-    ``(N,)`` this sub-step rather than their wishes ``wish_h``, ``wish_v`` ``(N,)``:
-    :func:`avoidance.still_clear` against their :data:`HELD_NEIGHBOURS` nearest (the other arguments as
-    :func:`avoid_neighbours`'s). ``(R,)``; where not, the walker asks again."""
-    n = pos_xz.shape[0]
-    own = np.broadcast_to(np.asarray(radius, dtype=float), (n,))
-    near, _ = neighbours.nearest_neighbours(pos_xz, rows, avoidance.NEIGHBOUR_DISTANCE * float(np.max(own)),
-                                            HELD_NEIGHBOURS)
-    nearest = np.full((n, HELD_NEIGHBOURS), -1, dtype=np.int64)
-    nearest[rows] = near
-    return avoidance.still_clear(pos_xz, now_heading, now_speed, own, asked_h, asked_v, wish_h, wish_v,
-                                 nearest)[rows]
-
-
-def speed_share(asked: Array, wish: Array) -> Array:
-    """The avoidance's ``asked`` speed as a share of the ``wish`` ``(N,)`` each (1 where the wish is 0)."""
-    return np.where(wish > 0.0, asked / np.where(wish > 0.0, wish, 1.0), 1.0)
-
-
-def avoid_neighbours(pos_xz: Array, heading: Array, speed: Array, steered: Array,
-                     radius: float | Array = AVOID_RADIUS, *, now_heading: Array | None = None,
-                     now_speed: Array | None = None, target_xz: Array | None = None,
-                     has_target: Array | None = None) -> tuple[Array, Array]:
-    """Desired heading and speed ``(N,)`` bent to step aside for the nearest walkers (steered only).
-
-    Each steered walker looks at its :data:`avoidance.NEIGHBOUR_POOL` nearest neighbours within
-    :data:`avoidance.NEIGHBOUR_DISTANCE` times the largest clearance (:mod:`gait_systems.kernels.neighbours`),
-    so the work per walker is bounded at any density, and steps aside for the most urgent
-    :data:`avoidance.MAX_NEIGHBOURS` of them (:mod:`gait_systems.kernels.avoidance`: time to collision).
-    Unsteered walkers are obstacles that keep their wish.
-
-    Args:
-        pos_xz: ``(N, 2)`` positions; heading, speed: ``(N,)`` desired motion; steered: ``(N,)`` bool.
-        radius: wanted clearance between walkers, m: one for all, or ``(N,)`` each walker's own
-            (a pair keeps the mean of its two: a 4.5 m robot keeps 2.5 times a person's distance).
-        now_heading, now_speed: ``(N,)`` present motion (default: the desired one).
-        target_xz, has_target: ``(N, 2)``, ``(N,)``: walkers sent to a point (default: none), which
-            settle behind others standing at (about) the same point.
-    """
-    n = heading.shape[0]
-    if not np.any(steered):
-        return heading, speed
-    own = np.broadcast_to(np.asarray(radius, dtype=float), (n,))
-    query = np.nonzero(steered)[0]
-    near, _ = neighbours.nearest_neighbours(pos_xz, query, avoidance.NEIGHBOUR_DISTANCE * float(np.max(own)),
-                                            avoidance.NEIGHBOUR_POOL)
-    pool = np.full((n, avoidance.NEIGHBOUR_POOL), -1, dtype=np.int64)
-    pool[query] = near
-    return avoidance.avoid(pos_xz, heading if now_heading is None else now_heading,
-                           speed if now_speed is None else now_speed, heading, speed, steered, own,
-                           np.zeros((n, 2)) if target_xz is None else target_xz,
-                           np.zeros(n, dtype=bool) if has_target is None else has_target, pool, MAX_TURN)
 
 
 def reanchor(a: dict[str, Array], rows: Array, turn: Array, pivot_x: Array,

@@ -11,7 +11,7 @@ import gait_systems as gs
 from assets import character_path
 from engine.assets import load_model
 from engine.terrain import flat_heightfield
-from gait_systems.kernels import steering
+from gait_systems.kernels import avoid_query, steering
 from gait_systems.recording import record_walk
 from gait_systems.rig import build_gait_rig
 from game_demo.state import crowd_position, model_spacing
@@ -36,7 +36,7 @@ def test_a_pair_keeps_the_mean_of_its_clearances() -> None:
     pos = np.array([[0.0, 0.0], [6.0, 1.6]])  # passing 1.6 m apart, head on
     heading, speed, steered = np.array([0.0, np.pi]), np.array([1.2, 1.2]), np.array([True, True])
     for radius, pushed in ((1.0, False), (np.array([1.0, 4.0]), True), (np.array([2.5, 2.5]), True)):
-        h, _ = steering.avoid_neighbours(pos, heading, speed, steered, radius)
+        h, _ = avoid_query.avoid_neighbours(pos, heading, speed, steered, radius)
         assert (abs(steering.wrap_angle(h[0] - heading[0])) > 1e-3) == pushed, radius
 
 

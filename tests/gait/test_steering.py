@@ -8,7 +8,7 @@ import pytest
 
 import gait_systems as gs
 from engine.terrain import flat_heightfield
-from gait_systems.kernels import avoidance, neighbours, steering
+from gait_systems.kernels import avoid_query, avoidance, neighbours, steering
 from gait_systems.kernels.spaces import WF_POINT
 from gait_systems.pool import TURNED_COLUMNS, columns_in
 from gait_systems.recording import record_walk
@@ -192,7 +192,7 @@ def test_a_held_avoidance_answer_is_asked_again_when_it_walks_into_someone_or_sl
     assert not holds(np.pi / 2, 0.4, np.pi / 2, 1.2)  # slowed, its wish clear: it asks again
     # and it asks every third 60 Hz sub-step, or at once where a foot lands (walker 1, the first)
     age, landed, dt = np.zeros(2), np.array([False, True]), np.full(2, 1.0 / 60.0)
-    due = [steering.avoid_due(landed if f == 0 else np.zeros(2, dtype=bool), dt, age) for f in range(4)]
+    due = [avoid_query.avoid_due(landed if f == 0 else np.zeros(2, dtype=bool), dt, age) for f in range(4)]
     assert [d.tolist() for d in due] == [[False, True], [False, False], [True, False], [False, True]]
 
 
@@ -221,7 +221,7 @@ def test_the_threaded_mode_steers_exactly_as_one_thread() -> None:
     target = rng.uniform(0.0, 17.0, (n, 2))
 
     def steer() -> tuple[np.ndarray, ...]:
-        h, v = steering.avoid_neighbours(pos, wish_h, wish_v, steered, 1.0, now_heading=now_h,
+        h, v = avoid_query.avoid_neighbours(pos, wish_h, wish_v, steered, 1.0, now_heading=now_h,
                                          now_speed=now_v, target_xz=target, has_target=has_target)
         return h, v, neighbours.nearest_neighbours(pos, np.arange(n), 6.0, 24)[0]
 
