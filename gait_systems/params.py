@@ -253,7 +253,9 @@ def running_fields(speed: float) -> dict[str, float]:
     """The fields a run at ``speed`` m/s (reference leg) derives: step rate :data:`RUN_CADENCE`, the step
     length that gives the speed, the pelvis's vertical travel falling from 8 cm with speed (people's
     5-10 cm), a narrow step, the trunk leaning forward more the faster, the arms swinging wider with the
-    elbows bent about 90 deg (people's), a deeper stance knee and a higher heel kick the faster."""
+    elbows bent about 90 deg (people's), a deeper stance knee and a higher heel kick the faster (the
+    ``jog`` / ``run`` / ``sprint`` presets' 0.10 / 0.16 / 0.23 m at 2.6 / 3.5 / 4.5 m/s, whose knees swing
+    up to people's peaks; 0.17 + 0.06 (v - 2.5) m swung them 14 deg higher)."""
     v = float(speed)
     cadence = RUN_CADENCE[0] + RUN_CADENCE[1] * v
     k = v - 2.5
@@ -280,7 +282,7 @@ def running_fields(speed: float) -> dict[str, float]:
         "pelvis_list": 5.0,
         "pelvis_tilt": 3.0,
         "stance_knee": _clip("stance_knee", 42.0 + 2.0 * k),
-        "swing_heel": _clip("swing_heel", 0.17 + 0.06 * k),
+        "swing_heel": _clip("swing_heel", 0.095 + 0.066 * k),
     }
 
 

@@ -25,11 +25,12 @@ SECONDS = 7.0
 """Simulated seconds at 60 Hz; the first 2 s are left out (as the report does)."""
 
 SCORE_BOUNDS: dict[float, dict[str, float]] = {
-    2.5: {"knee_flexion": 21.0, "ankle_dorsiflexion": 22.0, "thigh_inclination": 18.8, "profile": 20.5},
-    3.5: {"knee_flexion": 18.0, "ankle_dorsiflexion": 24.2, "thigh_inclination": 17.2, "profile": 20.0},
+    2.5: {"knee_flexion": 16.8, "ankle_dorsiflexion": 18.3, "thigh_inclination": 15.2, "profile": 16.8},
+    3.5: {"knee_flexion": 11.7, "ankle_dorsiflexion": 20.5, "thigh_inclination": 14.4, "profile": 16.0},
 }
-"""Speed (m/s) -> the most each Gait Variable Score (degrees) and their RMS may be: today's (20.2, 21.2,
-18.0, 19.8 at 2.5 m/s; 17.2, 23.4, 16.4, 19.3 at 3.5 m/s) plus 0.7-0.8 degrees."""
+"""Speed (m/s) -> the most each Gait Variable Score (degrees) and their RMS may be: today's (16.0, 17.5,
+14.5, 16.1 at 2.5 m/s; 10.9, 19.8, 13.7, 15.3 at 3.5 m/s) plus 0.7-0.8 degrees. Before ``for_speed``
+derived the presets' heel kick: 20.2, 21.2, 18.0, 19.8 and 17.2, 23.4, 16.4, 19.3."""
 
 
 SPRINT_STEP_MAX = 15.0
