@@ -237,15 +237,6 @@ class StepPlanningProcessor(GaitStage):
                 swings(s, w, lg, self.gait.effective_params(w), self.gait.ground_wf(w), samples)
 
 
-def _toes_down(gait: Array, phase: Array, t: Array) -> Array:
-    """``(W, 2)`` 1 for legs in stance, rising from 0 to 1 over the first
-    :data:`foot_turn.TOES_DOWN_FROM` of the swing for legs in the air."""
-    g = gait[:, None]
-    start, end = TABLES.phase_starts[g, phase], TABLES.phase_ends[g, phase]
-    u = (t - start) / ((end - start) * foot_turn.TOES_DOWN_FROM)
-    return np.where(TABLES.foot[g, phase] == AIRBORNE, np.minimum(u, 1.0), 1.0)
-
-
 PLANNERS: tuple[tuple[Callable[..., None], Callable[..., None]], ...] = (
     (planning.plan_steps, planning.plan_swings),
     (run_planning.plan_run_steps, run_planning.plan_run_swings),
@@ -310,7 +301,8 @@ class LegsProcessor(GaitStage):
         self._record_events(s, crossed, phase)
         legs.evaluate_feet(s, t, phase, hip_wf, self.pool.step_dt, lift_share=rate)
         s["toe_bend"][:] = foot_turn.toes_on_ground(s["toe_bend"], s["foot_pitch"], s["ground_pitch"],
-                                                    s["foot_turned"], lambda: _toes_down(s["gait"], phase, t))
+                                                    s["foot_turned"],
+                                                    lambda: foot_turn.toes_down(s["gait"], phase, t))
         stance_limits.limit_dorsiflexion(s, t, phase, hip_wf, self.pool.step_dt)
         stance_limits.keep_stance_in_reach(s, phase, pos, hip_wf, self.pool.step_dt)
         knee, ankle, hinge, heel, toe = legs.leg_chains(

@@ -172,13 +172,14 @@ class SteeringProcessor(GaitStage):
         join = self._with_others
         pos, now_h, now_v, clearance = join(pos, 0), join(heading, 1), join(p.view("steer_speed"), 2), \
             join(p.view("clearance"), 3)
+        wish_h, wish_v = join(h, 1), join(v, 2)
         if held.size:
-            again = held[~avoid_query.held_clear(pos, held, join(held_h, 1), join(held_v, 2), join(h, 1),
-                                              join(v, 2), clearance, now_h, now_v)]
+            again = held[~avoid_query.held_clear(pos, held, join(held_h, 1), join(held_v, 2), wish_h, wish_v,
+                                                 clearance, now_h, now_v)]
             due[again], age[again] = True, 0.0
         if np.any(due):
             new_h, new_v = avoid_query.avoid_neighbours(
-                pos, join(h, 1), join(v, 2), join(due), clearance, now_heading=now_h, now_speed=now_v,
+                pos, wish_h, wish_v, join(due), clearance, now_heading=now_h, now_speed=now_v,
                 target_xz=join(target), has_target=join(has_target))
             new_h, new_v = new_h[:n], new_v[:n]
             bend[due] = steering.wrap_angle(new_h - h)[due]

@@ -30,6 +30,7 @@ import numpy as np
 from engine.maths.compiled import jit_inline
 from gait_systems.canonical import CANONICAL_INDEX
 from gait_systems.kernels.frames import apply, yaw_pitch_into, yaw_pitch_matrix
+from gait_systems.kernels.gaits import AIRBORNE, TABLES
 
 Array = np.ndarray
 
@@ -75,14 +76,24 @@ toes from the real foot's bend to the ground under it at once, 9-11 deg in that 
 (a walker reversing from walking ahead to backing off at 0.8-1.0 m/s)."""
 
 
+
+def toes_down(gait: Array, phase: Array, t: Array) -> Array:
+    """``(W, 2)`` the share of :func:`toes_on_ground`'s bend the toes take, legs in phase ``phase`` at
+    leg phase time ``t`` ``(W, 2)`` of rows of gait ``gait`` ``(W,)``: 1 in stance, rising from 0 to 1
+    over the first :data:`TOES_DOWN_FROM` of a swing."""
+    g = gait[:, None]
+    start, end = TABLES.phase_starts[g, phase], TABLES.phase_ends[g, phase]
+    u = (t - start) / ((end - start) * TOES_DOWN_FROM)
+    return np.where(TABLES.foot[g, phase] == AIRBORNE, np.minimum(u, 1.0), 1.0)
+
+
 def toes_on_ground(toe_bend: Array, pitch: Array, ground_pitch: Array, turned: Array,
                    down: Callable[[], Array]) -> Array:
     """Toe bend ``(W, 2)`` (radians, up from the foot) of feet of working ``pitch`` over ground of working
     ``ground_pitch``: a turned foot (``turned`` 1) pointing its real toes down, its working toes up, bends
     them up by as much, to lie on the ground (people land backward on the ball with the toes flat), at least
     its ``toe_bend``; a real foot's ``toe_bend`` as it is. ``down()``: ``(W, 2)`` how much of that the toes
-    take, 1 in stance, rising over the first :data:`TOES_DOWN_FROM` of a swing (called only with a foot
-    turned)."""
+    take (:func:`toes_down`; called only with a foot turned)."""
     on = np.asarray(turned) != 0.0
     if not np.any(on):  # (every frame, for every walker: most walk on their real feet)
         return toe_bend

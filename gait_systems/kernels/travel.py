@@ -19,7 +19,7 @@ import numpy as np
 
 from gait_systems.kernels.frames import walker_to_world_xz
 from gait_systems.kernels.spaces import TURNED
-from gait_systems.kernels.steering import HEADING_TOLERANCE, reanchor
+from gait_systems.kernels.steering import HEADING_TOLERANCE, reanchor, wrap_angle
 
 Array = np.ndarray
 Ground = Callable[[Array, Array], Array]
@@ -100,13 +100,14 @@ TURNING_SWING = 0.15
 """Least turn (rad) of a swinging foot's yaw, toe off to landing, for which its swing bulges as a step
 along a travel direction does (:func:`swing_bulge`, toward the mid-swing hip across its path), not toward
 the frame's hip line: a walker turned round from walking ahead crossed its swinging foot 1.0 cm from the
-stance foot (3.3 cm now). Walking straight the feet turn by none."""
+stance foot (2.2 cm now at the least, ``tests/gait/test_facing_turns.py``). Walking straight the feet
+turn by none."""
 
 
 def turning_swing(start_yaw: Array, target_yaw: Array) -> Array:
     """Whether swings from foot yaw ``start_yaw`` to ``target_yaw`` ``(N,)`` (rad) turn the foot by
     :data:`TURNING_SWING` or more."""
-    return np.abs(np.mod(target_yaw - start_yaw + np.pi, 2.0 * np.pi) - np.pi) >= TURNING_SWING
+    return np.abs(wrap_angle(target_yaw - start_yaw)) >= TURNING_SWING
 
 
 LINE_DRIFT = 0.5
@@ -203,7 +204,7 @@ def feet_square(foot_yaw: Array, fpa: Array) -> Array:
     progression angle ``fpa`` ``(N,)`` (rad), within :data:`gait_systems.kernels.steering.HEADING_TOLERANCE`:
     a walker turning on the spot stands only then (not with one foot still turned the old way)."""
     square = foot_yaw + np.array([-1.0, 1.0]) * fpa[:, None]
-    return np.all(np.abs(np.mod(square + np.pi, 2.0 * np.pi) - np.pi) < HEADING_TOLERANCE, axis=1)
+    return np.all(np.abs(wrap_angle(square)) < HEADING_TOLERANCE, axis=1)
 
 
 SIDE_SPEED = 0.8
