@@ -94,7 +94,12 @@ def test_the_frame_rate_is_honest_from_the_first_frame(gl_window):
     run(app.window, app.clock, app.draw, frames=1)
     assert app.stats.fps is None, "one frame: no rate yet (was 1071.7 fps)"
     stamps = [time.perf_counter()]
-    run(app.window, app.clock, app.draw, frames=20, after_frame=lambda _: stamps.append(time.perf_counter()))
+    # frames for over a second, so the panel's window (one second, counted from each draw's start) has
+    # left the first frame's one-off setup behind, as the stamps (from its end) do: over 20 frames (half a
+    # second) a first frame slow to set up, run alone, pulled the panel's rate 35-40 % under the stamps'
+    while stamps[-1] - stamps[0] < 1.5 * FPS_WINDOW_S and len(stamps) < 400:
+        run(app.window, app.clock, app.draw, frames=1)
+        stamps.append(time.perf_counter())
     gaps = list(np.diff(stamps))
     while sum(gaps) - gaps[0] > FPS_WINDOW_S:  # the last second of frames, which the panel's rate counts
         gaps.pop(0)
