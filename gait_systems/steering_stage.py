@@ -52,11 +52,12 @@ class SteeringProcessor(GaitStage):
         if np.any(across):
             aim[across] = travel.travel_aim(pos[across], p.view("origin_ws")[across], heading[across],
                                             p.view("foothold_wf")[across], p.view("steer_heading")[across])
-        steered, wish_h, wish_v, target, has_target, radius, facing = self.wishes.gather(
+        steered, wish_h, wish_v, target, has_target, radius, facing, by_intent = self.wishes.gather(
             self.gait, pos, aim, heading, own)
         p.view("steer_wish")[:] = wish_v  # (a wish past the run speed runs: gait_systems/intent_gaits.py)
         # facing apart from the walking heading (issue 23), walking gaits only (a runner runs where it heads)
-        faced = steered & ~np.isnan(facing) & (TABLES.planner[p.view("gait")] == WALK_PLANNER)
+        walks = TABLES.planner[p.view("gait")] == WALK_PLANNER
+        faced = steered & ~np.isnan(facing) & walks
         walking = np.where(faced, p.view("steer_heading"), heading) if np.any(faced) else heading
         h, v = steering.desired_motion(pos, aim, walking, wish_h, wish_v, target, has_target, radius)
         wish = h
@@ -75,6 +76,12 @@ class SteeringProcessor(GaitStage):
             fv, fh = travel.blend_velocity(p.view("steer_speed"), walking, h, v, body, limit)
             h, v = np.where(faced, fh, h), np.where(faced, fv, v)
             wish_v = np.where(faced, travel.cadence_speed(wish_v, own, h - body), wish_v)
+        # a sharp turn asked while walking: stop (braking, free_v kept), then turn on the spot, then walk out
+        spot = p.view("steer_spot")
+        pivot = travel.pivoting(steering.wrap_angle(wish - heading), steering.wrap_angle(h - heading), spot,
+                                by_intent & walks & ~faced & ~has_target & (wish_v >= steering.STOP_SPEED),
+                                self._square(spot))
+        v = np.where(pivot, 0.0, v)
         err = steering.pace(h, v, free_v, blocked, steered, wish_v, own, cycle_ref, nominal, p.step_dt,
                             {k: p.view(k) for k in steering.PACE_COLUMNS})
         if np.any(faced):  # the frame turns toward the facing
@@ -83,12 +90,14 @@ class SteeringProcessor(GaitStage):
         p.view("steer_steered")[:] = steered
         p.view("steer_target")[:], p.view("steer_has_target")[:] = target, has_target
         landed = steered & landing
-        standing = faced & (speed < steering.STOP_SPEED)  # turning on the spot to a facing
+        standing = (faced | pivot) & (speed < steering.STOP_SPEED)  # turning on the spot
         # (standing still, both feet down, such a walker turns its frame at once, not at its next landing)
         still = standing & p.view("steer_hold") & (np.abs(err) >= steering.HEADING_TOLERANCE) & ~landed
-        spot = p.view("steer_spot")
         spot[:] = (spot | still) & standing  # (until it walks off)
-        turning = landed | still
+        turning = (landed & ~(pivot & ~spot)) | still  # (a pivot step's walker brakes unturned)
+        braked = pivot & standing & ~spot  # its step planned but not begun becomes the closing step
+        p.view("steer_replan")[:] |= braked[:, None] & (p.view("phase") == clock.HEEL_OFF) & \
+            ~p.view("steer_closing")
         if np.any(turning):
             most = np.where(spot, travel.STANDING_TURN, steering.MAX_TURN)
             ahead = np.zeros(most.size)
@@ -105,18 +114,23 @@ class SteeringProcessor(GaitStage):
         # again once both feet point along its frame; walkers arriving at targets keep their last step as
         # it landed (asked to square, the corridor crowd's walkers arrived later)
         squaring = stopping & (faced | ~has_target)
-        square = ~squaring
-        if np.any(squaring):
-            fpa = np.radians(p.view("params")[:, self.gait.param_col["foot_progression_angle"]])
-            real_yaw, _, _ = foot_turn.real_foot_angles(p.view("foot_yaw"), 0.0, 0.0,
-                                                        p.view("foot_turned"))
-            square = square | travel.feet_square(real_yaw, fpa)
+        square = ~squaring | self._square(squaring)
         faces = np.abs(err) < steering.HEADING_TOLERANCE
-        self._hold(stopping & faces & square)
+        self._hold(stopping & (faces | pivot) & square)
         if np.any(faced) or np.any(p.view("travel_yaw") != 0.0):
             # (a walker turning on the spot travels nowhere: its steps are planned in its frame)
             p.view("travel_yaw")[:] = np.where(faced & ~spot, steering.wrap_angle(
                 p.view("steer_heading") - heading - offset), 0.0)
+
+    def _square(self, rows: Array) -> Array:
+        """Whether both feet of the walkers ``rows`` ``(N,)`` (bool) point along their frames
+        (:func:`travel.feet_square`); False for the others."""
+        p = self.pool
+        if not np.any(rows):
+            return rows.copy()
+        fpa = np.radians(p.view("params")[:, self.gait.param_col["foot_progression_angle"]])
+        real_yaw, _, _ = foot_turn.real_foot_angles(p.view("foot_yaw"), 0.0, 0.0, p.view("foot_turned"))
+        return rows & travel.feet_square(real_yaw, fpa)
 
     def _ahead(self, aim: Array, wish: Array, h: Array, v: Array, steered: Array,
                stride: Array, landed: Array) -> tuple[Array, Array, Array]:

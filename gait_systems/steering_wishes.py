@@ -116,16 +116,19 @@ class WishGatherer:
     def gather(self, gait: GaitWorld, pos: Array, aim: Array, heading: Array,
                own: Array) -> tuple[Array, ...]:
         """Per-walker wishes ``(steered, wish heading, wish speed, target, has target, arrive radius,
-        facing)`` for the pool's live rows (facing: the heading faced, NaN where the walker faces where
-        it walks), a PathFollower's waypoint advanced where its walker's coming step reaches it
-        (:func:`steering.segment_distance`) and its ``done`` set at the last one. A PathFollower takes
-        precedence over a WalkIntent; walkers with neither are not steered."""
+        facing, by intent)`` for the pool's live rows (facing: the heading faced, NaN where the walker
+        faces where it walks; by intent: steered by a WalkIntent, not a PathFollower), a PathFollower's
+        waypoint advanced where its walker's coming step reaches it (:func:`steering.segment_distance`)
+        and its ``done`` set at the last one. A PathFollower takes precedence over a WalkIntent; walkers
+        with neither are not steered."""
         n = gait.pool.count
         steered, has_target = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
         wish_h, wish_v = heading.copy(), own.copy()
         target, radius = np.zeros((n, 2)), np.zeros(n)
         faces = np.full((n, 3), math.nan)
         rows, index, rebuilt = self.intents.rows(gait)
+        by_intent = np.zeros(n, dtype=bool)
+        by_intent[rows] = True
         if rows.size:
             self._read_intents(rebuilt)
             v = self.intent_values[index]
@@ -141,6 +144,7 @@ class WishGatherer:
             v = self.path_values[index]
             goal, final = v[:, 0:2], v[:, 4] > 0.5
             steered[rows], has_target[rows], target[rows], radius[rows] = True, final, goal, FINAL_ARRIVE
+            by_intent[rows] = False
             wish_v[rows] = np.where(np.isnan(v[:, 3]), own[rows], v[:, 3])
             wish_h[rows] = steering.heading_to(aim[rows], goal)
             faces[rows] = v[:, 5:8]
@@ -148,8 +152,8 @@ class WishGatherer:
                 hold = gait.pool.view("steer_hold")
                 for r, i in zip(rows[final], index[final], strict=True):
                     self.paths.comps[i].done = bool(hold[r])
-        return steered, wish_h, wish_v, target, has_target, radius, faced_headings(pos, heading, faces[:, 0],
-                                                                                    faces[:, 1:])
+        facing = faced_headings(pos, heading, faces[:, 0], faces[:, 1:])
+        return steered, wish_h, wish_v, target, has_target, radius, facing, by_intent
 
     def _read_intents(self, rebuilt: bool) -> None:
         seen = [(c.heading, c.speed, c.arrive_radius, c.target, c.facing, c.look_at)

@@ -207,6 +207,26 @@ def feet_square(foot_yaw: Array, fpa: Array) -> Array:
     return np.all(np.abs(wrap_angle(square)) < HEADING_TOLERANCE, axis=1)
 
 
+SHARP_TURN = np.radians(90.0)
+"""A walking walker wishing a heading more than this away from its own takes a pivot step
+(:func:`pivoting`), not an arc of :data:`gait_systems.kernels.steering.MAX_TURN` steps: turned round from
+1.33 m/s the arc overshot 1.57 m and took 5.2 s to walk out along the new heading."""
+
+
+def pivoting(wish_err: Array, err: Array, spot: Array, free: Array, square: Array) -> Array:
+    """Walkers ``(N,)`` taking a pivot step: of those ``free`` to (walking gaits, steered by a WalkIntent's
+    heading and a speed to walk at, no facing or target; one asked to stop and turn turns as it stops, in
+    the steps it has left), those wishing a heading ``wish_err`` (rad, from their own) past
+    :data:`SHARP_TURN`, and those already turning on the spot (``spot``) whose heading error ``err`` is
+    not yet within :data:`gait_systems.kernels.steering.HEADING_TOLERANCE` or whose feet are not yet
+    ``square`` (:func:`feet_square`). Such a walker stops (its frame unturned, the step share shrinking
+    to a closing step beside the planted foot), turns on the spot as to a facing (:data:`STANDING_TURN`
+    a step about :func:`spot_pivot`), then walks out (a foot left turned the old way, stepping off
+    while it turned, passed 3.1 cm from the other)."""
+    sharp = np.abs(wish_err) > SHARP_TURN
+    return free & (sharp | (spot & ((np.abs(err) >= HEADING_TOLERANCE) | ~square)))
+
+
 SIDE_SPEED = 0.8
 """Fastest walk straight sideways, m/s (issue 23's): the fastest the walking bounds are tested at."""
 

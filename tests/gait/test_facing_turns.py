@@ -3,9 +3,10 @@ WalkIntent to turn back or across).
 
 A walker turning toward its stance foot's side steps its swinging foot across in front of it; with the
 swing bulging toward the frame's hip line the feet of a walker turned round passed 1.0 cm apart. A swing
-that turns its foot now bulges toward its mid-swing hip across its path (``travel.turning_swing``). The
-issue asks 5 cm and a pivot step for turns past 90 degrees, which the walk does not take yet (it turns at
-most 25 degrees a step, in a wide arc): :data:`TURN_GAP` bounds what it keeps now.
+that turns its foot now bulges toward its mid-swing hip across its path (``travel.turning_swing``). Past
+90 degrees a walker takes a pivot step (``travel.pivoting``: it brakes into a closing step, turns on the
+spot, walks out) instead of a wide arc of 25-degree steps; the issue's 5 cm holds there
+(:data:`PIVOT_GAP`), not yet in the walking turns of 90 degrees (:data:`TURN_GAP`).
 """
 
 from __future__ import annotations
@@ -30,8 +31,22 @@ ASK_FRAME = 180
 """Frame at which the walkers (walking since the start) are asked to turn."""
 
 TURN_GAP = 0.02
-"""Least distance (m) between a swinging foot's centre line and the stance foot's through the turns: below
-the issue's 5 cm (see the module docstring); 1.0 cm turned round before the turning swing's bulge."""
+"""Least distance (m) between a swinging foot's centre line and the stance foot's through the walking turns
+(90 degrees): below the issue's 5 cm (see the module docstring); 1.0 cm turned round before the turning
+swing's bulge."""
+
+PIVOT_GAP = 0.05
+"""The issue's least distance (m) between the feet through a pivot step (turns past 90 degrees): 7.1 cm at
+the least now, 2.2 cm before it, in the wide arc."""
+
+OVERSHOOT = 1.1
+"""Furthest (m) the pelvis of a walker taking a pivot step goes on along its old heading after the ask:
+0.98 at the most now (it brakes into a closing step), 1.15-1.43 m before, in the wide arc."""
+
+
+def sharp(turns: tuple[float, ...]) -> np.ndarray:
+    """Which of ``turns`` (degrees) are past 90 degrees: a pivot step's."""
+    return np.abs(np.asarray(turns)) > 90.0
 
 
 @pytest.fixture(scope="module")
@@ -63,7 +78,14 @@ def test_walkers_turn_to_the_new_heading(turned) -> None:
 
 def test_walking_turns_keep_the_feet_apart(turned) -> None:
     gap = metrics.swing_foot_gap(turned)[ASK_FRAME:].min(axis=0)
-    assert np.all(gap >= TURN_GAP), dict(zip(TURNS, np.round(gap * 100, 1), strict=True))
+    least = np.where(sharp(TURNS), PIVOT_GAP, TURN_GAP)
+    assert np.all(gap >= least), dict(zip(TURNS, np.round(gap * 100, 1), strict=True))
+
+
+def test_sharp_turns_pivot_short_of_a_wide_arc(turned) -> None:
+    along = turned.joints_ws[ASK_FRAME:, :, 0, 0] - turned.joints_ws[ASK_FRAME, :, 0, 0]
+    turns, over = np.asarray(TURNS)[sharp(TURNS)], along.max(axis=0)[sharp(TURNS)]
+    assert np.all(over < OVERSHOOT), dict(zip(turns, np.round(over, 2), strict=True))
 
 
 def test_walking_turns_keep_the_walking_bounds(turned) -> None:
