@@ -8,8 +8,9 @@ Then the clock takes
 the new table (:func:`switch_gaits`) and the planning stage joins the two gaits
 (:func:`plan_switch`): the pelvis keys around now are the new gait's, the one the pelvis is leaving
 chosen so that the pelvis does not move in the switch, the swing in flight keeps its curves and goes on
-from where it is to its planned landing at the new gait's pace, and the standing leg plans its next
-step with the new gait's planner. Nothing changes for a row that keeps its gait.
+from where it is to its planned landing at the new gait's pace (a step into a run across stairs lands on
+the run's tread, its swing replanned by the run's planner), and the standing leg plans its next step
+with the new gait's planner. Nothing changes for a row that keeps its gait.
 """
 
 from __future__ import annotations
@@ -19,7 +20,6 @@ from collections.abc import Callable
 import numpy as np
 
 from gait_systems.kernels import curves
-from gait_systems.kernels import gait_shape as gs
 from gait_systems.kernels.clock import SWING, phase_of
 from gait_systems.kernels.footholds import flat_foot
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
@@ -27,9 +27,18 @@ from gait_systems.kernels.gaits import AIRBORNE, FLAT, RUN_PLANNER, TABLES
 from gait_systems.kernels.heel_off import knee_reach
 from gait_systems.kernels.pelvis import RING, key_number, pelvis_position
 from gait_systems.kernels.reach import REACH_MARGIN, stance_reach_drop
-from gait_systems.kernels.run_planning import SIDE, hip_offset_at, landing_drop, low_key_height
+from gait_systems.kernels.run_planning import (
+    SIDE,
+    hip_offset_at,
+    landing_drop,
+    landing_knee,
+    low_key_height,
+    plan_run_swings,
+    run_foothold,
+)
+from gait_systems.kernels.safety import RISER_HEIGHT, run_stairs
 from gait_systems.kernels.slope import double_support_height
-from gait_systems.kernels.swing import LANDING_PITCH
+from gait_systems.kernels.swing import LANDING_PITCH, ground_rows
 from gait_systems.kernels.swing_timing import KNOTS
 
 Array = np.ndarray
@@ -47,6 +56,11 @@ PACE_SPAN = 0.01
 EASE_HEIGHT = 0.01
 """Most (m) the standing leg's own pelvis key moves from the pelvis's height at the switch: the new gait's
 height comes a step later (the run's mid-stance is about 7 cm under the walk's)."""
+
+WALK_DOWN_LANDING_KNEE = np.radians(20.0)
+"""Least knee flexion (rad) the pelvis keys leave a leg landing a tread down as a runner walks again: from
+the run's high pelvis the walk's straight landing leg ran out of reach, and the swing knee, kicked to 144
+deg, straightened 15.6 deg a frame onto the tread (11.7 now; people land on a stair down at 10-20 deg)."""
 
 _S = np.linspace(0.0, 1.0, KNOTS + 1)
 
@@ -130,6 +144,28 @@ def _swing_on(table: Array, t: Array, start_old: Array, start_new: Array) -> Arr
     return out
 
 
+def _onto_treads(s: dict[str, Array], w: Array, air: Array, run: Array, eff: dict[str, Array],
+                 ground: Ground) -> Array:
+    """Move the footholds of legs ``air`` in flight of walkers ``w`` that start to run (``run`` ``(N,)``)
+    onto the tread the run's planner picks where its step crosses stairs (in place on ``s``), and return
+    ``(N,)`` True where it did: a walking foothold 2.5 cm past a 17 cm riser's nose dropped the heel 11 cm
+    a frame onto it as the run's pace came in (the knee 44 deg a frame)."""
+    treads = np.zeros(w.size, dtype=bool)
+    if not np.any(run):
+        return treads
+    r = np.nonzero(run)[0]
+    step = s["foothold_wf"][w[r], air[r], 0] - s["foothold_nominal_x"][w[r], 1 - air[r]]  # the walk's
+    hold, nominal, yaw, _, on_treads = run_foothold(s, w[r], air[r], {k: v[r] for k, v in eff.items()}, step,
+                                                    s["heel_anchor_wf"][w[r], air[r]],
+                                                    ground_rows(ground, run))
+    treads[r] = on_treads
+    r = r[on_treads]
+    s["foothold_wf"][w[r], air[r]] = hold[on_treads]
+    s["foothold_nominal_x"][w[r], air[r]] = nominal[on_treads]
+    s["foothold_yaw"][w[r], air[r]] = yaw[on_treads]
+    return treads
+
+
 def plan_switch(s: dict[str, Array], walkers: Array, eff: dict[str, Array], ground: Ground) -> None:
     """Join the old and the new gait of walkers ``walkers`` ``(N,)`` that switched this sub-step (in place
     on ``s``, the planning stage's view; see the module docstring). ``eff``: their effective parameters
@@ -146,11 +182,12 @@ def plan_switch(s: dict[str, Array], walkers: Array, eff: dict[str, Array], grou
     air = 1 - stance
     t_s, t_a = t[rows, stance], t[rows, air]
     land_s, land_a = tau - t_s, tau + (1.0 - t_a)
+    run = TABLES.planner[gait] == RUN_PLANNER
+    treads = _onto_treads(s, w, air, run, eff, ground)
     hold_s, hold_a = s["foothold_wf"][w, stance], s["foothold_wf"][w, air]
     heel_off, toe_off = s["heel_off_ms"][w], s["toe_off_ms"][w]
     thigh, shin = s["thigh_len"][w], s["shin_len"][w]
     keys = s["keys"][w].copy()
-    run = TABLES.planner[gait] == RUN_PLANNER
     # the new gait's keys from the standing foot's stance on
     ankle_s = flat_foot(hold_s, s["foothold_yaw"][w, stance], heel_off[rows, stance], toe_off[rows, stance],
                         ground)[0]
@@ -161,9 +198,17 @@ def plan_switch(s: dict[str, Array], walkers: Array, eff: dict[str, Array], grou
     slot = np.mod(k, RING)
     reach_s = np.where(run, knee_reach(thigh[rows, stance], shin[rows, stance], eff["stance_knee"]), 0.0)
     lat_s, lat_a = SIDE[stance] * 0.5 * eff["lateral"], SIDE[air] * 0.5 * eff["lateral"]
-    low_xz_s = np.stack([hold_s[:, 0] + eff["offset"], lat_s], 1)
-    low_xz_a = np.stack([hold_a[:, 0] + eff["offset"], lat_a], 1)
     tk = TABLES.key_times[gait, 0] + 0.25 * k
+
+    def at_pace(j: int, x: Array) -> Array:
+        """Key ``k + j``'s forward position: at the pelvis's pace where the new gait's table paces it."""
+        return np.where(j < TABLES.pace_keys[gait], now[:, 0] + pace * (tk + 0.25 * j - tau), x)
+
+    # the mid-stance keys' heights where the pace puts them (a run's low key reckoned over its foot left the
+    # pelvis too high for the first running stance up 17 x 28 cm stairs: its knee straightened to 4 deg
+    # and snapped to 22 at push-off)
+    low_xz_s = np.stack([at_pace(0, hold_s[:, 0] + eff["offset"]), lat_s], 1)
+    low_xz_a = np.stack([at_pace(2, hold_a[:, 0] + eff["offset"]), lat_a], 1)
     low_s = low_key_height(low_xz_s, hip_offset_at(s, w, stance, tk), ankle_s, reach_s)
     low_a = low_key_height(low_xz_a, hip_offset_at(s, w, air, tk + 0.5), ankle_a, reach_s)
     high_s = np.where(run, low_s, hold_s[:, 1] + eff["height"])  # walk: mid-stance keys over the feet
@@ -180,10 +225,8 @@ def plan_switch(s: dict[str, Array], walkers: Array, eff: dict[str, Array], grou
     keys[rows, np.mod(k + 2, RING)] = ms_a
     keys[rows, np.mod(k + 3, RING)] = np.stack(
         [ms_a[:, 0] + 0.5 * eff["step"], np.where(run, ms_a[:, 1] + eff["vertical"], ds_y), np.zeros(n)], 1)
-    for j in range(4):  # forward, the new gait's first keys at the pelvis's pace (its table's pace_keys)
-        paced = j < TABLES.pace_keys[gait]
-        keys[rows, np.mod(k + j, RING), 0] = np.where(paced, now[:, 0] + pace * (tk + 0.25 * j - tau),
-                                                      keys[rows, np.mod(k + j, RING), 0])
+    for j in (1, 3):  # forward, the new gait's first keys at the pelvis's pace (its table's pace_keys)
+        keys[rows, np.mod(k + j, RING), 0] = at_pace(j, keys[rows, np.mod(k + j, RING), 0])
     between = 0.5 * (keys[rows, slot, 0] + keys[rows, np.mod(k + 2, RING), 0])
     second = np.mod(k + 1, RING)
     keys[rows, second, 0] = np.where(TABLES.pace_keys[gait] > 1, keys[rows, second, 0], between)
@@ -194,14 +237,22 @@ def plan_switch(s: dict[str, Array], walkers: Array, eff: dict[str, Array], grou
                                                                 eff["step"]))
     land_ankle = hold_a - apply(yaw_pitch_matrix(s["foothold_yaw"][w, air], np.full(n, LANDING_PITCH)),
                                 heel_off[rows, air])
-    land_reach = knee_reach(thigh[rows, air], shin[rows, air], gs.SHAPES[gait, gs.LANDING_KNEE])
+    down = (hold_a[:, 1] < hold_s[:, 1] - RISER_HEIGHT) \
+        & run_stairs(hold_s, hold_a[:, 0], np.zeros(n), ground)
+    land_reach = knee_reach(thigh[rows, air], shin[rows, air],
+                            np.where(run, landing_knee(gait, down), WALK_DOWN_LANDING_KNEE))
     drop = landing_drop(keys, land_a, gait, hip_offset_at(s, w, air, land_a), land_ankle, land_reach,
                         np.mod(k + 1, RING))
-    keys[rows, np.mod(k + 1, RING), 1] -= np.where(run, drop, 0.0)
+    keys[rows, np.mod(k + 1, RING), 1] -= np.where(run | down, drop, 0.0)
     # the key the pelvis leaves (before the standing leg's, or that one past it), so it does not move now
     _hold_key(keys, tau, turn, gait, key_number(tau, gait), now)
     s["keys"][w] = keys
-    # the swing in flight goes on from where it is; the standing leg plans its next step anew
+    # the swing in flight goes on from where it is (replanned onto its tread); the standing leg plans its
+    # next step anew
     start_old, start_new = TABLES.phase_starts[old, SWING], TABLES.phase_starts[gait, SWING]
-    s["swing_timing"][w, air] = _swing_on(s["swing_timing"][w, air], t_a, start_old, start_new)
+    timing = s["swing_timing"][w, air].copy()
+    if np.any(treads):
+        plan_run_swings(s, w[treads], air[treads], {k: v[treads] for k, v in eff.items()},
+                        ground_rows(ground, treads))
+    s["swing_timing"][w, air] = _swing_on(timing, t_a, start_old, start_new)
     s["plan_stage"][w, stance] = PELVIS_DUE

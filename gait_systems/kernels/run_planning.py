@@ -27,7 +27,7 @@ from gait_systems.kernels.clock import SWING
 from gait_systems.kernels.curves import raise_curve_at
 from gait_systems.kernels.footholds import flat_foot, foothold_shift
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
-from gait_systems.kernels.gaits import AIRBORNE, TABLES, TOE_PIVOT
+from gait_systems.kernels.gaits import AIRBORNE, RUN_PLANNER, TABLES, TOE_PIVOT
 from gait_systems.kernels.heel_off import heel_off_ankle, heel_off_base, knee_reach
 from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
 from gait_systems.kernels.legs import swing_heel
@@ -37,6 +37,7 @@ from gait_systems.kernels.safety import (
     RISER_HEIGHT,
     RUN_SHORTEST_TREAD_STEP,
     RUN_STEP_RISE_SHARE,
+    STEP_RISE_SHARE,
     run_stairs,
     tread_foothold,
 )
@@ -147,24 +148,29 @@ lie a step ahead: at 5.5 m/s the swing onto the first treads (a 2.55 m stride) f
 turned the thigh 83-121 deg in a frame (now 14-17)."""
 
 
-def stair_heel(s: dict[str, Array], w: Array, leg: Array, nominal: Array,
+def stair_heel(s: dict[str, Array], w: Array, leg: Array, nominal: Array, own: Array,
                ground: Ground) -> tuple[Array, Array]:
     """Heel x ``(N,)`` of leg ``leg``'s step of walkers ``w`` onto stairs
     (:func:`gait_systems.kernels.safety.tread_foothold`, the nominal heel ``nominal`` ``(N,)`` at most
-    :data:`STAIR_STEP_GROWTH` times the step before) where the ground from the foot's own foothold to the
-    nominal one has a riser, or a step at most :data:`APPROACH_STEP_SHARE` of the leg where the next one
-    would, NaN elsewhere (and where no tread takes the foot); and the foot's extra toe-out ``(N,)`` (rad) to
-    fit its tread."""
+    :data:`STAIR_STEP_GROWTH` times the step before) where the ground from the foot's own foothold ``own``
+    ``(N, 3)`` (the one it leaves) to the nominal one has a riser, or a step at most
+    :data:`APPROACH_STEP_SHARE` of the leg where the next one would, NaN elsewhere (and where no tread takes
+    the foot); and the foot's extra toe-out ``(N,)`` (rad) to fit its tread. A step the walk lands after (a
+    runner waiting to walk) rises at most the walk's :data:`gait_systems.kernels.safety.STEP_RISE_SHARE`:
+    two 12 cm risers left the first walking double support so long that the trailing knee snapped from
+    straight to 59 deg at its toe off."""
     heel_to_toe = s["toe_off_ms"][w, leg] - s["heel_off_ms"][w, leg]
     ball = np.hypot(heel_to_toe[:, 0], heel_to_toe[:, 2])
     span = ball + s["toe_len"][w, leg]
-    stance, own = s["foothold_wf"][w, 1 - leg], s["foothold_wf"][w, leg]
+    stance = s["foothold_wf"][w, 1 - leg]
     out, turn = np.full(nominal.size, np.nan), np.zeros(nominal.size)
     stairs = run_stairs(own, nominal + NOSE_ROOM, span, ground)  # (a riser just past the tip counts)
     if np.any(stairs):
         before = np.maximum(stance[:, 0] - own[:, 0], RUN_SHORTEST_TREAD_STEP)
         wanted = np.minimum(nominal, stance[:, 0] + STAIR_STEP_GROWTH * before)
-        most = RUN_STEP_RISE_SHARE * (s["thigh_len"][w, leg] + s["shin_len"][w, leg])
+        walk_next = TABLES.planner[s["gait_wanted"][w]] != RUN_PLANNER  # the walk lands next: its own rise
+        most = np.where(walk_next, STEP_RISE_SHARE, RUN_STEP_RISE_SHARE) \
+            * (s["thigh_len"][w, leg] + s["shin_len"][w, leg])
         out[stairs], turn[stairs] = tread_foothold(stance[stairs], wanted[stairs], span[stairs], ball[stairs],
                                                    most[stairs], ground_rows(ground, stairs))
     step = nominal - stance[:, 0]
@@ -175,6 +181,32 @@ def stair_heel(s: dict[str, Array], w: Array, leg: Array, nominal: Array,
                                   ground_rows(ground, ahead))
         out[ahead] = stance[ahead, 0] + longest[ahead]
     return out, turn
+
+
+def run_foothold(s: dict[str, Array], w: Array, leg: Array, eff: dict[str, Array], step: Array, own: Array,
+                 ground: Ground) -> tuple[Array, Array, Array, Array, Array]:
+    """The running foothold of leg ``leg``'s next step of walkers ``w`` (its foot leaving ``own``
+    ``(N, 3)``): ``step`` ``(N,)`` on from the other foot's nominal foothold, shifted off edges, or on
+    stairs a tread or two ahead (:func:`stair_heel`). Returns the heel ``(N, 3)``, the nominal heel x, the
+    foot's yaw, the step length (``(N,)`` each) and ``(N,)`` True where it stands on a tread the stairs
+    chose."""
+    side, other = SIDE[leg], 1 - leg
+    # a running step lands on the real foot (a backward walker's turned foot turns back in the air)
+    heel_off, toe_off = s["heel_rest_ms"][w, leg], s["toe_rest_ms"][w, leg]
+    new_z = side * 0.5 * eff["width"]
+    yaw_new = -side * eff["fpa"]
+    prev_shift = s["foothold_wf"][w, other, 0] - s["foothold_nominal_x"][w, other]
+    nominal = s["foothold_nominal_x"][w, other] + step
+    new_x = nominal + foothold_shift(nominal, new_z, yaw_new, toe_off - heel_off, s["toe_len_rest"][w, leg],
+                                     ground, prev_shift)
+    tread_x, turn = stair_heel(s, w, leg, nominal, own, ground)
+    stairs = np.isfinite(tread_x)
+    if np.any(stairs):  # a tread or two ahead, the whole foot on it (the nominal step moves with it)
+        nominal, new_x = np.where(stairs, tread_x, nominal), np.where(stairs, tread_x, new_x)
+        step = np.where(stairs, tread_x - s["foothold_wf"][w, other, 0], step)
+        yaw_new = yaw_new - side * turn
+    new_y = ground(new_x[:, None], new_z[:, None])[:, 0]
+    return np.stack([new_x, new_y, new_z], axis=1), nominal, yaw_new, step, stairs
 
 
 def plan_run_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, Array],
@@ -199,25 +231,11 @@ def plan_run_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[s
     tau = s["tau"][w]
     tau_land = tau + (1.0 - np.mod(tau + TABLES.leg_offsets[gait, leg], 1.0))
     k_low = key_number(tau_land, gait) + 1  # the first key after the landing: the new mid-stance
-    # a running step lands on the real foot (a backward walker's turned foot turns back in the air)
     heel_off, toe_off = s["heel_rest_ms"][w, leg], s["toe_rest_ms"][w, leg]
     thigh, shin = s["thigh_len"][w, leg], s["shin_len"][w, leg]
-
-    new_z = side * 0.5 * eff["width"]
-    yaw_new = -side * eff["fpa"]
-    prev_shift = s["foothold_wf"][w, other, 0] - s["foothold_nominal_x"][w, other]
-    nominal = s["foothold_nominal_x"][w, other] + eff["step"]
-    new_x = nominal + foothold_shift(nominal, new_z, yaw_new, toe_off - heel_off, s["toe_len_rest"][w, leg],
-                                     ground, prev_shift)
-    step = eff["step"]
-    tread_x, turn = stair_heel(s, w, leg, nominal, ground)
-    stairs = np.isfinite(tread_x)
-    if np.any(stairs):  # a tread or two ahead, the whole foot on it (the nominal step moves with it)
-        nominal, new_x = np.where(stairs, tread_x, nominal), np.where(stairs, tread_x, new_x)
-        step = np.where(stairs, tread_x - s["foothold_wf"][w, other, 0], step)
-        yaw_new = yaw_new - side * turn
-    new_y = ground(new_x[:, None], new_z[:, None])[:, 0]
-    hold_new = np.stack([new_x, new_y, new_z], axis=1)
+    hold_new, nominal, yaw_new, step, stairs = run_foothold(s, w, leg, eff, eff["step"],
+                                                           s["foothold_wf"][w, leg], ground)
+    new_x, new_y = hold_new[:, 0], hold_new[:, 1]
     ankle_n, _, _ = flat_foot(hold_new, yaw_new, heel_off, toe_off, ground)
 
     keys = s["keys"][w].copy()

@@ -1,6 +1,7 @@
 """Walk-run transitions (issue 22 item 3): parameters past the run speed, or a WalkIntent asking for a
 speed past it, make a walker run within a stride, and back (with hysteresis), with no joint turning more
-than 15 deg a 60 Hz frame, no pelvis jump, no slip; footstep events at every contact and push-off."""
+than 15 deg a 60 Hz frame, no pelvis jump, no slip; footstep events at every contact and push-off. On
+stairs too (the game's Shift on a flight): walking up or down, running, and walking again."""
 
 from __future__ import annotations
 
@@ -9,9 +10,11 @@ import numpy as np
 import pytest
 
 import gait_systems as gs
+from benchmarks import run_stairs
 from engine.terrain import flat_profile
 from gait_systems.components import Walker
 from gait_systems.params import GaitParams
+from game_demo.state import resolve_model
 
 from .conftest import canonical_model
 
@@ -203,3 +206,19 @@ def test_an_intent_runner_whose_walker_component_is_removed_is_forgotten() -> No
     finally:
         esper.switch_world("default")
         esper.delete_world("intent-run-removed")
+
+
+@pytest.mark.parametrize("lane", ["up 12x35", "down 12x35", "down 17x28"])
+def test_a_walker_runs_and_walks_again_on_stairs_within_the_bounds(lane: str) -> None:
+    """A walker asked to run at 3 m/s as it reaches the flight and to walk again on it
+    (:func:`benchmarks.run_stairs.measure`, adult): every joint under 15 deg a frame (up 12 x 35 cm the
+    first walking toe off after a two-tread running step snapped the knee 54 deg; down 17 x 28 cm the first
+    running landing, on the walk's foothold by the nose, 44), planted feet still, heel and ball out of the
+    ground, the swinging ones above it, no backward knee."""
+    r = run_stairs.measure(resolve_model("adult"), lane, 3.0, 12.0, switch=True)
+    assert r["step"] < 15.0, (r["step"], r["where"])
+    assert r["slip"] < 0.003
+    assert r["sole"] > -0.005
+    assert r["clear"] > 0.0
+    assert r["knee"][0] > 0.0
+    assert r["distance"] > 9.0  # it ran on up the flight (the switches at 2.5 and 7.5 s)
