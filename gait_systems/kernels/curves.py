@@ -186,45 +186,59 @@ HEEL_HEIGHT_X = np.array([0.0, 0.2 / 3, 0.4 / 3, 0.2, 0.2 + 0.35 / 3, 0.2 + 0.7 
 HEEL_HEIGHT_Y = np.array([1.0, 1.22, 1.38, 1.38, 1.38, 0.845, 0.495, 0.045, 0.2, 0.0])
 """Heel height over the swing, as multiples of its height at push-off (ours, fitted to people's joint
 angles at free speed: up by 38 % again in the first fifth of the swing while the knee folds, under the
-push-off height from 40 %, gliding a few centimetres over the ground through terminal swing). The
-spec's fig. 6.10 shape rose by an eighth and came down late, so the swing knee folded late and the leg
-reached forward stretched; our first fit (up by 46 %, 54 % of the push-off height at 55 %) held the
-foot high through mid-swing: with the toes hanging up (:data:`SWING_ROTATION_HANDLES`) they cleared
-level ground by 5.4 cm (people's 1-2.5), the knee peaked at 71 deg (people's 55-65) and stayed 12-16
-deg more bent than people's through terminal swing. Lower still (30 % up, 45 % at 55 %), the far
-walkers' coarser terrain check put a swing foot 25 cm from the full one on hills
-(``tests/gait/test_lod.py``), and a lower glide (3 mm at 70 %) let a brisk walker's knee straighten
-into a step down's landing and turn 10.4 deg in a frame."""
+push-off height from 40 %, gliding a few centimetres over the ground through terminal swing; the run's
+as it stands). The spec's fig. 6.10 shape rose by an eighth and came down late, so the swing knee
+folded late and the leg reached forward stretched. Lower (30 % up, 45 % at 55 %), the far walkers'
+coarser terrain check put a swing foot 25 cm from the full one on hills (``tests/gait/test_lod.py``).
+A gait's ``swing_glide`` and ``swing_settle`` replace the 0.55 join and the last handle
+(:func:`heel_height_curve`)."""
 
 
-def heel_height_curve(start_height: Array) -> Array:
+GLIDE_SLOPE = -3.0
+"""Slope of the heel-height curve at its 0.55 join, in push-off heights per unit of swing progress: the
+handles either side of the join (at 0.433 and 0.7) lie on this line through it, so the join stays
+collinear whatever the join's height (a gait's ``swing_glide``)."""
+
+
+def heel_height_curve(start_height: Array, glide: Array | float = HEEL_HEIGHT_Y[6],
+                      settle: Array | float = HEEL_HEIGHT_Y[8]) -> Array:
     """Swing heel height above the starting foothold's ground (fig. 6.10, Dadashi et al.), metres:
     three segments (10 points, :data:`HEEL_HEIGHT_X`, :data:`HEEL_HEIGHT_Y`) scaled by the actual heel
-    height at push-off ``start_height``."""
-    ys = np.asarray(start_height, dtype=float)[..., None] * HEEL_HEIGHT_Y
+    height at push-off ``start_height``, with the 0.55 join at ``glide`` push-off heights (its handles on
+    :data:`GLIDE_SLOPE` through it) and the last handle at ``settle`` (a gait's ``swing_glide`` and
+    ``swing_settle``, :class:`gait_systems.kernels.gait_shape.WalkShape`; the defaults are
+    :data:`HEEL_HEIGHT_Y`'s)."""
+    start = np.asarray(start_height, dtype=float)
+    glide = np.broadcast_to(np.asarray(glide, dtype=float), start.shape)
+    ys = start[..., None] * HEEL_HEIGHT_Y
+    ys[..., 5] = start * (glide - GLIDE_SLOPE * (HEEL_HEIGHT_X[6] - HEEL_HEIGHT_X[5]))
+    ys[..., 6] = start * glide
+    ys[..., 7] = start * (glide + GLIDE_SLOPE * (HEEL_HEIGHT_X[7] - HEEL_HEIGHT_X[6]))
+    ys[..., 8] = start * np.broadcast_to(np.asarray(settle, dtype=float), start.shape)
     return np.stack([np.broadcast_to(HEEL_HEIGHT_X, ys.shape), ys], axis=-1)
 
 
 SWING_ROTATION_HANDLES = (-0.3, 1.0)
-"""The swing foot pitch curve's two handles, as shares of the way from push-off to landing (ours, fitted
-to people's foot rebuilt from normative joint angles at free speed and to the lab's scores: it pitches
-on down for a fifth of the swing after toe off and comes up to the landing angle late, without
-overshooting it). The spec's curve (0.1, 1.0) rose at once, so the mid-swing foot hung toes-up and the
-knee folded further to clear it; at (-0.1, 1.25) the swing ankle still dorsiflexed 14 deg through
-terminal swing (people's about 2) and the toes rose 5 cm over level ground; at (-0.2, 1.15) 3 cm
-(people's 1-2.5: now 1.5-1.6), and the ankle scored 0.5-3 deg worse (stroll 7.6, now 5.2)."""
+"""The swing foot pitch curve's two handles by default (the run's), as shares of the way from push-off
+to landing: it pitches on down for a fifth of the swing after toe off and comes up to the landing angle
+late, without overshooting it. The spec's curve (0.1, 1.0) rose at once, so the mid-swing foot hung
+toes-up and the knee folded further to clear it. A gait's own are its ``swing_pitch_early`` and
+``swing_pitch_late`` (:class:`gait_systems.kernels.gait_shape.WalkShape`)."""
 
 
-def swing_rotation_curve(start_angle: Array, landing_angle: Array) -> Array:
+def swing_rotation_curve(start_angle: Array, landing_angle: Array,
+                         early: Array | float = SWING_ROTATION_HANDLES[0],
+                         late: Array | float = SWING_ROTATION_HANDLES[1]) -> Array:
     """Swing foot pitch (toes up positive), radians, from its push-off angle to the landing angle.
 
     Fig. 6.8's swing part (plantar flexion back to about neutral), scaled by
-    the actual push-off angle, with :data:`SWING_ROTATION_HANDLES`. One
+    the actual push-off angle, with the handles ``early`` and ``late`` (shares of the way, default
+    :data:`SWING_ROTATION_HANDLES`). One
     segment; points 2 and 3 set the landing, which the uphill correction shifts (fig. 6.9).
     """
     s = np.asarray(start_angle, dtype=float)
     land = np.broadcast_to(np.asarray(landing_angle, dtype=float), s.shape)
-    a, b = SWING_ROTATION_HANDLES
+    a, b = (np.broadcast_to(np.asarray(h, dtype=float), s.shape) for h in (early, late))
     ys = np.stack([s, s + a * (land - s), s + b * (land - s), land], axis=-1)
     xs = np.broadcast_to(np.array([0.0, 1 / 3, 2 / 3, 1.0]), ys.shape)
     return np.stack([xs, ys], axis=-1)

@@ -87,6 +87,19 @@ class WalkShape:
         floor_share: share of the least heel rise at toe off
             (:func:`gait_systems.kernels.heel_off.heel_off_base`)
             the gait's heel-off floor grows to (the walk: all of it).
+        pelvis_fall_deep: ``pelvis_fall`` of a fall deeper than ``deep_fall_full`` metres (a step down):
+            the level walk's late fall, two to three times as fast there, bent the trailing knee of
+            brisk walkers over 10 deg a 60 Hz frame as they stepped off a stair landing.
+        deep_fall_from, deep_fall_full: falls (metres, mid-stance key above the double-support key) over
+            which the handle goes from ``pelvis_fall`` to ``pelvis_fall_deep`` (a level walk's fall is
+            2-6 cm; 12 cm stairs add their riser).
+        swing_glide: the swing heel's height at 55 % of the swing, in push-off heel heights
+            (:func:`gait_systems.kernels.curves.heel_height_curve`; the run's 0.495).
+        swing_settle: the heel-height curve's last handle (at 85 % of the swing), the same units: how
+            the heel comes down onto the landing (the run's 0.2).
+        swing_pitch_early, swing_pitch_late: the swing foot pitch curve's handles, as shares of the way
+            from push-off to landing (:func:`gait_systems.kernels.curves.swing_rotation_curve`; the
+            run's -0.3 and 1.0: the foot pitches on down after toe off and comes up late).
     """
 
     pelvis_fall: float = 0.28
@@ -112,6 +125,13 @@ class WalkShape:
     low_key_speed: float = float(3.0 * curves.pelvis_progression_y()[0][1])
     high_key_speed: float = float(3.0 * curves.pelvis_progression_y()[1][1])
     floor_share: float = 1.0
+    pelvis_fall_deep: float = 0.28
+    deep_fall_from: float = 0.07
+    deep_fall_full: float = 0.11
+    swing_glide: float = float(curves.HEEL_HEIGHT_Y[6])
+    swing_settle: float = float(curves.HEEL_HEIGHT_Y[8])
+    swing_pitch_early: float = curves.SWING_ROTATION_HANDLES[0]
+    swing_pitch_late: float = curves.SWING_ROTATION_HANDLES[1]
 
     def as_array(self) -> Array:
         """The table ``(K,)`` the kernels read, in field order."""
@@ -124,7 +144,8 @@ NAMES: tuple[str, ...] = tuple(f.name for f in fields(WalkShape))
 (PELVIS_FALL, PELVIS_RISE, KNEE_TERMINAL, KNEE_TOE_OFF, KNEE_RISE, KNEE_SHAPE, KNEE_ENTRY, FLOOR_FROM,
  FLOOR_POWER, FLOOR_FROM_SLOW, FORWARD_1, FORWARD_2, LANDING_KNEE, TRIM_FROM, TRIM_SLOPE, EARLY_KNEE,
  EARLY_FULL, LIFT_RATE, LOWER_SHARE, TOE_RETURN, LOW_KEY_SPEED, HIGH_KEY_SPEED,
- FLOOR_SHARE) = range(len(NAMES))
+ FLOOR_SHARE, PELVIS_FALL_DEEP, DEEP_FALL_FROM, DEEP_FALL_FULL, SWING_GLIDE, SWING_SETTLE,
+ SWING_PITCH_EARLY, SWING_PITCH_LATE) = range(len(NAMES))
 """Table indices, one per :class:`WalkShape` field."""
 
 WALK = WalkShape()
@@ -132,6 +153,12 @@ WALK = WalkShape()
 
 RUN = WalkShape(
     pelvis_fall=1.0,  # the pelvis eases out of each key and into the next: still at mid-stance and apex
+    pelvis_fall_deep=1.0,
+    forward_1=0.08,
+    swing_glide=float(curves.HEEL_HEIGHT_Y[6]),  # the curves' own heel height and foot pitch
+    swing_settle=float(curves.HEEL_HEIGHT_Y[8]),
+    swing_pitch_early=curves.SWING_ROTATION_HANDLES[0],
+    swing_pitch_late=curves.SWING_ROTATION_HANDLES[1],
     pelvis_rise=0.0,
     knee_terminal=math.radians(26.0),  # from the stance peak (~40 deg) the knee extends through push-off
     knee_toe_off=math.radians(22.0),  # people's at toe off: 15-25 deg (Novacheck 1998)
@@ -160,6 +187,7 @@ SPRINT = replace(
     # knee lands less bent (the fall no longer eases into mid-stance: a turn of 4-7 mm a frame^2 there,
     # people's 4-5 at 2.5-3 body weights)
     pelvis_fall=0.7,
+    pelvis_fall_deep=0.7,
     landing_knee=math.radians(14.0),  # the swing leg a little less straight as it lands: the knee turns
     # less in the frame after the landing, as the pelvis comes down onto it (at 12 deg: 15 deg a frame)
 )

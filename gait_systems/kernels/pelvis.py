@@ -73,8 +73,10 @@ def pelvis_position(tau: Array, keys: Array, turn: Array | None = None, shape: A
     landing knee turned 14 deg a frame). Ours: the speed at a double-support key is 1.12 x the mean
     over its two quarters, the same on both sides, so the pelvis moves smoothly through it; evenly
     spaced keys (level walking) keep the spec's curve, mid-stance keys keep theirs. Affine in the key
-    positions, as the double-support search's basis rings need. Height: from a double-support key up to a
-    mid-stance key and back down by :func:`height_ease` (``shape``:
+    positions, as the double-support search's basis rings need, but for the fall's handle, which goes
+    from the table's ``pelvis_fall`` to its ``pelvis_fall_deep`` over falls of ``deep_fall_from`` to
+    ``deep_fall_full`` metres (a step down): level walks and stairs are each affine. Height: from a
+    double-support key up to a mid-stance key and back down by :func:`height_ease` (``shape``:
     :mod:`gait_systems.kernels.gait_shape`'s table; the speeds at the keys are its ``low_key_speed``
     and ``high_key_speed``).
 
@@ -111,7 +113,9 @@ def height_ease(shape: Array = gs.TABLE) -> tuple[Array, Array]:
     """Thirds-spaced y values ``(4,)`` of the pelvis's height from a double-support key up to the next
     mid-stance key and from a mid-stance key down to the next double-support key, as shares of the rise
     and fall (the table's ``pelvis_rise`` and ``pelvis_fall``, see
-    :class:`gait_systems.kernels.gait_shape.WalkShape`)."""
+    :class:`gait_systems.kernels.gait_shape.WalkShape`): a level fall's, the one the double-support
+    search's key shares assume (a step down's comes earlier in the pelvis, so the trailing leg there has
+    the reach they give it, or more)."""
     return (np.array([0.0, shape[gs.PELVIS_RISE], 1.0, 1.0]),
             np.array([0.0, 0.0, shape[gs.PELVIS_FALL], 1.0]))
 
@@ -145,7 +149,12 @@ def _position_rows(rings: Array, which: Array, tau: Array, turn: Array, shapes: 
             ds = 0.5 * fast * (_turned(keys[(k + 2) % RING], c, s)[0] - a[0])
             h1, h2 = a[0] + slow * (b[0] - a[0]) / 3.0, b[0] - ds / 3.0
         x = curves._cubic(a[0], h1, h2, b[0], u)
-        ease = curves._cubic(0.0, rise, 1.0, 1.0, u) if k % 2 == 0 else curves._cubic(0.0, 0.0, fall, 1.0, u)
+        if k % 2 == 0:
+            ease = curves._cubic(0.0, rise, 1.0, 1.0, u)
+        else:  # a deep fall (a step down) by its own handle, blended in over the table's span of falls
+            deep = clip_value((a[1] - b[1] - shape[gs.DEEP_FALL_FROM])
+                              / (shape[gs.DEEP_FALL_FULL] - shape[gs.DEEP_FALL_FROM]), 0.0, 1.0)
+            ease = curves._cubic(0.0, 0.0, fall + (shape[gs.PELVIS_FALL_DEEP] - fall) * deep, 1.0, u)
         out[q, 1] = a[1] + (b[1] - a[1]) * ease
         # lateral: an ease between the mid-stance keys, one lateral period per stride
         k_ms = k - 1 if k % 2 == 0 else k

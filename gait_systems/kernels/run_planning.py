@@ -359,7 +359,7 @@ def plan_run_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[
     pitch_start = np.where(swinging, s["swing_rotation"][w, leg, 0, 1], pitch0 - lift)
     ground_start = s["heel_anchor_wf"][w, leg, 1]
     height, rotation = build_swing_curves(start_heel[:, 1], ground_start, hold_new[:, 1], pitch_start,
-                                          np.zeros(n))
+                                          np.zeros(n), gs.SHAPES[gait])
     rise = np.where(stairs, np.maximum(hold_new[:, 1] - ground_start, 0.0), 0.0)
     height = raise_curve_at(height, np.full(n, KICK_AT),
                             np.maximum(eff["swing_heel"] - STAIRS_KICK_SHARE * rise, 0.0))

@@ -55,7 +55,7 @@ into the next riser)."""
 
 
 def build_swing_curves(start_heel_y: Array, ground_start_y: Array, ground_end_y: Array,
-                       start_pitch: Array, knee_lift: Array) -> tuple[Array, Array]:
+                       start_pitch: Array, knee_lift: Array, shape: Array = gs.TABLE) -> tuple[Array, Array]:
     """Heel-height ``(N, 10, 2)`` and foot-rotation ``(N, 4, 2)`` curves of a step before adaptation.
 
     The height curve starts at the actual heel height above the starting
@@ -63,9 +63,13 @@ def build_swing_curves(start_heel_y: Array, ground_start_y: Array, ground_end_y:
     difference to the next foothold added as a ramp ``x * h`` (keeps shape,
     ends and collinearity; uphill the ramp ends at :data:`UPHILL_RAMP_END`,
     downhill it starts at :data:`DOWNHILL_RAMP_START`).
-    The rotation curve goes from the push-off pitch to :data:`LANDING_PITCH`.
+    The rotation curve goes from the push-off pitch to :data:`LANDING_PITCH`. ``shape``: the gait's
+    row of :mod:`gait_systems.kernels.gait_shape` ``(K,)``, or each step's ``(N, K)`` (its
+    ``swing_glide``, ``swing_settle`` and swing pitch handles; default the walk's).
     """
-    height = curves.heel_height_curve(np.maximum(start_heel_y - ground_start_y, 0.02))
+    shape = np.asarray(shape)
+    height = curves.heel_height_curve(np.maximum(start_heel_y - ground_start_y, 0.02),
+                                      shape[..., gs.SWING_GLIDE], shape[..., gs.SWING_SETTLE])
     height = curves.raise_curve_at(height, np.full(height.shape[0], 0.5), knee_lift)
     rise = (ground_end_y - ground_start_y)[:, None]
     # Uphill the ramp is complete by 75 % of the swing, so the heel comes down onto the new level
@@ -74,7 +78,8 @@ def build_swing_curves(start_heel_y: Array, ground_start_y: Array, ground_end_y:
     ramp = np.where(rise > 0, np.minimum(height[..., 0] / UPHILL_RAMP_END, 1.0),
                     np.clip((height[..., 0] - DOWNHILL_RAMP_START) / (1.0 - DOWNHILL_RAMP_START), 0.0, 1.0))
     height[..., 1] += ramp * rise
-    rotation = curves.swing_rotation_curve(start_pitch, np.full_like(start_pitch, LANDING_PITCH))
+    rotation = curves.swing_rotation_curve(start_pitch, np.full_like(start_pitch, LANDING_PITCH),
+                                           shape[..., gs.SWING_PITCH_EARLY], shape[..., gs.SWING_PITCH_LATE])
     return height, rotation
 
 
