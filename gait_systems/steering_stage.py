@@ -78,9 +78,10 @@ class SteeringProcessor(GaitStage):
             wish_v = np.where(faced, travel.cadence_speed(wish_v, own, h - body), wish_v)
         # a sharp turn asked while walking: stop (braking, free_v kept), then turn on the spot, then walk out
         spot = p.view("steer_spot")
+        # (walking a WalkIntent's heading, neither faced nor aimed, not asked to stop)
+        headed = by_intent & walks & ~faced & ~has_target & (wish_v >= steering.STOP_SPEED)
         pivot = travel.pivoting(steering.wrap_angle(wish - heading), steering.wrap_angle(h - heading), spot,
-                                by_intent & walks & ~faced & ~has_target & (wish_v >= steering.STOP_SPEED),
-                                self._square(spot))
+                                headed, self._square(spot))
         v = np.where(pivot, 0.0, v)
         err = steering.pace(h, v, free_v, blocked, steered, wish_v, own, cycle_ref, nominal, p.step_dt,
                             {k: p.view(k) for k in steering.PACE_COLUMNS})
@@ -100,11 +101,13 @@ class SteeringProcessor(GaitStage):
             ~p.view("steer_closing")
         if np.any(turning):
             most = np.where(spot, travel.STANDING_TURN, steering.MAX_TURN)
-            ahead = np.zeros(most.size)
+            foot = p.view("toe_off_ms")[:, 0, 0] - p.view("heel_off_ms")[:, 0, 0]  # heel to ball
+            ahead_walk = headed & (p.view("travel_yaw") == 0.0)
+            ahead = np.where(ahead_walk, travel.walk_pivot(err, p.view("t"), foot), 0.0)
             if np.any(spot):
                 toe, heel = p.view("toe_rest_ms")[:, 0, 0], p.view("heel_rest_ms")[:, 0, 0]
                 foot = toe - heel + p.view("toe_len_rest")[:, 0]  # heel to toe tip
-                ahead = np.where(spot, travel.spot_pivot(err, p.view("t"), foot, p.view("len_scale")), 0.0)
+                ahead = np.where(spot, travel.spot_pivot(err, p.view("t"), foot, p.view("len_scale")), ahead)
             self._turn(np.nonzero(turning)[0], err, most, ahead, spot)
         offset = p.view("steer_yaw_offset")
         blend = p.view("steer_yaw_rate") * p.step_dt

@@ -188,6 +188,33 @@ a cycle, 74-85 with the old 65 + 25 degree steps). Walking it is
 :data:`gait_systems.kernels.steering.BLEND_CYCLES`, whose 0.15 spun the hips 9 degrees a frame here."""
 
 
+def opens_turn(err: Array, t: Array) -> Array:
+    """Whether the foot to lift next (the later in its stance, legs at phase times ``t`` ``(N, 2)``) of
+    walkers turning by ``err`` ``(N,)`` (rad, positive to the left) is on the side of the turn ``(N,)``:
+    it opens the turn; the other way it steps across in front of the planted foot."""
+    return (np.argmax(t, axis=1) == 0) == (err > 0.0)
+
+
+CROSS_AHEAD = 0.5
+"""Share of a foot's length (heel to ball) ahead of the foremost heel about which a walker walking a
+WalkIntent's heading turns its frame at a landing when its next foot steps across in front of the planted
+one (:func:`walk_pivot`). Over 36 walking turns (45, 60 and 90 degrees either way at 1.0 and 1.33 m/s,
+asked at three moments of the stride: ``python -m benchmarks.facing_pivot --turns 90 -90 60 -60 45 -45
+--asks 180 200 220``) 3 swings passed within 5 cm of the stance foot, 3.4 cm at the least (9 about the
+heel, 2.4 cm; 3 at a whole length, 2.8 cm). Those 3 pass it in mid-swing, and come closer the further
+ahead the turn's point: a quarter turn left at 1.0 m/s, 5.0 cm about the heel, 4.1 at half, 3.6 at a
+whole length."""
+
+
+def walk_pivot(err: Array, t: Array, foot_len: Array) -> Array:
+    """Walker-frame x ``(N,)`` (m, from the foremost heel) about which walking walkers turning by ``err``
+    ``(N,)`` at a landing turn their frames: the heel where the next foot opens the turn
+    (:func:`opens_turn`), :data:`CROSS_AHEAD` of the foot's length ``foot_len`` ``(N,)`` ahead where it
+    steps across: about the heel the planted foot's toes, turned across the new walking line, came
+    2.6 cm from the landing foot (1.33 m/s, turning 90 degrees right; 6.0 cm now)."""
+    return np.where(opens_turn(err, t), 0.0, CROSS_AHEAD * foot_len)
+
+
 def spot_pivot(err: Array, t: Array, foot_len: Array, scale: Array) -> Array:
     """Walker-frame x ``(N,)`` (m, from the foremost heel) of the point about which walkers turning on the
     spot by ``err`` ``(N,)`` (rad, positive to the left), their legs at phase times ``t`` ``(N, 2)``, turn
@@ -195,8 +222,7 @@ def spot_pivot(err: Array, t: Array, foot_len: Array, scale: Array) -> Array:
     the foot to lift next (the later in its stance) is the one away from the turn, :data:`STEP_BACK` behind
     where it is on the side of the turn (``scale`` ``(N,)``: the walkers' size). Their steps are planned
     in the frame (``travel_yaw`` 0), so the turn's pivot places the feet."""
-    opens = (np.argmax(t, axis=1) == 0) == (err > 0.0)
-    return np.where(opens, -STEP_BACK * scale, foot_len + SPIN_GAP * scale)
+    return np.where(opens_turn(err, t), -STEP_BACK * scale, foot_len + SPIN_GAP * scale)
 
 
 def feet_square(foot_yaw: Array, fpa: Array) -> Array:

@@ -3,10 +3,11 @@ WalkIntent to turn back or across).
 
 A walker turning toward its stance foot's side steps its swinging foot across in front of it; with the
 swing bulging toward the frame's hip line the feet of a walker turned round passed 1.0 cm apart. A swing
-that turns its foot now bulges toward its mid-swing hip across its path (``travel.turning_swing``). Past
-90 degrees a walker takes a pivot step (``travel.pivoting``: it brakes into a closing step, turns on the
-spot, walks out) instead of a wide arc of 25-degree steps; the issue's 5 cm holds there
-(:data:`PIVOT_GAP`), not yet in the walking turns of 90 degrees (:data:`TURN_GAP`).
+that turns its foot now bulges toward its mid-swing hip across its path (``travel.turning_swing``), and
+the frame of a walker whose next foot steps across turns about a point ahead of the heel
+(``travel.walk_pivot``). Past 90 degrees a walker takes a pivot step (``travel.pivoting``: it brakes into
+a closing step, turns on the spot, walks out) instead of a wide arc of 25-degree steps; the issue's 5 cm
+holds there (:data:`PIVOT_GAP`), not yet in every walking turn of 90 degrees or less (:data:`TURN_GAP`).
 """
 
 from __future__ import annotations
@@ -30,10 +31,13 @@ TURNS = (180.0, -180.0, 150.0, 120.0, 90.0, -90.0)
 ASK_FRAME = 180
 """Frame at which the walkers (walking since the start) are asked to turn."""
 
-TURN_GAP = 0.02
+TURN_GAP = 0.03
 """Least distance (m) between a swinging foot's centre line and the stance foot's through the walking turns
-(90 degrees): below the issue's 5 cm (see the module docstring); 1.0 cm turned round before the turning
-swing's bulge."""
+(90 degrees): below the issue's 5 cm (see the module docstring). 6.4 cm here now; 2.9 turning right before
+a turn whose next foot steps across turned about a point ahead of the heel (``travel.walk_pivot``), 1.0
+turned round before the turning swing's bulge; at other moments of the stride a mid-swing pass still
+comes 3.4 cm close (``python -m benchmarks.facing_pivot --turns 90 -90 60 -60 45 -45 --asks 180 200
+220``)."""
 
 PIVOT_GAP = 0.05
 """The issue's least distance (m) between the feet through a pivot step (turns past 90 degrees): 7.1 cm at
