@@ -155,10 +155,16 @@ RUN = WalkShape(
     pelvis_fall=1.0,  # the pelvis eases out of each key and into the next: still at mid-stance and apex
     pelvis_fall_deep=1.0,
     forward_1=0.08,
-    swing_glide=float(curves.HEEL_HEIGHT_Y[6]),  # the curves' own heel height and foot pitch
+    swing_glide=float(curves.HEEL_HEIGHT_Y[6]),  # the curves' own heel height
     swing_settle=float(curves.HEEL_HEIGHT_Y[8]),
-    swing_pitch_early=curves.SWING_ROTATION_HANDLES[0],
-    swing_pitch_late=curves.SWING_ROTATION_HANDLES[1],
+    # the swing foot pitches on down after toe off and comes up to the landing sooner than the walk's
+    # (-0.3, 1.0), which left the toes hanging up through mid-swing: the swing ankle's peak 18 deg at 3.5
+    # m/s (people's 10-20; w26 measured 37 on the run preset); the ankle's Gait Variable Score at 2.5 / 3.5
+    # m/s 17.5 / 19.8 -> 11.4 / 12.1 (tests/gait/test_run_scores.py). Further down after toe off scored
+    # better still (-0.7: 9.3 / 10.4) but the toes' tips, which the swing's terrain check does not
+    # follow, went 1.3-4.2 mm into the ground just after toe off (1.2 now, 0 with the walk's).
+    swing_pitch_early=-0.5,
+    swing_pitch_late=0.5,
     pelvis_rise=0.0,
     knee_terminal=math.radians(26.0),  # from the stance peak (~40 deg) the knee extends through push-off
     knee_toe_off=math.radians(22.0),  # people's at toe off: 15-25 deg (Novacheck 1998)
@@ -190,12 +196,13 @@ SPRINT = replace(
     pelvis_fall_deep=0.7,
     landing_knee=math.radians(14.0),  # the swing leg a little less straight as it lands: the knee turns
     # less in the frame after the landing, as the pelvis comes down onto it (at 12 deg: 15 deg a frame)
+    swing_pitch_late=0.2,  # the swing ankle's peak 26 deg at the run's 0.5 (people's 10-20): 18.5
 )
 """The fast run (:data:`gait_systems.kernels.gaits.SPRINT`): the run's row, but for the push-off, the
-pelvis's fall into mid-stance and the landing knee. The sprint preset at 4.5 m/s (with its stance knee of
-42 deg) lands with the knee at 21.7 deg, dorsiflexes the ankle 29.4 deg in stance and turns no joint more
-than 13.6 deg a frame (``tests/gait/test_run_scores.py``; the run's row with the derived stance knee of 46
-deg: 27.6, 33.0 and 17.2)."""
+pelvis's fall into mid-stance, the landing knee and the swing foot's late pitch handle. The sprint preset
+at 4.5 m/s (with its stance knee of 42 deg) lands with the knee at 21.7 deg, dorsiflexes the ankle 29.4 deg
+in stance and turns no joint more than 13.6 deg a frame (``tests/gait/test_run_scores.py``; the run's row
+with the derived stance knee of 46 deg: 27.6, 33.0 and 17.2)."""
 
 SHAPES: Array = np.stack([WALK.as_array(), RUN.as_array(), SPRINT.as_array()])
 """One row per gait of :data:`gait_systems.kernels.gaits.GAITS`, in their order."""

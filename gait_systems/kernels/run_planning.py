@@ -299,6 +299,12 @@ STAIRS_KICK_SHARE = 0.3
 the heel already, and with both the knee flexed 16.7 deg a frame in the swing off the floor onto the
 fourth riser at 3.5 m/s (13.8 now; the swing knee's peak 135 -> 123 deg up 12 x 35 cm at 3 m/s)."""
 
+STAIRS_PITCH_HANDLES = (-0.3, 1.0)
+"""The swing foot pitch handles (``swing_pitch_early``, ``swing_pitch_late``) of a swing across stairs: the
+walk's, the toes up as they pass the risers. With the run's toes-down pitch the tips' clearance fell to the
+heel's height curve (:func:`clear_tips`), and the knee folded up to 15.7 deg a frame off a tread of the 12 x
+35 cm flights (14.7 with these)."""
+
 TIP_U = np.linspace(0.04, 0.9, 44)
 """Swing progress at which :func:`clear_tips` looks at the toes' tips."""
 
@@ -358,8 +364,12 @@ def plan_run_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[
     start_heel = np.where(swinging[:, None], s["swing_start_wf"][w, leg], planned_heel)
     pitch_start = np.where(swinging, s["swing_rotation"][w, leg, 0, 1], pitch0 - lift)
     ground_start = s["heel_anchor_wf"][w, leg, 1]
+    shape = gs.SHAPES[gait]
+    if np.any(stairs):
+        shape = shape.copy()
+        shape[stairs, gs.SWING_PITCH_EARLY], shape[stairs, gs.SWING_PITCH_LATE] = STAIRS_PITCH_HANDLES
     height, rotation = build_swing_curves(start_heel[:, 1], ground_start, hold_new[:, 1], pitch_start,
-                                          np.zeros(n), gs.SHAPES[gait])
+                                          np.zeros(n), shape)
     rise = np.where(stairs, np.maximum(hold_new[:, 1] - ground_start, 0.0), 0.0)
     height = raise_curve_at(height, np.full(n, KICK_AT),
                             np.maximum(eff["swing_heel"] - STAIRS_KICK_SHARE * rise, 0.0))

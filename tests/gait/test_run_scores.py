@@ -25,20 +25,26 @@ SECONDS = 7.0
 """Simulated seconds at 60 Hz; the first 2 s are left out (as the report does)."""
 
 SCORE_BOUNDS: dict[float, dict[str, float]] = {
-    2.5: {"knee_flexion": 16.8, "ankle_dorsiflexion": 18.3, "thigh_inclination": 15.2, "profile": 16.8},
-    3.5: {"knee_flexion": 11.7, "ankle_dorsiflexion": 20.5, "thigh_inclination": 14.4, "profile": 16.0},
+    2.5: {"knee_flexion": 16.0, "ankle_dorsiflexion": 12.2, "thigh_inclination": 14.5, "profile": 14.3},
+    3.5: {"knee_flexion": 10.1, "ankle_dorsiflexion": 12.8, "thigh_inclination": 14.0, "profile": 12.4},
 }
-"""Speed (m/s) -> the most each Gait Variable Score (degrees) and their RMS may be: today's (16.0, 17.5,
-14.5, 16.1 at 2.5 m/s; 10.9, 19.8, 13.7, 15.3 at 3.5 m/s) plus 0.7-0.8 degrees. Before ``for_speed``
-derived the presets' heel kick: 20.2, 21.2, 18.0, 19.8 and 17.2, 23.4, 16.4, 19.3."""
+"""Speed (m/s) -> the most each Gait Variable Score (degrees) and their RMS may be: today's (15.3, 11.4,
+13.8, 13.6 at 2.5 m/s; 9.3, 12.1, 13.3, 11.7 at 3.5 m/s) plus 0.7-0.8 degrees. With the walk's swing
+foot pitch handles: 16.0, 17.5, 14.5, 16.1 and 10.9, 19.8, 13.7, 15.3; before ``for_speed`` derived the
+presets' heel kick: 20.2, 21.2, 18.0, 19.8 and 17.2, 23.4, 16.4, 19.3."""
 
 
 SPRINT_STEP_MAX = 15.0
 """Degrees a 60 Hz frame no sagittal joint of the sprint may turn."""
 
-PRESET_PROFILE = {"jog": 17.0, "run": 15.9, "sprint": 23.3}
-"""The most each running preset's three scores' RMS may be: today's (16.4, 15.2, 22.5) plus 0.6-0.8 deg
-(with the derived heel kick, and the sprint with the run's shape row: 19.9 at 2.5 m/s, 19.3, 26.8)."""
+PRESET_PROFILE = {"jog": 14.4, "run": 12.4, "sprint": 19.5}
+"""The most each running preset's three scores' RMS may be: today's (13.7, 11.6, 18.7) plus 0.7-0.8 deg
+(with the walk's swing foot pitch handles 16.4, 15.2, 22.5; with the derived heel kick, and the sprint
+with the run's shape row: 19.9 at 2.5 m/s, 19.3, 26.8)."""
+
+SWING_ANKLE_MAX = 20.0
+"""Degrees the swing ankle may dorsiflex at most (people's peak 10-20; with the walk's swing foot pitch
+handles the presets' reached 25-46)."""
 
 
 def test_the_running_table_is_the_data_sets_people() -> None:
@@ -145,5 +151,11 @@ def test_the_sprint_lands_and_pushes_off_in_peoples_ranges() -> None:
 
 @pytest.mark.parametrize("name", sorted(PRESET_PROFILE))
 def test_the_running_presets_score_within_todays_bounds(name: str) -> None:
-    report = run_scores(_trace(gs.run_presets[name]), build_gait_rig(canonical_model()).hip_height)
+    trace = _trace(gs.run_presets[name])
+    report = run_scores(trace, build_gait_rig(canonical_model()).hip_height)
     assert report.profile_score <= PRESET_PROFILE[name], report.scores
+    settled = int(round(2.0 * 60))
+    for leg in (0, 1):
+        swing = ~trace.contact[settled:, leg]
+        ankle = lab_angles(trace, leg)["ankle_dorsiflexion"][settled:]
+        assert ankle[swing].max() <= SWING_ANKLE_MAX, (leg, ankle[swing].max())
