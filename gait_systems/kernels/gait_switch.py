@@ -149,12 +149,16 @@ def _onto_treads(s: dict[str, Array], w: Array, air: Array, run: Array, eff: dic
     """Move the footholds of legs ``air`` in flight of walkers ``w`` that start to run (``run`` ``(N,)``)
     onto the tread the run's planner picks where its step crosses stairs (in place on ``s``), and return
     ``(N,)`` True where it did: a walking foothold 2.5 cm past a 17 cm riser's nose dropped the heel 11 cm
-    a frame onto it as the run's pace came in (the knee 44 deg a frame)."""
+    a frame onto it as the run's pace came in (the knee 44 deg a frame). The run's step up (two treads of
+    12 x 35 cm stairs: from the walk's one the run kept one a step and reached 11.4 m in 12 s, not 17.0),
+    the walk's down (two treads down from the walk's pelvis folded the standing knee to 171 deg)."""
     treads = np.zeros(w.size, dtype=bool)
     if not np.any(run):
         return treads
     r = np.nonzero(run)[0]
-    step = s["foothold_wf"][w[r], air[r], 0] - s["foothold_nominal_x"][w[r], 1 - air[r]]  # the walk's
+    hold, other = s["foothold_wf"][w[r], air[r]], s["foothold_wf"][w[r], 1 - air[r]]
+    walk_step = hold[:, 0] - s["foothold_nominal_x"][w[r], 1 - air[r]]
+    step = np.where(hold[:, 1] < other[:, 1] - RISER_HEIGHT, walk_step, eff["step"][r])
     hold, nominal, yaw, _, on_treads = run_foothold(s, w[r], air[r], {k: v[r] for k, v in eff.items()}, step,
                                                     s["heel_anchor_wf"][w[r], air[r]],
                                                     ground_rows(ground, run))

@@ -208,17 +208,18 @@ def test_an_intent_runner_whose_walker_component_is_removed_is_forgotten() -> No
         esper.delete_world("intent-run-removed")
 
 
-@pytest.mark.parametrize("lane", ["up 12x35", "down 12x35", "down 17x28"])
-def test_a_walker_runs_and_walks_again_on_stairs_within_the_bounds(lane: str) -> None:
+@pytest.mark.parametrize(("lane", "reach"), [("up 12x35", 15.0), ("down 12x35", 15.0), ("down 17x28", 9.0)])
+def test_a_walker_runs_and_walks_again_on_stairs_within_the_bounds(lane: str, reach: float) -> None:
     """A walker asked to run at 3 m/s as it reaches the flight and to walk again on it
     (:func:`benchmarks.run_stairs.measure`, adult): every joint under 15 deg a frame (up 12 x 35 cm the
     first walking toe off after a two-tread running step snapped the knee 54 deg; down 17 x 28 cm the first
     running landing, on the walk's foothold by the nose, 44), planted feet still, heel and ball out of the
-    ground, the swinging ones above it, no backward knee."""
+    ground, the swinging ones above it, no backward knee; it runs on at the run's pace (``reach``, m: up 12
+    x 35 cm two treads a step, 17.0 m; a tread a step after the switch reached 11.4)."""
     r = run_stairs.measure(resolve_model("adult"), lane, 3.0, 12.0, switch=True)
     assert r["step"] < 15.0, (r["step"], r["where"])
     assert r["slip"] < 0.003
     assert r["sole"] > -0.005
     assert r["clear"] > 0.0
     assert r["knee"][0] > 0.0
-    assert r["distance"] > 9.0  # it ran on up the flight (the switches at 2.5 and 7.5 s)
+    assert r["distance"] > reach  # (the switches at 2.5 and 7.5 s)
