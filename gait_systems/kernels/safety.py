@@ -44,11 +44,14 @@ EDGE_SHARE = 0.28
 at 0.25, 14 at 0.35) and, for short legs, up as well (0.157 m for the shipped child: the course's
 0.15 m stairs). ``python -m benchmarks.block_steps`` gives the figures."""
 
-MAX_EDGE_UP = 0.17
-"""Highest edge (m) a step up may cross, whatever the leg: the highest block step every shipped character
-climbed with every joint under 10 deg a frame (adult 10.0 deg at 0.17 m, 13.1 at 0.19, 43 at 0.23 with
-the heel flung 0.73 m up; child 9.3 at 0.17; tall 8.4 at 0.17, 11.9 at 0.25): longer legs do not take
-more, the adult's long brisk steps fail first."""
+MAX_EDGE_UP = 0.18
+"""Highest edge (m) a step up may cross, whatever the leg: a building's highest risers (18 cm), which
+people's legs climb a tread a step. At 0.17 (the highest lone block step every shipped character climbed
+with every joint under 10 deg a frame: adult 10.0 deg at 0.17 m, 13.1 at 0.19, 43 at 0.23 with the heel
+flung 0.73 m up; ``python -m benchmarks.block_steps``) every walker stopped at the foot of an 18 x 25 cm
+flight. At 0.19 a walker met a wall at a slant and walked only 1.83 m along it
+(``tests/gait/test_walls.py``: the wall's slanted foot measures between the limits). Longer legs do not
+take more."""
 
 EDGE_RUN = 0.15
 """Horizontal run (m) within which a change of the ground counts as an edge: a stair riser, a block or a
@@ -57,9 +60,25 @@ wall face, not a slope (a 20 degree ramp changes 5.5 cm over it, rough H = 0.1 g
 EDGE_SAMPLES = 32
 """Samples of the ground along each line a step's edges are looked for on."""
 
-STEP_FRACTIONS = np.array([0.75, 0.5, 0.25, 0.0, -0.25])
+TREAD_FRACTIONS = np.linspace(0.95, 0.05, 19)
+"""Shares of the step length tried on stairs, longest first, after the quarters 0.75, 0.5 and 0.25 of
+:data:`STEP_FRACTIONS` were refused: on a building's stairs (17 x 28 cm) every quarter of a long step put
+the toes over a riser, and brisk and normal walkers marked time on the flight with their feet side by side
+(``python -m benchmarks.building_stairs``); a share in between finds the tread. Stairs here: the ground
+from the stance foot to :data:`STAIRS_AHEAD` past the full step has no edge higher than the legs take (a
+wall met at a slant keeps the quarters, and its walker turns along it: with the shares it walked 1.83 m
+along it, not 2)."""
+
+STAIRS_AHEAD = 0.3
+"""How far (m) past the refused full step :data:`TREAD_FRACTIONS` look for an edge the legs do not take
+(a wall's foot under the toes)."""
+
+STEP_FRACTIONS = np.array([0.75, 0.5, 0.25, *TREAD_FRACTIONS, 0.0, -0.25])
 """Shares of the step length tried, in order, after the full step was refused; when none fits, the foot
 goes beside the other one."""
+
+STAIRS_ONLY = np.isin(np.arange(STEP_FRACTIONS.size), 3 + np.arange(TREAD_FRACTIONS.size))
+"""Which of :data:`STEP_FRACTIONS` are tried on stairs only (:data:`TREAD_FRACTIONS`)."""
 
 
 STEP_RISE_SHARE = 0.23
@@ -144,8 +163,15 @@ def crosses_edge(start_xz: Array, end_xz: Array, leg_length: Array, ground: Grou
     return (up > max_up) | (down > max_down)
 
 
+BALL_ROOM = 0.02
+"""Ground (m) beyond the ball that :func:`foot_slope` also looks at: a foot down a building's stairs (18 x
+25 cm) with its ball 3 mm short of a nose passed the slope check and, rolled flat onto the nose's riser,
+pushed the ball 49 mm into the stairs."""
+
+
 def foot_slope(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Array, ground: Ground) -> Array:
-    """Steepest ground ``(N,)`` (|rise| / run) between 6 points from the heel to the toe of a flat foot.
+    """Steepest ground ``(N,)`` (|rise| / run) between 6 points from the heel to the toe of a flat foot and
+    one :data:`BALL_ROOM` past the toe.
 
     Args:
         heel_x, heel_z: ``(N,)`` walker-frame heel position, metres.
@@ -153,12 +179,14 @@ def foot_slope(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Array, 
         heel_to_toe_ms: ``(N, 3)`` toe point minus heel point in the rest foot, metres.
         ground: terrain heights at walker-frame ``(x, z)`` arrays ``(N, ...)``.
     """
-    along = np.linspace(0.0, 1.0, 6)
     dx = heel_to_toe_ms[:, 0] * np.cos(yaw) + heel_to_toe_ms[:, 2] * np.sin(yaw)
     dz = -heel_to_toe_ms[:, 0] * np.sin(yaw) + heel_to_toe_ms[:, 2] * np.cos(yaw)
+    length = np.maximum(np.hypot(dx, dz), 1e-6)
+    along = np.concatenate([np.broadcast_to(np.linspace(0.0, 1.0, 6), (dx.size, 6)),
+                            (1.0 + BALL_ROOM / length)[:, None]], axis=1)
     heights = ground(heel_x[:, None] + dx[:, None] * along, heel_z[:, None] + dz[:, None] * along)
-    run = np.maximum(np.hypot(dx, dz) * (along[1] - along[0]), 1e-6)
-    return np.max(np.abs(np.diff(heights, axis=1)), axis=1) / run
+    run = np.maximum(length[:, None] * np.diff(along, axis=1), 1e-6)
+    return np.max(np.abs(np.diff(heights, axis=1)) / run, axis=1)
 
 
 def safe_foothold(nominal: Array, hold: Array, slope: Array, other_nominal: Array, other_hold: Array,
@@ -194,12 +222,17 @@ def safe_foothold(nominal: Array, hold: Array, slope: Array, other_nominal: Arra
     bad = ~allowed(hold, slope)
     if not np.any(bad):
         return nominal, hold
+    way = hold[:, ::2] - other_hold[:, ::2]
+    ahead = hold[:, ::2] + STAIRS_AHEAD * way / np.maximum(np.hypot(*way.T), 1e-6)[:, None]
+    stairs = ~crosses_edge(other_hold[:, ::2], ahead, leg_length, ground)
     nominal, hold = nominal.copy(), hold.copy()
-    for fraction in STEP_FRACTIONS:
+    for fraction, stairs_only in zip(STEP_FRACTIONS, STAIRS_ONLY, strict=True):
+        if stairs_only and not np.any(bad & stairs):
+            continue
         trial_nominal = other_nominal + fraction * step
         trial_x, trial_y, trial_slope = place(trial_nominal)
         trial = np.stack([trial_x, trial_y, hold[:, 2]], axis=1)
-        take = bad & allowed(trial, trial_slope)
+        take = bad & allowed(trial, trial_slope) & (stairs | (not stairs_only))
         nominal[take], hold[take] = trial_nominal[take], trial[take]
         bad &= ~take
         if not np.any(bad):
