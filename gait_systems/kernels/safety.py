@@ -73,12 +73,19 @@ STAIRS_AHEAD = 0.3
 """How far (m) past the refused full step :data:`TREAD_FRACTIONS` look for an edge the legs do not take
 (a wall's foot under the toes)."""
 
-STEP_FRACTIONS = np.array([0.75, 0.5, 0.25, *TREAD_FRACTIONS, 0.0, -0.25])
+LONG_TREAD_FRACTIONS = np.array([1.25, 1.5, 1.75, 2.0])
+"""Shares of the step length tried on stairs after :data:`TREAD_FRACTIONS`, before the foot goes beside
+the other: a short step (the elderly's 17 cm on 18 x 25 cm stairs) whose toes hang over the next riser
+reaches the next tread (it marked time at the foot of the flight)."""
+
+STEP_FRACTIONS = np.array([0.75, 0.5, 0.25, *TREAD_FRACTIONS, *LONG_TREAD_FRACTIONS, 0.0, -0.25])
 """Shares of the step length tried, in order, after the full step was refused; when none fits, the foot
 goes beside the other one."""
 
-STAIRS_ONLY = np.isin(np.arange(STEP_FRACTIONS.size), 3 + np.arange(TREAD_FRACTIONS.size))
-"""Which of :data:`STEP_FRACTIONS` are tried on stairs only (:data:`TREAD_FRACTIONS`)."""
+STAIRS_ONLY = np.isin(np.arange(STEP_FRACTIONS.size),
+                      3 + np.arange(TREAD_FRACTIONS.size + LONG_TREAD_FRACTIONS.size))
+"""Which of :data:`STEP_FRACTIONS` are tried on stairs only (:data:`TREAD_FRACTIONS` and
+:data:`LONG_TREAD_FRACTIONS`)."""
 
 
 STEP_RISE_SHARE = 0.23
@@ -208,7 +215,8 @@ def safe_foothold(nominal: Array, hold: Array, slope: Array, other_nominal: Arra
 
     Returns:
         ``(nominal (N,), hold (N, 3))``: unchanged where the full step is allowed, else those of
-        the longest allowed shorter step (a quarter step back at worst); where none is allowed the
+        the longest allowed shorter step (a quarter step back at worst; on stairs a longer one to the next
+        tread before the foot goes beside the other); where none is allowed the
         foot steps where it stands (it never crosses an edge it cannot take, nor floats beside the
         other foot over lower ground).
     """

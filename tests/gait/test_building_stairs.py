@@ -4,7 +4,8 @@ flights a tread a step, its planted feet still and its heel, ball and toes' tips
 
 Before the fix brisk and normal marked time on the 17 x 28 flights with their feet side by side (every
 quarter of a long step put the toes over a riser) and every walker stopped at the foot of the 18 x 25 cm
-flight (its riser above ``safety.MAX_EDGE_UP``). ``python -m benchmarks.building_stairs`` gives the
+flight (its riser above ``safety.MAX_EDGE_UP``); then the elderly's short steps hung its toes over the
+first riser and it marked time there. ``python -m benchmarks.building_stairs`` gives the
 figures for every preset.
 """
 
@@ -26,9 +27,9 @@ from gait_systems.recording import record_walk
 STAIRS = ((0.17, 0.28), (0.18, 0.25))
 """Riser x tread (m) of each lane."""
 
-PRESETS = ("normal", "brisk", "confident", "stroll")
+PRESETS = ("normal", "brisk", "confident", "stroll", "elderly")
 
-SECONDS = 22.0
+SECONDS = 30.0
 
 FLIGHT = 10
 """Risers a flight (``stair_flights_profile``'s default), starting at x = 2 m after a 2 m landing."""
