@@ -120,6 +120,9 @@ SCHEMA: dict[str, Column] = {
     **_cols("planning", dtype=I8, plan_stage=(2,), plan_gait=(2,)),  # plan_gait: the gait wished at the plan
     **_cols("planning", dtype=B1, steer_closing=(2,)),
     **_cols("planning", foot_turn_next=(2,)),  # the foot the planned step lands on (1: turned round)
+    # how even the ground of a leg's next heel-off and of its planned swing is (1 level and even, 0 rough,
+    # stairs or steep: reach.ground_level); their shape rows blend from the gait's rough one by it
+    **_cols("planning", default=1.0, ho_level=(2,), swing_level=(2,)),
     **_cols("planning", swing_height=(2, 10, 2), swing_height_raw=(2, 10, 2), swing_rotation=(2, 4, 2),
             swing_timing=(2, TIMING_KNOTS + 1)),
     # a step along a travel direction (swing_along): its swing's sideways bulge (else toward the hip line)
@@ -190,7 +193,8 @@ STAGE_READS: dict[str, tuple[str, ...]] = {
         "curves_target", "gait", "keys", "steer_yaw_offset", "tau", "tau_old", "travel_yaw",
     ),
     "legs": (
-        "crossed", "cycle_s", "entity", "foot_turn_next", "foothold_wf", "foothold_yaw", "gait",
+        "crossed", "cycle_s", "entity", "foot_turn_next", "foothold_wf", "foothold_yaw", "gait", "ho_level",
+        "swing_level",
         "ground_heel_y", "ground_pitch", "ground_toe_y", "heading", "heel_rest_ms", "len_scale", "origin_ws",
         "params", "phase", "rest_bone_frames_ms", "rest_rel_ms", "shin_len", "steer_scale", "swing_along",
         "swing_bulge", "swing_timing", "t", "thigh_len", "toe_len_rest", "toe_rest_ms", "travel_yaw",

@@ -10,6 +10,7 @@ import numpy as np
 
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.kernels import clock, pelvis
+from gait_systems.kernels import gait_shape as gs
 from gait_systems.kernels.footholds import flat_foot
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
 from gait_systems.kernels.gaits import TABLES
@@ -91,7 +92,7 @@ def start_running(a: dict[str, Array], slot: int, eff: dict[str, Array],
                                             "swing_rotation", "swing_start_yaw", "foothold_yaw",
                                             "swing_toe_bend")}
     heel_r, pitch_r, yaw_r, bend_r = swing_heel(leg_rows, np.full(1, u),
-                                                a["rest_rel_ms"][slot, CJ["thigh.R"], 2:])
+                                                a["rest_rel_ms"][slot, CJ["thigh.R"], 2:], gs.SHAPES[gait])
     land_ankle = holds[0] - apply(yaw_pitch_matrix(yaws[0], pitch[0] + LANDING_PITCH), heel_off[0])
     ankle_r = heel_r[0] - apply(yaw_pitch_matrix(yaw_r, pitch_r), heel_off[1:])[0]
     feet = np.stack([land_ankle, ankle_r])

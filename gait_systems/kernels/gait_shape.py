@@ -18,6 +18,7 @@ from dataclasses import astuple, dataclass, fields, replace
 
 import numpy as np
 
+from engine.maths.compiled import jit_inline
 from gait_systems.kernels import curves
 
 Array = np.ndarray
@@ -93,6 +94,9 @@ class WalkShape:
         deep_fall_from, deep_fall_full: falls (metres, mid-stance key above the double-support key) over
             which the handle goes from ``pelvis_fall`` to ``pelvis_fall_deep`` (a level walk's fall is
             2-6 cm; 12 cm stairs add their riser).
+        floor_from_long, floor_power_long: added to ``floor_from`` and ``floor_power`` per unit of
+            ``base / BASE_LIFT - 1`` (up to 1) for long strides
+            (:func:`gait_systems.kernels.heel_off.heel_off_floor_at`).
         swing_glide: the swing heel's height at 55 % of the swing, in push-off heel heights
             (:func:`gait_systems.kernels.curves.heel_height_curve`; the run's 0.495).
         swing_settle: the heel-height curve's last handle (at 85 % of the swing), the same units: how
@@ -132,6 +136,8 @@ class WalkShape:
     swing_settle: float = float(curves.HEEL_HEIGHT_Y[8])
     swing_pitch_early: float = curves.SWING_ROTATION_HANDLES[0]
     swing_pitch_late: float = curves.SWING_ROTATION_HANDLES[1]
+    floor_from_long: float = 0.0
+    floor_power_long: float = 0.0
 
     def as_array(self) -> Array:
         """The table ``(K,)`` the kernels read, in field order."""
@@ -145,11 +151,30 @@ NAMES: tuple[str, ...] = tuple(f.name for f in fields(WalkShape))
  FLOOR_POWER, FLOOR_FROM_SLOW, FORWARD_1, FORWARD_2, LANDING_KNEE, TRIM_FROM, TRIM_SLOPE, EARLY_KNEE,
  EARLY_FULL, LIFT_RATE, LOWER_SHARE, TOE_RETURN, LOW_KEY_SPEED, HIGH_KEY_SPEED,
  FLOOR_SHARE, PELVIS_FALL_DEEP, DEEP_FALL_FROM, DEEP_FALL_FULL, SWING_GLIDE, SWING_SETTLE,
- SWING_PITCH_EARLY, SWING_PITCH_LATE) = range(len(NAMES))
+ SWING_PITCH_EARLY, SWING_PITCH_LATE, FLOOR_FROM_LONG, FLOOR_POWER_LONG) = range(len(NAMES))
 """Table indices, one per :class:`WalkShape` field."""
 
-WALK = WalkShape()
-"""The walk."""
+BLENDED = ("knee_terminal", "knee_toe_off", "knee_rise", "knee_shape", "knee_entry", "floor_from",
+           "floor_power", "floor_from_slow", "floor_share", "floor_from_long", "floor_power_long",
+           "lift_rate", "lower_share", "swing_glide", "swing_settle", "swing_pitch_early", "swing_pitch_late",
+           "forward_1", "forward_2")
+"""The fields a step reads from its own shape row, blended by how even its ground is
+(:func:`blend_rows`): the heel-off's (its floor, knee course and rate, read by the legs stage through the
+leg's ``ho_level``) and the swing's (its curves, built at planning, and its forward travel, read by the
+legs stage: ``swing_level``). Every other field is the gait's (the pelvis, the swing's reach)."""
+
+LEVEL_FIT: dict[str, float] = {}
+"""The level walk's departures from the field defaults, its :data:`BLENDED` fields fitted to people's
+joint angles (``python -m benchmarks.walk_fit``); none yet: the fit in issue 16's notes holds every
+lane but the level of detail's coarse updates and two facing lanes."""
+
+WALK = replace(WalkShape(), **LEVEL_FIT)
+"""The walk on level, even ground."""
+
+WALK_ROUGH = replace(WALK, **{name: getattr(WalkShape(), name) for name in BLENDED})
+"""The walk on uneven ground: the level walk but for the :data:`BLENDED` fields, which keep the defaults
+(those that hold every rough, stairs and hill lane of ``tests/gait/test_measures.py`` under its joint-step
+bound; a level fit of them turned joints 1-5 deg a frame more on the H = 0.1 lanes)."""
 
 RUN = WalkShape(
     pelvis_fall=1.0,  # the pelvis eases out of each key and into the next: still at mid-stance and apex
@@ -207,6 +232,11 @@ with the derived stance knee of 46 deg: 27.6, 33.0 and 17.2)."""
 SHAPES: Array = np.stack([WALK.as_array(), RUN.as_array(), SPRINT.as_array()])
 """One row per gait of :data:`gait_systems.kernels.gaits.GAITS`, in their order."""
 
+ROUGH_SHAPES: Array = np.stack([WALK_ROUGH.as_array(), RUN.as_array(), SPRINT.as_array()])
+"""Each gait's row on uneven ground, as :data:`SHAPES` (the runs': their own): a step's heel-off and
+swing read ``ROUGH + level (SHAPES - ROUGH)`` of its gait, ``level`` its ground's evenness
+(:func:`gait_systems.kernels.reach.ground_level`)."""
+
 TABLE: Array = SHAPES[0]
 """The walk's row the kernels are handed (the walk's, unless :func:`use_shape` set another; a view)."""
 
@@ -215,6 +245,22 @@ def use_shape(shape: WalkShape) -> None:
     """Make ``shape`` the walk's row every kernel reads from now on (in place: the kernels hold
     :data:`TABLE` and :data:`SHAPES`)."""
     TABLE[:] = shape.as_array()
+
+
+def blend_rows(gait: Array, level: Array) -> Array:
+    """The shape rows ``(N, K)`` of steps of gaits ``gait`` ``(N,)`` on ground of evenness ``level``
+    ``(N,)`` in [0, 1] (:data:`ROUGH_SHAPES`)."""
+    g = np.asarray(gait, dtype=np.int64)
+    rough = ROUGH_SHAPES[g]
+    return rough + np.asarray(level, dtype=float)[..., None] * (SHAPES[g] - rough)
+
+
+@jit_inline
+def blend_into(shapes: Array, rough: Array, gait: int, level: float, out: Array) -> None:
+    """:func:`blend_rows` of one step into ``out`` ``(K,)`` (for compiled kernels; ``shapes``, ``rough``:
+    :data:`SHAPES`, :data:`ROUGH_SHAPES`)."""
+    for i in range(out.size):
+        out[i] = rough[gait, i] + level * (shapes[gait, i] - rough[gait, i])
 
 
 def value(index: int, gait: int = 0) -> float:

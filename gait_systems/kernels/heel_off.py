@@ -86,22 +86,23 @@ def heel_off_knee_at(knee0: float, u: float, shape: Array) -> float:
 
 
 def _pairwise(rows, a: Array, b: Array, shape: Array) -> Array:
-    """``rows(a, b, shape, out)`` (a compiled loop over scalar pairs) with ``a`` and ``b`` broadcast."""
-    lead, (aa, bb) = broadcast_rows([(a, 0), (b, 0)])
+    """``rows(a, b, shapes, out)`` (a compiled loop over scalar pairs) with ``a``, ``b`` and the shape
+    rows ``shape`` (``(K,)``, or ``(..., K)`` per pair) broadcast."""
+    lead, (aa, bb, ss) = broadcast_rows([(a, 0), (b, 0), (np.asarray(shape, dtype=float), 1)])
     out = np.empty(bb.size)
-    rows(aa, bb, shape, out)
+    rows(aa, bb, ss, out)
     return out.reshape(lead)
 
 
 def heel_off_knee(knee0: Array, u: Array, shape: Array = gs.TABLE) -> Array:
-    """:func:`heel_off_knee_at` broadcast over ``knee0`` and ``u`` (radians)."""
+    """:func:`heel_off_knee_at` broadcast over ``knee0``, ``u`` and shape rows (radians)."""
     return _pairwise(_knee_rows, knee0, u, shape)
 
 
 @jit
-def _knee_rows(knee0: Array, u: Array, shape: Array, out: Array) -> None:
+def _knee_rows(knee0: Array, u: Array, shapes: Array, out: Array) -> None:
     for k in range(u.size):
-        out[k] = heel_off_knee_at(knee0[k], u[k], shape)
+        out[k] = heel_off_knee_at(knee0[k], u[k], shapes[k])
 
 
 def knee_reach(thigh_len: Array, shin_len: Array, knee: Array) -> Array:
@@ -117,8 +118,15 @@ def heel_off_base(step_len: Array, leg_len: Array, ball_len: Array) -> Array:
     leg = np.asarray(leg_len, dtype=float)
     share = 2.0 * np.asarray(step_len, dtype=float) / (leg * BASE_STRIDE)
     base = BASE_LIFT * np.minimum(share**2, BASE_MOST)
-    long_foot = np.minimum(1.0, BASE_BALL * leg / np.maximum(np.asarray(ball_len, dtype=float), 1e-9))
+    long_foot = people_foot(leg, ball_len)
     return np.arcsin(np.minimum(np.sin(np.minimum(base, 0.5 * math.pi)) * long_foot, 1.0))
+
+
+def people_foot(leg_len: Array, ball_len: Array) -> Array:
+    """How people-like ``(...)`` in [0, 1] a foot's length is for its leg: 1 up to :data:`BASE_BALL` of
+    thigh + shin from ankle to ball, less in proportion for longer feet."""
+    return np.minimum(1.0, BASE_BALL * np.asarray(leg_len, dtype=float)
+                      / np.maximum(np.asarray(ball_len, dtype=float), 1e-9))
 
 
 @jit_inline
@@ -126,21 +134,24 @@ def heel_off_floor_at(base: float, t: float, shape: Array) -> float:
     """Least heel rise (radians) at leg phase time ``t`` of a heel-off foot whose least rise at toe off is
     ``base`` (:func:`heel_off_base`) times the table's ``floor_share``: its ``floor_power`` of the time since
     its ``floor_from``, later by its ``floor_from_slow`` for short strides (``base`` under
-    :data:`BASE_LIFT`)."""
-    start = shape[gs.FLOOR_FROM] + shape[gs.FLOOR_FROM_SLOW] * clip_value(1.0 - base / BASE_LIFT, 0.0, 1.0)
+    :data:`BASE_LIFT`), and moved by its ``floor_from_long`` and ``floor_power_long`` for long ones (over
+    it)."""
+    long = clip_value(base / BASE_LIFT - 1.0, 0.0, 1.0)
+    start = shape[gs.FLOOR_FROM] + shape[gs.FLOOR_FROM_SLOW] * clip_value(1.0 - base / BASE_LIFT, 0.0, 1.0) \
+        + shape[gs.FLOOR_FROM_LONG] * long
     r = clip_value((t - start) / (END - start), 0.0, 1.0)
-    return base * shape[gs.FLOOR_SHARE] * r ** shape[gs.FLOOR_POWER]
+    return base * shape[gs.FLOOR_SHARE] * r ** (shape[gs.FLOOR_POWER] + shape[gs.FLOOR_POWER_LONG] * long)
 
 
 def heel_off_floor(base: Array, t: Array, shape: Array = gs.TABLE) -> Array:
-    """:func:`heel_off_floor_at` broadcast over ``base`` and ``t`` (radians)."""
+    """:func:`heel_off_floor_at` broadcast over ``base``, ``t`` and shape rows (radians)."""
     return _pairwise(_floor_rows, base, t, shape)
 
 
 @jit
-def _floor_rows(base: Array, t: Array, shape: Array, out: Array) -> None:
+def _floor_rows(base: Array, t: Array, shapes: Array, out: Array) -> None:
     for k in range(t.size):
-        out[k] = heel_off_floor_at(base[k], t[k], shape)
+        out[k] = heel_off_floor_at(base[k], t[k], shapes[k])
 
 
 @jit_inline
@@ -266,26 +277,25 @@ def heel_off_foot(toe_anchor_wf: Array, yaw: Array, anchor_pitch: Array, knee0: 
     tip late (what the legs do but for their rate limit, the table's ``lift_rate``).
 
     Returns ``(ankle_wf, pitch, toe_bend)``; the toe joint bends so the toes stay on the ground.
-    Arguments broadcast over leading axes (``_wf`` arrays ``(..., 3)``).
+    Arguments broadcast over leading axes (``_wf`` arrays ``(..., 3)``, ``shape`` rows ``(..., K)``).
     """
-    lead, (toe, yaw, anchor, knee0, base, u, toe_off, toe_len, hip, thigh, shin) = broadcast_rows(
+    lead, (toe, yaw, anchor, knee0, base, u, toe_off, toe_len, hip, thigh, shin, shapes) = broadcast_rows(
         [(toe_anchor_wf, 1), (yaw, 0), (anchor_pitch, 0), (knee0, 0), (base, 0), (u, 0), (toe_off_ms, 1),
-         (toe_len, 0), (hip_wf, 1), (thigh_len, 0), (shin_len, 0)])
+         (toe_len, 0), (hip_wf, 1), (thigh_len, 0), (shin_len, 0), (np.asarray(shape, dtype=float), 1)])
     ankle, pitch, angle = np.empty((u.size, 3)), np.empty(u.size), np.empty(u.size)
-    _heel_off_foot_rows(toe, yaw, anchor, knee0, base, u, toe_off, toe_len, hip, thigh, shin, shape, ankle,
+    _heel_off_foot_rows(toe, yaw, anchor, knee0, base, u, toe_off, toe_len, hip, thigh, shin, shapes, ankle,
                         pitch, angle)
     return ankle.reshape(*lead, 3), pitch.reshape(lead), angle.reshape(lead)
 
 
 @jit
 def _heel_off_foot_rows(toe: Array, yaw: Array, anchor: Array, knee0: Array, base: Array, u: Array,
-                        toe_off: Array, toe_len: Array, hip: Array, thigh: Array, shin: Array, shape: Array,
+                        toe_off: Array, toe_len: Array, hip: Array, thigh: Array, shin: Array, shapes: Array,
                         ankle: Array, pitch: Array, angle: Array) -> None:
     rot, step, scratch = np.empty((3, 3)), np.empty(3), np.empty(3)
     for k in range(u.size):
         lift = heel_lift_at(hip[k], toe[k], yaw[k], anchor[k], knee0[k], base[k], u[k], toe_off[k],
-                            toe_len[k],
-                            thigh[k], shin[k], shape, rot, step, scratch)
+                            toe_len[k], thigh[k], shin[k], shapes[k], rot, step, scratch)
         pitch[k], angle[k] = heel_off_ankle_into(toe[k], yaw[k], anchor[k], lift, toe_off[k], toe_len[k], rot,
                                                  step, ankle[k])
 
@@ -298,21 +308,23 @@ def lift_at_toe_off(lift: Array, t_from: Array, hips_wf: Array, cycle_s: Array, 
     ``M`` evenly spaced instants after ``t_from``, the last at toe off, at most as fast as the legs raise
     it (:func:`advance_lift`, cycles of ``cycle_s`` seconds). The swing is planned from this foot: planned
     from the unhurried rise (a brisk walker's heel 80 deg at toe off, where the legs got it to 68) its
-    curves started above the foot, and the first frames of swing folded the knee 13-15 deg a frame."""
+    curves started above the foot, and the first frames of swing folded the knee 13-15 deg a frame.
+    ``shape``: the heel-off's shape row ``(K,)`` or rows ``(N, K)``."""
     n = hips_wf.shape[0]
     rows = [np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), (n, *tail)))
             for a, tail in ((lift, ()), (t_from, ()), (cycle_s, ()), (toe_anchor_wf, (3,)), (yaw, ()),
                             (anchor_pitch, ()), (knee0, ()), (base, ()), (toe_off_ms, (3,)), (toe_len, ()),
                             (thigh_len, ()), (shin_len, ()))]
     out = np.empty(n)
-    _chase_rows(np.ascontiguousarray(hips_wf, dtype=float), *rows, shape, out)
+    shapes = np.ascontiguousarray(np.broadcast_to(np.asarray(shape, dtype=float), (n, len(gs.NAMES))))
+    _chase_rows(np.ascontiguousarray(hips_wf, dtype=float), *rows, shapes, out)
     return out
 
 
 @jit
 def _chase_rows(hips: Array, lift: Array, t_from: Array, cycle_s: Array, toe: Array, yaw: Array,
                 anchor: Array, knee0: Array, base: Array, toe_off: Array, toe_len: Array, thigh: Array,
-                shin: Array, shape: Array, out: Array) -> None:
+                shin: Array, shapes: Array, out: Array) -> None:
     rot, step, scratch = np.empty((3, 3)), np.empty(3), np.empty(3)
     steps = hips.shape[1]
     for k in range(hips.shape[0]):
@@ -321,8 +333,8 @@ def _chase_rows(hips: Array, lift: Array, t_from: Array, cycle_s: Array, toe: Ar
         for m in range(steps):
             u = (t_from[k] + (m + 1) * dt - START) / (END - START)
             want = heel_lift_at(hips[k, m], toe[k], yaw[k], anchor[k], knee0[k], base[k], u, toe_off[k],
-                                toe_len[k], thigh[k], shin[k], shape, rot, step, scratch)
-            now = advance_lift(now, want, dt * cycle_s[k], shape)
+                                toe_len[k], thigh[k], shin[k], shapes[k], rot, step, scratch)
+            now = advance_lift(now, want, dt * cycle_s[k], shapes[k])
         out[k] = now
 
 

@@ -104,6 +104,7 @@ def swing_heel(s: dict[str, Array], u: Array, hip_z_wf: Array,
         s: leg state rows (``swing_*``, ``foothold_*``) for the legs evaluated, leading shape ``(N,)``.
         u: ``(N,)`` swing progress, or ``(N, S)``: ``S`` samples of each row's step.
         hip_z_wf: ``(N,)`` lateral position of the leg's hip line the foot passes at mid-swing.
+        shape: the steps' shape row ``(K,)`` or rows ``(N, K)`` (their forward travel and toes' return).
 
     Returns:
         ``(heel_wf (*u.shape, 3), pitch, yaw, toe_bend (*u.shape,))``.
@@ -113,10 +114,11 @@ def swing_heel(s: dict[str, Array], u: Array, hip_z_wf: Array,
     samples = as_rows(u.reshape(n, -1))
     heel = np.empty((*samples.shape, 3))
     pitch, yaw, toe = np.empty(samples.shape), np.empty(samples.shape), np.empty(samples.shape)
+    shapes = as_rows(np.broadcast_to(np.asarray(shape, dtype=float), (n, len(gs.NAMES))))
     _swing_rows(*(as_rows(s[k]) for k in ("swing_start_wf", "foothold_wf", "swing_ground_y", "swing_height",
                                           "swing_rotation", "swing_start_yaw", "foothold_yaw",
                                           "swing_toe_bend")),
-                samples, as_rows(hip_z_wf), shape, heel, pitch, yaw, toe)
+                samples, as_rows(hip_z_wf), shapes, heel, pitch, yaw, toe)
     return heel.reshape(*u.shape, 3), pitch.reshape(u.shape), yaw.reshape(u.shape), toe.reshape(u.shape)
 
 
@@ -125,13 +127,13 @@ _EASE = curves.EASE_Y
 
 @jit
 def _swing_rows(start: Array, target: Array, ground_y: Array, height: Array, rotation: Array,
-                start_yaw: Array, target_yaw: Array, toe_bend: Array, u: Array, hip_z: Array, shape: Array,
+                start_yaw: Array, target_yaw: Array, toe_bend: Array, u: Array, hip_z: Array, shapes: Array,
                 heel: Array, pitch: Array, yaw: Array, toe: Array) -> None:
     for i in range(u.shape[0]):
         for j in range(u.shape[1]):
             pitch[i, j], yaw[i, j], toe[i, j] = swing_at(
                 start[i], target[i], ground_y[i], height[i], rotation[i], start_yaw[i], target_yaw[i],
-                toe_bend[i], u[i, j], hip_z[i], shape, heel[i, j])
+                toe_bend[i], u[i, j], hip_z[i], shapes[i], heel[i, j])
 
 
 @jit_inline
@@ -176,13 +178,13 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
     the pelvis keys foresaw starts from the foot as it is (its height curve's first point and handle move,
     its pitch curve's first point). ``s`` holds ``(W, 2, ...)`` leg arrays (the pool's own, written in
     place by one compiled loop); ``shapes``: :mod:`gait_systems.kernels.gait_shape`'s rows, each row
-    reading its ``gait``'s."""
+    reading its ``gait``'s (a heel-off its blend toward the gait's rough row by the leg's ``ho_level``)."""
     _enter_rows(*(as_rows(s[k]) for k in ("heel_off_ms", "toe_off_ms", "foothold_wf", "foothold_yaw",
                                           "ground_pitch", "ground_toe_y", "knee_flex", "toe_len", "thigh_len",
                                           "shin_len", "t", "cycle_s", "heel_rest_ms", "toe_rest_ms",
                                           "toe_len_rest", "foot_turn_next")),
                 as_rows(base), as_rows(hip_wf), as_rows(step_dt), _lift_share(lift_share, step_dt), shapes,
-                s["gait"], TABLES.phase_starts,
+                gs.ROUGH_SHAPES, as_rows(s["ho_level"]), s["gait"], TABLES.phase_starts,
                 TABLES.foot, phase_new, crossed,
                 *(s[k] for k in ("heel_anchor_wf", "foot_yaw", "land_rel", "ankle_anchor_wf",
                                  "anchor_pitch", "toe_anchor_wf", "ho_knee0", "ho_lift", "ho_base",
@@ -195,21 +197,21 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
 def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: Array, ground_pitch: Array,
                 ground_toe_y: Array, knee_flex: Array, toe_len: Array, thigh: Array, shin: Array, t: Array,
                 cycle_s: Array, heel_rest: Array, toe_rest: Array, toe_len_rest: Array, turn_next: Array,
-                base: Array, hip: Array, step_dt: Array, lift_share: Array, shapes: Array, gait: Array,
+                base: Array, hip: Array, step_dt: Array, lift_share: Array, shapes: Array, rough: Array,
+                ho_level: Array, gait: Array,
                 phase_starts: Array, foot: Array, phase_new: Array, crossed: Array, heel_anchor: Array,
                 foot_yaw: Array, land_rel: Array, ankle_anchor: Array, anchor_pitch: Array,
                 toe_anchor: Array, ho_knee0: Array, ho_lift: Array, ho_base: Array, swing_start: Array,
                 swing_start_yaw: Array, swing_toe_bend: Array, swing_ground_y: Array, swing_height: Array,
                 swing_rotation: Array, turned: Array) -> None:
     rot, step, ankle, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
-    heel_pt, toe_pt = np.empty(3), np.empty(3)
+    heel_pt, toe_pt, ho_shape = np.empty(3), np.empty(3), np.empty(shapes.shape[1])
     for w in range(crossed.shape[0]):
         for leg in range(2):
             if not crossed[w, leg]:
                 continue
             ph = phase_new[w, leg]
             kind = foot[gait[w], ph]
-            shape = shapes[gait[w]]
             if kind == HEEL_PIVOT:
                 heel_anchor[w, leg] = foothold[w, leg]
                 foot_yaw[w, leg] = foothold_yaw[w, leg]
@@ -232,11 +234,12 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
                 ho_lift[w, leg] = 0.0
                 ho_base[w, leg] = base[w]
             elif kind == AIRBORNE:  # the heel where heel-off ends: its last lift carried on to the boundary
+                gs.blend_into(shapes, rough, gait[w], ho_level[w, leg], ho_shape)
                 want = heel_lift_at(hip[w, leg], toe_anchor[w, leg], foot_yaw[w, leg], anchor_pitch[w, leg],
                                     ho_knee0[w, leg], ho_base[w, leg], 1.0, toe_off[w, leg], toe_len[w, leg],
-                                    thigh[w, leg], shin[w, leg], shape, rot, step, scratch)
+                                    thigh[w, leg], shin[w, leg], ho_shape, rot, step, scratch)
                 before = max(step_dt[w] - (t[w, leg] - phase_starts[gait[w], ph]) * cycle_s[w], 0.0)
-                ho_lift[w, leg] = advance_lift(ho_lift[w, leg], want, before * lift_share[w], shape)
+                ho_lift[w, leg] = advance_lift(ho_lift[w, leg], want, before * lift_share[w], ho_shape)
                 pitch, angle = heel_off_ankle_into(toe_anchor[w, leg], foot_yaw[w, leg], anchor_pitch[w, leg],
                                                    ho_lift[w, leg], toe_off[w, leg], toe_len[w, leg], rot,
                                                    step,
@@ -279,7 +282,8 @@ def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, st
     held within reach (:func:`trim_swing_ankle_into`). Writes ``ankle_target_wf``, ``foot_pitch``,
     ``foot_yaw``, ``toe_bend``, ``heel_wf`` and ``toe_wf`` (the latter two for the pose the IK aims at);
     these must be the pool's own (C-contiguous) arrays. ``shapes``: :mod:`gait_systems.kernels.gait_shape`'s
-    rows, each row reading its ``gait``'s.
+    rows, each row reading its ``gait``'s (a heel-off its blend toward the gait's rough row by the leg's
+    ``ho_level``, :func:`gait_systems.kernels.gait_shape.blend_into`).
     """
     _feet_rows(*(as_rows(s[k]) for k in (
         "heel_off_ms", "toe_off_ms", "ground_pitch", "land_rel", "heel_anchor_wf", "anchor_pitch",
@@ -288,7 +292,8 @@ def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, st
         "swing_timing", "swing_along", "swing_bulge", "rest_rel_ms", "thigh_len", "shin_len", "toe_len",
         "ho_base")),
         as_rows(t), phase, s["gait"], TABLES.phase_starts, TABLES.phase_ends, TABLES.foot, as_rows(hip_wf),
-        as_rows(step_dt), _lift_share(lift_share, step_dt), shapes, s["ho_lift"],
+        as_rows(step_dt), _lift_share(lift_share, step_dt), shapes, gs.ROUGH_SHAPES, as_rows(s["ho_level"]),
+        as_rows(s["swing_level"]), s["ho_lift"],
         *(s[k] for k in ("ankle_target_wf", "foot_pitch", "foot_yaw", "toe_bend", "heel_wf", "toe_wf")))
 
 
@@ -300,10 +305,12 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                swing_timing: Array, swing_along: Array, swing_bulge: Array, rest_rel: Array, thigh: Array,
                shin: Array, toe_len: Array, ho_base: Array, t: Array, phase: Array, gait: Array,
                phase_starts: Array, phase_ends: Array,
-               foot: Array, hip: Array, step_dt: Array, lift_share: Array, shapes: Array, ho_lift: Array,
+               foot: Array, hip: Array, step_dt: Array, lift_share: Array, shapes: Array, rough: Array,
+               ho_level: Array, swing_level: Array, ho_lift: Array,
                ankle: Array,
                pitch: Array, yaw: Array, toe_bend: Array, heel_wf: Array, toe_wf: Array) -> None:
     rot, step, heel, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
+    ho_shape, sw_shape = np.empty(shapes.shape[1]), np.empty(shapes.shape[1])
     for w in range(t.shape[0]):
         for leg in range(2):
             g, ph = gait[w], phase[w, leg]
@@ -322,10 +329,11 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                 toe_bend[w, leg] = 0.0
                 yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
             elif kind == TOE_PIVOT:  # ball pinned, heel raised as far as the knee's course asks
+                gs.blend_into(shapes, rough, g, ho_level[w, leg], ho_shape)
                 want = heel_lift_at(hip[w, leg], toe_anchor[w, leg], yaw[w, leg], anchor_pitch[w, leg],
                                     ho_knee0[w, leg], ho_base[w, leg], u, toe_off[w, leg], toe_len[w, leg],
-                                    thigh[w, leg], shin[w, leg], shape, rot, step, scratch)
-                ho_lift[w, leg] = advance_lift(ho_lift[w, leg], want, step_dt[w] * lift_share[w], shape)
+                                    thigh[w, leg], shin[w, leg], ho_shape, rot, step, scratch)
+                ho_lift[w, leg] = advance_lift(ho_lift[w, leg], want, step_dt[w] * lift_share[w], ho_shape)
                 pitch[w, leg], toe_bend[w, leg] = heel_off_ankle_into(
                     toe_anchor[w, leg], yaw[w, leg], anchor_pitch[w, leg], ho_lift[w, leg], toe_off[w, leg],
                     toe_len[w, leg], rot, step, ankle[w, leg])
@@ -334,10 +342,11 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                 hip_z = rest_rel[w, _THIGHS[leg], 2]
                 if swing_along[w, leg]:  # a step along a travel direction bulges as planned
                     hip_z = foothold[w, leg, 2] + swing_bulge[w, leg]
+                gs.blend_into(shapes, rough, g, swing_level[w, leg], sw_shape)
                 pitch[w, leg], yaw[w, leg], toe_bend[w, leg] = swing_at(
                     swing_start[w, leg], foothold[w, leg], swing_ground_y[w, leg], swing_height[w, leg],
                     swing_rotation[w, leg], swing_start_yaw[w, leg], foothold_yaw[w, leg],
-                    swing_toe_bend[w, leg], progress, hip_z, shape, heel)
+                    swing_toe_bend[w, leg], progress, hip_z, sw_shape, heel)
                 yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
                 apply_into(rot, heel_off[w, leg], step)
                 for c in range(3):

@@ -33,6 +33,7 @@ from gait_systems.kernels.heel_off import (
     heel_off_foot,
     knee_reach,
     lift_at_toe_off,
+    people_foot,
 )
 from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
 from gait_systems.kernels.pelvis import (
@@ -51,6 +52,7 @@ from gait_systems.kernels.reach import (
     ground_roughness,
     recovery_rise,
     stance_reach_drop,
+    step_level,
     strike_limit_x,
     strike_share,
     trailing_heel_off,
@@ -187,6 +189,14 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     tau_s = tau_ms_other[:, None] + 0.25 * np.concatenate([half, 1.0 + np.linspace(0, 1, HALF_SAMPLES)])
     yaw_o = s["foothold_yaw"][w, other]
     ankle_o, toe_o, pitch_o = flat_foot(hold_other, yaw_o, heel_off_o, toe_off_o, ground)
+    # the trailing leg's heel-off, about to begin, reads its shape row for the ground of this double support
+    # (a heel-off under way keeps its own)
+    rough = ground_roughness(toe_o, hold_new, ground)
+    level = step_level(rough, new_y - hold_other[:, 1], s["steer_scale"][w], s["travel_yaw"][w],
+                       people_foot(thigh + shin, np.linalg.norm(toe_off, axis=-1)))
+    gait = s["gait"][w]
+    level_o = np.where(s["phase"][w, other] == HEEL_OFF, s["ho_level"][w, other], level)
+    rows_o = gait_shape.blend_rows(gait, level_o)
     curves_now = s["curves"][w]
     later = (s["curves_target"][w], tau)
     angles = pelvis_angles(curves_now, tau_s, later)
@@ -201,7 +211,8 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                                       s["ho_knee0"][w, other][:, None], s["ho_base"][w, other][:, None],
                                       np.broadcast_to(u_ho, hip_first.shape[:2]),
                                       toe_off_o[:, None], s["toe_len"][w, other][:, None], hip_first,
-                                      s["thigh_len"][w, other][:, None], s["shin_len"][w, other][:, None])
+                                      s["thigh_len"][w, other][:, None], s["shin_len"][w, other][:, None],
+                                      rows_o[:, None])
     ankle_n, _, pitch_n = flat_foot(hold_new, yaw_new, heel_off, toe_off, ground)
     stance = {
         "ankle_wf": np.concatenate([ankle1, np.repeat(ankle_n[:, None], HALF_SAMPLES, 1)], 1),
@@ -219,7 +230,6 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                                   hip_rel[rows, leg])[:, 0]
     keys[rows, np.mod(k_ds + 1, RING), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
-    rough = ground_roughness(toe_o, hold_new, ground)
     land_reach = knee_reach(thigh, shin, gait_shape.value(gait_shape.LANDING_KNEE))
     margin, land_margin = double_support_margins(rough, new_y - hold_other[:, 1], land_reach / (thigh + shin))
     base_o = heel_off_base(eff["step"], thigh + shin, np.linalg.norm(toe_off_o, axis=-1))
@@ -228,7 +238,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     trail_ankle, reach_o = trailing_heel_off(toe_o, yaw_o, pitch_o, s["ho_knee0"][w, other], base_o,
                                              lift_cycle, toe_off_o,
                                              s["toe_len"][w, other], s["thigh_len"][w, other],
-                                             s["shin_len"][w, other], margin)
+                                             s["shin_len"][w, other], margin, rows_o)
 
     # The hip offsets at heel strike and through heel-off do not depend on the keys: once per walker.
     offs_at = ds_hip_offsets(k_ds, curves_now, hip_rel[rows, leg], hip_rel[rows, other], later)
@@ -266,6 +276,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     s["foothold_nominal_x"][w, leg] = nominal
     s["foothold_yaw"][w, leg] = yaw_new
     s["foot_turn_next"][w, leg] = turn_next
+    s["ho_level"][w, other], s["swing_level"][w, leg] = level_o, level
     s["plan_stage"][w, leg] = SWING_DUE
     s["plan_gait"][w, leg] = s["gait_wanted"][w]  # (a switch of gait waits for a step planned for it)
     # the least heel rise of this leg's next heel-off, from this step; a heel-off under way keeps its own
@@ -310,12 +321,14 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     yaw, anchor_pitch = s["foot_yaw"][w, leg], s["anchor_pitch"][w, leg]
     toe_anchor, toe_len = s["toe_anchor_wf"][w, leg], s["toe_len"][w, leg]
     swinging = s["phase"][w, leg] == SWING
+    gait = s["gait"][w]
     lift = lift_at_toe_off(np.where(swinging, s["ho_lift"][w, leg], 0.0),
                            np.where(swinging, SWING_START, HEEL_OFF_START),
                            _hips_at(s, w, leg, tau, tau[:, None] + t_ho[None, :] - t_now[:, None]),
                            s["cycle_s"][w] * lift_share(s["travel_yaw"][w]), toe_anchor, yaw, anchor_pitch,
                            s["ho_knee0"][w, leg],
-                           s["ho_base"][w, leg], toe_off, toe_len, thigh, shin)
+                           s["ho_base"][w, leg], toe_off, toe_len, thigh, shin,
+                           gait_shape.blend_rows(gait, s["ho_level"][w, leg]))
     ankle_end = heel_off_ankle(toe_anchor, yaw, anchor_pitch, lift, toe_off, toe_len)
     pitch_start = anchor_pitch - lift
     bend = np.where(toe_len > 0.0, np.minimum(lift, BALL_LIFT), 0.0)
@@ -328,8 +341,9 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
         pitch_start = np.where(cur != nxt, -pitch_start, pitch_start)
     start_heel = ankle_end + apply(yaw_pitch_matrix(yaw, pitch_start), heel_off)
     ground_start = s["heel_anchor_wf"][w, leg, 1]
+    swing_rows_shape = gait_shape.blend_rows(gait, s["swing_level"][w, leg])
     height, rotation = build_swing_curves(start_heel[:, 1], ground_start, new_y, pitch_start,
-                                          eff["knee_lift"])
+                                          eff["knee_lift"], swing_rows_shape)
     rotation = downhill_landing(rotation, flat_foot(hold_new, yaw_new, heel_off, toe_off, ground)[2])
     raw = height.copy()
     rotation = correct_uphill_landing(rotation, hip_sw[:, -1], hold_new, yaw_new, thigh, shin,
@@ -338,6 +352,7 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
         "swing_start_wf": start_heel, "foothold_wf": hold_new, "swing_ground_y": ground_start,
         "swing_height": height, "swing_rotation": rotation,
         "swing_start_yaw": yaw, "foothold_yaw": yaw_new, "swing_toe_bend": bend,
+        "swing_shape": swing_rows_shape,
     }
     hip_z = hip_rel[rows, leg, 2]  # the hip line the swing bulges toward
     bulge = np.zeros(n)

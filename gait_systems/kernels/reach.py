@@ -92,7 +92,8 @@ TRAIL_U = (TRAIL_T - HEEL_OFF_START) / (SWING_START - HEEL_OFF_START)
 
 def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, knee0: Array, base: Array, cycle_s: Array,
                       toe_off_ms: Array, toe_len: Array, thigh_len: Array, shin_len: Array,
-                      ds_margin: Array | float = DS_REACH_MARGIN) -> tuple[Array, Array]:
+                      ds_margin: Array | float = DS_REACH_MARGIN,
+                      shape: Array = gait_shape.TABLE) -> tuple[Array, Array]:
     """Trailing leg's ankles ``(N, M, 3)`` at :data:`TRAIL_T`, its heel raised as far as the legs can raise
     it by then (its least rise, :func:`gait_systems.kernels.heel_off.heel_off_floor_at` of ``base``, and from
     the first of those instants on as fast as the shape table's ``lift_rate`` allows in a
@@ -106,14 +107,17 @@ def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, knee0: Array, bas
             flexion as heel-off began; toe_off_ms: ``(N, 3)`` toe point from the ankle; toe_len: ``(N,)``
             the toes' length (:func:`gait_systems.kernels.heel_off.heel_off_ankle_into`); thigh_len,
             shin_len: ``(N,)``; ds_margin: share of thigh + shin allowed at toe off, ``(N,)`` or one for all
-            (:func:`double_support_margins`).
+            (:func:`double_support_margins`); shape: the leg's heel-off shape row ``(K,)`` or rows
+            ``(N, K)`` (:func:`gait_systems.kernels.gait_shape.blend_rows`; default the walk's).
     """
-    lift = np.minimum(heel_off_floor(base[:, None], TRAIL_T)
-                      + gait_shape.value(gait_shape.LIFT_RATE) * cycle_s[:, None] * (TRAIL_T - TRAIL_T[0]),
+    rows = np.broadcast_to(shape, (base.shape[0], len(gait_shape.NAMES)))[:, None]
+    lift = np.minimum(heel_off_floor(base[:, None], TRAIL_T, rows)
+                      + rows[..., gait_shape.LIFT_RATE] * cycle_s[:, None] * (TRAIL_T - TRAIL_T[0]),
                       MAX_LIFT)
     ankle = heel_off_ankle(toe_wf[:, None], yaw[:, None], pitch[:, None], lift,
                            toe_off_ms[:, None], toe_len[:, None])
-    reach = knee_reach(thigh_len[:, None], shin_len[:, None], heel_off_knee(knee0[:, None], TRAIL_U[None, :]))
+    reach = knee_reach(thigh_len[:, None], shin_len[:, None],
+                       heel_off_knee(knee0[:, None], TRAIL_U[None, :], rows))
     reach[:, -1] = np.maximum(reach[:, -1], np.reshape(ds_margin, -1) * (thigh_len + shin_len))
     return ankle, reach
 
@@ -127,6 +131,40 @@ def ground_roughness(toe_wf: Array, hold_wf: Array, ground: Ground) -> Array:
     along = toe_wf[:, None] + f[None, :, None] * (hold_wf - toe_wf)[:, None]
     depart = np.abs(ground(along[..., 0], along[..., 2]) - along[..., 1]).max(axis=1)
     return np.minimum(depart / ROUGH_DEPTH, 1.0)
+
+
+LEVEL_DEPTH, LEVEL_RISE = 0.015, 0.03
+"""Departure of the ground from the line between a step's trailing toes and new foothold, and height
+difference between its footholds (m), at which its ground counts as uneven for the shape rows
+(:func:`ground_level`; a 10-degree ramp's step rises 12 cm, the tests' stairs 12 cm)."""
+
+
+def ground_level(rough: Array, rise: Array) -> Array:
+    """How even ``(N,)`` in [0, 1] a step's ground is for its shape rows
+    (:data:`gait_systems.kernels.gait_shape.ROUGH_SHAPES`): 1 on level, even ground, 0 where the ground
+    departs from the feet's line by :data:`LEVEL_DEPTH` (``rough``: :func:`ground_roughness`) or the
+    footholds differ by :data:`LEVEL_RISE` or more."""
+    return np.clip(1.0 - rough * (ROUGH_DEPTH / LEVEL_DEPTH), 0.0, 1.0) \
+        * np.clip(1.0 - np.abs(rise) / LEVEL_RISE, 0.0, 1.0)
+
+
+LEVEL_FOOT_POWER = 4.0
+"""Power of a foot's people-likeness (1 for feet of people's length for their legs, less for longer ones:
+:data:`gait_systems.kernels.heel_off.BASE_BALL`) a step's level share goes with (:func:`step_level`):
+the shared robots' long feet walked the level walk's late heel rise turning a joint 10.4 deg a frame."""
+
+
+def step_level(rough: Array, rise: Array, scale: Array, travel_yaw: Array, foot: Array) -> Array:
+    """How much ``(N,)`` in [0, 1] of the level walk's shape a step takes: :func:`ground_level` of its
+    ground, for steps of the walk's own length (the steering's share ``scale`` from
+    :data:`STRIKE_SHARES` on: stops, starts and steered steps keep the rough row), walked ahead
+    (``travel_yaw`` 0; none from 45 deg off the facing: side and back steps keep the rough row) by feet
+    of people's proportions (``foot`` ``(N,)`` in [0, 1], :data:`LEVEL_FOOT_POWER`). The level walk is
+    fitted to people's level walking at their own pace; what it was not fitted to walks as before."""
+    lo, hi = STRIKE_SHARES
+    own = np.clip((scale - lo) / (hi - lo), 0.0, 1.0)
+    ahead = np.clip(1.0 - np.abs(travel_yaw) / (0.25 * np.pi), 0.0, 1.0)
+    return ground_level(rough, rise) * own * ahead * np.asarray(foot, dtype=float) ** LEVEL_FOOT_POWER
 
 
 def double_support_margins(rough: Array, rise: Array, landing: Array) -> tuple[Array, Array]:

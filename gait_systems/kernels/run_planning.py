@@ -323,7 +323,8 @@ def clear_tips(rows: dict[str, Array], height: Array, hip_z: Array, heel_off: Ar
     u = np.broadcast_to(TIP_U, (n, TIP_U.size))
     rows_n = np.arange(n)
     for _ in range(TIP_PASSES):
-        heel, pitch, yaw, _ = swing_heel({**rows, "swing_height": height}, u, hip_z)
+        heel, pitch, yaw, _ = swing_heel({**rows, "swing_height": height}, u, hip_z,
+                                         rows.get("swing_shape", gs.TABLE))
         rot = yaw_pitch_matrix(yaw, pitch)
         tip = heel + apply(rot, (tip_off - heel_off)[:, None])
         g = ground(tip[..., 0], tip[..., 2])
@@ -386,6 +387,7 @@ def plan_run_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[
         "swing_height": height, "swing_rotation": rotation,
         "swing_start_yaw": yaw, "foothold_yaw": yaw_new,
         "swing_toe_bend": np.where(swinging, s["swing_toe_bend"][w, leg], 0.0),
+        "swing_shape": gs.SHAPES[gait],
     }
     hip_z = s["rest_rel_ms"][w, THIGHS[leg], 2]
     height = adapt_swing_to_terrain(swing_rows, hip_sw[:, 1:], u[1:], hip_z, thigh, shin, heel_off, toe_off,

@@ -187,7 +187,8 @@ def _raise_passes(rows: dict[str, Array], height: Array, hip_wf: Array, u: Array
     height = height.copy()
     # Raising the height curve moves the foot straight up: its path's x and z, its turn and pitch,
     # the ground under heel and toe and the hips' horizontal reach stay as they are, found once.
-    heel, pitch, yaw, _ = swing_heel({**rows, "swing_height": height}, np.broadcast_to(u, (n, s)), hip_z_wf)
+    heel, pitch, yaw, _ = swing_heel({**rows, "swing_height": height}, np.broadcast_to(u, (n, s)), hip_z_wf,
+                                  rows.get("swing_shape", gs.TABLE))
     rot = yaw_pitch_matrix(yaw, pitch)
     heel_to_ankle = apply(rot, heel_off_ms[:, None])
     ankle_to_toe = apply(rot, toe_off_ms[:, None])
@@ -264,7 +265,8 @@ def _clear_ends(rows: dict[str, Array], height: Array, hip_z_wf: Array, heel_off
     """
     n, s = height.shape[0], 2 * END_U.size
     u = np.concatenate([END_U, 1.0 - END_U])
-    heel, pitch, yaw, _ = swing_heel({**rows, "swing_height": height}, np.broadcast_to(u, (n, s)), hip_z_wf)
+    heel, pitch, yaw, _ = swing_heel({**rows, "swing_height": height}, np.broadcast_to(u, (n, s)), hip_z_wf,
+                                  rows.get("swing_shape", gs.TABLE))
     heel_off, toe_off = heel_off_ms[:, None], toe_off_ms[:, None]
     ankle = heel - apply(yaw_pitch_matrix(yaw, pitch), heel_off)
     _, toe = foot_points(ankle, yaw, pitch, heel_off, toe_off)

@@ -70,7 +70,7 @@ def joint_turns(rows: dict[str, Array], hip_wf: Array, u: Array, hip_z_wf: Array
     turn, over = np.empty((n, s - 1)), np.empty((n, s))
     _turn_rows(*(as_rows(rows[k]) for k in _ROW_KEYS), as_rows(hip_z_wf), as_rows(hip_wf),
                as_rows(thigh_len), as_rows(shin_len), as_rows(heel_off_ms), as_rows(toe_off_ms),
-               as_rows(np.broadcast_to(u, (n, s))), gs.TABLE, turn, over)
+               as_rows(np.broadcast_to(u, (n, s))), _shape_rows(rows, n), turn, over)
     return turn, over
 
 
@@ -103,8 +103,15 @@ def swing_pace(rows: dict[str, Array], hip_wf: Array, hip_z_wf: Array, thigh_len
     out = np.empty(hip_wf.shape[:2])
     _pace_rows(*(as_rows(rows[k]) for k in _ROW_KEYS), as_rows(hip_z_wf), as_rows(hip_wf),
                as_rows(thigh_len), as_rows(shin_len), as_rows(heel_off_ms), as_rows(toe_off_ms),
-               as_rows(swing_s), gs.TABLE, out)
+               as_rows(swing_s), _shape_rows(rows, n), out)
     return out
+
+
+def _shape_rows(rows: dict[str, Array], n: int) -> Array:
+    """The steps' shape rows ``(n, K)``: ``rows["swing_shape"]`` (each step's,
+    :func:`gait_systems.kernels.gait_shape.blend_rows`), else the walk's."""
+    return as_rows(np.broadcast_to(np.asarray(rows.get("swing_shape", gs.TABLE), dtype=float),
+                                   (n, len(gs.NAMES))))
 
 
 _BLENDS = np.array(BLENDS)
@@ -120,7 +127,7 @@ def _angle_of(a: Array, b: Array, lengths: float) -> float:
 @jit_inline
 def _turns_at(i: int, start: Array, target: Array, ground_y: Array, height: Array, rotation: Array,
               start_yaw: Array, target_yaw: Array, toe_bend: Array, hip_z: Array, hip: Array, thigh: Array,
-              shin: Array, heel_off: Array, toe_off: Array, u: Array, shape: Array, turn: Array,
+              shin: Array, heel_off: Array, toe_off: Array, u: Array, shapes: Array, turn: Array,
               over: Array) -> None:
     """:func:`joint_turns` of step ``i`` of the rows at progress ``u`` ``(S,)`` into ``turn`` ``(S-1,)``
     and ``over`` ``(S,)``."""
@@ -135,12 +142,12 @@ def _turns_at(i: int, start: Array, target: Array, ground_y: Array, height: Arra
     prev_knee = prev_ankle = prev_bend = 0.0
     for k in range(u.size):
         pitch, yaw, bend = swing_at(start[i], target[i], ground_y[i], height[i], rotation[i], start_yaw[i],
-                                    target_yaw[i], toe_bend[i], u[k], hip_z[i], shape, heel)
+                                    target_yaw[i], toe_bend[i], u[k], hip_z[i], shapes[i], heel)
         yaw_pitch_into(yaw, pitch, rot)
         apply_into(rot, heel_off[i], step)
         for c in range(3):
             ankle_target[c] = heel[c] - step[c]
-        trim_swing_ankle_into(hip[i, k], ankle_target, thigh[i], shin[i], u[k], shape)
+        trim_swing_ankle_into(hip[i, k], ankle_target, thigh[i], shin[i], u[k], shapes[i])
         leg_ik_into(hip[i, k], ankle_target, yaw, thigh[i], shin[i], pole, knee, ankle, hinge)
         apply_into(rot, heel_to_toe, foot_v)
         for c in range(3):
@@ -163,10 +170,10 @@ def _turns_at(i: int, start: Array, target: Array, ground_y: Array, height: Arra
 @jit
 def _turn_rows(start: Array, target: Array, ground_y: Array, height: Array, rotation: Array, start_yaw: Array,
                target_yaw: Array, toe_bend: Array, hip_z: Array, hip: Array, thigh: Array, shin: Array,
-               heel_off: Array, toe_off: Array, u: Array, shape: Array, turn: Array, over: Array) -> None:
+               heel_off: Array, toe_off: Array, u: Array, shapes: Array, turn: Array, over: Array) -> None:
     for i in range(hip.shape[0]):
         _turns_at(i, start, target, ground_y, height, rotation, start_yaw, target_yaw, toe_bend, hip_z, hip,
-                  thigh, shin, heel_off, toe_off, u[i], shape, turn[i], over[i])
+                  thigh, shin, heel_off, toe_off, u[i], shapes, turn[i], over[i])
 
 
 @jit_inline
@@ -183,7 +190,7 @@ def _progress_into(pace: Array, out: Array) -> None:
 @jit
 def _pace_rows(start: Array, target: Array, ground_y: Array, height: Array, rotation: Array, start_yaw: Array,
                target_yaw: Array, toe_bend: Array, hip_z: Array, hip: Array, thigh: Array, shin: Array,
-               heel_off: Array, toe_off: Array, swing_s: Array, shape: Array, out: Array) -> None:
+               heel_off: Array, toe_off: Array, swing_s: Array, shapes: Array, out: Array) -> None:
     s = hip.shape[1]
     even = np.empty(s)
     for k in range(s):
@@ -192,7 +199,7 @@ def _pace_rows(start: Array, target: Array, ground_y: Array, height: Array, rota
     turn, over, allowed = np.empty(s - 1), np.empty(s), np.empty(s)
     for i in range(hip.shape[0]):
         _turns_at(i, start, target, ground_y, height, rotation, start_yaw, target_yaw, toe_bend, hip_z, hip,
-                  thigh, shin, heel_off, toe_off, even, shape, turn, over)
+                  thigh, shin, heel_off, toe_off, even, shapes, turn, over)
         best_turn = turn.max()
         if best_turn * (s - 1) < RETIME_FROM * swing_s[i]:  # slow enough at the even pace
             out[i] = even
@@ -204,7 +211,7 @@ def _pace_rows(start: Array, target: Array, ground_y: Array, height: Array, rota
             if r > 0:
                 _progress_into(pace, progress)
                 _turns_at(i, start, target, ground_y, height, rotation, start_yaw, target_yaw, toe_bend,
-                          hip_z, hip, thigh, shin, heel_off, toe_off, progress, shape, turn, over)
+                          hip_z, hip, thigh, shin, heel_off, toe_off, progress, shapes, turn, over)
             mean = turn.mean()
             for k in range(s - 1):
                 pace[k] = min(max(pace[k] * math.sqrt(mean / max(turn[k], 1e-9)), _SLOWEST), _FASTEST)
@@ -217,7 +224,7 @@ def _pace_rows(start: Array, target: Array, ground_y: Array, height: Array, rota
             for k in range(s):
                 trial[k] = even[k] + (progress[k] - even[k]) * share
             _turns_at(i, start, target, ground_y, height, rotation, start_yaw, target_yaw, toe_bend, hip_z,
-                      hip, thigh, shin, heel_off, toe_off, trial, shape, turn, over)
+                      hip, thigh, shin, heel_off, toe_off, trial, shapes, turn, over)
             fits = True
             for k in range(s):
                 fits = fits and over[k] <= allowed[k]
