@@ -235,7 +235,7 @@ SHAPES: Array = np.stack([WALK.as_array(), RUN.as_array(), SPRINT.as_array()])
 ROUGH_SHAPES: Array = np.stack([WALK_ROUGH.as_array(), RUN.as_array(), SPRINT.as_array()])
 """Each gait's row on uneven ground, as :data:`SHAPES` (the runs': their own): a step's heel-off and
 swing read ``ROUGH + level (SHAPES - ROUGH)`` of its gait, ``level`` its ground's evenness
-(:func:`gait_systems.kernels.reach.ground_level`)."""
+(:func:`gait_systems.kernels.reach.step_level`)."""
 
 TABLE: Array = SHAPES[0]
 """The walk's row the kernels are handed (the walk's, unless :func:`use_shape` set another; a view)."""
@@ -245,6 +245,11 @@ def use_shape(shape: WalkShape) -> None:
     """Make ``shape`` the walk's row every kernel reads from now on (in place: the kernels hold
     :data:`TABLE` and :data:`SHAPES`)."""
     TABLE[:] = shape.as_array()
+
+
+def rows_of(shape: Array, n: int) -> Array:
+    """``shape`` (one row ``(K,)`` for every step, or each step's ``(n, K)``) as ``n`` C-contiguous rows."""
+    return np.ascontiguousarray(np.broadcast_to(np.asarray(shape, dtype=float), (n, len(NAMES))))
 
 
 def blend_rows(gait: Array, level: Array) -> Array:

@@ -316,8 +316,7 @@ def lift_at_toe_off(lift: Array, t_from: Array, hips_wf: Array, cycle_s: Array, 
                             (anchor_pitch, ()), (knee0, ()), (base, ()), (toe_off_ms, (3,)), (toe_len, ()),
                             (thigh_len, ()), (shin_len, ()))]
     out = np.empty(n)
-    shapes = np.ascontiguousarray(np.broadcast_to(np.asarray(shape, dtype=float), (n, len(gs.NAMES))))
-    _chase_rows(np.ascontiguousarray(hips_wf, dtype=float), *rows, shapes, out)
+    _chase_rows(np.ascontiguousarray(hips_wf, dtype=float), *rows, gs.rows_of(shape, n), out)
     return out
 
 

@@ -114,11 +114,10 @@ def swing_heel(s: dict[str, Array], u: Array, hip_z_wf: Array,
     samples = as_rows(u.reshape(n, -1))
     heel = np.empty((*samples.shape, 3))
     pitch, yaw, toe = np.empty(samples.shape), np.empty(samples.shape), np.empty(samples.shape)
-    shapes = as_rows(np.broadcast_to(np.asarray(shape, dtype=float), (n, len(gs.NAMES))))
     _swing_rows(*(as_rows(s[k]) for k in ("swing_start_wf", "foothold_wf", "swing_ground_y", "swing_height",
                                           "swing_rotation", "swing_start_yaw", "foothold_yaw",
                                           "swing_toe_bend")),
-                samples, as_rows(hip_z_wf), shapes, heel, pitch, yaw, toe)
+                samples, as_rows(hip_z_wf), gs.rows_of(shape, n), heel, pitch, yaw, toe)
     return heel.reshape(*u.shape, 3), pitch.reshape(u.shape), yaw.reshape(u.shape), toe.reshape(u.shape)
 
 

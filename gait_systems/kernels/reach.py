@@ -110,7 +110,7 @@ def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, knee0: Array, bas
             (:func:`double_support_margins`); shape: the leg's heel-off shape row ``(K,)`` or rows
             ``(N, K)`` (:func:`gait_systems.kernels.gait_shape.blend_rows`; default the walk's).
     """
-    rows = np.broadcast_to(shape, (base.shape[0], len(gait_shape.NAMES)))[:, None]
+    rows = gait_shape.rows_of(shape, base.shape[0])[:, None]
     lift = np.minimum(heel_off_floor(base[:, None], TRAIL_T, rows)
                       + rows[..., gait_shape.LIFT_RATE] * cycle_s[:, None] * (TRAIL_T - TRAIL_T[0]),
                       MAX_LIFT)

@@ -70,7 +70,8 @@ def joint_turns(rows: dict[str, Array], hip_wf: Array, u: Array, hip_z_wf: Array
     turn, over = np.empty((n, s - 1)), np.empty((n, s))
     _turn_rows(*(as_rows(rows[k]) for k in _ROW_KEYS), as_rows(hip_z_wf), as_rows(hip_wf),
                as_rows(thigh_len), as_rows(shin_len), as_rows(heel_off_ms), as_rows(toe_off_ms),
-               as_rows(np.broadcast_to(u, (n, s))), _shape_rows(rows, n), turn, over)
+               as_rows(np.broadcast_to(u, (n, s))), gs.rows_of(rows.get("swing_shape", gs.TABLE), n), turn,
+               over)
     return turn, over
 
 
@@ -103,15 +104,8 @@ def swing_pace(rows: dict[str, Array], hip_wf: Array, hip_z_wf: Array, thigh_len
     out = np.empty(hip_wf.shape[:2])
     _pace_rows(*(as_rows(rows[k]) for k in _ROW_KEYS), as_rows(hip_z_wf), as_rows(hip_wf),
                as_rows(thigh_len), as_rows(shin_len), as_rows(heel_off_ms), as_rows(toe_off_ms),
-               as_rows(swing_s), _shape_rows(rows, n), out)
+               as_rows(swing_s), gs.rows_of(rows.get("swing_shape", gs.TABLE), n), out)
     return out
-
-
-def _shape_rows(rows: dict[str, Array], n: int) -> Array:
-    """The steps' shape rows ``(n, K)``: ``rows["swing_shape"]`` (each step's,
-    :func:`gait_systems.kernels.gait_shape.blend_rows`), else the walk's."""
-    return as_rows(np.broadcast_to(np.asarray(rows.get("swing_shape", gs.TABLE), dtype=float),
-                                   (n, len(gs.NAMES))))
 
 
 _BLENDS = np.array(BLENDS)
