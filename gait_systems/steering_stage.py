@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from gait_systems.gait_stage import GaitStage
-from gait_systems.kernels import avoid_query, clock, foot_turn, obstacles, steering, travel
+from gait_systems.kernels import avoid_query, clock, foot_turn, obstacles, steer_holds, steering, travel
 from gait_systems.kernels.gaits import HEEL_PIVOT, TABLES, WALK_PLANNER, entered
 from gait_systems.pool import TURNED_COLUMNS
 from gait_systems.state import GaitWorld
@@ -87,18 +87,10 @@ class SteeringProcessor(GaitStage):
                             {k: p.view(k) for k in steering.PACE_COLUMNS})
         if np.any(faced):  # the frame turns toward the facing
             err = np.where(faced, steering.wrap_angle(facing - heading), err)
-        speed = p.view("steer_speed")
         p.view("steer_steered")[:] = steered
         p.view("steer_target")[:], p.view("steer_has_target")[:] = target, has_target
-        landed = steered & landing
-        standing = (faced | pivot) & (speed < steering.STOP_SPEED)  # turning on the spot
-        # (standing still, both feet down, such a walker turns its frame at once, not at its next landing)
-        still = standing & p.view("steer_hold") & (np.abs(err) >= steering.HEADING_TOLERANCE) & ~landed
-        spot[:] = (spot | still) & standing  # (until it walks off)
-        turning = (landed & ~(pivot & ~spot)) | still  # (a pivot step's walker brakes unturned)
-        braked = pivot & standing & ~spot  # its step planned but not begun becomes the closing step
-        p.view("steer_replan")[:] |= braked[:, None] & (p.view("phase") == clock.HEEL_OFF) & \
-            ~p.view("steer_closing")
+        turning, squaring = steer_holds.turning(steered, landing, faced, pivot, has_target, err,
+                                                {k: p.view(k) for k in steer_holds.TURN_COLUMNS})
         if np.any(turning):
             most = np.where(spot, travel.STANDING_TURN, steering.MAX_TURN)
             foot = p.view("toe_off_ms")[:, 0, 0] - p.view("heel_off_ms")[:, 0, 0]  # heel to ball
@@ -109,21 +101,16 @@ class SteeringProcessor(GaitStage):
                 foot = toe - heel + p.view("toe_len_rest")[:, 0]  # heel to toe tip
                 ahead = np.where(spot, travel.spot_pivot(err, p.view("t"), foot, p.view("len_scale")), ahead)
             self._turn(np.nonzero(turning)[0], err, most, ahead, spot)
-        offset = p.view("steer_yaw_offset")
-        blend = p.view("steer_yaw_rate") * p.step_dt
-        offset -= np.clip(offset, -blend, blend)
-        stopping = steered & (speed < steering.STOP_SPEED)
         # a walker turning where it stands (to a facing, or to a heading with no target to walk to) stands
         # again once both feet point along its frame; walkers arriving at targets keep their last step as
         # it landed (asked to square, the corridor crowd's walkers arrived later)
-        squaring = stopping & (faced | ~has_target)
         square = ~squaring | self._square(squaring)
-        faces = np.abs(err) < steering.HEADING_TOLERANCE
-        self._hold(stopping & (faces | pivot) & square)
+        steer_holds.hold(steered, err, pivot, square, p.step_dt,
+                         {k: p.view(k) for k in steer_holds.HOLD_COLUMNS})
         if np.any(faced) or np.any(p.view("travel_yaw") != 0.0):
             # (a walker turning on the spot travels nowhere: its steps are planned in its frame)
             p.view("travel_yaw")[:] = np.where(faced & ~spot, steering.wrap_angle(
-                p.view("steer_heading") - heading - offset), 0.0)
+                p.view("steer_heading") - heading - p.view("steer_yaw_offset")), 0.0)
 
     def _square(self, rows: Array) -> Array:
         """Whether both feet of the walkers ``rows`` ``(N,)`` (bool) point along their frames
@@ -230,14 +217,3 @@ class SteeringProcessor(GaitStage):
         replan = (a["phase"][rows] == clock.HEEL_OFF) & (np.abs(turn) > 1e-3)[:, None]
         r, leg = np.nonzero(replan)
         a["steer_replan"][rows[r], leg] = True
-
-    def _hold(self, want_stop: Array) -> None:
-        """Halt the clock of walkers that want to stand once their closing step's foot is down."""
-        p = self.pool
-        phase, t, hold = p.view("phase"), p.view("t"), p.view("steer_hold")
-        closing = p.view("steer_closing") & (phase == clock.LOADING) & (t <= steering.HOLD_T)
-        start = want_stop & np.any(closing, axis=1) & ~hold
-        if np.any(start):
-            t_closing = np.min(np.where(closing, t, np.inf), axis=1)
-            p.view("steer_hold_tau")[start] = (p.view("tau") - t_closing + steering.HOLD_T)[start]
-        hold[:] = want_stop & (hold | start)

@@ -16,14 +16,10 @@ import esper
 import numpy as np
 
 from gait_systems.components import PathFollower, Walker, WalkIntent
-from gait_systems.kernels import steering
+from gait_systems.kernels import steering, wishes
 from gait_systems.state import GaitWorld
 
 Array = np.ndarray
-
-FINAL_ARRIVE = 0.05
-"""Arrive radius (m) at the last waypoint of an open path (where the walker stops)."""
-
 
 def _path_fields(c: PathFollower) -> tuple:
     """What the steering reads of a PathFollower (its present waypoint, radius, speed, loop, index,
@@ -106,60 +102,43 @@ class WishGatherer:
         self.paths = ComponentRows(PathFollower)
         self._intent_seen: list = []
         self._path_seen: list = []
-        self.intent_values = np.zeros((0, 8))
-        """Per intent: heading, speed (NaN: the walker's own), arrive radius, target x, z (NaN: none),
-        facing, look-at x, z (NaN: none)."""
-        self.path_values = np.zeros((0, 8))
-        """Per path: goal x, z (its present waypoint), arrive radius, speed (NaN: own), 1 on the last
-        waypoint of an open path, facing, look-at x, z (NaN: none)."""
+        self.intent_values = np.zeros((0, wishes.INTENT_FIELDS))
+        """Per intent: :data:`wishes.INTENT_FIELDS`."""
+        self.path_values = np.zeros((0, wishes.PATH_FIELDS))
+        """Per path: :data:`wishes.PATH_FIELDS`."""
 
     def gather(self, gait: GaitWorld, pos: Array, aim: Array, heading: Array,
                own: Array) -> tuple[Array, ...]:
         """Per-walker wishes ``(steered, wish heading, wish speed, target, has target, arrive radius,
-        facing, by intent)`` for the pool's live rows (facing: the heading faced, NaN where the walker
-        faces where it walks; by intent: steered by a WalkIntent, not a PathFollower), a PathFollower's
-        waypoint advanced where its walker's coming step reaches it (:func:`steering.segment_distance`)
-        and its ``done`` set at the last one. A PathFollower takes precedence over a WalkIntent; walkers
-        with neither are not steered."""
-        n = gait.pool.count
-        steered, has_target = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
-        wish_h, wish_v = heading.copy(), own.copy()
-        target, radius = np.zeros((n, 2)), np.zeros(n)
-        faces = np.full((n, 3), math.nan)
-        rows, index, rebuilt = self.intents.rows(gait)
-        by_intent = np.zeros(n, dtype=bool)
-        by_intent[rows] = True
-        if rows.size:
+        facing, by intent)`` for the pool's live rows (:func:`wishes.wish_rows`; facing: the heading
+        faced, NaN where the walker faces where it walks; by intent: steered by a WalkIntent, not a
+        PathFollower), a PathFollower's waypoint advanced where its walker's coming step reaches it
+        (:func:`steering.segment_distance`) and its ``done`` set at the last one."""
+        intent_rows, index, rebuilt = self.intents.rows(gait)
+        if intent_rows.size:
             self._read_intents(rebuilt)
-            v = self.intent_values[index]
-            steered[rows], wish_h[rows], radius[rows] = True, v[:, 0], v[:, 2]
-            wish_v[rows] = np.where(np.isnan(v[:, 1]), own[rows], v[:, 1])
-            aimed = ~np.isnan(v[:, 3])
-            has_target[rows[aimed]], target[rows[aimed]] = True, v[aimed, 3:5]
-            faces[rows] = v[:, 5:8]
-        rows, index, rebuilt = self.paths.rows(gait)
-        if rows.size:
+        intents = self.intent_values[index]
+        path_rows, index, rebuilt = self.paths.rows(gait)
+        if path_rows.size:
             self._read_paths(rebuilt)
-            self._advance(rows, index, pos, aim)
-            v = self.path_values[index]
-            goal, final = v[:, 0:2], v[:, 4] > 0.5
-            steered[rows], has_target[rows], target[rows], radius[rows] = True, final, goal, FINAL_ARRIVE
-            by_intent[rows] = False
-            wish_v[rows] = np.where(np.isnan(v[:, 3]), own[rows], v[:, 3])
-            wish_h[rows] = steering.heading_to(aim[rows], goal)
-            faces[rows] = v[:, 5:8]
-            if np.any(final):
-                hold = gait.pool.view("steer_hold")
-                for r, i in zip(rows[final], index[final], strict=True):
-                    self.paths.comps[i].done = bool(hold[r])
-        facing = faced_headings(pos, heading, faces[:, 0], faces[:, 1:])
+            self._advance(path_rows, index, pos, aim)
+        paths = self.path_values[index]
+        toward = steering.heading_to(aim[path_rows], paths[:, 0:2])
+        steered, wish_h, wish_v, target, has_target, radius, faces, by_intent, looks = wishes.wish_rows(
+            heading, own, intent_rows, intents, path_rows, paths, toward)
+        final = paths[:, 4] > 0.5
+        if np.any(final):
+            hold = gait.pool.view("steer_hold")
+            for r, i in zip(path_rows[final], index[final], strict=True):
+                self.paths.comps[i].done = bool(hold[r])
+        facing = faced_headings(pos, heading, faces[:, 0], faces[:, 1:]) if looks else faces[:, 0]
         return steered, wish_h, wish_v, target, has_target, radius, facing, by_intent
 
     def _read_intents(self, rebuilt: bool) -> None:
         seen = [(c.heading, c.speed, c.arrive_radius, c.target, c.facing, c.look_at)
                 for c in self.intents.comps]
         if rebuilt or len(seen) != len(self._intent_seen):
-            self.intent_values = np.zeros((len(seen), 8))
+            self.intent_values = np.zeros((len(seen), wishes.INTENT_FIELDS))
         for i in _changed(seen, self._intent_seen, rebuilt):
             h, speed, r, t, facing, look_at = seen[i]
             tx, tz = (math.nan, math.nan) if t is None else t
@@ -171,7 +150,7 @@ class WishGatherer:
         seen = [(c.waypoints[c.index], c.arrive_radius, c.speed, c.loop, c.index, len(c.waypoints), c.facing,
                  c.look_at) for c in self.paths.comps]  # (as _path_fields, inlined: a call each costs more)
         if rebuilt or len(seen) != len(self._path_seen):
-            self.path_values = np.zeros((len(seen), 8))
+            self.path_values = np.zeros((len(seen), wishes.PATH_FIELDS))
         for i in _changed(seen, self._path_seen, rebuilt):
             self._write_path(i, seen[i])
         self._path_seen = seen
