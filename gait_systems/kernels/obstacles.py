@@ -16,6 +16,8 @@ headings as :mod:`gait_systems.kernels.steering`'s.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from engine.maths.compiled import as_rows, jit
@@ -59,6 +61,13 @@ def look_distance(step: Array, foot: Array) -> Array:
     return 1.5 * step + foot + STOP_MARGIN
 
 
+ALONG = np.linspace(0.0, 1.0, SAMPLES)
+"""Where the samples lie along a track, as shares of its length (:func:`track_points`)."""
+
+SIDE = np.linspace(1.0, -1.0, TRACKS)
+"""Where the tracks lie across the walking line, left to right, as shares of the half width."""
+
+
 def track_points(start_xz: Array, headings: Array, half_width: Array, reach: Array,
                  fan: Array = FAN) -> Array:
     """Sample points ``(N, F, T, S, 2)`` of the :data:`TRACKS` tracks (left to right) of each fan heading.
@@ -69,14 +78,25 @@ def track_points(start_xz: Array, headings: Array, half_width: Array, reach: Arr
         half_width: ``(N,)`` lateral distance of the outer tracks from the line, metres.
         reach: ``(N,)`` length of the tracks, metres.
     """
-    h = headings[:, None] + fan[None, :]
-    ahead = np.stack([np.cos(h), -np.sin(h)], axis=-1)  # (N, F, 2)
-    left = np.stack([ahead[..., 1], -ahead[..., 0]], axis=-1)  # the walker's left (-z at heading 0)
-    along = np.linspace(0.0, 1.0, SAMPLES)[None, :] * reach[:, None]  # (N, S)
-    side = np.linspace(1.0, -1.0, TRACKS)
-    return (start_xz[:, None, None, None, :] + along[:, None, None, :, None] * ahead[:, :, None, None, :]
-            + (side[None, None, :, None, None] * half_width[:, None, None, None, None])
-            * left[:, :, None, None, :])
+    fan = as_rows(fan)
+    out = np.empty((headings.shape[0], fan.size, TRACKS, SAMPLES, 2))
+    _track_rows(as_rows(start_xz), as_rows(headings), as_rows(half_width), as_rows(reach), fan, out)
+    return out
+
+
+@jit
+def _track_rows(start: Array, headings: Array, half_width: Array, reach: Array, fan: Array,
+                out: Array) -> None:
+    for i in range(headings.size):
+        for f in range(fan.size):
+            h = headings[i] + fan[f]
+            ax, az = math.cos(h), -math.sin(h)  # ahead; the walker's left is (az, -ax) (-z at heading 0)
+            for t in range(TRACKS):
+                w = SIDE[t] * half_width[i]
+                for k in range(SAMPLES):
+                    a = ALONG[k] * reach[i]
+                    out[i, f, t, k, 0] = start[i, 0] + a * ax + w * az
+                    out[i, f, t, k, 1] = start[i, 1] + a * az + w * -ax
 
 
 def clear_distances(heights: Array, reach: Array, half_width: Array, max_up: Array, max_down: Array) -> Array:
