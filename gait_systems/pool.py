@@ -123,23 +123,30 @@ SCHEMA: dict[str, Column] = {
     # how even the ground of a leg's next heel-off and of its planned swing is (1 level and even, 0 rough,
     # stairs or steep: reach.ground_level); their shape rows blend from the gait's rough one by it
     **_cols("planning", default=1.0, ho_level=(2,), swing_level=(2,)),
+    # the least heel rise of a leg's heel-off (heel_off.heel_off_base): set as the heel-off begins, or
+    # foreseen by a step planned before it
+    **_cols("planning", ho_base=(2,)),
     **_cols("planning", swing_height=(2, 10, 2), swing_height_raw=(2, 10, 2), swing_rotation=(2, 4, 2),
             swing_timing=(2, TIMING_KNOTS + 1)),
     # a step along a travel direction (swing_along): its swing's sideways bulge (else toward the hip line)
     **_cols("planning", swing_bulge=(2,)),
     **_cols("planning", dtype=B1, swing_along=(2,)),
-    # pelvis; curve_values: the periodic curves' values this sub-step (the arms' read theirs)
+    # pelvis; curve_values: the periodic curves' values this sub-step (the arms' read theirs); pelvis_wf and
+    # pelvis_rot_wf: the hips as the keys and curves place them (the pose's hips: the legs')
     **_cols("pelvis", curves=PERIODIC_SHAPE, pelvis_angles=(3,), curve_values=(len(PERIODIC_CURVES),)),
-    **_cols("pelvis", WF_POINT, pelvis_wf=(3,), joint_pos_wf=(N_CANON, 3)),
-    **_cols("pelvis", WF_ROTATION, joint_rot_wf=(N_CANON, 3, 3)),
-    # legs: the foot each leg walks on (kernels/foot_turn.py: the rest foot, or turned round for a backward
+    **_cols("pelvis", WF_POINT, pelvis_wf=(3,)),
+    **_cols("pelvis", WF_ROTATION, pelvis_rot_wf=(3, 3)),
+    # legs: the pose (its hips the pelvis's, lowered where a planted leg needs it: stance_limits; its leg
+    # rows), the foot each leg walks on (kernels/foot_turn.py: the rest foot, or turned round for a backward
     # step; the rest geometry where foot_turned is 0), anchors, heel-off, the foot's pose, the swing's
     # start, the stance limits
+    **_cols("legs", WF_POINT, joint_pos_wf=(N_CANON, 3)),
+    **_cols("legs", WF_ROTATION, joint_rot_wf=(N_CANON, 3, 3)),
     **_cols("legs", heel_off_ms=(2, 3), toe_off_ms=(2, 3), toe_len=(2,), foot_turned=(2,)),
     **_cols("legs", WF_POINT, heel_anchor_wf=(2, 3), ankle_anchor_wf=(2, 3), toe_anchor_wf=(2, 3),
             ankle_target_wf=(2, 3), heel_wf=(2, 3), toe_wf=(2, 3), swing_start_wf=(2, 3)),
     **_cols("legs", WF_YAW, foot_yaw=(2,), swing_start_yaw=(2,)),
-    **_cols("legs", land_rel=(2,), anchor_pitch=(2,), ho_knee0=(2,), ho_lift=(2,), ho_base=(2,),
+    **_cols("legs", land_rel=(2,), anchor_pitch=(2,), ho_knee0=(2,), ho_lift=(2,),
             foot_pitch=(2,), toe_bend=(2,), swing_toe_bend=(2,), swing_ground_y=(2,), knee_flex=(2,),
             sideroll_foot=(2,),  # feet rolled to the terrain's side slope (side_roll.side_roll_target)
             heel_lift=(2,),  # extra heel-off lift on steep slopes (slope.limit_heel_off_dorsiflexion)
@@ -152,14 +159,14 @@ SCHEMA: dict[str, Column] = {
 """Pool column name -> :class:`Column` (shape, dtype, owner, space, default)."""
 
 SHARED_WRITES: dict[tuple[str, str], str] = {
-    ("joint_pos_wf", "legs"): "the pose: the legs stage writes the leg joints' rows",
-    ("joint_rot_wf", "legs"): "the pose: the legs stage writes the leg joints' rows",
-    ("joint_pos_wf", "upper_body"): "the pose: the upper body writes the trunk, head and arm rows",
-    ("joint_rot_wf", "upper_body"): "the pose: the upper body writes the trunk, head and arm rows",
-    ("pelvis_wf", "legs"): "the stance reach net lowers the pelvis (stance_limits.keep_stance_in_reach)",
-    ("ho_base", "planning"): "a step planned before its heel-off predicts the least heel rise it gets",
-    ("swing_height", "legs"): "the swing starts from the foot as it is (legs.enter_phases)",
-    ("swing_rotation", "legs"): "the swing starts from the foot as it is (legs.enter_phases)",
+    ("joint_pos_wf", "upper_body"): "the pose's trunk, head and arm rows (and the hips' turn they are posed "
+                                    "in): a column of their own would be copied into the pose every frame",
+    ("joint_rot_wf", "upper_body"): "the pose's trunk, head and arm rows (and the hips' turn they are posed "
+                                    "in): a column of their own would be copied into the pose every frame",
+    ("swing_height", "legs"): "the swing starts from the foot as it is (legs.enter_phases), which the "
+                              "run's planner reads back (run_planning: the last toe off's pitch)",
+    ("swing_rotation", "legs"): "the swing starts from the foot as it is (legs.enter_phases), which the "
+                                "run's planner reads back (run_planning: the last toe off's pitch)",
 }
 """The writes by a stage of a column another owns, each with its reason: what issue 21's one-owner rule
 still has to take apart. ``tests/gait/test_column_owners.py`` fails on any other write, and on an entry
@@ -173,9 +180,11 @@ STAGE_READS: dict[str, tuple[str, ...]] = {
     "steering": (
         "ankle_anchor_wf", "ankle_target_wf", "clearance", "crossed", "cycle_s", "entity", "foot_turned",
         "foot_yaw", "foothold_nominal_x", "foothold_wf", "foothold_yaw", "gait", "heel_anchor_wf",
-        "heel_off_ms", "heel_wf", "joint_pos_wf", "joint_rot_wf", "keys", "len_scale", "params", "pelvis_wf",
-        "phase", "shin_len", "steer_closing", "swing_start_wf", "swing_start_yaw", "t", "tau", "thigh_len",
-        "time_scale", "toe_anchor_wf", "toe_off_ms", "toe_wf",
+        "heel_off_ms", "heel_rest_ms", "heel_wf", "joint_pos_wf", "joint_rot_wf", "keys", "len_scale",
+        "params", "pelvis_rot_wf", "pelvis_wf", "phase", "shin_len", "steer_closing", "swing_start_wf",
+        "swing_start_yaw", "t",
+        "tau", "thigh_len", "time_scale", "toe_anchor_wf", "toe_len_rest", "toe_off_ms", "toe_rest_ms",
+        "toe_wf",
     ),
     "terrain": (
         "foot_yaw", "foothold_wf", "foothold_yaw", "gait", "heading", "heel_anchor_wf", "heel_off_ms",
@@ -193,11 +202,11 @@ STAGE_READS: dict[str, tuple[str, ...]] = {
         "curves_target", "gait", "keys", "steer_yaw_offset", "tau", "tau_old", "travel_yaw",
     ),
     "legs": (
-        "crossed", "cycle_s", "entity", "foot_turn_next", "foothold_wf", "foothold_yaw", "gait", "ho_level",
-        "swing_level",
-        "ground_heel_y", "ground_pitch", "ground_toe_y", "heading", "heel_rest_ms", "len_scale", "origin_ws",
-        "params", "phase", "rest_bone_frames_ms", "rest_rel_ms", "shin_len", "steer_scale", "swing_along",
-        "swing_bulge", "swing_timing", "t", "thigh_len", "toe_len_rest", "toe_rest_ms", "travel_yaw",
+        "crossed", "cycle_s", "entity", "foot_turn_next", "foothold_wf", "foothold_yaw", "gait", "ho_base",
+        "ho_level", "swing_level", "ground_heel_y", "ground_pitch", "ground_toe_y", "heading", "heel_rest_ms",
+        "origin_ws", "pelvis_rot_wf", "pelvis_wf", "phase", "rest_bone_frames_ms", "rest_rel_ms", "shin_len",
+        "swing_along", "swing_bulge", "swing_timing", "t", "thigh_len", "toe_len_rest", "toe_rest_ms",
+        "travel_yaw",
     ),
     "upper_body": (
         "arm_flexion", "arm_hang_ms", "arm_hinge_ms", "curve_values", "forearm_len", "params",

@@ -67,7 +67,7 @@ UPPER_JOINTS = np.array([i for name, i in CJ.items()
 NO_JOINTS = np.zeros(0, dtype=np.int64)
 """No joints (:func:`steering.turn_about_hips` turning the hips alone)."""
 
-PLANNED_COLUMNS = (*(name for name, col in SCHEMA.items() if col.owner == "planning"), "ho_base")
+PLANNED_COLUMNS = tuple(name for name, col in SCHEMA.items() if col.owner == "planning")
 """The columns the step planner writes (:func:`travel.plan_along_travel` writes them back)."""
 
 class GaitClockProcessor(GaitStage):
@@ -136,8 +136,8 @@ class StepPlanningProcessor(GaitStage):
     """Plans the next step of legs whose planning moment came. Reads leg and pelvis state, the
     steering's step share, target and replanning marks, and the terrain; writes ``foothold_*``, pelvis
     ``keys``, ``plan_stage``, ``steer_closing`` (a closing step), the swing's curves ``swing_height``,
-    ``swing_height_raw``, ``swing_rotation`` and its pace ``swing_timing``, and the planned leg's least
-    heel rise ``ho_base``."""
+    ``swing_height_raw``, ``swing_rotation`` and its pace ``swing_timing``, and the least heel rise
+    ``ho_base`` of a planned leg's next heel-off and of each heel-off beginning."""
 
     stage = "planning"
 
@@ -183,6 +183,28 @@ class StepPlanningProcessor(GaitStage):
         planning.plan_steps(s, walkers, leg, eff, ground, body_yaw)
 
     def step(self) -> None:
+        """Plan every leg due (:meth:`_plan`), then set the least heel rise of the heel-offs beginning."""
+        self._plan()
+        self._heel_off_bases()
+
+    def _heel_off_bases(self) -> None:
+        """``ho_base`` of every leg that entered heel-off this sub-step: the least heel rise
+        (:func:`heel_off.heel_off_base`) of the walker's step length now (apart from the facing, of its
+        feet's spread), after the plans, which read a beginning heel-off's as it was."""
+        p = self.pool
+        rising = entered(p.view("crossed"), p.view("phase"), p.view("gait"), TOE_PIVOT)
+        if not np.any(rising):
+            return
+        s = p.stage_view(self.stage)
+        step = s["params"][:, self.gait.param_col["step_length"]] * s["len_scale"] * s["steer_scale"]
+        across = s["travel_yaw"] != 0.0
+        if np.any(across):  # apart from the facing, the feet stand as far apart as their footholds
+            step = np.where(across, travel.foot_spread(s["foothold_wf"]), step)
+        base = heel_off.heel_off_base(step, s["thigh_len"].mean(axis=1) + s["shin_len"].mean(axis=1),
+                                      np.linalg.norm(s["toe_off_ms"], axis=-1).mean(axis=1))
+        s["ho_base"][:] = np.where(rising, base[:, None], s["ho_base"])
+
+    def _plan(self) -> None:
         """Plan (batched) every leg due: the pelvis stage in heel-off past its walker's offset, the
         swing stage a little later; both at once for a leg already entering swing. The two stages
         take turns by sub-step (each waits at most one for its turn), so a frame pays the fixed cost
@@ -247,8 +269,8 @@ plans with the one its gait table names."""
 
 class PelvisProcessor(GaitStage):
     """Moves the pelvis. Reads ``tau``, ``keys`` (at its ``gait``'s key times), ``curves``; writes
-    ``pelvis_wf``, ``pelvis_angles``, the hips row of the pose and swaps in changed curves when their cycle
-    wraps."""
+    ``pelvis_wf``, ``pelvis_rot_wf`` (the hips, which the legs pose), ``pelvis_angles`` and swaps in changed
+    curves when their cycle wraps."""
 
     stage = "pelvis"
 
@@ -267,16 +289,14 @@ class PelvisProcessor(GaitStage):
         # the keys' frame: the body's, turned to the travel direction (kernels/travel.py)
         pos = pelvis.pelvis_position(tau, s["keys"], s["steer_yaw_offset"] + s["travel_yaw"], gait=s["gait"])
         s["pelvis_wf"][:] = pos
-        hips = CJ["hips"]
-        s["joint_pos_wf"][:, hips] = pos
-        s["joint_rot_wf"][:, hips] = yaw_roll_pitch_matrix(angles[:, 0] + s["steer_yaw_offset"],
-                                                                angles[:, 1], -angles[:, 2])
+        s["pelvis_rot_wf"][:] = yaw_roll_pitch_matrix(angles[:, 0] + s["steer_yaw_offset"], angles[:, 1],
+                                                      -angles[:, 2])
 
 
 class LegsProcessor(GaitStage):
-    """Leg phases and IK. Reads the clock's crossings, terrain samples, plans and the hips;
-    writes foot state, ``ankle_target_wf``, ``heel_wf``/``toe_wf``, leg joints, footstep events, and
-    lowers the pelvis where it would over-stretch a planted leg."""
+    """Leg phases and IK. Reads the clock's crossings, terrain samples, plans and the pelvis; writes foot
+    state, ``ankle_target_wf``, ``heel_wf``/``toe_wf``, the pose's hips (the pelvis's, lowered where it
+    would over-stretch a planted leg) and leg joints, and footstep events."""
 
     stage = "legs"
 
@@ -288,16 +308,11 @@ class LegsProcessor(GaitStage):
         phase, t = s["phase"], s["t"]
         pos, rot = s["joint_pos_wf"], s["joint_rot_wf"]
         hips = CJ["hips"]
+        pos[:, hips], rot[:, hips] = s["pelvis_wf"], s["pelvis_rot_wf"]
         hip_rel = s["rest_rel_ms"][:, [CJ["thigh.L"], CJ["thigh.R"]]]
         hip_wf = pos[:, hips, None] + np.einsum("wij,wkj->wki", rot[:, hips], hip_rel)
-        step = s["params"][:, self.gait.param_col["step_length"]] * s["len_scale"] * s["steer_scale"]
-        across = s["travel_yaw"] != 0.0
-        if np.any(across):  # apart from the facing, the feet stand as far apart as their footholds
-            step = np.where(across, travel.foot_spread(s["foothold_wf"]), step)
-        base = heel_off.heel_off_base(step, s["thigh_len"].mean(axis=1) + s["shin_len"].mean(axis=1),
-                                      np.linalg.norm(s["toe_off_ms"], axis=-1).mean(axis=1))
         rate = travel.lift_share(s["travel_yaw"])
-        legs.enter_phases(s, phase, crossed, base, hip_wf, self.pool.step_dt, lift_share=rate)
+        legs.enter_phases(s, phase, crossed, hip_wf, self.pool.step_dt, lift_share=rate)
         self._record_events(s, crossed, phase)
         legs.evaluate_feet(s, t, phase, hip_wf, self.pool.step_dt, lift_share=rate)
         s["toe_bend"][:] = foot_turn.toes_on_ground(s["toe_bend"], s["foot_pitch"], s["ground_pitch"],

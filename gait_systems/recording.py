@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import esper
 import numpy as np
 
+from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.kernels.foot_turn import real_foot_angles, real_heel_toe
 from gait_systems.kernels.frames import yaw_pitch_matrix
 from gait_systems.world import gait_world
@@ -33,7 +34,7 @@ class Recording:
             :func:`gait_systems.kernels.heel_off.heel_off_ankle_into`).
         phase, t: ``(F, W, 2)`` leg phases and phase times.
         foot_yaw, foot_pitch: ``(F, W, 2)`` walker-frame foot yaw and pitch.
-        pelvis_wf: ``(F, W, 3)`` pelvis in the walker frame (x forward, z right).
+        pelvis_wf: ``(F, W, 3)`` pelvis (the pose's hips) in the walker frame (x forward, z right).
         pelvis_angles: ``(F, W, 3)`` pelvic rotation, list, tilt.
         heading: ``(W,)``.
         stride_len, cycle_s: ``(W,)`` actual stride length (m) and cycle duration (s) at the end.
@@ -102,9 +103,9 @@ def record_walk(frames: int, dt: float = 1.0 / 60.0, on_frame=None) -> Recording
         keep["yaw"].append(np.array(yaw))  # (copies: with no foot turned these are the pool's own)
         keep["pitch"].append(np.array(pitch))
         keep["turned"].append(pool.view("foot_turned") != 0.0)
-        for key, name in (("phase", "phase"), ("t", "t"), ("pelvis", "pelvis_wf"),
-                          ("angles", "pelvis_angles")):
+        for key, name in (("phase", "phase"), ("t", "t"), ("angles", "pelvis_angles")):
             keep[key].append(pool.view(name).copy())
+        keep["pelvis"].append(pool.view("joint_pos_wf")[:, CJ["hips"]].copy())  # (the legs lower it)
     eff = gait.effective_params(np.arange(w))
     cycle = pool.view("cycle_s")
     return Recording(

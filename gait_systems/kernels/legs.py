@@ -50,9 +50,8 @@ _THIGHS = np.array([CANONICAL_INDEX["thigh.L"], CANONICAL_INDEX["thigh.R"]])
 
 
 TRIM_SOFTNESS = 0.004
-"""Metres over which the swing ankle's hold within reach (:func:`trim_swing_ankle_into`) eases in: a hard
-hold stopped a knee that was straightening 5 deg a frame at once, and a 1.6 m/s walker's knee turned
-10.3 deg in the frame the hold took over (4 mm of hip-ankle distance is about 8 deg of a nearly straight
+"""Metres over which the swing ankle's hold within reach (:func:`trim_swing_ankle_into`) eases in, so a
+straightening knee is not stopped at once (4 mm of hip-ankle distance is about 8 deg of a nearly straight
 knee)."""
 
 TRIM_SOFT_UNTIL = 0.1
@@ -163,14 +162,14 @@ def _lift_share(share: Array | None, step_dt: Array) -> Array:
     return np.ones(np.shape(step_dt)) if share is None else as_rows(share)
 
 
-def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Array, hip_wf: Array,
+def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, hip_wf: Array,
                  step_dt: Array, shapes: Array = gs.SHAPES, lift_share: Array | None = None) -> None:
     """Entry actions of legs that just crossed a boundary, at the exact boundary (in place).
 
     The old phase is finished as if time were at its end, then the new one records its anchor: loading
-    response the landed heel and the landing angle, mid-stance the ankle, heel-off the toes, the knee's
-    flexion (which :func:`gait_systems.kernels.heel_off.heel_off_knee_at` eases from) and the least heel
-    rise ``base`` ``(W,)`` (kept through heel-off: a step replanned there keeps it), swing its start heel:
+    response the landed heel and the landing angle, mid-stance the ankle, heel-off the toes and the knee's
+    flexion (which :func:`gait_systems.kernels.heel_off.heel_off_knee_at` eases from; its least heel rise
+    ``ho_base``: the planning stage's), swing its start heel:
     the heel-off foot carried on to the phase's end at its rate limit, for the hips ``hip_wf``
     ``(W, 2, 3)`` and the rows' sub-steps ``step_dt`` ``(W,)`` seconds (at ``lift_share`` ``(W,)`` of the
     table's rate; None: all of it); a swing planned for the push-off
@@ -182,11 +181,11 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
                                           "ground_pitch", "ground_toe_y", "knee_flex", "toe_len", "thigh_len",
                                           "shin_len", "t", "cycle_s", "heel_rest_ms", "toe_rest_ms",
                                           "toe_len_rest", "foot_turn_next")),
-                as_rows(base), as_rows(hip_wf), as_rows(step_dt), _lift_share(lift_share, step_dt), shapes,
-                gs.ROUGH_SHAPES, as_rows(s["ho_level"]), s["gait"], TABLES.phase_starts,
+                as_rows(s["ho_base"]), as_rows(hip_wf), as_rows(step_dt), _lift_share(lift_share, step_dt),
+                shapes, gs.ROUGH_SHAPES, as_rows(s["ho_level"]), s["gait"], TABLES.phase_starts,
                 TABLES.foot, phase_new, crossed,
                 *(s[k] for k in ("heel_anchor_wf", "foot_yaw", "land_rel", "ankle_anchor_wf",
-                                 "anchor_pitch", "toe_anchor_wf", "ho_knee0", "ho_lift", "ho_base",
+                                 "anchor_pitch", "toe_anchor_wf", "ho_knee0", "ho_lift",
                                  "swing_start_wf",
                                  "swing_start_yaw", "swing_toe_bend", "swing_ground_y", "swing_height",
                                  "swing_rotation", "foot_turned")))
@@ -196,11 +195,11 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, base: Ar
 def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: Array, ground_pitch: Array,
                 ground_toe_y: Array, knee_flex: Array, toe_len: Array, thigh: Array, shin: Array, t: Array,
                 cycle_s: Array, heel_rest: Array, toe_rest: Array, toe_len_rest: Array, turn_next: Array,
-                base: Array, hip: Array, step_dt: Array, lift_share: Array, shapes: Array, rough: Array,
+                ho_base: Array, hip: Array, step_dt: Array, lift_share: Array, shapes: Array, rough: Array,
                 ho_level: Array, gait: Array,
                 phase_starts: Array, foot: Array, phase_new: Array, crossed: Array, heel_anchor: Array,
                 foot_yaw: Array, land_rel: Array, ankle_anchor: Array, anchor_pitch: Array,
-                toe_anchor: Array, ho_knee0: Array, ho_lift: Array, ho_base: Array, swing_start: Array,
+                toe_anchor: Array, ho_knee0: Array, ho_lift: Array, swing_start: Array,
                 swing_start_yaw: Array, swing_toe_bend: Array, swing_ground_y: Array, swing_height: Array,
                 swing_rotation: Array, turned: Array) -> None:
     rot, step, ankle, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
@@ -231,7 +230,6 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
                 toe_anchor[w, leg, 1] = max(toe_anchor[w, leg, 1], ground_toe_y[w, leg])
                 ho_knee0[w, leg] = knee_flex[w, leg]
                 ho_lift[w, leg] = 0.0
-                ho_base[w, leg] = base[w]
             elif kind == AIRBORNE:  # the heel where heel-off ends: its last lift carried on to the boundary
                 gs.blend_into(shapes, rough, gait[w], ho_level[w, leg], ho_shape)
                 want = heel_lift_at(hip[w, leg], toe_anchor[w, leg], foot_yaw[w, leg], anchor_pitch[w, leg],

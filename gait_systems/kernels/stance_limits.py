@@ -24,8 +24,7 @@ STANCE_REACH_SOFTNESS = 0.001
 """Metres over which that pelvis drop eases in (:func:`gait_systems.kernels.ik.drop_into_reach`)."""
 STANCE_REACH_RELAX = 0.1
 """Metres a second at which that drop may shrink: a leg leaving the ground (or a planted leg
-coming back within reach) lets the pelvis up gradually, not in one frame (a brisk walker stopping at
-a wall rose 1.6 cm in one frame at toe off)."""
+coming back within reach) lets the pelvis up gradually, not in one frame."""
 
 FEET, TOES = [CJ["foot.L"], CJ["foot.R"]], [CJ["toe.L"], CJ["toe.R"]]
 
@@ -34,7 +33,8 @@ def keep_stance_in_reach(s: dict[str, Array], phase: Array, pos: Array, hip_wf: 
                          step_dt: Array) -> None:
     """The net under the planning: where the planned pelvis would stretch a planted leg past
     :data:`STANCE_REACH` of its length (a parameter change, curved ground), lower the whole pelvis
-    (``pelvis_wf``, the pose's hips ``pos`` and the hips ``hip_wf``) smoothly by what that leg needs, so
+    (the pose's hips ``pos`` and the hips ``hip_wf``; the pelvis stage's ``pelvis_wf`` stays as the keys
+    put it) smoothly by what that leg needs, so
     the IK never pulls a planted foot off its anchor. The drop shrinks back at most
     :data:`STANCE_REACH_RELAX` per second of ``step_dt`` (``reach_drop`` holds it between sub-steps)."""
     planted = phase != clock.SWING
@@ -47,7 +47,6 @@ def keep_stance_in_reach(s: dict[str, Array], phase: Array, pos: Array, hip_wf: 
         drop = np.where(drop > 1e-9, drop, 0.0)  # per row, whoever shares the batch
         hips = CJ["hips"]
         pos[:, hips, 1] -= drop
-        s["pelvis_wf"][:, 1] -= drop
         hip_wf[..., 1] -= drop[:, None]
 
 

@@ -4,7 +4,8 @@
 
 Each stage's ``step`` is wrapped to compare the pool's live rows before and after it, and to record
 every column it reads, over a mixed walk: rough ground, a steered walker turning, a path, a parameter
-change, a stop, a runner and level of detail. A stage reads only the columns it owns, writes by
+change, a stop, a runner, a walker breaking into a run, one turning on the spot, one stepping sideways
+and level of detail. A stage reads only the columns it owns, writes by
 :data:`gait_systems.pool.SHARED_WRITES` or declares in :data:`gait_systems.pool.STAGE_READS`, and
 every declared read is made.
 """
@@ -20,6 +21,7 @@ import pytest
 
 import gait_systems as gs
 from engine.terrain import midpoint_displacement_profile
+from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.kernels import steering
 from gait_systems.kernels.spaces import FRAME, TURNED
 from gait_systems.pool import (
@@ -35,11 +37,15 @@ from gait_systems.pool import (
     StageView,
     WalkerPool,
 )
+from gait_systems.processors import UPPER_JOINTS
 
 from .conftest import canonical_model
 
 FRAME_TURN = "frame turn"
 """The writer of what :func:`steering.reanchor` changes (inside the steering stage)."""
+
+POSE = ("joint_pos_wf", "joint_rot_wf")
+"""The pose's columns, whose rows (joints) the watch also records per writer."""
 
 
 def _changed(before: dict[str, np.ndarray], pool: WalkerPool) -> set[str]:
@@ -77,11 +83,13 @@ class _ReadingView(StageView):
         return super().__getitem__(name)
 
 
-def _watch(gait, monkeypatch: pytest.MonkeyPatch) -> tuple[dict[str, set[str]], dict[str, set[str]]]:
-    """Wrap every stage (and the frame turn inside the steering's); returns writer -> columns written
-    and stage -> columns read."""
+def _watch(gait, monkeypatch: pytest.MonkeyPatch) -> tuple[dict[str, set[str]], dict[str, set[str]],
+                                                             dict[tuple[str, str], set[int]]]:
+    """Wrap every stage (and the frame turn inside the steering's); returns writer -> columns written,
+    stage -> columns read and (stage, pose column) -> the joints (rows) it wrote."""
     writes: dict[str, set[str]] = collections.defaultdict(set)
     reads: dict[str, set[str]] = collections.defaultdict(set)
+    joints: dict[tuple[str, str], set[int]] = collections.defaultdict(set)
     pool = gait.pool
     current: list[str] = []
     marks: list[dict[str, np.ndarray]] = []
@@ -98,7 +106,11 @@ def _watch(gait, monkeypatch: pytest.MonkeyPatch) -> tuple[dict[str, set[str]], 
                 real()
             finally:
                 pool.a = plain
-            writes[stage.stage] |= _changed(marks.pop(), pool)
+            before = marks.pop()
+            writes[stage.stage] |= _changed(before, pool)
+            for name in POSE:
+                moved = (before[name] != pool.a[name][:pool.count]).reshape(*before[name].shape[:2], -1)
+                joints[stage.stage, name] |= set(np.nonzero(moved.any(axis=(0, 2)))[0])
             current.pop()
 
         stage.step = step
@@ -124,11 +136,11 @@ def _watch(gait, monkeypatch: pytest.MonkeyPatch) -> tuple[dict[str, set[str]], 
     for stage in gait.stages:
         wrap(stage)
     monkeypatch.setattr(steering, "reanchor", reanchor)
-    return writes, reads
+    return writes, reads, joints
 
 
 @pytest.fixture(scope="module")
-def watched() -> tuple[dict[str, set[str]], dict[str, set[str]]]:
+def watched() -> tuple[dict[str, set[str]], dict[str, set[str]], dict[tuple[str, str], set[int]]]:
     name = "column-owners"
     esper.switch_world(name)
     gait = gs.install_gait_systems(midpoint_displacement_profile(0.3, seed=2, length=80.0, start=-10.0))
@@ -136,20 +148,25 @@ def watched() -> tuple[dict[str, set[str]], dict[str, set[str]]]:
     walkers = [gs.spawn_walker(model, gs.presets[p], position=(0.0, 2.0 * k))
                for k, p in enumerate(("normal", "brisk", "stroll", "weary"))]
     walkers.append(gs.spawn_walker(model, gs.GaitParams.for_speed(3.0), position=(0.0, -3.0)))  # a runner
+    spot, side = (gs.spawn_walker(model, position=(0.0, z)) for z in (-6.0, -9.0))
     esper.add_component(walkers[1], gs.WalkIntent(speed=1.6, heading=0.5))
     esper.add_component(walkers[2], gs.PathFollower(waypoints=[(4.0, 2.0), (8.0, -1.0)]))
+    esper.add_component(spot, gs.WalkIntent(speed=0.0, heading=0.0))  # stops, then turns on the spot
+    esper.add_component(side, gs.WalkIntent(speed=0.5, heading=1.5708, facing=0.0))  # steps sideways
     gs.set_lod(gs.LodSettings(near_distance=3.0), listener=(0.0, 0.0))
     with pytest.MonkeyPatch.context() as monkeypatch:
         seen = _watch(gait, monkeypatch)
         for frame in range(540):
             if frame == 200:
                 gs.set_params(walkers[0], gs.presets["brisk"])
+                esper.add_component(spot, gs.WalkIntent(speed=0.0, heading=0.0, facing=2.5))
             if frame == 300:
                 esper.add_component(walkers[3], gs.WalkIntent(speed=0.0, heading=1.0))
+                esper.add_component(walkers[1], gs.WalkIntent(speed=3.2, heading=0.5))  # into the run
             esper.process(1 / 60)
     esper.switch_world("default")
     esper.delete_world(name)
-    return dict(seen[0]), dict(seen[1])
+    return dict(seen[0]), dict(seen[1]), dict(seen[2])
 
 
 @pytest.fixture(scope="module")
@@ -213,6 +230,17 @@ def test_the_frame_turn_transforms_only_walker_frame_columns(writes) -> None:
     assert "keys" in writes[FRAME_TURN] and "foothold_nominal_x" in writes[FRAME_TURN]
 
 
+def test_the_upper_body_writes_only_its_own_rows_of_the_legs_pose(watched) -> None:
+    """The pose's one shared writer keeps to the trunk, head and arm rows, and the hips' rotation it poses
+    them in; the legs write the hips and the leg rows."""
+    joints = watched[2]
+    upper, hips = set(UPPER_JOINTS), CJ["hips"]
+    legs = {CJ[f"{bone}.{side}"] for bone in ("thigh", "shin", "foot", "toe") for side in "LR"} | {hips}
+    assert joints["upper_body", "joint_pos_wf"] and joints["upper_body", "joint_pos_wf"] <= upper
+    assert hips in joints["upper_body", "joint_rot_wf"] <= upper | {hips}
+    assert joints["legs", "joint_pos_wf"] == legs and joints["legs", "joint_rot_wf"] == legs
+
+
 def test_every_shared_write_is_still_made(writes) -> None:
     stale = sorted(pair for pair in SHARED_WRITES if pair[0] not in writes.get(pair[1], ()))
     assert not stale, f"SHARED_WRITES lists writes no stage makes any more: {stale}"
@@ -232,7 +260,7 @@ def test_the_watch_sees_a_foreign_write(monkeypatch) -> None:
             gait.pool.view("ground_heel_y")[:] += 1.0
 
         pelvis.step = trespass
-        written, read = _watch(gait, monkeypatch)
+        written, read, _ = _watch(gait, monkeypatch)
         esper.process(1 / 60)
         assert "ground_heel_y" in written["pelvis"] and SCHEMA["ground_heel_y"].owner == "terrain"
         assert "ground_heel_y" in read["pelvis"] and "ground_heel_y" not in STAGE_COLUMNS["pelvis"]

@@ -46,10 +46,14 @@ def _hips_over_footholds(s: dict[str, np.ndarray], height: float) -> np.ndarray:
 
 
 def _enter(s: dict[str, np.ndarray], phase: int, crossed: np.ndarray, hips: np.ndarray | None = None,
-           base: float = 1.1) -> None:
+           base: float | None = None) -> None:
+    """Enter ``phase`` on the ``crossed`` legs; ``base``: the least heel rise the planning stage gives a
+    heel-off beginning (its one writer, ``ho_base``)."""
     w = crossed.shape[0]
     hips = _hips_over_footholds(s, 0.85) if hips is None else hips
-    enter_phases(s, np.full(crossed.shape, phase), crossed, np.full(w, base), hips, np.full(w, STEP_DT))
+    if base is not None:
+        s["ho_base"][crossed] = base
+    enter_phases(s, np.full(crossed.shape, phase), crossed, hips, np.full(w, STEP_DT))
 
 
 def test_loading_response_takes_its_foothold_and_the_landing_angle() -> None:
