@@ -23,7 +23,7 @@ from gait_systems.kernels import curves
 from gait_systems.kernels.clock import SWING, phase_of
 from gait_systems.kernels.footholds import flat_foot
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
-from gait_systems.kernels.gaits import AIRBORNE, FLAT, RUN_PLANNER, TABLES
+from gait_systems.kernels.gaits import AIRBORNE, FLAT, RUN_PLANNER, TABLES, nearest_key
 from gait_systems.kernels.heel_off import knee_reach
 from gait_systems.kernels.pelvis import RING, key_number, pelvis_position
 from gait_systems.kernels.reach import REACH_MARGIN, stance_reach_drop
@@ -197,7 +197,7 @@ def plan_switch(s: dict[str, Array], walkers: Array, eff: dict[str, Array], grou
                         ground)[0]
     ankle_a = flat_foot(hold_a, s["foothold_yaw"][w, air], heel_off[rows, air], toe_off[rows, air], ground)[0]
     k_run = key_number(land_s, gait) + 1  # the run's low key at the standing foot's mid-stance
-    k_walk = np.rint(4.0 * land_s).astype(np.int64)  # the walk's double support at its landing
+    k_walk = nearest_key(land_s, gait)  # the walk's double support at its landing
     k = np.where(run, k_run, k_walk + 1)  # the key the pelvis heads for: mid-stance of the standing leg
     slot = np.mod(k, RING)
     reach_s = np.where(run, knee_reach(thigh[rows, stance], shin[rows, stance], eff["stance_knee"]), 0.0)

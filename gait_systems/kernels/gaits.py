@@ -64,9 +64,8 @@ class GaitTable:
             slows down at once to its feet's).
         longest_step, shortest_cycle, shortest_step, longest_cycle: the gait's envelope: a row takes its
             step (m, reference leg) and cycle (s) from its parameters within these, whose ranges span every
-            gait's (a run takes no walking cycle of 2 s; the
-            walk's are the ranges it had before running widened them: a soak walking random parameters
-            over the widened ranges put feet 34 cm into its hills).
+            gait's (a run takes no walking cycle of 2 s; the walk keeps the ranges it had before running
+            widened them, which its planning is known to hold on rough ground).
     """
 
     name: str
@@ -220,7 +219,10 @@ class StackedTables:
         phase_starts, phase_ends: ``(G, P)`` leg phase times.
         foot: ``(G, P)`` int64 foot behaviours; contact: ``(G, P)`` bool.
         leg_offsets: ``(G, 2)``.
-        key_times: ``(G, K)``; key_kinds: ``(G, K)`` int64.
+        key_times: ``(G, K)``; key_kinds: ``(G, K)`` int64; key_spacing: ``(G,)`` cycle time between keys
+        (``1 / K``).
+        behaviour_starts: ``(G, 4)`` leg phase time at which each foot behaviour's first phase starts (NaN
+        where a gait has none).
         planner: ``(G,)`` int64; plan_window: ``(G, 2)``; lands_own_plan: ``(G,)`` bool; pace_keys:
         ``(G,)`` int64; longest_step, shortest_cycle, shortest_step, longest_cycle: ``(G,)``.
     """
@@ -232,6 +234,8 @@ class StackedTables:
     leg_offsets: Array
     key_times: Array
     key_kinds: Array
+    key_spacing: Array
+    behaviour_starts: Array
     planner: Array
     plan_window: Array
     lands_own_plan: Array
@@ -253,8 +257,11 @@ def stack(gaits: tuple[GaitTable, ...]) -> StackedTables:
     def arr(field: str, dtype: type = float) -> Array:
         return np.array([getattr(g, field) for g in gaits], dtype=dtype)
 
+    spacing = np.array([1.0 / len(g.key_times) for g in gaits])
+    starts = np.array([[g.phase_starts[g.foot.index(b)] if b in g.foot else np.nan
+                        for b in range(len(FOOT_BEHAVIOURS))] for g in gaits])
     return StackedTables(arr("phase_starts"), arr("phase_ends"), arr("foot", np.int64), arr("contact", bool),
-                         arr("leg_offsets"), arr("key_times"), arr("key_kinds", np.int64),
+                         arr("leg_offsets"), arr("key_times"), arr("key_kinds", np.int64), spacing, starts,
                          arr("planner", np.int64), arr("plan_window"), arr("lands_own_plan", bool),
                          arr("pace_keys", np.int64), arr("longest_step"), arr("shortest_cycle"),
                          arr("shortest_step"), arr("longest_cycle"))
@@ -274,3 +281,20 @@ def entered(crossed: Array, phase: Array, gait: Array, behaviour: int) -> Array:
     """``(W, 2)`` legs that crossed (``crossed``) into a phase whose foot ``behaviour`` is the given one
     in their row's ``gait`` table (:data:`HEEL_PIVOT`: a landing, :data:`AIRBORNE`: a push-off)."""
     return crossed & (foot_modes(phase, gait) == behaviour)
+
+
+def key_spacing(gait: Array) -> Array:
+    """Cycle time between pelvis keys ``(...)`` in each row's ``gait`` table."""
+    return TABLES.key_spacing[gait]
+
+
+def nearest_key(tau: Array, gait: Array) -> Array:
+    """Number ``(...)`` of the pelvis key nearest cycle time ``tau`` in each row's ``gait`` table (its first
+    key time and its keys a cycle; key ``k`` at ``key_times[0] + k * key_spacing``)."""
+    return np.rint((tau - TABLES.key_times[gait, 0]) / TABLES.key_spacing[gait]).astype(np.int64)
+
+
+def behaviour_start(gait: Array, behaviour: int) -> Array:
+    """Leg phase time ``(...)`` at which the first phase of foot ``behaviour`` starts in each row's ``gait``
+    table (the walk's heel-off: :data:`TOE_PIVOT`, its swing: :data:`AIRBORNE`)."""
+    return TABLES.behaviour_starts[gait, behaviour]

@@ -22,10 +22,10 @@ import numpy as np
 
 from gait_systems.canonical import CANONICAL_INDEX
 from gait_systems.kernels import gait_shape
-from gait_systems.kernels.clock import HEEL_OFF, LEG_OFFSETS, PHASE_STARTS, SWING
 from gait_systems.kernels.foot_turn import foot_geometry, hold_shift
 from gait_systems.kernels.footholds import flat_foot, foothold_shift
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
+from gait_systems.kernels.gaits import AIRBORNE, TABLES, TOE_PIVOT, behaviour_start, key_spacing, nearest_key
 from gait_systems.kernels.heel_off import (
     BALL_LIFT,
     heel_off_ankle,
@@ -37,9 +37,9 @@ from gait_systems.kernels.heel_off import (
 )
 from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
 from gait_systems.kernels.pelvis import (
-    KEY_START,
     RING,
     key_number,
+    key_start,
     key_time,
     pelvis_position,
 )
@@ -87,16 +87,12 @@ PLANNED, SWING_DUE, PELVIS_DUE = 0, 1, 2
 
 DS_SPAN = FEASIBLE
 """Shares of the way between the two mid-stance keys the double-support key's forward position is
-kept within: the search's first-round span, which its second round overshot up to 0.81. The pelvis's
-forward speed into and out of double support then differs at most 3:1: at the top of the down 10 deg
-ramp it fell from 4.1 to 0.9 cm a frame at heel strike, and the trailing knee, its toes pinned,
-straightened 13.0 deg in that frame (now 6.8 at most; (0.3, 0.7) bent the up-20 stance ankle to 33 deg
-and the down-10 knee to 67)."""
+kept within (the search's first-round span): the pelvis's forward speed into and out of double support
+then differs at most 3:1, so a trailing knee with its toes pinned does not snap straight at heel
+strike."""
 
 
 THIGHS = [CANONICAL_INDEX["thigh.L"], CANONICAL_INDEX["thigh.R"]]
-SWING_START = float(PHASE_STARTS[SWING])
-HEEL_OFF_START = float(PHASE_STARTS[HEEL_OFF])
 SIDE = np.array([-1.0, 1.0])
 """Lateral sign of the left and right leg (left is -Z)."""
 
@@ -129,9 +125,12 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     w, leg, other = walkers, legs, 1 - legs
     side = SIDE[leg]
     tau = s["tau"][w]
-    t_leg = np.mod(tau + LEG_OFFSETS[leg], 1.0)
+    gait = s["gait"][w]
+    t_leg = np.mod(tau + TABLES.leg_offsets[gait, leg], 1.0)
     tau_land = tau + (1.0 - t_leg)
-    k_ds = np.rint(4.0 * tau_land).astype(np.int64)
+    k_ds = nearest_key(tau_land, gait)  # the double support at the landing
+    spacing = key_spacing(gait)
+    ho_start, sw_start = behaviour_start(gait, TOE_PIVOT), behaviour_start(gait, AIRBORNE)
     turn_next = eff.get("turn_next", s["foot_turned"][w, leg])
     heel_off = eff.get("heel_off", s["heel_off_ms"][w, leg])
     toe_off = eff.get("toe_off", s["toe_off_ms"][w, leg])
@@ -185,8 +184,8 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
 
     # 2. Double-support search: stance foot of both halves at 25 + 25 samples.
     half = np.linspace(0.0, 1.0, HALF_SAMPLES, endpoint=False)
-    tau_ms_other = key_time(k_ds - 1)
-    tau_s = tau_ms_other[:, None] + 0.25 * np.concatenate([half, 1.0 + np.linspace(0, 1, HALF_SAMPLES)])
+    tau_s = key_time(k_ds - 1, gait)[:, None] \
+        + spacing[:, None] * np.concatenate([half, 1.0 + np.linspace(0, 1, HALF_SAMPLES)])
     yaw_o = s["foothold_yaw"][w, other]
     ankle_o, toe_o, pitch_o = flat_foot(hold_other, yaw_o, heel_off_o, toe_off_o, ground)
     # the trailing leg's heel-off, about to begin, reads its shape row for the ground of this double support
@@ -194,8 +193,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     rough = ground_roughness(toe_o, hold_new, ground)
     level = step_level(rough, new_y - hold_other[:, 1], s["steer_scale"][w], s["travel_yaw"][w],
                        people_foot(thigh + shin, np.linalg.norm(toe_off, axis=-1)))
-    gait = s["gait"][w]
-    level_o = np.where(s["phase"][w, other] == HEEL_OFF, s["ho_level"][w, other], level)
+    level_o = np.where(TABLES.foot[gait, s["phase"][w, other]] == TOE_PIVOT, s["ho_level"][w, other], level)
     rows_o = gait_shape.blend_rows(gait, level_o)
     curves_now = s["curves"][w]
     later = (s["curves_target"][w], tau)
@@ -205,7 +203,8 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                            hip_offsets(angles[:, HALF_SAMPLES:], hip_rel[rows, leg])], 1)
     # the old stance foot in heel-off under the hips of the keys as they stand (the double-support key
     # at its first guess), as the legs will raise its heel
-    u_ho = ((KEY_START + 0.25 * (1.0 + half) - HEEL_OFF_START) / (SWING_START - HEEL_OFF_START))[None, :]
+    u_ho = (key_start(gait)[:, None] + spacing[:, None] * (1.0 + half) - ho_start[:, None]) \
+        / (sw_start - ho_start)[:, None]
     hip_first = pelvis_position(tau_s[:, :HALF_SAMPLES], keys[:, None]) + offs[:, :HALF_SAMPLES]
     ankle1, pitch1, _ = heel_off_foot(toe_o[:, None], yaw_o[:, None], pitch_o[:, None],
                                       s["ho_knee0"][w, other][:, None], s["ho_base"][w, other][:, None],
@@ -226,7 +225,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     }
     # The new mid-stance maximum must let the stance leg reach its flat foot.
     reach_l = (thigh + shin) * REACH_MARGIN
-    ms_hip = ms_new + hip_offsets(pelvis_angles(curves_now, key_time(k_ds + 1)[:, None], later),
+    ms_hip = ms_new + hip_offsets(pelvis_angles(curves_now, key_time(k_ds + 1, gait)[:, None], later),
                                   hip_rel[rows, leg])[:, 0]
     keys[rows, np.mod(k_ds + 1, RING), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
@@ -282,7 +281,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     # the least heel rise of this leg's next heel-off, from this step; a heel-off under way keeps its own
     # (a stop replanned mid heel-off shortened it: the heel stopped rising for a frame as the hips went on,
     # and the knee straightened 10 deg)
-    rising = s["phase"][w, leg] == HEEL_OFF
+    rising = TABLES.foot[gait, s["phase"][w, leg]] == TOE_PIVOT
     s["ho_base"][w, leg] = np.where(rising, s["ho_base"][w, leg],
                                     heel_off_base(eff["step"], thigh + shin,
                                                   np.linalg.norm(toe_off, axis=-1)))
@@ -303,28 +302,30 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     w, leg = walkers, legs
     rows = np.arange(n)
     tau = s["tau"][w]
-    tau_land = tau + (1.0 - np.mod(tau + LEG_OFFSETS[leg], 1.0))
+    gait = s["gait"][w]
+    ho_start, sw_start = behaviour_start(gait, TOE_PIVOT), behaviour_start(gait, AIRBORNE)
+    tau_land = tau + (1.0 - np.mod(tau + TABLES.leg_offsets[gait, leg], 1.0))
     heel_off, toe_off = s["heel_off_ms"][w, leg], s["toe_off_ms"][w, leg]
     thigh, shin = s["thigh_len"][w, leg], s["shin_len"][w, leg]
     hold_new, yaw_new = s["foothold_wf"][w, leg], s["foothold_yaw"][w, leg]
     new_y = hold_new[:, 1]
     hip_rel = s["rest_rel_ms"][w][:, THIGHS]
     u = np.linspace(0.0, 1.0, samples + 1)  # the push-off (u = 0) is simulated for the timing only
-    tau_sw = tau_land[:, None] - (1.0 - SWING_START) * (1.0 - u)[None, :]
+    tau_sw = tau_land[:, None] - (1.0 - sw_start)[:, None] * (1.0 - u)[None, :]
     hip_sw = _hips_at(s, w, leg, tau, tau_sw)
     # the foot at toe off, its heel raised as the legs will raise it for the hips of heel-off, followed
     # from heel-off's start whenever the planning runs (from the lift at the planning, the swing
     # depended on the walker's planning offset and on its planning turn: a crowd, a lone walker and
     # two walkers of one model then walked millimetres apart); a leg already in swing has its own
-    t_now = np.mod(tau + LEG_OFFSETS[leg], 1.0)
-    t_ho = HEEL_OFF_START + (SWING_START - HEEL_OFF_START) * np.arange(1, TOE_OFF_STEPS + 1) / TOE_OFF_STEPS
+    t_now = np.mod(tau + TABLES.leg_offsets[gait, leg], 1.0)
+    t_ho = ho_start[:, None] + (sw_start - ho_start)[:, None] * np.arange(1, TOE_OFF_STEPS + 1)[None, :] \
+        / TOE_OFF_STEPS
     yaw, anchor_pitch = s["foot_yaw"][w, leg], s["anchor_pitch"][w, leg]
     toe_anchor, toe_len = s["toe_anchor_wf"][w, leg], s["toe_len"][w, leg]
-    swinging = s["phase"][w, leg] == SWING
-    gait = s["gait"][w]
+    swinging = TABLES.foot[gait, s["phase"][w, leg]] == AIRBORNE
     lift = lift_at_toe_off(np.where(swinging, s["ho_lift"][w, leg], 0.0),
-                           np.where(swinging, SWING_START, HEEL_OFF_START),
-                           _hips_at(s, w, leg, tau, tau[:, None] + t_ho[None, :] - t_now[:, None]),
+                           np.where(swinging, sw_start, ho_start),
+                           _hips_at(s, w, leg, tau, tau[:, None] + t_ho - t_now[:, None]),
                            s["cycle_s"][w] * lift_share(s["travel_yaw"][w]), toe_anchor, yaw, anchor_pitch,
                            s["ho_knee0"][w, leg],
                            s["ho_base"][w, leg], toe_off, toe_len, thigh, shin,
@@ -365,7 +366,7 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     height = adapt_swing_to_terrain(swing_rows, hip_sw[:, 1:], u[1:], hip_z, thigh, shin,
                                     heel_off, toe_off, ground)
     progress = swing_pace({**swing_rows, "swing_height": height}, hip_sw, hip_z, thigh, shin,
-                          heel_off, toe_off, (1.0 - SWING_START) * s["cycle_s"][w])
+                          heel_off, toe_off, (1.0 - sw_start) * s["cycle_s"][w])
     s["swing_timing"][w, leg] = timing_table(progress)
     s["swing_height"][w, leg] = height
     s["swing_height_raw"][w, leg] = raw
@@ -376,7 +377,7 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
 
 TOE_OFF_STEPS = 20
 """Evenly spaced instants of heel-off, the last at toe off, at which :func:`plan_swings` follows the
-heel's rise (0.019 cycles apart, as the 12 from the planning to toe off were)."""
+heel's rise (about 0.02 cycles apart)."""
 
 
 def _hips_at(s: dict[str, Array], w: Array, leg: Array, tau: Array, tau_at: Array) -> Array:

@@ -20,6 +20,9 @@ from gait_systems.kernels.gaits import (
     TOE_PIVOT,
     WALK,
     GaitTableError,
+    behaviour_start,
+    key_spacing,
+    nearest_key,
     stack,
 )
 
@@ -75,3 +78,19 @@ def test_the_clock_reads_each_rows_own_table(monkeypatch) -> None:
     tau_new, _, _, phase, crossed = clock.advance_phase(np.array([0.35, 0.35]), np.full(2, 0.02), gait)
     assert phase.tolist() == [[clock.HEEL_OFF, clock.SWING], [3, 3]]
     assert crossed.tolist() == [[False, False], [True, False]]  # only the run's left leg took off at 0.36
+
+
+def test_the_planners_read_each_gaits_keys_and_phases_from_its_table() -> None:
+    """Issue 21: a gait's pelvis keys (the first time, the count a cycle) and where each foot behaviour
+    begins come from its table; for the walk, four keys from 0, the double support nearest the landing."""
+    for g, table in enumerate(GAITS):
+        gait = np.full(len(table.key_times), g)
+        assert np.all(key_spacing(gait) == 1.0 / len(table.key_times))
+        np.testing.assert_array_equal(nearest_key(np.array(table.key_times) + 0.4 * key_spacing(gait), gait),
+                                      np.arange(len(table.key_times)))
+        assert nearest_key(np.array([table.key_times[0] + 1.0]), gait[:1])[0] == len(table.key_times)
+        for behaviour in (HEEL_PIVOT, FLAT, TOE_PIVOT, AIRBORNE):
+            start = table.phase_starts[table.foot.index(behaviour)]
+            assert behaviour_start(np.array([g]), behaviour)[0] == start
+    tau = np.linspace(-1.0, 3.0, 401)
+    np.testing.assert_array_equal(nearest_key(tau, np.zeros(tau.size, dtype=int)), np.rint(4.0 * tau))
