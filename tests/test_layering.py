@@ -15,6 +15,12 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 LAYERS = ("engine", "gait_systems", "assets", "game_demo")
 """Packages from the bottom up."""
+GAIT_ORDER = ("gait_systems.pool", "gait_systems.state", "gait_systems.lod", "gait_systems.processors",
+              "gait_systems.world")
+"""The walk's modules from the bottom up (issue 21 item 4): the pool, the state, level of detail, the
+stages, the API."""
+LONGEST_FILE = 520
+"""Lines a source file of the packages may have (issue 21: about 500, each file one idea)."""
 
 
 def module_name(path: Path) -> str:
@@ -124,6 +130,20 @@ def test_no_import_reaches_a_higher_package(layer: str) -> None:
 
 def test_no_import_cycles() -> None:
     assert not cycles({m: TOP[m] | LAZY[m] for m in TOP})
+
+
+def test_the_walks_modules_import_only_those_below_them() -> None:
+    bad = sorted((m, d) for i, m in enumerate(GAIT_ORDER) for d in TOP[m] | LAZY[m]
+                 if d in GAIT_ORDER[i + 1:])
+    assert not bad, f"imports against {' -> '.join(GAIT_ORDER)}: {bad}"
+    assert "gait_systems.pool" in TOP["gait_systems.state"]  # the graph holds the walk's own imports
+    assert "gait_systems.state" in TOP["gait_systems.lod"]
+
+
+def test_no_source_file_is_over_about_500_lines() -> None:
+    long = sorted((str(p.relative_to(ROOT)), n) for layer in LAYERS for p in (ROOT / layer).rglob("*.py")
+                  if (n := len(p.read_text(encoding="utf-8").splitlines())) > LONGEST_FILE)
+    assert not long, f"source files over {LONGEST_FILE} lines: {long}"
 
 
 def test_the_checks_catch_what_they_look_for() -> None:
