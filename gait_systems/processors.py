@@ -184,43 +184,44 @@ class StepPlanningProcessor(GaitStage):
 
     def step(self) -> None:
         """Plan every leg due (:meth:`_plan`), then set the least heel rise of the heel-offs beginning."""
-        self._plan()
-        self._heel_off_bases()
-
-    def _heel_off_bases(self) -> None:
-        """``ho_base`` of every leg that entered heel-off this sub-step: the least heel rise
-        (:func:`heel_off.heel_off_base`) of the walker's step length now (apart from the facing, of its
-        feet's spread), after the plans, which read a beginning heel-off's as it was."""
         p = self.pool
-        rising = entered(p.view("crossed"), p.view("phase"), p.view("gait"), TOE_PIVOT)
-        if not np.any(rising):
-            return
-        s = p.stage_view(self.stage)
-        step = s["params"][:, self.gait.param_col["step_length"]] * s["len_scale"] * s["steer_scale"]
-        across = s["travel_yaw"] != 0.0
-        if np.any(across):  # apart from the facing, the feet stand as far apart as their footholds
-            step = np.where(across, travel.foot_spread(s["foothold_wf"]), step)
-        base = heel_off.heel_off_base(step, s["thigh_len"].mean(axis=1) + s["shin_len"].mean(axis=1),
-                                      np.linalg.norm(s["toe_off_ms"], axis=-1).mean(axis=1))
-        s["ho_base"][:] = np.where(rising, base[:, None], s["ho_base"])
+        modes = foot_modes(p.view("phase"), p.view("gait"))  # what each foot does (the plans keep phases)
+        self._plan(modes)
+        self._heel_off_bases(p.view("crossed") & (modes == TOE_PIVOT))
 
-    def _plan(self) -> None:
+    def _heel_off_bases(self, rising: Array) -> None:
+        """``ho_base`` of the legs ``rising`` ``(W, 2)``, which entered heel-off this sub-step: the least heel
+        rise (:func:`heel_off.heel_off_base`) of the walker's step length now (apart from the facing, of its
+        feet's spread), after the plans, which read a beginning heel-off's as it was."""
+        w = np.nonzero(np.any(rising, axis=1))[0]
+        if not w.size:
+            return
+        s = self.pool.stage_view(self.stage)
+        step = s["params"][w, self.gait.param_col["step_length"]] * s["len_scale"][w] * s["steer_scale"][w]
+        across = s["travel_yaw"][w] != 0.0
+        if np.any(across):  # apart from the facing, the feet stand as far apart as their footholds
+            step = np.where(across, travel.foot_spread(s["foothold_wf"][w]), step)
+        base = heel_off.heel_off_base(step, s["thigh_len"][w].mean(axis=1) + s["shin_len"][w].mean(axis=1),
+                                      np.linalg.norm(s["toe_off_ms"][w], axis=-1).mean(axis=1))
+        s["ho_base"][w] = np.where(rising[w], base[:, None], s["ho_base"][w])
+
+    def _plan(self, modes: Array) -> None:
         """Plan (batched) every leg due: the pelvis stage in heel-off past its walker's offset, the
         swing stage a little later; both at once for a leg already entering swing. The two stages
         take turns by sub-step (each waits at most one for its turn), so a frame pays the fixed cost
-        of one planning call, not two (about 2.5 ms of numpy's per-call cost)."""
+        of one planning call, not two (about 2.5 ms of numpy's per-call cost). ``modes``: each foot's
+        behaviour (:func:`foot_modes`)."""
         p = self.pool
         gait = p.view("gait")
         window = TABLES.plan_window[gait]
         start = window[:, 0:1] + (window[:, 1:2] - window[:, 0:1]) * p.view("plan_offset")[:, None]
-        phase, t, stage = p.view("phase"), p.view("t"), p.view("plan_stage")
-        landed = entered(p.view("crossed"), phase, gait, HEEL_PIVOT)
+        t, stage = p.view("t"), p.view("plan_stage")
+        landed = p.view("crossed") & (modes == HEEL_PIVOT)
         stage[landed | p.view("steer_replan")] = planning.PELVIS_DUE  # a landing; a frame turned since
         switched = np.nonzero(p.view("gait_from") != gait_switch.NO_SWITCH)[0]
         if switched.size:  # a new gait joins the old (its keys, the swing in flight, the next step)
             gait_switch.plan_switch(p.stage_view(self.stage), switched, self.gait.effective_params(switched),
                                     self.gait.ground_wf(switched))
-        modes = foot_modes(phase, gait)
         swinging = modes == AIRBORNE
         rolling = modes == TOE_PIVOT
         pelvis_turn = np.bool_(self.turn % 2 == 0)
