@@ -182,14 +182,12 @@ RUN = WalkShape(
     forward_1=0.08,
     swing_glide=float(curves.HEEL_HEIGHT_Y[6]),  # the curves' own heel height
     swing_settle=float(curves.HEEL_HEIGHT_Y[8]),
-    # the swing foot pitches on down after toe off and comes up to the landing sooner than the walk's
-    # (-0.3, 1.0), which left the toes hanging up through mid-swing: the swing ankle's peak 18 deg at 3.5
-    # m/s (people's 10-20; w26 measured 37 on the run preset); the ankle's Gait Variable Score at 2.5 / 3.5
-    # m/s 17.5 / 19.8 -> 11.4 / 12.1 (tests/gait/test_run_scores.py). Further down after toe off scored
-    # better still (-0.7: 9.3 / 10.4) but the toes' tips, which the swing's terrain check does not
-    # follow, went 1.3-4.2 mm into the ground just after toe off (1.2 now, 0 with the walk's).
-    swing_pitch_early=-0.5,
-    swing_pitch_late=0.5,
+    # the swing foot pitches on down after toe off, as people's plantarflexes 15 deg then, where the walk's
+    # (-0.3, 1.0) left the toes hanging up through mid-swing (the swing ankle's peak 37 deg on the run
+    # preset, people's 10-20); the swing's terrain check holds the toes' tips out of the ground
+    # (run_planning.plan_run_swings; at -0.5 / 0.5 they went 1.6 mm into it just after toe off at the jog)
+    swing_pitch_early=-0.85,
+    swing_pitch_late=0.8,
     pelvis_rise=0.0,
     knee_terminal=math.radians(26.0),  # from the stance peak (~40 deg) the knee extends through push-off
     knee_toe_off=math.radians(22.0),  # people's at toe off: 15-25 deg (Novacheck 1998)
@@ -221,10 +219,11 @@ SPRINT = replace(
     pelvis_fall_deep=0.7,
     landing_knee=math.radians(14.0),  # the swing leg a little less straight as it lands: the knee turns
     # less in the frame after the landing, as the pelvis comes down onto it (at 12 deg: 15 deg a frame)
-    swing_pitch_late=0.2,  # the swing ankle's peak 26 deg at the run's 0.5 (people's 10-20): 18.5
+    swing_pitch_early=-0.5,  # (the run's -0.85 left the sprint's swing ankle at 5 deg, people's 10-20)
+    swing_pitch_late=0.2,  # the swing ankle's peak 26 deg at 0.5 (people's 10-20): 18.5
 )
 """The fast run (:data:`gait_systems.kernels.gaits.SPRINT`): the run's row, but for the push-off, the
-pelvis's fall into mid-stance, the landing knee and the swing foot's late pitch handle. The sprint preset
+pelvis's fall into mid-stance, the landing knee and the swing foot's pitch handles. The sprint preset
 at 4.5 m/s (with its stance knee of 42 deg) lands with the knee at 21.7 deg, dorsiflexes the ankle 29.4 deg
 in stance and turns no joint more than 13.6 deg a frame (``tests/gait/test_run_scores.py``; the run's row
 with the derived stance knee of 46 deg: 27.6, 33.0 and 17.2)."""

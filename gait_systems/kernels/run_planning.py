@@ -5,7 +5,8 @@ A running step has no double support to search: the foot lands one step ahead of
 foothold, the pelvis is lowest at the new foot's mid-stance, as low as the stance knee's flexion puts it
 (``stance_knee``), and highest in the flight that follows (``pelvis_vertical`` higher, half a step on).
 The swing kicks the heel up behind (``swing_heel``) and lands it ahead; it is checked against the terrain
-and the leg's reach as the walk's is (:func:`gait_systems.kernels.swing.adapt_swing_to_terrain`). Phases,
+and the leg's reach as the walk's is (:func:`gait_systems.kernels.swing.adapt_swing_to_terrain`), the toes'
+tips too (the run's foot pitches on down after toe off). Phases,
 pelvis, legs, IK and the terrain queries are the walk's stages, reading the run's table
 (:data:`gait_systems.kernels.gaits.RUN`) and shape row (:data:`gait_systems.kernels.gait_shape.RUN`).
 
@@ -28,7 +29,7 @@ from gait_systems.kernels.curves import raise_curve_at
 from gait_systems.kernels.footholds import flat_foot, foothold_shift
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
 from gait_systems.kernels.gaits import AIRBORNE, RUN_PLANNER, TABLES, TOE_PIVOT
-from gait_systems.kernels.heel_off import heel_off_ankle, heel_off_base, knee_reach
+from gait_systems.kernels.heel_off import BALL_LIFT, heel_off_ankle, heel_off_base, knee_reach
 from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
 from gait_systems.kernels.legs import swing_heel
 from gait_systems.kernels.pelvis import RING, key_number, key_time, pelvis_position
@@ -316,8 +317,8 @@ def clear_tips(rows: dict[str, Array], height: Array, hip_z: Array, heel_off: Ar
                ground: Ground) -> Array:
     """The height curves ``(N, 10, 2)`` raised (as the terrain adaptation raises them) where the toes'
     tips (``tip_off`` ``(N, 3)`` from the ankle in the rest foot) pass under :data:`CLEARANCE` above a tread
-    higher than the one the foot left: the adaptation follows heel and ball, and up stairs the tips, 1-2 cm
-    from the next riser at toe off, went 6 cm into it. Arguments as
+    higher than the one the foot left: across stairs the adaptation follows heel and ball only, and up
+    stairs the tips, 1-2 cm from the next riser at toe off, went 6 cm into it. Arguments as
     :func:`gait_systems.kernels.swing.adapt_swing_to_terrain`'s."""
     n = height.shape[0]
     u = np.broadcast_to(TIP_U, (n, TIP_U.size))
@@ -386,12 +387,16 @@ def plan_run_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[
         "swing_start_wf": start_heel, "foothold_wf": hold_new, "swing_ground_y": ground_start,
         "swing_height": height, "swing_rotation": rotation,
         "swing_start_yaw": yaw, "foothold_yaw": yaw_new,
-        "swing_toe_bend": np.where(swinging, s["swing_toe_bend"][w, leg], 0.0),
+        # the toes bent flat as far as the push-off bends them (the walk's planning's)
+        "swing_toe_bend": np.where(swinging, s["swing_toe_bend"][w, leg],
+                                   np.where(s["toe_len"][w, leg] > 0.0, np.minimum(lift, BALL_LIFT), 0.0)),
         "swing_shape": gs.SHAPES[gait],
     }
     hip_z = s["rest_rel_ms"][w, THIGHS[leg], 2]
+    # the toes' tips followed too but across stairs, where clear_tips lifts them over the risers (with both,
+    # the swings off the treads of the flights of 12 x 35 cm turned the knee 15.1 deg a frame, 14.7 now)
     height = adapt_swing_to_terrain(swing_rows, hip_sw[:, 1:], u[1:], hip_z, thigh, shin, heel_off, toe_off,
-                                    ground)
+                                    ground, np.where(stairs, 0.0, s["toe_len"][w, leg]))
     tip_off = toe_off + s["toe_len"][w, leg][:, None] * np.array([1.0, 0.0, 0.0])
     if np.any(stairs):
         height[stairs] = clear_tips({k: v[stairs] for k, v in swing_rows.items()}, height[stairs],

@@ -110,7 +110,7 @@ def correct_uphill_landing(rotation: Array, hip_land_wf: Array, target_heel_wf: 
 
 def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_z_wf: Array,
                            thigh_len: Array, shin_len: Array, heel_off_ms: Array, toe_off_ms: Array,
-                           ground: Ground) -> Array:
+                           ground: Ground, toe_len: Array | None = None) -> Array:
     """Raise the heel-height curve where the simulated step is out of reach or under ground.
 
     Simulates the step at the sample progresses ``u`` ``(S,)`` with the hip
@@ -132,11 +132,17 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
         thigh_len, shin_len: ``(N,)``.
         heel_off_ms, toe_off_ms: ``(N, 3)``.
         ground: terrain heights for walker-frame ``(x, z)``.
+        toe_len: ``(N,)`` the toes' length from the toe point (the ball) to their tips, which the
+            ground checks then follow too, the toes bent as the swing bends them (:func:`_worse_toe`;
+            0: a row's ball only); None: the ball only (the walk's: its tips are not held out of the
+            ground). The run's swing pitches the foot on down after toe off, and its tips, 2-4 cm below
+            the ball, went 1.6 mm (the jog's; 4.8 with the foot pitched further) into level ground there
+            while heel and ball cleared it.
 
     Returns:
         The adapted heel-height curves ``(N, 10, 2)``.
     """
-    legs = (thigh_len, shin_len, heel_off_ms, toe_off_ms)
+    legs = (thigh_len, shin_len, heel_off_ms, toe_off_ms, toe_len)
     height, edgy = _raise_passes(rows, rows["swing_height"], hip_wf, u, hip_z_wf, *legs, ground)
     if np.any(edgy):
         dense = np.linspace(u[0] / EDGE_DENSITY, 1.0, EDGE_DENSITY * u.size)
@@ -146,8 +152,9 @@ def adapt_swing_to_terrain(rows: dict[str, Array], hip_wf: Array, u: Array, hip_
         hip_dense = hip_wf[edgy][:, lo] * (1.0 - f) + hip_wf[edgy][:, lo + 1] * f
         sub = {k: v[edgy] for k, v in rows.items()}
         height[edgy] = _raise_passes(sub, height[edgy], hip_dense, dense, hip_z_wf[edgy],
-                                     *(a[edgy] for a in legs), ground_rows(ground, edgy))[0]
-    return _clear_ends(rows, height, hip_z_wf, heel_off_ms, toe_off_ms, ground)
+                                     *(None if a is None else a[edgy] for a in legs),
+                                     ground_rows(ground, edgy))[0]
+    return _clear_ends(rows, height, hip_z_wf, heel_off_ms, toe_off_ms, toe_len, ground)
 
 
 def ground_rows(ground: Ground, keep: Array) -> Ground:
@@ -176,9 +183,33 @@ EDGE_DENSITY = 4
 between two of the 50 samples cut 4 mm into it (with 200, under 0.5 mm)."""
 
 
+TIP_FROM_U = 0.03
+"""Swing progress from which the ground checks follow the toes' tips (:func:`_worse_toe`): the tips leave
+the ground last, and one just under a bump at toe off raised the height curve's first handle by many times
+its shortfall (its weight is near 0 there): a runner on H = 0.3 ground turned a joint 20.6 deg a frame."""
+
+
+def _worse_toe(toe: Array, toe_y: Array, yaw: Array, toes_pitch: Array, toe_len: Array | None,
+               u: Array, ground: Ground) -> tuple[Array, Array]:
+    """Ground under the toes and the toes' height (``(N, S)`` each) at the point of them, ball (``toe``
+    ``(N, S, 3)``, at height ``toe_y`` over any reference) or tip (``toe_len`` ``(N,)`` on along ``yaw``
+    and ``toes_pitch``, the foot's pitch plus the toes' bend, as :func:`gait_systems.recording.toe_tips`
+    puts it), that is deeper under the ground, the tip only at swing progress ``u`` ``(S,)`` of
+    :data:`TIP_FROM_U` or more; the ball's where ``toe_len`` is None."""
+    g_toe = ground(toe[..., 0], toe[..., 2])
+    if toe_len is None:
+        return g_toe, toe_y
+    c = np.cos(toes_pitch)
+    length = toe_len[:, None]
+    g_tip = ground(toe[..., 0] + length * np.cos(yaw) * c, toe[..., 2] - length * np.sin(yaw) * c)
+    tip_y = toe_y + length * np.sin(toes_pitch)
+    tip_worse = (g_tip - tip_y > g_toe - toe_y) & (u >= TIP_FROM_U)
+    return np.where(tip_worse, g_tip, g_toe), np.where(tip_worse, tip_y, toe_y)
+
+
 def _raise_passes(rows: dict[str, Array], height: Array, hip_wf: Array, u: Array, hip_z_wf: Array,
                   thigh_len: Array, shin_len: Array, heel_off_ms: Array, toe_off_ms: Array,
-                  ground: Ground) -> tuple[Array, Array]:
+                  toe_len: Array | None, ground: Ground) -> tuple[Array, Array]:
     """:func:`adapt_swing_to_terrain`'s raise passes on samples ``u`` from the curves ``height``:
     the raised curves and ``(N,)`` True where the ground under heel or toe jumps by over
     :data:`EDGE_RISE` between neighbouring samples."""
@@ -187,15 +218,15 @@ def _raise_passes(rows: dict[str, Array], height: Array, hip_wf: Array, u: Array
     height = height.copy()
     # Raising the height curve moves the foot straight up: its path's x and z, its turn and pitch,
     # the ground under heel and toe and the hips' horizontal reach stay as they are, found once.
-    heel, pitch, yaw, _ = swing_heel({**rows, "swing_height": height}, np.broadcast_to(u, (n, s)), hip_z_wf,
-                                  rows.get("swing_shape", gs.TABLE))
+    heel, pitch, yaw, bend = swing_heel({**rows, "swing_height": height}, np.broadcast_to(u, (n, s)),
+                                        hip_z_wf, rows.get("swing_shape", gs.TABLE))
     rot = yaw_pitch_matrix(yaw, pitch)
     heel_to_ankle = apply(rot, heel_off_ms[:, None])
     ankle_to_toe = apply(rot, toe_off_ms[:, None])
     ankle = heel - heel_to_ankle
     toe = ankle + ankle_to_toe
     g_heel = ground(heel[..., 0], heel[..., 2])
-    g_toe = ground(toe[..., 0], toe[..., 2])
+    g_toe, toe_y = _worse_toe(toe, ankle_to_toe[..., 1], yaw, pitch + bend, toe_len, u, ground)
     edgy = np.any(np.abs(np.diff(np.stack([g_heel, g_toe], 1), axis=2)) > EDGE_RISE, axis=(1, 2))
     d = ankle - hip_wf
     horiz2 = d[..., 0] ** 2 + d[..., 2] ** 2
@@ -206,7 +237,7 @@ def _raise_passes(rows: dict[str, Array], height: Array, hip_wf: Array, u: Array
     # grows over the first tenth of the swing and shrinks over the last.
     wanted = CLEARANCE * np.clip(np.minimum(u, 1.0 - u) / 0.1, 0.0, 1.0)
     _raise_rows(height, as_rows(u), as_rows(rows["swing_ground_y"]), as_rows(heel_to_ankle[..., 1]),
-                as_rows(ankle_to_toe[..., 1]), as_rows(hip_wf[..., 1]), inside, as_rows(vertical_ok),
+                as_rows(toe_y), as_rows(hip_wf[..., 1]), inside, as_rows(vertical_ok),
                 as_rows(g_heel), as_rows(g_toe), wanted, gs.value(gs.TRIM_FROM))
     return height, edgy
 
@@ -251,7 +282,7 @@ checks that heel and toe stay above the terrain."""
 
 
 def _clear_ends(rows: dict[str, Array], height: Array, hip_z_wf: Array, heel_off_ms: Array,
-                toe_off_ms: Array, ground: Ground) -> Array:
+                toe_off_ms: Array, toe_len: Array | None, ground: Ground) -> Array:
     """Raise the height curve's first (last) handle where heel or toe would brush the ground just
     after push-off (before the landing); ours, beyond the spec's fig. 6.11, whose raise moves the
     curve's joins and so cannot lift it near its pinned ends: the toes left ground rising ahead of
@@ -261,18 +292,20 @@ def _clear_ends(rows: dict[str, Array], height: Array, hip_z_wf: Array, heel_off
 
     A handle's lift is the largest shortfall over its samples (:data:`END_U`, inside the curve's first
     segment, 0.3 of the swing, and its last, 0.37), each divided by the handle's Bernstein weight
-    there, so every sample clears; the curve's ends and joins stay.
+    there, so every sample clears; the curve's ends and joins stay. The toes are the worse of ball and
+    tip where ``toe_len`` is given (:func:`_worse_toe`).
     """
     n, s = height.shape[0], 2 * END_U.size
     u = np.concatenate([END_U, 1.0 - END_U])
-    heel, pitch, yaw, _ = swing_heel({**rows, "swing_height": height}, np.broadcast_to(u, (n, s)), hip_z_wf,
-                                  rows.get("swing_shape", gs.TABLE))
+    heel, pitch, yaw, bend = swing_heel({**rows, "swing_height": height}, np.broadcast_to(u, (n, s)),
+                                        hip_z_wf, rows.get("swing_shape", gs.TABLE))
     heel_off, toe_off = heel_off_ms[:, None], toe_off_ms[:, None]
     ankle = heel - apply(yaw_pitch_matrix(yaw, pitch), heel_off)
     _, toe = foot_points(ankle, yaw, pitch, heel_off, toe_off)
+    g_toe, toe_y = _worse_toe(toe, toe[..., 1], yaw, pitch + bend, toe_len, u, ground)
     wanted = CLEARANCE * np.clip(np.minimum(u, 1.0 - u) / 0.1, 0.0, 1.0)
-    short = np.maximum(np.maximum(ground(heel[..., 0], heel[..., 2]) - heel[..., 1],
-                                  ground(toe[..., 0], toe[..., 2]) - toe[..., 1]) + wanted, 0.0)
+    short = np.maximum(np.maximum(ground(heel[..., 0], heel[..., 2]) - heel[..., 1], g_toe - toe_y) + wanted,
+                       0.0)
     first = u[None, :] / height[:, 3:4, 0]  # within the first segment
     last = (u[None, :] - height[:, 6:7, 0]) / (1.0 - height[:, 6:7, 0])  # within the last
     out = height.copy()

@@ -25,22 +25,26 @@ SECONDS = 7.0
 """Simulated seconds at 60 Hz; the first 2 s are left out (as the report does)."""
 
 SCORE_BOUNDS: dict[float, dict[str, float]] = {
-    2.5: {"knee_flexion": 16.0, "ankle_dorsiflexion": 12.2, "thigh_inclination": 14.5, "profile": 14.3},
-    3.5: {"knee_flexion": 10.1, "ankle_dorsiflexion": 12.8, "thigh_inclination": 14.0, "profile": 12.4},
+    2.5: {"knee_flexion": 18.0, "ankle_dorsiflexion": 9.8, "thigh_inclination": 15.5, "profile": 14.8},
+    3.5: {"knee_flexion": 10.9, "ankle_dorsiflexion": 10.4, "thigh_inclination": 14.0, "profile": 11.9},
 }
-"""Speed (m/s) -> the most each Gait Variable Score (degrees) and their RMS may be: today's (15.3, 11.4,
-13.8, 13.6 at 2.5 m/s; 9.3, 12.1, 13.3, 11.7 at 3.5 m/s) plus 0.7-0.8 degrees. With the walk's swing
-foot pitch handles: 16.0, 17.5, 14.5, 16.1 and 10.9, 19.8, 13.7, 15.3; before ``for_speed`` derived the
-presets' heel kick: 20.2, 21.2, 18.0, 19.8 and 17.2, 23.4, 16.4, 19.3."""
+"""Speed (m/s) -> the most each Gait Variable Score (degrees) and their RMS may be: today's (17.3, 9.0,
+14.7, 14.1 at 2.5 m/s; 10.1, 9.7, 13.3, 11.1 at 3.5 m/s) plus 0.7-0.8 degrees. Before the swing's terrain
+check followed the toes' tips (which went 1.6 mm into the ground just after toe off; keeping them out
+raises the early swing, and the knee with it) and the swing foot pitched -0.85 / 0.8: 15.3, 11.4, 13.8,
+13.6 and 9.3, 12.1, 13.3, 11.7; with the walk's swing foot pitch handles: 16.0, 17.5, 14.5, 16.1 and 10.9,
+19.8, 13.7, 15.3; before ``for_speed`` derived the presets' heel kick: 20.2, 21.2, 18.0, 19.8 and 17.2,
+23.4, 16.4, 19.3."""
 
 
 SPRINT_STEP_MAX = 15.0
 """Degrees a 60 Hz frame no sagittal joint of the sprint may turn."""
 
-PRESET_PROFILE = {"jog": 14.4, "run": 12.4, "sprint": 19.5}
-"""The most each running preset's three scores' RMS may be: today's (13.7, 11.6, 18.7) plus 0.7-0.8 deg
-(with the walk's swing foot pitch handles 16.4, 15.2, 22.5; with the derived heel kick, and the sprint
-with the run's shape row: 19.9 at 2.5 m/s, 19.3, 26.8)."""
+PRESET_PROFILE = {"jog": 14.8, "run": 11.8, "sprint": 19.5}
+"""The most each running preset's three scores' RMS may be: today's (14.1, 11.1, 18.7) plus 0.7-0.8 deg
+(before the tips were followed and the run's swing foot pitched -0.85 / 0.8: 13.7, 11.6, 18.7; with the
+walk's swing foot pitch handles 16.4, 15.2, 22.5; with the derived heel kick, and the sprint with the
+run's shape row: 19.9 at 2.5 m/s, 19.3, 26.8)."""
 
 SWING_ANKLE_MAX = 20.0
 """Degrees the swing ankle may dorsiflex at most (people's peak 10-20; with the walk's swing foot pitch

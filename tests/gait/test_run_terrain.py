@@ -4,7 +4,7 @@ knee bends backwards, no joint turns 15 deg in a 60 Hz frame, nothing is NaN. On
 cm, a building's 17 x 28 cm, up and down, and flights of ten with 2 m landings; 3.5 m/s up 12 x 35 cm, a
 sprinter up 17 x 28 cm at 4.5 and 5.5 m/s;
 a foot as long as the tread) every landing is a tread or two ahead with the foot on it, and the toes' tips
-stay out of the risers too."""
+stay out of the risers too; on level ground the swinging toes' tips stay out of it."""
 
 from __future__ import annotations
 
@@ -16,6 +16,7 @@ import gait_systems as gs
 from assets import character_path
 from engine.assets import load_model
 from engine.terrain import (
+    flat_profile,
     midpoint_displacement_profile,
     profile_from_samples,
     stair_flights_profile,
@@ -144,3 +145,18 @@ def test_a_runner_takes_stairs_a_tread_or_two_a_step(ground, speed, body) -> Non
     ends = [heel - [0.005, 0.0, 0.0], toe] + ([tip - [0.005, 0.0, 0.0]] if ground.startswith("up") else [])
     grounds = np.stack([terrain.height(p[..., 0], p[..., 2]) for p in ends])[:, planted]
     assert np.ptp(grounds, axis=0).max() < 1e-6
+
+
+@pytest.mark.parametrize("preset", ["jog", "run"])
+def test_a_runners_toe_tips_stay_out_of_the_ground_in_swing(preset) -> None:
+    """The swing's terrain check follows the toes' tips (``adapt_swing_to_terrain``'s ``toe_len``): the
+    run's foot pitches on down after toe off (``swing_pitch_early``), and the jog's tips went 1.6 mm into
+    level ground in the first frames of swing (4.8 at -0.7) while heel and ball cleared it."""
+    esper.switch_world(f"run-tips-{preset}")
+    gs.install_gait_systems(flat_profile())
+    gs.spawn_walker(load_model(character_path("adult")), gs.run_presets[preset])
+    rec = record_walk(STAIRS_FRAMES)
+    esper.switch_world("default")
+    esper.delete_world(f"run-tips-{preset}")
+    swing = np.stack([foot_modes(ph, np.full(1, RUN_GAIT))[0] for ph in rec.phase])[SETTLE:] == AIRBORNE
+    assert rec.tip_ws[SETTLE:, 0, :, 1][swing].min() > -0.0005  # level ground at 0
