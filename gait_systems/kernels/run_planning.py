@@ -109,10 +109,12 @@ def landing_drop(keys: Array, tau_land: Array, gait: Array, hip_offset: Array, a
     return np.maximum(at[:, 1] - most, 0.0) / share
 
 
-TOE_OFF_KNEE = np.radians(30.0)
+TOE_OFF_KNEE = np.radians(40.0)
 """Least knee flexion (rad) the flight's pelvis key leaves the leg pushing off a tread at toe off (the flat
 run's is 23-25 deg at 3 m/s, people's about 20): up stairs the flight rose so steeply that the pushing leg
-straightened to 5 deg, and its swing flung out (the knee 30 deg in a frame)."""
+straightened to 5 deg, and its swing flung out (the knee 30 deg in a frame). At 30 deg the knee still
+straightened to 22-24 pushing off the last tread of a 17 x 28 cm flight and folded 11-15 deg a frame in
+the swing onto the top (15.3 after a switch from the walk, 15.3 at 3.5 m/s; 14.0 and 14.1 now)."""
 
 
 STAIRS_DOWN_LANDING_KNEE = np.radians(55.0)

@@ -208,14 +208,17 @@ def test_an_intent_runner_whose_walker_component_is_removed_is_forgotten() -> No
         esper.delete_world("intent-run-removed")
 
 
-@pytest.mark.parametrize(("lane", "reach"), [("up 12x35", 15.0), ("down 12x35", 15.0), ("down 17x28", 9.0)])
+@pytest.mark.parametrize(("lane", "reach"), [("up 12x35", 15.0), ("down 12x35", 15.0), ("down 17x28", 9.0),
+                                             ("flights 17x28", 10.0)])
 def test_a_walker_runs_and_walks_again_on_stairs_within_the_bounds(lane: str, reach: float) -> None:
     """A walker asked to run at 3 m/s as it reaches the flight and to walk again on it
     (:func:`benchmarks.run_stairs.measure`, adult): every joint under 15 deg a frame (up 12 x 35 cm the
     first walking toe off after a two-tread running step snapped the knee 54 deg; down 17 x 28 cm the first
     running landing, on the walk's foothold by the nose, 44), planted feet still, heel and ball out of the
     ground, the swinging ones above it, no backward knee; it runs on at the run's pace (``reach``, m: up 12
-    x 35 cm two treads a step, 17.0 m; a tread a step after the switch reached 11.4)."""
+    x 35 cm two treads a step, 17.0 m; a tread a step after the switch reached 11.4). On the 17 x 28 cm
+    flights the run pushing off the last tread of the first turned a knee 15.3 deg a frame (14.0 since
+    ``run_planning.TOE_OFF_KNEE`` is 40 deg)."""
     r = run_stairs.measure(resolve_model("adult"), lane, 3.0, 12.0, switch=True)
     assert r["step"] < 15.0, (r["step"], r["where"])
     assert r["slip"] < 0.003
