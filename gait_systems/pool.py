@@ -128,6 +128,8 @@ SCHEMA: dict[str, Column] = {
     **_cols("planning", ho_base=(2,)),
     **_cols("planning", swing_height=(2, 10, 2), swing_height_raw=(2, 10, 2), swing_rotation=(2, 4, 2),
             swing_timing=(2, TIMING_KNOTS + 1)),
+    # the swings begun (the legs' count) whose curves start from the foot (planning.start_swings_from_feet)
+    **_cols("planning", dtype=I4, swings_started=(2,)),
     # a step along a travel direction (swing_along): its swing's sideways bulge (else toward the hip line)
     **_cols("planning", swing_bulge=(2,)),
     **_cols("planning", dtype=B1, swing_along=(2,)),
@@ -146,10 +148,13 @@ SCHEMA: dict[str, Column] = {
     **_cols("legs", WF_POINT, heel_anchor_wf=(2, 3), ankle_anchor_wf=(2, 3), toe_anchor_wf=(2, 3),
             ankle_target_wf=(2, 3), heel_wf=(2, 3), toe_wf=(2, 3), swing_start_wf=(2, 3)),
     **_cols("legs", WF_YAW, foot_yaw=(2,), swing_start_yaw=(2,)),
+    **_cols("legs", dtype=I4, swings=(2,)),  # swings begun
     **_cols("legs", land_rel=(2,), anchor_pitch=(2,), ho_knee0=(2,), ho_lift=(2,),
             foot_pitch=(2,), toe_bend=(2,), swing_toe_bend=(2,), swing_ground_y=(2,), knee_flex=(2,),
             sideroll_foot=(2,),  # feet rolled to the terrain's side slope (side_roll.side_roll_target)
             heel_lift=(2,),  # extra heel-off lift on steep slopes (slope.limit_heel_off_dorsiflexion)
+            # how far a swing's planned height and pitch start from the foot as it was (legs.enter_phases)
+            swing_rise=(2,), swing_turn=(2,),
             reach_drop=()),  # the pelvis drop keeping planted legs in reach (stance_limits)
     # upper body: the directly used angles, moving toward their parameters
     **_cols("upper_body", lean=(), spread=(), elbow_min=()),
@@ -163,10 +168,6 @@ SHARED_WRITES: dict[tuple[str, str], str] = {
                                     "in): a column of their own would be copied into the pose every frame",
     ("joint_rot_wf", "upper_body"): "the pose's trunk, head and arm rows (and the hips' turn they are posed "
                                     "in): a column of their own would be copied into the pose every frame",
-    ("swing_height", "legs"): "the swing starts from the foot as it is (legs.enter_phases), which the "
-                              "run's planner reads back (run_planning: the last toe off's pitch)",
-    ("swing_rotation", "legs"): "the swing starts from the foot as it is (legs.enter_phases), which the "
-                                "run's planner reads back (run_planning: the last toe off's pitch)",
 }
 """The writes by a stage of a column another owns, each with its reason: what issue 21's one-owner rule
 still has to take apart. ``tests/gait/test_column_owners.py`` fails on any other write, and on an entry
@@ -197,6 +198,7 @@ STAGE_READS: dict[str, tuple[str, ...]] = {
         "plan_offset", "rest_rel_ms", "shin_len", "steer_has_target", "steer_replan", "steer_scale",
         "steer_target", "steer_yaw_offset", "steer_yaw_rate", "swing_start_wf", "swing_toe_bend", "t", "tau",
         "thigh_len", "toe_anchor_wf", "toe_len", "toe_len_rest", "toe_off_ms", "toe_rest_ms", "travel_yaw",
+        "swing_rise", "swing_turn", "swings",
     ),
     "pelvis": (
         "curves_target", "gait", "keys", "steer_yaw_offset", "tau", "tau_old", "travel_yaw",
@@ -205,8 +207,8 @@ STAGE_READS: dict[str, tuple[str, ...]] = {
         "crossed", "cycle_s", "entity", "foot_turn_next", "foothold_wf", "foothold_yaw", "gait", "ho_base",
         "ho_level", "swing_level", "ground_heel_y", "ground_pitch", "ground_toe_y", "heading", "heel_rest_ms",
         "origin_ws", "pelvis_rot_wf", "pelvis_wf", "phase", "rest_bone_frames_ms", "rest_rel_ms", "shin_len",
-        "swing_along", "swing_bulge", "swing_timing", "t", "thigh_len", "toe_len_rest", "toe_rest_ms",
-        "travel_yaw",
+        "swing_along", "swing_bulge", "swing_height", "swing_rotation", "swing_timing", "swings_started", "t",
+        "thigh_len", "toe_len_rest", "toe_rest_ms", "travel_yaw",
     ),
     "upper_body": (
         "arm_flexion", "arm_hang_ms", "arm_hinge_ms", "curve_values", "forearm_len", "params",

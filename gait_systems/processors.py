@@ -136,8 +136,9 @@ class StepPlanningProcessor(GaitStage):
     """Plans the next step of legs whose planning moment came. Reads leg and pelvis state, the
     steering's step share, target and replanning marks, and the terrain; writes ``foothold_*``, pelvis
     ``keys``, ``plan_stage``, ``steer_closing`` (a closing step), the swing's curves ``swing_height``,
-    ``swing_height_raw``, ``swing_rotation`` and its pace ``swing_timing``, and the least heel rise
-    ``ho_base`` of a planned leg's next heel-off and of each heel-off beginning."""
+    ``swing_height_raw``, ``swing_rotation`` (moved to start from the foot once the legs began the swing:
+    ``swings_started``) and its pace ``swing_timing``, and the least heel rise ``ho_base`` of a planned
+    leg's next heel-off and of each heel-off beginning."""
 
     stage = "planning"
 
@@ -183,8 +184,11 @@ class StepPlanningProcessor(GaitStage):
         planning.plan_steps(s, walkers, leg, eff, ground, body_yaw)
 
     def step(self) -> None:
-        """Plan every leg due (:meth:`_plan`), then set the least heel rise of the heel-offs beginning."""
+        """Start the swings begun from the feet as they were (:func:`planning.start_swings_from_feet`), plan
+        every leg due (:meth:`_plan`), then set the least heel rise of the heel-offs beginning."""
         p = self.pool
+        if np.any(p.view("swings") != p.view("swings_started")):
+            planning.start_swings_from_feet(p.stage_view(self.stage))
         modes = foot_modes(p.view("phase"), p.view("gait"))  # what each foot does (the plans keep phases)
         self._plan(modes)
         self._heel_off_bases(p.view("crossed") & (modes == TOE_PIVOT))

@@ -173,35 +173,40 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, hip_wf: 
     the heel-off foot carried on to the phase's end at its rate limit, for the hips ``hip_wf``
     ``(W, 2, 3)`` and the rows' sub-steps ``step_dt`` ``(W,)`` seconds (at ``lift_share`` ``(W,)`` of the
     table's rate; None: all of it); a swing planned for the push-off
-    the pelvis keys foresaw starts from the foot as it is (its height curve's first point and handle move,
-    its pitch curve's first point). ``s`` holds ``(W, 2, ...)`` leg arrays (the pool's own, written in
-    place by one compiled loop); ``shapes``: :mod:`gait_systems.kernels.gait_shape`'s rows, each row
-    reading its ``gait``'s (a heel-off its blend toward the gait's rough row by the leg's ``ho_level``)."""
+    the pelvis keys foresaw starts from the foot as it is (``swing_rise``: its height curve's first point
+    and handle move, ``swing_turn``: its pitch curve's first point; counted in ``swings``, and moved by
+    :func:`evaluate_feet` until the planning stage moves the planned curves,
+    :func:`gait_systems.kernels.planning.start_swings_from_feet`). ``s`` holds ``(W, 2, ...)`` leg arrays
+    (the pool's own, written in place by one compiled loop); ``shapes``:
+    :mod:`gait_systems.kernels.gait_shape`'s rows, each row reading its ``gait``'s (a heel-off its blend
+    toward the gait's rough row by the leg's ``ho_level``)."""
     _enter_rows(*(as_rows(s[k]) for k in ("heel_off_ms", "toe_off_ms", "foothold_wf", "foothold_yaw",
                                           "ground_pitch", "ground_toe_y", "knee_flex", "toe_len", "thigh_len",
                                           "shin_len", "t", "cycle_s", "heel_rest_ms", "toe_rest_ms",
-                                          "toe_len_rest", "foot_turn_next")),
+                                          "toe_len_rest", "foot_turn_next", "swing_height",
+                                          "swing_rotation")),
                 as_rows(s["ho_base"]), as_rows(hip_wf), as_rows(step_dt), _lift_share(lift_share, step_dt),
                 shapes, gs.ROUGH_SHAPES, as_rows(s["ho_level"]), s["gait"], TABLES.phase_starts,
                 TABLES.foot, phase_new, crossed,
                 *(s[k] for k in ("heel_anchor_wf", "foot_yaw", "land_rel", "ankle_anchor_wf",
                                  "anchor_pitch", "toe_anchor_wf", "ho_knee0", "ho_lift",
                                  "swing_start_wf",
-                                 "swing_start_yaw", "swing_toe_bend", "swing_ground_y", "swing_height",
-                                 "swing_rotation", "foot_turned")))
+                                 "swing_start_yaw", "swing_toe_bend", "swing_ground_y", "swing_rise",
+                                 "swing_turn", "swings", "foot_turned")))
 
 
 @jit
 def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: Array, ground_pitch: Array,
                 ground_toe_y: Array, knee_flex: Array, toe_len: Array, thigh: Array, shin: Array, t: Array,
                 cycle_s: Array, heel_rest: Array, toe_rest: Array, toe_len_rest: Array, turn_next: Array,
-                ho_base: Array, hip: Array, step_dt: Array, lift_share: Array, shapes: Array, rough: Array,
+                swing_height: Array, swing_rotation: Array, ho_base: Array, hip: Array, step_dt: Array,
+                lift_share: Array, shapes: Array, rough: Array,
                 ho_level: Array, gait: Array,
                 phase_starts: Array, foot: Array, phase_new: Array, crossed: Array, heel_anchor: Array,
                 foot_yaw: Array, land_rel: Array, ankle_anchor: Array, anchor_pitch: Array,
                 toe_anchor: Array, ho_knee0: Array, ho_lift: Array, swing_start: Array,
-                swing_start_yaw: Array, swing_toe_bend: Array, swing_ground_y: Array, swing_height: Array,
-                swing_rotation: Array, turned: Array) -> None:
+                swing_start_yaw: Array, swing_toe_bend: Array, swing_ground_y: Array, swing_rise: Array,
+                swing_turn: Array, swings: Array, turned: Array) -> None:
     rot, step, ankle, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
     heel_pt, toe_pt, ho_shape = np.empty(3), np.empty(3), np.empty(shapes.shape[1])
     for w in range(crossed.shape[0]):
@@ -257,13 +262,12 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
                 swing_start_yaw[w, leg] = foot_yaw[w, leg]
                 swing_toe_bend[w, leg] = angle
                 swing_ground_y[w, leg] = heel_anchor[w, leg, 1]
-                rise = swing_start[w, leg, 1] - swing_ground_y[w, leg] - swing_height[w, leg, 0, 1]
-                turn = pitch - swing_rotation[w, leg, 0, 1]
-                for i in range(2):
-                    swing_height[w, leg, i, 1] += rise
+                swing_rise[w, leg] = swing_start[w, leg, 1] - swing_ground_y[w, leg] \
+                    - swing_height[w, leg, 0, 1]
                 # the pitch's first point only: its one cubic spans the swing, and moving its first handle
-                # too moved the mid-swing pitch by half the difference (toes 3-5 mm into rough ground)
-                swing_rotation[w, leg, 0, 1] += turn
+                # too moved the mid-swing pitch by half the difference
+                swing_turn[w, leg] = pitch - swing_rotation[w, leg, 0, 1]
+                swings[w, leg] += 1
 
 
 def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, step_dt: Array,
@@ -287,8 +291,9 @@ def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, st
         "ankle_anchor_wf", "toe_anchor_wf", "ho_knee0", "swing_start_wf", "foothold_wf", "swing_ground_y",
         "swing_height", "swing_rotation", "swing_start_yaw", "foothold_yaw", "swing_toe_bend",
         "swing_timing", "swing_along", "swing_bulge", "rest_rel_ms", "thigh_len", "shin_len", "toe_len",
-        "ho_base")),
-        as_rows(t), phase, s["gait"], TABLES.phase_starts, TABLES.phase_ends, TABLES.foot, as_rows(hip_wf),
+        "ho_base", "swing_rise", "swing_turn")),
+        s["swings"], s["swings_started"], as_rows(t), phase, s["gait"], TABLES.phase_starts,
+        TABLES.phase_ends, TABLES.foot, as_rows(hip_wf),
         as_rows(step_dt), _lift_share(lift_share, step_dt), shapes, gs.ROUGH_SHAPES, as_rows(s["ho_level"]),
         as_rows(s["swing_level"]), s["ho_lift"],
         *(s[k] for k in ("ankle_target_wf", "foot_pitch", "foot_yaw", "toe_bend", "heel_wf", "toe_wf")))
@@ -300,7 +305,8 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                swing_start: Array, foothold: Array, swing_ground_y: Array, swing_height: Array,
                swing_rotation: Array, swing_start_yaw: Array, foothold_yaw: Array, swing_toe_bend: Array,
                swing_timing: Array, swing_along: Array, swing_bulge: Array, rest_rel: Array, thigh: Array,
-               shin: Array, toe_len: Array, ho_base: Array, t: Array, phase: Array, gait: Array,
+               shin: Array, toe_len: Array, ho_base: Array, swing_rise: Array, swing_turn: Array,
+               swings: Array, started: Array, t: Array, phase: Array, gait: Array,
                phase_starts: Array, phase_ends: Array,
                foot: Array, hip: Array, step_dt: Array, lift_share: Array, shapes: Array, rough: Array,
                ho_level: Array, swing_level: Array, ho_lift: Array,
@@ -308,6 +314,7 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                pitch: Array, yaw: Array, toe_bend: Array, heel_wf: Array, toe_wf: Array) -> None:
     rot, step, heel, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
     ho_shape, sw_shape = np.empty(shapes.shape[1]), np.empty(shapes.shape[1])
+    own_height, own_turning = np.empty(swing_height.shape[2:]), np.empty(swing_rotation.shape[2:])
     for w in range(t.shape[0]):
         for leg in range(2):
             g, ph = gait[w], phase[w, leg]
@@ -340,9 +347,17 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                 if swing_along[w, leg]:  # a step along a travel direction bulges as planned
                     hip_z = foothold[w, leg, 2] + swing_bulge[w, leg]
                 gs.blend_into(shapes, rough, g, swing_level[w, leg], sw_shape)
+                height, turning = swing_height[w, leg], swing_rotation[w, leg]
+                if swings[w, leg] != started[w, leg]:  # begun since the planning moved its curves' start
+                    own_height[:, :] = height
+                    own_turning[:, :] = turning
+                    for i in range(2):
+                        own_height[i, 1] += swing_rise[w, leg]
+                    own_turning[0, 1] += swing_turn[w, leg]
+                    height, turning = own_height, own_turning
                 pitch[w, leg], yaw[w, leg], toe_bend[w, leg] = swing_at(
-                    swing_start[w, leg], foothold[w, leg], swing_ground_y[w, leg], swing_height[w, leg],
-                    swing_rotation[w, leg], swing_start_yaw[w, leg], foothold_yaw[w, leg],
+                    swing_start[w, leg], foothold[w, leg], swing_ground_y[w, leg], height,
+                    turning, swing_start_yaw[w, leg], foothold_yaw[w, leg],
                     swing_toe_bend[w, leg], progress, hip_z, sw_shape, heel)
                 yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
                 apply_into(rot, heel_off[w, leg], step)

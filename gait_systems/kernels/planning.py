@@ -375,6 +375,18 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     s["plan_stage"][w, leg] = PLANNED
 
 
+def start_swings_from_feet(s: dict[str, Array]) -> None:
+    """Move the planned curves of the swings the legs began since (``swings`` past ``swings_started``) to
+    start from the foot as it was: the height curve's first point and handle by ``swing_rise``, the pitch
+    curve's first point by ``swing_turn`` (:func:`gait_systems.kernels.legs.enter_phases`; the legs fly the
+    curves so moved meanwhile). The planning stage runs it first, so its planners read them moved."""
+    w, leg = np.nonzero(s["swings"] != s["swings_started"])
+    if w.size:
+        s["swing_height"][w, leg, :2, 1] += s["swing_rise"][w, leg][:, None]
+        s["swing_rotation"][w, leg, 0, 1] += s["swing_turn"][w, leg]
+        s["swings_started"][w, leg] = s["swings"][w, leg]
+
+
 TOE_OFF_STEPS = 20
 """Evenly spaced instants of heel-off, the last at toe off, at which :func:`plan_swings` follows the
 heel's rise (about 0.02 cycles apart)."""

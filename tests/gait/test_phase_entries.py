@@ -10,7 +10,7 @@ from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE, PHASE_ENDS,
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
 from gait_systems.kernels.heel_off import BALL_LIFT, heel_off_base
 from gait_systems.kernels.legs import enter_phases
-from gait_systems.kernels.planning import PLANNED
+from gait_systems.kernels.planning import PLANNED, start_swings_from_feet
 from gait_systems.pool import WalkerPool
 
 HEEL_OFF_MS = np.array([-0.05, -0.08, 0.0])
@@ -135,7 +135,13 @@ def test_the_swing_starts_from_the_heel_off_foot_carried_to_toe_off_at_its_rate(
     heels = []
     for delay, rise in ((late, rate * (STEP_DT - late)), (STEP_DT, 0.0)):
         s = _at_toe_off(lift, delay)
+        planned = s["swing_height"].copy(), s["swing_rotation"].copy()
         _enter(s, SWING, np.ones((2, 2), dtype=bool), _hips_over_footholds(s, 3.0))
+        # the legs fly the planned curves moved to the foot; the planning stage moves its own next
+        assert np.all(s["swings"] == 1) and np.array_equal(s["swing_height"], planned[0]) \
+            and np.array_equal(s["swing_rotation"], planned[1])
+        start_swings_from_feet(s)
+        assert np.all(s["swings_started"] == 1)
         assert lift + rise < BALL_LIFT  # about the ball alone: the toes stay flat, the toe point pinned
         pitch = s["anchor_pitch"] - (lift + rise)
         np.testing.assert_allclose(s["swing_rotation"][..., 0, 1], pitch, atol=1e-12)
