@@ -25,7 +25,15 @@ from gait_systems.kernels import gait_shape
 from gait_systems.kernels.foot_turn import foot_geometry, hold_shift
 from gait_systems.kernels.footholds import flat_foot, foothold_shift
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
-from gait_systems.kernels.gaits import AIRBORNE, TABLES, TOE_PIVOT, behaviour_start, key_spacing, nearest_key
+from gait_systems.kernels.gaits import (
+    AIRBORNE,
+    HIGH,
+    TABLES,
+    TOE_PIVOT,
+    behaviour_start,
+    key_spacing,
+    nearest_key,
+)
 from gait_systems.kernels.heel_off import (
     BALL_LIFT,
     heel_off_ankle,
@@ -410,18 +418,18 @@ def keep_planned_stance_in_reach(s: dict[str, Array], walkers: Array, ground: Gr
     for, so their stance legs still reach the flat feet with the rotation curves as they are now.
 
     A parameter change blends the pelvis rotation, list and tilt in from the next curve segment, which
-    moves the hips of steps planned before it: the stance leg of a coming mid-stance lost reach (up to
-    0.7 % of thigh + shin) and the flat heel rose and fell 3-5 mm (issue 9's soak). Run after a
-    parameter change (in place on ``s``). A key is only moved while the pelvis is before the segment
-    that ends on it, so the pelvis path does not jump: in a mid-stance -> double-support segment
-    (key ``k`` odd) the mid-stance keys ``k + 2`` (planned) and ``k + 4`` (when planned), else ``k + 3``
-    (when planned).
+    moves the hips of steps planned before it, and the stance leg of a coming mid-stance would lose reach.
+    Run after a parameter change (in place on ``s``). A key is only moved while the pelvis is before the
+    segment that ends on it, so the pelvis path does not jump: in a mid-stance -> double-support segment
+    (key ``k`` a high one in the row's gait table, odd in the walk's) the mid-stance keys ``k + 2``
+    (planned) and ``k + 4`` (when planned), else ``k + 3`` (when planned).
 
     Args:
         s: pool arrays (full rows); walkers: ``(N,)`` rows; ground: terrain heights as in :func:`plan_steps`.
     """
-    k = key_number(s["tau"][walkers])
-    odd = np.mod(k, 2) == 1
+    gait = s["gait"][walkers]
+    k = key_number(s["tau"][walkers], gait)
+    odd = TABLES.key_kinds[gait, np.mod(k, TABLES.key_kinds.shape[1])] == HIGH
     for k_ms, always in ((k + np.where(odd, 2, 3), odd), (k + 4, np.zeros_like(odd))):
         leg = np.mod((k_ms - 1) // 2, 2)  # the leg landing at the double-support key before k_ms
         ready = (always | (s["plan_stage"][walkers, leg] != PELVIS_DUE)) & (odd | (k_ms == k + 3))
@@ -435,7 +443,8 @@ def _lower_to_reach(s: dict[str, Array], w: Array, leg: Array, k_ms: Array, grou
     rows = np.arange(w.size)
     ms_key, ms_prev = s["keys"][w, np.mod(k_ms, RING)], s["keys"][w, np.mod(k_ms - 2, RING)]
     hip_rel = s["rest_rel_ms"][w][rows, np.array(THIGHS)[leg]]
-    angles = pelvis_angles(s["curves"][w], key_time(k_ms)[:, None], (s["curves_target"][w], s["tau"][w]))
+    angles = pelvis_angles(s["curves"][w], key_time(k_ms, s["gait"][w])[:, None],
+                           (s["curves_target"][w], s["tau"][w]))
     ms_hip = ms_key + hip_offsets(angles, hip_rel)[:, 0]
     ankle, _, _ = flat_foot(s["foothold_wf"][w, leg], s["foothold_yaw"][w, leg], s["heel_off_ms"][w, leg],
                             s["toe_off_ms"][w, leg], ground)
