@@ -319,18 +319,20 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     new_y = hold_new[:, 1]
     hip_rel = s["rest_rel_ms"][w][:, THIGHS]
     u = np.linspace(0.0, 1.0, samples + 1)  # the push-off (u = 0) is simulated for the timing only
-    tau_sw = tau_land[:, None] - (1.0 - sw_start)[:, None] * (1.0 - u)[None, :]
-    hip_sw = _hips_at(s, w, leg, tau, tau_sw)
+    hip_sw = _swing_hips(s, w, leg, tau, tau_land, sw_start, u)
     # the foot at toe off, its heel raised as the legs will raise it for the hips of heel-off, followed
     # from heel-off's start whenever the planning runs (from the lift at the planning, the swing
     # depended on the walker's planning offset and on its planning turn: a crowd, a lone walker and
-    # two walkers of one model then walked millimetres apart); a leg already in swing has its own
+    # two walkers of one model then walked millimetres apart); a leg already in swing has its own, but
+    # not one that entered it this sub-step: its lift is still the last update's (the legs stage carries
+    # it on to toe off after the planning), which planned a far walker's swing from a heel 4-8 frames
+    # short and dipped its toes 6 mm into the ground
     t_now = np.mod(tau + TABLES.leg_offsets[gait, leg], 1.0)
     t_ho = ho_start[:, None] + (sw_start - ho_start)[:, None] * np.arange(1, TOE_OFF_STEPS + 1)[None, :] \
         / TOE_OFF_STEPS
     yaw, anchor_pitch = s["foot_yaw"][w, leg], s["anchor_pitch"][w, leg]
     toe_anchor, toe_len = s["toe_anchor_wf"][w, leg], s["toe_len"][w, leg]
-    swinging = TABLES.foot[gait, s["phase"][w, leg]] == AIRBORNE
+    swinging = (TABLES.foot[gait, s["phase"][w, leg]] == AIRBORNE) & ~s["crossed"][w, leg]
     lift = lift_at_toe_off(np.where(swinging, s["ho_lift"][w, leg], 0.0),
                            np.where(swinging, sw_start, ho_start),
                            _hips_at(s, w, leg, tau, tau[:, None] + t_ho - t_now[:, None]),
@@ -373,7 +375,11 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
         hip_z = np.where(along, hold_new[:, 2] + bulge, hip_z)
     height = adapt_swing_to_terrain(swing_rows, hip_sw[:, 1:], u[1:], hip_z, thigh, shin,
                                     heel_off, toe_off, ground)
-    progress = swing_pace({**swing_rows, "swing_height": height}, hip_sw, hip_z, thigh, shin,
+    # the pace on the full samples whatever the terrain check's (a far walker's ten found a brisk swing
+    # slow enough for the even pace that the fifty retimed: its foot 23 cm from where it walks near)
+    hip_pace = hip_sw if samples == SAMPLES else _swing_hips(s, w, leg, tau, tau_land, sw_start,
+                                                             np.linspace(0.0, 1.0, SAMPLES + 1))
+    progress = swing_pace({**swing_rows, "swing_height": height}, hip_pace, hip_z, thigh, shin,
                           heel_off, toe_off, (1.0 - sw_start) * s["cycle_s"][w])
     s["swing_timing"][w, leg] = timing_table(progress)
     s["swing_height"][w, leg] = height
@@ -398,6 +404,14 @@ def start_swings_from_feet(s: dict[str, Array]) -> None:
 TOE_OFF_STEPS = 20
 """Evenly spaced instants of heel-off, the last at toe off, at which :func:`plan_swings` follows the
 heel's rise (about 0.02 cycles apart)."""
+
+
+def _swing_hips(s: dict[str, Array], w: Array, leg: Array, tau: Array, tau_land: Array, sw_start: Array,
+                u: Array) -> Array:
+    """Hips ``(N, S, 3)`` of the swings starting at leg phase time ``sw_start`` ``(N,)`` and landing at cycle
+    times ``tau_land`` ``(N,)``, at their progress ``u`` ``(S,)`` from push-off (0) to landing (1), as
+    :func:`_hips_at`."""
+    return _hips_at(s, w, leg, tau, tau_land[:, None] - (1.0 - sw_start)[:, None] * (1.0 - u)[None, :])
 
 
 def _hips_at(s: dict[str, Array], w: Array, leg: Array, tau: Array, tau_at: Array) -> Array:

@@ -128,7 +128,8 @@ def plan_along_travel(s: Mapping[str, Array], walkers: Array, legs: Array, plan:
         ground_wf: rows -> terrain heights at walker-frame ``(x, z)`` of those rows (the pool's frames).
         heights: the terrain's heights at world ``(x, z)``.
         turned: space -> the columns a frame turn transforms (:data:`gait_systems.pool.TURNED_COLUMNS`).
-        written: the columns the planner writes, per leg except ``keys`` (per walker).
+        written: the columns the planner writes (``keys`` per walker, those of a space the frame turn
+            transforms for the planned leg only, the others whole rows).
     """
     travel = s["travel_yaw"][walkers]
     # a walker whose feet side-stepped off its frame's walking line (z = 0) plans beside its stance foot
@@ -155,8 +156,11 @@ def plan_along_travel(s: Mapping[str, Array], walkers: Array, legs: Array, plan:
 
     plan(sub, rows, leg, -turn, ground)
     reanchor(sub, rows, -turn, np.zeros(w.size), spaces)
+    moved = {name for names in spaces.values() for name in names}
     for name in written:
-        if name == "keys":
+        # per walker, and columns the frame turn leaves alone (the other leg's heel-off shape level): the
+        # rows as planned; turned per-leg columns: the planned leg's only (the other's came back rounded)
+        if name == "keys" or name not in moved:
             s[name][w] = sub[name]
         else:
             s[name][w, leg] = sub[name][rows, leg]
