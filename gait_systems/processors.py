@@ -32,6 +32,7 @@ from gait_systems.kernels import (
     pelvis,
     planning,
     pose,
+    reach,
     run_planning,
     stance_limits,
     steering,
@@ -196,7 +197,10 @@ class StepPlanningProcessor(GaitStage):
     def _heel_off_bases(self, rising: Array) -> None:
         """``ho_base`` of the legs ``rising`` ``(W, 2)``, which entered heel-off this sub-step: the least heel
         rise (:func:`heel_off.heel_off_base`) of the walker's step length now (apart from the facing, of its
-        feet's spread), after the plans, which read a beginning heel-off's as it was."""
+        feet's spread), after the plans, which read a beginning heel-off's as it was; and its ``ho_level``
+        no more than the walker's steps now are the walk's own (:func:`reach.own_steps`: a stop decided
+        after the plan took the level walk's heel-off, which held the heel down as the hips fell and then
+        straightened the knee 11 deg a frame as they went on over the foot)."""
         w = np.nonzero(np.any(rising, axis=1))[0]
         if not w.size:
             return
@@ -208,6 +212,8 @@ class StepPlanningProcessor(GaitStage):
         base = heel_off.heel_off_base(step, s["thigh_len"][w].mean(axis=1) + s["shin_len"][w].mean(axis=1),
                                       np.linalg.norm(s["toe_off_ms"][w], axis=-1).mean(axis=1))
         s["ho_base"][w] = np.where(rising[w], base[:, None], s["ho_base"][w])
+        own = reach.own_steps(s["steer_scale"][w])[:, None]
+        s["ho_level"][w] = np.where(rising[w], np.minimum(s["ho_level"][w], own), s["ho_level"][w])
 
     def _plan(self, modes: Array) -> None:
         """Plan (batched) every leg due: the pelvis stage in heel-off past its walker's offset, the

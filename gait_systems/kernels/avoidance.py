@@ -82,11 +82,12 @@ point stops a walker there (60 degrees)."""
 GAP_SHARE = 0.6
 """Hips closer than this share of a pair's clearance are a contact to keep out of (0.6 m for two adults)."""
 
-STAND_GAP_SHARE = 0.55
-"""The same for a neighbour standing (0.55 m for two adults): a walker may pass between two people
-standing 1.1 m apart. (With :data:`GAP_SHARE`, walkers of a group standing at their goals, 1.2 m apart
-give or take, walled in the goal of one still coming: the corridor's walker stood behind them for good;
-0.5 let hips pass 0.30 m apart.)"""
+STAND_GAP_SHARE = 0.53
+"""The same for a neighbour standing (0.53 m for two adults): a walker may pass between two people
+standing 1.06 m apart. (With :data:`GAP_SHARE`, walkers of a group standing at their goals, 1.2 m apart
+give or take, walled in the goal of one still coming: the corridor's walker stood behind them for good,
+and with 0.55 behind two 1.09 m apart, seed 1 of ``tests/gait/test_crowd_avoidance.py`` with the level
+walk of issue 16; 0.5 let hips pass 0.30 m apart.)"""
 
 HEADWAY = 1.0
 """Contacts (within :data:`GAP_SHARE` of a clearance) a walker's next step may not lead to this soon (s):

@@ -157,16 +157,38 @@ NAMES: tuple[str, ...] = tuple(f.name for f in fields(WalkShape))
 BLENDED = ("knee_terminal", "knee_toe_off", "knee_rise", "knee_shape", "knee_entry", "floor_from",
            "floor_power", "floor_from_slow", "floor_share", "floor_from_long", "floor_power_long",
            "lift_rate", "lower_share", "swing_glide", "swing_settle", "swing_pitch_early", "swing_pitch_late",
-           "forward_1", "forward_2")
+           "forward_1", "forward_2", "landing_knee")
 """The fields a step reads from its own shape row, blended by how even its ground is
 (:func:`blend_rows`): the heel-off's (its floor, knee course and rate, read by the legs stage through the
 leg's ``ho_level``) and the swing's (its curves, built at planning, and its forward travel, read by the
-legs stage: ``swing_level``). Every other field is the gait's (the pelvis, the swing's reach)."""
+legs stage: ``swing_level``; and the knee it lands with). Every other field is the gait's (the pelvis, the
+swing's reach)."""
 
-LEVEL_FIT: dict[str, float] = {}
-"""The level walk's departures from the field defaults, its :data:`BLENDED` fields fitted to people's
-joint angles (``python -m benchmarks.walk_fit``); none yet: the fit in issue 16's notes holds every
-lane but the level of detail's coarse updates and two facing lanes."""
+LEVEL_FIT: dict[str, float] = {
+    "floor_power": 3.85,
+    "floor_share": 0.99,
+    "floor_from_long": -0.3,
+    "knee_terminal": math.radians(3.84),
+    "knee_rise": 0.4914,
+    "lift_rate": math.radians(495.0),
+    "forward_2": 0.979,
+    "swing_glide": 0.396,
+    "swing_settle": 0.29,
+    "swing_pitch_early": -0.363,
+    "swing_pitch_late": 1.2,
+    "pelvis_fall": 0.19,
+    "pelvis_rise": 0.45,
+    "high_key_speed": 0.968,
+    "landing_knee": math.radians(4.2),
+}
+"""The level walk's departures from the field defaults, fitted to people's joint angles at their own pace
+on level ground (``python -m benchmarks.walk_fit``, knee / ankle / thigh Gait Variable Scores of the worse
+leg, 16 s: normal 7.1 / 3.6 / 4.0 -> 3.8 / 4.3 / 3.3, stroll 7.4 / 4.9 / 4.1 -> 4.1 / 5.1 / 3.2, brisk 8.2 /
+5.1 / 5.5 -> 5.9 / 5.0 / 4.6). Its :data:`BLENDED` fields: the trailing heel held down later and rising
+faster (``floor_power``, ``lift_rate``) so the knee stays nearly straight to 48 % of the cycle, a straighter
+stance and landing knee, the swing foot lower and level later in terminal swing (``forward_2``, the
+glide and pitch handles); the pelvis's (read by every walk): it falls later into double support and
+leaves it slower."""
 
 WALK = replace(WalkShape(), **LEVEL_FIT)
 """The walk on level, even ground."""

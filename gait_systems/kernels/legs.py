@@ -318,7 +318,7 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
     for w in range(t.shape[0]):
         for leg in range(2):
             g, ph = gait[w], phase[w, leg]
-            kind, shape = foot[g, ph], shapes[g]
+            kind = foot[g, ph]
             u = (t[w, leg] - phase_starts[g, ph]) / (phase_ends[g, ph] - phase_starts[g, ph])
             if kind == HEEL_PIVOT:  # the foot turns down about the landed heel
                 pitch[w, leg] = ground_pitch[w, leg] + land_rel[w, leg] * (1.0 - u)
@@ -364,7 +364,7 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                 for c in range(3):
                     ankle[w, leg, c] = heel[c] - step[c]
                 trim_swing_ankle_into(hip[w, leg], ankle[w, leg], thigh[w, leg], shin[w, leg], progress,
-                                      shape)
+                                      sw_shape)
             foot_points_into(ankle[w, leg], rot, heel_off[w, leg], toe_off[w, leg], step, heel_wf[w, leg],
                              toe_wf[w, leg])
 

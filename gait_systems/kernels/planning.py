@@ -237,7 +237,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                                   hip_rel[rows, leg])[:, 0]
     keys[rows, np.mod(k_ds + 1, RING), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
-    land_reach = knee_reach(thigh, shin, gait_shape.value(gait_shape.LANDING_KNEE))
+    land_reach = knee_reach(thigh, shin, gait_shape.blend_rows(gait, level)[:, gait_shape.LANDING_KNEE])
     margin, land_margin = double_support_margins(rough, new_y - hold_other[:, 1], land_reach / (thigh + shin))
     base_o = heel_off_base(eff["step"], thigh + shin, np.linalg.norm(toe_off_o, axis=-1))
     # (the heel's rate: a share of it stepping across the facing, kernels/travel.py's lift_share)

@@ -161,10 +161,9 @@ def step_level(rough: Array, rise: Array, scale: Array, travel_yaw: Array, foot:
     (``travel_yaw`` 0; none from 45 deg off the facing: side and back steps keep the rough row) by feet
     of people's proportions (``foot`` ``(N,)`` in [0, 1], :data:`LEVEL_FOOT_POWER`). The level walk is
     fitted to people's level walking at their own pace; what it was not fitted to walks as before."""
-    lo, hi = STRIKE_SHARES
-    own = np.clip((scale - lo) / (hi - lo), 0.0, 1.0)
     ahead = np.clip(1.0 - np.abs(travel_yaw) / (0.25 * np.pi), 0.0, 1.0)
-    return ground_level(rough, rise) * own * ahead * np.asarray(foot, dtype=float) ** LEVEL_FOOT_POWER
+    people = np.asarray(foot, dtype=float) ** LEVEL_FOOT_POWER
+    return ground_level(rough, rise) * own_steps(scale) * ahead * people
 
 
 def double_support_margins(rough: Array, rise: Array, landing: Array) -> tuple[Array, Array]:
@@ -189,6 +188,13 @@ under any change of the walk: from 0.9 two of its walkers were late (14 of 16 ar
 0.999 all arrive; of seeds 0-5, four keep every bound with the pull-back from 0.9 (1, 2, 4, 5) and four
 without it (0, 1, 4, 5)."""
 
+def own_steps(scale: Array) -> Array:
+    """How much ``(N,)`` in [0, 1] a step of the steering's share ``scale`` ``(N,)`` (its length over the
+    walk's own) is one of the walk's own: 0 to 1 over :data:`STRIKE_SHARES`."""
+    lo, hi = STRIKE_SHARES
+    return np.clip((np.asarray(scale, dtype=float) - lo) / (hi - lo), 0.0, 1.0)
+
+
 STRIKE_SLOPE = 0.03
 """Rise of the new foothold over the other, per metre of step, at which :func:`strike_share` is 0 (1 on
 level steps): people land with the knee bent on slopes, and pulled back there KayKit's swing knee
@@ -201,10 +207,8 @@ def strike_share(rough: Array, scale: Array, rise: Array, step: Array) -> Array:
     steering's step share ``scale`` ``(N,)`` from :data:`STRIKE_SHARES` on), none as the ground gets
     rough, the step shorter or its ``rise`` ``(N,)`` over its length ``step`` ``(N,)`` (metres) steep
     (:data:`STRIKE_SLOPE`)."""
-    lo, hi = STRIKE_SHARES
-    own = np.clip((scale - lo) / (hi - lo), 0.0, 1.0)
     level = np.clip(1.0 - np.abs(rise) / (STRIKE_SLOPE * np.maximum(step, 1e-6)), 0.0, 1.0)
-    return (1.0 - rough) * own * level
+    return (1.0 - rough) * own_steps(scale) * level
 
 
 def strike_limit_x(hip_wf: Array, ankle_wf: Array, reach: Array) -> Array:

@@ -1,10 +1,10 @@
 """The walk scored against people (issue 16): Gait Variable Scores from the public probe.
 
 The simulation is deterministic, so these are tests, not benchmarks. The frontal and transverse bounds
-are the issue's (people's own variation); the sagittal ones are today's figures with a degree or two of
-room, a guard against the walk getting further from people while the crouch is being removed (the
-issue's goal is 5 degrees: the README's "How close to people" table has today's figures, and
-``python -m game_demo.report --presets stroll,normal,brisk`` draws them).
+are the issue's (people's own variation); the sagittal ones are today's figures with under a degree of
+room, a guard against the walk getting further from people (the issue's goal is 5 degrees, which the
+slow and free walks meet and the fast ones' knees do not yet: the README's "How close to people" table
+has today's figures, and ``python -m game_demo.report --presets stroll,normal,brisk`` draws them).
 """
 
 from __future__ import annotations
@@ -22,25 +22,24 @@ SECONDS = 14.0
 WALKS = {**{name: gs.presets[name] for name in ("stroll", "normal", "brisk")},
          **{f"v{v}": gs.GaitParams.for_speed(v) for v in (0.8, 1.1, 1.4, 1.7)}}
 
-SAGITTAL_MOST = {"knee_flexion": 9.0, "ankle_dorsiflexion": 6.0, "thigh_inclination": 6.0}
+SAGITTAL_MOST = {"knee_flexion": 6.5, "ankle_dorsiflexion": 5.8, "thigh_inclination": 5.3}
 """Largest sagittal Gait Variable Score of any walk and either leg, degrees (today's worst over these 14 s:
-the knee 8.2, the ankle 5.1 and the thigh 5.4, ``brisk``'s; people's own: about 5). Before the
-slow walks' higher double support (:data:`gait_systems.params.SLOW_VERTICAL_CUT`) the worst were 0.8
-m/s's: knee 9.9, ankle 5.2, thigh 5.6."""
-KNEE_MOST = {"stroll": 8.0, "v0.8": 8.0, "v1.1": 7.5}
-"""Largest knee Gait Variable Score of the slow walks, either leg (today's 7.4, 7.4 and 6.7; they were
-9.9, 9.9 and 7.9 before the travel cut and the later heel rise, ``floor_from_slow`` of
-:class:`gait_systems.kernels.gait_shape.WalkShape`)."""
+the knee 5.9, ``brisk``'s, the ankle 5.1, ``stroll``'s, the thigh 4.6, ``brisk``'s; people's own: about
+5). Before the level walk's fit (:data:`gait_systems.kernels.gait_shape.LEVEL_FIT`) they were 8.2, 5.1
+and 5.4."""
+KNEE_MOST = {"stroll": 4.8, "v0.8": 4.8, "normal": 4.5, "v1.1": 4.0}
+"""Largest knee Gait Variable Score of the slow and free walks, either leg (today's 4.1, 4.1, 3.8 and 3.3;
+7.4, 7.4, 7.1 and 6.7 before the level walk's fit)."""
 OTHER_MOST = 4.0
 """Largest frontal or transverse Gait Variable Score (the issue's bound; today's worst 3.6)."""
-PROFILE_MOST = 5.0
-"""Largest Gait Profile Score, the RMS of the seven (today's worst 4.6, ``brisk``'s; it was 5.2, at 0.8
-m/s, whose is 4.3 today)."""
+PROFILE_MOST = 4.5
+"""Largest Gait Profile Score, the RMS of the seven (today's worst 3.8, ``brisk``'s; 4.6 before the level
+walk's fit)."""
 
-STRIKE_MOST = 14.0
+STRIKE_MOST = 10.5
 """Largest knee flexion at heel strike of either leg, degrees (people's: at most 8; the slow walks struck
 at 26 and ``normal``'s right leg at 18 before the double-support key moved back for the landing leg,
-:func:`gait_systems.kernels.reach.strike_limit_x`; today's 8-11, brisk's 13)."""
+:func:`gait_systems.kernels.reach.strike_limit_x`; today's 6.6-9.8, 8-13 before the level walk's fit)."""
 
 
 @pytest.fixture(scope="module")
@@ -91,7 +90,7 @@ def test_scores_are_measured_at_each_walks_own_speed(figures) -> None:
 def test_the_swing_knee_and_toes_stay_near_peoples(figures, label) -> None:
     """The swing knee peaks within people's 55-65 deg (a degree over) and the toes clear level ground
     at mid-swing by people's 1-2.5 cm (the first natural walk: 71 deg and 5.4 cm, its foot held high and
-    toes up through mid-swing; then 61-66 deg and 3 cm; today's 54-64 deg, 1.5-1.6 cm)."""
+    toes up through mid-swing; then 61-66 deg and 3 cm; today's 55-65 deg, 1.5 cm)."""
     f = figures[label]
     assert f["knee_swing_peak"] <= 66.0, f"{label}: swing knee peak {f['knee_swing_peak']:.1f} deg"
     assert 1.0 <= f["mid_swing_toe_clearance_cm"] <= 2.5, \

@@ -67,7 +67,7 @@ def test_flat_ground_walks_the_level_rows_and_rough_ground_the_rough_ones(adult_
 def test_a_changed_level_row_moves_the_level_walk_and_a_ramp_walks_the_rough_row(adult_character) -> None:
     """The level row's heel-off and swing fields reach level ground: changed, they move a walker's feet
     on the flat; up a 10-degree ramp (every step rises 12 cm) every step reads the rough row."""
-    changed = replace(gait_shape.WALK, floor_power=3.85, forward_2=0.979, swing_glide=0.4)
+    changed = replace(gait_shape.WALK, floor_power=2.5, forward_2=0.89, swing_glide=0.5)
     feet = {}
     for name, shape in (("today", gait_shape.WALK), ("changed", changed)):
         gait_shape.use_shape(shape)
