@@ -188,6 +188,7 @@ under any change of the walk: from 0.9 two of its walkers were late (14 of 16 ar
 0.999 all arrive; of seeds 0-5, four keep every bound with the pull-back from 0.9 (1, 2, 4, 5) and four
 without it (0, 1, 4, 5)."""
 
+
 def own_steps(scale: Array) -> Array:
     """How much ``(N,)`` in [0, 1] a step of the steering's share ``scale`` ``(N,)`` (its length over the
     walk's own) is one of the walk's own: 0 to 1 over :data:`STRIKE_SHARES`."""
