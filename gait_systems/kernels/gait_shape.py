@@ -216,7 +216,14 @@ RUN = WalkShape(
     knee_rise=0.5,
     knee_entry=0.3,
     floor_from_slow=0.0,
-    floor_share=0.55,  # the foot stands about 45 deg at toe off, people's ankle ~20 deg plantar flexed
+    # the heel rises evenly from the push-off's start (the late rise of the stairs row, from 0.32 on the
+    # walk's heel-off scale to the 2.5th power, left the foot flat while the hips passed 13 cm beyond the
+    # ankle: its dorsiflexion peaked at 32 deg at 3.5 m/s, people's 15-30), to 45 % of the least rise (the
+    # foot about 40 deg at toe off; at 30 % the 2.5 m/s ankle's score went 9.0 -> 11.5, people's
+    # plantarflex 15 deg after toe off)
+    floor_from=0.22,
+    floor_power=1.0,
+    floor_share=0.45,
     landing_knee=math.radians(12.0),  # people's at contact: 10-25 deg (it flexes on as the foot comes down)
     trim_slope=math.radians(60.0),
     early_knee=math.radians(35.0),
@@ -224,7 +231,12 @@ RUN = WalkShape(
     low_key_speed=0.96,  # braking into mid-stance, pushing off out of it; a steady flight
     high_key_speed=1.04,
 )
-"""The run (:data:`gait_systems.kernels.gaits.RUN`)."""
+"""The run (:data:`gait_systems.kernels.gaits.RUN`) on even ground."""
+
+RUN_ROUGH = replace(RUN, floor_from=WalkShape.floor_from, floor_power=WalkShape.floor_power, floor_share=0.55)
+"""The run's push-off across stairs and up steep ground (the run's planner gives those steps a ``ho_level``
+of 0): the heel held down later, rising to 55 % of the least rise (the foot about 45 deg at toe off). With
+the even ground's early rise the swings off the flights' treads turned the knee 16-17 deg a 60 Hz frame."""
 
 SPRINT = replace(
     RUN,
@@ -253,8 +265,8 @@ with the derived stance knee of 46 deg: 27.6, 33.0 and 17.2)."""
 SHAPES: Array = np.stack([WALK.as_array(), RUN.as_array(), SPRINT.as_array()])
 """One row per gait of :data:`gait_systems.kernels.gaits.GAITS`, in their order."""
 
-ROUGH_SHAPES: Array = np.stack([WALK_ROUGH.as_array(), RUN.as_array(), SPRINT.as_array()])
-"""Each gait's row on uneven ground, as :data:`SHAPES` (the runs': their own): a step's heel-off and
+ROUGH_SHAPES: Array = np.stack([WALK_ROUGH.as_array(), RUN_ROUGH.as_array(), SPRINT.as_array()])
+"""Each gait's row on uneven ground, as :data:`SHAPES` (the sprint's: its own): a step's heel-off and
 swing read ``ROUGH + level (SHAPES - ROUGH)`` of its gait, ``level`` its ground's evenness
 (:func:`gait_systems.kernels.reach.step_level`)."""
 

@@ -167,12 +167,15 @@ RUN = GaitTable(
     phase_names=("foot_strike", "mid_stance", "push_off", "swing"),
     # Stance 36 % of the cycle, a flight of 14 % after each toe off (people's at 3.5 m/s: stance 35-40 %,
     # Novacheck 1998; Fukuchi et al. 2017): the heel lands, the foot is flat by 6 % and rolls onto its
-    # ball from 17 %, just past mid-stance.
-    phase_starts=(0.0, 0.06, 0.17, 0.36),
+    # ball from 14 %, at mid-stance (from 17 % the hips passed 13 cm beyond the flat foot's ankle, which
+    # dorsiflexed 32 deg at 3.5 m/s, people's 15-30).
+    phase_starts=(0.0, 0.06, 0.14, 0.36),
     foot=(HEEL_PIVOT, FLAT, TOE_PIVOT, AIRBORNE),
     leg_offsets=(0.0, 0.5),
-    # the pelvis lowest at each mid-stance (the knee's stance flexion), highest in each flight
-    key_times=(0.18, 0.43, 0.68, 0.93),
+    # the pelvis lowest at each mid-stance (the knee's stance flexion), highest in each flight (the low key
+    # at 16 % turned the knee 15 deg a frame off the 17 x 28 cm flights' treads at 3 m/s; at 18 %, with the
+    # earlier roll, the run's knee peaked at 51 deg in stance, people's 35-50)
+    key_times=(0.17, 0.42, 0.67, 0.92),
     key_kinds=(LOW, HIGH, LOW, HIGH),
     planner=RUN_PLANNER,
     plan_window=(0.19, 0.27),

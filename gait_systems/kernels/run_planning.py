@@ -272,6 +272,10 @@ def plan_run_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[s
         drop = landing_drop(keys, tau_off, gait, hip_offset_at(s, w, other, tau_off),
                             toe_off_ankle(s, w, other, ground), off_reach, flight)
         keys[rows, flight, 1] -= np.where(climbing, drop, 0.0)
+    # the other leg pushes off toward this step: with the gait's rough row across stairs and up steep
+    # ground, its level row elsewhere (a push-off under way keeps its own)
+    other_rising = TABLES.foot[gait, s["phase"][w, other]] == TOE_PIVOT
+    s["ho_level"][w, other] = np.where(other_rising, s["ho_level"][w, other], np.where(climbing, 0.0, 1.0))
     s["keys"][w] = keys
     s["foothold_wf"][w, leg] = hold_new
     s["foothold_nominal_x"][w, leg] = nominal

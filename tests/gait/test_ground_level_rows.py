@@ -9,6 +9,7 @@ from dataclasses import replace
 
 import esper
 import numpy as np
+import pytest
 
 import gait_systems as gs
 from engine.terrain import flat_profile, midpoint_displacement_profile, profile_from_samples
@@ -22,12 +23,13 @@ def test_blended_rows_are_the_rough_row_at_0_and_the_gaits_at_1() -> None:
     assert np.allclose(rows[0], gait_shape.ROUGH_SHAPES[0])
     assert np.allclose(rows[1], gait_shape.SHAPES[0])
     assert np.allclose(rows[2], 0.5 * (gait_shape.ROUGH_SHAPES[0] + gait_shape.SHAPES[0]))
-    assert np.allclose(rows[3], gait_shape.SHAPES[1])  # the run has one row for all ground
+    assert np.allclose(rows[3], 0.7 * gait_shape.ROUGH_SHAPES[1] + 0.3 * gait_shape.SHAPES[1])  # the run too
 
 
-def test_the_rough_row_differs_from_the_level_walk_only_in_the_blended_fields() -> None:
-    differ = {name for name, a, b in zip(gait_shape.NAMES, gait_shape.SHAPES[0], gait_shape.ROUGH_SHAPES[0],
-                                         strict=True) if a != b}
+@pytest.mark.parametrize("gait", range(len(gait_shape.SHAPES)))
+def test_the_rough_row_differs_from_the_level_one_only_in_the_blended_fields(gait: int) -> None:
+    differ = {name for name, a, b in zip(gait_shape.NAMES, gait_shape.SHAPES[gait],
+                                         gait_shape.ROUGH_SHAPES[gait], strict=True) if a != b}
     assert differ <= set(gait_shape.BLENDED), differ - set(gait_shape.BLENDED)
 
 

@@ -25,26 +25,28 @@ SECONDS = 7.0
 """Simulated seconds at 60 Hz; the first 2 s are left out (as the report does)."""
 
 SCORE_BOUNDS: dict[float, dict[str, float]] = {
-    2.5: {"knee_flexion": 18.0, "ankle_dorsiflexion": 9.8, "thigh_inclination": 15.5, "profile": 14.8},
-    3.5: {"knee_flexion": 10.9, "ankle_dorsiflexion": 10.4, "thigh_inclination": 14.0, "profile": 11.9},
+    2.5: {"knee_flexion": 18.4, "ankle_dorsiflexion": 10.4, "thigh_inclination": 15.2, "profile": 15.0},
+    3.5: {"knee_flexion": 11.4, "ankle_dorsiflexion": 10.1, "thigh_inclination": 13.7, "profile": 11.8},
 }
-"""Speed (m/s) -> the most each Gait Variable Score (degrees) and their RMS may be: today's (17.3, 9.0,
-14.7, 14.1 at 2.5 m/s; 10.1, 9.7, 13.3, 11.1 at 3.5 m/s) plus 0.7-0.8 degrees. Before the swing's terrain
-check followed the toes' tips (which went 1.6 mm into the ground just after toe off; keeping them out
-raises the early swing, and the knee with it) and the swing foot pitched -0.85 / 0.8: 15.3, 11.4, 13.8,
-13.6 and 9.3, 12.1, 13.3, 11.7; with the walk's swing foot pitch handles: 16.0, 17.5, 14.5, 16.1 and 10.9,
-19.8, 13.7, 15.3; before ``for_speed`` derived the presets' heel kick: 20.2, 21.2, 18.0, 19.8 and 17.2,
-23.4, 16.4, 19.3."""
+"""Speed (m/s) -> the most each Gait Variable Score (degrees) and their RMS may be: today's (17.7, 9.7,
+14.4, 14.3 at 2.5 m/s; 10.7, 9.3, 12.9, 11.1 at 3.5 m/s) plus 0.7-0.8 degrees. Before the run's heel rose
+from the push-off's start, at 14 % of the cycle (the stance ankle's peak 32.3 -> 28.3 deg at 3.5 m/s):
+17.3, 9.0, 14.7, 14.1 and 10.1, 9.7, 13.3, 11.1; before the swing's terrain check followed the toes' tips
+(which went 1.6 mm into the ground just after toe off; keeping them out raises the early swing, and the
+knee with it) and the swing foot pitched -0.85 / 0.8: 15.3, 11.4, 13.8, 13.6 and 9.3, 12.1, 13.3, 11.7;
+with the walk's swing foot pitch handles: 16.0, 17.5, 14.5, 16.1 and 10.9, 19.8, 13.7, 15.3; before
+``for_speed`` derived the presets' heel kick: 20.2, 21.2, 18.0, 19.8 and 17.2, 23.4, 16.4, 19.3."""
 
 
 SPRINT_STEP_MAX = 15.0
 """Degrees a 60 Hz frame no sagittal joint of the sprint may turn."""
 
-PRESET_PROFILE = {"jog": 14.8, "run": 11.8, "sprint": 19.5}
-"""The most each running preset's three scores' RMS may be: today's (14.1, 11.1, 18.7) plus 0.7-0.8 deg
-(before the tips were followed and the run's swing foot pitched -0.85 / 0.8: 13.7, 11.6, 18.7; with the
-walk's swing foot pitch handles 16.4, 15.2, 22.5; with the derived heel kick, and the sprint with the
-run's shape row: 19.9 at 2.5 m/s, 19.3, 26.8)."""
+PRESET_PROFILE = {"jog": 14.9, "run": 11.8, "sprint": 19.5}
+"""The most each running preset's three scores' RMS may be: today's (14.2, 11.0, 18.7) plus 0.7-0.8 deg
+(before the run's heel rose from the push-off's start: 14.1, 11.1; before the tips were followed and the
+run's swing foot pitched -0.85 / 0.8: 13.7, 11.6, 18.7; with the walk's swing foot pitch handles 16.4,
+15.2, 22.5; with the derived heel kick, and the sprint with the run's shape row: 19.9 at 2.5 m/s, 19.3,
+26.8)."""
 
 SWING_ANKLE_MAX = 20.0
 """Degrees the swing ankle may dorsiflex at most (people's peak 10-20; with the walk's swing foot pitch
@@ -155,9 +157,16 @@ def test_the_sprint_lands_and_pushes_off_in_peoples_ranges() -> None:
 
 @pytest.mark.parametrize("name", sorted(PRESET_PROFILE))
 def test_the_running_presets_score_within_todays_bounds(name: str) -> None:
+    """Each preset's RMS within today's bound, its swing ankle within people's peak and its stance ankle and
+    knee peaks in people's ranges (jog / run / sprint: ankle 21.4 / 28.3 / 29.4 deg, knee 48.6 / 48.4 /
+    48.2; the run's ankle was 32.3 with its foot flat to 17 % of the cycle)."""
     trace = _trace(gs.run_presets[name])
     report = run_scores(trace, build_gait_rig(canonical_model()).hip_height)
     assert report.profile_score <= PRESET_PROFILE[name], report.scores
+    marks = running_landmarks(trace)
+    for key in ("ankle_stance_dorsiflexion_peak_deg", "knee_stance_peak_deg"):
+        lo, hi = RUN_BOUNDS[key]
+        assert lo <= marks[key] <= hi, (key, marks[key])
     settled = int(round(2.0 * 60))
     for leg in (0, 1):
         swing = ~trace.contact[settled:, leg]
