@@ -196,19 +196,17 @@ class StepPlanningProcessor(GaitStage):
 
     def _heel_off_bases(self, rising: Array) -> None:
         """``ho_base`` of the legs ``rising`` ``(W, 2)``, which entered heel-off this sub-step: the least heel
-        rise (:func:`heel_off.heel_off_base`) of the walker's step length now (apart from the facing, of its
-        feet's spread), after the plans, which read a beginning heel-off's as it was; and its ``ho_level``
-        no more than the walker's steps now are the walk's own (:func:`reach.own_steps`: a stop decided
-        after the plan took the level walk's heel-off, which held the heel down as the hips fell and then
-        straightened the knee 11 deg a frame as they went on over the foot)."""
+        rise (:func:`heel_off.heel_off_base`) of the walker's step (:func:`travel.heel_off_step`), after the
+        plans, which read a beginning heel-off's as it was; and its ``ho_level`` no more than the walker's
+        steps now are the walk's own (:func:`reach.own_steps`: a stop decided after the plan took the level
+        walk's heel-off, which held the heel down as the hips fell and then straightened the knee 11 deg a
+        frame as they went on over the foot)."""
         w = np.nonzero(np.any(rising, axis=1))[0]
         if not w.size:
             return
         s = self.pool.stage_view(self.stage)
-        step = s["params"][w, self.gait.param_col["step_length"]] * s["len_scale"][w] * s["steer_scale"][w]
-        across = s["travel_yaw"][w] != 0.0
-        if np.any(across):  # apart from the facing, the feet stand as far apart as their footholds
-            step = np.where(across, travel.foot_spread(s["foothold_wf"][w]), step)
+        step = travel.heel_off_step(s["params"][w, self.gait.param_col["step_length"]] * s["len_scale"][w],
+                                    s["steer_scale"][w], s["travel_yaw"][w], s["foothold_wf"][w])
         base = heel_off.heel_off_base(step, s["thigh_len"][w].mean(axis=1) + s["shin_len"][w].mean(axis=1),
                                       np.linalg.norm(s["toe_off_ms"][w], axis=-1).mean(axis=1))
         s["ho_base"][w] = np.where(rising[w], base[:, None], s["ho_base"][w])

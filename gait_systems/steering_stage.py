@@ -92,7 +92,7 @@ class SteeringProcessor(GaitStage):
         turning, squaring = steer_holds.turning(steered, landing, faced, pivot, has_target, err,
                                                 {k: p.view(k) for k in steer_holds.TURN_COLUMNS})
         if np.any(turning):
-            most = np.where(spot, travel.STANDING_TURN, steering.MAX_TURN)
+            most = np.where(spot, travel.standing_turn(cycle), steering.MAX_TURN)
             foot = p.view("toe_off_ms")[:, 0, 0] - p.view("heel_off_ms")[:, 0, 0]  # heel to ball
             ahead_walk = headed & (p.view("travel_yaw") == 0.0)
             ahead = np.where(ahead_walk, travel.walk_pivot(err, p.view("t"), foot), 0.0)

@@ -171,6 +171,20 @@ STANDING_TURN = np.radians(90.0)
 most two steps per 90 degrees, each foot turned once; walking, and without a facing, it is
 :data:`gait_systems.kernels.steering.MAX_TURN`)."""
 
+SPOT_TURN_RATE = STANDING_TURN / 1.05
+"""Fastest a walker turning on the spot turns its frame, radians per second of its gait cycle
+(:func:`standing_turn`): a quarter turn a step at cycles of 1.05 s or longer (normal's 1.10 s turned a
+swinging thigh 8.7 deg a frame turned round); brisk's 0.94 s cycle, turned round from walking, turned it
+10.2 deg a frame at a quarter turn a step, 9.2 at 81 degrees."""
+
+
+def standing_turn(cycle_s: Array) -> Array:
+    """Largest turn ``(N,)`` of the frame a step of walkers turning on the spot, their gait cycles
+    ``cycle_s`` ``(N,)`` (s) long: :data:`STANDING_TURN`, less for quick cycles (:data:`SPOT_TURN_RATE`),
+    which stay within the issue's two steps per 90 degrees (brisk's: three steps for a half turn)."""
+    return np.minimum(STANDING_TURN, SPOT_TURN_RATE * cycle_s)
+
+
 SPIN_GAP = 0.06
 """How far (m, for a walker of the reference size) beyond the stance foot's toe tip the first foot of a
 spin turn lands (the foot away from the turn lifting first, the right foot of a turn to the left: it steps
@@ -348,3 +362,17 @@ def foot_spread(foothold_wf: Array) -> Array:
     rise only as far as the knee's course asks."""
     d = foothold_wf[:, 0] - foothold_wf[:, 1]
     return np.hypot(d[:, 0], ACROSS_SPREAD * d[:, 2])
+
+
+def heel_off_step(step: Array, share: Array, travel: Array, foothold_wf: Array) -> Array:
+    """The step ``(N,)`` (m) a heel-off beginning rises for
+    (:func:`gait_systems.kernels.heel_off.heel_off_base`) of walkers whose parameters' step is ``step``
+    and the steering's step share ``share``, travelling ``travel`` (rad) from their facing, their
+    footholds ``foothold_wf`` ``(N, 2, 3)``: the step they take now walking ahead, the feet's spread
+    (:func:`foot_spread`) apart from the facing, and at least the spread while the steps shrink
+    (braking: the hips go on over the foot ahead, a step planned at the old speed away; rising for the
+    shorter step, brisk's trailing knee straightened to 5 degrees and bent 10-13 deg a frame at toe off,
+    stopping or braking into a pivot step)."""
+    spread = foot_spread(foothold_wf)
+    own = step * share
+    return np.where(travel != 0.0, spread, np.where(share < 1.0, np.maximum(own, spread), own))

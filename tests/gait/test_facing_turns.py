@@ -53,26 +53,32 @@ def sharp(turns: tuple[float, ...]) -> np.ndarray:
     return np.abs(np.asarray(turns)) > 90.0
 
 
-@pytest.fixture(scope="module")
-def turned(adult_character):
-    """The walkers' recording from the ask on, 7 s."""
+def record_turns(character, preset: str, asks: tuple[int, ...], turns: tuple[float, ...], seconds: float):
+    """Walkers of ``preset`` walking ahead at their own speed, 8 m apart, each asked at its frame of ``asks``
+    to turn by its ``turns`` (degrees), recorded to ``seconds`` after the last ask."""
     esper.switch_world("gait-facing-walking-turns")
     gs.install_gait_systems(flat_profile())
     intents = []
-    for k in range(len(TURNS)):
-        e = gs.spawn_walker(adult_character, gs.presets["normal"], position=(0.0, 8.0 * k), heading=0.0)
+    for k in range(len(asks)):
+        e = gs.spawn_walker(character, gs.presets[preset], position=(0.0, 8.0 * k), heading=0.0)
         intents.append(gs.WalkIntent(heading=0.0))
         esper.add_component(e, intents[-1])
 
     def frame(i: int) -> None:
-        if i == ASK_FRAME:
-            for intent, turn in zip(intents, TURNS, strict=True):
+        for intent, ask, turn in zip(intents, asks, turns, strict=True):
+            if i == ask:
                 intent.heading = math.radians(turn)
 
-    rec = record_walk(ASK_FRAME + 7 * 60, on_frame=frame)
-    yield rec
+    rec = record_walk(max(asks) + int(seconds * 60), on_frame=frame)
     esper.switch_world("default")
     esper.delete_world("gait-facing-walking-turns")
+    return rec
+
+
+@pytest.fixture(scope="module")
+def turned(adult_character):
+    """The walkers' recording from the ask on, 7 s."""
+    return record_turns(adult_character, "normal", (ASK_FRAME,) * len(TURNS), TURNS, 7.0)
 
 
 def test_walkers_turn_to_the_new_heading(turned) -> None:
@@ -96,3 +102,21 @@ def test_walking_turns_keep_the_walking_bounds(turned) -> None:
     assert metrics.all_finite(turned)
     assert np.degrees(metrics.joint_angle_steps(turned)).max() < np.degrees(JUMP_MAX)
     assert metrics.planted_slip(turned).max() < SLIP_MAX
+
+
+BRISK_ASKS = tuple(range(170, 206, 3))
+"""Frames (over a stride of brisk's) at which its walkers, walking ahead, are asked to turn round or by 135
+degrees right, alternately: the moment of the stride decides which foot closes and how far."""
+
+
+def test_brisk_pivots_keep_the_joints_smooth_at_every_moment_of_the_stride(adult_character) -> None:
+    """Braking brisk's 1.75 m/s into a pivot step at 5 m/s^2, its trailing heel rose for the shrunken step
+    share and straightened the knee to 5 degrees, which then bent 13.1 deg in one frame at toe off
+    (``travel.heel_off_step``); turned a quarter a step at brisk's quick cadence, the swinging thigh
+    turned 10.2 deg a frame (``travel.standing_turn``). 9.3 at the most now."""
+    turns = tuple(180.0 if k % 2 == 0 else -135.0 for k in range(len(BRISK_ASKS)))
+    rec = record_turns(adult_character, "brisk", BRISK_ASKS, turns, 5.0)
+    worst = np.degrees(metrics.joint_angle_steps(rec)).max(axis=(0, 2))
+    assert np.all(worst < np.degrees(JUMP_MAX)), dict(zip(BRISK_ASKS, np.round(worst, 1), strict=True))
+    assert metrics.planted_slip(rec).max() < SLIP_MAX
+    assert np.all(metrics.swing_foot_gap(rec)[BRISK_ASKS[0]:].min(axis=0) >= PIVOT_GAP)
