@@ -253,14 +253,16 @@ SPRINT = replace(
     pelvis_fall_deep=0.7,
     landing_knee=math.radians(14.0),  # the swing leg a little less straight as it lands: the knee turns
     # less in the frame after the landing, as the pelvis comes down onto it (at 12 deg: 15 deg a frame)
-    swing_pitch_early=-0.5,  # (the run's -0.85 left the sprint's swing ankle at 5 deg, people's 10-20)
+    swing_pitch_early=-0.7,  # (the run's -0.85 left the sprint's swing ankle at 5 deg, people's 10-20; -0.5
+    # with the foot rolling from 13 %: 18.2 deg, the ankle's score 20.2, -0.7: 11.9 and 19.1)
     swing_pitch_late=0.2,  # the swing ankle's peak 26 deg at 0.5 (people's 10-20): 18.5
 )
 """The fast run (:data:`gait_systems.kernels.gaits.SPRINT`): the run's row, but for the push-off, the
 pelvis's fall into mid-stance, the landing knee and the swing foot's pitch handles. The sprint preset
-at 4.5 m/s (with its stance knee of 42 deg) lands with the knee at 21.7 deg, dorsiflexes the ankle 29.4 deg
-in stance and turns no joint more than 13.6 deg a frame (``tests/gait/test_run_scores.py``; the run's row
-with the derived stance knee of 46 deg: 27.6, 33.0 and 17.2)."""
+at 4.5 m/s (with its stance knee of 40.5 deg, the hips 20 cm past the heel at mid-stance) lands with the
+knee at 21.6 deg, dorsiflexes the ankle 28.5 deg in stance, travels 5.2 cm and turns no joint more than
+13.3 deg a frame (``tests/gait/test_run_scores.py``; the run's row with the derived stance knee of 46 deg:
+27.6, 33.0 and 17.2)."""
 
 SHAPES: Array = np.stack([WALK.as_array(), RUN.as_array(), SPRINT.as_array()])
 """One row per gait of :data:`gait_systems.kernels.gaits.GAITS`, in their order."""

@@ -191,7 +191,9 @@ SPRINT = GaitTable(
     phase_names=RUN.phase_names,
     # stance 30 % of the cycle (people's at 4.5-5 m/s: 28-33 %, Novacheck 1998): at the run's 36 % a 4.5 m/s
     # stride carried the hips so far past the pushing foot that the pelvis sank 7 cm to keep it in reach
-    phase_starts=(0.0, 0.05, 0.14, 0.30),
+    # rolling onto the ball from 13 %: the sprint preset's hips, 20 cm past the heel at mid-stance for a
+    # higher flight (``pelvis_midstance_offset``), dorsiflexed the ankle 30.6 deg with its foot flat to 14 %
+    phase_starts=(0.0, 0.05, 0.13, 0.30),
     foot=RUN.foot,
     leg_offsets=RUN.leg_offsets,
     key_times=(0.15, 0.40, 0.65, 0.90),

@@ -41,9 +41,10 @@ with the walk's swing foot pitch handles: 16.0, 17.5, 14.5, 16.1 and 10.9, 19.8,
 SPRINT_STEP_MAX = 15.0
 """Degrees a 60 Hz frame no sagittal joint of the sprint may turn."""
 
-PRESET_PROFILE = {"jog": 14.9, "run": 11.8, "sprint": 19.5}
-"""The most each running preset's three scores' RMS may be: today's (14.2, 11.0, 18.7) plus 0.7-0.8 deg
-(before the run's heel rose from the push-off's start: 14.1, 11.1; before the tips were followed and the
+PRESET_PROFILE = {"jog": 14.9, "run": 11.8, "sprint": 19.6}
+"""The most each running preset's three scores' RMS may be: today's (14.2, 11.0, 18.8) plus 0.7-0.8 deg
+(before the run's heel rose from the push-off's start: 14.1, 11.1; the sprint's 18.7 before its pelvis
+travel came into people's range; before the tips were followed and the
 run's swing foot pitched -0.85 / 0.8: 13.7, 11.6, 18.7; with the walk's swing foot pitch handles 16.4,
 15.2, 22.5; with the derived heel kick, and the sprint with the run's shape row: 19.9 at 2.5 m/s, 19.3,
 26.8)."""
@@ -134,20 +135,21 @@ def test_a_run_scores_within_todays_bounds(speed: float) -> None:
 
 
 def test_the_sprint_lands_and_pushes_off_in_peoples_ranges() -> None:
-    """The sprint preset (4.5 m/s, the sprint's own shape row, a stance knee of 42 deg): the knee lands
-    10-25 deg bent (21.7 today) and peaks 35-50 in stance (48.2), the ankle dorsiflexes 15-30 deg in stance
-    (29.4), and no sagittal joint turns 15 deg in a 60 Hz frame (13.6). With the run's row and the
-    derived stance knee (46) it landed at 27.6 deg, dorsiflexed 33.0 and turned the knee 17.2 deg a frame.
-    The pelvis travels 4.5 cm (people's 5-10): the flight's top is as high as the landing leg reaches, so
-    the shallower stance knee that keeps the ankle in costs travel."""
+    """The sprint preset (4.5 m/s, the sprint's own table and shape row, a stance knee of 40.5 deg, the hips
+    20 cm past the heel at mid-stance): the knee lands 10-25 deg bent (21.6 today) and peaks 35-50 in stance
+    (48.6), the ankle dorsiflexes 15-30 deg in stance (28.5), the pelvis travels 5-10 cm (5.2) and no sagittal
+    joint turns 15 deg in a 60 Hz frame (13.3). With the run's row and the derived stance knee (46) it landed
+    at 27.6 deg, dorsiflexed 33.0 and turned the knee 17.2 deg a frame; with a stance knee of 42, the hips
+    the derived 18 cm past the heel and the foot flat to 14 % of the cycle it travelled 4.5 cm: the flight's
+    top is as high as the landing leg reaches, and the heel landing 2 cm nearer the hips lets it reach
+    higher."""
     trace = _trace(gs.run_presets["sprint"])
     marks = running_landmarks(trace)
     assert marks["speed_m_s"] == pytest.approx(4.5, rel=0.03)
     for key in ("knee_contact_deg", "knee_stance_peak_deg", "knee_swing_peak_deg",
-                "ankle_stance_dorsiflexion_peak_deg", "flights_per_cycle"):
+                "ankle_stance_dorsiflexion_peak_deg", "flights_per_cycle", "pelvis_travel_cm"):
         lo, hi = RUN_BOUNDS[key]
         assert lo <= marks[key] <= hi, (key, marks[key])
-    assert marks["pelvis_travel_cm"] >= 4.2
     settled = int(round(1.5 * 60))
     for leg in (0, 1):
         angles = lab_angles(trace, leg)
@@ -158,8 +160,8 @@ def test_the_sprint_lands_and_pushes_off_in_peoples_ranges() -> None:
 @pytest.mark.parametrize("name", sorted(PRESET_PROFILE))
 def test_the_running_presets_score_within_todays_bounds(name: str) -> None:
     """Each preset's RMS within today's bound, its swing ankle within people's peak and its stance ankle and
-    knee peaks in people's ranges (jog / run / sprint: ankle 21.4 / 28.3 / 29.4 deg, knee 48.6 / 48.4 /
-    48.2; the run's ankle was 32.3 with its foot flat to 17 % of the cycle)."""
+    knee peaks in people's ranges (jog / run / sprint: ankle 21.4 / 28.3 / 28.5 deg, knee 48.6 / 48.4 /
+    48.6; the run's ankle was 32.3 with its foot flat to 17 % of the cycle)."""
     trace = _trace(gs.run_presets[name])
     report = run_scores(trace, build_gait_rig(canonical_model()).hip_height)
     assert report.profile_score <= PRESET_PROFILE[name], report.scores
