@@ -13,7 +13,8 @@ recorded every frame); :func:`measure` gives the issue's figures: the closest tw
 came, the share of close pair-frames (pairs within :data:`CLOSE_PAIR` m of each other that frame)
 under 0.5 m apart, each walker's time to its goal over its straight walking time (distance at its
 own speed), heading-change reversals (the most within any second: more than 2 is jitter) and the
-planted feet's slip. :mod:`benchmarks.orca` runs the same scenarios with ORCA's ideal disc agents.
+planted feet's slip, and which of the issue's bounds a run breaks (:func:`broken`). :mod:`benchmarks.orca`
+runs the same scenarios with ORCA's ideal disc agents.
 
 Run: ``python -m benchmarks.crowd_scenarios [--only crossing corridor circle shared] [--scale 1.0]
 [--orca]``.
@@ -277,6 +278,19 @@ def measure(run: ScenarioRun) -> dict[str, float]:
             "cpu_ms_per_frame": 1000.0 * run.cpu_s / run.hips.shape[0]}
 
 
+BOUNDS = ("contact", "touch", "late", "jitter", "slip")
+"""The issue's bounds by name (:func:`broken`): hips never under :data:`CONTACT`, under :data:`TOUCH`
+in at most 1 % of close pair-frames, every walker at its goal within :data:`TIME_FACTOR`, no more than
+2 heading reversals in any second, planted feet sliding under 3 mm."""
+
+
+def broken(m: dict) -> list[str]:
+    """The names of :data:`BOUNDS` the figures ``m`` (:func:`measure`) break, in that order."""
+    fails = (m["closest_m"] < CONTACT, m["under_0.5_share"] > 0.01, m["reached"] < m["walkers"],
+             m["most_reversals_1s"] > 2, m["planted_slip_m"] >= 0.003)
+    return [name for name, fail in zip(BOUNDS, fails, strict=True) if fail]
+
+
 def scaled(name: str, scale: float) -> Scenario:
     """Scenario ``name`` with its walker count times ``scale`` (the tests run smaller crowds)."""
     if name == "crossing":
@@ -297,7 +311,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     keys = ("walkers", "closest_m", "under_0.5_share", "worst_time_factor", "mean_time_factor", "reached",
             "most_reversals_1s", "planted_slip_m", "cpu_ms_per_frame")
-    print("scenario   who     " + " ".join(f"{k:>17}" for k in keys))
+    print("scenario   who     " + " ".join(f"{k:>17}" for k in keys) + "  bounds broken")
     for name in args.only:
         scenario = scaled(name, args.scale)
         runs = [("walkers", run_scenario(scenario))]
@@ -308,7 +322,7 @@ def main(argv: list[str] | None = None) -> int:
         for who, run in runs:
             m = measure(run)
             cells = (f"{m[k]:>17.3f}" if isinstance(m[k], float) else f"{m[k]:>17}" for k in keys)
-            print(f"{name:10} {who:7} " + " ".join(cells), flush=True)
+            print(f"{name:10} {who:7} " + " ".join(cells) + f"  {', '.join(broken(m)) or 'none'}", flush=True)
     return 0
 
 

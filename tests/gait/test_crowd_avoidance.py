@@ -15,15 +15,12 @@ from benchmarks import crowd_scenarios as cs
 
 def assert_safe(figures: dict) -> None:
     """The bounds a crowd must never break: spacing, no turning back and forth, no sliding feet."""
-    assert figures["closest_m"] >= cs.CONTACT, figures
-    assert figures["under_0.5_share"] <= 0.01, figures
-    assert figures["most_reversals_1s"] <= 2, figures
-    assert figures["planted_slip_m"] < 0.003, figures
+    assert not set(cs.broken(figures)) - {"late"}, figures
 
 
 def assert_arrived(figures: dict) -> None:
     """Every walker at its goal within :data:`cs.TIME_FACTOR` of its straight walking time."""
-    assert figures["reached"] == figures["walkers"], figures
+    assert "late" not in cs.broken(figures), figures
     assert figures["worst_time_factor"] <= cs.TIME_FACTOR, figures
 
 
@@ -90,6 +87,11 @@ def test_the_measures_count_what_they_say() -> None:
     hips[:, 2, 0] = 10.0
     closest, under, pairs = cs.pair_figures(hips)
     assert closest == pytest.approx(0.3) and pairs == 3 and under == pytest.approx(2 / 3)
+    met = {"walkers": 2, "closest_m": 0.4, "under_0.5_share": 0.01, "reached": 2, "most_reversals_1s": 2,
+           "planted_slip_m": 0.002}
+    assert cs.broken(met) == []
+    assert cs.broken({**met, "closest_m": 0.3, "reached": 1, "planted_slip_m": 0.003}) == \
+        ["contact", "late", "slip"]
     zigzag = np.zeros((61, 1))
     zigzag[1::2, 0] = 0.01  # a turn one way, then back, every frame
     assert cs.reversals_per_second(zigzag)[0] >= 58
