@@ -12,11 +12,18 @@ from gait_systems.kernels import clock, gait_shape, pelvis
 from gait_systems.kernels.footholds import flat_foot
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
 from gait_systems.kernels.gaits import TABLES
-from gait_systems.kernels.heel_off import heel_off_base, heel_off_foot
+from gait_systems.kernels.heel_off import heel_off_base, heel_off_foot, people_foot
 from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
 from gait_systems.kernels.legs import foot_points
 from gait_systems.kernels.planning import PELVIS_DUE, SIDE
-from gait_systems.kernels.reach import REACH_MARGIN, double_support_drop, stance_reach_drop, trailing_heel_off
+from gait_systems.kernels.reach import (
+    REACH_MARGIN,
+    double_support_drop,
+    ground_roughness,
+    stance_reach_drop,
+    step_level,
+    trailing_heel_off,
+)
 from gait_systems.kernels.swing import LANDING_PITCH
 
 Array = np.ndarray
@@ -73,12 +80,18 @@ def start_walking(a: dict[str, Array], slot: int, eff: dict[str, Array],
     land_ankle = holds[0] - apply(yaw_pitch_matrix(yaws[0], pitch[0] + LANDING_PITCH),
                                   a["heel_off_ms"][slot, 0])
     leg_len = a["thigh_len"][slot] + a["shin_len"][slot]
-    a["ho_base"][slot] = heel_off_base(step, leg_len, np.linalg.norm(a["toe_off_ms"][slot], axis=-1))
+    ball = np.linalg.norm(a["toe_off_ms"][slot], axis=-1)
+    a["ho_base"][slot] = heel_off_base(step, leg_len, ball)
+    # the right heel-off's shape row for its ground, as the step planning chooses it (kernels/reach.py)
+    level = step_level(ground_roughness(toe[1:], holds[:1], ground), holds[:1, 1] - holds[1:, 1], np.ones(1),
+                       a["travel_yaw"][slot:slot + 1], people_foot(leg_len[1:], ball[1:]))
+    a["ho_level"][slot, 1] = level[0]
+    row = gait_shape.blend_rows(a["gait"][slot:slot + 1], level)
     trail_ankle, trail_reach = trailing_heel_off(toe[1:], yaws[1:], pitch[1:], a["ho_knee0"][slot, 1:],
                                                  a["ho_base"][slot, 1:], a["cycle_s"][slot:slot + 1],
                                                  a["toe_off_ms"][slot, 1:],
                                                  a["toe_len"][slot, 1:], a["thigh_len"][slot, 1:],
-                                                 a["shin_len"][slot, 1:])
+                                                 a["shin_len"][slot, 1:], shape=row)
     reach = leg_len * REACH_MARGIN
     hip_rel = a["rest_rel_ms"][slot, [CJ["thigh.L"], CJ["thigh.R"]]]
     # the left hip at its mid-stance key with the pelvis turned and listed there, as planning has it
@@ -99,7 +112,7 @@ def start_walking(a: dict[str, Array], slot: int, eff: dict[str, Array],
     ankle_right, pitch_right, bend_right = heel_off_foot(
         toe[1], yaws[1], pitch[1], a["ho_knee0"][slot, 1], a["ho_base"][slot, 1], u_right,
         a["toe_off_ms"][slot, 1], a["toe_len"][slot, 1], hip_right, a["thigh_len"][slot, 1],
-        a["shin_len"][slot, 1])
+        a["shin_len"][slot, 1], row[0])
     a["ho_lift"][slot, 1] = pitch[1] - pitch_right
     # the feet posed as their phases have them (the left toes up about the landed heel, the right
     # heel raised): a far walker (level of detail) shows this pose until its first update

@@ -104,6 +104,24 @@ class WalkShape:
         swing_pitch_early, swing_pitch_late: the swing foot pitch curve's handles, as shares of the way
             from push-off to landing (:func:`gait_systems.kernels.curves.swing_rotation_curve`; the
             run's -0.3 and 1.0: the foot pitches on down after toe off and comes up late).
+        swing_pitch_long: added to ``swing_pitch_early`` per unit of ``base / BASE_LIFT - 1`` (from -1 to 1)
+            of the swinging leg's heel-off (:func:`gait_systems.kernels.heel_off.stride_excess`): a long
+            stride's foot leaves the ground more plantar flexed, and the early handle's share of its
+            longer way held it down through mid-swing (``brisk``'s swing ankle 5-8 deg under people's at
+            64-84 % of the cycle); a short stride's came up too soon (``stroll``'s 7-12 deg over at 64-72 %).
+        trail_from: leg phase time from which the double-support drop checks the trailing leg's reach
+            (:func:`gait_systems.kernels.reach.trailing_heel_off`; its
+            :data:`~gait_systems.kernels.reach.TRAIL_T` instants before it leave the pelvis's height
+            alone). Long-lever feet need 0.44 (before it the pelvis dragged their pinned toes 18-34 mm,
+            issue 7); on level ground a people-like foot's heel
+            rises above its floor there as the knee's course asks, and checking it at the floor's rise
+            held the pelvis 2-3 cm low through double support (the trailing knee 10-17 deg over people's
+            at 44-52 % of the cycle, normal to ``for_speed(1.4)``).
+        trail_reach: share of thigh + shin the trailing leg may stretch to at toe off in the
+            double-support drop (:func:`gait_systems.kernels.reach.double_support_margins`; 0.97: the knee
+            about 28 deg off straight). At :data:`~gait_systems.kernels.reach.REACH_MARGIN` a leg met full
+            reach there on rough ground and stairs, and its knee, near straight, turned 10-37 deg in a
+            frame as the pelvis kept moving (issue 4's joint-jump measure).
     """
 
     pelvis_fall: float = 0.28
@@ -138,6 +156,9 @@ class WalkShape:
     swing_pitch_late: float = curves.SWING_ROTATION_HANDLES[1]
     floor_from_long: float = 0.0
     floor_power_long: float = 0.0
+    swing_pitch_long: float = 0.0
+    trail_from: float = 0.44
+    trail_reach: float = 0.97
 
     def as_array(self) -> Array:
         """The table ``(K,)`` the kernels read, in field order."""
@@ -151,13 +172,14 @@ NAMES: tuple[str, ...] = tuple(f.name for f in fields(WalkShape))
  FLOOR_POWER, FLOOR_FROM_SLOW, FORWARD_1, FORWARD_2, LANDING_KNEE, TRIM_FROM, TRIM_SLOPE, EARLY_KNEE,
  EARLY_FULL, LIFT_RATE, LOWER_SHARE, TOE_RETURN, LOW_KEY_SPEED, HIGH_KEY_SPEED,
  FLOOR_SHARE, PELVIS_FALL_DEEP, DEEP_FALL_FROM, DEEP_FALL_FULL, SWING_GLIDE, SWING_SETTLE,
- SWING_PITCH_EARLY, SWING_PITCH_LATE, FLOOR_FROM_LONG, FLOOR_POWER_LONG) = range(len(NAMES))
+ SWING_PITCH_EARLY, SWING_PITCH_LATE, FLOOR_FROM_LONG, FLOOR_POWER_LONG, SWING_PITCH_LONG, TRAIL_FROM,
+ TRAIL_REACH) = range(len(NAMES))
 """Table indices, one per :class:`WalkShape` field."""
 
 BLENDED = ("knee_terminal", "knee_toe_off", "knee_rise", "knee_shape", "knee_entry", "floor_from",
            "floor_power", "floor_from_slow", "floor_share", "floor_from_long", "floor_power_long",
            "lift_rate", "lower_share", "swing_glide", "swing_settle", "swing_pitch_early", "swing_pitch_late",
-           "forward_1", "forward_2", "landing_knee")
+           "forward_1", "forward_2", "landing_knee", "swing_pitch_long", "trail_from", "trail_reach")
 """The fields a step reads from its own shape row, blended by how even its ground is
 (:func:`blend_rows`): the heel-off's (its floor, knee course and rate, read by the legs stage through the
 leg's ``ho_level``) and the swing's (its curves, built at planning, and its forward travel, read by the
@@ -170,7 +192,7 @@ LEVEL_FIT: dict[str, float] = {
     "floor_from_long": -0.3,
     "knee_terminal": math.radians(3.84),
     "knee_rise": 0.4914,
-    "lift_rate": math.radians(495.0),
+    "lift_rate": math.radians(510.0),
     "forward_2": 0.979,
     "swing_glide": 0.396,
     "swing_settle": 0.29,
@@ -180,14 +202,19 @@ LEVEL_FIT: dict[str, float] = {
     "pelvis_rise": 0.45,
     "high_key_speed": 0.968,
     "landing_knee": math.radians(4.2),
+    "swing_pitch_long": 0.3,
+    "trail_from": 0.52,
+    "trail_reach": 0.99,
 }
 """The level walk's departures from the field defaults, fitted to people's joint angles at their own pace
-on level ground (``python -m benchmarks.walk_fit``, knee / ankle / thigh Gait Variable Scores of the worse
-leg, 16 s: normal 7.1 / 3.6 / 4.0 -> 3.8 / 4.3 / 3.3, stroll 7.4 / 4.9 / 4.1 -> 4.1 / 5.1 / 3.2, brisk 8.2 /
-5.1 / 5.5 -> 5.9 / 5.0 / 4.6). Its :data:`BLENDED` fields: the trailing heel held down later and rising
-faster (``floor_power``, ``lift_rate``) so the knee stays nearly straight to 48 % of the cycle, a straighter
-stance and landing knee, the swing foot lower and level later in terminal swing (``forward_2``, the
-glide and pitch handles); the pelvis's (read by every walk): it falls later into double support and
+on level ground (``python -m benchmarks.walk_fit``; knee / ankle / thigh Gait Variable Scores of the worse
+leg, 14 s, defaults -> these: normal 7.1 / 3.6 / 4.0 -> 2.9 / 3.3 / 3.0, stroll 7.4 / 4.9 / 4.1 -> 4.1 /
+4.2 / 3.4, brisk 8.2 / 5.1 / 5.5 -> 4.9 / 4.4 / 4.3). Its :data:`BLENDED` fields: the trailing heel held
+down later and rising faster (``floor_power``, ``lift_rate``) so the knee stays nearly straight to 48 % of
+the cycle, the double support's pelvis as high as the trailing leg's reach allows once its heel rises
+as the knee's course asks (``trail_from``, ``trail_reach``), a straighter stance and landing knee, the
+swing foot lower and level later in terminal swing (``forward_2``, the glide and pitch handles, the early
+one going with the stride); the pelvis's (read by every walk): it falls later into double support and
 leaves it slower."""
 
 WALK = replace(WalkShape(), **LEVEL_FIT)

@@ -129,6 +129,13 @@ def people_foot(leg_len: Array, ball_len: Array) -> Array:
                       / np.maximum(np.asarray(ball_len, dtype=float), 1e-9))
 
 
+def stride_excess(base: Array) -> Array:
+    """How much longer ``(...)`` in [-1, 1] than the walk's own the stride of a heel-off is whose least
+    rise at toe off is ``base`` (:func:`heel_off_base`): ``base / BASE_LIFT - 1`` (negative for shorter
+    strides; the floor's ``..._long`` fields read its positive part)."""
+    return np.clip(np.asarray(base, dtype=float) / BASE_LIFT - 1.0, -1.0, 1.0)
+
+
 @jit_inline
 def heel_off_floor_at(base: float, t: float, shape: Array) -> float:
     """Least heel rise (radians) at leg phase time ``t`` of a heel-off foot whose least rise at toe off is

@@ -42,6 +42,7 @@ from gait_systems.kernels.heel_off import (
     knee_reach,
     lift_at_toe_off,
     people_foot,
+    stride_excess,
 )
 from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
 from gait_systems.kernels.pelvis import (
@@ -238,7 +239,8 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     keys[rows, np.mod(k_ds + 1, RING), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
     land_reach = knee_reach(thigh, shin, gait_shape.blend_rows(gait, level)[:, gait_shape.LANDING_KNEE])
-    margin, land_margin = double_support_margins(rough, new_y - hold_other[:, 1], land_reach / (thigh + shin))
+    margin, land_margin = double_support_margins(rough, new_y - hold_other[:, 1], land_reach / (thigh + shin),
+                                                 rows_o[:, gait_shape.TRAIL_REACH])
     base_o = heel_off_base(eff["step"], thigh + shin, np.linalg.norm(toe_off_o, axis=-1))
     # (the heel's rate: a share of it stepping across the facing, kernels/travel.py's lift_share)
     lift_cycle = s["cycle_s"][w] * lift_share(s["travel_yaw"][w])
@@ -353,6 +355,8 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     start_heel = ankle_end + apply(yaw_pitch_matrix(yaw, pitch_start), heel_off)
     ground_start = s["heel_anchor_wf"][w, leg, 1]
     swing_rows_shape = gait_shape.blend_rows(gait, s["swing_level"][w, leg])
+    swing_rows_shape[:, gait_shape.SWING_PITCH_EARLY] += swing_rows_shape[:, gait_shape.SWING_PITCH_LONG] \
+        * stride_excess(s["ho_base"][w, leg])
     height, rotation = build_swing_curves(start_heel[:, 1], ground_start, new_y, pitch_start,
                                           eff["knee_lift"], swing_rows_shape)
     rotation = downhill_landing(rotation, flat_foot(hold_new, yaw_new, heel_off, toe_off, ground)[2])

@@ -26,20 +26,14 @@ REACH_MARGIN = 0.995
 stays about 11 deg off straight, where it would turn fast for small foot moves)."""
 
 
-DS_REACH_MARGIN = 0.97
-"""Share of thigh + shin the landing leg (at heel strike) and the pushing-off leg (at toe off) may
-stretch to in the double-support drop (knee about 28 deg off straight): at :data:`REACH_MARGIN` a leg
-met full reach around those instants on rough ground and stairs, and its knee, near straight, turned
-10-37 deg in a frame as the pelvis kept moving (issue 4's joint-jump measure)."""
-
-
 ROUGH_REACH_MARGIN = 0.91
-""":data:`DS_REACH_MARGIN` over rough ground (knee about 49 deg off straight): where the ground between
+"""The trailing leg's share of thigh + shin in the double-support drop over rough ground (knee about 49 deg
+off straight; on even ground its shape row's ``trail_reach``): where the ground between
 the trailing toes and the new foothold leaves their straight line by :data:`ROUGH_DEPTH` or more (a
 stair's nose, a jag of H = 0.1 ground), the pelvis comes lower through double support, so neither the
 landing knee nor the pushing-off knee meets full reach while the pelvis climbs or falls onto the new
 level, a near-straight knee turning over 10 deg in a frame. Level ground and even ramps keep
-:data:`DS_REACH_MARGIN`: a lower pelvis there deepens the stance knee and ankle beyond people's and
+``trail_reach``: a lower pelvis there deepens the stance knee and ankle beyond people's and
 doubles the pelvis's vertical travel at slow speeds."""
 
 
@@ -92,7 +86,7 @@ TRAIL_U = (TRAIL_T - HEEL_OFF_START) / (SWING_START - HEEL_OFF_START)
 
 def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, knee0: Array, base: Array, cycle_s: Array,
                       toe_off_ms: Array, toe_len: Array, thigh_len: Array, shin_len: Array,
-                      ds_margin: Array | float = DS_REACH_MARGIN,
+                      ds_margin: Array | float | None = None,
                       shape: Array = gait_shape.TABLE) -> tuple[Array, Array]:
     """Trailing leg's ankles ``(N, M, 3)`` at :data:`TRAIL_T`, its heel raised as far as the legs can raise
     it by then (its least rise, :func:`gait_systems.kernels.heel_off.heel_off_floor_at` of ``base``, and from
@@ -100,15 +94,17 @@ def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, knee0: Array, bas
     cycle of ``cycle_s`` ``(N,)`` seconds), and the reach ``(N, M)`` its knee course asks there
     (:func:`gait_systems.kernels.heel_off.heel_off_knee_at`), at toe off up to ``ds_margin`` of thigh + shin
     (a long stride's trailing knee straightens there rather than the pelvis coming down for it: the
-    double-support key shows only half in the pelvis's height at toe off).
+    double-support key shows only half in the pelvis's height at toe off); unbounded at the instants
+    before the row's ``trail_from`` (the heel rises there as the knee's course asks for the hips).
 
     Args:
         toe_wf: ``(N, 3)`` pinned toes; yaw, pitch: ``(N,)`` the flat foot's; knee0: ``(N,)`` the knee's
             flexion as heel-off began; toe_off_ms: ``(N, 3)`` toe point from the ankle; toe_len: ``(N,)``
             the toes' length (:func:`gait_systems.kernels.heel_off.heel_off_ankle_into`); thigh_len,
             shin_len: ``(N,)``; ds_margin: share of thigh + shin allowed at toe off, ``(N,)`` or one for all
-            (:func:`double_support_margins`); shape: the leg's heel-off shape row ``(K,)`` or rows
-            ``(N, K)`` (:func:`gait_systems.kernels.gait_shape.blend_rows`; default the walk's).
+            (:func:`double_support_margins`; None: the row's ``trail_reach``); shape: the leg's heel-off
+            shape row ``(K,)`` or rows ``(N, K)`` (:func:`gait_systems.kernels.gait_shape.blend_rows`;
+            default the walk's).
     """
     rows = gait_shape.rows_of(shape, base.shape[0])[:, None]
     lift = np.minimum(heel_off_floor(base[:, None], TRAIL_T, rows)
@@ -118,8 +114,9 @@ def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, knee0: Array, bas
                            toe_off_ms[:, None], toe_len[:, None])
     reach = knee_reach(thigh_len[:, None], shin_len[:, None],
                        heel_off_knee(knee0[:, None], TRAIL_U[None, :], rows))
-    reach[:, -1] = np.maximum(reach[:, -1], np.reshape(ds_margin, -1) * (thigh_len + shin_len))
-    return ankle, reach
+    margin = rows[:, 0, gait_shape.TRAIL_REACH] if ds_margin is None else np.reshape(ds_margin, -1)
+    reach[:, -1] = np.maximum(reach[:, -1], margin * (thigh_len + shin_len))
+    return ankle, np.where(TRAIL_T[None, :] < rows[:, :, gait_shape.TRAIL_FROM] - 1e-9, np.inf, reach)
 
 
 def ground_roughness(toe_wf: Array, hold_wf: Array, ground: Ground) -> Array:
@@ -166,14 +163,15 @@ def step_level(rough: Array, rise: Array, scale: Array, travel_yaw: Array, foot:
     return ground_level(rough, rise) * own_steps(scale) * ahead * people
 
 
-def double_support_margins(rough: Array, rise: Array, landing: Array) -> tuple[Array, Array]:
+def double_support_margins(rough: Array, rise: Array, landing: Array, trailing: Array) -> tuple[Array, Array]:
     """Shares ``(N,)`` of thigh + shin the trailing leg and the landing leg may stretch to through a
-    step's double support: :data:`DS_REACH_MARGIN` for the trailing leg and ``landing`` (``(N,)``, the
-    share at the shape table's ``landing_knee``) for the landing one on even ground, both
+    step's double support: ``trailing`` (``(N,)``, its heel-off row's ``trail_reach``) for the trailing
+    leg and ``landing`` (``(N,)``, the share at the shape table's ``landing_knee``) for the landing one
+    on even ground, both
     down to :data:`ROUGH_REACH_MARGIN` as the ground's ``rough`` (:func:`ground_roughness`) reaches 1;
     the landing leg's by :data:`STEP_UP_MARGIN` more on rough ground as the new foothold's ``rise``
     reaches :data:`STEP_UP_FULL`."""
-    trailing = DS_REACH_MARGIN - (DS_REACH_MARGIN - ROUGH_REACH_MARGIN) * rough
+    trailing = trailing - (trailing - ROUGH_REACH_MARGIN) * rough
     landing = landing - (landing - ROUGH_REACH_MARGIN) * rough
     return trailing, landing - STEP_UP_MARGIN * rough * np.clip(rise / STEP_UP_FULL, 0.0, 1.0)
 

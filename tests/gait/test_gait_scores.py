@@ -1,9 +1,9 @@
 """The walk scored against people (issue 16): Gait Variable Scores from the public probe.
 
 The simulation is deterministic, so these are tests, not benchmarks. The frontal and transverse bounds
-are the issue's (people's own variation); the sagittal ones are today's figures with under a degree of
-room, a guard against the walk getting further from people (the issue's goal is 5 degrees, which the
-slow and free walks meet and the fast ones' knees do not yet: the README's "How close to people" table
+are the issue's (people's own variation); the sagittal ones are the issue's goal of 5 degrees, which
+every walk here meets, and today's figures with under a degree of room for the slow and free walks'
+knees, a guard against the walk getting further from people (the README's "How close to people" table
 has today's figures, and ``python -m game_demo.report --presets stroll,normal,brisk`` draws them).
 """
 
@@ -22,19 +22,20 @@ SECONDS = 14.0
 WALKS = {**{name: gs.presets[name] for name in ("stroll", "normal", "brisk")},
          **{f"v{v}": gs.GaitParams.for_speed(v) for v in (0.8, 1.1, 1.4, 1.7)}}
 
-SAGITTAL_MOST = {"knee_flexion": 6.5, "ankle_dorsiflexion": 5.8, "thigh_inclination": 5.3}
-"""Largest sagittal Gait Variable Score of any walk and either leg, degrees (today's worst over these 14 s:
-the knee 5.9, ``brisk``'s, the ankle 5.1, ``stroll``'s, the thigh 4.6, ``brisk``'s; people's own: about
-5). Before the level walk's fit (:data:`gait_systems.kernels.gait_shape.LEVEL_FIT`) they were 8.2, 5.1
-and 5.4."""
-KNEE_MOST = {"stroll": 4.8, "v0.8": 4.8, "normal": 4.5, "v1.1": 4.0}
-"""Largest knee Gait Variable Score of the slow and free walks, either leg (today's 4.1, 4.1, 3.8 and 3.3;
-7.4, 7.4, 7.1 and 6.7 before the level walk's fit)."""
+SAGITTAL_MOST = {"knee_flexion": 5.0, "ankle_dorsiflexion": 5.0, "thigh_inclination": 5.0}
+"""Largest sagittal Gait Variable Score of any walk and either leg, degrees: the issue's 5 (today's worst
+over these 14 s: the knee 4.9, ``brisk``'s, the ankle 4.4, ``brisk``'s, the thigh 4.3, ``brisk``'s). Before
+the level walk's fit (:data:`gait_systems.kernels.gait_shape.LEVEL_FIT`) they were 8.2, 5.1 and 5.4; with
+its first values, 5.9, 5.1 and 4.6 (the trailing leg's reach checked from 0.44 of the cycle at the heel's
+floor, :func:`gait_systems.kernels.reach.trailing_heel_off`)."""
+KNEE_MOST = {"stroll": 4.6, "v0.8": 4.6, "normal": 3.5, "v1.1": 3.0, "v1.4": 3.5}
+"""Largest knee Gait Variable Score of the slow and free walks, either leg (today's 4.1, 4.1, 2.9, 2.4 and
+2.9; 7.4, 7.4, 7.1, 6.7 and 6.7 before the level walk's fit)."""
 OTHER_MOST = 4.0
 """Largest frontal or transverse Gait Variable Score (the issue's bound; today's worst 3.6)."""
-PROFILE_MOST = 4.5
-"""Largest Gait Profile Score, the RMS of the seven (today's worst 3.8, ``brisk``'s; 4.6 before the level
-walk's fit)."""
+PROFILE_MOST = 4.0
+"""Largest Gait Profile Score, the RMS of the seven (today's worst 3.4, ``stroll``'s and ``brisk``'s; 4.6
+before the level walk's fit)."""
 
 STRIKE_MOST = 10.5
 """Largest knee flexion at heel strike of either leg, degrees (people's: at most 8; the slow walks struck

@@ -63,7 +63,8 @@ def test_far_walkers_repose_every_interval_frames_and_glide_between(runs):
         # The hips follow the simulation every frame (limbs held relative to them in between).
         np.testing.assert_allclose(on[e][:, hips, :3, 3], off[e][:, hips, :3, 3], atol=1e-4)
         rel = on[e][:, :, :3, 3] - on[e][:, hips, None, :3, 3]
-        changed = np.any(np.abs(np.diff(rel, axis=0)) > 1e-6, axis=(1, 2))
+        # (1e-4 m: the poses are float32, 40 m out a held limb's position rounds by up to 4e-6 m)
+        changed = np.any(np.abs(np.diff(rel, axis=0)) > 1e-4, axis=(1, 2))
         frames = np.nonzero(changed)[0]
         assert frames.size >= (FRAMES - 1) // INTERVAL - 1, f"far walker {e} re-posed {frames.size} times"
         assert np.all(np.diff(frames) == INTERVAL), f"far walker {e} re-posed at frames {frames}"
@@ -73,7 +74,7 @@ def test_far_walkers_repose_every_interval_frames_and_glide_between(runs):
         assert np.max(np.abs(on[e][due][:, legs_free, :3, 3] - off[e][due][:, legs_free, :3, 3])) < 0.2
     # Re-posing is spread: the four far walkers do not all re-pose on the same frames.
     starts = {int(np.nonzero(np.any(np.abs(np.diff(on[e][:, :, :3, 3] - on[e][:, hips, None, :3, 3], axis=0))
-                                    > 1e-6, axis=(1, 2)))[0][0]) % INTERVAL for e in list(off)[4:]}
+                                    > 1e-4, axis=(1, 2)))[0][0]) % INTERVAL for e in list(off)[4:]}
     assert len(starts) > 1
 
 
