@@ -52,8 +52,8 @@ class SteeringProcessor(GaitStage):
         if np.any(across):
             aim[across] = travel.travel_aim(pos[across], p.view("origin_ws")[across], heading[across],
                                             p.view("foothold_wf")[across], p.view("steer_heading")[across])
-        steered, wish_h, wish_v, target, has_target, radius, facing, by_intent = self.wishes.gather(
-            self.gait, pos, aim, heading, own)
+        steered, wish_h, wish_v, target, has_target, radius, facing, by_intent, to_waypoint = \
+            self.wishes.gather(self.gait, pos, aim, heading, own)
         p.view("steer_wish")[:] = wish_v  # (a wish past the run speed runs: gait_systems/intent_gaits.py)
         # facing apart from the walking heading (issue 23), walking gaits only (a runner runs where it heads)
         walks = TABLES.planner[p.view("gait")] == WALK_PLANNER
@@ -79,9 +79,12 @@ class SteeringProcessor(GaitStage):
         # a sharp turn asked while walking: stop (braking, free_v kept), then turn on the spot, then walk out
         spot = p.view("steer_spot")
         # (walking a WalkIntent's heading, neither faced nor aimed, not asked to stop)
-        headed = by_intent & walks & ~faced & ~has_target & (wish_v >= steering.STOP_SPEED)
+        walking_on = walks & ~faced & (wish_v >= steering.STOP_SPEED)
+        headed = by_intent & walking_on & ~has_target
+        # (or a path's corner, its next waypoint a stride or more away: travel.path_corner)
+        free = headed | (walking_on & travel.path_corner(to_waypoint, step_len))
         pivot = travel.pivoting(steering.wrap_angle(wish - heading), steering.wrap_angle(h - heading), spot,
-                                headed, self._square(spot))
+                                free, self._square(spot))
         v = np.where(pivot, 0.0, v)
         err = steering.pace(h, v, free_v, blocked, steered, wish_v, own, cycle_ref, nominal, p.step_dt,
                             {k: p.view(k) for k in steering.PACE_COLUMNS})

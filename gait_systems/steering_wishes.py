@@ -110,9 +110,10 @@ class WishGatherer:
     def gather(self, gait: GaitWorld, pos: Array, aim: Array, heading: Array,
                own: Array) -> tuple[Array, ...]:
         """Per-walker wishes ``(steered, wish heading, wish speed, target, has target, arrive radius,
-        facing, by intent)`` for the pool's live rows (:func:`wishes.wish_rows`; facing: the heading
-        faced, NaN where the walker faces where it walks; by intent: steered by a WalkIntent, not a
-        PathFollower), a PathFollower's waypoint advanced where its walker's coming step reaches it
+        facing, by intent, to waypoint)`` for the pool's live rows (:func:`wishes.wish_rows`; facing: the
+        heading faced, NaN where the walker faces where it walks; by intent: steered by a WalkIntent, not a
+        PathFollower; to waypoint: how far (m) a PathFollower's present waypoint lies from ``aim``, NaN
+        for the other rows), a PathFollower's waypoint advanced where its walker's coming step reaches it
         (:func:`steering.segment_distance`) and its ``done`` set at the last one."""
         intent_rows, index, rebuilt = self.intents.rows(gait)
         if intent_rows.size:
@@ -132,7 +133,9 @@ class WishGatherer:
             for r, i in zip(path_rows[final], index[final], strict=True):
                 self.paths.comps[i].done = bool(hold[r])
         facing = faced_headings(pos, heading, faces[:, 0], faces[:, 1:]) if looks else faces[:, 0]
-        return steered, wish_h, wish_v, target, has_target, radius, facing, by_intent
+        to_waypoint = np.full(heading.shape[0], np.nan)
+        to_waypoint[path_rows] = np.hypot(*(paths[:, 0:2] - aim[path_rows]).T)
+        return steered, wish_h, wish_v, target, has_target, radius, facing, by_intent, to_waypoint
 
     def _read_intents(self, rebuilt: bool) -> None:
         seen = [(c.heading, c.speed, c.arrive_radius, c.target, c.facing, c.look_at)

@@ -36,7 +36,9 @@ def turning(steered: Array, landing: Array, faced: Array, pivot: Array, has_targ
     once, on the spot (``steer_spot``, kept until it walks off); a braking pivot walker's step planned
     but not begun is planned again as the closing step (``steer_replan``). Also returns the walkers
     stopping to turn where they stand (faced, or with no target to walk to), whose feet must be
-    square before they stand (:func:`hold`). ``a``: the columns :data:`TURN_COLUMNS` (live rows)."""
+    square before they stand (:func:`hold`), and those taking a pivot step (a PathFollower's toward its
+    last waypoint too: its hold began with a foot unturned, which the pivot waited for for good). ``a``:
+    the columns :data:`TURN_COLUMNS` (live rows)."""
     n = err.shape[0]
     turns, squaring = np.empty(n, np.bool_), np.empty(n, np.bool_)
     _turning_rows(np.ascontiguousarray(steered), np.ascontiguousarray(landing), np.ascontiguousarray(faced),
@@ -59,7 +61,7 @@ def _turning_rows(steered: Array, landing: Array, faced: Array, pivot: Array, ha
         if pivot[i] and standing and not spot[i]:  # its step planned but not begun becomes the closing step
             for leg in range(phase.shape[1]):
                 replan[i, leg] = replan[i, leg] or (phase[i, leg] == HEEL_OFF and not closing[i, leg])
-        squaring[i] = steered[i] and speed[i] < STOP_SPEED and (faced[i] or not has_target[i])
+        squaring[i] = steered[i] and speed[i] < STOP_SPEED and (faced[i] or pivot[i] or not has_target[i])
 
 
 def hold(steered: Array, err: Array, pivot: Array, square: Array, step_dt: Array,

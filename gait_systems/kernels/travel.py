@@ -259,16 +259,25 @@ SHARP_TURN = np.radians(90.0)
 
 def pivoting(wish_err: Array, err: Array, spot: Array, free: Array, square: Array) -> Array:
     """Walkers ``(N,)`` taking a pivot step: of those ``free`` to (walking gaits, steered by a WalkIntent's
-    heading and a speed to walk at, no facing or target; one asked to stop and turn turns as it stops, in
-    the steps it has left), those wishing a heading ``wish_err`` (rad, from their own) past
-    :data:`SHARP_TURN`, and those already turning on the spot (``spot``) whose heading error ``err`` is
-    not yet within :data:`gait_systems.kernels.steering.HEADING_TOLERANCE` or whose feet are not yet
-    ``square`` (:func:`feet_square`). Such a walker stops (its frame unturned, the step share shrinking
-    to a closing step beside the planted foot), turns on the spot as to a facing (:data:`STANDING_TURN`
-    a step about :func:`spot_pivot`), then walks out (a foot left turned the old way, stepping off
-    while it turned, passed 3.1 cm from the other)."""
+    heading and a speed to walk at, no facing or target, or a PathFollower's at a corner,
+    :func:`path_corner`; one asked to stop and turn turns as it stops, in the steps it has left), those
+    wishing a heading ``wish_err`` (rad, from their own) past :data:`SHARP_TURN`, and those already
+    turning on the spot (``spot``) whose heading error ``err`` is not yet within
+    :data:`gait_systems.kernels.steering.HEADING_TOLERANCE` or whose feet are not yet ``square``
+    (:func:`feet_square`). Such a walker stops (its frame unturned, the step share shrinking to a closing
+    step beside the planted foot), turns on the spot as to a facing (:data:`STANDING_TURN` a step about
+    :func:`spot_pivot`), then walks out (a foot left turned the old way, stepping off while it turned,
+    passed 3.1 cm from the other)."""
     sharp = np.abs(wish_err) > SHARP_TURN
     return free & (sharp | (spot & ((np.abs(err) >= HEADING_TOLERANCE) | ~square)))
+
+
+def path_corner(to_waypoint: Array, stride: Array) -> Array:
+    """Which PathFollower walkers ``(N,)`` may take a pivot step (:func:`pivoting`) at a corner of their
+    path: those whose present waypoint lies ``to_waypoint`` (m; NaN: no path) a ``stride`` (m) or more
+    away. A waypoint nearer than that is passed in an arc however far round it lies (a circle's waypoints
+    half a metre apart came past 90 degrees from the heading as the walker's step reached them)."""
+    return to_waypoint >= stride
 
 
 SIDE_SPEED = 0.8

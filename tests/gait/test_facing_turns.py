@@ -120,3 +120,35 @@ def test_brisk_pivots_keep_the_joints_smooth_at_every_moment_of_the_stride(adult
     assert np.all(worst < np.degrees(JUMP_MAX)), dict(zip(BRISK_ASKS, np.round(worst, 1), strict=True))
     assert metrics.planted_slip(rec).max() < SLIP_MAX
     assert np.all(metrics.swing_foot_gap(rec)[BRISK_ASKS[0]:].min(axis=0) >= PIVOT_GAP)
+
+
+CORNERS = (100.0, 135.0, 180.0, -135.0)
+"""Corners (degrees, positive to the left) of PathFollowers' paths: 4 m ahead, then 5 m on."""
+
+CORNER_PAST = 0.5
+"""Furthest (m) past a sharp corner of its path a walker's pelvis goes along the way it came: 0.04-0.29
+now (a pivot step), -0.30-0.21 in the arc, which cut the corner inside."""
+
+
+def test_path_followers_pivot_at_sharp_corners(adult_character) -> None:
+    """Past 90 degrees a PathFollower's walker pivots at the corner as a WalkIntent's does
+    (``travel.path_corner``); in the arc the swing passed 0.5-3.4 cm from the stance foot (7.5 now)."""
+    esper.switch_world("gait-facing-path-corners")
+    gs.install_gait_systems(flat_profile())
+    ends = []
+    for k, turn in enumerate(CORNERS):
+        h, z = math.radians(turn), 8.0 * k
+        ends.append((4.0 + 5.0 * math.cos(h), z - 5.0 * math.sin(h)))
+        e = gs.spawn_walker(adult_character, gs.presets["normal"], position=(0.0, z), heading=0.0)
+        esper.add_component(e, gs.PathFollower(waypoints=[(4.0, z), ends[-1]]))
+    rec = record_walk(12 * 60)
+    esper.switch_world("default")
+    esper.delete_world("gait-facing-path-corners")
+    gap = metrics.swing_foot_gap(rec).min(axis=0)
+    assert np.all(gap >= PIVOT_GAP), dict(zip(CORNERS, np.round(gap * 100, 1), strict=True))
+    past = rec.joints_ws[:, :, 0, 0].max(axis=0) - 4.0
+    assert np.all(past < CORNER_PAST), dict(zip(CORNERS, np.round(past, 2), strict=True))
+    off = np.hypot(*(rec.joints_ws[-1, :, 0, ::2] - np.array(ends)).T)
+    assert np.all(off < 0.3), dict(zip(CORNERS, np.round(off, 2), strict=True))  # it walked out to the end
+    assert np.degrees(metrics.joint_angle_steps(rec)).max() < np.degrees(JUMP_MAX)
+    assert metrics.planted_slip(rec).max() < SLIP_MAX
