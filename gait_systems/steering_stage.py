@@ -159,10 +159,11 @@ class SteeringProcessor(GaitStage):
         """The wished heading and speed ``h``, ``v`` ``(N,)`` bent by :func:`avoid_query.avoid_neighbours`
         among the walkers simulated now and, with level of detail narrowing the pool, the others as
         obstacles at their last place and motion (``heading`` ``(N,)``: where each walks now). The
-        avoidance answers the walkers a foot of which ``landed`` (the frame turns), the ``fresh`` ones,
+        avoidance answers the walkers a foot of which ``landed`` (the frame turns), the ``fresh`` ones and
         those it last answered :data:`avoid_query.AVOID_REFRESH` ago and those whose last answer no longer
-        passes its velocity tests against their nearest (:func:`avoid_query.held_clear`); the others keep
-        it as a bend of their wished heading and a share of their wished speed (``avoid_bend``,
+        passes its velocity tests against their nearest (:func:`avoid_query.held_clear`, of the pool
+        :class:`avoid_query.NeighbourPools` keeps; an asking walker's is searched anew); the others
+        keep it as a bend of their wished heading and a share of their wished speed (``avoid_bend``,
         ``avoid_share``)."""
         p = self.pool
         n = h.size
@@ -173,21 +174,25 @@ class SteeringProcessor(GaitStage):
         age[fresh] = avoid_query.AVOID_REFRESH * (p.view("entity")[fresh] % 3) / 3.0
         bend, share = p.view("avoid_bend"), p.view("avoid_share")
         held_h, held_v = h + bend, v * share
-        held = np.nonzero(steered & ~due)[0]
-        if held.size == 0 and not np.any(due):
+        if not np.any(steered):
             return h, v
         join = self._with_others
         pos, now_h, now_v, clearance = join(pos, 0), join(heading, 1), join(p.view("steer_speed"), 2), \
             join(p.view("clearance"), 3)
         wish_h, wish_v = join(h, 1), join(v, 2)
+        pools, reach = self.__dict__.setdefault("avoid_pools", avoid_query.NeighbourPools()), \
+            avoid_query.reach(clearance)
+        near = pools.update(pos, due, steered, p.view("entity"), p.step_dt, reach)
+        held = np.nonzero(steered & ~due)[0]
         if held.size:
             again = held[~avoid_query.held_clear(pos, held, join(held_h, 1), join(held_v, 2), wish_h, wish_v,
-                                                 clearance, now_h, now_v)]
+                                                 clearance, now_h, now_v, near)]
             due[again], age[again] = True, 0.0
+            pools.search(pos, again, reach)
         if np.any(due):
             new_h, new_v = avoid_query.avoid_neighbours(
                 pos, wish_h, wish_v, join(due), clearance, now_heading=now_h, now_speed=now_v,
-                target_xz=join(target), has_target=join(has_target))
+                target_xz=join(target), has_target=join(has_target), pool=near)
             new_h, new_v = new_h[:n], new_v[:n]
             bend[due] = steering.wrap_angle(new_h - h)[due]
             share[due] = avoid_query.speed_share(new_v, v)[due]

@@ -27,7 +27,7 @@ import math
 import numpy as np
 from numba import prange
 
-from engine.maths.compiled import block_span, jit, jit_inline, jit_threaded, row_blocks, wrap_value
+from engine.maths.compiled import block_span, jit_inline, jit_threaded, row_blocks, wrap_value
 
 Array = np.ndarray
 
@@ -181,10 +181,11 @@ def _force_into(i: int, idx: Array, pos: Array, now_x: Array, now_z: Array, head
 
 @jit_inline
 def _urgent_into(i: int, pool: Array, pos: Array, now_x: Array, now_z: Array, clearance: Array,
-                 score: Array, idx: Array) -> None:
+                 score: Array, idx: Array, by_time: bool) -> None:
     """Row ``i`` of ``idx`` ``(N, K)``: the ``K`` neighbours of ``pool[i]`` (nearest first, -1 padded)
     whose hips would come nearest, soonest, at the present motions (gap at the closest approach within
-    :data:`HORIZON`, over the pair's clearance, plus the time to it over the horizon), most urgent first."""
+    :data:`HORIZON`, over the pair's clearance, plus the time to it over the horizon), most urgent first;
+    not ``by_time``: the ``K`` nearest now, nearest first (``score``: scratch of ``K``)."""
     k = idx.shape[1]
     found = 0
     for m in range(pool.shape[1]):
@@ -192,22 +193,33 @@ def _urgent_into(i: int, pool: Array, pos: Array, now_x: Array, now_z: Array, cl
         if j < 0:
             break
         px, pz = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
+        if not by_time:
+            found = _keep_least(i, found, px * px + pz * pz, j, score, idx)
+            continue
         wx, wz = now_x[i] - now_x[j], now_z[i] - now_z[j]
         a = wx * wx + wz * wz
         t = min(max((wx * px + wz * pz) / a, 0.0), HORIZON) if a > 1e-12 else 0.0
         gx, gz = px - wx * t, pz - wz * t  # (sqrt, not hypot: this loop is half the kernel's time)
         u = math.sqrt(gx * gx + gz * gz) / (0.5 * (clearance[i] + clearance[j])) + t / HORIZON
-        if found == k and u >= score[k - 1]:
-            continue
-        slot = found if found < k else k - 1
-        while slot > 0 and score[slot - 1] > u:
-            score[slot], idx[i, slot] = score[slot - 1], idx[i, slot - 1]
-            slot -= 1
-        score[slot], idx[i, slot] = u, j
-        if found < k:
-            found += 1
+        found = _keep_least(i, found, u, j, score, idx)
     for m in range(found, k):
         idx[i, m] = -1
+
+
+@jit_inline
+def _keep_least(i: int, found: int, key: float, j: int, keys: Array, idx: Array) -> int:
+    """Neighbour ``j`` of score ``key`` into row ``i`` of ``idx`` ``(N, K)``, whose first ``found`` entries
+    hold the least scores so far (``keys`` ``(K,)``), least first, where it is among the ``K`` least;
+    returns how many entries hold neighbours now."""
+    k = idx.shape[1]
+    if found == k and key >= keys[k - 1]:
+        return found
+    slot = found if found < k else k - 1
+    while slot > 0 and keys[slot - 1] > key:
+        keys[slot], idx[i, slot] = keys[slot - 1], idx[i, slot - 1]
+        slot -= 1
+    keys[slot], idx[i, slot] = key, j
+    return found + 1 if found < k else k
 
 
 @jit_threaded
@@ -241,7 +253,7 @@ def _avoid_row(i: int, pos: Array, heading: Array, speed: Array, clearance: Arra
     wish = out_v[i]
     if wish < STOP_SPEED:
         return  # a walker wishing to stand keeps its wished heading (and may turn on the spot)
-    _urgent_into(i, pool, pos, now_x, now_z, clearance, score, idx)
+    _urgent_into(i, pool, pos, now_x, now_z, clearance, score, idx, True)
     _force_into(i, idx, pos, now_x, now_z, heading, clearance, force)
     ax = wish * math.cos(out_h[i]) + REACTION * force[0]
     az = -wish * math.sin(out_h[i]) + REACTION * force[1]
@@ -408,38 +420,53 @@ def _clear(ux: float, uz: float, near: Array, count: int) -> bool:
     return True
 
 
+HELD_NEIGHBOURS = 6
+"""Nearest neighbours a walker's held answer is checked against at every sub-step between its asks
+(:func:`still_clear`; DetourCrowd's agents weigh 6)."""
+
+
 def still_clear(pos_xz: Array, heading: Array, speed: Array, clearance: Array, asked_h: Array,
-                asked_v: Array, wish_h: Array, wish_v: Array, nearest: Array) -> Array:
-    """Whether each walker's held answer, walking ``asked_h`` at ``asked_v`` ``(N,)``, still holds: it
-    passes the velocity tests of :func:`_safe_speed` against the neighbours ``nearest`` ``(N, K)``
-    (rows, -1 padded; all -1: not asked, True) at their present motions (``heading``, ``speed``
-    ``(N,)``), and, where it is slower than the wish ``wish_h``, ``wish_v`` ``(N,)``, the wish does
-    not (a walker slowed for someone walks on as soon as the way is clear). A walker asked to stand
-    passes the first test. The same tests as a full answer's, on fewer neighbours."""
-    out = np.ones(pos_xz.shape[0], dtype=np.bool_)
-    _still_clear_rows(*(np.ascontiguousarray(a, dtype=float) for a in
-                        (pos_xz, heading, speed, clearance, asked_h, asked_v, wish_h, wish_v)),
-                      np.ascontiguousarray(nearest, dtype=np.int64), out)
+                asked_v: Array, wish_h: Array, wish_v: Array, pool: Array, rows: Array) -> Array:
+    """Whether walkers ``rows`` ``(R,)`` may keep walking their held answers ``asked_h`` at ``asked_v``
+    ``(N,)``, ``(R,)`` bool: each passes the velocity tests of :func:`_safe_speed` against its
+    :data:`HELD_NEIGHBOURS` nearest now, of its ``pool`` row (its nearest at its last ask: the nearest
+    few now are among them), at their present motions (``heading``, ``speed`` ``(N,)``), and, where
+    it is slower than the wish ``wish_h``, ``wish_v`` ``(N,)``, the wish does not (a walker slowed for
+    someone walks on as soon as the way is clear). A walker asked to stand passes the first test; one
+    with an empty pool passes both. The same tests as a full answer's, on fewer neighbours."""
+    out = np.ones(rows.size, dtype=np.bool_)
+    if rows.size:
+        _still_clear_rows(*(np.ascontiguousarray(a, dtype=float) for a in
+                            (pos_xz, heading, speed, clearance, asked_h, asked_v, wish_h, wish_v)),
+                          np.ascontiguousarray(pool, dtype=np.int64),
+                          np.ascontiguousarray(rows, dtype=np.int64), out, row_blocks(rows.size))
     return out
 
 
-@jit
+@jit_threaded
 def _still_clear_rows(pos: Array, heading: Array, speed: Array, clearance: Array, asked_h: Array,
-                      asked_v: Array, wish_h: Array, wish_v: Array, nearest: Array, out: Array) -> None:
+                      asked_v: Array, wish_h: Array, wish_v: Array, pool: Array, rows: Array, out: Array,
+                      blocks: int) -> None:
     n = pos.shape[0]
     now_x, now_z = np.empty(n), np.empty(n)
     for i in range(n):
         now_x[i], now_z[i] = speed[i] * math.cos(heading[i]), -speed[i] * math.sin(heading[i])
-    near = np.empty((TABLE_ROWS, nearest.shape[1]))
-    for i in range(n):
-        if nearest[i, 0] < 0:
-            continue
-        v, w = asked_v[i], wish_v[i]
-        count = _neighbour_table(i, nearest, pos, now_x, now_z, clearance, max(v, w), near)
-        if v >= STOP_SPEED:
-            out[i] = _clear(v * math.cos(asked_h[i]), -v * math.sin(asked_h[i]), near, count)
-        if out[i] and v < w and w >= STOP_SPEED:
-            out[i] = not _clear(w * math.cos(wish_h[i]), -w * math.sin(wish_h[i]), near, count)
+    nearest = np.full((n, HELD_NEIGHBOURS), -1, np.int64)
+    for block in prange(blocks):  # (rows apart: each writes only its own nearest row and out)
+        dist2 = np.empty(HELD_NEIGHBOURS)
+        near = np.empty((TABLE_ROWS, HELD_NEIGHBOURS))
+        lo, hi = block_span(block, blocks, rows.size)
+        for r in range(lo, hi):
+            i = rows[r]
+            if pool[i, 0] < 0:
+                continue
+            _urgent_into(i, pool, pos, now_x, now_z, clearance, dist2, nearest, False)
+            v, w = asked_v[i], wish_v[i]
+            count = _neighbour_table(i, nearest, pos, now_x, now_z, clearance, max(v, w), near)
+            if v >= STOP_SPEED:
+                out[r] = _clear(v * math.cos(asked_h[i]), -v * math.sin(asked_h[i]), near, count)
+            if out[r] and v < w and w >= STOP_SPEED:
+                out[r] = not _clear(w * math.cos(wish_h[i]), -w * math.sin(wish_h[i]), near, count)
 
 
 @jit_inline

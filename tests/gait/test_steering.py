@@ -179,7 +179,7 @@ def test_a_held_avoidance_answer_is_asked_again_when_it_walks_into_someone_or_sl
     against its nearest and does not slow the walker where the way it wishes is clear."""
     pos = np.array([[0.0, 0.0], [1.5, 0.0]])  # walker 0 walks +x; walker 1 stands 1.5 m ahead of it
     motion = dict(heading=np.zeros(2), speed=np.array([1.2, 0.0]), clearance=np.ones(2),
-                  nearest=np.array([[1], [-1]]))
+                  pool=np.array([[1], [-1]]), rows=np.array([0]))
 
     def holds(h: float, v: float, wish_h: float, wish_v: float) -> bool:
         return bool(avoidance.still_clear(pos, asked_h=np.array([h, 0.0]), asked_v=np.array([v, 0.0]),
