@@ -82,7 +82,7 @@ from gait_systems.kernels.swing import (
     ground_rows,
 )
 from gait_systems.kernels.swing_timing import swing_pace, timing_table
-from gait_systems.kernels.travel import lift_share, swing_bulge, turning_swing
+from gait_systems.kernels.travel import clear_of_stance, lift_share, swing_bulge, turning_swing
 
 Array = np.ndarray
 Ground = Callable[[Array, Array], Array]
@@ -376,6 +376,10 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     along = (s["travel_yaw"][w] != 0.0) | turning_swing(yaw, yaw_new)
     if np.any(along):
         bulge = np.where(along, swing_bulge(start_heel, hold_new, hip_sw[:, samples // 2]), 0.0)
+        o = 1 - leg  # a turning swing passes the stance foot at least travel.TURN_CLEAR off
+        foot = s["toe_off_ms"][w, o, 0] - s["heel_off_ms"][w, o, 0] + s["toe_len"][w, o]  # heel to tip
+        bulge = clear_of_stance(bulge, start_heel, hold_new, s["foothold_wf"][w, o], s["foothold_yaw"][w, o],
+                                foot, turning_swing(yaw, yaw_new))
         hip_z = np.where(along, hold_new[:, 2] + bulge, hip_z)
     height = adapt_swing_to_terrain(swing_rows, hip_sw[:, 1:], u[1:], hip_z, thigh, shin,
                                     heel_off, toe_off, ground)

@@ -110,6 +110,33 @@ def turning_swing(start_yaw: Array, target_yaw: Array) -> Array:
     return np.abs(wrap_angle(target_yaw - start_yaw)) >= TURNING_SWING
 
 
+TURN_CLEAR = 0.08
+"""Least distance (m) across a turning swing's path (:data:`TURNING_SWING`) from the stance foot's centre
+line (heel to toe tip) to the swinging heel's mid-swing place (:func:`clear_of_stance`)."""
+
+
+def clear_of_stance(bulge: Array, start: Array, target: Array, heel: Array, yaw: Array, length: Array,
+                    turning: Array) -> Array:
+    """The bulges ``bulge`` ``(N,)`` (m, :func:`swing_bulge`) of swings from heel ``start`` to ``target``
+    ``(N, 3)`` each, those ``turning`` ``(N,)`` moved at least :data:`TURN_CLEAR` away from the stance
+    foot (its heel ``heel`` ``(N, 3)`` and yaw ``yaw`` ``(N,)``, walker frame, heel to toe tip ``length``
+    ``(N,)``) where its centre line lies beside the middle of the path (its points between a tenth and
+    nine tenths along it): a walking turn's swing toward its mid-swing hip passed 3.3 cm from the stance
+    foot."""
+    d = target[:, ::2] - start[:, ::2]
+    size = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-6)
+    run = length[:, None] * np.stack([np.cos(yaw), -np.sin(yaw)], 1)
+    rel = [heel[:, ::2] + k * run - start[:, ::2] for k in (0.0, 0.25, 0.5, 0.75, 1.0)]
+    side = np.stack([(d[:, 0] * r[:, 1] - d[:, 1] * r[:, 0]) / size for r in rel], 1)
+    along = np.stack([(d[:, 0] * r[:, 0] + d[:, 1] * r[:, 1]) / size**2 for r in rel], 1)
+    near = (along > 0.1) & (along < 0.9)
+    left = side[:, 2] >= 0.0  # the stance foot's middle to the path's left: pass it on the right
+    right_most = np.min(np.where(near, side, np.inf), axis=1) - TURN_CLEAR
+    left_most = np.max(np.where(near, side, -np.inf), axis=1) + TURN_CLEAR
+    clear = np.where(left, np.minimum(bulge, right_most), np.maximum(bulge, left_most))
+    return np.where(turning & np.any(near, axis=1), clear, bulge)
+
+
 LINE_DRIFT = 0.5
 """Distance (m, reference size) of the stance foot from the frame's walking line past which a step is
 planned beside it (:func:`plan_along_travel`): walking ahead the feet keep within a step width of it."""

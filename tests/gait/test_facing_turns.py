@@ -35,9 +35,9 @@ TURN_GAP = 0.03
 """Least distance (m) between a swinging foot's centre line and the stance foot's through the walking turns
 (90 degrees): below the issue's 5 cm (see the module docstring). 6.4 cm here now; 2.9 turning right before
 a turn whose next foot steps across turned about a point ahead of the heel (``travel.walk_pivot``), 1.0
-turned round before the turning swing's bulge; at other moments of the stride a mid-swing pass still
-comes 3.4 cm close (``python -m benchmarks.facing_pivot --turns 90 -90 60 -60 45 -45 --asks 180 200
-220``)."""
+turned round before the turning swing's bulge; at other moments of the stride a mid-swing pass still comes
+3.8 cm close (3.3 before a turning swing kept ``travel.TURN_CLEAR`` from the stance foot) (``python -m
+benchmarks.facing_pivot --turns 90 -90 60 -60 45 -45 --asks 180 200 220``)."""
 
 PIVOT_GAP = 0.05
 """The issue's least distance (m) between the feet through a pivot step (turns past 90 degrees): 7.1 cm at
