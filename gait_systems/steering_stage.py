@@ -30,6 +30,8 @@ class SteeringProcessor(GaitStage):
         super().__init__(gait)
         self.wishes = WishGatherer()
         """The components' wishes as arrays (:mod:`gait_systems.steering_wishes`)."""
+        self.avoid_pools = avoid_query.NeighbourPools()
+        """Each walker's nearest as the avoidance's neighbour search last found them (:meth:`_avoid`)."""
 
     def step(self) -> None:
         """Wishes, avoidance, speed, frame turns at landings, body-yaw blend and stop holds."""
@@ -180,8 +182,7 @@ class SteeringProcessor(GaitStage):
         pos, now_h, now_v, clearance = join(pos, 0), join(heading, 1), join(p.view("steer_speed"), 2), \
             join(p.view("clearance"), 3)
         wish_h, wish_v = join(h, 1), join(v, 2)
-        pools, reach = self.__dict__.setdefault("avoid_pools", avoid_query.NeighbourPools()), \
-            avoid_query.reach(clearance)
+        pools, reach = self.avoid_pools, avoid_query.reach(clearance)
         near = pools.update(pos, due, steered, p.view("entity"), p.step_dt, reach)
         held = np.nonzero(steered & ~due)[0]
         if held.size:
