@@ -109,6 +109,8 @@ SCHEMA: dict[str, Column] = {
     # the walking direction relative to the body's facing (issue 23; kernels/travel.py): 0 walks where the
     # walker faces; a frame turn leaves it (the body turns with the frame)
     **_cols("steering", travel_yaw=()),
+    # the backward share of the pelvis's and arms' swings (travel.swing_back_toward: 0 ahead, 1 backward)
+    **_cols("steering", swing_back=()),
     # walls and ledges ahead (issue 17; kernels/obstacles.py), checked at landings and new wishes
     **_cols("steering", ahead_wish=(), ahead_heading=(), ahead_stop=(2,), ahead_age=()),
     # terrain samples (heel, toe per foot)
@@ -198,10 +200,10 @@ STAGE_READS: dict[str, tuple[str, ...]] = {
         "plan_offset", "rest_rel_ms", "shin_len", "steer_has_target", "steer_replan", "steer_scale",
         "steer_target", "steer_yaw_offset", "steer_yaw_rate", "swing_start_wf", "swing_toe_bend", "t", "tau",
         "thigh_len", "toe_anchor_wf", "toe_len", "toe_len_rest", "toe_off_ms", "toe_rest_ms", "travel_yaw",
-        "swing_rise", "swing_turn", "swings",
+        "swing_back", "swing_rise", "swing_turn", "swings",
     ),
     "pelvis": (
-        "curves_target", "gait", "keys", "steer_yaw_offset", "tau", "tau_old", "travel_yaw",
+        "curves_target", "gait", "keys", "steer_yaw_offset", "swing_back", "tau", "tau_old", "travel_yaw",
     ),
     "legs": (
         "crossed", "cycle_s", "entity", "foot_turn_next", "foothold_wf", "foothold_yaw", "gait", "ho_base",

@@ -292,6 +292,7 @@ class PelvisProcessor(GaitStage):
         x_old = pelvis.periodic_x(s["tau_old"], PERIODIC_OFFSETS)
         pelvis.advance_periodic_curves(s["curves"], s["curves_target"], x_old, x_new)
         values = pelvis.evaluate_periodic(s["curves"], x_new)
+        travel.facing_swings(values, s["swing_back"])  # walking backward, reversed (kernels/travel.py)
         s["curve_values"][:] = values
         angles = values[:, :3]
         s["pelvis_angles"][:] = angles

@@ -116,6 +116,9 @@ class SteeringProcessor(GaitStage):
             # (a walker turning on the spot travels nowhere: its steps are planned in its frame)
             p.view("travel_yaw")[:] = np.where(faced & ~spot, steering.wrap_angle(
                 p.view("steer_heading") - heading - p.view("steer_yaw_offset")), 0.0)
+        back = p.view("swing_back")
+        if np.any(back != 0.0) or np.any(p.view("travel_yaw") != 0.0):
+            back[:] = travel.swing_back_toward(back, p.view("travel_yaw"), p.step_dt)
 
     def _square(self, rows: Array) -> Array:
         """Whether both feet of the walkers ``rows`` ``(N,)`` (bool) point along their frames

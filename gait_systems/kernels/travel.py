@@ -137,6 +137,44 @@ def clear_of_stance(bulge: Array, start: Array, target: Array, heel: Array, yaw:
     return np.where(turning & np.any(near, axis=1), clear, bulge)
 
 
+ARM_CURVES = ((3, 4), (5, 6))
+"""Indices of the left and right shoulder swings and elbow swings among the periodic curves
+(:data:`gait_systems.pool.PERIODIC_CURVES`)."""
+
+SWING_BACK_RATE = 1.0
+"""Fastest change of :func:`swing_back_toward`'s share, per second: walking ahead to backward the arms
+change over in a second (the travel direction turns round at once where the velocity passes zero)."""
+
+
+def swing_back_toward(back: Array, travel: Array, dt: float) -> Array:
+    """Rows' backward shares ``(N,)`` of the pelvis's and arms' swings (:func:`facing_swings`), one
+    sub-step of ``dt`` on toward that of walking ``travel`` ``(N,)`` (rad) from the facing: the
+    backward share of its direction, ``-cos`` (0 from ahead to sideways, exactly; 1 backward), at most
+    :data:`SWING_BACK_RATE` a second. Side steps keep the forward walk's swings (issue 23), their legs
+    leading neither way."""
+    want = np.maximum(-np.cos(travel), 0.0)
+    return back + np.clip(want - back, -SWING_BACK_RATE * dt, SWING_BACK_RATE * dt)
+
+
+def facing_swings(values: Array, back: Array) -> None:
+    """The periodic curves' values ``values`` ``(N, 7)`` of walkers whose swings' backward share is
+    ``back`` ``(N,)`` (:func:`swing_back_toward`), turned to their travel in place: the pelvic rotation
+    times ``1 - 2 back`` and each arm's swings ``back`` of the way to the other arm's (half a cycle on).
+    Backward walking is the forward walk reversed in time (Grasso, Bianchi & Lacquaniti 1998): the hip
+    of the leading foot ahead and each arm against its own leg, as ahead, though the legs' phases run
+    as ahead's. Rows with ``back`` 0 are left as they are."""
+    rows = np.nonzero(back != 0.0)[0]
+    if rows.size == 0:
+        return
+    b = back[rows, None]
+    v = values[rows]
+    v[:, ROTATION_CURVE] *= 1.0 - 2.0 * b[:, 0]
+    for left, right in ARM_CURVES:
+        own = v[:, [left, right]]
+        v[:, [left, right]] = (1.0 - b) * own + b * own[:, ::-1]
+    values[rows] = v
+
+
 LINE_DRIFT = 0.5
 """Distance (m, reference size) of the stance foot from the frame's walking line past which a step is
 planned beside it (:func:`plan_along_travel`): walking ahead the feet keep within a step width of it."""
@@ -163,19 +201,22 @@ def plan_along_travel(s: Mapping[str, Array], walkers: Array, legs: Array, plan:
     # (turned by 0), not back onto the line: after a side step a turn on the spot put the next foot 1.4 m
     # from the other and the pelvis 1.6 m down to reach both
     drift = np.abs(s["foothold_wf"][walkers, 1 - legs, 2]) > LINE_DRIFT * s["len_scale"][walkers]
-    ahead = (travel == 0.0) & ~drift
+    back = s["swing_back"][walkers]
+    ahead = (travel == 0.0) & ~drift & (back == 0.0)
     if np.any(ahead):
         w, leg = walkers[ahead], legs[ahead]
         plan(s, w, leg, None, ground_wf(w))
     if np.all(ahead):
         return
-    w, leg, turn = walkers[~ahead], legs[~ahead], travel[~ahead]
+    w, leg, turn, fore = walkers[~ahead], legs[~ahead], travel[~ahead], 1.0 - 2.0 * back[~ahead]
     rows = np.arange(w.size)
     sub = {name: arr[w] for name, arr in s.items()}
     spaces = {space: tuple(c for c in turned[space] if c in sub) for space in TURNED}
     reanchor(sub, rows, turn, np.zeros(w.size), spaces)
-    for name in ("curves", "curves_target"):  # the body faces -turn in the travel frame
-        sub[name][:, ROTATION_CURVE, :, 1] -= turn[:, None]
+    for name in ("curves", "curves_target"):  # the body faces -turn in the travel frame, its pelvis turning
+        # as facing_swings turns it
+        rotation = sub[name][:, ROTATION_CURVE, :, 1]
+        rotation[:] = fore[:, None] * rotation - turn[:, None]
     origin, heading = sub["origin_ws"], sub["heading"]
 
     def ground(x: Array, z: Array) -> Array:

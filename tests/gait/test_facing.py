@@ -20,6 +20,7 @@ import pytest
 import gait_systems as gs
 from engine.terrain import flat_profile, midpoint_displacement_profile, profile_from_samples
 from gait_systems import metrics
+from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.kernels import steering
 from gait_systems.kernels.clock import LOADING, SWING
 from gait_systems.kernels.travel import speed_cap
@@ -205,6 +206,73 @@ def test_backward_steps_land_toe_first(walk) -> None:
             assert lands.size >= 4, walk.labels[i]
             lift = rec.heel_ws[lands, i, leg, 1] - rec.toe_ws[lands, i, leg, 1]
             assert lift.min() > 0.01, (walk.labels[i], leg, np.round(lift * 100, 1))
+
+
+
+def _along_facing(walk: Walk, i: int, name: str) -> np.ndarray:
+    """Joint ``name`` of walker ``i`` ahead of its hips along its facing (m), each frame of the last 8 s."""
+    j = walk.rec.joints_ws[int(6.0 * 60):, i]
+    h = walk.rec.heading[i]
+    return (j[:, CJ[name]] - j[:, CJ["hips"]]) @ np.array([math.cos(h), 0.0, -math.sin(h)])
+
+
+def _line_yaw(walk: Walk, i: int, joint: str) -> np.ndarray:
+    """Degrees the line from the right ``joint`` to the left one of walker ``i`` is turned from its facing
+    (positive: to the left, the right side ahead), each frame of the last 8 s."""
+    j = walk.rec.joints_ws[int(6.0 * 60):, i]
+    d = j[:, CJ[f"{joint}.L"]] - j[:, CJ[f"{joint}.R"]]
+    return np.degrees(steering.wrap_angle(np.arctan2(-d[:, 2], d[:, 0]) - math.pi / 2 - walk.rec.heading[i]))
+
+
+def _swings(walk: Walk, i: int) -> dict[str, np.ndarray]:
+    """Walker ``i``'s right foot's lead over the left along the facing, its right hand's over the left, and
+    the turn of its pelvis (hip joints) and of its shoulders, each frame of the last 8 s."""
+    return {"feet": _along_facing(walk, i, "foot.R") - _along_facing(walk, i, "foot.L"),
+            "hands": _along_facing(walk, i, "hand.R") - _along_facing(walk, i, "hand.L"),
+            "pelvis": _line_yaw(walk, i, "thigh"), "shoulders": _line_yaw(walk, i, "upper_arm")}
+
+
+def _corr(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.corrcoef(a, b)[0, 1])
+
+
+def test_pelvis_trunk_and_arms_counter_rotate_as_walking_ahead(walk) -> None:
+    """Ahead, at a slant and backward the pelvis turns the leading foot's hip ahead, the shoulders turn
+    against it and each arm swings against its own leg, the swings at least half as wide as ahead's for
+    the fore-aft share of the steps (backward walking is the forward walk reversed in time: Grasso,
+    Bianchi & Lacquaniti 1998). The pelvis's rotation curve run as ahead, walking backward turned the
+    trailing foot's hip ahead and swung each arm with its own leg, a pacer's gait."""
+    for lane in LANES:
+        ahead = _swings(walk, walk.labels.index((lane, 0)))
+        for travel in (0, 45, 135, 180):
+            sw = _swings(walk, walk.labels.index((lane, travel)))
+            share = 0.5 * abs(math.cos(math.radians(travel)))
+            assert _corr(sw["pelvis"], sw["feet"]) > 0.6, (lane, travel, _corr(sw["pelvis"], sw["feet"]))
+            assert _corr(sw["shoulders"], sw["pelvis"]) < -0.9, (lane, travel)
+            assert _corr(sw["hands"], sw["feet"]) < -0.6, (lane, travel, _corr(sw["hands"], sw["feet"]))
+            for part in ("pelvis", "shoulders", "hands"):
+                assert np.ptp(sw[part]) > share * np.ptp(ahead[part]), (lane, travel, part)
+
+
+def test_side_steppers_counter_rotate_as_walking_ahead(walk) -> None:
+    """Straight sideways, the legs leading neither way along the facing, the pelvis and shoulders still
+    turn against each other and the arms swing against each other as walking ahead (issue 23)."""
+    for lane in LANES:
+        ahead = _swings(walk, walk.labels.index((lane, 0)))
+        side = _swings(walk, walk.labels.index((lane, 90)))
+        assert _corr(side["shoulders"], side["pelvis"]) < -0.9, lane
+        for part in ("pelvis", "shoulders", "hands"):
+            assert np.ptp(side[part]) > 0.8 * np.ptp(ahead[part]), (lane, part, np.ptp(side[part]))
+
+
+def test_the_head_keeps_to_the_facing(walk) -> None:
+    """In every travel direction the head looks along the facing, within 1 degree, and level."""
+    rec, start = walk.rec, int(6.0 * 60)
+    forward = rec.rot_ws[start:, :, CJ["head"], :, 0]  # where the head faces
+    yaw = np.degrees(np.abs(steering.wrap_angle(np.arctan2(-forward[..., 2], forward[..., 0]) - rec.heading)))
+    pitch = np.degrees(np.abs(np.arcsin(np.clip(forward[..., 1], -1.0, 1.0))))
+    for i, label in enumerate(walk.labels):
+        assert yaw[:, i].max() < 1.0 and pitch[:, i].max() < 1.0, (label, yaw[:, i].max(), pitch[:, i].max())
 
 
 TURNS = (90.0, -90.0, 180.0, 45.0, 135.0)
