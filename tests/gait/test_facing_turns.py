@@ -53,9 +53,10 @@ def sharp(turns: tuple[float, ...]) -> np.ndarray:
     return np.abs(np.asarray(turns)) > 90.0
 
 
-def record_turns(character, preset: str, asks: tuple[int, ...], turns: tuple[float, ...], seconds: float):
+def record_turns(character, preset: str, asks: tuple[int, ...], turns: tuple[float | None, ...],
+                 seconds: float):
     """Walkers of ``preset`` walking ahead at their own speed, 8 m apart, each asked at its frame of ``asks``
-    to turn by its ``turns`` (degrees), recorded to ``seconds`` after the last ask."""
+    to turn by its ``turns`` (degrees; None: to stop, speed 0), recorded to ``seconds`` after the last ask."""
     esper.switch_world("gait-facing-walking-turns")
     gs.install_gait_systems(flat_profile())
     intents = []
@@ -66,7 +67,9 @@ def record_turns(character, preset: str, asks: tuple[int, ...], turns: tuple[flo
 
     def frame(i: int) -> None:
         for intent, ask, turn in zip(intents, asks, turns, strict=True):
-            if i == ask:
+            if i == ask and turn is None:
+                intent.speed = 0.0
+            elif i == ask:
                 intent.heading = math.radians(turn)
 
     rec = record_walk(max(asks) + int(seconds * 60), on_frame=frame)
@@ -120,6 +123,19 @@ def test_brisk_pivots_keep_the_joints_smooth_at_every_moment_of_the_stride(adult
     assert np.all(worst < np.degrees(JUMP_MAX)), dict(zip(BRISK_ASKS, np.round(worst, 1), strict=True))
     assert metrics.planted_slip(rec).max() < SLIP_MAX
     assert np.all(metrics.swing_foot_gap(rec)[BRISK_ASKS[0]:].min(axis=0) >= PIVOT_GAP)
+
+
+
+def test_brisk_stops_keep_the_joints_smooth_at_every_moment_of_the_stride(adult_character) -> None:
+    """Asked to stop (its WalkIntent's speed 0) at :data:`BRISK_ASKS`, brisk brakes into a closing step and
+    stands: its trailing heel rising for the shrunken step share, two of twelve stops turned a joint 10.6
+    deg in a frame (``travel.heel_off_step`` has it rise for the feet's spread: 8.4-9.0 now, 10.2 without)."""
+    rec = record_turns(adult_character, "brisk", BRISK_ASKS, (None,) * len(BRISK_ASKS), 4.0)
+    worst = np.degrees(metrics.joint_angle_steps(rec)[BRISK_ASKS[0]:]).max(axis=(0, 2))
+    assert np.all(worst < np.degrees(JUMP_MAX)), dict(zip(BRISK_ASKS, np.round(worst, 1), strict=True))
+    assert metrics.planted_slip(rec).max() < SLIP_MAX
+    moved = np.hypot(*(rec.joints_ws[-1, :, 0, ::2] - rec.joints_ws[-60, :, 0, ::2]).T)
+    assert np.all(moved < 0.01), dict(zip(BRISK_ASKS, np.round(moved, 3), strict=True))  # it stands
 
 
 CORNERS = (100.0, 135.0, 180.0, -135.0)
