@@ -152,3 +152,28 @@ def test_a_despawned_walker_leaves_every_other_wish_on_its_own_row() -> None:
     finally:
         esper.switch_world("default")
         esper.delete_world("despawn-steered")
+
+
+def test_a_walker_walled_in_on_every_side_stands_as_it_faces() -> None:
+    """Blocked every way, a walker stands facing as it is, and turns on the spot only toward a way clear at
+    its full speed: turning toward its wish's widest detour (80 degrees right) kept jammed walkers
+    stepping in place, each step carrying its hips into a neighbour's."""
+    import numpy as np
+
+    from gait_systems.kernels import avoid_query
+
+    ring = np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False)
+    around = 0.75 * np.stack([np.cos(ring), np.sin(ring)], axis=1)  # eight people standing 0.75 m round it
+    pos = np.concatenate([np.zeros((1, 2)), around])
+    n = pos.shape[0]
+    wish_h, wish_v = np.zeros(n), np.where(np.arange(n) == 0, 1.3, 0.0)
+    now_h, now_v = np.zeros(n), np.zeros(n)
+    steered = np.arange(n) == 0
+    h, v = avoid_query.avoid_neighbours(pos, wish_h, wish_v, steered, 1.0, now_heading=now_h, now_speed=now_v)
+    assert v[0] == 0.0 and h[0] == 0.0, (h[0], v[0])
+    opened = np.delete(pos, [2, 3], axis=0)  # the two ahead on its right (+z) step away: a way opens
+    n = opened.shape[0]
+    h, v = avoid_query.avoid_neighbours(opened, np.zeros(n), np.where(np.arange(n) == 0, 1.3, 0.0),
+                                        np.arange(n) == 0, 1.0, now_heading=np.zeros(n),
+                                        now_speed=np.zeros(n))
+    assert np.degrees(h[0]) < -30.0, (h[0], v[0])  # it turns right, toward the way clear at its speed
