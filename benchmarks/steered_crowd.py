@@ -1,7 +1,8 @@
 """Steered crowd benchmark (issue 18): CPU time per 60 Hz frame, per stage, across crowd densities.
 
 Run: ``python -m benchmarks.steered_crowd [--count 1000 ...] [--densities 0.1 0.5 1 2] [--frames 120]
-[--unsteered] [--threads N]`` (also ``python -m benchmarks.crowd --steered``).
+[--unsteered] [--threads N] [--plot docs/images/steered_cost.png]`` (also ``python -m benchmarks.crowd
+--steered``).
 
 ``--count`` walkers (the shipped adult, or the test skeleton without the assets) on the random 2-D
 hills of :mod:`benchmarks.crowd`, spread uniformly over a square of ``count / density`` m^2: half
@@ -16,7 +17,9 @@ the wishes, the walls ahead and the pace. ``--unsteered`` times :mod:`benchmarks
 the same at any count.
 ``--threads N`` runs in the threaded mode (:func:`gait_systems.set_threads`); the process's CPU time
 then counts every thread's, so the wall-clock medians are printed too (meaningful only on cores
-nobody else uses).
+nobody else uses). ``--plot PATH`` draws the frame's, the steering stage's and its parts' medians
+against density (the first ``--count``), with the unsteered crowd's frame and steering stage of that
+count timed the same way beside them.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ import functools
 import math
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import esper
 import numpy as np
@@ -152,6 +156,40 @@ def stage_text(ms: dict[str, float]) -> str:
     return ", ".join(out)
 
 
+def plot_densities(rows: list[tuple[float, dict[str, float]]], unsteered: dict[str, float], count: int,
+                   path: Path) -> None:
+    """The frame's, the steering stage's and its :data:`PARTS`' CPU medians (ms, :func:`measure`) against
+    density ``rows`` to ``path`` (PNG), the ``unsteered`` crowd's frame and steering stage as lines."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    density = [d for d, _ in rows]
+    fig, ax = plt.subplots(figsize=(9.5, 4.4))
+    for key, label, marker in (("frame", "frame", "o"), ("SteeringProcessor", "steering stage", "s"),
+                               ("search", "its neighbour search", "v"),
+                               ("avoid", "its avoidance kernel", "^")):
+        ax.plot(density, [m[key] for _, m in rows], marker=marker, label=f"{label}, steered (ms)")
+    ax.axhline(unsteered["frame"], color="C0", linestyle="--", label="frame, unsteered (ms)")
+    ax.axhline(unsteered["SteeringProcessor"], color="C1", linestyle="--",
+               label="steering stage, unsteered (ms)")
+    ax.axhline(8.0, color="red", linestyle=":", label="issue 18's frame (8 ms)")
+    ax.axhline(1.0, color="purple", linestyle=":", label="issue 18's steering (1 ms)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xticks(density, [f"{d:g}" for d in density])
+    ax.set_xlabel("walkers per m^2")
+    ax.set_ylabel("CPU time per 60 Hz frame (ms, median)")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    ax.set_title(f"pyglet-gait: {count:,} steered walkers on random hills (half to a point, half looping a "
+                 "path),\nCPU time on a shared 2-core machine, one thread", fontsize=9)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Print the frame and stage medians of each density."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -161,6 +199,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--unsteered", action="store_true",
                         help="time benchmarks.crowd's unsteered crowd of each --count instead")
     parser.add_argument("--threads", type=int, default=1, help="the threaded mode's threads (gs.set_threads)")
+    parser.add_argument("--plot", type=Path, default=None,
+                        help="draw the steered medians against density (PNG)")
     args = parser.parse_args(argv)
     if min(args.count) < 2 or args.frames < 1 or any(d <= 0 for d in args.densities):
         parser.error("--count must be >= 2, --frames >= 1 and every density > 0")
@@ -169,9 +209,12 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as e:
         parser.error(str(e))
     model = _model()
+    rows: list[tuple[float, dict[str, float]]] = []
     for count in args.count:
         for density in [None] if args.unsteered else args.densities:
             m = measure(count, density, args.frames, model)
+            if count == args.count[0] and density is not None:
+                rows.append((density, m))
             crowd = "unsteered walkers" if density is None else f"steered walkers at {density:g}/m^2"
             for kind, suffix in (("CPU", ""), ("wall-clock", " wall"))[:1 + (args.threads > 1)]:
                 stages = stage_text({k.removesuffix(suffix): v for k, v in m.items()
@@ -179,6 +222,9 @@ def main(argv: list[str] | None = None) -> int:
                 frame = m["wall" if suffix else "frame"]
                 print(f"{count} {crowd}, {args.threads} thread(s): frame {frame:.2f} ms {kind} median; "
                       f"stages (ms): {stages}", flush=True)
+    if args.plot is not None and rows:
+        plot_densities(rows, measure(args.count[0], None, args.frames, model), args.count[0], args.plot)
+        print(f"plot: {args.plot}")
     return 0
 
 

@@ -126,12 +126,26 @@ def _stats_section(state: actions.DemoState, stats: FrameStats,
     lod_on = state.gait is not None and gait_systems.gait_world().lod is not None
     imgui.text(f"{len(state.walkers)} walkers   {stats.draw_calls} draw calls"
                + ("   (level of detail)" if lod_on else ""))
+    steering = steering_line(times, state.gait is not None)
+    if steering:
+        imgui.text(steering)
     if EXPAND_ALL:
         imgui.set_next_item_open(True)
     if times is not None and times.mean_ms and imgui.tree_node("Time per gait stage"):
         for name, ms in times.mean_ms.items():
             imgui.text(f"{name:<28s} {ms:7.3f} ms")
         imgui.tree_pop()
+
+
+def steering_line(times: gait_systems.StageTimes | None, installed: bool) -> str:
+    """The stats section's steering line (issue 18: what steering round each other costs):
+    the steering stage's smoothed time per step and how many walkers it steers; "" before the
+    walk is installed or timed."""
+    ms = None if times is None else times.mean_ms.get("SteeringProcessor")
+    if ms is None or not installed:
+        return ""
+    steered = int(np.count_nonzero(gait_systems.gait_world().pool.view("steer_steered")))
+    return f"steering {ms:5.2f} ms per step   {steered} steered"
 
 
 def _game_section(state: actions.DemoState, session: Session) -> None:

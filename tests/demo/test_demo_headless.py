@@ -160,6 +160,8 @@ def test_demo_runs_120_frames_with_the_panel_and_draws_the_walkers(gl_window, tm
     assert app.clock.steps == 120
     stages = [cls.__name__ for cls in gait_systems.GAIT_PIPELINE]
     assert list(stage_times().mean_ms) == stages, "every gait stage is timed for the panel"
+    assert panel.steering_line(stage_times(), True).startswith("steering ") and \
+        panel.steering_line(None, True) == "", "the stats show the steering stage (issue 18)"
     assert (tmp_path / "shot.png").stat().st_size > 1000
     width, height = app.window.get_framebuffer_size()
     # The same view without walkers (and without the panel) is the background to compare against.
