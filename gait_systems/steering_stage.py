@@ -99,7 +99,9 @@ class SteeringProcessor(GaitStage):
         if np.any(turning):
             most = np.where(spot, travel.standing_turn(cycle), steering.MAX_TURN)
             foot = p.view("toe_off_ms")[:, 0, 0] - p.view("heel_off_ms")[:, 0, 0]  # heel to ball
-            ahead_walk = headed & (p.view("travel_yaw") == 0.0)
+            # (a WalkIntent's heading or a path: a path's 90-degree corner brought the planted toes 3.2 cm
+            # from the landing foot, turned about the heel)
+            ahead_walk = (headed | (walking_on & ~np.isnan(to_waypoint))) & (p.view("travel_yaw") == 0.0)
             ahead = np.where(ahead_walk, travel.walk_pivot(err, p.view("t"), foot), 0.0)
             if np.any(spot):
                 toe, heel = p.view("toe_rest_ms")[:, 0, 0], p.view("heel_rest_ms")[:, 0, 0]

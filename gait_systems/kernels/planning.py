@@ -379,7 +379,7 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
         o = 1 - leg  # a turning swing passes the stance foot at least travel.TURN_CLEAR off
         foot = s["toe_off_ms"][w, o, 0] - s["heel_off_ms"][w, o, 0] + s["toe_len"][w, o]  # heel to tip
         bulge = clear_of_stance(bulge, start_heel, hold_new, s["foothold_wf"][w, o], s["foothold_yaw"][w, o],
-                                foot, turning_swing(yaw, yaw_new))
+                                foot, yaw, yaw_new)
         hip_z = np.where(along, hold_new[:, 2] + bulge, hip_z)
     height = adapt_swing_to_terrain(swing_rows, hip_sw[:, 1:], u[1:], hip_z, thigh, shin,
                                     heel_off, toe_off, ground)

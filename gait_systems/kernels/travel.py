@@ -116,13 +116,17 @@ line (heel to toe tip) to the swinging heel's mid-swing place (:func:`clear_of_s
 
 
 def clear_of_stance(bulge: Array, start: Array, target: Array, heel: Array, yaw: Array, length: Array,
-                    turning: Array) -> Array:
+                    start_yaw: Array, target_yaw: Array) -> Array:
     """The bulges ``bulge`` ``(N,)`` (m, :func:`swing_bulge`) of swings from heel ``start`` to ``target``
-    ``(N, 3)`` each, those ``turning`` ``(N,)`` moved at least :data:`TURN_CLEAR` away from the stance
-    foot (its heel ``heel`` ``(N, 3)`` and yaw ``yaw`` ``(N,)``, walker frame, heel to toe tip ``length``
-    ``(N,)``) where its centre line lies beside the middle of the path (its points between a tenth and
-    nine tenths along it): a walking turn's swing toward its mid-swing hip passed 3.3 cm from the stance
-    foot."""
+    ``(N, 3)`` each, those turning the swinging foot from ``start_yaw`` to ``target_yaw`` ``(N,)``
+    (:func:`turning_swing`) moved at least :data:`TURN_CLEAR` away from the stance foot (its heel
+    ``heel`` ``(N, 3)`` and yaw ``yaw`` ``(N,)``, walker frame, heel to toe tip ``length`` ``(N,)``, the
+    swinging foot's too) where its centre line lies beside the middle of the path (its points between a
+    tenth and nine tenths along it), and further by as much as the swinging foot's tip, at its mid-swing
+    yaw, lies off its heel toward the stance foot: a walking turn's swing toward its mid-swing hip passed
+    3.3 cm from the stance foot; bulged 8 cm at the heel, its tip, turned 6 degrees from the path toward
+    the stance foot, passed the stance heel 3.8 cm off."""
+    turning = turning_swing(start_yaw, target_yaw)
     d = target[:, ::2] - start[:, ::2]
     size = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-6)
     run = length[:, None] * np.stack([np.cos(yaw), -np.sin(yaw)], 1)
@@ -130,9 +134,12 @@ def clear_of_stance(bulge: Array, start: Array, target: Array, heel: Array, yaw:
     side = np.stack([(d[:, 0] * r[:, 1] - d[:, 1] * r[:, 0]) / size for r in rel], 1)
     along = np.stack([(d[:, 0] * r[:, 0] + d[:, 1] * r[:, 1]) / size**2 for r in rel], 1)
     near = (along > 0.1) & (along < 0.9)
+    # the swinging tip off its heel across the path at mid-swing (signed as ``side`` and the bulge)
+    mid_yaw = start_yaw + 0.5 * wrap_angle(target_yaw - start_yaw)
+    tip = length * np.sin(np.arctan2(-d[:, 1], d[:, 0]) - mid_yaw)
     left = side[:, 2] >= 0.0  # the stance foot's middle to the path's left: pass it on the right
-    right_most = np.min(np.where(near, side, np.inf), axis=1) - TURN_CLEAR
-    left_most = np.max(np.where(near, side, -np.inf), axis=1) + TURN_CLEAR
+    right_most = np.min(np.where(near, side, np.inf), axis=1) - TURN_CLEAR - np.maximum(tip, 0.0)
+    left_most = np.max(np.where(near, side, -np.inf), axis=1) + TURN_CLEAR + np.maximum(-tip, 0.0)
     clear = np.where(left, np.minimum(bulge, right_most), np.maximum(bulge, left_most))
     return np.where(turning & np.any(near, axis=1), clear, bulge)
 
@@ -283,13 +290,14 @@ def opens_turn(err: Array, t: Array) -> Array:
 
 CROSS_AHEAD = 0.5
 """Share of a foot's length (heel to ball) ahead of the foremost heel about which a walker walking a
-WalkIntent's heading turns its frame at a landing when its next foot steps across in front of the planted
-one (:func:`walk_pivot`). Over 36 walking turns (45, 60 and 90 degrees either way at 1.0 and 1.33 m/s,
-asked at three moments of the stride: ``python -m benchmarks.facing_pivot --turns 90 -90 60 -60 45 -45
---asks 180 200 220``) 3 swings passed within 5 cm of the stance foot, 3.4 cm at the least (9 about the
-heel, 2.4 cm; 3 at a whole length, 2.8 cm). Those 3 pass it in mid-swing, and come closer the further
-ahead the turn's point: a quarter turn left at 1.0 m/s, 5.0 cm about the heel, 4.1 at half, 3.6 at a
-whole length."""
+WalkIntent's heading or a path turns its frame at a landing when its next foot steps across in front of
+the planted one (:func:`walk_pivot`; about the heel, a path's 90-degree corner brought the planted toes
+3.2 cm from the landing foot, 6.7 cm now). Over 36 walking turns (45, 60 and 90 degrees either way at
+1.0 and 1.33 m/s, asked at three moments of the stride: ``python -m benchmarks.facing_pivot --turns 90
+-90 60 -60 45 -45 --asks 180 200 220``) 3 swings passed within 5 cm of the stance foot, 3.4 cm at the
+least (9 about the heel, 2.4 cm; 3 at a whole length, 2.8 cm). Those 3 pass it in mid-swing, and come
+closer the further ahead the turn's point: a quarter turn left at 1.0 m/s, 5.0 cm about the heel, 4.1 at
+half, 3.6 at a whole length."""
 
 
 def walk_pivot(err: Array, t: Array, foot_len: Array) -> Array:

@@ -6,8 +6,8 @@ swing bulging toward the frame's hip line the feet of a walker turned round pass
 that turns its foot now bulges toward its mid-swing hip across its path (``travel.turning_swing``), and
 the frame of a walker whose next foot steps across turns about a point ahead of the heel
 (``travel.walk_pivot``). Past 90 degrees a walker takes a pivot step (``travel.pivoting``: it brakes into
-a closing step, turns on the spot, walks out) instead of a wide arc of 25-degree steps; the issue's 5 cm
-holds there (:data:`PIVOT_GAP`), not yet in every walking turn of 90 degrees or less (:data:`TURN_GAP`).
+a closing step, turns on the spot, walks out) instead of a wide arc of 25-degree steps. The issue's 5 cm
+(:data:`FEET_GAP`) holds through both, and round a path's corners.
 """
 
 from __future__ import annotations
@@ -31,17 +31,10 @@ TURNS = (180.0, -180.0, 150.0, 120.0, 90.0, -90.0)
 ASK_FRAME = 180
 """Frame at which the walkers (walking since the start) are asked to turn."""
 
-TURN_GAP = 0.03
-"""Least distance (m) between a swinging foot's centre line and the stance foot's through the walking turns
-(90 degrees): below the issue's 5 cm (see the module docstring). 6.4 cm here now; 2.9 turning right before
-a turn whose next foot steps across turned about a point ahead of the heel (``travel.walk_pivot``), 1.0
-turned round before the turning swing's bulge; at other moments of the stride a mid-swing pass still comes
-3.8 cm close (3.3 before a turning swing kept ``travel.TURN_CLEAR`` from the stance foot) (``python -m
-benchmarks.facing_pivot --turns 90 -90 60 -60 45 -45 --asks 180 200 220``)."""
-
-PIVOT_GAP = 0.05
-"""The issue's least distance (m) between the feet through a pivot step (turns past 90 degrees): 7.1 cm at
-the least now, 2.2 cm before it, in the wide arc."""
+FEET_GAP = 0.05
+"""The issue's least distance (m) between a swinging foot's centre line and the stance foot's, through
+pivot steps (turns past 90 degrees; 2.2 cm in the old wide arc) and walking turns (90 degrees or less:
+3.8 cm at the least before a turning swing's bulge counted its tip, ``travel.clear_of_stance``)."""
 
 OVERSHOOT = 1.1
 """Furthest (m) the pelvis of a walker taking a pivot step goes on along its old heading after the ask:
@@ -54,15 +47,16 @@ def sharp(turns: tuple[float, ...]) -> np.ndarray:
 
 
 def record_turns(character, preset: str, asks: tuple[int, ...], turns: tuple[float | None, ...],
-                 seconds: float):
-    """Walkers of ``preset`` walking ahead at their own speed, 8 m apart, each asked at its frame of ``asks``
-    to turn by its ``turns`` (degrees; None: to stop, speed 0), recorded to ``seconds`` after the last ask."""
+                 seconds: float, speeds: tuple[float | None, ...] | None = None, spacing: float = 8.0):
+    """Walkers of ``preset`` walking ahead at their ``speeds`` (m/s; None, the default: their own),
+    ``spacing`` m apart, each asked at its frame of ``asks`` to turn by its ``turns`` (degrees; None: to
+    stop, speed 0), recorded to ``seconds`` after the last ask."""
     esper.switch_world("gait-facing-walking-turns")
     gs.install_gait_systems(flat_profile())
     intents = []
-    for k in range(len(asks)):
-        e = gs.spawn_walker(character, gs.presets[preset], position=(0.0, 8.0 * k), heading=0.0)
-        intents.append(gs.WalkIntent(heading=0.0))
+    for k, speed in enumerate(speeds or (None,) * len(asks)):
+        e = gs.spawn_walker(character, gs.presets[preset], position=(0.0, spacing * k), heading=0.0)
+        intents.append(gs.WalkIntent(heading=0.0, speed=speed))
         esper.add_component(e, intents[-1])
 
     def frame(i: int) -> None:
@@ -91,8 +85,7 @@ def test_walkers_turn_to_the_new_heading(turned) -> None:
 
 def test_walking_turns_keep_the_feet_apart(turned) -> None:
     gap = metrics.swing_foot_gap(turned)[ASK_FRAME:].min(axis=0)
-    least = np.where(sharp(TURNS), PIVOT_GAP, TURN_GAP)
-    assert np.all(gap >= least), dict(zip(TURNS, np.round(gap * 100, 1), strict=True))
+    assert np.all(gap >= FEET_GAP), dict(zip(TURNS, np.round(gap * 100, 1), strict=True))
 
 
 def test_sharp_turns_pivot_short_of_a_wide_arc(turned) -> None:
@@ -105,6 +98,25 @@ def test_walking_turns_keep_the_walking_bounds(turned) -> None:
     assert metrics.all_finite(turned)
     assert np.degrees(metrics.joint_angle_steps(turned)).max() < np.degrees(JUMP_MAX)
     assert metrics.planted_slip(turned).max() < SLIP_MAX
+
+
+ARC_TURNS = tuple((speed, turn, ask) for ask in (180, 200, 220) for speed in (1.0, 1.33)
+                  for turn in (90.0, -90.0, 60.0, -60.0, 45.0, -45.0))
+"""Walking turns of 90 degrees or less (walked in an arc of 25-degree steps): (speed m/s, turn degrees,
+frame of the ask), three moments of the stride."""
+
+
+def test_walking_turns_keep_5_cm_at_every_moment_of_the_stride(adult_character) -> None:
+    """The issue's 5 cm through every walking turn of :data:`ARC_TURNS`: a turning swing, bulged 8 cm at
+    the heel from the stance foot, swung its tip (turned toward the stance foot across its path) past the
+    stance heel 3.8 cm off (``travel.clear_of_stance`` bulges it further by the tip's offset now)."""
+    speeds, turns, asks = zip(*ARC_TURNS, strict=True)
+    rec = record_turns(adult_character, "normal", asks, turns, 4.0, speeds, spacing=20.0)  # (none meet)
+    gap = np.array([metrics.swing_foot_gap(rec)[a:, k].min() for k, a in enumerate(asks)])
+    assert np.all(gap >= FEET_GAP), {c: round(float(g) * 100, 1) for c, g in zip(ARC_TURNS, gap, strict=True)
+                                      if g < FEET_GAP}
+    assert np.degrees(metrics.joint_angle_steps(rec)).max() < np.degrees(JUMP_MAX)
+    assert metrics.planted_slip(rec).max() < SLIP_MAX
 
 
 BRISK_ASKS = tuple(range(170, 206, 3))
@@ -122,7 +134,7 @@ def test_brisk_pivots_keep_the_joints_smooth_at_every_moment_of_the_stride(adult
     worst = np.degrees(metrics.joint_angle_steps(rec)).max(axis=(0, 2))
     assert np.all(worst < np.degrees(JUMP_MAX)), dict(zip(BRISK_ASKS, np.round(worst, 1), strict=True))
     assert metrics.planted_slip(rec).max() < SLIP_MAX
-    assert np.all(metrics.swing_foot_gap(rec)[BRISK_ASKS[0]:].min(axis=0) >= PIVOT_GAP)
+    assert np.all(metrics.swing_foot_gap(rec)[BRISK_ASKS[0]:].min(axis=0) >= FEET_GAP)
 
 
 
@@ -146,25 +158,49 @@ CORNER_PAST = 0.5
 now (a pivot step), -0.30-0.21 in the arc, which cut the corner inside."""
 
 
-def test_path_followers_pivot_at_sharp_corners(adult_character) -> None:
-    """Past 90 degrees a PathFollower's walker pivots at the corner as a WalkIntent's does
-    (``travel.path_corner``); in the arc the swing passed 0.5-3.4 cm from the stance foot (7.5 now)."""
+def record_corners(character, corners: tuple[float, ...], spacing: float) -> tuple[object, np.ndarray]:
+    """PathFollowers' walkers, ``spacing`` m apart, each walking 4 m ahead and 5 m on past a corner of its
+    ``corners`` (degrees, positive to the left), 12 s: the recording and each path's end ``(N, 2)``."""
     esper.switch_world("gait-facing-path-corners")
     gs.install_gait_systems(flat_profile())
     ends = []
-    for k, turn in enumerate(CORNERS):
-        h, z = math.radians(turn), 8.0 * k
+    for k, turn in enumerate(corners):
+        h, z = math.radians(turn), spacing * k
         ends.append((4.0 + 5.0 * math.cos(h), z - 5.0 * math.sin(h)))
-        e = gs.spawn_walker(adult_character, gs.presets["normal"], position=(0.0, z), heading=0.0)
+        e = gs.spawn_walker(character, gs.presets["normal"], position=(0.0, z), heading=0.0)
         esper.add_component(e, gs.PathFollower(waypoints=[(4.0, z), ends[-1]]))
     rec = record_walk(12 * 60)
     esper.switch_world("default")
     esper.delete_world("gait-facing-path-corners")
+    return rec, np.array(ends)
+
+
+def test_path_followers_pivot_at_sharp_corners(adult_character) -> None:
+    """Past 90 degrees a PathFollower's walker pivots at the corner as a WalkIntent's does
+    (``travel.path_corner``); in the arc the swing passed 0.5-3.4 cm from the stance foot (7.5 now)."""
+    rec, ends = record_corners(adult_character, CORNERS, 8.0)
     gap = metrics.swing_foot_gap(rec).min(axis=0)
-    assert np.all(gap >= PIVOT_GAP), dict(zip(CORNERS, np.round(gap * 100, 1), strict=True))
+    assert np.all(gap >= FEET_GAP), dict(zip(CORNERS, np.round(gap * 100, 1), strict=True))
     past = rec.joints_ws[:, :, 0, 0].max(axis=0) - 4.0
     assert np.all(past < CORNER_PAST), dict(zip(CORNERS, np.round(past, 2), strict=True))
-    off = np.hypot(*(rec.joints_ws[-1, :, 0, ::2] - np.array(ends)).T)
+    off = np.hypot(*(rec.joints_ws[-1, :, 0, ::2] - ends).T)
     assert np.all(off < 0.3), dict(zip(CORNERS, np.round(off, 2), strict=True))  # it walked out to the end
+    assert np.degrees(metrics.joint_angle_steps(rec)).max() < np.degrees(JUMP_MAX)
+    assert metrics.planted_slip(rec).max() < SLIP_MAX
+
+
+ARC_CORNERS = (90.0, -90.0, 60.0, -60.0, 45.0, -45.0)
+"""Corners of 90 degrees or less (degrees, positive to the left), which a path's walker passes in an arc."""
+
+
+def test_path_followers_keep_5_cm_round_the_corners_they_arc(adult_character) -> None:
+    """The issue's 5 cm round :data:`ARC_CORNERS`: turned about the heel at a landing, a 90-degree corner
+    brought the planted foot's toes 3.2 cm from the landing foot (-60: 3.4), as a WalkIntent's turn did
+    before ``travel.walk_pivot``, which a path's walker now turns about too."""
+    rec, ends = record_corners(adult_character, ARC_CORNERS, 20.0)
+    gap = metrics.swing_foot_gap(rec).min(axis=0)
+    assert np.all(gap >= FEET_GAP), dict(zip(ARC_CORNERS, np.round(gap * 100, 1), strict=True))
+    off = np.hypot(*(rec.joints_ws[-1, :, 0, ::2] - ends).T)
+    assert np.all(off < 0.3), dict(zip(ARC_CORNERS, np.round(off, 2), strict=True))
     assert np.degrees(metrics.joint_angle_steps(rec)).max() < np.degrees(JUMP_MAX)
     assert metrics.planted_slip(rec).max() < SLIP_MAX
