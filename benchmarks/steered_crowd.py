@@ -223,7 +223,10 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{count} {crowd}, {args.threads} thread(s): frame {frame:.2f} ms {kind} median; "
                       f"stages (ms): {stages}", flush=True)
     if args.plot is not None and rows:
-        plot_densities(rows, measure(args.count[0], None, args.frames, model), args.count[0], args.plot)
+        unsteered = measure(args.count[0], None, args.frames, model)
+        print(f"{args.count[0]} unsteered walkers (the plot's lines): frame {unsteered['frame']:.2f} ms CPU "
+              f"median, steering {unsteered['SteeringProcessor']:.2f}")
+        plot_densities(rows, unsteered, args.count[0], args.plot)
         print(f"plot: {args.plot}")
     return 0
 
