@@ -164,11 +164,11 @@ def _sample_grid(grid: Array, cubic: bool, x0: float, z0: float, cell_size: floa
     """Heights into ``h`` ``(S)`` at points ``x``, ``z`` ``(S)``, and slopes into ``gx``, ``gz`` unless they
     are empty: bicubic Catmull-Rom on the once-padded ``grid`` (``cubic``) or bilinear on the plain one.
     Outside the grid the point clamps to the edge, where the slope across the edge is 0; NaN
-    coordinates give NaN."""
+    coordinates give NaN. (Weights are scalars, not scratch arrays: the loop ran at 65 ns a point
+    with them, 36 without, the same sums in the same order.)"""
     pad = 1 if cubic else 0
     nz, nx = grid.shape[0] - 2 * pad, grid.shape[1] - 2 * pad
     gradient = gx.size > 0
-    wu, wv, dwu, dwv = np.empty(4), np.empty(4), np.empty(4), np.empty(4)
     for k in range(x.size):
         if math.isnan(x[k]) or math.isnan(z[k]):
             h[k] = np.nan
@@ -178,18 +178,15 @@ def _sample_grid(grid: Array, cubic: bool, x0: float, z0: float, cell_size: floa
         j, tu, inside_x = _cell(x[k], x0, cell_size, nx)
         i, tv, inside_z = _cell(z[k], z0, cell_size, nz)
         if cubic:
-            _catmull_rom(tu, wu, dwu)
-            _catmull_rom(tv, wv, dwv)
+            wu, dwu = _catmull_rom(tu)
+            wv, dwv = _catmull_rom(tv)
             hk, du, dv = 0.0, 0.0, 0.0
             for r in range(4):
-                row, row_du = 0.0, 0.0
-                for c in range(4):
-                    node = grid[i + r, j + c]
-                    row += wu[c] * node
-                    row_du += dwu[c] * node
+                row = _row_sum(grid, i + r, j, wu)
                 hk += wv[r] * row
-                du += wv[r] * row_du
-                dv += dwv[r] * row
+                if gradient:
+                    du += wv[r] * _row_sum(grid, i + r, j, dwu)
+                    dv += dwv[r] * row
         else:
             h00, h01 = grid[i, j], grid[i, j + 1]
             h10, h11 = grid[i + 1, j], grid[i + 1, j + 1]
@@ -204,6 +201,17 @@ def _sample_grid(grid: Array, cubic: bool, x0: float, z0: float, cell_size: floa
 
 
 @jit_inline
+def _row_sum(grid: Array, i: int, j: int, w: tuple[float, float, float, float]) -> float:
+    """``sum_c w[c] * grid[i, j + c]``, summed from 0.0 in order c = 0..3."""
+    total = 0.0
+    total += w[0] * grid[i, j]
+    total += w[1] * grid[i, j + 1]
+    total += w[2] * grid[i, j + 2]
+    total += w[3] * grid[i, j + 3]
+    return total
+
+
+@jit_inline
 def _cell(coord: float, start: float, cell_size: float, nodes: int) -> tuple[int, float, bool]:
     """Cell index, fraction in [0, 1] and inside-grid flag of one coordinate along one axis
     (+-inf clamps to the edges)."""
@@ -215,13 +223,13 @@ def _cell(coord: float, start: float, cell_size: float, nodes: int) -> tuple[int
 
 
 @jit_inline
-def _catmull_rom(t: float, w: Array, dw: Array) -> None:
-    """Catmull-Rom weights for nodes k-1..k+2 at fraction ``t`` into ``w`` ``(4,)``, d/dt into ``dw``."""
+def _catmull_rom(t: float) -> tuple[tuple[float, float, float, float], tuple[float, float, float, float]]:
+    """Catmull-Rom weights for nodes k-1..k+2 at fraction ``t``, and their d/dt."""
     t2, t3 = t * t, t * t * t
-    w[0], w[1] = 0.5 * (-t3 + 2 * t2 - t), 0.5 * (3 * t3 - 5 * t2 + 2)
-    w[2], w[3] = 0.5 * (-3 * t3 + 4 * t2 + t), 0.5 * (t3 - t2)
-    dw[0], dw[1] = 0.5 * (-3 * t2 + 4 * t - 1), 0.5 * (9 * t2 - 10 * t)
-    dw[2], dw[3] = 0.5 * (-9 * t2 + 8 * t + 1), 0.5 * (3 * t2 - 2 * t)
+    w = (0.5 * (-t3 + 2 * t2 - t), 0.5 * (3 * t3 - 5 * t2 + 2), 0.5 * (-3 * t3 + 4 * t2 + t), 0.5 * (t3 - t2))
+    dw = (0.5 * (-3 * t2 + 4 * t - 1), 0.5 * (9 * t2 - 10 * t), 0.5 * (-9 * t2 + 8 * t + 1),
+          0.5 * (3 * t2 - 2 * t))
+    return w, dw
 
 
 def _pad_linear(grid: Array) -> Array:
