@@ -200,6 +200,10 @@ def threads() -> int:
     return _THREADS[0]
 
 
+THREADED: list[Callable] = []
+"""Every :func:`jit_threaded` kernel made so far (``.plain``, and ``.threaded`` once compiled)."""
+
+
 def jit_threaded(func: Callable) -> Callable:
     """:func:`jit` for a kernel whose outer loop over independent rows is a ``numba.prange``: compiled
     once as a plain loop (one thread, the default) and, on the first call after :func:`set_threads`
@@ -212,22 +216,24 @@ def jit_threaded(func: Callable) -> Callable:
 
     @functools.wraps(func)
     def run(*args):
-        if _THREADS[0] == 1:
+        if _THREADS[0] == 1 or args[-1] == 1:  # (one block, the last argument: no threads to wake)
             return plain(*args)
         if not threaded:
             threaded.append(_compile(_renamed(func, "_threaded"), parallel=True))
         return threaded[0](*args)
 
     run.plain, run.threaded = plain, threaded
+    THREADED.append(run)
     return run
 
 
-def row_blocks(rows: int) -> int:
+def row_blocks(rows: int, least: int = 8) -> int:
     """How many blocks of rows a :func:`jit_threaded` kernel's ``prange`` should run over (the caller
-    passes it in: a kernel asking numba for its threads could not be cached): a few per thread (crowd
-    rows differ in cost, so one block per thread would leave threads idle), never more than the rows;
-    1 single-threaded."""
-    return 1 if _THREADS[0] == 1 else max(min(rows, 4 * _THREADS[0]), 1)
+    passes it in, as the kernel's last argument: a kernel asking numba for its threads could not be
+    cached): a few per thread (crowd rows differ in cost, so one block per thread would leave threads
+    idle), each of at least ``least`` rows (waking the threads costs microseconds: cheap rows pass a
+    larger ``least``); 1 single-threaded, and then the plain version runs."""
+    return 1 if _THREADS[0] == 1 else max(min(rows // least, 4 * _THREADS[0]), 1)
 
 
 def _renamed(func: Callable, suffix: str) -> Callable:

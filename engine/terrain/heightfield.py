@@ -19,8 +19,9 @@ import math
 import numbers
 
 import numpy as np
+from numba import prange
 
-from engine.maths.compiled import flat_rows, jit, jit_inline
+from engine.maths.compiled import block_span, flat_rows, jit, jit_inline, jit_threaded, row_blocks
 
 Array = np.ndarray
 
@@ -96,7 +97,7 @@ class HeightField:
         h = np.empty(x.size)
         gx, gz = (np.empty(x.size) if gradient else np.empty(0) for _ in range(2))
         _sample_grid(self._samples, self.interpolation == "cubic", self.origin[0], self.origin[1],
-                     self.cell_size, x, z, h, gx, gz)
+                     self.cell_size, x, z, h, gx, gz, row_blocks(x.size, 512))
         return h.reshape(shape), gx.reshape(shape if gradient else -1), gz.reshape(shape if gradient else -1)
 
 
@@ -158,46 +159,54 @@ def check_positive(name: str, value: object) -> float:
     return v
 
 
-@jit
+@jit_threaded
 def _sample_grid(grid: Array, cubic: bool, x0: float, z0: float, cell_size: float, x: Array, z: Array,
-                 h: Array, gx: Array, gz: Array) -> None:
+                 h: Array, gx: Array, gz: Array, blocks: int) -> None:
     """Heights into ``h`` ``(S)`` at points ``x``, ``z`` ``(S)``, and slopes into ``gx``, ``gz`` unless they
-    are empty: bicubic Catmull-Rom on the once-padded ``grid`` (``cubic``) or bilinear on the plain one.
-    Outside the grid the point clamps to the edge, where the slope across the edge is 0; NaN
-    coordinates give NaN. (Weights are scalars, not scratch arrays: the loop ran at 65 ns a point
-    with them, 36 without, the same sums in the same order.)"""
+    are empty (:func:`_sample_point` each)."""
+    gradient = gx.size > 0
+    for block in prange(blocks):  # (points apart: each writes only its own outputs)
+        lo, hi = block_span(block, blocks, x.size)
+        for k in range(lo, hi):
+            h[k], slope_x, slope_z = _sample_point(grid, cubic, x0, z0, cell_size, x[k], z[k], gradient)
+            if gradient:
+                gx[k], gz[k] = slope_x, slope_z
+
+
+@jit
+def _sample_point(grid: Array, cubic: bool, x0: float, z0: float, cell_size: float, x: float, z: float,
+                  gradient: bool) -> tuple[float, float, float]:
+    """Height and slopes (when ``gradient``, else 0) at ``x``, ``z``: bicubic Catmull-Rom on the
+    once-padded ``grid`` (``cubic``) or bilinear on the plain one. Outside the grid the point clamps to
+    the edge, where the slope across the edge is 0; NaN coordinates give NaN. (Weights are scalars, not
+    scratch arrays: the loop ran at 65 ns a point with them, 36 without, the same sums in the same
+    order; a compiled call of its own, as numba's parallel loops could not analyse it inlined.)"""
+    if math.isnan(x) or math.isnan(z):
+        return np.nan, np.nan, np.nan
     pad = 1 if cubic else 0
     nz, nx = grid.shape[0] - 2 * pad, grid.shape[1] - 2 * pad
-    gradient = gx.size > 0
-    for k in range(x.size):
-        if math.isnan(x[k]) or math.isnan(z[k]):
-            h[k] = np.nan
+    j, tu, inside_x = _cell(x, x0, cell_size, nx)
+    i, tv, inside_z = _cell(z, z0, cell_size, nz)
+    if cubic:
+        wu, dwu = _catmull_rom(tu)
+        wv, dwv = _catmull_rom(tv)
+        hk, du, dv = 0.0, 0.0, 0.0
+        for r in range(4):
+            row = _row_sum(grid, i + r, j, wu)
+            hk += wv[r] * row
             if gradient:
-                gx[k], gz[k] = np.nan, np.nan
-            continue
-        j, tu, inside_x = _cell(x[k], x0, cell_size, nx)
-        i, tv, inside_z = _cell(z[k], z0, cell_size, nz)
-        if cubic:
-            wu, dwu = _catmull_rom(tu)
-            wv, dwv = _catmull_rom(tv)
-            hk, du, dv = 0.0, 0.0, 0.0
-            for r in range(4):
-                row = _row_sum(grid, i + r, j, wu)
-                hk += wv[r] * row
-                if gradient:
-                    du += wv[r] * _row_sum(grid, i + r, j, dwu)
-                    dv += dwv[r] * row
-        else:
-            h00, h01 = grid[i, j], grid[i, j + 1]
-            h10, h11 = grid[i + 1, j], grid[i + 1, j + 1]
-            bottom = h00 + tu * (h01 - h00)
-            top = h10 + tu * (h11 - h10)
-            du = (1.0 - tv) * (h01 - h00) + tv * (h11 - h10)
-            hk, dv = bottom + tv * (top - bottom), top - bottom
-        h[k] = hk
-        if gradient:
-            gx[k] = (du if inside_x else 0.0) / cell_size
-            gz[k] = (dv if inside_z else 0.0) / cell_size
+                du += wv[r] * _row_sum(grid, i + r, j, dwu)
+                dv += dwv[r] * row
+    else:
+        h00, h01 = grid[i, j], grid[i, j + 1]
+        h10, h11 = grid[i + 1, j], grid[i + 1, j + 1]
+        bottom = h00 + tu * (h01 - h00)
+        top = h10 + tu * (h11 - h10)
+        du = (1.0 - tv) * (h01 - h00) + tv * (h11 - h10)
+        hk, dv = bottom + tv * (top - bottom), top - bottom
+    if not gradient:
+        return hk, 0.0, 0.0
+    return hk, (du if inside_x else 0.0) / cell_size, (dv if inside_z else 0.0) / cell_size
 
 
 @jit_inline

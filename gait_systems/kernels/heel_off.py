@@ -16,8 +16,17 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import prange
 
-from engine.maths.compiled import broadcast_rows, clip_value, jit, jit_inline
+from engine.maths.compiled import (
+    block_span,
+    broadcast_rows,
+    clip_value,
+    jit,
+    jit_inline,
+    jit_threaded,
+    row_blocks,
+)
 from gait_systems.kernels import curves
 from gait_systems.kernels import gait_shape as gs
 from gait_systems.kernels.clock import HEEL_OFF, PHASE_ENDS, PHASE_STARTS
@@ -291,20 +300,22 @@ def heel_off_foot(toe_anchor_wf: Array, yaw: Array, anchor_pitch: Array, knee0: 
          (toe_len, 0), (hip_wf, 1), (thigh_len, 0), (shin_len, 0), (np.asarray(shape, dtype=float), 1)])
     ankle, pitch, angle = np.empty((u.size, 3)), np.empty(u.size), np.empty(u.size)
     _heel_off_foot_rows(toe, yaw, anchor, knee0, base, u, toe_off, toe_len, hip, thigh, shin, shapes, ankle,
-                        pitch, angle)
+                        pitch, angle, row_blocks(u.size))
     return ankle.reshape(*lead, 3), pitch.reshape(lead), angle.reshape(lead)
 
 
-@jit
+@jit_threaded
 def _heel_off_foot_rows(toe: Array, yaw: Array, anchor: Array, knee0: Array, base: Array, u: Array,
                         toe_off: Array, toe_len: Array, hip: Array, thigh: Array, shin: Array, shapes: Array,
-                        ankle: Array, pitch: Array, angle: Array) -> None:
-    rot, step, scratch = np.empty((3, 3)), np.empty(3), np.empty(3)
-    for k in range(u.size):
-        lift = heel_lift_at(hip[k], toe[k], yaw[k], anchor[k], knee0[k], base[k], u[k], toe_off[k],
-                            toe_len[k], thigh[k], shin[k], shapes[k], rot, step, scratch)
-        pitch[k], angle[k] = heel_off_ankle_into(toe[k], yaw[k], anchor[k], lift, toe_off[k], toe_len[k], rot,
-                                                 step, ankle[k])
+                        ankle: Array, pitch: Array, angle: Array, blocks: int) -> None:
+    for block in prange(blocks):  # (rows apart: each writes only its own outputs)
+        rot, step, scratch = np.empty((3, 3)), np.empty(3), np.empty(3)
+        lo, hi = block_span(block, blocks, u.size)
+        for k in range(lo, hi):
+            lift = heel_lift_at(hip[k], toe[k], yaw[k], anchor[k], knee0[k], base[k], u[k], toe_off[k],
+                                toe_len[k], thigh[k], shin[k], shapes[k], rot, step, scratch)
+            pitch[k], angle[k] = heel_off_ankle_into(toe[k], yaw[k], anchor[k], lift, toe_off[k],
+                                                     toe_len[k], rot, step, ankle[k])
 
 
 def lift_at_toe_off(lift: Array, t_from: Array, hips_wf: Array, cycle_s: Array, toe_anchor_wf: Array,
@@ -323,25 +334,27 @@ def lift_at_toe_off(lift: Array, t_from: Array, hips_wf: Array, cycle_s: Array, 
                             (anchor_pitch, ()), (knee0, ()), (base, ()), (toe_off_ms, (3,)), (toe_len, ()),
                             (thigh_len, ()), (shin_len, ()))]
     out = np.empty(n)
-    _chase_rows(np.ascontiguousarray(hips_wf, dtype=float), *rows, gs.rows_of(shape, n), out)
+    _chase_rows(np.ascontiguousarray(hips_wf, dtype=float), *rows, gs.rows_of(shape, n), out, row_blocks(n))
     return out
 
 
-@jit
+@jit_threaded
 def _chase_rows(hips: Array, lift: Array, t_from: Array, cycle_s: Array, toe: Array, yaw: Array,
                 anchor: Array, knee0: Array, base: Array, toe_off: Array, toe_len: Array, thigh: Array,
-                shin: Array, shapes: Array, out: Array) -> None:
-    rot, step, scratch = np.empty((3, 3)), np.empty(3), np.empty(3)
-    steps = hips.shape[1]
-    for k in range(hips.shape[0]):
-        dt = (END - t_from[k]) / steps
-        now = lift[k]
-        for m in range(steps):
-            u = (t_from[k] + (m + 1) * dt - START) / (END - START)
-            want = heel_lift_at(hips[k, m], toe[k], yaw[k], anchor[k], knee0[k], base[k], u, toe_off[k],
-                                toe_len[k], thigh[k], shin[k], shapes[k], rot, step, scratch)
-            now = advance_lift(now, want, dt * cycle_s[k], shapes[k])
-        out[k] = now
+                shin: Array, shapes: Array, out: Array, blocks: int) -> None:
+    for block in prange(blocks):  # (rows apart: each writes only its own outputs)
+        rot, step, scratch = np.empty((3, 3)), np.empty(3), np.empty(3)
+        steps = hips.shape[1]
+        lo, hi = block_span(block, blocks, hips.shape[0])
+        for k in range(lo, hi):
+            dt = (END - t_from[k]) / steps
+            now = lift[k]
+            for m in range(steps):
+                u = (t_from[k] + (m + 1) * dt - START) / (END - START)
+                want = heel_lift_at(hips[k, m], toe[k], yaw[k], anchor[k], knee0[k], base[k], u, toe_off[k],
+                                    toe_len[k], thigh[k], shin[k], shapes[k], rot, step, scratch)
+                now = advance_lift(now, want, dt * cycle_s[k], shapes[k])
+            out[k] = now
 
 
 @jit_inline

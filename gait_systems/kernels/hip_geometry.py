@@ -6,8 +6,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import prange
 
-from engine.maths.compiled import as_rows, jit
+from engine.maths.compiled import as_rows, block_span, jit, jit_threaded, row_blocks
 from gait_systems.kernels.curves import thirds_at
 from gait_systems.kernels.frames import apply_into, yaw_roll_pitch_into
 from gait_systems.kernels.pelvis import next_cycle_curves
@@ -50,14 +51,16 @@ def hip_offsets(angles: Array, hip_rel_ms: Array) -> Array:
     """Hip joint minus pelvis ``(N, S, 3)`` for pelvis angles ``(N, S, 3)`` and rest offsets ``(N, 3)``."""
     angles = as_rows(angles)
     out = np.empty(angles.shape)
-    _hip_rows(angles, as_rows(hip_rel_ms), out)
+    _hip_rows(angles, as_rows(hip_rel_ms), out, row_blocks(angles.shape[0]))
     return out
 
 
-@jit
-def _hip_rows(angles: Array, hip_rel: Array, out: Array) -> None:
-    rot = np.empty((3, 3))
-    for i in range(angles.shape[0]):
-        for j in range(angles.shape[1]):
-            yaw_roll_pitch_into(angles[i, j, 0], angles[i, j, 1], -angles[i, j, 2], rot)
-            apply_into(rot, hip_rel[i], out[i, j])
+@jit_threaded
+def _hip_rows(angles: Array, hip_rel: Array, out: Array, blocks: int) -> None:
+    for block in prange(blocks):  # (rows apart: each writes only its own outputs)
+        rot = np.empty((3, 3))
+        lo, hi = block_span(block, blocks, angles.shape[0])
+        for i in range(lo, hi):
+            for j in range(angles.shape[1]):
+                yaw_roll_pitch_into(angles[i, j, 0], angles[i, j, 1], -angles[i, j, 2], rot)
+                apply_into(rot, hip_rel[i], out[i, j])

@@ -13,8 +13,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import prange
 
-from engine.maths.compiled import as_rows, clip_value, jit, jit_inline
+from engine.maths.compiled import as_rows, block_span, clip_value, jit, jit_inline, jit_threaded, row_blocks
 from gait_systems.canonical import CANONICAL_INDEX
 from gait_systems.kernels import curves
 from gait_systems.kernels import gait_shape as gs
@@ -192,10 +193,10 @@ def enter_phases(s: dict[str, Array], phase_new: Array, crossed: Array, hip_wf: 
                                  "anchor_pitch", "toe_anchor_wf", "ho_knee0", "ho_lift",
                                  "swing_start_wf",
                                  "swing_start_yaw", "swing_toe_bend", "swing_ground_y", "swing_rise",
-                                 "swing_turn", "swings", "foot_turned")))
+                                 "swing_turn", "swings", "foot_turned")), row_blocks(crossed.shape[0]))
 
 
-@jit
+@jit_threaded
 def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: Array, ground_pitch: Array,
                 ground_toe_y: Array, knee_flex: Array, toe_len: Array, thigh: Array, shin: Array, t: Array,
                 cycle_s: Array, heel_rest: Array, toe_rest: Array, toe_len_rest: Array, turn_next: Array,
@@ -206,68 +207,71 @@ def _enter_rows(heel_off: Array, toe_off: Array, foothold: Array, foothold_yaw: 
                 foot_yaw: Array, land_rel: Array, ankle_anchor: Array, anchor_pitch: Array,
                 toe_anchor: Array, ho_knee0: Array, ho_lift: Array, swing_start: Array,
                 swing_start_yaw: Array, swing_toe_bend: Array, swing_ground_y: Array, swing_rise: Array,
-                swing_turn: Array, swings: Array, turned: Array) -> None:
-    rot, step, ankle, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
-    heel_pt, toe_pt, ho_shape = np.empty(3), np.empty(3), np.empty(shapes.shape[1])
-    for w in range(crossed.shape[0]):
-        for leg in range(2):
-            if not crossed[w, leg]:
-                continue
-            ph = phase_new[w, leg]
-            kind = foot[gait[w], ph]
-            if kind == HEEL_PIVOT:
-                heel_anchor[w, leg] = foothold[w, leg]
-                foot_yaw[w, leg] = foothold_yaw[w, leg]
-                land_rel[w, leg] = swing_rotation[w, leg, -1, 1] - ground_pitch[w, leg]
-            elif kind == FLAT:
-                yaw_pitch_into(foot_yaw[w, leg], ground_pitch[w, leg], rot)
-                apply_into(rot, heel_off[w, leg], step)
-                for c in range(3):
-                    ankle_anchor[w, leg, c] = heel_anchor[w, leg, c] - step[c]
-                anchor_pitch[w, leg] = ground_pitch[w, leg]
-            elif kind == TOE_PIVOT:
-                yaw_pitch_into(foot_yaw[w, leg], anchor_pitch[w, leg], rot)
-                apply_into(rot, toe_off[w, leg], step)
-                for c in range(3):
-                    toe_anchor[w, leg, c] = ankle_anchor[w, leg, c] + step[c]
-                # the toes pivot on the ground: a flat foot on jagged ground can hold its toe point up
-                # to ~1 mm under it (the foot lies on the heel-toe chord), which the swing then started from
-                toe_anchor[w, leg, 1] = max(toe_anchor[w, leg, 1], ground_toe_y[w, leg])
-                ho_knee0[w, leg] = knee_flex[w, leg]
-                ho_lift[w, leg] = 0.0
-            elif kind == AIRBORNE:  # the heel where heel-off ends: its last lift carried on to the boundary
-                gs.blend_into(shapes, rough, gait[w], ho_level[w, leg], ho_shape)
-                want = heel_lift_at(hip[w, leg], toe_anchor[w, leg], foot_yaw[w, leg], anchor_pitch[w, leg],
-                                    ho_knee0[w, leg], ho_base[w, leg], 1.0, toe_off[w, leg], toe_len[w, leg],
-                                    thigh[w, leg], shin[w, leg], ho_shape, rot, step, scratch)
-                before = max(step_dt[w] - (t[w, leg] - phase_starts[gait[w], ph]) * cycle_s[w], 0.0)
-                ho_lift[w, leg] = advance_lift(ho_lift[w, leg], want, before * lift_share[w], ho_shape)
-                pitch, angle = heel_off_ankle_into(toe_anchor[w, leg], foot_yaw[w, leg], anchor_pitch[w, leg],
-                                                   ho_lift[w, leg], toe_off[w, leg], toe_len[w, leg], rot,
-                                                   step,
-                                                   ankle)
-                if turn_next[w, leg] != turned[w, leg]:  # in the air: onto the foot turned round, or back
-                    foot_yaw[w, leg], pitch, toe_len[w, leg] = turn_foot_round_into(
-                        foot_yaw[w, leg], pitch, turn_next[w, leg] != 0.0, heel_rest[w, leg],
-                        toe_rest[w, leg], toe_len_rest[w, leg], heel_off[w, leg], toe_off[w, leg], rot)
-                    foot_points_into(ankle, rot, heel_off[w, leg], toe_off[w, leg], step, heel_pt, toe_pt)
-                    turned[w, leg] = turn_next[w, leg]
-                    for c in range(3):  # as a heel-off ended on it (the swing's planning reads these)
-                        toe_anchor[w, leg, c] = toe_pt[c]
-                    anchor_pitch[w, leg] = pitch
+                swing_turn: Array, swings: Array, turned: Array, blocks: int) -> None:
+    for block in prange(blocks):  # (rows apart: each writes only its own outputs)
+        rot, step, ankle, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
+        heel_pt, toe_pt, ho_shape = np.empty(3), np.empty(3), np.empty(shapes.shape[1])
+        lo, hi = block_span(block, blocks, crossed.shape[0])
+        for w in range(lo, hi):
+            for leg in range(2):
+                if not crossed[w, leg]:
+                    continue
+                ph = phase_new[w, leg]
+                kind = foot[gait[w], ph]
+                if kind == HEEL_PIVOT:
+                    heel_anchor[w, leg] = foothold[w, leg]
+                    foot_yaw[w, leg] = foothold_yaw[w, leg]
+                    land_rel[w, leg] = swing_rotation[w, leg, -1, 1] - ground_pitch[w, leg]
+                elif kind == FLAT:
+                    yaw_pitch_into(foot_yaw[w, leg], ground_pitch[w, leg], rot)
+                    apply_into(rot, heel_off[w, leg], step)
+                    for c in range(3):
+                        ankle_anchor[w, leg, c] = heel_anchor[w, leg, c] - step[c]
+                    anchor_pitch[w, leg] = ground_pitch[w, leg]
+                elif kind == TOE_PIVOT:
+                    yaw_pitch_into(foot_yaw[w, leg], anchor_pitch[w, leg], rot)
+                    apply_into(rot, toe_off[w, leg], step)
+                    for c in range(3):
+                        toe_anchor[w, leg, c] = ankle_anchor[w, leg, c] + step[c]
+                    # the toes pivot on the ground: a flat foot on jagged ground can hold its toe point
+                    # up to ~1 mm under it (the foot lies on the heel-toe chord), which the swing then
+                    # started from
+                    toe_anchor[w, leg, 1] = max(toe_anchor[w, leg, 1], ground_toe_y[w, leg])
+                    ho_knee0[w, leg] = knee_flex[w, leg]
                     ho_lift[w, leg] = 0.0
-                apply_into(rot, heel_off[w, leg], step)
-                for c in range(3):
-                    swing_start[w, leg, c] = ankle[c] + step[c]
-                swing_start_yaw[w, leg] = foot_yaw[w, leg]
-                swing_toe_bend[w, leg] = angle
-                swing_ground_y[w, leg] = heel_anchor[w, leg, 1]
-                swing_rise[w, leg] = swing_start[w, leg, 1] - swing_ground_y[w, leg] \
-                    - swing_height[w, leg, 0, 1]
-                # the pitch's first point only: its one cubic spans the swing, and moving its first handle
-                # too moved the mid-swing pitch by half the difference
-                swing_turn[w, leg] = pitch - swing_rotation[w, leg, 0, 1]
-                swings[w, leg] += 1
+                elif kind == AIRBORNE:  # the heel where heel-off ends: its last lift carried on to the end
+                    gs.blend_into(shapes, rough, gait[w], ho_level[w, leg], ho_shape)
+                    want = heel_lift_at(hip[w, leg], toe_anchor[w, leg], foot_yaw[w, leg],
+                                        anchor_pitch[w, leg], ho_knee0[w, leg], ho_base[w, leg], 1.0,
+                                        toe_off[w, leg], toe_len[w, leg], thigh[w, leg], shin[w, leg],
+                                        ho_shape, rot, step, scratch)
+                    before = max(step_dt[w] - (t[w, leg] - phase_starts[gait[w], ph]) * cycle_s[w], 0.0)
+                    ho_lift[w, leg] = advance_lift(ho_lift[w, leg], want, before * lift_share[w], ho_shape)
+                    pitch, angle = heel_off_ankle_into(toe_anchor[w, leg], foot_yaw[w, leg],
+                                                       anchor_pitch[w, leg], ho_lift[w, leg], toe_off[w, leg],
+                                                       toe_len[w, leg], rot, step, ankle)
+                    if turn_next[w, leg] != turned[w, leg]:  # in the air: onto the foot turned round, or back
+                        foot_yaw[w, leg], pitch, toe_len[w, leg] = turn_foot_round_into(
+                            foot_yaw[w, leg], pitch, turn_next[w, leg] != 0.0, heel_rest[w, leg],
+                            toe_rest[w, leg], toe_len_rest[w, leg], heel_off[w, leg], toe_off[w, leg], rot)
+                        foot_points_into(ankle, rot, heel_off[w, leg], toe_off[w, leg], step, heel_pt, toe_pt)
+                        turned[w, leg] = turn_next[w, leg]
+                        for c in range(3):  # as a heel-off ended on it (the swing's planning reads these)
+                            toe_anchor[w, leg, c] = toe_pt[c]
+                        anchor_pitch[w, leg] = pitch
+                        ho_lift[w, leg] = 0.0
+                    apply_into(rot, heel_off[w, leg], step)
+                    for c in range(3):
+                        swing_start[w, leg, c] = ankle[c] + step[c]
+                    swing_start_yaw[w, leg] = foot_yaw[w, leg]
+                    swing_toe_bend[w, leg] = angle
+                    swing_ground_y[w, leg] = heel_anchor[w, leg, 1]
+                    swing_rise[w, leg] = swing_start[w, leg, 1] - swing_ground_y[w, leg] \
+                        - swing_height[w, leg, 0, 1]
+                    # the pitch's first point only: its one cubic spans the swing, and moving its first handle
+                    # too moved the mid-swing pitch by half the difference
+                    swing_turn[w, leg] = pitch - swing_rotation[w, leg, 0, 1]
+                    swings[w, leg] += 1
 
 
 def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, step_dt: Array,
@@ -296,10 +300,11 @@ def evaluate_feet(s: dict[str, Array], t: Array, phase: Array, hip_wf: Array, st
         TABLES.phase_ends, TABLES.foot, as_rows(hip_wf),
         as_rows(step_dt), _lift_share(lift_share, step_dt), shapes, gs.ROUGH_SHAPES, as_rows(s["ho_level"]),
         as_rows(s["swing_level"]), s["ho_lift"],
-        *(s[k] for k in ("ankle_target_wf", "foot_pitch", "foot_yaw", "toe_bend", "heel_wf", "toe_wf")))
+        *(s[k] for k in ("ankle_target_wf", "foot_pitch", "foot_yaw", "toe_bend", "heel_wf", "toe_wf")),
+        row_blocks(t.shape[0]))
 
 
-@jit
+@jit_threaded
 def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: Array, heel_anchor: Array,
                anchor_pitch: Array, ankle_anchor: Array, toe_anchor: Array, ho_knee0: Array,
                swing_start: Array, foothold: Array, swing_ground_y: Array, swing_height: Array,
@@ -311,62 +316,66 @@ def _feet_rows(heel_off: Array, toe_off: Array, ground_pitch: Array, land_rel: A
                foot: Array, hip: Array, step_dt: Array, lift_share: Array, shapes: Array, rough: Array,
                ho_level: Array, swing_level: Array, ho_lift: Array,
                ankle: Array,
-               pitch: Array, yaw: Array, toe_bend: Array, heel_wf: Array, toe_wf: Array) -> None:
-    rot, step, heel, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
-    ho_shape, sw_shape = np.empty(shapes.shape[1]), np.empty(shapes.shape[1])
-    own_height, own_turning = np.empty(swing_height.shape[2:]), np.empty(swing_rotation.shape[2:])
-    for w in range(t.shape[0]):
-        for leg in range(2):
-            g, ph = gait[w], phase[w, leg]
-            kind = foot[g, ph]
-            u = (t[w, leg] - phase_starts[g, ph]) / (phase_ends[g, ph] - phase_starts[g, ph])
-            if kind == HEEL_PIVOT:  # the foot turns down about the landed heel
-                pitch[w, leg] = ground_pitch[w, leg] + land_rel[w, leg] * (1.0 - u)
-                yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
-                apply_into(rot, heel_off[w, leg], step)
-                for c in range(3):
-                    ankle[w, leg, c] = heel_anchor[w, leg, c] - step[c]
-                toe_bend[w, leg] = 0.0
-            elif kind == FLAT:
-                pitch[w, leg] = anchor_pitch[w, leg]
-                ankle[w, leg] = ankle_anchor[w, leg]
-                toe_bend[w, leg] = 0.0
-                yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
-            elif kind == TOE_PIVOT:  # ball pinned, heel raised as far as the knee's course asks
-                gs.blend_into(shapes, rough, g, ho_level[w, leg], ho_shape)
-                want = heel_lift_at(hip[w, leg], toe_anchor[w, leg], yaw[w, leg], anchor_pitch[w, leg],
-                                    ho_knee0[w, leg], ho_base[w, leg], u, toe_off[w, leg], toe_len[w, leg],
-                                    thigh[w, leg], shin[w, leg], ho_shape, rot, step, scratch)
-                ho_lift[w, leg] = advance_lift(ho_lift[w, leg], want, step_dt[w] * lift_share[w], ho_shape)
-                pitch[w, leg], toe_bend[w, leg] = heel_off_ankle_into(
-                    toe_anchor[w, leg], yaw[w, leg], anchor_pitch[w, leg], ho_lift[w, leg], toe_off[w, leg],
-                    toe_len[w, leg], rot, step, ankle[w, leg])
-            else:
-                progress = curves.timed_progress(swing_timing[w, leg], u)
-                hip_z = rest_rel[w, _THIGHS[leg], 2]
-                if swing_along[w, leg]:  # a step along a travel direction bulges as planned
-                    hip_z = foothold[w, leg, 2] + swing_bulge[w, leg]
-                gs.blend_into(shapes, rough, g, swing_level[w, leg], sw_shape)
-                height, turning = swing_height[w, leg], swing_rotation[w, leg]
-                if swings[w, leg] != started[w, leg]:  # begun since the planning moved its curves' start
-                    own_height[:, :] = height
-                    own_turning[:, :] = turning
-                    for i in range(2):
-                        own_height[i, 1] += swing_rise[w, leg]
-                    own_turning[0, 1] += swing_turn[w, leg]
-                    height, turning = own_height, own_turning
-                pitch[w, leg], yaw[w, leg], toe_bend[w, leg] = swing_at(
-                    swing_start[w, leg], foothold[w, leg], swing_ground_y[w, leg], height,
-                    turning, swing_start_yaw[w, leg], foothold_yaw[w, leg],
-                    swing_toe_bend[w, leg], progress, hip_z, sw_shape, heel)
-                yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
-                apply_into(rot, heel_off[w, leg], step)
-                for c in range(3):
-                    ankle[w, leg, c] = heel[c] - step[c]
-                trim_swing_ankle_into(hip[w, leg], ankle[w, leg], thigh[w, leg], shin[w, leg], progress,
-                                      sw_shape)
-            foot_points_into(ankle[w, leg], rot, heel_off[w, leg], toe_off[w, leg], step, heel_wf[w, leg],
-                             toe_wf[w, leg])
+               pitch: Array, yaw: Array, toe_bend: Array, heel_wf: Array, toe_wf: Array, blocks: int) -> None:
+    for block in prange(blocks):  # (rows apart: each writes only its own outputs)
+        rot, step, heel, scratch = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
+        ho_shape, sw_shape = np.empty(shapes.shape[1]), np.empty(shapes.shape[1])
+        own_height, own_turning = np.empty(swing_height.shape[2:]), np.empty(swing_rotation.shape[2:])
+        lo, hi = block_span(block, blocks, t.shape[0])
+        for w in range(lo, hi):
+            for leg in range(2):
+                g, ph = gait[w], phase[w, leg]
+                kind = foot[g, ph]
+                u = (t[w, leg] - phase_starts[g, ph]) / (phase_ends[g, ph] - phase_starts[g, ph])
+                if kind == HEEL_PIVOT:  # the foot turns down about the landed heel
+                    pitch[w, leg] = ground_pitch[w, leg] + land_rel[w, leg] * (1.0 - u)
+                    yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
+                    apply_into(rot, heel_off[w, leg], step)
+                    for c in range(3):
+                        ankle[w, leg, c] = heel_anchor[w, leg, c] - step[c]
+                    toe_bend[w, leg] = 0.0
+                elif kind == FLAT:
+                    pitch[w, leg] = anchor_pitch[w, leg]
+                    ankle[w, leg] = ankle_anchor[w, leg]
+                    toe_bend[w, leg] = 0.0
+                    yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
+                elif kind == TOE_PIVOT:  # ball pinned, heel raised as far as the knee's course asks
+                    gs.blend_into(shapes, rough, g, ho_level[w, leg], ho_shape)
+                    want = heel_lift_at(hip[w, leg], toe_anchor[w, leg], yaw[w, leg], anchor_pitch[w, leg],
+                                        ho_knee0[w, leg], ho_base[w, leg], u, toe_off[w, leg],
+                                        toe_len[w, leg], thigh[w, leg], shin[w, leg], ho_shape, rot, step,
+                                        scratch)
+                    ho_lift[w, leg] = advance_lift(ho_lift[w, leg], want, step_dt[w] * lift_share[w],
+                                                   ho_shape)
+                    pitch[w, leg], toe_bend[w, leg] = heel_off_ankle_into(
+                        toe_anchor[w, leg], yaw[w, leg], anchor_pitch[w, leg], ho_lift[w, leg],
+                        toe_off[w, leg], toe_len[w, leg], rot, step, ankle[w, leg])
+                else:
+                    progress = curves.timed_progress(swing_timing[w, leg], u)
+                    hip_z = rest_rel[w, _THIGHS[leg], 2]
+                    if swing_along[w, leg]:  # a step along a travel direction bulges as planned
+                        hip_z = foothold[w, leg, 2] + swing_bulge[w, leg]
+                    gs.blend_into(shapes, rough, g, swing_level[w, leg], sw_shape)
+                    height, turning = swing_height[w, leg], swing_rotation[w, leg]
+                    if swings[w, leg] != started[w, leg]:  # begun since the planning moved its curves' start
+                        own_height[:, :] = height
+                        own_turning[:, :] = turning
+                        for i in range(2):
+                            own_height[i, 1] += swing_rise[w, leg]
+                        own_turning[0, 1] += swing_turn[w, leg]
+                        height, turning = own_height, own_turning
+                    pitch[w, leg], yaw[w, leg], toe_bend[w, leg] = swing_at(
+                        swing_start[w, leg], foothold[w, leg], swing_ground_y[w, leg], height,
+                        turning, swing_start_yaw[w, leg], foothold_yaw[w, leg],
+                        swing_toe_bend[w, leg], progress, hip_z, sw_shape, heel)
+                    yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
+                    apply_into(rot, heel_off[w, leg], step)
+                    for c in range(3):
+                        ankle[w, leg, c] = heel[c] - step[c]
+                    trim_swing_ankle_into(hip[w, leg], ankle[w, leg], thigh[w, leg], shin[w, leg], progress,
+                                          sw_shape)
+                foot_points_into(ankle[w, leg], rot, heel_off[w, leg], toe_off[w, leg], step, heel_wf[w, leg],
+                                 toe_wf[w, leg])
 
 
 def terrain_sample_points(phase: Array, gait: Array, foothold_wf: Array, heel_anchor_wf: Array,
@@ -448,28 +457,30 @@ def leg_chains(hip_wf: Array, ankle_target_wf: Array, foot_yaw: Array, foot_pitc
     w = foot_yaw.shape[0]
     out = [np.empty((w, 2, 3)) for _ in range(5)]
     _chain_rows(*(as_rows(a) for a in (hip_wf, ankle_target_wf, foot_yaw, foot_pitch, thigh_len, shin_len,
-                                       heel_off_ms, toe_off_ms, foot_turned)), knee_flex, *out)
+                                       heel_off_ms, toe_off_ms, foot_turned)), knee_flex, *out, row_blocks(w))
     return tuple(out)
 
 
-@jit
+@jit_threaded
 def _chain_rows(hip: Array, target: Array, yaw: Array, pitch: Array, thigh: Array, shin: Array,
                 heel_off: Array, toe_off: Array, turned: Array, knee_flex: Array, knee: Array, ankle: Array,
-                hinge: Array, heel: Array, toe: Array) -> None:
-    pole, rot, step = np.empty(3), np.empty((3, 3)), np.empty(3)
-    for w in range(yaw.shape[0]):
-        for leg in range(2):
-            front = yaw[w, leg] - math.pi if turned[w, leg] != 0.0 else yaw[w, leg]
-            leg_ik_into(hip[w, leg], target[w, leg], front, thigh[w, leg], shin[w, leg], pole,
-                        knee[w, leg], ankle[w, leg], hinge[w, leg])
-            dot = 0.0
-            for c in range(3):
-                dot += (hip[w, leg, c] - knee[w, leg, c]) * (ankle[w, leg, c] - knee[w, leg, c])
-            cos_flex = clip_value(dot / (thigh[w, leg] * shin[w, leg]), -1.0, 1.0)
-            knee_flex[w, leg] = math.pi - math.acos(cos_flex)
-            yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
-            foot_points_into(ankle[w, leg], rot, heel_off[w, leg], toe_off[w, leg], step, heel[w, leg],
-                             toe[w, leg])
+                hinge: Array, heel: Array, toe: Array, blocks: int) -> None:
+    for block in prange(blocks):  # (rows apart: each writes only its own outputs)
+        pole, rot, step = np.empty(3), np.empty((3, 3)), np.empty(3)
+        lo, hi = block_span(block, blocks, yaw.shape[0])
+        for w in range(lo, hi):
+            for leg in range(2):
+                front = yaw[w, leg] - math.pi if turned[w, leg] != 0.0 else yaw[w, leg]
+                leg_ik_into(hip[w, leg], target[w, leg], front, thigh[w, leg], shin[w, leg], pole,
+                            knee[w, leg], ankle[w, leg], hinge[w, leg])
+                dot = 0.0
+                for c in range(3):
+                    dot += (hip[w, leg, c] - knee[w, leg, c]) * (ankle[w, leg, c] - knee[w, leg, c])
+                cos_flex = clip_value(dot / (thigh[w, leg] * shin[w, leg]), -1.0, 1.0)
+                knee_flex[w, leg] = math.pi - math.acos(cos_flex)
+                yaw_pitch_into(yaw[w, leg], pitch[w, leg], rot)
+                foot_points_into(ankle[w, leg], rot, heel_off[w, leg], toe_off[w, leg], step, heel[w, leg],
+                                 toe[w, leg])
 
 
 def sagittal_leg_angles(hip_wf: Array, knee_wf: Array, ankle_wf: Array, foot_pitch: Array) -> Array:

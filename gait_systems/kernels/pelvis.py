@@ -21,9 +21,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import prange
 
 from engine.maths.bezier import apply_change_from_next_segment, find_segment
-from engine.maths.compiled import as_rows, clip_value, jit, jit_inline
+from engine.maths.compiled import as_rows, block_span, clip_value, jit, jit_inline, jit_threaded, row_blocks
 from gait_systems.kernels import curves
 from gait_systems.kernels import gait_shape as gs
 from gait_systems.kernels.gaits import TABLES
@@ -103,7 +104,7 @@ def pelvis_position(tau: Array, keys: Array, turn: Array | None = None, shape: A
         shapes, starts = gs.SHAPES, np.ascontiguousarray(TABLES.key_times[:, 0])
         rows = np.ascontiguousarray(np.broadcast_to(np.asarray(gait, dtype=np.int64), lead).ravel())
     out = np.empty((tau.size, 3))
-    _position_rows(rings, which, tau, turn, shapes, rows, starts, out)
+    _position_rows(rings, which, tau, turn, shapes, rows, starts, out, row_blocks(tau.size))
     return out.reshape(*lead, 3)
 
 
@@ -125,45 +126,47 @@ def _turned(key: Array, c: float, s: float) -> tuple[float, float, float]:
     return c * key[0] - s * key[2], key[1], s * key[0] + c * key[2]
 
 
-@jit
+@jit_threaded
 def _position_rows(rings: Array, which: Array, tau: Array, turn: Array, shapes: Array, gait: Array,
-                   starts: Array, out: Array) -> None:
-    for q in range(tau.size):
-        g = gait[q if gait.size > 1 else 0]
-        shape, start = shapes[g], starts[g]
-        rise, fall = shape[gs.PELVIS_RISE], shape[gs.PELVIS_FALL]
-        fast, slow = shape[gs.LOW_KEY_SPEED], shape[gs.HIGH_KEY_SPEED]
-        keys = rings[which[q] if which.size else q]
-        c, s = 1.0, 0.0
-        if turn.size > 1 or turn[0] != 0.0:
-            c, s = math.cos(turn[q if turn.size > 1 else 0]), math.sin(turn[q if turn.size > 1 else 0])
-        k = int(math.floor((tau[q] - start) / KEY_SPACING))
-        u = clip_value((tau[q] - (start + KEY_SPACING * k)) / KEY_SPACING, 0.0, 1.0)
-        a, b = _turned(keys[k % RING], c, s), _turned(keys[(k + 1) % RING], c, s)
-        # forward by the split progression curve (fastest in double support), height by an ease; the
-        # speed at a double-support key is from the mid-stance keys either side (C1 through it)
-        if k % 2 == 0:
-            ds = 0.5 * fast * (b[0] - _turned(keys[(k - 1) % RING], c, s)[0])
-            h1, h2 = a[0] + ds / 3.0, b[0] - slow * (b[0] - a[0]) / 3.0
-        else:
-            ds = 0.5 * fast * (_turned(keys[(k + 2) % RING], c, s)[0] - a[0])
-            h1, h2 = a[0] + slow * (b[0] - a[0]) / 3.0, b[0] - ds / 3.0
-        x = curves._cubic(a[0], h1, h2, b[0], u)
-        if k % 2 == 0:
-            ease = curves._cubic(0.0, rise, 1.0, 1.0, u)
-        else:  # a deep fall (a step down) by its own handle, blended in over the table's span of falls
-            deep = clip_value((a[1] - b[1] - shape[gs.DEEP_FALL_FROM])
-                              / (shape[gs.DEEP_FALL_FULL] - shape[gs.DEEP_FALL_FROM]), 0.0, 1.0)
-            ease = curves._cubic(0.0, 0.0, fall + (shape[gs.PELVIS_FALL_DEEP] - fall) * deep, 1.0, u)
-        out[q, 1] = a[1] + (b[1] - a[1]) * ease
-        # lateral: an ease between the mid-stance keys, one lateral period per stride
-        k_ms = k - 1 if k % 2 == 0 else k
-        u_lat = clip_value((tau[q] - (start + KEY_SPACING * k_ms)) / (2 * KEY_SPACING), 0.0, 1.0)
-        za, zb = _turned(keys[k_ms % RING], c, s)[2], _turned(keys[(k_ms + 2) % RING], c, s)[2]
-        z = za + (zb - za) * curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], u_lat)
-        if turn.size > 1 or turn[0] != 0.0:
-            x, z = c * x + s * z, -s * x + c * z
-        out[q, 0], out[q, 2] = x, z
+                   starts: Array, out: Array, blocks: int) -> None:
+    for block in prange(blocks):  # (rows apart: each writes only its own outputs)
+        lo, hi = block_span(block, blocks, tau.size)
+        for q in range(lo, hi):
+            g = gait[q if gait.size > 1 else 0]
+            shape, start = shapes[g], starts[g]
+            rise, fall = shape[gs.PELVIS_RISE], shape[gs.PELVIS_FALL]
+            fast, slow = shape[gs.LOW_KEY_SPEED], shape[gs.HIGH_KEY_SPEED]
+            keys = rings[which[q] if which.size else q]
+            c, s = 1.0, 0.0
+            if turn.size > 1 or turn[0] != 0.0:
+                c, s = math.cos(turn[q if turn.size > 1 else 0]), math.sin(turn[q if turn.size > 1 else 0])
+            k = int(math.floor((tau[q] - start) / KEY_SPACING))
+            u = clip_value((tau[q] - (start + KEY_SPACING * k)) / KEY_SPACING, 0.0, 1.0)
+            a, b = _turned(keys[k % RING], c, s), _turned(keys[(k + 1) % RING], c, s)
+            # forward by the split progression curve (fastest in double support), height by an ease; the
+            # speed at a double-support key is from the mid-stance keys either side (C1 through it)
+            if k % 2 == 0:
+                ds = 0.5 * fast * (b[0] - _turned(keys[(k - 1) % RING], c, s)[0])
+                h1, h2 = a[0] + ds / 3.0, b[0] - slow * (b[0] - a[0]) / 3.0
+            else:
+                ds = 0.5 * fast * (_turned(keys[(k + 2) % RING], c, s)[0] - a[0])
+                h1, h2 = a[0] + slow * (b[0] - a[0]) / 3.0, b[0] - ds / 3.0
+            x = curves._cubic(a[0], h1, h2, b[0], u)
+            if k % 2 == 0:
+                ease = curves._cubic(0.0, rise, 1.0, 1.0, u)
+            else:  # a deep fall (a step down) by its own handle, blended in over the table's span of falls
+                deep = clip_value((a[1] - b[1] - shape[gs.DEEP_FALL_FROM])
+                                  / (shape[gs.DEEP_FALL_FULL] - shape[gs.DEEP_FALL_FROM]), 0.0, 1.0)
+                ease = curves._cubic(0.0, 0.0, fall + (shape[gs.PELVIS_FALL_DEEP] - fall) * deep, 1.0, u)
+            out[q, 1] = a[1] + (b[1] - a[1]) * ease
+            # lateral: an ease between the mid-stance keys, one lateral period per stride
+            k_ms = k - 1 if k % 2 == 0 else k
+            u_lat = clip_value((tau[q] - (start + KEY_SPACING * k_ms)) / (2 * KEY_SPACING), 0.0, 1.0)
+            za, zb = _turned(keys[k_ms % RING], c, s)[2], _turned(keys[(k_ms + 2) % RING], c, s)[2]
+            z = za + (zb - za) * curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], u_lat)
+            if turn.size > 1 or turn[0] != 0.0:
+                x, z = c * x + s * z, -s * x + c * z
+            out[q, 0], out[q, 2] = x, z
 
 
 def build_periodic_curves(rotation: Array, pelvic_list: Array, tilt: Array, shoulder: Array,

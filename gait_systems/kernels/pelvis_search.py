@@ -14,8 +14,9 @@ import math
 from collections.abc import Callable
 
 import numpy as np
+from numba import prange
 
-from engine.maths.compiled import as_rows, clip_value, jit
+from engine.maths.compiled import as_rows, block_span, clip_value, jit_threaded, row_blocks
 from gait_systems.kernels.ik import _EPS, perpendicular_into
 from gait_systems.kernels.pelvis import KEY_SPACING, KEY_START, RING, pelvis_position
 
@@ -65,7 +66,8 @@ def score_candidates(keys: Array, k_ds: Array, candidates: Array, stance: dict[s
     cost = np.empty(candidates.shape)
     reachable = np.empty(candidates.shape, dtype=np.bool_)
     _score_rows(as_rows(candidates), as_rows(y_key), *(as_rows(prep[k]) for k in _SCORED),
-                as_rows(weights), KEY_SPACING / HALF_SAMPLES, HALF_SAMPLES, cost, reachable)
+                as_rows(weights), KEY_SPACING / HALF_SAMPLES, HALF_SAMPLES, cost, reachable,
+                row_blocks(candidates.shape[0]))
     return cost, reachable
 
 
@@ -74,56 +76,58 @@ _SCORED = ("hip0", "dx", "dy", "ankle", "pole", "pitch", "l1", "l1sq", "l1x2", "
 """The :func:`_prepare` arrays :func:`_score_rows` reads, in its argument order."""
 
 
-@jit
+@jit_threaded
 def _score_rows(candidates: Array, y_key: Array, hip0: Array, dx: Array, dy: Array, ankle: Array,
                 pole: Array, pitch: Array, l1: Array, l1sq: Array, l1x2: Array, l2sq: Array,
                 reach_min: Array, reach_max: Array, weights: Array, dt: float, half: int, cost: Array,
-                reachable: Array) -> None:
+                reachable: Array, blocks: int) -> None:
     """:func:`score_candidates` for every walker and candidate: stance IK at each sample (sagittal
     hip, knee and ankle angles), weighted absolute second differences summed over each half."""
-    samples = hip0.shape[1]
-    angles = np.empty((samples, 3))
-    axis, bend, hip = np.empty(3), np.empty(3), np.empty(3)
-    for n in range(candidates.shape[0]):
-        for c in range(candidates.shape[1]):
-            ok = True
-            for s in range(samples):
-                for i in range(3):
-                    hip[i] = hip0[n, s, i] + candidates[n, c] * dx[n, s, i] + y_key[n, c] * dy[n, s, i]
-                tx, ty, tz = ankle[n, s, 0] - hip[0], ankle[n, s, 1] - hip[1], ankle[n, s, 2] - hip[2]
-                dist = math.sqrt(tx * tx + ty * ty + tz * tz)
-                if dist <= _EPS:
-                    axis[0], axis[1], axis[2] = 0.0, -1.0, 0.0
-                else:
-                    axis[0], axis[1], axis[2] = tx / dist, ty / dist, tz / dist
-                p = pole[n, s]
-                dot = p[0] * axis[0] + p[2] * axis[2]  # the pole is horizontal
-                px, py, pz = p[0] - dot * axis[0], p[1] - dot * axis[1], p[2] - dot * axis[2]
-                perp_len = math.sqrt(px * px + py * py + pz * pz)
-                if perp_len <= 1e-6:
-                    perpendicular_into(axis, bend)
-                else:
-                    bend[0], bend[1], bend[2] = px / perp_len, py / perp_len, pz / perp_len
-                d = clip_value(dist, reach_min[n, s], reach_max[n, s])
-                cos_a = clip_value((l1sq[n, s] + d * d - l2sq[n, s]) / (l1x2[n, s] * d), -1.0, 1.0)
-                sin_a = math.sqrt(1.0 - cos_a * cos_a)
-                hx, hy = hip[0], hip[1]
-                knee_x = hx + l1[n, s] * (cos_a * axis[0] + sin_a * bend[0])
-                knee_y = hy + l1[n, s] * (cos_a * axis[1] + sin_a * bend[1])
-                thigh = math.atan2(knee_x - hx, -(knee_y - hy))
-                shin = math.atan2((hx + d * axis[0]) - knee_x, -((hy + d * axis[1]) - knee_y))
-                angles[s, 0], angles[s, 1], angles[s, 2] = thigh, thigh - shin, pitch[n, s] - shin
-                ok = ok and dist - reach_max[n, s] <= 1e-3
-            total = 0.0
-            for start in (0, half):
-                part = 0.0
-                for s in range(start, start + half - 2):
-                    for j in range(3):
-                        second = (angles[s + 2, j] - angles[s + 1, j]) - (angles[s + 1, j] - angles[s, j])
-                        part += abs(second) / dt * weights[n, j]
-                total += part
-            cost[n, c] = total
-            reachable[n, c] = ok
+    for block in prange(blocks):  # (rows apart: each writes only its own outputs)
+        samples = hip0.shape[1]
+        angles = np.empty((samples, 3))
+        axis, bend, hip = np.empty(3), np.empty(3), np.empty(3)
+        lo, hi = block_span(block, blocks, candidates.shape[0])
+        for n in range(lo, hi):
+            for c in range(candidates.shape[1]):
+                ok = True
+                for s in range(samples):
+                    for i in range(3):
+                        hip[i] = hip0[n, s, i] + candidates[n, c] * dx[n, s, i] + y_key[n, c] * dy[n, s, i]
+                    tx, ty, tz = ankle[n, s, 0] - hip[0], ankle[n, s, 1] - hip[1], ankle[n, s, 2] - hip[2]
+                    dist = math.sqrt(tx * tx + ty * ty + tz * tz)
+                    if dist <= _EPS:
+                        axis[0], axis[1], axis[2] = 0.0, -1.0, 0.0
+                    else:
+                        axis[0], axis[1], axis[2] = tx / dist, ty / dist, tz / dist
+                    p = pole[n, s]
+                    dot = p[0] * axis[0] + p[2] * axis[2]  # the pole is horizontal
+                    px, py, pz = p[0] - dot * axis[0], p[1] - dot * axis[1], p[2] - dot * axis[2]
+                    perp_len = math.sqrt(px * px + py * py + pz * pz)
+                    if perp_len <= 1e-6:
+                        perpendicular_into(axis, bend)
+                    else:
+                        bend[0], bend[1], bend[2] = px / perp_len, py / perp_len, pz / perp_len
+                    d = clip_value(dist, reach_min[n, s], reach_max[n, s])
+                    cos_a = clip_value((l1sq[n, s] + d * d - l2sq[n, s]) / (l1x2[n, s] * d), -1.0, 1.0)
+                    sin_a = math.sqrt(1.0 - cos_a * cos_a)
+                    hx, hy = hip[0], hip[1]
+                    knee_x = hx + l1[n, s] * (cos_a * axis[0] + sin_a * bend[0])
+                    knee_y = hy + l1[n, s] * (cos_a * axis[1] + sin_a * bend[1])
+                    thigh = math.atan2(knee_x - hx, -(knee_y - hy))
+                    shin = math.atan2((hx + d * axis[0]) - knee_x, -((hy + d * axis[1]) - knee_y))
+                    angles[s, 0], angles[s, 1], angles[s, 2] = thigh, thigh - shin, pitch[n, s] - shin
+                    ok = ok and dist - reach_max[n, s] <= 1e-3
+                total = 0.0
+                for start in (0, half):
+                    part = 0.0
+                    for s in range(start, start + half - 2):
+                        for j in range(3):
+                            second = (angles[s + 2, j] - angles[s + 1, j]) - (angles[s + 1, j] - angles[s, j])
+                            part += abs(second) / dt * weights[n, j]
+                    total += part
+                cost[n, c] = total
+                reachable[n, c] = ok
 
 
 def _prepare(keys: Array, k_ds: Array, stance: dict[str, Array], hip_offset_wf: Array) -> dict[str, Array]:

@@ -6,8 +6,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import prange
 
-from engine.maths.compiled import as_rows, clip_value, jit
+from engine.maths.compiled import as_rows, block_span, clip_value, jit, jit_threaded, row_blocks
 from gait_systems.kernels.frames import apply_into, axis_angle_into
 
 Array = np.ndarray
@@ -76,24 +77,28 @@ def roll_feet(pos: Array, rot: Array, roll: Array, yaw: Array, foot_idx: list[in
     heel and toe points used for contact stay those of the unrolled foot. ``pos``, ``rot``:
     ``(W, J, 3)`` / ``(W, J, 3, 3)`` C-contiguous float arrays (the pool's), written in place.
     """
-    _roll_rows(pos, rot, as_rows(roll), as_rows(yaw), np.asarray(foot_idx), np.asarray(toe_idx))
+    _roll_rows(pos, rot, as_rows(roll), as_rows(yaw), np.asarray(foot_idx), np.asarray(toe_idx),
+               row_blocks(pos.shape[0]))
 
 
-@jit
-def _roll_rows(pos: Array, rot: Array, roll: Array, yaw: Array, foot_idx: Array, toe_idx: Array) -> None:
-    turn, v, out, m = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty((3, 3))
-    for w in range(roll.shape[0]):
-        for leg in range(2):
-            axis_angle_into(math.cos(yaw[w, leg]), 0.0, -math.sin(yaw[w, leg]), roll[w, leg], turn)
-            foot, toe = foot_idx[leg], toe_idx[leg]
-            for c in range(3):
-                v[c] = pos[w, toe, c] - pos[w, foot, c]
-            apply_into(turn, v, out)
-            for c in range(3):
-                pos[w, toe, c] = pos[w, foot, c] + out[c]
-            for j in (foot, toe):
-                for r in range(3):
-                    for c in range(3):
-                        m[r, c] = turn[r, 0] * rot[w, j, 0, c] + turn[r, 1] * rot[w, j, 1, c] + \
-                            turn[r, 2] * rot[w, j, 2, c]
-                rot[w, j] = m
+@jit_threaded
+def _roll_rows(pos: Array, rot: Array, roll: Array, yaw: Array, foot_idx: Array, toe_idx: Array,
+               blocks: int) -> None:
+    for block in prange(blocks):  # (rows apart: each writes only its own outputs)
+        turn, v, out, m = np.empty((3, 3)), np.empty(3), np.empty(3), np.empty((3, 3))
+        lo, hi = block_span(block, blocks, roll.shape[0])
+        for w in range(lo, hi):
+            for leg in range(2):
+                axis_angle_into(math.cos(yaw[w, leg]), 0.0, -math.sin(yaw[w, leg]), roll[w, leg], turn)
+                foot, toe = foot_idx[leg], toe_idx[leg]
+                for c in range(3):
+                    v[c] = pos[w, toe, c] - pos[w, foot, c]
+                apply_into(turn, v, out)
+                for c in range(3):
+                    pos[w, toe, c] = pos[w, foot, c] + out[c]
+                for j in (foot, toe):
+                    for r in range(3):
+                        for c in range(3):
+                            m[r, c] = turn[r, 0] * rot[w, j, 0, c] + turn[r, 1] * rot[w, j, 1, c] + \
+                                turn[r, 2] * rot[w, j, 2, c]
+                    rot[w, j] = m

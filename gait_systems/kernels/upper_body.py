@@ -21,8 +21,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import prange
 
-from engine.maths.compiled import as_rows, jit, jit_inline
+from engine.maths.compiled import as_rows, block_span, jit_inline, jit_threaded, row_blocks
 from engine.maths.roots import regula_falsi_at
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.kernels.frames import (
@@ -53,7 +54,7 @@ def trunk_bend(pelvic_list: Array, lengths: Array) -> Array:
     """
     th, lengths = as_rows(pelvic_list), as_rows(lengths)
     out = np.empty(th.size)
-    _bend_rows(th, lengths, out)
+    _bend_rows(th, lengths, out, row_blocks(th.size))
     return out
 
 
@@ -65,11 +66,13 @@ def _neck_offset(alpha: float, body: tuple[float, float, float, float]) -> float
     return l1 * math.sin(th) + l2 * math.sin(th + alpha) + l3 * math.sin(th + 2 * alpha)
 
 
-@jit
-def _bend_rows(th: Array, lengths: Array, out: Array) -> None:
-    for w in range(th.size):
-        out[w] = regula_falsi_at(_neck_offset, (th[w], lengths[w, 0], lengths[w, 1], lengths[w, 2]),
-                                 -0.6, 0.6, 1e-7, 12)
+@jit_threaded
+def _bend_rows(th: Array, lengths: Array, out: Array, blocks: int) -> None:
+    for block in prange(blocks):  # (rows apart: each writes only its own outputs)
+        lo, hi = block_span(block, blocks, th.size)
+        for w in range(lo, hi):
+            out[w] = regula_falsi_at(_neck_offset, (th[w], lengths[w, 0], lengths[w, 1], lengths[w, 2]),
+                                     -0.6, 0.6, 1e-7, 12)
 
 
 def pose_upper_body(pos: Array, rot: Array, angles: Array, lean: Array, spread: Array,
@@ -96,7 +99,7 @@ def pose_upper_body(pos: Array, rot: Array, angles: Array, lean: Array, spread: 
     alpha = trunk_bend(angles[:, 1], trunk_lengths)
     _pose_upper_body(pos, rot, *(as_rows(a) for a in (
         angles, alpha, lean, spread, elbow_min, shoulder_swing, elbow_swing, rest_rel, arm_hang, arm_hinge,
-        arm_flexion, arm_lengths, rest_frames)))
+        arm_flexion, arm_lengths, rest_frames)), row_blocks(pos.shape[0]))
 
 
 _CHAIN = tuple(CJ[name] for name in ("hips", "spine", "chest", "neck", "head"))
@@ -104,48 +107,50 @@ _SHOULDER, _UPPER_ARM, _FOREARM, _HAND = (tuple(int(j) for j in ARM_JOINTS[n])
                                           for n in ("shoulder", "upper_arm", "forearm", "hand"))
 
 
-@jit
+@jit_threaded
 def _pose_upper_body(pos: Array, rot: Array, angles: Array, alpha: Array, lean: Array, spread: Array,
                      elbow_min: Array, shoulder_swing: Array, elbow_swing: Array, rest_rel: Array,
                      arm_hang: Array, arm_hinge: Array, arm_flexion: Array, arm_lengths: Array,
-                     rest_frames: Array) -> None:
-    deltas = np.empty((5, 3, 3))
-    swing, bend = np.empty((3, 3)), np.empty((3, 3))
-    vectors = np.empty((4, 3))
-    upper, hinge, hung, fore = vectors[0], vectors[1], vectors[2], vectors[3]
-    chest = _CHAIN[2]
-    for w in range(pos.shape[0]):
-        r, th, a, ln = angles[w, 0], angles[w, 1], alpha[w], lean[w]
-        roll_chest = th + 2 * a
-        # Spine, chest, neck, head and shoulder deltas (the head stays level).
-        yaw_roll_pitch_into(r / 3, th + a, -0.5 * ln, deltas[0])
-        yaw_roll_pitch_into(-r / 3, roll_chest, -ln, deltas[1])
-        yaw_roll_pitch_into(-r / 2, 0.5 * roll_chest, -0.5 * ln, deltas[2])
-        yaw_roll_pitch_into(0.0, 0.0, 0.0, deltas[3])
-        yaw_roll_pitch_into(-r, roll_chest, -ln, deltas[4])
-        offset_into(pos[w, _CHAIN[0]], rot[w, _CHAIN[0]], rest_rel[w, _CHAIN[1]], rest_rel[w, _CHAIN[0]],
-                    pos[w, _CHAIN[1]])
-        for link in range(1, 4):
-            parent, child = _CHAIN[link], _CHAIN[link + 1]
-            offset_into(pos[w, parent], deltas[link - 1], rest_rel[w, child], rest_rel[w, parent],
-                        pos[w, child])
-        for link in range(4):
-            rot[w, _CHAIN[link + 1]] = deltas[link]
-        for side in range(2):
-            sh, ua, fa, hd = _SHOULDER[side], _UPPER_ARM[side], _FOREARM[side], _HAND[side]
-            offset_into(pos[w, chest], rot[w, chest], rest_rel[w, sh], rest_rel[w, chest], pos[w, sh])
-            rot[w, sh] = deltas[4]
-            offset_into(pos[w, sh], deltas[4], rest_rel[w, ua], rest_rel[w, sh], pos[w, ua])
-            yaw_roll_pitch_into(0.0, SIDE_SIGN[side] * spread[w], shoulder_swing[w, side], swing)
-            apply_into(swing, arm_hang[w, side, 0], upper)
-            apply_into(swing, arm_hinge[w, side], hinge)
-            flex = max(arm_flexion[w, side] + elbow_swing[w, side], elbow_min[w])
-            axis_angle_into(hinge[0], hinge[1], hinge[2], flex - arm_flexion[w, side], bend)
-            apply_into(swing, arm_hang[w, side, 1], hung)
-            apply_into(bend, hung, fore)
-            for i in range(3):
-                pos[w, fa, i] = pos[w, ua, i] + arm_lengths[w, side, 0] * upper[i]
-                pos[w, hd, i] = pos[w, fa, i] + arm_lengths[w, side, 1] * fore[i]
-            frame_delta_into(rest_frames[w, side, 2], upper, hinge, rot[w, ua])
-            frame_delta_into(rest_frames[w, side, 3], fore, hinge, rot[w, fa])
-            rot[w, hd] = rot[w, fa]
+                     rest_frames: Array, blocks: int) -> None:
+    for block in prange(blocks):  # (rows apart: each writes only its own outputs)
+        deltas = np.empty((5, 3, 3))
+        swing, bend = np.empty((3, 3)), np.empty((3, 3))
+        vectors = np.empty((4, 3))
+        upper, hinge, hung, fore = vectors[0], vectors[1], vectors[2], vectors[3]
+        chest = _CHAIN[2]
+        lo, hi = block_span(block, blocks, pos.shape[0])
+        for w in range(lo, hi):
+            r, th, a, ln = angles[w, 0], angles[w, 1], alpha[w], lean[w]
+            roll_chest = th + 2 * a
+            # Spine, chest, neck, head and shoulder deltas (the head stays level).
+            yaw_roll_pitch_into(r / 3, th + a, -0.5 * ln, deltas[0])
+            yaw_roll_pitch_into(-r / 3, roll_chest, -ln, deltas[1])
+            yaw_roll_pitch_into(-r / 2, 0.5 * roll_chest, -0.5 * ln, deltas[2])
+            yaw_roll_pitch_into(0.0, 0.0, 0.0, deltas[3])
+            yaw_roll_pitch_into(-r, roll_chest, -ln, deltas[4])
+            offset_into(pos[w, _CHAIN[0]], rot[w, _CHAIN[0]], rest_rel[w, _CHAIN[1]], rest_rel[w, _CHAIN[0]],
+                        pos[w, _CHAIN[1]])
+            for link in range(1, 4):
+                parent, child = _CHAIN[link], _CHAIN[link + 1]
+                offset_into(pos[w, parent], deltas[link - 1], rest_rel[w, child], rest_rel[w, parent],
+                            pos[w, child])
+            for link in range(4):
+                rot[w, _CHAIN[link + 1]] = deltas[link]
+            for side in range(2):
+                sh, ua, fa, hd = _SHOULDER[side], _UPPER_ARM[side], _FOREARM[side], _HAND[side]
+                offset_into(pos[w, chest], rot[w, chest], rest_rel[w, sh], rest_rel[w, chest], pos[w, sh])
+                rot[w, sh] = deltas[4]
+                offset_into(pos[w, sh], deltas[4], rest_rel[w, ua], rest_rel[w, sh], pos[w, ua])
+                yaw_roll_pitch_into(0.0, SIDE_SIGN[side] * spread[w], shoulder_swing[w, side], swing)
+                apply_into(swing, arm_hang[w, side, 0], upper)
+                apply_into(swing, arm_hinge[w, side], hinge)
+                flex = max(arm_flexion[w, side] + elbow_swing[w, side], elbow_min[w])
+                axis_angle_into(hinge[0], hinge[1], hinge[2], flex - arm_flexion[w, side], bend)
+                apply_into(swing, arm_hang[w, side, 1], hung)
+                apply_into(bend, hung, fore)
+                for i in range(3):
+                    pos[w, fa, i] = pos[w, ua, i] + arm_lengths[w, side, 0] * upper[i]
+                    pos[w, hd, i] = pos[w, fa, i] + arm_lengths[w, side, 1] * fore[i]
+                frame_delta_into(rest_frames[w, side, 2], upper, hinge, rot[w, ua])
+                frame_delta_into(rest_frames[w, side, 3], fore, hinge, rot[w, fa])
+                rot[w, hd] = rot[w, fa]
