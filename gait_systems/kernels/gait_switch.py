@@ -53,6 +53,13 @@ PELVIS_DUE = 2
 PACE_SPAN = 0.01
 """Cycles over which the pelvis's forward pace at a switch is measured."""
 
+PACE_ROOM = 0.3
+"""Share of thigh + shin a key the new gait paces (past the standing foot's) may lie further on than over
+the feet: a run slower than the pelvis's pace (a fast walk's or a sprint's into a run's shorter steps) ran
+the pelvis 0.5-1.5 m past its feet, its knees straightened and planted feet slid 50-190 mm a frame (the
+random-parameter soak); walking up 12 x 35 cm stairs into the run's two-tread steps it lies 0.19 m on, and
+the pelvis held back to the feet there turned a foot 16.1 deg a frame (15 the bound)."""
+
 EASE_HEIGHT = 0.01
 """Most (m) the standing leg's own pelvis key moves from the pelvis's height at the switch: the new gait's
 height comes a step later (the run's mid-stance is about 7 cm under the walk's)."""
@@ -68,8 +75,9 @@ _S = np.linspace(0.0, 1.0, KNOTS + 1)
 def switch_gaits(t: Array, phase: Array, gait: Array, wanted: Array,
                  plan_gait: Array) -> tuple[Array, Array, Array]:
     """The rows' gaits and phases after the switches this sub-step allows: where every foot does the same
-    in the wished table and the foot in the air was planned for it (its step's length is the new gait's:
-    a run's first walking landing a running step ahead needed a double support too deep to recover).
+    in the wished table, one of them standing flat, and the foot in the air was planned for it (its step's
+    length is the new gait's: a run's first walking landing a running step ahead needed a double support
+    too deep to recover).
 
     Args:
         t: ``(W, 2)`` leg phase times; phase: ``(W, 2)`` their phases in ``gait`` ``(W,)``.
@@ -91,7 +99,11 @@ def switch_gaits(t: Array, phase: Array, gait: Array, wanted: Array,
     planned = (feet_old != AIRBORNE) | (plan_gait[rows] == wanted[rows][:, None]) \
         | ~TABLES.lands_own_plan[wanted[rows]][:, None]
     held = (feet_old == FLAT) | (feet_old == AIRBORNE)  # a standing foot flat: held by its anchor alone
-    same = np.all((feet_new == feet_old) & planned & held, axis=1)
+    # one foot stands: between the run and the sprint both feet are in the air in each flight too, and a
+    # switch there took a swinging leg for the standing one (:func:`plan_switch`) and planned its step anew
+    # in flight (the random-parameter soak's heels jumped 1.3 m in a frame, toes 107-235 mm into the ground)
+    standing = np.any(feet_old == FLAT, axis=1)
+    same = np.all((feet_new == feet_old) & planned & held, axis=1) & standing
     rows, new_phase = rows[same], new_phase[same]
     gait, phase = gait.copy(), phase.copy()
     gait_from[rows] = gait[rows]
@@ -204,9 +216,13 @@ def plan_switch(s: dict[str, Array], walkers: Array, eff: dict[str, Array], grou
     lat_s, lat_a = SIDE[stance] * 0.5 * eff["lateral"], SIDE[air] * 0.5 * eff["lateral"]
     tk = TABLES.key_times[gait, 0] + 0.25 * k
 
+    room = PACE_ROOM * (thigh + shin)[rows, air]
+
     def at_pace(j: int, x: Array) -> Array:
-        """Key ``k + j``'s forward position: at the pelvis's pace where the new gait's table paces it."""
-        return np.where(j < TABLES.pace_keys[gait], now[:, 0] + pace * (tk + 0.25 * j - tau), x)
+        """Key ``k + j``'s forward position: at the pelvis's pace where the new gait's table paces it, the
+        keys past the standing foot's at most ``room`` further on than over the feet, ``x``."""
+        paced = now[:, 0] + pace * (tk + 0.25 * j - tau)
+        return np.where(j < TABLES.pace_keys[gait], paced if j == 0 else np.minimum(paced, x + room), x)
 
     # the mid-stance keys' heights where the pace puts them (a run's low key reckoned over its foot left the
     # pelvis too high for the first running stance up 17 x 28 cm stairs: its knee straightened to 4 deg

@@ -2,12 +2,19 @@
 
 from __future__ import annotations
 
+import pytest
+
 from benchmarks.soak import LIMITS, run_soak, spawn_cycles
 from tests.gait.conftest import canonical_model
 
 
-def test_short_soak_with_random_parameters_stays_on_the_ground() -> None:
-    result = run_soak(canonical_model(1.75), walkers=10, seconds=8.0, seed=1)
+@pytest.mark.parametrize("seed", [1, 4, 5])
+def test_short_soak_with_random_parameters_stays_on_the_ground(seed: int) -> None:
+    """Ten walkers on the soak's hills for 8 s, half of them given new random parameters each second. At
+    seeds 4 and 5 a sprinter switched to the run with both feet in the air and planned a step anew in
+    flight (toes 107 mm into the ground), and a fast walk's pelvis ran on past a run's shorter steps
+    (planted heels sliding 60-191 mm a frame): ``kernels/gait_switch.py``."""
+    result = run_soak(canonical_model(1.75), walkers=10, seconds=8.0, seed=seed)
     w = result.watch
     assert w.frames > 400 and result.param_changes > 25
     assert w.non_finite is None, w.non_finite
