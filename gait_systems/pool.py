@@ -101,6 +101,8 @@ SCHEMA: dict[str, Column] = {
     # the component's wished speed (m/s) before avoidance: past the run speed it runs (intent_gaits.py)
     **_cols("steering", steer_wish=()),
     **_cols("steering", default=1.0, steer_scale=(), steer_tempo=()),
+    # the most the speed may rise a second, m/s^2 (steering.ACCEL; more walking out of a pivot step)
+    **_cols("steering", default=1.0, steer_accel=()),
     # the avoidance's last answer as a bend of the wished heading and a share of the wished speed, held
     # between its refreshes (steering_stage.SteeringProcessor._avoid)
     **_cols("steering", avoid_bend=(), avoid_age=()),

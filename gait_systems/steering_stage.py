@@ -94,8 +94,11 @@ class SteeringProcessor(GaitStage):
             err = np.where(faced, steering.wrap_angle(facing - heading), err)
         p.view("steer_steered")[:] = steered
         p.view("steer_target")[:], p.view("steer_has_target")[:] = target, has_target
+        was_spot = spot.copy()
         turning, squaring = steer_holds.turning(steered, landing, faced, pivot, has_target, err,
                                                 {k: p.view(k) for k in steer_holds.TURN_COLUMNS})
+        # a pivot step's walker, its feet set the new way, walks out quicker than it sets off from standing
+        p.view("steer_accel")[was_spot & ~spot & ~faced] = steering.WALK_OUT_ACCEL
         if np.any(turning):
             most = np.where(spot, travel.standing_turn(cycle), steering.MAX_TURN)
             foot = p.view("toe_off_ms")[:, 0, 0] - p.view("heel_off_ms")[:, 0, 0]  # heel to ball

@@ -59,6 +59,12 @@ MIN_STEP = 0.08
 ACCEL = 1.0
 """Largest change of a walker's speed per second, m/s^2 (speed changes are gradual, not jerks)."""
 
+WALK_OUT_ACCEL = 2.0
+"""Largest speeding up per second (m/s^2) of a walker walking out of a pivot step, its feet set the new
+way (``steer_accel`` until it reaches its speed; else :data:`ACCEL`): people reach their walking speed
+within two or three steps of setting off. At :data:`ACCEL` a walker turned round at 1.33 m/s took 1.35 s
+from standing to its speed."""
+
 BRAKE = 5.0
 """Largest slowing per second (m/s^2) of a walker slowing for others (people stop within a step or two)."""
 
@@ -293,7 +299,8 @@ def _share_rows(speed: Array, nominal_speed: Array, turn: Array, out: Array) -> 
         out[i] = _share_at(speed[i], nominal_speed[i], turn[i])
 
 
-PACE_COLUMNS = ("heading", "steer_turn", "steer_speed", "steer_tempo", "steer_scale", "steer_heading")
+PACE_COLUMNS = ("heading", "steer_turn", "steer_speed", "steer_tempo", "steer_scale", "steer_heading",
+                "steer_accel")
 """The pool columns :func:`pace` reads and writes."""
 
 
@@ -303,8 +310,10 @@ def pace(h: Array, v: Array, free_v: Array, blocked: Array, steered: Array, wish
     written to the pool columns :data:`PACE_COLUMNS` in ``a`` (their live rows); returns each walker's
     heading error ``(N,)`` (0 where not ``steered``).
 
-    The speed moves toward the asked ``v`` at :data:`ACCEL`, or :data:`BRAKE` where ``v`` is under the
-    free ``free_v`` (slowing for others), and a walker ``blocked`` by a wall slows to ``v`` at once;
+    The speed rises toward the asked ``v`` at the row's ``steer_accel`` (:data:`ACCEL`, or
+    :data:`WALK_OUT_ACCEL` walking out of a pivot step until it reaches ``v``), falls at :data:`ACCEL`, or
+    :data:`BRAKE` where ``v`` is under the free ``free_v`` (slowing for others), and a walker ``blocked``
+    by a wall slows to ``v`` at once;
     the tempo follows the wished cruising speed ``wish_v`` (:func:`tempo_for_speed`, ``own``: the
     parameters' speed, ``cycle_ref`` their cycle) and the ``steered`` walkers' step share the speed
     (:func:`step_scale` at the present cadence's ``nominal`` speed and the last turn ``steer_turn``)
@@ -320,10 +329,12 @@ def pace(h: Array, v: Array, free_v: Array, blocked: Array, steered: Array, wish
 @jit
 def _pace_rows(h: Array, v: Array, free_v: Array, blocked: Array, steered: Array, wish_v: Array, own: Array,
                cycle_ref: Array, nominal: Array, step_dt: Array, heading: Array, turn: Array, speed: Array,
-               tempo: Array, scale: Array, steer_heading: Array, err: Array) -> None:
+               tempo: Array, scale: Array, steer_heading: Array, accel: Array, err: Array) -> None:
     for i in range(v.size):
         brake = (BRAKE if v[i] < free_v[i] else ACCEL) * step_dt[i]
-        speed[i] += min(max(v[i] - speed[i], -brake), ACCEL * step_dt[i])
+        speed[i] += min(max(v[i] - speed[i], -brake), accel[i] * step_dt[i])
+        if speed[i] >= v[i]:
+            accel[i] = ACCEL  # (a walk-out's ends at the asked speed)
         if blocked[i]:
             speed[i] = min(speed[i], v[i])  # a wall stops at once
         tempo[i] = _tempo_at(wish_v[i], own[i], cycle_ref[i], tempo[i])

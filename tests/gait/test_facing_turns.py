@@ -94,6 +94,25 @@ def test_sharp_turns_pivot_short_of_a_wide_arc(turned) -> None:
     assert np.all(over < OVERSHOOT), dict(zip(turns, np.round(over, 2), strict=True))
 
 
+WALK_OUT = 4.0
+"""Most seconds from the ask of a sharp turn until the pelvis moves at 90 % of the walker's speed or more
+within 10 degrees of the new heading (the middle of the first second it does): 3.7-3.9 s now, 4.3-4.4
+before a pivot step's walker walked out at ``steering.WALK_OUT_ACCEL`` rather than setting off at
+``steering.ACCEL``."""
+
+
+def test_sharp_turns_walk_out_briskly(turned) -> None:
+    hips = turned.joints_ws[ASK_FRAME:, :, 0, ::2]
+    vel = (hips[60:] - hips[:-60]) / (60 * turned.dt)  # over 1 s
+    own = gs.presets["normal"].speed
+    for k in np.nonzero(sharp(TURNS))[0]:
+        h = math.radians(TURNS[k])
+        along = vel[:, k] @ np.array([math.cos(h), -math.sin(h)])
+        off = np.abs(np.angle(np.exp(1j * (np.arctan2(-vel[:, k, 1], vel[:, k, 0]) - h))))
+        out = np.nonzero((along >= 0.9 * own) & (off < math.radians(10.0)))[0]
+        assert out.size and (out[0] + 30) * turned.dt < WALK_OUT, (TURNS[k], out[:1])
+
+
 def test_walking_turns_keep_the_walking_bounds(turned) -> None:
     assert metrics.all_finite(turned)
     assert np.degrees(metrics.joint_angle_steps(turned)).max() < np.degrees(JUMP_MAX)
