@@ -41,9 +41,10 @@ with the walk's swing foot pitch handles: 16.0, 17.5, 14.5, 16.1 and 10.9, 19.8,
 SPRINT_STEP_MAX = 15.0
 """Degrees a 60 Hz frame no sagittal joint of the sprint may turn."""
 
-PRESET_PROFILE = {"jog": 14.9, "run": 11.8, "sprint": 19.6}
-"""The most each running preset's three scores' RMS may be: today's (14.2, 11.0, 18.8) plus 0.7-0.8 deg
-(before the run's heel rose from the push-off's start: 14.1, 11.1; the sprint's 18.7 before its pelvis
+PRESET_PROFILE = {"jog": 12.2, "run": 11.8, "sprint": 19.6}
+"""The most each running preset's three scores' RMS may be: today's (11.5, 11.0, 18.8) plus 0.7-0.8 deg
+(14.2 the jog's before its hips passed 12 cm beyond the heel at mid-stance; before the run's heel
+rose from the push-off's start: 14.1, 11.1; the sprint's 18.7 before its pelvis
 travel came into people's range; before the tips were followed and the
 run's swing foot pitched -0.85 / 0.8: 13.7, 11.6, 18.7; with the walk's swing foot pitch handles 16.4,
 15.2, 22.5; with the derived heel kick, and the sprint with the run's shape row: 19.9 at 2.5 m/s, 19.3,
@@ -160,13 +161,14 @@ def test_the_sprint_lands_and_pushes_off_in_peoples_ranges() -> None:
 @pytest.mark.parametrize("name", sorted(PRESET_PROFILE))
 def test_the_running_presets_score_within_todays_bounds(name: str) -> None:
     """Each preset's RMS within today's bound, its swing ankle within people's peak and its stance ankle and
-    knee peaks in people's ranges (jog / run / sprint: ankle 21.4 / 28.3 / 28.5 deg, knee 48.6 / 48.4 /
-    48.6; the run's ankle was 32.3 with its foot flat to 17 % of the cycle)."""
+    knee peaks and pelvis travel in people's ranges (jog / run / sprint: ankle 24.2 / 28.3 / 28.5 deg, knee
+    47.5 / 48.4 / 48.6, travel 6.2 / 5.4 / 5.2 cm; the run's ankle was 32.3 with its foot flat to 17 % of the
+    cycle, the jog's travel 4.2 with its hips 7.9 cm beyond the heel at mid-stance, not 12)."""
     trace = _trace(gs.run_presets[name])
     report = run_scores(trace, build_gait_rig(canonical_model()).hip_height)
     assert report.profile_score <= PRESET_PROFILE[name], report.scores
     marks = running_landmarks(trace)
-    for key in ("ankle_stance_dorsiflexion_peak_deg", "knee_stance_peak_deg"):
+    for key in ("ankle_stance_dorsiflexion_peak_deg", "knee_stance_peak_deg", "pelvis_travel_cm"):
         lo, hi = RUN_BOUNDS[key]
         assert lo <= marks[key] <= hi, (key, marks[key])
     settled = int(round(2.0 * 60))
