@@ -231,8 +231,9 @@ def row_blocks(rows: int, least: int = 8) -> int:
     """How many blocks of rows a :func:`jit_threaded` kernel's ``prange`` should run over (the caller
     passes it in, as the kernel's last argument: a kernel asking numba for its threads could not be
     cached): a few per thread (crowd rows differ in cost, so one block per thread would leave threads
-    idle), each of at least ``least`` rows (waking the threads costs microseconds: cheap rows pass a
-    larger ``least``); 1 single-threaded, and then the plain version runs."""
+    idle), each of at least ``least`` rows (waking the threads costs 2-8 us a parallel loop while they
+    spin, about 90 us once they sleep under the passive wait :func:`set_threads` asks for: cheap rows
+    pass a larger ``least``); 1 single-threaded, and then the plain version runs."""
     return 1 if _THREADS[0] == 1 else max(min(rows // least, 4 * _THREADS[0]), 1)
 
 
