@@ -277,7 +277,8 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     keys[rows, np.mod(k_ds, RING), 1] -= drop_for(keys, np.arange(n))
 
     # 4. A deep double support recovers over the next steps, not in one quarter cycle.
-    top = keys[rows, np.mod(k_ds, RING), 1] + recovery_rise(eff["vertical"], new_y - hold_other[:, 1])
+    top = keys[rows, np.mod(k_ds, RING), 1] + recovery_rise(eff["vertical"], new_y - hold_other[:, 1],
+                                                                s["travel_yaw"][w])
     keys[rows, np.mod(k_ds + 1, RING), 1] = np.minimum(keys[rows, np.mod(k_ds + 1, RING), 1], top)
 
     s["keys"][w] = keys

@@ -60,15 +60,37 @@ RECOVERY_CLIMB_SHARE = 0.5
 """Share of the ground's climb to the new foothold the pelvis may rise on top (stairs, slopes up)."""
 
 
-def recovery_rise(vertical: Array, climb: Array) -> Array:
+RECOVERY_BACK_AMPLITUDES = 3.0
+"""Vertical amplitudes more the pelvis may rise from a double-support key to the next mid-stance key
+stepping backward (:func:`recovery_rise`; a share of them at a slant, all from 135 degrees off the
+facing). A backward step's double support is deep for the trailing leg at toe off (the foot turned round,
+:mod:`gait_systems.kernels.foot_turn`, heels up over a short lever) and the cap then held the next
+mid-stance down: the adult's pelvis rode 0.718 m above the stairs at 1.0 m/s backward (0.892 walking
+ahead), 0.840 now, 0.856 -> 0.883 up the 10-degree ramp, the joints as before
+(``benchmarks.facing_posture``). At 4.5 the stairs' backward walker rose 34 mm a frame at toe off and
+turned a shin 10.8 deg a frame."""
+
+
+def backward_share(travel_yaw: Array) -> Array:
+    """How much ``(N,)`` in [0, 1] steps travelling ``travel_yaw`` (rad) from the facing are backward steps
+    for :func:`recovery_rise`: none from ahead to sideways (exactly 0: the walk ahead is bit for bit
+    as before), all from 135 degrees off on."""
+    return np.clip(-np.sqrt(2.0) * np.cos(travel_yaw), 0.0, 1.0)
+
+
+def recovery_rise(vertical: Array, climb: Array, travel_yaw: Array | float = 0.0) -> Array:
     """Most the pelvis may rise ``(N,)`` from the double-support key to the next mid-stance key, metres
-    (ours, beyond the spec): :data:`RECOVERY_AMPLITUDES` times the ``vertical`` amplitude plus
-    :data:`RECOVERY_CLIMB_SHARE` of a positive ``climb`` (new foothold's ground minus the stance
-    foot's). Level walking rises one amplitude and is unchanged; after a long step on rough ground the
-    pelvis crouches 15-25 cm to keep both legs in reach, and rising all of it in a quarter cycle
-    (3-4 cm a frame) straightened the trailing knee 16 deg a frame at toe off; the capped mid-stance
-    is lower (the stance knee stays bent) and the next steps recover the rest."""
-    return RECOVERY_AMPLITUDES * vertical + RECOVERY_CLIMB_SHARE * np.maximum(climb, 0.0)
+    (ours, beyond the spec): :data:`RECOVERY_AMPLITUDES` times the ``vertical`` amplitude (and
+    :data:`RECOVERY_BACK_AMPLITUDES` more by the :func:`backward_share` of steps travelling
+    ``travel_yaw`` from the facing) plus :data:`RECOVERY_CLIMB_SHARE` of a positive ``climb`` (new
+    foothold's ground minus the stance foot's). Level walking rises one amplitude and is unchanged;
+    after a long step on rough ground the pelvis crouches 15-25 cm to keep both legs in reach, and
+    rising all of it in a quarter cycle (3-4 cm a frame) straightened the trailing knee 16 deg a frame
+    at toe off; the capped mid-stance is lower (the stance knee stays bent) and the next steps recover
+    the rest. Side steps keep the cap: looser (2.5 amplitudes more), the side-stepper up the
+    10-degree ramp rose 23 mm a frame at toe off and turned a shin 14 deg a frame."""
+    amplitudes = RECOVERY_AMPLITUDES + RECOVERY_BACK_AMPLITUDES * backward_share(np.asarray(travel_yaw))
+    return amplitudes * vertical + RECOVERY_CLIMB_SHARE * np.maximum(climb, 0.0)
 
 
 TRAIL_T = np.linspace(0.44, 0.6, 9)

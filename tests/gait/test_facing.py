@@ -21,7 +21,7 @@ import gait_systems as gs
 from engine.terrain import flat_profile, midpoint_displacement_profile, profile_from_samples
 from gait_systems import metrics
 from gait_systems.canonical import CANONICAL_INDEX as CJ
-from gait_systems.kernels import steering
+from gait_systems.kernels import reach, steering
 from gait_systems.kernels.clock import LOADING, SWING
 from gait_systems.kernels.travel import speed_cap
 from gait_systems.recording import record_walk
@@ -158,9 +158,10 @@ def test_the_swing_foot_keeps_5_cm_from_the_stance_foot(walk, lane) -> None:
     assert not bad, f"{lane}: swing foot closer than 5 cm to the stance foot (travel: cm): {bad}"
 
 
-TALL_LANES = ("flat", "H0.3", "up10", "down10")
-"""Lanes on which a walker backing off keeps its pelvis as high as walking ahead (on the stairs, stepping
-down backward, it bends its knees more: 19 cm lower, reported by ``benchmarks.facing_posture``)."""
+TALL_LANES = tuple(LANES)
+"""Lanes on which a walker backing off keeps its pelvis as high as walking ahead: every one (on the stairs,
+under the recovery cap of walking ahead, :func:`gait_systems.kernels.reach.recovery_rise`, it rode 17 cm
+lower at 135 and 180 degrees: ``benchmarks.facing_posture``)."""
 
 TALL_WITHIN = 0.07
 """Most metres the pelvis's median height above the ground of a walker travelling 135 or 180 degrees from
@@ -409,3 +410,17 @@ def test_a_walker_that_side_stepped_then_turns_on_the_spot_stays_up(adult_charac
     assert height.min() > -PENETRATION_MAX
     assert rec.joints_ws[360:, 0, 0, 1].min() > 0.75
     assert metrics.planted_slip(rec).max() < SLIP_MAX
+
+
+def test_only_backward_steps_rise_further_after_a_deep_double_support() -> None:
+    """The recovery cap (:func:`gait_systems.kernels.reach.recovery_rise`) is the walk's own, bit for bit,
+    from ahead to sideways, and looser from 90 degrees back (all of it from 135 on)."""
+    vertical, climb = np.full(7, 0.03), np.linspace(-0.1, 0.2, 7)
+    travel = np.radians([0.0, -45.0, 90.0, -90.0, 120.0, 135.0, 180.0])
+    own = reach.RECOVERY_AMPLITUDES * vertical + reach.RECOVERY_CLIMB_SHARE * np.maximum(climb, 0.0)
+    rise = reach.recovery_rise(vertical, climb, travel)
+    assert np.array_equal(rise[:4], own[:4])
+    assert np.array_equal(reach.recovery_rise(vertical, climb), own)
+    more = (rise - own) / vertical
+    assert 0.0 < more[4] < more[5]
+    assert np.allclose(more[5:], reach.RECOVERY_BACK_AMPLITUDES)
