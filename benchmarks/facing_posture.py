@@ -2,10 +2,12 @@
 the knees bend, per travel direction, against the same walker walking ahead. A measuring script, not a
 timed test.
 
-Run: ``python -m benchmarks.facing_posture [--speeds 0.5 0.6] [--lanes flat up10 down10 H0.3 stairs]``.
+Run: ``python -m benchmarks.facing_posture [--speeds 0.5 0.6] [--lanes flat up10 down10 H0.3 stairs]
+[--travel 0 45 90 135 180]``.
 
 Each lane of :mod:`tests.gait.test_facing` (flat, random H = 0.3, 10-degree ramps, stairs) holds five
-``normal`` walkers travelling +X while facing 0, 45, 90, 135 and 180 degrees away; ``--speeds`` set the
+``normal`` walkers travelling +X while facing 0, 45, 90, 135 and 180 degrees away (``--travel``: other
+directions, degrees, one walker each a lane); ``--speeds`` set the
 sideways and backward caps (default: :mod:`gait_systems.kernels.travel`'s) and each direction is asked
 its cap (:func:`gait_systems.kernels.travel.speed_cap`, as the test). Over the last 8 of 14 s, per walker: the
 pelvis's median height above the ground under it and its lowest (m), and the 95th percentile of the
@@ -37,22 +39,23 @@ SKIP_S = 6.0
 """Seconds left out at the start (the walkers start walking ahead, then turn their travel)."""
 
 
-def measure(side: float, back: float, names: list[str]
-            ) -> list[tuple[str, int, float, float, float, float, float]]:
+def measure(side: float, back: float, names: list[str], directions: tuple[float, ...] = lanes.TRAVEL
+            ) -> list[tuple[str, float, float, float, float, float, float]]:
     """``(lane, travel degrees, median pelvis height, lowest, stance knee p95, worst joint step in a frame
-    (degrees), least swing gap (m))`` per walker, the last two over the whole run."""
+    (degrees), least swing gap (m))`` per walker of each lane and travel direction of ``directions``
+    (degrees from the facing), the last two over the whole run."""
     esper.switch_world("facing-posture")
-    terrain = lanes.WalkerLanes([lanes.LANES[n] for n in names])
+    terrain = lanes.WalkerLanes([lanes.LANES[n] for n in names], len(directions))
     gs.install_gait_systems(terrain)
     model = load_model(character_path("adult"))
     travel.SIDE_SPEED, travel.BACK_SPEED = side, back  # (each direction is asked its cap, as in the test)
     speed = {d: None if d == 0 else round(float(travel.speed_cap(np.radians([d]))[0]), 2)
-             for d in lanes.TRAVEL}
+             for d in directions}
     labels = []
     for k, lane in enumerate(names):
-        for j, degrees in enumerate(lanes.TRAVEL):
+        for j, degrees in enumerate(directions):
             facing = -math.radians(degrees)
-            z = lanes.SPACING * (len(lanes.TRAVEL) * k + j + 0.5)
+            z = lanes.SPACING * (len(directions) * k + j + 0.5)
             e = gs.spawn_walker(model, gs.presets["normal"], position=(0.0, z), heading=facing)
             esper.add_component(e, gs.WalkIntent(speed=speed[degrees], heading=0.0, facing=facing))
             labels.append((lane, degrees))
@@ -94,13 +97,15 @@ def main() -> None:
     parser.add_argument("--speeds", type=float, nargs=2, default=(travel.SIDE_SPEED, travel.BACK_SPEED),
                         metavar=("SIDE", "BACK"), help="sideways and backward speeds, m/s")
     parser.add_argument("--lanes", nargs="+", default=list(lanes.LANES), choices=list(lanes.LANES))
+    parser.add_argument("--travel", type=float, nargs="+", default=lanes.TRAVEL,
+                        help="travel directions from the facing, degrees (to its left)")
     args = parser.parse_args()
     side, back = args.speeds
     print(f"sideways {side} m/s, backward {back} m/s; over the last {lanes.SECONDS - SKIP_S:.0f} s")
     print(f"{'lane':7s} {'travel':>6s} {'pelvis median':>13s} {'lowest':>7s} {'stance knee p95':>15s} "
           f"{'joint step':>10s} {'swing gap cm':>12s}")
-    for lane, degrees, median, lowest, knee, step, gap in measure(side, back, args.lanes):
-        print(f"{lane:7s} {degrees:6d} {median:13.3f} {lowest:7.3f} {knee:15.1f} {step:10.1f} "
+    for lane, degrees, median, lowest, knee, step, gap in measure(side, back, args.lanes, tuple(args.travel)):
+        print(f"{lane:7s} {degrees:6g} {median:13.3f} {lowest:7.3f} {knee:15.1f} {step:10.1f} "
               f"{gap * 100:12.1f}")
 
 

@@ -64,10 +64,15 @@ LANES = {
 
 
 class WalkerLanes(LaneTerrain):
-    """The :data:`LANES` side by side along z, each :data:`SPACING` times as many travel directions wide."""
+    """The :data:`LANES` side by side along z, each :data:`SPACING` times ``per_lane`` wide (walkers a lane;
+    default one a direction of :data:`TRAVEL`)."""
+
+    def __init__(self, lanes: list, per_lane: int = len(TRAVEL)) -> None:
+        super().__init__(lanes)
+        self.width = SPACING * per_lane
 
     def _lane(self, z: np.ndarray) -> np.ndarray:
-        return np.clip(np.floor(np.asarray(z) / (SPACING * len(TRAVEL))), 0, len(self.lanes) - 1).astype(int)
+        return np.clip(np.floor(np.asarray(z) / self.width), 0, len(self.lanes) - 1).astype(int)
 
 
 @dataclasses.dataclass

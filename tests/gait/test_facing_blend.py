@@ -26,7 +26,7 @@ import gait_systems as gs
 from gait_systems import metrics
 from gait_systems.recording import record_walk
 
-from .test_facing import FEET_GAP, LANES, SPACING, TRAVEL, WalkerLanes
+from .test_facing import FEET_GAP, LANES, WalkerLanes
 from .test_measures import JUMP_MAX, PENETRATION_MAX, SLIP_MAX
 
 SPEED = 0.6
@@ -62,10 +62,9 @@ def circles(adult_character):
     terrain = WalkerLanes([LANES[n] for n in CIRCLE_LANES])
     gs.install_gait_systems(terrain)
     intents, labels, walkers = [], [], []
-    width = SPACING * len(TRAVEL)  # a lane's width (WalkerLanes)
     for k, lane in enumerate(CIRCLE_LANES):
         for j, sign in enumerate((1, -1)):
-            z = width * k + 4.0 + 5.0 * j
+            z = terrain.width * k + 4.0 + 5.0 * j
             e = gs.spawn_walker(adult_character, gs.presets["normal"], position=(START_X, z), heading=0.0)
             intents.append((sign, gs.WalkIntent(speed=SPEED, heading=0.0, facing=0.0)))
             esper.add_component(e, intents[-1][1])
