@@ -3,12 +3,13 @@
 :class:`GaitSystem` is the one esper processor :func:`gait_systems.install_gait_systems` adds, at
 :data:`GAIT_PRIORITY`. Each frame it drops despawned walkers, gives running parameters to those whose
 steering wish asks for a run (and walking ones back, :mod:`gait_systems.intent_gaits`), splits ``dt`` into
-sub-steps of at most 0.04 s (:func:`gait_systems.kernels.clock.split_time_step`), lets level of detail
-narrow the pool to the walkers simulated this frame, runs the stages from the clock to the upper body for
-every sub-step, restores the pool, and poses once. A game's processors with a higher esper priority run
-before the whole walk of a frame (input, AI, anything that writes an intent, spawns or despawns), those
-with a lower one after it (cameras, sounds, anything that reads poses or footstep queues): none sees a
-frame half walked, however many sub-steps it took.
+sub-steps of at most 0.04 s, less where a leg would step over a quick phase
+(:func:`gait_systems.kernels.clock.split_time_step`, :func:`~gait_systems.kernels.clock.longest_substep`),
+lets level of detail narrow the pool to the walkers simulated this frame, runs the stages from the clock to
+the upper body for every sub-step, restores the pool, and poses once. A game's processors with a higher
+esper priority run before the whole walk of a frame (input, AI, anything that writes an intent, spawns or
+despawns), those with a lower one after it (cameras, sounds, anything that reads poses or footstep queues):
+none sees a frame half walked, however many sub-steps it took.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ import numpy as np
 from gait_systems.gait_stage import GaitStage
 from gait_systems.intent_gaits import IntentGaits
 from gait_systems.kernels import clock
-from gait_systems.processors import GAIT_PIPELINE
+from gait_systems.processors import CYCLE_RATE, GAIT_PIPELINE
 from gait_systems.state import GaitWorld
 
 GAIT_PRIORITY = 40
@@ -81,12 +82,24 @@ class GaitSystem(esper.Processor):
         self._per_frame = [s for s in gait.stages if s.once_per_frame]
         self.intent_gaits = IntentGaits()
 
+    def _longest_substep(self, dt: float) -> float:
+        """:func:`clock.longest_substep` of every row in its gait and in its wished one, at the shortest
+        cycle it may come down to in ``dt`` (the clock moves it at most :data:`CYCLE_RATE` a second; at
+        least half the cycle it has, so a long frame's sub-steps stay bounded)."""
+        p = self.gait.pool
+        cycle = p.view("cycle_s")
+        least = np.maximum(cycle - CYCLE_RATE * dt, 0.5 * cycle)
+        return clock.longest_substep(np.concatenate([least, least]),
+                                     np.concatenate([p.view("gait"), p.view("gait_wanted")]).astype(np.int64))
+
     def process(self, dt: float) -> None:
         """Walk every walker ``dt`` seconds on (ValueError for a negative or non-finite ``dt``)."""
         subs = clock.split_time_step(float(dt))
         gait, p = self.gait, self.gait.pool
         gait.drop_deleted_walkers()
         self.intent_gaits.update(gait)  # steering wishes past the run speed run (as a game's set_params)
+        if subs and p.count:  # short enough for the quickest phase of any row's gait or wished one
+            subs = clock.split_time_step(float(dt), self._longest_substep(float(dt)))
         p.events = []
         p.sub_dt = 0.0
         self.times.begin_frame()

@@ -31,9 +31,24 @@ LEG_OFFSETS = np.array(WALK.leg_offsets)
 MAX_SUBSTEP = 0.04
 """Longest time step one update may take, seconds (the source's clamp)."""
 
+SHORTEST_PHASE = np.min(TABLES.phase_ends - TABLES.phase_starts, axis=1)
+"""``(G,)`` each gait's shortest phase, cycles (the walk's 0.10, the run's landing 0.06, the sprint's
+0.05)."""
 
-def split_time_step(dt: float) -> list[float]:
-    """Sub-steps of at most :data:`MAX_SUBSTEP` seconds summing to ``dt``.
+
+def longest_substep(cycle_s: Array, gait: Array) -> float:
+    """The longest sub-step (s) at which no leg crosses more than one phase boundary (what
+    :func:`advance_phase` needs): :data:`MAX_SUBSTEP`, or less where a row of gait ``gait`` ``(W,)`` at a
+    cycle of ``cycle_s`` ``(W,)`` seconds has a quicker phase (the sprint's landing, 5 % of a 0.6 s
+    cycle, 0.03 s: a half-second frame's 0.038 s sub-steps stepped over it, the landing was never
+    replanned, and the runner's foot lifted with its old foothold, its feet 130-330 mm into the ground)."""
+    if not gait.size:
+        return MAX_SUBSTEP
+    return min(MAX_SUBSTEP, float(np.min(SHORTEST_PHASE[gait] * cycle_s)))
+
+
+def split_time_step(dt: float, longest: float = MAX_SUBSTEP) -> list[float]:
+    """Sub-steps of at most ``longest`` seconds (:func:`longest_substep`) summing to ``dt``.
 
     ``dt == 0`` gives no sub-steps.
 
@@ -44,7 +59,7 @@ def split_time_step(dt: float) -> list[float]:
         raise ValueError(f"gait time step dt = {dt!r} must be finite and >= 0 seconds")
     if dt == 0:
         return []
-    count = max(1, math.ceil(dt / MAX_SUBSTEP - 1e-9))
+    count = max(1, math.ceil(dt / longest - 1e-9))
     return [dt / count] * count
 
 
@@ -59,7 +74,7 @@ def advance_phase(tau: Array, dt_cycles: Array, gait: Array) -> tuple[Array, Arr
     """Advance each walker's cycle time and report the legs' phase changes.
 
     The step must be short enough that each leg crosses at most one phase
-    boundary (guaranteed by :func:`split_time_step` for cycles >= 0.34 s).
+    boundary (:func:`longest_substep`).
 
     Args:
         tau: ``(W,)`` cycle time of each walker (cycles, the left leg's phase is ``tau mod 1``).

@@ -12,8 +12,10 @@ from gait_systems.kernels.clock import (
     MIDSTANCE,
     PHASE_ENDS,
     PHASE_STARTS,
+    SHORTEST_PHASE,
     SWING,
     advance_phase,
+    longest_substep,
     phase_of,
     split_time_step,
 )
@@ -27,6 +29,17 @@ def test_split_time_step() -> None:
     for bad in (-1e-3, float("nan"), float("inf")):
         with pytest.raises(ValueError, match="dt"):
             split_time_step(bad)
+    assert split_time_step(0.5, 0.025) == [0.025] * 20
+
+
+def test_a_sub_step_crosses_at_most_one_phase_boundary_in_every_gait() -> None:
+    """The sub-step is shorter than each row's quickest phase: the sprint's landing at a 0.6 s cycle takes
+    0.03 s, less than the 0.04 s cap."""
+    gait = np.array([0, 1, 2])
+    assert longest_substep(np.array([1.1, 0.7, 0.6]), gait) == pytest.approx(SHORTEST_PHASE[2] * 0.6)
+    assert SHORTEST_PHASE[2] * 0.6 < MAX_SUBSTEP
+    assert longest_substep(np.array([1.1]), np.array([0])) == MAX_SUBSTEP
+    assert longest_substep(np.zeros(0), np.zeros(0, dtype=np.int64)) == MAX_SUBSTEP
 
 
 def test_phases_and_boundaries() -> None:

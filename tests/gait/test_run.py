@@ -146,3 +146,22 @@ def test_the_running_presets_are_data_files_that_run_and_the_fastest_sprints() -
     assert [gs.params.run_table(p.speed) for p in speeds] == ["run", "run", "sprint"]
     assert gs.preset_for_speed("jog", 3.0).speed == 3.0
     assert {"run_speed", "run_hysteresis", "stance_knee", "swing_heel"} <= set(gs.param_ranges())
+
+
+def test_a_sprinter_across_half_second_frames_keeps_its_feet_on_the_ground_and_its_pace() -> None:
+    """A frame's sub-steps are short enough for the sprint's landing (5 % of its 0.66 s cycle at 5 m/s):
+    0.5 s frames cut into 0.038 s sub-steps stepped over it, the landing was never replanned, and the
+    runner lifted its foot with its old foothold (its feet 140 mm into the ground, 83.5 m run of 100)."""
+    esper.switch_world("sprint-long-frames")
+    gs.install_gait_systems(flat_profile())
+    entity = gs.spawn_walker(canonical_model(), GaitParams.for_speed(5.0))
+    lowest, start = 0.0, gs.probe(entity).root_ws[0]
+    for _ in range(40):
+        esper.process(0.5)
+        pr = gs.probe(entity)
+        lowest = min(lowest, float(pr.heel_ws[:, 1].min()), float(pr.toe_ws[:, 1].min()))
+    travelled = gs.probe(entity).root_ws[0] - start
+    esper.switch_world("default")
+    esper.delete_world("sprint-long-frames")
+    assert lowest > -0.005
+    assert travelled == pytest.approx(5.0 * 20.0, rel=0.02)
