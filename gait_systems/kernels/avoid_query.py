@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from engine.maths.compiled import as_rows, jit
-from gait_systems.kernels import avoidance, neighbours
+from gait_systems.kernels import avoidance, neighbours, safe_speed
 from gait_systems.kernels.steering import AVOID_RADIUS, MAX_TURN
 
 Array = np.ndarray
@@ -88,11 +88,11 @@ def held_clear(pos_xz: Array, rows: Array, asked_h: Array, asked_v: Array, wish_
                radius: float | Array, now_heading: Array, now_speed: Array, pool: Array) -> Array:
     """Whether walkers ``rows`` ``(R,)`` may keep walking their held answers ``asked_h``, ``asked_v``
     ``(N,)`` this sub-step rather than their wishes ``wish_h``, ``wish_v`` ``(N,)``:
-    :func:`avoidance.still_clear` against the nearest few of their ``pool`` rows (:class:`NeighbourPools`;
+    :func:`safe_speed.still_clear` against the nearest few of their ``pool`` rows (:class:`NeighbourPools`;
     the other arguments as :func:`avoid_neighbours`'s). ``(R,)``; where not, the walker asks again."""
     own = np.broadcast_to(np.asarray(radius, dtype=float), (pos_xz.shape[0],))
-    return avoidance.still_clear(pos_xz, now_heading, now_speed, own, asked_h, asked_v, wish_h, wish_v, pool,
-                                 rows)
+    return safe_speed.still_clear(pos_xz, now_heading, now_speed, own, asked_h, asked_v, wish_h, wish_v,
+                                  pool, rows)
 
 
 def reach(clearance: Array) -> float:

@@ -62,7 +62,7 @@ def test_two_groups_head_on_in_a_corridor_pass_each_other(corridor_sweep) -> Non
 def test_two_groups_head_on_in_a_corridor_all_arrive_in_time(corridor_sweep) -> None:
     """14 of 16 did before: one walker, behind its group standing at their goals 1.1-1.2 m apart,
     found no way between them and waited for good (held-out seeds also left two walkers stopped face to
-    face, and one at the wall's foot): :data:`avoidance.STAND_GAP_SHARE`, the avoidance's turning on the
+    face, and one at the wall's foot): :data:`safe_speed.STAND_GAP_SHARE`, the avoidance's turning on the
     spot, and the check of the ground along the avoidance's heading. Every walker of every seed arrives;
     all but :data:`CORRIDOR_LATE_SEEDS` seeds arrive within the bound."""
     late = {}

@@ -8,7 +8,7 @@ import pytest
 
 import gait_systems as gs
 from engine.terrain import flat_heightfield
-from gait_systems.kernels import avoid_query, avoidance, neighbours, steering
+from gait_systems.kernels import avoid_query, avoidance, neighbours, safe_speed, steering
 from gait_systems.kernels.spaces import WF_POINT
 from gait_systems.pool import TURNED_COLUMNS, columns_in
 from gait_systems.recording import record_walk
@@ -182,9 +182,9 @@ def test_a_held_avoidance_answer_is_asked_again_when_it_walks_into_someone_or_sl
                   pool=np.array([[1], [-1]]), rows=np.array([0]))
 
     def holds(h: float, v: float, wish_h: float, wish_v: float) -> bool:
-        return bool(avoidance.still_clear(pos, asked_h=np.array([h, 0.0]), asked_v=np.array([v, 0.0]),
-                                          wish_h=np.array([wish_h, 0.0]), wish_v=np.array([wish_v, 0.0]),
-                                          **motion)[0])
+        return bool(safe_speed.still_clear(pos, asked_h=np.array([h, 0.0]), asked_v=np.array([v, 0.0]),
+                                           wish_h=np.array([wish_h, 0.0]), wish_v=np.array([wish_v, 0.0]),
+                                           **motion)[0])
 
     assert not holds(0.0, 1.2, 0.0, 1.2)  # on into it: within 0.55 m in 0.8 s, under the 1 s headway
     assert holds(np.pi / 2, 1.2, np.pi / 2, 1.2)  # stepping aside past it
