@@ -111,22 +111,25 @@ def turning_swing(start_yaw: Array, target_yaw: Array) -> Array:
 
 
 TURN_CLEAR = 0.08
-"""Least distance (m) across a turning swing's path (:data:`TURNING_SWING`) from the stance foot's centre
-line (heel to toe tip) to the swinging heel's mid-swing place (:func:`clear_of_stance`)."""
+"""Least distance (m) across the path of a swing along a travel direction or turning its foot
+(:data:`TURNING_SWING`) from the stance foot's centre line (heel to toe tip) to the swinging heel's
+mid-swing place (:func:`clear_of_stance`)."""
 
 
 def clear_of_stance(bulge: Array, start: Array, target: Array, heel: Array, yaw: Array, length: Array,
                     start_yaw: Array, target_yaw: Array) -> Array:
     """The bulges ``bulge`` ``(N,)`` (m, :func:`swing_bulge`) of swings from heel ``start`` to ``target``
-    ``(N, 3)`` each, those turning the swinging foot from ``start_yaw`` to ``target_yaw`` ``(N,)``
-    (:func:`turning_swing`) moved at least :data:`TURN_CLEAR` away from the stance foot (its heel
+    ``(N, 3)`` each, the swinging foot turning from ``start_yaw`` to ``target_yaw`` ``(N,)``, moved at
+    least :data:`TURN_CLEAR` away from the stance foot (its heel
     ``heel`` ``(N, 3)`` and yaw ``yaw`` ``(N,)``, walker frame, heel to toe tip ``length`` ``(N,)``, the
     swinging foot's too) where its centre line lies beside the middle of the path (its points between a
     tenth and nine tenths along it), and further by as much as the swinging foot's tip, at its mid-swing
     yaw, lies off its heel toward the stance foot: a walking turn's swing toward its mid-swing hip passed
     3.3 cm from the stance foot; bulged 8 cm at the heel, its tip, turned 6 degrees from the path toward
-    the stance foot, passed the stance heel 3.8 cm off."""
-    turning = turning_swing(start_yaw, target_yaw)
+    the stance foot, passed the stance heel 3.8 cm off. The planning asks it of turning swings and of every
+    swing along a travel direction: those not turning their foot (``turning_swing``) had kept their bulge
+    toward the mid-swing hip, and where a changing travel or a stairs' edge shift had set the feet close, a
+    swing passed the stance foot 0.6 cm off (circling on the stairs; 8.4 cm now)."""
     d = target[:, ::2] - start[:, ::2]
     size = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-6)
     run = length[:, None] * np.stack([np.cos(yaw), -np.sin(yaw)], 1)
@@ -141,7 +144,7 @@ def clear_of_stance(bulge: Array, start: Array, target: Array, heel: Array, yaw:
     right_most = np.min(np.where(near, side, np.inf), axis=1) - TURN_CLEAR - np.maximum(tip, 0.0)
     left_most = np.max(np.where(near, side, -np.inf), axis=1) + TURN_CLEAR + np.maximum(-tip, 0.0)
     clear = np.where(left, np.minimum(bulge, right_most), np.maximum(bulge, left_most))
-    return np.where(turning & np.any(near, axis=1), clear, bulge)
+    return np.where(np.any(near, axis=1), clear, bulge)
 
 
 ARM_CURVES = ((3, 4), (5, 6))

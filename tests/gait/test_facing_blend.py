@@ -5,12 +5,14 @@ circle: ahead, a forward slant, sideways, a backward slant, backward and round a
 flat, on random H = 0.3 ground and on a 10-degree ramp (the circle's up, across and down it). They keep
 moving, keep facing where told, and keep the walking bounds and the issue's 5 cm between the feet in every
 direction they pass through (``tests/gait/test_facing.py`` holds five directions walked straight):
-least speed over a second 0.39-0.42 m/s, joints 7.3-8.1 degrees a frame, the feet 6.1 cm apart at the least.
+least speed over a second 0.39-0.42 m/s, joints 7.3-8.1 degrees a frame, the feet 8.2 cm apart at the least
+(6.1 before every swing along a travel kept ``travel.TURN_CLEAR`` from the stance foot).
 
-Not on the stairs yet: circling there, a closing step at a forward-left slant (about 60 degrees) that the
-planner lengthened along the travel to reach a tread landed 6 cm across the other foot, and the next swing
-passed it 0.6 cm off: the stairs' tread search (``safety.safe_foothold``) moves a step along the travel
-only, which for a slanting closing step also moves it across the body.
+Not on the stairs yet: circling there from the stairs' foot a walker turns a foot 11.2 degrees a frame at a
+forward slant of about 50 degrees (the trailing foot at toe off, as walked straight at slants of 55-80
+degrees: ``python -m benchmarks.facing_posture --travel``) and nearly stops for a second (0.03 m/s) on
+the treads; its swings keep 8.4 cm (a closing step that the stairs' edge shift had moved 6 cm across the
+other foot had been passed 0.6 cm off).
 """
 
 from __future__ import annotations
