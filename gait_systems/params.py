@@ -290,10 +290,15 @@ SPRINT_SPEED = 4.0
 """Speed (m/s, reference leg) from which a run takes the sprint's table
 (:data:`gait_systems.kernels.gaits.SPRINT`: a stance of 30 % of the cycle, the run's 36 % below)."""
 
+DASH_SPEED = 5.0
+"""Speed (m/s, reference leg) from which a run takes the dash's table
+(:data:`gait_systems.kernels.gaits.DASH`: a stance of 26 %; at the sprint's 30 % the knee turned 21-27 deg a
+60 Hz frame at 5.0-5.5 m/s)."""
+
 
 def run_table(speed: float) -> str:
-    """The name of the running gait table for ``speed`` m/s (``"run"`` or ``"sprint"``)."""
-    return "sprint" if speed >= SPRINT_SPEED else "run"
+    """The name of the running gait table for ``speed`` m/s (``"run"``, ``"sprint"`` or ``"dash"``)."""
+    return "dash" if speed >= DASH_SPEED else "sprint" if speed >= SPRINT_SPEED else "run"
 
 
 def gait_for(params: GaitParams, running: bool) -> bool:

@@ -291,12 +291,13 @@ knee at 21.6 deg, dorsiflexes the ankle 28.5 deg in stance, travels 5.2 cm and t
 13.3 deg a frame (``tests/gait/test_run_scores.py``; the run's row with the derived stance knee of 46 deg:
 27.6, 33.0 and 17.2)."""
 
-SHAPES: Array = np.stack([WALK.as_array(), RUN.as_array(), SPRINT.as_array()])
-"""One row per gait of :data:`gait_systems.kernels.gaits.GAITS`, in their order."""
+SHAPES: Array = np.stack([WALK.as_array(), RUN.as_array(), SPRINT.as_array(), SPRINT.as_array()])
+"""One row per gait of :data:`gait_systems.kernels.gaits.GAITS`, in their order (the dash's: the sprint's)."""
 
-ROUGH_SHAPES: Array = np.stack([WALK_ROUGH.as_array(), RUN_ROUGH.as_array(), SPRINT.as_array()])
-"""Each gait's row on uneven ground, as :data:`SHAPES` (the sprint's: its own): a step's heel-off and
-swing read ``ROUGH + level (SHAPES - ROUGH)`` of its gait, ``level`` its ground's evenness
+ROUGH_SHAPES: Array = np.stack([WALK_ROUGH.as_array(), RUN_ROUGH.as_array(), SPRINT.as_array(),
+                                 SPRINT.as_array()])
+"""Each gait's row on uneven ground, as :data:`SHAPES` (the sprint's and the dash's: the sprint's): a step's
+heel-off and swing read ``ROUGH + level (SHAPES - ROUGH)`` of its gait, ``level`` its ground's evenness
 (:func:`gait_systems.kernels.reach.step_level`)."""
 
 TABLE: Array = SHAPES[0]

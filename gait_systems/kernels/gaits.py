@@ -10,7 +10,7 @@ not a branch in each of them.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -207,13 +207,25 @@ SPRINT = GaitTable(
 )
 """The fast run: a shorter stance, longer flights."""
 
-GAITS: tuple[GaitTable, ...] = (WALK, RUN, SPRINT)
+DASH = replace(
+    SPRINT,
+    name="dash",
+    # stance 26 % of the cycle (people's at 5-6 m/s: about 26 %): at the sprint's 30 % a 5.5 m/s contact spans
+    # 2 x 1.1 m steps x 0.30 = 0.66 m of travel, the pushing knee straightened to 5 deg in its last frames
+    # and folded 21-27 deg a 60 Hz frame into the swing; the low key at 58 % of the stance (at 0.13, 50 %,
+    # 15.3 deg a frame), rolling onto the ball from 11.5 %
+    phase_starts=(0.0, 0.05, 0.115, 0.26),
+    plan_window=(0.14, 0.19),
+)
+"""The fastest run (from :data:`gait_systems.params.DASH_SPEED`): the sprint's shape row, a stance of 26 %."""
+
+GAITS: tuple[GaitTable, ...] = (WALK, RUN, SPRINT, DASH)
 """Every gait, in the order of the ``gait`` column's values."""
 
 GAIT_INDEX = {g.name: i for i, g in enumerate(GAITS)}
 """Gait name -> its ``gait`` column value."""
 
-WALK_GAIT, RUN_GAIT, SPRINT_GAIT = GAIT_INDEX["walk"], GAIT_INDEX["run"], GAIT_INDEX["sprint"]
+WALK_GAIT, RUN_GAIT, SPRINT_GAIT, DASH_GAIT = (GAIT_INDEX[name] for name in ("walk", "run", "sprint", "dash"))
 
 
 @dataclass(frozen=True)

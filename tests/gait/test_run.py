@@ -10,9 +10,11 @@ import pytest
 
 import gait_systems as gs
 from engine.terrain import flat_profile
+from gait_systems import metrics
 from gait_systems.kernels import gait_shape
-from gait_systems.kernels.gaits import GAITS, RUN, RUN_PLANNER, TABLES, WALK
+from gait_systems.kernels.gaits import AIRBORNE, DASH_GAIT, GAITS, RUN, RUN_PLANNER, TABLES, WALK, foot_modes
 from gait_systems.params import GaitParams
+from gait_systems.recording import record_walk
 
 from .conftest import canonical_model
 
@@ -165,3 +167,23 @@ def test_a_sprinter_across_half_second_frames_keeps_its_feet_on_the_ground_and_i
     esper.delete_world("sprint-long-frames")
     assert lowest > -0.005
     assert travelled == pytest.approx(5.0 * 20.0, rel=0.02)
+
+
+@pytest.mark.parametrize("speed", [5.0, 5.5])
+def test_the_fastest_runs_take_the_dash_table_and_turn_no_joint_too_fast(speed: float) -> None:
+    """From 5 m/s a run takes the dash's table, a stance of 26 % of the cycle (people's at 5-6 m/s): at the
+    sprint's 30 % the pushing knee straightened to 5 deg and folded 21-27 deg a 60 Hz frame into the
+    swing (every joint's local rotation, :func:`gait_systems.metrics.joint_angle_steps`)."""
+    assert gs.params.run_table(speed) == "dash" and gs.params.run_table(4.9) == "sprint"
+    esper.switch_world(f"dash-{speed}")
+    gs.install_gait_systems(flat_profile())
+    entity = gs.spawn_walker(canonical_model(), GaitParams.for_speed(speed))
+    rec = record_walk(FRAMES)
+    assert gs.probe(entity).gait == "dash"
+    esper.switch_world("default")
+    esper.delete_world(f"dash-{speed}")
+    modes = foot_modes(rec.phase[SETTLE:, 0], np.full(FRAMES - SETTLE, DASH_GAIT))
+    assert 0.24 <= np.mean(modes != AIRBORNE) <= 0.28
+    assert np.degrees(metrics.joint_angle_steps(rec)[SETTLE:]).max() < 15.0
+    assert metrics.planted_slip(rec).max() < 0.003
+    assert min(rec.heel_ws[..., 1].min(), rec.toe_ws[..., 1].min()) > -0.005
