@@ -22,7 +22,7 @@ import esper
 import numpy as np
 
 from gait_systems.components import GaitParamsComponent, Walker
-from gait_systems.kernels.gaits import WALK_GAIT
+from gait_systems.kernels.gaits import TABLES, WALK_PLANNER
 from gait_systems.params import GaitParams, running_params
 from gait_systems.state import GaitWorld
 
@@ -51,7 +51,8 @@ class IntentGaits:
         wish = p.view("steer_wish") * to_reference
         pace = p.view("steer_speed") * to_reference  # the speed asked of the gait now (it eases to the wish)
         steered = p.view("steer_steered")
-        start = steered & (p.view("gait_wanted") == WALK_GAIT) & (wish >= prm[:, col["run_speed"]])
+        walking = TABLES.planner[p.view("gait_wanted")] == WALK_PLANNER
+        start = steered & walking & (wish >= prm[:, col["run_speed"]])
         entity_of = p.view("entity")
         for row in np.nonzero(start)[0]:
             entity = int(entity_of[row])

@@ -42,7 +42,7 @@ class WalkerProbe:
         heading: the body's walking direction about +Y (it follows a turn of the walker's frame
             smoothly, see :mod:`gait_systems.kernels.steering`).
         knee_flexion: ``(2,)`` knee flexion, radians.
-        gait: the name of the gait the walker is in (``"walk"``, ``"run"``:
+        gait: the name of the gait the walker is in (``"walk"``, ``"walk_fast"``, ``"run"``:
             :data:`gait_systems.kernels.gaits.GAITS`).
     """
 

@@ -301,6 +301,22 @@ def run_table(speed: float) -> str:
     return "dash" if speed >= DASH_SPEED else "sprint" if speed >= SPRINT_SPEED else "run"
 
 
+FAST_WALK_SPEED = 1.55
+"""Speed (m/s, reference leg) from which a walk takes the fast walk's table
+(:data:`gait_systems.kernels.gaits.WALK_FAST`: toe off at 58 % of the cycle, the walk's 60 % below;
+people's 59 % at free speed, 58 % fast, Schwartz et al. 2008)."""
+
+
+def walk_table(speed: float) -> str:
+    """The name of the walking gait table for ``speed`` m/s (``"walk"`` or ``"walk_fast"``)."""
+    return "walk_fast" if speed >= FAST_WALK_SPEED else "walk"
+
+
+def gait_table(params: GaitParams, running: bool) -> str:
+    """The name of the gait table of a walker with ``params`` that runs if ``running``."""
+    return run_table(params.speed) if running else walk_table(params.speed)
+
+
 def gait_for(params: GaitParams, running: bool) -> bool:
     """Whether a walker with ``params`` runs, given whether it is ``running`` now: it starts running at
     ``run_speed`` and walks again at ``run_hysteresis`` below it."""

@@ -100,15 +100,17 @@ def start_walking(a: dict[str, Array], slot: int, eff: dict[str, Array],
     a["keys"][slot, 1, 1] -= stance_reach_drop(ms_hip, ankle[:1], reach[:1], eff["step"])[0]
     a["keys"][slot, 0, 1] -= double_support_drop(
         a["keys"][slot:slot + 1], np.zeros(1, dtype=np.int64), a["curves"][slot:slot + 1], hip_rel[:1],
-        hip_rel[1:], land_ankle[None], trail_ankle, reach[:1], trail_reach)[0]
+        hip_rel[1:], land_ankle[None], trail_ankle, reach[:1], trail_reach,
+        row[:, gait_shape.HEEL_OFF_END])[0]
     # Until the first process: the rest pose at the pelvis's start, feet at their poses.
     a["joint_pos_wf"][slot] = a["rest_rel_ms"][slot] + pelvis.pelvis_position(
         np.zeros(1), a["keys"][slot:slot + 1])[0]
     a["joint_rot_wf"][slot] = np.eye(3)
     # the right heel already raised as far as its knee's course asks for the hips as they start
     hip_right = a["joint_pos_wf"][slot, CJ["thigh.R"]]
-    u_right = (clock.LEG_OFFSETS[1] - clock.PHASE_STARTS[clock.HEEL_OFF]) / (
-        clock.PHASE_ENDS[clock.HEEL_OFF] - clock.PHASE_STARTS[clock.HEEL_OFF])
+    gait = a["gait"][slot]
+    u_right = (TABLES.leg_offsets[gait, 1] - TABLES.phase_starts[gait, clock.HEEL_OFF]) / (
+        TABLES.phase_ends[gait, clock.HEEL_OFF] - TABLES.phase_starts[gait, clock.HEEL_OFF])
     ankle_right, pitch_right, bend_right = heel_off_foot(
         toe[1], yaws[1], pitch[1], a["ho_knee0"][slot, 1], a["ho_base"][slot, 1], u_right,
         a["toe_off_ms"][slot, 1], a["toe_len"][slot, 1], hip_right, a["thigh_len"][slot, 1],

@@ -27,14 +27,14 @@ from gait_systems.kernels.gaits import (
     AIRBORNE,
     GAIT_INDEX,
     GAITS,
+    RUN_PLANNER,
     TABLES,
-    WALK_GAIT,
     WALK_PLANNER,
     foot_modes,
 )
 from gait_systems.kernels.planning import keep_planned_stance_in_reach
 from gait_systems.outputs import PoseBatch, WalkerProbe
-from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams, gait_for, run_table
+from gait_systems.params import REFERENCE_LEG_LENGTH, GaitParams, gait_for, gait_table
 from gait_systems.pool import PERIODIC_OFFSETS, P, WalkerPool
 from gait_systems.rig import GaitRig, build_gait_rig, retarget_globals
 from gait_systems.run_start import start_running
@@ -200,7 +200,7 @@ class GaitWorld:
         hinges = np.repeat(np.stack([rig.knee_axis_ms, rig.elbow_axis_ms], axis=1), 2, axis=1)
         a["rest_bone_frames_ms"][slot] = bone_frame(rig.rest_bone_dirs_ms, hinges)
         a["rest_rel_ms"][slot] = rig.rest_pos_ms - hips
-        gait = GAIT_INDEX[run_table(params.speed)] if params.runs else WALK_GAIT
+        gait = GAIT_INDEX[gait_table(params, running=params.runs)]
         a["gait"][slot] = a["gait_wanted"][slot] = gait
         self._write_params(slot, params, initial=True)
         rows = np.array([slot])
@@ -295,9 +295,9 @@ class GaitWorld:
         slot = self.slot_of(entity)
         esper.component_for_entity(entity, GaitParamsComponent).params = params
         a = self.pool.a
-        running = gait_for(params, running=bool(a["gait_wanted"][slot] != WALK_GAIT))
+        running = gait_for(params, running=bool(TABLES.planner[a["gait_wanted"][slot]] == RUN_PLANNER))
         # taken within a stride (kernels/gait_switch.py)
-        a["gait_wanted"][slot] = GAIT_INDEX[run_table(params.speed)] if running else WALK_GAIT
+        a["gait_wanted"][slot] = GAIT_INDEX[gait_table(params, running)]
         self._write_params(slot, params, initial=False)
         rows = np.array([slot])
         if TABLES.planner[self.pool.a["gait"][slot]] == WALK_PLANNER:

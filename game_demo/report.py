@@ -38,15 +38,11 @@ from gait_systems.gait_landmarks import (
     pelvis_travel,
     thigh_range,
 )
-from gait_systems.kernels.clock import PHASE_STARTS, SWING
 from gait_systems.normative import VARIABLES
 from gait_systems.recording import Recording, record_walk
 from gait_systems.rig import build_gait_rig
 from gait_systems.run_landmarks import RUN_BOUNDS, running_landmarks
 from gait_systems.run_scores import run_scores
-
-TOE_OFF_PCT = int(round(PHASE_STARTS[SWING] * 100))
-"""Our toe off in % of the cycle (normal gait: about 60-62 %)."""
 
 RAMP_START = 2.0
 """Where the report's ramps start (m); the walker starts at 0."""

@@ -19,7 +19,7 @@ from dataclasses import astuple, dataclass, fields, replace
 import numpy as np
 
 from engine.maths.compiled import jit_inline
-from gait_systems.kernels import curves
+from gait_systems.kernels import curves, gaits
 
 Array = np.ndarray
 
@@ -111,7 +111,7 @@ class WalkShape:
             64-84 % of the cycle); a short stride's came up too soon (``stroll``'s 7-12 deg over at 64-72 %).
         trail_from: leg phase time from which the double-support drop checks the trailing leg's reach
             (:func:`gait_systems.kernels.reach.trailing_heel_off`; its
-            :data:`~gait_systems.kernels.reach.TRAIL_T` instants before it leave the pelvis's height
+            :func:`~gait_systems.kernels.reach.trail_times` instants before it leave the pelvis's height
             alone). Long-lever feet need 0.44 (before it the pelvis dragged their pinned toes 18-34 mm,
             issue 7); on level ground a people-like foot's heel
             rises above its floor there as the knee's course asks, and checking it at the floor's rise
@@ -122,6 +122,10 @@ class WalkShape:
             about 28 deg off straight). At :data:`~gait_systems.kernels.reach.REACH_MARGIN` a leg met full
             reach there on rough ground and stairs, and its knee, near straight, turned 10-37 deg in a
             frame as the pelvis kept moving (issue 4's joint-jump measure).
+        heel_off_end: the leg phase time the heel-off times above count toward as toe off: a walk's own
+            toe off (its table's swing start, :data:`gait_systems.kernels.gaits.WALK_FAST`'s earlier), so
+            they are its leg phase times; 0.60 for the runs, whose toe-pivot phase is mapped onto the
+            walk's heel-off scale.
     """
 
     pelvis_fall: float = 0.28
@@ -159,6 +163,7 @@ class WalkShape:
     swing_pitch_long: float = 0.0
     trail_from: float = 0.44
     trail_reach: float = 0.97
+    heel_off_end: float = 0.60
 
     def as_array(self) -> Array:
         """The table ``(K,)`` the kernels read, in field order."""
@@ -173,7 +178,7 @@ NAMES: tuple[str, ...] = tuple(f.name for f in fields(WalkShape))
  EARLY_FULL, LIFT_RATE, LOWER_SHARE, TOE_RETURN, LOW_KEY_SPEED, HIGH_KEY_SPEED,
  FLOOR_SHARE, PELVIS_FALL_DEEP, DEEP_FALL_FROM, DEEP_FALL_FULL, SWING_GLIDE, SWING_SETTLE,
  SWING_PITCH_EARLY, SWING_PITCH_LATE, FLOOR_FROM_LONG, FLOOR_POWER_LONG, SWING_PITCH_LONG, TRAIL_FROM,
- TRAIL_REACH) = range(len(NAMES))
+ TRAIL_REACH, HEEL_OFF_END) = range(len(NAMES))
 """Table indices, one per :class:`WalkShape` field."""
 
 BLENDED = ("knee_terminal", "knee_toe_off", "knee_rise", "knee_shape", "knee_entry", "floor_from",
@@ -291,11 +296,42 @@ knee at 21.6 deg, dorsiflexes the ankle 28.5 deg in stance, travels 5.2 cm and t
 13.3 deg a frame (``tests/gait/test_run_scores.py``; the run's row with the derived stance knee of 46 deg:
 27.6, 33.0 and 17.2)."""
 
-SHAPES: Array = np.stack([WALK.as_array(), RUN.as_array(), SPRINT.as_array(), SPRINT.as_array()])
+FAST_TOE_OFF = gaits.behaviour_start(np.array(gaits.WALK_FAST_GAIT), gaits.AIRBORNE).item()
+"""The fast walk's toe off (:data:`gait_systems.kernels.gaits.WALK_FAST`), its rows' ``heel_off_end``."""
+
+FAST_GAIT_FIT: dict[str, float] = {"heel_off_end": FAST_TOE_OFF, "pelvis_fall_deep": 0.35,
+                                   "deep_fall_from": 0.05}
+"""The fast walk's own fields on any ground: its heel-off counted to its toe off, and a step down's fall
+eased from 5 cm (brisk's knees, rising off a 12 cm stair's tread 2 % of the cycle sooner, turned 10-10.6
+deg a 60 Hz frame on the measures' rough lanes with the walk's)."""
+
+FAST_LEVEL_FIT: dict[str, float] = {"floor_power": 4.4, "lift_rate": math.radians(560.0), "forward_1": 0.04,
+                                    "forward_2": 0.93}
+"""The fast walk's level departures from :data:`WALK`, fitted by hand to people's angles over ``brisk`` and
+``for_speed(1.7)``, both legs, under the measures' lanes' 10 deg a frame: the trailing heel held down
+later and rising faster to the earlier toe off (with the walk's floor, counted to 58 %, the knee bent 8-9
+deg over people's from 44 to 56 % of the cycle: knee score 6.3), no faster than 9.3 deg a frame (the toes
+turn with it: at 700 deg/s 11.7 deg a frame), and the swing heel coming forward sooner and slower onto
+the landing (the swing knee peaked at 66 deg, people's 55-65)."""
+
+FAST_ROUGH_FIT: dict[str, float] = {"floor_from": 0.30, "knee_rise": 0.40, "lift_rate": math.radians(400.0)}
+"""The fast walk's heel-off on uneven ground: :data:`WALK_ROUGH`'s floor and knee course 2 % of the cycle
+sooner, as its toe off, and its heel rising at most 6.7 deg a frame (with the walk's rough row the
+measures' H = 0.1 lanes turned brisk's knee and ankle 10.3-10.6 deg a 60 Hz frame at the end of
+heel-off)."""
+
+WALK_FAST = replace(WALK, **FAST_GAIT_FIT, **FAST_LEVEL_FIT)
+"""The fast walk (:data:`gait_systems.kernels.gaits.WALK_FAST`) on level, even ground."""
+
+WALK_FAST_ROUGH = replace(WALK_ROUGH, **FAST_GAIT_FIT, **FAST_ROUGH_FIT)
+"""The fast walk on uneven ground."""
+
+SHAPES: Array = np.stack([WALK.as_array(), RUN.as_array(), SPRINT.as_array(), SPRINT.as_array(),
+                          WALK_FAST.as_array()])
 """One row per gait of :data:`gait_systems.kernels.gaits.GAITS`, in their order (the dash's: the sprint's)."""
 
 ROUGH_SHAPES: Array = np.stack([WALK_ROUGH.as_array(), RUN_ROUGH.as_array(), SPRINT.as_array(),
-                                 SPRINT.as_array()])
+                                SPRINT.as_array(), WALK_FAST_ROUGH.as_array()])
 """Each gait's row on uneven ground, as :data:`SHAPES` (the sprint's and the dash's: the sprint's): a step's
 heel-off and swing read ``ROUGH + level (SHAPES - ROUGH)`` of its gait, ``level`` its ground's evenness
 (:func:`gait_systems.kernels.reach.step_level`)."""
@@ -304,10 +340,12 @@ TABLE: Array = SHAPES[0]
 """The walk's row the kernels are handed (the walk's, unless :func:`use_shape` set another; a view)."""
 
 
-def use_shape(shape: WalkShape) -> None:
-    """Make ``shape`` the walk's row every kernel reads from now on (in place: the kernels hold
-    :data:`TABLE` and :data:`SHAPES`)."""
+def use_shape(shape: WalkShape, fast: WalkShape | None = None) -> None:
+    """Make ``shape`` the walk's row every kernel reads from now on, and ``fast`` the fast walk's (None:
+    ``shape`` with the fast walk's own fields, :data:`FAST_GAIT_FIT` and :data:`FAST_LEVEL_FIT`); in place:
+    the kernels hold :data:`TABLE` and :data:`SHAPES`."""
     TABLE[:] = shape.as_array()
+    SHAPES[gaits.WALK_FAST_GAIT] = (fast or replace(shape, **FAST_GAIT_FIT, **FAST_LEVEL_FIT)).as_array()
 
 
 def rows_of(shape: Array, n: int) -> Array:

@@ -160,7 +160,21 @@ WALK = GaitTable(
     longest_step=1.0,
     shortest_cycle=0.7,
 )
-"""The walk (GAIT_SPEC §7, §8, with the departures noted)."""
+"""The walk (GAIT_SPEC §7, §8, with the departures noted) at its free and slow speeds."""
+
+WALK_FAST = replace(
+    WALK,
+    name="walk_fast",
+    # toe off at 58 % of the cycle, people's at fast speeds (Schwartz et al. 2008: 58 % at dimensionless
+    # speed 0.56, 56 % at 0.69; brisk's 0.58): at the walk's 60 % brisk's hips were 3.6 cm further on
+    # over the trailing foot at toe off, its knee still straight there (23 deg, people's 35-45) and its
+    # ankle plantar flexed 32 deg (people's 12-22). At 57.5 % the knee's course is people's only with the
+    # heel rising over 10 deg a 60 Hz frame (its toes turning as fast), and the rough lanes' knees past
+    # 10 deg a frame.
+    phase_starts=(0.0, 0.12, 0.22, 0.58),
+)
+"""The walk at fast speeds (:func:`gait_systems.params.walk_table`): its toe off earlier, all else the
+walk's."""
 
 RUN = GaitTable(
     name="run",
@@ -219,13 +233,14 @@ DASH = replace(
 )
 """The fastest run (from :data:`gait_systems.params.DASH_SPEED`): the sprint's shape row, a stance of 26 %."""
 
-GAITS: tuple[GaitTable, ...] = (WALK, RUN, SPRINT, DASH)
+GAITS: tuple[GaitTable, ...] = (WALK, RUN, SPRINT, DASH, WALK_FAST)
 """Every gait, in the order of the ``gait`` column's values."""
 
 GAIT_INDEX = {g.name: i for i, g in enumerate(GAITS)}
 """Gait name -> its ``gait`` column value."""
 
 WALK_GAIT, RUN_GAIT, SPRINT_GAIT, DASH_GAIT = (GAIT_INDEX[name] for name in ("walk", "run", "sprint", "dash"))
+WALK_FAST_GAIT = GAIT_INDEX["walk_fast"]
 
 
 @dataclass(frozen=True)

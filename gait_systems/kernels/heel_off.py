@@ -29,7 +29,7 @@ from engine.maths.compiled import (
 )
 from gait_systems.kernels import curves
 from gait_systems.kernels import gait_shape as gs
-from gait_systems.kernels.clock import HEEL_OFF, PHASE_ENDS, PHASE_STARTS
+from gait_systems.kernels.clock import HEEL_OFF, PHASE_STARTS
 from gait_systems.kernels.frames import apply_into, yaw_pitch_into
 
 Array = np.ndarray
@@ -72,8 +72,8 @@ frame."""
 SOLVE_STEPS = 16
 """Bisection steps of the heel rise on the toes' roll (80 deg / 2^16)."""
 
-START, END = float(PHASE_STARTS[HEEL_OFF]), float(PHASE_ENDS[HEEL_OFF])
-"""Leg phase times of heel-off's start and end (toe off)."""
+START = float(PHASE_STARTS[HEEL_OFF])
+"""Leg phase time of heel-off's start (every walk's; its end, toe off, is a shape row's ``heel_off_end``)."""
 
 _EASE = curves.EASE_Y
 
@@ -83,9 +83,10 @@ def heel_off_knee_at(knee0: float, u: float, shape: Array) -> float:
     """Knee flexion (radians) the heel-off leg is held at, at heel-off progress ``u`` in [0, 1]: from
     ``knee0`` (its flexion as heel-off began) into the table's ``knee_terminal``, then up to its
     ``knee_toe_off``."""
-    t = START + u * (END - START)
+    end = shape[gs.HEEL_OFF_END]
+    t = START + u * (end - START)
     rise = shape[gs.KNEE_RISE]
-    r = clip_value((t - rise) / (END - rise), 0.0, 1.0)
+    r = clip_value((t - rise) / (end - rise), 0.0, 1.0)
     terminal = shape[gs.KNEE_TERMINAL]
     ease = curves._cubic(0.0, 0.0, shape[gs.KNEE_SHAPE], 1.0, r)
     knee = terminal + (shape[gs.KNEE_TOE_OFF] - terminal) * ease
@@ -155,7 +156,7 @@ def heel_off_floor_at(base: float, t: float, shape: Array) -> float:
     long = clip_value(base / BASE_LIFT - 1.0, 0.0, 1.0)
     start = shape[gs.FLOOR_FROM] + shape[gs.FLOOR_FROM_SLOW] * clip_value(1.0 - base / BASE_LIFT, 0.0, 1.0) \
         + shape[gs.FLOOR_FROM_LONG] * long
-    r = clip_value((t - start) / (END - start), 0.0, 1.0)
+    r = clip_value((t - start) / (shape[gs.HEEL_OFF_END] - start), 0.0, 1.0)
     return base * shape[gs.FLOOR_SHARE] * r ** (shape[gs.FLOOR_POWER] + shape[gs.FLOOR_POWER_LONG] * long)
 
 
@@ -281,7 +282,7 @@ def heel_lift_at(hip: Array, toe_anchor: Array, yaw: float, anchor_pitch: float,
     knee = heel_off_knee_at(knee0, u, shape)
     reach = math.sqrt(max(thigh * thigh + shin * shin + 2.0 * thigh * shin * math.cos(knee), 0.0))
     held = heel_lift_for_reach(hip, toe_anchor, yaw, anchor_pitch, toe_off, toe_len, reach, rot, step, ankle)
-    floor = heel_off_floor_at(base, START + u * (END - START), shape)
+    floor = heel_off_floor_at(base, START + u * (shape[gs.HEEL_OFF_END] - START), shape)
     width = HANDOFF * floor / (floor + HANDOFF)
     return 0.5 * (held + floor + math.sqrt((held - floor) ** 2 + width * width))
 
@@ -347,10 +348,11 @@ def _chase_rows(hips: Array, lift: Array, t_from: Array, cycle_s: Array, toe: Ar
         steps = hips.shape[1]
         lo, hi = block_span(block, blocks, hips.shape[0])
         for k in range(lo, hi):
-            dt = (END - t_from[k]) / steps
+            end = shapes[k, gs.HEEL_OFF_END]
+            dt = (end - t_from[k]) / steps
             now = lift[k]
             for m in range(steps):
-                u = (t_from[k] + (m + 1) * dt - START) / (END - START)
+                u = (t_from[k] + (m + 1) * dt - START) / (end - START)
                 want = heel_lift_at(hips[k, m], toe[k], yaw[k], anchor[k], knee0[k], base[k], u, toe_off[k],
                                     toe_len[k], thigh[k], shin[k], shapes[k], rot, step, scratch)
                 now = advance_lift(now, want, dt * cycle_s[k], shapes[k])

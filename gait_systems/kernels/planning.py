@@ -58,6 +58,7 @@ from gait_systems.kernels.reach import (
     double_support_drop,
     double_support_margins,
     ds_hip_offsets,
+    ground_level,
     ground_roughness,
     recovery_rise,
     stance_reach_drop,
@@ -202,7 +203,12 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     rough = ground_roughness(toe_o, hold_new, ground)
     level = step_level(rough, new_y - hold_other[:, 1], s["steer_scale"][w], s["travel_yaw"][w],
                        people_foot(thigh + shin, np.linalg.norm(toe_off, axis=-1)))
-    level_o = np.where(TABLES.foot[gait, s["phase"][w, other]] == TOE_PIVOT, s["ho_level"][w, other], level)
+    # a heel-off is as level as the step that put its foot down too, and a swing as its own climb (a brisk
+    # walker off a flight of stairs onto its landing turned a knee or ankle 10.4-10.6 deg a frame on the
+    # level rows)
+    level_o = np.where(TABLES.foot[gait, s["phase"][w, other]] == TOE_PIVOT, s["ho_level"][w, other],
+                       np.minimum(level, s["swing_level"][w, other]))
+    level_sw = level * ground_level(np.zeros(n), new_y - s["foothold_wf"][w, leg, 1])
     rows_o = gait_shape.blend_rows(gait, level_o)
     curves_now = s["curves"][w]
     later = (s["curves_target"][w], tau)
@@ -250,13 +256,14 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
                                              s["shin_len"][w, other], margin, rows_o)
 
     # The hip offsets at heel strike and through heel-off do not depend on the keys: once per walker.
-    offs_at = ds_hip_offsets(k_ds, curves_now, hip_rel[rows, leg], hip_rel[rows, other], later)
+    toe_off_t = rows_o[:, gait_shape.HEEL_OFF_END]  # the trailing leg's toe off (its gait's)
+    offs_at = ds_hip_offsets(k_ds, curves_now, hip_rel[rows, leg], hip_rel[rows, other], toe_off_t, later)
 
     def drop_for(trial_keys: Array, idx: Array) -> Array:
         return double_support_drop(trial_keys, k_ds[idx], curves_now[idx], hip_rel[idx, leg[idx]],
                                    hip_rel[idx, other[idx]], land_ankle[idx], trail_ankle[idx],
                                    reach_l[idx] * (land_margin[idx] / REACH_MARGIN), reach_o[idx],
-                                   offs_at[idx])
+                                   toe_off_t[idx], offs_at[idx])
 
     keys[rows, np.mod(k_ds, RING), 0] = choose_double_support(keys, k_ds, stance, offs, eff["weights"],
                                                               drop_for)
@@ -286,7 +293,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     s["foothold_nominal_x"][w, leg] = nominal
     s["foothold_yaw"][w, leg] = yaw_new
     s["foot_turn_next"][w, leg] = turn_next
-    s["ho_level"][w, other], s["swing_level"][w, leg] = level_o, level
+    s["ho_level"][w, other], s["swing_level"][w, leg] = level_o, level_sw
     s["plan_stage"][w, leg] = SWING_DUE
     s["plan_gait"][w, leg] = s["gait_wanted"][w]  # (a switch of gait waits for a step planned for it)
     # the least heel rise of this leg's next heel-off, from this step; a heel-off under way keeps its own

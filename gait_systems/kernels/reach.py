@@ -9,7 +9,7 @@ from collections.abc import Callable
 import numpy as np
 
 from gait_systems.kernels import gait_shape
-from gait_systems.kernels.clock import HEEL_OFF, PHASE_STARTS, SWING
+from gait_systems.kernels.clock import HEEL_OFF, PHASE_STARTS
 from gait_systems.kernels.curves import uniform_segment_y
 from gait_systems.kernels.heel_off import MAX_LIFT, heel_off_ankle, heel_off_floor, heel_off_knee, knee_reach
 from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
@@ -18,7 +18,6 @@ from gait_systems.kernels.pelvis import KEY_START, height_ease, key_time, pelvis
 Array = np.ndarray
 Ground = Callable[[Array, Array], Array]
 HEEL_OFF_START = float(PHASE_STARTS[HEEL_OFF])
-SWING_START = float(PHASE_STARTS[SWING])
 
 
 REACH_MARGIN = 0.995
@@ -93,26 +92,32 @@ def recovery_rise(vertical: Array, climb: Array, travel_yaw: Array | float = 0.0
     return amplitudes * vertical + RECOVERY_CLIMB_SHARE * np.maximum(climb, 0.0)
 
 
-TRAIL_T = np.linspace(0.44, 0.6, 9)
-"""Leg phase times at which the trailing leg's reach is checked in the double-support drop (the last is
-toe off): from when the coming double-support key shows in the pelvis's height (earlier the heel rises
-as the knee's course asks, and the key barely moves the hips). Long-lever feet (ankle high, ball far
-ahead for their legs: the COLLADA-CTS boy, KayKit, the Godot robot) were out of reach before the
-double-support key, so the pelvis dragged their pinned toes 18-34 mm (issue 7): toe off alone is not
-the worst instant."""
+TRAIL_FIRST, TRAIL_COUNT = 0.44, 9
+"""First leg phase time at which the trailing leg's reach is checked in the double-support drop, and how
+many evenly spaced times from there to toe off (:func:`trail_times`): from when the coming double-support
+key shows in the pelvis's height (earlier the heel rises as the knee's course asks, and the key barely
+moves the hips). Long-lever feet (ankle high, ball far ahead for their legs: the COLLADA-CTS boy,
+KayKit, the Godot robot) were out of reach before the double-support key, so the pelvis dragged their
+pinned toes 18-34 mm (issue 7): toe off alone is not the worst instant."""
 
 
-TRAIL_U = (TRAIL_T - HEEL_OFF_START) / (SWING_START - HEEL_OFF_START)
-"""Heel-off progress at :data:`TRAIL_T`."""
+def trail_times(toe_off: Array) -> Array:
+    """``(N, TRAIL_COUNT)`` leg phase times of the trailing leg's reach checks of steps whose toe off is
+    ``toe_off`` ``(N,)`` (a shape row's ``heel_off_end``; the last is toe off): evenly spaced from
+    :data:`TRAIL_FIRST`, as ``np.linspace`` spaces them."""
+    toe_off = np.asarray(toe_off, dtype=float).reshape(-1, 1)
+    times = np.arange(TRAIL_COUNT) * ((toe_off - TRAIL_FIRST) / (TRAIL_COUNT - 1)) + TRAIL_FIRST
+    times[:, -1] = toe_off[:, 0]
+    return times
 
 
 def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, knee0: Array, base: Array, cycle_s: Array,
                       toe_off_ms: Array, toe_len: Array, thigh_len: Array, shin_len: Array,
                       ds_margin: Array | float | None = None,
                       shape: Array = gait_shape.TABLE) -> tuple[Array, Array]:
-    """Trailing leg's ankles ``(N, M, 3)`` at :data:`TRAIL_T`, its heel raised as far as the legs can raise
-    it by then (its least rise, :func:`gait_systems.kernels.heel_off.heel_off_floor_at` of ``base``, and from
-    the first of those instants on as fast as the shape table's ``lift_rate`` allows in a
+    """Trailing leg's ankles ``(N, M, 3)`` at :func:`trail_times`, its heel raised as far as the legs can
+    raise it by then (its least rise, :func:`gait_systems.kernels.heel_off.heel_off_floor_at` of ``base``,
+    and from the first of those instants on as fast as the shape table's ``lift_rate`` allows in a
     cycle of ``cycle_s`` ``(N,)`` seconds), and the reach ``(N, M)`` its knee course asks there
     (:func:`gait_systems.kernels.heel_off.heel_off_knee_at`), at toe off up to ``ds_margin`` of thigh + shin
     (a long stride's trailing knee straightens there rather than the pelvis coming down for it: the
@@ -129,16 +134,18 @@ def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, knee0: Array, bas
             default the walk's).
     """
     rows = gait_shape.rows_of(shape, base.shape[0])[:, None]
-    lift = np.minimum(heel_off_floor(base[:, None], TRAIL_T, rows)
-                      + rows[..., gait_shape.LIFT_RATE] * cycle_s[:, None] * (TRAIL_T - TRAIL_T[0]),
+    times = trail_times(rows[:, 0, gait_shape.HEEL_OFF_END])
+    lift = np.minimum(heel_off_floor(base[:, None], times, rows)
+                      + rows[..., gait_shape.LIFT_RATE] * cycle_s[:, None] * (times - TRAIL_FIRST),
                       MAX_LIFT)
     ankle = heel_off_ankle(toe_wf[:, None], yaw[:, None], pitch[:, None], lift,
                            toe_off_ms[:, None], toe_len[:, None])
     reach = knee_reach(thigh_len[:, None], shin_len[:, None],
-                       heel_off_knee(knee0[:, None], TRAIL_U[None, :], rows))
+                       heel_off_knee(knee0[:, None], (times - HEEL_OFF_START)
+                                     / (times[:, -1:] - HEEL_OFF_START), rows))
     margin = rows[:, 0, gait_shape.TRAIL_REACH] if ds_margin is None else np.reshape(ds_margin, -1)
     reach[:, -1] = np.maximum(reach[:, -1], margin * (thigh_len + shin_len))
-    return ankle, np.where(TRAIL_T[None, :] < rows[:, :, gait_shape.TRAIL_FROM] - 1e-9, np.inf, reach)
+    return ankle, np.where(times < rows[:, :, gait_shape.TRAIL_FROM] - 1e-9, np.inf, reach)
 
 
 def ground_roughness(toe_wf: Array, hold_wf: Array, ground: Ground) -> Array:
@@ -250,14 +257,14 @@ def strike_limit_x(hip_wf: Array, ankle_wf: Array, reach: Array) -> Array:
 
 def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landing: Array,
                         hip_rel_trailing: Array, land_ankle_wf: Array, trail_ankle_wf: Array,
-                        reach_landing: Array, reach_trailing: Array,
+                        reach_landing: Array, reach_trailing: Array, toe_off: Array,
                         hip_offsets_at: Array | None = None) -> Array:
     """How far ``(N,)`` double-support keys ``k_ds`` must come down so both legs reach.
 
     The landing leg must reach its ankle at heel strike (just before the key)
     and the trailing leg its heel-off foot (toes pinned, heel rising) from
     early heel-off to toe off (0.1 cycles after heel strike), at
-    :data:`TRAIL_T`; the vertical minimum comes down by what is missing at the
+    :func:`trail_times`; the vertical minimum comes down by what is missing at the
     worst of those instants, each divided by the share of the key's height
     the pelvis shows then (the spec lowers it for lower footholds; this also
     covers long steps on level ground and long-lever feet). Zero when both reach.
@@ -270,30 +277,38 @@ def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landi
         land_ankle_wf: ``(N, 3)`` ankle at heel strike; trail_ankle_wf: ``(N, M, 3)`` trailing ankles
             (:func:`trailing_heel_off`).
         reach_landing: ``(N,)``, reach_trailing: ``(N, M)`` allowed hip-ankle distances.
+        toe_off: ``(N,)`` the trailing leg's toe off (its shape row's ``heel_off_end``).
         hip_offsets_at: ``(N, 1 + M, 3)`` :func:`ds_hip_offsets` of these rows, when already known.
     """
-    times = _ds_times(k_ds)
+    times = _ds_times(k_ds, toe_off)
     if hip_offsets_at is None:
-        hip_offsets_at = ds_hip_offsets(k_ds, periodic, hip_rel_landing, hip_rel_trailing)
+        hip_offsets_at = ds_hip_offsets(k_ds, periodic, hip_rel_landing, hip_rel_trailing, toe_off)
     hips_at = pelvis_position(times, keys[:, None]) + hip_offsets_at
     excess = np.concatenate([_excess(hips_at[:, :1], land_ankle_wf[:, None], reach_landing[:, None]),
                              _excess(hips_at[:, 1:], trail_ankle_wf, reach_trailing)], axis=1)
-    return np.maximum(np.max(excess / _key_shares(), axis=1), 0.0)
+    return np.maximum(np.max(excess / _key_shares(toe_off), axis=1), 0.0)
 
 
-def _ds_times(k_ds: Array) -> Array:
+def _after_landing(toe_off: Array) -> Array:
+    """``(N, 1 + M)`` cycle times after the heel strike: the strike, then the trailing leg's
+    :func:`trail_times` instants of heel-off (the last is toe off)."""
+    times = trail_times(toe_off)
+    return np.concatenate([np.zeros((times.shape[0], 1)), times - 0.5], axis=1)
+
+
+def _ds_times(k_ds: Array, toe_off: Array) -> Array:
     """``(N, 1 + M)`` heel strike before double-support key ``k_ds``, then the trailing leg's
-    :data:`TRAIL_T` instants of heel-off (the last is toe off)."""
+    :func:`trail_times` instants of heel-off (the last is toe off)."""
     tau_land = key_time(k_ds) - KEY_START
-    return tau_land[:, None] + np.concatenate([[0.0], TRAIL_T - 0.5])
+    return tau_land[:, None] + _after_landing(toe_off)
 
 
 def ds_hip_offsets(k_ds: Array, periodic: Array, hip_rel_landing: Array, hip_rel_trailing: Array,
-                   later: tuple[Array, Array] | None = None) -> Array:
+                   toe_off: Array, later: tuple[Array, Array] | None = None) -> Array:
     """``(N, 1 + M, 3)`` landing hip at heel strike and trailing hip at its heel-off instants, minus the
-    pelvis (:func:`double_support_drop`'s times; independent of the pelvis keys; ``later`` as
-    :func:`gait_systems.kernels.hip_geometry.pelvis_angles`)."""
-    times = _ds_times(k_ds)
+    pelvis (:func:`double_support_drop`'s times, ``toe_off`` ``(N,)`` the trailing leg's; independent of
+    the pelvis keys; ``later`` as :func:`gait_systems.kernels.hip_geometry.pelvis_angles`)."""
+    times = _ds_times(k_ds, toe_off)
     angles = pelvis_angles(periodic, times, later)
     return np.concatenate([hip_offsets(angles[:, :1], hip_rel_landing),
                            hip_offsets(angles[:, 1:], hip_rel_trailing)], axis=1)
@@ -313,10 +328,10 @@ def stance_reach_drop(ms_hip_wf: Array, ankle_wf: Array, reach: Array, step: Arr
     return np.maximum(np.maximum(_excess(ms_hip_wf, ankle_wf, reach), _excess(late, ankle_wf, reach)), 0.0)
 
 
-def _key_shares() -> Array:
-    """Share ``(1 + M,)`` of a change of the double-support key's height the pelvis shows at
+def _key_shares(toe_off: Array) -> Array:
+    """Share ``(N, 1 + M)`` of a change of the double-support key's height the pelvis shows at
     :func:`_ds_times` (in the segment into the key, then in the one out of it)."""
-    rel = np.concatenate([[0.0], TRAIL_T - 0.5]) - KEY_START  # cycle time after the key
+    rel = _after_landing(toe_off) - KEY_START  # cycle time after the key
     rise, fall = height_ease()
     into = uniform_segment_y(fall, 1.0 + rel / 0.25)
     out_of = 1.0 - uniform_segment_y(rise, rel / 0.25)

@@ -21,7 +21,7 @@ TURN_COLUMNS = ("steer_speed", "steer_hold", "phase", "steer_closing", "steer_sp
 """The pool columns :func:`turning` reads (and ``steer_spot``, ``steer_replan`` writes)."""
 
 HOLD_COLUMNS = ("steer_speed", "steer_yaw_rate", "steer_yaw_offset", "phase", "t", "tau", "steer_closing",
-                "steer_hold", "steer_hold_tau")
+                "steer_hold", "steer_hold_tau", "gait")
 """The pool columns :func:`hold` reads (and ``steer_yaw_offset``, ``steer_hold``, ``steer_hold_tau``
 writes)."""
 
@@ -79,17 +79,18 @@ def hold(steered: Array, err: Array, pivot: Array, square: Array, step_dt: Array
 @jit
 def _hold_rows(steered: Array, err: Array, pivot: Array, square: Array, step_dt: Array, speed: Array,
                rate: Array, offset: Array, phase: Array, t: Array, tau: Array, closing: Array, hold: Array,
-               hold_tau: Array) -> None:
+               hold_tau: Array, gait: Array) -> None:
     for i in range(err.size):
         blend = rate[i] * step_dt[i]
         offset[i] -= min(max(offset[i], -blend), blend)
         want = steered[i] and speed[i] < STOP_SPEED and (abs(err[i]) < HEADING_TOLERANCE or pivot[i]) and \
             square[i]
         t_closing = math.inf  # the closing step's foot, down late in its loading response
+        hold_t = HOLD_T[gait[i]]
         for leg in range(t.shape[1]):
-            if closing[i, leg] and phase[i, leg] == LOADING and t[i, leg] <= HOLD_T:
+            if closing[i, leg] and phase[i, leg] == LOADING and t[i, leg] <= hold_t:
                 t_closing = min(t_closing, t[i, leg])
         start = want and t_closing < math.inf and not hold[i]
         if start:
-            hold_tau[i] = tau[i] - t_closing + HOLD_T
+            hold_tau[i] = tau[i] - t_closing + hold_t
         hold[i] = want and (hold[i] or start)

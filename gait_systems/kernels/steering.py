@@ -24,7 +24,8 @@ import numpy as np
 from engine.maths.compiled import as_rows, flat_rows, jit, jit_inline, wrap_value
 from gait_systems.kernels import obstacles
 from gait_systems.kernels.avoidance import STOP_SPEED  # noqa: F401 - the steering's, shared with avoidance
-from gait_systems.kernels.clock import LEG_OFFSETS, LOADING, PHASE_ENDS, PHASE_STARTS, SWING
+from gait_systems.kernels.clock import LOADING, SWING
+from gait_systems.kernels.gaits import TABLES, WALK_GAIT, WALK_PLANNER
 from gait_systems.kernels.spaces import WF_POINT, WF_ROTATION, WF_X, WF_YAW
 from gait_systems.params import param_ranges
 
@@ -93,9 +94,12 @@ offsets, -0.25 to 0.25 m) came 0.16-0.6 m apart placed at the pelvis (8 under 0.
 share (2 under 0.5); shares of 0.3-0.6 all gain there, but the crowd scenarios are chaotic in it (in
 the corridor 2, 1, 0 and 3 of three seeds leave a walker late at 0.4, 0.45, 0.5 and 0.55)."""
 
-HOLD_T = min(PHASE_ENDS[LOADING], PHASE_STARTS[SWING] - LEG_OFFSETS[1]) - 0.004
-"""Leg phase time of the closing step's foot at which a stopping walker's clock halts: late in
-loading response, just before the other foot would lift (both feet down, side by side)."""
+_OWN_HOLD_T = np.minimum(TABLES.phase_ends[:, LOADING],
+                         TABLES.phase_starts[:, SWING] - TABLES.leg_offsets[:, 1]) - 0.004
+HOLD_T = np.where(TABLES.planner == WALK_PLANNER, _OWN_HOLD_T, _OWN_HOLD_T[WALK_GAIT])
+"""Leg phase time ``(G,)``, per gait, of the closing step's foot at which a stopping walker's clock
+halts: late in loading response, just before the other foot would lift (both feet down, side by side;
+the fast walk's lifts earlier). A run holds at the walk's (it walks before it stands)."""
 
 BLEND_CYCLES = 0.15
 """Share of a gait cycle over which the body's yaw follows a turn of the walker frame, from the

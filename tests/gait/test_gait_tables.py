@@ -8,10 +8,12 @@ import dataclasses
 import numpy as np
 import pytest
 
-from gait_systems.kernels import clock
+import gait_systems as gs
+from gait_systems.kernels import clock, gait_shape
 from gait_systems.kernels.gaits import (
     AIRBORNE,
     FLAT,
+    GAIT_INDEX,
     GAITS,
     HEEL_PIVOT,
     HIGH,
@@ -19,12 +21,14 @@ from gait_systems.kernels.gaits import (
     TABLES,
     TOE_PIVOT,
     WALK,
+    WALK_PLANNER,
     GaitTableError,
     behaviour_start,
     key_spacing,
     nearest_key,
     stack,
 )
+from gait_systems.params import FAST_WALK_SPEED, walk_table
 
 
 def _table(**changes) -> dict:
@@ -94,3 +98,20 @@ def test_the_planners_read_each_gaits_keys_and_phases_from_its_table() -> None:
             assert behaviour_start(np.array([g]), behaviour)[0] == start
     tau = np.linspace(-1.0, 3.0, 401)
     np.testing.assert_array_equal(nearest_key(tau, np.zeros(tau.size, dtype=int)), np.rint(4.0 * tau))
+
+
+def test_each_walk_tables_shape_rows_count_its_heel_off_to_its_own_toe_off() -> None:
+    """A walk's heel-off times are its own leg phase times (issue 16: the fast walk's toe off is earlier)."""
+    for g, table in enumerate(GAITS):
+        if table.planner != WALK_PLANNER:
+            continue
+        for rows in (gait_shape.SHAPES, gait_shape.ROUGH_SHAPES):
+            assert rows[g, gait_shape.HEEL_OFF_END] == behaviour_start(np.array(g), AIRBORNE), table.name
+
+
+def test_fast_walks_take_the_fast_table_and_leave_the_ground_earlier() -> None:
+    """As people's (Schwartz et al. 2008: toe off at 59 % of the cycle at free speed, 58 % fast)."""
+    assert walk_table(gs.presets["normal"].speed) == walk_table(gs.GaitParams.for_speed(1.4).speed) == "walk"
+    assert walk_table(gs.presets["brisk"].speed) == walk_table(FAST_WALK_SPEED) == "walk_fast"
+    walk, fast = TABLES.behaviour_starts[[GAIT_INDEX["walk"], GAIT_INDEX["walk_fast"]], AIRBORNE]
+    assert 0.57 <= fast < walk <= 0.60

@@ -11,7 +11,9 @@ import pytest
 
 import gait_systems as gs
 from engine.terrain import flat_profile
+from gait_systems import metrics
 from gait_systems.params import MIDSTANCE_HEIGHT, WALK_RATIO, load_presets
+from gait_systems.recording import record_walk
 
 MOTION_DIFF_MAX = 0.02
 
@@ -73,6 +75,23 @@ def world():
     yield
     esper.switch_world("default")
     esper.delete_world("test-params-change")
+
+
+def test_fast_parameters_take_the_fast_table_and_back_smoothly(world, adult_character) -> None:
+    """Parameters across the fast walk's speed (``params.FAST_WALK_SPEED``) change the walker's gait table
+    (kernels/gait_switch.py, as walk and run do: at a moment both tables have the feet doing the same), the
+    joints under 10 deg a 60 Hz frame and the planted feet still, both ways."""
+    entity = gs.spawn_walker(adult_character, gs.presets["normal"])
+    gaits, recs = [], []
+    for params in (gs.presets["brisk"], gs.presets["normal"]):
+        record_walk(60)  # a second on
+        gs.set_params(entity, params)
+        recs.append(record_walk(150))  # two and a half seconds: whole stances of both feet
+        gaits.append(gs.probe(entity).gait)
+    assert gaits == ["walk_fast", "walk"]
+    for rec in recs:
+        assert np.degrees(metrics.joint_angle_steps(rec).max()) < 10.0
+        assert metrics.planted_slip(rec).max() < 0.003
 
 
 @pytest.mark.parametrize("new", ["brisk", "elderly", "confident"])

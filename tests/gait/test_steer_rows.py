@@ -9,6 +9,7 @@ import math
 import numpy as np
 
 from gait_systems.kernels import clock, obstacles, steer_holds, steering, wishes
+from gait_systems.kernels.gaits import WALK_FAST_GAIT, WALK_GAIT
 
 NAN = math.nan
 
@@ -60,17 +61,19 @@ def test_turning_turns_landing_walkers_and_standing_pivots_on_the_spot() -> None
 
 def test_hold_halts_a_stopping_walkers_clock_once_its_closing_foot_is_down() -> None:
     n = 3
+    hold_t = steering.HOLD_T[WALK_GAIT]
     a = {"steer_speed": np.zeros(n), "steer_yaw_rate": np.full(n, 0.5),
          "steer_yaw_offset": np.array([0.2, -0.001, 0.0]),
-         "phase": np.full((n, 2), clock.LOADING, dtype=np.int8), "t": np.full((n, 2), steering.HOLD_T - 0.01),
+         "phase": np.full((n, 2), clock.LOADING, dtype=np.int8), "t": np.full((n, 2), hold_t - 0.01),
          "tau": np.full(n, 3.0), "steer_closing": np.array([[True, False], [False, False], [True, True]]),
-         "steer_hold": np.zeros(n, dtype=bool), "steer_hold_tau": np.zeros(n)}
-    a["t"][2] = [steering.HOLD_T - 0.03, steering.HOLD_T - 0.02]
+         "steer_hold": np.zeros(n, dtype=bool), "steer_hold_tau": np.zeros(n),
+         "gait": np.full(n, WALK_GAIT, dtype=np.int8)}
+    a["t"][2] = [hold_t - 0.03, hold_t - 0.02]
     square = np.array([True, True, False])  # walker 2's feet are not square yet
     steer_holds.hold(np.ones(n, bool), np.zeros(n), np.zeros(n, bool), square, np.full(n, 0.1), a)
     assert a["steer_yaw_offset"].tolist() == [0.2 - 0.05, 0.0, 0.0]  # eased by rate x dt, no further
     assert a["steer_hold"].tolist() == [True, False, False]  # walker 1 has no closing foot down
-    assert a["steer_hold_tau"][0] == 3.0 - (steering.HOLD_T - 0.01) + steering.HOLD_T
+    assert a["steer_hold_tau"][0] == 3.0 - (hold_t - 0.01) + hold_t
     a["steer_speed"][0] = 1.0  # walking off: the hold ends
     steer_holds.hold(np.ones(n, bool), np.zeros(n), np.zeros(n, bool), square, np.full(n, 0.1), a)
     assert not a["steer_hold"][0]
@@ -84,3 +87,14 @@ def test_track_points_lie_along_each_fan_heading_left_to_right() -> None:
     assert np.allclose(pts[0, 0, [0, -1], 0], [[1.0, 1.8], [1.0, 2.2]])  # left is -z at heading 0
     h = obstacles.FAN[3]  # 40 degrees left: the track's end along (cos h, -sin h)
     assert np.allclose(pts[0, 3, obstacles.TRACKS // 2, -1], [1.0 + 2.3 * np.cos(h), 2.0 - 2.3 * np.sin(h)])
+
+
+def test_a_fast_walker_holds_before_its_other_foot_lifts() -> None:
+    """The fast walk's other foot lifts earlier (its toe off at 57.5 % of the cycle): its clock halts
+    earlier, with both feet still down."""
+    walk, fast = steering.HOLD_T[WALK_GAIT], steering.HOLD_T[WALK_FAST_GAIT]
+    for gait, held in ((WALK_GAIT, walk), (WALK_FAST_GAIT, fast)):
+        other = held + 0.5  # the other leg's time when the clock halts
+        assert clock.phase_of(np.array([[held, other]]), np.array([gait]))[0].tolist() == [clock.LOADING,
+                                                                                   clock.HEEL_OFF]
+    assert fast < walk

@@ -17,7 +17,9 @@ from tests.gait.conftest import canonical_model
 
 @pytest.fixture(scope="module")
 def planned():
-    """Every ``swing_pace`` call (arguments, result) of brisk and normal walkers climbing stairs."""
+    """Every ``swing_pace`` call (arguments, result) of brisk and normal walkers climbing a building's stairs
+    (15 x 30 cm: 106 swings of 80 calls retimed; on 12 x 35 cm only 4 since the fast walk's earlier toe off
+    left brisk's swings even there, 42 before)."""
     calls = []
     real = planning.swing_pace
 
@@ -29,7 +31,7 @@ def planned():
     mp = pytest.MonkeyPatch()
     mp.setattr(planning, "swing_pace", spy)
     esper.switch_world("swing-timing")
-    gs.install_gait_systems(stairs_profile(step_height=0.12, step_depth=0.35, start=1.0))
+    gs.install_gait_systems(stairs_profile(step_height=0.15, step_depth=0.30, start=1.0))
     model = canonical_model()
     for i, name in enumerate(("brisk", "normal", "confident") * 4):
         gs.spawn_walker(model, gs.presets[name], position=(0.1 * i, 0.4 * i))
