@@ -17,7 +17,7 @@ planted feet's slip, and which of the issue's bounds a run breaks (:func:`broken
 runs the same scenarios with ORCA's ideal disc agents.
 
 Run: ``python -m benchmarks.crowd_scenarios [--only crossing corridor circle shared] [--scale 1.0]
-[--orca]``.
+[--orca]``, or ``--sweep`` for the small crowds at several seeds each (:data:`SWEEP`).
 """
 
 from __future__ import annotations
@@ -302,16 +302,50 @@ def scaled(name: str, scale: float) -> Scenario:
     return shared(max(4, int(20 * scale)))
 
 
+SWEEP = {"corridor": (lambda seed: corridor(8, seed=seed), range(8)),
+         "crossing": (lambda seed: crossing(12, seed=seed), range(4)),
+         "shared": (lambda seed: shared(20, seed=seed), range(4))}
+"""The small crowds' seed sweep (``--sweep``): scenario name -> (its crowd at a seed, the seeds). Their
+outcome is chaotic in the walk's details, so a change of the avoidance is judged over these seeds (the
+2 x 8 corridor's are ``tests/gait/test_crowd_avoidance.py``'s), not on one run."""
+
+
+def sweep_summary(rows: list[tuple[str, int, dict]]) -> dict[str, dict[str, list[int]]]:
+    """The seeds at which each scenario broke each of :data:`BOUNDS`, from ``(name, seed, figures)`` rows
+    (:func:`measure`): ``{name: {bound: [seeds]}}``, bounds no seed broke left out."""
+    out: dict[str, dict[str, list[int]]] = {}
+    for name, seed, figures in rows:
+        bounds = out.setdefault(name, {})
+        for bound in broken(figures):
+            bounds.setdefault(bound, []).append(seed)
+    return out
+
+
+def _print_row(name: str, who: str, m: dict, keys: tuple[str, ...]) -> None:
+    cells = (f"{m[k]:>17.3f}" if isinstance(m[k], float) else f"{m[k]:>17}" for k in keys)
+    print(f"{name:10} {who:7} " + " ".join(cells) + f"  {', '.join(broken(m)) or 'none'}", flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the scenarios and print each one's figures (and ORCA's with ``--orca``)."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", nargs="+", choices=sorted(SCENARIOS), default=list(SCENARIOS))
     parser.add_argument("--scale", type=float, default=1.0, help="walker counts times this")
     parser.add_argument("--orca", action="store_true", help="also ORCA's disc agents (benchmarks.orca)")
+    parser.add_argument("--sweep", action="store_true", help="the small crowds' seed sweep (SWEEP) instead")
     args = parser.parse_args(argv)
     keys = ("walkers", "closest_m", "under_0.5_share", "worst_time_factor", "mean_time_factor", "reached",
             "most_reversals_1s", "planted_slip_m", "cpu_ms_per_frame")
     print("scenario   who     " + " ".join(f"{k:>17}" for k in keys) + "  bounds broken")
+    if args.sweep:
+        rows = []
+        for name, (make, seeds) in SWEEP.items():
+            for seed in seeds:
+                rows.append((name, seed, measure(run_scenario(make(seed)))))
+                _print_row(name, f"seed {seed}", rows[-1][2], keys)
+        for name, bounds in sweep_summary(rows).items():
+            print(f"{name}: " + ("; ".join(f"{b} at seeds {seeds}" for b, seeds in bounds.items()) or "none"))
+        return 0
     for name in args.only:
         scenario = scaled(name, args.scale)
         runs = [("walkers", run_scenario(scenario))]
@@ -320,9 +354,7 @@ def main(argv: list[str] | None = None) -> int:
 
             runs.append(("orca", run_orca(scenario)))
         for who, run in runs:
-            m = measure(run)
-            cells = (f"{m[k]:>17.3f}" if isinstance(m[k], float) else f"{m[k]:>17}" for k in keys)
-            print(f"{name:10} {who:7} " + " ".join(cells) + f"  {', '.join(broken(m)) or 'none'}", flush=True)
+            _print_row(name, who, measure(run), keys)
     return 0
 
 

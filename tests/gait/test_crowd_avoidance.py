@@ -120,6 +120,20 @@ def test_the_measures_count_what_they_say() -> None:
     assert cs.planted_slip(rolled) == pytest.approx(0.04)
 
 
+def test_the_sweep_names_the_seeds_that_break_each_bound() -> None:
+    """``python -m benchmarks.crowd_scenarios --sweep`` judges a change over the tests' seeds."""
+    import numpy as np
+
+    ok = {"walkers": 16, "closest_m": 0.45, "under_0.5_share": 0.0, "reached": 16, "most_reversals_1s": 2,
+          "planted_slip_m": 0.0}
+    rows = [("corridor", 0, ok), ("corridor", 7, {**ok, "reached": 15}),
+            ("corridor", 2, {**ok, "reached": 15, "closest_m": 0.34}), ("shared", 1, ok)]
+    assert cs.sweep_summary(rows) == {"corridor": {"late": [7, 2], "contact": [2]}, "shared": {}}
+    make, seeds = cs.SWEEP["corridor"]
+    assert list(seeds) == list(CORRIDOR_SEEDS)
+    assert np.array_equal(make(3).start, cs.corridor(8, seed=3).start) and len(make(3).start) == 16
+
+
 def test_a_despawned_walker_leaves_every_other_wish_on_its_own_row() -> None:
     """The steering keeps the (row, component) pairs between frames: a walker removed moves the last
     row into its slot, and each walker still walks to its own target (and its path's waypoint)."""
