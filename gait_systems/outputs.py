@@ -42,8 +42,10 @@ class WalkerProbe:
         heading: the body's walking direction about +Y (it follows a turn of the walker's frame
             smoothly, see :mod:`gait_systems.kernels.steering`).
         knee_flexion: ``(2,)`` knee flexion, radians.
-        gait: the name of the gait the walker is in (``"walk"``, ``"walk_fast"``, ``"run"``:
-            :data:`gait_systems.kernels.gaits.GAITS`).
+        gait: the gait the walker is in: ``"walk"``, ``"run"`` or ``"sprint"``.
+        gait_table: the table its row walks by (:data:`gait_systems.kernels.gaits.GAITS`): the gait's own
+            or one retiming it (``"walk_fast"``: a walk from ``params.FAST_WALK_SPEED``; ``"dash"``: a
+            sprint from ``params.DASH_SPEED``).
     """
 
     entity: int
@@ -56,6 +58,7 @@ class WalkerProbe:
     heading: float
     knee_flexion: Array
     gait: str = "walk"
+    gait_table: str = "walk"
 
     @property
     def flight(self) -> bool:

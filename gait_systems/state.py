@@ -270,13 +270,14 @@ class GaitWorld:
         heel_wf, toe_wf = real_heel_toe(a, rows)
         heel = self.to_world(heel_wf, rows)[0]
         toe = self.to_world(toe_wf, rows)[0]
-        names = GAITS[int(a["gait"][slot])].phase_names  # the row's gait's phases
+        table = GAITS[int(a["gait"][slot])]
+        names = table.phase_names  # the row's gait's phases
         phases = tuple((names[int(ph)], float(t)) for ph, t in zip(a["phase"][slot], a["t"][slot],
                                                                    strict=True))
         contact = foot_modes(a["phase"][rows], a["gait"][rows])[0] != AIRBORNE
         return WalkerProbe(int(entity), joints, heel, toe, phases, contact,
                            joints["hips"], float(a["heading"][slot] + a["steer_yaw_offset"][slot]),
-                           a["knee_flex"][slot].copy(), GAITS[int(a["gait"][slot])].name)
+                           a["knee_flex"][slot].copy(), table.gait_name, table.name)
 
     def slot_of(self, entity: int) -> int:
         """Pool row of ``entity``; ValueError if it is not a walker of this world."""

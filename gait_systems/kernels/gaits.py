@@ -43,7 +43,10 @@ class GaitTable:
     """One gait's shape.
 
     Attributes:
-        name: the gait's name.
+        name: the table's name.
+        reports_as: the gait :func:`gait_systems.probe` names for rows of this table (empty: ``name``):
+            a table that only retimes a gait the public API already names (the fast walk, the dash)
+            reports that gait, so a game's ``probe(e).gait == "walk"`` holds for a brisk walker as before.
         phase_names: one name per phase of a leg's cycle.
         phase_starts: leg phase time (fraction of a cycle) at which each phase starts: 0 first,
             ascending, each below 1; a phase ends where the next starts, the last at 1.
@@ -83,9 +86,15 @@ class GaitTable:
     shortest_cycle: float = 0.55
     shortest_step: float = 0.15
     longest_cycle: float = 2.5
+    reports_as: str = ""
 
     def __post_init__(self) -> None:
         self.validate()
+
+    @property
+    def gait_name(self) -> str:
+        """The gait :func:`gait_systems.probe` reports for this table's rows (``reports_as`` or ``name``)."""
+        return self.reports_as or self.name
 
     @property
     def phase_ends(self) -> tuple[float, ...]:
@@ -165,6 +174,7 @@ WALK = GaitTable(
 WALK_FAST = replace(
     WALK,
     name="walk_fast",
+    reports_as="walk",
     # toe off at 58 % of the cycle, people's at fast speeds (Schwartz et al. 2008: 58 % at dimensionless
     # speed 0.56, 56 % at 0.69; brisk's 0.58): at the walk's 60 % brisk's hips were 3.6 cm further on
     # over the trailing foot at toe off, its knee still straight there (23 deg, people's 35-45) and its
@@ -224,6 +234,7 @@ SPRINT = GaitTable(
 DASH = replace(
     SPRINT,
     name="dash",
+    reports_as="sprint",
     # stance 26 % of the cycle (people's at 5-6 m/s: about 26 %): at the sprint's 30 % a 5.5 m/s contact spans
     # 2 x 1.1 m steps x 0.30 = 0.66 m of travel, the pushing knee straightened to 5 deg in its last frames
     # and folded 21-27 deg a 60 Hz frame into the swing; the low key at 58 % of the stance (at 0.13, 50 %,

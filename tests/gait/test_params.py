@@ -87,8 +87,8 @@ def test_fast_parameters_take_the_fast_table_and_back_smoothly(world, adult_char
         record_walk(60)  # a second on
         gs.set_params(entity, params)
         recs.append(record_walk(150))  # two and a half seconds: whole stances of both feet
-        gaits.append(gs.probe(entity).gait)
-    assert gaits == ["walk_fast", "walk"]
+        gaits.append((gs.probe(entity).gait, gs.probe(entity).gait_table))
+    assert gaits == [("walk", "walk_fast"), ("walk", "walk")]  # (a walk to a game either way)
     for rec in recs:
         assert np.degrees(metrics.joint_angle_steps(rec).max()) < 10.0
         assert metrics.planted_slip(rec).max() < 0.003

@@ -179,7 +179,7 @@ def test_the_fastest_runs_take_the_dash_table_and_turn_no_joint_too_fast(speed: 
     gs.install_gait_systems(flat_profile())
     entity = gs.spawn_walker(canonical_model(), GaitParams.for_speed(speed))
     rec = record_walk(FRAMES)
-    assert gs.probe(entity).gait == "dash"
+    assert (gs.probe(entity).gait, gs.probe(entity).gait_table) == ("sprint", "dash")
     esper.switch_world("default")
     esper.delete_world(f"dash-{speed}")
     modes = foot_modes(rec.phase[SETTLE:, 0], np.full(FRAMES - SETTLE, DASH_GAIT))

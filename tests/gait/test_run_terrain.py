@@ -114,7 +114,7 @@ def test_a_runner_takes_stairs_a_tread_or_two_a_step(ground, speed, body) -> Non
     model = canonical_model() if body == "canonical" else load_model(character_path(body))
     entity = gs.spawn_walker(model, GaitParams.for_speed(speed))
     rec = record_walk(STAIRS_FRAMES)
-    still_running = gs.probe(entity).gait in ("run", "sprint", "dash")
+    still_running = gs.probe(entity).gait in ("run", "sprint")
     esper.switch_world("default")
     esper.delete_world(f"run-{ground}")
     assert still_running

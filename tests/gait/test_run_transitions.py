@@ -168,7 +168,9 @@ def test_an_intent_runs_at_its_speed_and_gives_back_the_walkers_own_parameters()
         assert gs.probe(entity).gait == "run"
         intent.speed = 1.2
         assert run_for(4.0) == pytest.approx(1.2, abs=0.15)
-        assert gs.probe(entity).gait == "walk_fast" and params.params is brisk  # brisk: the fast walk's table
+        probe = gs.probe(entity)
+        # brisk walks by the fast walk's table, and is still a walk to a game reading probe().gait
+        assert probe.gait == "walk" and probe.gait_table == "walk_fast" and params.params is brisk
         intent.speed = 3.2
         run_for(2.0)
         gs.set_params(entity, stroll)  # a game's walking parameters: what the run now comes back to
