@@ -87,9 +87,13 @@ class GaitClockProcessor(GaitStage):
         gait = s["gait"]  # the cycle within the gait's envelope (kernels/gaits.py)
         wanted = np.clip(s["params"][:, self.gait.param_col["cycle_duration"]], TABLES.shortest_cycle[gait],
                          TABLES.longest_cycle[gait]) * s["time_scale"]
-        wanted = np.where(s["steer_steered"], wanted * s["steer_tempo"], wanted)  # a speed wish
+        tempo = np.where(s["steer_steered"], s["steer_tempo"], 1.0)  # a speed wish
+        wanted = wanted * tempo
         cycle = s["cycle_s"]
         cycle += np.clip(wanted - cycle, -CYCLE_RATE * p.step_dt, CYCLE_RATE * p.step_dt)
+        wish = s["gait_wanted"]  # the wished gait's envelope, widened as far as the speed wish takes it
+        in_envelope = (cycle >= TABLES.shortest_cycle[wish] * s["time_scale"] * np.minimum(tempo, 1.0)) \
+            & (cycle <= TABLES.longest_cycle[wish] * s["time_scale"] * np.maximum(tempo, 1.0))
         s["tau_old"][:] = s["tau"]
         step_cycles = p.step_dt / cycle
         hold = s["steer_hold"]
@@ -99,8 +103,8 @@ class GaitClockProcessor(GaitStage):
         tau_new, _, t_new, phase_new, crossed = clock.advance_phase(s["tau"], step_cycles,
                                                                     s["gait"])
         # a wished gait is taken when every foot does the same in it (kernels/gait_switch.py)
-        gait, phase_new, gait_from = gait_switch.switch_gaits(t_new, phase_new, s["gait"], s["gait_wanted"],
-                                                              s["plan_gait"])
+        gait, phase_new, gait_from = gait_switch.switch_gaits(t_new, phase_new, s["gait"], wish,
+                                                              s["plan_gait"], in_envelope)
         s["tau"][:] = tau_new
         s["t"][:] = t_new
         s["gait"][:], s["gait_from"][:] = gait, gait_from

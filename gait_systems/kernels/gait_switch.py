@@ -72,8 +72,8 @@ deg, straightened 15.6 deg a frame onto the tread (11.7 now; people land on a st
 _S = np.linspace(0.0, 1.0, KNOTS + 1)
 
 
-def switch_gaits(t: Array, phase: Array, gait: Array, wanted: Array,
-                 plan_gait: Array) -> tuple[Array, Array, Array]:
+def switch_gaits(t: Array, phase: Array, gait: Array, wanted: Array, plan_gait: Array,
+                 in_envelope: Array) -> tuple[Array, Array, Array]:
     """The rows' gaits and phases after the switches this sub-step allows: where every foot does the same
     in the wished table, one of them standing flat, and the foot in the air was planned for it (its step's
     length is the new gait's: a run's first walking landing a running step ahead needed a double support
@@ -82,7 +82,10 @@ def switch_gaits(t: Array, phase: Array, gait: Array, wanted: Array,
     Args:
         t: ``(W, 2)`` leg phase times; phase: ``(W, 2)`` their phases in ``gait`` ``(W,)``.
         wanted: ``(W,)`` each row's wished gait; plan_gait: ``(W, 2)`` the gait wished when each leg's
-            step was planned.
+            step was planned; in_envelope: ``(W,)`` whether the row's cycle lies within the wished gait's
+            envelope: between two running tables a switch waits for it (a sprint coming down from a 1.9 s
+            cycle took the dash's at 1.65 s and landed its leg straight, 15 mm short, and slid; in the
+            random-parameter soak, seeds 1-40, 8 of 40 failed without the wait, 4 with it).
 
     Returns:
         ``(gait, phase, gait_from)``: the new gait ``(W,)``, the phases in it ``(W, 2)``, and ``(W,)`` the
@@ -103,7 +106,8 @@ def switch_gaits(t: Array, phase: Array, gait: Array, wanted: Array,
     # switch there took a swinging leg for the standing one (:func:`plan_switch`) and planned its step anew
     # in flight (the random-parameter soak's heels jumped 1.3 m in a frame, toes 107-235 mm into the ground)
     standing = np.any(feet_old == FLAT, axis=1)
-    same = np.all((feet_new == feet_old) & planned & held, axis=1) & standing
+    runs = (TABLES.planner[gait[rows]] == RUN_PLANNER) & (TABLES.planner[wanted[rows]] == RUN_PLANNER)
+    same = np.all((feet_new == feet_old) & planned & held, axis=1) & standing & (in_envelope[rows] | ~runs)
     rows, new_phase = rows[same], new_phase[same]
     gait, phase = gait.copy(), phase.copy()
     gait_from[rows] = gait[rows]
