@@ -203,11 +203,12 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     rough = ground_roughness(toe_o, hold_new, ground)
     level = step_level(rough, new_y - hold_other[:, 1], s["steer_scale"][w], s["travel_yaw"][w],
                        people_foot(thigh + shin, np.linalg.norm(toe_off, axis=-1)))
-    # a heel-off is as level as the step that put its foot down too, and a swing as its own climb (a brisk
-    # walker off a flight of stairs onto its landing turned a knee or ankle 10.4-10.6 deg a frame on the
-    # level rows)
+    # a heel-off is as level as the climb of the step that put its foot down too, and a swing as its own
+    # climb (a brisk walker off a flight of stairs onto its landing turned a knee or ankle 10.4-10.6 deg a
+    # frame on the level rows; that step's whole level, its steered step share too, changed steered
+    # crowds' heel-offs on flat ground: the test corridor's hips came 0.307 m apart)
     level_o = np.where(TABLES.foot[gait, s["phase"][w, other]] == TOE_PIVOT, s["ho_level"][w, other],
-                       np.minimum(level, s["swing_level"][w, other]))
+                       level * ground_level(np.zeros(n), hold_other[:, 1] - s["foothold_wf"][w, leg, 1]))
     level_sw = level * ground_level(np.zeros(n), new_y - s["foothold_wf"][w, leg, 1])
     rows_o = gait_shape.blend_rows(gait, level_o)
     curves_now = s["curves"][w]
