@@ -8,8 +8,6 @@ from collections.abc import Callable
 import numpy as np
 
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
-from gait_systems.kernels.safety import BALL_ROOM, RISER_HEIGHT
-from gait_systems.kernels.swing import ground_rows
 
 Array = np.ndarray
 Ground = Callable[[Array, Array], Array]
@@ -70,25 +68,6 @@ FOOT_MARGIN = 0.01
 """Ground (m) sampled behind the heel and beyond the toes' tip when a foothold is chosen."""
 
 
-HEEL_ROOM = 0.06
-"""Run (m) behind the heel, along the walker's x, that a foothold keeps free of a riser rising behind it
-(the nose of the tread above, on a step down) where a shift of :data:`ROOM_SHIFTS` does, its ball still on
-the tread and its toes over the next nose if need be: a heel landing 1.4 cm past the nose of a building's
-17 x 28 cm stairs came down the riser's face, its swing raised 30 cm over the nose, and the knee unfolded
-12 deg a frame into the landing (``python -m benchmarks.building_stairs``)."""
-
-ROOM_SAMPLES = 4
-"""Ground samples over :data:`HEEL_ROOM` (under 2 cm apart: a riser's rise falls between two of them)."""
-
-ROOM_SHIFTS = np.round(np.arange(-0.24, 0.161, 0.01), 2)
-"""Forward shifts (m) tried for a foothold with a nose behind its heel: the 4 cm steps of
-:data:`FOOTHOLD_SHIFTS` missed the 2-3 cm a 28 cm tread leaves between the room and the ball's, and the
-walker marked time at the top of the flight."""
-
-NO_SHIFT = np.zeros(1)
-"""The foothold as it is: :func:`_nose_behind`'s one shift by default."""
-
-
 def foothold_shift(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Array, toe_len: Array,
                    ground: Ground, prev_shift: Array) -> Array:
     """Forward shift ``(N,)`` that keeps a planned foot off terrain edges and steps near their length
@@ -103,8 +82,7 @@ def foothold_shift(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Arr
     of the rest the cheapest wins: shift squared, the lengthening of the step beyond its nominal
     (``shift - prev_shift``, the stance foot's own shift) squared times :data:`LONG_STEP_WEIGHT`, and
     the variation beyond :data:`EDGE_STEP` squared times :data:`SPREAD_WEIGHT`. Smooth ground keeps
-    the nominal foothold; stairs get whole-foot treads, and a heel the choice leaves within
-    :data:`HEEL_ROOM` of a riser behind it moves on by :data:`ROOM_SHIFTS` where its ball still fits.
+    the nominal foothold; stairs get whole-foot treads.
     """
     run = np.maximum(np.hypot(heel_to_toe_ms[:, 0], heel_to_toe_ms[:, 2]), 1e-6)
     along = (np.linspace(0.0, 1.0, 8)[None] * (run + toe_len + 2.0 * FOOT_MARGIN)[:, None]
@@ -123,42 +101,4 @@ def foothold_shift(heel_x: Array, heel_z: Array, yaw: Array, heel_to_toe_ms: Arr
     allowed = np.where(np.any(ok, axis=1, keepdims=True), ok, tie & short)
     cost = (FOOTHOLD_SHIFTS ** 2 + LONG_STEP_WEIGHT * longer ** 2
             + SPREAD_WEIGHT * np.maximum(spread - EDGE_STEP, 0.0) ** 2 + 1e-9 * np.arange(k))
-    shift = FOOTHOLD_SHIFTS[np.argmin(np.where(allowed, cost, np.inf), axis=1)]
-    cramped = _nose_behind(heel_x + shift, heel_z, dx, dz, run, ground)[0][:, 0]
-    if np.any(cramped):
-        c = cramped
-        shift[c] = _roomy_shift(heel_x[c], heel_z[c], dx[c], dz[c], run[c], ground_rows(ground, c),
-                                prev_shift[c], shift[c])
-    return shift
-
-
-def _nose_behind(heel_x: Array, heel_z: Array, dx: Array, dz: Array, run: Array, ground: Ground,
-                 shifts: Array = NO_SHIFT) -> tuple[Array, Array]:
-    """For heels at ``heel_x``, ``heel_z`` ``(N,)`` moved on by ``shifts`` ``(K,)``, feet along ``dx``,
-    ``dz`` (heel to ball, ``run`` long): True ``(N, K)`` where ground within :data:`HEEL_ROOM` behind
-    the heel stands a riser (:data:`~gait_systems.kernels.safety.RISER_HEIGHT`) above the ground under
-    the heel, and ``(N, K)`` the height variation from :data:`FOOT_MARGIN` behind the heel to
-    :data:`~gait_systems.kernels.safety.BALL_ROOM` past the ball (the foot's support)."""
-    back = -np.linspace(FOOT_MARGIN, HEEL_ROOM, ROOM_SAMPLES)
-    along = np.linspace(0.0, 1.0, 6)[None] * (run + BALL_ROOM + FOOT_MARGIN)[:, None] - FOOT_MARGIN
-    share = along / run[:, None]
-    xs = np.concatenate([np.broadcast_to(back, (heel_x.size, back.size)), dx[:, None] * share], 1)
-    zs = np.concatenate([np.zeros((heel_x.size, back.size)), dz[:, None] * share], 1)
-    px = heel_x[:, None, None] + shifts[None, :, None] + xs[:, None, :]
-    pz = np.broadcast_to(heel_z[:, None, None] + zs[:, None, :], px.shape)
-    n, k, m = px.shape
-    g = ground(px.reshape(n, k * m), pz.reshape(n, k * m)).reshape(n, k, m)
-    nose = g[..., :back.size].max(axis=2) - g[..., back.size + 1] > RISER_HEIGHT
-    return nose, np.ptp(g[..., back.size:], axis=2)
-
-
-def _roomy_shift(heel_x: Array, heel_z: Array, dx: Array, dz: Array, run: Array, ground: Ground,
-                 prev_shift: Array, shift: Array) -> Array:
-    """The cheapest of :data:`ROOM_SHIFTS` ``(N,)`` (as :func:`foothold_shift` costs them) whose heel
-    keeps :data:`HEEL_ROOM` from a riser behind it on level support; ``shift`` where none does."""
-    nose, support = _nose_behind(heel_x, heel_z, dx, dz, run, ground, ROOM_SHIFTS)
-    longer = np.maximum(ROOM_SHIFTS - prev_shift[:, None], 0.0)
-    ok = ~nose & (support < EDGE_STEP) & (longer <= LONGEST_GROWTH)
-    cost = np.where(ok, ROOM_SHIFTS ** 2 + LONG_STEP_WEIGHT * longer ** 2, np.inf)
-    best = np.argmin(cost, axis=1)
-    return np.where(np.any(ok, axis=1), ROOM_SHIFTS[best], shift)
+    return FOOTHOLD_SHIFTS[np.argmin(np.where(allowed, cost, np.inf), axis=1)]

@@ -89,32 +89,6 @@ def test_feet_never_more_than_5_mm_below_the_stairs(walk, point) -> None:
         f"frame {worst[0]}, x = {pts[worst][0]:.2f})")
 
 
-HEEL_ROOM = 0.05
-"""Run (m) behind a landed heel that a riser rising behind it keeps clear of (``footholds.HEEL_ROOM`` is
-6 cm from a planned heel; a landing pitches the heel a few mm off it)."""
-
-
-def test_heels_land_clear_of_the_riser_behind_them(walk) -> None:
-    """A heel landing down a 17 x 28 cm flight keeps room from the riser of the tread above: before, the
-    first step down from the top landing put the heel 1.4 cm past the nose, the swing came down the
-    riser's face and the knee unfolded 12 deg a frame (brisk). A 25 cm tread has no such room for the
-    adult's foot (6 cm, heel to ball 17 cm, the ball's 2 cm and the riser's 1 cm are 26): its heels land
-    where they did."""
-    cramped = {}
-    for w, ((rise, tread), name) in enumerate(walk.labels):
-        if tread < 0.28:
-            continue
-        for leg in range(2):
-            _, heels = metrics.heel_strikes(walk.rec, w, leg, 1.0)
-            x, z = heels[:, 0], heels[:, 2]
-            behind = np.max([walk.terrain.height(x - d, z) for d in np.linspace(0.01, HEEL_ROOM, 5)], axis=0)
-            near = behind - walk.terrain.height(x + 0.02, z) > 0.05
-            if np.any(near):
-                key = f"{rise * 100:.0f}x{tread * 100:.0f} {name} {'LR'[leg]}"
-                cramped[key] = np.round(x[near], 2).tolist()
-    assert not cramped, f"heels landed within {HEEL_ROOM * 100:.0f} cm of a riser behind (x, m): {cramped}"
-
-
 def test_stairs_are_taken_a_tread_a_step(walk) -> None:
     """No step between two heel strikes rises or falls more than a riser (and a heel landing near a nose)."""
     steep = {f"{rise * 100:.0f}x{tread * 100:.0f} {name}": round(largest_step_rise(walk.rec, w) * 100, 1)
