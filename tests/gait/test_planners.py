@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from gait_systems.kernels.footholds import EDGE_LIMIT, FOOT_MARGIN, FOOTHOLD_SHIFTS, foothold_shift
+from gait_systems.kernels.gaits import WALK
 from gait_systems.kernels.pelvis import KEY_START, build_periodic_curves, key_time, pelvis_position
 from gait_systems.kernels.reach import double_support_drop
 from gait_systems.kernels.safety import MAX_RISE_SHARE, within_reach
@@ -105,7 +106,7 @@ def _drop(keys, land_ankle, trail_ankle, reach=0.86) -> np.ndarray:
     periodic = build_periodic_curves(zero, zero, zero, zero, zero)
     return double_support_drop(keys, np.full(n, 4), periodic, np.zeros((n, 3)), np.zeros((n, 3)),
                                land_ankle, trail_ankle, np.full(n, reach),
-                               np.full(trail_ankle.shape[:2], reach))
+                               np.full(trail_ankle.shape[:2], reach), np.full(n, WALK.phase_starts[-1]))
 
 
 def test_no_drop_when_both_legs_reach() -> None:
