@@ -24,6 +24,16 @@ from gait_systems.kernels import curves, gaits
 Array = np.ndarray
 
 
+def _toe_off(gait: int) -> float:
+    """Leg phase time at which a foot of gait table ``gait`` leaves the ground."""
+    return gaits.behaviour_start(np.array(gait), gaits.AIRBORNE).item()
+
+
+WALK_TOE_OFF = _toe_off(gaits.WALK_GAIT)
+"""The walk's toe off (:data:`gait_systems.kernels.gaits.WALK`): the ``heel_off_end`` of its rows and of
+the runs', whose toe-pivot phase is mapped onto the walk's heel-off scale."""
+
+
 @dataclass(frozen=True)
 class WalkShape:
     """The walk's curve constants (see the module docstring).
@@ -163,7 +173,7 @@ class WalkShape:
     swing_pitch_long: float = 0.0
     trail_from: float = 0.44
     trail_reach: float = 0.97
-    heel_off_end: float = 0.60
+    heel_off_end: float = WALK_TOE_OFF
 
     def as_array(self) -> Array:
         """The table ``(K,)`` the kernels read, in field order."""
@@ -296,7 +306,7 @@ knee at 21.6 deg, dorsiflexes the ankle 28.5 deg in stance, travels 5.2 cm and t
 13.3 deg a frame (``tests/gait/test_run_scores.py``; the run's row with the derived stance knee of 46 deg:
 27.6, 33.0 and 17.2)."""
 
-FAST_TOE_OFF = gaits.behaviour_start(np.array(gaits.WALK_FAST_GAIT), gaits.AIRBORNE).item()
+FAST_TOE_OFF = _toe_off(gaits.WALK_FAST_GAIT)
 """The fast walk's toe off (:data:`gait_systems.kernels.gaits.WALK_FAST`), its rows' ``heel_off_end``."""
 
 FAST_GAIT_FIT: dict[str, float] = {"heel_off_end": FAST_TOE_OFF, "pelvis_fall_deep": 0.35,
