@@ -75,7 +75,8 @@ class SteeringProcessor(GaitStage):
         if np.any(faced):
             body = heading + p.view("steer_yaw_offset")
             limit = np.where(v < free_v, steering.BRAKE, steering.ACCEL) * p.step_dt
-            fv, fh = travel.blend_velocity(p.view("steer_speed"), walking, h, v, body, limit)
+            fv, fh = travel.blend_velocity(p.view("steer_speed"), walking, h, v, body, limit,
+                                           travel.TRAVEL_TURN_RATE * p.step_dt)
             h, v = np.where(faced, fh, h), np.where(faced, fv, v)
             wish_v = np.where(faced, travel.cadence_speed(wish_v, own, h - body), wish_v)
         # a sharp turn asked while walking: stop (braking, free_v kept), then turn on the spot, then walk out

@@ -381,21 +381,33 @@ def speed_cap(travel: Array) -> Array:
     return np.where(inv > 1e-9, 1.0 / np.maximum(inv, 1e-9), np.inf)
 
 
-def blend_velocity(speed: Array, walking: Array, h: Array, v: Array, body: Array, limit: Array
-                   ) -> tuple[Array, Array]:
+TRAVEL_TURN_RATE = 3.0
+"""Fastest the walking heading of a walker facing apart from it turns, radians per second
+(:func:`blend_velocity`): the pelvis keys are interpolated along the travel, so a quick turn of it moves
+the hips. Slowing through a reversal the velocity passes near zero and its direction swung 0.9 rad a
+frame: the hips moved 7-9 cm and a knee 13.9-24.6 degrees in a frame (``benchmarks.random_intents``)."""
+
+
+def blend_velocity(speed: Array, walking: Array, h: Array, v: Array, body: Array, limit: Array,
+                   turn_limit: Array) -> tuple[Array, Array]:
     """Speed and walking heading ``(N,)`` each of walkers that face apart from where they walk, one
     sub-step on: the velocity (``speed`` along ``walking``, world heading) moves by at most ``limit``
     (m/s) toward the wished ``v`` along ``h``, ``v`` capped by :func:`speed_cap` of ``h`` from the
-    body's heading ``body``. A change of direction so passes through the speeds between (backing off
-    from walking ahead slows down, then speeds up backward), never a jump."""
+    body's heading ``body``; the heading turns at most ``turn_limit`` (rad) toward the new velocity's,
+    the speed being the velocity's share along it. A change of direction so passes through the speeds
+    between (backing off from walking ahead slows down, turns, then speeds up backward), never a jump;
+    come to a stop, the walking heading stays (the wish's heading at no speed is no direction)."""
     v = np.minimum(v, speed_cap(h - body))
     cur = speed[:, None] * np.stack([np.cos(walking), -np.sin(walking)], 1)
     want = v[:, None] * np.stack([np.cos(h), -np.sin(h)], 1)
     d = want - cur
     size = np.hypot(d[:, 0], d[:, 1])
     new = cur + d * np.minimum(1.0, limit / np.maximum(size, 1e-12))[:, None]
-    out_v = np.hypot(new[:, 0], new[:, 1])
-    return out_v, np.where(out_v > 1e-6, np.arctan2(-new[:, 1], new[:, 0]), h)
+    moving = np.hypot(new[:, 0], new[:, 1]) > 1e-6
+    turn = np.where(moving, wrap_angle(np.arctan2(-new[:, 1], new[:, 0]) - walking), 0.0)
+    heading = wrap_angle(walking + np.clip(turn, -turn_limit, turn_limit))
+    along = new[:, 0] * np.cos(heading) - new[:, 1] * np.sin(heading)
+    return np.maximum(along, 0.0), heading
 
 
 BACK_CADENCE = 2.0
