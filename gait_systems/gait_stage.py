@@ -13,7 +13,7 @@ class GaitStage:
     """Base of the gait stages: ``step()`` runs the stage on all live walkers for ``pool.sub_dt``.
 
     ``stage`` names the stage: it writes the pool columns :data:`gait_systems.pool.SCHEMA` declares it
-    the owner of (and those :data:`gait_systems.pool.SHARED_WRITES` lists), no others, and reads besides
+    the owner of (of a column split by rows, its rows: the pose's), no others, and reads besides
     only those :data:`gait_systems.pool.STAGE_READS` declares for it (the complete lists; the docstrings
     below say what matters). ``once_per_frame``: the stage runs once after a frame's sub-steps (the
     poses), not in each.

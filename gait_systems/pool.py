@@ -20,6 +20,7 @@ from gait_systems.canonical import CANONICAL_JOINTS
 from gait_systems.kernels.curves import TIMING_KNOTS
 from gait_systems.kernels.pelvis import RING
 from gait_systems.kernels.spaces import FRAME, NO_SPACE, TURNED, WF_POINT, WF_ROTATION, WF_X, WF_YAW
+from gait_systems.kernels.upper_body import UPPER_JOINTS
 from gait_systems.params import GaitParams
 
 Array = np.ndarray
@@ -54,11 +55,12 @@ OWNERS = (SPAWN, PARAMS, *STAGES, LOD)
 """Everything a column's owner can be."""
 
 
-
 @dataclass(frozen=True)
 class Column:
     """One pool column: trailing shape, dtype, the one stage that writes it during a frame (or
-    :data:`SPAWN` / :data:`PARAMS`), its space and the value a spawned row starts from."""
+    :data:`SPAWN` / :data:`PARAMS`), its space and the value a spawned row starts from. A column whose
+    rows (its first trailing axis) are written by different stages names the other stages' rows in
+    ``rows``: each datum still has one writer."""
 
     shape: tuple[int, ...]
     dtype: type
@@ -66,11 +68,26 @@ class Column:
     space: str = NO_SPACE
     """One of :mod:`gait_systems.kernels.spaces`'."""
     default: float = 0.0
+    rows: tuple[tuple[str, tuple[int, ...]], ...] = ()
+    """``(stage, rows)`` pairs: rows of the first trailing axis that ``stage`` owns; ``owner`` the rest."""
+
+    @property
+    def writers(self) -> frozenset[str]:
+        """Every stage that owns some of the column."""
+        return frozenset((self.owner, *(stage for stage, _ in self.rows)))
+
+    def row_owner(self, row: int) -> str:
+        """The stage that writes row ``row`` (of the first trailing axis)."""
+        return next((stage for stage, rows in self.rows if row in rows), self.owner)
 
 
 def _cols(owner: str, space: str = NO_SPACE, default: float = 0.0, dtype: type = F8,
-          **shapes: tuple[int, ...]) -> dict[str, Column]:
-    return {name: Column(shape, dtype, owner, space, default) for name, shape in shapes.items()}
+          rows: tuple[tuple[str, tuple[int, ...]], ...] = (), **shapes: tuple[int, ...]) -> dict[str, Column]:
+    return {name: Column(shape, dtype, owner, space, default, rows) for name, shape in shapes.items()}
+
+
+UPPER_ROWS = (("upper_body", tuple(int(j) for j in UPPER_JOINTS)),)
+"""The pose's rows the upper body owns (trunk, head, arms); the legs own the hips' and the legs'."""
 
 
 PERIODIC_SHAPE = (len(PERIODIC_CURVES), 13, 2)
@@ -142,12 +159,12 @@ SCHEMA: dict[str, Column] = {
     **_cols("pelvis", curves=PERIODIC_SHAPE, pelvis_angles=(3,), curve_values=(len(PERIODIC_CURVES),)),
     **_cols("pelvis", WF_POINT, pelvis_wf=(3,)),
     **_cols("pelvis", WF_ROTATION, pelvis_rot_wf=(3, 3)),
-    # legs: the pose (its hips the pelvis's, lowered where a planted leg needs it: stance_limits; its leg
-    # rows), the foot each leg walks on (kernels/foot_turn.py: the rest foot, or turned round for a backward
-    # step; the rest geometry where foot_turned is 0), anchors, heel-off, the foot's pose, the swing's
-    # start, the stance limits
-    **_cols("legs", WF_POINT, joint_pos_wf=(N_CANON, 3)),
-    **_cols("legs", WF_ROTATION, joint_rot_wf=(N_CANON, 3, 3)),
+    # legs: the pose's hips (the pelvis's, lowered where a planted leg needs it: stance_limits) and leg rows
+    # (its trunk, head and arm rows the upper body's), the foot each leg walks on (kernels/foot_turn.py: the
+    # rest foot, or turned round for a backward step; the rest geometry where foot_turned is 0), anchors,
+    # heel-off, the foot's pose, the swing's start, the stance limits
+    **_cols("legs", WF_POINT, rows=UPPER_ROWS, joint_pos_wf=(N_CANON, 3)),
+    **_cols("legs", WF_ROTATION, rows=UPPER_ROWS, joint_rot_wf=(N_CANON, 3, 3)),
     **_cols("legs", heel_off_ms=(2, 3), toe_off_ms=(2, 3), toe_len=(2,), foot_turned=(2,)),
     **_cols("legs", WF_POINT, heel_anchor_wf=(2, 3), ankle_anchor_wf=(2, 3), toe_anchor_wf=(2, 3),
             ankle_target_wf=(2, 3), heel_wf=(2, 3), toe_wf=(2, 3), swing_start_wf=(2, 3)),
@@ -166,16 +183,6 @@ SCHEMA: dict[str, Column] = {
     **_cols(LOD, lod_debt_s=()),
 }
 """Pool column name -> :class:`Column` (shape, dtype, owner, space, default)."""
-
-SHARED_WRITES: dict[tuple[str, str], str] = {
-    ("joint_pos_wf", "upper_body"): "the pose's trunk, head and arm rows (and the hips' turn they are posed "
-                                    "in): a column of their own would be copied into the pose every frame",
-    ("joint_rot_wf", "upper_body"): "the pose's trunk, head and arm rows (and the hips' turn they are posed "
-                                    "in): a column of their own would be copied into the pose every frame",
-}
-"""The writes by a stage of a column another owns, each with its reason: what issue 21's one-owner rule
-still has to take apart. ``tests/gait/test_column_owners.py`` fails on any other write, and on an entry
-here that no stage makes any more."""
 
 STAGE_READS: dict[str, tuple[str, ...]] = {
     "clock": (
@@ -220,13 +227,12 @@ STAGE_READS: dict[str, tuple[str, ...]] = {
         "upper_arm_len",
     ),
 }
-"""Stage -> the columns it reads that it neither owns nor writes by :data:`SHARED_WRITES`: with those, the
-whole of what the stage touches (:data:`STAGE_COLUMNS`). ``tests/gait/test_column_owners.py`` records
+"""Stage -> the columns it reads that it owns no part of: with those, the whole of what the stage touches
+(:data:`STAGE_COLUMNS`). ``tests/gait/test_column_owners.py`` records
 every read over a mixed walk and fails on a read not listed here, or on a listed one no longer made."""
 
 STAGE_COLUMNS: dict[str, frozenset[str]] = {
-    stage: frozenset(name for name, col in SCHEMA.items() if col.owner == stage)
-    | {name for name, writer in SHARED_WRITES if writer == stage} | set(reads)
+    stage: frozenset(name for name, col in SCHEMA.items() if stage in col.writers) | set(reads)
     for stage, reads in STAGE_READS.items()}
 """Stage -> every column it may read or write (:meth:`WalkerPool.stage_view`)."""
 

@@ -35,7 +35,6 @@ from gait_systems.kernels import (
     reach,
     run_planning,
     stance_limits,
-    steering,
     step_share,
     travel,
     upper_body,
@@ -60,13 +59,6 @@ CYCLE_RATE = 0.4
 
 PARAM_RATE = np.radians(40.0)
 """Largest change per second of the directly used angles (lean, spread, elbow), rad/s."""
-
-UPPER_JOINTS = np.array([i for name, i in CJ.items()
-                         if name.split(".")[0] not in ("hips", "thigh", "shin", "foot", "toe")])
-"""Canonical joints the upper-body stage poses (trunk, head, arms)."""
-
-NO_JOINTS = np.zeros(0, dtype=np.int64)
-"""No joints (:func:`steering.turn_about_hips` turning the hips alone)."""
 
 PLANNED_COLUMNS = tuple(name for name, col in SCHEMA.items() if col.owner == "planning")
 """The columns the step planner writes (:func:`travel.plan_along_travel` writes them back)."""
@@ -380,16 +372,11 @@ class UpperBodyProcessor(GaitStage):
             cur += np.clip(np.radians(params[:, col[field]]) - cur, -limit, limit)
         values = s["curve_values"]
         arm_len = np.stack([s["upper_arm_len"], s["forearm_len"]], axis=-1)
-        offset = s["steer_yaw_offset"]
-        pos, rot = s["joint_pos_wf"], s["joint_rot_wf"]
-        # pose the trunk in the frame's heading, then turn it with the pelvis below
-        steering.turn_about_hips(pos, rot, -offset, CJ["hips"], NO_JOINTS)
         upper_body.pose_upper_body(
             s["joint_pos_wf"], s["joint_rot_wf"], s["pelvis_angles"], s["lean"],
             s["spread"], s["elbow_min"], values[:, 3:5], values[:, 5:7], s["rest_rel_ms"],
             s["trunk_lengths"], s["arm_hang_ms"], s["arm_hinge_ms"], s["arm_flexion"],
-            arm_len, s["rest_bone_frames_ms"])
-        steering.turn_about_hips(pos, rot, offset, CJ["hips"], UPPER_JOINTS)
+            arm_len, s["rest_bone_frames_ms"], s["steer_yaw_offset"])
 
 
 class PoseProcessor(GaitStage):

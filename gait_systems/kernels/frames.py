@@ -27,6 +27,13 @@ def yaw_pitch_into(yaw: float, pitch: float, out: Array) -> None:
 
 
 @jit_inline
+def yawed(x: float, z: float, c: float, s: float) -> tuple[float, float]:
+    """The ``x``, ``z`` of a vector (a point's, or a rotation's column) turned about +Y by the angle of
+    cosine ``c`` and sine ``s``: ``Ry @ (x, y, z)``."""
+    return c * x + s * z, c * z - s * x
+
+
+@jit_inline
 def yaw_roll_pitch_into(yaw: float, roll: float, pitch: float, out: Array) -> None:
     """``Ry(yaw) @ Rx(roll) @ Rz(pitch)`` into ``out`` ``(3, 3)``."""
     cy, sy = math.cos(yaw), math.sin(yaw)

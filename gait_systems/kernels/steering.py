@@ -25,6 +25,7 @@ from engine.maths.compiled import as_rows, flat_rows, jit, jit_inline, wrap_valu
 from gait_systems.kernels import obstacles
 from gait_systems.kernels.avoidance import STOP_SPEED  # noqa: F401 - the steering's, shared with avoidance
 from gait_systems.kernels.clock import LOADING, SWING
+from gait_systems.kernels.frames import yawed
 from gait_systems.kernels.gaits import TABLES, WALK_GAIT, WALK_PLANNER
 from gait_systems.kernels.spaces import WF_POINT, WF_ROTATION, WF_X, WF_YAW
 from gait_systems.params import param_ranges
@@ -204,13 +205,6 @@ def reanchor(a: dict[str, Array], rows: Array, turn: Array, pivot_x: Array,
         _unturn_rotations(_in_place(a[name], (3, 3)), rows, c, s)
 
 
-@jit_inline
-def _yawed(x: float, z: float, c: float, s: float) -> tuple[float, float]:
-    """The ``x``, ``z`` of a vector (a point's, or a rotation's column) turned about +Y by the angle of
-    cosine ``c`` and sine ``s``: ``Ry @ (x, y, z)``."""
-    return c * x + s * z, c * z - s * x
-
-
 def _in_place(column: Array, trailing: tuple[int, ...]) -> Array:
     """Pool ``column`` as rows of items of shape ``trailing`` ``(W, K, *trailing)``, a view (the kernels
     write the pool through it)."""
@@ -226,7 +220,7 @@ def _turn_points(pts: Array, rows: Array, cos: Array, sin: Array, pivot_x: Array
     for r in range(rows.size):
         w, c, s = rows[r], cos[r], -sin[r]
         for k in range(pts.shape[1]):
-            pts[w, k, 0], pts[w, k, 2] = _yawed(pts[w, k, 0] - pivot_x[r], pts[w, k, 2], c, s)
+            pts[w, k, 0], pts[w, k, 2] = yawed(pts[w, k, 0] - pivot_x[r], pts[w, k, 2], c, s)
 
 
 @jit
@@ -237,7 +231,7 @@ def _unturn_rotations(rot: Array, rows: Array, cos: Array, sin: Array) -> None:
         w, c, s = rows[r], cos[r], -sin[r]
         for j in range(rot.shape[1]):
             for k in range(3):
-                rot[w, j, 0, k], rot[w, j, 2, k] = _yawed(rot[w, j, 0, k], rot[w, j, 2, k], c, s)
+                rot[w, j, 0, k], rot[w, j, 2, k] = yawed(rot[w, j, 0, k], rot[w, j, 2, k], c, s)
 
 
 def tempo_for_speed(wish: Array, own_speed: Array, cycle_ref: Array, tempo: Array) -> Array:
@@ -435,27 +429,3 @@ def body_yaw_ahead(a: dict[str, Array], rows: Array, tau: Array) -> Array:
     ahead_s = np.maximum(tau - a["tau"][rows][:, None], 0.0) * a["cycle_s"][rows][:, None]
     left = np.maximum(np.abs(offset)[:, None] - rate[:, None] * ahead_s, 0.0)
     return np.sign(offset)[:, None] * left
-
-
-def turn_about_hips(pos_wf: Array, rot_wf: Array, yaw: Array, hips: int, joints: Array) -> None:
-    """Turn the pose rows by ``yaw`` ``(N,)`` about +Y through joint ``hips`` (in place): the hips'
-    rotation, and the rotations and positions (about the hips) of ``joints`` ``(J,)``; rows with no
-    yaw are left alone. ``Ry(yaw) @`` each, as the numpy products it replaces (which cost 2.5 ms a
-    frame for a thousand steered walkers, every one of them turned whenever any one is)."""
-    _turn_rows(pos_wf, rot_wf, np.ascontiguousarray(yaw, dtype=float), int(hips),
-               np.ascontiguousarray(joints, dtype=np.int64))
-
-
-@jit
-def _turn_rows(pos: Array, rot: Array, yaw: Array, hips: int, joints: Array) -> None:
-    for w in range(yaw.size):
-        if yaw[w] == 0.0:
-            continue
-        c, s = math.cos(yaw[w]), math.sin(yaw[w])
-        for m in range(joints.size + 1):
-            j = hips if m == 0 else joints[m - 1]
-            for k in range(3):
-                rot[w, j, 0, k], rot[w, j, 2, k] = _yawed(rot[w, j, 0, k], rot[w, j, 2, k], c, s)
-            if m:
-                x, z = _yawed(pos[w, j, 0] - pos[w, hips, 0], pos[w, j, 2] - pos[w, hips, 2], c, s)
-                pos[w, j, 0], pos[w, j, 2] = pos[w, hips, 0] + x, pos[w, hips, 2] + z

@@ -13,7 +13,9 @@
   facing the walking direction (undoing pelvic rotation and list), abducted
   by the spread and swung at shoulder and elbow by the two arm curves.
 
-All rotations are walker-frame deltas applied to the rest orientations.
+All rotations are walker-frame deltas applied to the rest orientations. The trunk is posed in the
+walker frame's heading (the hips turned back by the body's yaw offset) and then turned with the pelvis
+by that offset about the hips, whose row (the legs') is read, never written.
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ from gait_systems.kernels.frames import (
     frame_delta_into,
     offset_into,
     yaw_roll_pitch_into,
+    yawed,
 )
 
 Array = np.ndarray
@@ -39,6 +42,11 @@ Array = np.ndarray
 ARM_JOINTS = {name: np.array([CJ[f"{name}.L"], CJ[f"{name}.R"]])
               for name in ("shoulder", "upper_arm", "forearm", "hand")}
 """Canonical rows of each arm joint, left and right."""
+
+UPPER_JOINTS = np.array([i for name, i in CJ.items()
+                         if name.split(".")[0] not in ("hips", "thigh", "shin", "foot", "toe")])
+"""Canonical joints the upper body poses (trunk, head, arms): its rows of the pose, whose other rows (the
+hips and the legs) are the legs stage's (:data:`gait_systems.pool.SCHEMA`)."""
 
 SIDE_SIGN = np.array([1.0, -1.0])
 """Sign of the arm abduction (roll) per side, left and right."""
@@ -78,12 +86,13 @@ def _bend_rows(th: Array, lengths: Array, out: Array, blocks: int) -> None:
 def pose_upper_body(pos: Array, rot: Array, angles: Array, lean: Array, spread: Array,
                     elbow_min: Array, shoulder_swing: Array, elbow_swing: Array, rest_rel: Array,
                     trunk_lengths: Array, arm_hang: Array, arm_hinge: Array, arm_flexion: Array,
-                    arm_lengths: Array, rest_frames: Array) -> None:
-    """Write trunk, head and arm joints into ``pos`` ``(W, 21, 3)`` and ``rot`` ``(W, 21, 3, 3)``.
+                    arm_lengths: Array, rest_frames: Array, yaw_offset: Array) -> None:
+    """Write the trunk, head and arm joints (:data:`UPPER_JOINTS`) into ``pos`` ``(W, 21, 3)`` and ``rot``
+    ``(W, 21, 3, 3)``.
 
     Args:
         pos, rot: canonical joint positions / delta rotations, walker frame;
-            the hips row must be set; the rest is written in place.
+            the hips row must be set (it is read only); the upper rows are written in place.
         angles: ``(W, 3)`` pelvic rotation, list, tilt (radians).
         lean: ``(W,)`` forward trunk lean; spread ``(W,)`` arm abduction;
             elbow_min ``(W,)`` least elbow flexion (radians).
@@ -95,14 +104,18 @@ def pose_upper_body(pos: Array, rot: Array, angles: Array, lean: Array, spread: 
         arm_lengths: ``(W, 2, 2)`` upper-arm and forearm lengths.
         rest_frames: ``(W, 2, 4, 3, 3)`` rest bone frames (thigh, shin, upper arm, forearm; see
             :data:`gait_systems.pool.SCHEMA` ``rest_bone_frames_ms``).
+        yaw_offset: ``(W,)`` the body's yaw against the walker frame's heading (the pool's
+            ``steer_yaw_offset``): the trunk is posed on the hips turned back by it, then turned by it
+            about the hips.
     """
     alpha = trunk_bend(angles[:, 1], trunk_lengths)
     _pose_upper_body(pos, rot, *(as_rows(a) for a in (
         angles, alpha, lean, spread, elbow_min, shoulder_swing, elbow_swing, rest_rel, arm_hang, arm_hinge,
-        arm_flexion, arm_lengths, rest_frames)), row_blocks(pos.shape[0]))
+        arm_flexion, arm_lengths, rest_frames, yaw_offset)), row_blocks(pos.shape[0]))
 
 
 _CHAIN = tuple(CJ[name] for name in ("hips", "spine", "chest", "neck", "head"))
+_UPPER = tuple(int(j) for j in UPPER_JOINTS)
 _SHOULDER, _UPPER_ARM, _FOREARM, _HAND = (tuple(int(j) for j in ARM_JOINTS[n])
                                           for n in ("shoulder", "upper_arm", "forearm", "hand"))
 
@@ -111,15 +124,19 @@ _SHOULDER, _UPPER_ARM, _FOREARM, _HAND = (tuple(int(j) for j in ARM_JOINTS[n])
 def _pose_upper_body(pos: Array, rot: Array, angles: Array, alpha: Array, lean: Array, spread: Array,
                      elbow_min: Array, shoulder_swing: Array, elbow_swing: Array, rest_rel: Array,
                      arm_hang: Array, arm_hinge: Array, arm_flexion: Array, arm_lengths: Array,
-                     rest_frames: Array, blocks: int) -> None:
+                     rest_frames: Array, yaw: Array, blocks: int) -> None:
     for block in prange(blocks):  # (rows apart: each writes only its own outputs)
         deltas = np.empty((5, 3, 3))
+        hips_rot = np.empty((3, 3))  # the hips' rotation in the frame's heading
         swing, bend = np.empty((3, 3)), np.empty((3, 3))
         vectors = np.empty((4, 3))
         upper, hinge, hung, fore = vectors[0], vectors[1], vectors[2], vectors[3]
-        chest = _CHAIN[2]
+        hips, chest = _CHAIN[0], _CHAIN[2]
         lo, hi = block_span(block, blocks, pos.shape[0])
         for w in range(lo, hi):
+            hips_rot[:, :] = rot[w, hips]
+            if yaw[w] != 0.0:
+                _turn_rotation(hips_rot, math.cos(-yaw[w]), math.sin(-yaw[w]))
             r, th, a, ln = angles[w, 0], angles[w, 1], alpha[w], lean[w]
             roll_chest = th + 2 * a
             # Spine, chest, neck, head and shoulder deltas (the head stays level).
@@ -128,8 +145,7 @@ def _pose_upper_body(pos: Array, rot: Array, angles: Array, alpha: Array, lean: 
             yaw_roll_pitch_into(-r / 2, 0.5 * roll_chest, -0.5 * ln, deltas[2])
             yaw_roll_pitch_into(0.0, 0.0, 0.0, deltas[3])
             yaw_roll_pitch_into(-r, roll_chest, -ln, deltas[4])
-            offset_into(pos[w, _CHAIN[0]], rot[w, _CHAIN[0]], rest_rel[w, _CHAIN[1]], rest_rel[w, _CHAIN[0]],
-                        pos[w, _CHAIN[1]])
+            offset_into(pos[w, hips], hips_rot, rest_rel[w, _CHAIN[1]], rest_rel[w, hips], pos[w, _CHAIN[1]])
             for link in range(1, 4):
                 parent, child = _CHAIN[link], _CHAIN[link + 1]
                 offset_into(pos[w, parent], deltas[link - 1], rest_rel[w, child], rest_rel[w, parent],
@@ -154,3 +170,16 @@ def _pose_upper_body(pos: Array, rot: Array, angles: Array, alpha: Array, lean: 
                 frame_delta_into(rest_frames[w, side, 2], upper, hinge, rot[w, ua])
                 frame_delta_into(rest_frames[w, side, 3], fore, hinge, rot[w, fa])
                 rot[w, hd] = rot[w, fa]
+            if yaw[w] != 0.0:  # turned with the pelvis about the hips
+                c, s = math.cos(yaw[w]), math.sin(yaw[w])
+                for j in _UPPER:
+                    _turn_rotation(rot[w, j], c, s)
+                    x, z = yawed(pos[w, j, 0] - pos[w, hips, 0], pos[w, j, 2] - pos[w, hips, 2], c, s)
+                    pos[w, j, 0], pos[w, j, 2] = pos[w, hips, 0] + x, pos[w, hips, 2] + z
+
+
+@jit_inline
+def _turn_rotation(rot: Array, c: float, s: float) -> None:
+    """``rot`` ``(3, 3)`` left-multiplied in place by ``Ry`` of the angle of cosine ``c`` and sine ``s``."""
+    for k in range(3):
+        rot[0, k], rot[2, k] = yawed(rot[0, k], rot[2, k], c, s)

@@ -1,13 +1,13 @@
 """Every pool column has one owner (issue 21 item 2): a stage writes only the columns
-:data:`gait_systems.pool.SCHEMA` gives it, the frame turn only walker-frame columns, and the writes
-:data:`gait_systems.pool.SHARED_WRITES` still allows are all still made (so the list only shrinks).
+:data:`gait_systems.pool.SCHEMA` gives it, and of a column split by rows (the pose: the legs' hips and
+leg rows, the upper body's trunk, head and arm rows) only its own rows; the frame turn writes only
+walker-frame columns.
 
-Each stage's ``step`` is wrapped to compare the pool's live rows before and after it, and to record
-every column it reads, over a mixed walk: rough ground, a steered walker turning, a path, a parameter
-change, a stop, a runner, a walker breaking into a run, one turning on the spot, one stepping sideways
-and level of detail. A stage reads only the columns it owns, writes by
-:data:`gait_systems.pool.SHARED_WRITES` or declares in :data:`gait_systems.pool.STAGE_READS`, and
-every declared read is made.
+Each stage's ``step`` is wrapped to compare the pool's live rows before and after it (of a split column,
+row by row), and to record every column it reads, over a mixed walk: rough ground, a steered walker
+turning, a path, a parameter change, a stop, a runner, a walker breaking into a run, one turning on the
+spot, one stepping sideways and level of detail. A stage reads only the columns it owns (some rows of)
+or declares in :data:`gait_systems.pool.STAGE_READS`, and every declared read is made.
 """
 
 from __future__ import annotations
@@ -24,12 +24,12 @@ from engine.terrain import midpoint_displacement_profile
 from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.kernels import steering
 from gait_systems.kernels.spaces import FRAME, TURNED
+from gait_systems.kernels.upper_body import UPPER_JOINTS
 from gait_systems.pool import (
     LOD,
     OWNERS,
     PARAMS,
     SCHEMA,
-    SHARED_WRITES,
     SPAWN,
     STAGE_COLUMNS,
     STAGE_READS,
@@ -37,15 +37,14 @@ from gait_systems.pool import (
     StageView,
     WalkerPool,
 )
-from gait_systems.processors import UPPER_JOINTS
 
 from .conftest import canonical_model
 
 FRAME_TURN = "frame turn"
 """The writer of what :func:`steering.reanchor` changes (inside the steering stage)."""
 
-POSE = ("joint_pos_wf", "joint_rot_wf")
-"""The pose's columns, whose rows (joints) the watch also records per writer."""
+SPLIT = tuple(name for name, col in SCHEMA.items() if col.rows)
+"""The columns split by rows between stages (the pose's), whose rows the watch also records per writer."""
 
 
 def _changed(before: dict[str, np.ndarray], pool: WalkerPool) -> set[str]:
@@ -86,7 +85,7 @@ class _ReadingView(StageView):
 def _watch(gait, monkeypatch: pytest.MonkeyPatch) -> tuple[dict[str, set[str]], dict[str, set[str]],
                                                              dict[tuple[str, str], set[int]]]:
     """Wrap every stage (and the frame turn inside the steering's); returns writer -> columns written,
-    stage -> columns read and (stage, pose column) -> the joints (rows) it wrote."""
+    stage -> columns read and (stage, split column) -> the rows it wrote."""
     writes: dict[str, set[str]] = collections.defaultdict(set)
     reads: dict[str, set[str]] = collections.defaultdict(set)
     joints: dict[tuple[str, str], set[int]] = collections.defaultdict(set)
@@ -108,7 +107,7 @@ def _watch(gait, monkeypatch: pytest.MonkeyPatch) -> tuple[dict[str, set[str]], 
                 pool.a = plain
             before = marks.pop()
             writes[stage.stage] |= _changed(before, pool)
-            for name in POSE:
+            for name in SPLIT:
                 moved = (before[name] != pool.a[name][:pool.count]).reshape(*before[name].shape[:2], -1)
                 joints[stage.stage, name] |= set(np.nonzero(moved.any(axis=(0, 2)))[0])
             current.pop()
@@ -205,7 +204,12 @@ def test_a_stage_view_refuses_an_undeclared_column() -> None:
 def test_every_column_declares_a_known_owner_and_space() -> None:
     assert {col.owner for col in SCHEMA.values()} <= set(OWNERS)
     assert {col.space for col in SCHEMA.values()} <= {FRAME, *TURNED, "none"}
-    assert all(SCHEMA[column].owner != stage for column, stage in SHARED_WRITES)
+    for name in SPLIT:  # a split names other stages' rows, each row once, within the column
+        col = SCHEMA[name]
+        split = [row for stage, rows in col.rows for row in rows]
+        others = {stage for stage, _ in col.rows}
+        assert col.owner not in others and others <= set(STAGES), name
+        assert len(split) == len(set(split)) and set(split) < set(range(col.shape[0])), name
 
 
 def test_a_spawned_row_starts_at_the_declared_defaults() -> None:
@@ -219,7 +223,7 @@ def test_a_spawned_row_starts_at_the_declared_defaults() -> None:
 def test_stages_write_only_the_columns_they_own(writes) -> None:
     assert writes["legs"] and writes["planning"] and writes[FRAME_TURN]  # the walk really ran and turned
     foreign = sorted((stage, column) for stage in STAGES for column in writes.get(stage, ())
-                     if SCHEMA[column].owner != stage and (column, stage) not in SHARED_WRITES)
+                     if stage not in SCHEMA[column].writers)
     assert not foreign, f"stage writes of columns it does not own: {foreign}"
     assert not writes.get("pose")
     assert not {c for cols in writes.values() for c in cols if SCHEMA[c].owner in (SPAWN, PARAMS, LOD)}
@@ -230,40 +234,60 @@ def test_the_frame_turn_transforms_only_walker_frame_columns(writes) -> None:
     assert "keys" in writes[FRAME_TURN] and "foothold_nominal_x" in writes[FRAME_TURN]
 
 
-def test_the_upper_body_writes_only_its_own_rows_of_the_legs_pose(watched) -> None:
-    """The pose's one shared writer keeps to the trunk, head and arm rows, and the hips' rotation it poses
-    them in; the legs write the hips and the leg rows."""
-    joints = watched[2]
-    upper, hips = set(UPPER_JOINTS), CJ["hips"]
-    legs = {CJ[f"{bone}.{side}"] for bone in ("thigh", "shin", "foot", "toe") for side in "LR"} | {hips}
-    assert joints["upper_body", "joint_pos_wf"] and joints["upper_body", "joint_pos_wf"] <= upper
-    assert hips in joints["upper_body", "joint_rot_wf"] <= upper | {hips}
-    assert joints["legs", "joint_pos_wf"] == legs and joints["legs", "joint_rot_wf"] == legs
+def test_stages_write_only_the_rows_they_own(watched) -> None:
+    """Of a split column (the pose), each stage writes exactly its own rows: the upper body the trunk,
+    head and arm joints (not the hips' rotation it poses them on), the legs the hips and the leg joints."""
+    rows_written = watched[2]
+    upper = set(UPPER_JOINTS)
+    legs = {CJ[f"{bone}.{side}"] for bone in ("thigh", "shin", "foot", "toe") for side in "LR"} | {CJ["hips"]}
+    for name in SPLIT:
+        col = SCHEMA[name]
+        for stage in col.writers:
+            own = {row for row in range(col.shape[0]) if col.row_owner(row) == stage}
+            assert rows_written[stage, name] == own, (stage, name)
+        assert rows_written["upper_body", name] == upper and rows_written["legs", name] == legs
+    assert not any(rows for (stage, name), rows in rows_written.items() if stage not in SCHEMA[name].writers)
 
 
-def test_every_shared_write_is_still_made(writes) -> None:
-    stale = sorted(pair for pair in SHARED_WRITES if pair[0] not in writes.get(pair[1], ()))
-    assert not stale, f"SHARED_WRITES lists writes no stage makes any more: {stale}"
-
-
-def test_the_watch_sees_a_foreign_write(monkeypatch) -> None:
+def _watch_a_trespass(stage_name: str, trespass: Callable[[WalkerPool], None], monkeypatch):
+    """One watched frame of one walker whose stage ``stage_name`` also does ``trespass(pool)`` after its
+    step; returns :func:`_watch`'s records."""
     name = "column-owners-check"
     esper.switch_world(name)
     try:
         gait = gs.install_gait_systems(midpoint_displacement_profile(0.1, seed=1))
         gs.spawn_walker(canonical_model())
-        pelvis = next(s for s in gait.stages if s.stage == "pelvis")
-        real = pelvis.step
+        stage = next(s for s in gait.stages if s.stage == stage_name)
+        real = stage.step
 
-        def trespass() -> None:
+        def step() -> None:
             real()
-            gait.pool.view("ground_heel_y")[:] += 1.0
+            trespass(gait.pool)
 
-        pelvis.step = trespass
-        written, read, _ = _watch(gait, monkeypatch)
+        stage.step = step
+        seen = _watch(gait, monkeypatch)
         esper.process(1 / 60)
-        assert "ground_heel_y" in written["pelvis"] and SCHEMA["ground_heel_y"].owner == "terrain"
-        assert "ground_heel_y" in read["pelvis"] and "ground_heel_y" not in STAGE_COLUMNS["pelvis"]
+        return seen
     finally:
         esper.switch_world("default")
         esper.delete_world(name)
+
+
+def test_the_watch_sees_a_foreign_write(monkeypatch) -> None:
+    def trespass(pool: WalkerPool) -> None:
+        pool.view("ground_heel_y")[:] += 1.0
+
+    written, read, _ = _watch_a_trespass("pelvis", trespass, monkeypatch)
+    assert "ground_heel_y" in written["pelvis"] and SCHEMA["ground_heel_y"].owner == "terrain"
+    assert "ground_heel_y" in read["pelvis"] and "ground_heel_y" not in STAGE_COLUMNS["pelvis"]
+
+
+def test_the_watch_sees_a_write_to_rows_a_stage_does_not_own(monkeypatch) -> None:
+    """The upper body turning the hips' rotation (the legs' row of the pose), as it did until the pose was
+    split by rows, is seen as a write to a row it does not own."""
+    def trespass(pool: WalkerPool) -> None:
+        pool.view("joint_rot_wf")[:, CJ["hips"]] *= -1.0
+
+    _, _, rows_written = _watch_a_trespass("upper_body", trespass, monkeypatch)
+    assert CJ["hips"] in rows_written["upper_body", "joint_rot_wf"]
+    assert SCHEMA["joint_rot_wf"].row_owner(CJ["hips"]) == "legs"
