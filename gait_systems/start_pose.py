@@ -11,7 +11,7 @@ from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.kernels import clock, gait_shape, pelvis
 from gait_systems.kernels.footholds import flat_foot
 from gait_systems.kernels.frames import apply, yaw_pitch_matrix
-from gait_systems.kernels.gaits import TABLES
+from gait_systems.kernels.gaits import AIRBORNE, TABLES, TOE_PIVOT, behaviour_start
 from gait_systems.kernels.heel_off import heel_off_base, heel_off_foot, people_foot
 from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
 from gait_systems.kernels.legs import foot_points
@@ -95,22 +95,23 @@ def start_walking(a: dict[str, Array], slot: int, eff: dict[str, Array],
     reach = leg_len * REACH_MARGIN
     hip_rel = a["rest_rel_ms"][slot, [CJ["thigh.L"], CJ["thigh.R"]]]
     # the left hip at its mid-stance key with the pelvis turned and listed there, as planning has it
-    ms_angles = pelvis_angles(a["curves"][slot:slot + 1], pelvis.key_time(np.ones((1, 1))))
+    gaits = a["gait"][slot:slot + 1]
+    ms_angles = pelvis_angles(a["curves"][slot:slot + 1], pelvis.key_time(np.ones((1, 1)), gaits[:, None]))
     ms_hip = a["keys"][slot, 1:2] + hip_offsets(ms_angles, hip_rel[:1])[:, 0]
-    a["keys"][slot, 1, 1] -= stance_reach_drop(ms_hip, ankle[:1], reach[:1], eff["step"])[0]
+    a["keys"][slot, 1, 1] -= stance_reach_drop(ms_hip, ankle[:1], reach[:1], eff["step"], gaits)[0]
     a["keys"][slot, 0, 1] -= double_support_drop(
         a["keys"][slot:slot + 1], np.zeros(1, dtype=np.int64), a["curves"][slot:slot + 1], hip_rel[:1],
         hip_rel[1:], land_ankle[None], trail_ankle, reach[:1], trail_reach,
-        row[:, gait_shape.HEEL_OFF_END])[0]
+        row[:, gait_shape.HEEL_OFF_END], gait=gaits)[0]
     # Until the first process: the rest pose at the pelvis's start, feet at their poses.
     a["joint_pos_wf"][slot] = a["rest_rel_ms"][slot] + pelvis.pelvis_position(
-        np.zeros(1), a["keys"][slot:slot + 1])[0]
+        np.zeros(1), a["keys"][slot:slot + 1], shape=gait_shape.TABLE, gait=gaits)[0]
     a["joint_rot_wf"][slot] = np.eye(3)
     # the right heel already raised as far as its knee's course asks for the hips as they start
     hip_right = a["joint_pos_wf"][slot, CJ["thigh.R"]]
     gait = a["gait"][slot]
-    u_right = (TABLES.leg_offsets[gait, 1] - TABLES.phase_starts[gait, clock.HEEL_OFF]) / (
-        TABLES.phase_ends[gait, clock.HEEL_OFF] - TABLES.phase_starts[gait, clock.HEEL_OFF])
+    ho_start = behaviour_start(gait, TOE_PIVOT)
+    u_right = (TABLES.leg_offsets[gait, 1] - ho_start) / (behaviour_start(gait, AIRBORNE) - ho_start)
     ankle_right, pitch_right, bend_right = heel_off_foot(
         toe[1], yaws[1], pitch[1], a["ho_knee0"][slot, 1], a["ho_base"][slot, 1], u_right,
         a["toe_off_ms"][slot, 1], a["toe_len"][slot, 1], hip_right, a["thigh_len"][slot, 1],

@@ -24,14 +24,17 @@ from gait_systems.kernels import curves, gaits
 Array = np.ndarray
 
 
-def _toe_off(gait: int) -> float:
-    """Leg phase time at which a foot of gait table ``gait`` leaves the ground."""
-    return gaits.behaviour_start(np.array(gait), gaits.AIRBORNE).item()
+def _toe_off(gait: int, behaviour: int = gaits.AIRBORNE) -> float:
+    """Leg phase time at which a foot of gait table ``gait`` leaves the ground (or begins ``behaviour``)."""
+    return gaits.behaviour_start(np.array(gait), behaviour).item()
 
 
 WALK_TOE_OFF = _toe_off(gaits.WALK_GAIT)
 """The walk's toe off (:data:`gait_systems.kernels.gaits.WALK`): the ``heel_off_end`` of its rows and of
 the runs', whose toe-pivot phase is mapped onto the walk's heel-off scale."""
+
+WALK_HEEL_OFF = _toe_off(gaits.WALK_GAIT, gaits.TOE_PIVOT)
+"""The walk's heel-off start (its toe-pivot phase's): every row's ``heel_off_start``."""
 
 
 @dataclass(frozen=True)
@@ -136,6 +139,8 @@ class WalkShape:
             toe off (its table's swing start, :data:`gait_systems.kernels.gaits.WALK_FAST`'s earlier), so
             they are its leg phase times; 0.60 for the runs, whose toe-pivot phase is mapped onto the
             walk's heel-off scale.
+        heel_off_start: the leg phase time that scale starts at (the knee's course from heel-off's start,
+            the least rise's progress): a walk's own heel-off start; the runs' is mapped onto the walk's.
     """
 
     pelvis_fall: float = 0.28
@@ -174,6 +179,7 @@ class WalkShape:
     trail_from: float = 0.44
     trail_reach: float = 0.97
     heel_off_end: float = WALK_TOE_OFF
+    heel_off_start: float = WALK_HEEL_OFF
 
     def as_array(self) -> Array:
         """The table ``(K,)`` the kernels read, in field order."""
@@ -188,7 +194,7 @@ NAMES: tuple[str, ...] = tuple(f.name for f in fields(WalkShape))
  EARLY_FULL, LIFT_RATE, LOWER_SHARE, TOE_RETURN, LOW_KEY_SPEED, HIGH_KEY_SPEED,
  FLOOR_SHARE, PELVIS_FALL_DEEP, DEEP_FALL_FROM, DEEP_FALL_FULL, SWING_GLIDE, SWING_SETTLE,
  SWING_PITCH_EARLY, SWING_PITCH_LATE, FLOOR_FROM_LONG, FLOOR_POWER_LONG, SWING_PITCH_LONG, TRAIL_FROM,
- TRAIL_REACH, HEEL_OFF_END) = range(len(NAMES))
+ TRAIL_REACH, HEEL_OFF_END, HEEL_OFF_START) = range(len(NAMES))
 """Table indices, one per :class:`WalkShape` field."""
 
 BLENDED = ("knee_terminal", "knee_toe_off", "knee_rise", "knee_shape", "knee_entry", "floor_from",

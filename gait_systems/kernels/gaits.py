@@ -138,6 +138,9 @@ class GaitTable:
                       f"got {self.key_times}")
         if any(kind not in (LOW, HIGH) for kind in self.key_kinds):
             raise bad("key_kinds", f"must be LOW (0) or HIGH (1), got {self.key_kinds}")
+        if self.planner == WALK_PLANNER and self.key_kinds != tuple((LOW, HIGH)[i % 2] for i in range(k)):
+            raise bad("key_kinds", f"of a walk-planner gait must alternate from a LOW key (a double support "
+                      f"from each heel strike, mid-stance between), got {self.key_kinds}")
         if not 0 <= self.pace_keys <= 4:
             raise bad("pace_keys", f"must be 0-4, got {self.pace_keys}")
         if self.planner not in range(len(PLANNERS)):
@@ -160,7 +163,11 @@ WALK = GaitTable(
     phase_starts=(0.0, 0.12, 0.22, 0.60),
     foot=(HEEL_PIVOT, FLAT, TOE_PIVOT, AIRBORNE),
     leg_offsets=(0.0, 0.5),
-    key_times=(0.0, 0.25, 0.5, 0.75),  # double support at each heel strike, mid-stance between
+    # double support from each heel strike, mid-stance between; the low key at the strike itself (the
+    # spec's is in double support): the pelvis stops falling as the heel strikes and rises at once, as the
+    # hips vault over the planted leg (at 0.015 it still fell 6 mm after the strike and the landing knee,
+    # near straight, turned 14 deg in that frame)
+    key_times=(0.0, 0.25, 0.5, 0.75),
     key_kinds=(LOW, HIGH, LOW, HIGH),
     planner=WALK_PLANNER,
     plan_window=(0.35, 0.55),

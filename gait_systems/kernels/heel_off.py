@@ -29,7 +29,6 @@ from engine.maths.compiled import (
 )
 from gait_systems.kernels import curves
 from gait_systems.kernels import gait_shape as gs
-from gait_systems.kernels.clock import HEEL_OFF, PHASE_STARTS
 from gait_systems.kernels.frames import apply_into, yaw_pitch_into
 
 Array = np.ndarray
@@ -72,9 +71,6 @@ frame."""
 SOLVE_STEPS = 16
 """Bisection steps of the heel rise on the toes' roll (80 deg / 2^16)."""
 
-START = float(PHASE_STARTS[HEEL_OFF])
-"""Leg phase time of heel-off's start (every walk's; its end, toe off, is a shape row's ``heel_off_end``)."""
-
 _EASE = curves.EASE_Y
 
 
@@ -83,15 +79,15 @@ def heel_off_knee_at(knee0: float, u: float, shape: Array) -> float:
     """Knee flexion (radians) the heel-off leg is held at, at heel-off progress ``u`` in [0, 1]: from
     ``knee0`` (its flexion as heel-off began) into the table's ``knee_terminal``, then up to its
     ``knee_toe_off``."""
-    end = shape[gs.HEEL_OFF_END]
-    t = START + u * (end - START)
+    start, end = shape[gs.HEEL_OFF_START], shape[gs.HEEL_OFF_END]
+    t = start + u * (end - start)
     rise = shape[gs.KNEE_RISE]
     r = clip_value((t - rise) / (end - rise), 0.0, 1.0)
     terminal = shape[gs.KNEE_TERMINAL]
     ease = curves._cubic(0.0, 0.0, shape[gs.KNEE_SHAPE], 1.0, r)
     knee = terminal + (shape[gs.KNEE_TOE_OFF] - terminal) * ease
     e = curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3],
-                      clip_value((t - START) / shape[gs.KNEE_ENTRY], 0.0, 1.0))
+                      clip_value((t - start) / shape[gs.KNEE_ENTRY], 0.0, 1.0))
     return knee + (knee0 - terminal) * (1.0 - e)
 
 
@@ -282,7 +278,8 @@ def heel_lift_at(hip: Array, toe_anchor: Array, yaw: float, anchor_pitch: float,
     knee = heel_off_knee_at(knee0, u, shape)
     reach = math.sqrt(max(thigh * thigh + shin * shin + 2.0 * thigh * shin * math.cos(knee), 0.0))
     held = heel_lift_for_reach(hip, toe_anchor, yaw, anchor_pitch, toe_off, toe_len, reach, rot, step, ankle)
-    floor = heel_off_floor_at(base, START + u * (shape[gs.HEEL_OFF_END] - START), shape)
+    start = shape[gs.HEEL_OFF_START]
+    floor = heel_off_floor_at(base, start + u * (shape[gs.HEEL_OFF_END] - start), shape)
     width = HANDOFF * floor / (floor + HANDOFF)
     return 0.5 * (held + floor + math.sqrt((held - floor) ** 2 + width * width))
 
@@ -348,11 +345,11 @@ def _chase_rows(hips: Array, lift: Array, t_from: Array, cycle_s: Array, toe: Ar
         steps = hips.shape[1]
         lo, hi = block_span(block, blocks, hips.shape[0])
         for k in range(lo, hi):
-            end = shapes[k, gs.HEEL_OFF_END]
+            start, end = shapes[k, gs.HEEL_OFF_START], shapes[k, gs.HEEL_OFF_END]
             dt = (end - t_from[k]) / steps
             now = lift[k]
             for m in range(steps):
-                u = (t_from[k] + (m + 1) * dt - START) / (end - START)
+                u = (t_from[k] + (m + 1) * dt - start) / (end - start)
                 want = heel_lift_at(hips[k, m], toe[k], yaw[k], anchor[k], knee0[k], base[k], u, toe_off[k],
                                     toe_len[k], thigh[k], shin[k], shapes[k], rot, step, scratch)
                 now = advance_lift(now, want, dt * cycle_s[k], shapes[k])

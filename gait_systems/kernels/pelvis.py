@@ -1,8 +1,9 @@
 """Pelvis trajectory (GAIT_SPEC §10): keyed translation and cycle rotation curves, batched.
 
-**Keys.** Key ``k`` sits at cycle time ``KEY_START + 0.25 k``: even keys lie
-early in a double support (vertical minimum, forward position chosen by the
-search), odd keys mid-stance (vertical maximum above the stance foot, lateral
+**Keys.** Key ``k`` sits at cycle time ``key_times[0] + k key_spacing`` of the
+row's gait table (:data:`gait_systems.kernels.gaits.TABLES`; the walk's: ``0.25 k``):
+in the walk even keys lie early in a double support (vertical minimum, forward
+position chosen by the search), odd keys mid-stance (vertical maximum above the stance foot, lateral
 extreme toward it, forward position a parameter ahead of the stance heel).
 Each walker keeps them in a ring ``(8, 3)`` (x forward, y height, z lateral,
 walker frame) indexed by ``k mod 8``. Between keys: forward progression by
@@ -27,19 +28,9 @@ from engine.maths.bezier import apply_change_from_next_segment, find_segment
 from engine.maths.compiled import as_rows, block_span, clip_value, jit, jit_inline, jit_threaded, row_blocks
 from gait_systems.kernels import curves
 from gait_systems.kernels import gait_shape as gs
-from gait_systems.kernels.gaits import TABLES
+from gait_systems.kernels.gaits import TABLES, WALK_GAIT
 
 Array = np.ndarray
-
-KEY_START = 0.0
-"""Cycle time of key 0: the vertical minimum at heel strike (spec: minimum in double support). Ours:
-the pelvis stops falling as the heel strikes and rises through loading response at once, as the hips
-vault over the planted leg: the landing leg, nearly straight, then flexes its knee a few degrees a
-frame (at 0.015 the pelvis still fell 6 mm after heel strike and the knee, near straight, turned
-14 deg in that frame)."""
-
-KEY_SPACING = 0.25
-"""Cycle time between keys."""
 
 RING = 8
 """Pelvis keys kept per walker: a ring buffer indexed by key number mod ``RING`` (the pool's ``keys``)."""
@@ -49,21 +40,27 @@ RING = 8
 def key_number(tau: Array, gait: Array | None = None) -> Array:
     """Number ``k`` of the last key at or before cycle time ``tau`` (int array) in each row's ``gait``
     (``(...)`` like ``tau``; None: the walk's keys)."""
-    return np.floor((np.asarray(tau) - key_start(gait)) / KEY_SPACING).astype(np.int64)
+    return np.floor((np.asarray(tau) - key_start(gait)) / key_spacing(gait)).astype(np.int64)
 
 
 def key_time(k: Array, gait: Array | None = None) -> Array:
     """Cycle time of key ``k`` in each row's ``gait`` (None: the walk's keys)."""
-    return key_start(gait) + KEY_SPACING * np.asarray(k, dtype=float)
+    return key_start(gait) + key_spacing(gait) * np.asarray(k, dtype=float)
 
 
-def key_start(gait: Array | None = None) -> Array | float:
+def key_start(gait: Array | None = None) -> Array:
     """Cycle time of key 0 in each row's ``gait`` (:data:`gait_systems.kernels.gaits.TABLES`' first key
-    time; None: the walk's, :data:`KEY_START`)."""
-    return KEY_START if gait is None else TABLES.key_times[np.asarray(gait), 0]
+    time; None: the walk's)."""
+    return TABLES.key_times[WALK_GAIT if gait is None else np.asarray(gait), 0]
 
 
-def pelvis_position(tau: Array, keys: Array, turn: Array | None = None, shape: Array = gs.TABLE,
+def key_spacing(gait: Array | None = None) -> Array:
+    """Cycle time between keys in each row's ``gait`` (:data:`gait_systems.kernels.gaits.TABLES`; None:
+    the walk's)."""
+    return TABLES.key_spacing[WALK_GAIT if gait is None else np.asarray(gait)]
+
+
+def pelvis_position(tau: Array, keys: Array, turn: Array | None = None, shape: Array | None = None,
                     gait: Array | None = None) -> Array:
     """Pelvis (hips joint) position ``(..., 3)`` in the walker frame at cycle time ``tau``.
 
@@ -92,20 +89,25 @@ def pelvis_position(tau: Array, keys: Array, turn: Array | None = None, shape: A
             :func:`gait_systems.kernels.steering.reanchor` they are interpolated in the old frame's
             orientation (``turn`` = the body-yaw offset) and the offset blends that orientation into
             the new frame's, so the pelvis never jumps.
-        gait: ``(...)`` each query's gait, or None: all walk with ``shape``. Given, each query reads
-            its gait's key times (:data:`gait_systems.kernels.gaits.TABLES`) and shape row
+        shape: one shape row ``(K,)`` every query reads, or None: each its gait's
             (:data:`gait_systems.kernels.gait_shape.SHAPES`).
+        gait: ``(...)`` each query's gait, or None: all walk. Each query reads its gait's key times and
+            spacing (:data:`gait_systems.kernels.gaits.TABLES`).
     """
     lead, rings, which, tau = curves._curve_rows(keys, 2, tau)
     turn = np.zeros(1) if turn is None else np.broadcast_to(np.asarray(turn, dtype=float), lead).ravel()
-    if gait is None:
-        shapes, rows, starts = shape[None, :], np.zeros(1, dtype=np.int64), np.full(1, KEY_START)
-    else:
-        shapes, starts = gs.SHAPES, np.ascontiguousarray(TABLES.key_times[:, 0])
-        rows = np.ascontiguousarray(np.broadcast_to(np.asarray(gait, dtype=np.int64), lead).ravel())
+    rows = np.full(1, WALK_GAIT) if gait is None else \
+        np.ascontiguousarray(np.broadcast_to(np.asarray(gait, dtype=np.int64), lead).ravel())
+    shapes = gs.SHAPES if shape is None else np.ascontiguousarray(np.broadcast_to(shape, gs.SHAPES.shape))
     out = np.empty((tau.size, 3))
-    _position_rows(rings, which, tau, turn, shapes, rows, starts, out, row_blocks(tau.size))
+    _position_rows(rings, which, tau, turn, shapes, rows, _KEY_STARTS, _KEY_SPACINGS, out,
+                   row_blocks(tau.size))
     return out.reshape(*lead, 3)
+
+
+_KEY_STARTS = np.ascontiguousarray(TABLES.key_times[:, 0])
+_KEY_SPACINGS = np.ascontiguousarray(TABLES.key_spacing)
+"""Each gait's first key time and key spacing, as :func:`_position_rows` reads them."""
 
 
 _EASE = curves.EASE_Y
@@ -128,20 +130,20 @@ def _turned(key: Array, c: float, s: float) -> tuple[float, float, float]:
 
 @jit_threaded
 def _position_rows(rings: Array, which: Array, tau: Array, turn: Array, shapes: Array, gait: Array,
-                   starts: Array, out: Array, blocks: int) -> None:
+                   starts: Array, spacings: Array, out: Array, blocks: int) -> None:
     for block in prange(blocks):  # (rows apart: each writes only its own outputs)
         lo, hi = block_span(block, blocks, tau.size)
         for q in range(lo, hi):
             g = gait[q if gait.size > 1 else 0]
-            shape, start = shapes[g], starts[g]
+            shape, start, spacing = shapes[g], starts[g], spacings[g]
             rise, fall = shape[gs.PELVIS_RISE], shape[gs.PELVIS_FALL]
             fast, slow = shape[gs.LOW_KEY_SPEED], shape[gs.HIGH_KEY_SPEED]
             keys = rings[which[q] if which.size else q]
             c, s = 1.0, 0.0
             if turn.size > 1 or turn[0] != 0.0:
                 c, s = math.cos(turn[q if turn.size > 1 else 0]), math.sin(turn[q if turn.size > 1 else 0])
-            k = int(math.floor((tau[q] - start) / KEY_SPACING))
-            u = clip_value((tau[q] - (start + KEY_SPACING * k)) / KEY_SPACING, 0.0, 1.0)
+            k = int(math.floor((tau[q] - start) / spacing))
+            u = clip_value((tau[q] - (start + spacing * k)) / spacing, 0.0, 1.0)
             a, b = _turned(keys[k % RING], c, s), _turned(keys[(k + 1) % RING], c, s)
             # forward by the split progression curve (fastest in double support), height by an ease; the
             # speed at a double-support key is from the mid-stance keys either side (C1 through it)
@@ -161,7 +163,7 @@ def _position_rows(rings: Array, which: Array, tau: Array, turn: Array, shapes: 
             out[q, 1] = a[1] + (b[1] - a[1]) * ease
             # lateral: an ease between the mid-stance keys, one lateral period per stride
             k_ms = k - 1 if k % 2 == 0 else k
-            u_lat = clip_value((tau[q] - (start + KEY_SPACING * k_ms)) / (2 * KEY_SPACING), 0.0, 1.0)
+            u_lat = clip_value((tau[q] - (start + spacing * k_ms)) / (2 * spacing), 0.0, 1.0)
             za, zb = _turned(keys[k_ms % RING], c, s)[2], _turned(keys[(k_ms + 2) % RING], c, s)[2]
             z = za + (zb - za) * curves._cubic(_EASE[0], _EASE[1], _EASE[2], _EASE[3], u_lat)
             if turn.size > 1 or turn[0] != 0.0:

@@ -17,8 +17,9 @@ import numpy as np
 from numba import prange
 
 from engine.maths.compiled import as_rows, block_span, clip_value, jit_threaded, row_blocks
+from gait_systems.kernels import gait_shape
 from gait_systems.kernels.ik import _EPS, perpendicular_into
-from gait_systems.kernels.pelvis import KEY_SPACING, KEY_START, RING, pelvis_position
+from gait_systems.kernels.pelvis import RING, key_spacing, key_start, pelvis_position
 
 Array = np.ndarray
 
@@ -34,7 +35,7 @@ FEASIBLE = (0.25, 0.75)
 
 def score_candidates(keys: Array, k_ds: Array, candidates: Array, stance: dict[str, Array],
                      hip_offset_wf: Array, weights: Array, drops: Array | None = None,
-                     prep: dict[str, Array] | None = None) -> tuple[Array, Array]:
+                     prep: dict[str, Array] | None = None, gait: Array | None = None) -> tuple[Array, Array]:
     """Cost and reach of each double-support forward position.
 
     Args:
@@ -49,6 +50,7 @@ def score_candidates(keys: Array, k_ds: Array, candidates: Array, stance: dict[s
         drops: ``(N, C)`` lowering of the double-support key each candidate needs (or None).
         prep: what :func:`_prepare` computes from the other arguments (computed when None);
             :func:`choose_double_support` shares it between its two rounds.
+        gait: ``(N,)`` each row's gait, whose key times the halves span (None: the walk's).
 
     Returns:
         ``(cost (N, C), reachable (N, C) bool)``.
@@ -59,14 +61,14 @@ def score_candidates(keys: Array, k_ds: Array, candidates: Array, stance: dict[s
     angles and the reach test use.
     """
     if prep is None:
-        prep = _prepare(keys, k_ds, stance, hip_offset_wf)
+        prep = _prepare(keys, k_ds, stance, hip_offset_wf, gait)
     y_key = np.broadcast_to(prep["y_key"][:, None], candidates.shape)
     if drops is not None:
         y_key = y_key - drops
     cost = np.empty(candidates.shape)
     reachable = np.empty(candidates.shape, dtype=np.bool_)
     _score_rows(as_rows(candidates), as_rows(y_key), *(as_rows(prep[k]) for k in _SCORED),
-                as_rows(weights), KEY_SPACING / HALF_SAMPLES, HALF_SAMPLES, cost, reachable,
+                as_rows(weights), as_rows(prep["dt"]), HALF_SAMPLES, cost, reachable,
                 row_blocks(candidates.shape[0]))
     return cost, reachable
 
@@ -79,7 +81,7 @@ _SCORED = ("hip0", "dx", "dy", "ankle", "pole", "pitch", "l1", "l1sq", "l1x2", "
 @jit_threaded
 def _score_rows(candidates: Array, y_key: Array, hip0: Array, dx: Array, dy: Array, ankle: Array,
                 pole: Array, pitch: Array, l1: Array, l1sq: Array, l1x2: Array, l2sq: Array,
-                reach_min: Array, reach_max: Array, weights: Array, dt: float, half: int, cost: Array,
+                reach_min: Array, reach_max: Array, weights: Array, dt: Array, half: int, cost: Array,
                 reachable: Array, blocks: int) -> None:
     """:func:`score_candidates` for every walker and candidate: stance IK at each sample (sagittal
     hip, knee and ankle angles), weighted absolute second differences summed over each half."""
@@ -124,25 +126,30 @@ def _score_rows(candidates: Array, y_key: Array, hip0: Array, dx: Array, dy: Arr
                     for s in range(start, start + half - 2):
                         for j in range(3):
                             second = (angles[s + 2, j] - angles[s + 1, j]) - (angles[s + 1, j] - angles[s, j])
-                            part += abs(second) / dt * weights[n, j]
+                            part += abs(second) / dt[n] * weights[n, j]
                     total += part
                 cost[n, c] = total
                 reachable[n, c] = ok
 
 
-def _prepare(keys: Array, k_ds: Array, stance: dict[str, Array], hip_offset_wf: Array) -> dict[str, Array]:
-    """What :func:`score_candidates` needs that does not depend on the candidates."""
+def _prepare(keys: Array, k_ds: Array, stance: dict[str, Array], hip_offset_wf: Array,
+             gait: Array | None = None) -> dict[str, Array]:
+    """What :func:`score_candidates` needs that does not depend on the candidates: the pelvis from the
+    mid-stance key before ``k_ds`` to the one after, at ``HALF_SAMPLES`` times a half (``gait``'s keys,
+    None: the walk's), on the level walk's shape row (the drop's key shares assume its height ease)."""
     n = keys.shape[0]
-    tau0 = KEY_START + KEY_SPACING * (k_ds - 1.0)
+    spacing = np.broadcast_to(key_spacing(gait), (n,))
+    tau0 = key_start(gait) + spacing * (k_ds - 1.0)
     tau = tau0[:, None] + np.concatenate([
-        np.linspace(0.0, KEY_SPACING, HALF_SAMPLES, endpoint=False),
-        np.linspace(KEY_SPACING, 2 * KEY_SPACING, HALF_SAMPLES)])[None, :]
+        np.linspace(0.0, spacing, HALF_SAMPLES, endpoint=False, axis=-1),
+        np.linspace(spacing, 2 * spacing, HALF_SAMPLES, axis=-1)], axis=-1)
     rows, slot = np.arange(n), np.mod(k_ds, RING)
     ring = np.repeat(keys[:, None], 3, axis=1)  # key zeroed, unit forward, unit height
     ring[rows, :, slot, :2] = 0.0
     ring[rows, 1, slot, 0] = 1.0
     ring[rows, 2, slot, 1] = 1.0
-    p = pelvis_position(tau[:, None, :], ring[:, :, None])  # (N, 3, S, 3)
+    p = pelvis_position(tau[:, None, :], ring[:, :, None], shape=gait_shape.TABLE,
+                        gait=None if gait is None else gait[:, None, None])  # (N, 3, S, 3)
     yaw = stance["foot_yaw"]
     l1, l2 = stance["thigh_len"], stance["shin_len"]
     return {
@@ -151,12 +158,13 @@ def _prepare(keys: Array, k_ds: Array, stance: dict[str, Array], hip_offset_wf: 
         "pole": np.stack([np.cos(yaw), np.zeros_like(yaw), -np.sin(yaw)], axis=-1),
         "pitch": stance["foot_pitch"],
         "l1": l1, "l1sq": l1 * l1, "l1x2": 2.0 * l1, "l2sq": l2 * l2,
-        "reach_max": l1 + l2, "reach_min": np.abs(l1 - l2) + 1e-6,
+        "reach_max": l1 + l2, "reach_min": np.abs(l1 - l2) + 1e-6, "dt": spacing / HALF_SAMPLES,
     }
 
 
 def choose_double_support(keys: Array, k_ds: Array, stance: dict[str, Array], hip_offset_wf: Array,
-                          weights: Array, drop: Callable[[Array, Array], Array] | None = None) -> Array:
+                          weights: Array, drop: Callable[[Array, Array], Array] | None = None,
+                          gait: Array | None = None) -> Array:
     """Forward position ``(N,)`` of double-support key ``k_ds``: 5 candidates, then 5 around the best.
 
     Among candidates that keep the stance foot in reach the cheapest wins;
@@ -166,12 +174,13 @@ def choose_double_support(keys: Array, k_ds: Array, stance: dict[str, Array], hi
     reach, :func:`gait_systems.kernels.reach.double_support_drop`), only
     candidates within :data:`DROP_TOLERANCE` of the least drop compete: the
     pelvis path stays as close to its vertical amplitude as reach allows; the
-    stance reach test then runs with each candidate's drop applied.
+    stance reach test then runs with each candidate's drop applied. ``gait`` ``(N,)``: each row's gait,
+    whose keys the halves span (None: the walk's).
     """
     x_prev = _ring(keys, k_ds - 1)[:, 0]
     x_next = _ring(keys, k_ds + 1)[:, 0]
     span = x_next - x_prev
-    prep = _prepare(keys, k_ds, stance, hip_offset_wf)
+    prep = _prepare(keys, k_ds, stance, hip_offset_wf, gait)
     first = x_prev[:, None] + span[:, None] * np.linspace(*FEASIBLE, 5)[None, :]
     drop1 = _drops(keys, k_ds, first, drop)
     cost1, ok1 = score_candidates(keys, k_ds, first, stance, hip_offset_wf, weights, drop1, prep)

@@ -221,7 +221,8 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     # at its first guess), as the legs will raise its heel
     u_ho = (key_start(gait)[:, None] + spacing[:, None] * (1.0 + half) - ho_start[:, None]) \
         / (sw_start - ho_start)[:, None]
-    hip_first = pelvis_position(tau_s[:, :HALF_SAMPLES], keys[:, None]) + offs[:, :HALF_SAMPLES]
+    hip_first = pelvis_position(tau_s[:, :HALF_SAMPLES], keys[:, None], shape=gait_shape.TABLE,
+                                gait=gait[:, None]) + offs[:, :HALF_SAMPLES]
     ankle1, pitch1, _ = heel_off_foot(toe_o[:, None], yaw_o[:, None], pitch_o[:, None],
                                       s["ho_knee0"][w, other][:, None], s["ho_base"][w, other][:, None],
                                       np.broadcast_to(u_ho, hip_first.shape[:2]),
@@ -243,7 +244,7 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     reach_l = (thigh + shin) * REACH_MARGIN
     ms_hip = ms_new + hip_offsets(pelvis_angles(curves_now, key_time(k_ds + 1, gait)[:, None], later),
                                   hip_rel[rows, leg])[:, 0]
-    keys[rows, np.mod(k_ds + 1, RING), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"])
+    keys[rows, np.mod(k_ds + 1, RING), 1] -= stance_reach_drop(ms_hip, ankle_n, reach_l, eff["step"], gait)
     land_ankle = hold_new - apply(yaw_pitch_matrix(yaw_new, np.full(n, LANDING_PITCH)), heel_off)
     land_reach = knee_reach(thigh, shin, gait_shape.blend_rows(gait, level)[:, gait_shape.LANDING_KNEE])
     margin, land_margin = double_support_margins(rough, new_y - hold_other[:, 1], land_reach / (thigh + shin),
@@ -258,16 +259,17 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
 
     # The hip offsets at heel strike and through heel-off do not depend on the keys: once per walker.
     toe_off_t = rows_o[:, gait_shape.HEEL_OFF_END]  # the trailing leg's toe off (its gait's)
-    offs_at = ds_hip_offsets(k_ds, curves_now, hip_rel[rows, leg], hip_rel[rows, other], toe_off_t, later)
+    offs_at = ds_hip_offsets(k_ds, curves_now, hip_rel[rows, leg], hip_rel[rows, other], toe_off_t, later,
+                             gait)
 
     def drop_for(trial_keys: Array, idx: Array) -> Array:
         return double_support_drop(trial_keys, k_ds[idx], curves_now[idx], hip_rel[idx, leg[idx]],
                                    hip_rel[idx, other[idx]], land_ankle[idx], trail_ankle[idx],
                                    reach_l[idx] * (land_margin[idx] / REACH_MARGIN), reach_o[idx],
-                                   toe_off_t[idx], offs_at[idx])
+                                   toe_off_t[idx], offs_at[idx], gait[idx])
 
     keys[rows, np.mod(k_ds, RING), 0] = choose_double_support(keys, k_ds, stance, offs, eff["weights"],
-                                                              drop_for)
+                                                              drop_for, gait)
     x_ms, span = ms_other[:, 0], keys[rows, np.mod(k_ds + 1, RING), 0] - ms_other[:, 0]
     keys[rows, np.mod(k_ds, RING), 0] = np.clip(keys[rows, np.mod(k_ds, RING), 0], x_ms + DS_SPAN[0] * span,
                                              x_ms + DS_SPAN[1] * span)
@@ -441,7 +443,8 @@ def _hips_at(s: dict[str, Array], w: Array, leg: Array, tau: Array, tau_at: Arra
     keys = np.broadcast_to(s["keys"][w][:, None], (*tau_at.shape, RING, 3))
     hip_rel = s["rest_rel_ms"][w, np.asarray(THIGHS)[leg]]
     path_yaw = yaw_ahead + s["travel_yaw"][w][:, None]  # the keys' frame: kernels/travel.py
-    return pelvis_position(tau_at, keys, path_yaw) + hip_offsets(angles, hip_rel)
+    return pelvis_position(tau_at, keys, path_yaw, gait_shape.TABLE, s["gait"][w][:, None]) \
+        + hip_offsets(angles, hip_rel)
 
 
 def keep_planned_stance_in_reach(s: dict[str, Array], walkers: Array, ground: Ground) -> None:
@@ -481,6 +484,6 @@ def _lower_to_reach(s: dict[str, Array], w: Array, leg: Array, k_ms: Array, grou
                             s["toe_off_ms"][w, leg], ground)
     reach = (s["thigh_len"][w, leg] + s["shin_len"][w, leg]) * REACH_MARGIN
     s["keys"][w, np.mod(k_ms, RING), 1] -= stance_reach_drop(ms_hip, ankle, reach,
-                                                             ms_key[:, 0] - ms_prev[:, 0])
+                                                             ms_key[:, 0] - ms_prev[:, 0], s["gait"][w])
 
 

@@ -9,15 +9,14 @@ from collections.abc import Callable
 import numpy as np
 
 from gait_systems.kernels import gait_shape
-from gait_systems.kernels.clock import HEEL_OFF, PHASE_STARTS
 from gait_systems.kernels.curves import uniform_segment_y
+from gait_systems.kernels.gaits import TABLES, TOE_PIVOT, WALK_GAIT, behaviour_start
 from gait_systems.kernels.heel_off import MAX_LIFT, heel_off_ankle, heel_off_floor, heel_off_knee, knee_reach
 from gait_systems.kernels.hip_geometry import hip_offsets, pelvis_angles
-from gait_systems.kernels.pelvis import KEY_START, height_ease, key_time, pelvis_position
+from gait_systems.kernels.pelvis import height_ease, key_spacing, key_start, key_time, pelvis_position
 
 Array = np.ndarray
 Ground = Callable[[Array, Array], Array]
-HEEL_OFF_START = float(PHASE_STARTS[HEEL_OFF])
 
 
 REACH_MARGIN = 0.995
@@ -140,9 +139,9 @@ def trailing_heel_off(toe_wf: Array, yaw: Array, pitch: Array, knee0: Array, bas
                       MAX_LIFT)
     ankle = heel_off_ankle(toe_wf[:, None], yaw[:, None], pitch[:, None], lift,
                            toe_off_ms[:, None], toe_len[:, None])
+    start = rows[:, :, gait_shape.HEEL_OFF_START]
     reach = knee_reach(thigh_len[:, None], shin_len[:, None],
-                       heel_off_knee(knee0[:, None], (times - HEEL_OFF_START)
-                                     / (times[:, -1:] - HEEL_OFF_START), rows))
+                       heel_off_knee(knee0[:, None], (times - start) / (times[:, -1:] - start), rows))
     margin = rows[:, 0, gait_shape.TRAIL_REACH] if ds_margin is None else np.reshape(ds_margin, -1)
     reach[:, -1] = np.maximum(reach[:, -1], margin * (thigh_len + shin_len))
     return ankle, np.where(times < rows[:, :, gait_shape.TRAIL_FROM] - 1e-9, np.inf, reach)
@@ -258,7 +257,7 @@ def strike_limit_x(hip_wf: Array, ankle_wf: Array, reach: Array) -> Array:
 def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landing: Array,
                         hip_rel_trailing: Array, land_ankle_wf: Array, trail_ankle_wf: Array,
                         reach_landing: Array, reach_trailing: Array, toe_off: Array,
-                        hip_offsets_at: Array | None = None) -> Array:
+                        hip_offsets_at: Array | None = None, gait: Array | None = None) -> Array:
     """How far ``(N,)`` double-support keys ``k_ds`` must come down so both legs reach.
 
     The landing leg must reach its ankle at heel strike (just before the key)
@@ -279,42 +278,50 @@ def double_support_drop(keys: Array, k_ds: Array, periodic: Array, hip_rel_landi
         reach_landing: ``(N,)``, reach_trailing: ``(N, M)`` allowed hip-ankle distances.
         toe_off: ``(N,)`` the trailing leg's toe off (its shape row's ``heel_off_end``).
         hip_offsets_at: ``(N, 1 + M, 3)`` :func:`ds_hip_offsets` of these rows, when already known.
+        gait: ``(N,)`` each row's gait, whose pelvis keys and leg offsets time these instants (None: the
+            walk's); the pelvis's height eases are the level walk's shape row's, as the key shares'.
     """
-    times = _ds_times(k_ds, toe_off)
+    times = _ds_times(k_ds, toe_off, gait)
     if hip_offsets_at is None:
-        hip_offsets_at = ds_hip_offsets(k_ds, periodic, hip_rel_landing, hip_rel_trailing, toe_off)
-    hips_at = pelvis_position(times, keys[:, None]) + hip_offsets_at
+        hip_offsets_at = ds_hip_offsets(k_ds, periodic, hip_rel_landing, hip_rel_trailing, toe_off, gait=gait)
+    hips_at = pelvis_position(times, keys[:, None], shape=gait_shape.TABLE,
+                              gait=None if gait is None else gait[:, None]) + hip_offsets_at
     excess = np.concatenate([_excess(hips_at[:, :1], land_ankle_wf[:, None], reach_landing[:, None]),
                              _excess(hips_at[:, 1:], trail_ankle_wf, reach_trailing)], axis=1)
-    return np.maximum(np.max(excess / _key_shares(toe_off), axis=1), 0.0)
+    return np.maximum(np.max(excess / _key_shares(toe_off, gait), axis=1), 0.0)
 
 
-def _after_landing(toe_off: Array) -> Array:
+def _after_landing(toe_off: Array, gait: Array | None) -> Array:
     """``(N, 1 + M)`` cycle times after the heel strike: the strike, then the trailing leg's
-    :func:`trail_times` instants of heel-off (the last is toe off)."""
+    :func:`trail_times` instants of heel-off (the last is toe off), the legs ``gait``'s offsets apart."""
     times = trail_times(toe_off)
-    return np.concatenate([np.zeros((times.shape[0], 1)), times - 0.5], axis=1)
+    g = WALK_GAIT if gait is None else np.asarray(gait)[:, None]
+    apart = TABLES.leg_offsets[g, 1] - TABLES.leg_offsets[g, 0]
+    return np.concatenate([np.zeros((times.shape[0], 1)), times - apart], axis=1)
 
 
-def _ds_times(k_ds: Array, toe_off: Array) -> Array:
+def _ds_times(k_ds: Array, toe_off: Array, gait: Array | None) -> Array:
     """``(N, 1 + M)`` heel strike before double-support key ``k_ds``, then the trailing leg's
     :func:`trail_times` instants of heel-off (the last is toe off)."""
-    tau_land = key_time(k_ds) - KEY_START
-    return tau_land[:, None] + _after_landing(toe_off)
+    tau_land = key_time(k_ds, gait) - key_start(gait)
+    return tau_land[:, None] + _after_landing(toe_off, gait)
 
 
 def ds_hip_offsets(k_ds: Array, periodic: Array, hip_rel_landing: Array, hip_rel_trailing: Array,
-                   toe_off: Array, later: tuple[Array, Array] | None = None) -> Array:
+                   toe_off: Array, later: tuple[Array, Array] | None = None,
+                   gait: Array | None = None) -> Array:
     """``(N, 1 + M, 3)`` landing hip at heel strike and trailing hip at its heel-off instants, minus the
     pelvis (:func:`double_support_drop`'s times, ``toe_off`` ``(N,)`` the trailing leg's; independent of
-    the pelvis keys; ``later`` as :func:`gait_systems.kernels.hip_geometry.pelvis_angles`)."""
-    times = _ds_times(k_ds, toe_off)
+    the pelvis keys; ``later`` as :func:`gait_systems.kernels.hip_geometry.pelvis_angles`; ``gait`` as
+    :func:`double_support_drop`'s)."""
+    times = _ds_times(k_ds, toe_off, gait)
     angles = pelvis_angles(periodic, times, later)
     return np.concatenate([hip_offsets(angles[:, :1], hip_rel_landing),
                            hip_offsets(angles[:, 1:], hip_rel_trailing)], axis=1)
 
 
-def stance_reach_drop(ms_hip_wf: Array, ankle_wf: Array, reach: Array, step: Array) -> Array:
+def stance_reach_drop(ms_hip_wf: Array, ankle_wf: Array, reach: Array, step: Array,
+                      gait: Array | None = None) -> Array:
     """How far ``(N,)`` a mid-stance key must come down so the stance leg reaches its flat foot, at the
     key and still at heel-off, when the pelvis has moved on (its travel bounded linearly): else the
     stretched leg pulls the planted foot along.
@@ -322,19 +329,23 @@ def stance_reach_drop(ms_hip_wf: Array, ankle_wf: Array, reach: Array, step: Arr
     Args:
         ms_hip_wf: ``(N, 3)`` stance hip at the key; ankle_wf: ``(N, 3)`` its flat-foot ankle.
         reach: ``(N,)`` allowed hip-ankle distance; step: ``(N,)`` step length, metres.
+        gait: ``(N,)`` each row's gait, whose heel-off start and mid-stance key (the key after the
+            landing) are read (None: the walk's).
     """
+    g = np.asarray(WALK_GAIT if gait is None else gait)
     late = ms_hip_wf.copy()
-    late[:, 0] += (HEEL_OFF_START - 0.25 - KEY_START) * 2.0 * step
+    late[:, 0] += (behaviour_start(g, TOE_PIVOT) - key_start(g) - key_spacing(g)) * 2.0 * step
     return np.maximum(np.maximum(_excess(ms_hip_wf, ankle_wf, reach), _excess(late, ankle_wf, reach)), 0.0)
 
 
-def _key_shares(toe_off: Array) -> Array:
+def _key_shares(toe_off: Array, gait: Array | None) -> Array:
     """Share ``(N, 1 + M)`` of a change of the double-support key's height the pelvis shows at
     :func:`_ds_times` (in the segment into the key, then in the one out of it)."""
-    rel = _after_landing(toe_off) - KEY_START  # cycle time after the key
+    g = None if gait is None else np.asarray(gait)[:, None]
+    rel = _after_landing(toe_off, gait) - key_start(g)  # cycle time after the key
     rise, fall = height_ease()
-    into = uniform_segment_y(fall, 1.0 + rel / 0.25)
-    out_of = 1.0 - uniform_segment_y(rise, rel / 0.25)
+    into = uniform_segment_y(fall, 1.0 + rel / key_spacing(g))
+    out_of = 1.0 - uniform_segment_y(rise, rel / key_spacing(g))
     return np.where(rel < 0.0, into, out_of)
 
 

@@ -1,5 +1,5 @@
 """Gaits as data (issue 21 item 1): the tables validate what the kernels rely on, the walk is the first
-table, and the clock reads each row's own table."""
+table, and the clock and the pelvis read each row's own table."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import gait_systems as gs
-from gait_systems.kernels import clock, gait_shape
+from gait_systems.kernels import clock, gait_shape, pelvis
 from gait_systems.kernels.gaits import (
     AIRBORNE,
     FLAT,
@@ -18,6 +18,7 @@ from gait_systems.kernels.gaits import (
     HEEL_PIVOT,
     HIGH,
     LOW,
+    RUN_PLANNER,
     TABLES,
     TOE_PIVOT,
     WALK,
@@ -56,6 +57,7 @@ def test_the_walk_is_the_first_table_and_the_clock_reads_it() -> None:
     ({"key_times": (0.0, 0.3, 0.5, 0.75)}, "key_times"),
     ({"key_kinds": (LOW, HIGH, LOW)}, "key_times"),
     ({"key_kinds": (LOW, 5, LOW, HIGH)}, "key_kinds"),
+    ({"key_kinds": (HIGH, LOW, HIGH, LOW)}, "key_kinds"),  # the walk's planner: low keys even
     ({"planner": 5}, "planner"),
     ({"plan_window": (0.35, 0.65)}, "plan_window"),
 ])
@@ -73,7 +75,7 @@ def test_tables_of_different_shapes_are_not_stacked() -> None:
 
 def test_the_clock_reads_each_rows_own_table(monkeypatch) -> None:
     run = type(WALK)(**_table(name="run", phase_starts=(0.0, 0.1, 0.2, 0.36), leg_offsets=(0.0, 0.5),
-                              plan_window=(0.22, 0.3),
+                              plan_window=(0.22, 0.3), planner=RUN_PLANNER,
                               key_kinds=(HIGH, LOW, HIGH, LOW)))
     monkeypatch.setattr(clock, "TABLES", stack((WALK, run)))
     t = np.array([[0.3, 0.8], [0.4, 0.8]])
@@ -82,6 +84,20 @@ def test_the_clock_reads_each_rows_own_table(monkeypatch) -> None:
     tau_new, _, _, phase, crossed = clock.advance_phase(np.array([0.35, 0.35]), np.full(2, 0.02), gait)
     assert phase.tolist() == [[clock.HEEL_OFF, clock.SWING], [3, 3]]
     assert crossed.tolist() == [[False, False], [True, False]]  # only the run's left leg took off at 0.36
+
+
+def test_the_pelvis_reads_each_rows_key_times(monkeypatch) -> None:
+    """A gait whose keys start 0.1 cycles later and come every 0.2 cycles puts the pelvis, between the same
+    keys, where the walk's keys (from 0, every 0.25) put it at the matching time: the kernel reads each
+    row's key times, not the walk's."""
+    monkeypatch.setattr(pelvis, "_KEY_STARTS", np.array([0.0, 0.1, *pelvis._KEY_STARTS[2:]]))
+    monkeypatch.setattr(pelvis, "_KEY_SPACINGS", np.array([0.25, 0.2, *pelvis._KEY_SPACINGS[2:]]))
+    keys = np.random.default_rng(3).uniform(-1.0, 1.0, (pelvis.RING, 3))
+    tau = np.linspace(0.13, 1.9, 40)
+    other = pelvis.pelvis_position(tau, keys, shape=gait_shape.TABLE, gait=np.ones(tau.size, dtype=np.int64))
+    walk = pelvis.pelvis_position(0.25 * (tau - 0.1) / 0.2, keys)
+    np.testing.assert_allclose(other, walk, atol=1e-12)
+    assert not np.allclose(pelvis.pelvis_position(tau, keys), walk)  # the walk's timing would not
 
 
 def test_the_planners_read_each_gaits_keys_and_phases_from_its_table() -> None:
@@ -101,12 +117,14 @@ def test_the_planners_read_each_gaits_keys_and_phases_from_its_table() -> None:
 
 
 def test_each_walk_tables_shape_rows_count_its_heel_off_to_its_own_toe_off() -> None:
-    """A walk's heel-off times are its own leg phase times (issue 16: the fast walk's toe off is earlier)."""
+    """A walk's heel-off times are its own leg phase times, from its heel-off start to its toe off (issue
+    16: the fast walk's toe off is earlier)."""
     for g, table in enumerate(GAITS):
         if table.planner != WALK_PLANNER:
             continue
         for rows in (gait_shape.SHAPES, gait_shape.ROUGH_SHAPES):
             assert rows[g, gait_shape.HEEL_OFF_END] == behaviour_start(np.array(g), AIRBORNE), table.name
+            assert rows[g, gait_shape.HEEL_OFF_START] == behaviour_start(np.array(g), TOE_PIVOT), table.name
 
 
 def test_fast_walks_take_the_fast_table_and_leave_the_ground_earlier() -> None:

@@ -7,7 +7,7 @@ import numpy as np
 
 from gait_systems.kernels.footholds import EDGE_LIMIT, FOOT_MARGIN, FOOTHOLD_SHIFTS, foothold_shift
 from gait_systems.kernels.gaits import WALK
-from gait_systems.kernels.pelvis import KEY_START, build_periodic_curves, key_time, pelvis_position
+from gait_systems.kernels.pelvis import build_periodic_curves, key_start, key_time, pelvis_position
 from gait_systems.kernels.reach import double_support_drop
 from gait_systems.kernels.safety import MAX_RISE_SHARE, within_reach
 
@@ -122,7 +122,7 @@ def test_the_drop_is_what_the_landing_leg_needs_at_heel_strike() -> None:
     drop, the key brings the hips just within reach there (no less would), and nothing when nothing is
     missed; the trailing leg, in reach, asks nothing."""
     keys = _level_walk(3)
-    strike = key_time(np.full(3, 4)) - KEY_START
+    strike = key_time(np.full(3, 4)) - key_start()
     pelvis = pelvis_position(strike, keys)
     miss = np.array([0.0, 0.02, 0.07])
     land = pelvis - np.stack([np.zeros(3), 0.86 + miss, np.zeros(3)], 1)
