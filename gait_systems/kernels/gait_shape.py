@@ -7,8 +7,9 @@ code, so a gait is data: the walk's values were fitted to people's joint angles
 (:mod:`gait_systems.gait_lab`), the run's to people's running (:data:`RUN`), and a changed table takes
 effect at once, with no recompilation. Indices are module-level ``int`` constants, compile-time constants
 in the kernels. Angles are radians, times are leg phase times (fractions of a cycle) or swing progress;
-the heel-off times (``knee_rise``, ``knee_entry``, ``floor_from``) are on the walk's heel-off scale
-(0.22 to 0.60), which a gait's own toe-pivot phase is mapped onto.
+the heel-off times (``knee_rise``, ``knee_entry``, ``floor_from``) are on a row's heel-off scale (its
+``heel_off_start`` to ``heel_off_end``: a walk's own heel-off and toe off, 0.22 to 0.60 for the walk and
+the runs, whose own toe-pivot phase is mapped onto the walk's).
 """
 
 from __future__ import annotations
