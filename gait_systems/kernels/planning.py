@@ -73,6 +73,7 @@ from gait_systems.kernels.slope import (
     downhill_landing,
     slope_step_share,
 )
+from gait_systems.kernels.stance_room import foot_length, room_from_stance, turned_since
 from gait_systems.kernels.steering import body_yaw_ahead
 from gait_systems.kernels.swing import (
     LANDING_PITCH,
@@ -161,6 +162,13 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
         line_z = hold_other[:, 2] - shift_o[:, 1] + new_z
         new_z = line_z + new_z
     new_z = new_z + shift[:, 1]
+    # (kept off the stance foot where the frame turned since it landed: kernels/stance_room.py)
+    yaw_o = s["foothold_yaw"][w, other]
+    turned = turned_since(yaw_new, yaw_o, side, eff["fpa"], turn_next, s["foot_turned"][w, other])
+    new_z = room_from_stance(s["foothold_nominal_x"][w, other] + eff["step"] + lateral_x, new_z, yaw_new,
+                             foot_length(heel_off, toe_off, toe_len), hold_other, yaw_o,
+                             foot_length(heel_off_o, toe_off_o, s["toe_len"][w, other]),
+                             side * np.sign(along), along, eff["width"], turned)
 
     prev_shift = hold_other[:, 0] - s["foothold_nominal_x"][w, other]
 
@@ -196,7 +204,6 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     half = np.linspace(0.0, 1.0, HALF_SAMPLES, endpoint=False)
     tau_s = key_time(k_ds - 1, gait)[:, None] \
         + spacing[:, None] * np.concatenate([half, 1.0 + np.linspace(0, 1, HALF_SAMPLES)])
-    yaw_o = s["foothold_yaw"][w, other]
     ankle_o, toe_o, pitch_o = flat_foot(hold_other, yaw_o, heel_off_o, toe_off_o, ground)
     # the trailing leg's heel-off, about to begin, reads its shape row for the ground of this double support
     # (a heel-off under way keeps its own)
