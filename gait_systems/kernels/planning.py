@@ -81,6 +81,7 @@ from gait_systems.kernels.swing import (
     adapt_swing_to_terrain,
     build_swing_curves,
     correct_uphill_landing,
+    downhill_ramp_end,
     ground_rows,
 )
 from gait_systems.kernels.swing_timing import swing_pace, timing_table
@@ -376,7 +377,8 @@ def plan_swings(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str,
     swing_rows_shape[:, gait_shape.SWING_PITCH_EARLY] += swing_rows_shape[:, gait_shape.SWING_PITCH_LONG] \
         * stride_excess(s["ho_base"][w, leg])
     height, rotation = build_swing_curves(start_heel[:, 1], ground_start, new_y, pitch_start,
-                                          eff["knee_lift"], swing_rows_shape)
+                                          eff["knee_lift"], swing_rows_shape,
+                                          downhill_ramp_end(start_heel, hold_new, ground))
     rotation = downhill_landing(rotation, flat_foot(hold_new, yaw_new, heel_off, toe_off, ground)[2])
     raw = height.copy()
     rotation = correct_uphill_landing(rotation, hip_sw[:, -1], hold_new, yaw_new, thigh, shin,

@@ -45,6 +45,33 @@ stair nose. The spec's ramp put the heel 9 cm under a top tread at u = 0.86 and 
 amplified near the pinned landing, lifted the curve's second join 40 cm (issue 4: stairs, frames with
 a joint over 10 deg a frame in 30 s, 13 -> 6)."""
 
+DOWNHILL_RAMP_END = 0.85
+"""Earliest swing progress by which a step down has descended (:func:`downhill_ramp_end`): the spec's ramp
+descended until the landing, so a heel stepping off a flight's last tread onto the floor still fell 1.7
+cm a 60 Hz frame as it landed, and the knee straightened 11 deg into it (a normal walker, 17 x 28 cm)."""
+
+RAMP_AFTER_EDGE = 0.5
+"""Swing progress the descent takes on after the last point of the heel's path standing above the
+landing's level (:func:`downhill_ramp_end`)."""
+
+PATH_SAMPLES = 16
+"""Ground samples along the heel's path that :func:`downhill_ramp_end` reads."""
+
+
+def downhill_ramp_end(start_heel: Array, hold: Array, ground: Ground) -> Array:
+    """Swing progress ``(N,)`` by which a step from ``start_heel`` to the foothold ``hold`` ``(N, 3)`` has
+    descended (:func:`build_swing_curves`' ``ramp_end``): :data:`RAMP_AFTER_EDGE` after the last of
+    :data:`PATH_SAMPLES` points of the straight heel path (as a share of it) whose ground stands
+    :data:`EDGE_RISE` above the foothold, from :data:`DOWNHILL_RAMP_END` to the landing (1). A step off a
+    flight's last tread has its nose behind it early and lands like a level step; a step down a tread a
+    step passes its last nose late and keeps the spec's ramp to the landing, and so does a steady slope."""
+    f = np.linspace(0.0, 1.0, PATH_SAMPLES + 1)[None, 1:-1]
+    x = start_heel[:, None, 0] + f * (hold[:, None, 0] - start_heel[:, None, 0])
+    z = start_heel[:, None, 2] + f * (hold[:, None, 2] - start_heel[:, None, 2])
+    edge = np.max(np.where(ground(x, z) > hold[:, 1:2] + EDGE_RISE, f, 0.0), axis=1)
+    return np.clip(edge + RAMP_AFTER_EDGE, DOWNHILL_RAMP_END, 1.0)
+
+
 MAX_LIFT = 0.15
 """Largest raise of one pass, metres (a step over more than this needs several passes)."""
 
@@ -55,14 +82,16 @@ into the next riser)."""
 
 
 def build_swing_curves(start_heel_y: Array, ground_start_y: Array, ground_end_y: Array,
-                       start_pitch: Array, knee_lift: Array, shape: Array = gs.TABLE) -> tuple[Array, Array]:
+                       start_pitch: Array, knee_lift: Array, shape: Array = gs.TABLE,
+                       ramp_end: Array | float = 1.0) -> tuple[Array, Array]:
     """Heel-height ``(N, 10, 2)`` and foot-rotation ``(N, 4, 2)`` curves of a step before adaptation.
 
     The height curve starts at the actual heel height above the starting
     foothold, gets the knee-lift bump at mid-swing, and has the terrain
     difference to the next foothold added as a ramp ``x * h`` (keeps shape,
     ends and collinearity; uphill the ramp ends at :data:`UPHILL_RAMP_END`,
-    downhill it starts at :data:`DOWNHILL_RAMP_START`).
+    downhill it starts at :data:`DOWNHILL_RAMP_START` and ends at ``ramp_end`` ``(N,)``, the landing
+    by default: :func:`downhill_ramp_end` gives the walk's).
     The rotation curve goes from the push-off pitch to :data:`LANDING_PITCH`. ``shape``: the gait's
     row of :mod:`gait_systems.kernels.gait_shape` ``(K,)``, or each step's ``(N, K)`` (its
     ``swing_glide``, ``swing_settle`` and swing pitch handles; default the walk's).
@@ -76,7 +105,8 @@ def build_swing_curves(start_heel_y: Array, ground_start_y: Array, ground_end_y:
     # from above instead of rising into it; downhill it waits until 40 %, so the heel crosses the edge
     # before coming down.
     ramp = np.where(rise > 0, np.minimum(height[..., 0] / UPHILL_RAMP_END, 1.0),
-                    np.clip((height[..., 0] - DOWNHILL_RAMP_START) / (1.0 - DOWNHILL_RAMP_START), 0.0, 1.0))
+                    np.clip((height[..., 0] - DOWNHILL_RAMP_START)
+                             / (np.reshape(ramp_end, (-1, 1)) - DOWNHILL_RAMP_START), 0.0, 1.0))
     height[..., 1] += ramp * rise
     rotation = curves.swing_rotation_curve(start_pitch, np.full_like(start_pitch, LANDING_PITCH),
                                            shape[..., gs.SWING_PITCH_EARLY], shape[..., gs.SWING_PITCH_LATE])
