@@ -7,9 +7,12 @@ The bounds the walk is held to (issue 16, from the normative literature) are :da
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from gait_systems.gait_lab import LabReport, ProbeTrace
+from gait_systems.normative import normative_events
 
 Array = np.ndarray
 
@@ -67,6 +70,17 @@ def landmarks(report: LabReport) -> dict[str, float]:
         "ankle_dorsiflexion_peak_pct": _pct(a_peak, n),
         "ankle_toe_off": float(np.interp(off, pct, ankle)),
     }
+
+
+def peoples_landmarks(report: LabReport) -> dict[str, float]:
+    """:func:`landmarks` of people's own mean cycles, ``report``'s references, read at people's foot off
+    at its speed (:func:`gait_systems.normative.normative_events`): the normative mean, which the Gait
+    Variable Scores pull the walk toward, misses some of :data:`LANDMARK_BOUNDS` itself (Schwartz et al.
+    2008's mean knee at their foot off: 34.7 / 30.9 / 29.5 deg at slow / free / fast speed, the bounds'
+    35-45; the free mean ankle -10.3, the bounds' -12 to -22), so a walk on the mean misses them too."""
+    curves = {name: report.reference[name].mean for name in ("knee_flexion", "ankle_dorsiflexion")}
+    off = normative_events(report.speed_hat)["foot_off_pct"]
+    return landmarks(replace(report, curves=curves, foot_off_pct=off))
 
 
 def out_of_bounds(marks: dict[str, float]) -> dict[str, tuple[float, tuple[float, float]]]:

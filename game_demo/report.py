@@ -4,7 +4,8 @@ as a gait laboratory would and write PNG plots to look at.
 Each walk is measured from :func:`gait_systems.probe` alone (:mod:`gait_systems.gait_lab`): the seven
 angles' mean cycle against normative data at the walk's own speed (plotted over the people's mean +- 1 SD
 band), each Gait Variable Score and the Gait Profile Score, the landmarks clinicians read
-(:mod:`gait_systems.gait_landmarks`), the pelvis's vertical travel, mid-swing toe clearance and the
+(:mod:`gait_systems.gait_landmarks`; beside each one the walk misses, people's bounds and their own mean
+curve's value, which misses some of them too), the pelvis's vertical travel, mid-swing toe clearance and the
 thigh's range; a Movement Analysis Profile (one bar per variable) of every walk. The engineering plots of
 the first walk follow: pelvis, the swing heel-height curve before and after terrain adaptation,
 planted-foot slip per step, with its figures. A run (a ``jog``, ``run`` or ``sprint`` preset, or any past
@@ -36,6 +37,7 @@ from gait_systems.gait_landmarks import (
     landmarks,
     mid_swing_toe_clearance,
     pelvis_travel,
+    peoples_landmarks,
     thigh_range,
 )
 from gait_systems.normative import VARIABLES
@@ -193,9 +195,11 @@ def main(argv: list[str] | None = None) -> int:
         title = f"{label} on {args.terrain}"
         print(f"wrote {report_plots.plot_lab_angles(report, out / f'joint_angles_{label}.png', title)}")
         print(f"-- {title}: {report.reference['knee_flexion'].source}")
+        theirs = peoples_landmarks(report)
         for key, value in lab_figures(report, trace, terrain).items():
             bounds = LANDMARK_BOUNDS.get(key)
-            miss = "" if bounds is None or bounds[0] <= value <= bounds[1] else f"  (people: {bounds})"
+            miss = "" if bounds is None or bounds[0] <= value <= bounds[1] \
+                else f"  (people: {bounds}; their mean curve: {theirs[key]:.1f})"
             print(f"{key:30s} {value:8.2f}{miss}")
     if reports:
         print(f"wrote {report_plots.plot_movement_profile(reports, out / 'movement_profile.png')}")

@@ -18,7 +18,7 @@ from gait_systems.gait_lab import (
     mean_cycle,
     resample_cycles,
 )
-from gait_systems.gait_landmarks import LANDMARK_BOUNDS, landmarks, out_of_bounds
+from gait_systems.gait_landmarks import LANDMARK_BOUNDS, landmarks, out_of_bounds, peoples_landmarks
 
 L = 0.43  # thigh and shin
 
@@ -156,3 +156,16 @@ def test_landmarks_of_people_are_in_people_bounds() -> None:
     assert not set(missed) - {"knee_toe_off", "ankle_toe_off"}, missed
     crouched = landmarks(gait_scores(_walking_trace(20.0), leg_length=0.92, skip_s=0.0))
     assert {"knee_heel_strike", "knee_stance_min"} <= set(out_of_bounds(crouched))
+
+
+def test_peoples_own_landmarks_are_read_at_their_foot_off() -> None:
+    """People's mean cycle at their foot off (59 % at free speed): its knee there, 30.9 deg, is under the
+    bounds' 35-45, whatever the walk measured."""
+    report = gait_scores(_walking_trace(0.0), leg_length=0.92, skip_s=0.0)
+    theirs = peoples_landmarks(report)
+    off = normative.normative_events(report.speed_hat)["foot_off_pct"]
+    assert off == pytest.approx(59.0, abs=0.5)
+    knee = report.reference["knee_flexion"].mean
+    assert theirs["knee_toe_off"] == pytest.approx(np.interp(off, np.linspace(0.0, 100.0, knee.size), knee))
+    assert theirs["knee_toe_off"] < LANDMARK_BOUNDS["knee_toe_off"][0]
+    assert peoples_landmarks(gait_scores(_walking_trace(20.0), leg_length=0.92, skip_s=0.0)) == theirs
