@@ -13,6 +13,7 @@ from gait_systems.canonical import CANONICAL_INDEX as CJ
 from gait_systems.canonical import CANONICAL_PARENTS
 from gait_systems.kernels.clock import HEEL_OFF, LOADING, MIDSTANCE, SWING
 from gait_systems.kernels.legs import sagittal_leg_angles
+from gait_systems.kernels.stance_room import centre_line_gap
 from gait_systems.recording import Recording
 
 Array = np.ndarray
@@ -159,22 +160,11 @@ def all_finite(rec: Recording) -> bool:
                                                               "pelvis_wf", "pelvis_angles"))
 
 
-def _point_segment(p: Array, a: Array, b: Array) -> Array:
-    """Distances ``(...)`` from points ``p`` to segments ``a`` -> ``b`` (``(..., 3)`` each)."""
-    d = b - a
-    along = np.clip(np.sum((p - a) * d, axis=-1) / np.maximum(np.sum(d * d, axis=-1), 1e-12), 0.0, 1.0)
-    return np.linalg.norm(a + along[..., None] * d - p, axis=-1)
-
-
 def swing_foot_gap(rec: Recording) -> Array:
     """Closest distance ``(F, W)`` (m) between the centre lines (heel to toes' tip) of a swinging foot
     and the other, planted foot, in each frame where exactly one foot swings (inf in the others): how
     near a swing passes the stance foot (issue 23: side steps keep 5 cm)."""
     heel, tip = rec.heel_ws, rec.tip_ws
-    gap = np.full(rec.phase.shape[:2], np.inf)
-    for f in np.linspace(0.0, 1.0, 9):  # points along each centre line to the other's (crossing ones too)
-        for leg in range(2):
-            point = heel[:, :, leg] + f * (tip[:, :, leg] - heel[:, :, leg])
-            gap = np.minimum(gap, _point_segment(point, heel[:, :, 1 - leg], tip[:, :, 1 - leg]))
+    gap = centre_line_gap(heel[:, :, 0], tip[:, :, 0], heel[:, :, 1], tip[:, :, 1])
     one_swings = (rec.phase == SWING).sum(axis=2) == 1
     return np.where(one_swings, gap, np.inf)

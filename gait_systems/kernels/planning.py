@@ -166,7 +166,8 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
     # (kept off the stance foot where the frame turned since it landed: kernels/stance_room.py)
     yaw_o = s["foothold_yaw"][w, other]
     turned = turned_since(yaw_new, yaw_o, side, eff["fpa"], turn_next, s["foot_turned"][w, other])
-    new_z = room_from_stance(s["foothold_nominal_x"][w, other] + eff["step"] + lateral_x, new_z, yaw_new,
+    nominal = s["foothold_nominal_x"][w, other] + eff["step"] + lateral_x
+    new_z = room_from_stance(nominal, new_z, yaw_new,
                              foot_length(heel_off, toe_off, toe_len), hold_other, yaw_o,
                              foot_length(heel_off_o, toe_off_o, s["toe_len"][w, other]),
                              side * np.sign(along), along, eff["width"], turned)
@@ -179,7 +180,6 @@ def plan_steps(s: dict[str, Array], walkers: Array, legs: Array, eff: dict[str, 
         return x, ground(x[:, None], new_z[:, None])[:, 0], foot_slope(x, new_z, yaw_new, toe_off - heel_off,
                                                                        ground)
 
-    nominal = s["foothold_nominal_x"][w, other] + eff["step"] + lateral_x
     new_x, new_y, slope = place(nominal)
     share = slope_step_share(flat_foot(np.stack([new_x, new_y, new_z], 1), yaw_new, heel_off, toe_off,
                                        ground)[2])

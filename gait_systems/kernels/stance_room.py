@@ -42,8 +42,8 @@ across the travel (the planner's z): stepping more sideways than that, across th
 feet, and the side step's width keeps the feet apart (:func:`gait_systems.kernels.travel.side_step_width`)."""
 
 SAMPLES = np.linspace(0.0, 1.0, 9)
-"""Points along each centre line whose distance to the other line is measured (as
-:func:`gait_systems.metrics.swing_foot_gap` measures it)."""
+"""Shares along each centre line of the points whose distance to the other line is measured (here and by
+:func:`gait_systems.metrics.swing_foot_gap`)."""
 
 
 def foot_length(heel_off: Array, toe_off: Array, toe_len: Array) -> Array:
@@ -53,22 +53,30 @@ def foot_length(heel_off: Array, toe_off: Array, toe_len: Array) -> Array:
     return np.hypot(run[:, 0], run[:, 2]) + toe_len
 
 
-def _to_segment(p: Array, a: Array, d: Array) -> Array:
-    """Distances ``(N, ...)`` from points ``p`` ``(N, ..., 2)`` to segments from ``a`` along ``d``
-    ``(N, 2)`` (broadcast)."""
+def _to_segment(p: Array, a: Array, b: Array) -> Array:
+    """Distances ``(...)`` from points ``p`` to segments ``a`` -> ``b`` (``(..., D)`` each)."""
+    d = b - a
     along = np.clip(np.sum((p - a) * d, axis=-1) / np.maximum(np.sum(d * d, axis=-1), 1e-12), 0.0, 1.0)
     return np.linalg.norm(a + along[..., None] * d - p, axis=-1)
 
 
+def centre_line_gap(heel_a: Array, tip_a: Array, heel_b: Array, tip_b: Array) -> Array:
+    """Least distance ``(...)`` between two feet's centre lines, heels to toe tips ``(..., D)`` each: that
+    of :data:`SAMPLES` points along each line to the other (crossing lines too)."""
+    gap = np.full(np.broadcast_shapes(heel_a.shape, heel_b.shape)[:-1], np.inf)
+    for f in SAMPLES:
+        gap = np.minimum(gap, _to_segment(heel_a + f * (tip_a - heel_a), heel_b, tip_b))
+        gap = np.minimum(gap, _to_segment(heel_b + f * (tip_b - heel_b), heel_a, tip_a))
+    return gap
+
+
 def feet_gap(heel_a: Array, yaw_a: Array, len_a: Array, heel_b: Array, yaw_b: Array, len_b: Array) -> Array:
-    """Least distance ``(N,)`` (m) between two feet's centre lines on the ground plane: heels ``(N, 2)``
-    (x, z), yaws ``(N,)`` (rad, x toward -z as the walker frame turns) and heel-to-tip lengths ``(N,)``."""
-    run_a = len_a[:, None] * np.stack([np.cos(yaw_a), -np.sin(yaw_a)], 1)
-    run_b = len_b[:, None] * np.stack([np.cos(yaw_b), -np.sin(yaw_b)], 1)
-    k = SAMPLES[None, :, None]
-    a_on_b = _to_segment(heel_a[:, None] + k * run_a[:, None], heel_b[:, None], run_b[:, None])
-    b_on_a = _to_segment(heel_b[:, None] + k * run_b[:, None], heel_a[:, None], run_a[:, None])
-    return np.minimum(a_on_b.min(axis=1), b_on_a.min(axis=1))
+    """Least distance ``(N,)`` (m) between two feet's centre lines on the ground plane
+    (:func:`centre_line_gap`): heels ``(N, 2)`` (x, z), yaws ``(N,)`` (rad, x toward -z as the walker
+    frame turns) and heel-to-tip lengths ``(N,)``."""
+    tip_a = heel_a + len_a[:, None] * np.stack([np.cos(yaw_a), -np.sin(yaw_a)], 1)
+    tip_b = heel_b + len_b[:, None] * np.stack([np.cos(yaw_b), -np.sin(yaw_b)], 1)
+    return centre_line_gap(heel_a, tip_a, heel_b, tip_b)
 
 
 def turned_since(yaw: Array, stance_yaw: Array, side: Array, fpa: Array, turned: Array,
